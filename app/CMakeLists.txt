@@ -1,0 +1,16 @@
+# poise_app: the headless command front-end and the document/jobs shared with the GUI (Qt6::Core only)
+add_library(poise_app STATIC
+  cli/cli.cpp
+  cli/command_line.cpp
+  cli/scene_commands.cpp
+  cli/cloud_command.cpp
+  cli/loading.cpp
+)
+# TEMP until the document lands
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/scene_document.cpp)
+  target_sources(poise_app PRIVATE scene_document.cpp)
+endif()
+target_include_directories(poise_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(poise_app PUBLIC poise_core Qt6::Core PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(poise_app PUBLIC QT_NO_KEYWORDS)
+set_target_properties(poise_app PROPERTIES AUTOMOC ON)

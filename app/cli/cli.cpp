@@ -1,0 +1,82 @@
+#include "cli/cli.h"
+
+#include <functional>
+#include <map>
+
+#include "cli/command_line.h"
+#include "cli/commands.h"
+#include "poise/diagnostics.h"
+#include "poise/version.h"
+
+namespace poise::cli {
+namespace {
+
+struct Command {
+  std::string words;  // "scene validate"
+  std::string summary;
+  std::function<int(const std::vector<std::string>&, std::ostream&, std::ostream&)> run;
+};
+
+const std::vector<Command>& commands() {
+  static const std::vector<Command> list = {
+      {"scene validate", "check scene/object files and list every problem (exit 2 if any is invalid)", sceneValidate},
+      {"scene info", "bodies with mass, centre of mass and bounding box, as JSON", sceneInfo},
+      {"scene vary", "write a seeded variation of a scene (rotation about gravity + translation)", sceneVary},
+      {"cloud", "sample the surface point cloud of a scene or object into PLY/PCD", cloud},
+  };
+  return list;
+}
+
+std::string overview() {
+  std::string out =
+      "usage: poise [scene.json]                 open the workbench\n"
+      "       poise --no-gui <command> [options] run a command headless\n"
+      "       poise --version\n\ncommands:\n";
+  for (const auto& c : commands()) {
+    std::string left = "  " + c.words;
+    left.resize(20, ' ');
+    out += left + c.summary + "\n";
+  }
+  out += "\nRun `poise --no-gui <command> --help` for the options of one command.\n"
+         "Exit codes: 0 success, 1 the task failed, 2 bad input or usage.\n";
+  return out;
+}
+
+}  // namespace
+
+int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    (args.empty() ? err : out) << overview();
+    return args.empty() ? kBadInput : kSuccess;
+  }
+  if (args[0] == "--version") {
+    out << "poise " << kVersion << " (" << kGitRevision << ")\n";
+    return kSuccess;
+  }
+  for (const auto& c : commands()) {
+    // match one or two command words
+    const auto space = c.words.find(' ');
+    const std::size_t n = space == std::string::npos ? 1 : 2;
+    if (args.size() < n) continue;
+    const std::string given = n == 1 ? args[0] : args[0] + " " + args[1];
+    if (given != c.words) continue;
+    const std::vector<std::string> rest(args.begin() + static_cast<long>(n), args.end());
+    try {
+      return c.run(rest, out, err);
+    } catch (const UsageError& e) {
+      err << "poise " << c.words << ": " << e.what() << "\n";
+      return kBadInput;
+    } catch (const InputError& e) {
+      err << e.what() << "\n";
+      return kBadInput;
+    } catch (const std::exception& e) {
+      err << "poise " << c.words << ": failed: " << e.what() << "\n";
+      return kTaskFailed;
+    }
+  }
+  err << "poise: unknown command \"" << args[0] << (args.size() > 1 && args[0] == "scene" ? " " + args[1] : "")
+      << "\"\n\n" << overview();
+  return kBadInput;
+}
+
+}  // namespace poise::cli

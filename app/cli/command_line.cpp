@@ -1,0 +1,109 @@
+#include "cli/command_line.h"
+
+#include <cerrno>
+#include <cstdlib>
+
+namespace poise::cli {
+
+CommandLine::CommandLine(std::string usage, std::string summary, std::vector<OptionSpec> options,
+                         std::size_t minPositional, std::size_t maxPositional)
+    : usage_(std::move(usage)),
+      summary_(std::move(summary)),
+      options_(std::move(options)),
+      minPositional_(minPositional),
+      maxPositional_(maxPositional) {}
+
+const OptionSpec* CommandLine::find(const std::string& name) const {
+  for (const auto& o : options_) {
+    if (o.name == name) return &o;
+  }
+  return nullptr;
+}
+
+bool CommandLine::parse(const std::vector<std::string>& args) {
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--help" || a == "-h") return false;
+    if (a.rfind("--", 0) == 0 && a.size() > 2) {
+      std::string name = a.substr(2), value;
+      const auto eq = name.find('=');
+      const bool inlineValue = eq != std::string::npos;
+      if (inlineValue) {
+        value = name.substr(eq + 1);
+        name = name.substr(0, eq);
+      }
+      const OptionSpec* spec = find(name);
+      if (!spec) throw UsageError("unknown option --" + name + "\nusage: poise --no-gui " + usage_ + " (see --help)");
+      if (spec->valueName.empty()) {
+        if (inlineValue) throw UsageError("option --" + name + " takes no value");
+        values_[name] = "1";
+      } else {
+        if (!inlineValue) {
+          if (i + 1 >= args.size()) throw UsageError("option --" + name + " needs a value " + spec->valueName);
+          value = args[++i];
+        }
+        values_[name] = value;
+      }
+    } else {
+      positional_.push_back(a);
+    }
+  }
+  if (positional_.size() < minPositional_ || positional_.size() > maxPositional_) {
+    throw UsageError("wrong number of arguments (" + std::to_string(positional_.size()) +
+                     ")\nusage: poise --no-gui " + usage_ + " (see --help)");
+  }
+  return true;
+}
+
+std::string CommandLine::help() const {
+  std::string out = "usage: poise --no-gui " + usage_ + "\n\n" + summary_ + "\n";
+  if (!options_.empty()) out += "\noptions:\n";
+  for (const auto& o : options_) {
+    std::string left = "  --" + o.name + (o.valueName.empty() ? "" : " " + o.valueName);
+    if (left.size() < 26) left.resize(26, ' ');
+    else left += "  ";
+    out += left + o.help + (o.defaultValue.empty() ? "" : " (default: " + o.defaultValue + ")") + "\n";
+  }
+  out += "  --help                  show this help\n";
+  return out;
+}
+
+bool CommandLine::flag(const std::string& name) const { return values_.count(name) > 0; }
+
+std::optional<std::string> CommandLine::value(const std::string& name) const {
+  auto it = values_.find(name);
+  if (it == values_.end()) return std::nullopt;
+  return it->second;
+}
+
+std::string CommandLine::valueOr(const std::string& name, const std::string& fallback) const {
+  return value(name).value_or(fallback);
+}
+
+std::string CommandLine::required(const std::string& name) const {
+  auto v = value(name);
+  if (!v) {
+    const OptionSpec* spec = find(name);
+    throw UsageError("missing --" + name + (spec ? " " + spec->valueName : std::string()) +
+                     "\nusage: poise --no-gui " + usage_ + " (see --help)");
+  }
+  return *v;
+}
+
+long long CommandLine::integer(const std::string& name, long long fallback, long long min, long long max) const {
+  auto v = value(name);
+  if (!v) return fallback;
+  errno = 0;
+  char* end = nullptr;
+  const long long x = std::strtoll(v->c_str(), &end, 10);
+  if (v->empty() || *end != '\0' || errno == ERANGE) {
+    throw UsageError("--" + name + ": expected an integer, got \"" + *v + "\"");
+  }
+  if (x < min || x > max) {
+    throw UsageError("--" + name + ": must be in [" + std::to_string(min) + ", " + std::to_string(max) + "], got " +
+                     *v);
+  }
+  return x;
+}
+
+}  // namespace poise::cli

@@ -1,0 +1,53 @@
+#pragma once
+// A small declarative option parser for the headless commands: each command declares its options once,
+// and --help text and usage errors come from that declaration.
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace poise::cli {
+
+/// Bad usage (unknown option, missing value, wrong number): exit code 2, message on stderr.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct OptionSpec {
+  std::string name;          ///< without the leading "--"
+  std::string valueName;     ///< "" for a flag
+  std::string help;
+  std::string defaultValue;  ///< shown in --help; "" for none
+};
+
+class CommandLine {
+ public:
+  /// `usage` is the synopsis after "poise --no-gui", e.g. "cloud <scene.json> --out <file.ply>".
+  CommandLine(std::string usage, std::string summary, std::vector<OptionSpec> options,
+              std::size_t minPositional, std::size_t maxPositional);
+
+  /// Parses; returns false when --help was given (help() is then the text to print). Throws UsageError.
+  bool parse(const std::vector<std::string>& args);
+  std::string help() const;
+
+  const std::vector<std::string>& positional() const { return positional_; }
+  bool flag(const std::string& name) const;
+  std::optional<std::string> value(const std::string& name) const;
+  std::string valueOr(const std::string& name, const std::string& fallback) const;
+  /// required option: throws UsageError "missing --out <file>" if absent
+  std::string required(const std::string& name) const;
+  /// integer / unsigned with range checks; throws UsageError naming the option and value
+  long long integer(const std::string& name, long long fallback, long long min, long long max) const;
+
+ private:
+  const OptionSpec* find(const std::string& name) const;
+  std::string usage_, summary_;
+  std::vector<OptionSpec> options_;
+  std::size_t minPositional_, maxPositional_;
+  std::vector<std::string> positional_;
+  std::map<std::string, std::string> values_;
+};
+
+}  // namespace poise::cli

@@ -1,0 +1,14 @@
+#pragma once
+// The individual headless commands (each parses its own options from `args`).
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace poise::cli {
+
+int sceneValidate(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int sceneInfo(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int sceneVary(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int cloud(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+
+}  // namespace poise::cli

@@ -1,0 +1,21 @@
+#pragma once
+// Loading a scene or object file for a command: object files become a one-body scene.
+#include <string>
+
+#include "poise/diagnostics.h"
+#include "poise/scene_spec.h"
+
+namespace poise::cli {
+
+struct Document {
+  std::string kind;  ///< "poise-scene" or "poise-object"
+  SceneSpec scene;   ///< for an object file: one movable body, the object
+  Diagnostics diagnostics;
+};
+
+/// Loads whatever Poise document `path` is; diagnostics hold every problem (unknown format included).
+Document loadDocument(const std::string& path);
+/// Same, but throws InputError (exit 2) if the file has errors; warnings are kept in diagnostics.
+Document requireDocument(const std::string& path);
+
+}  // namespace poise::cli

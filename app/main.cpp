@@ -1,0 +1,27 @@
+// poise: main() only picks the workbench or the headless front-end.
+#include <cstring>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "cli/cli.h"
+#ifdef POISE_HAVE_GUI
+#include "gui_main.h"
+#endif
+
+int main(int argc, char** argv) {
+  std::vector<std::string> rest;
+  bool headless = false;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--no-gui") == 0) headless = true;
+    else rest.emplace_back(argv[i]);
+  }
+  if (!rest.empty() && (rest[0] == "--version" || rest[0] == "--help" || rest[0] == "-h")) headless = true;
+  if (headless) return poise::cli::run(rest, std::cout, std::cerr);
+#ifdef POISE_HAVE_GUI
+  return poise::gui::run(argc, argv);
+#else
+  std::cerr << "poise: built without the GUI (POISE_BUILD_GUI=OFF); use poise --no-gui <command>\n";
+  return 2;
+#endif
+}

@@ -1,0 +1,5 @@
+# Google Benchmark executables (never timed assertions in tests)
+find_package(benchmark REQUIRED)
+add_executable(bench_clouds bench_clouds.cpp)
+target_link_libraries(bench_clouds PRIVATE poise_core benchmark::benchmark)
+target_compile_definitions(bench_clouds PRIVATE POISE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -1,0 +1,13 @@
+# warnings, sanitizers and the linker, applied to every Poise target through poise_build_options
+add_library(poise_build_options INTERFACE)
+target_compile_options(poise_build_options INTERFACE -Wall -Wextra -Wno-deprecated-declarations)
+if(POISE_WERROR)
+  target_compile_options(poise_build_options INTERFACE -Werror)
+endif()
+if(POISE_SANITIZE)
+  target_compile_options(poise_build_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(poise_build_options INTERFACE -fsanitize=address,undefined)
+endif()
+if(POISE_USE_LLD)
+  add_link_options(-fuse-ld=lld)
+endif()

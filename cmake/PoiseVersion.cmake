@@ -1,0 +1,12 @@
+# git revision recorded in outputs (datasets, model files) and in --version
+find_package(Git QUIET)
+set(POISE_GIT_REVISION "unknown")
+if(GIT_FOUND AND EXISTS ${CMAKE_SOURCE_DIR}/.git)
+  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty --abbrev=12
+                  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE POISE_GIT_REVISION
+                  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(NOT POISE_GIT_REVISION)
+    set(POISE_GIT_REVISION "unknown")
+  endif()
+endif()
+configure_file(${CMAKE_SOURCE_DIR}/cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/poise/version.h @ONLY)

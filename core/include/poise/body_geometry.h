@@ -1,0 +1,37 @@
+#pragma once
+// Geometry and mass properties of every body of a scene, resolved from the spec (meshes imported).
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "poise/diagnostics.h"
+#include "poise/geometry.h"
+#include "poise/mass_properties.h"
+#include "poise/scene_spec.h"
+
+namespace poise {
+
+/// One body's shape in its own frame B plus what follows from it.
+struct BodyGeometry {
+  std::string name;
+  bool fixed = false;
+  TriangleMesh surface_B;   ///< the surface to draw and sample (box: 12 triangles; mesh: as imported × scale)
+  TriangleMesh hull_B;      ///< convex hull used for mass (open meshes) and, later, contacts
+  bool closedSurface = true;
+  MassProperties mass;      ///< in frame B; mass = 0 for fixed bodies without mass or density
+  Pose X_WB;
+};
+
+/// Build the geometry of one body; mesh paths resolve against `baseDirectory`.
+/// Problems (unreadable mesh, non-closed mesh) are reported to `diag` at "/bodies/<index>/shape".
+std::optional<BodyGeometry> makeBodyGeometry(const BodySpec& body, const std::string& baseDirectory,
+                                             Diagnostics& diag, const std::string& diagFile = {},
+                                             const std::string& diagPath = {});
+
+/// All bodies of a scene, in spec order. Throws InputError listing every problem.
+std::vector<BodyGeometry> makeSceneGeometry(const SceneSpec& scene);
+
+/// World-frame bounding box of one body.
+Aabb worldBoundingBox(const BodyGeometry& body);
+
+}  // namespace poise

@@ -1,0 +1,18 @@
+#pragma once
+// Small file helpers shared by every writer: nothing is ever half-written.
+#include <string>
+
+namespace poise {
+
+/// Read a whole file; throws InputError("<path>: cannot read: <reason>") on failure.
+std::string readFile(const std::string& path);
+
+/// Write to "<path>.tmp-<pid>-<n>" in the same folder, flush, then rename over `path`.
+/// Throws InputError naming the path and the system error; the temporary is removed on failure.
+void writeFileAtomically(const std::string& path, const std::string& content);
+
+/// Folder part of a path ("." for a bare file name) and the last path component.
+std::string parentDirectory(const std::string& path);
+std::string fileName(const std::string& path);
+
+}  // namespace poise

@@ -1,0 +1,67 @@
+#pragma once
+// Basic geometry: poses, triangle meshes, axis-aligned boxes. SI units, z up.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <limits>
+#include <vector>
+
+namespace poise {
+
+/// A rigid transform. X_AB is the pose of frame B in frame A: p_A = X_AB * p_B.
+struct Pose {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();           ///< p_ABo in metres
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< R_AB, unit quaternion
+
+  Eigen::Isometry3d isometry() const;
+  static Pose fromIsometry(const Eigen::Isometry3d& X);
+  Pose operator*(const Pose& other) const;  ///< composition X_AC = X_AB * X_BC
+  Eigen::Vector3d operator*(const Eigen::Vector3d& p) const;
+  bool operator==(const Pose& o) const;
+};
+
+/// Rotation from roll, pitch, yaw in degrees: R = Rz(yaw) * Ry(pitch) * Rx(roll) (extrinsic x, y, z).
+Eigen::Quaterniond quaternionFromRpyDegrees(const Eigen::Vector3d& rpy_deg);
+/// Inverse of quaternionFromRpyDegrees (pitch in [-90, 90]).
+Eigen::Vector3d rpyDegreesFromQuaternion(const Eigen::Quaterniond& q);
+
+/// An indexed triangle mesh; triangles are counter-clockwise seen from outside (outward normals).
+struct TriangleMesh {
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<std::array<int, 3>> triangles;
+
+  bool empty() const { return triangles.empty(); }
+  double area() const;
+  /// signed volume by the divergence theorem (positive for a closed outward-oriented mesh)
+  double signedVolume() const;
+  Eigen::Vector3d triangleNormal(std::size_t t) const;  ///< unit normal, zero for degenerate triangles
+  double triangleArea(std::size_t t) const;
+  TriangleMesh transformed(const Eigen::Isometry3d& X) const;
+  TriangleMesh scaled(const Eigen::Vector3d& s) const;  ///< flips winding when the scale is a reflection
+};
+
+/// Axis-aligned bounding box.
+struct Aabb {
+  Eigen::Vector3d min = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d max = Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity());
+  void extend(const Eigen::Vector3d& p);
+  void extend(const Aabb& b);
+  bool valid() const { return (min.array() <= max.array()).all(); }
+  Eigen::Vector3d size() const { return max - min; }
+  Eigen::Vector3d center() const { return 0.5 * (min + max); }
+};
+Aabb boundingBox(const TriangleMesh& mesh);
+
+/// The 12-triangle surface of a box of full size `size` centred at the origin.
+TriangleMesh boxMesh(const Eigen::Vector3d& size);
+
+/// Topology facts about a mesh, for import checks.
+struct MeshTopology {
+  std::size_t boundaryEdges = 0;      ///< edges used by exactly one triangle (open mesh)
+  std::size_t nonManifoldEdges = 0;   ///< edges used by more than two triangles
+  std::size_t degenerateTriangles = 0;///< zero-area triangles
+  bool closed() const { return boundaryEdges == 0 && nonManifoldEdges == 0; }
+};
+MeshTopology analyseTopology(const TriangleMesh& mesh, double area_epsilon = 1e-14);
+
+}  // namespace poise

@@ -1,0 +1,25 @@
+#pragma once
+// Seeded random numbers whose sequences are identical on every platform and standard library
+// (std:: distributions are implementation-defined, so Poise draws its own from mt19937_64).
+#include <cstdint>
+#include <random>
+
+namespace poise {
+
+class Rng {
+ public:
+  explicit Rng(std::uint64_t seed) : engine_(seed) {}
+  std::uint64_t next() { return engine_(); }
+  /// uniform in [0, 1) with 53 random bits
+  double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
+  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+  /// uniform integer in [0, n) without modulo bias
+  std::uint64_t below(std::uint64_t n);
+  /// an independent generator for a sub-task (e.g. one body, one shard)
+  Rng derive(std::uint64_t stream);
+
+ private:
+  std::mt19937_64 engine_;
+};
+
+}  // namespace poise

@@ -1,0 +1,29 @@
+# Qt Test executables, one per suite, registered with CTest and labelled by layer.
+set(POISE_TEST_ENV
+  "POISE_SOURCE_DIR=${CMAKE_SOURCE_DIR}"
+  "POISE_BINARY=$<TARGET_FILE:poise>"
+  "QT_XCB_GL_INTEGRATION=xcb_glx")
+
+# poise_add_test(NAME <name> LABEL <label> SOURCES <files...> LIBS <targets...> [GL])
+# GL tests need a real X server (xvfb-run); the others run on the offscreen platform.
+function(poise_add_test)
+  cmake_parse_arguments(T "GL" "NAME;LABEL" "SOURCES;LIBS" ${ARGN})
+  add_executable(${T_NAME} ${T_SOURCES})
+  target_link_libraries(${T_NAME} PRIVATE Qt6::Test ${T_LIBS} poise_build_options)
+  target_compile_definitions(${T_NAME} PRIVATE QT_NO_KEYWORDS
+    POISE_SOURCE_DIR="${CMAKE_SOURCE_DIR}" POISE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  set_target_properties(${T_NAME} PROPERTIES AUTOMOC ON)
+  add_test(NAME ${T_NAME} COMMAND ${T_NAME})
+  set(env ${POISE_TEST_ENV})
+  if(NOT T_GL)
+    list(APPEND env "QT_QPA_PLATFORM=offscreen")
+  endif()
+  set_tests_properties(${T_NAME} PROPERTIES LABELS ${T_LABEL} ENVIRONMENT "${env}" TIMEOUT 600)
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(app)
+add_subdirectory(cli)
+if(POISE_BUILD_GUI)
+  add_subdirectory(widgets)
+endif()
