@@ -1,5 +1,6 @@
 #include "poise/mesh_import.h"
 
+#include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
@@ -69,6 +70,8 @@ std::optional<MeshImport> importMesh(const std::string& path, Diagnostics& diag,
     }
   }
   Assimp::Importer importer;
+  // coordinates are used as written (Poise is z up): no Y-up conversion of COLLADA files
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   const aiScene* scene = importer.ReadFile(
       path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
   if (!scene || !scene->mRootNode) {

@@ -62,6 +62,24 @@ std::string numberText(double v) {
   return Json(v).dump();
 }
 
+// the SAX interface reports every failure (syntax or number overflow) with its byte position
+struct Sax : nlohmann::detail::json_sax_dom_parser<Json> {
+  explicit Sax(Json& j) : json_sax_dom_parser(j, false) {}
+  template <class Exception>
+  bool parse_error(std::size_t position, const std::string& lastToken, const Exception& ex) {
+    failed = true;
+    // a number overflow is reported at the end of the number: point at its start
+    const bool atTokenEnd = ex.id == 406 && position >= lastToken.size() && !lastToken.empty();
+    byte = atTokenEnd ? position - lastToken.size() + 1 : position;
+    what = ex.what();
+    overflow = ex.id == 406;
+    return false;
+  }
+  bool failed = false, overflow = false;
+  std::size_t byte = 0;
+  std::string what;
+};
+
 // one parse of one document; collects every problem instead of stopping at the first
 class Reader {
  public:
@@ -392,26 +410,27 @@ class Reader {
   }
 
   std::optional<Json> parse(const std::string& text) {
-    try {
-      return Json::parse(text);
-    } catch (const Json::parse_error& e) {
-      // convert the byte offset into line:column
-      std::size_t line = 1, col = 1;
-      for (std::size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
-        if (text[i] == '\n') {
-          ++line;
-          col = 1;
-        } else {
-          ++col;
-        }
+    Json root;
+    Sax sax(root);
+    Json::sax_parse(text, &sax);
+    if (!sax.failed) return root;
+    std::size_t line = 1, col = 1;
+    for (std::size_t i = 0; i + 1 < sax.byte && i < text.size(); ++i) {
+      if (text[i] == '\n') {
+        ++line;
+        col = 1;
+      } else {
+        ++col;
       }
-      std::string what = e.what();
-      const auto pos = what.find("syntax error");
-      if (pos != std::string::npos) what = what.substr(pos);
-      diag.error(file_, "", "line " + std::to_string(line) + ", column " + std::to_string(col) +
-                                ": invalid JSON: " + what);
-      return std::nullopt;
     }
+    std::string what = sax.what;
+    if (what.rfind("[json.exception.", 0) == 0) what = what.substr(what.find(']') + 2);
+    const auto pos = what.find("syntax error");
+    if (pos != std::string::npos) what = what.substr(pos);
+    if (sax.overflow) what += "; numbers must be finite (JSON has no NaN or infinity)";
+    diag.error(file_, "", "line " + std::to_string(line) + ", column " + std::to_string(col) + ": invalid JSON: " +
+                              what);
+    return std::nullopt;
   }
 
  private:

@@ -1,1 +1,8 @@
-
+poise_add_test(NAME test_scene_io LABEL core SOURCES test_scene_io.cpp LIBS poise_core)
+poise_add_test(NAME test_mass_properties LABEL core SOURCES test_mass_properties.cpp LIBS poise_core)
+poise_add_test(NAME test_clouds LABEL core SOURCES test_clouds.cpp LIBS poise_core pcl_common pcl_io)
+poise_add_test(NAME test_variation LABEL core SOURCES test_variation.cpp LIBS poise_core)
+poise_add_test(NAME test_architecture LABEL core SOURCES test_architecture.cpp LIBS Qt6::Core)
+foreach(t test_scene_io test_mass_properties test_clouds test_variation test_architecture)
+  target_include_directories(${t} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+endforeach()

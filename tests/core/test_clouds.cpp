@@ -1,0 +1,268 @@
+// Surface clouds: on the surface, outward unit normals, area-weighted, seeded; PLY/PCD round trips that PCL reads.
+#include <pcl/PCLPointCloud2.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/io/ply_io.h>
+
+#include <QtTest>
+#include <cmath>
+#include <limits>
+
+#include "poise/body_geometry.h"
+#include "poise/cloud_io.h"
+#include "poise/nearest_neighbours.h"
+#include "poise/point_cloud.h"
+#include "poise/random.h"
+#include "poise/scene_io.h"
+#include "test_support.h"
+
+using namespace poise;
+using poise::test::sourcePath;
+
+namespace {
+
+std::vector<BodyGeometry> sceneGeometry(const char* file) {
+  auto r = loadScene(sourcePath(file));
+  if (!r.ok()) throw std::runtime_error(r.diagnostics.format());
+  return makeSceneGeometry(*r.value);
+}
+
+// which face of box body `g` the world point lies on: axis * 2 + (positive side ? 1 : 0), or -1
+int boxFace(const BodyGeometry& g, const Eigen::Vector3d& p_W, double& distance) {
+  const Eigen::Vector3d p_B = g.X_WB.isometry().inverse() * p_W;
+  const Eigen::Vector3d h = boundingBox(g.surface_B).max;
+  int face = -1;
+  distance = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 3; ++k) {
+    const double d = std::abs(h[k] - std::abs(p_B[k]));
+    if (d < distance) {
+      distance = d;
+      face = 2 * k + (p_B[k] > 0 ? 1 : 0);
+    }
+  }
+  // outside the box in another axis counts as off the surface
+  for (int k = 0; k < 3; ++k) distance = std::max(distance, std::abs(p_B[k]) - h[k]);
+  return face;
+}
+
+PointCloud withRobustness(PointCloud c) {
+  auto& r = c.addScalar("robustness");
+  for (std::size_t i = 0; i < c.size(); ++i) r.values[i] = i % 7 == 0 ? std::numeric_limits<double>::infinity() : 0.1 * i;
+  return c;
+}
+
+}  // namespace
+
+class TestClouds : public QObject {
+  Q_OBJECT
+ private Q_SLOTS:
+  void pointsOnSurfacesWithOutwardUnitNormals_data() {
+    QTest::addColumn<QString>("scene");
+    for (const char* s : {"scenes/table.json", "scenes/cantilever.json", "scenes/balance.json", "scenes/shelf.json"}) {
+      QTest::newRow(s) << s;
+    }
+  }
+  void pointsOnSurfacesWithOutwardUnitNormals() {
+    QFETCH(QString, scene);
+    const auto bodies = sceneGeometry(qPrintable(scene));
+    const PointCloud c = sampleSurfaceCloud(bodies, {});
+    QCOMPARE(int(c.size()), 1024);
+    QCOMPARE(c.normals.size(), c.size());
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      const BodyGeometry& g = bodies[static_cast<std::size_t>(c.bodyIds[i])];
+      QVERIFY(!g.fixed);  // movable bodies only
+      double distance;
+      const int face = boxFace(g, c.points[i], distance);
+      QVERIFY2(distance < 1e-9, qPrintable(QString("point %1 is %2 m off the surface").arg(i).arg(distance)));
+      QVERIFY(std::abs(c.normals[i].norm() - 1) < 1e-12);
+      // outward: equals the face's axis with the face's sign
+      Eigen::Vector3d n_B = Eigen::Vector3d::Zero();
+      n_B[face / 2] = face % 2 ? 1.0 : -1.0;
+      QVERIFY((g.X_WB.orientation * n_B - c.normals[i]).norm() < 1e-12);
+    }
+  }
+
+  void areaWeightedChiSquare() {
+    // 18 faces of the Table's three bodies; counts against area fractions, df = 17, p = 0.001 → 40.79
+    const auto bodies = sceneGeometry("scenes/table.json");
+    CloudOptions o;
+    o.points = 30000;
+    o.seed = 42;
+    const PointCloud c = sampleSurfaceCloud(bodies, o);
+    std::map<std::pair<int, int>, int> counts;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      double d;
+      ++counts[{c.bodyIds[i], boxFace(bodies[static_cast<std::size_t>(c.bodyIds[i])], c.points[i], d)}];
+    }
+    double total = 0;
+    std::map<std::pair<int, int>, double> area;
+    for (std::size_t b = 0; b < bodies.size(); ++b) {
+      if (bodies[b].fixed) continue;
+      const Eigen::Vector3d s = boundingBox(bodies[b].surface_B).size();
+      for (int k = 0; k < 3; ++k) {
+        const double a = s[(k + 1) % 3] * s[(k + 2) % 3];
+        area[{int(b), 2 * k}] = area[{int(b), 2 * k + 1}] = a;
+        total += 2 * a;
+      }
+    }
+    QCOMPARE(int(area.size()), 18);
+    double chi2 = 0;
+    for (const auto& [cell, a] : area) {
+      const double expected = o.points * a / total;
+      const double diff = counts[cell] - expected;
+      chi2 += diff * diff / expected;
+    }
+    QVERIFY2(chi2 < 40.79, qPrintable(QString("chi-square %1 with 17 degrees of freedom").arg(chi2)));
+    // and the test can see a wrong weighting: counts against uniform-per-face expectations fail badly
+    double chi2Uniform = 0;
+    for (const auto& [cell, a] : area) {
+      const double expected = o.points / 18.0;
+      chi2Uniform += std::pow(counts[cell] - expected, 2) / expected;
+    }
+    QVERIFY(chi2Uniform > 1000);
+  }
+
+  void seededAndSelectable() {
+    const auto bodies = sceneGeometry("scenes/balance.json");
+    CloudOptions o;
+    o.seed = 7;
+    const PointCloud a = sampleSurfaceCloud(bodies, o), b = sampleSurfaceCloud(bodies, o);
+    QVERIFY(a == b);
+    o.seed = 8;
+    QVERIFY(!(sampleSurfaceCloud(bodies, o) == a));
+    o.movableOnly = false;
+    o.points = 2000;
+    const PointCloud all = sampleSurfaceCloud(bodies, o);
+    // the ground (400 m^2 of top alone) dominates when included
+    const auto onGround = std::count(all.bodyIds.begin(), all.bodyIds.end(), 0);
+    QVERIFY(onGround > 1500);
+  }
+
+  void shuffleIsASeededPermutation() {
+    const auto bodies = sceneGeometry("scenes/table.json");
+    const PointCloud c = withRobustness(sampleSurfaceCloud(bodies, {}));
+    PointCloud s1 = c, s2 = c;
+    shufflePoints(s1, 3);
+    shufflePoints(s2, 3);
+    QVERIFY(s1 == s2);
+    QVERIFY(!(s1 == c));
+    auto key = [](const PointCloud& p) {
+      std::vector<std::tuple<double, double, double>> k;
+      for (const auto& x : p.points) k.emplace_back(x.x(), x.y(), x.z());
+      std::sort(k.begin(), k.end());
+      return k;
+    };
+    QVERIFY(key(s1) == key(c));
+    // scalars travel with their points
+    for (std::size_t i = 0; i < s1.size(); ++i) {
+      const auto it = std::find(c.points.begin(), c.points.end(), s1.points[i]);
+      const auto j = static_cast<std::size_t>(it - c.points.begin());
+      QCOMPARE(s1.bodyIds[i], c.bodyIds[j]);
+      QVERIFY(std::memcmp(&s1.scalars[0].values[i], &c.scalars[0].values[j], sizeof(double)) == 0);
+    }
+  }
+
+  void fileRoundTrips_data() {
+    QTest::addColumn<QString>("name");
+    QTest::addColumn<bool>("ascii");
+    QTest::newRow("ply binary") << "c.ply" << false;
+    QTest::newRow("ply ascii") << "c.ply" << true;
+    QTest::newRow("pcd binary") << "c.pcd" << false;
+    QTest::newRow("pcd ascii") << "c.pcd" << true;
+  }
+  void fileRoundTrips() {
+    QFETCH(QString, name);
+    QFETCH(bool, ascii);
+    QTemporaryDir dir;
+    const std::string path = dir.path().toStdString() + "/" + name.toStdString();
+    const PointCloud c = withRobustness(sampleSurfaceCloud(sceneGeometry("scenes/shelf.json"), {}));
+    writeCloud(c, path, ascii ? CloudEncoding::Ascii : CloudEncoding::Binary);
+    const PointCloud back = readCloud(path);
+    QVERIFY(back == c);  // %.17g and raw doubles are both exact; +inf survives
+    QVERIFY(std::isinf(back.scalar("robustness")->values[0]));
+  }
+
+  void pclReadsOurFiles_data() { fileRoundTrips_data(); }
+  void pclReadsOurFiles() {
+    QFETCH(QString, name);
+    QFETCH(bool, ascii);
+    QTemporaryDir dir;
+    const std::string path = dir.path().toStdString() + "/" + name.toStdString();
+    const PointCloud c = withRobustness(sampleSurfaceCloud(sceneGeometry("scenes/table.json"), {}));
+    writeCloud(c, path, ascii ? CloudEncoding::Ascii : CloudEncoding::Binary);
+    pcl::PCLPointCloud2 blob;
+    const int rc = name.endsWith(".ply") ? pcl::io::loadPLYFile(path, blob) : pcl::io::loadPCDFile(path, blob);
+    QCOMPARE(rc, 0);
+    QCOMPARE(std::size_t(blob.width) * blob.height, c.size());
+    QStringList fields;
+    for (const auto& f : blob.fields) fields << QString::fromStdString(f.name);
+    for (const char* f : {"x", "y", "z", "normal_x", "normal_y", "normal_z", "body", "robustness"}) {
+      QVERIFY2(fields.contains(f), qPrintable(fields.join(',') + " lacks " + f));
+    }
+    // the values PCL decodes are ours
+    for (const auto& f : blob.fields) {
+      if (f.name != "z" && f.name != "robustness") continue;
+      for (std::size_t i : {std::size_t(1), std::size_t(7), std::size_t(500)}) {
+        double v;
+        const std::uint8_t* p = blob.data.data() + i * blob.point_step + f.offset;
+        if (f.datatype == pcl::PCLPointField::FLOAT64) {
+          std::memcpy(&v, p, 8);
+        } else {
+          float x;
+          std::memcpy(&x, p, 4);
+          v = x;
+        }
+        const double expected = f.name == "z" ? c.points[i].z() : c.scalar("robustness")->values[i];
+        if (std::isinf(expected) && ascii) continue;  // ASCII "inf" is outside the PLY/PCD text grammars PCL parses
+        QVERIFY2(v == expected || std::abs(v - expected) < 1e-6 * std::max(1.0, std::abs(expected)),
+                 qPrintable(QString("%1[%2] = %3, expected %4").arg(QString::fromStdString(f.name)).arg(i).arg(v).arg(expected)));
+      }
+    }
+  }
+
+  void readErrorsNameTheFile() {
+    QTemporaryDir dir;
+    const std::string path = dir.path().toStdString() + "/t.ply";
+    const PointCloud c = sampleSurfaceCloud(sceneGeometry("scenes/table.json"), {});
+    writePly(c, path);
+    QFile f(QString::fromStdString(path));
+    QVERIFY(f.resize(f.size() - 100));  // truncate
+    bool threw = false;
+    try {
+      readPly(path);
+    } catch (const InputError& e) {
+      threw = true;
+      QVERIFY2(std::string(e.what()) == (path + ": file is truncated: expected 1024 points of 52 bytes after the header, found 53148 bytes"),
+               e.what());
+    }
+    QVERIFY(threw);
+    threw = false;
+    try {
+      writeCloud(c, dir.path().toStdString() + "/t.xyz");
+    } catch (const InputError& e) {
+      threw = std::string(e.what()) == dir.path().toStdString() + "/t.xyz: unknown point cloud extension \".xyz\"; use .ply or .pcd";
+    }
+    QVERIFY(threw);
+  }
+
+  void nearestNeighboursMatchBruteForce() {
+    const PointCloud c = sampleSurfaceCloud(sceneGeometry("scenes/cantilever.json"), {});
+    const NearestNeighbours nn(c.points);
+    QCOMPARE(nn.size(), c.size());
+    Rng rng(5);
+    for (int q = 0; q < 50; ++q) {
+      const Eigen::Vector3d p(rng.uniform(-2, 7), rng.uniform(-2, 2), rng.uniform(0, 4));
+      const auto got = nn.nearest(p, 8);
+      std::vector<std::pair<double, int>> all;
+      for (std::size_t i = 0; i < c.size(); ++i) all.push_back({(c.points[i] - p).squaredNorm(), int(i)});
+      std::sort(all.begin(), all.end());
+      QCOMPARE(int(got.size()), 8);
+      for (int k = 0; k < 8; ++k) {
+        // float k-d tree: same distances up to float precision
+        QVERIFY(std::abs((c.points[got[k]] - p).squaredNorm() - all[k].first) < 1e-5);
+      }
+    }
+  }
+};
+
+QTEST_GUILESS_MAIN(TestClouds)
+#include "test_clouds.moc"
