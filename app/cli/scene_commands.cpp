@@ -10,6 +10,11 @@
 #include "poise/variation.h"
 
 namespace poise::cli {
+namespace {
+std::string counted(std::size_t n, const char* one, const char* many) {
+  return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+}  // namespace
 
 int sceneValidate(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   CommandLine cl("scene validate <file.json>...",
@@ -30,9 +35,9 @@ int sceneValidate(const std::vector<std::string>& args, std::ostream& out, std::
     allValid = allValid && valid;
     if (!cl.flag("quiet")) {
       out << file << ": " << (valid ? "valid" : "invalid") << " (" << doc.kind;
-      if (valid) out << ", " << doc.scene.bodies.size() << (doc.scene.bodies.size() == 1 ? " body" : " bodies");
-      out << ", " << doc.diagnostics.errorCount() << " errors, " << doc.diagnostics.warningCount()
-          << " warnings)\n";
+      if (valid) out << ", " << counted(doc.scene.bodies.size(), "body", "bodies");
+      out << ", " << counted(doc.diagnostics.errorCount(), "error", "errors") << ", "
+          << counted(doc.diagnostics.warningCount(), "warning", "warnings") << ")\n";
     }
   }
   return allValid ? kSuccess : kBadInput;

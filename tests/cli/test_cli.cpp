@@ -1,0 +1,194 @@
+// The headless front-end as a user runs it: the real poise binary, real files, exit codes and messages.
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QProcess>
+#include <QtTest>
+
+#include "test_support.h"
+
+using poise::test::sourcePath;
+using poise::test::writeText;
+
+namespace {
+
+struct Run {
+  int code = -1;
+  QString out, err;
+};
+
+Run runPoise(const QStringList& args, const QString& workDir = QString(POISE_SOURCE_DIR)) {
+  QProcess p;
+  p.setWorkingDirectory(workDir);
+  p.start(qEnvironmentVariable("POISE_BINARY"), QStringList{"--no-gui"} + args);
+  if (!p.waitForFinished(120000)) return {};
+  return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -2, QString::fromUtf8(p.readAllStandardOutput()),
+          QString::fromUtf8(p.readAllStandardError())};
+}
+
+QStringList lines(const QString& s) { return s.split('\n', Qt::SkipEmptyParts); }
+
+QByteArray fileBytes(const QString& path) {
+  QFile f(path);
+  return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
+}
+
+}  // namespace
+
+class TestCli : public QObject {
+  Q_OBJECT
+ private Q_SLOTS:
+  void initTestCase() { QVERIFY2(QFile::exists(qEnvironmentVariable("POISE_BINARY")), "POISE_BINARY not set"); }
+
+  void validateShippedFiles() {
+    const Run r = runPoise({"scene", "validate", "scenes/table.json", "scenes/cantilever.json", "scenes/balance.json",
+                         "scenes/shelf.json", "scenes/bracket_stand.json", "scenes/objects/cube.json"});
+    QCOMPARE(r.code, 0);
+    QCOMPARE(r.err, QString());
+    QCOMPARE(lines(r.out), (QStringList{
+                               "scenes/table.json: valid (poise-scene, 4 bodies, 0 errors, 0 warnings)",
+                               "scenes/cantilever.json: valid (poise-scene, 4 bodies, 0 errors, 0 warnings)",
+                               "scenes/balance.json: valid (poise-scene, 6 bodies, 0 errors, 0 warnings)",
+                               "scenes/shelf.json: valid (poise-scene, 4 bodies, 0 errors, 0 warnings)",
+                               "scenes/bracket_stand.json: valid (poise-scene, 3 bodies, 0 errors, 0 warnings)",
+                               "scenes/objects/cube.json: valid (poise-object, 1 body, 0 errors, 0 warnings)"}));
+  }
+
+  void validateMalformedListsEveryProblem() {
+    QTemporaryDir dir;
+    const std::string path = writeText(dir, "table.json", R"({"format": "poise-scene", "version": 1,
+  "settings": {"penetration_tolerance": 0},
+  "bodies": [
+    {"name": "ground", "shape": {"type": "box", "size": [20, 20, 1]}, "pose": {"position": [0, 0, -0.5]}, "fixed": true},
+    {"name": "leg", "shape": {"type": "box", "size": [0.6, 2.4, 2.0]}, "pose": {"position": [0, 0, 1]}, "mass": 1},
+    {"name": "top", "shape": {"type": "box", "size": [6, 3, 0.3]}, "pose": {"position": [0, 0, 2.15], "quaternion": [0, 0, 0, 0]}, "mass": -1},
+    {"name": "leg", "shape": {"type": "mesh", "file": "nope.stl"}, "pose": {"position": [1, 0]}, "density": 500, "colour": "red"}
+  ]})");
+    const Run r = runPoise({"scene", "validate", "table.json"}, dir.path());
+    QCOMPARE(r.code, 2);
+    QCOMPARE(lines(r.err),
+             (QStringList{
+                 "table.json: /settings/penetration_tolerance: must be > 0 m, got 0 (interpenetration deeper than this "
+                 "is a collision)",
+                 "table.json: /bodies/2/pose/quaternion: quaternion has norm 0 (near zero) and is no rotation; give a "
+                 "unit quaternion [x, y, z, w], e.g. [0, 0, 0, 1]",
+                 "table.json: /bodies/2/mass: must be > 0 kg, got -1",
+                 "table.json: /bodies/3/name: duplicate body name \"leg\" (also at /bodies/1/name); body names must "
+                 "be unique",
+                 "table.json: /bodies/3/colour: unknown key \"colour\"; known keys here: name, shape, pose, mass, "
+                 "density, material, fixed, color. Remove it or fix its spelling.",
+                 "table.json: /bodies/3/shape/file: cannot read mesh file \"nope.stl\": No such file or directory. "
+                 "Check the path (relative paths start at the scene file's folder).",
+                 "table.json: /bodies/3/pose/position: must be an array of 3 numbers (x, y, z in m), got [1,0]"}));
+    QCOMPARE(lines(r.out), QStringList{"table.json: invalid (poise-scene, 7 errors, 0 warnings)"});
+  }
+
+  void wrongFileName() {
+    const Run r = runPoise({"scene", "validate", "scenes/tabel.json"});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err, QString("scenes/tabel.json: cannot read: No such file or directory. Check the path.\n"));
+    const Run info = runPoise({"scene", "info", "scenes/tabel.json"});
+    QCOMPARE(info.code, 2);
+    QCOMPARE(info.err, QString("scenes/tabel.json: cannot read: No such file or directory. Check the path.\n"));
+    QCOMPARE(info.out, QString());
+  }
+
+  void infoReportsMassAndGeometry() {
+    const Run r = runPoise({"scene", "info", "scenes/cantilever.json"});
+    QCOMPARE(r.code, 0);
+    const QJsonObject j = QJsonDocument::fromJson(r.out.toUtf8()).object();
+    QCOMPARE(j["total_mass"].toDouble(), 4.0);  // pier 1 + beam 1 + counterweight 2; the ground is fixed
+    const QJsonArray bodies = j["bodies"].toArray();
+    QCOMPARE(bodies.size(), 4);
+    QCOMPARE(bodies[0].toObject()["name"].toString(), QString("ground"));
+    QVERIFY(bodies[0].toObject()["mass"].isNull());
+    const QJsonObject beam = bodies[2].toObject();
+    QCOMPARE(beam["name"].toString(), QString("beam"));
+    QCOMPARE(beam["mass"].toDouble(), 1.0);
+    QVERIFY(std::abs(beam["volume"].toDouble() - 7.2) < 1e-12);
+    QCOMPARE(beam["center_of_mass"].toArray(), (QJsonArray{2.5, 0.0, 2.15}));
+    QCOMPARE(beam["bounding_box"].toObject()["min"].toArray(), (QJsonArray{-1.5, -1.5, 2.0}));
+    QVERIFY(std::abs(beam["bounding_box"].toObject()["max"].toArray()[2].toDouble() - 2.3) < 1e-12);
+    // the mesh body: mass from density 500 kg/m^3 × 0.57 m^3
+    const Run m = runPoise({"scene", "info", "scenes/bracket_stand.json"});
+    QCOMPARE(m.code, 0);
+    const QJsonObject bracket = QJsonDocument::fromJson(m.out.toUtf8()).object()["bodies"].toArray()[2].toObject();
+    QVERIFY(std::abs(bracket["mass"].toDouble() - 285.0) < 1e-3);
+  }
+
+  void varyIsSeededAndValid() {
+    QTemporaryDir dir;
+    const QString a = dir.filePath("a.json"), b = dir.filePath("b.json"), c = dir.filePath("c.json");
+    QCOMPARE(runPoise({"scene", "vary", "scenes/balance.json", "--seed", "5", "--out", a}).code, 0);
+    QCOMPARE(runPoise({"scene", "vary", "scenes/balance.json", "--seed", "5", "--out", b}).code, 0);
+    QCOMPARE(runPoise({"scene", "vary", "scenes/balance.json", "--seed", "6", "--out", c}).code, 0);
+    QVERIFY(!fileBytes(a).isEmpty());
+    QCOMPARE(fileBytes(a), fileBytes(b));
+    QVERIFY(fileBytes(a) != fileBytes(c));
+    QCOMPARE(runPoise({"scene", "validate", a}).code, 0);
+    // the mesh scene's paths still resolve from the new folder
+    const QString m = dir.filePath("m.json");
+    QCOMPARE(runPoise({"scene", "vary", "scenes/bracket_stand.json", "--seed", "1", "--out", m}).code, 0);
+    const Run v = runPoise({"scene", "validate", m});
+    QCOMPARE(v.code, 0);
+    const Run missing = runPoise({"scene", "vary", "scenes/balance.json", "--out", a});
+    QCOMPARE(missing.code, 2);
+    QCOMPARE(missing.err, QString("poise scene vary: missing --seed S\n"));
+  }
+
+  void cloudWritesPlyAndPcd() {
+    QTemporaryDir dir;
+    const QString ply = dir.filePath("t.ply");
+    const Run r = runPoise({"cloud", "scenes/table.json", "--points", "300", "--seed", "2", "--out", ply});
+    QCOMPARE(r.code, 0);
+    QVERIFY(r.err.startsWith("wrote 300 points to " + ply));
+    const QByteArray bytes = fileBytes(ply);
+    QVERIFY(bytes.startsWith("ply\nformat binary_little_endian 1.0\n"));
+    QVERIFY(bytes.contains("element vertex 300\n"));
+    const QString again = dir.filePath("again.ply");
+    QCOMPARE(runPoise({"cloud", "scenes/table.json", "--points", "300", "--seed", "2", "--out", again}).code, 0);
+    QCOMPARE(fileBytes(again), bytes);
+    const QString pcd = dir.filePath("t.pcd");
+    QCOMPARE(runPoise({"cloud", "scenes/objects/cube.json", "--ascii", "--out", pcd}).code, 0);
+    QVERIFY(fileBytes(pcd).contains("POINTS 1024\nDATA ascii\n"));
+  }
+
+  void cloudUsageErrors() {
+    QTemporaryDir dir;
+    Run r = runPoise({"cloud", "scenes/table.json", "--points", "many", "--out", dir.filePath("x.ply")});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err, QString("poise cloud: --points: expected an integer, got \"many\"\n"));
+    r = runPoise({"cloud", "scenes/table.json", "--out", dir.filePath("x.txt")});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err, dir.filePath("x.txt") + ": unknown point cloud extension \".txt\"; use .ply or .pcd\n");
+    QVERIFY(QDir(dir.path()).entryList(QDir::Files).isEmpty());  // nothing half-written
+    r = runPoise({"cloud", "scenes/table.json"});
+    QCOMPARE(r.code, 2);
+    QVERIFY(r.err.startsWith("poise cloud: missing --out FILE\n"));
+  }
+
+  void helpVersionAndUnknownCommands() {
+    for (const QStringList& cmd : {QStringList{"scene", "validate"}, QStringList{"scene", "info"},
+                                   QStringList{"scene", "vary"}, QStringList{"cloud"}}) {
+      const Run r = runPoise(cmd + QStringList{"--help"});
+      QCOMPARE(r.code, 0);
+      QVERIFY2(r.out.startsWith("usage: poise --no-gui " + cmd.join(' ')), qPrintable(r.out));
+      QVERIFY(r.out.contains("--help"));
+    }
+    const Run v = runPoise({"--version"});
+    QCOMPARE(v.code, 0);
+    QVERIFY(v.out.startsWith("poise 0.1.0 ("));
+    const Run u = runPoise({"scene", "explode", "x.json"});
+    QCOMPARE(u.code, 2);
+    QVERIFY(u.err.startsWith("poise: unknown command \"scene explode\"\n"));
+    const Run none = runPoise({});
+    QCOMPARE(none.code, 2);
+    QVERIFY(none.err.contains("commands:"));
+    const Run help = runPoise({"--help"});
+    QCOMPARE(help.code, 0);
+    QVERIFY(help.out.contains("scene validate"));
+  }
+};
+
+QTEST_GUILESS_MAIN(TestCli)
+#include "test_cli.moc"
