@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "poise/file_io.h"
+#include "poise/parameters.h"
 #include "poise/scene_io.h"
 #include "test_support.h"
 
@@ -269,6 +270,17 @@ class TestSceneIo : public QObject {
     QVERIFY2(moved.ok(), moved.diagnostics.format().c_str());
     const std::string file = moved.value->bodies[2].shape.meshFile;
     QVERIFY2(file.front() != '/' && file.find("scenes/meshes/bracket.obj") != std::string::npos, file.c_str());
+  }
+
+  void docsListEveryParameterWithItsDefault() {
+    // docs/scene-format.md must follow the single definition in poise/parameters.h
+    const std::string doc = readFile(sourcePath("docs/scene-format.md"));
+    for (const auto& p : sceneParameters()) {
+      char row[128];
+      std::snprintf(row, sizeof row, "| `%s` | `%g` |", p.key, p.defaultValue);
+      QVERIFY2(doc.find(row) != std::string::npos, row);
+      QVERIFY2(doc.find(p.help) != std::string::npos, p.help);
+    }
   }
 
   void saveIsAtomic() {
