@@ -14,7 +14,7 @@ packages=(
   libvtk9-dev
   # geometry, statics, learning
   libpcl-dev libfcl-dev libtorch-dev libopenblas0-pthread libassimp-dev libeigen3-dev
-  coinor-libclp-dev libboost-graph-dev nlohmann-json3-dev
+  coinor-libclp-dev libboost-graph-dev nlohmann-json3-dev libqhull-dev
   # tests and benchmarks
   libgtest-dev libbenchmark-dev
   # headless rendering
