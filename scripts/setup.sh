@@ -18,7 +18,7 @@ packages=(
   # tests and benchmarks
   libgtest-dev libbenchmark-dev
   # headless rendering
-  xvfb xauth x11-apps imagemagick mesa-utils libgl1-mesa-dri
+  xvfb xauth x11-apps imagemagick mesa-utils libgl1-mesa-dri fonts-dejavu-core
 )
 
 missing=()
