@@ -15,11 +15,16 @@ add_library(poise_core STATIC
   src/point_cloud.cpp
   src/cloud_io.cpp
   src/nearest_neighbours.cpp
+  src/convex_polyhedron.cpp
+  src/compile.cpp
+  src/stability.cpp
+  src/robustness_lp.cpp
+  src/robustness_field.cpp
 )
 target_include_directories(poise_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>)
 target_link_libraries(poise_core
   PUBLIC Eigen3::Eigen poise_build_options
-  PRIVATE nlohmann_json::nlohmann_json assimp::assimp Qhull::qhull_r pcl_common pcl_kdtree pcl_search)
+  PRIVATE nlohmann_json::nlohmann_json assimp::assimp Qhull::qhull_r pcl_common pcl_kdtree pcl_search fcl PkgConfig::CLP)
 set_target_properties(poise_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

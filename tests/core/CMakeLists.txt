@@ -3,6 +3,7 @@ poise_add_test(NAME test_mass_properties LABEL core SOURCES test_mass_properties
 poise_add_test(NAME test_clouds LABEL core SOURCES test_clouds.cpp LIBS poise_core pcl_common pcl_io)
 poise_add_test(NAME test_variation LABEL core SOURCES test_variation.cpp LIBS poise_core)
 poise_add_test(NAME test_architecture LABEL core SOURCES test_architecture.cpp LIBS Qt6::Core)
-foreach(t test_scene_io test_mass_properties test_clouds test_variation test_architecture)
+poise_add_test(NAME test_statics LABEL core SOURCES test_statics.cpp LIBS poise_core)
+foreach(t test_scene_io test_mass_properties test_clouds test_variation test_architecture test_statics)
   target_include_directories(${t} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 endforeach()

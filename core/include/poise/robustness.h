@@ -1,0 +1,64 @@
+#pragma once
+// Robustness R(p, e): the largest force λ·e at point p of a movable body before any body moves.
+// Engines plug in behind RobustnessEngine; RobustnessField evaluates many points in parallel.
+#include <Eigen/Core>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "poise/progress.h"
+#include "poise/stability.h"
+#include "poise/statics_model.h"
+
+namespace poise {
+
+struct RobustnessQuery {
+  int body = -1;            ///< movable body the force acts on
+  Eigen::Vector3d p_W;      ///< application point, m
+  Eigen::Vector3d e_W;      ///< unit direction
+};
+
+struct RobustnessResult {
+  double value = 0;         ///< N; +inf when no force along e can move the assembly
+  bool sceneUnstable = false;
+  std::string mode;         ///< engine-specific diagnostics ("" for the LP)
+};
+
+/// Thrown when a robustness query is made on a scene that does not stand on its own.
+class SceneUnstable : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class RobustnessEngine {
+ public:
+  virtual ~RobustnessEngine() = default;
+  virtual std::string name() const = 0;
+  virtual RobustnessResult evaluate(const RobustnessQuery& q) = 0;
+  /// an independent engine on the same model, for another thread
+  virtual std::unique_ptr<RobustnessEngine> clone() const = 0;
+};
+
+/// The limit-analysis LP (engine 1 of STATICS.md): maximise λ subject to equilibrium with λ·e added.
+/// Keeps one CLP model; between queries only the λ column changes (warm-started primal simplex).
+std::unique_ptr<RobustnessEngine> makeLimitAnalysisEngine(const StaticsModel& model, const FrictionPyramid& pyramid = {});
+
+/// Evaluates a robustness engine on many queries across threads, with progress and cancellation.
+struct RobustnessFieldOptions {
+  int threads = 0;  ///< 0: hardware concurrency
+};
+std::vector<RobustnessResult> evaluateField(const RobustnessEngine& engine, const std::vector<RobustnessQuery>& queries,
+                                            Progress& progress, const RobustnessFieldOptions& options = {});
+
+/// Which movable body of the model the point lies on (distance ≤ tolerance to its surface), or -1.
+int bodyAtPoint(const StaticsModel& model, const Eigen::Vector3d& p_W, double tolerance = 1e-6);
+
+/// min, median (+inf counted) and max-finite of robustness values
+struct RobustnessSummary {
+  double min = 0, median = 0, maxFinite = 0;
+  std::size_t infinite = 0;
+};
+RobustnessSummary summarise(std::vector<double> values);
+
+}  // namespace poise

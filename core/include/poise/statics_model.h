@@ -1,0 +1,72 @@
+#pragma once
+// StaticsModel: the compiled, immutable physics view of a scene (STATICS.md): rigid convex bodies in the
+// world frame, their mass and centre of mass, and every contact interface as point contacts.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "poise/body_geometry.h"
+#include "poise/convex_polyhedron.h"
+#include "poise/scene_spec.h"
+
+namespace poise {
+
+struct StaticsBody {
+  std::string name;
+  bool fixed = false;
+  double mass = 0;                      ///< kg
+  Eigen::Vector3d com_W = Eigen::Vector3d::Zero();  ///< centre of mass in the world, m
+  ConvexPolyhedron hull_W;              ///< convex shape in the world frame
+  std::string material;
+  int sceneIndex = -1;                  ///< index in SceneSpec::bodies, -1 for an added object
+};
+
+/// One point contact of an interface. The force f on body `b` of the interface satisfies f·n >= 0 and the
+/// friction cone; body `a` receives −f.
+struct PointContact {
+  Eigen::Vector3d p_W;  ///< position, m
+  Eigen::Vector3d n_W;  ///< unit normal from body a into body b
+  double mu = 0.5;
+};
+
+/// The contact between two bodies: a polygon, a segment or a point, represented exactly by its vertices.
+struct ContactInterface {
+  enum class Kind { Point, Segment, Polygon };
+  int a = -1, b = -1;  ///< body indices into StaticsModel::bodies
+  Kind kind = Kind::Point;
+  double gap = 0;      ///< separation of the two surfaces (m), negative when slightly interpenetrating
+  std::vector<PointContact> points;
+};
+
+/// A penetration deeper than the scene's penetration tolerance.
+struct Penetration {
+  int a = -1, b = -1;
+  double depth = 0;  ///< m
+};
+
+struct StaticsModel {
+  std::vector<StaticsBody> bodies;
+  std::vector<ContactInterface> interfaces;
+  std::vector<Penetration> penetrations;
+  SceneSettings settings;
+
+  int findBody(const std::string& name) const;
+  std::size_t pointContactCount() const;
+  std::size_t movableCount() const;
+};
+
+/// Builds the model of a scene's bodies (the object, if any, is not included).
+StaticsModel compile(const SceneSpec& scene);
+/// Builds the model of given geometries (e.g. a scene plus a placed object) with the scene's settings.
+StaticsModel compile(const std::vector<BodyGeometry>& bodies, const std::vector<std::string>& materials,
+                     const SceneSettings& settings);
+
+/// One interface between two bodies, or none (also reports deep penetration through `depth`).
+/// Exposed for tests; compile() uses it for every pair the broad phase finds.
+bool findContact(const ConvexPolyhedron& A, const ConvexPolyhedron& B, double contactTolerance,
+                 ContactInterface& out);
+
+/// Penetration depth of two convex bodies by FCL's signed distance (0 when apart or touching).
+double penetrationDepth(const ConvexPolyhedron& A, const ConvexPolyhedron& B);
+
+}  // namespace poise

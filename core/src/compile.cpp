@@ -1,0 +1,246 @@
+// compile(): bodies as convex polyhedra in the world, contact interfaces, penetrations (STATICS.md).
+#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
+#include <fcl/geometry/shape/convex.h>
+#include <fcl/narrowphase/distance.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "poise/statics_model.h"
+
+namespace poise {
+namespace {
+
+using Vec2 = Eigen::Vector2d;
+
+double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+// counter-clockwise convex hull (Andrew's monotone chain); collinear points dropped
+std::vector<Vec2> hull2d(std::vector<Vec2> pts, double eps) {
+  std::sort(pts.begin(), pts.end(), [](const Vec2& a, const Vec2& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  pts.erase(std::unique(pts.begin(), pts.end(), [&](const Vec2& a, const Vec2& b) { return (a - b).norm() < eps; }),
+            pts.end());
+  if (pts.size() < 3) return pts;
+  std::vector<Vec2> h(2 * pts.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    while (k >= 2 && cross2(h[k - 1] - h[k - 2], pts[i] - h[k - 2]) <= eps * eps) --k;
+    h[k++] = pts[i];
+  }
+  for (std::size_t i = pts.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross2(h[k - 1] - h[k - 2], pts[i - 1] - h[k - 2]) <= eps * eps) --k;
+    h[k++] = pts[i - 1];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+// Sutherland–Hodgman: subject polygon (any convex, or a segment/point as a degenerate polygon) clipped
+// by a convex counter-clockwise polygon
+std::vector<Vec2> clipConvex(std::vector<Vec2> subject, const std::vector<Vec2>& clip, double eps) {
+  for (std::size_t e = 0; e < clip.size() && !subject.empty(); ++e) {
+    const Vec2 a = clip[e], b = clip[(e + 1) % clip.size()];
+    const Vec2 edge = (b - a).normalized();
+    auto side = [&](const Vec2& p) { return cross2(edge, p - a); };  // >= 0 inside
+    std::vector<Vec2> out;
+    const std::size_t n = subject.size();
+    if (n == 1) {
+      if (side(subject[0]) >= -eps) out.push_back(subject[0]);
+    } else if (n == 2) {
+      const double s0 = side(subject[0]), s1 = side(subject[1]);
+      if (s0 >= -eps && s1 >= -eps) {
+        out = subject;
+      } else if (s0 >= -eps || s1 >= -eps) {
+        const Vec2 x = subject[0] + (subject[1] - subject[0]) * (s0 / (s0 - s1));
+        out = s0 >= -eps ? std::vector<Vec2>{subject[0], x} : std::vector<Vec2>{x, subject[1]};
+      }
+    } else {
+      for (std::size_t i = 0; i < n; ++i) {
+        const Vec2& p = subject[i];
+        const Vec2& q = subject[(i + 1) % n];
+        const double sp = side(p), sq = side(q);
+        if (sp >= -eps) out.push_back(p);
+        if ((sp >= -eps) != (sq >= -eps)) out.push_back(p + (q - p) * (sp / (sp - sq)));
+      }
+    }
+    subject = std::move(out);
+  }
+  return subject;
+}
+
+std::shared_ptr<fcl::Convexd> toFcl(const ConvexPolyhedron& p) {
+  auto vertices = std::make_shared<std::vector<fcl::Vector3d>>(p.vertices.begin(), p.vertices.end());
+  auto faces = std::make_shared<std::vector<int>>();
+  for (const auto& f : p.faces) {
+    faces->push_back(static_cast<int>(f.vertices.size()));
+    faces->insert(faces->end(), f.vertices.begin(), f.vertices.end());
+  }
+  return std::make_shared<fcl::Convexd>(vertices, static_cast<int>(p.faces.size()), faces);
+}
+
+// a collision object whose broad-phase box is grown by the contact tolerance
+struct GrownObject : fcl::CollisionObjectd {
+  GrownObject(const std::shared_ptr<fcl::CollisionGeometryd>& geometry, double grow) : fcl::CollisionObjectd(geometry) {
+    computeAABB();
+    aabb.min_ -= fcl::Vector3d::Constant(grow);
+    aabb.max_ += fcl::Vector3d::Constant(grow);
+  }
+};
+
+}  // namespace
+
+bool findContact(const ConvexPolyhedron& A, const ConvexPolyhedron& B, double contactTolerance, ContactInterface& out) {
+  // the face (of either body) whose plane separates the bodies best: the contact's reference plane
+  double best = -std::numeric_limits<double>::infinity();
+  const ConvexPolyhedron* ref = nullptr;
+  const ConvexPolyhedron* inc = nullptr;
+  std::size_t refFace = 0;
+  bool refIsA = true;
+  auto scan = [&](const ConvexPolyhedron& R, const ConvexPolyhedron& I, bool isA) {
+    for (std::size_t f = 0; f < R.faces.size(); ++f) {
+      double s = std::numeric_limits<double>::infinity();
+      for (const auto& v : I.vertices) s = std::min(s, R.planeDistance(f, v));
+      if (s > best + 1e-12) {
+        best = s;
+        ref = &R;
+        inc = &I;
+        refFace = f;
+        refIsA = isA;
+      }
+    }
+  };
+  scan(A, B, true);
+  scan(B, A, false);
+  if (!ref || best > contactTolerance || best < -contactTolerance) return false;
+
+  const PolygonFace& face = ref->faces[refFace];
+  const Eigen::Vector3d n = face.normal;
+  const Eigen::Vector3d o = ref->vertices[face.vertices.front()];
+  const Eigen::Vector3d t1 = (ref->vertices[face.vertices[1]] - o).normalized();
+  const Eigen::Vector3d t2 = n.cross(t1);
+  auto to2d = [&](const Eigen::Vector3d& p) { return Vec2((p - o).dot(t1), (p - o).dot(t2)); };
+  const double scale = std::max(1.0, ref->bounds().size().norm());
+  const double eps = 1e-9 * scale;
+
+  std::vector<Vec2> clip;
+  for (int v : face.vertices) clip.push_back(to2d(ref->vertices[v]));
+  // the incident body's supporting feature: its vertices within the tolerance of the reference plane
+  std::vector<Vec2> feature;
+  for (const auto& v : inc->vertices) {
+    if (ref->planeDistance(refFace, v) <= best + contactTolerance) feature.push_back(to2d(v));
+  }
+  const std::vector<Vec2> region = clipConvex(hull2d(feature, eps), clip, eps);
+  const std::vector<Vec2> corners = hull2d(region, eps);
+  if (corners.empty()) return false;
+
+  out = ContactInterface{};
+  out.a = refIsA ? 0 : 1;  // caller maps to body indices
+  out.b = refIsA ? 1 : 0;
+  out.gap = best;
+  out.kind = corners.size() == 1 ? ContactInterface::Kind::Point
+             : corners.size() == 2 ? ContactInterface::Kind::Segment
+                                   : ContactInterface::Kind::Polygon;
+  for (const auto& c : corners) out.points.push_back({o + c.x() * t1 + c.y() * t2, n, 0.0});
+  return true;
+}
+
+double penetrationDepth(const ConvexPolyhedron& A, const ConvexPolyhedron& B) {
+  fcl::DistanceRequestd request;
+  request.enable_signed_distance = true;
+  request.gjk_solver_type = fcl::GST_LIBCCD;
+  fcl::DistanceResultd result;
+  const auto I = fcl::Transform3d::Identity();
+  fcl::distance(toFcl(A).get(), I, toFcl(B).get(), I, request, result);
+  return std::max(0.0, -result.min_distance);
+}
+
+int StaticsModel::findBody(const std::string& name) const {
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    if (bodies[i].name == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+std::size_t StaticsModel::pointContactCount() const {
+  std::size_t n = 0;
+  for (const auto& c : interfaces) n += c.points.size();
+  return n;
+}
+
+std::size_t StaticsModel::movableCount() const {
+  return static_cast<std::size_t>(std::count_if(bodies.begin(), bodies.end(), [](const StaticsBody& b) { return !b.fixed; }));
+}
+
+StaticsModel compile(const std::vector<BodyGeometry>& geometry, const std::vector<std::string>& materials,
+                     const SceneSettings& settings) {
+  StaticsModel model;
+  model.settings = settings;
+  for (std::size_t i = 0; i < geometry.size(); ++i) {
+    const BodyGeometry& g = geometry[i];
+    StaticsBody b;
+    b.name = g.name;
+    b.fixed = g.fixed;
+    b.mass = g.mass.mass;
+    b.com_W = g.X_WB * g.mass.centerOfMass;
+    b.hull_W = ConvexPolyhedron::fromConvexMesh(g.hull_B).transformed(g.X_WB.isometry());
+    b.material = i < materials.size() ? materials[i] : "default";
+    b.sceneIndex = static_cast<int>(i);
+    model.bodies.push_back(std::move(b));
+  }
+
+  // broad phase: FCL's dynamic AABB tree over AABBs grown by the contact tolerance
+  std::vector<std::unique_ptr<GrownObject>> objects;
+  fcl::DynamicAABBTreeCollisionManagerd manager;
+  for (std::size_t i = 0; i < model.bodies.size(); ++i) {
+    auto obj = std::make_unique<GrownObject>(toFcl(model.bodies[i].hull_W), settings.contactTolerance);
+    obj->setUserData(reinterpret_cast<void*>(i));
+    manager.registerObject(obj.get());
+    objects.push_back(std::move(obj));
+  }
+  manager.setup();
+  std::vector<std::pair<int, int>> pairs;
+  manager.collide(&pairs, [](fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* data) {
+    auto* out = static_cast<std::vector<std::pair<int, int>>*>(data);
+    int i = static_cast<int>(reinterpret_cast<std::size_t>(o1->getUserData()));
+    int j = static_cast<int>(reinterpret_cast<std::size_t>(o2->getUserData()));
+    out->emplace_back(std::min(i, j), std::max(i, j));
+    return false;
+  });
+  std::sort(pairs.begin(), pairs.end());  // deterministic order whatever the tree did
+
+  for (const auto& [i, j] : pairs) {
+    const StaticsBody& A = model.bodies[i];
+    const StaticsBody& B = model.bodies[j];
+    if (A.fixed && B.fixed) continue;
+    ContactInterface c;
+    if (findContact(A.hull_W, B.hull_W, settings.contactTolerance, c)) {
+      c.a = c.a == 0 ? i : j;
+      c.b = c.b == 1 ? j : i;
+      const double mu = settings.friction(A.material, B.material);
+      for (auto& p : c.points) p.mu = mu;
+      model.interfaces.push_back(std::move(c));
+    }
+    // face-axis separation bounds the depth from above: ask FCL only when it may exceed the tolerance
+    double sat = std::numeric_limits<double>::infinity();
+    for (std::size_t f = 0; f < A.hull_W.faces.size(); ++f) {
+      double s = std::numeric_limits<double>::infinity();
+      for (const auto& v : B.hull_W.vertices) s = std::min(s, A.hull_W.planeDistance(f, v));
+      sat = std::min(sat, -s);
+    }
+    if (sat > settings.penetrationTolerance) {
+      const double depth = penetrationDepth(A.hull_W, B.hull_W);
+      if (depth > settings.penetrationTolerance) model.penetrations.push_back({i, j, depth});
+    }
+  }
+  return model;
+}
+
+StaticsModel compile(const SceneSpec& scene) {
+  std::vector<std::string> materials;
+  for (const auto& b : scene.bodies) materials.push_back(b.material);
+  return compile(makeSceneGeometry(scene), materials, scene.settings);
+}
+
+}  // namespace poise

@@ -1,0 +1,36 @@
+#pragma once
+// The equilibrium rows shared by the stability and robustness LPs (STATICS.md): 6 rows per movable body
+// (force; moment about its centre of mass), one column per friction-pyramid generator of every point
+// contact. Private to core/src.
+#include <coin/ClpSimplex.hpp>
+#include <coin/CoinPackedMatrix.hpp>
+#include <vector>
+
+#include "poise/stability.h"
+
+namespace poise::detail {
+
+struct EquilibriumLp {
+  EquilibriumLp(const StaticsModel& model, const FrictionPyramid& pyramid);
+
+  const StaticsModel& model;
+  std::vector<int> rowBase;                   ///< per body: first of its 6 rows, -1 for fixed bodies
+  int rows = 0;
+  std::vector<Eigen::Vector3d> generators;    ///< per column: force direction on body b of the contact
+  std::vector<int> columnContact;             ///< per column: flat point-contact index
+  std::vector<const PointContact*> contacts;  ///< flat list of point contacts
+  std::vector<const ContactInterface*> contactInterface;  ///< per flat contact
+  CoinPackedMatrix matrix;                    ///< rows x generator columns
+  std::vector<double> rhs;                    ///< −(weight wrench) per row
+
+  /// the 6 wrench entries of a force d at point p acting on body `body`
+  Eigen::Matrix<double, 6, 1> wrench(int body, const Eigen::Vector3d& p, const Eigen::Vector3d& d) const;
+  /// load into a CLP model: generator columns ≥ 0 with the given costs, equality rows
+  void load(ClpSimplex& lp, double generatorCost) const;
+  /// contact forces from a primal solution of the generator columns
+  std::vector<Eigen::Vector3d> forces(const double* columnValues) const;
+  /// per movable body ‖A x − b‖ over its rows / (m g)
+  std::vector<double> residuals(const double* columnValues, double* maxResidual) const;
+};
+
+}  // namespace poise::detail

@@ -1,0 +1,157 @@
+#include "poise/stability.h"
+
+#include <cmath>
+
+#include "equilibrium_lp.h"
+
+namespace poise {
+namespace detail {
+
+EquilibriumLp::EquilibriumLp(const StaticsModel& m, const FrictionPyramid& pyramid) : model(m) {
+  rowBase.assign(m.bodies.size(), -1);
+  for (std::size_t i = 0; i < m.bodies.size(); ++i) {
+    if (m.bodies[i].fixed) continue;
+    rowBase[i] = rows;
+    rows += 6;
+  }
+  rhs.assign(static_cast<std::size_t>(rows), 0.0);
+  const Eigen::Vector3d g = m.settings.gravity;
+  for (std::size_t i = 0; i < m.bodies.size(); ++i) {
+    if (rowBase[i] < 0) continue;
+    for (int k = 0; k < 3; ++k) rhs[static_cast<std::size_t>(rowBase[i] + k)] = -m.bodies[i].mass * g[k];
+  }
+  const int sides = std::max(3, pyramid.sides);
+  const double widen = pyramid.circumscribed ? 1.0 / std::cos(M_PI / sides) : 1.0;
+  std::vector<int> colStarts{0};
+  std::vector<int> rowIndex;
+  std::vector<double> values;
+  for (const auto& iface : m.interfaces) {
+    for (const auto& c : iface.points) {
+      const int flat = static_cast<int>(contacts.size());
+      contacts.push_back(&c);
+      contactInterface.push_back(&iface);
+      // tangent basis of the contact plane
+      const Eigen::Vector3d n = c.n_W;
+      const Eigen::Vector3d t1 = (std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY())
+                                     .cross(n)
+                                     .normalized();
+      const Eigen::Vector3d t2 = n.cross(t1);
+      const double mu = c.mu * widen;
+      const int generatorsHere = c.mu > 0 ? sides : 1;
+      for (int j = 0; j < generatorsHere; ++j) {
+        const double th = 2 * M_PI * j / sides;
+        const Eigen::Vector3d d = c.mu > 0 ? Eigen::Vector3d(n + mu * (std::cos(th) * t1 + std::sin(th) * t2)) : n;
+        generators.push_back(d);
+        columnContact.push_back(flat);
+        for (int body : {iface.b, iface.a}) {
+          if (rowBase[static_cast<std::size_t>(body)] < 0) continue;
+          const Eigen::Vector3d onBody = body == iface.b ? d : Eigen::Vector3d(-d);
+          const auto w = wrench(body, c.p_W, onBody);
+          for (int r = 0; r < 6; ++r) {
+            rowIndex.push_back(rowBase[static_cast<std::size_t>(body)] + r);
+            values.push_back(w[r]);
+          }
+        }
+        colStarts.push_back(static_cast<int>(values.size()));
+      }
+    }
+  }
+  const int cols = static_cast<int>(generators.size());
+  std::vector<int> lengths(static_cast<std::size_t>(cols));
+  for (int j = 0; j < cols; ++j) lengths[static_cast<std::size_t>(j)] = colStarts[j + 1] - colStarts[j];
+  matrix = CoinPackedMatrix(true, rows, cols, static_cast<CoinBigIndex>(values.size()), values.data(),
+                            rowIndex.data(), colStarts.data(), lengths.data());
+}
+
+Eigen::Matrix<double, 6, 1> EquilibriumLp::wrench(int body, const Eigen::Vector3d& p, const Eigen::Vector3d& d) const {
+  Eigen::Matrix<double, 6, 1> w;
+  w.head<3>() = d;
+  w.tail<3>() = (p - model.bodies[static_cast<std::size_t>(body)].com_W).cross(d);
+  return w;
+}
+
+void EquilibriumLp::load(ClpSimplex& lp, double generatorCost) const {
+  const std::size_t cols = generators.size();
+  std::vector<double> lower(cols, 0.0), upper(cols, COIN_DBL_MAX), cost(cols, generatorCost);
+  lp.loadProblem(matrix, lower.data(), upper.data(), cost.data(), rhs.data(), rhs.data());
+  lp.setLogLevel(0);
+}
+
+std::vector<Eigen::Vector3d> EquilibriumLp::forces(const double* x) const {
+  std::vector<Eigen::Vector3d> f(contacts.size(), Eigen::Vector3d::Zero());
+  for (std::size_t j = 0; j < generators.size(); ++j) f[static_cast<std::size_t>(columnContact[j])] += x[j] * generators[j];
+  return f;
+}
+
+std::vector<double> EquilibriumLp::residuals(const double* x, double* maxResidual) const {
+  Eigen::VectorXd r = -Eigen::Map<const Eigen::VectorXd>(rhs.data(), rows);
+  for (int j = 0; j < matrix.getNumCols(); ++j) {
+    const CoinBigIndex start = matrix.getVectorStarts()[j];
+    for (int k = 0; k < matrix.getVectorLengths()[j]; ++k) {
+      r[matrix.getIndices()[start + k]] += matrix.getElements()[start + k] * x[j];
+    }
+  }
+  std::vector<double> out;
+  *maxResidual = 0;
+  const double g = std::max(model.settings.gravity.norm(), 1e-12);
+  for (std::size_t i = 0; i < model.bodies.size(); ++i) {
+    if (rowBase[i] < 0) continue;
+    const double weight = std::max(model.bodies[i].mass * g, 1e-12);
+    out.push_back(r.segment<6>(rowBase[i]).norm() / weight);
+    *maxResidual = std::max(*maxResidual, out.back());
+  }
+  return out;
+}
+
+}  // namespace detail
+
+StabilityReport checkStability(const StaticsModel& model, const FrictionPyramid& pyramid) {
+  StabilityReport report;
+  const detail::EquilibriumLp eq(model, pyramid);
+  if (eq.rows == 0) {  // nothing can move
+    report.stable = true;
+    return report;
+  }
+  ClpSimplex lp;
+  eq.load(lp, 1.0);  // minimum total generator magnitude: bounded, well-conditioned forces
+  lp.dual();
+  if (lp.status() == 0) {
+    report.stable = true;
+    report.forces = eq.forces(lp.primalColumnSolution());
+    report.residual = eq.residuals(lp.primalColumnSolution(), &report.maxResidual);
+    return report;
+  }
+  // infeasible: the elastic LP (slacks on every row, minimised) names the body that cannot be balanced
+  ClpSimplex elastic;
+  eq.load(elastic, 0.0);
+  for (int r = 0; r < eq.rows; ++r) {
+    const double weightScale = 1.0;
+    for (double sign : {1.0, -1.0}) {
+      int row = r;
+      double value = sign;
+      elastic.addColumn(1, &row, &value, 0.0, COIN_DBL_MAX, weightScale);
+    }
+  }
+  elastic.dual();
+  if (elastic.status() == 0) {
+    const double* x = elastic.primalColumnSolution();
+    const std::size_t slack0 = eq.generators.size();
+    double worst = -1;
+    for (std::size_t i = 0; i < model.bodies.size(); ++i) {
+      if (eq.rowBase[i] < 0) continue;
+      double s = 0;
+      for (int k = 0; k < 6; ++k) {
+        const std::size_t r = static_cast<std::size_t>(eq.rowBase[i] + k);
+        s += x[slack0 + 2 * r] + x[slack0 + 2 * r + 1];
+      }
+      s /= std::max(model.bodies[i].mass, 1e-12);
+      if (s > worst) {
+        worst = s;
+        report.unstableBody = model.bodies[i].name;
+      }
+    }
+  }
+  return report;
+}
+
+}  // namespace poise

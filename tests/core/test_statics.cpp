@@ -1,0 +1,299 @@
+// Statics against hand calculations (STATICS.md): contacts, stability, limit-analysis robustness.
+#include <QtTest>
+#include <cmath>
+#include <limits>
+
+#include "poise/random.h"
+#include "poise/robustness.h"
+#include "poise/scene_io.h"
+#include "poise/stability.h"
+#include "poise/statics_model.h"
+#include "test_support.h"
+
+using namespace poise;
+using poise::test::sourcePath;
+
+namespace {
+
+constexpr double g = 9.81;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+BodySpec box(const std::string& name, const Eigen::Vector3d& size, const Eigen::Vector3d& centre, double mass,
+             bool fixed = false) {
+  BodySpec b;
+  b.name = name;
+  b.shape.size = size;
+  b.X_WB.position = centre;
+  if (!fixed) b.mass = mass;
+  b.fixed = fixed;
+  return b;
+}
+
+SceneSpec groundScene(double mu = 0.5) {
+  SceneSpec s;
+  s.settings.defaultFriction = mu;
+  s.bodies.push_back(box("ground", {20, 20, 1}, {0, 0, -0.5}, 0, true));
+  return s;
+}
+
+SceneSpec loadShipped(const char* file) {
+  auto r = loadScene(sourcePath(file));
+  if (!r.ok()) throw std::runtime_error(r.diagnostics.format());
+  return *r.value;
+}
+
+double robustness(const SceneSpec& scene, const std::string& body, const Eigen::Vector3d& p, const Eigen::Vector3d& e,
+                  bool circumscribed = false) {
+  const StaticsModel model = compile(scene);
+  FrictionPyramid pyramid;
+  pyramid.circumscribed = circumscribed;
+  auto engine = makeLimitAnalysisEngine(model, pyramid);
+  const RobustnessResult r = engine->evaluate({model.findBody(body), p, e});
+  if (r.sceneUnstable) throw std::runtime_error("scene unstable");
+  return r.value;
+}
+
+bool within(double value, double expected, double relative) {
+  return std::abs(value - expected) <= relative * std::abs(expected);
+}
+
+QByteArray describe(double got, double expected) {
+  return QString("got %1, expected %2").arg(got, 0, 'g', 10).arg(expected, 0, 'g', 10).toUtf8();
+}
+
+SceneSpec withCube(SceneSpec scene, double x, double zBottom) {
+  const double a = std::cbrt(2.0);
+  scene.bodies.push_back(box("cube", Eigen::Vector3d::Constant(a), {x, 0, zBottom + a / 2}, 1.0));
+  return scene;
+}
+
+}  // namespace
+
+class TestStatics : public QObject {
+  Q_OBJECT
+ private Q_SLOTS:
+  void boxOnGroundContacts() {
+    SceneSpec s = groundScene();
+    s.bodies.push_back(box("box", {1, 2, 1}, {0.3, 0, 0.5}, 2));
+    const StaticsModel m = compile(s);
+    QCOMPARE(int(m.interfaces.size()), 1);
+    const ContactInterface& c = m.interfaces[0];
+    QCOMPARE(c.kind, ContactInterface::Kind::Polygon);
+    QCOMPARE(int(c.points.size()), 4);
+    // the footprint's corners, normal pointing from the ground into the box
+    Aabb footprint;
+    for (const auto& p : c.points) {
+      footprint.extend(p.p_W);
+      QVERIFY((p.n_W - Eigen::Vector3d::UnitZ()).norm() < 1e-12);
+      QCOMPARE(p.mu, 0.5);
+    }
+    QVERIFY((footprint.min - Eigen::Vector3d(-0.2, -1, 0)).norm() < 1e-12);
+    QVERIFY((footprint.max - Eigen::Vector3d(0.8, 1, 0)).norm() < 1e-12);
+    QCOMPARE(m.bodies[c.b].name, std::string("box"));
+    QVERIFY(m.penetrations.empty());
+  }
+
+  void edgeAndVertexContacts() {
+    SceneSpec s = groundScene();
+    // a box rolled 30° about x rests on an edge: a segment contact, its centre of mass 0.183 m beside it
+    const double c30 = std::cos(M_PI / 6), s30 = std::sin(M_PI / 6);
+    BodySpec edge = box("edge", {1, 1, 1}, {0, 0, 0.5 * (c30 + s30)}, 1);
+    edge.X_WB.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 6, Eigen::Vector3d::UnitX()));
+    s.bodies.push_back(edge);
+    // a box balanced on a corner: a point contact
+    BodySpec corner = box("corner", {1, 1, 1}, {5, 0, std::sqrt(3.0) / 2}, 1);
+    corner.X_WB.orientation = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d(1, 1, 1).normalized(), Eigen::Vector3d::UnitZ());
+    s.bodies.push_back(corner);
+    const StaticsModel m = compile(s);
+    QCOMPARE(int(m.interfaces.size()), 2);
+    QCOMPARE(m.interfaces[0].kind, ContactInterface::Kind::Segment);
+    QCOMPARE(int(m.interfaces[0].points.size()), 2);
+    QVERIFY(std::abs((m.interfaces[0].points[0].p_W - m.interfaces[0].points[1].p_W).norm() - 1.0) < 1e-9);
+    QCOMPARE(m.interfaces[1].kind, ContactInterface::Kind::Point);
+    QVERIFY((m.interfaces[1].points[0].p_W - Eigen::Vector3d(5, 0, 0)).norm() < 1e-9);
+    QVERIFY(std::abs(m.interfaces[0].points[0].p_W.y() - 0.5 * (s30 - c30)) < 1e-9);
+    // it tips; the box on its corner, centre of mass right above the corner, is in equilibrium
+    const StabilityReport r = checkStability(m);
+    QVERIFY(!r.stable);
+    QCOMPARE(r.unstableBody, std::string("edge"));
+    s.bodies.erase(s.bodies.begin() + 1);
+    QVERIFY(checkStability(compile(s)).stable);
+  }
+
+  void boxOnGroundHandCases() {
+    // box 1 x 1 x 1 (w = 0.5), m = 2 kg, μ = 0.5
+    const double m = 2, w = 0.5, mu = 0.5;
+    SceneSpec s = groundScene(mu);
+    s.bodies.push_back(box("box", {1, 1, 1}, {0, 0, 0.5}, m));
+    // horizontal push through the centre line at height z = 0.5: sliding, μ m g, bracketed by the pyramids
+    const Eigen::Vector3d p(-0.5, 0, 0.5), e = Eigen::Vector3d::UnitX();
+    const double inscribed = robustness(s, "box", p, e, false);
+    const double circumscribed = robustness(s, "box", p, e, true);
+    const double slide = mu * m * g;
+    QVERIFY2(inscribed <= slide * (1 + 1e-9) && slide <= circumscribed * (1 + 1e-9), describe(inscribed, slide));
+    QVERIFY2(circumscribed > inscribed, describe(circumscribed, inscribed));
+    // x is an edge of the pyramid (inscribed exact); between two edges the inscribed pyramid gives
+    // μ cos(π/8) m g and the circumscribed one exactly μ m g (its face touches the cone there)
+    QVERIFY2(within(inscribed, slide, 1e-9), describe(inscribed, slide));
+    const Eigen::Vector3d e2 = Eigen::Vector3d(std::cos(M_PI / 8), std::sin(M_PI / 8), 0);
+    const double in2 = robustness(s, "box", Eigen::Vector3d(0, 0, 0.5) - 0.5 * e2 / std::cos(M_PI / 8), e2, false);
+    const double out2 = robustness(s, "box", Eigen::Vector3d(0, 0, 0.5) - 0.5 * e2 / std::cos(M_PI / 8), e2, true);
+    QVERIFY2(within(in2, slide * std::cos(M_PI / 8), 1e-6), describe(in2, slide * std::cos(M_PI / 8)));
+    QVERIFY2(within(out2, slide, 1e-6), describe(out2, slide));
+    // higher up with more friction: tipping, m g w / z, within 0.5 %
+    SceneSpec high = groundScene(0.9);
+    high.bodies.push_back(box("box", {1, 1, 1}, {0, 0, 0.5}, m));
+    const double tip = robustness(high, "box", {-0.5, 0, 0.9}, e);
+    QVERIFY2(within(tip, m * g * w / 0.9, 0.005), describe(tip, m * g * w / 0.9));
+    // straight down anywhere on the top: +inf; straight up at the top centre: lift-off at m g
+    QCOMPARE(robustness(s, "box", {0.3, -0.2, 1}, -Eigen::Vector3d::UnitZ()), kInf);
+    const double lift = robustness(s, "box", {0, 0, 1}, Eigen::Vector3d::UnitZ());
+    QVERIFY2(within(lift, m * g, 0.005), describe(lift, m * g));
+  }
+
+  void stackHandCases() {
+    SceneSpec s = groundScene(0.5);
+    s.bodies.push_back(box("bottom", {2, 2, 1}, {0, 0, 0.5}, 3));
+    s.bodies.push_back(box("top", {1, 1, 1}, {0, 0, 1.5}, 1));
+    QVERIFY(checkStability(compile(s)).stable);
+    QCOMPARE(robustness(s, "top", {0.1, 0.1, 2}, -Eigen::Vector3d::UnitZ()), kInf);
+    // sideways on the top box at its mid-height: it slides on the bottom box at μ m_top g
+    // (tipping would need m_top g 0.5 / 0.5 = 9.81 N > 4.905 N)
+    const double in = robustness(s, "top", {-0.5, 0, 1.5}, Eigen::Vector3d::UnitX(), false);
+    const double out = robustness(s, "top", {-0.5, 0, 1.5}, Eigen::Vector3d::UnitX(), true);
+    const double slide = 0.5 * 1 * g;
+    QVERIFY2(in <= slide * (1 + 1e-9) && slide <= out * (1 + 1e-9), describe(in, out));
+  }
+
+  void tableSlabHandCases() {
+    const SceneSpec table = loadShipped("scenes/table.json");
+    for (double x : {0.0, 0.5, -0.85, 0.9}) {
+      QCOMPARE(robustness(table, "top", {x, 0, 2.3}, -Eigen::Vector3d::UnitZ()), kInf);
+    }
+    for (double x : {1.2, 2.0, -2.5, 3.0}) {
+      const double expected = 1 * g * 0.9 / (std::abs(x) - 0.9);
+      const double got = robustness(table, "top", {x, 0, 2.3}, -Eigen::Vector3d::UnitZ());
+      QVERIFY2(within(got, expected, 0.005), describe(got, expected));
+    }
+  }
+
+  void cantileverTipPush() {
+    const SceneSpec c = loadShipped("scenes/cantilever.json");
+    const double got = robustness(c, "beam", {6.5, 0, 2.3}, -Eigen::Vector3d::UnitZ());
+    const double expected = 2.0 * g / 5.5;  // 3.567 N
+    QVERIFY2(within(got, expected, 0.005), describe(got, expected));
+  }
+
+  void benchmarkScenesStableAndTableWithoutLegIsNot() {
+    for (const char* f : {"scenes/table.json", "scenes/cantilever.json", "scenes/balance.json", "scenes/shelf.json"}) {
+      const StaticsModel m = compile(loadShipped(f));
+      const StabilityReport r = checkStability(m);
+      QVERIFY2(r.stable, f);
+      QVERIFY2(r.maxResidual < 1e-6, qPrintable(QString("%1: residual %2").arg(f).arg(r.maxResidual)));
+      QVERIFY(m.penetrations.empty());
+    }
+    SceneSpec table = loadShipped("scenes/table.json");
+    table.bodies.erase(table.bodies.begin() + table.findBody("leg_right"));
+    const StabilityReport r = checkStability(compile(table));
+    QVERIFY(!r.stable);
+    QCOMPARE(r.unstableBody, std::string("top"));
+    // robustness on an unstable scene says so instead of returning a number
+    auto engine = makeLimitAnalysisEngine(compile(table));
+    QVERIFY(engine->evaluate({compile(table).findBody("top"), {0, 0, 2.3}, -Eigen::Vector3d::UnitZ()}).sceneUnstable);
+  }
+
+  void cubeOnTableTop() {
+    const SceneSpec table = loadShipped("scenes/table.json");
+    QVERIFY(checkStability(compile(withCube(table, 1.7, 2.3))).stable);
+    QVERIFY(!checkStability(compile(withCube(table, 1.9, 2.3))).stable);
+    QVERIFY(checkStability(compile(withCube(table, -1.75, 2.3))).stable);
+    QVERIFY(!checkStability(compile(withCube(table, -1.85, 2.3))).stable);
+    // sunk 5 cm: a penetration of the top; lifted 5 cm: no contact with it
+    const StaticsModel sunk = compile(withCube(table, 0, 2.25));
+    QCOMPARE(int(sunk.penetrations.size()), 1);
+    QVERIFY(std::abs(sunk.penetrations[0].depth - 0.05) < 1e-6);
+    const StaticsModel lifted = compile(withCube(table, 0, 2.35));
+    const int cube = lifted.findBody("cube");
+    for (const auto& c : lifted.interfaces) QVERIFY(c.a != cube && c.b != cube);
+  }
+
+  void randomStacks() {
+    // 200 seeded stacks of 2-5 boxes: every stable verdict balances each body to 1e-6 with forces inside
+    // the pyramids; taking away the support of a stacked box always makes the stack unstable
+    Rng rng(2024);
+    int stableCount = 0;
+    for (int trial = 0; trial < 200; ++trial) {
+      SceneSpec s = groundScene(rng.uniform(0.2, 1.0));
+      const int n = 2 + static_cast<int>(rng.below(4));
+      double z = 0;
+      Eigen::Vector2d centre(0, 0);
+      for (int i = 0; i < n; ++i) {
+        const Eigen::Vector3d size(rng.uniform(0.5, 2.0), rng.uniform(0.5, 2.0), rng.uniform(0.2, 1.0));
+        if (i > 0) centre += Eigen::Vector2d(rng.uniform(-0.6, 0.6), rng.uniform(-0.6, 0.6));
+        s.bodies.push_back(box("b" + std::to_string(i), size, {centre.x(), centre.y(), z + size.z() / 2},
+                               rng.uniform(0.5, 5.0)));
+        z += size.z();
+      }
+      const StaticsModel m = compile(s);
+      const StabilityReport r = checkStability(m);
+      if (r.stable) {
+        ++stableCount;
+        QVERIFY2(r.maxResidual < 1e-6, qPrintable(QString("trial %1: residual %2").arg(trial).arg(r.maxResidual)));
+        std::size_t k = 0;
+        for (const auto& iface : m.interfaces) {
+          for (const auto& c : iface.points) {
+            const Eigen::Vector3d f = r.forces[k++];
+            const double fn = f.dot(c.n_W);
+            const double ft = (f - fn * c.n_W).norm();
+            QVERIFY2(fn >= -1e-6, qPrintable(QString("trial %1: pulling contact force %2").arg(trial).arg(fn)));
+            QVERIFY2(ft <= c.mu * fn + 1e-6, qPrintable(QString("trial %1: friction %2 > μ %3").arg(trial).arg(ft).arg(c.mu * fn)));
+          }
+        }
+      }
+      // remove the box under a stacked box (or its support, the ground, for the lowest): always unstable
+      const int removed = static_cast<int>(rng.below(static_cast<std::uint64_t>(n - 1))) + 1;  // body index ≥ 1
+      SceneSpec broken = s;
+      broken.bodies.erase(broken.bodies.begin() + removed);
+      QVERIFY2(!checkStability(compile(broken)).stable, qPrintable(QString("trial %1 without b%2").arg(trial).arg(removed - 1)));
+    }
+    QVERIFY2(stableCount > 20 && stableCount < 200, qPrintable(QString::number(stableCount)));
+  }
+
+  void fieldMatchesSingleQueriesAndCancels() {
+    const SceneSpec table = loadShipped("scenes/table.json");
+    const StaticsModel m = compile(table);
+    auto engine = makeLimitAnalysisEngine(m);
+    std::vector<RobustnessQuery> queries;
+    for (int i = 0; i < 40; ++i) queries.push_back({m.findBody("top"), {-3 + 0.15 * i, 0, 2.3}, -Eigen::Vector3d::UnitZ()});
+    NullProgress none;
+    RobustnessFieldOptions two;
+    two.threads = 2;
+    const auto field = evaluateField(*engine, queries, none, two);
+    for (std::size_t i = 0; i < queries.size(); ++i) {
+      const double x = queries[i].p_W.x();
+      const double expected = std::abs(x) <= 0.9 ? kInf : g * 0.9 / (std::abs(x) - 0.9);
+      QVERIFY2(expected == kInf ? field[i].value == kInf : within(field[i].value, expected, 0.005),
+               describe(field[i].value, expected));
+    }
+    struct CancelAtOnce : Progress {
+      void report(double, const std::string&) override {}
+      bool cancelled() const override { return true; }
+    } cancel;
+    bool threw = false;
+    try {
+      evaluateField(*engine, queries, cancel, two);
+    } catch (const Cancelled&) {
+      threw = true;
+    }
+    QVERIFY(threw);
+    const RobustnessSummary s = summarise({3, kInf, 1, kInf, 2});
+    QCOMPARE(s.min, 1.0);
+    QCOMPARE(s.median, 3.0);
+    QCOMPARE(s.maxFinite, 3.0);
+    QCOMPARE(s.infinite, std::size_t(2));
+    QCOMPARE(summarise({1, kInf}).median, kInf);
+  }
+};
+
+QTEST_GUILESS_MAIN(TestStatics)
+#include "test_statics.moc"
