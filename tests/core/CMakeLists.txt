@@ -4,6 +4,7 @@ poise_add_test(NAME test_clouds LABEL core SOURCES test_clouds.cpp LIBS poise_co
 poise_add_test(NAME test_variation LABEL core SOURCES test_variation.cpp LIBS poise_core)
 poise_add_test(NAME test_architecture LABEL core SOURCES test_architecture.cpp LIBS Qt6::Core)
 poise_add_test(NAME test_statics LABEL core SOURCES test_statics.cpp LIBS poise_core)
-foreach(t test_scene_io test_mass_properties test_clouds test_variation test_architecture test_statics)
+poise_add_test(NAME test_validity LABEL core SOURCES test_validity.cpp LIBS poise_core)
+foreach(t test_scene_io test_mass_properties test_clouds test_variation test_architecture test_statics test_validity)
   target_include_directories(${t} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 endforeach()

@@ -1,0 +1,59 @@
+#pragma once
+// Validity of a placement (STATICS.md): penetration-free, in contact, stable — each reported with the
+// reason — plus the min/median robustness of the scene after placing.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "poise/body_geometry.h"
+#include "poise/robustness.h"
+#include "poise/scene_spec.h"
+#include "poise/statics_model.h"
+
+namespace poise {
+
+struct ValidityOptions {
+  FrictionPyramid pyramid;
+  bool computeRobustness = true;         ///< min/median robustness of the scene after placing
+  std::size_t robustnessPoints = 1024;   ///< surface points of the post-placement scene (movable bodies)
+  std::uint64_t seed = 0;                ///< seed of that cloud
+  int threads = 0;                       ///< for the robustness field; 0 = all cores
+};
+
+struct ValidityReport {
+  bool penetrationFree = true;
+  bool inContact = false;
+  bool stable = false;
+  bool valid = false;
+  std::vector<std::string> reasons;      ///< one sentence per failed condition
+  double maxPenetration = 0;             ///< m, deepest penetration of the object into a scene body
+  std::string penetratedBody;
+  std::vector<std::string> contactBodies;///< bodies the object touches
+  std::string unstableBody;
+  bool robustnessComputed = false;
+  double minRobustness = 0, medianRobustness = 0;  ///< N, may be +inf
+};
+
+/// Evaluates poses of one object in one scene. The scene's own contacts are compiled once; each pose
+/// adds only the object's contacts.
+class PlacementEvaluator {
+ public:
+  /// Throws InputError if a mesh cannot be read, SceneUnstable never (an unstable scene makes every pose unstable).
+  PlacementEvaluator(const SceneSpec& scene, const BodySpec& object, const std::string& objectBaseDirectory);
+
+  ValidityReport evaluate(const Pose& X_WO, const ValidityOptions& options = {}) const;
+
+  /// the statics model of the scene with the object at X_WO (object last)
+  StaticsModel placedModel(const Pose& X_WO) const;
+  const StaticsModel& sceneModel() const { return sceneModel_; }
+
+ private:
+  SceneSpec scene_;
+  std::vector<BodyGeometry> sceneGeometry_;
+  BodyGeometry objectGeometry_;
+  ConvexPolyhedron objectHull_B_;
+  std::string objectMaterial_;
+  StaticsModel sceneModel_;
+};
+
+}  // namespace poise

@@ -1,0 +1,141 @@
+#include "poise/validity.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "poise/point_cloud.h"
+
+namespace poise {
+namespace {
+
+std::string metres(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g m", v);
+  return buf;
+}
+
+bool boxesTouch(const Aabb& a, const Aabb& b, double grow) {
+  return (a.min.array() <= b.max.array() + grow).all() && (b.min.array() <= a.max.array() + grow).all();
+}
+
+}  // namespace
+
+PlacementEvaluator::PlacementEvaluator(const SceneSpec& scene, const BodySpec& object,
+                                       const std::string& objectBaseDirectory)
+    : scene_(scene), sceneGeometry_(makeSceneGeometry(scene)) {
+  Diagnostics diag;
+  auto g = makeBodyGeometry(object, objectBaseDirectory, diag, object.name, "/object");
+  if (!g) throw InputError(diag);
+  objectGeometry_ = *g;
+  objectHull_B_ = ConvexPolyhedron::fromConvexMesh(objectGeometry_.hull_B);
+  objectMaterial_ = object.material;
+  std::vector<std::string> materials;
+  for (const auto& b : scene.bodies) materials.push_back(b.material);
+  sceneModel_ = compile(sceneGeometry_, materials, scene.settings);
+}
+
+StaticsModel PlacementEvaluator::placedModel(const Pose& X_WO) const {
+  StaticsModel model = sceneModel_;
+  StaticsBody o;
+  o.name = objectGeometry_.name;
+  o.mass = objectGeometry_.mass.mass;
+  o.com_W = X_WO * objectGeometry_.mass.centerOfMass;
+  o.hull_W = objectHull_B_.transformed(X_WO.isometry());
+  o.material = objectMaterial_;
+  const int objectIndex = static_cast<int>(model.bodies.size());
+  const double tol = scene_.settings.contactTolerance;
+  const Aabb objectBox = o.hull_W.bounds();
+  for (std::size_t i = 0; i < sceneModel_.bodies.size(); ++i) {
+    const StaticsBody& s = sceneModel_.bodies[i];
+    if (!boxesTouch(s.hull_W.bounds(), objectBox, tol)) continue;
+    ContactInterface c;
+    if (findContact(s.hull_W, o.hull_W, tol, c)) {
+      c.a = c.a == 0 ? static_cast<int>(i) : objectIndex;
+      c.b = c.b == 1 ? objectIndex : static_cast<int>(i);
+      const double mu = scene_.settings.friction(s.material, o.material);
+      for (auto& p : c.points) p.mu = mu;
+      model.interfaces.push_back(std::move(c));
+    }
+    double sat = std::numeric_limits<double>::infinity();
+    for (std::size_t f = 0; f < o.hull_W.faces.size(); ++f) {
+      double d = std::numeric_limits<double>::infinity();
+      for (const auto& v : s.hull_W.vertices) d = std::min(d, o.hull_W.planeDistance(f, v));
+      sat = std::min(sat, -d);
+    }
+    if (sat > scene_.settings.penetrationTolerance) {
+      const double depth = penetrationDepth(s.hull_W, o.hull_W);
+      if (depth > scene_.settings.penetrationTolerance) model.penetrations.push_back({static_cast<int>(i), objectIndex, depth});
+    }
+  }
+  model.bodies.push_back(std::move(o));
+  return model;
+}
+
+ValidityReport PlacementEvaluator::evaluate(const Pose& X_WO, const ValidityOptions& options) const {
+  ValidityReport r;
+  const StaticsModel model = placedModel(X_WO);
+  const int objectIndex = static_cast<int>(model.bodies.size()) - 1;
+  const double penTol = scene_.settings.penetrationTolerance;
+  for (const auto& p : model.penetrations) {
+    if (p.b != objectIndex && p.a != objectIndex) continue;
+    r.penetrationFree = false;
+    if (p.depth > r.maxPenetration) {
+      r.maxPenetration = p.depth;
+      r.penetratedBody = model.bodies[p.a == objectIndex ? p.b : p.a].name;
+    }
+  }
+  bool onMovable = false;
+  for (const auto& c : model.interfaces) {
+    if (c.a != objectIndex && c.b != objectIndex) continue;
+    const StaticsBody& other = model.bodies[c.a == objectIndex ? c.b : c.a];
+    r.contactBodies.push_back(other.name);
+    onMovable = onMovable || !other.fixed;
+  }
+  r.inContact = onMovable || (scene_.settings.placementOnFixed && !r.contactBodies.empty());
+  const StabilityReport stability = checkStability(model, options.pyramid);
+  r.stable = stability.stable;
+  r.unstableBody = stability.unstableBody;
+  r.valid = r.penetrationFree && r.inContact && r.stable;
+
+  if (!r.penetrationFree) {
+    r.reasons.push_back("penetrates " + r.penetratedBody + " by " + metres(r.maxPenetration) + " (tolerance " +
+                        metres(penTol) + ")");
+  }
+  if (!r.inContact) {
+    if (r.contactBodies.empty()) {
+      r.reasons.push_back("not in contact: no body within the contact tolerance of " +
+                          metres(scene_.settings.contactTolerance));
+    } else {
+      r.reasons.push_back("not in contact with a movable body: touches only fixed bodies (placement_on_fixed is false)");
+    }
+  }
+  if (!r.stable) {
+    r.reasons.push_back("unstable: no contact forces balance " +
+                        (r.unstableBody.empty() ? std::string("the assembly") : r.unstableBody));
+  }
+
+  if (options.computeRobustness && r.stable) {
+    std::vector<BodyGeometry> placed = sceneGeometry_;
+    placed.push_back(objectGeometry_);
+    placed.back().X_WB = X_WO;
+    CloudOptions cloud;
+    cloud.points = options.robustnessPoints;
+    cloud.seed = options.seed;
+    const PointCloud pc = sampleSurfaceCloud(placed, cloud);
+    std::vector<RobustnessQuery> queries;
+    for (std::size_t i = 0; i < pc.size(); ++i) queries.push_back({pc.bodyIds[i], pc.points[i], -pc.normals[i]});
+    auto engine = makeLimitAnalysisEngine(model, options.pyramid);
+    NullProgress quiet;
+    RobustnessFieldOptions fieldOptions;
+    fieldOptions.threads = options.threads;
+    std::vector<double> values;
+    for (const auto& q : evaluateField(*engine, queries, quiet, fieldOptions)) values.push_back(q.value);
+    const RobustnessSummary s = summarise(values);
+    r.robustnessComputed = true;
+    r.minRobustness = s.min;
+    r.medianRobustness = s.median;
+  }
+  return r;
+}
+
+}  // namespace poise
