@@ -4,6 +4,7 @@ add_library(poise_app STATIC
   cli/command_line.cpp
   cli/scene_commands.cpp
   cli/cloud_command.cpp
+  cli/statics_commands.cpp
   cli/loading.cpp
 )
 # TEMP until the document lands

@@ -23,6 +23,9 @@ const std::vector<Command>& commands() {
       {"scene info", "bodies with mass, centre of mass and bounding box, as JSON", sceneInfo},
       {"scene vary", "write a seeded variation of a scene (rotation about gravity + translation)", sceneVary},
       {"cloud", "sample the surface point cloud of a scene or object into PLY/PCD", cloud},
+      {"stability", "static equilibrium of a scene (LP): stable or not, residual, contacts", stability},
+      {"robustness", "R(p, e) at a point, or the robustness heatmap field into PLY/PCD", robustness},
+      {"validate", "validity of an object pose: penetration, contact, stability, robustness", validate},
   };
   return list;
 }

@@ -1,6 +1,7 @@
 #include "cli/command_line.h"
 
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 
 namespace poise::cli {
@@ -104,6 +105,31 @@ long long CommandLine::integer(const std::string& name, long long fallback, long
                      *v);
   }
   return x;
+}
+
+std::vector<double> CommandLine::numbers(const std::string& name, std::size_t count, const std::string& form) const {
+  const std::string text = required(name);
+  std::vector<double> out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const auto comma = text.find(',', start);
+    const std::string item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    char* end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    if (item.empty() || *end != '\0') {
+      throw UsageError("--" + name + ": expected " + std::to_string(count) + " comma-separated numbers " + form +
+                       ", got \"" + text + "\"");
+    }
+    if (!std::isfinite(v)) throw UsageError("--" + name + ": numbers must be finite, got \"" + item + "\"");
+    out.push_back(v);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (out.size() != count) {
+    throw UsageError("--" + name + ": expected " + std::to_string(count) + " comma-separated numbers " + form +
+                     ", got \"" + text + "\"");
+  }
+  return out;
 }
 
 }  // namespace poise::cli

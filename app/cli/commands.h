@@ -10,5 +10,8 @@ int sceneValidate(const std::vector<std::string>& args, std::ostream& out, std::
 int sceneInfo(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int sceneVary(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int cloud(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int stability(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int robustness(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int validate(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 }  // namespace poise::cli

@@ -1,0 +1,273 @@
+// stability / robustness / validate: the statics core from the command line (issue contract forms)
+#include <chrono>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "cli/cli.h"
+#include "cli/command_line.h"
+#include "cli/commands.h"
+#include "cli/loading.h"
+#include "poise/cloud_io.h"
+#include "poise/point_cloud.h"
+#include "poise/robustness.h"
+#include "poise/scene_io.h"
+#include "poise/stability.h"
+#include "poise/validity.h"
+
+namespace poise::cli {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+// +inf as the string "inf" (JSON has no infinity); finite values as numbers
+Json number(double v) {
+  if (std::isinf(v)) return v > 0 ? Json("inf") : Json("-inf");
+  if (std::isnan(v)) return Json(nullptr);
+  return Json(v);
+}
+
+Json vec(const Eigen::Vector3d& v) { return Json::array({v.x(), v.y(), v.z()}); }
+
+std::vector<OptionSpec> pyramidOptions() {
+  return {{"engine", "NAME", "robustness engine: lp (limit-analysis LP)", "lp"},
+          {"pyramid-sides", "N", "edges of the linearised friction cone", "8"},
+          {"circumscribed", "", "use the circumscribed pyramid (default: inscribed, inside the exact cone)", ""}};
+}
+
+std::vector<OptionSpec> withPyramid(std::vector<OptionSpec> options) {
+  auto p = pyramidOptions();
+  options.insert(options.end(), p.begin(), p.end());
+  return options;
+}
+
+FrictionPyramid pyramidFrom(const CommandLine& cl) {
+  FrictionPyramid p;
+  p.sides = static_cast<int>(cl.integer("pyramid-sides", 8, 3, 64));
+  p.circumscribed = cl.flag("circumscribed");
+  const std::string engine = cl.valueOr("engine", "lp");
+  if (engine != "lp") throw UsageError("--engine: unknown engine \"" + engine + "\"; available: lp");
+  return p;
+}
+
+Json pyramidJson(const FrictionPyramid& p) {
+  return {{"sides", p.sides}, {"type", p.circumscribed ? "circumscribed" : "inscribed"}};
+}
+
+// the scene must not interpenetrate: deep penetrations are errors of the scene file
+void rejectPenetrations(const StaticsModel& model, const std::string& file) {
+  if (model.penetrations.empty()) return;
+  Diagnostics d;
+  for (const auto& p : model.penetrations) {
+    char depth[64];
+    std::snprintf(depth, sizeof depth, "%.4g m (penetration_tolerance %.4g m)", p.depth,
+                  model.settings.penetrationTolerance);
+    d.error(file, "", "bodies \"" + model.bodies[p.a].name + "\" and \"" + model.bodies[p.b].name +
+                          "\" interpenetrate by " + depth + "; move them apart");
+  }
+  throw InputError(d);
+}
+
+StaticsModel compileScene(const std::string& file) {
+  const Document doc = requireDocument(file);
+  if (doc.kind != "poise-scene") {
+    throw InputError(file, "is a " + doc.kind + " file; this command needs a scene (\"format\": \"poise-scene\")");
+  }
+  StaticsModel model = compile(doc.scene);
+  rejectPenetrations(model, file);
+  return model;
+}
+
+std::string describeBody(const StaticsModel& m, int i) { return i >= 0 ? m.bodies[static_cast<std::size_t>(i)].name : ""; }
+
+}  // namespace
+
+int stability(const std::vector<std::string>& args, std::ostream& out, std::ostream&) {
+  CommandLine cl("stability <scene.json>",
+                 "Tests static equilibrium: is there a set of contact forces inside the friction pyramids that\n"
+                 "balances gravity on every movable body (an LP solved with COIN-OR CLP)? Prints JSON with the\n"
+                 "verdict, the equilibrium residual (max over bodies of |sum of wrenches| / weight), the number of\n"
+                 "point contacts and the contact interfaces. Exit 0 whenever the test ran (stable or not).",
+                 withPyramid({}), 1, 1);
+  if (!cl.parse(args)) {
+    out << cl.help();
+    return kSuccess;
+  }
+  const FrictionPyramid pyramid = pyramidFrom(cl);
+  const StaticsModel model = compileScene(cl.positional()[0]);
+  const auto start = std::chrono::steady_clock::now();
+  const StabilityReport r = checkStability(model, pyramid);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  Json j;
+  j["stable"] = r.stable;
+  j["residual"] = r.stable ? Json(r.maxResidual) : Json(nullptr);
+  j["contacts"] = model.pointContactCount();
+  if (!r.stable) j["unstable_body"] = r.unstableBody;
+  Json interfaces = Json::array();
+  for (const auto& c : model.interfaces) {
+    const char* kind = c.kind == ContactInterface::Kind::Polygon ? "polygon"
+                       : c.kind == ContactInterface::Kind::Segment ? "segment"
+                                                                   : "point";
+    interfaces.push_back({{"bodies", {model.bodies[c.a].name, model.bodies[c.b].name}},
+                          {"kind", kind},
+                          {"points", c.points.size()},
+                          {"mu", c.points.empty() ? 0.0 : c.points.front().mu}});
+  }
+  j["interfaces"] = interfaces;
+  j["pyramid"] = pyramidJson(pyramid);
+  j["time_ms"] = ms;
+  out << j.dump(2) << "\n";
+  return kSuccess;
+}
+
+int robustness(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  CommandLine cl(
+      "robustness <scene.json> (--point x,y,z --direction dx,dy,dz | --points N [--seed S] --out field.ply)",
+      "R(p, e): the largest force (N) along the unit direction e at the surface point p of a movable body\n"
+      "before any body of the scene moves; \"inf\" when no such force moves it. With --point, prints JSON.\n"
+      "Without it, evaluates the heatmap field e = -n(p) (a push into the surface) on N seeded surface\n"
+      "points of the movable bodies and writes them as a PLY/PCD cloud with a \"robustness\" scalar\n"
+      "(+inf stored as IEEE inf); timing and min/median/max-finite go to stderr.",
+      withPyramid({{"point", "x,y,z", "application point on a movable body's surface (m, world frame)", ""},
+                   {"direction", "dx,dy,dz", "force direction (normalised; must not be zero)", ""},
+                   {"points", "N", "field: number of surface points", "1024"},
+                   {"seed", "S", "field: seed of the surface cloud", "0"},
+                   {"threads", "T", "field: worker threads (0 = all cores)", "0"},
+                   {"ascii", "", "field: write an ASCII file", ""},
+                   {"out", "FILE", "field: output .ply or .pcd (written atomically)", ""}}),
+      1, 1);
+  if (!cl.parse(args)) {
+    out << cl.help();
+    return kSuccess;
+  }
+  const FrictionPyramid pyramid = pyramidFrom(cl);
+  const std::string file = cl.positional()[0];
+  if (cl.value("point")) {
+    const auto p = cl.numbers("point", 3, "x,y,z");
+    const auto d = cl.numbers("direction", 3, "dx,dy,dz");
+    const Eigen::Vector3d p_W(p[0], p[1], p[2]);
+    Eigen::Vector3d e_W(d[0], d[1], d[2]);
+    if (e_W.norm() < 1e-12) throw UsageError("--direction: must not be the zero vector, got \"" + *cl.value("direction") + "\"");
+    e_W.normalize();
+    const StaticsModel model = compileScene(file);
+    const int body = bodyAtPoint(model, p_W, 1e-6);
+    if (body < 0) {
+      throw UsageError("--point " + *cl.value("point") +
+                       ": not on the surface of any movable body (within 1e-6 m); pick a point on a face, "
+                       "e.g. from `poise --no-gui cloud`");
+    }
+    auto engine = makeLimitAnalysisEngine(model, pyramid);
+    const RobustnessResult r = engine->evaluate({body, p_W, e_W});
+    Json j;
+    if (r.sceneUnstable) {
+      j["robustness"] = nullptr;
+      j["scene_unstable"] = true;
+      out << j.dump(2) << "\n";
+      err << file << ": the scene is not stable on its own (" << checkStability(model, pyramid).unstableBody
+          << " cannot be balanced); robustness is undefined\n";
+      return kTaskFailed;
+    }
+    j["robustness"] = number(r.value);
+    j["body"] = describeBody(model, body);
+    j["unit"] = "N";
+    j["point"] = vec(p_W);
+    j["direction"] = vec(e_W);
+    j["engine"] = "lp";
+    j["pyramid"] = pyramidJson(pyramid);
+    out << j.dump(2) << "\n";
+    return kSuccess;
+  }
+  if (cl.value("direction")) throw UsageError("--direction needs --point");
+  const std::string outPath = cl.required("out");
+  const Document doc = requireDocument(file);
+  const StaticsModel model = compileScene(file);  // reads the file again: cheap next to the field
+  CloudOptions co;
+  co.points = static_cast<std::size_t>(cl.integer("points", 1024, 1, 10000000));
+  co.seed = static_cast<std::uint64_t>(cl.integer("seed", 0, 0, std::numeric_limits<long long>::max()));
+  PointCloud cloud = sampleSurfaceCloud(makeSceneGeometry(doc.scene), co);
+  std::vector<RobustnessQuery> queries;
+  for (std::size_t i = 0; i < cloud.size(); ++i) queries.push_back({cloud.bodyIds[i], cloud.points[i], -cloud.normals[i]});
+  auto engine = makeLimitAnalysisEngine(model, pyramid);
+  if (engine->evaluate(queries.front()).sceneUnstable) {
+    err << file << ": the scene is not stable on its own (" << checkStability(model, pyramid).unstableBody
+        << " cannot be balanced); robustness is undefined\n";
+    return kTaskFailed;
+  }
+  RobustnessFieldOptions fo;
+  fo.threads = static_cast<int>(cl.integer("threads", 0, 0, 256));
+  NullProgress quiet;
+  const auto start = std::chrono::steady_clock::now();
+  const auto results = evaluateField(*engine, queries, quiet, fo);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  auto& field = cloud.addScalar("robustness");
+  for (std::size_t i = 0; i < results.size(); ++i) field.values[i] = results[i].value;
+  writeCloud(cloud, outPath, cl.flag("ascii") ? CloudEncoding::Ascii : CloudEncoding::Binary);
+  const RobustnessSummary s = summarise(field.values);
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "robustness field: %zu points in %.1f ms; min %.6g N, median %s N, max finite %.6g N, %zu infinite\n",
+                cloud.size(), ms, s.min, std::isinf(s.median) ? "inf" : std::to_string(s.median).c_str(), s.maxFinite,
+                s.infinite);
+  err << line << "wrote " << outPath << "\n";
+  return kSuccess;
+}
+
+int validate(const std::vector<std::string>& args, std::ostream& out, std::ostream&) {
+  CommandLine cl("validate <scene.json> --object <object.json> --pose x,y,z,qx,qy,qz,qw",
+                 "Is the object valid at this pose? Penetration-free (no scene body deeper than\n"
+                 "penetration_tolerance), in contact (touching a movable body, or a fixed one if the scene allows),\n"
+                 "and stable (the stability LP with the object added). Also the min and median robustness of the\n"
+                 "scene after placing over a seeded surface cloud (+inf counted). Quaternion (x, y, z, w), metres,\n"
+                 "world frame of the scene file. Exit 0 whenever the evaluation ran, valid or not.",
+                 withPyramid({{"object", "FILE", "object file (\"format\": \"poise-object\")", ""},
+                              {"pose", "x,y,z,qx,qy,qz,qw", "pose of the object in the scene", ""},
+                              {"robustness-points", "N", "points for the post-placement robustness (0: skip)", "1024"},
+                              {"seed", "S", "seed of that cloud", "0"}}),
+                 1, 1);
+  if (!cl.parse(args)) {
+    out << cl.help();
+    return kSuccess;
+  }
+  const FrictionPyramid pyramid = pyramidFrom(cl);
+  const std::string objectFile = cl.required("object");
+  const auto pose = cl.numbers("pose", 7, "x,y,z,qx,qy,qz,qw");
+  Pose X_WO;
+  X_WO.position = {pose[0], pose[1], pose[2]};
+  Eigen::Quaterniond q(pose[6], pose[3], pose[4], pose[5]);
+  if (q.norm() < 1e-6) throw UsageError("--pose: the quaternion (qx, qy, qz, qw) must not be zero; identity is 0,0,0,1");
+  X_WO.orientation = q.normalized();
+  const Document object = requireDocument(objectFile);
+  if (object.kind != "poise-object") {
+    throw InputError(objectFile, "is a " + object.kind + " file, expected an object file (\"format\": \"poise-object\", "
+                                 "e.g. scenes/objects/cube.json)");
+  }
+  const std::string file = cl.positional()[0];
+  const Document scene = requireDocument(file);
+  if (scene.kind != "poise-scene") throw InputError(file, "is a " + scene.kind + " file; validate needs a scene first");
+  const PlacementEvaluator evaluator(scene.scene, object.scene.bodies.front(), object.scene.baseDirectory);
+  rejectPenetrations(evaluator.sceneModel(), file);
+  ValidityOptions vo;
+  vo.pyramid = pyramid;
+  vo.robustnessPoints = static_cast<std::size_t>(cl.integer("robustness-points", 1024, 0, 10000000));
+  vo.computeRobustness = vo.robustnessPoints > 0;
+  vo.seed = static_cast<std::uint64_t>(cl.integer("seed", 0, 0, std::numeric_limits<long long>::max()));
+  const auto start = std::chrono::steady_clock::now();
+  const ValidityReport r = evaluator.evaluate(X_WO, vo);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  Json j;
+  j["valid"] = r.valid;
+  j["penetration_free"] = r.penetrationFree;
+  j["in_contact"] = r.inContact;
+  j["stable"] = r.stable;
+  j["reasons"] = r.reasons;
+  j["min_robustness"] = r.robustnessComputed ? number(r.minRobustness) : Json(nullptr);
+  j["median_robustness"] = r.robustnessComputed ? number(r.medianRobustness) : Json(nullptr);
+  j["contact_bodies"] = r.contactBodies;
+  j["max_penetration"] = r.maxPenetration;
+  j["pose"] = {{"position", vec(X_WO.position)},
+               {"quaternion", {X_WO.orientation.x(), X_WO.orientation.y(), X_WO.orientation.z(), X_WO.orientation.w()}}};
+  j["time_ms"] = ms;
+  out << j.dump(2) << "\n";
+  return kSuccess;
+}
+
+}  // namespace poise::cli
