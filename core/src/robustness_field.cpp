@@ -6,42 +6,64 @@
 #include <exception>
 #include <mutex>
 #include <thread>
+#include <tuple>
 
 #include "poise/robustness.h"
 
 namespace poise {
 
+namespace {
+
+// queries with the same body and similar point and direction have similar optimal LP bases: solving them
+// one after another keeps the warm starts short
+std::vector<std::size_t> localityOrder(const std::vector<RobustnessQuery>& queries) {
+  Aabb box;
+  for (const auto& q : queries) box.extend(q.p_W);
+  const Eigen::Vector3d extent = box.size().cwiseMax(1e-9);
+  // Morton (z-order) code of the point on a 1024^3 grid: neighbours on the curve are neighbours in space
+  auto morton = [&](const Eigen::Vector3d& p) {
+    std::uint64_t code = 0;
+    std::uint32_t c[3];
+    for (int k = 0; k < 3; ++k) c[k] = static_cast<std::uint32_t>(std::min(1023.0, 1024.0 * (p[k] - box.min[k]) / extent[k]));
+    for (int bit = 9; bit >= 0; --bit) {
+      for (int k = 0; k < 3; ++k) code = (code << 1) | ((c[k] >> bit) & 1u);
+    }
+    return code;
+  };
+  std::vector<std::tuple<int, int, std::uint64_t, std::size_t>> keys;
+  for (std::size_t i = 0; i < queries.size(); ++i) {
+    const RobustnessQuery& q = queries[i];
+    int axis = 0;  // dominant axis and sign of the direction: the face pushed on
+    q.e_W.cwiseAbs().maxCoeff(&axis);
+    keys.emplace_back(q.body, 2 * axis + (q.e_W[axis] > 0 ? 1 : 0), morton(q.p_W), i);
+  }
+  std::sort(keys.begin(), keys.end());
+  std::vector<std::size_t> order;
+  for (const auto& k : keys) order.push_back(std::get<3>(k));
+  return order;
+}
+
+}  // namespace
+
 std::vector<RobustnessResult> evaluateField(const RobustnessEngine& engine, const std::vector<RobustnessQuery>& queries,
                                             Progress& progress, const RobustnessFieldOptions& options) {
   std::vector<RobustnessResult> results(queries.size());
+  if (queries.empty()) return results;
   int threads = options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::clamp(threads, 1, std::max(1, static_cast<int>(queries.size())));
-  std::atomic<std::size_t> next{0}, done{0};
+  threads = std::clamp(threads, 1, static_cast<int>(queries.size()));
+  const std::vector<std::size_t> order = localityOrder(queries);
+  std::atomic<std::size_t> done{0};
   std::atomic<bool> stop{false};
   std::exception_ptr failure;
   std::mutex failureMutex;
-  auto work = [&](std::unique_ptr<RobustnessEngine> mine) {
-    try {
-      for (std::size_t i = next++; i < queries.size() && !stop; i = next++) {
-        results[i] = mine->evaluate(queries[i]);
-        ++done;
-      }
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(failureMutex);
-      if (!failure) failure = std::current_exception();
-      stop = true;
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work, engine.clone());
-  // the caller's thread works too, and between queries reports progress
-  {
-    auto mine = engine.clone();
+  // each thread solves one contiguous block of the locality order with its own engine
+  auto work = [&](std::unique_ptr<RobustnessEngine> mine, std::size_t begin, std::size_t end, bool reports) {
     auto last = std::chrono::steady_clock::now();
     try {
-      for (std::size_t i = next++; i < queries.size() && !stop; i = next++) {
-        results[i] = mine->evaluate(queries[i]);
+      for (std::size_t k = begin; k < end && !stop; ++k) {
+        results[order[k]] = mine->evaluate(queries[order[k]]);
         ++done;
+        if (!reports) continue;
         const auto now = std::chrono::steady_clock::now();
         if (now - last > std::chrono::milliseconds(50)) {
           last = now;
@@ -54,10 +76,22 @@ std::vector<RobustnessResult> evaluateField(const RobustnessEngine& engine, cons
       if (!failure) failure = std::current_exception();
       stop = true;
     }
+  };
+  const std::size_t n = queries.size();
+  auto blockStart = [&](int t) { return n * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads); };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work, engine.clone(), blockStart(t), blockStart(t + 1), false);
+  // the caller's thread takes the first block and reports progress (Progress is called on this thread only)
+  work(engine.clone(), 0, blockStart(1), true);
+  // then waits for the others, still reporting and honouring cancellation
+  while (done < n && !stop) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    progress.report(static_cast<double>(done) / static_cast<double>(n), "robustness");
+    if (progress.cancelled()) stop = true;
   }
   for (auto& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
-  if (progress.cancelled()) throw Cancelled();
+  if (progress.cancelled() || done < n) throw Cancelled();
   progress.report(1.0, "robustness");
   return results;
 }
