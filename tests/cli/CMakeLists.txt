@@ -1,3 +1,6 @@
 poise_add_test(NAME test_cli LABEL cli SOURCES test_cli.cpp LIBS Qt6::Core)
-target_include_directories(test_cli PRIVATE ${CMAKE_SOURCE_DIR}/tests)
-add_dependencies(test_cli poise)
+poise_add_test(NAME test_cli_statics LABEL cli SOURCES test_cli_statics.cpp LIBS Qt6::Core poise_core)
+foreach(t test_cli test_cli_statics)
+  target_include_directories(${t} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+  add_dependencies(${t} poise)
+endforeach()

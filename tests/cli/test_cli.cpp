@@ -5,35 +5,13 @@
 #include <QProcess>
 #include <QtTest>
 
+#include "cli_runner.h"
 #include "test_support.h"
 
 using poise::test::sourcePath;
 using poise::test::writeText;
+using namespace poise::test;
 
-namespace {
-
-struct Run {
-  int code = -1;
-  QString out, err;
-};
-
-Run runPoise(const QStringList& args, const QString& workDir = QString(POISE_SOURCE_DIR)) {
-  QProcess p;
-  p.setWorkingDirectory(workDir);
-  p.start(qEnvironmentVariable("POISE_BINARY"), QStringList{"--no-gui"} + args);
-  if (!p.waitForFinished(120000)) return {};
-  return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -2, QString::fromUtf8(p.readAllStandardOutput()),
-          QString::fromUtf8(p.readAllStandardError())};
-}
-
-QStringList lines(const QString& s) { return s.split('\n', Qt::SkipEmptyParts); }
-
-QByteArray fileBytes(const QString& path) {
-  QFile f(path);
-  return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
-}
-
-}  // namespace
 
 class TestCli : public QObject {
   Q_OBJECT
