@@ -6,11 +6,8 @@ add_library(poise_app STATIC
   cli/cloud_command.cpp
   cli/statics_commands.cpp
   cli/loading.cpp
+  scene_document.cpp
 )
-# TEMP until the document lands
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/scene_document.cpp)
-  target_sources(poise_app PRIVATE scene_document.cpp)
-endif()
 target_include_directories(poise_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(poise_app PUBLIC poise_core Qt6::Core PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(poise_app PUBLIC QT_NO_KEYWORDS)

@@ -30,7 +30,7 @@ struct BodySpec {
   std::optional<double> density;      ///< kg/m^3
   std::string material = "default";
   bool fixed = false;
-  Eigen::Vector3d color = Eigen::Vector3d(0.7, 0.7, 0.7);  ///< linear RGB in [0, 1]
+  Eigen::Vector3d color = Eigen::Vector3d(0.7, 0.7, 0.7);  ///< display (sRGB) colour, r, g, b in [0, 1]
   bool operator==(const BodySpec& o) const;
 };
 

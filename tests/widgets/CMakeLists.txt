@@ -1,0 +1,9 @@
+# widgets layer: the document (QtCore), the scene tree model (offscreen) and the main window rendering
+# with VTK in a QOpenGLWidget (GL: needs an X server, e.g. `xvfb-run -a ctest`; skips on offscreen).
+poise_add_test(NAME test_scene_document LABEL widgets SOURCES test_scene_document.cpp LIBS poise_app)
+poise_add_test(NAME test_scene_tree_model LABEL widgets SOURCES test_scene_tree_model.cpp LIBS poise_widgets)
+poise_add_test(NAME test_recent_files LABEL widgets SOURCES test_recent_files.cpp LIBS poise_widgets)
+poise_add_test(NAME test_main_window_gl LABEL widgets SOURCES test_main_window_gl.cpp LIBS poise_widgets GL)
+foreach(t test_scene_document test_scene_tree_model test_recent_files test_main_window_gl)
+  target_include_directories(${t} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+endforeach()

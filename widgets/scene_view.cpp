@@ -1,0 +1,318 @@
+#include "scene_view.h"
+
+#include <vtkActor.h>
+#include <vtkCamera.h>
+#include <vtkCommand.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkInteractorObserver.h>
+#include <vtkLightKit.h>
+#include <vtkMapper.h>
+#include <vtkNew.h>
+#include <vtkRenderWindowInteractor.h>
+#include <vtkRenderer.h>
+#include <vtkTextActor.h>
+#include <vtkTextProperty.h>
+
+#include <QColor>
+#include <QVBoxLayout>
+#include <cmath>
+#include <optional>
+#include <stdexcept>
+
+#include "poise/body_geometry.h"
+#include "poise/diagnostics.h"
+#include "poise/point_cloud.h"
+#include "vtk/scene_props.h"
+#include "vtk/vtk_render_widget.h"
+
+namespace poise::gui {
+
+namespace {
+
+constexpr double kFixedShade = 0.8;  // fixed bodies (the ground) are drawn darker
+const Eigen::Vector3d kCloudColor(0.1, 0.36, 0.86);
+const Eigen::Vector3d kNormalColor(0.05, 0.2, 0.55);
+
+QColor toQColor(const Eigen::Vector3d& rgb) {
+  auto c = [](double v) { return static_cast<float>(std::clamp(v, 0.0, 1.0)); };
+  return QColor::fromRgbF(c(rgb.x()), c(rgb.y()), c(rgb.z()));
+}
+
+// frame `box` seen from azimuth 25° (right of the −y axis) and elevation 22°, filling ~85% of the view
+void frameBox(vtkCamera* camera, const Aabb& box, double aspect) {
+  constexpr double kPi = 3.14159265358979323846;
+  const double azimuth = 25 * kPi / 180, elevation = 22 * kPi / 180, viewAngle = 30;
+  const Eigen::Vector3d back(std::sin(azimuth) * std::cos(elevation), -std::cos(azimuth) * std::cos(elevation),
+                             std::sin(elevation));  // from the focal point towards the camera
+  const Eigen::Vector3d forward = -back;
+  const Eigen::Vector3d right = forward.cross(Eigen::Vector3d::UnitZ()).normalized();
+  const Eigen::Vector3d up = right.cross(forward);
+  const double tanV = std::tan(viewAngle / 2 * kPi / 180), tanH = tanV * aspect, fill = 0.85;
+  const Eigen::Vector3d center = box.center();
+  double distance = 1e-3;
+  for (int corner = 0; corner < 8; ++corner) {
+    const Eigen::Vector3d p((corner & 1) ? box.max.x() : box.min.x(), (corner & 2) ? box.max.y() : box.min.y(),
+                            (corner & 4) ? box.max.z() : box.min.z());
+    const Eigen::Vector3d d = p - center;
+    const double depth = d.dot(forward);
+    distance = std::max({distance, std::abs(d.dot(right)) / (tanH * fill) - depth,
+                         std::abs(d.dot(up)) / (tanV * fill) - depth});
+  }
+  const Eigen::Vector3d eye = center + distance * back;
+  camera->SetViewAngle(viewAngle);
+  camera->SetFocalPoint(center.data());
+  camera->SetPosition(eye.data());
+  camera->SetViewUp(up.data());
+}
+
+}  // namespace
+
+struct SceneView::Impl {
+  VtkRenderWidget* widget = nullptr;
+  vtkNew<vtkRenderer> renderer;
+  vtkSmartPointer<vtkRenderer> axes;
+  vtkNew<vtkTextActor> title;
+
+  std::vector<BodyGeometry> geometry;
+  std::vector<Eigen::Vector3d> colors;
+  std::vector<BodyProps> bodies;
+  vtkSmartPointer<vtkActor> grid;
+  Aabb focus;  // what the camera frames: the movable bodies (all bodies if none is movable)
+
+  std::optional<PointCloud> cloud;
+  vtkSmartPointer<vtkActor> cloudPoints, cloudNormals;
+  bool cloudVisible = false, normalsVisible = false;
+  int highlighted = -1;
+  bool cameraMovedByUser = false;
+
+  void userMovedCamera(vtkObject*, unsigned long, void*) { cameraMovedByUser = true; }
+  void clearScene();
+  void buildGrid();
+  bool ensureCloud(SceneView* self);
+  void showCloud(SceneView* self);
+};
+
+SceneView::SceneView(QWidget* parent) : QWidget(parent), impl_(std::make_unique<Impl>()) {
+  impl_->widget = new VtkRenderWidget(this);
+  impl_->widget->setObjectName(QStringLiteral("vtkRenderWidget"));
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(0, 0, 0, 0);
+  layout->addWidget(impl_->widget);
+
+  // lines (edges, grid) drawn on faces must win the depth test
+  vtkMapper::SetResolveCoincidentTopologyToPolygonOffset();
+  vtkMapper::SetResolveCoincidentTopologyPolygonOffsetParameters(0, 0);
+  vtkMapper::SetResolveCoincidentTopologyLineOffsetParameters(0, -1);  // more shows hidden edges at corners
+
+  vtkRenderer* renderer = impl_->renderer;
+  renderer->GradientBackgroundOn();
+  renderer->SetBackground(0.93, 0.94, 0.96);   // bottom
+  renderer->SetBackground2(0.62, 0.7, 0.8);    // top
+  renderer->SetLayer(0);
+  renderer->AutomaticLightCreationOff();
+  vtkNew<vtkLightKit> lights;  // neutral white key, fill, back and head lights
+  lights->SetKeyLightWarmth(0.5);
+  lights->SetFillLightWarmth(0.5);
+  lights->SetBackLightWarmth(0.5);
+  lights->SetHeadLightWarmth(0.5);
+  lights->SetKeyLightIntensity(0.85);
+  lights->AddLightsToRenderer(renderer);
+
+  vtkTextProperty* text = impl_->title->GetTextProperty();
+  text->SetFontSize(18);
+  text->BoldOn();
+  text->ShadowOff();
+  text->SetColor(0.12, 0.14, 0.18);
+  text->SetJustificationToLeft();
+  text->SetVerticalJustificationToTop();
+  impl_->title->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+  impl_->title->GetPositionCoordinate()->SetValue(0.012, 0.985);
+  impl_->title->PickableOff();
+  renderer->AddViewProp(impl_->title);
+
+  vtkGenericOpenGLRenderWindow* window = impl_->widget->renderWindow();
+  window->SetNumberOfLayers(2);
+  window->AddRenderer(renderer);
+  impl_->axes = makeAxesRenderer(renderer);
+  window->AddRenderer(impl_->axes);
+
+  if (vtkInteractorObserver* style = impl_->widget->interactor()->GetInteractorStyle())
+    style->AddObserver(vtkCommand::StartInteractionEvent, impl_.get(), &Impl::userMovedCamera);
+  setScene(SceneSpec{});
+}
+
+SceneView::~SceneView() {
+  if (vtkInteractorObserver* style = impl_->widget->interactor()->GetInteractorStyle())
+    style->RemoveObservers(vtkCommand::StartInteractionEvent);
+}
+
+void SceneView::Impl::clearScene() {
+  for (const BodyProps& props : bodies) {
+    renderer->RemoveActor(props.surface);
+    renderer->RemoveActor(props.edges);
+  }
+  bodies.clear();
+  geometry.clear();
+  colors.clear();
+  if (grid) renderer->RemoveActor(grid);
+  grid = nullptr;
+  if (cloudPoints) renderer->RemoveActor(cloudPoints);
+  if (cloudNormals) renderer->RemoveActor(cloudNormals);
+  cloudPoints = cloudNormals = nullptr;
+  cloud.reset();
+  highlighted = -1;
+}
+
+void SceneView::setScene(const SceneSpec& scene) {
+  Impl& d = *impl_;
+  d.clearScene();
+  d.title->SetInput(scene.name.c_str());
+  QString failure;
+  try {
+    d.geometry = makeSceneGeometry(scene);
+  } catch (const InputError& e) {
+    failure = QString::fromStdString(e.diagnostics().format());
+  } catch (const std::exception& e) {
+    failure = QString::fromStdString(e.what());
+  }
+
+  Aabb movable, all;
+  for (std::size_t i = 0; i < d.geometry.size(); ++i) {
+    const BodyGeometry& body = d.geometry[i];
+    Eigen::Vector3d rgb = i < scene.bodies.size() ? scene.bodies[i].color : Eigen::Vector3d::Constant(0.7);
+    if (body.fixed) rgb *= kFixedShade;
+    d.colors.push_back(rgb);
+    d.bodies.push_back(makeBodyProps(body, rgb));
+    d.renderer->AddActor(d.bodies.back().surface);
+    d.renderer->AddActor(d.bodies.back().edges);
+    const Aabb box = worldBoundingBox(body);
+    all.extend(box);
+    if (!body.fixed) movable.extend(box);
+  }
+  d.focus = movable.valid() ? movable : all;
+  if (!d.focus.valid()) {
+    d.focus = Aabb{};
+    d.focus.extend(Eigen::Vector3d(-1, -1, 0));
+    d.focus.extend(Eigen::Vector3d(1, 1, 1));
+  }
+  d.buildGrid();
+  if (d.cloudVisible) d.showCloud(this);
+  d.cameraMovedByUser = false;
+  resetCamera();
+  if (!failure.isEmpty()) Q_EMIT problem(tr("Cannot show the scene's geometry:\n%1").arg(failure));
+}
+
+void SceneView::Impl::buildGrid() {
+  // the grid lies where the movable bodies stand, over the fixed bodies' top faces at that height
+  const Eigen::Vector3d size = focus.size();
+  const double diagonal = size.norm();
+  const double z = focus.min.z();
+  const double margin = std::max(1.0, 0.6 * std::max(size.x(), size.y()));
+  Eigen::Vector2d lo = focus.min.head<2>() - Eigen::Vector2d::Constant(margin);
+  Eigen::Vector2d hi = focus.max.head<2>() + Eigen::Vector2d::Constant(margin);
+  const double spacing = niceStep((hi - lo).maxCoeff() / 16);
+  lo = (lo / spacing).array().floor().matrix() * spacing;
+  hi = (hi / spacing).array().ceil().matrix() * spacing;
+  Aabb floor;
+  for (const BodyGeometry& body : geometry) {
+    const Aabb box = worldBoundingBox(body);
+    if (body.fixed && std::abs(box.max.z() - z) <= 1e-3 * std::max(diagonal, 1.0)) floor.extend(box);
+  }
+  if (floor.valid()) {
+    lo = lo.cwiseMax(floor.min.head<2>());
+    hi = hi.cwiseMin(floor.max.head<2>());
+  }
+  if ((hi.array() <= lo.array()).any()) return;
+  grid = makeGroundGrid(lo, hi, z + 1e-4 * std::max(diagonal, 1.0), spacing);
+  renderer->AddActor(grid);
+}
+
+bool SceneView::Impl::ensureCloud(SceneView* self) {
+  if (cloud) return true;
+  if (geometry.empty()) return false;
+  try {
+    CloudOptions options;  // the scene cloud of SCENES.md: 1,024 points on the movable bodies, seed 0
+    options.points = 1024;
+    options.seed = 0;
+    options.movableOnly = true;
+    cloud = sampleSurfaceCloud(geometry, options);
+  } catch (const std::exception& e) {
+    Q_EMIT self->problem(tr("Cannot sample the surface cloud: %1").arg(QString::fromStdString(e.what())));
+    return false;
+  }
+  const double length = 0.04 * std::max(focus.size().norm(), 0.1);
+  cloudPoints = makeCloudPoints(*cloud, kCloudColor);
+  cloudNormals = makeCloudNormals(*cloud, length, kNormalColor);
+  renderer->AddActor(cloudPoints);
+  renderer->AddActor(cloudNormals);
+  return true;
+}
+
+void SceneView::Impl::showCloud(SceneView* self) {
+  const bool have = cloudVisible && ensureCloud(self);
+  if (cloudPoints) cloudPoints->SetVisibility(have);
+  if (cloudNormals) cloudNormals->SetVisibility(have && normalsVisible);
+}
+
+int SceneView::bodyCount() const { return static_cast<int>(impl_->bodies.size()); }
+
+QColor SceneView::bodyColor(int body) const {
+  if (body < 0 || body >= bodyCount()) return {};
+  return toQColor(impl_->colors[static_cast<std::size_t>(body)]);
+}
+
+const PointCloud* SceneView::cloud() const {
+  return impl_->cloudVisible && impl_->cloud ? &*impl_->cloud : nullptr;
+}
+
+bool SceneView::isCloudVisible() const { return impl_->cloudVisible; }
+
+bool SceneView::areCloudNormalsVisible() const { return impl_->normalsVisible; }
+
+QColor SceneView::cloudColor() { return toQColor(kCloudColor); }
+
+QImage SceneView::grabImage() { return impl_->widget->grabFramebuffer(); }
+
+VtkRenderWidget* SceneView::renderWidget() const { return impl_->widget; }
+
+void SceneView::setCloudVisible(bool visible) {
+  impl_->cloudVisible = visible;
+  impl_->showCloud(this);
+  impl_->widget->update();
+}
+
+void SceneView::setCloudNormalsVisible(bool visible) {
+  impl_->normalsVisible = visible;
+  impl_->showCloud(this);
+  impl_->widget->update();
+}
+
+void SceneView::resetCamera() {
+  vtkCamera* camera = impl_->renderer->GetActiveCamera();
+  const double aspect = width() > 0 && height() > 0 ? double(width()) / height() : 1.6;
+  frameBox(camera, impl_->focus, aspect);
+  impl_->renderer->ResetCameraClippingRange();
+  impl_->cameraMovedByUser = false;
+  impl_->widget->update();
+}
+
+void SceneView::setHighlightedBody(int body) {
+  Impl& d = *impl_;
+  if (d.highlighted >= 0 && d.highlighted < bodyCount())
+    setEdgeHighlight(d.bodies[static_cast<std::size_t>(d.highlighted)].edges, false);
+  d.highlighted = body >= 0 && body < bodyCount() ? body : -1;
+  if (d.highlighted >= 0) setEdgeHighlight(d.bodies[static_cast<std::size_t>(d.highlighted)].edges, true);
+  d.widget->update();
+}
+
+void SceneView::resizeEvent(QResizeEvent* event) {
+  QWidget::resizeEvent(event);
+  // the corner axes keep a square of about a fifth of the short side
+  if (width() > 0 && height() > 0) {
+    const double side = std::clamp(0.22 * std::min(width(), height()), 110.0, 170.0);
+    impl_->axes->SetViewport(0, 0, std::min(1.0, side / width()), std::min(1.0, side / height()));
+  }
+  if (!impl_->cameraMovedByUser) resetCamera();  // keep the framing until the user takes the camera
+}
+
+}  // namespace poise::gui

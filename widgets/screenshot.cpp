@@ -1,0 +1,90 @@
+#include "screenshot.h"
+
+#include <QAction>
+#include <QCoreApplication>
+#include <QElapsedTimer>
+#include <QFileInfo>
+#include <QImage>
+#include <QRegularExpression>
+#include <QSaveFile>
+#include <QTextStream>
+#include <QWindow>
+
+#include "main_window.h"
+#include "poise/diagnostics.h"
+#include "scene_document.h"
+#include "scene_view.h"
+
+namespace poise::gui {
+
+QSize parseSize(const QString& text) {
+  static const QRegularExpression pattern(QStringLiteral("^\\s*(\\d{1,5})\\s*[xX×]\\s*(\\d{1,5})\\s*$"));
+  const QRegularExpressionMatch match = pattern.match(text);
+  if (!match.hasMatch()) return {};
+  const int width = match.captured(1).toInt(), height = match.captured(2).toInt();
+  if (width < 16 || height < 16 || width > 16384 || height > 16384) return {};
+  return {width, height};
+}
+
+namespace {
+
+// process events until the window is on screen (or `ms` have passed)
+bool waitForExposure(QWidget& window, int ms) {
+  QElapsedTimer timer;
+  timer.start();
+  while (timer.elapsed() < ms) {
+    QCoreApplication::processEvents(QEventLoop::AllEvents, 20);
+    if (window.windowHandle() && window.windowHandle()->isExposed()) {
+      QCoreApplication::processEvents();  // let pending resizes and layouts settle
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+int takeScreenshot(const ScreenshotRequest& request, QTextStream& errors) {
+  MainWindow window;
+  QStringList problems;
+  QObject::connect(window.sceneView(), &SceneView::problem, &window,
+                   [&problems](const QString& text) { problems << text; });
+
+  Diagnostics diagnostics;
+  if (!window.document()->load(request.scene, &diagnostics)) {
+    errors << "poise: cannot open " << request.scene << ":\n" << QString::fromStdString(diagnostics.format());
+    errors.flush();
+    return 2;
+  }
+  if (!diagnostics.empty()) errors << QString::fromStdString(diagnostics.format());
+  if (request.cloud) window.findChild<QAction*>(QStringLiteral("actionShowCloud"))->setChecked(true);
+
+  // the image is the 3D view at exactly the requested size; the window grows around it
+  window.sceneView()->setFixedSize(request.size);
+  window.show();
+  if (!waitForExposure(window, 10000)) {
+    errors << "poise: the window did not appear on the display within 10 s\n";
+    return 1;
+  }
+  QImage image = window.sceneView()->grabImage();
+  const QSize expected = request.size * window.sceneView()->devicePixelRatioF();
+  if (image.isNull() || image.size() != expected) {
+    errors << "poise: rendering failed (got a " << image.width() << "x" << image.height() << " image, expected "
+           << expected.width() << "x" << expected.height() << ")\n";
+    return 1;
+  }
+  if (!problems.isEmpty()) {
+    errors << "poise: " << problems.join('\n') << '\n';
+    return 1;
+  }
+
+  QSaveFile file(request.output);
+  if (!file.open(QIODevice::WriteOnly) ||
+      !image.convertToFormat(QImage::Format_RGB32).save(&file, "PNG") || !file.commit()) {
+    errors << "poise: cannot write " << request.output << ": " << file.errorString() << '\n';
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace poise::gui
