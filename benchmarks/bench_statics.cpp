@@ -26,10 +26,10 @@ void BM_Heatmap1024(benchmark::State& state) {
   std::vector<poise::RobustnessQuery> queries;
   for (std::size_t i = 0; i < cloud.size(); ++i) queries.push_back({cloud.bodyIds[i], cloud.points[i], -cloud.normals[i]});
   auto engine = poise::makeLimitAnalysisEngine(model);
-  poise::NullProgress quiet;
   poise::RobustnessFieldOptions options;
   options.threads = static_cast<int>(state.range(1));
-  for (auto _ : state) benchmark::DoNotOptimize(poise::evaluateField(*engine, queries, quiet, options));
+  poise::RobustnessField field(*engine, options);
+  for (auto _ : state) benchmark::DoNotOptimize(field.evaluate(queries));
   state.SetLabel(std::string(kScenes[state.range(0)]) + ", " + std::to_string(state.range(1)) + " threads");
   state.SetItemsProcessed(state.iterations() * 1024);
 }

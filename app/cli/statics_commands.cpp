@@ -194,9 +194,9 @@ int robustness(const std::vector<std::string>& args, std::ostream& out, std::ost
   }
   RobustnessFieldOptions fo;
   fo.threads = static_cast<int>(cl.integer("threads", 0, 0, 256));
-  NullProgress quiet;
+  RobustnessField robustnessField(*engine, fo);
   const auto start = std::chrono::steady_clock::now();
-  const auto results = evaluateField(*engine, queries, quiet, fo);
+  const auto results = robustnessField.evaluate(queries);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   auto& field = cloud.addScalar("robustness");
   for (std::size_t i = 0; i < results.size(); ++i) field.values[i] = results[i].value;

@@ -45,29 +45,43 @@ std::vector<std::size_t> localityOrder(const std::vector<RobustnessQuery>& queri
 
 }  // namespace
 
-std::vector<RobustnessResult> evaluateField(const RobustnessEngine& engine, const std::vector<RobustnessQuery>& queries,
-                                            Progress& progress, const RobustnessFieldOptions& options) {
+RobustnessField::RobustnessField(const RobustnessEngine& engine, const RobustnessFieldOptions& options) {
+  const int threads = options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
+  for (int t = 0; t < std::max(1, threads); ++t) engines_.push_back(engine.clone());
+}
+
+RobustnessField::~RobustnessField() = default;
+
+std::vector<RobustnessResult> RobustnessField::evaluate(const std::vector<RobustnessQuery>& queries) {
+  NullProgress quiet;
+  return evaluate(queries, quiet);
+}
+
+std::vector<RobustnessResult> RobustnessField::evaluate(const std::vector<RobustnessQuery>& queries, Progress& progress) {
   std::vector<RobustnessResult> results(queries.size());
   if (queries.empty()) return results;
-  int threads = options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::clamp(threads, 1, static_cast<int>(queries.size()));
+  const int threads = std::min(static_cast<int>(engines_.size()), static_cast<int>(queries.size()));
   const std::vector<std::size_t> order = localityOrder(queries);
-  std::atomic<std::size_t> done{0};
+  std::atomic<std::size_t> done{0}, nextChunk{0};
   std::atomic<bool> stop{false};
   std::exception_ptr failure;
   std::mutex failureMutex;
-  // each thread solves one contiguous block of the locality order with its own engine
-  auto work = [&](std::unique_ptr<RobustnessEngine> mine, std::size_t begin, std::size_t end, bool reports) {
+  // threads take chunks of consecutive queries in locality order: warm starts stay short, load stays balanced
+  const std::size_t n = queries.size();
+  const std::size_t chunk = std::clamp<std::size_t>(n / (8 * static_cast<std::size_t>(threads)), 1, 32);
+  auto work = [&](RobustnessEngine* mine, bool reports) {
     auto last = std::chrono::steady_clock::now();
     try {
-      for (std::size_t k = begin; k < end && !stop; ++k) {
-        results[order[k]] = mine->evaluate(queries[order[k]]);
-        ++done;
+      for (std::size_t begin = nextChunk.fetch_add(chunk); begin < n && !stop; begin = nextChunk.fetch_add(chunk)) {
+        for (std::size_t k = begin; k < std::min(n, begin + chunk) && !stop; ++k) {
+          results[order[k]] = mine->evaluate(queries[order[k]]);
+          ++done;
+        }
         if (!reports) continue;
         const auto now = std::chrono::steady_clock::now();
         if (now - last > std::chrono::milliseconds(50)) {
           last = now;
-          progress.report(static_cast<double>(done) / static_cast<double>(queries.size()), "robustness");
+          progress.report(static_cast<double>(done) / static_cast<double>(n), "robustness");
           if (progress.cancelled()) stop = true;
         }
       }
@@ -77,15 +91,13 @@ std::vector<RobustnessResult> evaluateField(const RobustnessEngine& engine, cons
       stop = true;
     }
   };
-  const std::size_t n = queries.size();
-  auto blockStart = [&](int t) { return n * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads); };
   std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work, engine.clone(), blockStart(t), blockStart(t + 1), false);
-  // the caller's thread takes the first block and reports progress (Progress is called on this thread only)
-  work(engine.clone(), 0, blockStart(1), true);
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work, engines_[static_cast<std::size_t>(t)].get(), false);
+  // the caller's thread works too and reports progress (Progress is only called on this thread)
+  work(engines_.front().get(), true);
   // then waits for the others, still reporting and honouring cancellation
   while (done < n && !stop) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
     progress.report(static_cast<double>(done) / static_cast<double>(n), "robustness");
     if (progress.cancelled()) stop = true;
   }

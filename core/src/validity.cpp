@@ -125,11 +125,10 @@ ValidityReport PlacementEvaluator::evaluate(const Pose& X_WO, const ValidityOpti
     std::vector<RobustnessQuery> queries;
     for (std::size_t i = 0; i < pc.size(); ++i) queries.push_back({pc.bodyIds[i], pc.points[i], -pc.normals[i]});
     auto engine = makeLimitAnalysisEngine(model, options.pyramid);
-    NullProgress quiet;
     RobustnessFieldOptions fieldOptions;
     fieldOptions.threads = options.threads;
     std::vector<double> values;
-    for (const auto& q : evaluateField(*engine, queries, quiet, fieldOptions)) values.push_back(q.value);
+    for (const auto& q : RobustnessField(*engine, fieldOptions).evaluate(queries)) values.push_back(q.value);
     const RobustnessSummary s = summarise(values);
     r.robustnessComputed = true;
     r.minRobustness = s.min;

@@ -268,7 +268,11 @@ class TestStatics : public QObject {
     NullProgress none;
     RobustnessFieldOptions two;
     two.threads = 2;
-    const auto field = evaluateField(*engine, queries, none, two);
+    RobustnessField robustnessField(*engine, two);
+    const auto field = robustnessField.evaluate(queries, none);
+    // a second evaluation on the same field (warm engines) gives the same numbers
+    const auto again = robustnessField.evaluate(queries, none);
+    for (std::size_t i = 0; i < field.size(); ++i) QVERIFY(field[i].value == again[i].value || within(field[i].value, again[i].value, 1e-9));
     for (std::size_t i = 0; i < queries.size(); ++i) {
       const double x = queries[i].p_W.x();
       const double expected = std::abs(x) <= 0.9 ? kInf : g * 0.9 / (std::abs(x) - 0.9);
@@ -281,7 +285,7 @@ class TestStatics : public QObject {
     } cancel;
     bool threw = false;
     try {
-      evaluateField(*engine, queries, cancel, two);
+      robustnessField.evaluate(queries, cancel);
     } catch (const Cancelled&) {
       threw = true;
     }

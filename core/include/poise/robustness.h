@@ -44,12 +44,23 @@ class RobustnessEngine {
 /// Keeps one CLP model; between queries only the λ column changes (warm-started primal simplex).
 std::unique_ptr<RobustnessEngine> makeLimitAnalysisEngine(const StaticsModel& model, const FrictionPyramid& pyramid = {});
 
-/// Evaluates a robustness engine on many queries across threads, with progress and cancellation.
 struct RobustnessFieldOptions {
   int threads = 0;  ///< 0: hardware concurrency
 };
-std::vector<RobustnessResult> evaluateField(const RobustnessEngine& engine, const std::vector<RobustnessQuery>& queries,
-                                            Progress& progress, const RobustnessFieldOptions& options = {});
+
+/// Evaluates one engine on many queries of one model across threads, with progress and cancellation.
+/// Holds one engine clone per thread, so repeated evaluations keep their warm-started solvers.
+class RobustnessField {
+ public:
+  explicit RobustnessField(const RobustnessEngine& engine, const RobustnessFieldOptions& options = {});
+  ~RobustnessField();
+  /// Results in query order. Progress is reported on the calling thread; throws Cancelled when cancelled.
+  std::vector<RobustnessResult> evaluate(const std::vector<RobustnessQuery>& queries, Progress& progress);
+  std::vector<RobustnessResult> evaluate(const std::vector<RobustnessQuery>& queries);
+
+ private:
+  std::vector<std::unique_ptr<RobustnessEngine>> engines_;
+};
 
 /// Which movable body of the model the point lies on (distance ≤ tolerance to its surface), or -1.
 int bodyAtPoint(const StaticsModel& model, const Eigen::Vector3d& p_W, double tolerance = 1e-6);
