@@ -6,6 +6,8 @@ add_library(poise_app STATIC
   cli/cloud_command.cpp
   cli/statics_commands.cpp
   cli/loading.cpp
+  cli/json_output.cpp
+  cli/plan_command.cpp
   scene_document.cpp
 )
 target_include_directories(poise_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

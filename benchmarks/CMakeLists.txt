@@ -6,3 +6,6 @@ target_compile_definitions(bench_clouds PRIVATE POISE_SOURCE_DIR="${CMAKE_SOURCE
 add_executable(bench_statics bench_statics.cpp)
 target_link_libraries(bench_statics PRIVATE poise_core benchmark::benchmark)
 target_compile_definitions(bench_statics PRIVATE POISE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_executable(bench_planner bench_planner.cpp)
+target_link_libraries(bench_planner PRIVATE poise_core benchmark::benchmark)
+target_compile_definitions(bench_planner PRIVATE POISE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -21,6 +21,7 @@ add_library(poise_core STATIC
   src/robustness_lp.cpp
   src/robustness_field.cpp
   src/validity.cpp
+  src/planner.cpp
 )
 target_include_directories(poise_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -26,6 +26,7 @@ const std::vector<Command>& commands() {
       {"stability", "static equilibrium of a scene (LP): stable or not, residual, contacts", stability},
       {"robustness", "R(p, e) at a point, or the robustness heatmap field into PLY/PCD", robustness},
       {"validate", "validity of an object pose: penetration, contact, stability, robustness", validate},
+      {"plan", "one stable placement by the expert planner (robustness-weighted contact sampling)", plan},
   };
   return list;
 }

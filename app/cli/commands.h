@@ -13,5 +13,6 @@ int cloud(const std::vector<std::string>& args, std::ostream& out, std::ostream&
 int stability(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int robustness(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int validate(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int plan(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 }  // namespace poise::cli

@@ -34,4 +34,14 @@ Document requireDocument(const std::string& path) {
   return doc;
 }
 
+Document requireKind(const std::string& path, const std::string& kind) {
+  Document doc = requireDocument(path);
+  if (doc.kind == kind) return doc;
+  if (kind == "poise-object") {
+    throw InputError(path, "is a " + doc.kind + " file, expected an object file (\"format\": \"poise-object\", "
+                           "e.g. scenes/objects/cube.json)");
+  }
+  throw InputError(path, "is a " + doc.kind + " file; this command needs a scene (\"format\": \"poise-scene\")");
+}
+
 }  // namespace poise::cli

@@ -17,5 +17,8 @@ struct Document {
 Document loadDocument(const std::string& path);
 /// Same, but throws InputError (exit 2) if the file has errors; warnings are kept in diagnostics.
 Document requireDocument(const std::string& path);
+/// requireDocument, and the file must be of `kind` ("poise-scene" / "poise-object"), else InputError
+/// "<file>: is a poise-scene file, expected an object file (...)"
+Document requireKind(const std::string& path, const std::string& kind);
 
 }  // namespace poise::cli

@@ -6,6 +6,8 @@
 #include "cli/cli.h"
 #include "cli/command_line.h"
 #include "cli/commands.h"
+#include "cli/json_output.h"
+#include "cli/statics_options.h"
 #include "cli/loading.h"
 #include "poise/cloud_io.h"
 #include "poise/point_cloud.h"
@@ -17,16 +19,34 @@
 namespace poise::cli {
 namespace {
 
-using Json = nlohmann::ordered_json;
-
-// +inf as the string "inf" (JSON has no infinity); finite values as numbers
-Json number(double v) {
-  if (std::isinf(v)) return v > 0 ? Json("inf") : Json("-inf");
-  if (std::isnan(v)) return Json(nullptr);
-  return Json(v);
+Json pyramidJson(const FrictionPyramid& p) {
+  return {{"sides", p.sides}, {"type", p.circumscribed ? "circumscribed" : "inscribed"}};
 }
 
-Json vec(const Eigen::Vector3d& v) { return Json::array({v.x(), v.y(), v.z()}); }
+// the scene must not interpenetrate: deep penetrations are errors of the scene file
+void rejectPenetrations(const StaticsModel& model, const std::string& file) {
+  if (model.penetrations.empty()) return;
+  Diagnostics d;
+  for (const auto& p : model.penetrations) {
+    char depth[64];
+    std::snprintf(depth, sizeof depth, "%.4g m (penetration_tolerance %.4g m)", p.depth,
+                  model.settings.penetrationTolerance);
+    d.error(file, "", "bodies \"" + model.bodies[p.a].name + "\" and \"" + model.bodies[p.b].name +
+                          "\" interpenetrate by " + depth + "; move them apart");
+  }
+  throw InputError(d);
+}
+
+StaticsModel compileScene(const std::string& file) {
+  const Document doc = requireKind(file, "poise-scene");
+  StaticsModel model = compile(doc.scene);
+  rejectPenetrations(model, file);
+  return model;
+}
+
+std::string describeBody(const StaticsModel& m, int i) { return i >= 0 ? m.bodies[static_cast<std::size_t>(i)].name : ""; }
+
+}  // namespace
 
 std::vector<OptionSpec> pyramidOptions() {
   return {{"engine", "NAME", "robustness engine: lp (limit-analysis LP)", "lp"},
@@ -48,38 +68,6 @@ FrictionPyramid pyramidFrom(const CommandLine& cl) {
   if (engine != "lp") throw UsageError("--engine: unknown engine \"" + engine + "\"; available: lp");
   return p;
 }
-
-Json pyramidJson(const FrictionPyramid& p) {
-  return {{"sides", p.sides}, {"type", p.circumscribed ? "circumscribed" : "inscribed"}};
-}
-
-// the scene must not interpenetrate: deep penetrations are errors of the scene file
-void rejectPenetrations(const StaticsModel& model, const std::string& file) {
-  if (model.penetrations.empty()) return;
-  Diagnostics d;
-  for (const auto& p : model.penetrations) {
-    char depth[64];
-    std::snprintf(depth, sizeof depth, "%.4g m (penetration_tolerance %.4g m)", p.depth,
-                  model.settings.penetrationTolerance);
-    d.error(file, "", "bodies \"" + model.bodies[p.a].name + "\" and \"" + model.bodies[p.b].name +
-                          "\" interpenetrate by " + depth + "; move them apart");
-  }
-  throw InputError(d);
-}
-
-StaticsModel compileScene(const std::string& file) {
-  const Document doc = requireDocument(file);
-  if (doc.kind != "poise-scene") {
-    throw InputError(file, "is a " + doc.kind + " file; this command needs a scene (\"format\": \"poise-scene\")");
-  }
-  StaticsModel model = compile(doc.scene);
-  rejectPenetrations(model, file);
-  return model;
-}
-
-std::string describeBody(const StaticsModel& m, int i) { return i >= 0 ? m.bodies[static_cast<std::size_t>(i)].name : ""; }
-
-}  // namespace
 
 int stability(const std::vector<std::string>& args, std::ostream& out, std::ostream&) {
   CommandLine cl("stability <scene.json>",
@@ -235,14 +223,9 @@ int validate(const std::vector<std::string>& args, std::ostream& out, std::ostre
   Eigen::Quaterniond q(pose[6], pose[3], pose[4], pose[5]);
   if (q.norm() < 1e-6) throw UsageError("--pose: the quaternion (qx, qy, qz, qw) must not be zero; identity is 0,0,0,1");
   X_WO.orientation = q.normalized();
-  const Document object = requireDocument(objectFile);
-  if (object.kind != "poise-object") {
-    throw InputError(objectFile, "is a " + object.kind + " file, expected an object file (\"format\": \"poise-object\", "
-                                 "e.g. scenes/objects/cube.json)");
-  }
+  const Document object = requireKind(objectFile, "poise-object");
   const std::string file = cl.positional()[0];
-  const Document scene = requireDocument(file);
-  if (scene.kind != "poise-scene") throw InputError(file, "is a " + scene.kind + " file; validate needs a scene first");
+  const Document scene = requireKind(file, "poise-scene");
   const PlacementEvaluator evaluator(scene.scene, object.scene.bodies.front(), object.scene.baseDirectory);
   rejectPenetrations(evaluator.sceneModel(), file);
   ValidityOptions vo;
@@ -253,18 +236,8 @@ int validate(const std::vector<std::string>& args, std::ostream& out, std::ostre
   const auto start = std::chrono::steady_clock::now();
   const ValidityReport r = evaluator.evaluate(X_WO, vo);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  Json j;
-  j["valid"] = r.valid;
-  j["penetration_free"] = r.penetrationFree;
-  j["in_contact"] = r.inContact;
-  j["stable"] = r.stable;
-  j["reasons"] = r.reasons;
-  j["min_robustness"] = r.robustnessComputed ? number(r.minRobustness) : Json(nullptr);
-  j["median_robustness"] = r.robustnessComputed ? number(r.medianRobustness) : Json(nullptr);
-  j["contact_bodies"] = r.contactBodies;
-  j["max_penetration"] = r.maxPenetration;
-  j["pose"] = {{"position", vec(X_WO.position)},
-               {"quaternion", {X_WO.orientation.x(), X_WO.orientation.y(), X_WO.orientation.z(), X_WO.orientation.w()}}};
+  Json j = validityJson(r);
+  j["pose"] = poseJson(X_WO);
   j["time_ms"] = ms;
   out << j.dump(2) << "\n";
   return kSuccess;

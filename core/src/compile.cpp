@@ -146,14 +146,35 @@ bool findContact(const ConvexPolyhedron& A, const ConvexPolyhedron& B, double co
   return true;
 }
 
+// overlap along the face normals of both bodies: an upper bound of the penetration depth
+double faceAxisOverlap(const ConvexPolyhedron& A, const ConvexPolyhedron& B) {
+  double depth = std::numeric_limits<double>::infinity();
+  for (const auto& pair : {std::make_pair(&A, &B), std::make_pair(&B, &A)}) {
+    for (std::size_t f = 0; f < pair.first->faces.size(); ++f) {
+      double s = std::numeric_limits<double>::infinity();
+      for (const auto& v : pair.second->vertices) s = std::min(s, pair.first->planeDistance(f, v));
+      depth = std::min(depth, -s);
+    }
+  }
+  return std::max(0.0, depth);
+}
+
 double penetrationDepth(const ConvexPolyhedron& A, const ConvexPolyhedron& B) {
-  fcl::DistanceRequestd request;
-  request.enable_signed_distance = true;
-  request.gjk_solver_type = fcl::GST_LIBCCD;
-  fcl::DistanceResultd result;
+  const auto a = toFcl(A), b = toFcl(B);
   const auto I = fcl::Transform3d::Identity();
-  fcl::distance(toFcl(A).get(), I, toFcl(B).get(), I, request, result);
-  return std::max(0.0, -result.min_distance);
+  // libccd's EPA gives the exact depth but throws on degenerate (e.g. face-on) configurations; then the
+  // face-axis overlap is used (exact for face contacts, an upper bound otherwise). FCL's own GJK solver has
+  // no signed distance for Convex pairs (it asserts), so it is no fallback.
+  try {
+    fcl::DistanceRequestd request;
+    request.enable_signed_distance = true;
+    request.gjk_solver_type = fcl::GST_LIBCCD;
+    fcl::DistanceResultd result;
+    fcl::distance(a.get(), I, b.get(), I, request, result);
+    if (std::isfinite(result.min_distance)) return std::max(0.0, -result.min_distance);
+  } catch (const std::exception&) {
+  }
+  return faceAxisOverlap(A, B);
 }
 
 int StaticsModel::findBody(const std::string& name) const {

@@ -14,6 +14,9 @@ std::string metres(double v) {
   return buf;
 }
 
+// a contact supports the object when its normal into the object is within ~87° of straight up
+constexpr double kSupportCosine = 0.05;
+
 bool boxesTouch(const Aabb& a, const Aabb& b, double grow) {
   return (a.min.array() <= b.max.array() + grow).all() && (b.min.array() <= a.max.array() + grow).all();
 }
@@ -84,14 +87,22 @@ ValidityReport PlacementEvaluator::evaluate(const Pose& X_WO, const ValidityOpti
       r.penetratedBody = model.bodies[p.a == objectIndex ? p.b : p.a].name;
     }
   }
-  bool onMovable = false;
+  // SCENES.md: a placement must be supported by a movable body, i.e. touch one whose surface pushes the
+  // object up against gravity (a vertical wall beside it does not count)
+  const Eigen::Vector3d up = scene_.settings.gravity.norm() > 0 ? Eigen::Vector3d(-scene_.settings.gravity.normalized())
+                                                                : Eigen::Vector3d::UnitZ();
+  bool supportedByMovable = false, touchesMovable = false;
   for (const auto& c : model.interfaces) {
     if (c.a != objectIndex && c.b != objectIndex) continue;
     const StaticsBody& other = model.bodies[c.a == objectIndex ? c.b : c.a];
+    const Eigen::Vector3d nIntoObject = c.b == objectIndex ? c.points.front().n_W : Eigen::Vector3d(-c.points.front().n_W);
+    const bool supports = nIntoObject.dot(up) > kSupportCosine;
     r.contactBodies.push_back(other.name);
-    onMovable = onMovable || !other.fixed;
+    if (supports) r.supportBodies.push_back(other.name);
+    touchesMovable = touchesMovable || !other.fixed;
+    supportedByMovable = supportedByMovable || (!other.fixed && supports);
   }
-  r.inContact = onMovable || (scene_.settings.placementOnFixed && !r.contactBodies.empty());
+  r.inContact = supportedByMovable || (scene_.settings.placementOnFixed && !r.contactBodies.empty());
   const StabilityReport stability = checkStability(model, options.pyramid);
   r.stable = stability.stable;
   r.unstableBody = stability.unstableBody;
@@ -105,6 +116,9 @@ ValidityReport PlacementEvaluator::evaluate(const Pose& X_WO, const ValidityOpti
     if (r.contactBodies.empty()) {
       r.reasons.push_back("not in contact: no body within the contact tolerance of " +
                           metres(scene_.settings.contactTolerance));
+    } else if (touchesMovable) {
+      r.reasons.push_back("not supported by a movable body: it touches movable bodies only beside or above it "
+                          "(placement_on_fixed is false)");
     } else {
       r.reasons.push_back("not in contact with a movable body: touches only fixed bodies (placement_on_fixed is false)");
     }

@@ -73,3 +73,10 @@ struct RobustnessSummary {
 RobustnessSummary summarise(std::vector<double> values);
 
 }  // namespace poise
+
+namespace poise {
+/// Engines by name ("lp"); throws std::invalid_argument listing the available names.
+std::unique_ptr<RobustnessEngine> makeRobustnessEngine(const std::string& name, const StaticsModel& model,
+                                                       const FrictionPyramid& pyramid = {});
+std::vector<std::string> robustnessEngineNames();
+}  // namespace poise

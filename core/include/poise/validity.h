@@ -29,6 +29,7 @@ struct ValidityReport {
   double maxPenetration = 0;             ///< m, deepest penetration of the object into a scene body
   std::string penetratedBody;
   std::vector<std::string> contactBodies;///< bodies the object touches
+  std::vector<std::string> supportBodies;///< those touching it from below (contact normal with an upward part)
   std::string unstableBody;
   bool robustnessComputed = false;
   double minRobustness = 0, medianRobustness = 0;  ///< N, may be +inf
@@ -46,6 +47,8 @@ class PlacementEvaluator {
   /// the statics model of the scene with the object at X_WO (object last)
   StaticsModel placedModel(const Pose& X_WO) const;
   const StaticsModel& sceneModel() const { return sceneModel_; }
+  const std::vector<BodyGeometry>& sceneGeometry() const { return sceneGeometry_; }
+  const BodyGeometry& objectGeometry() const { return objectGeometry_; }
 
  private:
   SceneSpec scene_;

@@ -1,0 +1,100 @@
+// plan: one placement by the expert planner
+#include <chrono>
+
+#include "cli/cli.h"
+#include "cli/command_line.h"
+#include "cli/commands.h"
+#include "cli/json_output.h"
+#include "cli/loading.h"
+#include "cli/statics_options.h"
+#include "poise/file_io.h"
+#include "poise/planner.h"
+
+namespace poise::cli {
+
+std::vector<OptionSpec> plannerOptions(std::vector<OptionSpec> options) {
+  std::vector<OptionSpec> planner = {
+      {"variant", "robust|uniform", "sample scene points by robustness (capped, drifting to uniform) or uniformly",
+       "robust"},
+      {"max-iterations", "N", "poses validated before giving up", "500"},
+      {"scene-points", "N", "scene surface points (and their robustness field)", "1024"},
+      {"object-points", "N", "object surface points", "1024"},
+      {"cloud-seed", "S", "seed of the scene and object clouds", "0"}};
+  options.insert(options.end(), planner.begin(), planner.end());
+  return withPyramid(options);
+}
+
+PlannerOptions plannerOptionsFrom(const CommandLine& cl) {
+  PlannerOptions o;
+  const std::string variant = cl.valueOr("variant", "robust");
+  if (variant == "robust") o.variant = PlannerOptions::Variant::Robust;
+  else if (variant == "uniform") o.variant = PlannerOptions::Variant::Uniform;
+  else throw UsageError("--variant: expected robust or uniform, got \"" + variant + "\"");
+  o.maxIterations = static_cast<int>(cl.integer("max-iterations", 500, 1, 1000000));
+  o.scenePoints = static_cast<std::size_t>(cl.integer("scene-points", 1024, 2, 10000000));
+  o.objectPoints = static_cast<std::size_t>(cl.integer("object-points", 1024, 2, 10000000));
+  o.cloudSeed = static_cast<std::uint64_t>(cl.integer("cloud-seed", 0, 0, std::numeric_limits<long long>::max()));
+  o.pyramid = pyramidFrom(cl);
+  o.engine = cl.valueOr("engine", "lp");
+  return o;
+}
+
+Json planJson(const PlanResult& r, const Planner& planner) {
+  Json j;
+  j["success"] = r.success;
+  j["pose"] = poseJson(r.X_WO, true);
+  j["validity"] = validityJson(r.report);
+  j["iterations"] = r.iterations;
+  j["failures"] = {{"penetrating", r.penetrating}, {"no_contact", r.noContact}, {"unstable", r.unstable}};
+  j["time_s"] = {{"robustness_field", planner.robustnessSeconds()},
+                 {"sampling", r.samplingSeconds},
+                 {"validation", r.validationSeconds}};
+  return j;
+}
+
+int plan(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  CommandLine cl("plan <scene.json> --object <object.json> [--seed S] [--variant robust|uniform] --out placement.json",
+                 "Runs the expert planner (Nadeau & Kelly, T-RO 2025; docs/planner.md): each iteration draws two\n"
+                 "scene surface points weighted by their robustness (capped, the cap falling so that sampling\n"
+                 "drifts to uniform), two object points whose joining line passes closest to the centre of mass,\n"
+                 "mates them with opposing normals and validates the pose; it stops at the first valid pose.\n"
+                 "Writes the pose (position, quaternion x, y, z, w, the 9-D vector), its validity report and the\n"
+                 "planner statistics as JSON (also to stdout). Exit 0 with a valid pose, 1 if none was found.",
+                 plannerOptions({{"object", "FILE", "object file (\"format\": \"poise-object\")", ""},
+                                 {"seed", "S", "planner seed", "0"},
+                                 {"out", "FILE", "output JSON (written atomically)", ""}}),
+                 1, 1);
+  if (!cl.parse(args)) {
+    out << cl.help();
+    return kSuccess;
+  }
+  const PlannerOptions options = plannerOptionsFrom(cl);
+  const auto seed = static_cast<std::uint64_t>(cl.integer("seed", 0, 0, std::numeric_limits<long long>::max()));
+  const std::string outPath = cl.required("out");
+  const std::string sceneFile = cl.positional()[0], objectFile = cl.required("object");
+  const Document scene = requireKind(sceneFile, "poise-scene");
+  const Document object = requireKind(objectFile, "poise-object");
+  const ObjectSpec objectSpec{object.scene.bodies.front(), object.scene.baseDirectory};
+  const Planner planner(scene.scene, objectSpec, options);
+  Rng rng(seed);
+  const PlanResult r = planner.plan(rng);
+  Json j;
+  j["scene"] = sceneFile;
+  j["object"] = objectFile;
+  j["variant"] = variantName(options.variant);
+  j["seed"] = seed;
+  const Json details = planJson(r, planner);
+  for (const auto& [k, v] : details.items()) j[k] = v;
+  writeFileAtomically(outPath, j.dump(2) + "\n");
+  out << j.dump(2) << "\n";
+  if (!r.success) {
+    err << "plan: no valid pose in " << r.iterations << " iterations (" << r.penetrating << " penetrating, "
+        << r.noContact << " without support, " << r.unstable << " unstable); wrote the last pose tried to " << outPath
+        << "\n";
+    return kTaskFailed;
+  }
+  err << "plan: valid pose after " << r.iterations << " iterations; wrote " << outPath << "\n";
+  return kSuccess;
+}
+
+}  // namespace poise::cli

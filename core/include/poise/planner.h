@@ -1,0 +1,79 @@
+#pragma once
+// The expert planner of Nadeau & Kelly, "Stable Object Placement Planning from Contact Point Robustness"
+// (IEEE T-RO 2025), as used to generate training data and as the baseline (docs/planner.md).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "poise/point_cloud.h"
+#include "poise/random.h"
+#include "poise/robustness.h"
+#include "poise/scene_spec.h"
+#include "poise/validity.h"
+
+namespace poise {
+
+struct PlannerOptions {
+  enum class Variant { Robust, Uniform };
+  Variant variant = Variant::Robust;
+  int maxIterations = 500;
+  std::size_t scenePoints = 1024;   ///< scene surface cloud (movable bodies) whose robustness weights the sampling
+  std::size_t objectPoints = 1024;  ///< object surface cloud
+  std::uint64_t cloudSeed = 0;      ///< seed of both clouds (fixed per scene, not per placement)
+  std::string engine = "lp";        ///< robustness engine for the scene field
+  FrictionPyramid pyramid;
+  /// Cap schedule: the sampling weight of a scene point is min(R, cap_k) with cap_k falling geometrically from
+  /// the capHighQuantile to the capLowQuantile of the field's robustness values over the iterations, so that
+  /// sampling drifts from robustness-proportional towards uniform (+inf counts as the cap).
+  double capHighQuantile = 0.95;
+  double capLowQuantile = 0.05;
+  /// object point pairs: how many random candidates for the second point (the one whose joining line passes
+  /// closest to the centre of mass is kept); 0 = all object points
+  std::size_t pairCandidates = 0;
+};
+
+const char* variantName(PlannerOptions::Variant v);
+
+struct PlanResult {
+  bool success = false;
+  Pose X_WO;                          ///< the pose found (the last one tried on failure)
+  int iterations = 0;                 ///< poses validated
+  double samplingSeconds = 0, validationSeconds = 0;
+  int penetrating = 0, noContact = 0, unstable = 0;  ///< failure counts over the iterations (a pose may count twice)
+  ValidityReport report;              ///< validity of X_WO
+};
+
+/// One (scene, object) pair: clouds and the scene's robustness field are computed once, in the constructor.
+class Planner {
+ public:
+  /// Throws InputError for unreadable meshes, SceneUnstable if the scene does not stand on its own.
+  Planner(const SceneSpec& scene, const ObjectSpec& object, const PlannerOptions& options = {});
+
+  /// One placement; all randomness comes from `rng`.
+  PlanResult plan(Rng& rng) const;
+
+  const PointCloud& sceneCloud() const { return sceneCloud_; }    ///< world frame, "robustness" scalar
+  const PointCloud& objectCloud() const { return objectCloud_; }  ///< object frame O
+  double robustnessSeconds() const { return robustnessSeconds_; }
+  const PlacementEvaluator& evaluator() const { return evaluator_; }
+  const PlannerOptions& options() const { return options_; }
+
+  /// the pose mating object point a to scene point p with opposing normals, the in-plane rotation aligning
+  /// the direction a→b with p→q (exposed for tests)
+  static Pose matePose(const Eigen::Vector3d& a_O, const Eigen::Vector3d& na_O, const Eigen::Vector3d& b_O,
+                       const Eigen::Vector3d& p_W, const Eigen::Vector3d& np_W, const Eigen::Vector3d& q_W);
+
+ private:
+  PlannerOptions options_;
+  PlacementEvaluator evaluator_;
+  PointCloud sceneCloud_, objectCloud_;
+  std::vector<double> robustness_;
+  double capHigh_ = 1, capLow_ = 1;
+  double robustnessSeconds_ = 0;
+  Eigen::Vector3d objectCom_O_;
+};
+
+/// The 9-D pose vector of MODEL.md: position, then the first two columns of the rotation matrix.
+std::array<double, 9> poseVector(const Pose& X);
+
+}  // namespace poise
