@@ -8,6 +8,8 @@ add_library(poise_app STATIC
   cli/loading.cpp
   cli/json_output.cpp
   cli/plan_command.cpp
+  cli/dataset_command.cpp
+  cli/terminal_progress.cpp
   scene_document.cpp
 )
 target_include_directories(poise_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -22,11 +22,12 @@ add_library(poise_core STATIC
   src/robustness_field.cpp
   src/validity.cpp
   src/planner.cpp
+  src/dataset.cpp
 )
 target_include_directories(poise_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>)
 target_link_libraries(poise_core
   PUBLIC Eigen3::Eigen poise_build_options
-  PRIVATE nlohmann_json::nlohmann_json assimp::assimp Qhull::qhull_r pcl_common pcl_kdtree pcl_search fcl PkgConfig::CLP)
+  PRIVATE nlohmann_json::nlohmann_json assimp::assimp Qhull::qhull_r pcl_common pcl_kdtree pcl_search fcl PkgConfig::CLP Boost::headers)
 set_target_properties(poise_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -27,6 +27,7 @@ const std::vector<Command>& commands() {
       {"robustness", "R(p, e) at a point, or the robustness heatmap field into PLY/PCD", robustness},
       {"validate", "validity of an object pose: penetration, contact, stability, robustness", validate},
       {"plan", "one stable placement by the expert planner (robustness-weighted contact sampling)", plan},
+      {"dataset", "planner placements for training: sharded, resumable dataset folder (+ dataset merge)", dataset},
   };
   return list;
 }

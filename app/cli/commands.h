@@ -14,5 +14,6 @@ int stability(const std::vector<std::string>& args, std::ostream& out, std::ostr
 int robustness(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int validate(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int plan(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int dataset(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 }  // namespace poise::cli

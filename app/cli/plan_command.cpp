@@ -6,6 +6,7 @@
 #include "cli/commands.h"
 #include "cli/json_output.h"
 #include "cli/loading.h"
+#include "cli/planner_options.h"
 #include "cli/statics_options.h"
 #include "poise/file_io.h"
 #include "poise/planner.h"

@@ -62,17 +62,20 @@ std::vector<RobustnessResult> RobustnessField::evaluate(const std::vector<Robust
   if (queries.empty()) return results;
   const int threads = std::min(static_cast<int>(engines_.size()), static_cast<int>(queries.size()));
   const std::vector<std::size_t> order = localityOrder(queries);
-  std::atomic<std::size_t> done{0}, nextChunk{0};
+  std::atomic<std::size_t> done{0};
   std::atomic<bool> stop{false};
   std::exception_ptr failure;
   std::mutex failureMutex;
-  // threads take chunks of consecutive queries in locality order: warm starts stay short, load stays balanced
+  // thread t takes chunks t, t + T, t + 2T, ... of consecutive queries in locality order: warm starts stay
+  // short, the load stays balanced, and every run solves the same sequence on each engine, so the results
+  // are bit-for-bit reproducible
   const std::size_t n = queries.size();
   const std::size_t chunk = std::clamp<std::size_t>(n / (8 * static_cast<std::size_t>(threads)), 1, 32);
-  auto work = [&](RobustnessEngine* mine, bool reports) {
+  const std::size_t stride = chunk * static_cast<std::size_t>(threads);
+  auto work = [&](RobustnessEngine* mine, std::size_t first, bool reports) {
     auto last = std::chrono::steady_clock::now();
     try {
-      for (std::size_t begin = nextChunk.fetch_add(chunk); begin < n && !stop; begin = nextChunk.fetch_add(chunk)) {
+      for (std::size_t begin = first; begin < n && !stop; begin += stride) {
         for (std::size_t k = begin; k < std::min(n, begin + chunk) && !stop; ++k) {
           results[order[k]] = mine->evaluate(queries[order[k]]);
           ++done;
@@ -92,9 +95,11 @@ std::vector<RobustnessResult> RobustnessField::evaluate(const std::vector<Robust
     }
   };
   std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work, engines_[static_cast<std::size_t>(t)].get(), false);
+  for (int t = 1; t < threads; ++t) {
+    pool.emplace_back(work, engines_[static_cast<std::size_t>(t)].get(), chunk * static_cast<std::size_t>(t), false);
+  }
   // the caller's thread works too and reports progress (Progress is only called on this thread)
-  work(engines_.front().get(), true);
+  work(engines_.front().get(), 0, true);
   // then waits for the others, still reporting and honouring cancellation
   while (done < n && !stop) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));

@@ -49,7 +49,8 @@ struct RobustnessFieldOptions {
 };
 
 /// Evaluates one engine on many queries of one model across threads, with progress and cancellation.
-/// Holds one engine clone per thread, so repeated evaluations keep their warm-started solvers.
+/// Holds one engine clone per thread, so repeated evaluations keep their warm-started solvers. The work is
+/// split the same way on every call: a fresh field gives bit-identical results for the same queries.
 class RobustnessField {
  public:
   explicit RobustnessField(const RobustnessEngine& engine, const RobustnessFieldOptions& options = {});

@@ -1,0 +1,30 @@
+#pragma once
+// A progress bar with ETA on stderr (only when stderr is a terminal), cancelled by Ctrl-C.
+#include <chrono>
+#include <ostream>
+#include <string>
+
+#include "poise/progress.h"
+
+namespace poise::cli {
+
+class TerminalProgress final : public Progress {
+ public:
+  /// installs a SIGINT handler for its lifetime: the first Ctrl-C asks the work to stop cleanly
+  explicit TerminalProgress(std::ostream& err);
+  ~TerminalProgress() override;
+  void report(double fraction, const std::string& stage) override;
+  bool cancelled() const override;
+  /// ends the bar's line (call before printing anything else)
+  void finish();
+
+ private:
+  std::ostream& err_;
+  bool terminal_;
+  bool drawn_ = false;
+  std::chrono::steady_clock::time_point start_, lastDraw_;
+  std::string stage_;
+  std::chrono::steady_clock::time_point stageStart_;
+};
+
+}  // namespace poise::cli
