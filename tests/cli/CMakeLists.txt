@@ -1,6 +1,7 @@
 poise_add_test(NAME test_cli LABEL cli SOURCES test_cli.cpp LIBS Qt6::Core)
 poise_add_test(NAME test_cli_statics LABEL cli SOURCES test_cli_statics.cpp LIBS Qt6::Core poise_core)
-foreach(t test_cli test_cli_statics)
+poise_add_test(NAME test_cli_planner LABEL cli SOURCES test_cli_planner.cpp LIBS Qt6::Core)
+foreach(t test_cli test_cli_statics test_cli_planner)
   target_include_directories(${t} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
   add_dependencies(${t} poise)
 endforeach()

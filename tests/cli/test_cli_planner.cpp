@@ -1,0 +1,143 @@
+// plan and dataset from the command line: re-validation by an independent `validate`, byte-identical
+// datasets for the same seed whatever the sharding, resume after a lost unit, clear errors.
+#include <QDirIterator>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QtTest>
+
+#include "cli_runner.h"
+#include "test_support.h"
+
+using namespace poise::test;
+
+namespace {
+
+QJsonObject json(const QByteArray& bytes) { return QJsonDocument::fromJson(bytes).object(); }
+
+const QStringList kDatasetArgs = {"dataset", "--scenes", "scenes/table.json,scenes/cantilever.json", "--object",
+                                  "scenes/objects/cube.json", "--per-scene", "60", "--unit-size", "20", "--seed", "9"};
+
+// every file of a dataset folder except the manifest's timing and the units' timing sidecars
+QMap<QString, QByteArray> contents(const QString& dir) {
+  QMap<QString, QByteArray> out;
+  QDirIterator it(dir, QDir::Files, QDirIterator::Subdirectories);
+  while (it.hasNext()) {
+    const QString path = it.next();
+    const QString rel = QDir(dir).relativeFilePath(path);
+    if (rel.endsWith(".timing.json")) continue;
+    QByteArray bytes = fileBytes(path);
+    if (rel == "manifest.json") {
+      QJsonObject m = json(bytes);
+      if (!m.contains("timing")) qFatal("manifest.json has no timing section");
+      m.remove("timing");
+      bytes = QJsonDocument(m).toJson();
+    }
+    out[rel] = bytes;
+  }
+  return out;
+}
+
+}  // namespace
+
+class TestCliPlanner : public QObject {
+  Q_OBJECT
+ private Q_SLOTS:
+  void planThenValidateIndependently() {
+    QTemporaryDir dir;
+    for (const char* s : {"table", "cantilever", "balance", "shelf"}) {
+      const QString out = dir.filePath(QString(s) + ".json");
+      const Run r = runPoise({"plan", QString("scenes/%1.json").arg(s), "--object", "scenes/objects/cube.json", "--seed",
+                              "3", "--out", out});
+      QCOMPARE(r.code, 0);
+      const QJsonObject j = json(fileBytes(out));
+      QCOMPARE(j["success"].toBool(), true);
+      QCOMPARE(j["validity"].toObject()["valid"].toBool(), true);
+      QCOMPARE(j["pose"].toObject()["vector9"].toArray().size(), 9);
+      QVERIFY(j["iterations"].toInt() >= 1);
+      QVERIFY(j["time_s"].toObject().contains("robustness_field"));
+      const QJsonArray p = j["pose"].toObject()["position"].toArray(), q = j["pose"].toObject()["quaternion"].toArray();
+      QStringList pose;
+      for (const auto& v : p) pose << QString::number(v.toDouble(), 'g', 17);
+      for (const auto& v : q) pose << QString::number(v.toDouble(), 'g', 17);
+      const Run v = runPoise({"validate", QString("scenes/%1.json").arg(s), "--object", "scenes/objects/cube.json",
+                              "--pose", pose.join(','), "--robustness-points", "0"});
+      QCOMPARE(v.code, 0);
+      QVERIFY2(json(v.out.toUtf8())["valid"].toBool(), qPrintable(v.out));
+    }
+  }
+
+  void datasetIsByteIdenticalWhateverTheSharding() {
+    QTemporaryDir dir;
+    const QString whole = dir.filePath("whole"), a = dir.filePath("a"), b = dir.filePath("b"), merged = dir.filePath("m");
+    Run r = runPoise(kDatasetArgs + QStringList{"--out", whole});
+    QCOMPARE(r.code, 0);
+    QVERIFY2(r.err.contains("dataset complete: " + whole + "/manifest.json"), qPrintable(r.err));
+    QCOMPARE(runPoise(kDatasetArgs + QStringList{"--out", a, "--shard", "0/2"}).code, 0);
+    r = runPoise(kDatasetArgs + QStringList{"--out", b, "--shard", "1/2"});
+    QCOMPARE(r.code, 0);
+    QVERIFY(r.err.contains("dataset not complete yet"));
+    QVERIFY(!QFile::exists(b + "/manifest.json"));  // a part alone is no dataset
+    r = runPoise({"dataset", "merge", "--out", merged, a, b});
+    QCOMPARE(r.code, 0);
+    const auto expected = contents(whole);
+    QVERIFY(expected.contains("placements.csv") && expected.contains("placements.jsonl") &&
+            expected.contains("object.ply") && expected.contains("scenes/table/cloud.ply"));
+    QCOMPARE(contents(merged), expected);
+    // same seed again: identical; csv header and size as documented
+    const QString again = dir.filePath("again");
+    QCOMPARE(runPoise(kDatasetArgs + QStringList{"--out", again}).code, 0);
+    QCOMPARE(contents(again), expected);
+    const QList<QByteArray> csv = expected["placements.csv"].split('\n');
+    QCOMPARE(csv.front(), QByteArray("scene,index,x,y,z,qx,qy,qz,qw,r00,r10,r20,r01,r11,r21,iterations,attempts,support"));
+    QCOMPARE(csv.size(), 1 + 120 + 1);  // header, 2 x 60 rows, final newline
+    const QJsonObject manifest = json(fileBytes(whole + "/manifest.json"));
+    QCOMPARE(manifest["format"].toString(), QString("poise-dataset"));
+    QCOMPARE(manifest["counts"].toObject()["placements"].toInt(), 120);
+    QVERIFY(!manifest["git_revision"].toString().isEmpty());
+    QVERIFY(manifest["timing"].toObject().contains("last_run_s"));
+  }
+
+  void resumeRedoesOnlyWhatIsMissing() {
+    QTemporaryDir dir;
+    const QString out = dir.filePath("d");
+    QCOMPARE(runPoise(kDatasetArgs + QStringList{"--out", out}).code, 0);
+    const auto before = contents(out);
+    // a lost unit and a temporary of an interrupted write
+    QVERIFY(QFile::remove(out + "/units/table-0001.jsonl"));
+    QFile stale(out + "/units/table-0001.jsonl.tmp-999-0");
+    QVERIFY(stale.open(QIODevice::WriteOnly));
+    stale.write("{\"scene\": \"tab");
+    stale.close();
+    const Run r = runPoise(kDatasetArgs + QStringList{"--out", out});
+    QCOMPARE(r.code, 0);
+    QVERIFY2(r.err.startsWith("dataset: 1 units done now, 5 already present, of 6"), qPrintable(r.err));
+    QVERIFY(!QFile::exists(out + "/units/table-0001.jsonl.tmp-999-0"));
+    QCOMPARE(contents(out), before);
+  }
+
+  void datasetErrors() {
+    QTemporaryDir dir;
+    const QString out = dir.filePath("d");
+    QCOMPARE(runPoise(kDatasetArgs + QStringList{"--out", out}).code, 0);
+    Run r = runPoise({"dataset", "--scenes", "scenes/table.json", "--object", "scenes/objects/cube.json", "--per-scene",
+                      "10", "--out", out});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err, out + ": holds a dataset made with other parameters (they differ in: scenes, per_scene, seed, "
+                          "unit_size); use another --out folder or delete this one\n");
+    r = runPoise(kDatasetArgs + QStringList{"--out", dir.filePath("x"), "--shard", "2/2"});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err, QString("poise dataset: --shard: expected i/N with 0 <= i < N (e.g. 0/4), got \"2/2\"\n"));
+    r = runPoise({"dataset", "--scenes", "scenes/tabel.json", "--object", "scenes/objects/cube.json", "--out",
+                  dir.filePath("y")});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err, QString("scenes/tabel.json: cannot read: No such file or directory. Check the path.\n"));
+    r = runPoise({"plan", "scenes/table.json", "--object", "scenes/table.json", "--out", dir.filePath("p.json")});
+    QCOMPARE(r.code, 2);
+    QVERIFY(r.err.startsWith("scenes/table.json: is a poise-scene file, expected an object file"));
+    QVERIFY(!QFile::exists(dir.filePath("p.json")));
+  }
+};
+
+QTEST_GUILESS_MAIN(TestCliPlanner)
+#include "test_cli_planner.moc"
