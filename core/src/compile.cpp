@@ -147,7 +147,7 @@ bool findContact(const ConvexPolyhedron& A, const ConvexPolyhedron& B, double co
 }
 
 // overlap along the face normals of both bodies: an upper bound of the penetration depth
-double faceAxisOverlap(const ConvexPolyhedron& A, const ConvexPolyhedron& B) {
+static double faceAxisOverlap(const ConvexPolyhedron& A, const ConvexPolyhedron& B) {
   double depth = std::numeric_limits<double>::infinity();
   for (const auto& pair : {std::make_pair(&A, &B), std::make_pair(&B, &A)}) {
     for (std::size_t f = 0; f < pair.first->faces.size(); ++f) {
@@ -175,6 +175,26 @@ double penetrationDepth(const ConvexPolyhedron& A, const ConvexPolyhedron& B) {
   } catch (const std::exception&) {
   }
   return faceAxisOverlap(A, B);
+}
+
+void addPairInteractions(StaticsModel& model, int i, int j) {
+  const StaticsBody& A = model.bodies[static_cast<std::size_t>(i)];
+  const StaticsBody& B = model.bodies[static_cast<std::size_t>(j)];
+  if (A.fixed && B.fixed) return;
+  const SceneSettings& settings = model.settings;
+  ContactInterface c;
+  if (findContact(A.hull_W, B.hull_W, settings.contactTolerance, c)) {
+    c.a = c.a == 0 ? i : j;
+    c.b = c.b == 1 ? j : i;
+    const double mu = settings.friction(A.material, B.material);
+    for (auto& p : c.points) p.mu = mu;
+    model.interfaces.push_back(std::move(c));
+  }
+  // the face-axis overlap bounds the depth from above: ask FCL only when it may exceed the tolerance
+  if (faceAxisOverlap(A.hull_W, B.hull_W) > settings.penetrationTolerance) {
+    const double depth = penetrationDepth(A.hull_W, B.hull_W);
+    if (depth > settings.penetrationTolerance) model.penetrations.push_back({i, j, depth});
+  }
 }
 
 int StaticsModel::findBody(const std::string& name) const {
@@ -231,30 +251,7 @@ StaticsModel compile(const std::vector<BodyGeometry>& geometry, const std::vecto
   });
   std::sort(pairs.begin(), pairs.end());  // deterministic order whatever the tree did
 
-  for (const auto& [i, j] : pairs) {
-    const StaticsBody& A = model.bodies[i];
-    const StaticsBody& B = model.bodies[j];
-    if (A.fixed && B.fixed) continue;
-    ContactInterface c;
-    if (findContact(A.hull_W, B.hull_W, settings.contactTolerance, c)) {
-      c.a = c.a == 0 ? i : j;
-      c.b = c.b == 1 ? j : i;
-      const double mu = settings.friction(A.material, B.material);
-      for (auto& p : c.points) p.mu = mu;
-      model.interfaces.push_back(std::move(c));
-    }
-    // face-axis separation bounds the depth from above: ask FCL only when it may exceed the tolerance
-    double sat = std::numeric_limits<double>::infinity();
-    for (std::size_t f = 0; f < A.hull_W.faces.size(); ++f) {
-      double s = std::numeric_limits<double>::infinity();
-      for (const auto& v : B.hull_W.vertices) s = std::min(s, A.hull_W.planeDistance(f, v));
-      sat = std::min(sat, -s);
-    }
-    if (sat > settings.penetrationTolerance) {
-      const double depth = penetrationDepth(A.hull_W, B.hull_W);
-      if (depth > settings.penetrationTolerance) model.penetrations.push_back({i, j, depth});
-    }
-  }
+  for (const auto& [i, j] : pairs) addPairInteractions(model, i, j);
   return model;
 }
 

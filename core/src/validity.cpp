@@ -48,29 +48,12 @@ StaticsModel PlacementEvaluator::placedModel(const Pose& X_WO) const {
   const int objectIndex = static_cast<int>(model.bodies.size());
   const double tol = scene_.settings.contactTolerance;
   const Aabb objectBox = o.hull_W.bounds();
+  model.bodies.push_back(std::move(o));
   for (std::size_t i = 0; i < sceneModel_.bodies.size(); ++i) {
-    const StaticsBody& s = sceneModel_.bodies[i];
-    if (!boxesTouch(s.hull_W.bounds(), objectBox, tol)) continue;
-    ContactInterface c;
-    if (findContact(s.hull_W, o.hull_W, tol, c)) {
-      c.a = c.a == 0 ? static_cast<int>(i) : objectIndex;
-      c.b = c.b == 1 ? objectIndex : static_cast<int>(i);
-      const double mu = scene_.settings.friction(s.material, o.material);
-      for (auto& p : c.points) p.mu = mu;
-      model.interfaces.push_back(std::move(c));
-    }
-    double sat = std::numeric_limits<double>::infinity();
-    for (std::size_t f = 0; f < o.hull_W.faces.size(); ++f) {
-      double d = std::numeric_limits<double>::infinity();
-      for (const auto& v : s.hull_W.vertices) d = std::min(d, o.hull_W.planeDistance(f, v));
-      sat = std::min(sat, -d);
-    }
-    if (sat > scene_.settings.penetrationTolerance) {
-      const double depth = penetrationDepth(s.hull_W, o.hull_W);
-      if (depth > scene_.settings.penetrationTolerance) model.penetrations.push_back({static_cast<int>(i), objectIndex, depth});
+    if (boxesTouch(sceneModel_.bodies[i].hull_W.bounds(), objectBox, tol)) {
+      addPairInteractions(model, static_cast<int>(i), objectIndex);
     }
   }
-  model.bodies.push_back(std::move(o));
   return model;
 }
 

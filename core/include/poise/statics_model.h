@@ -66,6 +66,10 @@ StaticsModel compile(const std::vector<BodyGeometry>& bodies, const std::vector<
 bool findContact(const ConvexPolyhedron& A, const ConvexPolyhedron& B, double contactTolerance,
                  ContactInterface& out);
 
+/// Adds the contact interface of bodies i and j of `model` and their penetration if it is deeper than the
+/// scene's tolerance (the narrow phase of compile()).
+void addPairInteractions(StaticsModel& model, int i, int j);
+
 /// Penetration depth of two convex bodies by FCL's signed distance (0 when apart or touching).
 double penetrationDepth(const ConvexPolyhedron& A, const ConvexPolyhedron& B);
 
