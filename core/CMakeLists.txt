@@ -31,3 +31,5 @@ target_link_libraries(poise_core
   PUBLIC Eigen3::Eigen poise_build_options
   PRIVATE nlohmann_json::nlohmann_json assimp::assimp Qhull::qhull_r pcl_common pcl_kdtree pcl_search fcl PkgConfig::CLP Boost::headers)
 set_target_properties(poise_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+add_subdirectory(ml)

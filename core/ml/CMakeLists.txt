@@ -1,0 +1,13 @@
+# poise_ml: the diffusion placement model (MODEL.md). Torch is included only in src/*.cpp; the public
+# headers expose Eigen/std types.
+find_package(Torch REQUIRED)
+add_library(poise_ml STATIC
+  src/diffusion_schedule.cpp
+  src/pose_representation.cpp
+  src/observation.cpp
+  src/guidance.cpp
+)
+target_include_directories(poise_ml PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(poise_ml PUBLIC poise_core PRIVATE ${TORCH_LIBRARIES} poise_build_options)
+target_compile_options(poise_ml PRIVATE ${TORCH_CXX_FLAGS})
+set_target_properties(poise_ml PROPERTIES POSITION_INDEPENDENT_CODE ON)

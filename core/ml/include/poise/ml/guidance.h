@@ -1,0 +1,43 @@
+#pragma once
+// Robustness guidance (MODEL.md, the paper's stability loss):
+//   J(X) = −(1/|S|) Σ_i Σ_j |n_Si · R n_Oj| · exp(−‖p_Si − X p_Oj‖ / d_max) · R̃(S_i)
+// with R̃ the robustness mapped to [0, 1] (capped; +inf → 1). Its gradient with respect to the 9-D pose
+// vector comes from autograd through Gram–Schmidt.
+#include <Eigen/Core>
+#include <vector>
+
+#include "poise/ml/pose_representation.h"
+#include "poise/nearest_neighbours.h"
+
+namespace poise::ml {
+
+struct GuidanceOptions {
+  double dMax = 0.05;             ///< m
+  double robustnessCap = 50.0;    ///< N: R̃ = min(R, cap) / cap
+  int k = 16;                     ///< pair sum restricted to each object point's k nearest scene points
+  bool fullSum = false;           ///< sum over every (scene, object) pair instead
+};
+
+class GuidanceLoss {
+ public:
+  /// scene cloud (world frame) with outward normals and robustness (+inf allowed); object cloud in frame O
+  GuidanceLoss(std::vector<Eigen::Vector3d> scenePoints, std::vector<Eigen::Vector3d> sceneNormals,
+               const std::vector<double>& robustness, std::vector<Eigen::Vector3d> objectPoints,
+               std::vector<Eigen::Vector3d> objectNormals, const GuidanceOptions& options = {});
+  ~GuidanceLoss();
+
+  struct Value {
+    double J = 0;
+    Vector9d gradient = Vector9d::Zero();  ///< dJ/dx of the 9-D vector
+  };
+  /// J and its gradient at x (the KNN pairs are those of the pose fromVector9(x))
+  Value evaluate(const Vector9d& x) const;
+
+ private:
+  std::vector<Eigen::Vector3d> sceneP_, sceneN_, objectP_, objectN_;
+  std::vector<double> weight_;  // R̃
+  GuidanceOptions options_;
+  NearestNeighbours index_;
+};
+
+}  // namespace poise::ml

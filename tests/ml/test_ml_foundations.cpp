@@ -1,0 +1,178 @@
+// Foundations of the diffusion model (MODEL.md): schedule, posteriors, Gram–Schmidt, observation
+// processing, robustness guidance and its autograd gradient.
+#include <QtTest>
+#include <cmath>
+
+#include "poise/ml/diffusion_schedule.h"
+#include "poise/ml/guidance.h"
+#include "poise/ml/observation.h"
+#include "poise/ml/pose_representation.h"
+#include "poise/planner.h"
+#include "poise/random.h"
+#include "poise/scene_io.h"
+#include "test_support.h"
+
+using namespace poise;
+using namespace poise::ml;
+
+namespace {
+
+Eigen::Matrix3d randomRotation(Rng& rng) {
+  Eigen::Quaterniond q(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+  return q.normalized().toRotationMatrix();
+}
+
+// the Table's scene cloud with robustness and the cube's cloud, as the planner builds them
+struct TableAndCube {
+  Planner planner;
+  TableAndCube()
+      : planner(*loadScene(test::sourcePath("scenes/table.json")).value,
+                *loadObject(test::sourcePath("scenes/objects/cube.json")).value, [] {
+                  PlannerOptions o;
+                  o.scenePoints = 2048;
+                  o.objectPoints = 256;
+                  return o;
+                }()) {}
+  GuidanceLoss loss(const GuidanceOptions& options = {}) const {
+    const PointCloud& s = planner.sceneCloud();
+    const PointCloud& o = planner.objectCloud();
+    return GuidanceLoss(s.points, s.normals, s.scalar("robustness")->values, o.points, o.normals, options);
+  }
+};
+
+Pose cubeOnTop(double x, double lift = 0) {
+  Pose X;
+  X.position = {x, 0.2, 2.3 + std::cbrt(2.0) / 2 + lift};
+  return X;
+}
+
+}  // namespace
+
+class TestMlFoundations : public QObject {
+  Q_OBJECT
+ private Q_SLOTS:
+  void scheduleEndpointsAndMonotonicity() {
+    const CosineSchedule s(100);
+    QCOMPARE(s.alphaBar(0), 1.0);
+    QVERIFY(s.alphaBar(1) > 0.999 && s.alphaBar(1) < 1.0);
+    QVERIFY(s.alphaBar(100) < 1e-4);  // almost pure noise at T
+    for (int t = 1; t <= 100; ++t) {
+      QVERIFY(s.alphaBar(t) < s.alphaBar(t - 1));
+      QVERIFY(s.beta(t) > 0 && s.beta(t) <= 0.999 + 1e-12);
+    }
+    const auto steps = s.stridedSteps(50);
+    QCOMPARE(int(steps.size()), 50);
+    QCOMPARE(steps.front(), 100);
+    QCOMPARE(steps.back(), 2);
+    for (std::size_t i = 1; i < steps.size(); ++i) QCOMPARE(steps[i - 1] - steps[i], 2);
+  }
+
+  void posteriorMatchesTheClosedForm() {
+    // Bayes for scalar Gaussians: q(x_t | x_prev) = N(√α x_prev, 1 − α), q(x_prev | x0) = N(√ᾱ_prev x0, 1 − ᾱ_prev)
+    const CosineSchedule s(100);
+    // to step 0 the posterior is the point x0 itself
+    const auto last = s.posterior(2, 0);
+    QVERIFY(std::abs(last.coefX0 - 1) < 1e-12 && std::abs(last.coefXt) < 1e-12 && std::abs(last.variance) < 1e-12);
+    for (auto [t, prev] : {std::pair{100, 98}, {50, 49}, {3, 1}, {37, 12}}) {
+      const double abT = s.alphaBar(t), abP = s.alphaBar(prev), alpha = abT / abP;
+      const double precision = 1 / (1 - abP) + alpha / (1 - alpha);
+      const double variance = 1 / precision;
+      const double coefX0 = variance * std::sqrt(abP) / (1 - abP);
+      const double coefXt = variance * std::sqrt(alpha) / (1 - alpha);
+      const auto p = s.posterior(t, prev);
+      QVERIFY(std::abs(p.variance - variance) < 1e-12 * std::max(1.0, variance));
+      QVERIFY(std::abs(p.coefX0 - coefX0) < 1e-10);
+      QVERIFY(std::abs(p.coefXt - coefXt) < 1e-10);
+    }
+  }
+
+  void gramSchmidtGivesRotationsAndKeepsThem() {
+    Rng rng(3);
+    for (int i = 0; i < 100; ++i) {
+      const Eigen::Vector3d a1(rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-2, 2));
+      const Eigen::Vector3d a2(rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-2, 2));
+      const Eigen::Matrix3d R = gramSchmidt(a1, a2);
+      QVERIFY(std::abs(R.determinant() - 1) < 1e-12);
+      QVERIFY((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-12);
+      const Eigen::Matrix3d Q = randomRotation(rng);
+      QVERIFY((gramSchmidt(Q.col(0), Q.col(1)) - Q).norm() < 1e-12);
+      Pose X;
+      X.position = a1;
+      X.orientation = Eigen::Quaterniond(Q);
+      const Pose back = fromVector9(toVector9(X));
+      QVERIFY((back.position - X.position).norm() < 1e-15);
+      QVERIFY(back.orientation.angularDistance(X.orientation) < 1e-9);
+    }
+  }
+
+  void observationIsTranslationEquivariant() {
+    const TableAndCube f;
+    const PointCloud& s = f.planner.sceneCloud();
+    const PointCloud& o = f.planner.objectCloud();
+    ObservationOptions options;
+    options.maxContext = 200;  // forces the seeded subsample too
+    const ObservationProcessor a(s.points, o.points, options);
+    const Eigen::Vector3d shift(2.0, -1.5, 0.25);
+    std::vector<Eigen::Vector3d> moved = s.points;
+    for (auto& p : moved) p += shift;
+    const ObservationProcessor b(moved, o.points, options);
+    Pose X = cubeOnTop(0.7);
+    X.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()));
+    Pose Xmoved = X;
+    Xmoved.position += shift;
+    const Observation oa = a.observe(X), ob = b.observe(Xmoved);
+    QVERIFY(oa.contextIndices.size() <= 200 && oa.contextIndices.size() > 50);
+    QCOMPARE(oa.contextIndices, ob.contextIndices);
+    QVERIFY((oa.centroid_W + shift - ob.centroid_W).norm() < 1e-9);
+    for (std::size_t i = 0; i < oa.context_C.size(); ++i) QVERIFY((oa.context_C[i] - ob.context_C[i]).norm() < 1e-9);
+    for (std::size_t i = 0; i < oa.object_C.size(); ++i) QVERIFY((oa.object_C[i] - ob.object_C[i]).norm() < 1e-9);
+    QVERIFY((oa.X_CO.position - ob.X_CO.position).norm() < 1e-9);
+    // the context lies around the object: every context point is near some transformed object point
+    QVERIFY((oa.X_CO.position).norm() < 3.0);
+  }
+
+  void guidanceGradientMatchesFiniteDifferences_data() {
+    QTest::addColumn<bool>("fullSum");
+    QTest::newRow("knn pairs") << false;
+    QTest::newRow("full sum") << true;
+  }
+  void guidanceGradientMatchesFiniteDifferences() {
+    QFETCH(bool, fullSum);
+    const TableAndCube f;
+    GuidanceOptions options;
+    options.fullSum = fullSum;
+    options.dMax = 0.3;  // a smooth field at this test's scale
+    const GuidanceLoss loss = f.loss(options);
+    Pose X = cubeOnTop(0.4, 0.02);
+    X.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()));
+    Vector9d x = toVector9(X);
+    x[4] += 0.05;  // off the rotation manifold: Gram–Schmidt's own derivative is exercised
+    const auto v = loss.evaluate(x);
+    QVERIFY(v.J < 0);
+    const double h = 1e-6;
+    for (int k = 0; k < 9; ++k) {
+      Vector9d xp = x, xm = x;
+      xp[k] += h;
+      xm[k] -= h;
+      const double fd = (loss.evaluate(xp).J - loss.evaluate(xm).J) / (2 * h);
+      const double scale = std::max(std::abs(fd), 1e-3 * v.gradient.norm());
+      QVERIFY2(std::abs(v.gradient[k] - fd) < 1e-3 * scale,
+               qPrintable(QString("component %1: autograd %2, finite difference %3").arg(k).arg(v.gradient[k], 0, 'g', 10).arg(fd, 0, 'g', 10)));
+    }
+  }
+
+  void flushContactWithRobustPointsLowersJ() {
+    const TableAndCube f;
+    const GuidanceLoss loss = f.loss();
+    const double flush = loss.evaluate(toVector9(cubeOnTop(0.0))).J;
+    const double lifted = loss.evaluate(toVector9(cubeOnTop(0.0, 0.10))).J;
+    QVERIFY2(flush < lifted, qPrintable(QString("flush %1, 10 cm above %2").arg(flush).arg(lifted)));
+    // and moving down the gradient lowers J
+    const auto v = loss.evaluate(toVector9(cubeOnTop(0.0, 0.03)));
+    const double stepped = loss.evaluate(toVector9(cubeOnTop(0.0, 0.03)) - 1e-3 * v.gradient / v.gradient.norm()).J;
+    QVERIFY(stepped < v.J);
+  }
+};
+
+QTEST_GUILESS_MAIN(TestMlFoundations)
+#include "test_ml_foundations.moc"
