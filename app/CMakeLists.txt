@@ -5,6 +5,7 @@ add_library(poise_app STATIC
   cli/scene_commands.cpp
   cli/cloud_command.cpp
   cli/statics_commands.cpp
+  cli/compare_command.cpp
   cli/loading.cpp
   cli/json_output.cpp
   cli/plan_command.cpp

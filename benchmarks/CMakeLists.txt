@@ -9,3 +9,6 @@ target_compile_definitions(bench_statics PRIVATE POISE_SOURCE_DIR="${CMAKE_SOURC
 add_executable(bench_planner bench_planner.cpp)
 target_link_libraries(bench_planner PRIVATE poise_core benchmark::benchmark)
 target_compile_definitions(bench_planner PRIVATE POISE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_executable(bench_engines bench_engines.cpp)
+target_link_libraries(bench_engines PRIVATE poise_core benchmark::benchmark)
+target_compile_definitions(bench_engines PRIVATE POISE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -20,6 +20,12 @@ add_library(poise_core STATIC
   src/stability.cpp
   src/robustness_lp.cpp
   src/robustness_field.cpp
+  src/decoupled_forces.cpp
+  src/decoupled_slip.cpp
+  src/decoupled_topple.cpp
+  src/decoupled_mechanism.cpp
+  src/robustness_decoupled.cpp
+  src/robustness_engines.cpp
   src/validity.cpp
   src/planner.cpp
   src/dataset.cpp

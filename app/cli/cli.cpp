@@ -28,6 +28,7 @@ const std::vector<Command>& commands() {
       {"validate", "validity of an object pose: penetration, contact, stability, robustness", validate},
       {"plan", "one stable placement by the expert planner (robustness-weighted contact sampling)", plan},
       {"dataset", "planner placements for training: sharded, resumable dataset folder (+ dataset merge)", dataset},
+      {"compare-engines", "robustness fields of the LP and the decoupled engine: their differences", compareEngines},
   };
   return list;
 }

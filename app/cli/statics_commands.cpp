@@ -1,4 +1,5 @@
 // stability / robustness / validate: the statics core from the command line (issue contract forms)
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -12,6 +13,7 @@
 #include "poise/cloud_io.h"
 #include "poise/point_cloud.h"
 #include "poise/robustness.h"
+#include "poise/robustness_decoupled.h"
 #include "poise/scene_io.h"
 #include "poise/stability.h"
 #include "poise/validity.h"
@@ -46,10 +48,51 @@ StaticsModel compileScene(const std::string& file) {
 
 std::string describeBody(const StaticsModel& m, int i) { return i >= 0 ? m.bodies[static_cast<std::size_t>(i)].name : ""; }
 
+// the robustness engine --engine names (validated by pyramidFrom)
+std::unique_ptr<RobustnessEngine> engineFrom(const CommandLine& cl, const StaticsModel& model,
+                                             const FrictionPyramid& pyramid) {
+  return makeRobustnessEngine(cl.valueOr("engine", "lp"), model, pyramid);
+}
+
+// the decoupled engine enumerates at most DecoupledOptions::maxGroupsPerBody toppling groups per body
+void warnIfTruncated(const RobustnessEngine& engine, std::ostream& err) {
+  const auto* decoupled = dynamic_cast<const DecoupledEngine*>(&engine);
+  if (decoupled && decoupled->groupsTruncated()) {
+    err << "warning: the decoupled engine stopped enumerating toppling groups at " << DecoupledOptions{}.maxGroupsPerBody
+        << " per body; toppling values may be too high\n";
+  }
+}
+
+Json bodyNames(const StaticsModel& m, const std::vector<int>& bodies) {
+  Json names = Json::array();
+  for (int b : bodies) names.push_back(describeBody(m, b));
+  return names;
+}
+
+// what governs a decoupled evaluation: the mode, both capacities, the bodies and the hinge axis or the
+// sliding interfaces
+void explainDecoupled(const StaticsModel& m, const DecoupledExplanation& x, Json& j) {
+  j["mode"] = x.result.mode.empty() ? Json(nullptr) : Json(x.result.mode);
+  j["slip"] = number(x.slip);
+  j["topple"] = number(x.topple);
+  if (x.result.mode == "slip") {
+    j["bodies"] = bodyNames(m, x.slipBodies);
+    Json sliding = Json::array();
+    for (int i : x.slidingInterfaces) {
+      const ContactInterface& c = m.interfaces[static_cast<std::size_t>(i)];
+      sliding.push_back({describeBody(m, c.a), describeBody(m, c.b)});
+    }
+    j["sliding_interfaces"] = sliding;
+  } else if (x.result.mode == "topple") {
+    j["bodies"] = bodyNames(m, x.toppleBodies);
+    j["axis"] = {{"point", vec(x.axisPoint)}, {"direction", vec(x.axisDirection)}, {"kind", x.axisKind}};
+  }
+}
+
 }  // namespace
 
 std::vector<OptionSpec> pyramidOptions() {
-  return {{"engine", "NAME", "robustness engine: lp (limit-analysis LP)", "lp"},
+  return {{"engine", "NAME", "robustness engine: lp (limit-analysis LP) or decoupled (Nadeau & Kelly)", "lp"},
           {"pyramid-sides", "N", "edges of the linearised friction cone", "8"},
           {"circumscribed", "", "use the circumscribed pyramid (default: inscribed, inside the exact cone)", ""}};
 }
@@ -65,7 +108,12 @@ FrictionPyramid pyramidFrom(const CommandLine& cl) {
   p.sides = static_cast<int>(cl.integer("pyramid-sides", 8, 3, 64));
   p.circumscribed = cl.flag("circumscribed");
   const std::string engine = cl.valueOr("engine", "lp");
-  if (engine != "lp") throw UsageError("--engine: unknown engine \"" + engine + "\"; available: lp");
+  const auto names = robustnessEngineNames();
+  if (std::find(names.begin(), names.end(), engine) == names.end()) {
+    std::string known;
+    for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+    throw UsageError("--engine: unknown engine \"" + engine + "\"; available: " + known);
+  }
   return p;
 }
 
@@ -143,8 +191,11 @@ int robustness(const std::vector<std::string>& args, std::ostream& out, std::ost
                        ": not on the surface of any movable body (within 1e-6 m); pick a point on a face, "
                        "e.g. from `poise --no-gui cloud`");
     }
-    auto engine = makeLimitAnalysisEngine(model, pyramid);
-    const RobustnessResult r = engine->evaluate({body, p_W, e_W});
+    auto engine = engineFrom(cl, model, pyramid);
+    warnIfTruncated(*engine, err);
+    auto* decoupled = dynamic_cast<DecoupledEngine*>(engine.get());
+    const DecoupledExplanation x = decoupled ? decoupled->explain({body, p_W, e_W}) : DecoupledExplanation{};
+    const RobustnessResult r = decoupled ? x.result : engine->evaluate({body, p_W, e_W});
     Json j;
     if (r.sceneUnstable) {
       j["robustness"] = nullptr;
@@ -159,7 +210,8 @@ int robustness(const std::vector<std::string>& args, std::ostream& out, std::ost
     j["unit"] = "N";
     j["point"] = vec(p_W);
     j["direction"] = vec(e_W);
-    j["engine"] = "lp";
+    j["engine"] = engine->name();
+    if (decoupled) explainDecoupled(model, x, j);
     j["pyramid"] = pyramidJson(pyramid);
     out << j.dump(2) << "\n";
     return kSuccess;
@@ -174,7 +226,8 @@ int robustness(const std::vector<std::string>& args, std::ostream& out, std::ost
   PointCloud cloud = sampleSurfaceCloud(makeSceneGeometry(doc.scene), co);
   std::vector<RobustnessQuery> queries;
   for (std::size_t i = 0; i < cloud.size(); ++i) queries.push_back({cloud.bodyIds[i], cloud.points[i], -cloud.normals[i]});
-  auto engine = makeLimitAnalysisEngine(model, pyramid);
+  auto engine = engineFrom(cl, model, pyramid);
+  warnIfTruncated(*engine, err);
   if (engine->evaluate(queries.front()).sceneUnstable) {
     err << file << ": the scene is not stable on its own (" << checkStability(model, pyramid).unstableBody
         << " cannot be balanced); robustness is undefined\n";
@@ -231,6 +284,7 @@ int validate(const std::vector<std::string>& args, std::ostream& out, std::ostre
   ValidityOptions vo;
   vo.pyramid = pyramid;
   vo.robustnessPoints = static_cast<std::size_t>(cl.integer("robustness-points", 1024, 0, 10000000));
+  vo.engine = cl.valueOr("engine", "lp");
   vo.computeRobustness = vo.robustnessPoints > 0;
   vo.seed = static_cast<std::uint64_t>(cl.integer("seed", 0, 0, std::numeric_limits<long long>::max()));
   const auto start = std::chrono::steady_clock::now();

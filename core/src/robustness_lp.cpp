@@ -78,16 +78,3 @@ std::unique_ptr<RobustnessEngine> makeLimitAnalysisEngine(const StaticsModel& mo
 
 }  // namespace poise
 
-namespace poise {
-
-std::vector<std::string> robustnessEngineNames() { return {"lp"}; }
-
-std::unique_ptr<RobustnessEngine> makeRobustnessEngine(const std::string& name, const StaticsModel& model,
-                                                       const FrictionPyramid& pyramid) {
-  if (name == "lp") return makeLimitAnalysisEngine(model, pyramid);
-  std::string known;
-  for (const auto& n : robustnessEngineNames()) known += (known.empty() ? "" : ", ") + n;
-  throw std::invalid_argument("unknown robustness engine \"" + name + "\"; available: " + known);
-}
-
-}  // namespace poise

@@ -121,7 +121,7 @@ ValidityReport PlacementEvaluator::evaluate(const Pose& X_WO, const ValidityOpti
     const PointCloud pc = sampleSurfaceCloud(placed, cloud);
     std::vector<RobustnessQuery> queries;
     for (std::size_t i = 0; i < pc.size(); ++i) queries.push_back({pc.bodyIds[i], pc.points[i], -pc.normals[i]});
-    auto engine = makeLimitAnalysisEngine(model, options.pyramid);
+    auto engine = makeRobustnessEngine(options.engine, model, options.pyramid);
     RobustnessFieldOptions fieldOptions;
     fieldOptions.threads = options.threads;
     std::vector<double> values;

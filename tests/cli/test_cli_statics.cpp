@@ -121,7 +121,7 @@ class TestCliStatics : public QObject {
         << "scenes/shelf.json: is a poise-scene file, expected an object file (\"format\": \"poise-object\", e.g. "
            "scenes/objects/cube.json)\n";
     QTest::newRow("unknown engine") << QStringList{"stability", "scenes/table.json", "--engine", "magic"}
-                                    << "poise stability: --engine: unknown engine \"magic\"; available: lp\n";
+                                    << "poise stability: --engine: unknown engine \"magic\"; available: lp, decoupled\n";
     QTest::newRow("missing scene") << QStringList{"stability", "scenes/tabel.json"}
                                    << "scenes/tabel.json: cannot read: No such file or directory. Check the path.\n";
   }

@@ -8,39 +8,15 @@
 #include "poise/scene_io.h"
 #include "poise/stability.h"
 #include "poise/statics_model.h"
+#include "statics_fixtures.h"
 #include "test_support.h"
 
 using namespace poise;
 using poise::test::sourcePath;
+using namespace poise::test;
 
 namespace {
 
-constexpr double g = 9.81;
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-BodySpec box(const std::string& name, const Eigen::Vector3d& size, const Eigen::Vector3d& centre, double mass,
-             bool fixed = false) {
-  BodySpec b;
-  b.name = name;
-  b.shape.size = size;
-  b.X_WB.position = centre;
-  if (!fixed) b.mass = mass;
-  b.fixed = fixed;
-  return b;
-}
-
-SceneSpec groundScene(double mu = 0.5) {
-  SceneSpec s;
-  s.settings.defaultFriction = mu;
-  s.bodies.push_back(box("ground", {20, 20, 1}, {0, 0, -0.5}, 0, true));
-  return s;
-}
-
-SceneSpec loadShipped(const char* file) {
-  auto r = loadScene(sourcePath(file));
-  if (!r.ok()) throw std::runtime_error(r.diagnostics.format());
-  return *r.value;
-}
 
 double robustness(const SceneSpec& scene, const std::string& body, const Eigen::Vector3d& p, const Eigen::Vector3d& e,
                   bool circumscribed = false) {

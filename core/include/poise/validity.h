@@ -14,6 +14,7 @@ namespace poise {
 
 struct ValidityOptions {
   FrictionPyramid pyramid;
+  std::string engine = "lp";             ///< robustness engine for the metrics after placing
   bool computeRobustness = true;         ///< min/median robustness of the scene after placing
   std::size_t robustnessPoints = 1024;   ///< surface points of the post-placement scene (movable bodies)
   std::uint64_t seed = 0;                ///< seed of that cloud

@@ -1,0 +1,131 @@
+#pragma once
+// Engine 2 of STATICS.md: the decoupled slip/topple assessment of Nadeau & Kelly ("Robustness Assessment
+// of Assemblies in Frictional Contact", arXiv 2411.09810).
+//
+// Once per model: the minimum-norm contact forces under gravity, and every toppling candidate (a connected
+// group of movable bodies, a hinge axis, a sense of rotation) with the torque that resists it. Per query: a
+// closed-form slip capacity per point contact on the exact friction cone, a max-flow over the contact-
+// interface graph, and a minimum over the toppling candidates. No optimisation runs per query.
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "poise/robustness.h"
+#include "poise/stability.h"
+#include "poise/statics_model.h"
+
+namespace poise {
+
+// ---- building blocks (public so that tests can check each against brute force) ----
+
+/// Slip capacity of one point contact on the exact circular cone {‖f_t‖ ≤ μ f_n}: the largest s ≥ 0 with
+/// f + s·d still inside, where f is the current force on the body the unit normal n points into and d the
+/// force increment per newton of push. With a = μ²d_n² − ‖d_t‖², b = μ²f_n d_n − f_t·d_t,
+/// c0 = μ²f_n² − ‖f_t‖² it is the root of a s² + 2 b s + c0 = 0 where the ray leaves the cone; +inf when d
+/// points into the cone. A force already outside the cone (c0 < 0) has capacity 0.
+double slipCapacity(const Eigen::Vector3d& f, const Eigen::Vector3d& d, const Eigen::Vector3d& n, double mu);
+
+/// A directed graph with arc capacities; a capacity may be +inf.
+struct FlowNetwork {
+  struct Arc {
+    int from = -1, to = -1;
+    double capacity = 0;
+  };
+  int nodes = 0;
+  std::vector<Arc> arcs;
+};
+
+struct MinCut {
+  double flow = 0;               ///< the max-flow value = the capacity of the min cut; +inf if no finite cut exists
+  std::vector<bool> sourceSide;  ///< per node: on the source side of the min cut
+  std::vector<int> cutArcs;      ///< arcs from the source side to the sink side (empty when flow is +inf)
+};
+
+/// Max-flow / min-cut from `source` to `sink` (Boost Graph push-relabel). Arcs of infinite capacity are
+/// kept exact: a path of them gives +inf; otherwise no min cut contains one.
+MinCut maxFlowMinCut(const FlowNetwork& network, int source, int sink);
+
+/// True when the contacts (positions, unit normals pointing into the group) leave the group no motion at
+/// all: no twist (ω, v) ≠ 0 with n·(v + ω × p) ≥ 0 at every contact. A small LP over twists (CLP).
+bool isFormClosed(const std::vector<Eigen::Vector3d>& points, const std::vector<Eigen::Vector3d>& normals);
+
+struct MinimumNormForces {
+  bool feasible = false;
+  std::vector<Eigen::Vector3d> forces;  ///< per point contact (interface order), force on body b, N
+  double maxResidual = 0;               ///< max over movable bodies of ‖Σ wrench‖ / (m g)
+};
+
+/// The minimum-norm contact forces under gravity: min Σ‖f_k‖² subject to the equilibrium rows of every
+/// movable body and f_k inside the friction pyramid of its contact. Solved exactly as a least-distance
+/// program (equality rows eliminated, then Lawson–Hanson NNLS).
+MinimumNormForces minimumNormForces(const StaticsModel& model, const FrictionPyramid& pyramid = {});
+
+// ---- the engine ----
+
+struct DecoupledOptions {
+  FrictionPyramid pyramid;              ///< pyramid of the minimum-norm forces (slip uses the exact cone)
+  std::size_t maxGroupsPerBody = 4096;  ///< cap on the connected groups enumerated for toppling per pushed body
+};
+
+/// What governs one decoupled evaluation.
+struct DecoupledExplanation {
+  RobustnessResult result;             ///< value = min(slip, topple); mode "slip", "topple" or "" (both +inf)
+  double slip = 0;                     ///< N, +inf when no cut can slide
+  double topple = 0;                   ///< N, +inf when every toppling candidate is blocked
+  std::vector<int> slipBodies;         ///< bodies on the pushed side of the min cut (they translate)
+  std::vector<int> slidingInterfaces;  ///< interfaces of the min cut (indices into model.interfaces)
+  std::vector<int> toppleBodies;       ///< the group that rotates
+  Eigen::Vector3d axisPoint = Eigen::Vector3d::Zero();      ///< a point of the hinge axis, m
+  Eigen::Vector3d axisDirection = Eigen::Vector3d::Zero();  ///< unit; the group turns positively about it
+  std::string axisKind;     ///< "hull edge" or "normal" (twist about the centre of friction)
+  int slidingContacts = 0;  ///< topple: cut contacts that slide in that rotation (0: pure tipping)
+};
+
+/// Engine 2. Construction solves the minimum-norm forces and prepares the toppling candidates (shared,
+/// read-only, between clones); evaluate() is closed-form slip + max-flow + a scan of the candidates.
+class DecoupledEngine final : public RobustnessEngine {
+ public:
+  explicit DecoupledEngine(const StaticsModel& model, const DecoupledOptions& options = {});
+  ~DecoupledEngine() override;
+
+  std::string name() const override { return "decoupled"; }
+  RobustnessResult evaluate(const RobustnessQuery& q) override;
+  std::unique_ptr<RobustnessEngine> clone() const override;
+
+  /// evaluate() with the governing mechanism spelled out
+  DecoupledExplanation explain(const RobustnessQuery& q);
+  /// the minimum-norm contact forces under gravity (per point contact, on body b)
+  const std::vector<Eigen::Vector3d>& baseForces() const;
+  /// number of toppling candidates (group, axis, sense) prepared for a movable body
+  std::size_t toppleCandidates(int body) const;
+  /// true when the enumeration of groups of some body stopped at DecoupledOptions::maxGroupsPerBody
+  bool groupsTruncated() const;
+
+  struct Prepared;
+
+ private:
+  explicit DecoupledEngine(std::shared_ptr<const Prepared> prepared);
+  void slip(const RobustnessQuery& q, DecoupledExplanation* out);
+  std::shared_ptr<const Prepared> prepared_;
+};
+
+std::unique_ptr<RobustnessEngine> makeDecoupledEngine(const StaticsModel& model, const DecoupledOptions& options = {});
+
+// ---- diagnostics for comparing the engines ----
+
+/// The collapse mechanism that the limit-analysis LP finds for one query: the dual solution of its
+/// equilibrium rows, i.e. per body the virtual velocity of its centre of mass and its angular velocity.
+struct LpMechanism {
+  double value = 0;                       ///< R of the LP, N (+inf: no mechanism, twists empty)
+  std::vector<Eigen::Vector3d> v, omega;  ///< per body (zero for fixed bodies), any common scale
+  std::vector<int> moving;                ///< bodies whose motion is not negligible
+  int rigidMotions = 0;                   ///< distinct rigid motions among the moving bodies (1: one group)
+};
+
+/// Solves the LP of engine 1 for `q` from scratch and reads its mechanism. Slow (one cold LP per call):
+/// for reports and tests, not for fields.
+LpMechanism lpCollapseMechanism(const StaticsModel& model, const RobustnessQuery& q,
+                                const FrictionPyramid& pyramid = {});
+
+}  // namespace poise

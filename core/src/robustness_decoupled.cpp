@@ -1,0 +1,172 @@
+// Engine 2 of STATICS.md: R = min(R_slip, R_topple) from the minimum-norm forces, closed-form slip
+// capacities, a max-flow over the interface graph and the prepared toppling candidates.
+#include "poise/robustness_decoupled.h"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "decoupled_topple.h"
+
+namespace poise {
+
+struct DecoupledEngine::Prepared {
+  std::shared_ptr<const StaticsModel> model;
+  DecoupledOptions options;
+  bool unstable = false;
+  std::vector<Eigen::Vector3d> forces;    ///< minimum-norm, per flat point contact
+  std::vector<std::size_t> firstContact;  ///< per interface: flat index of its first point contact
+  // slip graph: node per movable body, one node for all fixed bodies; two arcs per interface
+  std::vector<int> node;  ///< per body
+  int fixedNode = 0;
+  FlowNetwork network;                    ///< capacities filled per query
+  std::vector<int> arcInterface;          ///< per arc: interface index
+  std::vector<double> arcSign;            ///< per arc: +1 if it pushes body b of the interface (d = +e)
+  std::vector<detail::ToppleSet> topple;  ///< per body (empty for fixed bodies)
+  bool truncated = false;
+};
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+}  // namespace
+
+DecoupledEngine::DecoupledEngine(const StaticsModel& model, const DecoupledOptions& options) {
+  auto p = std::make_shared<Prepared>();
+  p->model = std::make_shared<const StaticsModel>(model);
+  p->options = options;
+  const StaticsModel& m = *p->model;
+  // the same stability verdict as the LP engine: no equilibrium inside the pyramids → unstable
+  const MinimumNormForces base = minimumNormForces(m, options.pyramid);
+  p->unstable = !base.feasible || !checkStability(m, options.pyramid).stable;
+  p->forces = base.forces;
+  if (p->forces.size() != m.pointContactCount()) p->forces.assign(m.pointContactCount(), Eigen::Vector3d::Zero());
+  std::size_t flat = 0;
+  for (const auto& iface : m.interfaces) {
+    p->firstContact.push_back(flat);
+    flat += iface.points.size();
+  }
+  p->node.assign(m.bodies.size(), -1);
+  int nodes = 0;
+  for (std::size_t i = 0; i < m.bodies.size(); ++i) {
+    if (!m.bodies[i].fixed) p->node[i] = nodes++;
+  }
+  p->fixedNode = nodes++;
+  for (std::size_t i = 0; i < m.bodies.size(); ++i) {
+    if (m.bodies[i].fixed) p->node[i] = p->fixedNode;
+  }
+  p->network.nodes = nodes;
+  for (std::size_t i = 0; i < m.interfaces.size(); ++i) {
+    const int a = p->node[static_cast<std::size_t>(m.interfaces[i].a)],
+              b = p->node[static_cast<std::size_t>(m.interfaces[i].b)];
+    if (a == b) continue;  // between two fixed bodies
+    // a → b: a pushes b along e, the force on b grows by +e; b → a: it grows by −e
+    p->network.arcs.push_back({a, b, 0.0});
+    p->arcInterface.push_back(static_cast<int>(i));
+    p->arcSign.push_back(1.0);
+    p->network.arcs.push_back({b, a, 0.0});
+    p->arcInterface.push_back(static_cast<int>(i));
+    p->arcSign.push_back(-1.0);
+  }
+  p->topple.resize(m.bodies.size());
+  if (!p->unstable) {
+    for (std::size_t i = 0; i < m.bodies.size(); ++i) {
+      if (m.bodies[i].fixed) continue;
+      p->topple[i] = detail::prepareToppling(m, p->forces, static_cast<int>(i), options.maxGroupsPerBody);
+      p->truncated = p->truncated || p->topple[i].truncated;
+    }
+  }
+  prepared_ = std::move(p);
+}
+
+DecoupledEngine::DecoupledEngine(std::shared_ptr<const Prepared> prepared) : prepared_(std::move(prepared)) {}
+
+DecoupledEngine::~DecoupledEngine() = default;
+
+std::unique_ptr<RobustnessEngine> DecoupledEngine::clone() const {
+  return std::unique_ptr<RobustnessEngine>(new DecoupledEngine(prepared_));
+}
+
+const std::vector<Eigen::Vector3d>& DecoupledEngine::baseForces() const { return prepared_->forces; }
+
+std::size_t DecoupledEngine::toppleCandidates(int body) const {
+  return prepared_->topple.at(static_cast<std::size_t>(body)).candidates.size();
+}
+
+bool DecoupledEngine::groupsTruncated() const { return prepared_->truncated; }
+
+void DecoupledEngine::slip(const RobustnessQuery& q, DecoupledExplanation* out) {
+  const Prepared& p = *prepared_;
+  const StaticsModel& m = *p.model;
+  FlowNetwork network = p.network;
+  for (std::size_t k = 0; k < network.arcs.size(); ++k) {
+    const int i = p.arcInterface[k];
+    const ContactInterface& iface = m.interfaces[static_cast<std::size_t>(i)];
+    const Eigen::Vector3d d = p.arcSign[k] * q.e_W;
+    double capacity = 0;
+    for (std::size_t j = 0; j < iface.points.size() && std::isfinite(capacity); ++j) {
+      const PointContact& c = iface.points[j];
+      capacity += slipCapacity(p.forces[p.firstContact[static_cast<std::size_t>(i)] + j], d, c.n_W, c.mu);
+    }
+    network.arcs[k].capacity = capacity;
+  }
+  const MinCut cut = maxFlowMinCut(network, p.node[static_cast<std::size_t>(q.body)], p.fixedNode);
+  out->slip = cut.flow;
+  if (std::isinf(cut.flow)) return;
+  for (std::size_t i = 0; i < m.bodies.size(); ++i) {
+    if (!m.bodies[i].fixed && cut.sourceSide[static_cast<std::size_t>(p.node[i])])
+      out->slipBodies.push_back(static_cast<int>(i));
+  }
+  for (int arc : cut.cutArcs) {
+    const int i = p.arcInterface[static_cast<std::size_t>(arc)];
+    if (out->slidingInterfaces.empty() || out->slidingInterfaces.back() != i) out->slidingInterfaces.push_back(i);
+  }
+}
+
+DecoupledExplanation DecoupledEngine::explain(const RobustnessQuery& q) {
+  const Prepared& p = *prepared_;
+  const StaticsModel& m = *p.model;
+  DecoupledExplanation out;
+  if (p.unstable) {
+    out.result.sceneUnstable = true;
+    return out;
+  }
+  if (q.body < 0 || q.body >= static_cast<int>(m.bodies.size()) || m.bodies[static_cast<std::size_t>(q.body)].fixed) {
+    throw std::invalid_argument("robustness query on body " + std::to_string(q.body) +
+                                ", which is not a movable body of the scene");
+  }
+  const RobustnessQuery unit{q.body, q.p_W, q.e_W.normalized()};
+  slip(unit, &out);
+  // toppling: resisting torque / moment of the push about the axis, over every unblocked candidate
+  out.topple = kInf;
+  const detail::ToppleSet& set = p.topple[static_cast<std::size_t>(q.body)];
+  const detail::ToppleCandidate* best = nullptr;
+  for (const auto& c : set.candidates) {
+    const double arm = c.u.dot((unit.p_W - c.o).cross(unit.e_W));
+    if (arm <= 1e-12) continue;  // the push does not drive this rotation
+    const double r = c.resist / arm;
+    if (r < out.topple) {
+      out.topple = r;
+      best = &c;
+    }
+  }
+  if (best) {
+    out.toppleBodies = set.groups[static_cast<std::size_t>(best->group)];
+    out.axisPoint = best->o;
+    out.axisDirection = best->u;
+    out.axisKind = best->normalAxis ? "normal" : "hull edge";
+    out.slidingContacts = best->sliding;
+  }
+  out.result.value = std::min(out.slip, out.topple);
+  if (std::isfinite(out.result.value)) out.result.mode = out.slip <= out.topple ? "slip" : "topple";
+  return out;
+}
+
+RobustnessResult DecoupledEngine::evaluate(const RobustnessQuery& q) { return explain(q).result; }
+
+std::unique_ptr<RobustnessEngine> makeDecoupledEngine(const StaticsModel& model, const DecoupledOptions& options) {
+  return std::make_unique<DecoupledEngine>(model, options);
+}
+
+}  // namespace poise

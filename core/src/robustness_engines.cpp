@@ -1,0 +1,22 @@
+// The robustness engines by name: the one place that knows them all.
+#include "poise/robustness.h"
+#include "poise/robustness_decoupled.h"
+
+namespace poise {
+
+std::vector<std::string> robustnessEngineNames() { return {"lp", "decoupled"}; }
+
+std::unique_ptr<RobustnessEngine> makeRobustnessEngine(const std::string& name, const StaticsModel& model,
+                                                       const FrictionPyramid& pyramid) {
+  if (name == "lp") return makeLimitAnalysisEngine(model, pyramid);
+  if (name == "decoupled") {
+    DecoupledOptions options;
+    options.pyramid = pyramid;
+    return makeDecoupledEngine(model, options);
+  }
+  std::string known;
+  for (const auto& n : robustnessEngineNames()) known += (known.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("unknown robustness engine \"" + name + "\"; available: " + known);
+}
+
+}  // namespace poise

@@ -1,0 +1,515 @@
+// Engine 2 of STATICS.md (the decoupled method of Nadeau & Kelly): its building blocks against brute force
+// and hand-built cases, the hand-solvable cases of STATICS.md, and a cross-check against the LP engine.
+#include <QtTest>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "poise/point_cloud.h"
+#include "poise/random.h"
+#include "poise/robustness.h"
+#include "poise/robustness_decoupled.h"
+#include "poise/scene_io.h"
+#include "poise/stability.h"
+#include "poise/statics_model.h"
+#include "poise/variation.h"
+#include "statics_fixtures.h"
+#include "test_support.h"
+
+using namespace poise;
+using poise::test::sourcePath;
+using namespace poise::test;
+
+namespace {
+
+
+DecoupledExplanation explain(const SceneSpec& scene, const std::string& body, const Eigen::Vector3d& p,
+                             const Eigen::Vector3d& e) {
+  const StaticsModel model = compile(scene);
+  DecoupledEngine engine(model);
+  const DecoupledExplanation r = engine.explain({model.findBody(body), p, e});
+  if (r.result.sceneUnstable) throw std::runtime_error("scene unstable");
+  return r;
+}
+
+double decoupled(const SceneSpec& scene, const std::string& body, const Eigen::Vector3d& p, const Eigen::Vector3d& e) {
+  return explain(scene, body, p, e).result.value;
+}
+
+double lp(const SceneSpec& scene, const std::string& body, const Eigen::Vector3d& p, const Eigen::Vector3d& e,
+          bool circumscribed = false) {
+  const StaticsModel model = compile(scene);
+  FrictionPyramid pyramid;
+  pyramid.circumscribed = circumscribed;
+  return makeLimitAnalysisEngine(model, pyramid)->evaluate({model.findBody(body), p, e}).value;
+}
+
+bool within(double value, double expected, double relative) {
+  return std::abs(value - expected) <= relative * std::abs(expected);
+}
+
+QByteArray describe(double got, double expected) {
+  return QString("got %1, expected %2").arg(got, 0, 'g', 10).arg(expected, 0, 'g', 10).toUtf8();
+}
+
+bool insideCone(const Eigen::Vector3d& f, const Eigen::Vector3d& n, double mu) {
+  const double fn = f.dot(n);
+  return fn >= 0 && (f - fn * n).norm() <= mu * fn;
+}
+
+Eigen::Vector3d randomUnit(Rng& rng) {
+  for (;;) {
+    const Eigen::Vector3d v(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+    if (v.norm() > 0.1 && v.norm() <= 1) return v.normalized();
+  }
+}
+
+// min cut by enumerating every source side that holds the source and not the sink
+double bruteForceMinCut(const FlowNetwork& net, int s, int t) {
+  double best = kInf;
+  const int free = net.nodes;
+  for (unsigned mask = 0; mask < (1u << free); ++mask) {
+    if (!(mask & (1u << s)) || (mask & (1u << t))) continue;
+    double cut = 0;
+    for (const auto& a : net.arcs) {
+      if ((mask & (1u << a.from)) && !(mask & (1u << a.to))) cut += a.capacity;
+    }
+    best = std::min(best, cut);
+  }
+  return best;
+}
+
+}  // namespace
+
+class TestDecoupled : public QObject {
+  Q_OBJECT
+ private Q_SLOTS:
+  void slipCapacityClosedFormMatchesRayMarching() {
+    // 2,000 seeded random contacts: the closed form against marching f + s d in small steps on the exact
+    // cone, then bisecting the exit
+    Rng rng(41);
+    int finite = 0;
+    for (int trial = 0; trial < 2000; ++trial) {
+      const Eigen::Vector3d n = randomUnit(rng);
+      const double mu = rng.uniform(0.1, 1.5);
+      Eigen::Vector3d t = randomUnit(rng);
+      t = (t - t.dot(n) * n).normalized();
+      const double fn = rng.uniform(0.0, 10.0);
+      const Eigen::Vector3d f = fn * n + rng.uniform(0.0, 1.0) * mu * fn * t;
+      const Eigen::Vector3d d = rng.uniform(0.2, 3.0) * randomUnit(rng);
+      const double closed = slipCapacity(f, d, n, mu);
+      // the points of the ray inside the cone form an interval [0, s*]: bracket s* by doubling, march
+      // through the bracket in 1,000 steps, bisect the last one
+      double reach = 1e-3 * (1 + f.norm()) / d.norm();
+      while (reach < 1e12 && insideCone(f + reach * d, n, mu)) reach *= 2;
+      if (reach >= 1e12) {
+        QVERIFY2(std::isinf(closed),
+                 qPrintable(QString("trial %1: marching found no exit, closed form %2").arg(trial).arg(closed)));
+        continue;
+      }
+      const double step = reach / 1000;
+      double s = 0;
+      while (insideCone(f + (s + step) * d, n, mu)) s += step;
+      double lo = s, hi = s + step;
+      for (int k = 0; k < 60; ++k) (insideCone(f + 0.5 * (lo + hi) * d, n, mu) ? lo : hi) = 0.5 * (lo + hi);
+      ++finite;
+      QVERIFY2(std::abs(closed - lo) <= 1e-7 * (1 + lo),
+               qPrintable(QString("trial %1: closed %2, marched %3").arg(trial).arg(closed).arg(lo)));
+    }
+    QVERIFY2(finite > 1000, qPrintable(QString::number(finite)));
+    // special cases by hand: pushing into the cone, pulling straight out, sliding a loaded and an idle contact
+    const Eigen::Vector3d z = Eigen::Vector3d::UnitZ(), x = Eigen::Vector3d::UnitX();
+    QCOMPARE(slipCapacity({0, 0, 2}, z, z, 0.5), kInf);
+    QCOMPARE(slipCapacity({0, 0, 2}, z + 0.5 * x, z, 0.5), kInf);  // on the cone's surface
+    QVERIFY(std::abs(slipCapacity({0.4, 0, 2}, -z, z, 0.5) - (2 - 0.4 / 0.5)) < 1e-12);
+    QVERIFY(std::abs(slipCapacity({0, 0, 2}, x, z, 0.5) - 1.0) < 1e-12);
+    QCOMPARE(slipCapacity({0, 0, 0}, x, z, 0.5), 0.0);
+    // on the boundary: moving inwards it crosses the cone and leaves on the other side
+    QVERIFY(std::abs(slipCapacity({1, 0, 2}, -x, z, 0.5) - 2.0) < 1e-12);
+    QCOMPARE(slipCapacity({1, 0, 2}, x, z, 0.5), 0.0);
+  }
+
+  void maxFlowMinCutOnHandBuiltGraphs() {
+    // the textbook network (Cormen et al., fig. 26.1): max flow 23, min cut {s, v1, v2, v4}
+    FlowNetwork net;
+    net.nodes = 6;  // s = 0, v1..v4 = 1..4, t = 5
+    net.arcs = {{0, 1, 16}, {0, 2, 13}, {2, 1, 4}, {1, 3, 12}, {3, 2, 9}, {2, 4, 14}, {4, 3, 7}, {3, 5, 20}, {4, 5, 4}};
+    MinCut cut = maxFlowMinCut(net, 0, 5);
+    QVERIFY2(std::abs(cut.flow - 23) < 1e-12, qPrintable(QString::number(cut.flow)));
+    QCOMPARE(cut.sourceSide, std::vector<bool>({true, true, true, false, true, false}));
+    std::vector<int> arcs = cut.cutArcs;
+    std::sort(arcs.begin(), arcs.end());
+    QCOMPARE(arcs, std::vector<int>({3, 6, 8}));  // v1→v3 12, v4→v3 7, v4→t 4
+    // infinite arcs stay exact: s→a is never cut, the flow is the sum of the finite arcs into t
+    net = {};
+    net.nodes = 3;
+    net.arcs = {{0, 1, kInf}, {1, 2, 3}, {0, 2, 2}};
+    cut = maxFlowMinCut(net, 0, 2);
+    QCOMPARE(cut.flow, 5.0);
+    QCOMPARE(int(cut.cutArcs.size()), 2);
+    QCOMPARE(cut.sourceSide, std::vector<bool>({true, true, false}));
+    // a path of infinite arcs: +inf, no cut
+    net.arcs.push_back({1, 2, kInf});
+    cut = maxFlowMinCut(net, 0, 2);
+    QCOMPARE(cut.flow, kInf);
+    QVERIFY(cut.cutArcs.empty());
+    // no path at all: 0, the source alone on its side
+    net = {};
+    net.nodes = 3;
+    net.arcs = {{1, 0, 5}, {2, 1, 5}};
+    cut = maxFlowMinCut(net, 0, 2);
+    QCOMPARE(cut.flow, 0.0);
+    QCOMPARE(cut.sourceSide, std::vector<bool>({true, false, false}));
+    // 300 seeded random graphs of 6 nodes: the flow equals the brute-force min cut, and the reported cut
+    // arcs add up to it
+    Rng rng(7);
+    for (int trial = 0; trial < 300; ++trial) {
+      FlowNetwork r;
+      r.nodes = 6;
+      for (int a = 0; a < 6; ++a) {
+        for (int b = 0; b < 6; ++b) {
+          if (a != b && rng.uniform() < 0.45)
+            r.arcs.push_back({a, b, rng.uniform() < 0.1 ? kInf : std::floor(rng.uniform(0, 10))});
+        }
+      }
+      const MinCut c = maxFlowMinCut(r, 0, 5);
+      const double expected = bruteForceMinCut(r, 0, 5);
+      QVERIFY2(c.flow == expected || std::abs(c.flow - expected) < 1e-9,
+               qPrintable(QString("trial %1: %2 vs %3").arg(trial).arg(c.flow).arg(expected)));
+      if (std::isfinite(c.flow)) {
+        double sum = 0;
+        for (int a : c.cutArcs) sum += r.arcs[static_cast<std::size_t>(a)].capacity;
+        QVERIFY2(std::abs(sum - c.flow) < 1e-9,
+                 qPrintable(QString("trial %1: cut arcs %2, flow %3").arg(trial).arg(sum).arg(c.flow)));
+      }
+    }
+  }
+
+  void formClosure() {
+    // a unit cube with its 8 corners on each of its 6 faces, normals pointing in: form-closed
+    std::vector<Eigen::Vector3d> points, normals;
+    for (int axis = 0; axis < 3; ++axis) {
+      for (double side : {-0.5, 0.5}) {
+        for (double u : {-0.5, 0.5}) {
+          for (double v : {-0.5, 0.5}) {
+            Eigen::Vector3d p;
+            p[axis] = side;
+            p[(axis + 1) % 3] = u;
+            p[(axis + 2) % 3] = v;
+            points.push_back(p);
+            Eigen::Vector3d n = Eigen::Vector3d::Zero();
+            n[axis] = -side / 0.5;
+            normals.push_back(n);
+          }
+        }
+      }
+    }
+    QVERIFY(isFormClosed(points, normals));
+    // without its lid it can be lifted out; on the floor alone it can slide and lift
+    std::vector<Eigen::Vector3d> p5(points.begin(), points.end() - 4), n5(normals.begin(), normals.end() - 4);
+    QVERIFY(!isFormClosed(p5, n5));
+    std::vector<Eigen::Vector3d> floorP(points.begin() + 8, points.begin() + 12),
+        floorN(normals.begin() + 8, normals.begin() + 12);
+    QVERIFY(!isFormClosed(floorP, floorN));
+    // a box clamped between two walls only (x faces): it can still move along y and z
+    std::vector<Eigen::Vector3d> pw(points.begin(), points.begin() + 8), nw(normals.begin(), normals.begin() + 8);
+    QVERIFY(!isFormClosed(pw, nw));
+  }
+
+  void minimumNormForcesByHand() {
+    // a box on the ground: each footprint corner carries m g / 4 straight up, no friction
+    SceneSpec s = groundScene();
+    s.bodies.push_back(box("box", {1, 2, 1}, {0.3, 0, 0.5}, 2));
+    const MinimumNormForces f = minimumNormForces(compile(s));
+    QVERIFY(f.feasible);
+    QVERIFY(f.maxResidual < 1e-9);
+    for (const auto& force : f.forces)
+      QVERIFY2((force - Eigen::Vector3d(0, 0, 2 * g / 4)).norm() < 1e-9, qPrintable(QString::number(force.z())));
+    // Table: by symmetry each leg corner on the ground carries (1 + 0.5) g / 4, each slab corner g / 8
+    const StaticsModel table = compile(loadShipped("scenes/table.json"));
+    const MinimumNormForces t = minimumNormForces(table);
+    QVERIFY(t.feasible);
+    std::size_t k = 0;
+    for (const auto& iface : table.interfaces) {
+      const bool ground = table.bodies[iface.a].fixed || table.bodies[iface.b].fixed;
+      for (std::size_t j = 0; j < iface.points.size(); ++j, ++k) {
+        const Eigen::Vector3d expected(0, 0, ground ? 1.5 * g / 4 : g / 8);
+        QVERIFY2((t.forces[k] - expected).norm() < 1e-8,
+                 qPrintable(QString("%1 vs %2").arg(t.forces[k].z()).arg(expected.z())));
+      }
+    }
+    // 100 seeded random stacks: balanced, inside the pyramids, and never of larger norm than the
+    // stability LP's (feasible) forces
+    Rng rng(2025);
+    int stable = 0;
+    for (int trial = 0; trial < 100; ++trial) {
+      SceneSpec r = groundScene(rng.uniform(0.2, 1.0));
+      double z = 0;
+      Eigen::Vector2d c(0, 0);
+      const int n = 2 + static_cast<int>(rng.below(3));
+      for (int i = 0; i < n; ++i) {
+        const Eigen::Vector3d size(rng.uniform(0.5, 2.0), rng.uniform(0.5, 2.0), rng.uniform(0.2, 1.0));
+        if (i > 0) c += Eigen::Vector2d(rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5));
+        r.bodies.push_back(box("b" + std::to_string(i), size, {c.x(), c.y(), z + size.z() / 2}, rng.uniform(0.5, 5.0)));
+        z += size.z();
+      }
+      const StaticsModel m = compile(r);
+      const StabilityReport lpForces = checkStability(m);
+      const MinimumNormForces qp = minimumNormForces(m);
+      QCOMPARE(qp.feasible, lpForces.stable);
+      if (!qp.feasible) continue;
+      ++stable;
+      QVERIFY2(qp.maxResidual < 1e-8, qPrintable(QString("trial %1: residual %2").arg(trial).arg(qp.maxResidual)));
+      double qpNorm = 0, lpNorm = 0;
+      std::size_t j = 0;
+      for (const auto& iface : m.interfaces) {
+        for (const auto& pc : iface.points) {
+          const Eigen::Vector3d f = qp.forces[j];
+          const double fn = f.dot(pc.n_W);
+          QVERIFY2(fn >= -1e-8 && (f - fn * pc.n_W).norm() <= pc.mu * fn + 1e-8,
+                   qPrintable(QString("trial %1").arg(trial)));
+          qpNorm += f.squaredNorm();
+          lpNorm += lpForces.forces[j].squaredNorm();
+          ++j;
+        }
+      }
+      QVERIFY2(qpNorm <= lpNorm * (1 + 1e-9) + 1e-12,
+               qPrintable(QString("trial %1: %2 > %3").arg(trial).arg(qpNorm).arg(lpNorm)));
+    }
+    QVERIFY2(stable > 10, qPrintable(QString::number(stable)));
+  }
+
+  void boxOnGroundHandCases() {
+    // box 1 x 1 x 1 (w = 0.5), m = 2 kg, μ = 0.5: the same cases as the LP engine
+    const double m = 2, w = 0.5, mu = 0.5;
+    SceneSpec s = groundScene(mu);
+    s.bodies.push_back(box("box", {1, 1, 1}, {0, 0, 0.5}, m));
+    const Eigen::Vector3d e = Eigen::Vector3d::UnitX();
+    // sliding on the exact cone: μ m g, inside the bracket of the two pyramids of the LP
+    DecoupledExplanation r = explain(s, "box", {-0.5, 0, 0.5}, e);
+    QVERIFY2(within(r.result.value, mu * m * g, 1e-9), describe(r.result.value, mu * m * g));
+    QCOMPARE(r.result.mode, std::string("slip"));
+    QCOMPARE(r.slidingInterfaces, std::vector<int>({0}));
+    QCOMPARE(r.slipBodies, std::vector<int>({1}));
+    const Eigen::Vector3d e2(std::cos(M_PI / 8), std::sin(M_PI / 8), 0);
+    const Eigen::Vector3d p2 = Eigen::Vector3d(0, 0, 0.5) - 0.5 * e2 / std::cos(M_PI / 8);
+    const double between = decoupled(s, "box", p2, e2);
+    QVERIFY2(within(between, mu * m * g, 1e-9), describe(between, mu * m * g));
+    QVERIFY(lp(s, "box", p2, e2, false) <= between * (1 + 1e-9) && between <= lp(s, "box", p2, e2, true) * (1 + 1e-9));
+    // higher up with more friction: tipping about the far bottom edge, m g w / z, exactly
+    SceneSpec high = groundScene(0.9);
+    high.bodies.push_back(box("box", {1, 1, 1}, {0, 0, 0.5}, m));
+    r = explain(high, "box", {-0.5, 0, 0.9}, e);
+    QVERIFY2(within(r.result.value, m * g * w / 0.9, 1e-9), describe(r.result.value, m * g * w / 0.9));
+    QCOMPARE(r.result.mode, std::string("topple"));
+    QCOMPARE(r.toppleBodies, std::vector<int>({1}));
+    QVERIFY(std::abs(r.axisPoint.x() - 0.5) < 1e-12 && std::abs(r.axisPoint.z()) < 1e-12);
+    QVERIFY((r.axisDirection.cwiseAbs() - Eigen::Vector3d::UnitY()).norm() < 1e-12);
+    QVERIFY2(within(r.slip, 0.9 * m * g, 1e-9), describe(r.slip, 0.9 * m * g));
+    // straight down anywhere on the top: +inf, neither mode; straight up: lift-off at m g
+    r = explain(s, "box", {0.3, -0.2, 1}, -Eigen::Vector3d::UnitZ());
+    QCOMPARE(r.result.value, kInf);
+    QCOMPARE(r.result.mode, std::string());
+    const double lift = decoupled(s, "box", {0, 0, 1}, Eigen::Vector3d::UnitZ());
+    QVERIFY2(within(lift, m * g, 1e-9), describe(lift, m * g));
+  }
+
+  void stackHandCases() {
+    SceneSpec s = groundScene(0.5);
+    s.bodies.push_back(box("bottom", {2, 2, 1}, {0, 0, 0.5}, 3));
+    s.bodies.push_back(box("top", {1, 1, 1}, {0, 0, 1.5}, 1));
+    QCOMPARE(decoupled(s, "top", {0.1, 0.1, 2}, -Eigen::Vector3d::UnitZ()), kInf);
+    // sideways on the top box at mid-height: it slides on the bottom box at μ m_top g (the min cut is the
+    // top interface, not the ground, which would need μ (m_top + m_bottom) g)
+    const DecoupledExplanation r = explain(s, "top", {-0.5, 0, 1.5}, Eigen::Vector3d::UnitX());
+    QVERIFY2(within(r.result.value, 0.5 * g, 1e-9), describe(r.result.value, 0.5 * g));
+    QCOMPARE(r.result.mode, std::string("slip"));
+    const StaticsModel model = compile(s);
+    QCOMPARE(int(r.slidingInterfaces.size()), 1);
+    const ContactInterface& sliding = model.interfaces[static_cast<std::size_t>(r.slidingInterfaces[0])];
+    QCOMPARE(std::min(sliding.a, sliding.b), model.findBody("bottom"));
+    QCOMPARE(std::max(sliding.a, sliding.b), model.findBody("top"));
+    // with μ = 0.9 and pushed higher (z = 1.9), the top box tips first: m_top g 0.5 / 0.9 < μ m_top g
+    s.settings.defaultFriction = 0.9;
+    const double tip = decoupled(s, "top", {-0.5, 0, 1.9}, Eigen::Vector3d::UnitX());
+    QVERIFY2(within(tip, g * 0.5 / 0.9, 1e-9), describe(tip, g * 0.5 / 0.9));
+  }
+
+  void tableSlabHandCases() {
+    const SceneSpec table = loadShipped("scenes/table.json");
+    for (double x : {0.0, 0.5, -0.85, 0.9})
+      QCOMPARE(decoupled(table, "top", {x, 0, 2.3}, -Eigen::Vector3d::UnitZ()), kInf);
+    for (double x : {1.2, 2.0, -2.5, 3.0}) {
+      const double expected = 1 * g * 0.9 / (std::abs(x) - 0.9);
+      const DecoupledExplanation r = explain(table, "top", {x, 0, 2.3}, -Eigen::Vector3d::UnitZ());
+      QVERIFY2(within(r.result.value, expected, 1e-9), describe(r.result.value, expected));
+      // tipping about the outer edge of the nearer leg: the slab alone turns about x = ±0.9, z = 2
+      QCOMPARE(r.result.mode, std::string("topple"));
+      const StaticsModel model = compile(table);
+      QCOMPARE(r.toppleBodies, std::vector<int>({model.findBody("top")}));
+      QVERIFY(std::abs(std::abs(r.axisPoint.x()) - 0.9) < 1e-12 && std::abs(r.axisPoint.z() - 2) < 1e-12);
+      QCOMPARE(r.axisKind, std::string("hull edge"));
+    }
+  }
+
+  void cantileverTipPush() {
+    const SceneSpec c = loadShipped("scenes/cantilever.json");
+    const DecoupledExplanation r = explain(c, "beam", {6.5, 0, 2.3}, -Eigen::Vector3d::UnitZ());
+    const double expected = 2.0 * g / 5.5;  // 3.567 N: beam and counterweight turn about the pier edge x = 1
+    QVERIFY2(within(r.result.value, expected, 1e-9), describe(r.result.value, expected));
+    const StaticsModel model = compile(c);
+    std::vector<int> group{model.findBody("beam"), model.findBody("counterweight")};
+    std::sort(group.begin(), group.end());
+    QCOMPARE(r.toppleBodies, group);
+    QVERIFY(std::abs(r.axisPoint.x() - 1) < 1e-12 && std::abs(r.axisPoint.z() - 2) < 1e-12);
+  }
+
+  void unstableSceneReportedAndFixedBodyRejected() {
+    SceneSpec table = loadShipped("scenes/table.json");
+    table.bodies.erase(table.bodies.begin() + table.findBody("leg_right"));
+    const StaticsModel m = compile(table);
+    DecoupledEngine engine(m);
+    QVERIFY(engine.evaluate({m.findBody("top"), {0, 0, 2.3}, -Eigen::Vector3d::UnitZ()}).sceneUnstable);
+    QVERIFY(!minimumNormForces(m).feasible);
+    // the cube of SCENES.md on the Table top: standing at x = 1.7, toppling the slab at x = 1.9
+    for (const auto& [x, standing] : {std::pair{1.7, true}, std::pair{1.9, false}}) {
+      SceneSpec placed = loadShipped("scenes/table.json");
+      const double a = std::cbrt(2.0);
+      placed.bodies.push_back(box("cube", Eigen::Vector3d::Constant(a), {x, 0, 2.3 + a / 2}, 1.0));
+      const StaticsModel pm = compile(placed);
+      QCOMPARE(minimumNormForces(pm).feasible, standing);
+      QCOMPARE(
+          DecoupledEngine(pm).evaluate({pm.findBody("cube"), {x, 0, 2.3 + a}, -Eigen::Vector3d::UnitZ()}).sceneUnstable,
+          !standing);
+    }
+    // the ground cannot be pushed
+    DecoupledEngine stable(compile(loadShipped("scenes/table.json")));
+    QVERIFY_THROWS_EXCEPTION(std::invalid_argument, stable.evaluate({0, {0, 0, 0}, Eigen::Vector3d::UnitZ()}));
+  }
+
+  void formClosedGroupIsSkipped() {
+    // a box in a closed cage of six fixed walls: no toppling candidate, and every push is +inf
+    SceneSpec s;
+    s.bodies.push_back(box("box", {1, 1, 1}, {0, 0, 0.5}, 1));
+    const double t = 0.5;
+    for (int axis = 0; axis < 3; ++axis) {
+      for (double side : {-1.0, 1.0}) {
+        Eigen::Vector3d size = Eigen::Vector3d::Constant(1), centre(0, 0, 0.5);
+        size[axis] = t;
+        centre[axis] += side * (0.5 + t / 2);
+        s.bodies.push_back(box("wall" + std::to_string(2 * axis + (side > 0)), size, centre, 0, true));
+      }
+    }
+    const StaticsModel m = compile(s);
+    QCOMPARE(int(std::count_if(m.interfaces.begin(), m.interfaces.end(),
+                               [](const ContactInterface& c) { return c.a == 0 || c.b == 0; })),
+             6);
+    DecoupledEngine engine(m);
+    QCOMPARE(engine.toppleCandidates(0), std::size_t(0));
+    for (const Eigen::Vector3d& e : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, -1, 0), Eigen::Vector3d(0, 0, 1)}) {
+      QCOMPARE(engine.evaluate({0, Eigen::Vector3d(0, 0, 0.5) - 0.5 * e, e}).value, kInf);
+    }
+  }
+
+  void invariantUnderSceneVariations() {
+    // the exact cone has no preferred tangent direction: rotating and shifting the Table (SCENES.md
+    // variations) leaves every value of the decoupled field unchanged; the LP's pyramid turns with the
+    // world frame, not with the scene, so it is not invariant (hence no LP check here)
+    const SceneSpec table = loadShipped("scenes/table.json");
+    const StaticsModel nominal = compile(table);
+    CloudOptions co;
+    co.points = 128;
+    co.seed = 3;
+    const PointCloud cloud = sampleSurfaceCloud(makeSceneGeometry(table), co);
+    DecoupledEngine reference(nominal);
+    for (std::uint64_t seed : {1u, 2u, 3u}) {
+      const SceneVariation v = drawVariation(seed);
+      const Eigen::Isometry3d X = v.transform(table.settings.gravity).isometry();
+      const StaticsModel varied = compile(applyVariation(table, v));
+      DecoupledEngine engine(varied);
+      for (std::size_t i = 0; i < cloud.size(); ++i) {
+        const double a = reference.evaluate({cloud.bodyIds[i], cloud.points[i], -cloud.normals[i]}).value;
+        const double b =
+            engine.evaluate({cloud.bodyIds[i], X * cloud.points[i], -(X.linear() * cloud.normals[i])}).value;
+        QVERIFY2(a == b || within(b, a, 1e-8),
+                 qPrintable(QString("seed %1 point %2: %3 vs %4").arg(seed).arg(i).arg(b).arg(a)));
+      }
+    }
+  }
+
+  void randomStacksClassifyLikeTheLp() {
+    // 120 seeded stacks of 2-4 boxes (every third with a turned top box), 32 pushes e = -n(p) each: both
+    // engines call the same pushes +inf
+    Rng rng(5);
+    int stable = 0;
+    for (int trial = 0; trial < 120; ++trial) {
+      SceneSpec s = groundScene(rng.uniform(0.2, 1.0));
+      const int n = 2 + static_cast<int>(rng.below(3));
+      double z = 0;
+      Eigen::Vector2d c(0, 0);
+      for (int i = 0; i < n; ++i) {
+        const Eigen::Vector3d size(rng.uniform(0.5, 2.0), rng.uniform(0.5, 2.0), rng.uniform(0.2, 1.0));
+        if (i > 0) c += Eigen::Vector2d(rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5));
+        s.bodies.push_back(box("b" + std::to_string(i), size, {c.x(), c.y(), z + size.z() / 2}, rng.uniform(0.5, 5.0)));
+        z += size.z();
+      }
+      if (trial % 3 == 0)
+        s.bodies.back().X_WB.orientation = Eigen::AngleAxisd(rng.uniform(0, 1), Eigen::Vector3d::UnitZ());
+      const StaticsModel m = compile(s);
+      if (!m.penetrations.empty() || !checkStability(m).stable) continue;
+      ++stable;
+      CloudOptions co;
+      co.points = 32;
+      co.seed = static_cast<std::uint64_t>(trial);
+      const PointCloud cloud = sampleSurfaceCloud(makeSceneGeometry(s), co);
+      auto reference = makeLimitAnalysisEngine(m);
+      DecoupledEngine engine(m);
+      for (std::size_t i = 0; i < cloud.size(); ++i) {
+        const RobustnessQuery q{cloud.bodyIds[i], cloud.points[i], -cloud.normals[i]};
+        const double a = reference->evaluate(q).value, b = engine.evaluate(q).value;
+        QVERIFY2(std::isinf(a) == std::isinf(b),
+                 qPrintable(QString("trial %1 point %2: lp %3, decoupled %4").arg(trial).arg(i).arg(a).arg(b)));
+      }
+    }
+    QVERIFY2(stable > 50, qPrintable(QString::number(stable)));
+  }
+
+  void crossCheckWithTheLpOnBenchmarkScenes() {
+    // 256 seeded surface points per scene, e = -n(p): the engines agree on finite vs +inf at every point;
+    // on Table, Cantilever and Balance half of the finite points differ by under 5 %. Shelf's median is
+    // larger (docs/robustness-engines.md: multi-body mechanisms such as its rocking frame), so only the
+    // classification is asserted there.
+    for (const char* f : {"scenes/table.json", "scenes/cantilever.json", "scenes/balance.json", "scenes/shelf.json"}) {
+      const SceneSpec scene = loadShipped(f);
+      const StaticsModel m = compile(scene);
+      CloudOptions co;
+      co.points = 256;
+      co.seed = 11;
+      const PointCloud cloud = sampleSurfaceCloud(makeSceneGeometry(scene), co);
+      std::vector<RobustnessQuery> queries;
+      for (std::size_t i = 0; i < cloud.size(); ++i)
+        queries.push_back({cloud.bodyIds[i], cloud.points[i], -cloud.normals[i]});
+      auto reference = makeLimitAnalysisEngine(m);
+      DecoupledEngine engine(m);
+      RobustnessFieldOptions two;
+      two.threads = 2;
+      const auto field = RobustnessField(engine, two).evaluate(queries);
+      std::vector<double> relative;
+      for (std::size_t i = 0; i < queries.size(); ++i) {
+        const double a = reference->evaluate(queries[i]).value;
+        const double b = field[i].value;
+        QCOMPARE(b, engine.evaluate(queries[i]).value);  // clones in the field give the single-query value
+        QVERIFY2(std::isinf(a) == std::isinf(b),
+                 qPrintable(QString("%1 point %2: lp %3, decoupled %4").arg(f).arg(i).arg(a).arg(b)));
+        if (std::isfinite(a) && std::isfinite(b)) relative.push_back(std::abs(b - a) / a);
+      }
+      std::sort(relative.begin(), relative.end());
+      const double median = relative[relative.size() / 2];
+      if (std::string(f) != "scenes/shelf.json")
+        QVERIFY2(median <= 0.05, qPrintable(QString("%1: median %2").arg(f).arg(median)));
+    }
+  }
+};
+
+QTEST_GUILESS_MAIN(TestDecoupled)
+#include "test_decoupled.moc"
