@@ -12,6 +12,10 @@ add_library(poise_app STATIC
   cli/dataset_command.cpp
   cli/terminal_progress.cpp
   scene_document.cpp
+  scene_edits.cpp
+  jobs/job.cpp
+  jobs/statics_jobs.cpp
+  autosave.cpp
 )
 target_include_directories(poise_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(poise_app PUBLIC poise_core Qt6::Core PRIVATE nlohmann_json::nlohmann_json)

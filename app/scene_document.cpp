@@ -31,6 +31,7 @@ bool SceneDocument::load(const QString& path, Diagnostics* diagnostics) {
   if (diagnostics) *diagnostics = result.diagnostics;
   if (!result.ok()) return false;
   replace(std::move(*result.value), QFileInfo(path).absoluteFilePath(), false);
+  Q_EMIT loaded();
   return true;
 }
 
@@ -51,12 +52,16 @@ bool SceneDocument::saveAs(const QString& path, QString* error) {
   }
   setFilePath(QFileInfo(path).absoluteFilePath());
   setDirty(false);
+  Q_EMIT saved();
   return true;
 }
 
 void SceneDocument::setScene(SceneSpec scene) { replace(std::move(scene), filePath_, true); }
 
-void SceneDocument::clear() { replace(SceneSpec{}, QString(), false); }
+void SceneDocument::clear() {
+  replace(SceneSpec{}, QString(), false);
+  Q_EMIT loaded();
+}
 
 void SceneDocument::replace(SceneSpec scene, const QString& path, bool dirty) {
   Q_EMIT aboutToChange();

@@ -36,6 +36,8 @@ class SceneDocument : public QObject {
   void setScene(SceneSpec scene);
   /// An empty untitled scene, clean.
   void clear();
+  /// Declare the current content saved (undo back to the saved state): the document becomes clean.
+  void markClean() { setDirty(false); }
 
  Q_SIGNALS:
   /// The scene is about to be replaced (item models begin a reset here).
@@ -46,6 +48,10 @@ class SceneDocument : public QObject {
   void fileChanged();
   /// isDirty() changed.
   void dirtyChanged(bool dirty);
+  /// A file was loaded (or the scene cleared): edit history before it no longer applies.
+  void loaded();
+  /// The scene was written to filePath().
+  void saved();
 
  private:
   void replace(SceneSpec scene, const QString& path, bool dirty);

@@ -9,6 +9,12 @@ add_library(poise_widgets STATIC
   scene_tree_model.cpp
   scene_view.cpp
   screenshot.cpp
+  scene_edit_command.cpp
+  body_inspector.cpp
+  edit_actions.cpp
+  heatmap_scale.cpp
+  heatmap_panel.cpp
+  placement_panel.cpp
   vtk/vtk_render_widget.cpp
   vtk/scene_props.cpp
 )

@@ -97,6 +97,7 @@ int run(int argc, char** argv) {
   window.show();
   if (parser.isSet(cloud)) window.findChild<QAction*>(QStringLiteral("actionShowCloud"))->setChecked(true);
   if (!scene.isEmpty()) window.fileActions()->openFile(scene);
+  window.offerRecovery();  // unsaved work of a session that did not close normally
   return app.exec();
 }
 

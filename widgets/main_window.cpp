@@ -2,16 +2,30 @@
 
 #include <QAction>
 #include <QApplication>
+#include <QCheckBox>
 #include <QCloseEvent>
 #include <QDockWidget>
+#include <QFileDialog>
+#include <QFileInfo>
 #include <QHeaderView>
 #include <QItemSelectionModel>
+#include <QLabel>
 #include <QMenu>
 #include <QMenuBar>
+#include <QMessageBox>
+#include <QScrollArea>
 #include <QStatusBar>
 #include <QTreeView>
+#include <QUndoStack>
 
+#include "autosave.h"
+#include "body_inspector.h"
+#include "edit_actions.h"
 #include "file_actions.h"
+#include "heatmap_panel.h"
+#include "jobs/statics_jobs.h"
+#include "placement_panel.h"
+#include "poise/scene_io.h"
 #include "recent_files.h"
 #include "scene_document.h"
 #include "scene_tree_model.h"
@@ -19,15 +33,45 @@
 
 namespace poise::gui {
 
+namespace {
+
+QDockWidget* addDock(QMainWindow* window, const QString& title, const char* name, QWidget* content,
+                     Qt::DockWidgetArea area, bool scroll = false) {
+  auto* dock = new QDockWidget(title, window);
+  dock->setObjectName(QString::fromLatin1(name));
+  if (scroll) {
+    auto* area = new QScrollArea(dock);
+    area->setWidgetResizable(true);
+    area->setFrameShape(QFrame::NoFrame);
+    area->setWidget(content);
+    dock->setWidget(area);
+  } else {
+    dock->setWidget(content);
+  }
+  window->addDockWidget(area, dock);
+  return dock;
+}
+
+}  // namespace
+
 MainWindow::MainWindow(QWidget* parent)
     : QMainWindow(parent),
       document_(new app::SceneDocument(this)),
+      undo_(new QUndoStack(this)),
       recent_(new RecentFiles(this)),
       fileActions_(new FileActions(document_, recent_, this)),
+      editActions_(new EditActions(document_, undo_, this)),
       view_(new SceneView(this)),
       model_(new SceneTreeModel(document_, this)),
-      tree_(new QTreeView(this)) {
+      tree_(new QTreeView(this)),
+      inspector_(new BodyInspector(document_, undo_, this)),
+      heatmap_(new HeatmapPanel(document_, this)),
+      placement_(new PlacementPanel(document_, undo_, this)),
+      stability_(new app::LatestJobRunner(this)),
+      autosave_(new app::Autosave(document_, QString(), this)),
+      stabilityLabel_(new QLabel(this)) {
   setObjectName(QStringLiteral("mainWindow"));
+  undo_->setObjectName(QStringLiteral("undoStack"));
   resize(1280, 800);
 
   view_->setObjectName(QStringLiteral("sceneView"));
@@ -40,26 +84,103 @@ MainWindow::MainWindow(QWidget* parent)
   tree_->setAlternatingRowColors(true);
   tree_->header()->setSectionResizeMode(QHeaderView::ResizeToContents);
   tree_->header()->setStretchLastSection(true);
-  auto* dock = new QDockWidget(tr("Scene"), this);
-  dock->setObjectName(QStringLiteral("sceneTreeDock"));
-  dock->setWidget(tree_);
-  addDockWidget(Qt::LeftDockWidgetArea, dock);
-  resizeDocks({dock}, {360}, Qt::Horizontal);
+  QDockWidget* treeDock = addDock(this, tr("Scene"), "sceneTreeDock", tree_, Qt::LeftDockWidgetArea);
+  QDockWidget* inspectorDock = addDock(this, tr("Inspector"), "inspectorDock", inspector_, Qt::LeftDockWidgetArea, true);
+  QDockWidget* heatmapDock = addDock(this, tr("Robustness Heatmap"), "heatmapDock", heatmap_, Qt::RightDockWidgetArea, true);
+  QDockWidget* placementDock = addDock(this, tr("Placement"), "placementDock", placement_, Qt::RightDockWidgetArea, true);
+  resizeDocks({treeDock, heatmapDock}, {340, 300}, Qt::Horizontal);
+  resizeDocks({treeDock, inspectorDock}, {200, 420}, Qt::Vertical);
+  resizeDocks({heatmapDock, placementDock}, {380, 400}, Qt::Vertical);
 
-  connect(document_, &app::SceneDocument::changed, this, [this] { view_->setScene(document_->scene()); });
+  stabilityLabel_->setObjectName(QStringLiteral("stabilityStatus"));
+  stabilityLabel_->setMinimumWidth(260);
+  statusBar()->addPermanentWidget(stabilityLabel_);
+
+  // document → views (edits keep the camera; a load frames the new scene)
+  connect(document_, &app::SceneDocument::changed, this, [this] {
+    view_->updateScene(document_->scene());
+    selectBody(std::min(selected_, static_cast<int>(document_->scene().bodies.size()) - 1));
+    checkStability();
+  });
+  connect(document_, &app::SceneDocument::loaded, this, [this] {
+    undo_->clear();
+    view_->setScene(document_->scene());
+    heatmap_->clearField();
+    selectBody(-1);
+  });
+  connect(document_, &app::SceneDocument::saved, undo_, [this] { undo_->setClean(); });
+  connect(undo_, &QUndoStack::cleanChanged, document_, [this](bool clean) { if (clean) document_->markClean(); });
   connect(document_, &app::SceneDocument::fileChanged, this, &MainWindow::updateTitle);
   connect(document_, &app::SceneDocument::dirtyChanged, this, &MainWindow::updateTitle);
-  connect(tree_->selectionModel(), &QItemSelectionModel::currentRowChanged, view_,
-          [this](const QModelIndex& current) { view_->setHighlightedBody(current.isValid() ? current.row() : -1); });
+
+  // selection: tree ↔ view ↔ inspector ↔ edit actions
+  connect(tree_->selectionModel(), &QItemSelectionModel::currentRowChanged, this, [this](const QModelIndex& current) {
+    selected_ = current.isValid() ? current.row() : -1;
+    view_->setHighlightedBody(selected_);
+    inspector_->setBodyIndex(selected_);
+    editActions_->setSelectedBody(selected_);
+  });
+  connect(editActions_, &EditActions::selectBody, this, &MainWindow::selectBody);
+  connect(view_, &SceneView::bodyClicked, this, [this](int body) { if (body >= 0) selectBody(body); });
+  connect(view_, &SceneView::bodyDragged, editActions_, &EditActions::dragBody);
+  connect(view_, &SceneView::filesDropped, this, &MainWindow::openDroppedFiles);
+
+  // heatmap ↔ view
+  connect(heatmap_, &HeatmapPanel::fieldChanged, this, [this] { view_->setField(heatmap_->field(), heatmap_->colors()); });
+  connect(view_, &SceneView::fieldPointHovered, heatmap_, &HeatmapPanel::showPoint);
+  connect(view_, &SceneView::fieldPointClicked, heatmap_, &HeatmapPanel::showPoint);
+
+  // messages
+  auto show = [this](const QString& text) { statusBar()->showMessage(text, 8000); };
   connect(view_, &SceneView::problem, this, [this](const QString& text) { statusBar()->showMessage(text, 15000); });
-  connect(fileActions_, &FileActions::message, this, [this](const QString& text) { statusBar()->showMessage(text, 8000); });
+  connect(fileActions_, &FileActions::message, this, show);
+  connect(editActions_, &EditActions::message, this, show);
+  connect(heatmap_, &HeatmapPanel::message, this, show);
+  connect(placement_, &PlacementPanel::message, this, show);
+  connect(stability_, &app::LatestJobRunner::jobDone, this, [this](app::Job* job) {
+    auto* check = static_cast<app::StabilityJob*>(job);
+    const bool ok = job->state() == app::Job::State::Finished;
+    const QString text = ok ? check->summary() : tr("Stability unknown: %1").arg(job->errorText());
+    stabilityLabel_->setText(text);
+    stabilityLabel_->setStyleSheet(ok && check->stable() ? QStringLiteral("color: #1b5e20; font-weight: bold;")
+                                                         : QStringLiteral("color: #b71c1c; font-weight: bold;"));
+  });
 
   createMenus();
   updateTitle();
-  statusBar()->showMessage(tr("Open a scene with File > Open"));
+  checkStability();
+  statusBar()->showMessage(tr("Open a scene with File > Open, or drop a scene, object or mesh file on the view"));
 }
 
 MainWindow::~MainWindow() = default;
+
+QString MainWindow::stabilityText() const { return stabilityLabel_->text(); }
+
+bool MainWindow::isCheckingStability() const { return stability_->isBusy(); }
+
+void MainWindow::checkStability() {
+  if (document_->scene().bodies.empty()) {
+    stabilityLabel_->setText(tr("Empty scene"));
+    stabilityLabel_->setStyleSheet(QString());
+    return;
+  }
+  stabilityLabel_->setText(tr("Checking stability…"));
+  stabilityLabel_->setStyleSheet(QStringLiteral("color: palette(mid);"));
+  const SceneSpec scene = document_->scene();
+  stability_->request([scene] { return std::make_unique<app::StabilityJob>(scene); });
+}
+
+void MainWindow::selectBody(int index) {
+  selected_ = index;
+  const QModelIndex row = index >= 0 ? model_->index(index, 0) : QModelIndex();
+  if (row.isValid())
+    tree_->selectionModel()->setCurrentIndex(row, QItemSelectionModel::ClearAndSelect | QItemSelectionModel::Rows);
+  else
+    tree_->selectionModel()->clearSelection();
+  view_->setHighlightedBody(index);
+  inspector_->setBodyIndex(index);
+  editActions_->setSelectedBody(index);
+}
 
 void MainWindow::createMenus() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
@@ -73,9 +194,27 @@ void MainWindow::createMenus() {
   file->addAction(fileActions_->saveAction());
   file->addAction(fileActions_->saveAsAction());
   file->addSeparator();
+  QAction* exportField = file->addAction(tr("Export &Heatmap (PLY)…"), this, &MainWindow::exportField);
+  exportField->setObjectName(QStringLiteral("actionExportField"));
+  QAction* screenshot = file->addAction(tr("Save &Screenshot (PNG)…"), this, &MainWindow::saveScreenshot);
+  screenshot->setObjectName(QStringLiteral("actionSaveScreenshot"));
+  file->addSeparator();
   QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
   quit->setObjectName(QStringLiteral("actionQuit"));
   quit->setShortcut(QKeySequence::Quit);
+
+  QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+  edit->setObjectName(QStringLiteral("menuEdit"));
+  edit->addAction(editActions_->undoAction());
+  edit->addAction(editActions_->redoAction());
+  edit->addSeparator();
+  edit->addAction(editActions_->addBoxAction());
+  edit->addAction(editActions_->importMeshAction());
+  edit->addAction(editActions_->duplicateAction());
+  edit->addAction(editActions_->deleteAction());
+  edit->addSeparator();
+  edit->addAction(editActions_->snapGridAction());
+  edit->addAction(editActions_->snapDropAction());
 
   QMenu* view = menuBar()->addMenu(tr("&View"));
   view->setObjectName(QStringLiteral("menuView"));
@@ -95,9 +234,31 @@ void MainWindow::createMenus() {
   reset->setObjectName(QStringLiteral("actionResetCamera"));
   reset->setShortcut(Qt::Key_Home);
   view->addSeparator();
-  QAction* showTree = findChild<QDockWidget*>(QStringLiteral("sceneTreeDock"))->toggleViewAction();
-  showTree->setObjectName(QStringLiteral("actionShowSceneTree"));
-  view->addAction(showTree);
+  for (const char* name : {"sceneTreeDock", "inspectorDock", "heatmapDock", "placementDock"}) {
+    QAction* toggle = findChild<QDockWidget*>(QString::fromLatin1(name))->toggleViewAction();
+    toggle->setObjectName(QStringLiteral("actionShow") + QString::fromLatin1(name).replace("Dock", ""));
+    view->addAction(toggle);
+  }
+  findChild<QDockWidget*>(QStringLiteral("sceneTreeDock"))->toggleViewAction()->setObjectName(QStringLiteral("actionShowSceneTree"));
+
+  QMenu* analysis = menuBar()->addMenu(tr("&Analysis"));
+  analysis->setObjectName(QStringLiteral("menuAnalysis"));
+  QAction* compute = analysis->addAction(tr("&Compute Robustness"), heatmap_, &HeatmapPanel::compute);
+  compute->setObjectName(QStringLiteral("actionComputeRobustness"));
+  compute->setShortcut(Qt::Key_F5);
+  QAction* cancel = analysis->addAction(tr("C&ancel Robustness"), heatmap_, &HeatmapPanel::cancel);
+  cancel->setObjectName(QStringLiteral("actionCancelRobustness"));
+  QAction* log = analysis->addAction(tr("&Log Scale"));
+  log->setObjectName(QStringLiteral("actionLogScale"));
+  log->setCheckable(true);
+  log->setChecked(true);  // the panel starts on the log scale
+  connect(log, &QAction::toggled, heatmap_, &HeatmapPanel::setLogScale);
+  connect(heatmap_->findChild<QCheckBox*>(QStringLiteral("heatmapLog")), &QCheckBox::toggled, log, &QAction::setChecked);
+  analysis->addSeparator();
+  QAction* loadObject = analysis->addAction(tr("Load &Object to Place…"), placement_, &PlacementPanel::chooseObject);
+  loadObject->setObjectName(QStringLiteral("actionLoadObject"));
+  QAction* plan = analysis->addAction(tr("&Plan Placement"), placement_, &PlacementPanel::plan);
+  plan->setObjectName(QStringLiteral("actionPlan"));
 }
 
 void MainWindow::updateTitle() {
@@ -105,9 +266,68 @@ void MainWindow::updateTitle() {
   setWindowModified(document_->isDirty());
 }
 
+void MainWindow::exportField() {
+  if (!heatmap_->field()) {
+    statusBar()->showMessage(tr("There is no heatmap to export: compute robustness first."), 8000);
+    return;
+  }
+  const QString path = QFileDialog::getSaveFileName(this, tr("Export Heatmap"), QString(), tr("PLY point clouds (*.ply)"));
+  if (path.isEmpty()) return;
+  QString error;
+  if (!heatmap_->exportPly(path, &error)) QMessageBox::critical(this, tr("Cannot export"), error);
+  else statusBar()->showMessage(tr("Wrote %1").arg(QFileInfo(path).fileName()), 8000);
+}
+
+void MainWindow::saveScreenshot() {
+  const QString path = QFileDialog::getSaveFileName(this, tr("Save Screenshot"), QString(), tr("PNG images (*.png)"));
+  if (path.isEmpty()) return;
+  if (!view_->grabImage().save(path, "PNG")) QMessageBox::critical(this, tr("Cannot save"), tr("Cannot write %1.").arg(path));
+  else statusBar()->showMessage(tr("Wrote %1").arg(QFileInfo(path).fileName()), 8000);
+}
+
+void MainWindow::openDroppedFiles(const QStringList& paths) {
+  for (const QString& path : paths) {
+    const std::string format = detectFormat(QFile::encodeName(path).toStdString());
+    if (format == "poise-scene") {
+      if (fileActions_->confirmDiscardChanges()) fileActions_->openFile(path);
+    } else if (format == "poise-object") {
+      QString error;
+      if (!placement_->loadObject(path, &error))
+        statusBar()->showMessage(tr("Cannot load %1: %2").arg(QFileInfo(path).fileName(), error), 15000);
+    } else {
+      editActions_->importMeshFile(path);
+    }
+  }
+}
+
+bool MainWindow::offerRecovery() {
+  if (!autosave_->hasRecovery()) return false;
+  const QString source = autosave_->recoveredSource();
+  QMessageBox box(QMessageBox::Question, tr("Recover unsaved work"),
+                  tr("Poise did not close normally. Restore the unsaved changes to %1?")
+                      .arg(source.isEmpty() ? tr("an untitled scene") : QFileInfo(source).fileName()),
+                  QMessageBox::Yes | QMessageBox::Discard, this);
+  box.setObjectName(QStringLiteral("recoveryBox"));
+  if (box.exec() != QMessageBox::Yes) {
+    autosave_->discard();
+    return false;
+  }
+  QString error;
+  if (!autosave_->restore(&error)) {
+    statusBar()->showMessage(tr("Cannot restore: %1").arg(error), 15000);
+    return false;
+  }
+  statusBar()->showMessage(tr("Restored unsaved work"), 8000);
+  return true;
+}
+
 void MainWindow::closeEvent(QCloseEvent* event) {
-  if (fileActions_->confirmDiscardChanges()) event->accept();
-  else event->ignore();
+  if (fileActions_->confirmDiscardChanges()) {
+    autosave_->discard();
+    event->accept();
+  } else {
+    event->ignore();
+  }
 }
 
 }  // namespace poise::gui

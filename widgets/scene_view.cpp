@@ -2,6 +2,9 @@
 
 #include <vtkActor.h>
 #include <vtkCamera.h>
+#include <vtkCellPicker.h>
+#include <vtkMatrix4x4.h>
+#include <vtkProperty.h>
 #include <vtkCommand.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkInteractorObserver.h>
@@ -14,6 +17,11 @@
 #include <vtkTextProperty.h>
 
 #include <QColor>
+#include <QDragEnterEvent>
+#include <QDropEvent>
+#include <QMimeData>
+#include <QMouseEvent>
+#include <QUrl>
 #include <QVBoxLayout>
 #include <cmath>
 #include <optional>
@@ -79,6 +87,18 @@ struct SceneView::Impl {
   vtkSmartPointer<vtkActor> grid;
   Aabb focus;  // what the camera frames: the movable bodies (all bodies if none is movable)
 
+  SceneSpec scene;             // what is drawn (poses for dragging)
+  std::optional<BodyGeometry> objectGeometry;
+  BodyProps objectProps;
+  std::optional<PointCloud> field;  // heatmap points (positions only)
+  vtkSmartPointer<vtkActor> fieldActor;
+  int hoveredPoint = -1;
+  // mouse: press position, drag state
+  QPoint pressPos;
+  bool pressed = false, dragging = false, vertical = false;
+  int dragBody = -1;
+  Eigen::Vector3d dragStart_W = Eigen::Vector3d::Zero(), grab_W = Eigen::Vector3d::Zero(), lastDrag_W = Eigen::Vector3d::Zero();
+
   std::optional<PointCloud> cloud;
   vtkSmartPointer<vtkActor> cloudPoints, cloudNormals;
   bool cloudVisible = false, normalsVisible = false;
@@ -87,6 +107,10 @@ struct SceneView::Impl {
 
   void userMovedCamera(vtkObject*, unsigned long, void*) { cameraMovedByUser = true; }
   void clearScene();
+  void build(SceneView* self, const SceneSpec& scene);
+  // the ray under widget position `pos`: origin and unit direction (world)
+  void ray(const QPoint& pos, double dpr, Eigen::Vector3d& origin, Eigen::Vector3d& direction) const;
+  bool pick(const QPoint& pos, double dpr, int& body, Eigen::Vector3d& p_W) const;
   void buildGrid();
   bool ensureCloud(SceneView* self);
   void showCloud(SceneView* self);
@@ -138,6 +162,8 @@ SceneView::SceneView(QWidget* parent) : QWidget(parent), impl_(std::make_unique<
 
   if (vtkInteractorObserver* style = impl_->widget->interactor()->GetInteractorStyle())
     style->AddObserver(vtkCommand::StartInteractionEvent, impl_.get(), &Impl::userMovedCamera);
+  impl_->widget->installEventFilter(this);
+  setAcceptDrops(true);
   setScene(SceneSpec{});
 }
 
@@ -153,6 +179,10 @@ void SceneView::Impl::clearScene() {
   }
   bodies.clear();
   geometry.clear();
+  if (objectProps.surface) renderer->RemoveActor(objectProps.surface);
+  if (objectProps.edges) renderer->RemoveActor(objectProps.edges);
+  objectProps = {};
+  objectGeometry.reset();
   colors.clear();
   if (grid) renderer->RemoveActor(grid);
   grid = nullptr;
@@ -164,8 +194,23 @@ void SceneView::Impl::clearScene() {
 }
 
 void SceneView::setScene(const SceneSpec& scene) {
-  Impl& d = *impl_;
+  setField(nullptr, {});
+  impl_->build(this, scene);
+  impl_->cameraMovedByUser = false;
+  resetCamera();
+}
+
+void SceneView::updateScene(const SceneSpec& scene) {
+  impl_->build(this, scene);
+  impl_->renderer->ResetCameraClippingRange();
+  impl_->widget->update();
+}
+
+void SceneView::Impl::build(SceneView* self, const SceneSpec& scene) {
+  Impl& d = *this;
+  const int keepHighlight = d.highlighted;
   d.clearScene();
+  d.scene = scene;
   d.title->SetInput(scene.name.c_str());
   QString failure;
   try {
@@ -195,11 +240,58 @@ void SceneView::setScene(const SceneSpec& scene) {
     d.focus.extend(Eigen::Vector3d(-1, -1, 0));
     d.focus.extend(Eigen::Vector3d(1, 1, 1));
   }
+  if (scene.object && failure.isEmpty()) {
+    Diagnostics diag;
+    d.objectGeometry = makeBodyGeometry(*scene.object, scene.baseDirectory, diag, "object", "/object");
+    if (d.objectGeometry) {
+      d.objectProps = makeBodyProps(*d.objectGeometry, scene.object->color);
+      d.objectProps.surface->GetProperty()->SetOpacity(0.85);
+      d.renderer->AddActor(d.objectProps.surface);
+      d.renderer->AddActor(d.objectProps.edges);
+    } else {
+      failure = QString::fromStdString(diag.format());
+    }
+  }
   d.buildGrid();
-  if (d.cloudVisible) d.showCloud(this);
-  d.cameraMovedByUser = false;
-  resetCamera();
-  if (!failure.isEmpty()) Q_EMIT problem(tr("Cannot show the scene's geometry:\n%1").arg(failure));
+  if (d.cloudVisible) d.showCloud(self);
+  if (keepHighlight >= 0 && keepHighlight < static_cast<int>(d.bodies.size())) {
+    d.highlighted = keepHighlight;
+    setEdgeHighlight(d.bodies[static_cast<std::size_t>(keepHighlight)].edges, true);
+  }
+  if (!failure.isEmpty()) Q_EMIT self->problem(SceneView::tr("Cannot show the scene's geometry:\n%1").arg(failure));
+}
+
+void SceneView::Impl::ray(const QPoint& pos, double dpr, Eigen::Vector3d& origin, Eigen::Vector3d& direction) const {
+  const int* size = renderer->GetRenderWindow()->GetSize();
+  const double x = pos.x() * dpr, y = size[1] - 1 - pos.y() * dpr;
+  double world[2][4];
+  for (int k = 0; k < 2; ++k) {
+    renderer->SetDisplayPoint(x, y, k);
+    renderer->DisplayToWorld();
+    renderer->GetWorldPoint(world[k]);
+    for (int i = 0; i < 3; ++i) world[k][i] /= (world[k][3] != 0 ? world[k][3] : 1);
+  }
+  origin = Eigen::Vector3d(world[0][0], world[0][1], world[0][2]);
+  direction = (Eigen::Vector3d(world[1][0], world[1][1], world[1][2]) - origin).normalized();
+}
+
+bool SceneView::Impl::pick(const QPoint& pos, double dpr, int& body, Eigen::Vector3d& p_W) const {
+  vtkNew<vtkCellPicker> picker;
+  picker->SetTolerance(0.0005);
+  picker->PickFromListOn();
+  for (const BodyProps& b : bodies) picker->AddPickList(b.surface);
+  if (objectProps.surface) picker->AddPickList(objectProps.surface);
+  const int* size = renderer->GetRenderWindow()->GetSize();
+  body = -1;
+  if (!picker->Pick(pos.x() * dpr, size[1] - 1 - pos.y() * dpr, 0, renderer)) return false;
+  vtkActor* actor = picker->GetActor();
+  if (actor && actor == objectProps.surface.Get()) body = kObjectIndex;
+  for (std::size_t i = 0; i < bodies.size(); ++i)
+    if (actor == bodies[i].surface.Get()) body = static_cast<int>(i);
+  double p[3];
+  picker->GetPickPosition(p);
+  p_W = Eigen::Vector3d(p[0], p[1], p[2]);
+  return body != -1;
 }
 
 void SceneView::Impl::buildGrid() {
@@ -303,6 +395,185 @@ void SceneView::setHighlightedBody(int body) {
   d.highlighted = body >= 0 && body < bodyCount() ? body : -1;
   if (d.highlighted >= 0) setEdgeHighlight(d.bodies[static_cast<std::size_t>(d.highlighted)].edges, true);
   d.widget->update();
+}
+
+void SceneView::setField(const PointCloud* field, const std::vector<QColor>& colors) {
+  Impl& d = *impl_;
+  if (d.fieldActor) d.renderer->RemoveActor(d.fieldActor);
+  d.fieldActor = nullptr;
+  d.field.reset();
+  d.hoveredPoint = -1;
+  if (field && field->size() > 0) {
+    d.field = *field;
+    std::vector<std::array<unsigned char, 3>> rgb;
+    rgb.reserve(colors.size());
+    for (const QColor& c : colors)
+      rgb.push_back({static_cast<unsigned char>(c.red()), static_cast<unsigned char>(c.green()),
+                     static_cast<unsigned char>(c.blue())});
+    d.fieldActor = makeColoredCloudPoints(*field, rgb, 8);
+    d.renderer->AddActor(d.fieldActor);
+  }
+  d.widget->update();
+}
+
+QPointF SceneView::project(const Eigen::Vector3d& p_W) const {
+  vtkRenderer* r = impl_->renderer;
+  r->SetWorldPoint(p_W.x(), p_W.y(), p_W.z(), 1);
+  r->WorldToDisplay();
+  double display[3];
+  r->GetDisplayPoint(display);
+  const double dpr = impl_->widget->devicePixelRatioF();
+  const int* size = r->GetRenderWindow()->GetSize();
+  return {display[0] / dpr, (size[1] - 1 - display[1]) / dpr};
+}
+
+int SceneView::fieldPointAt(const QPoint& pos, int radius) const {
+  const Impl& d = *impl_;
+  if (!d.field) return -1;
+  vtkCamera* camera = d.renderer->GetActiveCamera();
+  vtkMatrix4x4* m = camera->GetCompositeProjectionTransformMatrix(d.renderer->GetTiledAspectRatio(), -1, 1);
+  const int* size = d.renderer->GetRenderWindow()->GetSize();
+  const double dpr = d.widget->devicePixelRatioF();
+  double* vp = d.renderer->GetViewport();
+  const double vx = vp[0] * size[0], vy = vp[1] * size[1], vw = (vp[2] - vp[0]) * size[0], vh = (vp[3] - vp[1]) * size[1];
+  int best = -1;
+  double bestD2 = radius * radius, bestDepth = 2;
+  for (std::size_t i = 0; i < d.field->size(); ++i) {
+    const Eigen::Vector3d& p = d.field->points[i];
+    double h[4] = {p.x(), p.y(), p.z(), 1}, out[4];
+    m->MultiplyPoint(h, out);
+    if (out[3] <= 0) continue;
+    const double nx = out[0] / out[3], ny = out[1] / out[3], nz = out[2] / out[3];
+    const double sx = (vx + (nx + 1) / 2 * vw) / dpr, sy = (size[1] - 1 - (vy + (ny + 1) / 2 * vh)) / dpr;
+    const double d2 = (sx - pos.x()) * (sx - pos.x()) + (sy - pos.y()) * (sy - pos.y());
+    // nearest on screen; among points within a pixel of each other, the one in front
+    if (d2 < bestD2 - 1 || (d2 <= bestD2 + 1 && nz < bestDepth)) {
+      best = static_cast<int>(i);
+      bestD2 = std::min(bestD2, d2);
+      bestDepth = nz;
+    }
+  }
+  return best;
+}
+
+int SceneView::bodyAt(const QPoint& pos) const {
+  int body = -1;
+  Eigen::Vector3d p;
+  impl_->pick(pos, impl_->widget->devicePixelRatioF(), body, p);
+  return body;
+}
+
+bool SceneView::hasObject() const { return impl_->objectGeometry.has_value(); }
+
+bool SceneView::eventFilter(QObject* watched, QEvent* event) {
+  Impl& d = *impl_;
+  if (watched != d.widget) return QWidget::eventFilter(watched, event);
+  const double dpr = d.widget->devicePixelRatioF();
+  auto bodyPosition = [&d](int body) -> Eigen::Vector3d {
+    if (body == kObjectIndex) return d.scene.object->X_WB.position;
+    return d.scene.bodies[static_cast<std::size_t>(body)].X_WB.position;
+  };
+  switch (event->type()) {
+    case QEvent::MouseButtonPress: {
+      auto* e = static_cast<QMouseEvent*>(event);
+      if (e->button() != Qt::LeftButton) break;
+      d.pressed = true;
+      d.pressPos = e->position().toPoint();
+      const Qt::KeyboardModifiers mods = e->modifiers();
+      if (mods & (Qt::ShiftModifier | Qt::ControlModifier)) {
+        int body = -1;
+        Eigen::Vector3d p;
+        const bool hit = d.pick(d.pressPos, dpr, body, p);
+        const bool movable = hit && (body == kObjectIndex || (body >= 0 && !d.scene.bodies[static_cast<std::size_t>(body)].fixed));
+        if (movable) {
+          d.dragging = true;
+          d.vertical = (mods & Qt::ControlModifier) != 0;
+          d.dragBody = body;
+          d.grab_W = p;
+          d.dragStart_W = d.lastDrag_W = bodyPosition(body);
+          return true;  // the camera does not move
+        }
+      }
+      break;
+    }
+    case QEvent::MouseMove: {
+      auto* e = static_cast<QMouseEvent*>(event);
+      const QPoint pos = e->position().toPoint();
+      if (d.dragging) {
+        Eigen::Vector3d origin, dir;
+        d.ray(pos, dpr, origin, dir);
+        Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+        if (d.vertical) {
+          Eigen::Vector3d toCamera = -dir;
+          toCamera.z() = 0;
+          normal = toCamera.norm() > 1e-9 ? toCamera.normalized() : Eigen::Vector3d::UnitX();
+        }
+        const double denom = normal.dot(dir);
+        if (std::abs(denom) > 1e-9) {
+          const double t = normal.dot(d.grab_W - origin) / denom;
+          const Eigen::Vector3d q = origin + t * dir;
+          Eigen::Vector3d target = d.dragStart_W;
+          if (d.vertical) target.z() += q.z() - d.grab_W.z();
+          else target.head<2>() += (q - d.grab_W).head<2>();
+          if (t > 0 && target.allFinite()) {
+            d.lastDrag_W = target;
+            Q_EMIT bodyDragged(d.dragBody, target, false);
+          }
+        }
+        return true;
+      }
+      if (!d.pressed && d.field) {
+        const int index = fieldPointAt(pos);
+        if (index != d.hoveredPoint) {
+          d.hoveredPoint = index;
+          Q_EMIT fieldPointHovered(index);
+        }
+      }
+      break;
+    }
+    case QEvent::MouseButtonRelease: {
+      auto* e = static_cast<QMouseEvent*>(event);
+      if (e->button() != Qt::LeftButton) break;
+      const bool wasDragging = d.dragging;
+      d.pressed = d.dragging = false;
+      if (wasDragging) {
+        Q_EMIT bodyDragged(d.dragBody, d.lastDrag_W, true);
+        return true;
+      }
+      const QPoint pos = e->position().toPoint();
+      if ((pos - d.pressPos).manhattanLength() <= 3) {
+        if (d.field) {
+          const int index = fieldPointAt(pos);
+          if (index >= 0) Q_EMIT fieldPointClicked(index);
+        }
+        Q_EMIT bodyClicked(bodyAt(pos));
+      }
+      break;
+    }
+    default:
+      break;
+  }
+  return QWidget::eventFilter(watched, event);
+}
+
+void SceneView::dragEnterEvent(QDragEnterEvent* event) {
+  if (event->mimeData()->hasUrls()) {
+    for (const QUrl& url : event->mimeData()->urls())
+      if (url.isLocalFile()) {
+        event->acceptProposedAction();
+        return;
+      }
+  }
+  event->ignore();
+}
+
+void SceneView::dropEvent(QDropEvent* event) {
+  QStringList paths;
+  for (const QUrl& url : event->mimeData()->urls())
+    if (url.isLocalFile()) paths << url.toLocalFile();
+  if (paths.isEmpty()) return event->ignore();
+  event->acceptProposedAction();
+  Q_EMIT filesDropped(paths);
 }
 
 void SceneView::resizeEvent(QResizeEvent* event) {

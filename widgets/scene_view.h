@@ -2,9 +2,12 @@
 // SceneView: the 3D view of a scene — bodies in their colours (fixed ones darker), sharp edges, a ground
 // grid, corner axes, and on demand the scene's surface cloud (CloudOptions defaults: 1,024 points,
 // seed 0, movable bodies) with its normals. Trackball camera; VTK stays inside the .cpp files.
+#include <Eigen/Core>
 #include <QImage>
+#include <QStringList>
 #include <QWidget>
 #include <memory>
+#include <vector>
 
 #include "poise/scene_spec.h"
 
@@ -26,6 +29,22 @@ class SceneView : public QWidget {
   /// Show `scene` (geometry rebuilt, cloud dropped, camera framed on the movable bodies).
   /// If its geometry cannot be built the view is emptied and problem() tells why.
   void setScene(const SceneSpec& scene);
+  /// Show an edited version of the scene: as setScene(), but the camera and the heatmap stay.
+  void updateScene(const SceneSpec& scene);
+
+  /// Index that drag signals use for the scene's object to place (SceneSpec::object).
+  static constexpr int kObjectIndex = -2;
+
+  /// Draw the heatmap: one point per cloud point in the given colour (nullptr or empty: none).
+  void setField(const PointCloud* field, const std::vector<QColor>& colors);
+  /// The heatmap point drawn nearest to `pos` (widget pixels) within `radius` pixels, or -1.
+  int fieldPointAt(const QPoint& pos, int radius = 8) const;
+  /// Where a world point appears in the view (widget pixels).
+  QPointF project(const Eigen::Vector3d& p_W) const;
+  /// The body under `pos` (scene index, kObjectIndex, or -1 for none).
+  int bodyAt(const QPoint& pos) const;
+  /// Is the object to place drawn (and its colour)?
+  bool hasObject() const;
 
   /// Number of bodies drawn.
   int bodyCount() const;
@@ -54,9 +73,22 @@ class SceneView : public QWidget {
  Q_SIGNALS:
   /// Something could not be shown (geometry or cloud); the message teaches.
   void problem(const QString& message);
+  /// The mouse is over heatmap point `index` (-1: none); clicked: the user clicked it.
+  void fieldPointHovered(int index);
+  void fieldPointClicked(int index);
+  /// A click picked a body (scene index, kObjectIndex or -1).
+  void bodyClicked(int index);
+  /// Shift+drag moves a body on its horizontal plane, Ctrl+drag along z: the proposed new position of
+  /// the body's origin; `finished` on release. The receiver snaps and applies it.
+  void bodyDragged(int index, const Eigen::Vector3d& position, bool finished);
+  /// Files dropped onto the view.
+  void filesDropped(const QStringList& paths);
 
  protected:
   void resizeEvent(QResizeEvent* event) override;
+  bool eventFilter(QObject* watched, QEvent* event) override;
+  void dragEnterEvent(QDragEnterEvent* event) override;
+  void dropEvent(QDropEvent* event) override;
 
  private:
   struct Impl;

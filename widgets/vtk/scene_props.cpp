@@ -9,7 +9,9 @@
 #include <vtkFeatureEdges.h>
 #include <vtkMatrix4x4.h>
 #include <vtkNew.h>
+#include <vtkPointData.h>
 #include <vtkPoints.h>
+#include <vtkUnsignedCharArray.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkPolyDataNormals.h>
@@ -171,6 +173,38 @@ vtkSmartPointer<vtkActor> makeCloudPoints(const PointCloud& cloud, const Eigen::
   look->RenderPointsAsSpheresOn();
   look->SetAmbient(0.35);
   look->SetDiffuse(0.75);
+  return actor;
+}
+
+vtkSmartPointer<vtkActor> makeColoredCloudPoints(const PointCloud& cloud, const std::vector<std::array<unsigned char, 3>>& rgb,
+                                                 double pointSize) {
+  vtkNew<vtkCellArray> vertices;
+  vtkNew<vtkUnsignedCharArray> colors;
+  colors->SetNumberOfComponents(3);
+  colors->SetName("colors");
+  for (vtkIdType i = 0; i < static_cast<vtkIdType>(cloud.size()); ++i) {
+    vertices->InsertNextCell(1, &i);
+    const auto& c = static_cast<std::size_t>(i) < rgb.size() ? rgb[static_cast<std::size_t>(i)]
+                                                             : std::array<unsigned char, 3>{128, 128, 128};
+    colors->InsertNextTypedTuple(c.data());
+  }
+  vtkNew<vtkPolyData> polyData;
+  polyData->SetPoints(cloudPoints(cloud));
+  polyData->SetVerts(vertices);
+  polyData->GetPointData()->SetScalars(colors);
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetInputData(polyData);
+  mapper->SetColorModeToDirectScalars();
+  mapper->ScalarVisibilityOn();
+  auto actor = vtkSmartPointer<vtkActor>::New();
+  actor->SetMapper(mapper);
+  actor->PickableOff();
+  vtkProperty* look = actor->GetProperty();
+  look->SetPointSize(pointSize);
+  look->RenderPointsAsSpheresOn();
+  look->SetAmbient(0.6);
+  look->SetDiffuse(0.5);
+  look->SetSpecular(0.0);
   return actor;
 }
 

@@ -2,6 +2,8 @@
 // VTK props for a scene: body surfaces with their sharp edges, the ground grid, the corner axes and
 // surface clouds. Pure builders from core types; SceneView decides what is shown.
 #include <Eigen/Core>
+#include <array>
+#include <vector>
 #include <vtkSmartPointer.h>
 
 #include "poise/body_geometry.h"
@@ -38,6 +40,9 @@ double niceStep(double raw);
 
 /// Cloud points drawn as small spheres of `rgb`.
 vtkSmartPointer<vtkActor> makeCloudPoints(const PointCloud& cloud, const Eigen::Vector3d& rgb);
+/// Cloud points drawn as spheres, each in its own colour (`rgb` per point, values in [0, 255]).
+vtkSmartPointer<vtkActor> makeColoredCloudPoints(const PointCloud& cloud, const std::vector<std::array<unsigned char, 3>>& rgb,
+                                                 double pointSize);
 /// One segment per point, from p to p + length · n.
 vtkSmartPointer<vtkActor> makeCloudNormals(const PointCloud& cloud, double length, const Eigen::Vector3d& rgb);
 

@@ -1,0 +1,277 @@
+// Scene authoring without rendering (offscreen): edits and their undo/redo restore the exact scene, the
+// inspector refuses invalid input with the core's diagnostic, the dirty flag follows the undo stack, and
+// the jobs run on a worker (the event loop keeps processing during a long computation) and can be cancelled.
+#include <QApplication>
+#include <QComboBox>
+#include <QLabel>
+#include <QLineEdit>
+#include <QRegularExpression>
+#include <QThread>
+#include <QTimer>
+#include <QUndoStack>
+#include <QtTest>
+#include <atomic>
+
+#include "autosave.h"
+#include "body_inspector.h"
+#include "heatmap_scale.h"
+#include "jobs/statics_jobs.h"
+#include "poise/scene_io.h"
+#include "scene_document.h"
+#include "scene_edit_command.h"
+#include "scene_edits.h"
+#include "test_support.h"
+
+using namespace poise;
+using namespace poise::gui;
+
+namespace {
+
+QString scenePath(const char* name) { return QString::fromStdString(test::sourcePath(std::string("scenes/") + name)); }
+
+// a job whose run() blocks a worker for a while, recording its thread
+class SlowJob : public app::Job {
+ public:
+  std::atomic<QThread*> thread{nullptr};
+ protected:
+  void run(Progress& progress) override {
+    thread = QThread::currentThread();
+    for (int i = 0; i < 100; ++i) {
+      if (progress.cancelled()) throw Cancelled();
+      QThread::msleep(5);
+      progress.report(i / 100.0, "working");
+    }
+  }
+};
+
+}  // namespace
+
+class TestWorkbenchEdits : public QObject {
+  Q_OBJECT
+
+ private Q_SLOTS:
+  void editsUndoRedoRestoreTheExactScene() {
+    app::SceneDocument document;
+    QVERIFY(document.load(scenePath("table.json")));
+    const SceneSpec original = document.scene();
+    QUndoStack stack;
+    QObject::connect(&document, &app::SceneDocument::saved, &stack, &QUndoStack::setClean);
+    QObject::connect(&stack, &QUndoStack::cleanChanged, &document, [&](bool clean) { if (clean) document.markClean(); });
+
+    QVERIFY(pushSceneEdit(&stack, &document, app::withBodyAdded(document.scene(), app::makeDefaultBox(document.scene())), "add"));
+    QCOMPARE(document.scene().bodies.size(), original.bodies.size() + 1);
+    QCOMPARE(document.scene().bodies.back().name, std::string("box"));
+    const SceneSpec added = document.scene();
+    QVERIFY(pushSceneEdit(&stack, &document, app::withBodyDuplicated(document.scene(), 1, {0.1, 0, 0}), "dup"));
+    QCOMPARE(document.scene().bodies[2].name, document.scene().bodies[1].name + " copy");
+    QVERIFY(pushSceneEdit(&stack, &document, app::withBodyRemoved(document.scene(), 0), "delete"));
+    QVERIFY(document.isDirty());
+    // a no-op edit pushes nothing
+    QVERIFY(!pushSceneEdit(&stack, &document, document.scene(), "nothing"));
+    QCOMPARE(stack.count(), 3);
+
+    stack.undo();
+    stack.undo();
+    QVERIFY(document.scene() == added);
+    stack.undo();
+    QVERIFY(document.scene() == original);
+    QVERIFY(!document.isDirty());  // back at the saved state
+    stack.redo();
+    QVERIFY(document.scene() == added);
+    QVERIFY(document.isDirty());
+    stack.redo();
+    stack.redo();
+    stack.undo();
+    stack.undo();
+    stack.undo();
+    QVERIFY(document.scene() == original);
+  }
+
+  void validationUsesTheCoreDiagnostics() {
+    app::SceneDocument document;
+    QVERIFY(document.load(scenePath("table.json")));
+    QVERIFY(!app::validateScene(document.scene()).hasErrors());
+    SceneSpec bad = document.scene();
+    const int movable = 1;
+    bad.bodies[movable].mass = -1.0;
+    bad.bodies[movable].density.reset();
+    const Diagnostics d = app::validateScene(bad, "table.json");
+    QVERIFY(d.hasErrors());
+    QVERIFY2(QString::fromStdString(d.format()).contains(QRegularExpression("/bodies/1/mass.*-1")), d.format().c_str());
+  }
+
+  void inspectorRefusesInvalidInputWithTheDiagnostic() {
+    app::SceneDocument document;
+    QVERIFY(document.load(scenePath("table.json")));
+    const SceneSpec original = document.scene();
+    QUndoStack stack;
+    BodyInspector inspector(&document, &stack);
+    inspector.show();
+    int body = -1;
+    for (std::size_t i = 0; i < original.bodies.size(); ++i)
+      if (!original.bodies[i].fixed && original.bodies[i].mass) body = static_cast<int>(i);
+    QVERIFY(body >= 0);
+    inspector.setBodyIndex(body);
+    auto* mass = inspector.findChild<QLineEdit*>("inspectorMass");
+    QVERIFY(mass);
+    QCOMPARE(mass->text(), QString::number(*original.bodies[body].mass, 'g', 10));
+
+    // a negative mass: the loader's message, nothing applied, even on Return
+    mass->selectAll();
+    QTest::keyClicks(mass, "-3");
+    QVERIFY(!inspector.inputValid());
+    const QString message = inspector.findChild<QLabel*>("inspectorMessage")->text();
+    QVERIFY2(message.contains(QRegularExpression(QString("/bodies/%1/mass").arg(body))) && message.contains("-3"), qPrintable(message));
+    QTest::keyClick(mass, Qt::Key_Return);
+    QVERIFY(document.scene() == original);
+    QCOMPARE(stack.count(), 0);
+
+    // not a number
+    mass->selectAll();
+    QTest::keyClicks(mass, "abc");
+    QVERIFY(!inspector.inputValid());
+    QVERIFY(inspector.message().contains("not a number"));
+    QTest::keyClick(mass, Qt::Key_Return);
+    QVERIFY(document.scene() == original);
+
+    // a valid value is applied as one undoable edit; untouched values stay bit-exact
+    mass->selectAll();
+    QTest::keyClicks(mass, "2.5");
+    QVERIFY(inspector.inputValid());
+    QTest::keyClick(mass, Qt::Key_Return);
+    QCOMPARE(stack.count(), 1);
+    QCOMPARE(*document.scene().bodies[body].mass, 2.5);
+    SceneSpec expected = original;
+    expected.bodies[body].mass = 2.5;
+    QVERIFY(document.scene() == expected);
+    stack.undo();
+    QVERIFY(document.scene() == original);
+
+    // yaw in degrees
+    auto* yaw = inspector.findChild<QLineEdit*>("inspectorYaw");
+    yaw->selectAll();
+    QTest::keyClicks(yaw, "90");
+    QTest::keyClick(yaw, Qt::Key_Return);
+    const Eigen::Vector3d rpy = rpyDegreesFromQuaternion(document.scene().bodies[body].X_WB.orientation);
+    QVERIFY(std::abs(rpy.z() - 90) < 1e-9);
+    stack.undo();
+    QVERIFY(document.scene() == original);
+
+    // an empty name is refused by the loader too
+    auto* name = inspector.findChild<QLineEdit*>("inspectorName");
+    name->selectAll();
+    QTest::keyClick(name, Qt::Key_Delete);
+    QVERIFY(!inspector.inputValid());
+    QVERIFY(!inspector.message().isEmpty());
+  }
+
+  void jobsRunOnAWorkerWhileTheEventLoopRuns() {
+    SlowJob job;
+    int ticks = 0, progressReports = 0;
+    QTimer timer;
+    QObject::connect(&timer, &QTimer::timeout, [&] { ++ticks; });
+    QObject::connect(&job, &app::Job::progress, [&] { ++progressReports; });
+    timer.start(10);
+    QSignalSpy finished(&job, &app::Job::finished);
+    job.start();
+    QVERIFY(finished.wait(10000));
+    QVERIFY(job.thread.load() != QThread::currentThread());
+    QVERIFY2(ticks >= 10, qPrintable(QString::number(ticks)));  // ~500 ms of work: the GUI thread kept ticking
+    QVERIFY(progressReports > 0);
+  }
+
+  void robustnessJobCompletesAndCancels() {
+    app::SceneDocument document;
+    QVERIFY(document.load(scenePath("table.json")));
+    app::RobustnessJobOptions options;
+    options.points = 256;
+    app::RobustnessJob job(document.scene(), options);
+    QSignalSpy finished(&job, &app::Job::finished);
+    int ticks = 0;
+    QTimer timer;
+    QObject::connect(&timer, &QTimer::timeout, [&] { ++ticks; });
+    timer.start(1);
+    job.start();
+    QVERIFY(finished.wait(60000));
+    QCOMPARE(job.cloud().size(), std::size_t(256));
+    const auto* r = job.cloud().scalar("robustness");
+    QVERIFY(r);
+    for (double v : r->values) QVERIFY(v >= 0);
+    QVERIFY(ticks > 0);
+
+    // a big field, cancelled right away
+    options.points = 400000;
+    app::RobustnessJob big(document.scene(), options);
+    QSignalSpy cancelled(&big, &app::Job::cancelled);
+    big.start();
+    QTimer::singleShot(50, &big, [&] { big.cancel(); });
+    QVERIFY(cancelled.wait(60000));
+    QCOMPARE(big.state(), app::Job::State::Cancelled);
+  }
+
+  void stabilityJobNamesTheBody() {
+    app::SceneDocument document;
+    QVERIFY(document.load(scenePath("table.json")));
+    app::StabilityJob ok(document.scene());
+    QSignalSpy done(&ok, &app::Job::done);
+    ok.start();
+    QVERIFY(done.wait(30000));
+    QVERIFY(ok.stable());
+    QVERIFY(ok.summary().startsWith("Stable"));
+    // lift a movable body into the air: unstable, named
+    SceneSpec floating = document.scene();
+    int movable = -1;
+    for (std::size_t i = 0; i < floating.bodies.size(); ++i)
+      if (!floating.bodies[i].fixed) movable = static_cast<int>(i);
+    floating.bodies[movable].X_WB.position.z() += 5;
+    app::StabilityJob bad(floating);
+    QSignalSpy badDone(&bad, &app::Job::done);
+    bad.start();
+    QVERIFY(badDone.wait(30000));
+    QVERIFY(!bad.stable());
+    QVERIFY2(bad.summary().startsWith("Unstable"), qPrintable(bad.summary()));
+  }
+
+  void heatmapScaleIsPerceptualWithADistinctInfinity() {
+    HeatmapScale linear({1, 2, 4, std::numeric_limits<double>::infinity()}, false);
+    QCOMPARE(linear.min(), 0.0);
+    QCOMPARE(linear.max(), 4.0);
+    QCOMPARE(linear.position(2), 0.5);
+    QCOMPARE(linear.color(std::numeric_limits<double>::infinity()), HeatmapScale::infinityColor());
+    QVERIFY(HeatmapScale::viridis(0).lightness() < HeatmapScale::viridis(1).lightness());
+    for (int i = 0; i <= 32; ++i) QVERIFY(HeatmapScale::viridis(i / 32.0) != HeatmapScale::infinityColor());
+    HeatmapScale log({0.1, 10}, true);
+    QVERIFY(std::abs(log.position(1) - 0.5) < 1e-12);
+    QVERIFY(std::abs(log.valueAt(1) - 10) < 1e-9);
+  }
+
+  void autosaveRecoversUnsavedWork() {
+    QTemporaryDir dir;
+    app::SceneDocument document;
+    QVERIFY(document.load(scenePath("table.json")));
+    app::Autosave autosave(&document, dir.path());
+    QVERIFY(!autosave.hasRecovery());
+    SceneSpec edited = app::withBodyAdded(document.scene(), app::makeDefaultBox(document.scene()));
+    document.setScene(edited);
+    autosave.writeNow();
+    QVERIFY(autosave.hasRecovery());
+
+    // "next start": a fresh document restores the work, dirty, with the original file
+    app::SceneDocument next;
+    app::Autosave again(&next, dir.path());
+    QVERIFY(again.restore());
+    QVERIFY(next.isDirty());
+    QCOMPARE(QFileInfo(next.filePath()).fileName(), QString("table.json"));
+    QVERIFY(next.scene() == edited);
+    QVERIFY(next.saveAs(dir.filePath("saved.json")));
+    QVERIFY(!again.hasRecovery());  // saving removes it
+  }
+};
+
+int main(int argc, char** argv) {
+  QApplication app(argc, argv);
+  TestWorkbenchEdits test;
+  return QTest::qExec(&test, argc, argv);
+}
+
+#include "test_workbench_edits.moc"

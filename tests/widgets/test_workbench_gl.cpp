@@ -1,0 +1,229 @@
+// The workbench in a real window (GL, Xvfb): the Table heatmap computes with progress and colours the view,
+// the legend names +∞, hovering shows a value, the field exports as PLY, a computation can be cancelled;
+// placing the cube turns invalid past |x| = 1.8, undo restores it, save and reopen keep it. With
+// POISE_SCREENSHOT_DIR set, the README screenshots are written there.
+#include <QAction>
+#include <QApplication>
+#include <QCheckBox>
+#include <QDoubleSpinBox>
+#include <QLabel>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSpinBox>
+#include <QSurfaceFormat>
+#include <QTemporaryDir>
+#include <QUndoStack>
+#include <QWindow>
+#include <QtTest>
+
+#include "file_actions.h"
+#include "heatmap_panel.h"
+#include "jobs/statics_jobs.h"
+#include "main_window.h"
+#include "placement_panel.h"
+#include "poise/cloud_io.h"
+#include "poise/scene_io.h"
+#include "scene_document.h"
+#include "scene_view.h"
+#include "test_support.h"
+#include "vtk/vtk_render_widget.h"
+
+using namespace poise;
+using namespace poise::gui;
+
+namespace {
+
+QString scenePath(const char* name) { return QString::fromStdString(test::sourcePath(std::string("scenes/") + name)); }
+
+void saveShot(QWidget& window, const char* name) {
+  const QString dir = qEnvironmentVariable("POISE_SCREENSHOT_DIR");
+  if (dir.isEmpty()) return;
+  QCoreApplication::processEvents();
+  window.grab().save(QDir(dir).filePath(QString::fromLatin1(name)), "PNG");
+}
+
+bool computeHeatmap(MainWindow& window, int points) {
+  window.heatmapPanel()->findChild<QSpinBox*>("heatmapPoints")->setValue(points);
+  QSignalSpy changed(window.heatmapPanel(), &HeatmapPanel::fieldChanged);
+  QTest::mouseClick(window.heatmapPanel()->findChild<QPushButton*>("heatmapCompute"), Qt::LeftButton);
+  if (!window.heatmapPanel()->isRunning()) return false;
+  return changed.wait(120000) && window.heatmapPanel()->field();
+}
+
+}  // namespace
+
+class TestWorkbenchGl : public QObject {
+  Q_OBJECT
+
+ private Q_SLOTS:
+  void initTestCase() {
+    if (QGuiApplication::platformName() == QLatin1String("offscreen"))
+      QSKIP("the offscreen platform cannot host QOpenGLWidget; run under xvfb-run");
+    QStandardPaths::setTestModeEnabled(true);
+  }
+
+  void heatmapComputesShowsLegendAndExports() {
+    MainWindow window;
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QVERIFY(window.fileActions()->openFile(scenePath("table.json")));
+    QTRY_VERIFY_WITH_TIMEOUT(window.stabilityText().startsWith("Stable"), 30000);
+    saveShot(window, "workbench-authoring.png");
+
+    QVERIFY(computeHeatmap(window, 2048));
+    const PointCloud* field = window.heatmapPanel()->field();
+    QCOMPARE(field->size(), std::size_t(2048));
+    QCOMPARE(window.heatmapPanel()->findChild<QProgressBar*>("heatmapProgress")->value(), 1000);
+    const QStringList legend = window.heatmapPanel()->legend()->labels();
+    QVERIFY2(legend.first().contains("(N"), qPrintable(legend.join('|')));
+    QVERIFY2(legend.last().contains("+∞ (magenta)"), qPrintable(legend.join('|')));
+
+    // the view shows the heatmap colours
+    const QImage image = window.sceneView()->grabImage();
+    int viridisLike = 0;
+    for (int y = 0; y < image.height(); y += 2)
+      for (int x = 0; x < image.width(); x += 2) {
+        const QColor c = image.pixelColor(x, y);
+        if (c.green() > 150 && c.red() < 120 && c.blue() < 150) ++viridisLike;  // the green part of viridis
+      }
+    QVERIFY2(viridisLike > 20, qPrintable(QString::number(viridisLike)));
+
+    // hover over a point: its value in the panel
+    int index = -1;
+    QPoint where;
+    for (std::size_t i = 0; i < field->size() && index < 0; i += 37) {
+      const QPointF p = window.sceneView()->project(field->points[i]);
+      if (p.x() > 5 && p.y() > 5 && p.x() < window.sceneView()->width() - 5 && p.y() < window.sceneView()->height() - 5) {
+        where = p.toPoint();
+        index = window.sceneView()->fieldPointAt(where);
+      }
+    }
+    QVERIFY(index >= 0);
+    window.heatmapPanel()->showPoint(index);
+    const QString info = window.heatmapPanel()->findChild<QLabel*>("heatmapPointInfo")->text();
+    QVERIFY2(info.contains("R = ") && (info.contains(" N") || info.contains("∞")), qPrintable(info));
+
+    // log (the default) ↔ linear recolours
+    QVERIFY(window.heatmapPanel()->scale().isLog());
+    QVERIFY(window.heatmapPanel()->legend()->labels().first().contains("log"));
+    saveShot(window, "workbench-heatmap.png");
+    QSignalSpy recoloured(window.heatmapPanel(), &HeatmapPanel::fieldChanged);
+    window.heatmapPanel()->findChild<QCheckBox*>("heatmapLog")->setChecked(false);
+    QCOMPARE(recoloured.count(), 1);
+    QVERIFY(!window.heatmapPanel()->scale().isLog());
+    QVERIFY(!window.heatmapPanel()->legend()->labels().first().contains("log"));
+
+    // PLY export round trip
+    QTemporaryDir dir;
+    QString error;
+    QVERIFY2(window.heatmapPanel()->exportPly(dir.filePath("field.ply"), &error), qPrintable(error));
+    const PointCloud back = readPly(dir.filePath("field.ply").toStdString());
+    QCOMPARE(back.size(), field->size());
+    QVERIFY(back.scalar("robustness"));
+    QVERIFY(window.sceneView()->grabImage().save(dir.filePath("shot.png")));
+
+    // cancel a big computation; the scene edit afterwards drops the field
+    window.heatmapPanel()->findChild<QSpinBox*>("heatmapPoints")->setValue(200000);
+    QTest::mouseClick(window.heatmapPanel()->findChild<QPushButton*>("heatmapCompute"), Qt::LeftButton);
+    QVERIFY(window.heatmapPanel()->isRunning());
+    QTest::qWait(100);
+    QTest::mouseClick(window.heatmapPanel()->findChild<QPushButton*>("heatmapCancel"), Qt::LeftButton);
+    QTRY_VERIFY_WITH_TIMEOUT(!window.heatmapPanel()->isRunning(), 60000);
+    QCOMPARE(window.heatmapPanel()->findChild<QProgressBar*>("heatmapProgress")->format(), QString("cancelled"));
+    QVERIFY(window.heatmapPanel()->field());  // the previous field stays
+  }
+
+  void placeTheCubeUndoSaveReopen() {
+    MainWindow window;
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QVERIFY(window.fileActions()->openFile(scenePath("table.json")));
+    QVERIFY(computeHeatmap(window, 1024));
+    PlacementPanel* panel = window.placementPanel();
+    QVERIFY(panel->loadObject(scenePath("objects/cube.json")));
+    QVERIFY(window.document()->scene().object);
+    QVERIFY(window.document()->isDirty());
+    auto* x = panel->findChild<QDoubleSpinBox*>("placementX");
+    auto* z = panel->findChild<QDoubleSpinBox*>("placementZ");
+    z->setValue(2.93);
+    x->setValue(1.7);
+    QVERIFY(panel->waitIdle(60000));
+    QVERIFY2(panel->reportValid(), qPrintable(panel->reportText()));
+    QVERIFY(panel->reportText().startsWith("Valid"));
+    QVERIFY(window.heatmapPanel()->field());  // placing keeps the scene's heatmap
+    saveShot(window, "workbench-placement-valid.png");
+
+    x->setValue(1.9);
+    QVERIFY(panel->waitIdle(60000));
+    QVERIFY(!panel->reportValid());
+    QVERIFY2(panel->reportText().startsWith("Invalid: "), qPrintable(panel->reportText()));
+    saveShot(window, "workbench-placement-invalid.png");
+
+    // the spin box edits merged into one step: undo goes back to x = 0 (the file's pose) and z as set
+    window.undoStack()->undo();
+    QVERIFY(panel->waitIdle(60000));
+    QCOMPARE(window.document()->scene().object->X_WB.position.x(), 0.0);
+    window.undoStack()->redo();
+    QCOMPARE(window.document()->scene().object->X_WB.position.x(), 1.9);
+    x->setValue(1.7);
+    QVERIFY(panel->waitIdle(60000));
+    QVERIFY(panel->reportValid());
+
+    QTemporaryDir dir;
+    QVERIFY(window.document()->saveAs(dir.filePath("placed.json")));
+    QVERIFY(!window.document()->isDirty());
+    QVERIFY(!window.windowTitle().contains("*") || !window.isWindowModified());
+    MainWindow reopened;
+    QVERIFY(reopened.fileActions()->openFile(dir.filePath("placed.json")));
+    QVERIFY(reopened.document()->scene() == window.document()->scene());
+    QVERIFY(reopened.placementPanel()->waitIdle(60000));
+    QVERIFY(reopened.placementPanel()->reportValid());
+  }
+
+  void dirtyMarkerAndUndoFromTheEditMenu() {
+    MainWindow window;
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QVERIFY(window.fileActions()->openFile(scenePath("cantilever.json")));
+    const SceneSpec original = window.document()->scene();
+    QVERIFY(!window.isWindowModified());
+    window.findChild<QAction*>("actionAddBox")->trigger();
+    QVERIFY(window.isWindowModified());
+    QCOMPARE(window.document()->scene().bodies.size(), original.bodies.size() + 1);
+    window.selectBody(1);
+    window.findChild<QAction*>("actionDuplicate")->trigger();
+    window.findChild<QAction*>("actionDelete")->trigger();
+    QCOMPARE(window.undoStack()->count(), 3);
+    QAction* undo = window.findChild<QAction*>("actionUndo");
+    QCOMPARE(undo->shortcut(), QKeySequence(QKeySequence::Undo));
+    QVERIFY(window.findChild<QAction*>("actionRedo")->shortcuts().contains(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z)));
+    for (int i = 0; i < 3; ++i) undo->trigger();
+    QVERIFY(window.document()->scene() == original);
+    QVERIFY(!window.isWindowModified());
+    // a drag in the view (as the view reports it) with grid snapping: one undo step
+    window.findChild<QAction*>("actionSnapGrid")->setChecked(true);
+    int movable = -1;
+    for (std::size_t i = 0; i < original.bodies.size(); ++i)
+      if (!original.bodies[i].fixed) movable = static_cast<int>(i);
+    const Eigen::Vector3d p = original.bodies[movable].X_WB.position;
+    Q_EMIT window.sceneView()->bodyDragged(movable, p + Eigen::Vector3d(0.123, 0, 0), false);
+    Q_EMIT window.sceneView()->bodyDragged(movable, p + Eigen::Vector3d(0.261, 0.02, 0), true);
+    QCOMPARE(window.undoStack()->count(), 1);
+    const double snappedX = window.document()->scene().bodies[movable].X_WB.position.x();
+    QVERIFY(std::abs(snappedX / 0.05 - std::round(snappedX / 0.05)) < 1e-9);
+    undo->trigger();
+    QVERIFY(window.document()->scene() == original);
+  }
+};
+
+int main(int argc, char** argv) {
+  if (qEnvironmentVariableIsEmpty("DISPLAY") && qEnvironmentVariableIsEmpty("WAYLAND_DISPLAY") &&
+      qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM"))
+    qputenv("QT_QPA_PLATFORM", "offscreen");
+  QSurfaceFormat::setDefaultFormat(VtkRenderWidget::defaultFormat());
+  QApplication app(argc, argv);
+  TestWorkbenchGl test;
+  return QTest::qExec(&test, argc, argv);
+}
+
+#include "test_workbench_gl.moc"

@@ -1,0 +1,281 @@
+#include "body_inspector.h"
+
+#include <QCheckBox>
+#include <QColorDialog>
+#include <QComboBox>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLineEdit>
+#include <QLocale>
+#include <QPushButton>
+#include <QRegularExpression>
+#include <QUndoStack>
+#include <cmath>
+
+#include "poise/geometry.h"
+#include "scene_document.h"
+#include "scene_edit_command.h"
+#include "scene_edits.h"
+
+namespace poise::gui {
+
+namespace {
+
+QString number(double v) { return QString::number(v, 'g', 10); }
+
+const char* const kInvalidStyle = "QLineEdit { border: 1px solid #c62828; background: #fdecea; }";
+
+QColor toQColor(const Eigen::Vector3d& c) {
+  return QColor::fromRgbF(static_cast<float>(std::clamp(c.x(), 0.0, 1.0)), static_cast<float>(std::clamp(c.y(), 0.0, 1.0)),
+                          static_cast<float>(std::clamp(c.z(), 0.0, 1.0)));
+}
+
+}  // namespace
+
+BodyInspector::BodyInspector(app::SceneDocument* document, QUndoStack* undoStack, QWidget* parent)
+    : QWidget(parent), document_(document), undo_(undoStack) {
+  setObjectName(QStringLiteral("bodyInspector"));
+  auto* form = new QFormLayout(this);
+  form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
+
+  name_ = new QLineEdit(this);
+  name_->setObjectName(QStringLiteral("inspectorName"));
+  form->addRow(tr("Name"), name_);
+  connect(name_, &QLineEdit::textEdited, this, &BodyInspector::validate);
+  connect(name_, &QLineEdit::editingFinished, this, &BodyInspector::commit);
+
+  shape_ = new QLabel(this);
+  shape_->setObjectName(QStringLiteral("inspectorShape"));
+  form->addRow(tr("Shape"), shape_);
+
+  auto row = [this](QLineEdit** edits, const char* const names[3]) {
+    auto* box = new QWidget(this);
+    auto* layout = new QHBoxLayout(box);
+    layout->setContentsMargins(0, 0, 0, 0);
+    for (int i = 0; i < 3; ++i) {
+      edits[i] = addNumber(names[i]);
+      layout->addWidget(edits[i]);
+    }
+    return box;
+  };
+  static const char* const sizeNames[3] = {"inspectorSizeX", "inspectorSizeY", "inspectorSizeZ"};
+  static const char* const positionNames[3] = {"inspectorPosX", "inspectorPosY", "inspectorPosZ"};
+  static const char* const rpyNames[3] = {"inspectorRoll", "inspectorPitch", "inspectorYaw"};
+  sizeLabel_ = new QLabel(tr("Size (m)"), this);
+  form->addRow(sizeLabel_, row(size_, sizeNames));
+  form->addRow(tr("Position x, y, z (m)"), row(position_, positionNames));
+  form->addRow(tr("Roll, pitch, yaw (°)"), row(rpy_, rpyNames));
+
+  massKind_ = new QComboBox(this);
+  massKind_->setObjectName(QStringLiteral("inspectorMassKind"));
+  massKind_->addItem(tr("Mass (kg)"));
+  massKind_->addItem(tr("Density (kg/m³)"));
+  massKind_->addItem(tr("None (fixed only)"));
+  mass_ = addNumber("inspectorMass");
+  auto* massRow = new QWidget(this);
+  auto* massLayout = new QHBoxLayout(massRow);
+  massLayout->setContentsMargins(0, 0, 0, 0);
+  massLayout->addWidget(massKind_);
+  massLayout->addWidget(mass_, 1);
+  form->addRow(tr("Mass"), massRow);
+  connect(massKind_, &QComboBox::activated, this, [this] {
+    mass_->setEnabled(massKind_->currentIndex() != 2);
+    validate();
+    commit();
+  });
+
+  material_ = new QLineEdit(this);
+  material_->setObjectName(QStringLiteral("inspectorMaterial"));
+  form->addRow(tr("Material"), material_);
+  connect(material_, &QLineEdit::textEdited, this, &BodyInspector::validate);
+  connect(material_, &QLineEdit::editingFinished, this, &BodyInspector::commit);
+  friction_ = addNumber("inspectorFriction");
+  friction_->setToolTip(tr("Scene default friction coefficient μ (pairs without their own value)"));
+  form->addRow(tr("Default friction μ"), friction_);
+
+  fixed_ = new QCheckBox(tr("Fixed (does not move)"), this);
+  fixed_->setObjectName(QStringLiteral("inspectorFixed"));
+  form->addRow(QString(), fixed_);
+  connect(fixed_, &QCheckBox::clicked, this, [this] {
+    validate();
+    commit();
+  });
+
+  color_ = new QPushButton(this);
+  color_->setObjectName(QStringLiteral("inspectorColor"));
+  form->addRow(tr("Colour"), color_);
+  connect(color_, &QPushButton::clicked, this, [this] {
+    if (index_ < 0) return;
+    const QColor initial = color_->property("rgb").value<QColor>();
+    const QColor chosen = QColorDialog::getColor(initial, this, tr("Body colour"));
+    if (!chosen.isValid()) return;
+    color_->setProperty("rgb", chosen);
+    validate();
+    commit();
+  });
+
+  message_ = new QLabel(this);
+  message_->setObjectName(QStringLiteral("inspectorMessage"));
+  message_->setWordWrap(true);
+  message_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  message_->setStyleSheet(QStringLiteral("color: #b71c1c;"));
+  form->addRow(message_);
+
+  connect(document_, &app::SceneDocument::changed, this, &BodyInspector::refresh);
+  refresh();
+}
+
+QLineEdit* BodyInspector::addNumber(const char* objectName) {
+  auto* edit = new QLineEdit(this);
+  edit->setObjectName(QString::fromLatin1(objectName));
+  edit->setMinimumWidth(50);
+  connect(edit, &QLineEdit::textEdited, this, &BodyInspector::validate);
+  connect(edit, &QLineEdit::editingFinished, this, &BodyInspector::commit);
+  return edit;
+}
+
+QString BodyInspector::message() const { return message_->text(); }
+
+void BodyInspector::setBodyIndex(int index) {
+  index_ = index;
+  refresh();
+}
+
+void BodyInspector::setText(QLineEdit* edit, const QString& text) {
+  edit->setText(text);
+  edit->setStyleSheet(QString());
+  shown_[edit] = text;
+}
+
+bool BodyInspector::changed(const QLineEdit* edit) const { return edit->text() != shown_.value(edit); }
+
+void BodyInspector::refresh() {
+  refreshing_ = true;
+  const SceneSpec& scene = document_->scene();
+  if (index_ >= static_cast<int>(scene.bodies.size())) index_ = -1;
+  const bool have = index_ >= 0;
+  for (QWidget* w : findChildren<QWidget*>()) if (w != message_) w->setEnabled(have);
+  valid_ = true;
+  message_->setText(have ? QString() : tr("Select a body in the scene tree."));
+  message_->setStyleSheet(have ? QStringLiteral("color: #b71c1c;") : QStringLiteral("color: palette(mid);"));
+  if (!have) {
+    for (QLineEdit* e : findChildren<QLineEdit*>()) setText(e, QString());
+    shape_->clear();
+    refreshing_ = false;
+    return;
+  }
+  const BodySpec& body = scene.bodies[static_cast<std::size_t>(index_)];
+  setText(name_, QString::fromStdString(body.name));
+  const bool box = body.shape.kind == ShapeSpec::Kind::Box;
+  shape_->setText(box ? tr("box") : tr("mesh %1").arg(QString::fromStdString(body.shape.meshFile)));
+  sizeLabel_->setText(box ? tr("Size x, y, z (m)") : tr("Scale x, y, z"));
+  const Eigen::Vector3d& size = box ? body.shape.size : body.shape.scale;
+  const Eigen::Vector3d rpy = rpyDegreesFromQuaternion(body.X_WB.orientation);
+  for (int i = 0; i < 3; ++i) {
+    setText(size_[i], number(size[i]));
+    setText(position_[i], number(body.X_WB.position[i]));
+    setText(rpy_[i], QString::number(rpy[i], 'f', 3).remove(QRegularExpression(QStringLiteral("\\.?0+$"))));
+  }
+  massKind_->setCurrentIndex(body.mass ? 0 : body.density ? 1 : 2);
+  setText(mass_, body.mass ? number(*body.mass) : body.density ? number(*body.density) : QString());
+  mass_->setEnabled(massKind_->currentIndex() != 2);
+  setText(material_, QString::fromStdString(body.material));
+  setText(friction_, number(scene.settings.defaultFriction));
+  fixed_->setChecked(body.fixed);
+  const QColor c = toQColor(body.color);
+  color_->setProperty("rgb", c);
+  color_->setText(c.name());
+  color_->setStyleSheet(QStringLiteral("background: %1; color: %2;").arg(c.name(), c.lightnessF() > 0.5 ? "black" : "white"));
+  refreshing_ = false;
+}
+
+bool BodyInspector::candidate(SceneSpec& scene, QString& error) const {
+  scene = document_->scene();
+  BodySpec& body = scene.bodies[static_cast<std::size_t>(index_)];
+  QStringList bad;
+  auto parse = [&](const QLineEdit* edit, const QString& what, double& out) {
+    if (!changed(edit)) return;  // untouched: keep the exact value
+    bool ok = false;
+    const double v = QLocale::c().toDouble(edit->text().trimmed(), &ok);
+    if (!ok || !std::isfinite(v)) {
+      bad << tr("%1: '%2' is not a number").arg(what, edit->text());
+      return;
+    }
+    out = v;
+  };
+  body.name = name_->text().toStdString();
+  const bool box = body.shape.kind == ShapeSpec::Kind::Box;
+  Eigen::Vector3d& size = box ? body.shape.size : body.shape.scale;
+  static const char* const axes[3] = {"x", "y", "z"};
+  for (int i = 0; i < 3; ++i) {
+    parse(size_[i], (box ? tr("size %1") : tr("scale %1")).arg(QLatin1String(axes[i])), size[i]);
+    parse(position_[i], tr("position %1").arg(QLatin1String(axes[i])), body.X_WB.position[i]);
+  }
+  if (changed(rpy_[0]) || changed(rpy_[1]) || changed(rpy_[2])) {
+    Eigen::Vector3d rpy = rpyDegreesFromQuaternion(body.X_WB.orientation);
+    static const char* const angles[3] = {"roll", "pitch", "yaw"};
+    for (int i = 0; i < 3; ++i) {
+      if (!changed(rpy_[i])) rpy[i] = QLocale::c().toDouble(shown_.value(rpy_[i]));
+      parse(rpy_[i], QLatin1String(angles[i]), rpy[i]);
+    }
+    body.X_WB.orientation = quaternionFromRpyDegrees(rpy);
+  }
+  const int kind = massKind_->currentIndex();
+  double value = body.mass ? *body.mass : body.density ? *body.density : 0;
+  const bool kindChanged = kind != (body.mass ? 0 : body.density ? 1 : 2);
+  if (kind != 2) {
+    if (kindChanged && !changed(mass_) && mass_->text().isEmpty()) {
+      bad << tr("%1: enter a value").arg(kind == 0 ? tr("mass") : tr("density"));
+    } else if (kindChanged) {
+      bool ok = false;
+      value = QLocale::c().toDouble(mass_->text().trimmed(), &ok);
+      if (!ok) bad << tr("mass: '%1' is not a number").arg(mass_->text());
+    } else {
+      parse(mass_, kind == 0 ? tr("mass") : tr("density"), value);
+    }
+  }
+  body.mass.reset();
+  body.density.reset();
+  if (kind == 0) body.mass = value;
+  if (kind == 1) body.density = value;
+  body.material = material_->text().toStdString();
+  parse(friction_, tr("default friction"), scene.settings.defaultFriction);
+  body.fixed = fixed_->isChecked();
+  const QColor c = color_->property("rgb").value<QColor>();
+  if (c.isValid() && c != toQColor(document_->scene().bodies[static_cast<std::size_t>(index_)].color))
+    body.color = Eigen::Vector3d(c.redF(), c.greenF(), c.blueF());
+  error = bad.join('\n');
+  return bad.isEmpty();
+}
+
+void BodyInspector::validate() {
+  if (refreshing_ || index_ < 0) return;
+  SceneSpec scene;
+  QString error;
+  valid_ = candidate(scene, error);
+  if (valid_) {
+    const Diagnostics diagnostics = app::validateScene(scene, document_->displayName().toStdString());
+    QStringList lines;
+    for (const Diagnostic& d : diagnostics.items())
+      if (d.severity == Severity::Error) lines << QString::fromStdString(d.format());
+    valid_ = lines.isEmpty();
+    error = lines.join('\n');
+  }
+  message_->setText(error);
+  for (QLineEdit* e : findChildren<QLineEdit*>())
+    e->setStyleSheet(!valid_ && changed(e) ? QString::fromLatin1(kInvalidStyle) : QString());
+}
+
+void BodyInspector::commit() {
+  if (refreshing_ || index_ < 0) return;
+  validate();
+  if (!valid_) return;  // refused: the message stays, the document is untouched
+  SceneSpec scene;
+  QString error;
+  if (!candidate(scene, error)) return;
+  const QString name = QString::fromStdString(scene.bodies[static_cast<std::size_t>(index_)].name);
+  pushSceneEdit(undo_, document_, std::move(scene), tr("Edit %1").arg(name));
+}
+
+}  // namespace poise::gui

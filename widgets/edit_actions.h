@@ -1,0 +1,65 @@
+#pragma once
+// EditActions: the Edit menu's reactions — undo/redo, add box, import mesh (also by drag and drop),
+// duplicate, delete, and moving bodies by dragging in the view with snapping (grid, drop onto the surface
+// below). Each edit is one SceneEditCommand of a pure function of app/scene_edits.h.
+#include <Eigen/Core>
+#include <QObject>
+#include <QStringList>
+
+class QAction;
+class QUndoStack;
+class QWidget;
+
+namespace poise::app {
+class SceneDocument;
+}
+
+namespace poise::gui {
+
+class EditActions : public QObject {
+  Q_OBJECT
+
+ public:
+  EditActions(app::SceneDocument* document, QUndoStack* undoStack, QWidget* dialogParent);
+
+  QAction* undoAction() const { return undo_; }
+  QAction* redoAction() const { return redo_; }
+  QAction* addBoxAction() const { return addBox_; }
+  QAction* importMeshAction() const { return importMesh_; }
+  QAction* duplicateAction() const { return duplicate_; }
+  QAction* deleteAction() const { return delete_; }
+  QAction* snapGridAction() const { return snapGrid_; }
+  QAction* snapDropAction() const { return snapDrop_; }
+
+  int selectedBody() const { return selected_; }
+  /// grid spacing of "Snap to Grid", m
+  static constexpr double kGridStep = 0.05;
+
+ public Q_SLOTS:
+  void setSelectedBody(int index);
+  void addBox();
+  void importMesh();
+  /// Add the mesh file as a new body dropped onto the surface below the origin; false if it cannot be read.
+  bool importMeshFile(const QString& path);
+  void duplicateSelected();
+  void deleteSelected();
+  /// A drag in the view proposes `position` for body `index` (SceneView::kObjectIndex: the object).
+  void dragBody(int index, const Eigen::Vector3d& position, bool finished);
+
+ Q_SIGNALS:
+  void message(const QString& text);
+  /// the edit made body `index` the one to select (added, duplicated; -1 after delete of the last)
+  void selectBody(int index);
+
+ private:
+  void updateEnabled();
+
+  app::SceneDocument* document_;
+  QUndoStack* stack_;
+  QWidget* dialogParent_;
+  int selected_ = -1;
+  int dragSerial_ = 0;
+  QAction *undo_, *redo_, *addBox_, *importMesh_, *duplicate_, *delete_, *snapGrid_, *snapDrop_;
+};
+
+}  // namespace poise::gui

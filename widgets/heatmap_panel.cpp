@@ -1,0 +1,293 @@
+#include "heatmap_panel.h"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QFile>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLinearGradient>
+#include <QPainter>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSpinBox>
+#include <QVBoxLayout>
+#include <cmath>
+
+#include "jobs/statics_jobs.h"
+#include "poise/cloud_io.h"
+#include "poise/robustness.h"
+#include "scene_document.h"
+
+namespace poise::gui {
+
+namespace {
+
+QString tickText(double v) {
+  if (v == 0) return QStringLiteral("0");
+  if (std::abs(v) >= 100 && std::abs(v) < 1e6) return QString::number(v, 'f', 0);
+  return QString::number(v, 'g', 3);
+}
+
+}  // namespace
+
+HeatmapLegend::HeatmapLegend(QWidget* parent) : QWidget(parent) {
+  setObjectName(QStringLiteral("heatmapLegend"));
+  setSizePolicy(QSizePolicy::Preferred, QSizePolicy::Fixed);
+}
+
+QSize HeatmapLegend::sizeHint() const { return {280, 84}; }
+
+void HeatmapLegend::setScale(const HeatmapScale& scale, std::size_t infinite, bool visible) {
+  scale_ = scale;
+  infinite_ = infinite;
+  have_ = visible;
+  update();
+}
+
+QStringList HeatmapLegend::labels() const {
+  if (!have_) return {};
+  QStringList out{scale_.isLog() ? tr("Robustness (N, log scale)") : tr("Robustness (N)")};
+  for (int i = 0; i <= 4; ++i) out << tickText(scale_.valueAt(i / 4.0));
+  out << tr("+∞ (%1): %n point(s)", nullptr, static_cast<int>(infinite_)).arg(HeatmapScale::infinityColorName());
+  return out;
+}
+
+void HeatmapLegend::paintEvent(QPaintEvent*) {
+  QPainter p(this);
+  p.setRenderHint(QPainter::Antialiasing);
+  const QStringList text = labels();
+  if (text.isEmpty()) {
+    p.setPen(palette().color(QPalette::PlaceholderText));
+    p.drawText(rect(), Qt::AlignCenter, tr("No heatmap: Compute robustness"));
+    return;
+  }
+  const QFontMetrics fm = fontMetrics();
+  const int margin = 6, barH = 14;
+  const int swatch = 14;
+  const QRect bar(margin, margin + fm.height(), width() - 2 * margin, barH);
+  p.setPen(palette().color(QPalette::WindowText));
+  p.drawText(QRect(margin, margin, bar.width(), fm.height()), Qt::AlignLeft | Qt::AlignVCenter, text[0]);
+  QLinearGradient gradient(bar.topLeft(), bar.topRight());
+  for (int i = 0; i <= 16; ++i) gradient.setColorAt(i / 16.0, HeatmapScale::viridis(i / 16.0));
+  p.fillRect(bar, gradient);
+  p.drawRect(bar);
+  for (int i = 0; i <= 4; ++i) {
+    const int x = bar.left() + static_cast<int>(std::lround(i / 4.0 * bar.width()));
+    p.drawLine(x, bar.bottom(), x, bar.bottom() + 3);
+    if (i % 2 == 1 && bar.width() < 8 * fm.horizontalAdvance(text[5])) continue;  // room for three labels only
+    const QString t = text[1 + i];
+    const int w = fm.horizontalAdvance(t);
+    const int left = std::clamp(x - w / 2, 0, width() - w);
+    p.drawText(left, bar.bottom() + 4 + fm.ascent(), t);
+  }
+  const int y = bar.bottom() + 8 + fm.height();
+  const QRect sw(margin, y, swatch, swatch);
+  p.fillRect(sw, HeatmapScale::infinityColor());
+  p.drawRect(sw);
+  p.drawText(QRect(sw.right() + 6, y - 2, width(), swatch + 4), Qt::AlignLeft | Qt::AlignVCenter, text.last());
+}
+
+HeatmapPanel::HeatmapPanel(app::SceneDocument* document, QWidget* parent) : QWidget(parent), document_(document) {
+  setObjectName(QStringLiteral("heatmapPanel"));
+  auto* layout = new QVBoxLayout(this);
+  auto* form = new QFormLayout;
+  points_ = new QSpinBox(this);
+  points_->setObjectName(QStringLiteral("heatmapPoints"));
+  points_->setRange(16, 200000);
+  points_->setValue(1024);
+  points_->setSingleStep(256);
+  form->addRow(tr("Points"), points_);
+  engine_ = new QComboBox(this);
+  engine_->setObjectName(QStringLiteral("heatmapEngine"));
+  for (const std::string& name : robustnessEngineNames()) engine_->addItem(QString::fromStdString(name));
+  form->addRow(tr("Engine"), engine_);
+  sides_ = new QSpinBox(this);
+  sides_->setObjectName(QStringLiteral("heatmapSides"));
+  sides_->setRange(3, 64);
+  sides_->setValue(8);
+  sides_->setToolTip(tr("Edges of the linearised friction cone (inscribed pyramid)"));
+  form->addRow(tr("Pyramid sides"), sides_);
+  layout->addLayout(form);
+
+  auto* buttons = new QHBoxLayout;
+  compute_ = new QPushButton(tr("Compute robustness"), this);
+  compute_->setObjectName(QStringLiteral("heatmapCompute"));
+  cancel_ = new QPushButton(tr("Cancel"), this);
+  cancel_->setObjectName(QStringLiteral("heatmapCancel"));
+  cancel_->setEnabled(false);
+  buttons->addWidget(compute_, 1);
+  buttons->addWidget(cancel_);
+  layout->addLayout(buttons);
+  progress_ = new QProgressBar(this);
+  progress_->setObjectName(QStringLiteral("heatmapProgress"));
+  progress_->setRange(0, 1000);
+  progress_->setValue(0);
+  progress_->setFormat(QStringLiteral("%p%"));
+  layout->addWidget(progress_);
+
+  log_ = new QCheckBox(tr("Log scale"), this);
+  log_->setObjectName(QStringLiteral("heatmapLog"));
+  log_->setChecked(true);  // robustness spans decades: linear colours would hide all but the outliers
+  layout->addWidget(log_);
+  legend_ = new HeatmapLegend(this);
+  layout->addWidget(legend_);
+  summary_ = new QLabel(this);
+  summary_->setObjectName(QStringLiteral("heatmapSummary"));
+  summary_->setWordWrap(true);
+  layout->addWidget(summary_);
+  pointInfo_ = new QLabel(tr("Hover over a point to see its robustness."), this);
+  pointInfo_->setObjectName(QStringLiteral("heatmapPointInfo"));
+  pointInfo_->setWordWrap(true);
+  pointInfo_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  layout->addWidget(pointInfo_);
+  layout->addStretch(1);
+
+  connect(compute_, &QPushButton::clicked, this, &HeatmapPanel::compute);
+  connect(cancel_, &QPushButton::clicked, this, &HeatmapPanel::cancel);
+  connect(log_, &QCheckBox::toggled, this, &HeatmapPanel::setLogScale);
+  connect(document_, &app::SceneDocument::changed, this, [this] {
+    if (!field_) return;
+    const SceneSpec& scene = document_->scene();
+    if (scene.bodies != fieldBodies_ || !(scene.settings == fieldSettings_)) clearField();
+  });
+  legend_->setScale(scale_, 0, false);
+}
+
+HeatmapPanel::~HeatmapPanel() = default;
+
+const PointCloud* HeatmapPanel::field() const { return field_ ? &*field_ : nullptr; }
+
+bool HeatmapPanel::isRunning() const { return job_ && job_->isRunning(); }
+
+std::vector<QColor> HeatmapPanel::colors() const {
+  std::vector<QColor> out;
+  if (!field_) return out;
+  const ScalarField* values = field_->scalar("robustness");
+  for (double v : values->values) out.push_back(scale_.color(v));
+  return out;
+}
+
+void HeatmapPanel::compute() {
+  if (isRunning()) return;
+  app::RobustnessJobOptions options;
+  options.points = static_cast<std::size_t>(points_->value());
+  options.engine = engine_->currentText().toStdString();
+  options.pyramidSides = sides_->value();
+  fieldBodies_ = document_->scene().bodies;
+  fieldSettings_ = document_->scene().settings;
+  job_ = std::make_unique<app::RobustnessJob>(document_->scene(), options);
+  connect(job_.get(), &app::Job::progress, this, [this](double fraction, const QString& stage) {
+    progress_->setValue(static_cast<int>(std::lround(fraction * 1000)));
+    progress_->setFormat(QStringLiteral("%1 %p%").arg(stage));
+  });
+  connect(job_.get(), &app::Job::done, this, &HeatmapPanel::jobEnded);
+  compute_->setEnabled(false);
+  cancel_->setEnabled(true);
+  progress_->setValue(0);
+  progress_->setFormat(tr("starting %p%"));
+  job_->start();
+}
+
+void HeatmapPanel::cancel() {
+  if (job_) job_->cancel();
+}
+
+void HeatmapPanel::jobEnded() {
+  compute_->setEnabled(true);
+  cancel_->setEnabled(false);
+  app::RobustnessJob* job = job_.get();
+  switch (job->state()) {
+    case app::Job::State::Finished: {
+      field_ = job->cloud();
+      modes_ = job->modes();
+      progress_->setValue(1000);
+      progress_->setFormat(tr("done"));
+      const RobustnessSummary s = summarise(field_->scalar("robustness")->values);
+      summary_->setText(tr("%1 points: min %2, median %3, max finite %4, %5 at +∞")
+                            .arg(field_->size())
+                            .arg(app::formatNewtons(s.min), app::formatNewtons(s.median), app::formatNewtons(s.maxFinite))
+                            .arg(s.infinite));
+      updateScale();
+      Q_EMIT message(tr("Robustness heatmap computed (%1 points)").arg(field_->size()));
+      break;
+    }
+    case app::Job::State::Cancelled:
+      progress_->setValue(0);
+      progress_->setFormat(tr("cancelled"));
+      Q_EMIT message(tr("Robustness computation cancelled"));
+      break;
+    default:
+      progress_->setValue(0);
+      progress_->setFormat(tr("failed"));
+      summary_->setText(tr("Cannot compute robustness: %1").arg(job->errorText()));
+      Q_EMIT message(tr("Cannot compute robustness: %1").arg(job->errorText()));
+      break;
+  }
+  job_.release()->deleteLater();
+}
+
+void HeatmapPanel::setLogScale(bool log) {
+  if (log_->isChecked() != log) return log_->setChecked(log);  // re-enters through toggled
+  if (field_ && scale_.isLog() == log) return;                 // already shown so
+  updateScale();
+}
+
+void HeatmapPanel::updateScale() {
+  std::size_t infinite = 0;
+  if (field_) {
+    const auto& values = field_->scalar("robustness")->values;
+    scale_ = HeatmapScale(values, log_->isChecked());
+    for (double v : values) infinite += std::isinf(v) ? 1 : 0;
+  }
+  legend_->setScale(scale_, infinite, field_.has_value());
+  Q_EMIT fieldChanged();
+}
+
+void HeatmapPanel::clearField() {
+  field_.reset();
+  modes_.clear();
+  summary_->setText(field_ ? QString() : tr("The scene changed: compute the heatmap again."));
+  showPoint(-1);
+  updateScale();
+}
+
+void HeatmapPanel::showPoint(int index) {
+  if (!field_ || index < 0 || index >= static_cast<int>(field_->size())) {
+    pointInfo_->setText(field_ ? tr("Hover over a point to see its robustness.") : QString());
+    return;
+  }
+  const std::size_t i = static_cast<std::size_t>(index);
+  const double v = field_->scalar("robustness")->values[i];
+  const Eigen::Vector3d& p = field_->points[i];
+  const int body = field_->bodyIds[i];
+  const SceneSpec& scene = document_->scene();
+  const QString bodyName = body >= 0 && body < static_cast<int>(scene.bodies.size())
+                               ? QString::fromStdString(scene.bodies[static_cast<std::size_t>(body)].name)
+                               : tr("?");
+  QString text = tr("Point %1 on '%2' at (%3, %4, %5) m: R = %6")
+                     .arg(index)
+                     .arg(bodyName)
+                     .arg(p.x(), 0, 'f', 3)
+                     .arg(p.y(), 0, 'f', 3)
+                     .arg(p.z(), 0, 'f', 3)
+                     .arg(app::formatNewtons(v));
+  if (i < modes_.size() && !modes_[i].empty()) text += tr(" (governing mode: %1)").arg(QString::fromStdString(modes_[i]));
+  pointInfo_->setText(text);
+}
+
+bool HeatmapPanel::exportPly(const QString& path, QString* error) const {
+  if (!field_) {
+    if (error) *error = tr("There is no heatmap to export: compute robustness first.");
+    return false;
+  }
+  try {
+    writePly(*field_, QFile::encodeName(path).toStdString());
+  } catch (const std::exception& e) {
+    if (error) *error = QString::fromStdString(e.what());
+    return false;
+  }
+  return true;
+}
+
+}  // namespace poise::gui
