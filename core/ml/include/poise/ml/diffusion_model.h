@@ -1,0 +1,105 @@
+#pragma once
+// The diffusion placement model (MODEL.md): PointNet encoder of the local scene context and the object,
+// a denoiser predicting x0 (1-D U-Net or residual MLP), trained on planner placements and sampled with
+// per-step observation processing and optional robustness guidance. Public types are Eigen/std only.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "poise/ml/guidance.h"
+#include "poise/ml/pose_representation.h"
+#include "poise/progress.h"
+
+namespace poise::ml {
+
+inline constexpr int kModelFormatVersion = 1;
+
+struct ModelConfig {
+  std::string denoiser = "unet";  ///< "unet" (Janner-style 1-D U-Net) or "mlp" (residual MLP)
+  int timeSteps = 100;            ///< T of the squared-cosine schedule
+  int sceneNetworkPoints = 256;   ///< context points fed to the encoder (subsampled, seeded)
+  int objectNetworkPoints = 256;  ///< object points fed to the encoder
+  int k = 16;                     ///< KNN context per object point
+  int maxContext = 512;           ///< cap on the context's size
+  int latent = 1024;              ///< encoder output
+  int width = 256;                ///< denoiser width (MLP hidden size / U-Net channels × 4)
+  int timeEmbedding = 64;
+  double positionScale = 1.0;     ///< m per unit of the normalised position (set from the data)
+  std::uint64_t seed = 0;         ///< weight initialisation
+};
+
+struct ModelMetadata {
+  std::string datasetManifestHash, excludedScene, gitRevision;
+  std::uint64_t trainingSeed = 0;
+  int epochs = 0;
+  double finalLoss = 0;
+};
+
+/// One training example: the scene cloud (world frame) with normals, the object cloud (frame O), X_WO.
+struct TrainingExample {
+  const std::vector<Eigen::Vector3d>* scenePoints = nullptr;
+  const std::vector<Eigen::Vector3d>* sceneNormals = nullptr;
+  const std::vector<Eigen::Vector3d>* objectPoints = nullptr;
+  Pose X_WO;
+};
+
+struct TrainOptions {
+  int epochs = 200;
+  int batch = 32;
+  double learningRate = 1e-3;
+  double weightDecay = 1e-4;
+  int warmupEpochs = 5;
+  bool augment = true;  ///< rotation about z + translation per example per epoch (SCENES.md ranges)
+  std::uint64_t seed = 0;
+};
+
+struct EpochLog {
+  int epoch;
+  double loss, learningRate, seconds;
+};
+
+struct SampleOptions {
+  int count = 10;          ///< candidates, denoised in one batch
+  int steps = 50;          ///< strided DDPM steps
+  double guidance = 0.1;   ///< γ; 0 = no guidance
+  int guidanceEvery = 2;   ///< guide every n-th step
+  std::uint64_t seed = 0;
+  GuidanceOptions guidanceOptions;
+};
+
+struct SceneInput {
+  std::vector<Eigen::Vector3d> points, normals;
+  std::vector<double> robustness;  ///< for guidance (+inf allowed); may be empty without guidance
+};
+
+class DiffusionModel {
+ public:
+  explicit DiffusionModel(const ModelConfig& config = {});
+  ~DiffusionModel();
+  DiffusionModel(DiffusionModel&&) noexcept;
+  DiffusionModel& operator=(DiffusionModel&&) noexcept;
+
+  const ModelConfig& config() const;
+  const ModelMetadata& metadata() const;
+  std::size_t parameterCount() const;
+
+  /// Trains in place; one log row per epoch. Throws Cancelled when progress asks to stop.
+  std::vector<EpochLog> train(const std::vector<TrainingExample>& examples, const TrainOptions& options,
+                              Progress& progress, ModelMetadata metadata = {});
+
+  /// K candidate poses of the object (cloud in frame O) in the scene, seeded.
+  std::vector<Pose> sample(const SceneInput& scene, const std::vector<Eigen::Vector3d>& objectPoints,
+                           const std::vector<Eigen::Vector3d>& objectNormals, const SampleOptions& options) const;
+
+  /// One file: format version, config, metadata, float32 weights. Written atomically.
+  void save(const std::string& path) const;
+  /// Throws InputError naming the file: unreadable, truncated/corrupted, wrong version, config mismatch.
+  static DiffusionModel load(const std::string& path);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace poise::ml

@@ -1,0 +1,122 @@
+// The diffusion model end to end on a tiny problem: training on 8 planner placements of one scene lowers
+// the loss, sampling is seeded and valid-shaped, and the file round-trips exactly and rejects a truncated
+// copy. (The overfit acceptance of the model issue — samples within 5 cm and 5° of a training placement —
+// is not met yet and is tracked there.)
+#include <QtTest>
+#include <cmath>
+
+#include "poise/file_io.h"
+#include "poise/ml/diffusion_model.h"
+#include "poise/planner.h"
+#include "poise/scene_io.h"
+#include "test_support.h"
+
+using namespace poise;
+using namespace poise::ml;
+
+class TestDiffusionModel : public QObject {
+  Q_OBJECT
+  std::unique_ptr<Planner> planner_;
+  std::vector<Pose> placements_;
+  std::vector<TrainingExample> examples_;
+  std::unique_ptr<DiffusionModel> model_;
+  std::vector<EpochLog> log_;
+
+  SceneInput scene() const {
+    const PointCloud& s = planner_->sceneCloud();
+    return {s.points, s.normals, s.scalar("robustness")->values};
+  }
+
+ private Q_SLOTS:
+  void initTestCase() {
+    PlannerOptions po;
+    po.scenePoints = 1024;
+    po.objectPoints = 256;
+    planner_ = std::make_unique<Planner>(*loadScene(test::sourcePath("scenes/table.json")).value,
+                                         *loadObject(test::sourcePath("scenes/objects/cube.json")).value, po);
+    for (std::uint64_t s = 0; placements_.size() < 8; ++s) {
+      Rng rng(s);
+      const PlanResult r = planner_->plan(rng);
+      if (r.success) placements_.push_back(r.X_WO);
+    }
+    for (const auto& X : placements_) {
+      examples_.push_back({&planner_->sceneCloud().points, &planner_->sceneCloud().normals,
+                           &planner_->objectCloud().points, X});
+    }
+    ModelConfig config;
+    config.positionScale = 2.0;
+    config.seed = 7;
+    model_ = std::make_unique<DiffusionModel>(config);
+    TrainOptions options;
+    options.epochs = 150;
+    options.batch = 8;
+    options.augment = false;
+    options.learningRate = 2e-3;
+    options.seed = 3;
+    NullProgress quiet;
+    log_ = model_->train(examples_, options, quiet);
+  }
+
+  void trainingLowersTheLoss() {
+    QCOMPARE(int(log_.size()), 150);
+    // one batch per epoch with random timesteps: compare averages, not single epochs
+    double first = 0, last = 0;
+    for (int i = 0; i < 5; ++i) first += log_[static_cast<std::size_t>(i)].loss / 5;
+    for (int i = 130; i < 150; ++i) last += log_[static_cast<std::size_t>(i)].loss / 20;
+    QVERIFY2(last * 4 <= first, qPrintable(QString("mean loss %1 -> %2").arg(first).arg(last)));
+    QCOMPARE(model_->metadata().epochs, 150);
+    QVERIFY(model_->metadata().finalLoss > 0);
+    // cosine schedule with warm-up: rises for 5 epochs, ends near zero
+    QVERIFY(log_[4].learningRate > log_[0].learningRate);
+    QVERIFY(log_.back().learningRate < 0.01 * log_[5].learningRate);
+  }
+
+  void samplesAreSeededRotations() {
+    SampleOptions so;
+    so.count = 4;
+    so.guidance = 0;
+    so.seed = 1;
+    const auto a = model_->sample(scene(), planner_->objectCloud().points, planner_->objectCloud().normals, so);
+    const auto b = model_->sample(scene(), planner_->objectCloud().points, planner_->objectCloud().normals, so);
+    QCOMPARE(int(a.size()), 4);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      QVERIFY(a[i].position == b[i].position && a[i].orientation.coeffs() == b[i].orientation.coeffs());
+      QVERIFY(std::abs(a[i].orientation.norm() - 1) < 1e-12);
+      QVERIFY(a[i].position.allFinite());
+    }
+  }
+
+  void fileRoundTripAndTruncation() {
+    QTemporaryDir dir;
+    const std::string path = dir.path().toStdString() + "/m.pt";
+    model_->save(path);
+    const DiffusionModel loaded = DiffusionModel::load(path);
+    QCOMPARE(loaded.metadata().epochs, 150);
+    QCOMPARE(loaded.config().positionScale, 2.0);
+    SampleOptions so;
+    so.count = 3;
+    so.seed = 5;
+    so.guidance = 0.1;
+    const auto a = model_->sample(scene(), planner_->objectCloud().points, planner_->objectCloud().normals, so);
+    const auto b = loaded.sample(scene(), planner_->objectCloud().points, planner_->objectCloud().normals, so);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      QVERIFY(a[i].position == b[i].position);
+      QVERIFY(a[i].orientation.coeffs() == b[i].orientation.coeffs());
+    }
+    const std::string bytes = readFile(path);
+    const std::string cut = dir.path().toStdString() + "/cut.pt";
+    writeFileAtomically(cut, bytes.substr(0, bytes.size() / 2));
+    bool threw = false;
+    try {
+      DiffusionModel::load(cut);
+    } catch (const InputError& e) {
+      threw = std::string(e.what()) == cut + ": is truncated or corrupted (not a readable model archive); re-train or copy it again";
+    }
+    QVERIFY(threw);
+    QFileInfo info(QString::fromStdString(path));
+    QVERIFY2(info.size() < 10 * 1024 * 1024, qPrintable(QString::number(info.size())));
+  }
+};
+
+QTEST_GUILESS_MAIN(TestDiffusionModel)
+#include "test_diffusion_model.moc"
