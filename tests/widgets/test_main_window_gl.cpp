@@ -2,6 +2,7 @@
 // colours present), the surface cloud and the tree selection show up, the mouse moves the camera, a
 // malformed file shows its diagnostics and keeps the scene, and the batch screenshot mode writes a PNG.
 // GL: needs an X server (xvfb-run); skipped on the offscreen platform, which cannot host QOpenGLWidget.
+#include "gl_test_main.h"
 #include <QAction>
 #include <QApplication>
 #include <QMessageBox>
@@ -316,16 +317,6 @@ class TestMainWindowGl : public QObject {
   }
 };
 
-int main(int argc, char** argv) {
-  // without any display, run on offscreen so that the suite skips instead of aborting in QApplication
-  if (qEnvironmentVariableIsEmpty("DISPLAY") && qEnvironmentVariableIsEmpty("WAYLAND_DISPLAY") &&
-      qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM"))
-    qputenv("QT_QPA_PLATFORM", "offscreen");
-  // as poise::gui::run does: VTK needs an OpenGL 3.2 core context, set before the QApplication exists
-  QSurfaceFormat::setDefaultFormat(VtkRenderWidget::defaultFormat());
-  QApplication app(argc, argv);
-  TestMainWindowGl test;
-  return QTest::qExec(&test, argc, argv);
-}
+POISE_GL_TEST_MAIN(TestMainWindowGl)
 
 #include "test_main_window_gl.moc"

@@ -2,6 +2,7 @@
 // the legend names +∞, hovering shows a value, the field exports as PLY, a computation can be cancelled;
 // placing the cube turns invalid past |x| = 1.8, undo restores it, save and reopen keep it. With
 // POISE_SCREENSHOT_DIR set, the README screenshots are written there.
+#include "gl_test_main.h"
 #include <QAction>
 #include <QApplication>
 #include <QCheckBox>
@@ -216,14 +217,6 @@ class TestWorkbenchGl : public QObject {
   }
 };
 
-int main(int argc, char** argv) {
-  if (qEnvironmentVariableIsEmpty("DISPLAY") && qEnvironmentVariableIsEmpty("WAYLAND_DISPLAY") &&
-      qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM"))
-    qputenv("QT_QPA_PLATFORM", "offscreen");
-  QSurfaceFormat::setDefaultFormat(VtkRenderWidget::defaultFormat());
-  QApplication app(argc, argv);
-  TestWorkbenchGl test;
-  return QTest::qExec(&test, argc, argv);
-}
+POISE_GL_TEST_MAIN(TestWorkbenchGl)
 
 #include "test_workbench_gl.moc"

@@ -112,6 +112,24 @@ double niceStep(double raw) {
   return 10 * decade;
 }
 
+// unlit, unpickable line segments of one colour
+static vtkSmartPointer<vtkActor> makeLineActor(vtkPoints* points, vtkCellArray* lines, const Eigen::Vector3d& rgb,
+                                               double width) {
+  vtkNew<vtkPolyData> polyData;
+  polyData->SetPoints(points);
+  polyData->SetLines(lines);
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetInputData(polyData);
+  auto actor = vtkSmartPointer<vtkActor>::New();
+  actor->SetMapper(mapper);
+  actor->PickableOff();
+  vtkProperty* look = actor->GetProperty();
+  look->LightingOff();
+  look->SetColor(rgb.x(), rgb.y(), rgb.z());
+  look->SetLineWidth(static_cast<float>(width));
+  return actor;
+}
+
 vtkSmartPointer<vtkActor> makeGroundGrid(const Eigen::Vector2d& min, const Eigen::Vector2d& max, double z,
                                          double spacing) {
   vtkNew<vtkPoints> points;
@@ -128,19 +146,7 @@ vtkSmartPointer<vtkActor> makeGroundGrid(const Eigen::Vector2d& min, const Eigen
   for (double y = std::ceil(min.y() / spacing - eps) * spacing; y <= max.y() + eps; y += spacing)
     addLine(min.x(), y, max.x(), y);
 
-  vtkNew<vtkPolyData> grid;
-  grid->SetPoints(points);
-  grid->SetLines(lines);
-  vtkNew<vtkPolyDataMapper> mapper;
-  mapper->SetInputData(grid);
-  auto actor = vtkSmartPointer<vtkActor>::New();
-  actor->SetMapper(mapper);
-  actor->PickableOff();
-  vtkProperty* look = actor->GetProperty();
-  look->LightingOff();
-  look->SetColor(0.62, 0.64, 0.67);
-  look->SetLineWidth(1);
-  return actor;
+  return makeLineActor(points, lines, Eigen::Vector3d(0.62, 0.64, 0.67), 1.0);
 }
 
 namespace {
@@ -217,19 +223,7 @@ vtkSmartPointer<vtkActor> makeCloudNormals(const PointCloud& cloud, double lengt
     const vtkIdType ids[2] = {points->InsertNextPoint(cloud.points[i].data()), points->InsertNextPoint(tip.data())};
     lines->InsertNextCell(2, ids);
   }
-  vtkNew<vtkPolyData> polyData;
-  polyData->SetPoints(points);
-  polyData->SetLines(lines);
-  vtkNew<vtkPolyDataMapper> mapper;
-  mapper->SetInputData(polyData);
-  auto actor = vtkSmartPointer<vtkActor>::New();
-  actor->SetMapper(mapper);
-  actor->PickableOff();
-  vtkProperty* look = actor->GetProperty();
-  look->LightingOff();
-  look->SetColor(rgb.x(), rgb.y(), rgb.z());
-  look->SetLineWidth(1.5);
-  return actor;
+  return makeLineActor(points, lines, rgb, 1.5);
 }
 
 namespace {
