@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <chrono>
 #include <numeric>
 
 #include "poise/planner.h"
@@ -20,15 +21,19 @@ void BM_Plan(benchmark::State& state) {
   poise::PlannerOptions options;
   options.variant = state.range(1) ? poise::PlannerOptions::Variant::Uniform : poise::PlannerOptions::Variant::Robust;
   const poise::Planner planner(*scene.value, *cube.value, options);
-  std::vector<double> iterations;
+  std::vector<double> iterations, milliseconds;
   std::uint64_t seed = 0;
   int successes = 0;
   for (auto _ : state) {
     poise::Rng rng(seed++);
+    const auto start = std::chrono::steady_clock::now();
     const poise::PlanResult r = planner.plan(rng);
+    milliseconds.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
     iterations.push_back(r.iterations);
     successes += r.success ? 1 : 0;
   }
+  std::sort(milliseconds.begin(), milliseconds.end());
+  state.counters["median_ms"] = milliseconds[milliseconds.size() / 2];
   std::sort(iterations.begin(), iterations.end());
   state.counters["median_iterations"] = iterations[iterations.size() / 2];
   state.counters["mean_iterations"] =

@@ -70,7 +70,7 @@ std::vector<RobustnessResult> RobustnessField::evaluate(const std::vector<Robust
   // short, the load stays balanced, and every run solves the same sequence on each engine, so the results
   // are bit-for-bit reproducible
   const std::size_t n = queries.size();
-  const std::size_t chunk = std::clamp<std::size_t>(n / (8 * static_cast<std::size_t>(threads)), 1, 32);
+  const std::size_t chunk = std::clamp<std::size_t>(n / (32 * static_cast<std::size_t>(threads)), 1, 16);
   const std::size_t stride = chunk * static_cast<std::size_t>(threads);
   auto work = [&](RobustnessEngine* mine, std::size_t first, bool reports) {
     auto last = std::chrono::steady_clock::now();
@@ -102,7 +102,7 @@ std::vector<RobustnessResult> RobustnessField::evaluate(const std::vector<Robust
   work(engines_.front().get(), 0, true);
   // then waits for the others, still reporting and honouring cancellation
   while (done < n && !stop) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
     progress.report(static_cast<double>(done) / static_cast<double>(n), "robustness");
     if (progress.cancelled()) stop = true;
   }

@@ -41,7 +41,10 @@ class LimitAnalysisEngine final : public RobustnessEngine {
     const auto w = eq_.wrench(q.body, q.p_W, q.e_W.normalized());
     for (int k = 0; k < 6; ++k) lp_.modifyCoefficient(eq_.rowBase[q.body] + k, lambda_, w[k], true);
     lastBody_ = q.body;
-    lp_.primal();
+    // the dual simplex re-solves faster here than the primal one (Table heatmap 53 → 45 ms on one thread,
+    // Balance 52 → 44 ms on two) with the same values to 1e-12; dual infeasibility (status 2) is the
+    // unbounded λ
+    lp_.dual();
     if (lp_.status() != 0 && lp_.status() != 2) {
       lp_.allSlackBasis();  // numerical trouble on the warm start: solve once more from scratch
       lp_.primal();

@@ -41,7 +41,7 @@ class RobustnessEngine {
 };
 
 /// The limit-analysis LP (engine 1 of STATICS.md): maximise λ subject to equilibrium with λ·e added.
-/// Keeps one CLP model; between queries only the λ column changes (warm-started primal simplex).
+/// Keeps one CLP model; between queries only the λ column changes (warm-started dual simplex).
 std::unique_ptr<RobustnessEngine> makeLimitAnalysisEngine(const StaticsModel& model, const FrictionPyramid& pyramid = {});
 
 struct RobustnessFieldOptions {
