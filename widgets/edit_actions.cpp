@@ -6,6 +6,8 @@
 #include <QFileInfo>
 #include <QUndoStack>
 #include <QWidget>
+#include <Eigen/Geometry>
+#include <cmath>
 
 #include "poise/body_geometry.h"
 #include "scene_document.h"
@@ -127,6 +129,38 @@ void EditActions::dragBody(int index, const Eigen::Vector3d& position, bool fini
   // one drag is one undo step: its commands merge under a key of their own
   pushSceneEdit(stack_, document_, std::move(after), tr("Drag"), MergeBodyDrag + 2 * dragSerial_);
   if (finished) ++dragSerial_;
+}
+
+void EditActions::rotateBody(int index, const Eigen::Vector3d& pivot_W, double yawDegrees, bool finished) {
+  const SceneSpec& scene = document_->scene();
+  const bool isObject = index == SceneView::kObjectIndex;
+  if (isObject ? !scene.object : (index < 0 || index >= static_cast<int>(scene.bodies.size()))) {
+    if (finished) rotating_ = false;
+    return;
+  }
+  const Pose& current = isObject ? scene.object->X_WB : scene.bodies[static_cast<std::size_t>(index)].X_WB;
+  if (!rotating_) {
+    rotating_ = true;
+    rotateStart_ = current;
+  }
+  double turnDegrees = yawDegrees;
+  if (snapGrid_->isChecked()) {  // the resulting yaw snaps, as positions snap to the grid
+    const double yaw0 = rpyDegreesFromQuaternion(rotateStart_.orientation).z();
+    turnDegrees = std::round((yaw0 + yawDegrees) / kYawStep) * kYawStep - yaw0;
+  }
+  Pose X = rotateStart_;
+  if (turnDegrees != 0) {
+    const Eigen::AngleAxisd turn(turnDegrees * 3.14159265358979323846 / 180, Eigen::Vector3d::UnitZ());
+    X.orientation = (Eigen::Quaterniond(turn) * rotateStart_.orientation).normalized();
+    X.position = pivot_W + turn * (rotateStart_.position - pivot_W);
+    X.position.z() = rotateStart_.position.z();
+  }
+  SceneSpec after = isObject ? app::withObjectPose(scene, X) : app::withBodyPose(scene, index, X);
+  pushSceneEdit(stack_, document_, std::move(after), tr("Rotate"), MergeBodyDrag + 2 * dragSerial_);
+  if (finished) {
+    ++dragSerial_;
+    rotating_ = false;
+  }
 }
 
 }  // namespace poise::gui

@@ -6,6 +6,8 @@
 #include <QObject>
 #include <QStringList>
 
+#include "poise/geometry.h"
+
 class QAction;
 class QUndoStack;
 class QWidget;
@@ -34,6 +36,8 @@ class EditActions : public QObject {
   int selectedBody() const { return selected_; }
   /// grid spacing of "Snap to Grid", m
   static constexpr double kGridStep = 0.05;
+  /// yaw step of "Snap to Grid" for Alt+drag turns, degrees
+  static constexpr double kYawStep = 15;
 
  public Q_SLOTS:
   void setSelectedBody(int index);
@@ -45,6 +49,9 @@ class EditActions : public QObject {
   void deleteSelected();
   /// A drag in the view proposes `position` for body `index` (SceneView::kObjectIndex: the object).
   void dragBody(int index, const Eigen::Vector3d& position, bool finished);
+  /// A turning drag proposes `yawDegrees` (since the drag began) about the vertical axis through `pivot_W`
+  /// for body `index`; with "Snap to Grid" the resulting yaw snaps to kYawStep. One drag is one undo step.
+  void rotateBody(int index, const Eigen::Vector3d& pivot_W, double yawDegrees, bool finished);
 
  Q_SIGNALS:
   void message(const QString& text);
@@ -59,6 +66,8 @@ class EditActions : public QObject {
   QWidget* dialogParent_;
   int selected_ = -1;
   int dragSerial_ = 0;
+  bool rotating_ = false;  // a turning drag is under way; its pose at the start:
+  Pose rotateStart_;
   QAction *undo_, *redo_, *addBox_, *importMesh_, *duplicate_, *delete_, *snapGrid_, *snapDrop_;
 };
 

@@ -54,7 +54,10 @@ int run(int argc, char** argv) {
                                 QStringLiteral("Size of the 3D view (screenshot) or of the window, e.g. 1280x800."),
                                 QStringLiteral("WxH"));
   const QCommandLineOption cloud(QStringLiteral("cloud"), QStringLiteral("Show the surface cloud."));
-  parser.addOptions({screenshot, size, cloud});
+  const QCommandLineOption heatmap(QStringLiteral("heatmap"),
+                                  QStringLiteral("With --screenshot: compute the robustness heatmap (1,024 points, seed 0, "
+                                                 "engine lp) and colour the view with it, as Compute robustness does."));
+  parser.addOptions({screenshot, size, cloud, heatmap});
   const QCommandLineOption help = parser.addHelpOption();
 
   auto usageError = [&](const QString& message) {
@@ -89,6 +92,7 @@ int run(int argc, char** argv) {
     request.output = parser.value(screenshot);
     if (requestedSize.isValid()) request.size = requestedSize;
     request.cloud = parser.isSet(cloud);
+    request.heatmap = parser.isSet(heatmap);
     return takeScreenshot(request, errors);
   }
 

@@ -123,6 +123,7 @@ MainWindow::MainWindow(QWidget* parent)
   connect(editActions_, &EditActions::selectBody, this, &MainWindow::selectBody);
   connect(view_, &SceneView::bodyClicked, this, [this](int body) { if (body >= 0) selectBody(body); });
   connect(view_, &SceneView::bodyDragged, editActions_, &EditActions::dragBody);
+  connect(view_, &SceneView::bodyRotated, editActions_, &EditActions::rotateBody);
   connect(view_, &SceneView::filesDropped, this, &MainWindow::openDroppedFiles);
 
   // heatmap ↔ view

@@ -95,7 +95,9 @@ struct SceneView::Impl {
   int hoveredPoint = -1;
   // mouse: press position, drag state
   QPoint pressPos;
-  bool pressed = false, dragging = false, vertical = false;
+  bool pressed = false, dragging = false, vertical = false, rotating = false;
+  Eigen::Vector3d pivot_W = Eigen::Vector3d::Zero();
+  double lastYaw = 0;
   int dragBody = -1;
   Eigen::Vector3d dragStart_W = Eigen::Vector3d::Zero(), grab_W = Eigen::Vector3d::Zero(), lastDrag_W = Eigen::Vector3d::Zero();
 
@@ -480,6 +482,29 @@ bool SceneView::eventFilter(QObject* watched, QEvent* event) {
       d.pressed = true;
       d.pressPos = e->position().toPoint();
       const Qt::KeyboardModifiers mods = e->modifiers();
+      if ((mods & Qt::AltModifier) && !(mods & (Qt::ShiftModifier | Qt::ControlModifier))) {
+        // Alt+drag: turn the body under the mouse (else the highlighted one) about its vertical axis
+        int body = -1;
+        Eigen::Vector3d p;
+        d.pick(d.pressPos, dpr, body, p);
+        auto movable = [&d](int b) {
+          return b == kObjectIndex ? d.objectGeometry.has_value()
+                                   : b >= 0 && b < static_cast<int>(d.geometry.size()) &&
+                                         b < static_cast<int>(d.scene.bodies.size()) &&
+                                         !d.scene.bodies[static_cast<std::size_t>(b)].fixed;
+        };
+        if (!movable(body)) body = d.highlighted;
+        if (movable(body)) {
+          const Aabb box = worldBoundingBox(body == kObjectIndex ? *d.objectGeometry
+                                                                 : d.geometry[static_cast<std::size_t>(body)]);
+          d.dragging = d.rotating = true;
+          d.vertical = false;
+          d.dragBody = body;
+          d.pivot_W = box.center();
+          d.lastYaw = 0;
+          return true;  // the camera does not move
+        }
+      }
       if (mods & (Qt::ShiftModifier | Qt::ControlModifier)) {
         int body = -1;
         Eigen::Vector3d p;
@@ -487,6 +512,7 @@ bool SceneView::eventFilter(QObject* watched, QEvent* event) {
         const bool movable = hit && (body == kObjectIndex || (body >= 0 && !d.scene.bodies[static_cast<std::size_t>(body)].fixed));
         if (movable) {
           d.dragging = true;
+          d.rotating = false;
           d.vertical = (mods & Qt::ControlModifier) != 0;
           d.dragBody = body;
           d.grab_W = p;
@@ -499,6 +525,14 @@ bool SceneView::eventFilter(QObject* watched, QEvent* event) {
     case QEvent::MouseMove: {
       auto* e = static_cast<QMouseEvent*>(event);
       const QPoint pos = e->position().toPoint();
+      if (d.dragging && d.rotating) {
+        const double yaw = (pos.x() - d.pressPos.x()) * kRotateDegreesPerPixel;
+        if (yaw != d.lastYaw) {
+          d.lastYaw = yaw;
+          Q_EMIT bodyRotated(d.dragBody, d.pivot_W, yaw, false);
+        }
+        return true;
+      }
       if (d.dragging) {
         Eigen::Vector3d origin, dir;
         d.ray(pos, dpr, origin, dir);
@@ -534,8 +568,12 @@ bool SceneView::eventFilter(QObject* watched, QEvent* event) {
     case QEvent::MouseButtonRelease: {
       auto* e = static_cast<QMouseEvent*>(event);
       if (e->button() != Qt::LeftButton) break;
-      const bool wasDragging = d.dragging;
-      d.pressed = d.dragging = false;
+      const bool wasDragging = d.dragging, wasRotating = d.rotating;
+      d.pressed = d.dragging = d.rotating = false;
+      if (wasRotating) {
+        Q_EMIT bodyRotated(d.dragBody, d.pivot_W, d.lastYaw, true);
+        return true;
+      }
       if (wasDragging) {
         Q_EMIT bodyDragged(d.dragBody, d.lastDrag_W, true);
         return true;

@@ -34,6 +34,8 @@ class SceneView : public QWidget {
 
   /// Index that drag signals use for the scene's object to place (SceneSpec::object).
   static constexpr int kObjectIndex = -2;
+  /// Degrees of yaw per pixel of horizontal Alt+drag (bodyRotated).
+  static constexpr double kRotateDegreesPerPixel = 0.5;
 
   /// Draw the heatmap: one point per cloud point in the given colour (nullptr or empty: none).
   void setField(const PointCloud* field, const std::vector<QColor>& colors);
@@ -81,6 +83,11 @@ class SceneView : public QWidget {
   /// Shift+drag moves a body on its horizontal plane, Ctrl+drag along z: the proposed new position of
   /// the body's origin; `finished` on release. The receiver snaps and applies it.
   void bodyDragged(int index, const Eigen::Vector3d& position, bool finished);
+  /// Alt+drag turns a body (the one under the mouse, else the highlighted one) about the vertical axis
+  /// through `pivot_W` (its bounding-box centre when the drag began): `yawDegrees` is the proposed turn since
+  /// the drag began (0.5° per pixel, dragging right turns counter-clockwise seen from above); `finished` on
+  /// release. The receiver snaps and applies it.
+  void bodyRotated(int index, const Eigen::Vector3d& pivot_W, double yawDegrees, bool finished);
   /// Files dropped onto the view.
   void filesDropped(const QStringList& paths);
 

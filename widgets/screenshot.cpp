@@ -2,14 +2,21 @@
 
 #include <QAction>
 #include <QCoreApplication>
+#include <QComboBox>
 #include <QElapsedTimer>
+#include <QEventLoop>
+#include <QSpinBox>
+#include <QTimer>
 #include <QFileInfo>
 #include <QImage>
+#include <QPointer>
 #include <QRegularExpression>
 #include <QSaveFile>
 #include <QTextStream>
 #include <QWindow>
 
+#include "heatmap_panel.h"
+#include "jobs/statics_jobs.h"
 #include "main_window.h"
 #include "poise/diagnostics.h"
 #include "scene_document.h"
@@ -42,6 +49,38 @@ bool waitForExposure(QWidget& window, int ms) {
   return false;
 }
 
+// run "Compute robustness" of the heatmap panel with the batch settings and wait for its field
+bool computeHeatmap(MainWindow& window, QTextStream& errors) {
+  HeatmapPanel* panel = window.heatmapPanel();
+  auto* points = panel->findChild<QSpinBox*>(QStringLiteral("heatmapPoints"));
+  auto* engine = panel->findChild<QComboBox*>(QStringLiteral("heatmapEngine"));
+  const int lp = engine ? engine->findText(QStringLiteral("lp")) : -1;
+  if (!points || lp < 0) {
+    errors << "poise: the heatmap panel has no 'lp' engine\n";
+    return false;
+  }
+  points->setValue(1024);
+  engine->setCurrentIndex(lp);
+  panel->compute();
+  QPointer<app::RobustnessJob> job = panel->job();
+  if (!job) {
+    errors << "poise: the robustness computation did not start\n";
+    return false;
+  }
+  // done() is queued from the worker: connecting now cannot miss it
+  QEventLoop loop;
+  QObject::connect(job.data(), &app::Job::done, &loop, &QEventLoop::quit, Qt::QueuedConnection);
+  QTimer::singleShot(600000, &loop, &QEventLoop::quit);
+  loop.exec();
+  QCoreApplication::processEvents();
+  if (!panel->field()) {
+    errors << "poise: cannot compute the robustness heatmap"
+           << (job && !job->errorText().isEmpty() ? ": " + job->errorText() : QString()) << '\n';
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 int takeScreenshot(const ScreenshotRequest& request, QTextStream& errors) {
@@ -58,6 +97,7 @@ int takeScreenshot(const ScreenshotRequest& request, QTextStream& errors) {
   }
   if (!diagnostics.empty()) errors << QString::fromStdString(diagnostics.format());
   if (request.cloud) window.findChild<QAction*>(QStringLiteral("actionShowCloud"))->setChecked(true);
+  if (request.heatmap && !computeHeatmap(window, errors)) return 1;
 
   // the image is the 3D view at exactly the requested size; the window grows around it
   window.sceneView()->setFixedSize(request.size);

@@ -8,6 +8,9 @@ poise_add_test(NAME test_main_window_gl LABEL widgets SOURCES test_main_window_g
 poise_add_test(NAME test_workbench_edits LABEL widgets SOURCES test_workbench_edits.cpp LIBS poise_widgets)
 # the workbench in a real window: heatmap, placements, screenshots, rendered baselines (GL)
 poise_add_test(NAME test_workbench_gl LABEL widgets SOURCES test_workbench_gl.cpp LIBS poise_widgets GL)
-foreach(t test_scene_document test_scene_tree_model test_recent_files test_main_window_gl test_workbench_edits test_workbench_gl)
+# each example scene's heatmap rendered through the batch screenshot path vs tests/widgets/baselines (GL)
+poise_add_test(NAME test_render_baselines LABEL widgets SOURCES test_render_baselines.cpp LIBS poise_widgets GL)
+foreach(t test_scene_document test_scene_tree_model test_recent_files test_main_window_gl test_workbench_edits test_workbench_gl
+          test_render_baselines)
   target_include_directories(${t} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 endforeach()

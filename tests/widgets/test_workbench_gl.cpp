@@ -1,7 +1,8 @@
 // The workbench in a real window (GL, Xvfb): the Table heatmap computes with progress and colours the view,
 // the legend names +∞, hovering shows a value, the field exports as PLY, a computation can be cancelled;
 // placing the cube turns invalid past |x| = 1.8, undo restores it, save and reopen keep it. With
-// POISE_SCREENSHOT_DIR set, the README screenshots are written there.
+// POISE_SCREENSHOT_DIR set, the README screenshots are written there. Alt+drag in the view turns a body
+// about its vertical axis (snapped to 15° with Snap to Grid) in one undo step.
 #include "gl_test_main.h"
 #include <QAction>
 #include <QApplication>
@@ -23,6 +24,7 @@
 #include "main_window.h"
 #include "placement_panel.h"
 #include "poise/cloud_io.h"
+#include "poise/geometry.h"
 #include "poise/scene_io.h"
 #include "scene_document.h"
 #include "scene_view.h"
@@ -213,6 +215,60 @@ class TestWorkbenchGl : public QObject {
     const double snappedX = window.document()->scene().bodies[movable].X_WB.position.x();
     QVERIFY(std::abs(snappedX / 0.05 - std::round(snappedX / 0.05)) < 1e-9);
     undo->trigger();
+    QVERIFY(window.document()->scene() == original);
+  }
+
+  void altDragRotatesABodyInOneUndoStep() {
+    MainWindow window;
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QVERIFY(window.fileActions()->openFile(scenePath("table.json")));
+    window.findChild<QAction*>("actionSnapGrid")->setChecked(true);
+    const SceneSpec original = window.document()->scene();
+    int top = -1;
+    for (std::size_t i = 0; i < original.bodies.size(); ++i)
+      if (original.bodies[i].name == "top") top = static_cast<int>(i);
+    QVERIFY(top >= 0);
+    const Pose start = original.bodies[static_cast<std::size_t>(top)].X_WB;
+    const Eigen::Vector3d rpy0 = rpyDegreesFromQuaternion(start.orientation);
+
+    // grab the table top at its centre and drag 50 px to the right: 25° proposed, 30° after snapping
+    QWidget* gl = window.sceneView()->renderWidget();
+    const QPoint grab = window.sceneView()->project(start.position).toPoint();
+    QCOMPARE(window.sceneView()->bodyAt(grab), top);
+    QSignalSpy rotated(window.sceneView(), &SceneView::bodyRotated);
+    QTest::mousePress(gl, Qt::LeftButton, Qt::AltModifier, grab);
+    for (int step = 1; step <= 5; ++step) QTest::mouseMove(gl, grab + QPoint(10 * step, 2 * step));
+    QTest::mouseRelease(gl, Qt::LeftButton, Qt::AltModifier, grab + QPoint(50, 10));
+    QVERIFY(rotated.count() >= 2);
+    QCOMPARE(rotated.last().at(2).toDouble(), 50 * SceneView::kRotateDegreesPerPixel);
+    QCOMPARE(window.undoStack()->count(), 1);
+
+    const Pose turned = window.document()->scene().bodies[static_cast<std::size_t>(top)].X_WB;
+    const Eigen::Vector3d rpy1 = rpyDegreesFromQuaternion(turned.orientation);
+    const double expected = std::round((rpy0.z() + 25) / 15) * 15;  // dragging right: counter-clockwise from above
+    QVERIFY2(std::abs(rpy1.z() - expected) < 1e-6, qPrintable(QString("yaw %1 -> %2").arg(rpy0.z()).arg(rpy1.z())));
+    QVERIFY(std::abs(rpy1.x() - rpy0.x()) < 1e-6 && std::abs(rpy1.y() - rpy0.y()) < 1e-6);
+    QCOMPARE(turned.position.z(), start.position.z());
+    QVERIFY((turned.position - start.position).norm() < 1e-6);  // the top turns about its own centre
+    // the other bodies and the camera did not move
+    for (std::size_t i = 0; i < original.bodies.size(); ++i)
+      if (static_cast<int>(i) != top) QVERIFY(window.document()->scene().bodies[i] == original.bodies[i]);
+
+    // without snapping the turn follows the mouse: 0.5° per pixel, left is clockwise
+    window.undoStack()->undo();
+    QVERIFY(window.document()->scene() == original);
+    QCOMPARE(window.document()->scene().bodies[static_cast<std::size_t>(top)].X_WB.orientation.coeffs(),
+             start.orientation.coeffs());
+    window.findChild<QAction*>("actionSnapGrid")->setChecked(false);
+    QTest::mousePress(gl, Qt::LeftButton, Qt::AltModifier, grab);
+    QTest::mouseMove(gl, grab - QPoint(20, 0));
+    QTest::mouseMove(gl, grab - QPoint(37, 0));
+    QTest::mouseRelease(gl, Qt::LeftButton, Qt::AltModifier, grab - QPoint(37, 0));
+    QCOMPARE(window.undoStack()->count(), 1);
+    const double yaw2 = rpyDegreesFromQuaternion(window.document()->scene().bodies[static_cast<std::size_t>(top)].X_WB.orientation).z();
+    QVERIFY2(std::abs(yaw2 - (rpy0.z() - 18.5)) < 1e-6, qPrintable(QString::number(yaw2)));
+    window.findChild<QAction*>("actionUndo")->trigger();
     QVERIFY(window.document()->scene() == original);
   }
 };
