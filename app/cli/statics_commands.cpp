@@ -39,12 +39,13 @@ void rejectPenetrations(const StaticsModel& model, const std::string& file) {
   throw InputError(d);
 }
 
-StaticsModel compileScene(const std::string& file) {
-  const Document doc = requireKind(file, "poise-scene");
+StaticsModel compileScene(const Document& doc, const std::string& file) {
   StaticsModel model = compile(doc.scene);
   rejectPenetrations(model, file);
   return model;
 }
+
+StaticsModel compileScene(const std::string& file) { return compileScene(requireKind(file, "poise-scene"), file); }
 
 std::string describeBody(const StaticsModel& m, int i) { return i >= 0 ? m.bodies[static_cast<std::size_t>(i)].name : ""; }
 
@@ -218,8 +219,8 @@ int robustness(const std::vector<std::string>& args, std::ostream& out, std::ost
   }
   if (cl.value("direction")) throw UsageError("--direction needs --point");
   const std::string outPath = cl.required("out");
-  const Document doc = requireDocument(file);
-  const StaticsModel model = compileScene(file);  // reads the file again: cheap next to the field
+  const Document doc = requireKind(file, "poise-scene");
+  const StaticsModel model = compileScene(doc, file);
   CloudOptions co;
   co.points = static_cast<std::size_t>(cl.integer("points", 1024, 1, 10000000));
   co.seed = static_cast<std::uint64_t>(cl.integer("seed", 0, 0, std::numeric_limits<long long>::max()));

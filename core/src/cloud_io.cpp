@@ -14,11 +14,6 @@ namespace {
 
 // --- writing -------------------------------------------------------------------------------------------
 
-std::string formatDouble(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);  // prints inf / -inf / nan for non-finite values
-  return buf;
-}
 
 template <typename T>
 void appendBinary(std::string& out, T value) {
@@ -53,10 +48,10 @@ void appendRows(std::string& out, const PointCloud& c, CloudEncoding encoding) {
       for (const auto& s : c.scalars) appendBinary(out, s.values[i]);
     } else {
       std::string row;
-      for (int k = 0; k < 3; ++k) row += formatDouble(c.points[i][k]) + " ";
-      if (normals) for (int k = 0; k < 3; ++k) row += formatDouble(c.normals[i][k]) + " ";
+      for (int k = 0; k < 3; ++k) row += exactText(c.points[i][k]) + " ";
+      if (normals) for (int k = 0; k < 3; ++k) row += exactText(c.normals[i][k]) + " ";
       if (bodies) row += std::to_string(c.bodyIds[i]) + " ";
-      for (const auto& s : c.scalars) row += formatDouble(s.values[i]) + " ";
+      for (const auto& s : c.scalars) row += exactText(s.values[i]) + " ";
       row.back() = '\n';
       out += row;
     }

@@ -17,6 +17,7 @@
 #include "poise/cloud_io.h"
 #include "poise/file_io.h"
 #include "poise/scene_io.h"
+#include "poise/random.h"
 #include "poise/version.h"
 
 namespace poise {
@@ -26,25 +27,13 @@ namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 using Clock = std::chrono::steady_clock;
 
-std::uint64_t splitmix(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ULL;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
-  return x ^ (x >> 31);
-}
-
 // the seed of one planner run: a function of (dataset seed, scene, placement, attempt) only, so that any
 // sharding or resume order gives the same placements
 std::uint64_t placementSeed(std::uint64_t seed, std::size_t scene, int index, int attempt) {
-  return splitmix(splitmix(splitmix(seed ^ 0x504F495345ULL) + scene) + static_cast<std::uint64_t>(index) * 1000003ULL +
+  return splitmix64(splitmix64(splitmix64(seed ^ 0x504F495345ULL) + scene) + static_cast<std::uint64_t>(index) * 1000003ULL +
                   static_cast<std::uint64_t>(attempt));
 }
 
-std::string formatDouble(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
 
 struct SceneEntry {
   std::string name, file, hash;
@@ -250,9 +239,9 @@ void finalize(const DatasetConfig& c, const Inputs& in, const std::string& outDi
       jsonl += p.dump() + "\n";
       csv += p["scene"].get<std::string>() + "," + std::to_string(p["index"].get<int>());
       for (const auto* key : {"position", "quaternion"}) {
-        for (const auto& v : p[key]) csv += "," + formatDouble(v.get<double>());
+        for (const auto& v : p[key]) csv += "," + exactText(v.get<double>());
       }
-      for (std::size_t k = 3; k < 9; ++k) csv += "," + formatDouble(p["vector9"][k].get<double>());  // rotation columns
+      for (std::size_t k = 3; k < 9; ++k) csv += "," + exactText(p["vector9"][k].get<double>());  // rotation columns
       csv += "," + std::to_string(p["iterations"].get<int>()) + "," + std::to_string(p["attempts"].get<int>()) + "," +
              p["support"].get<std::string>() + "\n";
       perScene[u.scene].push_back(p);

@@ -45,6 +45,12 @@ void writeFileAtomically(const std::string& path, const std::string& content) {
   }
 }
 
+std::string exactText(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
 std::string parentDirectory(const std::string& path) {
   const auto slash = path.find_last_of('/');
   if (slash == std::string::npos) return ".";

@@ -1,5 +1,8 @@
 #include "poise/random.h"
 
+#include <algorithm>
+#include <cmath>
+
 namespace poise {
 
 std::uint64_t Rng::below(std::uint64_t n) {
@@ -13,12 +16,22 @@ std::uint64_t Rng::below(std::uint64_t n) {
   return x % n;
 }
 
-Rng Rng::derive(std::uint64_t stream) {
-  // splitmix64 of (next draw ^ stream) seeds an independent engine
-  std::uint64_t z = engine_() ^ (stream * 0x9E3779B97F4A7C15ULL);
+std::uint64_t mix64(std::uint64_t z) {
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return Rng(z ^ (z >> 31));
+  return z ^ (z >> 31);
+}
+
+std::uint64_t splitmix64(std::uint64_t x) { return mix64(x + 0x9E3779B97F4A7C15ULL); }
+
+double Rng::normal() {
+  const double u1 = std::max(uniform(), 1e-300), u2 = uniform();
+  return std::sqrt(-2 * std::log(u1)) * std::cos(2 * M_PI * u2);
+}
+
+Rng Rng::derive(std::uint64_t stream) {
+  // the finaliser of (next draw ^ stream) seeds an independent engine
+  return Rng(mix64(engine_() ^ (stream * 0x9E3779B97F4A7C15ULL)));
 }
 
 }  // namespace poise

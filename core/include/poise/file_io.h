@@ -11,6 +11,9 @@ std::string readFile(const std::string& path);
 /// Throws InputError naming the path and the system error; the temporary is removed on failure.
 void writeFileAtomically(const std::string& path, const std::string& content);
 
+/// A double as text that reads back to the same value ("%.17g"; inf, -inf and nan as such).
+std::string exactText(double v);
+
 /// Folder part of a path ("." for a bare file name) and the last path component.
 std::string parentDirectory(const std::string& path);
 std::string fileName(const std::string& path);

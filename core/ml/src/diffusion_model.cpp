@@ -284,11 +284,7 @@ std::vector<EpochLog> DiffusionModel::train(const std::vector<TrainingExample>& 
         const int t = 1 + static_cast<int>(rng.below(static_cast<std::uint64_t>(T)));
         const double ab = m.schedule.alphaBar(t);
         Vector9d noisy;
-        for (int k = 0; k < 9; ++k) {
-          // Box–Muller from the seeded generator
-          const double u1 = std::max(rng.uniform(), 1e-300), u2 = rng.uniform();
-          noisy[k] = std::sqrt(ab) * clean[k] + std::sqrt(1 - ab) * std::sqrt(-2 * std::log(u1)) * std::cos(2 * M_PI * u2);
-        }
+        for (int k = 0; k < 9; ++k) noisy[k] = std::sqrt(ab) * clean[k] + std::sqrt(1 - ab) * rng.normal();
         // observe in the nominal scene frame, then turn the centred result by V's rotation
         const Pose X_nominal = Pose::fromIsometry(V.isometry().inverse() * toPose(noisy, scale).isometry());
         Observation obs = processors[e.scenePoints]->observe(X_nominal);
@@ -346,15 +342,11 @@ std::vector<Pose> DiffusionModel::sample(const SceneInput& scene, const std::vec
     guidance = std::make_unique<GuidanceLoss>(scene.points, scene.normals, scene.robustness, objectPoints,
                                               objectNormals, options.guidanceOptions);
   }
-  auto gauss = [&] {
-    const double u1 = std::max(rng.uniform(), 1e-300), u2 = rng.uniform();
-    return std::sqrt(-2 * std::log(u1)) * std::cos(2 * M_PI * u2);
-  };
   const double scale = m.config.positionScale;
   const int K = options.count;
   std::vector<Vector9d> x(static_cast<std::size_t>(K));
   for (auto& v : x) {
-    for (int k = 0; k < 9; ++k) v[k] = gauss();
+    for (int k = 0; k < 9; ++k) v[k] = rng.normal();
   }
   const std::vector<int> steps = m.schedule.stridedSteps(options.steps);
   for (std::size_t s = 0; s < steps.size(); ++s) {
@@ -389,7 +381,7 @@ std::vector<Pose> DiffusionModel::sample(const SceneInput& scene, const std::vec
       }
       if (prev > 0) {
         const double sigma = std::sqrt(post.variance);
-        for (int k = 0; k < 9; ++k) next[k] += sigma * gauss();
+        for (int k = 0; k < 9; ++k) next[k] += sigma * rng.normal();
       }
       // back onto the rotation manifold after every step
       const Eigen::Matrix3d R = gramSchmidt(next.segment<3>(3), next.segment<3>(6));
