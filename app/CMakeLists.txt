@@ -10,6 +10,7 @@ add_library(poise_app STATIC
   cli/json_output.cpp
   cli/plan_command.cpp
   cli/dataset_command.cpp
+  cli/ml_commands.cpp
   cli/terminal_progress.cpp
   scene_document.cpp
   scene_edits.cpp
@@ -18,6 +19,6 @@ add_library(poise_app STATIC
   autosave.cpp
 )
 target_include_directories(poise_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(poise_app PUBLIC poise_core Qt6::Core PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(poise_app PUBLIC poise_core poise_ml Qt6::Core PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(poise_app PUBLIC QT_NO_KEYWORDS)
 set_target_properties(poise_app PROPERTIES AUTOMOC ON)

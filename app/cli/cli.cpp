@@ -28,6 +28,9 @@ const std::vector<Command>& commands() {
       {"validate", "validity of an object pose: penetration, contact, stability, robustness", validate},
       {"plan", "one stable placement by the expert planner (robustness-weighted contact sampling)", plan},
       {"dataset", "planner placements for training: sharded, resumable dataset folder (+ dataset merge)", dataset},
+      {"train", "train the diffusion placement model on a dataset folder (checkpoints, --resume)", train},
+      {"sample", "placements by the diffusion model with robustness guidance, validated, as JSON", sample},
+      {"evaluate", "validity of a model's samples over seeded scene variations, with and without guidance", evaluate},
       {"compare-engines", "robustness fields of the LP and the decoupled engine: their differences", compareEngines},
   };
   return list;

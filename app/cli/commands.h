@@ -15,6 +15,9 @@ int robustness(const std::vector<std::string>& args, std::ostream& out, std::ost
 int validate(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int plan(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int dataset(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int train(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int compareEngines(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 }  // namespace poise::cli

@@ -9,6 +9,6 @@ add_library(poise_ml STATIC
   src/diffusion_model.cpp
 )
 target_include_directories(poise_ml PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(poise_ml PUBLIC poise_core PRIVATE ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json poise_build_options)
+target_link_libraries(poise_ml PUBLIC poise_core PRIVATE ${TORCH_LIBRARIES} ${CMAKE_DL_LIBS} nlohmann_json::nlohmann_json poise_build_options)
 target_compile_options(poise_ml PRIVATE ${TORCH_CXX_FLAGS})
 set_target_properties(poise_ml PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -12,6 +12,7 @@
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <thread>
 
 #include "poise/cloud_io.h"
@@ -437,6 +438,71 @@ DatasetRunSummary mergeDatasets(const std::vector<std::string>& partDirs, const 
     summary.complete = true;
   }
   return summary;
+}
+
+Dataset readDataset(const std::string& directory) {
+  Dataset d;
+  d.directory = directory;
+  const std::string manifestPath = directory + "/manifest.json";
+  if (!fs::exists(manifestPath)) {
+    throw InputError(manifestPath, "not found: " + directory +
+                                       " is not a dataset folder (make one with `poise --no-gui dataset`)");
+  }
+  Json manifest;
+  try {
+    manifest = Json::parse(readFile(manifestPath));
+  } catch (const Json::exception& e) {
+    throw InputError(manifestPath, std::string("is not valid JSON: ") + e.what());
+  }
+  if (manifest.value("format", "") != "poise-dataset") {
+    throw InputError(manifestPath, "/format: expected \"poise-dataset\", got " + manifest.value("format", Json("")).dump());
+  }
+  if (manifest.value("version", 0) != kDatasetFormatVersion) {
+    throw InputError(manifestPath, "/version: this Poise reads dataset version " + std::to_string(kDatasetFormatVersion) +
+                                       ", got " + manifest.value("version", Json(0)).dump());
+  }
+  d.identity = fnv1a64(readFile(directory + "/config.json"));
+  std::map<std::string, std::size_t> byName;
+  try {
+    for (const auto& s : manifest.at("scenes")) {
+      DatasetScene scene;
+      scene.name = s.at("name").get<std::string>();
+      scene.cloud = readPly(directory + "/" + s.at("cloud").get<std::string>());
+      byName[scene.name] = d.scenes.size();
+      d.scenes.push_back(std::move(scene));
+    }
+    d.objectName = manifest.at("object").at("name").get<std::string>();
+    d.object = readPly(directory + "/" + manifest.at("object").at("cloud").get<std::string>());
+  } catch (const Json::exception& e) {
+    throw InputError(manifestPath, std::string("is incomplete: ") + e.what());
+  }
+  const std::string placementsPath = directory + "/placements.jsonl";
+  std::istringstream lines(readFile(placementsPath));
+  std::string line;
+  for (int number = 1; std::getline(lines, line); ++number) {
+    if (line.empty()) continue;
+    try {
+      const Json j = Json::parse(line);
+      const std::string scene = j.at("scene").get<std::string>();
+      const auto it = byName.find(scene);
+      if (it == byName.end()) {
+        throw InputError(placementsPath, "line " + std::to_string(number) + ": scene \"" + scene +
+                                             "\" is not in manifest.json");
+      }
+      const auto p = j.at("position").get<std::vector<double>>();
+      const auto q = j.at("quaternion").get<std::vector<double>>();
+      if (p.size() != 3 || q.size() != 4) throw std::invalid_argument("position needs 3 numbers, quaternion 4");
+      Pose X;
+      X.position = {p[0], p[1], p[2]};
+      X.orientation = Eigen::Quaterniond(q[3], q[0], q[1], q[2]).normalized();
+      d.scenes[it->second].placements.push_back(X);
+    } catch (const InputError&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw InputError(placementsPath, "line " + std::to_string(number) + ": " + e.what());
+    }
+  }
+  return d;
 }
 
 }  // namespace poise

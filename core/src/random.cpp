@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
+#include <stdexcept>
 
 namespace poise {
 
@@ -32,6 +34,20 @@ double Rng::normal() {
 Rng Rng::derive(std::uint64_t stream) {
   // the finaliser of (next draw ^ stream) seeds an independent engine
   return Rng(mix64(engine_() ^ (stream * 0x9E3779B97F4A7C15ULL)));
+}
+
+std::string Rng::state() const {
+  std::ostringstream out;
+  out << engine_;
+  return out.str();
+}
+
+void Rng::restore(const std::string& state) {
+  std::istringstream in(state);
+  std::mt19937_64 engine;
+  in >> engine;
+  if (in.fail()) throw std::invalid_argument("not a random-number generator state");
+  engine_ = engine;
 }
 
 }  // namespace poise

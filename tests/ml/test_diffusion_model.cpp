@@ -24,7 +24,7 @@ class TestDiffusionModel : public QObject {
 
   SceneInput scene() const {
     const PointCloud& s = planner_->sceneCloud();
-    return {s.points, s.normals, s.scalar("robustness")->values};
+    return {s.points, s.normals, s.scalar("robustness")->values, {}};
   }
 
  private Q_SLOTS:
@@ -46,9 +46,10 @@ class TestDiffusionModel : public QObject {
     ModelConfig config;
     config.positionScale = 2.0;
     config.seed = 7;
+    config.queryPoints = 0;  // every object point queries its neighbours
     model_ = std::make_unique<DiffusionModel>(config);
     TrainOptions options;
-    options.epochs = 150;
+    options.epochs = 300;
     options.batch = 8;
     options.augment = false;
     options.learningRate = 2e-3;
@@ -58,13 +59,13 @@ class TestDiffusionModel : public QObject {
   }
 
   void trainingLowersTheLoss() {
-    QCOMPARE(int(log_.size()), 150);
+    QCOMPARE(int(log_.size()), 300);
     // one batch per epoch with random timesteps: compare averages, not single epochs
     double first = 0, last = 0;
     for (int i = 0; i < 5; ++i) first += log_[static_cast<std::size_t>(i)].loss / 5;
-    for (int i = 130; i < 150; ++i) last += log_[static_cast<std::size_t>(i)].loss / 20;
+    for (int i = 280; i < 300; ++i) last += log_[static_cast<std::size_t>(i)].loss / 20;
     QVERIFY2(last * 4 <= first, qPrintable(QString("mean loss %1 -> %2").arg(first).arg(last)));
-    QCOMPARE(model_->metadata().epochs, 150);
+    QCOMPARE(model_->metadata().epochs, 300);
     QVERIFY(model_->metadata().finalLoss > 0);
     // cosine schedule with warm-up: rises for 5 epochs, ends near zero
     QVERIFY(log_[4].learningRate > log_[0].learningRate);
@@ -91,7 +92,7 @@ class TestDiffusionModel : public QObject {
     const std::string path = dir.path().toStdString() + "/m.pt";
     model_->save(path);
     const DiffusionModel loaded = DiffusionModel::load(path);
-    QCOMPARE(loaded.metadata().epochs, 150);
+    QCOMPARE(loaded.metadata().epochs, 300);
     QCOMPARE(loaded.config().positionScale, 2.0);
     SampleOptions so;
     so.count = 3;
@@ -115,6 +116,26 @@ class TestDiffusionModel : public QObject {
     QVERIFY(threw);
     QFileInfo info(QString::fromStdString(path));
     QVERIFY2(info.size() < 10 * 1024 * 1024, qPrintable(QString::number(info.size())));
+  }
+
+  void residualMlpRoundTrips() {
+    // the ablation denoiser's file loads too (TorchScript's reader rejects keyword module names like "in")
+    ModelConfig config;
+    config.denoiser = "mlp";
+    config.positionScale = 2.0;
+    const DiffusionModel mlp(config);
+    QTemporaryDir dir;
+    const std::string path = dir.path().toStdString() + "/mlp.pt";
+    mlp.save(path);
+    const DiffusionModel loaded = DiffusionModel::load(path);
+    QCOMPARE(loaded.config().denoiser, std::string("mlp"));
+    SampleOptions so;
+    so.count = 2;
+    so.steps = 5;
+    so.guidance = 0;
+    const auto a = mlp.sample(scene(), planner_->objectCloud().points, planner_->objectCloud().normals, so);
+    const auto b = loaded.sample(scene(), planner_->objectCloud().points, planner_->objectCloud().normals, so);
+    for (std::size_t i = 0; i < a.size(); ++i) QVERIFY(a[i].position == b[i].position);
   }
 };
 

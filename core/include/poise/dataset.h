@@ -40,6 +40,23 @@ DatasetRunSummary generateDataset(const DatasetConfig& config, const std::string
 /// Join shard folders into `outDir` (same parameters required) and write the merged files once complete.
 DatasetRunSummary mergeDatasets(const std::vector<std::string>& partDirs, const std::string& outDir);
 
+/// A finished dataset folder read back for training.
+struct DatasetScene {
+  std::string name;
+  PointCloud cloud;             ///< world frame, normals, body, robustness
+  std::vector<Pose> placements; ///< X_WO, in index order
+};
+struct Dataset {
+  std::string directory;
+  std::string identity;  ///< FNV-1a-64 of config.json: what determines the content (model metadata)
+  std::vector<DatasetScene> scenes;
+  std::string objectName;
+  PointCloud object;     ///< frame O, normals
+};
+/// Reads manifest.json, the clouds and placements.jsonl. Throws InputError naming the file (and line or
+/// field) for a missing, incomplete or malformed folder.
+Dataset readDataset(const std::string& directory);
+
 /// FNV-1a 64-bit hash as 16 hex digits (identity of scene/object content in manifests).
 std::string fnv1a64(const std::string& bytes);
 

@@ -3,6 +3,7 @@
 // (std:: distributions are implementation-defined, so Poise draws its own from mt19937_64).
 #include <cstdint>
 #include <random>
+#include <string>
 
 namespace poise {
 
@@ -24,6 +25,10 @@ class Rng {
   std::uint64_t below(std::uint64_t n);
   /// an independent generator for a sub-task (e.g. one body, one shard)
   Rng derive(std::uint64_t stream);
+  /// the engine's full state as text (mt19937_64's stream form), for checkpoints that resume exactly
+  std::string state() const;
+  /// restores a state() string; throws std::invalid_argument if it is not one
+  void restore(const std::string& state);
 
  private:
   std::mt19937_64 engine_;

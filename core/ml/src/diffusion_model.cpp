@@ -4,10 +4,14 @@
 
 #include <torch/torch.h>
 
+#include <dlfcn.h>
+
 #include <chrono>
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <mutex>
+#include <thread>
 #include <nlohmann/json.hpp>
 
 #include "poise/diagnostics.h"
@@ -23,6 +27,17 @@ namespace {
 using torch::Tensor;
 namespace nn = torch::nn;
 namespace F = torch::nn::functional;
+
+// OpenBLAS's own threads on top of torch's intra-op threads oversubscribe the two cores (measured: a
+// sampling batch 1.3 s -> 0.5 s with OpenBLAS at one thread, BUILD-NOTES "LibTorch on this CPU")
+void limitBlasThreads() {
+  static const bool done = [] {
+    using SetThreads = void (*)(int);
+    if (auto f = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) f(1);
+    return true;
+  }();
+  (void)done;
+}
 
 Tensor mishAct(const Tensor& x) { return x * torch::tanh(F::softplus(x)); }
 
@@ -44,8 +59,10 @@ struct EncoderImpl : nn::Module {
     p2 = register_module("p2", nn::Linear(512, latent));
   }
   Tensor forward(const Tensor& points) {  // [B, P, 5]
-    auto h = torch::relu(l2(torch::relu(l1(points))));
-    h = std::get<0>(h.max(1));
+    const auto B = points.size(0), P = points.size(1);
+    // one 2-D GEMM per layer over all points (faster than batched 3-D matmuls on the CPU)
+    auto h = torch::relu(l2(torch::relu(l1(points.reshape({B * P, 5})))));
+    h = std::get<0>(h.reshape({B, P, -1}).max(1));
     return p2(torch::relu(p1(h)));
   }
 };
@@ -104,7 +121,7 @@ struct MlpDenoiserImpl : nn::Module {
   nn::Linear in{nullptr}, out{nullptr};
   std::vector<nn::Linear> blocks;
   MlpDenoiserImpl(int width, int cond) {
-    in = register_module("in", nn::Linear(9 + cond, width));
+    in = register_module("input", nn::Linear(9 + cond, width));  // not "in": a TorchScript keyword
     for (int i = 0; i < 6; ++i) blocks.push_back(register_module("b" + std::to_string(i), nn::Linear(width, width)));
     out = register_module("out", nn::Linear(width, 9));
   }
@@ -140,7 +157,8 @@ TORCH_MODULE(Net);
 
 nlohmann::json configJson(const ModelConfig& c) {
   return {{"denoiser", c.denoiser},      {"time_steps", c.timeSteps},     {"scene_network_points", c.sceneNetworkPoints},
-          {"object_network_points", c.objectNetworkPoints}, {"k", c.k}, {"max_context", c.maxContext},
+          {"object_network_points", c.objectNetworkPoints}, {"context", c.context}, {"k", c.k},
+          {"query_points", c.queryPoints}, {"max_context", c.maxContext},
           {"latent", c.latent},          {"width", c.width},              {"time_embedding", c.timeEmbedding},
           {"position_scale", c.positionScale}, {"seed", c.seed}};
 }
@@ -151,7 +169,9 @@ ModelConfig configFrom(const nlohmann::json& j) {
   c.timeSteps = j.at("time_steps").get<int>();
   c.sceneNetworkPoints = j.at("scene_network_points").get<int>();
   c.objectNetworkPoints = j.at("object_network_points").get<int>();
+  c.context = j.at("context").get<std::string>();
   c.k = j.at("k").get<int>();
+  c.queryPoints = j.at("query_points").get<int>();
   c.maxContext = j.at("max_context").get<int>();
   c.latent = j.at("latent").get<int>();
   c.width = j.at("width").get<int>();
@@ -168,13 +188,28 @@ struct DiffusionModel::Impl {
   ModelMetadata metadata;
   CosineSchedule schedule;
   Net net{nullptr};
+  torch::Device device{torch::kCPU};
 
   explicit Impl(const ModelConfig& c) : config(c), schedule(c.timeSteps) {
+    limitBlasThreads();
     if (c.denoiser != "unet" && c.denoiser != "mlp") {
       throw std::invalid_argument("denoiser must be \"unet\" or \"mlp\", got \"" + c.denoiser + "\"");
     }
+    if (c.context != "knn" && c.context != "global") {
+      throw std::invalid_argument("context must be \"knn\" or \"global\", got \"" + c.context + "\"");
+    }
     torch::manual_seed(c.seed);
     net = Net(c);
+  }
+
+  ObservationOptions observationOptions(std::uint64_t seed) const {
+    ObservationOptions oo;
+    oo.k = config.k;
+    oo.queryPoints = static_cast<std::size_t>(std::max(0, config.queryPoints));
+    oo.global = config.context == "global";
+    oo.maxContext = static_cast<std::size_t>(config.maxContext);
+    oo.seed = seed;
+    return oo;
   }
 
   // the network input for one candidate: context + object points (centred), one-hot, subsampled to the
@@ -219,75 +254,238 @@ Pose toPose(const Vector9d& x, double scale) {
   return fromVector9(m);
 }
 
-Vector9d rowOf(const Tensor& t, long i) {
-  Vector9d v;
-  for (int k = 0; k < 9; ++k) v[k] = t[i][k].item<double>();
-  return v;
+
+}  // namespace
+
+namespace {
+
+// for a parallel loop over independent items with a fixed assignment (results do not depend on threads)
+template <class F>
+void parallelFor(long count, int threads, F&& body) {
+  const int workers = std::max(1, std::min<int>(threads, static_cast<int>(count)));
+  if (workers == 1) {
+    for (long i = 0; i < count; ++i) body(i);
+    return;
+  }
+  std::vector<std::thread> pool;
+  std::exception_ptr failure;
+  std::mutex failureMutex;
+  for (int w = 0; w < workers; ++w) {
+    pool.emplace_back([&, w] {
+      try {
+        for (long i = w; i < count; i += workers) body(i);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(failureMutex);
+        if (!failure) failure = std::current_exception();
+      }
+    });
+  }
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+}
+
+double cosineRate(const TrainOptions& o, int epoch) {
+  if (epoch < o.warmupEpochs) return o.learningRate * (epoch + 1) / o.warmupEpochs;
+  return o.learningRate * 0.5 *
+         (1 + std::cos(M_PI * (epoch - o.warmupEpochs) / std::max(1, o.epochs - o.warmupEpochs)));
+}
+
+nlohmann::json trainOptionsJson(const TrainOptions& o) {
+  return {{"epochs", o.epochs},           {"batch", o.batch},   {"learning_rate", o.learningRate},
+          {"weight_decay", o.weightDecay}, {"warmup_epochs", o.warmupEpochs}, {"augment", o.augment},
+          {"seed", o.seed}};
+}
+
+constexpr const char* kCheckpointFormat = "poise-training-checkpoint";
+
+nlohmann::json readHeader(torch::serialize::InputArchive& archive, const std::string& path, const std::string& key,
+                          const std::string& bytes) {
+  try {
+    std::istringstream in(bytes);
+    archive.load_from(in);
+    c10::IValue value;
+    if (!archive.try_read(key, value) || !value.isString()) {
+      throw InputError(path, key == "poise_header"
+                                 ? "is not a Poise model file (no Poise header); train one with `poise --no-gui train`"
+                                 : "is not a Poise training checkpoint (no checkpoint header)");
+    }
+    return nlohmann::json::parse(value.toStringRef());
+  } catch (const c10::Error&) {
+    throw InputError(path, "is truncated or corrupted (not a readable model archive); re-train or copy it again");
+  } catch (const nlohmann::json::exception&) {
+    throw InputError(path, "has a corrupted header; re-train or copy it again");
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception&) {  // TorchScript's reader reports some damage as other errors
+    throw InputError(path, "is truncated or corrupted (not a readable model archive); re-train or copy it again");
+  }
+}
+
+nlohmann::json metadataJson(const ModelMetadata& md) {
+  return {{"dataset_manifest_hash", md.datasetManifestHash}, {"excluded_scene", md.excludedScene},
+          {"git_revision", md.gitRevision}, {"training_seed", md.trainingSeed},
+          {"epochs", md.epochs}, {"final_loss", md.finalLoss}};
+}
+
+ModelMetadata metadataFrom(const nlohmann::json& md) {
+  ModelMetadata out;
+  out.datasetManifestHash = md.value("dataset_manifest_hash", "");
+  out.excludedScene = md.value("excluded_scene", "");
+  out.gitRevision = md.value("git_revision", "");
+  out.trainingSeed = md.value("training_seed", std::uint64_t{0});
+  out.epochs = md.value("epochs", 0);
+  out.finalLoss = md.value("final_loss", 0.0);
+  return out;
 }
 
 }  // namespace
+
+void DiffusionModel::setDevice(const std::string& device) {
+  if (device == "cpu") {
+    impl_->device = torch::Device(torch::kCPU);
+  } else if (device == "cuda") {
+    if (!torch::cuda::is_available()) {
+      throw std::invalid_argument("device \"cuda\" is not available: this Poise's LibTorch has no CUDA support or "
+                                  "no GPU is visible; use --device cpu");
+    }
+    impl_->device = torch::Device(torch::kCUDA);
+  } else {
+    throw std::invalid_argument("unknown device \"" + device + "\"; expected cpu or cuda");
+  }
+  impl_->net->to(impl_->device);
+}
+
+std::string DiffusionModel::device() const { return impl_->device.is_cuda() ? "cuda" : "cpu"; }
+bool DiffusionModel::cudaAvailable() { return torch::cuda::is_available(); }
 
 std::vector<EpochLog> DiffusionModel::train(const std::vector<TrainingExample>& examples, const TrainOptions& options,
                                             Progress& progress, ModelMetadata metadata) {
   if (examples.empty()) throw std::invalid_argument("train: no examples");
   Impl& m = *impl_;
-  torch::set_num_threads(2);
+  torch::set_num_threads(std::max(1, options.threads));
   torch::manual_seed(options.seed);
   Rng rng(options.seed);
   // one observation processor (k-d tree) per distinct scene cloud; augmentation is applied by rotating
   // the centred observation, since the processing is translation-equivariant
   std::map<const void*, std::unique_ptr<ObservationProcessor>> processors;
-  ObservationOptions oo;
-  oo.k = m.config.k;
-  oo.maxContext = static_cast<std::size_t>(m.config.maxContext);
   for (const auto& e : examples) {
     auto& p = processors[e.scenePoints];
-    if (!p) p = std::make_unique<ObservationProcessor>(*e.scenePoints, *e.objectPoints, oo);
+    if (!p) p = std::make_unique<ObservationProcessor>(*e.scenePoints, *e.objectPoints, m.observationOptions(m.config.seed));
   }
   torch::optim::AdamW optimizer(m.net->parameters(),
                                 torch::optim::AdamWOptions(options.learningRate).weight_decay(options.weightDecay));
-  const double scale = m.config.positionScale;
   std::vector<EpochLog> log;
+  int firstEpoch = 0;
+  const nlohmann::json optionsJson = trainOptionsJson(options);
+  if (!options.resumeFrom.empty()) {
+    const std::string& path = options.resumeFrom;
+    torch::serialize::InputArchive archive;
+    const nlohmann::json header = readHeader(archive, path, "poise_checkpoint", readFile(path));
+    if (header.value("format", "") != kCheckpointFormat || header.value("version", 0) != kModelFormatVersion) {
+      throw InputError(path, "is not a training checkpoint of this Poise (format \"" + header.value("format", "") +
+                                 "\", version " + std::to_string(header.value("version", 0)) + ")");
+    }
+    if (header.at("config") != configJson(m.config)) {
+      throw InputError(path, "was written for another model configuration; resume with the model it belongs to");
+    }
+    for (const auto& [key, value] : optionsJson.items()) {
+      if (header.at("options").value(key, nlohmann::json()) != value) {
+        throw InputError(path, "was trained with " + key + " = " + header.at("options").value(key, nlohmann::json()).dump() +
+                                   ", this run asks for " + value.dump() + "; resume with the same training options");
+      }
+    }
+    const auto& md = header.at("metadata");
+    if (md.value("dataset_manifest_hash", "") != metadata.datasetManifestHash ||
+        md.value("excluded_scene", "") != metadata.excludedScene) {
+      throw InputError(path, "was trained on other data (dataset " + md.value("dataset_manifest_hash", "") +
+                                 ", excluded scene \"" + md.value("excluded_scene", "") +
+                                 "\"); resume with the same --data and --exclude-scene");
+    }
+    try {
+      torch::serialize::InputArchive netArchive, optArchive;
+      archive.read("net", netArchive);
+      archive.read("optimizer", optArchive);
+      m.net->load(netArchive);
+      m.net->to(m.device);
+      optimizer.load(optArchive);
+      rng.restore(header.at("rng").get<std::string>());
+    } catch (const c10::Error&) {
+      throw InputError(path, "weights or optimiser state do not match the model (corrupted checkpoint)");
+    } catch (const std::invalid_argument&) {
+      throw InputError(path, "has a corrupted random-generator state");
+    }
+    firstEpoch = header.at("epochs_done").get<int>();
+    for (const auto& row : header.at("log")) {
+      log.push_back({row.at(0).get<int>(), row.at(1).get<double>(), row.at(2).get<double>(), row.at(3).get<double>()});
+    }
+  }
+  auto writeCheckpoint = [&](int epochsDone) {
+    if (options.checkpointPath.empty()) return;
+    nlohmann::json header;
+    header["format"] = kCheckpointFormat;
+    header["version"] = kModelFormatVersion;
+    header["config"] = configJson(m.config);
+    header["options"] = optionsJson;
+    header["metadata"] = metadataJson(metadata);
+    header["epochs_done"] = epochsDone;
+    header["rng"] = rng.state();
+    nlohmann::json rows = nlohmann::json::array();
+    for (const auto& r : log) rows.push_back({r.epoch, r.loss, r.learningRate, r.seconds});
+    header["log"] = rows;
+    torch::serialize::OutputArchive archive, netArchive, optArchive;
+    archive.write("poise_checkpoint", c10::IValue(header.dump()));
+    m.net->save(netArchive);
+    optimizer.save(optArchive);
+    archive.write("net", netArchive);
+    archive.write("optimizer", optArchive);
+    std::ostringstream bytes;
+    archive.save_to(bytes);
+    writeFileAtomically(options.checkpointPath, bytes.str());
+  };
+
+  const double scale = m.config.positionScale;
   const int T = m.config.timeSteps;
   const std::size_t n = examples.size();
-  const int batches = static_cast<int>((n + static_cast<std::size_t>(options.batch) - 1) / static_cast<std::size_t>(options.batch));
-  for (int epoch = 0; epoch < options.epochs; ++epoch) {
+  const std::size_t batch = static_cast<std::size_t>(std::max(1, options.batch));
+  const int batches = static_cast<int>((n + batch - 1) / batch);
+  for (int epoch = firstEpoch; epoch < options.epochs; ++epoch) {
     const auto start = std::chrono::steady_clock::now();
-    // cosine learning rate with linear warm-up
-    const double lr = epoch < options.warmupEpochs
-                          ? options.learningRate * (epoch + 1) / options.warmupEpochs
-                          : options.learningRate * 0.5 *
-                                (1 + std::cos(M_PI * (epoch - options.warmupEpochs) /
-                                              std::max(1, options.epochs - options.warmupEpochs)));
+    const double lr = cosineRate(options, epoch);
     for (auto& group : optimizer.param_groups()) static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);
     std::vector<std::size_t> order(n);
     for (std::size_t i = 0; i < n; ++i) order[i] = i;
     for (std::size_t i = n; i > 1; --i) std::swap(order[i - 1], order[rng.below(i)]);
     double epochLoss = 0;
     for (int b = 0; b < batches; ++b) {
-      const std::size_t begin = static_cast<std::size_t>(b) * static_cast<std::size_t>(options.batch);
-      const std::size_t end = std::min(n, begin + static_cast<std::size_t>(options.batch));
+      const std::size_t begin = static_cast<std::size_t>(b) * batch;
+      const std::size_t end = std::min(n, begin + batch);
       const long B = static_cast<long>(end - begin);
       auto xt = torch::zeros({B, 9}, torch::kFloat32), x0 = torch::zeros({B, 9}, torch::kFloat32);
       auto tt = torch::zeros({B}, torch::kFloat32);
-      std::vector<Tensor> points;
-      for (long i = 0; i < B; ++i) {
+      std::vector<Tensor> points(static_cast<std::size_t>(B));
+      // every example draws from its own stream, seeded in order: the batch does not depend on threads
+      std::vector<std::uint64_t> seeds(static_cast<std::size_t>(B));
+      for (auto& sd : seeds) sd = rng.next();
+      auto xa = xt.accessor<float, 2>(), x0a = x0.accessor<float, 2>();
+      auto ta = tt.accessor<float, 1>();
+      parallelFor(B, options.threads, [&](long i) {
+        Rng er(seeds[static_cast<std::size_t>(i)]);
         const TrainingExample& e = examples[order[begin + static_cast<std::size_t>(i)]];
         // augmentation V: yaw about z and a translation (the scene moves with the pose)
         Pose V;
         if (options.augment) {
-          V.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(rng.uniform(0, 2 * M_PI), Eigen::Vector3d::UnitZ()));
-          V.position = {rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-0.5, 0.5)};
+          V.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(er.uniform(0, 2 * M_PI), Eigen::Vector3d::UnitZ()));
+          V.position = {er.uniform(-2, 2), er.uniform(-2, 2), er.uniform(-0.5, 0.5)};
         }
         Vector9d clean = toVector9(V * e.X_WO);
         clean.head<3>() /= scale;
-        const int t = 1 + static_cast<int>(rng.below(static_cast<std::uint64_t>(T)));
+        const int t = 1 + static_cast<int>(er.below(static_cast<std::uint64_t>(T)));
         const double ab = m.schedule.alphaBar(t);
         Vector9d noisy;
-        for (int k = 0; k < 9; ++k) noisy[k] = std::sqrt(ab) * clean[k] + std::sqrt(1 - ab) * rng.normal();
+        for (int k = 0; k < 9; ++k) noisy[k] = std::sqrt(ab) * clean[k] + std::sqrt(1 - ab) * er.normal();
         // observe in the nominal scene frame, then turn the centred result by V's rotation
         const Pose X_nominal = Pose::fromIsometry(V.isometry().inverse() * toPose(noisy, scale).isometry());
-        Observation obs = processors[e.scenePoints]->observe(X_nominal);
+        Observation obs = processors.at(e.scenePoints)->observe(X_nominal);
         const Eigen::Matrix3d R = V.orientation.toRotationMatrix();
         for (auto& p : obs.context_C) p = R * p;
         for (auto& p : obs.object_C) p = R * p;
@@ -296,26 +494,32 @@ std::vector<EpochLog> DiffusionModel::train(const std::vector<TrainingExample>& 
         inCentred.head<3>() -= centroid / scale;
         outCentred.head<3>() -= centroid / scale;
         for (int k = 0; k < 9; ++k) {
-          xt[i][k] = static_cast<float>(inCentred[k]);
-          x0[i][k] = static_cast<float>(outCentred[k]);
+          xa[i][k] = static_cast<float>(inCentred[k]);
+          x0a[i][k] = static_cast<float>(outCentred[k]);
         }
-        tt[i] = static_cast<float>(t);
-        points.push_back(m.pointsFor(obs, rng));
-      }
+        ta[i] = static_cast<float>(t);
+        points[static_cast<std::size_t>(i)] = m.pointsFor(obs, er);
+      });
       optimizer.zero_grad();
-      const auto pred = m.net->forward(xt, tt, torch::stack(points));
-      const auto loss = F::mse_loss(pred, x0);
+      const auto pred = m.net->forward(xt.to(m.device), tt.to(m.device), torch::stack(points).to(m.device));
+      const auto loss = F::mse_loss(pred, x0.to(m.device));
       loss.backward();
       optimizer.step();
       epochLoss += loss.item<double>() * static_cast<double>(B);
       progress.report((epoch + (b + 1.0) / batches) / options.epochs, "training");
-      if (progress.cancelled()) throw Cancelled();
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     log.push_back({epoch, epochLoss / static_cast<double>(n), lr, seconds});
+    if (options.onEpoch) options.onEpoch(log);
+    const bool stop = progress.cancelled();
+    if (stop || (options.checkpointEvery > 0 && (epoch + 1) % options.checkpointEvery == 0) ||
+        epoch + 1 == options.epochs) {
+      writeCheckpoint(epoch + 1);
+    }
+    if (stop) throw Cancelled();
   }
   metadata.epochs = options.epochs;
-  metadata.finalLoss = log.back().loss;
+  metadata.finalLoss = log.empty() ? 0.0 : log.back().loss;
   metadata.trainingSeed = options.seed;
   if (metadata.gitRevision.empty()) metadata.gitRevision = kGitRevision;
   m.metadata = metadata;
@@ -324,74 +528,124 @@ std::vector<EpochLog> DiffusionModel::train(const std::vector<TrainingExample>& 
 
 std::vector<Pose> DiffusionModel::sample(const SceneInput& scene, const std::vector<Eigen::Vector3d>& objectPoints,
                                          const std::vector<Eigen::Vector3d>& objectNormals,
-                                         const SampleOptions& options) const {
+                                         const SampleOptions& options, SampleTrace* trace,
+                                         SampleTiming* timing) const {
+  using Clock = std::chrono::steady_clock;
+  const auto since = [](Clock::time_point a) { return std::chrono::duration<double>(Clock::now() - a).count(); };
+  const auto t0 = Clock::now();
+  SampleTiming time;
   const Impl& m = *impl_;
   torch::NoGradGuard noGrad;
-  torch::set_num_threads(2);
+  torch::set_num_threads(std::max(1, options.threads));
   Rng rng(options.seed);
-  ObservationOptions oo;
-  oo.k = m.config.k;
-  oo.maxContext = static_cast<std::size_t>(m.config.maxContext);
-  oo.seed = options.seed;
-  const ObservationProcessor processor(scene.points, objectPoints, oo);
+  const ObservationProcessor processor(scene.points, objectPoints, m.observationOptions(options.seed));
   std::unique_ptr<GuidanceLoss> guidance;
   if (options.guidance > 0) {
     if (scene.robustness.size() != scene.points.size() || scene.normals.size() != scene.points.size()) {
       throw std::invalid_argument("guided sampling needs a normal and a robustness value per scene point");
     }
     guidance = std::make_unique<GuidanceLoss>(scene.points, scene.normals, scene.robustness, objectPoints,
-                                              objectNormals, options.guidanceOptions);
+                                              objectNormals, options.guidanceOptions, scene.bodies);
   }
   const double scale = m.config.positionScale;
-  const int K = options.count;
+  const long K = options.count;
   std::vector<Vector9d> x(static_cast<std::size_t>(K));
   for (auto& v : x) {
     for (int k = 0; k < 9; ++k) v[k] = rng.normal();
+  }
+  auto metric = [scale](Vector9d v) {
+    v.head<3>() *= scale;
+    return v;
+  };
+  if (trace) {
+    *trace = SampleTrace{};
+    for (const auto& v : x) trace->start.push_back(metric(v));
   }
   const std::vector<int> steps = m.schedule.stridedSteps(options.steps);
   for (std::size_t s = 0; s < steps.size(); ++s) {
     const int t = steps[s];
     const int prev = s + 1 < steps.size() ? steps[s + 1] : 0;
+    auto tObs = Clock::now();
     auto xt = torch::zeros({K, 9}, torch::kFloat32);
-    auto tt = torch::full({K}, static_cast<float>(t));
-    std::vector<Tensor> points;
-    std::vector<Eigen::Vector3d> centroids;
-    for (int i = 0; i < K; ++i) {
-      const Observation obs = processor.observe(toPose(x[static_cast<std::size_t>(i)], scale));
-      Vector9d centred = x[static_cast<std::size_t>(i)];
+    auto xa = xt.accessor<float, 2>();
+    std::vector<Tensor> points(static_cast<std::size_t>(K));
+    std::vector<Eigen::Vector3d> centroids(static_cast<std::size_t>(K));
+    std::vector<std::uint64_t> seeds(static_cast<std::size_t>(K));
+    for (auto& sd : seeds) sd = rng.next();
+    parallelFor(K, options.threads, [&](long i) {
+      const auto iu = static_cast<std::size_t>(i);
+      Rng cr(seeds[iu]);
+      const Observation obs = processor.observe(toPose(x[iu], scale));
+      Vector9d centred = x[iu];
       centred.head<3>() -= obs.centroid_W / scale;
-      for (int k = 0; k < 9; ++k) xt[i][k] = static_cast<float>(centred[k]);
-      points.push_back(m.pointsFor(obs, rng));
-      centroids.push_back(obs.centroid_W);
-    }
+      for (int k = 0; k < 9; ++k) xa[i][k] = static_cast<float>(centred[k]);
+      points[iu] = m.pointsFor(obs, cr);
+      centroids[iu] = obs.centroid_W;
+    });
+    time.observation += since(tObs);
+    const auto tNet = Clock::now();
     Net net = m.net;  // the holder shares the module; sampling does not change it
-    const auto pred = net->forward(xt, tt, torch::stack(points));
+    const auto pred = net->forward(xt.to(m.device), torch::full({K}, static_cast<float>(t)).to(m.device),
+                                   torch::stack(points).to(m.device))
+                          .to(torch::kCPU, torch::kFloat64)
+                          .contiguous();
+    const auto pa = pred.accessor<double, 2>();
+    time.network += since(tNet);
     const auto post = m.schedule.posterior(t, prev);
     const bool guide = guidance && s % static_cast<std::size_t>(std::max(1, options.guidanceEvery)) == 0;
-    for (int i = 0; i < K; ++i) {
-      Vector9d x0 = rowOf(pred, i);
-      x0.head<3>() += centroids[static_cast<std::size_t>(i)] / scale;
-      Vector9d next = post.coefX0 * x0 + post.coefXt * x[static_cast<std::size_t>(i)];
-      if (guide) {
-        Vector9d metric = next;
-        metric.head<3>() *= scale;
-        Vector9d g = guidance->evaluate(metric).gradient;
+    std::vector<Vector9d> next(static_cast<std::size_t>(K));
+    for (long i = 0; i < K; ++i) {
+      const auto iu = static_cast<std::size_t>(i);
+      Vector9d x0;
+      for (int k = 0; k < 9; ++k) x0[k] = pa[i][k];
+      x0.head<3>() += centroids[iu] / scale;
+      next[iu] = post.coefX0 * x0 + post.coefXt * x[iu];
+    }
+    std::vector<GuidanceLoss::Value> values;
+    if (guide) {
+      const auto tGuide = Clock::now();
+      std::vector<Vector9d> at;
+      for (const auto& v : next) at.push_back(metric(v));
+      values = guidance->evaluate(at, options.threads);
+      for (long i = 0; i < K; ++i) {
+        Vector9d g = values[static_cast<std::size_t>(i)].gradient;
         g.head<3>() *= scale;  // d/d(normalised position)
-        next -= options.guidance * g;
+        next[static_cast<std::size_t>(i)] -= options.guidance * g;
       }
+      time.guidance += since(tGuide);
+    }
+    for (long i = 0; i < K; ++i) {
+      auto& v = next[static_cast<std::size_t>(i)];
       if (prev > 0) {
         const double sigma = std::sqrt(post.variance);
-        for (int k = 0; k < 9; ++k) next[k] += sigma * rng.normal();
+        for (int k = 0; k < 9; ++k) v[k] += sigma * rng.normal();
       }
       // back onto the rotation manifold after every step
-      const Eigen::Matrix3d R = gramSchmidt(next.segment<3>(3), next.segment<3>(6));
-      next.segment<3>(3) = R.col(0);
-      next.segment<3>(6) = R.col(1);
-      x[static_cast<std::size_t>(i)] = next;
+      const Eigen::Matrix3d R = gramSchmidt(v.segment<3>(3), v.segment<3>(6));
+      v.segment<3>(3) = R.col(0);
+      v.segment<3>(6) = R.col(1);
+    }
+    x = std::move(next);
+    if (trace) {
+      trace->timesteps.push_back(t);
+      trace->guided.push_back(guide ? 1 : 0);
+      std::vector<Vector9d> poses;
+      std::vector<double> J;
+      std::vector<Vector9d> grads;
+      for (long i = 0; i < K; ++i) {
+        poses.push_back(metric(x[static_cast<std::size_t>(i)]));
+        J.push_back(guide ? values[static_cast<std::size_t>(i)].J : std::nan(""));
+        grads.push_back(guide ? values[static_cast<std::size_t>(i)].gradient : Vector9d::Zero());
+      }
+      trace->poses.push_back(std::move(poses));
+      trace->J.push_back(std::move(J));
+      trace->gradients.push_back(std::move(grads));
     }
   }
   std::vector<Pose> poses;
   for (const auto& v : x) poses.push_back(toPose(v, scale));
+  time.total = since(t0);
+  if (timing) *timing = time;
   return poses;
 }
 
@@ -401,34 +655,21 @@ void DiffusionModel::save(const std::string& path) const {
   header["format"] = "poise-diffusion-model";
   header["version"] = kModelFormatVersion;
   header["config"] = configJson(impl_->config);
-  const auto& md = impl_->metadata;
-  header["metadata"] = {{"dataset_manifest_hash", md.datasetManifestHash}, {"excluded_scene", md.excludedScene},
-                        {"git_revision", md.gitRevision}, {"training_seed", md.trainingSeed},
-                        {"epochs", md.epochs}, {"final_loss", md.finalLoss}};
+  header["metadata"] = metadataJson(impl_->metadata);
   archive.write("poise_header", c10::IValue(header.dump()));
-  impl_->net->save(archive);
+  // float32 weights on the CPU, whatever device the model runs on
+  Net cpu = impl_->net;
+  if (impl_->device.is_cuda()) cpu->to(torch::kCPU);
+  cpu->save(archive);
+  if (impl_->device.is_cuda()) cpu->to(impl_->device);
   std::ostringstream bytes;
   archive.save_to(bytes);
   writeFileAtomically(path, bytes.str());
 }
 
 DiffusionModel DiffusionModel::load(const std::string& path) {
-  const std::string bytes = readFile(path);
   torch::serialize::InputArchive archive;
-  nlohmann::json header;
-  try {
-    std::istringstream in(bytes);
-    archive.load_from(in);
-    c10::IValue value;
-    if (!archive.try_read("poise_header", value) || !value.isString()) {
-      throw InputError(path, "is not a Poise model file (no Poise header); train one with `poise --no-gui train`");
-    }
-    header = nlohmann::json::parse(value.toStringRef());
-  } catch (const c10::Error&) {
-    throw InputError(path, "is truncated or corrupted (not a readable model archive); re-train or copy it again");
-  } catch (const nlohmann::json::exception&) {
-    throw InputError(path, "has a corrupted header; re-train or copy it again");
-  }
+  const nlohmann::json header = readHeader(archive, path, "poise_header", readFile(path));
   if (header.value("format", "") != "poise-diffusion-model") {
     throw InputError(path, "is not a Poise diffusion model (format \"" + header.value("format", "") + "\")");
   }
@@ -445,18 +686,24 @@ DiffusionModel DiffusionModel::load(const std::string& path) {
   DiffusionModel model(config);
   try {
     model.impl_->net->load(archive);
-  } catch (const c10::Error&) {
+  } catch (const std::exception&) {
     throw InputError(path, "weights do not match its configuration (a different network layout)");
   }
-  const auto& md = header.value("metadata", nlohmann::json::object());
-  ModelMetadata& out = model.impl_->metadata;
-  out.datasetManifestHash = md.value("dataset_manifest_hash", "");
-  out.excludedScene = md.value("excluded_scene", "");
-  out.gitRevision = md.value("git_revision", "");
-  out.trainingSeed = md.value("training_seed", std::uint64_t{0});
-  out.epochs = md.value("epochs", 0);
-  out.finalLoss = md.value("final_loss", 0.0);
+  model.impl_->metadata = metadataFrom(header.value("metadata", nlohmann::json::object()));
   return model;
+}
+
+DiffusionModel DiffusionModel::fromCheckpoint(const std::string& path) {
+  torch::serialize::InputArchive archive;
+  const nlohmann::json header = readHeader(archive, path, "poise_checkpoint", readFile(path));
+  if (header.value("format", "") != kCheckpointFormat) {
+    throw InputError(path, "is not a Poise training checkpoint (format \"" + header.value("format", "") + "\")");
+  }
+  try {
+    return DiffusionModel(configFrom(header.at("config")));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path, std::string("has an incomplete model configuration: ") + e.what());
+  }
 }
 
 }  // namespace poise::ml

@@ -8,7 +8,17 @@ namespace poise::ml {
 
 ObservationProcessor::ObservationProcessor(std::vector<Eigen::Vector3d> scene_W, std::vector<Eigen::Vector3d> object_O,
                                            const ObservationOptions& options)
-    : scene_W_(std::move(scene_W)), object_O_(std::move(object_O)), options_(options), index_(scene_W_) {}
+    : scene_W_(std::move(scene_W)), object_O_(std::move(object_O)), options_(options), index_(scene_W_) {
+  std::vector<std::size_t> all(object_O_.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  if (options_.queryPoints > 0 && options_.queryPoints < all.size()) {
+    Rng rng(mix64(options_.seed ^ 0x5155455259ULL));
+    for (std::size_t i = all.size(); i > 1; --i) std::swap(all[i - 1], all[rng.below(i)]);
+    all.resize(options_.queryPoints);
+    std::sort(all.begin(), all.end());
+  }
+  queries_ = std::move(all);
+}
 
 Observation ObservationProcessor::observe(const Pose& X_WO) const {
   Observation obs;
@@ -16,10 +26,12 @@ Observation ObservationProcessor::observe(const Pose& X_WO) const {
   std::vector<Eigen::Vector3d> object_W;
   object_W.reserve(object_O_.size());
   for (const auto& p : object_O_) object_W.push_back(X * p);
-  // the union of every transformed object point's k nearest scene points
-  std::vector<char> used(scene_W_.size(), 0);
-  for (const auto& p : object_W) {
-    for (int i : index_.nearest(p, options_.k)) used[static_cast<std::size_t>(i)] = 1;
+  // the union of every query point's k nearest scene points (or the whole scene)
+  std::vector<char> used(scene_W_.size(), options_.global ? 1 : 0);
+  if (!options_.global) {
+    for (std::size_t q : queries_) {
+      for (int i : index_.nearest(object_W[q], options_.k)) used[static_cast<std::size_t>(i)] = 1;
+    }
   }
   for (std::size_t i = 0; i < used.size(); ++i) {
     if (used[i]) obs.contextIndices.push_back(static_cast<int>(i));

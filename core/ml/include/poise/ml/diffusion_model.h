@@ -3,6 +3,7 @@
 // a denoiser predicting x0 (1-D U-Net or residual MLP), trained on planner placements and sampled with
 // per-step observation processing and optional robustness guidance. Public types are Eigen/std only.
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -13,14 +14,17 @@
 
 namespace poise::ml {
 
-inline constexpr int kModelFormatVersion = 1;
+inline constexpr int kModelFormatVersion = 2;
 
 struct ModelConfig {
   std::string denoiser = "unet";  ///< "unet" (Janner-style 1-D U-Net) or "mlp" (residual MLP)
   int timeSteps = 100;            ///< T of the squared-cosine schedule
   int sceneNetworkPoints = 256;   ///< context points fed to the encoder (subsampled, seeded)
   int objectNetworkPoints = 256;  ///< object points fed to the encoder
-  int k = 16;                     ///< KNN context per object point
+  std::string context = "knn";    ///< "knn" (MODEL.md: the union of the query points' k nearest scene
+                                  ///< points) or "global" (the whole scene cloud, subsampled)
+  int k = 16;                     ///< KNN context per query point
+  int queryPoints = 64;           ///< object points whose k nearest scene points form the context
   int maxContext = 512;           ///< cap on the context's size
   int latent = 1024;              ///< encoder output
   int width = 256;                ///< denoiser width (MLP hidden size / U-Net channels × 4)
@@ -44,6 +48,11 @@ struct TrainingExample {
   Pose X_WO;
 };
 
+struct EpochLog {
+  int epoch;
+  double loss, learningRate, seconds;
+};
+
 struct TrainOptions {
   int epochs = 200;
   int batch = 32;
@@ -52,11 +61,12 @@ struct TrainOptions {
   int warmupEpochs = 5;
   bool augment = true;  ///< rotation about z + translation per example per epoch (SCENES.md ranges)
   std::uint64_t seed = 0;
-};
-
-struct EpochLog {
-  int epoch;
-  double loss, learningRate, seconds;
+  int threads = 2;      ///< torch intra-op threads and observation workers
+  /// checkpoints (weights, optimiser, RNG, epoch, log): every N epochs (0 = never) and when cancelled
+  int checkpointEvery = 0;
+  std::string checkpointPath;  ///< "" = no checkpoints
+  std::string resumeFrom;      ///< a checkpoint to continue exactly ("" = start fresh)
+  std::function<void(const std::vector<EpochLog>&)> onEpoch;  ///< after every epoch: the log so far (incl. resumed epochs)
 };
 
 struct SampleOptions {
@@ -65,12 +75,28 @@ struct SampleOptions {
   double guidance = 0.1;   ///< γ; 0 = no guidance
   int guidanceEvery = 2;   ///< guide every n-th step
   std::uint64_t seed = 0;
+  int threads = 2;
   GuidanceOptions guidanceOptions;
 };
 
 struct SceneInput {
   std::vector<Eigen::Vector3d> points, normals;
   std::vector<double> robustness;  ///< for guidance (+inf allowed); may be empty without guidance
+  std::vector<ConvexPlanes> bodies;  ///< the scene's convex bodies, for the optional penetration term
+};
+
+/// Everything the GUI stepper shows: the candidates after every step, and where guidance acted.
+struct SampleTrace {
+  std::vector<Vector9d> start;                    ///< x_T per candidate (metres)
+  std::vector<int> timesteps;                     ///< t of each step, descending
+  std::vector<char> guided;                       ///< was step s guided
+  std::vector<std::vector<Vector9d>> poses;       ///< [step][candidate] after the step (metres)
+  std::vector<std::vector<double>> J;             ///< [step][candidate], NaN on unguided steps
+  std::vector<std::vector<Vector9d>> gradients;   ///< [step][candidate] dJ/dx (metres), zero if unguided
+};
+
+struct SampleTiming {
+  double observation = 0, network = 0, guidance = 0, total = 0;  ///< seconds
 };
 
 class DiffusionModel {
@@ -84,18 +110,28 @@ class DiffusionModel {
   const ModelMetadata& metadata() const;
   std::size_t parameterCount() const;
 
-  /// Trains in place; one log row per epoch. Throws Cancelled when progress asks to stop.
+  /// "cpu" or "cuda"; throws std::invalid_argument naming the device if it is unknown or unavailable
+  void setDevice(const std::string& device);
+  std::string device() const;
+  static bool cudaAvailable();
+
+  /// Trains in place; one log row per epoch (with a resume: the earlier epochs too). When progress asks to
+  /// stop, the current epoch is finished, a checkpoint written (if a path is set) and Cancelled thrown.
+  /// Throws InputError naming the checkpoint if it cannot be resumed (other config, options or data).
   std::vector<EpochLog> train(const std::vector<TrainingExample>& examples, const TrainOptions& options,
                               Progress& progress, ModelMetadata metadata = {});
 
   /// K candidate poses of the object (cloud in frame O) in the scene, seeded.
   std::vector<Pose> sample(const SceneInput& scene, const std::vector<Eigen::Vector3d>& objectPoints,
-                           const std::vector<Eigen::Vector3d>& objectNormals, const SampleOptions& options) const;
+                           const std::vector<Eigen::Vector3d>& objectNormals, const SampleOptions& options,
+                           SampleTrace* trace = nullptr, SampleTiming* timing = nullptr) const;
 
   /// One file: format version, config, metadata, float32 weights. Written atomically.
   void save(const std::string& path) const;
   /// Throws InputError naming the file: unreadable, truncated/corrupted, wrong version, config mismatch.
   static DiffusionModel load(const std::string& path);
+  /// The model a checkpoint continues (its config; weights are loaded by train() with resumeFrom).
+  static DiffusionModel fromCheckpoint(const std::string& path);
 
  private:
   struct Impl;

@@ -22,7 +22,7 @@ class CosineSchedule {
   };
   Posterior posterior(int t, int prev) const;
 
-  /// the sampling timesteps, descending: `count` of the T steps, evenly strided, ending at 1
+  /// the sampling timesteps, descending: `count` of the T steps, evenly strided (T, T − T/count, …, T/count)
   std::vector<int> stridedSteps(int count) const;
 
  private:

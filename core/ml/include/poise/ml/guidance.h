@@ -16,6 +16,15 @@ struct GuidanceOptions {
   double robustnessCap = 50.0;    ///< N: R̃ = min(R, cap) / cap
   int k = 16;                     ///< pair sum restricted to each object point's k nearest scene points
   bool fullSum = false;           ///< sum over every (scene, object) pair instead
+  /// beyond the paper: J += w_pen · Σ_bodies Σ_j max(0, −sd(X p_Oj))² / |O| (sd = max over the body's
+  /// face planes, negative inside; m²), so the step is γ ∇J of the sum; 0 = the paper's loss
+  double penetrationWeight = 0;
+};
+
+/// A convex body as its face planes n·p = d (outward unit n, world frame).
+struct ConvexPlanes {
+  std::vector<Eigen::Vector3d> normals;
+  std::vector<double> offsets;
 };
 
 class GuidanceLoss {
@@ -23,7 +32,8 @@ class GuidanceLoss {
   /// scene cloud (world frame) with outward normals and robustness (+inf allowed); object cloud in frame O
   GuidanceLoss(std::vector<Eigen::Vector3d> scenePoints, std::vector<Eigen::Vector3d> sceneNormals,
                const std::vector<double>& robustness, std::vector<Eigen::Vector3d> objectPoints,
-               std::vector<Eigen::Vector3d> objectNormals, const GuidanceOptions& options = {});
+               std::vector<Eigen::Vector3d> objectNormals, const GuidanceOptions& options = {},
+               std::vector<ConvexPlanes> bodies = {});
   ~GuidanceLoss();
 
   struct Value {
@@ -32,11 +42,14 @@ class GuidanceLoss {
   };
   /// J and its gradient at x (the KNN pairs are those of the pose fromVector9(x))
   Value evaluate(const Vector9d& x) const;
+  /// the same for several candidates in one autograd pass (KNN queries on `threads` workers)
+  std::vector<Value> evaluate(const std::vector<Vector9d>& x, int threads = 1) const;
 
  private:
   std::vector<Eigen::Vector3d> sceneP_, sceneN_, objectP_, objectN_;
   std::vector<double> weight_;  // R̃
   GuidanceOptions options_;
+  std::vector<ConvexPlanes> bodies_;
   NearestNeighbours index_;
 };
 

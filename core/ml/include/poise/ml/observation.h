@@ -12,7 +12,9 @@
 namespace poise::ml {
 
 struct ObservationOptions {
-  int k = 16;                  ///< nearest scene points per object point
+  int k = 16;                  ///< nearest scene points per query point
+  std::size_t queryPoints = 0; ///< object points used as KNN queries (a fixed seeded subset; 0 = all)
+  bool global = false;         ///< context = the whole scene cloud (capped) instead of the KNN union
   std::size_t maxContext = 512;///< cap on |Ŝ| (deterministic subsample)
   std::uint64_t seed = 0;      ///< for that subsample
 };
@@ -34,6 +36,7 @@ class ObservationProcessor {
 
  private:
   std::vector<Eigen::Vector3d> scene_W_, object_O_;
+  std::vector<std::size_t> queries_;  // indices into object_O_
   ObservationOptions options_;
   NearestNeighbours index_;
 };

@@ -1,0 +1,483 @@
+// train / sample: the diffusion placement model (MODEL.md) from the command line
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+#include "cli/cli.h"
+#include "cli/command_line.h"
+#include "cli/commands.h"
+#include "cli/json_output.h"
+#include "cli/loading.h"
+#include "cli/statics_options.h"
+#include "cli/terminal_progress.h"
+#include "poise/dataset.h"
+#include "poise/file_io.h"
+#include "poise/ml/diffusion_model.h"
+#include "poise/planner.h"
+#include "poise/random.h"
+#include "poise/variation.h"
+
+namespace poise::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+std::uint64_t seedOption(const CommandLine& cl, const std::string& name) {
+  return static_cast<std::uint64_t>(cl.integer(name, 0, 0, std::numeric_limits<long long>::max()));
+}
+
+double realOption(const CommandLine& cl, const std::string& name, double fallback, double min, double max) {
+  if (!cl.value(name)) return fallback;
+  const double v = cl.numbers(name, 1, "a number")[0];
+  if (!(v >= min && v <= max)) {
+    std::ostringstream msg;
+    msg << "--" << name << ": expected a number in [" << min << ", " << max << "], got " << *cl.value(name);
+    throw UsageError(msg.str());
+  }
+  return v;
+}
+
+void applyDevice(ml::DiffusionModel& model, const CommandLine& cl) {
+  try {
+    model.setDevice(cl.valueOr("device", "cpu"));
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--device: ") + e.what());
+  }
+}
+
+std::string csvLog(const std::vector<ml::EpochLog>& log) {
+  std::string csv = "epoch,loss,learning_rate,seconds\n";
+  for (const auto& r : log) {
+    csv += std::to_string(r.epoch + 1) + "," + exactText(r.loss) + "," + exactText(r.learningRate) + "," +
+           exactText(r.seconds) + "\n";
+  }
+  return csv;
+}
+
+}  // namespace
+
+int train(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  CommandLine cl(
+      "train --data <dataset folder> [--exclude-scene NAME] [--epochs E] [--seed S] [--resume ckpt] --out models/NAME.pt",
+      "Trains the diffusion placement model (MODEL.md) on a dataset folder made by `poise --no-gui dataset`:\n"
+      "AdamW with linear warm-up and a cosine learning rate, an augmentation (rotation about gravity and\n"
+      "translation, SCENES.md) per example per epoch. --exclude-scene leaves one scene out (leave-one-scene-\n"
+      "out evaluation). Writes the model file (float32 weights + config + metadata), a training log CSV\n"
+      "(epoch, loss, learning rate, seconds) and a checkpoint every --checkpoint-every epochs and on Ctrl-C;\n"
+      "`--resume <checkpoint>` continues exactly where it stopped (weights, optimiser, schedule, RNG, epoch)\n"
+      "and needs the same data and options. The same seed, data and options give the same model.",
+      {{"data", "FOLDER", "dataset folder (docs/dataset-format.md)", ""},
+       {"exclude-scene", "NAME", "leave this scene of the dataset out", ""},
+       {"epochs", "E", "training epochs", "100"},
+       {"batch", "N", "examples per optimiser step", "32"},
+       {"learning-rate", "LR", "peak learning rate (AdamW)", "0.001"},
+       {"weight-decay", "W", "AdamW weight decay", "0.0001"},
+       {"warmup-epochs", "N", "linear warm-up before the cosine decay", "5"},
+       {"no-augment", "", "train on the placements as they are (no rotation/translation per epoch)", ""},
+       {"seed", "S", "seed of the weights, the batches and the noise", "0"},
+       {"denoiser", "unet|mlp", "1-D U-Net (Janner et al.) or residual MLP", "unet"},
+       {"context", "knn|global", "scene context: KNN of the object (MODEL.md) or the whole scene cloud", "knn"},
+       {"network-points", "N", "scene and object points fed to the encoder (each)", "256"},
+       {"k", "K", "nearest scene points per query point", "16"},
+       {"query-points", "N", "object points whose nearest scene points form the context", "64"},
+       {"threads", "T", "CPU threads", "2"},
+       {"device", "cpu|cuda", "where the network runs", "cpu"},
+       {"checkpoint", "FILE", "checkpoint file", "<out>.ckpt"},
+       {"checkpoint-every", "N", "epochs between checkpoints (0 = only at the end and on Ctrl-C)", "10"},
+       {"resume", "FILE", "continue from this checkpoint", ""},
+       {"log", "FILE", "training log CSV", "<out>.log.csv"},
+       {"out", "FILE", "model file (written atomically)", ""}},
+      0, 0);
+  if (!cl.parse(args)) {
+    out << cl.help();
+    return kSuccess;
+  }
+  const std::string outPath = cl.required("out");
+  const Dataset data = readDataset(cl.required("data"));
+  const std::string excluded = cl.valueOr("exclude-scene", "");
+  if (!excluded.empty()) {
+    bool found = false;
+    std::string names;
+    for (const auto& s : data.scenes) {
+      found = found || s.name == excluded;
+      names += (names.empty() ? "" : ", ") + s.name;
+    }
+    if (!found) throw UsageError("--exclude-scene: the dataset has no scene \"" + excluded + "\" (it has " + names + ")");
+  }
+  std::vector<ml::TrainingExample> examples;
+  double sumSquares = 0;
+  for (const auto& s : data.scenes) {
+    if (s.name == excluded) continue;
+    for (const auto& X : s.placements) {
+      examples.push_back({&s.cloud.points, &s.cloud.normals, &data.object.points, X});
+      sumSquares += X.position.squaredNorm();
+    }
+  }
+  if (examples.empty()) throw UsageError("--data: no placements left to train on");
+
+  ml::TrainOptions options;
+  options.epochs = static_cast<int>(cl.integer("epochs", 100, 1, 1000000));
+  options.batch = static_cast<int>(cl.integer("batch", 32, 1, 100000));
+  options.learningRate = realOption(cl, "learning-rate", 1e-3, 1e-8, 1.0);
+  options.weightDecay = realOption(cl, "weight-decay", 1e-4, 0.0, 1.0);
+  options.warmupEpochs = static_cast<int>(cl.integer("warmup-epochs", 5, 0, 1000000));
+  options.augment = !cl.flag("no-augment");
+  options.seed = seedOption(cl, "seed");
+  options.threads = static_cast<int>(cl.integer("threads", 2, 1, 256));
+  options.checkpointPath = cl.valueOr("checkpoint", outPath + ".ckpt");
+  options.checkpointEvery = static_cast<int>(cl.integer("checkpoint-every", 10, 0, 1000000));
+  options.resumeFrom = cl.valueOr("resume", "");
+  const std::string logPath = cl.valueOr("log", outPath + ".log.csv");
+
+  ml::ModelMetadata metadata;
+  metadata.datasetManifestHash = data.identity;
+  metadata.excludedScene = excluded;
+  ml::DiffusionModel model = [&] {
+    if (!options.resumeFrom.empty()) return ml::DiffusionModel::fromCheckpoint(options.resumeFrom);
+    ml::ModelConfig config;
+    config.denoiser = cl.valueOr("denoiser", "unet");
+    if (config.denoiser != "unet" && config.denoiser != "mlp") {
+      throw UsageError("--denoiser: expected unet or mlp, got \"" + config.denoiser + "\"");
+    }
+    config.context = cl.valueOr("context", "knn");
+    if (config.context != "knn" && config.context != "global") {
+      throw UsageError("--context: expected knn or global, got \"" + config.context + "\"");
+    }
+    config.sceneNetworkPoints = config.objectNetworkPoints = static_cast<int>(cl.integer("network-points", 256, 8, 100000));
+    config.k = static_cast<int>(cl.integer("k", 16, 1, 100000));
+    config.queryPoints = static_cast<int>(cl.integer("query-points", 64, 1, 100000));
+    // positions normalised so that the data roughly matches N(0, I): the RMS coordinate of the placements
+    config.positionScale = std::max(0.1, std::sqrt(sumSquares / (3.0 * static_cast<double>(examples.size()))));
+    config.seed = options.seed;
+    return ml::DiffusionModel(config);
+  }();
+  applyDevice(model, cl);
+  std::vector<ml::EpochLog> log;
+  options.onEpoch = [&](const std::vector<ml::EpochLog>& rows) {
+    log = rows;
+    writeFileAtomically(logPath, csvLog(rows));
+  };
+  err << "train: " << examples.size() << " placements from " << data.scenes.size() - (excluded.empty() ? 0 : 1)
+      << " scene(s)" << (excluded.empty() ? "" : " (" + excluded + " left out)") << ", " << model.parameterCount()
+      << " parameters, " << options.epochs << " epochs on " << model.device() << "\n";
+  const auto start = Clock::now();
+  TerminalProgress progress(err);
+  try {
+    log = model.train(examples, options, progress, metadata);
+  } catch (const Cancelled&) {
+    progress.finish();
+    err << "train: stopped after epoch " << (log.empty() ? 0 : log.back().epoch + 1) << "; continue with --resume "
+        << options.checkpointPath << "\n";
+    return kTaskFailed;
+  }
+  progress.finish();
+  writeFileAtomically(logPath, csvLog(log));
+  model.save(outPath);
+  err << "train: final loss " << log.back().loss << " after " << options.epochs << " epochs ("
+      << secondsSince(start) << " s); wrote " << outPath << ", " << logPath << " and " << options.checkpointPath << "\n";
+  return kSuccess;
+}
+
+namespace {
+
+Json vector9Json(const ml::Vector9d& v) {
+  Json a = Json::array();
+  for (int k = 0; k < 9; ++k) a.push_back(number(v[k]));
+  return a;
+}
+
+}  // namespace
+
+int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  CommandLine cl(
+      "sample <scene.json> --object <object.json> --model <model.pt> [--count 10] [--steps 50] [--guidance 0.1]\n"
+      "       [--guidance-every 2] [--seed S] [--trace trace.json] --out placements.json",
+      "Proposes placements of the object in the scene with the diffusion model: --count candidates\n"
+      "denoised in one batch over --steps strided DDPM steps, with robustness guidance of weight\n"
+      "--guidance every --guidance-every steps (0 = none). Each candidate is validated (penetration,\n"
+      "support contact, stability, robustness after placing); \"best\" is the valid candidate with the\n"
+      "highest minimum robustness after placing. --trace writes every candidate's pose at every step with\n"
+      "J and its gradient (the GUI stepper's input). The same seed gives the same candidates.\n"
+      "Exit 0 when at least one candidate is valid, 1 when none is.",
+      withPyramid({{"object", "FILE", "object file (\"format\": \"poise-object\")", ""},
+                   {"model", "FILE", "model file from `poise --no-gui train`", ""},
+                   {"count", "K", "candidates", "10"},
+                   {"steps", "N", "denoising steps", "50"},
+                   {"guidance", "GAMMA", "robustness guidance weight γ (0 = none)", "0.1"},
+                   {"guidance-every", "N", "guide every N-th step", "2"},
+                   {"d-max", "M", "distance scale of the guidance kernel (m)", "0.05"},
+                   {"robustness-cap", "N", "robustness mapped to [0, 1] by min(R, cap) / cap", "50"},
+                   {"guidance-k", "K", "scene neighbours per object point in the guidance sum", "16"},
+                   {"full-sum", "", "sum guidance over every scene-object pair instead", ""},
+                   {"penetration-weight", "W", "beyond the paper: penalise object points inside scene bodies", "0"},
+                   {"scene-points", "N", "scene cloud (robustness field) points", "1024"},
+                   {"object-points", "N", "object cloud points", "1024"},
+                   {"cloud-seed", "S", "seed of both clouds", "0"},
+                   {"seed", "S", "sampling seed", "0"},
+                   {"threads", "T", "CPU threads", "2"},
+                   {"device", "cpu|cuda", "where the network runs", "cpu"},
+                   {"trace", "FILE", "write the full denoising trace as JSON", ""},
+                   {"out", "FILE", "output JSON (written atomically)", ""}}),
+      1, 1);
+  if (!cl.parse(args)) {
+    out << cl.help();
+    return kSuccess;
+  }
+  const std::string outPath = cl.required("out");
+  const std::string sceneFile = cl.positional()[0], objectFile = cl.required("object"), modelFile = cl.required("model");
+  ml::SampleOptions so;
+  so.count = static_cast<int>(cl.integer("count", 10, 1, 100000));
+  so.steps = static_cast<int>(cl.integer("steps", 50, 1, 100000));
+  so.guidance = realOption(cl, "guidance", 0.1, 0.0, 1e6);
+  so.guidanceEvery = static_cast<int>(cl.integer("guidance-every", 2, 1, 100000));
+  so.guidanceOptions.dMax = realOption(cl, "d-max", 0.05, 1e-6, 1e3);
+  so.guidanceOptions.robustnessCap = realOption(cl, "robustness-cap", 50, 1e-9, 1e12);
+  so.guidanceOptions.k = static_cast<int>(cl.integer("guidance-k", 16, 1, 100000));
+  so.guidanceOptions.fullSum = cl.flag("full-sum");
+  so.guidanceOptions.penetrationWeight = realOption(cl, "penetration-weight", 0, 0, 1e12);
+  so.seed = seedOption(cl, "seed");
+  so.threads = static_cast<int>(cl.integer("threads", 2, 1, 256));
+  PlannerOptions po;
+  po.scenePoints = static_cast<std::size_t>(cl.integer("scene-points", 1024, 2, 10000000));
+  po.objectPoints = static_cast<std::size_t>(cl.integer("object-points", 1024, 2, 10000000));
+  po.cloudSeed = seedOption(cl, "cloud-seed");
+  po.pyramid = pyramidFrom(cl);
+  po.engine = cl.valueOr("engine", "lp");
+
+  const Document scene = requireKind(sceneFile, "poise-scene");
+  const Document object = requireKind(objectFile, "poise-object");
+  ml::DiffusionModel model = ml::DiffusionModel::load(modelFile);
+  applyDevice(model, cl);
+  const ObjectSpec objectSpec{object.scene.bodies.front(), object.scene.baseDirectory};
+  const auto tField = Clock::now();
+  const Planner clouds(scene.scene, objectSpec, po);  // the clouds and the scene's robustness field
+  const double fieldSeconds = secondsSince(tField);
+  ml::SceneInput input{clouds.sceneCloud().points, clouds.sceneCloud().normals,
+                       clouds.sceneCloud().scalar("robustness")->values, {}};
+  for (const auto& body : clouds.evaluator().sceneModel().bodies) {
+    ml::ConvexPlanes planes;
+    for (const auto& f : body.hull_W.faces) {
+      planes.normals.push_back(f.normal);
+      planes.offsets.push_back(f.offset);
+    }
+    input.bodies.push_back(std::move(planes));
+  }
+  ml::SampleTrace trace;
+  ml::SampleTiming timing;
+  const std::string tracePath = cl.valueOr("trace", "");
+  const auto poses = model.sample(input, clouds.objectCloud().points, clouds.objectCloud().normals, so,
+                                  tracePath.empty() ? nullptr : &trace, &timing);
+  const auto tValid = Clock::now();
+  ValidityOptions vo;
+  vo.pyramid = po.pyramid;
+  vo.engine = po.engine;
+  vo.threads = so.threads;
+  Json candidates = Json::array();
+  int best = -1, validCount = 0;
+  double bestRobustness = -1;
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const ValidityReport r = clouds.evaluator().evaluate(poses[i], vo);
+    Json entry;
+    entry["pose"] = poseJson(poses[i], false);
+    const Json report = validityJson(r);
+    for (const auto& [k, v] : report.items()) entry[k] = v;
+    candidates.push_back(entry);
+    if (r.valid) {
+      ++validCount;
+      if (r.minRobustness > bestRobustness) {
+        bestRobustness = r.minRobustness;
+        best = static_cast<int>(i);
+      }
+    }
+  }
+  const double validitySeconds = secondsSince(tValid);
+  Json j;
+  j["scene"] = sceneFile;
+  j["object"] = objectFile;
+  j["model"] = modelFile;
+  j["seed"] = so.seed;
+  j["guidance"] = {{"gamma", so.guidance}, {"every", so.guidanceEvery}, {"d_max", so.guidanceOptions.dMax},
+                   {"robustness_cap", so.guidanceOptions.robustnessCap}, {"k", so.guidanceOptions.k},
+                   {"full_sum", so.guidanceOptions.fullSum}, {"penetration_weight", so.guidanceOptions.penetrationWeight}};
+  j["steps"] = so.steps;
+  j["candidates"] = candidates;
+  j["best"] = best < 0 ? Json(nullptr) : Json(best);
+  j["valid_count"] = validCount;
+  j["timing"] = {{"robustness_field_s", fieldSeconds},   {"sampling_s", timing.total},
+                 {"observation_s", timing.observation},  {"network_s", timing.network},
+                 {"guidance_s", timing.guidance},        {"validity_s", validitySeconds},
+                 {"per_batch_s", timing.total + validitySeconds}};
+  if (!tracePath.empty()) {
+    Json t;
+    t["format"] = "poise-sampling-trace";
+    t["version"] = 1;
+    t["position_units"] = "m";
+    t["vector"] = "x, y, z, r00, r10, r20, r01, r11, r21 (position + first two rotation columns)";
+    Json start = Json::array();
+    for (const auto& v : trace.start) start.push_back(vector9Json(v));
+    t["start"] = start;
+    Json steps = Json::array();
+    for (std::size_t s = 0; s < trace.timesteps.size(); ++s) {
+      Json step;
+      step["t"] = trace.timesteps[s];
+      step["guided"] = trace.guided[s] != 0;
+      Json ps = Json::array(), js = Json::array(), gs = Json::array();
+      for (std::size_t i = 0; i < trace.poses[s].size(); ++i) {
+        ps.push_back(vector9Json(trace.poses[s][i]));
+        js.push_back(number(trace.J[s][i]));
+        gs.push_back(vector9Json(trace.gradients[s][i]));
+      }
+      step["poses"] = ps;
+      if (trace.guided[s]) {
+        step["J"] = js;
+        step["gradient"] = gs;
+      }
+      steps.push_back(step);
+    }
+    t["steps"] = steps;
+    writeFileAtomically(tracePath, t.dump() + "\n");
+  }
+  writeFileAtomically(outPath, j.dump(2) + "\n");
+  out << j.dump(2) << "\n";
+  err << "sample: " << validCount << " of " << poses.size() << " candidates valid; "
+      << static_cast<int>(std::lround((timing.total + validitySeconds) * 1000)) << " ms for the batch incl. validity; wrote "
+      << outPath << "\n";
+  return validCount > 0 ? kSuccess : kTaskFailed;
+}
+
+}  // namespace poise::cli
+
+namespace poise::cli {
+
+int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  CommandLine cl(
+      "evaluate <scene.json> --object <object.json> --model <model.pt> [--variations 10] [--count 10]\n"
+      "       [--guidance 0.1] [--seed S] --out evaluation.json",
+      "The model-card evaluation (MODEL.md, the paper's protocol): --count candidates in each of\n"
+      "--variations seeded variations of the scene (SCENES.md: rotation about gravity, translation),\n"
+      "sampled with guidance γ and without (γ = 0), every candidate validated. Reports the validity rate,\n"
+      "valid over penetration-free (V/PF), the median of the candidates' min/median robustness after\n"
+      "placing (valid ones) and the time per batch including validity, for both settings, as JSON.",
+      withPyramid({{"object", "FILE", "object file (\"format\": \"poise-object\")", ""},
+                   {"model", "FILE", "model file from `poise --no-gui train`", ""},
+                   {"variations", "N", "seeded variations of the scene", "10"},
+                   {"count", "K", "candidates per variation", "10"},
+                   {"steps", "N", "denoising steps", "50"},
+                   {"guidance", "GAMMA", "guidance weight of the guided setting", "0.1"},
+                   {"guidance-every", "N", "guide every N-th step", "2"},
+                   {"penetration-weight", "W", "beyond the paper: penetration term in the guided setting", "0"},
+                   {"seed", "S", "seed of the variations and the sampling", "0"},
+                   {"threads", "T", "CPU threads", "2"},
+                   {"out", "FILE", "output JSON (written atomically)", ""}}),
+      1, 1);
+  if (!cl.parse(args)) {
+    out << cl.help();
+    return kSuccess;
+  }
+  const std::string outPath = cl.required("out");
+  const std::string sceneFile = cl.positional()[0], objectFile = cl.required("object"), modelFile = cl.required("model");
+  const int variations = static_cast<int>(cl.integer("variations", 10, 1, 100000));
+  const auto seed = seedOption(cl, "seed");
+  ml::SampleOptions so;
+  so.count = static_cast<int>(cl.integer("count", 10, 1, 100000));
+  so.steps = static_cast<int>(cl.integer("steps", 50, 1, 100000));
+  so.guidanceEvery = static_cast<int>(cl.integer("guidance-every", 2, 1, 100000));
+  so.threads = static_cast<int>(cl.integer("threads", 2, 1, 256));
+  const double gamma = realOption(cl, "guidance", 0.1, 0.0, 1e6);
+  const double penetrationWeight = realOption(cl, "penetration-weight", 0, 0, 1e12);
+  PlannerOptions po;
+  po.pyramid = pyramidFrom(cl);
+  po.engine = cl.valueOr("engine", "lp");
+  const Document scene = requireKind(sceneFile, "poise-scene");
+  const Document object = requireKind(objectFile, "poise-object");
+  const ml::DiffusionModel model = ml::DiffusionModel::load(modelFile);
+  const ObjectSpec objectSpec{object.scene.bodies.front(), object.scene.baseDirectory};
+  ValidityOptions vo;
+  vo.pyramid = po.pyramid;
+  vo.engine = po.engine;
+  vo.threads = so.threads;
+  struct Tally {
+    int candidates = 0, valid = 0, penetrationFree = 0;
+    std::vector<double> minR, medianR, seconds;
+  };
+  Tally guided, unguided;
+  TerminalProgress progress(err);
+  for (int v = 0; v < variations; ++v) {
+    const SceneSpec varied = applyVariation(scene.scene, drawVariation(splitmix64(seed + static_cast<std::uint64_t>(v))));
+    po.cloudSeed = splitmix64(seed ^ (0xC10D + static_cast<std::uint64_t>(v)));
+    const Planner clouds(varied, objectSpec, po);
+    ml::SceneInput input{clouds.sceneCloud().points, clouds.sceneCloud().normals,
+                         clouds.sceneCloud().scalar("robustness")->values, {}};
+    for (const auto& body : clouds.evaluator().sceneModel().bodies) {
+      ml::ConvexPlanes planes;
+      for (const auto& f : body.hull_W.faces) {
+        planes.normals.push_back(f.normal);
+        planes.offsets.push_back(f.offset);
+      }
+      input.bodies.push_back(std::move(planes));
+    }
+    for (Tally* tally : {&unguided, &guided}) {
+      so.guidance = tally == &guided ? gamma : 0.0;
+      so.guidanceOptions.penetrationWeight = tally == &guided ? penetrationWeight : 0.0;
+      so.seed = splitmix64(seed + 1000003ULL * static_cast<std::uint64_t>(v + 1));
+      const auto start = Clock::now();
+      const auto poses = model.sample(input, clouds.objectCloud().points, clouds.objectCloud().normals, so);
+      ValidityOptions quick = vo;
+      quick.computeRobustness = false;
+      std::vector<ValidityReport> reports;
+      for (const auto& X : poses) reports.push_back(clouds.evaluator().evaluate(X, quick));
+      tally->seconds.push_back(secondsSince(start));  // sampling + validity, as the paper times it
+      for (std::size_t i = 0; i < poses.size(); ++i) {
+        ++tally->candidates;
+        tally->penetrationFree += reports[i].penetrationFree ? 1 : 0;
+        if (!reports[i].valid) continue;
+        ++tally->valid;
+        const ValidityReport full = clouds.evaluator().evaluate(poses[i], vo);  // + robustness after placing
+        tally->minR.push_back(full.minRobustness);
+        tally->medianR.push_back(full.medianRobustness);
+      }
+    }
+    progress.report((v + 1.0) / variations, "evaluating");
+    if (progress.cancelled()) throw Cancelled();
+  }
+  progress.finish();
+  const auto median = [](std::vector<double> v) -> double {
+    if (v.empty()) return std::nan("");
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  const auto summary = [&](const Tally& t, double g) {
+    Json j;
+    j["guidance"] = g;
+    j["candidates"] = t.candidates;
+    j["valid"] = t.valid;
+    j["penetration_free"] = t.penetrationFree;
+    j["validity_rate"] = static_cast<double>(t.valid) / std::max(1, t.candidates);
+    j["valid_over_penetration_free"] = t.penetrationFree ? Json(static_cast<double>(t.valid) / t.penetrationFree) : Json(nullptr);
+    j["median_min_robustness_N"] = number(median(t.minR));
+    j["median_median_robustness_N"] = number(median(t.medianR));
+    j["median_batch_s"] = median(t.seconds);
+    return j;
+  };
+  Json j;
+  j["scene"] = sceneFile;
+  j["object"] = objectFile;
+  j["model"] = modelFile;
+  j["excluded_scene"] = model.metadata().excludedScene;
+  j["variations"] = variations;
+  j["count"] = so.count;
+  j["seed"] = seed;
+  j["with_guidance"] = summary(guided, gamma);
+  j["without_guidance"] = summary(unguided, 0.0);
+  writeFileAtomically(outPath, j.dump(2) + "\n");
+  out << j.dump(2) << "\n";
+  err << "evaluate: validity " << guided.valid << "/" << guided.candidates << " with guidance, " << unguided.valid
+      << "/" << unguided.candidates << " without; wrote " << outPath << "\n";
+  return kSuccess;
+}
+
+}  // namespace poise::cli

@@ -1,0 +1,96 @@
+// The diffusion model on this CPU (issue 7): one training step (batch 32), one epoch of 2,400 examples,
+// and one sampling batch of 10 candidates × 50 steps with and without guidance, including the validity
+// check of every candidate (penetration, support contact, stability; the robustness-after-placing
+// metrics are a separate, optional cost). Untrained weights: the cost does not depend on their values.
+#include <benchmark/benchmark.h>
+
+#include "poise/ml/diffusion_model.h"
+#include "poise/planner.h"
+#include "poise/scene_io.h"
+
+namespace {
+
+struct Fixture {
+  std::unique_ptr<poise::Planner> planner;
+  std::vector<poise::Pose> placements;
+  Fixture() {
+    auto scene = poise::loadScene(std::string(POISE_SOURCE_DIR) + "/scenes/table.json");
+    auto cube = poise::loadObject(std::string(POISE_SOURCE_DIR) + "/scenes/objects/cube.json");
+    planner = std::make_unique<poise::Planner>(*scene.value, *cube.value);
+    for (std::uint64_t s = 0; placements.size() < 8; ++s) {
+      poise::Rng rng(s);
+      const auto r = planner->plan(rng);
+      if (r.success) placements.push_back(r.X_WO);
+    }
+  }
+  std::vector<poise::ml::TrainingExample> examples(std::size_t n) const {
+    std::vector<poise::ml::TrainingExample> out;
+    for (std::size_t i = 0; i < n; ++i) {
+      out.push_back({&planner->sceneCloud().points, &planner->sceneCloud().normals, &planner->objectCloud().points,
+                     placements[i % placements.size()]});
+    }
+    return out;
+  }
+};
+
+const Fixture& fixture() {
+  static const Fixture f;
+  return f;
+}
+
+poise::ml::ModelConfig config(int denoiser) {
+  poise::ml::ModelConfig c;
+  c.denoiser = denoiser ? "mlp" : "unet";
+  c.positionScale = 2.0;
+  return c;
+}
+
+void BM_TrainEpoch(benchmark::State& state) {
+  const auto examples = fixture().examples(static_cast<std::size_t>(state.range(0)));
+  poise::ml::DiffusionModel model(config(static_cast<int>(state.range(1))));
+  poise::ml::TrainOptions options;
+  options.epochs = 1;
+  options.batch = 32;
+  poise::NullProgress quiet;
+  for (auto _ : state) benchmark::DoNotOptimize(model.train(examples, options, quiet));
+  state.SetLabel(std::to_string(state.range(0)) + " examples, batch 32, " + model.config().denoiser + ", " +
+                 std::to_string(model.parameterCount()) + " parameters");
+}
+// 32 examples = one optimiser step; 2,400 = the epoch of a leave-one-out model (3 scenes × 800)
+BENCHMARK(BM_TrainEpoch)->ArgsProduct({{32, 2400}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_SampleBatch(benchmark::State& state) {
+  const Fixture& f = fixture();
+  poise::ml::DiffusionModel model(config(0));
+  const auto& cloud = f.planner->sceneCloud();
+  const poise::ml::SceneInput scene{cloud.points, cloud.normals, cloud.scalar("robustness")->values, {}};
+  poise::ml::SampleOptions options;
+  options.count = 10;
+  options.steps = 50;
+  options.guidance = state.range(0) ? 0.1 : 0.0;
+  poise::ValidityOptions validity;
+  validity.computeRobustness = false;
+  std::uint64_t seed = 0;
+  poise::ml::SampleTiming timing, sum;
+  int runs = 0;
+  for (auto _ : state) {
+    options.seed = seed++;
+    const auto poses = model.sample(scene, f.planner->objectCloud().points, f.planner->objectCloud().normals,
+                                    options, nullptr, &timing);
+    for (const auto& X : poses) benchmark::DoNotOptimize(f.planner->evaluator().evaluate(X, validity));
+    sum.observation += timing.observation;
+    sum.network += timing.network;
+    sum.guidance += timing.guidance;
+    ++runs;
+  }
+  state.counters["observation_ms"] = 1000 * sum.observation / runs;
+  state.counters["network_ms"] = 1000 * sum.network / runs;
+  state.counters["guidance_ms"] = 1000 * sum.guidance / runs;
+  state.SetLabel(std::string("10 candidates x 50 steps, ") + (state.range(0) ? "guided (γ 0.1 every 2)" : "unguided") +
+                 ", incl. validity");
+}
+BENCHMARK(BM_SampleBatch)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();

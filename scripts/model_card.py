@@ -1,0 +1,41 @@
+#!/usr/bin/env python3
+"""Writes models/NAME.md from the training log and the evaluation JSON (scripts/train_models.sh)."""
+import csv, json, os, sys
+
+base, data, excluded, unseen, epochs, wall = sys.argv[1:7]
+log = list(csv.DictReader(open(base + '.log.csv')))
+ev = json.load(open(base + '.evaluation.json'))
+manifest = json.load(open(os.path.join(data, 'manifest.json')))
+scenes = [s['name'] for s in manifest['scenes'] if s['name'] != excluded]
+count = sum(s['placements'] for s in manifest['scenes'] if s['name'] != excluded)
+
+
+def pct(x):
+    return 'n/a' if x is None else '%.0f %%' % (100 * x)
+
+
+def row(name, s):
+    return '| %s | %d / %d (%s) | %s | %s | %s | %.0f ms |' % (
+        name, s['valid'], s['candidates'], pct(s['validity_rate']), pct(s['valid_over_penetration_free']),
+        s['median_min_robustness_N'], s['median_median_robustness_N'], 1000 * s['median_batch_s'])
+
+
+name = os.path.basename(base)
+known = 'a known scene' if excluded == 'none' else 'the unseen scene'
+with open(base + '.md', 'w') as f:
+    f.write('# Model card: %s\n\n' % name)
+    f.write('- **Data**: dataset folder made by `poise --no-gui dataset` (seed 0, 800 planner placements per scene); '
+            'trained on %s (%d placements)%s.\n' % (', '.join(scenes), count,
+                                                  '' if excluded == 'none' else ', **%s left out**' % excluded))
+    f.write('- **Network**: default config (1-D U-Net denoiser, KNN context k = 16 of 64 query points, 256 + 256 '
+            'network points, 1,024-d latent), float32 weights.\n')
+    f.write('- **Training**: seed 0, %s epochs, batch 32, AdamW lr 1e-3 (5 warm-up epochs, cosine), augmentation '
+            'on; wall time %s s on the 2-core CPU; final loss %.4f (first epoch %.4f).\n' % (
+                epochs, wall, float(log[-1]['loss']), float(log[0]['loss'])))
+    f.write('- **Reproduce**: `scripts/train_models.sh` (trains all five and writes the cards).\n\n')
+    f.write('## Validity on %s (%s), 10 seeded variations × 10 samples\n\n' % (known, unseen))
+    f.write('| setting | valid | V/PF | median min R (N) | median median R (N) | time per batch of 10 |\n')
+    f.write('|---|---|---|---|---|---|\n')
+    f.write(row('guidance γ = %g every 2 steps' % ev['with_guidance']['guidance'], ev['with_guidance']) + '\n')
+    f.write(row('no guidance (γ = 0)', ev['without_guidance']) + '\n\n')
+    f.write('Quality target of issue 7: unseen-scene validity with guidance ≥ 85 %, V/PF ≥ 97 %.\n')

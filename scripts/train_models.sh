@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Trains the shipped models (models/README.md) and writes their model cards:
+#   all.pt (the four benchmark scenes) and the leave-one-scene-out models table-out, cantilever-out,
+#   balance-out, shelf-out; each evaluated on 10 seeded variations of its unseen scene (all.pt: Table),
+#   100 samples with and without guidance.
+# usage: scripts/train_models.sh [data folder] [epochs for leave-one-out] [epochs for all]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+data=${1:-data}
+loo_epochs=${2:-80}
+all_epochs=${3:-60}
+poise=./build/poise
+if [ ! -f "$data/manifest.json" ]; then
+  $poise --no-gui dataset --scenes scenes/table.json,scenes/cantilever.json,scenes/balance.json,scenes/shelf.json \
+    --object scenes/objects/cube.json --per-scene 800 --seed 0 --out "$data"
+fi
+mkdir -p models
+train_one() {  # name, excluded scene ("" = none), unseen scene, epochs
+  local name=$1 excluded=$2 unseen=$3 epochs=$4
+  local start end
+  start=$(date +%s)
+  $poise --no-gui train --data "$data" ${excluded:+--exclude-scene "$excluded"} --epochs "$epochs" --seed 0 \
+    --checkpoint "models/$name.ckpt" --log "models/$name.log.csv" --out "models/$name.pt"
+  end=$(date +%s)
+  $poise --no-gui evaluate "scenes/$unseen.json" --object scenes/objects/cube.json --model "models/$name.pt" \
+    --variations 10 --count 10 --seed 0 --out "models/$name.evaluation.json" > /dev/null
+  python3 scripts/model_card.py "models/$name" "$data" "${excluded:-none}" "$unseen" "$epochs" $((end - start))
+  rm -f "models/$name.ckpt"
+}
+train_one table-out table table "$loo_epochs"
+train_one cantilever-out cantilever cantilever "$loo_epochs"
+train_one balance-out balance balance "$loo_epochs"
+train_one shelf-out shelf shelf "$loo_epochs"
+train_one all "" table "$all_epochs"

@@ -1,0 +1,186 @@
+// train / sample through the real binary: a small dataset folder, training with its log and checkpoint,
+// Ctrl-C and an exact --resume, sampling with validity, trace and seeds, and the errors a user meets
+// (wrong folder, unknown scene, truncated model, unavailable device, resume with other options).
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QTemporaryDir>
+#include <QtTest>
+#include <csignal>
+
+#include "cli/cli_runner.h"
+
+using namespace poise::test;
+
+namespace {
+
+QJsonObject jsonFile(const QString& path) { return QJsonDocument::fromJson(fileBytes(path)).object(); }
+
+const QStringList kTrainSmall = {"--epochs", "3", "--batch", "8", "--network-points", "64", "--seed", "2"};
+
+}  // namespace
+
+class TestCliMl : public QObject {
+  Q_OBJECT
+  QTemporaryDir dir_;
+  QString data_, model_;
+
+  QString path(const QString& name) const { return dir_.filePath(name); }
+
+  QStringList sampleArgs(const QString& model, const QString& out, const QString& seed) const {
+    return {"sample", "scenes/table.json", "--object", "scenes/objects/cube.json", "--model", model, "--count", "4",
+            "--steps", "10", "--seed", seed, "--scene-points", "256", "--object-points", "256", "--out", out};
+  }
+
+ private Q_SLOTS:
+  void initTestCase() {
+    data_ = path("data");
+    const Run r = runPoise({"dataset", "--scenes", "scenes/table.json,scenes/cantilever.json", "--object",
+                            "scenes/objects/cube.json", "--per-scene", "8", "--unit-size", "8", "--scene-points",
+                            "256", "--object-points", "256", "--out", data_});
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    model_ = path("m.pt");
+    const Run t = runPoise(QStringList{"train", "--data", data_, "--exclude-scene", "cantilever", "--out", model_} + kTrainSmall);
+    QVERIFY2(t.code == 0, qPrintable(t.err));
+    QVERIFY2(t.err.contains("train: 8 placements from 1 scene(s) (cantilever left out)"), qPrintable(t.err));
+  }
+
+  void trainingWritesModelLogAndCheckpoint() {
+    QVERIFY(QFileInfo::exists(model_));
+    QVERIFY(QFileInfo::exists(model_ + ".ckpt"));
+    const QStringList log = lines(QString::fromUtf8(fileBytes(model_ + ".log.csv")));
+    QCOMPARE(log.size(), 4);
+    QCOMPARE(log[0], QString("epoch,loss,learning_rate,seconds"));
+    QVERIFY(log[3].startsWith("3,"));
+    // warm-up: the learning rate of epoch 1 is a fifth of the peak
+    QCOMPARE(log[1].split(',')[2].toDouble(), 0.0002);
+  }
+
+  void sampleWritesValidatedCandidates() {
+    const QString out = path("s.json"), trace = path("trace.json");
+    const Run r = runPoise(sampleArgs(model_, out, "4") + QStringList{"--trace", trace});
+    QVERIFY2(r.code == 0 || r.code == 1, qPrintable(r.err));  // an untrained model may find nothing valid
+    const QJsonObject j = jsonFile(out);
+    const QJsonArray c = j["candidates"].toArray();
+    QCOMPARE(c.size(), 4);
+    for (const auto& v : c) {
+      const QJsonObject o = v.toObject();
+      QCOMPARE(o["pose"].toObject()["quaternion"].toArray().size(), 4);
+      QVERIFY(o.contains("valid") && o.contains("penetration_free") && o.contains("stable"));
+    }
+    QCOMPARE(j["valid_count"].toInt() > 0, r.code == 0);
+    QVERIFY(j["best"].isNull() == (j["valid_count"].toInt() == 0));
+    QVERIFY(j["timing"].toObject()["per_batch_s"].toDouble() > 0);
+    // the trace: 10 steps, t descending, guidance on every 2nd step starting with the first
+    const QJsonObject t = jsonFile(trace);
+    QCOMPARE(t["format"].toString(), QString("poise-sampling-trace"));
+    const QJsonArray steps = t["steps"].toArray();
+    QCOMPARE(steps.size(), 10);
+    QCOMPARE(t["start"].toArray().size(), 4);
+    for (int s = 0; s < 10; ++s) {
+      const QJsonObject step = steps[s].toObject();
+      QCOMPARE(step["guided"].toBool(), s % 2 == 0);
+      QCOMPARE(step.contains("J"), s % 2 == 0);
+      QCOMPARE(step["poses"].toArray().size(), 4);
+      if (s > 0) QVERIFY(step["t"].toInt() < steps[s - 1].toObject()["t"].toInt());
+    }
+    QCOMPARE(steps[9].toObject()["t"].toInt(), 10);  // 10 of the 100 steps: 100, 90, …, 10
+    // the final trace poses are the candidates
+    const QJsonArray last = steps[9].toObject()["poses"].toArray()[0].toArray();
+    const QJsonArray position = c[0].toObject()["pose"].toObject()["position"].toArray();
+    for (int k = 0; k < 3; ++k) QCOMPARE(last[k].toDouble(), position[k].toDouble());
+  }
+
+  void sameSeedSameCandidates() {
+    const Run a = runPoise(sampleArgs(model_, path("a.json"), "9"));
+    const Run b = runPoise(sampleArgs(model_, path("b.json"), "9"));
+    const Run c = runPoise(sampleArgs(model_, path("c.json"), "10"));
+    QVERIFY(a.code >= 0 && b.code >= 0 && c.code >= 0);
+    const auto candidates = [&](const QString& f) { return jsonFile(path(f))["candidates"].toArray(); };
+    QCOMPARE(candidates("a.json"), candidates("b.json"));
+    QVERIFY(candidates("a.json") != candidates("c.json"));
+  }
+
+  void ctrlCStopsAndResumeContinuesExactly() {
+    // uninterrupted reference
+    const QString ref = path("ref.pt");
+    const QStringList longer = {"--data", data_, "--epochs", "40", "--batch", "4", "--network-points", "64",
+                                "--seed", "5", "--checkpoint-every", "0"};
+    Run r = runPoise(QStringList{"train"} + longer + QStringList{"--out", ref});
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    // the same run, interrupted once a few epochs are logged
+    const QString cut = path("cut.pt");
+    QProcess p;
+    p.setWorkingDirectory(POISE_SOURCE_DIR);
+    p.start(qEnvironmentVariable("POISE_BINARY"), QStringList{"--no-gui", "train"} + longer + QStringList{"--out", cut});
+    QVERIFY(p.waitForStarted());
+    QElapsedTimer clock;
+    clock.start();
+    while (lines(QString::fromUtf8(fileBytes(cut + ".log.csv"))).size() < 4 && clock.elapsed() < 60000) QTest::qWait(20);
+    ::kill(static_cast<pid_t>(p.processId()), SIGINT);
+    QVERIFY(p.waitForFinished(60000));
+    const QString err = QString::fromUtf8(p.readAllStandardError());
+    QCOMPARE(p.exitCode(), 1);
+    QVERIFY2(err.contains("; continue with --resume " + cut + ".ckpt"), qPrintable(err));
+    QVERIFY(!QFileInfo::exists(cut));
+    const int done = lines(QString::fromUtf8(fileBytes(cut + ".log.csv"))).size() - 1;
+    QVERIFY2(done >= 3 && done < 40, qPrintable(QString::number(done)));
+    r = runPoise(QStringList{"train"} + longer + QStringList{"--resume", cut + ".ckpt", "--out", cut});
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    // same losses epoch by epoch (the time column aside) and the same samples
+    const auto losses = [&](const QString& f) {
+      QStringList out;
+      for (const QString& line : lines(QString::fromUtf8(fileBytes(f + ".log.csv")))) out << line.section(',', 0, 2);
+      return out;
+    };
+    QCOMPARE(losses(cut), losses(ref));
+    QVERIFY(runPoise(sampleArgs(ref, path("r1.json"), "1")).code >= 0);
+    QVERIFY(runPoise(sampleArgs(cut, path("r2.json"), "1")).code >= 0);
+    QCOMPARE(jsonFile(path("r1.json"))["candidates"].toArray(), jsonFile(path("r2.json"))["candidates"].toArray());
+    // resuming with other options is refused, naming the option
+    r = runPoise(QStringList{"train", "--data", data_, "--epochs", "41", "--batch", "4", "--seed", "5", "--resume",
+                             cut + ".ckpt", "--out", path("other.pt")});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(lines(r.err).last(), cut + ".ckpt: was trained with epochs = 40, this run asks for 41; resume with the same "
+                                    "training options");
+  }
+
+  void userErrors() {
+    Run r = runPoise({"train", "--data", path("nothing"), "--out", path("x.pt")});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err.trimmed(), path("nothing") + "/manifest.json: not found: " + path("nothing") +
+                                  " is not a dataset folder (make one with `poise --no-gui dataset`)");
+    r = runPoise({"train", "--data", data_, "--exclude-scene", "shelf", "--out", path("x.pt")});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err.trimmed(), QString("poise train: --exclude-scene: the dataset has no scene \"shelf\" (it has "
+                                      "table, cantilever)"));
+    // a truncated model file
+    const QByteArray bytes = fileBytes(model_);
+    QFile cut(path("cut-model.pt"));
+    QVERIFY(cut.open(QIODevice::WriteOnly));
+    cut.write(bytes.left(bytes.size() / 3));
+    cut.close();
+    r = runPoise(sampleArgs(path("cut-model.pt"), path("x.json"), "0"));
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err.trimmed(), path("cut-model.pt") + ": is truncated or corrupted (not a readable model archive); "
+                                                     "re-train or copy it again");
+    QVERIFY(!QFileInfo::exists(path("x.json")));
+    r = runPoise(sampleArgs(path("missing.pt"), path("x.json"), "0"));
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.startsWith(path("missing.pt") + ": "), qPrintable(r.err));
+    r = runPoise(sampleArgs(model_, path("x.json"), "0") + QStringList{"--device", "tpu"});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err.trimmed(), QString("poise sample: --device: unknown device \"tpu\"; expected cpu or cuda"));
+  }
+
+  void cudaIsAClearErrorWithoutIt() {
+    const Run r = runPoise(sampleArgs(model_, path("x.json"), "0") + QStringList{"--device", "cuda"});
+    if (r.code == 0 || r.code == 1) QSKIP("this LibTorch has CUDA and a GPU is visible");
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err.trimmed(), QString("poise sample: --device: device \"cuda\" is not available: this Poise's LibTorch "
+                                      "has no CUDA support or no GPU is visible; use --device cpu"));
+  }
+};
+
+QTEST_GUILESS_MAIN(TestCliMl)
+#include "test_cli_ml.moc"
