@@ -14,10 +14,15 @@ def pct(x):
     return 'n/a' if x is None else '%.0f %%' % (100 * x)
 
 
+def newtons(x):
+    return 'n/a' if x is None else (x if isinstance(x, str) else '%.2f' % x)
+
+
 def row(name, s):
-    return '| %s | %d / %d (%s) | %s | %s | %s | %.0f ms |' % (
-        name, s['valid'], s['candidates'], pct(s['validity_rate']), pct(s['valid_over_penetration_free']),
-        s['median_min_robustness_N'], s['median_median_robustness_N'], 1000 * s['median_batch_s'])
+    return '| %s | %d / %d (%s) | %d | %s | %s | %s | %.0f ms |' % (
+        name, s['valid'], s['candidates'], pct(s['validity_rate']), s['penetration_free'],
+        pct(s['valid_over_penetration_free']), newtons(s['median_min_robustness_N']),
+        newtons(s['median_median_robustness_N']), 1000 * s['median_batch_s'])
 
 
 name = os.path.basename(base)
@@ -34,8 +39,8 @@ with open(base + '.md', 'w') as f:
                 epochs, wall, float(log[-1]['loss']), float(log[0]['loss'])))
     f.write('- **Reproduce**: `scripts/train_models.sh` (trains all five and writes the cards).\n\n')
     f.write('## Validity on %s (%s), 10 seeded variations × 10 samples\n\n' % (known, unseen))
-    f.write('| setting | valid | V/PF | median min R (N) | median median R (N) | time per batch of 10 |\n')
-    f.write('|---|---|---|---|---|---|\n')
+    f.write('| setting | valid | penetration-free | V/PF | median min R (N) | median median R (N) | time per batch of 10 |\n')
+    f.write('|---|---|---|---|---|---|---|\n')
     f.write(row('guidance γ = %g every 2 steps' % ev['with_guidance']['guidance'], ev['with_guidance']) + '\n')
     f.write(row('no guidance (γ = 0)', ev['without_guidance']) + '\n\n')
     f.write('Quality target of issue 7: unseen-scene validity with guidance ≥ 85 %, V/PF ≥ 97 %.\n')

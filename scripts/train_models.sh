@@ -7,8 +7,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 data=${1:-data}
-loo_epochs=${2:-80}
-all_epochs=${3:-60}
+loo_epochs=${2:-40}
+all_epochs=${3:-30}
 poise=./build/poise
 if [ ! -f "$data/manifest.json" ]; then
   $poise --no-gui dataset --scenes scenes/table.json,scenes/cantilever.json,scenes/balance.json,scenes/shelf.json \

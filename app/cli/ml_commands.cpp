@@ -184,6 +184,21 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
 
 namespace {
 
+// the model's view of a scene: its cloud with normals and robustness, and its convex bodies' planes
+ml::SceneInput modelInput(const Planner& clouds) {
+  ml::SceneInput input{clouds.sceneCloud().points, clouds.sceneCloud().normals,
+                       clouds.sceneCloud().scalar("robustness")->values, {}};
+  for (const auto& body : clouds.evaluator().sceneModel().bodies) {
+    ml::ConvexPlanes planes;
+    for (const auto& f : body.hull_W.faces) {
+      planes.normals.push_back(f.normal);
+      planes.offsets.push_back(f.offset);
+    }
+    input.bodies.push_back(std::move(planes));
+  }
+  return input;
+}
+
 Json vector9Json(const ml::Vector9d& v) {
   Json a = Json::array();
   for (int k = 0; k < 9; ++k) a.push_back(number(v[k]));
@@ -256,16 +271,7 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
   const auto tField = Clock::now();
   const Planner clouds(scene.scene, objectSpec, po);  // the clouds and the scene's robustness field
   const double fieldSeconds = secondsSince(tField);
-  ml::SceneInput input{clouds.sceneCloud().points, clouds.sceneCloud().normals,
-                       clouds.sceneCloud().scalar("robustness")->values, {}};
-  for (const auto& body : clouds.evaluator().sceneModel().bodies) {
-    ml::ConvexPlanes planes;
-    for (const auto& f : body.hull_W.faces) {
-      planes.normals.push_back(f.normal);
-      planes.offsets.push_back(f.offset);
-    }
-    input.bodies.push_back(std::move(planes));
-  }
+  const ml::SceneInput input = modelInput(clouds);
   ml::SampleTrace trace;
   ml::SampleTiming timing;
   const std::string tracePath = cl.valueOr("trace", "");
@@ -372,6 +378,7 @@ int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostre
                    {"penetration-weight", "W", "beyond the paper: penetration term in the guided setting", "0"},
                    {"seed", "S", "seed of the variations and the sampling", "0"},
                    {"threads", "T", "CPU threads", "2"},
+                   {"device", "cpu|cuda", "where the network runs", "cpu"},
                    {"out", "FILE", "output JSON (written atomically)", ""}}),
       1, 1);
   if (!cl.parse(args)) {
@@ -394,7 +401,8 @@ int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostre
   po.engine = cl.valueOr("engine", "lp");
   const Document scene = requireKind(sceneFile, "poise-scene");
   const Document object = requireKind(objectFile, "poise-object");
-  const ml::DiffusionModel model = ml::DiffusionModel::load(modelFile);
+  ml::DiffusionModel model = ml::DiffusionModel::load(modelFile);
+  applyDevice(model, cl);
   const ObjectSpec objectSpec{object.scene.bodies.front(), object.scene.baseDirectory};
   ValidityOptions vo;
   vo.pyramid = po.pyramid;
@@ -410,16 +418,7 @@ int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostre
     const SceneSpec varied = applyVariation(scene.scene, drawVariation(splitmix64(seed + static_cast<std::uint64_t>(v))));
     po.cloudSeed = splitmix64(seed ^ (0xC10D + static_cast<std::uint64_t>(v)));
     const Planner clouds(varied, objectSpec, po);
-    ml::SceneInput input{clouds.sceneCloud().points, clouds.sceneCloud().normals,
-                         clouds.sceneCloud().scalar("robustness")->values, {}};
-    for (const auto& body : clouds.evaluator().sceneModel().bodies) {
-      ml::ConvexPlanes planes;
-      for (const auto& f : body.hull_W.faces) {
-        planes.normals.push_back(f.normal);
-        planes.offsets.push_back(f.offset);
-      }
-      input.bodies.push_back(std::move(planes));
-    }
+    const ml::SceneInput input = modelInput(clouds);
     for (Tally* tally : {&unguided, &guided}) {
       so.guidance = tally == &guided ? gamma : 0.0;
       so.guidanceOptions.penetrationWeight = tally == &guided ? penetrationWeight : 0.0;
