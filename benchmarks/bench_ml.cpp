@@ -1,7 +1,10 @@
 // The diffusion model on this CPU (issue 7): one training step (batch 32), one epoch of 2,400 examples,
 // and one sampling batch of 10 candidates × 50 steps with and without guidance, including the validity
 // check of every candidate (penetration, support contact, stability; the robustness-after-placing
-// metrics are a separate, optional cost). Untrained weights: the cost does not depend on their values.
+// metrics are a separate, optional cost). Training and the network's cost do not depend on the weights'
+// values, but the guidance's KNN queries do (an untrained model's candidates wander far from the scene,
+// where k-d tree queries visit more leaves): the sampling batch is measured with untrained weights and
+// with the shipped models/all.pt, whose candidates end near the table as in real use.
 #include <benchmark/benchmark.h>
 
 #include "poise/ml/diffusion_model.h"
@@ -59,9 +62,13 @@ void BM_TrainEpoch(benchmark::State& state) {
 // 32 examples = one optimiser step; 2,400 = the epoch of a leave-one-out model (3 scenes × 800)
 BENCHMARK(BM_TrainEpoch)->ArgsProduct({{32, 2400}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// range(0): guided; range(1): 0 = untrained weights, 1 = the shipped models/all.pt
 void BM_SampleBatch(benchmark::State& state) {
   const Fixture& f = fixture();
-  poise::ml::DiffusionModel model(config(0));
+  const bool shipped = state.range(1) != 0;
+  const poise::ml::DiffusionModel model = shipped
+                                              ? poise::ml::DiffusionModel::load(std::string(POISE_SOURCE_DIR) + "/models/all.pt")
+                                              : poise::ml::DiffusionModel(config(0));
   const auto& cloud = f.planner->sceneCloud();
   const poise::ml::SceneInput scene{cloud.points, cloud.normals, cloud.scalar("robustness")->values, {}};
   poise::ml::SampleOptions options;
@@ -87,9 +94,9 @@ void BM_SampleBatch(benchmark::State& state) {
   state.counters["network_ms"] = 1000 * sum.network / runs;
   state.counters["guidance_ms"] = 1000 * sum.guidance / runs;
   state.SetLabel(std::string("10 candidates x 50 steps, ") + (state.range(0) ? "guided (γ 0.1 every 2)" : "unguided") +
-                 ", incl. validity");
+                 ", incl. validity, " + (shipped ? "models/all.pt" : "untrained"));
 }
-BENCHMARK(BM_SampleBatch)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SampleBatch)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

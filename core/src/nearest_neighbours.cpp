@@ -1,39 +1,130 @@
 #include "poise/nearest_neighbours.h"
 
-#include <pcl/kdtree/kdtree_flann.h>
-#include <pcl/point_types.h>
+#include <algorithm>
+#include <array>
+#include <limits>
+#include <numeric>
 
 namespace poise {
+namespace {
+constexpr std::int32_t kLeafSize = 8;
+}
 
-struct NearestNeighbours::Impl {
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud{new pcl::PointCloud<pcl::PointXYZ>};
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+// the k best (squared distance, original index) so far, kept sorted ascending: for the small k used here an
+// insertion shift beats a binary heap (measured)
+struct NearestNeighbours::Heap {
+  std::pair<double, int>* data;
+  int capacity;
+  int size = 0;
+  double bound() const { return size < capacity ? std::numeric_limits<double>::infinity() : data[size - 1].first; }
+  void offer(double d2, int index) {
+    const std::pair<double, int> item{d2, index};
+    int i = size;
+    if (size < capacity) {
+      ++size;
+    } else if (item < data[size - 1]) {
+      --i;
+    } else {
+      return;
+    }
+    while (i > 0 && item < data[i - 1]) {
+      data[i] = data[i - 1];
+      --i;
+    }
+    data[i] = item;
+  }
 };
 
-NearestNeighbours::NearestNeighbours(const std::vector<Eigen::Vector3d>& points) : impl_(std::make_unique<Impl>()) {
-  impl_->cloud->reserve(points.size());
-  for (const auto& p : points) {
-    impl_->cloud->push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()),
-                                          static_cast<float>(p.z())));
+NearestNeighbours::NearestNeighbours(const std::vector<Eigen::Vector3d>& points) {
+  index_.resize(points.size());
+  std::iota(index_.begin(), index_.end(), 0);
+  points_.resize(3 * points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    for (int k = 0; k < 3; ++k) points_[3 * i + static_cast<std::size_t>(k)] = points[i][k];
   }
-  if (!points.empty()) impl_->tree.setInputCloud(impl_->cloud);
+  if (!points.empty()) build(0, static_cast<std::int32_t>(points.size()));
+  // lay the points out in tree order for cache-friendly leaf scans
+  std::vector<double> ordered(points_.size());
+  for (std::size_t i = 0; i < index_.size(); ++i) {
+    for (int k = 0; k < 3; ++k) {
+      ordered[3 * i + static_cast<std::size_t>(k)] = points[static_cast<std::size_t>(index_[i])][k];
+    }
+  }
+  points_ = std::move(ordered);
 }
 
-NearestNeighbours::~NearestNeighbours() = default;
-NearestNeighbours::NearestNeighbours(NearestNeighbours&&) noexcept = default;
-NearestNeighbours& NearestNeighbours::operator=(NearestNeighbours&&) noexcept = default;
+std::int32_t NearestNeighbours::build(std::int32_t begin, std::int32_t end) {
+  const auto self = static_cast<std::int32_t>(nodes_.size());
+  nodes_.push_back({});
+  if (end - begin <= kLeafSize) {
+    nodes_[static_cast<std::size_t>(self)].begin = begin;
+    nodes_[static_cast<std::size_t>(self)].end = end;
+    return self;
+  }
+  // split the widest extent at the median (points_ still in original order here)
+  const auto coord = [this](int original, int axis) { return points_[3 * static_cast<std::size_t>(original) + static_cast<std::size_t>(axis)]; };
+  std::array<double, 3> lo{}, hi{};
+  lo.fill(std::numeric_limits<double>::infinity());
+  hi.fill(-std::numeric_limits<double>::infinity());
+  for (std::int32_t i = begin; i < end; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      lo[static_cast<std::size_t>(k)] = std::min(lo[static_cast<std::size_t>(k)], coord(index_[static_cast<std::size_t>(i)], k));
+      hi[static_cast<std::size_t>(k)] = std::max(hi[static_cast<std::size_t>(k)], coord(index_[static_cast<std::size_t>(i)], k));
+    }
+  }
+  int axis = 0;
+  for (int k = 1; k < 3; ++k) {
+    if (hi[static_cast<std::size_t>(k)] - lo[static_cast<std::size_t>(k)] > hi[static_cast<std::size_t>(axis)] - lo[static_cast<std::size_t>(axis)]) axis = k;
+  }
+  const std::int32_t mid = begin + (end - begin) / 2;
+  std::nth_element(index_.begin() + begin, index_.begin() + mid, index_.begin() + end,
+                   [&](int a, int b) { return coord(a, axis) < coord(b, axis); });
+  const double split = coord(index_[static_cast<std::size_t>(mid)], axis);
+  build(begin, mid);  // left child = self + 1; its points all have coordinate <= split
+  const std::int32_t right = build(mid, end);
+  Node& node = nodes_[static_cast<std::size_t>(self)];
+  node.axis = axis;
+  node.split = split;
+  node.right = right;
+  return self;
+}
+
+void NearestNeighbours::search(std::int32_t n, const double* q, Heap& heap) const {
+  const Node& node = nodes_[static_cast<std::size_t>(n)];
+  if (node.axis < 0) {
+    for (std::int32_t i = node.begin; i < node.end; ++i) {
+      const double* p = &points_[3 * static_cast<std::size_t>(i)];
+      const double dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
+      heap.offer(dx * dx + dy * dy + dz * dz, index_[static_cast<std::size_t>(i)]);
+    }
+    return;
+  }
+  const double delta = q[node.axis] - node.split;
+  const std::int32_t nearSide = delta <= 0 ? n + 1 : node.right;
+  const std::int32_t farSide = delta <= 0 ? node.right : n + 1;
+  search(nearSide, q, heap);
+  // <= keeps equal-distance points on the far side reachable, so ties resolve by index exactly
+  if (delta * delta <= heap.bound()) search(farSide, q, heap);
+}
+
+void NearestNeighbours::nearest(const Eigen::Vector3d& q, int k, std::vector<int>& out) const {
+  k = std::max(0, std::min<int>(k, static_cast<int>(index_.size())));
+  out.resize(static_cast<std::size_t>(k));
+  if (k == 0) return;
+  constexpr int kStack = 64;
+  std::array<std::pair<double, int>, kStack> local;
+  std::vector<std::pair<double, int>> large;
+  if (k > kStack) large.resize(static_cast<std::size_t>(k));
+  Heap heap{k > kStack ? large.data() : local.data(), k};
+  const double query[3] = {q.x(), q.y(), q.z()};
+  search(0, query, heap);
+  for (int i = 0; i < k; ++i) out[static_cast<std::size_t>(i)] = heap.data[i].second;
+}
 
 std::vector<int> NearestNeighbours::nearest(const Eigen::Vector3d& q, int k) const {
-  if (impl_->cloud->empty() || k <= 0) return {};
-  k = std::min<int>(k, static_cast<int>(impl_->cloud->size()));
-  std::vector<int> indices(static_cast<std::size_t>(k));
-  std::vector<float> distances(static_cast<std::size_t>(k));
-  const pcl::PointXYZ query(static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z()));
-  const int found = impl_->tree.nearestKSearch(query, k, indices, distances);
-  indices.resize(static_cast<std::size_t>(std::max(found, 0)));
-  return indices;
+  std::vector<int> out;
+  nearest(q, k, out);
+  return out;
 }
-
-std::size_t NearestNeighbours::size() const { return impl_->cloud->size(); }
 
 }  // namespace poise

@@ -256,11 +256,17 @@ class TestClouds : public QObject {
       for (std::size_t i = 0; i < c.size(); ++i) all.push_back({(c.points[i] - p).squaredNorm(), int(i)});
       std::sort(all.begin(), all.end());
       QCOMPARE(int(got.size()), 8);
-      for (int k = 0; k < 8; ++k) {
-        // float k-d tree: same distances up to float precision
-        QVERIFY(std::abs((c.points[got[k]] - p).squaredNorm() - all[k].first) < 1e-5);
-      }
+      // exact (double precision), nearest first, ties by the smaller index
+      for (int k = 0; k < 8; ++k) QCOMPARE(got[k], all[k].second);
     }
+    // duplicated points: ties resolve by index whatever the tree layout
+    std::vector<Eigen::Vector3d> dup(40, Eigen::Vector3d(1, 2, 3));
+    dup.push_back(Eigen::Vector3d(1, 2, 3.5));
+    const NearestNeighbours same(dup);
+    QCOMPARE(same.nearest(Eigen::Vector3d(1, 2, 3), 3), (std::vector<int>{0, 1, 2}));
+    QCOMPARE(same.nearest(Eigen::Vector3d(1, 2, 4), 2), (std::vector<int>{40, 0}));
+    QCOMPARE(int(same.nearest(Eigen::Vector3d(0, 0, 0), 100).size()), 41);
+    QVERIFY(NearestNeighbours({}).nearest(Eigen::Vector3d(0, 0, 0), 4).empty());
   }
 };
 

@@ -1,7 +1,9 @@
 #pragma once
-// k-nearest-neighbour queries over a fixed point set (PCL's k-d tree behind a small interface).
+// Exact k-nearest-neighbour queries over a fixed point set: a k-d tree in double precision, built once,
+// queried without allocation (the guidance loss asks ~10⁴ queries per denoising step).
+// Ties in distance are broken by the smaller index, so results do not depend on the tree's layout.
 #include <Eigen/Core>
-#include <memory>
+#include <cstdint>
 #include <vector>
 
 namespace poise {
@@ -9,17 +11,28 @@ namespace poise {
 class NearestNeighbours {
  public:
   explicit NearestNeighbours(const std::vector<Eigen::Vector3d>& points);
-  ~NearestNeighbours();
-  NearestNeighbours(NearestNeighbours&&) noexcept;
-  NearestNeighbours& operator=(NearestNeighbours&&) noexcept;
 
   /// indices of the k nearest points to q, nearest first (fewer if the set is smaller)
   std::vector<int> nearest(const Eigen::Vector3d& q, int k) const;
-  std::size_t size() const;
+  /// the same into `out` (resized to min(k, size())), reusing its storage
+  void nearest(const Eigen::Vector3d& q, int k, std::vector<int>& out) const;
+  std::size_t size() const { return index_.size(); }
 
  private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
+  struct Node {
+    double split = 0;        // inner node: the splitting coordinate value
+    std::int32_t axis = -1;  // -1 = leaf
+    std::int32_t right = 0;  // inner node: index of the right child (the left one follows this node)
+    std::int32_t begin = 0;  // leaf: range into points_/index_
+    std::int32_t end = 0;
+  };
+  std::int32_t build(std::int32_t begin, std::int32_t end);
+  struct Heap;
+  void search(std::int32_t node, const double* q, Heap& heap) const;
+
+  std::vector<double> points_;  // xyz per point, in tree order
+  std::vector<int> index_;      // tree order -> original index
+  std::vector<Node> nodes_;
 };
 
 }  // namespace poise

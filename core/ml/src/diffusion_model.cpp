@@ -18,6 +18,7 @@
 #include "poise/file_io.h"
 #include "poise/ml/diffusion_schedule.h"
 #include "poise/ml/observation.h"
+#include "parallel_for.h"
 #include "poise/random.h"
 #include "poise/version.h"
 
@@ -258,31 +259,6 @@ Pose toPose(const Vector9d& x, double scale) {
 }  // namespace
 
 namespace {
-
-// for a parallel loop over independent items with a fixed assignment (results do not depend on threads)
-template <class F>
-void parallelFor(long count, int threads, F&& body) {
-  const int workers = std::max(1, std::min<int>(threads, static_cast<int>(count)));
-  if (workers == 1) {
-    for (long i = 0; i < count; ++i) body(i);
-    return;
-  }
-  std::vector<std::thread> pool;
-  std::exception_ptr failure;
-  std::mutex failureMutex;
-  for (int w = 0; w < workers; ++w) {
-    pool.emplace_back([&, w] {
-      try {
-        for (long i = w; i < count; i += workers) body(i);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(failureMutex);
-        if (!failure) failure = std::current_exception();
-      }
-    });
-  }
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
-}
 
 double cosineRate(const TrainOptions& o, int epoch) {
   if (epoch < o.warmupEpochs) return o.learningRate * (epoch + 1) / o.warmupEpochs;

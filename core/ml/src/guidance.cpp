@@ -4,19 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <thread>
+#include <limits>
+
+#include "parallel_for.h"
 
 namespace poise::ml {
 namespace {
-
-torch::Tensor toTensor(const std::vector<Eigen::Vector3d>& v) {
-  auto t = torch::empty({static_cast<long>(v.size()), 3}, torch::kFloat64);
-  auto a = t.accessor<double, 2>();
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    for (int k = 0; k < 3; ++k) a[static_cast<long>(i)][k] = v[i][k];
-  }
-  return t;
-}
 
 // batched Gram–Schmidt: [K, 3] × 2 -> [K, 3, 3] with columns b1, b2, b3
 torch::Tensor gramSchmidtBatch(const torch::Tensor& a1, const torch::Tensor& a2) {
@@ -40,6 +33,10 @@ GuidanceLoss::GuidanceLoss(std::vector<Eigen::Vector3d> scenePoints, std::vector
       options_(options),
       bodies_(std::move(bodies)),
       index_(sceneP_) {
+  for (const auto& p : sceneP_) {
+    lo_ = lo_.cwiseMin(p);
+    hi_ = hi_.cwiseMax(p);
+  }
   for (double r : robustness) weight_.push_back(std::isinf(r) ? 1.0 : std::clamp(r, 0.0, options.robustnessCap) / options.robustnessCap);
 }
 
@@ -47,95 +44,105 @@ GuidanceLoss::~GuidanceLoss() = default;
 
 GuidanceLoss::Value GuidanceLoss::evaluate(const Vector9d& x9) const { return evaluate(std::vector<Vector9d>{x9}).front(); }
 
+// The pair sum and the penetration term are differentiated by hand with respect to the pose's rotation
+// matrix R and position t (dJ/dR, dJ/dt: plain loops, no tensor per pair); autograd then carries dJ/dR
+// through Gram–Schmidt to the 9-D vector. Per pair (s = scene point, q = R p + t, m = R n_O):
+//   term = −c w |n_S·m| e^(−d/d_max), d = ‖s − q‖   →   ∂/∂q = c w |a| e^(−d/d_max) (q − s) / (d_max d),
+//   ∂/∂m = −c w sign(a) e^(−d/d_max) n_S,   and ∂q/∂R = · p^T, ∂m/∂R = · n_O^T.
 std::vector<GuidanceLoss::Value> GuidanceLoss::evaluate(const std::vector<Vector9d>& xs, int threads) const {
-  torch::NoGradGuard outer;  // only the poses get a gradient
   const long K = static_cast<long>(xs.size());
   if (K == 0) return {};
+  const std::size_t N = objectP_.size();
+  const double scale = 1.0 / static_cast<double>(sceneP_.size());
+  std::vector<Value> out(static_cast<std::size_t>(K));
+  std::vector<Eigen::Matrix3d> dR(static_cast<std::size_t>(K), Eigen::Matrix3d::Zero());
+  std::vector<Eigen::Vector3d> dt(static_cast<std::size_t>(K), Eigen::Vector3d::Zero());
+  // pairs farther apart than kCutoff · d_max weigh < e^(−kCutoff) ≈ 1e−13 and are skipped
+  const double cutoff2 = std::pow(kCutoff * options_.dMax, 2);
+  const std::vector<int> none;
+  std::vector<int> all;
+  if (options_.fullSum) {
+    all.resize(sceneP_.size());
+    for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  }
+  parallelFor(K, threads, [&](long c) {
+    const auto cu = static_cast<std::size_t>(c);
+    const Vector9d& x = xs[cu];
+    const Eigen::Matrix3d R = gramSchmidt(x.segment<3>(3), x.segment<3>(6));
+    const Eigen::Vector3d t = x.head<3>();
+    std::vector<int> knn;
+    double J = 0;
+    Eigen::Matrix3d gR = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d gt = Eigen::Vector3d::Zero();
+    for (std::size_t j = 0; j < N; ++j) {
+      const Eigen::Vector3d q = R * objectP_[j] + t;
+      const Eigen::Vector3d m = R * objectN_[j];
+      // a point farther than the cut-off from the scene's bounding box has no pair that counts
+      const bool far = (q - q.cwiseMax(lo_).cwiseMin(hi_)).squaredNorm() > cutoff2;
+      if (!options_.fullSum && !far) index_.nearest(q, options_.k, knn);
+      Eigen::Vector3d gq = Eigen::Vector3d::Zero(), gm = Eigen::Vector3d::Zero();
+      for (int i : far ? none : options_.fullSum ? all : knn) {
+        const auto iu = static_cast<std::size_t>(i);
+        const Eigen::Vector3d diff = q - sceneP_[iu];
+        const double d2 = diff.squaredNorm();
+        if (d2 > cutoff2) continue;
+        const double d = std::sqrt(d2 + 1e-18);
+        const double a = sceneN_[iu].dot(m);
+        const double we = scale * weight_[iu] * std::exp(-d / options_.dMax);
+        J -= we * std::abs(a);
+        gq += (we * std::abs(a) / (options_.dMax * d)) * diff;
+        gm -= (a > 0 ? we : a < 0 ? -we : 0.0) * sceneN_[iu];
+      }
+      if (options_.penetrationWeight > 0) {
+        // signed distance to each convex body = max over its face planes; depth inside penalised, squared
+        for (const auto& body : bodies_) {
+          if (body.normals.empty()) continue;
+          std::size_t face = 0;
+          double sd = -std::numeric_limits<double>::infinity();
+          for (std::size_t f = 0; f < body.normals.size(); ++f) {
+            const double v = body.normals[f].dot(q) - body.offsets[f];
+            if (v > sd) sd = v, face = f;
+          }
+          if (sd < 0) {
+            const double w = options_.penetrationWeight / static_cast<double>(N);
+            J += w * sd * sd;
+            gq += (2 * w * sd) * body.normals[face];
+          }
+        }
+      }
+      gt += gq;
+      gR += gq * objectP_[j].transpose() + gm * objectN_[j].transpose();
+    }
+    out[cu].J = J;
+    dR[cu] = gR;
+    dt[cu] = gt;
+  });
+  // chain rule through Gram–Schmidt by autograd: d/dx of Σ_c <dJ/dR_c, R_c(x)> + <dJ/dt_c, t_c>
+  torch::NoGradGuard outer;
   auto x = torch::empty({K, 9}, torch::kFloat64);
-  for (long c = 0; c < K; ++c) {
-    for (int k = 0; k < 9; ++k) x[c][k] = xs[static_cast<std::size_t>(c)][k];
+  auto gRt = torch::empty({K, 3, 3}, torch::kFloat64);
+  {
+    auto xa = x.accessor<double, 2>();
+    auto ga = gRt.accessor<double, 3>();
+    for (long c = 0; c < K; ++c) {
+      for (int k = 0; k < 9; ++k) xa[c][k] = xs[static_cast<std::size_t>(c)][k];
+      for (int r = 0; r < 3; ++r) {
+        for (int q = 0; q < 3; ++q) ga[c][r][q] = dR[static_cast<std::size_t>(c)](r, q);
+      }
+    }
   }
   x.set_requires_grad(true);
-  const long N = static_cast<long>(objectP_.size());
-  torch::Tensor perCandidate;  // [K]
   {
     torch::AutoGradMode enable(true);
     const auto R = gramSchmidtBatch(x.slice(1, 3, 6), x.slice(1, 6, 9));  // [K, 3, 3]
-    const auto t = x.slice(1, 0, 3);                                        // [K, 3]
-    const auto P = toTensor(objectP_), N3 = toTensor(objectN_);
-    const auto objectW = torch::matmul(P.unsqueeze(0), R.transpose(1, 2)) + t.unsqueeze(1);  // [K, N, 3] X p_Oj
-    const auto normalW = torch::matmul(N3.unsqueeze(0), R.transpose(1, 2));                   // [K, N, 3] R n_Oj
-    const auto S = toTensor(sceneP_), SN = toTensor(sceneN_);
-    const auto w = torch::from_blob(const_cast<double*>(weight_.data()), {static_cast<long>(weight_.size())},
-                                    torch::kFloat64);
-    const double scale = 1.0 / static_cast<double>(sceneP_.size());
-    if (options_.fullSum) {
-      // every pair, one candidate at a time: [|S|, |O|] matrices
-      std::vector<torch::Tensor> js;
-      for (long c = 0; c < K; ++c) {
-        const auto dist = (S.unsqueeze(1) - objectW[c].unsqueeze(0)).pow(2).sum(2).add(1e-18).sqrt();
-        const auto align = SN.matmul(normalW[c].t()).abs();
-        js.push_back(-(align * (-dist / options_.dMax).exp() * w.unsqueeze(1)).sum() * scale);
-      }
-      perCandidate = torch::stack(js);
-    } else {
-      // each object point's k nearest scene points at its candidate's pose (indices are constants of the step)
-      std::vector<std::vector<long>> pairsS(static_cast<std::size_t>(K)), pairsO(static_cast<std::size_t>(K));
-      auto work = [&](long c) {
-        const Pose X = fromVector9(xs[static_cast<std::size_t>(c)]);
-        auto& ps = pairsS[static_cast<std::size_t>(c)];
-        auto& po = pairsO[static_cast<std::size_t>(c)];
-        for (long j = 0; j < N; ++j) {
-          for (int i : index_.nearest(X * objectP_[static_cast<std::size_t>(j)], options_.k)) {
-            ps.push_back(i);
-            po.push_back(c * N + j);
-          }
-        }
-      };
-      std::vector<std::thread> pool;
-      const int workers = std::max(1, std::min<int>(threads, static_cast<int>(K)));
-      for (int w0 = 0; w0 < workers; ++w0) {
-        pool.emplace_back([&, w0] {
-          for (long c = w0; c < K; c += workers) work(c);
-        });
-      }
-      for (auto& th : pool) th.join();
-      std::vector<long> allS, allO, owner;
-      for (long c = 0; c < K; ++c) {
-        const auto& ps = pairsS[static_cast<std::size_t>(c)];
-        allS.insert(allS.end(), ps.begin(), ps.end());
-        const auto& po = pairsO[static_cast<std::size_t>(c)];
-        allO.insert(allO.end(), po.begin(), po.end());
-        owner.insert(owner.end(), ps.size(), c);
-      }
-      const auto is = torch::tensor(allS, torch::kLong), io = torch::tensor(allO, torch::kLong);
-      const auto ic = torch::tensor(owner, torch::kLong);
-      const auto oW = objectW.reshape({K * N, 3}), nW = normalW.reshape({K * N, 3});
-      const auto d = (S.index_select(0, is) - oW.index_select(0, io)).pow(2).sum(1).add(1e-18).sqrt();
-      const auto align = (SN.index_select(0, is) * nW.index_select(0, io)).sum(1).abs();
-      const auto terms = -(align * (-d / options_.dMax).exp() * w.index_select(0, is)) * scale;
-      perCandidate = torch::zeros({K}, torch::kFloat64).index_add(0, ic, terms);
-    }
-    if (options_.penetrationWeight > 0 && !bodies_.empty()) {
-      // signed distance to each convex body = max over its planes; penalise the depth inside, squared
-      auto penalty = torch::zeros({K}, torch::kFloat64);
-      for (const auto& body : bodies_) {
-        if (body.normals.empty()) continue;
-        const auto n = toTensor(body.normals);  // [F, 3]
-        const auto off = torch::tensor(body.offsets, torch::kFloat64);
-        const auto sd = std::get<0>((torch::matmul(objectW, n.t()) - off).max(2));  // [K, N]
-        penalty = penalty + torch::relu(-sd).pow(2).sum(1) / static_cast<double>(N);
-      }
-      perCandidate = perCandidate + options_.penetrationWeight * penalty;
-    }
-    perCandidate.sum().backward();
+    (R * gRt).sum().backward();
   }
-  std::vector<Value> out(static_cast<std::size_t>(K));
   const auto g = x.grad().contiguous();
   const auto ga = g.accessor<double, 2>();
   for (long c = 0; c < K; ++c) {
-    out[static_cast<std::size_t>(c)].J = perCandidate[c].item<double>();
-    for (int k = 0; k < 9; ++k) out[static_cast<std::size_t>(c)].gradient[k] = ga[c][k];
+    auto& v = out[static_cast<std::size_t>(c)];
+    for (int k = 0; k < 9; ++k) v.gradient[k] = ga[c][k];
+    v.gradient.head<3>() = dt[static_cast<std::size_t>(c)];  // ∂t/∂x_{0..2} = I
   }
   return out;
 }

@@ -29,8 +29,10 @@ Observation ObservationProcessor::observe(const Pose& X_WO) const {
   // the union of every query point's k nearest scene points (or the whole scene)
   std::vector<char> used(scene_W_.size(), options_.global ? 1 : 0);
   if (!options_.global) {
+    std::vector<int> knn;
     for (std::size_t q : queries_) {
-      for (int i : index_.nearest(object_W[q], options_.k)) used[static_cast<std::size_t>(i)] = 1;
+      index_.nearest(object_W[q], options_.k, knn);
+      for (int i : knn) used[static_cast<std::size_t>(i)] = 1;
     }
   }
   for (std::size_t i = 0; i < used.size(); ++i) {

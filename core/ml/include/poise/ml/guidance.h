@@ -1,8 +1,9 @@
 #pragma once
 // Robustness guidance (MODEL.md, the paper's stability loss):
 //   J(X) = −(1/|S|) Σ_i Σ_j |n_Si · R n_Oj| · exp(−‖p_Si − X p_Oj‖ / d_max) · R̃(S_i)
-// with R̃ the robustness mapped to [0, 1] (capped; +inf → 1). Its gradient with respect to the 9-D pose
-// vector comes from autograd through Gram–Schmidt.
+// with R̃ the robustness mapped to [0, 1] (capped; +inf → 1). Its gradient with respect to the rotation
+// matrix and position is summed pair by pair in closed form; autograd carries it through Gram–Schmidt to
+// the 9-D pose vector (checked against central finite differences in test_ml_foundations).
 #include <Eigen/Core>
 #include <vector>
 
@@ -40,6 +41,8 @@ class GuidanceLoss {
     double J = 0;
     Vector9d gradient = Vector9d::Zero();  ///< dJ/dx of the 9-D vector
   };
+  /// pairs farther apart than kCutoff · d_max (weight e^(−d/d_max) < 1e−13) are left out of the sum
+  static constexpr double kCutoff = 30;
   /// J and its gradient at x (the KNN pairs are those of the pose fromVector9(x))
   Value evaluate(const Vector9d& x) const;
   /// the same for several candidates in one autograd pass (KNN queries on `threads` workers)
@@ -48,6 +51,7 @@ class GuidanceLoss {
  private:
   std::vector<Eigen::Vector3d> sceneP_, sceneN_, objectP_, objectN_;
   std::vector<double> weight_;  // R̃
+  Eigen::Vector3d lo_ = Eigen::Vector3d::Constant(1e300), hi_ = Eigen::Vector3d::Constant(-1e300);  // scene box
   GuidanceOptions options_;
   std::vector<ConvexPlanes> bodies_;
   NearestNeighbours index_;
