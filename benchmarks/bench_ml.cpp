@@ -54,6 +54,7 @@ void BM_TrainEpoch(benchmark::State& state) {
   poise::ml::TrainOptions options;
   options.epochs = 1;
   options.batch = 32;
+  if (const char* t = std::getenv("POISE_BENCH_THREADS")) options.threads = std::atoi(t);
   poise::NullProgress quiet;
   for (auto _ : state) benchmark::DoNotOptimize(model.train(examples, options, quiet));
   state.SetLabel(std::to_string(state.range(0)) + " examples, batch 32, " + model.config().denoiser + ", " +

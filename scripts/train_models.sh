@@ -4,6 +4,8 @@
 #   balance-out, shelf-out; each evaluated on 10 seeded variations of its unseen scene (all.pt: Table),
 #   100 samples with and without guidance.
 # usage: scripts/train_models.sh [data folder] [epochs for leave-one-out] [epochs for all]
+# Two models train at a time, one thread each: on this 2-core CPU a second torch thread speeds one run up
+# by only ~5 % (bench_ml), so two single-thread runs side by side finish the five models ~1.5x sooner.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 data=${1:-data}
@@ -19,16 +21,23 @@ train_one() {  # name, excluded scene ("" = none), unseen scene, epochs
   local name=$1 excluded=$2 unseen=$3 epochs=$4
   local start end
   start=$(date +%s)
-  $poise --no-gui train --data "$data" ${excluded:+--exclude-scene "$excluded"} --epochs "$epochs" --seed 0 \
+  $poise --no-gui train --data "$data" ${excluded:+--exclude-scene "$excluded"} --epochs "$epochs" --seed 0 --threads 1 \
     --checkpoint "models/$name.ckpt" --log "models/$name.log.csv" --out "models/$name.pt"
   end=$(date +%s)
   $poise --no-gui evaluate "scenes/$unseen.json" --object scenes/objects/cube.json --model "models/$name.pt" \
-    --variations 10 --count 10 --seed 0 --out "models/$name.evaluation.json" > /dev/null
+    --variations 10 --count 10 --seed 0 --threads 1 --out "models/$name.evaluation.json" > /dev/null
   python3 scripts/model_card.py "models/$name" "$data" "${excluded:-none}" "$unseen" "$epochs" $((end - start))
   rm -f "models/$name.ckpt"
 }
-train_one table-out table table "$loo_epochs"
-train_one cantilever-out cantilever cantilever "$loo_epochs"
-train_one balance-out balance balance "$loo_epochs"
-train_one shelf-out shelf shelf "$loo_epochs"
+pair() {  # trains two models side by side; fails if either fails (its output stays in models/NAME.train.out)
+  train_one $1 $2 $3 "$4" > "models/$1.train.out" 2>&1 &
+  local a=$!
+  train_one $5 $6 $7 "$8" > "models/$5.train.out" 2>&1 &
+  local b=$!
+  wait $a
+  wait $b
+}
+pair table-out table table "$loo_epochs" cantilever-out cantilever cantilever "$loo_epochs"
+pair balance-out balance balance "$loo_epochs" shelf-out shelf shelf "$loo_epochs"
 train_one all "" table "$all_epochs"
+rm -f models/*.train.out

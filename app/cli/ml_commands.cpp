@@ -78,6 +78,7 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
        {"weight-decay", "W", "AdamW weight decay", "0.0001"},
        {"warmup-epochs", "N", "linear warm-up before the cosine decay", "5"},
        {"no-augment", "", "train on the placements as they are (no rotation/translation per epoch)", ""},
+       {"min-snr-gamma", "G", "beyond the paper: weight each example's error by min(SNR_t, G)/G (0 = the paper's plain MSE)", "0"},
        {"seed", "S", "seed of the weights, the batches and the noise", "0"},
        {"denoiser", "unet|mlp", "1-D U-Net (Janner et al.) or residual MLP", "unet"},
        {"context", "knn|global", "scene context: KNN of the object (MODEL.md) or the whole scene cloud", "knn"},
@@ -126,6 +127,7 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
   options.weightDecay = realOption(cl, "weight-decay", 1e-4, 0.0, 1.0);
   options.warmupEpochs = static_cast<int>(cl.integer("warmup-epochs", 5, 0, 1000000));
   options.augment = !cl.flag("no-augment");
+  options.minSnrGamma = realOption(cl, "min-snr-gamma", 0.0, 0.0, 1e6);
   options.seed = seedOption(cl, "seed");
   options.threads = static_cast<int>(cl.integer("threads", 2, 1, 256));
   options.checkpointPath = cl.valueOr("checkpoint", outPath + ".ckpt");
@@ -199,6 +201,27 @@ ml::SceneInput modelInput(const Planner& clouds) {
   return input;
 }
 
+// what `sample` and `evaluate` both load: the scene, the object, the model on its device, and the
+// validity options that match the planner options (pyramid, engine, threads)
+struct ModelRun {
+  SceneSpec scene;
+  ObjectSpec object;
+  ml::DiffusionModel model;
+  ValidityOptions validity;
+};
+
+ModelRun loadModelRun(const CommandLine& cl, const PlannerOptions& po, int threads) {
+  const Document scene = requireKind(cl.positional()[0], "poise-scene");
+  const Document object = requireKind(cl.required("object"), "poise-object");
+  ml::DiffusionModel model = ml::DiffusionModel::load(cl.required("model"));
+  applyDevice(model, cl);
+  ValidityOptions vo;
+  vo.pyramid = po.pyramid;
+  vo.engine = po.engine;
+  vo.threads = threads;
+  return {scene.scene, ObjectSpec{object.scene.bodies.front(), object.scene.baseDirectory}, std::move(model), vo};
+}
+
 Json vector9Json(const ml::Vector9d& v) {
   Json a = Json::array();
   for (int k = 0; k < 9; ++k) a.push_back(number(v[k]));
@@ -263,13 +286,10 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
   po.pyramid = pyramidFrom(cl);
   po.engine = cl.valueOr("engine", "lp");
 
-  const Document scene = requireKind(sceneFile, "poise-scene");
-  const Document object = requireKind(objectFile, "poise-object");
-  ml::DiffusionModel model = ml::DiffusionModel::load(modelFile);
-  applyDevice(model, cl);
-  const ObjectSpec objectSpec{object.scene.bodies.front(), object.scene.baseDirectory};
+  ModelRun run = loadModelRun(cl, po, so.threads);
+  const ml::DiffusionModel& model = run.model;
   const auto tField = Clock::now();
-  const Planner clouds(scene.scene, objectSpec, po);  // the clouds and the scene's robustness field
+  const Planner clouds(run.scene, run.object, po);  // the clouds and the scene's robustness field
   const double fieldSeconds = secondsSince(tField);
   const ml::SceneInput input = modelInput(clouds);
   ml::SampleTrace trace;
@@ -278,10 +298,7 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
   const auto poses = model.sample(input, clouds.objectCloud().points, clouds.objectCloud().normals, so,
                                   tracePath.empty() ? nullptr : &trace, &timing);
   const auto tValid = Clock::now();
-  ValidityOptions vo;
-  vo.pyramid = po.pyramid;
-  vo.engine = po.engine;
-  vo.threads = so.threads;
+  const ValidityOptions& vo = run.validity;
   Json candidates = Json::array();
   int best = -1, validCount = 0;
   double bestRobustness = -1;
@@ -399,15 +416,9 @@ int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostre
   PlannerOptions po;
   po.pyramid = pyramidFrom(cl);
   po.engine = cl.valueOr("engine", "lp");
-  const Document scene = requireKind(sceneFile, "poise-scene");
-  const Document object = requireKind(objectFile, "poise-object");
-  ml::DiffusionModel model = ml::DiffusionModel::load(modelFile);
-  applyDevice(model, cl);
-  const ObjectSpec objectSpec{object.scene.bodies.front(), object.scene.baseDirectory};
-  ValidityOptions vo;
-  vo.pyramid = po.pyramid;
-  vo.engine = po.engine;
-  vo.threads = so.threads;
+  ModelRun run = loadModelRun(cl, po, so.threads);
+  const ml::DiffusionModel& model = run.model;
+  const ValidityOptions& vo = run.validity;
   struct Tally {
     int candidates = 0, valid = 0, penetrationFree = 0;
     std::vector<double> minR, medianR, seconds;
@@ -415,9 +426,9 @@ int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostre
   Tally guided, unguided;
   TerminalProgress progress(err);
   for (int v = 0; v < variations; ++v) {
-    const SceneSpec varied = applyVariation(scene.scene, drawVariation(splitmix64(seed + static_cast<std::uint64_t>(v))));
+    const SceneSpec varied = applyVariation(run.scene, drawVariation(splitmix64(seed + static_cast<std::uint64_t>(v))));
     po.cloudSeed = splitmix64(seed ^ (0xC10D + static_cast<std::uint64_t>(v)));
-    const Planner clouds(varied, objectSpec, po);
+    const Planner clouds(varied, run.object, po);
     const ml::SceneInput input = modelInput(clouds);
     for (Tally* tally : {&unguided, &guided}) {
       so.guidance = tally == &guided ? gamma : 0.0;

@@ -72,6 +72,31 @@ class TestDiffusionModel : public QObject {
     QVERIFY(log_.back().learningRate < 0.01 * log_[5].learningRate);
   }
 
+  void minSnrWeighting() {
+    // γ → 0 makes every weight min(SNR, γ)/γ exactly 1: the weighted path must reproduce the plain MSE;
+    // γ = 5 down-weights the high-noise steps, so the same first epoch reports a smaller loss
+    auto firstLosses = [&](double gamma) {
+      ModelConfig config;
+      config.positionScale = 2.0;
+      config.seed = 7;
+      DiffusionModel m(config);
+      TrainOptions options;
+      options.epochs = 3;
+      options.batch = 8;
+      options.augment = false;
+      options.minSnrGamma = gamma;
+      NullProgress quiet;
+      std::vector<double> out;
+      for (const auto& e : m.train(examples_, options, quiet)) out.push_back(e.loss);
+      return out;
+    };
+    const auto plain = firstLosses(0), unit = firstLosses(1e-30), weighted = firstLosses(5);
+    for (int i = 0; i < 3; ++i) {
+      QVERIFY2(std::abs(plain[i] - unit[i]) <= 1e-6 * plain[i], qPrintable(QString("%1 vs %2").arg(plain[i]).arg(unit[i])));
+    }
+    QVERIFY2(weighted[0] < 0.9 * plain[0], qPrintable(QString("%1 vs %2").arg(weighted[0]).arg(plain[0])));
+  }
+
   void samplesAreSeededRotations() {
     SampleOptions so;
     so.count = 4;

@@ -5,6 +5,7 @@
 #include <torch/torch.h>
 
 #include <dlfcn.h>
+#include <malloc.h>
 
 #include <chrono>
 #include <cmath>
@@ -31,10 +32,15 @@ namespace F = torch::nn::functional;
 
 // OpenBLAS's own threads on top of torch's intra-op threads oversubscribe the two cores (measured: a
 // sampling batch 1.3 s -> 0.5 s with OpenBLAS at one thread, BUILD-NOTES "LibTorch on this CPU")
+// The per-point activations of a training batch (~8 MB tensors) are above glibc's default mmap threshold,
+// so every step mapped fresh pages and faulted them in (measured: 17 % of a training step in the kernel);
+// keeping such blocks in the heap lets the allocator reuse them.
 void limitBlasThreads() {
   static const bool done = [] {
     using SetThreads = void (*)(int);
     if (auto f = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) f(1);
+    mallopt(M_MMAP_THRESHOLD, 256 << 20);
+    mallopt(M_TRIM_THRESHOLD, 512 << 20);
     return true;
   }();
   (void)done;
@@ -269,7 +275,7 @@ double cosineRate(const TrainOptions& o, int epoch) {
 nlohmann::json trainOptionsJson(const TrainOptions& o) {
   return {{"epochs", o.epochs},           {"batch", o.batch},   {"learning_rate", o.learningRate},
           {"weight_decay", o.weightDecay}, {"warmup_epochs", o.warmupEpochs}, {"augment", o.augment},
-          {"seed", o.seed}};
+          {"seed", o.seed}, {"min_snr_gamma", o.minSnrGamma}};
 }
 
 constexpr const char* kCheckpointFormat = "poise-training-checkpoint";
@@ -437,13 +443,13 @@ std::vector<EpochLog> DiffusionModel::train(const std::vector<TrainingExample>& 
       const std::size_t end = std::min(n, begin + batch);
       const long B = static_cast<long>(end - begin);
       auto xt = torch::zeros({B, 9}, torch::kFloat32), x0 = torch::zeros({B, 9}, torch::kFloat32);
-      auto tt = torch::zeros({B}, torch::kFloat32);
+      auto tt = torch::zeros({B}, torch::kFloat32), wt = torch::ones({B}, torch::kFloat32);
       std::vector<Tensor> points(static_cast<std::size_t>(B));
       // every example draws from its own stream, seeded in order: the batch does not depend on threads
       std::vector<std::uint64_t> seeds(static_cast<std::size_t>(B));
       for (auto& sd : seeds) sd = rng.next();
       auto xa = xt.accessor<float, 2>(), x0a = x0.accessor<float, 2>();
-      auto ta = tt.accessor<float, 1>();
+      auto ta = tt.accessor<float, 1>(), wa = wt.accessor<float, 1>();
       parallelFor(B, options.threads, [&](long i) {
         Rng er(seeds[static_cast<std::size_t>(i)]);
         const TrainingExample& e = examples[order[begin + static_cast<std::size_t>(i)]];
@@ -474,11 +480,16 @@ std::vector<EpochLog> DiffusionModel::train(const std::vector<TrainingExample>& 
           x0a[i][k] = static_cast<float>(outCentred[k]);
         }
         ta[i] = static_cast<float>(t);
+        if (options.minSnrGamma > 0) {
+          wa[i] = static_cast<float>(std::min(ab / (1 - ab), options.minSnrGamma) / options.minSnrGamma);
+        }
         points[static_cast<std::size_t>(i)] = m.pointsFor(obs, er);
       });
       optimizer.zero_grad();
       const auto pred = m.net->forward(xt.to(m.device), tt.to(m.device), torch::stack(points).to(m.device));
-      const auto loss = F::mse_loss(pred, x0.to(m.device));
+      const auto loss = options.minSnrGamma > 0
+                            ? ((pred - x0.to(m.device)).pow(2).mean(1) * wt.to(m.device)).mean()
+                            : F::mse_loss(pred, x0.to(m.device));
       loss.backward();
       optimizer.step();
       epochLoss += loss.item<double>() * static_cast<double>(B);
@@ -561,10 +572,14 @@ std::vector<Pose> DiffusionModel::sample(const SceneInput& scene, const std::vec
     time.observation += since(tObs);
     const auto tNet = Clock::now();
     Net net = m.net;  // the holder shares the module; sampling does not change it
-    const auto pred = net->forward(xt.to(m.device), torch::full({K}, static_cast<float>(t)).to(m.device),
-                                   torch::stack(points).to(m.device))
-                          .to(torch::kCPU, torch::kFloat64)
-                          .contiguous();
+    Tensor pred;
+    {
+      c10::InferenceMode inference;  // no autograd bookkeeping at all for the network
+      pred = net->forward(xt.to(m.device), torch::full({K}, static_cast<float>(t)).to(m.device),
+                          torch::stack(points).to(m.device))
+                 .to(torch::kCPU, torch::kFloat64)
+                 .contiguous();
+    }
     const auto pa = pred.accessor<double, 2>();
     time.network += since(tNet);
     const auto post = m.schedule.posterior(t, prev);

@@ -60,6 +60,10 @@ struct TrainOptions {
   double weightDecay = 1e-4;
   int warmupEpochs = 5;
   bool augment = true;  ///< rotation about z + translation per example per epoch (SCENES.md ranges)
+  /// beyond the paper: 0 = its plain x0 MSE averaged over t; γ > 0 = min-SNR weighting (Hang et al. 2023),
+  /// each example's squared error × min(SNR_t, γ)/γ with SNR_t = ᾱ_t/(1 − ᾱ_t): the high-noise steps, whose
+  /// error is mostly the irreducible ambiguity between placements, stop drowning out the low-noise ones
+  double minSnrGamma = 0;
   std::uint64_t seed = 0;
   int threads = 2;      ///< torch intra-op threads and observation workers
   /// checkpoints (weights, optimiser, RNG, epoch, log): every N epochs (0 = never) and when cancelled
