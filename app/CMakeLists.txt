@@ -16,6 +16,7 @@ add_library(poise_app STATIC
   scene_edits.cpp
   jobs/job.cpp
   jobs/statics_jobs.cpp
+  jobs/ml_jobs.cpp
   autosave.cpp
 )
 target_include_directories(poise_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -35,7 +35,7 @@ with open(base + '.md', 'w') as f:
     f.write('- **Network**: default config (1-D U-Net denoiser, KNN context k = 16 of 64 query points, 256 + 256 '
             'network points, 1,024-d latent), float32 weights.\n')
     f.write('- **Training**: seed 0, %s epochs, batch 32, AdamW lr 1e-3 (5 warm-up epochs, cosine), augmentation '
-            'on; wall time %s s on the 2-core CPU; final loss %.4f (first epoch %.4f).\n' % (
+            'on; one CPU thread, wall time %s s on the 2-core CPU beside a second training run; final loss %.4f (first epoch %.4f).\n' % (
                 epochs, wall, float(log[-1]['loss']), float(log[0]['loss'])))
     f.write('- **Reproduce**: `scripts/train_models.sh` (trains all five and writes the cards).\n\n')
     f.write('## Validity on %s (%s), 10 seeded variations × 10 samples\n\n' % (known, unseen))

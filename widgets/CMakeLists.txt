@@ -15,6 +15,7 @@ add_library(poise_widgets STATIC
   heatmap_scale.cpp
   heatmap_panel.cpp
   placement_panel.cpp
+  denoising_panel.cpp
   vtk/vtk_render_widget.cpp
   vtk/scene_props.cpp
 )

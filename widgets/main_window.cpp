@@ -25,6 +25,7 @@
 #include "heatmap_panel.h"
 #include "jobs/statics_jobs.h"
 #include "placement_panel.h"
+#include "denoising_panel.h"
 #include "poise/scene_io.h"
 #include "recent_files.h"
 #include "scene_document.h"
@@ -67,6 +68,7 @@ MainWindow::MainWindow(QWidget* parent)
       inspector_(new BodyInspector(document_, undo_, this)),
       heatmap_(new HeatmapPanel(document_, this)),
       placement_(new PlacementPanel(document_, undo_, this)),
+      denoising_(new DenoisingPanel(document_, undo_, this)),
       stability_(new app::LatestJobRunner(this)),
       autosave_(new app::Autosave(document_, QString(), this)),
       stabilityLabel_(new QLabel(this)) {
@@ -90,6 +92,9 @@ MainWindow::MainWindow(QWidget* parent)
   QDockWidget* placementDock = addDock(this, tr("Placement"), "placementDock", placement_, Qt::RightDockWidgetArea, true);
   resizeDocks({treeDock, heatmapDock}, {340, 300}, Qt::Horizontal);
   resizeDocks({treeDock, inspectorDock}, {200, 420}, Qt::Vertical);
+  QDockWidget* denoisingDock = addDock(this, tr("Denoising"), "denoisingDock", denoising_, Qt::RightDockWidgetArea, true);
+  tabifyDockWidget(placementDock, denoisingDock);
+  placementDock->raise();
   resizeDocks({heatmapDock, placementDock}, {380, 400}, Qt::Vertical);
 
   stabilityLabel_->setObjectName(QStringLiteral("stabilityStatus"));
@@ -138,6 +143,7 @@ MainWindow::MainWindow(QWidget* parent)
   connect(editActions_, &EditActions::message, this, show);
   connect(heatmap_, &HeatmapPanel::message, this, show);
   connect(placement_, &PlacementPanel::message, this, show);
+  connect(denoising_, &DenoisingPanel::message, this, show);
   connect(stability_, &app::LatestJobRunner::jobDone, this, [this](app::Job* job) {
     auto* check = static_cast<app::StabilityJob*>(job);
     const bool ok = job->state() == app::Job::State::Finished;
@@ -235,7 +241,7 @@ void MainWindow::createMenus() {
   reset->setObjectName(QStringLiteral("actionResetCamera"));
   reset->setShortcut(Qt::Key_Home);
   view->addSeparator();
-  for (const char* name : {"sceneTreeDock", "inspectorDock", "heatmapDock", "placementDock"}) {
+  for (const char* name : {"sceneTreeDock", "inspectorDock", "heatmapDock", "placementDock", "denoisingDock"}) {
     QAction* toggle = findChild<QDockWidget*>(QString::fromLatin1(name))->toggleViewAction();
     toggle->setObjectName(QStringLiteral("actionShow") + QString::fromLatin1(name).replace("Dock", ""));
     view->addAction(toggle);
@@ -260,6 +266,14 @@ void MainWindow::createMenus() {
   loadObject->setObjectName(QStringLiteral("actionLoadObject"));
   QAction* plan = analysis->addAction(tr("&Plan Placement"), placement_, &PlacementPanel::plan);
   plan->setObjectName(QStringLiteral("actionPlan"));
+  analysis->addSeparator();
+  QAction* loadModel = analysis->addAction(tr("Load Diffusion &Model…"), denoising_, &DenoisingPanel::chooseModel);
+  loadModel->setObjectName(QStringLiteral("actionLoadModel"));
+  QAction* sample = analysis->addAction(tr("&Sample Placements"), this, [this] {
+    findChild<QDockWidget*>(QStringLiteral("denoisingDock"))->raise();
+    denoising_->sample();
+  });
+  sample->setObjectName(QStringLiteral("actionSample"));
 }
 
 void MainWindow::updateTitle() {

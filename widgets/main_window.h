@@ -21,6 +21,7 @@ class EditActions;
 class FileActions;
 class HeatmapPanel;
 class PlacementPanel;
+class DenoisingPanel;
 class RecentFiles;
 class SceneTreeModel;
 class SceneView;
@@ -42,6 +43,7 @@ class MainWindow : public QMainWindow {
   BodyInspector* inspector() const { return inspector_; }
   HeatmapPanel* heatmapPanel() const { return heatmap_; }
   PlacementPanel* placementPanel() const { return placement_; }
+  DenoisingPanel* denoisingPanel() const { return denoising_; }
   app::Autosave* autosave() const { return autosave_; }
   /// the live stability text ("Stable (…)", "Unstable: …", "Checking stability…")
   QString stabilityText() const;
@@ -77,6 +79,7 @@ class MainWindow : public QMainWindow {
   BodyInspector* inspector_;
   HeatmapPanel* heatmap_;
   PlacementPanel* placement_;
+  DenoisingPanel* denoising_;
   app::LatestJobRunner* stability_;
   app::Autosave* autosave_;
   QLabel* stabilityLabel_;

@@ -31,7 +31,7 @@ class SceneEditCommand : public QUndoCommand {
 };
 
 /// Merge keys for edits that come in streams.
-enum SceneEditMerge { MergeObjectPose = 1, MergeBodyDrag = 2 };
+enum SceneEditMerge { MergeObjectPose = 1, MergeBodyDrag = 2, MergeDenoisingStep = 3 };
 
 /// Push the edit `after` of the document's current scene onto `stack` (applied at once). Nothing happens
 /// when `after` equals the current scene; returns whether a command was pushed.

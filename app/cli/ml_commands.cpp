@@ -186,21 +186,6 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
 
 namespace {
 
-// the model's view of a scene: its cloud with normals and robustness, and its convex bodies' planes
-ml::SceneInput modelInput(const Planner& clouds) {
-  ml::SceneInput input{clouds.sceneCloud().points, clouds.sceneCloud().normals,
-                       clouds.sceneCloud().scalar("robustness")->values, {}};
-  for (const auto& body : clouds.evaluator().sceneModel().bodies) {
-    ml::ConvexPlanes planes;
-    for (const auto& f : body.hull_W.faces) {
-      planes.normals.push_back(f.normal);
-      planes.offsets.push_back(f.offset);
-    }
-    input.bodies.push_back(std::move(planes));
-  }
-  return input;
-}
-
 // what `sample` and `evaluate` both load: the scene, the object, the model on its device, and the
 // validity options that match the planner options (pyramid, engine, threads)
 struct ModelRun {
@@ -291,7 +276,7 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
   const auto tField = Clock::now();
   const Planner clouds(run.scene, run.object, po);  // the clouds and the scene's robustness field
   const double fieldSeconds = secondsSince(tField);
-  const ml::SceneInput input = modelInput(clouds);
+  const ml::SceneInput input = ml::sceneInputFrom(clouds);
   ml::SampleTrace trace;
   ml::SampleTiming timing;
   const std::string tracePath = cl.valueOr("trace", "");
@@ -429,7 +414,7 @@ int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostre
     const SceneSpec varied = applyVariation(run.scene, drawVariation(splitmix64(seed + static_cast<std::uint64_t>(v))));
     po.cloudSeed = splitmix64(seed ^ (0xC10D + static_cast<std::uint64_t>(v)));
     const Planner clouds(varied, run.object, po);
-    const ml::SceneInput input = modelInput(clouds);
+    const ml::SceneInput input = ml::sceneInputFrom(clouds);
     for (Tally* tally : {&unguided, &guided}) {
       so.guidance = tally == &guided ? gamma : 0.0;
       so.guidanceOptions.penetrationWeight = tally == &guided ? penetrationWeight : 0.0;

@@ -18,6 +18,9 @@
 #include <QWindow>
 #include <QtTest>
 
+#include <QDockWidget>
+
+#include "denoising_panel.h"
 #include "file_actions.h"
 #include "heatmap_panel.h"
 #include "jobs/statics_jobs.h"
@@ -181,6 +184,39 @@ class TestWorkbenchGl : public QObject {
     QVERIFY(reopened.document()->scene() == window.document()->scene());
     QVERIFY(reopened.placementPanel()->waitIdle(60000));
     QVERIFY(reopened.placementPanel()->reportValid());
+  }
+
+  void denoisingStepperMovesTheObject() {
+    MainWindow window;
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QVERIFY(window.fileActions()->openFile(scenePath("table.json")));
+    QVERIFY(window.placementPanel()->loadObject(scenePath("objects/cube.json")));
+    DenoisingPanel* panel = window.denoisingPanel();
+    QVERIFY(panel->loadModel(QString::fromStdString(test::sourcePath("models/all.pt"))));
+    // Analysis ▸ Sample Placements raises the dock and samples (10 candidates, 50 steps, γ 0.1 every 2)
+    auto* dock = window.findChild<QDockWidget*>(QStringLiteral("denoisingDock"));
+    QVERIFY(dock);
+    QAction* sample = window.findChild<QAction*>(QStringLiteral("actionSample"));
+    QVERIFY(sample);
+    sample->trigger();
+    QVERIFY(panel->waitIdle(180000));
+    QCOMPARE(panel->stepCount(), 50);
+    QCOMPARE(panel->candidateCount(), 10);
+    // the view and the placement panel follow the stepped pose
+    panel->setCandidate(3);
+    panel->setStep(50);
+    QVERIFY(window.placementPanel()->waitIdle(60000));
+    const Pose X = window.document()->scene().object->X_WB;
+    QVERIFY((X.position - panel->poseAt(3, 50).position).norm() < 1e-12);
+    QVERIFY(!window.placementPanel()->reportText().isEmpty());
+    // room for the whole panel in the screenshots
+    window.resizeDocks({window.findChild<QDockWidget*>(QStringLiteral("heatmapDock")), dock}, {120, 680}, Qt::Vertical);
+    saveShot(window, "workbench-denoising.png");
+    panel->setStep(25);
+    QVERIFY(window.placementPanel()->waitIdle(60000));
+    QVERIFY((window.document()->scene().object->X_WB.position - panel->poseAt(3, 25).position).norm() < 1e-12);
+    saveShot(window, "workbench-denoising-midway.png");
   }
 
   void dirtyMarkerAndUndoFromTheEditMenu() {

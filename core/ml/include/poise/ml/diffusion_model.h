@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "poise/ml/guidance.h"
+#include "poise/planner.h"
 #include "poise/ml/pose_representation.h"
 #include "poise/progress.h"
 
@@ -88,6 +89,10 @@ struct SceneInput {
   std::vector<double> robustness;  ///< for guidance (+inf allowed); may be empty without guidance
   std::vector<ConvexPlanes> bodies;  ///< the scene's convex bodies, for the optional penetration term
 };
+
+/// The model's view of a planner's scene: its cloud with normals and robustness field, and the planes of
+/// its convex bodies (for the penetration term).
+SceneInput sceneInputFrom(const Planner& clouds);
 
 /// Everything the GUI stepper shows: the candidates after every step, and where guidance acted.
 struct SampleTrace {

@@ -1,0 +1,41 @@
+#pragma once
+// SampleJob: the diffusion model's sampler on a worker thread for the workbench's denoising stepper —
+// the scene's clouds and robustness field, K candidates with the full trace, and each candidate's
+// validity (penetration / contact / stability; the robustness after placing is left to the placement
+// panel, which computes it for the pose the user looks at). QtCore only.
+#include <memory>
+#include <vector>
+
+#include "jobs/job.h"
+#include "poise/ml/diffusion_model.h"
+#include "poise/planner.h"
+
+namespace poise::app {
+
+class SampleJob : public Job {
+  Q_OBJECT
+ public:
+  /// `scene` must have an object (SceneSpec::object); the model is shared, read-only, with the owner
+  SampleJob(SceneSpec scene, std::shared_ptr<const ml::DiffusionModel> model, ml::SampleOptions options,
+            PlannerOptions planner = {}, QObject* parent = nullptr);
+
+  const std::vector<Pose>& poses() const { return poses_; }
+  const ml::SampleTrace& trace() const { return trace_; }
+  const std::vector<ValidityReport>& reports() const { return reports_; }
+  const ml::SampleTiming& timing() const { return timing_; }
+
+ protected:
+  void run(Progress& progress) override;
+
+ private:
+  SceneSpec scene_;
+  std::shared_ptr<const ml::DiffusionModel> model_;
+  ml::SampleOptions options_;
+  PlannerOptions planner_;
+  std::vector<Pose> poses_;
+  ml::SampleTrace trace_;
+  std::vector<ValidityReport> reports_;
+  ml::SampleTiming timing_;
+};
+
+}  // namespace poise::app

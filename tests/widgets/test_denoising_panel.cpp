@@ -1,0 +1,110 @@
+// The denoising stepper (offscreen): a model file that cannot be read is refused naming the file; sampling
+// runs off the GUI thread and gives exactly the candidates of the core sampler for the same seed and
+// options; the step slider and the candidate box put the object at the traced poses, and all of that
+// stepping is one undoable edit.
+#include <QApplication>
+#include <QPushButton>
+#include <QSpinBox>
+#include <QUndoStack>
+#include <QtTest>
+
+#include "denoising_panel.h"
+#include "poise/ml/diffusion_model.h"
+#include "poise/scene_io.h"
+#include "scene_document.h"
+#include "scene_edits.h"
+#include "test_support.h"
+
+using namespace poise;
+using namespace poise::gui;
+
+namespace {
+
+bool samePose(const Pose& a, const Pose& b) {
+  return (a.position - b.position).norm() < 1e-12 && a.orientation.angularDistance(b.orientation) < 1e-9;
+}
+
+}  // namespace
+
+class TestDenoisingPanel : public QObject {
+  Q_OBJECT
+
+ private Q_SLOTS:
+  void refusesAnUnreadableModel() {
+    app::SceneDocument document;
+    QUndoStack undo;
+    DenoisingPanel panel(&document, &undo);
+    QString error;
+    const QString missing = QStringLiteral("/nonexistent/model.pt");
+    QVERIFY(!panel.loadModel(missing, &error));
+    QVERIFY2(error.startsWith(missing + QStringLiteral(": ")), qPrintable(error));
+    QVERIFY(!panel.hasModel());
+    QVERIFY(!panel.findChild<QPushButton*>(QStringLiteral("denoiseSample"))->isEnabled());
+  }
+
+  void samplesAndStepsThroughTheTrace() {
+    app::SceneDocument document;
+    QUndoStack undo;
+    DenoisingPanel panel(&document, &undo);
+    QVERIFY(document.load(QString::fromStdString(test::sourcePath("scenes/table.json"))));
+    const auto cube = loadObject(test::sourcePath("scenes/objects/cube.json"));
+    QVERIFY(cube.ok());
+    document.setScene(app::withObject(document.scene(), cube.value->body));
+    const Pose before = document.scene().object->X_WB;
+    QVERIFY(panel.loadModel(QString::fromStdString(test::sourcePath("models/all.pt"))));
+    auto* sampleButton = panel.findChild<QPushButton*>(QStringLiteral("denoiseSample"));
+    QVERIFY(sampleButton->isEnabled());
+    panel.findChild<QSpinBox*>(QStringLiteral("denoiseCount"))->setValue(3);
+    panel.findChild<QSpinBox*>(QStringLiteral("denoiseSteps"))->setValue(10);
+    panel.findChild<QSpinBox*>(QStringLiteral("denoiseSeed"))->setValue(4);
+    const int undoBefore = undo.count();
+    sampleButton->click();
+    QVERIFY(panel.isBusy());
+    QVERIFY(!sampleButton->isEnabled());
+    QVERIFY(panel.waitIdle(180000));
+    QCOMPARE(panel.stepCount(), 10);
+    QCOMPARE(panel.candidateCount(), 3);
+    QVERIFY2(panel.summaryText().contains(QStringLiteral(" of 3 candidates valid")), qPrintable(panel.summaryText()));
+
+    // the same candidates as the core sampler with the same scene, seed and options
+    ObjectSpec object{*document.scene().object, document.scene().baseDirectory};
+    const Planner clouds(document.scene(), object, {});
+    ml::SampleOptions options;
+    options.count = 3;
+    options.steps = 10;
+    options.seed = 4;
+    const auto model = ml::DiffusionModel::load(test::sourcePath("models/all.pt"));
+    const auto expected = model.sample(ml::sceneInputFrom(clouds), clouds.objectCloud().points,
+                                       clouds.objectCloud().normals, options);
+    for (int c = 0; c < 3; ++c) QVERIFY(samePose(panel.poseAt(c, 10), expected[static_cast<std::size_t>(c)]));
+
+    // after sampling the object shows candidate 1's final pose; the slider and the box move it
+    QVERIFY(samePose(document.scene().object->X_WB, expected[0]));
+    panel.setStep(0);
+    QVERIFY(samePose(document.scene().object->X_WB, panel.poseAt(0, 0)));
+    QVERIFY(panel.stepText().startsWith(QStringLiteral("Start: x_T, pure noise (t = 100).")));
+    panel.setStep(5);  // the 5th step: t = 100 - 4·10 = 60 → 50, the guided steps are the 1st, 3rd, 5th…
+    QVERIFY(samePose(document.scene().object->X_WB, panel.poseAt(0, 5)));
+    QVERIFY2(panel.stepText().startsWith(QStringLiteral("Step 5 of 10: t = 60 → 50, guided, J = ")), qPrintable(panel.stepText()));
+    panel.setStep(6);
+    QVERIFY2(panel.stepText().startsWith(QStringLiteral("Step 6 of 10: t = 50 → 40, not guided.")), qPrintable(panel.stepText()));
+    panel.setCandidate(2);
+    QVERIFY(samePose(document.scene().object->X_WB, panel.poseAt(2, 6)));
+    QVERIFY(panel.stepText().contains(QStringLiteral("Candidate 3 of 3, final pose: ")));
+    QVERIFY(!samePose(panel.poseAt(2, 6), panel.poseAt(0, 6)));
+
+    // all of it is one edit
+    QCOMPARE(undo.count(), undoBefore + 1);
+    undo.undo();
+    QVERIFY(samePose(document.scene().object->X_WB, before));
+  }
+};
+
+int main(int argc, char** argv) {
+  qputenv("QT_QPA_PLATFORM", "offscreen");
+  QApplication app(argc, argv);
+  TestDenoisingPanel t;
+  return QTest::qExec(&t, argc, argv);
+}
+
+#include "test_denoising_panel.moc"
