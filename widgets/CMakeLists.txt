@@ -16,6 +16,7 @@ add_library(poise_widgets STATIC
   heatmap_panel.cpp
   placement_panel.cpp
   denoising_panel.cpp
+  training_panel.cpp
   vtk/vtk_render_widget.cpp
   vtk/scene_props.cpp
 )

@@ -26,6 +26,7 @@
 #include "jobs/statics_jobs.h"
 #include "placement_panel.h"
 #include "denoising_panel.h"
+#include "training_panel.h"
 #include "poise/scene_io.h"
 #include "recent_files.h"
 #include "scene_document.h"
@@ -69,6 +70,7 @@ MainWindow::MainWindow(QWidget* parent)
       heatmap_(new HeatmapPanel(document_, this)),
       placement_(new PlacementPanel(document_, undo_, this)),
       denoising_(new DenoisingPanel(document_, undo_, this)),
+      training_(new TrainingPanel(this)),
       stability_(new app::LatestJobRunner(this)),
       autosave_(new app::Autosave(document_, QString(), this)),
       stabilityLabel_(new QLabel(this)) {
@@ -93,7 +95,9 @@ MainWindow::MainWindow(QWidget* parent)
   resizeDocks({treeDock, heatmapDock}, {340, 300}, Qt::Horizontal);
   resizeDocks({treeDock, inspectorDock}, {200, 420}, Qt::Vertical);
   QDockWidget* denoisingDock = addDock(this, tr("Denoising"), "denoisingDock", denoising_, Qt::RightDockWidgetArea, true);
+  QDockWidget* trainingDock = addDock(this, tr("Training"), "trainingDock", training_, Qt::RightDockWidgetArea, true);
   tabifyDockWidget(placementDock, denoisingDock);
+  tabifyDockWidget(denoisingDock, trainingDock);
   placementDock->raise();
   resizeDocks({heatmapDock, placementDock}, {380, 400}, Qt::Vertical);
 
@@ -144,6 +148,12 @@ MainWindow::MainWindow(QWidget* parent)
   connect(heatmap_, &HeatmapPanel::message, this, show);
   connect(placement_, &PlacementPanel::message, this, show);
   connect(denoising_, &DenoisingPanel::message, this, show);
+  connect(training_, &TrainingPanel::message, this, show);
+  // a freshly trained model goes straight to the stepper
+  connect(training_, &TrainingPanel::modelTrained, this, [this, show](const QString& path) {
+    QString error;
+    if (!denoising_->loadModel(path, &error)) show(tr("Cannot load the trained model: %1").arg(error));
+  });
   connect(stability_, &app::LatestJobRunner::jobDone, this, [this](app::Job* job) {
     auto* check = static_cast<app::StabilityJob*>(job);
     const bool ok = job->state() == app::Job::State::Finished;
@@ -241,7 +251,7 @@ void MainWindow::createMenus() {
   reset->setObjectName(QStringLiteral("actionResetCamera"));
   reset->setShortcut(Qt::Key_Home);
   view->addSeparator();
-  for (const char* name : {"sceneTreeDock", "inspectorDock", "heatmapDock", "placementDock", "denoisingDock"}) {
+  for (const char* name : {"sceneTreeDock", "inspectorDock", "heatmapDock", "placementDock", "denoisingDock", "trainingDock"}) {
     QAction* toggle = findChild<QDockWidget*>(QString::fromLatin1(name))->toggleViewAction();
     toggle->setObjectName(QStringLiteral("actionShow") + QString::fromLatin1(name).replace("Dock", ""));
     view->addAction(toggle);
@@ -274,6 +284,11 @@ void MainWindow::createMenus() {
     denoising_->sample();
   });
   sample->setObjectName(QStringLiteral("actionSample"));
+  QAction* trainModel = analysis->addAction(tr("&Train Diffusion Model…"), this, [this] {
+    findChild<QDockWidget*>(QStringLiteral("trainingDock"))->raise();
+    training_->chooseDataset();
+  });
+  trainModel->setObjectName(QStringLiteral("actionTrainModel"));
 }
 
 void MainWindow::updateTitle() {

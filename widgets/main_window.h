@@ -22,6 +22,7 @@ class FileActions;
 class HeatmapPanel;
 class PlacementPanel;
 class DenoisingPanel;
+class TrainingPanel;
 class RecentFiles;
 class SceneTreeModel;
 class SceneView;
@@ -44,6 +45,7 @@ class MainWindow : public QMainWindow {
   HeatmapPanel* heatmapPanel() const { return heatmap_; }
   PlacementPanel* placementPanel() const { return placement_; }
   DenoisingPanel* denoisingPanel() const { return denoising_; }
+  TrainingPanel* trainingPanel() const { return training_; }
   app::Autosave* autosave() const { return autosave_; }
   /// the live stability text ("Stable (…)", "Unstable: …", "Checking stability…")
   QString stabilityText() const;
@@ -80,6 +82,7 @@ class MainWindow : public QMainWindow {
   HeatmapPanel* heatmap_;
   PlacementPanel* placement_;
   DenoisingPanel* denoising_;
+  TrainingPanel* training_;
   app::LatestJobRunner* stability_;
   app::Autosave* autosave_;
   QLabel* stabilityLabel_;

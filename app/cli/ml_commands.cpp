@@ -109,15 +109,8 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
     }
     if (!found) throw UsageError("--exclude-scene: the dataset has no scene \"" + excluded + "\" (it has " + names + ")");
   }
-  std::vector<ml::TrainingExample> examples;
-  double sumSquares = 0;
-  for (const auto& s : data.scenes) {
-    if (s.name == excluded) continue;
-    for (const auto& X : s.placements) {
-      examples.push_back({&s.cloud.points, &s.cloud.normals, &data.object.points, X});
-      sumSquares += X.position.squaredNorm();
-    }
-  }
+  const ml::TrainingSet set = ml::trainingSet(data, excluded);
+  const std::vector<ml::TrainingExample>& examples = set.examples;
   if (examples.empty()) throw UsageError("--data: no placements left to train on");
 
   ml::TrainOptions options;
@@ -152,8 +145,7 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
     config.sceneNetworkPoints = config.objectNetworkPoints = static_cast<int>(cl.integer("network-points", 256, 8, 100000));
     config.k = static_cast<int>(cl.integer("k", 16, 1, 100000));
     config.queryPoints = static_cast<int>(cl.integer("query-points", 64, 1, 100000));
-    // positions normalised so that the data roughly matches N(0, I): the RMS coordinate of the placements
-    config.positionScale = std::max(0.1, std::sqrt(sumSquares / (3.0 * static_cast<double>(examples.size()))));
+    config.positionScale = set.positionScale;
     config.seed = options.seed;
     return ml::DiffusionModel(config);
   }();
@@ -163,8 +155,7 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
     log = rows;
     writeFileAtomically(logPath, csvLog(rows));
   };
-  err << "train: " << examples.size() << " placements from " << data.scenes.size() - (excluded.empty() ? 0 : 1)
-      << " scene(s)" << (excluded.empty() ? "" : " (" + excluded + " left out)") << ", " << model.parameterCount()
+  err << "train: " << examples.size() << " placements from " << set.scenes << " scene(s)" << (excluded.empty() ? "" : " (" + excluded + " left out)") << ", " << model.parameterCount()
       << " parameters, " << options.epochs << " epochs on " << model.device() << "\n";
   const auto start = Clock::now();
   TerminalProgress progress(err);

@@ -1,6 +1,9 @@
 #include "jobs/ml_jobs.h"
 
+#include <QFile>
 #include <stdexcept>
+
+#include "poise/dataset.h"
 
 namespace poise::app {
 
@@ -26,6 +29,40 @@ void SampleJob::run(Progress& progress) {
   quick.pyramid = planner_.pyramid;
   quick.computeRobustness = false;
   for (const Pose& X : poses_) reports_.push_back(clouds.evaluator().evaluate(X, quick));
+  progress.report(1, "done");
+}
+
+TrainJob::TrainJob(QString datasetDir, QString excludedScene, ml::TrainOptions options, QString outPath, QObject* parent)
+    : Job(parent),
+      dataset_(std::move(datasetDir)),
+      excluded_(std::move(excludedScene)),
+      outPath_(std::move(outPath)),
+      options_(std::move(options)) {}
+
+void TrainJob::run(Progress& progress) {
+  progress.report(0, "reading the dataset");
+  const Dataset data = readDataset(QFile::encodeName(dataset_).toStdString());
+  const std::string excluded = excluded_.toStdString();
+  const ml::TrainingSet set = ml::trainingSet(data, excluded);
+  if (set.examples.empty()) throw std::runtime_error("no placements left to train on");
+  ml::ModelConfig config;
+  config.positionScale = set.positionScale;
+  config.seed = options_.seed;
+  ml::DiffusionModel model(config);
+  const std::string out = QFile::encodeName(outPath_).toStdString();
+  ml::TrainOptions options = options_;
+  options.checkpointPath = out + ".ckpt";
+  if (options.checkpointEvery <= 0) options.checkpointEvery = 10;
+  options.onEpoch = [this](const std::vector<ml::EpochLog>& rows) {
+    log_ = rows;
+    const ml::EpochLog& r = rows.back();
+    Q_EMIT epochDone(r.epoch, r.loss, r.learningRate, r.seconds);
+  };
+  ml::ModelMetadata metadata;
+  metadata.datasetManifestHash = data.identity;
+  metadata.excludedScene = excluded;
+  log_ = model.train(set.examples, options, progress, metadata);
+  model.save(out);
   progress.report(1, "done");
 }
 

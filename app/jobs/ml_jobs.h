@@ -38,4 +38,26 @@ class SampleJob : public Job {
   ml::SampleTiming timing_;
 };
 
+/// Trains a model on a dataset folder (all scenes but `excludedScene`) with the default network config and
+/// writes it to `outPath` (atomically); a checkpoint `<outPath>.ckpt` every 10 epochs and on cancel, so
+/// `poise --no-gui train --resume` can continue it. epochDone() reports every epoch (queued to the owner).
+class TrainJob : public Job {
+  Q_OBJECT
+ public:
+  TrainJob(QString datasetDir, QString excludedScene, ml::TrainOptions options, QString outPath, QObject* parent = nullptr);
+  const std::vector<ml::EpochLog>& log() const { return log_; }
+  QString outPath() const { return outPath_; }
+
+ Q_SIGNALS:
+  void epochDone(int epoch, double loss, double learningRate, double seconds);
+
+ protected:
+  void run(Progress& progress) override;
+
+ private:
+  QString dataset_, excluded_, outPath_;
+  ml::TrainOptions options_;
+  std::vector<ml::EpochLog> log_;
+};
+
 }  // namespace poise::app

@@ -21,6 +21,8 @@
 #include <QDockWidget>
 
 #include "denoising_panel.h"
+#include "poise/dataset.h"
+#include "training_panel.h"
 #include "file_actions.h"
 #include "heatmap_panel.h"
 #include "jobs/statics_jobs.h"
@@ -217,6 +219,34 @@ class TestWorkbenchGl : public QObject {
     QVERIFY(window.placementPanel()->waitIdle(60000));
     QVERIFY((window.document()->scene().object->X_WB.position - panel->poseAt(3, 25).position).norm() < 1e-12);
     saveShot(window, "workbench-denoising-midway.png");
+  }
+
+  void trainedModelGoesToTheStepper() {
+    QTemporaryDir dir;
+    const QString data = dir.filePath(QStringLiteral("data"));
+    DatasetConfig config;
+    config.sceneFiles = {test::sourcePath("scenes/table.json"), test::sourcePath("scenes/shelf.json")};
+    config.objectFile = test::sourcePath("scenes/objects/cube.json");
+    config.perScene = 8;
+    config.unitSize = 8;
+    NullProgress quiet;
+    QVERIFY(generateDataset(config, data.toStdString(), {}, quiet, 2).complete);
+    MainWindow window;
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QVERIFY(window.fileActions()->openFile(scenePath("table.json")));
+    TrainingPanel* panel = window.trainingPanel();
+    window.findChild<QDockWidget*>(QStringLiteral("trainingDock"))->raise();
+    QVERIFY(panel->setDataset(data));
+    panel->findChild<QSpinBox*>(QStringLiteral("trainingEpochs"))->setValue(40);
+    QVERIFY(!window.denoisingPanel()->hasModel());
+    panel->train();
+    QVERIFY(panel->waitIdle(300000));
+    QCOMPARE(int(panel->lossPlot()->losses().size()), 40);
+    QVERIFY(window.denoisingPanel()->hasModel());  // modelTrained → the stepper loaded it
+    window.resizeDocks({window.findChild<QDockWidget*>(QStringLiteral("heatmapDock")),
+                        window.findChild<QDockWidget*>(QStringLiteral("trainingDock"))}, {120, 680}, Qt::Vertical);
+    saveShot(window, "workbench-training.png");
   }
 
   void dirtyMarkerAndUndoFromTheEditMenu() {

@@ -1,5 +1,9 @@
-// SceneInput from a planner's clouds (no torch here).
+// The model's inputs from core types: SceneInput from a planner's clouds, training examples from a dataset
+// (no torch here).
 #include "poise/ml/diffusion_model.h"
+
+#include <algorithm>
+#include <cmath>
 
 namespace poise::ml {
 
@@ -15,6 +19,23 @@ SceneInput sceneInputFrom(const Planner& clouds) {
     input.bodies.push_back(std::move(planes));
   }
   return input;
+}
+
+TrainingSet trainingSet(const Dataset& data, const std::string& excludedScene) {
+  TrainingSet set;
+  double sumSquares = 0;
+  for (const auto& s : data.scenes) {
+    if (s.name == excludedScene) continue;
+    ++set.scenes;
+    for (const auto& X : s.placements) {
+      set.examples.push_back({&s.cloud.points, &s.cloud.normals, &data.object.points, X});
+      sumSquares += X.position.squaredNorm();
+    }
+  }
+  if (!set.examples.empty()) {
+    set.positionScale = std::max(0.1, std::sqrt(sumSquares / (3.0 * static_cast<double>(set.examples.size()))));
+  }
+  return set;
 }
 
 }  // namespace poise::ml

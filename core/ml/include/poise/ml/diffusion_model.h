@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "poise/ml/guidance.h"
+#include "poise/dataset.h"
 #include "poise/planner.h"
 #include "poise/ml/pose_representation.h"
 #include "poise/progress.h"
@@ -89,6 +90,16 @@ struct SceneInput {
   std::vector<double> robustness;  ///< for guidance (+inf allowed); may be empty without guidance
   std::vector<ConvexPlanes> bodies;  ///< the scene's convex bodies, for the optional penetration term
 };
+
+/// The training examples of a dataset — every scene but `excludedScene` ("" = none; pointers into `data`,
+/// which must outlive them) — and the position scale a model for them should use: the RMS coordinate of
+/// the placements (at least 0.1 m), so that the normalised data roughly matches N(0, I).
+struct TrainingSet {
+  std::vector<TrainingExample> examples;
+  double positionScale = 1;
+  int scenes = 0;  ///< scenes used
+};
+TrainingSet trainingSet(const Dataset& data, const std::string& excludedScene = "");
 
 /// The model's view of a planner's scene: its cloud with normals and robustness field, and the planes of
 /// its convex bodies (for the penetration term).

@@ -1,0 +1,257 @@
+#include "training_panel.h"
+
+#include <QComboBox>
+#include <QCoreApplication>
+#include <QDeadlineTimer>
+#include <QDir>
+#include <QFile>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLineEdit>
+#include <QPainter>
+#include <QPainterPath>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSpinBox>
+#include <QVBoxLayout>
+#include <algorithm>
+#include <cmath>
+
+#include "jobs/ml_jobs.h"
+#include "poise/dataset.h"
+
+namespace poise::gui {
+
+LossPlot::LossPlot(QWidget* parent) : QWidget(parent) {
+  setObjectName(QStringLiteral("trainingLossPlot"));
+  setMinimumHeight(120);
+}
+
+void LossPlot::setLosses(std::vector<double> losses) {
+  losses_ = std::move(losses);
+  update();
+}
+
+void LossPlot::append(double loss) {
+  losses_.push_back(loss);
+  update();
+}
+
+void LossPlot::paintEvent(QPaintEvent*) {
+  QPainter p(this);
+  p.setRenderHint(QPainter::Antialiasing);
+  p.fillRect(rect(), palette().base());
+  const QRectF area = QRectF(rect()).adjusted(44, 8, -8, -22);
+  p.setPen(palette().color(QPalette::Mid));
+  p.drawRect(area);
+  p.setPen(palette().color(QPalette::Text));
+  if (losses_.empty()) {
+    p.drawText(area, Qt::AlignCenter, tr("loss per epoch"));
+    return;
+  }
+  double lo = *std::min_element(losses_.begin(), losses_.end()), hi = *std::max_element(losses_.begin(), losses_.end());
+  lo = std::log10(std::max(lo, 1e-12));
+  hi = std::log10(std::max(hi, 1e-12));
+  if (hi - lo < 1e-6) hi = lo + 1e-6;
+  const auto n = losses_.size();
+  QPainterPath path;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = area.left() + area.width() * (n == 1 ? 0.5 : static_cast<double>(i) / static_cast<double>(n - 1));
+    const double y = area.bottom() - area.height() * (std::log10(std::max(losses_[i], 1e-12)) - lo) / (hi - lo);
+    if (i == 0) path.moveTo(x, y);
+    else path.lineTo(x, y);
+  }
+  p.drawText(QRectF(0, area.top() - 6, 42, 14), Qt::AlignRight, QString::number(std::pow(10.0, hi), 'g', 3));
+  p.drawText(QRectF(0, area.bottom() - 8, 42, 14), Qt::AlignRight, QString::number(std::pow(10.0, lo), 'g', 3));
+  p.drawText(QRectF(area.left(), area.bottom() + 4, area.width(), 16), Qt::AlignCenter,
+             tr("epoch 1 … %1 (loss, log scale)").arg(n));
+  p.setPen(QPen(QColor(0x1e, 0x88, 0xe5), 1.6));
+  p.drawPath(path);
+}
+
+TrainingPanel::TrainingPanel(QWidget* parent) : QWidget(parent) {
+  setObjectName(QStringLiteral("trainingPanel"));
+  auto* layout = new QVBoxLayout(this);
+  datasetButton_ = new QPushButton(tr("Dataset Folder…"), this);
+  datasetButton_->setObjectName(QStringLiteral("trainingDatasetButton"));
+  layout->addWidget(datasetButton_);
+  datasetInfo_ = new QLabel(tr("No dataset: choose a folder made by `poise --no-gui dataset`."), this);
+  datasetInfo_->setObjectName(QStringLiteral("trainingDataset"));
+  datasetInfo_->setWordWrap(true);
+  layout->addWidget(datasetInfo_);
+  auto* form = new QFormLayout;
+  exclude_ = new QComboBox(this);
+  exclude_->setObjectName(QStringLiteral("trainingExclude"));
+  exclude_->setToolTip(tr("leave this scene out (leave-one-scene-out evaluation)"));
+  epochs_ = new QSpinBox(this);
+  epochs_->setObjectName(QStringLiteral("trainingEpochs"));
+  epochs_->setRange(1, 1000000);
+  epochs_->setValue(100);
+  seed_ = new QSpinBox(this);
+  seed_->setObjectName(QStringLiteral("trainingSeed"));
+  seed_->setRange(0, 1000000000);
+  seed_->setToolTip(tr("the same seed, data and options give the same model"));
+  auto* outRow = new QHBoxLayout;
+  output_ = new QLineEdit(this);
+  output_->setObjectName(QStringLiteral("trainingOutput"));
+  outputButton_ = new QPushButton(tr("…"), this);
+  outputButton_->setObjectName(QStringLiteral("trainingOutputButton"));
+  outRow->addWidget(output_, 1);
+  outRow->addWidget(outputButton_);
+  form->addRow(tr("leave out"), exclude_);
+  form->addRow(tr("epochs"), epochs_);
+  form->addRow(tr("seed"), seed_);
+  form->addRow(tr("model file"), outRow);
+  layout->addLayout(form);
+  auto* buttons = new QHBoxLayout;
+  train_ = new QPushButton(tr("Train"), this);
+  train_->setObjectName(QStringLiteral("trainingTrain"));
+  cancel_ = new QPushButton(tr("Cancel"), this);
+  cancel_->setObjectName(QStringLiteral("trainingCancel"));
+  buttons->addWidget(train_);
+  buttons->addWidget(cancel_);
+  layout->addLayout(buttons);
+  progress_ = new QProgressBar(this);
+  progress_->setObjectName(QStringLiteral("trainingProgress"));
+  progress_->setRange(0, 1000);
+  layout->addWidget(progress_);
+  plot_ = new LossPlot(this);
+  layout->addWidget(plot_);
+  status_ = new QLabel(this);
+  status_->setObjectName(QStringLiteral("trainingStatus"));
+  status_->setWordWrap(true);
+  layout->addWidget(status_);
+  layout->addStretch(1);
+
+  connect(datasetButton_, &QPushButton::clicked, this, &TrainingPanel::chooseDataset);
+  connect(outputButton_, &QPushButton::clicked, this, &TrainingPanel::chooseOutput);
+  connect(train_, &QPushButton::clicked, this, &TrainingPanel::train);
+  connect(cancel_, &QPushButton::clicked, this, &TrainingPanel::cancel);
+  connect(output_, &QLineEdit::textChanged, this, &TrainingPanel::refresh);
+  connect(exclude_, &QComboBox::currentIndexChanged, this, [this] {
+    if (dataset_.isEmpty()) return;
+    const QString name = exclude_->currentIndex() <= 0 ? QStringLiteral("all") : exclude_->currentText() + QStringLiteral("-out");
+    output_->setText(QDir(dataset_).filePath(name + QStringLiteral(".pt")));
+  });
+  refresh();
+}
+
+TrainingPanel::~TrainingPanel() {
+  if (job_) {
+    job_->cancel();
+    job_->wait();
+  }
+}
+
+bool TrainingPanel::setDataset(const QString& path, QString* error) {
+  try {
+    const Dataset data = readDataset(QFile::encodeName(path).toStdString());
+    QStringList names;
+    std::size_t placements = 0;
+    for (const auto& s : data.scenes) {
+      names << QString::fromStdString(s.name);
+      placements += s.placements.size();
+    }
+    dataset_ = path;
+    datasetInfo_->setText(tr("%1: %2 placements of %3 in %4").arg(QFileInfo(path).fileName()).arg(placements)
+                              .arg(QString::fromStdString(data.objectName), names.join(QStringLiteral(", "))));
+    exclude_->clear();
+    exclude_->addItem(tr("none (train on every scene)"));
+    exclude_->addItems(names);
+    exclude_->setCurrentIndex(0);
+    output_->setText(QDir(path).filePath(QStringLiteral("all.pt")));
+    refresh();
+    return true;
+  } catch (const std::exception& e) {
+    if (error) *error = QString::fromStdString(e.what());
+    return false;
+  }
+}
+
+void TrainingPanel::setOutput(const QString& path) { output_->setText(path); }
+QString TrainingPanel::output() const { return output_->text(); }
+QString TrainingPanel::statusText() const { return status_->text(); }
+
+void TrainingPanel::chooseDataset() {
+  const QString path = QFileDialog::getExistingDirectory(this, tr("Dataset Folder"));
+  if (path.isEmpty()) return;
+  QString error;
+  if (!setDataset(path, &error)) Q_EMIT message(tr("Cannot use the dataset: %1").arg(error));
+}
+
+void TrainingPanel::chooseOutput() {
+  const QString path = QFileDialog::getSaveFileName(this, tr("Model File"), output_->text(), tr("Poise models (*.pt)"));
+  if (!path.isEmpty()) output_->setText(path);
+}
+
+void TrainingPanel::train() {
+  if (job_ || dataset_.isEmpty() || output_->text().isEmpty()) return;
+  ml::TrainOptions options;
+  options.epochs = epochs_->value();
+  options.seed = static_cast<std::uint64_t>(seed_->value());
+  const QString excluded = exclude_->currentIndex() <= 0 ? QString() : exclude_->currentText();
+  job_ = new app::TrainJob(dataset_, excluded, options, output_->text(), this);
+  plot_->setLosses({});
+  progress_->setValue(0);
+  status_->setText(tr("Training…"));
+  connect(job_, &app::Job::progress, this, [this](double f, const QString&) {
+    progress_->setValue(static_cast<int>(std::lround(1000 * f)));
+  });
+  connect(job_, &app::TrainJob::epochDone, this, [this](int epoch, double loss, double lr, double seconds) {
+    plot_->append(loss);
+    status_->setText(tr("Epoch %1 of %2: loss %3, learning rate %4, %5 s")
+                         .arg(epoch + 1).arg(epochs_->value()).arg(loss, 0, 'g', 4).arg(lr, 0, 'g', 3).arg(seconds, 0, 'f', 2));
+  });
+  connect(job_, &app::Job::done, this, [this] {
+    app::TrainJob* job = job_;
+    job_ = nullptr;
+    const QString path = job->outPath();
+    switch (job->state()) {
+      case app::Job::State::Finished:
+        status_->setText(tr("Trained %1 epochs, final loss %2: wrote %3")
+                             .arg(job->log().size()).arg(job->log().back().loss, 0, 'g', 4).arg(path));
+        Q_EMIT message(tr("Model %1 trained").arg(QFileInfo(path).fileName()));
+        Q_EMIT modelTrained(path);
+        break;
+      case app::Job::State::Cancelled:
+        status_->setText(tr("Stopped after epoch %1; checkpoint %2.ckpt (continue with poise --no-gui train --resume)")
+                             .arg(plot_->losses().size()).arg(path));
+        break;
+      default:
+        status_->setText(tr("Training failed: %1").arg(job->errorText()));
+        break;
+    }
+    job->deleteLater();
+    refresh();
+  });
+  refresh();
+  job_->start();
+}
+
+void TrainingPanel::cancel() {
+  if (job_) job_->cancel();
+}
+
+bool TrainingPanel::waitIdle(int ms) {
+  const QDeadlineTimer deadline(ms);
+  while (job_ && !deadline.hasExpired()) {
+    job_->wait(10);
+    QCoreApplication::processEvents();
+  }
+  QCoreApplication::processEvents();
+  return job_ == nullptr;
+}
+
+void TrainingPanel::refresh() {
+  const bool idle = job_ == nullptr;
+  train_->setEnabled(idle && !dataset_.isEmpty() && !output_->text().isEmpty());
+  cancel_->setEnabled(!idle);
+  for (QWidget* w : std::initializer_list<QWidget*>{datasetButton_, exclude_, epochs_, seed_, output_, outputButton_}) {
+    w->setEnabled(idle);
+  }
+}
+
+}  // namespace poise::gui
