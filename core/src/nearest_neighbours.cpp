@@ -16,6 +16,13 @@ struct NearestNeighbours::Heap {
   std::pair<double, int>* data;
   int capacity;
   int size = 0;
+  bool seeded = false;  // started from a previous result: skip points already kept
+  bool contains(int index) const {
+    for (int i = 0; i < size; ++i) {
+      if (data[i].second == index) return true;
+    }
+    return false;
+  }
   double bound() const { return size < capacity ? std::numeric_limits<double>::infinity() : data[size - 1].first; }
   void offer(double d2, int index) {
     const std::pair<double, int> item{d2, index};
@@ -51,6 +58,8 @@ NearestNeighbours::NearestNeighbours(const std::vector<Eigen::Vector3d>& points)
     }
   }
   points_ = std::move(ordered);
+  slot_.resize(index_.size());
+  for (std::size_t i = 0; i < index_.size(); ++i) slot_[static_cast<std::size_t>(index_[i])] = static_cast<int>(i);
 }
 
 std::int32_t NearestNeighbours::build(std::int32_t begin, std::int32_t end) {
@@ -95,7 +104,11 @@ void NearestNeighbours::search(std::int32_t n, const double* q, Heap& heap) cons
     for (std::int32_t i = node.begin; i < node.end; ++i) {
       const double* p = &points_[3 * static_cast<std::size_t>(i)];
       const double dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
-      heap.offer(dx * dx + dy * dy + dz * dz, index_[static_cast<std::size_t>(i)]);
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      if (d2 > heap.bound()) continue;
+      const int original = index_[static_cast<std::size_t>(i)];
+      if (heap.seeded && heap.contains(original)) continue;
+      heap.offer(d2, original);
     }
     return;
   }
@@ -107,17 +120,30 @@ void NearestNeighbours::search(std::int32_t n, const double* q, Heap& heap) cons
   if (delta * delta <= heap.bound()) search(farSide, q, heap);
 }
 
-void NearestNeighbours::nearest(const Eigen::Vector3d& q, int k, std::vector<int>& out) const {
+void NearestNeighbours::nearest(const Eigen::Vector3d& q, int k, std::vector<int>& out, bool warmStart) const {
   k = std::max(0, std::min<int>(k, static_cast<int>(index_.size())));
-  out.resize(static_cast<std::size_t>(k));
-  if (k == 0) return;
+  warmStart = warmStart && static_cast<int>(out.size()) == k;
+  if (k == 0) {
+    out.clear();
+    return;
+  }
   constexpr int kStack = 64;
   std::array<std::pair<double, int>, kStack> local;
   std::vector<std::pair<double, int>> large;
   if (k > kStack) large.resize(static_cast<std::size_t>(k));
   Heap heap{k > kStack ? large.data() : local.data(), k};
   const double query[3] = {q.x(), q.y(), q.z()};
+  if (warmStart) {
+    for (int original : out) {
+      if (original < 0 || original >= static_cast<int>(slot_.size()) || heap.contains(original)) continue;
+      const double* p = &points_[3 * static_cast<std::size_t>(slot_[static_cast<std::size_t>(original)])];
+      const double dx = p[0] - query[0], dy = p[1] - query[1], dz = p[2] - query[2];
+      heap.offer(dx * dx + dy * dy + dz * dz, original);
+    }
+    heap.seeded = true;
+  }
   search(0, query, heap);
+  out.resize(static_cast<std::size_t>(k));
   for (int i = 0; i < k; ++i) out[static_cast<std::size_t>(i)] = heap.data[i].second;
 }
 

@@ -14,8 +14,10 @@ class NearestNeighbours {
 
   /// indices of the k nearest points to q, nearest first (fewer if the set is smaller)
   std::vector<int> nearest(const Eigen::Vector3d& q, int k) const;
-  /// the same into `out` (resized to min(k, size())), reusing its storage
-  void nearest(const Eigen::Vector3d& q, int k, std::vector<int>& out) const;
+  /// the same into `out` (resized to min(k, size())), reusing its storage. `warmStart`: `out` holds the
+  /// result of a query near q (e.g. the previous point of a surface cloud); its points seed the search,
+  /// which then prunes from the start — the same result, fewer nodes visited.
+  void nearest(const Eigen::Vector3d& q, int k, std::vector<int>& out, bool warmStart = false) const;
   std::size_t size() const { return index_.size(); }
 
  private:
@@ -32,6 +34,7 @@ class NearestNeighbours {
 
   std::vector<double> points_;  // xyz per point, in tree order
   std::vector<int> index_;      // tree order -> original index
+  std::vector<int> slot_;       // original index -> tree order
   std::vector<Node> nodes_;
 };
 

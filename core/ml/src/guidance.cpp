@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "parallel_for.h"
@@ -33,6 +34,32 @@ GuidanceLoss::GuidanceLoss(std::vector<Eigen::Vector3d> scenePoints, std::vector
       options_(options),
       bodies_(std::move(bodies)),
       index_(sceneP_) {
+  // object points in a spatially coherent (Morton) order, so consecutive KNN queries are close
+  if (objectP_.size() == objectN_.size() && objectP_.size() > 1) {
+    Eigen::Vector3d olo = objectP_.front(), ohi = objectP_.front();
+    for (const auto& p : objectP_) olo = olo.cwiseMin(p), ohi = ohi.cwiseMax(p);
+    const Eigen::Vector3d extent = (ohi - olo).cwiseMax(1e-12);
+    auto morton = [&](const Eigen::Vector3d& p) {
+      std::uint64_t code = 0;
+      const Eigen::Vector3d u = (p - olo).cwiseQuotient(extent) * 1023.0;
+      const std::uint64_t c[3] = {static_cast<std::uint64_t>(u.x()), static_cast<std::uint64_t>(u.y()),
+                                  static_cast<std::uint64_t>(u.z())};
+      for (int bit = 9; bit >= 0; --bit) {
+        for (int a = 0; a < 3; ++a) code = (code << 1) | ((c[a] >> bit) & 1U);
+      }
+      return code;
+    };
+    std::vector<std::pair<std::uint64_t, std::size_t>> order;
+    for (std::size_t j = 0; j < objectP_.size(); ++j) order.push_back({morton(objectP_[j]), j});
+    std::sort(order.begin(), order.end());
+    std::vector<Eigen::Vector3d> p, n;
+    for (const auto& [code, j] : order) {
+      p.push_back(objectP_[j]);
+      n.push_back(objectN_[j]);
+    }
+    objectP_ = std::move(p);
+    objectN_ = std::move(n);
+  }
   for (const auto& p : sceneP_) {
     lo_ = lo_.cwiseMin(p);
     hi_ = hi_.cwiseMax(p);
@@ -79,7 +106,8 @@ std::vector<GuidanceLoss::Value> GuidanceLoss::evaluate(const std::vector<Vector
       const Eigen::Vector3d m = R * objectN_[j];
       // a point farther than the cut-off from the scene's bounding box has no pair that counts
       const bool far = (q - q.cwiseMax(lo_).cwiseMin(hi_)).squaredNorm() > cutoff2;
-      if (!options_.fullSum && !far) index_.nearest(q, options_.k, knn);
+      // object points are in spatial order: the previous point's neighbours seed the search
+      if (!options_.fullSum && !far) index_.nearest(q, options_.k, knn, true);
       Eigen::Vector3d gq = Eigen::Vector3d::Zero(), gm = Eigen::Vector3d::Zero();
       for (int i : far ? none : options_.fullSum ? all : knn) {
         const auto iu = static_cast<std::size_t>(i);
