@@ -147,6 +147,30 @@ void NearestNeighbours::nearest(const Eigen::Vector3d& q, int k, std::vector<int
   for (int i = 0; i < k; ++i) out[static_cast<std::size_t>(i)] = heap.data[i].second;
 }
 
+std::vector<std::size_t> mortonOrder(const std::vector<Eigen::Vector3d>& points) {
+  std::vector<std::pair<std::uint64_t, std::size_t>> keyed;
+  if (!points.empty()) {
+    Eigen::Vector3d lo = points.front(), hi = points.front();
+    for (const auto& p : points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    const Eigen::Vector3d extent = (hi - lo).cwiseMax(1e-12);
+    for (std::size_t j = 0; j < points.size(); ++j) {
+      const Eigen::Vector3d u = (points[j] - lo).cwiseQuotient(extent) * 1023.0;
+      const std::uint64_t c[3] = {static_cast<std::uint64_t>(u.x()), static_cast<std::uint64_t>(u.y()),
+                                  static_cast<std::uint64_t>(u.z())};
+      std::uint64_t code = 0;
+      for (int bit = 9; bit >= 0; --bit) {
+        for (int a = 0; a < 3; ++a) code = (code << 1) | ((c[a] >> bit) & 1U);
+      }
+      keyed.push_back({code, j});
+    }
+  }
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<std::size_t> order;
+  order.reserve(keyed.size());
+  for (const auto& kv : keyed) order.push_back(kv.second);
+  return order;
+}
+
 std::vector<int> NearestNeighbours::nearest(const Eigen::Vector3d& q, int k) const {
   std::vector<int> out;
   nearest(q, k, out);

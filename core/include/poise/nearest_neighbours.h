@@ -38,4 +38,8 @@ class NearestNeighbours {
   std::vector<Node> nodes_;
 };
 
+/// Indices of `points` in Morton (Z-curve) order over their bounding box (10 bits per axis), ties by index:
+/// consecutive points are close, so warm-started queries along that order prune early.
+std::vector<std::size_t> mortonOrder(const std::vector<Eigen::Vector3d>& points);
+
 }  // namespace poise

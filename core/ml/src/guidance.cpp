@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
 #include <limits>
 
 #include "parallel_for.h"
@@ -35,25 +34,9 @@ GuidanceLoss::GuidanceLoss(std::vector<Eigen::Vector3d> scenePoints, std::vector
       bodies_(std::move(bodies)),
       index_(sceneP_) {
   // object points in a spatially coherent (Morton) order, so consecutive KNN queries are close
-  if (objectP_.size() == objectN_.size() && objectP_.size() > 1) {
-    Eigen::Vector3d olo = objectP_.front(), ohi = objectP_.front();
-    for (const auto& p : objectP_) olo = olo.cwiseMin(p), ohi = ohi.cwiseMax(p);
-    const Eigen::Vector3d extent = (ohi - olo).cwiseMax(1e-12);
-    auto morton = [&](const Eigen::Vector3d& p) {
-      std::uint64_t code = 0;
-      const Eigen::Vector3d u = (p - olo).cwiseQuotient(extent) * 1023.0;
-      const std::uint64_t c[3] = {static_cast<std::uint64_t>(u.x()), static_cast<std::uint64_t>(u.y()),
-                                  static_cast<std::uint64_t>(u.z())};
-      for (int bit = 9; bit >= 0; --bit) {
-        for (int a = 0; a < 3; ++a) code = (code << 1) | ((c[a] >> bit) & 1U);
-      }
-      return code;
-    };
-    std::vector<std::pair<std::uint64_t, std::size_t>> order;
-    for (std::size_t j = 0; j < objectP_.size(); ++j) order.push_back({morton(objectP_[j]), j});
-    std::sort(order.begin(), order.end());
+  if (objectP_.size() == objectN_.size()) {
     std::vector<Eigen::Vector3d> p, n;
-    for (const auto& [code, j] : order) {
+    for (std::size_t j : mortonOrder(objectP_)) {
       p.push_back(objectP_[j]);
       n.push_back(objectN_[j]);
     }
