@@ -54,6 +54,7 @@ void BM_TrainEpoch(benchmark::State& state) {
   poise::ml::TrainOptions options;
   options.epochs = 1;
   options.batch = 32;
+  // POISE_BENCH_THREADS=1 measures one torch thread (README: a second one speeds training up by ~5 %)
   if (const char* t = std::getenv("POISE_BENCH_THREADS")) options.threads = std::atoi(t);
   poise::NullProgress quiet;
   for (auto _ : state) benchmark::DoNotOptimize(model.train(examples, options, quiet));

@@ -1,7 +1,5 @@
 #include "denoising_panel.h"
 
-#include <QCoreApplication>
-#include <QDeadlineTimer>
 #include <QDoubleSpinBox>
 #include <QFile>
 #include <QFileDialog>
@@ -180,12 +178,7 @@ void DenoisingPanel::sample() {
 }
 
 bool DenoisingPanel::waitIdle(int ms) {
-  const QDeadlineTimer deadline(ms);
-  while (job_ && !deadline.hasExpired()) {
-    job_->wait(10);
-    QCoreApplication::processEvents();
-  }
-  return job_ == nullptr;
+  return app::processEventsUntil([this] { return job_ == nullptr; }, ms);
 }
 
 int DenoisingPanel::stepCount() const { return result_ ? static_cast<int>(result_->trace().poses.size()) : 0; }

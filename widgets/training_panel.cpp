@@ -1,8 +1,6 @@
 #include "training_panel.h"
 
 #include <QComboBox>
-#include <QCoreApplication>
-#include <QDeadlineTimer>
 #include <QDir>
 #include <QFile>
 #include <QFileDialog>
@@ -236,13 +234,7 @@ void TrainingPanel::cancel() {
 }
 
 bool TrainingPanel::waitIdle(int ms) {
-  const QDeadlineTimer deadline(ms);
-  while (job_ && !deadline.hasExpired()) {
-    job_->wait(10);
-    QCoreApplication::processEvents();
-  }
-  QCoreApplication::processEvents();
-  return job_ == nullptr;
+  return app::processEventsUntil([this] { return job_ == nullptr; }, ms);
 }
 
 void TrainingPanel::refresh() {

@@ -186,16 +186,27 @@ struct ModelRun {
   ValidityOptions validity;
 };
 
-ModelRun loadModelRun(const CommandLine& cl, const PlannerOptions& po, int threads) {
-  const Document scene = requireKind(cl.positional()[0], "poise-scene");
-  const Document object = requireKind(cl.required("object"), "poise-object");
-  ml::DiffusionModel model = ml::DiffusionModel::load(cl.required("model"));
+ModelRun loadModelRun(const CommandLine& cl, const std::string& sceneFile, const std::string& objectFile,
+                      const std::string& modelFile, const PlannerOptions& po, int threads) {
+  const Document scene = requireKind(sceneFile, "poise-scene");
+  const Document object = requireKind(objectFile, "poise-object");
+  ml::DiffusionModel model = ml::DiffusionModel::load(modelFile);
   applyDevice(model, cl);
   ValidityOptions vo;
   vo.pyramid = po.pyramid;
   vo.engine = po.engine;
   vo.threads = threads;
   return {scene.scene, ObjectSpec{object.scene.bodies.front(), object.scene.baseDirectory}, std::move(model), vo};
+}
+
+// the batch options `sample` and `evaluate` share: --count, --steps, --guidance-every, --threads
+ml::SampleOptions batchOptions(const CommandLine& cl) {
+  ml::SampleOptions so;
+  so.count = static_cast<int>(cl.integer("count", 10, 1, 100000));
+  so.steps = static_cast<int>(cl.integer("steps", 50, 1, 100000));
+  so.guidanceEvery = static_cast<int>(cl.integer("guidance-every", 2, 1, 100000));
+  so.threads = static_cast<int>(cl.integer("threads", 2, 1, 256));
+  return so;
 }
 
 Json vector9Json(const ml::Vector9d& v) {
@@ -243,18 +254,14 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
   }
   const std::string outPath = cl.required("out");
   const std::string sceneFile = cl.positional()[0], objectFile = cl.required("object"), modelFile = cl.required("model");
-  ml::SampleOptions so;
-  so.count = static_cast<int>(cl.integer("count", 10, 1, 100000));
-  so.steps = static_cast<int>(cl.integer("steps", 50, 1, 100000));
+  ml::SampleOptions so = batchOptions(cl);
   so.guidance = realOption(cl, "guidance", 0.1, 0.0, 1e6);
-  so.guidanceEvery = static_cast<int>(cl.integer("guidance-every", 2, 1, 100000));
   so.guidanceOptions.dMax = realOption(cl, "d-max", 0.05, 1e-6, 1e3);
   so.guidanceOptions.robustnessCap = realOption(cl, "robustness-cap", 50, 1e-9, 1e12);
   so.guidanceOptions.k = static_cast<int>(cl.integer("guidance-k", 16, 1, 100000));
   so.guidanceOptions.fullSum = cl.flag("full-sum");
   so.guidanceOptions.penetrationWeight = realOption(cl, "penetration-weight", 0, 0, 1e12);
   so.seed = seedOption(cl, "seed");
-  so.threads = static_cast<int>(cl.integer("threads", 2, 1, 256));
   PlannerOptions po;
   po.scenePoints = static_cast<std::size_t>(cl.integer("scene-points", 1024, 2, 10000000));
   po.objectPoints = static_cast<std::size_t>(cl.integer("object-points", 1024, 2, 10000000));
@@ -262,7 +269,7 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
   po.pyramid = pyramidFrom(cl);
   po.engine = cl.valueOr("engine", "lp");
 
-  ModelRun run = loadModelRun(cl, po, so.threads);
+  ModelRun run = loadModelRun(cl, sceneFile, objectFile, modelFile, po, so.threads);
   const ml::DiffusionModel& model = run.model;
   const auto tField = Clock::now();
   const Planner clouds(run.scene, run.object, po);  // the clouds and the scene's robustness field
@@ -382,17 +389,13 @@ int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostre
   const std::string sceneFile = cl.positional()[0], objectFile = cl.required("object"), modelFile = cl.required("model");
   const int variations = static_cast<int>(cl.integer("variations", 10, 1, 100000));
   const auto seed = seedOption(cl, "seed");
-  ml::SampleOptions so;
-  so.count = static_cast<int>(cl.integer("count", 10, 1, 100000));
-  so.steps = static_cast<int>(cl.integer("steps", 50, 1, 100000));
-  so.guidanceEvery = static_cast<int>(cl.integer("guidance-every", 2, 1, 100000));
-  so.threads = static_cast<int>(cl.integer("threads", 2, 1, 256));
+  ml::SampleOptions so = batchOptions(cl);
   const double gamma = realOption(cl, "guidance", 0.1, 0.0, 1e6);
   const double penetrationWeight = realOption(cl, "penetration-weight", 0, 0, 1e12);
   PlannerOptions po;
   po.pyramid = pyramidFrom(cl);
   po.engine = cl.valueOr("engine", "lp");
-  ModelRun run = loadModelRun(cl, po, so.threads);
+  ModelRun run = loadModelRun(cl, sceneFile, objectFile, modelFile, po, so.threads);
   const ml::DiffusionModel& model = run.model;
   const ValidityOptions& vo = run.validity;
   struct Tally {

@@ -127,11 +127,15 @@ void LatestJobRunner::startPending() {
   job->start();
 }
 
-bool LatestJobRunner::waitIdle(int ms) {
+bool processEventsUntil(const std::function<bool()>& done, int ms) {
   QElapsedTimer clock;
   clock.start();
-  while (current_ && clock.elapsed() < ms) QCoreApplication::processEvents(QEventLoop::AllEvents, 20);
-  return !current_;
+  while (!done() && clock.elapsed() < ms) QCoreApplication::processEvents(QEventLoop::AllEvents, 20);
+  return done();
+}
+
+bool LatestJobRunner::waitIdle(int ms) {
+  return processEventsUntil([this] { return !current_; }, ms);
 }
 
 }  // namespace poise::app

@@ -63,6 +63,10 @@ class Job : public QObject {
   QString error_;
 };
 
+/// Process events on the calling thread until `done()` holds or `ms` milliseconds have passed (tests,
+/// shutdown: a job's done() arrives as a queued signal); returns done().
+bool processEventsUntil(const std::function<bool()>& done, int ms);
+
 /// Runs the latest of a stream of requests: a new request cancels the running job and starts when it has
 /// stopped; results of superseded jobs are dropped. Used for the live status after each edit.
 class LatestJobRunner : public QObject {
