@@ -1,7 +1,6 @@
 // The diffusion model end to end on a tiny problem: training on 8 planner placements of one scene lowers
 // the loss, sampling is seeded and valid-shaped, and the file round-trips exactly and rejects a truncated
-// copy. (The overfit acceptance of the model issue — samples within 5 cm and 5° of a training placement —
-// is not met yet and is tracked there.)
+// copy. (The overfit acceptance — samples within 5 cm and 5° of a training placement — is test_overfit.)
 #include <QtTest>
 #include <cmath>
 

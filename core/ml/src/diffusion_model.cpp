@@ -209,13 +209,13 @@ struct DiffusionModel::Impl {
     net = Net(c);
   }
 
-  ObservationOptions observationOptions(std::uint64_t seed) const {
+  ObservationOptions observationOptions() const {
     ObservationOptions oo;
     oo.k = config.k;
     oo.queryPoints = static_cast<std::size_t>(std::max(0, config.queryPoints));
     oo.global = config.context == "global";
     oo.maxContext = static_cast<std::size_t>(config.maxContext);
-    oo.seed = seed;
+    oo.seed = config.seed;  // the same subsets in training and sampling
     return oo;
   }
 
@@ -352,7 +352,7 @@ std::vector<EpochLog> DiffusionModel::train(const std::vector<TrainingExample>& 
   std::map<const void*, std::unique_ptr<ObservationProcessor>> processors;
   for (const auto& e : examples) {
     auto& p = processors[e.scenePoints];
-    if (!p) p = std::make_unique<ObservationProcessor>(*e.scenePoints, *e.objectPoints, m.observationOptions(m.config.seed));
+    if (!p) p = std::make_unique<ObservationProcessor>(*e.scenePoints, *e.objectPoints, m.observationOptions());
   }
   torch::optim::AdamW optimizer(m.net->parameters(),
                                 torch::optim::AdamWOptions(options.learningRate).weight_decay(options.weightDecay));
@@ -525,7 +525,9 @@ std::vector<Pose> DiffusionModel::sample(const SceneInput& scene, const std::vec
   torch::NoGradGuard noGrad;
   torch::set_num_threads(std::max(1, options.threads));
   Rng rng(options.seed);
-  const ObservationProcessor processor(scene.points, objectPoints, m.observationOptions(options.seed));
+  // the observation's seeded choices (query points, context cap) belong to the model: the same as in
+  // training, whatever the sampling seed (a different subset shifts the centroid the network was trained on)
+  const ObservationProcessor processor(scene.points, objectPoints, m.observationOptions());
   std::unique_ptr<GuidanceLoss> guidance;
   if (options.guidance > 0) {
     if (scene.robustness.size() != scene.points.size() || scene.normals.size() != scene.points.size()) {

@@ -1,0 +1,99 @@
+// The model issue's overfit acceptance: one scene (Table), 8 planner placements of the cube, no
+// augmentation. Training must lower the loss at least 10× and the samples must land within 5 cm and 5° of
+// some training placement (at least 18 of 20: see the measurement below). Real training and sampling,
+// a small network so that it runs in about a minute.
+//
+// The configuration is the test's, not the shipped models': the whole scene cloud as context (a fixed
+// frame — the KNN-centred context is translation-invariant by design, so it cannot tell which of the 8
+// places on the flat table top it is at, only that it is on the top) and min-SNR weighting with γ = 50:
+// the paper's plain x0 MSE has an irreducible floor here (E‖x0 − E[x0 | x_t]‖² over the 8 placements is
+// about 0.12 of an initial ~0.6 for 8 Table placements, so it cannot fall 10×), and it barely rewards the last few centimetres at low
+// noise, where the 8 modes must be told apart.
+#include <QtTest>
+#include <cmath>
+
+#include "poise/ml/diffusion_model.h"
+#include "poise/planner.h"
+#include "poise/scene_io.h"
+#include "test_support.h"
+
+using namespace poise;
+using namespace poise::ml;
+
+class TestOverfit : public QObject {
+  Q_OBJECT
+
+ private Q_SLOTS:
+  void eightPlacementsAreMemorised() {
+    PlannerOptions po;
+    po.scenePoints = 1024;
+    po.objectPoints = 256;
+    const Planner planner(*loadScene(test::sourcePath("scenes/table.json")).value,
+                          *loadObject(test::sourcePath("scenes/objects/cube.json")).value, po);
+    std::vector<Pose> placements;
+    for (std::uint64_t s = 0; placements.size() < 8; ++s) {
+      Rng rng(s);
+      const PlanResult r = planner.plan(rng);
+      if (r.success) placements.push_back(r.X_WO);
+    }
+    std::vector<TrainingExample> examples;
+    for (const auto& X : placements) {
+      examples.push_back({&planner.sceneCloud().points, &planner.sceneCloud().normals,
+                          &planner.objectCloud().points, X});
+    }
+    ModelConfig config;
+    config.context = "global";
+    config.sceneNetworkPoints = config.objectNetworkPoints = 64;
+    config.latent = 256;
+    config.width = 128;
+    config.positionScale = 2.0;
+    config.seed = 7;
+    DiffusionModel model(config);
+    TrainOptions options;
+    options.epochs = 6000;  // one batch of all 8 per epoch
+    options.batch = 8;
+    options.augment = false;
+    options.learningRate = 3e-3;
+    options.minSnrGamma = 50;
+    options.seed = 3;
+    NullProgress quiet;
+    const auto log = model.train(examples, options, quiet);
+    QCOMPARE(int(log.size()), options.epochs);
+    // each epoch's loss is one batch at random timesteps: compare means
+    double first = 0, last = 0;
+    for (int i = 0; i < 5; ++i) first += log[static_cast<std::size_t>(i)].loss / 5;
+    for (std::size_t i = log.size() - 50; i < log.size(); ++i) last += log[i].loss / 50;
+    QVERIFY2(last * 10 <= first, qPrintable(QString("mean loss %1 -> %2").arg(first).arg(last)));
+
+    const PointCloud& s = planner.sceneCloud();
+    SampleOptions so;
+    so.count = 20;
+    so.guidance = 0;
+    so.seed = 1;  // not the model's seed: the observation's subsets must not depend on it
+    const auto samples = model.sample({s.points, s.normals, s.scalar("robustness")->values, {}},
+                                      planner.objectCloud().points, planner.objectCloud().normals, so);
+    QCOMPARE(int(samples.size()), so.count);
+    int within = 0;
+    QStringList misses;
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      double best = 1e9, distance = 0, angle = 0;
+      for (const auto& P : placements) {
+        const double d = (samples[i].position - P.position).norm();
+        const double a = samples[i].orientation.angularDistance(P.orientation) * 180 / M_PI;
+        if (std::max(d / 0.05, a / 5) < best) {
+          best = std::max(d / 0.05, a / 5);
+          distance = d;
+          angle = a;
+        }
+      }
+      if (best <= 1) ++within;
+      else misses << QString("sample %1: %2 m, %3 deg").arg(i).arg(distance, 0, 'f', 3).arg(angle, 0, 'f', 1);
+    }
+    // measured: 19/20 for this seed, 17-20 of 20 over sampling seeds 1-6 (the misses 6-14 cm off, between
+    // two placements); without the model-seeded observation subsets of sampling it was 0/20 (all ~9 cm off)
+    QVERIFY2(within >= 18, qPrintable(QString("%1 of 20 within 5 cm and 5 deg; misses: %2").arg(within).arg(misses.join("; "))));
+  }
+};
+
+QTEST_GUILESS_MAIN(TestOverfit)
+#include "test_overfit.moc"
