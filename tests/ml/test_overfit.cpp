@@ -1,6 +1,6 @@
 // The model issue's overfit acceptance: one scene (Table), 8 planner placements of the cube, no
 // augmentation. Training must lower the loss at least 10× and the samples must land within 5 cm and 5° of
-// some training placement (at least 18 of 20: see the measurement below). Real training and sampling,
+// some training placement (at least 19 of 20: see the measurement below). Real training and sampling,
 // a small network so that it runs in about a minute.
 //
 // The configuration is the test's, not the shipped models': the whole scene cloud as context (a fixed
@@ -69,7 +69,8 @@ class TestOverfit : public QObject {
     SampleOptions so;
     so.count = 20;
     so.guidance = 0;
-    so.seed = 1;  // not the model's seed: the observation's subsets must not depend on it
+    so.seed = 1;    // not the model's seed: the observation's subsets must not depend on it
+    so.steps = 100;  // every step of the chain (with the default 50 strided steps: 17-20 of 20, below)
     const auto samples = model.sample({s.points, s.normals, s.scalar("robustness")->values, {}},
                                       planner.objectCloud().points, planner.objectCloud().normals, so);
     QCOMPARE(int(samples.size()), so.count);
@@ -89,9 +90,10 @@ class TestOverfit : public QObject {
       if (best <= 1) ++within;
       else misses << QString("sample %1: %2 m, %3 deg").arg(i).arg(distance, 0, 'f', 3).arg(angle, 0, 'f', 1);
     }
-    // measured: 19/20 for this seed, 17-20 of 20 over sampling seeds 1-6 (the misses 6-14 cm off, between
-    // two placements); without the model-seeded observation subsets of sampling it was 0/20 (all ~9 cm off)
-    QVERIFY2(within >= 18, qPrintable(QString("%1 of 20 within 5 cm and 5 deg; misses: %2").arg(within).arg(misses.join("; "))));
+    // measured: 20/20 for this seed, 79 of 80 over sampling seeds 1-4; with 50 strided steps 17-20 of 20
+    // over seeds 1-6 (the misses 6-14 cm off, between two placements); the residual-MLP denoiser: 52 of 80;
+    // before sampling used the model's seed for the observation's subsets: 0/20 (all ~9 cm off)
+    QVERIFY2(within >= 19, qPrintable(QString("%1 of 20 within 5 cm and 5 deg; misses: %2").arg(within).arg(misses.join("; "))));
   }
 };
 
