@@ -5,43 +5,23 @@
 #include <cmath>
 
 #include "poise/file_io.h"
-#include "poise/ml/diffusion_model.h"
-#include "poise/planner.h"
-#include "poise/scene_io.h"
-#include "test_support.h"
+#include "table_placements.h"
 
 using namespace poise;
 using namespace poise::ml;
 
 class TestDiffusionModel : public QObject {
   Q_OBJECT
-  std::unique_ptr<Planner> planner_;
-  std::vector<Pose> placements_;
-  std::vector<TrainingExample> examples_;
+  std::unique_ptr<test::TablePlacements> table_;
   std::unique_ptr<DiffusionModel> model_;
   std::vector<EpochLog> log_;
 
-  SceneInput scene() const {
-    const PointCloud& s = planner_->sceneCloud();
-    return {s.points, s.normals, s.scalar("robustness")->values, {}};
-  }
+  SceneInput scene() const { return table_->scene(); }
+  const PointCloud& object() const { return table_->planner.objectCloud(); }
 
  private Q_SLOTS:
   void initTestCase() {
-    PlannerOptions po;
-    po.scenePoints = 1024;
-    po.objectPoints = 256;
-    planner_ = std::make_unique<Planner>(*loadScene(test::sourcePath("scenes/table.json")).value,
-                                         *loadObject(test::sourcePath("scenes/objects/cube.json")).value, po);
-    for (std::uint64_t s = 0; placements_.size() < 8; ++s) {
-      Rng rng(s);
-      const PlanResult r = planner_->plan(rng);
-      if (r.success) placements_.push_back(r.X_WO);
-    }
-    for (const auto& X : placements_) {
-      examples_.push_back({&planner_->sceneCloud().points, &planner_->sceneCloud().normals,
-                           &planner_->objectCloud().points, X});
-    }
+    table_ = std::make_unique<test::TablePlacements>();
     ModelConfig config;
     config.positionScale = 2.0;
     config.seed = 7;
@@ -54,7 +34,7 @@ class TestDiffusionModel : public QObject {
     options.learningRate = 2e-3;
     options.seed = 3;
     NullProgress quiet;
-    log_ = model_->train(examples_, options, quiet);
+    log_ = model_->train(table_->examples, options, quiet);
   }
 
   void trainingLowersTheLoss() {
@@ -86,7 +66,7 @@ class TestDiffusionModel : public QObject {
       options.minSnrGamma = gamma;
       NullProgress quiet;
       std::vector<double> out;
-      for (const auto& e : m.train(examples_, options, quiet)) out.push_back(e.loss);
+      for (const auto& e : m.train(table_->examples, options, quiet)) out.push_back(e.loss);
       return out;
     };
     const auto plain = firstLosses(0), unit = firstLosses(1e-30), weighted = firstLosses(5);
@@ -101,8 +81,8 @@ class TestDiffusionModel : public QObject {
     so.count = 4;
     so.guidance = 0;
     so.seed = 1;
-    const auto a = model_->sample(scene(), planner_->objectCloud().points, planner_->objectCloud().normals, so);
-    const auto b = model_->sample(scene(), planner_->objectCloud().points, planner_->objectCloud().normals, so);
+    const auto a = model_->sample(scene(), object().points, object().normals, so);
+    const auto b = model_->sample(scene(), object().points, object().normals, so);
     QCOMPARE(int(a.size()), 4);
     for (std::size_t i = 0; i < a.size(); ++i) {
       QVERIFY(a[i].position == b[i].position && a[i].orientation.coeffs() == b[i].orientation.coeffs());
@@ -122,8 +102,8 @@ class TestDiffusionModel : public QObject {
     so.count = 3;
     so.seed = 5;
     so.guidance = 0.1;
-    const auto a = model_->sample(scene(), planner_->objectCloud().points, planner_->objectCloud().normals, so);
-    const auto b = loaded.sample(scene(), planner_->objectCloud().points, planner_->objectCloud().normals, so);
+    const auto a = model_->sample(scene(), object().points, object().normals, so);
+    const auto b = loaded.sample(scene(), object().points, object().normals, so);
     for (std::size_t i = 0; i < a.size(); ++i) {
       QVERIFY(a[i].position == b[i].position);
       QVERIFY(a[i].orientation.coeffs() == b[i].orientation.coeffs());
@@ -157,8 +137,8 @@ class TestDiffusionModel : public QObject {
     so.count = 2;
     so.steps = 5;
     so.guidance = 0;
-    const auto a = mlp.sample(scene(), planner_->objectCloud().points, planner_->objectCloud().normals, so);
-    const auto b = loaded.sample(scene(), planner_->objectCloud().points, planner_->objectCloud().normals, so);
+    const auto a = mlp.sample(scene(), object().points, object().normals, so);
+    const auto b = loaded.sample(scene(), object().points, object().normals, so);
     for (std::size_t i = 0; i < a.size(); ++i) QVERIFY(a[i].position == b[i].position);
   }
 };

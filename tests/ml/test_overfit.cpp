@@ -7,15 +7,12 @@
 // frame — the KNN-centred context is translation-invariant by design, so it cannot tell which of the 8
 // places on the flat table top it is at, only that it is on the top) and min-SNR weighting with γ = 50:
 // the paper's plain x0 MSE has an irreducible floor here (E‖x0 − E[x0 | x_t]‖² over the 8 placements is
-// about 0.12 of an initial ~0.6 for 8 Table placements, so it cannot fall 10×), and it barely rewards the last few centimetres at low
-// noise, where the 8 modes must be told apart.
+// about 0.12 of an initial ~0.6, so it cannot fall 10×), and it barely rewards the last few centimetres at
+// low noise, where the 8 modes must be told apart.
 #include <QtTest>
 #include <cmath>
 
-#include "poise/ml/diffusion_model.h"
-#include "poise/planner.h"
-#include "poise/scene_io.h"
-#include "test_support.h"
+#include "table_placements.h"
 
 using namespace poise;
 using namespace poise::ml;
@@ -25,22 +22,8 @@ class TestOverfit : public QObject {
 
  private Q_SLOTS:
   void eightPlacementsAreMemorised() {
-    PlannerOptions po;
-    po.scenePoints = 1024;
-    po.objectPoints = 256;
-    const Planner planner(*loadScene(test::sourcePath("scenes/table.json")).value,
-                          *loadObject(test::sourcePath("scenes/objects/cube.json")).value, po);
-    std::vector<Pose> placements;
-    for (std::uint64_t s = 0; placements.size() < 8; ++s) {
-      Rng rng(s);
-      const PlanResult r = planner.plan(rng);
-      if (r.success) placements.push_back(r.X_WO);
-    }
-    std::vector<TrainingExample> examples;
-    for (const auto& X : placements) {
-      examples.push_back({&planner.sceneCloud().points, &planner.sceneCloud().normals,
-                          &planner.objectCloud().points, X});
-    }
+    const test::TablePlacements table;
+    const std::vector<Pose>& placements = table.placements;
     ModelConfig config;
     config.context = "global";
     config.sceneNetworkPoints = config.objectNetworkPoints = 64;
@@ -57,7 +40,7 @@ class TestOverfit : public QObject {
     options.minSnrGamma = 50;
     options.seed = 3;
     NullProgress quiet;
-    const auto log = model.train(examples, options, quiet);
+    const auto log = model.train(table.examples, options, quiet);
     QCOMPARE(int(log.size()), options.epochs);
     // each epoch's loss is one batch at random timesteps: compare means
     double first = 0, last = 0;
@@ -65,14 +48,13 @@ class TestOverfit : public QObject {
     for (std::size_t i = log.size() - 50; i < log.size(); ++i) last += log[i].loss / 50;
     QVERIFY2(last * 10 <= first, qPrintable(QString("mean loss %1 -> %2").arg(first).arg(last)));
 
-    const PointCloud& s = planner.sceneCloud();
     SampleOptions so;
     so.count = 20;
     so.guidance = 0;
     so.seed = 1;    // not the model's seed: the observation's subsets must not depend on it
     so.steps = 100;  // every step of the chain (with the default 50 strided steps: 17-20 of 20, below)
-    const auto samples = model.sample({s.points, s.normals, s.scalar("robustness")->values, {}},
-                                      planner.objectCloud().points, planner.objectCloud().normals, so);
+    const PointCloud& object = table.planner.objectCloud();
+    const auto samples = model.sample(table.scene(), object.points, object.normals, so);
     QCOMPARE(int(samples.size()), so.count);
     int within = 0;
     QStringList misses;

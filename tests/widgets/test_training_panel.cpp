@@ -9,7 +9,7 @@
 #include <QTemporaryDir>
 #include <QtTest>
 
-#include "poise/dataset.h"
+#include "tiny_dataset.h"
 #include "poise/ml/diffusion_model.h"
 #include "training_panel.h"
 #include "test_support.h"
@@ -27,13 +27,7 @@ class TestTrainingPanel : public QObject {
   void initTestCase() {
     QVERIFY(dir_.isValid());
     data_ = dir_.filePath(QStringLiteral("data"));
-    DatasetConfig config;
-    config.sceneFiles = {test::sourcePath("scenes/table.json"), test::sourcePath("scenes/balance.json")};
-    config.objectFile = test::sourcePath("scenes/objects/cube.json");
-    config.perScene = 4;
-    config.unitSize = 4;
-    NullProgress quiet;
-    QVERIFY(generateDataset(config, data_.toStdString(), {}, quiet, 2).complete);
+    QVERIFY(test::writeTinyDataset(data_.toStdString(), {"table", "balance"}, 4));
   }
 
   void refusesAFolderThatIsNoDataset() {

@@ -21,7 +21,7 @@
 #include <QDockWidget>
 
 #include "denoising_panel.h"
-#include "poise/dataset.h"
+#include "tiny_dataset.h"
 #include "training_panel.h"
 #include "file_actions.h"
 #include "heatmap_panel.h"
@@ -224,13 +224,7 @@ class TestWorkbenchGl : public QObject {
   void trainedModelGoesToTheStepper() {
     QTemporaryDir dir;
     const QString data = dir.filePath(QStringLiteral("data"));
-    DatasetConfig config;
-    config.sceneFiles = {test::sourcePath("scenes/table.json"), test::sourcePath("scenes/shelf.json")};
-    config.objectFile = test::sourcePath("scenes/objects/cube.json");
-    config.perScene = 8;
-    config.unitSize = 8;
-    NullProgress quiet;
-    QVERIFY(generateDataset(config, data.toStdString(), {}, quiet, 2).complete);
+    QVERIFY(test::writeTinyDataset(data.toStdString(), {"table", "shelf"}, 8));
     MainWindow window;
     window.show();
     QVERIFY(QTest::qWaitForWindowExposed(&window));
