@@ -27,6 +27,7 @@ add_library(poise_core STATIC
   src/robustness_decoupled.cpp
   src/robustness_engines.cpp
   src/validity.cpp
+  src/settle.cpp
   src/planner.cpp
   src/dataset.cpp
 )

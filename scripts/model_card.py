@@ -42,5 +42,12 @@ with open(base + '.md', 'w') as f:
     f.write('| setting | valid | penetration-free | V/PF | median min R (N) | median median R (N) | time per batch of 10 |\n')
     f.write('|---|---|---|---|---|---|---|\n')
     f.write(row('guidance γ = %g every 2 steps' % ev['with_guidance']['guidance'], ev['with_guidance']) + '\n')
-    f.write(row('no guidance (γ = 0)', ev['without_guidance']) + '\n\n')
+    f.write(row('no guidance (γ = 0)', ev['without_guidance']) + '\n')
+    if 'settled' in ev['with_guidance']:
+        f.write(row('guidance, then settled along gravity', ev['with_guidance']['settled']) + '\n')
+        f.write(row('no guidance, then settled along gravity', ev['without_guidance']['settled']) + '\n')
+        f.write('\nSettled rows (beyond the paper, `evaluate --settle`): the same candidates moved straight up or down '
+                '(at most %g m) to rest on the body below, then validated; their time includes the settling.\n'
+                % ev['settle']['max_shift_m'])
+    f.write('\n')
     f.write('Quality target of issue 7: unseen-scene validity with guidance ≥ 85 %, V/PF ≥ 97 %.\n')

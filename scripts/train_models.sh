@@ -25,7 +25,7 @@ train_one() {  # name, excluded scene ("" = none), unseen scene, epochs
     --checkpoint "models/$name.ckpt" --log "models/$name.log.csv" --out "models/$name.pt"
   end=$(date +%s)
   $poise --no-gui evaluate "scenes/$unseen.json" --object scenes/objects/cube.json --model "models/$name.pt" \
-    --variations 10 --count 10 --seed 0 --threads 1 --out "models/$name.evaluation.json" > /dev/null
+    --variations 10 --count 10 --seed 0 --threads 1 --settle --out "models/$name.evaluation.json" > /dev/null
   python3 scripts/model_card.py "models/$name" "$data" "${excluded:-none}" "$unseen" "$epochs" $((end - start))
   rm -f "models/$name.ckpt"
 }

@@ -1,5 +1,6 @@
 #include "denoising_panel.h"
 
+#include <QCheckBox>
 #include <QDoubleSpinBox>
 #include <QFile>
 #include <QFileDialog>
@@ -60,6 +61,12 @@ DenoisingPanel::DenoisingPanel(app::SceneDocument* document, QUndoStack* undoSta
   form->addRow(tr("seed"), seed_);
   form->addRow(tr("guidance γ"), guidance_);
   form->addRow(tr("guide every"), every_);
+  settle_ = new QCheckBox(tr("settle along gravity"), this);
+  settle_->setObjectName(QStringLiteral("denoiseSettle"));
+  settle_->setToolTip(tr("beyond the paper: move each final pose straight up or down (at most 10 cm) to rest "
+                         "in contact on the body below, level it onto its face if tilted by at most 10°, "
+                         "then validate it there"));
+  form->addRow(QString(), settle_);
   layout->addLayout(form);
   sample_ = new QPushButton(tr("Sample"), this);
   sample_->setObjectName(QStringLiteral("denoiseSample"));
@@ -139,7 +146,8 @@ void DenoisingPanel::sample() {
   options.seed = static_cast<std::uint64_t>(seed_->value());
   options.guidance = guidance_->value();
   options.guidanceEvery = every_->value();
-  job_ = new app::SampleJob(document_->scene(), model_, options, {}, this);
+  job_ = new app::SampleJob(document_->scene(), model_, options, {},
+                            settle_->isChecked() ? std::optional<SettleOptions>(SettleOptions{}) : std::nullopt, this);
   summary_->setText(tr("Sampling…"));
   connect(job_, &app::Job::done, this, [this] {
     app::SampleJob* job = job_;
@@ -181,12 +189,15 @@ bool DenoisingPanel::waitIdle(int ms) {
   return app::processEventsUntil([this] { return job_ == nullptr; }, ms);
 }
 
-int DenoisingPanel::stepCount() const { return result_ ? static_cast<int>(result_->trace().poses.size()) : 0; }
+int DenoisingPanel::stepCount() const {
+  return result_ ? static_cast<int>(result_->trace().poses.size() + (result_->settled().empty() ? 0 : 1)) : 0;
+}
 int DenoisingPanel::candidateCount() const { return result_ ? static_cast<int>(result_->poses().size()) : 0; }
 
 Pose DenoisingPanel::poseAt(int candidate, int step) const {
   const ml::SampleTrace& trace = result_->trace();
   const auto c = static_cast<std::size_t>(candidate);
+  if (static_cast<std::size_t>(step) > trace.poses.size()) return result_->settled().at(c).X_WO;
   return ml::fromVector9(step == 0 ? trace.start.at(c) : trace.poses.at(static_cast<std::size_t>(step) - 1).at(c));
 }
 
@@ -202,6 +213,16 @@ void DenoisingPanel::showStep() {
   QString text;
   if (s == 0) {
     text = tr("Start: x_T, pure noise (t = %1).").arg(trace.timesteps.empty() ? 0 : trace.timesteps.front());
+  } else if (static_cast<std::size_t>(s) > trace.poses.size()) {
+    const SettleResult& settled = result_->settled()[static_cast<std::size_t>(c)];
+    const QString levelled = settled.levelledDegrees > 0
+                                 ? tr(" and levelled by %1°").arg(settled.levelledDegrees, 0, 'f', 1)
+                                 : QString();
+    text = settled.settled ? tr("Settled: moved %1 cm %2%3 to rest on %4.")
+                                 .arg(std::abs(settled.shift) * 100, 0, 'f', 1)
+                                 .arg(settled.shift >= 0 ? tr("up") : tr("down"), levelled,
+                                      QString::fromStdString(settled.restingOn))
+                           : tr("Not settled: no body to rest on within 10 cm; the sampled pose is kept.");
   } else {
     const auto su = static_cast<std::size_t>(s - 1);
     const int t = trace.timesteps[su];

@@ -3,12 +3,14 @@
 // scene's object (off the GUI thread, with the full trace), then step through the denoising: the step
 // slider and the candidate box put the object at that candidate's pose after that step (one undoable
 // edit however far the slider travels), so the placement panel shows the validity of every step; the
-// label says t, whether guidance acted and J. Sampling options: count, steps, seed, γ, every n-th step.
+// label says t, whether guidance acted and J. Sampling options: count, steps, seed, γ, every n-th step,
+// and (beyond the paper) settling along gravity, which adds one last step: the settled pose.
 #include <QWidget>
 #include <memory>
 
 #include "poise/geometry.h"
 
+class QCheckBox;
 class QDoubleSpinBox;
 class QLabel;
 class QPushButton;
@@ -40,7 +42,8 @@ class DenoisingPanel : public QWidget {
   bool isBusy() const { return job_ != nullptr; }
   /// Block until sampling is done (tests); false on timeout.
   bool waitIdle(int ms);
-  /// after sampling: steps recorded (the slider goes from 0 = x_T to stepCount() = the final poses)
+  /// after sampling: steps recorded (the slider goes from 0 = x_T to stepCount() = the final poses; with
+  /// settling the last step is the settled pose, the one before it the sampled one)
   int stepCount() const;
   int candidateCount() const;
   /// pose of candidate `c` (0-based) after step `s` (0 = the start noise)
@@ -79,6 +82,7 @@ class DenoisingPanel : public QWidget {
   QSpinBox* seed_;
   QDoubleSpinBox* guidance_;
   QSpinBox* every_;
+  QCheckBox* settle_;
   QPushButton* sample_;
   QLabel* summary_;
   QSpinBox* candidate_;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "cli/cli.h"
@@ -18,6 +19,7 @@
 #include "poise/ml/diffusion_model.h"
 #include "poise/planner.h"
 #include "poise/random.h"
+#include "poise/settle.h"
 #include "poise/variation.h"
 
 namespace poise::cli {
@@ -83,6 +85,7 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
        {"denoiser", "unet|mlp", "1-D U-Net (Janner et al.) or residual MLP", "unet"},
        {"context", "knn|global", "scene context: KNN of the object (MODEL.md) or the whole scene cloud", "knn"},
        {"network-points", "N", "scene and object points fed to the encoder (each)", "256"},
+       {"robustness-feature", "CAP", "beyond the paper: feed the encoder each context point's min(R, CAP)/CAP (N; 0 = off)", "0"},
        {"k", "K", "nearest scene points per query point", "16"},
        {"query-points", "N", "object points whose nearest scene points form the context", "64"},
        {"threads", "T", "CPU threads", "2"},
@@ -143,6 +146,7 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
       throw UsageError("--context: expected knn or global, got \"" + config.context + "\"");
     }
     config.sceneNetworkPoints = config.objectNetworkPoints = static_cast<int>(cl.integer("network-points", 256, 8, 100000));
+    config.robustnessFeatureCap = realOption(cl, "robustness-feature", 0.0, 0.0, 1e12);
     config.k = static_cast<int>(cl.integer("k", 16, 1, 100000));
     config.queryPoints = static_cast<int>(cl.integer("query-points", 64, 1, 100000));
     config.positionScale = set.positionScale;
@@ -209,6 +213,40 @@ ml::SampleOptions batchOptions(const CommandLine& cl) {
   return so;
 }
 
+// --d-max, --robustness-cap, --guidance-k, --full-sum, --penetration-weight
+ml::GuidanceOptions guidanceOptions(const CommandLine& cl) {
+  ml::GuidanceOptions g;
+  g.dMax = realOption(cl, "d-max", 0.05, 1e-6, 1e3);
+  g.robustnessCap = realOption(cl, "robustness-cap", 50, 1e-9, 1e12);
+  g.k = static_cast<int>(cl.integer("guidance-k", 16, 1, 100000));
+  g.fullSum = cl.flag("full-sum");
+  g.penetrationWeight = realOption(cl, "penetration-weight", 0, 0, 1e12);
+  return g;
+}
+
+// the guidance options' help rows, shared by `sample` and `evaluate`
+const std::vector<OptionSpec> kGuidanceRows = {
+    {"d-max", "M", "distance scale of the guidance kernel (m)", "0.05"},
+    {"robustness-cap", "N", "robustness mapped to [0, 1] by min(R, cap) / cap", "50"},
+    {"guidance-k", "K", "scene neighbours per object point in the guidance sum", "16"},
+    {"full-sum", "", "sum guidance over every scene-object pair instead", ""},
+    {"penetration-weight", "W", "beyond the paper: penalise object points inside scene bodies", "0"}};
+
+std::vector<OptionSpec> joined(std::initializer_list<std::vector<OptionSpec>> parts) {
+  std::vector<OptionSpec> out;
+  for (const auto& p : parts) out.insert(out.end(), p.begin(), p.end());
+  return out;
+}
+
+// --settle [--settle-max M]: the settling options, or none
+std::optional<SettleOptions> settleOptions(const CommandLine& cl) {
+  if (!cl.flag("settle")) return std::nullopt;
+  SettleOptions o;
+  o.maxShift = realOption(cl, "settle-max", o.maxShift, 0.0, 1e3);
+  o.maxTiltDegrees = realOption(cl, "settle-tilt", o.maxTiltDegrees, 0.0, 90.0);
+  return o;
+}
+
 Json vector9Json(const ml::Vector9d& v) {
   Json a = Json::array();
   for (int k = 0; k < 9; ++k) a.push_back(number(v[k]));
@@ -226,27 +264,29 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
       "--guidance every --guidance-every steps (0 = none). Each candidate is validated (penetration,\n"
       "support contact, stability, robustness after placing); \"best\" is the valid candidate with the\n"
       "highest minimum robustness after placing. --trace writes every candidate's pose at every step with\n"
-      "J and its gradient (the GUI stepper's input). The same seed gives the same candidates.\n"
+      "J and its gradient (the GUI stepper's input). --settle (beyond the paper) then moves each candidate\n"
+      "along gravity — out of a body it penetrates or down onto the first body below — to rest in contact,\n"
+      "levelled onto its nearest face if tilted by at most --settle-tilt, before it is validated. The same\n"
+      "seed gives the same candidates.\n"
       "Exit 0 when at least one candidate is valid, 1 when none is.",
-      withPyramid({{"object", "FILE", "object file (\"format\": \"poise-object\")", ""},
+      withPyramid(joined({{{"object", "FILE", "object file (\"format\": \"poise-object\")", ""},
                    {"model", "FILE", "model file from `poise --no-gui train`", ""},
                    {"count", "K", "candidates", "10"},
                    {"steps", "N", "denoising steps", "50"},
                    {"guidance", "GAMMA", "robustness guidance weight γ (0 = none)", "0.1"},
-                   {"guidance-every", "N", "guide every N-th step", "2"},
-                   {"d-max", "M", "distance scale of the guidance kernel (m)", "0.05"},
-                   {"robustness-cap", "N", "robustness mapped to [0, 1] by min(R, cap) / cap", "50"},
-                   {"guidance-k", "K", "scene neighbours per object point in the guidance sum", "16"},
-                   {"full-sum", "", "sum guidance over every scene-object pair instead", ""},
-                   {"penetration-weight", "W", "beyond the paper: penalise object points inside scene bodies", "0"},
-                   {"scene-points", "N", "scene cloud (robustness field) points", "1024"},
+                   {"guidance-every", "N", "guide every N-th step", "2"}},
+                  kGuidanceRows,
+                  {{"scene-points", "N", "scene cloud (robustness field) points", "1024"},
                    {"object-points", "N", "object cloud points", "1024"},
                    {"cloud-seed", "S", "seed of both clouds", "0"},
                    {"seed", "S", "sampling seed", "0"},
                    {"threads", "T", "CPU threads", "2"},
                    {"device", "cpu|cuda", "where the network runs", "cpu"},
                    {"trace", "FILE", "write the full denoising trace as JSON", ""},
-                   {"out", "FILE", "output JSON (written atomically)", ""}}),
+                   {"settle", "", "beyond the paper: move each candidate along gravity to rest in contact", ""},
+                   {"settle-max", "M", "largest settling shift (m); farther candidates stay as sampled", "0.1"},
+                   {"settle-tilt", "DEG", "level a candidate tilted by at most DEG onto its face (0 = never)", "10"},
+                   {"out", "FILE", "output JSON (written atomically)", ""}}})),
       1, 1);
   if (!cl.parse(args)) {
     out << cl.help();
@@ -256,11 +296,7 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
   const std::string sceneFile = cl.positional()[0], objectFile = cl.required("object"), modelFile = cl.required("model");
   ml::SampleOptions so = batchOptions(cl);
   so.guidance = realOption(cl, "guidance", 0.1, 0.0, 1e6);
-  so.guidanceOptions.dMax = realOption(cl, "d-max", 0.05, 1e-6, 1e3);
-  so.guidanceOptions.robustnessCap = realOption(cl, "robustness-cap", 50, 1e-9, 1e12);
-  so.guidanceOptions.k = static_cast<int>(cl.integer("guidance-k", 16, 1, 100000));
-  so.guidanceOptions.fullSum = cl.flag("full-sum");
-  so.guidanceOptions.penetrationWeight = realOption(cl, "penetration-weight", 0, 0, 1e12);
+  so.guidanceOptions = guidanceOptions(cl);
   so.seed = seedOption(cl, "seed");
   PlannerOptions po;
   po.scenePoints = static_cast<std::size_t>(cl.integer("scene-points", 1024, 2, 10000000));
@@ -280,15 +316,29 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
   const std::string tracePath = cl.valueOr("trace", "");
   const auto poses = model.sample(input, clouds.objectCloud().points, clouds.objectCloud().normals, so,
                                   tracePath.empty() ? nullptr : &trace, &timing);
+  const std::optional<SettleOptions> settle = settleOptions(cl);
+  const auto tSettle = Clock::now();
+  std::vector<SettleResult> settled;
+  if (settle) {
+    for (const auto& X : poses) settled.push_back(settleAlongGravity(clouds.evaluator(), X, *settle));
+  }
+  const double settleSeconds = secondsSince(tSettle);
   const auto tValid = Clock::now();
   const ValidityOptions& vo = run.validity;
   Json candidates = Json::array();
   int best = -1, validCount = 0;
   double bestRobustness = -1;
   for (std::size_t i = 0; i < poses.size(); ++i) {
-    const ValidityReport r = clouds.evaluator().evaluate(poses[i], vo);
+    const Pose& X = settle ? settled[i].X_WO : poses[i];
+    const ValidityReport r = clouds.evaluator().evaluate(X, vo);
     Json entry;
-    entry["pose"] = poseJson(poses[i], false);
+    entry["pose"] = poseJson(X, false);
+    if (settle) {
+      entry["sampled_pose"] = poseJson(poses[i], false);
+      entry["settle"] = {{"settled", settled[i].settled}, {"shift_m", settled[i].shift},
+                         {"levelled_deg", settled[i].levelledDegrees},
+                         {"resting_on", settled[i].settled ? Json(settled[i].restingOn) : Json(nullptr)}};
+    }
     const Json report = validityJson(r);
     for (const auto& [k, v] : report.items()) entry[k] = v;
     candidates.push_back(entry);
@@ -310,13 +360,16 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
                    {"robustness_cap", so.guidanceOptions.robustnessCap}, {"k", so.guidanceOptions.k},
                    {"full_sum", so.guidanceOptions.fullSum}, {"penetration_weight", so.guidanceOptions.penetrationWeight}};
   j["steps"] = so.steps;
+  j["settle"] = settle ? Json({{"max_shift_m", settle->maxShift}, {"max_tilt_deg", settle->maxTiltDegrees},
+                               {"clearance_m", settle->clearance}})
+                       : Json(nullptr);
   j["candidates"] = candidates;
   j["best"] = best < 0 ? Json(nullptr) : Json(best);
   j["valid_count"] = validCount;
   j["timing"] = {{"robustness_field_s", fieldSeconds},   {"sampling_s", timing.total},
                  {"observation_s", timing.observation},  {"network_s", timing.network},
-                 {"guidance_s", timing.guidance},        {"validity_s", validitySeconds},
-                 {"per_batch_s", timing.total + validitySeconds}};
+                 {"guidance_s", timing.guidance},        {"settle_s", settleSeconds},
+                 {"validity_s", validitySeconds},        {"per_batch_s", timing.total + settleSeconds + validitySeconds}};
   if (!tracePath.empty()) {
     Json t;
     t["format"] = "poise-sampling-trace";
@@ -350,7 +403,7 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
   writeFileAtomically(outPath, j.dump(2) + "\n");
   out << j.dump(2) << "\n";
   err << "sample: " << validCount << " of " << poses.size() << " candidates valid; "
-      << static_cast<int>(std::lround((timing.total + validitySeconds) * 1000)) << " ms for the batch incl. validity; wrote "
+      << static_cast<int>(std::lround((timing.total + settleSeconds + validitySeconds) * 1000)) << " ms for the batch incl. validity; wrote "
       << outPath << "\n";
   return validCount > 0 ? kSuccess : kTaskFailed;
 }
@@ -367,19 +420,23 @@ int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostre
       "--variations seeded variations of the scene (SCENES.md: rotation about gravity, translation),\n"
       "sampled with guidance γ and without (γ = 0), every candidate validated. Reports the validity rate,\n"
       "valid over penetration-free (V/PF), the median of the candidates' min/median robustness after\n"
-      "placing (valid ones) and the time per batch including validity, for both settings, as JSON.",
-      withPyramid({{"object", "FILE", "object file (\"format\": \"poise-object\")", ""},
+      "placing (valid ones) and the time per batch including validity, for both settings, as JSON.\n"
+      "--settle adds the same figures for the same candidates settled along gravity (`sample --settle`).",
+      withPyramid(joined({{{"object", "FILE", "object file (\"format\": \"poise-object\")", ""},
                    {"model", "FILE", "model file from `poise --no-gui train`", ""},
                    {"variations", "N", "seeded variations of the scene", "10"},
                    {"count", "K", "candidates per variation", "10"},
                    {"steps", "N", "denoising steps", "50"},
                    {"guidance", "GAMMA", "guidance weight of the guided setting", "0.1"},
-                   {"guidance-every", "N", "guide every N-th step", "2"},
-                   {"penetration-weight", "W", "beyond the paper: penetration term in the guided setting", "0"},
+                   {"guidance-every", "N", "guide every N-th step", "2"}},
+                  kGuidanceRows,
+                  {{"settle", "", "beyond the paper: also score the candidates settled along gravity", ""},
+                   {"settle-max", "M", "largest settling shift (m)", "0.1"},
+                   {"settle-tilt", "DEG", "level a candidate tilted by at most DEG onto its face (0 = never)", "10"},
                    {"seed", "S", "seed of the variations and the sampling", "0"},
                    {"threads", "T", "CPU threads", "2"},
                    {"device", "cpu|cuda", "where the network runs", "cpu"},
-                   {"out", "FILE", "output JSON (written atomically)", ""}}),
+                   {"out", "FILE", "output JSON (written atomically)", ""}}})),
       1, 1);
   if (!cl.parse(args)) {
     out << cl.help();
@@ -391,18 +448,37 @@ int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostre
   const auto seed = seedOption(cl, "seed");
   ml::SampleOptions so = batchOptions(cl);
   const double gamma = realOption(cl, "guidance", 0.1, 0.0, 1e6);
-  const double penetrationWeight = realOption(cl, "penetration-weight", 0, 0, 1e12);
+  const ml::GuidanceOptions guidedOptions = guidanceOptions(cl);  // the guided setting's (γ = 0 ignores them)
   PlannerOptions po;
   po.pyramid = pyramidFrom(cl);
   po.engine = cl.valueOr("engine", "lp");
   ModelRun run = loadModelRun(cl, sceneFile, objectFile, modelFile, po, so.threads);
   const ml::DiffusionModel& model = run.model;
   const ValidityOptions& vo = run.validity;
+  const std::optional<SettleOptions> settle = settleOptions(cl);
   struct Tally {
     int candidates = 0, valid = 0, penetrationFree = 0;
     std::vector<double> minR, medianR, seconds;
+    // validates the candidates (and the robustness after placing of the valid ones) into the tally
+    void add(const Planner& clouds, const std::vector<Pose>& poses, const ValidityOptions& vo, double startSeconds) {
+      ValidityOptions quick = vo;
+      quick.computeRobustness = false;
+      const auto start = Clock::now();
+      std::vector<ValidityReport> reports;
+      for (const auto& X : poses) reports.push_back(clouds.evaluator().evaluate(X, quick));
+      seconds.push_back(startSeconds + secondsSince(start));  // sampling (+ settling) + validity, as the paper times it
+      for (std::size_t i = 0; i < poses.size(); ++i) {
+        ++candidates;
+        penetrationFree += reports[i].penetrationFree ? 1 : 0;
+        if (!reports[i].valid) continue;
+        ++valid;
+        const ValidityReport full = clouds.evaluator().evaluate(poses[i], vo);
+        minR.push_back(full.minRobustness);
+        medianR.push_back(full.medianRobustness);
+      }
+    }
   };
-  Tally guided, unguided;
+  Tally guided, unguided, guidedSettled, unguidedSettled;
   TerminalProgress progress(err);
   for (int v = 0; v < variations; ++v) {
     const SceneSpec varied = applyVariation(run.scene, drawVariation(splitmix64(seed + static_cast<std::uint64_t>(v))));
@@ -411,24 +487,17 @@ int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostre
     const ml::SceneInput input = ml::sceneInputFrom(clouds);
     for (Tally* tally : {&unguided, &guided}) {
       so.guidance = tally == &guided ? gamma : 0.0;
-      so.guidanceOptions.penetrationWeight = tally == &guided ? penetrationWeight : 0.0;
+      so.guidanceOptions = guidedOptions;
       so.seed = splitmix64(seed + 1000003ULL * static_cast<std::uint64_t>(v + 1));
       const auto start = Clock::now();
       const auto poses = model.sample(input, clouds.objectCloud().points, clouds.objectCloud().normals, so);
-      ValidityOptions quick = vo;
-      quick.computeRobustness = false;
-      std::vector<ValidityReport> reports;
-      for (const auto& X : poses) reports.push_back(clouds.evaluator().evaluate(X, quick));
-      tally->seconds.push_back(secondsSince(start));  // sampling + validity, as the paper times it
-      for (std::size_t i = 0; i < poses.size(); ++i) {
-        ++tally->candidates;
-        tally->penetrationFree += reports[i].penetrationFree ? 1 : 0;
-        if (!reports[i].valid) continue;
-        ++tally->valid;
-        const ValidityReport full = clouds.evaluator().evaluate(poses[i], vo);  // + robustness after placing
-        tally->minR.push_back(full.minRobustness);
-        tally->medianR.push_back(full.medianRobustness);
-      }
+      const double sampling = secondsSince(start);
+      tally->add(clouds, poses, vo, sampling);
+      if (!settle) continue;
+      const auto tSettle = Clock::now();
+      std::vector<Pose> settled;
+      for (const auto& X : poses) settled.push_back(settleAlongGravity(clouds.evaluator(), X, *settle).X_WO);
+      (tally == &guided ? guidedSettled : unguidedSettled).add(clouds, settled, vo, sampling + secondsSince(tSettle));
     }
     progress.report((v + 1.0) / variations, "evaluating");
     if (progress.cancelled()) throw Cancelled();
@@ -460,12 +529,23 @@ int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostre
   j["variations"] = variations;
   j["count"] = so.count;
   j["seed"] = seed;
+  j["guidance"] = {{"every", so.guidanceEvery},          {"d_max", guidedOptions.dMax},
+                   {"robustness_cap", guidedOptions.robustnessCap}, {"k", guidedOptions.k},
+                   {"full_sum", guidedOptions.fullSum}, {"penetration_weight", guidedOptions.penetrationWeight}};
   j["with_guidance"] = summary(guided, gamma);
   j["without_guidance"] = summary(unguided, 0.0);
+  if (settle) {
+    j["settle"] = {{"max_shift_m", settle->maxShift}, {"max_tilt_deg", settle->maxTiltDegrees},
+                   {"clearance_m", settle->clearance}};
+    j["with_guidance"]["settled"] = summary(guidedSettled, gamma);
+    j["without_guidance"]["settled"] = summary(unguidedSettled, 0.0);
+  }
   writeFileAtomically(outPath, j.dump(2) + "\n");
   out << j.dump(2) << "\n";
   err << "evaluate: validity " << guided.valid << "/" << guided.candidates << " with guidance, " << unguided.valid
-      << "/" << unguided.candidates << " without; wrote " << outPath << "\n";
+      << "/" << unguided.candidates << " without";
+  if (settle) err << "; settled " << guidedSettled.valid << "/" << guidedSettled.candidates << " and " << unguidedSettled.valid << "/" << unguidedSettled.candidates;
+  err << "; wrote " << outPath << "\n";
   return kSuccess;
 }
 

@@ -8,8 +8,8 @@
 namespace poise::app {
 
 SampleJob::SampleJob(SceneSpec scene, std::shared_ptr<const ml::DiffusionModel> model, ml::SampleOptions options,
-                     PlannerOptions planner, QObject* parent)
-    : Job(parent), scene_(std::move(scene)), model_(std::move(model)), options_(options), planner_(planner) {}
+                     PlannerOptions planner, std::optional<SettleOptions> settle, QObject* parent)
+    : Job(parent), scene_(std::move(scene)), model_(std::move(model)), options_(options), planner_(planner), settle_(settle) {}
 
 void SampleJob::run(Progress& progress) {
   if (!scene_.object) throw std::runtime_error("no object to place: load one first");
@@ -28,7 +28,10 @@ void SampleJob::run(Progress& progress) {
   ValidityOptions quick;
   quick.pyramid = planner_.pyramid;
   quick.computeRobustness = false;
-  for (const Pose& X : poses_) reports_.push_back(clouds.evaluator().evaluate(X, quick));
+  for (const Pose& X : poses_) {
+    if (settle_) settled_.push_back(settleAlongGravity(clouds.evaluator(), X, *settle_));
+    reports_.push_back(clouds.evaluator().evaluate(settle_ ? settled_.back().X_WO : X, quick));
+  }
   progress.report(1, "done");
 }
 

@@ -4,11 +4,13 @@
 // validity (penetration / contact / stability; the robustness after placing is left to the placement
 // panel, which computes it for the pose the user looks at). QtCore only.
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "jobs/job.h"
 #include "poise/ml/diffusion_model.h"
 #include "poise/planner.h"
+#include "poise/settle.h"
 
 namespace poise::app {
 
@@ -16,11 +18,16 @@ class SampleJob : public Job {
   Q_OBJECT
  public:
   /// `scene` must have an object (SceneSpec::object); the model is shared, read-only, with the owner
+  /// with `settle`, each candidate is then settled along gravity (beyond the paper) and validated there
   SampleJob(SceneSpec scene, std::shared_ptr<const ml::DiffusionModel> model, ml::SampleOptions options,
-            PlannerOptions planner = {}, QObject* parent = nullptr);
+            PlannerOptions planner = {}, std::optional<SettleOptions> settle = std::nullopt, QObject* parent = nullptr);
 
+  /// the sampled poses (before settling)
   const std::vector<Pose>& poses() const { return poses_; }
+  /// one per candidate when settling was asked for, else empty
+  const std::vector<SettleResult>& settled() const { return settled_; }
   const ml::SampleTrace& trace() const { return trace_; }
+  /// validity of each final pose: the settled one when settling, else the sampled one
   const std::vector<ValidityReport>& reports() const { return reports_; }
   const ml::SampleTiming& timing() const { return timing_; }
 
@@ -32,7 +39,9 @@ class SampleJob : public Job {
   std::shared_ptr<const ml::DiffusionModel> model_;
   ml::SampleOptions options_;
   PlannerOptions planner_;
+  std::optional<SettleOptions> settle_;
   std::vector<Pose> poses_;
+  std::vector<SettleResult> settled_;
   ml::SampleTrace trace_;
   std::vector<ValidityReport> reports_;
   ml::SampleTiming timing_;

@@ -6,6 +6,7 @@
 #include <QJsonObject>
 #include <QTemporaryDir>
 #include <QtTest>
+#include <cmath>
 #include <csignal>
 
 #include "cli/cli_runner.h"
@@ -89,6 +90,63 @@ class TestCliMl : public QObject {
     const QJsonArray last = steps[9].toObject()["poses"].toArray()[0].toArray();
     const QJsonArray position = c[0].toObject()["pose"].toObject()["position"].toArray();
     for (int k = 0; k < 3; ++k) QCOMPARE(last[k].toDouble(), position[k].toDouble());
+  }
+
+  // beyond the paper: --settle moves each candidate along gravity only, and validates it there
+  void sampleSettlesAlongGravity() {
+    const QString plain = path("plain.json"), settled = path("settled.json");
+    const QStringList args{"sample", "scenes/table.json", "--object", "scenes/objects/cube.json", "--model",
+                           "models/all.pt", "--count", "4", "--seed", "2"};
+    QVERIFY(runPoise(args + QStringList{"--out", plain}).code >= 0);
+    const Run r = runPoise(args + QStringList{"--settle", "--out", settled});
+    QVERIFY2(r.code == 0 || r.code == 1, qPrintable(r.err));
+    const QJsonObject j = jsonFile(settled);
+    QCOMPARE(j["settle"].toObject()["max_shift_m"].toDouble(), 0.1);
+    QVERIFY(jsonFile(plain)["settle"].isNull());
+    const QJsonArray sampledCandidates = jsonFile(plain)["candidates"].toArray(), c = j["candidates"].toArray();
+    int moved = 0, levelledCount = 0;
+    for (int i = 0; i < 4; ++i) {
+      const QJsonObject o = c[i].toObject(), info = o["settle"].toObject();
+      // the sampled pose is the one `sample` gives without --settle
+      QCOMPARE(o["sampled_pose"], sampledCandidates[i].toObject()["pose"]);
+      const QJsonArray p = o["pose"].toObject()["position"].toArray(),
+                       q = o["sampled_pose"].toObject()["position"].toArray();
+      QVERIFY(std::abs(p[2].toDouble() - (q[2].toDouble() + info["shift_m"].toDouble())) < 1e-12);
+      const double levelled = info["levelled_deg"].toDouble();
+      QVERIFY(levelled >= 0 && levelled <= 10);
+      if (levelled == 0) {  // straight down or up only
+        QCOMPARE(o["pose"].toObject()["quaternion"], o["sampled_pose"].toObject()["quaternion"]);
+        QCOMPARE(p[0].toDouble(), q[0].toDouble());
+        QCOMPARE(p[1].toDouble(), q[1].toDouble());
+      } else {  // turned by that angle about a contact point
+        // the angle between unit quaternions a, b: 2 acos |a·b|
+        const QJsonArray a = o["pose"].toObject()["quaternion"].toArray(), b = o["sampled_pose"].toObject()["quaternion"].toArray();
+        double dot = 0;
+        for (int k = 0; k < 4; ++k) dot += a[k].toDouble() * b[k].toDouble();
+        const double turned = 2 * std::acos(std::min(1.0, std::abs(dot)));
+        QVERIFY2(std::abs(turned * 180 / M_PI - levelled) < 1e-6, qPrintable(QString::number(turned * 180 / M_PI)));
+        ++levelledCount;
+      }
+      if (info["settled"].toBool()) {
+        ++moved;
+        QCOMPARE(info["resting_on"].toString(), QString("top"));
+        QVERIFY(std::abs(info["shift_m"].toDouble()) <= 0.1);
+        QVERIFY(o["penetration_free"].toBool() && o["in_contact"].toBool());
+        // resting on the 1.26 m cube's face or edge: the centre at least half the edge above the top (z = 2.3)
+        QVERIFY(p[2].toDouble() > 2.3 + std::cbrt(2.0) / 2 - 1e-9);
+      } else {
+        QVERIFY(info["resting_on"].isNull());
+        QCOMPARE(info["shift_m"].toDouble(), 0.0);
+      }
+    }
+    QVERIFY(moved > 0);
+    QVERIFY(levelledCount > 0);  // all.pt's candidates come out tilted by a few degrees
+    QCOMPARE(j["settle"].toObject()["max_tilt_deg"].toDouble(), 10.0);
+    QVERIFY(j["timing"].toObject().contains("settle_s"));
+    const Run bad = runPoise(args + QStringList{"--settle", "--settle-max", "-1", "--out", path("bad.json")});
+    QCOMPARE(bad.code, 2);
+    QCOMPARE(bad.err.trimmed(), QString("poise sample: --settle-max: expected a number in [0, 1000], got -1"));
+    QVERIFY(!QFile::exists(path("bad.json")));
   }
 
   void sameSeedSameCandidates() {

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "poise/scene_io.h"
+#include "poise/settle.h"
 #include "poise/validity.h"
 #include "test_support.h"
 
@@ -93,6 +94,94 @@ class TestValidity : public QObject {
     QVERIFY(!c.evaluate(at(3.05, 2.3), fast()).stable);
     const PlacementEvaluator s = Fixture("scenes/shelf.json").evaluator();
     for (double x : {-2.8, -1.0, 0.0, 1.5, 2.8}) QVERIFY2(s.evaluate(at(x, 3.3), fast()).valid, qPrintable(QString::number(x)));
+  }
+
+  // settling along gravity (beyond the paper): shifts hand-computed from the scenes' dimensions
+  void settleDropsAndLifts() {
+    const PlacementEvaluator e = Fixture("scenes/table.json").evaluator();
+    const SettleOptions o;  // max shift 0.1 m, clearance 0.1 mm
+    // 5 cm above the top (z = 2.3): dropped by 5 cm less the clearance, then valid
+    const SettleResult dropped = settleAlongGravity(e, at(1.7, 2.35), o);
+    QVERIFY(dropped.settled);
+    QCOMPARE(dropped.restingOn, std::string("top"));
+    QVERIFY(std::abs(dropped.shift - (-0.05 + 1e-4)) < 1e-9);
+    QVERIFY(std::abs(dropped.X_WO.position.z() - (2.3 + 1e-4 + a / 2)) < 1e-9);
+    QCOMPARE(dropped.X_WO.position.x(), 1.7);
+    QVERIFY(dropped.X_WO.orientation.isApprox(Eigen::Quaterniond::Identity()));
+    QVERIFY(e.evaluate(dropped.X_WO, fast()).valid);
+    // sunk 5 cm into the top: lifted by 5 cm plus the clearance
+    const SettleResult lifted = settleAlongGravity(e, at(0, 2.25), o);
+    QVERIFY(lifted.settled);
+    QCOMPARE(lifted.restingOn, std::string("top"));
+    QVERIFY(std::abs(lifted.shift - (0.05 + 1e-4)) < 1e-9);
+    QVERIFY(e.evaluate(lifted.X_WO, fast()).valid);
+    // rotated 45° about x, an edge lowest at a/√2 below the centre, 8 cm above the top: the edge lands
+    Pose edge;
+    edge.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 4, Eigen::Vector3d::UnitX()));
+    edge.position = {0.5, 0, 2.3 + 0.08 + a / std::sqrt(2.0)};
+    const SettleResult onEdge = settleAlongGravity(e, edge, o);
+    QVERIFY(onEdge.settled);
+    QVERIFY(std::abs(onEdge.shift - (-0.08 + 1e-4)) < 1e-9);
+    QVERIFY(e.evaluate(onEdge.X_WO, fast()).inContact);
+    // beside the table the first body below is the ground (settled; the placement stays invalid)
+    const SettleResult ground = settleAlongGravity(e, at(5, 0.04), o);
+    QVERIFY(ground.settled);
+    QCOMPARE(ground.restingOn, std::string("ground"));
+    QVERIFY(std::abs(ground.shift - (-0.04 + 1e-4)) < 1e-9);
+    // 30 cm above the top is beyond the 10 cm limit: left where it is
+    const SettleResult far = settleAlongGravity(e, at(0, 2.6), o);
+    QVERIFY(!far.settled);
+    QCOMPARE(far.shift, 0.0);
+    QVERIFY(far.X_WO == at(0, 2.6));
+    QVERIFY(far.restingOn.empty());
+    SettleOptions wide;
+    wide.maxShift = 0.5;
+    QVERIFY(std::abs(settleAlongGravity(e, at(0, 2.6), wide).shift - (-0.3 + 1e-4)) < 1e-9);
+  }
+
+  void settleLevelsASmallTilt() {
+    const PlacementEvaluator e = Fixture("scenes/table.json").evaluator();
+    // tilted 5° about y, 3 cm above the top: it lands on its lowest edge (+x side) and turns about it until
+    // its bottom face is flush — the centre moves by (a/2)(cos θ − sin θ − 1) in x
+    const double theta = 5 * M_PI / 180;
+    Pose tilted;
+    tilted.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitY()));
+    const double lowest = (a / 2) * (std::sin(theta) + std::cos(theta));
+    tilted.position = {0.4, 0.2, 2.3 + 0.03 + lowest};
+    QVERIFY(!e.evaluate(settleAlongGravity(e, tilted, SettleOptions{0.1, 1e-4, 0}).X_WO, fast()).stable);  // on an edge
+    const SettleResult r = settleAlongGravity(e, tilted);
+    QVERIFY(r.settled);
+    QCOMPARE(r.restingOn, std::string("top"));
+    QVERIFY(std::abs(r.levelledDegrees - 5) < 1e-9);
+    QVERIFY(r.X_WO.orientation.angularDistance(Eigen::Quaterniond::Identity()) < 1e-9);
+    QVERIFY(std::abs(r.X_WO.position.x() - (0.4 + (a / 2) * (std::cos(theta) - std::sin(theta) - 1))) < 1e-9);
+    QVERIFY(std::abs(r.X_WO.position.y() - 0.2) < 1e-9);
+    QVERIFY(std::abs(r.X_WO.position.z() - (2.3 + 1e-4 + a / 2)) < 1e-9);
+    QVERIFY(std::abs(r.shift - (r.X_WO.position.z() - tilted.position.z())) < 1e-12);
+    const ValidityReport flush = e.evaluate(r.X_WO, fast());
+    QVERIFY(flush.valid);
+    // 15° is beyond the default 10°: dropped onto its edge only, and unstable there
+    Pose steep = tilted;
+    steep.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(15 * M_PI / 180, Eigen::Vector3d::UnitY()));
+    const SettleResult s = settleAlongGravity(e, steep);
+    QVERIFY(s.settled);
+    QCOMPARE(s.levelledDegrees, 0.0);
+    QVERIFY(s.X_WO.orientation.isApprox(steep.orientation));
+    QVERIFY(!e.evaluate(s.X_WO, fast()).stable);
+  }
+
+  void settleLiftsThroughABodyAbove() {
+    // on Balance's lower slab (top z = 1.8) the upper slab is only 1.0 m above the 1.26 m cube: lifting
+    // out of it means resting on top of the upper slab (z = 3.1), 1.3 m up
+    const PlacementEvaluator e = Fixture("scenes/balance.json").evaluator();
+    QVERIFY(!settleAlongGravity(e, at(1.5, 1.8)).settled);
+    SettleOptions wide;
+    wide.maxShift = 2;
+    const SettleResult r = settleAlongGravity(e, at(1.5, 1.8), wide);
+    QVERIFY(r.settled);
+    QCOMPARE(r.restingOn, std::string("upper_slab"));
+    QVERIFY(std::abs(r.shift - (1.3 + 1e-4)) < 1e-9);
+    QVERIFY(e.evaluate(r.X_WO, fast()).penetrationFree);
   }
 
   void robustnessAfterPlacingIsSeeded() {

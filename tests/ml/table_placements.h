@@ -25,7 +25,7 @@ struct TablePlacements {
     }
     for (const auto& X : placements) {
       examples.push_back({&planner.sceneCloud().points, &planner.sceneCloud().normals,
-                          &planner.objectCloud().points, X});
+                          &planner.objectCloud().points, X, &planner.sceneCloud().scalar("robustness")->values});
     }
   }
   TablePlacements(const TablePlacements&) = delete;

@@ -1,8 +1,10 @@
 // The diffusion model end to end on a tiny problem: training on 8 planner placements of one scene lowers
 // the loss, sampling is seeded and valid-shaped, and the file round-trips exactly and rejects a truncated
-// copy. (The overfit acceptance — samples within 5 cm and 5° of a training placement — is test_overfit.)
+// copy; a model with the robustness input channel (beyond the paper) reads it and refuses to run without
+// it. (The overfit acceptance — samples within 5 cm and 5° of a training placement — is test_overfit.)
 #include <QtTest>
 #include <cmath>
+#include <limits>
 
 #include "poise/file_io.h"
 #include "table_placements.h"
@@ -140,6 +142,62 @@ class TestDiffusionModel : public QObject {
     const auto a = mlp.sample(scene(), object().points, object().normals, so);
     const auto b = loaded.sample(scene(), object().points, object().normals, so);
     for (std::size_t i = 0; i < a.size(); ++i) QVERIFY(a[i].position == b[i].position);
+  }
+
+  void robustnessFeatureChannel() {
+    ModelConfig config;
+    config.positionScale = 2.0;
+    config.seed = 7;
+    config.robustnessFeatureCap = 50;
+    DiffusionModel m(config);
+    TrainOptions options;
+    options.epochs = 2;
+    options.batch = 8;
+    NullProgress quiet;
+    // training needs each example's robustness
+    std::vector<TrainingExample> bare = table_->examples;
+    for (auto& e : bare) e.sceneRobustness = nullptr;
+    QString error;
+    try {
+      m.train(bare, options, quiet);
+    } catch (const std::invalid_argument& e) {
+      error = QString::fromStdString(e.what());
+    }
+    QCOMPARE(error, QString("training: this model takes the scene's robustness as input (robustness_feature_cap 50 N): "
+                            "one value per scene point is needed"));
+    QCOMPARE(int(m.train(table_->examples, options, quiet).size()), 2);
+    // the file keeps the channel; the same samples after loading
+    QTemporaryDir dir;
+    const std::string path = dir.path().toStdString() + "/r.pt";
+    m.save(path);
+    const DiffusionModel loaded = DiffusionModel::load(path);
+    QCOMPARE(loaded.config().robustnessFeatureCap, 50.0);
+    SampleOptions so;
+    so.count = 3;
+    so.steps = 10;
+    so.guidance = 0;
+    so.seed = 2;
+    const auto a = m.sample(scene(), object().points, object().normals, so);
+    const auto b = loaded.sample(scene(), object().points, object().normals, so);
+    for (std::size_t i = 0; i < a.size(); ++i) QVERIFY(a[i].position == b[i].position);
+    // the channel is read: another robustness field gives other candidates (unguided, same seed)
+    SceneInput flat = scene();
+    for (auto& r : flat.robustness) r = std::numeric_limits<double>::infinity();
+    const auto c = m.sample(flat, object().points, object().normals, so);
+    QVERIFY(a[0].position != c[0].position);
+    // and sampling without it is refused
+    SceneInput none = scene();
+    none.robustness.clear();
+    error.clear();
+    try {
+      m.sample(none, object().points, object().normals, so);
+    } catch (const std::invalid_argument& e) {
+      error = QString::fromStdString(e.what());
+    }
+    QVERIFY2(error.startsWith("sampling: this model takes the scene's robustness as input"), qPrintable(error));
+    // the paper's input (cap 0) samples without robustness, unguided
+    QCOMPARE(model_->config().robustnessFeatureCap, 0.0);
+    QCOMPARE(int(model_->sample(none, object().points, object().normals, so).size()), 3);
   }
 };
 

@@ -1,8 +1,9 @@
 // The denoising stepper (offscreen): a model file that cannot be read is refused naming the file; sampling
 // runs off the GUI thread and gives exactly the candidates of the core sampler for the same seed and
 // options; the step slider and the candidate box put the object at the traced poses, and all of that
-// stepping is one undoable edit.
+// stepping is one undoable edit. With settling, one more step holds each candidate settled along gravity.
 #include <QApplication>
+#include <QCheckBox>
 #include <QPushButton>
 #include <QSpinBox>
 #include <QUndoStack>
@@ -11,6 +12,7 @@
 #include "denoising_panel.h"
 #include "poise/ml/diffusion_model.h"
 #include "poise/scene_io.h"
+#include "poise/settle.h"
 #include "scene_document.h"
 #include "scene_edits.h"
 #include "test_support.h"
@@ -97,6 +99,60 @@ class TestDenoisingPanel : public QObject {
     QCOMPARE(undo.count(), undoBefore + 1);
     undo.undo();
     QVERIFY(samePose(document.scene().object->X_WB, before));
+  }
+
+  void settlingAddsALastStep() {
+    app::SceneDocument document;
+    QUndoStack undo;
+    DenoisingPanel panel(&document, &undo);
+    QVERIFY(document.load(QString::fromStdString(test::sourcePath("scenes/table.json"))));
+    const auto cube = loadObject(test::sourcePath("scenes/objects/cube.json"));
+    QVERIFY(cube.ok());
+    document.setScene(app::withObject(document.scene(), cube.value->body));
+    QVERIFY(panel.loadModel(QString::fromStdString(test::sourcePath("models/all.pt"))));
+    panel.findChild<QSpinBox*>(QStringLiteral("denoiseCount"))->setValue(4);
+    panel.findChild<QSpinBox*>(QStringLiteral("denoiseSeed"))->setValue(2);
+    auto* settle = panel.findChild<QCheckBox*>(QStringLiteral("denoiseSettle"));
+    QVERIFY(!settle->isChecked());  // the paper's method by default
+    settle->setChecked(true);
+    panel.findChild<QPushButton*>(QStringLiteral("denoiseSample"))->click();
+    QVERIFY(panel.waitIdle(180000));
+    QCOMPARE(panel.stepCount(), 51);
+
+    ObjectSpec object{*document.scene().object, document.scene().baseDirectory};
+    const Planner clouds(document.scene(), object, {});
+    ml::SampleOptions options;
+    options.count = 4;
+    options.seed = 2;
+    const auto expected = ml::DiffusionModel::load(test::sourcePath("models/all.pt"))
+                              .sample(ml::sceneInputFrom(clouds), clouds.objectCloud().points,
+                                      clouds.objectCloud().normals, options);
+    int settledCount = 0;
+    for (int c = 0; c < 4; ++c) {
+      const Pose& sampled = expected[static_cast<std::size_t>(c)];
+      QVERIFY(samePose(panel.poseAt(c, 50), sampled));
+      const SettleResult r = settleAlongGravity(clouds.evaluator(), sampled);
+      QVERIFY(samePose(panel.poseAt(c, 51), r.X_WO));
+      // straight down or up only, unless levelled (by that angle)
+      const double turned = panel.poseAt(c, 51).orientation.angularDistance(sampled.orientation) * 180 / M_PI;
+      QVERIFY(std::abs(turned - r.levelledDegrees) < 1e-6);
+      if (r.levelledDegrees == 0) QVERIFY((panel.poseAt(c, 51).position - sampled.position).head<2>().norm() < 1e-12);
+      panel.setCandidate(c);
+      panel.setStep(51);
+      QVERIFY(samePose(document.scene().object->X_WB, r.X_WO));
+      const QString levelled = r.levelledDegrees > 0 ? QStringLiteral(" and levelled by %1°").arg(r.levelledDegrees, 0, 'f', 1)
+                                                     : QString();
+      const QString expectedText = r.settled ? QStringLiteral("Settled: moved %1 cm %2%3 to rest on top.")
+                                                   .arg(std::abs(r.shift) * 100, 0, 'f', 1)
+                                                   .arg(r.shift >= 0 ? QStringLiteral("up") : QStringLiteral("down"), levelled)
+                                             : QStringLiteral("Not settled: no body to rest on within 10 cm; the sampled pose is kept.");
+      QVERIFY2(panel.stepText().startsWith(expectedText), qPrintable(panel.stepText()));
+      // the validity shown is the settled pose's
+      const bool valid = clouds.evaluator().evaluate(r.X_WO, ValidityOptions{{}, "lp", false}).valid;
+      QVERIFY(panel.stepText().contains(valid ? QStringLiteral("final pose: valid") : QStringLiteral("final pose: invalid")));
+      settledCount += r.settled ? 1 : 0;
+    }
+    QVERIFY(settledCount > 0);  // all.pt's candidates end within centimetres of the top
   }
 };
 

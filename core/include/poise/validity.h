@@ -50,6 +50,9 @@ class PlacementEvaluator {
   const StaticsModel& sceneModel() const { return sceneModel_; }
   const std::vector<BodyGeometry>& sceneGeometry() const { return sceneGeometry_; }
   const BodyGeometry& objectGeometry() const { return objectGeometry_; }
+  /// the object's convex hull in its body frame, as statics sees it
+  const ConvexPolyhedron& objectHull_B() const { return objectHull_B_; }
+  const SceneSettings& settings() const { return scene_.settings; }
 
  private:
   SceneSpec scene_;

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <sstream>
 #include <thread>
 #include <nlohmann/json.hpp>
 
@@ -59,16 +60,17 @@ Tensor timeEmbedding(const Tensor& t, int dim) {
 // PointNet: narrow shared per-point layers, max-pool, wide layers after pooling
 struct EncoderImpl : nn::Module {
   nn::Linear l1{nullptr}, l2{nullptr}, p1{nullptr}, p2{nullptr};
-  explicit EncoderImpl(int latent) {
-    l1 = register_module("l1", nn::Linear(5, 64));
+  int channels;
+  EncoderImpl(int latent, int inputChannels) : channels(inputChannels) {
+    l1 = register_module("l1", nn::Linear(channels, 64));
     l2 = register_module("l2", nn::Linear(64, 128));
     p1 = register_module("p1", nn::Linear(128, 512));
     p2 = register_module("p2", nn::Linear(512, latent));
   }
-  Tensor forward(const Tensor& points) {  // [B, P, 5]
+  Tensor forward(const Tensor& points) {  // [B, P, channels]
     const auto B = points.size(0), P = points.size(1);
     // one 2-D GEMM per layer over all points (faster than batched 3-D matmuls on the CPU)
-    auto h = torch::relu(l2(torch::relu(l1(points.reshape({B * P, 5})))));
+    auto h = torch::relu(l2(torch::relu(l1(points.reshape({B * P, channels})))));
     h = std::get<0>(h.reshape({B, P, -1}).max(1));
     return p2(torch::relu(p1(h)));
   }
@@ -147,7 +149,7 @@ struct NetImpl : nn::Module {
   MlpDenoiser mlp{nullptr};
   int timeDim;
   explicit NetImpl(const ModelConfig& c) : timeDim(c.timeEmbedding) {
-    encoder = register_module("encoder", Encoder(c.latent));
+    encoder = register_module("encoder", Encoder(c.latent, c.robustnessFeatureCap > 0 ? 6 : 5));
     const int cond = 256;
     cond1 = register_module("cond1", nn::Linear(c.latent + c.timeEmbedding, cond));
     cond2 = register_module("cond2", nn::Linear(cond, cond));
@@ -163,11 +165,14 @@ struct NetImpl : nn::Module {
 TORCH_MODULE(Net);
 
 nlohmann::json configJson(const ModelConfig& c) {
-  return {{"denoiser", c.denoiser},      {"time_steps", c.timeSteps},     {"scene_network_points", c.sceneNetworkPoints},
+  nlohmann::json j = {{"denoiser", c.denoiser},      {"time_steps", c.timeSteps},     {"scene_network_points", c.sceneNetworkPoints},
           {"object_network_points", c.objectNetworkPoints}, {"context", c.context}, {"k", c.k},
           {"query_points", c.queryPoints}, {"max_context", c.maxContext},
           {"latent", c.latent},          {"width", c.width},              {"time_embedding", c.timeEmbedding},
           {"position_scale", c.positionScale}, {"seed", c.seed}};
+  // only when used: files (and checkpoints) of the paper's input stay as they were
+  if (c.robustnessFeatureCap > 0) j["robustness_feature_cap"] = c.robustnessFeatureCap;
+  return j;
 }
 
 ModelConfig configFrom(const nlohmann::json& j) {
@@ -185,6 +190,7 @@ ModelConfig configFrom(const nlohmann::json& j) {
   c.timeEmbedding = j.at("time_embedding").get<int>();
   c.positionScale = j.at("position_scale").get<double>();
   c.seed = j.at("seed").get<std::uint64_t>();
+  c.robustnessFeatureCap = j.value("robustness_feature_cap", 0.0);
   return c;
 }
 
@@ -221,21 +227,37 @@ struct DiffusionModel::Impl {
 
   // the network input for one candidate: context + object points (centred), one-hot, subsampled to the
   // configured counts; also returns the centroid c̄ (world) used for the pose
-  Tensor pointsFor(const Observation& obs, Rng& rng) const {
+  // `robustness`: per scene point (indexed by obs.contextIndices), read only by a robustness-feature model
+  Tensor pointsFor(const Observation& obs, Rng& rng, const std::vector<double>* robustness) const {
     const int ns = config.sceneNetworkPoints, no = config.objectNetworkPoints;
-    auto t = torch::zeros({ns + no, 5}, torch::kFloat32);
+    const double cap = config.robustnessFeatureCap;
+    auto t = torch::zeros({ns + no, cap > 0 ? 6 : 5}, torch::kFloat32);
     auto a = t.accessor<float, 2>();
     auto fill = [&](const std::vector<Eigen::Vector3d>& src, int offset, int count, int hot) {
       for (int i = 0; i < count; ++i) {
-        const auto& p = src.empty() ? Eigen::Vector3d::Zero().eval()
-                                    : src[static_cast<std::size_t>(rng.below(src.size()))];
+        const std::size_t j = src.empty() ? 0 : static_cast<std::size_t>(rng.below(src.size()));
+        const auto& p = src.empty() ? Eigen::Vector3d::Zero().eval() : src[j];
         for (int k = 0; k < 3; ++k) a[offset + i][k] = static_cast<float>(p[k] / config.positionScale);
         a[offset + i][3 + hot] = 1.0f;
+        if (cap > 0 && hot == 0 && !src.empty()) {
+          const double r = (*robustness)[static_cast<std::size_t>(obs.contextIndices[j])];
+          a[offset + i][5] = static_cast<float>(std::isinf(r) ? 1.0 : std::clamp(r, 0.0, cap) / cap);
+        }
       }
     };
     fill(obs.context_C, 0, ns, 0);
     fill(obs.object_C, ns, no, 1);
     return t;
+  }
+
+  // a robustness-feature model needs one robustness value per scene point
+  void requireRobustness(const std::vector<double>* robustness, std::size_t scenePoints, const char* where) const {
+    if (config.robustnessFeatureCap > 0 && (!robustness || robustness->size() != scenePoints)) {
+      std::ostringstream text;
+      text << where << ": this model takes the scene's robustness as input (robustness_feature_cap "
+           << config.robustnessFeatureCap << " N): one value per scene point is needed";
+      throw std::invalid_argument(text.str());
+    }
   }
 };
 
@@ -353,6 +375,7 @@ std::vector<EpochLog> DiffusionModel::train(const std::vector<TrainingExample>& 
   for (const auto& e : examples) {
     auto& p = processors[e.scenePoints];
     if (!p) p = std::make_unique<ObservationProcessor>(*e.scenePoints, *e.objectPoints, m.observationOptions());
+    m.requireRobustness(e.sceneRobustness, e.scenePoints->size(), "training");
   }
   torch::optim::AdamW optimizer(m.net->parameters(),
                                 torch::optim::AdamWOptions(options.learningRate).weight_decay(options.weightDecay));
@@ -483,7 +506,7 @@ std::vector<EpochLog> DiffusionModel::train(const std::vector<TrainingExample>& 
         if (options.minSnrGamma > 0) {
           wa[i] = static_cast<float>(std::min(ab / (1 - ab), options.minSnrGamma) / options.minSnrGamma);
         }
-        points[static_cast<std::size_t>(i)] = m.pointsFor(obs, er);
+        points[static_cast<std::size_t>(i)] = m.pointsFor(obs, er, e.sceneRobustness);
       });
       optimizer.zero_grad();
       const auto pred = m.net->forward(xt.to(m.device), tt.to(m.device), torch::stack(points).to(m.device));
@@ -528,6 +551,7 @@ std::vector<Pose> DiffusionModel::sample(const SceneInput& scene, const std::vec
   // the observation's seeded choices (query points, context cap) belong to the model: the same as in
   // training, whatever the sampling seed (a different subset shifts the centroid the network was trained on)
   const ObservationProcessor processor(scene.points, objectPoints, m.observationOptions());
+  m.requireRobustness(&scene.robustness, scene.points.size(), "sampling");
   std::unique_ptr<GuidanceLoss> guidance;
   if (options.guidance > 0) {
     if (scene.robustness.size() != scene.points.size() || scene.normals.size() != scene.points.size()) {
@@ -568,7 +592,7 @@ std::vector<Pose> DiffusionModel::sample(const SceneInput& scene, const std::vec
       Vector9d centred = x[iu];
       centred.head<3>() -= obs.centroid_W / scale;
       for (int k = 0; k < 9; ++k) xa[i][k] = static_cast<float>(centred[k]);
-      points[iu] = m.pointsFor(obs, cr);
+      points[iu] = m.pointsFor(obs, cr, &scene.robustness);
       centroids[iu] = obs.centroid_W;
     });
     time.observation += since(tObs);

@@ -28,7 +28,8 @@ TrainingSet trainingSet(const Dataset& data, const std::string& excludedScene) {
     if (s.name == excludedScene) continue;
     ++set.scenes;
     for (const auto& X : s.placements) {
-      set.examples.push_back({&s.cloud.points, &s.cloud.normals, &data.object.points, X});
+      const auto* robustness = s.cloud.scalar("robustness");
+      set.examples.push_back({&s.cloud.points, &s.cloud.normals, &data.object.points, X, robustness ? &robustness->values : nullptr});
       sumSquares += X.position.squaredNorm();
     }
   }

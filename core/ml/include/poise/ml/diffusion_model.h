@@ -32,6 +32,9 @@ struct ModelConfig {
   int width = 256;                ///< denoiser width (MLP hidden size / U-Net channels × 4)
   int timeEmbedding = 64;
   double positionScale = 1.0;     ///< m per unit of the normalised position (set from the data)
+  /// beyond the paper (MODEL.md: the network sees xyz + one-hot only): > 0 adds a sixth input channel,
+  /// min(R, cap) / cap of each context point's robustness (+inf → 1; object points 0), with this cap in N
+  double robustnessFeatureCap = 0;
   std::uint64_t seed = 0;         ///< weight initialisation
 };
 
@@ -48,6 +51,7 @@ struct TrainingExample {
   const std::vector<Eigen::Vector3d>* sceneNormals = nullptr;
   const std::vector<Eigen::Vector3d>* objectPoints = nullptr;
   Pose X_WO;
+  const std::vector<double>* sceneRobustness = nullptr;  ///< per scene point; needed by a robustness-feature model
 };
 
 struct EpochLog {

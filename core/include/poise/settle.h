@@ -1,0 +1,32 @@
+#pragma once
+// Settling a proposed placement along gravity (beyond the paper; README "Settling"): the object moves
+// along the vertical only — lifted out of any body it penetrates, or dropped onto the first body below
+// it — so that it rests in contact. Exact for convex polyhedra: for each scene body B the translations
+// s·up at which the object's hull meets B form an interval [lo_B, hi_B], found by two small LPs (CLP)
+// over a point b ∈ B with b − s·up in the object's hull. Optionally it is then levelled: when it rests
+// on the interior of one face of B and one of its own faces is within maxTilt of lying flush on it, it
+// is turned about the contact point until that face is flush, and dropped again.
+#include <string>
+
+#include "poise/validity.h"
+
+namespace poise {
+
+struct SettleOptions {
+  double maxShift = 0.1;     ///< m; a candidate farther than this from resting contact is left where it is
+  double clearance = 1e-4;   ///< m, gap left above the supporting surface (inside the contact tolerance)
+  double maxTiltDegrees = 10;///< level the object onto its nearest face when tilted by at most this (0: never)
+};
+
+struct SettleResult {
+  Pose X_WO;                 ///< the settled pose (the input pose when not settled)
+  double shift = 0;          ///< m, the origin's displacement along up = −gravity/|gravity| (negative: dropped)
+  bool settled = false;      ///< false: nothing below within maxShift, or it had to move farther
+  std::string restingOn;     ///< the scene body it rests on after settling
+  double levelledDegrees = 0;///< the rotation of the levelling (0: none)
+};
+
+/// Settles X_WO of the evaluator's object in the evaluator's scene (see the header comment).
+SettleResult settleAlongGravity(const PlacementEvaluator& evaluator, const Pose& X_WO, const SettleOptions& options = {});
+
+}  // namespace poise

@@ -1,0 +1,165 @@
+#include "poise/settle.h"
+
+#include <coin/ClpSimplex.hpp>
+#include <coin/CoinPackedMatrix.hpp>
+
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <utility>
+
+namespace poise {
+namespace {
+
+struct Interval {
+  double lo, hi;
+  Eigen::Vector3d contact_W;  // a point of B touched at s = hi
+};
+
+// The translations s·up at which A + s·up meets B: max and min of s over (b, s) with b ∈ B and
+// b − s·up ∈ A, each polyhedron as its face planes n·x ≤ offset. Empty when the vertical line misses.
+std::optional<Interval> contactInterval(const ConvexPolyhedron& A, const ConvexPolyhedron& B, const Eigen::Vector3d& up) {
+  const int rows = static_cast<int>(A.faces.size() + B.faces.size());
+  if (A.faces.empty() || B.faces.empty()) return std::nullopt;
+  std::vector<int> rowIndex, starts{0};
+  std::vector<double> values, rowLower(static_cast<std::size_t>(rows), -COIN_DBL_MAX), rowUpper;
+  for (const auto& f : B.faces) rowUpper.push_back(f.offset);
+  for (const auto& f : A.faces) rowUpper.push_back(f.offset);
+  // columns b_x, b_y, b_z, s
+  for (int col = 0; col < 4; ++col) {
+    int row = 0;
+    for (const auto& f : B.faces) {
+      if (col < 3) rowIndex.push_back(row), values.push_back(f.normal[col]);
+      ++row;
+    }
+    for (const auto& f : A.faces) {
+      rowIndex.push_back(row++);
+      values.push_back(col < 3 ? f.normal[col] : -f.normal.dot(up));
+    }
+    starts.push_back(static_cast<int>(values.size()));
+  }
+  std::vector<int> lengths;
+  for (int col = 0; col < 4; ++col) lengths.push_back(starts[col + 1] - starts[col]);
+  const CoinPackedMatrix matrix(true, rows, 4, static_cast<CoinBigIndex>(values.size()), values.data(),
+                                rowIndex.data(), starts.data(), lengths.data());
+  std::vector<double> colLower(4, -COIN_DBL_MAX), colUpper(4, COIN_DBL_MAX), objective{0, 0, 0, -1};
+  ClpSimplex lp;
+  lp.setLogLevel(0);
+  lp.loadProblem(matrix, colLower.data(), colUpper.data(), objective.data(), rowLower.data(), rowUpper.data());
+  lp.primal();  // minimise −s
+  if (lp.status() != 0) return std::nullopt;  // infeasible: never meets B (or degenerate, treated alike)
+  const double* x = lp.primalColumnSolution();
+  Interval out{0, x[3], Eigen::Vector3d(x[0], x[1], x[2])};
+  lp.setObjectiveCoefficient(3, 1.0);  // minimise s
+  lp.primal();
+  if (lp.status() != 0) return std::nullopt;
+  out.lo = lp.primalColumnSolution()[3];
+  return out;
+}
+
+}  // namespace
+
+namespace {
+
+struct Drop {
+  bool settled = false;
+  double shift = 0;
+  int on = -1;
+  Eigen::Vector3d contact_W = Eigen::Vector3d::Zero();  // on the body rested on, before the shift's clearance
+};
+
+// the vertical part: lift out of every body met, or drop onto the first one below
+Drop drop(const PlacementEvaluator& evaluator, const Pose& X_WO, const Eigen::Vector3d& up, const SettleOptions& options) {
+  const ConvexPolyhedron A = evaluator.objectHull_B().transformed(X_WO.isometry());
+  const Aabb boxA = A.bounds();
+  // with gravity along z, a body whose footprint misses the object's cannot be met
+  const bool vertical = std::abs(std::abs(up.z()) - 1) < 1e-12;
+  const auto& bodies = evaluator.sceneModel().bodies;
+  std::vector<std::optional<Interval>> intervals(bodies.size());
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    const Aabb boxB = bodies[i].hull_W.bounds();
+    if (vertical && ((boxA.min.head<2>().array() > boxB.max.head<2>().array()).any() ||
+                     (boxB.min.head<2>().array() > boxA.max.head<2>().array()).any())) {
+      continue;
+    }
+    intervals[i] = contactInterval(A, bodies[i].hull_W, up);
+  }
+  const auto hi = [&](int i) { return intervals[static_cast<std::size_t>(i)]->hi; };
+  constexpr double eps = 1e-9;
+  // lift out of every body met at the current shift, repeatedly (lifting may meet a body above)
+  Drop d;
+  double s = 0;
+  for (std::size_t round = 0; round <= bodies.size(); ++round) {
+    int top = -1;
+    for (std::size_t i = 0; i < bodies.size(); ++i) {
+      const auto& I = intervals[i];
+      if (I && I->lo + eps < s && s < I->hi - eps && (top < 0 || I->hi > hi(top))) top = static_cast<int>(i);
+    }
+    if (top < 0) break;
+    s = hi(top) + options.clearance;
+    d.on = top;
+  }
+  if (d.on < 0) {
+    // meets nothing: drop onto the first body below (the largest hi at or below the current height)
+    for (std::size_t i = 0; i < bodies.size(); ++i) {
+      const auto& I = intervals[i];
+      if (I && I->hi <= eps && (d.on < 0 || I->hi > hi(d.on))) d.on = static_cast<int>(i);
+    }
+    if (d.on < 0) return d;  // nothing below
+    s = hi(d.on) + options.clearance;
+  }
+  if (std::abs(s) > options.maxShift) return d;
+  d.settled = true;
+  d.shift = s;
+  d.contact_W = intervals[static_cast<std::size_t>(d.on)]->contact_W;
+  return d;
+}
+
+}  // namespace
+
+SettleResult settleAlongGravity(const PlacementEvaluator& evaluator, const Pose& X_WO, const SettleOptions& options) {
+  SettleResult r;
+  r.X_WO = X_WO;
+  const Eigen::Vector3d g = evaluator.settings().gravity;
+  const Eigen::Vector3d up = g.norm() > 0 ? Eigen::Vector3d(-g.normalized()) : Eigen::Vector3d::UnitZ();
+  const auto& bodies = evaluator.sceneModel().bodies;
+  const Drop d = drop(evaluator, X_WO, up, options);
+  if (!d.settled) return r;
+  r.settled = true;
+  r.shift = d.shift;
+  r.restingOn = bodies[static_cast<std::size_t>(d.on)].name;
+  r.X_WO.position += d.shift * up;
+  if (options.maxTiltDegrees <= 0) return r;
+  // levelling: only on the interior of one face of the support (not on its edge or corner)
+  const ConvexPolyhedron& B = bodies[static_cast<std::size_t>(d.on)].hull_W;
+  int face = -1, active = 0;
+  for (std::size_t f = 0; f < B.faces.size(); ++f) {
+    if (std::abs(B.planeDistance(f, d.contact_W)) < 1e-7) ++active, face = static_cast<int>(f);
+  }
+  if (active != 1) return r;
+  const Eigen::Vector3d n = B.faces[static_cast<std::size_t>(face)].normal;  // out of the support
+  const ConvexPolyhedron A = evaluator.objectHull_B().transformed(r.X_WO.isometry());
+  double best = -2;
+  Eigen::Vector3d m = Eigen::Vector3d::Zero();
+  for (const auto& f : A.faces) {
+    if (f.normal.dot(-n) > best) best = f.normal.dot(-n), m = f.normal;
+  }
+  const double angle = std::acos(std::clamp(best, -1.0, 1.0));
+  if (angle < 1e-12 || angle > options.maxTiltDegrees * M_PI / 180) return r;
+  // turn about the contact point (which stays where it is) until that face is flush, then drop again
+  const Eigen::Quaterniond Q = Eigen::Quaterniond::FromTwoVectors(m, -n);
+  const Eigen::Vector3d pivot = d.contact_W + options.clearance * up;  // contact_W: touched at the shift less the clearance
+  Pose turned;
+  turned.orientation = (Q * r.X_WO.orientation).normalized();
+  turned.position = pivot + Q * (r.X_WO.position - pivot);
+  const Drop again = drop(evaluator, turned, up, options);
+  if (!again.settled) return r;
+  r.X_WO = turned;
+  r.X_WO.position += again.shift * up;
+  r.shift = (r.X_WO.position - X_WO.position).dot(up);
+  r.restingOn = bodies[static_cast<std::size_t>(again.on)].name;
+  r.levelledDegrees = angle * 180 / M_PI;
+  return r;
+}
+
+}  // namespace poise
