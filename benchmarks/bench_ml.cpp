@@ -10,6 +10,7 @@
 #include "poise/ml/diffusion_model.h"
 #include "poise/planner.h"
 #include "poise/scene_io.h"
+#include "poise/settle.h"
 
 namespace {
 
@@ -64,10 +65,11 @@ void BM_TrainEpoch(benchmark::State& state) {
 // 32 examples = one optimiser step; 2,400 = the epoch of a leave-one-out model (3 scenes × 800)
 BENCHMARK(BM_TrainEpoch)->ArgsProduct({{32, 2400}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// range(0): guided; range(1): 0 = untrained weights, 1 = the shipped models/all.pt
+// range(0): guided; range(1): 0 = untrained weights, 1 = the shipped models/all.pt; range(2): settled
+// along gravity before the validity check (beyond the paper, `sample --settle`)
 void BM_SampleBatch(benchmark::State& state) {
   const Fixture& f = fixture();
-  const bool shipped = state.range(1) != 0;
+  const bool shipped = state.range(1) != 0, settle = state.range(2) != 0;
   const poise::ml::DiffusionModel model = shipped
                                               ? poise::ml::DiffusionModel::load(std::string(POISE_SOURCE_DIR) + "/models/all.pt")
                                               : poise::ml::DiffusionModel(config(0));
@@ -86,7 +88,10 @@ void BM_SampleBatch(benchmark::State& state) {
     options.seed = seed++;
     const auto poses = model.sample(scene, f.planner->objectCloud().points, f.planner->objectCloud().normals,
                                     options, nullptr, &timing);
-    for (const auto& X : poses) benchmark::DoNotOptimize(f.planner->evaluator().evaluate(X, validity));
+    for (const auto& X : poses) {
+      const poise::Pose Y = settle ? poise::settleAlongGravity(f.planner->evaluator(), X).X_WO : X;
+      benchmark::DoNotOptimize(f.planner->evaluator().evaluate(Y, validity));
+    }
     sum.observation += timing.observation;
     sum.network += timing.network;
     sum.guidance += timing.guidance;
@@ -96,9 +101,13 @@ void BM_SampleBatch(benchmark::State& state) {
   state.counters["network_ms"] = 1000 * sum.network / runs;
   state.counters["guidance_ms"] = 1000 * sum.guidance / runs;
   state.SetLabel(std::string("10 candidates x 50 steps, ") + (state.range(0) ? "guided (γ 0.1 every 2)" : "unguided") +
-                 ", incl. validity, " + (shipped ? "models/all.pt" : "untrained"));
+                 (settle ? ", settled" : "") + ", incl. validity, " + (shipped ? "models/all.pt" : "untrained"));
 }
-BENCHMARK(BM_SampleBatch)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SampleBatch)
+    ->ArgsProduct({{0, 1}, {0, 1}, {0}})
+    ->Args({1, 1, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 

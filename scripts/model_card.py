@@ -3,6 +3,10 @@
 import csv, json, os, sys
 
 base, data, excluded, unseen, epochs, wall = sys.argv[1:7]
+robustness_cap = float(sys.argv[7]) if len(sys.argv) > 7 else 0.0
+# how it was trained, for the card (train_models.sh: one thread beside a second training run)
+conditions = sys.argv[8] if len(sys.argv) > 8 else 'one CPU thread, beside a second training run'
+
 log = list(csv.DictReader(open(base + '.log.csv')))
 ev = json.load(open(base + '.evaluation.json'))
 manifest = json.load(open(os.path.join(data, 'manifest.json')))
@@ -33,10 +37,13 @@ with open(base + '.md', 'w') as f:
             'trained on %s (%d placements)%s.\n' % (', '.join(scenes), count,
                                                   '' if excluded == 'none' else ', **%s left out**' % excluded))
     f.write('- **Network**: default config (1-D U-Net denoiser, KNN context k = 16 of 64 query points, 256 + 256 '
-            'network points, 1,024-d latent), float32 weights.\n')
+            'network points, 1,024-d latent)%s, float32 weights.\n' % (
+                '' if robustness_cap <= 0 else
+                '; beyond the paper, each context point\'s robustness min(R, %g N) / %g N as a sixth encoder input '
+                '(`train --robustness-feature %g`)' % (robustness_cap, robustness_cap, robustness_cap)))
     f.write('- **Training**: seed 0, %s epochs, batch 32, AdamW lr 1e-3 (5 warm-up epochs, cosine), augmentation '
-            'on; one CPU thread, wall time %s s on the 2-core CPU beside a second training run; final loss %.4f (first epoch %.4f).\n' % (
-                epochs, wall, float(log[-1]['loss']), float(log[0]['loss'])))
+            'on; %s on the 2-core CPU, wall time %s s; final loss %.4f (first epoch %.4f).\n' % (
+                epochs, conditions, wall, float(log[-1]['loss']), float(log[0]['loss'])))
     f.write('- **Reproduce**: `scripts/train_models.sh` (trains all five and writes the cards).\n\n')
     f.write('## Validity on %s (%s), 10 seeded variations × 10 samples\n\n' % (known, unseen))
     f.write('| setting | valid | penetration-free | V/PF | median min R (N) | median median R (N) | time per batch of 10 |\n')
@@ -46,8 +53,9 @@ with open(base + '.md', 'w') as f:
     if 'settled' in ev['with_guidance']:
         f.write(row('guidance, then settled along gravity', ev['with_guidance']['settled']) + '\n')
         f.write(row('no guidance, then settled along gravity', ev['without_guidance']['settled']) + '\n')
-        f.write('\nSettled rows (beyond the paper, `evaluate --settle`): the same candidates moved straight up or down '
-                '(at most %g m) to rest on the body below, then validated; their time includes the settling.\n'
-                % ev['settle']['max_shift_m'])
+        f.write('\nSettled rows (beyond the paper, `evaluate --settle`): the same candidates moved along gravity '
+                '(at most %g m) to rest on the body below and levelled onto their face when tilted by at most %g°, '
+                'then validated; their time includes the settling.\n'
+                % (ev['settle']['max_shift_m'], ev['settle'].get('max_tilt_deg', 0)))
     f.write('\n')
     f.write('Quality target of issue 7: unseen-scene validity with guidance ≥ 85 %, V/PF ≥ 97 %.\n')

@@ -113,9 +113,11 @@ bool DenoisingPanel::loadModel(const QString& path, QString* error) {
   try {
     auto model = std::make_shared<ml::DiffusionModel>(ml::DiffusionModel::load(QFile::encodeName(path).toStdString()));
     const ml::ModelMetadata& md = model->metadata();
-    modelInfo_->setText(tr("%1: %2 denoiser, %3 context, %4 epochs, final loss %5, %6")
+    const double cap = model->config().robustnessFeatureCap;
+    modelInfo_->setText(tr("%1: %2 denoiser, %3 context%4, %5 epochs, final loss %6, %7")
                             .arg(QFileInfo(path).fileName(), QString::fromStdString(model->config().denoiser),
-                                 QString::fromStdString(model->config().context))
+                                 QString::fromStdString(model->config().context),
+                                 cap > 0 ? tr(" with robustness input (cap %1 N)").arg(cap) : QString())
                             .arg(md.epochs)
                             .arg(md.finalLoss, 0, 'g', 4)
                             .arg(md.excludedScene.empty() ? tr("trained on every scene of its data")

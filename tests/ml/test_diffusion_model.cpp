@@ -12,6 +12,26 @@
 using namespace poise;
 using namespace poise::ml;
 
+namespace {
+
+// the small models of the option tests: the fixture's position scale, weight seed 7
+ModelConfig smallConfig(double robustnessFeatureCap = 0) {
+  ModelConfig config;
+  config.positionScale = 2.0;
+  config.seed = 7;
+  config.robustnessFeatureCap = robustnessFeatureCap;
+  return config;
+}
+
+TrainOptions fewEpochs(int epochs) {
+  TrainOptions options;
+  options.epochs = epochs;
+  options.batch = 8;
+  return options;
+}
+
+}  // namespace
+
 class TestDiffusionModel : public QObject {
   Q_OBJECT
   std::unique_ptr<test::TablePlacements> table_;
@@ -24,14 +44,10 @@ class TestDiffusionModel : public QObject {
  private Q_SLOTS:
   void initTestCase() {
     table_ = std::make_unique<test::TablePlacements>();
-    ModelConfig config;
-    config.positionScale = 2.0;
-    config.seed = 7;
+    ModelConfig config = smallConfig();
     config.queryPoints = 0;  // every object point queries its neighbours
     model_ = std::make_unique<DiffusionModel>(config);
-    TrainOptions options;
-    options.epochs = 300;
-    options.batch = 8;
+    TrainOptions options = fewEpochs(300);
     options.augment = false;
     options.learningRate = 2e-3;
     options.seed = 3;
@@ -57,13 +73,8 @@ class TestDiffusionModel : public QObject {
     // γ → 0 makes every weight min(SNR, γ)/γ exactly 1: the weighted path must reproduce the plain MSE;
     // γ = 5 down-weights the high-noise steps, so the same first epoch reports a smaller loss
     auto firstLosses = [&](double gamma) {
-      ModelConfig config;
-      config.positionScale = 2.0;
-      config.seed = 7;
-      DiffusionModel m(config);
-      TrainOptions options;
-      options.epochs = 3;
-      options.batch = 8;
+      DiffusionModel m(smallConfig());
+      TrainOptions options = fewEpochs(3);
       options.augment = false;
       options.minSnrGamma = gamma;
       NullProgress quiet;
@@ -145,14 +156,8 @@ class TestDiffusionModel : public QObject {
   }
 
   void robustnessFeatureChannel() {
-    ModelConfig config;
-    config.positionScale = 2.0;
-    config.seed = 7;
-    config.robustnessFeatureCap = 50;
-    DiffusionModel m(config);
-    TrainOptions options;
-    options.epochs = 2;
-    options.batch = 8;
+    DiffusionModel m(smallConfig(50));
+    const TrainOptions options = fewEpochs(2);
     NullProgress quiet;
     // training needs each example's robustness
     std::vector<TrainingExample> bare = table_->examples;

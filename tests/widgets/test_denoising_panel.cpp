@@ -4,6 +4,7 @@
 // stepping is one undoable edit. With settling, one more step holds each candidate settled along gravity.
 #include <QApplication>
 #include <QCheckBox>
+#include <QLabel>
 #include <QPushButton>
 #include <QSpinBox>
 #include <QUndoStack>
@@ -21,6 +22,20 @@ using namespace poise;
 using namespace poise::gui;
 
 namespace {
+
+// the Table scene with the cube to place, and the panel with the shipped all.pt loaded
+struct TableWithModel {
+  app::SceneDocument document;
+  QUndoStack undo;
+  DenoisingPanel panel{&document, &undo};
+  bool ready = false;
+  TableWithModel() {
+    const auto cube = loadObject(test::sourcePath("scenes/objects/cube.json"));
+    if (!document.load(QString::fromStdString(test::sourcePath("scenes/table.json"))) || !cube.ok()) return;
+    document.setScene(app::withObject(document.scene(), cube.value->body));
+    ready = panel.loadModel(QString::fromStdString(test::sourcePath("models/all.pt")));
+  }
+};
 
 bool samePose(const Pose& a, const Pose& b) {
   return (a.position - b.position).norm() < 1e-12 && a.orientation.angularDistance(b.orientation) < 1e-9;
@@ -45,15 +60,13 @@ class TestDenoisingPanel : public QObject {
   }
 
   void samplesAndStepsThroughTheTrace() {
-    app::SceneDocument document;
-    QUndoStack undo;
-    DenoisingPanel panel(&document, &undo);
-    QVERIFY(document.load(QString::fromStdString(test::sourcePath("scenes/table.json"))));
-    const auto cube = loadObject(test::sourcePath("scenes/objects/cube.json"));
-    QVERIFY(cube.ok());
-    document.setScene(app::withObject(document.scene(), cube.value->body));
+    TableWithModel fixture;
+    QVERIFY(fixture.ready);
+    auto& [document, undo, panel, ready] = fixture;
     const Pose before = document.scene().object->X_WB;
-    QVERIFY(panel.loadModel(QString::fromStdString(test::sourcePath("models/all.pt"))));
+    const QString info = panel.findChild<QLabel*>(QStringLiteral("denoiseModel"))->text();
+    QVERIFY2(info.startsWith(QStringLiteral("all.pt: unet denoiser, knn context with robustness input (cap 50 N), 200 epochs, ")),
+             qPrintable(info));
     auto* sampleButton = panel.findChild<QPushButton*>(QStringLiteral("denoiseSample"));
     QVERIFY(sampleButton->isEnabled());
     panel.findChild<QSpinBox*>(QStringLiteral("denoiseCount"))->setValue(3);
@@ -102,14 +115,9 @@ class TestDenoisingPanel : public QObject {
   }
 
   void settlingAddsALastStep() {
-    app::SceneDocument document;
-    QUndoStack undo;
-    DenoisingPanel panel(&document, &undo);
-    QVERIFY(document.load(QString::fromStdString(test::sourcePath("scenes/table.json"))));
-    const auto cube = loadObject(test::sourcePath("scenes/objects/cube.json"));
-    QVERIFY(cube.ok());
-    document.setScene(app::withObject(document.scene(), cube.value->body));
-    QVERIFY(panel.loadModel(QString::fromStdString(test::sourcePath("models/all.pt"))));
+    TableWithModel fixture;
+    QVERIFY(fixture.ready);
+    auto& [document, undo, panel, ready] = fixture;
     panel.findChild<QSpinBox*>(QStringLiteral("denoiseCount"))->setValue(4);
     panel.findChild<QSpinBox*>(QStringLiteral("denoiseSeed"))->setValue(2);
     auto* settle = panel.findChild<QCheckBox*>(QStringLiteral("denoiseSettle"));

@@ -219,6 +219,17 @@ class TestWorkbenchGl : public QObject {
     QVERIFY(window.placementPanel()->waitIdle(60000));
     QVERIFY((window.document()->scene().object->X_WB.position - panel->poseAt(3, 25).position).norm() < 1e-12);
     saveShot(window, "workbench-denoising-midway.png");
+    // with settling: one more step, the settled pose, which the view and the placement panel show
+    panel->findChild<QCheckBox*>(QStringLiteral("denoiseSettle"))->setChecked(true);
+    sample->trigger();
+    QVERIFY(panel->waitIdle(180000));
+    QCOMPARE(panel->stepCount(), 51);
+    panel->setCandidate(3);
+    panel->setStep(51);
+    QVERIFY(window.placementPanel()->waitIdle(60000));
+    QVERIFY((window.document()->scene().object->X_WB.position - panel->poseAt(3, 51).position).norm() < 1e-12);
+    QVERIFY2(panel->stepText().startsWith(QStringLiteral("Settled: moved ")), qPrintable(panel->stepText()));
+    saveShot(window, "workbench-denoising-settled.png");
   }
 
   void trainedModelGoesToTheStepper() {
