@@ -2,6 +2,7 @@
 
 #include <QComboBox>
 #include <QDir>
+#include <QDoubleSpinBox>
 #include <QFile>
 #include <QFileDialog>
 #include <QFileInfo>
@@ -92,6 +93,14 @@ TrainingPanel::TrainingPanel(QWidget* parent) : QWidget(parent) {
   seed_->setObjectName(QStringLiteral("trainingSeed"));
   seed_->setRange(0, 1000000000);
   seed_->setToolTip(tr("the same seed, data and options give the same model"));
+  robustnessInput_ = new QDoubleSpinBox(this);
+  robustnessInput_->setObjectName(QStringLiteral("trainingRobustnessInput"));
+  robustnessInput_->setRange(0, 1e6);
+  robustnessInput_->setDecimals(1);
+  robustnessInput_->setSuffix(tr(" N"));
+  robustnessInput_->setSpecialValueText(tr("off (the paper)"));
+  robustnessInput_->setToolTip(tr("beyond the paper: feed the encoder each context point's robustness "
+                                  "min(R, cap)/cap; the shipped models use 50 N (models/README.md)"));
   auto* outRow = new QHBoxLayout;
   output_ = new QLineEdit(this);
   output_->setObjectName(QStringLiteral("trainingOutput"));
@@ -102,6 +111,7 @@ TrainingPanel::TrainingPanel(QWidget* parent) : QWidget(parent) {
   form->addRow(tr("leave out"), exclude_);
   form->addRow(tr("epochs"), epochs_);
   form->addRow(tr("seed"), seed_);
+  form->addRow(tr("robustness input cap"), robustnessInput_);
   form->addRow(tr("model file"), outRow);
   layout->addLayout(form);
   auto* buttons = new QHBoxLayout;
@@ -191,7 +201,7 @@ void TrainingPanel::train() {
   options.epochs = epochs_->value();
   options.seed = static_cast<std::uint64_t>(seed_->value());
   const QString excluded = exclude_->currentIndex() <= 0 ? QString() : exclude_->currentText();
-  job_ = new app::TrainJob(dataset_, excluded, options, output_->text(), this);
+  job_ = new app::TrainJob(dataset_, excluded, options, output_->text(), robustnessInput_->value(), this);
   plot_->setLosses({});
   progress_->setValue(0);
   status_->setText(tr("Training…"));

@@ -7,6 +7,7 @@
 #include <vector>
 
 class QComboBox;
+class QDoubleSpinBox;
 class QLabel;
 class QLineEdit;
 class QProgressBar;
@@ -73,6 +74,7 @@ class TrainingPanel : public QWidget {
   QComboBox* exclude_;
   QSpinBox* epochs_;
   QSpinBox* seed_;
+  QDoubleSpinBox* robustnessInput_;
   QLineEdit* output_;
   QPushButton* outputButton_;
   QPushButton* train_;

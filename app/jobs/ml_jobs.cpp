@@ -35,12 +35,14 @@ void SampleJob::run(Progress& progress) {
   progress.report(1, "done");
 }
 
-TrainJob::TrainJob(QString datasetDir, QString excludedScene, ml::TrainOptions options, QString outPath, QObject* parent)
+TrainJob::TrainJob(QString datasetDir, QString excludedScene, ml::TrainOptions options, QString outPath,
+                   double robustnessFeatureCap, QObject* parent)
     : Job(parent),
       dataset_(std::move(datasetDir)),
       excluded_(std::move(excludedScene)),
       outPath_(std::move(outPath)),
-      options_(std::move(options)) {}
+      options_(std::move(options)),
+      robustnessFeatureCap_(robustnessFeatureCap) {}
 
 void TrainJob::run(Progress& progress) {
   progress.report(0, "reading the dataset");
@@ -51,6 +53,7 @@ void TrainJob::run(Progress& progress) {
   ml::ModelConfig config;
   config.positionScale = set.positionScale;
   config.seed = options_.seed;
+  config.robustnessFeatureCap = robustnessFeatureCap_;
   ml::DiffusionModel model(config);
   const std::string out = QFile::encodeName(outPath_).toStdString();
   ml::TrainOptions options = options_;

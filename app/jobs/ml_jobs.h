@@ -53,7 +53,9 @@ class SampleJob : public Job {
 class TrainJob : public Job {
   Q_OBJECT
  public:
-  TrainJob(QString datasetDir, QString excludedScene, ml::TrainOptions options, QString outPath, QObject* parent = nullptr);
+  /// robustnessFeatureCap > 0: the encoder's robustness input (beyond the paper; `train --robustness-feature`)
+  TrainJob(QString datasetDir, QString excludedScene, ml::TrainOptions options, QString outPath,
+           double robustnessFeatureCap = 0, QObject* parent = nullptr);
   const std::vector<ml::EpochLog>& log() const { return log_; }
   QString outPath() const { return outPath_; }
 
@@ -66,6 +68,7 @@ class TrainJob : public Job {
  private:
   QString dataset_, excluded_, outPath_;
   ml::TrainOptions options_;
+  double robustnessFeatureCap_;
   std::vector<ml::EpochLog> log_;
 };
 

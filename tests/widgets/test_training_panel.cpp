@@ -3,6 +3,7 @@
 // Cancel stops after an epoch and leaves a resumable checkpoint.
 #include <QApplication>
 #include <QComboBox>
+#include <QDoubleSpinBox>
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QSpinBox>
@@ -46,6 +47,9 @@ class TestTrainingPanel : public QObject {
     exclude->setCurrentIndex(2);
     QCOMPARE(panel.output(), QDir(data_).filePath(QStringLiteral("balance-out.pt")));
     panel.findChild<QSpinBox*>(QStringLiteral("trainingEpochs"))->setValue(3);
+    auto* robustness = panel.findChild<QDoubleSpinBox*>(QStringLiteral("trainingRobustnessInput"));
+    QCOMPARE(robustness->value(), 0.0);  // the paper's input by default
+    robustness->setValue(50);
     QSignalSpy trained(&panel, &TrainingPanel::modelTrained);
     panel.findChild<QPushButton*>(QStringLiteral("trainingTrain"))->click();
     QVERIFY(panel.isBusy());
@@ -58,6 +62,7 @@ class TestTrainingPanel : public QObject {
     QCOMPARE(model.metadata().epochs, 3);
     QCOMPARE(QString::fromStdString(model.metadata().excludedScene), QStringLiteral("balance"));
     QCOMPARE(model.metadata().finalLoss, panel.lossPlot()->losses().back());
+    QCOMPARE(model.config().robustnessFeatureCap, 50.0);
   }
 
   void cancelKeepsAResumableCheckpoint() {
