@@ -224,12 +224,12 @@ void DenoisingPanel::showStep() {
                                  .arg(std::abs(settled.shift) * 100, 0, 'f', 1)
                                  .arg(settled.shift >= 0 ? tr("up") : tr("down"), levelled,
                                       QString::fromStdString(settled.restingOn))
-                           : tr("Not settled: no body to rest on within 10 cm; the sampled pose is kept.");
+                           : tr("Not settled: resting contact is more than 10 cm away; the sampled pose is kept.");
   } else {
     const auto su = static_cast<std::size_t>(s - 1);
     const int t = trace.timesteps[su];
     const int next = su + 1 < trace.timesteps.size() ? trace.timesteps[su + 1] : 0;
-    text = tr("Step %1 of %2: t = %3 → %4, ").arg(s).arg(stepCount()).arg(t).arg(next);
+    text = tr("Step %1 of %2: t = %3 → %4, ").arg(s).arg(trace.poses.size()).arg(t).arg(next);
     text += trace.guided[su] ? tr("guided, J = %1").arg(trace.J[su][static_cast<std::size_t>(c)], 0, 'g', 4)
                              : tr("not guided");
     text += QLatin1Char('.');
@@ -262,6 +262,7 @@ void DenoisingPanel::refresh() {
   sample_->setEnabled(model_ && haveObject && !job_);
   sample_->setToolTip(!model_ ? tr("Load a model first") : !haveObject ? tr("Load an object to place first") : QString());
   sample_->setText(job_ ? tr("Sampling…") : tr("Sample"));
+  settle_->setEnabled(!job_);
   candidate_->setEnabled(result_ != nullptr);
   step_->setEnabled(result_ != nullptr);
 }

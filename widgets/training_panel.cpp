@@ -251,7 +251,7 @@ void TrainingPanel::refresh() {
   const bool idle = job_ == nullptr;
   train_->setEnabled(idle && !dataset_.isEmpty() && !output_->text().isEmpty());
   cancel_->setEnabled(!idle);
-  for (QWidget* w : std::initializer_list<QWidget*>{datasetButton_, exclude_, epochs_, seed_, output_, outputButton_}) {
+  for (QWidget* w : std::initializer_list<QWidget*>{datasetButton_, exclude_, epochs_, seed_, robustnessInput_, output_, outputButton_}) {
     w->setEnabled(idle);
   }
 }

@@ -240,10 +240,10 @@ std::vector<OptionSpec> joined(std::initializer_list<std::vector<OptionSpec>> pa
 
 // --settle [--settle-max M]: the settling options, or none
 std::optional<SettleOptions> settleOptions(const CommandLine& cl) {
-  if (!cl.flag("settle")) return std::nullopt;
-  SettleOptions o;
+  SettleOptions o;  // the values are checked even without --settle
   o.maxShift = realOption(cl, "settle-max", o.maxShift, 0.0, 1e3);
   o.maxTiltDegrees = realOption(cl, "settle-tilt", o.maxTiltDegrees, 0.0, 90.0);
+  if (!cl.flag("settle")) return std::nullopt;
   return o;
 }
 
@@ -305,6 +305,7 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
   po.pyramid = pyramidFrom(cl);
   po.engine = cl.valueOr("engine", "lp");
 
+  const std::optional<SettleOptions> settle = settleOptions(cl);
   ModelRun run = loadModelRun(cl, sceneFile, objectFile, modelFile, po, so.threads);
   const ml::DiffusionModel& model = run.model;
   const auto tField = Clock::now();
@@ -316,7 +317,6 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
   const std::string tracePath = cl.valueOr("trace", "");
   const auto poses = model.sample(input, clouds.objectCloud().points, clouds.objectCloud().normals, so,
                                   tracePath.empty() ? nullptr : &trace, &timing);
-  const std::optional<SettleOptions> settle = settleOptions(cl);
   const auto tSettle = Clock::now();
   std::vector<SettleResult> settled;
   if (settle) {

@@ -3,6 +3,7 @@
 #include <coin/ClpSimplex.hpp>
 #include <coin/CoinPackedMatrix.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -86,6 +87,15 @@ Drop drop(const PlacementEvaluator& evaluator, const Pose& X_WO, const Eigen::Ve
   }
   const auto hi = [&](int i) { return intervals[static_cast<std::size_t>(i)]->hi; };
   constexpr double eps = 1e-9;
+  // a body met only at its side — overlapping by no more than the penetration tolerance, with its top
+  // farther up than maxShift — is a wall the object leans on, not one to climb out of
+  std::vector<char> side(bodies.size(), 0);
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    const auto& I = intervals[i];
+    if (I && I->lo + eps < 0 && 0 < I->hi - eps && I->hi > options.maxShift) {
+      side[i] = penetrationDepth(A, bodies[i].hull_W) <= evaluator.settings().penetrationTolerance;
+    }
+  }
   // lift out of every body met at the current shift, repeatedly (lifting may meet a body above)
   Drop d;
   double s = 0;
@@ -93,7 +103,7 @@ Drop drop(const PlacementEvaluator& evaluator, const Pose& X_WO, const Eigen::Ve
     int top = -1;
     for (std::size_t i = 0; i < bodies.size(); ++i) {
       const auto& I = intervals[i];
-      if (I && I->lo + eps < s && s < I->hi - eps && (top < 0 || I->hi > hi(top))) top = static_cast<int>(i);
+      if (I && !side[i] && I->lo + eps < s && s < I->hi - eps && (top < 0 || I->hi > hi(top))) top = static_cast<int>(i);
     }
     if (top < 0) break;
     s = hi(top) + options.clearance;
@@ -154,12 +164,13 @@ SettleResult settleAlongGravity(const PlacementEvaluator& evaluator, const Pose&
   turned.position = pivot + Q * (r.X_WO.position - pivot);
   const Drop again = drop(evaluator, turned, up, options);
   if (!again.settled) return r;
-  r.X_WO = turned;
-  r.X_WO.position += again.shift * up;
-  r.shift = (r.X_WO.position - X_WO.position).dot(up);
-  r.restingOn = bodies[static_cast<std::size_t>(again.on)].name;
-  r.levelledDegrees = angle * 180 / M_PI;
-  return r;
+  SettleResult levelled = r;
+  levelled.X_WO = turned;
+  levelled.X_WO.position += again.shift * up;
+  levelled.shift = (levelled.X_WO.position - X_WO.position).dot(up);
+  levelled.restingOn = bodies[static_cast<std::size_t>(again.on)].name;
+  levelled.levelledDegrees = angle * 180 / M_PI;
+  return levelled;
 }
 
 }  // namespace poise

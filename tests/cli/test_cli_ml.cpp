@@ -147,6 +147,10 @@ class TestCliMl : public QObject {
     QCOMPARE(bad.code, 2);
     QCOMPARE(bad.err.trimmed(), QString("poise sample: --settle-max: expected a number in [0, 1000], got -1"));
     QVERIFY(!QFile::exists(path("bad.json")));
+    // checked without --settle too
+    const Run tilt = runPoise(args + QStringList{"--settle-tilt", "100", "--out", path("bad.json")});
+    QCOMPARE(tilt.code, 2);
+    QCOMPARE(tilt.err.trimmed(), QString("poise sample: --settle-tilt: expected a number in [0, 90], got 100"));
   }
 
   void sameSeedSameCandidates() {

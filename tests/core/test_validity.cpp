@@ -184,6 +184,19 @@ class TestValidity : public QObject {
     QVERIFY(e.evaluate(r.X_WO, fast()).penetrationFree);
   }
 
+  void settleSlidesDownAWallItLeansOn() {
+    // Shelf's right side (x 2.8 … 3.2, up to z = 3): a cube on the ground outside it, overlapping it by
+    // 1 mm (inside the 5 mm tolerance) and 3 cm up, drops to the ground beside it instead of climbing it
+    const PlacementEvaluator e = Fixture("scenes/shelf.json").evaluator();
+    Pose leaning = at(3.2 + a / 2 - 0.001, 0.03);
+    const SettleResult r = settleAlongGravity(e, leaning);
+    QVERIFY(r.settled);
+    QCOMPARE(r.restingOn, std::string("ground"));
+    QVERIFY(std::abs(r.shift - (-0.03 + 1e-4)) < 1e-9);
+    // 1 cm into the wall is a penetration: lifting out of it is beyond the limit, so it stays
+    QVERIFY(!settleAlongGravity(e, at(3.2 + a / 2 - 0.01, 0.03)).settled);
+  }
+
   void robustnessAfterPlacingIsSeeded() {
     const PlacementEvaluator e = Fixture("scenes/shelf.json").evaluator();
     ValidityOptions o;

@@ -124,8 +124,12 @@ class TestDenoisingPanel : public QObject {
     QVERIFY(!settle->isChecked());  // the paper's method by default
     settle->setChecked(true);
     panel.findChild<QPushButton*>(QStringLiteral("denoiseSample"))->click();
+    QVERIFY(!settle->isEnabled());  // not while sampling
     QVERIFY(panel.waitIdle(180000));
+    QVERIFY(settle->isEnabled());
     QCOMPARE(panel.stepCount(), 51);
+    panel.setStep(50);  // the last denoising step counts the 50 of the trace
+    QVERIFY2(panel.stepText().startsWith(QStringLiteral("Step 50 of 50: ")), qPrintable(panel.stepText()));
 
     ObjectSpec object{*document.scene().object, document.scene().baseDirectory};
     const Planner clouds(document.scene(), object, {});
@@ -153,7 +157,7 @@ class TestDenoisingPanel : public QObject {
       const QString expectedText = r.settled ? QStringLiteral("Settled: moved %1 cm %2%3 to rest on top.")
                                                    .arg(std::abs(r.shift) * 100, 0, 'f', 1)
                                                    .arg(r.shift >= 0 ? QStringLiteral("up") : QStringLiteral("down"), levelled)
-                                             : QStringLiteral("Not settled: no body to rest on within 10 cm; the sampled pose is kept.");
+                                             : QStringLiteral("Not settled: resting contact is more than 10 cm away; the sampled pose is kept.");
       QVERIFY2(panel.stepText().startsWith(expectedText), qPrintable(panel.stepText()));
       // the validity shown is the settled pose's
       const bool valid = clouds.evaluator().evaluate(r.X_WO, ValidityOptions{{}, "lp", false}).valid;

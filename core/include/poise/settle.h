@@ -13,7 +13,7 @@
 namespace poise {
 
 struct SettleOptions {
-  double maxShift = 0.1;     ///< m; a candidate farther than this from resting contact is left where it is
+  double maxShift = 0.1;     ///< m, the most each vertical move may take (else the candidate is left as it is)
   double clearance = 1e-4;   ///< m, gap left above the supporting surface (inside the contact tolerance)
   double maxTiltDegrees = 10;///< level the object onto its nearest face when tilted by at most this (0: never)
 };
