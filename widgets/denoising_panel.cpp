@@ -63,9 +63,11 @@ DenoisingPanel::DenoisingPanel(app::SceneDocument* document, QUndoStack* undoSta
   form->addRow(tr("guide every"), every_);
   settle_ = new QCheckBox(tr("settle along gravity"), this);
   settle_->setObjectName(QStringLiteral("denoiseSettle"));
-  settle_->setToolTip(tr("beyond the paper: move each final pose straight up or down (at most 10 cm) to rest "
-                         "in contact on the body below, level it onto its face if tilted by at most 10°, "
-                         "then validate it there"));
+  settle_->setToolTip(tr("beyond the paper: move each final pose straight up or down (at most %1 cm) to rest "
+                         "in contact on the body below, level it onto its face if tilted by at most %2°, "
+                         "then validate it there")
+                          .arg(SettleOptions{}.maxShift * 100)
+                          .arg(SettleOptions{}.maxTiltDegrees));
   form->addRow(QString(), settle_);
   layout->addLayout(form);
   sample_ = new QPushButton(tr("Sample"), this);
@@ -224,7 +226,8 @@ void DenoisingPanel::showStep() {
                                  .arg(std::abs(settled.shift) * 100, 0, 'f', 1)
                                  .arg(settled.shift >= 0 ? tr("up") : tr("down"), levelled,
                                       QString::fromStdString(settled.restingOn))
-                           : tr("Not settled: resting contact is more than 10 cm away; the sampled pose is kept.");
+                           : tr("Not settled: resting contact is more than %1 cm away; the sampled pose is kept.")
+                                 .arg(SettleOptions{}.maxShift * 100);
   } else {
     const auto su = static_cast<std::size_t>(s - 1);
     const int t = trace.timesteps[su];

@@ -247,6 +247,10 @@ std::optional<SettleOptions> settleOptions(const CommandLine& cl) {
   return o;
 }
 
+Json settleJson(const SettleOptions& o) {
+  return {{"max_shift_m", o.maxShift}, {"max_tilt_deg", o.maxTiltDegrees}, {"clearance_m", o.clearance}};
+}
+
 Json vector9Json(const ml::Vector9d& v) {
   Json a = Json::array();
   for (int k = 0; k < 9; ++k) a.push_back(number(v[k]));
@@ -360,9 +364,7 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
                    {"robustness_cap", so.guidanceOptions.robustnessCap}, {"k", so.guidanceOptions.k},
                    {"full_sum", so.guidanceOptions.fullSum}, {"penetration_weight", so.guidanceOptions.penetrationWeight}};
   j["steps"] = so.steps;
-  j["settle"] = settle ? Json({{"max_shift_m", settle->maxShift}, {"max_tilt_deg", settle->maxTiltDegrees},
-                               {"clearance_m", settle->clearance}})
-                       : Json(nullptr);
+  j["settle"] = settle ? settleJson(*settle) : Json(nullptr);
   j["candidates"] = candidates;
   j["best"] = best < 0 ? Json(nullptr) : Json(best);
   j["valid_count"] = validCount;
@@ -535,8 +537,7 @@ int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostre
   j["with_guidance"] = summary(guided, gamma);
   j["without_guidance"] = summary(unguided, 0.0);
   if (settle) {
-    j["settle"] = {{"max_shift_m", settle->maxShift}, {"max_tilt_deg", settle->maxTiltDegrees},
-                   {"clearance_m", settle->clearance}};
+    j["settle"] = settleJson(*settle);
     j["with_guidance"]["settled"] = summary(guidedSettled, gamma);
     j["without_guidance"]["settled"] = summary(unguidedSettled, 0.0);
   }

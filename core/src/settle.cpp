@@ -58,10 +58,6 @@ std::optional<Interval> contactInterval(const ConvexPolyhedron& A, const ConvexP
   return out;
 }
 
-}  // namespace
-
-namespace {
-
 struct Drop {
   bool settled = false;
   double shift = 0;

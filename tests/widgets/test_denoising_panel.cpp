@@ -37,6 +37,17 @@ struct TableWithModel {
   }
 };
 
+// the clouds (and robustness field) of the document's scene and object, as the panel's job makes them
+Planner documentClouds(const app::SceneDocument& document) {
+  return Planner(document.scene(), ObjectSpec{*document.scene().object, document.scene().baseDirectory}, {});
+}
+
+// the core sampler's candidates in those clouds with the shipped all.pt
+std::vector<Pose> coreCandidates(const Planner& clouds, const ml::SampleOptions& options) {
+  return ml::DiffusionModel::load(test::sourcePath("models/all.pt"))
+      .sample(ml::sceneInputFrom(clouds), clouds.objectCloud().points, clouds.objectCloud().normals, options);
+}
+
 bool samePose(const Pose& a, const Pose& b) {
   return (a.position - b.position).norm() < 1e-12 && a.orientation.angularDistance(b.orientation) < 1e-9;
 }
@@ -82,15 +93,11 @@ class TestDenoisingPanel : public QObject {
     QVERIFY2(panel.summaryText().contains(QStringLiteral(" of 3 candidates valid")), qPrintable(panel.summaryText()));
 
     // the same candidates as the core sampler with the same scene, seed and options
-    ObjectSpec object{*document.scene().object, document.scene().baseDirectory};
-    const Planner clouds(document.scene(), object, {});
     ml::SampleOptions options;
     options.count = 3;
     options.steps = 10;
     options.seed = 4;
-    const auto model = ml::DiffusionModel::load(test::sourcePath("models/all.pt"));
-    const auto expected = model.sample(ml::sceneInputFrom(clouds), clouds.objectCloud().points,
-                                       clouds.objectCloud().normals, options);
+    const auto expected = coreCandidates(documentClouds(document), options);
     for (int c = 0; c < 3; ++c) QVERIFY(samePose(panel.poseAt(c, 10), expected[static_cast<std::size_t>(c)]));
 
     // after sampling the object shows candidate 1's final pose; the slider and the box move it
@@ -131,14 +138,11 @@ class TestDenoisingPanel : public QObject {
     panel.setStep(50);  // the last denoising step counts the 50 of the trace
     QVERIFY2(panel.stepText().startsWith(QStringLiteral("Step 50 of 50: ")), qPrintable(panel.stepText()));
 
-    ObjectSpec object{*document.scene().object, document.scene().baseDirectory};
-    const Planner clouds(document.scene(), object, {});
     ml::SampleOptions options;
     options.count = 4;
     options.seed = 2;
-    const auto expected = ml::DiffusionModel::load(test::sourcePath("models/all.pt"))
-                              .sample(ml::sceneInputFrom(clouds), clouds.objectCloud().points,
-                                      clouds.objectCloud().normals, options);
+    const Planner clouds = documentClouds(document);
+    const auto expected = coreCandidates(clouds, options);
     int settledCount = 0;
     for (int c = 0; c < 4; ++c) {
       const Pose& sampled = expected[static_cast<std::size_t>(c)];

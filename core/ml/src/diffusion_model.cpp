@@ -7,11 +7,9 @@
 #include <dlfcn.h>
 #include <malloc.h>
 
-#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
-#include <limits>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -243,10 +241,7 @@ struct DiffusionModel::Impl {
         a[offset + i][3 + hot] = 1.0f;
         if (cap > 0 && hot == 0 && !src.empty()) {
           const double r = (*robustness)[static_cast<std::size_t>(obs.contextIndices[j])];
-          // +inf → 1; NaN (never produced by the engines) and negative values → 0
-          a[offset + i][5] = static_cast<float>(r == std::numeric_limits<double>::infinity() ? 1.0
-                                                : std::isnan(r) ? 0.0
-                                                                : std::clamp(r, 0.0, cap) / cap);
+          a[offset + i][5] = static_cast<float>(normalisedRobustness(r, cap));
         }
       }
     };

@@ -47,7 +47,7 @@ GuidanceLoss::GuidanceLoss(std::vector<Eigen::Vector3d> scenePoints, std::vector
     lo_ = lo_.cwiseMin(p);
     hi_ = hi_.cwiseMax(p);
   }
-  for (double r : robustness) weight_.push_back(std::isinf(r) ? 1.0 : std::clamp(r, 0.0, options.robustnessCap) / options.robustnessCap);
+  for (double r : robustness) weight_.push_back(normalisedRobustness(r, options.robustnessCap));
 }
 
 GuidanceLoss::~GuidanceLoss() = default;

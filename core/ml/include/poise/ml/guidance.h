@@ -5,6 +5,9 @@
 // matrix and position is summed pair by pair in closed form; autograd carries it through Gram–Schmidt to
 // the 9-D pose vector (checked against central finite differences in test_ml_foundations).
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <vector>
 
 #include "poise/ml/pose_representation.h"
@@ -21,6 +24,13 @@ struct GuidanceOptions {
   /// face planes, negative inside; m²), so the step is γ ∇J of the sum; 0 = the paper's loss
   double penetrationWeight = 0;
 };
+
+/// R̃ = min(R, cap) / cap in [0, 1], +∞ → 1 (the guidance weight and the network's robustness input);
+/// NaN and negative values → 0 (the engines produce neither)
+inline double normalisedRobustness(double R, double cap) {
+  if (R == std::numeric_limits<double>::infinity()) return 1.0;
+  return std::isnan(R) ? 0.0 : std::clamp(R, 0.0, cap) / cap;
+}
 
 /// A convex body as its face planes n·p = d (outward unit n, world frame).
 struct ConvexPlanes {
