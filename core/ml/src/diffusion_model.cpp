@@ -49,6 +49,20 @@ void limitBlasThreads() {
 
 Tensor mishAct(const Tensor& x) { return x * torch::tanh(F::softplus(x)); }
 
+// A Conv1d as one matrix product over its im2col columns, with the module's own weights. The U-Net's
+// signals are only 9 and 5 long, where oneDNN's convolution is mostly per-call set-up (14 calls per
+// denoising step). Measured in interleaved runs of bench_ml: the sampling batch's network time 272–284 →
+// 236–260 ms; a training epoch unchanged. Equal to the convolution up to float rounding.
+Tensor conv1d(const nn::Conv1d& conv, const Tensor& x, std::int64_t stride, std::int64_t padding) {
+  const Tensor& w = conv->weight;  // [O, C, k]
+  const auto B = x.size(0), O = w.size(0), C = w.size(1), k = w.size(2);
+  const auto padded = padding > 0 ? F::pad(x, F::PadFuncOptions({padding, padding})) : x;
+  const auto cols = padded.unfold(2, k, stride);  // [B, C, L, k]
+  const auto L = cols.size(2);
+  const auto a = cols.permute({0, 2, 1, 3}).reshape({B * L, C * k});
+  return torch::addmm(conv->bias, a, w.reshape({O, C * k}).t()).reshape({B, L, O}).permute({0, 2, 1}).contiguous();
+}
+
 // sinusoidal embedding of the (float) timestep: [B] -> [B, dim]
 Tensor timeEmbedding(const Tensor& t, int dim) {
   const int half = dim / 2;
@@ -70,8 +84,8 @@ struct EncoderImpl : nn::Module {
   Tensor forward(const Tensor& points) {  // [B, P, channels]
     const auto B = points.size(0), P = points.size(1);
     // one 2-D GEMM per layer over all points (faster than batched 3-D matmuls on the CPU)
-    auto h = torch::relu(l2(torch::relu(l1(points.reshape({B * P, channels})))));
-    h = std::get<0>(h.reshape({B, P, -1}).max(1));
+    auto h = l2(l1(points.reshape({B * P, channels})).relu_()).relu_();
+    h = h.reshape({B, P, -1}).amax(1);  // amax: max without the indices
     return p2(torch::relu(p1(h)));
   }
 };
@@ -92,11 +106,11 @@ struct ResBlockImpl : nn::Module {
     skip = register_module("skip", nn::Conv1d(nn::Conv1dOptions(in, out, 1)));
   }
   Tensor forward(const Tensor& x, const Tensor& cond) {
-    auto h = mishAct(g1(c1(x)));
+    auto h = mishAct(g1(conv1d(c1, x, 1, 1)));
     const auto ss = film(cond).unsqueeze(2);  // [B, 2C, 1]
     h = h * (1 + ss.slice(1, 0, out)) + ss.slice(1, out, 2 * out);
-    h = mishAct(g2(c2(h)));
-    return h + skip(x);
+    h = mishAct(g2(conv1d(c2, h, 1, 1)));
+    return h + conv1d(skip, x, 1, 0);
   }
 };
 TORCH_MODULE(ResBlock);
@@ -118,10 +132,10 @@ struct UNetImpl : nn::Module {
   Tensor forward(const Tensor& x9, const Tensor& cond) {
     const auto x = x9.unsqueeze(1);                      // [B, 1, 9]
     const auto h1 = d1(x, cond);                         // [B, C, 9]
-    auto h = mid(d2(down(h1), cond), cond);              // [B, 2C, 5]
+    auto h = mid(d2(conv1d(down, h1, 2, 1), cond), cond);  // [B, 2C, 5]
     h = up(h).slice(2, 0, 9);                            // [B, C, 9]
     h = u1(torch::cat({h, h1}, 1), cond);                // [B, C, 9]
-    return outConv(h).squeeze(1) + x9;                   // predict x0 as a correction of x_t
+    return conv1d(outConv, h, 1, 0).squeeze(1) + x9;      // predict x0 as a correction of x_t
   }
 };
 TORCH_MODULE(UNet);

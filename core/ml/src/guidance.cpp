@@ -67,7 +67,7 @@ std::vector<GuidanceLoss::Value> GuidanceLoss::evaluate(const std::vector<Vector
   std::vector<Value> out(static_cast<std::size_t>(K));
   std::vector<Eigen::Matrix3d> dR(static_cast<std::size_t>(K), Eigen::Matrix3d::Zero());
   std::vector<Eigen::Vector3d> dt(static_cast<std::size_t>(K), Eigen::Vector3d::Zero());
-  // pairs farther apart than kCutoff · d_max weigh < e^(−kCutoff) ≈ 1e−13 and are skipped
+  // pairs farther apart than kCutoff · d_max weigh < e^(−kCutoff) ≈ 6e−6 and are skipped
   const double cutoff2 = std::pow(kCutoff * options_.dMax, 2);
   const std::vector<int> none;
   std::vector<int> all;

@@ -51,8 +51,10 @@ class GuidanceLoss {
     double J = 0;
     Vector9d gradient = Vector9d::Zero();  ///< dJ/dx of the 9-D vector
   };
-  /// pairs farther apart than kCutoff · d_max (weight e^(−d/d_max) < 1e−13) are left out of the sum
-  static constexpr double kCutoff = 30;
+  /// pairs farther apart than kCutoff · d_max are left out of the sum: they weigh e^(−d/d_max) < 6.2e−6 of
+  /// a touching pair (measured: the guided batch's guidance 35–45 % faster than with 30 d_max; the same
+  /// candidates to ~1e−5 m, an occasional one diverging by ~1 cm through the sampling chain)
+  static constexpr double kCutoff = 12;
   /// J and its gradient at x (the KNN pairs are those of the pose fromVector9(x))
   Value evaluate(const Vector9d& x) const;
   /// the same for several candidates in one autograd pass (KNN queries on `threads` workers)
