@@ -615,10 +615,22 @@ std::vector<Pose> DiffusionModel::sample(const SceneInput& scene, const std::vec
     Tensor pred;
     {
       c10::InferenceMode inference;  // no autograd bookkeeping at all for the network
-      pred = net->forward(xt.to(m.device), torch::full({K}, static_cast<float>(t)).to(m.device),
-                          torch::stack(points).to(m.device))
-                 .to(torch::kCPU, torch::kFloat64)
-                 .contiguous();
+      const auto xIn = xt.to(m.device), tIn = torch::full({K}, static_cast<float>(t)).to(m.device);
+      const auto pIn = torch::stack(points).to(m.device);
+      const int threads = std::max(1, options.threads);
+      if (m.device.is_cpu() && threads > 1 && K > 1) {
+        // on the CPU one forward pass keeps one core busy (OpenBLAS at one thread, small operators):
+        // the candidates are split between the threads, a pass each
+        pred = torch::empty({K, 9}, torch::kFloat32);
+        at::parallel_for(0, K, (K + threads - 1) / threads, [&](std::int64_t begin, std::int64_t end) {
+          c10::InferenceMode worker;  // thread-local: the worker's own
+          pred.slice(0, begin, end)
+              .copy_(net->forward(xIn.slice(0, begin, end), tIn.slice(0, begin, end), pIn.slice(0, begin, end)));
+        });
+      } else {
+        pred = net->forward(xIn, tIn, pIn);
+      }
+      pred = pred.to(torch::kCPU, torch::kFloat64).contiguous();
     }
     const auto pa = pred.accessor<double, 2>();
     time.network += since(tNet);

@@ -3,6 +3,8 @@
 // a second pool of std::threads would compete with the OpenMP workers, which spin for a while after
 // every network call (measured: 14 % of a guided sampling batch in libgomp's spin loop). Items write only
 // their own results, so nothing depends on the thread count. Private to core/ml (needs torch).
+// at::parallel_for is inline: its loop runs on the pool only where the including file is compiled with
+// OpenMP (poise_ml links OpenMP::OpenMP_CXX); without it every loop ran on one thread, silently.
 #include <ATen/Parallel.h>
 
 #include <algorithm>
