@@ -12,6 +12,7 @@ add_library(poise_ml STATIC
   src/guidance.cpp
   src/diffusion_model.cpp
   src/scene_input.cpp
+  src/parallel.cpp
 )
 target_include_directories(poise_ml PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(poise_ml PUBLIC poise_core PRIVATE ${TORCH_LIBRARIES} ${CMAKE_DL_LIBS} nlohmann_json::nlohmann_json poise_build_options

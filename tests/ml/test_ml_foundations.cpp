@@ -6,6 +6,7 @@
 #include "poise/ml/diffusion_schedule.h"
 #include "poise/ml/guidance.h"
 #include "poise/ml/observation.h"
+#include "poise/ml/parallel.h"
 #include "poise/ml/pose_representation.h"
 #include "poise/planner.h"
 #include "poise/random.h"
@@ -171,6 +172,25 @@ class TestMlFoundations : public QObject {
     const auto v = loss.evaluate(toVector9(cubeOnTop(0.0, 0.03)));
     const double stepped = loss.evaluate(toVector9(cubeOnTop(0.0, 0.03)) - 1e-3 * v.gradient / v.gradient.norm()).J;
     QVERIFY(stepped < v.J);
+  }
+
+  // the loops really run on the threads asked for (they had silently run on one while poise_ml was not
+  // compiled with OpenMP), and the guidance of a batch does not depend on how many there are
+  void parallelLoopsUseTheirThreads() {
+    QCOMPARE(parallelLoopThreads(1, 10), 1);
+    QCOMPARE(parallelLoopThreads(2, 10), 2);
+    QCOMPARE(parallelLoopThreads(2, 1), 1);
+    const TableAndCube f;
+    const GuidanceLoss loss = f.loss();
+    std::vector<Vector9d> xs;
+    for (int i = 0; i < 6; ++i) xs.push_back(toVector9(cubeOnTop(-0.6 + 0.2 * i, 0.01 * i)));
+    const auto one = loss.evaluate(xs, 1);
+    const auto two = loss.evaluate(xs, 2);
+    for (std::size_t i = 0; i < xs.size(); ++i) {
+      QCOMPARE(two[i].J, one[i].J);
+      QVERIFY(two[i].gradient == one[i].gradient);
+    }
+    QVERIFY(one[0].J < 0);  // flush on the table: pairs counted
   }
 };
 
