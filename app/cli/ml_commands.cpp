@@ -247,6 +247,19 @@ std::optional<SettleOptions> settleOptions(const CommandLine& cl) {
   return o;
 }
 
+// the guidance settings of a run, as `sample` (with its γ first) and `evaluate` record them
+Json guidanceJson(const ml::GuidanceOptions& g, int every, std::optional<double> gamma = std::nullopt) {
+  Json j = Json::object();
+  if (gamma) j["gamma"] = *gamma;
+  j["every"] = every;
+  j["d_max"] = g.dMax;
+  j["robustness_cap"] = g.robustnessCap;
+  j["k"] = g.k;
+  j["full_sum"] = g.fullSum;
+  j["penetration_weight"] = g.penetrationWeight;
+  return j;
+}
+
 Json settleJson(const SettleOptions& o) {
   return {{"max_shift_m", o.maxShift}, {"max_tilt_deg", o.maxTiltDegrees}, {"clearance_m", o.clearance}};
 }
@@ -360,9 +373,7 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
   j["object"] = objectFile;
   j["model"] = modelFile;
   j["seed"] = so.seed;
-  j["guidance"] = {{"gamma", so.guidance}, {"every", so.guidanceEvery}, {"d_max", so.guidanceOptions.dMax},
-                   {"robustness_cap", so.guidanceOptions.robustnessCap}, {"k", so.guidanceOptions.k},
-                   {"full_sum", so.guidanceOptions.fullSum}, {"penetration_weight", so.guidanceOptions.penetrationWeight}};
+  j["guidance"] = guidanceJson(so.guidanceOptions, so.guidanceEvery, so.guidance);
   j["steps"] = so.steps;
   j["settle"] = settle ? settleJson(*settle) : Json(nullptr);
   j["candidates"] = candidates;
@@ -531,9 +542,7 @@ int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostre
   j["variations"] = variations;
   j["count"] = so.count;
   j["seed"] = seed;
-  j["guidance"] = {{"every", so.guidanceEvery},          {"d_max", guidedOptions.dMax},
-                   {"robustness_cap", guidedOptions.robustnessCap}, {"k", guidedOptions.k},
-                   {"full_sum", guidedOptions.fullSum}, {"penetration_weight", guidedOptions.penetrationWeight}};
+  j["guidance"] = guidanceJson(guidedOptions, so.guidanceEvery);
   j["with_guidance"] = summary(guided, gamma);
   j["without_guidance"] = summary(unguided, 0.0);
   if (settle) {

@@ -40,6 +40,16 @@ class TestDiffusionModel : public QObject {
 
   SceneInput scene() const { return table_->scene(); }
   const PointCloud& object() const { return table_->planner.objectCloud(); }
+  // a model and its reloaded file give the same candidates for `so`, pose for pose, bit for bit
+  bool sameSamples(const DiffusionModel& a, const DiffusionModel& b, const SampleOptions& so) const {
+    const auto pa = a.sample(scene(), object().points, object().normals, so);
+    const auto pb = b.sample(scene(), object().points, object().normals, so);
+    if (pa.size() != pb.size()) return false;
+    for (std::size_t i = 0; i < pa.size(); ++i) {
+      if (pa[i].position != pb[i].position || pa[i].orientation.coeffs() != pb[i].orientation.coeffs()) return false;
+    }
+    return true;
+  }
 
  private Q_SLOTS:
   void initTestCase() {
@@ -115,12 +125,7 @@ class TestDiffusionModel : public QObject {
     so.count = 3;
     so.seed = 5;
     so.guidance = 0.1;
-    const auto a = model_->sample(scene(), object().points, object().normals, so);
-    const auto b = loaded.sample(scene(), object().points, object().normals, so);
-    for (std::size_t i = 0; i < a.size(); ++i) {
-      QVERIFY(a[i].position == b[i].position);
-      QVERIFY(a[i].orientation.coeffs() == b[i].orientation.coeffs());
-    }
+    QVERIFY(sameSamples(*model_, loaded, so));
     const std::string bytes = readFile(path);
     const std::string cut = dir.path().toStdString() + "/cut.pt";
     writeFileAtomically(cut, bytes.substr(0, bytes.size() / 2));
@@ -150,9 +155,7 @@ class TestDiffusionModel : public QObject {
     so.count = 2;
     so.steps = 5;
     so.guidance = 0;
-    const auto a = mlp.sample(scene(), object().points, object().normals, so);
-    const auto b = loaded.sample(scene(), object().points, object().normals, so);
-    for (std::size_t i = 0; i < a.size(); ++i) QVERIFY(a[i].position == b[i].position);
+    QVERIFY(sameSamples(mlp, loaded, so));
   }
 
   void robustnessFeatureChannel() {
@@ -182,12 +185,11 @@ class TestDiffusionModel : public QObject {
     so.steps = 10;
     so.guidance = 0;
     so.seed = 2;
-    const auto a = m.sample(scene(), object().points, object().normals, so);
-    const auto b = loaded.sample(scene(), object().points, object().normals, so);
-    for (std::size_t i = 0; i < a.size(); ++i) QVERIFY(a[i].position == b[i].position);
+    QVERIFY(sameSamples(m, loaded, so));
     // the channel is read: another robustness field gives other candidates (unguided, same seed)
     SceneInput flat = scene();
     for (auto& r : flat.robustness) r = std::numeric_limits<double>::infinity();
+    const auto a = m.sample(scene(), object().points, object().normals, so);
     const auto c = m.sample(flat, object().points, object().normals, so);
     QVERIFY(a[0].position != c[0].position);
     // and sampling without it is refused

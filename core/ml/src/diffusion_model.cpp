@@ -156,6 +156,9 @@ struct MlpDenoiserImpl : nn::Module {
 };
 TORCH_MODULE(MlpDenoiser);
 
+// xyz, the scene/object one-hot and, for a robustness-feature model, the robustness (MODEL.md + beyond)
+int encoderChannels(const ModelConfig& c) { return c.robustnessFeatureCap > 0 ? 6 : 5; }
+
 struct NetImpl : nn::Module {
   Encoder encoder{nullptr};
   nn::Linear cond1{nullptr}, cond2{nullptr};
@@ -163,7 +166,7 @@ struct NetImpl : nn::Module {
   MlpDenoiser mlp{nullptr};
   int timeDim;
   explicit NetImpl(const ModelConfig& c) : timeDim(c.timeEmbedding) {
-    encoder = register_module("encoder", Encoder(c.latent, c.robustnessFeatureCap > 0 ? 6 : 5));
+    encoder = register_module("encoder", Encoder(c.latent, encoderChannels(c)));
     const int cond = 256;
     cond1 = register_module("cond1", nn::Linear(c.latent + c.timeEmbedding, cond));
     cond2 = register_module("cond2", nn::Linear(cond, cond));
@@ -245,7 +248,7 @@ struct DiffusionModel::Impl {
   Tensor pointsFor(const Observation& obs, Rng& rng, const std::vector<double>* robustness) const {
     const int ns = config.sceneNetworkPoints, no = config.objectNetworkPoints;
     const double cap = config.robustnessFeatureCap;
-    auto t = torch::zeros({ns + no, cap > 0 ? 6 : 5}, torch::kFloat32);
+    auto t = torch::zeros({ns + no, encoderChannels(config)}, torch::kFloat32);
     auto a = t.accessor<float, 2>();
     auto fill = [&](const std::vector<Eigen::Vector3d>& src, int offset, int count, int hot) {
       for (int i = 0; i < count; ++i) {
