@@ -7,7 +7,10 @@
 
 namespace poise {
 namespace {
-constexpr std::int32_t kLeafSize = 8;
+// leaves of up to 16 points, each scanned as one fixed-length (vectorised) loop; measured on the guidance's
+// queries (1,024 scene points, k = 16): 0.91 µs per query at 8 points per leaf scanned point by point,
+// 0.80–0.82 at 16 scanned this way (0.86 at 24, 1.0 at 32)
+constexpr std::int32_t kLeafSize = 16;
 }
 
 // the k best (squared distance, original index) so far, kept sorted ascending: for the small k used here an
@@ -16,13 +19,6 @@ struct NearestNeighbours::Heap {
   std::pair<double, int>* data;
   int capacity;
   int size = 0;
-  bool seeded = false;  // started from a previous result: skip points already kept
-  bool contains(int index) const {
-    for (int i = 0; i < size; ++i) {
-      if (data[i].second == index) return true;
-    }
-    return false;
-  }
   double bound() const { return size < capacity ? std::numeric_limits<double>::infinity() : data[size - 1].first; }
   void offer(double d2, int index) {
     const std::pair<double, int> item{d2, index};
@@ -58,6 +54,13 @@ NearestNeighbours::NearestNeighbours(const std::vector<Eigen::Vector3d>& points)
     }
   }
   points_ = std::move(ordered);
+  // the same coordinates as three arrays, padded by a leaf of far points, for the leaf scans
+  for (auto* a : {&xs_, &ys_, &zs_}) a->assign(index_.size() + kLeafSize, 1e300);
+  for (std::size_t i = 0; i < index_.size(); ++i) {
+    xs_[i] = points_[3 * i];
+    ys_[i] = points_[3 * i + 1];
+    zs_[i] = points_[3 * i + 2];
+  }
   slot_.resize(index_.size());
   for (std::size_t i = 0; i < index_.size(); ++i) slot_[static_cast<std::size_t>(index_[i])] = static_cast<int>(i);
 }
@@ -101,14 +104,19 @@ std::int32_t NearestNeighbours::build(std::int32_t begin, std::int32_t end) {
 void NearestNeighbours::search(std::int32_t n, const double* q, Heap& heap) const {
   const Node& node = nodes_[static_cast<std::size_t>(n)];
   if (node.axis < 0) {
-    for (std::int32_t i = node.begin; i < node.end; ++i) {
-      const double* p = &points_[3 * static_cast<std::size_t>(i)];
-      const double dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
-      const double d2 = dx * dx + dy * dy + dz * dz;
-      if (d2 > heap.bound()) continue;
-      const int original = index_[static_cast<std::size_t>(i)];
-      if (heap.seeded && heap.contains(original)) continue;
-      heap.offer(d2, original);
+    // the whole leaf's distances first (fixed length: the compiler vectorises it), then the offers
+    const std::size_t b = static_cast<std::size_t>(node.begin);
+    const double *xs = &xs_[b], *ys = &ys_[b], *zs = &zs_[b];
+    double d2[kLeafSize];
+    for (int i = 0; i < kLeafSize; ++i) {
+      const double dx = xs[i] - q[0], dy = ys[i] - q[1], dz = zs[i] - q[2];
+      d2[i] = dx * dx + dy * dy + dz * dz;
+    }
+    double bound = heap.bound();
+    for (int i = 0; i < node.end - node.begin; ++i) {
+      if (d2[i] > bound) continue;
+      heap.offer(d2[i], index_[b + static_cast<std::size_t>(i)]);
+      bound = heap.bound();
     }
     return;
   }
@@ -120,9 +128,8 @@ void NearestNeighbours::search(std::int32_t n, const double* q, Heap& heap) cons
   if (delta * delta <= heap.bound()) search(farSide, q, heap);
 }
 
-void NearestNeighbours::nearest(const Eigen::Vector3d& q, int k, std::vector<int>& out, bool warmStart) const {
+void NearestNeighbours::nearest(const Eigen::Vector3d& q, int k, std::vector<int>& out) const {
   k = std::max(0, std::min<int>(k, static_cast<int>(index_.size())));
-  warmStart = warmStart && static_cast<int>(out.size()) == k;
   if (k == 0) {
     out.clear();
     return;
@@ -133,15 +140,6 @@ void NearestNeighbours::nearest(const Eigen::Vector3d& q, int k, std::vector<int
   if (k > kStack) large.resize(static_cast<std::size_t>(k));
   Heap heap{k > kStack ? large.data() : local.data(), k};
   const double query[3] = {q.x(), q.y(), q.z()};
-  if (warmStart) {
-    for (int original : out) {
-      if (original < 0 || original >= static_cast<int>(slot_.size()) || heap.contains(original)) continue;
-      const double* p = &points_[3 * static_cast<std::size_t>(slot_[static_cast<std::size_t>(original)])];
-      const double dx = p[0] - query[0], dy = p[1] - query[1], dz = p[2] - query[2];
-      heap.offer(dx * dx + dy * dy + dz * dz, original);
-    }
-    heap.seeded = true;
-  }
   search(0, query, heap);
   out.resize(static_cast<std::size_t>(k));
   for (int i = 0; i < k; ++i) out[static_cast<std::size_t>(i)] = heap.data[i].second;

@@ -259,14 +259,19 @@ class TestClouds : public QObject {
       // exact (double precision), nearest first, ties by the smaller index
       for (int k = 0; k < 8; ++k) QCOMPARE(got[k], all[k].second);
     }
-    // warm start from the previous result (a walk of nearby queries, then a jump): the same result exactly
-    std::vector<int> warm;
+    // 16 nearest (two leaves' worth and more) along a walk of nearby queries, then a jump, reusing the output
+    // vector: each against brute force
+    std::vector<int> reused;
     Eigen::Vector3d walk(0.5, 0, 1);
     for (int q = 0; q < 200; ++q) {
       walk += Eigen::Vector3d(rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05));
       if (q == 100) walk = Eigen::Vector3d(6, 1.5, 3.5);
-      nn.nearest(walk, 16, warm, q > 0);
-      QCOMPARE(warm, nn.nearest(walk, 16));
+      nn.nearest(walk, 16, reused);
+      std::vector<std::pair<double, int>> all;
+      for (std::size_t i = 0; i < c.size(); ++i) all.push_back({(c.points[i] - walk).squaredNorm(), int(i)});
+      std::sort(all.begin(), all.end());
+      QCOMPARE(int(reused.size()), 16);
+      for (int k = 0; k < 16; ++k) QCOMPARE(reused[k], all[k].second);
     }
     // duplicated points: ties resolve by index whatever the tree layout
     std::vector<Eigen::Vector3d> dup(40, Eigen::Vector3d(1, 2, 3));
@@ -274,9 +279,9 @@ class TestClouds : public QObject {
     const NearestNeighbours same(dup);
     QCOMPARE(same.nearest(Eigen::Vector3d(1, 2, 3), 3), (std::vector<int>{0, 1, 2}));
     QCOMPARE(same.nearest(Eigen::Vector3d(1, 2, 4), 2), (std::vector<int>{40, 0}));
-    std::vector<int> seeded{40, 7, 3};
-    same.nearest(Eigen::Vector3d(1, 2, 3), 3, seeded, true);
-    QCOMPARE(seeded, (std::vector<int>{0, 1, 2}));
+    std::vector<int> stale{40, 7, 3};  // whatever the vector held before
+    same.nearest(Eigen::Vector3d(1, 2, 3), 3, stale);
+    QCOMPARE(stale, (std::vector<int>{0, 1, 2}));
     QCOMPARE(int(same.nearest(Eigen::Vector3d(0, 0, 0), 100).size()), 41);
     QVERIFY(NearestNeighbours({}).nearest(Eigen::Vector3d(0, 0, 0), 4).empty());
   }

@@ -14,10 +14,9 @@ class NearestNeighbours {
 
   /// indices of the k nearest points to q, nearest first (fewer if the set is smaller)
   std::vector<int> nearest(const Eigen::Vector3d& q, int k) const;
-  /// the same into `out` (resized to min(k, size())), reusing its storage. `warmStart`: `out` holds the
-  /// result of a query near q (e.g. the previous point of a surface cloud); its points seed the search,
-  /// which then prunes from the start — the same result, fewer nodes visited.
-  void nearest(const Eigen::Vector3d& q, int k, std::vector<int>& out, bool warmStart = false) const;
+  /// the same into `out` (resized to min(k, size())), reusing its storage. Queries made in spatial order
+  /// (e.g. mortonOrder) run ~20 % faster than in random order (the same tree paths stay in cache).
+  void nearest(const Eigen::Vector3d& q, int k, std::vector<int>& out) const;
   std::size_t size() const { return index_.size(); }
 
  private:
@@ -33,13 +32,14 @@ class NearestNeighbours {
   void search(std::int32_t node, const double* q, Heap& heap) const;
 
   std::vector<double> points_;  // xyz per point, in tree order
+  std::vector<double> xs_, ys_, zs_;  // the same per coordinate, padded by kLeafSize points at 1e300
   std::vector<int> index_;      // tree order -> original index
   std::vector<int> slot_;       // original index -> tree order
   std::vector<Node> nodes_;
 };
 
 /// Indices of `points` in Morton (Z-curve) order over their bounding box (10 bits per axis), ties by index:
-/// consecutive points are close, so warm-started queries along that order prune early.
+/// consecutive points are close, so queries made along that order reuse the same tree paths.
 std::vector<std::size_t> mortonOrder(const std::vector<Eigen::Vector3d>& points);
 
 }  // namespace poise

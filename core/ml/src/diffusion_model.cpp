@@ -49,18 +49,37 @@ void limitBlasThreads() {
 
 Tensor mishAct(const Tensor& x) { return x * torch::tanh(F::softplus(x)); }
 
+// Sampling's copy of the layers' weight matrices, each transposed and contiguous ([in, out]), keyed by
+// its module. OpenBLAS multiplies a few rows by such a matrix several times faster than by the module's
+// transposed view (measured, 5 rows: 256 → 256 32.5 → 7.4 µs, 1,088 → 256 136 → 92 µs, 512 → 1,024
+// 376 → 334 µs). Built once per sample call (1.6 M floats); training uses the modules as they are.
+struct PackedWeights {
+  std::map<const nn::Module*, Tensor> matrix;
+  const Tensor* find(const nn::Module* m) const {
+    const auto it = matrix.find(m);
+    return it == matrix.end() ? nullptr : &it->second;
+  }
+};
+
+Tensor linear(nn::Linear& l, const Tensor& x, const PackedWeights* packed) {
+  if (const Tensor* w = packed ? packed->find(l.get()) : nullptr) return torch::addmm(l->bias, x, *w);
+  return l->forward(x);
+}
+
 // A Conv1d as one matrix product over its im2col columns, with the module's own weights. The U-Net's
 // signals are only 9 and 5 long, where oneDNN's convolution is mostly per-call set-up (14 calls per
 // denoising step). Measured in interleaved runs of bench_ml: the sampling batch's network time 272–284 →
 // 236–260 ms; a training epoch unchanged. Equal to the convolution up to float rounding.
-Tensor conv1d(const nn::Conv1d& conv, const Tensor& x, std::int64_t stride, std::int64_t padding) {
+Tensor conv1d(const nn::Conv1d& conv, const Tensor& x, std::int64_t stride, std::int64_t padding,
+              const PackedWeights* packed) {
   const Tensor& w = conv->weight;  // [O, C, k]
   const auto B = x.size(0), O = w.size(0), C = w.size(1), k = w.size(2);
   const auto padded = padding > 0 ? F::pad(x, F::PadFuncOptions({padding, padding})) : x;
   const auto cols = padded.unfold(2, k, stride);  // [B, C, L, k]
   const auto L = cols.size(2);
   const auto a = cols.permute({0, 2, 1, 3}).reshape({B * L, C * k});
-  return torch::addmm(conv->bias, a, w.reshape({O, C * k}).t()).reshape({B, L, O}).permute({0, 2, 1}).contiguous();
+  const Tensor* wt = packed ? packed->find(conv.get()) : nullptr;
+  return torch::addmm(conv->bias, a, wt ? *wt : w.reshape({O, C * k}).t()).reshape({B, L, O}).permute({0, 2, 1}).contiguous();
 }
 
 // sinusoidal embedding of the (float) timestep: [B] -> [B, dim]
@@ -81,12 +100,16 @@ struct EncoderImpl : nn::Module {
     p1 = register_module("p1", nn::Linear(128, 512));
     p2 = register_module("p2", nn::Linear(512, latent));
   }
-  Tensor forward(const Tensor& points) {  // [B, P, channels]
+  Tensor forward(const Tensor& points, const PackedWeights* packed = nullptr) {  // [B, P, channels]
     const auto B = points.size(0), P = points.size(1);
     // one 2-D GEMM per layer over all points (faster than batched 3-D matmuls on the CPU)
-    auto h = l2(l1(points.reshape({B * P, channels})).relu_()).relu_();
-    h = h.reshape({B, P, -1}).amax(1);  // amax: max without the indices
-    return p2(torch::relu(p1(h)));
+    const auto h1 = linear(l1, points.reshape({B * P, channels}), packed).relu_();
+    // max over the points of relu(z + b) = relu(max z + b): l2's bias and ReLU after the pooling, on B rows
+    // instead of B·P (the bias copy into the [B·P, 128] product had been a third of the layer's time)
+    const Tensor* w2 = packed ? packed->find(l2.get()) : nullptr;
+    auto h = (w2 ? torch::mm(h1, *w2) : torch::mm(h1, l2->weight.t())).reshape({B, P, -1}).amax(1);
+    h = (h + l2->bias).relu_();
+    return linear(p2, torch::relu(linear(p1, h, packed)), packed);
   }
 };
 TORCH_MODULE(Encoder);
@@ -105,12 +128,12 @@ struct ResBlockImpl : nn::Module {
     film = register_module("film", nn::Linear(cond, 2 * out));
     skip = register_module("skip", nn::Conv1d(nn::Conv1dOptions(in, out, 1)));
   }
-  Tensor forward(const Tensor& x, const Tensor& cond) {
-    auto h = mishAct(g1(conv1d(c1, x, 1, 1)));
-    const auto ss = film(cond).unsqueeze(2);  // [B, 2C, 1]
+  Tensor forward(const Tensor& x, const Tensor& cond, const PackedWeights* packed = nullptr) {
+    auto h = mishAct(g1(conv1d(c1, x, 1, 1, packed)));
+    const auto ss = linear(film, cond, packed).unsqueeze(2);  // [B, 2C, 1]
     h = h * (1 + ss.slice(1, 0, out)) + ss.slice(1, out, 2 * out);
-    h = mishAct(g2(conv1d(c2, h, 1, 1)));
-    return h + conv1d(skip, x, 1, 0);
+    h = mishAct(g2(conv1d(c2, h, 1, 1, packed)));
+    return h + conv1d(skip, x, 1, 0, packed);
   }
 };
 TORCH_MODULE(ResBlock);
@@ -129,13 +152,13 @@ struct UNetImpl : nn::Module {
     u1 = register_module("u1", ResBlock(2 * channels, channels, cond));
     outConv = register_module("out", nn::Conv1d(nn::Conv1dOptions(channels, 1, 1)));
   }
-  Tensor forward(const Tensor& x9, const Tensor& cond) {
-    const auto x = x9.unsqueeze(1);                      // [B, 1, 9]
-    const auto h1 = d1(x, cond);                         // [B, C, 9]
-    auto h = mid(d2(conv1d(down, h1, 2, 1), cond), cond);  // [B, 2C, 5]
-    h = up(h).slice(2, 0, 9);                            // [B, C, 9]
-    h = u1(torch::cat({h, h1}, 1), cond);                // [B, C, 9]
-    return conv1d(outConv, h, 1, 0).squeeze(1) + x9;      // predict x0 as a correction of x_t
+  Tensor forward(const Tensor& x9, const Tensor& cond, const PackedWeights* packed = nullptr) {
+    const auto x = x9.unsqueeze(1);                               // [B, 1, 9]
+    const auto h1 = d1(x, cond, packed);                          // [B, C, 9]
+    auto h = mid(d2(conv1d(down, h1, 2, 1, packed), cond, packed), cond, packed);  // [B, 2C, 5]
+    h = up(h).slice(2, 0, 9);                                     // [B, C, 9]
+    h = u1(torch::cat({h, h1}, 1), cond, packed);                 // [B, C, 9]
+    return conv1d(outConv, h, 1, 0, packed).squeeze(1) + x9;      // predict x0 as a correction of x_t
   }
 };
 TORCH_MODULE(UNet);
@@ -148,10 +171,12 @@ struct MlpDenoiserImpl : nn::Module {
     for (int i = 0; i < 6; ++i) blocks.push_back(register_module("b" + std::to_string(i), nn::Linear(width, width)));
     out = register_module("out", nn::Linear(width, 9));
   }
-  Tensor forward(const Tensor& x9, const Tensor& cond) {
-    auto h = mishAct(in(torch::cat({x9, cond}, 1)));
-    for (std::size_t i = 0; i < blocks.size(); i += 2) h = h + blocks[i + 1](mishAct(blocks[i](h)));
-    return out(mishAct(h)) + x9;
+  Tensor forward(const Tensor& x9, const Tensor& cond, const PackedWeights* packed = nullptr) {
+    auto h = mishAct(linear(in, torch::cat({x9, cond}, 1), packed));
+    for (std::size_t i = 0; i < blocks.size(); i += 2) {
+      h = h + linear(blocks[i + 1], mishAct(linear(blocks[i], h, packed)), packed);
+    }
+    return linear(out, mishAct(h), packed) + x9;
   }
 };
 TORCH_MODULE(MlpDenoiser);
@@ -174,9 +199,21 @@ struct NetImpl : nn::Module {
     else unet = register_module("unet", UNet(std::max(8, c.width / 4), cond));
   }
   // x_t centred and normalised [B, 9], t [B] (float), points [B, P, 5] -> x̂0 [B, 9]
-  Tensor forward(const Tensor& xt, const Tensor& t, const Tensor& points) {
-    const auto cond = cond2(mishAct(cond1(torch::cat({encoder(points), timeEmbedding(t, timeDim)}, 1))));
-    return unet ? unet(xt, cond) : mlp(xt, cond);
+  Tensor forward(const Tensor& xt, const Tensor& t, const Tensor& points, const PackedWeights* packed = nullptr) {
+    const auto latent = torch::cat({encoder(points, packed), timeEmbedding(t, timeDim)}, 1);
+    const auto cond = linear(cond2, mishAct(linear(cond1, latent, packed)), packed);
+    return unet ? unet(xt, cond, packed) : mlp(xt, cond, packed);
+  }
+  // every Linear's and Conv1d's weight matrix, transposed and contiguous (PackedWeights)
+  PackedWeights packed() {
+    PackedWeights p;
+    for (const auto& m : modules(/*include_self=*/false)) {
+      if (const auto* l = m->as<nn::Linear>()) p.matrix[m.get()] = l->weight.t().contiguous();
+      if (const auto* c = m->as<nn::Conv1d>()) {
+        p.matrix[m.get()] = c->weight.reshape({c->weight.size(0), -1}).t().contiguous();
+      }
+    }
+    return p;
   }
 };
 TORCH_MODULE(Net);
@@ -592,6 +629,7 @@ std::vector<Pose> DiffusionModel::sample(const SceneInput& scene, const std::vec
     for (const auto& v : x) trace->start.push_back(metric(v));
   }
   const std::vector<int> steps = m.schedule.stridedSteps(options.steps);
+  PackedWeights packed;  // built at the first step, on the network's device
   for (std::size_t s = 0; s < steps.size(); ++s) {
     const int t = steps[s];
     const int prev = s + 1 < steps.size() ? steps[s + 1] : 0;
@@ -615,6 +653,7 @@ std::vector<Pose> DiffusionModel::sample(const SceneInput& scene, const std::vec
     time.observation += since(tObs);
     const auto tNet = Clock::now();
     Net net = m.net;  // the holder shares the module; sampling does not change it
+    if (s == 0) packed = net->packed();
     Tensor pred;
     {
       c10::InferenceMode inference;  // no autograd bookkeeping at all for the network
@@ -628,10 +667,10 @@ std::vector<Pose> DiffusionModel::sample(const SceneInput& scene, const std::vec
         at::parallel_for(0, K, (K + threads - 1) / threads, [&](std::int64_t begin, std::int64_t end) {
           c10::InferenceMode worker;  // thread-local: the worker's own
           pred.slice(0, begin, end)
-              .copy_(net->forward(xIn.slice(0, begin, end), tIn.slice(0, begin, end), pIn.slice(0, begin, end)));
+              .copy_(net->forward(xIn.slice(0, begin, end), tIn.slice(0, begin, end), pIn.slice(0, begin, end), &packed));
         });
       } else {
-        pred = net->forward(xIn, tIn, pIn);
+        pred = net->forward(xIn, tIn, pIn, &packed);
       }
       pred = pred.to(torch::kCPU, torch::kFloat64).contiguous();
     }

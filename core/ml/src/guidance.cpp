@@ -33,7 +33,7 @@ GuidanceLoss::GuidanceLoss(std::vector<Eigen::Vector3d> scenePoints, std::vector
       options_(options),
       bodies_(std::move(bodies)),
       index_(sceneP_) {
-  // object points in a spatially coherent (Morton) order, so consecutive KNN queries are close
+  // object points in a spatially coherent (Morton) order, so consecutive KNN queries walk the same tree paths
   if (objectP_.size() == objectN_.size()) {
     std::vector<Eigen::Vector3d> p, n;
     for (std::size_t j : mortonOrder(objectP_)) {
@@ -89,8 +89,7 @@ std::vector<GuidanceLoss::Value> GuidanceLoss::evaluate(const std::vector<Vector
       const Eigen::Vector3d m = R * objectN_[j];
       // a point farther than the cut-off from the scene's bounding box has no pair that counts
       const bool far = (q - q.cwiseMax(lo_).cwiseMin(hi_)).squaredNorm() > cutoff2;
-      // object points are in spatial order: the previous point's neighbours seed the search
-      if (!options_.fullSum && !far) index_.nearest(q, options_.k, knn, true);
+      if (!options_.fullSum && !far) index_.nearest(q, options_.k, knn);
       Eigen::Vector3d gq = Eigen::Vector3d::Zero(), gm = Eigen::Vector3d::Zero();
       for (int i : far ? none : options_.fullSum ? all : knn) {
         const auto iu = static_cast<std::size_t>(i);
