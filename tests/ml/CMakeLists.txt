@@ -1,5 +1,5 @@
 poise_add_test(NAME test_ml_foundations LABEL ml SOURCES test_ml_foundations.cpp LIBS poise_ml poise_core)
-target_include_directories(test_ml_foundations PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+target_include_directories(test_ml_foundations PRIVATE ${CMAKE_SOURCE_DIR}/tests ${CMAKE_SOURCE_DIR}/core/ml/src)
 poise_add_test(NAME test_diffusion_model LABEL ml SOURCES test_diffusion_model.cpp LIBS poise_ml poise_core)
 target_include_directories(test_diffusion_model PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 poise_add_test(NAME test_overfit LABEL ml SOURCES test_overfit.cpp LIBS poise_ml poise_core)

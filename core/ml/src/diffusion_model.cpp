@@ -21,6 +21,7 @@
 #include "poise/ml/diffusion_schedule.h"
 #include "poise/ml/observation.h"
 #include "parallel_for.h"
+#include "small_gemm.h"
 #include "poise/random.h"
 #include "poise/version.h"
 
@@ -61,8 +62,21 @@ struct PackedWeights {
   }
 };
 
+// x · wt + bias with a packed matrix: a few rows on the CPU by smallGemm, otherwise by torch
+Tensor affine(const Tensor& x, const Tensor& wt, const Tensor& bias) {
+  if (x.is_cpu() && x.dim() == 2 && x.size(0) <= kSmallGemmRows && x.scalar_type() == torch::kFloat32 &&
+      !x.requires_grad() && wt.is_contiguous() && bias.is_contiguous()) {
+    const auto xc = x.contiguous();
+    auto y = torch::empty({x.size(0), wt.size(1)}, x.options());
+    smallGemm(xc.data_ptr<float>(), x.size(0), x.size(1), wt.data_ptr<float>(), bias.data_ptr<float>(), wt.size(1),
+              y.data_ptr<float>());
+    return y;
+  }
+  return torch::addmm(bias, x, wt);
+}
+
 Tensor linear(nn::Linear& l, const Tensor& x, const PackedWeights* packed) {
-  if (const Tensor* w = packed ? packed->find(l.get()) : nullptr) return torch::addmm(l->bias, x, *w);
+  if (const Tensor* w = packed ? packed->find(l.get()) : nullptr) return affine(x, *w, l->bias);
   return l->forward(x);
 }
 
@@ -74,12 +88,21 @@ Tensor conv1d(const nn::Conv1d& conv, const Tensor& x, std::int64_t stride, std:
               const PackedWeights* packed) {
   const Tensor& w = conv->weight;  // [O, C, k]
   const auto B = x.size(0), O = w.size(0), C = w.size(1), k = w.size(2);
+  const Tensor* wt = packed ? packed->find(conv.get()) : nullptr;
+  const auto Lout = (x.size(2) + 2 * padding - k) / stride + 1;
+  if (wt && x.is_cpu() && !x.requires_grad() && B * Lout <= kSmallGemmRows) {
+    const auto xc = x.contiguous();
+    auto out = torch::empty({B, O, Lout}, x.options());
+    conv1dRows(xc.data_ptr<float>(), B, C, x.size(2), k, stride, padding, wt->data_ptr<float>(),
+               conv->bias.data_ptr<float>(), O, out.data_ptr<float>());
+    return out;
+  }
   const auto padded = padding > 0 ? F::pad(x, F::PadFuncOptions({padding, padding})) : x;
   const auto cols = padded.unfold(2, k, stride);  // [B, C, L, k]
   const auto L = cols.size(2);
   const auto a = cols.permute({0, 2, 1, 3}).reshape({B * L, C * k});
-  const Tensor* wt = packed ? packed->find(conv.get()) : nullptr;
-  return torch::addmm(conv->bias, a, wt ? *wt : w.reshape({O, C * k}).t()).reshape({B, L, O}).permute({0, 2, 1}).contiguous();
+  const auto y = wt ? affine(a, *wt, conv->bias) : torch::addmm(conv->bias, a, w.reshape({O, C * k}).t());
+  return y.reshape({B, L, O}).permute({0, 2, 1}).contiguous();
 }
 
 // sinusoidal embedding of the (float) timestep: [B] -> [B, dim]
@@ -107,7 +130,13 @@ struct EncoderImpl : nn::Module {
     // max over the points of relu(z + b) = relu(max z + b): l2's bias and ReLU after the pooling, on B rows
     // instead of B·P (the bias copy into the [B·P, 128] product had been a third of the layer's time)
     const Tensor* w2 = packed ? packed->find(l2.get()) : nullptr;
-    auto h = (w2 ? torch::mm(h1, *w2) : torch::mm(h1, l2->weight.t())).reshape({B, P, -1}).amax(1);
+    Tensor h;
+    if (w2 && h1.is_cpu() && w2->size(1) % 64 == 0) {  // sampling on the CPU: the product and its pooling fused
+      h = torch::empty({B, w2->size(1)}, h1.options());
+      maxPooledGemm(h1.data_ptr<float>(), B, P, h1.size(1), w2->data_ptr<float>(), w2->size(1), h.data_ptr<float>());
+    } else {
+      h = (w2 ? torch::mm(h1, *w2) : torch::mm(h1, l2->weight.t())).reshape({B, P, -1}).amax(1);
+    }
     h = (h + l2->bias).relu_();
     return linear(p2, torch::relu(linear(p1, h, packed)), packed);
   }

@@ -1,0 +1,134 @@
+#include "small_gemm.h"
+
+#include <algorithm>
+#include <cstddef>
+#include <limits>
+#include <vector>
+
+namespace poise::ml {
+namespace {
+
+constexpr int kColumns = 64;  // a block of output columns per row, accumulated in registers
+
+// R rows of y (holding the bias) += x · Wt, column block by column block; one clone per instruction set,
+// picked when the program loads (compiled at -O3: at -O2 GCC 12 leaves these loops scalar, 2–3× slower)
+template <int R>
+__attribute__((target_clones("avx512f", "avx2,fma", "default")))
+void rows(const float* __restrict x, std::int64_t K, const float* __restrict Wt, std::int64_t N, float* __restrict y) {
+  for (std::int64_t n0 = 0; n0 < N; n0 += kColumns) {
+    const int nb = static_cast<int>(std::min<std::int64_t>(kColumns, N - n0));
+    float acc[R][kColumns];
+    for (int r = 0; r < R; ++r) {
+      for (int n = 0; n < kColumns; ++n) acc[r][n] = n < nb ? y[static_cast<std::size_t>(r * N + n0 + n)] : 0.f;
+    }
+    if (nb == kColumns) {  // the full block: a fixed-length inner loop
+      for (std::int64_t k = 0; k < K; ++k) {
+        const float* __restrict w = Wt + k * N + n0;
+        for (int r = 0; r < R; ++r) {
+          const float a = x[r * K + k];
+          for (int n = 0; n < kColumns; ++n) acc[r][n] += a * w[n];
+        }
+      }
+    } else {
+      for (std::int64_t k = 0; k < K; ++k) {
+        const float* __restrict w = Wt + k * N + n0;
+        for (int r = 0; r < R; ++r) {
+          const float a = x[r * K + k];
+          for (int n = 0; n < nb; ++n) acc[r][n] += a * w[n];
+        }
+      }
+    }
+    for (int r = 0; r < R; ++r) {
+      for (int n = 0; n < nb; ++n) y[static_cast<std::size_t>(r * N + n0 + n)] = acc[r][n];
+    }
+  }
+}
+
+// the maximum over P rows of x · Wt, R rows at a time, for one 64-column block [n0, n0 + 64) of N
+template <int R>
+__attribute__((target_clones("avx512f", "avx2,fma", "default")))
+void rowsMax(const float* __restrict x, std::int64_t K, const float* __restrict Wt, std::int64_t N, std::int64_t n0,
+             float* __restrict best) {
+  float acc[R][kColumns] = {};
+  for (std::int64_t k = 0; k < K; ++k) {
+    const float* __restrict w = Wt + k * N + n0;
+    for (int r = 0; r < R; ++r) {
+      const float a = x[r * K + k];
+      for (int n = 0; n < kColumns; ++n) acc[r][n] += a * w[n];
+    }
+  }
+  for (int r = 0; r < R; ++r) {
+    for (int n = 0; n < kColumns; ++n) best[n] = std::max(best[n], acc[r][n]);
+  }
+}
+
+}  // namespace
+
+void maxPooledGemm(const float* x, std::int64_t B, std::int64_t P, std::int64_t K, const float* Wt, std::int64_t N,
+                   float* out) {
+  for (std::int64_t b = 0; b < B; ++b) {
+    for (std::int64_t n0 = 0; n0 < N; n0 += kColumns) {
+      float best[kColumns];
+      std::fill(best, best + kColumns, -std::numeric_limits<float>::infinity());
+      const float* xb = x + b * P * K;
+      for (std::int64_t p0 = 0; p0 < P; p0 += 6) {
+        switch (std::min<std::int64_t>(6, P - p0)) {
+          case 6: rowsMax<6>(xb + p0 * K, K, Wt, N, n0, best); break;
+          case 5: rowsMax<5>(xb + p0 * K, K, Wt, N, n0, best); break;
+          case 4: rowsMax<4>(xb + p0 * K, K, Wt, N, n0, best); break;
+          case 3: rowsMax<3>(xb + p0 * K, K, Wt, N, n0, best); break;
+          case 2: rowsMax<2>(xb + p0 * K, K, Wt, N, n0, best); break;
+          default: rowsMax<1>(xb + p0 * K, K, Wt, N, n0, best); break;
+        }
+      }
+      std::copy(best, best + kColumns, out + b * N + n0);
+    }
+  }
+}
+
+void conv1dRows(const float* x, std::int64_t B, std::int64_t C, std::int64_t L, std::int64_t k, std::int64_t stride,
+                std::int64_t padding, const float* Wt, const float* bias, std::int64_t O, float* out) {
+  const std::int64_t Lout = (L + 2 * padding - k) / stride + 1, width = C * k;
+  // im2col: row (b, l) holds x[b][c][l·stride + j − padding] at c·k + j (zero outside the signal)
+  std::vector<float> cols(static_cast<std::size_t>(B * Lout * width)), y(static_cast<std::size_t>(B * Lout * O));
+  for (std::int64_t b = 0; b < B; ++b) {
+    for (std::int64_t l = 0; l < Lout; ++l) {
+      float* row = cols.data() + (b * Lout + l) * width;
+      for (std::int64_t c = 0; c < C; ++c) {
+        const float* signal = x + (b * C + c) * L;
+        for (std::int64_t j = 0; j < k; ++j) {
+          const std::int64_t at = l * stride + j - padding;
+          row[c * k + j] = at >= 0 && at < L ? signal[at] : 0.f;
+        }
+      }
+    }
+  }
+  smallGemm(cols.data(), B * Lout, width, Wt, bias, O, y.data());
+  for (std::int64_t b = 0; b < B; ++b) {  // [B·Lout, O] -> [B, O, Lout]
+    for (std::int64_t l = 0; l < Lout; ++l) {
+      const float* row = y.data() + (b * Lout + l) * O;
+      for (std::int64_t o = 0; o < O; ++o) out[(b * O + o) * Lout + l] = row[o];
+    }
+  }
+}
+
+void smallGemm(const float* x, std::int64_t M, std::int64_t K, const float* Wt, const float* bias, std::int64_t N,
+               float* y) {
+  for (std::int64_t m = 0; m < M; ++m) std::copy(bias, bias + N, y + m * N);
+  // up to six rows at a time share each weight row's loads (six rows of a 64-column block: 24 of the 32
+  // AVX-512 registers); five rows, the sampler's usual count per thread, stream the weights once
+  for (std::int64_t m0 = 0; m0 < M; m0 += 6) {
+    const float* xb = x + m0 * K;
+    float* yb = y + m0 * N;
+    switch (std::min<std::int64_t>(6, M - m0)) {
+      case 6: rows<6>(xb, K, Wt, N, yb); break;
+      case 5: rows<5>(xb, K, Wt, N, yb); break;
+      case 4: rows<4>(xb, K, Wt, N, yb); break;
+      case 3: rows<3>(xb, K, Wt, N, yb); break;
+      case 2: rows<2>(xb, K, Wt, N, yb); break;
+      default: rows<1>(xb, K, Wt, N, yb); break;
+    }
+  }
+}
+
+}  // namespace poise::ml

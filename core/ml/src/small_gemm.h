@@ -1,0 +1,29 @@
+#pragma once
+// y = x · Wt + b for a few rows of x: the sampler's per-candidate layers (5–90 rows per pass) against
+// weight matrices of up to 1,088 × 1,024. OpenBLAS packs the whole weight matrix on every such call; this
+// streams it once, the rows' sums kept in registers. Private to core/ml.
+#include <cstdint>
+
+namespace poise::ml {
+
+/// the most rows for which smallGemm beats OpenBLAS here (measured: 90 rows × 384 → 64 33 vs 48 µs;
+/// 2,560 rows × 6 → 64 100 vs 42 µs)
+inline constexpr std::int64_t kSmallGemmRows = 128;
+
+/// y[M×N] = x[M×K] · Wt[K×N] + bias[N], all row-major and contiguous; y may not alias the inputs
+void smallGemm(const float* x, std::int64_t M, std::int64_t K, const float* Wt, const float* bias, std::int64_t N,
+               float* y);
+
+/// A Conv1d [B, C, L] -> [B, O, Lout] with its weight as an im2col matrix Wt [C·k, O] (column c·k + j: input
+/// channel c, tap j): the columns built and the result laid out in plain loops around one smallGemm (per
+/// call instead of the eight tensor operations of pad, unfold, permute and copy); B·Lout ≤ kSmallGemmRows
+/// is where it pays
+void conv1dRows(const float* x, std::int64_t B, std::int64_t C, std::int64_t L, std::int64_t k, std::int64_t stride,
+                std::int64_t padding, const float* Wt, const float* bias, std::int64_t O, float* out);
+
+/// out[b][n] = max over p < P of (x[b·P + p] · Wt)[n] for b < B: a PointNet layer and its max-pool in one
+/// pass, the [B·P × N] product never stored; N a multiple of 64
+void maxPooledGemm(const float* x, std::int64_t B, std::int64_t P, std::int64_t K, const float* Wt, std::int64_t N,
+                   float* out);
+
+}  // namespace poise::ml
