@@ -13,10 +13,10 @@ add_library(poise_ml STATIC
   src/diffusion_model.cpp
   src/scene_input.cpp
   src/parallel.cpp
-  src/small_gemm.cpp
+  src/cpu_kernels.cpp
 )
-# the few-row matrix product's loops vectorise only at -O3 (small_gemm.cpp)
-set_source_files_properties(src/small_gemm.cpp PROPERTIES COMPILE_OPTIONS "-O3")
+# the few-row matrix product's loops vectorise only at -O3 (cpu_kernels.cpp)
+set_source_files_properties(src/cpu_kernels.cpp PROPERTIES COMPILE_OPTIONS "-O3")
 target_include_directories(poise_ml PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(poise_ml PUBLIC poise_core PRIVATE ${TORCH_LIBRARIES} ${CMAKE_DL_LIBS} nlohmann_json::nlohmann_json poise_build_options
                                OpenMP::OpenMP_CXX)

@@ -101,7 +101,7 @@ std::int32_t NearestNeighbours::build(std::int32_t begin, std::int32_t end) {
   return self;
 }
 
-void NearestNeighbours::search(std::int32_t n, const double* q, Heap& heap) const {
+void NearestNeighbours::search(std::int32_t n, const double* q, Heap& heap, double* offset, double distance2) const {
   const Node& node = nodes_[static_cast<std::size_t>(n)];
   if (node.axis < 0) {
     // the whole leaf's distances first (fixed length: the compiler vectorises it), then the offers
@@ -123,9 +123,18 @@ void NearestNeighbours::search(std::int32_t n, const double* q, Heap& heap) cons
   const double delta = q[node.axis] - node.split;
   const std::int32_t nearSide = delta <= 0 ? n + 1 : node.right;
   const std::int32_t farSide = delta <= 0 ? node.right : n + 1;
-  search(nearSide, q, heap);
-  // <= keeps equal-distance points on the far side reachable, so ties resolve by index exactly
-  if (delta * delta <= heap.bound()) search(farSide, q, heap);
+  search(nearSide, q, heap, offset, distance2);
+  // the far side's cell lies at least distance2 − offset[axis]² + delta² from q (its offset along this axis
+  // becomes delta, the others stay: Arya & Mount's incremental distance; 0.85 → 0.80 µs per guidance query
+  // against the split plane's distance alone); <= keeps equal-distance points reachable, so ties resolve by
+  // index exactly
+  const double previous = offset[node.axis];
+  const double farDistance2 = distance2 - previous * previous + delta * delta;
+  if (farDistance2 <= heap.bound()) {
+    offset[node.axis] = delta;
+    search(farSide, q, heap, offset, farDistance2);
+    offset[node.axis] = previous;
+  }
 }
 
 void NearestNeighbours::nearest(const Eigen::Vector3d& q, int k, std::vector<int>& out) const {
@@ -140,7 +149,8 @@ void NearestNeighbours::nearest(const Eigen::Vector3d& q, int k, std::vector<int
   if (k > kStack) large.resize(static_cast<std::size_t>(k));
   Heap heap{k > kStack ? large.data() : local.data(), k};
   const double query[3] = {q.x(), q.y(), q.z()};
-  search(0, query, heap);
+  double offset[3] = {0, 0, 0};  // per axis, q's distance to the current cell (0: inside its range)
+  search(0, query, heap, offset, 0.0);
   out.resize(static_cast<std::size_t>(k));
   for (int i = 0; i < k; ++i) out[static_cast<std::size_t>(i)] = heap.data[i].second;
 }

@@ -12,7 +12,7 @@
 #include "poise/planner.h"
 #include "poise/random.h"
 #include "poise/scene_io.h"
-#include "small_gemm.h"  // core/ml's private few-row kernels (plain floats)
+#include "cpu_kernels.h"  // core/ml's private few-row kernels (plain floats)
 #include "test_support.h"
 
 using namespace poise;
@@ -246,6 +246,36 @@ class TestMlFoundations : public QObject {
               }
             }
             QVERIFY(std::abs(got[static_cast<std::size_t>((bb * O + o) * Lout + l)] - ref) < 1e-5);
+          }
+        }
+      }
+    }
+    // Mish(GroupNorm) with and without FiLM, against torch's definitions in double (softplus: log(1 + e^v))
+    for (bool film : {false, true}) {
+      const long B = 2, C = 16, L = 5, G = 8;
+      auto x = randoms(static_cast<std::size_t>(B * C * L));
+      for (auto& v : x) v *= 8;  // reaches Mish's both tails
+      const auto gamma = randoms(static_cast<std::size_t>(C)), beta = randoms(static_cast<std::size_t>(C)),
+                 scale = randoms(static_cast<std::size_t>(B * C)), shift = randoms(static_cast<std::size_t>(B * C));
+      std::vector<float> got(x.size());
+      groupNormMish(x.data(), B, C, L, G, gamma.data(), beta.data(), 1e-5, film ? scale.data() : nullptr,
+                    film ? shift.data() : nullptr, got.data());
+      for (long bb = 0; bb < B; ++bb) {
+        for (long g = 0; g < G; ++g) {
+          const long per = C / G;
+          double mean = 0, var = 0;
+          for (long i = 0; i < per * L; ++i) mean += x[static_cast<std::size_t>((bb * C + g * per) * L + i)];
+          mean /= double(per * L);
+          for (long i = 0; i < per * L; ++i) var += std::pow(x[static_cast<std::size_t>((bb * C + g * per) * L + i)] - mean, 2);
+          var /= double(per * L);
+          for (long c = g * per; c < (g + 1) * per; ++c) {
+            for (long l = 0; l < L; ++l) {
+              const auto at = static_cast<std::size_t>((bb * C + c) * L + l);
+              const double v = (x[at] - mean) / std::sqrt(var + 1e-5) * gamma[static_cast<std::size_t>(c)] + beta[static_cast<std::size_t>(c)];
+              double ref = v * std::tanh(std::log1p(std::exp(v)));
+              if (film) ref = ref * (1 + scale[static_cast<std::size_t>(bb * C + c)]) + shift[static_cast<std::size_t>(bb * C + c)];
+              QVERIFY(std::abs(got[at] - ref) < 1e-5 * (1 + std::abs(ref)));
+            }
           }
         }
       }

@@ -29,7 +29,7 @@ class NearestNeighbours {
   };
   std::int32_t build(std::int32_t begin, std::int32_t end);
   struct Heap;
-  void search(std::int32_t node, const double* q, Heap& heap) const;
+  void search(std::int32_t node, const double* q, Heap& heap, double* offset, double distance2) const;
 
   std::vector<double> points_;  // xyz per point, in tree order
   std::vector<double> xs_, ys_, zs_;  // the same per coordinate, padded by kLeafSize points at 1e300

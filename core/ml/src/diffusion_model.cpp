@@ -21,7 +21,7 @@
 #include "poise/ml/diffusion_schedule.h"
 #include "poise/ml/observation.h"
 #include "parallel_for.h"
-#include "small_gemm.h"
+#include "cpu_kernels.h"
 #include "poise/random.h"
 #include "poise/version.h"
 
@@ -158,11 +158,29 @@ struct ResBlockImpl : nn::Module {
     skip = register_module("skip", nn::Conv1d(nn::Conv1dOptions(in, out, 1)));
   }
   Tensor forward(const Tensor& x, const Tensor& cond, const PackedWeights* packed = nullptr) {
+    const auto ss = linear(film, cond, packed);  // [B, 2C]
+    if (packed && x.is_cpu() && !x.requires_grad()) {  // sampling on the CPU: norm, Mish and FiLM in one pass
+      const auto s = ss.contiguous();
+      auto h = groupNormMish(g1, conv1d(c1, x, 1, 1, packed), s.slice(1, 0, out), s.slice(1, out, 2 * out));
+      h = groupNormMish(g2, conv1d(c2, h, 1, 1, packed), {}, {});
+      return h.add_(conv1d(skip, x, 1, 0, packed));
+    }
     auto h = mishAct(g1(conv1d(c1, x, 1, 1, packed)));
-    const auto ss = linear(film, cond, packed).unsqueeze(2);  // [B, 2C, 1]
-    h = h * (1 + ss.slice(1, 0, out)) + ss.slice(1, out, 2 * out);
+    const auto film2 = ss.unsqueeze(2);  // [B, 2C, 1]
+    h = h * (1 + film2.slice(1, 0, out)) + film2.slice(1, out, 2 * out);
     h = mishAct(g2(conv1d(c2, h, 1, 1, packed)));
     return h + conv1d(skip, x, 1, 0, packed);
+  }
+  // Mish(GroupNorm(x)) [· (1 + scale) + shift] by the CPU kernel
+  static Tensor groupNormMish(const nn::GroupNorm& norm, const Tensor& x, const Tensor& scale, const Tensor& shift) {
+    const auto xc = x.contiguous();
+    auto y = torch::empty_like(xc);
+    const auto sc = scale.defined() ? scale.contiguous() : scale, sh = shift.defined() ? shift.contiguous() : shift;
+    poise::ml::groupNormMish(xc.data_ptr<float>(), xc.size(0), xc.size(1), xc.size(2), norm->options.num_groups(),
+                             norm->weight.data_ptr<float>(), norm->bias.data_ptr<float>(), norm->options.eps(),
+                             sc.defined() ? sc.data_ptr<float>() : nullptr, sh.defined() ? sh.data_ptr<float>() : nullptr,
+                             y.data_ptr<float>());
+    return y;
   }
 };
 TORCH_MODULE(ResBlock);

@@ -1,6 +1,7 @@
-#include "small_gemm.h"
+#include "cpu_kernels.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <limits>
 #include <vector>
@@ -108,6 +109,34 @@ void conv1dRows(const float* x, std::int64_t B, std::int64_t C, std::int64_t L, 
     for (std::int64_t l = 0; l < Lout; ++l) {
       const float* row = y.data() + (b * Lout + l) * O;
       for (std::int64_t o = 0; o < O; ++o) out[(b * O + o) * Lout + l] = row[o];
+    }
+  }
+}
+
+void groupNormMish(const float* x, std::int64_t B, std::int64_t C, std::int64_t L, std::int64_t G, const float* gamma,
+                   const float* beta, double eps, const float* scale, const float* shift, float* y) {
+  const std::int64_t perGroup = C / G;
+  for (std::int64_t b = 0; b < B; ++b) {
+    for (std::int64_t g = 0; g < G; ++g) {
+      const std::int64_t begin = (b * C + g * perGroup) * L, n = perGroup * L;
+      double sum = 0, sum2 = 0;
+      for (std::int64_t i = 0; i < n; ++i) sum += x[begin + i];
+      const double mean = sum / static_cast<double>(n);
+      for (std::int64_t i = 0; i < n; ++i) sum2 += (x[begin + i] - mean) * (x[begin + i] - mean);
+      const double inv = 1 / std::sqrt(sum2 / static_cast<double>(n) + eps);
+      for (std::int64_t c = g * perGroup; c < (g + 1) * perGroup; ++c) {
+        const float a = static_cast<float>(inv) * gamma[c], offset = beta[c] - static_cast<float>(mean * inv) * gamma[c];
+        const float film = scale ? 1 + scale[b * C + c] : 1.f, add = shift ? shift[b * C + c] : 0.f;
+        for (std::int64_t l = 0; l < L; ++l) {
+          const std::int64_t at = (b * C + c) * L + l;
+          const float v = a * x[at] + offset;
+          // Mish with one exponential: tanh(log(1 + e^v)) = e^v (e^v + 2) / (e^v (e^v + 2) + 2); for v > 20
+          // it equals v in float
+          const float e = std::exp(std::min(v, 20.f)), p = e * (e + 2);
+          const float mish = v > 20 ? v : v * p / (p + 2);
+          y[at] = mish * film + add;
+        }
+      }
     }
   }
 }

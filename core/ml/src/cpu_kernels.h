@@ -1,7 +1,9 @@
 #pragma once
-// y = x · Wt + b for a few rows of x: the sampler's per-candidate layers (5–90 rows per pass) against
-// weight matrices of up to 1,088 × 1,024. OpenBLAS packs the whole weight matrix on every such call; this
-// streams it once, the rows' sums kept in registers. Private to core/ml.
+// The sampler's network operations on the CPU as plain loops over floats, where a pass holds only a few
+// candidates and torch's per-operation overhead or OpenBLAS's packing outweighs the arithmetic.
+// y = x · Wt + b for a few rows of x: the per-candidate layers (5–90 rows per pass) against weight matrices
+// of up to 1,088 × 1,024. OpenBLAS packs the whole weight matrix on every such call; this streams it once,
+// the rows' sums kept in registers. Private to core/ml.
 #include <cstdint>
 
 namespace poise::ml {
@@ -25,5 +27,12 @@ void conv1dRows(const float* x, std::int64_t B, std::int64_t C, std::int64_t L, 
 /// pass, the [B·P × N] product never stored; N a multiple of 64
 void maxPooledGemm(const float* x, std::int64_t B, std::int64_t P, std::int64_t K, const float* Wt, std::int64_t N,
                    float* out);
+
+/// y = Mish(GroupNorm(x)) [· (1 + scale) + shift] over x [B, C, L]: G groups of C/G channels normalised
+/// over their C/G · L values (population variance + eps, as torch), then per channel gamma, beta; Mish
+/// x·tanh(softplus x); then, when `scale` and `shift` ([B, C]) are given, the FiLM modulation. One pass
+/// instead of the nine tensor operations it replaces.
+void groupNormMish(const float* x, std::int64_t B, std::int64_t C, std::int64_t L, std::int64_t G, const float* gamma,
+                   const float* beta, double eps, const float* scale, const float* shift, float* y);
 
 }  // namespace poise::ml
