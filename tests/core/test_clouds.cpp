@@ -273,6 +273,21 @@ class TestClouds : public QObject {
       QCOMPARE(int(reused.size()), 16);
       for (int k = 0; k < 16; ++k) QCOMPARE(reused[k], all[k].second);
     }
+    // within a radius: the k nearest less those farther than it, in order (and none beyond it)
+    for (int q = 0; q < 50; ++q) {
+      const Eigen::Vector3d p(rng.uniform(-2, 7), rng.uniform(-2, 2), rng.uniform(0, 4));
+      const double radius = rng.uniform(0.05, 1.0);
+      std::vector<int> within;
+      nn.nearest(p, 16, within, radius);
+      std::vector<int> expected;
+      for (int i : nn.nearest(p, 16)) {
+        if ((c.points[static_cast<std::size_t>(i)] - p).squaredNorm() <= radius * radius) expected.push_back(i);
+      }
+      QCOMPARE(within, expected);
+    }
+    std::vector<int> none{1, 2};
+    nn.nearest(Eigen::Vector3d(100, 100, 100), 4, none, 1.0);
+    QVERIFY(none.empty());
     // duplicated points: ties resolve by index whatever the tree layout
     std::vector<Eigen::Vector3d> dup(40, Eigen::Vector3d(1, 2, 3));
     dup.push_back(Eigen::Vector3d(1, 2, 3.5));

@@ -4,6 +4,7 @@
 // Ties in distance are broken by the smaller index, so results do not depend on the tree's layout.
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace poise {
@@ -14,9 +15,12 @@ class NearestNeighbours {
 
   /// indices of the k nearest points to q, nearest first (fewer if the set is smaller)
   std::vector<int> nearest(const Eigen::Vector3d& q, int k) const;
-  /// the same into `out` (resized to min(k, size())), reusing its storage. Queries made in spatial order
+  /// the same into `out`, reusing its storage, restricted to points at most maxDistance from q: the k
+  /// nearest of those (fewer if fewer lie that close; min(k, size()) without a radius) — the k nearest
+  /// overall less those farther than maxDistance, in the same order. Queries made in spatial order
   /// (e.g. mortonOrder) run ~20 % faster than in random order (the same tree paths stay in cache).
-  void nearest(const Eigen::Vector3d& q, int k, std::vector<int>& out) const;
+  void nearest(const Eigen::Vector3d& q, int k, std::vector<int>& out,
+               double maxDistance = std::numeric_limits<double>::infinity()) const;
   std::size_t size() const { return index_.size(); }
 
  private:

@@ -68,7 +68,7 @@ std::vector<GuidanceLoss::Value> GuidanceLoss::evaluate(const std::vector<Vector
   std::vector<Eigen::Matrix3d> dR(static_cast<std::size_t>(K), Eigen::Matrix3d::Zero());
   std::vector<Eigen::Vector3d> dt(static_cast<std::size_t>(K), Eigen::Vector3d::Zero());
   // pairs farther apart than kCutoff · d_max weigh < e^(−kCutoff) ≈ 6e−6 and are skipped
-  const double cutoff2 = std::pow(kCutoff * options_.dMax, 2);
+  const double cutoff = kCutoff * options_.dMax, cutoff2 = cutoff * cutoff;
   const std::vector<int> none;
   std::vector<int> all;
   if (options_.fullSum) {
@@ -89,7 +89,8 @@ std::vector<GuidanceLoss::Value> GuidanceLoss::evaluate(const std::vector<Vector
       const Eigen::Vector3d m = R * objectN_[j];
       // a point farther than the cut-off from the scene's bounding box has no pair that counts
       const bool far = (q - q.cwiseMax(lo_).cwiseMin(hi_)).squaredNorm() > cutoff2;
-      if (!options_.fullSum && !far) index_.nearest(q, options_.k, knn);
+      // only the neighbours inside the cut-off count: the search stops there (the same pairs, in the same order)
+      if (!options_.fullSum && !far) index_.nearest(q, options_.k, knn, cutoff);
       Eigen::Vector3d gq = Eigen::Vector3d::Zero(), gm = Eigen::Vector3d::Zero();
       for (int i : far ? none : options_.fullSum ? all : knn) {
         const auto iu = static_cast<std::size_t>(i);
