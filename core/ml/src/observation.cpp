@@ -17,7 +17,11 @@ ObservationProcessor::ObservationProcessor(std::vector<Eigen::Vector3d> scene_W,
     all.resize(options_.queryPoints);
     std::sort(all.begin(), all.end());
   }
-  queries_ = std::move(all);
+  // queried in spatial (Morton) order, which the k-d tree answers faster; the context is their union, so the
+  // order does not change it
+  std::vector<Eigen::Vector3d> at;
+  for (std::size_t q : all) at.push_back(object_O_[q]);
+  for (std::size_t j : mortonOrder(at)) queries_.push_back(all[j]);
 }
 
 Observation ObservationProcessor::observe(const Pose& X_WO) const {
@@ -25,6 +29,7 @@ Observation ObservationProcessor::observe(const Pose& X_WO) const {
   const Eigen::Isometry3d X = X_WO.isometry();
   std::vector<Eigen::Vector3d> object_W;
   object_W.reserve(object_O_.size());
+  obs.object_C.reserve(object_O_.size());
   for (const auto& p : object_O_) object_W.push_back(X * p);
   // the union of every query point's k nearest scene points (or the whole scene)
   std::vector<char> used(scene_W_.size(), options_.global ? 1 : 0);
@@ -46,6 +51,7 @@ Observation ObservationProcessor::observe(const Pose& X_WO) const {
     obs.contextIndices.resize(options_.maxContext);
     std::sort(obs.contextIndices.begin(), obs.contextIndices.end());
   }
+  obs.context_C.reserve(obs.contextIndices.size());
   for (int i : obs.contextIndices) obs.centroid_W += scene_W_[static_cast<std::size_t>(i)];
   if (!obs.contextIndices.empty()) obs.centroid_W /= static_cast<double>(obs.contextIndices.size());
   for (int i : obs.contextIndices) obs.context_C.push_back(scene_W_[static_cast<std::size_t>(i)] - obs.centroid_W);
