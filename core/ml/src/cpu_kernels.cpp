@@ -4,12 +4,28 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <type_traits>
 #include <vector>
 
 namespace poise::ml {
 namespace {
 
 constexpr int kColumns = 64;  // a block of output columns per row, accumulated in registers
+constexpr int kRows = 6;      // rows per block: six rows of a 64-column block fill 24 of AVX-512's 32 registers
+
+// acc[r][n] += Σ_k x[r][k] · Wt[k][n0 + n] for the R rows of a block and the first `columns` (Full: all
+// kColumns, a fixed-length loop) columns of one column block; inlined into each clone below
+template <int R, bool Full>
+__attribute__((always_inline)) inline void accumulate(const float* __restrict x, std::int64_t K, const float* __restrict Wt,
+                                                      std::int64_t N, std::int64_t n0, int columns, float (&acc)[R][kColumns]) {
+  for (std::int64_t k = 0; k < K; ++k) {
+    const float* __restrict w = Wt + k * N + n0;
+    for (int r = 0; r < R; ++r) {
+      const float a = x[r * K + k];
+      for (int n = 0; n < (Full ? kColumns : columns); ++n) acc[r][n] += a * w[n];
+    }
+  }
+}
 
 // R rows of y (holding the bias) += x · Wt, column block by column block; one clone per instruction set,
 // picked when the program loads (compiled at -O3: at -O2 GCC 12 leaves these loops scalar, 2–3× slower)
@@ -22,44 +38,38 @@ void rows(const float* __restrict x, std::int64_t K, const float* __restrict Wt,
     for (int r = 0; r < R; ++r) {
       for (int n = 0; n < kColumns; ++n) acc[r][n] = n < nb ? y[static_cast<std::size_t>(r * N + n0 + n)] : 0.f;
     }
-    if (nb == kColumns) {  // the full block: a fixed-length inner loop
-      for (std::int64_t k = 0; k < K; ++k) {
-        const float* __restrict w = Wt + k * N + n0;
-        for (int r = 0; r < R; ++r) {
-          const float a = x[r * K + k];
-          for (int n = 0; n < kColumns; ++n) acc[r][n] += a * w[n];
-        }
-      }
-    } else {
-      for (std::int64_t k = 0; k < K; ++k) {
-        const float* __restrict w = Wt + k * N + n0;
-        for (int r = 0; r < R; ++r) {
-          const float a = x[r * K + k];
-          for (int n = 0; n < nb; ++n) acc[r][n] += a * w[n];
-        }
-      }
-    }
+    if (nb == kColumns) accumulate<R, true>(x, K, Wt, N, n0, nb, acc);
+    else accumulate<R, false>(x, K, Wt, N, n0, nb, acc);
     for (int r = 0; r < R; ++r) {
       for (int n = 0; n < nb; ++n) y[static_cast<std::size_t>(r * N + n0 + n)] = acc[r][n];
     }
   }
 }
 
-// the maximum over P rows of x · Wt, R rows at a time, for one 64-column block [n0, n0 + 64) of N
+// the maximum over R rows of x · Wt into best, for one 64-column block [n0, n0 + 64) of N
 template <int R>
 __attribute__((target_clones("avx512f", "avx2,fma", "default")))
 void rowsMax(const float* __restrict x, std::int64_t K, const float* __restrict Wt, std::int64_t N, std::int64_t n0,
              float* __restrict best) {
   float acc[R][kColumns] = {};
-  for (std::int64_t k = 0; k < K; ++k) {
-    const float* __restrict w = Wt + k * N + n0;
-    for (int r = 0; r < R; ++r) {
-      const float a = x[r * K + k];
-      for (int n = 0; n < kColumns; ++n) acc[r][n] += a * w[n];
-    }
-  }
+  accumulate<R, true>(x, K, Wt, N, n0, kColumns, acc);
   for (int r = 0; r < R; ++r) {
     for (int n = 0; n < kColumns; ++n) best[n] = std::max(best[n], acc[r][n]);
+  }
+}
+
+// calls f(std::integral_constant<int, R>, first row) for the blocks of up to kRows rows covering [0, rows)
+template <class F>
+void forRowBlocks(std::int64_t rowCount, F&& f) {
+  for (std::int64_t m0 = 0; m0 < rowCount; m0 += kRows) {
+    switch (std::min<std::int64_t>(kRows, rowCount - m0)) {
+      case 6: f(std::integral_constant<int, 6>{}, m0); break;
+      case 5: f(std::integral_constant<int, 5>{}, m0); break;
+      case 4: f(std::integral_constant<int, 4>{}, m0); break;
+      case 3: f(std::integral_constant<int, 3>{}, m0); break;
+      case 2: f(std::integral_constant<int, 2>{}, m0); break;
+      default: f(std::integral_constant<int, 1>{}, m0); break;
+    }
   }
 }
 
@@ -72,16 +82,7 @@ void maxPooledGemm(const float* x, std::int64_t B, std::int64_t P, std::int64_t 
       float best[kColumns];
       std::fill(best, best + kColumns, -std::numeric_limits<float>::infinity());
       const float* xb = x + b * P * K;
-      for (std::int64_t p0 = 0; p0 < P; p0 += 6) {
-        switch (std::min<std::int64_t>(6, P - p0)) {
-          case 6: rowsMax<6>(xb + p0 * K, K, Wt, N, n0, best); break;
-          case 5: rowsMax<5>(xb + p0 * K, K, Wt, N, n0, best); break;
-          case 4: rowsMax<4>(xb + p0 * K, K, Wt, N, n0, best); break;
-          case 3: rowsMax<3>(xb + p0 * K, K, Wt, N, n0, best); break;
-          case 2: rowsMax<2>(xb + p0 * K, K, Wt, N, n0, best); break;
-          default: rowsMax<1>(xb + p0 * K, K, Wt, N, n0, best); break;
-        }
-      }
+      forRowBlocks(P, [&](auto R, std::int64_t p0) { rowsMax<decltype(R)::value>(xb + p0 * K, K, Wt, N, n0, best); });
       std::copy(best, best + kColumns, out + b * N + n0);
     }
   }
@@ -144,20 +145,9 @@ void groupNormMish(const float* x, std::int64_t B, std::int64_t C, std::int64_t 
 void smallGemm(const float* x, std::int64_t M, std::int64_t K, const float* Wt, const float* bias, std::int64_t N,
                float* y) {
   for (std::int64_t m = 0; m < M; ++m) std::copy(bias, bias + N, y + m * N);
-  // up to six rows at a time share each weight row's loads (six rows of a 64-column block: 24 of the 32
-  // AVX-512 registers); five rows, the sampler's usual count per thread, stream the weights once
-  for (std::int64_t m0 = 0; m0 < M; m0 += 6) {
-    const float* xb = x + m0 * K;
-    float* yb = y + m0 * N;
-    switch (std::min<std::int64_t>(6, M - m0)) {
-      case 6: rows<6>(xb, K, Wt, N, yb); break;
-      case 5: rows<5>(xb, K, Wt, N, yb); break;
-      case 4: rows<4>(xb, K, Wt, N, yb); break;
-      case 3: rows<3>(xb, K, Wt, N, yb); break;
-      case 2: rows<2>(xb, K, Wt, N, yb); break;
-      default: rows<1>(xb, K, Wt, N, yb); break;
-    }
-  }
+  // up to six rows at a time share each weight row's loads: five rows, the sampler's usual count per
+  // thread, stream the weights once
+  forRowBlocks(M, [&](auto R, std::int64_t m0) { rows<decltype(R)::value>(x + m0 * K, K, Wt, N, y + m0 * N); });
 }
 
 }  // namespace poise::ml
