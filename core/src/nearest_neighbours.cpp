@@ -47,23 +47,17 @@ NearestNeighbours::NearestNeighbours(const std::vector<Eigen::Vector3d>& points)
     for (int k = 0; k < 3; ++k) points_[3 * i + static_cast<std::size_t>(k)] = points[i][k];
   }
   if (!points.empty()) build(0, static_cast<std::int32_t>(points.size()));
-  // lay the points out in tree order for cache-friendly leaf scans
-  std::vector<double> ordered(points_.size());
-  for (std::size_t i = 0; i < index_.size(); ++i) {
-    for (int k = 0; k < 3; ++k) {
-      ordered[3 * i + static_cast<std::size_t>(k)] = points[static_cast<std::size_t>(index_[i])][k];
-    }
-  }
-  points_ = std::move(ordered);
-  // the same coordinates as three arrays, padded by a leaf of far points, for the leaf scans
+  // the coordinates in tree order, one array per axis, padded by a leaf of far points, for the leaf scans;
+  // points_ (original order) served only the build
   for (auto* a : {&xs_, &ys_, &zs_}) a->assign(index_.size() + kLeafSize, 1e300);
   for (std::size_t i = 0; i < index_.size(); ++i) {
-    xs_[i] = points_[3 * i];
-    ys_[i] = points_[3 * i + 1];
-    zs_[i] = points_[3 * i + 2];
+    const auto& p = points[static_cast<std::size_t>(index_[i])];
+    xs_[i] = p.x();
+    ys_[i] = p.y();
+    zs_[i] = p.z();
   }
-  slot_.resize(index_.size());
-  for (std::size_t i = 0; i < index_.size(); ++i) slot_[static_cast<std::size_t>(index_[i])] = static_cast<int>(i);
+  points_.clear();
+  points_.shrink_to_fit();
 }
 
 std::int32_t NearestNeighbours::build(std::int32_t begin, std::int32_t end) {
@@ -74,7 +68,7 @@ std::int32_t NearestNeighbours::build(std::int32_t begin, std::int32_t end) {
     nodes_[static_cast<std::size_t>(self)].end = end;
     return self;
   }
-  // split the widest extent at the median (points_ still in original order here)
+  // split the widest extent at the median (points_: the input, in original order)
   const auto coord = [this](int original, int axis) { return points_[3 * static_cast<std::size_t>(original) + static_cast<std::size_t>(axis)]; };
   std::array<double, 3> lo{}, hi{};
   lo.fill(std::numeric_limits<double>::infinity());
@@ -131,16 +125,22 @@ void NearestNeighbours::search(std::int32_t n, const double* q, Heap& heap, doub
   // index exactly
   const double previous = offset[node.axis];
   const double farDistance2 = distance2 - previous * previous + delta * delta;
-  if (farDistance2 <= heap.bound()) {
+  // rounded another way than a point's own squared distance: a relative slack of 1e−12 keeps a point that
+  // ties the k-th distance to the last bit reachable
+  if (farDistance2 <= heap.bound() * (1 + 1e-12)) {
     offset[node.axis] = delta;
     search(farSide, q, heap, offset, farDistance2);
     offset[node.axis] = previous;
   }
 }
 
-void NearestNeighbours::nearest(const Eigen::Vector3d& q, int k, std::vector<int>& out, double maxDistance) const {
+void NearestNeighbours::nearest(const Eigen::Vector3d& q, int k, std::vector<int>& out) const {
+  nearestWithin(q, k, std::numeric_limits<double>::infinity(), out);
+}
+
+void NearestNeighbours::nearestWithin(const Eigen::Vector3d& q, int k, double maxDistance, std::vector<int>& out) const {
   k = std::max(0, std::min<int>(k, static_cast<int>(index_.size())));
-  if (k == 0) {
+  if (k == 0 || !(maxDistance >= 0)) {  // nothing asked, or a negative (or NaN) radius: nothing within it
     out.clear();
     return;
   }

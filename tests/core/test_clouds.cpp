@@ -278,7 +278,7 @@ class TestClouds : public QObject {
       const Eigen::Vector3d p(rng.uniform(-2, 7), rng.uniform(-2, 2), rng.uniform(0, 4));
       const double radius = rng.uniform(0.05, 1.0);
       std::vector<int> within;
-      nn.nearest(p, 16, within, radius);
+      nn.nearestWithin(p, 16, radius, within);
       std::vector<int> expected;
       for (int i : nn.nearest(p, 16)) {
         if ((c.points[static_cast<std::size_t>(i)] - p).squaredNorm() <= radius * radius) expected.push_back(i);
@@ -286,8 +286,20 @@ class TestClouds : public QObject {
       QCOMPARE(within, expected);
     }
     std::vector<int> none{1, 2};
-    nn.nearest(Eigen::Vector3d(100, 100, 100), 4, none, 1.0);
+    nn.nearestWithin(Eigen::Vector3d(100, 100, 100), 4, 1.0, none);
     QVERIFY(none.empty());
+    nn.nearestWithin(c.points[0], 4, -1.0, none);  // a negative radius holds nothing, not its square
+    QVERIFY(none.empty());
+    // more neighbours than the search keeps on the stack (k > 64): against brute force
+    {
+      const Eigen::Vector3d p(1, 0.5, 1.5);
+      const auto got = nn.nearest(p, 100);
+      std::vector<std::pair<double, int>> all;
+      for (std::size_t i = 0; i < c.size(); ++i) all.push_back({(c.points[i] - p).squaredNorm(), int(i)});
+      std::sort(all.begin(), all.end());
+      QCOMPARE(int(got.size()), 100);
+      for (int k = 0; k < 100; ++k) QCOMPARE(got[k], all[k].second);
+    }
     // duplicated points: ties resolve by index whatever the tree layout
     std::vector<Eigen::Vector3d> dup(40, Eigen::Vector3d(1, 2, 3));
     dup.push_back(Eigen::Vector3d(1, 2, 3.5));

@@ -140,6 +140,34 @@ class TestDiffusionModel : public QObject {
     QVERIFY2(info.size() < 10 * 1024 * 1024, qPrintable(QString::number(info.size())));
   }
 
+  // sampling's CPU kernels and packed weights against the modules' own forward pass (training's): the same
+  // candidates to float rounding, for the U-Net (convolutions of 90 rows on the kernels, of 180 on torch)
+  // and the residual MLP, guided, across all 50 steps
+  void cpuKernelsMatchTheModules() {
+    ModelConfig mlpConfig = smallConfig();
+    mlpConfig.denoiser = "mlp";
+    const DiffusionModel mlp(mlpConfig);
+    for (const DiffusionModel* m : std::vector<const DiffusionModel*>{model_.get(), &mlp}) {
+      for (int count : {10, 20}) {
+        SampleOptions so;
+        so.count = count;
+        so.threads = 1;
+        const auto fast = m->sample(scene(), object().points, object().normals, so);
+        so.cpuKernels = false;
+        const auto reference = m->sample(scene(), object().points, object().normals, so);
+        QCOMPARE(fast.size(), reference.size());
+        double worst = 0, worstDeg = 0;
+        for (std::size_t i = 0; i < fast.size(); ++i) {
+          worst = std::max(worst, (fast[i].position - reference[i].position).norm());
+          worstDeg = std::max(worstDeg, fast[i].orientation.angularDistance(reference[i].orientation) * 180 / M_PI);
+        }
+        QVERIFY2(worst < 1e-4 && worstDeg < 1e-2,
+                 qPrintable(QString("%1, %2 candidates: %3 m, %4 deg").arg(m->config().denoiser.c_str()).arg(count).arg(worst).arg(worstDeg)));
+        QVERIFY(worst > 0 || m == &mlp);  // the two paths really differ (rounding), so both were run
+      }
+    }
+  }
+
   void residualMlpRoundTrips() {
     // the ablation denoiser's file loads too (TorchScript's reader rejects keyword module names like "in")
     ModelConfig config;

@@ -209,7 +209,7 @@ class TestMlFoundations : public QObject {
       for (auto& x : v) x = static_cast<float>(rng.uniform(-1, 1));
       return v;
     };
-    for (const auto& [M, K, N] : std::vector<std::array<long, 3>>{{1, 3, 1}, {5, 70, 64}, {7, 64, 100}, {13, 9, 130}}) {
+    for (const auto& [M, K, N] : std::vector<std::array<long, 3>>{{1, 3, 1}, {4, 8, 64}, {5, 70, 64}, {7, 64, 100}, {13, 9, 130}, {3, 0, 5}}) {
       const auto x = randoms(static_cast<std::size_t>(M * K)), wt = randoms(static_cast<std::size_t>(K * N)),
                  bias = randoms(static_cast<std::size_t>(N));
       std::vector<float> got(static_cast<std::size_t>(M * N));
@@ -218,7 +218,7 @@ class TestMlFoundations : public QObject {
         for (long n = 0; n < N; ++n) {
           double ref = bias[static_cast<std::size_t>(n)];
           for (long k = 0; k < K; ++k) ref += double(x[static_cast<std::size_t>(m * K + k)]) * wt[static_cast<std::size_t>(k * N + n)];
-          QVERIFY2(std::abs(got[static_cast<std::size_t>(m * N + n)] - ref) < 1e-5 * K, qPrintable(QString("M %1 K %2 N %3").arg(M).arg(K).arg(N)));
+          QVERIFY2(std::abs(got[static_cast<std::size_t>(m * N + n)] - ref) <= 1e-5 * K, qPrintable(QString("M %1 K %2 N %3").arg(M).arg(K).arg(N)));
         }
       }
     }
@@ -253,10 +253,11 @@ class TestMlFoundations : public QObject {
     // Mish(GroupNorm) with and without FiLM, against torch's definitions in double (softplus: log(1 + e^v))
     for (bool film : {false, true}) {
       const long B = 2, C = 16, L = 5, G = 8;
-      auto x = randoms(static_cast<std::size_t>(B * C * L));
-      for (auto& v : x) v *= 8;  // reaches Mish's both tails
-      const auto gamma = randoms(static_cast<std::size_t>(C)), beta = randoms(static_cast<std::size_t>(C)),
-                 scale = randoms(static_cast<std::size_t>(B * C)), shift = randoms(static_cast<std::size_t>(B * C));
+      const auto x = randoms(static_cast<std::size_t>(B * C * L));
+      auto gamma = randoms(static_cast<std::size_t>(C)), beta = randoms(static_cast<std::size_t>(C));
+      const auto scale = randoms(static_cast<std::size_t>(B * C)), shift = randoms(static_cast<std::size_t>(B * C));
+      for (auto& g : gamma) g *= 30;  // normalised values ±~2 → ±~60 with offsets of ±25: both of Mish's tails
+      for (auto& b : beta) b *= 25;
       std::vector<float> got(x.size());
       groupNormMish(x.data(), B, C, L, G, gamma.data(), beta.data(), 1e-5, film ? scale.data() : nullptr,
                     film ? shift.data() : nullptr, got.data());

@@ -4,7 +4,6 @@
 // Ties in distance are broken by the smaller index, so results do not depend on the tree's layout.
 #include <Eigen/Core>
 #include <cstdint>
-#include <limits>
 #include <vector>
 
 namespace poise {
@@ -15,12 +14,13 @@ class NearestNeighbours {
 
   /// indices of the k nearest points to q, nearest first (fewer if the set is smaller)
   std::vector<int> nearest(const Eigen::Vector3d& q, int k) const;
-  /// the same into `out`, reusing its storage, restricted to points at most maxDistance from q: the k
-  /// nearest of those (fewer if fewer lie that close; min(k, size()) without a radius) — the k nearest
-  /// overall less those farther than maxDistance, in the same order. Queries made in spatial order
+  /// the same into `out` (min(k, size()) of them), reusing its storage. Queries made in spatial order
   /// (e.g. mortonOrder) run ~20 % faster than in random order (the same tree paths stay in cache).
-  void nearest(const Eigen::Vector3d& q, int k, std::vector<int>& out,
-               double maxDistance = std::numeric_limits<double>::infinity()) const;
+  void nearest(const Eigen::Vector3d& q, int k, std::vector<int>& out) const;
+  /// the k nearest of the points at most maxDistance from q (fewer if fewer lie that close; none for a
+  /// negative radius) into `out`: the k nearest overall less those farther than maxDistance, in the same
+  /// order. The search prunes at the radius from the start.
+  void nearestWithin(const Eigen::Vector3d& q, int k, double maxDistance, std::vector<int>& out) const;
   std::size_t size() const { return index_.size(); }
 
  private:
@@ -28,17 +28,16 @@ class NearestNeighbours {
     double split = 0;        // inner node: the splitting coordinate value
     std::int32_t axis = -1;  // -1 = leaf
     std::int32_t right = 0;  // inner node: index of the right child (the left one follows this node)
-    std::int32_t begin = 0;  // leaf: range into points_/index_
+    std::int32_t begin = 0;  // leaf: range into xs_/ys_/zs_/index_
     std::int32_t end = 0;
   };
   std::int32_t build(std::int32_t begin, std::int32_t end);
   struct Heap;
   void search(std::int32_t node, const double* q, Heap& heap, double* offset, double distance2) const;
 
-  std::vector<double> points_;  // xyz per point, in tree order
-  std::vector<double> xs_, ys_, zs_;  // the same per coordinate, padded by kLeafSize points at 1e300
-  std::vector<int> index_;      // tree order -> original index
-  std::vector<int> slot_;       // original index -> tree order
+  std::vector<double> points_;        // xyz per point in original order, during the build only
+  std::vector<double> xs_, ys_, zs_;  // coordinates in tree order, padded by kLeafSize points at 1e300
+  std::vector<int> index_;            // tree order -> original index
   std::vector<Node> nodes_;
 };
 

@@ -10,6 +10,13 @@
 namespace poise::ml {
 namespace {
 
+// one clone of a kernel per x86-64 instruction set, picked when the program loads; elsewhere one build
+#if defined(__x86_64__) && defined(__GNUC__)
+#define POISE_CLONES __attribute__((target_clones("avx512f", "avx2,fma", "default")))
+#else
+#define POISE_CLONES
+#endif
+
 constexpr int kColumns = 64;  // a block of output columns per row, accumulated in registers
 constexpr int kRows = 6;      // rows per block: six rows of a 64-column block fill 24 of AVX-512's 32 registers
 
@@ -27,10 +34,10 @@ __attribute__((always_inline)) inline void accumulate(const float* __restrict x,
   }
 }
 
-// R rows of y (holding the bias) += x · Wt, column block by column block; one clone per instruction set,
-// picked when the program loads (compiled at -O3: at -O2 GCC 12 leaves these loops scalar, 2–3× slower)
+// R rows of y (holding the bias) += x · Wt, column block by column block (compiled at -O3: at -O2 GCC 12
+// leaves these loops scalar, 2–3× slower)
 template <int R>
-__attribute__((target_clones("avx512f", "avx2,fma", "default")))
+POISE_CLONES
 void rows(const float* __restrict x, std::int64_t K, const float* __restrict Wt, std::int64_t N, float* __restrict y) {
   for (std::int64_t n0 = 0; n0 < N; n0 += kColumns) {
     const int nb = static_cast<int>(std::min<std::int64_t>(kColumns, N - n0));
@@ -48,7 +55,7 @@ void rows(const float* __restrict x, std::int64_t K, const float* __restrict Wt,
 
 // the maximum over R rows of x · Wt into best, for one 64-column block [n0, n0 + 64) of N
 template <int R>
-__attribute__((target_clones("avx512f", "avx2,fma", "default")))
+POISE_CLONES
 void rowsMax(const float* __restrict x, std::int64_t K, const float* __restrict Wt, std::int64_t N, std::int64_t n0,
              float* __restrict best) {
   float acc[R][kColumns] = {};

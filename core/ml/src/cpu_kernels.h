@@ -2,8 +2,9 @@
 // The sampler's network operations on the CPU as plain loops over floats, where a pass holds only a few
 // candidates and torch's per-operation overhead or OpenBLAS's packing outweighs the arithmetic.
 // y = x · Wt + b for a few rows of x: the per-candidate layers (5–90 rows per pass) against weight matrices
-// of up to 1,088 × 1,024. OpenBLAS packs the whole weight matrix on every such call; this streams it once,
-// the rows' sums kept in registers. Private to core/ml.
+// of up to 512 × 1,024 and 1,088 × 256. OpenBLAS packs the whole weight matrix on every such call; this
+// streams it once, the rows' sums kept in registers. Results match torch's to float rounding (the AVX
+// clones fuse multiply-adds, so they differ between instruction sets in the last bits). Private to core/ml.
 #include <cstdint>
 
 namespace poise::ml {

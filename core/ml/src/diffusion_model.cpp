@@ -51,9 +51,9 @@ void limitBlasThreads() {
 Tensor mishAct(const Tensor& x) { return x * torch::tanh(F::softplus(x)); }
 
 // Sampling's copy of the layers' weight matrices, each transposed and contiguous ([in, out]), keyed by
-// its module. OpenBLAS multiplies a few rows by such a matrix several times faster than by the module's
-// transposed view (measured, 5 rows: 256 → 256 32.5 → 7.4 µs, 1,088 → 256 136 → 92 µs, 512 → 1,024
-// 376 → 334 µs). Built once per sample call (1.6 M floats); training uses the modules as they are.
+// its module: the layout the CPU kernels stream (cpu_kernels.h), and on other devices, or for more rows,
+// what OpenBLAS multiplies fastest (5 rows: 256 → 256 32.5 → 7.4 µs against the module's transposed view).
+// Built once per sample call (~1.45 M floats for the default U-Net); training uses the modules as they are.
 struct PackedWeights {
   std::map<const nn::Module*, Tensor> matrix;
   const Tensor* find(const nn::Module* m) const {
@@ -65,7 +65,8 @@ struct PackedWeights {
 // x · wt + bias with a packed matrix: a few rows on the CPU by smallGemm, otherwise by torch
 Tensor affine(const Tensor& x, const Tensor& wt, const Tensor& bias) {
   if (x.is_cpu() && x.dim() == 2 && x.size(0) <= kSmallGemmRows && x.scalar_type() == torch::kFloat32 &&
-      !x.requires_grad() && wt.is_contiguous() && bias.is_contiguous()) {
+      !x.requires_grad() && x.size(1) == wt.size(0) && wt.is_contiguous() && bias.is_contiguous() &&
+      bias.numel() == wt.size(1)) {
     const auto xc = x.contiguous();
     auto y = torch::empty({x.size(0), wt.size(1)}, x.options());
     smallGemm(xc.data_ptr<float>(), x.size(0), x.size(1), wt.data_ptr<float>(), bias.data_ptr<float>(), wt.size(1),
@@ -80,10 +81,11 @@ Tensor linear(nn::Linear& l, const Tensor& x, const PackedWeights* packed) {
   return l->forward(x);
 }
 
-// A Conv1d as one matrix product over its im2col columns, with the module's own weights. The U-Net's
-// signals are only 9 and 5 long, where oneDNN's convolution is mostly per-call set-up (14 calls per
-// denoising step). Measured in interleaved runs of bench_ml: the sampling batch's network time 272–284 →
-// 236–260 ms; a training epoch unchanged. Equal to the convolution up to float rounding.
+// A Conv1d as one matrix product over its im2col columns (the packed matrix when sampling, else the
+// module's weight reshaped). The U-Net's signals are only 9 and 5 long, where oneDNN's convolution is
+// mostly per-call set-up (14 calls per denoising step). Measured in interleaved runs of bench_ml: the
+// sampling batch's network time 272–284 → 236–260 ms; a training epoch unchanged. Equal to the convolution
+// up to float rounding (stride and padding as given; the U-Net's convolutions have no dilation or groups).
 Tensor conv1d(const nn::Conv1d& conv, const Tensor& x, std::int64_t stride, std::int64_t padding,
               const PackedWeights* packed) {
   const Tensor& w = conv->weight;  // [O, C, k]
@@ -131,9 +133,11 @@ struct EncoderImpl : nn::Module {
     // instead of B·P (the bias copy into the [B·P, 128] product had been a third of the layer's time)
     const Tensor* w2 = packed ? packed->find(l2.get()) : nullptr;
     Tensor h;
-    if (w2 && h1.is_cpu() && w2->size(1) % 64 == 0) {  // sampling on the CPU: the product and its pooling fused
+    if (w2 && h1.is_cpu() && !h1.requires_grad() && P > 0 && w2->size(1) % 64 == 0 && h1.size(1) == w2->size(0)) {
+      // sampling on the CPU: the product and its pooling fused
+      const auto h1c = h1.contiguous();
       h = torch::empty({B, w2->size(1)}, h1.options());
-      maxPooledGemm(h1.data_ptr<float>(), B, P, h1.size(1), w2->data_ptr<float>(), w2->size(1), h.data_ptr<float>());
+      maxPooledGemm(h1c.data_ptr<float>(), B, P, h1.size(1), w2->data_ptr<float>(), w2->size(1), h.data_ptr<float>());
     } else {
       h = (w2 ? torch::mm(h1, *w2) : torch::mm(h1, l2->weight.t())).reshape({B, P, -1}).amax(1);
     }
@@ -700,7 +704,8 @@ std::vector<Pose> DiffusionModel::sample(const SceneInput& scene, const std::vec
     time.observation += since(tObs);
     const auto tNet = Clock::now();
     Net net = m.net;  // the holder shares the module; sampling does not change it
-    if (s == 0) packed = net->packed();
+    if (s == 0 && options.cpuKernels) packed = net->packed();
+    const PackedWeights* kernels = options.cpuKernels ? &packed : nullptr;  // none: every layer on its module
     Tensor pred;
     {
       c10::InferenceMode inference;  // no autograd bookkeeping at all for the network
@@ -714,10 +719,10 @@ std::vector<Pose> DiffusionModel::sample(const SceneInput& scene, const std::vec
         at::parallel_for(0, K, (K + threads - 1) / threads, [&](std::int64_t begin, std::int64_t end) {
           c10::InferenceMode worker;  // thread-local: the worker's own
           pred.slice(0, begin, end)
-              .copy_(net->forward(xIn.slice(0, begin, end), tIn.slice(0, begin, end), pIn.slice(0, begin, end), &packed));
+              .copy_(net->forward(xIn.slice(0, begin, end), tIn.slice(0, begin, end), pIn.slice(0, begin, end), kernels));
         });
       } else {
-        pred = net->forward(xIn, tIn, pIn, &packed);
+        pred = net->forward(xIn, tIn, pIn, kernels);
       }
       pred = pred.to(torch::kCPU, torch::kFloat64).contiguous();
     }

@@ -89,8 +89,9 @@ std::vector<GuidanceLoss::Value> GuidanceLoss::evaluate(const std::vector<Vector
       const Eigen::Vector3d m = R * objectN_[j];
       // a point farther than the cut-off from the scene's bounding box has no pair that counts
       const bool far = (q - q.cwiseMax(lo_).cwiseMin(hi_)).squaredNorm() > cutoff2;
-      // only the neighbours inside the cut-off count: the search stops there (the same pairs, in the same order)
-      if (!options_.fullSum && !far) index_.nearest(q, options_.k, knn, cutoff);
+      // only the neighbours inside the cut-off count: the search stops there (a hair beyond it, so that the
+      // pair test below alone decides a pair at exactly the cut-off, however each side rounds)
+      if (!options_.fullSum && !far) index_.nearestWithin(q, options_.k, cutoff * (1 + 1e-12), knn);
       Eigen::Vector3d gq = Eigen::Vector3d::Zero(), gm = Eigen::Vector3d::Zero();
       for (int i : far ? none : options_.fullSum ? all : knn) {
         const auto iu = static_cast<std::size_t>(i);

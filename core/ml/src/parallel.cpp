@@ -1,8 +1,10 @@
 #include "poise/ml/parallel.h"
 
+#include <algorithm>
 #include <chrono>
+#include <condition_variable>
+#include <mutex>
 #include <set>
-#include <thread>
 #include <vector>
 
 #include "parallel_for.h"
@@ -12,11 +14,20 @@ namespace poise::ml {
 int parallelLoopThreads(int threads, long items) {
   at::set_num_threads(threads);
   std::vector<int> worker(static_cast<std::size_t>(std::max(0L, items)), -1);
-  // items that take a while, as the sampler's do (a thread takes the next item when it is free: items of no
-  // work at all could all go to the first thread before the second starts)
+  // a thread takes the next item when it is free, so items of no work could all go to the first thread
+  // before the second starts: each item waits (up to 2 s) until as many threads as could run have taken
+  // one — a loop that really runs on one thread just waits out the time
+  const long expected = std::min<long>(threads, items);
+  std::mutex m;
+  std::set<int> seen;
+  std::condition_variable all;
   parallelFor(items, threads, [&](long i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    worker[static_cast<std::size_t>(i)] = at::get_thread_num();
+    const int me = at::get_thread_num();
+    worker[static_cast<std::size_t>(i)] = me;
+    std::unique_lock<std::mutex> lock(m);
+    seen.insert(me);
+    all.notify_all();
+    all.wait_for(lock, std::chrono::seconds(2), [&] { return static_cast<long>(seen.size()) >= expected; });
   });
   return static_cast<int>(std::set<int>(worker.begin(), worker.end()).size());
 }

@@ -4,7 +4,7 @@
 
 namespace poise::ml {
 
-/// Sets torch's intra-op threads to `threads` and runs one parallel loop of `items` items (2 ms each) as the sampler's
+/// Sets torch's intra-op threads to `threads` and runs one parallel loop of `items` items as the sampler's
 /// loops do; returns on how many distinct threads it ran (1 if the loop ran sequentially).
 int parallelLoopThreads(int threads, long items);
 
