@@ -248,31 +248,31 @@ class TestClouds : public QObject {
     const PointCloud c = sampleSurfaceCloud(sceneGeometry("scenes/cantilever.json"), {});
     const NearestNeighbours nn(c.points);
     QCOMPARE(nn.size(), c.size());
-    Rng rng(5);
-    for (int q = 0; q < 50; ++q) {
-      const Eigen::Vector3d p(rng.uniform(-2, 7), rng.uniform(-2, 2), rng.uniform(0, 4));
-      const auto got = nn.nearest(p, 8);
+    // the k nearest by sorting every point: exact (double precision), nearest first, ties by the smaller index
+    const auto bruteForce = [&](const Eigen::Vector3d& p, int k) {
       std::vector<std::pair<double, int>> all;
       for (std::size_t i = 0; i < c.size(); ++i) all.push_back({(c.points[i] - p).squaredNorm(), int(i)});
       std::sort(all.begin(), all.end());
-      QCOMPARE(int(got.size()), 8);
-      // exact (double precision), nearest first, ties by the smaller index
-      for (int k = 0; k < 8; ++k) QCOMPARE(got[k], all[k].second);
+      std::vector<int> nearest;
+      for (int i = 0; i < k; ++i) nearest.push_back(all[static_cast<std::size_t>(i)].second);
+      return nearest;
+    };
+    Rng rng(5);
+    for (int q = 0; q < 50; ++q) {
+      const Eigen::Vector3d p(rng.uniform(-2, 7), rng.uniform(-2, 2), rng.uniform(0, 4));
+      QCOMPARE(nn.nearest(p, 8), bruteForce(p, 8));
     }
     // 16 nearest (two leaves' worth and more) along a walk of nearby queries, then a jump, reusing the output
-    // vector: each against brute force
+    // vector; and more neighbours than the search keeps on the stack (k > 64)
     std::vector<int> reused;
     Eigen::Vector3d walk(0.5, 0, 1);
     for (int q = 0; q < 200; ++q) {
       walk += Eigen::Vector3d(rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05));
       if (q == 100) walk = Eigen::Vector3d(6, 1.5, 3.5);
       nn.nearest(walk, 16, reused);
-      std::vector<std::pair<double, int>> all;
-      for (std::size_t i = 0; i < c.size(); ++i) all.push_back({(c.points[i] - walk).squaredNorm(), int(i)});
-      std::sort(all.begin(), all.end());
-      QCOMPARE(int(reused.size()), 16);
-      for (int k = 0; k < 16; ++k) QCOMPARE(reused[k], all[k].second);
+      QCOMPARE(reused, bruteForce(walk, 16));
     }
+    QCOMPARE(nn.nearest(Eigen::Vector3d(1, 0.5, 1.5), 100), bruteForce(Eigen::Vector3d(1, 0.5, 1.5), 100));
     // within a radius: the k nearest less those farther than it, in order (and none beyond it)
     for (int q = 0; q < 50; ++q) {
       const Eigen::Vector3d p(rng.uniform(-2, 7), rng.uniform(-2, 2), rng.uniform(0, 4));
@@ -290,16 +290,6 @@ class TestClouds : public QObject {
     QVERIFY(none.empty());
     nn.nearestWithin(c.points[0], 4, -1.0, none);  // a negative radius holds nothing, not its square
     QVERIFY(none.empty());
-    // more neighbours than the search keeps on the stack (k > 64): against brute force
-    {
-      const Eigen::Vector3d p(1, 0.5, 1.5);
-      const auto got = nn.nearest(p, 100);
-      std::vector<std::pair<double, int>> all;
-      for (std::size_t i = 0; i < c.size(); ++i) all.push_back({(c.points[i] - p).squaredNorm(), int(i)});
-      std::sort(all.begin(), all.end());
-      QCOMPARE(int(got.size()), 100);
-      for (int k = 0; k < 100; ++k) QCOMPARE(got[k], all[k].second);
-    }
     // duplicated points: ties resolve by index whatever the tree layout
     std::vector<Eigen::Vector3d> dup(40, Eigen::Vector3d(1, 2, 3));
     dup.push_back(Eigen::Vector3d(1, 2, 3.5));
