@@ -42,13 +42,8 @@ struct NearestNeighbours::Heap {
 NearestNeighbours::NearestNeighbours(const std::vector<Eigen::Vector3d>& points) {
   index_.resize(points.size());
   std::iota(index_.begin(), index_.end(), 0);
-  points_.resize(3 * points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    for (int k = 0; k < 3; ++k) points_[3 * i + static_cast<std::size_t>(k)] = points[i][k];
-  }
-  if (!points.empty()) build(0, static_cast<std::int32_t>(points.size()));
-  // the coordinates in tree order, one array per axis, padded by a leaf of far points, for the leaf scans;
-  // points_ (original order) served only the build
+  if (!points.empty()) build(points, 0, static_cast<std::int32_t>(points.size()));
+  // the coordinates in tree order, one array per axis, padded by a leaf of far points, for the leaf scans
   for (auto* a : {&xs_, &ys_, &zs_}) a->assign(index_.size() + kLeafSize, 1e300);
   for (std::size_t i = 0; i < index_.size(); ++i) {
     const auto& p = points[static_cast<std::size_t>(index_[i])];
@@ -56,11 +51,9 @@ NearestNeighbours::NearestNeighbours(const std::vector<Eigen::Vector3d>& points)
     ys_[i] = p.y();
     zs_[i] = p.z();
   }
-  points_.clear();
-  points_.shrink_to_fit();
 }
 
-std::int32_t NearestNeighbours::build(std::int32_t begin, std::int32_t end) {
+std::int32_t NearestNeighbours::build(const std::vector<Eigen::Vector3d>& points, std::int32_t begin, std::int32_t end) {
   const auto self = static_cast<std::int32_t>(nodes_.size());
   nodes_.push_back({});
   if (end - begin <= kLeafSize) {
@@ -68,8 +61,8 @@ std::int32_t NearestNeighbours::build(std::int32_t begin, std::int32_t end) {
     nodes_[static_cast<std::size_t>(self)].end = end;
     return self;
   }
-  // split the widest extent at the median (points_: the input, in original order)
-  const auto coord = [this](int original, int axis) { return points_[3 * static_cast<std::size_t>(original) + static_cast<std::size_t>(axis)]; };
+  // split the widest extent at the median
+  const auto coord = [&](int original, int axis) { return points[static_cast<std::size_t>(original)][axis]; };
   std::array<double, 3> lo{}, hi{};
   lo.fill(std::numeric_limits<double>::infinity());
   hi.fill(-std::numeric_limits<double>::infinity());
@@ -87,8 +80,8 @@ std::int32_t NearestNeighbours::build(std::int32_t begin, std::int32_t end) {
   std::nth_element(index_.begin() + begin, index_.begin() + mid, index_.begin() + end,
                    [&](int a, int b) { return coord(a, axis) < coord(b, axis); });
   const double split = coord(index_[static_cast<std::size_t>(mid)], axis);
-  build(begin, mid);  // left child = self + 1; its points all have coordinate <= split
-  const std::int32_t right = build(mid, end);
+  build(points, begin, mid);  // left child = self + 1; its points all have coordinate <= split
+  const std::int32_t right = build(points, mid, end);
   Node& node = nodes_[static_cast<std::size_t>(self)];
   node.axis = axis;
   node.split = split;

@@ -163,7 +163,7 @@ class TestDiffusionModel : public QObject {
         }
         QVERIFY2(worst < 1e-4 && worstDeg < 1e-2,
                  qPrintable(QString("%1, %2 candidates: %3 m, %4 deg").arg(m->config().denoiser.c_str()).arg(count).arg(worst).arg(worstDeg)));
-        QVERIFY(worst > 0 || m == &mlp);  // the two paths really differ (rounding), so both were run
+        QVERIFY(worst > 0);  // the two paths really differ (rounding), so both were run
       }
     }
   }

@@ -31,11 +31,10 @@ class NearestNeighbours {
     std::int32_t begin = 0;  // leaf: range into xs_/ys_/zs_/index_
     std::int32_t end = 0;
   };
-  std::int32_t build(std::int32_t begin, std::int32_t end);
+  std::int32_t build(const std::vector<Eigen::Vector3d>& points, std::int32_t begin, std::int32_t end);
   struct Heap;
   void search(std::int32_t node, const double* q, Heap& heap, double* offset, double distance2) const;
 
-  std::vector<double> points_;        // xyz per point in original order, during the build only
   std::vector<double> xs_, ys_, zs_;  // coordinates in tree order, padded by kLeafSize points at 1e300
   std::vector<int> index_;            // tree order -> original index
   std::vector<Node> nodes_;

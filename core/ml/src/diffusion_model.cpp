@@ -62,11 +62,15 @@ struct PackedWeights {
   }
 };
 
+// whether x may go to the CPU kernels (raw float pointers, no autograd): sampling on the CPU
+bool onCpuKernels(const Tensor& x) {
+  return x.is_cpu() && x.scalar_type() == torch::kFloat32 && !x.requires_grad();
+}
+
 // x · wt + bias with a packed matrix: a few rows on the CPU by smallGemm, otherwise by torch
 Tensor affine(const Tensor& x, const Tensor& wt, const Tensor& bias) {
-  if (x.is_cpu() && x.dim() == 2 && x.size(0) <= kSmallGemmRows && x.scalar_type() == torch::kFloat32 &&
-      !x.requires_grad() && x.size(1) == wt.size(0) && wt.is_contiguous() && bias.is_contiguous() &&
-      bias.numel() == wt.size(1)) {
+  if (onCpuKernels(x) && x.dim() == 2 && x.size(0) <= kSmallGemmRows && x.size(1) == wt.size(0) &&
+      wt.is_contiguous() && bias.is_contiguous() && bias.numel() == wt.size(1)) {
     const auto xc = x.contiguous();
     auto y = torch::empty({x.size(0), wt.size(1)}, x.options());
     smallGemm(xc.data_ptr<float>(), x.size(0), x.size(1), wt.data_ptr<float>(), bias.data_ptr<float>(), wt.size(1),
@@ -92,7 +96,7 @@ Tensor conv1d(const nn::Conv1d& conv, const Tensor& x, std::int64_t stride, std:
   const auto B = x.size(0), O = w.size(0), C = w.size(1), k = w.size(2);
   const Tensor* wt = packed ? packed->find(conv.get()) : nullptr;
   const auto Lout = (x.size(2) + 2 * padding - k) / stride + 1;
-  if (wt && x.is_cpu() && !x.requires_grad() && B * Lout <= kSmallGemmRows) {
+  if (wt && onCpuKernels(x) && B * Lout <= kSmallGemmRows) {
     const auto xc = x.contiguous();
     auto out = torch::empty({B, O, Lout}, x.options());
     conv1dRows(xc.data_ptr<float>(), B, C, x.size(2), k, stride, padding, wt->data_ptr<float>(),
@@ -133,7 +137,7 @@ struct EncoderImpl : nn::Module {
     // instead of B·P (the bias copy into the [B·P, 128] product had been a third of the layer's time)
     const Tensor* w2 = packed ? packed->find(l2.get()) : nullptr;
     Tensor h;
-    if (w2 && h1.is_cpu() && !h1.requires_grad() && P > 0 && w2->size(1) % 64 == 0 && h1.size(1) == w2->size(0)) {
+    if (w2 && onCpuKernels(h1) && P > 0 && w2->size(1) % 64 == 0 && h1.size(1) == w2->size(0)) {
       // sampling on the CPU: the product and its pooling fused
       const auto h1c = h1.contiguous();
       h = torch::empty({B, w2->size(1)}, h1.options());
@@ -163,7 +167,7 @@ struct ResBlockImpl : nn::Module {
   }
   Tensor forward(const Tensor& x, const Tensor& cond, const PackedWeights* packed = nullptr) {
     const auto ss = linear(film, cond, packed);  // [B, 2C]
-    if (packed && x.is_cpu() && !x.requires_grad()) {  // sampling on the CPU: norm, Mish and FiLM in one pass
+    if (packed && onCpuKernels(x)) {  // sampling on the CPU: norm, Mish and FiLM in one pass
       const auto s = ss.contiguous();
       auto h = groupNormMish(g1, conv1d(c1, x, 1, 1, packed), s.slice(1, 0, out), s.slice(1, out, 2 * out));
       h = groupNormMish(g2, conv1d(c2, h, 1, 1, packed), {}, {});

@@ -5,7 +5,6 @@
 #include <condition_variable>
 #include <mutex>
 #include <set>
-#include <vector>
 
 #include "parallel_for.h"
 
@@ -13,7 +12,6 @@ namespace poise::ml {
 
 int parallelLoopThreads(int threads, long items) {
   at::set_num_threads(threads);
-  std::vector<int> worker(static_cast<std::size_t>(std::max(0L, items)), -1);
   // a thread takes the next item when it is free, so items of no work could all go to the first thread
   // before the second starts: each item waits (up to 2 s) until as many threads as could run have taken
   // one — a loop that really runs on one thread just waits out the time
@@ -21,15 +19,13 @@ int parallelLoopThreads(int threads, long items) {
   std::mutex m;
   std::set<int> seen;
   std::condition_variable all;
-  parallelFor(items, threads, [&](long i) {
-    const int me = at::get_thread_num();
-    worker[static_cast<std::size_t>(i)] = me;
+  parallelFor(items, threads, [&](long) {
     std::unique_lock<std::mutex> lock(m);
-    seen.insert(me);
+    seen.insert(at::get_thread_num());
     all.notify_all();
     all.wait_for(lock, std::chrono::seconds(2), [&] { return static_cast<long>(seen.size()) >= expected; });
   });
-  return static_cast<int>(std::set<int>(worker.begin(), worker.end()).size());
+  return static_cast<int>(seen.size());
 }
 
 }  // namespace poise::ml
