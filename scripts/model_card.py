@@ -5,7 +5,9 @@ import csv, json, os, sys
 base, data, excluded, unseen, epochs, wall = sys.argv[1:7]
 robustness_cap = float(sys.argv[7]) if len(sys.argv) > 7 else 0.0
 # how it was trained, for the card (train_models.sh: one thread beside a second training run)
-conditions = sys.argv[8] if len(sys.argv) > 8 else 'one CPU thread, beside a second training run'
+conditions = sys.argv[8] if len(sys.argv) > 8 and sys.argv[8] else 'one CPU thread, beside a second training run'
+# the loss weighting (beyond the paper): min-SNR gamma, 0 = the paper's plain x0 MSE
+min_snr = float(sys.argv[9]) if len(sys.argv) > 9 else 0.0
 
 log = list(csv.DictReader(open(base + '.log.csv')))
 ev = json.load(open(base + '.evaluation.json'))
@@ -42,8 +44,12 @@ with open(base + '.md', 'w') as f:
                 '; beyond the paper, each context point\'s robustness min(R, %g N) / %g N as a sixth encoder input '
                 '(`train --robustness-feature %g`)' % (robustness_cap, robustness_cap, robustness_cap)))
     f.write('- **Training**: seed 0, %s epochs, batch 32, AdamW lr 1e-3 (5 warm-up epochs, cosine), augmentation '
-            'on; %s on the 2-core CPU, wall time %s s; final loss %.4f (first epoch %.4f).\n' % (
-                epochs, conditions, wall, float(log[-1]['loss']), float(log[0]['loss'])))
+            'on%s; %s on the 2-core CPU, wall time %s s; final loss %.4f (first epoch %.4f%s).\n' % (
+                epochs, '' if min_snr <= 0 else
+                '; beyond the paper, each example\'s x0 error weighted by min(SNR_t, %g) / %g (`train '
+                '--min-snr-gamma %g`)' % (min_snr, min_snr, min_snr),
+                conditions, wall, float(log[-1]['loss']), float(log[0]['loss']),
+                '' if min_snr <= 0 else '; the weighted loss'))
     f.write('- **Reproduce**: `scripts/train_models.sh` (trains all five and writes the cards).\n\n')
     f.write('## Validity on %s (%s), 10 seeded variations × 10 samples\n\n' % (known, unseen))
     f.write('| setting | valid | penetration-free | V/PF | median min R (N) | median median R (N) | time per batch of 10 |\n')

@@ -101,6 +101,14 @@ TrainingPanel::TrainingPanel(QWidget* parent) : QWidget(parent) {
   robustnessInput_->setSpecialValueText(tr("off (the paper)"));
   robustnessInput_->setToolTip(tr("beyond the paper: feed the encoder each context point's robustness "
                                   "min(R, cap)/cap; the shipped models use 50 N (models/README.md)"));
+  minSnr_ = new QDoubleSpinBox(this);
+  minSnr_->setObjectName(QStringLiteral("trainingMinSnr"));
+  minSnr_->setRange(0, 1e6);
+  minSnr_->setDecimals(1);
+  minSnr_->setSpecialValueText(tr("off (the paper)"));
+  minSnr_->setToolTip(tr("beyond the paper: weight each example's error by min(SNR_t, γ)/γ so that the "
+                         "low-noise steps, which set the final pose, count; the shipped models use 5 "
+                         "(models/README.md)"));
   auto* outRow = new QHBoxLayout;
   output_ = new QLineEdit(this);
   output_->setObjectName(QStringLiteral("trainingOutput"));
@@ -112,6 +120,7 @@ TrainingPanel::TrainingPanel(QWidget* parent) : QWidget(parent) {
   form->addRow(tr("epochs"), epochs_);
   form->addRow(tr("seed"), seed_);
   form->addRow(tr("robustness input cap"), robustnessInput_);
+  form->addRow(tr("min-SNR weighting γ"), minSnr_);
   form->addRow(tr("model file"), outRow);
   layout->addLayout(form);
   auto* buttons = new QHBoxLayout;
@@ -197,9 +206,7 @@ void TrainingPanel::chooseOutput() {
 
 void TrainingPanel::train() {
   if (job_ || dataset_.isEmpty() || output_->text().isEmpty()) return;
-  ml::TrainOptions options;
-  options.epochs = epochs_->value();
-  options.seed = static_cast<std::uint64_t>(seed_->value());
+  const ml::TrainOptions options = trainOptions();
   const QString excluded = exclude_->currentIndex() <= 0 ? QString() : exclude_->currentText();
   job_ = new app::TrainJob(dataset_, excluded, options, output_->text(), robustnessInput_->value(), this);
   plot_->setLosses({});
@@ -243,6 +250,14 @@ void TrainingPanel::cancel() {
   if (job_) job_->cancel();
 }
 
+ml::TrainOptions TrainingPanel::trainOptions() const {
+  ml::TrainOptions options;
+  options.epochs = epochs_->value();
+  options.seed = static_cast<std::uint64_t>(seed_->value());
+  options.minSnrGamma = minSnr_->value();
+  return options;
+}
+
 bool TrainingPanel::waitIdle(int ms) {
   return app::processEventsUntil([this] { return job_ == nullptr; }, ms);
 }
@@ -251,7 +266,7 @@ void TrainingPanel::refresh() {
   const bool idle = job_ == nullptr;
   train_->setEnabled(idle && !dataset_.isEmpty() && !output_->text().isEmpty());
   cancel_->setEnabled(!idle);
-  for (QWidget* w : std::initializer_list<QWidget*>{datasetButton_, exclude_, epochs_, seed_, robustnessInput_, output_, outputButton_}) {
+  for (QWidget* w : std::initializer_list<QWidget*>{datasetButton_, exclude_, epochs_, seed_, robustnessInput_, minSnr_, output_, outputButton_}) {
     w->setEnabled(idle);
   }
 }

@@ -1,10 +1,12 @@
 #pragma once
 // TrainingPanel: trains a diffusion model from the workbench — a dataset folder (poise --no-gui dataset),
-// the scene to leave out, epochs, seed and the model file; Train runs on a worker with a progress bar and
+// the scene to leave out, epochs, seed, the robustness input and loss weighting, and the model file; Train runs on a worker with a progress bar and
 // a live loss curve, Cancel stops after the current epoch (a checkpoint is kept; `poise --no-gui train
 // --resume` continues it). When training ends, modelTrained() hands the file to the denoising stepper.
 #include <QWidget>
 #include <vector>
+
+#include "poise/ml/diffusion_model.h"
 
 class QComboBox;
 class QDoubleSpinBox;
@@ -52,6 +54,8 @@ class TrainingPanel : public QWidget {
   bool waitIdle(int ms);
   QString statusText() const;
   const LossPlot* lossPlot() const { return plot_; }
+  /// the training options the form gives (epochs, seed, min-SNR weighting)
+  ml::TrainOptions trainOptions() const;
 
  public Q_SLOTS:
   void chooseDataset();
@@ -75,6 +79,7 @@ class TrainingPanel : public QWidget {
   QSpinBox* epochs_;
   QSpinBox* seed_;
   QDoubleSpinBox* robustnessInput_;
+  QDoubleSpinBox* minSnr_;
   QLineEdit* output_;
   QPushButton* outputButton_;
   QPushButton* train_;

@@ -136,14 +136,22 @@ SettleResult settleAlongGravity(const PlacementEvaluator& evaluator, const Pose&
   r.restingOn = bodies[static_cast<std::size_t>(d.on)].name;
   r.X_WO.position += d.shift * up;
   if (options.maxTiltDegrees <= 0) return r;
-  // levelling: only on the interior of one face of the support (not on its edge or corner)
+  // levelling onto the face of the support it rests on: the one face whose interior holds the contact or,
+  // where the contact is on an edge or corner of the support (the object overhangs it), the most upward of
+  // the faces meeting there — a tilted box resting on a table's edge with its centre of mass over the top
+  // falls flat onto the top; with its centre beyond the edge it would fall off, and levelled it is unstable
   const ConvexPolyhedron& B = bodies[static_cast<std::size_t>(d.on)].hull_W;
   int face = -1, active = 0;
   for (std::size_t f = 0; f < B.faces.size(); ++f) {
-    if (std::abs(B.planeDistance(f, d.contact_W)) < 1e-7) ++active, face = static_cast<int>(f);
+    if (std::abs(B.planeDistance(f, d.contact_W)) >= 1e-7) continue;
+    ++active;
+    if (face < 0 || B.faces[f].normal.dot(up) > B.faces[static_cast<std::size_t>(face)].normal.dot(up)) {
+      face = static_cast<int>(f);
+    }
   }
-  if (active != 1) return r;
+  if (active == 0) return r;
   const Eigen::Vector3d n = B.faces[static_cast<std::size_t>(face)].normal;  // out of the support
+  if (active > 1 && n.dot(up) <= 0) return r;  // no face there faces up: nothing to lie on
   const ConvexPolyhedron A = evaluator.objectHull_B().transformed(r.X_WO.isometry());
   double best = -2;
   Eigen::Vector3d m = Eigen::Vector3d::Zero();

@@ -170,6 +170,36 @@ class TestValidity : public QObject {
     QVERIFY(!e.evaluate(s.X_WO, fast()).stable);
   }
 
+  void settleLevelsOverASupportsEdge() {
+    // overhanging the table top's +y edge (y = 1.5) by 10 cm, tilted 5° about x with its +y side down:
+    // it lands on that edge (the top's and its side face's planes both hold the contact) and, its centre
+    // of mass over the top, falls flat onto the top about it
+    const PlacementEvaluator e = Fixture("scenes/table.json").evaluator();
+    const double theta = -5 * M_PI / 180;
+    Pose tilted;
+    tilted.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitX()));
+    tilted.position = {0.4, 1.5 + 0.1 - a / 2, 2.3 + 0.03 + a / 2};
+    const SettleResult onEdge = settleAlongGravity(e, tilted, SettleOptions{0.1, 1e-4, 0});  // not levelled
+    QVERIFY(onEdge.settled);
+    QVERIFY(!e.evaluate(onEdge.X_WO, fast()).stable);
+    const SettleResult r = settleAlongGravity(e, tilted);
+    QVERIFY(r.settled);
+    QCOMPARE(r.restingOn, std::string("top"));
+    QVERIFY(std::abs(r.levelledDegrees - 5) < 1e-9);
+    QVERIFY(r.X_WO.orientation.angularDistance(Eigen::Quaterniond::Identity()) < 1e-9);
+    QVERIFY(std::abs(r.X_WO.position.z() - (2.3 + 1e-4 + a / 2)) < 1e-9);
+    QCOMPARE(r.X_WO.position.x(), 0.4);  // turned about an axis along the edge (x)
+    QVERIFY(std::abs(r.X_WO.position.y() - tilted.position.y()) < 0.06);
+    QVERIFY(e.evaluate(r.X_WO, fast()).valid);
+    // its centre 10 cm beyond the edge: it would fall off; levelled onto the top it is unstable there
+    Pose beyond = tilted;
+    beyond.position.y() = 1.5 + 0.1;
+    const SettleResult off = settleAlongGravity(e, beyond);
+    QVERIFY(off.settled);
+    QVERIFY(std::abs(off.levelledDegrees - 5) < 1e-9);
+    QVERIFY(!e.evaluate(off.X_WO, fast()).stable);
+  }
+
   void settleLiftsThroughABodyAbove() {
     // on Balance's lower slab (top z = 1.8) the upper slab is only 1.0 m above the 1.26 m cube: lifting
     // out of it means resting on top of the upper slab (z = 3.1), 1.3 m up

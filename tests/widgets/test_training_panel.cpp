@@ -50,6 +50,12 @@ class TestTrainingPanel : public QObject {
     auto* robustness = panel.findChild<QDoubleSpinBox*>(QStringLiteral("trainingRobustnessInput"));
     QCOMPARE(robustness->value(), 0.0);  // the paper's input by default
     robustness->setValue(50);
+    auto* minSnr = panel.findChild<QDoubleSpinBox*>(QStringLiteral("trainingMinSnr"));
+    QCOMPARE(minSnr->value(), 0.0);  // the paper's plain MSE by default
+    QCOMPARE(panel.trainOptions().minSnrGamma, 0.0);
+    minSnr->setValue(5);
+    QCOMPARE(panel.trainOptions().minSnrGamma, 5.0);
+    QCOMPARE(panel.trainOptions().epochs, 3);
     QSignalSpy trained(&panel, &TrainingPanel::modelTrained);
     panel.findChild<QPushButton*>(QStringLiteral("trainingTrain"))->click();
     QVERIFY(panel.isBusy());

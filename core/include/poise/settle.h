@@ -3,9 +3,10 @@
 // along the vertical only — lifted out of any body it penetrates, or dropped onto the first body below
 // it — so that it rests in contact. Exact for convex polyhedra: for each scene body B the translations
 // s·up at which the object's hull meets B form an interval [lo_B, hi_B], found by two small LPs (CLP)
-// over a point b ∈ B with b − s·up in the object's hull. Optionally it is then levelled: when it rests
-// on the interior of one face of B and one of its own faces is within maxTilt of lying flush on it, it
-// is turned about the contact point until that face is flush, and dropped again.
+// over a point b ∈ B with b − s·up in the object's hull. Optionally it is then levelled: when one of its
+// own faces is within maxTilt of lying flush on the face of B it rests on — the face whose interior holds
+// the contact or, on an edge or corner of B (the object overhangs it), the most upward face meeting there
+// — it is turned about the contact point until that face is flush, and dropped again.
 #include <string>
 
 #include "poise/validity.h"
