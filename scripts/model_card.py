@@ -60,8 +60,8 @@ with open(base + '.md', 'w') as f:
         f.write(row('guidance, then settled along gravity', ev['with_guidance']['settled']) + '\n')
         f.write(row('no guidance, then settled along gravity', ev['without_guidance']['settled']) + '\n')
         f.write('\nSettled rows (beyond the paper, `evaluate --settle`): the same candidates moved along gravity '
-                '(at most %g m) to rest on the body below and levelled onto their face when tilted by at most %g°, '
-                'then validated; their time includes the settling.\n'
+                '(at most %g m) to rest on the body below and levelled onto their face when tilted by at most %g° '
+                '(also when resting on the support\'s edge), then validated; their time includes the settling.\n'
                 % (ev['settle']['max_shift_m'], ev['settle'].get('max_tilt_deg', 0)))
     f.write('\n')
     f.write('Quality target of issue 7: unseen-scene validity with guidance ≥ 85 %, V/PF ≥ 97 %.\n')
