@@ -1,8 +1,9 @@
 #pragma once
 // TrainingPanel: trains a diffusion model from the workbench — a dataset folder (poise --no-gui dataset),
-// the scene to leave out, epochs, seed, the robustness input and loss weighting, and the model file; Train runs on a worker with a progress bar and
-// a live loss curve, Cancel stops after the current epoch (a checkpoint is kept; `poise --no-gui train
-// --resume` continues it). When training ends, modelTrained() hands the file to the denoising stepper.
+// the scene to leave out, epochs, seed, the robustness input, the loss weighting and the model file; Train
+// runs on a worker with a progress bar and a live loss curve, Cancel stops after the current epoch (a
+// checkpoint is kept; `poise --no-gui train --resume` continues it). When training ends, modelTrained()
+// hands the file to the denoising stepper.
 #include <QWidget>
 #include <vector>
 
