@@ -21,6 +21,7 @@
 
 #include "jobs/ml_jobs.h"
 #include "poise/dataset.h"
+#include "poise/ml/diffusion_model.h"
 
 namespace poise::gui {
 
@@ -93,22 +94,24 @@ TrainingPanel::TrainingPanel(QWidget* parent) : QWidget(parent) {
   seed_->setObjectName(QStringLiteral("trainingSeed"));
   seed_->setRange(0, 1000000000);
   seed_->setToolTip(tr("the same seed, data and options give the same model"));
-  robustnessInput_ = new QDoubleSpinBox(this);
-  robustnessInput_->setObjectName(QStringLiteral("trainingRobustnessInput"));
-  robustnessInput_->setRange(0, 1e6);
-  robustnessInput_->setDecimals(1);
+  // a beyond-the-paper option: 0 ("off (the paper)") up to 1e6, one decimal
+  const auto beyondThePaper = [this](const char* name, const QString& toolTip) {
+    auto* box = new QDoubleSpinBox(this);
+    box->setObjectName(QLatin1String(name));
+    box->setRange(0, 1e6);
+    box->setDecimals(1);
+    box->setSpecialValueText(tr("off (the paper)"));
+    box->setToolTip(toolTip);
+    return box;
+  };
+  robustnessInput_ = beyondThePaper("trainingRobustnessInput",
+                                    tr("beyond the paper: feed the encoder each context point's robustness "
+                                       "min(R, cap)/cap; the shipped models use 50 N (models/README.md)"));
   robustnessInput_->setSuffix(tr(" N"));
-  robustnessInput_->setSpecialValueText(tr("off (the paper)"));
-  robustnessInput_->setToolTip(tr("beyond the paper: feed the encoder each context point's robustness "
-                                  "min(R, cap)/cap; the shipped models use 50 N (models/README.md)"));
-  minSnr_ = new QDoubleSpinBox(this);
-  minSnr_->setObjectName(QStringLiteral("trainingMinSnr"));
-  minSnr_->setRange(0, 1e6);
-  minSnr_->setDecimals(1);
-  minSnr_->setSpecialValueText(tr("off (the paper)"));
-  minSnr_->setToolTip(tr("beyond the paper: weight each example's error by min(SNR_t, γ)/γ so that the "
-                         "low-noise steps, which set the final pose, count; the shipped models use 5 "
-                         "(models/README.md)"));
+  minSnr_ = beyondThePaper("trainingMinSnr",
+                           tr("beyond the paper: weight each example's error by min(SNR_t, γ)/γ so that the "
+                              "low-noise steps, which set the final pose, count; the shipped models use 5 "
+                              "(models/README.md)"));
   auto* outRow = new QHBoxLayout;
   output_ = new QLineEdit(this);
   output_->setObjectName(QStringLiteral("trainingOutput"));

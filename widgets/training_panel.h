@@ -7,8 +7,6 @@
 #include <QWidget>
 #include <vector>
 
-#include "poise/ml/diffusion_model.h"
-
 class QComboBox;
 class QDoubleSpinBox;
 class QLabel;
@@ -19,6 +17,9 @@ class QSpinBox;
 
 namespace poise::app {
 class TrainJob;
+}
+namespace poise::ml {
+struct TrainOptions;
 }
 
 namespace poise::gui {
