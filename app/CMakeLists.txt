@@ -11,6 +11,7 @@ add_library(poise_app STATIC
   cli/plan_command.cpp
   cli/dataset_command.cpp
   cli/ml_commands.cpp
+  cli/reproduce_command.cpp
   cli/terminal_progress.cpp
   scene_document.cpp
   scene_edits.cpp
@@ -23,3 +24,10 @@ target_include_directories(poise_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(poise_app PUBLIC poise_core poise_ml Qt6::Core PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(poise_app PUBLIC QT_NO_KEYWORDS)
 set_target_properties(poise_app PROPERTIES AUTOMOC ON)
+
+# poise_charts: the reproduction report's PNG charts (Qt Charts, rendered off screen); only std types in
+# its header, so poise_app itself stays on Qt6::Core
+add_library(poise_charts STATIC charts/report_charts.cpp)
+target_include_directories(poise_charts PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(poise_charts PUBLIC poise_core PRIVATE Qt6::Charts Qt6::Widgets poise_build_options)
+target_link_libraries(poise_app PRIVATE poise_charts)

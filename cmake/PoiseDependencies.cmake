@@ -11,6 +11,17 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)
 
 find_package(Qt6 6.4 REQUIRED COMPONENTS Core)
+# the reproduction report's charts are drawn headless too: Qt Charts (and the Widgets it draws through).
+# Debian's Qt6ChartsTargets.cmake links the versionless Qt::Core ... Qt::OpenGLWidgets, which
+# QT_NO_CREATE_VERSIONLESS_TARGETS suppresses: define just those, as plain links to the Qt6 targets
+find_package(Qt6 6.4 REQUIRED COMPONENTS Gui Widgets OpenGL OpenGLWidgets)
+foreach(_qt Core Gui Widgets OpenGL OpenGLWidgets)
+  if(NOT TARGET Qt::${_qt})
+    add_library(Qt::${_qt} INTERFACE IMPORTED)
+    set_target_properties(Qt::${_qt} PROPERTIES INTERFACE_LINK_LIBRARIES Qt6::${_qt})
+  endif()
+endforeach()
+find_package(Qt6 6.4 REQUIRED COMPONENTS Charts)
 if(POISE_BUILD_GUI)
   find_package(Qt6 6.4 REQUIRED COMPONENTS Gui Widgets OpenGL OpenGLWidgets)
 endif()

@@ -31,6 +31,7 @@ const std::vector<Command>& commands() {
       {"train", "train the diffusion placement model on a dataset folder (checkpoints, --resume)", train},
       {"sample", "placements by the diffusion model with robustness guidance, validated, as JSON", sample},
       {"evaluate", "validity of a model's samples over seeded scene variations, with and without guidance", evaluate},
+      {"reproduce", "the paper's Tables I-IV from the leave-one-out models and the planner, beside the paper's numbers", reproduce},
       {"compare-engines", "robustness fields of the LP and the decoupled engine: their differences", compareEngines},
   };
   return list;

@@ -29,7 +29,7 @@ int cloud(const std::vector<std::string>& args, std::ostream& out, std::ostream&
   }
   CloudOptions options;
   options.points = static_cast<std::size_t>(cl.integer("points", 1024, 1, 100000000));
-  options.seed = static_cast<std::uint64_t>(cl.integer("seed", 0, 0, std::numeric_limits<long long>::max()));
+  options.seed = cl.seed("seed", 0);
   options.movableOnly = !cl.flag("all-bodies");
   const std::string outPath = cl.required("out");
   const Document doc = requireDocument(cl.positional()[0]);

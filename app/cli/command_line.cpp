@@ -107,6 +107,18 @@ long long CommandLine::integer(const std::string& name, long long fallback, long
   return x;
 }
 
+std::uint64_t CommandLine::seed(const std::string& name, std::uint64_t fallback) const {
+  auto v = value(name);
+  if (!v) return fallback;
+  errno = 0;
+  char* end = nullptr;
+  const unsigned long long x = std::strtoull(v->c_str(), &end, 10);
+  if (v->empty() || (*v)[0] == '-' || (*v)[0] == '+' || *end != '\0' || errno == ERANGE) {
+    throw UsageError("--" + name + ": expected an unsigned integer below 2^64, got \"" + *v + "\"");
+  }
+  return static_cast<std::uint64_t>(x);
+}
+
 std::vector<double> CommandLine::numbers(const std::string& name, std::size_t count, const std::string& form) const {
   const std::string text = required(name);
   std::vector<double> out;

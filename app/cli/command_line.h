@@ -4,6 +4,7 @@
 #include <map>
 #include <optional>
 #include <stdexcept>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,8 @@ class CommandLine {
   std::string required(const std::string& name) const;
   /// integer / unsigned with range checks; throws UsageError naming the option and value
   long long integer(const std::string& name, long long fallback, long long min, long long max) const;
+  /// a seed: any unsigned 64-bit integer
+  std::uint64_t seed(const std::string& name, std::uint64_t fallback) const;
   /// `count` comma-separated finite numbers, e.g. --point 1,0,2.3; throws UsageError naming the option
   std::vector<double> numbers(const std::string& name, std::size_t count, const std::string& form) const;
 

@@ -18,6 +18,7 @@ int dataset(const std::vector<std::string>& args, std::ostream& out, std::ostrea
 int train(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int reproduce(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int compareEngines(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 }  // namespace poise::cli

@@ -487,7 +487,7 @@ int compareEngines(const std::vector<std::string>& args, std::ostream& out, std:
   }
   CloudOptions co;
   co.points = static_cast<std::size_t>(cl.integer("points", 1024, 1, 1000000));
-  co.seed = static_cast<std::uint64_t>(cl.integer("seed", 0, 0, std::numeric_limits<long long>::max()));
+  co.seed = cl.seed("seed", 0);
   const int runs = static_cast<int>(cl.integer("runs", 9, 1, 1000));
   const std::string outPath = cl.required("out");
   std::vector<SceneComparison> scenes;

@@ -86,7 +86,7 @@ int dataset(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   if (config.sceneFiles.empty()) throw UsageError("--scenes: give at least one scene file");
   config.objectFile = cl.required("object");
   config.perScene = static_cast<int>(cl.integer("per-scene", 800, 1, 100000000));
-  config.seed = static_cast<std::uint64_t>(cl.integer("seed", 0, 0, std::numeric_limits<long long>::max()));
+  config.seed = cl.seed("seed", 0);
   config.unitSize = static_cast<int>(cl.integer("unit-size", 50, 1, 1000000));
   config.planner = plannerOptionsFrom(cl);
   const ShardSpec shard = parseShard(cl.valueOr("shard", "0/1"));

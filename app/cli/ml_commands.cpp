@@ -12,24 +12,26 @@
 #include "cli/commands.h"
 #include "cli/json_output.h"
 #include "cli/loading.h"
+#include "cli/ml_options.h"
 #include "cli/statics_options.h"
 #include "cli/terminal_progress.h"
 #include "poise/dataset.h"
 #include "poise/file_io.h"
 #include "poise/ml/diffusion_model.h"
+#include "poise/ml/evaluation.h"
 #include "poise/planner.h"
 #include "poise/random.h"
 #include "poise/settle.h"
 #include "poise/variation.h"
 
 namespace poise::cli {
-namespace {
 
 using Clock = std::chrono::steady_clock;
-double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+static double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
 
 std::uint64_t seedOption(const CommandLine& cl, const std::string& name) {
-  return static_cast<std::uint64_t>(cl.integer(name, 0, 0, std::numeric_limits<long long>::max()));
+  return cl.seed(name, 0);
 }
 
 double realOption(const CommandLine& cl, const std::string& name, double fallback, double min, double max) {
@@ -50,6 +52,8 @@ void applyDevice(ml::DiffusionModel& model, const CommandLine& cl) {
     throw UsageError(std::string("--device: ") + e.what());
   }
 }
+
+namespace {
 
 std::string csvLog(const std::vector<ml::EpochLog>& log) {
   std::string csv = "epoch,loss,learning_rate,seconds\n";
@@ -179,30 +183,6 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
   return kSuccess;
 }
 
-namespace {
-
-// what `sample` and `evaluate` both load: the scene, the object, the model on its device, and the
-// validity options that match the planner options (pyramid, engine, threads)
-struct ModelRun {
-  SceneSpec scene;
-  ObjectSpec object;
-  ml::DiffusionModel model;
-  ValidityOptions validity;
-};
-
-ModelRun loadModelRun(const CommandLine& cl, const std::string& sceneFile, const std::string& objectFile,
-                      const std::string& modelFile, const PlannerOptions& po, int threads) {
-  const Document scene = requireKind(sceneFile, "poise-scene");
-  const Document object = requireKind(objectFile, "poise-object");
-  ml::DiffusionModel model = ml::DiffusionModel::load(modelFile);
-  applyDevice(model, cl);
-  ValidityOptions vo;
-  vo.pyramid = po.pyramid;
-  vo.engine = po.engine;
-  vo.threads = threads;
-  return {scene.scene, ObjectSpec{object.scene.bodies.front(), object.scene.baseDirectory}, std::move(model), vo};
-}
-
 // the batch options `sample` and `evaluate` share: --count, --steps, --guidance-every, --threads
 ml::SampleOptions batchOptions(const CommandLine& cl) {
   ml::SampleOptions so;
@@ -238,17 +218,21 @@ std::vector<OptionSpec> joined(std::initializer_list<std::vector<OptionSpec>> pa
   return out;
 }
 
-// --settle [--settle-max M]: the settling options, or none
-std::optional<SettleOptions> settleOptions(const CommandLine& cl) {
-  SettleOptions o;  // the values are checked even without --settle
+SettleOptions settleValues(const CommandLine& cl) {
+  SettleOptions o;
   o.maxShift = realOption(cl, "settle-max", o.maxShift, 0.0, 1e3);
   o.maxTiltDegrees = realOption(cl, "settle-tilt", o.maxTiltDegrees, 0.0, 90.0);
+  return o;
+}
+
+std::optional<SettleOptions> settleOptions(const CommandLine& cl) {
+  const SettleOptions o = settleValues(cl);  // the values are checked even without --settle
   if (!cl.flag("settle")) return std::nullopt;
   return o;
 }
 
 // the guidance settings of a run, as `sample` (with its γ first) and `evaluate` record them
-Json guidanceJson(const ml::GuidanceOptions& g, int every, std::optional<double> gamma = std::nullopt) {
+Json guidanceJson(const ml::GuidanceOptions& g, int every, std::optional<double> gamma) {
   Json j = Json::object();
   if (gamma) j["gamma"] = *gamma;
   j["every"] = every;
@@ -262,6 +246,30 @@ Json guidanceJson(const ml::GuidanceOptions& g, int every, std::optional<double>
 
 Json settleJson(const SettleOptions& o) {
   return {{"max_shift_m", o.maxShift}, {"max_tilt_deg", o.maxTiltDegrees}, {"clearance_m", o.clearance}};
+}
+
+namespace {
+
+// what `sample` and `evaluate` both load: the scene, the object, the model on its device, and the
+// validity options that match the planner options (pyramid, engine, threads)
+struct ModelRun {
+  SceneSpec scene;
+  ObjectSpec object;
+  ml::DiffusionModel model;
+  ValidityOptions validity;
+};
+
+ModelRun loadModelRun(const CommandLine& cl, const std::string& sceneFile, const std::string& objectFile,
+                      const std::string& modelFile, const PlannerOptions& po, int threads) {
+  const Document scene = requireKind(sceneFile, "poise-scene");
+  const Document object = requireKind(objectFile, "poise-object");
+  ml::DiffusionModel model = ml::DiffusionModel::load(modelFile);
+  applyDevice(model, cl);
+  ValidityOptions vo;
+  vo.pyramid = po.pyramid;
+  vo.engine = po.engine;
+  vo.threads = threads;
+  return {scene.scene, ObjectSpec{object.scene.bodies.front(), object.scene.baseDirectory}, std::move(model), vo};
 }
 
 Json vector9Json(const ml::Vector9d& v) {
@@ -461,61 +469,47 @@ int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostre
   const auto seed = seedOption(cl, "seed");
   ml::SampleOptions so = batchOptions(cl);
   const double gamma = realOption(cl, "guidance", 0.1, 0.0, 1e6);
-  const ml::GuidanceOptions guidedOptions = guidanceOptions(cl);  // the guided setting's (γ = 0 ignores them)
-  PlannerOptions po;
-  po.pyramid = pyramidFrom(cl);
-  po.engine = cl.valueOr("engine", "lp");
-  ModelRun run = loadModelRun(cl, sceneFile, objectFile, modelFile, po, so.threads);
+  ml::EvaluationOptions eo;
+  eo.variations = variations;
+  eo.seed = seed;
+  eo.sampling = so;
+  eo.sampling.guidanceOptions = guidanceOptions(cl);  // the guided setting's (γ = 0 ignores them)
+  eo.gamma = gamma;
+  eo.clouds.pyramid = pyramidFrom(cl);
+  eo.clouds.engine = cl.valueOr("engine", "lp");
+  ModelRun run = loadModelRun(cl, sceneFile, objectFile, modelFile, eo.clouds, so.threads);
   const ml::DiffusionModel& model = run.model;
-  const ValidityOptions& vo = run.validity;
-  const std::optional<SettleOptions> settle = settleOptions(cl);
+  eo.validity = run.validity;
+  eo.settle = settleOptions(cl);
+  TerminalProgress progress(err);
+  const std::vector<ml::VariationResult> results = ml::evaluateModel(run.scene, run.object, model, eo, progress);
+  progress.finish();
+  const std::optional<SettleOptions>& settle = eo.settle;
+  const ml::GuidanceOptions& guidedOptions = eo.sampling.guidanceOptions;
+  // the candidates of one setting over every variation
   struct Tally {
     int candidates = 0, valid = 0, penetrationFree = 0;
     std::vector<double> minR, medianR, seconds;
-    // validates the candidates (and the robustness after placing of the valid ones) into the tally
-    void add(const Planner& clouds, const std::vector<Pose>& poses, const ValidityOptions& vo, double startSeconds) {
-      ValidityOptions quick = vo;
-      quick.computeRobustness = false;
-      const auto start = Clock::now();
-      std::vector<ValidityReport> reports;
-      for (const auto& X : poses) reports.push_back(clouds.evaluator().evaluate(X, quick));
-      seconds.push_back(startSeconds + secondsSince(start));  // sampling (+ settling) + validity, as the paper times it
-      for (std::size_t i = 0; i < poses.size(); ++i) {
-        ++candidates;
-        penetrationFree += reports[i].penetrationFree ? 1 : 0;
-        if (!reports[i].valid) continue;
-        ++valid;
-        const ValidityReport full = clouds.evaluator().evaluate(poses[i], vo);
-        minR.push_back(full.minRobustness);
-        medianR.push_back(full.medianRobustness);
+  };
+  const auto tally = [&](ml::BatchResult ml::VariationResult::*batch) {
+    Tally t;
+    for (const auto& v : results) {
+      const ml::BatchResult& b = v.*batch;
+      t.seconds.push_back(b.sampleSeconds + b.settleSeconds + b.validitySeconds);  // as the paper times it
+      for (const auto& c : b.candidates) {
+        ++t.candidates;
+        t.penetrationFree += c.penetrationFree ? 1 : 0;
+        if (!c.valid) continue;
+        ++t.valid;
+        t.minR.push_back(c.minRobustness);
+        t.medianR.push_back(c.medianRobustness);
       }
     }
+    return t;
   };
-  Tally guided, unguided, guidedSettled, unguidedSettled;
-  TerminalProgress progress(err);
-  for (int v = 0; v < variations; ++v) {
-    const SceneSpec varied = applyVariation(run.scene, drawVariation(splitmix64(seed + static_cast<std::uint64_t>(v))));
-    po.cloudSeed = splitmix64(seed ^ (0xC10D + static_cast<std::uint64_t>(v)));
-    const Planner clouds(varied, run.object, po);
-    const ml::SceneInput input = ml::sceneInputFrom(clouds);
-    for (Tally* tally : {&unguided, &guided}) {
-      so.guidance = tally == &guided ? gamma : 0.0;
-      so.guidanceOptions = guidedOptions;
-      so.seed = splitmix64(seed + 1000003ULL * static_cast<std::uint64_t>(v + 1));
-      const auto start = Clock::now();
-      const auto poses = model.sample(input, clouds.objectCloud().points, clouds.objectCloud().normals, so);
-      const double sampling = secondsSince(start);
-      tally->add(clouds, poses, vo, sampling);
-      if (!settle) continue;
-      const auto tSettle = Clock::now();
-      std::vector<Pose> settled;
-      for (const auto& X : poses) settled.push_back(settleAlongGravity(clouds.evaluator(), X, *settle).X_WO);
-      (tally == &guided ? guidedSettled : unguidedSettled).add(clouds, settled, vo, sampling + secondsSince(tSettle));
-    }
-    progress.report((v + 1.0) / variations, "evaluating");
-    if (progress.cancelled()) throw Cancelled();
-  }
-  progress.finish();
+  const Tally guided = tally(&ml::VariationResult::guided), unguided = tally(&ml::VariationResult::unguided);
+  const Tally guidedSettled = tally(&ml::VariationResult::guidedSettled);
+  const Tally unguidedSettled = tally(&ml::VariationResult::unguidedSettled);
   const auto median = [](std::vector<double> v) -> double {
     if (v.empty()) return std::nan("");
     std::sort(v.begin(), v.end());

@@ -34,7 +34,7 @@ PlannerOptions plannerOptionsFrom(const CommandLine& cl) {
   o.maxIterations = static_cast<int>(cl.integer("max-iterations", 500, 1, 1000000));
   o.scenePoints = static_cast<std::size_t>(cl.integer("scene-points", 1024, 2, 10000000));
   o.objectPoints = static_cast<std::size_t>(cl.integer("object-points", 1024, 2, 10000000));
-  o.cloudSeed = static_cast<std::uint64_t>(cl.integer("cloud-seed", 0, 0, std::numeric_limits<long long>::max()));
+  o.cloudSeed = cl.seed("cloud-seed", 0);
   o.pyramid = pyramidFrom(cl);
   o.engine = cl.valueOr("engine", "lp");
   return o;
@@ -70,7 +70,7 @@ int plan(const std::vector<std::string>& args, std::ostream& out, std::ostream& 
     return kSuccess;
   }
   const PlannerOptions options = plannerOptionsFrom(cl);
-  const auto seed = static_cast<std::uint64_t>(cl.integer("seed", 0, 0, std::numeric_limits<long long>::max()));
+  const auto seed = cl.seed("seed", 0);
   const std::string outPath = cl.required("out");
   const std::string sceneFile = cl.positional()[0], objectFile = cl.required("object");
   const Document scene = requireKind(sceneFile, "poise-scene");

@@ -103,7 +103,7 @@ int sceneVary(const std::vector<std::string>& args, std::ostream& out, std::ostr
     out << cl.help();
     return kSuccess;
   }
-  const auto seed = static_cast<std::uint64_t>(cl.integer("seed", -1, 0, std::numeric_limits<long long>::max()));
+  const std::uint64_t seed = cl.seed("seed", 0);
   if (!cl.value("seed")) throw UsageError("missing --seed S");
   const std::string outPath = cl.required("out");
   Document doc = requireDocument(cl.positional()[0]);

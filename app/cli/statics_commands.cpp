@@ -233,7 +233,7 @@ int robustness(const std::vector<std::string>& args, std::ostream& out, std::ost
   const StaticsModel model = compileScene(doc, file);
   CloudOptions co;
   co.points = static_cast<std::size_t>(cl.integer("points", 1024, 1, 10000000));
-  co.seed = static_cast<std::uint64_t>(cl.integer("seed", 0, 0, std::numeric_limits<long long>::max()));
+  co.seed = cl.seed("seed", 0);
   PointCloud cloud = sampleSurfaceCloud(makeSceneGeometry(doc.scene), co);
   std::vector<RobustnessQuery> queries;
   for (std::size_t i = 0; i < cloud.size(); ++i) queries.push_back({cloud.bodyIds[i], cloud.points[i], -cloud.normals[i]});
@@ -297,7 +297,7 @@ int validate(const std::vector<std::string>& args, std::ostream& out, std::ostre
   vo.robustnessPoints = static_cast<std::size_t>(cl.integer("robustness-points", 1024, 0, 10000000));
   vo.engine = cl.valueOr("engine", "lp");
   vo.computeRobustness = vo.robustnessPoints > 0;
-  vo.seed = static_cast<std::uint64_t>(cl.integer("seed", 0, 0, std::numeric_limits<long long>::max()));
+  vo.seed = cl.seed("seed", 0);
   const auto start = std::chrono::steady_clock::now();
   const ValidityReport r = evaluator.evaluate(X_WO, vo);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

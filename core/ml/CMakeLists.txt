@@ -14,6 +14,8 @@ add_library(poise_ml STATIC
   src/scene_input.cpp
   src/parallel.cpp
   src/cpu_kernels.cpp
+  src/evaluation.cpp
+  src/reproduction.cpp
 )
 # the few-row matrix product's loops vectorise only at -O3 (cpu_kernels.cpp)
 set_source_files_properties(src/cpu_kernels.cpp PROPERTIES COMPILE_OPTIONS "-O3")

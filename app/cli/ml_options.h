@@ -1,0 +1,36 @@
+#pragma once
+// The options the model commands (train, sample, evaluate, reproduce) share: parsing and JSON forms.
+#include <cstdint>
+#include <initializer_list>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cli/command_line.h"
+#include "cli/json_output.h"
+#include "poise/ml/diffusion_model.h"
+#include "poise/settle.h"
+
+namespace poise::cli {
+
+std::uint64_t seedOption(const CommandLine& cl, const std::string& name);
+/// --name as a number in [min, max], else UsageError naming the option and value
+double realOption(const CommandLine& cl, const std::string& name, double fallback, double min, double max);
+/// --device cpu|cuda
+void applyDevice(ml::DiffusionModel& model, const CommandLine& cl);
+/// --count, --steps, --guidance-every, --threads
+ml::SampleOptions batchOptions(const CommandLine& cl);
+/// --d-max, --robustness-cap, --guidance-k, --full-sum, --penetration-weight
+ml::GuidanceOptions guidanceOptions(const CommandLine& cl);
+/// the help rows of guidanceOptions
+extern const std::vector<OptionSpec> kGuidanceRows;
+std::vector<OptionSpec> joined(std::initializer_list<std::vector<OptionSpec>> parts);
+/// --settle-max M, --settle-tilt DEG
+SettleOptions settleValues(const CommandLine& cl);
+/// --settle [--settle-max M] [--settle-tilt DEG]: the settling options, or none without --settle
+std::optional<SettleOptions> settleOptions(const CommandLine& cl);
+/// the guidance settings of a run (with its γ first when given)
+Json guidanceJson(const ml::GuidanceOptions& g, int every, std::optional<double> gamma = std::nullopt);
+Json settleJson(const SettleOptions& o);
+
+}  // namespace poise::cli
