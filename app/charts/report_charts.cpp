@@ -2,6 +2,7 @@
 
 #include <QApplication>
 #include <QBuffer>
+#include <QColor>
 #include <QGraphicsScene>
 #include <QImage>
 #include <QPainter>
@@ -105,11 +106,9 @@ void renderPng(const BarChart& c, const std::string& path, int width, int height
   for (const auto& s : c.series) {
     auto* set = new QBarSet(text(s.name));
     for (const double v : s.values) set->append(std::isfinite(v) ? v : 0.0);
+    if (!s.color.empty()) set->setColor(QColor(text(s.color)));
     series->append(set);
   }
-  series->setLabelsVisible(true);
-  series->setLabelsFormat("@value");
-  series->setLabelsPosition(QAbstractBarSeries::LabelsOutsideEnd);
   chart->addSeries(series);
   auto* x = categoryAxis(c.categories);
   auto* y = valueAxis(c.axisTitle, 0, c.axisMax);
@@ -125,7 +124,9 @@ void renderPng(const LineChart& c, const std::string& path, int width, int heigh
   ensureApplication();
   auto chart = newChart(c.title);
   auto* x = valueAxis(c.xTitle, c.xMin, c.xMax);
+  x->applyNiceNumbers();
   auto* y = valueAxis(c.yTitle, c.yMin, c.yMax);
+  y->applyNiceNumbers();
   chart->addAxis(x, Qt::AlignBottom);
   chart->addAxis(y, Qt::AlignLeft);
   for (const auto& s : c.series) {
@@ -138,6 +139,7 @@ void renderPng(const LineChart& c, const std::string& path, int width, int heigh
     chart->addSeries(line);
     QPen pen = line->pen();
     pen.setWidth(2);
+    if (!s.color.empty()) pen.setColor(QColor(text(s.color)));
     if (s.dashed) pen.setStyle(Qt::DashLine);
     line->setPen(pen);
     line->attachAxis(x);
@@ -170,6 +172,7 @@ void renderPng(const BoxChart& c, const std::string& path, int width, int height
         set->setValue(QBoxSet::UpperExtreme, v.back());
         top = std::max(top, v.back());
       }
+      if (!s.color.empty()) set->setBrush(QColor(text(s.color)));
       series->append(set);
     }
     chart->addSeries(series);

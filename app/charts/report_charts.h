@@ -13,6 +13,7 @@ struct BarChart {
   struct Series {
     std::string name;
     std::vector<double> values;  ///< one per category; NaN draws no bar
+    std::string color;           ///< "#rrggbb"; empty: the theme's next colour
   };
   std::vector<Series> series;
   double axisMax = 100;
@@ -25,6 +26,7 @@ struct LineChart {
     std::string name;
     std::vector<double> x, y;
     bool dashed = false;
+    std::string color;           ///< "#rrggbb"; empty: the theme's next colour
   };
   std::vector<Series> series;
   double xMin = 0, xMax = 1, yMin = 0, yMax = 100;
@@ -37,6 +39,7 @@ struct BoxChart {
   struct Series {
     std::string name;
     std::vector<std::vector<double>> values;  ///< per category: the samples (non-finite ones are left out)
+    std::string color;           ///< "#rrggbb"; empty: the theme's next colour
   };
   std::vector<Series> series;
 };

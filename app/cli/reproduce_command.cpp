@@ -153,11 +153,20 @@ std::string utcNow() {
   return buf;
 }
 
+// 0.01 -> "1 cm", 0.005 -> "5 mm"
+std::string lengthText(double m) {
+  std::ostringstream s;
+  if (m >= 0.01) s << m * 100 << " cm";
+  else s << m * 1000 << " mm";
+  return s.str();
+}
+
 // ---- the report -------------------------------------------------------------------------------------
 
 struct Inputs {
   std::vector<std::string> sceneFiles, modelFiles;
   std::string objectFile, command;
+  std::string tolerances;  ///< the scenes' own contact and penetration tolerances, in words
   ml::ReproductionOptions options;
 };
 
@@ -263,6 +272,7 @@ Report buildReport(const Inputs& in, const ml::ReproductionRun& run, const ml::R
   settings["planner_placements"] = eo.plannerPlacements;
   settings["timing_repetitions"] = in.options.timingRepetitions;
   settings["tolerances_m"] = eo.tolerances;
+  settings["scene_tolerances"] = in.tolerances;
   settings["pyramid_sides"] = eo.clouds.pyramid.sides;
   settings["engine"] = eo.clouds.engine;
   settings["threads"] = eo.sampling.threads;
@@ -316,8 +326,8 @@ Report buildReport(const Inputs& in, const ml::ReproductionRun& run, const ml::R
         "gravity (at most "
      << fixed(eo.settle->maxShift, 2) << " m) to rest on the surface below and levelled if tilted by at most "
      << fixed(eo.settle->maxTiltDegrees, 0)
-     << "°, then judged the same way. Validity uses Poise's default tolerances (contact 1 cm, penetration 5 mm); "
-        "the paper does not state its own, see *Validity against tolerance*.\n\n"
+     << "°, then judged the same way. Validity uses the scenes' tolerances (" << in.tolerances
+     << "); the paper does not state its own, see *Validity against tolerance*.\n\n"
         "Tables II and III: for each variation of a scene, the median over its valid placements of each "
         "placement's minimum (II) or median (III) robustness of the scene after placing (the LP, "
      << eo.validity.robustnessPoints
@@ -385,8 +395,8 @@ Report buildReport(const Inputs& in, const ml::ReproductionRun& run, const ml::R
   // ---- tolerance sweep
   md << "## Validity against tolerance (as sampled)\n\n"
         "The same as-sampled candidates judged with the contact and the penetration tolerance both set to the "
-        "value of the row (Poise's defaults are 1 cm and 5 mm: Table I). Percent valid, US, guidance-free / "
-        "guided; ALL pooled over every model.\n\n";
+        "value of the row; the first row is Table I's, at the scenes' own tolerances. Percent valid, US, "
+        "guidance-free / guided; ALL pooled over every model.\n\n";
   md << "| tolerance |";
   for (const auto& row : t.validity) md << " " << modelLabel(row.model) << " US free / guided |";
   md << " ALL free / guided |\n|---|";
@@ -410,6 +420,16 @@ Report buildReport(const Inputs& in, const ml::ReproductionRun& run, const ml::R
   }
   sweep["models"] = sweepModels;
   j["tolerance_sweep"] = sweep;
+  {
+    md << "| the scenes' (" << in.tolerances << ") |";
+    ml::Rates pooled[2];
+    for (const auto& row : t.validity) {
+      md << " " << percent(row.unseen[kAsSampled][kUnguided].validity()) << " / "
+         << percent(row.unseen[kAsSampled][kGuided].validity()) << " |";
+      for (int g = 0; g < 2; ++g) pooled[g] += row.all[kAsSampled][g];
+    }
+    md << " " << percent(pooled[kUnguided].validity()) << " / " << percent(pooled[kGuided].validity()) << " |\n";
+  }
   for (std::size_t k = 0; k < eo.tolerances.size(); ++k) {
     md << "| " << fixed(eo.tolerances[k] * 100, 1) << " cm |";
     ml::Rates pooled[2];
@@ -566,9 +586,9 @@ std::vector<std::string> writeCharts(const std::string& dir, const ml::Reproduct
     c.title = "Validity on the unseen scene (percent): Poise as sampled and settled, and the paper";
     c.axisTitle = "valid (%)";
     for (const auto& row : t.validity) c.categories.push_back(modelLabel(row.model));
-    c.series = {{"paper, guidance-free", {}}, {"paper, guided", {}},
-                {"Poise as sampled, guidance-free", {}}, {"Poise as sampled, guided", {}},
-                {"Poise settled, guidance-free", {}}, {"Poise settled, guided", {}}};
+    c.series = {{"paper, guidance-free", {}, "#c7c7c7"}, {"paper, guided", {}, "#6f6f6f"},
+                {"Poise as sampled, guidance-free", {}, "#fdbf6f"}, {"Poise as sampled, guided", {}, "#e6750a"},
+                {"Poise settled, guidance-free", {}, "#a6cee3"}, {"Poise settled, guided", {}, "#1f5fa8"}};
     for (const auto& row : t.validity) {
       const PaperRow* p = paperRow(row.model);
       c.series[0].values.push_back(p ? p->validity[0][1] : std::nan(""));
@@ -587,13 +607,16 @@ std::vector<std::string> writeCharts(const std::string& dir, const ml::Reproduct
     c.xTitle = "tolerance (cm)";
     c.yTitle = "valid (%)";
     c.xMin = 0;
-    c.xMax = 100 * *std::max_element(eo.tolerances.begin(), eo.tolerances.end()) * 1.05;
+    c.xMax = 100 * *std::max_element(eo.tolerances.begin(), eo.tolerances.end());
     c.yMax = 100;
-    for (const auto& row : t.validity) {
+    const char* palette[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22"};
+    for (std::size_t m = 0; m < t.validity.size(); ++m) {
+      const auto& row = t.validity[m];
       for (int g = 1; g >= 0; --g) {
         charts::LineChart::Series s;
         s.name = modelLabel(row.model) + (g == kGuided ? " guided" : " guidance-free");
         s.dashed = g == kUnguided;
+        s.color = palette[m % 8];
         for (std::size_t k = 0; k < eo.tolerances.size(); ++k) {
           s.x.push_back(100 * eo.tolerances[k]);
           s.y.push_back(100 * row.unseenAtTolerance[g][k].validity());
@@ -609,8 +632,9 @@ std::vector<std::string> writeCharts(const std::string& dir, const ml::Reproduct
     c.title = "Minimum scene robustness after placing, every valid placement on the unseen scene (N)";
     c.axisTitle = "min robustness after placing (N)";
     for (const auto& r : t.robustness) c.categories.push_back(capitalised(r.scene));
-    c.series = {{"planner", {}}, {"as sampled, guidance-free", {}}, {"as sampled, guided", {}},
-                {"settled, guidance-free", {}}, {"settled, guided", {}}};
+    c.series = {{"planner", {}, "#2ca02c"}, {"as sampled, guidance-free", {}, "#fdbf6f"},
+                {"as sampled, guided", {}, "#e6750a"}, {"settled, guidance-free", {}, "#a6cee3"},
+                {"settled, guided", {}, "#1f5fa8"}};
     for (const auto& r : t.robustness) {
       c.series[0].values.push_back(r.plannerMinAll);
       for (int st = 0; st < 2; ++st) {
@@ -712,6 +736,14 @@ int reproduce(const std::vector<std::string>& args, std::ostream& out, std::ostr
     scenes.push_back(requireKind(f, "poise-scene").scene);
     for (std::size_t s = 0; s + 1 < scenes.size(); ++s) {
       if (scenes[s].name == scenes.back().name) throw UsageError("--scenes: two scenes are named \"" + scenes[s].name + "\"");
+    }
+  }
+  in.tolerances = "contact " + lengthText(scenes.front().settings.contactTolerance) + ", penetration " +
+                  lengthText(scenes.front().settings.penetrationTolerance);
+  for (const auto& s : scenes) {
+    if (s.settings.contactTolerance != scenes.front().settings.contactTolerance ||
+        s.settings.penetrationTolerance != scenes.front().settings.penetrationTolerance) {
+      in.tolerances = "each scene's own";
     }
   }
   const Document object = requireKind(in.objectFile, "poise-object");

@@ -10,6 +10,7 @@
 #include <QTemporaryDir>
 #include <QtTest>
 #include <cmath>
+#include <csignal>
 
 #include "cli/cli_runner.h"
 
@@ -194,6 +195,30 @@ class TestCliReproduce : public QObject {
     QCOMPARE(t2["planner"].toObject()["mean"].toDouble(), upperMedian(mins));
     QCOMPARE(t2["planner"].toObject()["std"].toDouble(), 0.0);
     QCOMPARE(t2["paper"].toObject()["planner"].toObject()["mean"].toDouble(), 1.60);
+  }
+
+  void ctrlCStopsCleanlyAndWritesNothing() {
+    const QString out = path("stopped");
+    QProcess p;
+    p.setWorkingDirectory(POISE_SOURCE_DIR);
+    p.start(qEnvironmentVariable("POISE_BINARY"),
+            QStringList{"--no-gui", "reproduce", "--variations", "3", "--threads", "1", "--out", out});
+    QVERIFY(p.waitForStarted());
+    QElapsedTimer clock;
+    clock.start();
+    QString err;
+    while (!err.contains("and the planner\n") && clock.elapsed() < 60000) {
+      p.waitForReadyRead(100);
+      err += QString::fromUtf8(p.readAllStandardError());
+    }
+    QTest::qWait(1000);  // inside the first evaluation
+    ::kill(static_cast<pid_t>(p.processId()), SIGINT);
+    QVERIFY(p.waitForFinished(120000));
+    err += QString::fromUtf8(p.readAllStandardError());
+    QCOMPARE(p.exitStatus(), QProcess::NormalExit);
+    QCOMPARE(p.exitCode(), 1);
+    QVERIFY2(err.contains("reproduce: stopped; nothing was written"), qPrintable(err));
+    QVERIFY(!QFileInfo::exists(out));
   }
 
   void refusesModelsThatDoNotFit() {
