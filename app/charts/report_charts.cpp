@@ -89,6 +89,16 @@ QBarCategoryAxis* categoryAxis(const std::vector<std::string>& categories) {
   return axis;
 }
 
+// puts x below and y left of the plot and attaches every series to both
+void addAxes(QChart& chart, QAbstractAxis* x, QAbstractAxis* y) {
+  chart.addAxis(x, Qt::AlignBottom);
+  chart.addAxis(y, Qt::AlignLeft);
+  for (auto* s : chart.series()) {
+    s->attachAxis(x);
+    s->attachAxis(y);
+  }
+}
+
 // quartiles by linear interpolation between order statistics
 double quantile(const std::vector<double>& sorted, double q) {
   const double pos = q * static_cast<double>(sorted.size() - 1);
@@ -110,25 +120,15 @@ void renderPng(const BarChart& c, const std::string& path, int width, int height
     series->append(set);
   }
   chart->addSeries(series);
-  auto* x = categoryAxis(c.categories);
   auto* y = valueAxis(c.axisTitle, 0, c.axisMax);
   y->applyNiceNumbers();
-  chart->addAxis(x, Qt::AlignBottom);
-  chart->addAxis(y, Qt::AlignLeft);
-  series->attachAxis(x);
-  series->attachAxis(y);
+  addAxes(*chart, categoryAxis(c.categories), y);
   save(*chart, path, width, height);
 }
 
 void renderPng(const LineChart& c, const std::string& path, int width, int height) {
   ensureApplication();
   auto chart = newChart(c.title);
-  auto* x = valueAxis(c.xTitle, c.xMin, c.xMax);
-  x->applyNiceNumbers();
-  auto* y = valueAxis(c.yTitle, c.yMin, c.yMax);
-  y->applyNiceNumbers();
-  chart->addAxis(x, Qt::AlignBottom);
-  chart->addAxis(y, Qt::AlignLeft);
   for (const auto& s : c.series) {
     auto* line = new QLineSeries;
     line->setName(text(s.name));
@@ -142,9 +142,12 @@ void renderPng(const LineChart& c, const std::string& path, int width, int heigh
     if (!s.color.empty()) pen.setColor(QColor(text(s.color)));
     if (s.dashed) pen.setStyle(Qt::DashLine);
     line->setPen(pen);
-    line->attachAxis(x);
-    line->attachAxis(y);
   }
+  auto* x = valueAxis(c.xTitle, c.xMin, c.xMax);
+  x->applyNiceNumbers();
+  auto* y = valueAxis(c.yTitle, c.yMin, c.yMax);
+  y->applyNiceNumbers();
+  addAxes(*chart, x, y);
   save(*chart, path, width, height);
 }
 
@@ -177,15 +180,9 @@ void renderPng(const BoxChart& c, const std::string& path, int width, int height
     }
     chart->addSeries(series);
   }
-  auto* x = categoryAxis(c.categories);
   auto* y = valueAxis(c.axisTitle, 0, top > 0 ? top * 1.05 : 1.0);
   y->applyNiceNumbers();
-  chart->addAxis(x, Qt::AlignBottom);
-  chart->addAxis(y, Qt::AlignLeft);
-  for (auto* s : chart->series()) {
-    s->attachAxis(x);
-    s->attachAxis(y);
-  }
+  addAxes(*chart, categoryAxis(c.categories), y);
   save(*chart, path, width, height);
 }
 

@@ -420,25 +420,23 @@ Report buildReport(const Inputs& in, const ml::ReproductionRun& run, const ml::R
   }
   sweep["models"] = sweepModels;
   j["tolerance_sweep"] = sweep;
-  {
-    md << "| the scenes' (" << in.tolerances << ") |";
+  // one row: each model's US rates, then ALL pooled over the models
+  const auto sweepRow = [&](const std::string& label, auto unseenRates, auto allRates) {
+    md << "| " << label << " |";
     ml::Rates pooled[2];
     for (const auto& row : t.validity) {
-      md << " " << percent(row.unseen[kAsSampled][kUnguided].validity()) << " / "
-         << percent(row.unseen[kAsSampled][kGuided].validity()) << " |";
-      for (int g = 0; g < 2; ++g) pooled[g] += row.all[kAsSampled][g];
+      md << " " << percent(unseenRates(row, kUnguided).validity()) << " / " << percent(unseenRates(row, kGuided).validity())
+         << " |";
+      for (int g = 0; g < 2; ++g) pooled[g] += allRates(row, g);
     }
     md << " " << percent(pooled[kUnguided].validity()) << " / " << percent(pooled[kGuided].validity()) << " |\n";
-  }
+  };
+  using Row = ml::ReproductionTables::Validity;
+  sweepRow("the scenes' (" + in.tolerances + ")", [](const Row& r, int g) { return r.unseen[kAsSampled][g]; },
+           [](const Row& r, int g) { return r.all[kAsSampled][g]; });
   for (std::size_t k = 0; k < eo.tolerances.size(); ++k) {
-    md << "| " << fixed(eo.tolerances[k] * 100, 1) << " cm |";
-    ml::Rates pooled[2];
-    for (const auto& row : t.validity) {
-      md << " " << percent(row.unseenAtTolerance[kUnguided][k].validity()) << " / "
-         << percent(row.unseenAtTolerance[kGuided][k].validity()) << " |";
-      for (int g = 0; g < 2; ++g) pooled[g] += row.allAtTolerance[g][k];
-    }
-    md << " " << percent(pooled[kUnguided].validity()) << " / " << percent(pooled[kGuided].validity()) << " |\n";
+    sweepRow(fixed(eo.tolerances[k] * 100, 1) + " cm", [k](const Row& r, int g) { return r.unseenAtTolerance[g][k]; },
+             [k](const Row& r, int g) { return r.allAtTolerance[g][k]; });
   }
   md << "\n";
 
