@@ -97,6 +97,7 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
        {"checkpoint", "FILE", "checkpoint file", "<out>.ckpt"},
        {"checkpoint-every", "N", "epochs between checkpoints (0 = only at the end and on Ctrl-C)", "10"},
        {"resume", "FILE", "continue from this checkpoint", ""},
+       {"snapshots", "LIST", "also write the model after these epochs as <out without .pt>.epochN.pt (a learning curve)", ""},
        {"log", "FILE", "training log CSV", "<out>.log.csv"},
        {"out", "FILE", "model file (written atomically)", ""}},
       0, 0);
@@ -133,6 +134,21 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
   options.checkpointPath = cl.valueOr("checkpoint", outPath + ".ckpt");
   options.checkpointEvery = static_cast<int>(cl.integer("checkpoint-every", 10, 0, 1000000));
   options.resumeFrom = cl.valueOr("resume", "");
+  if (cl.value("snapshots")) {
+    std::stringstream list(*cl.value("snapshots"));
+    std::string item;
+    while (std::getline(list, item, ',')) {
+      char* end = nullptr;
+      const long e = std::strtol(item.c_str(), &end, 10);
+      if (item.empty() || *end != '\0' || e < 1 || e > options.epochs) {
+        throw UsageError("--snapshots: expected comma-separated epochs in [1, " + std::to_string(options.epochs) +
+                         "], got \"" + item + "\"");
+      }
+      options.snapshotEpochs.push_back(static_cast<int>(e));
+    }
+    const std::filesystem::path out(outPath);
+    options.snapshotStem = (out.parent_path() / out.stem()).string();
+  }
   const std::string logPath = cl.valueOr("log", outPath + ".log.csv");
 
   ml::ModelMetadata metadata;
@@ -189,6 +205,9 @@ ml::SampleOptions batchOptions(const CommandLine& cl) {
   so.count = static_cast<int>(cl.integer("count", 10, 1, 100000));
   so.steps = static_cast<int>(cl.integer("steps", 50, 1, 100000));
   so.guidanceEvery = static_cast<int>(cl.integer("guidance-every", 2, 1, 100000));
+  const std::string on = cl.valueOr("guide-on", "sample");
+  if (on != "sample" && on != "estimate") throw UsageError("--guide-on: expected sample or estimate, got \"" + on + "\"");
+  so.guideCleanEstimate = on == "estimate";
   so.threads = static_cast<int>(cl.integer("threads", 2, 1, 256));
   return so;
 }
@@ -210,7 +229,8 @@ const std::vector<OptionSpec> kGuidanceRows = {
     {"robustness-cap", "N", "robustness mapped to [0, 1] by min(R, cap) / cap", "50"},
     {"guidance-k", "K", "scene neighbours per object point in the guidance sum", "16"},
     {"full-sum", "", "sum guidance over every scene-object pair instead", ""},
-    {"penetration-weight", "W", "beyond the paper: penalise object points inside scene bodies", "0"}};
+    {"penetration-weight", "W", "beyond the paper: penalise object points inside scene bodies", "0"},
+    {"guide-on", "sample|estimate", "step on the sample (the paper) or, beyond it, on the network's clean estimate", "sample"}};
 
 std::vector<OptionSpec> joined(std::initializer_list<std::vector<OptionSpec>> parts) {
   std::vector<OptionSpec> out;
@@ -232,7 +252,7 @@ std::optional<SettleOptions> settleOptions(const CommandLine& cl) {
 }
 
 // the guidance settings of a run, as `sample` (with its γ first) and `evaluate` record them
-Json guidanceJson(const ml::GuidanceOptions& g, int every, std::optional<double> gamma) {
+Json guidanceJson(const ml::GuidanceOptions& g, int every, bool onEstimate, std::optional<double> gamma) {
   Json j = Json::object();
   if (gamma) j["gamma"] = *gamma;
   j["every"] = every;
@@ -241,6 +261,7 @@ Json guidanceJson(const ml::GuidanceOptions& g, int every, std::optional<double>
   j["k"] = g.k;
   j["full_sum"] = g.fullSum;
   j["penetration_weight"] = g.penetrationWeight;
+  j["on"] = onEstimate ? "estimate" : "sample";
   return j;
 }
 
@@ -381,7 +402,7 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
   j["object"] = objectFile;
   j["model"] = modelFile;
   j["seed"] = so.seed;
-  j["guidance"] = guidanceJson(so.guidanceOptions, so.guidanceEvery, so.guidance);
+  j["guidance"] = guidanceJson(so.guidanceOptions, so.guidanceEvery, so.guideCleanEstimate, so.guidance);
   j["steps"] = so.steps;
   j["settle"] = settle ? settleJson(*settle) : Json(nullptr);
   j["candidates"] = candidates;
@@ -412,6 +433,14 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
         gs.push_back(vector9Json(trace.gradients[s][i]));
       }
       step["poses"] = ps;
+      Json dm = Json::array(), gm = Json::array();
+      for (std::size_t i = 0; i < trace.poses[s].size(); ++i) {
+        dm.push_back(number(trace.denoiseMoves[s][i]));
+        gm.push_back(number(trace.guidanceMoves[s][i]));
+      }
+      step["denoise_move_m"] = dm;
+      step["guidance_move_m"] = gm;
+      step["noise_sigma_m"] = number(trace.noiseSigma[s]);
       if (trace.guided[s]) {
         step["J"] = js;
         step["gradient"] = gs;
@@ -536,7 +565,7 @@ int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostre
   j["variations"] = variations;
   j["count"] = so.count;
   j["seed"] = seed;
-  j["guidance"] = guidanceJson(guidedOptions, so.guidanceEvery);
+  j["guidance"] = guidanceJson(guidedOptions, so.guidanceEvery, so.guideCleanEstimate);
   j["with_guidance"] = summary(guided, gamma);
   j["without_guidance"] = summary(unguided, 0.0);
   if (settle) {

@@ -18,7 +18,7 @@ std::uint64_t seedOption(const CommandLine& cl, const std::string& name);
 double realOption(const CommandLine& cl, const std::string& name, double fallback, double min, double max);
 /// --device cpu|cuda
 void applyDevice(ml::DiffusionModel& model, const CommandLine& cl);
-/// --count, --steps, --guidance-every, --threads
+/// --count, --steps, --guidance-every, --guide-on, --threads
 ml::SampleOptions batchOptions(const CommandLine& cl);
 /// --d-max, --robustness-cap, --guidance-k, --full-sum, --penetration-weight
 ml::GuidanceOptions guidanceOptions(const CommandLine& cl);
@@ -30,7 +30,7 @@ SettleOptions settleValues(const CommandLine& cl);
 /// --settle [--settle-max M] [--settle-tilt DEG]: the settling options, or none without --settle
 std::optional<SettleOptions> settleOptions(const CommandLine& cl);
 /// the guidance settings of a run (with its γ first when given)
-Json guidanceJson(const ml::GuidanceOptions& g, int every, std::optional<double> gamma = std::nullopt);
+Json guidanceJson(const ml::GuidanceOptions& g, int every, bool onEstimate, std::optional<double> gamma = std::nullopt);
 Json settleJson(const SettleOptions& o);
 
 }  // namespace poise::cli

@@ -57,6 +57,24 @@ class TestCliMl : public QObject {
     QCOMPARE(log[1].split(',')[2].toDouble(), 0.0002);
   }
 
+  void snapshotsAreTheModelAfterTheirEpoch() {
+    const QString m = path("snap.pt");
+    const Run t = runPoise(QStringList{"train", "--data", data_, "--exclude-scene", "cantilever", "--snapshots", "1,3",
+                                       "--out", m} + kTrainSmall);
+    QVERIFY2(t.code == 0, qPrintable(t.err));
+    QVERIFY(QFileInfo::exists(path("snap.epoch1.pt")));
+    QVERIFY(QFileInfo::exists(path("snap.epoch3.pt")));
+    // the last snapshot is the final model (same weights: the same samples); the first is another
+    QVERIFY(runPoise(sampleArgs(m, path("s-final.json"), "1")).code >= 0);
+    QVERIFY(runPoise(sampleArgs(path("snap.epoch3.pt"), path("s-3.json"), "1")).code >= 0);
+    QVERIFY(runPoise(sampleArgs(path("snap.epoch1.pt"), path("s-1.json"), "1")).code >= 0);
+    QCOMPARE(jsonFile(path("s-3.json"))["candidates"].toArray(), jsonFile(path("s-final.json"))["candidates"].toArray());
+    QVERIFY(jsonFile(path("s-1.json"))["candidates"].toArray() != jsonFile(path("s-final.json"))["candidates"].toArray());
+    const Run bad = runPoise(QStringList{"train", "--data", data_, "--snapshots", "2,4", "--out", path("bad.pt")} + kTrainSmall);
+    QCOMPARE(bad.code, 2);
+    QVERIFY2(bad.err.contains("--snapshots: expected comma-separated epochs in [1, 3], got \"4\""), qPrintable(bad.err));
+  }
+
   void sampleWritesValidatedCandidates() {
     const QString out = path("s.json"), trace = path("trace.json");
     const Run r = runPoise(sampleArgs(model_, out, "4") + QStringList{"--trace", trace});

@@ -114,6 +114,58 @@ class TestDiffusionModel : public QObject {
     }
   }
 
+  void traceMeasuresEachPartOfTheStep() {
+    // the last step adds no noise: the position moves by exactly the recorded denoising update (with the
+    // guidance on the estimate, the update of the guided estimate); the noise's σ falls to 0 there
+    for (const bool onEstimate : {false, true}) {
+      for (const double gamma : {0.0, 0.1}) {
+        SampleOptions so;
+        so.count = 3;
+        so.steps = 10;
+        so.guidance = gamma;
+        so.guidanceEvery = 1;
+        so.guideCleanEstimate = onEstimate;
+        so.seed = 2;
+        SampleTrace trace;
+        const auto poses = model_->sample(scene(), object().points, object().normals, so, &trace);
+        const std::size_t last = trace.timesteps.size() - 1;
+        QCOMPARE(int(trace.noiseSigma.size()), 10);
+        QCOMPARE(trace.noiseSigma[last], 0.0);
+        for (std::size_t s = 0; s + 1 < last; ++s) QVERIFY(trace.noiseSigma[s] > trace.noiseSigma[s + 1]);
+        double guided = 0;
+        for (std::size_t i = 0; i < poses.size(); ++i) {
+          const Eigen::Vector3d before = trace.poses[last - 1][i].head<3>(), after = trace.poses[last][i].head<3>();
+          if (!onEstimate && gamma > 0) continue;  // the sample's guidance step adds to the update
+          QVERIFY2(std::abs((after - before).norm() - trace.denoiseMoves[last][i]) < 1e-9,
+                   qPrintable(QString("%1 vs %2").arg((after - before).norm()).arg(trace.denoiseMoves[last][i])));
+          QCOMPARE(poses[i].position, after);
+        }
+        for (const auto& step : trace.guidanceMoves) {
+          for (const double g : step) guided += g;
+        }
+        QVERIFY(gamma > 0 ? guided > 0 : guided == 0);
+      }
+    }
+    // without guidance the estimate switch changes nothing, bit for bit
+    SampleOptions a;
+    a.count = 3;
+    a.steps = 10;
+    a.guidance = 0;
+    SampleOptions b = a;
+    b.guideCleanEstimate = true;
+    const auto pa = model_->sample(scene(), object().points, object().normals, a);
+    const auto pb = model_->sample(scene(), object().points, object().normals, b);
+    for (std::size_t i = 0; i < pa.size(); ++i) QCOMPARE(pa[i].position, pb[i].position);
+    // with it, the two guidance targets give different candidates
+    a.guidance = b.guidance = 0.1;
+    a.guidanceEvery = b.guidanceEvery = 1;
+    const auto ga = model_->sample(scene(), object().points, object().normals, a);
+    const auto gb = model_->sample(scene(), object().points, object().normals, b);
+    double differ = 0;
+    for (std::size_t i = 0; i < ga.size(); ++i) differ += (ga[i].position - gb[i].position).norm();
+    QVERIFY(differ > 1e-6);
+  }
+
   void fileRoundTripAndTruncation() {
     QTemporaryDir dir;
     const std::string path = dir.path().toStdString() + "/m.pt";

@@ -557,6 +557,16 @@ std::vector<EpochLog> DiffusionModel::train(const std::vector<TrainingExample>& 
     writeFileAtomically(options.checkpointPath, bytes.str());
   };
 
+  // the metadata of the model after `epochs` epochs
+  const auto finished = [&](int epochs) {
+    ModelMetadata md = metadata;
+    md.epochs = epochs;
+    md.finalLoss = log.empty() ? 0.0 : log.back().loss;
+    md.trainingSeed = options.seed;
+    if (md.gitRevision.empty()) md.gitRevision = kGitRevision;
+    return md;
+  };
+
   const double scale = m.config.positionScale;
   const int T = m.config.timeSteps;
   const std::size_t n = examples.size();
@@ -630,6 +640,11 @@ std::vector<EpochLog> DiffusionModel::train(const std::vector<TrainingExample>& 
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     log.push_back({epoch, epochLoss / static_cast<double>(n), lr, seconds});
     if (options.onEpoch) options.onEpoch(log);
+    if (!options.snapshotStem.empty() &&
+        std::find(options.snapshotEpochs.begin(), options.snapshotEpochs.end(), epoch + 1) != options.snapshotEpochs.end()) {
+      m.metadata = finished(epoch + 1);
+      save(options.snapshotStem + ".epoch" + std::to_string(epoch + 1) + ".pt");
+    }
     const bool stop = progress.cancelled();
     if (stop || (options.checkpointEvery > 0 && (epoch + 1) % options.checkpointEvery == 0) ||
         epoch + 1 == options.epochs) {
@@ -637,11 +652,7 @@ std::vector<EpochLog> DiffusionModel::train(const std::vector<TrainingExample>& 
     }
     if (stop) throw Cancelled();
   }
-  metadata.epochs = options.epochs;
-  metadata.finalLoss = log.empty() ? 0.0 : log.back().loss;
-  metadata.trainingSeed = options.seed;
-  if (metadata.gitRevision.empty()) metadata.gitRevision = kGitRevision;
-  m.metadata = metadata;
+  m.metadata = finished(options.epochs);
   return log;
 }
 
@@ -734,27 +745,36 @@ std::vector<Pose> DiffusionModel::sample(const SceneInput& scene, const std::vec
     time.network += since(tNet);
     const auto post = m.schedule.posterior(t, prev);
     const bool guide = guidance && s % static_cast<std::size_t>(std::max(1, options.guidanceEvery)) == 0;
-    std::vector<Vector9d> next(static_cast<std::size_t>(K));
+    std::vector<Vector9d> x0(static_cast<std::size_t>(K)), next(static_cast<std::size_t>(K));
+    std::vector<double> denoiseMoves(static_cast<std::size_t>(K)), guidanceMoves(static_cast<std::size_t>(K), 0.0);
     for (long i = 0; i < K; ++i) {
       const auto iu = static_cast<std::size_t>(i);
-      Vector9d x0;
-      for (int k = 0; k < 9; ++k) x0[k] = pa[i][k];
-      x0.head<3>() += centroids[iu] / scale;
-      next[iu] = post.coefX0 * x0 + post.coefXt * x[iu];
+      for (int k = 0; k < 9; ++k) x0[iu][k] = pa[i][k];
+      x0[iu].head<3>() += centroids[iu] / scale;
     }
     std::vector<GuidanceLoss::Value> values;
-    if (guide) {
+    // one guidance step on `target` (normalised units), the move it makes in the sample scaled by `weight`
+    const auto guideStep = [&](std::vector<Vector9d>& target, double weight) {
       const auto tGuide = Clock::now();
       std::vector<Vector9d> at;
-      for (const auto& v : next) at.push_back(metric(v));
+      for (const auto& v : target) at.push_back(metric(v));
       values = guidance->evaluate(at, options.threads);
       for (long i = 0; i < K; ++i) {
-        Vector9d g = values[static_cast<std::size_t>(i)].gradient;
+        const auto iu = static_cast<std::size_t>(i);
+        Vector9d g = values[iu].gradient;
         g.head<3>() *= scale;  // d/d(normalised position)
-        next[static_cast<std::size_t>(i)] -= options.guidance * g;
+        target[iu] -= options.guidance * g;
+        guidanceMoves[iu] = weight * options.guidance * g.head<3>().norm() * scale;
       }
       time.guidance += since(tGuide);
+    };
+    if (guide && options.guideCleanEstimate) guideStep(x0, post.coefX0);
+    for (long i = 0; i < K; ++i) {
+      const auto iu = static_cast<std::size_t>(i);
+      next[iu] = post.coefX0 * x0[iu] + post.coefXt * x[iu];
+      denoiseMoves[iu] = (next[iu] - x[iu]).head<3>().norm() * scale;  // with the guided x̂0, if so guided
     }
+    if (guide && !options.guideCleanEstimate) guideStep(next, 1.0);
     for (long i = 0; i < K; ++i) {
       auto& v = next[static_cast<std::size_t>(i)];
       if (prev > 0) {
@@ -781,6 +801,9 @@ std::vector<Pose> DiffusionModel::sample(const SceneInput& scene, const std::vec
       trace->poses.push_back(std::move(poses));
       trace->J.push_back(std::move(J));
       trace->gradients.push_back(std::move(grads));
+      trace->denoiseMoves.push_back(denoiseMoves);
+      trace->guidanceMoves.push_back(guidanceMoves);
+      trace->noiseSigma.push_back(prev > 0 ? std::sqrt(post.variance) * scale : 0.0);
     }
   }
   std::vector<Pose> poses;

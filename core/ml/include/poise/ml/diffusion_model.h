@@ -76,6 +76,9 @@ struct TrainOptions {
   int checkpointEvery = 0;
   std::string checkpointPath;  ///< "" = no checkpoints
   std::string resumeFrom;      ///< a checkpoint to continue exactly ("" = start fresh)
+  /// model files of the run so far after these epochs (a learning curve from one run): `<snapshotStem>.epochN.pt`
+  std::vector<int> snapshotEpochs;
+  std::string snapshotStem;
   std::function<void(const std::vector<EpochLog>&)> onEpoch;  ///< after every epoch: the log so far (incl. resumed epochs)
 };
 
@@ -84,6 +87,10 @@ struct SampleOptions {
   int steps = 50;          ///< strided DDPM steps
   double guidance = 0.1;   ///< γ; 0 = no guidance
   int guidanceEvery = 2;   ///< guide every n-th step
+  /// where ∇J is taken and applied: false = the paper's, on the sample (x_{t−1} ← x_{t−1} − γ ∇J(x_{t−1}));
+  /// true (beyond the paper) = on the network's clean estimate (x̂0 ← x̂0 − γ ∇J(x̂0) before the posterior
+  /// step), where the 5 cm kernel sees the pose the network is heading for and the last step is the output
+  bool guideCleanEstimate = false;
   std::uint64_t seed = 0;
   int threads = 2;
   GuidanceOptions guidanceOptions;
@@ -121,6 +128,10 @@ struct SampleTrace {
   std::vector<std::vector<Vector9d>> poses;       ///< [step][candidate] after the step (metres)
   std::vector<std::vector<double>> J;             ///< [step][candidate], NaN on unguided steps
   std::vector<std::vector<Vector9d>> gradients;   ///< [step][candidate] dJ/dx (metres), zero if unguided
+  /// [step][candidate] how far each part of the step moves the position (m): the denoising update
+  /// (posterior mean − x_t) and the guidance step γ ∇J (0 if unguided)
+  std::vector<std::vector<double>> denoiseMoves, guidanceMoves;
+  std::vector<double> noiseSigma;                 ///< [step] the added noise's standard deviation per coordinate (m)
 };
 
 struct SampleTiming {
