@@ -208,6 +208,7 @@ ml::SampleOptions batchOptions(const CommandLine& cl) {
   const std::string on = cl.valueOr("guide-on", "sample");
   if (on != "sample" && on != "estimate") throw UsageError("--guide-on: expected sample or estimate, got \"" + on + "\"");
   so.guideCleanEstimate = on == "estimate";
+  so.eta = realOption(cl, "eta", 1.0, 0.0, 1.0);
   so.threads = static_cast<int>(cl.integer("threads", 2, 1, 256));
   return so;
 }
@@ -230,6 +231,7 @@ const std::vector<OptionSpec> kGuidanceRows = {
     {"guidance-k", "K", "scene neighbours per object point in the guidance sum", "16"},
     {"full-sum", "", "sum guidance over every scene-object pair instead", ""},
     {"penetration-weight", "W", "beyond the paper: penalise object points inside scene bodies", "0"},
+    {"eta", "E", "sampler noise: 1 = DDPM (the paper), below 1 DDIM with E x its spread (beyond the paper), 0 = none", "1"},
     {"guide-on", "sample|estimate", "step on the sample (the paper) or, beyond it, on the network's clean estimate", "sample"}};
 
 std::vector<OptionSpec> joined(std::initializer_list<std::vector<OptionSpec>> parts) {
@@ -404,6 +406,7 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
   j["seed"] = so.seed;
   j["guidance"] = guidanceJson(so.guidanceOptions, so.guidanceEvery, so.guideCleanEstimate, so.guidance);
   j["steps"] = so.steps;
+  j["eta"] = so.eta;
   j["settle"] = settle ? settleJson(*settle) : Json(nullptr);
   j["candidates"] = candidates;
   j["best"] = best < 0 ? Json(nullptr) : Json(best);
@@ -566,6 +569,7 @@ int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostre
   j["count"] = so.count;
   j["seed"] = seed;
   j["guidance"] = guidanceJson(guidedOptions, so.guidanceEvery, so.guideCleanEstimate);
+  j["eta"] = so.eta;
   j["with_guidance"] = summary(guided, gamma);
   j["without_guidance"] = summary(unguided, 0.0);
   if (settle) {

@@ -267,6 +267,7 @@ Report buildReport(const Inputs& in, const ml::ReproductionRun& run, const ml::R
   settings["count"] = eo.sampling.count;
   settings["seed"] = eo.seed;
   settings["steps"] = eo.sampling.steps;
+  settings["eta"] = eo.sampling.eta;
   settings["guidance"] = guidanceJson(eo.sampling.guidanceOptions, eo.sampling.guidanceEvery, eo.sampling.guideCleanEstimate, eo.gamma);
   settings["settle"] = settleJson(*eo.settle);
   settings["planner_placements"] = eo.plannerPlacements;

@@ -89,6 +89,23 @@ class TestMlFoundations : public QObject {
     }
   }
 
+  void ddimStepIsTheDdpmPosteriorAtEtaOneAndDeterministicAtZero() {
+    const CosineSchedule s(100);
+    for (auto [t, prev] : {std::pair{100, 98}, {50, 49}, {3, 1}, {37, 12}, {2, 0}}) {
+      const auto ddpm = s.posterior(t, prev), one = s.ddimPosterior(t, prev, 1);
+      QVERIFY(std::abs(one.coefX0 - ddpm.coefX0) < 1e-10 && std::abs(one.coefXt - ddpm.coefXt) < 1e-10);
+      QVERIFY(std::abs(one.variance - ddpm.variance) < 1e-12);
+      QCOMPARE(s.ddimPosterior(t, prev, 0.5).variance, 0.25 * ddpm.variance);
+      // η = 0 moves x_t = √ᾱ_t x0 + √(1 − ᾱ_t) ε, the network's x0 exact, to √ᾱ_prev x0 + √(1 − ᾱ_prev) ε
+      const auto zero = s.ddimPosterior(t, prev, 0);
+      QCOMPARE(zero.variance, 0.0);
+      const double x0 = 0.7, eps = -1.3;
+      const double xt = std::sqrt(s.alphaBar(t)) * x0 + std::sqrt(1 - s.alphaBar(t)) * eps;
+      const double expected = std::sqrt(s.alphaBar(prev)) * x0 + std::sqrt(1 - s.alphaBar(prev)) * eps;
+      QVERIFY(std::abs(zero.coefX0 * x0 + zero.coefXt * xt - expected) < 1e-12);
+    }
+  }
+
   void gramSchmidtGivesRotationsAndKeepsThem() {
     Rng rng(3);
     for (int i = 0; i < 100; ++i) {

@@ -743,7 +743,7 @@ std::vector<Pose> DiffusionModel::sample(const SceneInput& scene, const std::vec
     }
     const auto pa = pred.accessor<double, 2>();
     time.network += since(tNet);
-    const auto post = m.schedule.posterior(t, prev);
+    const auto post = options.eta == 1 ? m.schedule.posterior(t, prev) : m.schedule.ddimPosterior(t, prev, options.eta);
     const bool guide = guidance && s % static_cast<std::size_t>(std::max(1, options.guidanceEvery)) == 0;
     std::vector<Vector9d> x0(static_cast<std::size_t>(K)), next(static_cast<std::size_t>(K));
     std::vector<double> denoiseMoves(static_cast<std::size_t>(K)), guidanceMoves(static_cast<std::size_t>(K), 0.0);

@@ -36,6 +36,18 @@ CosineSchedule::Posterior CosineSchedule::posterior(int t, int prev) const {
   return p;
 }
 
+CosineSchedule::Posterior CosineSchedule::ddimPosterior(int t, int prev, double eta) const {
+  const Posterior ddpm = posterior(t, prev);  // checks the range
+  const double abT = alphaBar(t), abPrev = alphaBar(prev);
+  Posterior p;
+  p.variance = eta * eta * ddpm.variance;
+  // x_prev = √ᾱ_prev x̂0 + √(1 − ᾱ_prev − σ²) ε̂ + σ z, with ε̂ = (x_t − √ᾱ_t x̂0) / √(1 − ᾱ_t)
+  const double toNoise = std::sqrt(std::max(0.0, 1 - abPrev - p.variance)) / std::sqrt(1 - abT);
+  p.coefX0 = std::sqrt(abPrev) - toNoise * std::sqrt(abT);
+  p.coefXt = toNoise;
+  return p;
+}
+
 std::vector<int> CosineSchedule::stridedSteps(int count) const {
   count = std::clamp(count, 1, steps_);
   std::vector<int> out;

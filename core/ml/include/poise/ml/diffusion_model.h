@@ -91,6 +91,9 @@ struct SampleOptions {
   /// true (beyond the paper) = on the network's clean estimate (x̂0 ← x̂0 − γ ∇J(x̂0) before the posterior
   /// step), where the 5 cm kernel sees the pose the network is heading for and the last step is the output
   bool guideCleanEstimate = false;
+  /// the sampler's noise: 1 = the DDPM posterior (the paper's); below 1 (beyond the paper) DDIM's step with
+  /// η² times its variance, 0 = deterministic
+  double eta = 1;
   std::uint64_t seed = 0;
   int threads = 2;
   GuidanceOptions guidanceOptions;

@@ -21,6 +21,9 @@ class CosineSchedule {
     double coefX0, coefXt, variance;
   };
   Posterior posterior(int t, int prev) const;
+  /// DDIM's step t → prev (Song et al. 2021) as x_prev = coefX0 x̂0 + coefXt x_t + N(0, variance): its noise
+  /// is η² times the DDPM posterior's; η = 1 is the DDPM posterior above, η = 0 a deterministic step
+  Posterior ddimPosterior(int t, int prev, double eta) const;
 
   /// the sampling timesteps, descending: `count` of the T steps, evenly strided (T, T − T/count, …, T/count)
   std::vector<int> stridedSteps(int count) const;
