@@ -65,7 +65,8 @@ void BM_TrainEpoch(benchmark::State& state) {
 // 32 examples = one optimiser step; 2,400 = the epoch of a leave-one-out model (3 scenes × 800)
 BENCHMARK(BM_TrainEpoch)->ArgsProduct({{32, 2400}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// range(0): guided; range(1): 0 = untrained weights, 1 = the shipped models/all.pt; range(2): settled
+// range(0): 0 unguided, 1 guided (the paper's: γ 0.1 every 2 on the sample), 2 guided on the estimate
+// (γ 0.03 every 2 counted from the last step); range(1): 0 = untrained weights, 1 = the shipped models/all.pt; range(2): settled
 // along gravity before the validity check (beyond the paper, `sample --settle`)
 void BM_SampleBatch(benchmark::State& state) {
   const Fixture& f = fixture();
@@ -78,7 +79,8 @@ void BM_SampleBatch(benchmark::State& state) {
   poise::ml::SampleOptions options;
   options.count = 10;
   options.steps = 50;
-  options.guidance = state.range(0) ? 0.1 : 0.0;
+  options.guidance = state.range(0) == 1 ? 0.1 : state.range(0) == 2 ? 0.03 : 0.0;
+  options.guideCleanEstimate = state.range(0) == 2;
   poise::ValidityOptions validity;
   validity.computeRobustness = false;
   std::uint64_t seed = 0;
@@ -100,12 +102,15 @@ void BM_SampleBatch(benchmark::State& state) {
   state.counters["observation_ms"] = 1000 * sum.observation / runs;
   state.counters["network_ms"] = 1000 * sum.network / runs;
   state.counters["guidance_ms"] = 1000 * sum.guidance / runs;
-  state.SetLabel(std::string("10 candidates x 50 steps, ") + (state.range(0) ? "guided (γ 0.1 every 2)" : "unguided") +
+  state.SetLabel(std::string("10 candidates x 50 steps, ") + (state.range(0) == 1   ? "guided (γ 0.1 every 2)"
+                                                       : state.range(0) == 2 ? "guided on the estimate (γ 0.03 every 2)"
+                                                                             : "unguided") +
                  (settle ? ", settled" : "") + ", incl. validity, " + (shipped ? "models/all.pt" : "untrained"));
 }
 BENCHMARK(BM_SampleBatch)
     ->ArgsProduct({{0, 1}, {0, 1}, {0}})
     ->Args({1, 1, 1})
+    ->Args({2, 1, 0})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

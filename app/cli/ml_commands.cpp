@@ -209,6 +209,10 @@ ml::SampleOptions batchOptions(const CommandLine& cl) {
   if (on != "sample" && on != "estimate") throw UsageError("--guide-on: expected sample or estimate, got \"" + on + "\"");
   so.guideCleanEstimate = on == "estimate";
   so.eta = realOption(cl, "eta", 1.0, 0.0, 1.0);
+  so.guidanceIterations = static_cast<int>(cl.integer("guidance-iterations", 1, 1, 1000));
+  if (so.guidanceIterations > 1 && !so.guideCleanEstimate) {
+    throw UsageError("--guidance-iterations: only with --guide-on estimate (the paper's step on the sample is one step)");
+  }
   so.threads = static_cast<int>(cl.integer("threads", 2, 1, 256));
   return so;
 }
@@ -232,6 +236,7 @@ const std::vector<OptionSpec> kGuidanceRows = {
     {"full-sum", "", "sum guidance over every scene-object pair instead", ""},
     {"penetration-weight", "W", "beyond the paper: penalise object points inside scene bodies", "0"},
     {"eta", "E", "sampler noise: 1 = DDPM (the paper), below 1 DDIM with E x its spread (beyond the paper), 0 = none", "1"},
+    {"guidance-iterations", "K", "with --guide-on estimate: gradient steps per guided step", "1"},
     {"guide-on", "sample|estimate", "step on the sample (the paper) or, beyond it, on the network's clean estimate", "sample"}};
 
 std::vector<OptionSpec> joined(std::initializer_list<std::vector<OptionSpec>> parts) {
@@ -254,16 +259,18 @@ std::optional<SettleOptions> settleOptions(const CommandLine& cl) {
 }
 
 // the guidance settings of a run, as `sample` (with its γ first) and `evaluate` record them
-Json guidanceJson(const ml::GuidanceOptions& g, int every, bool onEstimate, std::optional<double> gamma) {
+Json guidanceJson(const ml::SampleOptions& so, std::optional<double> gamma) {
+  const ml::GuidanceOptions& g = so.guidanceOptions;
   Json j = Json::object();
   if (gamma) j["gamma"] = *gamma;
-  j["every"] = every;
+  j["every"] = so.guidanceEvery;
   j["d_max"] = g.dMax;
   j["robustness_cap"] = g.robustnessCap;
   j["k"] = g.k;
   j["full_sum"] = g.fullSum;
   j["penetration_weight"] = g.penetrationWeight;
-  j["on"] = onEstimate ? "estimate" : "sample";
+  j["on"] = so.guideCleanEstimate ? "estimate" : "sample";
+  j["iterations"] = so.guidanceIterations;
   return j;
 }
 
@@ -404,7 +411,7 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
   j["object"] = objectFile;
   j["model"] = modelFile;
   j["seed"] = so.seed;
-  j["guidance"] = guidanceJson(so.guidanceOptions, so.guidanceEvery, so.guideCleanEstimate, so.guidance);
+  j["guidance"] = guidanceJson(so, so.guidance);
   j["steps"] = so.steps;
   j["eta"] = so.eta;
   j["settle"] = settle ? settleJson(*settle) : Json(nullptr);
@@ -517,7 +524,6 @@ int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostre
   const std::vector<ml::VariationResult> results = ml::evaluateModel(run.scene, run.object, model, eo, progress);
   progress.finish();
   const std::optional<SettleOptions>& settle = eo.settle;
-  const ml::GuidanceOptions& guidedOptions = eo.sampling.guidanceOptions;
   // the candidates of one setting over every variation
   struct Tally {
     int candidates = 0, valid = 0, penetrationFree = 0;
@@ -568,7 +574,7 @@ int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostre
   j["variations"] = variations;
   j["count"] = so.count;
   j["seed"] = seed;
-  j["guidance"] = guidanceJson(guidedOptions, so.guidanceEvery, so.guideCleanEstimate);
+  j["guidance"] = guidanceJson(eo.sampling);
   j["eta"] = so.eta;
   j["with_guidance"] = summary(guided, gamma);
   j["without_guidance"] = summary(unguided, 0.0);

@@ -30,7 +30,7 @@ SettleOptions settleValues(const CommandLine& cl);
 /// --settle [--settle-max M] [--settle-tilt DEG]: the settling options, or none without --settle
 std::optional<SettleOptions> settleOptions(const CommandLine& cl);
 /// the guidance settings of a run (with its γ first when given)
-Json guidanceJson(const ml::GuidanceOptions& g, int every, bool onEstimate, std::optional<double> gamma = std::nullopt);
+Json guidanceJson(const ml::SampleOptions& so, std::optional<double> gamma = std::nullopt);
 Json settleJson(const SettleOptions& o);
 
 }  // namespace poise::cli

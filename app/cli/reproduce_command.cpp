@@ -268,7 +268,7 @@ Report buildReport(const Inputs& in, const ml::ReproductionRun& run, const ml::R
   settings["seed"] = eo.seed;
   settings["steps"] = eo.sampling.steps;
   settings["eta"] = eo.sampling.eta;
-  settings["guidance"] = guidanceJson(eo.sampling.guidanceOptions, eo.sampling.guidanceEvery, eo.sampling.guideCleanEstimate, eo.gamma);
+  settings["guidance"] = guidanceJson(eo.sampling, eo.gamma);
   settings["settle"] = settleJson(*eo.settle);
   settings["planner_placements"] = eo.plannerPlacements;
   settings["timing_repetitions"] = in.options.timingRepetitions;
@@ -322,7 +322,13 @@ Report buildReport(const Inputs& in, const ml::ReproductionRun& run, const ml::R
      << n << " scenes pooled. *Valid* = |stable ∩ penetration-free| / |all|, *V/PF* = |stable ∩ "
         "penetration-free| / |penetration-free| (percent). *Guidance-free* is γ = 0, *rob.-guided* γ = "
      << eo.gamma << " every " << eo.sampling.guidanceEvery
-     << " steps, both from the same starting noise. **As sampled** is the paper's protocol: the denoised pose "
+     << (eo.sampling.guideCleanEstimate
+             ? " steps counted back from the last, taken on the network's clean estimate (beyond the paper: "
+               "`--guide-on estimate`"
+             : " steps, taken on the sample (the paper's method")
+     << (eo.sampling.guidanceIterations > 1 ? ", " + std::to_string(eo.sampling.guidanceIterations) + " gradient steps each" : "")
+     << (eo.sampling.eta != 1 ? "; sampler η = " + fixed(eo.sampling.eta, 2) : "")
+     << "), both from the same starting noise. **As sampled** is the paper's protocol: the denoised pose "
         "is judged as it is. **Settled** is what `sample --settle` gives a user: each candidate moved along "
         "gravity (at most "
      << fixed(eo.settle->maxShift, 2) << " m) to rest on the surface below and levelled if tilted by at most "

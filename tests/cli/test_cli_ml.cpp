@@ -251,6 +251,17 @@ class TestCliMl : public QObject {
     r = runPoise(sampleArgs(model_, path("x.json"), "0") + QStringList{"--device", "tpu"});
     QCOMPARE(r.code, 2);
     QCOMPARE(r.err.trimmed(), QString("poise sample: --device: unknown device \"tpu\"; expected cpu or cuda"));
+    r = runPoise(sampleArgs(model_, path("x.json"), "0") + QStringList{"--guide-on", "x0"});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err.trimmed(), QString("poise sample: --guide-on: expected sample or estimate, got \"x0\""));
+    r = runPoise(sampleArgs(model_, path("x.json"), "0") + QStringList{"--guidance-iterations", "3"});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err.trimmed(), QString("poise sample: --guidance-iterations: only with --guide-on estimate (the paper's "
+                                      "step on the sample is one step)"));
+    r = runPoise(sampleArgs(model_, path("x.json"), "0") + QStringList{"--eta", "2"});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err.trimmed(), QString("poise sample: --eta: expected a number in [0, 1], got 2"));
+    QVERIFY(!QFileInfo::exists(path("x.json")));
   }
 
   void cudaIsAClearErrorWithoutIt() {

@@ -100,6 +100,8 @@ class TestCliReproduce : public QObject {
     QCOMPARE(s["seed"].toInteger(), 2025);
     QCOMPARE(s["guidance"].toObject()["gamma"].toDouble(), 0.1);
     QCOMPARE(s["guidance"].toObject()["every"].toInt(), 2);
+    QCOMPARE(s["guidance"].toObject()["on"].toString(), QString("sample"));  // the paper's method by default
+    QCOMPARE(s["eta"].toDouble(), 1.0);
     const QJsonArray models = s["models"].toArray();
     QCOMPARE(models.size(), 2);
     QCOMPARE(models[0].toObject()["name"].toString(), QString("table-out"));

@@ -744,7 +744,9 @@ std::vector<Pose> DiffusionModel::sample(const SceneInput& scene, const std::vec
     const auto pa = pred.accessor<double, 2>();
     time.network += since(tNet);
     const auto post = options.eta == 1 ? m.schedule.posterior(t, prev) : m.schedule.ddimPosterior(t, prev, options.eta);
-    const bool guide = guidance && s % static_cast<std::size_t>(std::max(1, options.guidanceEvery)) == 0;
+    // every n-th step: from the first (the paper's), or on the estimate from the last, whose estimate is the output
+    const std::size_t every = static_cast<std::size_t>(std::max(1, options.guidanceEvery));
+    const bool guide = guidance && (options.guideCleanEstimate ? (steps.size() - 1 - s) % every : s % every) == 0;
     std::vector<Vector9d> x0(static_cast<std::size_t>(K)), next(static_cast<std::size_t>(K));
     std::vector<double> denoiseMoves(static_cast<std::size_t>(K)), guidanceMoves(static_cast<std::size_t>(K), 0.0);
     for (long i = 0; i < K; ++i) {
@@ -768,7 +770,11 @@ std::vector<Pose> DiffusionModel::sample(const SceneInput& scene, const std::vec
       }
       time.guidance += since(tGuide);
     };
-    if (guide && options.guideCleanEstimate) guideStep(x0, post.coefX0);
+    if (guide && options.guideCleanEstimate) {
+      const std::vector<Vector9d> before = x0;
+      for (int k = 0; k < std::max(1, options.guidanceIterations); ++k) guideStep(x0, post.coefX0);
+      for (std::size_t i = 0; i < x0.size(); ++i) guidanceMoves[i] = post.coefX0 * (x0[i] - before[i]).head<3>().norm() * scale;
+    }
     for (long i = 0; i < K; ++i) {
       const auto iu = static_cast<std::size_t>(i);
       next[iu] = post.coefX0 * x0[iu] + post.coefXt * x[iu];

@@ -89,8 +89,10 @@ struct SampleOptions {
   int guidanceEvery = 2;   ///< guide every n-th step
   /// where ∇J is taken and applied: false = the paper's, on the sample (x_{t−1} ← x_{t−1} − γ ∇J(x_{t−1}));
   /// true (beyond the paper) = on the network's clean estimate (x̂0 ← x̂0 − γ ∇J(x̂0) before the posterior
-  /// step), where the 5 cm kernel sees the pose the network is heading for and the last step is the output
+  /// step), where the 5 cm kernel sees the pose the network is heading for; its every n-th step counts back
+  /// from the last one, whose estimate is the output
   bool guideCleanEstimate = false;
+  int guidanceIterations = 1;  ///< on the estimate: gradient steps per guided step, J re-evaluated after each
   /// the sampler's noise: 1 = the DDPM posterior (the paper's); below 1 (beyond the paper) DDIM's step with
   /// η² times its variance, 0 = deterministic
   double eta = 1;
