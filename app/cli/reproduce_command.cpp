@@ -679,7 +679,7 @@ int reproduce(const std::vector<std::string>& args, std::ostream& out, std::ostr
       "sweep of contact/penetration tolerances. Writes report.md, report.json (every number, the settings,\n"
       "the models' SHA-256, the revision) and PNG charts into --out.",
       withPyramid(joined({{{"models", "DIR", "folder with <scene>-out.pt for every scene", "models"},
-                           {"scenes", "LIST", "comma-separated scene files (the paper's four by default)",
+                           {"scenes", "LIST", "comma-separated scene files, one leave-one-out model each",
                             "scenes/cantilever.json,scenes/table.json,scenes/shelf.json,scenes/balance.json"},
                            {"object", "FILE", "object file (\"format\": \"poise-object\")", "scenes/objects/cube.json"},
                            {"variations", "N", "seeded variations of each scene", "10"},

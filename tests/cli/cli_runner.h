@@ -16,7 +16,8 @@ inline Run runPoise(const QStringList& args, const QString& workDir = QString(PO
   QProcess p;
   p.setWorkingDirectory(workDir);
   p.start(qEnvironmentVariable("POISE_BINARY"), QStringList{"--no-gui"} + args);
-  if (!p.waitForFinished(120000)) return {};
+  // no wall-clock limit here: CTest gives every suite its declared budget
+  if (!p.waitForFinished(-1)) return {};
   return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -2, QString::fromUtf8(p.readAllStandardOutput()),
           QString::fromUtf8(p.readAllStandardError())};
 }

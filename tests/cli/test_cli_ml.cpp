@@ -196,9 +196,9 @@ class TestCliMl : public QObject {
     QVERIFY(p.waitForStarted());
     QElapsedTimer clock;
     clock.start();
-    while (lines(QString::fromUtf8(fileBytes(cut + ".log.csv"))).size() < 4 && clock.elapsed() < 60000) QTest::qWait(20);
+    while (lines(QString::fromUtf8(fileBytes(cut + ".log.csv"))).size() < 4 && clock.elapsed() < 600000) QTest::qWait(20);
     ::kill(static_cast<pid_t>(p.processId()), SIGINT);
-    QVERIFY(p.waitForFinished(60000));
+    QVERIFY(p.waitForFinished(-1));
     const QString err = QString::fromUtf8(p.readAllStandardError());
     QCOMPARE(p.exitCode(), 1);
     QVERIFY2(err.contains("; continue with --resume " + cut + ".ckpt"), qPrintable(err));

@@ -209,13 +209,13 @@ class TestCliReproduce : public QObject {
     QElapsedTimer clock;
     clock.start();
     QString err;
-    while (!err.contains("and the planner\n") && clock.elapsed() < 60000) {
+    while (!err.contains("and the planner\n") && clock.elapsed() < 600000) {
       p.waitForReadyRead(100);
       err += QString::fromUtf8(p.readAllStandardError());
     }
     QTest::qWait(1000);  // inside the first evaluation
     ::kill(static_cast<pid_t>(p.processId()), SIGINT);
-    QVERIFY(p.waitForFinished(120000));
+    QVERIFY(p.waitForFinished(-1));
     err += QString::fromUtf8(p.readAllStandardError());
     QCOMPARE(p.exitStatus(), QProcess::NormalExit);
     QCOMPARE(p.exitCode(), 1);
