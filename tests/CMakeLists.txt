@@ -2,7 +2,10 @@
 set(POISE_TEST_ENV
   "POISE_SOURCE_DIR=${CMAKE_SOURCE_DIR}"
   "POISE_BINARY=$<TARGET_FILE:poise>"
-  "QT_XCB_GL_INTEGRATION=xcb_glx")
+  "QT_XCB_GL_INTEGRATION=xcb_glx"
+  # Qt Test's own watchdog (5 min per function by default) would abort a slow function on a busy machine:
+  # let CTest's TIMEOUT below be the one budget
+  "QTEST_FUNCTION_TIMEOUT=900000")
 
 # poise_add_test(NAME <name> LABEL <label> SOURCES <files...> LIBS <targets...> [GL])
 # GL tests need a real X server (xvfb-run); the others run on the offscreen platform.
