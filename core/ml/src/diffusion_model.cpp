@@ -755,32 +755,33 @@ std::vector<Pose> DiffusionModel::sample(const SceneInput& scene, const std::vec
       x0[iu].head<3>() += centroids[iu] / scale;
     }
     std::vector<GuidanceLoss::Value> values;
-    // one guidance step on `target` (normalised units), the move it makes in the sample scaled by `weight`
-    const auto guideStep = [&](std::vector<Vector9d>& target, double weight) {
+    // `steps` guidance steps on `target` (normalised units); records how far they move the sample, the
+    // target's move scaled by `weight` (the posterior's coefficient of x̂0 when the target is the estimate)
+    const auto guideSteps = [&](std::vector<Vector9d>& target, int steps, double weight) {
       const auto tGuide = Clock::now();
-      std::vector<Vector9d> at;
-      for (const auto& v : target) at.push_back(metric(v));
-      values = guidance->evaluate(at, options.threads);
-      for (long i = 0; i < K; ++i) {
-        const auto iu = static_cast<std::size_t>(i);
-        Vector9d g = values[iu].gradient;
-        g.head<3>() *= scale;  // d/d(normalised position)
-        target[iu] -= options.guidance * g;
-        guidanceMoves[iu] = weight * options.guidance * g.head<3>().norm() * scale;
+      const std::vector<Vector9d> before = target;
+      for (int k = 0; k < steps; ++k) {
+        std::vector<Vector9d> at;
+        for (const auto& v : target) at.push_back(metric(v));
+        values = guidance->evaluate(at, options.threads);
+        for (std::size_t i = 0; i < target.size(); ++i) {
+          Vector9d g = values[i].gradient;
+          g.head<3>() *= scale;  // d/d(normalised position)
+          target[i] -= options.guidance * g;
+        }
+      }
+      for (std::size_t i = 0; i < target.size(); ++i) {
+        guidanceMoves[i] = weight * (target[i] - before[i]).head<3>().norm() * scale;
       }
       time.guidance += since(tGuide);
     };
-    if (guide && options.guideCleanEstimate) {
-      const std::vector<Vector9d> before = x0;
-      for (int k = 0; k < std::max(1, options.guidanceIterations); ++k) guideStep(x0, post.coefX0);
-      for (std::size_t i = 0; i < x0.size(); ++i) guidanceMoves[i] = post.coefX0 * (x0[i] - before[i]).head<3>().norm() * scale;
-    }
+    if (guide && options.guideCleanEstimate) guideSteps(x0, std::max(1, options.guidanceIterations), post.coefX0);
     for (long i = 0; i < K; ++i) {
       const auto iu = static_cast<std::size_t>(i);
       next[iu] = post.coefX0 * x0[iu] + post.coefXt * x[iu];
       denoiseMoves[iu] = (next[iu] - x[iu]).head<3>().norm() * scale;  // with the guided x̂0, if so guided
     }
-    if (guide && !options.guideCleanEstimate) guideStep(next, 1.0);
+    if (guide && !options.guideCleanEstimate) guideSteps(next, 1, 1.0);
     for (long i = 0; i < K; ++i) {
       auto& v = next[static_cast<std::size_t>(i)];
       if (prev > 0) {
