@@ -4,7 +4,9 @@
 #   balance-out, shelf-out; each evaluated on 10 seeded variations of its unseen scene (all.pt: Table),
 #   100 samples with and without guidance.
 # usage: scripts/train_models.sh [data folder] [epochs for leave-one-out] [epochs for all] [robustness cap]
-#                                [min-SNR gamma]
+#                                [min-SNR gamma] [models, comma-separated; default all five]
+# A run that stopped (session end, Ctrl-C) continues from models/NAME.ckpt when the script is run again
+# with the same arguments; the card's wall time is the sum of the training log's epoch times.
 # Two models train at a time, one thread each: on this 2-core CPU a second torch thread speeds one run up
 # by only ~5 % (bench_ml), so two single-thread runs side by side finish the five models ~1.5x sooner.
 set -euo pipefail
@@ -16,6 +18,7 @@ all_epochs=${3:-200}
 robustness_feature=${4:-50}
 # the loss weighting (beyond the paper; models/README.md says why): min-SNR gamma, 0 = the paper's plain MSE
 min_snr=${5:-5}
+selected=${6:-table-out,cantilever-out,balance-out,shelf-out,all}
 poise=./build/poise
 if [ ! -f "$data/manifest.json" ]; then
   $poise --no-gui dataset --scenes scenes/table.json,scenes/cantilever.json,scenes/balance.json,scenes/shelf.json \
@@ -24,27 +27,39 @@ fi
 mkdir -p models
 train_one() {  # name, excluded scene ("" = none), unseen scene, epochs
   local name=$1 excluded=$2 unseen=$3 epochs=$4
-  local start end
-  start=$(date +%s)
+  local resume=()
+  if [ -f "models/$name.ckpt" ]; then resume=(--resume "models/$name.ckpt"); fi
   $poise --no-gui train --data "$data" ${excluded:+--exclude-scene "$excluded"} --epochs "$epochs" --seed 0 --threads 1 \
     --robustness-feature "$robustness_feature" --min-snr-gamma "$min_snr" \
-    --checkpoint "models/$name.ckpt" --log "models/$name.log.csv" --out "models/$name.pt"
-  end=$(date +%s)
+    --checkpoint "models/$name.ckpt" --log "models/$name.log.csv" "${resume[@]}" --out "models/$name.pt"
+  local wall
+  wall=$(python3 -c 'import csv,sys; print(round(sum(float(r["seconds"]) for r in csv.DictReader(open(sys.argv[1])))))' \
+    "models/$name.log.csv")
   $poise --no-gui evaluate "scenes/$unseen.json" --object scenes/objects/cube.json --model "models/$name.pt" \
     --variations 10 --count 10 --seed 0 --threads 1 --settle --out "models/$name.evaluation.json" > /dev/null
-  python3 scripts/model_card.py "models/$name" "$data" "${excluded:-none}" "$unseen" "$epochs" $((end - start)) \
+  python3 scripts/model_card.py "models/$name" "$data" "${excluded:-none}" "$unseen" "$epochs" "$wall" \
     "$robustness_feature" "" "$min_snr"
   rm -f "models/$name.ckpt"
 }
-pair() {  # trains two models side by side; fails if either fails (its output stays in models/NAME.train.out)
-  train_one $1 $2 $3 "$4" > "models/$1.train.out" 2>&1 &
-  local a=$!
-  train_one $5 $6 $7 "$8" > "models/$5.train.out" 2>&1 &
-  local b=$!
-  wait $a
-  wait $b
+spec() {  # name -> excluded scene, unseen scene, epochs
+  case $1 in
+    all) echo "- table $all_epochs" ;;
+    *-out) echo "${1%-out} ${1%-out} $loo_epochs" ;;
+    *) echo "unknown model '$1' (table-out, cantilever-out, balance-out, shelf-out, all)" >&2; return 2 ;;
+  esac
 }
-pair table-out table table "$loo_epochs" cantilever-out cantilever cantilever "$loo_epochs"
-pair balance-out balance balance "$loo_epochs" shelf-out shelf shelf "$loo_epochs"
-train_one all "" table "$all_epochs"
+# two at a time; fails if any fails (its output stays in models/NAME.train.out)
+running=()
+IFS=, read -ra names <<< "$selected"
+for name in "${names[@]}"; do
+  read -r excluded unseen epochs < <(spec "$name") || exit 2
+  [ "$excluded" = - ] && excluded=
+  train_one "$name" "$excluded" "$unseen" "$epochs" > "models/$name.train.out" 2>&1 &
+  running+=($!)
+  if [ ${#running[@]} -eq 2 ]; then
+    wait "${running[0]}"
+    running=("${running[1]}")
+  fi
+done
+for pid in "${running[@]}"; do wait "$pid"; done
 rm -f models/*.train.out
