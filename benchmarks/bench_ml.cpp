@@ -66,7 +66,8 @@ void BM_TrainEpoch(benchmark::State& state) {
 BENCHMARK(BM_TrainEpoch)->ArgsProduct({{32, 2400}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // range(0): 0 unguided, 1 guided (the paper's: γ 0.1 every 2 on the sample), 2 guided on the estimate
-// (γ 0.03 every 2 counted from the last step); range(1): 0 = untrained weights, 1 = the shipped models/all.pt; range(2): settled
+// (γ 0.03 every 2 counted from the last step), 3 the same with the penetration term (W 10) and the lateral
+// pull (w 30, σ 0.5 m), both beyond the paper; range(1): 0 = untrained weights, 1 = the shipped models/all.pt; range(2): settled
 // along gravity before the validity check (beyond the paper, `sample --settle`)
 void BM_SampleBatch(benchmark::State& state) {
   const Fixture& f = fixture();
@@ -79,8 +80,13 @@ void BM_SampleBatch(benchmark::State& state) {
   poise::ml::SampleOptions options;
   options.count = 10;
   options.steps = 50;
-  options.guidance = state.range(0) == 1 ? 0.1 : state.range(0) == 2 ? 0.03 : 0.0;
-  options.guideCleanEstimate = state.range(0) == 2;
+  options.guidance = state.range(0) == 1 ? 0.1 : state.range(0) >= 2 ? 0.03 : 0.0;
+  options.guideCleanEstimate = state.range(0) >= 2;
+  if (state.range(0) == 3) {
+    options.guidanceOptions.penetrationWeight = 10;
+    options.guidanceOptions.lateralWeight = 30;
+    options.guidanceOptions.lateralSigma = 0.5;
+  }
   poise::ValidityOptions validity;
   validity.computeRobustness = false;
   std::uint64_t seed = 0;
@@ -104,6 +110,7 @@ void BM_SampleBatch(benchmark::State& state) {
   state.counters["guidance_ms"] = 1000 * sum.guidance / runs;
   state.SetLabel(std::string("10 candidates x 50 steps, ") + (state.range(0) == 1   ? "guided (γ 0.1 every 2)"
                                                        : state.range(0) == 2 ? "guided on the estimate (γ 0.03 every 2)"
+                                                       : state.range(0) == 3 ? "on the estimate + penetration + lateral pull"
                                                                              : "unguided") +
                  (settle ? ", settled" : "") + ", incl. validity, " + (shipped ? "models/all.pt" : "untrained"));
 }
@@ -111,6 +118,7 @@ BENCHMARK(BM_SampleBatch)
     ->ArgsProduct({{0, 1}, {0, 1}, {0}})
     ->Args({1, 1, 1})
     ->Args({2, 1, 0})
+    ->Args({3, 1, 0})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -19,7 +19,7 @@ robustness_feature=${4:-50}
 # the loss weighting (beyond the paper; models/README.md says why): min-SNR gamma, 0 = the paper's plain MSE
 min_snr=${5:-5}
 selected=${6:-table-out,cantilever-out,balance-out,shelf-out,all}
-poise=./build/poise
+poise=${POISE:-./build/poise}
 if [ ! -f "$data/manifest.json" ]; then
   $poise --no-gui dataset --scenes scenes/table.json,scenes/cantilever.json,scenes/balance.json,scenes/shelf.json \
     --object scenes/objects/cube.json --per-scene 800 --seed 0 --out "$data"

@@ -217,7 +217,7 @@ ml::SampleOptions batchOptions(const CommandLine& cl) {
   return so;
 }
 
-// --d-max, --robustness-cap, --guidance-k, --full-sum, --penetration-weight
+// --d-max, --robustness-cap, --guidance-k, --full-sum, --penetration-weight, --lateral-weight, --lateral-sigma
 ml::GuidanceOptions guidanceOptions(const CommandLine& cl) {
   ml::GuidanceOptions g;
   g.dMax = realOption(cl, "d-max", 0.05, 1e-6, 1e3);
@@ -225,6 +225,8 @@ ml::GuidanceOptions guidanceOptions(const CommandLine& cl) {
   g.k = static_cast<int>(cl.integer("guidance-k", 16, 1, 100000));
   g.fullSum = cl.flag("full-sum");
   g.penetrationWeight = realOption(cl, "penetration-weight", 0, 0, 1e12);
+  g.lateralWeight = realOption(cl, "lateral-weight", 0, 0, 1e12);
+  g.lateralSigma = realOption(cl, "lateral-sigma", 0.25, 1e-6, 1e3);
   return g;
 }
 
@@ -235,6 +237,8 @@ const std::vector<OptionSpec> kGuidanceRows = {
     {"guidance-k", "K", "scene neighbours per object point in the guidance sum", "16"},
     {"full-sum", "", "sum guidance over every scene-object pair instead", ""},
     {"penetration-weight", "W", "beyond the paper: penalise object points inside scene bodies", "0"},
+    {"lateral-weight", "W", "beyond the paper: pull candidates along their support towards higher robustness", "0"},
+    {"lateral-sigma", "M", "width of that pull's robustness average in the support's plane (m)", "0.25"},
     {"eta", "E", "sampler noise: 1 = DDPM (the paper), below 1 DDIM with E x its spread (beyond the paper), 0 = none", "1"},
     {"guidance-iterations", "K", "with --guide-on estimate: gradient steps per guided step", "1"},
     {"guide-on", "sample|estimate", "step on the sample (the paper) or, beyond it, on the network's clean estimate", "sample"}};
@@ -269,6 +273,8 @@ Json guidanceJson(const ml::SampleOptions& so, std::optional<double> gamma) {
   j["k"] = g.k;
   j["full_sum"] = g.fullSum;
   j["penetration_weight"] = g.penetrationWeight;
+  j["lateral_weight"] = g.lateralWeight;
+  j["lateral_sigma"] = g.lateralSigma;
   j["on"] = so.guideCleanEstimate ? "estimate" : "sample";
   j["iterations"] = so.guidanceIterations;
   return j;

@@ -23,6 +23,14 @@ struct GuidanceOptions {
   /// beyond the paper: J += w_pen · Σ_bodies Σ_j max(0, −sd(X p_Oj))² / |O| (sd = max over the body's
   /// face planes, negative inside; m²), so the step is γ ∇J of the sum; 0 = the paper's loss
   double penetrationWeight = 0;
+  /// beyond the paper: J −= w_lat · Σ_j R̄(X p_Oj) / |O|, R̄ the robustness R̃ of the support under object
+  /// point j (the nearest scene point facing it: opposed normals, within lateralGate along its normal)
+  /// averaged over that surface with Gaussian weights of width lateralSigma, linear about that point; its
+  /// gradient moves a candidate along its support towards sturdier regions, which the d_max kernel cannot
+  /// see. 0 = the paper's loss
+  double lateralWeight = 0;
+  double lateralSigma = 0.25;  ///< m
+  double lateralGate = 0.1;    ///< m
 };
 
 /// R̃ = min(R, cap) / cap in [0, 1], +∞ → 1 (the guidance weight and the network's robustness input);
@@ -55,6 +63,8 @@ class GuidanceLoss {
   /// a touching pair (measured: the guided batch's guidance 35–45 % faster than with 30 d_max; the same
   /// candidates to ~1e−5 m, an occasional one diverging by ~1 cm through the sampling chain)
   static constexpr double kCutoff = 12;
+  /// at most this many scene points (the nearest, within 3 lateralSigma) in one scene point's lateral average
+  static constexpr int kLateralNeighbours = 256;
   /// J and its gradient at x (the KNN pairs are those of the pose fromVector9(x))
   Value evaluate(const Vector9d& x) const;
   /// the same for several candidates in one autograd pass (KNN queries on `threads` workers)
@@ -63,6 +73,9 @@ class GuidanceLoss {
  private:
   std::vector<Eigen::Vector3d> sceneP_, sceneN_, objectP_, objectN_;
   std::vector<double> weight_;  // R̃
+  std::vector<double> lateralMean_;               // R̄ per scene point (lateral term)
+  std::vector<Eigen::Vector3d> lateralGradient_;  // ∇R̄ per scene point, in its tangent plane
+  void prepareLateral();
   Eigen::Vector3d lo_ = Eigen::Vector3d::Constant(1e300), hi_ = Eigen::Vector3d::Constant(-1e300);  // scene box
   GuidanceOptions options_;
   std::vector<ConvexPlanes> bodies_;
