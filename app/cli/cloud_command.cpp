@@ -31,7 +31,7 @@ int cloud(const std::vector<std::string>& args, std::ostream& out, std::ostream&
   options.points = static_cast<std::size_t>(cl.integer("points", 1024, 1, 100000000));
   options.seed = cl.seed("seed", 0);
   options.movableOnly = !cl.flag("all-bodies");
-  const std::string outPath = cl.required("out");
+  const std::string outPath = cl.output("out");
   const Document doc = requireDocument(cl.positional()[0]);
   for (const auto& d : doc.diagnostics.items()) err << d.format() << "\n";
   const auto start = std::chrono::steady_clock::now();

@@ -1,5 +1,8 @@
 #include "cli/command_line.h"
 
+#include <sys/stat.h>
+
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -79,6 +82,34 @@ std::optional<std::string> CommandLine::value(const std::string& name) const {
 
 std::string CommandLine::valueOr(const std::string& name, const std::string& fallback) const {
   return value(name).value_or(fallback);
+}
+
+void CommandLine::checkOutput(const std::string& name, const std::string& path,
+                              const std::vector<std::string>& mayEqual) const {
+  const std::string target = path.empty() ? valueOr(name, "") : path;
+  struct stat out {};
+  if (target.empty() || ::stat(target.c_str(), &out) != 0) return;  // not there yet: no input can be it
+  auto same = [&](const std::string& input) {
+    struct stat in {};
+    return ::stat(input.c_str(), &in) == 0 && in.st_dev == out.st_dev && in.st_ino == out.st_ino;
+  };
+  auto refuse = [&](const std::string& what) {
+    throw UsageError("--" + name + " " + target + ": is also " + what +
+                     " of this command; writing it would replace that input. Choose another output path.");
+  };
+  for (const auto& p : positional_) {
+    if (same(p)) refuse("the input " + p);
+  }
+  for (const auto& [option, value] : values_) {
+    if (option == name || std::find(mayEqual.begin(), mayEqual.end(), option) != mayEqual.end()) continue;
+    if (same(value)) refuse("--" + option + " " + value);
+  }
+}
+
+std::string CommandLine::output(const std::string& name, const std::vector<std::string>& mayEqual) const {
+  const std::string path = required(name);
+  checkOutput(name, path, mayEqual);
+  return path;
 }
 
 std::string CommandLine::required(const std::string& name) const {

@@ -39,6 +39,13 @@ class CommandLine {
   std::string valueOr(const std::string& name, const std::string& fallback) const;
   /// required option: throws UsageError "missing --out <file>" if absent
   std::string required(const std::string& name) const;
+  /// an output path (`path`, or option `name`'s value if `path` is empty): throws UsageError when it names
+  /// the same existing file or folder as an input of the command — a positional argument or another
+  /// option's value, except the options in `mayEqual` (e.g. train's --checkpoint and --resume)
+  void checkOutput(const std::string& name, const std::string& path = {},
+                   const std::vector<std::string>& mayEqual = {}) const;
+  /// required(name) after checkOutput(name)
+  std::string output(const std::string& name, const std::vector<std::string>& mayEqual = {}) const;
   /// integer / unsigned with range checks; throws UsageError naming the option and value
   long long integer(const std::string& name, long long fallback, long long min, long long max) const;
   /// a seed: any unsigned 64-bit integer

@@ -489,7 +489,7 @@ int compareEngines(const std::vector<std::string>& args, std::ostream& out, std:
   co.points = static_cast<std::size_t>(cl.integer("points", 1024, 1, 1000000));
   co.seed = cl.seed("seed", 0);
   const int runs = static_cast<int>(cl.integer("runs", 9, 1, 1000));
-  const std::string outPath = cl.required("out");
+  const std::string outPath = cl.output("out");
   std::vector<SceneComparison> scenes;
   for (const auto& file : cl.positional()) scenes.push_back(compareScene(file, co, runs, err));
   writeFileAtomically(outPath, report(scenes, args, co, runs));

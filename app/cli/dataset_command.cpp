@@ -55,7 +55,7 @@ int dataset(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       out << cl.help();
       return kSuccess;
     }
-    const std::string outDir = cl.required("out");
+    const std::string outDir = cl.output("out");
     const DatasetRunSummary s = mergeDatasets(cl.positional(), outDir);
     printSummary(s, outDir, err);
     return s.complete ? kSuccess : kTaskFailed;
@@ -91,7 +91,7 @@ int dataset(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   config.planner = plannerOptionsFrom(cl);
   const ShardSpec shard = parseShard(cl.valueOr("shard", "0/1"));
   const int threads = static_cast<int>(cl.integer("threads", 0, 0, 256));
-  const std::string outDir = cl.required("out");
+  const std::string outDir = cl.output("out");
   TerminalProgress progress(err);
   try {
     const DatasetRunSummary s = generateDataset(config, outDir, shard, progress, threads);

@@ -105,7 +105,7 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
     out << cl.help();
     return kSuccess;
   }
-  const std::string outPath = cl.required("out");
+  const std::string outPath = cl.output("out");
   const Dataset data = readDataset(cl.required("data"));
   const std::string excluded = cl.valueOr("exclude-scene", "");
   if (!excluded.empty()) {
@@ -132,6 +132,7 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
   options.seed = seedOption(cl, "seed");
   options.threads = static_cast<int>(cl.integer("threads", 2, 1, 256));
   options.checkpointPath = cl.valueOr("checkpoint", outPath + ".ckpt");
+  cl.checkOutput("checkpoint", options.checkpointPath, {"resume"});  // resuming into its own checkpoint is the rule
   options.checkpointEvery = static_cast<int>(cl.integer("checkpoint-every", 10, 0, 1000000));
   options.resumeFrom = cl.valueOr("resume", "");
   if (cl.value("snapshots")) {
@@ -150,6 +151,7 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
     options.snapshotStem = (out.parent_path() / out.stem()).string();
   }
   const std::string logPath = cl.valueOr("log", outPath + ".log.csv");
+  cl.checkOutput("log", logPath);
 
   ml::ModelMetadata metadata;
   metadata.datasetManifestHash = data.identity;
@@ -353,8 +355,14 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
     out << cl.help();
     return kSuccess;
   }
-  const std::string outPath = cl.required("out");
+  const std::string outPath = cl.output("out");
   const std::string sceneFile = cl.positional()[0], objectFile = cl.required("object"), modelFile = cl.required("model");
+  const std::string tracePath = cl.valueOr("trace", "");
+  cl.checkOutput("trace");
+  if (!tracePath.empty() && std::filesystem::weakly_canonical(std::filesystem::absolute(tracePath)) ==
+                                    std::filesystem::weakly_canonical(std::filesystem::absolute(outPath))) {
+    throw UsageError("--trace " + tracePath + ": is also the --out file; one would overwrite the other. Choose another path.");
+  }
   ml::SampleOptions so = batchOptions(cl);
   so.guidance = realOption(cl, "guidance", 0.1, 0.0, 1e6);
   so.guidanceOptions = guidanceOptions(cl);
@@ -375,7 +383,6 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
   const ml::SceneInput input = ml::sceneInputFrom(clouds);
   ml::SampleTrace trace;
   ml::SampleTiming timing;
-  const std::string tracePath = cl.valueOr("trace", "");
   const auto poses = model.sample(input, clouds.objectCloud().points, clouds.objectCloud().normals, so,
                                   tracePath.empty() ? nullptr : &trace, &timing);
   const auto tSettle = Clock::now();
@@ -508,7 +515,7 @@ int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostre
     out << cl.help();
     return kSuccess;
   }
-  const std::string outPath = cl.required("out");
+  const std::string outPath = cl.output("out");
   const std::string sceneFile = cl.positional()[0], objectFile = cl.required("object"), modelFile = cl.required("model");
   const int variations = static_cast<int>(cl.integer("variations", 10, 1, 100000));
   const auto seed = seedOption(cl, "seed");

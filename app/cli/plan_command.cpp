@@ -71,7 +71,7 @@ int plan(const std::vector<std::string>& args, std::ostream& out, std::ostream& 
   }
   const PlannerOptions options = plannerOptionsFrom(cl);
   const auto seed = cl.seed("seed", 0);
-  const std::string outPath = cl.required("out");
+  const std::string outPath = cl.output("out");
   const std::string sceneFile = cl.positional()[0], objectFile = cl.required("object");
   const Document scene = requireKind(sceneFile, "poise-scene");
   const Document object = requireKind(objectFile, "poise-object");

@@ -704,7 +704,7 @@ int reproduce(const std::vector<std::string>& args, std::ostream& out, std::ostr
     return kSuccess;
   }
   Inputs in;
-  const std::string outDir = cl.required("out");
+  const std::string outDir = cl.output("out");
   in.sceneFiles = splitList(cl.valueOr("scenes", "scenes/cantilever.json,scenes/table.json,scenes/shelf.json,scenes/balance.json"));
   if (in.sceneFiles.empty()) throw UsageError("--scenes: expected at least one scene file");
   in.objectFile = cl.valueOr("object", "scenes/objects/cube.json");

@@ -105,7 +105,7 @@ int sceneVary(const std::vector<std::string>& args, std::ostream& out, std::ostr
   }
   const std::uint64_t seed = cl.seed("seed", 0);
   if (!cl.value("seed")) throw UsageError("missing --seed S");
-  const std::string outPath = cl.required("out");
+  const std::string outPath = cl.output("out");
   Document doc = requireDocument(cl.positional()[0]);
   if (doc.kind != "poise-scene") throw UsageError(cl.positional()[0] + " is an object file; vary needs a scene");
   const SceneVariation v = drawVariation(seed);

@@ -228,7 +228,7 @@ int robustness(const std::vector<std::string>& args, std::ostream& out, std::ost
     return kSuccess;
   }
   if (cl.value("direction")) throw UsageError("--direction needs --point");
-  const std::string outPath = cl.required("out");
+  const std::string outPath = cl.output("out");
   const Document doc = requireKind(file, "poise-scene");
   const StaticsModel model = compileScene(doc, file);
   CloudOptions co;

@@ -1,9 +1,11 @@
 #include "poise/file_io.h"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
+#include <cstdlib>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -22,7 +24,24 @@ std::string readFile(const std::string& path) {
   return ss.str();
 }
 
-void writeFileAtomically(const std::string& path, const std::string& content) {
+void writeFileAtomically(const std::string& requested, const std::string& content) {
+  // a symbolic link is followed: its target is replaced, the link stays; anything but a regular file
+  // (a device, a folder, a pipe) is refused, since the rename would replace it by a file
+  std::string path = requested;
+  struct stat st {};
+  if (::lstat(path.c_str(), &st) == 0 && S_ISLNK(st.st_mode)) {
+    if (char* target = ::realpath(path.c_str(), nullptr)) {
+      path = target;
+      std::free(target);
+    }
+  }
+  if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
+    const char* kind = S_ISDIR(st.st_mode) ? "a folder" : S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode) ? "a device"
+                       : S_ISFIFO(st.st_mode)                                     ? "a pipe"
+                                                                                  : "not a regular file";
+    throw InputError(requested, std::string("cannot write: it is ") + kind +
+                                    "; outputs are written to regular files only. Give a file path.");
+  }
   static std::atomic<unsigned> counter{0};
   const std::string tmp = path + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
   std::FILE* f = std::fopen(tmp.c_str(), "wb");

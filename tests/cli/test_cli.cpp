@@ -4,6 +4,9 @@
 #include <QJsonObject>
 #include <QProcess>
 #include <QtTest>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
+#include <unistd.h>
 
 #include "cli_runner.h"
 #include "test_support.h"
@@ -143,6 +146,67 @@ class TestCli : public QObject {
     r = runPoise({"cloud", "scenes/table.json"});
     QCOMPARE(r.code, 2);
     QVERIFY(r.err.startsWith("poise cloud: missing --out FILE\n"));
+  }
+
+  // an output that exists and is not a regular file is refused and left alone (a rename would replace a
+  // device, a pipe or a folder by a file); a symbolic link's target is written, the link stays; an output
+  // that names an input of the command is refused and the input stays intact
+  void outputsNeverReplaceDevicesOrInputs() {
+    QTemporaryDir dir;
+    const QString pipe = dir.filePath("pipe"), folder = dir.filePath("folder"), device = dir.filePath("full");
+    QCOMPARE(::mkfifo(pipe.toLocal8Bit().constData(), 0644), 0);
+    QVERIFY(QDir(dir.path()).mkdir("folder"));
+    // a character device like /dev/full (1, 7), made here, never the machine's own; needs CAP_MKNOD
+    const bool haveDevice = ::mknod(device.toLocal8Bit().constData(), S_IFCHR | 0644, makedev(1, 7)) == 0;
+    const QStringList plan{"plan", "scenes/table.json", "--object", "scenes/objects/cube.json", "--seed", "1", "--out"};
+    struct Case {
+      QString path, kind;
+    };
+    std::vector<Case> cases{{pipe, "a pipe"}, {folder, "a folder"}};
+    if (haveDevice) cases.push_back({device, "a device"});
+    for (const auto& c : cases) {
+      const Run r = runPoise(plan + QStringList{c.path});
+      QCOMPARE(r.code, 2);
+      QCOMPARE(r.err, c.path + ": cannot write: it is " + c.kind +
+                          "; outputs are written to regular files only. Give a file path.\n");
+    }
+    struct stat st {};
+    QVERIFY(::lstat(pipe.toLocal8Bit().constData(), &st) == 0 && S_ISFIFO(st.st_mode));
+    QVERIFY(::lstat(folder.toLocal8Bit().constData(), &st) == 0 && S_ISDIR(st.st_mode));
+    if (haveDevice) QVERIFY(::lstat(device.toLocal8Bit().constData(), &st) == 0 && S_ISCHR(st.st_mode));
+    QCOMPARE(QDir(dir.path()).entryList(QDir::Files | QDir::System | QDir::Hidden).size(), haveDevice ? 2 : 1);
+
+    // a link: the target gets the output, the link stays a link
+    writeText(dir, "target.json", "{}");
+    QVERIFY(QFile::link(dir.filePath("target.json"), dir.filePath("link.json")));
+    QCOMPARE(runPoise(plan + QStringList{dir.filePath("link.json")}).code, 0);
+    QVERIFY(QFileInfo(dir.filePath("link.json")).isSymLink());
+    QVERIFY(QJsonDocument::fromJson(fileBytes(dir.filePath("target.json"))).object()["success"].toBool());
+
+    // --out onto an input: the scene of `plan`, the model of `sample`, however the path is spelt
+    const QString scene = dir.filePath("scene.json");
+    QVERIFY(QFile::copy(sourcePath("scenes/table.json").c_str(), scene));
+    const QByteArray before = fileBytes(scene);
+    Run r = runPoise({"plan", scene, "--object", "scenes/objects/cube.json", "--out", dir.path() + "/./scene.json"});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err, "poise plan: --out " + dir.path() + "/./scene.json: is also the input " + scene +
+                        " of this command; writing it would replace that input. Choose another output path.\n");
+    QCOMPARE(fileBytes(scene), before);
+    const QString model = dir.filePath("m.pt");
+    QVERIFY(QFile::copy(sourcePath("models/all.pt").c_str(), model));
+    r = runPoise({"sample", "scenes/table.json", "--object", "scenes/objects/cube.json", "--model", model, "--count", "1",
+                  "--out", model});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err, "poise sample: --out " + model + ": is also --model " + model +
+                        " of this command; writing it would replace that input. Choose another output path.\n");
+    QCOMPARE(QFileInfo(model).size(), QFileInfo(sourcePath("models/all.pt").c_str()).size());
+    // two outputs of one command on one file: one would overwrite the other
+    r = runPoise({"sample", "scenes/table.json", "--object", "scenes/objects/cube.json", "--model", model, "--count", "1",
+                  "--trace", dir.filePath("t.json"), "--out", dir.path() + "/./t.json"});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err, "poise sample: --trace " + dir.filePath("t.json") +
+                        ": is also the --out file; one would overwrite the other. Choose another path.\n");
+    QVERIFY(!QFile::exists(dir.filePath("t.json")));
   }
 
   void helpVersionAndUnknownCommands() {

@@ -9,6 +9,8 @@ std::string readFile(const std::string& path);
 
 /// Write to "<path>.tmp-<pid>-<n>" in the same folder, flush, then rename over `path`.
 /// Throws InputError naming the path and the system error; the temporary is removed on failure.
+/// A symbolic link's target is written (the link stays); a path that exists and is not a regular file
+/// (a device, a folder, a pipe) is refused with an InputError, and left as it is.
 void writeFileAtomically(const std::string& path, const std::string& content);
 
 /// A double as text that reads back to the same value ("%.17g"; inf, -inf and nan as such).
