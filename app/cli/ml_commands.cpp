@@ -53,6 +53,14 @@ void applyDevice(ml::DiffusionModel& model, const CommandLine& cl) {
   }
 }
 
+void requireSteps(const ml::DiffusionModel& model, const CommandLine& cl, const std::string& modelFile) {
+  const long long steps = cl.integer("steps", 50, 1, 100000), trained = model.config().timeSteps;
+  if (steps > trained) {
+    throw UsageError("--steps " + std::to_string(steps) + ": " + modelFile + " was trained with " + std::to_string(trained) +
+                     " diffusion steps; sample with at most " + std::to_string(trained));
+  }
+}
+
 namespace {
 
 std::string csvLog(const std::vector<ml::EpochLog>& log) {
@@ -303,6 +311,7 @@ ModelRun loadModelRun(const CommandLine& cl, const std::string& sceneFile, const
   const Document object = requireKind(objectFile, "poise-object");
   ml::DiffusionModel model = ml::DiffusionModel::load(modelFile);
   applyDevice(model, cl);
+  requireSteps(model, cl, modelFile);
   ValidityOptions vo;
   vo.pyramid = po.pyramid;
   vo.engine = po.engine;

@@ -18,6 +18,8 @@ std::uint64_t seedOption(const CommandLine& cl, const std::string& name);
 double realOption(const CommandLine& cl, const std::string& name, double fallback, double min, double max);
 /// --device cpu|cuda
 void applyDevice(ml::DiffusionModel& model, const CommandLine& cl);
+/// --steps may not exceed the diffusion steps the model was trained with (UsageError naming the file)
+void requireSteps(const ml::DiffusionModel& model, const CommandLine& cl, const std::string& modelFile);
 /// --count, --steps, --guidance-every, --guide-on, --threads
 ml::SampleOptions batchOptions(const CommandLine& cl);
 /// --d-max, --robustness-cap, --guidance-k, --full-sum, --penetration-weight

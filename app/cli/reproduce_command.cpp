@@ -762,6 +762,7 @@ int reproduce(const std::vector<std::string>& args, std::ostream& out, std::ostr
     }
     models.push_back(ml::DiffusionModel::load(file));
     applyDevice(models.back(), cl);
+    requireSteps(models.back(), cl, file);
     if (models.back().metadata().excludedScene != s.name) {
       throw UsageError(file + ": this model was trained with \"" + models.back().metadata().excludedScene +
                        "\" left out, not \"" + s.name + "\"; a leave-one-out report needs the model that never saw " + s.name);

@@ -258,6 +258,11 @@ class TestCliMl : public QObject {
     QCOMPARE(r.code, 2);
     QCOMPARE(r.err.trimmed(), QString("poise sample: --guidance-iterations: only with --guide-on estimate (the paper's "
                                       "step on the sample is one step)"));
+    // more steps than the model's diffusion has: an error, not a silent cap that the output would misreport
+    r = runPoise(sampleArgs(model_, path("x.json"), "0") + QStringList{"--steps", "100000"});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err.trimmed(), "poise sample: --steps 100000: " + model_ +
+                                  " was trained with 100 diffusion steps; sample with at most 100");
     r = runPoise(sampleArgs(model_, path("x.json"), "0") + QStringList{"--eta", "2"});
     QCOMPARE(r.code, 2);
     QCOMPARE(r.err.trimmed(), QString("poise sample: --eta: expected a number in [0, 1], got 2"));
