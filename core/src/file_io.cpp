@@ -16,6 +16,10 @@
 namespace poise {
 
 std::string readFile(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
+    throw InputError(path, "cannot read: it is a folder, not a file. Give the file inside it.");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, std::string("cannot read: ") + std::strerror(errno) + ". Check the path.");
   std::ostringstream ss;
@@ -46,8 +50,9 @@ void writeFileAtomically(const std::string& requested, const std::string& conten
   const std::string tmp = path + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (!f) {
-    throw InputError(path, std::string("cannot write: ") + std::strerror(errno) +
-                               ". Check that the folder exists and is writable.");
+    // the temporary beside the file failed: the folder is the problem, name it
+    throw InputError(path, std::string("cannot write: cannot create a file in ") + parentDirectory(path) + " (" +
+                               std::strerror(errno) + "). Check that the folder exists and is writable.");
   }
   const bool written = std::fwrite(content.data(), 1, content.size(), f) == content.size();
   const bool flushed = std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;

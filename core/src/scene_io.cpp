@@ -48,11 +48,38 @@ std::string typeName(const Json& j) {
   }
 }
 
+// JSON text of j, stopping once `out` passes `limit` characters or the nesting passes 16 levels: a
+// value nested 100,000 deep must not overflow the stack when it is quoted in a message
+void dumpBounded(const Json& j, std::string& out, std::size_t limit, int depth) {
+  if (out.size() > limit) return;
+  if (depth > 16) {
+    out += "...";
+    return;
+  }
+  if (j.is_object() || j.is_array()) {
+    out += j.is_object() ? '{' : '[';
+    bool first = true;
+    for (auto it = j.begin(); it != j.end() && out.size() <= limit; ++it) {
+      if (!first) out += ',';
+      first = false;
+      if (j.is_object()) out += Json(it.key()).dump() + ":";
+      dumpBounded(*it, out, limit, depth + 1);
+    }
+    out += j.is_object() ? '}' : ']';
+    return;
+  }
+  out += j.dump();
+}
+
 std::string shortDump(const Json& j) {
-  std::string s = j.dump();
+  std::string s;
+  dumpBounded(j, s, 60, 0);
   if (s.size() > 60) s = s.substr(0, 57) + "...";
   return s;
 }
+
+// "an array [1,2]", "a string \"x\"", but plain "null" for null
+std::string typedDump(const Json& j) { return j.is_null() ? std::string("null") : typeName(j) + " " + shortDump(j); }
 
 std::string numberText(double v) {
   if (std::isnan(v)) return "nan";
@@ -93,7 +120,7 @@ class Reader {
 
   bool checkObject(const Json& j, const std::string& path, const std::string& what) {
     if (j.is_object()) return true;
-    error(path, "must be " + what + " (a JSON object), got " + typeName(j) + " " + shortDump(j));
+    error(path, "must be " + what + " (a JSON object), got " + typedDump(j));
     return false;
   }
 
@@ -109,8 +136,7 @@ class Reader {
   // reads a finite number; reports wrong type and NaN/inf
   std::optional<double> number(const Json& j, const std::string& path, const std::string& unit) {
     if (!j.is_number()) {
-      error(path, "must be a number" + (unit.empty() ? std::string() : " in " + unit) + ", got " + typeName(j) +
-                      " " + shortDump(j));
+      error(path, "must be a number" + (unit.empty() ? std::string() : " in " + unit) + ", got " + typedDump(j));
       return std::nullopt;
     }
     const double v = j.get<double>();
@@ -149,7 +175,7 @@ class Reader {
 
   std::optional<std::string> string(const Json& j, const std::string& path) {
     if (!j.is_string()) {
-      error(path, "must be a string, got " + typeName(j) + " " + shortDump(j));
+      error(path, "must be a string, got " + typedDump(j));
       return std::nullopt;
     }
     return j.get<std::string>();

@@ -209,6 +209,55 @@ class TestCli : public QObject {
     QVERIFY(!QFile::exists(dir.filePath("t.json")));
   }
 
+  // hostile but readable input: a value nested 100,000 deep (quoting it in the message overflowed the
+  // stack), a null, a folder given as the file; each an exit-2 message naming the file and field
+  void hostileFilesGiveMessagesNotCrashes() {
+    QTemporaryDir dir;
+    const int depth = 100000;
+    std::string scene = fileBytes(sourcePath("scenes/table.json").c_str()).toStdString();
+    const std::string mass = "\"mass\": 1";
+    QVERIFY(scene.find(mass) != std::string::npos);
+    scene.replace(scene.find(mass), mass.size(), "\"mass\": " + std::string(depth, '[') + std::string(depth, ']'));
+    const QString deep = QString::fromStdString(writeText(dir, "deep.json", scene));
+    const QString message = deep + ": /bodies/1/mass: must be a number in kg, got an array [[[[[[[[[[[[[[[[[...]]]]]]]]]]]]]]]]]";
+    Run r = runPoise({"scene", "validate", deep});
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.contains(message), qPrintable(r.err.left(300)));
+    r = runPoise({"stability", deep});
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.contains(message), qPrintable(r.err.left(300)));
+    std::string object = fileBytes(sourcePath("scenes/objects/cube.json").c_str()).toStdString();
+    const std::string name = "\"name\": \"cube\"";
+    QVERIFY(object.find(name) != std::string::npos);
+    object.replace(object.find(name), name.size(),
+                   "\"name\": " + [&] {
+                     std::string v;
+                     for (int i = 0; i < depth; ++i) v += "{\"a\":";
+                     return v + "1" + std::string(depth, '}');
+                   }());
+    const QString deepObject = QString::fromStdString(writeText(dir, "deep-object.json", object));
+    r = runPoise({"validate", "scenes/table.json", "--object", deepObject, "--pose", "0,0,2.93,0,0,0,1"});
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.contains(deepObject + ": /object/name: must be a string, got an object {\"a\":{\"a\":"),
+             qPrintable(r.err.left(300)));
+    // null is "got null", not "got null null"
+    std::string nullMass = fileBytes(sourcePath("scenes/table.json").c_str()).toStdString();
+    nullMass.replace(nullMass.find(mass), mass.size(), "\"mass\": null");
+    const QString nulled = QString::fromStdString(writeText(dir, "null.json", nullMass));
+    r = runPoise({"scene", "validate", nulled});
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.contains(nulled + ": /bodies/1/mass: must be a number in kg, got null\n"), qPrintable(r.err));
+    // a folder as the scene, and an output in a folder that does not exist
+    QVERIFY(QDir(dir.path()).mkdir("folder"));
+    r = runPoise({"stability", dir.filePath("folder")});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err, dir.filePath("folder") + ": cannot read: it is a folder, not a file. Give the file inside it.\n");
+    r = runPoise({"plan", "scenes/table.json", "--object", "scenes/objects/cube.json", "--out", dir.filePath("no/x.json")});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err, dir.filePath("no/x.json") + ": cannot write: cannot create a file in " + dir.filePath("no") +
+                        " (No such file or directory). Check that the folder exists and is writable.\n");
+  }
+
   void helpVersionAndUnknownCommands() {
     for (const QStringList& cmd : {QStringList{"scene", "validate"}, QStringList{"scene", "info"},
                                    QStringList{"scene", "vary"}, QStringList{"cloud"}}) {

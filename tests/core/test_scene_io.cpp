@@ -294,7 +294,9 @@ class TestSceneIo : public QObject {
       saveScene(*scene.value, dir.path().toStdString() + "/no/such/folder/scene.json");
     } catch (const InputError& e) {
       threw = true;
-      QVERIFY2(std::string(e.what()).find("/no/such/folder/scene.json: cannot write: No such file or directory") !=
+      const std::string folder = dir.path().toStdString() + "/no/such/folder";
+      QVERIFY2(std::string(e.what()).find(folder + "/scene.json: cannot write: cannot create a file in " + folder +
+                                          " (No such file or directory). Check that the folder exists and is writable.") !=
                    std::string::npos,
                e.what());
     }
