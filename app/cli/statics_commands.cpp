@@ -193,8 +193,9 @@ int robustness(const std::vector<std::string>& args, std::ostream& out, std::ost
     const auto d = cl.numbers("direction", 3, "dx,dy,dz");
     const Eigen::Vector3d p_W(p[0], p[1], p[2]);
     Eigen::Vector3d e_W(d[0], d[1], d[2]);
-    if (e_W.norm() < 1e-12) throw UsageError("--direction: must not be the zero vector, got \"" + *cl.value("direction") + "\"");
-    e_W.normalize();
+    // scaled norms: 1e308,1e308,0 is the direction (1, 1, 0)/√2, not an overflow to 0
+    if (e_W.stableNorm() < 1e-12) throw UsageError("--direction: must not be the zero vector, got \"" + *cl.value("direction") + "\"");
+    e_W.stableNormalize();
     const StaticsModel model = compileScene(file);
     const int body = bodyAtPoint(model, p_W, 1e-6);
     if (body < 0) {
@@ -285,8 +286,10 @@ int validate(const std::vector<std::string>& args, std::ostream& out, std::ostre
   Pose X_WO;
   X_WO.position = {pose[0], pose[1], pose[2]};
   Eigen::Quaterniond q(pose[6], pose[3], pose[4], pose[5]);
-  if (q.norm() < 1e-6) throw UsageError("--pose: the quaternion (qx, qy, qz, qw) must not be zero; identity is 0,0,0,1");
-  X_WO.orientation = q.normalized();
+  if (q.coeffs().stableNorm() < 1e-6) {
+    throw UsageError("--pose: the quaternion (qx, qy, qz, qw) must not be zero; identity is 0,0,0,1");
+  }
+  X_WO.orientation.coeffs() = q.coeffs().stableNormalized();  // scaled first: 1e200 components do not overflow
   const Document object = requireKind(objectFile, "poise-object");
   const std::string file = cl.positional()[0];
   const Document scene = requireKind(file, "poise-scene");

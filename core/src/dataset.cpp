@@ -494,7 +494,11 @@ Dataset readDataset(const std::string& directory) {
       if (p.size() != 3 || q.size() != 4) throw std::invalid_argument("position needs 3 numbers, quaternion 4");
       Pose X;
       X.position = {p[0], p[1], p[2]};
-      X.orientation = Eigen::Quaterniond(q[3], q[0], q[1], q[2]).normalized();
+      const Eigen::Vector4d c(q[0], q[1], q[2], q[3]);
+      if (!c.allFinite() || !Eigen::Vector3d(p[0], p[1], p[2]).allFinite() || c.stableNorm() < 1e-6) {
+        throw std::invalid_argument("position and quaternion must be finite numbers and the quaternion not zero");
+      }
+      X.orientation.coeffs() = c.stableNormalized();  // Eigen's coefficient order is x, y, z, w
       d.scenes[it->second].placements.push_back(X);
     } catch (const InputError&) {
       throw;

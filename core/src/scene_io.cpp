@@ -275,7 +275,7 @@ class Reader {
     if (j.contains("quaternion")) {
       const std::string qp = child(path, "quaternion");
       if (auto v = vector(j["quaternion"], qp, 4, "", "x, y, z, w")) {
-        const double norm = v->norm();
+        const double norm = v->stableNorm();  // scaled: [1e200, 0, 0, 1e200] has norm 1.4e200, not inf
         if (norm < 1e-6) {
           error(qp, "quaternion has norm " + numberText(norm) +
                         " (near zero) and is no rotation; give a unit quaternion [x, y, z, w], e.g. [0, 0, 0, 1]");
@@ -283,7 +283,7 @@ class Reader {
         }
         Eigen::Quaterniond q((*v)[3], (*v)[0], (*v)[1], (*v)[2]);
         if (std::abs(norm - 1) > 1e-9) {
-          q.normalize();
+          q.coeffs() = q.coeffs().stableNormalized();
           warning(qp, "quaternion has norm " + Json(norm).dump() + "; normalised to [" + Json(q.x()).dump() + ", " +
                           Json(q.y()).dump() + ", " + Json(q.z()).dump() + ", " + Json(q.w()).dump() + "]");
         }

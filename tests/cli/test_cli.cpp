@@ -258,6 +258,44 @@ class TestCli : public QObject {
                         " (No such file or directory). Check that the folder exists and is writable.\n");
   }
 
+  // huge finite components are normalised by scaling first: [1e200, 0, 0, 1e200] is the unit quaternion
+  // [√½, 0, 0, √½] (its squared norm overflowed, and it had become [0, 0, 0, 0], treated as no rotation)
+  void hugeComponentsNormaliseWithoutOverflow() {
+    QTemporaryDir dir;
+    std::string scene = fileBytes(sourcePath("scenes/table.json").c_str()).toStdString();
+    const std::string top = "\"name\": \"top\"";
+    const auto at = scene.find("\"quaternion\"", scene.find(top));
+    QVERIFY(scene.find(top) != std::string::npos && at != std::string::npos);
+    scene.replace(at, scene.find(']', at) + 1 - at, "\"quaternion\": [1e200, 0, 0, 1e200]");
+    const QString file = QString::fromStdString(writeText(dir, "big.json", scene));
+    Run r = runPoise({"scene", "validate", file});
+    QCOMPARE(r.code, 0);
+    QVERIFY2(r.err.contains(file + ": /bodies/3/pose/quaternion: warning: quaternion has norm 1.414213562373095e+200; "
+                                   "normalised to [0.7071067811865475, 0.0, 0.0, 0.7071067811865475]"),
+             qPrintable(r.err));
+    // validate --pose: 1e200,0,0,3e200 turns the cube by 2 atan(1/3) = 36.9° about x, as 1,0,0,3 does
+    auto verdict = [](const QString& q) {
+      const Run v = runPoise({"validate", "scenes/table.json", "--object", "scenes/objects/cube.json", "--pose",
+                              "0.3,0,2.93," + q, "--robustness-points", "0"});
+      QJsonObject o = QJsonDocument::fromJson(v.out.toUtf8()).object();
+      o.remove("time_ms");
+      return o;
+    };
+    const QJsonObject huge = verdict("1e200,0,0,3e200");
+    QCOMPARE(huge, verdict("1,0,0,3"));
+    QCOMPARE(huge["pose"].toObject()["quaternion"].toArray()[0].toDouble(), 1 / std::sqrt(10.0));
+    QCOMPARE(huge["valid"].toBool(), false);
+    QCOMPARE(huge["reasons"].toArray()[0].toString(), QString("penetrates top by 0.2519 m (tolerance 0.005 m)"));
+    QCOMPARE(verdict("0,0,0,1")["valid"].toBool(), true);
+    // robustness --direction 1e308,1e308,0 is the direction (1, 1, 0)/√2
+    r = runPoise({"robustness", "scenes/table.json", "--point", "3.0,1.418,2.104", "--direction", "1e308,1e308,0"});
+    QCOMPARE(r.code, 0);
+    const QJsonObject j = QJsonDocument::fromJson(r.out.toUtf8()).object();
+    QCOMPARE(j["direction"].toArray()[0].toDouble(), std::sqrt(0.5));
+    QCOMPARE(j["direction"].toArray()[1].toDouble(), std::sqrt(0.5));
+    QVERIFY(j["robustness"].toDouble() > 0 && std::isfinite(j["robustness"].toDouble()));
+  }
+
   void helpVersionAndUnknownCommands() {
     for (const QStringList& cmd : {QStringList{"scene", "validate"}, QStringList{"scene", "info"},
                                    QStringList{"scene", "vary"}, QStringList{"cloud"}}) {
