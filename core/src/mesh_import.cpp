@@ -6,6 +6,8 @@
 
 #include <assimp/Importer.hpp>
 #include <cerrno>
+#include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -21,6 +23,14 @@ Eigen::Matrix4d toEigen(const aiMatrix4x4& m) {
   return out;
 }
 
+std::string number(float v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", static_cast<double>(v));
+  return buf;
+}
+
 struct VertexKey {
   double x, y, z;
   bool operator<(const VertexKey& o) const {
@@ -31,14 +41,23 @@ struct VertexKey {
 };
 
 // collect the triangles of every mesh under `node`, welding identical positions across meshes
+// (the first non-finite vertex goes to `bad`, as text: NaN breaks the weld's ordering, and the hull then
+// dropped or merged vertices silently)
 void collect(const aiScene* scene, const aiNode* node, const Eigen::Matrix4d& parent, TriangleMesh& out,
-             std::map<VertexKey, int>& weld) {
+             std::map<VertexKey, int>& weld, std::string& bad) {
   const Eigen::Matrix4d X = parent * toEigen(node->mTransformation);
   for (unsigned m = 0; m < node->mNumMeshes; ++m) {
     const aiMesh* mesh = scene->mMeshes[node->mMeshes[m]];
     std::vector<int> index(mesh->mNumVertices);
     for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
       const aiVector3D& a = mesh->mVertices[v];
+      if (!std::isfinite(a.x) || !std::isfinite(a.y) || !std::isfinite(a.z)) {
+        if (bad.empty()) {
+          bad = "(" + number(a.x) + ", " + number(a.y) + ", " + number(a.z) + ")";  // the importer renumbers vertices
+        }
+        index[v] = 0;
+        continue;
+      }
       const Eigen::Vector3d p = (X * Eigen::Vector4d(a.x, a.y, a.z, 1.0)).head<3>();
       auto [it, inserted] = weld.emplace(VertexKey{p.x(), p.y(), p.z()}, static_cast<int>(out.vertices.size()));
       if (inserted) out.vertices.push_back(p);
@@ -53,7 +72,7 @@ void collect(const aiScene* scene, const aiNode* node, const Eigen::Matrix4d& pa
       out.triangles.push_back(t);
     }
   }
-  for (unsigned c = 0; c < node->mNumChildren; ++c) collect(scene, node->mChildren[c], X, out, weld);
+  for (unsigned c = 0; c < node->mNumChildren; ++c) collect(scene, node->mChildren[c], X, out, weld, bad);
 }
 
 }  // namespace
@@ -81,7 +100,13 @@ std::optional<MeshImport> importMesh(const std::string& path, Diagnostics& diag,
   }
   MeshImport result;
   std::map<VertexKey, int> weld;
-  collect(scene, scene->mRootNode, Eigen::Matrix4d::Identity(), result.mesh, weld);
+  std::string bad;
+  collect(scene, scene->mRootNode, Eigen::Matrix4d::Identity(), result.mesh, weld, bad);
+  if (!bad.empty()) {
+    diag.error(where, diagPath, "mesh file \"" + path + "\" has a vertex " + bad +
+                                    " that is not three finite numbers; fix the file (coordinates in m)");
+    return std::nullopt;
+  }
   if (result.mesh.triangles.empty()) {
     diag.error(where, diagPath, "mesh file \"" + path + "\" contains no triangles; a body needs a surface");
     return std::nullopt;

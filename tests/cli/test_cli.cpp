@@ -296,6 +296,26 @@ class TestCli : public QObject {
     QVERIFY(j["robustness"].toDouble() > 0 && std::isfinite(j["robustness"].toDouble()));
   }
 
+  // a NaN or infinite vertex in a mesh is an error naming the file and the vertex (a NaN was dropped
+  // silently: the bracket's mass went from 285 to 425 kg; an infinite one read "degenerate")
+  void nonFiniteMeshVerticesAreErrors() {
+    for (const QString value : {"nan", "inf"}) {
+      QTemporaryDir dir;
+      QVERIFY(QDir(dir.path()).mkdir("meshes"));
+      QVERIFY(QFile::copy(sourcePath("scenes/bracket_stand.json").c_str(), dir.filePath("bracket_stand.json")));
+      std::string obj = fileBytes(sourcePath("scenes/meshes/bracket.obj").c_str()).toStdString();
+      const std::string vertex = "\nv 1 -0.5 0\n";
+      QVERIFY(obj.find(vertex) != std::string::npos);
+      obj.replace(obj.find(vertex), vertex.size(), "\nv " + value.toStdString() + " -0.5 0\n");
+      writeText(dir, "meshes/bracket.obj", obj);
+      const Run r = runPoise({"scene", "validate", "bracket_stand.json"}, dir.path());
+      QCOMPARE(r.code, 2);
+      QVERIFY2(r.err.contains("bracket_stand.json: /bodies/2/shape/file: mesh file \"meshes/bracket.obj\" has a vertex (" +
+                              value + ", -0.5, 0) that is not three finite numbers; fix the file (coordinates in m)"),
+               qPrintable(r.err));
+    }
+  }
+
   void helpVersionAndUnknownCommands() {
     for (const QStringList& cmd : {QStringList{"scene", "validate"}, QStringList{"scene", "info"},
                                    QStringList{"scene", "vary"}, QStringList{"cloud"}}) {
