@@ -35,6 +35,12 @@ std::string joinKeys(const std::vector<std::string>& keys) {
   return out;
 }
 
+constexpr double kMaxLength = 1e4;    // m: box sizes and positions
+constexpr double kMaxMass = 1e9;      // kg
+constexpr double kMaxDensity = 1e5;   // kg/m^3 (osmium: 2.26e4)
+constexpr double kMaxGravity = 1e3;   // m/s^2 per component (about 100 g)
+constexpr double kMaxScale = 1e4;     // mesh scale factors
+
 std::string typeName(const Json& j) {
   switch (j.type()) {
     case Json::value_t::null: return "null";
@@ -156,6 +162,15 @@ class Reader {
     return v;
   }
 
+  // physical inputs are bounded (docs/scene-format.md, "Limits"): beyond these the statics lose every digit
+  // (a 1e308 kg body gave a null residual) and no scene of a placement task needs them
+  bool withinLimit(double v, double limit, const std::string& path, const std::string& unit) {
+    if (std::abs(v) <= limit) return true;
+    error(path, "must be at most " + numberText(limit) + " " + unit + " in magnitude, got " + numberText(v) +
+                    " (Poise's limit for this field; check the units)");
+    return false;
+  }
+
   std::optional<Eigen::VectorXd> vector(const Json& j, const std::string& path, int n, const std::string& unit,
                                         const std::string& meaning) {
     if (!j.is_array() || static_cast<int>(j.size()) != n) {
@@ -223,7 +238,11 @@ class Reader {
       const std::string sp = child(path, "size");
       if (auto v = vector(j["size"], sp, 3, "m", "full size x, y, z in m")) {
         for (int i = 0; i < 3; ++i) {
-          if ((*v)[i] <= 0) error(child(sp, i), "must be > 0 m, got " + numberText((*v)[i]));
+          if ((*v)[i] <= 0) {
+            error(child(sp, i), "must be > 0 m, got " + numberText((*v)[i]));
+          } else {
+            withinLimit((*v)[i], kMaxLength, child(sp, i), "m");
+          }
         }
         out.size = v->head<3>();
       }
@@ -247,10 +266,14 @@ class Reader {
         const std::string sp = child(path, "scale");
         const Json& s = j["scale"];
         if (s.is_number()) {
-          if (auto v = positive(s, sp, "")) out.scale = Eigen::Vector3d::Constant(*v);
+          if (auto v = positive(s, sp, ""); v && withinLimit(*v, kMaxScale, sp, "")) out.scale = Eigen::Vector3d::Constant(*v);
         } else if (auto v = vector(s, sp, 3, "", "scale along x, y, z")) {
           for (int i = 0; i < 3; ++i) {
-            if ((*v)[i] <= 0) error(child(sp, i), "must be > 0, got " + numberText((*v)[i]));
+            if ((*v)[i] <= 0) {
+              error(child(sp, i), "must be > 0, got " + numberText((*v)[i]));
+            } else {
+              withinLimit((*v)[i], kMaxScale, child(sp, i), "");
+            }
           }
           out.scale = v->head<3>();
         }
@@ -266,6 +289,7 @@ class Reader {
     if (!j.contains("position")) {
       error(path, "missing required field \"position\" ([x, y, z] in m)");
     } else if (auto v = vector(j["position"], child(path, "position"), 3, "m", "x, y, z in m")) {
+      for (int i = 0; i < 3; ++i) withinLimit((*v)[i], kMaxLength, child(child(path, "position"), i), "m");
       out.position = v->head<3>();
     }
     if (j.contains("quaternion") && j.contains("rpy_deg")) {
@@ -340,11 +364,17 @@ class Reader {
       if (auto f = boolean(j["fixed"], child(path, "fixed"))) b.fixed = *f;
     }
     if (j.contains("mass")) {
-      if (auto m = positive(j["mass"], child(path, "mass"), "kg")) b.mass = *m;
+      if (auto m = positive(j["mass"], child(path, "mass"), "kg")) {
+        withinLimit(*m, kMaxMass, child(path, "mass"), "kg");
+        b.mass = *m;  // kept even beyond the limit: one error, not a second "missing mass"
+      }
       else b.mass = 0;  // keep "present" for the mass/density check below
     }
     if (j.contains("density")) {
-      if (auto d = positive(j["density"], child(path, "density"), "kg/m^3")) b.density = *d;
+      if (auto d = positive(j["density"], child(path, "density"), "kg/m^3")) {
+        withinLimit(*d, kMaxDensity, child(path, "density"), "kg/m^3");
+        b.density = *d;
+      }
       else b.density = 0;
     }
     if (b.mass && b.density) {
@@ -371,6 +401,7 @@ class Reader {
     checkKeys(j, path, known);
     if (j.contains("gravity")) {
       if (auto v = vector(j["gravity"], child(path, "gravity"), 3, "m/s^2", "acceleration x, y, z in m/s^2")) {
+        for (int i = 0; i < 3; ++i) withinLimit((*v)[i], kMaxGravity, child(child(path, "gravity"), i), "m/s^2");
         s.gravity = v->head<3>();
       }
     }

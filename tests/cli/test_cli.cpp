@@ -316,6 +316,33 @@ class TestCli : public QObject {
     }
   }
 
+  // physical inputs beyond Poise's limits (docs/scene-format.md) are errors naming the field: a 1e308 kg
+  // body, 1e308 m/s² gravity and a 1e308 m box had passed validation
+  void physicalInputsAreBounded() {
+    QTemporaryDir dir;
+    QJsonObject scene = QJsonDocument::fromJson(fileBytes(sourcePath("scenes/table.json").c_str())).object();
+    QJsonArray bodies = scene["bodies"].toArray();
+    QJsonObject leg = bodies[1].toObject(), top = bodies[3].toObject();
+    leg["mass"] = 1e308;
+    QJsonObject shape = top["shape"].toObject();
+    shape["size"] = QJsonArray{6, 1e308, 0.3};
+    top["shape"] = shape;
+    bodies[1] = leg;
+    bodies[3] = top;
+    scene["bodies"] = bodies;
+    QJsonObject settings = scene["settings"].toObject();
+    settings["gravity"] = QJsonArray{0, 0, -1e308};
+    scene["settings"] = settings;
+    const QString file = QString::fromStdString(writeText(dir, "huge.json", QJsonDocument(scene).toJson().toStdString()));
+    const Run r = runPoise({"stability", file});
+    QCOMPARE(r.code, 2);
+    const QString limit = " in magnitude, got %1 (Poise's limit for this field; check the units)\n";
+    QVERIFY2(r.err.contains(file + ": /settings/gravity/2: must be at most 1000 m/s^2" + limit.arg("-1e+308")), qPrintable(r.err));
+    QVERIFY2(r.err.contains(file + ": /bodies/1/mass: must be at most 1000000000 kg" + limit.arg("1e+308")), qPrintable(r.err));
+    QVERIFY2(r.err.contains(file + ": /bodies/3/shape/size/1: must be at most 10000 m" + limit.arg("1e+308")), qPrintable(r.err));
+    QVERIFY2(!r.err.contains("missing \"mass\""), qPrintable(r.err));  // one error per field, no follow-ups
+  }
+
   void helpVersionAndUnknownCommands() {
     for (const QStringList& cmd : {QStringList{"scene", "validate"}, QStringList{"scene", "info"},
                                    QStringList{"scene", "vary"}, QStringList{"cloud"}}) {
