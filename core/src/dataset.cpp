@@ -233,9 +233,19 @@ void finalize(const DatasetConfig& c, const Inputs& in, const std::string& outDi
   for (const auto& u : units) {
     const std::string text = readFile(u.file);
     std::size_t start = 0;
-    while (start < text.size()) {
+    for (int line = 1; start < text.size(); ++line) {
       const auto eol = text.find('\n', start);
-      const Json p = Json::parse(text.substr(start, eol - start));
+      Json p;
+      try {
+        p = Json::parse(text.substr(start, eol - start));
+        for (const auto* key : {"scene", "index", "position", "quaternion", "vector9", "iterations", "attempts", "support"}) {
+          if (!p.contains(key)) throw std::invalid_argument(std::string("no \"") + key + "\"");
+        }
+      } catch (const std::exception& e) {
+        const std::string why = dynamic_cast<const Json::parse_error*>(&e) ? "not valid JSON: truncated?" : e.what();
+        throw InputError(u.file, "line " + std::to_string(line) + " is not a placement record (" + why +
+                                     "): the file is corrupt. Delete it and run the same command again to remake it.");
+      }
       start = eol == std::string::npos ? text.size() : eol + 1;
       jsonl += p.dump() + "\n";
       csv += p["scene"].get<std::string>() + "," + std::to_string(p["index"].get<int>());
@@ -453,6 +463,11 @@ Dataset readDataset(const std::string& directory) {
     manifest = Json::parse(readFile(manifestPath));
   } catch (const Json::exception& e) {
     throw InputError(manifestPath, std::string("is not valid JSON: ") + e.what());
+  }
+  if (!manifest.is_object() || !manifest.contains("format") || !manifest["format"].is_string() ||
+      !manifest.contains("version") || !manifest["version"].is_number_integer()) {
+    throw InputError(manifestPath, "is not a dataset manifest (a JSON object with \"format\": \"poise-dataset\" and "
+                                   "\"version\"); remake the dataset with `poise --no-gui dataset`");
   }
   if (manifest.value("format", "") != "poise-dataset") {
     throw InputError(manifestPath, "/format: expected \"poise-dataset\", got " + manifest.value("format", Json("")).dump());

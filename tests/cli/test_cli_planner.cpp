@@ -136,6 +136,23 @@ class TestCliPlanner : public QObject {
     QCOMPARE(r.code, 2);
     QVERIFY(r.err.startsWith("scenes/table.json: is a poise-scene file, expected an object file"));
     QVERIFY(!QFile::exists(dir.filePath("p.json")));
+    // a corrupted dataset: a truncated unit file, then a manifest that is not an object; each names the file
+    QFile unit(out + "/units/table-0001.jsonl");
+    QVERIFY(unit.open(QIODevice::ReadWrite));
+    QVERIFY(unit.resize(100));
+    unit.close();
+    r = runPoise(kDatasetArgs + QStringList{"--out", out});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err, out + "/units/table-0001.jsonl: line 1 is not a placement record (not valid JSON: truncated?): the "
+                          "file is corrupt. Delete it and run the same command again to remake it.\n");
+    QFile manifest(out + "/manifest.json");
+    QVERIFY(manifest.open(QIODevice::WriteOnly | QIODevice::Truncate));
+    manifest.write("[]");
+    manifest.close();
+    r = runPoise({"train", "--data", out, "--epochs", "1", "--out", dir.filePath("m.pt")});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err, out + "/manifest.json: is not a dataset manifest (a JSON object with \"format\": \"poise-dataset\" "
+                          "and \"version\"); remake the dataset with `poise --no-gui dataset`\n");
   }
 };
 
