@@ -81,7 +81,8 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
       "AdamW with linear warm-up and a cosine learning rate, an augmentation (rotation about gravity and\n"
       "translation, SCENES.md) per example per epoch. --exclude-scene leaves one scene out (leave-one-scene-\n"
       "out evaluation). Writes the model file (float32 weights + config + metadata), a training log CSV\n"
-      "(epoch, loss, learning rate, seconds) and a checkpoint every --checkpoint-every epochs and on Ctrl-C;\n"
+      "(epoch, loss, learning rate, seconds) and a checkpoint every --checkpoint-every epochs, at least every\n"
+      "--checkpoint-minutes minutes of training, and on Ctrl-C;\n"
       "`--resume <checkpoint>` continues exactly where it stopped (weights, optimiser, schedule, RNG, epoch)\n"
       "and needs the same data and options. The same seed, data and options give the same model.",
       {{"data", "FOLDER", "dataset folder (docs/dataset-format.md)", ""},
@@ -104,6 +105,7 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
        {"device", "cpu|cuda", "where the network runs", "cpu"},
        {"checkpoint", "FILE", "checkpoint file", "<out>.ckpt"},
        {"checkpoint-every", "N", "epochs between checkpoints (0 = only at the end and on Ctrl-C)", "10"},
+       {"checkpoint-minutes", "M", "also checkpoint after the first epoch ending M minutes after the last checkpoint (0 = every epoch)", "5"},
        {"resume", "FILE", "continue from this checkpoint", ""},
        {"snapshots", "LIST", "also write the model after these epochs as <out without .pt>.epochN.pt (a learning curve)", ""},
        {"log", "FILE", "training log CSV", "<out>.log.csv"},
@@ -142,6 +144,7 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
   options.checkpointPath = cl.valueOr("checkpoint", outPath + ".ckpt");
   cl.checkOutput("checkpoint", options.checkpointPath, {"resume"});  // resuming into its own checkpoint is the rule
   options.checkpointEvery = static_cast<int>(cl.integer("checkpoint-every", 10, 0, 1000000));
+  options.checkpointMinutes = realOption(cl, "checkpoint-minutes", 5, 0, 1e6);
   options.resumeFrom = cl.valueOr("resume", "");
   if (cl.value("snapshots")) {
     std::stringstream list(*cl.value("snapshots"));

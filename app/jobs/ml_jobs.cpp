@@ -59,6 +59,7 @@ void TrainJob::run(Progress& progress) {
   ml::TrainOptions options = options_;
   options.checkpointPath = out + ".ckpt";
   if (options.checkpointEvery <= 0) options.checkpointEvery = 10;
+  if (options.checkpointMinutes < 0) options.checkpointMinutes = 5;  // as the CLI: a killed run can resume
   options.onEpoch = [this](const std::vector<ml::EpochLog>& rows) {
     log_ = rows;
     const ml::EpochLog& r = rows.back();

@@ -217,6 +217,23 @@ class TestCliMl : public QObject {
     QVERIFY(runPoise(sampleArgs(ref, path("r1.json"), "1")).code >= 0);
     QVERIFY(runPoise(sampleArgs(cut, path("r2.json"), "1")).code >= 0);
     QCOMPARE(jsonFile(path("r1.json"))["candidates"].toArray(), jsonFile(path("r2.json"))["candidates"].toArray());
+    // SIGKILL (no handler runs): with --checkpoint-minutes 0 every epoch leaves a checkpoint, and the resumed
+    // run ends where the uninterrupted one did
+    const QString killed = path("killed.pt");
+    const QStringList everyEpoch = longer + QStringList{"--checkpoint-minutes", "0"};
+    QProcess k;
+    k.setWorkingDirectory(POISE_SOURCE_DIR);
+    k.start(qEnvironmentVariable("POISE_BINARY"), QStringList{"--no-gui", "train"} + everyEpoch + QStringList{"--out", killed});
+    QVERIFY(k.waitForStarted());
+    clock.restart();
+    while (lines(QString::fromUtf8(fileBytes(killed + ".log.csv"))).size() < 4 && clock.elapsed() < 600000) QTest::qWait(20);
+    ::kill(static_cast<pid_t>(k.processId()), SIGKILL);
+    QVERIFY(k.waitForFinished(-1));
+    QVERIFY(QFileInfo::exists(killed + ".ckpt"));
+    QVERIFY(!QFileInfo::exists(killed));
+    r = runPoise(QStringList{"train"} + everyEpoch + QStringList{"--resume", killed + ".ckpt", "--out", killed});
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    QCOMPARE(losses(killed), losses(ref));
     // resuming with other options is refused, naming the option
     r = runPoise(QStringList{"train", "--data", data_, "--epochs", "41", "--batch", "4", "--seed", "5", "--resume",
                              cut + ".ckpt", "--out", path("other.pt")});

@@ -572,6 +572,7 @@ std::vector<EpochLog> DiffusionModel::train(const std::vector<TrainingExample>& 
   const std::size_t n = examples.size();
   const std::size_t batch = static_cast<std::size_t>(std::max(1, options.batch));
   const int batches = static_cast<int>((n + batch - 1) / batch);
+  auto lastCheckpoint = std::chrono::steady_clock::now();
   for (int epoch = firstEpoch; epoch < options.epochs; ++epoch) {
     const auto start = std::chrono::steady_clock::now();
     const double lr = cosineRate(options, epoch);
@@ -646,9 +647,13 @@ std::vector<EpochLog> DiffusionModel::train(const std::vector<TrainingExample>& 
       save(options.snapshotStem + ".epoch" + std::to_string(epoch + 1) + ".pt");
     }
     const bool stop = progress.cancelled();
-    if (stop || (options.checkpointEvery > 0 && (epoch + 1) % options.checkpointEvery == 0) ||
+    const bool due = options.checkpointMinutes >= 0 &&
+                     std::chrono::duration<double>(std::chrono::steady_clock::now() - lastCheckpoint).count() >=
+                         60 * options.checkpointMinutes;
+    if (stop || due || (options.checkpointEvery > 0 && (epoch + 1) % options.checkpointEvery == 0) ||
         epoch + 1 == options.epochs) {
       writeCheckpoint(epoch + 1);
+      lastCheckpoint = std::chrono::steady_clock::now();
     }
     if (stop) throw Cancelled();
   }

@@ -74,6 +74,9 @@ struct TrainOptions {
   int threads = 2;      ///< torch intra-op threads and observation workers
   /// checkpoints (weights, optimiser, RNG, epoch, log): every N epochs (0 = never) and when cancelled
   int checkpointEvery = 0;
+  /// also after the first epoch that ends this many minutes after the last checkpoint (or the start), so a
+  /// killed run of long epochs or few epochs leaves something to resume; 0 = after every epoch, < 0 = never
+  double checkpointMinutes = -1;
   std::string checkpointPath;  ///< "" = no checkpoints
   std::string resumeFrom;      ///< a checkpoint to continue exactly ("" = start fresh)
   /// model files of the run so far after these epochs (a learning curve from one run): `<snapshotStem>.epochN.pt`
