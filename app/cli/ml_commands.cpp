@@ -77,14 +77,14 @@ std::string csvLog(const std::vector<ml::EpochLog>& log) {
 int train(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   CommandLine cl(
       "train --data <dataset folder> [--exclude-scene NAME] [--epochs E] [--seed S] [--resume ckpt] --out models/NAME.pt",
-      "Trains the diffusion placement model (MODEL.md) on a dataset folder made by `poise --no-gui dataset`:\n"
+      "Trains the diffusion placement model on a dataset folder made by `poise --no-gui dataset`:\n"
       "AdamW with linear warm-up and a cosine learning rate, an augmentation (rotation about gravity and\n"
-      "translation, SCENES.md) per example per epoch. --exclude-scene leaves one scene out (leave-one-scene-\n"
-      "out evaluation). Writes the model file (float32 weights + config + metadata), a training log CSV\n"
-      "(epoch, loss, learning rate, seconds) and a checkpoint every --checkpoint-every epochs, at least every\n"
-      "--checkpoint-minutes minutes of training, and on Ctrl-C;\n"
-      "`--resume <checkpoint>` continues exactly where it stopped (weights, optimiser, schedule, RNG, epoch)\n"
-      "and needs the same data and options. The same seed, data and options give the same model.",
+      "translation, docs/scene-format.md) per example per epoch. --exclude-scene leaves one scene out\n"
+      "(leave-one-scene-out evaluation). Writes the model file (float32 weights + config + metadata), a\n"
+      "training log CSV (epoch, loss, learning rate, seconds) and a checkpoint every --checkpoint-every\n"
+      "epochs, at least every --checkpoint-minutes minutes of training, and on Ctrl-C; `--resume\n"
+      "<checkpoint>` continues exactly where it stopped (weights, optimiser, schedule, RNG, epoch) and\n"
+      "needs the same data and options. The same seed, data and options give the same model.",
       {{"data", "FOLDER", "dataset folder (docs/dataset-format.md)", ""},
        {"exclude-scene", "NAME", "leave this scene of the dataset out", ""},
        {"epochs", "E", "training epochs", "100"},
@@ -96,7 +96,7 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
        {"min-snr-gamma", "G", "beyond the paper: weight each example's error by min(SNR_t, G)/G (0 = the paper's plain MSE)", "0"},
        {"seed", "S", "seed of the weights, the batches and the noise", "0"},
        {"denoiser", "unet|mlp", "1-D U-Net (Janner et al.) or residual MLP", "unet"},
-       {"context", "knn|global", "scene context: KNN of the object (MODEL.md) or the whole scene cloud", "knn"},
+       {"context", "knn|global", "scene context: the KNN of the object's query points or the whole scene cloud", "knn"},
        {"network-points", "N", "scene and object points fed to the encoder (each)", "256"},
        {"robustness-feature", "CAP", "beyond the paper: feed the encoder each context point's min(R, CAP)/CAP (N; 0 = off)", "0"},
        {"k", "K", "nearest scene points per query point", "16"},
@@ -501,8 +501,8 @@ int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostre
   CommandLine cl(
       "evaluate <scene.json> --object <object.json> --model <model.pt> [--variations 10] [--count 10]\n"
       "       [--guidance 0.1] [--seed S] --out evaluation.json",
-      "The model-card evaluation (MODEL.md, the paper's protocol): --count candidates in each of\n"
-      "--variations seeded variations of the scene (SCENES.md: rotation about gravity, translation),\n"
+      "The model-card evaluation (the paper's protocol): --count candidates in each of\n"
+      "--variations seeded variations of the scene (docs/scene-format.md: rotation about gravity, translation),\n"
       "sampled with guidance γ and without (γ = 0), every candidate validated. Reports the validity rate,\n"
       "valid over penetration-free (V/PF), the median of the candidates' min/median robustness after\n"
       "placing (valid ones) and the time per batch including validity, for both settings, as JSON.\n"

@@ -92,7 +92,7 @@ int sceneInfo(const std::vector<std::string>& args, std::ostream& out, std::ostr
 
 int sceneVary(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   CommandLine cl("scene vary <scene.json> --seed S --out <file.json>",
-                 "Writes the variation of a scene drawn for seed S (SCENES.md): a rotation about the gravity\n"
+                 "Writes the variation of a scene drawn for seed S (docs/scene-format.md): a rotation about the gravity\n"
                  "axis by a uniform angle in [0, 2pi) and a translation uniform in [-2, 2] m along x, y and\n"
                  "[-0.5, 0.5] m along z; every body (the ground too) and the object move together. The same\n"
                  "(scene, seed) always gives the same file. Prints the variation as JSON on stdout.",
