@@ -3,6 +3,7 @@
 #include <fstream>
 
 #include "poise/scene_io.h"
+#include "poise/statics_model.h"
 
 namespace poise::cli {
 
@@ -36,7 +37,13 @@ Document requireDocument(const std::string& path) {
 
 Document requireKind(const std::string& path, const std::string& kind) {
   Document doc = requireDocument(path);
-  if (doc.kind == kind) return doc;
+  if (doc.kind == kind) {
+    if (kind == "poise-scene") {
+      const Diagnostics d = interpenetrationErrors(compile(doc.scene), path);
+      if (d.hasErrors()) throw InputError(d);
+    }
+    return doc;
+  }
   if (kind == "poise-object") {
     throw InputError(path, "is a " + doc.kind + " file, expected an object file (\"format\": \"poise-object\", "
                            "e.g. scenes/objects/cube.json)");

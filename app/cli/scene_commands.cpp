@@ -7,6 +7,7 @@
 #include "cli/loading.h"
 #include "poise/body_geometry.h"
 #include "poise/scene_io.h"
+#include "poise/statics_model.h"
 #include "poise/variation.h"
 
 namespace poise::cli {
@@ -29,7 +30,10 @@ int sceneValidate(const std::vector<std::string>& args, std::ostream& out, std::
   }
   bool allValid = true;
   for (const auto& file : cl.positional()) {
-    const Document doc = loadDocument(file);
+    Document doc = loadDocument(file);
+    if (doc.kind == "poise-scene" && !doc.diagnostics.hasErrors()) {
+      doc.diagnostics.append(interpenetrationErrors(compile(doc.scene), file));
+    }
     for (const auto& d : doc.diagnostics.items()) err << d.format() << "\n";
     const bool valid = !doc.diagnostics.hasErrors();
     allValid = allValid && valid;

@@ -27,16 +27,8 @@ Json pyramidJson(const FrictionPyramid& p) {
 
 // the scene must not interpenetrate: deep penetrations are errors of the scene file
 void rejectPenetrations(const StaticsModel& model, const std::string& file) {
-  if (model.penetrations.empty()) return;
-  Diagnostics d;
-  for (const auto& p : model.penetrations) {
-    char depth[64];
-    std::snprintf(depth, sizeof depth, "%.4g m (penetration_tolerance %.4g m)", p.depth,
-                  model.settings.penetrationTolerance);
-    d.error(file, "", "bodies \"" + model.bodies[p.a].name + "\" and \"" + model.bodies[p.b].name +
-                          "\" interpenetrate by " + depth + "; move them apart");
-  }
-  throw InputError(d);
+  const Diagnostics d = interpenetrationErrors(model, file);
+  if (d.hasErrors()) throw InputError(d);
 }
 
 StaticsModel compileScene(const Document& doc, const std::string& file) {

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "poise/statics_model.h"
 
@@ -259,6 +260,19 @@ StaticsModel compile(const SceneSpec& scene) {
   std::vector<std::string> materials;
   for (const auto& b : scene.bodies) materials.push_back(b.material);
   return compile(makeSceneGeometry(scene), materials, scene.settings);
+}
+
+Diagnostics interpenetrationErrors(const StaticsModel& model, const std::string& file) {
+  Diagnostics d;
+  for (const auto& p : model.penetrations) {
+    char depth[64];
+    std::snprintf(depth, sizeof depth, "%.4g m (penetration_tolerance %.4g m)", p.depth,
+                  model.settings.penetrationTolerance);
+    d.error(file, "", "bodies \"" + model.bodies[static_cast<std::size_t>(p.a)].name + "\" and \"" +
+                          model.bodies[static_cast<std::size_t>(p.b)].name + "\" interpenetrate by " + depth +
+                          "; move them apart");
+  }
+  return d;
 }
 
 }  // namespace poise

@@ -1,4 +1,5 @@
 #include "poise/dataset.h"
+#include "poise/statics_model.h"
 
 #include <unistd.h>
 
@@ -55,6 +56,7 @@ Inputs loadInputs(const DatasetConfig& config) {
     auto r = loadScene(file);
     diag.append(r.diagnostics);
     if (!r.ok()) continue;
+    diag.append(interpenetrationErrors(compile(*r.value), file));
     SceneEntry e;
     e.file = file;
     e.spec = *r.value;

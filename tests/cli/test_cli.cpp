@@ -258,20 +258,20 @@ class TestCli : public QObject {
                         " (No such file or directory). Check that the folder exists and is writable.\n");
   }
 
-  // huge finite components are normalised by scaling first: [1e200, 0, 0, 1e200] is the unit quaternion
-  // [√½, 0, 0, √½] (its squared norm overflowed, and it had become [0, 0, 0, 0], treated as no rotation)
+  // huge finite components are normalised by scaling first: [0, 0, 1e200, 1e200] is the unit quaternion
+  // [0, 0, √½, √½] (its squared norm overflowed, and it had become [0, 0, 0, 0], treated as no rotation)
   void hugeComponentsNormaliseWithoutOverflow() {
     QTemporaryDir dir;
     std::string scene = fileBytes(sourcePath("scenes/table.json").c_str()).toStdString();
     const std::string top = "\"name\": \"top\"";
     const auto at = scene.find("\"quaternion\"", scene.find(top));
     QVERIFY(scene.find(top) != std::string::npos && at != std::string::npos);
-    scene.replace(at, scene.find(']', at) + 1 - at, "\"quaternion\": [1e200, 0, 0, 1e200]");
+    scene.replace(at, scene.find(']', at) + 1 - at, "\"quaternion\": [0, 0, 1e200, 1e200]");  // a quarter turn about z
     const QString file = QString::fromStdString(writeText(dir, "big.json", scene));
     Run r = runPoise({"scene", "validate", file});
     QCOMPARE(r.code, 0);
     QVERIFY2(r.err.contains(file + ": /bodies/3/pose/quaternion: warning: quaternion has norm 1.414213562373095e+200; "
-                                   "normalised to [0.7071067811865475, 0.0, 0.0, 0.7071067811865475]"),
+                                   "normalised to [0.0, 0.0, 0.7071067811865475, 0.7071067811865475]"),
              qPrintable(r.err));
     // validate --pose: 1e200,0,0,3e200 turns the cube by 2 atan(1/3) = 36.9° about x, as 1,0,0,3 does
     auto verdict = [](const QString& q) {
@@ -341,6 +341,37 @@ class TestCli : public QObject {
     QVERIFY2(r.err.contains(file + ": /bodies/1/mass: must be at most 1000000000 kg" + limit.arg("1e+308")), qPrintable(r.err));
     QVERIFY2(r.err.contains(file + ": /bodies/3/shape/size/1: must be at most 10000 m" + limit.arg("1e+308")), qPrintable(r.err));
     QVERIFY2(!r.err.contains("missing \"mass\""), qPrintable(r.err));  // one error per field, no follow-ups
+  }
+
+  // one rule for an interpenetrating scene: every command that loads it refuses it with the same message
+  // (plan, sample, dataset and scene validate had accepted it; stability, robustness and validate had not)
+  void interpenetratingScenesAreRefusedEverywhere() {
+    QTemporaryDir dir;
+    QJsonObject scene = QJsonDocument::fromJson(fileBytes(sourcePath("scenes/table.json").c_str())).object();
+    QJsonArray bodies = scene["bodies"].toArray();
+    QJsonObject top = bodies[3].toObject(), pose = top["pose"].toObject();
+    pose["position"] = QJsonArray{0, 0, 2.0};  // 15 cm down into both legs
+    top["pose"] = pose;
+    bodies[3] = top;
+    scene["bodies"] = bodies;
+    const QString file = QString::fromStdString(writeText(dir, "sunk.json", QJsonDocument(scene).toJson().toStdString()));
+    const QString message = file + ": bodies \"leg_left\" and \"top\" interpenetrate by 0.15 m (penetration_tolerance "
+                                   "0.005 m); move them apart\n" +
+                            file + ": bodies \"leg_right\" and \"top\" interpenetrate by 0.15 m (penetration_tolerance "
+                                   "0.005 m); move them apart\n";
+    const QString cube = "scenes/objects/cube.json";
+    const std::vector<QStringList> commands{
+        {"scene", "validate", "--quiet", file},
+        {"stability", file},
+        {"plan", file, "--object", cube, "--out", dir.filePath("p.json")},
+        {"sample", file, "--object", cube, "--model", "models/all.pt", "--out", dir.filePath("s.json")},
+        {"dataset", "--scenes", file, "--object", cube, "--per-scene", "2", "--out", dir.filePath("d")}};
+    for (const auto& c : commands) {
+      const Run r = runPoise(c);
+      QCOMPARE(r.code, 2);
+      QCOMPARE(r.err, message);
+    }
+    QCOMPARE(QDir(dir.path()).entryList(QDir::AllEntries | QDir::NoDotAndDotDot), QStringList{"sunk.json"});
   }
 
   void helpVersionAndUnknownCommands() {

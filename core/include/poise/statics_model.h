@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "poise/body_geometry.h"
+#include "poise/diagnostics.h"
 #include "poise/convex_polyhedron.h"
 #include "poise/scene_spec.h"
 
@@ -60,6 +61,10 @@ StaticsModel compile(const SceneSpec& scene);
 /// Builds the model of given geometries (e.g. a scene plus a placed object) with the scene's settings.
 StaticsModel compile(const std::vector<BodyGeometry>& bodies, const std::vector<std::string>& materials,
                      const SceneSettings& settings);
+
+/// The scene's interpenetrations deeper than its tolerance as errors of `file` (empty if none): every
+/// command that loads a scene refuses them, the same way
+Diagnostics interpenetrationErrors(const StaticsModel& model, const std::string& file);
 
 /// One interface between two bodies, or none (also reports deep penetration through `depth`).
 /// Exposed for tests; compile() uses it for every pair the broad phase finds.
