@@ -25,19 +25,8 @@ Json pyramidJson(const FrictionPyramid& p) {
   return {{"sides", p.sides}, {"type", p.circumscribed ? "circumscribed" : "inscribed"}};
 }
 
-// the scene must not interpenetrate: deep penetrations are errors of the scene file
-void rejectPenetrations(const StaticsModel& model, const std::string& file) {
-  const Diagnostics d = interpenetrationErrors(model, file);
-  if (d.hasErrors()) throw InputError(d);
-}
-
-StaticsModel compileScene(const Document& doc, const std::string& file) {
-  StaticsModel model = compile(doc.scene);
-  rejectPenetrations(model, file);
-  return model;
-}
-
-StaticsModel compileScene(const std::string& file) { return compileScene(requireKind(file, "poise-scene"), file); }
+// requireKind has refused an interpenetrating scene already
+StaticsModel compileScene(const std::string& file) { return compile(requireKind(file, "poise-scene").scene); }
 
 std::string describeBody(const StaticsModel& m, int i) { return i >= 0 ? m.bodies[static_cast<std::size_t>(i)].name : ""; }
 
@@ -223,7 +212,7 @@ int robustness(const std::vector<std::string>& args, std::ostream& out, std::ost
   if (cl.value("direction")) throw UsageError("--direction needs --point");
   const std::string outPath = cl.output("out");
   const Document doc = requireKind(file, "poise-scene");
-  const StaticsModel model = compileScene(doc, file);
+  const StaticsModel model = compile(doc.scene);
   CloudOptions co;
   co.points = static_cast<std::size_t>(cl.integer("points", 1024, 1, 10000000));
   co.seed = cl.seed("seed", 0);
@@ -286,7 +275,6 @@ int validate(const std::vector<std::string>& args, std::ostream& out, std::ostre
   const std::string file = cl.positional()[0];
   const Document scene = requireKind(file, "poise-scene");
   const PlacementEvaluator evaluator(scene.scene, object.scene.bodies.front(), object.scene.baseDirectory);
-  rejectPenetrations(evaluator.sceneModel(), file);
   ValidityOptions vo;
   vo.pyramid = pyramid;
   vo.robustnessPoints = static_cast<std::size_t>(cl.integer("robustness-points", 1024, 0, 10000000));
