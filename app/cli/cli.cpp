@@ -32,6 +32,8 @@ const std::vector<Command>& commands() {
       {"sample", "placements by the diffusion model with robustness guidance, validated, as JSON", sample},
       {"evaluate", "validity of a model's samples over seeded scene variations, with and without guidance", evaluate},
       {"reproduce", "the paper's Tables I-IV from the leave-one-out models and the planner, beside the paper's numbers", reproduce},
+      {"model info", "check a model file (header, shapes, weights checksum) and print its configuration", modelInfo},
+      {"model upgrade", "rewrite a model file of an earlier format in the current one", modelUpgrade},
       {"compare-engines", "robustness fields of the LP and the decoupled engine: their differences", compareEngines},
   };
   return list;
@@ -84,7 +86,7 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
       return kTaskFailed;
     }
   }
-  err << "poise: unknown command \"" << args[0] << (args.size() > 1 && args[0] == "scene" ? " " + args[1] : "")
+  err << "poise: unknown command \"" << args[0] << (args.size() > 1 && (args[0] == "scene" || args[0] == "model") ? " " + args[1] : "")
       << "\"\n\n" << overview();
   return kBadInput;
 }

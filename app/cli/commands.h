@@ -19,6 +19,8 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
 int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int reproduce(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int modelInfo(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int modelUpgrade(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int compareEngines(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 }  // namespace poise::cli

@@ -618,3 +618,56 @@ int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostre
 }
 
 }  // namespace poise::cli
+
+namespace poise::cli {
+
+int modelInfo(const std::vector<std::string>& args, std::ostream& out, std::ostream&) {
+  CommandLine cl("model info <model.pt>",
+                 "Loads a model file, checking its header, its configuration against the weights' shapes and its\n"
+                 "weights checksum (docs/model-files.md), and prints the configuration and training metadata as JSON.",
+                 {}, 1, 1);
+  if (!cl.parse(args)) {
+    out << cl.help();
+    return kSuccess;
+  }
+  const std::string file = cl.positional()[0];
+  const ml::DiffusionModel model = ml::DiffusionModel::load(file);
+  const ml::ModelConfig& c = model.config();
+  const ml::ModelMetadata& md = model.metadata();
+  Json j;
+  j["model"] = file;
+  j["format_version"] = ml::kModelFormatVersion;
+  j["weights_verified"] = true;
+  j["parameters"] = model.parameterCount();
+  j["config"] = {{"denoiser", c.denoiser}, {"time_steps", c.timeSteps}, {"scene_network_points", c.sceneNetworkPoints},
+                 {"object_network_points", c.objectNetworkPoints}, {"context", c.context}, {"k", c.k},
+                 {"query_points", c.queryPoints}, {"max_context", c.maxContext}, {"latent", c.latent},
+                 {"width", c.width}, {"time_embedding", c.timeEmbedding}, {"position_scale", number(c.positionScale)},
+                 {"robustness_feature_cap", number(c.robustnessFeatureCap)}, {"seed", c.seed}};
+  j["metadata"] = {{"dataset_manifest_hash", md.datasetManifestHash}, {"excluded_scene", md.excludedScene},
+                   {"git_revision", md.gitRevision}, {"training_seed", md.trainingSeed}, {"epochs", md.epochs},
+                   {"final_loss", number(md.finalLoss)}};
+  out << j.dump(2) << "\n";
+  return kSuccess;
+}
+
+int modelUpgrade(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  CommandLine cl("model upgrade <model.pt> --out <new.pt>",
+                 "Rewrites a model file of an earlier format (version 2: no weights checksum) in the current one, with\n"
+                 "the same configuration, metadata and weights; a current file is rewritten unchanged. --out may\n"
+                 "equal the input (the file is replaced atomically).",
+                 {{"out", "FILE", "the converted model file (written atomically)", ""}}, 1, 1);
+  if (!cl.parse(args)) {
+    out << cl.help();
+    return kSuccess;
+  }
+  const std::string file = cl.positional()[0];
+  // replacing the input in place is this command's purpose (atomically: the old file stays if anything fails)
+  const std::string outPath = cl.required("out") == file ? file : cl.output("out");
+  const ml::DiffusionModel model = ml::DiffusionModel::load(file, /*allowUnverified=*/true);
+  model.save(outPath);
+  err << "wrote " << outPath << " (model format version " << ml::kModelFormatVersion << ")\n";
+  return kSuccess;
+}
+
+}  // namespace poise::cli

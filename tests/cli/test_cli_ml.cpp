@@ -2,12 +2,14 @@
 // Ctrl-C and an exact --resume, sampling with validity, trace and seeds, and the errors a user meets
 // (wrong folder, unknown scene, truncated model, unavailable device, resume with other options).
 #include <QJsonArray>
+#include <QRegularExpression>
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QTemporaryDir>
 #include <QtTest>
 #include <cmath>
 #include <csignal>
+#include <functional>
 
 #include "cli/cli_runner.h"
 
@@ -284,6 +286,77 @@ class TestCliMl : public QObject {
     QCOMPARE(r.code, 2);
     QCOMPARE(r.err.trimmed(), QString("poise sample: --eta: expected a number in [0, 1], got 2"));
     QVERIFY(!QFileInfo::exists(path("x.json")));
+  }
+
+  // a model file damaged in its weights or its header is refused, naming the file (exit 2); an earlier
+  // format without the checksum is converted by `model upgrade` into a file that samples the same
+  void damagedModelFilesAreRefused() {
+    const QByteArray bytes = fileBytes(model_);
+    auto damaged = [&](const QString& name, const std::function<void(QByteArray&)>& edit) {
+      QByteArray b = bytes;
+      edit(b);
+      QFile f(path(name));
+      if (!f.open(QIODevice::WriteOnly)) qFatal("cannot write %s", qPrintable(path(name)));
+      f.write(b);
+      return path(name);
+    };
+    auto replace = [](QByteArray& b, const QByteArray& from, const QByteArray& to) {
+      QCOMPARE(b.count(from), 1);
+      b.replace(from, to);
+    };
+    // one flipped bit in the middle of the file: inside the weights
+    const QString flipped = damaged("flipped.pt", [](QByteArray& b) { b[b.size() / 2] = char(b[b.size() / 2] ^ 0x01); });
+    Run r = runPoise({"model", "info", flipped});
+    QCOMPARE(r.code, 2);
+    QVERIFY2(QRegularExpression("^" + QRegularExpression::escape(flipped) +
+                                ": weights are corrupted \\(checksum [0-9a-f]{16}, the header says [0-9a-f]{16}\\); "
+                                "re-train or copy the file again\n$")
+                 .match(r.err)
+                 .hasMatch(),
+             qPrintable(r.err));
+    r = runPoise(sampleArgs(flipped, path("x.json"), "0"));
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.startsWith(flipped + ": weights are corrupted"), qPrintable(r.err));
+    // a header whose configuration does not fit the weights
+    const QString latent = damaged("latent.pt", [&](QByteArray& b) { replace(b, "\"latent\":1024", "\"latent\":1924"); });
+    r = runPoise({"model", "info", latent});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err, latent + ": weights do not match its configuration: /config gives encoder.p2.weight the shape "
+                             "[1924, 512], the file holds [1024, 512]; the header is damaged: re-train or copy the file "
+                             "again\n");
+    const QString denoiser = damaged("uoet.pt", [&](QByteArray& b) { replace(b, "\"denoiser\":\"unet\"", "\"denoiser\":\"uoet\""); });
+    r = runPoise(sampleArgs(denoiser, path("x.json"), "0"));
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err, denoiser + ": /config/denoiser: \"uoet\" is not \"unet\" or \"mlp\"; the header is damaged: "
+                               "re-train or copy the file again\n");
+    const QString huge = damaged("huge.pt", [&](QByteArray& b) { replace(b, "\"latent\":1024", "\"latent\":9999"); });
+    r = runPoise({"model", "info", huge});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err, huge + ": /config/latent: 9999 is out of range (1 to 8192); the header is damaged: re-train or "
+                           "copy the file again\n");
+    QVERIFY(!QFileInfo::exists(path("x.json")));
+    // format 2 (no checksum): refused with the conversion to run, which gives a file that samples the same
+    const QString old = damaged("old.pt", [&](QByteArray& b) {
+      replace(b, "\"version\":3", "\"version\":2");
+      replace(b, "\"weights_fnv1a64\"", "\"weights_unknown\"");
+    });
+    r = runPoise(sampleArgs(old, path("x.json"), "0"));
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err, old + ": has model format version 2 (weights without a checksum); convert it once with `poise "
+                          "--no-gui model upgrade " + old + " --out NEW.pt`\n");
+    r = runPoise({"model", "upgrade", old, "--out", old});
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    QCOMPARE(r.err, "wrote " + old + " (model format version 3)\n");
+    r = runPoise({"model", "info", old});
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    const QJsonObject info = QJsonDocument::fromJson(r.out.toUtf8()).object();
+    QCOMPARE(info["format_version"].toInt(), 3);
+    QCOMPARE(info["weights_verified"].toBool(), true);
+    QCOMPARE(info["metadata"].toObject()["epochs"].toInt(), 3);
+    QCOMPARE(info["config"].toObject()["latent"].toInt(), 1024);
+    QVERIFY(runPoise(sampleArgs(model_, path("s-orig.json"), "6")).code >= 0);
+    QVERIFY(runPoise(sampleArgs(old, path("s-upgraded.json"), "6")).code >= 0);
+    QCOMPARE(jsonFile(path("s-upgraded.json"))["candidates"].toArray(), jsonFile(path("s-orig.json"))["candidates"].toArray());
   }
 
   void cudaIsAClearErrorWithoutIt() {

@@ -16,7 +16,9 @@
 
 namespace poise::ml {
 
-inline constexpr int kModelFormatVersion = 2;
+inline constexpr int kModelFormatVersion = 3;
+/// format 2: the same file without the weights checksum; read only to convert it (`model upgrade`)
+inline constexpr int kLegacyModelFormatVersion = 2;
 
 struct ModelConfig {
   std::string denoiser = "unet";  ///< "unet" (Janner-style 1-D U-Net) or "mlp" (residual MLP)
@@ -175,8 +177,10 @@ class DiffusionModel {
 
   /// One file: format version, config, metadata, float32 weights. Written atomically.
   void save(const std::string& path) const;
-  /// Throws InputError naming the file: unreadable, truncated/corrupted, wrong version, config mismatch.
-  static DiffusionModel load(const std::string& path);
+  /// Throws InputError naming the file: unreadable, truncated/corrupted, wrong version, a configuration out
+  /// of range, weights of another shape or failing the header's checksum. allowUnverified also reads
+  /// format 2 (no checksum), for converting such a file.
+  static DiffusionModel load(const std::string& path, bool allowUnverified = false);
   /// The model a checkpoint continues (its config; weights are loaded by train() with resumeFrom).
   static DiffusionModel fromCheckpoint(const std::string& path);
 
