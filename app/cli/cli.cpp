@@ -50,7 +50,8 @@ std::string overview() {
     out += left + c.summary + "\n";
   }
   out += "\nRun `poise --no-gui <command> --help` for the options of one command.\n"
-         "Exit codes: 0 success, 1 the task failed, 2 bad input or usage.\n";
+         "Exit codes: 0 success, 1 the task failed, 2 bad input or usage. On exit 1 or 2 no --out file is\n"
+         "written (one already there is kept); a failed plan or sample prints its report on stdout.\n";
   return out;
 }
 

@@ -485,12 +485,17 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
     t["steps"] = steps;
     writeFileAtomically(tracePath, t.dump() + "\n");
   }
-  writeFileAtomically(outPath, j.dump(2) + "\n");
   out << j.dump(2) << "\n";
   err << "sample: " << validCount << " of " << poses.size() << " candidates valid; "
-      << static_cast<int>(std::lround((timing.total + settleSeconds + validitySeconds) * 1000)) << " ms for the batch incl. validity; wrote "
-      << outPath << "\n";
-  return validCount > 0 ? kSuccess : kTaskFailed;
+      << static_cast<int>(std::lround((timing.total + settleSeconds + validitySeconds) * 1000)) << " ms for the batch incl. validity; ";
+  // a failure keeps whatever --out held: the candidates go to stdout only
+  if (validCount == 0) {
+    err << "none valid: the candidates are on stdout, " << outPath << " was not written\n";
+    return kTaskFailed;
+  }
+  writeFileAtomically(outPath, j.dump(2) + "\n");
+  err << "wrote " << outPath << "\n";
+  return kSuccess;
 }
 
 }  // namespace poise::cli

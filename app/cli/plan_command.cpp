@@ -60,7 +60,8 @@ int plan(const std::vector<std::string>& args, std::ostream& out, std::ostream& 
                  "drifts to uniform), two object points whose joining line passes closest to the centre of mass,\n"
                  "mates them with opposing normals and validates the pose; it stops at the first valid pose.\n"
                  "Writes the pose (position, quaternion x, y, z, w, the 9-D vector), its validity report and the\n"
-                 "planner statistics as JSON (also to stdout). Exit 0 with a valid pose, 1 if none was found.",
+                 "planner statistics as JSON (also to stdout). Exit 0 with a valid pose, 1 if none was found: then\n"
+                 "the report is on stdout only and --out is not written (a file already there is kept).",
                  plannerOptions({{"object", "FILE", "object file (\"format\": \"poise-object\")", ""},
                                  {"seed", "S", "planner seed", "0"},
                                  {"out", "FILE", "output JSON (written atomically)", ""}}),
@@ -86,14 +87,15 @@ int plan(const std::vector<std::string>& args, std::ostream& out, std::ostream& 
   j["seed"] = seed;
   const Json details = planJson(r, planner);
   for (const auto& [k, v] : details.items()) j[k] = v;
-  writeFileAtomically(outPath, j.dump(2) + "\n");
   out << j.dump(2) << "\n";
+  // a failure keeps whatever --out held: the report of the last pose tried goes to stdout only
   if (!r.success) {
     err << "plan: no valid pose in " << r.iterations << " iterations (" << r.penetrating << " penetrating, "
-        << r.noContact << " without support, " << r.unstable << " unstable); wrote the last pose tried to " << outPath
-        << "\n";
+        << r.noContact << " without support, " << r.unstable << " unstable); the last pose tried is on stdout, "
+        << outPath << " was not written\n";
     return kTaskFailed;
   }
+  writeFileAtomically(outPath, j.dump(2) + "\n");
   err << "plan: valid pose after " << r.iterations << " iterations; wrote " << outPath << "\n";
   return kSuccess;
 }

@@ -35,6 +35,14 @@ class TestCliMl : public QObject {
             "--steps", "10", "--seed", seed, "--scene-points", "256", "--object-points", "256", "--out", out};
   }
 
+  // the candidates a sample run prints on stdout (its --out is written only when one is valid)
+  QJsonArray sampled(const QString& model, const QString& seed) const {
+    const Run r = runPoise(sampleArgs(model, path("sampled.json"), seed));
+    const QJsonArray c = QJsonDocument::fromJson(r.out.toUtf8()).object()["candidates"].toArray();
+    if ((r.code != 0 && r.code != 1) || c.size() != 4) qFatal("sample %s failed: %s", qPrintable(model), qPrintable(r.err));
+    return c;
+  }
+
  private Q_SLOTS:
   void initTestCase() {
     data_ = path("data");
@@ -67,11 +75,9 @@ class TestCliMl : public QObject {
     QVERIFY(QFileInfo::exists(path("snap.epoch1.pt")));
     QVERIFY(QFileInfo::exists(path("snap.epoch3.pt")));
     // the last snapshot is the final model (same weights: the same samples); the first is another
-    QVERIFY(runPoise(sampleArgs(m, path("s-final.json"), "1")).code >= 0);
-    QVERIFY(runPoise(sampleArgs(path("snap.epoch3.pt"), path("s-3.json"), "1")).code >= 0);
-    QVERIFY(runPoise(sampleArgs(path("snap.epoch1.pt"), path("s-1.json"), "1")).code >= 0);
-    QCOMPARE(jsonFile(path("s-3.json"))["candidates"].toArray(), jsonFile(path("s-final.json"))["candidates"].toArray());
-    QVERIFY(jsonFile(path("s-1.json"))["candidates"].toArray() != jsonFile(path("s-final.json"))["candidates"].toArray());
+    const QJsonArray final = sampled(m, "1");
+    QCOMPARE(sampled(path("snap.epoch3.pt"), "1"), final);
+    QVERIFY(sampled(path("snap.epoch1.pt"), "1") != final);
     const Run bad = runPoise(QStringList{"train", "--data", data_, "--snapshots", "2,4", "--out", path("bad.pt")} + kTrainSmall);
     QCOMPARE(bad.code, 2);
     QVERIFY2(bad.err.contains("--snapshots: expected comma-separated epochs in [1, 3], got \"4\""), qPrintable(bad.err));
@@ -81,7 +87,8 @@ class TestCliMl : public QObject {
     const QString out = path("s.json"), trace = path("trace.json");
     const Run r = runPoise(sampleArgs(model_, out, "4") + QStringList{"--trace", trace});
     QVERIFY2(r.code == 0 || r.code == 1, qPrintable(r.err));  // an untrained model may find nothing valid
-    const QJsonObject j = jsonFile(out);
+    const QJsonObject j = QJsonDocument::fromJson(r.out.toUtf8()).object();
+    QCOMPARE(jsonFile(out), r.code == 0 ? j : QJsonObject());  // --out only when one is valid
     const QJsonArray c = j["candidates"].toArray();
     QCOMPARE(c.size(), 4);
     for (const auto& v : c) {
@@ -117,13 +124,16 @@ class TestCliMl : public QObject {
     const QString plain = path("plain.json"), settled = path("settled.json");
     const QStringList args{"sample", "scenes/table.json", "--object", "scenes/objects/cube.json", "--model",
                            "models/all.pt", "--count", "4", "--seed", "2"};
-    QVERIFY(runPoise(args + QStringList{"--out", plain}).code >= 0);
+    const Run p = runPoise(args + QStringList{"--out", plain});
+    QVERIFY2(p.code == 0 || p.code == 1, qPrintable(p.err));
     const Run r = runPoise(args + QStringList{"--settle", "--out", settled});
     QVERIFY2(r.code == 0 || r.code == 1, qPrintable(r.err));
-    const QJsonObject j = jsonFile(settled);
+    const QJsonObject j = QJsonDocument::fromJson(r.out.toUtf8()).object(),
+                      unsettled = QJsonDocument::fromJson(p.out.toUtf8()).object();
     QCOMPARE(j["settle"].toObject()["max_shift_m"].toDouble(), 0.1);
-    QVERIFY(jsonFile(plain)["settle"].isNull());
-    const QJsonArray sampledCandidates = jsonFile(plain)["candidates"].toArray(), c = j["candidates"].toArray();
+    QVERIFY(unsettled["settle"].isNull());
+    const QJsonArray sampledCandidates = unsettled["candidates"].toArray(), c = j["candidates"].toArray();
+    QCOMPARE(c.size(), 4);
     int moved = 0, levelledCount = 0;
     for (int i = 0; i < 4; ++i) {
       const QJsonObject o = c[i].toObject(), info = o["settle"].toObject();
@@ -174,13 +184,9 @@ class TestCliMl : public QObject {
   }
 
   void sameSeedSameCandidates() {
-    const Run a = runPoise(sampleArgs(model_, path("a.json"), "9"));
-    const Run b = runPoise(sampleArgs(model_, path("b.json"), "9"));
-    const Run c = runPoise(sampleArgs(model_, path("c.json"), "10"));
-    QVERIFY(a.code >= 0 && b.code >= 0 && c.code >= 0);
-    const auto candidates = [&](const QString& f) { return jsonFile(path(f))["candidates"].toArray(); };
-    QCOMPARE(candidates("a.json"), candidates("b.json"));
-    QVERIFY(candidates("a.json") != candidates("c.json"));
+    const QJsonArray a = sampled(model_, "9");
+    QCOMPARE(sampled(model_, "9"), a);
+    QVERIFY(sampled(model_, "10") != a);
   }
 
   void ctrlCStopsAndResumeContinuesExactly() {
@@ -216,9 +222,7 @@ class TestCliMl : public QObject {
       return out;
     };
     QCOMPARE(losses(cut), losses(ref));
-    QVERIFY(runPoise(sampleArgs(ref, path("r1.json"), "1")).code >= 0);
-    QVERIFY(runPoise(sampleArgs(cut, path("r2.json"), "1")).code >= 0);
-    QCOMPARE(jsonFile(path("r1.json"))["candidates"].toArray(), jsonFile(path("r2.json"))["candidates"].toArray());
+    QCOMPARE(sampled(cut, "1"), sampled(ref, "1"));
     // SIGKILL (no handler runs): with --checkpoint-minutes 0 every epoch leaves a checkpoint, and the resumed
     // run ends where the uninterrupted one did
     const QString killed = path("killed.pt");
@@ -354,9 +358,24 @@ class TestCliMl : public QObject {
     QCOMPARE(info["weights_verified"].toBool(), true);
     QCOMPARE(info["metadata"].toObject()["epochs"].toInt(), 3);
     QCOMPARE(info["config"].toObject()["latent"].toInt(), 1024);
-    QVERIFY(runPoise(sampleArgs(model_, path("s-orig.json"), "6")).code >= 0);
-    QVERIFY(runPoise(sampleArgs(old, path("s-upgraded.json"), "6")).code >= 0);
-    QCOMPARE(jsonFile(path("s-upgraded.json"))["candidates"].toArray(), jsonFile(path("s-orig.json"))["candidates"].toArray());
+    QCOMPARE(sampled(old, "6"), sampled(model_, "6"));
+  }
+
+  // nothing valid (one denoising step of a 3-epoch model) is exit 1: the old --out is kept, the
+  // candidates are on stdout
+  void aFailedSampleKeepsTheOldOutput() {
+    const QString out = path("kept.json");
+    QFile f(out);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write("previous result\n");
+    f.close();
+    QStringList args = sampleArgs(model_, out, "1");
+    args[args.indexOf("--steps") + 1] = "1";
+    const Run r = runPoise(args);
+    QCOMPARE(r.code, 1);
+    QVERIFY2(r.err.endsWith("none valid: the candidates are on stdout, " + out + " was not written\n"), qPrintable(r.err));
+    QCOMPARE(QJsonDocument::fromJson(r.out.toUtf8()).object()["candidates"].toArray().size(), 4);
+    QCOMPARE(fileBytes(out), QByteArray("previous result\n"));
   }
 
   void cudaIsAClearErrorWithoutIt() {

@@ -67,6 +67,23 @@ class TestCliPlanner : public QObject {
     }
   }
 
+  // a plan that finds nothing (one iteration in the Cantilever scene fails for this seed) is exit 1 and
+  // leaves an existing --out as it was; the report of the last pose tried is on stdout
+  void aFailedPlanKeepsTheOldOutput() {
+    QTemporaryDir dir;
+    const QString out = dir.filePath("placement.json");
+    QFile f(out);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write("previous result\n");
+    f.close();
+    const Run r = runPoise({"plan", "scenes/cantilever.json", "--object", "scenes/objects/cube.json", "--seed", "4",
+                            "--max-iterations", "1", "--out", out});
+    QCOMPARE(r.code, 1);
+    QVERIFY2(r.err.endsWith("the last pose tried is on stdout, " + out + " was not written\n"), qPrintable(r.err));
+    QCOMPARE(json(r.out.toUtf8())["success"].toBool(true), false);
+    QCOMPARE(fileBytes(out), QByteArray("previous result\n"));
+  }
+
   void datasetIsByteIdenticalWhateverTheSharding() {
     QTemporaryDir dir;
     const QString whole = dir.filePath("whole"), a = dir.filePath("a"), b = dir.filePath("b"), merged = dir.filePath("m");
