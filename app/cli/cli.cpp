@@ -5,6 +5,7 @@
 
 #include "cli/command_line.h"
 #include "cli/commands.h"
+#include "cli/terminal_progress.h"
 #include "poise/diagnostics.h"
 #include "poise/version.h"
 
@@ -66,6 +67,7 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     out << "poise " << kVersion << " (" << kGitRevision << ")\n";
     return kSuccess;
   }
+  installSignalCleanup();
   for (const auto& c : commands()) {
     // match one or two command words
     const auto space = c.words.find(' ');

@@ -6,11 +6,24 @@
 #include <csignal>
 #include <cstdio>
 
+#include "poise/file_io.h"
+
 namespace poise::cli {
 namespace {
 
+// a fatal signal: remove the temporaries of the writes in progress, then die of the signal as usual
+void onFatalSignal(int sig) {
+  removeTemporaryFiles();
+  std::signal(sig, SIG_DFL);
+  ::raise(sig);
+}
+
 std::atomic<bool> interrupted{false};
-void onInterrupt(int) { interrupted = true; }
+// the first Ctrl-C asks the work to stop cleanly; a second one stops the process at once
+void onInterrupt(int sig) {
+  if (interrupted) onFatalSignal(sig);
+  interrupted = true;
+}
 using Handler = void (*)(int);
 Handler previous = SIG_DFL;
 
@@ -22,6 +35,15 @@ std::string clock(double seconds) {
 }
 
 }  // namespace
+
+void installSignalCleanup() {
+  std::signal(SIGINT, onFatalSignal);
+  std::signal(SIGTERM, onFatalSignal);
+  // nohup's ignored hang-up stays ignored
+  if (std::signal(SIGHUP, onFatalSignal) == SIG_IGN) std::signal(SIGHUP, SIG_IGN);
+  // past a file-size limit a write fails (EFBIG, reported like a full disk) instead of killing the process
+  std::signal(SIGXFSZ, SIG_IGN);
+}
 
 TerminalProgress::TerminalProgress(std::ostream& err)
     : err_(err), terminal_(::isatty(STDERR_FILENO) == 1), start_(std::chrono::steady_clock::now()) {

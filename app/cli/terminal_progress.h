@@ -8,6 +8,10 @@
 
 namespace poise::cli {
 
+/// For the headless process: SIGINT, SIGTERM and SIGHUP remove the temporaries of the writes in progress
+/// before the process dies of the signal; SIGXFSZ is ignored, so a write past a file-size limit fails.
+void installSignalCleanup();
+
 class TerminalProgress final : public Progress {
  public:
   /// installs a SIGINT handler for its lifetime: the first Ctrl-C asks the work to stop cleanly

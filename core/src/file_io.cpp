@@ -1,7 +1,10 @@
 #include "poise/file_io.h"
 
+#include <dirent.h>
 #include <sys/stat.h>
 #include <unistd.h>
+
+#include <csignal>
 
 #include <atomic>
 #include <cerrno>
@@ -28,6 +31,67 @@ std::string readFile(const std::string& path) {
   return ss.str();
 }
 
+namespace {
+
+// the temporaries being written now, in fixed storage so that a signal handler can remove them
+constexpr int kSlots = 64;
+constexpr std::size_t kPathBytes = 4096;
+struct TemporarySlot {
+  std::atomic<bool> claimed{false}, live{false};
+  char path[kPathBytes];
+};
+TemporarySlot slots[kSlots];
+
+class RegisteredTemporary {
+ public:
+  explicit RegisteredTemporary(const std::string& path) {
+    if (path.size() >= kPathBytes) return;
+    for (int i = 0; i < kSlots; ++i) {
+      bool expected = false;
+      if (slots[i].claimed.compare_exchange_strong(expected, true)) {
+        std::memcpy(slots[i].path, path.c_str(), path.size() + 1);
+        slots[i].live = true;
+        slot_ = i;
+        return;
+      }
+    }
+  }
+  ~RegisteredTemporary() {
+    if (slot_ < 0) return;
+    slots[slot_].live = false;
+    slots[slot_].claimed = false;
+  }
+  RegisteredTemporary(const RegisteredTemporary&) = delete;
+  RegisteredTemporary& operator=(const RegisteredTemporary&) = delete;
+
+ private:
+  int slot_ = -1;
+};
+
+// "<name>.tmp-<pid>-<n>" beside `path` left by a process that no longer runs (killed while writing)
+void removeStaleTemporaries(const std::string& path) {
+  const std::string prefix = fileName(path) + ".tmp-", folder = parentDirectory(path);
+  DIR* dir = ::opendir(folder.c_str());
+  if (!dir) return;
+  while (const dirent* entry = ::readdir(dir)) {
+    const std::string name = entry->d_name;
+    if (name.compare(0, prefix.size(), prefix) != 0) continue;
+    char* end = nullptr;
+    const long pid = std::strtol(name.c_str() + prefix.size(), &end, 10);
+    if (pid <= 0 || *end != '-' || pid == ::getpid()) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == -1 && errno == ESRCH) ::unlink((folder + "/" + name).c_str());
+  }
+  ::closedir(dir);
+}
+
+}  // namespace
+
+void removeTemporaryFiles() noexcept {
+  for (auto& slot : slots) {
+    if (slot.live) ::unlink(slot.path);
+  }
+}
+
 void writeFileAtomically(const std::string& requested, const std::string& content) {
   // a symbolic link is followed: its target is replaced, the link stays; anything but a regular file
   // (a device, a folder, a pipe) is refused, since the rename would replace it by a file
@@ -46,8 +110,10 @@ void writeFileAtomically(const std::string& requested, const std::string& conten
     throw InputError(requested, std::string("cannot write: it is ") + kind +
                                     "; outputs are written to regular files only. Give a file path.");
   }
+  removeStaleTemporaries(path);
   static std::atomic<unsigned> counter{0};
   const std::string tmp = path + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+  const RegisteredTemporary registered(tmp);
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (!f) {
     // the temporary beside the file failed: the folder is the problem, name it

@@ -4,9 +4,12 @@
 #include <QJsonObject>
 #include <QProcess>
 #include <QtTest>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
 #include <unistd.h>
+
+#include <csignal>
 
 #include "cli_runner.h"
 #include "test_support.h"
@@ -211,6 +214,65 @@ class TestCli : public QObject {
 
   // hostile but readable input: a value nested 100,000 deep (quoting it in the message overflowed the
   // stack), a null, a folder given as the file; each an exit-2 message naming the file and field
+  // a write interrupted by Ctrl-C (here a 100 MB cloud) leaves no temporary and the old file as it was;
+  // a temporary of a process killed outright (SIGKILL: no handler runs) is removed by the next write there
+  void interruptedWritesLeaveNoTemporaries() {
+    QTemporaryDir dir;
+    const QString out = dir.filePath("c.ply");
+    writeText(dir, "c.ply", "old\n");
+    QProcess p;
+    p.setWorkingDirectory(POISE_SOURCE_DIR);
+    p.start(qEnvironmentVariable("POISE_BINARY"),
+            {"--no-gui", "cloud", "scenes/table.json", "--points", "2000000", "--out", out});
+    QVERIFY(p.waitForStarted());
+    const auto temporaries = [&] { return QDir(dir.path()).entryList({"c.ply.tmp-*"}, QDir::Files); };
+    bool seen = false;
+    while (!seen && p.state() == QProcess::Running) {
+      seen = !temporaries().isEmpty();
+      if (!seen) QThread::usleep(500);
+    }
+    QVERIFY2(seen, "the cloud was written before its temporary was seen");
+    ::kill(static_cast<pid_t>(p.processId()), SIGINT);
+    QVERIFY(p.waitForFinished(-1));
+    QCOMPARE(p.exitStatus(), QProcess::CrashExit);
+    QCOMPARE(p.exitCode(), SIGINT);
+    QCOMPARE(temporaries(), QStringList());
+    QCOMPARE(fileBytes(out), QByteArray("old\n"));
+    // stale: a finished process's temporary goes, a running one's (this test's) stays
+    QProcess finished;
+    finished.start("sleep", {"0.1"});
+    QVERIFY(finished.waitForStarted());
+    const qint64 gone = finished.processId();
+    QVERIFY(finished.waitForFinished(-1));
+    const QString stale = "c.ply.tmp-" + QString::number(gone) + "-0",
+                  live = "c.ply.tmp-" + QString::number(::getpid()) + "-0";
+    writeText(dir, stale.toStdString(), "partial");
+    writeText(dir, live.toStdString(), "partial");
+    const Run r = runPoise({"cloud", "scenes/table.json", "--points", "10", "--out", out});
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    QCOMPARE(temporaries(), QStringList{live});
+  }
+
+  // past a file-size limit (as on a full disk) the write fails with a message, the old file kept
+  void aWriteThatDoesNotFitKeepsTheOldFile() {
+    QTemporaryDir dir;
+    const QString out = dir.filePath("c.ply");
+    writeText(dir, "c.ply", "old\n");
+    QProcess p;
+    p.setWorkingDirectory(POISE_SOURCE_DIR);
+    p.setChildProcessModifier([] {
+      const rlimit limit{64 * 1024, 64 * 1024};
+      ::setrlimit(RLIMIT_FSIZE, &limit);
+    });
+    p.start(qEnvironmentVariable("POISE_BINARY"), {"--no-gui", "cloud", "scenes/table.json", "--points", "100000", "--out", out});
+    QVERIFY(p.waitForFinished(-1));
+    QCOMPARE(p.exitStatus(), QProcess::NormalExit);
+    QCOMPARE(p.exitCode(), 2);
+    QCOMPARE(QString::fromUtf8(p.readAllStandardError()), out + ": cannot write: File too large\n");
+    QCOMPARE(fileBytes(out), QByteArray("old\n"));
+    QCOMPARE(QDir(dir.path()).entryList(QDir::Files), QStringList{"c.ply"});
+  }
+
   void hostileFilesGiveMessagesNotCrashes() {
     QTemporaryDir dir;
     const int depth = 100000;

@@ -11,7 +11,11 @@ std::string readFile(const std::string& path);
 /// Throws InputError naming the path and the system error; the temporary is removed on failure.
 /// A symbolic link's target is written (the link stays); a path that exists and is not a regular file
 /// (a device, a folder, a pipe) is refused with an InputError, and left as it is.
+/// Temporaries left beside `path` by a process that no longer runs (killed while writing) are removed first.
 void writeFileAtomically(const std::string& path, const std::string& content);
+
+/// Removes the temporaries of the writes in progress; async-signal-safe, for a fatal-signal handler.
+void removeTemporaryFiles() noexcept;
 
 /// A double as text that reads back to the same value ("%.17g"; inf, -inf and nan as such).
 std::string exactText(double v);
