@@ -192,8 +192,13 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
     log = rows;
     writeFileAtomically(logPath, csvLog(rows));
   };
-  err << "train: " << examples.size() << " placements from " << set.scenes << " scene(s)" << (excluded.empty() ? "" : " (" + excluded + " left out)") << ", " << model.parameterCount()
-      << " parameters, " << options.epochs << " epochs on " << model.device() << "\n";
+  // the banner once everything is checked: an error is then the only line on stderr
+  options.onStart = [&](int epochsDone) {
+    err << "train: " << examples.size() << " placements from " << set.scenes << " scene(s)"
+        << (excluded.empty() ? "" : " (" + excluded + " left out)") << ", " << model.parameterCount() << " parameters, "
+        << options.epochs << " epochs on " << model.device()
+        << (epochsDone > 0 ? ", resuming after epoch " + std::to_string(epochsDone) : std::string()) << "\n";
+  };
   const auto start = Clock::now();
   TerminalProgress progress(err);
   try {

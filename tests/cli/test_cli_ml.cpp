@@ -239,13 +239,16 @@ class TestCliMl : public QObject {
     QVERIFY(!QFileInfo::exists(killed));
     r = runPoise(QStringList{"train"} + everyEpoch + QStringList{"--resume", killed + ".ckpt", "--out", killed});
     QVERIFY2(r.code == 0, qPrintable(r.err));
+    QVERIFY2(r.err.startsWith("train: 16 placements from 2 scene(s), 1489281 parameters, 40 epochs on cpu, resuming after epoch "),
+             qPrintable(r.err));
     QCOMPARE(losses(killed), losses(ref));
     // resuming with other options is refused, naming the option
     r = runPoise(QStringList{"train", "--data", data_, "--epochs", "41", "--batch", "4", "--seed", "5", "--resume",
                              cut + ".ckpt", "--out", path("other.pt")});
     QCOMPARE(r.code, 2);
-    QCOMPARE(lines(r.err).last(), cut + ".ckpt: was trained with epochs = 40, this run asks for 41; resume with the same "
-                                    "training options");
+    // the message is all stderr holds: the training banner comes only once the checkpoint is accepted
+    QCOMPARE(r.err, cut + ".ckpt: was trained with epochs = 40, this run asks for 41; resume with the same "
+                          "training options\n");
   }
 
   void userErrors() {

@@ -670,6 +670,7 @@ std::vector<EpochLog> DiffusionModel::train(const std::vector<TrainingExample>& 
   const std::size_t n = examples.size();
   const std::size_t batch = static_cast<std::size_t>(std::max(1, options.batch));
   const int batches = static_cast<int>((n + batch - 1) / batch);
+  if (options.onStart) options.onStart(firstEpoch);
   auto lastCheckpoint = std::chrono::steady_clock::now();
   for (int epoch = firstEpoch; epoch < options.epochs; ++epoch) {
     const auto start = std::chrono::steady_clock::now();

@@ -84,6 +84,8 @@ struct TrainOptions {
   /// model files of the run so far after these epochs (a learning curve from one run): `<snapshotStem>.epochN.pt`
   std::vector<int> snapshotEpochs;
   std::string snapshotStem;
+  /// once the examples and the checkpoint to resume are checked, before the first epoch: the epochs done
+  std::function<void(int)> onStart;
   std::function<void(const std::vector<EpochLog>&)> onEpoch;  ///< after every epoch: the log so far (incl. resumed epochs)
 };
 
