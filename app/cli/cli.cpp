@@ -7,6 +7,7 @@
 #include "cli/commands.h"
 #include "cli/terminal_progress.h"
 #include "poise/diagnostics.h"
+#include "poise/limits.h"
 #include "poise/version.h"
 
 namespace poise::cli {
@@ -52,7 +53,9 @@ std::string overview() {
   }
   out += "\nRun `poise --no-gui <command> --help` for the options of one command.\n"
          "Exit codes: 0 success, 1 the task failed, 2 bad input or usage. On exit 1 or 2 no --out file is\n"
-         "written (one already there is kept); a failed plan or sample prints its report on stdout.\n";
+         "written (one already there is kept); a failed plan or sample prints its report on stdout.\n"
+         "Input limits (bodies, mesh size, points, candidates, JSON nesting) give exit 2 when exceeded;\n"
+         "--raise-limits, anywhere on the command line, lifts them (docs/scene-format.md, \"Limits\").\n";
   return out;
 }
 
@@ -68,14 +71,24 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     return kSuccess;
   }
   installSignalCleanup();
+  // the one global option: lifts the input limits (poise/limits.h) for this run
+  std::vector<std::string> argv;
+  for (const auto& a : args) {
+    if (a == "--raise-limits") raiseInputLimits();
+    else argv.push_back(a);
+  }
+  if (argv.empty()) {
+    err << overview();
+    return kBadInput;
+  }
   for (const auto& c : commands()) {
     // match one or two command words
     const auto space = c.words.find(' ');
     const std::size_t n = space == std::string::npos ? 1 : 2;
-    if (args.size() < n) continue;
-    const std::string given = n == 1 ? args[0] : args[0] + " " + args[1];
+    if (argv.size() < n) continue;
+    const std::string given = n == 1 ? argv[0] : argv[0] + " " + argv[1];
     if (given != c.words) continue;
-    const std::vector<std::string> rest(args.begin() + static_cast<long>(n), args.end());
+    const std::vector<std::string> rest(argv.begin() + static_cast<long>(n), argv.end());
     try {
       return c.run(rest, out, err);
     } catch (const UsageError& e) {
@@ -89,7 +102,7 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
       return kTaskFailed;
     }
   }
-  err << "poise: unknown command \"" << args[0] << (args.size() > 1 && (args[0] == "scene" || args[0] == "model") ? " " + args[1] : "")
+  err << "poise: unknown command \"" << argv[0] << (argv.size() > 1 && (argv[0] == "scene" || argv[0] == "model") ? " " + argv[1] : "")
       << "\"\n\n" << overview();
   return kBadInput;
 }

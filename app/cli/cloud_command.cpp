@@ -5,6 +5,7 @@
 #include "cli/command_line.h"
 #include "cli/commands.h"
 #include "cli/loading.h"
+#include "poise/limits.h"
 #include "poise/body_geometry.h"
 #include "poise/cloud_io.h"
 #include "poise/point_cloud.h"
@@ -28,7 +29,7 @@ int cloud(const std::vector<std::string>& args, std::ostream& out, std::ostream&
     return kSuccess;
   }
   CloudOptions options;
-  options.points = static_cast<std::size_t>(cl.integer("points", 1024, 1, 100000000));
+  options.points = cl.limited("points", 1024, 1, inputLimits().cloudPoints, raisedInputLimits().cloudPoints, "points");
   options.seed = cl.seed("seed", 0);
   options.movableOnly = !cl.flag("all-bodies");
   const std::string outPath = cl.output("out");

@@ -6,6 +6,9 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
+
+#include "poise/limits.h"
 
 namespace poise::cli {
 
@@ -136,6 +139,16 @@ long long CommandLine::integer(const std::string& name, long long fallback, long
                      *v);
   }
   return x;
+}
+
+std::size_t CommandLine::limited(const std::string& name, std::size_t fallback, std::size_t min, std::size_t limit,
+                                 std::size_t raised, const std::string& unit) const {
+  const long long x = integer(name, static_cast<long long>(fallback), static_cast<long long>(min),
+                              std::numeric_limits<long long>::max());
+  if (static_cast<unsigned long long>(x) > limit) {
+    throw UsageError("--" + name + ": " + aboveLimit(static_cast<std::size_t>(x), limit, raised, unit));
+  }
+  return static_cast<std::size_t>(x);
 }
 
 std::uint64_t CommandLine::seed(const std::string& name, std::uint64_t fallback) const {

@@ -13,6 +13,7 @@
 #include "cli/commands.h"
 #include "cli/json_output.h"
 #include "cli/loading.h"
+#include "poise/limits.h"
 #include "poise/file_io.h"
 #include "poise/point_cloud.h"
 #include "poise/robustness.h"
@@ -486,7 +487,7 @@ int compareEngines(const std::vector<std::string>& args, std::ostream& out, std:
     return kSuccess;
   }
   CloudOptions co;
-  co.points = static_cast<std::size_t>(cl.integer("points", 1024, 1, 1000000));
+  co.points = cl.limited("points", 1024, 1, inputLimits().fieldPoints, raisedInputLimits().fieldPoints, "points");
   co.seed = cl.seed("seed", 0);
   const int runs = static_cast<int>(cl.integer("runs", 9, 1, 1000));
   const std::string outPath = cl.output("out");

@@ -15,6 +15,7 @@
 #include "cli/ml_options.h"
 #include "cli/statics_options.h"
 #include "cli/terminal_progress.h"
+#include "poise/limits.h"
 #include "poise/dataset.h"
 #include "poise/file_io.h"
 #include "poise/ml/diffusion_model.h"
@@ -220,7 +221,7 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
 // the batch options `sample` and `evaluate` share: --count, --steps, --guidance-every, --threads
 ml::SampleOptions batchOptions(const CommandLine& cl) {
   ml::SampleOptions so;
-  so.count = static_cast<int>(cl.integer("count", 10, 1, 100000));
+  so.count = static_cast<int>(cl.limited("count", 10, 1, inputLimits().candidates, raisedInputLimits().candidates, "candidates"));
   so.steps = static_cast<int>(cl.integer("steps", 50, 1, 100000));
   so.guidanceEvery = static_cast<int>(cl.integer("guidance-every", 2, 1, 100000));
   const std::string on = cl.valueOr("guide-on", "sample");
@@ -385,8 +386,8 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
   so.guidanceOptions = guidanceOptions(cl);
   so.seed = seedOption(cl, "seed");
   PlannerOptions po;
-  po.scenePoints = static_cast<std::size_t>(cl.integer("scene-points", 1024, 2, 10000000));
-  po.objectPoints = static_cast<std::size_t>(cl.integer("object-points", 1024, 2, 10000000));
+  po.scenePoints = cl.limited("scene-points", 1024, 2, inputLimits().networkPoints, raisedInputLimits().networkPoints, "points");
+  po.objectPoints = cl.limited("object-points", 1024, 2, inputLimits().networkPoints, raisedInputLimits().networkPoints, "points");
   po.cloudSeed = seedOption(cl, "cloud-seed");
   po.pyramid = pyramidFrom(cl);
   po.engine = cl.valueOr("engine", "lp");

@@ -1,13 +1,16 @@
 // plan: one placement by the expert planner
+#include <optional>
 #include <chrono>
 
 #include "cli/cli.h"
 #include "cli/command_line.h"
 #include "cli/commands.h"
+#include "cli/terminal_progress.h"
 #include "cli/json_output.h"
 #include "cli/loading.h"
 #include "cli/planner_options.h"
 #include "cli/statics_options.h"
+#include "poise/limits.h"
 #include "poise/file_io.h"
 #include "poise/planner.h"
 
@@ -32,8 +35,8 @@ PlannerOptions plannerOptionsFrom(const CommandLine& cl) {
   else if (variant == "uniform") o.variant = PlannerOptions::Variant::Uniform;
   else throw UsageError("--variant: expected robust or uniform, got \"" + variant + "\"");
   o.maxIterations = static_cast<int>(cl.integer("max-iterations", 500, 1, 1000000));
-  o.scenePoints = static_cast<std::size_t>(cl.integer("scene-points", 1024, 2, 10000000));
-  o.objectPoints = static_cast<std::size_t>(cl.integer("object-points", 1024, 2, 10000000));
+  o.scenePoints = cl.limited("scene-points", 1024, 2, inputLimits().networkPoints, raisedInputLimits().networkPoints, "points");
+  o.objectPoints = cl.limited("object-points", 1024, 2, inputLimits().networkPoints, raisedInputLimits().networkPoints, "points");
   o.cloudSeed = cl.seed("cloud-seed", 0);
   o.pyramid = pyramidFrom(cl);
   o.engine = cl.valueOr("engine", "lp");
@@ -77,7 +80,18 @@ int plan(const std::vector<std::string>& args, std::ostream& out, std::ostream& 
   const Document scene = requireKind(sceneFile, "poise-scene");
   const Document object = requireKind(objectFile, "poise-object");
   const ObjectSpec objectSpec{object.scene.bodies.front(), object.scene.baseDirectory};
-  const Planner planner(scene.scene, objectSpec, options);
+  std::optional<Planner> made;
+  {
+    TerminalProgress progress(err);
+    try {
+      made.emplace(scene.scene, objectSpec, options, &progress);
+    } catch (const Cancelled&) {
+      progress.finish();
+      err << "plan: stopped; nothing was written\n";
+      return kTaskFailed;
+    }
+  }
+  const Planner& planner = *made;
   Rng rng(seed);
   const PlanResult r = planner.plan(rng);
   Json j;

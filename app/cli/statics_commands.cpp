@@ -7,9 +7,11 @@
 #include "cli/cli.h"
 #include "cli/command_line.h"
 #include "cli/commands.h"
+#include "cli/terminal_progress.h"
 #include "cli/json_output.h"
 #include "cli/statics_options.h"
 #include "cli/loading.h"
+#include "poise/limits.h"
 #include "poise/cloud_io.h"
 #include "poise/point_cloud.h"
 #include "poise/robustness.h"
@@ -214,7 +216,7 @@ int robustness(const std::vector<std::string>& args, std::ostream& out, std::ost
   const Document doc = requireKind(file, "poise-scene");
   const StaticsModel model = compile(doc.scene);
   CloudOptions co;
-  co.points = static_cast<std::size_t>(cl.integer("points", 1024, 1, 10000000));
+  co.points = cl.limited("points", 1024, 1, inputLimits().fieldPoints, raisedInputLimits().fieldPoints, "points");
   co.seed = cl.seed("seed", 0);
   PointCloud cloud = sampleSurfaceCloud(makeSceneGeometry(doc.scene), co);
   std::vector<RobustnessQuery> queries;
@@ -230,7 +232,17 @@ int robustness(const std::vector<std::string>& args, std::ostream& out, std::ost
   fo.threads = static_cast<int>(cl.integer("threads", 0, 0, 256));
   RobustnessField robustnessField(*engine, fo);
   const auto start = std::chrono::steady_clock::now();
-  const auto results = robustnessField.evaluate(queries);
+  std::vector<RobustnessResult> results;
+  {
+    TerminalProgress progress(err);
+    try {
+      results = robustnessField.evaluate(queries, progress);
+    } catch (const Cancelled&) {
+      progress.finish();
+      err << "robustness: stopped; nothing was written\n";
+      return kTaskFailed;
+    }
+  }
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   auto& field = cloud.addScalar("robustness");
   for (std::size_t i = 0; i < results.size(); ++i) field.values[i] = results[i].value;
@@ -277,7 +289,7 @@ int validate(const std::vector<std::string>& args, std::ostream& out, std::ostre
   const PlacementEvaluator evaluator(scene.scene, object.scene.bodies.front(), object.scene.baseDirectory);
   ValidityOptions vo;
   vo.pyramid = pyramid;
-  vo.robustnessPoints = static_cast<std::size_t>(cl.integer("robustness-points", 1024, 0, 10000000));
+  vo.robustnessPoints = cl.limited("robustness-points", 1024, 0, inputLimits().fieldPoints, raisedInputLimits().fieldPoints, "points");
   vo.engine = cl.valueOr("engine", "lp");
   vo.computeRobustness = vo.robustnessPoints > 0;
   vo.seed = cl.seed("seed", 0);

@@ -13,6 +13,7 @@
 #include <map>
 
 #include "poise/convex_hull.h"
+#include "poise/limits.h"
 
 namespace poise {
 namespace {
@@ -96,6 +97,21 @@ std::optional<MeshImport> importMesh(const std::string& path, Diagnostics& diag,
   if (!scene || !scene->mRootNode) {
     diag.error(where, diagPath, "cannot import mesh file \"" + path + "\": " + importer.GetErrorString() +
                                     ". Supported: OBJ, STL, PLY, glTF/GLB, DAE, OFF, 3DS and other assimp formats.");
+    return std::nullopt;
+  }
+  std::size_t vertices = 0, triangles = 0;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    vertices += scene->mMeshes[m]->mNumVertices;
+    triangles += scene->mMeshes[m]->mNumFaces;
+  }
+  const InputLimits& limits = inputLimits();
+  if (vertices > limits.meshVertices || triangles > limits.meshTriangles) {
+    const bool v = vertices > limits.meshVertices;
+    diag.error(where, diagPath, "mesh file \"" + path + "\": " +
+                                    (v ? aboveLimit(vertices, limits.meshVertices, raisedInputLimits().meshVertices, "vertices")
+                                       : aboveLimit(triangles, limits.meshTriangles, raisedInputLimits().meshTriangles,
+                                                    "triangles")) +
+                                    " (or simplify the mesh: contacts use its convex hull)");
     return std::nullopt;
   }
   MeshImport result;

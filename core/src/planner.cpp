@@ -53,7 +53,7 @@ Pose Planner::matePose(const Eigen::Vector3d& a_O, const Eigen::Vector3d& na_O, 
   return X;
 }
 
-Planner::Planner(const SceneSpec& scene, const ObjectSpec& object, const PlannerOptions& options)
+Planner::Planner(const SceneSpec& scene, const ObjectSpec& object, const PlannerOptions& options, Progress* progress)
     : options_(options), evaluator_(scene, object.body, object.baseDirectory) {
   CloudOptions sceneCloud;
   sceneCloud.points = options.scenePoints;
@@ -80,7 +80,9 @@ Planner::Planner(const SceneSpec& scene, const ObjectSpec& object, const Planner
                         " cannot be balanced); nothing can be placed on it");
   }
   RobustnessField field(*engine);
-  for (const auto& r : field.evaluate(queries)) robustness_.push_back(r.value);
+  for (const auto& r : progress ? field.evaluate(queries, *progress) : field.evaluate(queries)) {
+    robustness_.push_back(r.value);
+  }
   robustnessSeconds_ = seconds(start, Clock::now());
   sceneCloud_.addScalar("robustness").values = robustness_;
 

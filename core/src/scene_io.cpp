@@ -7,6 +7,7 @@
 #include <set>
 
 #include "poise/file_io.h"
+#include "poise/limits.h"
 #include "poise/mesh_import.h"
 #include "poise/parameters.h"
 
@@ -98,6 +99,24 @@ std::string numberText(double v) {
 // the SAX interface reports every failure (syntax or number overflow) with its byte position
 struct Sax : nlohmann::detail::json_sax_dom_parser<Json> {
   explicit Sax(Json& j) : json_sax_dom_parser(j, false) {}
+  // nesting beyond the limit stops the parse: no document of the format comes close
+  bool start_object(std::size_t n) { return deeper() && json_sax_dom_parser::start_object(n); }
+  bool start_array(std::size_t n) { return deeper() && json_sax_dom_parser::start_array(n); }
+  bool end_object() {
+    --depth;
+    return json_sax_dom_parser::end_object();
+  }
+  bool end_array() {
+    --depth;
+    return json_sax_dom_parser::end_array();
+  }
+  bool deeper() {
+    if (++depth <= inputLimits().jsonDepth) return true;
+    failed = tooDeep = true;
+    return false;
+  }
+  std::size_t depth = 0;
+  bool tooDeep = false;
   template <class Exception>
   bool parse_error(std::size_t position, const std::string& lastToken, const Exception& ex) {
     failed = true;
@@ -471,6 +490,15 @@ class Reader {
     Sax sax(root);
     Json::sax_parse(text, &sax);
     if (!sax.failed) return root;
+    if (sax.tooDeep) {
+      const InputLimits& l = inputLimits();
+      const std::size_t raised = raisedInputLimits().jsonDepth;
+      diag.error(file_, "", "invalid file: nested more than " + std::to_string(l.jsonDepth) +
+                                " levels deep (the limit; the format needs 5)" +
+                                (l.jsonDepth < raised ? "; pass --raise-limits to allow up to " + std::to_string(raised)
+                                                      : std::string()));
+      return std::nullopt;
+    }
     std::size_t line = 1, col = 1;
     for (std::size_t i = 0; i + 1 < sax.byte && i < text.size(); ++i) {
       if (text[i] == '\n') {
@@ -560,8 +588,12 @@ LoadResult<SceneSpec> parseScene(const std::string& text, const std::string& fil
     } else {
       const Json& bodies = (*root)["bodies"];
       if (bodies.empty()) r.error("/bodies", "a scene needs at least one body, got an empty array");
+      const std::size_t limit = inputLimits().bodies;
+      if (bodies.size() > limit) {
+        r.error("/bodies", aboveLimit(bodies.size(), limit, raisedInputLimits().bodies, "bodies"));
+      }
       std::map<std::string, std::string> firstUse;
-      for (std::size_t i = 0; i < bodies.size(); ++i) {
+      for (std::size_t i = 0; i < bodies.size() && i < limit; ++i) {
         const std::string bp = child("/bodies", i);
         // names are checked for duplicates even when the rest of the body has errors
         if (bodies[i].is_object() && bodies[i].contains("name") && bodies[i]["name"].is_string()) {

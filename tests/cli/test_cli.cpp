@@ -273,19 +273,88 @@ class TestCli : public QObject {
     QCOMPARE(QDir(dir.path()).entryList(QDir::Files), QStringList{"c.ply"});
   }
 
+  // each input limit is an exit-2 message naming what and how to raise it; --raise-limits lifts it
+  void inputLimitsAreErrorsAndCanBeRaised() {
+    QTemporaryDir dir;
+    QJsonObject scene = QJsonDocument::fromJson(fileBytes(sourcePath("scenes/table.json").c_str())).object();
+    QJsonArray bodies{scene["bodies"].toArray()[0]};  // the ground, then 1,000 free cubes in a grid on it
+    for (int i = 0; i < 1000; ++i) {
+      bodies.append(QJsonObject{
+          {"name", "b" + QString::number(i)},
+          {"shape", QJsonObject{{"type", "box"}, {"size", QJsonArray{0.1, 0.1, 0.1}}}},
+          {"pose", QJsonObject{{"position", QJsonArray{-9 + 0.5 * (i % 36), -9 + 0.5 * (i / 36), 0.05}},
+                               {"quaternion", QJsonArray{0, 0, 0, 1}}}},
+          {"mass", 1}});
+    }
+    scene["bodies"] = bodies;
+    const QString many = QString::fromStdString(writeText(dir, "many.json", QJsonDocument(scene).toJson().toStdString()));
+    Run r = runPoise({"stability", many});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err, many + ": /bodies: 1001 bodies is above the limit of 1000 bodies; pass --raise-limits to allow up "
+                           "to 100000\n");
+    r = runPoise({"stability", many, "--raise-limits"});
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    QVERIFY(r.out.contains("\"stable\": true"));
+    // a mesh of 1,000,002 vertices: 333,334 separate triangles (the importer drops unused vertices)
+    std::string obj;
+    obj.reserve(30000000);
+    for (int i = 0; i < 1000002; ++i) obj += "v " + std::to_string(i % 1000) + " " + std::to_string(i / 1000) + " 0\n";
+    for (int t = 0; t < 333334; ++t) {
+      obj += "f " + std::to_string(3 * t + 1) + " " + std::to_string(3 * t + 2) + " " + std::to_string(3 * t + 3) + "\n";
+    }
+    writeText(dir, "big.obj", obj);
+    const std::string meshScene =
+        R"({"format": "poise-scene", "version": 1, "bodies": [{"name": "big", "shape": {"type": "mesh", "file": "big.obj"}, )"
+        R"("pose": {"position": [0, 0, 0], "quaternion": [0, 0, 0, 1]}, "mass": 1}]})";
+    const QString mesh = QString::fromStdString(writeText(dir, "mesh.json", meshScene));
+    r = runPoise({"scene", "validate", "--quiet", mesh});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err, mesh + ": /bodies/0/shape/file: mesh file \"" + dir.filePath("big.obj") +
+                        "\": 1000002 vertices is above the limit of 1000000 vertices; pass --raise-limits to allow up "
+                        "to 100000000 (or simplify the mesh: contacts use its convex hull)\n");
+    // option sizes: candidates, field points, cloud points, planner cloud points
+    const QString cube = "scenes/objects/cube.json", out = dir.filePath("x.json");
+    const std::vector<std::pair<QStringList, QString>> options{
+        {{"sample", "scenes/table.json", "--object", cube, "--model", "models/all.pt", "--count", "1001", "--out", out},
+         "poise sample: --count: 1001 candidates is above the limit of 1000 candidates; pass --raise-limits to allow up to 100000\n"},
+        {{"robustness", "scenes/table.json", "--points", "1000001", "--out", dir.filePath("f.ply")},
+         "poise robustness: --points: 1000001 points is above the limit of 1000000 points; pass --raise-limits to allow up to 100000000\n"},
+        {{"cloud", "scenes/table.json", "--points", "10000001", "--out", dir.filePath("c.ply")},
+         "poise cloud: --points: 10000001 points is above the limit of 10000000 points; pass --raise-limits to allow up to 1000000000\n"},
+        {{"plan", "scenes/table.json", "--object", cube, "--scene-points", "100001", "--out", out},
+         "poise plan: --scene-points: 100001 points is above the limit of 100000 points; pass --raise-limits to allow up to 10000000\n"}};
+    for (const auto& [args, message] : options) {
+      r = runPoise(args);
+      QCOMPARE(r.code, 2);
+      QCOMPARE(r.err, message);
+    }
+    QCOMPARE(QDir(dir.path()).entryList({"*.ply", "x.json"}, QDir::Files), QStringList());
+  }
+
   void hostileFilesGiveMessagesNotCrashes() {
     QTemporaryDir dir;
-    const int depth = 100000;
+    // 100,000 deep: refused by the nesting limit, even when the limits are raised
+    int depth = 100000;
     std::string scene = fileBytes(sourcePath("scenes/table.json").c_str()).toStdString();
     const std::string mass = "\"mass\": 1";
     QVERIFY(scene.find(mass) != std::string::npos);
+    const std::string plain = scene;
     scene.replace(scene.find(mass), mass.size(), "\"mass\": " + std::string(depth, '[') + std::string(depth, ']'));
     const QString deep = QString::fromStdString(writeText(dir, "deep.json", scene));
-    const QString message = deep + ": /bodies/1/mass: must be a number in kg, got an array [[[[[[[[[[[[[[[[[...]]]]]]]]]]]]]]]]]";
-    Run r = runPoise({"scene", "validate", deep});
+    Run r = runPoise({"scene", "validate", "--quiet", deep});
     QCOMPARE(r.code, 2);
-    QVERIFY2(r.err.contains(message), qPrintable(r.err.left(300)));
-    r = runPoise({"stability", deep});
+    QCOMPARE(r.err, deep + ": invalid file: nested more than 64 levels deep (the limit; the format needs 5); pass "
+                           "--raise-limits to allow up to 256\n");
+    r = runPoise({"stability", deep, "--raise-limits"});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err, deep + ": invalid file: nested more than 256 levels deep (the limit; the format needs 5)\n");
+    // 200 deep, under the raised limit: the message quotes the value in bounded form
+    depth = 200;
+    scene = plain;
+    scene.replace(scene.find(mass), mass.size(), "\"mass\": " + std::string(depth, '[') + std::string(depth, ']'));
+    const QString deep200 = QString::fromStdString(writeText(dir, "deep200.json", scene));
+    const QString message = deep200 + ": /bodies/1/mass: must be a number in kg, got an array [[[[[[[[[[[[[[[[[...]]]]]]]]]]]]]]]]]";
+    r = runPoise({"--raise-limits", "stability", deep200});
     QCOMPARE(r.code, 2);
     QVERIFY2(r.err.contains(message), qPrintable(r.err.left(300)));
     std::string object = fileBytes(sourcePath("scenes/objects/cube.json").c_str()).toStdString();
@@ -298,7 +367,7 @@ class TestCli : public QObject {
                      return v + "1" + std::string(depth, '}');
                    }());
     const QString deepObject = QString::fromStdString(writeText(dir, "deep-object.json", object));
-    r = runPoise({"validate", "scenes/table.json", "--object", deepObject, "--pose", "0,0,2.93,0,0,0,1"});
+    r = runPoise({"validate", "scenes/table.json", "--object", deepObject, "--pose", "0,0,2.93,0,0,0,1", "--raise-limits"});
     QCOMPARE(r.code, 2);
     QVERIFY2(r.err.contains(deepObject + ": /object/name: must be a string, got an object {\"a\":{\"a\":"),
              qPrintable(r.err.left(300)));

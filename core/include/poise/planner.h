@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "poise/point_cloud.h"
+#include "poise/progress.h"
 #include "poise/random.h"
 #include "poise/robustness.h"
 #include "poise/scene_spec.h"
@@ -47,7 +48,9 @@ struct PlanResult {
 class Planner {
  public:
   /// Throws InputError for unreadable meshes, SceneUnstable if the scene does not stand on its own.
-  Planner(const SceneSpec& scene, const ObjectSpec& object, const PlannerOptions& options = {});
+  /// `progress` (optional) sees the scene's robustness field being computed and may cancel it (Cancelled).
+  Planner(const SceneSpec& scene, const ObjectSpec& object, const PlannerOptions& options = {},
+          Progress* progress = nullptr);
 
   /// One placement; all randomness comes from `rng`.
   PlanResult plan(Rng& rng) const;
