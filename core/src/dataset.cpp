@@ -122,10 +122,15 @@ std::vector<Unit> makeUnits(const DatasetConfig& c, const Inputs& in, const std:
   return units;
 }
 
-void prepareFolder(const std::string& outDir, const Json& config) {
+void createFolder(const std::string& outDir) {
   std::error_code ec;
   fs::create_directories(outDir + "/units", ec);
   if (ec) throw InputError(outDir, "cannot create the dataset folder: " + ec.message());
+}
+
+// under the folder's lock: no other run writes there, so every temporary is a dead run's
+void prepareFolder(const std::string& outDir, const Json& config) {
+  std::error_code ec;
   const std::string path = outDir + "/config.json";
   if (fs::exists(path)) {
     Json existing;
@@ -332,6 +337,8 @@ DatasetRunSummary generateDataset(const DatasetConfig& config, const std::string
                              " is not valid; use --shard i/N with 0 <= i < N");
   }
   const Inputs in = loadInputs(config);
+  createFolder(outDir);
+  const FolderLock lock(outDir);
   prepareFolder(outDir, configJson(config, in));
   const std::vector<Unit> units = makeUnits(config, in, outDir);
   DatasetRunSummary summary;
@@ -428,6 +435,8 @@ DatasetRunSummary mergeDatasets(const std::vector<std::string>& partDirs, const 
   if (configJson(c, in).dump(2) + "\n" != firstConfig) {
     throw InputError(partDirs.front(), "the scene or object files changed since the parts were made (hashes differ)");
   }
+  createFolder(outDir);
+  const FolderLock lock(outDir);
   prepareFolder(outDir, configJson(c, in));
   const std::vector<Unit> units = makeUnits(c, in, outDir);
   for (const auto& part : partDirs) {

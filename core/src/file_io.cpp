@@ -1,6 +1,8 @@
 #include "poise/file_io.h"
 
 #include <dirent.h>
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -11,6 +13,7 @@
 #include <cstdlib>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <fstream>
 #include <sstream>
 
@@ -133,6 +136,53 @@ void writeFileAtomically(const std::string& requested, const std::string& conten
     std::remove(tmp.c_str());
     throw InputError(path, std::string("cannot replace file: ") + std::strerror(e));
   }
+}
+
+FolderLock::FolderLock(const std::string& folder) : path_(folder + "/.lock") {
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) {
+      throw InputError(folder, std::string("cannot create its lock file .lock: ") + std::strerror(errno) +
+                                   ". Check that the folder is writable.");
+    }
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      const int e = errno;
+      char holder[512] = {0};
+      const ssize_t n = ::pread(fd_, holder, sizeof holder - 1, 0);
+      ::close(fd_);
+      fd_ = -1;
+      if (e != EWOULDBLOCK) throw InputError(path_, std::string("cannot lock: ") + std::strerror(e));
+      std::string who(holder, n > 0 ? static_cast<std::size_t>(n) : 0);
+      while (!who.empty() && (who.back() == '\n' || who.back() == ' ')) who.pop_back();
+      throw InputError(folder, "is being written by another run (" + (who.empty() ? std::string("holder unknown") : who) +
+                                   "); wait for it to finish or choose another --out folder");
+    }
+    // the file may have been removed by a holder that just finished: lock the file the path names
+    struct stat locked {}, named {};
+    if (::fstat(fd_, &locked) == 0 && ::stat(path_.c_str(), &named) == 0 && locked.st_ino == named.st_ino &&
+        locked.st_dev == named.st_dev) {
+      char host[256] = "?";
+      ::gethostname(host, sizeof host - 1);
+      char started[64];
+      const std::time_t now = std::time(nullptr);
+      std::strftime(started, sizeof started, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+      const std::string text =
+          "pid " + std::to_string(::getpid()) + " on " + host + ", started " + started + "\n";
+      if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, text.data(), text.size(), 0) < 0) {
+        // the lock holds without its description
+      }
+      return;
+    }
+    ::close(fd_);
+    fd_ = -1;
+  }
+  throw InputError(path_, "cannot lock: the lock file keeps being replaced");
+}
+
+FolderLock::~FolderLock() {
+  if (fd_ < 0) return;
+  ::unlink(path_.c_str());  // while still holding the lock: a waiting run then finds no file or a new one
+  ::close(fd_);
 }
 
 std::string exactText(double v) {

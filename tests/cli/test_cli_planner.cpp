@@ -4,7 +4,11 @@
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
+#include <QProcess>
+#include <QRandomGenerator>
+#include <QRegularExpression>
 #include <QtTest>
+#include <csignal>
 
 #include "cli_runner.h"
 #include "test_support.h"
@@ -131,6 +135,60 @@ class TestCliPlanner : public QObject {
     QVERIFY2(r.err.startsWith("dataset: 1 units done now, 5 already present, of 6"), qPrintable(r.err));
     QVERIFY(!QFile::exists(out + "/units/table-0001.jsonl.tmp-999-0"));
     QCOMPARE(contents(out), before);
+  }
+
+  // SIGKILL (no handler runs) at seeded random moments of four runs, then one run to the end: the folder
+  // holds the same bytes as an uninterrupted run's, and no lock is left behind
+  void killedAtRandomMomentsThenFinishedIsIdentical() {
+    QTemporaryDir dir;
+    const QString whole = dir.filePath("whole"), out = dir.filePath("killed");
+    const QStringList args = kDatasetArgs + QStringList{"--threads", "1"};
+    QElapsedTimer clock;
+    clock.start();
+    QCOMPARE(runPoise(args + QStringList{"--out", whole}).code, 0);
+    const int wholeMs = static_cast<int>(clock.elapsed());
+    QRandomGenerator rng(7);
+    for (int k = 0; k < 4; ++k) {
+      QProcess p;
+      p.setWorkingDirectory(POISE_SOURCE_DIR);
+      p.start(qEnvironmentVariable("POISE_BINARY"), QStringList{"--no-gui"} + args + QStringList{"--out", out});
+      QVERIFY(p.waitForStarted());
+      QThread::msleep(rng.bounded(wholeMs));
+      p.kill();
+      QVERIFY(p.waitForFinished(-1));
+    }
+    const Run r = runPoise(args + QStringList{"--out", out});
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    QCOMPARE(contents(out), contents(whole));
+    QVERIFY(!QFile::exists(out + "/.lock"));
+    QVERIFY(QDir(out + "/units").entryList({"*.tmp-*"}, QDir::Files).isEmpty());
+  }
+
+  // a second run into a folder that a run is writing is refused, naming the holder (not interleaved)
+  void aFolderBeingWrittenIsRefused() {
+    QTemporaryDir dir;
+    const QString out = dir.filePath("d");
+    // long enough to outlast the second run's start (it is stopped below)
+    QStringList args = kDatasetArgs + QStringList{"--threads", "1", "--out", out};
+    args[args.indexOf("--per-scene") + 1] = "100000";
+    QProcess first;
+    first.setWorkingDirectory(POISE_SOURCE_DIR);
+    first.start(qEnvironmentVariable("POISE_BINARY"), QStringList{"--no-gui"} + args);
+    QVERIFY(first.waitForStarted());
+    while (!QFile::exists(out + "/.lock") && first.state() == QProcess::Running) QThread::usleep(500);
+    QVERIFY2(QFile::exists(out + "/.lock"), "the first run ended before its lock was seen");
+    const Run second = runPoise(args);
+    QCOMPARE(second.code, 2);
+    const QRegularExpression message("^" + QRegularExpression::escape(out) + ": is being written by another run \\(pid " +
+                                     QString::number(first.processId()) +
+                                     " on \\S+, started \\d{4}-\\d\\d-\\d\\dT\\d\\d:\\d\\d:\\d\\dZ\\); wait for "
+                                     "it to finish or choose another --out folder\n$");
+    QVERIFY2(message.match(second.err).hasMatch(), qPrintable(second.err));
+    // Ctrl-C: the first run stops cleanly and releases the folder
+    ::kill(static_cast<pid_t>(first.processId()), SIGINT);
+    QVERIFY(first.waitForFinished(-1));
+    QCOMPARE(first.exitCode(), 1);
+    QVERIFY(!QFile::exists(out + "/.lock"));
   }
 
   void datasetErrors() {

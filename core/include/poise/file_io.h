@@ -17,6 +17,21 @@ void writeFileAtomically(const std::string& path, const std::string& content);
 /// Removes the temporaries of the writes in progress; async-signal-safe, for a fatal-signal handler.
 void removeTemporaryFiles() noexcept;
 
+/// An exclusive lock on a folder that one process writes (a dataset): the file "<folder>/.lock" holds the
+/// holder's pid, host and start time while it runs and is removed when the lock is released. A second
+/// process is refused with an InputError naming the holder; a holder killed outright (SIGKILL) releases it.
+class FolderLock {
+ public:
+  explicit FolderLock(const std::string& folder);
+  ~FolderLock();
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+};
+
 /// A double as text that reads back to the same value ("%.17g"; inf, -inf and nan as such).
 std::string exactText(double v);
 
