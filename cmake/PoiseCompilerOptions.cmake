@@ -5,8 +5,14 @@ if(POISE_WERROR)
   target_compile_options(poise_build_options INTERFACE -Werror)
 endif()
 if(POISE_SANITIZE)
-  target_compile_options(poise_build_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
-  target_link_options(poise_build_options INTERFACE -fsanitize=address,undefined)
+  # a report stops the program (and fails the test): nothing is printed and then ignored
+  target_compile_options(poise_build_options INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all
+                                                        -fno-omit-frame-pointer)
+  target_link_options(poise_build_options INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
+if(POISE_FUZZ)
+  # coverage for libFuzzer in every Poise library; the fuzz targets add the fuzzer's main
+  target_compile_options(poise_build_options INTERFACE -fsanitize=fuzzer-no-link)
 endif()
 if(POISE_USE_LLD)
   add_link_options(-fuse-ld=lld)

@@ -179,10 +179,10 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
     if (config.context != "knn" && config.context != "global") {
       throw UsageError("--context: expected knn or global, got \"" + config.context + "\"");
     }
-    config.sceneNetworkPoints = config.objectNetworkPoints = static_cast<int>(cl.integer("network-points", 256, 8, 100000));
+    config.sceneNetworkPoints = config.objectNetworkPoints = static_cast<int>(cl.integer("network-points", 256, 8, 65536));
     config.robustnessFeatureCap = realOption(cl, "robustness-feature", 0.0, 0.0, 1e12);
-    config.k = static_cast<int>(cl.integer("k", 16, 1, 100000));
-    config.queryPoints = static_cast<int>(cl.integer("query-points", 64, 1, 100000));
+    config.k = static_cast<int>(cl.integer("k", 16, 1, 1024));
+    config.queryPoints = static_cast<int>(cl.integer("query-points", 64, 1, 65536));
     config.positionScale = set.positionScale;
     config.seed = options.seed;
     return ml::DiffusionModel(config);

@@ -115,7 +115,14 @@ PointCloud assemble(const std::vector<Column>& columns, const std::vector<std::v
   }
   if (body >= 0) {
     cloud.bodyIds.resize(n);
-    for (std::size_t i = 0; i < n; ++i) cloud.bodyIds[i] = static_cast<int>(data[body][i]);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double b = data[body][i];
+      if (!(b >= -1 && b <= 1e9) || b != std::floor(b)) {
+        throw InputError(path, "point " + std::to_string(i) + ": body " + exactText(b) +
+                                   " is not a body index (an integer >= -1)");
+      }
+      cloud.bodyIds[i] = static_cast<int>(b);
+    }
   }
   for (std::size_t c = 0; c < columns.size(); ++c) {
     const int ci = static_cast<int>(c);
@@ -127,15 +134,24 @@ PointCloud assemble(const std::vector<Column>& columns, const std::vector<std::v
 
 std::vector<std::vector<double>> readBody(const std::string& content, std::size_t offset, bool binary,
                                           const std::vector<Column>& columns, std::size_t n, const std::string& path) {
+  // the point count is checked against the bytes there before anything is allocated for it
+  if (columns.empty()) throw InputError(path, "point cloud has no x, y, z columns");
+  const std::size_t available = content.size() > offset ? content.size() - offset : 0;
+  std::size_t rowSize = 0;
+  for (const auto& c : columns) rowSize += typeSize(c.type);
+  if (binary && n > available / rowSize) {
+    throw InputError(path, "file is truncated: expected " + std::to_string(n) + " points of " +
+                               std::to_string(rowSize) + " bytes after the header, found " +
+                               std::to_string(available) + " bytes");
+  }
+  // an ASCII value takes at least two bytes (a digit and a separator; none after the last)
+  if (!binary && n > (available + 1) / (2 * columns.size())) {
+    throw InputError(path, "file is truncated: the header announces " + std::to_string(n) + " points of " +
+                               std::to_string(columns.size()) + " values, the " + std::to_string(available) +
+                               " bytes after it cannot hold them");
+  }
   std::vector<std::vector<double>> data(columns.size(), std::vector<double>(n));
   if (binary) {
-    std::size_t rowSize = 0;
-    for (const auto& c : columns) rowSize += typeSize(c.type);
-    if (content.size() < offset + rowSize * n) {
-      throw InputError(path, "file is truncated: expected " + std::to_string(n) + " points of " +
-                                 std::to_string(rowSize) + " bytes after the header, found " +
-                                 std::to_string(content.size() - offset) + " bytes");
-    }
     const char* p = content.data() + offset;
     for (std::size_t i = 0; i < n; ++i) {
       for (std::size_t c = 0; c < columns.size(); ++c) {
@@ -324,13 +340,14 @@ PointCloud readPcd(const std::string& path) {
     }
   }
   if (!dataSeen || fields.empty()) throw InputError(path, "not a PCD file (no FIELDS or DATA line)");
-  if (sizes.size() != fields.size() || types.size() != fields.size()) {
-    throw InputError(path, "PCD header: FIELDS, SIZE and TYPE have different lengths");
+  if (sizes.size() != fields.size() || types.size() != fields.size() || (!counts.empty() && counts.size() != fields.size())) {
+    throw InputError(path, "PCD header: FIELDS, SIZE, TYPE and COUNT have different lengths");
   }
   std::vector<Column> columns;
   for (std::size_t i = 0; i < fields.size(); ++i) {
     if (!counts.empty() && counts[i] != "1") throw InputError(path, "PCD field " + fields[i] + " has COUNT != 1");
-    const int size = std::stoi(sizes[i]);
+    const std::string& sz = sizes[i];
+    const int size = sz == "1" ? 1 : sz == "2" ? 2 : sz == "4" ? 4 : sz == "8" ? 8 : 0;
     Type t;
     if (types[i] == "F" && size == 4) t = Type::F32;
     else if (types[i] == "F" && size == 8) t = Type::F64;

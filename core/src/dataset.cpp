@@ -210,7 +210,8 @@ Json coverageJson(const std::vector<Json>& placements, const Planner& planner) {
     Json entry;
     entry["support"] = body;
     entry["placements"] = values.size();
-    auto it = std::find_if(geometry.begin(), geometry.end(), [&](const BodyGeometry& g) { return g.name == body; });
+    const std::string& support = body;  // a structured binding cannot be captured in C++17
+    auto it = std::find_if(geometry.begin(), geometry.end(), [&](const BodyGeometry& g) { return g.name == support; });
     if (it != geometry.end()) {
       const Aabb box = worldBoundingBox(*it);
       const double width = 0.5;

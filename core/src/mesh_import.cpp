@@ -88,12 +88,22 @@ std::optional<MeshImport> importMesh(const std::string& path, Diagnostics& diag,
                                       ". Check the path (relative paths start at the scene file's folder).");
       return std::nullopt;
     }
+    // assimp's PLY reader never returns on a header cut before end_header (found by fuzzing)
+    std::string head(4096, '\0');
+    probe.read(head.data(), static_cast<std::streamsize>(head.size()));
+    head.resize(static_cast<std::size_t>(probe.gcount()));
+    if (head.compare(0, 3, "ply") == 0 && head.find("end_header") == std::string::npos) {
+      diag.error(where, diagPath, "mesh file \"" + path + "\" is not a readable PLY file: no end_header line in "
+                                      "its first 4096 bytes");
+      return std::nullopt;
+    }
   }
   Assimp::Importer importer;
   // coordinates are used as written (Poise is z up): no Y-up conversion of COLLADA files
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   const aiScene* scene = importer.ReadFile(
-      path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
+      // ValidateDataStructure first: assimp rejects a broken scene instead of aborting in a later step
+      path, aiProcess_ValidateDataStructure | aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
   if (!scene || !scene->mRootNode) {
     diag.error(where, diagPath, "cannot import mesh file \"" + path + "\": " + importer.GetErrorString() +
                                     ". Supported: OBJ, STL, PLY, glTF/GLB, DAE, OFF, 3DS and other assimp formats.");

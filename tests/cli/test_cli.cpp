@@ -447,6 +447,28 @@ class TestCli : public QObject {
     }
   }
 
+  // mesh files the mesh fuzzer (fuzz/fuzz_mesh.cpp) found aborting or hanging the importer: exit 2 naming the file
+  void fuzzedMeshesAreInputErrors() {
+    QTemporaryDir dir;
+    // the fuzzer's input: its first byte picks the format (5: OFF), the rest is the file
+    const QByteArray off = fileBytes(sourcePath("tests/data/fuzz/mesh-off-abort.bin").c_str()).mid(1);
+    QVERIFY(off.startsWith("OFF\n"));
+    writeText(dir, "abort.off", off.toStdString());
+    writeText(dir, "cut.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n");
+    for (const QString file : {"abort.off", "cut.ply"}) {
+      const std::string scene = "{\"format\": \"poise-scene\", \"version\": 1, \"bodies\": [{\"name\": \"m\", "
+                                "\"shape\": {\"type\": \"mesh\", \"file\": \"" + file.toStdString() +
+                                "\"}, \"pose\": {\"position\": [0, 0, 0], \"quaternion\": [0, 0, 0, 1]}, \"mass\": 1}]}";
+      writeText(dir, "mesh.json", scene);
+      const Run r = runPoise({"scene", "validate", "--quiet", "mesh.json"}, dir.path());
+      QCOMPARE(r.code, 2);
+      const QString expected = file == "cut.ply" ? "mesh.json: /bodies/0/shape/file: mesh file \"cut.ply\" is not a readable PLY "
+                                                   "file: no end_header line in its first 4096 bytes\n"
+                                                 : "mesh.json: /bodies/0/shape/file: cannot import mesh file \"abort.off\": ";
+      QVERIFY2(r.err.startsWith(expected), qPrintable(r.err));
+    }
+  }
+
   // physical inputs beyond Poise's limits (docs/scene-format.md) are errors naming the field: a 1e308 kg
   // body, 1e308 m/s² gravity and a 1e308 m box had passed validation
   void physicalInputsAreBounded() {

@@ -339,7 +339,7 @@ class TestCliMl : public QObject {
     const QString huge = damaged("huge.pt", [&](QByteArray& b) { replace(b, "\"latent\":1024", "\"latent\":9999"); });
     r = runPoise({"model", "info", huge});
     QCOMPARE(r.code, 2);
-    QCOMPARE(r.err, huge + ": /config/latent: 9999 is out of range (1 to 8192); the header is damaged: re-train or "
+    QCOMPARE(r.err, huge + ": /config/latent: 9999 is out of range (1 to 4096); the header is damaged: re-train or "
                            "copy the file again\n");
     QVERIFY(!QFileInfo::exists(path("x.json")));
     // format 2 (no checksum): refused with the conversion to run, which gives a file that samples the same

@@ -244,6 +244,71 @@ class TestClouds : public QObject {
     QVERIFY(threw);
   }
 
+  // inputs the cloud fuzzer (fuzz/fuzz_cloud.cpp) found crashing, allocating without bound or reading out of
+  // bounds: each is now an InputError naming the file
+  void fuzzFindingsAreInputErrors_data() {
+    QTest::addColumn<QString>("name");
+    QTest::addColumn<QByteArray>("content");
+    QTest::addColumn<QString>("message");
+    const QByteArray pcdHead = "VERSION 0.7\nFIELDS x y z\n";
+    QTest::newRow("pcd SIZE not a number") << "c.pcd" << pcdHead + "SIZE 4 x 4\nTYPE F F F\nPOINTS 1\nDATA ascii\n1 2 3\n"
+                                           << "PCD field y: unsupported TYPE F SIZE x";
+    QTest::newRow("pcd SIZE out of int range")
+        << "c.pcd" << pcdHead + "SIZE 4 4 99999999999999\nTYPE F F F\nPOINTS 1\nDATA ascii\n1 2 3\n"
+        << "PCD field z: unsupported TYPE F SIZE 99999999999999";
+    QTest::newRow("pcd COUNT shorter than FIELDS")
+        << "c.pcd" << pcdHead + "SIZE 4 4 4\nTYPE F F F\nCOUNT 1\nPOINTS 1\nDATA ascii\n1 2 3\n"
+        << "PCD header: FIELDS, SIZE, TYPE and COUNT have different lengths";
+    QTest::newRow("ply announcing 4e9 ascii points")
+        << "c.ply"
+        << QByteArray("ply\nformat ascii 1.0\nelement vertex 4000000000\nproperty float x\nproperty float y\n"
+                      "property float z\nend_header\n1 2 3\n")
+        << "file is truncated: the header announces 4000000000 points of 3 values, the 6 bytes after it cannot hold them";
+    QTest::newRow("ply announcing 4e9 binary points")
+        << "c.ply"
+        << QByteArray("ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty float x\n"
+                      "property float y\nproperty float z\nend_header\n")
+        << "file is truncated: expected 4000000000 points of 12 bytes after the header, found 0 bytes";
+    QTest::newRow("ply vertices without properties")
+        << "c.ply" << QByteArray("ply\nformat ascii 1.0\nelement vertex 1000000000\nend_header\n")
+        << "point cloud has no x, y, z columns";
+    QTest::newRow("ply body index beyond int")
+        << "c.ply"
+        << QByteArray("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
+                      "property double body\nend_header\n1 2 3 1e30\n")
+        << "point 0: body 1e+30 is not a body index (an integer >= -1)";
+  }
+  void fuzzFindingsAreInputErrors() {
+    QFETCH(QString, name);
+    QFETCH(QByteArray, content);
+    QFETCH(QString, message);
+    QTemporaryDir dir;
+    const QString path = dir.filePath(name);
+    QFile f(path);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write(content);
+    f.close();
+    try {
+      readCloud(path.toStdString());
+      QFAIL("no error");
+    } catch (const InputError& e) {
+      QCOMPARE(QString::fromStdString(e.what()), path + ": " + message);
+    }
+  }
+
+  // the smallest ASCII body (no separator after the last value) is not mistaken for a truncated one
+  void shortestAsciiBodyReads() {
+    QTemporaryDir dir;
+    const QString path = dir.filePath("c.ply");
+    QFile f(path);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n1 2 3");
+    f.close();
+    const PointCloud c = readCloud(path.toStdString());
+    QCOMPARE(c.size(), std::size_t{1});
+    QCOMPARE(c.points[0].z(), 3.0);
+  }
+
   void nearestNeighboursMatchBruteForce() {
     const PointCloud c = sampleSurfaceCloud(sceneGeometry("scenes/cantilever.json"), {});
     const NearestNeighbours nn(c.points);

@@ -331,9 +331,9 @@ ModelConfig configFrom(const nlohmann::json& j, const std::string& path) {
   requireRange(path, "k", c.k, 1, 1024);
   requireRange(path, "query_points", c.queryPoints, 0, 1 << 16);  // 0 = every object point
   requireRange(path, "max_context", c.maxContext, 1, 1 << 16);
-  requireRange(path, "latent", c.latent, 1, 8192);
-  requireRange(path, "width", c.width, 1, 8192);
-  requireRange(path, "time_embedding", c.timeEmbedding, 2, 4096);
+  requireRange(path, "latent", c.latent, 1, 4096);
+  requireRange(path, "width", c.width, 1, 2048);
+  requireRange(path, "time_embedding", c.timeEmbedding, 2, 1024);
   requireRange(path, "position_scale", c.positionScale, 1e-6, 1e4);
   requireRange(path, "robustness_feature_cap", c.robustnessFeatureCap, 0, 1e9);
   return c;

@@ -1,0 +1,14 @@
+# libFuzzer targets for every parser of outside data (-DPOISE_FUZZ=ON, clang only); each is built with
+# AddressSanitizer + UndefinedBehaviorSanitizer (POISE_SANITIZE). scripts/hardening.sh runs them.
+function(poise_add_fuzzer name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE ${ARGN} poise_build_options)
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+endfunction()
+
+poise_add_fuzzer(fuzz_scene poise_core)
+poise_add_fuzzer(fuzz_cloud poise_core)
+poise_add_fuzzer(fuzz_mesh poise_core)
+poise_add_fuzzer(fuzz_dataset poise_core)
+poise_add_fuzzer(fuzz_model poise_ml)
