@@ -15,8 +15,8 @@ packages=(
   # geometry, statics, learning
   libpcl-dev libfcl-dev libtorch-dev libopenblas0-pthread libassimp-dev libeigen3-dev
   coinor-libclp-dev libboost-graph-dev nlohmann-json3-dev libqhull-dev
-  # tests and benchmarks
-  libgtest-dev libbenchmark-dev
+  # tests and benchmarks; clang's libFuzzer and sanitizer runtimes for scripts/hardening.sh
+  libgtest-dev libbenchmark-dev clang libclang-rt-14-dev llvm
   # headless rendering
   xvfb xauth x11-apps imagemagick mesa-utils libgl1-mesa-dri fonts-dejavu-core
 )

@@ -5,12 +5,16 @@
 #include <assimp/scene.h>
 
 #include <assimp/Importer.hpp>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <filesystem>
 #include <map>
+#include <sstream>
+#include <vector>
 
 #include "poise/convex_hull.h"
 #include "poise/limits.h"
@@ -67,13 +71,102 @@ void collect(const aiScene* scene, const aiNode* node, const Eigen::Matrix4d& pa
     const bool flips = X.topLeftCorner<3, 3>().determinant() < 0;
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
       const aiFace& face = mesh->mFaces[f];
-      if (face.mNumIndices != 3) continue;  // points and lines carry no surface
-      std::array<int, 3> t{index[face.mIndices[0]], index[face.mIndices[1]], index[face.mIndices[2]]};
-      if (flips) std::swap(t[1], t[2]);
-      out.triangles.push_back(t);
+      // points and lines carry no surface; a polygon becomes a fan, whose signed areas and volumes are
+      // exact for any planar polygon, convex or not
+      for (unsigned k = 2; k < face.mNumIndices; ++k) {
+        std::array<int, 3> t{index[face.mIndices[0]], index[face.mIndices[k - 1]], index[face.mIndices[k]]};
+        if (flips) std::swap(t[1], t[2]);
+        out.triangles.push_back(t);
+      }
     }
   }
   for (unsigned c = 0; c < node->mNumChildren; ++c) collect(scene, node->mChildren[c], X, out, weld, bad);
+}
+
+
+// a PLY header line by line (assimp's PLY reader never returns on some malformed headers: found by fuzzing);
+// empty when every line up to end_header is one the format defines
+std::string plyHeaderProblem(const std::string& head) {
+  static const char* const kTypes[] = {"char",  "uchar", "short",   "ushort",  "int",     "uint",    "float",   "double",
+                                       "int8",  "uint8", "int16",   "uint16",  "int32",   "uint32",  "float32", "float64"};
+  auto isType = [](const std::string& t) {
+    for (const char* k : kTypes) {
+      if (t == k) return true;
+    }
+    return false;
+  };
+  std::istringstream in(head);
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream ls(line);
+    std::vector<std::string> w;
+    for (std::string t; ls >> t;) w.push_back(t);
+    bool ok = false;
+    if (number == 1) ok = w.size() == 1 && w[0] == "ply";
+    else if (w.empty()) ok = false;
+    else if (w[0] == "end_header") return w.size() == 1 ? std::string() : "its end_header line has more on it";
+    else if (w[0] == "comment" || w[0] == "obj_info") ok = true;
+    else if (w[0] == "format") ok = w.size() == 3 && (w[1] == "ascii" || w[1] == "binary_little_endian" || w[1] == "binary_big_endian");
+    else if (w[0] == "element") ok = w.size() == 3 && w[2].find_first_not_of("0123456789") == std::string::npos;
+    else if (w[0] == "property") ok = (w.size() == 3 && isType(w[1])) || (w.size() == 5 && w[1] == "list" && isType(w[2]) && isType(w[3]));
+    if (!ok) {
+      std::string shown = line.substr(0, 60);
+      for (char& c : shown) {
+        if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) > 126) c = '?';
+      }
+      return "header line " + std::to_string(number) + " (\"" + shown + "\") is not a PLY header line";
+    }
+  }
+  return "no end_header line in its first 4096 bytes";
+}
+
+// what a PLY or OFF header announces (element, vertex, face counts) against what the file's size can hold:
+// assimp's readers allocate for the announced counts before reading them (found by fuzzing)
+std::string announcedCountProblem(const std::string& head, std::uintmax_t fileSize, const std::string& ext) {
+  const double size = static_cast<double>(fileSize);
+  auto tooMany = [&](double n, double minBytes, const std::string& what) -> std::string {
+    if (!(n * minBytes <= size)) {
+      char count[32];
+      std::snprintf(count, sizeof count, "%.4g", n);
+      return std::string("its header announces ") + count + " " + what + ", more than its " + std::to_string(fileSize) +
+             " bytes can hold";
+    }
+    return {};
+  };
+  if (ext == ".ply") {
+    std::istringstream in(head.substr(0, head.find("end_header")));
+    std::string line;
+    while (std::getline(in, line)) {
+      std::istringstream ls(line);
+      std::string word, name;
+      double n = 0;
+      if (ls >> word >> name >> n && word == "element") {
+        const std::string problem = tooMany(n, 1, "\"" + name + "\" elements");
+        if (!problem.empty()) return problem;
+      }
+    }
+    return {};
+  }
+  if (ext != ".off") return {};
+  // tokens of the header, comment lines left out: [keyword] vertices faces edges
+  std::istringstream in(head);
+  std::string line, tokens;
+  while (std::getline(in, line) && tokens.size() < 256) {
+    if (line.empty() || line[0] != '#') tokens += line + " ";
+  }
+  std::istringstream ts(tokens);
+  std::string first;
+  ts >> first;
+  double vertices = 0, faces = 0;
+  if (first.find("OFF") == std::string::npos) ts.seekg(0);
+  if (!(ts >> vertices >> faces)) return {};  // assimp reports it
+  // a vertex is at least "x y z\n" (6 bytes), a face at least "3 a b c\n" (8 bytes)
+  std::string problem = tooMany(vertices, 6, "vertices");
+  if (problem.empty()) problem = tooMany(faces, 8, "faces");
+  return problem;
 }
 
 }  // namespace
@@ -88,13 +181,26 @@ std::optional<MeshImport> importMesh(const std::string& path, Diagnostics& diag,
                                       ". Check the path (relative paths start at the scene file's folder).");
       return std::nullopt;
     }
-    // assimp's PLY reader never returns on a header cut before end_header (found by fuzzing)
     std::string head(4096, '\0');
     probe.read(head.data(), static_cast<std::streamsize>(head.size()));
     head.resize(static_cast<std::size_t>(probe.gcount()));
-    if (head.compare(0, 3, "ply") == 0 && head.find("end_header") == std::string::npos) {
-      diag.error(where, diagPath, "mesh file \"" + path + "\" is not a readable PLY file: no end_header line in "
-                                      "its first 4096 bytes");
+    // assimp takes a file for PLY by its extension or a first word "ply" in any case
+    std::string magic = head.substr(0, 3);
+    for (char& c : magic) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    std::string ext = std::filesystem::path(path).extension().string();
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    const bool ply = magic == "ply" || ext == ".ply";
+    const std::string header = ply ? plyHeaderProblem(head) : std::string();
+    if (!header.empty()) {
+      diag.error(where, diagPath, "mesh file \"" + path + "\" is not a readable PLY file: " + header);
+      return std::nullopt;
+    }
+    std::error_code ec;
+    const std::uintmax_t size = std::filesystem::file_size(path, ec);
+    const std::string problem = ec ? std::string() : announcedCountProblem(head, size, ply ? ".ply" : ext);
+    if (!problem.empty()) {
+      diag.error(where, diagPath, "mesh file \"" + path + "\" is not a readable " + (ply ? "PLY" : "OFF") +
+                                      " file: " + problem);
       return std::nullopt;
     }
   }
@@ -102,8 +208,9 @@ std::optional<MeshImport> importMesh(const std::string& path, Diagnostics& diag,
   // coordinates are used as written (Poise is z up): no Y-up conversion of COLLADA files
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   const aiScene* scene = importer.ReadFile(
-      // ValidateDataStructure first: assimp rejects a broken scene instead of aborting in a later step
-      path, aiProcess_ValidateDataStructure | aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
+      // ValidateDataStructure first: assimp rejects a broken scene instead of aborting in a later step; polygons
+      // are triangulated here (collect), not by assimp's step, which aborts on some malformed faces (fuzzing)
+      path, aiProcess_ValidateDataStructure | aiProcess_JoinIdenticalVertices);
   if (!scene || !scene->mRootNode) {
     diag.error(where, diagPath, "cannot import mesh file \"" + path + "\": " + importer.GetErrorString() +
                                     ". Supported: OBJ, STL, PLY, glTF/GLB, DAE, OFF, 3DS and other assimp formats.");
@@ -112,7 +219,10 @@ std::optional<MeshImport> importMesh(const std::string& path, Diagnostics& diag,
   std::size_t vertices = 0, triangles = 0;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     vertices += scene->mMeshes[m]->mNumVertices;
-    triangles += scene->mMeshes[m]->mNumFaces;
+    for (unsigned f = 0; f < scene->mMeshes[m]->mNumFaces; ++f) {
+      const unsigned n = scene->mMeshes[m]->mFaces[f].mNumIndices;
+      triangles += n > 2 ? n - 2 : 0;
+    }
   }
   const InputLimits& limits = inputLimits();
   if (vertices > limits.meshVertices || triangles > limits.meshTriangles) {

@@ -4,12 +4,15 @@
 #include <QJsonObject>
 #include <QProcess>
 #include <QtTest>
+#include <linux/capability.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
 #include <unistd.h>
 
 #include <csignal>
+#include <map>
 
 #include "cli_runner.h"
 #include "test_support.h"
@@ -273,6 +276,34 @@ class TestCli : public QObject {
     QCOMPARE(QDir(dir.path()).entryList(QDir::Files), QStringList{"c.ply"});
   }
 
+  // --out into a folder the user cannot write: the error names the folder, the old file stays. As root
+  // the child gives up the capabilities that bypass file permissions (CAP_DAC_OVERRIDE, CAP_DAC_READ_SEARCH)
+  // from its bounding set, so the folder's mode applies to it as to anyone
+  void aReadOnlyFolderKeepsTheOldFile() {
+    QTemporaryDir dir;
+    QVERIFY(QDir(dir.path()).mkdir("ro"));
+    const QString out = dir.filePath("ro/out.json");
+    writeText(dir, "ro/out.json", "old\n");
+    QVERIFY(QFile::setPermissions(dir.filePath("ro"), QFile::ReadOwner | QFile::ExeOwner));
+    QProcess p;
+    p.setWorkingDirectory(POISE_SOURCE_DIR);
+    p.setChildProcessModifier([] {
+      ::prctl(PR_CAPBSET_DROP, CAP_DAC_OVERRIDE, 0, 0, 0);
+      ::prctl(PR_CAPBSET_DROP, CAP_DAC_READ_SEARCH, 0, 0, 0);
+    });
+    p.start(qEnvironmentVariable("POISE_BINARY"),
+            {"--no-gui", "plan", "scenes/table.json", "--object", "scenes/objects/cube.json", "--seed", "1", "--out", out});
+    QVERIFY(p.waitForFinished(-1));
+    QVERIFY(QFile::setPermissions(dir.filePath("ro"), QFile::ReadOwner | QFile::WriteOwner | QFile::ExeOwner));
+    QCOMPARE(p.exitStatus(), QProcess::NormalExit);
+    QCOMPARE(QString::fromUtf8(p.readAllStandardError()),
+             out + ": cannot write: cannot create a file in " + dir.filePath("ro") +
+                 " (Permission denied). Check that the folder exists and is writable.\n");
+    QCOMPARE(p.exitCode(), 2);
+    QCOMPARE(fileBytes(out), QByteArray("old\n"));
+    QCOMPARE(QDir(dir.filePath("ro")).entryList(QDir::Files), QStringList{"out.json"});
+  }
+
   // each input limit is an exit-2 message naming what and how to raise it; --raise-limits lifts it
   void inputLimitsAreErrorsAndCanBeRaised() {
     QTemporaryDir dir;
@@ -455,16 +486,38 @@ class TestCli : public QObject {
     QVERIFY(off.startsWith("OFF\n"));
     writeText(dir, "abort.off", off.toStdString());
     writeText(dir, "cut.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n");
-    for (const QString file : {"abort.off", "cut.ply"}) {
+    // a face count of 8e96 (assimp allocated for it: 15 GB)
+    const QByteArray oom = fileBytes(sourcePath("tests/data/fuzz/mesh-off-oom.bin").c_str()).mid(1);
+    writeText(dir, "oom.off", oom.toStdString());
+    writeText(dir, "huge.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 3000000000\nproperty float x\n"
+                               "property float y\nproperty float z\nend_header\n");
+    // "propertyend_header": assimp read it forever (first byte 2: PLY)
+    writeText(dir, "hang.ply", fileBytes(sourcePath("tests/data/fuzz/mesh-ply-hang.bin").c_str()).mid(1).toStdString());
+    // a vertex line with five numbers and a face line starting "]": assimp's triangulation aborted on what it
+    // read; Poise triangulates, and the four vertices read are flat
+    writeText(dir, "faces.ply",
+              fileBytes(sourcePath("tests/data/fuzz/mesh-ply-triangulate-abort.bin").c_str()).mid(1).toStdString());
+    // "plY": assimp's magic word is case-blind; its header reader never returned
+    writeText(dir, "case.ply", fileBytes(sourcePath("tests/data/fuzz/mesh-ply-uppercase-hang.bin").c_str()).mid(1).toStdString());
+    for (const QString file : {"abort.off", "cut.ply", "oom.off", "huge.ply", "hang.ply", "faces.ply", "case.ply"}) {
       const std::string scene = "{\"format\": \"poise-scene\", \"version\": 1, \"bodies\": [{\"name\": \"m\", "
                                 "\"shape\": {\"type\": \"mesh\", \"file\": \"" + file.toStdString() +
                                 "\"}, \"pose\": {\"position\": [0, 0, 0], \"quaternion\": [0, 0, 0, 1]}, \"mass\": 1}]}";
       writeText(dir, "mesh.json", scene);
       const Run r = runPoise({"scene", "validate", "--quiet", "mesh.json"}, dir.path());
       QCOMPARE(r.code, 2);
-      const QString expected = file == "cut.ply" ? "mesh.json: /bodies/0/shape/file: mesh file \"cut.ply\" is not a readable PLY "
-                                                   "file: no end_header line in its first 4096 bytes\n"
-                                                 : "mesh.json: /bodies/0/shape/file: cannot import mesh file \"abort.off\": ";
+      const std::map<QString, QString> messages{
+          {"abort.off", "cannot import mesh file \"abort.off\": "},
+          {"cut.ply", "mesh file \"cut.ply\" is not a readable PLY file: no end_header line in its first 4096 bytes\n"},
+          {"oom.off", "mesh file \"oom.off\" is not a readable OFF file: its header announces 8.089e+96 faces, more than "
+                      "its " + QString::number(oom.size()) + " bytes can hold\n"},
+          {"hang.ply", "mesh file \"hang.ply\" is not a readable PLY file: header line 3 (\"eleint8ment int8ex 4\") is not a "
+                       "PLY header line\n"},
+          {"faces.ply", "mesh file \"faces.ply\" is degenerate: its 4 vertices span no volume (flat or collinear)\n"},
+          {"case.ply", "mesh file \"case.ply\" is not a readable PLY file: header line 1 (\"plY\") is not a PLY header line\n"},
+          {"huge.ply", "mesh file \"huge.ply\" is not a readable PLY file: its header announces 3e+09 \"vertex\" elements, "
+                       "more than its 124 bytes can hold\n"}};
+      const QString expected = "mesh.json: /bodies/0/shape/file: " + messages.at(file);
       QVERIFY2(r.err.startsWith(expected), qPrintable(r.err));
     }
   }

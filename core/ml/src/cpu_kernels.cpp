@@ -10,8 +10,9 @@
 namespace poise::ml {
 namespace {
 
-// one clone of a kernel per x86-64 instruction set, picked when the program loads; elsewhere one build
-#if defined(__x86_64__) && defined(__GNUC__)
+// one clone of a kernel per x86-64 instruction set, picked when the program loads (GCC: clang does not clone
+// templates); elsewhere one build
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #define POISE_CLONES __attribute__((target_clones("avx512f", "avx2,fma", "default")))
 #else
 #define POISE_CLONES

@@ -1,0 +1,105 @@
+#!/usr/bin/env bash
+# Hardening checks, run by CI after the README's test command:
+#   1. a clang build with AddressSanitizer + UndefinedBehaviorSanitizer and the libFuzzer targets
+#      (./build-asan: GUI and benchmarks off), whose core, app and CLI test suites must pass;
+#   2. every fuzz target for a fixed number of executions from seed corpora made of the repository's
+#      own files, failing on any crash, leak, timeout or sanitizer report.
+# usage: scripts/hardening.sh [--fuzz-only] [--runs-scale F]
+#   --fuzz-only      skip the sanitizer test suites (the build still happens)
+#   --runs-scale F   multiply every target's execution count by F (default 1; CI uses 1)
+# A crash leaves its input in build-asan/fuzz-artifacts/ (rerun: build-asan/fuzz/<target> <file>).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+fuzz_only=0
+scale=1
+while (($#)); do
+  case $1 in
+    --fuzz-only) fuzz_only=1 ;;
+    --runs-scale) scale=$2; shift ;;
+    *) echo "hardening: unknown argument '$1' (--fuzz-only, --runs-scale F)" >&2; exit 2 ;;
+  esac
+  shift
+done
+
+build=build-asan
+# -O1 with line tables: the usual sanitizer setting, and a quicker build than -O2 -g
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+  "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" \
+  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" \
+  -DPOISE_FUZZ=ON -DPOISE_BUILD_GUI=OFF -DPOISE_BUILD_BENCHMARKS=OFF > "$build.configure.log" ||
+  { cat "$build.configure.log"; exit 1; }
+labels="core|app|cli"
+# only what runs here: the binary, the suites of those labels and the fuzz targets
+mapfile -t suites < <(ctest --test-dir "$build" -N -L "$labels" | sed -n 's/^ *Test *#[0-9]*: *//p')
+start=$SECONDS
+cmake --build "$build" -j2 --target poise "${suites[@]}" fuzz_scene fuzz_cloud fuzz_mesh fuzz_dataset fuzz_model
+echo "hardening: sanitizer build done in $((SECONDS - start)) s"
+
+# every report is fatal; leaks in third-party libraries that Poise cannot fix are listed in fuzz/lsan.supp
+export ASAN_OPTIONS=abort_on_error=0:halt_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=0
+export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+export LSAN_OPTIONS=suppressions=$PWD/fuzz/lsan.supp:print_suppressions=0
+
+if ((fuzz_only == 0)); then
+  start=$SECONDS
+  ctest --test-dir "$build" -L "$labels" -j2 --output-on-failure
+  echo "hardening: sanitizer test suites passed in $((SECONDS - start)) s"
+fi
+
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+seeds=$work/seeds
+mkdir -p "$seeds"/{scene,cloud,mesh,dataset,model}
+poise=$build/poise
+# prefix writes file $2 to $3 with the selector byte $1 in front (the targets' first byte picks a format)
+prefix() { { printf "\\x$1"; cat "$2"; } > "$3"; }
+
+cp scenes/*.json scenes/objects/*.json "$seeds/scene/"
+"$poise" --no-gui cloud scenes/table.json --points 64 --seed 0 --ascii --out "$work/c.ply" 2> /dev/null
+"$poise" --no-gui cloud scenes/table.json --points 64 --seed 0 --out "$work/b.ply" 2> /dev/null
+"$poise" --no-gui cloud scenes/cantilever.json --points 64 --seed 0 --ascii --out "$work/c.pcd" 2> /dev/null
+"$poise" --no-gui cloud scenes/cantilever.json --points 64 --seed 0 --out "$work/b.pcd" 2> /dev/null
+for f in c.ply b.ply; do prefix 00 "$work/$f" "$seeds/cloud/$f"; done
+for f in c.pcd b.pcd; do prefix 01 "$work/$f" "$seeds/cloud/$f"; done
+for f in fuzz/corpus/mesh/* scenes/meshes/*; do
+  case ${f##*.} in obj) b=00 ;; stl) b=01 ;; ply) b=02 ;; gltf) b=03 ;; glb) b=04 ;; off) b=05 ;; *) continue ;; esac
+  prefix "$b" "$f" "$seeds/mesh/$(basename "$f")"
+done
+# a two-scene dataset of one placement each: the target replaces one of its files per input
+"$poise" --no-gui dataset --scenes scenes/table.json,scenes/balance.json --object scenes/objects/cube.json \
+  --per-scene 1 --seed 0 --out "$work/dataset" > /dev/null 2>&1
+export POISE_FUZZ_DATASET=$work/dataset
+prefix 00 "$work/dataset/manifest.json" "$seeds/dataset/manifest"
+prefix 01 "$work/dataset/config.json" "$seeds/dataset/config"
+for u in "$work"/dataset/units/*.jsonl; do prefix 02 "$u" "$seeds/dataset/$(basename "$u")"; done
+prefix 00 models/all.pt "$seeds/model/model"
+prefix 01 models/all.pt "$seeds/model/as-checkpoint"
+
+artifacts=$build/fuzz-artifacts
+mkdir -p "$artifacts"
+summary=()
+# name, executions, longest input (bytes)
+fuzz() {
+  local name=$1 runs=$(($2 * scale)) max_len=$3
+  local found=$work/found-$name
+  mkdir -p "$found"
+  local log=$build/fuzz-$name.log
+  local start=$SECONDS
+  # new inputs go to a scratch folder (the first), the seeds are read only
+  if ! "$build/fuzz/$name" -runs="$runs" -seed=1 -max_len="$max_len" -timeout=20 -rss_limit_mb=2560 \
+      -malloc_limit_mb=2048 -artifact_prefix="$artifacts/$name-" -print_final_stats=1 \
+      "$found" "$seeds/${name#fuzz_}" > "$log" 2>&1; then
+    tail -60 "$log"
+    echo "hardening: $name FAILED (input in $artifacts/, log $log)" >&2
+    exit 1
+  fi
+  local done
+  done=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
+  summary+=("$name: ${done:-?} executions in $((SECONDS - start)) s, no crash, leak or sanitizer report")
+}
+fuzz fuzz_scene 100000 65536
+fuzz fuzz_cloud 20000 65536
+fuzz fuzz_mesh 10000 65536
+fuzz fuzz_dataset 3000 65536
+fuzz fuzz_model 600 7000000
+printf 'hardening: %s\n' "${summary[@]}"
