@@ -295,6 +295,20 @@ class TestCliMl : public QObject {
     QVERIFY(!QFileInfo::exists(path("x.json")));
   }
 
+  // the fuzzer's damaged archive (LibTorch leaked on it, a third-party leak the hardening run suppresses):
+  // an error naming the file
+  void fuzzedModelArchiveIsAnInputError() {
+    const QByteArray archive = fileBytes(QString(POISE_SOURCE_DIR) + "/tests/data/fuzz/model-archive-leak.bin").mid(1);
+    QVERIFY(archive.startsWith("PK"));
+    QFile f(path("fuzzed.pt"));
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write(archive);
+    f.close();
+    const Run r = runPoise({"model", "info", path("fuzzed.pt")});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err, path("fuzzed.pt") + ": is truncated or corrupted (not a readable model archive); re-train or copy it again\n");
+  }
+
   // a model file damaged in its weights or its header is refused, naming the file (exit 2); an earlier
   // format without the checksum is converted by `model upgrade` into a file that samples the same
   void damagedModelFilesAreRefused() {
