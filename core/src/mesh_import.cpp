@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <filesystem>
@@ -84,9 +85,19 @@ void collect(const aiScene* scene, const aiNode* node, const Eigen::Matrix4d& pa
 }
 
 
-// a PLY header line by line (assimp's PLY reader never returns on some malformed headers: found by fuzzing);
-// empty when every line up to end_header is one the format defines
-std::string plyHeaderProblem(const std::string& head) {
+// a count a header announces against what the file's size can hold at minBytes each: assimp's readers
+// allocate for the announced counts before reading them (found by fuzzing); empty when it fits
+std::string countProblem(double n, double minBytes, std::uintmax_t fileSize, const std::string& what) {
+  if (n * minBytes <= static_cast<double>(fileSize)) return {};
+  char count[32];
+  std::snprintf(count, sizeof count, "%.4g", n);
+  return std::string("its header announces ") + count + " " + what + ", more than its " + std::to_string(fileSize) +
+         " bytes can hold";
+}
+
+// a PLY header line by line (assimp's PLY reader never returns on some malformed headers: found by fuzzing),
+// then its element counts against the file's size; empty when both hold
+std::string plyHeaderProblem(const std::string& head, std::uintmax_t fileSize) {
   static const char* const kTypes[] = {"char",  "uchar", "short",   "ushort",  "int",     "uint",    "float",   "double",
                                        "int8",  "uint8", "int16",   "uint16",  "int32",   "uint32",  "float32", "float64"};
   auto isType = [](const std::string& t) {
@@ -96,7 +107,7 @@ std::string plyHeaderProblem(const std::string& head) {
     return false;
   };
   std::istringstream in(head);
-  std::string line;
+  std::string line, tooMany;
   int number = 0;
   while (std::getline(in, line)) {
     ++number;
@@ -107,10 +118,13 @@ std::string plyHeaderProblem(const std::string& head) {
     bool ok = false;
     if (number == 1) ok = w.size() == 1 && w[0] == "ply";
     else if (w.empty()) ok = false;
-    else if (w[0] == "end_header") return w.size() == 1 ? std::string() : "its end_header line has more on it";
+    else if (w[0] == "end_header") return w.size() == 1 ? tooMany : "its end_header line has more on it";
     else if (w[0] == "comment" || w[0] == "obj_info") ok = true;
     else if (w[0] == "format") ok = w.size() == 3 && (w[1] == "ascii" || w[1] == "binary_little_endian" || w[1] == "binary_big_endian");
-    else if (w[0] == "element") ok = w.size() == 3 && w[2].find_first_not_of("0123456789") == std::string::npos;
+    else if (w[0] == "element") {
+      ok = w.size() == 3 && w[2].find_first_not_of("0123456789") == std::string::npos;
+      if (ok && tooMany.empty()) tooMany = countProblem(std::strtod(w[2].c_str(), nullptr), 1, fileSize, "\"" + w[1] + "\" elements");
+    }
     else if (w[0] == "property") ok = (w.size() == 3 && isType(w[1])) || (w.size() == 5 && w[1] == "list" && isType(w[2]) && isType(w[3]));
     if (!ok) {
       std::string shown = line.substr(0, 60);
@@ -123,34 +137,8 @@ std::string plyHeaderProblem(const std::string& head) {
   return "no end_header line in its first 4096 bytes";
 }
 
-// what a PLY or OFF header announces (element, vertex, face counts) against what the file's size can hold:
-// assimp's readers allocate for the announced counts before reading them (found by fuzzing)
-std::string announcedCountProblem(const std::string& head, std::uintmax_t fileSize, const std::string& ext) {
-  const double size = static_cast<double>(fileSize);
-  auto tooMany = [&](double n, double minBytes, const std::string& what) -> std::string {
-    if (!(n * minBytes <= size)) {
-      char count[32];
-      std::snprintf(count, sizeof count, "%.4g", n);
-      return std::string("its header announces ") + count + " " + what + ", more than its " + std::to_string(fileSize) +
-             " bytes can hold";
-    }
-    return {};
-  };
-  if (ext == ".ply") {
-    std::istringstream in(head.substr(0, head.find("end_header")));
-    std::string line;
-    while (std::getline(in, line)) {
-      std::istringstream ls(line);
-      std::string word, name;
-      double n = 0;
-      if (ls >> word >> name >> n && word == "element") {
-        const std::string problem = tooMany(n, 1, "\"" + name + "\" elements");
-        if (!problem.empty()) return problem;
-      }
-    }
-    return {};
-  }
-  if (ext != ".off") return {};
+// an OFF header's vertex and face counts against the file's size; empty when they fit
+std::string offCountProblem(const std::string& head, std::uintmax_t fileSize) {
   // tokens of the header, comment lines left out: [keyword] vertices faces edges
   std::istringstream in(head);
   std::string line, tokens;
@@ -164,8 +152,8 @@ std::string announcedCountProblem(const std::string& head, std::uintmax_t fileSi
   if (first.find("OFF") == std::string::npos) ts.seekg(0);
   if (!(ts >> vertices >> faces)) return {};  // assimp reports it
   // a vertex is at least "x y z\n" (6 bytes), a face at least "3 a b c\n" (8 bytes)
-  std::string problem = tooMany(vertices, 6, "vertices");
-  if (problem.empty()) problem = tooMany(faces, 8, "faces");
+  std::string problem = countProblem(vertices, 6, fileSize, "vertices");
+  if (problem.empty()) problem = countProblem(faces, 8, fileSize, "faces");
   return problem;
 }
 
@@ -190,18 +178,15 @@ std::optional<MeshImport> importMesh(const std::string& path, Diagnostics& diag,
     std::string ext = std::filesystem::path(path).extension().string();
     for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     const bool ply = magic == "ply" || ext == ".ply";
-    const std::string header = ply ? plyHeaderProblem(head) : std::string();
-    if (!header.empty()) {
-      diag.error(where, diagPath, "mesh file \"" + path + "\" is not a readable PLY file: " + header);
-      return std::nullopt;
-    }
     std::error_code ec;
     const std::uintmax_t size = std::filesystem::file_size(path, ec);
-    const std::string problem = ec ? std::string() : announcedCountProblem(head, size, ply ? ".ply" : ext);
-    if (!problem.empty()) {
-      diag.error(where, diagPath, "mesh file \"" + path + "\" is not a readable " + (ply ? "PLY" : "OFF") +
-                                      " file: " + problem);
-      return std::nullopt;
+    if (!ec && (ply || ext == ".off")) {
+      const std::string problem = ply ? plyHeaderProblem(head, size) : offCountProblem(head, size);
+      if (!problem.empty()) {
+        diag.error(where, diagPath, "mesh file \"" + path + "\" is not a readable " + (ply ? "PLY" : "OFF") +
+                                        " file: " + problem);
+        return std::nullopt;
+      }
     }
   }
   Assimp::Importer importer;
