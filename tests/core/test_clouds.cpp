@@ -17,6 +17,7 @@
 
 using namespace poise;
 using poise::test::sourcePath;
+using poise::test::writeText;
 
 namespace {
 
@@ -283,11 +284,7 @@ class TestClouds : public QObject {
     QFETCH(QByteArray, content);
     QFETCH(QString, message);
     QTemporaryDir dir;
-    const QString path = dir.filePath(name);
-    QFile f(path);
-    QVERIFY(f.open(QIODevice::WriteOnly));
-    f.write(content);
-    f.close();
+    const QString path = QString::fromStdString(writeText(dir, name.toStdString(), content.toStdString()));
     try {
       readCloud(path.toStdString());
       QFAIL("no error");
@@ -299,12 +296,9 @@ class TestClouds : public QObject {
   // the smallest ASCII body (no separator after the last value) is not mistaken for a truncated one
   void shortestAsciiBodyReads() {
     QTemporaryDir dir;
-    const QString path = dir.filePath("c.ply");
-    QFile f(path);
-    QVERIFY(f.open(QIODevice::WriteOnly));
-    f.write("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n1 2 3");
-    f.close();
-    const PointCloud c = readCloud(path.toStdString());
+    const std::string path = writeText(
+        dir, "c.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n1 2 3");
+    const PointCloud c = readCloud(path);
     QCOMPARE(c.size(), std::size_t{1});
     QCOMPARE(c.points[0].z(), 3.0);
   }
