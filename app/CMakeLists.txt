@@ -3,6 +3,7 @@ add_library(poise_app STATIC
   cli/cli.cpp
   cli/command_line.cpp
   cli/scene_commands.cpp
+  cli/chart_command.cpp
   cli/cloud_command.cpp
   cli/statics_commands.cpp
   cli/compare_command.cpp

@@ -21,6 +21,7 @@ int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostre
 int reproduce(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int modelInfo(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int modelUpgrade(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int chart(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int compareEngines(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 }  // namespace poise::cli

@@ -232,6 +232,9 @@ ml::SampleOptions batchOptions(const CommandLine& cl) {
   if (so.guidanceIterations > 1 && !so.guideCleanEstimate) {
     throw UsageError("--guidance-iterations: only with --guide-on estimate (the paper's step on the sample is one step)");
   }
+  if (realOption(cl, "contact-step", 0, 0, 1) > 0 && !so.guideCleanEstimate) {
+    throw UsageError("--contact-step: only with --guide-on estimate (it moves the network's estimate)");
+  }
   so.threads = static_cast<int>(cl.integer("threads", 2, 1, 256));
   return so;
 }
@@ -246,6 +249,7 @@ ml::GuidanceOptions guidanceOptions(const CommandLine& cl) {
   g.penetrationWeight = realOption(cl, "penetration-weight", 0, 0, 1e12);
   g.lateralWeight = realOption(cl, "lateral-weight", 0, 0, 1e12);
   g.lateralSigma = realOption(cl, "lateral-sigma", 0.25, 1e-6, 1e3);
+  g.contactStep = realOption(cl, "contact-step", 0, 0, 1);
   return g;
 }
 
@@ -258,6 +262,7 @@ const std::vector<OptionSpec> kGuidanceRows = {
     {"penetration-weight", "W", "beyond the paper: penalise object points inside scene bodies", "0"},
     {"lateral-weight", "W", "beyond the paper: pull candidates along their support towards higher robustness", "0"},
     {"lateral-sigma", "M", "width of that pull's robustness average in the support's plane (m)", "0.25"},
+    {"contact-step", "F", "beyond the paper, with --guide-on estimate: close F of the gap to the support below", "0"},
     {"eta", "E", "sampler noise: 1 = DDPM (the paper), below 1 DDIM with E x its spread (beyond the paper), 0 = none", "1"},
     {"guidance-iterations", "K", "with --guide-on estimate: gradient steps per guided step", "1"},
     {"guide-on", "sample|estimate", "step on the sample (the paper) or, beyond it, on the network's clean estimate", "sample"}};
@@ -294,6 +299,7 @@ Json guidanceJson(const ml::SampleOptions& so, std::optional<double> gamma) {
   j["penetration_weight"] = g.penetrationWeight;
   j["lateral_weight"] = g.lateralWeight;
   j["lateral_sigma"] = g.lateralSigma;
+  j["contact_step"] = g.contactStep;
   j["on"] = so.guideCleanEstimate ? "estimate" : "sample";
   j["iterations"] = so.guidanceIterations;
   return j;

@@ -328,6 +328,21 @@ Report buildReport(const Inputs& in, const ml::ReproductionRun& run, const ml::R
              : " steps, taken on the sample (the paper's method")
      << (eo.sampling.guidanceIterations > 1 ? ", " + std::to_string(eo.sampling.guidanceIterations) + " gradient steps each" : "")
      << (eo.sampling.eta != 1 ? "; sampler η = " + fixed(eo.sampling.eta, 2) : "")
+     << (eo.sampling.guidanceOptions.penetrationWeight > 0
+             ? "; beyond the paper, a penetration term of weight " + fixed(eo.sampling.guidanceOptions.penetrationWeight, 0)
+             : "")
+     << (eo.sampling.guidanceOptions.lateralWeight > 0
+             ? "; beyond the paper, a lateral pull towards sturdier support of weight " +
+                   fixed(eo.sampling.guidanceOptions.lateralWeight, 0) + ", width " +
+                   fixed(eo.sampling.guidanceOptions.lateralSigma, 2) + " m"
+             : "")
+     << (eo.sampling.guidanceOptions.contactStep > 0
+             ? "; beyond the paper, a contact step after each guided step moving the estimate " +
+                   fixed(100 * eo.sampling.guidanceOptions.contactStep, 0) +
+                   " % of its gap towards the upward face below it (`--contact-step`): at the last step, whose "
+                   "estimate is the output, that is the vertical part of settling done by the sampler, without "
+                   "levelling, so the guided *as sampled* columns are not the paper's protocol"
+             : "")
      << "), both from the same starting noise. **As sampled** is the paper's protocol: the denoised pose "
         "is judged as it is. **Settled** is what `sample --settle` gives a user: each candidate moved along "
         "gravity (at most "

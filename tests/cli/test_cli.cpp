@@ -279,6 +279,46 @@ class TestCli : public QObject {
   // --out into a folder the user cannot write: the error names the folder, the old file stays. As root
   // the child gives up the capabilities that bypass file permissions (CAP_DAC_OVERRIDE, CAP_DAC_READ_SEARCH)
   // from its bounding set, so the folder's mode applies to it as to anyone
+  // chart: a line chart of CSV columns, e.g. a training log; the PNG's header carries the size asked for
+  void chartDrawsCsvColumns() {
+    QTemporaryDir dir;
+    writeText(dir, "log.csv", "epoch,loss,lr\n1,0.5,0.001\n2,0.3,\n3,0.25,0.0005\n");
+    Run r = runPoise({"chart", "log.csv", "--x", "epoch", "--y", "loss,lr", "--width", "640", "--height", "400", "--out",
+                      "loss.png"},
+                     dir.path());
+    QCOMPARE(r.code, 0);
+    QCOMPARE(r.err.trimmed(), QString("chart: 2 line(s), 5 points; wrote loss.png"));
+    const QByteArray png = fileBytes(dir.filePath("loss.png"));
+    QVERIFY(png.startsWith("\x89PNG\r\n"));
+    const auto be32 = [&](int at) {
+      return (quint32(quint8(png[at])) << 24) | (quint32(quint8(png[at + 1])) << 16) | (quint32(quint8(png[at + 2])) << 8) |
+             quint32(quint8(png[at + 3]));
+    };
+    QCOMPARE(be32(16), quint32(640));
+    QCOMPARE(be32(20), quint32(400));
+    QVERIFY(png.size() > 5000);  // lines and axes drawn, not an empty canvas
+    // a column that is not there names the file's columns; a cell that is no number names line and column
+    r = runPoise({"chart", "log.csv", "--y", "los", "--out", "x.png"}, dir.path());
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err.trimmed(), QString("poise chart: --y: log.csv has no column \"los\" (its columns: epoch, loss, lr)"));
+    writeText(dir, "bad.csv", "epoch,loss\n1,0.5\n2,nan\n");
+    r = runPoise({"chart", "bad.csv", "--out", "x.png"}, dir.path());
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err.trimmed(), QString("bad.csv: line 3, column \"loss\": \"nan\" is not a finite number (leave the cell "
+                                      "empty for a missing value)"));
+    writeText(dir, "short.csv", "epoch,loss\n1\n");
+    r = runPoise({"chart", "short.csv", "--out", "x.png"}, dir.path());
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err.trimmed(), QString("short.csv: line 2: 1 values, the header names 2 columns"));
+    r = runPoise({"chart", "missing.csv", "--out", "x.png"}, dir.path());
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err.trimmed(), QString("missing.csv: cannot open the file (does it exist?)"));
+    r = runPoise({"chart", "log.csv", "--out", "x.jpg"}, dir.path());
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err.trimmed(), QString("poise chart: --out x.jpg: expected a .png file name"));
+    QVERIFY(!QFile::exists(dir.filePath("x.png")));
+  }
+
   void aReadOnlyFolderKeepsTheOldFile() {
     QTemporaryDir dir;
     QVERIFY(QDir(dir.path()).mkdir("ro"));

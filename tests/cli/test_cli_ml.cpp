@@ -284,6 +284,13 @@ class TestCliMl : public QObject {
     QCOMPARE(r.code, 2);
     QCOMPARE(r.err.trimmed(), QString("poise sample: --guidance-iterations: only with --guide-on estimate (the paper's "
                                       "step on the sample is one step)"));
+    r = runPoise(sampleArgs(model_, path("x.json"), "0") + QStringList{"--contact-step", "1"});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err.trimmed(), QString("poise sample: --contact-step: only with --guide-on estimate (it moves the network's "
+                                      "estimate)"));
+    r = runPoise(sampleArgs(model_, path("x.json"), "0") + QStringList{"--guide-on", "estimate", "--contact-step", "2"});
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.startsWith("poise sample: --contact-step"), qPrintable(r.err));
     // more steps than the model's diffusion has: an error, not a silent cap that the output would misreport
     r = runPoise(sampleArgs(model_, path("x.json"), "0") + QStringList{"--steps", "100000"});
     QCOMPARE(r.code, 2);

@@ -256,6 +256,53 @@ class TestMlFoundations : public QObject {
     QCOMPARE(c.evaluate(x).J, d.evaluate(x).J);
   }
 
+  // beyond the paper: the contact step. A table top (box 2 × 2 × 1 m, top face z = 1) and beside it a wall
+  // (x from 1.02 m) whose side face is nearer to the object than the top but faces sideways; the object is
+  // the eight corners of a 0.2 m cube. The step moves the position along the top's normal by
+  // contactStep · (target − gap), the gap that of the lowest corner; never sideways towards the wall.
+  void contactStepClosesTheGapToTheSupportBelow() {
+    const auto box = [](Eigen::Vector3d lo, Eigen::Vector3d hi) {
+      ConvexPlanes b;
+      for (int k = 0; k < 3; ++k) {
+        b.normals.push_back(Eigen::Vector3d::Unit(k));
+        b.offsets.push_back(hi[k]);
+        b.normals.push_back(-Eigen::Vector3d::Unit(k));
+        b.offsets.push_back(-lo[k]);
+      }
+      return b;
+    };
+    const std::vector<ConvexPlanes> bodies{box({-1, -1, 0}, {1, 1, 1}), box({1.02, -1, 0}, {1.2, 1, 3})};
+    std::vector<Eigen::Vector3d> op, on;
+    for (int c = 0; c < 8; ++c) {
+      op.emplace_back(c & 1 ? 0.1 : -0.1, c & 2 ? 0.1 : -0.1, c & 4 ? 0.1 : -0.1);
+      on.push_back(op.back().normalized());
+    }
+    const std::vector<Eigen::Vector3d> sp{{0, 0, 1}}, sn{{0, 0, 1}};
+    const std::vector<double> R{10};
+    GuidanceOptions o;
+    const auto at = [](double z) { return toVector9(Pose{Eigen::Vector3d(0.85, 0, z), Eigen::Quaterniond::Identity()}); };
+    QCOMPARE(GuidanceLoss(sp, sn, R, op, on, o, bodies).contactMove(at(1.13)), Eigen::Vector3d::Zero());  // off
+    o.contactStep = 1;
+    const GuidanceLoss full(sp, sn, R, op, on, o, bodies);
+    // 3 cm above the top: down by 3 cm less the 1 mm target
+    QVERIFY((full.contactMove(at(1.13)) - Eigen::Vector3d(0, 0, -0.029)).norm() < 1e-12);
+    // 3 mm inside: up by 4 mm
+    QVERIFY((full.contactMove(at(1.097)) - Eigen::Vector3d(0, 0, 0.004)).norm() < 1e-12);
+    // beyond the 10 cm gate: no move
+    QCOMPARE(full.contactMove(at(1.3)), Eigen::Vector3d::Zero());
+    // half a step moves half as far; no bodies, no move
+    o.contactStep = 0.5;
+    QVERIFY((GuidanceLoss(sp, sn, R, op, on, o, bodies).contactMove(at(1.13)) - Eigen::Vector3d(0, 0, -0.0145)).norm() < 1e-12);
+    QCOMPARE(GuidanceLoss(sp, sn, R, op, on, o).contactMove(at(1.13)), Eigen::Vector3d::Zero());
+    // tilted by 10° about y: the lowest corner sets the gap
+    Pose tilted{Eigen::Vector3d(0.5, 0, 1.2), Eigen::Quaterniond(Eigen::AngleAxisd(10 * M_PI / 180, Eigen::Vector3d::UnitY()))};
+    double lowest = 1e9;
+    for (const auto& p : op) lowest = std::min(lowest, (tilted.orientation * p + tilted.position).z());
+    o.contactStep = 1;
+    const Eigen::Vector3d m = GuidanceLoss(sp, sn, R, op, on, o, bodies).contactMove(toVector9(tilted));
+    QVERIFY2(std::abs(m.z() - (0.001 - (lowest - 1))) < 1e-12 && m.head<2>().norm() == 0, qPrintable(QString::number(m.z())));
+  }
+
   // the loops really run on the threads asked for (they had silently run on one while poise_ml was not
   // compiled with OpenMP), and the guidance of a batch does not depend on how many there are
   void parallelLoopsUseTheirThreads() {

@@ -874,6 +874,9 @@ std::vector<Pose> DiffusionModel::sample(const SceneInput& scene, const std::vec
           target[i] -= options.guidance * g;
         }
       }
+      if (options.guideCleanEstimate && options.guidanceOptions.contactStep > 0) {
+        for (auto& v : target) v.head<3>() += guidance->contactMove(metric(v)) / scale;
+      }
       for (std::size_t i = 0; i < target.size(); ++i) {
         guidanceMoves[i] = weight * (target[i] - before[i]).head<3>().norm() * scale;
       }

@@ -213,4 +213,29 @@ std::vector<GuidanceLoss::Value> GuidanceLoss::evaluate(const std::vector<Vector
   return out;
 }
 
+Eigen::Vector3d GuidanceLoss::contactMove(const Vector9d& x) const {
+  if (options_.contactStep <= 0) return Eigen::Vector3d::Zero();
+  const Eigen::Matrix3d R = gramSchmidt(x.segment<3>(3), x.segment<3>(6));
+  const Eigen::Vector3d t = x.head<3>();
+  constexpr double kUpward = 0.7;  // cos of the largest angle between a support face's normal and +z
+  double gap = std::numeric_limits<double>::infinity();
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  for (const auto& p : objectP_) {
+    const Eigen::Vector3d q = R * p + t;
+    for (const auto& body : bodies_) {
+      // signed distance = max over the face planes; the face that attains it must face upwards
+      std::size_t face = 0;
+      double sd = -std::numeric_limits<double>::infinity();
+      for (std::size_t f = 0; f < body.normals.size(); ++f) {
+        const double v = body.normals[f].dot(q) - body.offsets[f];
+        if (v > sd) sd = v, face = f;
+      }
+      if (body.normals.empty() || body.normals[face].z() < kUpward) continue;
+      if (sd < gap) gap = sd, normal = body.normals[face];
+    }
+  }
+  if (!(std::abs(gap) <= options_.contactGate)) return Eigen::Vector3d::Zero();
+  return options_.contactStep * (options_.contactTarget - gap) * normal;
+}
+
 }  // namespace poise::ml

@@ -31,6 +31,14 @@ struct GuidanceOptions {
   double lateralWeight = 0;
   double lateralSigma = 0.25;  ///< m
   double lateralGate = 0.1;    ///< m
+  /// beyond the paper, on the estimate only: after the gradient step(s), move the candidate by this fraction
+  /// of its gap g to the support below — the object point nearest to an upward-facing face of a scene body
+  /// (outward normal within ~45° of +z, g = its signed distance, negative inside) — along that face's
+  /// normal, towards g = contactTarget (a Gauss–Newton step on (g − g*)²; no move when |g| > contactGate).
+  /// 0 = off
+  double contactStep = 0;
+  double contactTarget = 0.001;  ///< m
+  double contactGate = 0.1;      ///< m
 };
 
 /// R̃ = min(R, cap) / cap in [0, 1], +∞ → 1 (the guidance weight and the network's robustness input);
@@ -69,6 +77,9 @@ class GuidanceLoss {
   Value evaluate(const Vector9d& x) const;
   /// the same for several candidates in one autograd pass (KNN queries on `threads` workers)
   std::vector<Value> evaluate(const std::vector<Vector9d>& x, int threads = 1) const;
+  /// the contact step's move of the position (m, world frame) at x: contactStep · (g* − g) · n, zero when
+  /// the option is off, the scene has no body planes or no support lies within the gate
+  Eigen::Vector3d contactMove(const Vector9d& x) const;
 
  private:
   std::vector<Eigen::Vector3d> sceneP_, sceneN_, objectP_, objectN_;
