@@ -67,7 +67,7 @@ BENCHMARK(BM_TrainEpoch)->ArgsProduct({{32, 2400}, {0, 1}})->Unit(benchmark::kMi
 
 // range(0): 0 unguided, 1 guided (the paper's: γ 0.1 every 2 on the sample), 2 guided on the estimate
 // (γ 0.03 every 2 counted from the last step), 3 the same with the penetration term (W 10) and the lateral
-// pull (w 30, σ 0.5 m), both beyond the paper; range(1): 0 = untrained weights, 1 = the shipped models/all.pt; range(2): settled
+// pull (w 30, σ 0.5 m), both beyond the paper, 4 the same with the contact step (1, beyond the paper); range(1): 0 = untrained weights, 1 = the shipped models/all.pt; range(2): settled
 // along gravity before the validity check (beyond the paper, `sample --settle`)
 void BM_SampleBatch(benchmark::State& state) {
   const Fixture& f = fixture();
@@ -75,17 +75,17 @@ void BM_SampleBatch(benchmark::State& state) {
   const poise::ml::DiffusionModel model = shipped
                                               ? poise::ml::DiffusionModel::load(std::string(POISE_SOURCE_DIR) + "/models/all.pt")
                                               : poise::ml::DiffusionModel(config(0));
-  const auto& cloud = f.planner->sceneCloud();
-  const poise::ml::SceneInput scene{cloud.points, cloud.normals, cloud.scalar("robustness")->values, {}};
+  const poise::ml::SceneInput scene = poise::ml::sceneInputFrom(*f.planner);  // with the bodies' planes
   poise::ml::SampleOptions options;
   options.count = 10;
   options.steps = 50;
   options.guidance = state.range(0) == 1 ? 0.1 : state.range(0) >= 2 ? 0.03 : 0.0;
   options.guideCleanEstimate = state.range(0) >= 2;
-  if (state.range(0) == 3) {
+  if (state.range(0) >= 3) {
     options.guidanceOptions.penetrationWeight = 10;
     options.guidanceOptions.lateralWeight = 30;
     options.guidanceOptions.lateralSigma = 0.5;
+    options.guidanceOptions.contactStep = state.range(0) == 4 ? 1.0 : 0.0;
   }
   poise::ValidityOptions validity;
   validity.computeRobustness = false;
@@ -111,6 +111,7 @@ void BM_SampleBatch(benchmark::State& state) {
   state.SetLabel(std::string("10 candidates x 50 steps, ") + (state.range(0) == 1   ? "guided (γ 0.1 every 2)"
                                                        : state.range(0) == 2 ? "guided on the estimate (γ 0.03 every 2)"
                                                        : state.range(0) == 3 ? "on the estimate + penetration + lateral pull"
+                                                       : state.range(0) == 4 ? "the same + contact step"
                                                                              : "unguided") +
                  (settle ? ", settled" : "") + ", incl. validity, " + (shipped ? "models/all.pt" : "untrained"));
 }
@@ -119,6 +120,7 @@ BENCHMARK(BM_SampleBatch)
     ->Args({1, 1, 1})
     ->Args({2, 1, 0})
     ->Args({3, 1, 0})
+    ->Args({4, 1, 0})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
