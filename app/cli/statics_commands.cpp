@@ -1,7 +1,11 @@
 // stability / robustness / validate: the statics core from the command line (issue contract forms)
 #include <algorithm>
 #include <chrono>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "cli/cli.h"
@@ -257,15 +261,89 @@ int robustness(const std::vector<std::string>& args, std::ostream& out, std::ost
   return kSuccess;
 }
 
-int validate(const std::vector<std::string>& args, std::ostream& out, std::ostream&) {
-  CommandLine cl("validate <scene.json> --object <object.json> --pose x,y,z,qx,qy,qz,qw",
+namespace {
+
+// a unit quaternion from (x, y, z, w); scaled first, so that 1e200 components do not overflow
+Eigen::Quaterniond unitQuaternion(double x, double y, double z, double w, const std::string& what) {
+  Eigen::Quaterniond q(w, x, y, z);
+  if (!(q.coeffs().stableNorm() >= 1e-6)) {
+    throw std::invalid_argument(what + ": the quaternion (qx, qy, qz, qw) must not be zero; identity is 0,0,0,1");
+  }
+  q.coeffs() = q.coeffs().stableNormalized();
+  return q;
+}
+
+// one line of --poses: [x, y, z, qx, qy, qz, qw], or an object with "position" [3] and "quaternion" [4]
+// (other keys ignored: a dataset's placements.jsonl reads as it is), or one whose "pose" is such an object
+Pose poseFromLine(const std::string& text) {
+  Json j;
+  try {
+    j = Json::parse(text);
+  } catch (const std::exception&) {
+    throw std::invalid_argument("not JSON; expected [x, y, z, qx, qy, qz, qw] or {\"position\": [...], \"quaternion\": [...]}");
+  }
+  const auto numbers = [](const Json& a, std::size_t n, const std::string& name) {
+    if (!a.is_array() || a.size() != n) {
+      throw std::invalid_argument(name + ": expected an array of " + std::to_string(n) + " numbers");
+    }
+    std::vector<double> v;
+    for (const auto& x : a) {
+      if (!x.is_number() || !std::isfinite(x.get<double>())) {
+        throw std::invalid_argument(name + ": expected finite numbers, got " + x.dump());
+      }
+      v.push_back(x.get<double>());
+    }
+    return v;
+  };
+  Pose X;
+  if (j.is_array()) {
+    const auto v = numbers(j, 7, "the pose");
+    X.position = {v[0], v[1], v[2]};
+    X.orientation = unitQuaternion(v[3], v[4], v[5], v[6], "the pose");
+    return X;
+  }
+  if (j.is_object() && j.contains("pose") && j["pose"].is_object()) j = j["pose"];
+  if (!j.is_object() || !j.contains("position") || !j.contains("quaternion")) {
+    throw std::invalid_argument("expected [x, y, z, qx, qy, qz, qw] or an object with \"position\" and \"quaternion\"");
+  }
+  const auto p = numbers(j["position"], 3, "position");
+  const auto q = numbers(j["quaternion"], 4, "quaternion");
+  X.position = {p[0], p[1], p[2]};
+  X.orientation = unitQuaternion(q[0], q[1], q[2], q[3], "quaternion");
+  return X;
+}
+
+// reads one line of at most `limit` bytes; a longer line is consumed to its end and reported by `tooLong`
+bool boundedLine(std::istream& in, std::string& line, std::size_t limit, bool& tooLong) {
+  line.clear();
+  tooLong = false;
+  std::streambuf* sb = in.rdbuf();
+  bool any = false;
+  for (int c = sb->sbumpc(); c != std::char_traits<char>::eof(); c = sb->sbumpc()) {
+    any = true;
+    if (c == '\n') return true;
+    if (line.size() < limit) line.push_back(static_cast<char>(c));
+    else tooLong = true;
+  }
+  return any;
+}
+
+}  // namespace
+
+int validate(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  CommandLine cl("validate <scene.json> --object <object.json> (--pose x,y,z,qx,qy,qz,qw | --poses <file.jsonl|->)",
                  "Is the object valid at this pose? Penetration-free (no scene body deeper than\n"
                  "penetration_tolerance), in contact (touching a movable body, or a fixed one if the scene allows),\n"
                  "and stable (the stability LP with the object added). Also the min and median robustness of the\n"
                  "scene after placing over a seeded surface cloud (+inf counted). Quaternion (x, y, z, w), metres,\n"
-                 "world frame of the scene file. Exit 0 whenever the evaluation ran, valid or not.",
+                 "world frame of the scene file. Exit 0 whenever the evaluation ran, valid or not.\n"
+                 "--poses checks many poses in one process: one per line, [x,y,z,qx,qy,qz,qw] or an object with\n"
+                 "\"position\" and \"quaternion\" (a dataset's placements.jsonl as it is), '-' for stdin; it prints\n"
+                 "one JSON result per line as it goes, with the input's \"line\" number, and for a bad line an\n"
+                 "object with \"error\" (then exit 2 after the last line).",
                  withPyramid({{"object", "FILE", "object file (\"format\": \"poise-object\")", ""},
                               {"pose", "x,y,z,qx,qy,qz,qw", "pose of the object in the scene", ""},
+                              {"poses", "FILE", "many poses, one per line ('-' = stdin); one result line each", ""},
                               {"robustness-points", "N", "points for the post-placement robustness (0: skip)", "1024"},
                               {"seed", "S", "seed of that cloud", "0"}}),
                  1, 1);
@@ -275,14 +353,24 @@ int validate(const std::vector<std::string>& args, std::ostream& out, std::ostre
   }
   const FrictionPyramid pyramid = pyramidFrom(cl);
   const std::string objectFile = cl.required("object");
-  const auto pose = cl.numbers("pose", 7, "x,y,z,qx,qy,qz,qw");
+  const auto posesFile = cl.value("poses");
+  if (posesFile && cl.value("pose")) throw UsageError("--pose and --poses: give one of them, not both");
+  if (!posesFile && !cl.value("pose")) throw UsageError("missing --pose x,y,z,qx,qy,qz,qw (or --poses <file.jsonl>)");
   Pose X_WO;
-  X_WO.position = {pose[0], pose[1], pose[2]};
-  Eigen::Quaterniond q(pose[6], pose[3], pose[4], pose[5]);
-  if (q.coeffs().stableNorm() < 1e-6) {
-    throw UsageError("--pose: the quaternion (qx, qy, qz, qw) must not be zero; identity is 0,0,0,1");
+  if (!posesFile) {
+    const auto pose = cl.numbers("pose", 7, "x,y,z,qx,qy,qz,qw");
+    X_WO.position = {pose[0], pose[1], pose[2]};
+    try {
+      X_WO.orientation = unitQuaternion(pose[3], pose[4], pose[5], pose[6], "--pose");
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(e.what());
+    }
   }
-  X_WO.orientation.coeffs() = q.coeffs().stableNormalized();  // scaled first: 1e200 components do not overflow
+  std::ifstream posesIn;
+  if (posesFile && *posesFile != "-") {
+    posesIn.open(*posesFile, std::ios::binary);
+    if (!posesIn) throw InputError(*posesFile, std::string("cannot read: ") + std::strerror(errno) + ". Check the path.");
+  }
   const Document object = requireKind(objectFile, "poise-object");
   const std::string file = cl.positional()[0];
   const Document scene = requireKind(file, "poise-scene");
@@ -293,14 +381,44 @@ int validate(const std::vector<std::string>& args, std::ostream& out, std::ostre
   vo.engine = cl.valueOr("engine", "lp");
   vo.computeRobustness = vo.robustnessPoints > 0;
   vo.seed = cl.seed("seed", 0);
-  const auto start = std::chrono::steady_clock::now();
-  const ValidityReport r = evaluator.evaluate(X_WO, vo);
-  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  Json j = validityJson(r);
-  j["pose"] = poseJson(X_WO);
-  j["time_ms"] = ms;
-  out << j.dump(2) << "\n";
-  return kSuccess;
+  const auto check = [&](const Pose& X) {
+    const auto start = std::chrono::steady_clock::now();
+    const ValidityReport r = evaluator.evaluate(X, vo);
+    Json j = validityJson(r);
+    j["pose"] = poseJson(X);
+    j["time_ms"] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    return j;
+  };
+  if (!posesFile) {
+    out << check(X_WO).dump(2) << "\n";
+    return kSuccess;
+  }
+  std::istream& in = *posesFile == "-" ? std::cin : posesIn;
+  const std::string name = *posesFile == "-" ? "stdin" : *posesFile;
+  constexpr std::size_t kLineLimit = 64 * 1024;
+  std::string line;
+  bool tooLong = false;
+  std::size_t number = 0, bad = 0, checked = 0;
+  while (boundedLine(in, line, kLineLimit, tooLong)) {
+    ++number;
+    if (!tooLong && line.find_first_not_of(" \t\r") == std::string::npos) continue;  // blank lines are skipped
+    Json j;
+    try {
+      if (tooLong) throw std::invalid_argument("longer than " + std::to_string(kLineLimit) + " bytes");
+      const Pose X = poseFromLine(line);
+      j = Json{{"line", number}};
+      j.update(check(X));
+      ++checked;
+    } catch (const std::invalid_argument& e) {
+      ++bad;
+      j = Json{{"line", number}, {"error", e.what()}};
+      err << name << ": line " << number << ": " << e.what() << "\n";
+    }
+    out << j.dump() << "\n" << std::flush;
+  }
+  if (in.bad()) throw InputError(name, "read error after line " + std::to_string(number));
+  err << "validate: " << checked << " pose(s) checked, " << bad << " bad line(s)\n";
+  return bad ? kBadInput : kSuccess;
 }
 
 }  // namespace poise::cli

@@ -2,6 +2,8 @@
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
+#include <QProcess>
+#include <QTemporaryDir>
 #include <QtTest>
 #include <cmath>
 
@@ -139,6 +141,80 @@ class TestCliStatics : public QObject {
     QCOMPARE(j["stable"].toBool(), false);
     QCOMPARE(j["reasons"].toArray(), QJsonArray{"unstable: no contact forces balance cube"});
     QVERIFY(j["min_robustness"].isNull());
+  }
+
+  // --poses: many poses in one process, one JSON result per line, bad lines answered with an error object
+  void validatesManyPosesInOneProcess() {
+    QTemporaryDir dir;
+    const QString z = kCubeZ;
+    const QString text = "[1.7, 0, " + z + ", 0, 0, 0, 1]\n" +
+                         "{\"position\": [1.9, 0, " + z + "], \"quaternion\": [0, 0, 0, 1], \"scene\": \"table\"}\n" +
+                         "\n" +
+                         "not json\n" +
+                         "[0, 0, 3, 0, 0, 0, 0]\n" +
+                         "{\"pose\": {\"position\": [-1.7, 0, " + z + "], \"quaternion\": [0, 0, 0, 2]}}\n" +
+                         "[" + QString(70000, ' ') + "]\n" +
+                         "{\"position\": [1, 0], \"quaternion\": [0, 0, 0, 1]}";  // the last line without its newline
+    const std::string file = writeText(dir, "poses.jsonl", text.toStdString());
+    Run r = runPoise({"validate", "scenes/table.json", "--object", "scenes/objects/cube.json", "--poses",
+                      QString::fromStdString(file), "--robustness-points", "0"});
+    QCOMPARE(r.code, 2);  // bad lines: every line answered, then exit 2
+    const QStringList out = lines(r.out);
+    QCOMPARE(out.size(), 7);
+    QList<QJsonObject> j;
+    for (const auto& l : out) j.push_back(QJsonDocument::fromJson(l.toUtf8()).object());
+    QCOMPARE(j[0]["line"].toInt(), 1);
+    QCOMPARE(j[0]["valid"].toBool(), true);
+    QCOMPARE(j[1]["line"].toInt(), 2);
+    QCOMPARE(j[1]["valid"].toBool(), false);
+    QCOMPARE(j[1]["reasons"].toArray(), QJsonArray{"unstable: no contact forces balance cube"});
+    QCOMPARE(j[2]["line"].toInt(), 4);  // the blank line 3 is skipped
+    QCOMPARE(j[2]["error"].toString(),
+             QString("not JSON; expected [x, y, z, qx, qy, qz, qw] or {\"position\": [...], \"quaternion\": [...]}"));
+    QCOMPARE(j[3]["line"].toInt(), 5);
+    QCOMPARE(j[3]["error"].toString(), QString("the pose: the quaternion (qx, qy, qz, qw) must not be zero; identity is 0,0,0,1"));
+    QCOMPARE(j[4]["line"].toInt(), 6);
+    QCOMPARE(j[4]["valid"].toBool(), true);  // a "pose" object; its quaternion normalised
+    QCOMPARE(j[4]["pose"].toObject()["quaternion"].toArray(), (QJsonArray{0, 0, 0, 1}));
+    QCOMPARE(j[5]["line"].toInt(), 7);
+    QCOMPARE(j[5]["error"].toString(), QString("longer than 65536 bytes"));
+    QCOMPARE(j[6]["line"].toInt(), 8);
+    QCOMPARE(j[6]["error"].toString(), QString("position: expected an array of 3 numbers"));
+    QCOMPARE(lines(r.err), (QStringList{
+                               QString::fromStdString(file) + ": line 4: not JSON; expected [x, y, z, qx, qy, qz, qw] or "
+                                                              "{\"position\": [...], \"quaternion\": [...]}",
+                               QString::fromStdString(file) + ": line 5: the pose: the quaternion (qx, qy, qz, qw) must "
+                                                              "not be zero; identity is 0,0,0,1",
+                               QString::fromStdString(file) + ": line 7: longer than 65536 bytes",
+                               QString::fromStdString(file) + ": line 8: position: expected an array of 3 numbers",
+                               "validate: 3 pose(s) checked, 4 bad line(s)"}));
+    // from stdin, all good: exit 0, the same verdicts as one process per pose
+    QProcess p;
+    p.setWorkingDirectory(POISE_SOURCE_DIR);
+    p.start(qEnvironmentVariable("POISE_BINARY"), {"--no-gui", "validate", "scenes/table.json", "--object",
+                                                   "scenes/objects/cube.json", "--poses", "-", "--robustness-points", "0"});
+    QVERIFY(p.waitForStarted(-1));
+    p.write(("[1.7, 0, " + z + ", 0, 0, 0, 1]\n[1.9, 0, " + z + ", 0, 0, 0, 1]\n").toUtf8());
+    p.closeWriteChannel();
+    QVERIFY(p.waitForFinished(-1));
+    QCOMPARE(p.exitCode(), 0);
+    const QStringList piped = lines(QString::fromUtf8(p.readAllStandardOutput()));
+    QCOMPARE(piped.size(), 2);
+    QCOMPARE(QJsonDocument::fromJson(piped[0].toUtf8()).object()["valid"].toBool(), true);
+    QCOMPARE(QJsonDocument::fromJson(piped[1].toUtf8()).object()["valid"].toBool(), false);
+    QCOMPARE(QString::fromUtf8(p.readAllStandardError()), QString("validate: 2 pose(s) checked, 0 bad line(s)\n"));
+    // one of --pose and --poses; a missing file names itself
+    r = runPoise({"validate", "scenes/table.json", "--object", "scenes/objects/cube.json", "--pose", "0,0,3,0,0,0,1",
+                  "--poses", "-"});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err, QString("poise validate: --pose and --poses: give one of them, not both\n"));
+    r = runPoise({"validate", "scenes/table.json", "--object", "scenes/objects/cube.json"});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err, QString("poise validate: missing --pose x,y,z,qx,qy,qz,qw (or --poses <file.jsonl>)\n"));
+    r = runPoise({"validate", "scenes/table.json", "--object", "scenes/objects/cube.json", "--poses", "nope.jsonl"});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err, QString("nope.jsonl: cannot read: No such file or directory. Check the path.\n"));
+    QCOMPARE(r.out, QString());
   }
 
   void badInput_data() {

@@ -161,7 +161,7 @@ std::vector<GuidanceLoss::Value> GuidanceLoss::evaluate(const std::vector<Vector
           if (body.normals.empty()) continue;
           std::size_t face = 0;
           double sd = -std::numeric_limits<double>::infinity();
-          for (std::size_t f = 0; f < body.normals.size(); ++f) {
+          for (std::size_t f = 0; f < body.normals.size() && sd < 0; ++f) {  // outside one plane: outside the body
             const double v = body.normals[f].dot(q) - body.offsets[f];
             if (v > sd) sd = v, face = f;
           }
@@ -224,13 +224,15 @@ Eigen::Vector3d GuidanceLoss::contactMove(const Vector9d& x) const {
     const Eigen::Vector3d q = R * p + t;
     for (const auto& body : bodies_) {
       // signed distance = max over the face planes; the face that attains it must face upwards
+      // a point farther than the gap so far (or the gate) from one plane cannot set the gap: it stops there
+      const double bound = std::min(gap, options_.contactGate);
       std::size_t face = 0;
       double sd = -std::numeric_limits<double>::infinity();
-      for (std::size_t f = 0; f < body.normals.size(); ++f) {
+      for (std::size_t f = 0; f < body.normals.size() && sd <= bound; ++f) {
         const double v = body.normals[f].dot(q) - body.offsets[f];
         if (v > sd) sd = v, face = f;
       }
-      if (body.normals.empty() || body.normals[face].z() < kUpward) continue;
+      if (body.normals.empty() || sd > bound || body.normals[face].z() < kUpward) continue;
       if (sd < gap) gap = sd, normal = body.normals[face];
     }
   }
