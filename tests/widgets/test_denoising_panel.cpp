@@ -76,7 +76,7 @@ class TestDenoisingPanel : public QObject {
     auto& [document, undo, panel, ready] = fixture;
     const Pose before = document.scene().object->X_WB;
     const QString info = panel.findChild<QLabel*>(QStringLiteral("denoiseModel"))->text();
-    QVERIFY2(info.startsWith(QStringLiteral("all.pt: unet denoiser, knn context with robustness input (cap 50 N), 200 epochs, ")),
+    QVERIFY2(info.startsWith(QStringLiteral("all.pt: unet denoiser, knn context with robustness input (cap 50 N), 1600 epochs, ")),
              qPrintable(info));
     auto* sampleButton = panel.findChild<QPushButton*>(QStringLiteral("denoiseSample"));
     QVERIFY(sampleButton->isEnabled());
