@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -84,6 +85,147 @@ void explainDecoupled(const StaticsModel& m, const DecoupledExplanation& x, Json
   }
 }
 
+
+// a unit quaternion from (x, y, z, w); scaled first, so that 1e200 components do not overflow
+Eigen::Quaterniond unitQuaternion(double x, double y, double z, double w, const std::string& what) {
+  Eigen::Quaterniond q(w, x, y, z);
+  if (!(q.coeffs().stableNorm() >= 1e-6)) {
+    throw std::invalid_argument(what + ": the quaternion (qx, qy, qz, qw) must not be zero; identity is 0,0,0,1");
+  }
+  q.coeffs() = q.coeffs().stableNormalized();
+  return q;
+}
+
+// one line of --poses: [x, y, z, qx, qy, qz, qw], or an object with "position" [3] and "quaternion" [4]
+// (other keys ignored: a dataset's placements.jsonl reads as it is), or one whose "pose" is such an object
+Pose poseFromLine(const std::string& text) {
+  Json j;
+  try {
+    j = Json::parse(text);
+  } catch (const std::exception&) {
+    throw std::invalid_argument("not JSON; expected [x, y, z, qx, qy, qz, qw] or {\"position\": [...], \"quaternion\": [...]}");
+  }
+  const auto numbers = [](const Json& a, std::size_t n, const std::string& name) {
+    if (!a.is_array() || a.size() != n) {
+      throw std::invalid_argument(name + ": expected an array of " + std::to_string(n) + " numbers");
+    }
+    std::vector<double> v;
+    for (const auto& x : a) {
+      if (!x.is_number() || !std::isfinite(x.get<double>())) {
+        throw std::invalid_argument(name + ": expected finite numbers, got " + x.dump());
+      }
+      v.push_back(x.get<double>());
+    }
+    return v;
+  };
+  Pose X;
+  if (j.is_array()) {
+    const auto v = numbers(j, 7, "the pose");
+    X.position = {v[0], v[1], v[2]};
+    X.orientation = unitQuaternion(v[3], v[4], v[5], v[6], "the pose");
+    return X;
+  }
+  if (j.is_object() && j.contains("pose") && j["pose"].is_object()) j = j["pose"];
+  if (!j.is_object() || !j.contains("position") || !j.contains("quaternion")) {
+    throw std::invalid_argument("expected [x, y, z, qx, qy, qz, qw] or an object with \"position\" and \"quaternion\"");
+  }
+  const auto p = numbers(j["position"], 3, "position");
+  const auto q = numbers(j["quaternion"], 4, "quaternion");
+  X.position = {p[0], p[1], p[2]};
+  X.orientation = unitQuaternion(q[0], q[1], q[2], q[3], "quaternion");
+  return X;
+}
+
+// reads one line of at most `limit` bytes; a longer line is consumed to its end and reported by `tooLong`
+bool boundedLine(std::istream& in, std::string& line, std::size_t limit, bool& tooLong) {
+  line.clear();
+  tooLong = false;
+  std::streambuf* sb = in.rdbuf();
+  bool any = false;
+  for (int c = sb->sbumpc(); c != std::char_traits<char>::eof(); c = sb->sbumpc()) {
+    any = true;
+    if (c == '\n') return true;
+    if (line.size() < limit) line.push_back(static_cast<char>(c));
+    else tooLong = true;
+  }
+  return any;
+}
+
+struct StreamCounts {
+  std::size_t answered = 0, bad = 0;
+};
+
+// answers `in` line by line as it reads (blank lines skipped): {"line": n, ...answer(line)}, or for a line
+// whose answer throws std::invalid_argument {"line": n, "error": "..."} and the same on stderr
+StreamCounts answerLines(std::istream& in, const std::string& name, std::ostream& out, std::ostream& err,
+                         const std::function<Json(const std::string&)>& answer) {
+  constexpr std::size_t kLineLimit = 64 * 1024;
+  std::string line;
+  bool tooLong = false;
+  std::size_t number = 0;
+  StreamCounts counts;
+  while (boundedLine(in, line, kLineLimit, tooLong)) {
+    ++number;
+    if (!tooLong && line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    Json j{{"line", number}};
+    try {
+      if (tooLong) throw std::invalid_argument("longer than " + std::to_string(kLineLimit) + " bytes");
+      j.update(answer(line));
+      ++counts.answered;
+    } catch (const std::invalid_argument& e) {
+      ++counts.bad;
+      j = Json{{"line", number}, {"error", e.what()}};
+      err << name << ": line " << number << ": " << e.what() << "\n";
+    }
+    out << j.dump() << "\n" << std::flush;
+  }
+  if (in.bad()) throw InputError(name, "read error after line " + std::to_string(number));
+  return counts;
+}
+
+// --poses / --queries: stdin for "-", else the file (a missing one named as scenes are)
+std::istream& openLines(const std::string& path, std::ifstream& file) {
+  if (path == "-") return std::cin;
+  file.open(path, std::ios::binary);
+  if (!file) throw InputError(path, std::string("cannot read: ") + std::strerror(errno) + ". Check the path.");
+  return file;
+}
+
+// one line of --queries: [x, y, z, dx, dy, dz], or {"point": [x, y, z], "direction": [dx, dy, dz]}; the
+// direction normalised (it must not be zero)
+std::pair<Eigen::Vector3d, Eigen::Vector3d> queryFromLine(const std::string& text) {
+  Json j;
+  try {
+    j = Json::parse(text);
+  } catch (const std::exception&) {
+    throw std::invalid_argument("not JSON; expected [x, y, z, dx, dy, dz] or {\"point\": [...], \"direction\": [...]}");
+  }
+  std::vector<double> v;
+  const auto take = [&](const Json& a, std::size_t n, const std::string& name) {
+    if (!a.is_array() || a.size() != n) {
+      throw std::invalid_argument(name + ": expected an array of " + std::to_string(n) + " numbers");
+    }
+    for (const auto& x : a) {
+      if (!x.is_number() || !std::isfinite(x.get<double>())) {
+        throw std::invalid_argument(name + ": expected finite numbers, got " + x.dump());
+      }
+      v.push_back(x.get<double>());
+    }
+  };
+  if (j.is_array()) {
+    take(j, 6, "the query");
+  } else if (j.is_object() && j.contains("point") && j.contains("direction")) {
+    take(j["point"], 3, "point");
+    take(j["direction"], 3, "direction");
+  } else {
+    throw std::invalid_argument("expected [x, y, z, dx, dy, dz] or an object with \"point\" and \"direction\"");
+  }
+  Eigen::Vector3d e(v[3], v[4], v[5]);
+  if (e.stableNorm() < 1e-12) throw std::invalid_argument("direction: must not be the zero vector");
+  e.stableNormalize();
+  return {Eigen::Vector3d(v[0], v[1], v[2]), e};
+}
+
 }  // namespace
 
 std::vector<OptionSpec> pyramidOptions() {
@@ -155,14 +297,18 @@ int stability(const std::vector<std::string>& args, std::ostream& out, std::ostr
 
 int robustness(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   CommandLine cl(
-      "robustness <scene.json> (--point x,y,z --direction dx,dy,dz | --points N [--seed S] --out field.ply)",
+      "robustness <scene.json> (--point x,y,z --direction dx,dy,dz | --queries <file.jsonl|-> |\n"
+      "                         --points N [--seed S] --out field.ply)",
       "R(p, e): the largest force (N) along the unit direction e at the surface point p of a movable body\n"
       "before any body of the scene moves; \"inf\" when no such force moves it. With --point, prints JSON.\n"
       "Without it, evaluates the heatmap field e = -n(p) (a push into the surface) on N seeded surface\n"
       "points of the movable bodies and writes them as a PLY/PCD cloud with a \"robustness\" scalar\n"
-      "(+inf stored as IEEE inf); timing and min/median/max-finite go to stderr.",
+      "(+inf stored as IEEE inf); timing and min/median/max-finite go to stderr. --queries answers many\n"
+      "points in one process: one per line, [x,y,z,dx,dy,dz] or {\"point\": [...], \"direction\": [...]}, '-' for\n"
+      "stdin; one JSON result line each as it goes, an \"error\" object for a bad line (then exit 2).",
       withPyramid({{"point", "x,y,z", "application point on a movable body's surface (m, world frame)", ""},
                    {"direction", "dx,dy,dz", "force direction (normalised; must not be zero)", ""},
+                   {"queries", "FILE", "many points and directions, one per line ('-' = stdin)", ""},
                    {"points", "N", "field: number of surface points", "1024"},
                    {"seed", "S", "field: seed of the surface cloud", "0"},
                    {"threads", "T", "field: worker threads (0 = all cores)", "0"},
@@ -175,6 +321,32 @@ int robustness(const std::vector<std::string>& args, std::ostream& out, std::ost
   }
   const FrictionPyramid pyramid = pyramidFrom(cl);
   const std::string file = cl.positional()[0];
+  if (const auto queriesFile = cl.value("queries")) {
+    if (cl.value("point") || cl.value("direction") || cl.value("out")) {
+      throw UsageError("--queries: without --point, --direction and --out (one result line per query on stdout)");
+    }
+    std::ifstream queriesIn;
+    std::istream& in = openLines(*queriesFile, queriesIn);
+    const StaticsModel model = compileScene(file);
+    auto engine = engineFrom(cl, model, pyramid);
+    warnIfTruncated(*engine, err);
+    const StabilityReport stability = checkStability(model, pyramid);
+    if (!stability.stable) {
+      err << file << ": the scene is not stable on its own (" << stability.unstableBody
+          << " cannot be balanced); robustness is undefined\n";
+      return kTaskFailed;
+    }
+    const StreamCounts n = answerLines(in, *queriesFile == "-" ? "stdin" : *queriesFile, out, err, [&](const std::string& line) {
+      const auto [p_W, e_W] = queryFromLine(line);
+      const int body = bodyAtPoint(model, p_W, 1e-6);
+      if (body < 0) throw std::invalid_argument("point: not on the surface of any movable body (within 1e-6 m)");
+      const RobustnessResult r = engine->evaluate({body, p_W, e_W});
+      return Json{{"robustness", number(r.value)}, {"body", describeBody(model, body)}, {"point", vec(p_W)},
+                  {"direction", vec(e_W)}};
+    });
+    err << "robustness: " << n.answered << " quer(ies) answered, " << n.bad << " bad line(s)\n";
+    return n.bad ? kBadInput : kSuccess;
+  }
   if (cl.value("point")) {
     const auto p = cl.numbers("point", 3, "x,y,z");
     const auto d = cl.numbers("direction", 3, "dx,dy,dz");
@@ -261,75 +433,6 @@ int robustness(const std::vector<std::string>& args, std::ostream& out, std::ost
   return kSuccess;
 }
 
-namespace {
-
-// a unit quaternion from (x, y, z, w); scaled first, so that 1e200 components do not overflow
-Eigen::Quaterniond unitQuaternion(double x, double y, double z, double w, const std::string& what) {
-  Eigen::Quaterniond q(w, x, y, z);
-  if (!(q.coeffs().stableNorm() >= 1e-6)) {
-    throw std::invalid_argument(what + ": the quaternion (qx, qy, qz, qw) must not be zero; identity is 0,0,0,1");
-  }
-  q.coeffs() = q.coeffs().stableNormalized();
-  return q;
-}
-
-// one line of --poses: [x, y, z, qx, qy, qz, qw], or an object with "position" [3] and "quaternion" [4]
-// (other keys ignored: a dataset's placements.jsonl reads as it is), or one whose "pose" is such an object
-Pose poseFromLine(const std::string& text) {
-  Json j;
-  try {
-    j = Json::parse(text);
-  } catch (const std::exception&) {
-    throw std::invalid_argument("not JSON; expected [x, y, z, qx, qy, qz, qw] or {\"position\": [...], \"quaternion\": [...]}");
-  }
-  const auto numbers = [](const Json& a, std::size_t n, const std::string& name) {
-    if (!a.is_array() || a.size() != n) {
-      throw std::invalid_argument(name + ": expected an array of " + std::to_string(n) + " numbers");
-    }
-    std::vector<double> v;
-    for (const auto& x : a) {
-      if (!x.is_number() || !std::isfinite(x.get<double>())) {
-        throw std::invalid_argument(name + ": expected finite numbers, got " + x.dump());
-      }
-      v.push_back(x.get<double>());
-    }
-    return v;
-  };
-  Pose X;
-  if (j.is_array()) {
-    const auto v = numbers(j, 7, "the pose");
-    X.position = {v[0], v[1], v[2]};
-    X.orientation = unitQuaternion(v[3], v[4], v[5], v[6], "the pose");
-    return X;
-  }
-  if (j.is_object() && j.contains("pose") && j["pose"].is_object()) j = j["pose"];
-  if (!j.is_object() || !j.contains("position") || !j.contains("quaternion")) {
-    throw std::invalid_argument("expected [x, y, z, qx, qy, qz, qw] or an object with \"position\" and \"quaternion\"");
-  }
-  const auto p = numbers(j["position"], 3, "position");
-  const auto q = numbers(j["quaternion"], 4, "quaternion");
-  X.position = {p[0], p[1], p[2]};
-  X.orientation = unitQuaternion(q[0], q[1], q[2], q[3], "quaternion");
-  return X;
-}
-
-// reads one line of at most `limit` bytes; a longer line is consumed to its end and reported by `tooLong`
-bool boundedLine(std::istream& in, std::string& line, std::size_t limit, bool& tooLong) {
-  line.clear();
-  tooLong = false;
-  std::streambuf* sb = in.rdbuf();
-  bool any = false;
-  for (int c = sb->sbumpc(); c != std::char_traits<char>::eof(); c = sb->sbumpc()) {
-    any = true;
-    if (c == '\n') return true;
-    if (line.size() < limit) line.push_back(static_cast<char>(c));
-    else tooLong = true;
-  }
-  return any;
-}
-
-}  // namespace
-
 int validate(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   CommandLine cl("validate <scene.json> --object <object.json> (--pose x,y,z,qx,qy,qz,qw | --poses <file.jsonl|->)",
                  "Is the object valid at this pose? Penetration-free (no scene body deeper than\n"
@@ -367,10 +470,7 @@ int validate(const std::vector<std::string>& args, std::ostream& out, std::ostre
     }
   }
   std::ifstream posesIn;
-  if (posesFile && *posesFile != "-") {
-    posesIn.open(*posesFile, std::ios::binary);
-    if (!posesIn) throw InputError(*posesFile, std::string("cannot read: ") + std::strerror(errno) + ". Check the path.");
-  }
+  std::istream& in = posesFile ? openLines(*posesFile, posesIn) : std::cin;
   const Document object = requireKind(objectFile, "poise-object");
   const std::string file = cl.positional()[0];
   const Document scene = requireKind(file, "poise-scene");
@@ -393,32 +493,10 @@ int validate(const std::vector<std::string>& args, std::ostream& out, std::ostre
     out << check(X_WO).dump(2) << "\n";
     return kSuccess;
   }
-  std::istream& in = *posesFile == "-" ? std::cin : posesIn;
-  const std::string name = *posesFile == "-" ? "stdin" : *posesFile;
-  constexpr std::size_t kLineLimit = 64 * 1024;
-  std::string line;
-  bool tooLong = false;
-  std::size_t number = 0, bad = 0, checked = 0;
-  while (boundedLine(in, line, kLineLimit, tooLong)) {
-    ++number;
-    if (!tooLong && line.find_first_not_of(" \t\r") == std::string::npos) continue;  // blank lines are skipped
-    Json j;
-    try {
-      if (tooLong) throw std::invalid_argument("longer than " + std::to_string(kLineLimit) + " bytes");
-      const Pose X = poseFromLine(line);
-      j = Json{{"line", number}};
-      j.update(check(X));
-      ++checked;
-    } catch (const std::invalid_argument& e) {
-      ++bad;
-      j = Json{{"line", number}, {"error", e.what()}};
-      err << name << ": line " << number << ": " << e.what() << "\n";
-    }
-    out << j.dump() << "\n" << std::flush;
-  }
-  if (in.bad()) throw InputError(name, "read error after line " + std::to_string(number));
-  err << "validate: " << checked << " pose(s) checked, " << bad << " bad line(s)\n";
-  return bad ? kBadInput : kSuccess;
+  const StreamCounts n = answerLines(in, *posesFile == "-" ? "stdin" : *posesFile, out, err,
+                                     [&](const std::string& line) { return check(poseFromLine(line)); });
+  err << "validate: " << n.answered << " pose(s) checked, " << n.bad << " bad line(s)\n";
+  return n.bad ? kBadInput : kSuccess;
 }
 
 }  // namespace poise::cli

@@ -217,6 +217,41 @@ class TestCliStatics : public QObject {
     QCOMPARE(r.out, QString());
   }
 
+  // --queries: many robustness queries in one process; the same value as --point gives, bad lines answered
+  void answersManyRobustnessQueries() {
+    const Run single = runPoise({"robustness", "scenes/cantilever.json", "--point", "6.5,0,2.3", "--direction", "0,0,-1"});
+    QCOMPARE(single.code, 0);
+    const double expected = json(single)["robustness"].toDouble();
+    QVERIFY(std::abs(expected - 3.5673) < 1e-4);
+    QTemporaryDir dir;
+    const std::string file = writeText(dir, "queries.jsonl",
+                                       "[6.5, 0, 2.3, 0, 0, -1]\n"
+                                       "{\"point\": [6.5, 0, 2.3], \"direction\": [0, 0, -2]}\n"
+                                       "[0, 0, 9, 0, 0, -1]\n"
+                                       "[6.5, 0, 2.3, 0, 0, 0]\n"
+                                       "{\"point\": [6.5, 0, 2.3]}\n");
+    const Run r = runPoise({"robustness", "scenes/cantilever.json", "--queries", QString::fromStdString(file)});
+    QCOMPARE(r.code, 2);
+    const QStringList out = lines(r.out);
+    QCOMPARE(out.size(), 5);
+    QList<QJsonObject> j;
+    for (const auto& l : out) j.push_back(QJsonDocument::fromJson(l.toUtf8()).object());
+    for (int k : {0, 1}) {
+      QCOMPARE(j[k]["line"].toInt(), k + 1);
+      QVERIFY2(std::abs(j[k]["robustness"].toDouble() - expected) < 1e-9 * expected, qPrintable(out[k]));
+      QCOMPARE(j[k]["body"].toString(), QString("beam"));
+      QCOMPARE(j[k]["direction"].toArray(), (QJsonArray{0, 0, -1}));  // normalised
+    }
+    QCOMPARE(j[2]["error"].toString(), QString("point: not on the surface of any movable body (within 1e-6 m)"));
+    QCOMPARE(j[3]["error"].toString(), QString("direction: must not be the zero vector"));
+    QCOMPARE(j[4]["error"].toString(), QString("expected [x, y, z, dx, dy, dz] or an object with \"point\" and \"direction\""));
+    QCOMPARE(lines(r.err).last(), QString("robustness: 2 quer(ies) answered, 3 bad line(s)"));
+    const Run both = runPoise({"robustness", "scenes/cantilever.json", "--queries", "-", "--out", "x.ply"});
+    QCOMPARE(both.code, 2);
+    QCOMPARE(both.err, QString("poise robustness: --queries: without --point, --direction and --out (one result line per "
+                               "query on stdout)\n"));
+  }
+
   void badInput_data() {
     QTest::addColumn<QStringList>("args");
     QTest::addColumn<QString>("message");
