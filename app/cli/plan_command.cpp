@@ -57,16 +57,20 @@ Json planJson(const PlanResult& r, const Planner& planner) {
 }
 
 int plan(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  CommandLine cl("plan <scene.json> --object <object.json> [--seed S] [--variant robust|uniform] --out placement.json",
+  CommandLine cl("plan <scene.json> --object <object.json> [--seed S] [--count N] [--variant robust|uniform] --out <file>",
                  "Runs the expert planner (Nadeau & Kelly, T-RO 2025; docs/planner.md): each iteration draws two\n"
                  "scene surface points weighted by their robustness (capped, the cap falling so that sampling\n"
                  "drifts to uniform), two object points whose joining line passes closest to the centre of mass,\n"
                  "mates them with opposing normals and validates the pose; it stops at the first valid pose.\n"
                  "Writes the pose (position, quaternion x, y, z, w, the 9-D vector), its validity report and the\n"
                  "planner statistics as JSON (also to stdout). Exit 0 with a valid pose, 1 if none was found: then\n"
-                 "the report is on stdout only and --out is not written (a file already there is kept).",
+                 "the report is on stdout only and --out is not written (a file already there is kept).\n"
+                 "--count N runs the planner N times in one process, with seeds S, S+1, …: one JSON line per run\n"
+                 "(its \"seed\" and \"success\" included) on stdout as each finishes, and all of them in --out as\n"
+                 "JSON Lines; exit 0 when every run ended, found or not (the summary on stderr).",
                  plannerOptions({{"object", "FILE", "object file (\"format\": \"poise-object\")", ""},
                                  {"seed", "S", "planner seed", "0"},
+                                 {"count", "N", "runs with seeds S, S+1, …, as JSON Lines", "1"},
                                  {"out", "FILE", "output JSON (written atomically)", ""}}),
                  1, 1);
   if (!cl.parse(args)) {
@@ -75,6 +79,7 @@ int plan(const std::vector<std::string>& args, std::ostream& out, std::ostream& 
   }
   const PlannerOptions options = plannerOptionsFrom(cl);
   const auto seed = cl.seed("seed", 0);
+  const auto count = cl.limited("count", 1, 1, inputLimits().candidates, raisedInputLimits().candidates, "runs");
   const std::string outPath = cl.output("out");
   const std::string sceneFile = cl.positional()[0], objectFile = cl.required("object");
   const Document scene = requireKind(sceneFile, "poise-scene");
@@ -92,6 +97,26 @@ int plan(const std::vector<std::string>& args, std::ostream& out, std::ostream& 
     }
   }
   const Planner& planner = *made;
+  if (cl.value("count")) {
+    std::string lines;
+    std::size_t found = 0;
+    for (std::size_t i = 0; i < count; ++i) {
+      Rng rng(seed + i);
+      const PlanResult r = planner.plan(rng);
+      Json j;
+      j["seed"] = seed + i;
+      const Json details = planJson(r, planner);
+      for (const auto& [k, v] : details.items()) j[k] = v;
+      const std::string line = j.dump();
+      out << line << "\n" << std::flush;
+      lines += line + "\n";
+      found += r.success ? 1 : 0;
+    }
+    writeFileAtomically(outPath, lines);
+    err << "plan: " << found << " of " << count << " runs found a valid pose (seeds " << seed << " to "
+        << seed + count - 1 << "); wrote " << outPath << "\n";
+    return kSuccess;
+  }
   Rng rng(seed);
   const PlanResult r = planner.plan(rng);
   Json j;

@@ -71,6 +71,39 @@ class TestCliPlanner : public QObject {
     }
   }
 
+  // plan --count: N runs in one process, seeds S…S+N−1, the same poses as N single runs; the JSON Lines
+  // go on to `validate --poses` as they are
+  void planManyInOneProcess() {
+    QTemporaryDir dir;
+    const QString out = dir.filePath("plans.jsonl");
+    const QStringList common = {"plan", "scenes/cantilever.json", "--object", "scenes/objects/cube.json", "--max-iterations", "5"};
+    const Run r = runPoise(common + QStringList{"--seed", "3", "--count", "4", "--out", out});
+    QCOMPARE(r.code, 0);
+    const QStringList got = lines(QString::fromUtf8(fileBytes(out)));
+    QCOMPARE(got, lines(r.out));
+    QCOMPARE(got.size(), 4);
+    int found = 0;
+    for (int i = 0; i < 4; ++i) {
+      const QJsonObject j = json(got[i].toUtf8());
+      QCOMPARE(j["seed"].toInt(), 3 + i);
+      const Run one = runPoise(common + QStringList{"--seed", QString::number(3 + i), "--out", dir.filePath("one.json")});
+      const QJsonObject single = json(one.out.toUtf8());
+      QCOMPARE(j["success"].toBool(), single["success"].toBool());
+      QCOMPARE(j["pose"].toObject(), single["pose"].toObject());
+      found += j["success"].toBool() ? 1 : 0;
+    }
+    QCOMPARE(found, 2);  // in 5 iterations two of the four seeds find a pose, two do not
+    QCOMPARE(r.err.trimmed(), QString("plan: %1 of 4 runs found a valid pose (seeds 3 to 6); wrote %2").arg(found).arg(out));
+    const Run v = runPoise({"validate", "scenes/cantilever.json", "--object", "scenes/objects/cube.json", "--poses", out,
+                            "--robustness-points", "0"});
+    QCOMPARE(v.code, 0);
+    const QStringList verdicts = lines(v.out);
+    QCOMPARE(verdicts.size(), 4);
+    for (int i = 0; i < 4; ++i) {
+      QCOMPARE(json(verdicts[i].toUtf8())["valid"].toBool(), json(got[i].toUtf8())["success"].toBool());
+    }
+  }
+
   // a plan that finds nothing (one iteration in the Cantilever scene fails for this seed) is exit 1 and
   // leaves an existing --out as it was; the report of the last pose tried is on stdout
   void aFailedPlanKeepsTheOldOutput() {
