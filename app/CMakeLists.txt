@@ -8,11 +8,13 @@ add_library(poise_app STATIC
   cli/statics_commands.cpp
   cli/compare_command.cpp
   cli/loading.cpp
+  cli/json_input.cpp
   cli/json_output.cpp
   cli/plan_command.cpp
   cli/dataset_command.cpp
   cli/ml_commands.cpp
   cli/reproduce_command.cpp
+  cli/serve_command.cpp
   cli/terminal_progress.cpp
   scene_document.cpp
   scene_edits.cpp

@@ -36,6 +36,7 @@ const std::vector<Command>& commands() {
       {"reproduce", "the paper's Tables I-IV from the leave-one-out models and the planner, beside the paper's numbers", reproduce},
       {"model info", "check a model file (header, shapes, weights checksum) and print its configuration", modelInfo},
       {"model upgrade", "rewrite a model file of an earlier format in the current one", modelUpgrade},
+      {"serve", "answer JSON-lines requests (validate, robustness, plan) on stdin, files loaded once", serve},
       {"chart", "a line chart (PNG) of CSV columns, e.g. a training log's loss per epoch", chart},
       {"compare-engines", "robustness fields of the LP and the decoupled engine: their differences", compareEngines},
   };

@@ -22,6 +22,7 @@ int reproduce(const std::vector<std::string>& args, std::ostream& out, std::ostr
 int modelInfo(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int modelUpgrade(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int chart(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int serve(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int compareEngines(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 }  // namespace poise::cli

@@ -2,6 +2,8 @@
 // Planner options shared by `plan` and `dataset` (defined in plan_command.cpp).
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "cli/command_line.h"
 #include "poise/planner.h"
 
@@ -11,5 +13,7 @@ namespace poise::cli {
 /// statics options
 std::vector<OptionSpec> plannerOptions(std::vector<OptionSpec> options);
 PlannerOptions plannerOptionsFrom(const CommandLine& cl);
+/// a plan's result as `plan` prints it: success, pose, validity, iterations, failures, time_s
+nlohmann::ordered_json planJson(const PlanResult& r, const Planner& planner);
 
 }  // namespace poise::cli

@@ -13,6 +13,7 @@
 #include "cli/command_line.h"
 #include "cli/commands.h"
 #include "cli/terminal_progress.h"
+#include "cli/json_input.h"
 #include "cli/json_output.h"
 #include "cli/statics_options.h"
 #include "cli/loading.h"
@@ -86,71 +87,6 @@ void explainDecoupled(const StaticsModel& m, const DecoupledExplanation& x, Json
 }
 
 
-// a unit quaternion from (x, y, z, w); scaled first, so that 1e200 components do not overflow
-Eigen::Quaterniond unitQuaternion(double x, double y, double z, double w, const std::string& what) {
-  Eigen::Quaterniond q(w, x, y, z);
-  if (!(q.coeffs().stableNorm() >= 1e-6)) {
-    throw std::invalid_argument(what + ": the quaternion (qx, qy, qz, qw) must not be zero; identity is 0,0,0,1");
-  }
-  q.coeffs() = q.coeffs().stableNormalized();
-  return q;
-}
-
-// one line of --poses: [x, y, z, qx, qy, qz, qw], or an object with "position" [3] and "quaternion" [4]
-// (other keys ignored: a dataset's placements.jsonl reads as it is), or one whose "pose" is such an object
-Pose poseFromLine(const std::string& text) {
-  Json j;
-  try {
-    j = Json::parse(text);
-  } catch (const std::exception&) {
-    throw std::invalid_argument("not JSON; expected [x, y, z, qx, qy, qz, qw] or {\"position\": [...], \"quaternion\": [...]}");
-  }
-  const auto numbers = [](const Json& a, std::size_t n, const std::string& name) {
-    if (!a.is_array() || a.size() != n) {
-      throw std::invalid_argument(name + ": expected an array of " + std::to_string(n) + " numbers");
-    }
-    std::vector<double> v;
-    for (const auto& x : a) {
-      if (!x.is_number() || !std::isfinite(x.get<double>())) {
-        throw std::invalid_argument(name + ": expected finite numbers, got " + x.dump());
-      }
-      v.push_back(x.get<double>());
-    }
-    return v;
-  };
-  Pose X;
-  if (j.is_array()) {
-    const auto v = numbers(j, 7, "the pose");
-    X.position = {v[0], v[1], v[2]};
-    X.orientation = unitQuaternion(v[3], v[4], v[5], v[6], "the pose");
-    return X;
-  }
-  if (j.is_object() && j.contains("pose") && j["pose"].is_object()) j = j["pose"];
-  if (!j.is_object() || !j.contains("position") || !j.contains("quaternion")) {
-    throw std::invalid_argument("expected [x, y, z, qx, qy, qz, qw] or an object with \"position\" and \"quaternion\"");
-  }
-  const auto p = numbers(j["position"], 3, "position");
-  const auto q = numbers(j["quaternion"], 4, "quaternion");
-  X.position = {p[0], p[1], p[2]};
-  X.orientation = unitQuaternion(q[0], q[1], q[2], q[3], "quaternion");
-  return X;
-}
-
-// reads one line of at most `limit` bytes; a longer line is consumed to its end and reported by `tooLong`
-bool boundedLine(std::istream& in, std::string& line, std::size_t limit, bool& tooLong) {
-  line.clear();
-  tooLong = false;
-  std::streambuf* sb = in.rdbuf();
-  bool any = false;
-  for (int c = sb->sbumpc(); c != std::char_traits<char>::eof(); c = sb->sbumpc()) {
-    any = true;
-    if (c == '\n') return true;
-    if (line.size() < limit) line.push_back(static_cast<char>(c));
-    else tooLong = true;
-  }
-  return any;
-}
-
 struct StreamCounts {
   std::size_t answered = 0, bad = 0;
 };
@@ -189,41 +125,6 @@ std::istream& openLines(const std::string& path, std::ifstream& file) {
   file.open(path, std::ios::binary);
   if (!file) throw InputError(path, std::string("cannot read: ") + std::strerror(errno) + ". Check the path.");
   return file;
-}
-
-// one line of --queries: [x, y, z, dx, dy, dz], or {"point": [x, y, z], "direction": [dx, dy, dz]}; the
-// direction normalised (it must not be zero)
-std::pair<Eigen::Vector3d, Eigen::Vector3d> queryFromLine(const std::string& text) {
-  Json j;
-  try {
-    j = Json::parse(text);
-  } catch (const std::exception&) {
-    throw std::invalid_argument("not JSON; expected [x, y, z, dx, dy, dz] or {\"point\": [...], \"direction\": [...]}");
-  }
-  std::vector<double> v;
-  const auto take = [&](const Json& a, std::size_t n, const std::string& name) {
-    if (!a.is_array() || a.size() != n) {
-      throw std::invalid_argument(name + ": expected an array of " + std::to_string(n) + " numbers");
-    }
-    for (const auto& x : a) {
-      if (!x.is_number() || !std::isfinite(x.get<double>())) {
-        throw std::invalid_argument(name + ": expected finite numbers, got " + x.dump());
-      }
-      v.push_back(x.get<double>());
-    }
-  };
-  if (j.is_array()) {
-    take(j, 6, "the query");
-  } else if (j.is_object() && j.contains("point") && j.contains("direction")) {
-    take(j["point"], 3, "point");
-    take(j["direction"], 3, "direction");
-  } else {
-    throw std::invalid_argument("expected [x, y, z, dx, dy, dz] or an object with \"point\" and \"direction\"");
-  }
-  Eigen::Vector3d e(v[3], v[4], v[5]);
-  if (e.stableNorm() < 1e-12) throw std::invalid_argument("direction: must not be the zero vector");
-  e.stableNormalize();
-  return {Eigen::Vector3d(v[0], v[1], v[2]), e};
 }
 
 }  // namespace
@@ -337,7 +238,7 @@ int robustness(const std::vector<std::string>& args, std::ostream& out, std::ost
       return kTaskFailed;
     }
     const StreamCounts n = answerLines(in, *queriesFile == "-" ? "stdin" : *queriesFile, out, err, [&](const std::string& line) {
-      const auto [p_W, e_W] = queryFromLine(line);
+      const auto [p_W, e_W] = queryFromJson(parseLine(line, kQueryForms));
       const int body = bodyAtPoint(model, p_W, 1e-6);
       if (body < 0) throw std::invalid_argument("point: not on the surface of any movable body (within 1e-6 m)");
       const RobustnessResult r = engine->evaluate({body, p_W, e_W});
@@ -494,7 +395,7 @@ int validate(const std::vector<std::string>& args, std::ostream& out, std::ostre
     return kSuccess;
   }
   const StreamCounts n = answerLines(in, *posesFile == "-" ? "stdin" : *posesFile, out, err,
-                                     [&](const std::string& line) { return check(poseFromLine(line)); });
+                                     [&](const std::string& line) { return check(poseFromJson(parseLine(line, kPoseForms))); });
   err << "validate: " << n.answered << " pose(s) checked, " << n.bad << " bad line(s)\n";
   return n.bad ? kBadInput : kSuccess;
 }

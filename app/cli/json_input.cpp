@@ -1,0 +1,108 @@
+#include "cli/json_input.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+namespace poise::cli {
+namespace {
+
+std::vector<double> numbers(const Json& a, std::size_t n, const std::string& name) {
+  if (!a.is_array() || a.size() != n) throw std::invalid_argument(name + ": expected an array of " + std::to_string(n) + " numbers");
+  std::vector<double> v;
+  for (const auto& x : a) {
+    if (!x.is_number() || !std::isfinite(x.get<double>())) {
+      throw std::invalid_argument(name + ": expected finite numbers, got " + x.dump());
+    }
+    v.push_back(x.get<double>());
+  }
+  return v;
+}
+
+}  // namespace
+
+Eigen::Quaterniond unitQuaternion(double x, double y, double z, double w, const std::string& what) {
+  Eigen::Quaterniond q(w, x, y, z);
+  if (!(q.coeffs().stableNorm() >= 1e-6)) {
+    throw std::invalid_argument(what + ": the quaternion (qx, qy, qz, qw) must not be zero; identity is 0,0,0,1");
+  }
+  q.coeffs() = q.coeffs().stableNormalized();
+  return q;
+}
+
+Json parseLine(const std::string& text, const std::string& forms) {
+  // nesting is counted before parsing: no input form needs more than a few levels
+  constexpr int kDepth = 64;
+  int depth = 0;
+  bool inString = false, escaped = false;
+  for (const char c : text) {
+    if (inString) {
+      if (escaped) escaped = false;
+      else if (c == '\\') escaped = true;
+      else if (c == '"') inString = false;
+    } else if (c == '"') {
+      inString = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kDepth) throw std::invalid_argument("nested deeper than " + std::to_string(kDepth) + " levels");
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  try {
+    return Json::parse(text);
+  } catch (const std::exception&) {
+    throw std::invalid_argument("not JSON; expected " + forms);
+  }
+}
+
+Pose poseFromJson(Json j) {
+  Pose X;
+  if (j.is_array()) {
+    const auto v = numbers(j, 7, "the pose");
+    X.position = {v[0], v[1], v[2]};
+    X.orientation = unitQuaternion(v[3], v[4], v[5], v[6], "the pose");
+    return X;
+  }
+  if (j.is_object() && j.contains("pose") && j["pose"].is_object()) j = Json(j["pose"]);
+  if (!j.is_object() || !j.contains("position") || !j.contains("quaternion")) {
+    throw std::invalid_argument("expected [x, y, z, qx, qy, qz, qw] or an object with \"position\" and \"quaternion\"");
+  }
+  const auto p = numbers(j["position"], 3, "position");
+  const auto q = numbers(j["quaternion"], 4, "quaternion");
+  X.position = {p[0], p[1], p[2]};
+  X.orientation = unitQuaternion(q[0], q[1], q[2], q[3], "quaternion");
+  return X;
+}
+
+std::pair<Eigen::Vector3d, Eigen::Vector3d> queryFromJson(const Json& j) {
+  std::vector<double> v;
+  if (j.is_array()) {
+    v = numbers(j, 6, "the query");
+  } else if (j.is_object() && j.contains("point") && j.contains("direction")) {
+    v = numbers(j["point"], 3, "point");
+    const auto d = numbers(j["direction"], 3, "direction");
+    v.insert(v.end(), d.begin(), d.end());
+  } else {
+    throw std::invalid_argument("expected [x, y, z, dx, dy, dz] or an object with \"point\" and \"direction\"");
+  }
+  Eigen::Vector3d e(v[3], v[4], v[5]);
+  if (e.stableNorm() < 1e-12) throw std::invalid_argument("direction: must not be the zero vector");
+  e.stableNormalize();
+  return {Eigen::Vector3d(v[0], v[1], v[2]), e};
+}
+
+bool boundedLine(std::istream& in, std::string& line, std::size_t limit, bool& tooLong) {
+  line.clear();
+  tooLong = false;
+  std::streambuf* sb = in.rdbuf();
+  bool any = false;
+  for (int c = sb->sbumpc(); c != std::char_traits<char>::eof(); c = sb->sbumpc()) {
+    any = true;
+    if (c == '\n') return true;
+    if (line.size() < limit) line.push_back(static_cast<char>(c));
+    else tooLong = true;
+  }
+  return any;
+}
+
+}  // namespace poise::cli

@@ -1,0 +1,221 @@
+// serve: JSON-lines requests on stdin, one JSON answer per line on stdout, scenes and planners cached
+#include <sys/stat.h>
+
+#include <chrono>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <optional>
+
+#include "cli/cli.h"
+#include "cli/command_line.h"
+#include "cli/commands.h"
+#include "cli/json_input.h"
+#include "cli/json_output.h"
+#include "cli/loading.h"
+#include "cli/planner_options.h"
+#include "cli/statics_options.h"
+#include "poise/diagnostics.h"
+#include "poise/planner.h"
+#include "poise/robustness.h"
+#include "poise/stability.h"
+#include "poise/validity.h"
+
+namespace poise::cli {
+namespace {
+
+constexpr std::size_t kLineLimit = 1024 * 1024;
+constexpr std::size_t kCacheLimit = 16;  // loaded files kept; beyond it the cache starts afresh
+
+// a file's identity for the cache: its path, size and modification time (an edited file is reloaded)
+std::string signature(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return path + "|missing";
+  return path + "|" + std::to_string(st.st_size) + "|" + std::to_string(st.st_mtim.tv_sec) + "." +
+         std::to_string(st.st_mtim.tv_nsec);
+}
+
+struct LoadedScene {
+  Document doc;
+  StaticsModel model;
+  std::unique_ptr<RobustnessEngine> engine;
+  bool stable = false;
+  std::string unstableBody;
+};
+
+struct LoadedPair {
+  Document object;
+  std::unique_ptr<PlacementEvaluator> evaluator;
+  std::unique_ptr<Planner> planner;  // built on the first plan request
+};
+
+class Server {
+ public:
+  Server(PlannerOptions planner, int robustnessPoints) : options_(std::move(planner)), robustnessPoints_(robustnessPoints) {}
+
+  Json answer(const Json& request) {
+    if (!request.is_object()) throw std::invalid_argument("a request is a JSON object, e.g. {\"command\": \"validate\", …}");
+    const std::string command = text(request, "command");
+    if (command == "validate") return validate(request);
+    if (command == "robustness") return robustness(request);
+    if (command == "plan") return plan(request);
+    if (command == "ping") {
+      allowOnly(request, {"id", "command"});
+      return {{"pong", true}};
+    }
+    throw std::invalid_argument("command: unknown \"" + command + "\"; expected validate, robustness, plan or ping");
+  }
+
+ private:
+  static std::string text(const Json& r, const char* key) {
+    if (!r.contains(key)) throw std::invalid_argument(std::string("missing \"") + key + "\"");
+    if (!r[key].is_string()) throw std::invalid_argument(std::string(key) + ": expected a string, got " + r[key].dump());
+    return r[key].get<std::string>();
+  }
+  static long long integer(const Json& r, const char* key, long long fallback, long long lo, long long hi) {
+    if (!r.contains(key)) return fallback;
+    const Json& v = r[key];
+    if (!v.is_number_integer() || v.get<long long>() < lo || v.get<long long>() > hi) {
+      throw std::invalid_argument(std::string(key) + ": expected an integer from " + std::to_string(lo) + " to " +
+                                  std::to_string(hi) + ", got " + v.dump());
+    }
+    return v.get<long long>();
+  }
+  static void allowOnly(const Json& r, std::initializer_list<const char*> keys) {
+    for (const auto& [k, v] : r.items()) {
+      bool known = false;
+      std::string list;
+      for (const char* key : keys) {
+        known = known || k == key;
+        list += (list.empty() ? "" : ", ") + std::string(key);
+      }
+      if (!known) throw std::invalid_argument("unknown field \"" + k + "\" (this command takes " + list + ")");
+    }
+  }
+
+  LoadedScene& scene(const std::string& path) {
+    const std::string key = signature(path);
+    if (auto it = scenes_.find(key); it != scenes_.end()) return *it->second;
+    if (scenes_.size() >= kCacheLimit) scenes_.clear(), pairs_.clear();
+    auto s = std::make_unique<LoadedScene>();
+    s->doc = requireKind(path, "poise-scene");
+    s->model = compile(s->doc.scene);
+    s->engine = makeRobustnessEngine(options_.engine, s->model, options_.pyramid);
+    const StabilityReport st = checkStability(s->model, options_.pyramid);
+    s->stable = st.stable;
+    s->unstableBody = st.unstableBody;
+    return *scenes_.emplace(key, std::move(s)).first->second;
+  }
+
+  LoadedPair& pair(const std::string& scenePath, const std::string& objectPath) {
+    LoadedScene& s = scene(scenePath);
+    const std::string key = signature(scenePath) + "#" + signature(objectPath);
+    if (auto it = pairs_.find(key); it != pairs_.end()) return *it->second;
+    auto p = std::make_unique<LoadedPair>();
+    p->object = requireKind(objectPath, "poise-object");
+    p->evaluator = std::make_unique<PlacementEvaluator>(s.doc.scene, p->object.scene.bodies.front(),
+                                                        p->object.scene.baseDirectory);
+    return *pairs_.emplace(key, std::move(p)).first->second;
+  }
+
+  Json validate(const Json& r) {
+    allowOnly(r, {"id", "command", "scene", "object", "pose", "robustness_points", "seed"});
+    if (!r.contains("pose")) throw std::invalid_argument("missing \"pose\"");
+    const Pose X = poseFromJson(r["pose"]);
+    LoadedPair& p = pair(text(r, "scene"), text(r, "object"));
+    ValidityOptions vo;
+    vo.pyramid = options_.pyramid;
+    vo.engine = options_.engine;
+    vo.robustnessPoints = static_cast<int>(integer(r, "robustness_points", robustnessPoints_, 0, 65536));
+    vo.computeRobustness = vo.robustnessPoints > 0;
+    vo.seed = static_cast<std::uint64_t>(integer(r, "seed", 0, 0, (1LL << 53)));
+    Json j = validityJson(p.evaluator->evaluate(X, vo));
+    j["pose"] = poseJson(X);
+    return j;
+  }
+
+  Json robustness(const Json& r) {
+    allowOnly(r, {"id", "command", "scene", "point", "direction"});
+    if (!r.contains("point") || !r.contains("direction")) throw std::invalid_argument("missing \"point\" or \"direction\"");
+    const auto [p_W, e_W] = queryFromJson(Json{{"point", r["point"]}, {"direction", r["direction"]}});
+    LoadedScene& s = scene(text(r, "scene"));
+    if (!s.stable) {
+      throw std::invalid_argument("the scene is not stable on its own (" + s.unstableBody +
+                                  " cannot be balanced); robustness is undefined");
+    }
+    const int body = bodyAtPoint(s.model, p_W, 1e-6);
+    if (body < 0) throw std::invalid_argument("point: not on the surface of any movable body (within 1e-6 m)");
+    const RobustnessResult res = s.engine->evaluate({body, p_W, e_W});
+    return {{"robustness", number(res.value)}, {"body", s.model.bodies[static_cast<std::size_t>(body)].name},
+            {"point", vec(p_W)}, {"direction", vec(e_W)}, {"engine", s.engine->name()}};
+  }
+
+  Json plan(const Json& r) {
+    allowOnly(r, {"id", "command", "scene", "object", "seed"});
+    const auto seed = static_cast<std::uint64_t>(integer(r, "seed", 0, 0, (1LL << 53)));
+    LoadedPair& p = pair(text(r, "scene"), text(r, "object"));
+    if (!p.planner) {
+      const LoadedScene& s = scene(text(r, "scene"));
+      p.planner = std::make_unique<Planner>(s.doc.scene, ObjectSpec{p.object.scene.bodies.front(), p.object.scene.baseDirectory},
+                                            options_);
+    }
+    Rng rng(seed);
+    const PlanResult res = p.planner->plan(rng);
+    Json j{{"seed", seed}};
+    const Json details = planJson(res, *p.planner);
+    for (const auto& [k, v] : details.items()) j[k] = v;
+    return j;
+  }
+
+  PlannerOptions options_;
+  int robustnessPoints_;
+  std::map<std::string, std::unique_ptr<LoadedScene>> scenes_;
+  std::map<std::string, std::unique_ptr<LoadedPair>> pairs_;
+};
+
+}  // namespace
+
+int serve(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  CommandLine cl("serve [statics and planner options]",
+                 "Answers JSON-lines requests on stdin, one JSON line each on stdout, in order, until stdin\n"
+                 "closes: {\"id\": any, \"command\": \"validate\", \"scene\": FILE, \"object\": FILE, \"pose\": [x,y,z,qx,qy,qz,qw]},\n"
+                 "{\"command\": \"robustness\", \"scene\": FILE, \"point\": [3], \"direction\": [3]},\n"
+                 "{\"command\": \"plan\", \"scene\": FILE, \"object\": FILE, \"seed\": S}, {\"command\": \"ping\"}.\n"
+                 "Scenes, objects and planners are loaded once and kept (reloaded when the file changes). A bad\n"
+                 "request gets {\"id\": …, \"error\": \"…\"} and the server goes on. Protocol: docs/serve-protocol.md.",
+                 plannerOptions({{"robustness-points", "N", "validate's default points for the robustness after placing", "0"}}),
+                 0, 0);
+  if (!cl.parse(args)) {
+    out << cl.help();
+    return kSuccess;
+  }
+  Server server(plannerOptionsFrom(cl),
+                static_cast<int>(cl.integer("robustness-points", 0, 0, 65536)));
+  std::string line;
+  bool tooLong = false;
+  std::size_t answered = 0, failed = 0;
+  while (boundedLine(std::cin, line, kLineLimit, tooLong)) {
+    if (!tooLong && line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    Json id = nullptr;
+    Json reply;
+    try {
+      if (tooLong) throw std::invalid_argument("request longer than " + std::to_string(kLineLimit) + " bytes");
+      const Json request = parseLine(line, "a JSON object, e.g. {\"command\": \"ping\"}");
+      if (request.is_object() && request.contains("id")) id = request["id"];
+      const auto start = std::chrono::steady_clock::now();
+      reply = Json{{"id", id}};
+      reply.update(server.answer(request));
+      reply["time_ms"] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+      ++answered;
+    } catch (const std::exception& e) {
+      // every failure of one request is that request's answer; the server itself goes on
+      reply = Json{{"id", id}, {"error", e.what()}};
+      ++failed;
+    }
+    out << reply.dump() << "\n" << std::flush;
+  }
+  err << "serve: " << answered << " request(s) answered, " << failed << " with an error\n";
+  return kSuccess;
+}
+
+}  // namespace poise::cli
