@@ -13,3 +13,7 @@ poise_add_benchmark(bench_planner)
 poise_add_benchmark(bench_engines)
 poise_add_benchmark(bench_ml)
 target_link_libraries(bench_ml PRIVATE poise_ml)
+# whole processes of the poise binary: batch forms and serve against one process per query
+poise_add_benchmark(bench_cli)
+target_compile_definitions(bench_cli PRIVATE POISE_BINARY="$<TARGET_FILE:poise>")
+add_dependencies(bench_cli poise)
