@@ -96,7 +96,7 @@ class Server {
   LoadedScene& scene(const std::string& path) {
     const std::string key = signature(path);
     if (auto it = scenes_.find(key); it != scenes_.end()) return *it->second;
-    if (scenes_.size() >= kCacheLimit) scenes_.clear(), pairs_.clear();
+    if (scenes_.size() >= kCacheLimit) pairs_.clear(), scenes_.clear();  // the pairs first: they were built from the scenes
     auto s = std::make_unique<LoadedScene>();
     s->doc = requireKind(path, "poise-scene");
     s->model = compile(s->doc.scene);
