@@ -1,9 +1,9 @@
-# poise_app: the headless command front-end and the document/jobs shared with the GUI (Qt6::Core only)
-add_library(poise_app STATIC
-  cli/cli.cpp
+# poise_cli: the headless commands that need neither LibTorch nor Qt; the light `poise` front end runs these
+# itself and hands the others to poise-full (main_light.cpp). The dispatcher cli/cli.cpp is compiled into
+# each executable (and poise_app), since it names the commands of both libraries.
+add_library(poise_cli STATIC
   cli/command_line.cpp
   cli/scene_commands.cpp
-  cli/chart_command.cpp
   cli/cloud_command.cpp
   cli/statics_commands.cpp
   cli/compare_command.cpp
@@ -12,10 +12,18 @@ add_library(poise_app STATIC
   cli/json_output.cpp
   cli/plan_command.cpp
   cli/dataset_command.cpp
-  cli/ml_commands.cpp
-  cli/reproduce_command.cpp
   cli/serve_command.cpp
   cli/terminal_progress.cpp
+)
+target_include_directories(poise_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(poise_cli PUBLIC poise_core nlohmann_json::nlohmann_json)
+
+# poise_app: the ML and chart commands and the document/jobs shared with the GUI (Qt6::Core only)
+add_library(poise_app STATIC
+  cli/cli.cpp
+  cli/chart_command.cpp
+  cli/ml_commands.cpp
+  cli/reproduce_command.cpp
   scene_document.cpp
   scene_edits.cpp
   jobs/job.cpp
@@ -24,7 +32,7 @@ add_library(poise_app STATIC
   autosave.cpp
 )
 target_include_directories(poise_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(poise_app PUBLIC poise_core poise_ml Qt6::Core PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(poise_app PUBLIC poise_cli poise_core poise_ml Qt6::Core PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(poise_app PUBLIC QT_NO_KEYWORDS)
 set_target_properties(poise_app PROPERTIES AUTOMOC ON)
 

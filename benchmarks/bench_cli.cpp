@@ -1,4 +1,4 @@
-// The headless binary as a batch user runs it (whole processes, output to /dev/null): 1,000 validity
+// The headless binary as a batch user runs it (whole processes, output to /dev/null): start-up, 1,000 validity
 // checks in one `validate --poses` call, one `validate` process per pose, and `serve` answering 1,000
 // validate / robustness / plan requests from a file, against `serve` answering one ping (its start-up).
 #include <benchmark/benchmark.h>
@@ -62,6 +62,15 @@ void BM_ValidateProcess(benchmark::State& state) {
   for (auto _ : state) run(state, cmd);
   state.SetLabel("one pose, one process");
 }
+// start-up: the front end alone (no LibTorch, VTK or Qt loaded)
+void BM_Version(benchmark::State& state) {
+  const std::string cmd = kPoise + " --version > /dev/null 2>&1";
+  for (auto _ : state) run(state, cmd);
+}
+void BM_SceneValidate(benchmark::State& state) {
+  const std::string cmd = kPoise + " --no-gui scene validate " + kSource + "/scenes/table.json > /dev/null 2>&1";
+  for (auto _ : state) run(state, cmd);
+}
 void BM_Serve(benchmark::State& state) {
   const std::string* in[] = {&files().ping, &files().validate, &files().robustness, &files().plan};
   const std::string cmd = kPoise + " --no-gui serve < " + *in[state.range(0)] + " > /dev/null 2>&1";
@@ -72,6 +81,8 @@ void BM_Serve(benchmark::State& state) {
 
 }  // namespace
 
+BENCHMARK(BM_Version)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SceneValidate)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ValidateBatch)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ValidateProcess)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Serve)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -13,6 +13,7 @@
 #include "cli/json_output.h"
 #include "cli/loading.h"
 #include "cli/ml_options.h"
+#include "cli/serve.h"
 #include "cli/statics_options.h"
 #include "cli/terminal_progress.h"
 #include "poise/limits.h"
@@ -342,6 +343,132 @@ Json vector9Json(const ml::Vector9d& v) {
 
 }  // namespace
 
+SampledBatch judgeCandidates(const std::vector<Pose>& poses, const Planner& clouds,
+                             const std::optional<SettleOptions>& settle, const ValidityOptions& vo) {
+  SampledBatch b;
+  const auto tSettle = Clock::now();
+  std::vector<SettleResult> settled;
+  if (settle) {
+    for (const auto& X : poses) settled.push_back(settleAlongGravity(clouds.evaluator(), X, *settle));
+  }
+  b.settleSeconds = secondsSince(tSettle);
+  const auto tValid = Clock::now();
+  b.candidates = Json::array();
+  double bestRobustness = -1;
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const Pose& X = settle ? settled[i].X_WO : poses[i];
+    const ValidityReport r = clouds.evaluator().evaluate(X, vo);
+    Json entry;
+    entry["pose"] = poseJson(X, false);
+    if (settle) {
+      entry["sampled_pose"] = poseJson(poses[i], false);
+      entry["settle"] = {{"settled", settled[i].settled}, {"shift_m", settled[i].shift},
+                         {"levelled_deg", settled[i].levelledDegrees},
+                         {"resting_on", settled[i].settled ? Json(settled[i].restingOn) : Json(nullptr)}};
+    }
+    const Json report = validityJson(r);
+    for (const auto& [k, v] : report.items()) entry[k] = v;
+    b.candidates.push_back(entry);
+    if (r.valid) {
+      ++b.validCount;
+      if (r.minRobustness > bestRobustness) {
+        bestRobustness = r.minRobustness;
+        b.best = static_cast<int>(i);
+      }
+    }
+  }
+  b.validitySeconds = secondsSince(tValid);
+  return b;
+}
+
+namespace {
+
+// serve's "sample": the model cached by file; the clouds and field are the server's planner's
+Json serveSample(const Json& r, const Planner& clouds, const PlannerOptions& po) {
+  static const char* const kFields[] = {"id", "command", "scene", "object", "model", "count", "steps", "seed", "guidance",
+                                        "guidance_every", "guide_on", "penetration_weight", "lateral_weight",
+                                        "lateral_sigma", "contact_step", "settle", "robustness_points"};
+  for (const auto& [k, v] : r.items()) {
+    if (std::find_if(std::begin(kFields), std::end(kFields), [&](const char* f) { return k == f; }) == std::end(kFields)) {
+      std::string list;
+      for (const char* f : kFields) list += (list.empty() ? "" : ", ") + std::string(f);
+      throw std::invalid_argument("unknown field \"" + k + "\" (this command takes " + list + ")");
+    }
+  }
+  const auto integer = [&](const char* key, long long fallback, long long lo, long long hi) {
+    if (!r.contains(key)) return fallback;
+    const Json& v = r[key];
+    if (!v.is_number_integer() || v.get<long long>() < lo || v.get<long long>() > hi) {
+      throw std::invalid_argument(std::string(key) + ": expected an integer from " + std::to_string(lo) + " to " +
+                                  std::to_string(hi) + ", got " + v.dump());
+    }
+    return v.get<long long>();
+  };
+  const auto real = [&](const char* key, double fallback, double lo, double hi) {
+    if (!r.contains(key)) return fallback;
+    const Json& v = r[key];
+    if (!v.is_number() || !(v.get<double>() >= lo && v.get<double>() <= hi)) {
+      throw std::invalid_argument(std::string(key) + ": expected a number from " + std::to_string(lo) + " to " +
+                                  std::to_string(hi) + ", got " + v.dump());
+    }
+    return v.get<double>();
+  };
+  if (!r.contains("model") || !r["model"].is_string()) throw std::invalid_argument("model: expected the model file's path");
+  const std::string modelFile = r["model"].get<std::string>();
+  static std::map<std::string, std::unique_ptr<ml::DiffusionModel>> models;
+  const std::string key = fileSignature(modelFile);
+  auto it = models.find(key);
+  if (it == models.end()) {
+    if (models.size() >= 4) models.clear();
+    try {
+      it = models.emplace(key, std::make_unique<ml::DiffusionModel>(ml::DiffusionModel::load(modelFile))).first;
+    } catch (const InputError&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw std::invalid_argument(modelFile + ": " + e.what());
+    }
+  }
+  const ml::DiffusionModel& model = *it->second;
+  ml::SampleOptions so;
+  so.count = static_cast<int>(integer("count", 10, 1, static_cast<long long>(inputLimits().candidates)));
+  so.steps = static_cast<int>(integer("steps", 50, 1, model.config().timeSteps));
+  so.seed = static_cast<std::uint64_t>(integer("seed", 0, 0, (1LL << 53)));
+  so.guidance = real("guidance", 0.1, 0, 1e6);
+  so.guidanceEvery = static_cast<int>(integer("guidance_every", 2, 1, 100000));
+  so.threads = 1;
+  if (r.contains("guide_on")) {
+    if (r["guide_on"] != "sample" && r["guide_on"] != "estimate") {
+      throw std::invalid_argument("guide_on: expected \"sample\" or \"estimate\", got " + r["guide_on"].dump());
+    }
+    so.guideCleanEstimate = r["guide_on"] == "estimate";
+  }
+  so.guidanceOptions.penetrationWeight = real("penetration_weight", 0, 0, 1e12);
+  so.guidanceOptions.lateralWeight = real("lateral_weight", 0, 0, 1e12);
+  so.guidanceOptions.lateralSigma = real("lateral_sigma", 0.25, 1e-6, 1e3);
+  so.guidanceOptions.contactStep = real("contact_step", 0, 0, 1);
+  if (so.guidanceOptions.contactStep > 0 && !so.guideCleanEstimate) {
+    throw std::invalid_argument("contact_step: only with \"guide_on\": \"estimate\"");
+  }
+  if (r.contains("settle") && !r["settle"].is_boolean()) throw std::invalid_argument("settle: expected true or false, got " + r["settle"].dump());
+  const std::optional<SettleOptions> settle = r.value("settle", false) ? std::optional<SettleOptions>(SettleOptions{}) : std::nullopt;
+  ValidityOptions vo;
+  vo.pyramid = po.pyramid;
+  vo.engine = po.engine;
+  vo.threads = 1;
+  vo.robustnessPoints = static_cast<int>(integer("robustness_points", 1024, 0, 65536));
+  vo.computeRobustness = vo.robustnessPoints > 0;
+  ml::SampleTiming timing;
+  const auto poses = model.sample(ml::sceneInputFrom(clouds), clouds.objectCloud().points, clouds.objectCloud().normals,
+                                  so, nullptr, &timing);
+  const SampledBatch b = judgeCandidates(poses, clouds, settle, vo);
+  return {{"seed", so.seed}, {"candidates", b.candidates}, {"best", b.best < 0 ? Json(nullptr) : Json(b.best)},
+          {"valid_count", b.validCount}, {"sampling_s", timing.total}};
+}
+
+const bool kServeSample = (extensions()["sample"] = serveSample, true);
+
+}  // namespace
+
 int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   CommandLine cl(
       "sample <scene.json> --object <object.json> --model <model.pt> [--count 10] [--steps 50] [--guidance 0.1]\n"
@@ -409,40 +536,10 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
   ml::SampleTiming timing;
   const auto poses = model.sample(input, clouds.objectCloud().points, clouds.objectCloud().normals, so,
                                   tracePath.empty() ? nullptr : &trace, &timing);
-  const auto tSettle = Clock::now();
-  std::vector<SettleResult> settled;
-  if (settle) {
-    for (const auto& X : poses) settled.push_back(settleAlongGravity(clouds.evaluator(), X, *settle));
-  }
-  const double settleSeconds = secondsSince(tSettle);
-  const auto tValid = Clock::now();
-  const ValidityOptions& vo = run.validity;
-  Json candidates = Json::array();
-  int best = -1, validCount = 0;
-  double bestRobustness = -1;
-  for (std::size_t i = 0; i < poses.size(); ++i) {
-    const Pose& X = settle ? settled[i].X_WO : poses[i];
-    const ValidityReport r = clouds.evaluator().evaluate(X, vo);
-    Json entry;
-    entry["pose"] = poseJson(X, false);
-    if (settle) {
-      entry["sampled_pose"] = poseJson(poses[i], false);
-      entry["settle"] = {{"settled", settled[i].settled}, {"shift_m", settled[i].shift},
-                         {"levelled_deg", settled[i].levelledDegrees},
-                         {"resting_on", settled[i].settled ? Json(settled[i].restingOn) : Json(nullptr)}};
-    }
-    const Json report = validityJson(r);
-    for (const auto& [k, v] : report.items()) entry[k] = v;
-    candidates.push_back(entry);
-    if (r.valid) {
-      ++validCount;
-      if (r.minRobustness > bestRobustness) {
-        bestRobustness = r.minRobustness;
-        best = static_cast<int>(i);
-      }
-    }
-  }
-  const double validitySeconds = secondsSince(tValid);
+  const SampledBatch batch = judgeCandidates(poses, clouds, settle, run.validity);
+  const Json& candidates = batch.candidates;
+  const int best = batch.best, validCount = batch.validCount;
+  const double settleSeconds = batch.settleSeconds, validitySeconds = batch.validitySeconds;
   Json j;
   j["scene"] = sceneFile;
   j["object"] = objectFile;

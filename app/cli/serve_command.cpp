@@ -13,6 +13,7 @@
 #include "cli/json_input.h"
 #include "cli/json_output.h"
 #include "cli/loading.h"
+#include "cli/serve.h"
 #include "cli/planner_options.h"
 #include "cli/statics_options.h"
 #include "poise/diagnostics.h"
@@ -27,13 +28,18 @@ namespace {
 constexpr std::size_t kLineLimit = 1024 * 1024;
 constexpr std::size_t kCacheLimit = 16;  // loaded files kept; beyond it the cache starts afresh
 
-// a file's identity for the cache: its path, size and modification time (an edited file is reloaded)
-std::string signature(const std::string& path) {
+std::string signature(const std::string& path) { return fileSignature(path); }
+
+}  // namespace
+
+std::string fileSignature(const std::string& path) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) return path + "|missing";
   return path + "|" + std::to_string(st.st_size) + "|" + std::to_string(st.st_mtim.tv_sec) + "." +
          std::to_string(st.st_mtim.tv_nsec);
 }
+
+namespace {
 
 struct LoadedScene {
   Document doc;
@@ -59,11 +65,23 @@ class Server {
     if (command == "validate") return validate(request);
     if (command == "robustness") return robustness(request);
     if (command == "plan") return plan(request);
+    if (const auto it = extensions().find(command); it != extensions().end()) {
+      LoadedPair& p = pair(text(request, "scene"), text(request, "object"));
+      if (!p.planner) {
+        const LoadedScene& s = scene(text(request, "scene"));
+        p.planner = std::make_unique<Planner>(s.doc.scene, ObjectSpec{p.object.scene.bodies.front(), p.object.scene.baseDirectory},
+                                              options_);
+      }
+      return it->second(request, *p.planner, options_);
+    }
+    if (command == "sample") {
+      throw std::invalid_argument("sample: this server has no model support; start it as `poise --no-gui serve --ml`");
+    }
     if (command == "ping") {
       allowOnly(request, {"id", "command"});
       return {{"pong", true}};
     }
-    throw std::invalid_argument("command: unknown \"" + command + "\"; expected validate, robustness, plan or ping");
+    throw std::invalid_argument("command: unknown \"" + command + "\"; expected validate, robustness, plan, sample or ping");
   }
 
  private:
@@ -175,20 +193,28 @@ class Server {
 
 }  // namespace
 
+std::map<std::string, ServeCommand>& extensions() {
+  static std::map<std::string, ServeCommand> m;
+  return m;
+}
+
 int serve(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   CommandLine cl("serve [statics and planner options]",
                  "Answers JSON-lines requests on stdin, one JSON line each on stdout, in order, until stdin\n"
                  "closes: {\"id\": any, \"command\": \"validate\", \"scene\": FILE, \"object\": FILE, \"pose\": [x,y,z,qx,qy,qz,qw]},\n"
                  "{\"command\": \"robustness\", \"scene\": FILE, \"point\": [3], \"direction\": [3]},\n"
-                 "{\"command\": \"plan\", \"scene\": FILE, \"object\": FILE, \"seed\": S}, {\"command\": \"ping\"}.\n"
+                 "{\"command\": \"plan\", \"scene\": FILE, \"object\": FILE, \"seed\": S}, {\"command\": \"ping\"}, and with --ml\n"
+                 "{\"command\": \"sample\", \"scene\": FILE, \"object\": FILE, \"model\": FILE, \"seed\": S, \"count\": K}.\n"
                  "Scenes, objects and planners are loaded once and kept (reloaded when the file changes). A bad\n"
                  "request gets {\"id\": …, \"error\": \"…\"} and the server goes on. Protocol: docs/serve-protocol.md.",
-                 plannerOptions({{"robustness-points", "N", "validate's default points for the robustness after placing", "0"}}),
+                 plannerOptions({{"robustness-points", "N", "validate's default points for the robustness after placing", "0"},
+                                 {"ml", "", "answer sample requests too (loads LibTorch: ~1 s more start-up)", ""}}),
                  0, 0);
   if (!cl.parse(args)) {
     out << cl.help();
     return kSuccess;
   }
+  if (cl.flag("ml") && extensions().empty()) return forwardServe ? forwardServe() : kBadInput;
   Server server(plannerOptionsFrom(cl),
                 static_cast<int>(cl.integer("robustness-points", 0, 0, 65536)));
   std::string line;

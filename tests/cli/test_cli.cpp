@@ -279,6 +279,36 @@ class TestCli : public QObject {
   // --out into a folder the user cannot write: the error names the folder, the old file stays. As root
   // the child gives up the capabilities that bypass file permissions (CAP_DAC_OVERRIDE, CAP_DAC_READ_SEARCH)
   // from its bounding set, so the folder's mode applies to it as to anyone
+  // the front end runs the core's commands itself and hands the rest to poise-full beside it: a copy of it
+  // alone in a folder still answers --version and scene validate, and names poise-full for the others
+  void theFrontEndRunsTheCoreCommandsAlone() {
+    QTemporaryDir dir;
+    const QString alone = dir.filePath("poise");
+    QVERIFY(QFile::copy(qEnvironmentVariable("POISE_BINARY"), alone));
+    QProcess p;
+    p.setWorkingDirectory(POISE_SOURCE_DIR);
+    p.start(alone, {"--version"});
+    QVERIFY(p.waitForFinished(-1));
+    QCOMPARE(p.exitCode(), 0);
+    QCOMPARE(QString::fromUtf8(p.readAllStandardOutput()), runPoise({"--version"}).out);
+    p.start(alone, {"--no-gui", "scene", "validate", "scenes/table.json"});
+    QVERIFY(p.waitForFinished(-1));
+    QCOMPARE(p.exitCode(), 0);
+    QCOMPARE(QString::fromUtf8(p.readAllStandardOutput()).trimmed(),
+             QString("scenes/table.json: valid (poise-scene, 4 bodies, 0 errors, 0 warnings)"));
+    p.start(alone, {"--no-gui", "sample", "--help"});
+    QVERIFY(p.waitForFinished(-1));
+    QCOMPARE(p.exitCode(), 2);
+    QCOMPARE(QString::fromUtf8(p.readAllStandardError()).trimmed(),
+             "poise: cannot start " + dir.filePath("poise-full") +
+                 " (the workbench and the train, sample, evaluate, reproduce, model and chart commands live there): "
+                 "No such file or directory");
+    // beside poise-full, the same command is poise-full's
+    const Run help = runPoise({"sample", "--help"});
+    QCOMPARE(help.code, 0);
+    QVERIFY2(help.out.startsWith("usage: poise --no-gui sample"), qPrintable(help.out));
+  }
+
   // chart: a line chart of CSV columns, e.g. a training log; the PNG's header carries the size asked for
   void chartDrawsCsvColumns() {
     QTemporaryDir dir;

@@ -24,10 +24,10 @@ struct Served {
   QStringList raw;
   QString err;
 };
-Served serve(const QByteArray& requests) {
+Served serve(const QByteArray& requests, const QStringList& options = {}) {
   QProcess p;
   p.setWorkingDirectory(POISE_SOURCE_DIR);
-  p.start(qEnvironmentVariable("POISE_BINARY"), {"--no-gui", "serve"});
+  p.start(qEnvironmentVariable("POISE_BINARY"), QStringList{"--no-gui", "serve"} + options);
   if (!p.waitForStarted(-1)) return {};
   p.write(requests);
   p.closeWriteChannel();
@@ -113,7 +113,7 @@ class TestCliServe : public QObject {
         "not JSON; expected a JSON object, e.g. {\"command\": \"ping\"}",
         "nested deeper than 64 levels",
         "a request is a JSON object, e.g. {\"command\": \"validate\", …}",
-        "command: unknown \"fly\"; expected validate, robustness, plan or ping",
+        "command: unknown \"fly\"; expected validate, robustness, plan, sample or ping",
         "command: expected a string, got 5",
         "missing \"command\"",
         "nope.json: cannot read: No such file or directory. Check the path.",
@@ -135,6 +135,37 @@ class TestCliServe : public QObject {
     QVERIFY(s.answers[0]["id"].isNull());
     QCOMPARE(s.answers.last()["pong"].toBool(), true);
     QCOMPARE(s.err, QString("serve: 1 request(s) answered, %1 with an error\n").arg(bad.size()));
+  }
+
+  // sample needs the model support (`serve --ml`, in poise-full); its candidates are `sample --threads 1`'s
+  void samplesWithTheModelLikeTheCommand() {
+    const QByteArray request = "{\"id\": 1, \"command\": \"sample\", \"scene\": \"scenes/table.json\", \"object\": "
+                               "\"scenes/objects/cube.json\", \"model\": \"models/all.pt\", \"count\": 3, \"seed\": 4, "
+                               "\"settle\": true}\n"
+                               "{\"id\": 2, \"command\": \"sample\", \"scene\": \"scenes/table.json\", \"object\": "
+                               "\"scenes/objects/cube.json\", \"model\": \"models/all.pt\", \"steps\": 1000}\n";
+    const Served light = serve(request);
+    QCOMPARE(light.answers.size(), 2);
+    QCOMPARE(light.answers[0]["error"].toString(),
+             QString("sample: this server has no model support; start it as `poise --no-gui serve --ml`"));
+    const Served s = serve(request, {"--ml"});
+    QCOMPARE(s.code, 0);
+    QCOMPARE(s.answers.size(), 2);
+    QTemporaryDir dir;
+    const Run one = runPoise({"sample", "scenes/table.json", "--object", "scenes/objects/cube.json", "--model",
+                              "models/all.pt", "--count", "3", "--seed", "4", "--settle", "--threads", "1", "--out",
+                              dir.filePath("s.json")});
+    QVERIFY2(one.code == 0 || one.code == 1, qPrintable(one.err));
+    const QJsonObject expected = QJsonDocument::fromJson(one.out.toUtf8()).object();
+    const QJsonArray got = s.answers[0]["candidates"].toArray(), want = expected["candidates"].toArray();
+    QCOMPARE(got.size(), 3);
+    for (int c = 0; c < 3; ++c) {
+      QCOMPARE(got[c].toObject()["pose"].toObject(), want[c].toObject()["pose"].toObject());
+      QCOMPARE(got[c].toObject()["valid"].toBool(), want[c].toObject()["valid"].toBool());
+    }
+    QCOMPARE(s.answers[0]["best"], expected["best"]);
+    QCOMPARE(s.answers[0]["valid_count"], expected["valid_count"]);
+    QCOMPARE(s.answers[1]["error"].toString(), QString("steps: expected an integer from 1 to 100, got 1000"));
   }
 
   // the example client, run as a user would: validate a plan --count output through one server

@@ -1,0 +1,21 @@
+#pragma once
+// serve's extension point: poise-full adds the model's commands (sample) to the server of the core's.
+#include <functional>
+#include <map>
+#include <string>
+
+#include "cli/json_output.h"
+#include "poise/planner.h"
+
+namespace poise::cli {
+
+/// answers one request (validated by the command itself) with the scene-object planner the server keeps
+using ServeCommand = std::function<Json(const Json& request, const Planner& clouds, const PlannerOptions& options)>;
+/// the extra commands, by name (registered by poise_app's static initialisation)
+std::map<std::string, ServeCommand>& extensions();
+/// a file's identity for a cache: path, size and modification time (an edited file is loaded again)
+std::string fileSignature(const std::string& path);
+/// set by the light front end: `serve --ml` without extensions re-runs in poise-full
+inline int (*forwardServe)() = nullptr;
+
+}  // namespace poise::cli
