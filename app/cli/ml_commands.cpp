@@ -388,7 +388,8 @@ Json serveSample(const Json& r, const Planner& clouds, const PlannerOptions& po)
   static const char* const kFields[] = {"id", "command", "scene", "object", "model", "count", "steps", "seed", "guidance",
                                         "guidance_every", "guide_on", "penetration_weight", "lateral_weight",
                                         "lateral_sigma", "contact_step", "settle", "robustness_points"};
-  for (const auto& [k, v] : r.items()) {
+  for (const auto& item : r.items()) {
+    const std::string k = item.key();
     if (std::find_if(std::begin(kFields), std::end(kFields), [&](const char* f) { return k == f; }) == std::end(kFields)) {
       std::string list;
       for (const char* f : kFields) list += (list.empty() ? "" : ", ") + std::string(f);
