@@ -20,11 +20,11 @@ const double kCubeZ = 2.3 + std::cbrt(2.0) / 2;
 struct Files {
   std::string poses = "/tmp/poise-bench-poses.jsonl", validate = "/tmp/poise-bench-validate.jsonl",
               robustness = "/tmp/poise-bench-robustness.jsonl", plan = "/tmp/poise-bench-plan.jsonl",
-              ping = "/tmp/poise-bench-ping.jsonl";
+              ping = "/tmp/poise-bench-ping.jsonl", sample = "/tmp/poise-bench-sample.jsonl";
   Files() {
     std::mt19937_64 rng(7);
     std::uniform_real_distribution<double> x(-1.5, 1.5), y(-0.8, 0.8), yaw(-M_PI, M_PI);
-    std::ofstream p(poses), v(validate), r(robustness), pl(plan), pi(ping);
+    std::ofstream p(poses), v(validate), r(robustness), pl(plan), pi(ping), sa(sample);
     const std::string scene = "\"scene\": \"" + kSource + "/scenes/table.json\"";
     const std::string object = "\"object\": \"" + kSource + "/scenes/objects/cube.json\"";
     for (int i = 0; i < 1000; ++i) {
@@ -38,6 +38,11 @@ struct Files {
       pl << "{\"id\": " << i << ", \"command\": \"plan\", " << scene << ", " << object << ", \"seed\": " << i << "}\n";
     }
     pi << "{\"command\": \"ping\"}\n";
+    // 20 batches of 10 candidates with the paper's guidance, validity without the robustness after placing
+    for (int i = 0; i < 20; ++i) {
+      sa << "{\"id\": " << i << ", \"command\": \"sample\", " << scene << ", " << object << ", \"model\": \"" << kSource
+         << "/models/all.pt\", \"seed\": " << i << ", \"robustness_points\": 0}\n";
+    }
   }
 };
 const Files& files() {
@@ -72,10 +77,13 @@ void BM_SceneValidate(benchmark::State& state) {
   for (auto _ : state) run(state, cmd);
 }
 void BM_Serve(benchmark::State& state) {
-  const std::string* in[] = {&files().ping, &files().validate, &files().robustness, &files().plan};
-  const std::string cmd = kPoise + " --no-gui serve < " + *in[state.range(0)] + " > /dev/null 2>&1";
+  const std::string* in[] = {&files().ping, &files().validate, &files().robustness, &files().plan, &files().ping,
+                             &files().sample};
+  const std::string ml = state.range(0) >= 4 ? " --ml" : "";
+  const std::string cmd = kPoise + " --no-gui serve" + ml + " < " + *in[state.range(0)] + " > /dev/null 2>&1";
   for (auto _ : state) run(state, cmd);
-  const char* what[] = {"one ping (start-up)", "1,000 validate requests", "1,000 robustness requests", "1,000 plan requests"};
+  const char* what[] = {"one ping (start-up)", "1,000 validate requests", "1,000 robustness requests",
+                        "1,000 plan requests", "--ml: one ping (start-up)", "--ml: 20 sample requests of 10"};
   state.SetLabel(what[state.range(0)]);
 }
 
@@ -85,5 +93,5 @@ BENCHMARK(BM_Version)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_SceneValidate)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ValidateBatch)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ValidateProcess)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_Serve)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Serve)->DenseRange(0, 5)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_MAIN();

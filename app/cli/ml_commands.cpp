@@ -387,7 +387,7 @@ namespace {
 Json serveSample(const Json& r, const Planner& clouds, const PlannerOptions& po) {
   static const char* const kFields[] = {"id", "command", "scene", "object", "model", "count", "steps", "seed", "guidance",
                                         "guidance_every", "guide_on", "penetration_weight", "lateral_weight",
-                                        "lateral_sigma", "contact_step", "settle", "robustness_points"};
+                                        "lateral_sigma", "contact_step", "settle", "robustness_points", "threads"};
   for (const auto& item : r.items()) {
     const std::string k = item.key();
     if (std::find_if(std::begin(kFields), std::end(kFields), [&](const char* f) { return k == f; }) == std::end(kFields)) {
@@ -436,7 +436,7 @@ Json serveSample(const Json& r, const Planner& clouds, const PlannerOptions& po)
   so.seed = static_cast<std::uint64_t>(integer("seed", 0, 0, (1LL << 53)));
   so.guidance = real("guidance", 0.1, 0, 1e6);
   so.guidanceEvery = static_cast<int>(integer("guidance_every", 2, 1, 100000));
-  so.threads = 1;
+  so.threads = static_cast<int>(integer("threads", 2, 1, 256));
   if (r.contains("guide_on")) {
     if (r["guide_on"] != "sample" && r["guide_on"] != "estimate") {
       throw std::invalid_argument("guide_on: expected \"sample\" or \"estimate\", got " + r["guide_on"].dump());
@@ -455,7 +455,7 @@ Json serveSample(const Json& r, const Planner& clouds, const PlannerOptions& po)
   ValidityOptions vo;
   vo.pyramid = po.pyramid;
   vo.engine = po.engine;
-  vo.threads = 1;
+  vo.threads = so.threads;
   vo.robustnessPoints = static_cast<int>(integer("robustness_points", 1024, 0, 65536));
   vo.computeRobustness = vo.robustnessPoints > 0;
   ml::SampleTiming timing;

@@ -137,7 +137,7 @@ class TestCliServe : public QObject {
     QCOMPARE(s.err, QString("serve: 1 request(s) answered, %1 with an error\n").arg(bad.size()));
   }
 
-  // sample needs the model support (`serve --ml`, in poise-full); its candidates are `sample --threads 1`'s
+  // sample needs the model support (`serve --ml`, in poise-full); its candidates are `sample`'s
   void samplesWithTheModelLikeTheCommand() {
     const QByteArray request = "{\"id\": 1, \"command\": \"sample\", \"scene\": \"scenes/table.json\", \"object\": "
                                "\"scenes/objects/cube.json\", \"model\": \"models/all.pt\", \"count\": 3, \"seed\": 4, "
@@ -153,7 +153,7 @@ class TestCliServe : public QObject {
     QCOMPARE(s.answers.size(), 2);
     QTemporaryDir dir;
     const Run one = runPoise({"sample", "scenes/table.json", "--object", "scenes/objects/cube.json", "--model",
-                              "models/all.pt", "--count", "3", "--seed", "4", "--settle", "--threads", "1", "--out",
+                              "models/all.pt", "--count", "3", "--seed", "4", "--settle", "--out",
                               dir.filePath("s.json")});
     QVERIFY2(one.code == 0 || one.code == 1, qPrintable(one.err));
     const QJsonObject expected = QJsonDocument::fromJson(one.out.toUtf8()).object();
