@@ -447,8 +447,8 @@ Json serveSample(const Json& r, const Planner& clouds, const PlannerOptions& po)
   so.guidanceOptions.lateralWeight = real("lateral_weight", 0, 0, 1e12);
   so.guidanceOptions.lateralSigma = real("lateral_sigma", 0.25, 1e-6, 1e3);
   so.guidanceOptions.contactStep = real("contact_step", 0, 0, 1);
-  if (so.guidanceOptions.contactStep > 0 && !so.guideCleanEstimate) {
-    throw std::invalid_argument("contact_step: only with \"guide_on\": \"estimate\"");
+  if (so.guidanceOptions.contactStep > 0 && (!so.guideCleanEstimate || so.guidance == 0)) {
+    throw std::invalid_argument("contact_step: only with \"guide_on\": \"estimate\" and a guidance above 0");
   }
   if (r.contains("settle") && !r["settle"].is_boolean()) throw std::invalid_argument("settle: expected true or false, got " + r["settle"].dump());
   const std::optional<SettleOptions> settle = r.value("settle", false) ? std::optional<SettleOptions>(SettleOptions{}) : std::nullopt;
@@ -518,6 +518,9 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
   ml::SampleOptions so = batchOptions(cl);
   so.guidance = realOption(cl, "guidance", 0.1, 0.0, 1e6);
   so.guidanceOptions = guidanceOptions(cl);
+  if (so.guidance == 0 && so.guidanceOptions.contactStep > 0) {
+    throw UsageError("--contact-step: acts at the guided steps; with --guidance 0 there are none");
+  }
   so.seed = seedOption(cl, "seed");
   PlannerOptions po;
   po.scenePoints = cl.limited("scene-points", 1024, 2, inputLimits().networkPoints, raisedInputLimits().networkPoints, "points");

@@ -1,4 +1,5 @@
 // plan: one placement by the expert planner
+#include <limits>
 #include <optional>
 #include <chrono>
 
@@ -98,6 +99,10 @@ int plan(const std::vector<std::string>& args, std::ostream& out, std::ostream& 
   }
   const Planner& planner = *made;
   if (cl.value("count")) {
+    if (seed > std::numeric_limits<std::uint64_t>::max() - (count - 1)) {
+      throw UsageError("--seed " + std::to_string(seed) + " --count " + std::to_string(count) +
+                       ": the seeds would pass 2^64 - 1; use a smaller --seed");
+    }
     std::string lines;
     std::size_t found = 0;
     for (std::size_t i = 0; i < count; ++i) {

@@ -50,6 +50,7 @@ struct LoadedScene {
 };
 
 struct LoadedPair {
+  LoadedScene* scene = nullptr;  // the scene entry it was built from (cleared together)
   Document object;
   std::unique_ptr<PlacementEvaluator> evaluator;
   std::unique_ptr<Planner> planner;  // built on the first plan request
@@ -66,13 +67,7 @@ class Server {
     if (command == "robustness") return robustness(request);
     if (command == "plan") return plan(request);
     if (const auto it = extensions().find(command); it != extensions().end()) {
-      LoadedPair& p = pair(text(request, "scene"), text(request, "object"));
-      if (!p.planner) {
-        const LoadedScene& s = scene(text(request, "scene"));
-        p.planner = std::make_unique<Planner>(s.doc.scene, ObjectSpec{p.object.scene.bodies.front(), p.object.scene.baseDirectory},
-                                              options_);
-      }
-      return it->second(request, *p.planner, options_);
+      return it->second(request, planner(pair(text(request, "scene"), text(request, "object"))), options_);
     }
     if (command == "sample") {
       throw std::invalid_argument("sample: this server has no model support; start it as `poise --no-gui serve --ml`");
@@ -114,7 +109,7 @@ class Server {
   LoadedScene& scene(const std::string& path) {
     const std::string key = signature(path);
     if (auto it = scenes_.find(key); it != scenes_.end()) return *it->second;
-    if (scenes_.size() >= kCacheLimit) pairs_.clear(), scenes_.clear();  // the pairs first: they were built from the scenes
+    if (scenes_.size() >= kCacheLimit) pairs_.clear(), scenes_.clear();  // the pairs first: they point into the scenes
     auto s = std::make_unique<LoadedScene>();
     s->doc = requireKind(path, "poise-scene");
     s->model = compile(s->doc.scene);
@@ -125,15 +120,27 @@ class Server {
     return *scenes_.emplace(key, std::move(s)).first->second;
   }
 
+  // a request's scene-object entry; no later call in the same request may drop it (only these two clear)
   LoadedPair& pair(const std::string& scenePath, const std::string& objectPath) {
+    if (pairs_.size() >= kCacheLimit) pairs_.clear(), scenes_.clear();
     LoadedScene& s = scene(scenePath);
     const std::string key = signature(scenePath) + "#" + signature(objectPath);
     if (auto it = pairs_.find(key); it != pairs_.end()) return *it->second;
     auto p = std::make_unique<LoadedPair>();
+    p->scene = &s;
     p->object = requireKind(objectPath, "poise-object");
     p->evaluator = std::make_unique<PlacementEvaluator>(s.doc.scene, p->object.scene.bodies.front(),
                                                         p->object.scene.baseDirectory);
     return *pairs_.emplace(key, std::move(p)).first->second;
+  }
+
+  // the pair's planner (its clouds and robustness field), built on first use from the pair's own scene
+  const Planner& planner(LoadedPair& p) {
+    if (!p.planner) {
+      p.planner = std::make_unique<Planner>(p.scene->doc.scene,
+                                            ObjectSpec{p.object.scene.bodies.front(), p.object.scene.baseDirectory}, options_);
+    }
+    return *p.planner;
   }
 
   Json validate(const Json& r) {
@@ -171,16 +178,11 @@ class Server {
   Json plan(const Json& r) {
     allowOnly(r, {"id", "command", "scene", "object", "seed"});
     const auto seed = static_cast<std::uint64_t>(integer(r, "seed", 0, 0, (1LL << 53)));
-    LoadedPair& p = pair(text(r, "scene"), text(r, "object"));
-    if (!p.planner) {
-      const LoadedScene& s = scene(text(r, "scene"));
-      p.planner = std::make_unique<Planner>(s.doc.scene, ObjectSpec{p.object.scene.bodies.front(), p.object.scene.baseDirectory},
-                                            options_);
-    }
+    const Planner& clouds = planner(pair(text(r, "scene"), text(r, "object")));
     Rng rng(seed);
-    const PlanResult res = p.planner->plan(rng);
+    const PlanResult res = clouds.plan(rng);
     Json j{{"seed", seed}};
-    const Json details = planJson(res, *p.planner);
+    const Json details = planJson(res, clouds);
     for (const auto& [k, v] : details.items()) j[k] = v;
     return j;
   }
@@ -238,7 +240,8 @@ int serve(const std::vector<std::string>& args, std::ostream& out, std::ostream&
       reply = Json{{"id", id}, {"error", e.what()}};
       ++failed;
     }
-    out << reply.dump() << "\n" << std::flush;
+    // invalid UTF-8 from a file's bytes quoted in a message is replaced, never a failure of the server
+    out << reply.dump(-1, ' ', false, Json::error_handler_t::replace) << "\n" << std::flush;
   }
   err << "serve: " << answered << " request(s) answered, " << failed << " with an error\n";
   return kSuccess;

@@ -92,7 +92,7 @@ struct StreamCounts {
 };
 
 // answers `in` line by line as it reads (blank lines skipped): {"line": n, ...answer(line)}, or for a line
-// whose answer throws std::invalid_argument {"line": n, "error": "..."} and the same on stderr
+// whose answer throws {"line": n, "error": "..."} and the same on stderr
 StreamCounts answerLines(std::istream& in, const std::string& name, std::ostream& out, std::ostream& err,
                          const std::function<Json(const std::string&)>& answer) {
   constexpr std::size_t kLineLimit = 64 * 1024;
@@ -108,12 +108,12 @@ StreamCounts answerLines(std::istream& in, const std::string& name, std::ostream
       if (tooLong) throw std::invalid_argument("longer than " + std::to_string(kLineLimit) + " bytes");
       j.update(answer(line));
       ++counts.answered;
-    } catch (const std::invalid_argument& e) {
+    } catch (const std::exception& e) {  // whatever one line causes is that line's answer
       ++counts.bad;
       j = Json{{"line", number}, {"error", e.what()}};
       err << name << ": line " << number << ": " << e.what() << "\n";
     }
-    out << j.dump() << "\n" << std::flush;
+    out << j.dump(-1, ' ', false, Json::error_handler_t::replace) << "\n" << std::flush;
   }
   if (in.bad()) throw InputError(name, "read error after line " + std::to_string(number));
   return counts;

@@ -105,10 +105,18 @@ class TestCliServe : public QObject {
         "[" + QString(2 * 1024 * 1024, ' ') + "]",
     };
     for (const auto& b : bad) requests += b.toUtf8() + "\n";
+    // a scene file with a Latin-1 byte: the loader's message quotes it; the answer replaces it, the server goes on
+    QTemporaryDir dir;
+    QFile latin(dir.filePath("latin.json"));
+    QVERIFY(latin.open(QIODevice::WriteOnly));
+    latin.write("{\"format\": \"poise-scene\", \"version\": 1, \"bodies\": [{\"name\": \"caf\xe9\"");
+    latin.close();
+    requests += "{\"id\": 13, \"command\": \"robustness\", \"scene\": \"" + latin.fileName().toUtf8() +
+                "\", \"point\": [0, 0, 1], \"direction\": [0, 0, -1]}\n";
     requests += "{\"id\": 12, \"command\": \"ping\"}";  // still answered, even without a final newline
     const Served s = serve(requests);
     QCOMPARE(s.code, 0);
-    QCOMPARE(s.answers.size(), bad.size() + 1);
+    QCOMPARE(s.answers.size(), bad.size() + 2);
     const QStringList expected = {
         "not JSON; expected a JSON object, e.g. {\"command\": \"ping\"}",
         "nested deeper than 64 levels",
@@ -133,8 +141,11 @@ class TestCliServe : public QObject {
     }
     QCOMPARE(s.answers[3]["id"].toInt(), 1);  // the id is echoed whenever the request had one
     QVERIFY(s.answers[0]["id"].isNull());
+    const QJsonObject latinAnswer = s.answers[s.answers.size() - 2];
+    QCOMPARE(latinAnswer["id"].toInt(), 13);
+    QVERIFY2(latinAnswer["error"].toString().startsWith(latin.fileName() + ": "), qPrintable(s.raw[s.raw.size() - 2]));
     QCOMPARE(s.answers.last()["pong"].toBool(), true);
-    QCOMPARE(s.err, QString("serve: 1 request(s) answered, %1 with an error\n").arg(bad.size()));
+    QCOMPARE(s.err, QString("serve: 1 request(s) answered, %1 with an error\n").arg(bad.size() + 1));
   }
 
   // sample needs the model support (`serve --ml`, in poise-full); its candidates are `sample`'s
