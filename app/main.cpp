@@ -1,5 +1,4 @@
 // poise: main() only picks the workbench or the headless front-end.
-#include <cstring>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -11,12 +10,7 @@
 
 int main(int argc, char** argv) {
   std::vector<std::string> rest;
-  bool headless = false;
-  for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--no-gui") == 0) headless = true;
-    else rest.emplace_back(argv[i]);
-  }
-  if (!rest.empty() && (rest[0] == "--version" || rest[0] == "--help" || rest[0] == "-h")) headless = true;
+  const bool headless = poise::cli::headlessArguments(argc, argv, rest);
   if (headless) return poise::cli::run(rest, std::cout, std::cerr);
 #ifdef POISE_HAVE_GUI
   return poise::gui::run(argc, argv);

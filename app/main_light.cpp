@@ -1,6 +1,5 @@
 // poise, the front end: the headless commands of the core run here; the workbench and the ML and chart
 // commands run in poise-full (cli/forward_commands.cpp), so that the rest starts without loading them.
-#include <cstring>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -13,12 +12,7 @@ int main(int argc, char** argv) {
   poise::cli::setForwardArguments(argc, argv);
   poise::cli::forwardServe = poise::cli::forwardToFull;  // `serve --ml` runs in poise-full
   std::vector<std::string> rest;
-  bool headless = false;
-  for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--no-gui") == 0) headless = true;
-    else rest.emplace_back(argv[i]);
-  }
-  if (!rest.empty() && (rest[0] == "--version" || rest[0] == "--help" || rest[0] == "-h")) headless = true;
+  const bool headless = poise::cli::headlessArguments(argc, argv, rest);
   if (!headless) return poise::cli::forwardToFull();
   return poise::cli::run(rest, std::cout, std::cerr);
 }

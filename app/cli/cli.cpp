@@ -63,6 +63,15 @@ std::string overview() {
 
 }  // namespace
 
+bool headlessArguments(int argc, char** argv, std::vector<std::string>& rest) {
+  bool headless = false;
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--no-gui") headless = true;
+    else rest.emplace_back(argv[i]);
+  }
+  return headless || (!rest.empty() && (rest[0] == "--version" || rest[0] == "--help" || rest[0] == "-h"));
+}
+
 int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
     (args.empty() ? err : out) << overview();

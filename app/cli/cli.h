@@ -9,6 +9,10 @@ namespace poise::cli {
 /// Exit codes of every command.
 enum ExitCode { kSuccess = 0, kTaskFailed = 1, kBadInput = 2 };
 
+/// main()'s arguments without "--no-gui" into `rest`; true when the run is headless (--no-gui given, or
+/// --version/--help/-h first), false for the workbench
+bool headlessArguments(int argc, char** argv, std::vector<std::string>& rest);
+
 /// Runs one command; `args` are the words after --no-gui. Data goes to `out`, messages to `err`.
 int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 

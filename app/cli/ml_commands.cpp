@@ -385,35 +385,13 @@ namespace {
 
 // serve's "sample": the model cached by file; the clouds and field are the server's planner's
 Json serveSample(const Json& r, const Planner& clouds, const PlannerOptions& po) {
-  static const char* const kFields[] = {"id", "command", "scene", "object", "model", "count", "steps", "seed", "guidance",
-                                        "guidance_every", "guide_on", "penetration_weight", "lateral_weight",
-                                        "lateral_sigma", "contact_step", "settle", "robustness_points", "threads"};
-  for (const auto& item : r.items()) {
-    const std::string k = item.key();
-    if (std::find_if(std::begin(kFields), std::end(kFields), [&](const char* f) { return k == f; }) == std::end(kFields)) {
-      std::string list;
-      for (const char* f : kFields) list += (list.empty() ? "" : ", ") + std::string(f);
-      throw std::invalid_argument("unknown field \"" + k + "\" (this command takes " + list + ")");
-    }
-  }
-  const auto integer = [&](const char* key, long long fallback, long long lo, long long hi) {
-    if (!r.contains(key)) return fallback;
-    const Json& v = r[key];
-    if (!v.is_number_integer() || v.get<long long>() < lo || v.get<long long>() > hi) {
-      throw std::invalid_argument(std::string(key) + ": expected an integer from " + std::to_string(lo) + " to " +
-                                  std::to_string(hi) + ", got " + v.dump());
-    }
-    return v.get<long long>();
+  requestFields(r, {"id", "command", "scene", "object", "model", "count", "steps", "seed", "guidance", "guidance_every",
+                    "guide_on", "penetration_weight", "lateral_weight", "lateral_sigma", "contact_step", "settle",
+                    "robustness_points", "threads"});
+  const auto integer = [&r](const char* key, long long fallback, long long lo, long long hi) {
+    return requestInteger(r, key, fallback, lo, hi);
   };
-  const auto real = [&](const char* key, double fallback, double lo, double hi) {
-    if (!r.contains(key)) return fallback;
-    const Json& v = r[key];
-    if (!v.is_number() || !(v.get<double>() >= lo && v.get<double>() <= hi)) {
-      throw std::invalid_argument(std::string(key) + ": expected a number from " + std::to_string(lo) + " to " +
-                                  std::to_string(hi) + ", got " + v.dump());
-    }
-    return v.get<double>();
-  };
+  const auto real = [&r](const char* key, double fallback, double lo, double hi) { return requestReal(r, key, fallback, lo, hi); };
   if (!r.contains("model") || !r["model"].is_string()) throw std::invalid_argument("model: expected the model file's path");
   const std::string modelFile = r["model"].get<std::string>();
   static std::map<std::string, std::unique_ptr<ml::DiffusionModel>> models;

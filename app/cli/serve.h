@@ -1,6 +1,7 @@
 #pragma once
 // serve's extension point: poise-full adds the model's commands (sample) to the server of the core's.
 #include <functional>
+#include <initializer_list>
 #include <map>
 #include <string>
 
@@ -13,6 +14,12 @@ namespace poise::cli {
 using ServeCommand = std::function<Json(const Json& request, const Planner& clouds, const PlannerOptions& options)>;
 /// the extra commands, by name (registered by poise_app's static initialisation)
 std::map<std::string, ServeCommand>& extensions();
+/// a request's field checks, with the messages serve answers: a required string; an integer in [lo, hi]
+/// (fallback when absent); a number in [lo, hi]; only the listed fields present
+std::string requestText(const Json& r, const char* key);
+long long requestInteger(const Json& r, const char* key, long long fallback, long long lo, long long hi);
+double requestReal(const Json& r, const char* key, double fallback, double lo, double hi);
+void requestFields(const Json& r, std::initializer_list<const char*> keys);
 /// a file's identity for a cache: path, size and modification time (an edited file is loaded again)
 std::string fileSignature(const std::string& path);
 /// set by the light front end: `serve --ml` without extensions re-runs in poise-full

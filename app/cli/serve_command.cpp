@@ -80,31 +80,11 @@ class Server {
   }
 
  private:
-  static std::string text(const Json& r, const char* key) {
-    if (!r.contains(key)) throw std::invalid_argument(std::string("missing \"") + key + "\"");
-    if (!r[key].is_string()) throw std::invalid_argument(std::string(key) + ": expected a string, got " + r[key].dump());
-    return r[key].get<std::string>();
-  }
+  static std::string text(const Json& r, const char* key) { return requestText(r, key); }
   static long long integer(const Json& r, const char* key, long long fallback, long long lo, long long hi) {
-    if (!r.contains(key)) return fallback;
-    const Json& v = r[key];
-    if (!v.is_number_integer() || v.get<long long>() < lo || v.get<long long>() > hi) {
-      throw std::invalid_argument(std::string(key) + ": expected an integer from " + std::to_string(lo) + " to " +
-                                  std::to_string(hi) + ", got " + v.dump());
-    }
-    return v.get<long long>();
+    return requestInteger(r, key, fallback, lo, hi);
   }
-  static void allowOnly(const Json& r, std::initializer_list<const char*> keys) {
-    for (const auto& [k, v] : r.items()) {
-      bool known = false;
-      std::string list;
-      for (const char* key : keys) {
-        known = known || k == key;
-        list += (list.empty() ? "" : ", ") + std::string(key);
-      }
-      if (!known) throw std::invalid_argument("unknown field \"" + k + "\" (this command takes " + list + ")");
-    }
-  }
+  static void allowOnly(const Json& r, std::initializer_list<const char*> keys) { requestFields(r, keys); }
 
   LoadedScene& scene(const std::string& path) {
     const std::string key = signature(path);
@@ -194,6 +174,44 @@ class Server {
 };
 
 }  // namespace
+
+std::string requestText(const Json& r, const char* key) {
+  if (!r.contains(key)) throw std::invalid_argument(std::string("missing \"") + key + "\"");
+  if (!r[key].is_string()) throw std::invalid_argument(std::string(key) + ": expected a string, got " + r[key].dump());
+  return r[key].get<std::string>();
+}
+
+long long requestInteger(const Json& r, const char* key, long long fallback, long long lo, long long hi) {
+  if (!r.contains(key)) return fallback;
+  const Json& v = r[key];
+  if (!v.is_number_integer() || v.get<long long>() < lo || v.get<long long>() > hi) {
+    throw std::invalid_argument(std::string(key) + ": expected an integer from " + std::to_string(lo) + " to " +
+                                std::to_string(hi) + ", got " + v.dump());
+  }
+  return v.get<long long>();
+}
+
+double requestReal(const Json& r, const char* key, double fallback, double lo, double hi) {
+  if (!r.contains(key)) return fallback;
+  const Json& v = r[key];
+  if (!v.is_number() || !(v.get<double>() >= lo && v.get<double>() <= hi)) {
+    throw std::invalid_argument(std::string(key) + ": expected a number from " + std::to_string(lo) + " to " +
+                                std::to_string(hi) + ", got " + v.dump());
+  }
+  return v.get<double>();
+}
+
+void requestFields(const Json& r, std::initializer_list<const char*> keys) {
+  for (const auto& item : r.items()) {
+    bool known = false;
+    std::string list;
+    for (const char* key : keys) {
+      known = known || item.key() == key;
+      list += (list.empty() ? "" : ", ") + std::string(key);
+    }
+    if (!known) throw std::invalid_argument("unknown field \"" + item.key() + "\" (this command takes " + list + ")");
+  }
+}
 
 std::map<std::string, ServeCommand>& extensions() {
   static std::map<std::string, ServeCommand> m;
