@@ -12,6 +12,7 @@ add_library(poise_cli STATIC
   cli/json_output.cpp
   cli/plan_command.cpp
   cli/dataset_command.cpp
+  cli/forward.cpp
   cli/serve_command.cpp
   cli/terminal_progress.cpp
 )

@@ -6,11 +6,9 @@
 
 #include "cli/cli.h"
 #include "cli/forward.h"
-#include "cli/serve.h"
 
 int main(int argc, char** argv) {
   poise::cli::setForwardArguments(argc, argv);
-  poise::cli::forwardServe = poise::cli::forwardToFull;  // `serve --ml` runs in poise-full
   std::vector<std::string> rest;
   const bool headless = poise::cli::headlessArguments(argc, argv, rest);
   if (!headless) return poise::cli::forwardToFull();

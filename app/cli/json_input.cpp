@@ -105,4 +105,29 @@ bool boundedLine(std::istream& in, std::string& line, std::size_t limit, bool& t
   return any;
 }
 
+LineCounts answerLines(std::istream& in, std::size_t limit, const std::string& tooLong, std::ostream& out,
+                       const std::function<Json(const std::string& line, std::size_t number)>& answer,
+                       const std::function<Json(std::size_t number, const std::string& message)>& failure) {
+  std::string line;
+  bool overlong = false;
+  std::size_t number = 0;
+  LineCounts counts;
+  while (boundedLine(in, line, limit, overlong)) {
+    ++number;
+    if (!overlong && line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    Json j;
+    try {
+      if (overlong) throw std::invalid_argument(tooLong + " " + std::to_string(limit) + " bytes");
+      j = answer(line, number);
+      ++counts.answered;
+    } catch (const std::exception& e) {  // whatever one line causes is that line's answer
+      j = failure(number, e.what());
+      ++counts.failed;
+    }
+    // invalid UTF-8 from a file's bytes quoted in a message is replaced, never a failure of the stream
+    out << j.dump(-1, ' ', false, Json::error_handler_t::replace) << "\n" << std::flush;
+  }
+  return counts;
+}
+
 }  // namespace poise::cli

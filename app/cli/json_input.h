@@ -2,7 +2,9 @@
 // JSON inputs shared by the line-oriented forms (validate --poses, robustness --queries) and `serve`: poses,
 // robustness queries, and a bounded line reader. Errors are std::invalid_argument with the message to show.
 #include <Eigen/Core>
+#include <functional>
 #include <istream>
+#include <ostream>
 #include <string>
 #include <utility>
 
@@ -26,5 +28,15 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> queryFromJson(const Json& j);
 /// one line of at most `limit` bytes (without its newline); a longer one is consumed to its end and flagged
 /// by `tooLong`; false at the end of the input
 bool boundedLine(std::istream& in, std::string& line, std::size_t limit, bool& tooLong);
+
+struct LineCounts {
+  std::size_t answered = 0, failed = 0;
+};
+/// reads `in` line by line as it comes (blank lines skipped) and writes one JSON line each, flushed:
+/// answer(line, number), or failure(number, message) for a line whose answer throws or that is longer than
+/// `limit` bytes (message "<tooLong> <limit> bytes"); invalid UTF-8 in an answer is replaced
+LineCounts answerLines(std::istream& in, std::size_t limit, const std::string& tooLong, std::ostream& out,
+                       const std::function<Json(const std::string& line, std::size_t number)>& answer,
+                       const std::function<Json(std::size_t number, const std::string& message)>& failure);
 
 }  // namespace poise::cli

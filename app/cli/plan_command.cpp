@@ -57,6 +57,13 @@ Json planJson(const PlanResult& r, const Planner& planner) {
   return j;
 }
 
+Json seededPlanJson(std::uint64_t seed, const PlanResult& r, const Planner& planner) {
+  Json j{{"seed", seed}};
+  const Json details = planJson(r, planner);
+  for (const auto& [k, v] : details.items()) j[k] = v;
+  return j;
+}
+
 int plan(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   CommandLine cl("plan <scene.json> --object <object.json> [--seed S] [--count N] [--variant robust|uniform] --out <file>",
                  "Runs the expert planner (Nadeau & Kelly, T-RO 2025; docs/planner.md): each iteration draws two\n"
@@ -81,6 +88,10 @@ int plan(const std::vector<std::string>& args, std::ostream& out, std::ostream& 
   const PlannerOptions options = plannerOptionsFrom(cl);
   const auto seed = cl.seed("seed", 0);
   const auto count = cl.limited("count", 1, 1, inputLimits().candidates, raisedInputLimits().candidates, "runs");
+  if (seed > std::numeric_limits<std::uint64_t>::max() - (count - 1)) {  // before the field is built
+    throw UsageError("--seed " + std::to_string(seed) + " --count " + std::to_string(count) +
+                     ": the seeds would pass 2^64 - 1; use a smaller --seed");
+  }
   const std::string outPath = cl.output("out");
   const std::string sceneFile = cl.positional()[0], objectFile = cl.required("object");
   const Document scene = requireKind(sceneFile, "poise-scene");
@@ -99,20 +110,12 @@ int plan(const std::vector<std::string>& args, std::ostream& out, std::ostream& 
   }
   const Planner& planner = *made;
   if (cl.value("count")) {
-    if (seed > std::numeric_limits<std::uint64_t>::max() - (count - 1)) {
-      throw UsageError("--seed " + std::to_string(seed) + " --count " + std::to_string(count) +
-                       ": the seeds would pass 2^64 - 1; use a smaller --seed");
-    }
     std::string lines;
     std::size_t found = 0;
     for (std::size_t i = 0; i < count; ++i) {
       Rng rng(seed + i);
       const PlanResult r = planner.plan(rng);
-      Json j;
-      j["seed"] = seed + i;
-      const Json details = planJson(r, planner);
-      for (const auto& [k, v] : details.items()) j[k] = v;
-      const std::string line = j.dump();
+      const std::string line = seededPlanJson(seed + i, r, planner).dump();
       out << line << "\n" << std::flush;
       lines += line + "\n";
       found += r.success ? 1 : 0;

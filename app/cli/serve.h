@@ -22,7 +22,5 @@ double requestReal(const Json& r, const char* key, double fallback, double lo, d
 void requestFields(const Json& r, std::initializer_list<const char*> keys);
 /// a file's identity for a cache: path, size and modification time (an edited file is loaded again)
 std::string fileSignature(const std::string& path);
-/// set by the light front end: `serve --ml` without extensions re-runs in poise-full
-inline int (*forwardServe)() = nullptr;
 
 }  // namespace poise::cli

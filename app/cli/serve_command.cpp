@@ -10,6 +10,7 @@
 #include "cli/cli.h"
 #include "cli/command_line.h"
 #include "cli/commands.h"
+#include "cli/forward.h"
 #include "cli/json_input.h"
 #include "cli/json_output.h"
 #include "cli/loading.h"
@@ -27,8 +28,6 @@ namespace {
 
 constexpr std::size_t kLineLimit = 1024 * 1024;
 constexpr std::size_t kCacheLimit = 16;  // loaded files kept; beyond it the cache starts afresh
-
-std::string signature(const std::string& path) { return fileSignature(path); }
 
 }  // namespace
 
@@ -62,32 +61,26 @@ class Server {
 
   Json answer(const Json& request) {
     if (!request.is_object()) throw std::invalid_argument("a request is a JSON object, e.g. {\"command\": \"validate\", …}");
-    const std::string command = text(request, "command");
+    const std::string command = requestText(request, "command");
     if (command == "validate") return validate(request);
     if (command == "robustness") return robustness(request);
     if (command == "plan") return plan(request);
     if (const auto it = extensions().find(command); it != extensions().end()) {
-      return it->second(request, planner(pair(text(request, "scene"), text(request, "object"))), options_);
+      return it->second(request, planner(pair(requestText(request, "scene"), requestText(request, "object"))), options_);
     }
     if (command == "sample") {
       throw std::invalid_argument("sample: this server has no model support; start it as `poise --no-gui serve --ml`");
     }
     if (command == "ping") {
-      allowOnly(request, {"id", "command"});
+      requestFields(request, {"id", "command"});
       return {{"pong", true}};
     }
     throw std::invalid_argument("command: unknown \"" + command + "\"; expected validate, robustness, plan, sample or ping");
   }
 
  private:
-  static std::string text(const Json& r, const char* key) { return requestText(r, key); }
-  static long long integer(const Json& r, const char* key, long long fallback, long long lo, long long hi) {
-    return requestInteger(r, key, fallback, lo, hi);
-  }
-  static void allowOnly(const Json& r, std::initializer_list<const char*> keys) { requestFields(r, keys); }
-
   LoadedScene& scene(const std::string& path) {
-    const std::string key = signature(path);
+    const std::string key = fileSignature(path);
     if (auto it = scenes_.find(key); it != scenes_.end()) return *it->second;
     if (scenes_.size() >= kCacheLimit) pairs_.clear(), scenes_.clear();  // the pairs first: they point into the scenes
     auto s = std::make_unique<LoadedScene>();
@@ -104,7 +97,7 @@ class Server {
   LoadedPair& pair(const std::string& scenePath, const std::string& objectPath) {
     if (pairs_.size() >= kCacheLimit) pairs_.clear(), scenes_.clear();
     LoadedScene& s = scene(scenePath);
-    const std::string key = signature(scenePath) + "#" + signature(objectPath);
+    const std::string key = fileSignature(scenePath) + "#" + fileSignature(objectPath);
     if (auto it = pairs_.find(key); it != pairs_.end()) return *it->second;
     auto p = std::make_unique<LoadedPair>();
     p->scene = &s;
@@ -124,47 +117,38 @@ class Server {
   }
 
   Json validate(const Json& r) {
-    allowOnly(r, {"id", "command", "scene", "object", "pose", "robustness_points", "seed"});
+    requestFields(r, {"id", "command", "scene", "object", "pose", "robustness_points", "seed"});
     if (!r.contains("pose")) throw std::invalid_argument("missing \"pose\"");
     const Pose X = poseFromJson(r["pose"]);
-    LoadedPair& p = pair(text(r, "scene"), text(r, "object"));
+    LoadedPair& p = pair(requestText(r, "scene"), requestText(r, "object"));
     ValidityOptions vo;
     vo.pyramid = options_.pyramid;
     vo.engine = options_.engine;
-    vo.robustnessPoints = static_cast<int>(integer(r, "robustness_points", robustnessPoints_, 0, 65536));
+    vo.robustnessPoints = static_cast<int>(requestInteger(r, "robustness_points", robustnessPoints_, 0, 65536));
     vo.computeRobustness = vo.robustnessPoints > 0;
-    vo.seed = static_cast<std::uint64_t>(integer(r, "seed", 0, 0, (1LL << 53)));
+    vo.seed = static_cast<std::uint64_t>(requestInteger(r, "seed", 0, 0, (1LL << 53)));
     Json j = validityJson(p.evaluator->evaluate(X, vo));
     j["pose"] = poseJson(X);
     return j;
   }
 
   Json robustness(const Json& r) {
-    allowOnly(r, {"id", "command", "scene", "point", "direction"});
+    requestFields(r, {"id", "command", "scene", "point", "direction"});
     if (!r.contains("point") || !r.contains("direction")) throw std::invalid_argument("missing \"point\" or \"direction\"");
     const auto [p_W, e_W] = queryFromJson(Json{{"point", r["point"]}, {"direction", r["direction"]}});
-    LoadedScene& s = scene(text(r, "scene"));
-    if (!s.stable) {
-      throw std::invalid_argument("the scene is not stable on its own (" + s.unstableBody +
-                                  " cannot be balanced); robustness is undefined");
-    }
-    const int body = bodyAtPoint(s.model, p_W, 1e-6);
-    if (body < 0) throw std::invalid_argument("point: not on the surface of any movable body (within 1e-6 m)");
-    const RobustnessResult res = s.engine->evaluate({body, p_W, e_W});
-    return {{"robustness", number(res.value)}, {"body", s.model.bodies[static_cast<std::size_t>(body)].name},
-            {"point", vec(p_W)}, {"direction", vec(e_W)}, {"engine", s.engine->name()}};
+    LoadedScene& s = scene(requestText(r, "scene"));
+    if (!s.stable) throw std::invalid_argument(unstableSceneText(s.unstableBody));
+    Json j = robustnessAnswer(s.model, *s.engine, p_W, e_W);
+    j["engine"] = s.engine->name();
+    return j;
   }
 
   Json plan(const Json& r) {
-    allowOnly(r, {"id", "command", "scene", "object", "seed"});
-    const auto seed = static_cast<std::uint64_t>(integer(r, "seed", 0, 0, (1LL << 53)));
-    const Planner& clouds = planner(pair(text(r, "scene"), text(r, "object")));
+    requestFields(r, {"id", "command", "scene", "object", "seed"});
+    const auto seed = static_cast<std::uint64_t>(requestInteger(r, "seed", 0, 0, (1LL << 53)));
+    const Planner& clouds = planner(pair(requestText(r, "scene"), requestText(r, "object")));
     Rng rng(seed);
-    const PlanResult res = clouds.plan(rng);
-    Json j{{"seed", seed}};
-    const Json details = planJson(res, clouds);
-    for (const auto& [k, v] : details.items()) j[k] = v;
-    return j;
+    return seededPlanJson(seed, clouds.plan(rng), clouds);
   }
 
   PlannerOptions options_;
@@ -234,34 +218,28 @@ int serve(const std::vector<std::string>& args, std::ostream& out, std::ostream&
     out << cl.help();
     return kSuccess;
   }
-  if (cl.flag("ml") && extensions().empty()) return forwardServe ? forwardServe() : kBadInput;
+  if (cl.flag("ml") && extensions().empty()) return forwardToFull();  // the light front end: poise-full has them
   Server server(plannerOptionsFrom(cl),
                 static_cast<int>(cl.integer("robustness-points", 0, 0, 65536)));
-  std::string line;
-  bool tooLong = false;
-  std::size_t answered = 0, failed = 0;
-  while (boundedLine(std::cin, line, kLineLimit, tooLong)) {
-    if (!tooLong && line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    Json id = nullptr;
-    Json reply;
-    try {
-      if (tooLong) throw std::invalid_argument("request longer than " + std::to_string(kLineLimit) + " bytes");
-      const Json request = parseLine(line, "a JSON object, e.g. {\"command\": \"ping\"}");
-      if (request.is_object() && request.contains("id")) id = request["id"];
-      const auto start = std::chrono::steady_clock::now();
-      reply = Json{{"id", id}};
-      reply.update(server.answer(request));
-      reply["time_ms"] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-      ++answered;
-    } catch (const std::exception& e) {
-      // every failure of one request is that request's answer; the server itself goes on
-      reply = Json{{"id", id}, {"error", e.what()}};
-      ++failed;
-    }
-    // invalid UTF-8 from a file's bytes quoted in a message is replaced, never a failure of the server
-    out << reply.dump(-1, ' ', false, Json::error_handler_t::replace) << "\n" << std::flush;
-  }
-  err << "serve: " << answered << " request(s) answered, " << failed << " with an error\n";
+  Json id = nullptr;  // the current request's, for its answer whether it succeeds or fails
+  const LineCounts n = answerLines(
+      std::cin, kLineLimit, "request longer than", out,
+      [&](const std::string& line, std::size_t) {
+        const Json request = parseLine(line, "a JSON object, e.g. {\"command\": \"ping\"}");
+        if (request.is_object() && request.contains("id")) id = request["id"];
+        const auto start = std::chrono::steady_clock::now();
+        Json reply{{"id", id}};
+        reply.update(server.answer(request));
+        reply["time_ms"] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+        id = nullptr;
+        return reply;
+      },
+      [&](std::size_t, const std::string& message) {
+        Json reply{{"id", id}, {"error", message}};
+        id = nullptr;
+        return reply;
+      });
+  err << "serve: " << n.answered << " request(s) answered, " << n.failed << " with an error\n";
   return kSuccess;
 }
 

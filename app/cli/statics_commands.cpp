@@ -87,36 +87,21 @@ void explainDecoupled(const StaticsModel& m, const DecoupledExplanation& x, Json
 }
 
 
-struct StreamCounts {
-  std::size_t answered = 0, bad = 0;
-};
-
-// answers `in` line by line as it reads (blank lines skipped): {"line": n, ...answer(line)}, or for a line
-// whose answer throws {"line": n, "error": "..."} and the same on stderr
-StreamCounts answerLines(std::istream& in, const std::string& name, std::ostream& out, std::ostream& err,
-                         const std::function<Json(const std::string&)>& answer) {
-  constexpr std::size_t kLineLimit = 64 * 1024;
-  std::string line;
-  bool tooLong = false;
-  std::size_t number = 0;
-  StreamCounts counts;
-  while (boundedLine(in, line, kLineLimit, tooLong)) {
-    ++number;
-    if (!tooLong && line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    Json j{{"line", number}};
-    try {
-      if (tooLong) throw std::invalid_argument("longer than " + std::to_string(kLineLimit) + " bytes");
-      j.update(answer(line));
-      ++counts.answered;
-    } catch (const std::exception& e) {  // whatever one line causes is that line's answer
-      ++counts.bad;
-      j = Json{{"line", number}, {"error", e.what()}};
-      err << name << ": line " << number << ": " << e.what() << "\n";
-    }
-    out << j.dump(-1, ' ', false, Json::error_handler_t::replace) << "\n" << std::flush;
-  }
-  if (in.bad()) throw InputError(name, "read error after line " + std::to_string(number));
-  return counts;
+// --poses / --queries: {"line": n, ...answer(line)} per line, {"line": n, "error": "..."} and the same on
+// stderr for a bad one
+LineCounts answerNumberedLines(std::istream& in, const std::string& name, std::ostream& out, std::ostream& err,
+                       const std::function<Json(const std::string&)>& answer) {
+  return answerLines(
+      in, 64 * 1024, "longer than", out,
+      [&](const std::string& line, std::size_t number) {
+        Json j{{"line", number}};
+        j.update(answer(line));
+        return j;
+      },
+      [&](std::size_t number, const std::string& message) {
+        err << name << ": line " << number << ": " << message << "\n";
+        return Json{{"line", number}, {"error", message}};
+      });
 }
 
 // --poses / --queries: stdin for "-", else the file (a missing one named as scenes are)
@@ -128,6 +113,18 @@ std::istream& openLines(const std::string& path, std::ifstream& file) {
 }
 
 }  // namespace
+
+std::string unstableSceneText(const std::string& unstableBody) {
+  return "the scene is not stable on its own (" + unstableBody + " cannot be balanced); robustness is undefined";
+}
+
+Json robustnessAnswer(const StaticsModel& model, RobustnessEngine& engine, const Eigen::Vector3d& p_W,
+                      const Eigen::Vector3d& e_W) {
+  const int body = bodyAtPoint(model, p_W, 1e-6);
+  if (body < 0) throw std::invalid_argument("point: not on the surface of any movable body (within 1e-6 m)");
+  const RobustnessResult r = engine.evaluate({body, p_W, e_W});
+  return {{"robustness", number(r.value)}, {"body", describeBody(model, body)}, {"point", vec(p_W)}, {"direction", vec(e_W)}};
+}
 
 std::vector<OptionSpec> pyramidOptions() {
   return {{"engine", "NAME",
@@ -233,20 +230,15 @@ int robustness(const std::vector<std::string>& args, std::ostream& out, std::ost
     warnIfTruncated(*engine, err);
     const StabilityReport stability = checkStability(model, pyramid);
     if (!stability.stable) {
-      err << file << ": the scene is not stable on its own (" << stability.unstableBody
-          << " cannot be balanced); robustness is undefined\n";
+      err << file << ": " << unstableSceneText(stability.unstableBody) << "\n";
       return kTaskFailed;
     }
-    const StreamCounts n = answerLines(in, *queriesFile == "-" ? "stdin" : *queriesFile, out, err, [&](const std::string& line) {
+    const LineCounts n = answerNumberedLines(in, *queriesFile == "-" ? "stdin" : *queriesFile, out, err, [&](const std::string& line) {
       const auto [p_W, e_W] = queryFromJson(parseLine(line, kQueryForms));
-      const int body = bodyAtPoint(model, p_W, 1e-6);
-      if (body < 0) throw std::invalid_argument("point: not on the surface of any movable body (within 1e-6 m)");
-      const RobustnessResult r = engine->evaluate({body, p_W, e_W});
-      return Json{{"robustness", number(r.value)}, {"body", describeBody(model, body)}, {"point", vec(p_W)},
-                  {"direction", vec(e_W)}};
+      return robustnessAnswer(model, *engine, p_W, e_W);
     });
-    err << "robustness: " << n.answered << " quer(ies) answered, " << n.bad << " bad line(s)\n";
-    return n.bad ? kBadInput : kSuccess;
+    err << "robustness: " << n.answered << " quer(ies) answered, " << n.failed << " bad line(s)\n";
+    return n.failed ? kBadInput : kSuccess;
   }
   if (cl.value("point")) {
     const auto p = cl.numbers("point", 3, "x,y,z");
@@ -273,8 +265,7 @@ int robustness(const std::vector<std::string>& args, std::ostream& out, std::ost
       j["robustness"] = nullptr;
       j["scene_unstable"] = true;
       out << j.dump(2) << "\n";
-      err << file << ": the scene is not stable on its own (" << checkStability(model, pyramid).unstableBody
-          << " cannot be balanced); robustness is undefined\n";
+      err << file << ": " << unstableSceneText(checkStability(model, pyramid).unstableBody) << "\n";
       return kTaskFailed;
     }
     j["robustness"] = number(r.value);
@@ -301,8 +292,7 @@ int robustness(const std::vector<std::string>& args, std::ostream& out, std::ost
   auto engine = engineFrom(cl, model, pyramid);
   warnIfTruncated(*engine, err);
   if (engine->evaluate(queries.front()).sceneUnstable) {
-    err << file << ": the scene is not stable on its own (" << checkStability(model, pyramid).unstableBody
-        << " cannot be balanced); robustness is undefined\n";
+    err << file << ": " << unstableSceneText(checkStability(model, pyramid).unstableBody) << "\n";
     return kTaskFailed;
   }
   RobustnessFieldOptions fo;
@@ -394,10 +384,10 @@ int validate(const std::vector<std::string>& args, std::ostream& out, std::ostre
     out << check(X_WO).dump(2) << "\n";
     return kSuccess;
   }
-  const StreamCounts n = answerLines(in, *posesFile == "-" ? "stdin" : *posesFile, out, err,
+  const LineCounts n = answerNumberedLines(in, *posesFile == "-" ? "stdin" : *posesFile, out, err,
                                      [&](const std::string& line) { return check(poseFromJson(parseLine(line, kPoseForms))); });
-  err << "validate: " << n.answered << " pose(s) checked, " << n.bad << " bad line(s)\n";
-  return n.bad ? kBadInput : kSuccess;
+  err << "validate: " << n.answered << " pose(s) checked, " << n.failed << " bad line(s)\n";
+  return n.failed ? kBadInput : kSuccess;
 }
 
 }  // namespace poise::cli

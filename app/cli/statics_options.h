@@ -1,8 +1,11 @@
 #pragma once
 // Options shared by every command that runs statics: engine and friction pyramid.
+#include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
 #include "cli/command_line.h"
+#include "poise/robustness.h"
 #include "poise/stability.h"
 
 namespace poise::cli {
@@ -13,5 +16,12 @@ std::vector<OptionSpec> pyramidOptions();
 std::vector<OptionSpec> withPyramid(std::vector<OptionSpec> options);
 /// the pyramid the options ask for; validates --engine (UsageError naming the available engines)
 FrictionPyramid pyramidFrom(const CommandLine& cl);
+
+/// "the scene is not stable on its own (<body> cannot be balanced); robustness is undefined"
+std::string unstableSceneText(const std::string& unstableBody);
+/// R(p, e) at a point of a movable body's surface as `robustness --queries` and serve answer it:
+/// robustness, body, point, direction; std::invalid_argument for a point on no movable body's surface
+nlohmann::ordered_json robustnessAnswer(const StaticsModel& model, RobustnessEngine& engine, const Eigen::Vector3d& p_W,
+                                        const Eigen::Vector3d& e_W);
 
 }  // namespace poise::cli

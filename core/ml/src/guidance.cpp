@@ -20,6 +20,18 @@ torch::Tensor gramSchmidtBatch(const torch::Tensor& a1, const torch::Tensor& a2)
   return torch::stack({b1, b2, b3}, 2);
 }
 
+// signed distance of q to a convex body: the largest n·q − d over its face planes (negative inside) and the
+// face that attains it; the scan stops once the value exceeds `stopAbove`, which it then only bounds below
+double planeDistance(const ConvexPlanes& body, const Eigen::Vector3d& q, double stopAbove, std::size_t& face) {
+  face = 0;
+  double sd = -std::numeric_limits<double>::infinity();
+  for (std::size_t f = 0; f < body.normals.size() && sd <= stopAbove; ++f) {
+    const double v = body.normals[f].dot(q) - body.offsets[f];
+    if (v > sd) sd = v, face = f;
+  }
+  return sd;
+}
+
 }  // namespace
 
 GuidanceLoss::GuidanceLoss(std::vector<Eigen::Vector3d> scenePoints, std::vector<Eigen::Vector3d> sceneNormals,
@@ -160,11 +172,7 @@ std::vector<GuidanceLoss::Value> GuidanceLoss::evaluate(const std::vector<Vector
         for (const auto& body : bodies_) {
           if (body.normals.empty()) continue;
           std::size_t face = 0;
-          double sd = -std::numeric_limits<double>::infinity();
-          for (std::size_t f = 0; f < body.normals.size() && sd < 0; ++f) {  // outside one plane: outside the body
-            const double v = body.normals[f].dot(q) - body.offsets[f];
-            if (v > sd) sd = v, face = f;
-          }
+          const double sd = planeDistance(body, q, 0, face);  // outside one plane: outside the body
           if (sd < 0) {
             const double w = options_.penetrationWeight / static_cast<double>(N);
             J += w * sd * sd;
@@ -223,15 +231,11 @@ Eigen::Vector3d GuidanceLoss::contactMove(const Vector9d& x) const {
   for (const auto& p : objectP_) {
     const Eigen::Vector3d q = R * p + t;
     for (const auto& body : bodies_) {
-      // signed distance = max over the face planes; the face that attains it must face upwards
-      // a point farther than the gap so far (or the gate) from one plane cannot set the gap: it stops there
+      // the face that attains the signed distance must face upwards; a point farther than the gap so far
+      // (or the gate) from one plane cannot set the gap
       const double bound = std::min(gap, options_.contactGate);
       std::size_t face = 0;
-      double sd = -std::numeric_limits<double>::infinity();
-      for (std::size_t f = 0; f < body.normals.size() && sd <= bound; ++f) {
-        const double v = body.normals[f].dot(q) - body.offsets[f];
-        if (v > sd) sd = v, face = f;
-      }
+      const double sd = planeDistance(body, q, bound, face);
       if (body.normals.empty() || sd > bound || body.normals[face].z() < kUpward) continue;
       if (sd < gap) gap = sd, normal = body.normals[face];
     }
