@@ -2,6 +2,8 @@ cmake_minimum_required(VERSION 3.25)
 # C is needed: Debian's VTK is built with MPI and its config asks for MPI::MPI_C.
 project(Poise VERSION 0.1.0 DESCRIPTION "Stable object placement planning with physics-guided diffusion"
         HOMEPAGE_URL "https://poise.invalid" LANGUAGES C CXX)
+# the release of PROJECT_VERSION (AppStream metainfo, Debian changelog)
+set(POISE_RELEASE_DATE 2026-12-20)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -23,6 +23,7 @@ target_link_libraries(poise_cli PUBLIC poise_core nlohmann_json::nlohmann_json)
 add_library(poise_app STATIC
   cli/cli.cpp
   cli/chart_command.cpp
+  cli/manual_command.cpp
   cli/ml_commands.cpp
   cli/reproduce_command.cpp
   scene_document.cpp

@@ -2,6 +2,7 @@
 add_library(poise_core STATIC
   src/diagnostics.cpp
   src/file_io.cpp
+  src/data_files.cpp
   src/limits.cpp
   src/geometry.cpp
   src/scene_spec.cpp

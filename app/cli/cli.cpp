@@ -39,7 +39,17 @@ const std::vector<Command>& commands() {
       {"serve", "answer JSON-lines requests (validate, robustness, plan) on stdin, files loaded once", serve},
       {"chart", "a line chart (PNG) of CSV columns, e.g. a training log's loss per epoch", chart},
       {"compare-engines", "robustness fields of the LP and the decoupled engine: their differences", compareEngines},
+      {"manual", "the poise(1) manual page (troff), made from the commands' option tables", manual},
+      {"completion", "the bash completion script (`completion bash`), from the same tables", completion},
   };
+  return list;
+}
+
+}  // namespace
+
+std::vector<CommandSummary> commandSummaries() {
+  std::vector<CommandSummary> list;
+  for (const auto& c : commands()) list.push_back({c.words, c.summary});
   return list;
 }
 
@@ -57,11 +67,11 @@ std::string overview() {
          "Exit codes: 0 success, 1 the task failed, 2 bad input or usage. On exit 1 or 2 no --out file is\n"
          "written (one already there is kept); a failed plan or sample prints its report on stdout.\n"
          "Input limits (bodies, mesh size, points, candidates, JSON nesting) give exit 2 when exceeded;\n"
-         "--raise-limits, anywhere on the command line, lifts them (docs/scene-format.md, \"Limits\").\n";
+         "--raise-limits, anywhere on the command line, lifts them (docs/scene-format.md, \"Limits\").\n"
+         "Scene, object and model arguments may be short names of the shipped files (table, cube, all),\n"
+         "looked up in the data folder: $POISE_DATA_DIR, else <prefix>/share/poise, else the source tree.\n";
   return out;
 }
-
-}  // namespace
 
 bool headlessArguments(int argc, char** argv, std::vector<std::string>& rest) {
   bool headless = false;

@@ -11,6 +11,12 @@
 #include "poise/limits.h"
 
 namespace poise::cli {
+namespace {
+thread_local HelpCapture* gCapture = nullptr;
+}  // namespace
+
+HelpCapture::HelpCapture() : previous_(gCapture) { gCapture = this; }
+HelpCapture::~HelpCapture() { gCapture = previous_; }
 
 CommandLine::CommandLine(std::string usage, std::string summary, std::vector<OptionSpec> options,
                          std::size_t minPositional, std::size_t maxPositional)
@@ -30,7 +36,10 @@ const OptionSpec* CommandLine::find(const std::string& name) const {
 bool CommandLine::parse(const std::vector<std::string>& args) {
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
-    if (a == "--help" || a == "-h") return false;
+    if (a == "--help" || a == "-h") {
+      if (gCapture != nullptr) gCapture->specs.push_back({usage_, summary_, options_, maxPositional_});
+      return false;
+    }
     if (a.rfind("--", 0) == 0 && a.size() > 2) {
       std::string name = a.substr(2), value;
       const auto eq = name.find('=');

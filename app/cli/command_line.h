@@ -23,6 +23,26 @@ struct OptionSpec {
   std::string defaultValue;  ///< shown in --help; "" for none
 };
 
+/// One command's declaration, as --help shows it (the manual page and shell completion are made from it).
+struct CommandSpec {
+  std::string usage, summary;
+  std::vector<OptionSpec> options;
+  std::size_t maxPositional = 0;
+};
+
+/// While one is alive on this thread, every CommandLine::parse that meets --help records its declaration.
+class HelpCapture {
+ public:
+  HelpCapture();
+  ~HelpCapture();
+  HelpCapture(const HelpCapture&) = delete;
+  HelpCapture& operator=(const HelpCapture&) = delete;
+  std::vector<CommandSpec> specs;
+
+ private:
+  HelpCapture* previous_;
+};
+
 class CommandLine {
  public:
   /// `usage` is the synopsis after "poise --no-gui", e.g. "cloud <scene.json> --out <file.ply>".

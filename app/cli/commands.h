@@ -23,6 +23,8 @@ int modelInfo(const std::vector<std::string>& args, std::ostream& out, std::ostr
 int modelUpgrade(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int chart(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int serve(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int manual(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int completion(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int compareEngines(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 }  // namespace poise::cli

@@ -4,6 +4,7 @@
 #include "cli/commands.h"
 #include "cli/planner_options.h"
 #include "cli/terminal_progress.h"
+#include "poise/data_files.h"
 #include "poise/dataset.h"
 
 namespace poise::cli {
@@ -61,7 +62,7 @@ int dataset(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     return s.complete ? kSuccess : kTaskFailed;
   }
   CommandLine cl(
-      "dataset --scenes a.json,b.json --object <object.json> [--per-scene 800] [--seed S] --out <folder>",
+      "dataset --scenes a.json,b.json [--object cube] [--per-scene 800] [--seed S] --out <folder>",
       "Generates training data with the expert planner: --per-scene valid placements of the object in\n"
       "every scene, written as a dataset folder (docs/dataset-format.md): manifest.json, per scene its\n"
       "surface cloud with normals and robustness (PLY), the object cloud (PLY), and the placements as\n"
@@ -69,7 +70,7 @@ int dataset(const std::vector<std::string>& args, std::ostream& out, std::ostrea
       "i/N does every N-th unit, `dataset merge` joins shard folders. The same seed and parameters\n"
       "give byte-identical files (timing fields of the manifest aside). Ctrl-C stops cleanly.",
       plannerOptions({{"scenes", "LIST", "comma-separated scene files", ""},
-                      {"object", "FILE", "object file (\"format\": \"poise-object\")", ""},
+                      {"object", "FILE", "object file (\"format\": \"poise-object\") or a shipped object's name", "cube"},
                       {"per-scene", "N", "valid placements per scene", "800"},
                       {"seed", "S", "dataset seed", "0"},
                       {"unit-size", "N", "placements per work unit", "50"},
@@ -83,8 +84,9 @@ int dataset(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   }
   DatasetConfig config;
   config.sceneFiles = splitList(cl.required("scenes"));
+  for (auto& f : config.sceneFiles) f = resolveDataFile(f, DataKind::Scene);
   if (config.sceneFiles.empty()) throw UsageError("--scenes: give at least one scene file");
-  config.objectFile = cl.required("object");
+  config.objectFile = resolveDataFile(cl.valueOr("object", "cube"), DataKind::Object);
   config.perScene = static_cast<int>(cl.integer("per-scene", 800, 1, 100000000));
   config.seed = cl.seed("seed", 0);
   config.unitSize = static_cast<int>(cl.integer("unit-size", 50, 1, 1000000));

@@ -16,5 +16,8 @@ int reproduce(const std::vector<std::string>&, std::ostream&, std::ostream&) { r
 int modelInfo(const std::vector<std::string>&, std::ostream&, std::ostream&) { return forwardToFull(); }
 int modelUpgrade(const std::vector<std::string>&, std::ostream&, std::ostream&) { return forwardToFull(); }
 int chart(const std::vector<std::string>&, std::ostream&, std::ostream&) { return forwardToFull(); }
+// these two ask every command for its options, poise-full's included
+int manual(const std::vector<std::string>&, std::ostream&, std::ostream&) { return forwardToFull(); }
+int completion(const std::vector<std::string>&, std::ostream&, std::ostream&) { return forwardToFull(); }
 
 }  // namespace poise::cli

@@ -2,12 +2,16 @@
 
 #include <fstream>
 
+#include "poise/data_files.h"
 #include "poise/scene_io.h"
 #include "poise/statics_model.h"
 
 namespace poise::cli {
 
-Document loadDocument(const std::string& path) {
+namespace {
+
+// `path` is resolved already
+Document loadResolved(const std::string& path) {
   Document doc;
   const std::string format = detectFormat(path);
   if (format == "poise-object") {
@@ -29,14 +33,32 @@ Document loadDocument(const std::string& path) {
   return doc;
 }
 
-Document requireDocument(const std::string& path) {
-  Document doc = loadDocument(path);
+Document requireResolved(const std::string& path) {
+  Document doc = loadResolved(path);
   if (doc.diagnostics.hasErrors()) throw InputError(doc.diagnostics);
   return doc;
 }
 
-Document requireKind(const std::string& path, const std::string& kind) {
-  Document doc = requireDocument(path);
+}  // namespace
+
+Document loadDocument(const std::string& given) {
+  try {
+    return loadResolved(resolveDataFile(given, DataKind::SceneOrObject));
+  } catch (const InputError& e) {
+    Document doc;
+    doc.diagnostics = e.diagnostics();
+    return doc;
+  }
+}
+
+Document requireDocument(const std::string& given) {
+  return requireResolved(resolveDataFile(given, DataKind::SceneOrObject));
+}
+
+Document requireKind(const std::string& given, const std::string& kind) {
+  const std::string path =
+      resolveDataFile(given, kind == "poise-object" ? DataKind::Object : DataKind::Scene);
+  Document doc = requireResolved(path);
   if (doc.kind == kind) {
     if (kind == "poise-scene") {
       const Diagnostics d = interpenetrationErrors(compile(doc.scene), path);

@@ -1,5 +1,6 @@
 #pragma once
-// Loading a scene or object file for a command: object files become a one-body scene.
+// Loading a scene or object file for a command: object files become a one-body scene. Every `path` may
+// also be the short name of a shipped scene or object (`table`, `cube`: poise/data_files.h).
 #include <string>
 
 #include "poise/diagnostics.h"

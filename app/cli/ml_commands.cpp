@@ -16,6 +16,7 @@
 #include "cli/serve.h"
 #include "cli/statics_options.h"
 #include "cli/terminal_progress.h"
+#include "poise/data_files.h"
 #include "poise/limits.h"
 #include "poise/dataset.h"
 #include "poise/file_io.h"
@@ -325,7 +326,7 @@ ModelRun loadModelRun(const CommandLine& cl, const std::string& sceneFile, const
                       const std::string& modelFile, const PlannerOptions& po, int threads) {
   const Document scene = requireKind(sceneFile, "poise-scene");
   const Document object = requireKind(objectFile, "poise-object");
-  ml::DiffusionModel model = ml::DiffusionModel::load(modelFile);
+  ml::DiffusionModel model = ml::DiffusionModel::load(resolveDataFile(modelFile, DataKind::Model));
   applyDevice(model, cl);
   requireSteps(model, cl, modelFile);
   ValidityOptions vo;
@@ -393,7 +394,7 @@ Json serveSample(const Json& r, const Planner& clouds, const PlannerOptions& po)
   };
   const auto real = [&r](const char* key, double fallback, double lo, double hi) { return requestReal(r, key, fallback, lo, hi); };
   if (!r.contains("model") || !r["model"].is_string()) throw std::invalid_argument("model: expected the model file's path");
-  const std::string modelFile = r["model"].get<std::string>();
+  const std::string modelFile = resolveDataFile(r["model"].get<std::string>(), DataKind::Model);
   static std::map<std::string, std::unique_ptr<ml::DiffusionModel>> models;
   const std::string key = fileSignature(modelFile);
   auto it = models.find(key);
@@ -450,7 +451,7 @@ const bool kServeSample = (extensions()["sample"] = serveSample, true);
 
 int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   CommandLine cl(
-      "sample <scene.json> --object <object.json> --model <model.pt> [--count 10] [--steps 50] [--guidance 0.1]\n"
+      "sample <scene.json> [--object cube] --model <model.pt> [--count 10] [--steps 50] [--guidance 0.1]\n"
       "       [--guidance-every 2] [--seed S] [--trace trace.json] --out placements.json",
       "Proposes placements of the object in the scene with the diffusion model: --count candidates\n"
       "denoised in one batch over --steps strided DDPM steps, with robustness guidance of weight\n"
@@ -462,8 +463,8 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
       "levelled onto its nearest face if tilted by at most --settle-tilt, before it is validated. The same\n"
       "seed gives the same candidates.\n"
       "Exit 0 when at least one candidate is valid, 1 when none is.",
-      withPyramid(joined({{{"object", "FILE", "object file (\"format\": \"poise-object\")", ""},
-                   {"model", "FILE", "model file from `poise --no-gui train`", ""},
+      withPyramid(joined({{{"object", "FILE", "object file (\"format\": \"poise-object\") or a shipped object's name", "cube"},
+                   {"model", "FILE", "model file from `poise --no-gui train`, or a shipped model's name (e.g. all)", ""},
                    {"count", "K", "candidates", "10"},
                    {"steps", "N", "denoising steps", "50"},
                    {"guidance", "GAMMA", "robustness guidance weight γ (0 = none)", "0.1"},
@@ -486,7 +487,8 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
     return kSuccess;
   }
   const std::string outPath = cl.output("out");
-  const std::string sceneFile = cl.positional()[0], objectFile = cl.required("object"), modelFile = cl.required("model");
+  const std::string sceneFile = cl.positional()[0], objectFile = cl.valueOr("object", "cube"),
+                    modelFile = cl.required("model");
   const std::string tracePath = cl.valueOr("trace", "");
   cl.checkOutput("trace");
   if (!tracePath.empty() && std::filesystem::weakly_canonical(std::filesystem::absolute(tracePath)) ==
@@ -595,7 +597,7 @@ namespace poise::cli {
 
 int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   CommandLine cl(
-      "evaluate <scene.json> --object <object.json> --model <model.pt> [--variations 10] [--count 10]\n"
+      "evaluate <scene.json> [--object cube] --model <model.pt> [--variations 10] [--count 10]\n"
       "       [--guidance 0.1] [--seed S] --out evaluation.json",
       "The model-card evaluation (the paper's protocol): --count candidates in each of\n"
       "--variations seeded variations of the scene (docs/scene-format.md: rotation about gravity, translation),\n"
@@ -603,8 +605,8 @@ int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostre
       "valid over penetration-free (V/PF), the median of the candidates' min/median robustness after\n"
       "placing (valid ones) and the time per batch including validity, for both settings, as JSON.\n"
       "--settle adds the same figures for the same candidates settled along gravity (`sample --settle`).",
-      withPyramid(joined({{{"object", "FILE", "object file (\"format\": \"poise-object\")", ""},
-                   {"model", "FILE", "model file from `poise --no-gui train`", ""},
+      withPyramid(joined({{{"object", "FILE", "object file (\"format\": \"poise-object\") or a shipped object's name", "cube"},
+                   {"model", "FILE", "model file from `poise --no-gui train`, or a shipped model's name (e.g. all)", ""},
                    {"variations", "N", "seeded variations of the scene", "10"},
                    {"count", "K", "candidates per variation", "10"},
                    {"steps", "N", "denoising steps", "50"},
@@ -624,7 +626,8 @@ int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostre
     return kSuccess;
   }
   const std::string outPath = cl.output("out");
-  const std::string sceneFile = cl.positional()[0], objectFile = cl.required("object"), modelFile = cl.required("model");
+  const std::string sceneFile = cl.positional()[0], objectFile = cl.valueOr("object", "cube"),
+                    modelFile = cl.required("model");
   const int variations = static_cast<int>(cl.integer("variations", 10, 1, 100000));
   const auto seed = seedOption(cl, "seed");
   ml::SampleOptions so = batchOptions(cl);
@@ -726,7 +729,7 @@ int modelInfo(const std::vector<std::string>& args, std::ostream& out, std::ostr
     out << cl.help();
     return kSuccess;
   }
-  const std::string file = cl.positional()[0];
+  const std::string file = resolveDataFile(cl.positional()[0], DataKind::Model);
   const ml::DiffusionModel model = ml::DiffusionModel::load(file);
   const ml::ModelConfig& c = model.config();
   const ml::ModelMetadata& md = model.metadata();

@@ -65,7 +65,7 @@ Json seededPlanJson(std::uint64_t seed, const PlanResult& r, const Planner& plan
 }
 
 int plan(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  CommandLine cl("plan <scene.json> --object <object.json> [--seed S] [--count N] [--variant robust|uniform] --out <file>",
+  CommandLine cl("plan <scene.json> [--object cube] [--seed S] [--count N] [--variant robust|uniform] --out <file>",
                  "Runs the expert planner (Nadeau & Kelly, T-RO 2025; docs/planner.md): each iteration draws two\n"
                  "scene surface points weighted by their robustness (capped, the cap falling so that sampling\n"
                  "drifts to uniform), two object points whose joining line passes closest to the centre of mass,\n"
@@ -76,7 +76,7 @@ int plan(const std::vector<std::string>& args, std::ostream& out, std::ostream& 
                  "--count N runs the planner N times in one process, with seeds S, S+1, …: one JSON line per run\n"
                  "(its \"seed\" and \"success\" included) on stdout as each finishes, and all of them in --out as\n"
                  "JSON Lines; exit 0 when every run ended, found or not (the summary on stderr).",
-                 plannerOptions({{"object", "FILE", "object file (\"format\": \"poise-object\")", ""},
+                 plannerOptions({{"object", "FILE", "object file (\"format\": \"poise-object\") or a shipped object's name", "cube"},
                                  {"seed", "S", "planner seed", "0"},
                                  {"count", "N", "runs with seeds S, S+1, …, as JSON Lines", "1"},
                                  {"out", "FILE", "output JSON (written atomically)", ""}}),
@@ -93,7 +93,7 @@ int plan(const std::vector<std::string>& args, std::ostream& out, std::ostream& 
                      ": the seeds would pass 2^64 - 1; use a smaller --seed");
   }
   const std::string outPath = cl.output("out");
-  const std::string sceneFile = cl.positional()[0], objectFile = cl.required("object");
+  const std::string sceneFile = cl.positional()[0], objectFile = cl.valueOr("object", "cube");
   const Document scene = requireKind(sceneFile, "poise-scene");
   const Document object = requireKind(objectFile, "poise-object");
   const ObjectSpec objectSpec{object.scene.bodies.front(), object.scene.baseDirectory};

@@ -22,6 +22,7 @@
 #include "cli/ml_options.h"
 #include "cli/statics_options.h"
 #include "cli/terminal_progress.h"
+#include "poise/data_files.h"
 #include "poise/file_io.h"
 #include "poise/ml/reproduction.h"
 #include "poise/version.h"
@@ -693,10 +694,10 @@ int reproduce(const std::vector<std::string>& args, std::ostream& out, std::ostr
       "(the paper's protocol) and settled along gravity (`sample --settle`), and the as-sampled validity at a\n"
       "sweep of contact/penetration tolerances. Writes report.md, report.json (every number, the settings,\n"
       "the models' SHA-256, the revision) and PNG charts into --out.",
-      withPyramid(joined({{{"models", "DIR", "folder with <scene>-out.pt for every scene", "models"},
+      withPyramid(joined({{{"models", "DIR", "folder with <scene>-out.pt for every scene", "the shipped models"},
                            {"scenes", "LIST", "comma-separated scene files, one leave-one-out model each",
-                            "scenes/cantilever.json,scenes/table.json,scenes/shelf.json,scenes/balance.json"},
-                           {"object", "FILE", "object file (\"format\": \"poise-object\")", "scenes/objects/cube.json"},
+                            "cantilever,table,shelf,balance"},
+                           {"object", "FILE", "object file (\"format\": \"poise-object\") or a shipped object's name", "cube"},
                            {"variations", "N", "seeded variations of each scene", "10"},
                            {"count", "K", "placements per variation (model batch and planner runs)", "10"},
                            {"steps", "N", "denoising steps", "50"},
@@ -720,10 +721,10 @@ int reproduce(const std::vector<std::string>& args, std::ostream& out, std::ostr
   }
   Inputs in;
   const std::string outDir = cl.output("out");
-  in.sceneFiles = splitList(cl.valueOr("scenes", "scenes/cantilever.json,scenes/table.json,scenes/shelf.json,scenes/balance.json"));
+  in.sceneFiles = splitList(cl.valueOr("scenes", "cantilever,table,shelf,balance"));
   if (in.sceneFiles.empty()) throw UsageError("--scenes: expected at least one scene file");
-  in.objectFile = cl.valueOr("object", "scenes/objects/cube.json");
-  const std::string modelDir = cl.valueOr("models", "models");
+  in.objectFile = cl.valueOr("object", "cube");
+  const std::string modelDir = cl.valueOr("models", dataDirectory() + "/models");
   ml::EvaluationOptions& eo = in.options.evaluation;
   eo.variations = static_cast<int>(cl.integer("variations", 10, 1, 100000));
   eo.seed = cl.seed("seed", 2025);

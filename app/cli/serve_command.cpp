@@ -17,6 +17,7 @@
 #include "cli/serve.h"
 #include "cli/planner_options.h"
 #include "cli/statics_options.h"
+#include "poise/data_files.h"
 #include "poise/diagnostics.h"
 #include "poise/planner.h"
 #include "poise/robustness.h"
@@ -79,7 +80,8 @@ class Server {
   }
 
  private:
-  LoadedScene& scene(const std::string& path) {
+  LoadedScene& scene(const std::string& given) {
+    const std::string path = resolveDataFile(given, DataKind::Scene);
     const std::string key = fileSignature(path);
     if (auto it = scenes_.find(key); it != scenes_.end()) return *it->second;
     if (scenes_.size() >= kCacheLimit) pairs_.clear(), scenes_.clear();  // the pairs first: they point into the scenes
@@ -94,10 +96,11 @@ class Server {
   }
 
   // a request's scene-object entry; no later call in the same request may drop it (only these two clear)
-  LoadedPair& pair(const std::string& scenePath, const std::string& objectPath) {
+  LoadedPair& pair(const std::string& scenePath, const std::string& objectGiven) {
+    const std::string objectPath = resolveDataFile(objectGiven, DataKind::Object);
     if (pairs_.size() >= kCacheLimit) pairs_.clear(), scenes_.clear();
     LoadedScene& s = scene(scenePath);
-    const std::string key = fileSignature(scenePath) + "#" + fileSignature(objectPath);
+    const std::string key = fileSignature(resolveDataFile(scenePath, DataKind::Scene)) + "#" + fileSignature(objectPath);
     if (auto it = pairs_.find(key); it != pairs_.end()) return *it->second;
     auto p = std::make_unique<LoadedPair>();
     p->scene = &s;

@@ -325,7 +325,7 @@ int robustness(const std::vector<std::string>& args, std::ostream& out, std::ost
 }
 
 int validate(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  CommandLine cl("validate <scene.json> --object <object.json> (--pose x,y,z,qx,qy,qz,qw | --poses <file.jsonl|->)",
+  CommandLine cl("validate <scene.json> [--object cube] (--pose x,y,z,qx,qy,qz,qw | --poses <file.jsonl|->)",
                  "Is the object valid at this pose? Penetration-free (no scene body deeper than\n"
                  "penetration_tolerance), in contact (touching a movable body, or a fixed one if the scene allows),\n"
                  "and stable (the stability LP with the object added). Also the min and median robustness of the\n"
@@ -335,7 +335,7 @@ int validate(const std::vector<std::string>& args, std::ostream& out, std::ostre
                  "\"position\" and \"quaternion\" (a dataset's placements.jsonl as it is), '-' for stdin; it prints\n"
                  "one JSON result per line as it goes, with the input's \"line\" number, and for a bad line an\n"
                  "object with \"error\" (then exit 2 after the last line).",
-                 withPyramid({{"object", "FILE", "object file (\"format\": \"poise-object\")", ""},
+                 withPyramid({{"object", "FILE", "object file (\"format\": \"poise-object\") or a shipped object's name", "cube"},
                               {"pose", "x,y,z,qx,qy,qz,qw", "pose of the object in the scene", ""},
                               {"poses", "FILE", "many poses, one per line ('-' = stdin); one result line each", ""},
                               {"robustness-points", "N", "points for the post-placement robustness (0: skip)", "1024"},
@@ -346,7 +346,7 @@ int validate(const std::vector<std::string>& args, std::ostream& out, std::ostre
     return kSuccess;
   }
   const FrictionPyramid pyramid = pyramidFrom(cl);
-  const std::string objectFile = cl.required("object");
+  const std::string objectFile = cl.valueOr("object", "cube");
   const auto posesFile = cl.value("poses");
   if (posesFile && cl.value("pose")) throw UsageError("--pose and --poses: give one of them, not both");
   if (!posesFile && !cl.value("pose")) throw UsageError("missing --pose x,y,z,qx,qy,qz,qw (or --poses <file.jsonl>)");
