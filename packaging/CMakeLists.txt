@@ -45,6 +45,8 @@ else()
   add_custom_target(poise_documents ALL DEPENDS ${generated}/poise.1.gz ${generated}/poise.bash)
 endif()
 install(FILES ${generated}/poise.1.gz DESTINATION share/man/man1 COMPONENT application)
+file(CREATE_LINK poise.1.gz ${generated}/poise-full.1.gz SYMBOLIC)  # poise-full runs the same commands
+install(FILES ${generated}/poise-full.1.gz DESTINATION share/man/man1 COMPONENT application)
 install(FILES ${generated}/poise.bash DESTINATION share/bash-completion/completions RENAME poise
         COMPONENT application)
 install(FILES ${generated}/changelog.Debian.gz DESTINATION share/doc/poise COMPONENT application)
@@ -54,10 +56,11 @@ set(CPACK_PACKAGE_VENDOR "Poise developers")
 set(CPACK_PACKAGE_CONTACT "Poise developers <dev@poise.invalid>")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "${PROJECT_DESCRIPTION}")
 set(CPACK_DEBIAN_PACKAGE_DESCRIPTION
-    "A Qt6 workbench and batch tool: build or import multi-object scenes, compute where they can\n"
-    "take load (robustness heatmaps), generate training data with an expert planner, train and\n"
-    "sample a diffusion model of stable placements with physics guidance, and evaluate it. Ships\n"
-    "the benchmark scenes, the cube object and the trained models.")
+    "A Qt6 workbench and batch tool: build or import multi-object scenes,\n"
+    "compute where they can take load (robustness heatmaps), generate training\n"
+    "data with an expert planner, train and sample a diffusion model of stable\n"
+    "placements with physics guidance, and evaluate it. Ships the benchmark\n"
+    "scenes, the cube object and the trained models.")
 string(REPLACE ";" "" CPACK_DEBIAN_PACKAGE_DESCRIPTION "${CPACK_DEBIAN_PACKAGE_DESCRIPTION}")
 set(CPACK_PACKAGE_VERSION ${POISE_DEBIAN_UPSTREAM})
 set(CPACK_DEBIAN_PACKAGE_RELEASE 1)

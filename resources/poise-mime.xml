@@ -1,6 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Poise's file types for shared-mime-info: scenes and objects are JSON files named *.poise.json or
-     *.poise-object.json, or any JSON file whose "format" member says what it is. -->
+     *.poise-object.json; a file whose name gives no type is recognised by its "format" member (a *.json
+     name stays application/json: the glob decides before the content). -->
 <mime-info xmlns="http://www.freedesktop.org/standards/shared-mime-info">
   <mime-type type="application/x-poise-scene">
     <comment>Poise scene</comment>

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# The .deb, end to end: builds it from a configured and built folder (default ./build), installs it with
-# apt-get, uses the installed Poise from an empty folder as a user would (version, validation, a sample
-# with the shipped model, the manual page, bash completion, desktop files through their validators), and
-# removes it again, checking that nothing of it is left. Run as root, after ./scripts/setup.sh.
+# The .deb, end to end: builds it from a configured and built folder (default ./build), checks it with
+# lintian, installs it with apt-get, uses the installed Poise from an empty folder as a user would (version,
+# validation, a sample with the shipped model, the manual page, bash completion, desktop files through
+# their validators), and removes it again, checking that nothing of it is left. Run as root, after
+# ./scripts/setup.sh.
 #   usage: ./scripts/package.sh [build folder]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,6 +16,12 @@ debs=("$build"/poise_*.deb)
 deb=${debs[0]}
 step "built $(basename "$deb") ($(du -h "$deb" | cut -f1))"
 dpkg-deb --field "$deb" Package Version Depends >&2
+# Debian's own checks; an upload would close its ITP bug, a local package closes none
+if ! report=$(lintian --fail-on error,warning --suppress-tags initial-upload-closes-no-bugs "$deb" 2>&1); then
+  echo "$report" >&2
+  exit 1
+fi
+step "lintian: no errors, no warnings"
 
 export DEBIAN_FRONTEND=noninteractive
 apt-get install -y -q "$deb" >/dev/null
@@ -48,9 +55,13 @@ for size in 16 22 24 32 48 64 128 256; do
   [[ -f /usr/share/icons/hicolor/${size}x${size}/apps/poise.png ]]
 done
 [[ -f /usr/share/icons/hicolor/scalable/apps/poise.svg ]]
-grep -q "application/x-poise-scene" /usr/share/mime/packages/poise.xml
-# dpkg's trigger has rebuilt the MIME database: the type is known, with its glob
-grep -q "application/x-poise-scene:\*.poise.json" /usr/share/mime/globs2
+# dpkg's triggers have rebuilt the MIME database and the desktop database: a file manager (GIO) sees
+# scene and object files as such and opens them with Poise
+cp /usr/share/poise/scenes/table.json table.poise.json
+cp /usr/share/poise/scenes/objects/cube.json cube.poise-object.json
+[[ $(gio info -a standard::content-type table.poise.json) == *"content-type: application/x-poise-scene"* ]]
+[[ $(gio info -a standard::content-type cube.poise-object.json) == *"content-type: application/x-poise-object"* ]]
+[[ $(gio mime application/x-poise-scene) == *"Default application for “application/x-poise-scene”: io.poise.Poise.desktop"* ]]
 step "desktop file, AppStream metainfo, icons and MIME type: ok"
 
 apt-get remove -y -q poise >/dev/null

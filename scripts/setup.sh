@@ -19,8 +19,9 @@ packages=(
   libgtest-dev libbenchmark-dev clang libclang-rt-14-dev llvm
   # headless rendering
   xvfb xauth x11-apps imagemagick mesa-utils libgl1-mesa-dri fonts-dejavu-core
-  # the .deb and its checks (scripts/package.sh): shlibdeps, manual page, desktop and AppStream validators
+  # the .deb and its checks (scripts/package.sh): shlibdeps, lintian, manual page, desktop and AppStream validators
   dpkg-dev file groff-base man-db desktop-file-utils appstream shared-mime-info hicolor-icon-theme bash-completion
+  lintian libglib2.0-bin
 )
 
 missing=()
