@@ -2,6 +2,7 @@
 # folder; scripts/package.sh builds, installs, checks and removes it).
 #   <prefix>/share/poise/scenes    benchmark scenes, meshes, objects/cube.json  (the data folder: poise/data_files.h)
 #   <prefix>/share/poise/models    the trained models and their cards
+#   <prefix>/share/poise/cluster   Slurm and Kubernetes job files (dataset job arrays, distributed training)
 #   <prefix>/share/doc/poise       README, docs/, copyright, changelog
 #   <prefix>/share/man/man1        poise.1.gz              made by `poise-full --no-gui manual`
 #   <prefix>/share/bash-completion/completions/poise      made by `poise-full --no-gui completion bash`
@@ -13,6 +14,8 @@ install(FILES ${POISE_MODEL_FILES} DESTINATION share/poise/models COMPONENT appl
 install(FILES ${CMAKE_SOURCE_DIR}/README.md ${CMAKE_SOURCE_DIR}/packaging/copyright
         DESTINATION share/doc/poise COMPONENT application)
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/docs/ DESTINATION share/doc/poise/docs COMPONENT application)
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/packaging/cluster/ DESTINATION share/poise/cluster USE_SOURCE_PERMISSIONS
+        COMPONENT application)
 
 # the Debian version: the project version, then the git revision it was built from
 string(REPLACE "-" "." debian_revision "${POISE_GIT_REVISION}")

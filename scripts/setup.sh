@@ -15,6 +15,8 @@ packages=(
   # geometry, statics, learning
   libpcl-dev libfcl-dev libtorch-dev libopenblas0-pthread libassimp-dev libeigen3-dev
   coinor-libclp-dev libboost-graph-dev nlohmann-json3-dev libqhull-dev
+  # distributed training: Gloo's headers for c10d's ProcessGroupGloo
+  libgloo-dev
   # tests and benchmarks; clang's libFuzzer and sanitizer runtimes for scripts/hardening.sh
   libgtest-dev libbenchmark-dev clang libclang-rt-14-dev llvm
   # headless rendering
@@ -22,6 +24,8 @@ packages=(
   # the .deb and its checks (scripts/package.sh): shlibdeps, lintian, manual page, desktop and AppStream validators
   dpkg-dev file groff-base man-db desktop-file-utils appstream shared-mime-info hicolor-icon-theme bash-completion
   lintian libglib2.0-bin
+  # the cluster job files' linters and the Kubernetes manifest's parser in its test
+  shellcheck yamllint python3-yaml
 )
 
 missing=()

@@ -87,7 +87,11 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
       "training log CSV (epoch, loss, learning rate, seconds) and a checkpoint every --checkpoint-every\n"
       "epochs, at least every --checkpoint-minutes minutes of training, and on Ctrl-C; `--resume\n"
       "<checkpoint>` continues exactly where it stopped (weights, optimiser, schedule, RNG, epoch) and\n"
-      "needs the same data and options. The same seed, data and options give the same model.",
+      "needs the same data and options. The same seed, data and options give the same model.\n"
+      "--distributed (beyond the paper): this process is one of WORLD_SIZE (or SLURM_NTASKS) started alike,\n"
+      "rank RANK (or SLURM_PROCID), meeting at MASTER_ADDR:MASTER_PORT (default 127.0.0.1:29500): each takes\n"
+      "its part of every batch and the gradients are summed (c10d, Gloo), so the losses and the model are\n"
+      "those of one process to float rounding; rank 0 writes the model, the log and the checkpoints.",
       {{"data", "FOLDER", "dataset folder (docs/dataset-format.md)", ""},
        {"exclude-scene", "NAME", "leave this scene of the dataset out", ""},
        {"epochs", "E", "training epochs", "100"},
@@ -112,6 +116,8 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
        {"resume", "FILE", "continue from this checkpoint", ""},
        {"snapshots", "LIST", "also write the model after these epochs as <out without .pt>.epochN.pt (a learning curve)", ""},
        {"log", "FILE", "training log CSV", "<out>.log.csv"},
+       {"distributed", "", "one process of a data-parallel run, as the environment describes it (above)", ""},
+       {"distributed-timeout", "S", "a distributed run fails when a process is silent this long (s)", "300"},
        {"out", "FILE", "model file (written atomically)", ""}},
       0, 0);
   if (!cl.parse(args)) {
@@ -166,6 +172,17 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
   }
   const std::string logPath = cl.valueOr("log", outPath + ".log.csv");
   cl.checkOutput("log", logPath);
+  if (cl.flag("distributed")) {
+    try {
+      options.distributed = ml::distributedFromEnvironment();
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--distributed: ") + e.what());
+    }
+    options.distributed.timeoutSeconds = realOption(cl, "distributed-timeout", 300, 1, 1e6);
+  } else if (cl.value("distributed-timeout")) {
+    throw UsageError("--distributed-timeout: only with --distributed");
+  }
+  const bool writer = options.distributed.rank == 0;  // rank 0 writes; the others only compute
 
   ml::ModelMetadata metadata;
   metadata.datasetManifestHash = data.identity;
@@ -191,19 +208,25 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
   }();
   applyDevice(model, cl);
   std::vector<ml::EpochLog> log;
-  options.onEpoch = [&](const std::vector<ml::EpochLog>& rows) {
+  options.onEpoch = [&](const std::vector<ml::EpochLog>& rows) {  // rank 0 only
     log = rows;
     writeFileAtomically(logPath, csvLog(rows));
   };
   // the banner once everything is checked: an error is then the only line on stderr
   options.onStart = [&](int epochsDone) {
+    if (options.distributed.worldSize > 1) {
+      err << "train: rank " << options.distributed.rank << " of " << options.distributed.worldSize << " at "
+          << options.distributed.masterAddress << ":" << options.distributed.masterPort << "\n";
+      if (!writer) return;
+    }
     err << "train: " << examples.size() << " placements from " << set.scenes << " scene(s)"
         << (excluded.empty() ? "" : " (" + excluded + " left out)") << ", " << model.parameterCount() << " parameters, "
         << options.epochs << " epochs on " << model.device()
         << (epochsDone > 0 ? ", resuming after epoch " + std::to_string(epochsDone) : std::string()) << "\n";
   };
   const auto start = Clock::now();
-  TerminalProgress progress(err);
+  std::ostringstream quiet;  // the other ranks' progress: rank 0 shows the run's
+  TerminalProgress progress(writer ? err : quiet);
   try {
     log = model.train(examples, options, progress, metadata);
   } catch (const Cancelled&) {
@@ -213,6 +236,11 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
     return kTaskFailed;
   }
   progress.finish();
+  if (!writer) {
+    err << "train: rank " << options.distributed.rank << " done after " << options.epochs << " epochs ("
+        << secondsSince(start) << " s); rank 0 writes the model\n";
+    return kSuccess;
+  }
   writeFileAtomically(logPath, csvLog(log));
   model.save(outPath);
   err << "train: final loss " << log.back().loss << " after " << options.epochs << " epochs ("

@@ -16,6 +16,7 @@ add_library(poise_ml STATIC
   src/cpu_kernels.cpp
   src/evaluation.cpp
   src/reproduction.cpp
+  src/distributed.cpp
 )
 # the few-row matrix product's loops vectorise only at -O3 (cpu_kernels.cpp)
 set_source_files_properties(src/cpu_kernels.cpp PROPERTIES COMPILE_OPTIONS "-O3")

@@ -19,6 +19,7 @@
 #include "poise/diagnostics.h"
 #include "poise/file_io.h"
 #include "poise/ml/diffusion_schedule.h"
+#include "poise/ml/distributed.h"
 #include "poise/ml/observation.h"
 #include "parallel_for.h"
 #include "cpu_kernels.h"
@@ -31,6 +32,30 @@ namespace {
 using torch::Tensor;
 namespace nn = torch::nn;
 namespace F = torch::nn::functional;
+
+// sums the parameters' gradients over the processes of a distributed run (zero where a process has none)
+void sumGradients(ProcessGroup& group, const std::vector<Tensor>& params) {
+  std::size_t total = 0;
+  for (const auto& p : params) total += static_cast<std::size_t>(p.numel());
+  std::vector<float> flat(total, 0.0f);
+  std::size_t at = 0;
+  for (const auto& p : params) {
+    const auto count = static_cast<std::size_t>(p.numel());
+    if (p.grad().defined()) {
+      const Tensor g = p.grad().to(torch::kCPU, torch::kFloat32).contiguous();
+      std::copy(g.data_ptr<float>(), g.data_ptr<float>() + count, flat.begin() + static_cast<long>(at));
+    }
+    at += count;
+  }
+  group.sum(flat.data(), flat.size());
+  at = 0;
+  for (auto p : params) {
+    const Tensor summed = torch::from_blob(flat.data() + at, p.sizes(), torch::kFloat32).to(p.device(), p.scalar_type());
+    if (p.grad().defined()) p.mutable_grad().copy_(summed);
+    else p.mutable_grad() = summed.clone();
+    at += static_cast<std::size_t>(p.numel());
+  }
+}
 
 // OpenBLAS's own threads on top of torch's intra-op threads oversubscribe the two cores (measured: a
 // sampling batch 1.3 s -> 0.5 s with OpenBLAS at one thread, BUILD-NOTES "LibTorch on this CPU")
@@ -630,8 +655,13 @@ std::vector<EpochLog> DiffusionModel::train(const std::vector<TrainingExample>& 
       log.push_back({row.at(0).get<int>(), row.at(1).get<double>(), row.at(2).get<double>(), row.at(3).get<double>()});
     }
   }
+  // a distributed run: every process computes its share of each batch, the gradients are summed; rank 0
+  // alone writes (checkpoints, snapshots, the log through onEpoch)
+  std::unique_ptr<ProcessGroup> group;
+  if (options.distributed.worldSize > 1) group = std::make_unique<ProcessGroup>(options.distributed);
+  const bool writer = !group || group->rank() == 0;
   auto writeCheckpoint = [&](int epochsDone) {
-    if (options.checkpointPath.empty()) return;
+    if (options.checkpointPath.empty() || !writer) return;
     nlohmann::json header;
     header["format"] = kCheckpointFormat;
     header["version"] = kCheckpointFormatVersion;
@@ -681,19 +711,31 @@ std::vector<EpochLog> DiffusionModel::train(const std::vector<TrainingExample>& 
     for (std::size_t i = n; i > 1; --i) std::swap(order[i - 1], order[rng.below(i)]);
     double epochLoss = 0;
     for (int b = 0; b < batches; ++b) {
-      const std::size_t begin = static_cast<std::size_t>(b) * batch;
-      const std::size_t end = std::min(n, begin + batch);
-      const long B = static_cast<long>(end - begin);
+      const std::size_t begin0 = static_cast<std::size_t>(b) * batch;
+      const std::size_t end0 = std::min(n, begin0 + batch);
+      const long global = static_cast<long>(end0 - begin0);
+      // every example draws from its own stream, seeded in order: the batch does not depend on threads, nor
+      // on how a distributed run shares it out (each process takes its contiguous part)
+      std::vector<std::uint64_t> seeds(static_cast<std::size_t>(global));
+      for (auto& sd : seeds) sd = rng.next();
+      const long lo = group ? global * group->rank() / group->size() : 0;
+      const long hi = group ? global * (group->rank() + 1) / group->size() : global;
+      const std::size_t begin = begin0 + static_cast<std::size_t>(lo);
+      const long B = hi - lo;
+      optimizer.zero_grad();
+      if (B == 0) {  // more processes than examples in this batch: this one adds no gradient, but steps
+        sumGradients(*group, m.net->parameters());
+        optimizer.step();
+        progress.report((epoch + (b + 1.0) / batches) / options.epochs, "training");
+        continue;
+      }
       auto xt = torch::zeros({B, 9}, torch::kFloat32), x0 = torch::zeros({B, 9}, torch::kFloat32);
       auto tt = torch::zeros({B}, torch::kFloat32), wt = torch::ones({B}, torch::kFloat32);
       std::vector<Tensor> points(static_cast<std::size_t>(B));
-      // every example draws from its own stream, seeded in order: the batch does not depend on threads
-      std::vector<std::uint64_t> seeds(static_cast<std::size_t>(B));
-      for (auto& sd : seeds) sd = rng.next();
       auto xa = xt.accessor<float, 2>(), x0a = x0.accessor<float, 2>();
       auto ta = tt.accessor<float, 1>(), wa = wt.accessor<float, 1>();
       parallelFor(B, options.threads, [&](long i) {
-        Rng er(seeds[static_cast<std::size_t>(i)]);
+        Rng er(seeds[static_cast<std::size_t>(lo + i)]);
         const TrainingExample& e = examples[order[begin + static_cast<std::size_t>(i)]];
         // augmentation V: yaw about z and a translation (the scene moves with the pose)
         Pose V;
@@ -727,25 +769,41 @@ std::vector<EpochLog> DiffusionModel::train(const std::vector<TrainingExample>& 
         }
         points[static_cast<std::size_t>(i)] = m.pointsFor(obs, er, e.sceneRobustness);
       });
-      optimizer.zero_grad();
       const auto pred = m.net->forward(xt.to(m.device), tt.to(m.device), torch::stack(points).to(m.device));
-      const auto loss = options.minSnrGamma > 0
-                            ? ((pred - x0.to(m.device)).pow(2).mean(1) * wt.to(m.device)).mean()
-                            : F::mse_loss(pred, x0.to(m.device));
-      loss.backward();
-      optimizer.step();
-      epochLoss += loss.item<double>() * static_cast<double>(B);
+      if (!group) {
+        const auto loss = options.minSnrGamma > 0
+                              ? ((pred - x0.to(m.device)).pow(2).mean(1) * wt.to(m.device)).mean()
+                              : F::mse_loss(pred, x0.to(m.device));
+        loss.backward();
+        optimizer.step();
+        epochLoss += loss.item<double>() * static_cast<double>(B);
+      } else {
+        // this part's share of the batch mean; summed over the processes it is the one-process loss
+        const auto perExample = (pred - x0.to(m.device)).pow(2).mean(1) * wt.to(m.device);
+        const auto share = perExample.sum() / static_cast<double>(global);
+        share.backward();
+        sumGradients(*group, m.net->parameters());
+        optimizer.step();
+        epochLoss += share.item<double>() * static_cast<double>(global);
+      }
       progress.report((epoch + (b + 1.0) / batches) / options.epochs, "training");
+    }
+    // a distributed run: the epoch's loss and whether any process was asked to stop, from all of them
+    bool stop = progress.cancelled();
+    if (group) {
+      std::vector<double> totals{epochLoss, stop ? 1.0 : 0.0};
+      group->sum(totals);
+      epochLoss = totals[0];
+      stop = totals[1] > 0;
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     log.push_back({epoch, epochLoss / static_cast<double>(n), lr, seconds});
-    if (options.onEpoch) options.onEpoch(log);
-    if (!options.snapshotStem.empty() &&
+    if (options.onEpoch && writer) options.onEpoch(log);
+    if (writer && !options.snapshotStem.empty() &&
         std::find(options.snapshotEpochs.begin(), options.snapshotEpochs.end(), epoch + 1) != options.snapshotEpochs.end()) {
       m.metadata = finished(epoch + 1);
       save(options.snapshotStem + ".epoch" + std::to_string(epoch + 1) + ".pt");
     }
-    const bool stop = progress.cancelled();
     const bool due = options.checkpointMinutes >= 0 &&
                      std::chrono::duration<double>(std::chrono::steady_clock::now() - lastCheckpoint).count() >=
                          60 * options.checkpointMinutes;

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "poise/ml/distributed.h"
 #include "poise/ml/guidance.h"
 #include "poise/dataset.h"
 #include "poise/planner.h"
@@ -86,7 +87,12 @@ struct TrainOptions {
   std::string snapshotStem;
   /// once the examples and the checkpoint to resume are checked, before the first epoch: the epochs done
   std::function<void(int)> onStart;
-  std::function<void(const std::vector<EpochLog>&)> onEpoch;  ///< after every epoch: the log so far (incl. resumed epochs)
+  /// after every epoch: the log so far (incl. resumed epochs); in a distributed run on rank 0 only
+  std::function<void(const std::vector<EpochLog>&)> onEpoch;
+  /// beyond the paper: one of several processes training together (data-parallel, the same global batch:
+  /// each process takes its part of every batch and the gradients are summed). The same seed gives the
+  /// same losses and model, to float rounding, whatever the number of processes.
+  DistributedOptions distributed;
 };
 
 struct SampleOptions {
