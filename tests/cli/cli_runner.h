@@ -1,6 +1,11 @@
 #pragma once
 // Runs the real poise binary (POISE_BINARY, set by CTest) headless and captures what it prints.
+#include <QDir>
+#include <QDirIterator>
 #include <QFile>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QMap>
 #include <QProcess>
 #include <QString>
 #include <QStringList>
@@ -29,5 +34,25 @@ inline QByteArray fileBytes(const QString& path) {
   return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
 }
 
+/// every file of a dataset folder (relative path → bytes) except the manifest's timing section and the
+/// units' timing sidecars: what must be byte-identical between two runs of the same seed
+inline QMap<QString, QByteArray> datasetContents(const QString& dir) {
+  QMap<QString, QByteArray> out;
+  QDirIterator it(dir, QDir::Files, QDirIterator::Subdirectories);
+  while (it.hasNext()) {
+    const QString path = it.next();
+    const QString rel = QDir(dir).relativeFilePath(path);
+    if (rel.endsWith(".timing.json")) continue;
+    QByteArray bytes = fileBytes(path);
+    if (rel == "manifest.json") {
+      QJsonObject m = QJsonDocument::fromJson(bytes).object();
+      if (!m.contains("timing")) qFatal("%s/manifest.json has no timing section", qPrintable(dir));
+      m.remove("timing");
+      bytes = QJsonDocument(m).toJson();
+    }
+    out[rel] = bytes;
+  }
+  return out;
+}
 
 }  // namespace poise::test

@@ -70,25 +70,6 @@ QVector<double> losses(const QString& logFile) {
   return out;
 }
 
-// every file of a dataset folder except the manifest's timing and the units' timing sidecars
-QMap<QString, QByteArray> contents(const QString& dir) {
-  QMap<QString, QByteArray> out;
-  QDirIterator it(dir, QDir::Files, QDirIterator::Subdirectories);
-  while (it.hasNext()) {
-    const QString path = it.next();
-    const QString rel = QDir(dir).relativeFilePath(path);
-    if (rel.endsWith(".timing.json")) continue;
-    QByteArray bytes = fileBytes(path);
-    if (rel == "manifest.json") {
-      QJsonObject m = QJsonDocument::fromJson(bytes).object();
-      m.remove("timing");
-      bytes = QJsonDocument(m).toJson();
-    }
-    out[rel] = bytes;
-  }
-  return out;
-}
-
 Run runProgram(const QString& program, const QStringList& args, const QProcessEnvironment& env) {
   QProcess p;
   p.setWorkingDirectory(QStringLiteral(POISE_SOURCE_DIR));
@@ -250,7 +231,7 @@ class TestCliDistributed : public QObject {
     }
     const Run merge = runProgram("bash", {kCluster + "dataset-merge.sbatch"}, env);
     QVERIFY2(merge.code == 0, qPrintable(merge.err));
-    QCOMPARE(contents(dir.filePath("parts/dataset")), contents(dir.filePath("whole")));
+    QCOMPARE(datasetContents(dir.filePath("parts/dataset")), datasetContents(dir.filePath("whole")));
     env.remove("SLURM_ARRAY_TASK_ID");
     const Run outside = runProgram("bash", {kCluster + "dataset-array.sbatch"}, env);
     QVERIFY(outside.code != 0);
@@ -300,7 +281,7 @@ class TestCliDistributed : public QObject {
     QVERIFY2(m.code == 0, qPrintable(m.err));
     const Run whole = runPoise(QStringList{"dataset"} + kSmallDataset.split(' ') + QStringList{"--out", dir.filePath("whole")});
     QVERIFY2(whole.code == 0, qPrintable(whole.err));
-    QCOMPARE(contents(dir.filePath("volume/dataset")), contents(dir.filePath("whole")));
+    QCOMPARE(datasetContents(dir.filePath("volume/dataset")), datasetContents(dir.filePath("whole")));
   }
 
   void usageErrors() {

@@ -22,26 +22,6 @@ QJsonObject json(const QByteArray& bytes) { return QJsonDocument::fromJson(bytes
 const QStringList kDatasetArgs = {"dataset", "--scenes", "scenes/table.json,scenes/cantilever.json", "--object",
                                   "scenes/objects/cube.json", "--per-scene", "60", "--unit-size", "20", "--seed", "9"};
 
-// every file of a dataset folder except the manifest's timing and the units' timing sidecars
-QMap<QString, QByteArray> contents(const QString& dir) {
-  QMap<QString, QByteArray> out;
-  QDirIterator it(dir, QDir::Files, QDirIterator::Subdirectories);
-  while (it.hasNext()) {
-    const QString path = it.next();
-    const QString rel = QDir(dir).relativeFilePath(path);
-    if (rel.endsWith(".timing.json")) continue;
-    QByteArray bytes = fileBytes(path);
-    if (rel == "manifest.json") {
-      QJsonObject m = json(bytes);
-      if (!m.contains("timing")) qFatal("manifest.json has no timing section");
-      m.remove("timing");
-      bytes = QJsonDocument(m).toJson();
-    }
-    out[rel] = bytes;
-  }
-  return out;
-}
-
 }  // namespace
 
 class TestCliPlanner : public QObject {
@@ -134,14 +114,14 @@ class TestCliPlanner : public QObject {
     QVERIFY(!QFile::exists(b + "/manifest.json"));  // a part alone is no dataset
     r = runPoise({"dataset", "merge", "--out", merged, a, b});
     QCOMPARE(r.code, 0);
-    const auto expected = contents(whole);
+    const auto expected = datasetContents(whole);
     QVERIFY(expected.contains("placements.csv") && expected.contains("placements.jsonl") &&
             expected.contains("object.ply") && expected.contains("scenes/table/cloud.ply"));
-    QCOMPARE(contents(merged), expected);
+    QCOMPARE(datasetContents(merged), expected);
     // same seed again: identical; csv header and size as documented
     const QString again = dir.filePath("again");
     QCOMPARE(runPoise(kDatasetArgs + QStringList{"--out", again}).code, 0);
-    QCOMPARE(contents(again), expected);
+    QCOMPARE(datasetContents(again), expected);
     const QList<QByteArray> csv = expected["placements.csv"].split('\n');
     QCOMPARE(csv.front(), QByteArray("scene,index,x,y,z,qx,qy,qz,qw,r00,r10,r20,r01,r11,r21,iterations,attempts,support"));
     QCOMPARE(csv.size(), 1 + 120 + 1);  // header, 2 x 60 rows, final newline
@@ -156,7 +136,7 @@ class TestCliPlanner : public QObject {
     QTemporaryDir dir;
     const QString out = dir.filePath("d");
     QCOMPARE(runPoise(kDatasetArgs + QStringList{"--out", out}).code, 0);
-    const auto before = contents(out);
+    const auto before = datasetContents(out);
     // a lost unit and a temporary of an interrupted write
     QVERIFY(QFile::remove(out + "/units/table-0001.jsonl"));
     QFile stale(out + "/units/table-0001.jsonl.tmp-999-0");
@@ -167,7 +147,7 @@ class TestCliPlanner : public QObject {
     QCOMPARE(r.code, 0);
     QVERIFY2(r.err.startsWith("dataset: 1 units done now, 5 already present, of 6"), qPrintable(r.err));
     QVERIFY(!QFile::exists(out + "/units/table-0001.jsonl.tmp-999-0"));
-    QCOMPARE(contents(out), before);
+    QCOMPARE(datasetContents(out), before);
   }
 
   // SIGKILL (no handler runs) at seeded random moments of four runs, then one run to the end: the folder
@@ -192,7 +172,7 @@ class TestCliPlanner : public QObject {
     }
     const Run r = runPoise(args + QStringList{"--out", out});
     QVERIFY2(r.code == 0, qPrintable(r.err));
-    QCOMPARE(contents(out), contents(whole));
+    QCOMPARE(datasetContents(out), datasetContents(whole));
     QVERIFY(!QFile::exists(out + "/.lock"));
     QVERIFY(QDir(out + "/units").entryList({"*.tmp-*"}, QDir::Files).isEmpty());
   }
