@@ -16,6 +16,7 @@
 #include <cmath>
 
 #include "jobs/ml_jobs.h"
+#include "poise/data_files.h"
 #include "poise/diagnostics.h"
 #include "poise/ml/diffusion_model.h"
 #include "scene_document.h"
@@ -135,7 +136,9 @@ bool DenoisingPanel::loadModel(const QString& path, QString* error) {
 }
 
 void DenoisingPanel::chooseModel() {
-  const QString path = QFileDialog::getOpenFileName(this, tr("Load Diffusion Model"), QString(),
+  const std::string data = dataDirectory();  // the shipped models
+  const QString path = QFileDialog::getOpenFileName(this, tr("Load Diffusion Model"),
+                                                    data.empty() ? QString() : QString::fromStdString(data + "/models"),
                                                     tr("Poise models (*.pt);;All files (*)"));
   if (path.isEmpty()) return;
   QString error;

@@ -6,6 +6,7 @@
 #include <QMessageBox>
 #include <QWidget>
 
+#include "poise/data_files.h"
 #include "poise/diagnostics.h"
 #include "recent_files.h"
 #include "scene_document.h"
@@ -19,7 +20,10 @@ const char* const kSceneFilter = QT_TRANSLATE_NOOP("poise::gui::FileActions", "P
 QString startFolder(const app::SceneDocument& document, const RecentFiles& recent) {
   if (!document.filePath().isEmpty()) return QFileInfo(document.filePath()).absolutePath();
   const QStringList files = recent.files();
-  return files.isEmpty() ? QString() : QFileInfo(files.first()).absolutePath();
+  if (!files.isEmpty()) return QFileInfo(files.first()).absolutePath();
+  // nothing opened yet: the shipped scenes
+  const std::string data = dataDirectory();
+  return data.empty() ? QString() : QString::fromStdString(data + "/scenes");
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <QVBoxLayout>
 
 #include "jobs/statics_jobs.h"
+#include "poise/data_files.h"
 #include "poise/scene_io.h"
 #include "scene_document.h"
 #include "scene_edit_command.h"
@@ -172,7 +173,11 @@ bool PlacementPanel::loadObject(const QString& path, QString* error) {
 }
 
 void PlacementPanel::chooseObject() {
-  const QString start = QFileInfo(document_->filePath()).absolutePath();
+  // beside the scene, or the shipped objects for a scene not saved yet
+  const std::string data = dataDirectory();
+  const QString start = !document_->filePath().isEmpty() || data.empty()
+                            ? QFileInfo(document_->filePath()).absolutePath()
+                            : QString::fromStdString(data + "/scenes/objects");
   const QString path = QFileDialog::getOpenFileName(this, tr("Load Object to Place"), start,
                                                     tr("Poise objects (*.json);;All files (*)"));
   if (path.isEmpty()) return;

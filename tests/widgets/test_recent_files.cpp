@@ -1,11 +1,17 @@
-// RecentFiles: newest first, absolute, no duplicates, at most kMaximum, kept in QSettings; the menu it fills.
+// RecentFiles: newest first, absolute, no duplicates, at most kMaximum, kept in QSettings; the menu it fills;
+// with no document and no recent file, File > Open starts in the shipped scenes.
 #include <QAction>
+#include <QApplication>
+#include <QFileDialog>
+#include <QTimer>
 #include <QMenu>
 #include <QSignalSpy>
 #include <QStandardPaths>
 #include <QtTest>
 
+#include "file_actions.h"
 #include "recent_files.h"
+#include "scene_document.h"
 
 using poise::gui::RecentFiles;
 
@@ -49,6 +55,35 @@ class TestRecentFiles : public QObject {
   void persistsInSettings() {
     RecentFiles(nullptr, QStringLiteral("recentFiles")).add("/tmp/kept.json");
     QCOMPARE(RecentFiles().files(), QStringList{"/tmp/kept.json"});
+  }
+
+  void openStartsInTheShippedScenesFirst() {
+    qunsetenv("POISE_DATA_DIR");
+    RecentFiles recent;
+    poise::app::SceneDocument document;
+    QWidget window;
+    poise::gui::FileActions actions(&document, &recent, &window);
+    QString shown;
+    QTimer::singleShot(0, [&] {
+      auto* dialog = qobject_cast<QFileDialog*>(QApplication::activeModalWidget());
+      if (dialog) {
+        shown = dialog->directory().absolutePath();
+        dialog->reject();
+      }
+    });
+    actions.openAction()->trigger();
+    QCOMPARE(shown, QDir(QStringLiteral(POISE_SOURCE_DIR "/scenes")).absolutePath());
+    // once a file was opened, its folder instead
+    recent.add(QStringLiteral(POISE_SOURCE_DIR "/scenes/objects/cube.json"));
+    QTimer::singleShot(0, [&] {
+      auto* dialog = qobject_cast<QFileDialog*>(QApplication::activeModalWidget());
+      if (dialog) {
+        shown = dialog->directory().absolutePath();
+        dialog->reject();
+      }
+    });
+    actions.openAction()->trigger();
+    QCOMPARE(shown, QDir(QStringLiteral(POISE_SOURCE_DIR "/scenes/objects")).absolutePath());
   }
 
   void menuOpensTheChosenFile() {
