@@ -63,27 +63,22 @@ class TestRecentFiles : public QObject {
     poise::app::SceneDocument document;
     QWidget window;
     poise::gui::FileActions actions(&document, &recent, &window);
-    QString shown;
-    QTimer::singleShot(0, [&] {
-      auto* dialog = qobject_cast<QFileDialog*>(QApplication::activeModalWidget());
-      if (dialog) {
-        shown = dialog->directory().absolutePath();
-        dialog->reject();
-      }
-    });
-    actions.openAction()->trigger();
-    QCOMPARE(shown, QDir(QStringLiteral(POISE_SOURCE_DIR "/scenes")).absolutePath());
+    // the folder the Open dialog shows, read once it is up; then it is closed
+    const auto openedFolder = [&] {
+      QString shown;
+      QTimer::singleShot(0, [&shown] {
+        if (auto* dialog = qobject_cast<QFileDialog*>(QApplication::activeModalWidget())) {
+          shown = dialog->directory().absolutePath();
+          dialog->reject();
+        }
+      });
+      actions.openAction()->trigger();
+      return shown;
+    };
+    QCOMPARE(openedFolder(), QDir(QStringLiteral(POISE_SOURCE_DIR "/scenes")).absolutePath());
     // once a file was opened, its folder instead
     recent.add(QStringLiteral(POISE_SOURCE_DIR "/scenes/objects/cube.json"));
-    QTimer::singleShot(0, [&] {
-      auto* dialog = qobject_cast<QFileDialog*>(QApplication::activeModalWidget());
-      if (dialog) {
-        shown = dialog->directory().absolutePath();
-        dialog->reject();
-      }
-    });
-    actions.openAction()->trigger();
-    QCOMPARE(shown, QDir(QStringLiteral(POISE_SOURCE_DIR "/scenes/objects")).absolutePath());
+    QCOMPARE(openedFolder(), QDir(QStringLiteral(POISE_SOURCE_DIR "/scenes/objects")).absolutePath());
   }
 
   void menuOpensTheChosenFile() {
