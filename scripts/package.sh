@@ -6,8 +6,8 @@
 # ./scripts/setup.sh.
 #   usage: ./scripts/package.sh [build folder]
 set -euo pipefail
+build=$(realpath "${1:-$(dirname "$0")/../build}")
 cd "$(dirname "$0")/.."
-build=$(realpath "${1:-build}")
 step() { echo "package: $*" >&2; }
 
 rm -f "$build"/poise_*.deb
@@ -44,7 +44,7 @@ grep -q '"valid": true' placements.json
 step "sample on the installed data: $(grep -c '"valid": true' placements.json) of 4 candidates valid"
 
 man -l /usr/share/man/man1/poise.1.gz >/dev/null
-MANWIDTH=80 man poise 2>/dev/null | grep -q "sample table --model all"
+grep -q "sample table --model all" <<< "$(MANWIDTH=80 man poise 2>/dev/null)"
 bash --norc --noprofile -c 'source /usr/share/bash-completion/completions/poise
   COMP_WORDS=(poise --no-gui sam); COMP_CWORD=2; _poise; [[ "${COMPREPLY[*]}" == sample ]]'
 step "manual page and bash completion: ok"
@@ -61,11 +61,14 @@ cp /usr/share/poise/scenes/table.json table.poise.json
 cp /usr/share/poise/scenes/objects/cube.json cube.poise-object.json
 [[ $(gio info -a standard::content-type table.poise.json) == *"content-type: application/x-poise-scene"* ]]
 [[ $(gio info -a standard::content-type cube.poise-object.json) == *"content-type: application/x-poise-object"* ]]
-[[ $(gio mime application/x-poise-scene) == *"Default application for “application/x-poise-scene”: io.poise.Poise.desktop"* ]]
+[[ $(gio mime application/x-poise-scene) == *"x-poise-scene"*": io.poise.Poise.desktop"* ]]  # the default application
 step "desktop file, AppStream metainfo, icons and MIME type: ok"
 
 apt-get remove -y -q poise >/dev/null
 installed=0
-! dpkg-query -W -f='${Status}' poise 2>/dev/null | grep -q "install ok installed"
+if dpkg-query -W -f='${Status}' poise 2>/dev/null | grep -q "install ok installed"; then
+  echo "package: poise is still installed after apt-get remove" >&2
+  exit 1
+fi
 [[ ! -e /usr/bin/poise && ! -e /usr/bin/poise-full && ! -e /usr/share/poise ]]
 step "removed; nothing left in /usr/bin or /usr/share/poise"

@@ -191,7 +191,7 @@ std::string bashCompletion() {
        "  fi\n"
        "  case \"$cmd\" in\n";
   for (const auto& [word, subs] : second) {
-    b << "    " << word << ") if [[ $cur != -* ]]; then COMPREPLY=($(compgen -W \"" << subs
+    b << "    " << word << ") if [[ $cur != -* && $prev == " << word << " ]]; then COMPREPLY=($(compgen -W \"" << subs
       << "\" -- \"$cur\")); return 0; fi ;;\n";
   }
   b << "  esac\n"

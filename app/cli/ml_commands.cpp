@@ -225,8 +225,8 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
         << (epochsDone > 0 ? ", resuming after epoch " + std::to_string(epochsDone) : std::string()) << "\n";
   };
   const auto start = Clock::now();
-  std::ostringstream quiet;  // the other ranks' progress: rank 0 shows the run's
-  TerminalProgress progress(writer ? err : quiet);
+  std::ostream discard(nullptr);  // the other ranks' progress: rank 0 shows the run's
+  TerminalProgress progress(writer ? err : discard);
   try {
     log = model.train(examples, options, progress, metadata);
   } catch (const Cancelled&) {

@@ -724,7 +724,8 @@ int reproduce(const std::vector<std::string>& args, std::ostream& out, std::ostr
   in.sceneFiles = splitList(cl.valueOr("scenes", "cantilever,table,shelf,balance"));
   if (in.sceneFiles.empty()) throw UsageError("--scenes: expected at least one scene file");
   in.objectFile = cl.valueOr("object", "cube");
-  const std::string modelDir = cl.valueOr("models", dataDirectory() + "/models");
+  const std::string data = dataDirectory();
+  const std::string modelDir = cl.valueOr("models", data.empty() ? "models" : data + "/models");
   ml::EvaluationOptions& eo = in.options.evaluation;
   eo.variations = static_cast<int>(cl.integer("variations", 10, 1, 100000));
   eo.seed = cl.seed("seed", 2025);

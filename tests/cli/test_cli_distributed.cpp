@@ -172,6 +172,23 @@ class TestCliDistributed : public QObject {
     compareLosses(losses(path("ref12.pt.log.csv")), losses(path("part.pt.log.csv")));
   }
 
+  // ranks started with different options would run different collectives: each says what differs
+  void ranksThatDisagreeSaySo() {
+    const int port = freePort();
+    const QStringList args = {"--data", data_, "--out", path("disagree.pt"), "--batch", "8", "--network-points", "64",
+                              "--distributed-timeout", "60"};
+    auto r0 = startRank(0, 2, port, args + QStringList{"--epochs", "3"});
+    auto r1 = startRank(1, 2, port, args + QStringList{"--epochs", "4"});
+    const Run a = finish(*r0), b = finish(*r1);
+    QCOMPARE(a.code, 1);
+    QCOMPARE(b.code, 1);
+    QVERIFY2(a.err.contains("distributed training: the processes disagree on the epochs (rank 0 has 3); start every "
+                            "rank with the same data, options and checkpoint"),
+             qPrintable(a.err));
+    QVERIFY2(b.err.contains("the processes disagree on the epochs (rank 1 has 4)"), qPrintable(b.err));
+    QVERIFY(!QFile::exists(path("disagree.pt")));
+  }
+
   // a rank that never comes: the other fails after the timeout, naming the address; nothing is written
   void aMissingProcessFailsTheRun() {
     const int port = freePort();
@@ -223,7 +240,7 @@ class TestCliDistributed : public QObject {
     env.insert("POISE", qEnvironmentVariable("POISE_BINARY"));
     env.insert("OUT", dir.filePath("parts"));
     env.insert("DATASET_OPTIONS", kSmallDataset);
-    env.insert("SLURM_ARRAY_TASK_COUNT", "3");
+    env.insert("SHARDS", "3");
     for (int i = 0; i < 3; ++i) {
       env.insert("SLURM_ARRAY_TASK_ID", QString::number(i));
       const Run task = runProgram("bash", {kCluster + "dataset-array.sbatch"}, env);

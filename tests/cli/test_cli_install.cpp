@@ -175,6 +175,7 @@ class TestCliInstall : public QObject {
         "t poise --no-gui plan ca\n"
         "t poise --no-gui dataset m\n"
         "t poise --no-gui dataset --sc\n"
+        "t poise --no-gui dataset --object c\n"
         "t poise --ver\n";
     QProcess bash;
     bash.setWorkingDirectory(dir.path());  // no files there to complete but the script itself
@@ -192,6 +193,7 @@ class TestCliInstall : public QObject {
                      "cantilever\n"
                      "merge\n"
                      "--scenes --scene-points\n"
+                     "cube\n"  // an option's value, not the merge subcommand
                      "--version\n"));
   }
 };

@@ -57,6 +57,26 @@ void sumGradients(ProcessGroup& group, const std::vector<Tensor>& params) {
   }
 }
 
+// every process of a distributed run must run the same collectives: the same data, batches, epochs and
+// model; a difference is an error on every rank, naming what differs, instead of mismatched collectives
+void requireAgreement(ProcessGroup& group, const std::vector<std::pair<std::string, double>>& values) {
+  std::vector<double> sums;
+  for (const auto& [name, v] : values) {
+    sums.push_back(v);
+    sums.push_back(v * v);
+  }
+  group.sum(sums);
+  const double n = group.size();
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const double v = values[i].second;
+    if (sums[2 * i] != n * v || sums[2 * i + 1] != n * v * v) {
+      throw std::runtime_error("distributed training: the processes disagree on the " + values[i].first + " (rank " +
+                               std::to_string(group.rank()) + " has " + std::to_string(static_cast<long long>(v)) +
+                               "); start every rank with the same data, options and checkpoint");
+    }
+  }
+}
+
 // OpenBLAS's own threads on top of torch's intra-op threads oversubscribe the two cores (measured: a
 // sampling batch 1.3 s -> 0.5 s with OpenBLAS at one thread, BUILD-NOTES "LibTorch on this CPU")
 // The per-point activations of a training batch (~8 MB tensors) are above glibc's default mmap threshold,
@@ -658,7 +678,14 @@ std::vector<EpochLog> DiffusionModel::train(const std::vector<TrainingExample>& 
   // a distributed run: every process computes its share of each batch, the gradients are summed; rank 0
   // alone writes (checkpoints, snapshots, the log through onEpoch)
   std::unique_ptr<ProcessGroup> group;
-  if (options.distributed.worldSize > 1) group = std::make_unique<ProcessGroup>(options.distributed);
+  if (options.distributed.worldSize > 1) {
+    group = std::make_unique<ProcessGroup>(options.distributed);
+    requireAgreement(*group, {{"examples", static_cast<double>(examples.size())},
+                              {"epochs done (the checkpoint resumed)", static_cast<double>(firstEpoch)},
+                              {"batch", static_cast<double>(options.batch)},
+                              {"epochs", static_cast<double>(options.epochs)},
+                              {"parameters", static_cast<double>(parameterCount())}});
+  }
   const bool writer = !group || group->rank() == 0;
   auto writeCheckpoint = [&](int epochsDone) {
     if (options.checkpointPath.empty() || !writer) return;
