@@ -132,7 +132,8 @@ std::string bashCompletion() {
     b << "    \"" << d.words << "\") echo \"" << shellWords(names) << "\" ;;\n";
   }
   b << "  esac\n}\n\n";
-  b << "# the values of one option: fixed words, shipped names (with files), or nothing (files)\n"
+  b << "# the values of one option, and status 0, when they are listed: fixed words, or the shipped names\n"
+       "# (files too); else status 1 (a file or a number follows)\n"
        "_poise_values() {\n  case \"$1 $2\" in\n";
   const std::string objects = shellWords(shippedNames(DataKind::Object));
   const std::string models = shellWords(shippedNames(DataKind::Model));
@@ -147,13 +148,13 @@ std::string bashCompletion() {
         values = objects;
       } else if (o.name == "model") {
         values = models;
-      } else if (o.valueName.empty()) {
+      } else {
         continue;
       }
       b << "    \"" << d.words << " --" << o.name << "\") echo \"" << values << "\" ;;\n";
     }
   }
-  b << "  esac\n}\n\n";
+  b << "    *) return 1 ;;\n  esac\n}\n\n";
   std::set<std::string> first, takesScene;
   std::map<std::string, std::string> second;
   for (const Documented& d : docs) {
@@ -195,14 +196,11 @@ std::string bashCompletion() {
       << "\" -- \"$cur\")); return 0; fi ;;\n";
   }
   b << "  esac\n"
-       "  if [[ $prev == --* ]] && [[ \" $(_poise_options \"$cmd\") \" == *\" $prev \"* ]]; then\n"
-       "    local values\n"
-       "    values=$(_poise_values \"$cmd\" \"$prev\") || true\n"
-       "    if [[ \" $(_poise_values_known \"$cmd\" \"$prev\") \" == \" yes \" ]]; then\n"
-       "      COMPREPLY=($(compgen -W \"$values\" -- \"$cur\"))\n"
-       "      [[ $prev == --object || $prev == --model ]] && COMPREPLY+=($(compgen -f -- \"$cur\"))\n"
-       "      return 0\n"
-       "    fi\n"
+       "  local values\n"
+       "  if [[ $prev == --* ]] && values=$(_poise_values \"$cmd\" \"$prev\"); then\n"
+       "    COMPREPLY=($(compgen -W \"$values\" -- \"$cur\"))\n"
+       "    [[ $prev == --object || $prev == --model ]] && COMPREPLY+=($(compgen -f -- \"$cur\"))\n"
+       "    return 0\n"
        "  fi\n"
        "  if [[ $cur == -* ]]; then\n"
        "    COMPREPLY=($(compgen -W \"$(_poise_options \"$cmd\") --raise-limits\" -- \"$cur\"))\n"
@@ -219,17 +217,6 @@ std::string bashCompletion() {
        "  COMPREPLY+=($(compgen -f -- \"$cur\"))\n"
        "  return 0\n"
        "}\n\n"
-       "# yes when the option's values are listed by _poise_values (else a file or a number follows)\n"
-       "_poise_values_known() {\n"
-       "  case \"$1 $2\" in\n";
-  for (const Documented& d : docs) {
-    for (const OptionSpec& o : d.spec.options) {
-      if (o.valueName.find('|') != std::string::npos || o.name == "object" || o.name == "model") {
-        b << "    \"" << d.words << " --" << o.name << "\") echo yes ;;\n";
-      }
-    }
-  }
-  b << "    *) echo no ;;\n  esac\n}\n\n"
        "complete -o default -F _poise poise poise-full\n";
   return b.str();
 }
