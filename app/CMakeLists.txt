@@ -7,6 +7,7 @@ add_library(poise_cli STATIC
   cli/cloud_command.cpp
   cli/statics_commands.cpp
   cli/compare_command.cpp
+  cli/sim_commands.cpp
   cli/loading.cpp
   cli/json_input.cpp
   cli/json_output.cpp
@@ -17,7 +18,7 @@ add_library(poise_cli STATIC
   cli/terminal_progress.cpp
 )
 target_include_directories(poise_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(poise_cli PUBLIC poise_core nlohmann_json::nlohmann_json)
+target_link_libraries(poise_cli PUBLIC poise_core poise_sim nlohmann_json::nlohmann_json)
 
 # poise_app: the ML and chart commands and the document/jobs shared with the GUI (Qt6::Core only)
 add_library(poise_app STATIC

@@ -43,3 +43,4 @@ target_link_libraries(poise_core
 set_target_properties(poise_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_subdirectory(ml)
+add_subdirectory(sim)

@@ -17,6 +17,8 @@ packages=(
   coinor-libclp-dev libboost-graph-dev nlohmann-json3-dev libqhull-dev
   # distributed training: Gloo's headers for c10d's ProcessGroupGloo
   libgloo-dev
+  # the simulator round trip: MuJoCo (in-process runs) and urdfdom (the URDF parser the tests use)
+  libmujoco-dev liburdfdom-dev
   # tests and benchmarks; clang's libFuzzer and sanitizer runtimes for scripts/hardening.sh
   libgtest-dev libbenchmark-dev clang libclang-rt-14-dev llvm
   # headless rendering

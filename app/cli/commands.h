@@ -25,6 +25,9 @@ int chart(const std::vector<std::string>& args, std::ostream& out, std::ostream&
 int serve(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int manual(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int completion(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int exportScene(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int simulate(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int compareSimulator(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 int compareEngines(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 }  // namespace poise::cli

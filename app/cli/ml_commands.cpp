@@ -14,6 +14,8 @@
 #include "cli/loading.h"
 #include "cli/ml_options.h"
 #include "cli/serve.h"
+#include "cli/json_input.h"
+#include "cli/sim_options.h"
 #include "cli/statics_options.h"
 #include "cli/terminal_progress.h"
 #include "poise/data_files.h"
@@ -489,7 +491,7 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
       "J and its gradient (the GUI stepper's input). --settle (beyond the paper) then moves each candidate\n"
       "along gravity — out of a body it penetrates or down onto the first body below — to rest in contact,\n"
       "levelled onto its nearest face if tilted by at most --settle-tilt, before it is validated. The same\n"
-      "seed gives the same candidates.\n"
+      "seed gives the same candidates. --simulate adds to each candidate MuJoCo's verdict (`simulate`).\n"
       "Exit 0 when at least one candidate is valid, 1 when none is.",
       withPyramid(joined({{{"object", "FILE", "object file (\"format\": \"poise-object\") or a shipped object's name", "cube"},
                    {"model", "FILE", "model file from `poise --no-gui train`, or a shipped model's name (e.g. all)", ""},
@@ -508,7 +510,8 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
                    {"settle", "", "beyond the paper: move each candidate along gravity to rest in contact", ""},
                    {"settle-max", "M", "largest settling shift (m); farther candidates stay as sampled", "0.1"},
                    {"settle-tilt", "DEG", "level a candidate tilted by at most DEG onto its face (0 = never)", "10"},
-                   {"out", "FILE", "output JSON (written atomically)", ""}}})),
+                   {"out", "FILE", "output JSON (written atomically)", ""}},
+                  simulateOptions()})),
       1, 1);
   if (!cl.parse(args)) {
     out << cl.help();
@@ -538,6 +541,7 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
   po.engine = cl.valueOr("engine", "lp");
 
   const std::optional<SettleOptions> settle = settleOptions(cl);
+  const std::optional<sim::SimulationOptions> simulation = simulateOptionsFrom(cl);
   ModelRun run = loadModelRun(cl, sceneFile, objectFile, modelFile, po, so.threads);
   const ml::DiffusionModel& model = run.model;
   const auto tField = Clock::now();
@@ -548,7 +552,14 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
   ml::SampleTiming timing;
   const auto poses = model.sample(input, clouds.objectCloud().points, clouds.objectCloud().normals, so,
                                   tracePath.empty() ? nullptr : &trace, &timing);
-  const SampledBatch batch = judgeCandidates(poses, clouds, settle, run.validity);
+  SampledBatch batch = judgeCandidates(poses, clouds, settle, run.validity);
+  const auto tSimulate = Clock::now();
+  if (simulation) {
+    for (auto& c : batch.candidates) {
+      c["simulation"] = simulatePlacement(run.scene, run.object.body, run.object.baseDirectory, poseFromJson(c["pose"]), *simulation);
+    }
+  }
+  const double simulateSeconds = secondsSince(tSimulate);
   const Json& candidates = batch.candidates;
   const int best = batch.best, validCount = batch.validCount;
   const double settleSeconds = batch.settleSeconds, validitySeconds = batch.validitySeconds;
@@ -561,6 +572,7 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
   j["steps"] = so.steps;
   j["eta"] = so.eta;
   j["settle"] = settle ? settleJson(*settle) : Json(nullptr);
+  j["simulation"] = simulation ? mujocoSettingsJson(*simulation) : Json(nullptr);
   j["candidates"] = candidates;
   j["best"] = best < 0 ? Json(nullptr) : Json(best);
   j["valid_count"] = validCount;
@@ -568,6 +580,7 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
                  {"observation_s", timing.observation},  {"network_s", timing.network},
                  {"guidance_s", timing.guidance},        {"settle_s", settleSeconds},
                  {"validity_s", validitySeconds},        {"per_batch_s", timing.total + settleSeconds + validitySeconds}};
+  if (simulation) j["timing"]["simulation_s"] = simulateSeconds;
   if (!tracePath.empty()) {
     Json t;
     t["format"] = "poise-sampling-trace";

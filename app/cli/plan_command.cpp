@@ -10,6 +10,7 @@
 #include "cli/json_output.h"
 #include "cli/loading.h"
 #include "cli/planner_options.h"
+#include "cli/sim_options.h"
 #include "cli/statics_options.h"
 #include "poise/limits.h"
 #include "poise/file_io.h"
@@ -75,17 +76,23 @@ int plan(const std::vector<std::string>& args, std::ostream& out, std::ostream& 
                  "the report is on stdout only and --out is not written (a file already there is kept).\n"
                  "--count N runs the planner N times in one process, with seeds S, S+1, …: one JSON line per run\n"
                  "(its \"seed\" and \"success\" included) on stdout as each finishes, and all of them in --out as\n"
-                 "JSON Lines; exit 0 when every run ended, found or not (the summary on stderr).",
-                 plannerOptions({{"object", "FILE", "object file (\"format\": \"poise-object\") or a shipped object's name", "cube"},
-                                 {"seed", "S", "planner seed", "0"},
-                                 {"count", "N", "runs with seeds S, S+1, …, as JSON Lines", "1"},
-                                 {"out", "FILE", "output JSON (written atomically)", ""}}),
+                 "JSON Lines; exit 0 when every run ended, found or not (the summary on stderr).\n"
+                 "--simulate adds MuJoCo's verdict on each pose found (`simulate`) as \"simulation\".",
+                 plannerOptions([] {
+                   std::vector<OptionSpec> o = {{"object", "FILE", "object file (\"format\": \"poise-object\") or a shipped object's name", "cube"},
+                                                {"seed", "S", "planner seed", "0"},
+                                                {"count", "N", "runs with seeds S, S+1, …, as JSON Lines", "1"},
+                                                {"out", "FILE", "output JSON (written atomically)", ""}};
+                   for (const auto& s : simulateOptions()) o.push_back(s);
+                   return o;
+                 }()),
                  1, 1);
   if (!cl.parse(args)) {
     out << cl.help();
     return kSuccess;
   }
   const PlannerOptions options = plannerOptionsFrom(cl);
+  const std::optional<sim::SimulationOptions> simulation = simulateOptionsFrom(cl);
   const auto seed = cl.seed("seed", 0);
   const auto count = cl.limited("count", 1, 1, inputLimits().candidates, raisedInputLimits().candidates, "runs");
   if (seed > std::numeric_limits<std::uint64_t>::max() - (count - 1)) {  // before the field is built
@@ -109,13 +116,19 @@ int plan(const std::vector<std::string>& args, std::ostream& out, std::ostream& 
     }
   }
   const Planner& planner = *made;
+  const auto simulated = [&](Json j, const PlanResult& r) {
+    if (simulation && r.success) {
+      j["simulation"] = simulatePlacement(scene.scene, objectSpec.body, objectSpec.baseDirectory, r.X_WO, *simulation);
+    }
+    return j;
+  };
   if (cl.value("count")) {
     std::string lines;
     std::size_t found = 0;
     for (std::size_t i = 0; i < count; ++i) {
       Rng rng(seed + i);
       const PlanResult r = planner.plan(rng);
-      const std::string line = seededPlanJson(seed + i, r, planner).dump();
+      const std::string line = simulated(seededPlanJson(seed + i, r, planner), r).dump();
       out << line << "\n" << std::flush;
       lines += line + "\n";
       found += r.success ? 1 : 0;
@@ -134,6 +147,7 @@ int plan(const std::vector<std::string>& args, std::ostream& out, std::ostream& 
   j["seed"] = seed;
   const Json details = planJson(r, planner);
   for (const auto& [k, v] : details.items()) j[k] = v;
+  j = simulated(j, r);
   out << j.dump(2) << "\n";
   // a failure keeps whatever --out held: the report of the last pose tried goes to stdout only
   if (!r.success) {

@@ -5,9 +5,10 @@ poise_add_test(NAME test_cli_ml LABEL cli SOURCES test_cli_ml.cpp LIBS Qt6::Core
 poise_add_test(NAME test_cli_reproduce LABEL cli SOURCES test_cli_reproduce.cpp LIBS Qt6::Core)
 poise_add_test(NAME test_cli_serve LABEL cli SOURCES test_cli_serve.cpp LIBS Qt6::Core)
 poise_add_test(NAME test_cli_install LABEL cli SOURCES test_cli_install.cpp LIBS Qt6::Core)
+poise_add_test(NAME test_cli_sim LABEL cli SOURCES test_cli_sim.cpp LIBS Qt6::Core)
 poise_add_test(NAME test_cli_distributed LABEL cli SOURCES test_cli_distributed.cpp LIBS Qt6::Core)
 foreach(t test_cli test_cli_statics test_cli_planner test_cli_ml test_cli_reproduce test_cli_serve test_cli_install
-        test_cli_distributed)
+        test_cli_distributed test_cli_sim)
   target_include_directories(${t} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
   add_dependencies(${t} poise)
 endforeach()

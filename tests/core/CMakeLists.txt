@@ -10,3 +10,11 @@ poise_add_test(NAME test_decoupled LABEL core SOURCES test_decoupled.cpp LIBS po
 foreach(t test_scene_io test_mass_properties test_clouds test_variation test_architecture test_statics test_validity test_planner test_decoupled)
   target_include_directories(${t} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 endforeach()
+
+# the simulator round trip: MuJoCo's loader and urdfdom, the real parsers, read what Poise exports
+find_package(mujoco 2.2 REQUIRED)
+find_package(urdfdom REQUIRED)
+find_package(console_bridge REQUIRED)
+poise_add_test(NAME test_simulation LABEL core SOURCES test_simulation.cpp
+  LIBS poise_sim mujoco::mujoco urdfdom::urdfdom_model console_bridge::console_bridge)
+target_include_directories(test_simulation PRIVATE ${CMAKE_SOURCE_DIR}/tests)
