@@ -32,6 +32,7 @@ add_library(poise_app STATIC
   jobs/job.cpp
   jobs/statics_jobs.cpp
   jobs/ml_jobs.cpp
+  jobs/sim_jobs.cpp
   autosave.cpp
 )
 target_include_directories(poise_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,3 +1,4 @@
+#include "jobs/sim_jobs.h"
 #include "main_window.h"
 
 #include <QAction>
@@ -147,6 +148,7 @@ MainWindow::MainWindow(QWidget* parent)
   connect(editActions_, &EditActions::message, this, show);
   connect(heatmap_, &HeatmapPanel::message, this, show);
   connect(placement_, &PlacementPanel::message, this, show);
+  connect(placement_, &PlacementPanel::posesToShow, view_, &SceneView::showPoses);
   connect(denoising_, &DenoisingPanel::message, this, show);
   connect(training_, &TrainingPanel::message, this, show);
   // a freshly trained model goes straight to the stepper
@@ -213,6 +215,10 @@ void MainWindow::createMenus() {
   file->addSeparator();
   QAction* exportField = file->addAction(tr("Export &Heatmap (PLY)…"), this, &MainWindow::exportField);
   exportField->setObjectName(QStringLiteral("actionExportField"));
+  QAction* mjcf = file->addAction(tr("Export for &MuJoCo (MJCF)…"), this, [this] { exportForSimulator(true); });
+  mjcf->setObjectName(QStringLiteral("actionExportMjcf"));
+  QAction* urdf = file->addAction(tr("Export as &URDF…"), this, [this] { exportForSimulator(false); });
+  urdf->setObjectName(QStringLiteral("actionExportUrdf"));
   QAction* screenshot = file->addAction(tr("Save &Screenshot (PNG)…"), this, &MainWindow::saveScreenshot);
   screenshot->setObjectName(QStringLiteral("actionSaveScreenshot"));
   file->addSeparator();
@@ -275,6 +281,8 @@ void MainWindow::createMenus() {
   QAction* loadObject = analysis->addAction(tr("Load &Object to Place…"), placement_, &PlacementPanel::chooseObject);
   loadObject->setObjectName(QStringLiteral("actionLoadObject"));
   QAction* plan = analysis->addAction(tr("&Plan Placement"), placement_, &PlacementPanel::plan);
+  QAction* simulate = analysis->addAction(tr("Check in Si&mulation"), placement_, &PlacementPanel::checkInSimulation);
+  simulate->setObjectName(QStringLiteral("actionCheckInSimulation"));
   plan->setObjectName(QStringLiteral("actionPlan"));
   analysis->addSeparator();
   QAction* loadModel = analysis->addAction(tr("Load Diffusion &Model…"), denoising_, &DenoisingPanel::chooseModel);
@@ -306,6 +314,19 @@ void MainWindow::exportField() {
   QString error;
   if (!heatmap_->exportPly(path, &error)) QMessageBox::critical(this, tr("Cannot export"), error);
   else statusBar()->showMessage(tr("Wrote %1").arg(QFileInfo(path).fileName()), 8000);
+}
+
+void MainWindow::exportForSimulator(bool mjcf) {
+  const QString path = QFileDialog::getSaveFileName(this, mjcf ? tr("Export for MuJoCo") : tr("Export as URDF"), QString(),
+                                                    mjcf ? tr("MuJoCo models (*.xml)") : tr("URDF robots (*.urdf)"));
+  if (path.isEmpty()) return;
+  try {
+    app::exportForSimulator(document_->scene(), mjcf ? sim::ExportFormat::Mjcf : sim::ExportFormat::Urdf,
+                            QFile::encodeName(path).toStdString());
+    statusBar()->showMessage(tr("Wrote %1").arg(QFileInfo(path).fileName()), 8000);
+  } catch (const std::exception& e) {
+    QMessageBox::critical(this, tr("Cannot export"), QString::fromStdString(e.what()));
+  }
 }
 
 void MainWindow::saveScreenshot() {

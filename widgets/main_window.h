@@ -59,6 +59,7 @@ class MainWindow : public QMainWindow {
  public Q_SLOTS:
   void exportField();
   void saveScreenshot();
+  void exportForSimulator(bool mjcf);
   /// open scenes, load objects, import meshes (what the view's drop delivers)
   void openDroppedFiles(const QStringList& paths);
 

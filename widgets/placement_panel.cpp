@@ -7,10 +7,13 @@
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QLabel>
+#include <QSlider>
+#include <algorithm>
 #include <QPushButton>
 #include <QUndoStack>
 #include <QVBoxLayout>
 
+#include "jobs/sim_jobs.h"
 #include "jobs/statics_jobs.h"
 #include "poise/data_files.h"
 #include "poise/scene_io.h"
@@ -68,7 +71,27 @@ PlacementPanel::PlacementPanel(app::SceneDocument* document, QUndoStack* undoSta
   report_->setWordWrap(true);
   report_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   layout->addWidget(report_);
+  simulate_ = new QPushButton(tr("Check in Simulation"), this);
+  simulate_->setObjectName(QStringLiteral("placementSimulate"));
+  simulate_->setToolTip(tr("Run the scene with the object in MuJoCo for 2 s from rest and play the motion back"));
+  layout->addWidget(simulate_);
+  simulation_ = new QLabel(this);
+  simulation_->setObjectName(QStringLiteral("placementSimulation"));
+  simulation_->setWordWrap(true);
+  simulation_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  layout->addWidget(simulation_);
+  auto* timeRow = new QHBoxLayout;
+  time_ = new QSlider(Qt::Horizontal, this);
+  time_->setObjectName(QStringLiteral("placementTime"));
+  time_->setEnabled(false);
+  timeLabel_ = new QLabel(this);
+  timeLabel_->setObjectName(QStringLiteral("placementTimeLabel"));
+  timeRow->addWidget(time_, 1);
+  timeRow->addWidget(timeLabel_);
+  layout->addLayout(timeRow);
   layout->addStretch(1);
+  connect(simulate_, &QPushButton::clicked, this, &PlacementPanel::checkInSimulation);
+  connect(time_, &QSlider::valueChanged, this, &PlacementPanel::showFrame);
 
   connect(load_, &QPushButton::clicked, this, &PlacementPanel::chooseObject);
   connect(remove_, &QPushButton::clicked, this, &PlacementPanel::removeObject);
@@ -95,6 +118,62 @@ PlacementPanel::~PlacementPanel() {
     planJob_->cancel();
     planJob_->wait();
   }
+  if (simulateJob_) {
+    simulateJob_->cancel();
+    simulateJob_->wait();
+  }
+}
+
+QString PlacementPanel::simulationText() const { return simulation_->text(); }
+
+bool PlacementPanel::waitSimulated(int ms) {
+  return app::processEventsUntil([this] { return simulateJob_ == nullptr; }, ms);
+}
+
+int PlacementPanel::frameCount() const { return simulated_ ? static_cast<int>(simulated_->report().frames.size()) : 0; }
+
+void PlacementPanel::showFrame(int frame) {
+  if (!simulated_ || simulated_->report().frames.empty()) return;
+  const auto& frames = simulated_->report().frames;
+  const std::size_t f = static_cast<std::size_t>(std::clamp(frame, 0, static_cast<int>(frames.size()) - 1));
+  timeLabel_->setText(tr("t = %1 s").arg(frames[f].time, 0, 'f', 2));
+  Q_EMIT posesToShow(simulated_->framePoses(f));
+}
+
+void PlacementPanel::checkInSimulation() {
+  if (simulateJob_ || !document_->scene().object) return;
+  simulateJob_ = new app::SimulationJob(document_->scene(), {}, this);
+  simulate_->setEnabled(false);
+  simulate_->setText(tr("Simulating…"));
+  simulation_->setText(tr("MuJoCo is running the scene…"));
+  simulation_->setStyleSheet(QString::fromLatin1(kPendingStyle));
+  connect(simulateJob_, &app::Job::done, this, [this] {
+    app::SimulationJob* job = simulateJob_;
+    simulateJob_ = nullptr;
+    simulate_->setText(tr("Check in Simulation"));
+    simulate_->setEnabled(document_->scene().object.has_value());
+    if (job->state() == app::Job::State::Finished) {
+      const sim::SimulationReport& r = job->report();
+      const bool settled = r.verdict == sim::SimulationVerdict::Settled;
+      simulation_->setText(tr("MuJoCo: %1").arg(QString::fromStdString(r.summary(job->options()))));
+      simulation_->setStyleSheet(QString::fromLatin1(settled ? kValidStyle : kInvalidStyle));
+      simulated_.reset(job);
+      time_->setRange(0, std::max(0, frameCount() - 1));
+      time_->setEnabled(frameCount() > 1);
+      time_->setValue(time_->maximum());
+      showFrame(time_->value());
+      Q_EMIT message(tr("Simulation: %1").arg(QString::fromStdString(r.summary(job->options()))));
+      return;
+    }
+    if (job->state() == app::Job::State::Failed) {
+      simulation_->setText(tr("Cannot simulate: %1").arg(job->errorText()));
+      simulation_->setStyleSheet(QString::fromLatin1(kInvalidStyle));
+    } else {
+      simulation_->clear();
+    }
+    job->deleteLater();
+  });
+  simulateJob_->start();
 }
 
 QString PlacementPanel::reportText() const { return report_->text(); }
@@ -110,6 +189,16 @@ void PlacementPanel::refresh() {
   for (QDoubleSpinBox* box : pose_) box->setEnabled(have);
   remove_->setEnabled(have);
   plan_->setEnabled(have && !planJob_);
+  simulate_->setEnabled(have && !simulateJob_);
+  // a simulation of the scene as it was says nothing about the edited one
+  if (simulated_) {
+    simulated_.reset();
+    simulation_->clear();
+    simulation_->setStyleSheet(QString());
+    time_->setEnabled(false);
+    timeLabel_->clear();
+    Q_EMIT posesToShow({});
+  }
   if (have) {
     const Pose& X = scene.object->X_WB;
     const Eigen::Vector3d rpy = rpyDegreesFromQuaternion(X.orientation);

@@ -202,6 +202,21 @@ void SceneView::setScene(const SceneSpec& scene) {
   resetCamera();
 }
 
+void SceneView::showPoses(const std::vector<Pose>& X_WB) {
+  Impl& d = *impl_;
+  const auto place = [](BodyProps& props, const Pose& X) {
+    if (!props.surface) return;
+    props.surface->SetUserMatrix(toMatrix(X));
+    props.edges->SetUserMatrix(toMatrix(X));
+  };
+  for (std::size_t i = 0; i < d.bodies.size() && i < d.geometry.size(); ++i) {
+    place(d.bodies[i], i < X_WB.size() ? X_WB[i] : d.geometry[i].X_WB);
+  }
+  if (d.objectGeometry) place(d.objectProps, d.bodies.size() < X_WB.size() ? X_WB[d.bodies.size()] : d.objectGeometry->X_WB);
+  d.renderer->ResetCameraClippingRange();
+  d.widget->update();
+}
+
 void SceneView::updateScene(const SceneSpec& scene) {
   impl_->build(this, scene);
   impl_->renderer->ResetCameraClippingRange();

@@ -37,6 +37,10 @@ class SceneView : public QWidget {
   /// Degrees of yaw per pixel of horizontal Alt+drag (bodyRotated).
   static constexpr double kRotateDegreesPerPixel = 0.5;
 
+  /// Draw the bodies at other poses than the scene's (simulation playback): one pose per scene body, in
+  /// scene order, then the object's when it is drawn. An empty list puts every body back at its pose.
+  void showPoses(const std::vector<Pose>& X_WB);
+
   /// Draw the heatmap: one point per cloud point in the given colour (nullptr or empty: none).
   void setField(const PointCloud* field, const std::vector<QColor>& colors);
   /// The heatmap point drawn nearest to `pos` (widget pixels) within `radius` pixels, or -1.

@@ -1,5 +1,6 @@
 #include "cli/cli.h"
 
+#include <algorithm>
 #include <functional>
 #include <map>
 
@@ -61,9 +62,11 @@ std::string overview() {
       "usage: poise [scene.json]                 open the workbench\n"
       "       poise --no-gui <command> [options] run a command headless\n"
       "       poise --version\n\ncommands:\n";
+  std::size_t width = 0;
+  for (const auto& c : commands()) width = std::max(width, c.words.size());
   for (const auto& c : commands()) {
     std::string left = "  " + c.words;
-    left.resize(20, ' ');
+    left.resize(width + 4, ' ');
     out += left + c.summary + "\n";
   }
   out += "\nRun `poise --no-gui <command> --help` for the options of one command.\n"

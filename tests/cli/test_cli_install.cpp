@@ -146,7 +146,7 @@ class TestCliInstall : public QObject {
                  qPrintable(words + " --" + o.captured(1)));
       }
     }
-    QCOMPARE(commands, 20);
+    QCOMPARE(commands, 23);
     QVERIFY(text.contains(".SS \"dataset merge\""));
     QProcess groff;
     groff.start("groff", {"-man", "-k", "-Tutf8", "-ww", "-z", page});

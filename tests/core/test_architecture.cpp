@@ -1,4 +1,5 @@
-// Layering rules of ARCHITECTURE.md: core/ includes no Qt or VTK header, and torch only inside core/ml/.
+// Layering rules: core/ includes no Qt or VTK header, torch only inside core/ml/, and MuJoCo's headers only
+// in core/sim/src/simulate.cpp (everything else sees Poise's types).
 #include <QDirIterator>
 #include <QRegularExpression>
 #include <QtTest>
@@ -19,6 +20,7 @@ class TestArchitecture : public QObject {
     QVERIFY(QDir(core).exists());
     const QRegularExpression& qtOrVtk = qtOrVtkInclude();
     const QRegularExpression torch("^\\s*#\\s*include\\s*[<\"]\\s*(torch|ATen|c10|caffe2)/");
+    const QRegularExpression mujoco("^\\s*#\\s*include\\s*[<\"]\\s*mujoco/");
     QStringList offenders;
     int files = 0;
     QDirIterator it(core, {"*.h", "*.hpp", "*.cpp", "*.cc", "*.cxx", "*.inl"}, QDir::Files,
@@ -27,13 +29,15 @@ class TestArchitecture : public QObject {
       const QString path = it.next();
       ++files;
       const bool inMl = path.contains("/core/ml/");
+      const bool mayUseMujoco = path.endsWith("/core/sim/src/simulate.cpp");
       QFile f(path);
       QVERIFY(f.open(QIODevice::ReadOnly));
       int line = 0;
       for (const QByteArray& raw : f.readAll().split('\n')) {
         ++line;
         const QString text = QString::fromUtf8(raw);
-        if (qtOrVtk.match(text).hasMatch() || (!inMl && torch.match(text).hasMatch())) {
+        if (qtOrVtk.match(text).hasMatch() || (!inMl && torch.match(text).hasMatch()) ||
+            (!mayUseMujoco && mujoco.match(text).hasMatch())) {
           offenders << QString("%1:%2: %3").arg(path).arg(line).arg(text.trimmed());
         }
       }

@@ -11,6 +11,7 @@
 #include <QLabel>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QSlider>
 #include <QSpinBox>
 #include <QSurfaceFormat>
 #include <QTemporaryDir>
@@ -25,6 +26,7 @@
 #include "training_panel.h"
 #include "file_actions.h"
 #include "heatmap_panel.h"
+#include "jobs/sim_jobs.h"
 #include "jobs/statics_jobs.h"
 #include "main_window.h"
 #include "placement_panel.h"
@@ -139,6 +141,53 @@ class TestWorkbenchGl : public QObject {
     QTRY_VERIFY_WITH_TIMEOUT(!window.heatmapPanel()->isRunning(), 60000);
     QCOMPARE(window.heatmapPanel()->findChild<QProgressBar*>("heatmapProgress")->format(), QString("cancelled"));
     QVERIFY(window.heatmapPanel()->field());  // the previous field stays
+  }
+
+  // Analysis > Check in Simulation: MuJoCo on a worker, the verdict beside the statics verdict, the time
+  // slider plays the motion back in the view; an edit clears it. File > Export writes MJCF.
+  void checkInSimulationPlaysTheMotionBack() {
+    MainWindow window;
+    window.resize(1280, 800);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QVERIFY(window.fileActions()->openFile(scenePath("table.json")));
+    PlacementPanel* panel = window.placementPanel();
+    QVERIFY(panel->loadObject(scenePath("objects/cube.json")));
+    auto* x = panel->findChild<QDoubleSpinBox*>("placementX");
+    panel->findChild<QDoubleSpinBox*>("placementZ")->setValue(2.93);
+    x->setValue(2.1);  // past |x| = 1.8: the table tips
+    QVERIFY(panel->waitIdle(60000));
+    QVERIFY(!panel->reportValid());
+    const QImage before = window.sceneView()->grabImage();
+    window.findChild<QAction*>(QStringLiteral("actionCheckInSimulation"))->trigger();
+    QVERIFY(panel->isSimulating());
+    QVERIFY(panel->waitSimulated(120000));
+    QVERIFY2(panel->simulationText().startsWith("MuJoCo: moved: "), qPrintable(panel->simulationText()));
+    QCOMPARE(panel->frameCount(), 61);  // 2 s at 30 frames a second, and t = 0
+    auto* slider = panel->findChild<QSlider*>(QStringLiteral("placementTime"));
+    QVERIFY(slider->isEnabled());
+    QCOMPARE(slider->value(), 60);
+    QCOMPARE(panel->findChild<QLabel*>(QStringLiteral("placementTimeLabel"))->text(), QString("t = 2.00 s"));
+    const QImage after = window.sceneView()->grabImage();
+    QVERIFY(after != before);  // the bodies are drawn where the run left them
+    saveShot(window, "workbench-simulation.png");
+    slider->setValue(0);
+    QCOMPARE(panel->findChild<QLabel*>(QStringLiteral("placementTimeLabel"))->text(), QString("t = 0.00 s"));
+    QCOMPARE(window.sceneView()->grabImage(), before);  // t = 0: the scene as placed
+
+    x->setValue(1.5);  // an edit: the old run says nothing about the new pose
+    QVERIFY(panel->simulationText().isEmpty());
+    QVERIFY(!slider->isEnabled());
+    window.findChild<QAction*>(QStringLiteral("actionCheckInSimulation"))->trigger();
+    QVERIFY(panel->waitSimulated(120000));
+    QVERIFY2(panel->simulationText().startsWith("MuJoCo: settled: "), qPrintable(panel->simulationText()));
+
+    QTemporaryDir dir;
+    const std::string path = dir.filePath("table.xml").toStdString();
+    app::exportForSimulator(window.document()->scene(), sim::ExportFormat::Mjcf, path);
+    QFile xml(QString::fromStdString(path));
+    QVERIFY(xml.open(QIODevice::ReadOnly));
+    QVERIFY(xml.readAll().contains("<body name=\"cube\""));
   }
 
   void placeTheCubeUndoSaveReopen() {
