@@ -42,6 +42,10 @@ step "poise --version: $(/usr/bin/poise --version)"
 /usr/bin/poise --no-gui sample table --model all --count 4 --out placements.json 2>&1 | tail -1 >&2
 grep -q '"valid": true' placements.json
 step "sample on the installed data: $(grep -c '"valid": true' placements.json) of 4 candidates valid"
+/usr/bin/poise --no-gui simulate table --placement 0,0,2.93,0,0,0,1 --out simulated.json 2>/dev/null >/dev/null
+grep -q '"verdict": "settled"' simulated.json
+/usr/bin/poise --no-gui export table --format urdf --out table.urdf 2>/dev/null
+step "MuJoCo run and URDF export on the installed data: ok"
 
 man -l /usr/share/man/man1/poise.1.gz >/dev/null
 grep -q "sample table --model all" <<< "$(MANWIDTH=80 man poise 2>/dev/null)"
