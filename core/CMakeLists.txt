@@ -27,6 +27,7 @@ add_library(poise_core STATIC
   src/decoupled_topple.cpp
   src/decoupled_linkage.cpp
   src/decoupled_mechanism.cpp
+  src/decoupled_rotation.cpp
   src/robustness_decoupled.cpp
   src/robustness_engines.cpp
   src/validity.cpp

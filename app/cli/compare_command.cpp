@@ -203,7 +203,8 @@ Cause causeOf(const SceneComparison& c, std::size_t i) {
   const DecoupledExplanation& x = c.why[i];
   if (d >= lp && d <= outer * (1 + 1e-9)) return Cause::Bracket;
   if (d > lp) return c.lpMotions[i] >= 2 ? Cause::OverSeveral : Cause::OverOneGroup;
-  return x.result.mode == "topple" && x.slidingContacts > 0 ? Cause::UnderSliding : Cause::UnderOther;
+  const bool slides = x.result.mode == "rotational slip" || (x.result.mode == "topple" && x.slidingContacts > 0);
+  return slides ? Cause::UnderSliding : Cause::UnderOther;
 }
 
 bool meetsTargets(const SceneComparison& c) {
@@ -398,14 +399,15 @@ std::string report(const std::vector<SceneComparison>& scenes, const std::vector
         "that the LP finds on Balance. "
      << rockingFrameExample(scenes) << "\n"
      << "2. **One rigid group, but a motion the decoupled engine does not try (decoupled above the LP).** "
-        "Translations are assessed by the max-flow and rotations only about hull edges (and the normal "
-        "through the centre of friction), separately. A push that does not pass through the centre of "
-        "friction of a sliding interface makes the LP turn the group about an instantaneous centre of "
-        "rotation between those extremes, often while tilting it (a screw motion); that combined motion "
-        "needs less force than either extreme, increasingly with the offset of the push: sideways pushes "
-        "away from the middle of a face, e.g. on the Cantilever's pier and counterweight.\n"
+        "Translations are assessed by the max-flow, rotations about hull edges, and — beyond the paper — "
+        "rotational slip: the pushed body (and the group its translation cut moves) turning about the normal "
+        "of its sliding interfaces through the centre that needs the least force, found per push. What "
+        "remains here are motions that combine these: the LP turns a group about an instantaneous axis "
+        "while tilting it (a screw motion), or slides one part while another tips, which needs less force "
+        "than any single kind — oblique and low sideways pushes, e.g. on the Cantilever's pier.\n"
      << "3. **Friction from frozen normal forces (decoupled below the LP).** Rotations in which contacts "
-        "slide (twists about vertical hull edges, e.g. a leg turning about one of its corners under a slab) "
+        "slide (rotational slip, and twists about vertical hull edges, e.g. a leg turning about one of its "
+        "corners under a slab) "
         "are resisted by μ times the minimum-norm normal forces under gravity. In the LP the push itself "
         "moves load between supports — pressing a sliding contact harder — so the LP can carry more, and "
         "the decoupled value under-estimates. The minimum-norm forces are one particular equilibrium: for "

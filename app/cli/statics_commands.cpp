@@ -65,7 +65,11 @@ void explainDecoupled(const StaticsModel& m, const DecoupledExplanation& x, Json
   j["mode"] = x.result.mode.empty() ? Json(nullptr) : Json(x.result.mode);
   j["slip"] = number(x.slip);
   j["topple"] = number(x.topple);
-  if (x.result.mode == "slip") {
+  j["rotational_slip"] = number(x.rotation);
+  if (x.result.mode == "rotational slip") {
+    j["bodies"] = bodyNames(m, x.rotationBodies);
+    j["axis"] = {{"point", vec(x.rotationCentre)}, {"direction", vec(x.rotationAxis)}, {"kind", "rotational slip"}};
+  } else if (x.result.mode == "slip") {
     j["bodies"] = bodyNames(m, x.slipBodies);
     Json sliding = Json::array();
     for (int i : x.slidingInterfaces) {
@@ -122,6 +126,13 @@ Json robustnessAnswer(const StaticsModel& model, RobustnessEngine& engine, const
                       const Eigen::Vector3d& e_W) {
   const int body = bodyAtPoint(model, p_W, 1e-6);
   if (body < 0) throw std::invalid_argument("point: not on the surface of any movable body (within 1e-6 m)");
+  // the decoupled engine says what governs each answer, as the single-point form does
+  if (auto* decoupled = dynamic_cast<DecoupledEngine*>(&engine)) {
+    const DecoupledExplanation x = decoupled->explain({body, p_W, e_W});
+    Json j = {{"robustness", number(x.result.value)}, {"body", describeBody(model, body)}, {"point", vec(p_W)}, {"direction", vec(e_W)}};
+    explainDecoupled(model, x, j);
+    return j;
+  }
   const RobustnessResult r = engine.evaluate({body, p_W, e_W});
   return {{"robustness", number(r.value)}, {"body", describeBody(model, body)}, {"point", vec(p_W)}, {"direction", vec(e_W)}};
 }

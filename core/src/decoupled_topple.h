@@ -6,6 +6,7 @@
 // Beyond the paper, a four-bar linkage is a candidate too: several bodies turning at different rates, with
 // the power that resists the motion; a query divides it by the power of its push.
 #include <Eigen/Core>
+#include <limits>
 #include <vector>
 
 #include "poise/geometry.h"
@@ -113,6 +114,29 @@ std::vector<CutContact> contactsBetween(const StaticsModel& model, const std::ve
   }
   return out;
 }
+
+/// Rotational slip of a group on its cut: the group turns about an axis along the cut's common normal a
+/// (every cut contact's normal must be along a, else there is none) through a centre c in the cut's plane,
+/// every contact sliding with friction μ·N against its speed; N are the contacts' current normal forces,
+/// scaled together by the push's share along a. The push F·e at p then balances the friction's power:
+/// F = Σ μ N |c − q| / (|e · (a × (p − c))| + (e·a / ΣN) Σ μ N |c − q|), minimised over c. Translation
+/// slip is the limit of c far away, so the value never exceeds the group's translation slip on this cut.
+struct RotationalSlip {
+  double value = std::numeric_limits<double>::infinity();
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< a point of the axis (in the cut's plane)
+  Eigen::Vector3d axis = Eigen::Vector3d::Zero();    ///< unit; the group turns positively about it
+};
+/// A cut prepared for rotational slip: its plane and its loaded contacts in plane coordinates.
+struct RotationPlane {
+  bool valid = false;                   ///< every contact normal along `a`, and some contact carries load
+  Eigen::Vector3d a, u, v;              ///< normal (into the group) and an in-plane frame
+  double height = 0;                    ///< the plane's offset along a
+  std::vector<Eigen::Vector2d> q;       ///< loaded contacts
+  std::vector<double> muN;              ///< μ N per loaded contact
+  double totalN = 0;
+};
+RotationPlane prepareRotationPlane(const std::vector<CutContact>& cut);
+RotationalSlip rotationalSlip(const RotationPlane& plane, const Eigen::Vector3d& p, const Eigen::Vector3d& e);
 
 /// What the toppling and linkage searches read about the model, built once per engine.
 struct ContactGraph {

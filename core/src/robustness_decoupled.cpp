@@ -2,6 +2,7 @@
 // capacities, a max-flow over the interface graph and the prepared toppling candidates.
 #include "poise/robustness_decoupled.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -23,6 +24,7 @@ struct DecoupledEngine::Prepared {
   std::vector<int> arcInterface;          ///< per arc: interface index
   std::vector<double> arcSign;            ///< per arc: +1 if it pushes body b of the interface (d = +e)
   std::vector<detail::ToppleSet> topple;  ///< per body (empty for fixed bodies)
+  std::vector<detail::RotationPlane> rotation;  ///< per body: its own cut, for rotational slip
   bool truncated = false;
 };
 
@@ -74,6 +76,13 @@ DecoupledEngine::DecoupledEngine(const StaticsModel& model, const DecoupledOptio
       p->truncated = p->truncated || p->topple[i].truncated;
     }
     if (options.linkages) detail::prepareLinkages(graph, p->topple);
+    p->rotation.resize(m.bodies.size());
+    for (std::size_t i = 0; i < m.bodies.size(); ++i) {
+      if (m.bodies[i].fixed || !options.rotationalSlip) continue;
+      const int self = static_cast<int>(i);
+      p->rotation[i] = detail::prepareRotationPlane(detail::contactsBetween(
+          m, p->forces, p->firstContact, [&](int b) { return b == self; }, [&](int b) { return b != self; }));
+    }
   }
   prepared_ = std::move(p);
 }
@@ -186,8 +195,32 @@ DecoupledExplanation DecoupledEngine::explain(const RobustnessQuery& q) {
     out.slidingContacts = best->sliding;
     out.draggingContacts = best->dragging;
   }
-  out.result.value = std::min(out.slip, out.topple);
-  if (std::isfinite(out.result.value)) out.result.mode = out.slip <= out.topple ? "slip" : "topple";
+  out.rotation = kInf;
+  if (p.options.rotationalSlip) {
+    // the pushed body alone, and the group the translation cut moves, each turning on its own cut
+    const auto consider = [&](const detail::RotationPlane& plane, const std::vector<int>& group) {
+      const detail::RotationalSlip r = detail::rotationalSlip(plane, unit.p_W, unit.e_W);
+      if (r.value < out.rotation) {
+        out.rotation = r.value;
+        out.rotationBodies = group;
+        out.rotationCentre = r.centre;
+        out.rotationAxis = r.axis;
+      }
+    };
+    consider(p.rotation[static_cast<std::size_t>(q.body)], {q.body});
+    if (out.slipBodies.size() > 1) {
+      std::vector<char> in(m.bodies.size(), 0);
+      for (int b : out.slipBodies) in[static_cast<std::size_t>(b)] = 1;
+      consider(detail::prepareRotationPlane(detail::contactsBetween(
+                   m, p.forces, p.firstContact, [&](int b) { return in[static_cast<std::size_t>(b)] != 0; },
+                   [&](int b) { return in[static_cast<std::size_t>(b)] == 0; })),
+               out.slipBodies);
+    }
+  }
+  out.result.value = std::min({out.slip, out.rotation, out.topple});
+  if (std::isfinite(out.result.value)) {
+    out.result.mode = out.slip <= out.result.value ? "slip" : out.rotation <= out.result.value ? "rotational slip" : "topple";
+  }
   return out;
 }
 

@@ -13,6 +13,7 @@ std::unique_ptr<RobustnessEngine> makeRobustnessEngine(const std::string& name, 
     DecoupledOptions options;
     options.pyramid = pyramid;
     options.linkages = name == "decoupled";  // decoupled-paper: the paper's rigid-group candidates only
+    options.rotationalSlip = name == "decoupled";
     return makeDecoupledEngine(model, options);
   }
   std::string known;

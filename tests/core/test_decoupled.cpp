@@ -352,6 +352,73 @@ class TestDecoupled : public QObject {
     }
   }
 
+  // a slab on two thin posts pushed sideways at a corner pivots on the far post and drags over the near
+  // one: with point supports of W/2 at x = ±0.9 the rotation about the far post costs
+  // F = μ (W/2) · 1.8 / (0.99 + 0.9), well below the translation slip μ W; the posts' 1 cm patches move it
+  // by far less than 1 %
+  void rotationalSlipOfASlabOnTwoPosts() {
+    SceneSpec s = groundScene(0.5);
+    s.bodies.push_back(box("post_left", {0.01, 0.01, 0.5}, {-0.9, 0, 0.25}, 0, true));
+    s.bodies.push_back(box("post_right", {0.01, 0.01, 0.5}, {0.9, 0, 0.25}, 0, true));
+    s.bodies.push_back(box("slab", {2, 1, 0.1}, {0, 0, 0.55}, 1));
+    const Eigen::Vector3d p(0.99, 0.5, 0.501), e(0, -1, 0);
+    const DecoupledExplanation r = explain(s, "slab", p, e);
+    const double expected = 0.5 * (g / 2) * 1.8 / (0.99 + 0.9);
+    QVERIFY2(within(r.result.value, expected, 0.01), describe(r.result.value, expected));
+    QCOMPARE(r.result.mode, std::string("rotational slip"));
+    QVERIFY2(within(r.slip, 0.5 * g, 1e-9), describe(r.slip, 0.5 * g));
+    QVERIFY((r.rotationCentre.head<2>() - Eigen::Vector2d(-0.9, 0)).norm() < 0.01);
+    QVERIFY(std::abs(r.rotationCentre.z() - 0.5) < 1e-12);
+    QCOMPARE(std::abs(r.rotationAxis.z()), 1.0);
+    // the LP (64-sided pyramid) resists about as much: a few per cent more, as it may shift the posts' loads
+    FrictionPyramid fine;
+    fine.sides = 64;
+    const StaticsModel model = compile(s);
+    const double exact = makeLimitAnalysisEngine(model, fine)->evaluate({model.findBody("slab"), p, e}).value;
+    QVERIFY2(within(r.result.value, exact, 0.05), describe(r.result.value, exact));
+    // the paper's candidates turn the slab about its centre of friction only (between the posts):
+    // μ (W/2) · 1.8 / 0.99
+    DecoupledOptions paper;
+    paper.linkages = false;
+    paper.rotationalSlip = false;
+    const double centred = DecoupledEngine(model, paper).evaluate({model.findBody("slab"), p, e}).value;
+    QVERIFY2(within(centred, 0.5 * (g / 2) * 1.8 / 0.99, 0.01), describe(centred, 0.5 * (g / 2) * 1.8 / 0.99));
+  }
+
+  // the side and oblique pushes that the engine overestimated by up to 60 % before rotational slip
+  // (64-sided pyramids; LP values of the limit-analysis engine)
+  void sidePushesNearTheLp_data() {
+    QTest::addColumn<QString>("file");
+    QTest::addColumn<QString>("body");
+    QTest::addColumn<QList<double>>("pe");
+    QTest::addColumn<double>("below");
+    QTest::addColumn<double>("above");
+    QTest::newRow("table") << "scenes/table.json" << "top" << QList<double>{3.0, 1.418, 2.104, -1, 0, 0} << 0.10 << 0.0;
+    QTest::newRow("shelf") << "scenes/shelf.json" << "top" << QList<double>{2.754, 1.5, 3.177, 0, -1, 0} << 0.02 << 0.0;
+    QTest::newRow("balance") << "scenes/balance.json" << "upper_slab" << QList<double>{1.465, 1.5, 2.87, 0, -1, 0} << 0.0 << 0.01;
+    QTest::newRow("cantilever") << "scenes/cantilever.json" << "pier" << QList<double>{-1.0, -1.351, 0.596, 0.881, -0.45, 0.149} << 0.04 << 0.0;
+  }
+  void sidePushesNearTheLp() {
+    QFETCH(QString, file);
+    QFETCH(QString, body);
+    QFETCH(QList<double>, pe);
+    const Eigen::Vector3d p(pe[0], pe[1], pe[2]), e(pe[3], pe[4], pe[5]);
+    QFETCH(double, below);
+    QFETCH(double, above);
+    const SceneSpec s = loadShipped(file.toStdString().c_str());
+    const StaticsModel model = compile(s);
+    FrictionPyramid fine;
+    fine.sides = 64;
+    const RobustnessQuery q{model.findBody(body.toStdString()), p, e.normalized()};
+    const double exact = makeLimitAnalysisEngine(model, fine)->evaluate(q).value;
+    DecoupledOptions o;
+    o.pyramid = fine;
+    const DecoupledExplanation r = DecoupledEngine(model, o).explain(q);
+    QCOMPARE(r.result.mode, std::string("rotational slip"));
+    // on the safe side of the LP or within 1 % above it, no longer far above
+    QVERIFY2(r.result.value >= (1 - below) * exact && r.result.value <= (1 + above) * exact, describe(r.result.value, exact));
+  }
+
   void cantileverTipPush() {
     const SceneSpec c = loadShipped("scenes/cantilever.json");
     const DecoupledExplanation r = explain(c, "beam", {6.5, 0, 2.3}, -Eigen::Vector3d::UnitZ());

@@ -71,12 +71,21 @@ struct DecoupledOptions {
   /// beyond the paper: also the four-bar linkages (a coupler rocking on two supports that turn about their
   /// own hinges, e.g. Shelf's frame) as toppling candidates; false = the paper's rigid groups only
   bool linkages = true;
+  /// beyond the paper: rotational slip — the pushed body (alone, and with the group that the translation
+  /// cut moves) turning about the normal of its sliding interfaces through the best centre, every contact
+  /// sliding; false = translation slip only, as in the paper
+  bool rotationalSlip = true;
 };
 
 /// What governs one decoupled evaluation.
 struct DecoupledExplanation {
-  RobustnessResult result;             ///< value = min(slip, topple); mode "slip", "topple" or "" (both +inf)
+  RobustnessResult result;             ///< value = min(slip, rotation, topple); mode "slip", "rotational slip",
+                                       ///< "topple" or "" (all +inf)
   double slip = 0;                     ///< N, +inf when no cut can slide
+  double rotation = 0;                 ///< N, rotational slip, +inf when none applies
+  std::vector<int> rotationBodies;     ///< the group that turns while sliding
+  Eigen::Vector3d rotationCentre = Eigen::Vector3d::Zero();  ///< a point of its axis, in the sliding plane
+  Eigen::Vector3d rotationAxis = Eigen::Vector3d::Zero();    ///< unit; the group turns positively about it
   double topple = 0;                   ///< N, +inf when every toppling candidate is blocked
   std::vector<int> slipBodies;         ///< bodies on the pushed side of the min cut (they translate)
   std::vector<int> slidingInterfaces;  ///< interfaces of the min cut (indices into model.interfaces)
