@@ -16,6 +16,7 @@
 #include "poise/limits.h"
 #include "poise/file_io.h"
 #include "poise/point_cloud.h"
+#include "poise/random.h"
 #include "poise/robustness.h"
 #include "poise/robustness_decoupled.h"
 #include "poise/statics_model.h"
@@ -70,6 +71,11 @@ struct SceneComparison {
   std::vector<double> paperRelative;   // |paper-only − lp| / lp where both are finite
   std::vector<std::size_t> finiteIndex;
   std::size_t infBoth = 0, lpOnlyInf = 0, decoupledOnlyInf = 0;
+
+  // oblique and side-face pushes: a second seeded cloud, −n tilted at three points in four
+  std::vector<RobustnessQuery> oblique;
+  std::vector<bool> obliqueTop;  // on a face whose outward normal is within 25° of up
+  std::vector<double> obliqueLp, obliqueLpOuter, obliqueDecoupled;
 };
 
 double quantile(std::vector<double> v, double q) {
@@ -132,7 +138,7 @@ double medianFieldMs(RobustnessField& field, const std::vector<RobustnessQuery>&
 }
 
 SceneComparison compareScene(const std::string& file, const CloudOptions& cloudOptions, int timedRuns,
-                             std::ostream& err) {
+                             double obliqueDegrees, std::ostream& err) {
   SceneComparison c;
   c.file = file;
   const Document doc = requireKind(file, "poise-scene");
@@ -175,6 +181,26 @@ SceneComparison compareScene(const std::string& file, const CloudOptions& cloudO
     }
     if (!a && !std::isinf(c.paperOnly[i]) && c.lp[i] > 0)
       c.paperRelative.push_back(std::abs(c.paperOnly[i] - c.lp[i]) / c.lp[i]);
+  }
+  // oblique pushes on a second cloud: −n turned by up to obliqueDegrees about a random axis in the face
+  CloudOptions second = cloudOptions;
+  second.seed = cloudOptions.seed + 1;
+  const PointCloud obliqueCloud = sampleSurfaceCloud(makeSceneGeometry(doc.scene), second);
+  Rng rng(splitmix64(cloudOptions.seed));
+  const Eigen::Vector3d up = -c.model.settings.gravity.normalized();
+  for (std::size_t i = 0; i < obliqueCloud.size(); ++i) {
+    const Eigen::Vector3d n = obliqueCloud.normals[i];
+    Eigen::Vector3d axis(rng.normal(), rng.normal(), rng.normal());
+    axis -= axis.dot(n) * n;
+    if (axis.norm() < 1e-9) axis = n.unitOrthogonal();
+    const double turn = rng.uniform() < 0.75 ? rng.uniform(0, obliqueDegrees) * M_PI / 180 : 0.0;
+    const Eigen::Vector3d e = Eigen::AngleAxisd(turn, axis.normalized()) * Eigen::Vector3d(-n);
+    const RobustnessQuery q{obliqueCloud.bodyIds[i], obliqueCloud.points[i], e};
+    c.oblique.push_back(q);
+    c.obliqueTop.push_back(n.dot(up) > std::cos(25 * M_PI / 180));
+    c.obliqueLp.push_back(lp->evaluate(q).value);
+    c.obliqueLpOuter.push_back(lpOuter->evaluate(q).value);
+    c.obliqueDecoupled.push_back(decoupled.evaluate(q).value);
   }
   // the LP's mechanism where the decoupled value is above both pyramids by more than 1 %
   c.lpMotions.assign(c.queries.size(), 0);
@@ -269,6 +295,33 @@ std::string rockingFrameExample(const std::vector<SceneComparison>& scenes) {
   return "";
 }
 
+// the oblique pushes of one class (top faces or the others): agreement and signed differences
+struct ObliqueStats {
+  std::size_t points = 0, sameClass = 0, above = 0, aboveBoth = 0, below = 0;
+  double median = 0, worstAbove = 0, worstBelow = 0;
+};
+
+ObliqueStats obliqueStats(const SceneComparison& c, bool top) {
+  ObliqueStats o;
+  std::vector<double> rel;
+  for (std::size_t i = 0; i < c.oblique.size(); ++i) {
+    if (c.obliqueTop[i] != top) continue;
+    ++o.points;
+    const double lp = c.obliqueLp[i], outer = c.obliqueLpOuter[i], d = c.obliqueDecoupled[i];
+    if (std::isinf(lp) == std::isinf(d)) ++o.sameClass;
+    if (std::isinf(lp) || std::isinf(d) || !(lp > 0)) continue;
+    const double r = (d - lp) / lp;
+    rel.push_back(std::abs(r));
+    if (r > 0.02) ++o.above;
+    if (d > 1.02 * outer) ++o.aboveBoth;
+    if (r < -0.02) ++o.below;
+    o.worstAbove = std::max(o.worstAbove, r);
+    o.worstBelow = std::min(o.worstBelow, r);
+  }
+  o.median = quantile(rel, 0.5);
+  return o;
+}
+
 std::string report(const std::vector<SceneComparison>& scenes, const std::vector<std::string>& args,
                    const CloudOptions& cloudOptions, int timedRuns) {
   std::ostringstream md;
@@ -290,8 +343,10 @@ std::string report(const std::vector<SceneComparison>& scenes, const std::vector
         "supports that each turn about a hinge on what stays put, while the body pivots on both (all axes "
         "parallel; its motion follows from the supports' by Kennedy's theorem), like a shelf's top on its "
         "two sides rocking as a frame. Like the rigid groups they are enumerated once per model and each "
-        "costs a division per query. The summary also gives the median without them (`--engine "
-        "decoupled-paper`: the paper's candidates only). The values below are deterministic, only the "
+        "costs a division per query. A second family beyond the paper is **rotational slip**: the pushed "
+        "body (and the group its translation cut moves) turning about the normal of its sliding interfaces "
+        "through the centre that needs the least force, searched per push. The summary also gives the "
+        "median without the linkages. The values below are deterministic, only the "
         "timings depend on the machine.\n\n"
      << "Each scene's field is the heatmap field of the application: " << cloudOptions.points
      << " seeded surface points (seed " << cloudOptions.seed << ") of its movable bodies, e = −n(p). "
@@ -450,6 +505,28 @@ std::string report(const std::vector<SceneComparison>& scenes, const std::vector
     md << "\n";
   }
 
+  md << "## Oblique and side-face pushes\n\n"
+     << "The fields above push along −n, mostly onto top faces, where both engines agree. Here a second "
+        "cloud of the same size (seed + 1) is pushed along −n turned away by a random angle up to the "
+        "`--oblique` limit (at three points in four; the fourth along −n), about a random axis in the face; "
+        "top faces (outward normal within 25° of up) apart from the others. Above the LP is the unsafe "
+        "direction: the engine would say a point takes a load that moves the assembly; \"above both "
+        "pyramids\" is beyond what the discretisation of the cone explains.\n\n"
+     << "| scene | faces | points | same finite/+∞ | median \\|Δ\\| | above the LP by > 2 % | above both pyramids "
+        "by > 2 % | below the LP by > 2 % | most above | most below |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& c : scenes) {
+    for (bool top : {true, false}) {
+      const ObliqueStats o = obliqueStats(c, top);
+      if (o.points == 0) continue;
+      md << "| " << c.name << " | " << (top ? "top" : "other") << " | " << o.points << " | "
+         << share(static_cast<double>(o.sameClass) / static_cast<double>(o.points)) << " | " << share(o.median) << " | "
+         << o.above << " | " << o.aboveBoth << " | " << o.below << " | " << percent(o.worstAbove) << " | "
+         << percent(o.worstBelow) << " |\n";
+    }
+  }
+  md << "\n";
+
   md << "## Speed\n\n"
      << "One " << cloudOptions.points << "-point field per scene, one thread, median of " << timedRuns
      << " runs on the machine that generated this file (the Google Benchmark `bench_engines` measures the "
@@ -476,12 +553,15 @@ int compareEngines(const std::vector<std::string>& args, std::ostream& out, std:
                  "bodies) of each scene with both engines, the limit-analysis LP (inscribed and circumscribed\n"
                  "pyramids) and the decoupled method of Nadeau & Kelly plus four-bar linkages (and, for the median,\n"
                  "without them: engine decoupled-paper), and writes a Markdown report: finite/+inf agreement, the\n"
-                 "distribution of relative differences, their causes, timings. Prints a JSON summary.\n"
+                 "distribution of relative differences, their causes, timings. A second seeded cloud of N points\n"
+                 "is pushed obliquely (-n turned by up to --oblique degrees at three points in four) and reported\n"
+                 "apart, top faces and the others, with the sign of each difference. Prints a JSON summary.\n"
                  "The shipped report: compare-engines scenes/table.json scenes/cantilever.json scenes/balance.json\n"
                  "scenes/shelf.json --points 1024 --out docs/robustness-engines.md",
                  {{"points", "N", "surface points per scene", "1024"},
                   {"seed", "S", "seed of the surface clouds", "0"},
                   {"runs", "R", "timed runs of each field (the median is reported)", "9"},
+                  {"oblique", "DEG", "the oblique pushes' largest turn away from -n", "60"},
                   {"out", "FILE", "the Markdown report (written atomically)", ""}},
                  1, 64);
   if (!cl.parse(args)) {
@@ -494,7 +574,9 @@ int compareEngines(const std::vector<std::string>& args, std::ostream& out, std:
   const int runs = static_cast<int>(cl.integer("runs", 9, 1, 1000));
   const std::string outPath = cl.output("out");
   std::vector<SceneComparison> scenes;
-  for (const auto& file : cl.positional()) scenes.push_back(compareScene(file, co, runs, err));
+  const double obliqueDegrees = cl.value("oblique") ? cl.numbers("oblique", 1, "degrees").front() : 60.0;
+  if (!(obliqueDegrees >= 0 && obliqueDegrees <= 89)) throw UsageError("--oblique: expected degrees in [0, 89], got " + *cl.value("oblique"));
+  for (const auto& file : cl.positional()) scenes.push_back(compareScene(file, co, runs, obliqueDegrees, err));
   writeFileAtomically(outPath, report(scenes, args, co, runs));
   Json summary = Json::array();
   bool all = true;
@@ -509,6 +591,21 @@ int compareEngines(const std::vector<std::string>& args, std::ostream& out, std:
          {"median_relative_difference", number(quantile(mag, 0.5))},
          {"median_relative_difference_without_linkages", number(quantile(c.paperRelative, 0.5))},
          {"p90_relative_difference", number(quantile(mag, 0.9))},
+         {"oblique", [&] {
+            Json o = Json::object();
+            for (bool top : {true, false}) {
+              const ObliqueStats st = obliqueStats(c, top);
+              o[top ? "top" : "other"] = {{"points", st.points},
+                                          {"same_classification", st.points ? static_cast<double>(st.sameClass) / static_cast<double>(st.points) : 0.0},
+                                          {"median_relative_difference", number(st.median)},
+                                          {"above_lp_2_percent", st.above},
+                                          {"above_both_pyramids_2_percent", st.aboveBoth},
+                                          {"below_lp_2_percent", st.below},
+                                          {"most_above", st.worstAbove},
+                                          {"most_below", st.worstBelow}};
+            }
+            return o;
+          }()},
          {"lp_ms", c.lpMs},
          {"decoupled_ms", c.decoupledMs},
          {"targets_met", meetsTargets(c)}});

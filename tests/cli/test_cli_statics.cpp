@@ -97,6 +97,39 @@ class TestCliStatics : public QObject {
     QVERIFY2(std::abs(json(r)["robustness"].toDouble() - 0.8 * 9.81 / 2) < 1e-6, qPrintable(r.out));
   }
 
+  // compare-engines: the field pushes and, apart, the oblique pushes on a second cloud, top faces and the
+  // others; the same arguments give the same report
+  void compareEnginesReportsObliquePushesApart() {
+    QTemporaryDir dir;
+    const QString report = dir.filePath("engines.md");
+    const QStringList args = {"compare-engines", "scenes/cantilever.json", "--points", "64", "--runs", "1",
+                              "--oblique", "45", "--out", report};
+    const Run r = runPoise(args);
+    QCOMPARE(r.code, 0);
+    const QJsonObject scene = json(r).value("scenes").toArray().first().toObject();
+    QCOMPARE(scene["points"].toInt(), 64);
+    const QJsonObject oblique = scene["oblique"].toObject();
+    QCOMPARE(oblique["top"].toObject()["points"].toInt() + oblique["other"].toObject()["points"].toInt(), 64);
+    for (const char* faces : {"top", "other"}) {
+      const QJsonObject o = oblique[faces].toObject();
+      QVERIFY(o["most_above"].toDouble() >= 0 && o["most_below"].toDouble() <= 0);
+      QVERIFY(o["above_both_pyramids_2_percent"].toInt() <= o["above_lp_2_percent"].toInt());
+    }
+    const QByteArray md = fileBytes(report);
+    QVERIFY(md.contains("## Oblique and side-face pushes"));
+    QVERIFY(md.contains("| cantilever | other | "));
+    // everything but the timings is deterministic
+    const auto withoutTimings = [](QByteArray text) {
+      const int speed = text.indexOf("## Speed");
+      return speed < 0 ? text : text.left(speed);
+    };
+    QCOMPARE(runPoise(args).code, 0);
+    QCOMPARE(withoutTimings(fileBytes(report)), withoutTimings(md));
+    const Run bad = runPoise({"compare-engines", "scenes/cantilever.json", "--oblique", "95", "--out", dir.filePath("x.md")});
+    QCOMPARE(bad.code, 2);
+    QCOMPARE(bad.err, QString("poise compare-engines: --oblique: expected degrees in [0, 89], got 95\n"));
+  }
+
   void robustnessField() {
     QTemporaryDir dir;
     const QString out = dir.filePath("field.ply");
