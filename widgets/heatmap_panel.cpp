@@ -3,6 +3,7 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QFile>
+#include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QLabel>
@@ -112,6 +113,36 @@ HeatmapPanel::HeatmapPanel(app::SceneDocument* document, QWidget* parent) : QWid
   sides_->setValue(8);
   sides_->setToolTip(tr("Edges of the linearised friction cone (inscribed pyramid)"));
   form->addRow(tr("Pyramid sides"), sides_);
+  push_ = new QComboBox(this);
+  push_->setObjectName(QStringLiteral("heatmapPush"));
+  push_->addItems({tr("Into the surface (−n)"), tr("Fixed direction"), tr("−n tilted at random")});
+  push_->setToolTip(tr("The direction each point is pushed in: the paper's heatmap pushes into the surface"));
+  form->addRow(tr("Push"), push_);
+  auto* axisRow = new QHBoxLayout;
+  static const char* const axisNames[3] = {"heatmapPushX", "heatmapPushY", "heatmapPushZ"};
+  for (int k = 0; k < 3; ++k) {
+    pushAxis_[k] = new QDoubleSpinBox(this);
+    pushAxis_[k]->setObjectName(QString::fromLatin1(axisNames[k]));
+    pushAxis_[k]->setRange(-1, 1);
+    pushAxis_[k]->setDecimals(3);
+    pushAxis_[k]->setSingleStep(0.1);
+    pushAxis_[k]->setValue(k == 2 ? -1 : 0);
+    axisRow->addWidget(pushAxis_[k]);
+  }
+  form->addRow(tr("Direction"), axisRow);
+  tilt_ = new QDoubleSpinBox(this);
+  tilt_->setObjectName(QStringLiteral("heatmapTilt"));
+  tilt_->setRange(0, 180);
+  tilt_->setValue(30);
+  tilt_->setSuffix(QStringLiteral(" °"));
+  tilt_->setToolTip(tr("Largest turn away from −n; each point's turn and axis are drawn from the cloud's seed"));
+  form->addRow(tr("Tilt up to"), tilt_);
+  const auto enablePush = [this] {
+    for (QDoubleSpinBox* box : pushAxis_) box->setEnabled(push_->currentIndex() == 1);
+    tilt_->setEnabled(push_->currentIndex() == 2);
+  };
+  connect(push_, &QComboBox::currentIndexChanged, this, enablePush);
+  enablePush();
   layout->addLayout(form);
 
   auto* buttons = new QHBoxLayout;
@@ -178,6 +209,19 @@ void HeatmapPanel::compute() {
   options.points = static_cast<std::size_t>(points_->value());
   options.engine = engine_->currentText().toStdString();
   options.pyramidSides = sides_->value();
+  if (push_->currentIndex() == 1) {
+    const Eigen::Vector3d d(pushAxis_[0]->value(), pushAxis_[1]->value(), pushAxis_[2]->value());
+    if (d.norm() < 1e-9) {
+      summary_->setText(tr("The push direction is zero: give it a non-zero x, y or z."));
+      return;
+    }
+    options.push.kind = PushField::Kind::Fixed;
+    options.push.direction = d.normalized();
+  } else if (push_->currentIndex() == 2) {
+    options.push.kind = PushField::Kind::Tilted;
+    options.push.tiltDegrees = tilt_->value();
+    options.push.seed = options.seed;
+  }
   fieldBodies_ = document_->scene().bodies;
   fieldSettings_ = document_->scene().settings;
   job_ = std::make_unique<app::RobustnessJob>(document_->scene(), options);
@@ -211,7 +255,10 @@ void HeatmapPanel::jobEnded() {
       summary_->setText(tr("%1 points: min %2, median %3, max finite %4, %5 at +∞")
                             .arg(field_->size())
                             .arg(app::formatNewtons(s.min), app::formatNewtons(s.median), app::formatNewtons(s.maxFinite))
-                            .arg(s.infinite));
+                            .arg(s.infinite) +
+                        (job->options().push.kind == PushField::Kind::Inward
+                             ? QString()
+                             : tr("; pushed %1").arg(QString::fromStdString(job->options().push.describe()))));
       updateScale();
       Q_EMIT message(tr("Robustness heatmap computed (%1 points)").arg(field_->size()));
       break;

@@ -15,6 +15,7 @@
 
 class QCheckBox;
 class QComboBox;
+class QDoubleSpinBox;
 class QLabel;
 class QProgressBar;
 class QPushButton;
@@ -97,6 +98,9 @@ class HeatmapPanel : public QWidget {
   QSpinBox* points_;
   QComboBox* engine_;
   QSpinBox* sides_;
+  QComboBox* push_;             // into the surface / fixed direction / tilted
+  QDoubleSpinBox* pushAxis_[3]; // the fixed direction
+  QDoubleSpinBox* tilt_;        // the tilt's largest angle (degrees)
   QPushButton* compute_;
   QPushButton* cancel_;
   QProgressBar* progress_;

@@ -207,16 +207,20 @@ int stability(const std::vector<std::string>& args, std::ostream& out, std::ostr
 int robustness(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   CommandLine cl(
       "robustness <scene.json> (--point x,y,z --direction dx,dy,dz | --queries <file.jsonl|-> |\n"
-      "                         --points N [--seed S] --out field.ply)",
+      "                         --points N [--seed S] [--direction dx,dy,dz | --tilt DEG] --out field.ply)",
       "R(p, e): the largest force (N) along the unit direction e at the surface point p of a movable body\n"
       "before any body of the scene moves; \"inf\" when no such force moves it. With --point, prints JSON.\n"
       "Without it, evaluates the heatmap field e = -n(p) (a push into the surface) on N seeded surface\n"
       "points of the movable bodies and writes them as a PLY/PCD cloud with a \"robustness\" scalar\n"
-      "(+inf stored as IEEE inf); timing and min/median/max-finite go to stderr. --queries answers many\n"
+      "(+inf stored as IEEE inf); timing and min/median/max-finite go to stderr. The field may push along\n"
+      "one --direction at every point instead, or along -n turned by a seeded random angle up to --tilt\n"
+      "degrees about a random axis in the face; the cloud then carries the push as push_x/y/z scalars.\n"
+      "--queries answers many\n"
       "points in one process: one per line, [x,y,z,dx,dy,dz] or {\"point\": [...], \"direction\": [...]}, '-' for\n"
       "stdin; one JSON result line each as it goes, an \"error\" object for a bad line (then exit 2).",
       withPyramid({{"point", "x,y,z", "application point on a movable body's surface (m, world frame)", ""},
-                   {"direction", "dx,dy,dz", "force direction (normalised; must not be zero)", ""},
+                   {"direction", "dx,dy,dz", "force direction (normalised; must not be zero); with --points, of every point", ""},
+                   {"tilt", "DEG", "field: push along -n turned by up to DEG degrees (seeded by --seed)", ""},
                    {"queries", "FILE", "many points and directions, one per line ('-' = stdin)", ""},
                    {"points", "N", "field: number of surface points", "1024"},
                    {"seed", "S", "field: seed of the surface cloud", "0"},
@@ -290,7 +294,20 @@ int robustness(const std::vector<std::string>& args, std::ostream& out, std::ost
     out << j.dump(2) << "\n";
     return kSuccess;
   }
-  if (cl.value("direction")) throw UsageError("--direction needs --point");
+  PushField push;
+  if (cl.value("direction") && cl.value("tilt")) throw UsageError("--direction and --tilt: give one of them, not both");
+  if (cl.value("direction")) {
+    const auto d = cl.numbers("direction", 3, "dx,dy,dz");
+    push.kind = PushField::Kind::Fixed;
+    push.direction = {d[0], d[1], d[2]};
+    if (push.direction.stableNorm() < 1e-12) throw UsageError("--direction: must not be the zero vector, got \"" + *cl.value("direction") + "\"");
+    push.direction.stableNormalize();
+  } else if (cl.value("tilt")) {
+    push.kind = PushField::Kind::Tilted;
+    push.tiltDegrees = cl.numbers("tilt", 1, "degrees").front();
+    if (!(push.tiltDegrees >= 0 && push.tiltDegrees <= 180)) throw UsageError("--tilt: expected degrees in [0, 180], got " + *cl.value("tilt"));
+    push.seed = cl.seed("seed", 0);
+  }
   const std::string outPath = cl.output("out");
   const Document doc = requireKind(file, "poise-scene");
   const StaticsModel model = compile(doc.scene);
@@ -298,8 +315,7 @@ int robustness(const std::vector<std::string>& args, std::ostream& out, std::ost
   co.points = cl.limited("points", 1024, 1, inputLimits().fieldPoints, raisedInputLimits().fieldPoints, "points");
   co.seed = cl.seed("seed", 0);
   PointCloud cloud = sampleSurfaceCloud(makeSceneGeometry(doc.scene), co);
-  std::vector<RobustnessQuery> queries;
-  for (std::size_t i = 0; i < cloud.size(); ++i) queries.push_back({cloud.bodyIds[i], cloud.points[i], -cloud.normals[i]});
+  const std::vector<RobustnessQuery> queries = fieldQueries(cloud.bodyIds, cloud.points, cloud.normals, push);
   auto engine = engineFrom(cl, model, pyramid);
   warnIfTruncated(*engine, err);
   if (engine->evaluate(queries.front()).sceneUnstable) {
@@ -324,6 +340,12 @@ int robustness(const std::vector<std::string>& args, std::ostream& out, std::ost
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   auto& field = cloud.addScalar("robustness");
   for (std::size_t i = 0; i < results.size(); ++i) field.values[i] = results[i].value;
+  if (push.kind != PushField::Kind::Inward) {
+    for (int k = 0; k < 3; ++k) {
+      auto& component = cloud.addScalar(std::string("push_") + "xyz"[k]);
+      for (std::size_t i = 0; i < queries.size(); ++i) component.values[i] = queries[i].e_W[k];
+    }
+  }
   writeCloud(cloud, outPath, cl.flag("ascii") ? CloudEncoding::Ascii : CloudEncoding::Binary);
   const RobustnessSummary s = summarise(field.values);
   char line[256];
@@ -331,7 +353,9 @@ int robustness(const std::vector<std::string>& args, std::ostream& out, std::ost
                 "robustness field: %zu points in %.1f ms; min %.6g N, median %s N, max finite %.6g N, %zu infinite\n",
                 cloud.size(), ms, s.min, std::isinf(s.median) ? "inf" : std::to_string(s.median).c_str(), s.maxFinite,
                 s.infinite);
-  err << line << "wrote " << outPath << "\n";
+  err << line;
+  if (push.kind != PushField::Kind::Inward) err << "pushed " << push.describe() << "\n";
+  err << "wrote " << outPath << "\n";
   return kSuccess;
 }
 

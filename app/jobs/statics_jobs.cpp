@@ -67,9 +67,7 @@ void RobustnessJob::run(Progress& progress) {
   FrictionPyramid pyramid;
   pyramid.sides = options_.pyramidSides;
   auto engine = makeRobustnessEngine(options_.engine, model, pyramid);
-  std::vector<RobustnessQuery> queries;
-  queries.reserve(cloud.size());
-  for (std::size_t i = 0; i < cloud.size(); ++i) queries.push_back({cloud.bodyIds[i], cloud.points[i], -cloud.normals[i]});
+  const std::vector<RobustnessQuery> queries = fieldQueries(cloud.bodyIds, cloud.points, cloud.normals, options_.push);
   if (queries.empty()) throw std::runtime_error("the scene has no movable body to sample");
   if (engine->evaluate(queries.front()).sceneUnstable) {
     const std::string body = checkStability(model, pyramid).unstableBody;

@@ -45,9 +45,11 @@ struct RobustnessJobOptions {
   std::string engine = "lp";   ///< one of poise::robustnessEngineNames()
   int pyramidSides = 8;
   int threads = 0;             ///< 0: all cores
+  PushField push;              ///< into the surface (the paper's field), a fixed direction, or −n tilted
 };
 
-/// The robustness heatmap: a surface cloud with the scalar "robustness" (N, +inf kept), e = −n(p).
+/// The robustness heatmap: a surface cloud with the scalar "robustness" (N, +inf kept), pushed as
+/// options.push says (e = −n(p) by default).
 class RobustnessJob : public Job {
   Q_OBJECT
  public:

@@ -1,5 +1,8 @@
 // Many robustness queries on one model: one engine per thread, progress and cancellation on the caller.
+#include <Eigen/Geometry>
 #include <algorithm>
+#include <cstdio>
+#include <stdexcept>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -8,9 +11,51 @@
 #include <thread>
 #include <tuple>
 
+#include "poise/random.h"
 #include "poise/robustness.h"
 
 namespace poise {
+
+std::string PushField::describe() const {
+  char text[160];
+  switch (kind) {
+    case Kind::Inward: return "into the surface (-n)";
+    case Kind::Fixed: {
+      const Eigen::Vector3d d = direction.normalized();
+      std::snprintf(text, sizeof text, "along (%.4g, %.4g, %.4g)", d.x(), d.y(), d.z());
+      return text;
+    }
+    case Kind::Tilted:
+      std::snprintf(text, sizeof text, "-n turned by up to %g deg (seed %llu)", tiltDegrees,
+                    static_cast<unsigned long long>(seed));
+      return text;
+  }
+  return "";
+}
+
+std::vector<RobustnessQuery> fieldQueries(const std::vector<int>& bodyIds, const std::vector<Eigen::Vector3d>& points,
+                                          const std::vector<Eigen::Vector3d>& normals, const PushField& push) {
+  if (push.kind == PushField::Kind::Fixed && !(push.direction.norm() > 0)) {
+    throw std::invalid_argument("push direction: must not be zero");
+  }
+  std::vector<RobustnessQuery> out;
+  out.reserve(points.size());
+  Rng rng(splitmix64(push.seed));
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    Eigen::Vector3d e = -normals[i];
+    if (push.kind == PushField::Kind::Fixed) {
+      e = push.direction.normalized();
+    } else if (push.kind == PushField::Kind::Tilted) {
+      Eigen::Vector3d axis(rng.normal(), rng.normal(), rng.normal());
+      axis -= axis.dot(normals[i]) * normals[i];
+      if (axis.norm() < 1e-9) axis = normals[i].unitOrthogonal();
+      const double turn = rng.uniform(0, push.tiltDegrees) * M_PI / 180;
+      e = Eigen::AngleAxisd(turn, axis.normalized()) * e;
+    }
+    out.push_back({bodyIds[i], points[i], e});
+  }
+  return out;
+}
 
 namespace {
 

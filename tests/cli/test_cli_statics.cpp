@@ -130,6 +130,37 @@ class TestCliStatics : public QObject {
     QCOMPARE(bad.err, QString("poise compare-engines: --oblique: expected degrees in [0, 89], got 95\n"));
   }
 
+  // a field pushed along one direction or along −n tilted: the push travels with the cloud; a horizontal
+  // push on the table's slab is at most μ W = 4.905 N wherever it acts (translation slip)
+  void robustnessFieldWithAPushDirection() {
+    QTemporaryDir dir;
+    const QString out = dir.filePath("field.ply");
+    Run r = runPoise({"robustness", "scenes/table.json", "--points", "128", "--direction", "2,0,0", "--out", out});
+    QCOMPARE(r.code, 0);
+    QVERIFY2(r.err.contains("\npushed along (1, 0, 0)\nwrote "), qPrintable(r.err));
+    poise::PointCloud c = poise::readPly(out.toStdString());
+    QCOMPARE(int(c.size()), 128);
+    for (const char* k : {"push_x", "push_y", "push_z"}) QVERIFY(c.scalar(k));
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      QCOMPARE(c.scalar("push_x")->values[i], 1.0);
+      QCOMPARE(c.scalar("push_z")->values[i], 0.0);
+      if (c.bodyIds[i] == 3) QVERIFY(c.scalar("robustness")->values[i] <= 0.5 * 9.81 * (1 + 1e-9));  // the top
+    }
+    r = runPoise({"robustness", "scenes/table.json", "--points", "128", "--tilt", "40", "--out", out});
+    QCOMPARE(r.code, 0);
+    QVERIFY2(r.err.contains("\npushed -n turned by up to 40 deg (seed 0)\n"), qPrintable(r.err));
+    c = poise::readPly(out.toStdString());
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      const Eigen::Vector3d e(c.scalar("push_x")->values[i], c.scalar("push_y")->values[i], c.scalar("push_z")->values[i]);
+      QVERIFY(std::acos(std::clamp(-e.dot(c.normals[i]), -1.0, 1.0)) <= 40 * M_PI / 180 + 1e-9);
+    }
+    r = runPoise({"robustness", "scenes/table.json", "--tilt", "200", "--out", out});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err, QString("poise robustness: --tilt: expected degrees in [0, 180], got 200\n"));
+    r = runPoise({"robustness", "scenes/table.json", "--tilt", "10", "--direction", "0,0,-1", "--out", out});
+    QCOMPARE(r.err, QString("poise robustness: --direction and --tilt: give one of them, not both\n"));
+  }
+
   void robustnessField() {
     QTemporaryDir dir;
     const QString out = dir.filePath("field.ply");

@@ -48,6 +48,46 @@ SceneSpec withCube(SceneSpec scene, double x, double zBottom) {
 class TestStatics : public QObject {
   Q_OBJECT
  private Q_SLOTS:
+  // the heatmap's push directions: −n, one fixed direction, or −n tilted by a seeded angle within the limit
+  void fieldQueriesPushAsAsked() {
+    const std::vector<int> bodies = {1, 2, 1};
+    const std::vector<Eigen::Vector3d> points = {{0, 0, 1}, {1, 0, 0}, {0, 1, 0}};
+    const std::vector<Eigen::Vector3d> normals = {{0, 0, 1}, {1, 0, 0}, Eigen::Vector3d(0, 1, 1).normalized()};
+    const auto inward = fieldQueries(bodies, points, normals);
+    QCOMPARE(inward.size(), std::size_t(3));
+    for (std::size_t i = 0; i < 3; ++i) {
+      QCOMPARE(inward[i].body, bodies[i]);
+      QVERIFY(inward[i].p_W == points[i]);
+      QVERIFY((inward[i].e_W + normals[i]).norm() < 1e-15);
+    }
+    PushField fixed;
+    fixed.kind = PushField::Kind::Fixed;
+    fixed.direction = {3, 0, 4};
+    for (const auto& q : fieldQueries(bodies, points, normals, fixed)) QVERIFY((q.e_W - Eigen::Vector3d(0.6, 0, 0.8)).norm() < 1e-15);
+    QCOMPARE(fixed.describe(), std::string("along (0.6, 0, 0.8)"));
+    PushField tilted;
+    tilted.kind = PushField::Kind::Tilted;
+    tilted.tiltDegrees = 30;
+    tilted.seed = 5;
+    std::vector<Eigen::Vector3d> big(200, Eigen::Vector3d::UnitZ());
+    std::vector<Eigen::Vector3d> at(200, Eigen::Vector3d::Zero());
+    const auto a = fieldQueries(std::vector<int>(200, 1), at, big, tilted);
+    double most = 0;
+    for (const auto& q : a) {
+      QVERIFY(std::abs(q.e_W.norm() - 1) < 1e-12);
+      const double angle = std::acos(std::clamp(-q.e_W.z(), -1.0, 1.0)) * 180 / M_PI;
+      QVERIFY(angle <= 30 + 1e-9);
+      most = std::max(most, angle);
+    }
+    QVERIFY(most > 25);  // the turns fill the range
+    const auto again = fieldQueries(std::vector<int>(200, 1), at, big, tilted);
+    for (std::size_t i = 0; i < a.size(); ++i) QVERIFY(a[i].e_W == again[i].e_W);
+    tilted.seed = 6;
+    QVERIFY(fieldQueries(std::vector<int>(200, 1), at, big, tilted)[0].e_W != a[0].e_W);
+    fixed.direction.setZero();
+    QVERIFY_THROWS_EXCEPTION(std::invalid_argument, fieldQueries(bodies, points, normals, fixed));
+  }
+
   void boxOnGroundContacts() {
     SceneSpec s = groundScene();
     s.bodies.push_back(box("box", {1, 2, 1}, {0.3, 0, 0.5}, 2));

@@ -3,6 +3,8 @@
 // the jobs run on a worker (the event loop keeps processing during a long computation) and can be cancelled.
 #include <QApplication>
 #include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QSpinBox>
 #include <QLabel>
 #include <QLineEdit>
 #include <QRegularExpression>
@@ -14,6 +16,7 @@
 
 #include "autosave.h"
 #include "body_inspector.h"
+#include "heatmap_panel.h"
 #include "heatmap_scale.h"
 #include "jobs/statics_jobs.h"
 #include "poise/scene_io.h"
@@ -207,6 +210,36 @@ class TestWorkbenchEdits : public QObject {
     QTimer::singleShot(50, &big, [&] { big.cancel(); });
     QVERIFY(cancelled.wait(60000));
     QCOMPARE(big.state(), app::Job::State::Cancelled);
+  }
+
+  // the heatmap panel's push choice reaches the job: a fixed direction, and −n tilted at random
+  void heatmapPanelPushesAsChosen() {
+    app::SceneDocument document;
+    QVERIFY(document.load(scenePath("table.json")));
+    gui::HeatmapPanel panel(&document);
+    panel.findChild<QSpinBox*>("heatmapPoints")->setValue(64);
+    auto* push = panel.findChild<QComboBox*>("heatmapPush");
+    auto* tilt = panel.findChild<QDoubleSpinBox*>("heatmapTilt");
+    QVERIFY(!tilt->isEnabled());
+    push->setCurrentIndex(1);
+    QVERIFY(!tilt->isEnabled() && panel.findChild<QDoubleSpinBox*>("heatmapPushX")->isEnabled());
+    panel.findChild<QDoubleSpinBox*>("heatmapPushX")->setValue(1);
+    panel.findChild<QDoubleSpinBox*>("heatmapPushZ")->setValue(0);
+    auto* summary = panel.findChild<QLabel*>("heatmapSummary");
+    panel.compute();
+    QVERIFY(app::processEventsUntil([&] { return !panel.isRunning(); }, 60000));
+    QVERIFY2(summary->text().endsWith("; pushed along (1, 0, 0)"), qPrintable(summary->text()));
+    push->setCurrentIndex(2);
+    tilt->setValue(20);
+    panel.compute();
+    QVERIFY(app::processEventsUntil([&] { return !panel.isRunning(); }, 60000));
+    QVERIFY2(summary->text().endsWith("; pushed -n turned by up to 20 deg (seed 0)"), qPrintable(summary->text()));
+    // a zero direction is refused with a message, nothing runs
+    push->setCurrentIndex(1);
+    panel.findChild<QDoubleSpinBox*>("heatmapPushX")->setValue(0);
+    panel.compute();
+    QVERIFY(!panel.isRunning());
+    QCOMPARE(summary->text(), QString("The push direction is zero: give it a non-zero x, y or z."));
   }
 
   void stabilityJobNamesTheBody() {

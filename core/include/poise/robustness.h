@@ -2,6 +2,7 @@
 // Robustness R(p, e): the largest force λ·e at point p of a movable body before any body moves.
 // Engines plug in behind RobustnessEngine; RobustnessField evaluates many points in parallel.
 #include <Eigen/Core>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <string>
@@ -43,6 +44,22 @@ class RobustnessEngine {
 /// The limit-analysis LP (engine 1 of STATICS.md): maximise λ subject to equilibrium with λ·e added.
 /// Keeps one CLP model; between queries only the λ column changes (warm-started dual simplex).
 std::unique_ptr<RobustnessEngine> makeLimitAnalysisEngine(const StaticsModel& model, const FrictionPyramid& pyramid = {});
+
+/// How a heatmap pushes its surface points: into the surface (e = −n(p), the paper's field), along one fixed
+/// direction, or −n turned away by a seeded random angle in [0, tiltDegrees] about a random axis in the face.
+struct PushField {
+  enum class Kind { Inward, Fixed, Tilted };
+  Kind kind = Kind::Inward;
+  Eigen::Vector3d direction = -Eigen::Vector3d::UnitZ();  ///< Fixed: the push direction (normalised on use)
+  double tiltDegrees = 0;                                 ///< Tilted: the largest turn away from −n
+  std::uint64_t seed = 0;                                 ///< Tilted: seed of the turns
+  /// "into the surface (-n)", "along (0, 0, -1)", "-n turned by up to 30 deg (seed 0)"
+  std::string describe() const;
+};
+
+/// One query per point of a surface cloud (its body, its point, the push direction of `push`).
+std::vector<RobustnessQuery> fieldQueries(const std::vector<int>& bodyIds, const std::vector<Eigen::Vector3d>& points,
+                                          const std::vector<Eigen::Vector3d>& normals, const PushField& push = {});
 
 struct RobustnessFieldOptions {
   int threads = 0;  ///< 0: hardware concurrency
