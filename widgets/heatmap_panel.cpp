@@ -104,8 +104,9 @@ HeatmapPanel::HeatmapPanel(app::SceneDocument* document, QWidget* parent) : QWid
   for (const std::string& name : robustnessEngineNames()) engine_->addItem(QString::fromStdString(name));
   engine_->setToolTip(
       tr("lp: the limit-analysis LP, the reference\n"
-         "decoupled: Nadeau & Kelly's decoupled slip/topple method with four-bar linkages, ~25x faster\n"
-         "decoupled-paper: the same with the paper's candidates only (docs/robustness-engines.md)"));
+         "decoupled: Nadeau & Kelly's decoupled slip/topple method with four-bar linkages and rotational\n"
+         "slip, 10-20x faster; it may be above the LP for oblique pushes (docs/robustness-engines.md)\n"
+         "decoupled-paper: the same with the paper's candidates only"));
   form->addRow(tr("Engine"), engine_);
   sides_ = new QSpinBox(this);
   sides_->setObjectName(QStringLiteral("heatmapSides"));
@@ -127,6 +128,11 @@ HeatmapPanel::HeatmapPanel(app::SceneDocument* document, QWidget* parent) : QWid
     pushAxis_[k]->setDecimals(3);
     pushAxis_[k]->setSingleStep(0.1);
     pushAxis_[k]->setValue(k == 2 ? -1 : 0);
+    // three to a row in a narrow dock: no arrows, and let the row decide the width
+    pushAxis_[k]->setButtonSymbols(QAbstractSpinBox::NoButtons);
+    pushAxis_[k]->setMinimumWidth(0);
+    pushAxis_[k]->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
+    pushAxis_[k]->setToolTip(tr("%1 component of the push direction (normalised on use)").arg(QChar('x' + k)));
     axisRow->addWidget(pushAxis_[k]);
   }
   form->addRow(tr("Direction"), axisRow);

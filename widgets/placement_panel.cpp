@@ -84,6 +84,8 @@ PlacementPanel::PlacementPanel(app::SceneDocument* document, QUndoStack* undoSta
   time_ = new QSlider(Qt::Horizontal, this);
   time_->setObjectName(QStringLiteral("placementTime"));
   time_->setEnabled(false);
+  time_->setMinimumWidth(40);
+  time_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
   timeLabel_ = new QLabel(this);
   timeLabel_->setObjectName(QStringLiteral("placementTimeLabel"));
   timeRow->addWidget(time_, 1);

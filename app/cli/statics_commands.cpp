@@ -139,7 +139,7 @@ Json robustnessAnswer(const StaticsModel& model, RobustnessEngine& engine, const
 
 std::vector<OptionSpec> pyramidOptions() {
   return {{"engine", "NAME",
-           "robustness engine: lp (limit-analysis LP), decoupled (Nadeau & Kelly + four-bar linkages),"
+           "robustness engine: lp (limit-analysis LP), decoupled (Nadeau & Kelly + four-bar linkages and rotational slip),"
            " decoupled-paper (Nadeau & Kelly's candidates only)",
            "lp"},
           {"pyramid-sides", "N", "edges of the linearised friction cone", "8"},

@@ -170,6 +170,9 @@ class TestWorkbenchGl : public QObject {
     QCOMPARE(panel->findChild<QLabel*>(QStringLiteral("placementTimeLabel"))->text(), QString("t = 2.00 s"));
     const QImage after = window.sceneView()->grabImage();
     QVERIFY(after != before);  // the bodies are drawn where the run left them
+    // room for the verdicts and the time slider in the screenshot
+    window.resizeDocks({window.findChild<QDockWidget*>(QStringLiteral("heatmapDock")),
+                        window.findChild<QDockWidget*>(QStringLiteral("placementDock"))}, {120, 680}, Qt::Vertical);
     saveShot(window, "workbench-simulation.png");
     slider->setValue(0);
     QCOMPARE(panel->findChild<QLabel*>(QStringLiteral("placementTimeLabel"))->text(), QString("t = 0.00 s"));
