@@ -113,6 +113,30 @@ SceneSpec withBodyPose(SceneSpec scene, int index, const Pose& X_WB) {
   return scene;
 }
 
+Pose poseAboveScene(const SceneSpec& scene, const BodySpec& object) {
+  Aabb movable, all;
+  Diagnostics diag;
+  for (std::size_t i = 0; i < scene.bodies.size(); ++i) {
+    const auto g = makeBodyGeometry(scene.bodies[i], scene.baseDirectory, diag);
+    if (!g) continue;
+    const Aabb box = worldBoundingBox(*g);
+    all.extend(box);
+    if (!g->fixed) movable.extend(box);
+  }
+  Pose X = object.X_WB;
+  const auto og = makeBodyGeometry(object, scene.baseDirectory, diag);
+  if (!og || !all.valid()) return X;
+  const Aabb focus = movable.valid() ? movable : all;
+  Pose rotated;
+  rotated.orientation = object.X_WB.orientation;
+  const Aabb own = boundingBox(og->surface_B.transformed(rotated.isometry()));
+  const double height = own.size().z();
+  X.position.x() = focus.center().x() - own.center().x();
+  X.position.y() = focus.center().y() - own.center().y();
+  X.position.z() = all.max.z() + 0.1 * height - own.min.z();
+  return X;
+}
+
 SceneSpec withObject(SceneSpec scene, std::optional<BodySpec> object) {
   scene.object = std::move(object);
   return scene;

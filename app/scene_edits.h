@@ -26,6 +26,10 @@ SceneSpec withBodyReplaced(SceneSpec scene, int index, BodySpec body);
 SceneSpec withBodyPose(SceneSpec scene, int index, const Pose& X_WB);
 /// The object to place (scene.object): set, moved, or removed (nullopt).
 SceneSpec withObject(SceneSpec scene, std::optional<BodySpec> object);
+/// Where a newly loaded object goes: above the middle of the movable bodies (all bodies if none), its
+/// lowest point a tenth of its height above the scene's highest point, in its own orientation. Mesh paths
+/// of `object` resolve against the scene's folder (as withObject keeps them).
+Pose poseAboveScene(const SceneSpec& scene, const BodySpec& object);
 SceneSpec withObjectPose(SceneSpec scene, const Pose& X_WO);
 
 /// Every problem the scene loader finds in `scene` (serialised and re-read, mesh files not imported).

@@ -258,6 +258,8 @@ bool PlacementPanel::loadObject(const QString& path, QString* error) {
   if (!scene.baseDirectory.empty()) rebaseMeshPaths({&body}, result.value->baseDirectory, scene.baseDirectory);
   else if (body.shape.kind == ShapeSpec::Kind::Mesh)
     body.shape.meshFile = resolvePath(result.value->baseDirectory, body.shape.meshFile);
+  // above the scene, where it can be seen and moved down, not buried at the origin
+  body.X_WB = app::poseAboveScene(scene, body);
   pushSceneEdit(undo_, document_, app::withObject(scene, body), tr("Load object %1").arg(QFileInfo(path).fileName()));
   Q_EMIT message(tr("Object %1 loaded: place it with the pose fields or Shift+drag in the view").arg(QString::fromStdString(body.name)));
   return true;

@@ -95,8 +95,14 @@ ValidityReport PlacementEvaluator::evaluate(const Pose& X_WO, const ValidityOpti
     r.reasons.push_back("penetrates " + r.penetratedBody + " by " + metres(r.maxPenetration) + " (tolerance " +
                         metres(penTol) + ")");
   }
+  // a penetrating placement is first of all that: what follows from it is said as a consequence, so that
+  // the reasons never contradict each other ("penetrates top" beside "not in contact")
+  const bool penetrating = !r.penetrationFree;
   if (!r.inContact) {
-    if (r.contactBodies.empty()) {
+    if (r.contactBodies.empty() && penetrating) {
+      r.reasons.push_back("so no resting contact: inside " + r.penetratedBody + ", it meets no surface within the contact tolerance of " +
+                          metres(scene_.settings.contactTolerance));
+    } else if (r.contactBodies.empty()) {
       r.reasons.push_back("not in contact: no body within the contact tolerance of " +
                           metres(scene_.settings.contactTolerance));
     } else if (touchesMovable) {
@@ -107,7 +113,7 @@ ValidityReport PlacementEvaluator::evaluate(const Pose& X_WO, const ValidityOpti
     }
   }
   if (!r.stable) {
-    r.reasons.push_back("unstable: no contact forces balance " +
+    r.reasons.push_back(std::string(penetrating ? "so unstable as placed" : "unstable") + ": no contact forces balance " +
                         (r.unstableBody.empty() ? std::string("the assembly") : r.unstableBody));
   }
 

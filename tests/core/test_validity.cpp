@@ -69,6 +69,14 @@ class TestValidity : public QObject {
     QCOMPARE(sunk.penetratedBody, std::string("top"));
     QVERIFY(std::abs(sunk.maxPenetration - 0.05) < 1e-6);
     QCOMPARE(sunk.reasons.front(), std::string("penetrates top by 0.05 m (tolerance 0.005 m)"));
+    // what follows from the penetration is said as a consequence, never as a contradiction
+    for (std::size_t i = 1; i < sunk.reasons.size(); ++i) QVERIFY2(sunk.reasons[i].rfind("so ", 0) == 0, sunk.reasons[i].c_str());
+    const ValidityReport deep = e.evaluate(at(0, 1.8), fast());  // the cube's middle at the top's underside
+    QCOMPARE(deep.reasons.size(), std::size_t(3));
+    QVERIFY(deep.reasons[0].rfind("penetrates top by ", 0) == 0);
+    QCOMPARE(deep.reasons[1], std::string("so no resting contact: inside top, it meets no surface within the contact "
+                                          "tolerance of 0.01 m"));
+    QCOMPARE(deep.reasons[2], std::string("so unstable as placed: no contact forces balance cube"));
     // on the ground beside the table: stable, but the ground is no placement surface here
     const ValidityReport ground = e.evaluate(at(5, 0), fast());
     QVERIFY(ground.stable && ground.penetrationFree && !ground.inContact && !ground.valid);

@@ -17,6 +17,7 @@
 #include "autosave.h"
 #include "body_inspector.h"
 #include "heatmap_panel.h"
+#include "placement_panel.h"
 #include "heatmap_scale.h"
 #include "jobs/statics_jobs.h"
 #include "poise/scene_io.h"
@@ -240,6 +241,25 @@ class TestWorkbenchEdits : public QObject {
     panel.compute();
     QVERIFY(!panel.isRunning());
     QCOMPARE(summary->text(), QString("The push direction is zero: give it a non-zero x, y or z."));
+  }
+
+  // a loaded object appears above the scene (the middle of its movable bodies, a tenth of its height above
+  // the highest point), not buried at the origin; one undo removes it again
+  void loadedObjectAppearsAboveTheScene() {
+    app::SceneDocument document;
+    QVERIFY(document.load(scenePath("table.json")));
+    QUndoStack undo;
+    gui::PlacementPanel panel(&document, &undo);
+    QVERIFY(panel.loadObject(scenePath("objects/cube.json")));
+    const Pose& X = document.scene().object->X_WB;
+    const double edge = std::cbrt(2.0);  // the 2 m^3 cube
+    QVERIFY(std::abs(X.position.x()) < 1e-12 && std::abs(X.position.y()) < 1e-12);
+    QVERIFY(std::abs(X.position.z() - (2.3 + 0.1 * edge + 0.5 * edge)) < 1e-9);
+    QCOMPARE(panel.findChild<QDoubleSpinBox*>("placementZ")->value(), std::round((2.3 + 0.6 * edge) * 1e4) / 1e4);
+    QVERIFY(panel.waitIdle(60000));
+    QVERIFY2(panel.reportText().contains("not in contact"), qPrintable(panel.reportText()));
+    undo.undo();
+    QVERIFY(!document.scene().object);
   }
 
   void stabilityJobNamesTheBody() {

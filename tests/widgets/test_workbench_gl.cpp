@@ -219,7 +219,7 @@ class TestWorkbenchGl : public QObject {
     QVERIFY2(panel->reportText().startsWith("Invalid: "), qPrintable(panel->reportText()));
     saveShot(window, "workbench-placement-invalid.png");
 
-    // the spin box edits merged into one step: undo goes back to x = 0 (the file's pose) and z as set
+    // the spin box edits merged into one step: undo goes back to x = 0 (where the object appeared) and z as set
     window.undoStack()->undo();
     QVERIFY(panel->waitIdle(60000));
     QCOMPARE(window.document()->scene().object->X_WB.position.x(), 0.0);
