@@ -4,6 +4,9 @@
 #include <QFile>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QAbstractSpinBox>
+#include <QApplication>
+#include <QKeyEvent>
 #include <QUndoStack>
 #include <QWidget>
 #include <Eigen/Geometry>
@@ -17,6 +20,22 @@
 
 namespace poise::gui {
 
+bool EditActions::eventFilter(QObject* watched, QEvent* event) {
+  if (event->type() != QEvent::ShortcutOverride) return false;
+  auto* key = static_cast<QKeyEvent*>(event);
+  const QKeySequence pressed(key->keyCombination());
+  bool undoKey = false;
+  for (const QAction* a : {undo_, redo_}) {
+    for (const QKeySequence& k : a->shortcuts()) undoKey = undoKey || k == pressed;
+  }
+  if (!undoKey) return false;
+  auto* widget = qobject_cast<QWidget*>(watched);
+  const bool inSpinBox = widget && (qobject_cast<QAbstractSpinBox*>(widget) ||
+                                    qobject_cast<QAbstractSpinBox*>(widget->parentWidget()));
+  // not claimed by the spin box: the undo/redo action's shortcut fires
+  return inSpinBox;
+}
+
 EditActions::EditActions(app::SceneDocument* document, QUndoStack* undoStack, QWidget* dialogParent)
     : QObject(dialogParent), document_(document), stack_(undoStack), dialogParent_(dialogParent) {
   undo_ = stack_->createUndoAction(dialogParent, tr("&Undo"));
@@ -25,6 +44,7 @@ EditActions::EditActions(app::SceneDocument* document, QUndoStack* undoStack, QW
   redo_ = stack_->createRedoAction(dialogParent, tr("&Redo"));
   redo_->setObjectName(QStringLiteral("actionRedo"));
   redo_->setShortcuts({QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z), QKeySequence::Redo});
+  qApp->installEventFilter(this);
 
   auto make = [this, dialogParent](const QString& text, const char* name, auto slot) {
     auto* action = new QAction(text, dialogParent);

@@ -34,6 +34,9 @@ class EditActions : public QObject {
   QAction* snapDropAction() const { return snapDrop_; }
 
   int selectedBody() const { return selected_; }
+  /// Ctrl+Z / Ctrl+Shift+Z reach the scene's undo stack also while a spin box has the focus (its line
+  /// edit would otherwise take them for its own text undo)
+  bool eventFilter(QObject* watched, QEvent* event) override;
   /// grid spacing of "Snap to Grid", m
   static constexpr double kGridStep = 0.05;
   /// yaw step of "Snap to Grid" for Alt+drag turns, degrees

@@ -238,6 +238,7 @@ void HeatmapPanel::compute() {
   connect(job_.get(), &app::Job::done, this, &HeatmapPanel::jobEnded);
   compute_->setEnabled(false);
   cancel_->setEnabled(true);
+  Q_EMIT runningChanged();
   progress_->setValue(0);
   progress_->setFormat(tr("starting %p%"));
   job_->start();
@@ -250,6 +251,7 @@ void HeatmapPanel::cancel() {
 void HeatmapPanel::jobEnded() {
   compute_->setEnabled(true);
   cancel_->setEnabled(false);
+  Q_EMIT runningChanged();
   app::RobustnessJob* job = job_.get();
   switch (job->state()) {
     case app::Job::State::Finished: {

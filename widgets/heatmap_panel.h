@@ -81,6 +81,8 @@ class HeatmapPanel : public QWidget {
   void fieldChanged();
   /// a one-line outcome for the status bar
   void message(const QString& text);
+  /// a computation started or ended (isRunning() says which)
+  void runningChanged();
 
  private:
   void jobEnded();

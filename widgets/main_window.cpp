@@ -297,6 +297,20 @@ void MainWindow::createMenus() {
     training_->chooseDataset();
   });
   trainModel->setObjectName(QStringLiteral("actionTrainModel"));
+
+  // actions with nothing to act on are disabled: planning and simulating need an object, the PLY export a
+  // heatmap, cancelling a running computation
+  const auto updateActions = [this, plan, simulate, exportField, cancel] {
+    const bool object = document_->scene().object.has_value();
+    plan->setEnabled(object);
+    simulate->setEnabled(object);
+    exportField->setEnabled(heatmap_->field() != nullptr);
+    cancel->setEnabled(heatmap_->isRunning());
+  };
+  connect(document_, &app::SceneDocument::changed, this, updateActions);
+  connect(heatmap_, &HeatmapPanel::fieldChanged, this, updateActions);
+  connect(heatmap_, &HeatmapPanel::runningChanged, this, updateActions);
+  updateActions();
 }
 
 void MainWindow::updateTitle() {

@@ -10,12 +10,14 @@
 #include <QRegularExpression>
 #include <QThread>
 #include <QTimer>
+#include <QUndoCommand>
 #include <QUndoStack>
 #include <QtTest>
 #include <atomic>
 
 #include "autosave.h"
 #include "body_inspector.h"
+#include "edit_actions.h"
 #include "heatmap_panel.h"
 #include "placement_panel.h"
 #include "heatmap_scale.h"
@@ -260,6 +262,28 @@ class TestWorkbenchEdits : public QObject {
     QVERIFY2(panel.reportText().contains("not in contact"), qPrintable(panel.reportText()));
     undo.undo();
     QVERIFY(!document.scene().object);
+  }
+
+  // Ctrl+Z and Ctrl+Shift+Z undo and redo scene edits also while a spin box has the keyboard focus
+  void undoShortcutsWorkInSpinBoxes() {
+    app::SceneDocument document;
+    QVERIFY(document.load(scenePath("table.json")));
+    QUndoStack undo;
+    QWidget window;
+    gui::EditActions actions(&document, &undo, &window);
+    window.addAction(actions.undoAction());
+    window.addAction(actions.redoAction());
+    auto* spin = new QDoubleSpinBox(&window);
+    undo.push(new QUndoCommand(QStringLiteral("an edit")));
+    QCOMPARE(undo.index(), 1);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowActive(&window));
+    spin->setFocus();
+    QVERIFY(spin->hasFocus());
+    QTest::keyClick(spin, Qt::Key_Z, Qt::ControlModifier);
+    QCOMPARE(undo.index(), 0);
+    QTest::keyClick(spin, Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier);
+    QCOMPARE(undo.index(), 1);
   }
 
   void stabilityJobNamesTheBody() {

@@ -152,7 +152,13 @@ class TestWorkbenchGl : public QObject {
     QVERIFY(QTest::qWaitForWindowExposed(&window));
     QVERIFY(window.fileActions()->openFile(scenePath("table.json")));
     PlacementPanel* panel = window.placementPanel();
+    // with no object there is nothing to plan or simulate, with no heatmap nothing to export
+    QAction* check = window.findChild<QAction*>(QStringLiteral("actionCheckInSimulation"));
+    QVERIFY(!check->isEnabled() && !window.findChild<QAction*>(QStringLiteral("actionPlan"))->isEnabled());
+    QVERIFY(!window.findChild<QAction*>(QStringLiteral("actionExportField"))->isEnabled());
+    QVERIFY(!window.findChild<QAction*>(QStringLiteral("actionCancelRobustness"))->isEnabled());
     QVERIFY(panel->loadObject(scenePath("objects/cube.json")));
+    QVERIFY(check->isEnabled() && window.findChild<QAction*>(QStringLiteral("actionPlan"))->isEnabled());
     auto* x = panel->findChild<QDoubleSpinBox*>("placementX");
     panel->findChild<QDoubleSpinBox*>("placementZ")->setValue(2.93);
     x->setValue(2.1);  // past |x| = 1.8: the table tips
