@@ -216,6 +216,15 @@ QString DenoisingPanel::summaryText() const { return summary_->text(); }
 void DenoisingPanel::showStep() {
   if (updating_ || !result_) return;
   const int s = step_->value(), c = candidate_->value() - 1;
+  stepInfo_->setText(describeStep());
+  if (document_->scene().object) {
+    pushSceneEdit(undo_, document_, app::withObjectPose(document_->scene(), poseAt(c, s)), tr("Denoising step"),
+                  MergeDenoisingStep);
+  }
+}
+
+QString DenoisingPanel::describeStep() const {
+  const int s = step_->value(), c = candidate_->value() - 1;
   const ml::SampleTrace& trace = result_->trace();
   QString text;
   if (s == 0) {
@@ -245,11 +254,7 @@ void DenoisingPanel::showStep() {
   for (const auto& why : r.reasons) reasons << QString::fromStdString(why);
   text += tr("\nCandidate %1 of %2, final pose: %3").arg(c + 1).arg(candidateCount())
               .arg(r.valid ? tr("valid") : tr("invalid (%1)").arg(reasons.join(QStringLiteral("; "))));
-  stepInfo_->setText(text);
-  if (document_->scene().object) {
-    pushSceneEdit(undo_, document_, app::withObjectPose(document_->scene(), poseAt(c, s)), tr("Denoising step"),
-                  MergeDenoisingStep);
-  }
+  return text;
 }
 
 void DenoisingPanel::clearResult() {
@@ -263,7 +268,31 @@ void DenoisingPanel::clearResult() {
   refresh();
 }
 
+void DenoisingPanel::syncStepToObject() {
+  // after an undo (or any edit) of the object's pose, the slider shows the step the object is at, or says
+  // that it is at none
+  if (updating_ || !result_ || !document_->scene().object) return;
+  const Pose& X = document_->scene().object->X_WB;
+  const int c = candidate_->value() - 1;
+  if (poseAt(c, step_->value()) == X) {
+    stepInfo_->setText(describeStep());
+    return;
+  }
+  for (int s = step_->minimum(); s <= step_->maximum(); ++s) {
+    if (poseAt(c, s) == X) {
+      updating_ = true;
+      step_->setValue(s);
+      updating_ = false;
+      stepInfo_->setText(describeStep());  // no edit: the object is there already, and the redo stack stays
+      return;
+    }
+  }
+  stepInfo_->setText(tr("The object has been moved off the denoising path (an edit or an undo); choose a step "
+                        "to put it back on it."));
+}
+
 void DenoisingPanel::refresh() {
+  syncStepToObject();
   const bool haveObject = document_->scene().object.has_value();
   sample_->setEnabled(model_ && haveObject && !job_);
   sample_->setToolTip(!model_ ? tr("Load a model first") : !haveObject ? tr("Load an object to place first") : QString());

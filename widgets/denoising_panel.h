@@ -64,6 +64,10 @@ class DenoisingPanel : public QWidget {
   void sampled(bool ok);
 
  private:
+  /// the slider to the step the object stands at after an edit or undo (or a note that it stands at none)
+  void syncStepToObject();
+  /// the description of the current step and candidate
+  QString describeStep() const;
   void refresh();
   void showStep();
   void clearResult();

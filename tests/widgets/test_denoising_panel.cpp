@@ -119,6 +119,16 @@ class TestDenoisingPanel : public QObject {
     QCOMPARE(undo.count(), undoBefore + 1);
     undo.undo();
     QVERIFY(samePose(document.scene().object->X_WB, before));
+    // the panel follows the undo: the object stands on no step now, and the text says so
+    QVERIFY2(panel.stepText().startsWith(QStringLiteral("The object has been moved off the denoising path")),
+             qPrintable(panel.stepText()));
+    // redo puts it back on candidate 3's step 6: the slider shows that step, and redo stays possible
+    panel.setStep(2);  // while off the path a step moves the object (one more merged edit)
+    undo.undo();
+    undo.redo();
+    QVERIFY(samePose(document.scene().object->X_WB, panel.poseAt(2, 2)));
+    QVERIFY2(panel.stepText().startsWith(QStringLiteral("Step 2 of 10: ")), qPrintable(panel.stepText()));
+    QVERIFY(!undo.canRedo());
   }
 
   void settlingAddsALastStep() {
