@@ -30,6 +30,12 @@ QString startFolder(const app::SceneDocument& document, const RecentFiles& recen
 
 FileActions::FileActions(app::SceneDocument* document, RecentFiles* recent, QWidget* dialogParent)
     : QObject(dialogParent), document_(document), recent_(recent), dialogParent_(dialogParent) {
+  new_ = new QAction(tr("&New"), dialogParent);
+  new_->setObjectName(QStringLiteral("actionNew"));
+  new_->setShortcut(QKeySequence::New);
+  new_->setStatusTip(tr("Start an untitled scene with a ground to build on"));
+  connect(new_, &QAction::triggered, this, &FileActions::newScene);
+
   open_ = new QAction(tr("&Open…"), dialogParent);
   open_->setObjectName(QStringLiteral("actionOpen"));
   open_->setShortcut(QKeySequence::Open);
@@ -74,6 +80,24 @@ bool FileActions::openFile(const QString& path) {
   if (!diagnostics.empty()) text += tr(", %n warning(s)", nullptr, static_cast<int>(diagnostics.warningCount()));
   Q_EMIT message(text);
   return true;
+}
+
+void FileActions::newScene() {
+  if (!confirmDiscardChanges()) return;
+  document_->clear();
+  // the 20 x 20 x 1 m fixed ground of the benchmark scenes, its top face at z = 0
+  SceneSpec scene = document_->scene();
+  scene.name = "untitled";
+  BodySpec ground;
+  ground.name = "ground";
+  ground.shape.size = Eigen::Vector3d(20, 20, 1);
+  ground.X_WB.position = Eigen::Vector3d(0, 0, -0.5);
+  ground.fixed = true;
+  ground.color = Eigen::Vector3d(0.55, 0.57, 0.6);
+  scene.bodies = {ground};
+  document_->setScene(scene);
+  document_->markClean();
+  Q_EMIT message(tr("New scene: add boxes (Edit > Add Box) or import meshes onto the ground"));
 }
 
 void FileActions::open() {

@@ -18,9 +18,10 @@ class FileActions : public QObject {
   Q_OBJECT
 
  public:
-  /// Creates the actions (objectNames actionOpen, actionSave, actionSaveAs) owned by `dialogParent`.
+  /// Creates the actions (objectNames actionNew, actionOpen, actionSave, actionSaveAs) owned by `dialogParent`.
   FileActions(app::SceneDocument* document, RecentFiles* recent, QWidget* dialogParent);
 
+  QAction* newAction() const { return new_; }
   QAction* openAction() const { return open_; }
   QAction* saveAction() const { return save_; }
   QAction* saveAsAction() const { return saveAs_; }
@@ -30,6 +31,7 @@ class FileActions : public QObject {
   bool openFile(const QString& path);
 
  public Q_SLOTS:
+  void newScene();  ///< an untitled scene with the fixed ground only (after confirming unsaved changes)
   void open();      ///< ask for a file (after confirming unsaved changes), then openFile()
   bool save();      ///< to the document's file, or Save As when it has none
   bool saveAs();    ///< ask for a file name, then save there
@@ -46,6 +48,7 @@ class FileActions : public QObject {
   app::SceneDocument* document_;
   RecentFiles* recent_;
   QWidget* dialogParent_;
+  QAction* new_;
   QAction* open_;
   QAction* save_;
   QAction* saveAs_;

@@ -1,3 +1,4 @@
+#include "poise/version.h"
 #include "jobs/sim_jobs.h"
 #include "main_window.h"
 
@@ -204,6 +205,7 @@ void MainWindow::selectBody(int index) {
 void MainWindow::createMenus() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
   file->setObjectName(QStringLiteral("menuFile"));
+  file->addAction(fileActions_->newAction());
   file->addAction(fileActions_->openAction());
   QMenu* recentMenu = file->addMenu(tr("Open &Recent"));
   recentMenu->setObjectName(QStringLiteral("menuRecentFiles"));
@@ -298,6 +300,22 @@ void MainWindow::createMenus() {
   });
   trainModel->setObjectName(QStringLiteral("actionTrainModel"));
 
+  QMenu* help = menuBar()->addMenu(tr("&Help"));
+  help->setObjectName(QStringLiteral("menuHelp"));
+  QAction* keys = help->addAction(tr("&Keyboard and Mouse…"), this, [this] {
+    QMessageBox box(QMessageBox::Information, tr("Keyboard and Mouse"), keyboardAndMouseHelp(), QMessageBox::Ok, this);
+    box.setObjectName(QStringLiteral("helpBox"));
+    box.setTextFormat(Qt::PlainText);
+    box.exec();
+  });
+  keys->setObjectName(QStringLiteral("actionKeyboardMouse"));
+  QAction* about = help->addAction(tr("&About Poise"), this, [this] {
+    QMessageBox::about(this, tr("About Poise"),
+                       tr("Poise %1 (%2)\nStable object placement planning with physics-guided diffusion.")
+                           .arg(QString::fromLatin1(kVersion), QString::fromLatin1(kGitRevision)));
+  });
+  about->setObjectName(QStringLiteral("actionAbout"));
+
   // actions with nothing to act on are disabled: planning and simulating need an object, the PLY export a
   // heatmap, cancelling a running computation
   const auto updateActions = [this, plan, simulate, exportField, cancel] {
@@ -328,6 +346,34 @@ void MainWindow::exportField() {
   QString error;
   if (!heatmap_->exportPly(path, &error)) QMessageBox::critical(this, tr("Cannot export"), error);
   else statusBar()->showMessage(tr("Wrote %1").arg(QFileInfo(path).fileName()), 8000);
+}
+
+QString MainWindow::keyboardAndMouseHelp() const {
+  QString text = tr("In the 3D view\n"
+                    "  left drag: turn the camera; middle drag: pan; wheel or right drag: zoom\n"
+                    "  click a body: select it (the scene tree and the inspector follow)\n"
+                    "  Shift + drag a body: move it on its horizontal plane\n"
+                    "  Ctrl + drag a body: move it up or down\n"
+                    "  Alt + drag: turn a body about the vertical (right: counter-clockwise seen from above)\n"
+                    "  hover the heatmap: the robustness at that point; Snap to Grid and Drop onto Surface Below\n"
+                    "  (Edit menu) apply to the drags\n"
+                    "  drop scene or object files onto the view to open them\n\n"
+                    "Keys\n");
+  // from the menus themselves, so the list is never out of date
+  for (QAction* menu : menuBar()->actions()) {
+    if (!menu->menu()) continue;
+    for (QAction* a : menu->menu()->actions()) {
+      if (a->shortcut().isEmpty()) continue;
+      QStringList keys;
+      for (const QKeySequence& k : a->shortcuts()) {
+        const QString key = k.toString(QKeySequence::NativeText);
+        if (!key.isEmpty() && !keys.contains(key)) keys << key;
+      }
+      text += QStringLiteral("  %1: %2\n").arg(keys.join(tr(" or ")), a->text().remove(QLatin1Char('&')).remove(QStringLiteral("…")));
+    }
+  }
+  text += tr("  Ctrl+Z / Ctrl+Shift+Z undo and redo scene edits also while a number field has the focus\n");
+  return text;
 }
 
 void MainWindow::exportForSimulator(bool mjcf) {

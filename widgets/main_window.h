@@ -49,6 +49,8 @@ class MainWindow : public QMainWindow {
   app::Autosave* autosave() const { return autosave_; }
   /// the live stability text ("Stable (…)", "Unstable: …", "Checking stability…")
   QString stabilityText() const;
+  /// Help > Keyboard and Mouse: the view's mouse bindings and every menu shortcut
+  QString keyboardAndMouseHelp() const;
   /// true while the stability check of the last edit runs
   bool isCheckingStability() const;
   /// Select body `index` in the tree (and inspector), -1 for none.

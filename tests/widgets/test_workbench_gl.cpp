@@ -199,6 +199,32 @@ class TestWorkbenchGl : public QObject {
     QVERIFY(xml.readAll().contains("<body name=\"cube\""));
   }
 
+  // File > New: an untitled, clean scene with the fixed ground; Help > Keyboard and Mouse lists the view's
+  // bindings and every menu shortcut
+  void newSceneAndTheKeyboardHelp() {
+    MainWindow window;
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QVERIFY(window.fileActions()->openFile(scenePath("table.json")));
+    QAction* fresh = window.findChild<QAction*>(QStringLiteral("actionNew"));
+    QCOMPARE(fresh->shortcut(), QKeySequence(QKeySequence::New));
+    fresh->trigger();
+    QCOMPARE(window.document()->scene().bodies.size(), std::size_t(1));
+    QCOMPARE(window.document()->scene().bodies.front().name, std::string("ground"));
+    QVERIFY(window.document()->scene().bodies.front().fixed);
+    QVERIFY(!window.document()->isDirty());
+    QVERIFY(window.document()->filePath().isEmpty());
+    QVERIFY(!window.undoStack()->canUndo());
+    const QString help = window.keyboardAndMouseHelp();
+    for (const char* line : {"  Alt + drag: turn a body about the vertical", "  Ctrl+O: Open\n", "  Ctrl+Z: Undo\n",
+                             "  F5: Compute Robustness\n", "  Ctrl+N: New\n",
+                             "  Ctrl+Shift+Z: Redo\n"}) {
+      QVERIFY2(help.contains(QString::fromUtf8(line)), qPrintable(help));
+    }
+    QVERIFY(window.findChild<QAction*>(QStringLiteral("actionKeyboardMouse")));
+    QVERIFY(window.findChild<QAction*>(QStringLiteral("actionAbout")));
+  }
+
   void placeTheCubeUndoSaveReopen() {
     MainWindow window;
     window.show();
