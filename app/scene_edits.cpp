@@ -8,6 +8,8 @@
 
 #include "poise/body_geometry.h"
 #include "poise/scene_io.h"
+#include "poise/settle.h"
+#include "poise/validity.h"
 
 namespace poise::app {
 
@@ -184,6 +186,25 @@ Diagnostics validateScene(const SceneSpec& scene, const std::string& file) {
 Eigen::Vector3d snapToGrid(const Eigen::Vector3d& p, double step) {
   if (!(step > 0)) return p;
   return (p / step).array().round().matrix() * step;
+}
+
+SceneSpec withObjectDropped(SceneSpec scene) {
+  if (!scene.object) return scene;
+  try {
+    SceneSpec without = scene;
+    without.object.reset();
+    const PlacementEvaluator evaluator(without, *scene.object, scene.baseDirectory);
+    Aabb all;
+    for (const auto& g : evaluator.sceneGeometry()) all.extend(worldBoundingBox(g));
+    SettleOptions o;
+    o.maxShift = all.valid() ? all.size().z() + std::abs(scene.object->X_WB.position.z() - all.min.z()) + 1 : 1e3;
+    o.maxTiltDegrees = 0;
+    const SettleResult r = settleAlongGravity(evaluator, scene.object->X_WB, o);
+    if (r.settled) scene.object->X_WB = r.X_WO;
+  } catch (const std::exception&) {
+    // a mesh that cannot be read: the object stays where it is
+  }
+  return scene;
 }
 
 }  // namespace poise::app

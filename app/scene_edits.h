@@ -46,4 +46,8 @@ namespace poise::app {
 /// (bounding boxes of the other bodies; z = 0 if there is none). Returns the scene unchanged when the
 /// geometry cannot be built.
 SceneSpec withBodyDropped(SceneSpec scene, int index);
+/// The object to place moved straight down (or up out of a body it is in) until it rests on the first
+/// body below, exactly on the convex shapes (poise/settle.h, without levelling); unchanged when nothing is
+/// below or the geometry cannot be built.
+SceneSpec withObjectDropped(SceneSpec scene);
 }  // namespace poise::app

@@ -139,6 +139,7 @@ void EditActions::dragBody(int index, const Eigen::Vector3d& position, bool fini
     Pose X = scene.object->X_WB;
     X.position = p;
     after = app::withObjectPose(scene, X);
+    if (finished && snapDrop_->isChecked()) after = app::withObjectDropped(after);
   } else {
     if (index < 0 || index >= static_cast<int>(scene.bodies.size())) return;
     Pose X = scene.bodies[static_cast<std::size_t>(index)].X_WB;

@@ -24,6 +24,7 @@
 #include "jobs/statics_jobs.h"
 #include "poise/scene_io.h"
 #include "scene_document.h"
+#include "scene_view.h"
 #include "scene_edit_command.h"
 #include "scene_edits.h"
 #include "test_support.h"
@@ -284,6 +285,29 @@ class TestWorkbenchEdits : public QObject {
     QCOMPARE(undo.index(), 0);
     QTest::keyClick(spin, Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier);
     QCOMPARE(undo.index(), 1);
+  }
+
+  // with Drop onto Surface Below, a drag of the object ends with it resting on the body below (the table's
+  // top at z = 2.3), not floating where the drag left it
+  void draggedObjectDropsOntoTheSurfaceBelow() {
+    app::SceneDocument document;
+    QVERIFY(document.load(scenePath("table.json")));
+    QUndoStack undo;
+    QWidget window;
+    gui::EditActions actions(&document, &undo, &window);
+    const auto cube = loadObject(test::sourcePath("scenes/objects/cube.json"));
+    QVERIFY(cube.ok());
+    document.setScene(app::withObject(document.scene(), cube.value->body));
+    actions.snapDropAction()->setChecked(true);
+    actions.dragBody(gui::SceneView::kObjectIndex, {1, 0.2, 3.35}, false);
+    QCOMPARE(document.scene().object->X_WB.position.z(), 3.35);  // while dragging it follows the mouse
+    actions.dragBody(gui::SceneView::kObjectIndex, {1, 0.2, 3.35}, true);
+    const Eigen::Vector3d p = document.scene().object->X_WB.position;
+    QVERIFY2(std::abs(p.z() - (2.3 + 0.5 * std::cbrt(2.0))) < 2e-4, qPrintable(QString::number(p.z(), 'g', 10)));
+    QCOMPARE(p.x(), 1.0);
+    QCOMPARE(p.y(), 0.2);
+    undo.undo();  // the drag and its drop are one step
+    QVERIFY(document.scene().object->X_WB.position.isZero());
   }
 
   void stabilityJobNamesTheBody() {
