@@ -16,6 +16,7 @@
 #include <cmath>
 
 #include "jobs/ml_jobs.h"
+#include "poise/limits.h"
 #include "poise/data_files.h"
 #include "poise/diagnostics.h"
 #include "poise/ml/diffusion_model.h"
@@ -46,7 +47,9 @@ DenoisingPanel::DenoisingPanel(app::SceneDocument* document, QUndoStack* undoSta
     box->setToolTip(tip);
     return box;
   };
-  count_ = spin("denoiseCount", 1, 100, 10, tr("candidates denoised in one batch"));
+  // the command line's limit, so that a typed 200 is taken as it is
+  count_ = spin("denoiseCount", 1, static_cast<int>(inputLimits().candidates), 10,
+                tr("candidates denoised in one batch (1 to %1)").arg(inputLimits().candidates));
   steps_ = spin("denoiseSteps", 1, 100, 50, tr("strided DDPM steps (the paper: 50)"));
   seed_ = spin("denoiseSeed", 0, 1000000000, 0, tr("the same seed gives the same candidates"));
   guidance_ = new QDoubleSpinBox(this);

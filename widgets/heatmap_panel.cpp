@@ -304,9 +304,15 @@ void HeatmapPanel::updateScale() {
 }
 
 void HeatmapPanel::clearField() {
+  // "changed" only when there was a heatmap to drop; the progress of the dropped one goes with it
+  const bool had = field_.has_value();
   field_.reset();
   modes_.clear();
-  summary_->setText(field_ ? QString() : tr("The scene changed: compute the heatmap again."));
+  summary_->setText(had ? tr("The scene changed: compute the heatmap again.") : QString());
+  if (!isRunning()) {
+    progress_->setValue(0);
+    progress_->setFormat(QStringLiteral("%p%"));
+  }
   showPoint(-1);
   updateScale();
 }

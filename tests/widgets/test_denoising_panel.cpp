@@ -80,7 +80,11 @@ class TestDenoisingPanel : public QObject {
              qPrintable(info));
     auto* sampleButton = panel.findChild<QPushButton*>(QStringLiteral("denoiseSample"));
     QVERIFY(sampleButton->isEnabled());
-    panel.findChild<QSpinBox*>(QStringLiteral("denoiseCount"))->setValue(3);
+    // typed values within the command line's limits are taken as they are, not clamped
+    auto* count = panel.findChild<QSpinBox*>(QStringLiteral("denoiseCount"));
+    count->setValue(200);
+    QCOMPARE(count->value(), 200);
+    count->setValue(3);
     panel.findChild<QSpinBox*>(QStringLiteral("denoiseSteps"))->setValue(10);
     panel.findChild<QSpinBox*>(QStringLiteral("denoiseSeed"))->setValue(4);
     const int undoBefore = undo.count();

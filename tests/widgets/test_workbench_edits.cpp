@@ -7,6 +7,7 @@
 #include <QSpinBox>
 #include <QLabel>
 #include <QLineEdit>
+#include <QProgressBar>
 #include <QRegularExpression>
 #include <QThread>
 #include <QTimer>
@@ -308,6 +309,28 @@ class TestWorkbenchEdits : public QObject {
     QCOMPARE(p.y(), 0.2);
     undo.undo();  // the drag and its drop are one step
     QVERIFY(document.scene().object->X_WB.position.isZero());
+  }
+
+  // no stale heatmap state: nothing said before the first heatmap; an edit drops it, says so and resets
+  // the progress bar
+  void heatmapPanelSaysChangedOnlyWhenAHeatmapWasDropped() {
+    app::SceneDocument document;
+    QVERIFY(document.load(scenePath("table.json")));
+    gui::HeatmapPanel panel(&document);
+    auto* summary = panel.findChild<QLabel*>("heatmapSummary");
+    auto* progress = panel.findChild<QProgressBar*>("heatmapProgress");
+    document.setScene(app::withBodyPose(document.scene(), 3, document.scene().bodies[3].X_WB));
+    QCOMPARE(summary->text(), QString());
+    panel.findChild<QSpinBox*>("heatmapPoints")->setValue(64);
+    panel.compute();
+    QVERIFY(app::processEventsUntil([&] { return !panel.isRunning(); }, 60000));
+    QCOMPARE(progress->value(), 1000);
+    Pose moved = document.scene().bodies[3].X_WB;
+    moved.position.x() += 0.01;
+    document.setScene(app::withBodyPose(document.scene(), 3, moved));
+    QVERIFY(!panel.field());
+    QCOMPARE(summary->text(), QString("The scene changed: compute the heatmap again."));
+    QCOMPARE(progress->value(), 0);
   }
 
   void stabilityJobNamesTheBody() {
