@@ -162,6 +162,10 @@ void BodyInspector::refresh() {
   if (!have) {
     for (QLineEdit* e : findChildren<QLineEdit*>()) setText(e, QString());
     shape_->clear();
+    // no body, no colour: the swatch is emptied with the fields
+    color_->setProperty("rgb", QVariant());
+    color_->setText(QString());
+    color_->setStyleSheet(QString());
     refreshing_ = false;
     return;
   }

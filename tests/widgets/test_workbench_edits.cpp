@@ -8,6 +8,7 @@
 #include <QLabel>
 #include <QLineEdit>
 #include <QProgressBar>
+#include <QPushButton>
 #include <QRegularExpression>
 #include <QThread>
 #include <QTimer>
@@ -331,6 +332,21 @@ class TestWorkbenchEdits : public QObject {
     QVERIFY(!panel.field());
     QCOMPARE(summary->text(), QString("The scene changed: compute the heatmap again."));
     QCOMPARE(progress->value(), 0);
+  }
+
+  // with nothing selected the inspector's colour swatch is empty, as its fields are
+  void inspectorSwatchEmptiesWithTheSelection() {
+    app::SceneDocument document;
+    QVERIFY(document.load(scenePath("table.json")));
+    QUndoStack stack;
+    BodyInspector inspector(&document, &stack);
+    auto* colour = inspector.findChild<QPushButton*>("inspectorColor");
+    inspector.setBodyIndex(3);
+    QVERIFY(!colour->text().isEmpty() && !colour->styleSheet().isEmpty());
+    inspector.setBodyIndex(-1);
+    QVERIFY(colour->text().isEmpty());
+    QVERIFY(colour->styleSheet().isEmpty());
+    QVERIFY(!colour->isEnabled());
   }
 
   void stabilityJobNamesTheBody() {
