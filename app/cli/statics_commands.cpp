@@ -340,6 +340,7 @@ int robustness(const std::vector<std::string>& args, std::ostream& out, std::ost
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   auto& field = cloud.addScalar("robustness");
   for (std::size_t i = 0; i < results.size(); ++i) field.values[i] = results[i].value;
+  const RobustnessSummary s = summarise(field.values);  // before more scalars move `field`
   if (push.kind != PushField::Kind::Inward) {
     for (int k = 0; k < 3; ++k) {
       auto& component = cloud.addScalar(std::string("push_") + "xyz"[k]);
@@ -347,7 +348,6 @@ int robustness(const std::vector<std::string>& args, std::ostream& out, std::ost
     }
   }
   writeCloud(cloud, outPath, cl.flag("ascii") ? CloudEncoding::Ascii : CloudEncoding::Binary);
-  const RobustnessSummary s = summarise(field.values);
   char line[256];
   std::snprintf(line, sizeof line,
                 "robustness field: %zu points in %.1f ms; min %.6g N, median %s N, max finite %.6g N, %zu infinite\n",
