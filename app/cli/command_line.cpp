@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <sstream>
 
 #include "poise/limits.h"
 
@@ -132,6 +133,17 @@ std::string CommandLine::required(const std::string& name) const {
                      "\nusage: poise --no-gui " + usage_ + " (see --help)");
   }
   return *v;
+}
+
+double CommandLine::real(const std::string& name, double fallback, double min, double max, const std::string& what) const {
+  if (!value(name)) return fallback;
+  const double v = numbers(name, 1, what)[0];
+  if (!(v >= min && v <= max)) {
+    std::ostringstream msg;
+    msg << "--" << name << ": expected " << what << " in [" << min << ", " << max << "], got " << *value(name);
+    throw UsageError(msg.str());
+  }
+  return v;
 }
 
 long long CommandLine::integer(const std::string& name, long long fallback, long long min, long long max) const {

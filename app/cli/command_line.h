@@ -76,6 +76,9 @@ class CommandLine {
   std::uint64_t seed(const std::string& name, std::uint64_t fallback) const;
   /// `count` comma-separated finite numbers, e.g. --point 1,0,2.3; throws UsageError naming the option
   std::vector<double> numbers(const std::string& name, std::size_t count, const std::string& form) const;
+  /// one finite number in [min, max] (`fallback` when the option is absent); UsageError
+  /// "--name: expected <what> in [min, max], got <value>"
+  double real(const std::string& name, double fallback, double min, double max, const std::string& what = "a number") const;
 
  private:
   const OptionSpec* find(const std::string& name) const;

@@ -16,7 +16,6 @@
 #include "poise/limits.h"
 #include "poise/file_io.h"
 #include "poise/point_cloud.h"
-#include "poise/random.h"
 #include "poise/robustness.h"
 #include "poise/robustness_decoupled.h"
 #include "poise/statics_model.h"
@@ -146,9 +145,9 @@ SceneComparison compareScene(const std::string& file, const CloudOptions& cloudO
   c.model = compile(doc.scene);
   if (!c.model.penetrations.empty())
     throw InputError(file, "bodies interpenetrate; fix the scene before comparing engines");
-  const PointCloud cloud = sampleSurfaceCloud(makeSceneGeometry(doc.scene), cloudOptions);
-  for (std::size_t i = 0; i < cloud.size(); ++i)
-    c.queries.push_back({cloud.bodyIds[i], cloud.points[i], -cloud.normals[i]});
+  const std::vector<BodyGeometry> geometry = makeSceneGeometry(doc.scene);
+  const PointCloud cloud = sampleSurfaceCloud(geometry, cloudOptions);
+  c.queries = fieldQueries(cloud.bodyIds, cloud.points, cloud.normals);
   FrictionPyramid outer;
   outer.circumscribed = true;
   auto lp = makeLimitAnalysisEngine(c.model);
@@ -182,22 +181,21 @@ SceneComparison compareScene(const std::string& file, const CloudOptions& cloudO
     if (!a && !std::isinf(c.paperOnly[i]) && c.lp[i] > 0)
       c.paperRelative.push_back(std::abs(c.paperOnly[i] - c.lp[i]) / c.lp[i]);
   }
-  // oblique pushes on a second cloud: −n turned by up to obliqueDegrees about a random axis in the face
+  // oblique pushes on a second cloud: −n turned by up to obliqueDegrees about a random axis in the face, at
+  // three points in four
   CloudOptions second = cloudOptions;
   second.seed = cloudOptions.seed + 1;
-  const PointCloud obliqueCloud = sampleSurfaceCloud(makeSceneGeometry(doc.scene), second);
-  Rng rng(splitmix64(cloudOptions.seed));
+  const PointCloud obliqueCloud = sampleSurfaceCloud(geometry, second);
+  PushField tilted;
+  tilted.kind = PushField::Kind::Tilted;
+  tilted.tiltDegrees = obliqueDegrees;
+  tilted.tiltedShare = 0.75;
+  tilted.seed = cloudOptions.seed;
+  c.oblique = fieldQueries(obliqueCloud.bodyIds, obliqueCloud.points, obliqueCloud.normals, tilted);
   const Eigen::Vector3d up = -c.model.settings.gravity.normalized();
-  for (std::size_t i = 0; i < obliqueCloud.size(); ++i) {
-    const Eigen::Vector3d n = obliqueCloud.normals[i];
-    Eigen::Vector3d axis(rng.normal(), rng.normal(), rng.normal());
-    axis -= axis.dot(n) * n;
-    if (axis.norm() < 1e-9) axis = n.unitOrthogonal();
-    const double turn = rng.uniform() < 0.75 ? rng.uniform(0, obliqueDegrees) * M_PI / 180 : 0.0;
-    const Eigen::Vector3d e = Eigen::AngleAxisd(turn, axis.normalized()) * Eigen::Vector3d(-n);
-    const RobustnessQuery q{obliqueCloud.bodyIds[i], obliqueCloud.points[i], e};
-    c.oblique.push_back(q);
-    c.obliqueTop.push_back(n.dot(up) > std::cos(25 * M_PI / 180));
+  for (std::size_t i = 0; i < c.oblique.size(); ++i) {
+    const RobustnessQuery& q = c.oblique[i];
+    c.obliqueTop.push_back(obliqueCloud.normals[i].dot(up) > std::cos(25 * M_PI / 180));
     c.obliqueLp.push_back(lp->evaluate(q).value);
     c.obliqueLpOuter.push_back(lpOuter->evaluate(q).value);
     c.obliqueDecoupled.push_back(decoupled.evaluate(q).value);
@@ -574,8 +572,7 @@ int compareEngines(const std::vector<std::string>& args, std::ostream& out, std:
   const int runs = static_cast<int>(cl.integer("runs", 9, 1, 1000));
   const std::string outPath = cl.output("out");
   std::vector<SceneComparison> scenes;
-  const double obliqueDegrees = cl.value("oblique") ? cl.numbers("oblique", 1, "degrees").front() : 60.0;
-  if (!(obliqueDegrees >= 0 && obliqueDegrees <= 89)) throw UsageError("--oblique: expected degrees in [0, 89], got " + *cl.value("oblique"));
+  const double obliqueDegrees = cl.real("oblique", 60, 0, 89, "degrees");
   for (const auto& file : cl.positional()) scenes.push_back(compareScene(file, co, runs, obliqueDegrees, err));
   writeFileAtomically(outPath, report(scenes, args, co, runs));
   Json summary = Json::array();

@@ -39,17 +39,6 @@ std::uint64_t seedOption(const CommandLine& cl, const std::string& name) {
   return cl.seed(name, 0);
 }
 
-double realOption(const CommandLine& cl, const std::string& name, double fallback, double min, double max) {
-  if (!cl.value(name)) return fallback;
-  const double v = cl.numbers(name, 1, "a number")[0];
-  if (!(v >= min && v <= max)) {
-    std::ostringstream msg;
-    msg << "--" << name << ": expected a number in [" << min << ", " << max << "], got " << *cl.value(name);
-    throw UsageError(msg.str());
-  }
-  return v;
-}
-
 void applyDevice(ml::DiffusionModel& model, const CommandLine& cl) {
   try {
     model.setDevice(cl.valueOr("device", "cpu"));
@@ -145,17 +134,17 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
   ml::TrainOptions options;
   options.epochs = static_cast<int>(cl.integer("epochs", 100, 1, 1000000));
   options.batch = static_cast<int>(cl.integer("batch", 32, 1, 100000));
-  options.learningRate = realOption(cl, "learning-rate", 1e-3, 1e-8, 1.0);
-  options.weightDecay = realOption(cl, "weight-decay", 1e-4, 0.0, 1.0);
+  options.learningRate = cl.real("learning-rate", 1e-3, 1e-8, 1.0);
+  options.weightDecay = cl.real("weight-decay", 1e-4, 0.0, 1.0);
   options.warmupEpochs = static_cast<int>(cl.integer("warmup-epochs", 5, 0, 1000000));
   options.augment = !cl.flag("no-augment");
-  options.minSnrGamma = realOption(cl, "min-snr-gamma", 0.0, 0.0, 1e6);
+  options.minSnrGamma = cl.real("min-snr-gamma", 0.0, 0.0, 1e6);
   options.seed = seedOption(cl, "seed");
   options.threads = static_cast<int>(cl.integer("threads", 2, 1, 256));
   options.checkpointPath = cl.valueOr("checkpoint", outPath + ".ckpt");
   cl.checkOutput("checkpoint", options.checkpointPath, {"resume"});  // resuming into its own checkpoint is the rule
   options.checkpointEvery = static_cast<int>(cl.integer("checkpoint-every", 10, 0, 1000000));
-  options.checkpointMinutes = realOption(cl, "checkpoint-minutes", 5, 0, 1e6);
+  options.checkpointMinutes = cl.real("checkpoint-minutes", 5, 0, 1e6);
   options.resumeFrom = cl.valueOr("resume", "");
   if (cl.value("snapshots")) {
     std::stringstream list(*cl.value("snapshots"));
@@ -180,7 +169,7 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
     } catch (const std::invalid_argument& e) {
       throw UsageError(std::string("--distributed: ") + e.what());
     }
-    options.distributed.timeoutSeconds = realOption(cl, "distributed-timeout", 300, 1, 1e6);
+    options.distributed.timeoutSeconds = cl.real("distributed-timeout", 300, 1, 1e6);
   } else if (cl.value("distributed-timeout")) {
     throw UsageError("--distributed-timeout: only with --distributed");
   }
@@ -201,7 +190,7 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
       throw UsageError("--context: expected knn or global, got \"" + config.context + "\"");
     }
     config.sceneNetworkPoints = config.objectNetworkPoints = static_cast<int>(cl.integer("network-points", 256, 8, 65536));
-    config.robustnessFeatureCap = realOption(cl, "robustness-feature", 0.0, 0.0, 1e12);
+    config.robustnessFeatureCap = cl.real("robustness-feature", 0.0, 0.0, 1e12);
     config.k = static_cast<int>(cl.integer("k", 16, 1, 1024));
     config.queryPoints = static_cast<int>(cl.integer("query-points", 64, 1, 65536));
     config.positionScale = set.positionScale;
@@ -259,12 +248,12 @@ ml::SampleOptions batchOptions(const CommandLine& cl) {
   const std::string on = cl.valueOr("guide-on", "sample");
   if (on != "sample" && on != "estimate") throw UsageError("--guide-on: expected sample or estimate, got \"" + on + "\"");
   so.guideCleanEstimate = on == "estimate";
-  so.eta = realOption(cl, "eta", 1.0, 0.0, 1.0);
+  so.eta = cl.real("eta", 1.0, 0.0, 1.0);
   so.guidanceIterations = static_cast<int>(cl.integer("guidance-iterations", 1, 1, 1000));
   if (so.guidanceIterations > 1 && !so.guideCleanEstimate) {
     throw UsageError("--guidance-iterations: only with --guide-on estimate (the paper's step on the sample is one step)");
   }
-  if (realOption(cl, "contact-step", 0, 0, 1) > 0 && !so.guideCleanEstimate) {
+  if (cl.real("contact-step", 0, 0, 1) > 0 && !so.guideCleanEstimate) {
     throw UsageError("--contact-step: only with --guide-on estimate (it moves the network's estimate)");
   }
   so.threads = static_cast<int>(cl.integer("threads", 2, 1, 256));
@@ -274,14 +263,14 @@ ml::SampleOptions batchOptions(const CommandLine& cl) {
 // --d-max, --robustness-cap, --guidance-k, --full-sum, --penetration-weight, --lateral-weight, --lateral-sigma
 ml::GuidanceOptions guidanceOptions(const CommandLine& cl) {
   ml::GuidanceOptions g;
-  g.dMax = realOption(cl, "d-max", 0.05, 1e-6, 1e3);
-  g.robustnessCap = realOption(cl, "robustness-cap", 50, 1e-9, 1e12);
+  g.dMax = cl.real("d-max", 0.05, 1e-6, 1e3);
+  g.robustnessCap = cl.real("robustness-cap", 50, 1e-9, 1e12);
   g.k = static_cast<int>(cl.integer("guidance-k", 16, 1, 100000));
   g.fullSum = cl.flag("full-sum");
-  g.penetrationWeight = realOption(cl, "penetration-weight", 0, 0, 1e12);
-  g.lateralWeight = realOption(cl, "lateral-weight", 0, 0, 1e12);
-  g.lateralSigma = realOption(cl, "lateral-sigma", 0.25, 1e-6, 1e3);
-  g.contactStep = realOption(cl, "contact-step", 0, 0, 1);
+  g.penetrationWeight = cl.real("penetration-weight", 0, 0, 1e12);
+  g.lateralWeight = cl.real("lateral-weight", 0, 0, 1e12);
+  g.lateralSigma = cl.real("lateral-sigma", 0.25, 1e-6, 1e3);
+  g.contactStep = cl.real("contact-step", 0, 0, 1);
   return g;
 }
 
@@ -307,8 +296,8 @@ std::vector<OptionSpec> joined(std::initializer_list<std::vector<OptionSpec>> pa
 
 SettleOptions settleValues(const CommandLine& cl) {
   SettleOptions o;
-  o.maxShift = realOption(cl, "settle-max", o.maxShift, 0.0, 1e3);
-  o.maxTiltDegrees = realOption(cl, "settle-tilt", o.maxTiltDegrees, 0.0, 90.0);
+  o.maxShift = cl.real("settle-max", o.maxShift, 0.0, 1e3);
+  o.maxTiltDegrees = cl.real("settle-tilt", o.maxTiltDegrees, 0.0, 90.0);
   return o;
 }
 
@@ -527,7 +516,7 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
     throw UsageError("--trace " + tracePath + ": is also the --out file; one would overwrite the other. Choose another path.");
   }
   ml::SampleOptions so = batchOptions(cl);
-  so.guidance = realOption(cl, "guidance", 0.1, 0.0, 1e6);
+  so.guidance = cl.real("guidance", 0.1, 0.0, 1e6);
   so.guidanceOptions = guidanceOptions(cl);
   if (so.guidance == 0 && so.guidanceOptions.contactStep > 0) {
     throw UsageError("--contact-step: acts at the guided steps; with --guidance 0 there are none");
@@ -672,7 +661,7 @@ int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostre
   const int variations = static_cast<int>(cl.integer("variations", 10, 1, 100000));
   const auto seed = seedOption(cl, "seed");
   ml::SampleOptions so = batchOptions(cl);
-  const double gamma = realOption(cl, "guidance", 0.1, 0.0, 1e6);
+  const double gamma = cl.real("guidance", 0.1, 0.0, 1e6);
   ml::EvaluationOptions eo;
   eo.variations = variations;
   eo.seed = seed;

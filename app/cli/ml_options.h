@@ -16,8 +16,6 @@
 namespace poise::cli {
 
 std::uint64_t seedOption(const CommandLine& cl, const std::string& name);
-/// --name as a number in [min, max], else UsageError naming the option and value
-double realOption(const CommandLine& cl, const std::string& name, double fallback, double min, double max);
 /// --device cpu|cuda
 void applyDevice(ml::DiffusionModel& model, const CommandLine& cl);
 /// --steps may not exceed the diffusion steps the model was trained with (UsageError naming the file)

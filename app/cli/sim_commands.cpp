@@ -19,16 +19,6 @@
 namespace poise::cli {
 namespace {
 
-double real(const CommandLine& cl, const std::string& name, double fallback, double lo, double hi) {
-  if (!cl.value(name)) return fallback;
-  const double v = cl.numbers(name, 1, "a number").front();
-  if (!(v >= lo && v <= hi)) {
-    throw UsageError("--" + name + " " + *cl.value(name) + ": expected a number in [" + exactText(lo) + ", " +
-                     exactText(hi) + "]");
-  }
-  return v;
-}
-
 // the scene, with the object placed when --placement is given
 struct Subject {
   std::string sceneFile, objectFile;
@@ -53,7 +43,7 @@ Subject subjectFrom(const CommandLine& cl) {
   const Document scene = requireKind(s.sceneFile, "poise-scene");
   s.scene = scene.scene;
   if (const auto p = cl.value("placement")) {
-    const Pose X = placementFrom(*p, cl.value("candidate") ? cl.integer("candidate", 0, 0, 1000000) : -1);
+    const Pose X = placementFrom(cl, cl.value("candidate") ? cl.integer("candidate", 0, 0, 1000000) : -1);
     const Document object = requireKind(s.objectFile, "poise-object");
     s.scene = sim::withPlacedObject(scene.scene, object.scene.bodies.front(), object.scene.baseDirectory, X);
     s.X_WO = X;
@@ -72,10 +62,10 @@ std::vector<OptionSpec> simulationOptions(const std::string& p) {
 
 sim::SimulationOptions simulationOptionsFrom(const CommandLine& cl, const std::string& p) {
   sim::SimulationOptions o;
-  o.seconds = real(cl, p + "seconds", 2, 1e-3, 600);
-  o.mujoco.timestep = real(cl, p + "time-step", 0.001, 1e-6, 0.1);
-  o.displacementTolerance = real(cl, p + "tolerance", 0.02, 0, 1e3);
-  o.rotationToleranceDegrees = real(cl, p + "rotation-tolerance", 2, 0, 180);
+  o.seconds = cl.real(p + "seconds", 2, 1e-3, 600);
+  o.mujoco.timestep = cl.real(p + "time-step", 0.001, 1e-6, 0.1);
+  o.displacementTolerance = cl.real(p + "tolerance", 0.02, 0, 1e3);
+  o.rotationToleranceDegrees = cl.real(p + "rotation-tolerance", 2, 0, 180);
   return o;
 }
 
@@ -143,37 +133,11 @@ Json simulationJson(const sim::SimulationReport& r, const sim::SimulationOptions
   return j;
 }
 
-Pose placementFrom(const std::string& value, long long candidate) {
-  namespace fs = std::filesystem;
+Pose placementFrom(const CommandLine& cl, long long candidate) {
+  const std::string value = cl.required("placement");
   std::error_code ec;
-  if (!fs::exists(value, ec) && value.find(',') != std::string::npos) {
-    std::vector<double> v;
-    std::size_t start = 0;
-    for (;;) {
-      const std::size_t comma = value.find(',', start);
-      const std::string part = value.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-      try {
-        std::size_t used = 0;
-        v.push_back(std::stod(part, &used));
-        if (used != part.size() || !std::isfinite(v.back())) throw std::invalid_argument(part);
-      } catch (const std::exception&) {
-        throw UsageError("--placement \"" + value + "\": \"" + part + "\" is not a number; expected x,y,z,qx,qy,qz,qw or a file");
-      }
-      if (comma == std::string::npos) break;
-      start = comma + 1;
-    }
-    if (v.size() != 7) {
-      throw UsageError("--placement \"" + value + "\": " + std::to_string(v.size()) +
-                       " numbers; expected 7 (x,y,z,qx,qy,qz,qw) or a file");
-    }
-    Pose X;
-    X.position = {v[0], v[1], v[2]};
-    try {
-      X.orientation = unitQuaternion(v[3], v[4], v[5], v[6], "--placement");
-    } catch (const std::invalid_argument& e) {
-      throw UsageError(e.what());
-    }
-    return X;
+  if (!std::filesystem::exists(value, ec) && value.find(',') != std::string::npos) {
+    return poseOption(cl, "placement", "x,y,z,qx,qy,qz,qw (or a plan/sample output or pose file)");
   }
   const std::string text = readFile(value);
   Json j;
@@ -270,7 +234,7 @@ int simulate(const std::vector<std::string>& args, std::ostream& out, std::ostre
     return kSuccess;
   }
   sim::SimulationOptions so = simulationOptionsFrom(cl);
-  const double hz = real(cl, "frames", 0, 0, 10000);
+  const double hz = cl.real("frames", 0, 0, 10000);
   so.frameInterval = hz > 0 ? 1 / hz : 0;
   if (cl.value("out")) cl.checkOutput("out");
   const Subject s = subjectFrom(cl);

@@ -27,8 +27,8 @@ std::optional<sim::SimulationOptions> simulateOptionsFrom(const CommandLine& cl)
 Json simulatePlacement(const SceneSpec& scene, const BodySpec& object, const std::string& objectBaseDirectory,
                        const Pose& X_WO, const sim::SimulationOptions& o);
 
-/// The pose a --placement value names: "x,y,z,qx,qy,qz,qw", or a JSON file — a pose, plan's output (its
-/// "pose"), or sample's output (candidate `candidate`, or its "best" when `candidate` < 0)
-Pose placementFrom(const std::string& value, long long candidate);
+/// The pose --placement names: "x,y,z,qx,qy,qz,qw", or a JSON file — a pose, plan's output (its "pose"), or
+/// sample's output (candidate `candidate`, or its "best" when `candidate` < 0)
+Pose placementFrom(const CommandLine& cl, long long candidate);
 
 }  // namespace poise::cli

@@ -118,6 +118,18 @@ std::istream& openLines(const std::string& path, std::ifstream& file) {
 
 }  // namespace
 
+Pose poseOption(const CommandLine& cl, const std::string& name, const std::string& form) {
+  const auto v = cl.numbers(name, 7, form);
+  Pose X;
+  X.position = {v[0], v[1], v[2]};
+  try {
+    X.orientation = unitQuaternion(v[3], v[4], v[5], v[6], "--" + name);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  return X;
+}
+
 std::string unstableSceneText(const std::string& unstableBody) {
   return "the scene is not stable on its own (" + unstableBody + " cannot be balanced); robustness is undefined";
 }
@@ -304,8 +316,7 @@ int robustness(const std::vector<std::string>& args, std::ostream& out, std::ost
     push.direction.stableNormalize();
   } else if (cl.value("tilt")) {
     push.kind = PushField::Kind::Tilted;
-    push.tiltDegrees = cl.numbers("tilt", 1, "degrees").front();
-    if (!(push.tiltDegrees >= 0 && push.tiltDegrees <= 180)) throw UsageError("--tilt: expected degrees in [0, 180], got " + *cl.value("tilt"));
+    push.tiltDegrees = cl.real("tilt", 0, 0, 180, "degrees");
     push.seed = cl.seed("seed", 0);
   }
   const std::string outPath = cl.output("out");
@@ -386,15 +397,7 @@ int validate(const std::vector<std::string>& args, std::ostream& out, std::ostre
   if (posesFile && cl.value("pose")) throw UsageError("--pose and --poses: give one of them, not both");
   if (!posesFile && !cl.value("pose")) throw UsageError("missing --pose x,y,z,qx,qy,qz,qw (or --poses <file.jsonl>)");
   Pose X_WO;
-  if (!posesFile) {
-    const auto pose = cl.numbers("pose", 7, "x,y,z,qx,qy,qz,qw");
-    X_WO.position = {pose[0], pose[1], pose[2]};
-    try {
-      X_WO.orientation = unitQuaternion(pose[3], pose[4], pose[5], pose[6], "--pose");
-    } catch (const std::invalid_argument& e) {
-      throw UsageError(e.what());
-    }
-  }
+  if (!posesFile) X_WO = poseOption(cl, "pose");
   std::ifstream posesIn;
   std::istream& in = posesFile ? openLines(*posesFile, posesIn) : std::cin;
   const Document object = requireKind(objectFile, "poise-object");

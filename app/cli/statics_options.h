@@ -17,6 +17,10 @@ std::vector<OptionSpec> withPyramid(std::vector<OptionSpec> options);
 /// the pyramid the options ask for; validates --engine (UsageError naming the available engines)
 FrictionPyramid pyramidFrom(const CommandLine& cl);
 
+/// --name x,y,z,qx,qy,qz,qw as a pose (metres; the quaternion normalised, zero refused); UsageError naming
+/// the option, with `form` saying what it takes
+Pose poseOption(const CommandLine& cl, const std::string& name, const std::string& form = "x,y,z,qx,qy,qz,qw");
+
 /// "the scene is not stable on its own (<body> cannot be balanced); robustness is undefined"
 std::string unstableSceneText(const std::string& unstableBody);
 /// R(p, e) at a point of a movable body's surface as `robustness --queries` and serve answer it:

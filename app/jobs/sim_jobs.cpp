@@ -16,24 +16,23 @@ void exportForSimulator(const SceneSpec& scene, sim::ExportFormat format, const 
 }
 
 SimulationJob::SimulationJob(SceneSpec scene, sim::SimulationOptions options, QObject* parent)
-    : Job(parent), scene_(std::move(scene)), options_(options) {
+    : Job(parent), placed_(sceneWithObjectPlaced(scene)), options_(options) {
   if (options_.frameInterval <= 0) options_.frameInterval = 1.0 / 30;
 }
 
 void SimulationJob::run(Progress& progress) {
-  report_ = sim::simulate(sceneWithObjectPlaced(scene_), options_, progress);
+  report_ = sim::simulate(placed_, options_, progress);
 }
 
 std::vector<Pose> SimulationJob::framePoses(std::size_t frame) const {
-  const SceneSpec placed = sceneWithObjectPlaced(scene_);
   std::vector<Pose> out;
   if (report_.frames.empty()) {
-    for (const auto& b : placed.bodies) out.push_back(b.X_WB);
+    for (const auto& b : placed_.bodies) out.push_back(b.X_WB);
     return out;
   }
   const sim::SimulationFrame& f = report_.frames[std::min(frame, report_.frames.size() - 1)];
   std::size_t next = 0;
-  for (const auto& b : placed.bodies) out.push_back(b.fixed ? b.X_WB : f.X_WB[next++]);
+  for (const auto& b : placed_.bodies) out.push_back(b.fixed ? b.X_WB : f.X_WB[next++]);
   return out;
 }
 

@@ -22,7 +22,7 @@ class SimulationJob : public Job {
   void run(Progress& progress) override;
 
  private:
-  SceneSpec scene_;
+  SceneSpec placed_;  // the scene with its object as one more movable body
   sim::SimulationOptions options_;
   sim::SimulationReport report_;
 };

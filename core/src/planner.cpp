@@ -71,10 +71,7 @@ Planner::Planner(const SceneSpec& scene, const ObjectSpec& object, const Planner
   // the scene's robustness field R(p, -n(p)), once
   const auto start = Clock::now();
   auto engine = makeRobustnessEngine(options.engine, evaluator_.sceneModel(), options.pyramid);
-  std::vector<RobustnessQuery> queries;
-  for (std::size_t i = 0; i < sceneCloud_.size(); ++i) {
-    queries.push_back({sceneCloud_.bodyIds[i], sceneCloud_.points[i], -sceneCloud_.normals[i]});
-  }
+  const std::vector<RobustnessQuery> queries = fieldQueries(sceneCloud_.bodyIds, sceneCloud_.points, sceneCloud_.normals);
   if (engine->evaluate(queries.front()).sceneUnstable) {
     throw SceneUnstable("the scene does not stand on its own (" + checkStability(evaluator_.sceneModel()).unstableBody +
                         " cannot be balanced); nothing can be placed on it");

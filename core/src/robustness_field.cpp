@@ -49,7 +49,9 @@ std::vector<RobustnessQuery> fieldQueries(const std::vector<int>& bodyIds, const
       Eigen::Vector3d axis(rng.normal(), rng.normal(), rng.normal());
       axis -= axis.dot(normals[i]) * normals[i];
       if (axis.norm() < 1e-9) axis = normals[i].unitOrthogonal();
-      const double turn = rng.uniform(0, push.tiltDegrees) * M_PI / 180;
+      // the share is drawn only when it matters, so that every point turned keeps its sequence of draws
+      const bool turned = push.tiltedShare >= 1 || rng.uniform() < push.tiltedShare;
+      const double turn = turned ? rng.uniform(0, push.tiltDegrees) * M_PI / 180 : 0.0;
       e = Eigen::AngleAxisd(turn, axis.normalized()) * e;
     }
     out.push_back({bodyIds[i], points[i], e});

@@ -125,8 +125,7 @@ ValidityReport PlacementEvaluator::evaluate(const Pose& X_WO, const ValidityOpti
     cloud.points = options.robustnessPoints;
     cloud.seed = options.seed;
     const PointCloud pc = sampleSurfaceCloud(placed, cloud);
-    std::vector<RobustnessQuery> queries;
-    for (std::size_t i = 0; i < pc.size(); ++i) queries.push_back({pc.bodyIds[i], pc.points[i], -pc.normals[i]});
+    const std::vector<RobustnessQuery> queries = fieldQueries(pc.bodyIds, pc.points, pc.normals);
     auto engine = makeRobustnessEngine(options.engine, model, options.pyramid);
     RobustnessFieldOptions fieldOptions;
     fieldOptions.threads = options.threads;

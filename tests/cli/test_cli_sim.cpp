@@ -57,11 +57,13 @@ class TestCliSim : public QObject {
     QTest::newRow("object alone") << QStringList{"simulate", "table", "--object", "cube"}
                                   << "poise simulate: --object needs --placement (where the object is); without it only the scene is used\n";
     QTest::newRow("short pose") << QStringList{"simulate", "table", "--placement", "1,2,3"}
-                                << "poise simulate: --placement \"1,2,3\": 3 numbers; expected 7 (x,y,z,qx,qy,qz,qw) or a file\n";
+                                << "poise simulate: --placement: expected 7 comma-separated numbers x,y,z,qx,qy,qz,qw (or a plan/sample "
+                                   "output or pose file), got \"1,2,3\"\n";
     QTest::newRow("not a number") << QStringList{"simulate", "table", "--placement", "1,2,x,0,0,0,1"}
-                                  << "poise simulate: --placement \"1,2,x,0,0,0,1\": \"x\" is not a number; expected x,y,z,qx,qy,qz,qw or a file\n";
+                                  << "poise simulate: --placement: expected 7 comma-separated numbers x,y,z,qx,qy,qz,qw (or a plan/sample "
+                                     "output or pose file), got \"1,2,x,0,0,0,1\"\n";
     QTest::newRow("seconds") << QStringList{"simulate", "table", "--seconds", "0"}
-                             << "poise simulate: --seconds 0: expected a number in [0.001, 600]\n";
+                             << "poise simulate: --seconds: expected a number in [0.001, 600], got 0\n";
   }
   void exportAndSimulateRefuseBadInput() {
     QFETCH(QStringList, args);

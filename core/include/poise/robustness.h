@@ -52,6 +52,7 @@ struct PushField {
   Kind kind = Kind::Inward;
   Eigen::Vector3d direction = -Eigen::Vector3d::UnitZ();  ///< Fixed: the push direction (normalised on use)
   double tiltDegrees = 0;                                 ///< Tilted: the largest turn away from −n
+  double tiltedShare = 1;                                 ///< Tilted: the share of points turned (the rest: −n)
   std::uint64_t seed = 0;                                 ///< Tilted: seed of the turns
   /// "into the surface (-n)", "along (0, 0, -1)", "-n turned by up to 30 deg (seed 0)"
   std::string describe() const;

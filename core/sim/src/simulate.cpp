@@ -1,7 +1,7 @@
 #include "poise/sim/simulate.h"
 
 #include <mujoco/mujoco.h>
-#include <unistd.h>
+#include <stdlib.h>  // mkdtemp
 
 #include <cmath>
 #include <cstdio>
@@ -194,23 +194,18 @@ SimulationReport simulate(const SceneSpec& scene, const SimulationOptions& o, Pr
   const double sinkLimit = std::max(0.05, 10 * scene.settings.penetrationTolerance);
   const long steps = std::lround(std::ceil(o.seconds / m->opt.timestep - 1e-9));
   const long reportEvery = std::max(1L, steps / 100);
-  int badWarnings = 0;
   for (long s = 0; s < steps; ++s) {
     mj_step(m, d);
     ++report.steps;
     report.simulatedSeconds = d->time;
-    const int bad = d->warning[mjWARN_BADQACC].number + d->warning[mjWARN_BADQPOS].number +
-                    d->warning[mjWARN_BADQVEL].number;
-    if (bad > badWarnings) {
+    // MuJoCo resets the state when it meets a bad number and only counts it: the counters say so
+    if (d->warning[mjWARN_BADQACC].number + d->warning[mjWARN_BADQPOS].number + d->warning[mjWARN_BADQVEL].number > 0) {
       report.divergence = "MuJoCo found a bad number in the state at t = " + std::to_string(d->time) +
                           " s and reset it (unstable integration)";
       break;
     }
-    badWarnings = bad;
     bool finite = true;
-    for (int k = 0; k < m->nv; ++k) {
-      finite &= std::isfinite(d->qvel[k]);
-    }
+    for (int k = 0; k < m->nv; ++k) finite &= std::isfinite(d->qvel[k]);
     for (int k = 0; k < m->nq; ++k) finite &= std::isfinite(d->qpos[k]);
     if (!finite) {
       report.divergence = "non-finite state at t = " + std::to_string(d->time) + " s";
@@ -260,12 +255,9 @@ SimulationReport simulate(const SceneSpec& scene, const SimulationOptions& o, Pr
       progress.report(static_cast<double>(s + 1) / static_cast<double>(steps), "simulating");
     }
   }
-  for (int w = 0; w < mjNWARNING; ++w) {
-    if (w == mjWARN_BADQACC || w == mjWARN_BADQPOS || w == mjWARN_BADQVEL) continue;
-    if (d->warning[w].number > 0 && (w == mjWARN_CONTACTFULL || w == mjWARN_CNSTRFULL)) {
-      report.divergence = w == mjWARN_CONTACTFULL ? "MuJoCo's contact list was full (contacts were dropped)"
-                                                  : "MuJoCo's constraint list was full (constraints were dropped)";
-    }
+  if (d->warning[mjWARN_CONTACTFULL].number > 0) report.divergence = "MuJoCo's contact list was full (contacts were dropped)";
+  if (d->warning[mjWARN_CNSTRFULL].number > 0) {
+    report.divergence = "MuJoCo's constraint list was full (constraints were dropped)";
   }
   if (!report.divergence.empty()) {
     report.verdict = SimulationVerdict::Diverged;
