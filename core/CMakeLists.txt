@@ -21,6 +21,7 @@ add_library(poise_core STATIC
   src/compile.cpp
   src/stability.cpp
   src/robustness_lp.cpp
+  src/equilibrium_certificate.cpp
   src/robustness_field.cpp
   src/decoupled_forces.cpp
   src/decoupled_slip.cpp

@@ -41,7 +41,7 @@ std::string describeBody(const StaticsModel& m, int i) { return i >= 0 ? m.bodie
 // the robustness engine --engine names (validated by pyramidFrom)
 std::unique_ptr<RobustnessEngine> engineFrom(const CommandLine& cl, const StaticsModel& model,
                                              const FrictionPyramid& pyramid) {
-  return makeRobustnessEngine(cl.valueOr("engine", "lp"), model, pyramid);
+  return makeRobustnessEngine(cl.valueOr("engine", "lp"), model, pyramid, checkFrom(cl));
 }
 
 // the decoupled engine enumerates at most DecoupledOptions::maxGroupsPerBody toppling groups per body
@@ -60,9 +60,14 @@ Json bodyNames(const StaticsModel& m, const std::vector<int>& bodies) {
 }
 
 // what governs a decoupled evaluation: the mode, both capacities, the bodies and the hinge axis or the
-// sliding interfaces
+// sliding interfaces; with a check, its verdict and what it proved
 void explainDecoupled(const StaticsModel& m, const DecoupledExplanation& x, Json& j) {
   j["mode"] = x.result.mode.empty() ? Json(nullptr) : Json(x.result.mode);
+  if (x.result.certainty != RobustnessResult::Certainty::Unchecked) {
+    j["certainty"] = certaintyName(x.result.certainty);
+    j["decoupled"] = number(x.unchecked);
+    j["proven_lower_bound"] = std::isinf(x.provenLowerBound) && x.provenLowerBound < 0 ? Json(nullptr) : number(x.provenLowerBound);
+  }
   j["slip"] = number(x.slip);
   j["topple"] = number(x.topple);
   j["rotational_slip"] = number(x.rotation);
@@ -164,6 +169,16 @@ std::vector<OptionSpec> withPyramid(std::vector<OptionSpec> options) {
   return options;
 }
 
+DecoupledOptions::Check checkFrom(const CommandLine& cl) {
+  const auto check = cl.value("check");
+  if (!check) return DecoupledOptions::Check::Off;
+  const std::string engine = cl.valueOr("engine", "lp");
+  if (engine == "lp") throw UsageError("--check: the lp engine is exact; --check applies to --engine decoupled or decoupled-paper");
+  if (*check == "flag") return DecoupledOptions::Check::Flag;
+  if (*check == "lp") return DecoupledOptions::Check::LpFallback;
+  throw UsageError("--check: unknown check \"" + *check + "\"; available: flag, lp");
+}
+
 FrictionPyramid pyramidFrom(const CommandLine& cl) {
   FrictionPyramid p;
   p.sides = static_cast<int>(cl.integer("pyramid-sides", 8, 3, 64));
@@ -238,7 +253,12 @@ int robustness(const std::vector<std::string>& args, std::ostream& out, std::ost
                    {"seed", "S", "field: seed of the surface cloud", "0"},
                    {"threads", "T", "field: worker threads (0 = all cores)", "0"},
                    {"ascii", "", "field: write an ASCII file", ""},
-                   {"out", "FILE", "field: output .ply or .pcd (written atomically)", ""}}),
+                   {"out", "FILE", "field: output .ply or .pcd (written atomically)", ""},
+                   {"check", "MODE",
+                    "decoupled engines: check each value against equilibria of the LP on the same pyramid: flag "
+                    "(say per point whether it is certified, at most 2 % above the LP) or lp (solve uncertified "
+                    "points by the LP)",
+                    ""}}),
       1, 1);
   if (!cl.parse(args)) {
     out << cl.help();
@@ -358,6 +378,16 @@ int robustness(const std::vector<std::string>& args, std::ostream& out, std::ost
       for (std::size_t i = 0; i < queries.size(); ++i) component.values[i] = queries[i].e_W[k];
     }
   }
+  // with a check: 1 where the value is certified or the LP's, 0 where it is not certified
+  std::size_t counts[4] = {0, 0, 0, 0};
+  for (const auto& r : results) ++counts[static_cast<int>(r.certainty)];
+  const bool checked = checkFrom(cl) != DecoupledOptions::Check::Off;
+  if (checked) {
+    auto& certified = cloud.addScalar("certified");
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      certified.values[i] = results[i].certainty == RobustnessResult::Certainty::Uncertified ? 0.0 : 1.0;
+    }
+  }
   writeCloud(cloud, outPath, cl.flag("ascii") ? CloudEncoding::Ascii : CloudEncoding::Binary);
   char line[256];
   std::snprintf(line, sizeof line,
@@ -366,6 +396,11 @@ int robustness(const std::vector<std::string>& args, std::ostream& out, std::ost
                 s.infinite);
   err << line;
   if (push.kind != PushField::Kind::Inward) err << "pushed " << push.describe() << "\n";
+  if (checked) {
+    err << "checked: " << counts[static_cast<int>(RobustnessResult::Certainty::Certified)] << " certified, "
+        << counts[static_cast<int>(RobustnessResult::Certainty::Uncertified)] << " not certified (may overestimate), "
+        << counts[static_cast<int>(RobustnessResult::Certainty::Exact)] << " solved by the LP\n";
+  }
   err << "wrote " << outPath << "\n";
   return kSuccess;
 }

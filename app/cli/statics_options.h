@@ -6,6 +6,7 @@
 
 #include "cli/command_line.h"
 #include "poise/robustness.h"
+#include "poise/robustness_decoupled.h"
 #include "poise/stability.h"
 
 namespace poise::cli {
@@ -16,6 +17,8 @@ std::vector<OptionSpec> pyramidOptions();
 std::vector<OptionSpec> withPyramid(std::vector<OptionSpec> options);
 /// the pyramid the options ask for; validates --engine (UsageError naming the available engines)
 FrictionPyramid pyramidFrom(const CommandLine& cl);
+/// --check flag|lp (decoupled engines only; UsageError for the lp engine or an unknown mode), Off without it
+DecoupledOptions::Check checkFrom(const CommandLine& cl);
 
 /// --name x,y,z,qx,qy,qz,qw as a pose (metres; the quaternion normalised, zero refused); UsageError naming
 /// the option, with `form` saying what it takes

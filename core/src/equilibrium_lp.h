@@ -6,6 +6,7 @@
 #include <coin/CoinPackedMatrix.hpp>
 #include <vector>
 
+#include "poise/robustness.h"
 #include "poise/stability.h"
 
 namespace poise::detail {
@@ -31,6 +32,27 @@ struct EquilibriumLp {
   std::vector<Eigen::Vector3d> forces(const double* columnValues) const;
   /// per movable body ‖A x − b‖ over its rows / (m g)
   std::vector<double> residuals(const double* columnValues, double* maxResidual) const;
+};
+
+/// The robustness LP of one model: maximise λ subject to equilibrium with λ·w(p, e) added to the pushed
+/// body's rows. One CLP model; between queries only the λ column changes (warm-started dual simplex).
+class RobustnessLp {
+ public:
+  RobustnessLp(const StaticsModel& model, const FrictionPyramid& pyramid);
+  bool unstable() const { return unstable_; }
+  /// R of q (+inf when unbounded); throws std::invalid_argument for a body that is not movable
+  double solve(const RobustnessQuery& q);
+  const EquilibriumLp& equilibrium() const { return eq_; }
+  /// the CLP model after the last solve (its basis: the optimal vertex), and the λ column's index
+  const ClpSimplex& model() const { return lp_; }
+  int lambdaColumn() const { return lambda_; }
+
+ private:
+  EquilibriumLp eq_;
+  ClpSimplex lp_;
+  int lambda_ = -1;
+  int lastBody_ = -1;
+  bool unstable_ = false;
 };
 
 }  // namespace poise::detail

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "decoupled_topple.h"
+#include "equilibrium_certificate.h"
 
 namespace poise {
 
@@ -26,6 +27,7 @@ struct DecoupledEngine::Prepared {
   std::vector<detail::ToppleSet> topple;  ///< per body (empty for fixed bodies)
   std::vector<detail::RotationPlane> rotation;  ///< per body: its own cut, for rotational slip
   bool truncated = false;
+  std::shared_ptr<const detail::CarriedLoads> carried;  ///< with a check: the loads of the calibration pushes
 };
 
 namespace {
@@ -84,6 +86,10 @@ DecoupledEngine::DecoupledEngine(const StaticsModel& model, const DecoupledOptio
           m, p->forces, p->firstContact, [&](int b) { return b == self; }, [&](int b) { return b != self; }));
     }
   }
+  if (!p->unstable && options.check != DecoupledOptions::Check::Off) {
+    p->carried = std::make_shared<const detail::CarriedLoads>(
+        detail::carriedLoads(m, options.pyramid, detail::calibrationQueries(m)));
+  }
   prepared_ = std::move(p);
 }
 
@@ -108,6 +114,42 @@ std::size_t DecoupledEngine::linkageCandidates(int body) const {
 }
 
 bool DecoupledEngine::groupsTruncated() const { return prepared_->truncated; }
+
+std::size_t DecoupledEngine::certificateCount() const {
+  std::size_t n = 0;
+  if (const auto& c = prepared_->carried) {
+    for (const auto& points : c->points) n += points.size();
+    for (const auto& rays : c->rays) n += rays.size();
+  }
+  return n;
+}
+
+// the value against the kept equilibria: proven within the slack (raised to a larger proven bound), or
+// flagged, or solved by the LP
+void DecoupledEngine::check(const RobustnessQuery& q, DecoupledExplanation* out) {
+  const Prepared& p = *prepared_;
+  RobustnessResult& r = out->result;
+  out->unchecked = r.value;
+  if (!hull_) hull_ = std::make_unique<detail::LoadHull>(p.carried);
+  out->provenLowerBound = hull_->lowerBound(*p.model, q);
+  const double proven = std::max(out->provenLowerBound, 0.0);  // R ≥ 0 on a scene that stands
+  if (proven >= r.value / (1 + kCertifiedSlack)) {  // +inf proven certifies anything; a +inf value needs it
+    r.certainty = RobustnessResult::Certainty::Certified;
+    if (proven > r.value * (1 + 1e-9)) {  // not for the rounding of an equal value
+      r.value = proven;
+      r.mode = std::isfinite(proven) ? "proven equilibrium" : "";
+    }
+    return;
+  }
+  if (p.options.check == DecoupledOptions::Check::Flag) {
+    r.certainty = RobustnessResult::Certainty::Uncertified;
+    return;
+  }
+  if (!fallback_) fallback_ = std::make_unique<detail::RobustnessLp>(*p.model, p.options.pyramid);
+  r.value = fallback_->solve(q);
+  r.mode = "lp";
+  r.certainty = RobustnessResult::Certainty::Exact;
+}
 
 void DecoupledEngine::slip(const RobustnessQuery& q, DecoupledExplanation* out) {
   const Prepared& p = *prepared_;
@@ -221,6 +263,8 @@ DecoupledExplanation DecoupledEngine::explain(const RobustnessQuery& q) {
   if (std::isfinite(out.result.value)) {
     out.result.mode = out.slip <= out.result.value ? "slip" : out.rotation <= out.result.value ? "rotational slip" : "topple";
   }
+  out.result.certainty = RobustnessResult::Certainty::Unchecked;
+  if (p.carried) check(unit, &out);
   return out;
 }
 

@@ -8,10 +8,21 @@ std::vector<std::string> robustnessEngineNames() { return {"lp", "decoupled", "d
 
 std::unique_ptr<RobustnessEngine> makeRobustnessEngine(const std::string& name, const StaticsModel& model,
                                                        const FrictionPyramid& pyramid) {
-  if (name == "lp") return makeLimitAnalysisEngine(model, pyramid);
+  return makeRobustnessEngine(name, model, pyramid, DecoupledOptions::Check::Off);
+}
+
+std::unique_ptr<RobustnessEngine> makeRobustnessEngine(const std::string& name, const StaticsModel& model,
+                                                       const FrictionPyramid& pyramid, DecoupledOptions::Check check) {
+  if (name == "lp") {
+    if (check != DecoupledOptions::Check::Off) {
+      throw std::invalid_argument("the lp engine is exact: a check applies to the decoupled engines only");
+    }
+    return makeLimitAnalysisEngine(model, pyramid);
+  }
   if (name == "decoupled" || name == "decoupled-paper") {
     DecoupledOptions options;
     options.pyramid = pyramid;
+    options.check = check;
     options.linkages = name == "decoupled";  // decoupled-paper: the paper's rigid-group candidates only
     options.rotationalSlip = name == "decoupled";
     return makeDecoupledEngine(model, options);

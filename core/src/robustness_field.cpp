@@ -191,3 +191,17 @@ RobustnessSummary summarise(std::vector<double> values) {
 }
 
 }  // namespace poise
+
+namespace poise {
+
+std::string certaintyName(RobustnessResult::Certainty certainty) {
+  switch (certainty) {
+    case RobustnessResult::Certainty::Exact: return "exact";
+    case RobustnessResult::Certainty::Unchecked: return "unchecked";
+    case RobustnessResult::Certainty::Certified: return "certified";
+    case RobustnessResult::Certainty::Uncertified: return "uncertified";
+  }
+  return "unchecked";
+}
+
+}  // namespace poise

@@ -97,6 +97,41 @@ class TestCliStatics : public QObject {
     QVERIFY2(std::abs(json(r)["robustness"].toDouble() - 0.8 * 9.81 / 2) < 1e-6, qPrintable(r.out));
   }
 
+  // --check: the Table's top pushed on its end face near a corner (64-sided pyramids): the decoupled engine
+  // alone says 2.886 N, the LP 3.166 N; checked, a proven equilibrium lifts it to within 2 % of the LP
+  void decoupledCheckedAgainstTheLp() {
+    const QStringList point{"robustness", "scenes/table.json", "--point", "3.0,1.418,2.104", "--direction", "-1,0,0",
+                            "--pyramid-sides", "64"};
+    Run r = runPoise(point);
+    QCOMPARE(r.code, 0);
+    const double lp = json(r)["robustness"].toDouble();
+    QVERIFY2(std::abs(lp - 3.166) < 5e-4, qPrintable(r.out));
+    r = runPoise(point + QStringList{"--engine", "decoupled", "--check", "flag"});
+    QCOMPARE(r.code, 0);
+    const QJsonObject j = json(r);
+    QCOMPARE(j["certainty"].toString(), QString("certified"));
+    QVERIFY2(std::abs(j["decoupled"].toDouble() - 2.886) < 5e-4, qPrintable(r.out));
+    const double checked = j["robustness"].toDouble();
+    QCOMPARE(j["proven_lower_bound"].toDouble(), checked);
+    QCOMPARE(j["mode"].toString(), QString("proven equilibrium"));
+    QVERIFY2(checked <= lp * (1 + 1e-9) && checked >= lp * 0.98, qPrintable(r.out));
+    // without --check the answer has no certainty
+    r = runPoise(point + QStringList{"--engine", "decoupled"});
+    QVERIFY2(!json(r).contains("certainty"), qPrintable(r.out));
+    // a field says how many values it could certify, and stores the verdict per point
+    QTemporaryDir dir;
+    const QString out = dir.filePath("checked.ply");
+    r = runPoise({"robustness", "scenes/table.json", "--points", "64", "--engine", "decoupled", "--check", "flag",
+                  "--ascii", "--out", out});
+    QCOMPARE(r.code, 0);
+    QVERIFY2(r.err.contains(QRegularExpression("checked: \\d+ certified, \\d+ not certified \\(may overestimate\\), 0 "
+                                               "solved by the LP\n")),
+             qPrintable(r.err));
+    const poise::PointCloud cloud = poise::readCloud(out.toStdString());
+    const auto* certified = cloud.scalar("certified");
+    QVERIFY(certified != nullptr && certified->values.size() == 64);
+  }
+
   // compare-engines: the field pushes and, apart, the oblique pushes on a second cloud, top faces and the
   // others; the same arguments give the same report
   void compareEnginesReportsObliquePushesApart() {
@@ -338,6 +373,14 @@ class TestCliStatics : public QObject {
     QTest::newRow("unknown engine") << QStringList{"stability", "scenes/table.json", "--engine", "magic"}
                                     << "poise stability: --engine: unknown engine \"magic\"; available: lp, decoupled, "
                                        "decoupled-paper\n";
+    QTest::newRow("check on the lp engine")
+        << QStringList{"robustness", "scenes/table.json", "--point", "0,0,2.3", "--direction", "0,0,1", "--check", "flag"}
+        << "poise robustness: --check: the lp engine is exact; --check applies to --engine decoupled or "
+           "decoupled-paper\n";
+    QTest::newRow("unknown check")
+        << QStringList{"robustness", "scenes/table.json", "--point", "0,0,2.3", "--direction", "0,0,1", "--engine",
+                       "decoupled", "--check", "maybe"}
+        << "poise robustness: --check: unknown check \"maybe\"; available: flag, lp\n";
     QTest::newRow("missing scene") << QStringList{"stability", "scenes/tabel.json"}
                                    << "scenes/tabel.json: cannot read: No such file or directory. Check the path.\n";
   }

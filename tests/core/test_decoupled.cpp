@@ -670,6 +670,114 @@ class TestDecoupled : public QObject {
     QVERIFY2(governed >= 4, qPrintable(QString::number(governed)));
   }
 
+  // --- the check against the LP's equilibria ---
+
+  void lowBoxSlipIsProvenExactly() {
+    // a 2 × 2 × 0.2 m box of 2 kg on the ground, μ 0.5, pushed along +x on its −x face on the centre line at a
+    // height that is no calibration push: it slides at μ m g = 9.81 N (tipping needs m g · 1 m / 0.2 m ≈ 98 N).
+    // Every push on that line along +x is carried up to 9.81 N, so the hull of the calibration loads holds it.
+    SceneSpec s = groundScene(0.5);
+    s.bodies.push_back(box("slab", {2, 2, 0.2}, {0, 0, 0.1}, 2.0));
+    const StaticsModel m = compile(s);
+    DecoupledOptions options;
+    options.check = DecoupledOptions::Check::Flag;
+    DecoupledEngine engine(m, options);
+    QVERIFY(engine.certificateCount() > 0);
+    const int slab = m.findBody("slab");
+    const DecoupledExplanation x = engine.explain({slab, {-1, 0, 0.07}, {1, 0, 0}});
+    QCOMPARE(x.result.certainty, RobustnessResult::Certainty::Certified);
+    QVERIFY2(within(x.result.value, 0.5 * 2 * g, 1e-9), describe(x.result.value, 0.5 * 2 * g));
+    QVERIFY2(within(x.provenLowerBound, 0.5 * 2 * g, 1e-9), describe(x.provenLowerBound, 0.5 * 2 * g));
+    QCOMPARE(x.unchecked, x.result.value);  // proven, so not raised
+    // off the centre line (y = 0.37 m) the slab also turns while it slides: the LP carries 8.85 N, the decoupled
+    // engine says 9.25 N (its rotational slip takes the contact forces of gravity alone). The check proves the
+    // LP's value and flags the engine's as not certified
+    const DecoupledExplanation off = engine.explain({slab, {-1, 0.37, 0.07}, {1, 0, 0}});
+    const double lpValue = lp(s, "slab", {-1, 0.37, 0.07}, {1, 0, 0});
+    QVERIFY2(within(lpValue, 8.8508, 1e-4), describe(lpValue, 8.8508));
+    QVERIFY2(off.result.value > lpValue * (1 + kCertifiedSlack), describe(off.result.value, lpValue));
+    QCOMPARE(off.result.certainty, RobustnessResult::Certainty::Uncertified);
+    QVERIFY2(within(off.provenLowerBound, lpValue, 1e-9), describe(off.provenLowerBound, lpValue));
+    // pushed straight down onto the top: carried without bound, and the hull has the ray that proves it
+    const DecoupledExplanation down = engine.explain({slab, {0.3, -0.2, 0.2}, {0, 0, -1}});
+    QCOMPARE(down.result.value, kInf);
+    QCOMPARE(down.result.certainty, RobustnessResult::Certainty::Certified);
+    // without a check nothing is proven and the value is unchecked
+    DecoupledEngine plain(m);
+    QCOMPARE(plain.evaluate({slab, {-1, 0, 0.07}, {1, 0, 0}}).certainty,
+             RobustnessResult::Certainty::Unchecked);
+    QCOMPARE(plain.certificateCount(), std::size_t{0});
+  }
+
+  void checkedValuesNeverExceedTheLp() {
+    // seeded oblique pushes (−n turned by up to 60°) on two benchmark scenes: a certified value is never more
+    // than 2 % above the LP on the same pyramid; an uncertified one is the engine's own value (Flag) or the
+    // LP's (LpFallback); both kinds occur
+    for (const char* f : {"scenes/table.json", "scenes/balance.json"}) {
+      const SceneSpec scene = loadShipped(f);
+      const StaticsModel m = compile(scene);
+      CloudOptions co;
+      co.points = 160;
+      co.seed = 5;
+      const PointCloud cloud = sampleSurfaceCloud(makeSceneGeometry(scene), co);
+      PushField push;
+      push.kind = PushField::Kind::Tilted;
+      push.tiltDegrees = 60;
+      push.seed = 5;
+      const auto queries = fieldQueries(cloud.bodyIds, cloud.points, cloud.normals, push);
+      auto reference = makeLimitAnalysisEngine(m);
+      DecoupledEngine unchecked(m);
+      DecoupledOptions flag, fallback;
+      flag.check = DecoupledOptions::Check::Flag;
+      fallback.check = DecoupledOptions::Check::LpFallback;
+      DecoupledEngine flagged(m, flag), solved(m, fallback);
+      int certified = 0, uncertified = 0;
+      for (std::size_t i = 0; i < queries.size(); ++i) {
+        const double lpValue = reference->evaluate(queries[i]).value;
+        const RobustnessResult a = flagged.evaluate(queries[i]), b = solved.evaluate(queries[i]);
+        const QString where = QString("%1 point %2: lp %3, checked %4").arg(f).arg(i).arg(lpValue).arg(a.value);
+        if (a.certainty == RobustnessResult::Certainty::Certified) {
+          ++certified;
+          QVERIFY2(a.value <= lpValue * (1 + kCertifiedSlack) + 1e-9, qPrintable(where));
+          QCOMPARE(b.certainty, RobustnessResult::Certainty::Certified);
+          QCOMPARE(b.value, a.value);
+        } else {
+          ++uncertified;
+          QCOMPARE(a.certainty, RobustnessResult::Certainty::Uncertified);
+          QCOMPARE(a.value, unchecked.evaluate(queries[i]).value);
+          QCOMPARE(b.certainty, RobustnessResult::Certainty::Exact);
+          QVERIFY2(std::isinf(lpValue) ? std::isinf(b.value) : within(b.value, lpValue, 1e-9), qPrintable(where));
+        }
+      }
+      QVERIFY2(certified > 20 && uncertified > 20, qPrintable(QString("%1: %2 certified, %3 not").arg(f).arg(certified).arg(uncertified)));
+    }
+  }
+
+  void issueExamplesCheckedNearTheLp() {
+    // the four pushes the decoupled engine got most wrong (64-sided pyramids): checked, within 2 % of the LP
+    struct Example {
+      const char* scene;
+      Eigen::Vector3d p, e;
+    };
+    const Example examples[] = {{"scenes/table.json", {3.0, 1.418, 2.104}, {-1, 0, 0}},
+                                {"scenes/shelf.json", {2.754, 1.5, 3.177}, {0, -1, 0}},
+                                {"scenes/balance.json", {1.465, 1.5, 2.87}, {0, -1, 0}},
+                                {"scenes/cantilever.json", {-1.0, -1.351, 0.596}, {0.881, -0.45, 0.149}}};
+    FrictionPyramid fine;
+    fine.sides = 64;
+    for (const auto& x : examples) {
+      const StaticsModel m = compile(loadShipped(x.scene));
+      const int body = bodyAtPoint(m, x.p, 1e-6);
+      QVERIFY2(body >= 0, x.scene);
+      const double lpValue = makeLimitAnalysisEngine(m, fine)->evaluate({body, x.p, x.e}).value;
+      DecoupledOptions options;
+      options.pyramid = fine;
+      options.check = DecoupledOptions::Check::LpFallback;
+      const double checked = DecoupledEngine(m, options).evaluate({body, x.p, x.e}).value;
+      QVERIFY2(within(checked, lpValue, 0.02), qPrintable(QString("%1: lp %2, checked %3").arg(x.scene).arg(lpValue).arg(checked)));
+    }
+  }
+
   void crossCheckWithTheLpOnBenchmarkScenes() {
     // 256 seeded surface points per scene, e = -n(p): the engines agree on finite vs +inf at every point,
     // and on every scene half of the finite points differ by under 5 % (Shelf only with the four-bar

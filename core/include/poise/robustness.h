@@ -24,7 +24,15 @@ struct RobustnessResult {
   double value = 0;         ///< N; +inf when no force along e can move the assembly
   bool sceneUnstable = false;
   std::string mode;         ///< engine-specific diagnostics ("" for the LP)
+  /// How far the value can be trusted. The LP's is exact for its pyramid; a decoupled value is unchecked
+  /// unless the engine checks it: certified (an equilibrium at ≥ 1 / 1.02 of it was found, so it is at most
+  /// 2 % above the LP on the same pyramid) or uncertified (none was found: it may overestimate).
+  enum class Certainty { Exact, Unchecked, Certified, Uncertified };
+  Certainty certainty = Certainty::Exact;
 };
+
+/// "exact", "unchecked", "certified", "uncertified"
+std::string certaintyName(RobustnessResult::Certainty certainty);
 
 /// Thrown when a robustness query is made on a scene that does not stand on its own.
 class SceneUnstable : public std::runtime_error {

@@ -9,6 +9,7 @@
 // exact friction cone, a max-flow over the contact-interface graph, and a minimum over the toppling
 // candidates. No optimisation runs per query.
 #include <Eigen/Core>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -18,6 +19,10 @@
 #include "poise/statics_model.h"
 
 namespace poise {
+namespace detail {
+class LoadHull;
+class RobustnessLp;
+}  // namespace detail
 
 // ---- building blocks (public so that tests can check each against brute force) ----
 
@@ -75,7 +80,16 @@ struct DecoupledOptions {
   /// cut moves) turning about the normal of its sliding interfaces through the best centre, every contact
   /// sliding; false = translation slip only, as in the paper
   bool rotationalSlip = true;
+  /// beyond the paper: check every value against equilibria of the LP on `pyramid` (vertices of its feasible
+  /// set, learnt once per model from LP solves at calibration pushes on every face of every movable body).
+  /// Flag: each result says whether it is certified (at most 2 % above the LP) or not; LpFallback: an
+  /// uncertified point is solved by the LP instead. A value below a proven equilibrium is raised to it.
+  enum class Check { Off, Flag, LpFallback };
+  Check check = Check::Off;
 };
+
+/// A checked value is certified when an equilibrium at ≥ value / (1 + kCertifiedSlack) is proven.
+inline constexpr double kCertifiedSlack = 0.02;
 
 /// What governs one decoupled evaluation.
 struct DecoupledExplanation {
@@ -100,6 +114,10 @@ struct DecoupledExplanation {
   /// topple with neither sliding nor dragging contacts: every contact force inside the friction cone (so
   /// also inside the LP's inscribed pyramid) does non-negative work on the motion, so the value bounds the
   /// LP's from above (weak duality; the value itself is exact in gravity work)
+  /// with DecoupledOptions::check: the decoupled value before the check, and the largest force along the
+  /// push that a kept equilibrium of the LP proves (+inf: a way of carrying any multiple; −inf: none found)
+  double unchecked = 0;
+  double provenLowerBound = -std::numeric_limits<double>::infinity();
   bool upperBound() const { return result.mode == "topple" && slidingContacts == 0 && draggingContacts == 0; }
 };
 
@@ -119,6 +137,8 @@ class DecoupledEngine final : public RobustnessEngine {
   DecoupledExplanation explain(const RobustnessQuery& q);
   /// the minimum-norm contact forces under gravity (per point contact, on body b)
   const std::vector<Eigen::Vector3d>& baseForces() const;
+  /// with a check: the carried loads (points and rays) of the calibration pushes (0 without one)
+  std::size_t certificateCount() const;
   /// number of rigid-group toppling candidates (group, axis, sense) prepared for a movable body
   std::size_t toppleCandidates(int body) const;
   /// number of four-bar linkages (unblocked, both senses) the body takes part in
@@ -131,10 +151,18 @@ class DecoupledEngine final : public RobustnessEngine {
  private:
   explicit DecoupledEngine(std::shared_ptr<const Prepared> prepared);
   void slip(const RobustnessQuery& q, DecoupledExplanation* out);
+  void check(const RobustnessQuery& q, DecoupledExplanation* out);
   std::shared_ptr<const Prepared> prepared_;
+  std::unique_ptr<detail::LoadHull> hull_;          // with a check: this clone's hull LPs, made on first use
+  std::unique_ptr<detail::RobustnessLp> fallback_;  // LpFallback: this clone's own LP, made on first use
 };
 
 std::unique_ptr<RobustnessEngine> makeDecoupledEngine(const StaticsModel& model, const DecoupledOptions& options = {});
+
+/// makeRobustnessEngine, with a decoupled engine checking its values as `check` says (std::invalid_argument
+/// for a check on the LP, which is exact)
+std::unique_ptr<RobustnessEngine> makeRobustnessEngine(const std::string& name, const StaticsModel& model,
+                                                       const FrictionPyramid& pyramid, DecoupledOptions::Check check);
 
 // ---- diagnostics for comparing the engines ----
 
