@@ -3,7 +3,10 @@
 hardly contain: N seeded surface points of a scene, each pushed along -n tilted by up to 60 degrees (3 in 4
 points) or along -n, both engines with 64-sided pyramids; prints, for all points, top faces and the other
 faces, the finite/+inf agreement, the median |relative difference|, the counts above and below the LP by
-more than 2 % and the worst of each, for the decoupled value and for min(slip, topple) (no rotational slip).
+more than 2 % and the worst of each, for the decoupled value and for min(slip, topple) (no rotational slip);
+then the decoupled engine checked against the LP (--check flag: how many points it certifies and how many
+unflagged points are above the LP by more than 2 %; --check lp: the same statistics with the LP's values at
+the uncertified points) and each run's time.
   usage: scripts/oblique-pushes.py <scene> [points] [seed]      (from the source folder, after the build)"""
 import json, math, random, subprocess, sys, tempfile, os
 scene = sys.argv[1]
@@ -26,17 +29,21 @@ for v in pts:
     e=[math.cos(t)*x+math.sin(t)*y for x,y in zip(e,a)]
     qs.append([v['x'],v['y'],v['z']]+e+[abs(nrm[2])>0.9 and nrm[2]>0, t])
 inp="\n".join(json.dumps(q[:6]) for q in qs)+"\n"
-def run(engine):
-    r=subprocess.run(["./build/poise","--no-gui","robustness",scene,"--queries","-","--engine",engine,"--pyramid-sides","64"],input=inp,capture_output=True,text=True)
+import time
+seconds={}
+def run(engine,*extra):
+    t=time.time()
+    r=subprocess.run(["./build/poise","--no-gui","robustness",scene,"--queries","-","--engine",engine,"--pyramid-sides","64",*extra],input=inp,capture_output=True,text=True)
+    seconds[" ".join((engine,)+extra)]=time.time()-t
     return [json.loads(l) for l in r.stdout.split("\n") if l.strip()]
-lp=run("lp"); de=run("decoupled")
+lp=run("lp"); de=run("decoupled"); flagged=run("decoupled","--check","flag"); fallback=run("decoupled","--check","lp")
 def val(x): 
     v=x.get("robustness"); return math.inf if v=="inf" else v
 rows=[]
-for q,a,b in zip(qs,lp,de):
+for q,a,b,c,d in zip(qs,lp,de,flagged,fallback):
     if "error" in a or "error" in b: continue
     A=val(a); B=val(b); before=min(val({"robustness":b["slip"]}),val({"robustness":b["topple"]}))
-    rows.append((q[6],A,B,before,b.get("mode")))
+    rows.append((q[6],A,B,before,b.get("mode"),val(c),c["certainty"],val(d)))
 def stats(rows,idx):
     same=sum(1 for r in rows if math.isinf(r[1])==math.isinf(r[idx]))
     rel=sorted((r[idx]-r[1])/r[1] for r in rows if math.isfinite(r[1]) and math.isfinite(r[idx]) and r[1]>0)
@@ -46,3 +53,8 @@ def stats(rows,idx):
 top=[r for r in rows if r[0]]; side=[r for r in rows if not r[0]]
 for label,rs in (("all",rows),("top faces",top),("side/other faces",side)):
     print(scene,label,len(rs)); print("  without rotational slip:",stats(rs,3)); print("  decoupled:              ",stats(rs,2))
+    certified=[r for r in rs if r[6]=="certified"]
+    over=sum(1 for r in certified if math.isfinite(r[1]) and r[5]>r[1]*1.02)
+    print("  --check flag:            %d of %d certified (%.1f%%), %d certified but > +2 %%"%(len(certified),len(rs),100*len(certified)/len(rs),over))
+    print("  --check lp:              ",stats(rs,7))
+print("seconds:",", ".join("%s %.1f"%kv for kv in seconds.items()))
