@@ -108,6 +108,17 @@ HeatmapPanel::HeatmapPanel(app::SceneDocument* document, QWidget* parent) : QWid
          "slip, 10-20x faster; it may be above the LP for oblique pushes (docs/robustness-engines.md)\n"
          "decoupled-paper: the same with the paper's candidates only"));
   form->addRow(tr("Engine"), engine_);
+  check_ = new QComboBox(this);
+  check_->setObjectName(QStringLiteral("heatmapCheck"));
+  check_->addItems({tr("Off"), tr("Flag uncertified values"), tr("Solve uncertified points by the LP")});
+  check_->setToolTip(
+      tr("Decoupled engines: check each value against loads the LP proves the scene carries (calibrated once,\n"
+         "about one LP solve per point). Certified values are at most 2 % above the LP; the others are\n"
+         "flagged in the point readout, or solved by the LP"));
+  form->addRow(tr("Check"), check_);
+  const auto enableCheck = [this] { check_->setEnabled(engine_->currentText() != QStringLiteral("lp")); };
+  connect(engine_, &QComboBox::currentIndexChanged, this, enableCheck);
+  enableCheck();
   sides_ = new QSpinBox(this);
   sides_->setObjectName(QStringLiteral("heatmapSides"));
   sides_->setRange(3, 64);
@@ -214,6 +225,7 @@ void HeatmapPanel::compute() {
   app::RobustnessJobOptions options;
   options.points = static_cast<std::size_t>(points_->value());
   options.engine = engine_->currentText().toStdString();
+  if (check_->isEnabled()) options.check = static_cast<DecoupledOptions::Check>(check_->currentIndex());
   options.pyramidSides = sides_->value();
   if (push_->currentIndex() == 1) {
     const Eigen::Vector3d d(pushAxis_[0]->value(), pushAxis_[1]->value(), pushAxis_[2]->value());
@@ -257,6 +269,7 @@ void HeatmapPanel::jobEnded() {
     case app::Job::State::Finished: {
       field_ = job->cloud();
       modes_ = job->modes();
+      certainties_ = job->certainties();
       progress_->setValue(1000);
       progress_->setFormat(tr("done"));
       const RobustnessSummary s = summarise(field_->scalar("robustness")->values);
@@ -266,7 +279,8 @@ void HeatmapPanel::jobEnded() {
                             .arg(s.infinite) +
                         (job->options().push.kind == PushField::Kind::Inward
                              ? QString()
-                             : tr("; pushed %1").arg(QString::fromStdString(job->options().push.describe()))));
+                             : tr("; pushed %1").arg(QString::fromStdString(job->options().push.describe()))) +
+                        checkSummary());
       updateScale();
       Q_EMIT message(tr("Robustness heatmap computed (%1 points)").arg(field_->size()));
       break;
@@ -284,6 +298,18 @@ void HeatmapPanel::jobEnded() {
       break;
   }
   job_.release()->deleteLater();
+}
+
+QString HeatmapPanel::checkSummary() const {
+  std::size_t certified = 0, uncertified = 0, solved = 0;
+  for (std::size_t i = 0; i < certainties_.size(); ++i) {
+    certified += certainties_[i] == RobustnessResult::Certainty::Certified ? 1 : 0;
+    uncertified += certainties_[i] == RobustnessResult::Certainty::Uncertified ? 1 : 0;
+    solved += certainties_[i] == RobustnessResult::Certainty::Exact && modes_[i] == "lp" ? 1 : 0;
+  }
+  if (certified + uncertified + solved == 0) return {};
+  return uncertified > 0 ? tr("; %1 certified, %2 not certified (may be above the LP)").arg(certified).arg(uncertified)
+                         : tr("; %1 certified, %2 solved by the LP").arg(certified).arg(solved);
 }
 
 void HeatmapPanel::setLogScale(bool log) {
@@ -308,6 +334,7 @@ void HeatmapPanel::clearField() {
   const bool had = field_.has_value();
   field_.reset();
   modes_.clear();
+  certainties_.clear();
   summary_->setText(had ? tr("The scene changed: compute the heatmap again.") : QString());
   if (!isRunning()) {
     progress_->setValue(0);
@@ -338,6 +365,16 @@ void HeatmapPanel::showPoint(int index) {
                      .arg(p.z(), 0, 'f', 3)
                      .arg(app::formatNewtons(v));
   if (i < modes_.size() && !modes_[i].empty()) text += tr(" (governing mode: %1)").arg(QString::fromStdString(modes_[i]));
+  if (i < certainties_.size()) {
+    switch (certainties_[i]) {
+      case RobustnessResult::Certainty::Certified: text += tr("; certified (at most 2 % above the LP)"); break;
+      case RobustnessResult::Certainty::Uncertified: text += tr("; not certified: may be above the LP"); break;
+      case RobustnessResult::Certainty::Exact:
+        if (check_->isEnabled() && modes_[i] == "lp") text += tr("; solved by the LP");
+        break;
+      case RobustnessResult::Certainty::Unchecked: break;
+    }
+  }
   pointInfo_->setText(text);
 }
 

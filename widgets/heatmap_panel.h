@@ -11,6 +11,7 @@
 
 #include "heatmap_scale.h"
 #include "poise/point_cloud.h"
+#include "poise/robustness.h"
 #include "poise/scene_spec.h"
 
 class QCheckBox;
@@ -58,6 +59,8 @@ class HeatmapPanel : public QWidget {
   /// The field on display (cloud with "robustness"), or nullptr.
   const PointCloud* field() const;
   const std::vector<std::string>& modes() const { return modes_; }
+  /// per point of the field: how far its value can be trusted
+  const std::vector<RobustnessResult::Certainty>& certainties() const { return certainties_; }
   const HeatmapScale& scale() const { return scale_; }
   /// Per point display colour (+∞ in HeatmapScale::infinityColor()).
   std::vector<QColor> colors() const;
@@ -87,11 +90,14 @@ class HeatmapPanel : public QWidget {
  private:
   void jobEnded();
   void updateScale();
+  /// "; 451 of 1024 certified, 573 flagged" for a checked field ("" otherwise)
+  QString checkSummary() const;
 
   app::SceneDocument* document_;
   std::unique_ptr<app::RobustnessJob> job_;
   std::optional<PointCloud> field_;
   std::vector<std::string> modes_;
+  std::vector<RobustnessResult::Certainty> certainties_;
   HeatmapScale scale_;
   // what the field was computed for
   std::vector<BodySpec> fieldBodies_;
@@ -99,6 +105,7 @@ class HeatmapPanel : public QWidget {
 
   QSpinBox* points_;
   QComboBox* engine_;
+  QComboBox* check_;  // decoupled engines: off / flag / solve uncertified points by the LP
   QSpinBox* sides_;
   QComboBox* push_;             // into the surface / fixed direction / tilted
   QDoubleSpinBox* pushAxis_[3]; // the fixed direction

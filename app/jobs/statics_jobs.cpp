@@ -66,7 +66,8 @@ void RobustnessJob::run(Progress& progress) {
     throw std::runtime_error("the scene's bodies interpenetrate: robustness is undefined until they are separated");
   FrictionPyramid pyramid;
   pyramid.sides = options_.pyramidSides;
-  auto engine = makeRobustnessEngine(options_.engine, model, pyramid);
+  if (options_.check != DecoupledOptions::Check::Off) progress.report(0.02, "calibrating the check");
+  auto engine = makeRobustnessEngine(options_.engine, model, pyramid, options_.check);
   const std::vector<RobustnessQuery> queries = fieldQueries(cloud.bodyIds, cloud.points, cloud.normals, options_.push);
   if (queries.empty()) throw std::runtime_error("the scene has no movable body to sample");
   if (engine->evaluate(queries.front()).sceneUnstable) {
@@ -87,9 +88,11 @@ void RobustnessJob::run(Progress& progress) {
   const std::vector<RobustnessResult> results = field.evaluate(queries, scaled);
   auto& values = cloud.addScalar("robustness").values;
   modes_.resize(results.size());
+  certainties_.resize(results.size());
   for (std::size_t i = 0; i < results.size(); ++i) {
     values[i] = results[i].value;
     modes_[i] = results[i].mode;
+    certainties_[i] = results[i].certainty;
   }
   cloud_ = std::move(cloud);
   progress.report(1, "done");

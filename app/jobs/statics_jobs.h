@@ -10,6 +10,7 @@
 #include "poise/planner.h"
 #include "poise/point_cloud.h"
 #include "poise/robustness.h"
+#include "poise/robustness_decoupled.h"
 #include "poise/scene_spec.h"
 #include "poise/stability.h"
 #include "poise/validity.h"
@@ -46,6 +47,8 @@ struct RobustnessJobOptions {
   int pyramidSides = 8;
   int threads = 0;             ///< 0: all cores
   PushField push;              ///< into the surface (the paper's field), a fixed direction, or −n tilted
+  /// decoupled engines: check each value against the LP's proven loads (flag, or solve uncertified points)
+  DecoupledOptions::Check check = DecoupledOptions::Check::Off;
 };
 
 /// The robustness heatmap: a surface cloud with the scalar "robustness" (N, +inf kept), pushed as
@@ -58,6 +61,8 @@ class RobustnessJob : public Job {
   const PointCloud& cloud() const { return cloud_; }
   /// per point: the engine's governing mode ("" when the engine gives none)
   const std::vector<std::string>& modes() const { return modes_; }
+  /// per point: how far its value can be trusted (RobustnessResult::certainty)
+  const std::vector<RobustnessResult::Certainty>& certainties() const { return certainties_; }
   const RobustnessJobOptions& options() const { return options_; }
 
  protected:
@@ -68,6 +73,7 @@ class RobustnessJob : public Job {
   RobustnessJobOptions options_;
   PointCloud cloud_;
   std::vector<std::string> modes_;
+  std::vector<RobustnessResult::Certainty> certainties_;
 };
 
 /// Validity of the scene's object (SceneSpec::object) at its pose.

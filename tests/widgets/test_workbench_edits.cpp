@@ -248,6 +248,58 @@ class TestWorkbenchEdits : public QObject {
     QCOMPARE(summary->text(), QString("The push direction is zero: give it a non-zero x, y or z."));
   }
 
+  // the check is for the decoupled engines only; chosen, it reaches the job, the summary counts the verdicts
+  // and the point readout says each one; solving the uncertified points leaves none flagged
+  void heatmapPanelChecksTheDecoupledEngine() {
+    app::SceneDocument document;
+    QVERIFY(document.load(scenePath("table.json")));
+    gui::HeatmapPanel panel(&document);
+    panel.findChild<QSpinBox*>("heatmapPoints")->setValue(64);
+    auto* engine = panel.findChild<QComboBox*>("heatmapEngine");
+    auto* check = panel.findChild<QComboBox*>("heatmapCheck");
+    QVERIFY(!check->isEnabled());  // the LP is exact
+    engine->setCurrentText("decoupled");
+    QVERIFY(check->isEnabled());
+    check->setCurrentIndex(1);
+    panel.findChild<QComboBox*>("heatmapPush")->setCurrentIndex(2);
+    panel.findChild<QDoubleSpinBox*>("heatmapTilt")->setValue(60);
+    auto* summary = panel.findChild<QLabel*>("heatmapSummary");
+    panel.compute();
+    QCOMPARE(panel.job()->options().check, DecoupledOptions::Check::Flag);
+    QVERIFY(app::processEventsUntil([&] { return !panel.isRunning(); }, 120000));
+    const auto& verdicts = panel.certainties();
+    QCOMPARE(verdicts.size(), std::size_t{64});
+    const auto certified = std::count(verdicts.begin(), verdicts.end(), RobustnessResult::Certainty::Certified);
+    const auto flagged = std::count(verdicts.begin(), verdicts.end(), RobustnessResult::Certainty::Uncertified);
+    QVERIFY2(certified > 0 && flagged > 0 && certified + flagged == 64, qPrintable(summary->text()));
+    QVERIFY2(summary->text().contains(QString("; %1 certified, %2 not certified (may be above the LP)").arg(certified).arg(flagged)),
+             qPrintable(summary->text()));
+    const int first = static_cast<int>(std::find(verdicts.begin(), verdicts.end(), RobustnessResult::Certainty::Uncertified) -
+                                       verdicts.begin());
+    panel.showPoint(first);
+    QVERIFY2(panel.findChild<QLabel*>("heatmapPointInfo")->text().endsWith("; not certified: may be above the LP"),
+             qPrintable(panel.findChild<QLabel*>("heatmapPointInfo")->text()));
+    if (qEnvironmentVariableIsSet("POISE_SCREENSHOT_DIR")) {
+      panel.resize(360, 720);
+      panel.grab().save(QDir(qEnvironmentVariable("POISE_SCREENSHOT_DIR")).filePath("heatmap-check.png"));
+    }
+    check->setCurrentIndex(2);
+    panel.compute();
+    QVERIFY(app::processEventsUntil([&] { return !panel.isRunning(); }, 120000));
+    QCOMPARE(std::count(panel.certainties().begin(), panel.certainties().end(), RobustnessResult::Certainty::Uncertified), 0);
+    QVERIFY2(summary->text().contains(QString("; %1 certified, %2 solved by the LP").arg(certified).arg(flagged)),
+             qPrintable(summary->text()));
+    panel.showPoint(first);
+    QVERIFY(panel.findChild<QLabel*>("heatmapPointInfo")->text().endsWith("; solved by the LP"));
+    // back to the LP: no check, no verdicts
+    engine->setCurrentText("lp");
+    QVERIFY(!check->isEnabled());
+    panel.compute();
+    QCOMPARE(panel.job()->options().check, DecoupledOptions::Check::Off);
+    QVERIFY(app::processEventsUntil([&] { return !panel.isRunning(); }, 120000));
+    QVERIFY(!summary->text().contains("certified"));
+  }
+
   // a loaded object appears above the scene (the middle of its movable bodies, a tenth of its height above
   // the highest point), not buried at the origin; one undo removes it again
   void loadedObjectAppearsAboveTheScene() {
