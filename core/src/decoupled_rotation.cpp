@@ -2,6 +2,7 @@
 // cut contact slides (a slab pushed sideways near a corner pivots on one support and drags over the other).
 #include <algorithm>
 #include <array>
+#include <Eigen/Dense>
 #include <cmath>
 
 #include "decoupled_topple.h"
@@ -13,21 +14,36 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 struct Query {
   const RotationPlane& plane;
-  Eigen::Vector2d p, e;  // push point and the push's in-plane part
-  double eNormal = 0;    // the push's part along a
+  Eigen::Vector2d p, e;           // push point and the push's in-plane part
+  std::vector<double> increment;  // per loaded contact: its normal force's increment per newton of push
+  std::vector<std::pair<double, int>> unloads;  // (push at which contact i's normal force reaches 0, i)
 };
 
-// F(c) for the rotation about c; +inf when the push does not drive it or presses the group down harder
-// than the rotation frees it
+// F(c) for the rotation about c: the smallest F at which F · drive reaches the friction torque
+// Σ μ max(0, N_i + F ΔN_i) |q_i − c| (the push presses some contacts harder and unloads others); +inf when
+// the push does not drive the rotation or the friction grows faster than the drive
 double load(const Query& s, const Eigen::Vector2d& c) {
   const RotationPlane& g = s.plane;
-  double friction = 0;
-  for (std::size_t i = 0; i < g.q.size(); ++i) friction += g.muN[i] * (g.q[i] - c).norm();
   const Eigen::Vector2d r = s.p - c;
   // speed of the push point per rad/s: a × r in the plane is (−r_y, r_x)
   const double drive = std::abs(s.e.x() * -r.y() + s.e.y() * r.x());
-  const double denominator = drive + s.eNormal / g.totalN * friction;
-  return denominator > 1e-12 ? friction / denominator : kInf;
+  // h(F) = friction(F) − F drive is convex and piecewise linear: walk its pieces from F = 0
+  double value = 0, slope = -drive;
+  for (std::size_t i = 0; i < g.q.size(); ++i) {
+    const double arm = (g.q[i] - c).norm();
+    value += g.muN[i] * arm;
+    slope += g.mu[i] * s.increment[i] * arm;
+  }
+  double F = 0;
+  for (const auto& [at, i] : s.unloads) {
+    if (slope < 0 && value + slope * (at - F) <= 0) break;  // the root lies before this contact unloads
+    value += slope * (at - F);
+    F = at;
+    slope -= g.mu[static_cast<std::size_t>(i)] * s.increment[static_cast<std::size_t>(i)] *
+             (g.q[static_cast<std::size_t>(i)] - c).norm();  // unloaded: it carries and resists nothing more
+  }
+  if (slope >= -1e-12 * std::max(1.0, drive)) return value <= 0 ? F : kInf;
+  return F - value / slope;
 }
 
 // Nelder–Mead in 2-D from `start` with initial step `step`
@@ -91,17 +107,32 @@ RotationPlane prepareRotationPlane(const std::vector<CutContact>& cut) {
     if (N <= 0) continue;  // a contact carrying nothing resists nothing
     g.q.emplace_back(c.p.dot(g.u), c.p.dot(g.v));
     g.muN.push_back(c.mu * N);
+    g.mu.push_back(c.mu);
     g.totalN += N;
   }
   g.valid = !g.q.empty();
+  if (!g.valid) return g;
+  // the increments balance the push's force along a and its moments about u and v (about the plane's
+  // origin): Σ ΔN = −F e·a, Σ ΔN y = −F m_u, Σ ΔN (−x) = −F m_v; minimum-norm where it is indeterminate
+  Eigen::MatrixXd A(3, static_cast<Eigen::Index>(g.q.size()));
+  for (std::size_t i = 0; i < g.q.size(); ++i) A.col(static_cast<Eigen::Index>(i)) << 1.0, g.q[i].y(), -g.q[i].x();
+  g.pressure = A.completeOrthogonalDecomposition().pseudoInverse();
   return g;
 }
 
 RotationalSlip rotationalSlip(const RotationPlane& g, const Eigen::Vector3d& p, const Eigen::Vector3d& e) {
   RotationalSlip out;
   if (!g.valid) return out;
-  const Query s{g, {p.dot(g.u), p.dot(g.v)}, {e.dot(g.u), e.dot(g.v)}, e.dot(g.a)};
+  Query s{g, {p.dot(g.u), p.dot(g.v)}, {e.dot(g.u), e.dot(g.v)}, {}, {}};
   if (s.e.norm() < 1e-12) return out;  // a push along the normal turns nothing
+  const Eigen::Vector3d m = (p - g.height * g.a).cross(e);
+  const Eigen::VectorXd increment = -(g.pressure * Eigen::Vector3d(e.dot(g.a), m.dot(g.u), m.dot(g.v)));
+  for (std::size_t i = 0; i < g.q.size(); ++i) {
+    const double d = increment[static_cast<Eigen::Index>(i)];
+    s.increment.push_back(d);
+    if (d < 0 && g.mu[i] > 0) s.unloads.push_back({g.muN[i] / g.mu[i] / -d, static_cast<int>(i)});
+  }
+  std::sort(s.unloads.begin(), s.unloads.end());
   // the load is quasi-convex in c on each side of the push's line: start from the best contact point (or
   // the contacts' mean) and refine
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();

@@ -272,8 +272,12 @@ ToppleSet prepareToppling(const ContactGraph& graph, int body, std::size_t maxGr
           }
         }
         if (blocked) continue;
-        out.candidates.push_back(
-            {groupIndex, axis.o, u, std::max(0.0, power.resist), axis.normal, power.sliding, power.dragging});
+        ToppleCandidate candidate{groupIndex, axis.o, u, std::max(0.0, power.resist), axis.normal, power.sliding, power.dragging};
+        if (axis.normal) {
+          candidate.into = cut.front().n.normalized();
+          for (const auto& c : cut) candidate.normalForce += std::max(0.0, c.f.dot(c.n));
+        }
+        out.candidates.push_back(candidate);
         used = true;
       }
     }

@@ -22,6 +22,10 @@ struct ToppleCandidate {
   bool normalAxis = false;                       ///< twist about the cut's normal through the centre of friction
   int sliding = 0;                               ///< cut contacts that slide (not on the axis, not separating)
   int dragging = 0;                              ///< cut contacts that lift off while sliding along
+  /// a twist about the normal: the cut's normal into the group and its total normal force under gravity; a
+  /// push pressing the group onto the cut raises every normal force in proportion, and the friction with it
+  Eigen::Vector3d into = Eigen::Vector3d::Zero();
+  double normalForce = 0;
 };
 
 /// A rigid-body velocity field about a reference point: v(x) = v + ω × (x − ref) (world frame).
@@ -133,7 +137,11 @@ struct RotationPlane {
   double height = 0;                    ///< the plane's offset along a
   std::vector<Eigen::Vector2d> q;       ///< loaded contacts
   std::vector<double> muN;              ///< μ N per loaded contact
+  std::vector<double> mu;               ///< μ per loaded contact
   double totalN = 0;
+  /// the normal-force increments per newton of push, as the least-squares (minimum-norm) solution of the
+  /// group's force along a and moments about u and v: ΔN = −pressure · [e·a, m_u, m_v] (loaded contacts × 3)
+  Eigen::MatrixXd pressure;
 };
 RotationPlane prepareRotationPlane(const std::vector<CutContact>& cut);
 RotationalSlip rotationalSlip(const RotationPlane& plane, const Eigen::Vector3d& p, const Eigen::Vector3d& e);

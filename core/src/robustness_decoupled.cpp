@@ -201,7 +201,12 @@ DecoupledExplanation DecoupledEngine::explain(const RobustnessQuery& q) {
   for (const auto& c : set.candidates) {
     const double arm = c.u.dot((unit.p_W - c.o).cross(unit.e_W));
     if (arm <= 1e-12) continue;  // the push does not drive this rotation
-    const double r = c.resist / arm;
+    // a twist about the cut's normal: the push's part along the normal presses (or lifts) the group, and
+    // the friction grows (or shrinks) with the normal forces, F·(−e·a) / N of them per newton
+    const double pressing =
+        p.options.pressedTwist && c.normalForce > 0 ? c.into.dot(unit.e_W) * c.resist / c.normalForce : 0.0;
+    if (arm + pressing <= 1e-12) continue;  // pressed harder than it is driven: this twist never starts
+    const double r = c.resist / (arm + pressing);
     if (r < out.topple) {
       out.topple = r;
       best = &c;

@@ -25,6 +25,7 @@ std::unique_ptr<RobustnessEngine> makeRobustnessEngine(const std::string& name, 
     options.check = check;
     options.linkages = name == "decoupled";  // decoupled-paper: the paper's rigid-group candidates only
     options.rotationalSlip = name == "decoupled";
+    options.pressedTwist = name == "decoupled";
     return makeDecoupledEngine(model, options);
   }
   std::string known;

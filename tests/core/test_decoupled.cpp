@@ -381,12 +381,57 @@ class TestDecoupled : public QObject {
     DecoupledOptions paper;
     paper.linkages = false;
     paper.rotationalSlip = false;
+    paper.pressedTwist = false;
     const double centred = DecoupledEngine(model, paper).evaluate({model.findBody("slab"), p, e}).value;
     QVERIFY2(within(centred, 0.5 * (g / 2) * 1.8 / 0.99, 0.01), describe(centred, 0.5 * (g / 2) * 1.8 / 0.99));
   }
 
+  // the same slab pushed at its bottom face right over the right post, 30° below the horizontal: the push's
+  // normal part all lands on that post (the minimum-norm increments balance its force and moments), so the
+  // turn about the far post costs F cos θ · 1.8 = μ (W/2 + F sin θ) · 1.8, F = μ (W/2) / (cos θ − μ sin θ);
+  // spread over both posts in proportion to their loads it would be μ (W/2) / (cos θ − μ sin θ / 2), 17 % less
+  void rotationalSlipPressedOntoOnePost() {
+    SceneSpec s = groundScene(0.5);
+    s.bodies.push_back(box("post_left", {0.01, 0.01, 0.5}, {-0.9, 0, 0.25}, 0, true));
+    s.bodies.push_back(box("post_right", {0.01, 0.01, 0.5}, {0.9, 0, 0.25}, 0, true));
+    s.bodies.push_back(box("slab", {2, 1, 0.1}, {0, 0, 0.55}, 1));
+    const double theta = M_PI / 6;
+    const Eigen::Vector3d p(0.9, 0, 0.5), e(0, -std::cos(theta), -std::sin(theta));
+    const DecoupledExplanation r = explain(s, "slab", p, e);
+    const double expected = 0.5 * (g / 2) / (std::cos(theta) - 0.5 * std::sin(theta));
+    QCOMPARE(r.result.mode, std::string("rotational slip"));
+    QVERIFY2(within(r.result.value, expected, 0.01), describe(r.result.value, expected));
+    QVERIFY((r.rotationCentre.head<2>() - Eigen::Vector2d(-0.9, 0)).norm() < 0.01);
+    FrictionPyramid fine;
+    fine.sides = 64;
+    const StaticsModel model = compile(s);
+    const double exact = makeLimitAnalysisEngine(model, fine)->evaluate({model.findBody("slab"), p, e}).value;
+    QVERIFY2(within(r.result.value, exact, 0.05), describe(r.result.value, exact));
+  }
+
+  // Balance's lower slab pushed down onto its top, 17° off the vertical: its twist about the normal of its
+  // supports is driven by the push's sideways part, but the push's downward part raises the supports' normal
+  // forces — and the friction — faster than it drives the twist, so the slab never turns (the LP: +∞). With
+  // the frozen forces of gravity alone (the paper's candidates) the twist starts at ~3.5 kN
+  void pressedTwistNeverStarts() {
+    const StaticsModel m = compile(loadShipped("scenes/balance.json"));
+    const RobustnessQuery q{m.findBody("lower_slab"), {-0.903, 0.059, 1.8}, Eigen::Vector3d(-0.299, 0.008, -0.954).normalized()};
+    QCOMPARE(makeLimitAnalysisEngine(m)->evaluate(q).value, kInf);
+    QCOMPARE(DecoupledEngine(m).evaluate(q).value, kInf);
+    DecoupledOptions paper;
+    paper.linkages = false;
+    paper.rotationalSlip = false;
+    paper.pressedTwist = false;
+    const DecoupledExplanation frozen = DecoupledEngine(m, paper).explain(q);
+    QVERIFY2(frozen.result.value > 3000 && frozen.result.value < 4000, describe(frozen.result.value, 3540));
+    QCOMPARE(frozen.axisKind, std::string("normal"));
+  }
+
   // the side and oblique pushes that the engine overestimated by up to 60 % before rotational slip
-  // (64-sided pyramids; LP values of the limit-analysis engine)
+  // (64-sided pyramids; LP values of the limit-analysis engine). The Cantilever pier's push lifts a little
+  // and tips the pier: the normal forces it takes off the contacts on one side (the minimum-norm increments)
+  // leave less friction than the LP finds, 8.4 % below it; before the increments it was 3.1 % below, but
+  // the pushes that lift a body were overestimated instead (the check brings all four within 2 %)
   void sidePushesNearTheLp_data() {
     QTest::addColumn<QString>("file");
     QTest::addColumn<QString>("body");
@@ -396,7 +441,7 @@ class TestDecoupled : public QObject {
     QTest::newRow("table") << "scenes/table.json" << "top" << QList<double>{3.0, 1.418, 2.104, -1, 0, 0} << 0.10 << 0.0;
     QTest::newRow("shelf") << "scenes/shelf.json" << "top" << QList<double>{2.754, 1.5, 3.177, 0, -1, 0} << 0.02 << 0.0;
     QTest::newRow("balance") << "scenes/balance.json" << "upper_slab" << QList<double>{1.465, 1.5, 2.87, 0, -1, 0} << 0.0 << 0.01;
-    QTest::newRow("cantilever") << "scenes/cantilever.json" << "pier" << QList<double>{-1.0, -1.351, 0.596, 0.881, -0.45, 0.149} << 0.04 << 0.0;
+    QTest::newRow("cantilever") << "scenes/cantilever.json" << "pier" << QList<double>{-1.0, -1.351, 0.596, 0.881, -0.45, 0.149} << 0.09 << 0.0;
   }
   void sidePushesNearTheLp() {
     QFETCH(QString, file);

@@ -80,6 +80,10 @@ struct DecoupledOptions {
   /// cut moves) turning about the normal of its sliding interfaces through the best centre, every contact
   /// sliding; false = translation slip only, as in the paper
   bool rotationalSlip = true;
+  /// beyond the paper: a twist about a cut's normal (a toppling candidate) has its friction grow with the
+  /// push's own part along that normal, in proportion to the normal forces; false = the frozen forces of
+  /// gravity alone, as in the paper
+  bool pressedTwist = true;
   /// beyond the paper: check every value against equilibria of the LP on `pyramid` (vertices of its feasible
   /// set, learnt once per model from LP solves at calibration pushes on every face of every movable body).
   /// Flag: each result says whether it is certified (at most 2 % above the LP) or not; LpFallback: an
