@@ -216,6 +216,25 @@ std::vector<HingeAxis> candidateAxes(const std::vector<CutContact>& cut) {
   return axes;
 }
 
+// the sides of a twist about (o, u): every contact off the axis has its normal along ±u (else: none)
+std::vector<ToppleCandidate::TwistSide> twistSides(const std::vector<CutContact>& cut, const Eigen::Vector3d& o,
+                                                   const Eigen::Vector3d& u, double onAxis) {
+  std::vector<ToppleCandidate::TwistSide> sides;
+  for (const auto& c : cut) {
+    const double speed = u.cross(c.p - o).norm();
+    if (speed <= onAxis) continue;
+    const Eigen::Vector3d n = c.n.normalized();
+    if (std::abs(std::abs(n.dot(u)) - 1) > 1e-9) return {};
+    const Eigen::Vector3d into = n.dot(u) > 0 ? u : Eigen::Vector3d(-u);
+    auto side = std::find_if(sides.begin(), sides.end(), [&](const auto& s) { return s.into.dot(into) > 0; });
+    if (side == sides.end()) side = sides.insert(sides.end(), {into, 0.0, 0.0});
+    const double N = std::max(0.0, c.f.dot(n));
+    side->normalForce += N;
+    side->friction += c.mu * N * speed;
+  }
+  return sides;
+}
+
 ToppleSet prepareToppling(const ContactGraph& graph, int body, std::size_t maxGroups) {
   ToppleSet out;
   const StaticsModel& model = graph.model;
@@ -273,10 +292,7 @@ ToppleSet prepareToppling(const ContactGraph& graph, int body, std::size_t maxGr
         }
         if (blocked) continue;
         ToppleCandidate candidate{groupIndex, axis.o, u, std::max(0.0, power.resist), axis.normal, power.sliding, power.dragging};
-        if (axis.normal) {
-          candidate.into = cut.front().n.normalized();
-          for (const auto& c : cut) candidate.normalForce += std::max(0.0, c.f.dot(c.n));
-        }
+        candidate.twistSides = twistSides(cut, axis.o, u, onAxis);
         out.candidates.push_back(candidate);
         used = true;
       }

@@ -22,10 +22,16 @@ struct ToppleCandidate {
   bool normalAxis = false;                       ///< twist about the cut's normal through the centre of friction
   int sliding = 0;                               ///< cut contacts that slide (not on the axis, not separating)
   int dragging = 0;                              ///< cut contacts that lift off while sliding along
-  /// a twist about the normal: the cut's normal into the group and its total normal force under gravity; a
-  /// push pressing the group onto the cut raises every normal force in proportion, and the friction with it
-  Eigen::Vector3d into = Eigen::Vector3d::Zero();
-  double normalForce = 0;
+  /// A twist: every contact that slides has its normal along the axis (a twist about the normal of a planar
+  /// cut, or about a hull edge parallel to the normals of the cut's planes). Per side of the cut (normal into
+  /// the group = ±u): its total normal force under gravity and the friction power of its contacts. A push
+  /// pressing the group onto one side raises that side's normal forces in proportion, and its friction.
+  struct TwistSide {
+    Eigen::Vector3d into = Eigen::Vector3d::Zero();
+    double normalForce = 0;
+    double friction = 0;
+  };
+  std::vector<TwistSide> twistSides;  ///< empty when the motion is no twist
 };
 
 /// A rigid-body velocity field about a reference point: v(x) = v + ω × (x − ref) (world frame).

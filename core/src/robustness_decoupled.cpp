@@ -201,10 +201,18 @@ DecoupledExplanation DecoupledEngine::explain(const RobustnessQuery& q) {
   for (const auto& c : set.candidates) {
     const double arm = c.u.dot((unit.p_W - c.o).cross(unit.e_W));
     if (arm <= 1e-12) continue;  // the push does not drive this rotation
-    // a twist about the cut's normal: the push's part along the normal presses (or lifts) the group, and
-    // the friction grows (or shrinks) with the normal forces, F·(−e·a) / N of them per newton
-    const double pressing =
-        p.options.pressedTwist && c.normalForce > 0 ? c.into.dot(unit.e_W) * c.resist / c.normalForce : 0.0;
+    // a twist: the push's part along the axis presses the group onto one side of its cut (or lifts it off
+    // its only side), and that side's friction grows (or shrinks) with its normal forces, F·(−e·a) / N of
+    // them per newton
+    double pressing = 0;
+    if (p.options.pressedTwist) {
+      const detail::ToppleCandidate::TwistSide* side = nullptr;
+      for (const auto& s : c.twistSides) {
+        if (s.into.dot(unit.e_W) < 0) side = &s;  // pressed onto this side
+      }
+      if (!side && c.twistSides.size() == 1) side = &c.twistSides.front();  // lifted off its only side
+      if (side && side->normalForce > 0) pressing = side->into.dot(unit.e_W) * side->friction / side->normalForce;
+    }
     if (arm + pressing <= 1e-12) continue;  // pressed harder than it is driven: this twist never starts
     const double r = c.resist / (arm + pressing);
     if (r < out.topple) {

@@ -98,7 +98,7 @@ class TestCliStatics : public QObject {
   }
 
   // --check: the Table's top pushed on its end face near a corner (64-sided pyramids): the decoupled engine
-  // alone says 2.886 N, the LP 3.166 N; checked, a proven equilibrium lifts it to within 2 % of the LP
+  // alone says 2.884 N, the LP 3.166 N; checked, a proven equilibrium lifts it to within 2 % of the LP
   void decoupledCheckedAgainstTheLp() {
     const QStringList point{"robustness", "scenes/table.json", "--point", "3.0,1.418,2.104", "--direction", "-1,0,0",
                             "--pyramid-sides", "64"};
@@ -110,7 +110,7 @@ class TestCliStatics : public QObject {
     QCOMPARE(r.code, 0);
     const QJsonObject j = json(r);
     QCOMPARE(j["certainty"].toString(), QString("certified"));
-    QVERIFY2(std::abs(j["decoupled"].toDouble() - 2.886) < 5e-4, qPrintable(r.out));
+    QVERIFY2(std::abs(j["decoupled"].toDouble() - 2.884) < 5e-4, qPrintable(r.out));
     const double checked = j["robustness"].toDouble();
     QCOMPARE(j["proven_lower_bound"].toDouble(), checked);
     QCOMPARE(j["mode"].toString(), QString("proven equilibrium"));

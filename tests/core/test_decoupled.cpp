@@ -409,7 +409,7 @@ class TestDecoupled : public QObject {
     QVERIFY2(within(r.result.value, exact, 0.05), describe(r.result.value, exact));
   }
 
-  // Balance's lower slab pushed down onto its top, 17° off the vertical: its twist about the normal of its
+  // twists whose friction grows with the push. Balance's lower slab pushed down onto its top, 17° off the vertical: its twist about the normal of its
   // supports is driven by the push's sideways part, but the push's downward part raises the supports' normal
   // forces — and the friction — faster than it drives the twist, so the slab never turns (the LP: +∞). With
   // the frozen forces of gravity alone (the paper's candidates) the twist starts at ~3.5 kN
@@ -425,6 +425,19 @@ class TestDecoupled : public QObject {
     const DecoupledExplanation frozen = DecoupledEngine(m, paper).explain(q);
     QVERIFY2(frozen.result.value > 3000 && frozen.result.value < 4000, describe(frozen.result.value, 3540));
     QCOMPARE(frozen.axisKind, std::string("normal"));
+    // the Cantilever's pier pressed down on its top, under the beam it carries, 17° off the vertical: its twist
+    // about a vertical corner edge slides its foot on the ground and its top under the beam; pressed onto the
+    // ground, the foot's friction grows faster than the twist is driven (the LP: +∞; frozen forces: 96 N)
+    const StaticsModel c = compile(loadShipped("scenes/cantilever.json"));
+    const RobustnessQuery pier{c.findBody("pier"), {-0.496, -1.36, 2.0}, Eigen::Vector3d(0.269, 0.132, -0.954).normalized()};
+    QCOMPARE(makeLimitAnalysisEngine(c)->evaluate(pier).value, kInf);
+    QCOMPARE(DecoupledEngine(c).evaluate(pier).value, kInf);
+    DecoupledOptions unpressed;
+    unpressed.pressedTwist = false;
+    const DecoupledExplanation twisted = DecoupledEngine(c, unpressed).explain(pier);
+    QVERIFY2(std::abs(twisted.result.value - 96.01) < 0.01, describe(twisted.result.value, 96.01));
+    QCOMPARE(twisted.axisKind, std::string("hull edge"));
+    QCOMPARE(std::abs(twisted.axisDirection.z()), 1.0);
   }
 
   // the side and oblique pushes that the engine overestimated by up to 60 % before rotational slip
