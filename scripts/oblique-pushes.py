@@ -56,5 +56,6 @@ for label,rs in (("all",rows),("top faces",top),("side/other faces",side)):
     certified=[r for r in rs if r[6]=="certified"]
     over=sum(1 for r in certified if math.isfinite(r[1]) and r[5]>r[1]*1.02)
     print("  --check flag:            %d of %d certified (%.1f%%), %d certified but > +2 %%"%(len(certified),len(rs),100*len(certified)/len(rs),over))
+    print("  --check flag, its values:",stats(rs,5))
     print("  --check lp:              ",stats(rs,7))
 print("seconds:",", ".join("%s %.1f"%kv for kv in seconds.items()))

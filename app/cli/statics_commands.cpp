@@ -63,8 +63,9 @@ Json bodyNames(const StaticsModel& m, const std::vector<int>& bodies) {
 // sliding interfaces; with a check, its verdict and what it proved
 void explainDecoupled(const StaticsModel& m, const DecoupledExplanation& x, Json& j) {
   j["mode"] = x.result.mode.empty() ? Json(nullptr) : Json(x.result.mode);
+  // unchecked unless --check: then certified, uncertified, or exact (solved by the LP)
+  j["certainty"] = certaintyName(x.result.certainty);
   if (x.result.certainty != RobustnessResult::Certainty::Unchecked) {
-    j["certainty"] = certaintyName(x.result.certainty);
     j["decoupled"] = number(x.unchecked);
     j["proven_lower_bound"] = std::isinf(x.provenLowerBound) && x.provenLowerBound < 0 ? Json(nullptr) : number(x.provenLowerBound);
   }

@@ -6,73 +6,84 @@
 
 namespace poise::detail {
 
-std::vector<RobustnessQuery> calibrationQueries(const StaticsModel& model) {
+std::vector<RobustnessQuery> calibrationQueries(const StaticsModel& model, int body, std::size_t face) {
   std::vector<RobustnessQuery> queries;
   constexpr std::size_t kCorners = 8;  // a face with more vertices: every k-th of them
-  for (std::size_t b = 0; b < model.bodies.size(); ++b) {
-    const StaticsBody& body = model.bodies[b];
-    if (body.fixed) continue;
-    for (const auto& face : body.hull_W.faces) {
-      if (face.vertices.empty()) continue;
-      Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-      for (int v : face.vertices) centre += body.hull_W.vertices[static_cast<std::size_t>(v)];
-      centre /= static_cast<double>(face.vertices.size());
-      std::vector<Eigen::Vector3d> points{centre};
-      const std::size_t step = (face.vertices.size() + kCorners - 1) / kCorners;
-      for (std::size_t k = 0; k < face.vertices.size(); k += step) {
-        const Eigen::Vector3d& v = body.hull_W.vertices[static_cast<std::size_t>(face.vertices[k])];
-        points.push_back(v);
-        points.push_back(0.5 * (v + centre));
-      }
-      const Eigen::Vector3d n = face.normal.normalized();
-      const Eigen::Vector3d t1 =
-          (std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY()).cross(n).normalized();
-      const Eigen::Vector3d t2 = n.cross(t1);
-      std::vector<Eigen::Vector3d> directions{-n};
-      for (double degrees : {30.0, 60.0, 90.0}) {
-        const double a = degrees * M_PI / 180;
-        for (const Eigen::Vector3d& t : {t1, Eigen::Vector3d(-t1), t2, Eigen::Vector3d(-t2)}) {
-          directions.push_back(std::cos(a) * -n + std::sin(a) * t);
-        }
-      }
-      for (const auto& p : points) {
-        for (const auto& e : directions) queries.push_back({static_cast<int>(b), p, e});
-      }
+  constexpr int kAzimuths = 12;        // directions in the face the turned pushes lean towards
+  const ConvexPolyhedron& hull = model.bodies.at(static_cast<std::size_t>(body)).hull_W;
+  const PolygonFace& f = hull.faces.at(face);
+  if (f.vertices.empty()) return queries;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (int v : f.vertices) centre += hull.vertices[static_cast<std::size_t>(v)];
+  centre /= static_cast<double>(f.vertices.size());
+  std::vector<Eigen::Vector3d> points{centre};
+  const std::size_t step = (f.vertices.size() + kCorners - 1) / kCorners;
+  for (std::size_t k = 0; k < f.vertices.size(); k += step) {
+    const Eigen::Vector3d& v = hull.vertices[static_cast<std::size_t>(f.vertices[k])];
+    points.push_back(v);
+    points.push_back(0.5 * (v + centre));
+  }
+  const Eigen::Vector3d n = f.normal.normalized();
+  const Eigen::Vector3d t1 =
+      (std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY()).cross(n).normalized();
+  const Eigen::Vector3d t2 = n.cross(t1);
+  std::vector<Eigen::Vector3d> directions{-n};
+  for (double degrees : {20.0, 40.0, 60.0, 90.0}) {
+    const double a = degrees * M_PI / 180;
+    for (int k = 0; k < kAzimuths; ++k) {
+      const double b = 2 * M_PI * k / kAzimuths;
+      directions.push_back(std::cos(a) * -n + std::sin(a) * (std::cos(b) * t1 + std::sin(b) * t2));
     }
+  }
+  for (const auto& p : points) {
+    for (const auto& e : directions) queries.push_back({body, p, e});
   }
   return queries;
 }
 
-CarriedLoads carriedLoads(const StaticsModel& model, const FrictionPyramid& pyramid,
-                          const std::vector<RobustnessQuery>& calibration) {
-  CarriedLoads loads;
-  loads.points.resize(model.bodies.size());
-  loads.rays.resize(model.bodies.size());
-  RobustnessLp lp(model, pyramid);
-  if (lp.unstable()) return loads;
-  for (const auto& q : calibration) {
-    const double R = lp.solve(q);
-    const auto w = lp.equilibrium().wrench(q.body, q.p_W, q.e_W.normalized());
-    if (std::isinf(R)) {
-      loads.rays[static_cast<std::size_t>(q.body)].push_back(w);
-    } else if (R > 0) {
-      loads.points[static_cast<std::size_t>(q.body)].push_back(R * w);
-    }
-  }
-  return loads;
+CarriedLoads::CarriedLoads(std::shared_ptr<const StaticsModel> model, const FrictionPyramid& pyramid)
+    : model_(std::move(model)), pyramid_(pyramid) {
+  for (std::size_t b = 0; b < model_->bodies.size(); ++b) bodies_.push_back(std::make_unique<Slot>());
 }
 
-LoadHull::LoadHull(std::shared_ptr<const CarriedLoads> loads) : loads_(std::move(loads)) {
-  lp_.resize(loads_->points.size());
+const CarriedLoads::Loads& CarriedLoads::of(int body) const {
+  Slot& slot = *bodies_.at(static_cast<std::size_t>(body));
+  std::call_once(slot.once, [&] {
+    if (model_->bodies[static_cast<std::size_t>(body)].fixed) return;
+    RobustnessLp lp(*model_, pyramid_);
+    if (lp.unstable()) return;
+    for (std::size_t f = 0; f < model_->bodies[static_cast<std::size_t>(body)].hull_W.faces.size(); ++f) {
+      for (const auto& q : calibrationQueries(*model_, body, f)) {
+        const double R = lp.solve(q);
+        const auto w = lp.equilibrium().wrench(q.body, q.p_W, q.e_W.normalized());
+        if (std::isinf(R)) {
+          slot.loads.rays.push_back(w);
+        } else if (R > 0) {
+          slot.loads.points.push_back(R * w);
+        }
+      }
+    }
+  });
+  return slot.loads;
 }
+
+std::size_t CarriedLoads::count() const {
+  std::size_t n = 0;
+  for (const auto& slot : bodies_) n += slot->loads.points.size() + slot->loads.rays.size();
+  return n;
+}
+
+LoadHull::LoadHull(std::shared_ptr<const CarriedLoads> loads) : loads_(std::move(loads)) {}
 
 LoadHull::~LoadHull() = default;
 
 double LoadHull::lowerBound(const StaticsModel& model, const RobustnessQuery& q) {
   const auto body = static_cast<std::size_t>(q.body);
-  const auto& points = loads_->points.at(body);
-  const auto& rays = loads_->rays.at(body);
+  const CarriedLoads::Loads& loads = loads_->of(q.body);
+  const auto& points = loads.points;
+  const auto& rays = loads.rays;
   if (points.empty() && rays.empty()) return 0;
+  if (lp_.size() <= body) lp_.resize(model.bodies.size());
   auto& lp = lp_[body];
   const int n = static_cast<int>(points.size() + rays.size());
   if (!lp) {

@@ -6,26 +6,43 @@
 // stands. An LP solve at a push w_k gives one point of it, R_k w_k, or, where R_k = +∞, a ray (every
 // multiple of w_k is carried). A convex combination of points plus a non-negative combination of rays is
 // carried too (the same combination of the equilibria is one), so for a new push w the largest f with
-// f·w in that hull is a lower bound on the LP's R: a 7-row LP over the calibration points, per body.
+// f·w in that hull is a lower bound on the LP's R: a 7-row LP over the calibration loads of the pushed body
+// (all its faces: a push near an edge is a combination of pushes on both faces).
 #include <Eigen/Core>
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include "equilibrium_lp.h"
 
 namespace poise::detail {
 
-/// The pushes the hull is learnt at, from the model alone: on every face of every movable body, at its
-/// corners, its centroid and halfway between, along −n, −n turned by 30°, 60° and 90° towards four in-face
-/// directions.
-std::vector<RobustnessQuery> calibrationQueries(const StaticsModel& model);
+/// The pushes one face of a movable body is calibrated at: at its centroid, its corners and halfway
+/// between, along −n and −n turned by 20°, 40°, 60° and 90° towards twelve directions in the face.
+std::vector<RobustnessQuery> calibrationQueries(const StaticsModel& model, int body, std::size_t face);
 
-/// The carried loads at the calibration pushes, per movable body (solved once, shared by the hulls)
-struct CarriedLoads {
-  std::vector<std::vector<Eigen::Matrix<double, 6, 1>>> points, rays;  ///< per body index
+/// The carried loads of every movable body, each body calibrated (by LP solves at the pushes of all its
+/// faces) on first use and then shared by every engine of the model, read-only.
+class CarriedLoads {
+ public:
+  CarriedLoads(std::shared_ptr<const StaticsModel> model, const FrictionPyramid& pyramid);
+  struct Loads {
+    std::vector<Eigen::Matrix<double, 6, 1>> points, rays;
+  };
+  /// the body's loads, calibrated if they were not yet (thread-safe)
+  const Loads& of(int body) const;
+  /// the loads calibrated so far (not while another thread calibrates)
+  std::size_t count() const;
+
+ private:
+  struct Slot {
+    std::once_flag once;
+    Loads loads;
+  };
+  std::shared_ptr<const StaticsModel> model_;
+  FrictionPyramid pyramid_;
+  std::vector<std::unique_ptr<Slot>> bodies_;
 };
-CarriedLoads carriedLoads(const StaticsModel& model, const FrictionPyramid& pyramid,
-                          const std::vector<RobustnessQuery>& calibration);
 
 /// One engine's hull LPs (one CLP model per pushed body, made on first use, warm-started between pushes)
 class LoadHull {

@@ -87,8 +87,7 @@ DecoupledEngine::DecoupledEngine(const StaticsModel& model, const DecoupledOptio
     }
   }
   if (!p->unstable && options.check != DecoupledOptions::Check::Off) {
-    p->carried = std::make_shared<const detail::CarriedLoads>(
-        detail::carriedLoads(m, options.pyramid, detail::calibrationQueries(m)));
+    p->carried = std::make_shared<const detail::CarriedLoads>(p->model, options.pyramid);
   }
   prepared_ = std::move(p);
 }
@@ -115,14 +114,7 @@ std::size_t DecoupledEngine::linkageCandidates(int body) const {
 
 bool DecoupledEngine::groupsTruncated() const { return prepared_->truncated; }
 
-std::size_t DecoupledEngine::certificateCount() const {
-  std::size_t n = 0;
-  if (const auto& c = prepared_->carried) {
-    for (const auto& points : c->points) n += points.size();
-    for (const auto& rays : c->rays) n += rays.size();
-  }
-  return n;
-}
+std::size_t DecoupledEngine::certificateCount() const { return prepared_->carried ? prepared_->carried->count() : 0; }
 
 // the value against the kept equilibria: proven within the slack (raised to a larger proven bound), or
 // flagged, or solved by the LP

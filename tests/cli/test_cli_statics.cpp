@@ -115,9 +115,10 @@ class TestCliStatics : public QObject {
     QCOMPARE(j["proven_lower_bound"].toDouble(), checked);
     QCOMPARE(j["mode"].toString(), QString("proven equilibrium"));
     QVERIFY2(checked <= lp * (1 + 1e-9) && checked >= lp * 0.98, qPrintable(r.out));
-    // without --check the answer has no certainty
+    // without --check the answer says it is unchecked
     r = runPoise(point + QStringList{"--engine", "decoupled"});
-    QVERIFY2(!json(r).contains("certainty"), qPrintable(r.out));
+    QCOMPARE(json(r)["certainty"].toString(), QString("unchecked"));
+    QVERIFY2(!json(r).contains("proven_lower_bound"), qPrintable(r.out));
     // a field says how many values it could certify, and stores the verdict per point
     QTemporaryDir dir;
     const QString out = dir.filePath("checked.ply");

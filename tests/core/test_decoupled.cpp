@@ -740,9 +740,11 @@ class TestDecoupled : public QObject {
     DecoupledOptions options;
     options.check = DecoupledOptions::Check::Flag;
     DecoupledEngine engine(m, options);
-    QVERIFY(engine.certificateCount() > 0);
+    QCOMPARE(engine.certificateCount(), std::size_t{0});  // a body is calibrated on its first push
     const int slab = m.findBody("slab");
     const DecoupledExplanation x = engine.explain({slab, {-1, 0, 0.07}, {1, 0, 0}});
+    // its six faces: 9 points × 49 directions each, a carried load or a ray (or nothing where R = 0)
+    QVERIFY(engine.certificateCount() > 5 * 9 * 49 && engine.certificateCount() <= 6 * 9 * 49);
     QCOMPARE(x.result.certainty, RobustnessResult::Certainty::Certified);
     QVERIFY2(within(x.result.value, 0.5 * 2 * g, 1e-9), describe(x.result.value, 0.5 * 2 * g));
     QVERIFY2(within(x.provenLowerBound, 0.5 * 2 * g, 1e-9), describe(x.provenLowerBound, 0.5 * 2 * g));

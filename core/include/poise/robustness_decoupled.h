@@ -84,8 +84,8 @@ struct DecoupledOptions {
   /// push's own part along that normal, in proportion to the normal forces; false = the frozen forces of
   /// gravity alone, as in the paper
   bool pressedTwist = true;
-  /// beyond the paper: check every value against equilibria of the LP on `pyramid` (vertices of its feasible
-  /// set, learnt once per model from LP solves at calibration pushes on every face of every movable body).
+  /// beyond the paper: check every value against loads the LP on `pyramid` proves the scene carries (learnt
+  /// from LP solves at calibration pushes on every face of a movable body, on the first push on that body).
   /// Flag: each result says whether it is certified (at most 2 % above the LP) or not; LpFallback: an
   /// uncertified point is solved by the LP instead. A value below a proven equilibrium is raised to it.
   enum class Check { Off, Flag, LpFallback };
@@ -141,7 +141,8 @@ class DecoupledEngine final : public RobustnessEngine {
   DecoupledExplanation explain(const RobustnessQuery& q);
   /// the minimum-norm contact forces under gravity (per point contact, on body b)
   const std::vector<Eigen::Vector3d>& baseForces() const;
-  /// with a check: the carried loads (points and rays) of the calibration pushes (0 without one)
+  /// with a check: the carried loads (points and rays) calibrated so far — a body is calibrated on the first
+  /// push on it (0 without a check; not while another thread evaluates)
   std::size_t certificateCount() const;
   /// number of rigid-group toppling candidates (group, axis, sense) prepared for a movable body
   std::size_t toppleCandidates(int body) const;
