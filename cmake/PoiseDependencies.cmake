@@ -1,4 +1,4 @@
-# every third-party library Poise links, found once here (see shared/design/BUILD-NOTES.md)
+# every third-party library Poise links, found once here (see docs/building.md)
 set(QT_NO_CREATE_VERSIONLESS_TARGETS ON)  # PCL -> VTK defines Qt5 targets; avoid the Qt::Core clash
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

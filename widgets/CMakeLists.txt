@@ -1,5 +1,5 @@
 # poise_widgets: the Qt6 + VTK workbench (main window, 3D scene view, scene tree, screenshot mode).
-# The only place that includes VTK; VTK is linked PRIVATE. See shared/design/BUILD-NOTES.md.
+# The only place that includes VTK; VTK is linked PRIVATE. See docs/building.md.
 
 add_library(poise_widgets STATIC
   gui_main.cpp

@@ -340,7 +340,7 @@ bool SceneView::Impl::ensureCloud(SceneView* self) {
   if (cloud) return true;
   if (geometry.empty()) return false;
   try {
-    CloudOptions options;  // the scene cloud of SCENES.md: 1,024 points on the movable bodies, seed 0
+    CloudOptions options;  // the scene cloud: 1,024 points on the movable bodies, seed 0
     options.points = 1024;
     options.seed = 0;
     options.movableOnly = true;

@@ -1,4 +1,4 @@
-// train / sample: the diffusion placement model (MODEL.md) from the command line
+// train / sample: the diffusion placement model (docs/model.md) from the command line
 #include <algorithm>
 #include <chrono>
 #include <cmath>

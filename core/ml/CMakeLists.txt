@@ -1,4 +1,4 @@
-# poise_ml: the diffusion placement model (MODEL.md). Torch is included only in src/*.cpp; the public
+# poise_ml: the diffusion placement model (docs/model.md). Torch is included only in src/*.cpp; the public
 # headers expose Eigen/std types.
 find_package(Torch REQUIRED)
 # at::parallel_for is inline in ATen's headers and runs its loop sequentially unless the calling code is

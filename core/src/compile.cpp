@@ -1,4 +1,4 @@
-// compile(): bodies as convex polyhedra in the world, contact interfaces, penetrations (STATICS.md).
+// compile(): bodies as convex polyhedra in the world, contact interfaces, penetrations (docs/statics.md).
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
 #include <fcl/geometry/shape/convex.h>
 #include <fcl/narrowphase/distance.h>

@@ -1,5 +1,5 @@
 #pragma once
-// The equilibrium rows shared by the stability and robustness LPs (STATICS.md): 6 rows per movable body
+// The equilibrium rows shared by the stability and robustness LPs (docs/statics.md): 6 rows per movable body
 // (force; moment about its centre of mass), one column per friction-pyramid generator of every point
 // contact. Private to core/src.
 #include <coin/ClpSimplex.hpp>

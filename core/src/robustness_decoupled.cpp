@@ -1,4 +1,4 @@
-// Engine 2 of STATICS.md: R = min(R_slip, R_topple) from the minimum-norm forces, closed-form slip
+// Engine 2 (docs/statics.md): R = min(R_slip, R_topple) from the minimum-norm forces, closed-form slip
 // capacities, a max-flow over the interface graph and the prepared toppling candidates.
 #include "poise/robustness_decoupled.h"
 

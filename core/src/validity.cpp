@@ -70,7 +70,7 @@ ValidityReport PlacementEvaluator::evaluate(const Pose& X_WO, const ValidityOpti
       r.penetratedBody = model.bodies[p.a == objectIndex ? p.b : p.a].name;
     }
   }
-  // SCENES.md: a placement must be supported by a movable body, i.e. touch one whose surface pushes the
+  // docs/statics.md: a placement must be supported by a movable body, i.e. touch one whose surface pushes the
   // object up against gravity (a vertical wall beside it does not count)
   const Eigen::Vector3d up = scene_.settings.gravity.norm() > 0 ? Eigen::Vector3d(-scene_.settings.gravity.normalized())
                                                                 : Eigen::Vector3d::UnitZ();

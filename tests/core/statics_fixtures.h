@@ -24,7 +24,7 @@ inline BodySpec box(const std::string& name, const Eigen::Vector3d& size, const 
   return b;
 }
 
-/// the 20 x 20 x 1 m fixed ground of SCENES.md, top face at z = 0
+/// the 20 x 20 x 1 m fixed ground of docs/benchmark-scenes.md, top face at z = 0
 inline SceneSpec groundScene(double mu = 0.5) {
   SceneSpec s;
   s.settings.defaultFriction = mu;

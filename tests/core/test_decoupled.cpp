@@ -1,5 +1,5 @@
-// Engine 2 of STATICS.md (the decoupled method of Nadeau & Kelly): its building blocks against brute force
-// and hand-built cases, the hand-solvable cases of STATICS.md, and a cross-check against the LP engine.
+// Engine 2 (docs/statics.md) (the decoupled method of Nadeau & Kelly): its building blocks against brute force
+// and hand-built cases, hand-solvable cases, and a cross-check against the LP engine.
 #include <QtTest>
 #include <algorithm>
 #include <cmath>
@@ -496,7 +496,7 @@ class TestDecoupled : public QObject {
     DecoupledEngine engine(m);
     QVERIFY(engine.evaluate({m.findBody("top"), {0, 0, 2.3}, -Eigen::Vector3d::UnitZ()}).sceneUnstable);
     QVERIFY(!minimumNormForces(m).feasible);
-    // the cube of SCENES.md on the Table top: standing at x = 1.7, toppling the slab at x = 1.9
+    // the cube of docs/benchmark-scenes.md on the Table top: standing at x = 1.7, toppling the slab at x = 1.9
     for (const auto& [x, standing] : {std::pair{1.7, true}, std::pair{1.9, false}}) {
       SceneSpec placed = loadShipped("scenes/table.json");
       const double a = std::cbrt(2.0);
@@ -537,7 +537,7 @@ class TestDecoupled : public QObject {
   }
 
   void invariantUnderSceneVariations() {
-    // the exact cone has no preferred tangent direction: rotating and shifting the Table (SCENES.md
+    // the exact cone has no preferred tangent direction: rotating and shifting the Table (docs/benchmark-scenes.md
     // variations) leaves every value of the decoupled field unchanged; the LP's pyramid turns with the
     // world frame, not with the scene, so it is not invariant (hence no LP check here)
     const SceneSpec table = loadShipped("scenes/table.json");

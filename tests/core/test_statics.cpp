@@ -1,4 +1,4 @@
-// Statics against hand calculations (STATICS.md): contacts, stability, limit-analysis robustness.
+// Statics against hand calculations (docs/statics.md): contacts, stability, limit-analysis robustness.
 #include <QtTest>
 #include <cmath>
 #include <limits>

@@ -1,4 +1,4 @@
-// Validity of cube placements on the benchmark scenes (STATICS.md, SCENES.md).
+// Validity of cube placements on the benchmark scenes (docs/statics.md, docs/benchmark-scenes.md).
 #include <QtTest>
 #include <cmath>
 

@@ -1,4 +1,5 @@
-// Scene variations: reproducible from (scene, seed), within SCENES.md ranges, rigid (relative poses kept).
+// Scene variations: reproducible from (scene, seed), within the ranges of docs/scene-format.md, rigid
+// (relative poses kept).
 #include <QtTest>
 #include <cmath>
 

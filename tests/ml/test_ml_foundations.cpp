@@ -1,4 +1,4 @@
-// Foundations of the diffusion model (MODEL.md): schedule, posteriors, Gram–Schmidt, observation
+// Foundations of the diffusion model (docs/model.md): schedule, posteriors, Gram–Schmidt, observation
 // processing, robustness guidance and its autograd gradient.
 #include <QtTest>
 #include <array>

@@ -1,6 +1,7 @@
 #pragma once
-// Every scene knob defined once: key, default, range, unit and help. The JSON loader, the CLI help,
-// the GUI editors and docs/scene-format.md read these definitions.
+// Every scene knob defined once: key, default, range, unit and help. SceneSettings takes its defaults from
+// here and the JSON loader its ranges and messages (so does every editor, which validates through it);
+// docs/scene-format.md lists the same values.
 #include <string>
 #include <vector>
 

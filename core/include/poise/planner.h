@@ -76,7 +76,7 @@ class Planner {
   Eigen::Vector3d objectCom_O_;
 };
 
-/// The 9-D pose vector of MODEL.md: position, then the first two columns of the rotation matrix.
+/// The 9-D pose vector of docs/model.md: position, then the first two columns of the rotation matrix.
 std::array<double, 9> poseVector(const Pose& X);
 
 }  // namespace poise

@@ -31,7 +31,7 @@ struct PointCloud {
 struct CloudOptions {
   std::size_t points = 1024;
   std::uint64_t seed = 0;
-  bool movableOnly = true;  ///< SCENES.md: scene clouds sample the movable bodies only
+  bool movableOnly = true;  ///< scene clouds sample the movable bodies only
 };
 
 /// Area-weighted uniform samples over the surfaces of the selected bodies (world frame).

@@ -49,7 +49,7 @@ class RobustnessEngine {
   virtual std::unique_ptr<RobustnessEngine> clone() const = 0;
 };
 
-/// The limit-analysis LP (engine 1 of STATICS.md): maximise λ subject to equilibrium with λ·e added.
+/// The limit-analysis LP (engine 1, docs/statics.md): maximise λ subject to equilibrium with λ·e added.
 /// Keeps one CLP model; between queries only the λ column changes (warm-started dual simplex).
 std::unique_ptr<RobustnessEngine> makeLimitAnalysisEngine(const StaticsModel& model, const FrictionPyramid& pyramid = {});
 

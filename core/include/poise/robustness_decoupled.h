@@ -1,5 +1,5 @@
 #pragma once
-// Engine 2 of STATICS.md: the decoupled slip/topple assessment of Nadeau & Kelly ("Robustness Assessment
+// Engine 2 (docs/statics.md): the decoupled slip/topple assessment of Nadeau & Kelly ("Robustness Assessment
 // of Assemblies in Frictional Contact", arXiv 2411.09810).
 //
 // Once per model: the minimum-norm contact forces under gravity, and every toppling candidate (a connected

@@ -1,5 +1,5 @@
 #pragma once
-// Static equilibrium (STATICS.md): does a set of contact forces inside the linearised friction cones
+// Static equilibrium (docs/statics.md): does a set of contact forces inside the linearised friction cones
 // balance gravity on every movable body? A linear program solved with COIN-OR CLP.
 #include <Eigen/Core>
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-// StaticsModel: the compiled, immutable physics view of a scene (STATICS.md): rigid convex bodies in the
+// StaticsModel: the compiled, immutable physics view of a scene (docs/statics.md): rigid convex bodies in the
 // world frame, their mass and centre of mass, and every contact interface as point contacts.
 #include <Eigen/Core>
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-// Validity of a placement (STATICS.md): penetration-free, in contact, stable — each reported with the
+// Validity of a placement (docs/statics.md): penetration-free, in contact, stable — each reported with the
 // reason — plus the min/median robustness of the scene after placing.
 #include <cstdint>
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-// Scene variations (SCENES.md): rotation about gravity, translation, point shuffle; reproducible from
+// Scene variations (docs/scene-format.md): rotation about gravity, translation, point shuffle; reproducible from
 // (scene, seed).
 #include <cstdint>
 
@@ -8,7 +8,7 @@
 
 namespace poise {
 
-/// Ranges of a variation (defaults as in SCENES.md).
+/// Ranges of a variation (defaults as in docs/scene-format.md).
 struct VariationRanges {
   double maxTranslationXY = 2.0;  ///< m, uniform in [-v, v] along x and y
   double maxTranslationZ = 0.5;   ///< m, uniform in [-v, v] along z

@@ -78,7 +78,7 @@ void requireAgreement(ProcessGroup& group, const std::vector<std::pair<std::stri
 }
 
 // OpenBLAS's own threads on top of torch's intra-op threads oversubscribe the two cores (measured: a
-// sampling batch 1.3 s -> 0.5 s with OpenBLAS at one thread, BUILD-NOTES "LibTorch on this CPU")
+// sampling batch 1.3 s -> 0.5 s with OpenBLAS at one thread, docs/building.md)
 // The per-point activations of a training batch (~8 MB tensors) are above glibc's default mmap threshold,
 // so every step mapped fresh pages and faulted them in (measured: 17 % of a training step in the kernel);
 // keeping such blocks in the heap lets the allocator reuse them.
@@ -281,7 +281,7 @@ struct MlpDenoiserImpl : nn::Module {
 };
 TORCH_MODULE(MlpDenoiser);
 
-// xyz, the scene/object one-hot and, for a robustness-feature model, the robustness (MODEL.md + beyond)
+// xyz, the scene/object one-hot and, for a robustness-feature model, the robustness (docs/model.md + beyond)
 int encoderChannels(const ModelConfig& c) { return c.robustnessFeatureCap > 0 ? 6 : 5; }
 
 struct NetImpl : nn::Module {

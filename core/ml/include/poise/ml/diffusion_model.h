@@ -1,5 +1,5 @@
 #pragma once
-// The diffusion placement model (MODEL.md): PointNet encoder of the local scene context and the object,
+// The diffusion placement model (docs/model.md): PointNet encoder of the local scene context and the object,
 // a denoiser predicting x0 (1-D U-Net or residual MLP), trained on planner placements and sampled with
 // per-step observation processing and optional robustness guidance. Public types are Eigen/std only.
 #include <cstdint>
@@ -26,7 +26,7 @@ struct ModelConfig {
   int timeSteps = 100;            ///< T of the squared-cosine schedule
   int sceneNetworkPoints = 256;   ///< context points fed to the encoder (subsampled, seeded)
   int objectNetworkPoints = 256;  ///< object points fed to the encoder
-  std::string context = "knn";    ///< "knn" (MODEL.md: the union of the query points' k nearest scene
+  std::string context = "knn";    ///< "knn" (docs/model.md: the union of the query points' k nearest scene
                                   ///< points) or "global" (the whole scene cloud, subsampled)
   int k = 16;                     ///< KNN context per query point
   int queryPoints = 64;           ///< object points whose k nearest scene points form the context
@@ -35,7 +35,7 @@ struct ModelConfig {
   int width = 256;                ///< denoiser width (MLP hidden size / U-Net channels × 4)
   int timeEmbedding = 64;
   double positionScale = 1.0;     ///< m per unit of the normalised position (set from the data)
-  /// beyond the paper (MODEL.md: the network sees xyz + one-hot only): > 0 adds a sixth input channel,
+  /// beyond the paper (docs/model.md: the network sees xyz + one-hot only): > 0 adds a sixth input channel,
   /// min(R, cap) / cap of each context point's robustness (+inf → 1; object points 0), with this cap in N
   double robustnessFeatureCap = 0;
   std::uint64_t seed = 0;         ///< weight initialisation
@@ -68,7 +68,7 @@ struct TrainOptions {
   double learningRate = 1e-3;
   double weightDecay = 1e-4;
   int warmupEpochs = 5;
-  bool augment = true;  ///< rotation about z + translation per example per epoch (SCENES.md ranges)
+  bool augment = true;  ///< rotation about z + translation per example per epoch (docs/scene-format.md ranges)
   /// beyond the paper: 0 = its plain x0 MSE averaged over t; γ > 0 = min-SNR weighting (Hang et al. 2023),
   /// each example's squared error × min(SNR_t, γ)/γ with SNR_t = ᾱ_t/(1 − ᾱ_t): the high-noise steps, whose
   /// error is mostly the irreducible ambiguity between placements, stop drowning out the low-noise ones

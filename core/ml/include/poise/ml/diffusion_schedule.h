@@ -1,6 +1,6 @@
 #pragma once
 // The squared-cosine noise schedule (Nichol & Dhariwal 2021) and DDPM posteriors over strided steps
-// (MODEL.md: T = 100 for training, 50 strided steps for sampling).
+// (docs/model.md: T = 100 for training, 50 strided steps for sampling).
 #include <vector>
 
 namespace poise::ml {

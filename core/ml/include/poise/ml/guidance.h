@@ -1,5 +1,5 @@
 #pragma once
-// Robustness guidance (MODEL.md, the paper's stability loss):
+// Robustness guidance (docs/model.md, the paper's stability loss):
 //   J(X) = −(1/|S|) Σ_i Σ_j |n_Si · R n_Oj| · exp(−‖p_Si − X p_Oj‖ / d_max) · R̃(S_i)
 // with R̃ the robustness mapped to [0, 1] (capped; +inf → 1). Its gradient with respect to the rotation
 // matrix and position is summed pair by pair in closed form; autograd carries it through Gram–Schmidt to

@@ -1,5 +1,5 @@
 #pragma once
-// Observation processing at every denoising step (MODEL.md, "critical" in the paper): condition updating
+// Observation processing at every denoising step (docs/model.md, "critical" in the paper): condition updating
 // (the object cloud under the current pose estimate), KNN local scene context, and centring on the
 // context's centroid — the pose position is centred too.
 #include <Eigen/Core>

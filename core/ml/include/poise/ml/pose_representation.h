@@ -1,5 +1,5 @@
 #pragma once
-// The 9-D pose vector of MODEL.md (position + first two rotation columns, Zhou et al. 2019) and the
+// The 9-D pose vector (docs/model.md) (position + first two rotation columns, Zhou et al. 2019) and the
 // Gram–Schmidt map back to SO(3).
 #include <Eigen/Core>
 #include <Eigen/Geometry>
