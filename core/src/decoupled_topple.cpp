@@ -291,9 +291,8 @@ ToppleSet prepareToppling(const ContactGraph& graph, int body, std::size_t maxGr
           }
         }
         if (blocked) continue;
-        ToppleCandidate candidate{groupIndex, axis.o, u, std::max(0.0, power.resist), axis.normal, power.sliding, power.dragging};
-        candidate.twistSides = twistSides(cut, axis.o, u, onAxis);
-        out.candidates.push_back(candidate);
+        out.candidates.push_back({groupIndex, axis.o, u, std::max(0.0, power.resist), axis.normal, power.sliding,
+                                  power.dragging, twistSides(cut, axis.o, u, onAxis)});
         used = true;
       }
     }
