@@ -110,11 +110,11 @@ HeatmapPanel::HeatmapPanel(app::SceneDocument* document, QWidget* parent) : QWid
   form->addRow(tr("Engine"), engine_);
   check_ = new QComboBox(this);
   check_->setObjectName(QStringLiteral("heatmapCheck"));
-  check_->addItems({tr("Off"), tr("Flag uncertified values"), tr("Solve uncertified points by the LP")});
+  check_->addItems({tr("Off"), tr("Flag"), tr("Fall back to LP")});
   check_->setToolTip(
-      tr("Decoupled engines: check each value against loads the LP proves the scene carries (calibrated once,\n"
-         "about one LP solve per point). Certified values are at most 2 % above the LP; the others are\n"
-         "flagged in the point readout, or solved by the LP"));
+      tr("Decoupled engines: check each value against loads the LP proves the scene carries (calibrated once\n"
+         "per body; slower than the LP itself). Certified values are at most 2 % above the LP. Flag: the others\n"
+         "are flagged in the point readout. Fall back to LP: the others are solved by the LP"));
   form->addRow(tr("Check"), check_);
   const auto enableCheck = [this] { check_->setEnabled(engine_->currentText() != QStringLiteral("lp")); };
   connect(engine_, &QComboBox::currentIndexChanged, this, enableCheck);

@@ -13,6 +13,8 @@
 #include <vtkNew.h>
 #include <vtkRenderWindowInteractor.h>
 #include <vtkRenderer.h>
+#include <vtkLookupTable.h>
+#include <vtkScalarBarActor.h>
 #include <vtkTextActor.h>
 #include <vtkTextProperty.h>
 
@@ -29,6 +31,7 @@
 
 #include "poise/body_geometry.h"
 #include "poise/diagnostics.h"
+#include "heatmap_scale.h"
 #include "poise/point_cloud.h"
 #include "vtk/scene_props.h"
 #include "vtk/vtk_render_widget.h"
@@ -92,6 +95,8 @@ struct SceneView::Impl {
   BodyProps objectProps;
   std::optional<PointCloud> field;  // heatmap points (positions only)
   vtkSmartPointer<vtkActor> fieldActor;
+  vtkNew<vtkScalarBarActor> colorBar;  // the heatmap's legend, shown with a field
+  vtkNew<vtkLookupTable> colorMap;
   int hoveredPoint = -1;
   // mouse: press position, drag state
   QPoint pressPos;
@@ -155,6 +160,30 @@ SceneView::SceneView(QWidget* parent) : QWidget(parent), impl_(std::make_unique<
   impl_->title->GetPositionCoordinate()->SetValue(0.012, 0.985);
   impl_->title->PickableOff();
   renderer->AddViewProp(impl_->title);
+
+  // the heatmap's colour bar: right margin, vertical, dark labels like the title's
+  vtkScalarBarActor* bar = impl_->colorBar;
+  bar->SetLookupTable(impl_->colorMap);
+  bar->SetOrientationToVertical();
+  bar->SetTitle("R (N)");
+  bar->SetNumberOfLabels(5);
+  bar->SetLabelFormat("%.3g");
+  bar->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+  bar->GetPositionCoordinate()->SetValue(0.83, 0.12);  // room on the right for labels like 1.03e+03
+  bar->SetWidth(0.15);
+  bar->SetHeight(0.72);
+  bar->SetBarRatio(0.2);
+  bar->UnconstrainedFontSizeOn();  // the text properties' sizes, not scaled down to the bar's width
+  bar->SetNanAnnotation("+inf");
+  for (vtkTextProperty* t : {bar->GetTitleTextProperty(), bar->GetLabelTextProperty(), bar->GetAnnotationTextProperty()}) {
+    t->SetColor(0.12, 0.14, 0.18);
+    t->ShadowOff();
+    t->ItalicOff();
+    t->SetFontSize(12);
+  }
+  bar->PickableOff();
+  bar->VisibilityOff();
+  renderer->AddViewProp(bar);
 
   vtkGenericOpenGLRenderWindow* window = impl_->widget->renderWindow();
   window->SetNumberOfLayers(2);
@@ -382,6 +411,8 @@ QColor SceneView::cloudColor() { return toQColor(kCloudColor); }
 
 QImage SceneView::grabImage() { return impl_->widget->grabFramebuffer(); }
 
+bool SceneView::isColorBarVisible() const { return impl_->colorBar->GetVisibility() != 0; }
+
 VtkRenderWidget* SceneView::renderWidget() const { return impl_->widget; }
 
 void SceneView::setCloudVisible(bool visible) {
@@ -414,13 +445,33 @@ void SceneView::setHighlightedBody(int body) {
   d.widget->update();
 }
 
-void SceneView::setField(const PointCloud* field, const std::vector<QColor>& colors) {
+void SceneView::setField(const PointCloud* field, const std::vector<QColor>& colors, const HeatmapScale& scale,
+                         std::size_t infinite) {
   Impl& d = *impl_;
   if (d.fieldActor) d.renderer->RemoveActor(d.fieldActor);
   d.fieldActor = nullptr;
   d.field.reset();
   d.hoveredPoint = -1;
+  d.colorBar->SetVisibility(field && field->size() > 0);
   if (field && field->size() > 0) {
+    // the bar samples the scale's own map: the same colours as the points at the same values
+    constexpr int kColors = 256;
+    d.colorMap->SetNumberOfTableValues(kColors);
+    if (scale.isLog()) {
+      d.colorMap->SetScaleToLog10();
+    } else {
+      d.colorMap->SetScaleToLinear();
+    }
+    d.colorMap->SetRange(scale.min(), scale.max());  // min < max, and min > 0 on a log scale
+    for (int i = 0; i < kColors; ++i) {
+      const QColor c = HeatmapScale::viridis(static_cast<double>(i) / (kColors - 1));
+      d.colorMap->SetTableValue(i, c.redF(), c.greenF(), c.blueF(), 1.0);
+    }
+    const QColor inf = HeatmapScale::infinityColor();
+    d.colorMap->SetNanColor(inf.redF(), inf.greenF(), inf.blueF(), 1.0);
+    d.colorMap->Build();
+    d.colorBar->SetDrawNanAnnotation(infinite > 0);
+    d.colorBar->SetTitle(scale.isLog() ? "R (N, log)" : "R (N)");
     d.field = *field;
     std::vector<std::array<unsigned char, 3>> rgb;
     rgb.reserve(colors.size());

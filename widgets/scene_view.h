@@ -9,6 +9,7 @@
 #include <memory>
 #include <vector>
 
+#include "heatmap_scale.h"
 #include "poise/scene_spec.h"
 
 namespace poise {
@@ -41,8 +42,13 @@ class SceneView : public QWidget {
   /// scene order, then the object's when it is drawn. An empty list puts every body back at its pose.
   void showPoses(const std::vector<Pose>& X_WB);
 
-  /// Draw the heatmap: one point per cloud point in the given colour (nullptr or empty: none).
-  void setField(const PointCloud* field, const std::vector<QColor>& colors);
+  /// Draw the heatmap: one point per cloud point in the given colour (nullptr or empty: none), and its
+  /// colour bar in the view's right margin (the scale's range and map; "+∞" in its colour when `infinite`
+  /// points have no finite value), so that the view and its screenshots carry their own legend.
+  void setField(const PointCloud* field, const std::vector<QColor>& colors, const HeatmapScale& scale = {},
+                std::size_t infinite = 0);
+  /// Is the colour bar drawn?
+  bool isColorBarVisible() const;
   /// The heatmap point drawn nearest to `pos` (widget pixels) within `radius` pixels, or -1.
   int fieldPointAt(const QPoint& pos, int radius = 8) const;
   /// Where a world point appears in the view (widget pixels).

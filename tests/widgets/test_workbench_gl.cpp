@@ -79,8 +79,24 @@ class TestWorkbenchGl : public QObject {
     QVERIFY(window.fileActions()->openFile(scenePath("table.json")));
     QTRY_VERIFY_WITH_TIMEOUT(window.stabilityText().startsWith("Stable"), 30000);
     saveShot(window, "workbench-authoring.png");
+    // the view's right margin, where the colour bar goes: viridis' yellow end (253, 231, 37) counted
+    const auto yellowAtRight = [&] {
+      const QImage shot = window.sceneView()->grabImage();
+      int n = 0;
+      for (int y = 0; y < shot.height(); ++y)
+        for (int x = shot.width() * 80 / 100; x < shot.width(); ++x) {
+          const QColor c = shot.pixelColor(x, y);
+          if (c.red() > 200 && c.green() > 180 && c.blue() < 100) ++n;
+        }
+      return n;
+    };
+    QVERIFY(!window.sceneView()->isColorBarVisible());
+    const int yellowBefore = yellowAtRight();
 
     QVERIFY(computeHeatmap(window, 2048));
+    // the colour bar is in the view (and so in its screenshots), its top in viridis' yellow
+    QVERIFY(window.sceneView()->isColorBarVisible());
+    QVERIFY2(yellowAtRight() > yellowBefore + 20, qPrintable(QString("%1 -> %2").arg(yellowBefore).arg(yellowAtRight())));
     const PointCloud* field = window.heatmapPanel()->field();
     QCOMPARE(field->size(), std::size_t(2048));
     QCOMPARE(window.heatmapPanel()->findChild<QProgressBar*>("heatmapProgress")->value(), 1000);
