@@ -26,6 +26,7 @@
 #include <QUrl>
 #include <QVBoxLayout>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 
@@ -98,6 +99,9 @@ struct SceneView::Impl {
   vtkNew<vtkScalarBarActor> colorBar;  // the heatmap's legend, shown with a field
   vtkNew<vtkLookupTable> colorMap;
   int hoveredPoint = -1;
+  std::vector<QColor> fieldColors;
+  vtkSmartPointer<vtkActor> hoverMarker;  // the hovered field point, drawn enlarged in its colour
+  void showHover(int index);
   // mouse: press position, drag state
   QPoint pressPos;
   bool pressed = false, dragging = false, vertical = false, rotating = false;
@@ -453,6 +457,8 @@ void SceneView::setField(const PointCloud* field, const std::vector<QColor>& col
   d.field.reset();
   d.hoveredPoint = -1;
   d.colorBar->SetVisibility(field && field->size() > 0);
+  d.fieldColors = colors;
+  d.showHover(-1);
   if (field && field->size() > 0) {
     // the bar samples the scale's own map: the same colours as the points at the same values
     constexpr int kColors = 256;
@@ -495,10 +501,39 @@ QPointF SceneView::project(const Eigen::Vector3d& p_W) const {
   return {display[0] / dpr, (size[1] - 1 - display[1]) / dpr};
 }
 
+void SceneView::Impl::showHover(int index) {
+  if (hoverMarker) renderer->RemoveActor(hoverMarker);
+  hoverMarker = nullptr;
+  hoveredPoint = index;
+  if (field && index >= 0 && static_cast<std::size_t>(index) < field->size()) {
+    PointCloud one;
+    one.points = {field->points[static_cast<std::size_t>(index)]};
+    const QColor c = static_cast<std::size_t>(index) < fieldColors.size() ? fieldColors[static_cast<std::size_t>(index)]
+                                                                          : QColor(128, 128, 128);
+    hoverMarker = makeColoredCloudPoints(one, {{static_cast<unsigned char>(c.red()), static_cast<unsigned char>(c.green()),
+                                                static_cast<unsigned char>(c.blue())}},
+                                         20);
+    renderer->AddActor(hoverMarker);
+  }
+  widget->update();
+}
+
+int SceneView::highlightedFieldPoint() const { return impl_->hoverMarker ? impl_->hoveredPoint : -1; }
+
 int SceneView::fieldPointAt(const QPoint& pos, int radius) const {
   const Impl& d = *impl_;
   if (!d.field) return -1;
   vtkCamera* camera = d.renderer->GetActiveCamera();
+  double eye[3];
+  camera->GetPosition(eye);
+  const Eigen::Vector3d eye_W(eye[0], eye[1], eye[2]);
+  // the body surface under the cursor hides what lies behind it (a small slack for points on that face
+  // around the hit); a point on a face turned away from the camera is hidden by its own body (convex)
+  int hitBody = -1;
+  Eigen::Vector3d hit_W;
+  const bool hit = d.pick(pos, d.widget->devicePixelRatioF(), hitBody, hit_W);
+  const double hiddenBeyond = hit ? (hit_W - eye_W).norm() + 0.1 : std::numeric_limits<double>::infinity();
+  const bool haveNormals = d.field->normals.size() == d.field->size();
   vtkMatrix4x4* m = camera->GetCompositeProjectionTransformMatrix(d.renderer->GetTiledAspectRatio(), -1, 1);
   const int* size = d.renderer->GetRenderWindow()->GetSize();
   const double dpr = d.widget->devicePixelRatioF();
@@ -508,6 +543,8 @@ int SceneView::fieldPointAt(const QPoint& pos, int radius) const {
   double bestD2 = radius * radius, bestDepth = 2;
   for (std::size_t i = 0; i < d.field->size(); ++i) {
     const Eigen::Vector3d& p = d.field->points[i];
+    if (haveNormals && d.field->normals[i].dot(eye_W - p) <= 0) continue;
+    if ((p - eye_W).norm() > hiddenBeyond) continue;
     double h[4] = {p.x(), p.y(), p.z(), 1}, out[4];
     m->MultiplyPoint(h, out);
     if (out[3] <= 0) continue;
@@ -625,7 +662,7 @@ bool SceneView::eventFilter(QObject* watched, QEvent* event) {
       if (!d.pressed && d.field) {
         const int index = fieldPointAt(pos);
         if (index != d.hoveredPoint) {
-          d.hoveredPoint = index;
+          d.showHover(index);
           Q_EMIT fieldPointHovered(index);
         }
       }
@@ -648,7 +685,10 @@ bool SceneView::eventFilter(QObject* watched, QEvent* event) {
       if ((pos - d.pressPos).manhattanLength() <= 3) {
         if (d.field) {
           const int index = fieldPointAt(pos);
-          if (index >= 0) Q_EMIT fieldPointClicked(index);
+          if (index >= 0) {
+            d.showHover(index);
+            Q_EMIT fieldPointClicked(index);
+          }
         }
         Q_EMIT bodyClicked(bodyAt(pos));
       }

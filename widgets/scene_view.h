@@ -49,8 +49,11 @@ class SceneView : public QWidget {
                 std::size_t infinite = 0);
   /// Is the colour bar drawn?
   bool isColorBarVisible() const;
-  /// The heatmap point drawn nearest to `pos` (widget pixels) within `radius` pixels, or -1.
+  /// The visible heatmap point drawn nearest to `pos` (widget pixels) within `radius` pixels, or -1: points on
+  /// faces turned away from the camera, and points behind the body surface under `pos`, are not visible.
   int fieldPointAt(const QPoint& pos, int radius = 8) const;
+  /// The heatmap point drawn enlarged (the one under the mouse or last clicked), or -1.
+  int highlightedFieldPoint() const;
   /// Where a world point appears in the view (widget pixels).
   QPointF project(const Eigen::Vector3d& p_W) const;
   /// The body under `pos` (scene index, kObjectIndex, or -1 for none).

@@ -125,6 +125,19 @@ class TestWorkbenchGl : public QObject {
       }
     }
     QVERIFY(index >= 0);
+    // the mouse over it: the view draws that point enlarged
+    QTest::mouseMove(window.sceneView()->renderWidget(), where);
+    QTRY_COMPARE(window.sceneView()->highlightedFieldPoint(), index);
+    // a point on the top's underside (normal −z) seen through the top: never the one named under the cursor
+    int hidden = -1;
+    for (std::size_t i = 0; i < field->size() && hidden < 0; ++i) {
+      if (field->normals[i].z() < -0.99 && std::abs(field->points[i].z() - 2.0) < 1e-6 && std::abs(field->points[i].x()) > 1.0) {
+        hidden = static_cast<int>(i);
+      }
+    }
+    QVERIFY(hidden >= 0);
+    const int named = window.sceneView()->fieldPointAt(window.sceneView()->project(field->points[static_cast<std::size_t>(hidden)]).toPoint());
+    QVERIFY2(named != hidden, qPrintable(QString::number(named)));
     window.heatmapPanel()->showPoint(index);
     const QString info = window.heatmapPanel()->findChild<QLabel*>("heatmapPointInfo")->text();
     QVERIFY2(info.contains("R = ") && (info.contains(" N") || info.contains("∞")), qPrintable(info));
