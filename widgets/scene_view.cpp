@@ -94,6 +94,9 @@ struct SceneView::Impl {
   SceneSpec scene;             // what is drawn (poses for dragging)
   std::optional<BodyGeometry> objectGeometry;
   BodyProps objectProps;
+  vtkSmartPointer<vtkActor> dropLine, dropMark;  // from a floating object down to the surface below it
+  Eigen::Vector3d dropFrom_W = Eigen::Vector3d::Zero(), dropTo_W = Eigen::Vector3d::Zero();
+  void buildDropLine();
   std::optional<PointCloud> field;  // heatmap points (positions only)
   vtkSmartPointer<vtkActor> fieldActor;
   vtkNew<vtkScalarBarActor> colorBar;  // the heatmap's legend, shown with a field
@@ -216,6 +219,9 @@ void SceneView::Impl::clearScene() {
   geometry.clear();
   if (objectProps.surface) renderer->RemoveActor(objectProps.surface);
   if (objectProps.edges) renderer->RemoveActor(objectProps.edges);
+  if (dropLine) renderer->RemoveActor(dropLine);
+  if (dropMark) renderer->RemoveActor(dropMark);
+  dropLine = dropMark = nullptr;
   objectProps = {};
   objectGeometry.reset();
   colors.clear();
@@ -246,6 +252,9 @@ void SceneView::showPoses(const std::vector<Pose>& X_WB) {
     place(d.bodies[i], i < X_WB.size() ? X_WB[i] : d.geometry[i].X_WB);
   }
   if (d.objectGeometry) place(d.objectProps, d.bodies.size() < X_WB.size() ? X_WB[d.bodies.size()] : d.objectGeometry->X_WB);
+  for (vtkActor* a : {d.dropLine.Get(), d.dropMark.Get()}) {
+    if (a) a->SetVisibility(X_WB.empty());  // they belong to the poses of the scene
+  }
   d.renderer->ResetCameraClippingRange();
   d.widget->update();
 }
@@ -298,6 +307,7 @@ void SceneView::Impl::build(SceneView* self, const SceneSpec& scene) {
       d.objectProps.surface->GetProperty()->SetOpacity(0.85);
       d.renderer->AddActor(d.objectProps.surface);
       d.renderer->AddActor(d.objectProps.edges);
+      d.buildDropLine();
     } else {
       failure = QString::fromStdString(diag.format());
     }
@@ -516,6 +526,52 @@ void SceneView::Impl::showHover(int index) {
     renderer->AddActor(hoverMarker);
   }
   widget->update();
+}
+
+// the vertical through the object's centre, from its lowest point down to the highest scene surface below
+// (the scene's triangles crossed by that vertical): where a drop would land it
+void SceneView::Impl::buildDropLine() {
+  if (!objectGeometry) return;
+  const Eigen::Isometry3d X_WO = objectGeometry->X_WB.isometry();
+  double bottom = std::numeric_limits<double>::infinity();
+  for (const auto& v : objectGeometry->hull_B.vertices) bottom = std::min(bottom, (X_WO * v).z());
+  const Eigen::Vector2d c = X_WO.translation().head<2>();
+  double below = -std::numeric_limits<double>::infinity();
+  for (const BodyGeometry& body : geometry) {
+    const TriangleMesh mesh = body.surface_B.transformed(body.X_WB.isometry());
+    for (const auto& t : mesh.triangles) {
+      const Eigen::Vector3d &a = mesh.vertices[static_cast<std::size_t>(t[0])], &b = mesh.vertices[static_cast<std::size_t>(t[1])],
+                            &p = mesh.vertices[static_cast<std::size_t>(t[2])];
+      // barycentric coordinates of c in the triangle's projection onto the ground plane
+      const double det = (b.x() - a.x()) * (p.y() - a.y()) - (p.x() - a.x()) * (b.y() - a.y());
+      if (std::abs(det) < 1e-12) continue;  // a vertical face
+      const double u = ((c.x() - a.x()) * (p.y() - a.y()) - (p.x() - a.x()) * (c.y() - a.y())) / det;
+      const double w = ((b.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (b.y() - a.y())) / det;
+      if (u < -1e-9 || w < -1e-9 || u + w > 1 + 1e-9) continue;
+      const double z = a.z() + u * (b.z() - a.z()) + w * (p.z() - a.z());
+      if (z <= bottom + 1e-6) below = std::max(below, z);
+    }
+  }
+  if (!std::isfinite(below) || bottom - below < 1e-3) return;
+  dropFrom_W = {c.x(), c.y(), bottom};
+  dropTo_W = {c.x(), c.y(), below};
+  PointCloud start;
+  start.points = {dropFrom_W};
+  start.normals = {-Eigen::Vector3d::UnitZ()};
+  dropLine = makeCloudNormals(start, bottom - below, Eigen::Vector3d(0.1, 0.1, 0.12));
+  dropLine->GetProperty()->SetLineWidth(3);
+  renderer->AddActor(dropLine);
+  PointCloud landing;  // and where it lands, a dark dot on that surface
+  landing.points = {dropTo_W};
+  dropMark = makeColoredCloudPoints(landing, {{25, 25, 30}}, 12);
+  renderer->AddActor(dropMark);
+}
+
+bool SceneView::dropLine(Eigen::Vector3d& from_W, Eigen::Vector3d& to_W) const {
+  if (!impl_->dropLine) return false;
+  from_W = impl_->dropFrom_W;
+  to_W = impl_->dropTo_W;
+  return true;
 }
 
 int SceneView::highlightedFieldPoint() const { return impl_->hoverMarker ? impl_->hoveredPoint : -1; }

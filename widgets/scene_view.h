@@ -60,6 +60,10 @@ class SceneView : public QWidget {
   int bodyAt(const QPoint& pos) const;
   /// Is the object to place drawn (and its colour)?
   bool hasObject() const;
+  /// The drop line drawn under a floating object: on the vertical through its centre, from the height of its
+  /// lowest point down to the first scene surface below; false when there is no object, nothing below it,
+  /// or it rests within a millimetre.
+  bool dropLine(Eigen::Vector3d& from_W, Eigen::Vector3d& to_W) const;
 
   /// Number of bodies drawn.
   int bodyCount() const;

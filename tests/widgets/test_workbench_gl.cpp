@@ -189,6 +189,18 @@ class TestWorkbenchGl : public QObject {
     QVERIFY(panel->loadObject(scenePath("objects/cube.json")));
     QVERIFY(check->isEnabled() && window.findChild<QAction*>(QStringLiteral("actionPlan"))->isEnabled());
     auto* x = panel->findChild<QDoubleSpinBox*>("placementX");
+    // floating above the top: a drop line from the cube's bottom (z − edge/2) down to the top at 2.3 m
+    const double half = std::cbrt(2.0) / 2;
+    panel->findChild<QDoubleSpinBox*>("placementZ")->setValue(3.5);
+    x->setValue(0.4);
+    Eigen::Vector3d from, to;
+    QVERIFY(window.sceneView()->dropLine(from, to));
+    QVERIFY2((from - Eigen::Vector3d(0.4, 0, 3.5 - half)).norm() < 1e-4 && (to - Eigen::Vector3d(0.4, 0, 2.3)).norm() < 1e-9,
+             qPrintable(QString("(%1 %2 %3) -> (%4 %5 %6)").arg(from.x()).arg(from.y()).arg(from.z()).arg(to.x()).arg(to.y()).arg(to.z())));
+    saveShot(window, "workbench-drop-line.png");
+    // resting on it: no line
+    panel->findChild<QDoubleSpinBox*>("placementZ")->setValue(2.3 + half);
+    QVERIFY(!window.sceneView()->dropLine(from, to));
     panel->findChild<QDoubleSpinBox*>("placementZ")->setValue(2.93);
     x->setValue(2.1);  // past |x| = 1.8: the table tips
     QVERIFY(panel->waitIdle(60000));
