@@ -125,9 +125,13 @@ class TestWorkbenchGl : public QObject {
       }
     }
     QVERIFY(index >= 0);
-    // the mouse over it: the view draws that point enlarged
-    QTest::mouseMove(window.sceneView()->renderWidget(), where);
-    QTRY_COMPARE(window.sceneView()->highlightedFieldPoint(), index);
+    // the mouse over it: the view draws that point enlarged. The move is sent straight to the view and checked
+    // at once: the X pointer is shared with the other GL suites that ctest may run beside this one
+    QWidget* gl = window.sceneView()->renderWidget();
+    QMouseEvent move(QEvent::MouseMove, QPointF(where), gl->mapToGlobal(QPointF(where)), Qt::NoButton, Qt::NoButton,
+                     Qt::NoModifier);
+    QCoreApplication::sendEvent(gl, &move);
+    QCOMPARE(window.sceneView()->highlightedFieldPoint(), index);
     // a point on the top's underside (normal −z) seen through the top: never the one named under the cursor
     int hidden = -1;
     for (std::size_t i = 0; i < field->size() && hidden < 0; ++i) {
