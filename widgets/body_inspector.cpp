@@ -22,6 +22,25 @@ namespace poise::gui {
 
 namespace {
 
+// a loader message as the inspector shows it: about the body by its name and the field by its key
+// ("top: mass: must be > 0 kg, got -3"), not the file and the JSON path the loader reports
+QString inspectorText(const Diagnostic& d, const SceneSpec& scene) {
+  static const QRegularExpression bodyPath(QStringLiteral("^/bodies/(\\d+)(?:/(.*))?$"));
+  QString where = QString::fromStdString(d.path);
+  const QRegularExpressionMatch m = bodyPath.match(where);
+  if (m.hasMatch()) {
+    const auto body = m.captured(1).toULongLong();
+    const QString name = body < scene.bodies.size() ? QString::fromStdString(scene.bodies[body].name)
+                                                    : QStringLiteral("body %1").arg(body);
+    QString field = m.captured(2);
+    where = field.isEmpty() ? name : name + QStringLiteral(": ") + field.replace('/', ' ');
+  } else if (where.startsWith(QStringLiteral("/settings/"))) {
+    where = where.mid(10).replace('_', ' ');
+  }
+  return (where.isEmpty() ? QString() : where + QStringLiteral(": ")) + QString::fromStdString(d.message);
+}
+
+
 QString number(double v) { return QString::number(v, 'g', 10); }
 
 const char* const kInvalidStyle = "QLineEdit { border: 1px solid #c62828; background: #fdecea; }";
@@ -262,7 +281,7 @@ void BodyInspector::validate() {
     const Diagnostics diagnostics = app::validateScene(scene, document_->displayName().toStdString());
     QStringList lines;
     for (const Diagnostic& d : diagnostics.items())
-      if (d.severity == Severity::Error) lines << QString::fromStdString(d.format());
+      if (d.severity == Severity::Error) lines << inspectorText(d, scene);
     valid_ = lines.isEmpty();
     error = lines.join('\n');
   }

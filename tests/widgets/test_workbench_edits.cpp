@@ -125,12 +125,15 @@ class TestWorkbenchEdits : public QObject {
     QVERIFY(mass);
     QCOMPARE(mass->text(), QString::number(*original.bodies[body].mass, 'g', 10));
 
-    // a negative mass: the loader's message, nothing applied, even on Return
+    // a negative mass: the loader's message about the body by its name (not the file's JSON path), nothing
+    // applied, even on Return
     mass->selectAll();
     QTest::keyClicks(mass, "-3");
     QVERIFY(!inspector.inputValid());
     const QString message = inspector.findChild<QLabel*>("inspectorMessage")->text();
-    QVERIFY2(message.contains(QRegularExpression(QString("/bodies/%1/mass").arg(body))) && message.contains("-3"), qPrintable(message));
+    QVERIFY2(message.startsWith(QString::fromStdString(original.bodies[body].name) + ": mass: ") && message.contains("-3") &&
+                 !message.contains("/bodies/") && !message.contains(".json"),
+             qPrintable(message));
     QTest::keyClick(mass, Qt::Key_Return);
     QVERIFY(document.scene() == original);
     QCOMPARE(stack.count(), 0);
