@@ -134,7 +134,10 @@ bool FileActions::saveTo(const QString& path) {
     return false;
   }
   recent_->add(document_->filePath());
-  Q_EMIT message(tr("Saved %1").arg(document_->displayName()));
+  const QString pending = pending_ ? pending_() : QString();
+  Q_EMIT message(pending.isEmpty() ? tr("Saved %1").arg(document_->displayName())
+                                   : tr("Saved %1 without the edit the Inspector refused (%2)")
+                                         .arg(document_->displayName(), pending));
   return true;
 }
 

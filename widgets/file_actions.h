@@ -2,6 +2,7 @@
 // FileActions: the File menu's reactions (Open, Save, Save As, recent files) on a SceneDocument, with
 // the dialogs they need. A file that fails to load shows its diagnostics and leaves the scene untouched.
 #include <QObject>
+#include <functional>
 
 class QAction;
 class QWidget;
@@ -29,6 +30,9 @@ class FileActions : public QObject {
   /// Load `path` into the document. On failure a message box (objectName "loadErrorBox") shows the
   /// diagnostics and the current scene stays. Returns whether the file was loaded.
   bool openFile(const QString& path);
+  /// What an editor holds that the document does not (a refused value: "top: mass: must be > 0 kg, got -3"),
+  /// asked on every save so that the message says the file was written without it; "" for nothing
+  void setPendingEdit(std::function<QString()> pending) { pending_ = std::move(pending); }
 
  public Q_SLOTS:
   void newScene();  ///< an untitled scene with the fixed ground only (after confirming unsaved changes)
@@ -48,6 +52,7 @@ class FileActions : public QObject {
   app::SceneDocument* document_;
   RecentFiles* recent_;
   QWidget* dialogParent_;
+  std::function<QString()> pending_;
   QAction* new_;
   QAction* open_;
   QAction* save_;

@@ -152,6 +152,7 @@ MainWindow::MainWindow(QWidget* parent)
   auto show = [this](const QString& text) { statusBar()->showMessage(text, 8000); };
   connect(view_, &SceneView::problem, this, [this](const QString& text) { statusBar()->showMessage(text, 15000); });
   connect(fileActions_, &FileActions::message, this, show);
+  fileActions_->setPendingEdit([this] { return inspector_->inputValid() ? QString() : inspector_->message(); });
   connect(editActions_, &EditActions::message, this, show);
   connect(heatmap_, &HeatmapPanel::message, this, show);
   connect(placement_, &PlacementPanel::message, this, show);

@@ -20,6 +20,8 @@
 #include "autosave.h"
 #include "body_inspector.h"
 #include "edit_actions.h"
+#include "file_actions.h"
+#include "recent_files.h"
 #include "heatmap_panel.h"
 #include "placement_panel.h"
 #include "heatmap_scale.h"
@@ -107,6 +109,37 @@ class TestWorkbenchEdits : public QObject {
     const Diagnostics d = app::validateScene(bad, "table.json");
     QVERIFY(d.hasErrors());
     QVERIFY2(QString::fromStdString(d.format()).contains(QRegularExpression("/bodies/1/mass.*-1")), d.format().c_str());
+  }
+
+  // Save with a value the Inspector refused: the file keeps the document's value, and the message says so
+  void saveSaysWhatTheInspectorRefused() {
+    QTemporaryDir dir;
+    const QString path = dir.filePath("table.json");
+    QVERIFY(QFile::copy(scenePath("table.json"), path));
+    app::SceneDocument document;
+    QVERIFY(document.load(path));
+    QUndoStack stack;
+    BodyInspector inspector(&document, &stack);
+    const int top = document.scene().findBody("top");
+    inspector.setBodyIndex(top);
+    RecentFiles recent(nullptr, QStringLiteral("recentFilesSaveTest"));
+    QWidget parent;
+    FileActions actions(&document, &recent, &parent);
+    actions.setPendingEdit([&] { return inspector.inputValid() ? QString() : inspector.message(); });
+    QSignalSpy said(&actions, &FileActions::message);
+    QVERIFY(actions.save());
+    QCOMPARE(said.takeLast().at(0).toString(), QString("Saved table.json"));
+    auto* mass = inspector.findChild<QLineEdit*>("inspectorMass");
+    mass->selectAll();
+    QTest::keyClicks(mass, "-3");
+    QVERIFY(!inspector.inputValid());
+    QVERIFY(actions.save());
+    const QString text = said.takeLast().at(0).toString();
+    QVERIFY2(text.startsWith("Saved table.json without the edit the Inspector refused (top: mass: ") && text.contains("-3"),
+             qPrintable(text));
+    const auto saved = loadScene(path.toStdString());
+    QVERIFY(saved.ok());
+    QCOMPARE(*saved.value->bodies[static_cast<std::size_t>(top)].mass, 1.0);
   }
 
   void inspectorRefusesInvalidInputWithTheDiagnostic() {
