@@ -14,6 +14,12 @@ if(POISE_FUZZ)
   # coverage for libFuzzer in every Poise library; the fuzz targets add the fuzzer's main
   target_compile_options(poise_build_options INTERFACE -fsanitize=fuzzer-no-link)
 endif()
+# lld when it is there (much faster relinks), the toolchain's default linker when it is not
 if(POISE_USE_LLD)
-  add_link_options(-fuse-ld=lld)
+  find_program(POISE_LLD_PROGRAM NAMES ld.lld)
+  if(POISE_LLD_PROGRAM)
+    add_link_options(-fuse-ld=lld)
+  else()
+    message(STATUS "lld not found: linking with the default linker (install lld for faster relinks)")
+  endif()
 endif()
