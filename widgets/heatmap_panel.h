@@ -35,6 +35,8 @@ class HeatmapLegend : public QWidget {
  public:
   explicit HeatmapLegend(QWidget* parent = nullptr);
   void setScale(const HeatmapScale& scale, std::size_t infinite, bool visible);
+  /// the number of +∞ points it names
+  std::size_t infinite() const { return infinite_; }
   QSize sizeHint() const override;
   QSize minimumSizeHint() const override { return {200, 70}; }
   /// the texts drawn (title, ticks, infinity label), for tests

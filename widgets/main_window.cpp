@@ -139,11 +139,7 @@ MainWindow::MainWindow(QWidget* parent)
 
   // heatmap ↔ view
   connect(heatmap_, &HeatmapPanel::fieldChanged, this, [this] {
-    std::size_t infinite = 0;
-    if (const PointCloud* field = heatmap_->field()) {
-      for (double v : field->scalar("robustness")->values) infinite += std::isinf(v) ? 1 : 0;
-    }
-    view_->setField(heatmap_->field(), heatmap_->colors(), heatmap_->scale(), infinite);
+    view_->setField(heatmap_->field(), heatmap_->colors(), heatmap_->scale(), heatmap_->legend()->infinite());
   });
   connect(view_, &SceneView::fieldPointHovered, heatmap_, &HeatmapPanel::showPoint);
   connect(view_, &SceneView::fieldPointClicked, heatmap_, &HeatmapPanel::showPoint);

@@ -108,7 +108,6 @@ RotationPlane prepareRotationPlane(const std::vector<CutContact>& cut) {
     g.q.emplace_back(c.p.dot(g.u), c.p.dot(g.v));
     g.muN.push_back(c.mu * N);
     g.mu.push_back(c.mu);
-    g.totalN += N;
   }
   g.valid = !g.q.empty();
   if (!g.valid) return g;

@@ -144,7 +144,6 @@ struct RotationPlane {
   std::vector<Eigen::Vector2d> q;       ///< loaded contacts
   std::vector<double> muN;              ///< μ N per loaded contact
   std::vector<double> mu;               ///< μ per loaded contact
-  double totalN = 0;
   /// the normal-force increments per newton of push, as the least-squares (minimum-norm) solution of the
   /// group's force along a and moments about u and v: ΔN = −pressure · [e·a, m_u, m_v] (loaded contacts × 3)
   Eigen::MatrixXd pressure;

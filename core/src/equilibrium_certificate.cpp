@@ -115,10 +115,7 @@ double LoadHull::lowerBound(const StaticsModel& model, const RobustnessQuery& q)
     lp->setOptimizationDirection(-1);
     lp->scaling(0);
   }
-  const Eigen::Vector3d e = q.e_W.normalized();
-  Eigen::Matrix<double, 6, 1> w;
-  w.head<3>() = e;
-  w.tail<3>() = (q.p_W - model.bodies[body].com_W).cross(e);
+  const auto w = pushWrench(model.bodies[body].com_W, q.p_W, q.e_W.normalized());
   for (int r = 0; r < 6; ++r) lp->modifyCoefficient(r, n, -w[r], true);
   lp->dual();
   if (lp->status() != 0 && lp->status() != 2) {

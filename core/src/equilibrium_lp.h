@@ -11,6 +11,15 @@
 
 namespace poise::detail {
 
+/// The 6 wrench entries [d; (p − c) × d] of a force d at point p on a body with centre of mass c
+inline Eigen::Matrix<double, 6, 1> pushWrench(const Eigen::Vector3d& com_W, const Eigen::Vector3d& p_W,
+                                              const Eigen::Vector3d& d) {
+  Eigen::Matrix<double, 6, 1> w;
+  w.head<3>() = d;
+  w.tail<3>() = (p_W - com_W).cross(d);
+  return w;
+}
+
 struct EquilibriumLp {
   EquilibriumLp(const StaticsModel& model, const FrictionPyramid& pyramid);
 
@@ -43,9 +52,6 @@ class RobustnessLp {
   /// R of q (+inf when unbounded); throws std::invalid_argument for a body that is not movable
   double solve(const RobustnessQuery& q);
   const EquilibriumLp& equilibrium() const { return eq_; }
-  /// the CLP model after the last solve (its basis: the optimal vertex), and the λ column's index
-  const ClpSimplex& model() const { return lp_; }
-  int lambdaColumn() const { return lambda_; }
 
  private:
   EquilibriumLp eq_;

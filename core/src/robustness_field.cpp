@@ -190,10 +190,6 @@ RobustnessSummary summarise(std::vector<double> values) {
   return s;
 }
 
-}  // namespace poise
-
-namespace poise {
-
 std::string certaintyName(RobustnessResult::Certainty certainty) {
   switch (certainty) {
     case RobustnessResult::Certainty::Exact: return "exact";

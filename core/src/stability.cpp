@@ -64,10 +64,7 @@ EquilibriumLp::EquilibriumLp(const StaticsModel& m, const FrictionPyramid& pyram
 }
 
 Eigen::Matrix<double, 6, 1> EquilibriumLp::wrench(int body, const Eigen::Vector3d& p, const Eigen::Vector3d& d) const {
-  Eigen::Matrix<double, 6, 1> w;
-  w.head<3>() = d;
-  w.tail<3>() = (p - model.bodies[static_cast<std::size_t>(body)].com_W).cross(d);
-  return w;
+  return pushWrench(model.bodies[static_cast<std::size_t>(body)].com_W, p, d);
 }
 
 void EquilibriumLp::load(ClpSimplex& lp, double generatorCost) const {

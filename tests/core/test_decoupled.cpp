@@ -57,6 +57,20 @@ bool insideCone(const Eigen::Vector3d& f, const Eigen::Vector3d& n, double mu) {
   return fn >= 0 && (f - fn * n).norm() <= mu * fn;
 }
 
+// a shipped scene's model and one push per seeded surface point of its movable bodies, as `push` says
+struct SceneQueries {
+  StaticsModel model;
+  std::vector<RobustnessQuery> queries;
+};
+SceneQueries sceneQueries(const char* file, std::size_t points, std::uint64_t seed, const PushField& push = {}) {
+  const SceneSpec scene = loadShipped(file);
+  CloudOptions co;
+  co.points = points;
+  co.seed = seed;
+  const PointCloud cloud = sampleSurfaceCloud(makeSceneGeometry(scene), co);
+  return {compile(scene), fieldQueries(cloud.bodyIds, cloud.points, cloud.normals, push)};
+}
+
 Eigen::Vector3d randomUnit(Rng& rng) {
   for (;;) {
     const Eigen::Vector3d v(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
@@ -774,17 +788,11 @@ class TestDecoupled : public QObject {
     // than 2 % above the LP on the same pyramid; an uncertified one is the engine's own value (Flag) or the
     // LP's (LpFallback); both kinds occur
     for (const char* f : {"scenes/table.json", "scenes/balance.json"}) {
-      const SceneSpec scene = loadShipped(f);
-      const StaticsModel m = compile(scene);
-      CloudOptions co;
-      co.points = 160;
-      co.seed = 5;
-      const PointCloud cloud = sampleSurfaceCloud(makeSceneGeometry(scene), co);
       PushField push;
       push.kind = PushField::Kind::Tilted;
       push.tiltDegrees = 60;
       push.seed = 5;
-      const auto queries = fieldQueries(cloud.bodyIds, cloud.points, cloud.normals, push);
+      const auto [m, queries] = sceneQueries(f, 160, 5, push);
       auto reference = makeLimitAnalysisEngine(m);
       DecoupledEngine unchecked(m);
       DecoupledOptions flag, fallback;
@@ -843,15 +851,7 @@ class TestDecoupled : public QObject {
     // and on every scene half of the finite points differ by under 5 % (Shelf only with the four-bar
     // linkages: docs/robustness-engines.md).
     for (const char* f : {"scenes/table.json", "scenes/cantilever.json", "scenes/balance.json", "scenes/shelf.json"}) {
-      const SceneSpec scene = loadShipped(f);
-      const StaticsModel m = compile(scene);
-      CloudOptions co;
-      co.points = 256;
-      co.seed = 11;
-      const PointCloud cloud = sampleSurfaceCloud(makeSceneGeometry(scene), co);
-      std::vector<RobustnessQuery> queries;
-      for (std::size_t i = 0; i < cloud.size(); ++i)
-        queries.push_back({cloud.bodyIds[i], cloud.points[i], -cloud.normals[i]});
+      const auto [m, queries] = sceneQueries(f, 256, 11);
       auto reference = makeLimitAnalysisEngine(m);
       DecoupledEngine engine(m);
       RobustnessFieldOptions two;
