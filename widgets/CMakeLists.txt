@@ -15,14 +15,16 @@ add_library(poise_widgets STATIC
   heatmap_scale.cpp
   heatmap_panel.cpp
   placement_panel.cpp
+  denoising_run.cpp
   denoising_panel.cpp
+  guidance_studio.cpp
   training_panel.cpp
   vtk/vtk_render_widget.cpp
   vtk/scene_props.cpp
 )
 target_include_directories(poise_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(poise_widgets
-  PUBLIC poise_app Qt6::Widgets Qt6::OpenGLWidgets
+  PUBLIC poise_app Qt6::Widgets Qt6::OpenGLWidgets Qt6::Charts
   PRIVATE Qt6::OpenGL ${POISE_VTK_MODULES} poise_build_options)
 target_compile_definitions(poise_widgets PUBLIC QT_NO_KEYWORDS)
 set_target_properties(poise_widgets PROPERTIES AUTOMOC ON)

@@ -1,6 +1,8 @@
 #include "denoising_panel.h"
 
 #include <QCheckBox>
+#include <QComboBox>
+#include <QTimer>
 #include <QDoubleSpinBox>
 #include <QFile>
 #include <QFileDialog>
@@ -25,6 +27,22 @@
 #include "scene_edits.h"
 
 namespace poise::gui {
+namespace {
+
+constexpr double kArrowLength = 0.15;  // m, the longer step arrow as drawn
+
+// the largest 1, 2 or 5 × 10^k not above `raw` (≥ 1)
+double roundFactor(double raw) {
+  if (!(raw > 1) || !std::isfinite(raw)) return 1;
+  const double decade = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {5.0, 2.0, 1.0})
+    if (m * decade <= raw) return m * decade;
+  return decade;
+}
+
+QString millimetres(double metres) { return QObject::tr("%1 mm").arg(metres * 1000, 0, 'g', 3); }
+
+}  // namespace
 
 DenoisingPanel::DenoisingPanel(app::SceneDocument* document, QUndoStack* undoStack, QWidget* parent)
     : QWidget(parent), document_(document), undo_(undoStack) {
@@ -63,8 +81,15 @@ DenoisingPanel::DenoisingPanel(app::SceneDocument* document, QUndoStack* undoSta
   form->addRow(tr("candidates"), count_);
   form->addRow(tr("steps"), steps_);
   form->addRow(tr("seed"), seed_);
+  guideOn_ = new QComboBox(this);
+  guideOn_->setObjectName(QStringLiteral("denoiseGuideOn"));
+  guideOn_->addItem(tr("on the sample (the paper)"));
+  guideOn_->addItem(tr("on the clean estimate"));
+  guideOn_->setToolTip(tr("where ∇J is taken and applied: the paper's, on the noisy sample x_{t−1}; or (beyond the "
+                          "paper) on the network's clean estimate x̂0 before the posterior step"));
   form->addRow(tr("guidance γ"), guidance_);
   form->addRow(tr("guide every"), every_);
+  form->addRow(tr("guide"), guideOn_);
   settle_ = new QCheckBox(tr("settle along gravity"), this);
   settle_->setObjectName(QStringLiteral("denoiseSettle"));
   settle_->setToolTip(tr("beyond the paper: move each final pose straight up or down (at most %1 cm) to rest "
@@ -73,10 +98,35 @@ DenoisingPanel::DenoisingPanel(app::SceneDocument* document, QUndoStack* undoSta
                           .arg(SettleOptions{}.maxShift * 100)
                           .arg(SettleOptions{}.maxTiltDegrees));
   form->addRow(QString(), settle_);
+  robustness_ = new QCheckBox(tr("robustness after placing"), this);
+  robustness_->setObjectName(QStringLiteral("denoiseRobustness"));
+  robustness_->setChecked(true);
+  robustness_->setToolTip(tr("the minimum and median robustness of the scene with each stable candidate placed "
+                             "(%1 points, as `sample`); off: faster").arg(ValidityOptions{}.robustnessPoints));
+  form->addRow(QString(), robustness_);
+  auto* compareRow = new QHBoxLayout;
+  compare_ = new QCheckBox(tr("compare with γ"), this);
+  compare_->setObjectName(QStringLiteral("denoiseCompare"));
+  compare_->setToolTip(tr("also sample run B from the same seeds with this γ, overlaid in the view (A orange, B blue)"));
+  guidanceB_ = new QDoubleSpinBox(this);
+  guidanceB_->setObjectName(QStringLiteral("denoiseGuidanceB"));
+  guidanceB_->setRange(0, 100);
+  guidanceB_->setDecimals(3);
+  guidanceB_->setSingleStep(0.05);
+  guidanceB_->setValue(0);
+  guidanceB_->setToolTip(tr("run B's guidance weight (0 = none)"));
+  compareRow->addWidget(compare_);
+  compareRow->addWidget(guidanceB_, 1);
+  form->addRow(compareRow);
   layout->addLayout(form);
+  auto* buttons = new QHBoxLayout;
   sample_ = new QPushButton(tr("Sample"), this);
   sample_->setObjectName(QStringLiteral("denoiseSample"));
-  layout->addWidget(sample_);
+  cancel_ = new QPushButton(tr("Cancel"), this);
+  cancel_->setObjectName(QStringLiteral("denoiseCancel"));
+  buttons->addWidget(sample_, 1);
+  buttons->addWidget(cancel_);
+  layout->addLayout(buttons);
   summary_ = new QLabel(this);
   summary_->setObjectName(QStringLiteral("denoiseSummary"));
   summary_->setWordWrap(true);
@@ -91,7 +141,30 @@ DenoisingPanel::DenoisingPanel(app::SceneDocument* document, QUndoStack* undoSta
   step_->setObjectName(QStringLiteral("denoiseStep"));
   step_->setToolTip(tr("denoising step: 0 = the start noise x_T, the right end = the final pose"));
   step_->setPageStep(5);
-  layout->addWidget(step_);
+  auto* stepRow = new QHBoxLayout;
+  play_ = new QPushButton(tr("Play"), this);
+  play_->setObjectName(QStringLiteral("denoisePlay"));
+  play_->setCheckable(true);
+  play_->setToolTip(tr("step through the denoising (all candidates move)"));
+  stepRow->addWidget(play_);
+  stepRow->addWidget(step_, 1);
+  layout->addLayout(stepRow);
+  timer_ = new QTimer(this);
+  timer_->setInterval(120);
+  auto* showRow = new QHBoxLayout;
+  ghosts_ = new QCheckBox(tr("all candidates"), this);
+  ghosts_->setObjectName(QStringLiteral("denoiseGhosts"));
+  ghosts_->setChecked(true);
+  ghosts_->setToolTip(tr("the other candidates as ghosts in their final verdict's colour: green valid, red "
+                         "penetrating, blue not in contact, orange unstable; the selected one's path as a line"));
+  arrows_ = new QCheckBox(tr("step arrows"), this);
+  arrows_->setObjectName(QStringLiteral("denoiseArrows"));
+  arrows_->setChecked(true);
+  arrows_->setToolTip(tr("the selected candidate's step from the previous pose (blue) and its guidance part γ∇J "
+                         "(red), magnified by the factor the step text gives"));
+  showRow->addWidget(ghosts_);
+  showRow->addWidget(arrows_);
+  layout->addLayout(showRow);
   stepInfo_ = new QLabel(this);
   stepInfo_->setObjectName(QStringLiteral("denoiseStepInfo"));
   stepInfo_->setWordWrap(true);
@@ -101,6 +174,18 @@ DenoisingPanel::DenoisingPanel(app::SceneDocument* document, QUndoStack* undoSta
 
   connect(load_, &QPushButton::clicked, this, &DenoisingPanel::chooseModel);
   connect(sample_, &QPushButton::clicked, this, &DenoisingPanel::sample);
+  connect(cancel_, &QPushButton::clicked, this, &DenoisingPanel::cancel);
+  connect(play_, &QPushButton::toggled, this, &DenoisingPanel::setPlaying);
+  connect(timer_, &QTimer::timeout, this, [this] {
+    if (step_->value() >= step_->maximum()) {
+      setPlaying(false);
+      return;
+    }
+    step_->setValue(step_->value() + 1);
+  });
+  connect(ghosts_, &QCheckBox::toggled, this, [this] { emitOverlay(); });
+  connect(arrows_, &QCheckBox::toggled, this, [this] { emitOverlay(); });
+  connect(compare_, &QCheckBox::toggled, this, [this] { refresh(); });
   connect(step_, &QSlider::valueChanged, this, [this] { showStep(); });
   connect(candidate_, &QSpinBox::valueChanged, this, [this] { showStep(); });
   connect(document_, &app::SceneDocument::changed, this, &DenoisingPanel::refresh);
@@ -129,8 +214,10 @@ bool DenoisingPanel::loadModel(const QString& path, QString* error) {
                             .arg(md.excludedScene.empty() ? tr("trained on every scene of its data")
                                                           : tr("scene %1 left out").arg(QString::fromStdString(md.excludedScene))));
     model_ = std::move(model);
+    modelPath_ = path;
     clearResult();
     Q_EMIT message(tr("Model %1 loaded").arg(QFileInfo(path).fileName()));
+    Q_EMIT modelChanged();
     return true;
   } catch (const std::exception& e) {
     if (error) *error = QString::fromStdString(e.what());
@@ -148,67 +235,123 @@ void DenoisingPanel::chooseModel() {
   if (!loadModel(path, &error)) Q_EMIT message(tr("Cannot load the model: %1").arg(error));
 }
 
+ml::ProposalOptions DenoisingPanel::proposalOptions() const {
+  ml::ProposalOptions options;
+  options.sampling.count = count_->value();
+  options.sampling.steps = steps_->value();
+  options.sampling.seed = static_cast<std::uint64_t>(seed_->value());
+  options.sampling.guidance = guidance_->value();
+  options.sampling.guidanceEvery = every_->value();
+  options.sampling.guideCleanEstimate = guideOn_->currentIndex() == 1;
+  if (settle_->isChecked()) options.settle = SettleOptions{};
+  options.validity.computeRobustness = robustness_->isChecked();
+  return options;
+}
+
 void DenoisingPanel::sample() {
   if (job_ || !model_ || !document_->scene().object) return;
-  ml::SampleOptions options;
-  options.count = count_->value();
-  options.steps = steps_->value();
-  options.seed = static_cast<std::uint64_t>(seed_->value());
-  options.guidance = guidance_->value();
-  options.guidanceEvery = every_->value();
-  job_ = new app::SampleJob(document_->scene(), model_, options, {},
-                            settle_->isChecked() ? std::optional<SettleOptions>(SettleOptions{}) : std::nullopt, this);
+  setPlaying(false);
+  const ml::ProposalOptions options = proposalOptions();
+  std::vector<double> gammas{options.sampling.guidance};
+  if (compare_->isChecked()) gammas.push_back(guidanceB_->value());
+  job_ = new app::SampleJob(document_->scene(), model_, options, gammas, {}, this);
   summary_->setText(tr("Sampling…"));
   connect(job_, &app::Job::done, this, [this] {
     app::SampleJob* job = job_;
     job_ = nullptr;
     const bool ok = job->state() == app::Job::State::Finished;
     if (ok) {
-      result_.reset(job);
-      job->setParent(nullptr);
-      int valid = 0;
-      for (const auto& r : result_->reports()) valid += r.valid ? 1 : 0;
-      const ml::SampleTiming& t = result_->timing();
-      summary_->setText(tr("%1 of %2 candidates valid — %3 s (network %4, guidance %5, observation %6)")
-                            .arg(valid)
-                            .arg(result_->poses().size())
-                            .arg(t.total, 0, 'f', 2)
-                            .arg(t.network, 0, 'f', 2)
-                            .arg(t.guidance, 0, 'f', 2)
-                            .arg(t.observation, 0, 'f', 2));
-      updating_ = true;
-      candidate_->setRange(1, static_cast<int>(result_->poses().size()));
-      candidate_->setValue(1);
-      step_->setRange(0, stepCount());
-      step_->setValue(stepCount());
-      updating_ = false;
-      showStep();
+      std::shared_ptr<DenoisingRun> runs[2];
+      for (std::size_t k = 0; k < job->proposals().size() && k < 2; ++k) {
+        auto run = std::make_shared<DenoisingRun>();
+        run->proposal = job->proposals()[k];
+        run->options = job->options();
+        run->options.sampling.guidance = job->gammas()[k];
+        runs[k] = std::move(run);
+      }
+      setRuns(runs[0], runs[1]);
     } else {
       summary_->setText(job->state() == app::Job::State::Failed ? tr("Sampling failed: %1").arg(job->errorText())
                                                                 : tr("Sampling cancelled"));
-      job->deleteLater();
+      refresh();
     }
-    refresh();
+    job->deleteLater();
     Q_EMIT sampled(ok);
   });
   refresh();
   job_->start();
 }
 
+void DenoisingPanel::cancel() {
+  if (job_) job_->cancel();
+}
+
+void DenoisingPanel::showRun(std::shared_ptr<const DenoisingRun> run) {
+  if (job_ || !run) return;
+  setPlaying(false);
+  setRuns(std::move(run), nullptr);
+}
+
+QString DenoisingPanel::describeRun(const DenoisingRun& run, const QString& name) const {
+  const ml::Proposal& p = run.proposal;
+  QString text = tr("%1 of %2 candidates valid").arg(p.validCount).arg(run.candidateCount());
+  if (!name.isEmpty()) text = tr("%1 (%2): ").arg(name, run.label()) + text;
+  if (p.best >= 0 && p.candidates[static_cast<std::size_t>(p.best)].report.robustnessComputed) {
+    text += tr(", best #%1 with min R %2 N after placing")
+                .arg(p.best + 1)
+                .arg(p.candidates[static_cast<std::size_t>(p.best)].report.minRobustness, 0, 'g', 4);
+  }
+  const ml::SampleTiming& t = p.timing;
+  text += tr(" — %1 s (network %2, guidance %3, observation %4)")
+              .arg(t.total, 0, 'f', 2)
+              .arg(t.network, 0, 'f', 2)
+              .arg(t.guidance, 0, 'f', 2)
+              .arg(t.observation, 0, 'f', 2);
+  return text;
+}
+
+void DenoisingPanel::setRuns(std::shared_ptr<const DenoisingRun> a, std::shared_ptr<const DenoisingRun> b) {
+  runA_ = std::move(a);
+  runB_ = std::move(b);
+  if (!runA_) {
+    clearResult();
+    return;
+  }
+  // the single-run summary keeps the sampler's wording: "N of K candidates valid — T s (…)"
+  QString text = runB_ ? describeRun(*runA_, QStringLiteral("A")) + QLatin1Char('\n') + describeRun(*runB_, QStringLiteral("B"))
+                       : describeRun(*runA_, QString());
+  summary_->setText(text);
+  updating_ = true;
+  candidate_->setRange(1, runA_->candidateCount());
+  candidate_->setValue(1);
+  step_->setRange(0, stepCount());
+  step_->setValue(stepCount());
+  updating_ = false;
+  showStep();
+  refresh();
+  Q_EMIT runsChanged();
+}
+
 bool DenoisingPanel::waitIdle(int ms) {
   return app::processEventsUntil([this] { return job_ == nullptr; }, ms);
 }
 
-int DenoisingPanel::stepCount() const {
-  return result_ ? static_cast<int>(result_->trace().poses.size() + (result_->settled().empty() ? 0 : 1)) : 0;
-}
-int DenoisingPanel::candidateCount() const { return result_ ? static_cast<int>(result_->poses().size()) : 0; }
+int DenoisingPanel::stepCount() const { return runA_ ? runA_->stepCount() : 0; }
+int DenoisingPanel::candidateCount() const { return runA_ ? runA_->candidateCount() : 0; }
+int DenoisingPanel::currentStep() const { return step_->value(); }
+int DenoisingPanel::currentCandidate() const { return candidate_->value() - 1; }
+Pose DenoisingPanel::poseAt(int candidate, int step) const { return runA_->poseAt(candidate, step); }
+std::shared_ptr<const DenoisingRun> DenoisingPanel::run(int which) const { return which == 0 ? runA_ : runB_; }
+bool DenoisingPanel::isPlaying() const { return timer_->isActive(); }
 
-Pose DenoisingPanel::poseAt(int candidate, int step) const {
-  const ml::SampleTrace& trace = result_->trace();
-  const auto c = static_cast<std::size_t>(candidate);
-  if (static_cast<std::size_t>(step) > trace.poses.size()) return result_->settled().at(c).X_WO;
-  return ml::fromVector9(step == 0 ? trace.start.at(c) : trace.poses.at(static_cast<std::size_t>(step) - 1).at(c));
+void DenoisingPanel::setPlaying(bool playing) {
+  playing = playing && runA_ != nullptr;
+  if (playing && step_->value() >= step_->maximum()) step_->setValue(0);
+  if (playing) timer_->start();
+  else timer_->stop();
+  const QSignalBlocker block(play_);
+  play_->setChecked(playing);
+  play_->setText(playing ? tr("Pause") : tr("Play"));
 }
 
 void DenoisingPanel::setStep(int step) { step_->setValue(step); }
@@ -217,23 +360,83 @@ QString DenoisingPanel::stepText() const { return stepInfo_->text(); }
 QString DenoisingPanel::summaryText() const { return summary_->text(); }
 
 void DenoisingPanel::showStep() {
-  if (updating_ || !result_) return;
+  if (updating_ || !runA_) return;
   const int s = step_->value(), c = candidate_->value() - 1;
-  stepInfo_->setText(describeStep());
   if (document_->scene().object) {
     pushSceneEdit(undo_, document_, app::withObjectPose(document_->scene(), poseAt(c, s)), tr("Denoising step"),
                   MergeDenoisingStep);
   }
+  stepInfo_->setText(describeStep());
+  emitOverlay();
+  Q_EMIT stepShown(s, c);
 }
+
+ViewOverlay DenoisingPanel::overlay() const {
+  ViewOverlay o;
+  if (!runA_) return o;
+  const int s = step_->value(), c = candidate_->value() - 1;
+  const DenoisingRun& a = *runA_;
+  if (ghosts_->isChecked()) {
+    const QColor colorA(230, 97, 1), colorB(33, 102, 172);
+    for (int k = 0; k < a.candidateCount(); ++k) {
+      if (k == c) continue;  // the object itself, drawn solid
+      const bool valid = a.proposal.candidates[static_cast<std::size_t>(k)].report.valid;
+      o.ghosts.push_back({a.poseAt(k, s), runB_ ? colorA : verdictColor(verdictOf(a.proposal.candidates[static_cast<std::size_t>(k)].report)),
+                          runB_ ? (valid ? 0.45 : 0.15) : 0.3});
+    }
+    if (runB_) {
+      const DenoisingRun& b = *runB_;
+      const int sb = std::min(s, b.stepCount());
+      for (int k = 0; k < b.candidateCount(); ++k) {
+        const bool valid = b.proposal.candidates[static_cast<std::size_t>(k)].report.valid;
+        o.ghosts.push_back({b.poseAt(k, sb), colorB, k == c ? 0.75 : (valid ? 0.45 : 0.15)});
+      }
+    }
+    for (int step = 0; step <= a.stepCount(); ++step) o.path_W.push_back(a.poseAt(c, step).position);
+    o.pathColor = QColor(90, 30, 120);
+  }
+  Eigen::Vector3d step, guidance;
+  if (arrows_->isChecked() && stepArrows(s, c, step, guidance)) {
+    const Eigen::Vector3d from = a.poseAt(c, s - 1).position;
+    const double scale = arrowScale();
+    o.arrows.push_back({from, from + step * scale, QColor(33, 102, 172)});
+    if (guidance.norm() > 0) o.arrows.push_back({from, from + guidance * scale, QColor(214, 39, 40)});
+  }
+  return o;
+}
+
+bool DenoisingPanel::stepArrows(int s, int c, Eigen::Vector3d& step, Eigen::Vector3d& guidance) const {
+  if (!runA_ || s < 1 || static_cast<std::size_t>(s) > runA_->proposal.trace.poses.size()) return false;
+  const DenoisingRun& a = *runA_;
+  const auto su = static_cast<std::size_t>(s - 1), cu = static_cast<std::size_t>(c);
+  step = a.poseAt(c, s).position - a.poseAt(c, s - 1).position;
+  guidance.setZero();
+  const ml::SampleTrace& trace = a.proposal.trace;
+  const Eigen::Vector3d g = trace.gradients[su][cu].head<3>();
+  if (trace.guided[su] && g.norm() > 0) guidance = -g.normalized() * trace.guidanceMoves[su][cu];
+  return true;
+}
+
+double DenoisingPanel::arrowScale() const {
+  Eigen::Vector3d step, guidance;
+  if (!stepArrows(step_->value(), candidate_->value() - 1, step, guidance)) return 1;
+  // magnified so that the longer arrow is about 15 cm long, by a round factor the step text names
+  const double longest = std::max(step.norm(), guidance.norm());
+  return longest > 0 && longest < kArrowLength ? roundFactor(kArrowLength / longest) : 1.0;
+}
+
+void DenoisingPanel::emitOverlay() { Q_EMIT overlayChanged(overlay()); }
 
 QString DenoisingPanel::describeStep() const {
   const int s = step_->value(), c = candidate_->value() - 1;
-  const ml::SampleTrace& trace = result_->trace();
+  const DenoisingRun& run = *runA_;
+  const ml::SampleTrace& trace = run.proposal.trace;
+  const ml::ProposedCandidate& candidate = run.proposal.candidates[static_cast<std::size_t>(c)];
   QString text;
   if (s == 0) {
     text = tr("Start: x_T, pure noise (t = %1).").arg(trace.timesteps.empty() ? 0 : trace.timesteps.front());
   } else if (static_cast<std::size_t>(s) > trace.poses.size()) {
-    const SettleResult& settled = result_->settled()[static_cast<std::size_t>(c)];
+    const SettleResult& settled = *candidate.settle;
     const QString levelled = settled.levelledDegrees > 0
                                  ? tr(" and levelled by %1°").arg(settled.levelledDegrees, 0, 'f', 1)
                                  : QString();
@@ -244,15 +447,25 @@ QString DenoisingPanel::describeStep() const {
                            : tr("Not settled: resting contact is more than %1 cm away; the sampled pose is kept.")
                                  .arg(SettleOptions{}.maxShift * 100);
   } else {
-    const auto su = static_cast<std::size_t>(s - 1);
+    const auto su = static_cast<std::size_t>(s - 1), cu = static_cast<std::size_t>(c);
     const int t = trace.timesteps[su];
     const int next = su + 1 < trace.timesteps.size() ? trace.timesteps[su + 1] : 0;
     text = tr("Step %1 of %2: t = %3 → %4, ").arg(s).arg(trace.poses.size()).arg(t).arg(next);
-    text += trace.guided[su] ? tr("guided, J = %1").arg(trace.J[su][static_cast<std::size_t>(c)], 0, 'g', 4)
-                             : tr("not guided");
+    text += trace.guided[su] ? tr("guided, J = %1").arg(trace.J[su][cu], 0, 'g', 4) : tr("not guided");
     text += QLatin1Char('.');
+    text += tr("\nDenoising moves it %1, guidance %2, noise σ %3")
+                .arg(millimetres(trace.denoiseMoves[su][cu]), millimetres(trace.guidanceMoves[su][cu]),
+                     millimetres(trace.noiseSigma[su]));
+    const double scale = arrowScale();
+    if (arrows_->isChecked()) text += scale > 1 ? tr(" (arrows × %1).").arg(scale) : tr(" (arrows to scale).");
+    else text += QLatin1Char('.');
   }
-  const ValidityReport& r = result_->reports()[static_cast<std::size_t>(c)];
+  if (!run.proposal.clearance.empty()) {
+    const PoseClearance& cl = run.clearanceAt(c, s);
+    text += cl.penetration > 0 ? tr("\nPenetrates %1 by %2.").arg(QString::fromStdString(cl.penetrated), millimetres(cl.penetration))
+                               : tr("\n%1 from %2, no penetration.").arg(millimetres(cl.gap), QString::fromStdString(cl.nearest));
+  }
+  const ValidityReport& r = candidate.report;
   QStringList reasons;
   for (const auto& why : r.reasons) reasons << QString::fromStdString(why);
   text += tr("\nCandidate %1 of %2, final pose: %3").arg(c + 1).arg(candidateCount())
@@ -261,7 +474,10 @@ QString DenoisingPanel::describeStep() const {
 }
 
 void DenoisingPanel::clearResult() {
-  result_.reset();
+  setPlaying(false);
+  const bool had = runA_ != nullptr;
+  runA_.reset();
+  runB_.reset();
   updating_ = true;
   candidate_->setRange(1, 1);
   step_->setRange(0, 0);
@@ -269,12 +485,14 @@ void DenoisingPanel::clearResult() {
   stepInfo_->setText(tr("Sample to step through the denoising of each candidate."));
   summary_->clear();
   refresh();
+  emitOverlay();
+  if (had) Q_EMIT runsChanged();
 }
 
 void DenoisingPanel::syncStepToObject() {
   // after an undo (or any edit) of the object's pose, the slider shows the step the object is at, or says
   // that it is at none
-  if (updating_ || !result_ || !document_->scene().object) return;
+  if (updating_ || !runA_ || !document_->scene().object) return;
   const Pose& X = document_->scene().object->X_WB;
   const int c = candidate_->value() - 1;
   if (poseAt(c, step_->value()) == X) {
@@ -300,9 +518,13 @@ void DenoisingPanel::refresh() {
   sample_->setEnabled(model_ && haveObject && !job_);
   sample_->setToolTip(!model_ ? tr("Load a model first") : !haveObject ? tr("Load an object to place first") : QString());
   sample_->setText(job_ ? tr("Sampling…") : tr("Sample"));
-  settle_->setEnabled(!job_);
-  candidate_->setEnabled(result_ != nullptr);
-  step_->setEnabled(result_ != nullptr);
+  cancel_->setEnabled(job_ != nullptr);
+  for (QWidget* w : std::initializer_list<QWidget*>{settle_, robustness_, compare_, guideOn_}) w->setEnabled(!job_);
+  guidanceB_->setEnabled(!job_ && compare_->isChecked());
+  const bool have = runA_ != nullptr;
+  candidate_->setEnabled(have);
+  step_->setEnabled(have);
+  play_->setEnabled(have);
 }
 
 }  // namespace poise::gui

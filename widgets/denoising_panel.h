@@ -1,21 +1,28 @@
 #pragma once
 // DenoisingPanel: the diffusion model in the workbench — load a model file, sample K candidates for the
 // scene's object (off the GUI thread, with the full trace), then step through the denoising: the step
-// slider and the candidate box put the object at that candidate's pose after that step (one undoable
-// edit however far the slider travels), so the placement panel shows the validity of every step; the
-// label says t, whether guidance acted and J. Sampling options: count, steps, seed, γ, every n-th step,
-// and (beyond the paper) settling along gravity, which adds one last step: the settled pose.
+// slider (or Play) and the candidate box put the object at that candidate's pose after that step (one
+// undoable edit however far the slider travels), so the placement panel shows the validity of every step.
+// The view shows the other candidates as ghosts in their verdict's colour, the selected one's path over the
+// steps and, on guided steps, its guidance step (red) beside its whole step (blue) as arrows. With
+// "compare with γ" a second run (B) from the same seeds is sampled too and overlaid: A's ghosts orange, B's
+// blue. Options: count, steps, seed, γ, every n-th step, on the sample or on the clean estimate, and
+// (beyond the paper) settling along gravity, which adds one last step: the settled pose.
 #include <QWidget>
 #include <memory>
 
+#include "denoising_run.h"
 #include "poise/geometry.h"
+#include "scene_view.h"
 
 class QCheckBox;
+class QComboBox;
 class QDoubleSpinBox;
 class QLabel;
 class QPushButton;
 class QSlider;
 class QSpinBox;
+class QTimer;
 class QUndoStack;
 
 namespace poise::ml {
@@ -38,6 +45,8 @@ class DenoisingPanel : public QWidget {
   /// Load a model file (poise --no-gui train); false and `error` (naming the file) if it cannot be read.
   bool loadModel(const QString& path, QString* error = nullptr);
   bool hasModel() const { return model_ != nullptr; }
+  std::shared_ptr<const ml::DiffusionModel> model() const { return model_; }
+  QString modelPath() const { return modelPath_; }
   /// true while sampling runs
   bool isBusy() const { return job_ != nullptr; }
   /// Block until sampling is done (tests); false on timeout.
@@ -46,37 +55,67 @@ class DenoisingPanel : public QWidget {
   /// settling the last step is the settled pose, the one before it the sampled one)
   int stepCount() const;
   int candidateCount() const;
-  /// pose of candidate `c` (0-based) after step `s` (0 = the start noise)
+  int currentStep() const;
+  int currentCandidate() const;  ///< 0-based
+  /// pose of candidate `c` (0-based) after step `s` (0 = the start noise), in run A
   Pose poseAt(int candidate, int step) const;
   /// the step/candidate description and the run summary shown in the panel
   QString stepText() const;
   QString summaryText() const;
+  /// the runs shown: 0 = A (the panel's γ), 1 = B (compare with γ); nullptr when there is none
+  std::shared_ptr<const DenoisingRun> run(int which = 0) const;
+  /// the sampling options of the panel's fields (the guidance studio's sweep uses them)
+  ml::ProposalOptions proposalOptions() const;
+  /// show a run made elsewhere (a point of the studio's sweep) as run A, without B
+  void showRun(std::shared_ptr<const DenoisingRun> run);
+  /// what the view draws for the current step and candidate
+  ViewOverlay overlay() const;
+  bool isPlaying() const;
+  /// how much the step arrows are magnified at the current step (the guidance step is often millimetres)
+  double arrowScale() const;
 
  public Q_SLOTS:
   void chooseModel();
   void sample();
+  void cancel();
   void setStep(int step);
   void setCandidate(int candidate);
+  /// Play moves the slider one step per tick to the end (from the start when at the end); Pause stops it.
+  void setPlaying(bool playing);
 
  Q_SIGNALS:
   void message(const QString& text);
   /// sampling finished (or failed: `ok` false)
   void sampled(bool ok);
+  /// a model was loaded
+  void modelChanged();
+  /// the runs changed (sampled, loaded from the sweep, or cleared)
+  void runsChanged();
+  /// the slider or the candidate moved
+  void stepShown(int step, int candidate);
+  void overlayChanged(const ViewOverlay& overlay);
 
  private:
   /// the slider to the step the object stands at after an edit or undo (or a note that it stands at none)
   void syncStepToObject();
   /// the description of the current step and candidate
   QString describeStep() const;
+  QString describeRun(const DenoisingRun& run, const QString& name) const;
+  void setRuns(std::shared_ptr<const DenoisingRun> a, std::shared_ptr<const DenoisingRun> b);
   void refresh();
   void showStep();
+  void emitOverlay();
+  /// run A's candidate c at step s (≥ 1): its whole step and the guidance part of it (m); false at x_T or the
+  /// settled step
+  bool stepArrows(int s, int c, Eigen::Vector3d& step, Eigen::Vector3d& guidance) const;
   void clearResult();
 
   app::SceneDocument* document_;
   QUndoStack* undo_;
   std::shared_ptr<const ml::DiffusionModel> model_;
-  app::SampleJob* job_ = nullptr;       // running
-  std::unique_ptr<app::SampleJob> result_;  // the last finished run
+  QString modelPath_;
+  app::SampleJob* job_ = nullptr;  // running
+  std::shared_ptr<const DenoisingRun> runA_, runB_;
   bool updating_ = false;
 
   QPushButton* load_;
@@ -86,11 +125,20 @@ class DenoisingPanel : public QWidget {
   QSpinBox* seed_;
   QDoubleSpinBox* guidance_;
   QSpinBox* every_;
+  QComboBox* guideOn_;
   QCheckBox* settle_;
+  QCheckBox* robustness_;
+  QCheckBox* compare_;
+  QDoubleSpinBox* guidanceB_;
   QPushButton* sample_;
+  QPushButton* cancel_;
   QLabel* summary_;
   QSpinBox* candidate_;
   QSlider* step_;
+  QPushButton* play_;
+  QTimer* timer_;
+  QCheckBox* ghosts_;
+  QCheckBox* arrows_;
   QLabel* stepInfo_;
 };
 

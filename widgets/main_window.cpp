@@ -28,6 +28,7 @@
 #include "jobs/statics_jobs.h"
 #include "placement_panel.h"
 #include "denoising_panel.h"
+#include "guidance_studio.h"
 #include "training_panel.h"
 #include "poise/scene_io.h"
 #include "recent_files.h"
@@ -73,6 +74,7 @@ MainWindow::MainWindow(QWidget* parent)
       placement_(new PlacementPanel(document_, undo_, this)),
       denoising_(new DenoisingPanel(document_, undo_, this)),
       training_(new TrainingPanel(this)),
+      studio_(new GuidanceStudio(document_, denoising_, this)),
       stability_(new app::LatestJobRunner(this)),
       autosave_(new app::Autosave(document_, QString(), this)),
       stabilityLabel_(new QLabel(this)) {
@@ -99,7 +101,9 @@ MainWindow::MainWindow(QWidget* parent)
   QDockWidget* denoisingDock = addDock(this, tr("Denoising"), "denoisingDock", denoising_, Qt::RightDockWidgetArea, true);
   QDockWidget* trainingDock = addDock(this, tr("Training"), "trainingDock", training_, Qt::RightDockWidgetArea, true);
   tabifyDockWidget(placementDock, denoisingDock);
-  tabifyDockWidget(denoisingDock, trainingDock);
+  QDockWidget* studioDock = addDock(this, tr("Guidance Studio"), "studioDock", studio_, Qt::RightDockWidgetArea, true);
+  tabifyDockWidget(denoisingDock, studioDock);
+  tabifyDockWidget(studioDock, trainingDock);
   placementDock->raise();
   resizeDocks({heatmapDock, placementDock}, {380, 400}, Qt::Vertical);
 
@@ -155,6 +159,8 @@ MainWindow::MainWindow(QWidget* parent)
   connect(placement_, &PlacementPanel::posesToShow, view_, &SceneView::showPoses);
   connect(denoising_, &DenoisingPanel::message, this, show);
   connect(training_, &TrainingPanel::message, this, show);
+  connect(studio_, &GuidanceStudio::message, this, show);
+  connect(denoising_, &DenoisingPanel::overlayChanged, view_, &SceneView::setOverlay);
   // a freshly trained model goes straight to the stepper
   connect(training_, &TrainingPanel::modelTrained, this, [this, show](const QString& path) {
     QString error;
@@ -262,7 +268,7 @@ void MainWindow::createMenus() {
   reset->setObjectName(QStringLiteral("actionResetCamera"));
   reset->setShortcut(Qt::Key_Home);
   view->addSeparator();
-  for (const char* name : {"sceneTreeDock", "inspectorDock", "heatmapDock", "placementDock", "denoisingDock", "trainingDock"}) {
+  for (const char* name : {"sceneTreeDock", "inspectorDock", "heatmapDock", "placementDock", "denoisingDock", "studioDock", "trainingDock"}) {
     QAction* toggle = findChild<QDockWidget*>(QString::fromLatin1(name))->toggleViewAction();
     toggle->setObjectName(QStringLiteral("actionShow") + QString::fromLatin1(name).replace("Dock", ""));
     view->addAction(toggle);

@@ -23,6 +23,7 @@ class HeatmapPanel;
 class PlacementPanel;
 class DenoisingPanel;
 class TrainingPanel;
+class GuidanceStudio;
 class RecentFiles;
 class SceneTreeModel;
 class SceneView;
@@ -46,6 +47,7 @@ class MainWindow : public QMainWindow {
   PlacementPanel* placementPanel() const { return placement_; }
   DenoisingPanel* denoisingPanel() const { return denoising_; }
   TrainingPanel* trainingPanel() const { return training_; }
+  GuidanceStudio* guidanceStudio() const { return studio_; }
   app::Autosave* autosave() const { return autosave_; }
   /// the live stability text ("Stable (…)", "Unstable: …", "Checking stability…")
   QString stabilityText() const;
@@ -86,6 +88,7 @@ class MainWindow : public QMainWindow {
   PlacementPanel* placement_;
   DenoisingPanel* denoising_;
   TrainingPanel* training_;
+  GuidanceStudio* studio_;
   app::LatestJobRunner* stability_;
   app::Autosave* autosave_;
   QLabel* stabilityLabel_;

@@ -97,6 +97,11 @@ struct SceneView::Impl {
   vtkSmartPointer<vtkActor> dropLine, dropMark;  // from a floating object down to the surface below it
   Eigen::Vector3d dropFrom_W = Eigen::Vector3d::Zero(), dropTo_W = Eigen::Vector3d::Zero();
   void buildDropLine();
+  ViewOverlay overlay;  // the denoising panel's ghosts, path and arrows
+  std::vector<vtkSmartPointer<vtkActor>> overlayActors;
+  int ghostsDrawn = 0, arrowsDrawn = 0;
+  bool pathDrawn = false;
+  void buildOverlay();
   std::optional<PointCloud> field;  // heatmap points (positions only)
   vtkSmartPointer<vtkActor> fieldActor;
   vtkNew<vtkScalarBarActor> colorBar;  // the heatmap's legend, shown with a field
@@ -222,6 +227,10 @@ void SceneView::Impl::clearScene() {
   if (dropLine) renderer->RemoveActor(dropLine);
   if (dropMark) renderer->RemoveActor(dropMark);
   dropLine = dropMark = nullptr;
+  for (const auto& a : overlayActors) renderer->RemoveActor(a);
+  overlayActors.clear();
+  ghostsDrawn = arrowsDrawn = 0;
+  pathDrawn = false;
   objectProps = {};
   objectGeometry.reset();
   colors.clear();
@@ -236,6 +245,7 @@ void SceneView::Impl::clearScene() {
 
 void SceneView::setScene(const SceneSpec& scene) {
   setField(nullptr, {});
+  impl_->overlay = {};
   impl_->build(this, scene);
   impl_->cameraMovedByUser = false;
   resetCamera();
@@ -313,6 +323,7 @@ void SceneView::Impl::build(SceneView* self, const SceneSpec& scene) {
     }
   }
   d.buildGrid();
+  d.buildOverlay();
   if (d.cloudVisible) d.showCloud(self);
   if (keepHighlight >= 0 && keepHighlight < static_cast<int>(d.bodies.size())) {
     d.highlighted = keepHighlight;
@@ -566,6 +577,53 @@ void SceneView::Impl::buildDropLine() {
   dropMark = makeColoredCloudPoints(landing, {{25, 25, 30}}, 12);
   renderer->AddActor(dropMark);
 }
+
+void SceneView::Impl::buildOverlay() {
+  for (const auto& a : overlayActors) renderer->RemoveActor(a);
+  overlayActors.clear();
+  ghostsDrawn = arrowsDrawn = 0;
+  pathDrawn = false;
+  const auto rgb = [](const QColor& c) { return Eigen::Vector3d(c.redF(), c.greenF(), c.blueF()); };
+  if (objectGeometry) {
+    for (const ViewOverlay::Ghost& g : overlay.ghosts) {
+      BodyGeometry placed = *objectGeometry;
+      placed.X_WB = g.X_WO;
+      BodyProps props = makeBodyProps(placed, rgb(g.color));
+      props.surface->GetProperty()->SetOpacity(g.opacity);
+      props.surface->PickableOff();
+      props.edges->GetProperty()->SetOpacity(std::min(1.0, 2 * g.opacity));
+      for (vtkActor* a : {props.surface.Get(), props.edges.Get()}) {
+        renderer->AddActor(a);
+        overlayActors.emplace_back(a);
+      }
+      ++ghostsDrawn;
+    }
+  }
+  if (auto path = makePolyline(overlay.path_W, rgb(overlay.pathColor), 2.5)) {
+    renderer->AddActor(path);
+    overlayActors.push_back(path);
+    pathDrawn = true;
+  }
+  for (const ViewOverlay::Arrow& a : overlay.arrows) {
+    if (auto arrow = makeArrow(a.from_W, a.to_W, rgb(a.color))) {
+      renderer->AddActor(arrow);
+      overlayActors.push_back(arrow);
+      ++arrowsDrawn;
+    }
+  }
+}
+
+void SceneView::setOverlay(const ViewOverlay& overlay) {
+  impl_->overlay = overlay;
+  impl_->buildOverlay();
+  impl_->renderer->ResetCameraClippingRange();
+  impl_->widget->update();
+}
+
+const ViewOverlay& SceneView::overlay() const { return impl_->overlay; }
+int SceneView::ghostsDrawn() const { return impl_->ghostsDrawn; }
+int SceneView::arrowsDrawn() const { return impl_->arrowsDrawn; }
+bool SceneView::isPathDrawn() const { return impl_->pathDrawn; }
 
 bool SceneView::dropLine(Eigen::Vector3d& from_W, Eigen::Vector3d& to_W) const {
   if (!impl_->dropLine) return false;

@@ -20,6 +20,26 @@ namespace poise::gui {
 
 class VtkRenderWidget;
 
+/// What the denoising panel draws over the scene: copies of the object at other poses (the other candidates,
+/// translucent, each in its verdict's colour), a path through world points (a candidate's trajectory over the
+/// steps) and arrows (the guidance step). Plain data; the view only draws it.
+struct ViewOverlay {
+  struct Ghost {
+    Pose X_WO;
+    QColor color;
+    double opacity = 0.3;
+  };
+  struct Arrow {
+    Eigen::Vector3d from_W, to_W;
+    QColor color;
+  };
+  std::vector<Ghost> ghosts;
+  std::vector<Eigen::Vector3d> path_W;
+  QColor pathColor;
+  std::vector<Arrow> arrows;
+  bool empty() const { return ghosts.empty() && path_W.size() < 2 && arrows.empty(); }
+};
+
 class SceneView : public QWidget {
   Q_OBJECT
 
@@ -41,6 +61,15 @@ class SceneView : public QWidget {
   /// Draw the bodies at other poses than the scene's (simulation playback): one pose per scene body, in
   /// scene order, then the object's when it is drawn. An empty list puts every body back at its pose.
   void showPoses(const std::vector<Pose>& X_WB);
+
+  /// Draw `overlay` over the scene (replacing the last one; an empty one removes it). Ghosts need the
+  /// scene's object: without one none is drawn.
+  void setOverlay(const ViewOverlay& overlay);
+  const ViewOverlay& overlay() const;
+  /// How many ghosts, path segments and arrows are drawn now.
+  int ghostsDrawn() const;
+  int arrowsDrawn() const;
+  bool isPathDrawn() const;
 
   /// Draw the heatmap: one point per cloud point in the given colour (nullptr or empty: none), and its
   /// colour bar in the view's right margin (the scale's range and map; "+∞" in its colour when `infinite`

@@ -363,42 +363,22 @@ Json vector9Json(const ml::Vector9d& v) {
 
 }  // namespace
 
-SampledBatch judgeCandidates(const std::vector<Pose>& poses, const Planner& clouds,
-                             const std::optional<SettleOptions>& settle, const ValidityOptions& vo) {
-  SampledBatch b;
-  const auto tSettle = Clock::now();
-  std::vector<SettleResult> settled;
-  if (settle) {
-    for (const auto& X : poses) settled.push_back(settleAlongGravity(clouds.evaluator(), X, *settle));
-  }
-  b.settleSeconds = secondsSince(tSettle);
-  const auto tValid = Clock::now();
-  b.candidates = Json::array();
-  double bestRobustness = -1;
-  for (std::size_t i = 0; i < poses.size(); ++i) {
-    const Pose& X = settle ? settled[i].X_WO : poses[i];
-    const ValidityReport r = clouds.evaluator().evaluate(X, vo);
+Json candidatesJson(const ml::Proposal& proposal) {
+  Json candidates = Json::array();
+  for (const ml::ProposedCandidate& c : proposal.candidates) {
     Json entry;
-    entry["pose"] = poseJson(X, false);
-    if (settle) {
-      entry["sampled_pose"] = poseJson(poses[i], false);
-      entry["settle"] = {{"settled", settled[i].settled}, {"shift_m", settled[i].shift},
-                         {"levelled_deg", settled[i].levelledDegrees},
-                         {"resting_on", settled[i].settled ? Json(settled[i].restingOn) : Json(nullptr)}};
+    entry["pose"] = poseJson(c.X_WO, false);
+    if (c.settle) {
+      const SettleResult& s = *c.settle;
+      entry["sampled_pose"] = poseJson(c.sampled, false);
+      entry["settle"] = {{"settled", s.settled}, {"shift_m", s.shift}, {"levelled_deg", s.levelledDegrees},
+                         {"resting_on", s.settled ? Json(s.restingOn) : Json(nullptr)}};
     }
-    const Json report = validityJson(r);
+    const Json report = validityJson(c.report);  // items() refers to it: it must outlive the loop
     for (const auto& [k, v] : report.items()) entry[k] = v;
-    b.candidates.push_back(entry);
-    if (r.valid) {
-      ++b.validCount;
-      if (r.minRobustness > bestRobustness) {
-        bestRobustness = r.minRobustness;
-        b.best = static_cast<int>(i);
-      }
-    }
+    candidates.push_back(entry);
   }
-  b.validitySeconds = secondsSince(tValid);
-  return b;
+  return candidates;
 }
 
 namespace {
@@ -456,12 +436,13 @@ Json serveSample(const Json& r, const Planner& clouds, const PlannerOptions& po)
   vo.threads = so.threads;
   vo.robustnessPoints = static_cast<int>(integer("robustness_points", 1024, 0, 65536));
   vo.computeRobustness = vo.robustnessPoints > 0;
-  ml::SampleTiming timing;
-  const auto poses = model.sample(ml::sceneInputFrom(clouds), clouds.objectCloud().points, clouds.objectCloud().normals,
-                                  so, nullptr, &timing);
-  const SampledBatch b = judgeCandidates(poses, clouds, settle, vo);
-  return {{"seed", so.seed}, {"candidates", b.candidates}, {"best", b.best < 0 ? Json(nullptr) : Json(b.best)},
-          {"valid_count", b.validCount}, {"sampling_s", timing.total}};
+  ml::ProposalOptions options;
+  options.sampling = so;
+  options.settle = settle;
+  options.validity = vo;
+  const ml::Proposal p = ml::proposePlacements(clouds, model, options);
+  return {{"seed", so.seed}, {"candidates", candidatesJson(p)}, {"best", p.best < 0 ? Json(nullptr) : Json(p.best)},
+          {"valid_count", p.validCount}, {"sampling_s", p.timing.total}};
 }
 
 const bool kServeSample = (extensions()["sample"] = serveSample, true);
@@ -536,22 +517,24 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
   const auto tField = Clock::now();
   const Planner clouds(run.scene, run.object, po);  // the clouds and the scene's robustness field
   const double fieldSeconds = secondsSince(tField);
-  const ml::SceneInput input = ml::sceneInputFrom(clouds);
-  ml::SampleTrace trace;
-  ml::SampleTiming timing;
-  const auto poses = model.sample(input, clouds.objectCloud().points, clouds.objectCloud().normals, so,
-                                  tracePath.empty() ? nullptr : &trace, &timing);
-  SampledBatch batch = judgeCandidates(poses, clouds, settle, run.validity);
+  ml::ProposalOptions options;
+  options.sampling = so;
+  options.settle = settle;
+  options.validity = run.validity;
+  options.trace = !tracePath.empty();
+  const ml::Proposal proposal = ml::proposePlacements(clouds, model, options);
+  const ml::SampleTrace& trace = proposal.trace;
+  const ml::SampleTiming& timing = proposal.timing;
+  Json candidates = candidatesJson(proposal);
   const auto tSimulate = Clock::now();
   if (simulation) {
-    for (auto& c : batch.candidates) {
+    for (auto& c : candidates) {
       c["simulation"] = simulatePlacement(run.scene, run.object.body, run.object.baseDirectory, poseFromJson(c["pose"]), *simulation);
     }
   }
   const double simulateSeconds = secondsSince(tSimulate);
-  const Json& candidates = batch.candidates;
-  const int best = batch.best, validCount = batch.validCount;
-  const double settleSeconds = batch.settleSeconds, validitySeconds = batch.validitySeconds;
+  const int best = proposal.best, validCount = proposal.validCount;
+  const double settleSeconds = proposal.settleSeconds, validitySeconds = proposal.validitySeconds;
   Json j;
   j["scene"] = sceneFile;
   j["object"] = objectFile;
@@ -609,7 +592,7 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
     writeFileAtomically(tracePath, t.dump() + "\n");
   }
   out << j.dump(2) << "\n";
-  err << "sample: " << validCount << " of " << poses.size() << " candidates valid; "
+  err << "sample: " << validCount << " of " << proposal.candidates.size() << " candidates valid; "
       << static_cast<int>(std::lround((timing.total + settleSeconds + validitySeconds) * 1000)) << " ms for the batch incl. validity; ";
   // a failure keeps whatever --out held: the candidates go to stdout only
   if (validCount == 0) {

@@ -9,6 +9,7 @@
 #include "cli/command_line.h"
 #include "cli/json_output.h"
 #include "poise/ml/diffusion_model.h"
+#include "poise/ml/proposal.h"
 #include "poise/planner.h"
 #include "poise/settle.h"
 #include "poise/validity.h"
@@ -35,14 +36,8 @@ std::optional<SettleOptions> settleOptions(const CommandLine& cl);
 Json guidanceJson(const ml::SampleOptions& so, std::optional<double> gamma = std::nullopt);
 Json settleJson(const SettleOptions& o);
 
-/// a sampled batch as `sample` (and `serve`) report it: each candidate settled if asked, then validated
-struct SampledBatch {
-  Json candidates;  ///< per candidate: pose (+ sampled_pose and settle), the validity fields
-  int best = -1;    ///< the valid candidate with the highest minimum robustness after placing, -1 if none
-  int validCount = 0;
-  double settleSeconds = 0, validitySeconds = 0;
-};
-SampledBatch judgeCandidates(const std::vector<Pose>& poses, const Planner& clouds,
-                             const std::optional<SettleOptions>& settle, const ValidityOptions& vo);
+/// the candidates of a proposal as `sample` (and `serve`) report them: per candidate its pose (+ sampled_pose
+/// and settle when settled), then the validity fields
+Json candidatesJson(const ml::Proposal& proposal);
 
 }  // namespace poise::cli

@@ -3,36 +3,79 @@
 #include <QFile>
 #include <stdexcept>
 
+#include "cli/ml_options.h"
 #include "poise/dataset.h"
+#include "poise/file_io.h"
 
 namespace poise::app {
 
-SampleJob::SampleJob(SceneSpec scene, std::shared_ptr<const ml::DiffusionModel> model, ml::SampleOptions options,
-                     PlannerOptions planner, std::optional<SettleOptions> settle, QObject* parent)
-    : Job(parent), scene_(std::move(scene)), model_(std::move(model)), options_(options), planner_(planner), settle_(settle) {}
+namespace {
+
+// a Progress reporting the part [from, to] of another one
+class SubProgress final : public Progress {
+ public:
+  SubProgress(Progress& whole, double from, double to) : whole_(whole), from_(from), to_(to) {}
+  void report(double fraction, const std::string& stage) override { whole_.report(from_ + (to_ - from_) * fraction, stage); }
+  bool cancelled() const override { return whole_.cancelled(); }
+
+ private:
+  Progress& whole_;
+  double from_, to_;
+};
+
+ObjectSpec objectOf(const SceneSpec& scene) {
+  if (!scene.object) throw std::runtime_error("no object to place: load one first");
+  ObjectSpec object;
+  object.body = *scene.object;
+  object.baseDirectory = scene.baseDirectory;
+  return object;
+}
+
+}  // namespace
+
+SampleJob::SampleJob(SceneSpec scene, std::shared_ptr<const ml::DiffusionModel> model, ml::ProposalOptions options,
+                     std::vector<double> gammas, PlannerOptions planner, QObject* parent)
+    : Job(parent),
+      scene_(std::move(scene)),
+      model_(std::move(model)),
+      options_(std::move(options)),
+      gammas_(std::move(gammas)),
+      planner_(planner) {
+  options_.trace = true;
+  options_.stepClearance = true;
+  if (gammas_.empty()) gammas_.push_back(options_.sampling.guidance);
+}
 
 void SampleJob::run(Progress& progress) {
-  if (!scene_.object) throw std::runtime_error("no object to place: load one first");
+  const ObjectSpec object = objectOf(scene_);
   if (!model_) throw std::runtime_error("no model: load a model file first");
   progress.report(0, "scene robustness");
-  ObjectSpec object;
-  object.body = *scene_.object;
-  object.baseDirectory = scene_.baseDirectory;
   const Planner clouds(scene_, object, planner_);
-  if (progress.cancelled()) throw Cancelled();
-  progress.report(0.3, "denoising");
-  poses_ = model_->sample(ml::sceneInputFrom(clouds), clouds.objectCloud().points, clouds.objectCloud().normals,
-                          options_, &trace_, &timing_);
-  if (progress.cancelled()) throw Cancelled();
-  progress.report(0.9, "validity");
-  ValidityOptions quick;
-  quick.pyramid = planner_.pyramid;
-  quick.computeRobustness = false;
-  for (const Pose& X : poses_) {
-    if (settle_) settled_.push_back(settleAlongGravity(clouds.evaluator(), X, *settle_));
-    reports_.push_back(clouds.evaluator().evaluate(settle_ ? settled_.back().X_WO : X, quick));
+  const double start = 0.2, share = (1 - start) / static_cast<double>(gammas_.size());
+  for (std::size_t k = 0; k < gammas_.size(); ++k) {
+    ml::ProposalOptions o = options_;
+    o.sampling.guidance = gammas_[k];
+    SubProgress part(progress, start + share * static_cast<double>(k), start + share * static_cast<double>(k + 1));
+    proposals_.push_back(ml::proposePlacements(clouds, *model_, o, &part));
   }
   progress.report(1, "done");
+}
+
+void writeProposalFile(const std::string& path, const ml::Proposal& proposal, const ml::ProposalOptions& options,
+                       const std::string& scene, const std::string& model) {
+  const ml::SampleOptions& so = options.sampling;
+  cli::Json j;
+  j["scene"] = scene;
+  j["model"] = model;
+  j["seed"] = so.seed;
+  j["guidance"] = cli::guidanceJson(so, so.guidance);
+  j["steps"] = so.steps;
+  j["eta"] = so.eta;
+  j["settle"] = options.settle ? cli::settleJson(*options.settle) : cli::Json(nullptr);
+  j["candidates"] = cli::candidatesJson(proposal);
+  j["best"] = proposal.best < 0 ? cli::Json(nullptr) : cli::Json(proposal.best);
+  j["valid_count"] = proposal.validCount;
+  writeFileAtomically(path, j.dump(2) + "\n");
 }
 
 TrainJob::TrainJob(QString datasetDir, QString excludedScene, ml::TrainOptions options, QString outPath,

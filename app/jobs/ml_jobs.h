@@ -1,14 +1,14 @@
 #pragma once
-// SampleJob: the diffusion model's sampler on a worker thread for the workbench's denoising stepper —
-// the scene's clouds and robustness field, K candidates with the full trace, and each candidate's
-// validity (penetration / contact / stability; the robustness after placing is left to the placement
-// panel, which computes it for the pose the user looks at). QtCore only.
+// SampleJob and SweepJob: the diffusion model's placement pipeline on a worker thread for the workbench's
+// denoising stepper and guidance studio — the scene's clouds and robustness field, K candidates with the
+// full trace, each validated (with the robustness after placing when the options ask). QtCore only.
 #include <memory>
 #include <optional>
 #include <vector>
 
 #include "jobs/job.h"
 #include "poise/ml/diffusion_model.h"
+#include "poise/ml/proposal.h"
 #include "poise/planner.h"
 #include "poise/settle.h"
 
@@ -17,19 +17,17 @@ namespace poise::app {
 class SampleJob : public Job {
   Q_OBJECT
  public:
-  /// `scene` must have an object (SceneSpec::object); the model is shared, read-only, with the owner
-  /// with `settle`, each candidate is then settled along gravity (beyond the paper) and validated there
-  SampleJob(SceneSpec scene, std::shared_ptr<const ml::DiffusionModel> model, ml::SampleOptions options,
-            PlannerOptions planner = {}, std::optional<SettleOptions> settle = std::nullopt, QObject* parent = nullptr);
+  /// `scene` must have an object (SceneSpec::object); the model is shared, read-only, with the owner. The
+  /// pipeline is ml::proposePlacements (the CLI's `sample`) with the trace and every step's clearance kept,
+  /// run once per γ of `gammas` with the same seeds (none given: the options' own γ): an A/B comparison or
+  /// a guidance sweep. The scene's clouds and robustness field are made once.
+  SampleJob(SceneSpec scene, std::shared_ptr<const ml::DiffusionModel> model, ml::ProposalOptions options,
+            std::vector<double> gammas = {}, PlannerOptions planner = {}, QObject* parent = nullptr);
 
-  /// the sampled poses (before settling)
-  const std::vector<Pose>& poses() const { return poses_; }
-  /// one per candidate when settling was asked for, else empty
-  const std::vector<SettleResult>& settled() const { return settled_; }
-  const ml::SampleTrace& trace() const { return trace_; }
-  /// validity of each final pose: the settled one when settling, else the sampled one
-  const std::vector<ValidityReport>& reports() const { return reports_; }
-  const ml::SampleTiming& timing() const { return timing_; }
+  const std::vector<double>& gammas() const { return gammas_; }
+  /// one per γ, in order
+  const std::vector<ml::Proposal>& proposals() const { return proposals_; }
+  const ml::ProposalOptions& options() const { return options_; }
 
  protected:
   void run(Progress& progress) override;
@@ -37,15 +35,16 @@ class SampleJob : public Job {
  private:
   SceneSpec scene_;
   std::shared_ptr<const ml::DiffusionModel> model_;
-  ml::SampleOptions options_;
+  ml::ProposalOptions options_;
+  std::vector<double> gammas_;
   PlannerOptions planner_;
-  std::optional<SettleOptions> settle_;
-  std::vector<Pose> poses_;
-  std::vector<SettleResult> settled_;
-  ml::SampleTrace trace_;
-  std::vector<ValidityReport> reports_;
-  ml::SampleTiming timing_;
+  std::vector<ml::Proposal> proposals_;
 };
+
+/// A run as `sample --out` writes it (seed, guidance, steps, settle, candidates, best, valid_count), with the
+/// scene and model it came from; written atomically. Throws std::runtime_error naming the file.
+void writeProposalFile(const std::string& path, const ml::Proposal& proposal, const ml::ProposalOptions& options,
+                       const std::string& scene, const std::string& model);
 
 /// Trains a model on a dataset folder (all scenes but `excludedScene`) with the default network config and
 /// writes it to `outPath` (atomically); a checkpoint `<outPath>.ckpt` every 10 epochs and on cancel, so

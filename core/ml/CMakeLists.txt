@@ -15,6 +15,7 @@ add_library(poise_ml STATIC
   src/parallel.cpp
   src/cpu_kernels.cpp
   src/evaluation.cpp
+  src/proposal.cpp
   src/reproduction.cpp
   src/distributed.cpp
 )

@@ -178,6 +178,20 @@ double penetrationDepth(const ConvexPolyhedron& A, const ConvexPolyhedron& B) {
   return faceAxisOverlap(A, B);
 }
 
+double separationDistance(const ConvexPolyhedron& A, const ConvexPolyhedron& B) {
+  const auto a = toFcl(A), b = toFcl(B);
+  const auto I = fcl::Transform3d::Identity();
+  fcl::DistanceRequestd request;
+  request.gjk_solver_type = fcl::GST_LIBCCD;
+  fcl::DistanceResultd result;
+  try {
+    fcl::distance(a.get(), I, b.get(), I, request, result);
+  } catch (const std::exception&) {
+    return 0;  // libccd gives up only on touching or overlapping pairs
+  }
+  return std::isfinite(result.min_distance) ? std::max(0.0, result.min_distance) : 0.0;
+}
+
 void addPairInteractions(StaticsModel& model, int i, int j) {
   const StaticsBody& A = model.bodies[static_cast<std::size_t>(i)];
   const StaticsBody& B = model.bodies[static_cast<std::size_t>(j)];

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "poise/point_cloud.h"
 
@@ -55,6 +56,29 @@ StaticsModel PlacementEvaluator::placedModel(const Pose& X_WO) const {
     }
   }
   return model;
+}
+
+PoseClearance PlacementEvaluator::clearance(const Pose& X_WO) const {
+  PoseClearance c;
+  const ConvexPolyhedron hull_W = objectHull_B_.transformed(X_WO.isometry());
+  const Aabb box = hull_W.bounds();
+  c.gap = std::numeric_limits<double>::infinity();
+  for (const StaticsBody& b : sceneModel_.bodies) {
+    if (boxesTouch(b.hull_W.bounds(), box, 0)) {
+      const double depth = penetrationDepth(hull_W, b.hull_W);
+      if (depth > c.penetration) {
+        c.penetration = depth;
+        c.penetrated = b.name;
+      }
+    }
+    const double gap = separationDistance(hull_W, b.hull_W);
+    if (gap < c.gap) {
+      c.gap = gap;
+      c.nearest = b.name;
+    }
+  }
+  if (!std::isfinite(c.gap)) c.gap = 0;
+  return c;
 }
 
 ValidityReport PlacementEvaluator::evaluate(const Pose& X_WO, const ValidityOptions& options) const {

@@ -1,6 +1,7 @@
 #include "vtk/scene_props.h"
 
 #include <vtkActor.h>
+#include <vtkArrowSource.h>
 #include <vtkAxesActor.h>
 #include <vtkCamera.h>
 #include <vtkCaptionActor2D.h>
@@ -127,6 +128,55 @@ static vtkSmartPointer<vtkActor> makeLineActor(vtkPoints* points, vtkCellArray* 
   look->LightingOff();
   look->SetColor(rgb.x(), rgb.y(), rgb.z());
   look->SetLineWidth(static_cast<float>(width));
+  return actor;
+}
+
+vtkSmartPointer<vtkActor> makePolyline(const std::vector<Eigen::Vector3d>& p_W, const Eigen::Vector3d& rgb, double width) {
+  if (p_W.size() < 2) return nullptr;
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkCellArray> lines, vertices;
+  for (const auto& p : p_W) points->InsertNextPoint(p.x(), p.y(), p.z());
+  for (vtkIdType i = 0; i + 1 < static_cast<vtkIdType>(p_W.size()); ++i) {
+    const vtkIdType ids[2] = {i, i + 1};
+    lines->InsertNextCell(2, ids);
+  }
+  for (vtkIdType i = 0; i < static_cast<vtkIdType>(p_W.size()); ++i) vertices->InsertNextCell(1, &i);
+  auto actor = makeLineActor(points, lines, rgb, width);
+  vtkPolyData::SafeDownCast(actor->GetMapper()->GetInput())->SetVerts(vertices);
+  actor->GetProperty()->SetPointSize(static_cast<float>(width * 2));
+  actor->GetProperty()->RenderPointsAsSpheresOn();
+  return actor;
+}
+
+vtkSmartPointer<vtkActor> makeArrow(const Eigen::Vector3d& from_W, const Eigen::Vector3d& to_W, const Eigen::Vector3d& rgb) {
+  const Eigen::Vector3d d = to_W - from_W;
+  const double length = d.norm();
+  if (!(length > 1e-9)) return nullptr;
+  // vtkArrowSource points along +x with unit length: turn x onto d and scale by the length
+  const Eigen::Vector3d x = d / length;
+  const Eigen::Vector3d helper = std::abs(x.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d y = helper.cross(x).normalized(), z = x.cross(y);
+  vtkNew<vtkMatrix4x4> m;
+  for (int r = 0; r < 3; ++r) {
+    m->SetElement(r, 0, x[r] * length);
+    m->SetElement(r, 1, y[r] * length);
+    m->SetElement(r, 2, z[r] * length);
+    m->SetElement(r, 3, from_W[r]);
+  }
+  vtkNew<vtkArrowSource> source;
+  source->SetTipLength(0.3);
+  source->SetTipRadius(0.09);
+  source->SetShaftRadius(0.035);
+  source->SetTipResolution(24);
+  source->SetShaftResolution(16);
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetInputConnection(source->GetOutputPort());
+  auto actor = vtkSmartPointer<vtkActor>::New();
+  actor->SetMapper(mapper);
+  actor->SetUserMatrix(m);
+  actor->PickableOff();
+  actor->GetProperty()->SetColor(rgb.x(), rgb.y(), rgb.z());
+  actor->GetProperty()->SetAmbient(0.3);
   return actor;
 }
 

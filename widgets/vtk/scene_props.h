@@ -46,6 +46,11 @@ vtkSmartPointer<vtkActor> makeColoredCloudPoints(const PointCloud& cloud, const 
 /// One segment per point, from p to p + length · n.
 vtkSmartPointer<vtkActor> makeCloudNormals(const PointCloud& cloud, double length, const Eigen::Vector3d& rgb);
 
+/// A polyline through `p_W` (at least two points), unlit, of `rgb`, with a dot at each vertex.
+vtkSmartPointer<vtkActor> makePolyline(const std::vector<Eigen::Vector3d>& p_W, const Eigen::Vector3d& rgb, double width);
+/// An arrow from `from_W` to `to_W` (shaft and cone, lit) of `rgb`; nullptr when shorter than 1e-9 m.
+vtkSmartPointer<vtkActor> makeArrow(const Eigen::Vector3d& from_W, const Eigen::Vector3d& to_W, const Eigen::Vector3d& rgb);
+
 /// A small renderer in the lower-left corner showing the world axes (x red, y green, z blue); it
 /// follows `main`'s camera orientation and takes no mouse input.
 vtkSmartPointer<vtkRenderer> makeAxesRenderer(vtkRenderer* main);

@@ -77,5 +77,7 @@ void addPairInteractions(StaticsModel& model, int i, int j);
 
 /// Penetration depth of two convex bodies by FCL's signed distance (0 when apart or touching).
 double penetrationDepth(const ConvexPolyhedron& A, const ConvexPolyhedron& B);
+/// Distance between two convex bodies (FCL's GJK; 0 when they touch or overlap).
+double separationDistance(const ConvexPolyhedron& A, const ConvexPolyhedron& B);
 
 }  // namespace poise

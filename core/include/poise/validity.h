@@ -36,6 +36,14 @@ struct ValidityReport {
   double minRobustness = 0, medianRobustness = 0;  ///< N, may be +inf
 };
 
+/// How far a pose is from resting contact: its deepest penetration and its gap to the nearest scene body.
+struct PoseClearance {
+  double penetration = 0;   ///< m, deepest penetration of the object into a scene body (0: none)
+  std::string penetrated;   ///< that body ("" when none)
+  double gap = 0;           ///< m, distance to the nearest scene body (0 when touching or penetrating)
+  std::string nearest;      ///< that body
+};
+
 /// Evaluates poses of one object in one scene. The scene's own contacts are compiled once; each pose
 /// adds only the object's contacts.
 class PlacementEvaluator {
@@ -44,6 +52,9 @@ class PlacementEvaluator {
   PlacementEvaluator(const SceneSpec& scene, const BodySpec& object, const std::string& objectBaseDirectory);
 
   ValidityReport evaluate(const Pose& X_WO, const ValidityOptions& options = {}) const;
+  /// penetration and gap of the object at X_WO (no contacts, no statics: cheap enough for every step of a
+  /// denoising trace)
+  PoseClearance clearance(const Pose& X_WO) const;
 
   /// the statics model of the scene with the object at X_WO (object last)
   StaticsModel placedModel(const Pose& X_WO) const;

@@ -1,0 +1,73 @@
+#include "poise/ml/proposal.h"
+
+#include <chrono>
+
+#include "poise/ml/pose_representation.h"
+
+namespace poise::ml {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+void stage(Progress* progress, double fraction, const char* what) {
+  if (!progress) return;
+  if (progress->cancelled()) throw Cancelled();
+  progress->report(fraction, what);
+}
+
+}  // namespace
+
+Proposal proposePlacements(const Planner& clouds, const DiffusionModel& model, const ProposalOptions& options,
+                           Progress* progress) {
+  Proposal p;
+  stage(progress, 0, "denoising");
+  const bool keepTrace = options.trace || options.stepClearance;
+  const std::vector<Pose> poses = model.sample(sceneInputFrom(clouds), clouds.objectCloud().points,
+                                               clouds.objectCloud().normals, options.sampling,
+                                               keepTrace ? &p.trace : nullptr, &p.timing);
+  const PlacementEvaluator& evaluator = clouds.evaluator();
+  stage(progress, 0.6, "settling");
+  const auto tSettle = Clock::now();
+  p.candidates.resize(poses.size());
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    ProposedCandidate& c = p.candidates[i];
+    c.sampled = c.X_WO = poses[i];
+    if (options.settle) {
+      c.settle = settleAlongGravity(evaluator, poses[i], *options.settle);
+      c.X_WO = c.settle->X_WO;
+    }
+  }
+  p.settleSeconds = secondsSince(tSettle);
+  stage(progress, 0.7, "validity");
+  const auto tValid = Clock::now();
+  double bestRobustness = -1;
+  for (std::size_t i = 0; i < p.candidates.size(); ++i) {
+    ProposedCandidate& c = p.candidates[i];
+    c.report = evaluator.evaluate(c.X_WO, options.validity);
+    if (!c.report.valid) continue;
+    ++p.validCount;
+    if (c.report.minRobustness > bestRobustness) {
+      bestRobustness = c.report.minRobustness;
+      p.best = static_cast<int>(i);
+    }
+  }
+  p.validitySeconds = secondsSince(tValid);
+  if (options.stepClearance) {
+    stage(progress, 0.9, "clearance per step");
+    const auto tClear = Clock::now();
+    const auto row = [&](const auto& poseOf) {
+      std::vector<PoseClearance> r;
+      for (std::size_t i = 0; i < p.candidates.size(); ++i) r.push_back(evaluator.clearance(poseOf(i)));
+      p.clearance.push_back(std::move(r));
+    };
+    row([&](std::size_t i) { return fromVector9(p.trace.start[i]); });
+    for (const auto& step : p.trace.poses) row([&](std::size_t i) { return fromVector9(step[i]); });
+    if (options.settle) row([&](std::size_t i) { return p.candidates[i].X_WO; });
+    p.clearanceSeconds = secondsSince(tClear);
+  }
+  if (progress) progress->report(1, "done");
+  return p;
+}
+
+}  // namespace poise::ml

@@ -1,0 +1,60 @@
+#include "denoising_run.h"
+
+#include <QObject>
+
+#include "poise/ml/pose_representation.h"
+
+namespace poise::gui {
+
+Verdict verdictOf(const ValidityReport& r) {
+  if (r.valid) return Verdict::Valid;
+  if (!r.penetrationFree) return Verdict::Penetrating;
+  if (!r.inContact) return Verdict::NotInContact;
+  return Verdict::Unstable;
+}
+
+QString verdictName(Verdict v) {
+  switch (v) {
+    case Verdict::Valid: return QObject::tr("valid");
+    case Verdict::Penetrating: return QObject::tr("penetrating");
+    case Verdict::NotInContact: return QObject::tr("not in contact");
+    case Verdict::Unstable: return QObject::tr("unstable");
+  }
+  return {};
+}
+
+QColor verdictColor(Verdict v) {
+  switch (v) {
+    case Verdict::Valid: return QColor(46, 160, 67);
+    case Verdict::Penetrating: return QColor(214, 39, 40);
+    case Verdict::NotInContact: return QColor(90, 120, 200);
+    case Verdict::Unstable: return QColor(240, 150, 20);
+  }
+  return {};
+}
+
+int DenoisingRun::stepCount() const {
+  return static_cast<int>(proposal.trace.poses.size()) + (settled() ? 1 : 0);
+}
+
+Pose DenoisingRun::poseAt(int candidate, int step) const {
+  const ml::SampleTrace& trace = proposal.trace;
+  const auto c = static_cast<std::size_t>(candidate);
+  if (static_cast<std::size_t>(step) > trace.poses.size()) return proposal.candidates.at(c).X_WO;
+  return ml::fromVector9(step == 0 ? trace.start.at(c) : trace.poses.at(static_cast<std::size_t>(step) - 1).at(c));
+}
+
+const PoseClearance& DenoisingRun::clearanceAt(int candidate, int step) const {
+  return proposal.clearance.at(static_cast<std::size_t>(step)).at(static_cast<std::size_t>(candidate));
+}
+
+QString DenoisingRun::label() const {
+  const ml::SampleOptions& so = options.sampling;
+  if (so.guidance == 0) return QObject::tr("γ = 0 (no guidance)");
+  return QObject::tr("γ = %1 every %2%3")
+      .arg(so.guidance, 0, 'g', 4)
+      .arg(so.guidanceEvery)
+      .arg(so.guideCleanEstimate ? QObject::tr(", on the estimate") : QString());
+}
+
+}  // namespace poise::gui
