@@ -120,18 +120,20 @@ GuidanceStudio::GuidanceStudio(app::SceneDocument* document, DenoisingPanel* pan
   // sweep
   auto* sweep = new QWidget(tabs);
   auto* wl = new QVBoxLayout(sweep);
-  auto* row = new QHBoxLayout;
-  row->addWidget(new QLabel(tr("γ values"), sweep));
+  auto* gammaRow = new QHBoxLayout;
+  gammaRow->addWidget(new QLabel(tr("γ values"), sweep));
   gammas_ = new QLineEdit(QStringLiteral("0, 0.03, 0.1, 0.3, 1"), sweep);
   gammas_->setObjectName(QStringLiteral("studioGammas"));
   gammas_->setToolTip(tr("comma-separated guidance weights, each sampled with the same seeds and the Denoising "
                          "panel's other options"));
-  row->addWidget(gammas_, 1);
+  gammaRow->addWidget(gammas_, 1);
+  wl->addLayout(gammaRow);
+  auto* row = new QHBoxLayout;
   sweepButton_ = new QPushButton(tr("Sweep"), sweep);
   sweepButton_->setObjectName(QStringLiteral("studioSweep"));
   sweepCancel_ = new QPushButton(tr("Cancel"), sweep);
   sweepCancel_->setObjectName(QStringLiteral("studioSweepCancel"));
-  row->addWidget(sweepButton_);
+  row->addWidget(sweepButton_, 1);
   row->addWidget(sweepCancel_);
   wl->addLayout(row);
   sweepInfo_ = new QLabel(tr("Sweep γ to see what guidance does to validity and robustness; click a point to "
@@ -253,7 +255,7 @@ std::vector<GuidanceStudio::Series> GuidanceStudio::stepSeries() const {
   const auto floorMm = [](double m) { return std::max(m * 1000, kLogFloorMm); };
   switch (static_cast<StepChart>(chartBox_->currentIndex())) {
     case StepChart::Distances: {
-      Series gap{tr("gap to the nearest body (mm)"), {}}, pen{tr("penetration depth (mm)"), {}};
+      Series gap{tr("gap"), {}}, pen{tr("penetration"), {}};
       for (int s = 0; s < static_cast<int>(run->proposal.clearance.size()); ++s) {
         const PoseClearance& cl = run->clearanceAt(c, s);
         gap.points.emplace_back(s, floorMm(cl.gap));
@@ -263,8 +265,8 @@ std::vector<GuidanceStudio::Series> GuidanceStudio::stepSeries() const {
       break;
     }
     case StepChart::StepSizes: {
-      Series denoise{tr("denoising update (mm)"), {}}, guidance{tr("guidance step γ∇J (mm)"), {}},
-          noise{tr("noise σ (mm)"), {}};
+      Series denoise{tr("denoising"), {}}, guidance{tr("guidance γ∇J"), {}},
+          noise{tr("noise σ"), {}};
       for (std::size_t s = 0; s < trace.poses.size(); ++s) {
         const double x = static_cast<double>(s + 1);
         denoise.points.emplace_back(x, floorMm(trace.denoiseMoves[s][cu]));
@@ -275,7 +277,7 @@ std::vector<GuidanceStudio::Series> GuidanceStudio::stepSeries() const {
       break;
     }
     case StepChart::Objective: {
-      Series J{tr("J on guided steps"), {}};
+      Series J{tr("J"), {}};
       for (std::size_t s = 0; s < trace.poses.size(); ++s) {
         if (trace.guided[s] && std::isfinite(trace.J[s][cu])) J.points.emplace_back(static_cast<double>(s + 1), trace.J[s][cu]);
       }
@@ -298,7 +300,10 @@ void GuidanceStudio::fillStepChart() {
     return;
   }
   const auto kind = static_cast<StepChart>(chartBox_->currentIndex());
-  chart->setTitle(tr("Candidate %1 of %2, %3").arg(panel_->currentCandidate() + 1).arg(run->candidateCount()).arg(run->label()));
+  chart->setTitle(tr("Candidate %1 of %2, %3%4")
+                      .arg(panel_->currentCandidate() + 1)
+                      .arg(run->candidateCount())
+                      .arg(run->label(), kind == StepChart::Objective ? QString() : tr("; log scale, 0 drawn at %1 mm").arg(kLogFloorMm)));
   auto* x = new QValueAxis;
   x->setTitleText(tr("step"));
   x->setLabelFormat(QStringLiteral("%d"));
@@ -316,7 +321,7 @@ void GuidanceStudio::fillStepChart() {
     y = axis;
   } else {
     auto* axis = new QLogValueAxis;
-    axis->setTitleText(tr("mm (log; 0 at %1)").arg(kLogFloorMm));
+    axis->setTitleText(tr("mm"));
     axis->setLabelFormat(QStringLiteral("%g"));
     axis->setBase(10);
     if (std::isfinite(lo)) axis->setRange(lo * 0.8, std::max(hi * 1.25, lo * 10));
@@ -336,7 +341,7 @@ void GuidanceStudio::fillStepChart() {
   }
   if (std::isfinite(lo)) {  // where the slider is
     auto* now = new QLineSeries;
-    now->setName(tr("current step"));
+    now->setName(tr("now"));
     now->setColor(QColor(40, 40, 40));
     const double yLo = kind == StepChart::Objective ? lo : lo * 0.8, yHi = kind == StepChart::Objective ? hi : std::max(hi * 1.25, lo * 10);
     now->append(panel_->currentStep(), yLo);
@@ -395,7 +400,8 @@ void GuidanceStudio::runSweep() {
         run->options.sampling.guidance = job->gammas()[k];
         sweep_.push_back(std::move(run));
       }
-      sweepInfo_->setText(tr("%1 runs of %2 candidates, seed %3: click a point to step through that run.")
+      sweepInfo_->setText(tr("%1 runs of %2 candidates, seed %3; R: the robustness after placing, mean over the valid "
+                             "candidates. Click a point to step through that run.")
                               .arg(sweep_.size())
                               .arg(job->options().sampling.count)
                               .arg(job->options().sampling.seed));
@@ -430,19 +436,22 @@ void GuidanceStudio::fillSweepChart() {
     sweepView_->setChart(chart);
     return;
   }
-  chart->setTitle(tr("Same seeds, %1 candidates per γ").arg(sweep_.front()->candidateCount()));
+  chart->setTitle(tr("%1 candidates per γ, same seeds").arg(sweep_.front()->candidateCount()));
   auto* x = new QValueAxis;
-  x->setTitleText(tr("guidance weight γ"));
+  x->setTitleText(tr("γ"));
+  x->setLabelFormat(QStringLiteral("%.2g"));
   double gMax = 0;
   for (const auto& r : sweep_) gMax = std::max(gMax, r->gamma());
   x->setRange(0, gMax > 0 ? gMax * 1.05 : 1);
   chart->addAxis(x, Qt::AlignBottom);
   auto* left = new QValueAxis;
-  left->setTitleText(tr("valid (%)"));
+  left->setTitleText(tr("valid %"));
   left->setRange(0, 100);
+  left->setLabelFormat(QStringLiteral("%.0f"));
   chart->addAxis(left, Qt::AlignLeft);
   auto* right = new QValueAxis;
-  right->setTitleText(tr("robustness after placing (N)"));
+  right->setTitleText(tr("R (N)"));
+  right->setLabelFormat(QStringLiteral("%.2g"));
   chart->addAxis(right, Qt::AlignRight);
   auto* validLine = new QLineSeries;
   auto* validDots = new QScatterSeries;
@@ -450,8 +459,8 @@ void GuidanceStudio::fillSweepChart() {
   auto* medLine = new QLineSeries;
   auto* minDots = new QScatterSeries;
   validLine->setName(tr("valid"));
-  minLine->setName(tr("mean min R, valid candidates"));
-  medLine->setName(tr("mean median R, valid candidates"));
+  minLine->setName(tr("min R"));
+  medLine->setName(tr("median R"));
   validLine->setColor(QColor(46, 160, 67));
   validDots->setColor(QColor(46, 160, 67));
   minLine->setColor(QColor(214, 39, 40));

@@ -599,7 +599,7 @@ void SceneView::Impl::buildOverlay() {
       ++ghostsDrawn;
     }
   }
-  if (auto path = makePolyline(overlay.path_W, rgb(overlay.pathColor), 2.5)) {
+  if (auto path = makePolyline(overlay.path_W, rgb(overlay.pathColor), 1.5)) {
     renderer->AddActor(path);
     overlayActors.push_back(path);
     pathDrawn = true;

@@ -14,9 +14,11 @@ poise_add_test(NAME test_render_baselines LABEL widgets SOURCES test_render_base
 poise_add_test(NAME test_denoising_panel LABEL widgets SOURCES test_denoising_panel.cpp LIBS poise_widgets)
 # the guidance studio: ghosts, A/B, the candidate table, step charts, the γ sweep, export (offscreen)
 poise_add_test(NAME test_guidance_studio LABEL widgets SOURCES test_guidance_studio.cpp LIBS poise_widgets)
+# the guidance studio rendered: ghosts, arrows, A/B, charts vs tests/widgets/baselines (GL)
+poise_add_test(NAME test_studio_gl LABEL widgets SOURCES test_studio_gl.cpp LIBS poise_widgets GL)
 # the training panel: a worker, a live loss curve, cancel with a checkpoint (offscreen)
 poise_add_test(NAME test_training_panel LABEL widgets SOURCES test_training_panel.cpp LIBS poise_widgets)
-foreach(t test_training_panel test_denoising_panel test_guidance_studio test_scene_document test_scene_tree_model test_recent_files test_main_window_gl test_workbench_edits test_workbench_gl
+foreach(t test_training_panel test_denoising_panel test_guidance_studio test_studio_gl test_scene_document test_scene_tree_model test_recent_files test_main_window_gl test_workbench_edits test_workbench_gl
           test_render_baselines)
   target_include_directories(${t} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 endforeach()

@@ -15,6 +15,7 @@
 #include <QtTest>
 #include <cstdlib>
 
+#include "baseline_images.h"
 #include "screenshot.h"
 #include "test_support.h"
 
@@ -24,13 +25,6 @@ using namespace poise::gui;
 namespace {
 
 constexpr int kWidth = 480, kHeight = 300;
-constexpr int kChannelTolerance = 48;     // a pixel "differs" when some channel differs by more than this
-constexpr double kMaxDifferingFraction = 0.02;
-constexpr double kMaxMeanAbsDifference = 4.0;
-
-QString baselinePath(const QString& scene) {
-  return QString::fromStdString(test::sourcePath("tests/widgets/baselines/")) + scene + "-heatmap.png";
-}
 
 }  // namespace
 
@@ -65,42 +59,8 @@ class TestRenderBaselines : public QObject {
     QVERIFY(!image.isNull());
     if (image.size() != QSize(kWidth, kHeight)) QSKIP("the display scales the view (device pixel ratio != 1)");
 
-    if (qEnvironmentVariable("POISE_UPDATE_BASELINES") == QLatin1String("1")) {
-      QDir().mkpath(QFileInfo(baselinePath(scene)).absolutePath());
-      QVERIFY(image.save(baselinePath(scene), "PNG"));
-      qInfo("wrote %s", qPrintable(baselinePath(scene)));
-      return;
-    }
-
-    const QImage baseline = QImage(baselinePath(scene)).convertToFormat(QImage::Format_RGB32);
-    QVERIFY2(!baseline.isNull(), qPrintable("no baseline " + baselinePath(scene) +
-                                            " (generate it with POISE_UPDATE_BASELINES=1)"));
-    QCOMPARE(baseline.size(), image.size());
-    long long differing = 0;
-    double sumAbs = 0;
-    for (int y = 0; y < image.height(); ++y) {
-      const auto* a = reinterpret_cast<const QRgb*>(image.constScanLine(y));
-      const auto* b = reinterpret_cast<const QRgb*>(baseline.constScanLine(y));
-      for (int x = 0; x < image.width(); ++x) {
-        const int dr = std::abs(qRed(a[x]) - qRed(b[x])), dg = std::abs(qGreen(a[x]) - qGreen(b[x])),
-                  db = std::abs(qBlue(a[x]) - qBlue(b[x]));
-        sumAbs += dr + dg + db;
-        if (std::max({dr, dg, db}) > kChannelTolerance) ++differing;
-      }
-    }
-    const double pixels = double(image.width()) * image.height();
-    const double fraction = differing / pixels, mean = sumAbs / (3 * pixels);
-    const QString report = QString("%1: %2% of pixels differ by more than %3 (limit %4%), mean absolute difference %5 (limit %6)")
-                               .arg(scene)
-                               .arg(100 * fraction, 0, 'f', 3)
-                               .arg(kChannelTolerance)
-                               .arg(100 * kMaxDifferingFraction)
-                               .arg(mean, 0, 'f', 3)
-                               .arg(kMaxMeanAbsDifference);
-    if (fraction > kMaxDifferingFraction || mean > kMaxMeanAbsDifference) {
-      image.save(QDir::temp().filePath(scene + "-heatmap-actual.png"), "PNG");
-      QFAIL(qPrintable(report + "; the rendering is in " + QDir::temp().filePath(scene + "-heatmap-actual.png")));
-    }
+    QString report;
+    if (!test::matchesBaseline(image, scene + "-heatmap", report)) QFAIL(qPrintable(report));
     qInfo("%s", qPrintable(report));
   }
 };
