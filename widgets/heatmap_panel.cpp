@@ -13,6 +13,7 @@
 #include <QPushButton>
 #include <QSpinBox>
 #include <QVBoxLayout>
+#include <algorithm>
 #include <cmath>
 
 #include "jobs/statics_jobs.h"
@@ -52,6 +53,54 @@ QStringList HeatmapLegend::labels() const {
   for (int i = 0; i <= 4; ++i) out << tickText(scale_.valueAt(i / 4.0));
   out << tr("+∞ (%1): %n point(s)", nullptr, static_cast<int>(infinite_)).arg(HeatmapScale::infinityColorName());
   return out;
+}
+
+HeatmapHistogram::HeatmapHistogram(QWidget* parent) : QWidget(parent) {
+  setObjectName(QStringLiteral("heatmapHistogram"));
+  setSizePolicy(QSizePolicy::Preferred, QSizePolicy::Fixed);
+  setToolTip(tr("how many field points have each robustness: bins along the colour scale, +∞ on the right"));
+}
+
+void HeatmapHistogram::setValues(const std::vector<double>& values, const HeatmapScale& scale) {
+  scale_ = scale;
+  counts_.assign(values.empty() ? 0 : kBins, 0);
+  infinite_ = 0;
+  for (double v : values) {
+    if (std::isinf(v) && v > 0) {
+      ++infinite_;
+      continue;
+    }
+    if (!std::isfinite(v)) continue;
+    const int bin = std::clamp(static_cast<int>(scale.position(v) * kBins), 0, kBins - 1);
+    ++counts_[static_cast<std::size_t>(bin)];
+  }
+  update();
+}
+
+void HeatmapHistogram::paintEvent(QPaintEvent*) {
+  QPainter p(this);
+  if (counts_.empty()) return;
+  int highest = std::max(infinite_, 1);
+  for (int c : counts_) highest = std::max(highest, c);
+  const int bars = kBins + (infinite_ > 0 ? 2 : 0);  // a gap, then the +∞ bar
+  const double w = double(width() - 2) / bars, h = height() - 14;
+  p.setPen(Qt::NoPen);
+  for (int b = 0; b < kBins; ++b) {
+    const double bh = h * counts_[static_cast<std::size_t>(b)] / highest;
+    p.setBrush(HeatmapScale::viridis((b + 0.5) / kBins));
+    p.drawRect(QRectF(1 + b * w, h - bh, std::max(1.0, w - 1), bh));
+  }
+  if (infinite_ > 0) {
+    const double bh = h * infinite_ / highest;
+    p.setBrush(HeatmapScale::infinityColor());
+    p.drawRect(QRectF(1 + (kBins + 1) * w, h - bh, std::max(1.0, w - 1), bh));
+  }
+  p.setPen(palette().color(QPalette::WindowText));
+  p.drawLine(QPointF(0, h + 0.5), QPointF(width(), h + 0.5));
+  QFont f = font();
+  f.setPointSizeF(f.pointSizeF() * 0.8);
+  p.setFont(f);
+  p.drawText(QRectF(0, h + 1, width(), 13), Qt::AlignLeft | Qt::AlignVCenter, tr("peak %1 points").arg(highest));
 }
 
 void HeatmapLegend::paintEvent(QPaintEvent*) {
@@ -181,9 +230,36 @@ HeatmapPanel::HeatmapPanel(app::SceneDocument* document, QWidget* parent) : QWid
   log_ = new QCheckBox(tr("Log scale"), this);
   log_->setObjectName(QStringLiteral("heatmapLog"));
   log_->setChecked(true);  // robustness spans decades: linear colours would hide all but the outliers
-  layout->addWidget(log_);
+  auto* rangeRow = new QHBoxLayout;
+  autoRange_ = new QCheckBox(tr("Auto range"), this);
+  autoRange_->setObjectName(QStringLiteral("heatmapAutoRange"));
+  autoRange_->setChecked(true);
+  autoRange_->setToolTip(tr("colours from the field's smallest to its largest finite value; unchecked: the range "
+                            "typed beside it (values outside take the end colours)"));
+  const auto rangeBox = [this](const char* name, double value) {
+    auto* box = new QDoubleSpinBox(this);
+    box->setObjectName(QString::fromLatin1(name));
+    box->setRange(0, 1e5);
+    box->setDecimals(2);
+    box->setValue(value);
+    box->setSuffix(QStringLiteral(" N"));
+    box->setEnabled(false);
+    return box;
+  };
+  rangeMin_ = rangeBox("heatmapRangeMin", 0.1);
+  rangeMax_ = rangeBox("heatmapRangeMax", 100);
+  rangeRow->addWidget(log_);
+  rangeRow->addWidget(autoRange_);
+  layout->addLayout(rangeRow);
+  auto* fixedRow = new QHBoxLayout;
+  fixedRow->addWidget(rangeMin_, 1);
+  fixedRow->addWidget(new QLabel(QStringLiteral("–"), this));
+  fixedRow->addWidget(rangeMax_, 1);
+  layout->addLayout(fixedRow);
   legend_ = new HeatmapLegend(this);
   layout->addWidget(legend_);
+  histogram_ = new HeatmapHistogram(this);
+  layout->addWidget(histogram_);
   summary_ = new QLabel(this);
   summary_->setObjectName(QStringLiteral("heatmapSummary"));
   summary_->setWordWrap(true);
@@ -193,11 +269,28 @@ HeatmapPanel::HeatmapPanel(app::SceneDocument* document, QWidget* parent) : QWid
   pointInfo_->setWordWrap(true);
   pointInfo_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   layout->addWidget(pointInfo_);
+  clearPins_ = new QPushButton(tr("Clear Pinned Labels"), this);
+  clearPins_->setObjectName(QStringLiteral("heatmapClearPins"));
+  clearPins_->setToolTip(tr("a click on a heatmap point pins its value as a label in the view; a second click unpins it"));
+  clearPins_->setEnabled(false);
+  layout->addWidget(clearPins_);
   layout->addStretch(1);
+  connect(clearPins_, &QPushButton::clicked, this, &HeatmapPanel::clearPins);
 
   connect(compute_, &QPushButton::clicked, this, &HeatmapPanel::compute);
   connect(cancel_, &QPushButton::clicked, this, &HeatmapPanel::cancel);
   connect(log_, &QCheckBox::toggled, this, &HeatmapPanel::setLogScale);
+  connect(autoRange_, &QCheckBox::toggled, this, [this](bool on) {
+    rangeMin_->setEnabled(!on);
+    rangeMax_->setEnabled(!on);
+    if (!on && field_) {  // start from the range on display
+      const QSignalBlocker a(rangeMin_), b(rangeMax_);
+      rangeMin_->setValue(scale_.min());
+      rangeMax_->setValue(scale_.max());
+    }
+    updateScale();
+  });
+  for (QDoubleSpinBox* box : {rangeMin_, rangeMax_}) connect(box, &QDoubleSpinBox::valueChanged, this, [this] { updateScale(); });
   connect(document_, &app::SceneDocument::changed, this, [this] {
     if (!field_) return;
     const SceneSpec& scene = document_->scene();
@@ -267,6 +360,7 @@ void HeatmapPanel::jobEnded() {
   app::RobustnessJob* job = job_.get();
   switch (job->state()) {
     case app::Job::State::Finished: {
+      clearPins();  // they were points of the old field
       field_ = job->cloud();
       modes_ = job->modes();
       certainties_ = job->certainties();
@@ -312,6 +406,20 @@ QString HeatmapPanel::checkSummary() const {
                          : tr("; %1 certified, %2 solved by the LP").arg(certified).arg(solved);
 }
 
+void HeatmapPanel::setColorRange(bool automatic, double min, double max) {
+  {
+    const QSignalBlocker a(rangeMin_), b(rangeMax_), c(autoRange_);
+    autoRange_->setChecked(automatic);
+    rangeMin_->setEnabled(!automatic);
+    rangeMax_->setEnabled(!automatic);
+    if (!automatic) {
+      rangeMin_->setValue(min);
+      rangeMax_->setValue(max);
+    }
+  }
+  updateScale();
+}
+
 void HeatmapPanel::setLogScale(bool log) {
   if (log_->isChecked() != log) return log_->setChecked(log);  // re-enters through toggled
   if (field_ && scale_.isLog() == log) return;                 // already shown so
@@ -322,8 +430,12 @@ void HeatmapPanel::updateScale() {
   std::size_t infinite = 0;
   if (field_) {
     const auto& values = field_->scalar("robustness")->values;
-    scale_ = HeatmapScale(values, log_->isChecked());
+    scale_ = autoRange_->isChecked() ? HeatmapScale(values, log_->isChecked())
+                                     : HeatmapScale(rangeMin_->value(), rangeMax_->value(), log_->isChecked());
     for (double v : values) infinite += std::isinf(v) ? 1 : 0;
+    histogram_->setValues(values, scale_);
+  } else {
+    histogram_->setValues({}, scale_);
   }
   legend_->setScale(scale_, infinite, field_.has_value());
   Q_EMIT fieldChanged();
@@ -335,6 +447,7 @@ void HeatmapPanel::clearField() {
   field_.reset();
   modes_.clear();
   certainties_.clear();
+  clearPins();
   summary_->setText(had ? tr("The scene changed: compute the heatmap again.") : QString());
   if (!isRunning()) {
     progress_->setValue(0);
@@ -342,6 +455,33 @@ void HeatmapPanel::clearField() {
   }
   showPoint(-1);
   updateScale();
+}
+
+void HeatmapPanel::togglePin(int index) {
+  if (!field_ || index < 0 || index >= static_cast<int>(field_->size())) return;
+  const auto it = std::find(pins_.begin(), pins_.end(), index);
+  if (it != pins_.end()) pins_.erase(it);
+  else pins_.push_back(index);
+  clearPins_->setEnabled(!pins_.empty());
+  Q_EMIT pinsChanged();
+}
+
+void HeatmapPanel::clearPins() {
+  if (pins_.empty()) return;
+  pins_.clear();
+  clearPins_->setEnabled(false);
+  Q_EMIT pinsChanged();
+}
+
+std::vector<std::pair<Eigen::Vector3d, QString>> HeatmapPanel::pinnedLabels() const {
+  std::vector<std::pair<Eigen::Vector3d, QString>> out;
+  if (!field_) return out;
+  const auto& values = field_->scalar("robustness")->values;
+  for (int i : pins_) {
+    const auto u = static_cast<std::size_t>(i);
+    out.emplace_back(field_->points[u], tr("R = %1").arg(app::formatNewtons(values[u])));
+  }
+  return out;
 }
 
 void HeatmapPanel::showPoint(int index) {

@@ -51,6 +51,30 @@ class HeatmapLegend : public QWidget {
   bool have_ = false;
 };
 
+/// A histogram of the field's values along the scale: bins equal in the scale's units (log or linear), each
+/// bar in the map's colour at its centre, values outside the range counted in the end bins, +∞ as a last
+/// bar in its colour.
+class HeatmapHistogram : public QWidget {
+  Q_OBJECT
+ public:
+  static constexpr int kBins = 24;
+  explicit HeatmapHistogram(QWidget* parent = nullptr);
+  void setValues(const std::vector<double>& values, const HeatmapScale& scale);
+  /// counts per bin (kBins, empty without values) and of +∞
+  const std::vector<int>& counts() const { return counts_; }
+  int infinite() const { return infinite_; }
+  QSize sizeHint() const override { return {280, 70}; }
+  QSize minimumSizeHint() const override { return {160, 50}; }
+
+ protected:
+  void paintEvent(QPaintEvent* event) override;
+
+ private:
+  HeatmapScale scale_;
+  std::vector<int> counts_;
+  int infinite_ = 0;
+};
+
 class HeatmapPanel : public QWidget {
   Q_OBJECT
 
@@ -70,6 +94,13 @@ class HeatmapPanel : public QWidget {
   /// The running job (tests), or nullptr.
   app::RobustnessJob* job() const { return job_.get(); }
   HeatmapLegend* legend() const { return legend_; }
+  HeatmapHistogram* histogram() const { return histogram_; }
+  /// Field points whose value is pinned as a label in the view (a click on a point pins or unpins it).
+  const std::vector<int>& pins() const { return pins_; }
+  /// the pinned points' positions and texts ("R = 3.16 N"), for the view
+  std::vector<std::pair<Eigen::Vector3d, QString>> pinnedLabels() const;
+  /// Colour range: automatic (the field's finite min to max), or fixed to [min, max] N.
+  void setColorRange(bool automatic, double min = 0, double max = 1);
   /// Write the field as PLY (binary, "robustness" property); false with `error` when there is none or it fails.
   bool exportPly(const QString& path, QString* error) const;
 
@@ -79,11 +110,15 @@ class HeatmapPanel : public QWidget {
   void setLogScale(bool log);
   /// Show the value of field point `index` (-1: none) in "heatmapPointInfo".
   void showPoint(int index);
+  /// pin point `index`'s value as a label in the view, or unpin it if it is pinned
+  void togglePin(int index);
+  void clearPins();
   void clearField();
 
  Q_SIGNALS:
   /// the field or its colours changed (new field, cleared, log toggled)
   void fieldChanged();
+  void pinsChanged();
   /// a one-line outcome for the status bar
   void message(const QString& text);
   /// a computation started or ended (isRunning() says which)
@@ -101,6 +136,8 @@ class HeatmapPanel : public QWidget {
   std::vector<std::string> modes_;
   std::vector<RobustnessResult::Certainty> certainties_;
   HeatmapScale scale_;
+  std::vector<int> pins_;
+  QPushButton* clearPins_;
   // what the field was computed for
   std::vector<BodySpec> fieldBodies_;
   SceneSettings fieldSettings_;
@@ -116,7 +153,11 @@ class HeatmapPanel : public QWidget {
   QPushButton* cancel_;
   QProgressBar* progress_;
   QCheckBox* log_;
+  QCheckBox* autoRange_;
+  QDoubleSpinBox* rangeMin_;
+  QDoubleSpinBox* rangeMax_;
   HeatmapLegend* legend_;
+  HeatmapHistogram* histogram_;
   QLabel* summary_;
   QLabel* pointInfo_;
 };

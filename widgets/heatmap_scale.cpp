@@ -34,6 +34,12 @@ HeatmapScale::HeatmapScale(const std::vector<double>& values, bool log) : log_(l
   if (max_ <= min_) max_ = log ? min_ * 10 : min_ + 1;
 }
 
+HeatmapScale::HeatmapScale(double min, double max, bool log) : min_(min), max_(max), log_(log) {
+  if (!(max_ > 0) && log) max_ = 1;
+  if (log && !(min_ > 0)) min_ = max_ / 1e6;
+  if (!(max_ > min_)) max_ = log ? min_ * 10 : min_ + 1;
+}
+
 double HeatmapScale::position(double value) const {
   if (std::isinf(value)) return value > 0 ? 1 : 0;
   double t;

@@ -12,6 +12,8 @@ class HeatmapScale {
   HeatmapScale() = default;
   /// Range from the finite values (ignores +inf); `log` maps log10 of the values.
   HeatmapScale(const std::vector<double>& values, bool log);
+  /// A fixed range [min, max] (N); on a log scale min must be > 0 (a smaller one is raised to max / 1e6).
+  HeatmapScale(double min, double max, bool log);
 
   double min() const { return min_; }
   double max() const { return max_; }

@@ -147,6 +147,8 @@ MainWindow::MainWindow(QWidget* parent)
   });
   connect(view_, &SceneView::fieldPointHovered, heatmap_, &HeatmapPanel::showPoint);
   connect(view_, &SceneView::fieldPointClicked, heatmap_, &HeatmapPanel::showPoint);
+  connect(view_, &SceneView::fieldPointClicked, heatmap_, &HeatmapPanel::togglePin);
+  connect(heatmap_, &HeatmapPanel::pinsChanged, this, [this] { view_->setPinnedLabels(heatmap_->pinnedLabels()); });
 
   // messages
   auto show = [this](const QString& text) { statusBar()->showMessage(text, 8000); };
@@ -267,6 +269,22 @@ void MainWindow::createMenus() {
   QAction* reset = view->addAction(tr("&Reset Camera"), view_, &SceneView::resetCamera);
   reset->setObjectName(QStringLiteral("actionResetCamera"));
   reset->setShortcut(Qt::Key_Home);
+  const auto preset = [this, view](const QString& text, const char* name, ViewPreset which, QKeySequence key) {
+    QAction* a = view->addAction(text, view_, [this, which] { view_->setViewPreset(which); });
+    a->setObjectName(QString::fromLatin1(name));
+    a->setShortcut(key);
+  };
+  preset(tr("&Top View"), "actionViewTop", ViewPreset::Top, QKeySequence(Qt::CTRL | Qt::Key_7));
+  preset(tr("&Front View"), "actionViewFront", ViewPreset::Front, QKeySequence(Qt::CTRL | Qt::Key_1));
+  preset(tr("&Side View"), "actionViewSide", ViewPreset::Side, QKeySequence(Qt::CTRL | Qt::Key_3));
+  QAction* ortho = view->addAction(tr("&Orthographic"));
+  ortho->setObjectName(QStringLiteral("actionOrthographic"));
+  ortho->setCheckable(true);
+  ortho->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_5));
+  connect(ortho, &QAction::toggled, view_, &SceneView::setOrthographic);
+  QAction* fit = view->addAction(tr("Fit to &Selection"), view_, &SceneView::fitToSelection);
+  fit->setObjectName(QStringLiteral("actionFitSelection"));
+  fit->setShortcut(QKeySequence(Qt::Key_F));
   view->addSeparator();
   for (const char* name : {"sceneTreeDock", "inspectorDock", "heatmapDock", "placementDock", "denoisingDock", "studioDock", "trainingDock"}) {
     QAction* toggle = findChild<QDockWidget*>(QString::fromLatin1(name))->toggleViewAction();

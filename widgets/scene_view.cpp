@@ -15,6 +15,7 @@
 #include <vtkRenderer.h>
 #include <vtkLookupTable.h>
 #include <vtkScalarBarActor.h>
+#include <vtkProp.h>
 #include <vtkTextActor.h>
 #include <vtkTextProperty.h>
 
@@ -50,18 +51,21 @@ QColor toQColor(const Eigen::Vector3d& rgb) {
   return QColor::fromRgbF(c(rgb.x()), c(rgb.y()), c(rgb.z()));
 }
 
-// frame `box` seen from azimuth 25° (right of the −y axis) and elevation 22°, filling ~85% of the view
-void frameBox(vtkCamera* camera, const Aabb& box, double aspect) {
+// frame `box` seen from `azimuth` (degrees right of the −y axis) and `elevation` (above the horizon), filling
+// ~85% of the view; a perspective camera moves back, a parallel one sets its scale
+void frameBox(vtkCamera* camera, const Aabb& box, double aspect, double azimuthDeg = 25, double elevationDeg = 22) {
   constexpr double kPi = 3.14159265358979323846;
-  const double azimuth = 25 * kPi / 180, elevation = 22 * kPi / 180, viewAngle = 30;
+  const double azimuth = azimuthDeg * kPi / 180, elevation = elevationDeg * kPi / 180, viewAngle = 30;
   const Eigen::Vector3d back(std::sin(azimuth) * std::cos(elevation), -std::cos(azimuth) * std::cos(elevation),
                              std::sin(elevation));  // from the focal point towards the camera
   const Eigen::Vector3d forward = -back;
-  const Eigen::Vector3d right = forward.cross(Eigen::Vector3d::UnitZ()).normalized();
+  // looking straight down the screen's up is +y (north), otherwise the world's z
+  const Eigen::Vector3d right = std::abs(forward.z()) > 0.999 ? Eigen::Vector3d::UnitX()
+                                                              : Eigen::Vector3d(forward.cross(Eigen::Vector3d::UnitZ()).normalized());
   const Eigen::Vector3d up = right.cross(forward);
   const double tanV = std::tan(viewAngle / 2 * kPi / 180), tanH = tanV * aspect, fill = 0.85;
   const Eigen::Vector3d center = box.center();
-  double distance = 1e-3;
+  double distance = 1e-3, halfHeight = 1e-3;
   for (int corner = 0; corner < 8; ++corner) {
     const Eigen::Vector3d p((corner & 1) ? box.max.x() : box.min.x(), (corner & 2) ? box.max.y() : box.min.y(),
                             (corner & 4) ? box.max.z() : box.min.z());
@@ -69,12 +73,14 @@ void frameBox(vtkCamera* camera, const Aabb& box, double aspect) {
     const double depth = d.dot(forward);
     distance = std::max({distance, std::abs(d.dot(right)) / (tanH * fill) - depth,
                          std::abs(d.dot(up)) / (tanV * fill) - depth});
+    halfHeight = std::max({halfHeight, std::abs(d.dot(up)) / fill, std::abs(d.dot(right)) / (fill * aspect)});
   }
   const Eigen::Vector3d eye = center + distance * back;
   camera->SetViewAngle(viewAngle);
   camera->SetFocalPoint(center.data());
   camera->SetPosition(eye.data());
   camera->SetViewUp(up.data());
+  camera->SetParallelScale(halfHeight);
 }
 
 }  // namespace
@@ -94,9 +100,24 @@ struct SceneView::Impl {
   SceneSpec scene;             // what is drawn (poses for dragging)
   std::optional<BodyGeometry> objectGeometry;
   BodyProps objectProps;
-  vtkSmartPointer<vtkActor> dropLine, dropMark;  // from a floating object down to the surface below it
+  vtkSmartPointer<vtkActor> dropLine, dropMark;  // from a floating object (or a dragged body) down to the surface below
+  vtkSmartPointer<vtkTextActor> dropLabel;        // and its height above that surface
+  QString dropText;
   Eigen::Vector3d dropFrom_W = Eigen::Vector3d::Zero(), dropTo_W = Eigen::Vector3d::Zero();
   void buildDropLine();
+  void refreshDropLine() {
+    if (dropLine) renderer->RemoveActor(dropLine);
+    if (dropMark) renderer->RemoveActor(dropMark);
+    if (dropLabel) renderer->RemoveViewProp(dropLabel);
+    dropLine = dropMark = nullptr;
+    dropLabel = nullptr;
+    dropText.clear();
+    buildDropLine();
+    widget->update();
+  }
+  ViewPreset preset = ViewPreset::Default;
+  void frame(int w, int h, const Aabb& box);  // the camera on `box` from the preset's direction
+  std::vector<vtkSmartPointer<vtkProp>> pinProps;  // pinned heatmap labels and their dots
   ViewOverlay overlay;  // the denoising panel's ghosts, path and arrows
   std::vector<vtkSmartPointer<vtkActor>> overlayActors;
   int ghostsDrawn = 0, arrowsDrawn = 0;
@@ -227,6 +248,9 @@ void SceneView::Impl::clearScene() {
   if (dropLine) renderer->RemoveActor(dropLine);
   if (dropMark) renderer->RemoveActor(dropMark);
   dropLine = dropMark = nullptr;
+  if (dropLabel) renderer->RemoveViewProp(dropLabel);
+  dropLabel = nullptr;
+  dropText.clear();
   for (const auto& a : overlayActors) renderer->RemoveActor(a);
   overlayActors.clear();
   ghostsDrawn = arrowsDrawn = 0;
@@ -265,6 +289,7 @@ void SceneView::showPoses(const std::vector<Pose>& X_WB) {
   for (vtkActor* a : {d.dropLine.Get(), d.dropMark.Get()}) {
     if (a) a->SetVisibility(X_WB.empty());  // they belong to the poses of the scene
   }
+  if (d.dropLabel) d.dropLabel->SetVisibility(X_WB.empty());
   d.renderer->ResetCameraClippingRange();
   d.widget->update();
 }
@@ -317,12 +342,12 @@ void SceneView::Impl::build(SceneView* self, const SceneSpec& scene) {
       d.objectProps.surface->GetProperty()->SetOpacity(0.85);
       d.renderer->AddActor(d.objectProps.surface);
       d.renderer->AddActor(d.objectProps.edges);
-      d.buildDropLine();
     } else {
       failure = QString::fromStdString(diag.format());
     }
   }
   d.buildGrid();
+  if (failure.isEmpty()) d.buildDropLine();
   d.buildOverlay();
   if (d.cloudVisible) d.showCloud(self);
   if (keepHighlight >= 0 && keepHighlight < static_cast<int>(d.bodies.size())) {
@@ -453,12 +478,68 @@ void SceneView::setCloudNormalsVisible(bool visible) {
 }
 
 void SceneView::resetCamera() {
-  vtkCamera* camera = impl_->renderer->GetActiveCamera();
-  const double aspect = width() > 0 && height() > 0 ? double(width()) / height() : 1.6;
-  frameBox(camera, impl_->focus, aspect);
-  impl_->renderer->ResetCameraClippingRange();
+  impl_->preset = ViewPreset::Default;
+  impl_->frame(width(), height(), impl_->focus);
   impl_->cameraMovedByUser = false;
+}
+
+void SceneView::Impl::frame(int w, int h, const Aabb& box) {
+  vtkCamera* camera = renderer->GetActiveCamera();
+  const double aspect = w > 0 && h > 0 ? double(w) / h : 1.6;
+  switch (preset) {
+    case ViewPreset::Default: frameBox(camera, box, aspect); break;
+    case ViewPreset::Top: frameBox(camera, box, aspect, 0, 90); break;
+    case ViewPreset::Front: frameBox(camera, box, aspect, 0, 0); break;
+    case ViewPreset::Side: frameBox(camera, box, aspect, 90, 0); break;
+  }
+  renderer->ResetCameraClippingRange();
+  widget->update();
+}
+
+void SceneView::setViewPreset(ViewPreset preset) {
+  impl_->preset = preset;
+  impl_->frame(width(), height(), impl_->focus);
+}
+
+void SceneView::setOrthographic(bool on) {
+  vtkCamera* camera = impl_->renderer->GetActiveCamera();
+  if (on && !camera->GetParallelProjection()) {
+    // the parallel view shows at the focal point what the perspective one showed there
+    const double distance = camera->GetDistance();
+    camera->SetParallelScale(distance * std::tan(camera->GetViewAngle() / 2 * 3.14159265358979323846 / 180));
+  }
+  camera->SetParallelProjection(on);
+  impl_->renderer->ResetCameraClippingRange();
   impl_->widget->update();
+}
+
+bool SceneView::isOrthographic() const { return impl_->renderer->GetActiveCamera()->GetParallelProjection() != 0; }
+
+void SceneView::fitToSelection() {
+  Impl& d = *impl_;
+  Aabb box;
+  if (d.highlighted >= 0 && d.highlighted < static_cast<int>(d.geometry.size())) {
+    box = worldBoundingBox(d.geometry[static_cast<std::size_t>(d.highlighted)]);
+  } else if (d.objectGeometry) {
+    box = worldBoundingBox(*d.objectGeometry);
+  } else {
+    box = d.focus;
+  }
+  d.frame(width(), height(), box);
+}
+
+Eigen::Vector3d SceneView::cameraDirection() const {
+  vtkCamera* camera = impl_->renderer->GetActiveCamera();
+  double p[3], f[3];
+  camera->GetPosition(p);
+  camera->GetFocalPoint(f);
+  return (Eigen::Vector3d(p[0], p[1], p[2]) - Eigen::Vector3d(f[0], f[1], f[2])).normalized();
+}
+
+Eigen::Vector3d SceneView::cameraFocus() const {
+  double f[3];
+  impl_->renderer->GetActiveCamera()->GetFocalPoint(f);
+  return {f[0], f[1], f[2]};
 }
 
 void SceneView::setHighlightedBody(int body) {
@@ -542,14 +623,20 @@ void SceneView::Impl::showHover(int index) {
 // the vertical through the object's centre, from its lowest point down to the highest scene surface below
 // (the scene's triangles crossed by that vertical): where a drop would land it
 void SceneView::Impl::buildDropLine() {
-  if (!objectGeometry) return;
-  const Eigen::Isometry3d X_WO = objectGeometry->X_WB.isometry();
+  // the body being dragged (not turned), else the object to place
+  const bool dragged = dragging && !rotating && dragBody >= 0 && dragBody < static_cast<int>(geometry.size());
+  const BodyGeometry* body = dragged ? &geometry[static_cast<std::size_t>(dragBody)] : objectGeometry ? &*objectGeometry : nullptr;
+  if (!body) return;
+  const Eigen::Isometry3d X_WB = body->X_WB.isometry();
   double bottom = std::numeric_limits<double>::infinity();
-  for (const auto& v : objectGeometry->hull_B.vertices) bottom = std::min(bottom, (X_WO * v).z());
-  const Eigen::Vector2d c = X_WO.translation().head<2>();
+  for (const auto& v : body->hull_B.vertices) bottom = std::min(bottom, (X_WB * v).z());
+  const Eigen::Vector2d c = X_WB.translation().head<2>();
   double below = -std::numeric_limits<double>::infinity();
-  for (const BodyGeometry& body : geometry) {
-    const TriangleMesh mesh = body.surface_B.transformed(body.X_WB.isometry());
+  std::string belowName;
+  for (std::size_t i = 0; i < geometry.size(); ++i) {
+    if (dragged && static_cast<int>(i) == dragBody) continue;
+    const BodyGeometry& other = geometry[i];
+    const TriangleMesh mesh = other.surface_B.transformed(other.X_WB.isometry());
     for (const auto& t : mesh.triangles) {
       const Eigen::Vector3d &a = mesh.vertices[static_cast<std::size_t>(t[0])], &b = mesh.vertices[static_cast<std::size_t>(t[1])],
                             &p = mesh.vertices[static_cast<std::size_t>(t[2])];
@@ -560,7 +647,10 @@ void SceneView::Impl::buildDropLine() {
       const double w = ((b.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (b.y() - a.y())) / det;
       if (u < -1e-9 || w < -1e-9 || u + w > 1 + 1e-9) continue;
       const double z = a.z() + u * (b.z() - a.z()) + w * (p.z() - a.z());
-      if (z <= bottom + 1e-6) below = std::max(below, z);
+      if (z <= bottom + 1e-6 && z > below) {
+        below = z;
+        belowName = i < scene.bodies.size() ? scene.bodies[i].name : std::string();
+      }
     }
   }
   if (!std::isfinite(below) || bottom - below < 1e-3) return;
@@ -576,6 +666,23 @@ void SceneView::Impl::buildDropLine() {
   landing.points = {dropTo_W};
   dropMark = makeColoredCloudPoints(landing, {{25, 25, 30}}, 12);
   renderer->AddActor(dropMark);
+  // its height, beside the line's midpoint
+  const double h = bottom - below;
+  dropText = h < 1 ? QString::asprintf("%.1f cm above %s", h * 100, belowName.c_str())
+                   : QString::asprintf("%.3f m above %s", h, belowName.c_str());
+  dropLabel = vtkSmartPointer<vtkTextActor>::New();
+  dropLabel->SetInput(dropText.toUtf8().constData());
+  vtkTextProperty* text = dropLabel->GetTextProperty();
+  text->SetFontSize(14);
+  text->BoldOn();
+  text->SetColor(0.1, 0.1, 0.12);
+  text->SetBackgroundColor(1, 1, 1);
+  text->SetBackgroundOpacity(0.7);
+  dropLabel->GetPositionCoordinate()->SetCoordinateSystemToWorld();
+  const Eigen::Vector3d mid = 0.5 * (dropFrom_W + dropTo_W);
+  dropLabel->GetPositionCoordinate()->SetValue(mid.x(), mid.y(), mid.z());
+  dropLabel->PickableOff();
+  renderer->AddViewProp(dropLabel);
 }
 
 void SceneView::Impl::buildOverlay() {
@@ -624,6 +731,38 @@ const ViewOverlay& SceneView::overlay() const { return impl_->overlay; }
 int SceneView::ghostsDrawn() const { return impl_->ghostsDrawn; }
 int SceneView::arrowsDrawn() const { return impl_->arrowsDrawn; }
 bool SceneView::isPathDrawn() const { return impl_->pathDrawn; }
+
+void SceneView::setPinnedLabels(const std::vector<std::pair<Eigen::Vector3d, QString>>& labels) {
+  Impl& d = *impl_;
+  for (const auto& p : d.pinProps) d.renderer->RemoveViewProp(p);
+  d.pinProps.clear();
+  for (const auto& [p_W, text] : labels) {
+    auto label = vtkSmartPointer<vtkTextActor>::New();
+    label->SetInput(text.toUtf8().constData());
+    vtkTextProperty* t = label->GetTextProperty();
+    t->SetFontSize(13);
+    t->SetColor(0.08, 0.08, 0.1);
+    t->SetBackgroundColor(1, 1, 0.85);
+    t->SetBackgroundOpacity(0.85);
+    t->SetFrame(true);
+    t->SetFrameColor(0.2, 0.2, 0.2);
+    label->GetPositionCoordinate()->SetCoordinateSystemToWorld();
+    label->GetPositionCoordinate()->SetValue(p_W.x(), p_W.y(), p_W.z());
+    label->PickableOff();
+    d.renderer->AddViewProp(label);
+    d.pinProps.emplace_back(label);
+    PointCloud dot;
+    dot.points = {p_W};
+    auto marker = makeColoredCloudPoints(dot, {{20, 20, 25}}, 9);
+    d.renderer->AddActor(marker);
+    d.pinProps.emplace_back(marker);
+  }
+  d.widget->update();
+}
+
+int SceneView::pinnedLabelCount() const { return static_cast<int>(impl_->pinProps.size() / 2); }
+
+QString SceneView::dropHeightText() const { return impl_->dropText; }
 
 bool SceneView::dropLine(Eigen::Vector3d& from_W, Eigen::Vector3d& to_W) const {
   if (!impl_->dropLine) return false;
@@ -734,6 +873,7 @@ bool SceneView::eventFilter(QObject* watched, QEvent* event) {
           d.dragBody = body;
           d.grab_W = p;
           d.dragStart_W = d.lastDrag_W = bodyPosition(body);
+          d.refreshDropLine();  // the dragged body's line and height
           return true;  // the camera does not move
         }
       }
@@ -792,6 +932,7 @@ bool SceneView::eventFilter(QObject* watched, QEvent* event) {
         return true;
       }
       if (wasDragging) {
+        d.refreshDropLine();  // back to the object's
         Q_EMIT bodyDragged(d.dragBody, d.lastDrag_W, true);
         return true;
       }
@@ -841,7 +982,7 @@ void SceneView::resizeEvent(QResizeEvent* event) {
     const double side = std::clamp(0.22 * std::min(width(), height()), 110.0, 170.0);
     impl_->axes->SetViewport(0, 0, std::min(1.0, side / width()), std::min(1.0, side / height()));
   }
-  if (!impl_->cameraMovedByUser) resetCamera();  // keep the framing until the user takes the camera
+  if (!impl_->cameraMovedByUser) impl_->frame(width(), height(), impl_->focus);  // keep the framing until the user takes the camera
 }
 
 }  // namespace poise::gui

@@ -40,6 +40,10 @@ struct ViewOverlay {
   bool empty() const { return ghosts.empty() && path_W.size() < 2 && arrows.empty(); }
 };
 
+/// Where the camera looks from: the default (front right, above), or straight down / from the front (−y) /
+/// from the right (+x).
+enum class ViewPreset { Default, Top, Front, Side };
+
 class SceneView : public QWidget {
   Q_OBJECT
 
@@ -81,6 +85,9 @@ class SceneView : public QWidget {
   /// The visible heatmap point drawn nearest to `pos` (widget pixels) within `radius` pixels, or -1: points on
   /// faces turned away from the camera, and points behind the body surface under `pos`, are not visible.
   int fieldPointAt(const QPoint& pos, int radius = 8) const;
+  /// Labels pinned at world points (the heatmap's pinned values), each with a dot; empty: none.
+  void setPinnedLabels(const std::vector<std::pair<Eigen::Vector3d, QString>>& labels);
+  int pinnedLabelCount() const;
   /// The heatmap point drawn enlarged (the one under the mouse or last clicked), or -1.
   int highlightedFieldPoint() const;
   /// Where a world point appears in the view (widget pixels).
@@ -89,10 +96,18 @@ class SceneView : public QWidget {
   int bodyAt(const QPoint& pos) const;
   /// Is the object to place drawn (and its colour)?
   bool hasObject() const;
-  /// The drop line drawn under a floating object: on the vertical through its centre, from the height of its
+  /// The drop line drawn under a floating object (or under the body being dragged): on the vertical through its centre, from the height of its
   /// lowest point down to the first scene surface below; false when there is no object, nothing below it,
   /// or it rests within a millimetre.
   bool dropLine(Eigen::Vector3d& from_W, Eigen::Vector3d& to_W) const;
+  /// The height the drop line shows beside it ("12.5 cm above top"; "" without a drop line). While a body
+  /// is Shift/Ctrl-dragged the line and the height are that body's.
+  QString dropHeightText() const;
+
+  bool isOrthographic() const;
+  /// unit vector from the camera's focal point towards the camera, and that focal point
+  Eigen::Vector3d cameraDirection() const;
+  Eigen::Vector3d cameraFocus() const;
 
   /// Number of bodies drawn.
   int bodyCount() const;
@@ -115,6 +130,12 @@ class SceneView : public QWidget {
   void setCloudNormalsVisible(bool visible);
   /// Frame the movable bodies from the default direction (front right, above).
   void resetCamera();
+  /// Frame the movable bodies from a preset direction.
+  void setViewPreset(ViewPreset preset);
+  /// Parallel projection (true) or perspective; switching keeps what the focal plane shows.
+  void setOrthographic(bool on);
+  /// Frame the highlighted body (else the object to place, else the movable bodies) from the current preset.
+  void fitToSelection();
   /// Outline one body (index into the scene's bodies) or none (-1).
   void setHighlightedBody(int body);
 

@@ -156,6 +156,46 @@ class TestWorkbenchGl : public QObject {
     QVERIFY(!window.heatmapPanel()->scale().isLog());
     QVERIFY(!window.heatmapPanel()->legend()->labels().first().contains("log"));
 
+    // a click pins the point's value as a label in the view; a second click unpins it
+    QCOMPARE(window.sceneView()->pinnedLabelCount(), 0);
+    Q_EMIT window.sceneView()->fieldPointClicked(index);
+    QCOMPARE(window.heatmapPanel()->pins(), std::vector<int>{index});
+    QCOMPARE(window.sceneView()->pinnedLabelCount(), 1);
+    const auto pinned = window.heatmapPanel()->pinnedLabels();
+    QCOMPARE(pinned.front().second, "R = " + app::formatNewtons(field->scalar("robustness")->values[static_cast<std::size_t>(index)]));
+    QVERIFY((pinned.front().first - field->points[static_cast<std::size_t>(index)]).norm() < 1e-12);
+    Q_EMIT window.sceneView()->fieldPointClicked(index);
+    QCOMPARE(window.sceneView()->pinnedLabelCount(), 0);
+    Q_EMIT window.sceneView()->fieldPointClicked(index);
+    for (std::size_t i = 11; i < field->size(); i += 401) Q_EMIT window.sceneView()->fieldPointClicked(static_cast<int>(i));
+    saveShot(window, "workbench-heatmap-pinned.png");
+    window.heatmapPanel()->findChild<QPushButton*>("heatmapClearPins")->click();
+    QCOMPARE(window.sceneView()->pinnedLabelCount(), 0);
+
+    // the histogram counts every point: finite ones in bins along the scale, +∞ apart
+    const auto& values = field->scalar("robustness")->values;
+    const HeatmapHistogram* histogram = window.heatmapPanel()->histogram();
+    int binned = 0;
+    for (int c : histogram->counts()) binned += c;
+    std::size_t infinite = 0;
+    for (double v : values) infinite += std::isinf(v) ? 1 : 0;
+    QCOMPARE(histogram->counts().size(), std::size_t(HeatmapHistogram::kBins));
+    QCOMPARE(static_cast<std::size_t>(binned + histogram->infinite()), values.size());
+    QCOMPARE(static_cast<std::size_t>(histogram->infinite()), infinite);
+    // a fixed colour range: values above it take the top colour, the legend and the bar say the range
+    window.heatmapPanel()->setColorRange(false, 1, 5);
+    QCOMPARE(window.heatmapPanel()->scale().min(), 1.0);
+    QCOMPARE(window.heatmapPanel()->scale().max(), 5.0);
+    const auto colors = window.heatmapPanel()->colors();
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      if (std::isfinite(values[i]) && values[i] >= 5) QCOMPARE(colors[i], HeatmapScale::viridis(1));
+      if (std::isfinite(values[i]) && values[i] <= 1) QCOMPARE(colors[i], HeatmapScale::viridis(0));
+    }
+    QCOMPARE(window.heatmapPanel()->legend()->labels()[1], QStringLiteral("1"));
+    QCOMPARE(window.heatmapPanel()->legend()->labels()[5], QStringLiteral("5"));
+    window.heatmapPanel()->setColorRange(true);
+    QVERIFY(window.heatmapPanel()->scale().max() > 5);
+
     // PLY export round trip
     QTemporaryDir dir;
     QString error;
@@ -201,10 +241,13 @@ class TestWorkbenchGl : public QObject {
     QVERIFY(window.sceneView()->dropLine(from, to));
     QVERIFY2((from - Eigen::Vector3d(0.4, 0, 3.5 - half)).norm() < 1e-4 && (to - Eigen::Vector3d(0.4, 0, 2.3)).norm() < 1e-9,
              qPrintable(QString("(%1 %2 %3) -> (%4 %5 %6)").arg(from.x()).arg(from.y()).arg(from.z()).arg(to.x()).arg(to.y()).arg(to.z())));
+    // its height beside it: 3.5 − half − 2.3 above the top
+    QCOMPARE(window.sceneView()->dropHeightText(), QString::asprintf("%.1f cm above top", (3.5 - half - 2.3) * 100));
     saveShot(window, "workbench-drop-line.png");
     // resting on it: no line
     panel->findChild<QDoubleSpinBox*>("placementZ")->setValue(2.3 + half);
     QVERIFY(!window.sceneView()->dropLine(from, to));
+    QCOMPARE(window.sceneView()->dropHeightText(), QString());
     panel->findChild<QDoubleSpinBox*>("placementZ")->setValue(2.93);
     x->setValue(2.1);  // past |x| = 1.8: the table tips
     QVERIFY(panel->waitIdle(60000));
@@ -416,6 +459,66 @@ class TestWorkbenchGl : public QObject {
     QVERIFY(std::abs(snappedX / 0.05 - std::round(snappedX / 0.05)) < 1e-9);
     undo->trigger();
     QVERIFY(window.document()->scene() == original);
+  }
+
+  void presetViewsOrthographicAndFit() {
+    MainWindow window;
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QVERIFY(window.fileActions()->openFile(scenePath("table.json")));
+    SceneView* view = window.sceneView();
+    const auto near = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return (a - b).norm() < 1e-9; };
+    window.findChild<QAction*>("actionViewTop")->trigger();
+    QVERIFY(near(view->cameraDirection(), Eigen::Vector3d::UnitZ()));
+    window.findChild<QAction*>("actionViewFront")->trigger();
+    QVERIFY(near(view->cameraDirection(), -Eigen::Vector3d::UnitY()));
+    window.findChild<QAction*>("actionViewSide")->trigger();
+    QVERIFY(near(view->cameraDirection(), Eigen::Vector3d::UnitX()));
+    // the default direction again: front right, above
+    window.findChild<QAction*>("actionResetCamera")->trigger();
+    QVERIFY(view->cameraDirection().z() > 0.3 && view->cameraDirection().y() < 0 && view->cameraDirection().x() > 0);
+    const QImage perspective = view->grabImage();
+    auto* ortho = window.findChild<QAction*>("actionOrthographic");
+    ortho->trigger();
+    QVERIFY(view->isOrthographic());
+    QVERIFY(view->grabImage() != perspective);
+    ortho->trigger();
+    QVERIFY(!view->isOrthographic());
+    // fit to the selected body: the camera looks at its centre
+    int top = -1;
+    for (std::size_t i = 0; i < window.document()->scene().bodies.size(); ++i)
+      if (window.document()->scene().bodies[i].name == "top") top = static_cast<int>(i);
+    view->setHighlightedBody(top);
+    window.findChild<QAction*>("actionFitSelection")->trigger();
+    QVERIFY2(near(view->cameraFocus(), window.document()->scene().bodies[static_cast<std::size_t>(top)].X_WB.position),
+             qPrintable(QString("%1 %2 %3").arg(view->cameraFocus().x()).arg(view->cameraFocus().y()).arg(view->cameraFocus().z())));
+  }
+
+  // Ctrl+drag of a scene body: its own drop line and height while it moves, the object's again on release
+  void draggedBodyShowsItsHeight() {
+    MainWindow window;
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QVERIFY(window.fileActions()->openFile(scenePath("table.json")));
+    window.findChild<QAction*>("actionSnapGrid")->setChecked(false);
+    const SceneSpec& scene = window.document()->scene();
+    int top = -1;
+    for (std::size_t i = 0; i < scene.bodies.size(); ++i)
+      if (scene.bodies[i].name == "top") top = static_cast<int>(i);
+    QWidget* gl = window.sceneView()->renderWidget();
+    const QPoint grab = window.sceneView()->project(scene.bodies[static_cast<std::size_t>(top)].X_WB.position +
+                                                    Eigen::Vector3d(0, 0, 0.15)).toPoint();
+    QCOMPARE(window.sceneView()->bodyAt(grab), top);
+    QCOMPARE(window.sceneView()->dropHeightText(), QString());  // it rests on the legs
+    // Ctrl+drag lifts it: while the button is down its height above the legs is shown
+    QTest::mousePress(gl, Qt::LeftButton, Qt::ControlModifier, grab);
+    for (int step = 1; step <= 4; ++step) QTest::mouseMove(gl, grab - QPoint(0, 10 * step));
+    const double lifted = window.document()->scene().bodies[static_cast<std::size_t>(top)].X_WB.position.z() - 2.15;
+    QVERIFY2(lifted > 0.01, qPrintable(QString::number(lifted)));
+    // under its centre, between the legs, is the ground: the top's underside (z = 2) lifted by that much
+    QCOMPARE(window.sceneView()->dropHeightText(), QString::asprintf("%.3f m above ground", 2.0 + lifted));
+    QTest::mouseRelease(gl, Qt::LeftButton, Qt::ControlModifier, grab - QPoint(0, 40));
+    QCOMPARE(window.sceneView()->dropHeightText(), QString());  // no object: no line after the drag
   }
 
   void altDragRotatesABodyInOneUndoStep() {
