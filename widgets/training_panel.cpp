@@ -7,6 +7,7 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QFormLayout>
+#include <QGroupBox>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QLineEdit>
@@ -20,7 +21,9 @@
 #include <cmath>
 
 #include "jobs/ml_jobs.h"
+#include "poise/data_files.h"
 #include "poise/dataset.h"
+#include "poise/diagnostics.h"
 #include "poise/ml/diffusion_model.h"
 
 namespace poise::gui {
@@ -82,6 +85,41 @@ TrainingPanel::TrainingPanel(QWidget* parent) : QWidget(parent) {
   datasetInfo_->setObjectName(QStringLiteral("trainingDataset"));
   datasetInfo_->setWordWrap(true);
   layout->addWidget(datasetInfo_);
+  auto* newBox = new QGroupBox(tr("New Dataset"), this);
+  newBox->setObjectName(QStringLiteral("trainingNewDataset"));
+  newBox->setToolTip(tr("training data from the expert planner, as `poise --no-gui dataset` makes it"));
+  auto* newForm = new QFormLayout(newBox);
+  newScenes_ = new QLineEdit(QStringLiteral("table, cantilever, balance, shelf"), newBox);
+  newScenes_->setObjectName(QStringLiteral("trainingNewScenes"));
+  newScenes_->setToolTip(tr("comma-separated scene files, or shipped scenes' short names"));
+  newObject_ = new QLineEdit(QStringLiteral("cube"), newBox);
+  newObject_->setObjectName(QStringLiteral("trainingNewObject"));
+  newObject_->setToolTip(tr("the object file, or a shipped object's short name"));
+  newPerScene_ = new QSpinBox(newBox);
+  newPerScene_->setObjectName(QStringLiteral("trainingNewPerScene"));
+  newPerScene_->setRange(1, 100000);
+  newPerScene_->setValue(800);
+  newPerScene_->setToolTip(tr("valid placements per scene (the paper: 800)"));
+  newSeed_ = new QSpinBox(newBox);
+  newSeed_->setObjectName(QStringLiteral("trainingNewSeed"));
+  newSeed_->setRange(0, 1000000000);
+  newSeed_->setToolTip(tr("the same seed and parameters give byte-identical files"));
+  auto* folderRow = new QHBoxLayout;
+  newFolder_ = new QLineEdit(newBox);
+  newFolder_->setObjectName(QStringLiteral("trainingNewFolder"));
+  newFolder_->setPlaceholderText(tr("folder to write"));
+  newFolderButton_ = new QPushButton(tr("…"), newBox);
+  folderRow->addWidget(newFolder_, 1);
+  folderRow->addWidget(newFolderButton_);
+  generate_ = new QPushButton(tr("Generate"), newBox);
+  generate_->setObjectName(QStringLiteral("trainingGenerate"));
+  newForm->addRow(tr("scenes"), newScenes_);
+  newForm->addRow(tr("object"), newObject_);
+  newForm->addRow(tr("per scene"), newPerScene_);
+  newForm->addRow(tr("seed"), newSeed_);
+  newForm->addRow(tr("folder"), folderRow);
+  newForm->addRow(generate_);
+  layout->addWidget(newBox);
   auto* form = new QFormLayout;
   exclude_ = new QComboBox(this);
   exclude_->setObjectName(QStringLiteral("trainingExclude"));
@@ -131,7 +169,11 @@ TrainingPanel::TrainingPanel(QWidget* parent) : QWidget(parent) {
   train_->setObjectName(QStringLiteral("trainingTrain"));
   cancel_ = new QPushButton(tr("Cancel"), this);
   cancel_->setObjectName(QStringLiteral("trainingCancel"));
+  resume_ = new QPushButton(tr("Resume"), this);
+  resume_->setObjectName(QStringLiteral("trainingResume"));
+  resume_->setToolTip(tr("continue the model file's checkpoint (<model file>.ckpt) with these options"));
   buttons->addWidget(train_);
+  buttons->addWidget(resume_);
   buttons->addWidget(cancel_);
   layout->addLayout(buttons);
   progress_ = new QProgressBar(this);
@@ -149,6 +191,10 @@ TrainingPanel::TrainingPanel(QWidget* parent) : QWidget(parent) {
   connect(datasetButton_, &QPushButton::clicked, this, &TrainingPanel::chooseDataset);
   connect(outputButton_, &QPushButton::clicked, this, &TrainingPanel::chooseOutput);
   connect(train_, &QPushButton::clicked, this, &TrainingPanel::train);
+  connect(resume_, &QPushButton::clicked, this, &TrainingPanel::resume);
+  connect(generate_, &QPushButton::clicked, this, &TrainingPanel::generateDataset);
+  connect(newFolderButton_, &QPushButton::clicked, this, &TrainingPanel::chooseDatasetFolder);
+  connect(newFolder_, &QLineEdit::textChanged, this, &TrainingPanel::refresh);
   connect(cancel_, &QPushButton::clicked, this, &TrainingPanel::cancel);
   connect(output_, &QLineEdit::textChanged, this, &TrainingPanel::refresh);
   connect(exclude_, &QComboBox::currentIndexChanged, this, [this] {
@@ -207,14 +253,18 @@ void TrainingPanel::chooseOutput() {
   if (!path.isEmpty()) output_->setText(path);
 }
 
-void TrainingPanel::train() {
-  if (job_ || dataset_.isEmpty() || output_->text().isEmpty()) return;
+void TrainingPanel::train() { startTraining(false); }
+void TrainingPanel::resume() { startTraining(true); }
+
+void TrainingPanel::startTraining(bool resume) {
+  if (isBusy() || dataset_.isEmpty() || output_->text().isEmpty()) return;
+  if (resume && !QFileInfo::exists(output_->text() + QStringLiteral(".ckpt"))) return;
   const ml::TrainOptions options = trainOptions();
   const QString excluded = exclude_->currentIndex() <= 0 ? QString() : exclude_->currentText();
-  job_ = new app::TrainJob(dataset_, excluded, options, output_->text(), robustnessInput_->value(), this);
+  job_ = new app::TrainJob(dataset_, excluded, options, output_->text(), robustnessInput_->value(), resume, this);
   plot_->setLosses({});
   progress_->setValue(0);
-  status_->setText(tr("Training…"));
+  status_->setText(resume ? tr("Resuming %1.ckpt…").arg(QFileInfo(output_->text()).fileName()) : tr("Training…"));
   connect(job_, &app::Job::progress, this, [this](double f, const QString&) {
     progress_->setValue(static_cast<int>(std::lround(1000 * f)));
   });
@@ -229,14 +279,20 @@ void TrainingPanel::train() {
     const QString path = job->outPath();
     switch (job->state()) {
       case app::Job::State::Finished:
+        plot_->setLosses([&] {  // a resumed run's curve includes the epochs before it
+          std::vector<double> losses;
+          for (const auto& row : job->log()) losses.push_back(row.loss);
+          return losses;
+        }());
         status_->setText(tr("Trained %1 epochs, final loss %2: wrote %3")
                              .arg(job->log().size()).arg(job->log().back().loss, 0, 'g', 4).arg(path));
         Q_EMIT message(tr("Model %1 trained").arg(QFileInfo(path).fileName()));
         Q_EMIT modelTrained(path);
         break;
       case app::Job::State::Cancelled:
-        status_->setText(tr("Stopped after epoch %1; checkpoint %2.ckpt (continue with poise --no-gui train --resume)")
-                             .arg(plot_->losses().size()).arg(path));
+        status_->setText(tr("Stopped after epoch %1; checkpoint %2.ckpt (Resume continues it, as does poise --no-gui "
+                            "train --resume)")
+                             .arg(job->log().empty() ? 0 : job->log().back().epoch + 1).arg(path));
         break;
       default:
         status_->setText(tr("Training failed: %1").arg(job->errorText()));
@@ -251,6 +307,78 @@ void TrainingPanel::train() {
 
 void TrainingPanel::cancel() {
   if (job_) job_->cancel();
+  if (datasetJob_) datasetJob_->cancel();
+}
+
+void TrainingPanel::setNewDataset(const QString& scenes, const QString& object, int perScene, int seed,
+                                  const QString& folder) {
+  newScenes_->setText(scenes);
+  newObject_->setText(object);
+  newPerScene_->setValue(perScene);
+  newSeed_->setValue(seed);
+  newFolder_->setText(folder);
+}
+
+void TrainingPanel::chooseDatasetFolder() {
+  const QString path = QFileDialog::getExistingDirectory(this, tr("New Dataset Folder"));
+  if (!path.isEmpty()) newFolder_->setText(path);
+}
+
+void TrainingPanel::generateDataset() {
+  if (isBusy() || newFolder_->text().isEmpty()) return;
+  DatasetConfig config;
+  try {
+    for (const QString& part : newScenes_->text().split(QLatin1Char(','), Qt::SkipEmptyParts)) {
+      if (!part.trimmed().isEmpty()) config.sceneFiles.push_back(resolveDataFile(part.trimmed().toStdString(), DataKind::Scene));
+    }
+    if (config.sceneFiles.empty()) throw std::invalid_argument("scenes: give at least one scene file or shipped name");
+    config.objectFile = resolveDataFile(newObject_->text().trimmed().toStdString(), DataKind::Object);
+  } catch (const InputError& e) {
+    status_->setText(tr("Cannot make the dataset: %1").arg(QString::fromStdString(e.diagnostics().format())));
+    return;
+  } catch (const std::exception& e) {
+    status_->setText(tr("Cannot make the dataset: %1").arg(QString::fromStdString(e.what())));
+    return;
+  }
+  config.perScene = newPerScene_->value();
+  config.seed = static_cast<std::uint64_t>(newSeed_->value());
+  config.unitSize = std::min(50, config.perScene);
+  datasetJob_ = new app::DatasetJob(config, newFolder_->text(), this);
+  progress_->setValue(0);
+  status_->setText(tr("Generating %1 placements in %2 scenes…").arg(config.perScene * static_cast<int>(config.sceneFiles.size()))
+                       .arg(config.sceneFiles.size()));
+  connect(datasetJob_, &app::Job::progress, this, [this](double f, const QString& stage) {
+    progress_->setValue(static_cast<int>(std::lround(1000 * f)));
+    if (!stage.isEmpty()) status_->setText(tr("Generating the dataset: %1").arg(stage));
+  });
+  connect(datasetJob_, &app::Job::done, this, [this] {
+    app::DatasetJob* job = datasetJob_;
+    datasetJob_ = nullptr;
+    switch (job->state()) {
+      case app::Job::State::Finished: {
+        const DatasetRunSummary& s = job->summary();
+        QString error;
+        if (setDataset(job->outDir(), &error)) {
+          status_->setText(tr("Dataset written (%1 units, %2 already there, %3 s): %4")
+                               .arg(s.unitsDone).arg(s.unitsSkipped).arg(s.seconds, 0, 'f', 1).arg(job->outDir()));
+        } else {
+          status_->setText(tr("The dataset was written but cannot be read back: %1").arg(error));
+        }
+        break;
+      }
+      case app::Job::State::Cancelled:
+        status_->setText(tr("Dataset cancelled; its finished work units stay in %1/units: Generate into the same "
+                            "folder resumes it").arg(job->outDir()));
+        break;
+      default:
+        status_->setText(tr("Cannot make the dataset: %1").arg(job->errorText()));
+        break;
+    }
+    job->deleteLater();
+    refresh();
+  });
+  refresh();
+  datasetJob_->start();
 }
 
 ml::TrainOptions TrainingPanel::trainOptions() const {
@@ -262,14 +390,21 @@ ml::TrainOptions TrainingPanel::trainOptions() const {
 }
 
 bool TrainingPanel::waitIdle(int ms) {
-  return app::processEventsUntil([this] { return job_ == nullptr; }, ms);
+  return app::processEventsUntil([this] { return !isBusy(); }, ms);
 }
 
 void TrainingPanel::refresh() {
-  const bool idle = job_ == nullptr;
+  const bool idle = !isBusy();
   train_->setEnabled(idle && !dataset_.isEmpty() && !output_->text().isEmpty());
+  const bool checkpoint = !output_->text().isEmpty() && QFileInfo::exists(output_->text() + QStringLiteral(".ckpt"));
+  resume_->setEnabled(idle && !dataset_.isEmpty() && checkpoint);
+  resume_->setToolTip(checkpoint ? tr("continue %1.ckpt with these options").arg(QFileInfo(output_->text()).fileName())
+                                 : tr("no checkpoint beside the model file (a cancelled or interrupted run leaves one)"));
   cancel_->setEnabled(!idle);
-  for (QWidget* w : std::initializer_list<QWidget*>{datasetButton_, exclude_, epochs_, seed_, robustnessInput_, minSnr_, output_, outputButton_}) {
+  generate_->setEnabled(idle && !newFolder_->text().isEmpty());
+  for (QWidget* w : std::initializer_list<QWidget*>{datasetButton_, exclude_, epochs_, seed_, robustnessInput_, minSnr_, output_,
+                                                    outputButton_, newScenes_, newObject_, newPerScene_, newSeed_, newFolder_,
+                                                    newFolderButton_}) {
     w->setEnabled(idle);
   }
 }

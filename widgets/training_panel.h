@@ -2,8 +2,10 @@
 // TrainingPanel: trains a diffusion model from the workbench — a dataset folder (poise --no-gui dataset),
 // the scene to leave out, epochs, seed, the robustness input, the loss weighting and the model file; Train
 // runs on a worker with a progress bar and a live loss curve, Cancel stops after the current epoch (a
-// checkpoint is kept; `poise --no-gui train --resume` continues it). When training ends, modelTrained()
-// hands the file to the denoising stepper.
+// checkpoint is kept; Resume — or `poise --no-gui train --resume` — continues it). When training ends,
+// modelTrained() hands the file to the denoising stepper. "New Dataset" makes a dataset folder with the expert
+// planner (as `poise --no-gui dataset`: scenes, object, placements per scene, seed), with progress and Cancel
+// (finished work units are kept: generating into the same folder again resumes), then uses it.
 #include <QWidget>
 #include <vector>
 
@@ -17,6 +19,7 @@ class QSpinBox;
 
 namespace poise::app {
 class TrainJob;
+class DatasetJob;
 }
 namespace poise::ml {
 struct TrainOptions;
@@ -52,7 +55,10 @@ class TrainingPanel : public QWidget {
   bool setDataset(const QString& path, QString* error = nullptr);
   void setOutput(const QString& path);
   QString output() const;
-  bool isBusy() const { return job_ != nullptr; }
+  bool isBusy() const { return job_ != nullptr || datasetJob_ != nullptr; }
+  /// the New Dataset fields: scene files or shipped names (comma-separated), the object, placements per
+  /// scene, seed and the folder to write
+  void setNewDataset(const QString& scenes, const QString& object, int perScene, int seed, const QString& folder);
   bool waitIdle(int ms);
   QString statusText() const;
   const LossPlot* lossPlot() const { return plot_; }
@@ -63,7 +69,12 @@ class TrainingPanel : public QWidget {
   void chooseDataset();
   void chooseOutput();
   void train();
+  /// continue the checkpoint `<model file>.ckpt` (the form's data and options must be the ones it began with)
+  void resume();
   void cancel();
+  /// generate the New Dataset fields' dataset, then use it
+  void generateDataset();
+  void chooseDatasetFolder();
 
  Q_SIGNALS:
   void message(const QString& text);
@@ -72,9 +83,19 @@ class TrainingPanel : public QWidget {
 
  private:
   void refresh();
+  void startTraining(bool resume);
 
   QString dataset_;
   app::TrainJob* job_ = nullptr;
+  app::DatasetJob* datasetJob_ = nullptr;
+  QLineEdit* newScenes_;
+  QLineEdit* newObject_;
+  QSpinBox* newPerScene_;
+  QSpinBox* newSeed_;
+  QLineEdit* newFolder_;
+  QPushButton* newFolderButton_;
+  QPushButton* generate_;
+  QPushButton* resume_;
   QPushButton* datasetButton_;
   QLabel* datasetInfo_;
   QComboBox* exclude_;

@@ -79,13 +79,14 @@ void writeProposalFile(const std::string& path, const ml::Proposal& proposal, co
 }
 
 TrainJob::TrainJob(QString datasetDir, QString excludedScene, ml::TrainOptions options, QString outPath,
-                   double robustnessFeatureCap, QObject* parent)
+                   double robustnessFeatureCap, bool resume, QObject* parent)
     : Job(parent),
       dataset_(std::move(datasetDir)),
       excluded_(std::move(excludedScene)),
       outPath_(std::move(outPath)),
       options_(std::move(options)),
-      robustnessFeatureCap_(robustnessFeatureCap) {}
+      robustnessFeatureCap_(robustnessFeatureCap),
+      resume_(resume) {}
 
 void TrainJob::run(Progress& progress) {
   progress.report(0, "reading the dataset");
@@ -97,10 +98,11 @@ void TrainJob::run(Progress& progress) {
   config.positionScale = set.positionScale;
   config.seed = options_.seed;
   config.robustnessFeatureCap = robustnessFeatureCap_;
-  ml::DiffusionModel model(config);
   const std::string out = QFile::encodeName(outPath_).toStdString();
+  ml::DiffusionModel model = resume_ ? ml::DiffusionModel::fromCheckpoint(out + ".ckpt") : ml::DiffusionModel(config);
   ml::TrainOptions options = options_;
   options.checkpointPath = out + ".ckpt";
+  if (resume_) options.resumeFrom = options.checkpointPath;
   if (options.checkpointEvery <= 0) options.checkpointEvery = 10;
   if (options.checkpointMinutes < 0) options.checkpointMinutes = 5;  // as the CLI: a killed run can resume
   options.onEpoch = [this](const std::vector<ml::EpochLog>& rows) {
@@ -114,6 +116,13 @@ void TrainJob::run(Progress& progress) {
   log_ = model.train(set.examples, options, progress, metadata);
   model.save(out);
   progress.report(1, "done");
+}
+
+DatasetJob::DatasetJob(DatasetConfig config, QString outDir, QObject* parent)
+    : Job(parent), config_(std::move(config)), outDir_(std::move(outDir)) {}
+
+void DatasetJob::run(Progress& progress) {
+  summary_ = generateDataset(config_, QFile::encodeName(outDir_).toStdString(), ShardSpec{}, progress);
 }
 
 }  // namespace poise::app

@@ -9,6 +9,7 @@
 #include "jobs/job.h"
 #include "poise/ml/diffusion_model.h"
 #include "poise/ml/proposal.h"
+#include "poise/dataset.h"
 #include "poise/planner.h"
 #include "poise/settle.h"
 
@@ -53,8 +54,11 @@ class TrainJob : public Job {
   Q_OBJECT
  public:
   /// robustnessFeatureCap > 0: the encoder's robustness input (beyond the paper; `train --robustness-feature`)
+  /// resume: continue `<outPath>.ckpt` (its network config; the data and options must be those it was
+  /// started with) instead of starting afresh
   TrainJob(QString datasetDir, QString excludedScene, ml::TrainOptions options, QString outPath,
-           double robustnessFeatureCap = 0, QObject* parent = nullptr);
+           double robustnessFeatureCap = 0, bool resume = false, QObject* parent = nullptr);
+  bool resumes() const { return resume_; }
   const std::vector<ml::EpochLog>& log() const { return log_; }
   QString outPath() const { return outPath_; }
 
@@ -68,7 +72,26 @@ class TrainJob : public Job {
   QString dataset_, excluded_, outPath_;
   ml::TrainOptions options_;
   double robustnessFeatureCap_;
+  bool resume_;
   std::vector<ml::EpochLog> log_;
+};
+
+/// The expert planner's training data (generateDataset, as `poise --no-gui dataset`): a seeded dataset folder
+/// written in work units, so that a cancelled run keeps its finished units and the same job resumes it.
+class DatasetJob : public Job {
+  Q_OBJECT
+ public:
+  DatasetJob(DatasetConfig config, QString outDir, QObject* parent = nullptr);
+  const DatasetRunSummary& summary() const { return summary_; }
+  QString outDir() const { return outDir_; }
+
+ protected:
+  void run(Progress& progress) override;
+
+ private:
+  DatasetConfig config_;
+  QString outDir_;
+  DatasetRunSummary summary_;
 };
 
 }  // namespace poise::app

@@ -1,6 +1,8 @@
 // The training panel (offscreen): an unreadable dataset folder is refused naming the file; training runs
 // on a worker with one loss point per epoch and writes a model that loads and records the left-out scene;
-// Cancel stops after an epoch and leaves a resumable checkpoint.
+// Cancel stops after an epoch and leaves a checkpoint that Resume continues to the same model (other options:
+// refused, saying which); New Dataset generates a folder with the planner and uses it, refuses an unknown
+// scene naming it, and Cancel keeps the finished units.
 #include <QApplication>
 #include <QComboBox>
 #include <QDoubleSpinBox>
@@ -8,9 +10,11 @@
 #include <QSignalSpy>
 #include <QSpinBox>
 #include <QTemporaryDir>
+#include <QDir>
 #include <QtTest>
 
 #include "tiny_dataset.h"
+#include "poise/dataset.h"
 #include "poise/ml/diffusion_model.h"
 #include "training_panel.h"
 #include "test_support.h"
@@ -85,6 +89,74 @@ class TestTrainingPanel : public QObject {
     QVERIFY(!QFile::exists(dir_.filePath(QStringLiteral("long.pt"))));
     const auto resumed = ml::DiffusionModel::fromCheckpoint(dir_.filePath(QStringLiteral("long.pt.ckpt")).toStdString());
     QVERIFY(resumed.parameterCount() > 0);
+  }
+
+  void resumeContinuesTheCheckpoint() {
+    TrainingPanel panel;
+    QVERIFY(panel.setDataset(data_));
+    panel.setOutput(dir_.filePath(QStringLiteral("resumed.pt")));
+    auto* resume = panel.findChild<QPushButton*>(QStringLiteral("trainingResume"));
+    QVERIFY(!resume->isEnabled());  // no checkpoint yet
+    panel.findChild<QSpinBox*>(QStringLiteral("trainingEpochs"))->setValue(400);
+    panel.train();
+    QTRY_VERIFY_WITH_TIMEOUT(!panel.lossPlot()->losses().empty(), 120000);
+    panel.cancel();
+    QVERIFY(panel.waitIdle(120000));
+    QVERIFY(QFile::exists(dir_.filePath(QStringLiteral("resumed.pt.ckpt"))));
+    QVERIFY(resume->isEnabled());
+    // another seed is refused, naming the option
+    panel.findChild<QSpinBox*>(QStringLiteral("trainingSeed"))->setValue(1);
+    resume->click();
+    QVERIFY(panel.waitIdle(120000));
+    QVERIFY2(panel.statusText().startsWith(QStringLiteral("Training failed: ") + dir_.filePath(QStringLiteral("resumed.pt.ckpt"))) &&
+                 panel.statusText().contains(QStringLiteral("was trained with seed = 0, this run asks for 1")),
+             qPrintable(panel.statusText()));
+    panel.findChild<QSpinBox*>(QStringLiteral("trainingSeed"))->setValue(0);
+    QSignalSpy trained(&panel, &TrainingPanel::modelTrained);
+    resume->click();
+    QVERIFY(panel.isBusy());
+    QVERIFY(panel.waitIdle(600000));
+    QCOMPARE(trained.count(), 1);
+    QVERIFY2(panel.statusText().startsWith(QStringLiteral("Trained 400 epochs, final loss ")), qPrintable(panel.statusText()));
+    QCOMPARE(int(panel.lossPlot()->losses().size()), 400);  // the epochs before the resume too
+    QCOMPARE(ml::DiffusionModel::load(panel.output().toStdString()).metadata().epochs, 400);
+  }
+
+  void newDatasetFromThePlanner() {
+    TrainingPanel panel;
+    auto* generate = panel.findChild<QPushButton*>(QStringLiteral("trainingGenerate"));
+    QVERIFY(!generate->isEnabled());  // no folder yet
+    const QString folder = dir_.filePath(QStringLiteral("new-data"));
+    // an unknown scene: refused, naming it, nothing started
+    panel.setNewDataset(QStringLiteral("table, nosuchscene"), QStringLiteral("cube"), 3, 0, folder);
+    QVERIFY(generate->isEnabled());
+    generate->click();
+    QVERIFY(!panel.isBusy());
+    QVERIFY2(panel.statusText().startsWith(QStringLiteral("Cannot make the dataset: ")) && panel.statusText().contains(QStringLiteral("nosuchscene")),
+             qPrintable(panel.statusText()));
+    QVERIFY(!QDir(folder).exists());
+    // 3 placements on the Table: written, then used
+    panel.setNewDataset(QStringLiteral("table"), QStringLiteral("cube"), 3, 0, folder);
+    generate->click();
+    QVERIFY(panel.isBusy());
+    QVERIFY(panel.waitIdle(300000));
+    QVERIFY2(panel.statusText().startsWith(QStringLiteral("Dataset written (1 units, 0 already there, ")), qPrintable(panel.statusText()));
+    const Dataset data = readDataset(folder.toStdString());
+    QCOMPARE(data.scenes.size(), std::size_t(1));
+    QCOMPARE(data.scenes[0].placements.size(), std::size_t(3));
+    QCOMPARE(panel.findChild<QComboBox*>(QStringLiteral("trainingExclude"))->count(), 2);  // none, table
+    QVERIFY(panel.findChild<QPushButton*>(QStringLiteral("trainingTrain"))->isEnabled());
+    // the same again: every unit is there already
+    generate->click();
+    QVERIFY(panel.waitIdle(300000));
+    QVERIFY2(panel.statusText().startsWith(QStringLiteral("Dataset written (0 units, 1 already there, ")), qPrintable(panel.statusText()));
+    // a big one cancelled at once keeps what it finished and says how to resume
+    panel.setNewDataset(QStringLiteral("table, shelf"), QStringLiteral("cube"), 5000, 0, dir_.filePath(QStringLiteral("big")));
+    generate->click();
+    QVERIFY(panel.isBusy());
+    panel.cancel();
+    QVERIFY(panel.waitIdle(300000));
+    QVERIFY2(panel.statusText().startsWith(QStringLiteral("Dataset cancelled; its finished work units stay in ")), qPrintable(panel.statusText()));
   }
 };
 
