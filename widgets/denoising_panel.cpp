@@ -15,13 +15,18 @@
 #include <QSpinBox>
 #include <QUndoStack>
 #include <QVBoxLayout>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
+#include "heatmap_scale.h"
 #include "jobs/ml_jobs.h"
+#include "jobs/statics_jobs.h"
 #include "poise/limits.h"
 #include "poise/data_files.h"
 #include "poise/diagnostics.h"
 #include "poise/ml/diffusion_model.h"
+#include "poise/ml/pose_representation.h"
 #include "scene_document.h"
 #include "scene_edit_command.h"
 #include "scene_edits.h"
@@ -30,6 +35,8 @@ namespace poise::gui {
 namespace {
 
 constexpr double kArrowLength = 0.15;  // m, the longer step arrow as drawn
+constexpr double kArcRadius = 0.12;    // m, the guidance rotation's arc about the centre
+constexpr double kArcSweep = 1.5708;   // rad, the arc's sweep as drawn (a quarter turn)
 
 // the largest 1, 2 or 5 × 10^k not above `raw` (≥ 1)
 double roundFactor(double raw) {
@@ -401,8 +408,71 @@ ViewOverlay DenoisingPanel::overlay() const {
     const double scale = arrowScale();
     o.arrows.push_back({from, from + step * scale, QColor(33, 102, 172)});
     if (guidance.norm() > 0) o.arrows.push_back({from, from + guidance * scale, QColor(214, 39, 40)});
+    // the guidance's rotation: an arc about its axis through the centre, magnified like the text says
+    const Eigen::AngleAxisd turn = guidanceRotation(s, c);
+    if (turn.angle() > 0) {
+      const Eigen::Vector3d axis = turn.axis();
+      const Eigen::Vector3d helper = std::abs(axis.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
+      const Eigen::Vector3d start = axis.cross(helper).normalized() * kArcRadius;
+      const double sweep = turn.angle() * arcScale();
+      ViewOverlay::Line arc{{}, QColor(214, 39, 40)};
+      for (int k = 0; k <= 32; ++k) arc.p_W.push_back(from + Eigen::AngleAxisd(sweep * k / 32, axis) * start);
+      o.lines.push_back(std::move(arc));
+    }
+  }
+  // the scene points the pair sum pulls towards, in their robustness colour (log scale over the field)
+  const auto dominant = dominantScenePoints();
+  if (!dominant.points.empty()) {
+    const std::vector<double>& R = a.proposal.scene.robustness;
+    const HeatmapScale scale(R, true);
+    for (const auto& [i, share] : dominant.points) {
+      const auto iu = static_cast<std::size_t>(i);
+      o.markers.push_back({a.proposal.scene.points[iu], std::isinf(R[iu]) ? HeatmapScale::infinityColor() : scale.color(R[iu])});
+    }
   }
   return o;
+}
+
+DenoisingPanel::DominantPoints DenoisingPanel::dominantScenePoints() const {
+  DominantPoints result;
+  std::vector<std::pair<int, double>>& out = result.points;
+  if (!runA_ || !ghosts_->isChecked()) return result;
+  const std::vector<double> shares = runA_->sceneShares(candidate_->value() - 1, step_->value());
+  double total = 0;
+  for (std::size_t i = 0; i < shares.size(); ++i) {
+    if (shares[i] > 0) out.emplace_back(static_cast<int>(i), shares[i]);
+    total += shares[i];
+  }
+  if (!(total > 0)) return {};
+  std::sort(out.begin(), out.end(), [](const auto& x, const auto& y) { return x.second > y.second || (x.second == y.second && x.first < y.first); });
+  double sum = 0;
+  std::size_t n = 0;
+  while (n < out.size() && n < 48 && sum < 0.9 * total) sum += out[n++].second;
+  out.resize(n);
+  result.fraction = sum / total;
+  return result;
+}
+
+Eigen::AngleAxisd DenoisingPanel::guidanceRotation(int s, int c) const {
+  if (!runA_ || s < 1 || static_cast<std::size_t>(s) > runA_->proposal.trace.poses.size()) return Eigen::AngleAxisd::Identity();
+  const ml::SampleTrace& trace = runA_->proposal.trace;
+  const auto su = static_cast<std::size_t>(s - 1), cu = static_cast<std::size_t>(c);
+  const ml::Vector9d& g = trace.gradients[su][cu];
+  const double gp = g.head<3>().norm();
+  if (!trace.guided[su] || !(gp > 0)) return Eigen::AngleAxisd::Identity();
+  // the factor that turns the gradient into the position's guidance move, applied to its rotation part
+  const double k = trace.guidanceMoves[su][cu] / gp;
+  ml::Vector9d x = ml::toVector9(runA_->poseAt(c, s - 1));
+  const Pose before = ml::fromVector9(x);
+  x.tail<6>() -= k * g.tail<6>();
+  const Pose after = ml::fromVector9(x);
+  return Eigen::AngleAxisd(after.orientation * before.orientation.inverse());
+}
+
+double DenoisingPanel::arcScale() const {
+  const double angle = guidanceRotation(step_->value(), candidate_->value() - 1).angle();
+  // magnified so that the arc sweeps about 90° (at most 180°)
+  return angle > 0 && angle < kArcSweep ? roundFactor(kArcSweep / angle) : 1.0;
 }
 
 bool DenoisingPanel::stepArrows(int s, int c, Eigen::Vector3d& step, Eigen::Vector3d& guidance) const {
@@ -459,6 +529,24 @@ QString DenoisingPanel::describeStep() const {
     const double scale = arrowScale();
     if (arrows_->isChecked()) text += scale > 1 ? tr(" (arrows × %1).").arg(scale) : tr(" (arrows to scale).");
     else text += QLatin1Char('.');
+    const double turn = guidanceRotation(s, c).angle();
+    if (turn > 0) {
+      text += tr(" Guidance turns it %1°").arg(turn * 180 / M_PI, 0, 'g', 3);
+      text += arrows_->isChecked() && arcScale() > 1 ? tr(" (arc × %1).").arg(arcScale()) : QStringLiteral(".");
+    }
+  }
+  const auto dominant = dominantScenePoints();
+  if (!dominant.points.empty()) {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const auto& [i, share] : dominant.points) {
+      const double R = run.proposal.scene.robustness[static_cast<std::size_t>(i)];
+      lo = std::min(lo, R);
+      hi = std::max(hi, R);
+    }
+    text += tr("\nJ: %n scene point(s) (marked) hold %1 % of its pair sum, R %2 to %3.", nullptr,
+               static_cast<int>(dominant.points.size()))
+                .arg(dominant.fraction * 100, 0, 'f', 0)
+                .arg(app::formatNewtons(lo), app::formatNewtons(hi));
   }
   if (!run.proposal.clearance.empty()) {
     const PoseClearance& cl = run.clearanceAt(c, s);

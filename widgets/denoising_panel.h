@@ -71,6 +71,15 @@ class DenoisingPanel : public QWidget {
   /// what the view draws for the current step and candidate
   ViewOverlay overlay() const;
   bool isPlaying() const;
+  /// the scene points holding most (90 %, at most 48 points) of the guidance pair sum at the current pose of
+  /// the selected candidate, with their shares (largest first), and the fraction of the sum they hold
+  struct DominantPoints {
+    std::vector<std::pair<int, double>> points;
+    double fraction = 0;
+  };
+  DominantPoints dominantScenePoints() const;
+  /// how much the guidance rotation's arc is magnified at the current step
+  double arcScale() const;
   /// how much the step arrows are magnified at the current step (the guidance step is often millimetres)
   double arrowScale() const;
 
@@ -108,6 +117,8 @@ class DenoisingPanel : public QWidget {
   /// run A's candidate c at step s (≥ 1): its whole step and the guidance part of it (m); false at x_T or the
   /// settled step
   bool stepArrows(int s, int c, Eigen::Vector3d& step, Eigen::Vector3d& guidance) const;
+  /// the guidance step's rotation at step s ≥ 1 of candidate c (axis-angle, radians; 0 on unguided steps)
+  Eigen::AngleAxisd guidanceRotation(int s, int c) const;
   void clearResult();
 
   app::SceneDocument* document_;

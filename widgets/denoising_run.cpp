@@ -2,6 +2,7 @@
 
 #include <QObject>
 
+#include "poise/ml/guidance.h"
 #include "poise/ml/pose_representation.h"
 
 namespace poise::gui {
@@ -46,6 +47,18 @@ Pose DenoisingRun::poseAt(int candidate, int step) const {
 
 const PoseClearance& DenoisingRun::clearanceAt(int candidate, int step) const {
   return proposal.clearance.at(static_cast<std::size_t>(step)).at(static_cast<std::size_t>(candidate));
+}
+
+std::vector<double> DenoisingRun::sceneShares(int candidate, int step) const {
+  const ml::SceneInput& scene = proposal.scene;
+  if (scene.points.empty() || proposal.objectPoints.empty()) return {};
+  if (!loss_) {
+    ml::GuidanceOptions o = options.sampling.guidanceOptions;
+    o.penetrationWeight = o.lateralWeight = 0;  // the pair sum only
+    loss_ = std::make_shared<const ml::GuidanceLoss>(scene.points, scene.normals, scene.robustness, proposal.objectPoints,
+                                                     proposal.objectNormals, o);
+  }
+  return loss_->sceneShares(ml::toVector9(poseAt(candidate, step)));
 }
 
 QString DenoisingRun::label() const {

@@ -3,8 +3,14 @@
 // trace, clearance per step) with the options it was made with, and the verdict colours both use.
 #include <QColor>
 #include <QString>
+#include <memory>
+#include <vector>
 
 #include "poise/ml/proposal.h"
+
+namespace poise::ml {
+class GuidanceLoss;
+}
 
 namespace poise::gui {
 
@@ -28,6 +34,12 @@ struct DenoisingRun {
   /// "γ = 0.1" (with "on the estimate" when guided there)
   QString label() const;
   double gamma() const { return options.sampling.guidance; }
+  /// each scene point's share of the guidance's pair sum for candidate c at step s (the run's guidance
+  /// options; empty without the scene in the proposal)
+  std::vector<double> sceneShares(int candidate, int step) const;
+
+ private:
+  mutable std::shared_ptr<const ml::GuidanceLoss> loss_;  // built on first use
 };
 
 }  // namespace poise::gui

@@ -120,7 +120,7 @@ struct SceneView::Impl {
   std::vector<vtkSmartPointer<vtkProp>> pinProps;  // pinned heatmap labels and their dots
   ViewOverlay overlay;  // the denoising panel's ghosts, path and arrows
   std::vector<vtkSmartPointer<vtkActor>> overlayActors;
-  int ghostsDrawn = 0, arrowsDrawn = 0;
+  int ghostsDrawn = 0, arrowsDrawn = 0, markersDrawn = 0;
   bool pathDrawn = false;
   void buildOverlay();
   std::optional<PointCloud> field;  // heatmap points (positions only)
@@ -253,7 +253,7 @@ void SceneView::Impl::clearScene() {
   dropText.clear();
   for (const auto& a : overlayActors) renderer->RemoveActor(a);
   overlayActors.clear();
-  ghostsDrawn = arrowsDrawn = 0;
+  ghostsDrawn = arrowsDrawn = markersDrawn = 0;
   pathDrawn = false;
   objectProps = {};
   objectGeometry.reset();
@@ -688,7 +688,7 @@ void SceneView::Impl::buildDropLine() {
 void SceneView::Impl::buildOverlay() {
   for (const auto& a : overlayActors) renderer->RemoveActor(a);
   overlayActors.clear();
-  ghostsDrawn = arrowsDrawn = 0;
+  ghostsDrawn = arrowsDrawn = markersDrawn = 0;
   pathDrawn = false;
   const auto rgb = [](const QColor& c) { return Eigen::Vector3d(c.redF(), c.greenF(), c.blueF()); };
   if (objectGeometry) {
@@ -718,6 +718,25 @@ void SceneView::Impl::buildOverlay() {
       ++arrowsDrawn;
     }
   }
+  for (const ViewOverlay::Line& l : overlay.lines) {
+    if (auto line = makePolyline(l.p_W, rgb(l.color), 3)) {
+      renderer->AddActor(line);
+      overlayActors.push_back(line);
+    }
+  }
+  markersDrawn = static_cast<int>(overlay.markers.size());
+  if (!overlay.markers.empty()) {
+    PointCloud points;
+    std::vector<std::array<unsigned char, 3>> colors;
+    for (const ViewOverlay::Marker& m : overlay.markers) {
+      points.points.push_back(m.p_W);
+      colors.push_back({static_cast<unsigned char>(m.color.red()), static_cast<unsigned char>(m.color.green()),
+                        static_cast<unsigned char>(m.color.blue())});
+    }
+    auto actor = makeColoredCloudPoints(points, colors, 11);
+    renderer->AddActor(actor);
+    overlayActors.push_back(actor);
+  }
 }
 
 void SceneView::setOverlay(const ViewOverlay& overlay) {
@@ -730,6 +749,7 @@ void SceneView::setOverlay(const ViewOverlay& overlay) {
 const ViewOverlay& SceneView::overlay() const { return impl_->overlay; }
 int SceneView::ghostsDrawn() const { return impl_->ghostsDrawn; }
 int SceneView::arrowsDrawn() const { return impl_->arrowsDrawn; }
+int SceneView::markersDrawn() const { return impl_->markersDrawn; }
 bool SceneView::isPathDrawn() const { return impl_->pathDrawn; }
 
 void SceneView::setPinnedLabels(const std::vector<std::pair<Eigen::Vector3d, QString>>& labels) {

@@ -22,7 +22,8 @@ class VtkRenderWidget;
 
 /// What the denoising panel draws over the scene: copies of the object at other poses (the other candidates,
 /// translucent, each in its verdict's colour), a path through world points (a candidate's trajectory over the
-/// steps) and arrows (the guidance step). Plain data; the view only draws it.
+/// steps), arrows and arcs (the step and its guidance part) and markers (the scene points guidance pulls
+/// towards). Plain data; the view only draws it.
 struct ViewOverlay {
   struct Ghost {
     Pose X_WO;
@@ -37,7 +38,19 @@ struct ViewOverlay {
   std::vector<Eigen::Vector3d> path_W;
   QColor pathColor;
   std::vector<Arrow> arrows;
-  bool empty() const { return ghosts.empty() && path_W.size() < 2 && arrows.empty(); }
+  /// further lines (the guidance step's rotation as an arc about its axis)
+  struct Line {
+    std::vector<Eigen::Vector3d> p_W;
+    QColor color;
+  };
+  std::vector<Line> lines;
+  /// enlarged points (the scene points that dominate the guidance objective, in their robustness colour)
+  struct Marker {
+    Eigen::Vector3d p_W;
+    QColor color;
+  };
+  std::vector<Marker> markers;
+  bool empty() const { return ghosts.empty() && path_W.size() < 2 && arrows.empty() && lines.empty() && markers.empty(); }
 };
 
 /// Where the camera looks from: the default (front right, above), or straight down / from the front (−y) /
@@ -73,6 +86,7 @@ class SceneView : public QWidget {
   /// How many ghosts, path segments and arrows are drawn now.
   int ghostsDrawn() const;
   int arrowsDrawn() const;
+  int markersDrawn() const;
   bool isPathDrawn() const;
 
   /// Draw the heatmap: one point per cloud point in the given colour (nullptr or empty: none), and its

@@ -193,6 +193,27 @@ class TestMlFoundations : public QObject {
     QVERIFY(stepped < v.J);
   }
 
+  // each scene point's share of the pair sum: they add up to −J (the paper's loss alone), lie on the top
+  // under a cube resting on it, and a point far beyond the cut-off has none
+  void sceneSharesAddUpToThePairSum() {
+    const TableAndCube f;
+    const GuidanceLoss loss = f.loss();
+    const Vector9d x = toVector9(cubeOnTop(0.3, 0.01));
+    const std::vector<double> shares = loss.sceneShares(x);
+    const PointCloud& scene = f.planner.sceneCloud();
+    QCOMPARE(shares.size(), scene.size());
+    double sum = 0, onTop = 0;
+    for (std::size_t i = 0; i < shares.size(); ++i) {
+      QVERIFY(shares[i] >= 0);
+      sum += shares[i];
+      if (std::abs(scene.points[i].z() - 2.3) < 1e-6 && scene.normals[i].z() > 0.99) onTop += shares[i];
+      if ((scene.points[i] - x.head<3>()).norm() > GuidanceLoss::kCutoff * GuidanceOptions{}.dMax + 2) QCOMPARE(shares[i], 0.0);
+    }
+    const double J = loss.evaluate(x).J;
+    QVERIFY2(std::abs(sum + J) <= 1e-12 * std::abs(J) && J < 0, qPrintable(QString("%1 vs %2").arg(sum).arg(J)));
+    QVERIFY2(onTop > 0.95 * sum, qPrintable(QString("%1 of %2").arg(onTop).arg(sum)));
+  }
+
   // beyond the paper: the lateral pull. A flat support (z = 0, normals up) sturdier for x < 0 (R 50 N → R̃ 1)
   // than for x ≥ 0 (5 N → 0.1); one object point 2 cm above it, facing down. Its support point is the
   // nearest grid point s = (0.1, 0, 0); the pull's J is −w (R̄_s + ∇R̄_s · u), R̄_s the Gaussian-weighted

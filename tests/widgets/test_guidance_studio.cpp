@@ -5,6 +5,7 @@
 // a γ sweep with one run per value (the same candidates as the core sampler), a point loaded into the panel;
 // export as `sample --out` JSON; Cancel; Play.
 #include <QApplication>
+#include <algorithm>
 #include <QCheckBox>
 #include <QDoubleSpinBox>
 #include <QFile>
@@ -136,11 +137,40 @@ class TestGuidanceStudio : public QObject {
       QVERIFY2(f.panel.stepText().contains(QStringLiteral("(arrows to scale).")), qPrintable(f.panel.stepText()));
     }
     QVERIFY2(f.panel.stepText().contains(QStringLiteral("\nDenoising moves it ")), qPrintable(f.panel.stepText()));
+    // the guidance's rotation: an arc of radius 12 cm about its axis through the centre, a quarter turn at most
+    QCOMPARE(o.lines.size(), std::size_t(1));
+    const auto& arc = o.lines.front().p_W;
+    QCOMPARE(arc.size(), std::size_t(33));
+    for (const auto& p : arc) QVERIFY(std::abs((p - from).norm() - 0.12) < 1e-9);
+    const double swept = std::acos(std::clamp((arc.front() - from).dot(arc.back() - from) / (0.12 * 0.12), -1.0, 1.0));
+    QVERIFY2(swept > 1.5708 / 2.6 && swept <= 1.5708 + 1e-9, qPrintable(QString::number(swept)));
+    QVERIFY(f.panel.stepText().contains(QStringLiteral(" Guidance turns it ")));
+    // the scene points that hold most of J's pair sum, marked in their robustness colour
+    const auto dominant = f.panel.dominantScenePoints();
+    QCOMPARE(o.markers.size(), dominant.points.size());
+    if (!dominant.points.empty()) {
+      QVERIFY(dominant.fraction >= 0.9 || dominant.points.size() == 48);
+      const auto shares = run.sceneShares(sel, step);
+      QCOMPARE(dominant.points.front().second, *std::max_element(shares.begin(), shares.end()));
+      QVERIFY((o.markers.front().p_W - run.proposal.scene.points[static_cast<std::size_t>(dominant.points.front().first)]).norm() < 1e-12);
+      QVERIFY2(f.panel.stepText().contains(QStringLiteral(" (marked) hold ")), qPrintable(f.panel.stepText()));
+    }
     // the last step, unguided (only the blue arrow), moves centimetres: magnified when below 7.5 cm
     f.panel.setStep(50);
     QCOMPARE(f.panel.overlay().arrows.size(), std::size_t(1));
     const double last = (run.poseAt(sel, 50).position - run.poseAt(sel, 49).position).norm();
     QCOMPARE(f.panel.arrowScale() > 1, last < 0.075);
+    // a valid candidate's final pose rests on the top: J's pair sum is there, and the marked points hold most of it
+    int valid = -1;
+    for (int c = 0; c < 4 && valid < 0; ++c)
+      if (run.proposal.candidates[static_cast<std::size_t>(c)].report.valid) valid = c;
+    QVERIFY(valid >= 0);
+    f.panel.setCandidate(valid);
+    const auto resting = f.panel.dominantScenePoints();
+    QVERIFY(!resting.points.empty());
+    QVERIFY(resting.fraction >= 0.9 || resting.points.size() == 48);
+    QCOMPARE(f.panel.overlay().markers.size(), resting.points.size());
+    for (const auto& [i, share] : resting.points) QVERIFY(run.proposal.scene.points[static_cast<std::size_t>(i)].z() > 2.29);
     // x_T: no arrows
     f.panel.setStep(0);
     QVERIFY(f.panel.overlay().arrows.empty());

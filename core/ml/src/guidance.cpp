@@ -106,11 +106,27 @@ GuidanceLoss::Value GuidanceLoss::evaluate(const Vector9d& x9) const { return ev
 std::vector<GuidanceLoss::Value> GuidanceLoss::evaluate(const std::vector<Vector9d>& xs, int threads) const {
   const long K = static_cast<long>(xs.size());
   if (K == 0) return {};
-  const std::size_t N = objectP_.size();
-  const double scale = 1.0 / static_cast<double>(sceneP_.size());
   std::vector<Value> out(static_cast<std::size_t>(K));
   std::vector<Eigen::Matrix3d> dR(static_cast<std::size_t>(K), Eigen::Matrix3d::Zero());
   std::vector<Eigen::Vector3d> dt(static_cast<std::size_t>(K), Eigen::Vector3d::Zero());
+  parallelFor(K, threads, [&](long c) {
+    const auto cu = static_cast<std::size_t>(c);
+    out[cu].J = pairSum(xs[cu], dR[cu], dt[cu], nullptr);
+  });
+  return chainThroughGramSchmidt(xs, dR, dt, std::move(out));
+}
+
+std::vector<double> GuidanceLoss::sceneShares(const Vector9d& x) const {
+  std::vector<double> shares(sceneP_.size(), 0.0);
+  Eigen::Matrix3d gR;
+  Eigen::Vector3d gt;
+  pairSum(x, gR, gt, &shares);
+  return shares;
+}
+
+double GuidanceLoss::pairSum(const Vector9d& x, Eigen::Matrix3d& gR, Eigen::Vector3d& gt, std::vector<double>* shares) const {
+  const std::size_t N = objectP_.size();
+  const double scale = 1.0 / static_cast<double>(sceneP_.size());
   // pairs farther apart than kCutoff · d_max weigh < e^(−kCutoff) ≈ 6e−6 and are skipped
   const double cutoff = kCutoff * options_.dMax, cutoff2 = cutoff * cutoff;
   const std::vector<int> none;
@@ -137,15 +153,13 @@ std::vector<GuidanceLoss::Value> GuidanceLoss::evaluate(const std::vector<Vector
       return;
     }
   };
-  parallelFor(K, threads, [&](long c) {
-    const auto cu = static_cast<std::size_t>(c);
-    const Vector9d& x = xs[cu];
+  {
     const Eigen::Matrix3d R = gramSchmidt(x.segment<3>(3), x.segment<3>(6));
     const Eigen::Vector3d t = x.head<3>();
     std::vector<int> knn;
     double J = 0;
-    Eigen::Matrix3d gR = Eigen::Matrix3d::Zero();
-    Eigen::Vector3d gt = Eigen::Vector3d::Zero();
+    gR.setZero();
+    gt.setZero();
     for (std::size_t j = 0; j < N; ++j) {
       const Eigen::Vector3d q = R * objectP_[j] + t;
       const Eigen::Vector3d m = R * objectN_[j];
@@ -164,6 +178,7 @@ std::vector<GuidanceLoss::Value> GuidanceLoss::evaluate(const std::vector<Vector
         const double a = sceneN_[iu].dot(m);
         const double we = scale * weight_[iu] * std::exp(-d / options_.dMax);
         J -= we * std::abs(a);
+        if (shares) (*shares)[iu] += we * std::abs(a);
         gq += (we * std::abs(a) / (options_.dMax * d)) * diff;
         gm -= (a > 0 ? we : a < 0 ? -we : 0.0) * sceneN_[iu];
       }
@@ -187,10 +202,15 @@ std::vector<GuidanceLoss::Value> GuidanceLoss::evaluate(const std::vector<Vector
       gt += gq;
       gR += gq * objectP_[j].transpose() + gm * objectN_[j].transpose();
     }
-    out[cu].J = J;
-    dR[cu] = gR;
-    dt[cu] = gt;
-  });
+    return J;
+  }
+}
+
+std::vector<GuidanceLoss::Value> GuidanceLoss::chainThroughGramSchmidt(const std::vector<Vector9d>& xs,
+                                                                       const std::vector<Eigen::Matrix3d>& dR,
+                                                                       const std::vector<Eigen::Vector3d>& dt,
+                                                                       std::vector<Value> out) const {
+  const long K = static_cast<long>(xs.size());
   // chain rule through Gram–Schmidt by autograd: d/dx of Σ_c <dJ/dR_c, R_c(x)> + <dJ/dt_c, t_c>
   torch::NoGradGuard outer;
   auto x = torch::empty({K, 9}, torch::kFloat64);

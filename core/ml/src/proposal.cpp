@@ -23,9 +23,14 @@ Proposal proposePlacements(const Planner& clouds, const DiffusionModel& model, c
   Proposal p;
   stage(progress, 0, "denoising");
   const bool keepTrace = options.trace || options.stepClearance;
-  const std::vector<Pose> poses = model.sample(sceneInputFrom(clouds), clouds.objectCloud().points,
-                                               clouds.objectCloud().normals, options.sampling,
-                                               keepTrace ? &p.trace : nullptr, &p.timing);
+  SceneInput input = sceneInputFrom(clouds);
+  const std::vector<Pose> poses = model.sample(input, clouds.objectCloud().points, clouds.objectCloud().normals,
+                                               options.sampling, keepTrace ? &p.trace : nullptr, &p.timing);
+  if (keepTrace) {
+    p.scene = std::move(input);
+    p.objectPoints = clouds.objectCloud().points;
+    p.objectNormals = clouds.objectCloud().normals;
+  }
   const PlacementEvaluator& evaluator = clouds.evaluator();
   stage(progress, 0.6, "settling");
   const auto tSettle = Clock::now();

@@ -77,6 +77,9 @@ class GuidanceLoss {
   Value evaluate(const Vector9d& x) const;
   /// the same for several candidates in one autograd pass (KNN queries on `threads` workers)
   std::vector<Value> evaluate(const std::vector<Vector9d>& x, int threads = 1) const;
+  /// each scene point's share of the paper's pair sum at x (−J without the penetration and lateral terms:
+  /// Σ_j |n_Si · R n_Oj| e^(−d/d_max) R̃_i / |S| over the same pairs as evaluate()), in scene order
+  std::vector<double> sceneShares(const Vector9d& x) const;
   /// the contact step's move of the position (m, world frame) at x: contactStep · (g* − g) · n, zero when
   /// the option is off, the scene has no body planes or no support lies within the gate
   Eigen::Vector3d contactMove(const Vector9d& x) const;
@@ -87,6 +90,12 @@ class GuidanceLoss {
   std::vector<double> lateralMean_;               // R̄ per scene point (lateral term)
   std::vector<Eigen::Vector3d> lateralGradient_;  // ∇R̄ per scene point, in its tangent plane
   void prepareLateral();
+  // J of the pair sum, penetration and lateral terms at x, with dJ/dR and dJ/dt; `shares` (scene-sized)
+  // collects each scene point's share of the pair sum
+  double pairSum(const Vector9d& x, Eigen::Matrix3d& gR, Eigen::Vector3d& gt, std::vector<double>* shares) const;
+  // dJ/dx of the 9-D vectors from dJ/dR and dJ/dt (autograd through Gram–Schmidt), into `out`
+  std::vector<Value> chainThroughGramSchmidt(const std::vector<Vector9d>& xs, const std::vector<Eigen::Matrix3d>& dR,
+                                             const std::vector<Eigen::Vector3d>& dt, std::vector<Value> out) const;
   Eigen::Vector3d lo_ = Eigen::Vector3d::Constant(1e300), hi_ = Eigen::Vector3d::Constant(-1e300);  // scene box
   GuidanceOptions options_;
   std::vector<ConvexPlanes> bodies_;

@@ -35,6 +35,10 @@ struct Proposal {
   int best = -1;                         ///< index of the valid candidate with the highest min robustness; -1: none
   int validCount = 0;
   SampleTrace trace;                     ///< when ProposalOptions::trace or stepClearance
+  /// with the trace: the network's inputs — the scene cloud with its robustness field, the object cloud
+  /// (frame O) — so that the guidance loss can be looked into at any traced pose
+  SceneInput scene;
+  std::vector<Eigen::Vector3d> objectPoints, objectNormals;
   /// [step][candidate]: step 0 = x_T, step s = after denoising step s, then the settled pose when settling
   std::vector<std::vector<PoseClearance>> clearance;
   SampleTiming timing;
