@@ -46,8 +46,8 @@ if(POISE_BUILD_GUI)
   set(POISE_VTK_MODULES
       VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::CommonTransforms
       VTK::FiltersSources VTK::FiltersCore VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingUI
-      VTK::RenderingAnnotation VTK::RenderingFreeType VTK::InteractionStyle VTK::IOImage)
+      VTK::RenderingAnnotation VTK::RenderingFreeType VTK::InteractionStyle VTK::InteractionWidgets VTK::IOImage)
   find_package(VTK 9.1 REQUIRED COMPONENTS
       CommonCore CommonDataModel CommonExecutionModel CommonTransforms FiltersSources FiltersCore
-      RenderingCore RenderingOpenGL2 RenderingUI RenderingAnnotation RenderingFreeType InteractionStyle IOImage)
+      RenderingCore RenderingOpenGL2 RenderingUI RenderingAnnotation RenderingFreeType InteractionStyle InteractionWidgets IOImage)
 endif()

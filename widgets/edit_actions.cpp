@@ -184,4 +184,20 @@ void EditActions::rotateBody(int index, const Eigen::Vector3d& pivot_W, double y
   }
 }
 
+void EditActions::poseBody(int index, const Pose& X_WB, bool finished) {
+  const SceneSpec& scene = document_->scene();
+  Pose X = X_WB;
+  if (snapGrid_->isChecked()) X.position = app::snapToGrid(X.position, kGridStep);
+  SceneSpec after;
+  if (index == SceneView::kObjectIndex) {
+    if (!scene.object) return;
+    after = app::withObjectPose(scene, X);
+  } else {
+    if (index < 0 || index >= static_cast<int>(scene.bodies.size())) return;
+    after = app::withBodyPose(scene, index, X);
+  }
+  pushSceneEdit(stack_, document_, std::move(after), tr("Move"), MergeBodyDrag + 2 * dragSerial_);
+  if (finished) ++dragSerial_;
+}
+
 }  // namespace poise::gui

@@ -55,6 +55,9 @@ class EditActions : public QObject {
   /// A turning drag proposes `yawDegrees` (since the drag began) about the vertical axis through `pivot_W`
   /// for body `index`; with "Snap to Grid" the resulting yaw snaps to kYawStep. One drag is one undo step.
   void rotateBody(int index, const Eigen::Vector3d& pivot_W, double yawDegrees, bool finished);
+  /// The gizmo's move of a body (or the object: SceneView::kObjectIndex) to X_WB, one undo step per drag;
+  /// Snap to Grid snaps its position.
+  void poseBody(int index, const poise::Pose& X_WB, bool finished);
 
  Q_SIGNALS:
   void message(const QString& text);

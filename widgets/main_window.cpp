@@ -139,6 +139,7 @@ MainWindow::MainWindow(QWidget* parent)
   connect(view_, &SceneView::bodyClicked, this, [this](int body) { if (body >= 0) selectBody(body); });
   connect(view_, &SceneView::bodyDragged, editActions_, &EditActions::dragBody);
   connect(view_, &SceneView::bodyRotated, editActions_, &EditActions::rotateBody);
+  connect(view_, &SceneView::bodyPosed, editActions_, &EditActions::poseBody);
   connect(view_, &SceneView::filesDropped, this, &MainWindow::openDroppedFiles);
 
   // heatmap ↔ view
@@ -282,6 +283,13 @@ void MainWindow::createMenus() {
   ortho->setCheckable(true);
   ortho->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_5));
   connect(ortho, &QAction::toggled, view_, &SceneView::setOrthographic);
+  QAction* gizmo = view->addAction(tr("Transform &Gizmo"));
+  gizmo->setObjectName(QStringLiteral("actionGizmo"));
+  gizmo->setCheckable(true);
+  gizmo->setShortcut(QKeySequence(Qt::Key_G));
+  gizmo->setToolTip(tr("a box on the selected body (or the object): drag its centre handle (or the box with the "
+                       "middle button) to move it, a face to turn it; one undo step per drag"));
+  connect(gizmo, &QAction::toggled, view_, &SceneView::setGizmoEnabled);
   QAction* fit = view->addAction(tr("Fit to &Selection"), view_, &SceneView::fitToSelection);
   fit->setObjectName(QStringLiteral("actionFitSelection"));
   fit->setShortcut(QKeySequence(Qt::Key_F));
@@ -382,8 +390,10 @@ QString MainWindow::keyboardAndMouseHelp() const {
                     "  Shift + drag a body: move it on its horizontal plane\n"
                     "  Ctrl + drag a body: move it up or down\n"
                     "  Alt + drag: turn a body about the vertical (right: counter-clockwise seen from above)\n"
-                    "  hover the heatmap: the robustness at that point; Snap to Grid and Drop onto Surface Below\n"
-                    "  (Edit menu) apply to the drags\n"
+                    "  with View > Transform Gizmo (G), on the selected body (or the object): drag the box's centre\n"
+                    "  handle (or the box with the middle button) to move it, a face of the box to turn it\n"
+                    "  hover the heatmap: the robustness at that point; click a point: pin its value as a label\n"
+                    "  Snap to Grid and Drop onto Surface Below (Edit menu) apply to the drags\n"
                     "  drop scene or object files onto the view to open them\n\n"
                     "Keys\n");
   // from the menus themselves, so the list is never out of date

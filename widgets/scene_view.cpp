@@ -1,6 +1,9 @@
 #include "scene_view.h"
 
 #include <vtkActor.h>
+#include <vtkBoxRepresentation.h>
+#include <vtkBoxWidget2.h>
+#include <vtkTransform.h>
 #include <vtkCamera.h>
 #include <vtkCellPicker.h>
 #include <vtkMatrix4x4.h>
@@ -115,6 +118,16 @@ struct SceneView::Impl {
     buildDropLine();
     widget->update();
   }
+  // the transform gizmo
+  SceneView* self = nullptr;
+  vtkSmartPointer<vtkBoxWidget2> gizmo;
+  vtkSmartPointer<vtkBoxRepresentation> gizmoRep;
+  bool gizmoEnabled = false, gizmoActive = false;
+  int gizmoTarget = -1;
+  Eigen::Vector3d gizmoLocalCenter = Eigen::Vector3d::Zero();  // its box's centre in the body frame
+  void placeGizmo();
+  Pose gizmoPose() const;
+  void gizmoInteraction(vtkObject*, unsigned long event, void*);
   ViewPreset preset = ViewPreset::Default;
   void frame(int w, int h, const Aabb& box);  // the camera on `box` from the preset's direction
   std::vector<vtkSmartPointer<vtkProp>> pinProps;  // pinned heatmap labels and their dots
@@ -157,6 +170,7 @@ struct SceneView::Impl {
 };
 
 SceneView::SceneView(QWidget* parent) : QWidget(parent), impl_(std::make_unique<Impl>()) {
+  impl_->self = this;
   impl_->widget = new VtkRenderWidget(this);
   impl_->widget->setObjectName(QStringLiteral("vtkRenderWidget"));
   auto* layout = new QVBoxLayout(this);
@@ -232,6 +246,11 @@ SceneView::SceneView(QWidget* parent) : QWidget(parent), impl_(std::make_unique<
 }
 
 SceneView::~SceneView() {
+  if (impl_->gizmo) {
+    impl_->gizmo->RemoveAllObservers();
+    impl_->gizmo->Off();
+    impl_->gizmo->SetInteractor(nullptr);
+  }
   if (vtkInteractorObserver* style = impl_->widget->interactor()->GetInteractorStyle())
     style->RemoveObservers(vtkCommand::StartInteractionEvent);
 }
@@ -348,6 +367,7 @@ void SceneView::Impl::build(SceneView* self, const SceneSpec& scene) {
   }
   d.buildGrid();
   if (failure.isEmpty()) d.buildDropLine();
+  if (!d.gizmoActive) d.placeGizmo();
   d.buildOverlay();
   if (d.cloudVisible) d.showCloud(self);
   if (keepHighlight >= 0 && keepHighlight < static_cast<int>(d.bodies.size())) {
@@ -548,7 +568,103 @@ void SceneView::setHighlightedBody(int body) {
     setEdgeHighlight(d.bodies[static_cast<std::size_t>(d.highlighted)].edges, false);
   d.highlighted = body >= 0 && body < bodyCount() ? body : -1;
   if (d.highlighted >= 0) setEdgeHighlight(d.bodies[static_cast<std::size_t>(d.highlighted)].edges, true);
+  if (!d.gizmoActive) d.placeGizmo();
   d.widget->update();
+}
+
+void SceneView::setGizmoEnabled(bool on) {
+  Impl& d = *impl_;
+  d.gizmoEnabled = on;
+  if (on && !d.gizmo) {
+    d.gizmoRep = vtkSmartPointer<vtkBoxRepresentation>::New();
+    d.gizmoRep->SetPlaceFactor(1.0);
+    d.gizmoRep->GetOutlineProperty()->SetColor(0.95, 0.55, 0.05);
+    d.gizmoRep->GetOutlineProperty()->SetLineWidth(2);
+    d.gizmo = vtkSmartPointer<vtkBoxWidget2>::New();
+    d.gizmo->SetInteractor(d.widget->interactor());
+    d.gizmo->SetRepresentation(d.gizmoRep);
+    d.gizmo->SetScalingEnabled(false);
+    d.gizmo->SetMoveFacesEnabled(false);
+    d.gizmo->SetRotationEnabled(true);
+    d.gizmo->SetTranslationEnabled(true);
+    d.gizmo->SetPriority(1.0);  // before the camera's trackball
+    d.gizmo->AddObserver(vtkCommand::InteractionEvent, impl_.get(), &Impl::gizmoInteraction);
+    d.gizmo->AddObserver(vtkCommand::EndInteractionEvent, impl_.get(), &Impl::gizmoInteraction);
+    d.gizmo->AddObserver(vtkCommand::StartInteractionEvent, impl_.get(), &Impl::gizmoInteraction);
+  }
+  d.placeGizmo();
+  d.widget->update();
+}
+
+int SceneView::gizmoBody() const { return impl_->gizmoTarget; }
+
+void SceneView::Impl::placeGizmo() {
+  gizmoTarget = -1;
+  if (!gizmo) return;
+  const BodyGeometry* body = nullptr;
+  if (gizmoEnabled && highlighted >= 0 && highlighted < static_cast<int>(geometry.size()) &&
+      !geometry[static_cast<std::size_t>(highlighted)].fixed) {
+    gizmoTarget = highlighted;
+    body = &geometry[static_cast<std::size_t>(highlighted)];
+  } else if (gizmoEnabled && objectGeometry) {
+    gizmoTarget = kObjectIndex;
+    body = &*objectGeometry;
+  }
+  if (!body) {
+    gizmo->Off();
+    return;
+  }
+  // the body's box in its own frame, turned and moved to its pose
+  Aabb local;
+  for (const auto& v : body->hull_B.vertices) local.extend(v);
+  gizmoLocalCenter = local.center();
+  double bounds[6] = {local.min.x(), local.max.x(), local.min.y(), local.max.y(), local.min.z(), local.max.z()};
+  gizmoRep->PlaceWidget(bounds);
+  vtkNew<vtkTransform> X;
+  X->SetMatrix(toMatrix(body->X_WB));
+  gizmoRep->SetTransform(X);
+  gizmo->On();
+}
+
+Pose SceneView::Impl::gizmoPose() const {
+  vtkNew<vtkTransform> t;
+  gizmoRep->GetTransform(t);
+  vtkMatrix4x4* m = t->GetMatrix();
+  Eigen::Matrix3d R;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) R(r, c) = m->GetElement(r, c);
+  Pose X;
+  X.position = Eigen::Vector3d(m->GetElement(0, 3), m->GetElement(1, 3), m->GetElement(2, 3));
+  X.orientation = Eigen::Quaterniond(R).normalized();  // a rotation: the gizmo does not scale
+  return X;
+}
+
+void SceneView::Impl::gizmoInteraction(vtkObject*, unsigned long event, void*) {
+  if (gizmoTarget == -1) return;
+  if (event == vtkCommand::StartInteractionEvent) {
+    gizmoActive = true;
+    return;
+  }
+  const bool finished = event == vtkCommand::EndInteractionEvent;
+  const int target = gizmoTarget;
+  const Pose X = gizmoPose();
+  if (finished) gizmoActive = false;
+  Q_EMIT self->bodyPosed(target, X, finished);
+  if (finished) placeGizmo();  // on the pose the edit gave (snapping may have moved it)
+}
+
+void SceneView::moveGizmo(const Pose& X_WB) {
+  Impl& d = *impl_;
+  if (d.gizmoTarget == -1) return;
+  vtkNew<vtkTransform> X;
+  X->SetMatrix(toMatrix(X_WB));
+  d.gizmoRep->SetTransform(X);
+  d.gizmoInteraction(nullptr, vtkCommand::EndInteractionEvent, nullptr);
+}
+
+Eigen::Vector3d SceneView::gizmoCenter() const {
+  if (impl_->gizmoTarget == -1) return Eigen::Vector3d::Zero();
+  return impl_->gizmoPose().isometry() * impl_->gizmoLocalCenter;
 }
 
 void SceneView::setField(const PointCloud* field, const std::vector<QColor>& colors, const HeatmapScale& scale,

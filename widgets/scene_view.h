@@ -123,6 +123,14 @@ class SceneView : public QWidget {
   Eigen::Vector3d cameraDirection() const;
   Eigen::Vector3d cameraFocus() const;
 
+  /// The body the gizmo is on (scene index or kObjectIndex), or -1 when it is off or has nothing to act on.
+  int gizmoBody() const;
+  /// Move the gizmo to put its body at X_WB, as dragging it there does (tests and scripting): bodyPosed
+  /// is emitted with finished = true.
+  void moveGizmo(const Pose& X_WB);
+  /// The gizmo's box centre in the world (its translation handle), when it is shown.
+  Eigen::Vector3d gizmoCenter() const;
+
   /// Number of bodies drawn.
   int bodyCount() const;
   /// Colour a body is drawn with before lighting (fixed bodies are darkened).
@@ -150,6 +158,9 @@ class SceneView : public QWidget {
   void setOrthographic(bool on);
   /// Frame the highlighted body (else the object to place, else the movable bodies) from the current preset.
   void fitToSelection();
+  /// The transform gizmo (VTK's box widget: its centre handle, or the middle button, moves; a face turns; no
+  /// scaling) on the highlighted movable body, else on the object to place: dragging it emits bodyPosed.
+  void setGizmoEnabled(bool on);
   /// Outline one body (index into the scene's bodies) or none (-1).
   void setHighlightedBody(int body);
 
@@ -169,6 +180,8 @@ class SceneView : public QWidget {
   /// the drag began (0.5° per pixel, dragging right turns counter-clockwise seen from above); `finished` on
   /// release. The receiver snaps and applies it.
   void bodyRotated(int index, const Eigen::Vector3d& pivot_W, double yawDegrees, bool finished);
+  /// The gizmo moved a body (scene index or kObjectIndex) to X_WB; `finished` when the drag ends.
+  void bodyPosed(int index, const poise::Pose& X_WB, bool finished);
   /// Files dropped onto the view.
   void filesDropped(const QStringList& paths);
 

@@ -16,6 +16,7 @@
 #include <QSurfaceFormat>
 #include <QTemporaryDir>
 #include <QUndoStack>
+#include <QTreeView>
 #include <QWindow>
 #include <QtTest>
 
@@ -519,6 +520,58 @@ class TestWorkbenchGl : public QObject {
     QCOMPARE(window.sceneView()->dropHeightText(), QString::asprintf("%.3f m above ground", 2.0 + lifted));
     QTest::mouseRelease(gl, Qt::LeftButton, Qt::ControlModifier, grab - QPoint(0, 40));
     QCOMPARE(window.sceneView()->dropHeightText(), QString());  // no object: no line after the drag
+  }
+
+  // View > Transform Gizmo: on the selected body; a drag of its centre handle moves the body in one undo
+  // step, and its pose (turned too) is what the gizmo says
+  void gizmoMovesAndTurnsTheSelectedBody() {
+    MainWindow window;
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QVERIFY(window.fileActions()->openFile(scenePath("table.json")));
+    window.findChild<QAction*>("actionSnapGrid")->setChecked(false);
+    SceneView* view = window.sceneView();
+    int top = -1;
+    for (std::size_t i = 0; i < window.document()->scene().bodies.size(); ++i)
+      if (window.document()->scene().bodies[i].name == "top") top = static_cast<int>(i);
+    // select the top by clicking it (the selection survives edits)
+    const QPoint onTop = view->project(window.document()->scene().bodies[static_cast<std::size_t>(top)].X_WB.position +
+                                       Eigen::Vector3d(0.8, 0, 0.15)).toPoint();
+    QCOMPARE(view->bodyAt(onTop), top);
+    QTest::mouseClick(view->renderWidget(), Qt::LeftButton, Qt::NoModifier, onTop);
+    QCOMPARE(window.sceneTree()->currentIndex().row(), top);
+    QCOMPARE(view->gizmoBody(), -1);  // off by default
+    window.findChild<QAction*>("actionGizmo")->trigger();
+    QCOMPARE(view->gizmoBody(), top);
+    const Pose start = window.document()->scene().bodies[static_cast<std::size_t>(top)].X_WB;
+    QVERIFY((view->gizmoCenter() - start.position).norm() < 1e-9);
+    saveShot(window, "workbench-gizmo.png");
+    // its centre handle dragged 40 px to the right: the top moves in the view plane, unturned
+    QWidget* gl = view->renderWidget();
+    const QPoint grab = view->project(view->gizmoCenter()).toPoint();
+    QTest::mousePress(gl, Qt::LeftButton, Qt::NoModifier, grab);
+    for (int step = 1; step <= 4; ++step) QTest::mouseMove(gl, grab + QPoint(10 * step, 0));
+    QTest::mouseRelease(gl, Qt::LeftButton, Qt::NoModifier, grab + QPoint(40, 0));
+    const Pose moved = window.document()->scene().bodies[static_cast<std::size_t>(top)].X_WB;
+    QVERIFY2((moved.position - start.position).norm() > 0.05, qPrintable(QString::number((moved.position - start.position).norm())));
+    QVERIFY(moved.orientation.angularDistance(start.orientation) < 1e-6);
+    QCOMPARE(window.undoStack()->count(), 1);
+    QVERIFY2((view->gizmoCenter() - moved.position).norm() < 1e-9, qPrintable(QString("%1 %2 %3 vs %4 %5 %6").arg(view->gizmoCenter().x()).arg(view->gizmoCenter().y()).arg(view->gizmoCenter().z()).arg(moved.position.x()).arg(moved.position.y()).arg(moved.position.z())));  // the gizmo follows the edit
+    // a pose set through the gizmo, turned 10° about x: the document has it, one more undo step
+    Pose turned = start;
+    turned.position += Eigen::Vector3d(0.1, -0.2, 0.3);
+    turned.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(10 * M_PI / 180, Eigen::Vector3d::UnitX())) * start.orientation;
+    view->moveGizmo(turned);
+    const Pose got = window.document()->scene().bodies[static_cast<std::size_t>(top)].X_WB;
+    QVERIFY2((got.position - turned.position).norm() < 1e-9 && got.orientation.angularDistance(turned.orientation) < 1e-9,
+             qPrintable(QString("%1 %2 %3").arg(got.position.x()).arg(got.position.y()).arg(got.position.z())));
+    QCOMPARE(window.undoStack()->count(), 2);
+    window.undoStack()->undo();
+    window.undoStack()->undo();
+    QVERIFY(window.document()->scene().bodies[static_cast<std::size_t>(top)].X_WB == start);
+    // a fixed body takes no gizmo (and there is no object to fall back on)
+    view->setHighlightedBody(0);  // the ground
+    QCOMPARE(view->gizmoBody(), -1);
   }
 
   void altDragRotatesABodyInOneUndoStep() {
