@@ -259,9 +259,9 @@ void DenoisingPanel::sample() {
   if (job_ || !model_ || !document_->scene().object) return;
   setPlaying(false);
   const ml::ProposalOptions options = proposalOptions();
-  std::vector<double> gammas{options.sampling.guidance};
-  if (compare_->isChecked()) gammas.push_back(guidanceB_->value());
-  job_ = new app::SampleJob(document_->scene(), model_, options, gammas, {}, this);
+  std::vector<app::GuidanceSetting> settings{{options.sampling.guidance, options.sampling.guidanceEvery}};
+  if (compare_->isChecked()) settings.push_back({guidanceB_->value(), options.sampling.guidanceEvery});
+  job_ = new app::SampleJob(document_->scene(), model_, options, settings, {}, this);
   summary_->setText(tr("Sampling…"));
   connect(job_, &app::Job::done, this, [this] {
     app::SampleJob* job = job_;
@@ -272,8 +272,7 @@ void DenoisingPanel::sample() {
       for (std::size_t k = 0; k < job->proposals().size() && k < 2; ++k) {
         auto run = std::make_shared<DenoisingRun>();
         run->proposal = job->proposals()[k];
-        run->options = job->options();
-        run->options.sampling.guidance = job->gammas()[k];
+        run->options = job->optionsOf(k);
         runs[k] = std::move(run);
       }
       setRuns(runs[0], runs[1]);

@@ -127,6 +127,12 @@ GuidanceStudio::GuidanceStudio(app::SceneDocument* document, DenoisingPanel* pan
   gammas_->setToolTip(tr("comma-separated guidance weights, each sampled with the same seeds and the Denoising "
                          "panel's other options"));
   gammaRow->addWidget(gammas_, 1);
+  gammaRow->addWidget(new QLabel(tr("n"), sweep));
+  every_ = new QLineEdit(QStringLiteral("2"), sweep);
+  every_->setObjectName(QStringLiteral("studioEvery"));
+  every_->setToolTip(tr("comma-separated values of n (guide every n-th step); each γ is sampled with each n"));
+  every_->setMaximumWidth(60);
+  gammaRow->addWidget(every_);
   wl->addLayout(gammaRow);
   auto* row = new QHBoxLayout;
   sweepButton_ = new QPushButton(tr("Sweep"), sweep);
@@ -373,17 +379,42 @@ bool GuidanceStudio::parseGammas(const QString& text, std::vector<double>& gamma
   return true;
 }
 
+bool GuidanceStudio::parseEvery(const QString& text, std::vector<int>& every, QString* error) {
+  every.clear();
+  for (const QString& part : text.split(QLatin1Char(','), Qt::SkipEmptyParts)) {
+    if (part.trimmed().isEmpty()) continue;
+    bool ok = false;
+    const int n = part.trimmed().toInt(&ok);
+    if (!ok || n < 1 || n > 100) {
+      if (error) *error = tr("n values: expected comma-separated whole numbers from 1 to 100, got \"%1\"").arg(part.trimmed());
+      return false;
+    }
+    every.push_back(n);
+  }
+  if (every.empty() || every.size() > 10) {
+    if (error) *error = tr("n values: expected 1 to 10 numbers, got %1").arg(every.size());
+    return false;
+  }
+  return true;
+}
+
 void GuidanceStudio::runSweep() {
   if (job_ || !panel_->hasModel() || !document_->scene().object) return;
   std::vector<double> gammas;
+  std::vector<int> every;
   QString error;
-  if (!parseGammas(gammas_->text(), gammas, &error)) {
+  if (!parseGammas(gammas_->text(), gammas, &error) || !parseEvery(every_->text(), every, &error) ||
+      (gammas.size() * every.size() > 40 && (error = tr("%1 γ values × %2 values of n: at most 40 runs, sweep fewer")
+                                                         .arg(gammas.size()).arg(every.size()), true))) {
     sweepInfo_->setText(error);
     Q_EMIT message(error);
     return;
   }
-  job_ = new app::SampleJob(document_->scene(), panel_->model(), panel_->proposalOptions(), gammas, {}, this);
-  sweepInfo_->setText(tr("Sweeping %1 values of γ…").arg(gammas.size()));
+  std::vector<app::GuidanceSetting> settings;
+  for (int n : every)
+    for (double g : gammas) settings.push_back({g, n});
+  job_ = new app::SampleJob(document_->scene(), panel_->model(), panel_->proposalOptions(), settings, {}, this);
+  sweepInfo_->setText(tr("Sweeping %1 settings of γ and n…").arg(settings.size()));
   connect(job_, &app::Job::progress, this, [this](double fraction, const QString& stage) {
     sweepInfo_->setText(tr("Sweeping: %1 % (%2)").arg(static_cast<int>(fraction * 100)).arg(stage));
   });
@@ -396,8 +427,7 @@ void GuidanceStudio::runSweep() {
       for (std::size_t k = 0; k < job->proposals().size(); ++k) {
         auto run = std::make_shared<DenoisingRun>();
         run->proposal = job->proposals()[k];
-        run->options = job->options();
-        run->options.sampling.guidance = job->gammas()[k];
+        run->options = job->optionsOf(k);
         sweep_.push_back(std::move(run));
       }
       sweepInfo_->setText(tr("%1 runs of %2 candidates, seed %3; R: the robustness after placing, mean over the valid "
@@ -441,7 +471,12 @@ void GuidanceStudio::fillSweepChart() {
   x->setTitleText(tr("γ"));
   x->setLabelFormat(QStringLiteral("%.2g"));
   double gMax = 0;
-  for (const auto& r : sweep_) gMax = std::max(gMax, r->gamma());
+  std::vector<int> everyValues;
+  for (const auto& r : sweep_) {
+    gMax = std::max(gMax, r->gamma());
+    const int n = r->options.sampling.guidanceEvery;
+    if (std::find(everyValues.begin(), everyValues.end(), n) == everyValues.end()) everyValues.push_back(n);
+  }
   x->setRange(0, gMax > 0 ? gMax * 1.05 : 1);
   chart->addAxis(x, Qt::AlignBottom);
   auto* left = new QValueAxis;
@@ -453,66 +488,75 @@ void GuidanceStudio::fillSweepChart() {
   right->setTitleText(tr("R (N)"));
   right->setLabelFormat(QStringLiteral("%.2g"));
   chart->addAxis(right, Qt::AlignRight);
-  auto* validLine = new QLineSeries;
-  auto* validDots = new QScatterSeries;
-  auto* minLine = new QLineSeries;
-  auto* medLine = new QLineSeries;
-  auto* minDots = new QScatterSeries;
-  validLine->setName(tr("valid"));
-  minLine->setName(tr("min R"));
-  medLine->setName(tr("median R"));
-  validLine->setColor(QColor(46, 160, 67));
-  validDots->setColor(QColor(46, 160, 67));
-  minLine->setColor(QColor(214, 39, 40));
-  minDots->setColor(QColor(214, 39, 40));
-  medLine->setColor(QColor(33, 102, 172));
+  const bool several = everyValues.size() > 1;
+  const QColor validColors[] = {QColor(46, 160, 67), QColor(23, 190, 207), QColor(188, 189, 34), QColor(148, 103, 189)};
+  const QColor minColors[] = {QColor(214, 39, 40), QColor(255, 127, 14), QColor(140, 86, 75), QColor(227, 119, 194)};
   double rMax = 0;
-  for (const auto& run : sweep_) {
-    std::vector<double> mins, meds;
-    for (const auto& c : run->proposal.candidates) {
-      if (c.report.valid && c.report.robustnessComputed) {
-        mins.push_back(c.report.minRobustness);
-        meds.push_back(c.report.medianRobustness);
+  const auto addSeries = [&](QXYSeries* series, QValueAxis* y) {
+    chart->addSeries(series);
+    series->attachAxis(x);
+    series->attachAxis(y);
+  };
+  for (std::size_t e = 0; e < everyValues.size(); ++e) {
+    const int n = everyValues[e];
+    const QString suffix = several ? tr(", n = %1").arg(n) : QString();
+    auto* validLine = new QLineSeries;
+    auto* validDots = new QScatterSeries;
+    auto* minLine = new QLineSeries;
+    auto* minDots = new QScatterSeries;
+    auto* medLine = several ? nullptr : new QLineSeries;
+    validLine->setName(tr("valid") + suffix);
+    minLine->setName(tr("min R") + suffix);
+    for (QXYSeries* v : std::initializer_list<QXYSeries*>{validLine, validDots}) v->setColor(validColors[e % 4]);
+    for (QXYSeries* m : std::initializer_list<QXYSeries*>{minLine, minDots}) m->setColor(minColors[e % 4]);
+    if (medLine) {
+      medLine->setName(tr("median R"));
+      medLine->setColor(QColor(33, 102, 172));
+    }
+    for (const auto& run : sweep_) {
+      if (run->options.sampling.guidanceEvery != n) continue;
+      std::vector<double> mins, meds;
+      for (const auto& c : run->proposal.candidates) {
+        if (c.report.valid && c.report.robustnessComputed) {
+          mins.push_back(c.report.minRobustness);
+          meds.push_back(c.report.medianRobustness);
+        }
+      }
+      const double g = run->gamma();
+      const double valid = 100.0 * run->proposal.validCount / std::max(1, run->candidateCount());
+      validLine->append(g, valid);
+      validDots->append(g, valid);
+      const double mn = finiteMean(mins), md = finiteMean(meds);
+      if (std::isfinite(mn)) {
+        minLine->append(g, mn);
+        minDots->append(g, mn);
+        rMax = std::max(rMax, mn);
+      }
+      if (medLine && std::isfinite(md)) {
+        medLine->append(g, md);
+        rMax = std::max(rMax, md);
       }
     }
-    const double g = run->gamma();
-    const double valid = 100.0 * run->proposal.validCount / std::max(1, run->candidateCount());
-    validLine->append(g, valid);
-    validDots->append(g, valid);
-    const double mn = finiteMean(mins), md = finiteMean(meds);
-    if (std::isfinite(mn)) {
-      minLine->append(g, mn);
-      minDots->append(g, mn);
-      rMax = std::max(rMax, mn);
-    }
-    if (std::isfinite(md)) {
-      medLine->append(g, md);
-      rMax = std::max(rMax, md);
+    addSeries(validLine, left);
+    addSeries(validDots, left);
+    addSeries(minLine, right);
+    addSeries(minDots, right);
+    if (medLine) addSeries(medLine, right);
+    for (QScatterSeries* dots : {validDots, minDots}) {
+      dots->setMarkerSize(10);
+      chart->legend()->markers(dots).front()->setVisible(false);
+      connect(dots, &QScatterSeries::clicked, this, [this, n](const QPointF& p) {
+        int nearest = -1;
+        for (std::size_t k = 0; k < sweep_.size(); ++k) {
+          if (sweep_[k]->options.sampling.guidanceEvery != n) continue;
+          if (nearest < 0 || std::abs(sweep_[k]->gamma() - p.x()) < std::abs(sweep_[static_cast<std::size_t>(nearest)]->gamma() - p.x()))
+            nearest = static_cast<int>(k);
+        }
+        loadSweepPoint(nearest);
+      });
     }
   }
   right->setRange(0, rMax > 0 ? rMax * 1.15 : 1);
-  for (QXYSeries* s : std::initializer_list<QXYSeries*>{validLine, validDots}) {
-    chart->addSeries(s);
-    s->attachAxis(x);
-    s->attachAxis(left);
-  }
-  for (QXYSeries* s : std::initializer_list<QXYSeries*>{minLine, minDots, medLine}) {
-    chart->addSeries(s);
-    s->attachAxis(x);
-    s->attachAxis(right);
-  }
-  for (QScatterSeries* dots : {validDots, minDots}) {
-    dots->setMarkerSize(10);
-    chart->legend()->markers(dots).front()->setVisible(false);
-    connect(dots, &QScatterSeries::clicked, this, [this](const QPointF& p) {
-      int nearest = 0;
-      for (std::size_t k = 1; k < sweep_.size(); ++k) {
-        if (std::abs(sweep_[k]->gamma() - p.x()) < std::abs(sweep_[static_cast<std::size_t>(nearest)]->gamma() - p.x()))
-          nearest = static_cast<int>(k);
-      }
-      loadSweepPoint(nearest);
-    });
-  }
   sweepView_->setChart(chart);
 }
 

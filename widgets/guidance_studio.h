@@ -3,8 +3,8 @@
 // of the candidates (verdict, penetration, gap, min/median robustness after placing, settle shift; double-
 // click selects one), charts over the steps for the selected candidate (its gap and penetration; the size of
 // the guidance step against the denoising step and the noise; J), and a γ sweep: the same seeds sampled for a
-// list of γ values on a worker, validity and min/median robustness after placing plotted against γ, a click
-// on a point loading that run into the panel. Runs export as `sample --out` JSON.
+// list of γ values (and of n, guide every n-th step) on a worker, validity and min/median robustness after
+// placing plotted against γ (a line per n), a click on a point loading that run into the panel. Runs export as `sample --out` JSON.
 #include <QWidget>
 #include <memory>
 #include <vector>
@@ -47,7 +47,10 @@ class GuidanceStudio : public QWidget {
 
   /// "0, 0.03, 0.1": the γ values of the sweep; false and `error` when the text is not such a list
   static bool parseGammas(const QString& text, std::vector<double>& gammas, QString* error);
-  /// Sweep the γ values of the sweep field with the panel's other options (off the GUI thread).
+  /// "1, 2, 4": the guide-every-n values of the sweep (whole numbers 1 to 100); false and `error` otherwise
+  static bool parseEvery(const QString& text, std::vector<int>& every, QString* error);
+  /// Sweep every γ of the γ field with every n of the n field (at most 40 runs), the panel's other options
+  /// as they are (off the GUI thread).
   void runSweep();
   bool isSweeping() const { return job_ != nullptr; }
   bool waitIdle(int ms);
@@ -83,6 +86,7 @@ class GuidanceStudio : public QWidget {
   QComboBox* chartBox_;
   QChartView* stepView_;
   QLineEdit* gammas_;
+  QLineEdit* every_;
   QPushButton* sweepButton_;
   QPushButton* sweepCancel_;
   QLabel* sweepInfo_;

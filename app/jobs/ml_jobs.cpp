@@ -34,16 +34,23 @@ ObjectSpec objectOf(const SceneSpec& scene) {
 }  // namespace
 
 SampleJob::SampleJob(SceneSpec scene, std::shared_ptr<const ml::DiffusionModel> model, ml::ProposalOptions options,
-                     std::vector<double> gammas, PlannerOptions planner, QObject* parent)
+                     std::vector<GuidanceSetting> settings, PlannerOptions planner, QObject* parent)
     : Job(parent),
       scene_(std::move(scene)),
       model_(std::move(model)),
       options_(std::move(options)),
-      gammas_(std::move(gammas)),
+      settings_(std::move(settings)),
       planner_(planner) {
   options_.trace = true;
   options_.stepClearance = true;
-  if (gammas_.empty()) gammas_.push_back(options_.sampling.guidance);
+  if (settings_.empty()) settings_.push_back({options_.sampling.guidance, options_.sampling.guidanceEvery});
+}
+
+ml::ProposalOptions SampleJob::optionsOf(std::size_t k) const {
+  ml::ProposalOptions o = options_;
+  o.sampling.guidance = settings_.at(k).gamma;
+  o.sampling.guidanceEvery = settings_.at(k).every;
+  return o;
 }
 
 void SampleJob::run(Progress& progress) {
@@ -51,12 +58,10 @@ void SampleJob::run(Progress& progress) {
   if (!model_) throw std::runtime_error("no model: load a model file first");
   progress.report(0, "scene robustness");
   const Planner clouds(scene_, object, planner_);
-  const double start = 0.2, share = (1 - start) / static_cast<double>(gammas_.size());
-  for (std::size_t k = 0; k < gammas_.size(); ++k) {
-    ml::ProposalOptions o = options_;
-    o.sampling.guidance = gammas_[k];
+  const double start = 0.2, share = (1 - start) / static_cast<double>(settings_.size());
+  for (std::size_t k = 0; k < settings_.size(); ++k) {
     SubProgress part(progress, start + share * static_cast<double>(k), start + share * static_cast<double>(k + 1));
-    proposals_.push_back(ml::proposePlacements(clouds, *model_, o, &part));
+    proposals_.push_back(ml::proposePlacements(clouds, *model_, optionsOf(k), &part));
   }
   progress.report(1, "done");
 }

@@ -15,18 +15,26 @@
 
 namespace poise::app {
 
+/// One guidance setting of a batch: its weight γ and every how many steps it acts.
+struct GuidanceSetting {
+  double gamma = 0.1;
+  int every = 2;
+};
+
 class SampleJob : public Job {
   Q_OBJECT
  public:
   /// `scene` must have an object (SceneSpec::object); the model is shared, read-only, with the owner. The
   /// pipeline is ml::proposePlacements (the CLI's `sample`) with the trace and every step's clearance kept,
-  /// run once per γ of `gammas` with the same seeds (none given: the options' own γ): an A/B comparison or
-  /// a guidance sweep. The scene's clouds and robustness field are made once.
+  /// run once per guidance setting with the same seeds (none given: the options' own γ and n): an A/B
+  /// comparison or a guidance sweep. The scene's clouds and robustness field are made once.
   SampleJob(SceneSpec scene, std::shared_ptr<const ml::DiffusionModel> model, ml::ProposalOptions options,
-            std::vector<double> gammas = {}, PlannerOptions planner = {}, QObject* parent = nullptr);
+            std::vector<GuidanceSetting> settings = {}, PlannerOptions planner = {}, QObject* parent = nullptr);
 
-  const std::vector<double>& gammas() const { return gammas_; }
-  /// one per γ, in order
+  const std::vector<GuidanceSetting>& settings() const { return settings_; }
+  /// the options of the k-th batch (the job's, with that setting's γ and n)
+  ml::ProposalOptions optionsOf(std::size_t k) const;
+  /// one per setting, in order
   const std::vector<ml::Proposal>& proposals() const { return proposals_; }
   const ml::ProposalOptions& options() const { return options_; }
 
@@ -37,7 +45,7 @@ class SampleJob : public Job {
   SceneSpec scene_;
   std::shared_ptr<const ml::DiffusionModel> model_;
   ml::ProposalOptions options_;
-  std::vector<double> gammas_;
+  std::vector<GuidanceSetting> settings_;
   PlannerOptions planner_;
   std::vector<ml::Proposal> proposals_;
 };

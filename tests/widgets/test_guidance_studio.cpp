@@ -305,12 +305,51 @@ class TestGuidanceStudio : public QObject {
     }
     QVERIFY2(f.studio.findChild<QLabel*>(QStringLiteral("studioSweepInfo"))->text().startsWith(QStringLiteral("3 runs of 3 candidates, seed 3")),
              qPrintable(f.studio.findChild<QLabel*>(QStringLiteral("studioSweepInfo"))->text()));
+    for (const auto& run : f.studio.sweepRuns()) QCOMPARE(run->options.sampling.guidanceEvery, 2);
     // a point loads its run into the panel, without a run B
     f.studio.loadSweepPoint(2);
     QCOMPARE(f.panel.run(0)->gamma(), 2.0);
     QVERIFY(!f.panel.run(1));
     QCOMPARE(f.panel.stepCount(), 10);
     QVERIFY(samePose(f.document.scene().object->X_WB, f.studio.sweepRuns()[2]->poseAt(0, 10)));
+  }
+
+  void sweepOverGammaAndN() {
+    Studio f;
+    QVERIFY(f.ready);
+    f.panel.findChild<QSpinBox*>(QStringLiteral("denoiseCount"))->setValue(2);
+    f.panel.findChild<QSpinBox*>(QStringLiteral("denoiseSteps"))->setValue(10);
+    f.studio.findChild<QLineEdit*>(QStringLiteral("studioGammas"))->setText(QStringLiteral("0.1, 1"));
+    f.studio.findChild<QLineEdit*>(QStringLiteral("studioEvery"))->setText(QStringLiteral("1, 3"));
+    f.studio.runSweep();
+    QVERIFY(f.studio.waitIdle(180000));
+    // every γ with every n, n outer
+    QCOMPARE(f.studio.sweepRuns().size(), std::size_t(4));
+    const double g[] = {0.1, 1, 0.1, 1};
+    const int n[] = {1, 1, 3, 3};
+    for (std::size_t k = 0; k < 4; ++k) {
+      QCOMPARE(f.studio.sweepRuns()[k]->gamma(), g[k]);
+      QCOMPARE(f.studio.sweepRuns()[k]->options.sampling.guidanceEvery, n[k]);
+      // guided every n-th step as asked: 10 steps, every step (n = 1) or 4 of them (n = 3)
+      int guided = 0;
+      for (char c : f.studio.sweepRuns()[k]->proposal.trace.guided) guided += c ? 1 : 0;
+      QCOMPARE(guided, n[k] == 1 ? 10 : 4);
+    }
+    f.studio.loadSweepPoint(3);
+    QCOMPARE(f.panel.run(0)->options.sampling.guidanceEvery, 3);
+    QVERIFY2(f.panel.summaryText().startsWith(QStringLiteral("%1 of 2 candidates valid").arg(f.studio.sweepRuns()[3]->proposal.validCount)), qPrintable(f.panel.summaryText()));
+    // too many or malformed: said, nothing started
+    f.studio.findChild<QLineEdit*>(QStringLiteral("studioEvery"))->setText(QStringLiteral("1, 0"));
+    f.studio.runSweep();
+    QVERIFY(!f.studio.isSweeping());
+    QCOMPARE(f.studio.findChild<QLabel*>(QStringLiteral("studioSweepInfo"))->text(),
+             QStringLiteral("n values: expected comma-separated whole numbers from 1 to 100, got \"0\""));
+    f.studio.findChild<QLineEdit*>(QStringLiteral("studioGammas"))->setText(QStringLiteral("0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1"));
+    f.studio.findChild<QLineEdit*>(QStringLiteral("studioEvery"))->setText(QStringLiteral("1, 2, 3, 4"));
+    f.studio.runSweep();
+    QVERIFY(!f.studio.isSweeping());
+    QCOMPARE(f.studio.findChild<QLabel*>(QStringLiteral("studioSweepInfo"))->text(),
+             QStringLiteral("11 γ values × 4 values of n: at most 40 runs, sweep fewer"));
   }
 
   void gammaListsAreChecked() {
