@@ -542,8 +542,9 @@ QString DenoisingPanel::describeStep() const {
       lo = std::min(lo, R);
       hi = std::max(hi, R);
     }
-    text += tr("\nJ: %n scene point(s) (marked) hold %1 % of its pair sum, R %2 to %3.", nullptr,
-               static_cast<int>(dominant.points.size()))
+    text += (dominant.points.size() == 1 ? tr("\nJ: 1 scene point (marked) holds %2 % of its pair sum, R %3 to %4.")
+                                         : tr("\nJ: %1 scene points (marked) hold %2 % of its pair sum, R %3 to %4."))
+                .arg(dominant.points.size())
                 .arg(dominant.fraction * 100, 0, 'f', 0)
                 .arg(app::formatNewtons(lo), app::formatNewtons(hi));
   }

@@ -753,6 +753,7 @@ void SceneView::Impl::buildDropLine() {
     if (dragged && static_cast<int>(i) == dragBody) continue;
     const BodyGeometry& other = geometry[i];
     const TriangleMesh mesh = other.surface_B.transformed(other.X_WB.isometry());
+    double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;  // this body on the vertical
     for (const auto& t : mesh.triangles) {
       const Eigen::Vector3d &a = mesh.vertices[static_cast<std::size_t>(t[0])], &b = mesh.vertices[static_cast<std::size_t>(t[1])],
                             &p = mesh.vertices[static_cast<std::size_t>(t[2])];
@@ -763,11 +764,14 @@ void SceneView::Impl::buildDropLine() {
       const double w = ((b.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (b.y() - a.y())) / det;
       if (u < -1e-9 || w < -1e-9 || u + w > 1 + 1e-9) continue;
       const double z = a.z() + u * (b.z() - a.z()) + w * (p.z() - a.z());
+      lowest = std::min(lowest, z);
+      highest = std::max(highest, z);
       if (z <= bottom + 1e-6 && z > below) {
         below = z;
         belowName = i < scene.bodies.size() ? scene.bodies[i].name : std::string();
       }
     }
+    if (lowest < bottom - 1e-6 && highest > bottom + 1e-6) return;  // its lowest point is inside this body
   }
   if (!std::isfinite(below) || bottom - below < 1e-3) return;
   dropFrom_W = {c.x(), c.y(), bottom};

@@ -153,7 +153,7 @@ class TestGuidanceStudio : public QObject {
       const auto shares = run.sceneShares(sel, step);
       QCOMPARE(dominant.points.front().second, *std::max_element(shares.begin(), shares.end()));
       QVERIFY((o.markers.front().p_W - run.proposal.scene.points[static_cast<std::size_t>(dominant.points.front().first)]).norm() < 1e-12);
-      QVERIFY2(f.panel.stepText().contains(QStringLiteral(" (marked) hold ")), qPrintable(f.panel.stepText()));
+      QVERIFY2(f.panel.stepText().contains(QStringLiteral(" (marked) hold")), qPrintable(f.panel.stepText()));
     }
     // the last step, unguided (only the blue arrow), moves centimetres: magnified when below 7.5 cm
     f.panel.setStep(50);

@@ -249,6 +249,9 @@ class TestWorkbenchGl : public QObject {
     panel->findChild<QDoubleSpinBox*>("placementZ")->setValue(2.3 + half);
     QVERIFY(!window.sceneView()->dropLine(from, to));
     QCOMPARE(window.sceneView()->dropHeightText(), QString());
+    // sunk 5 cm into the top: no line (to the top's underside) either
+    panel->findChild<QDoubleSpinBox*>("placementZ")->setValue(2.3 + half - 0.05);
+    QVERIFY(!window.sceneView()->dropLine(from, to));
     panel->findChild<QDoubleSpinBox*>("placementZ")->setValue(2.93);
     x->setValue(2.1);  // past |x| = 1.8: the table tips
     QVERIFY(panel->waitIdle(60000));
