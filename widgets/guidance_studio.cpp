@@ -359,43 +359,51 @@ void GuidanceStudio::fillStepChart() {
   stepView_->setChart(chart);  // the view owns it and deletes the last one
 }
 
-bool GuidanceStudio::parseGammas(const QString& text, std::vector<double>& gammas, QString* error) {
-  gammas.clear();
-  const QStringList parts = text.split(QLatin1Char(','), Qt::SkipEmptyParts);
-  for (const QString& part : parts) {
+namespace {
+
+// a comma-separated list of at most `most` numbers that `read` accepts (it sets `ok`); false and `error`
+// ("<what>: expected <expected>, got "x"", or the count) otherwise
+template <typename T, typename Read>
+bool parseList(const QString& text, const QString& what, const QString& expected, std::size_t most, Read read,
+               std::vector<T>& values, QString* error) {
+  values.clear();
+  for (const QString& part : text.split(QLatin1Char(','), Qt::SkipEmptyParts)) {
     if (part.trimmed().isEmpty()) continue;
     bool ok = false;
-    const double g = part.trimmed().toDouble(&ok);
-    if (!ok || !(g >= 0) || !std::isfinite(g)) {
-      if (error) *error = tr("γ values: expected comma-separated numbers ≥ 0, got \"%1\"").arg(part.trimmed());
+    const T v = read(part.trimmed(), ok);
+    if (!ok) {
+      if (error) *error = QObject::tr("%1: expected %2, got \"%3\"").arg(what, expected, part.trimmed());
       return false;
     }
-    gammas.push_back(g);
+    values.push_back(v);
   }
-  if (gammas.empty() || gammas.size() > 20) {
-    if (error) *error = tr("γ values: expected 1 to 20 numbers, got %1").arg(gammas.size());
+  if (values.empty() || values.size() > most) {
+    if (error) *error = QObject::tr("%1: expected 1 to %2 numbers, got %3").arg(what).arg(most).arg(values.size());
     return false;
   }
   return true;
 }
 
+}  // namespace
+
+bool GuidanceStudio::parseGammas(const QString& text, std::vector<double>& gammas, QString* error) {
+  return parseList<double>(text, tr("γ values"), tr("comma-separated numbers ≥ 0"), 20,
+                           [](const QString& t, bool& ok) {
+                             const double g = t.toDouble(&ok);
+                             ok = ok && g >= 0 && std::isfinite(g);
+                             return g;
+                           },
+                           gammas, error);
+}
+
 bool GuidanceStudio::parseEvery(const QString& text, std::vector<int>& every, QString* error) {
-  every.clear();
-  for (const QString& part : text.split(QLatin1Char(','), Qt::SkipEmptyParts)) {
-    if (part.trimmed().isEmpty()) continue;
-    bool ok = false;
-    const int n = part.trimmed().toInt(&ok);
-    if (!ok || n < 1 || n > 100) {
-      if (error) *error = tr("n values: expected comma-separated whole numbers from 1 to 100, got \"%1\"").arg(part.trimmed());
-      return false;
-    }
-    every.push_back(n);
-  }
-  if (every.empty() || every.size() > 10) {
-    if (error) *error = tr("n values: expected 1 to 10 numbers, got %1").arg(every.size());
-    return false;
-  }
-  return true;
+  return parseList<int>(text, tr("n values"), tr("comma-separated whole numbers from 1 to 100"), 10,
+                        [](const QString& t, bool& ok) {
+                          const int n = t.toInt(&ok);
+                          ok = ok && n >= 1 && n <= 100;
+                          return n;
+                        },
+                        every, error);
 }
 
 void GuidanceStudio::runSweep() {

@@ -1,9 +1,11 @@
 #pragma once
-// Rendered-image baselines shared by the GL suites: an image "matches" its stored PNG when at most 2% of its
+// Rendered images in the GL suites: screenshots for docs/ (saveShot) and baselines — an image "matches" its stored PNG when at most 2% of its
 // pixels differ by more than 48 in some channel and the mean absolute difference (over all pixels and
 // channels) is at most 4. POISE_UPDATE_BASELINES=1 writes the image as the new baseline instead.
+#include <QCoreApplication>
 #include <QDir>
 #include <QFileInfo>
+#include <QWidget>
 #include <QImage>
 #include <QString>
 #include <algorithm>
@@ -12,6 +14,14 @@
 #include "test_support.h"
 
 namespace poise::test {
+
+/// With POISE_SCREENSHOT_DIR set, `window` saved there as `name` (PNG); nothing otherwise.
+inline void saveShot(QWidget& window, const char* name) {
+  const QString dir = qEnvironmentVariable("POISE_SCREENSHOT_DIR");
+  if (dir.isEmpty()) return;
+  QCoreApplication::processEvents();
+  window.grab().save(QDir(dir).filePath(QString::fromLatin1(name)), "PNG");
+}
 
 inline QString baselineFile(const QString& name) {
   return QString::fromStdString(sourcePath("tests/widgets/baselines/")) + name + ".png";

@@ -39,12 +39,7 @@ namespace {
 
 constexpr int kWidth = 480, kHeight = 300;
 
-void saveShot(QWidget& window, const char* name) {
-  const QString dir = qEnvironmentVariable("POISE_SCREENSHOT_DIR");
-  if (dir.isEmpty()) return;
-  QCoreApplication::processEvents();
-  window.grab().save(QDir(dir).filePath(QString::fromLatin1(name)), "PNG");
-}
+using test::saveShot;
 
 // the Table with the cube, the panel (all.pt) and the studio, and a 480×300 view following the panel
 struct Bench {

@@ -22,6 +22,7 @@
 
 #include <QDockWidget>
 
+#include "baseline_images.h"
 #include "denoising_panel.h"
 #include "tiny_dataset.h"
 #include "training_panel.h"
@@ -46,12 +47,7 @@ namespace {
 
 QString scenePath(const char* name) { return QString::fromStdString(test::sourcePath(std::string("scenes/") + name)); }
 
-void saveShot(QWidget& window, const char* name) {
-  const QString dir = qEnvironmentVariable("POISE_SCREENSHOT_DIR");
-  if (dir.isEmpty()) return;
-  QCoreApplication::processEvents();
-  window.grab().save(QDir(dir).filePath(QString::fromLatin1(name)), "PNG");
-}
+using test::saveShot;
 
 bool computeHeatmap(MainWindow& window, int points) {
   window.heatmapPanel()->findChild<QSpinBox*>("heatmapPoints")->setValue(points);
