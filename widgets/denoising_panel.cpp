@@ -269,9 +269,10 @@ void DenoisingPanel::sample() {
     const bool ok = job->state() == app::Job::State::Finished;
     if (ok) {
       std::shared_ptr<DenoisingRun> runs[2];
-      for (std::size_t k = 0; k < job->proposals().size() && k < 2; ++k) {
+      std::vector<ml::Proposal> proposals = job->takeProposals();
+      for (std::size_t k = 0; k < proposals.size() && k < 2; ++k) {
         auto run = std::make_shared<DenoisingRun>();
-        run->proposal = job->proposals()[k];
+        run->proposal = std::move(proposals[k]);
         run->options = job->optionsOf(k);
         runs[k] = std::move(run);
       }
@@ -292,10 +293,11 @@ void DenoisingPanel::cancel() {
   if (job_) job_->cancel();
 }
 
-void DenoisingPanel::showRun(std::shared_ptr<const DenoisingRun> run) {
-  if (job_ || !run) return;
+bool DenoisingPanel::showRun(std::shared_ptr<const DenoisingRun> run) {
+  if (job_ || !run) return false;
   setPlaying(false);
   setRuns(std::move(run), nullptr);
+  return true;
 }
 
 QString DenoisingPanel::describeRun(const DenoisingRun& run, const QString& name) const {
@@ -456,14 +458,11 @@ Eigen::AngleAxisd DenoisingPanel::guidanceRotation(int s, int c) const {
   if (!runA_ || s < 1 || static_cast<std::size_t>(s) > runA_->proposal.trace.poses.size()) return Eigen::AngleAxisd::Identity();
   const ml::SampleTrace& trace = runA_->proposal.trace;
   const auto su = static_cast<std::size_t>(s - 1), cu = static_cast<std::size_t>(c);
-  const ml::Vector9d& g = trace.gradients[su][cu];
-  const double gp = g.head<3>().norm();
-  if (!trace.guided[su] || !(gp > 0)) return Eigen::AngleAxisd::Identity();
-  // the factor that turns the gradient into the position's guidance move, applied to its rotation part
-  const double k = trace.guidanceMoves[su][cu] / gp;
+  if (!trace.guided[su]) return Eigen::AngleAxisd::Identity();
+  // the guidance's change of the rotation columns, added to the pose before the step
   ml::Vector9d x = ml::toVector9(runA_->poseAt(c, s - 1));
   const Pose before = ml::fromVector9(x);
-  x.tail<6>() -= k * g.tail<6>();
+  x.tail<6>() += trace.guidanceSteps[su][cu].tail<6>();
   const Pose after = ml::fromVector9(x);
   return Eigen::AngleAxisd(after.orientation * before.orientation.inverse());
 }
@@ -481,8 +480,7 @@ bool DenoisingPanel::stepArrows(int s, int c, Eigen::Vector3d& step, Eigen::Vect
   step = a.poseAt(c, s).position - a.poseAt(c, s - 1).position;
   guidance.setZero();
   const ml::SampleTrace& trace = a.proposal.trace;
-  const Eigen::Vector3d g = trace.gradients[su][cu].head<3>();
-  if (trace.guided[su] && g.norm() > 0) guidance = -g.normalized() * trace.guidanceMoves[su][cu];
+  if (trace.guided[su]) guidance = trace.guidanceSteps[su][cu].head<3>();
   return true;
 }
 

@@ -8,6 +8,7 @@
 // "compare with γ" a second run (B) from the same seeds is sampled too and overlaid: A's ghosts orange, B's
 // blue. Options: count, steps, seed, γ, every n-th step, on the sample or on the clean estimate, and
 // (beyond the paper) settling along gravity, which adds one last step: the settled pose.
+#include <Eigen/Geometry>
 #include <QWidget>
 #include <memory>
 
@@ -66,8 +67,10 @@ class DenoisingPanel : public QWidget {
   std::shared_ptr<const DenoisingRun> run(int which = 0) const;
   /// the sampling options of the panel's fields (the guidance studio's sweep uses them)
   ml::ProposalOptions proposalOptions() const;
-  /// show a run made elsewhere (a point of the studio's sweep) as run A, without B
-  void showRun(std::shared_ptr<const DenoisingRun> run);
+  /// show a run made elsewhere (a point of the studio's sweep) as run A, without B; false while sampling
+  bool showRun(std::shared_ptr<const DenoisingRun> run);
+  /// the guidance step's rotation at step s ≥ 1 of candidate c (axis-angle, radians; 0 on unguided steps)
+  Eigen::AngleAxisd guidanceRotation(int s, int c) const;
   /// what the view draws for the current step and candidate
   ViewOverlay overlay() const;
   bool isPlaying() const;
@@ -117,8 +120,6 @@ class DenoisingPanel : public QWidget {
   /// run A's candidate c at step s (≥ 1): its whole step and the guidance part of it (m); false at x_T or the
   /// settled step
   bool stepArrows(int s, int c, Eigen::Vector3d& step, Eigen::Vector3d& guidance) const;
-  /// the guidance step's rotation at step s ≥ 1 of candidate c (axis-angle, radians; 0 on unguided steps)
-  Eigen::AngleAxisd guidanceRotation(int s, int c) const;
   void clearResult();
 
   app::SceneDocument* document_;

@@ -47,6 +47,13 @@ class NumberItem : public QTableWidgetItem {
   double key_;
 };
 
+// QChartView::setChart does not delete the chart it replaces (later: one of its series may be signalling)
+void replaceChart(QChartView* view, QChart* chart) {
+  QChart* old = view->chart();
+  view->setChart(chart);
+  if (old) old->deleteLater();
+}
+
 QString number(double v, int digits = 3) {
   if (std::isinf(v)) return v > 0 ? QStringLiteral("+inf") : QStringLiteral("-inf");
   return QString::number(v, 'g', digits);
@@ -207,9 +214,12 @@ void GuidanceStudio::refresh() {
   }
   runBox_->setEnabled(have);
   export_->setEnabled(have);
-  const bool canSweep = !job_ && panel_->hasModel() && document_->scene().object && !panel_->isBusy();
+  const bool ready = panel_->hasModel() && document_->scene().object;
+  const bool canSweep = !job_ && ready && !panel_->isBusy();
   sweepButton_->setEnabled(canSweep);
-  sweepButton_->setToolTip(canSweep ? QString() : tr("Load a model and an object to place first"));
+  sweepButton_->setToolTip(canSweep ? QString()
+                           : !ready ? tr("Load a model and an object to place first")
+                                    : tr("Wait for the sampling or the sweep that is running"));
   sweepCancel_->setEnabled(job_ != nullptr);
 }
 
@@ -302,7 +312,7 @@ void GuidanceStudio::fillStepChart() {
   const auto run = panel_->run(0);
   if (!run) {
     chart->setTitle(tr("Sample in the Denoising panel to chart its steps"));
-    stepView_->setChart(chart);
+    replaceChart(stepView_, chart);
     return;
   }
   const auto kind = static_cast<StepChart>(chartBox_->currentIndex());
@@ -356,7 +366,7 @@ void GuidanceStudio::fillStepChart() {
     now->attachAxis(x);
     now->attachAxis(y);
   }
-  stepView_->setChart(chart);  // the view owns it and deletes the last one
+  replaceChart(stepView_, chart);
 }
 
 namespace {
@@ -432,9 +442,10 @@ void GuidanceStudio::runSweep() {
     const bool ok = job->state() == app::Job::State::Finished;
     if (ok) {
       sweep_.clear();
-      for (std::size_t k = 0; k < job->proposals().size(); ++k) {
+      std::vector<ml::Proposal> proposals = job->takeProposals();
+      for (std::size_t k = 0; k < proposals.size(); ++k) {
         auto run = std::make_shared<DenoisingRun>();
-        run->proposal = job->proposals()[k];
+        run->proposal = std::move(proposals[k]);
         run->options = job->optionsOf(k);
         sweep_.push_back(std::move(run));
       }
@@ -462,8 +473,10 @@ bool GuidanceStudio::waitIdle(int ms) {
 
 void GuidanceStudio::loadSweepPoint(int k) {
   if (k < 0 || k >= static_cast<int>(sweep_.size())) return;
-  panel_->showRun(sweep_[static_cast<std::size_t>(k)]);
-  Q_EMIT message(tr("Loaded the sweep's run with %1").arg(sweep_[static_cast<std::size_t>(k)]->label()));
+  if (panel_->showRun(sweep_[static_cast<std::size_t>(k)]))
+    Q_EMIT message(tr("Loaded the sweep's run with %1").arg(sweep_[static_cast<std::size_t>(k)]->label()));
+  else
+    Q_EMIT message(tr("Not loaded: the Denoising panel is sampling; load the point when it is done"));
 }
 
 void GuidanceStudio::fillSweepChart() {
@@ -471,7 +484,7 @@ void GuidanceStudio::fillSweepChart() {
   chart->legend()->setAlignment(Qt::AlignBottom);
   if (sweep_.empty()) {
     chart->setTitle(tr("No sweep yet"));
-    sweepView_->setChart(chart);
+    replaceChart(sweepView_, chart);
     return;
   }
   chart->setTitle(tr("%1 candidates per γ, same seeds").arg(sweep_.front()->candidateCount()));
@@ -565,7 +578,7 @@ void GuidanceStudio::fillSweepChart() {
     }
   }
   right->setRange(0, rMax > 0 ? rMax * 1.15 : 1);
-  sweepView_->setChart(chart);
+  replaceChart(sweepView_, chart);
 }
 
 void GuidanceStudio::chooseExport() {

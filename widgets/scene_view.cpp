@@ -367,13 +367,13 @@ void SceneView::Impl::build(SceneView* self, const SceneSpec& scene) {
   }
   d.buildGrid();
   if (failure.isEmpty()) d.buildDropLine();
-  if (!d.gizmoActive) d.placeGizmo();
   d.buildOverlay();
   if (d.cloudVisible) d.showCloud(self);
   if (keepHighlight >= 0 && keepHighlight < static_cast<int>(d.bodies.size())) {
     d.highlighted = keepHighlight;
     setEdgeHighlight(d.bodies[static_cast<std::size_t>(keepHighlight)].edges, true);
   }
+  if (!d.gizmoActive) d.placeGizmo();  // on the highlighted body, restored above
   if (!failure.isEmpty()) Q_EMIT self->problem(SceneView::tr("Cannot show the scene's geometry:\n%1").arg(failure));
 }
 

@@ -206,9 +206,10 @@ TrainingPanel::TrainingPanel(QWidget* parent) : QWidget(parent) {
 }
 
 TrainingPanel::~TrainingPanel() {
-  if (job_) {
-    job_->cancel();
-    job_->wait();
+  for (app::Job* job : std::initializer_list<app::Job*>{job_, datasetJob_}) {
+    if (!job) continue;
+    job->cancel();
+    job->wait();
   }
 }
 

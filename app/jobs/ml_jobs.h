@@ -1,6 +1,6 @@
 #pragma once
-// SampleJob and SweepJob: the diffusion model's placement pipeline on a worker thread for the workbench's
-// denoising stepper and guidance studio — the scene's clouds and robustness field, K candidates with the
+// SampleJob: the diffusion model's placement pipeline on a worker thread for the workbench's denoising
+// stepper and the guidance studio's A/B runs and sweeps — the scene's clouds and robustness field, K candidates with the
 // full trace, each validated (with the robustness after placing when the options ask). QtCore only.
 #include <memory>
 #include <optional>
@@ -36,6 +36,8 @@ class SampleJob : public Job {
   ml::ProposalOptions optionsOf(std::size_t k) const;
   /// one per setting, in order
   const std::vector<ml::Proposal>& proposals() const { return proposals_; }
+  /// the proposals moved out (after the job finished; a trace can be large)
+  std::vector<ml::Proposal> takeProposals() { return std::move(proposals_); }
   const ml::ProposalOptions& options() const { return options_; }
 
  protected:

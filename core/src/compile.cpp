@@ -187,7 +187,7 @@ double separationDistance(const ConvexPolyhedron& A, const ConvexPolyhedron& B) 
   try {
     fcl::distance(a.get(), I, b.get(), I, request, result);
   } catch (const std::exception&) {
-    return 0;  // libccd gives up only on touching or overlapping pairs
+    return 0;  // the solver failed (degenerate pair): report contact rather than a made-up distance
   }
   return std::isfinite(result.min_distance) ? std::max(0.0, result.min_distance) : 0.0;
 }

@@ -64,13 +64,17 @@ PoseClearance PlacementEvaluator::clearance(const Pose& X_WO) const {
   const Aabb box = hull_W.bounds();
   c.gap = std::numeric_limits<double>::infinity();
   for (const StaticsBody& b : sceneModel_.bodies) {
-    if (boxesTouch(b.hull_W.bounds(), box, 0)) {
+    const Aabb other = b.hull_W.bounds();
+    if (boxesTouch(other, box, 0)) {
       const double depth = penetrationDepth(hull_W, b.hull_W);
       if (depth > c.penetration) {
         c.penetration = depth;
         c.penetrated = b.name;
       }
     }
+    // the boxes' distance bounds the bodies' from below: no nearer than the nearest so far, no query
+    const Eigen::Vector3d apart = (other.min - box.max).cwiseMax(box.min - other.max).cwiseMax(0.0);
+    if (apart.norm() >= c.gap) continue;
     const double gap = separationDistance(hull_W, b.hull_W);
     if (gap < c.gap) {
       c.gap = gap;

@@ -125,7 +125,11 @@ class TestGuidanceStudio : public QObject {
     const Eigen::Vector3d g = trace.gradients[su][cu].head<3>();
     const Eigen::Vector3d red = (o.arrows[1].to_W - from) / scale;
     QVERIFY(std::abs(red.norm() - trace.guidanceMoves[su][cu]) < 1e-12);
-    QVERIFY(red.normalized().dot(-g.normalized()) > 1 - 1e-9);
+    QVERIFY(red.normalized().dot(-g.normalized()) > 1 - 1e-9);  // on the sample: −γ∇J itself
+    // the rotation columns change as −γ ∂J/∂(columns) (the position's gradient is taken in the sampler's
+    // normalised units, the rotation's as is)
+    const ml::Vector9d& change = trace.guidanceSteps[su][cu];
+    QVERIFY((change.tail<6>() + run.gamma() * trace.gradients[su][cu].tail<6>()).norm() <= 1e-9 * std::max(1.0, change.tail<6>().norm()));
     // arrows shorter than 7.5 cm are magnified by a round factor (1, 2 or 5 × 10^k) to draw the longer one 6 to
     // 15 cm long, and the text names it; longer ones are drawn to scale
     const double drawn = std::max((o.arrows[0].to_W - from).norm(), (o.arrows[1].to_W - from).norm());
@@ -142,8 +146,11 @@ class TestGuidanceStudio : public QObject {
     const auto& arc = o.lines.front().p_W;
     QCOMPARE(arc.size(), std::size_t(33));
     for (const auto& p : arc) QVERIFY(std::abs((p - from).norm() - 0.12) < 1e-9);
+    // it sweeps the guidance's turn, magnified to about a quarter turn when smaller
     const double swept = std::acos(std::clamp((arc.front() - from).dot(arc.back() - from) / (0.12 * 0.12), -1.0, 1.0));
-    QVERIFY2(swept > 1.5708 / 2.6 && swept <= 1.5708 + 1e-9, qPrintable(QString::number(swept)));
+    const double turn = f.panel.guidanceRotation(step, sel).angle(), sweep = turn * f.panel.arcScale();
+    QVERIFY2(std::abs(swept - std::min(sweep, 2 * M_PI - sweep)) < 1e-6, qPrintable(QString("%1 vs %2").arg(swept).arg(sweep)));
+    if (f.panel.arcScale() > 1) QVERIFY(sweep > 1.5708 / 2.6 && sweep <= 1.5708 + 1e-9);
     QVERIFY(f.panel.stepText().contains(QStringLiteral(" Guidance turns it ")));
     // the scene points that hold most of J's pair sum, marked in their robustness colour
     const auto dominant = f.panel.dominantScenePoints();

@@ -938,6 +938,7 @@ std::vector<Pose> DiffusionModel::sample(const SceneInput& scene, const std::vec
     const bool guide = guidance && (options.guideCleanEstimate ? (steps.size() - 1 - s) % every : s % every) == 0;
     std::vector<Vector9d> x0(static_cast<std::size_t>(K)), next(static_cast<std::size_t>(K));
     std::vector<double> denoiseMoves(static_cast<std::size_t>(K)), guidanceMoves(static_cast<std::size_t>(K), 0.0);
+    std::vector<Vector9d> guidanceChange(static_cast<std::size_t>(K), Vector9d::Zero());
     for (long i = 0; i < K; ++i) {
       const auto iu = static_cast<std::size_t>(i);
       for (int k = 0; k < 9; ++k) x0[iu][k] = pa[i][k];
@@ -963,7 +964,9 @@ std::vector<Pose> DiffusionModel::sample(const SceneInput& scene, const std::vec
         for (auto& v : target) v.head<3>() += guidance->contactMove(metric(v)) / scale;
       }
       for (std::size_t i = 0; i < target.size(); ++i) {
-        guidanceMoves[i] = weight * (target[i] - before[i]).head<3>().norm() * scale;
+        guidanceChange[i] = weight * (target[i] - before[i]);
+        guidanceChange[i].head<3>() *= scale;
+        guidanceMoves[i] = guidanceChange[i].head<3>().norm();
       }
       time.guidance += since(tGuide);
     };
@@ -1002,6 +1005,7 @@ std::vector<Pose> DiffusionModel::sample(const SceneInput& scene, const std::vec
       trace->gradients.push_back(std::move(grads));
       trace->denoiseMoves.push_back(denoiseMoves);
       trace->guidanceMoves.push_back(guidanceMoves);
+      trace->guidanceSteps.push_back(guidanceChange);
       trace->noiseSigma.push_back(prev > 0 ? std::sqrt(post.variance) * scale : 0.0);
     }
   }

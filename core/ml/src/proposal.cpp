@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "parallel_for.h"
 #include "poise/ml/pose_representation.h"
 
 namespace poise::ml {
@@ -61,9 +62,12 @@ Proposal proposePlacements(const Planner& clouds, const DiffusionModel& model, c
   if (options.stepClearance) {
     stage(progress, 0.9, "clearance per step");
     const auto tClear = Clock::now();
+    // one row per step, the candidates of a row on the sampler's threads; Cancel is checked between rows
     const auto row = [&](const auto& poseOf) {
-      std::vector<PoseClearance> r;
-      for (std::size_t i = 0; i < p.candidates.size(); ++i) r.push_back(evaluator.clearance(poseOf(i)));
+      if (progress && progress->cancelled()) throw Cancelled();
+      std::vector<PoseClearance> r(p.candidates.size());
+      parallelFor(static_cast<long>(r.size()), options.sampling.threads,
+                  [&](long i) { r[static_cast<std::size_t>(i)] = evaluator.clearance(poseOf(static_cast<std::size_t>(i))); });
       p.clearance.push_back(std::move(r));
     };
     row([&](std::size_t i) { return fromVector9(p.trace.start[i]); });

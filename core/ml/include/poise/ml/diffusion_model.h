@@ -149,6 +149,9 @@ struct SampleTrace {
   /// [step][candidate] how far each part of the step moves the position (m): the denoising update
   /// (posterior mean − x_t) and the guidance step γ ∇J (0 if unguided)
   std::vector<std::vector<double>> denoiseMoves, guidanceMoves;
+  /// [step][candidate] the guidance's change of the 9-D vector (position in m; the rotation columns as they
+  /// are), as it reaches the sample (zero if unguided); its position part's norm is guidanceMoves
+  std::vector<std::vector<Vector9d>> guidanceSteps;
   std::vector<double> noiseSigma;                 ///< [step] the added noise's standard deviation per coordinate (m)
 };
 
