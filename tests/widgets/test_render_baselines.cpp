@@ -32,11 +32,7 @@ class TestRenderBaselines : public QObject {
   Q_OBJECT
 
  private Q_SLOTS:
-  void initTestCase() {
-    if (QGuiApplication::platformName() == QLatin1String("offscreen"))
-      QSKIP("the offscreen platform cannot host QOpenGLWidget; run under xvfb-run");
-    QStandardPaths::setTestModeEnabled(true);
-  }
+  void initTestCase() { POISE_GL_INIT_TEST_CASE(); }
 
   void heatmapMatchesBaseline_data() {
     QTest::addColumn<QString>("scene");

@@ -63,11 +63,7 @@ class TestWorkbenchGl : public QObject {
   Q_OBJECT
 
  private Q_SLOTS:
-  void initTestCase() {
-    if (QGuiApplication::platformName() == QLatin1String("offscreen"))
-      QSKIP("the offscreen platform cannot host QOpenGLWidget; run under xvfb-run");
-    QStandardPaths::setTestModeEnabled(true);
-  }
+  void initTestCase() { POISE_GL_INIT_TEST_CASE(); }
 
   void heatmapComputesShowsLegendAndExports() {
     MainWindow window;
