@@ -35,11 +35,14 @@ class Job::Reporter final : public Progress {
 Job::Job(QObject* parent) : QObject(parent) {}
 
 Job::~Job() {
-  if (thread_) {
-    cancelRequested_ = true;
-    thread_->wait();
-    delete thread_;
-  }
+  stopWorker();
+  delete thread_;
+}
+
+void Job::stopWorker() {
+  if (!thread_) return;
+  cancelRequested_ = true;
+  thread_->wait();
 }
 
 void Job::start() {

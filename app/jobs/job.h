@@ -21,7 +21,8 @@ class Job : public QObject {
   enum class State { Idle, Running, Finished, Cancelled, Failed };
 
   explicit Job(QObject* parent = nullptr);
-  /// Cancels and waits for the worker if it still runs.
+  /// Cancels and waits for the worker if it still runs. Every subclass's destructor must call
+  /// stopWorker() first: by the time this one runs, the subclass's members that run() uses are gone.
   ~Job() override;
 
   /// Start run() on a new worker thread (once per job).
@@ -47,6 +48,8 @@ class Job : public QObject {
   void done();
 
  protected:
+  /// Cancel the worker and wait for it to finish (idempotent); the first line of every subclass's destructor.
+  void stopWorker();
   /// The work, on the worker thread. Report through `progress`; throw poise::Cancelled when
   /// progress.cancelled(), or any std::exception with a message that teaches.
   virtual void run(Progress& progress) = 0;

@@ -24,6 +24,7 @@ struct GuidanceSetting {
 class SampleJob : public Job {
   Q_OBJECT
  public:
+  ~SampleJob() override { stopWorker(); }
   /// `scene` must have an object (SceneSpec::object); the model is shared, read-only, with the owner. The
   /// pipeline is ml::proposePlacements (the CLI's `sample`) with the trace and every step's clearance kept,
   /// run once per guidance setting with the same seeds (none given: the options' own γ and n): an A/B
@@ -63,6 +64,7 @@ void writeProposalFile(const std::string& path, const ml::Proposal& proposal, co
 class TrainJob : public Job {
   Q_OBJECT
  public:
+  ~TrainJob() override { stopWorker(); }
   /// robustnessFeatureCap > 0: the encoder's robustness input (beyond the paper; `train --robustness-feature`)
   /// resume: continue `<outPath>.ckpt` (its network config; the data and options must be those it was
   /// started with) instead of starting afresh
@@ -91,6 +93,7 @@ class TrainJob : public Job {
 class DatasetJob : public Job {
   Q_OBJECT
  public:
+  ~DatasetJob() override { stopWorker(); }
   DatasetJob(DatasetConfig config, QString outDir, QObject* parent = nullptr);
   const DatasetRunSummary& summary() const { return summary_; }
   QString outDir() const { return outDir_; }

@@ -11,6 +11,7 @@ namespace poise::app {
 class SimulationJob : public Job {
   Q_OBJECT
  public:
+  ~SimulationJob() override { stopWorker(); }
   /// `options.frameInterval` 0 records 30 frames a second
   SimulationJob(SceneSpec scene, sim::SimulationOptions options = {}, QObject* parent = nullptr);
   const sim::SimulationReport& report() const { return report_; }

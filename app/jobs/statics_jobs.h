@@ -21,6 +21,7 @@ namespace poise::app {
 class StabilityJob : public Job {
   Q_OBJECT
  public:
+  ~StabilityJob() override { stopWorker(); }
   explicit StabilityJob(SceneSpec scene, FrictionPyramid pyramid = {}, QObject* parent = nullptr);
   const StabilityReport& report() const { return report_; }
   /// deepest penetration between scene bodies (names and depth in m), empty if none
@@ -56,6 +57,7 @@ struct RobustnessJobOptions {
 class RobustnessJob : public Job {
   Q_OBJECT
  public:
+  ~RobustnessJob() override { stopWorker(); }
   explicit RobustnessJob(SceneSpec scene, RobustnessJobOptions options, QObject* parent = nullptr);
   /// the cloud with its "robustness" scalar (after finished())
   const PointCloud& cloud() const { return cloud_; }
@@ -80,6 +82,7 @@ class RobustnessJob : public Job {
 class ValidityJob : public Job {
   Q_OBJECT
  public:
+  ~ValidityJob() override { stopWorker(); }
   ValidityJob(SceneSpec scene, ValidityOptions options = {}, QObject* parent = nullptr);
   const ValidityReport& report() const { return report_; }
   /// one line: "Valid — min 1.2 N, median 3.4 N" or "Invalid: <reasons>"
@@ -98,6 +101,7 @@ class ValidityJob : public Job {
 class PlanJob : public Job {
   Q_OBJECT
  public:
+  ~PlanJob() override { stopWorker(); }
   PlanJob(SceneSpec scene, PlannerOptions options, std::uint64_t seed, QObject* parent = nullptr);
   const PlanResult& result() const { return result_; }
 

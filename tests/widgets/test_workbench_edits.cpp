@@ -43,6 +43,7 @@ QString scenePath(const char* name) { return QString::fromStdString(test::source
 // a job whose run() blocks a worker for a while, recording its thread
 class SlowJob : public app::Job {
  public:
+  ~SlowJob() override { stopWorker(); }
   std::atomic<QThread*> thread{nullptr};
  protected:
   void run(Progress& progress) override {
