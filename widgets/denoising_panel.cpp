@@ -268,15 +268,8 @@ void DenoisingPanel::sample() {
     job_ = nullptr;
     const bool ok = job->state() == app::Job::State::Finished;
     if (ok) {
-      std::shared_ptr<DenoisingRun> runs[2];
-      std::vector<ml::Proposal> proposals = job->takeProposals();
-      for (std::size_t k = 0; k < proposals.size() && k < 2; ++k) {
-        auto run = std::make_shared<DenoisingRun>();
-        run->proposal = std::move(proposals[k]);
-        run->options = job->optionsOf(k);
-        runs[k] = std::move(run);
-      }
-      setRuns(runs[0], runs[1]);
+      const auto runs = takeRuns(*job);  // A, and B when comparing
+      setRuns(runs.at(0), runs.size() > 1 ? runs[1] : nullptr);
     } else {
       summary_->setText(job->state() == app::Job::State::Failed ? tr("Sampling failed: %1").arg(job->errorText())
                                                                 : tr("Sampling cancelled"));

@@ -2,6 +2,7 @@
 
 #include <QObject>
 
+#include "jobs/ml_jobs.h"
 #include "poise/ml/guidance.h"
 #include "poise/ml/pose_representation.h"
 
@@ -58,7 +59,12 @@ std::vector<double> DenoisingRun::sceneShares(int candidate, int step) const {
     loss_ = std::make_shared<const ml::GuidanceLoss>(scene.points, scene.normals, scene.robustness, proposal.objectPoints,
                                                      proposal.objectNormals, o);
   }
-  return loss_->sceneShares(ml::toVector9(poseAt(candidate, step)));
+  if (candidate != sharesCandidate_ || step != sharesStep_) {
+    shares_ = loss_->sceneShares(ml::toVector9(poseAt(candidate, step)));
+    sharesCandidate_ = candidate;
+    sharesStep_ = step;
+  }
+  return shares_;
 }
 
 QString DenoisingRun::label() const {
@@ -68,6 +74,18 @@ QString DenoisingRun::label() const {
       .arg(so.guidance, 0, 'g', 4)
       .arg(so.guidanceEvery)
       .arg(so.guideCleanEstimate ? QObject::tr(", on the estimate") : QString());
+}
+
+std::vector<std::shared_ptr<const DenoisingRun>> takeRuns(app::SampleJob& job) {
+  std::vector<ml::Proposal> proposals = job.takeProposals();
+  std::vector<std::shared_ptr<const DenoisingRun>> runs;
+  for (std::size_t k = 0; k < proposals.size(); ++k) {
+    auto run = std::make_shared<DenoisingRun>();
+    run->proposal = std::move(proposals[k]);
+    run->options = job.optionsOf(k);
+    runs.push_back(std::move(run));
+  }
+  return runs;
 }
 
 }  // namespace poise::gui

@@ -11,6 +11,9 @@
 namespace poise::ml {
 class GuidanceLoss;
 }
+namespace poise::app {
+class SampleJob;
+}
 
 namespace poise::gui {
 
@@ -40,6 +43,12 @@ struct DenoisingRun {
 
  private:
   mutable std::shared_ptr<const ml::GuidanceLoss> loss_;  // built on first use
+  // the last shares asked for: the overlay and the step text ask for the same step in turn
+  mutable int sharesCandidate_ = -1, sharesStep_ = -1;
+  mutable std::vector<double> shares_;
 };
+
+/// A finished job's runs, one per guidance setting in its order (its proposals are moved out).
+std::vector<std::shared_ptr<const DenoisingRun>> takeRuns(app::SampleJob& job);
 
 }  // namespace poise::gui

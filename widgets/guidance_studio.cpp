@@ -441,14 +441,7 @@ void GuidanceStudio::runSweep() {
     job_ = nullptr;
     const bool ok = job->state() == app::Job::State::Finished;
     if (ok) {
-      sweep_.clear();
-      std::vector<ml::Proposal> proposals = job->takeProposals();
-      for (std::size_t k = 0; k < proposals.size(); ++k) {
-        auto run = std::make_shared<DenoisingRun>();
-        run->proposal = std::move(proposals[k]);
-        run->options = job->optionsOf(k);
-        sweep_.push_back(std::move(run));
-      }
+      sweep_ = takeRuns(*job);
       sweepInfo_->setText(tr("%1 runs of %2 candidates, seed %3; R: the robustness after placing, mean over the valid "
                              "candidates. Click a point to step through that run.")
                               .arg(sweep_.size())
