@@ -31,6 +31,7 @@ add_library(poise_core STATIC
   src/decoupled_rotation.cpp
   src/robustness_decoupled.cpp
   src/robustness_engines.cpp
+  src/scene_robustness.cpp
   src/validity.cpp
   src/settle.cpp
   src/planner.cpp

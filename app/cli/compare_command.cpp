@@ -18,6 +18,8 @@
 #include "poise/point_cloud.h"
 #include "poise/robustness.h"
 #include "poise/robustness_decoupled.h"
+#include "poise/scene_robustness.h"
+#include "poise/stability.h"
 #include "poise/statics_model.h"
 #include "poise/version.h"
 
@@ -144,7 +146,7 @@ SceneComparison compareScene(const std::string& file, const CloudOptions& cloudO
   c.name = doc.scene.name.empty() ? fileName(file) : doc.scene.name;
   c.model = compile(doc.scene);
   if (!c.model.penetrations.empty())
-    throw InputError(file, "bodies interpenetrate; fix the scene before comparing engines");
+    throw InputError(file, sceneInterpenetrationText(c.model) + "; robustness is undefined");
   const std::vector<BodyGeometry> geometry = makeSceneGeometry(doc.scene);
   const PointCloud cloud = sampleSurfaceCloud(geometry, cloudOptions);
   c.queries = fieldQueries(cloud.bodyIds, cloud.points, cloud.normals);
@@ -155,7 +157,7 @@ SceneComparison compareScene(const std::string& file, const CloudOptions& cloudO
   DecoupledEngine decoupled(c.model);
   DecoupledEngine paperEngine(c.model, paperCandidates());
   if (lp->evaluate(c.queries.front()).sceneUnstable)
-    throw InputError(file, "the scene is not stable on its own; robustness is undefined");
+    throw InputError(file, sceneUnstableText(checkStability(c.model).unstableBody, "robustness is undefined"));
   for (const auto& q : c.queries) {
     c.lp.push_back(lp->evaluate(q).value);
     c.lpCircumscribed.push_back(lpOuter->evaluate(q).value);

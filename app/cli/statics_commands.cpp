@@ -45,12 +45,14 @@ std::unique_ptr<RobustnessEngine> engineFrom(const CommandLine& cl, const Static
 }
 
 // the decoupled engine enumerates at most DecoupledOptions::maxGroupsPerBody toppling groups per body
+void warnTruncated(std::ostream& err) {
+  err << "warning: the decoupled engine stopped enumerating toppling groups at " << DecoupledOptions{}.maxGroupsPerBody
+      << " per body; toppling values may be too high\n";
+}
+
 void warnIfTruncated(const RobustnessEngine& engine, std::ostream& err) {
   const auto* decoupled = dynamic_cast<const DecoupledEngine*>(&engine);
-  if (decoupled && decoupled->groupsTruncated()) {
-    err << "warning: the decoupled engine stopped enumerating toppling groups at " << DecoupledOptions{}.maxGroupsPerBody
-        << " per body; toppling values may be too high\n";
-  }
+  if (decoupled && decoupled->groupsTruncated()) warnTruncated(err);
 }
 
 Json bodyNames(const StaticsModel& m, const std::vector<int>& bodies) {
@@ -134,10 +136,6 @@ Pose poseOption(const CommandLine& cl, const std::string& name, const std::strin
     throw UsageError(e.what());
   }
   return X;
-}
-
-std::string unstableSceneText(const std::string& unstableBody) {
-  return "the scene is not stable on its own (" + unstableBody + " cannot be balanced); robustness is undefined";
 }
 
 Json robustnessAnswer(const StaticsModel& model, RobustnessEngine& engine, const Eigen::Vector3d& p_W,
@@ -278,7 +276,7 @@ int robustness(const std::vector<std::string>& args, std::ostream& out, std::ost
     warnIfTruncated(*engine, err);
     const StabilityReport stability = checkStability(model, pyramid);
     if (!stability.stable) {
-      err << file << ": " << unstableSceneText(stability.unstableBody) << "\n";
+      err << file << ": " << sceneUnstableText(stability.unstableBody, "robustness is undefined") << "\n";
       return kTaskFailed;
     }
     const LineCounts n = answerNumberedLines(in, *queriesFile == "-" ? "stdin" : *queriesFile, out, err, [&](const std::string& line) {
@@ -313,7 +311,7 @@ int robustness(const std::vector<std::string>& args, std::ostream& out, std::ost
       j["robustness"] = nullptr;
       j["scene_unstable"] = true;
       out << j.dump(2) << "\n";
-      err << file << ": " << unstableSceneText(checkStability(model, pyramid).unstableBody) << "\n";
+      err << file << ": " << sceneUnstableText(checkStability(model, pyramid).unstableBody, "robustness is undefined") << "\n";
       return kTaskFailed;
     }
     j["robustness"] = number(r.value);
@@ -347,28 +345,31 @@ int robustness(const std::vector<std::string>& args, std::ostream& out, std::ost
   co.points = cl.limited("points", 1024, 1, inputLimits().fieldPoints, raisedInputLimits().fieldPoints, "points");
   co.seed = cl.seed("seed", 0);
   PointCloud cloud = sampleSurfaceCloud(makeSceneGeometry(doc.scene), co);
-  const std::vector<RobustnessQuery> queries = fieldQueries(cloud.bodyIds, cloud.points, cloud.normals, push);
-  auto engine = engineFrom(cl, model, pyramid);
-  warnIfTruncated(*engine, err);
-  if (engine->evaluate(queries.front()).sceneUnstable) {
-    err << file << ": " << unstableSceneText(checkStability(model, pyramid).unstableBody) << "\n";
-    return kTaskFailed;
-  }
-  RobustnessFieldOptions fo;
+  SceneFieldOptions fo;
+  fo.engine = cl.valueOr("engine", "lp");
+  fo.pyramid = pyramid;
+  fo.check = checkFrom(cl);
+  fo.push = push;
   fo.threads = static_cast<int>(cl.integer("threads", 0, 0, 256));
-  RobustnessField robustnessField(*engine, fo);
   const auto start = std::chrono::steady_clock::now();
-  std::vector<RobustnessResult> results;
+  SceneField computed;
   {
     TerminalProgress progress(err);
     try {
-      results = robustnessField.evaluate(queries, progress);
+      computed = sceneRobustnessField(model, cloud, fo, &progress);
+    } catch (const SceneUnstable& e) {
+      progress.finish();
+      err << file << ": " << e.what() << "\n";
+      return kTaskFailed;
     } catch (const Cancelled&) {
       progress.finish();
       err << "robustness: stopped; nothing was written\n";
       return kTaskFailed;
     }
   }
+  if (computed.groupsTruncated) warnTruncated(err);
+  const std::vector<RobustnessQuery>& queries = computed.queries;
+  const std::vector<RobustnessResult>& results = computed.results;
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   auto& field = cloud.addScalar("robustness");
   for (std::size_t i = 0; i < results.size(); ++i) field.values[i] = results[i].value;

@@ -7,6 +7,7 @@
 #include "cli/command_line.h"
 #include "poise/robustness.h"
 #include "poise/robustness_decoupled.h"
+#include "poise/scene_robustness.h"
 #include "poise/stability.h"
 
 namespace poise::cli {
@@ -24,8 +25,6 @@ DecoupledOptions::Check checkFrom(const CommandLine& cl);
 /// the option, with `form` saying what it takes
 Pose poseOption(const CommandLine& cl, const std::string& name, const std::string& form = "x,y,z,qx,qy,qz,qw");
 
-/// "the scene is not stable on its own (<body> cannot be balanced); robustness is undefined"
-std::string unstableSceneText(const std::string& unstableBody);
 /// R(p, e) at a point of a movable body's surface as `robustness --queries` and serve answer it:
 /// robustness, body, point, direction; std::invalid_argument for a point on no movable body's surface
 nlohmann::ordered_json robustnessAnswer(const StaticsModel& model, RobustnessEngine& engine, const Eigen::Vector3d& p_W,

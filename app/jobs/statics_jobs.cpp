@@ -6,6 +6,7 @@
 #include "poise/body_geometry.h"
 #include "poise/random.h"
 #include "poise/scene_io.h"
+#include "poise/scene_robustness.h"
 #include "poise/statics_model.h"
 
 namespace poise::app {
@@ -62,19 +63,12 @@ void RobustnessJob::run(Progress& progress) {
   if (progress.cancelled()) throw Cancelled();
   progress.report(0.02, "compiling");
   const StaticsModel model = compile(scene_);
-  if (!model.penetrations.empty())
-    throw std::runtime_error("the scene's bodies interpenetrate: robustness is undefined until they are separated");
-  FrictionPyramid pyramid;
-  pyramid.sides = options_.pyramidSides;
-  if (options_.check != DecoupledOptions::Check::Off) progress.report(0.02, "calibrating the check");
-  auto engine = makeRobustnessEngine(options_.engine, model, pyramid, options_.check);
-  const std::vector<RobustnessQuery> queries = fieldQueries(cloud.bodyIds, cloud.points, cloud.normals, options_.push);
-  if (queries.empty()) throw std::runtime_error("the scene has no movable body to sample");
-  if (engine->evaluate(queries.front()).sceneUnstable) {
-    const std::string body = checkStability(model, pyramid).unstableBody;
-    throw std::runtime_error("the scene is not stable on its own" + (body.empty() ? std::string() : " ('" + body + "' cannot be balanced)") +
-                             "; robustness is undefined");
-  }
+  SceneFieldOptions fo;
+  fo.engine = options_.engine;
+  fo.pyramid.sides = options_.pyramidSides;
+  fo.check = options_.check;
+  fo.push = options_.push;
+  fo.threads = options_.threads;
   // the field reports 0..1 of its own work: map it into 0.05..1
   struct Scaled final : Progress {
     Progress& outer;
@@ -82,10 +76,7 @@ void RobustnessJob::run(Progress& progress) {
     void report(double f, const std::string& stage) override { outer.report(0.05 + 0.95 * f, stage); }
     bool cancelled() const override { return outer.cancelled(); }
   } scaled(progress);
-  RobustnessFieldOptions fo;
-  fo.threads = options_.threads;
-  RobustnessField field(*engine, fo);
-  const std::vector<RobustnessResult> results = field.evaluate(queries, scaled);
+  const std::vector<RobustnessResult> results = sceneRobustnessField(model, cloud, fo, &scaled).results;
   auto& values = cloud.addScalar("robustness").values;
   modes_.resize(results.size());
   certainties_.resize(results.size());

@@ -1,4 +1,5 @@
 #include "poise/planner.h"
+#include "poise/scene_robustness.h"
 
 #include <algorithm>
 #include <chrono>
@@ -70,16 +71,11 @@ Planner::Planner(const SceneSpec& scene, const ObjectSpec& object, const Planner
 
   // the scene's robustness field R(p, -n(p)), once
   const auto start = Clock::now();
-  auto engine = makeRobustnessEngine(options.engine, evaluator_.sceneModel(), options.pyramid);
-  const std::vector<RobustnessQuery> queries = fieldQueries(sceneCloud_.bodyIds, sceneCloud_.points, sceneCloud_.normals);
-  if (engine->evaluate(queries.front()).sceneUnstable) {
-    throw SceneUnstable("the scene does not stand on its own (" + checkStability(evaluator_.sceneModel()).unstableBody +
-                        " cannot be balanced); nothing can be placed on it");
-  }
-  RobustnessField field(*engine);
-  for (const auto& r : progress ? field.evaluate(queries, *progress) : field.evaluate(queries)) {
-    robustness_.push_back(r.value);
-  }
+  SceneFieldOptions field;
+  field.engine = options.engine;
+  field.pyramid = options.pyramid;
+  field.unstableConsequence = "nothing can be placed on it";
+  robustness_ = sceneRobustnessField(evaluator_.sceneModel(), sceneCloud_, field, progress).values();
   robustnessSeconds_ = seconds(start, Clock::now());
   sceneCloud_.addScalar("robustness").values = robustness_;
 

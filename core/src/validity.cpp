@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "poise/point_cloud.h"
+#include "poise/scene_robustness.h"
 
 namespace poise {
 namespace {
@@ -153,12 +154,12 @@ ValidityReport PlacementEvaluator::evaluate(const Pose& X_WO, const ValidityOpti
     cloud.points = options.robustnessPoints;
     cloud.seed = options.seed;
     const PointCloud pc = sampleSurfaceCloud(placed, cloud);
-    const std::vector<RobustnessQuery> queries = fieldQueries(pc.bodyIds, pc.points, pc.normals);
-    auto engine = makeRobustnessEngine(options.engine, model, options.pyramid);
-    RobustnessFieldOptions fieldOptions;
-    fieldOptions.threads = options.threads;
-    std::vector<double> values;
-    for (const auto& q : RobustnessField(*engine, fieldOptions).evaluate(queries)) values.push_back(q.value);
+    SceneFieldOptions field;
+    field.engine = options.engine;
+    field.pyramid = options.pyramid;
+    field.threads = options.threads;
+    field.checkScene = false;  // stable as placed (and a penetrating one is already invalid)
+    const std::vector<double> values = sceneRobustnessField(model, pc, field).values();
     const RobustnessSummary s = summarise(values);
     r.robustnessComputed = true;
     r.minRobustness = s.min;

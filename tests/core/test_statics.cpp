@@ -6,6 +6,7 @@
 #include "poise/random.h"
 #include "poise/robustness.h"
 #include "poise/scene_io.h"
+#include "poise/scene_robustness.h"
 #include "poise/stability.h"
 #include "poise/statics_model.h"
 #include "statics_fixtures.h"
@@ -273,6 +274,63 @@ class TestStatics : public QObject {
       QVERIFY2(!checkStability(compile(broken)).stable, qPrintable(QString("trial %1 without b%2").arg(trial).arg(removed - 1)));
     }
     QVERIFY2(stableCount > 20 && stableCount < 200, qPrintable(QString::number(stableCount)));
+  }
+
+  void sceneFieldIsOnePipelineWithOneWording() {
+    SceneSpec table = loadShipped("scenes/table.json");
+    const StaticsModel m = compile(table);
+    PointCloud cloud;  // the top's upper face, where the hand values are known
+    for (int i = 0; i < 40; ++i) {
+      cloud.points.push_back({-3 + 0.15 * i, 0, 2.3});
+      cloud.normals.push_back(Eigen::Vector3d::UnitZ());
+      cloud.bodyIds.push_back(m.findBody("top"));
+    }
+    SceneFieldOptions options;
+    options.threads = 2;
+    const SceneField field = sceneRobustnessField(m, cloud, options);
+    QCOMPARE(field.engine, std::string("lp"));
+    QCOMPARE(field.results.size(), cloud.size());
+    const std::vector<double> values = field.values();
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+      QCOMPARE(field.queries[i].e_W, Eigen::Vector3d(-Eigen::Vector3d::UnitZ()));  // the paper's push: into the face
+      const double x = cloud.points[i].x();
+      const double expected = std::abs(x) <= 0.9 ? kInf : g * 0.9 / (std::abs(x) - 0.9);
+      QVERIFY2(expected == kInf ? values[i] == kInf : within(values[i], expected, 0.005), describe(values[i], expected));
+    }
+    options.push.kind = PushField::Kind::Fixed;
+    options.push.direction = Eigen::Vector3d(1, 0, 0);
+    QCOMPARE(sceneRobustnessField(m, cloud, options).queries[3].e_W, Eigen::Vector3d(1, 0, 0));
+
+    auto message = [&](const SceneSpec& scene, const SceneFieldOptions& o) -> std::string {
+      try {
+        sceneRobustnessField(compile(scene), cloud, o);
+      } catch (const SceneUnstable& e) {
+        return e.what();
+      } catch (const std::invalid_argument& e) {
+        return std::string("invalid: ") + e.what();
+      }
+      return "no error";
+    };
+    SceneSpec floating = table;
+    floating.bodies[static_cast<std::size_t>(floating.findBody("top"))].X_WB.position.z() += 1;
+    SceneFieldOptions inward;
+    QCOMPARE(message(floating, inward), std::string("the scene does not stand on its own (top cannot be balanced); robustness is undefined"));
+    inward.unstableConsequence = "nothing can be placed on it";
+    QCOMPARE(message(floating, inward), std::string("the scene does not stand on its own (top cannot be balanced); nothing can be placed on it"));
+    QCOMPARE(sceneUnstableText("", "robustness is undefined"), std::string("the scene does not stand on its own; robustness is undefined"));
+    // a caller that knows better skips the check: every value is then flagged by the engine itself
+    inward.checkScene = false;
+    for (const auto& r : sceneRobustnessField(compile(floating), cloud, inward).results) QVERIFY(r.sceneUnstable);
+    SceneSpec sunk = table;
+    sunk.bodies[static_cast<std::size_t>(sunk.findBody("top"))].X_WB.position.z() -= 0.15;
+    QCOMPARE(message(sunk, SceneFieldOptions{}),
+             std::string("bodies \"leg_left\" and \"top\" interpenetrate by 0.15 m (penetration_tolerance 0.005 m); move them apart; "
+                         "robustness is undefined"));
+    SceneFieldOptions checkedLp;
+    checkedLp.check = DecoupledOptions::Check::Flag;
+    QCOMPARE(message(table, checkedLp), std::string("invalid: the lp engine is exact: a check applies to the decoupled engines only"));
+    cloud = PointCloud();
+    QCOMPARE(message(table, SceneFieldOptions{}), std::string("invalid: the scene has no movable body to sample"));
   }
 
   void fieldMatchesSingleQueriesAndCancels() {

@@ -1,0 +1,74 @@
+#!/usr/bin/env bash
+# Runs a fixed set of CLI commands with one poise binary and keeps every output (stdout, stderr, files), with
+# timings masked, so that two revisions can be compared byte for byte:
+#   scripts/equivalence.sh OLD/poise /tmp/old && scripts/equivalence.sh build/poise /tmp/new && diff -r /tmp/old /tmp/new
+# Run from the source tree (shipped scenes, objects and models by short name). Takes a few minutes.
+set -u
+bin=$(realpath "$1")
+out=$2
+rm -rf "$out" && mkdir -p "$out"
+export POISE_DATA_DIR=$(pwd)
+n=0
+run() {  # run NAME ARGS...: the command's stdout, stderr (timings masked) and exit code under NAME
+  local name=$1; shift
+  (cd "$out" && "$bin" --no-gui "$@" >"$name.out" 2>"$name.err"; echo "rc $?" >"$name.rc")
+  sed -E -i 's/[0-9]+(\.[0-9]+)? ?(ms|s|seconds|min)\b/<time>/g; s/"(time|[a-z_]*_ms|[a-z_]*seconds|elapsed[a-z_]*)": [0-9.e+-]+/"\1": <time>/g' \
+    "$out/$name.out" "$out/$name.err"
+  n=$((n + 1))
+}
+run scene-info scene info table
+run scene-validate scene validate table shelf balance cantilever bracket_stand
+run stability-table stability table
+run stability-bracket stability bracket_stand
+run robustness-point robustness table --point 0,0,2.3 --direction 0,0,-1
+run robustness-field robustness table --points 256 --out field.ply --ascii
+run robustness-field-decoupled robustness shelf --points 128 --engine decoupled --check lp --out field-decoupled.ply --ascii
+run robustness-field-tilt robustness balance --points 128 --tilt 20 --seed 2 --out field-tilt.ply --ascii
+run cloud cloud table --points 128 --ascii --out cloud.ply
+run validate validate table --pose 1,0,2.93,0,0,0,1 --robustness-points 256
+run plan plan table --seed 1 --scene-points 256 --object-points 256 --out plan.json
+run plan-shelf plan shelf --seed 2 --count 2 --scene-points 256 --object-points 256 --out plan-shelf.jsonl
+run dataset dataset --scenes table,balance --per-scene 4 --unit-size 2 --scene-points 256 --object-points 256 --threads 1 --out dataset
+run sample sample table --model all --count 8 --seed 0 --scene-points 256 --object-points 256 --out sample.json
+run sample-settle sample shelf --model all --count 4 --seed 1 --settle --scene-points 256 --object-points 256 --out sample-settle.json
+run evaluate evaluate table --model table-out --variations 2 --count 3 --steps 20 --settle --out evaluate.json
+# a scene that does not stand: the table's top lifted 1 m off its legs
+python3 -c "
+import json, sys
+d = json.load(open('scenes/table.json'))
+for b in d['bodies']:
+    if b['name'] == 'top': b['pose']['position'][2] += 1.0
+json.dump(d, open(sys.argv[1], 'w'), indent=1)" "$out/floating.json"
+run robustness-unstable robustness floating.json --points 64 --out never.ply
+run plan-unstable plan floating.json --out never.json
+run compare-engines compare-engines table --points 64 --runs 1 --out compare.md
+# timings and the revision inside JSON/JSONL files and outputs: masked by key, whatever the nesting
+python3 - "$out" <<'PY'
+import json, pathlib, re, sys
+timed = re.compile(r'(^|_)(s|ms|seconds|time|time_s|time_ms)$|^(git_revision|created|host|last_run_s)$')
+def mask(v):
+    if isinstance(v, dict):
+        return {k: ("<masked>" if timed.search(k) else mask(x)) for k, x in v.items()}
+    if isinstance(v, list):
+        return [mask(x) for x in v]
+    return v
+for f in pathlib.Path(sys.argv[1]).rglob('*'):
+    if not f.is_file() or f.suffix not in ('.json', '.jsonl', '.out'):
+        continue
+    text = f.read_text(errors='replace')
+    try:
+        f.write_text(json.dumps(mask(json.loads(text)), indent=1) + "\n")
+        continue
+    except ValueError:
+        pass
+    lines = []
+    for line in text.splitlines():
+        try:
+            lines.append(json.dumps(mask(json.loads(line))))
+        except ValueError:
+            lines.append(line)
+    f.write_text("\n".join(lines) + "\n")
+for f in pathlib.Path(sys.argv[1]).rglob('*.md'):  # compare-engines: speed-up ratios are timings too
+    f.write_text(re.sub(r'[0-9.]+×', '<ratio>', f.read_text()))
+PY
+echo "$n commands; outputs in $out"
