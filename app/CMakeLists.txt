@@ -25,18 +25,22 @@ add_library(poise_app STATIC
   cli/cli.cpp
   cli/chart_command.cpp
   cli/manual_command.cpp
-  cli/ml_commands.cpp
-  cli/reproduce_command.cpp
   scene_document.cpp
   scene_edits.cpp
   jobs/job.cpp
   jobs/statics_jobs.cpp
-  jobs/ml_jobs.cpp
   jobs/sim_jobs.cpp
   autosave.cpp
 )
 target_include_directories(poise_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(poise_app PUBLIC poise_cli poise_core poise_ml Qt6::Core PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(poise_app PUBLIC poise_cli poise_core Qt6::Core PRIVATE nlohmann_json::nlohmann_json)
+if(POISE_BUILD_ML)
+  target_sources(poise_app PRIVATE cli/ml_commands.cpp cli/reproduce_command.cpp jobs/ml_jobs.cpp)
+  target_link_libraries(poise_app PUBLIC poise_ml)
+else()
+  # train, sample, evaluate, reproduce and model say that this build has no model
+  target_sources(poise_app PRIVATE cli/no_ml_commands.cpp)
+endif()
 target_compile_definitions(poise_app PUBLIC QT_NO_KEYWORDS)
 set_target_properties(poise_app PROPERTIES AUTOMOC ON)
 

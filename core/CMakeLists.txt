@@ -39,11 +39,27 @@ add_library(poise_core STATIC
 )
 target_include_directories(poise_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>)
+  $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>
+  $<INSTALL_INTERFACE:include>)
+# Poise's warnings and sanitizers reach Poise's own targets through poise_core, never an installed consumer
 target_link_libraries(poise_core
-  PUBLIC Eigen3::Eigen poise_build_options
+  PUBLIC Eigen3::Eigen $<BUILD_INTERFACE:poise_build_options>
   PRIVATE nlohmann_json::nlohmann_json assimp::assimp Qhull::qhull_r pcl_common pcl_kdtree pcl_search fcl PkgConfig::CLP Boost::headers)
-set_target_properties(poise_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(poise_core PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME core)
 
-add_subdirectory(ml)
+# the development files: Poise::core for find_package(Poise) (component "development", not in the .deb)
+include(CMakePackageConfigHelpers)
+install(TARGETS poise_core EXPORT PoiseTargets ARCHIVE DESTINATION lib COMPONENT development)
+install(DIRECTORY include/poise DESTINATION include COMPONENT development)
+install(FILES ${CMAKE_BINARY_DIR}/generated/poise/version.h DESTINATION include/poise COMPONENT development)
+install(EXPORT PoiseTargets NAMESPACE Poise:: DESTINATION lib/cmake/Poise COMPONENT development)
+configure_package_config_file(${CMAKE_SOURCE_DIR}/cmake/PoiseConfig.cmake.in ${CMAKE_BINARY_DIR}/PoiseConfig.cmake
+                              INSTALL_DESTINATION lib/cmake/Poise)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/PoiseConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/PoiseConfig.cmake ${CMAKE_BINARY_DIR}/PoiseConfigVersion.cmake
+        DESTINATION lib/cmake/Poise COMPONENT development)
+
+if(POISE_BUILD_ML)
+  add_subdirectory(ml)
+endif()
 add_subdirectory(sim)

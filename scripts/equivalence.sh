@@ -69,6 +69,6 @@ for f in pathlib.Path(sys.argv[1]).rglob('*'):
             lines.append(line)
     f.write_text("\n".join(lines) + "\n")
 for f in pathlib.Path(sys.argv[1]).rglob('*.md'):  # compare-engines: speed-up ratios are timings too
-    f.write_text(re.sub(r'[0-9.]+×', '<ratio>', f.read_text()))
+    f.write_text(re.sub(r'[0-9.]+ ?(ms|µs|s)\b', '<time>', re.sub(r'[0-9.]+×', '<ratio>', f.read_text())))
 PY
 echo "$n commands; outputs in $out"

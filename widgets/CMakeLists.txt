@@ -15,13 +15,13 @@ add_library(poise_widgets STATIC
   heatmap_scale.cpp
   heatmap_panel.cpp
   placement_panel.cpp
-  denoising_run.cpp
-  denoising_panel.cpp
-  guidance_studio.cpp
-  training_panel.cpp
   vtk/vtk_render_widget.cpp
   vtk/scene_props.cpp
 )
+if(POISE_BUILD_ML)
+  # the diffusion model's panels: Denoising, Guidance Studio, Training
+  target_sources(poise_widgets PRIVATE denoising_run.cpp denoising_panel.cpp guidance_studio.cpp training_panel.cpp)
+endif()
 target_include_directories(poise_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(poise_widgets
   PUBLIC poise_app Qt6::Widgets Qt6::OpenGLWidgets Qt6::Charts

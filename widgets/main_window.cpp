@@ -27,9 +27,11 @@
 #include "heatmap_panel.h"
 #include "jobs/statics_jobs.h"
 #include "placement_panel.h"
+#if POISE_HAVE_ML
 #include "denoising_panel.h"
 #include "guidance_studio.h"
 #include "training_panel.h"
+#endif
 #include "poise/scene_io.h"
 #include "recent_files.h"
 #include "scene_document.h"
@@ -72,9 +74,15 @@ MainWindow::MainWindow(QWidget* parent)
       inspector_(new BodyInspector(document_, undo_, this)),
       heatmap_(new HeatmapPanel(document_, this)),
       placement_(new PlacementPanel(document_, undo_, this)),
+#if POISE_HAVE_ML
       denoising_(new DenoisingPanel(document_, undo_, this)),
       training_(new TrainingPanel(this)),
       studio_(new GuidanceStudio(document_, denoising_, this)),
+#else
+      denoising_(nullptr),
+      training_(nullptr),
+      studio_(nullptr),
+#endif
       stability_(new app::LatestJobRunner(this)),
       autosave_(new app::Autosave(document_, QString(), this)),
       stabilityLabel_(new QLabel(this)) {
@@ -98,12 +106,14 @@ MainWindow::MainWindow(QWidget* parent)
   QDockWidget* placementDock = addDock(this, tr("Placement"), "placementDock", placement_, Qt::RightDockWidgetArea, true);
   resizeDocks({treeDock, heatmapDock}, {340, 300}, Qt::Horizontal);
   resizeDocks({treeDock, inspectorDock}, {200, 420}, Qt::Vertical);
+#if POISE_HAVE_ML
   QDockWidget* denoisingDock = addDock(this, tr("Denoising"), "denoisingDock", denoising_, Qt::RightDockWidgetArea, true);
   QDockWidget* trainingDock = addDock(this, tr("Training"), "trainingDock", training_, Qt::RightDockWidgetArea, true);
   tabifyDockWidget(placementDock, denoisingDock);
   QDockWidget* studioDock = addDock(this, tr("Guidance Studio"), "studioDock", studio_, Qt::RightDockWidgetArea, true);
   tabifyDockWidget(denoisingDock, studioDock);
   tabifyDockWidget(studioDock, trainingDock);
+#endif
   placementDock->raise();
   resizeDocks({heatmapDock, placementDock}, {380, 400}, Qt::Vertical);
 
@@ -160,6 +170,7 @@ MainWindow::MainWindow(QWidget* parent)
   connect(heatmap_, &HeatmapPanel::message, this, show);
   connect(placement_, &PlacementPanel::message, this, show);
   connect(placement_, &PlacementPanel::posesToShow, view_, &SceneView::showPoses);
+#if POISE_HAVE_ML
   connect(denoising_, &DenoisingPanel::message, this, show);
   connect(training_, &TrainingPanel::message, this, show);
   connect(studio_, &GuidanceStudio::message, this, show);
@@ -169,6 +180,7 @@ MainWindow::MainWindow(QWidget* parent)
     QString error;
     if (!denoising_->loadModel(path, &error)) show(tr("Cannot load the trained model: %1").arg(error));
   });
+#endif
   connect(stability_, &app::LatestJobRunner::jobDone, this, [this](app::Job* job) {
     auto* check = static_cast<app::StabilityJob*>(job);
     const bool ok = job->state() == app::Job::State::Finished;
@@ -295,7 +307,9 @@ void MainWindow::createMenus() {
   fit->setShortcut(QKeySequence(Qt::Key_F));
   view->addSeparator();
   for (const char* name : {"sceneTreeDock", "inspectorDock", "heatmapDock", "placementDock", "denoisingDock", "studioDock", "trainingDock"}) {
-    QAction* toggle = findChild<QDockWidget*>(QString::fromLatin1(name))->toggleViewAction();
+    const auto* dock = findChild<QDockWidget*>(QString::fromLatin1(name));
+    if (!dock) continue;  // the model's docks, in a build without the model
+    QAction* toggle = dock->toggleViewAction();
     toggle->setObjectName(QStringLiteral("actionShow") + QString::fromLatin1(name).replace("Dock", ""));
     view->addAction(toggle);
   }
@@ -321,6 +335,7 @@ void MainWindow::createMenus() {
   QAction* simulate = analysis->addAction(tr("Check in Si&mulation"), placement_, &PlacementPanel::checkInSimulation);
   simulate->setObjectName(QStringLiteral("actionCheckInSimulation"));
   plan->setObjectName(QStringLiteral("actionPlan"));
+#if POISE_HAVE_ML
   analysis->addSeparator();
   QAction* loadModel = analysis->addAction(tr("Load Diffusion &Model…"), denoising_, &DenoisingPanel::chooseModel);
   loadModel->setObjectName(QStringLiteral("actionLoadModel"));
@@ -334,6 +349,7 @@ void MainWindow::createMenus() {
     training_->chooseDataset();
   });
   trainModel->setObjectName(QStringLiteral("actionTrainModel"));
+#endif
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));
   help->setObjectName(QStringLiteral("menuHelp"));

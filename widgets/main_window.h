@@ -45,6 +45,7 @@ class MainWindow : public QMainWindow {
   BodyInspector* inspector() const { return inspector_; }
   HeatmapPanel* heatmapPanel() const { return heatmap_; }
   PlacementPanel* placementPanel() const { return placement_; }
+  /// the model's panels: nullptr in a build without the model (POISE_HAVE_ML 0)
   DenoisingPanel* denoisingPanel() const { return denoising_; }
   TrainingPanel* trainingPanel() const { return training_; }
   GuidanceStudio* guidanceStudio() const { return studio_; }

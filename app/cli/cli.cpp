@@ -49,11 +49,19 @@ const std::vector<Command>& commands() {
   return list;
 }
 
+// a build without the model (POISE_HAVE_ML 0) keeps these commands only to say so: they are not listed
+bool listed(const Command& c) {
+  static const char* const model[] = {"train", "sample", "evaluate", "reproduce", "model info", "model upgrade"};
+  return POISE_HAVE_ML || std::find(std::begin(model), std::end(model), c.words) == std::end(model);
+}
+
 }  // namespace
 
 std::vector<CommandSummary> commandSummaries() {
   std::vector<CommandSummary> list;
-  for (const auto& c : commands()) list.push_back({c.words, c.summary});
+  for (const auto& c : commands()) {
+    if (listed(c)) list.push_back({c.words, c.summary});
+  }
   return list;
 }
 
@@ -65,6 +73,7 @@ std::string overview() {
   std::size_t width = 0;
   for (const auto& c : commands()) width = std::max(width, c.words.size());
   for (const auto& c : commands()) {
+    if (!listed(c)) continue;
     std::string left = "  " + c.words;
     left.resize(width + 4, ' ');
     out += left + c.summary + "\n";

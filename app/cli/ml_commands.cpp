@@ -348,11 +348,8 @@ ModelRun loadModelRun(const CommandLine& cl, const std::string& sceneFile, const
   ml::DiffusionModel model = ml::DiffusionModel::load(resolveDataFile(modelFile, DataKind::Model));
   applyDevice(model, cl);
   requireSteps(model, cl, modelFile);
-  ValidityOptions vo;
-  vo.pyramid = po.pyramid;
-  vo.engine = po.engine;
-  vo.threads = threads;
-  return {scene.scene, ObjectSpec{object.scene.bodies.front(), object.scene.baseDirectory}, std::move(model), vo};
+  return {scene.scene, ObjectSpec{object.scene.bodies.front(), object.scene.baseDirectory}, std::move(model),
+          po.validity(ValidityOptions{}.robustnessPoints, threads)};
 }
 
 Json vector9Json(const ml::Vector9d& v) {
@@ -430,12 +427,7 @@ Json serveSample(const Json& r, const Planner& clouds, const PlannerOptions& po)
   }
   if (r.contains("settle") && !r["settle"].is_boolean()) throw std::invalid_argument("settle: expected true or false, got " + r["settle"].dump());
   const std::optional<SettleOptions> settle = r.value("settle", false) ? std::optional<SettleOptions>(SettleOptions{}) : std::nullopt;
-  ValidityOptions vo;
-  vo.pyramid = po.pyramid;
-  vo.engine = po.engine;
-  vo.threads = so.threads;
-  vo.robustnessPoints = static_cast<int>(integer("robustness_points", 1024, 0, 65536));
-  vo.computeRobustness = vo.robustnessPoints > 0;
+  const ValidityOptions vo = po.validity(static_cast<std::size_t>(integer("robustness_points", 1024, 0, 65536)), so.threads);
   ml::ProposalOptions options;
   options.sampling = so;
   options.settle = settle;

@@ -23,6 +23,7 @@
 #include "poise/robustness.h"
 #include "poise/stability.h"
 #include "poise/validity.h"
+#include "poise/version.h"
 
 namespace poise::cli {
 namespace {
@@ -124,11 +125,7 @@ class Server {
     if (!r.contains("pose")) throw std::invalid_argument("missing \"pose\"");
     const Pose X = poseFromJson(r["pose"]);
     LoadedPair& p = pair(requestText(r, "scene"), requestText(r, "object"));
-    ValidityOptions vo;
-    vo.pyramid = options_.pyramid;
-    vo.engine = options_.engine;
-    vo.robustnessPoints = static_cast<int>(requestInteger(r, "robustness_points", robustnessPoints_, 0, 65536));
-    vo.computeRobustness = vo.robustnessPoints > 0;
+    ValidityOptions vo = options_.validity(static_cast<std::size_t>(requestInteger(r, "robustness_points", robustnessPoints_, 0, 65536)));
     vo.seed = static_cast<std::uint64_t>(requestInteger(r, "seed", 0, 0, (1LL << 53)));
     Json j = validityJson(p.evaluator->evaluate(X, vo));
     j["pose"] = poseJson(X);
@@ -221,7 +218,10 @@ int serve(const std::vector<std::string>& args, std::ostream& out, std::ostream&
     out << cl.help();
     return kSuccess;
   }
-  if (cl.flag("ml") && extensions().empty()) return forwardToFull();  // the light front end: poise-full has them
+  if (cl.flag("ml") && extensions().empty()) {
+    if (!POISE_HAVE_ML) throw UsageError("--ml: this build has no diffusion model (it was configured with -DPOISE_BUILD_ML=OFF)");
+    return forwardToFull();  // the light front end: poise-full has them
+  }
   Server server(plannerOptionsFrom(cl),
                 static_cast<int>(cl.integer("robustness-points", 0, 0, 65536)));
   Json id = nullptr;  // the current request's, for its answer whether it succeeds or fails

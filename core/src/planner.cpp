@@ -54,6 +54,16 @@ Pose Planner::matePose(const Eigen::Vector3d& a_O, const Eigen::Vector3d& na_O, 
   return X;
 }
 
+ValidityOptions PlannerOptions::validity(std::size_t robustnessPoints, int threads) const {
+  ValidityOptions v;
+  v.pyramid = pyramid;
+  v.engine = engine;
+  v.robustnessPoints = robustnessPoints;
+  v.computeRobustness = robustnessPoints > 0;
+  v.threads = threads;
+  return v;
+}
+
 Planner::Planner(const SceneSpec& scene, const ObjectSpec& object, const PlannerOptions& options, Progress* progress)
     : options_(options), evaluator_(scene, object.body, object.baseDirectory) {
   CloudOptions sceneCloud;
@@ -95,9 +105,7 @@ PlanResult Planner::plan(Rng& rng) const {
   PlanResult result;
   const std::size_t n = sceneCloud_.size(), m = objectCloud_.size();
   std::vector<double> cumulative(n);
-  ValidityOptions validity;
-  validity.pyramid = options_.pyramid;
-  validity.computeRobustness = false;
+  const ValidityOptions validity = options_.validity();
   for (int k = 0; k < options_.maxIterations; ++k) {
     const auto t0 = Clock::now();
     // scene points: weights min(R, cap_k), the cap falling geometrically towards the low quantile

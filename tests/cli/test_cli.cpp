@@ -198,21 +198,23 @@ class TestCli : public QObject {
     QCOMPARE(r.err, "poise plan: --out " + dir.path() + "/./scene.json: is also the input " + scene +
                         " of this command; writing it would replace that input. Choose another output path.\n");
     QCOMPARE(fileBytes(scene), before);
-    const QString model = dir.filePath("m.pt");
-    QVERIFY(QFile::copy(sourcePath("models/all.pt").c_str(), model));
-    r = runPoise({"sample", "scenes/table.json", "--object", "scenes/objects/cube.json", "--model", model, "--count", "1",
-                  "--out", model});
-    QCOMPARE(r.code, 2);
-    QCOMPARE(r.err, "poise sample: --out " + model + ": is also --model " + model +
-                        " of this command; writing it would replace that input. Choose another output path.\n");
-    QCOMPARE(QFileInfo(model).size(), QFileInfo(sourcePath("models/all.pt").c_str()).size());
-    // two outputs of one command on one file: one would overwrite the other
-    r = runPoise({"sample", "scenes/table.json", "--object", "scenes/objects/cube.json", "--model", model, "--count", "1",
-                  "--trace", dir.filePath("t.json"), "--out", dir.path() + "/./t.json"});
-    QCOMPARE(r.code, 2);
-    QCOMPARE(r.err, "poise sample: --trace " + dir.filePath("t.json") +
-                        ": is also the --out file; one would overwrite the other. Choose another path.\n");
-    QVERIFY(!QFile::exists(dir.filePath("t.json")));
+    if (POISE_HAVE_ML) {  // the model of `sample`
+      const QString model = dir.filePath("m.pt");
+      QVERIFY(QFile::copy(sourcePath("models/all.pt").c_str(), model));
+      r = runPoise({"sample", "scenes/table.json", "--object", "scenes/objects/cube.json", "--model", model, "--count", "1",
+                    "--out", model});
+      QCOMPARE(r.code, 2);
+      QCOMPARE(r.err, "poise sample: --out " + model + ": is also --model " + model +
+                          " of this command; writing it would replace that input. Choose another output path.\n");
+      QCOMPARE(QFileInfo(model).size(), QFileInfo(sourcePath("models/all.pt").c_str()).size());
+      // two outputs of one command on one file: one would overwrite the other
+      r = runPoise({"sample", "scenes/table.json", "--object", "scenes/objects/cube.json", "--model", model, "--count", "1",
+                    "--trace", dir.filePath("t.json"), "--out", dir.path() + "/./t.json"});
+      QCOMPARE(r.code, 2);
+      QCOMPARE(r.err, "poise sample: --trace " + dir.filePath("t.json") +
+                          ": is also the --out file; one would overwrite the other. Choose another path.\n");
+      QVERIFY(!QFile::exists(dir.filePath("t.json")));
+    }
   }
 
   // hostile but readable input: a value nested 100,000 deep (quoting it in the message overflowed the
@@ -305,8 +307,16 @@ class TestCli : public QObject {
                  "No such file or directory");
     // beside poise-full, the same command is poise-full's
     const Run help = runPoise({"sample", "--help"});
-    QCOMPARE(help.code, 0);
-    QVERIFY2(help.out.startsWith("usage: poise --no-gui sample"), qPrintable(help.out));
+    if (POISE_HAVE_ML) {
+      QCOMPARE(help.code, 0);
+      QVERIFY2(help.out.startsWith("usage: poise --no-gui sample"), qPrintable(help.out));
+    } else {
+      QCOMPARE(help.code, 2);
+      QCOMPARE(help.err, QString("poise sample: this build has no diffusion model (it was configured with "
+                                 "-DPOISE_BUILD_ML=OFF); train, sample, evaluate, reproduce and model need a build "
+                                 "configured with -DPOISE_BUILD_ML=ON\n"));
+      QVERIFY(!runPoise({"--help"}).out.contains("\n  sample "));  // not listed where it cannot run
+    }
   }
 
   // chart: a line chart of CSV columns, e.g. a training log; the PNG's header carries the size asked for
@@ -415,15 +425,18 @@ class TestCli : public QObject {
                         "to 100000000 (or simplify the mesh: contacts use its convex hull)\n");
     // option sizes: candidates, field points, cloud points, planner cloud points
     const QString cube = "scenes/objects/cube.json", out = dir.filePath("x.json");
-    const std::vector<std::pair<QStringList, QString>> options{
-        {{"sample", "scenes/table.json", "--object", cube, "--model", "models/all.pt", "--count", "1001", "--out", out},
-         "poise sample: --count: 1001 candidates is above the limit of 1000 candidates; pass --raise-limits to allow up to 100000\n"},
+    std::vector<std::pair<QStringList, QString>> options{
         {{"robustness", "scenes/table.json", "--points", "1000001", "--out", dir.filePath("f.ply")},
          "poise robustness: --points: 1000001 points is above the limit of 1000000 points; pass --raise-limits to allow up to 100000000\n"},
         {{"cloud", "scenes/table.json", "--points", "10000001", "--out", dir.filePath("c.ply")},
          "poise cloud: --points: 10000001 points is above the limit of 10000000 points; pass --raise-limits to allow up to 1000000000\n"},
         {{"plan", "scenes/table.json", "--object", cube, "--scene-points", "100001", "--out", out},
          "poise plan: --scene-points: 100001 points is above the limit of 100000 points; pass --raise-limits to allow up to 10000000\n"}};
+    if (POISE_HAVE_ML) {
+      options.push_back(
+          {{"sample", "scenes/table.json", "--object", cube, "--model", "models/all.pt", "--count", "1001", "--out", out},
+           "poise sample: --count: 1001 candidates is above the limit of 1000 candidates; pass --raise-limits to allow up to 100000\n"});
+    }
     for (const auto& [args, message] : options) {
       r = runPoise(args);
       QCOMPARE(r.code, 2);
@@ -636,12 +649,12 @@ class TestCli : public QObject {
                             file + ": bodies \"leg_right\" and \"top\" interpenetrate by 0.15 m (penetration_tolerance "
                                    "0.005 m); move them apart\n";
     const QString cube = "scenes/objects/cube.json";
-    const std::vector<QStringList> commands{
+    std::vector<QStringList> commands{
         {"scene", "validate", "--quiet", file},
         {"stability", file},
         {"plan", file, "--object", cube, "--out", dir.filePath("p.json")},
-        {"sample", file, "--object", cube, "--model", "models/all.pt", "--out", dir.filePath("s.json")},
         {"dataset", "--scenes", file, "--object", cube, "--per-scene", "2", "--out", dir.filePath("d")}};
+    if (POISE_HAVE_ML) commands.push_back({"sample", file, "--object", cube, "--model", "models/all.pt", "--out", dir.filePath("s.json")});
     for (const auto& c : commands) {
       const Run r = runPoise(c);
       QCOMPARE(r.code, 2);

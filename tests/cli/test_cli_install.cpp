@@ -146,7 +146,7 @@ class TestCliInstall : public QObject {
                  qPrintable(words + " --" + o.captured(1)));
       }
     }
-    QCOMPARE(commands, 23);
+    QCOMPARE(commands, POISE_HAVE_ML ? 23 : 17);  // without the model: no train, sample, evaluate, reproduce, model ×2
     QVERIFY(text.contains(".SS \"dataset merge\""));
     QProcess groff;
     groff.start("groff", {"-man", "-k", "-Tutf8", "-ww", "-z", page});
@@ -162,15 +162,19 @@ class TestCliInstall : public QObject {
     QCOMPARE(runPoise({"completion", "bash", "--out", script}).code, 0);
     QCOMPARE(runPoise({"completion", "zsh"}).err,
              QString("poise completion: \"zsh\": the only shell is bash (`poise --no-gui completion bash`)\n"));
-    const QString cases =
+    QString cases =
         "source '" + script + "'\n"
         "t() { COMP_WORDS=(\"$@\"); COMP_CWORD=$((${#COMP_WORDS[@]} - 1)); _poise; echo \"${COMPREPLY[*]}\"; }\n"
         "t poise --no-gui sa\n"
-        "t poise --no-gui scene v\n"
-        "t poise --no-gui sample table --guid\n"
-        "t poise --no-gui sample table --device ''\n"
-        "t poise --no-gui evaluate table --guide-on ''\n"
-        "t poise --no-gui sample table --model ''\n"
+        "t poise --no-gui scene v\n";
+    if (POISE_HAVE_ML) {
+      cases +=
+          "t poise --no-gui sample table --guid\n"
+          "t poise --no-gui sample table --device ''\n"
+          "t poise --no-gui evaluate table --guide-on ''\n"
+          "t poise --no-gui sample table --model ''\n";
+    }
+    cases +=
         "t poise --no-gui plan table --object c\n"
         "t poise --no-gui plan ca\n"
         "t poise --no-gui dataset m\n"
@@ -182,14 +186,17 @@ class TestCliInstall : public QObject {
     bash.start("bash", {"--norc", "--noprofile", "-c", cases});
     QVERIFY(bash.waitForFinished(-1));
     QCOMPARE(QString::fromUtf8(bash.readAllStandardError()), QString());
+    QString expected = POISE_HAVE_ML ? "sample\n" : "\n";  // a build without the model has no sample
+    expected += "validate vary\n";
+    if (POISE_HAVE_ML) {
+      expected +=
+          "--guidance --guidance-every --guidance-k --guidance-iterations --guide-on\n"
+          "cpu cuda\n"
+          "sample estimate\n"
+          "all balance-out cantilever-out shelf-out table-out poise.bash\n";  // names, then files
+    }
     QCOMPARE(QString::fromUtf8(bash.readAllStandardOutput()),
-             QString("sample\n"
-                     "validate vary\n"
-                     "--guidance --guidance-every --guidance-k --guidance-iterations --guide-on\n"
-                     "cpu cuda\n"
-                     "sample estimate\n"
-                     "all balance-out cantilever-out shelf-out table-out poise.bash\n"  // names, then files
-                     "cube\n"
+             expected + QString("cube\n"
                      "cantilever\n"
                      "merge\n"
                      "--scenes --scene-points\n"

@@ -237,6 +237,7 @@ class TestCliPlanner : public QObject {
     QVERIFY(manifest.open(QIODevice::WriteOnly | QIODevice::Truncate));
     manifest.write("[]");
     manifest.close();
+    if (!POISE_HAVE_ML) return;  // the manifest's reader below is train's
     r = runPoise({"train", "--data", out, "--epochs", "1", "--out", dir.filePath("m.pt")});
     QCOMPARE(r.code, 2);
     QCOMPARE(r.err, out + "/manifest.json: is not a dataset manifest (a JSON object with \"format\": \"poise-dataset\" "

@@ -160,6 +160,12 @@ class TestCliServe : public QObject {
     QCOMPARE(light.answers[0]["error"].toString(),
              QString("sample: this server has no model support; start it as `poise --no-gui serve --ml`"));
     const Served s = serve(request, {"--ml"});
+    if (!POISE_HAVE_ML) {
+      QCOMPARE(s.code, 2);
+      QVERIFY2(s.err.startsWith("poise serve: --ml: this build has no diffusion model (it was configured with "
+                                "-DPOISE_BUILD_ML=OFF)\n"), qPrintable(s.err));
+      return;
+    }
     QCOMPARE(s.code, 0);
     QCOMPARE(s.answers.size(), 2);
     QTemporaryDir dir;

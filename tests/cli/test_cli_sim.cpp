@@ -88,6 +88,7 @@ class TestCliSim : public QObject {
   }
 
   void placementFromASampleOutput() {
+    if (!POISE_HAVE_ML) QSKIP("the samples come from the diffusion model: this build has none (-DPOISE_BUILD_ML=OFF)");
     QTemporaryDir dir;
     const QString samples = dir.filePath("s.json");
     const Run s = runPoise({"sample", "table", "--model", "all", "--count", "3", "--simulate", "--out", samples});

@@ -23,9 +23,11 @@
 #include <QDockWidget>
 
 #include "baseline_images.h"
+#if POISE_HAVE_ML
 #include "denoising_panel.h"
 #include "tiny_dataset.h"
 #include "training_panel.h"
+#endif
 #include "file_actions.h"
 #include "heatmap_panel.h"
 #include "jobs/sim_jobs.h"
@@ -357,6 +359,7 @@ class TestWorkbenchGl : public QObject {
   }
 
   void denoisingStepperMovesTheObject() {
+#if POISE_HAVE_ML
     MainWindow window;
     window.show();
     QVERIFY(QTest::qWaitForWindowExposed(&window));
@@ -398,9 +401,13 @@ class TestWorkbenchGl : public QObject {
     QVERIFY((window.document()->scene().object->X_WB.position - panel->poseAt(3, 51).position).norm() < 1e-12);
     QVERIFY2(panel->stepText().startsWith(QStringLiteral("Settled: moved ")), qPrintable(panel->stepText()));
     saveShot(window, "workbench-denoising-settled.png");
+#else
+    QSKIP("the diffusion model's panels: this build has none (-DPOISE_BUILD_ML=OFF)");
+#endif
   }
 
   void trainedModelGoesToTheStepper() {
+#if POISE_HAVE_ML
     QTemporaryDir dir;
     const QString data = dir.filePath(QStringLiteral("data"));
     QVERIFY(test::writeTinyDataset(data.toStdString(), {"table", "shelf"}, 8));
@@ -420,6 +427,9 @@ class TestWorkbenchGl : public QObject {
     window.resizeDocks({window.findChild<QDockWidget*>(QStringLiteral("heatmapDock")),
                         window.findChild<QDockWidget*>(QStringLiteral("trainingDock"))}, {120, 680}, Qt::Vertical);
     saveShot(window, "workbench-training.png");
+#else
+    QSKIP("the diffusion model's panels: this build has none (-DPOISE_BUILD_ML=OFF)");
+#endif
   }
 
   void dirtyMarkerAndUndoFromTheEditMenu() {

@@ -31,6 +31,9 @@ struct PlannerOptions {
   /// object point pairs: how many random candidates for the second point (the one whose joining line passes
   /// closest to the centre of mass is kept); 0 = all object points
   std::size_t pairCandidates = 0;
+  /// validity as these statics see it (this pyramid and engine), with the robustness after placing on
+  /// `robustnessPoints` surface points (0: none) computed with `threads`
+  ValidityOptions validity(std::size_t robustnessPoints = 0, int threads = 0) const;
 };
 
 const char* variantName(PlannerOptions::Variant v);

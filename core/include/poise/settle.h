@@ -1,5 +1,5 @@
 #pragma once
-// Settling a proposed placement along gravity (beyond the paper; README "Settling"): the object moves
+// Settling a proposed placement along gravity (beyond the paper; docs/model.md, "Settling"): the object moves
 // along the vertical only — lifted out of any body it penetrates, or dropped onto the first body below
 // it — so that it rests in contact. Exact for convex polyhedra: for each scene body B the translations
 // s·up at which the object's hull meets B form an interval [lo_B, hi_B], found by two small LPs (CLP)

@@ -112,7 +112,7 @@ struct SampleOptions {
   std::uint64_t seed = 0;
   int threads = 2;
   GuidanceOptions guidanceOptions;
-  /// the network on the CPU kernels with packed weights (README, "What got sampling there"); false: on
+  /// the network on the CPU kernels with packed weights (docs/model.md, "What got sampling there"); false: on
   /// torch's modules as in training — the reference the kernels are tested against (same candidates to
   /// float rounding)
   bool cpuKernels = true;
