@@ -69,7 +69,7 @@ set(CPACK_PACKAGE_VERSION ${POISE_DEBIAN_UPSTREAM})
 set(CPACK_DEBIAN_PACKAGE_RELEASE 1)
 set(CPACK_GENERATOR DEB)
 # the .deb is the application; the development files (Poise::core) are installed with --component development
-set(CPACK_COMPONENTS_ALL application)
+set(CPACK_INSTALL_CMAKE_PROJECTS "${CMAKE_BINARY_DIR};Poise;application;/")
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
