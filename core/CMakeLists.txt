@@ -1,42 +1,53 @@
-# poise_core: geometry, scene spec + files, mass properties, clouds. No Qt, no VTK, no torch.
+# poise_core: the statics library (base, geometry, scene, cloud, statics, placement). No Qt, no VTK, no torch.
+# core/src/<subsystem>/, lowest first; a subsystem includes its own and lower subsystems' headers only
+# (test_architecture checks it)
 add_library(poise_core STATIC
-  src/diagnostics.cpp
-  src/file_io.cpp
-  src/data_files.cpp
-  src/limits.cpp
-  src/geometry.cpp
-  src/scene_spec.cpp
-  src/parameters.cpp
-  src/scene_io.cpp
-  src/mass_properties.cpp
-  src/mesh_import.cpp
-  src/convex_hull.cpp
-  src/body_geometry.cpp
-  src/random.cpp
-  src/variation.cpp
-  src/point_cloud.cpp
-  src/cloud_io.cpp
-  src/nearest_neighbours.cpp
-  src/convex_polyhedron.cpp
-  src/compile.cpp
-  src/stability.cpp
-  src/robustness_lp.cpp
-  src/equilibrium_certificate.cpp
-  src/robustness_field.cpp
-  src/decoupled_forces.cpp
-  src/decoupled_slip.cpp
-  src/decoupled_topple.cpp
-  src/decoupled_linkage.cpp
-  src/decoupled_mechanism.cpp
-  src/decoupled_rotation.cpp
-  src/robustness_decoupled.cpp
-  src/robustness_engines.cpp
-  src/scene_robustness.cpp
-  src/validity.cpp
-  src/settle.cpp
-  src/planner.cpp
-  src/dataset.cpp
+  # base: diagnostics, atomic files, data lookup, limits, parameters, seeded random numbers
+  src/base/diagnostics.cpp
+  src/base/file_io.cpp
+  src/base/data_files.cpp
+  src/base/limits.cpp
+  src/base/parameters.cpp
+  src/base/random.cpp
+  # geometry: poses, mass properties, convex hulls and polyhedra, mesh import
+  src/geometry/geometry.cpp
+  src/geometry/mass_properties.cpp
+  src/geometry/convex_hull.cpp
+  src/geometry/convex_polyhedron.cpp
+  src/geometry/mesh_import.cpp
+  # scene: the scene spec, its files, variations, the bodies' geometry
+  src/scene/scene_spec.cpp
+  src/scene/scene_io.cpp
+  src/scene/variation.cpp
+  src/scene/body_geometry.cpp
+  # cloud: surface point clouds, PLY/PCD, nearest neighbours
+  src/cloud/point_cloud.cpp
+  src/cloud/cloud_io.cpp
+  src/cloud/nearest_neighbours.cpp
+  # statics: contacts, stability, robustness (the LP, the field, the engines by name, a scene's field)
+  src/statics/compile.cpp
+  src/statics/stability.cpp
+  src/statics/robustness_lp.cpp
+  src/statics/equilibrium_certificate.cpp
+  src/statics/robustness_field.cpp
+  src/statics/robustness_engines.cpp
+  src/statics/scene_robustness.cpp
+  # statics/decoupled: Nadeau & Kelly's decoupled slip/topple engine
+  src/statics/decoupled/decoupled_forces.cpp
+  src/statics/decoupled/decoupled_slip.cpp
+  src/statics/decoupled/decoupled_topple.cpp
+  src/statics/decoupled/decoupled_linkage.cpp
+  src/statics/decoupled/decoupled_mechanism.cpp
+  src/statics/decoupled/decoupled_rotation.cpp
+  src/statics/decoupled/robustness_decoupled.cpp
+  # placement: validity, settling, the expert planner, datasets
+  src/placement/validity.cpp
+  src/placement/settle.cpp
+  src/placement/planner.cpp
+  src/placement/dataset.cpp
 )
+# internal headers sit beside their sources and are included as "statics/equilibrium_lp.h"
+target_include_directories(poise_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(poise_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>

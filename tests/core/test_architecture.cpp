@@ -1,6 +1,8 @@
 // Layering rules: core/ includes no Qt or VTK header, torch only inside core/ml/, and MuJoCo's headers only
-// in core/sim/src/simulate.cpp (everything else sees Poise's types).
+// in core/sim/src/simulate.cpp (everything else sees Poise's types); within core/, each subsystem folder of
+// core/src/ includes the public headers of its own subsystem and of lower ones only.
 #include <QDirIterator>
+#include <QMap>
 #include <QRegularExpression>
 #include <QtTest>
 
@@ -10,6 +12,29 @@ static const QRegularExpression& qtOrVtkInclude() {
       "^\\s*#\\s*include\\s*[<\"]\\s*(Q[A-Za-z0-9_]*(\\.h)?|Qt[A-Za-z0-9_]*/[^>\"]*|vtk[A-Za-z0-9_]*\\.h|QVTK[^>\"]*)"
       "\\s*[>\"]");
   return re;
+}
+
+// the core's subsystems, lowest first (core/src/<subsystem>/; the decoupled engine is statics/decoupled/)
+static const QStringList kSubsystems = {"base", "geometry", "scene", "cloud", "statics", "placement"};
+
+// the subsystem of each public header of core/include/poise/: a new header must be placed here
+static const QMap<QString, QString>& headerSubsystems() {
+  static const QMap<QString, QString> map = {
+      {"diagnostics.h", "base"}, {"file_io.h", "base"}, {"data_files.h", "base"}, {"limits.h", "base"},
+      {"parameters.h", "base"}, {"random.h", "base"}, {"progress.h", "base"}, {"version.h", "base"},
+      {"geometry.h", "geometry"}, {"mass_properties.h", "geometry"}, {"convex_hull.h", "geometry"},
+      {"convex_polyhedron.h", "geometry"}, {"mesh_import.h", "geometry"},
+      {"scene_spec.h", "scene"}, {"scene_io.h", "scene"}, {"variation.h", "scene"}, {"body_geometry.h", "scene"},
+      {"point_cloud.h", "cloud"}, {"cloud_io.h", "cloud"}, {"nearest_neighbours.h", "cloud"},
+      {"statics_model.h", "statics"}, {"stability.h", "statics"}, {"robustness.h", "statics"},
+      {"robustness_decoupled.h", "statics"}, {"scene_robustness.h", "statics"},
+      {"validity.h", "placement"}, {"settle.h", "placement"}, {"planner.h", "placement"}, {"dataset.h", "placement"}};
+  return map;
+}
+
+// may a file of subsystem `from` include a header of subsystem `to`?
+static bool mayInclude(const QString& from, const QString& to) {
+  return kSubsystems.contains(from) && kSubsystems.contains(to) && kSubsystems.indexOf(to) <= kSubsystems.indexOf(from);
 }
 
 class TestArchitecture : public QObject {
@@ -46,7 +71,56 @@ class TestArchitecture : public QObject {
     QVERIFY2(offenders.isEmpty(), qPrintable("forbidden includes in core/:\n" + offenders.join('\n')));
   }
 
+  void coreSubsystemsIncludeOnlyLowerOnes() {
+    const QString core = QStringLiteral(POISE_SOURCE_DIR "/core");
+    const QRegularExpression poiseInclude("^\\s*#\\s*include\\s*\"poise/([A-Za-z0-9_]+\\.h)\"");
+    QStringList offenders;
+    // every public header is placed, and every placed header exists
+    const QStringList headers = QDir(core + "/include/poise").entryList({"*.h"}, QDir::Files);
+    for (const QString& h : headers) {
+      if (!headerSubsystems().contains(h)) offenders << "core/include/poise/" + h + ": in no subsystem (place it in test_architecture.cpp)";
+    }
+    for (const QString& h : headerSubsystems().keys()) {
+      if (h != "version.h" && !headers.contains(h)) offenders << "headerSubsystems() names a missing header " + h;
+    }
+    int files = 0;
+    auto scan = [&](const QString& path, const QString& subsystem) {
+      ++files;
+      QFile f(path);
+      if (!f.open(QIODevice::ReadOnly)) {
+        offenders << path + ": unreadable";
+        return;
+      }
+      int line = 0;
+      for (const QByteArray& raw : f.readAll().split('\n')) {
+        ++line;
+        const auto m = poiseInclude.match(QString::fromUtf8(raw));
+        if (!m.hasMatch()) continue;
+        const QString to = headerSubsystems().value(m.captured(1));
+        if (!mayInclude(subsystem, to)) {
+          offenders << QString("%1:%2: %3 (%4) includes %5 (%6)").arg(path).arg(line).arg(QFileInfo(path).fileName(),
+                                                                     subsystem, m.captured(1), to.isEmpty() ? "unplaced" : to);
+        }
+      }
+    };
+    for (const QString& h : headers) scan(core + "/include/poise/" + h, headerSubsystems().value(h));
+    QDirIterator it(core + "/src", {"*.h", "*.cpp"}, QDir::Files, QDirIterator::Subdirectories);
+    while (it.hasNext()) {
+      const QString path = it.next();
+      const QString subsystem = QDir(core + "/src").relativeFilePath(path).section('/', 0, 0);
+      if (!kSubsystems.contains(subsystem)) offenders << path + ": not in a subsystem folder (" + kSubsystems.join(", ") + ")";
+      else scan(path, subsystem);
+    }
+    QVERIFY2(files > 40, "expected the core's headers and sources to be scanned");
+    QVERIFY2(offenders.isEmpty(), qPrintable("subsystem order broken in core/:\n" + offenders.join('\n')));
+  }
+
   void patternsCatchWhatTheyShould() {
+    QVERIFY(mayInclude("placement", "statics"));
+    QVERIFY(mayInclude("scene", "scene"));
+    QVERIFY(!mayInclude("geometry", "statics"));
+    QVERIFY(!mayInclude("statics", "placement"));
+    QVERIFY(!mayInclude("statics", ""));
     // the rule itself must be able to fail
     const QRegularExpression& qtOrVtk = qtOrVtkInclude();
     QVERIFY(qtOrVtk.match("#include <QString>").hasMatch());

@@ -7,8 +7,8 @@
 #include <limits>
 #include <stdexcept>
 
-#include "decoupled_topple.h"
-#include "equilibrium_certificate.h"
+#include "statics/decoupled/decoupled_topple.h"
+#include "statics/equilibrium_certificate.h"
 
 namespace poise {
 

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include "decoupled_topple.h"
-#include "equilibrium_lp.h"
+#include "statics/decoupled/decoupled_topple.h"
+#include "statics/equilibrium_lp.h"
 #include "poise/robustness_decoupled.h"
 
 namespace poise {

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "equilibrium_lp.h"
+#include "statics/equilibrium_lp.h"
 
 namespace poise {
 namespace detail {

@@ -13,7 +13,7 @@
 #include <mutex>
 #include <vector>
 
-#include "equilibrium_lp.h"
+#include "statics/equilibrium_lp.h"
 
 namespace poise::detail {
 

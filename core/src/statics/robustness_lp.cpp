@@ -1,7 +1,7 @@
 // Engine 1: the limit-analysis LP, maximise λ with λ·[e; (p − c) × e] added to body s.
 #include <cmath>
 
-#include "equilibrium_lp.h"
+#include "statics/equilibrium_lp.h"
 #include "poise/robustness.h"
 
 namespace poise {

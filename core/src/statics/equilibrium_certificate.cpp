@@ -1,4 +1,4 @@
-#include "equilibrium_certificate.h"
+#include "statics/equilibrium_certificate.h"
 
 #include <cmath>
 #include <limits>

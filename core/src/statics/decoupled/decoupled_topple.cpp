@@ -1,6 +1,6 @@
 // Engine 2, step d: toppling candidates (groups, hinge axes, senses, resisting torques) and the
 // form-closure test that skips groups no twist can move.
-#include "decoupled_topple.h"
+#include "statics/decoupled/decoupled_topple.h"
 
 #include <Eigen/Dense>
 #include <algorithm>

@@ -5,7 +5,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 
-#include "decoupled_topple.h"
+#include "statics/decoupled/decoupled_topple.h"
 
 namespace poise::detail {
 namespace {

@@ -15,7 +15,7 @@
 #include <set>
 #include <tuple>
 
-#include "decoupled_topple.h"
+#include "statics/decoupled/decoupled_topple.h"
 
 namespace poise::detail {
 namespace {
