@@ -1,8 +1,10 @@
 #pragma once
 // A small declarative option parser for the headless commands: each command declares its options once,
 // and --help text and usage errors come from that declaration.
+#include <functional>
 #include <map>
 #include <optional>
+#include <sstream>
 #include <stdexcept>
 #include <cstdint>
 #include <string>
@@ -87,6 +89,55 @@ class CommandLine {
   std::size_t minPositional_, maxPositional_;
   std::vector<std::string> positional_;
   std::map<std::string, std::string> values_;
+};
+
+/// The options of one option struct T, each declared once: its --help row, whose default is the value in a
+/// default-constructed T, and its range-checked parse into T's member (absent: the value already there).
+template <class T>
+class OptionTable {
+ public:
+  OptionTable& real(std::string name, std::string valueName, std::string help, double T::*member, double min, double max) {
+    rows_.push_back({{std::move(name), std::move(valueName), std::move(help), shown(T{}.*member)},
+                     [member, min, max](const CommandLine& cl, const std::string& n, T& t) { t.*member = cl.real(n, t.*member, min, max); }});
+    return *this;
+  }
+  OptionTable& integer(std::string name, std::string valueName, std::string help, int T::*member, int min, int max) {
+    rows_.push_back({{std::move(name), std::move(valueName), std::move(help), shown(T{}.*member)},
+                     [member, min, max](const CommandLine& cl, const std::string& n, T& t) {
+                       t.*member = static_cast<int>(cl.integer(n, t.*member, min, max));
+                     }});
+    return *this;
+  }
+  /// a flag that turns the member on
+  OptionTable& flag(std::string name, std::string help, bool T::*member) {
+    rows_.push_back({{std::move(name), "", std::move(help), ""},
+                     [member](const CommandLine& cl, const std::string& n, T& t) { t.*member = t.*member || cl.flag(n); }});
+    return *this;
+  }
+  /// the --help rows, in declaration order
+  std::vector<OptionSpec> rows() const {
+    std::vector<OptionSpec> out;
+    for (const auto& r : rows_) out.push_back(r.spec);
+    return out;
+  }
+  /// `into` with every given option applied (UsageError naming the option for a value out of range)
+  T parse(const CommandLine& cl, T into = T{}) const {
+    for (const auto& r : rows_) r.parse(cl, r.spec.name, into);
+    return into;
+  }
+
+ private:
+  template <class V>
+  static std::string shown(V value) {
+    std::ostringstream s;
+    s << value;
+    return s.str();
+  }
+  struct Row {
+    OptionSpec spec;
+    std::function<void(const CommandLine&, const std::string&, T&)> parse;
+  };
+  std::vector<Row> rows_;
 };
 
 }  // namespace poise::cli

@@ -239,6 +239,46 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
   return kSuccess;
 }
 
+namespace {
+
+// the sampler's options beyond the paper, declared once (help rows and parsing)
+const OptionTable<ml::SampleOptions>& samplerTable() {
+  static const auto table = OptionTable<ml::SampleOptions>()
+      .real("eta", "E", "sampler noise: 1 = DDPM (the paper), below 1 DDIM with E x its spread (beyond the paper), 0 = none",
+            &ml::SampleOptions::eta, 0.0, 1.0)
+      .integer("guidance-iterations", "K", "with --guide-on estimate: gradient steps per guided step",
+               &ml::SampleOptions::guidanceIterations, 1, 1000);
+  return table;
+}
+
+// the guidance loss's options, declared once
+const OptionTable<ml::GuidanceOptions>& guidanceTable() {
+  using G = ml::GuidanceOptions;
+  static const auto table = OptionTable<G>()
+      .real("d-max", "M", "distance scale of the guidance kernel (m)", &G::dMax, 1e-6, 1e3)
+      .real("robustness-cap", "N", "robustness mapped to [0, 1] by min(R, cap) / cap", &G::robustnessCap, 1e-9, 1e12)
+      .integer("guidance-k", "K", "scene neighbours per object point in the guidance sum", &G::k, 1, 100000)
+      .flag("full-sum", "sum guidance over every scene-object pair instead", &G::fullSum)
+      .real("penetration-weight", "W", "beyond the paper: penalise object points inside scene bodies", &G::penetrationWeight, 0, 1e12)
+      .real("lateral-weight", "W", "beyond the paper: pull candidates along their support towards higher robustness",
+            &G::lateralWeight, 0, 1e12)
+      .real("lateral-sigma", "M", "width of that pull's robustness average in the support's plane (m)", &G::lateralSigma, 1e-6, 1e3)
+      .real("contact-step", "F", "beyond the paper, with --guide-on estimate: close F of the gap to the support below",
+            &G::contactStep, 0, 1);
+  return table;
+}
+
+// settling's options, declared once
+const OptionTable<SettleOptions>& settleTable() {
+  static const auto table = OptionTable<SettleOptions>()
+      .real("settle-max", "M", "largest settling shift (m); farther candidates stay as sampled", &SettleOptions::maxShift, 0.0, 1e3)
+      .real("settle-tilt", "DEG", "level a candidate tilted by at most DEG onto its face (0 = never)",
+            &SettleOptions::maxTiltDegrees, 0.0, 90.0);
+  return table;
+}
+
+}  // namespace
+
 // the batch options `sample` and `evaluate` share: --count, --steps, --guidance-every, --threads
 ml::SampleOptions batchOptions(const CommandLine& cl) {
   ml::SampleOptions so;
@@ -248,8 +288,7 @@ ml::SampleOptions batchOptions(const CommandLine& cl) {
   const std::string on = cl.valueOr("guide-on", "sample");
   if (on != "sample" && on != "estimate") throw UsageError("--guide-on: expected sample or estimate, got \"" + on + "\"");
   so.guideCleanEstimate = on == "estimate";
-  so.eta = cl.real("eta", 1.0, 0.0, 1.0);
-  so.guidanceIterations = static_cast<int>(cl.integer("guidance-iterations", 1, 1, 1000));
+  so = samplerTable().parse(cl, so);
   if (so.guidanceIterations > 1 && !so.guideCleanEstimate) {
     throw UsageError("--guidance-iterations: only with --guide-on estimate (the paper's step on the sample is one step)");
   }
@@ -261,32 +300,16 @@ ml::SampleOptions batchOptions(const CommandLine& cl) {
 }
 
 // --d-max, --robustness-cap, --guidance-k, --full-sum, --penetration-weight, --lateral-weight, --lateral-sigma
-ml::GuidanceOptions guidanceOptions(const CommandLine& cl) {
-  ml::GuidanceOptions g;
-  g.dMax = cl.real("d-max", 0.05, 1e-6, 1e3);
-  g.robustnessCap = cl.real("robustness-cap", 50, 1e-9, 1e12);
-  g.k = static_cast<int>(cl.integer("guidance-k", 16, 1, 100000));
-  g.fullSum = cl.flag("full-sum");
-  g.penetrationWeight = cl.real("penetration-weight", 0, 0, 1e12);
-  g.lateralWeight = cl.real("lateral-weight", 0, 0, 1e12);
-  g.lateralSigma = cl.real("lateral-sigma", 0.25, 1e-6, 1e3);
-  g.contactStep = cl.real("contact-step", 0, 0, 1);
-  return g;
+ml::GuidanceOptions guidanceOptions(const CommandLine& cl) { return guidanceTable().parse(cl); }
+
+// the guidance options' help rows, shared by `sample`, `evaluate` and `reproduce`
+std::vector<OptionSpec> guidanceRows() {
+  return joined({guidanceTable().rows(), samplerTable().rows(),
+                 {{"guide-on", "sample|estimate", "step on the sample (the paper) or, beyond it, on the network's clean estimate",
+                   "sample"}}});
 }
 
-// the guidance options' help rows, shared by `sample` and `evaluate`
-const std::vector<OptionSpec> kGuidanceRows = {
-    {"d-max", "M", "distance scale of the guidance kernel (m)", "0.05"},
-    {"robustness-cap", "N", "robustness mapped to [0, 1] by min(R, cap) / cap", "50"},
-    {"guidance-k", "K", "scene neighbours per object point in the guidance sum", "16"},
-    {"full-sum", "", "sum guidance over every scene-object pair instead", ""},
-    {"penetration-weight", "W", "beyond the paper: penalise object points inside scene bodies", "0"},
-    {"lateral-weight", "W", "beyond the paper: pull candidates along their support towards higher robustness", "0"},
-    {"lateral-sigma", "M", "width of that pull's robustness average in the support's plane (m)", "0.25"},
-    {"contact-step", "F", "beyond the paper, with --guide-on estimate: close F of the gap to the support below", "0"},
-    {"eta", "E", "sampler noise: 1 = DDPM (the paper), below 1 DDIM with E x its spread (beyond the paper), 0 = none", "1"},
-    {"guidance-iterations", "K", "with --guide-on estimate: gradient steps per guided step", "1"},
-    {"guide-on", "sample|estimate", "step on the sample (the paper) or, beyond it, on the network's clean estimate", "sample"}};
+std::vector<OptionSpec> settleRows() { return settleTable().rows(); }
 
 std::vector<OptionSpec> joined(std::initializer_list<std::vector<OptionSpec>> parts) {
   std::vector<OptionSpec> out;
@@ -294,12 +317,7 @@ std::vector<OptionSpec> joined(std::initializer_list<std::vector<OptionSpec>> pa
   return out;
 }
 
-SettleOptions settleValues(const CommandLine& cl) {
-  SettleOptions o;
-  o.maxShift = cl.real("settle-max", o.maxShift, 0.0, 1e3);
-  o.maxTiltDegrees = cl.real("settle-tilt", o.maxTiltDegrees, 0.0, 90.0);
-  return o;
-}
+SettleOptions settleValues(const CommandLine& cl) { return settleTable().parse(cl); }
 
 std::optional<SettleOptions> settleOptions(const CommandLine& cl) {
   const SettleOptions o = settleValues(cl);  // the values are checked even without --settle
@@ -461,7 +479,7 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
                    {"steps", "N", "denoising steps", "50"},
                    {"guidance", "GAMMA", "robustness guidance weight γ (0 = none)", "0.1"},
                    {"guidance-every", "N", "guide every N-th step", "2"}},
-                  kGuidanceRows,
+                  guidanceRows(),
                   {{"scene-points", "N", "scene cloud (robustness field) points", "1024"},
                    {"object-points", "N", "object cloud points", "1024"},
                    {"cloud-seed", "S", "seed of both clouds", "0"},
@@ -469,10 +487,9 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
                    {"threads", "T", "CPU threads", "2"},
                    {"device", "cpu|cuda", "where the network runs", "cpu"},
                    {"trace", "FILE", "write the full denoising trace as JSON", ""},
-                   {"settle", "", "beyond the paper: move each candidate along gravity to rest in contact", ""},
-                   {"settle-max", "M", "largest settling shift (m); farther candidates stay as sampled", "0.1"},
-                   {"settle-tilt", "DEG", "level a candidate tilted by at most DEG onto its face (0 = never)", "10"},
-                   {"out", "FILE", "output JSON (written atomically)", ""}},
+                   {"settle", "", "beyond the paper: move each candidate along gravity to rest in contact", ""}},
+                  settleRows(),
+                  {{"out", "FILE", "output JSON (written atomically)", ""}},
                   simulateOptions()})),
       1, 1);
   if (!cl.parse(args)) {
@@ -617,11 +634,10 @@ int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostre
                    {"steps", "N", "denoising steps", "50"},
                    {"guidance", "GAMMA", "guidance weight of the guided setting", "0.1"},
                    {"guidance-every", "N", "guide every N-th step", "2"}},
-                  kGuidanceRows,
-                  {{"settle", "", "beyond the paper: also score the candidates settled along gravity", ""},
-                   {"settle-max", "M", "largest settling shift (m)", "0.1"},
-                   {"settle-tilt", "DEG", "level a candidate tilted by at most DEG onto its face (0 = never)", "10"},
-                   {"seed", "S", "seed of the variations and the sampling", "0"},
+                  guidanceRows(),
+                  {{"settle", "", "beyond the paper: also score the candidates settled along gravity", ""}},
+                  settleRows(),
+                  {{"seed", "S", "seed of the variations and the sampling", "0"},
                    {"threads", "T", "CPU threads", "2"},
                    {"device", "cpu|cuda", "where the network runs", "cpu"},
                    {"out", "FILE", "output JSON (written atomically)", ""}}})),

@@ -25,8 +25,10 @@ void requireSteps(const ml::DiffusionModel& model, const CommandLine& cl, const 
 ml::SampleOptions batchOptions(const CommandLine& cl);
 /// --d-max, --robustness-cap, --guidance-k, --full-sum, --penetration-weight
 ml::GuidanceOptions guidanceOptions(const CommandLine& cl);
-/// the help rows of guidanceOptions
-extern const std::vector<OptionSpec> kGuidanceRows;
+/// the help rows of guidanceOptions and the sampler's own (--eta, --guidance-iterations, --guide-on)
+std::vector<OptionSpec> guidanceRows();
+/// the help rows of settleValues: --settle-max, --settle-tilt
+std::vector<OptionSpec> settleRows();
 std::vector<OptionSpec> joined(std::initializer_list<std::vector<OptionSpec>> parts);
 /// --settle-max M, --settle-tilt DEG
 SettleOptions settleValues(const CommandLine& cl);

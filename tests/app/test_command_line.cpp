@@ -14,6 +14,20 @@ CommandLine makeCloudLike() {
                      1, 1);
 }
 
+struct Kernel {  // an option struct as the library declares them: the defaults live here only
+  double width = 0.05;
+  int neighbours = 16;
+  bool everyPair = false;
+};
+
+const poise::cli::OptionTable<Kernel>& kernelTable() {
+  static const auto table = poise::cli::OptionTable<Kernel>()
+      .real("width", "M", "kernel width (m)", &Kernel::width, 1e-6, 1e3)
+      .integer("neighbours", "K", "neighbours per point", &Kernel::neighbours, 1, 100)
+      .flag("every-pair", "sum over every pair", &Kernel::everyPair);
+  return table;
+}
+
 QString usageErrorOf(const std::vector<std::string>& args) {
   CommandLine cl = makeCloudLike();
   try {
@@ -49,6 +63,32 @@ class TestCommandLine : public QObject {
                      "  --ascii                 text output\n"
                      "  --out FILE              output file\n"
                      "  --help                  show this help\n"));
+  }
+
+  // one declaration gives the --help rows (defaults from the struct) and the parse into the struct
+  void optionTablesAreDeclaredOnce() {
+    const auto rows = kernelTable().rows();
+    QCOMPARE(int(rows.size()), 3);
+    QCOMPARE(rows[0].defaultValue, std::string("0.05"));
+    QCOMPARE(rows[1].defaultValue, std::string("16"));
+    QCOMPARE(rows[2].defaultValue, std::string(""));
+    QCOMPARE(rows[2].valueName, std::string(""));
+    CommandLine cl("k", "kernel", rows, 0, 0);
+    QVERIFY(cl.parse({"--neighbours", "4", "--every-pair"}));
+    const Kernel k = kernelTable().parse(cl);
+    QCOMPARE(k.width, 0.05);  // absent: the struct's default
+    QCOMPARE(k.neighbours, 4);
+    QVERIFY(k.everyPair);
+    QVERIFY2(cl.help().find("--width M") != std::string::npos && cl.help().find("(default: 0.05)") != std::string::npos,
+             cl.help().c_str());
+    CommandLine bad("k", "kernel", rows, 0, 0);
+    QVERIFY(bad.parse({"--width", "0"}));
+    try {
+      kernelTable().parse(bad);
+      QFAIL("a width out of range parsed");
+    } catch (const UsageError& e) {
+      QCOMPARE(std::string(e.what()), std::string("--width: expected a number in [1e-06, 1000], got 0"));
+    }
   }
 
   void usageErrorsNameTheProblem_data() {
