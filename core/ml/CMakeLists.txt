@@ -11,6 +11,10 @@ add_library(poise_ml STATIC
   src/observation.cpp
   src/guidance.cpp
   src/diffusion_model.cpp
+  src/networks.cpp
+  src/training.cpp
+  src/sampling.cpp
+  src/model_file.cpp
   src/scene_input.cpp
   src/parallel.cpp
   src/cpu_kernels.cpp
