@@ -41,11 +41,12 @@ for b in d['bodies']:
 json.dump(d, open(sys.argv[1], 'w'), indent=1)" "$out/floating.json"
 run robustness-unstable robustness floating.json --points 64 --out never.ply
 run plan-unstable plan floating.json --out never.json
+run reproduce reproduce --scenes table --variations 1 --count 2 --steps 10 --timing-repetitions 1 --no-charts --out reproduce
 run compare-engines compare-engines table --points 64 --runs 1 --out compare.md
 # timings and the revision inside JSON/JSONL files and outputs: masked by key, whatever the nesting
 python3 - "$out" <<'PY'
 import json, pathlib, re, sys
-timed = re.compile(r'(^|_)(s|ms|seconds|time|time_s|time_ms)$|^(git_revision|created|host|last_run_s)$')
+timed = re.compile(r'(^|_)(s|ms|seconds|time|time_s|time_ms)$|^(git_revision|revision|created|host|last_run_s|table_4)$')
 def mask(v):
     if isinstance(v, dict):
         return {k: ("<masked>" if timed.search(k) else mask(x)) for k, x in v.items()}
@@ -69,6 +70,10 @@ for f in pathlib.Path(sys.argv[1]).rglob('*'):
             lines.append(line)
     f.write_text("\n".join(lines) + "\n")
 for f in pathlib.Path(sys.argv[1]).rglob('*.md'):  # compare-engines: speed-up ratios are timings too
-    f.write_text(re.sub(r'[0-9.]+ ?(ms|µs|s)\b', '<time>', re.sub(r'[0-9.]+×', '<ratio>', f.read_text())))
+    text = re.sub(r'[0-9.]+×', '<ratio>', f.read_text())
+    # the reproduction report's Table IV and its time breakdown are timings in seconds
+    text = re.sub(r'(## Table IV[^\n]*\n)(.*?)(\n## )', lambda m: m.group(1) + '<timings>' + m.group(3), text, flags=re.S)
+    text = re.sub(r'[0-9.]+ ?(ms|µs|s)\b', '<time>', text)
+    f.write_text(re.sub(r'\b[0-9a-f]{12}(-dirty)?\b', '<revision>', text))
 PY
 echo "$n commands; outputs in $out"

@@ -29,5 +29,8 @@ struct SettleResult {
 
 /// Settles X_WO of the evaluator's object in the evaluator's scene (see the header comment).
 SettleResult settleAlongGravity(const PlacementEvaluator& evaluator, const Pose& X_WO, const SettleOptions& options = {});
+/// The settling step of the batch pipelines: every pose settled, in order.
+std::vector<SettleResult> settleBatch(const PlacementEvaluator& evaluator, const std::vector<Pose>& poses,
+                                      const SettleOptions& options = {});
 
 }  // namespace poise

@@ -74,4 +74,20 @@ class PlacementEvaluator {
   StaticsModel sceneModel_;
 };
 
+/// Which candidates of a batch get the robustness after placing: none, every stable one (one pass with the
+/// options as given), or only the valid ones (a quick pass over all, then the robustness of the valid ones,
+/// timed apart: the evaluation's protocol).
+enum class BatchRobustness { None, Stable, Valid };
+
+struct BatchValidity {
+  std::vector<ValidityReport> reports;  ///< one per pose, in order
+  double validitySeconds = 0;           ///< the validity of every pose (with Stable: and its robustness)
+  double robustnessSeconds = 0;         ///< Valid: the robustness of the valid ones
+};
+
+/// The validation step of every batch pipeline (sampling, evaluation): each pose's report, with the robustness
+/// after placing (options' points, seed, engine) for the candidates `which` names.
+BatchValidity validateBatch(const PlacementEvaluator& evaluator, const std::vector<Pose>& poses,
+                            const ValidityOptions& options, BatchRobustness which);
+
 }  // namespace poise

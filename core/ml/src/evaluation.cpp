@@ -13,31 +13,24 @@ double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(
 
 // validates the poses (robustness after placing only for the valid ones, and only if asked)
 BatchResult judge(const PlacementEvaluator& evaluator, const std::vector<Pose>& poses, const EvaluationOptions& o) {
+  const BatchValidity v =
+      validateBatch(evaluator, poses, o.validity, o.robustnessAfterPlacing ? BatchRobustness::Valid : BatchRobustness::None);
   BatchResult batch;
-  ValidityOptions quick = o.validity;
-  quick.computeRobustness = false;
-  const auto tValid = Clock::now();
-  for (const auto& X : poses) {
-    const ValidityReport r = evaluator.evaluate(X, quick);
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const ValidityReport& r = v.reports[i];
     CandidateResult c;
-    c.X_WO = X;
+    c.X_WO = poses[i];
     c.penetrationFree = r.penetrationFree;
     c.valid = r.valid;
+    if (o.robustnessAfterPlacing && r.valid) {
+      c.minRobustness = r.minRobustness;
+      c.medianRobustness = r.medianRobustness;
+      c.robustnessComputed = true;
+    }
     batch.candidates.push_back(c);
   }
-  batch.validitySeconds = secondsSince(tValid);
-  if (!o.robustnessAfterPlacing) return batch;
-  ValidityOptions full = o.validity;
-  full.computeRobustness = true;
-  const auto tRobust = Clock::now();
-  for (auto& c : batch.candidates) {
-    if (!c.valid) continue;
-    const ValidityReport r = evaluator.evaluate(c.X_WO, full);
-    c.minRobustness = r.minRobustness;
-    c.medianRobustness = r.medianRobustness;
-    c.robustnessComputed = true;
-  }
-  batch.robustnessSeconds = secondsSince(tRobust);
+  batch.validitySeconds = v.validitySeconds;
+  batch.robustnessSeconds = v.robustnessSeconds;
   return batch;
 }
 
@@ -105,7 +98,7 @@ std::vector<VariationResult> evaluateModel(const SceneSpec& scene, const ObjectS
       if (!options.settle) continue;
       const auto tSettle = Clock::now();
       std::vector<Pose> settledPoses;
-      for (const auto& X : poses) settledPoses.push_back(settleAlongGravity(clouds.evaluator(), X, *options.settle).X_WO);
+      for (const auto& s : settleBatch(clouds.evaluator(), poses, *options.settle)) settledPoses.push_back(s.X_WO);
       const double settleSeconds = secondsSince(tSettle);
       BatchResult& settled = guided ? result.guidedSettled : result.unguidedSettled;
       settled = judge(clouds.evaluator(), settledPoses, options);

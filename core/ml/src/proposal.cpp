@@ -36,21 +36,26 @@ Proposal proposePlacements(const Planner& clouds, const DiffusionModel& model, c
   stage(progress, 0.6, "settling");
   const auto tSettle = Clock::now();
   p.candidates.resize(poses.size());
+  const std::vector<SettleResult> settled = options.settle ? settleBatch(evaluator, poses, *options.settle)
+                                                           : std::vector<SettleResult>{};
+  std::vector<Pose> judged = poses;
   for (std::size_t i = 0; i < poses.size(); ++i) {
     ProposedCandidate& c = p.candidates[i];
-    c.sampled = c.X_WO = poses[i];
+    c.sampled = poses[i];
     if (options.settle) {
-      c.settle = settleAlongGravity(evaluator, poses[i], *options.settle);
-      c.X_WO = c.settle->X_WO;
+      c.settle = settled[i];
+      judged[i] = settled[i].X_WO;
     }
+    c.X_WO = judged[i];
   }
   p.settleSeconds = secondsSince(tSettle);
   stage(progress, 0.7, "validity");
-  const auto tValid = Clock::now();
+  BatchValidity validity = validateBatch(evaluator, judged, options.validity, BatchRobustness::Stable);
+  p.validitySeconds = validity.validitySeconds;
   double bestRobustness = -1;
   for (std::size_t i = 0; i < p.candidates.size(); ++i) {
     ProposedCandidate& c = p.candidates[i];
-    c.report = evaluator.evaluate(c.X_WO, options.validity);
+    c.report = std::move(validity.reports[i]);
     if (!c.report.valid) continue;
     ++p.validCount;
     if (c.report.minRobustness > bestRobustness) {
@@ -58,7 +63,6 @@ Proposal proposePlacements(const Planner& clouds, const DiffusionModel& model, c
       p.best = static_cast<int>(i);
     }
   }
-  p.validitySeconds = secondsSince(tValid);
   if (options.stepClearance) {
     stage(progress, 0.9, "clearance per step");
     const auto tClear = Clock::now();

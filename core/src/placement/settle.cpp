@@ -177,4 +177,12 @@ SettleResult settleAlongGravity(const PlacementEvaluator& evaluator, const Pose&
   return levelled;
 }
 
+std::vector<SettleResult> settleBatch(const PlacementEvaluator& evaluator, const std::vector<Pose>& poses,
+                                      const SettleOptions& options) {
+  std::vector<SettleResult> settled;
+  settled.reserve(poses.size());
+  for (const Pose& X : poses) settled.push_back(settleAlongGravity(evaluator, X, options));
+  return settled;
+}
+
 }  // namespace poise

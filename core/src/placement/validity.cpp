@@ -1,5 +1,6 @@
 #include "poise/validity.h"
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -166,6 +167,27 @@ ValidityReport PlacementEvaluator::evaluate(const Pose& X_WO, const ValidityOpti
     r.medianRobustness = s.median;
   }
   return r;
+}
+
+BatchValidity validateBatch(const PlacementEvaluator& evaluator, const std::vector<Pose>& poses,
+                            const ValidityOptions& options, BatchRobustness which) {
+  using Clock = std::chrono::steady_clock;
+  const auto since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
+  BatchValidity batch;
+  ValidityOptions first = options;
+  first.computeRobustness = which == BatchRobustness::Stable && options.computeRobustness;
+  const auto tValid = Clock::now();
+  for (const Pose& X : poses) batch.reports.push_back(evaluator.evaluate(X, first));
+  batch.validitySeconds = since(tValid);
+  if (which != BatchRobustness::Valid) return batch;
+  ValidityOptions full = options;
+  full.computeRobustness = true;
+  const auto tRobust = Clock::now();
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    if (batch.reports[i].valid) batch.reports[i] = evaluator.evaluate(poses[i], full);
+  }
+  batch.robustnessSeconds = since(tRobust);
+  return batch;
 }
 
 }  // namespace poise
