@@ -46,7 +46,7 @@ run compare-engines compare-engines table --points 64 --runs 1 --out compare.md
 # timings and the revision inside JSON/JSONL files and outputs: masked by key, whatever the nesting
 python3 - "$out" <<'PY'
 import json, pathlib, re, sys
-timed = re.compile(r'(^|_)(s|ms|seconds|time|time_s|time_ms)$|^(git_revision|revision|created|host|last_run_s|table_4)$')
+timed = re.compile(r'(^|_)(s|ms|seconds|time|time_s|time_ms)$|^(git_revision|revision|generated|created|host|last_run_s|table_4)$')
 def mask(v):
     if isinstance(v, dict):
         return {k: ("<masked>" if timed.search(k) else mask(x)) for k, x in v.items()}
@@ -74,6 +74,7 @@ for f in pathlib.Path(sys.argv[1]).rglob('*.md'):  # compare-engines: speed-up r
     # the reproduction report's Table IV and its time breakdown are timings in seconds
     text = re.sub(r'(## Table IV[^\n]*\n)(.*?)(\n## )', lambda m: m.group(1) + '<timings>' + m.group(3), text, flags=re.S)
     text = re.sub(r'[0-9.]+ ?(ms|µs|s)\b', '<time>', text)
+    text = re.sub(r'[0-9]{4}-[0-9]{2}-[0-9]{2} [0-9]{2}:[0-9]{2} UTC', '<date>', text)
     f.write_text(re.sub(r'\b[0-9a-f]{12}(-dirty)?\b', '<revision>', text))
 PY
 echo "$n commands; outputs in $out"
