@@ -230,101 +230,75 @@ int stability(const std::vector<std::string>& args, std::ostream& out, std::ostr
   return kSuccess;
 }
 
-int robustness(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  CommandLine cl(
-      "robustness <scene.json> (--point x,y,z --direction dx,dy,dz | --queries <file.jsonl|-> |\n"
-      "                         --points N [--seed S] [--direction dx,dy,dz | --tilt DEG] --out field.ply)",
-      "R(p, e): the largest force (N) along the unit direction e at the surface point p of a movable body\n"
-      "before any body of the scene moves; \"inf\" when no such force moves it. With --point, prints JSON.\n"
-      "Without it, evaluates the heatmap field e = -n(p) (a push into the surface) on N seeded surface\n"
-      "points of the movable bodies and writes them as a PLY/PCD cloud with a \"robustness\" scalar\n"
-      "(+inf stored as IEEE inf); timing and min/median/max-finite go to stderr. The field may push along\n"
-      "one --direction at every point instead, or along -n turned by a seeded random angle up to --tilt\n"
-      "degrees about a random axis in the face; the cloud then carries the push as push_x/y/z scalars.\n"
-      "--queries answers many\n"
-      "points in one process: one per line, [x,y,z,dx,dy,dz] or {\"point\": [...], \"direction\": [...]}, '-' for\n"
-      "stdin; one JSON result line each as it goes, an \"error\" object for a bad line (then exit 2).",
-      withPyramid({{"point", "x,y,z", "application point on a movable body's surface (m, world frame)", ""},
-                   {"direction", "dx,dy,dz", "force direction (normalised; must not be zero); with --points, of every point", ""},
-                   {"tilt", "DEG", "field: push along -n turned by up to DEG degrees (seeded by --seed)", ""},
-                   {"queries", "FILE", "many points and directions, one per line ('-' = stdin)", ""},
-                   {"points", "N", "field: number of surface points", "1024"},
-                   {"seed", "S", "field: seed of the surface cloud", "0"},
-                   {"threads", "T", "field: worker threads (0 = all cores)", "0"},
-                   {"ascii", "", "field: write an ASCII file", ""},
-                   {"out", "FILE", "field: output .ply or .pcd (written atomically)", ""},
-                   {"check", "MODE",
-                    "decoupled engines: check each value against equilibria of the LP on the same pyramid: flag "
-                    "(say per point whether it is certified, at most 2 % above the LP) or lp (solve uncertified "
-                    "points by the LP)",
-                    ""}}),
-      1, 1);
-  if (!cl.parse(args)) {
-    out << cl.help();
-    return kSuccess;
+namespace {
+
+// robustness --queries: one answer line per query line
+int robustnessQueries(const CommandLine& cl, const FrictionPyramid& pyramid, const std::string& file, std::ostream& out, std::ostream& err) {
+  const std::string queriesFile = *cl.value("queries");
+  if (cl.value("point") || cl.value("direction") || cl.value("out")) {
+    throw UsageError("--queries: without --point, --direction and --out (one result line per query on stdout)");
   }
-  const FrictionPyramid pyramid = pyramidFrom(cl);
-  const std::string file = cl.positional()[0];
-  if (const auto queriesFile = cl.value("queries")) {
-    if (cl.value("point") || cl.value("direction") || cl.value("out")) {
-      throw UsageError("--queries: without --point, --direction and --out (one result line per query on stdout)");
-    }
-    std::ifstream queriesIn;
-    std::istream& in = openLines(*queriesFile, queriesIn);
-    const StaticsModel model = compileScene(file);
-    auto engine = engineFrom(cl, model, pyramid);
-    warnIfTruncated(*engine, err);
-    const StabilityReport stability = checkStability(model, pyramid);
-    if (!stability.stable) {
-      err << file << ": " << sceneUnstableText(stability.unstableBody, "robustness is undefined") << "\n";
-      return kTaskFailed;
-    }
-    const LineCounts n = answerNumberedLines(in, *queriesFile == "-" ? "stdin" : *queriesFile, out, err, [&](const std::string& line) {
-      const auto [p_W, e_W] = queryFromJson(parseLine(line, kQueryForms));
-      return robustnessAnswer(model, *engine, p_W, e_W);
-    });
-    err << "robustness: " << n.answered << " quer(ies) answered, " << n.failed << " bad line(s)\n";
-    return n.failed ? kBadInput : kSuccess;
+  std::ifstream queriesIn;
+  std::istream& in = openLines(queriesFile, queriesIn);
+  const StaticsModel model = compileScene(file);
+  auto engine = engineFrom(cl, model, pyramid);
+  warnIfTruncated(*engine, err);
+  const StabilityReport stability = checkStability(model, pyramid);
+  if (!stability.stable) {
+    err << file << ": " << sceneUnstableText(stability.unstableBody, "robustness is undefined") << "\n";
+    return kTaskFailed;
   }
-  if (cl.value("point")) {
-    const auto p = cl.numbers("point", 3, "x,y,z");
-    const auto d = cl.numbers("direction", 3, "dx,dy,dz");
-    const Eigen::Vector3d p_W(p[0], p[1], p[2]);
-    Eigen::Vector3d e_W(d[0], d[1], d[2]);
-    // scaled norms: 1e308,1e308,0 is the direction (1, 1, 0)/√2, not an overflow to 0
-    if (e_W.stableNorm() < 1e-12) throw UsageError("--direction: must not be the zero vector, got \"" + *cl.value("direction") + "\"");
-    e_W.stableNormalize();
-    const StaticsModel model = compileScene(file);
-    const int body = bodyAtPoint(model, p_W, 1e-6);
-    if (body < 0) {
-      throw UsageError("--point " + *cl.value("point") +
-                       ": not on the surface of any movable body (within 1e-6 m); pick a point on a face, "
-                       "e.g. from `poise --no-gui cloud`");
-    }
-    auto engine = engineFrom(cl, model, pyramid);
-    warnIfTruncated(*engine, err);
-    auto* decoupled = dynamic_cast<DecoupledEngine*>(engine.get());
-    const DecoupledExplanation x = decoupled ? decoupled->explain({body, p_W, e_W}) : DecoupledExplanation{};
-    const RobustnessResult r = decoupled ? x.result : engine->evaluate({body, p_W, e_W});
-    Json j;
-    if (r.sceneUnstable) {
-      j["robustness"] = nullptr;
-      j["scene_unstable"] = true;
-      out << j.dump(2) << "\n";
-      err << file << ": " << sceneUnstableText(checkStability(model, pyramid).unstableBody, "robustness is undefined") << "\n";
-      return kTaskFailed;
-    }
-    j["robustness"] = number(r.value);
-    j["body"] = describeBody(model, body);
-    j["unit"] = "N";
-    j["point"] = vec(p_W);
-    j["direction"] = vec(e_W);
-    j["engine"] = engine->name();
-    if (decoupled) explainDecoupled(model, x, j);
-    j["pyramid"] = pyramidJson(pyramid);
+  const LineCounts n = answerNumberedLines(in, queriesFile == "-" ? "stdin" : queriesFile, out, err, [&](const std::string& line) {
+    const auto [p_W, e_W] = queryFromJson(parseLine(line, kQueryForms));
+    return robustnessAnswer(model, *engine, p_W, e_W);
+  });
+  err << "robustness: " << n.answered << " quer(ies) answered, " << n.failed << " bad line(s)\n";
+  return n.failed ? kBadInput : kSuccess;
+}
+
+// robustness --point --direction: one push, explained when the engine is a decoupled one
+int robustnessAtPoint(const CommandLine& cl, const FrictionPyramid& pyramid, const std::string& file, std::ostream& out, std::ostream& err) {
+  const auto p = cl.numbers("point", 3, "x,y,z");
+  const auto d = cl.numbers("direction", 3, "dx,dy,dz");
+  const Eigen::Vector3d p_W(p[0], p[1], p[2]);
+  Eigen::Vector3d e_W(d[0], d[1], d[2]);
+  // scaled norms: 1e308,1e308,0 is the direction (1, 1, 0)/√2, not an overflow to 0
+  if (e_W.stableNorm() < 1e-12) throw UsageError("--direction: must not be the zero vector, got \"" + *cl.value("direction") + "\"");
+  e_W.stableNormalize();
+  const StaticsModel model = compileScene(file);
+  const int body = bodyAtPoint(model, p_W, 1e-6);
+  if (body < 0) {
+    throw UsageError("--point " + *cl.value("point") +
+                     ": not on the surface of any movable body (within 1e-6 m); pick a point on a face, "
+                     "e.g. from `poise --no-gui cloud`");
+  }
+  auto engine = engineFrom(cl, model, pyramid);
+  warnIfTruncated(*engine, err);
+  auto* decoupled = dynamic_cast<DecoupledEngine*>(engine.get());
+  const DecoupledExplanation x = decoupled ? decoupled->explain({body, p_W, e_W}) : DecoupledExplanation{};
+  const RobustnessResult r = decoupled ? x.result : engine->evaluate({body, p_W, e_W});
+  Json j;
+  if (r.sceneUnstable) {
+    j["robustness"] = nullptr;
+    j["scene_unstable"] = true;
     out << j.dump(2) << "\n";
-    return kSuccess;
+    err << file << ": " << sceneUnstableText(checkStability(model, pyramid).unstableBody, "robustness is undefined") << "\n";
+    return kTaskFailed;
   }
+  j["robustness"] = number(r.value);
+  j["body"] = describeBody(model, body);
+  j["unit"] = "N";
+  j["point"] = vec(p_W);
+  j["direction"] = vec(e_W);
+  j["engine"] = engine->name();
+  if (decoupled) explainDecoupled(model, x, j);
+  j["pyramid"] = pyramidJson(pyramid);
+  out << j.dump(2) << "\n";
+  return kSuccess;
+}
+
+// robustness --points N --out: the heatmap field, into the surface or along a push field
+int robustnessHeatmap(const CommandLine& cl, const FrictionPyramid& pyramid, const std::string& file, std::ostream& err) {
   PushField push;
   if (cl.value("direction") && cl.value("tilt")) throw UsageError("--direction and --tilt: give one of them, not both");
   if (cl.value("direction")) {
@@ -405,6 +379,47 @@ int robustness(const std::vector<std::string>& args, std::ostream& out, std::ost
   }
   err << "wrote " << outPath << "\n";
   return kSuccess;
+}
+}  // namespace
+
+int robustness(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  CommandLine cl(
+      "robustness <scene.json> (--point x,y,z --direction dx,dy,dz | --queries <file.jsonl|-> |\n"
+      "                         --points N [--seed S] [--direction dx,dy,dz | --tilt DEG] --out field.ply)",
+      "R(p, e): the largest force (N) along the unit direction e at the surface point p of a movable body\n"
+      "before any body of the scene moves; \"inf\" when no such force moves it. With --point, prints JSON.\n"
+      "Without it, evaluates the heatmap field e = -n(p) (a push into the surface) on N seeded surface\n"
+      "points of the movable bodies and writes them as a PLY/PCD cloud with a \"robustness\" scalar\n"
+      "(+inf stored as IEEE inf); timing and min/median/max-finite go to stderr. The field may push along\n"
+      "one --direction at every point instead, or along -n turned by a seeded random angle up to --tilt\n"
+      "degrees about a random axis in the face; the cloud then carries the push as push_x/y/z scalars.\n"
+      "--queries answers many\n"
+      "points in one process: one per line, [x,y,z,dx,dy,dz] or {\"point\": [...], \"direction\": [...]}, '-' for\n"
+      "stdin; one JSON result line each as it goes, an \"error\" object for a bad line (then exit 2).",
+      withPyramid({{"point", "x,y,z", "application point on a movable body's surface (m, world frame)", ""},
+                   {"direction", "dx,dy,dz", "force direction (normalised; must not be zero); with --points, of every point", ""},
+                   {"tilt", "DEG", "field: push along -n turned by up to DEG degrees (seeded by --seed)", ""},
+                   {"queries", "FILE", "many points and directions, one per line ('-' = stdin)", ""},
+                   {"points", "N", "field: number of surface points", "1024"},
+                   {"seed", "S", "field: seed of the surface cloud", "0"},
+                   {"threads", "T", "field: worker threads (0 = all cores)", "0"},
+                   {"ascii", "", "field: write an ASCII file", ""},
+                   {"out", "FILE", "field: output .ply or .pcd (written atomically)", ""},
+                   {"check", "MODE",
+                    "decoupled engines: check each value against equilibria of the LP on the same pyramid: flag "
+                    "(say per point whether it is certified, at most 2 % above the LP) or lp (solve uncertified "
+                    "points by the LP)",
+                    ""}}),
+      1, 1);
+  if (!cl.parse(args)) {
+    out << cl.help();
+    return kSuccess;
+  }
+  const FrictionPyramid pyramid = pyramidFrom(cl);
+  const std::string file = cl.positional()[0];
+  if (cl.value("queries")) return robustnessQueries(cl, pyramid, file, out, err);
+  if (cl.value("point")) return robustnessAtPoint(cl, pyramid, file, out, err);
+  return robustnessHeatmap(cl, pyramid, file, err);
 }
 
 int validate(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
