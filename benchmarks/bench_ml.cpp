@@ -75,7 +75,7 @@ void BM_SampleBatch(benchmark::State& state) {
   const poise::ml::DiffusionModel model = shipped
                                               ? poise::ml::DiffusionModel::load(std::string(POISE_SOURCE_DIR) + "/models/all.pt")
                                               : poise::ml::DiffusionModel(config(0));
-  const poise::ml::SceneInput scene = poise::ml::sceneInputFrom(*f.planner);  // with the bodies' planes
+  const poise::ml::SceneInput scene = poise::ml::sceneInputFrom(f.planner->problem());  // with the bodies' planes
   poise::ml::SampleOptions options;
   options.count = 10;
   options.steps = 50;

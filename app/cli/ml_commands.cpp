@@ -398,8 +398,8 @@ Json candidatesJson(const ml::Proposal& proposal) {
 
 namespace {
 
-// serve's "sample": the model cached by file; the clouds and field are the server's planner's
-Json serveSample(const Json& r, const Planner& clouds, const PlannerOptions& po) {
+// serve's "sample": the model cached by file; the clouds and field are the server's placement problem's
+Json serveSample(const Json& r, const PlacementProblem& problem, const PlannerOptions& po) {
   requestFields(r, {"id", "command", "scene", "object", "model", "count", "steps", "seed", "guidance", "guidance_every",
                     "guide_on", "penetration_weight", "lateral_weight", "lateral_sigma", "contact_step", "settle",
                     "robustness_points", "threads"});
@@ -450,7 +450,7 @@ Json serveSample(const Json& r, const Planner& clouds, const PlannerOptions& po)
   options.sampling = so;
   options.settle = settle;
   options.validity = vo;
-  const ml::Proposal p = ml::proposePlacements(clouds, model, options);
+  const ml::Proposal p = ml::proposePlacements(problem, model, options);
   return {{"seed", so.seed}, {"candidates", candidatesJson(p)}, {"best", p.best < 0 ? Json(nullptr) : Json(p.best)},
           {"valid_count", p.validCount}, {"sampling_s", p.timing.total}};
 }
@@ -524,14 +524,14 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
   ModelRun run = loadModelRun(cl, sceneFile, objectFile, modelFile, po, so.threads);
   const ml::DiffusionModel& model = run.model;
   const auto tField = Clock::now();
-  const Planner clouds(run.scene, run.object, po);  // the clouds and the scene's robustness field
+  const PlacementProblem problem(run.scene, run.object, po);  // the clouds and the scene's robustness field
   const double fieldSeconds = secondsSince(tField);
   ml::ProposalOptions options;
   options.sampling = so;
   options.settle = settle;
   options.validity = run.validity;
   options.trace = !tracePath.empty();
-  const ml::Proposal proposal = ml::proposePlacements(clouds, model, options);
+  const ml::Proposal proposal = ml::proposePlacements(problem, model, options);
   const ml::SampleTrace& trace = proposal.trace;
   const ml::SampleTiming& timing = proposal.timing;
   Json candidates = candidatesJson(proposal);

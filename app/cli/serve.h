@@ -10,8 +10,8 @@
 
 namespace poise::cli {
 
-/// answers one request (validated by the command itself) with the scene-object planner the server keeps
-using ServeCommand = std::function<Json(const Json& request, const Planner& clouds, const PlannerOptions& options)>;
+/// answers one request (validated by the command itself) with the scene-object problem the server keeps
+using ServeCommand = std::function<Json(const Json& request, const PlacementProblem& problem, const PlannerOptions& options)>;
 /// the extra commands, by name (registered by poise_app's static initialisation)
 std::map<std::string, ServeCommand>& extensions();
 /// a request's field checks, with the messages serve answers: a required string; an integer in [lo, hi]

@@ -68,7 +68,7 @@ class Server {
     if (command == "robustness") return robustness(request);
     if (command == "plan") return plan(request);
     if (const auto it = extensions().find(command); it != extensions().end()) {
-      return it->second(request, planner(pair(requestText(request, "scene"), requestText(request, "object"))), options_);
+      return it->second(request, planner(pair(requestText(request, "scene"), requestText(request, "object"))).problem(), options_);
     }
     if (command == "sample") {
       throw std::invalid_argument("sample: this server has no model support; start it as `poise --no-gui serve --ml`");
@@ -146,9 +146,9 @@ class Server {
   Json plan(const Json& r) {
     requestFields(r, {"id", "command", "scene", "object", "seed"});
     const auto seed = static_cast<std::uint64_t>(requestInteger(r, "seed", 0, 0, (1LL << 53)));
-    const Planner& clouds = planner(pair(requestText(r, "scene"), requestText(r, "object")));
+    const Planner& placer = planner(pair(requestText(r, "scene"), requestText(r, "object")));
     Rng rng(seed);
-    return seededPlanJson(seed, clouds.plan(rng), clouds);
+    return seededPlanJson(seed, placer.plan(rng), placer);
   }
 
   PlannerOptions options_;

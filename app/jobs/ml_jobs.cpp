@@ -57,11 +57,11 @@ void SampleJob::run(Progress& progress) {
   const ObjectSpec object = objectOf(scene_);
   if (!model_) throw std::runtime_error("no model: load a model file first");
   progress.report(0, "scene robustness");
-  const Planner clouds(scene_, object, planner_);
+  const PlacementProblem problem(scene_, object, planner_);
   const double start = 0.2, share = (1 - start) / static_cast<double>(settings_.size());
   for (std::size_t k = 0; k < settings_.size(); ++k) {
     SubProgress part(progress, start + share * static_cast<double>(k), start + share * static_cast<double>(k + 1));
-    proposals_.push_back(ml::proposePlacements(clouds, *model_, optionsOf(k), &part));
+    proposals_.push_back(ml::proposePlacements(problem, *model_, optionsOf(k), &part));
   }
   progress.report(1, "done");
 }

@@ -38,12 +38,12 @@ struct TableWithModel {
 };
 
 // the clouds (and robustness field) of the document's scene and object, as the panel's job makes them
-Planner documentClouds(const app::SceneDocument& document) {
-  return Planner(document.scene(), ObjectSpec{*document.scene().object, document.scene().baseDirectory}, {});
+PlacementProblem documentClouds(const app::SceneDocument& document) {
+  return PlacementProblem(document.scene(), ObjectSpec{*document.scene().object, document.scene().baseDirectory}, {});
 }
 
 // the core sampler's candidates in those clouds with the shipped all.pt
-std::vector<Pose> coreCandidates(const Planner& clouds, const ml::SampleOptions& options) {
+std::vector<Pose> coreCandidates(const PlacementProblem& clouds, const ml::SampleOptions& options) {
   return ml::DiffusionModel::load(test::sourcePath("models/all.pt"))
       .sample(ml::sceneInputFrom(clouds), clouds.objectCloud().points, clouds.objectCloud().normals, options);
 }
@@ -155,7 +155,7 @@ class TestDenoisingPanel : public QObject {
     ml::SampleOptions options;
     options.count = 4;
     options.seed = 2;
-    const Planner clouds = documentClouds(document);
+    const PlacementProblem clouds = documentClouds(document);
     const auto expected = coreCandidates(clouds, options);
     int settledCount = 0;
     for (int c = 0; c < 4; ++c) {

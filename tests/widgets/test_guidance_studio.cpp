@@ -63,7 +63,7 @@ struct Studio {
 };
 
 std::vector<Pose> coreCandidates(const app::SceneDocument& document, int count, double gamma) {
-  const Planner clouds(document.scene(), ObjectSpec{*document.scene().object, document.scene().baseDirectory}, {});
+  const PlacementProblem clouds(document.scene(), ObjectSpec{*document.scene().object, document.scene().baseDirectory}, {});
   ml::SampleOptions o;
   o.count = count;
   o.steps = 10;

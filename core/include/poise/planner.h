@@ -2,6 +2,7 @@
 // The expert planner of Nadeau & Kelly, "Stable Object Placement Planning from Contact Point Robustness"
 // (IEEE T-RO 2025), as used to generate training data and as the baseline (docs/planner.md).
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -47,22 +48,52 @@ struct PlanResult {
   ValidityReport report;              ///< validity of X_WO
 };
 
-/// One (scene, object) pair: clouds and the scene's robustness field are computed once, in the constructor.
-class Planner {
+/// One (scene, object) pair as every placement pipeline sees it — the planner, the model's sampling and its
+/// evaluation — built once: the placement evaluator, the scene's surface cloud (movable bodies) with its
+/// robustness field R(p, −n(p)), and the object's surface cloud, as `options` says (points, seed, engine,
+/// pyramid).
+class PlacementProblem {
  public:
   /// Throws InputError for unreadable meshes, SceneUnstable if the scene does not stand on its own.
   /// `progress` (optional) sees the scene's robustness field being computed and may cancel it (Cancelled).
+  PlacementProblem(const SceneSpec& scene, const ObjectSpec& object, const PlannerOptions& options = {},
+                   Progress* progress = nullptr);
+
+  const PointCloud& sceneCloud() const { return sceneCloud_; }    ///< world frame, "robustness" scalar
+  const PointCloud& objectCloud() const { return objectCloud_; }  ///< object frame O
+  const std::vector<double>& robustness() const { return robustness_; }  ///< R at each scene cloud point (N)
+  double robustnessSeconds() const { return robustnessSeconds_; }
+  const PlacementEvaluator& evaluator() const { return evaluator_; }
+  const PlannerOptions& options() const { return options_; }
+  const Eigen::Vector3d& objectCom_O() const { return objectCom_O_; }
+
+ private:
+  PlannerOptions options_;
+  PlacementEvaluator evaluator_;
+  PointCloud sceneCloud_, objectCloud_;
+  std::vector<double> robustness_;
+  double robustnessSeconds_ = 0;
+  Eigen::Vector3d objectCom_O_;
+};
+
+/// The expert planner on one placement problem: robustness-weighted contact sampling.
+class Planner {
+ public:
+  /// Builds its placement problem (see PlacementProblem for the errors and `progress`).
   Planner(const SceneSpec& scene, const ObjectSpec& object, const PlannerOptions& options = {},
           Progress* progress = nullptr);
+  /// On a problem built before (and perhaps shared with the model's pipelines); its options are the planner's.
+  explicit Planner(std::shared_ptr<const PlacementProblem> problem);
 
   /// One placement; all randomness comes from `rng`.
   PlanResult plan(Rng& rng) const;
 
-  const PointCloud& sceneCloud() const { return sceneCloud_; }    ///< world frame, "robustness" scalar
-  const PointCloud& objectCloud() const { return objectCloud_; }  ///< object frame O
-  double robustnessSeconds() const { return robustnessSeconds_; }
-  const PlacementEvaluator& evaluator() const { return evaluator_; }
-  const PlannerOptions& options() const { return options_; }
+  const PlacementProblem& problem() const { return *problem_; }
+  const PointCloud& sceneCloud() const { return problem_->sceneCloud(); }
+  const PointCloud& objectCloud() const { return problem_->objectCloud(); }
+  double robustnessSeconds() const { return problem_->robustnessSeconds(); }
+  const PlacementEvaluator& evaluator() const { return problem_->evaluator(); }
+  const PlannerOptions& options() const { return problem_->options(); }
 
   /// the pose mating object point a to scene point p with opposing normals, the in-plane rotation aligning
   /// the direction a→b with p→q (exposed for tests)
@@ -70,13 +101,8 @@ class Planner {
                        const Eigen::Vector3d& p_W, const Eigen::Vector3d& np_W, const Eigen::Vector3d& q_W);
 
  private:
-  PlannerOptions options_;
-  PlacementEvaluator evaluator_;
-  PointCloud sceneCloud_, objectCloud_;
-  std::vector<double> robustness_;
+  std::shared_ptr<const PlacementProblem> problem_;
   double capHigh_ = 1, capLow_ = 1;
-  double robustnessSeconds_ = 0;
-  Eigen::Vector3d objectCom_O_;
 };
 
 /// The 9-D pose vector of docs/model.md: position, then the first two columns of the rotation matrix.

@@ -73,9 +73,10 @@ std::vector<VariationResult> evaluateModel(const SceneSpec& scene, const ObjectS
     const SceneSpec varied = applyVariation(scene, drawVariation(result.seeds.variation));
     PlannerOptions po = options.clouds;
     po.cloudSeed = result.seeds.clouds;
-    const Planner clouds(varied, object, po);
-    result.fieldSeconds = clouds.robustnessSeconds();
-    const SceneInput input = sceneInputFrom(clouds);
+    const auto problem = std::make_shared<const PlacementProblem>(varied, object, po);
+    const Planner planner(problem);
+    result.fieldSeconds = problem->robustnessSeconds();
+    const SceneInput input = sceneInputFrom(*problem);
     std::vector<PlacementEvaluator> atTolerance;
     for (const double t : options.tolerances) {
       SceneSpec loose = varied;
@@ -87,10 +88,10 @@ std::vector<VariationResult> evaluateModel(const SceneSpec& scene, const ObjectS
       so.guidance = guided ? options.gamma : 0.0;
       so.seed = guided ? result.seeds.guided : result.seeds.unguided;
       const auto tSample = Clock::now();
-      const auto poses = model.sample(input, clouds.objectCloud().points, clouds.objectCloud().normals, so);
+      const auto poses = model.sample(input, problem->objectCloud().points, problem->objectCloud().normals, so);
       const double sampleSeconds = secondsSince(tSample);
       BatchResult& sampled = guided ? result.guided : result.unguided;
-      sampled = judge(clouds.evaluator(), poses, options);
+      sampled = judge(problem->evaluator(), poses, options);
       sampled.sampleSeconds = sampleSeconds;
       for (auto& c : sampled.candidates) {
         for (const auto& e : atTolerance) c.validAtTolerance.push_back(e.evaluate(c.X_WO, quick).valid);
@@ -98,10 +99,10 @@ std::vector<VariationResult> evaluateModel(const SceneSpec& scene, const ObjectS
       if (!options.settle) continue;
       const auto tSettle = Clock::now();
       std::vector<Pose> settledPoses;
-      for (const auto& s : settleBatch(clouds.evaluator(), poses, *options.settle)) settledPoses.push_back(s.X_WO);
+      for (const auto& s : settleBatch(problem->evaluator(), poses, *options.settle)) settledPoses.push_back(s.X_WO);
       const double settleSeconds = secondsSince(tSettle);
       BatchResult& settled = guided ? result.guidedSettled : result.unguidedSettled;
-      settled = judge(clouds.evaluator(), settledPoses, options);
+      settled = judge(problem->evaluator(), settledPoses, options);
       settled.sampleSeconds = sampleSeconds;
       settled.settleSeconds = settleSeconds;
     }
@@ -111,10 +112,10 @@ std::vector<VariationResult> evaluateModel(const SceneSpec& scene, const ObjectS
       PlannerPlacement p;
       p.seed = result.seeds.plan(i);
       Rng rng(p.seed);
-      p.result = clouds.plan(rng);
+      p.result = planner.plan(rng);
       if (p.result.success) {
         const auto tRobust = Clock::now();
-        const ValidityReport r = clouds.evaluator().evaluate(p.result.X_WO, full);
+        const ValidityReport r = problem->evaluator().evaluate(p.result.X_WO, full);
         p.robustnessSeconds = secondsSince(tRobust);
         p.minRobustness = r.minRobustness;
         p.medianRobustness = r.medianRobustness;

@@ -19,20 +19,20 @@ void stage(Progress* progress, double fraction, const char* what) {
 
 }  // namespace
 
-Proposal proposePlacements(const Planner& clouds, const DiffusionModel& model, const ProposalOptions& options,
+Proposal proposePlacements(const PlacementProblem& problem, const DiffusionModel& model, const ProposalOptions& options,
                            Progress* progress) {
   Proposal p;
   stage(progress, 0, "denoising");
   const bool keepTrace = options.trace || options.stepClearance;
-  SceneInput input = sceneInputFrom(clouds);
-  const std::vector<Pose> poses = model.sample(input, clouds.objectCloud().points, clouds.objectCloud().normals,
+  SceneInput input = sceneInputFrom(problem);
+  const std::vector<Pose> poses = model.sample(input, problem.objectCloud().points, problem.objectCloud().normals,
                                                options.sampling, keepTrace ? &p.trace : nullptr, &p.timing);
   if (keepTrace) {
     p.scene = std::move(input);
-    p.objectPoints = clouds.objectCloud().points;
-    p.objectNormals = clouds.objectCloud().normals;
+    p.objectPoints = problem.objectCloud().points;
+    p.objectNormals = problem.objectCloud().normals;
   }
-  const PlacementEvaluator& evaluator = clouds.evaluator();
+  const PlacementEvaluator& evaluator = problem.evaluator();
   stage(progress, 0.6, "settling");
   const auto tSettle = Clock::now();
   p.candidates.resize(poses.size());

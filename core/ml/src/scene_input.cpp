@@ -1,4 +1,4 @@
-// The model's inputs from core types: SceneInput from a planner's clouds, training examples from a dataset
+// The model's inputs from core types: SceneInput from a placement problem, training examples from a dataset
 // (no torch here).
 #include "poise/ml/diffusion_model.h"
 
@@ -7,10 +7,9 @@
 
 namespace poise::ml {
 
-SceneInput sceneInputFrom(const Planner& clouds) {
-  SceneInput input{clouds.sceneCloud().points, clouds.sceneCloud().normals,
-                   clouds.sceneCloud().scalar("robustness")->values, {}};
-  for (const auto& body : clouds.evaluator().sceneModel().bodies) {
+SceneInput sceneInputFrom(const PlacementProblem& problem) {
+  SceneInput input{problem.sceneCloud().points, problem.sceneCloud().normals, problem.robustness(), {}};
+  for (const auto& body : problem.evaluator().sceneModel().bodies) {
     ConvexPlanes planes;
     for (const auto& f : body.hull_W.faces) {
       planes.normals.push_back(f.normal);

@@ -64,7 +64,8 @@ ValidityOptions PlannerOptions::validity(std::size_t robustnessPoints, int threa
   return v;
 }
 
-Planner::Planner(const SceneSpec& scene, const ObjectSpec& object, const PlannerOptions& options, Progress* progress)
+PlacementProblem::PlacementProblem(const SceneSpec& scene, const ObjectSpec& object, const PlannerOptions& options,
+                                   Progress* progress)
     : options_(options), evaluator_(scene, object.body, object.baseDirectory) {
   CloudOptions sceneCloud;
   sceneCloud.points = options.scenePoints;
@@ -88,32 +89,45 @@ Planner::Planner(const SceneSpec& scene, const ObjectSpec& object, const Planner
   robustness_ = sceneRobustnessField(evaluator_.sceneModel(), sceneCloud_, field, progress).values();
   robustnessSeconds_ = seconds(start, Clock::now());
   sceneCloud_.addScalar("robustness").values = robustness_;
+}
 
+Planner::Planner(const SceneSpec& scene, const ObjectSpec& object, const PlannerOptions& options, Progress* progress)
+    : Planner(std::make_shared<const PlacementProblem>(scene, object, options, progress)) {}
+
+Planner::Planner(std::shared_ptr<const PlacementProblem> problem) : problem_(std::move(problem)) {
+  const PlannerOptions& options = problem_->options();
+  const std::vector<double>& robustness = problem_->robustness();
   // cap schedule bounds: quantiles of the field (+inf above every finite value)
   double maxFinite = 0, minPositive = std::numeric_limits<double>::infinity();
-  for (double r : robustness_) {
+  for (double r : robustness) {
     if (std::isfinite(r)) maxFinite = std::max(maxFinite, r);
     if (r > 0) minPositive = std::min(minPositive, r);
   }
   if (maxFinite <= 0) maxFinite = 1;  // everything infinite (or zero): the weights are uniform anyway
-  capHigh_ = std::min(quantile(robustness_, options.capHighQuantile), maxFinite);
-  capLow_ = std::min(std::max(quantile(robustness_, options.capLowQuantile), std::min(minPositive, capHigh_)), capHigh_);
+  capHigh_ = std::min(quantile(robustness, options.capHighQuantile), maxFinite);
+  capLow_ = std::min(std::max(quantile(robustness, options.capLowQuantile), std::min(minPositive, capHigh_)), capHigh_);
   if (!(capLow_ > 0)) capLow_ = capHigh_;
 }
 
 PlanResult Planner::plan(Rng& rng) const {
+  const PointCloud& sceneCloud = problem_->sceneCloud();
+  const PointCloud& objectCloud = problem_->objectCloud();
+  const std::vector<double>& robustness = problem_->robustness();
+  const PlacementEvaluator& evaluator = problem_->evaluator();
+  const PlannerOptions& options = problem_->options();
+  const Eigen::Vector3d& objectCom_O = problem_->objectCom_O();
   PlanResult result;
-  const std::size_t n = sceneCloud_.size(), m = objectCloud_.size();
+  const std::size_t n = sceneCloud.size(), m = objectCloud.size();
   std::vector<double> cumulative(n);
-  const ValidityOptions validity = options_.validity();
-  for (int k = 0; k < options_.maxIterations; ++k) {
+  const ValidityOptions validity = options.validity();
+  for (int k = 0; k < options.maxIterations; ++k) {
     const auto t0 = Clock::now();
     // scene points: weights min(R, cap_k), the cap falling geometrically towards the low quantile
-    const double f = options_.maxIterations > 1 ? static_cast<double>(k) / (options_.maxIterations - 1) : 1.0;
+    const double f = options.maxIterations > 1 ? static_cast<double>(k) / (options.maxIterations - 1) : 1.0;
     const double cap = capHigh_ * std::pow(capLow_ / capHigh_, f);
     double total = 0;
     for (std::size_t i = 0; i < n; ++i) {
-      total += options_.variant == PlannerOptions::Variant::Uniform ? 1.0 : std::min(robustness_[i], cap);
+      total += options.variant == PlannerOptions::Variant::Uniform ? 1.0 : std::min(robustness[i], cap);
       cumulative[i] = total;
     }
     if (!(total > 0)) {  // no robust point at all: fall back to uniform
@@ -124,24 +138,24 @@ PlanResult Planner::plan(Rng& rng) const {
     for (int retry = 0; q == p && retry < 8; ++retry) q = draw(cumulative, rng);
     // object points: a at random, b the one (of the candidates) whose line with a passes closest to the COM
     const std::size_t a = static_cast<std::size_t>(rng.below(m));
-    const Eigen::Vector3d& pa = objectCloud_.points[a];
+    const Eigen::Vector3d& pa = objectCloud.points[a];
     std::size_t b = a;
     double best = std::numeric_limits<double>::infinity();
-    const std::size_t candidates = options_.pairCandidates == 0 ? m : options_.pairCandidates;
+    const std::size_t candidates = options.pairCandidates == 0 ? m : options.pairCandidates;
     for (std::size_t c = 0; c < candidates; ++c) {
-      const std::size_t j = options_.pairCandidates == 0 ? c : static_cast<std::size_t>(rng.below(m));
-      const Eigen::Vector3d d = objectCloud_.points[j] - pa;
+      const std::size_t j = options.pairCandidates == 0 ? c : static_cast<std::size_t>(rng.below(m));
+      const Eigen::Vector3d d = objectCloud.points[j] - pa;
       if (d.norm() < 1e-6) continue;
-      const double distance = (objectCom_O_ - pa).cross(d).norm() / d.norm();
+      const double distance = (objectCom_O - pa).cross(d).norm() / d.norm();
       if (distance < best) {
         best = distance;
         b = j;
       }
     }
-    const Pose X = matePose(pa, objectCloud_.normals[a], objectCloud_.points[b], sceneCloud_.points[p],
-                            sceneCloud_.normals[p], sceneCloud_.points[q]);
+    const Pose X = matePose(pa, objectCloud.normals[a], objectCloud.points[b], sceneCloud.points[p],
+                            sceneCloud.normals[p], sceneCloud.points[q]);
     const auto t1 = Clock::now();
-    const ValidityReport report = evaluator_.evaluate(X, validity);
+    const ValidityReport report = evaluator.evaluate(X, validity);
     const auto t2 = Clock::now();
     result.samplingSeconds += seconds(t0, t1);
     result.validationSeconds += seconds(t1, t2);

@@ -136,7 +136,7 @@ TrainingSet trainingSet(const Dataset& data, const std::string& excludedScene = 
 
 /// The model's view of a planner's scene: its cloud with normals and robustness field, and the planes of
 /// its convex bodies (for the penetration term).
-SceneInput sceneInputFrom(const Planner& clouds);
+SceneInput sceneInputFrom(const PlacementProblem& problem);
 
 /// Everything the GUI stepper shows: the candidates after every step, and where guidance acted.
 struct SampleTrace {

@@ -47,9 +47,9 @@ struct Proposal {
   double batchSeconds() const { return timing.total + settleSeconds + validitySeconds; }
 };
 
-/// Runs the pipeline on the planner's clouds and robustness field. With `progress`, reports within [0, 1]
+/// Runs the pipeline on the problem's clouds and robustness field. With `progress`, reports within [0, 1]
 /// and throws Cancelled between the stages when asked.
-Proposal proposePlacements(const Planner& clouds, const DiffusionModel& model, const ProposalOptions& options,
+Proposal proposePlacements(const PlacementProblem& problem, const DiffusionModel& model, const ProposalOptions& options,
                            Progress* progress = nullptr);
 
 }  // namespace poise::ml
