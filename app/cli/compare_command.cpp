@@ -1,5 +1,5 @@
 // compare-engines: the limit-analysis LP against the decoupled method of Nadeau & Kelly on seeded heatmap
-// fields, written as the report docs/robustness-engines.md (issue 4) and summarised as JSON on stdout.
+// fields, written as the report docs/robustness-engines.md and summarised as JSON on stdout.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -356,7 +356,7 @@ std::string report(const std::vector<SceneComparison>& scenes, const std::vector
         "the differences of method.\n\n";
 
   md << "## Summary\n\n"
-     << "Targets (issue 4): the same finite/+∞ verdict on ≥ " << share(kClassificationTarget, 0)
+     << "Targets: the same finite/+∞ verdict on ≥ " << share(kClassificationTarget, 0)
      << " of the points and a median |relative difference| ≤ " << share(kMedianTarget, 0) << ".\n\n"
      << "| scene | points | same finite/+∞ | both +∞ | only LP +∞ | only decoupled +∞ | both finite | median \\|Δ\\| "
         "| p75 \\|Δ\\| | p90 \\|Δ\\| | max \\|Δ\\| | within 1 % | within 5 % | targets | median \\|Δ\\| without "

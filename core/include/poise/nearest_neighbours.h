@@ -15,7 +15,7 @@ class NearestNeighbours {
   /// indices of the k nearest points to q, nearest first (fewer if the set is smaller)
   std::vector<int> nearest(const Eigen::Vector3d& q, int k) const;
   /// the same into `out` (min(k, size()) of them), reusing its storage. Queries made in spatial order
-  /// (e.g. mortonOrder) run ~20 % faster than in random order (the same tree paths stay in cache).
+  /// (e.g. mortonOrder) run faster than in random order (the same tree paths stay in cache).
   void nearest(const Eigen::Vector3d& q, int k, std::vector<int>& out) const;
   /// the k nearest of the points at most maxDistance from q (fewer if fewer lie that close; none for a
   /// negative radius) into `out`: the k nearest overall less those farther than maxDistance, in the same

@@ -9,8 +9,7 @@
 
 namespace poise::ml {
 
-/// the most rows for which smallGemm beats OpenBLAS here (measured: 90 rows × 384 → 64 33 vs 48 µs;
-/// 2,560 rows × 6 → 64 100 vs 42 µs)
+/// the most rows for which smallGemm beats OpenBLAS (docs/performance.md)
 inline constexpr std::int64_t kSmallGemmRows = 128;
 
 /// y[M×N] = x[M×K] · Wt[K×N] + bias[N], all row-major and contiguous; y may not alias the inputs

@@ -35,8 +35,8 @@ void limitBlasThreads();
 
 // Sampling's copy of the layers' weight matrices, each transposed and contiguous ([in, out]), keyed by
 // its module: the layout the CPU kernels stream (cpu_kernels.h), and on other devices, or for more rows,
-// what OpenBLAS multiplies fastest (5 rows: 256 → 256 32.5 → 7.4 µs against the module's transposed view).
-// Built once per sample call (~1.45 M floats for the default U-Net); training uses the modules as they are.
+// what OpenBLAS multiplies fastest (far faster than the module's transposed view). Built once per sample
+// call; training uses the modules as they are.
 struct PackedWeights {
   std::map<const nn::Module*, Tensor> matrix;
   const Tensor* find(const nn::Module* m) const {

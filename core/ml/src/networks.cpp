@@ -9,11 +9,10 @@
 
 namespace poise::ml::internal {
 
-// OpenBLAS's own threads on top of torch's intra-op threads oversubscribe the two cores (measured: a
-// sampling batch 1.3 s -> 0.5 s with OpenBLAS at one thread, docs/building.md)
-// The per-point activations of a training batch (~8 MB tensors) are above glibc's default mmap threshold,
-// so every step mapped fresh pages and faulted them in (measured: 17 % of a training step in the kernel);
-// keeping such blocks in the heap lets the allocator reuse them.
+// OpenBLAS's own threads on top of torch's intra-op threads oversubscribe the cores: OpenBLAS runs at one.
+// The per-point activations of a training batch are above glibc's default mmap threshold, so every step
+// would map fresh pages and fault them in; keeping such blocks in the heap lets the allocator reuse them.
+// (The measurements: docs/performance.md.)
 void limitBlasThreads() {
   static const bool done = [] {
     using SetThreads = void (*)(int);
@@ -53,8 +52,7 @@ Tensor linear(nn::Linear& l, const Tensor& x, const PackedWeights* packed) {
 
 // A Conv1d as one matrix product over its im2col columns (the packed matrix when sampling, else the
 // module's weight reshaped). The U-Net's signals are only 9 and 5 long, where oneDNN's convolution is
-// mostly per-call set-up (14 calls per denoising step). Measured in interleaved runs of bench_ml: the
-// sampling batch's network time 272–284 → 236–260 ms; a training epoch unchanged. Equal to the convolution
+// mostly per-call set-up (14 calls per denoising step; docs/performance.md). Equal to the convolution
 // up to float rounding (stride and padding as given; the U-Net's convolutions have no dilation or groups).
 Tensor conv1d(const nn::Conv1d& conv, const Tensor& x, std::int64_t stride, std::int64_t padding,
               const PackedWeights* packed) {

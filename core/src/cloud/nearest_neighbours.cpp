@@ -7,14 +7,13 @@
 
 namespace poise {
 namespace {
-// leaves of up to 16 points, each scanned as one fixed-length (vectorised) loop; measured on the guidance's
-// queries (1,024 scene points, k = 16): 0.91 µs per query at 8 points per leaf scanned point by point,
-// 0.80–0.82 at 16 scanned this way (0.86 at 24, 1.0 at 32)
+// leaves of up to 16 points, each scanned as one fixed-length (vectorised) loop: the fastest leaf size for
+// the guidance's queries (docs/performance.md)
 constexpr std::int32_t kLeafSize = 16;
 }
 
 // the k best (squared distance, original index) so far, kept sorted ascending: for the small k used here an
-// insertion shift beats a binary heap (measured)
+// insertion shift beats a binary heap
 struct NearestNeighbours::Heap {
   std::pair<double, int>* data;
   int capacity;
@@ -113,9 +112,8 @@ void NearestNeighbours::search(std::int32_t n, const double* q, Heap& heap, doub
   const std::int32_t farSide = delta <= 0 ? node.right : n + 1;
   search(nearSide, q, heap, offset, distance2);
   // the far side's cell lies at least distance2 − offset[axis]² + delta² from q (its offset along this axis
-  // becomes delta, the others stay: Arya & Mount's incremental distance; 0.85 → 0.80 µs per guidance query
-  // against the split plane's distance alone); <= keeps equal-distance points reachable, so ties resolve by
-  // index exactly
+  // becomes delta, the others stay: Arya & Mount's incremental distance, tighter than the split plane's
+  // distance alone); <= keeps equal-distance points reachable, so ties resolve by index exactly
   const double previous = offset[node.axis];
   const double farDistance2 = distance2 - previous * previous + delta * delta;
   // rounded another way than a point's own squared distance: a relative slack of 1e−12 keeps a point that
@@ -142,8 +140,7 @@ void NearestNeighbours::nearestWithin(const Eigen::Vector3d& q, int k, double ma
   std::vector<std::pair<double, int>> large;
   if (k > kStack) large.resize(static_cast<std::size_t>(k));
   Heap heap{k > kStack ? large.data() : local.data(), k};
-  // a radius prunes from the start (the guidance's queries: 1.10 → 0.74 µs, half of them with fewer than 16
-  // scene points inside its 0.6 m cut-off)
+  // a radius prunes from the start (many of the guidance's queries have fewer than k points inside it)
   if (maxDistance < std::numeric_limits<double>::infinity()) heap.limit = maxDistance * maxDistance;
   const double query[3] = {q.x(), q.y(), q.z()};
   double offset[3] = {0, 0, 0};  // per axis, q's distance to the current cell (0: inside its range)

@@ -68,8 +68,7 @@ class GuidanceLoss {
     Vector9d gradient = Vector9d::Zero();  ///< dJ/dx of the 9-D vector
   };
   /// pairs farther apart than kCutoff · d_max are left out of the sum: they weigh e^(−d/d_max) < 6.2e−6 of
-  /// a touching pair (measured: the guided batch's guidance 35–45 % faster than with 30 d_max; the same
-  /// candidates to ~1e−5 m, an occasional one diverging by ~1 cm through the sampling chain)
+  /// a touching pair: the sum is much cheaper and the candidates are the same to rounding (docs/performance.md)
   static constexpr double kCutoff = 12;
   /// at most this many scene points (the nearest, within 3 lateralSigma) in one scene point's lateral average
   static constexpr int kLateralNeighbours = 256;
