@@ -13,23 +13,19 @@ namespace {
 // `path` is resolved already
 Document loadResolved(const std::string& path) {
   Document doc;
-  const std::string format = detectFormat(path);
-  if (format == "poise-object") {
-    doc.kind = format;
-    auto r = loadObject(path);
-    doc.diagnostics = r.diagnostics;
-    if (r.value) {
-      doc.scene.name = r.value->body.name;
-      doc.scene.baseDirectory = r.value->baseDirectory;
-      doc.scene.bodies.push_back(r.value->body);
+  SceneOrObject file = loadSceneOrObject(path);
+  doc.kind = file.format;
+  if (file.format == "poise-object") {
+    doc.diagnostics = file.object.diagnostics;
+    if (file.object.value) {
+      doc.scene.name = file.object.value->body.name;
+      doc.scene.baseDirectory = file.object.value->baseDirectory;
+      doc.scene.bodies.push_back(file.object.value->body);
     }
     return doc;
   }
-  // everything else is read as a scene, so that a broken file gets the scene's full diagnostics
-  doc.kind = "poise-scene";
-  auto r = loadScene(path);
-  doc.diagnostics = r.diagnostics;
-  if (r.value) doc.scene = std::move(*r.value);
+  doc.diagnostics = file.scene.diagnostics;
+  if (file.scene.value) doc.scene = std::move(*file.scene.value);
   return doc;
 }
 

@@ -29,6 +29,15 @@ LoadResult<ObjectSpec> parseObject(const std::string& text, const std::string& f
                                    const std::string& baseDirectory, bool checkMeshFiles = true);
 LoadResult<ObjectSpec> loadObject(const std::string& path, bool checkMeshFiles = true);
 
+/// A scene or an object file, read and parsed once: its "format" decides which; anything else is read as a
+/// scene, so that a broken file gets the scene's full diagnostics.
+struct SceneOrObject {
+  std::string format;              ///< "poise-scene" or "poise-object"
+  LoadResult<SceneSpec> scene;     ///< when format is "poise-scene"
+  LoadResult<ObjectSpec> object;   ///< when format is "poise-object"
+};
+SceneOrObject loadSceneOrObject(const std::string& path, bool checkMeshFiles = true);
+
 /// What kind of Poise document a file is ("poise-scene", "poise-object"), or "" if unknown/unreadable.
 std::string detectFormat(const std::string& path);
 

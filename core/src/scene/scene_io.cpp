@@ -564,11 +564,11 @@ std::string readForParse(const std::string& path, Diagnostics& diag) {
 
 }  // namespace
 
-LoadResult<SceneSpec> parseScene(const std::string& text, const std::string& file, const std::string& baseDirectory,
-                                 bool checkMeshFiles) {
-  Reader r(file, baseDirectory, checkMeshFiles);
+namespace {
+
+// a parsed document as a scene (root empty: the text did not parse, its diagnostics are in r)
+LoadResult<SceneSpec> sceneFrom(Reader& r, std::optional<Json>& root, const std::string& baseDirectory) {
   LoadResult<SceneSpec> result;
-  auto root = r.parse(text);
   if (root && r.checkObject(*root, "", "a scene")) {
     SceneSpec scene;
     scene.baseDirectory = baseDirectory;
@@ -619,18 +619,9 @@ LoadResult<SceneSpec> parseScene(const std::string& text, const std::string& fil
   return result;
 }
 
-LoadResult<SceneSpec> loadScene(const std::string& path, bool checkMeshFiles) {
-  LoadResult<SceneSpec> result;
-  const std::string text = readForParse(path, result.diagnostics);
-  if (result.diagnostics.hasErrors()) return result;
-  return parseScene(text, path, parentDirectory(path), checkMeshFiles);
-}
-
-LoadResult<ObjectSpec> parseObject(const std::string& text, const std::string& file, const std::string& baseDirectory,
-                                   bool checkMeshFiles) {
-  Reader r(file, baseDirectory, checkMeshFiles);
+// a parsed document as an object file
+LoadResult<ObjectSpec> objectFrom(Reader& r, std::optional<Json>& root, const std::string& baseDirectory) {
   LoadResult<ObjectSpec> result;
-  auto root = r.parse(text);
   if (root && r.checkObject(*root, "", "an object file")) {
     r.header(*root, "poise-object");
     r.checkKeys(*root, "", {"format", "version", "description", "object"});
@@ -647,11 +638,50 @@ LoadResult<ObjectSpec> parseObject(const std::string& text, const std::string& f
   return result;
 }
 
+}  // namespace
+
+LoadResult<SceneSpec> parseScene(const std::string& text, const std::string& file, const std::string& baseDirectory,
+                                 bool checkMeshFiles) {
+  Reader r(file, baseDirectory, checkMeshFiles);
+  auto root = r.parse(text);
+  return sceneFrom(r, root, baseDirectory);
+}
+
+LoadResult<SceneSpec> loadScene(const std::string& path, bool checkMeshFiles) {
+  LoadResult<SceneSpec> result;
+  const std::string text = readForParse(path, result.diagnostics);
+  if (result.diagnostics.hasErrors()) return result;
+  return parseScene(text, path, parentDirectory(path), checkMeshFiles);
+}
+
+LoadResult<ObjectSpec> parseObject(const std::string& text, const std::string& file, const std::string& baseDirectory,
+                                   bool checkMeshFiles) {
+  Reader r(file, baseDirectory, checkMeshFiles);
+  auto root = r.parse(text);
+  return objectFrom(r, root, baseDirectory);
+}
+
 LoadResult<ObjectSpec> loadObject(const std::string& path, bool checkMeshFiles) {
   LoadResult<ObjectSpec> result;
   const std::string text = readForParse(path, result.diagnostics);
   if (result.diagnostics.hasErrors()) return result;
   return parseObject(text, path, parentDirectory(path), checkMeshFiles);
+}
+
+SceneOrObject loadSceneOrObject(const std::string& path, bool checkMeshFiles) {
+  SceneOrObject out;
+  out.format = "poise-scene";
+  const std::string text = readForParse(path, out.scene.diagnostics);
+  if (out.scene.diagnostics.hasErrors()) return out;
+  Reader r(path, parentDirectory(path), checkMeshFiles);
+  auto root = r.parse(text);
+  if (root && root->is_object() && root->contains("format") && (*root)["format"] == "poise-object") {
+    out.format = "poise-object";
+    out.object = objectFrom(r, root, parentDirectory(path));
+  } else {
+    out.scene = sceneFrom(r, root, parentDirectory(path));
+  }
+  return out;
 }
 
 std::string detectFormat(const std::string& path) {
