@@ -66,10 +66,9 @@ std::string csvLog(const std::vector<ml::EpochLog>& log) {
   return csv;
 }
 
-}  // namespace
-
-int train(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  CommandLine cl(
+// `train`'s declaration: its usage, summary and options (--help, the manual, completion)
+CommandLine trainCommandLine() {
+  return CommandLine(
       "train --data <dataset folder> [--exclude-scene NAME] [--epochs E] [--seed S] [--resume ckpt] --out models/NAME.pt",
       "Trains the diffusion placement model on a dataset folder made by `poise --no-gui dataset`:\n"
       "AdamW with linear warm-up and a cosine learning rate, an augmentation (rotation about gravity and\n"
@@ -111,6 +110,12 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
        {"distributed-timeout", "S", "a distributed run fails when a process is silent this long (s)", "300"},
        {"out", "FILE", "model file (written atomically)", ""}},
       0, 0);
+}
+
+}  // namespace
+
+int train(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  CommandLine cl = trainCommandLine();
   if (!cl.parse(args)) {
     out << cl.help();
     return kSuccess;
@@ -457,10 +462,9 @@ Json serveSample(const Json& r, const PlacementProblem& problem, const PlannerOp
 
 const bool kServeSample = (extensions()["sample"] = serveSample, true);
 
-}  // namespace
-
-int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  CommandLine cl(
+// `sample`'s declaration: its usage, summary and options (--help, the manual, completion)
+CommandLine sampleCommandLine() {
+  return CommandLine(
       "sample <scene.json> [--object cube] --model <model.pt> [--count 10] [--steps 50] [--guidance 0.1]\n"
       "       [--guidance-every 2] [--seed S] [--trace trace.json] --out placements.json",
       "Proposes placements of the object in the scene with the diffusion model: --count candidates\n"
@@ -492,6 +496,12 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
                   {{"out", "FILE", "output JSON (written atomically)", ""}},
                   simulateOptions()})),
       1, 1);
+}
+
+}  // namespace
+
+int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  CommandLine cl = sampleCommandLine();
   if (!cl.parse(args)) {
     out << cl.help();
     return kSuccess;
@@ -617,8 +627,11 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
 
 namespace poise::cli {
 
-int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  CommandLine cl(
+namespace {
+
+// `evaluate`'s declaration: its usage, summary and options (--help, the manual, completion)
+CommandLine evaluateCommandLine() {
+  return CommandLine(
       "evaluate <scene.json> [--object cube] --model <model.pt> [--variations 10] [--count 10]\n"
       "       [--guidance 0.1] [--seed S] --out evaluation.json",
       "The model-card evaluation (the paper's protocol): --count candidates in each of\n"
@@ -642,6 +655,12 @@ int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostre
                    {"device", "cpu|cuda", "where the network runs", "cpu"},
                    {"out", "FILE", "output JSON (written atomically)", ""}}})),
       1, 1);
+}
+
+}  // namespace
+
+int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  CommandLine cl = evaluateCommandLine();
   if (!cl.parse(args)) {
     out << cl.help();
     return kSuccess;

@@ -739,10 +739,9 @@ std::vector<std::string> splitList(const std::string& text) {
   return out;
 }
 
-}  // namespace
-
-int reproduce(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  CommandLine cl(
+// `reproduce`'s declaration: its usage, summary and options (--help, the manual, completion)
+CommandLine reproduceCommandLine() {
+  return CommandLine(
       "reproduce [--models models/] [--scenes a.json,b.json,...] [--variations 10] [--count 10] [--seed 2025]\n"
       "       --out report/",
       "Runs the paper's evaluation protocol and writes its four tables beside the paper's numbers:\n"
@@ -774,6 +773,12 @@ int reproduce(const std::vector<std::string>& args, std::ostream& out, std::ostr
                            {"device", "cpu|cuda", "where the network runs", "cpu"},
                            {"out", "DIR", "report folder (created; its files are written atomically)", ""}}})),
       0, 0);
+}
+
+}  // namespace
+
+int reproduce(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  CommandLine cl = reproduceCommandLine();
   if (!cl.parse(args)) {
     out << cl.help();
     return kSuccess;
