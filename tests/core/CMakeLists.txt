@@ -10,6 +10,8 @@ poise_add_test(NAME test_decoupled LABEL core SOURCES test_decoupled.cpp LIBS po
 foreach(t test_scene_io test_mass_properties test_clouds test_variation test_architecture test_statics test_validity test_planner test_decoupled)
   target_include_directories(${t} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 endforeach()
+# the decoupled engine's internal building blocks (core/src/statics/decoupled/building_blocks.h)
+target_include_directories(test_decoupled PRIVATE ${CMAKE_SOURCE_DIR}/core/src)
 
 # the simulator round trip: MuJoCo's loader and urdfdom, the real parsers, read what Poise exports
 find_package(mujoco 2.2 REQUIRED)

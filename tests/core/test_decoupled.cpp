@@ -13,6 +13,7 @@
 #include "poise/stability.h"
 #include "poise/statics_model.h"
 #include "poise/variation.h"
+#include "statics/decoupled/building_blocks.h"  // internal: test-only include path core/src
 #include "statics_fixtures.h"
 #include "test_support.h"
 

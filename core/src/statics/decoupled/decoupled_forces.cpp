@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "poise/robustness_decoupled.h"
+#include "statics/decoupled/building_blocks.h"
 
 namespace poise {
 namespace {

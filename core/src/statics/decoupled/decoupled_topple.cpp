@@ -12,6 +12,7 @@
 #include "poise/convex_hull.h"
 #include "poise/convex_polyhedron.h"
 #include "poise/robustness_decoupled.h"
+#include "statics/decoupled/building_blocks.h"
 
 namespace poise {
 
