@@ -227,6 +227,28 @@ void MainWindow::selectBody(int index) {
 }
 
 void MainWindow::createMenus() {
+  QAction* exportField = createFileMenu();
+  createEditMenu();
+  createViewMenu();
+  const AnalysisActions analysis = createAnalysisMenu();
+  createHelpMenu();
+  // actions with nothing to act on are disabled: planning and simulating need an object, the PLY export a
+  // heatmap, cancelling a running computation
+  const auto updateActions = [this, analysis, exportField] {
+    const bool object = document_->scene().object.has_value();
+    analysis.plan->setEnabled(object);
+    analysis.simulate->setEnabled(object);
+    exportField->setEnabled(heatmap_->field() != nullptr);
+    analysis.cancel->setEnabled(heatmap_->isRunning());
+  };
+  connect(document_, &app::SceneDocument::changed, this, updateActions);
+  connect(heatmap_, &HeatmapPanel::fieldChanged, this, updateActions);
+  connect(heatmap_, &HeatmapPanel::runningChanged, this, updateActions);
+  updateActions();
+}
+
+// File: new, open, recent, save, the exports, screenshot, quit; returns the heatmap export (enabled with a field)
+QAction* MainWindow::createFileMenu() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
   file->setObjectName(QStringLiteral("menuFile"));
   file->addAction(fileActions_->newAction());
@@ -251,7 +273,11 @@ void MainWindow::createMenus() {
   QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
   quit->setObjectName(QStringLiteral("actionQuit"));
   quit->setShortcut(QKeySequence::Quit);
+  return exportField;
+}
 
+// Edit: undo/redo and the scene edits
+void MainWindow::createEditMenu() {
   QMenu* edit = menuBar()->addMenu(tr("&Edit"));
   edit->setObjectName(QStringLiteral("menuEdit"));
   edit->addAction(editActions_->undoAction());
@@ -264,7 +290,10 @@ void MainWindow::createMenus() {
   edit->addSeparator();
   edit->addAction(editActions_->snapGridAction());
   edit->addAction(editActions_->snapDropAction());
+}
 
+// View: the view's modes, preset views, the gizmo, the docks
+void MainWindow::createViewMenu() {
   QMenu* view = menuBar()->addMenu(tr("&View"));
   view->setObjectName(QStringLiteral("menuView"));
   QAction* cloud = view->addAction(tr("Show Surface &Cloud"));
@@ -314,7 +343,10 @@ void MainWindow::createMenus() {
     view->addAction(toggle);
   }
   findChild<QDockWidget*>(QStringLiteral("sceneTreeDock"))->toggleViewAction()->setObjectName(QStringLiteral("actionShowSceneTree"));
+}
 
+// Analysis: robustness, the object and the planner, simulation, the model's actions
+MainWindow::AnalysisActions MainWindow::createAnalysisMenu() {
   QMenu* analysis = menuBar()->addMenu(tr("&Analysis"));
   analysis->setObjectName(QStringLiteral("menuAnalysis"));
   QAction* compute = analysis->addAction(tr("&Compute Robustness"), heatmap_, &HeatmapPanel::compute);
@@ -350,7 +382,11 @@ void MainWindow::createMenus() {
   });
   trainModel->setObjectName(QStringLiteral("actionTrainModel"));
 #endif
+  return {plan, simulate, cancel};
+}
 
+// Help: keyboard and mouse, about
+void MainWindow::createHelpMenu() {
   QMenu* help = menuBar()->addMenu(tr("&Help"));
   help->setObjectName(QStringLiteral("menuHelp"));
   QAction* keys = help->addAction(tr("&Keyboard and Mouse…"), this, [this] {
@@ -366,20 +402,6 @@ void MainWindow::createMenus() {
                            .arg(QString::fromLatin1(kVersion), QString::fromLatin1(kGitRevision)));
   });
   about->setObjectName(QStringLiteral("actionAbout"));
-
-  // actions with nothing to act on are disabled: planning and simulating need an object, the PLY export a
-  // heatmap, cancelling a running computation
-  const auto updateActions = [this, plan, simulate, exportField, cancel] {
-    const bool object = document_->scene().object.has_value();
-    plan->setEnabled(object);
-    simulate->setEnabled(object);
-    exportField->setEnabled(heatmap_->field() != nullptr);
-    cancel->setEnabled(heatmap_->isRunning());
-  };
-  connect(document_, &app::SceneDocument::changed, this, updateActions);
-  connect(heatmap_, &HeatmapPanel::fieldChanged, this, updateActions);
-  connect(heatmap_, &HeatmapPanel::runningChanged, this, updateActions);
-  updateActions();
 }
 
 void MainWindow::updateTitle() {

@@ -72,7 +72,18 @@ class MainWindow : public QMainWindow {
   void closeEvent(QCloseEvent* event) override;
 
  private:
+  // the menus, one function each; createMenus also enables the actions that need an object, a field or a run
+  struct AnalysisActions {
+    QAction* plan;
+    QAction* simulate;
+    QAction* cancel;
+  };
   void createMenus();
+  QAction* createFileMenu();
+  void createEditMenu();
+  void createViewMenu();
+  AnalysisActions createAnalysisMenu();
+  void createHelpMenu();
   void updateTitle();
   void checkStability();
 
