@@ -141,6 +141,14 @@ void HeatmapLegend::paintEvent(QPaintEvent*) {
 HeatmapPanel::HeatmapPanel(app::SceneDocument* document, QWidget* parent) : QWidget(parent), document_(document) {
   setObjectName(QStringLiteral("heatmapPanel"));
   auto* layout = new QVBoxLayout(this);
+  layout->addLayout(createFieldForm());
+  createRunControls(layout);
+  createColourControls(layout);
+  connectControls();
+}
+
+// the field's settings: points, engine, check, pyramid, push
+QFormLayout* HeatmapPanel::createFieldForm() {
   auto* form = new QFormLayout;
   points_ = new QSpinBox(this);
   points_->setObjectName(QStringLiteral("heatmapPoints"));
@@ -209,8 +217,11 @@ HeatmapPanel::HeatmapPanel(app::SceneDocument* document, QWidget* parent) : QWid
   };
   connect(push_, &QComboBox::currentIndexChanged, this, enablePush);
   enablePush();
-  layout->addLayout(form);
+  return form;
+}
 
+// compute, cancel, progress
+void HeatmapPanel::createRunControls(QVBoxLayout* layout) {
   auto* buttons = new QHBoxLayout;
   compute_ = new QPushButton(tr("Compute robustness"), this);
   compute_->setObjectName(QStringLiteral("heatmapCompute"));
@@ -226,7 +237,10 @@ HeatmapPanel::HeatmapPanel(app::SceneDocument* document, QWidget* parent) : QWid
   progress_->setValue(0);
   progress_->setFormat(QStringLiteral("%p%"));
   layout->addWidget(progress_);
+}
 
+// the colour scale (log, range), the legend and histogram, the readouts and the pins
+void HeatmapPanel::createColourControls(QVBoxLayout* layout) {
   log_ = new QCheckBox(tr("Log scale"), this);
   log_->setObjectName(QStringLiteral("heatmapLog"));
   log_->setChecked(true);  // robustness spans decades: linear colours would hide all but the outliers
@@ -275,6 +289,9 @@ HeatmapPanel::HeatmapPanel(app::SceneDocument* document, QWidget* parent) : QWid
   clearPins_->setEnabled(false);
   layout->addWidget(clearPins_);
   layout->addStretch(1);
+}
+
+void HeatmapPanel::connectControls() {
   connect(clearPins_, &QPushButton::clicked, this, &HeatmapPanel::clearPins);
 
   connect(compute_, &QPushButton::clicked, this, &HeatmapPanel::compute);

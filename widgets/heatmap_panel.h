@@ -15,6 +15,8 @@
 #include "poise/scene_spec.h"
 
 class QCheckBox;
+class QFormLayout;
+class QVBoxLayout;
 class QComboBox;
 class QDoubleSpinBox;
 class QLabel;
@@ -125,6 +127,11 @@ class HeatmapPanel : public QWidget {
   void runningChanged();
 
  private:
+  QFormLayout* createFieldForm();
+  void createRunControls(QVBoxLayout* layout);
+  void createColourControls(QVBoxLayout* layout);
+  void connectControls();
+
   void jobEnded();
   void updateScale();
   /// "; 451 of 1024 certified, 573 flagged" for a checked field ("" otherwise)
