@@ -51,6 +51,19 @@ QString millimetres(double metres) { return QObject::tr("%1 mm").arg(metres * 10
 
 }  // namespace
 
+namespace {
+
+QSpinBox* spinBox(QWidget* parent, const char* name, int lo, int hi, int value, const QString& tip) {
+  auto* box = new QSpinBox(parent);
+  box->setObjectName(QString::fromLatin1(name));
+  box->setRange(lo, hi);
+  box->setValue(value);
+  box->setToolTip(tip);
+  return box;
+}
+
+}  // namespace
+
 DenoisingPanel::DenoisingPanel(app::SceneDocument* document, QUndoStack* undoStack, QWidget* parent)
     : QWidget(parent), document_(document), undo_(undoStack) {
   setObjectName(QStringLiteral("denoisingPanel"));
@@ -63,20 +76,21 @@ DenoisingPanel::DenoisingPanel(app::SceneDocument* document, QUndoStack* undoSta
   modelInfo_->setWordWrap(true);
   layout->addWidget(modelInfo_);
 
+  layout->addLayout(createSamplingForm());
+  createRunControls(layout);
+  createStepControls(layout);
+  layout->addStretch(1);
+  connectControls();
+}
+
+// the batch's settings: count, steps, seed, guidance (γ, every, target), settling, robustness, the A/B γ
+QFormLayout* DenoisingPanel::createSamplingForm() {
   auto* form = new QFormLayout;
-  auto spin = [this](const char* name, int lo, int hi, int value, const QString& tip) {
-    auto* box = new QSpinBox(this);
-    box->setObjectName(QString::fromLatin1(name));
-    box->setRange(lo, hi);
-    box->setValue(value);
-    box->setToolTip(tip);
-    return box;
-  };
   // the command line's limit, so that a typed 200 is taken as it is
-  count_ = spin("denoiseCount", 1, static_cast<int>(inputLimits().candidates), 10,
+  count_ = spinBox(this, "denoiseCount", 1, static_cast<int>(inputLimits().candidates), 10,
                 tr("candidates denoised in one batch (1 to %1)").arg(inputLimits().candidates));
-  steps_ = spin("denoiseSteps", 1, 100, 50, tr("strided DDPM steps (the paper: 50)"));
-  seed_ = spin("denoiseSeed", 0, 1000000000, 0, tr("the same seed gives the same candidates"));
+  steps_ = spinBox(this, "denoiseSteps", 1, 100, 50, tr("strided DDPM steps (the paper: 50)"));
+  seed_ = spinBox(this, "denoiseSeed", 0, 1000000000, 0, tr("the same seed gives the same candidates"));
   guidance_ = new QDoubleSpinBox(this);
   guidance_->setObjectName(QStringLiteral("denoiseGuidance"));
   guidance_->setRange(0, 100);
@@ -84,7 +98,7 @@ DenoisingPanel::DenoisingPanel(app::SceneDocument* document, QUndoStack* undoSta
   guidance_->setSingleStep(0.05);
   guidance_->setValue(0.1);
   guidance_->setToolTip(tr("robustness guidance weight γ (0 = none; the paper: 0.1)"));
-  every_ = spin("denoiseEvery", 1, 100, 2, tr("guide every n-th step (the paper: 2)"));
+  every_ = spinBox(this, "denoiseEvery", 1, 100, 2, tr("guide every n-th step (the paper: 2)"));
   form->addRow(tr("candidates"), count_);
   form->addRow(tr("steps"), steps_);
   form->addRow(tr("seed"), seed_);
@@ -125,7 +139,11 @@ DenoisingPanel::DenoisingPanel(app::SceneDocument* document, QUndoStack* undoSta
   compareRow->addWidget(compare_);
   compareRow->addWidget(guidanceB_, 1);
   form->addRow(compareRow);
-  layout->addLayout(form);
+  return form;
+}
+
+// sample, cancel, the batch's summary
+void DenoisingPanel::createRunControls(QVBoxLayout* layout) {
   auto* buttons = new QHBoxLayout;
   sample_ = new QPushButton(tr("Sample"), this);
   sample_->setObjectName(QStringLiteral("denoiseSample"));
@@ -138,10 +156,13 @@ DenoisingPanel::DenoisingPanel(app::SceneDocument* document, QUndoStack* undoSta
   summary_->setObjectName(QStringLiteral("denoiseSummary"));
   summary_->setWordWrap(true);
   layout->addWidget(summary_);
+}
 
+// the candidate and the step: spin box, slider, step buttons, play, what the view shows, the step's text
+void DenoisingPanel::createStepControls(QVBoxLayout* layout) {
   auto* row = new QHBoxLayout;
   row->addWidget(new QLabel(tr("candidate"), this));
-  candidate_ = spin("denoiseCandidate", 1, 1, 1, tr("which candidate the object shows"));
+  candidate_ = spinBox(this, "denoiseCandidate", 1, 1, 1, tr("which candidate the object shows"));
   row->addWidget(candidate_, 1);
   layout->addLayout(row);
   step_ = new QSlider(Qt::Horizontal, this);
@@ -177,8 +198,9 @@ DenoisingPanel::DenoisingPanel(app::SceneDocument* document, QUndoStack* undoSta
   stepInfo_->setWordWrap(true);
   stepInfo_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   layout->addWidget(stepInfo_);
-  layout->addStretch(1);
+}
 
+void DenoisingPanel::connectControls() {
   connect(load_, &QPushButton::clicked, this, &DenoisingPanel::chooseModel);
   connect(sample_, &QPushButton::clicked, this, &DenoisingPanel::sample);
   connect(cancel_, &QPushButton::clicked, this, &DenoisingPanel::cancel);

@@ -19,12 +19,14 @@
 class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
+class QFormLayout;
 class QLabel;
 class QPushButton;
 class QSlider;
 class QSpinBox;
 class QTimer;
 class QUndoStack;
+class QVBoxLayout;
 
 namespace poise::ml {
 class DiffusionModel;
@@ -108,6 +110,11 @@ class DenoisingPanel : public QWidget {
   void overlayChanged(const ViewOverlay& overlay);
 
  private:
+  QFormLayout* createSamplingForm();
+  void createRunControls(QVBoxLayout* layout);
+  void createStepControls(QVBoxLayout* layout);
+  void connectControls();
+
   /// the slider to the step the object stands at after an edit or undo (or a note that it stands at none)
   void syncStepToObject();
   /// the description of the current step and candidate
