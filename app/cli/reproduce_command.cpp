@@ -236,23 +236,28 @@ struct Report {
   Json json;
 };
 
-// the report being written and what every section of it reads
-struct ReportContext {
+// the report being written, section by section, and what every section of it reads
+struct ReportWriter {
   const Inputs& in;
   const ml::ReproductionRun& run;
   const ml::ReproductionTables& t;
   const ml::EvaluationOptions& eo;
   std::ostringstream md;
   Json j;
+
+  void writeSettings();
+  void writeHeadline(const std::vector<std::string>& charts);
+  void writeHowToRead();
+  Json validityTable(int st, const char* title);
+  void writeTable1();
+  void writeToleranceSweep();
+  Json robustnessTable(bool isMin);
+  void writeTable4();
+  void writeSeeds();
 };
 
 // the run: revision, machine, settings (scenes, models with their SHA-256, sampling, guidance), the title
-void writeSettings(ReportContext& c) {
-  const Inputs& in = c.in;
-  const ml::ReproductionRun& run = c.run;
-  const ml::EvaluationOptions& eo = c.eo;
-  std::ostringstream& md = c.md;
-  Json& j = c.j;
+void ReportWriter::writeSettings() {
   j["format"] = "poise-reproduction";
   j["version"] = 1;
   j["poise"] = std::string(kVersion);
@@ -296,10 +301,7 @@ void writeSettings(ReportContext& c) {
 }
 
 // the headline (validity on the unseen scenes, guided and not) and the charts
-void writeHeadline(ReportContext& c, const std::vector<std::string>& charts) {
-  const ml::ReproductionTables& t = c.t;
-  std::ostringstream& md = c.md;
-  Json& j = c.j;
+void ReportWriter::writeHeadline(const std::vector<std::string>& charts) {
   double usGuided[2] = {0, 0}, usUnguided[2] = {0, 0};
   {
     ml::Rates g[2], u[2];
@@ -330,11 +332,7 @@ void writeHeadline(ReportContext& c, const std::vector<std::string>& charts) {
 }
 
 // how to read the tables: protocol, settings and definitions
-void writeHowToRead(ReportContext& c) {
-  const Inputs& in = c.in;
-  const ml::ReproductionRun& run = c.run;
-  const ml::EvaluationOptions& eo = c.eo;
-  std::ostringstream& md = c.md;
+void ReportWriter::writeHowToRead() {
   md << "## How to read\n\n"
         "Each cell is **Poise's value (the paper's value)**. Poise's models are its shipped leave-one-scene-out "
         "models: *X-O* never saw scene *X* in training. Each model samples "
@@ -388,9 +386,7 @@ void writeHowToRead(ReportContext& c) {
 }
 
 // one Table I (validity and V/PF) for the as-sampled or the settled candidates
-Json validityTable(ReportContext& c, int st, const char* title) {
-  const ml::ReproductionTables& t = c.t;
-  std::ostringstream& md = c.md;
+Json ReportWriter::validityTable(int st, const char* title) {
   md << "## Table I — validity and V/PF, " << title << " (percent)\n\n";
   md << "| model | free: Valid ALL | Valid US | V/PF ALL | V/PF US | guided: Valid ALL | Valid US | V/PF ALL | V/PF US |\n";
   md << "|---|---|---|---|---|---|---|---|---|\n";
@@ -434,23 +430,17 @@ Json validityTable(ReportContext& c, int st, const char* title) {
 }
 
 // Table I, as sampled and settled
-void writeTable1(ReportContext& c) {
-  Json& j = c.j;
+void ReportWriter::writeTable1() {
   Json table1;
-  table1["as_sampled"] = validityTable(c, kAsSampled, "as sampled (the paper's protocol)");
-  table1["settled"] = validityTable(c, kSettled, "settled");
+  table1["as_sampled"] = validityTable(kAsSampled, "as sampled (the paper's protocol)");
+  table1["settled"] = validityTable(kSettled, "settled");
   table1["paper_average"] = {{"without_guidance", std::vector<double>(kPaperValidityAverage[0], kPaperValidityAverage[0] + 4)},
                              {"with_guidance", std::vector<double>(kPaperValidityAverage[1], kPaperValidityAverage[1] + 4)}};
   j["table_1"] = table1;
 }
 
 // the as-sampled validity against the contact/penetration tolerance
-void writeToleranceSweep(ReportContext& c) {
-  const Inputs& in = c.in;
-  const ml::ReproductionTables& t = c.t;
-  const ml::EvaluationOptions& eo = c.eo;
-  std::ostringstream& md = c.md;
-  Json& j = c.j;
+void ReportWriter::writeToleranceSweep() {
   md << "## Validity against tolerance (as sampled)\n\n"
         "The same as-sampled candidates judged with the contact and the penetration tolerance both set to the "
         "value of the row; the first row is Table I's, at the scenes' own tolerances. Percent valid, US, "
@@ -500,10 +490,7 @@ void writeToleranceSweep(ReportContext& c) {
 }
 
 // Table II (isMin) or III: the minimum or median robustness after placing
-Json robustnessTable(ReportContext& c, bool isMin) {
-  const ml::ReproductionTables& t = c.t;
-  const ml::EvaluationOptions& eo = c.eo;
-  std::ostringstream& md = c.md;
+Json ReportWriter::robustnessTable(bool isMin) {
   md << "## Table " << (isMin ? "II — minimum" : "III — median") << " scene robustness after placing (N)\n\n";
   md << "| scene | planner | no guid. as sampled | guided as sampled | no guid. settled | guided settled |\n";
   md << "|---|---|---|---|---|---|\n";
@@ -558,10 +545,7 @@ Json robustnessTable(ReportContext& c, bool isMin) {
 }
 
 // Table IV: time per placement, and where the guided model's time goes
-void writeTable4(ReportContext& c) {
-  const ml::ReproductionTables& t = c.t;
-  std::ostringstream& md = c.md;
-  Json& j = c.j;
+void ReportWriter::writeTable4() {
   md << "## Table IV — time per placement (s)\n\n";
   md << "| scene | planner | guided as sampled | guided settled | planner per valid | guided as sampled per valid | guided settled per valid |\n";
   md << "|---|---|---|---|---|---|---|\n";
@@ -621,10 +605,7 @@ void writeTable4(ReportContext& c) {
 }
 
 // the seeds and the models' files
-void writeSeeds(ReportContext& c) {
-  const ml::EvaluationOptions& eo = c.eo;
-  std::ostringstream& md = c.md;
-  Json& j = c.j;
+void ReportWriter::writeSeeds() {
   md << "## Settings and seeds\n\n";
   md << "Seed " << eo.seed << ": variation v of every scene is drawn from splitmix64(seed + v); the training "
         "data were made with the planner on the nominal scenes (dataset seed 0, no variations) and the training "
@@ -644,16 +625,16 @@ void writeSeeds(ReportContext& c) {
 
 Report buildReport(const Inputs& in, const ml::ReproductionRun& run, const ml::ReproductionTables& t,
                    const std::vector<std::string>& charts) {
-  ReportContext c{in, run, t, in.options.evaluation, {}, {}};
-  writeSettings(c);
-  writeHeadline(c, charts);
-  writeHowToRead(c);
-  writeTable1(c);
-  writeToleranceSweep(c);
-  c.j["table_2"] = robustnessTable(c, true);
-  c.j["table_3"] = robustnessTable(c, false);
-  writeTable4(c);
-  writeSeeds(c);
+  ReportWriter c{in, run, t, in.options.evaluation, {}, {}};
+  c.writeSettings();
+  c.writeHeadline(charts);
+  c.writeHowToRead();
+  c.writeTable1();
+  c.writeToleranceSweep();
+  c.j["table_2"] = c.robustnessTable(true);
+  c.j["table_3"] = c.robustnessTable(false);
+  c.writeTable4();
+  c.writeSeeds();
   c.j["evaluations"] = evaluationsJson(run, true);
   return {c.md.str(), c.j};
 }
