@@ -146,7 +146,7 @@ SceneComparison compareScene(const std::string& file, const CloudOptions& cloudO
   c.name = doc.scene.name.empty() ? fileName(file) : doc.scene.name;
   c.model = compile(doc.scene);
   if (!c.model.penetrations.empty())
-    throw InputError(file, sceneInterpenetrationText(c.model) + "; robustness is undefined");
+    throw InputError(file, sceneInterpenetrationText(c.model) + "; " + kRobustnessUndefined);
   const std::vector<BodyGeometry> geometry = makeSceneGeometry(doc.scene);
   const PointCloud cloud = sampleSurfaceCloud(geometry, cloudOptions);
   c.queries = fieldQueries(cloud.bodyIds, cloud.points, cloud.normals);
@@ -157,7 +157,7 @@ SceneComparison compareScene(const std::string& file, const CloudOptions& cloudO
   DecoupledEngine decoupled(c.model);
   DecoupledEngine paperEngine(c.model, paperCandidates());
   if (lp->evaluate(c.queries.front()).sceneUnstable)
-    throw InputError(file, sceneUnstableText(checkStability(c.model).unstableBody, "robustness is undefined"));
+    throw InputError(file, sceneUnstableText(checkStability(c.model).unstableBody));
   for (const auto& q : c.queries) {
     c.lp.push_back(lp->evaluate(q).value);
     c.lpCircumscribed.push_back(lpOuter->evaluate(q).value);

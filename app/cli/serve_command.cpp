@@ -137,7 +137,7 @@ class Server {
     if (!r.contains("point") || !r.contains("direction")) throw std::invalid_argument("missing \"point\" or \"direction\"");
     const auto [p_W, e_W] = queryFromJson(Json{{"point", r["point"]}, {"direction", r["direction"]}});
     LoadedScene& s = scene(requestText(r, "scene"));
-    if (!s.stable) throw std::invalid_argument(sceneUnstableText(s.unstableBody, "robustness is undefined"));
+    if (!s.stable) throw std::invalid_argument(sceneUnstableText(s.unstableBody));
     Json j = robustnessAnswer(s.model, *s.engine, p_W, e_W);
     j["engine"] = s.engine->name();
     return j;

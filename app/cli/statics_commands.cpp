@@ -245,7 +245,7 @@ int robustnessQueries(const CommandLine& cl, const FrictionPyramid& pyramid, con
   warnIfTruncated(*engine, err);
   const StabilityReport stability = checkStability(model, pyramid);
   if (!stability.stable) {
-    err << file << ": " << sceneUnstableText(stability.unstableBody, "robustness is undefined") << "\n";
+    err << file << ": " << sceneUnstableText(stability.unstableBody) << "\n";
     return kTaskFailed;
   }
   const LineCounts n = answerNumberedLines(in, queriesFile == "-" ? "stdin" : queriesFile, out, err, [&](const std::string& line) {
@@ -282,7 +282,7 @@ int robustnessAtPoint(const CommandLine& cl, const FrictionPyramid& pyramid, con
     j["robustness"] = nullptr;
     j["scene_unstable"] = true;
     out << j.dump(2) << "\n";
-    err << file << ": " << sceneUnstableText(checkStability(model, pyramid).unstableBody, "robustness is undefined") << "\n";
+    err << file << ": " << sceneUnstableText(checkStability(model, pyramid).unstableBody) << "\n";
     return kTaskFailed;
   }
   j["robustness"] = number(r.value);

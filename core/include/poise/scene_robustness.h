@@ -12,9 +12,12 @@ namespace poise {
 
 class Progress;
 
+/// What an unstable or interpenetrating scene means for a robustness query: the end of their texts below.
+inline constexpr const char* kRobustnessUndefined = "robustness is undefined";
+
 /// The one wording of an unstable scene: "the scene does not stand on its own (top cannot be balanced); "
-/// followed by what it means for the caller (`consequence`, e.g. "robustness is undefined").
-std::string sceneUnstableText(const std::string& unstableBody, const std::string& consequence);
+/// followed by what it means for the caller (`consequence`, e.g. "nothing can be placed on it").
+std::string sceneUnstableText(const std::string& unstableBody, const std::string& consequence = kRobustnessUndefined);
 
 /// The one wording of an interpenetrating scene: "bodies \"a\" and \"b\" interpenetrate by 0.05 m
 /// (penetration_tolerance 0.005 m); move them apart" (the deepest pair's; "" if none is deeper than the tolerance).
@@ -27,7 +30,7 @@ struct SceneFieldOptions {
   PushField push;                                                ///< the paper's field: into the surface
   int threads = 0;                                               ///< 0: hardware concurrency
   /// What an unstable scene means to the caller, the end of its SceneUnstable text.
-  std::string unstableConsequence = "robustness is undefined";
+  std::string unstableConsequence = kRobustnessUndefined;
   /// false: the caller knows the scene is separated and stands (the placed scene of a stable placement),
   /// so neither is checked again.
   bool checkScene = true;

@@ -38,7 +38,7 @@ SceneField sceneRobustnessField(const StaticsModel& model, const PointCloud& clo
                                 Progress* progress) {
   if (cloud.size() == 0) throw std::invalid_argument("the scene has no movable body to sample");
   if (options.checkScene && !model.penetrations.empty()) {
-    throw SceneUnstable(sceneInterpenetrationText(model) + "; robustness is undefined");
+    throw SceneUnstable(sceneInterpenetrationText(model) + "; " + kRobustnessUndefined);
   }
   SceneField field;
   field.queries = fieldQueries(cloud.bodyIds, cloud.points, cloud.normals, options.push);
