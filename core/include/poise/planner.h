@@ -61,7 +61,8 @@ class PlacementProblem {
 
   const PointCloud& sceneCloud() const { return sceneCloud_; }    ///< world frame, "robustness" scalar
   const PointCloud& objectCloud() const { return objectCloud_; }  ///< object frame O
-  const std::vector<double>& robustness() const { return robustness_; }  ///< R at each scene cloud point (N)
+  /// R at each scene cloud point (N): the cloud's "robustness" scalar
+  const std::vector<double>& robustness() const { return sceneCloud_.scalar("robustness")->values; }
   double robustnessSeconds() const { return robustnessSeconds_; }
   const PlacementEvaluator& evaluator() const { return evaluator_; }
   const PlannerOptions& options() const { return options_; }
@@ -71,7 +72,6 @@ class PlacementProblem {
   PlannerOptions options_;
   PlacementEvaluator evaluator_;
   PointCloud sceneCloud_, objectCloud_;
-  std::vector<double> robustness_;
   double robustnessSeconds_ = 0;
   Eigen::Vector3d objectCom_O_;
 };

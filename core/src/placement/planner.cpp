@@ -86,9 +86,9 @@ PlacementProblem::PlacementProblem(const SceneSpec& scene, const ObjectSpec& obj
   field.engine = options.engine;
   field.pyramid = options.pyramid;
   field.unstableConsequence = "nothing can be placed on it";
-  robustness_ = sceneRobustnessField(evaluator_.sceneModel(), sceneCloud_, field, progress).values();
+  std::vector<double> robustness = sceneRobustnessField(evaluator_.sceneModel(), sceneCloud_, field, progress).values();
   robustnessSeconds_ = seconds(start, Clock::now());
-  sceneCloud_.addScalar("robustness").values = robustness_;
+  sceneCloud_.addScalar("robustness").values = std::move(robustness);
 }
 
 Planner::Planner(const SceneSpec& scene, const ObjectSpec& object, const PlannerOptions& options, Progress* progress)
