@@ -22,7 +22,7 @@ BatchResult judge(const PlacementEvaluator& evaluator, const std::vector<Pose>& 
     c.X_WO = poses[i];
     c.penetrationFree = r.penetrationFree;
     c.valid = r.valid;
-    if (o.robustnessAfterPlacing && r.valid) {
+    if (r.robustnessComputed) {  // the valid ones, when asked (BatchRobustness::Valid)
       c.minRobustness = r.minRobustness;
       c.medianRobustness = r.medianRobustness;
       c.robustnessComputed = true;
