@@ -18,6 +18,7 @@ struct Command {
   std::string words;  // "scene validate"
   std::string summary;
   std::function<int(const std::vector<std::string>&, std::ostream&, std::ostream&)> run;
+  bool model = false;  // needs the diffusion model: unlisted in a build without it (where it only says so)
 };
 
 const std::vector<Command>& commands() {
@@ -31,12 +32,12 @@ const std::vector<Command>& commands() {
       {"validate", "validity of an object pose: penetration, contact, stability, robustness", validate},
       {"plan", "one stable placement by the expert planner (robustness-weighted contact sampling)", plan},
       {"dataset", "planner placements for training: sharded, resumable dataset folder (+ dataset merge)", dataset},
-      {"train", "train the diffusion placement model on a dataset folder (checkpoints, --resume)", train},
-      {"sample", "placements by the diffusion model with robustness guidance, validated, as JSON", sample},
-      {"evaluate", "validity of a model's samples over seeded scene variations, with and without guidance", evaluate},
-      {"reproduce", "the paper's Tables I-IV from the leave-one-out models and the planner, beside the paper's numbers", reproduce},
-      {"model info", "check a model file (header, shapes, weights checksum) and print its configuration", modelInfo},
-      {"model upgrade", "rewrite a model file of an earlier format in the current one", modelUpgrade},
+      {"train", "train the diffusion placement model on a dataset folder (checkpoints, --resume)", train, true},
+      {"sample", "placements by the diffusion model with robustness guidance, validated, as JSON", sample, true},
+      {"evaluate", "validity of a model's samples over seeded scene variations, with and without guidance", evaluate, true},
+      {"reproduce", "the paper's Tables I-IV from the leave-one-out models and the planner, beside the paper's numbers", reproduce, true},
+      {"model info", "check a model file (header, shapes, weights checksum) and print its configuration", modelInfo, true},
+      {"model upgrade", "rewrite a model file of an earlier format in the current one", modelUpgrade, true},
       {"export", "the scene (and a placed object) as MuJoCo MJCF or URDF, meshes beside it", exportScene},
       {"simulate", "run the scene (and a placed object) in MuJoCo: settled, moved or diverged, as JSON", simulate},
       {"compare-simulator", "Poise's stability verdict against MuJoCo's on seeded random placements", compareSimulator},
@@ -49,11 +50,7 @@ const std::vector<Command>& commands() {
   return list;
 }
 
-// a build without the model (POISE_HAVE_ML 0) keeps these commands only to say so: they are not listed
-bool listed(const Command& c) {
-  static const char* const model[] = {"train", "sample", "evaluate", "reproduce", "model info", "model upgrade"};
-  return POISE_HAVE_ML || std::find(std::begin(model), std::end(model), c.words) == std::end(model);
-}
+bool listed(const Command& c) { return POISE_HAVE_ML || !c.model; }
 
 }  // namespace
 
