@@ -29,6 +29,9 @@ run validate validate table --pose 1,0,2.93,0,0,0,1 --robustness-points 256
 run plan plan table --seed 1 --scene-points 256 --object-points 256 --out plan.json
 run plan-shelf plan shelf --seed 2 --count 2 --scene-points 256 --object-points 256 --out plan-shelf.jsonl
 run dataset dataset --scenes table,balance --per-scene 4 --unit-size 2 --scene-points 256 --object-points 256 --threads 1 --out dataset
+# training (min-SNR weighting, a batch that does not divide the data) and sampling the model it made
+run train train --data dataset --epochs 3 --batch 3 --min-snr-gamma 5 --network-points 64 --threads 1 --out m.pt
+run sample-trained sample balance --model m.pt --count 4 --seed 3 --steps 10 --scene-points 256 --object-points 256 --out sample-trained.json
 run sample sample table --model all --count 8 --seed 0 --scene-points 256 --object-points 256 --out sample.json
 run sample-settle sample shelf --model all --count 4 --seed 1 --settle --scene-points 256 --object-points 256 --out sample-settle.json
 run evaluate evaluate table --model table-out --variations 2 --count 3 --steps 20 --settle --out evaluate.json
@@ -69,6 +72,10 @@ for f in pathlib.Path(sys.argv[1]).rglob('*'):
         except ValueError:
             lines.append(line)
     f.write_text("\n".join(lines) + "\n")
+for f in pathlib.Path(sys.argv[1]).rglob('*.log.csv'):  # training logs: the last column is seconds
+    f.write_text("\n".join(",".join(l.split(",")[:-1]) for l in f.read_text().splitlines()) + "\n")
+for f in [*pathlib.Path(sys.argv[1]).rglob('*.pt'), *pathlib.Path(sys.argv[1]).rglob('*.ckpt')]:  # model files hold the revision and timings: compared via samples
+    f.unlink()
 for f in pathlib.Path(sys.argv[1]).rglob('*.md'):  # compare-engines: speed-up ratios are timings too
     text = re.sub(r'[0-9.]+×', '<ratio>', f.read_text())
     # the reproduction report's Table IV and its time breakdown are timings in seconds

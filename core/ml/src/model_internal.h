@@ -224,17 +224,16 @@ nlohmann::json readHeader(torch::serialize::InputArchive& archive, const std::st
 nlohmann::json metadataJson(const ModelMetadata& md);
 ModelMetadata metadataFrom(const nlohmann::json& md);
 
-}  // namespace internal
-
-struct DiffusionModel::Impl {
+// the model's state: what training, sampling and the file format work on
+struct ModelCore {
   ModelConfig config;
   ModelMetadata metadata;
   CosineSchedule schedule;
-  internal::Net net{nullptr};
+  Net net{nullptr};
   torch::Device device{torch::kCPU};
 
-  explicit Impl(const ModelConfig& c) : config(c), schedule(c.timeSteps) {
-    internal::limitBlasThreads();
+  explicit ModelCore(const ModelConfig& c) : config(c), schedule(c.timeSteps) {
+    limitBlasThreads();
     if (c.denoiser != "unet" && c.denoiser != "mlp") {
       throw std::invalid_argument("denoiser must be \"unet\" or \"mlp\", got \"" + c.denoiser + "\"");
     }
@@ -242,7 +241,7 @@ struct DiffusionModel::Impl {
       throw std::invalid_argument("context must be \"knn\" or \"global\", got \"" + c.context + "\"");
     }
     torch::manual_seed(c.seed);
-    net = internal::Net(c);
+    net = Net(c);
   }
 
   ObservationOptions observationOptions() const {
@@ -289,6 +288,12 @@ struct DiffusionModel::Impl {
       throw std::invalid_argument(text.str());
     }
   }
+};
+
+}  // namespace internal
+
+struct DiffusionModel::Impl : internal::ModelCore {
+  using ModelCore::ModelCore;
 };
 
 }  // namespace poise::ml
