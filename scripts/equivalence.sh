@@ -33,6 +33,7 @@ run dataset dataset --scenes table,balance --per-scene 4 --unit-size 2 --scene-p
 run train train --data dataset --epochs 3 --batch 3 --min-snr-gamma 5 --network-points 64 --threads 1 --out m.pt
 run sample-trained sample balance --model m.pt --count 4 --seed 3 --steps 10 --scene-points 256 --object-points 256 --out sample-trained.json
 run sample sample table --model all --count 8 --seed 0 --scene-points 256 --object-points 256 --out sample.json
+run sample-estimate sample table --model all --count 4 --seed 5 --steps 12 --eta 0 --guide-on estimate --guidance-iterations 2 --contact-step 0.5 --scene-points 256 --object-points 256 --trace trace.json --out sample-estimate.json
 run sample-settle sample shelf --model all --count 4 --seed 1 --settle --scene-points 256 --object-points 256 --out sample-settle.json
 run evaluate evaluate table --model table-out --variations 2 --count 3 --steps 20 --settle --out evaluate.json
 # a scene that does not stand: the table's top lifted 1 m off its legs
