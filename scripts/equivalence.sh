@@ -12,7 +12,7 @@ n=0
 run() {  # run NAME ARGS...: the command's stdout, stderr (timings masked) and exit code under NAME
   local name=$1; shift
   (cd "$out" && "$bin" --no-gui "$@" >"$name.out" 2>"$name.err"; echo "rc $?" >"$name.rc")
-  sed -E -i 's/[0-9]+(\.[0-9]+)? ?(ms|s|seconds|min)\b/<time>/g; s/"(time|[a-z_]*_ms|[a-z_]*seconds|elapsed[a-z_]*)": [0-9.e+-]+/"\1": <time>/g' \
+  sed -E -i 's/[0-9]+(\.[0-9]+)? ?(ms|s|seconds|min)\b/<time>/g; s/"(time|[a-z_]*time_s|[a-z_]*_ms|[a-z_]*seconds|elapsed[a-z_]*)": [0-9.e+-]+/"\1": <time>/g' \
     "$out/$name.out" "$out/$name.err"
   n=$((n + 1))
 }
@@ -36,6 +36,15 @@ run sample sample table --model all --count 8 --seed 0 --scene-points 256 --obje
 run sample-estimate sample table --model all --count 4 --seed 5 --steps 12 --eta 0 --guide-on estimate --guidance-iterations 2 --contact-step 0.5 --scene-points 256 --object-points 256 --trace trace.json --out sample-estimate.json
 run sample-settle sample shelf --model all --count 4 --seed 1 --settle --scene-points 256 --object-points 256 --out sample-settle.json
 run evaluate evaluate table --model table-out --variations 2 --count 3 --steps 20 --settle --out evaluate.json
+run simulate simulate table --seconds 0.5 --out simulate.json
+run simulate-moving simulate table --object cube --placement 1.45,0,2.93,0,0,0,1 --seconds 0.5 --out simulate-moving.json
+run compare-simulator compare-simulator table balance --placements 6 --seed 4 --out compare-simulator.json
+run export-mjcf export shelf --object cube --placement 0,0,3.5,0,0,0,1 --format mjcf --out shelf.xml
+run export-urdf export table --format urdf --out table.urdf
+run scene-vary scene vary balance --seed 7 --out balance-7.json
+run model-info model info all
+run manual manual
+run completion completion bash
 # a scene that does not stand: the table's top lifted 1 m off its legs
 python3 -c "
 import json, sys

@@ -137,6 +137,112 @@ SimulationReport simulate(const SceneSpec& scene, const SimulationOptions& optio
   return simulate(scene, options, none);
 }
 
+namespace {
+
+// the scene exported as MJCF and loaded by MuJoCo
+std::unique_ptr<mjModel, ModelDeleter> loadModel(const SceneSpec& scene, const SimulationOptions& o) {
+  TemporaryFolder folder;
+  const std::string path = folder.path() + "/scene.xml";
+  writeExport(exportScene(scene, ExportFormat::Mjcf, meshFolderFor(path), o.mujoco), path);
+  char error[1024] = "";
+  std::unique_ptr<mjModel, ModelDeleter> model(mj_loadXML(path.c_str(), nullptr, error, sizeof error));
+  if (!model) throw std::runtime_error(std::string("MuJoCo refused the exported model: ") + error);
+  return model;
+}
+
+// the limits a step is checked against: the potential energy at rest, the energy slack, the deepest sink
+struct DivergenceLimits {
+  double potential0 = 0, slack = 0, sinkLimit = 0;
+};
+
+// why the state after a step is not to be trusted, or "" when it is
+std::string divergenceAfterStep(const mjModel* m, mjData* d, const DivergenceLimits& limits) {
+  // MuJoCo resets the state when it meets a bad number and only counts it: the counters say so
+  if (d->warning[mjWARN_BADQACC].number + d->warning[mjWARN_BADQPOS].number + d->warning[mjWARN_BADQVEL].number > 0) {
+    return "MuJoCo found a bad number in the state at t = " + std::to_string(d->time) +
+           " s and reset it (unstable integration)";
+  }
+  bool finite = true;
+  for (int k = 0; k < m->nv; ++k) finite &= std::isfinite(d->qvel[k]);
+  for (int k = 0; k < m->nq; ++k) finite &= std::isfinite(d->qpos[k]);
+  if (!finite) return "non-finite state at t = " + std::to_string(d->time) + " s";
+  // bodies released from rest can gain no more kinetic energy than gravity's potential energy gives up;
+  // contacts only dissipate. More than twice that (beside a centimetre's drop of every body) is energy
+  // from nowhere: the integration has gone wrong
+  mj_energyPos(m, d);
+  mj_energyVel(m, d);
+  const double released = std::max(0.0, limits.potential0 - d->energy[0]);
+  if (d->energy[1] > 2 * released + limits.slack) {
+    return "kinetic energy " + text(d->energy[1], "%.3g") + " J at t = " + text(d->time, "%.3g") + " s, more than the " +
+           text(released, "%.3g") + " J gravity released (unstable integration)";
+  }
+  // soft contacts let bodies sink in a little; sinking far (a very heavy body on a light one) is MuJoCo's
+  // contact model giving way, not motion
+  for (int c = 0; c < d->ncon; ++c) {
+    if (-d->contact[c].dist > limits.sinkLimit) {
+      return "the contact of " + std::string(mj_id2name(m, mjOBJ_GEOM, d->contact[c].geom1)) + " and " +
+             mj_id2name(m, mjOBJ_GEOM, d->contact[c].geom2) + " gave way (" + text(-d->contact[c].dist, "%.3g") +
+             " m deep at t = " + text(d->time, "%.3g") + " s): too heavy a load for MuJoCo's soft contacts";
+    }
+  }
+  return "";
+}
+
+// the movable bodies' MuJoCo ids and their rest poses (centre of mass, orientation)
+struct TrackedBodies {
+  std::vector<int> ids;
+  std::vector<Eigen::Vector3d> com0;
+  std::vector<Eigen::Quaterniond> q0;
+};
+
+TrackedBodies trackMovableBodies(const SceneSpec& scene, const mjModel* m, const mjData* d,
+                                 std::vector<BodyMotion>& motions) {
+  TrackedBodies tracked;
+  for (const auto& b : scene.bodies) {
+    if (b.fixed) continue;
+    const int id = mj_name2id(m, mjOBJ_BODY, b.name.c_str());
+    if (id < 0) throw std::runtime_error("MuJoCo model has no body \"" + b.name + "\"");
+    tracked.ids.push_back(id);
+    tracked.com0.push_back(vec3(d->xipos + 3 * id));
+    tracked.q0.push_back(quat(d->xquat + 4 * id));
+    motions.push_back({b.name});
+  }
+  return tracked;
+}
+
+// each body's travel and turn so far; whether any has moved beyond the tolerances
+bool updateMotions(const TrackedBodies& tracked, const mjData* d, const SimulationOptions& o,
+                   std::vector<BodyMotion>& motions) {
+  bool anyMoved = false;
+  for (std::size_t i = 0; i < tracked.ids.size(); ++i) {
+    BodyMotion& mo = motions[i];
+    mo.finalDisplacement = vec3(d->xipos + 3 * tracked.ids[i]) - tracked.com0[i];
+    mo.finalRotationDegrees = angleDegrees(quat(d->xquat + 4 * tracked.ids[i]), tracked.q0[i]);
+    mo.maxDisplacement = std::max(mo.maxDisplacement, mo.finalDisplacement.norm());
+    mo.maxRotationDegrees = std::max(mo.maxRotationDegrees, mo.finalRotationDegrees);
+    mo.moved = mo.moved || mo.maxDisplacement > o.displacementTolerance || mo.maxRotationDegrees > o.rotationToleranceDegrees;
+    anyMoved |= mo.moved;
+  }
+  return anyMoved;
+}
+
+// the verdict of a run that did not diverge: moved (naming the body that moved most) or settled
+void decideVerdict(SimulationReport& report, const SimulationOptions& o) {
+  double most = -1;
+  for (const auto& mo : report.bodies) {
+    if (!mo.moved) continue;
+    report.verdict = SimulationVerdict::Moved;
+    // compare travel and turn on one scale: a turn counts as far as its tolerance ratio says
+    const double score = std::max(mo.maxDisplacement / o.displacementTolerance, mo.maxRotationDegrees / o.rotationToleranceDegrees);
+    if (score > most) {
+      most = score;
+      report.movedBody = mo.name;
+    }
+  }
+}
+
+}  // namespace
+
 SimulationReport simulate(const SceneSpec& scene, const SimulationOptions& o, Progress& progress) {
   if (!(o.seconds > 0) || !(o.mujoco.timestep > 0)) throw std::invalid_argument("simulated time and time step must be > 0");
   installHooks();
@@ -146,36 +252,16 @@ SimulationReport simulate(const SceneSpec& scene, const SimulationOptions& o, Pr
     ~Reset() { t_warnings = nullptr; }
   } reset;
 
-  std::unique_ptr<mjModel, ModelDeleter> model;
-  {
-    TemporaryFolder folder;
-    const std::string path = folder.path() + "/scene.xml";
-    writeExport(exportScene(scene, ExportFormat::Mjcf, meshFolderFor(path), o.mujoco), path);
-    char error[1024] = "";
-    model.reset(mj_loadXML(path.c_str(), nullptr, error, sizeof error));
-    if (!model) throw std::runtime_error(std::string("MuJoCo refused the exported model: ") + error);
-  }
+  const std::unique_ptr<mjModel, ModelDeleter> model = loadModel(scene, o);
   std::unique_ptr<mjData, DataDeleter> data(mj_makeData(model.get()));
   mjModel* m = model.get();
   mjData* d = data.get();
   mj_forward(m, d);
-
-  std::vector<int> ids;
-  std::vector<Eigen::Vector3d> com0;
-  std::vector<Eigen::Quaterniond> q0;
-  for (const auto& b : scene.bodies) {
-    if (b.fixed) continue;
-    const int id = mj_name2id(m, mjOBJ_BODY, b.name.c_str());
-    if (id < 0) throw std::runtime_error("MuJoCo model has no body \"" + b.name + "\"");
-    ids.push_back(id);
-    com0.push_back(vec3(d->xipos + 3 * id));
-    q0.push_back(quat(d->xquat + 4 * id));
-    report.bodies.push_back({b.name});
-  }
+  const TrackedBodies tracked = trackMovableBodies(scene, m, d, report.bodies);
   const auto record = [&] {
     SimulationFrame f;
     f.time = d->time;
-    for (int id : ids) {
+    for (int id : tracked.ids) {
       Pose X;
       X.position = vec3(d->xpos + 3 * id);
       X.orientation = quat(d->xquat + 4 * id).normalized();
@@ -187,64 +273,21 @@ SimulationReport simulate(const SceneSpec& scene, const SimulationOptions& o, Pr
   double nextFrame = o.frameInterval;
 
   mj_energyPos(m, d);
-  const double potential0 = d->energy[0];
+  DivergenceLimits limits;
+  limits.potential0 = d->energy[0];
   double totalMass = 0;
   for (int b = 1; b < m->nbody; ++b) totalMass += m->body_mass[b];
-  const double slack = totalMass * scene.settings.gravity.norm() * 0.01;
-  const double sinkLimit = std::max(0.05, 10 * scene.settings.penetrationTolerance);
+  limits.slack = totalMass * scene.settings.gravity.norm() * 0.01;
+  limits.sinkLimit = std::max(0.05, 10 * scene.settings.penetrationTolerance);
   const long steps = std::lround(std::ceil(o.seconds / m->opt.timestep - 1e-9));
   const long reportEvery = std::max(1L, steps / 100);
   for (long s = 0; s < steps; ++s) {
     mj_step(m, d);
     ++report.steps;
     report.simulatedSeconds = d->time;
-    // MuJoCo resets the state when it meets a bad number and only counts it: the counters say so
-    if (d->warning[mjWARN_BADQACC].number + d->warning[mjWARN_BADQPOS].number + d->warning[mjWARN_BADQVEL].number > 0) {
-      report.divergence = "MuJoCo found a bad number in the state at t = " + std::to_string(d->time) +
-                          " s and reset it (unstable integration)";
-      break;
-    }
-    bool finite = true;
-    for (int k = 0; k < m->nv; ++k) finite &= std::isfinite(d->qvel[k]);
-    for (int k = 0; k < m->nq; ++k) finite &= std::isfinite(d->qpos[k]);
-    if (!finite) {
-      report.divergence = "non-finite state at t = " + std::to_string(d->time) + " s";
-      break;
-    }
-    // bodies released from rest can gain no more kinetic energy than gravity's potential energy gives up;
-    // contacts only dissipate. More than twice that (beside a centimetre's drop of every body) is energy
-    // from nowhere: the integration has gone wrong
-    mj_energyPos(m, d);
-    mj_energyVel(m, d);
-    const double released = std::max(0.0, potential0 - d->energy[0]);
-    if (d->energy[1] > 2 * released + slack) {
-      report.divergence = "kinetic energy " + text(d->energy[1], "%.3g") + " J at t = " + text(d->time, "%.3g") +
-                          " s, more than the " + text(released, "%.3g") +
-                          " J gravity released (unstable integration)";
-      break;
-    }
-    // soft contacts let bodies sink in a little; sinking far (a very heavy body on a light one) is MuJoCo's
-    // contact model giving way, not motion
-    for (int c = 0; c < d->ncon; ++c) {
-      if (-d->contact[c].dist > sinkLimit) {
-        report.divergence = "the contact of " + std::string(mj_id2name(m, mjOBJ_GEOM, d->contact[c].geom1)) + " and " +
-                            mj_id2name(m, mjOBJ_GEOM, d->contact[c].geom2) + " gave way (" +
-                            text(-d->contact[c].dist, "%.3g") + " m deep at t = " + text(d->time, "%.3g") +
-                            " s): too heavy a load for MuJoCo's soft contacts";
-        break;
-      }
-    }
+    report.divergence = divergenceAfterStep(m, d, limits);
     if (!report.divergence.empty()) break;
-    bool anyMoved = false;
-    for (std::size_t i = 0; i < ids.size(); ++i) {
-      BodyMotion& mo = report.bodies[i];
-      mo.finalDisplacement = vec3(d->xipos + 3 * ids[i]) - com0[i];
-      mo.finalRotationDegrees = angleDegrees(quat(d->xquat + 4 * ids[i]), q0[i]);
-      mo.maxDisplacement = std::max(mo.maxDisplacement, mo.finalDisplacement.norm());
-      mo.maxRotationDegrees = std::max(mo.maxRotationDegrees, mo.finalRotationDegrees);
-      mo.moved = mo.moved || mo.maxDisplacement > o.displacementTolerance || mo.maxRotationDegrees > o.rotationToleranceDegrees;
-      anyMoved |= mo.moved;
-    }
+    const bool anyMoved = updateMotions(tracked, d, o, report.bodies);
     if (o.frameInterval > 0 && d->time >= nextFrame - 1e-12) {
       record();
       nextFrame += o.frameInterval;
@@ -263,17 +306,7 @@ SimulationReport simulate(const SceneSpec& scene, const SimulationOptions& o, Pr
     report.verdict = SimulationVerdict::Diverged;
     return report;
   }
-  double most = -1;
-  for (const auto& mo : report.bodies) {
-    if (!mo.moved) continue;
-    report.verdict = SimulationVerdict::Moved;
-    // compare travel and turn on one scale: a turn counts as far as its tolerance ratio says
-    const double score = std::max(mo.maxDisplacement / o.displacementTolerance, mo.maxRotationDegrees / o.rotationToleranceDegrees);
-    if (score > most) {
-      most = score;
-      report.movedBody = mo.name;
-    }
-  }
+  decideVerdict(report, o);
   return report;
 }
 
