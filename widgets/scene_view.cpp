@@ -964,135 +964,139 @@ int SceneView::bodyAt(const QPoint& pos) const {
 bool SceneView::hasObject() const { return impl_->objectGeometry.has_value(); }
 
 bool SceneView::eventFilter(QObject* watched, QEvent* event) {
-  Impl& d = *impl_;
-  if (watched != d.widget) return QWidget::eventFilter(watched, event);
-  const double dpr = d.widget->devicePixelRatioF();
-  auto bodyPosition = [&d](int body) -> Eigen::Vector3d {
-    if (body == kObjectIndex) return d.scene.object->X_WB.position;
-    return d.scene.bodies[static_cast<std::size_t>(body)].X_WB.position;
-  };
+  if (watched != impl_->widget) return QWidget::eventFilter(watched, event);
+  bool taken = false;
   switch (event->type()) {
-    case QEvent::MouseButtonPress: {
-      auto* e = static_cast<QMouseEvent*>(event);
-      if (e->button() != Qt::LeftButton) break;
-      d.pressed = true;
-      d.pressPos = e->position().toPoint();
-      const Qt::KeyboardModifiers mods = e->modifiers();
-      if ((mods & Qt::AltModifier) && !(mods & (Qt::ShiftModifier | Qt::ControlModifier))) {
-        // Alt+drag: turn the body under the mouse (else the highlighted one) about its vertical axis
-        int body = -1;
-        Eigen::Vector3d p;
-        d.pick(d.pressPos, dpr, body, p);
-        auto movable = [&d](int b) {
-          return b == kObjectIndex ? d.objectGeometry.has_value()
-                                   : b >= 0 && b < static_cast<int>(d.geometry.size()) &&
-                                         b < static_cast<int>(d.scene.bodies.size()) &&
-                                         !d.scene.bodies[static_cast<std::size_t>(b)].fixed;
-        };
-        if (!movable(body)) body = d.highlighted;
-        if (movable(body)) {
-          const Aabb box = worldBoundingBox(body == kObjectIndex ? *d.objectGeometry
-                                                                 : d.geometry[static_cast<std::size_t>(body)]);
-          d.dragging = d.rotating = true;
-          d.vertical = false;
-          d.dragBody = body;
-          d.pivot_W = box.center();
-          d.lastYaw = 0;
-          return true;  // the camera does not move
-        }
-      }
-      if (mods & (Qt::ShiftModifier | Qt::ControlModifier)) {
-        int body = -1;
-        Eigen::Vector3d p;
-        const bool hit = d.pick(d.pressPos, dpr, body, p);
-        const bool movable = hit && (body == kObjectIndex || (body >= 0 && !d.scene.bodies[static_cast<std::size_t>(body)].fixed));
-        if (movable) {
-          d.dragging = true;
-          d.rotating = false;
-          d.vertical = (mods & Qt::ControlModifier) != 0;
-          d.dragBody = body;
-          d.grab_W = p;
-          d.dragStart_W = d.lastDrag_W = bodyPosition(body);
-          d.refreshDropLine();  // the dragged body's line and height
-          return true;  // the camera does not move
-        }
-      }
-      break;
-    }
-    case QEvent::MouseMove: {
-      auto* e = static_cast<QMouseEvent*>(event);
-      const QPoint pos = e->position().toPoint();
-      if (d.dragging && d.rotating) {
-        const double yaw = (pos.x() - d.pressPos.x()) * kRotateDegreesPerPixel;
-        if (yaw != d.lastYaw) {
-          d.lastYaw = yaw;
-          Q_EMIT bodyRotated(d.dragBody, d.pivot_W, yaw, false);
-        }
-        return true;
-      }
-      if (d.dragging) {
-        Eigen::Vector3d origin, dir;
-        d.ray(pos, dpr, origin, dir);
-        Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
-        if (d.vertical) {
-          Eigen::Vector3d toCamera = -dir;
-          toCamera.z() = 0;
-          normal = toCamera.norm() > 1e-9 ? toCamera.normalized() : Eigen::Vector3d::UnitX();
-        }
-        const double denom = normal.dot(dir);
-        if (std::abs(denom) > 1e-9) {
-          const double t = normal.dot(d.grab_W - origin) / denom;
-          const Eigen::Vector3d q = origin + t * dir;
-          Eigen::Vector3d target = d.dragStart_W;
-          if (d.vertical) target.z() += q.z() - d.grab_W.z();
-          else target.head<2>() += (q - d.grab_W).head<2>();
-          if (t > 0 && target.allFinite()) {
-            d.lastDrag_W = target;
-            Q_EMIT bodyDragged(d.dragBody, target, false);
-          }
-        }
-        return true;
-      }
-      if (!d.pressed && d.field) {
-        const int index = fieldPointAt(pos);
-        if (index != d.hoveredPoint) {
-          d.showHover(index);
-          Q_EMIT fieldPointHovered(index);
-        }
-      }
-      break;
-    }
-    case QEvent::MouseButtonRelease: {
-      auto* e = static_cast<QMouseEvent*>(event);
-      if (e->button() != Qt::LeftButton) break;
-      const bool wasDragging = d.dragging, wasRotating = d.rotating;
-      d.pressed = d.dragging = d.rotating = false;
-      if (wasRotating) {
-        Q_EMIT bodyRotated(d.dragBody, d.pivot_W, d.lastYaw, true);
-        return true;
-      }
-      if (wasDragging) {
-        d.refreshDropLine();  // back to the object's
-        Q_EMIT bodyDragged(d.dragBody, d.lastDrag_W, true);
-        return true;
-      }
-      const QPoint pos = e->position().toPoint();
-      if ((pos - d.pressPos).manhattanLength() <= 3) {
-        if (d.field) {
-          const int index = fieldPointAt(pos);
-          if (index >= 0) {
-            d.showHover(index);
-            Q_EMIT fieldPointClicked(index);
-          }
-        }
-        Q_EMIT bodyClicked(bodyAt(pos));
-      }
-      break;
-    }
-    default:
-      break;
+    case QEvent::MouseButtonPress: taken = mousePressed(*static_cast<QMouseEvent*>(event)); break;
+    case QEvent::MouseMove: taken = mouseMoved(*static_cast<QMouseEvent*>(event)); break;
+    case QEvent::MouseButtonRelease: taken = mouseReleased(*static_cast<QMouseEvent*>(event)); break;
+    default: break;
   }
-  return QWidget::eventFilter(watched, event);
+  return taken || QWidget::eventFilter(watched, event);
+}
+
+bool SceneView::mousePressed(const QMouseEvent& e) {
+  Impl& d = *impl_;
+  if (e.button() != Qt::LeftButton) return false;
+  const double dpr = d.widget->devicePixelRatioF();
+  d.pressed = true;
+  d.pressPos = e.position().toPoint();
+  const Qt::KeyboardModifiers mods = e.modifiers();
+  if ((mods & Qt::AltModifier) && !(mods & (Qt::ShiftModifier | Qt::ControlModifier))) {
+    // Alt+drag: turn the body under the mouse (else the highlighted one) about its vertical axis
+    int body = -1;
+    Eigen::Vector3d p;
+    d.pick(d.pressPos, dpr, body, p);
+    auto movable = [&d](int b) {
+      return b == kObjectIndex ? d.objectGeometry.has_value()
+                               : b >= 0 && b < static_cast<int>(d.geometry.size()) &&
+                                     b < static_cast<int>(d.scene.bodies.size()) &&
+                                     !d.scene.bodies[static_cast<std::size_t>(b)].fixed;
+    };
+    if (!movable(body)) body = d.highlighted;
+    if (movable(body)) {
+      const Aabb box =
+          worldBoundingBox(body == kObjectIndex ? *d.objectGeometry : d.geometry[static_cast<std::size_t>(body)]);
+      d.dragging = d.rotating = true;
+      d.vertical = false;
+      d.dragBody = body;
+      d.pivot_W = box.center();
+      d.lastYaw = 0;
+      return true;
+    }
+  }
+  if (mods & (Qt::ShiftModifier | Qt::ControlModifier)) {
+    int body = -1;
+    Eigen::Vector3d p;
+    const bool hit = d.pick(d.pressPos, dpr, body, p);
+    const bool movable =
+        hit && (body == kObjectIndex || (body >= 0 && !d.scene.bodies[static_cast<std::size_t>(body)].fixed));
+    if (movable) {
+      d.dragging = true;
+      d.rotating = false;
+      d.vertical = (mods & Qt::ControlModifier) != 0;
+      d.dragBody = body;
+      d.grab_W = p;
+      d.dragStart_W = d.lastDrag_W =
+          body == kObjectIndex ? d.scene.object->X_WB.position : d.scene.bodies[static_cast<std::size_t>(body)].X_WB.position;
+      d.refreshDropLine();  // the dragged body's line and height
+      return true;
+    }
+  }
+  return false;
+}
+
+bool SceneView::mouseMoved(const QMouseEvent& e) {
+  Impl& d = *impl_;
+  const QPoint pos = e.position().toPoint();
+  if (d.dragging && d.rotating) {
+    const double yaw = (pos.x() - d.pressPos.x()) * kRotateDegreesPerPixel;
+    if (yaw != d.lastYaw) {
+      d.lastYaw = yaw;
+      Q_EMIT bodyRotated(d.dragBody, d.pivot_W, yaw, false);
+    }
+    return true;
+  }
+  if (d.dragging) {
+    // the grabbed point follows the mouse on a horizontal plane, or (Ctrl) a vertical one facing the camera
+    Eigen::Vector3d origin, dir;
+    d.ray(pos, d.widget->devicePixelRatioF(), origin, dir);
+    Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+    if (d.vertical) {
+      Eigen::Vector3d toCamera = -dir;
+      toCamera.z() = 0;
+      normal = toCamera.norm() > 1e-9 ? toCamera.normalized() : Eigen::Vector3d::UnitX();
+    }
+    const double denom = normal.dot(dir);
+    if (std::abs(denom) > 1e-9) {
+      const double t = normal.dot(d.grab_W - origin) / denom;
+      const Eigen::Vector3d q = origin + t * dir;
+      Eigen::Vector3d target = d.dragStart_W;
+      if (d.vertical) target.z() += q.z() - d.grab_W.z();
+      else target.head<2>() += (q - d.grab_W).head<2>();
+      if (t > 0 && target.allFinite()) {
+        d.lastDrag_W = target;
+        Q_EMIT bodyDragged(d.dragBody, target, false);
+      }
+    }
+    return true;
+  }
+  if (!d.pressed && d.field) {
+    const int index = fieldPointAt(pos);
+    if (index != d.hoveredPoint) {
+      d.showHover(index);
+      Q_EMIT fieldPointHovered(index);
+    }
+  }
+  return false;
+}
+
+bool SceneView::mouseReleased(const QMouseEvent& e) {
+  Impl& d = *impl_;
+  if (e.button() != Qt::LeftButton) return false;
+  const bool wasDragging = d.dragging, wasRotating = d.rotating;
+  d.pressed = d.dragging = d.rotating = false;
+  if (wasRotating) {
+    Q_EMIT bodyRotated(d.dragBody, d.pivot_W, d.lastYaw, true);
+    return true;
+  }
+  if (wasDragging) {
+    d.refreshDropLine();  // back to the object's
+    Q_EMIT bodyDragged(d.dragBody, d.lastDrag_W, true);
+    return true;
+  }
+  const QPoint pos = e.position().toPoint();
+  if ((pos - d.pressPos).manhattanLength() <= 3) {
+    if (d.field) {
+      const int index = fieldPointAt(pos);
+      if (index >= 0) {
+        d.showHover(index);
+        Q_EMIT fieldPointClicked(index);
+      }
+    }
+    Q_EMIT bodyClicked(bodyAt(pos));
+  }
+  return false;
 }
 
 void SceneView::dragEnterEvent(QDragEnterEvent* event) {

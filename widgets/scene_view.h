@@ -12,6 +12,8 @@
 #include "heatmap_scale.h"
 #include "poise/scene_spec.h"
 
+class QMouseEvent;
+
 namespace poise {
 struct PointCloud;
 }
@@ -192,6 +194,11 @@ class SceneView : public QWidget {
   void dropEvent(QDropEvent* event) override;
 
  private:
+  // the mouse on the view: each returns true when it took the event (a drag, so the camera stays)
+  bool mousePressed(const QMouseEvent& e);
+  bool mouseMoved(const QMouseEvent& e);
+  bool mouseReleased(const QMouseEvent& e);
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
