@@ -112,30 +112,36 @@ CommandLine trainCommandLine() {
       0, 0);
 }
 
-}  // namespace
-
-int train(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  CommandLine cl = trainCommandLine();
-  if (!cl.parse(args)) {
-    out << cl.help();
-    return kSuccess;
+// --exclude-scene must name a scene of the dataset
+void requireSceneInDataset(const Dataset& data, const std::string& excluded) {
+  if (excluded.empty()) return;
+  bool found = false;
+  std::string names;
+  for (const auto& s : data.scenes) {
+    found = found || s.name == excluded;
+    names += (names.empty() ? "" : ", ") + s.name;
   }
-  const std::string outPath = cl.output("out");
-  const Dataset data = readDataset(cl.required("data"));
-  const std::string excluded = cl.valueOr("exclude-scene", "");
-  if (!excluded.empty()) {
-    bool found = false;
-    std::string names;
-    for (const auto& s : data.scenes) {
-      found = found || s.name == excluded;
-      names += (names.empty() ? "" : ", ") + s.name;
+  if (!found) throw UsageError("--exclude-scene: the dataset has no scene \"" + excluded + "\" (it has " + names + ")");
+}
+
+std::vector<int> snapshotEpochs(const std::string& list, int epochs) {
+  std::vector<int> out;
+  std::stringstream items(list);
+  std::string item;
+  while (std::getline(items, item, ',')) {
+    char* end = nullptr;
+    const long e = std::strtol(item.c_str(), &end, 10);
+    if (item.empty() || *end != '\0' || e < 1 || e > epochs) {
+      throw UsageError("--snapshots: expected comma-separated epochs in [1, " + std::to_string(epochs) + "], got \"" +
+                       item + "\"");
     }
-    if (!found) throw UsageError("--exclude-scene: the dataset has no scene \"" + excluded + "\" (it has " + names + ")");
+    out.push_back(static_cast<int>(e));
   }
-  const ml::TrainingSet set = ml::trainingSet(data, excluded);
-  const std::vector<ml::TrainingExample>& examples = set.examples;
-  if (examples.empty()) throw UsageError("--data: no placements left to train on");
+  return out;
+}
 
+// the training options of `train`'s command line (the model file is written to outPath)
+ml::TrainOptions trainOptionsFrom(CommandLine& cl, const std::string& outPath) {
   ml::TrainOptions options;
   options.epochs = static_cast<int>(cl.integer("epochs", 100, 1, 1000000));
   options.batch = static_cast<int>(cl.integer("batch", 32, 1, 100000));
@@ -152,20 +158,50 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
   options.checkpointMinutes = cl.real("checkpoint-minutes", 5, 0, 1e6);
   options.resumeFrom = cl.valueOr("resume", "");
   if (cl.value("snapshots")) {
-    std::stringstream list(*cl.value("snapshots"));
-    std::string item;
-    while (std::getline(list, item, ',')) {
-      char* end = nullptr;
-      const long e = std::strtol(item.c_str(), &end, 10);
-      if (item.empty() || *end != '\0' || e < 1 || e > options.epochs) {
-        throw UsageError("--snapshots: expected comma-separated epochs in [1, " + std::to_string(options.epochs) +
-                         "], got \"" + item + "\"");
-      }
-      options.snapshotEpochs.push_back(static_cast<int>(e));
-    }
+    options.snapshotEpochs = snapshotEpochs(*cl.value("snapshots"), options.epochs);
     const std::filesystem::path out(outPath);
     options.snapshotStem = (out.parent_path() / out.stem()).string();
   }
+  return options;
+}
+
+// a new model's configuration from `train`'s command line
+ml::ModelConfig modelConfigFrom(const CommandLine& cl, const ml::TrainingSet& set, std::uint64_t seed) {
+  ml::ModelConfig config;
+  config.denoiser = cl.valueOr("denoiser", "unet");
+  if (config.denoiser != "unet" && config.denoiser != "mlp") {
+    throw UsageError("--denoiser: expected unet or mlp, got \"" + config.denoiser + "\"");
+  }
+  config.context = cl.valueOr("context", "knn");
+  if (config.context != "knn" && config.context != "global") {
+    throw UsageError("--context: expected knn or global, got \"" + config.context + "\"");
+  }
+  config.sceneNetworkPoints = config.objectNetworkPoints = static_cast<int>(cl.integer("network-points", 256, 8, 65536));
+  config.robustnessFeatureCap = cl.real("robustness-feature", 0.0, 0.0, 1e12);
+  config.k = static_cast<int>(cl.integer("k", 16, 1, 1024));
+  config.queryPoints = static_cast<int>(cl.integer("query-points", 64, 1, 65536));
+  config.positionScale = set.positionScale;
+  config.seed = seed;
+  return config;
+}
+
+}  // namespace
+
+int train(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  CommandLine cl = trainCommandLine();
+  if (!cl.parse(args)) {
+    out << cl.help();
+    return kSuccess;
+  }
+  const std::string outPath = cl.output("out");
+  const Dataset data = readDataset(cl.required("data"));
+  const std::string excluded = cl.valueOr("exclude-scene", "");
+  requireSceneInDataset(data, excluded);
+  const ml::TrainingSet set = ml::trainingSet(data, excluded);
+  const std::vector<ml::TrainingExample>& examples = set.examples;
+  if (examples.empty()) throw UsageError("--data: no placements left to train on");
+
+  ml::TrainOptions options = trainOptionsFrom(cl, outPath);
   const std::string logPath = cl.valueOr("log", outPath + ".log.csv");
   cl.checkOutput("log", logPath);
   if (cl.flag("distributed")) {
@@ -183,25 +219,9 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
   ml::ModelMetadata metadata;
   metadata.datasetManifestHash = data.identity;
   metadata.excludedScene = excluded;
-  ml::DiffusionModel model = [&] {
-    if (!options.resumeFrom.empty()) return ml::DiffusionModel::fromCheckpoint(options.resumeFrom);
-    ml::ModelConfig config;
-    config.denoiser = cl.valueOr("denoiser", "unet");
-    if (config.denoiser != "unet" && config.denoiser != "mlp") {
-      throw UsageError("--denoiser: expected unet or mlp, got \"" + config.denoiser + "\"");
-    }
-    config.context = cl.valueOr("context", "knn");
-    if (config.context != "knn" && config.context != "global") {
-      throw UsageError("--context: expected knn or global, got \"" + config.context + "\"");
-    }
-    config.sceneNetworkPoints = config.objectNetworkPoints = static_cast<int>(cl.integer("network-points", 256, 8, 65536));
-    config.robustnessFeatureCap = cl.real("robustness-feature", 0.0, 0.0, 1e12);
-    config.k = static_cast<int>(cl.integer("k", 16, 1, 1024));
-    config.queryPoints = static_cast<int>(cl.integer("query-points", 64, 1, 65536));
-    config.positionScale = set.positionScale;
-    config.seed = options.seed;
-    return ml::DiffusionModel(config);
-  }();
+  ml::DiffusionModel model = options.resumeFrom.empty()
+                                 ? ml::DiffusionModel(modelConfigFrom(cl, set, options.seed))
+                                 : ml::DiffusionModel::fromCheckpoint(options.resumeFrom);
   applyDevice(model, cl);
   std::vector<ml::EpochLog> log;
   options.onEpoch = [&](const std::vector<ml::EpochLog>& rows) {  // rank 0 only
@@ -498,6 +518,70 @@ CommandLine sampleCommandLine() {
       1, 1);
 }
 
+// the denoising trace file ("poise-sampling-trace"): every candidate's 9-vector at every step, with J and
+// its gradient at the guided steps and how far the denoising, the guidance and the noise moved it
+Json traceJson(const ml::SampleTrace& trace) {
+  Json t;
+  t["format"] = "poise-sampling-trace";
+  t["version"] = 1;
+  t["position_units"] = "m";
+  t["vector"] = "x, y, z, r00, r10, r20, r01, r11, r21 (position + first two rotation columns)";
+  Json start = Json::array();
+  for (const auto& v : trace.start) start.push_back(vector9Json(v));
+  t["start"] = start;
+  Json steps = Json::array();
+  for (std::size_t s = 0; s < trace.timesteps.size(); ++s) {
+    Json step;
+    step["t"] = trace.timesteps[s];
+    step["guided"] = trace.guided[s] != 0;
+    Json ps = Json::array(), js = Json::array(), gs = Json::array();
+    for (std::size_t i = 0; i < trace.poses[s].size(); ++i) {
+      ps.push_back(vector9Json(trace.poses[s][i]));
+      js.push_back(number(trace.J[s][i]));
+      gs.push_back(vector9Json(trace.gradients[s][i]));
+    }
+    step["poses"] = ps;
+    Json dm = Json::array(), gm = Json::array();
+    for (std::size_t i = 0; i < trace.poses[s].size(); ++i) {
+      dm.push_back(number(trace.denoiseMoves[s][i]));
+      gm.push_back(number(trace.guidanceMoves[s][i]));
+    }
+    step["denoise_move_m"] = dm;
+    step["guidance_move_m"] = gm;
+    step["noise_sigma_m"] = number(trace.noiseSigma[s]);
+    if (trace.guided[s]) {
+      step["J"] = js;
+      step["gradient"] = gs;
+    }
+    steps.push_back(step);
+  }
+  t["steps"] = steps;
+  return t;
+}
+
+// `sample`'s sampling options: the batch, the guidance and the seed
+ml::SampleOptions sampleOptionsFrom(const CommandLine& cl) {
+  ml::SampleOptions so = batchOptions(cl);
+  so.guidance = cl.real("guidance", 0.1, 0.0, 1e6);
+  so.guidanceOptions = guidanceOptions(cl);
+  if (so.guidance == 0 && so.guidanceOptions.contactStep > 0) {
+    throw UsageError("--contact-step: acts at the guided steps; with --guidance 0 there are none");
+  }
+  so.seed = seedOption(cl, "seed");
+  return so;
+}
+
+// `sample`'s clouds and the robustness field's engine and pyramid
+PlannerOptions sampleCloudOptions(const CommandLine& cl) {
+  PlannerOptions po;
+  po.scenePoints = cl.limited("scene-points", 1024, 2, inputLimits().networkPoints, raisedInputLimits().networkPoints, "points");
+  po.objectPoints = cl.limited("object-points", 1024, 2, inputLimits().networkPoints, raisedInputLimits().networkPoints, "points");
+  po.cloudSeed = seedOption(cl, "cloud-seed");
+  po.pyramid = pyramidFrom(cl);
+  po.engine = cl.valueOr("engine", "lp");
+  return po;
+}
+
 }  // namespace
 
 int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -515,19 +599,8 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
                                     std::filesystem::weakly_canonical(std::filesystem::absolute(outPath))) {
     throw UsageError("--trace " + tracePath + ": is also the --out file; one would overwrite the other. Choose another path.");
   }
-  ml::SampleOptions so = batchOptions(cl);
-  so.guidance = cl.real("guidance", 0.1, 0.0, 1e6);
-  so.guidanceOptions = guidanceOptions(cl);
-  if (so.guidance == 0 && so.guidanceOptions.contactStep > 0) {
-    throw UsageError("--contact-step: acts at the guided steps; with --guidance 0 there are none");
-  }
-  so.seed = seedOption(cl, "seed");
-  PlannerOptions po;
-  po.scenePoints = cl.limited("scene-points", 1024, 2, inputLimits().networkPoints, raisedInputLimits().networkPoints, "points");
-  po.objectPoints = cl.limited("object-points", 1024, 2, inputLimits().networkPoints, raisedInputLimits().networkPoints, "points");
-  po.cloudSeed = seedOption(cl, "cloud-seed");
-  po.pyramid = pyramidFrom(cl);
-  po.engine = cl.valueOr("engine", "lp");
+  const ml::SampleOptions so = sampleOptionsFrom(cl);
+  const PlannerOptions po = sampleCloudOptions(cl);
 
   const std::optional<SettleOptions> settle = settleOptions(cl);
   const std::optional<sim::SimulationOptions> simulation = simulateOptionsFrom(cl);
@@ -572,44 +645,7 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
                  {"guidance_s", timing.guidance},        {"settle_s", settleSeconds},
                  {"validity_s", validitySeconds},        {"per_batch_s", timing.total + settleSeconds + validitySeconds}};
   if (simulation) j["timing"]["simulation_s"] = simulateSeconds;
-  if (!tracePath.empty()) {
-    Json t;
-    t["format"] = "poise-sampling-trace";
-    t["version"] = 1;
-    t["position_units"] = "m";
-    t["vector"] = "x, y, z, r00, r10, r20, r01, r11, r21 (position + first two rotation columns)";
-    Json start = Json::array();
-    for (const auto& v : trace.start) start.push_back(vector9Json(v));
-    t["start"] = start;
-    Json steps = Json::array();
-    for (std::size_t s = 0; s < trace.timesteps.size(); ++s) {
-      Json step;
-      step["t"] = trace.timesteps[s];
-      step["guided"] = trace.guided[s] != 0;
-      Json ps = Json::array(), js = Json::array(), gs = Json::array();
-      for (std::size_t i = 0; i < trace.poses[s].size(); ++i) {
-        ps.push_back(vector9Json(trace.poses[s][i]));
-        js.push_back(number(trace.J[s][i]));
-        gs.push_back(vector9Json(trace.gradients[s][i]));
-      }
-      step["poses"] = ps;
-      Json dm = Json::array(), gm = Json::array();
-      for (std::size_t i = 0; i < trace.poses[s].size(); ++i) {
-        dm.push_back(number(trace.denoiseMoves[s][i]));
-        gm.push_back(number(trace.guidanceMoves[s][i]));
-      }
-      step["denoise_move_m"] = dm;
-      step["guidance_move_m"] = gm;
-      step["noise_sigma_m"] = number(trace.noiseSigma[s]);
-      if (trace.guided[s]) {
-        step["J"] = js;
-        step["gradient"] = gs;
-      }
-      steps.push_back(step);
-    }
-    t["steps"] = steps;
-    writeFileAtomically(tracePath, t.dump() + "\n");
-  }
+  if (!tracePath.empty()) writeFileAtomically(tracePath, traceJson(trace).dump() + "\n");
   out << j.dump(2) << "\n";
   err << "sample: " << validCount << " of " << proposal.candidates.size() << " candidates valid; "
       << static_cast<int>(std::lround((timing.total + settleSeconds + validitySeconds) * 1000)) << " ms for the batch incl. validity; ";
@@ -657,6 +693,50 @@ CommandLine evaluateCommandLine() {
       1, 1);
 }
 
+// the candidates of one setting over every variation
+struct Tally {
+  int candidates = 0, valid = 0, penetrationFree = 0;
+  std::vector<double> minR, medianR, seconds;
+};
+
+Tally tally(const std::vector<ml::VariationResult>& results, ml::BatchResult ml::VariationResult::*batch) {
+  Tally t;
+  for (const auto& v : results) {
+    const ml::BatchResult& b = v.*batch;
+    t.seconds.push_back(b.sampleSeconds + b.settleSeconds + b.validitySeconds);  // as the paper times it
+    for (const auto& c : b.candidates) {
+      ++t.candidates;
+      t.penetrationFree += c.penetrationFree ? 1 : 0;
+      if (!c.valid) continue;
+      ++t.valid;
+      t.minR.push_back(c.minRobustness);
+      t.medianR.push_back(c.medianRobustness);
+    }
+  }
+  return t;
+}
+
+// the upper median (NaN for none), as the evaluation reports it
+double upperMedian(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+Json tallyJson(const Tally& t, double gamma) {
+  Json j;
+  j["guidance"] = gamma;
+  j["candidates"] = t.candidates;
+  j["valid"] = t.valid;
+  j["penetration_free"] = t.penetrationFree;
+  j["validity_rate"] = static_cast<double>(t.valid) / std::max(1, t.candidates);
+  j["valid_over_penetration_free"] = t.penetrationFree ? Json(static_cast<double>(t.valid) / t.penetrationFree) : Json(nullptr);
+  j["median_min_robustness_N"] = number(upperMedian(t.minR));
+  j["median_median_robustness_N"] = number(upperMedian(t.medianR));
+  j["median_batch_s"] = upperMedian(t.seconds);
+  return j;
+}
+
 }  // namespace
 
 int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -688,48 +768,10 @@ int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostre
   const std::vector<ml::VariationResult> results = ml::evaluateModel(run.scene, run.object, model, eo, progress);
   progress.finish();
   const std::optional<SettleOptions>& settle = eo.settle;
-  // the candidates of one setting over every variation
-  struct Tally {
-    int candidates = 0, valid = 0, penetrationFree = 0;
-    std::vector<double> minR, medianR, seconds;
-  };
-  const auto tally = [&](ml::BatchResult ml::VariationResult::*batch) {
-    Tally t;
-    for (const auto& v : results) {
-      const ml::BatchResult& b = v.*batch;
-      t.seconds.push_back(b.sampleSeconds + b.settleSeconds + b.validitySeconds);  // as the paper times it
-      for (const auto& c : b.candidates) {
-        ++t.candidates;
-        t.penetrationFree += c.penetrationFree ? 1 : 0;
-        if (!c.valid) continue;
-        ++t.valid;
-        t.minR.push_back(c.minRobustness);
-        t.medianR.push_back(c.medianRobustness);
-      }
-    }
-    return t;
-  };
-  const Tally guided = tally(&ml::VariationResult::guided), unguided = tally(&ml::VariationResult::unguided);
-  const Tally guidedSettled = tally(&ml::VariationResult::guidedSettled);
-  const Tally unguidedSettled = tally(&ml::VariationResult::unguidedSettled);
-  const auto median = [](std::vector<double> v) -> double {
-    if (v.empty()) return std::nan("");
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-  };
-  const auto summary = [&](const Tally& t, double g) {
-    Json j;
-    j["guidance"] = g;
-    j["candidates"] = t.candidates;
-    j["valid"] = t.valid;
-    j["penetration_free"] = t.penetrationFree;
-    j["validity_rate"] = static_cast<double>(t.valid) / std::max(1, t.candidates);
-    j["valid_over_penetration_free"] = t.penetrationFree ? Json(static_cast<double>(t.valid) / t.penetrationFree) : Json(nullptr);
-    j["median_min_robustness_N"] = number(median(t.minR));
-    j["median_median_robustness_N"] = number(median(t.medianR));
-    j["median_batch_s"] = median(t.seconds);
-    return j;
-  };
+  const Tally guided = tally(results, &ml::VariationResult::guided);
+  const Tally unguided = tally(results, &ml::VariationResult::unguided);
+  const Tally guidedSettled = tally(results, &ml::VariationResult::guidedSettled);
+  const Tally unguidedSettled = tally(results, &ml::VariationResult::unguidedSettled);
   Json j;
   j["scene"] = sceneFile;
   j["object"] = objectFile;
@@ -740,12 +782,12 @@ int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostre
   j["seed"] = seed;
   j["guidance"] = guidanceJson(eo.sampling);
   j["eta"] = so.eta;
-  j["with_guidance"] = summary(guided, gamma);
-  j["without_guidance"] = summary(unguided, 0.0);
+  j["with_guidance"] = tallyJson(guided, gamma);
+  j["without_guidance"] = tallyJson(unguided, 0.0);
   if (settle) {
     j["settle"] = settleJson(*settle);
-    j["with_guidance"]["settled"] = summary(guidedSettled, gamma);
-    j["without_guidance"]["settled"] = summary(unguidedSettled, 0.0);
+    j["with_guidance"]["settled"] = tallyJson(guidedSettled, gamma);
+    j["without_guidance"]["settled"] = tallyJson(unguidedSettled, 0.0);
   }
   writeFileAtomically(outPath, j.dump(2) + "\n");
   out << j.dump(2) << "\n";
