@@ -756,6 +756,62 @@ CommandLine reproduceCommandLine() {
       0, 0);
 }
 
+// --tolerances: the contact = penetration tolerances of the sweep
+std::vector<double> toleranceList(const std::string& list) {
+  std::vector<double> out;
+  for (const auto& t : splitList(list)) {
+    char* end = nullptr;
+    const double v = std::strtod(t.c_str(), &end);
+    if (*end != '\0' || !(v > 0 && v <= 1)) {
+      throw UsageError("--tolerances: expected comma-separated lengths in (0, 1] m, got \"" + t + "\"");
+    }
+    out.push_back(v);
+  }
+  return out;
+}
+
+// the scenes, uniquely named; `tolerances` says which contact and penetration tolerances they share
+std::vector<SceneSpec> loadReportScenes(const std::vector<std::string>& files, std::string& tolerances) {
+  std::vector<SceneSpec> scenes;
+  for (const auto& f : files) {
+    scenes.push_back(requireKind(f, "poise-scene").scene);
+    for (std::size_t s = 0; s + 1 < scenes.size(); ++s) {
+      if (scenes[s].name == scenes.back().name) throw UsageError("--scenes: two scenes are named \"" + scenes[s].name + "\"");
+    }
+  }
+  tolerances = "contact " + lengthText(scenes.front().settings.contactTolerance) + ", penetration " +
+               lengthText(scenes.front().settings.penetrationTolerance);
+  for (const auto& s : scenes) {
+    if (s.settings.contactTolerance != scenes.front().settings.contactTolerance ||
+        s.settings.penetrationTolerance != scenes.front().settings.penetrationTolerance) {
+      tolerances = "each scene's own";
+    }
+  }
+  return scenes;
+}
+
+// each scene's leave-one-out model, <modelDir>/<scene>-out.pt, checked to have left that scene out
+std::vector<ml::DiffusionModel> loadLeaveOneOutModels(const CommandLine& cl, const std::vector<SceneSpec>& scenes,
+                                                      const std::string& modelDir, std::vector<std::string>& files) {
+  std::vector<ml::DiffusionModel> models;
+  for (const auto& s : scenes) {
+    const std::string file = (std::filesystem::path(modelDir) / (s.name + "-out.pt")).string();
+    if (!std::filesystem::exists(file)) {
+      throw UsageError("--models: " + file + " does not exist; the folder needs one leave-one-out model per scene, "
+                       "named <scene>-out.pt (train it with `poise --no-gui train --exclude-scene " + s.name + "`)");
+    }
+    models.push_back(ml::DiffusionModel::load(file));
+    applyDevice(models.back(), cl);
+    requireSteps(models.back(), cl, file);
+    if (models.back().metadata().excludedScene != s.name) {
+      throw UsageError(file + ": this model was trained with \"" + models.back().metadata().excludedScene +
+                       "\" left out, not \"" + s.name + "\"; a leave-one-out report needs the model that never saw " + s.name);
+    }
+    files.push_back(file);
+  }
+  return models;
+}
+
 }  // namespace
 
 int reproduce(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -781,15 +837,7 @@ int reproduce(const std::vector<std::string>& args, std::ostream& out, std::ostr
   eo.clouds.engine = cl.valueOr("engine", "lp");
   eo.settle = settleValues(cl);
   eo.plannerPlacements = eo.sampling.count;
-  eo.tolerances.clear();
-  for (const auto& t : splitList(cl.valueOr("tolerances", "0.005,0.01,0.02,0.03,0.04,0.05"))) {
-    char* end = nullptr;
-    const double v = std::strtod(t.c_str(), &end);
-    if (*end != '\0' || !(v > 0 && v <= 1)) {
-      throw UsageError("--tolerances: expected comma-separated lengths in (0, 1] m, got \"" + t + "\"");
-    }
-    eo.tolerances.push_back(v);
-  }
+  eo.tolerances = toleranceList(cl.valueOr("tolerances", "0.005,0.01,0.02,0.03,0.04,0.05"));
   in.options.timingRepetitions = static_cast<int>(cl.integer("timing-repetitions", 5, 0, 100000));
   const bool withCharts = !cl.flag("no-charts");
   std::ostringstream command;
@@ -798,39 +846,10 @@ int reproduce(const std::vector<std::string>& args, std::ostream& out, std::ostr
   in.command = command.str();
 
   // load everything before any work: a wrong file fails at once
-  std::vector<SceneSpec> scenes;
-  for (const auto& f : in.sceneFiles) {
-    scenes.push_back(requireKind(f, "poise-scene").scene);
-    for (std::size_t s = 0; s + 1 < scenes.size(); ++s) {
-      if (scenes[s].name == scenes.back().name) throw UsageError("--scenes: two scenes are named \"" + scenes[s].name + "\"");
-    }
-  }
-  in.tolerances = "contact " + lengthText(scenes.front().settings.contactTolerance) + ", penetration " +
-                  lengthText(scenes.front().settings.penetrationTolerance);
-  for (const auto& s : scenes) {
-    if (s.settings.contactTolerance != scenes.front().settings.contactTolerance ||
-        s.settings.penetrationTolerance != scenes.front().settings.penetrationTolerance) {
-      in.tolerances = "each scene's own";
-    }
-  }
+  const std::vector<SceneSpec> scenes = loadReportScenes(in.sceneFiles, in.tolerances);
   const Document object = requireKind(in.objectFile, "poise-object");
   const ObjectSpec objectSpec{object.scene.bodies.front(), object.scene.baseDirectory};
-  std::vector<ml::DiffusionModel> models;
-  for (const auto& s : scenes) {
-    const std::string file = (std::filesystem::path(modelDir) / (s.name + "-out.pt")).string();
-    if (!std::filesystem::exists(file)) {
-      throw UsageError("--models: " + file + " does not exist; the folder needs one leave-one-out model per scene, "
-                       "named <scene>-out.pt (train it with `poise --no-gui train --exclude-scene " + s.name + "`)");
-    }
-    models.push_back(ml::DiffusionModel::load(file));
-    applyDevice(models.back(), cl);
-    requireSteps(models.back(), cl, file);
-    if (models.back().metadata().excludedScene != s.name) {
-      throw UsageError(file + ": this model was trained with \"" + models.back().metadata().excludedScene +
-                       "\" left out, not \"" + s.name + "\"; a leave-one-out report needs the model that never saw " + s.name);
-    }
-    in.modelFiles.push_back(file);
-  }
+  const std::vector<ml::DiffusionModel> models = loadLeaveOneOutModels(cl, scenes, modelDir, in.modelFiles);
   eo.validity.pyramid = eo.clouds.pyramid;
   eo.validity.engine = eo.clouds.engine;
   eo.validity.threads = eo.sampling.threads;
