@@ -118,12 +118,8 @@ std::string shellWords(const std::vector<std::string>& words) {
   return s;
 }
 
-std::string bashCompletion() {
-  const std::vector<Documented> docs = documentedCommands();
-  std::ostringstream b;
-  b << "# bash completion for poise " << kVersion
-    << ", made by `poise --no-gui completion bash` from its commands' option tables\n\n";
-  // the words each command takes, and which options take which values
+// _poise_options: the words each command takes
+void writeOptionsFunction(std::ostream& b, const std::vector<Documented>& docs) {
   b << "_poise_options() {\n  case \"$1\" in\n";
   for (const Documented& d : docs) {
     std::vector<std::string> names;
@@ -132,12 +128,15 @@ std::string bashCompletion() {
     b << "    \"" << d.words << "\") echo \"" << shellWords(names) << "\" ;;\n";
   }
   b << "  esac\n}\n\n";
+}
+
+// _poise_values: the values of the options that list them
+void writeValuesFunction(std::ostream& b, const std::vector<Documented>& docs) {
   b << "# the values of one option, and status 0, when they are listed: fixed words, or the shipped names\n"
        "# (files too); else status 1 (a file or a number follows)\n"
        "_poise_values() {\n  case \"$1 $2\" in\n";
   const std::string objects = shellWords(shippedNames(DataKind::Object));
   const std::string models = shellWords(shippedNames(DataKind::Model));
-  const std::string scenes = shellWords(shippedNames(DataKind::Scene));
   for (const Documented& d : docs) {
     for (const OptionSpec& o : d.spec.options) {
       std::string values;
@@ -155,6 +154,11 @@ std::string bashCompletion() {
     }
   }
   b << "    *) return 1 ;;\n  esac\n}\n\n";
+}
+
+// _poise: the completion itself (commands, subcommands, options, their values, scene names, files)
+void writeCompletionFunction(std::ostream& b, const std::vector<Documented>& docs) {
+  const std::string scenes = shellWords(shippedNames(DataKind::Scene));
   std::set<std::string> first, takesScene;
   std::map<std::string, std::string> second;
   for (const Documented& d : docs) {
@@ -218,6 +222,16 @@ std::string bashCompletion() {
        "  return 0\n"
        "}\n\n"
        "complete -o default -F _poise poise poise-full\n";
+}
+
+std::string bashCompletion() {
+  const std::vector<Documented> docs = documentedCommands();
+  std::ostringstream b;
+  b << "# bash completion for poise " << kVersion
+    << ", made by `poise --no-gui completion bash` from its commands' option tables\n\n";
+  writeOptionsFunction(b, docs);
+  writeValuesFunction(b, docs);
+  writeCompletionFunction(b, docs);
   return b.str();
 }
 
