@@ -112,6 +112,8 @@ class DecoupledEngine final : public RobustnessEngine {
  private:
   explicit DecoupledEngine(std::shared_ptr<const Prepared> prepared);
   void slip(const RobustnessQuery& q, DecoupledExplanation* out);
+  void topple(const RobustnessQuery& q, DecoupledExplanation* out) const;
+  void rotationalSlip(const RobustnessQuery& q, DecoupledExplanation* out) const;
   void check(const RobustnessQuery& q, DecoupledExplanation* out);
   std::shared_ptr<const Prepared> prepared_;
   std::unique_ptr<detail::LoadHull> hull_;          // with a check: this clone's hull LPs, made on first use

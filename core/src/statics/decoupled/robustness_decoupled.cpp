@@ -172,6 +172,94 @@ void DecoupledEngine::slip(const RobustnessQuery& q, DecoupledExplanation* out) 
   }
 }
 
+// toppling: resisting torque / moment of the push about the axis, over every unblocked candidate, and
+// resisting power / power of the push over the four-bar linkages (q's direction is a unit vector)
+void DecoupledEngine::topple(const RobustnessQuery& q, DecoupledExplanation* out) const {
+  const Prepared& p = *prepared_;
+  out->topple = kInf;
+  const detail::ToppleSet& set = p.topple[static_cast<std::size_t>(q.body)];
+  const detail::ToppleCandidate* best = nullptr;
+  for (const auto& c : set.candidates) {
+    const double arm = c.u.dot((q.p_W - c.o).cross(q.e_W));
+    if (arm <= 1e-12) continue;  // the push does not drive this rotation
+    // a twist: the push's part along the axis presses the group onto one side of its cut (or lifts it off
+    // its only side), and that side's friction grows (or shrinks) with its normal forces, F·(−e·a) / N of
+    // them per newton
+    double pressing = 0;
+    if (p.options.pressedTwist) {
+      const detail::ToppleCandidate::TwistSide* side = nullptr;
+      for (const auto& s : c.twistSides) {
+        if (s.into.dot(q.e_W) < 0) side = &s;  // pressed onto this side
+      }
+      if (!side && c.twistSides.size() == 1) side = &c.twistSides.front();  // lifted off its only side
+      if (side && side->normalForce > 0) pressing = side->into.dot(q.e_W) * side->friction / side->normalForce;
+    }
+    if (arm + pressing <= 1e-12) continue;  // pressed harder than it is driven: this twist never starts
+    const double r = c.resist / (arm + pressing);
+    if (r < out->topple) {
+      out->topple = r;
+      best = &c;
+    }
+  }
+  const detail::LinkageCandidate* bestLinkage = nullptr;
+  for (const auto& c : set.linkages) {
+    const double arm = q.e_W.dot(c.pushed.at(q.p_W));  // power of the unit push
+    if (arm <= 1e-12) continue;
+    const double r = c.resist / arm;
+    if (r < out->topple) {
+      out->topple = r;
+      bestLinkage = &c;
+    }
+  }
+  if (bestLinkage) {
+    out->toppleBodies = bestLinkage->bodies;
+    const detail::Twist& t = bestLinkage->pushed;
+    // the pushed body's own axis, the points whose velocity is along ω (the fastest rate is 1 rad/s, so
+    // a smaller ω is a translation)
+    if (t.omega.norm() > 1e-12) {
+      out->axisPoint = t.ref + t.omega.cross(t.v) / t.omega.squaredNorm();
+      out->axisDirection = t.omega.normalized();
+    }
+    out->axisKind = "four-bar linkage";
+    out->slidingContacts = bestLinkage->sliding;
+    out->draggingContacts = bestLinkage->dragging;
+  } else if (best) {
+    out->toppleBodies = set.groups[static_cast<std::size_t>(best->group)];
+    out->axisPoint = best->o;
+    out->axisDirection = best->u;
+    out->axisKind = best->normalAxis ? "normal" : "hull edge";
+    out->slidingContacts = best->sliding;
+    out->draggingContacts = best->dragging;
+  }
+}
+
+// the pushed body alone, and the group the translation cut moves, each turning on its own cut
+void DecoupledEngine::rotationalSlip(const RobustnessQuery& q, DecoupledExplanation* out) const {
+  const Prepared& p = *prepared_;
+  const StaticsModel& m = *p.model;
+  out->rotation = kInf;
+  if (p.options.rotationalSlip) {
+    const auto consider = [&](const detail::RotationPlane& plane, const std::vector<int>& group) {
+      const detail::RotationalSlip r = detail::rotationalSlip(plane, q.p_W, q.e_W);
+      if (r.value < out->rotation) {
+        out->rotation = r.value;
+        out->rotationBodies = group;
+        out->rotationCentre = r.centre;
+        out->rotationAxis = r.axis;
+      }
+    };
+    consider(p.rotation[static_cast<std::size_t>(q.body)], {q.body});
+    if (out->slipBodies.size() > 1) {
+      std::vector<char> in(m.bodies.size(), 0);
+      for (int b : out->slipBodies) in[static_cast<std::size_t>(b)] = 1;
+      consider(detail::prepareRotationPlane(detail::contactsBetween(
+                   m, p.forces, p.firstContact, [&](int b) { return in[static_cast<std::size_t>(b)] != 0; },
+                   [&](int b) { return in[static_cast<std::size_t>(b)] == 0; })),
+               out->slipBodies);
+    }
+  }
+}
+
 DecoupledExplanation DecoupledEngine::explain(const RobustnessQuery& q) {
   const Prepared& p = *prepared_;
   const StaticsModel& m = *p.model;
@@ -186,85 +274,8 @@ DecoupledExplanation DecoupledEngine::explain(const RobustnessQuery& q) {
   }
   const RobustnessQuery unit{q.body, q.p_W, q.e_W.normalized()};
   slip(unit, &out);
-  // toppling: resisting torque / moment of the push about the axis, over every unblocked candidate, and
-  // resisting power / power of the push over the four-bar linkages
-  out.topple = kInf;
-  const detail::ToppleSet& set = p.topple[static_cast<std::size_t>(q.body)];
-  const detail::ToppleCandidate* best = nullptr;
-  for (const auto& c : set.candidates) {
-    const double arm = c.u.dot((unit.p_W - c.o).cross(unit.e_W));
-    if (arm <= 1e-12) continue;  // the push does not drive this rotation
-    // a twist: the push's part along the axis presses the group onto one side of its cut (or lifts it off
-    // its only side), and that side's friction grows (or shrinks) with its normal forces, F·(−e·a) / N of
-    // them per newton
-    double pressing = 0;
-    if (p.options.pressedTwist) {
-      const detail::ToppleCandidate::TwistSide* side = nullptr;
-      for (const auto& s : c.twistSides) {
-        if (s.into.dot(unit.e_W) < 0) side = &s;  // pressed onto this side
-      }
-      if (!side && c.twistSides.size() == 1) side = &c.twistSides.front();  // lifted off its only side
-      if (side && side->normalForce > 0) pressing = side->into.dot(unit.e_W) * side->friction / side->normalForce;
-    }
-    if (arm + pressing <= 1e-12) continue;  // pressed harder than it is driven: this twist never starts
-    const double r = c.resist / (arm + pressing);
-    if (r < out.topple) {
-      out.topple = r;
-      best = &c;
-    }
-  }
-  const detail::LinkageCandidate* bestLinkage = nullptr;
-  for (const auto& c : set.linkages) {
-    const double arm = unit.e_W.dot(c.pushed.at(unit.p_W));  // power of the unit push
-    if (arm <= 1e-12) continue;
-    const double r = c.resist / arm;
-    if (r < out.topple) {
-      out.topple = r;
-      bestLinkage = &c;
-    }
-  }
-  if (bestLinkage) {
-    out.toppleBodies = bestLinkage->bodies;
-    const detail::Twist& t = bestLinkage->pushed;
-    // the pushed body's own axis, the points whose velocity is along ω (the fastest rate is 1 rad/s, so
-    // a smaller ω is a translation)
-    if (t.omega.norm() > 1e-12) {
-      out.axisPoint = t.ref + t.omega.cross(t.v) / t.omega.squaredNorm();
-      out.axisDirection = t.omega.normalized();
-    }
-    out.axisKind = "four-bar linkage";
-    out.slidingContacts = bestLinkage->sliding;
-    out.draggingContacts = bestLinkage->dragging;
-  } else if (best) {
-    out.toppleBodies = set.groups[static_cast<std::size_t>(best->group)];
-    out.axisPoint = best->o;
-    out.axisDirection = best->u;
-    out.axisKind = best->normalAxis ? "normal" : "hull edge";
-    out.slidingContacts = best->sliding;
-    out.draggingContacts = best->dragging;
-  }
-  out.rotation = kInf;
-  if (p.options.rotationalSlip) {
-    // the pushed body alone, and the group the translation cut moves, each turning on its own cut
-    const auto consider = [&](const detail::RotationPlane& plane, const std::vector<int>& group) {
-      const detail::RotationalSlip r = detail::rotationalSlip(plane, unit.p_W, unit.e_W);
-      if (r.value < out.rotation) {
-        out.rotation = r.value;
-        out.rotationBodies = group;
-        out.rotationCentre = r.centre;
-        out.rotationAxis = r.axis;
-      }
-    };
-    consider(p.rotation[static_cast<std::size_t>(q.body)], {q.body});
-    if (out.slipBodies.size() > 1) {
-      std::vector<char> in(m.bodies.size(), 0);
-      for (int b : out.slipBodies) in[static_cast<std::size_t>(b)] = 1;
-      consider(detail::prepareRotationPlane(detail::contactsBetween(
-                   m, p.forces, p.firstContact, [&](int b) { return in[static_cast<std::size_t>(b)] != 0; },
-                   [&](int b) { return in[static_cast<std::size_t>(b)] == 0; })),
-               out.slipBodies);
-    }
-  }
+  topple(unit, &out);
+  rotationalSlip(unit, &out);
   out.result.value = std::min({out.slip, out.rotation, out.topple});
   if (std::isfinite(out.result.value)) {
     out.result.mode = out.slip <= out.result.value ? "slip" : out.rotation <= out.result.value ? "rotational slip" : "topple";
