@@ -267,6 +267,54 @@ int simulate(const std::vector<std::string>& args, std::ostream& out, std::ostre
   return r.verdict == sim::SimulationVerdict::Settled ? kSuccess : kTaskFailed;
 }
 
+namespace {
+
+// compare-simulator's agreement per scene
+Json agreementPerScene(const sim::AgreementReport& r, const std::vector<std::string>& files) {
+  Json perScene = Json::array();
+  for (std::size_t s = 0; s < files.size(); ++s) {
+    std::size_t n = 0, agree = 0, stable = 0, settled = 0, diverged = 0;
+    for (const auto& c : r.cases) {
+      if (c.scene != s) continue;
+      ++n;
+      agree += c.agree;
+      stable += c.statics;
+      settled += c.simulation.verdict == sim::SimulationVerdict::Settled;
+      diverged += c.simulation.verdict == sim::SimulationVerdict::Diverged;
+    }
+    perScene.push_back({{"scene", files[s]},
+                        {"placements", n},
+                        {"agree", agree},
+                        {"agreement", n ? static_cast<double>(agree) / static_cast<double>(n) : 0.0},
+                        {"statics_stable", stable},
+                        {"simulator_settled", settled},
+                        {"simulator_diverged", diverged}});
+  }
+  return perScene;
+}
+
+// every case where Poise's verdict and MuJoCo's differ, with what explains it
+Json disagreementsJson(const sim::AgreementReport& r, const std::vector<std::string>& files,
+                       const sim::SimulationOptions& simulation) {
+  Json disagreements = Json::array();
+  for (std::size_t i = 0; i < r.cases.size(); ++i) {
+    const auto& c = r.cases[i];
+    if (c.agree) continue;
+    disagreements.push_back({{"case", i},
+                             {"scene", files[c.scene]},
+                             {"placement", poseJson(c.X_WO)},
+                             {"statics", c.statics ? "stable" : "unstable"},
+                             {"statics_unstable_body", c.staticsUnstableBody.empty() ? Json() : Json(c.staticsUnstableBody)},
+                             {"support_bodies", c.supportBodies},
+                             {"simulator", simulationJson(c.simulation, simulation)},
+                             {"support_margin", number(c.supportMargin)},
+                             {"flip_distance", c.flipDistance >= 0 ? Json(c.flipDistance) : Json()}});
+  }
+  return disagreements;
+}
+
+}  // namespace
+
 int compareSimulator(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   std::vector<OptionSpec> options = {
       {"object", "FILE", "object file (\"format\": \"poise-object\") or a shipped object's name", "cube"},
@@ -311,39 +359,6 @@ int compareSimulator(const std::vector<std::string>& args, std::ostream& out, st
       return kTaskFailed;
     }
   }
-  Json perScene = Json::array();
-  for (std::size_t s = 0; s < scenes.size(); ++s) {
-    std::size_t n = 0, agree = 0, stable = 0, settled = 0, diverged = 0;
-    for (const auto& c : r.cases) {
-      if (c.scene != s) continue;
-      ++n;
-      agree += c.agree;
-      stable += c.statics;
-      settled += c.simulation.verdict == sim::SimulationVerdict::Settled;
-      diverged += c.simulation.verdict == sim::SimulationVerdict::Diverged;
-    }
-    perScene.push_back({{"scene", files[s]},
-                        {"placements", n},
-                        {"agree", agree},
-                        {"agreement", n ? static_cast<double>(agree) / static_cast<double>(n) : 0.0},
-                        {"statics_stable", stable},
-                        {"simulator_settled", settled},
-                        {"simulator_diverged", diverged}});
-  }
-  Json disagreements = Json::array();
-  for (std::size_t i = 0; i < r.cases.size(); ++i) {
-    const auto& c = r.cases[i];
-    if (c.agree) continue;
-    disagreements.push_back({{"case", i},
-                             {"scene", files[c.scene]},
-                             {"placement", poseJson(c.X_WO)},
-                             {"statics", c.statics ? "stable" : "unstable"},
-                             {"statics_unstable_body", c.staticsUnstableBody.empty() ? Json() : Json(c.staticsUnstableBody)},
-                             {"support_bodies", c.supportBodies},
-                             {"simulator", simulationJson(c.simulation, ao.simulation)},
-                             {"support_margin", number(c.supportMargin)},
-                             {"flip_distance", c.flipDistance >= 0 ? Json(c.flipDistance) : Json()}});
-  }
   const double agreement = r.cases.empty() ? 0.0 : static_cast<double>(r.agreeing()) / static_cast<double>(r.cases.size());
   Json j;
   j["object"] = objectFile;
@@ -353,8 +368,8 @@ int compareSimulator(const std::vector<std::string>& args, std::ostream& out, st
   j["agree"] = r.agreeing();
   j["agreement"] = agreement;
   j["mujoco"] = mujocoSettingsJson(ao.simulation);
-  j["scenes"] = perScene;
-  j["disagreements"] = disagreements;
+  j["scenes"] = agreementPerScene(r, files);
+  j["disagreements"] = disagreementsJson(r, files, ao.simulation);
   j["time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   out << j.dump(2) << "\n";
   if (const auto path = cl.value("out")) {
