@@ -4,6 +4,7 @@
 // solve min ‖w‖ s.t. G w ≥ h exactly by Lawson–Hanson NNLS (Lawson & Hanson, ch. 23).
 #include <Eigen/Dense>
 #include <cmath>
+#include <optional>
 
 #include "poise/robustness_decoupled.h"
 #include "statics/decoupled/building_blocks.h"
@@ -91,54 +92,101 @@ std::vector<Eigen::Vector3d> pyramidFaces(const PointContact& c, const FrictionP
   return faces;
 }
 
-}  // namespace
+// the equilibrium rows E f = b: 6 per movable body (force; moment about its centre of mass), 3 columns per
+// contact; rowBase[i] is body i's first row (−1 for a fixed body)
+struct EquilibriumSystem {
+  std::vector<int> rowBase;
+  std::vector<const PointContact*> contacts;
+  std::vector<const ContactInterface*> owner;
+  Eigen::MatrixXd E;
+  Eigen::VectorXd rhs;
+};
 
-MinimumNormForces minimumNormForces(const StaticsModel& model, const FrictionPyramid& pyramid) {
-  MinimumNormForces out;
-  // equality rows: 6 per movable body (force; moment about its centre of mass), 3 columns per contact
-  std::vector<int> rowBase(model.bodies.size(), -1);
+EquilibriumSystem equilibriumSystem(const StaticsModel& model) {
+  EquilibriumSystem sys;
+  sys.rowBase.assign(model.bodies.size(), -1);
   int rows = 0;
   for (std::size_t i = 0; i < model.bodies.size(); ++i) {
     if (!model.bodies[i].fixed) {
-      rowBase[i] = rows;
+      sys.rowBase[i] = rows;
       rows += 6;
     }
   }
-  std::vector<const PointContact*> contacts;
-  std::vector<const ContactInterface*> owner;
   for (const auto& iface : model.interfaces) {
     for (const auto& c : iface.points) {
-      contacts.push_back(&c);
-      owner.push_back(&iface);
+      sys.contacts.push_back(&c);
+      sys.owner.push_back(&iface);
     }
   }
-  const Eigen::Index cols = 3 * static_cast<Eigen::Index>(contacts.size());
-  out.forces.assign(contacts.size(), Eigen::Vector3d::Zero());
-  if (rows == 0) {
-    out.feasible = true;
-    return out;
-  }
-  Eigen::MatrixXd E = Eigen::MatrixXd::Zero(rows, cols);
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(rows);
+  const Eigen::Index cols = 3 * static_cast<Eigen::Index>(sys.contacts.size());
+  sys.E = Eigen::MatrixXd::Zero(rows, cols);
+  sys.rhs = Eigen::VectorXd::Zero(rows);
   const Eigen::Vector3d g = model.settings.gravity;
   for (std::size_t i = 0; i < model.bodies.size(); ++i) {
-    if (rowBase[i] >= 0) rhs.segment<3>(rowBase[i]) = -model.bodies[i].mass * g;
+    if (sys.rowBase[i] >= 0) sys.rhs.segment<3>(sys.rowBase[i]) = -model.bodies[i].mass * g;
   }
   auto cross = [](const Eigen::Vector3d& r) {
     Eigen::Matrix3d X;
     X << 0, -r.z(), r.y(), r.z(), 0, -r.x(), -r.y(), r.x(), 0;
     return X;
   };
-  for (std::size_t k = 0; k < contacts.size(); ++k) {
+  for (std::size_t k = 0; k < sys.contacts.size(); ++k) {
     const Eigen::Index col = 3 * static_cast<Eigen::Index>(k);
-    for (int body : {owner[k]->b, owner[k]->a}) {
-      const int base = rowBase[static_cast<std::size_t>(body)];
+    for (int body : {sys.owner[k]->b, sys.owner[k]->a}) {
+      const int base = sys.rowBase[static_cast<std::size_t>(body)];
       if (base < 0) continue;
-      const double sign = body == owner[k]->b ? 1.0 : -1.0;
-      E.block<3, 3>(base, col) += sign * Eigen::Matrix3d::Identity();
-      E.block<3, 3>(base + 3, col) +=
-          sign * cross(contacts[k]->p_W - model.bodies[static_cast<std::size_t>(body)].com_W);
+      const double sign = body == sys.owner[k]->b ? 1.0 : -1.0;
+      sys.E.block<3, 3>(base, col) += sign * Eigen::Matrix3d::Identity();
+      sys.E.block<3, 3>(base + 3, col) +=
+          sign * cross(sys.contacts[k]->p_W - model.bodies[static_cast<std::size_t>(body)].com_W);
     }
+  }
+  return sys;
+}
+
+// the friction pyramids' rows C f ≥ 0, one per face of each contact's pyramid
+Eigen::MatrixXd pyramidRows(const std::vector<const PointContact*>& contacts, const FrictionPyramid& pyramid) {
+  std::vector<Eigen::Vector3d> faceRows;
+  std::vector<std::size_t> faceContact;
+  for (std::size_t k = 0; k < contacts.size(); ++k) {
+    for (const auto& c : pyramidFaces(*contacts[k], pyramid)) {
+      faceRows.push_back(c);
+      faceContact.push_back(k);
+    }
+  }
+  const Eigen::Index m = static_cast<Eigen::Index>(faceRows.size());
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(m, 3 * static_cast<Eigen::Index>(contacts.size()));
+  for (Eigen::Index r = 0; r < m; ++r)
+    C.block<1, 3>(r, 3 * static_cast<Eigen::Index>(faceContact[r])) = faceRows[r].transpose();
+  return C;
+}
+
+// least distance: the smallest w with G w ≥ h, from NNLS on [Gᵀ; hᵀ] u ≈ e_last; none when infeasible
+std::optional<Eigen::VectorXd> leastDistance(const Eigen::MatrixXd& G, const Eigen::VectorXd& h) {
+  const Eigen::Index n = G.cols();
+  Eigen::MatrixXd A(n + 1, G.rows());
+  A.topRows(n) = G.transpose();
+  A.row(n) = h.transpose();
+  Eigen::VectorXd target = Eigen::VectorXd::Zero(n + 1);
+  target[n] = 1;
+  const Eigen::VectorXd u = nnls(A, target);
+  const Eigen::VectorXd r = A * u - target;
+  if (std::abs(r[n]) < 1e-12) return std::nullopt;  // the rows are incompatible
+  return Eigen::VectorXd(-r.head(n) / r[n]);
+}
+
+}  // namespace
+
+MinimumNormForces minimumNormForces(const StaticsModel& model, const FrictionPyramid& pyramid) {
+  MinimumNormForces out;
+  const EquilibriumSystem sys = equilibriumSystem(model);
+  const Eigen::MatrixXd& E = sys.E;
+  const Eigen::VectorXd& rhs = sys.rhs;
+  const Eigen::Index cols = E.cols();
+  out.forces.assign(sys.contacts.size(), Eigen::Vector3d::Zero());
+  if (E.rows() == 0) {
+    out.feasible = true;
+    return out;
   }
   // f = f_p + N w with f_p the minimum-norm solution of E f = b (in the row space, orthogonal to N)
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(E, Eigen::ComputeFullU | Eigen::ComputeFullV);
@@ -151,41 +199,19 @@ MinimumNormForces minimumNormForces(const StaticsModel& model, const FrictionPyr
   const double weightScale = std::max(1e-12, rhs.norm());
   if ((E * fp - rhs).norm() > 1e-8 * weightScale) return out;  // gravity not in the span of contact wrenches
   const Eigen::MatrixXd N = svd.matrixV().rightCols(cols - rank);
-  // pyramid rows C f ≥ 0  →  (C N) w ≥ −C f_p
-  std::vector<Eigen::Vector3d> faceRows;
-  std::vector<std::size_t> faceContact;
-  for (std::size_t k = 0; k < contacts.size(); ++k) {
-    for (const auto& c : pyramidFaces(*contacts[k], pyramid)) {
-      faceRows.push_back(c);
-      faceContact.push_back(k);
-    }
-  }
-  const Eigen::Index m = static_cast<Eigen::Index>(faceRows.size());
-  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(m, cols);
-  for (Eigen::Index r = 0; r < m; ++r)
-    C.block<1, 3>(r, 3 * static_cast<Eigen::Index>(faceContact[r])) = faceRows[r].transpose();
-  // least distance: min ‖w‖ s.t. G w ≥ h, from NNLS on [Gᵀ; hᵀ] u ≈ e_last
-  const Eigen::MatrixXd G = C * N;
-  const Eigen::VectorXd h = -(C * fp) / weightScale;  // scaled to unit weight for conditioning
-  const Eigen::Index n = G.cols();
-  Eigen::MatrixXd A(n + 1, m);
-  A.topRows(n) = G.transpose();
-  A.row(n) = h.transpose();
-  Eigen::VectorXd target = Eigen::VectorXd::Zero(n + 1);
-  target[n] = 1;
-  const Eigen::VectorXd u = nnls(A, target);
-  const Eigen::VectorXd r = A * u - target;
-  if (std::abs(r[n]) < 1e-12) return out;  // the pyramid rows are incompatible: no equilibrium
-  const Eigen::VectorXd w = -r.head(n) / r[n] * weightScale;
-  const Eigen::VectorXd f = fp + N * w;
+  // pyramid rows C f ≥ 0  →  (C N) w ≥ −C f_p, scaled to unit weight for conditioning
+  const Eigen::MatrixXd C = pyramidRows(sys.contacts, pyramid);
+  const std::optional<Eigen::VectorXd> w = leastDistance(C * N, -(C * fp) / weightScale);
+  if (!w) return out;  // no equilibrium within the pyramids
+  const Eigen::VectorXd f = fp + N * (*w * weightScale);
   if ((C * f).minCoeff() < -1e-7 * weightScale) return out;
-  for (std::size_t k = 0; k < contacts.size(); ++k) out.forces[k] = f.segment<3>(3 * static_cast<Eigen::Index>(k));
+  for (std::size_t k = 0; k < sys.contacts.size(); ++k) out.forces[k] = f.segment<3>(3 * static_cast<Eigen::Index>(k));
   const Eigen::VectorXd residual = E * f - rhs;
-  const double gNorm = std::max(g.norm(), 1e-12);
+  const double gNorm = std::max(model.settings.gravity.norm(), 1e-12);
   for (std::size_t i = 0; i < model.bodies.size(); ++i) {
-    if (rowBase[i] < 0) continue;
+    if (sys.rowBase[i] < 0) continue;
     const double weight = std::max(model.bodies[i].mass * gNorm, 1e-12);
-    out.maxResidual = std::max(out.maxResidual, residual.segment<6>(rowBase[i]).norm() / weight);
+    out.maxResidual = std::max(out.maxResidual, residual.segment<6>(sys.rowBase[i]).norm() / weight);
   }
   out.feasible = true;
   return out;
