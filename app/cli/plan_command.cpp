@@ -65,28 +65,35 @@ Json seededPlanJson(std::uint64_t seed, const PlanResult& r, const Planner& plan
   return j;
 }
 
+// `plan`'s declaration: its usage, summary and options (--help, the manual, completion)
+CommandLine planCommandLine() {
+  return CommandLine(
+      "plan <scene.json> [--object cube] [--seed S] [--count N] [--variant robust|uniform] --out <file>",
+      "Runs the expert planner (Nadeau & Kelly, T-RO 2025; docs/planner.md): each iteration draws two\n"
+      "scene surface points weighted by their robustness (capped, the cap falling so that sampling\n"
+      "drifts to uniform), two object points whose joining line passes closest to the centre of mass,\n"
+      "mates them with opposing normals and validates the pose; it stops at the first valid pose.\n"
+      "Writes the pose (position, quaternion x, y, z, w, the 9-D vector), its validity report and the\n"
+      "planner statistics as JSON (also to stdout). Exit 0 with a valid pose, 1 if none was found: then\n"
+      "the report is on stdout only and --out is not written (a file already there is kept).\n"
+      "--count N runs the planner N times in one process, with seeds S, S+1, …: one JSON line per run\n"
+      "(its \"seed\" and \"success\" included) on stdout as each finishes, and all of them in --out as\n"
+      "JSON Lines; exit 0 when every run ended, found or not (the summary on stderr).\n"
+      "--simulate adds MuJoCo's verdict on each pose found (`simulate`) as \"simulation\".",
+      plannerOptions([] {
+        std::vector<OptionSpec> o = {
+            {"object", "FILE", "object file (\"format\": \"poise-object\") or a shipped object's name", "cube"},
+            {"seed", "S", "planner seed", "0"},
+            {"count", "N", "runs with seeds S, S+1, …, as JSON Lines", "1"},
+            {"out", "FILE", "output JSON (written atomically)", ""}};
+        for (const auto& s : simulateOptions()) o.push_back(s);
+        return o;
+      }()),
+      1, 1);
+}
+
 int plan(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  CommandLine cl("plan <scene.json> [--object cube] [--seed S] [--count N] [--variant robust|uniform] --out <file>",
-                 "Runs the expert planner (Nadeau & Kelly, T-RO 2025; docs/planner.md): each iteration draws two\n"
-                 "scene surface points weighted by their robustness (capped, the cap falling so that sampling\n"
-                 "drifts to uniform), two object points whose joining line passes closest to the centre of mass,\n"
-                 "mates them with opposing normals and validates the pose; it stops at the first valid pose.\n"
-                 "Writes the pose (position, quaternion x, y, z, w, the 9-D vector), its validity report and the\n"
-                 "planner statistics as JSON (also to stdout). Exit 0 with a valid pose, 1 if none was found: then\n"
-                 "the report is on stdout only and --out is not written (a file already there is kept).\n"
-                 "--count N runs the planner N times in one process, with seeds S, S+1, …: one JSON line per run\n"
-                 "(its \"seed\" and \"success\" included) on stdout as each finishes, and all of them in --out as\n"
-                 "JSON Lines; exit 0 when every run ended, found or not (the summary on stderr).\n"
-                 "--simulate adds MuJoCo's verdict on each pose found (`simulate`) as \"simulation\".",
-                 plannerOptions([] {
-                   std::vector<OptionSpec> o = {{"object", "FILE", "object file (\"format\": \"poise-object\") or a shipped object's name", "cube"},
-                                                {"seed", "S", "planner seed", "0"},
-                                                {"count", "N", "runs with seeds S, S+1, …, as JSON Lines", "1"},
-                                                {"out", "FILE", "output JSON (written atomically)", ""}};
-                   for (const auto& s : simulateOptions()) o.push_back(s);
-                   return o;
-                 }()),
-                 1, 1);
+  CommandLine cl = planCommandLine();
   if (!cl.parse(args)) {
     out << cl.help();
     return kSuccess;
