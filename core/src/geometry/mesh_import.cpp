@@ -157,50 +157,40 @@ std::string offCountProblem(const std::string& head, std::uintmax_t fileSize) {
   return problem;
 }
 
-}  // namespace
+// reads the head of the file and checks a PLY header or OFF counts against the file's size before assimp,
+// which would allocate what they claim; false (with the error) when the file cannot be read or lies
+bool probeMeshFile(const std::string& path, Diagnostics& diag, const std::string& where, const std::string& diagPath) {
+  std::ifstream probe(path, std::ios::binary);
+  if (!probe) {
+    diag.error(where, diagPath, "cannot read mesh file \"" + path + "\": " + std::strerror(errno) +
+                                    ". Check the path (relative paths start at the scene file's folder).");
+    return false;
+  }
+  std::string head(4096, '\0');
+  probe.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(probe.gcount()));
+  // assimp takes a file for PLY by its extension or a first word "ply" in any case
+  std::string magic = head.substr(0, 3);
+  for (char& c : magic) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const bool ply = magic == "ply" || ext == ".ply";
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (!ec && (ply || ext == ".off")) {
+    const std::string problem = ply ? plyHeaderProblem(head, size) : offCountProblem(head, size);
+    if (!problem.empty()) {
+      diag.error(where, diagPath, "mesh file \"" + path + "\" is not a readable " + (ply ? "PLY" : "OFF") +
+                                      " file: " + problem);
+      return false;
+    }
+  }
+  return true;
+}
 
-std::optional<MeshImport> importMesh(const std::string& path, Diagnostics& diag, const std::string& diagFile,
-                                     const std::string& diagPath) {
-  const std::string where = diagFile.empty() ? path : diagFile;
-  {
-    std::ifstream probe(path, std::ios::binary);
-    if (!probe) {
-      diag.error(where, diagPath, "cannot read mesh file \"" + path + "\": " + std::strerror(errno) +
-                                      ". Check the path (relative paths start at the scene file's folder).");
-      return std::nullopt;
-    }
-    std::string head(4096, '\0');
-    probe.read(head.data(), static_cast<std::streamsize>(head.size()));
-    head.resize(static_cast<std::size_t>(probe.gcount()));
-    // assimp takes a file for PLY by its extension or a first word "ply" in any case
-    std::string magic = head.substr(0, 3);
-    for (char& c : magic) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    std::string ext = std::filesystem::path(path).extension().string();
-    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    const bool ply = magic == "ply" || ext == ".ply";
-    std::error_code ec;
-    const std::uintmax_t size = std::filesystem::file_size(path, ec);
-    if (!ec && (ply || ext == ".off")) {
-      const std::string problem = ply ? plyHeaderProblem(head, size) : offCountProblem(head, size);
-      if (!problem.empty()) {
-        diag.error(where, diagPath, "mesh file \"" + path + "\" is not a readable " + (ply ? "PLY" : "OFF") +
-                                        " file: " + problem);
-        return std::nullopt;
-      }
-    }
-  }
-  Assimp::Importer importer;
-  // coordinates are used as written (Poise is z up): no Y-up conversion of COLLADA files
-  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
-  const aiScene* scene = importer.ReadFile(
-      // ValidateDataStructure first: assimp rejects a broken scene instead of aborting in a later step; polygons
-      // are triangulated here (collect), not by assimp's step, which aborts on some malformed faces (fuzzing)
-      path, aiProcess_ValidateDataStructure | aiProcess_JoinIdenticalVertices);
-  if (!scene || !scene->mRootNode) {
-    diag.error(where, diagPath, "cannot import mesh file \"" + path + "\": " + importer.GetErrorString() +
-                                    ". Supported: OBJ, STL, PLY, glTF/GLB, DAE, OFF, 3DS and other assimp formats.");
-    return std::nullopt;
-  }
+// the import's vertex and triangle counts within the input limits (else the error)
+bool withinMeshLimits(const aiScene* scene, const std::string& path, Diagnostics& diag, const std::string& where,
+                      const std::string& diagPath) {
   std::size_t vertices = 0, triangles = 0;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     vertices += scene->mMeshes[m]->mNumVertices;
@@ -217,8 +207,30 @@ std::optional<MeshImport> importMesh(const std::string& path, Diagnostics& diag,
                                        : aboveLimit(triangles, limits.meshTriangles, raisedInputLimits().meshTriangles,
                                                     "triangles")) +
                                     " (or simplify the mesh: contacts use its convex hull)");
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::optional<MeshImport> importMesh(const std::string& path, Diagnostics& diag, const std::string& diagFile,
+                                     const std::string& diagPath) {
+  const std::string where = diagFile.empty() ? path : diagFile;
+  if (!probeMeshFile(path, diag, where, diagPath)) return std::nullopt;
+  Assimp::Importer importer;
+  // coordinates are used as written (Poise is z up): no Y-up conversion of COLLADA files
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
+  const aiScene* scene = importer.ReadFile(
+      // ValidateDataStructure first: assimp rejects a broken scene instead of aborting in a later step; polygons
+      // are triangulated here (collect), not by assimp's step, which aborts on some malformed faces (fuzzing)
+      path, aiProcess_ValidateDataStructure | aiProcess_JoinIdenticalVertices);
+  if (!scene || !scene->mRootNode) {
+    diag.error(where, diagPath, "cannot import mesh file \"" + path + "\": " + importer.GetErrorString() +
+                                    ". Supported: OBJ, STL, PLY, glTF/GLB, DAE, OFF, 3DS and other assimp formats.");
     return std::nullopt;
   }
+  if (!withinMeshLimits(scene, path, diag, where, diagPath)) return std::nullopt;
   MeshImport result;
   std::map<VertexKey, int> weld;
   std::string bad;
