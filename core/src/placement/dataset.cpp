@@ -230,32 +230,45 @@ Json coverageJson(const std::vector<Json>& placements, const Planner& planner) {
   return out;
 }
 
-// all units present: merged placements, clouds, scene copies and the manifest
-void finalize(const DatasetConfig& c, const Inputs& in, const std::string& outDir, const std::vector<Unit>& units,
-              std::vector<std::unique_ptr<Planner>>& planners, double runSeconds) {
+// the units' placement records merged in order, as CSV and JSON Lines, with each scene's records and its
+// planner time and iterations (from the units' timing files, informative only)
+struct MergedUnits {
   std::string csv = "scene,index,x,y,z,qx,qy,qz,qw,r00,r10,r20,r01,r11,r21,iterations,attempts,support\n";
   std::string jsonl;
-  std::vector<std::vector<Json>> perScene(in.scenes.size());
-  std::vector<double> sceneSeconds(in.scenes.size(), 0.0);
-  std::vector<long> sceneIterations(in.scenes.size(), 0);
+  std::vector<std::vector<Json>> perScene;
+  std::vector<double> sceneSeconds;
+  std::vector<long> sceneIterations;
+};
+
+// line `line` of a unit file as a placement record (InputError naming the file when it is not one)
+Json placementRecord(const std::string& text, const std::string& file, int line) {
+  try {
+    Json p = Json::parse(text);
+    for (const auto* key : {"scene", "index", "position", "quaternion", "vector9", "iterations", "attempts", "support"}) {
+      if (!p.contains(key)) throw std::invalid_argument(std::string("no \"") + key + "\"");
+    }
+    return p;
+  } catch (const std::exception& e) {
+    const std::string why = dynamic_cast<const Json::parse_error*>(&e) ? "not valid JSON: truncated?" : e.what();
+    throw InputError(file, "line " + std::to_string(line) + " is not a placement record (" + why +
+                               "): the file is corrupt. Delete it and run the same command again to remake it.");
+  }
+}
+
+MergedUnits mergeUnits(const std::vector<Unit>& units, std::size_t scenes) {
+  MergedUnits merged;
+  merged.perScene.resize(scenes);
+  merged.sceneSeconds.assign(scenes, 0.0);
+  merged.sceneIterations.assign(scenes, 0);
   for (const auto& u : units) {
     const std::string text = readFile(u.file);
     std::size_t start = 0;
     for (int line = 1; start < text.size(); ++line) {
       const auto eol = text.find('\n', start);
-      Json p;
-      try {
-        p = Json::parse(text.substr(start, eol - start));
-        for (const auto* key : {"scene", "index", "position", "quaternion", "vector9", "iterations", "attempts", "support"}) {
-          if (!p.contains(key)) throw std::invalid_argument(std::string("no \"") + key + "\"");
-        }
-      } catch (const std::exception& e) {
-        const std::string why = dynamic_cast<const Json::parse_error*>(&e) ? "not valid JSON: truncated?" : e.what();
-        throw InputError(u.file, "line " + std::to_string(line) + " is not a placement record (" + why +
-                                     "): the file is corrupt. Delete it and run the same command again to remake it.");
-      }
+      const Json p = placementRecord(text.substr(start, eol - start), u.file, line);
       start = eol == std::string::npos ? text.size() : eol + 1;
-      jsonl += p.dump() + "\n";
+      merged.jsonl += p.dump() + "\n";
+      std::string& csv = merged.csv;
       csv += p["scene"].get<std::string>() + "," + std::to_string(p["index"].get<int>());
       for (const auto* key : {"position", "quaternion"}) {
         for (const auto& v : p[key]) csv += "," + exactText(v.get<double>());
@@ -263,16 +276,24 @@ void finalize(const DatasetConfig& c, const Inputs& in, const std::string& outDi
       for (std::size_t k = 3; k < 9; ++k) csv += "," + exactText(p["vector9"][k].get<double>());  // rotation columns
       csv += "," + std::to_string(p["iterations"].get<int>()) + "," + std::to_string(p["attempts"].get<int>()) + "," +
              p["support"].get<std::string>() + "\n";
-      perScene[u.scene].push_back(p);
+      merged.perScene[u.scene].push_back(p);
     }
     try {
       const Json t = Json::parse(readFile(u.file + ".timing.json"));
-      sceneSeconds[u.scene] += t["seconds"].get<double>();
-      sceneIterations[u.scene] += t["iterations"].get<long>();
+      merged.sceneSeconds[u.scene] += t["seconds"].get<double>();
+      merged.sceneIterations[u.scene] += t["iterations"].get<long>();
     } catch (const std::exception&) {
       // timing is informative only
     }
   }
+  return merged;
+}
+
+// all units present: merged placements, clouds, scene copies and the manifest
+void finalize(const DatasetConfig& c, const Inputs& in, const std::string& outDir, const std::vector<Unit>& units,
+              std::vector<std::unique_ptr<Planner>>& planners, double runSeconds) {
+  const MergedUnits merged = mergeUnits(units, in.scenes.size());
+  const std::vector<std::vector<Json>>& perScene = merged.perScene;
   Json manifest;
   manifest["format"] = "poise-dataset";
   manifest["version"] = kDatasetFormatVersion;
@@ -305,14 +326,14 @@ void finalize(const DatasetConfig& c, const Inputs& in, const std::string& outDi
   timing["last_run_s"] = runSeconds;
   Json perSceneTiming = Json::object();
   for (std::size_t s = 0; s < in.scenes.size(); ++s) {
-    perSceneTiming[in.scenes[s].name] = {{"planner_s", sceneSeconds[s]},
-                                         {"planner_iterations", sceneIterations[s]},
+    perSceneTiming[in.scenes[s].name] = {{"planner_s", merged.sceneSeconds[s]},
+                                         {"planner_iterations", merged.sceneIterations[s]},
                                          {"robustness_field_s", planners[s]->robustnessSeconds()}};
   }
   timing["per_scene"] = perSceneTiming;
   manifest["timing"] = timing;  // the only part of the folder that varies between identical runs
-  writeFileAtomically(outDir + "/placements.csv", csv);
-  writeFileAtomically(outDir + "/placements.jsonl", jsonl);
+  writeFileAtomically(outDir + "/placements.csv", merged.csv);
+  writeFileAtomically(outDir + "/placements.jsonl", merged.jsonl);
   writeFileAtomically(outDir + "/manifest.json", manifest.dump(2) + "\n");
 }
 
