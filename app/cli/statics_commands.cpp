@@ -297,8 +297,8 @@ int robustnessAtPoint(const CommandLine& cl, const FrictionPyramid& pyramid, con
   return kSuccess;
 }
 
-// robustness --points N --out: the heatmap field, into the surface or along a push field
-int robustnessHeatmap(const CommandLine& cl, const FrictionPyramid& pyramid, const std::string& file, std::ostream& err) {
+// --direction or --tilt: the pushes of the field (default: into the surface)
+PushField pushFieldFrom(const CommandLine& cl) {
   PushField push;
   if (cl.value("direction") && cl.value("tilt")) throw UsageError("--direction and --tilt: give one of them, not both");
   if (cl.value("direction")) {
@@ -312,6 +312,12 @@ int robustnessHeatmap(const CommandLine& cl, const FrictionPyramid& pyramid, con
     push.tiltDegrees = cl.real("tilt", 0, 0, 180, "degrees");
     push.seed = cl.seed("seed", 0);
   }
+  return push;
+}
+
+// robustness --points N --out: the heatmap field, into the surface or along a push field
+int robustnessHeatmap(const CommandLine& cl, const FrictionPyramid& pyramid, const std::string& file, std::ostream& err) {
+  const PushField push = pushFieldFrom(cl);
   const std::string outPath = cl.output("out");
   const Document doc = requireKind(file, "poise-scene");
   const StaticsModel model = compile(doc.scene);
