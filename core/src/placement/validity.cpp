@@ -24,6 +24,35 @@ bool boxesTouch(const Aabb& a, const Aabb& b, double grow) {
   return (a.min.array() <= b.max.array() + grow).all() && (b.min.array() <= a.max.array() + grow).all();
 }
 
+// the report's reasons, in the order a user reads them: penetration first, then what follows from it
+void explainInvalid(ValidityReport& r, bool touchesMovable, const SceneSettings& settings) {
+  if (!r.penetrationFree) {
+    r.reasons.push_back("penetrates " + r.penetratedBody + " by " + metres(r.maxPenetration) + " (tolerance " +
+                        metres(settings.penetrationTolerance) + ")");
+  }
+  // a penetrating placement is first of all that: what follows from it is said as a consequence, so that
+  // the reasons never contradict each other ("penetrates top" beside "not in contact")
+  const bool penetrating = !r.penetrationFree;
+  if (!r.inContact) {
+    if (r.contactBodies.empty() && penetrating) {
+      r.reasons.push_back("so no resting contact: inside " + r.penetratedBody + ", it meets no surface within the contact tolerance of " +
+                          metres(settings.contactTolerance));
+    } else if (r.contactBodies.empty()) {
+      r.reasons.push_back("not in contact: no body within the contact tolerance of " +
+                          metres(settings.contactTolerance));
+    } else if (touchesMovable) {
+      r.reasons.push_back("not supported by a movable body: it touches movable bodies only beside or above it "
+                          "(placement_on_fixed is false)");
+    } else {
+      r.reasons.push_back("not in contact with a movable body: touches only fixed bodies (placement_on_fixed is false)");
+    }
+  }
+  if (!r.stable) {
+    r.reasons.push_back(std::string(penetrating ? "so unstable as placed" : "unstable") + ": no contact forces balance " +
+                        (r.unstableBody.empty() ? std::string("the assembly") : r.unstableBody));
+  }
+}
+
 }  // namespace
 
 PlacementEvaluator::PlacementEvaluator(const SceneSpec& scene, const BodySpec& object,
@@ -91,7 +120,6 @@ ValidityReport PlacementEvaluator::evaluate(const Pose& X_WO, const ValidityOpti
   ValidityReport r;
   const StaticsModel model = placedModel(X_WO);
   const int objectIndex = static_cast<int>(model.bodies.size()) - 1;
-  const double penTol = scene_.settings.penetrationTolerance;
   for (const auto& p : model.penetrations) {
     if (p.b != objectIndex && p.a != objectIndex) continue;
     r.penetrationFree = false;
@@ -121,31 +149,7 @@ ValidityReport PlacementEvaluator::evaluate(const Pose& X_WO, const ValidityOpti
   r.unstableBody = stability.unstableBody;
   r.valid = r.penetrationFree && r.inContact && r.stable;
 
-  if (!r.penetrationFree) {
-    r.reasons.push_back("penetrates " + r.penetratedBody + " by " + metres(r.maxPenetration) + " (tolerance " +
-                        metres(penTol) + ")");
-  }
-  // a penetrating placement is first of all that: what follows from it is said as a consequence, so that
-  // the reasons never contradict each other ("penetrates top" beside "not in contact")
-  const bool penetrating = !r.penetrationFree;
-  if (!r.inContact) {
-    if (r.contactBodies.empty() && penetrating) {
-      r.reasons.push_back("so no resting contact: inside " + r.penetratedBody + ", it meets no surface within the contact tolerance of " +
-                          metres(scene_.settings.contactTolerance));
-    } else if (r.contactBodies.empty()) {
-      r.reasons.push_back("not in contact: no body within the contact tolerance of " +
-                          metres(scene_.settings.contactTolerance));
-    } else if (touchesMovable) {
-      r.reasons.push_back("not supported by a movable body: it touches movable bodies only beside or above it "
-                          "(placement_on_fixed is false)");
-    } else {
-      r.reasons.push_back("not in contact with a movable body: touches only fixed bodies (placement_on_fixed is false)");
-    }
-  }
-  if (!r.stable) {
-    r.reasons.push_back(std::string(penetrating ? "so unstable as placed" : "unstable") + ": no contact forces balance " +
-                        (r.unstableBody.empty() ? std::string("the assembly") : r.unstableBody));
-  }
+  explainInvalid(r, touchesMovable, scene_.settings);
 
   if (options.computeRobustness && r.stable) {
     std::vector<BodyGeometry> placed = sceneGeometry_;
