@@ -124,6 +124,39 @@ std::vector<double> GuidanceLoss::sceneShares(const Vector9d& x) const {
   return shares;
 }
 
+// the lateral term of one object point q (normal m): the nearest scene point i facing it (opposed normals,
+// within the gate along n_i) carries R̄_i and its tangential gradient ∇R̄_i (precomputed); J −= w (R̄_i +
+// ∇R̄_i · u), u the offset of q in i's tangent plane, so ∂J/∂t = −w ∇R̄_i: it never pushes a candidate into
+// or off its support, and it moves the position only (applied at the contact points it would tilt too)
+void GuidanceLoss::addLateral(const Eigen::Vector3d& q, const Eigen::Vector3d& m, const std::vector<int>& near,
+                              Eigen::Vector3d& gt, double& J) const {
+  const double lateralScale = options_.lateralWeight / static_cast<double>(std::max<std::size_t>(objectP_.size(), 1));
+  for (int i : near) {  // nearest first
+    const auto iu = static_cast<std::size_t>(i);
+    if (sceneN_[iu].dot(m) > -0.5) continue;
+    const Eigen::Vector3d diff = q - sceneP_[iu];
+    const double dn = sceneN_[iu].dot(diff);
+    if (std::abs(dn) > options_.lateralGate) continue;
+    J -= lateralScale * (lateralMean_[iu] + lateralGradient_[iu].dot(diff - dn * sceneN_[iu]));
+    gt -= lateralScale * lateralGradient_[iu];
+    return;
+  }
+}
+
+// signed distance to each convex body = max over its face planes; depth inside penalised, squared
+void GuidanceLoss::addPenetration(const Eigen::Vector3d& q, Eigen::Vector3d& gq, double& J) const {
+  for (const auto& body : bodies_) {
+    if (body.normals.empty()) continue;
+    std::size_t face = 0;
+    const double sd = planeDistance(body, q, 0, face);  // outside one plane: outside the body
+    if (sd < 0) {
+      const double w = options_.penetrationWeight / static_cast<double>(objectP_.size());
+      J += w * sd * sd;
+      gq += (2 * w * sd) * body.normals[face];
+    }
+  }
+}
+
 double GuidanceLoss::pairSum(const Vector9d& x, Eigen::Matrix3d& gR, Eigen::Vector3d& gt, std::vector<double>* shares) const {
   const std::size_t N = objectP_.size();
   const double scale = 1.0 / static_cast<double>(sceneP_.size());
@@ -135,75 +168,43 @@ double GuidanceLoss::pairSum(const Vector9d& x, Eigen::Matrix3d& gR, Eigen::Vect
     all.resize(sceneP_.size());
     for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
   }
-  // the lateral term of one object point q (normal m): the nearest scene point i facing it (opposed normals,
-  // within the gate along n_i) carries R̄_i and its tangential gradient ∇R̄_i (precomputed); J −= w (R̄_i +
-  // ∇R̄_i · u), u the offset of q in i's tangent plane, so ∂J/∂t = −w ∇R̄_i: it never pushes a candidate into
-  // or off its support, and it moves the position only (applied at the contact points it would tilt too)
-  const double lateralScale = options_.lateralWeight / static_cast<double>(std::max<std::size_t>(N, 1));
-  auto lateral = [&](const Eigen::Vector3d& q, const Eigen::Vector3d& m, const std::vector<int>& near, Eigen::Vector3d& g,
-                     double& J) {
-    for (int i : near) {  // nearest first
+  const Eigen::Matrix3d R = gramSchmidt(x.segment<3>(3), x.segment<3>(6));
+  const Eigen::Vector3d t = x.head<3>();
+  std::vector<int> knn;
+  double J = 0;
+  gR.setZero();
+  gt.setZero();
+  for (std::size_t j = 0; j < N; ++j) {
+    const Eigen::Vector3d q = R * objectP_[j] + t;
+    const Eigen::Vector3d m = R * objectN_[j];
+    // a point farther than the cut-off from the scene's bounding box has no pair that counts
+    const bool far = (q - q.cwiseMax(lo_).cwiseMin(hi_)).squaredNorm() > cutoff2;
+    // only the neighbours inside the cut-off count: the search stops there (a hair beyond it, so that the
+    // pair test below alone decides a pair at exactly the cut-off, however each side rounds)
+    if (!options_.fullSum && !far) index_.nearestWithin(q, options_.k, cutoff * (1 + 1e-12), knn);
+    Eigen::Vector3d gq = Eigen::Vector3d::Zero(), gm = Eigen::Vector3d::Zero();
+    for (int i : far ? none : options_.fullSum ? all : knn) {
       const auto iu = static_cast<std::size_t>(i);
-      if (sceneN_[iu].dot(m) > -0.5) continue;
       const Eigen::Vector3d diff = q - sceneP_[iu];
-      const double dn = sceneN_[iu].dot(diff);
-      if (std::abs(dn) > options_.lateralGate) continue;
-      J -= lateralScale * (lateralMean_[iu] + lateralGradient_[iu].dot(diff - dn * sceneN_[iu]));
-      g -= lateralScale * lateralGradient_[iu];
-      return;
+      const double d2 = diff.squaredNorm();
+      if (d2 > cutoff2) continue;
+      const double d = std::sqrt(d2 + 1e-18);
+      const double a = sceneN_[iu].dot(m);
+      const double we = scale * weight_[iu] * std::exp(-d / options_.dMax);
+      J -= we * std::abs(a);
+      if (shares) (*shares)[iu] += we * std::abs(a);
+      gq += (we * std::abs(a) / (options_.dMax * d)) * diff;
+      gm -= (a > 0 ? we : a < 0 ? -we : 0.0) * sceneN_[iu];
     }
-  };
-  {
-    const Eigen::Matrix3d R = gramSchmidt(x.segment<3>(3), x.segment<3>(6));
-    const Eigen::Vector3d t = x.head<3>();
-    std::vector<int> knn;
-    double J = 0;
-    gR.setZero();
-    gt.setZero();
-    for (std::size_t j = 0; j < N; ++j) {
-      const Eigen::Vector3d q = R * objectP_[j] + t;
-      const Eigen::Vector3d m = R * objectN_[j];
-      // a point farther than the cut-off from the scene's bounding box has no pair that counts
-      const bool far = (q - q.cwiseMax(lo_).cwiseMin(hi_)).squaredNorm() > cutoff2;
-      // only the neighbours inside the cut-off count: the search stops there (a hair beyond it, so that the
-      // pair test below alone decides a pair at exactly the cut-off, however each side rounds)
-      if (!options_.fullSum && !far) index_.nearestWithin(q, options_.k, cutoff * (1 + 1e-12), knn);
-      Eigen::Vector3d gq = Eigen::Vector3d::Zero(), gm = Eigen::Vector3d::Zero();
-      for (int i : far ? none : options_.fullSum ? all : knn) {
-        const auto iu = static_cast<std::size_t>(i);
-        const Eigen::Vector3d diff = q - sceneP_[iu];
-        const double d2 = diff.squaredNorm();
-        if (d2 > cutoff2) continue;
-        const double d = std::sqrt(d2 + 1e-18);
-        const double a = sceneN_[iu].dot(m);
-        const double we = scale * weight_[iu] * std::exp(-d / options_.dMax);
-        J -= we * std::abs(a);
-        if (shares) (*shares)[iu] += we * std::abs(a);
-        gq += (we * std::abs(a) / (options_.dMax * d)) * diff;
-        gm -= (a > 0 ? we : a < 0 ? -we : 0.0) * sceneN_[iu];
-      }
-      if (options_.penetrationWeight > 0) {
-        // signed distance to each convex body = max over its face planes; depth inside penalised, squared
-        for (const auto& body : bodies_) {
-          if (body.normals.empty()) continue;
-          std::size_t face = 0;
-          const double sd = planeDistance(body, q, 0, face);  // outside one plane: outside the body
-          if (sd < 0) {
-            const double w = options_.penetrationWeight / static_cast<double>(N);
-            J += w * sd * sd;
-            gq += (2 * w * sd) * body.normals[face];
-          }
-        }
-      }
-      if (options_.lateralWeight > 0 && !far) {
-        if (options_.fullSum) index_.nearestWithin(q, options_.k, cutoff * (1 + 1e-12), knn);
-        lateral(q, m, knn, gt, J);
-      }
-      gt += gq;
-      gR += gq * objectP_[j].transpose() + gm * objectN_[j].transpose();
+    if (options_.penetrationWeight > 0) addPenetration(q, gq, J);
+    if (options_.lateralWeight > 0 && !far) {
+      if (options_.fullSum) index_.nearestWithin(q, options_.k, cutoff * (1 + 1e-12), knn);
+      addLateral(q, m, knn, gt, J);
     }
-    return J;
+    gt += gq;
+    gR += gq * objectP_[j].transpose() + gm * objectN_[j].transpose();
   }
+  return J;
 }
 
 std::vector<GuidanceLoss::Value> GuidanceLoss::chainThroughGramSchmidt(const std::vector<Vector9d>& xs,

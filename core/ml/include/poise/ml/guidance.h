@@ -92,6 +92,11 @@ class GuidanceLoss {
   // J of the pair sum, penetration and lateral terms at x, with dJ/dR and dJ/dt; `shares` (scene-sized)
   // collects each scene point's share of the pair sum
   double pairSum(const Vector9d& x, Eigen::Matrix3d& gR, Eigen::Vector3d& gt, std::vector<double>* shares) const;
+  // the lateral term of object point q (normal m) against its nearest scene points `near`: into J and dJ/dt
+  void addLateral(const Eigen::Vector3d& q, const Eigen::Vector3d& m, const std::vector<int>& near, Eigen::Vector3d& gt,
+                  double& J) const;
+  // the penetration term of object point q: into J and dJ/dq
+  void addPenetration(const Eigen::Vector3d& q, Eigen::Vector3d& gq, double& J) const;
   // dJ/dx of the 9-D vectors from dJ/dR and dJ/dt (autograd through Gram–Schmidt), into `out`
   std::vector<Value> chainThroughGramSchmidt(const std::vector<Vector9d>& xs, const std::vector<Eigen::Matrix3d>& dR,
                                              const std::vector<Eigen::Vector3d>& dt, std::vector<Value> out) const;
