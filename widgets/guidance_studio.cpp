@@ -70,18 +70,28 @@ double finiteMean(const std::vector<double>& v) {
   return n ? sum / n : std::numeric_limits<double>::quiet_NaN();
 }
 
+// one run of a sweep as the chart shows it: its γ, the valid share and the mean min/median robustness
+// after placing of its valid candidates (NaN when none)
+struct SweepPoint {
+  double gamma, validPercent, meanMinR, meanMedianR;
+};
+
+SweepPoint sweepPoint(const DenoisingRun& run) {
+  std::vector<double> mins, meds;
+  for (const auto& c : run.proposal.candidates) {
+    if (c.report.valid && c.report.robustnessComputed) {
+      mins.push_back(c.report.minRobustness);
+      meds.push_back(c.report.medianRobustness);
+    }
+  }
+  return {run.gamma(), 100.0 * run.proposal.validCount / std::max(1, run.candidateCount()), finiteMean(mins),
+          finiteMean(meds)};
+}
+
 }  // namespace
 
-GuidanceStudio::GuidanceStudio(app::SceneDocument* document, DenoisingPanel* panel, QWidget* parent)
-    : QWidget(parent), document_(document), panel_(panel) {
-  setObjectName(QStringLiteral("guidanceStudio"));
-  auto* layout = new QVBoxLayout(this);
-  layout->setContentsMargins(2, 2, 2, 2);
-  auto* tabs = new QTabWidget(this);
-  tabs->setObjectName(QStringLiteral("studioTabs"));
-  layout->addWidget(tabs);
-
-  // candidates
+// the Candidates tab: the run to show, Export and the table of final poses
+QWidget* GuidanceStudio::createCandidatesTab(QWidget* tabs) {
   auto* candidates = new QWidget(tabs);
   auto* cl = new QVBoxLayout(candidates);
   auto* top = new QHBoxLayout;
@@ -106,9 +116,11 @@ GuidanceStudio::GuidanceStudio(app::SceneDocument* document, DenoisingPanel* pan
   table_->setSortingEnabled(true);
   table_->setToolTip(tr("the final pose of each candidate; click a header to sort, double-click a row to show it"));
   cl->addWidget(table_, 1);
-  tabs->addTab(candidates, tr("Candidates"));
+  return candidates;
+}
 
-  // steps
+// the Steps tab: which per-step chart, and the chart
+QWidget* GuidanceStudio::createStepsTab(QWidget* tabs) {
   auto* steps = new QWidget(tabs);
   auto* sl = new QVBoxLayout(steps);
   chartBox_ = new QComboBox(steps);
@@ -122,9 +134,11 @@ GuidanceStudio::GuidanceStudio(app::SceneDocument* document, DenoisingPanel* pan
   stepView_->setRenderHint(QPainter::Antialiasing);
   stepView_->setMinimumHeight(220);
   sl->addWidget(stepView_, 1);
-  tabs->addTab(steps, tr("Steps"));
+  return steps;
+}
 
-  // sweep
+// the γ Sweep tab: the γ and n values, Sweep/Cancel, its summary and chart
+QWidget* GuidanceStudio::createSweepTab(QWidget* tabs) {
   auto* sweep = new QWidget(tabs);
   auto* wl = new QVBoxLayout(sweep);
   auto* gammaRow = new QHBoxLayout;
@@ -159,8 +173,10 @@ GuidanceStudio::GuidanceStudio(app::SceneDocument* document, DenoisingPanel* pan
   sweepView_->setRenderHint(QPainter::Antialiasing);
   sweepView_->setMinimumHeight(220);
   wl->addWidget(sweepView_, 1);
-  tabs->addTab(sweep, tr("γ Sweep"));
+  return sweep;
+}
 
+void GuidanceStudio::connectControls() {
   connect(panel_, &DenoisingPanel::runsChanged, this, [this] {
     refresh();
     fillTable();
@@ -187,6 +203,20 @@ GuidanceStudio::GuidanceStudio(app::SceneDocument* document, DenoisingPanel* pan
     sweepInfo_->setText(tr("Sweep γ to see what guidance does to validity and robustness; click a point to step "
                            "through that run."));
   });
+}
+
+GuidanceStudio::GuidanceStudio(app::SceneDocument* document, DenoisingPanel* panel, QWidget* parent)
+    : QWidget(parent), document_(document), panel_(panel) {
+  setObjectName(QStringLiteral("guidanceStudio"));
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(2, 2, 2, 2);
+  auto* tabs = new QTabWidget(this);
+  tabs->setObjectName(QStringLiteral("studioTabs"));
+  layout->addWidget(tabs);
+  tabs->addTab(createCandidatesTab(tabs), tr("Candidates"));
+  tabs->addTab(createStepsTab(tabs), tr("Steps"));
+  tabs->addTab(createSweepTab(tabs), tr("γ Sweep"));
+  connectControls();
   refresh();
   fillTable();
   fillStepChart();
@@ -472,6 +502,36 @@ void GuidanceStudio::loadSweepPoint(int k) {
     Q_EMIT message(tr("Not loaded: the Denoising panel is sampling; load the point when it is done"));
 }
 
+// γ along the bottom, the valid share on the left, robustness (range set once known) on the right
+void GuidanceStudio::addSweepAxes(QChart* chart, double gMax, QValueAxis*& x, QValueAxis*& left, QValueAxis*& right) {
+  x = new QValueAxis;
+  x->setTitleText(tr("γ"));
+  x->setLabelFormat(QStringLiteral("%.2g"));
+  x->setRange(0, gMax > 0 ? gMax * 1.05 : 1);
+  chart->addAxis(x, Qt::AlignBottom);
+  left = new QValueAxis;
+  left->setTitleText(tr("valid %"));
+  left->setRange(0, 100);
+  left->setLabelFormat(QStringLiteral("%.0f"));
+  chart->addAxis(left, Qt::AlignLeft);
+  right = new QValueAxis;
+  right->setTitleText(tr("R (N)"));
+  right->setLabelFormat(QStringLiteral("%.2g"));
+  chart->addAxis(right, Qt::AlignRight);
+}
+
+// the sweep's run guided every n-th step whose γ is nearest `gamma` (−1 when none)
+int GuidanceStudio::nearestSweepRun(int n, double gamma) const {
+  int nearest = -1;
+  for (std::size_t k = 0; k < sweep_.size(); ++k) {
+    if (sweep_[k]->options.sampling.guidanceEvery != n) continue;
+    if (nearest < 0 ||
+        std::abs(sweep_[k]->gamma() - gamma) < std::abs(sweep_[static_cast<std::size_t>(nearest)]->gamma() - gamma))
+      nearest = static_cast<int>(k);
+  }
+  return nearest;
+}
+
 void GuidanceStudio::fillSweepChart() {
   auto* chart = new QChart;
   chart->legend()->setAlignment(Qt::AlignBottom);
@@ -481,9 +541,6 @@ void GuidanceStudio::fillSweepChart() {
     return;
   }
   chart->setTitle(tr("%1 candidates per γ, same seeds").arg(sweep_.front()->candidateCount()));
-  auto* x = new QValueAxis;
-  x->setTitleText(tr("γ"));
-  x->setLabelFormat(QStringLiteral("%.2g"));
   double gMax = 0;
   std::vector<int> everyValues;
   for (const auto& r : sweep_) {
@@ -491,17 +548,8 @@ void GuidanceStudio::fillSweepChart() {
     const int n = r->options.sampling.guidanceEvery;
     if (std::find(everyValues.begin(), everyValues.end(), n) == everyValues.end()) everyValues.push_back(n);
   }
-  x->setRange(0, gMax > 0 ? gMax * 1.05 : 1);
-  chart->addAxis(x, Qt::AlignBottom);
-  auto* left = new QValueAxis;
-  left->setTitleText(tr("valid %"));
-  left->setRange(0, 100);
-  left->setLabelFormat(QStringLiteral("%.0f"));
-  chart->addAxis(left, Qt::AlignLeft);
-  auto* right = new QValueAxis;
-  right->setTitleText(tr("R (N)"));
-  right->setLabelFormat(QStringLiteral("%.2g"));
-  chart->addAxis(right, Qt::AlignRight);
+  QValueAxis *x = nullptr, *left = nullptr, *right = nullptr;
+  addSweepAxes(chart, gMax, x, left, right);
   const bool several = everyValues.size() > 1;
   const QColor validColors[] = {QColor(46, 160, 67), QColor(23, 190, 207), QColor(188, 189, 34), QColor(148, 103, 189)};
   const QColor minColors[] = {QColor(214, 39, 40), QColor(255, 127, 14), QColor(140, 86, 75), QColor(227, 119, 194)};
@@ -529,18 +577,10 @@ void GuidanceStudio::fillSweepChart() {
     }
     for (const auto& run : sweep_) {
       if (run->options.sampling.guidanceEvery != n) continue;
-      std::vector<double> mins, meds;
-      for (const auto& c : run->proposal.candidates) {
-        if (c.report.valid && c.report.robustnessComputed) {
-          mins.push_back(c.report.minRobustness);
-          meds.push_back(c.report.medianRobustness);
-        }
-      }
-      const double g = run->gamma();
-      const double valid = 100.0 * run->proposal.validCount / std::max(1, run->candidateCount());
+      const SweepPoint point = sweepPoint(*run);
+      const double g = point.gamma, valid = point.validPercent, mn = point.meanMinR, md = point.meanMedianR;
       validLine->append(g, valid);
       validDots->append(g, valid);
-      const double mn = finiteMean(mins), md = finiteMean(meds);
       if (std::isfinite(mn)) {
         minLine->append(g, mn);
         minDots->append(g, mn);
@@ -559,15 +599,8 @@ void GuidanceStudio::fillSweepChart() {
     for (QScatterSeries* dots : {validDots, minDots}) {
       dots->setMarkerSize(10);
       chart->legend()->markers(dots).front()->setVisible(false);
-      connect(dots, &QScatterSeries::clicked, this, [this, n](const QPointF& p) {
-        int nearest = -1;
-        for (std::size_t k = 0; k < sweep_.size(); ++k) {
-          if (sweep_[k]->options.sampling.guidanceEvery != n) continue;
-          if (nearest < 0 || std::abs(sweep_[k]->gamma() - p.x()) < std::abs(sweep_[static_cast<std::size_t>(nearest)]->gamma() - p.x()))
-            nearest = static_cast<int>(k);
-        }
-        loadSweepPoint(nearest);
-      });
+      connect(dots, &QScatterSeries::clicked, this,
+              [this, n](const QPointF& p) { loadSweepPoint(nearestSweepRun(n, p.x())); });
     }
   }
   right->setRange(0, rMax > 0 ? rMax * 1.15 : 1);

@@ -18,6 +18,7 @@ class QLabel;
 class QLineEdit;
 class QPushButton;
 class QTableWidget;
+class QValueAxis;
 
 namespace poise::app {
 class SceneDocument;
@@ -69,9 +70,15 @@ class GuidanceStudio : public QWidget {
   void sweepDone(bool ok);
 
  private:
+  QWidget* createCandidatesTab(QWidget* tabs);
+  QWidget* createStepsTab(QWidget* tabs);
+  QWidget* createSweepTab(QWidget* tabs);
+  void connectControls();
   void fillTable();
   void fillStepChart();
   void fillSweepChart();
+  int nearestSweepRun(int n, double gamma) const;
+  static void addSweepAxes(QChart* chart, double gMax, QValueAxis*& x, QValueAxis*& left, QValueAxis*& right);
   void chooseExport();
   void refresh();
 

@@ -75,16 +75,8 @@ void LossPlot::paintEvent(QPaintEvent*) {
   p.drawPath(path);
 }
 
-TrainingPanel::TrainingPanel(QWidget* parent) : QWidget(parent) {
-  setObjectName(QStringLiteral("trainingPanel"));
-  auto* layout = new QVBoxLayout(this);
-  datasetButton_ = new QPushButton(tr("Dataset Folder…"), this);
-  datasetButton_->setObjectName(QStringLiteral("trainingDatasetButton"));
-  layout->addWidget(datasetButton_);
-  datasetInfo_ = new QLabel(tr("No dataset: choose a folder made by `poise --no-gui dataset`."), this);
-  datasetInfo_->setObjectName(QStringLiteral("trainingDataset"));
-  datasetInfo_->setWordWrap(true);
-  layout->addWidget(datasetInfo_);
+// the planner dataset's fields: scenes, object, placements per scene, seed, folder and Generate
+QGroupBox* TrainingPanel::createNewDatasetBox() {
   auto* newBox = new QGroupBox(tr("New Dataset"), this);
   newBox->setObjectName(QStringLiteral("trainingNewDataset"));
   newBox->setToolTip(tr("training data from the expert planner, as `poise --no-gui dataset` makes it"));
@@ -119,7 +111,11 @@ TrainingPanel::TrainingPanel(QWidget* parent) : QWidget(parent) {
   newForm->addRow(tr("seed"), newSeed_);
   newForm->addRow(tr("folder"), folderRow);
   newForm->addRow(generate_);
-  layout->addWidget(newBox);
+  return newBox;
+}
+
+// the training run's fields: the scene left out, epochs, seed, the beyond-the-paper options, the model file
+QFormLayout* TrainingPanel::createTrainingForm() {
   auto* form = new QFormLayout;
   exclude_ = new QComboBox(this);
   exclude_->setObjectName(QStringLiteral("trainingExclude"));
@@ -163,7 +159,10 @@ TrainingPanel::TrainingPanel(QWidget* parent) : QWidget(parent) {
   form->addRow(tr("robustness input cap"), robustnessInput_);
   form->addRow(tr("min-SNR weighting γ"), minSnr_);
   form->addRow(tr("model file"), outRow);
-  layout->addLayout(form);
+  return form;
+}
+
+QHBoxLayout* TrainingPanel::createButtons() {
   auto* buttons = new QHBoxLayout;
   train_ = new QPushButton(tr("Train"), this);
   train_->setObjectName(QStringLiteral("trainingTrain"));
@@ -175,19 +174,10 @@ TrainingPanel::TrainingPanel(QWidget* parent) : QWidget(parent) {
   buttons->addWidget(train_);
   buttons->addWidget(resume_);
   buttons->addWidget(cancel_);
-  layout->addLayout(buttons);
-  progress_ = new QProgressBar(this);
-  progress_->setObjectName(QStringLiteral("trainingProgress"));
-  progress_->setRange(0, 1000);
-  layout->addWidget(progress_);
-  plot_ = new LossPlot(this);
-  layout->addWidget(plot_);
-  status_ = new QLabel(this);
-  status_->setObjectName(QStringLiteral("trainingStatus"));
-  status_->setWordWrap(true);
-  layout->addWidget(status_);
-  layout->addStretch(1);
+  return buttons;
+}
 
+void TrainingPanel::connectControls() {
   connect(datasetButton_, &QPushButton::clicked, this, &TrainingPanel::chooseDataset);
   connect(outputButton_, &QPushButton::clicked, this, &TrainingPanel::chooseOutput);
   connect(train_, &QPushButton::clicked, this, &TrainingPanel::train);
@@ -202,6 +192,33 @@ TrainingPanel::TrainingPanel(QWidget* parent) : QWidget(parent) {
     const QString name = exclude_->currentIndex() <= 0 ? QStringLiteral("all") : exclude_->currentText() + QStringLiteral("-out");
     output_->setText(QDir(dataset_).filePath(name + QStringLiteral(".pt")));
   });
+}
+
+TrainingPanel::TrainingPanel(QWidget* parent) : QWidget(parent) {
+  setObjectName(QStringLiteral("trainingPanel"));
+  auto* layout = new QVBoxLayout(this);
+  datasetButton_ = new QPushButton(tr("Dataset Folder…"), this);
+  datasetButton_->setObjectName(QStringLiteral("trainingDatasetButton"));
+  layout->addWidget(datasetButton_);
+  datasetInfo_ = new QLabel(tr("No dataset: choose a folder made by `poise --no-gui dataset`."), this);
+  datasetInfo_->setObjectName(QStringLiteral("trainingDataset"));
+  datasetInfo_->setWordWrap(true);
+  layout->addWidget(datasetInfo_);
+  layout->addWidget(createNewDatasetBox());
+  layout->addLayout(createTrainingForm());
+  layout->addLayout(createButtons());
+  progress_ = new QProgressBar(this);
+  progress_->setObjectName(QStringLiteral("trainingProgress"));
+  progress_->setRange(0, 1000);
+  layout->addWidget(progress_);
+  plot_ = new LossPlot(this);
+  layout->addWidget(plot_);
+  status_ = new QLabel(this);
+  status_->setObjectName(QStringLiteral("trainingStatus"));
+  status_->setWordWrap(true);
+  layout->addWidget(status_);
+  layout->addStretch(1);
+  connectControls();
   refresh();
 }
 

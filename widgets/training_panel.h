@@ -10,6 +10,9 @@
 #include <vector>
 
 class QComboBox;
+class QFormLayout;
+class QGroupBox;
+class QHBoxLayout;
 class QDoubleSpinBox;
 class QLabel;
 class QLineEdit;
@@ -82,6 +85,10 @@ class TrainingPanel : public QWidget {
   void modelTrained(const QString& path);
 
  private:
+  QGroupBox* createNewDatasetBox();
+  QFormLayout* createTrainingForm();
+  QHBoxLayout* createButtons();
+  void connectControls();
   void refresh();
   void startTraining(bool resume);
 
