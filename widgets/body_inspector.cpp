@@ -68,41 +68,15 @@ BodyInspector::BodyInspector(app::SceneDocument* document, QUndoStack* undoStack
   shape_->setObjectName(QStringLiteral("inspectorShape"));
   form->addRow(tr("Shape"), shape_);
 
-  auto row = [this](QLineEdit** edits, const char* const names[3]) {
-    auto* box = new QWidget(this);
-    auto* layout = new QHBoxLayout(box);
-    layout->setContentsMargins(0, 0, 0, 0);
-    for (int i = 0; i < 3; ++i) {
-      edits[i] = addNumber(names[i]);
-      layout->addWidget(edits[i]);
-    }
-    return box;
-  };
   static const char* const sizeNames[3] = {"inspectorSizeX", "inspectorSizeY", "inspectorSizeZ"};
   static const char* const positionNames[3] = {"inspectorPosX", "inspectorPosY", "inspectorPosZ"};
   static const char* const rpyNames[3] = {"inspectorRoll", "inspectorPitch", "inspectorYaw"};
   sizeLabel_ = new QLabel(tr("Size (m)"), this);
-  form->addRow(sizeLabel_, row(size_, sizeNames));
-  form->addRow(tr("Position x, y, z (m)"), row(position_, positionNames));
-  form->addRow(tr("Roll, pitch, yaw (°)"), row(rpy_, rpyNames));
+  form->addRow(sizeLabel_, numberRow(size_, sizeNames));
+  form->addRow(tr("Position x, y, z (m)"), numberRow(position_, positionNames));
+  form->addRow(tr("Roll, pitch, yaw (°)"), numberRow(rpy_, rpyNames));
 
-  massKind_ = new QComboBox(this);
-  massKind_->setObjectName(QStringLiteral("inspectorMassKind"));
-  massKind_->addItem(tr("Mass (kg)"));
-  massKind_->addItem(tr("Density (kg/m³)"));
-  massKind_->addItem(tr("None (fixed only)"));
-  mass_ = addNumber("inspectorMass");
-  auto* massRow = new QWidget(this);
-  auto* massLayout = new QHBoxLayout(massRow);
-  massLayout->setContentsMargins(0, 0, 0, 0);
-  massLayout->addWidget(massKind_);
-  massLayout->addWidget(mass_, 1);
-  form->addRow(tr("Mass"), massRow);
-  connect(massKind_, &QComboBox::activated, this, [this] {
-    mass_->setEnabled(massKind_->currentIndex() != 2);
-    validate();
-    commit();
-  });
+  form->addRow(tr("Mass"), createMassRow());
 
   material_ = new QLineEdit(this);
   material_->setObjectName(QStringLiteral("inspectorMaterial"));
@@ -124,15 +98,7 @@ BodyInspector::BodyInspector(app::SceneDocument* document, QUndoStack* undoStack
   color_ = new QPushButton(this);
   color_->setObjectName(QStringLiteral("inspectorColor"));
   form->addRow(tr("Colour"), color_);
-  connect(color_, &QPushButton::clicked, this, [this] {
-    if (index_ < 0) return;
-    const QColor initial = color_->property("rgb").value<QColor>();
-    const QColor chosen = QColorDialog::getColor(initial, this, tr("Body colour"));
-    if (!chosen.isValid()) return;
-    color_->setProperty("rgb", chosen);
-    validate();
-    commit();
-  });
+  connect(color_, &QPushButton::clicked, this, &BodyInspector::chooseColour);
 
   message_ = new QLabel(this);
   message_->setObjectName(QStringLiteral("inspectorMessage"));
@@ -143,6 +109,49 @@ BodyInspector::BodyInspector(app::SceneDocument* document, QUndoStack* undoStack
 
   connect(document_, &app::SceneDocument::changed, this, &BodyInspector::refresh);
   refresh();
+}
+
+// three number fields in a row (size, position, roll-pitch-yaw)
+QWidget* BodyInspector::numberRow(QLineEdit** edits, const char* const names[3]) {
+  auto* box = new QWidget(this);
+  auto* layout = new QHBoxLayout(box);
+  layout->setContentsMargins(0, 0, 0, 0);
+  for (int i = 0; i < 3; ++i) {
+    edits[i] = addNumber(names[i]);
+    layout->addWidget(edits[i]);
+  }
+  return box;
+}
+
+// how the mass is given (mass, density or none) and its value
+QWidget* BodyInspector::createMassRow() {
+  massKind_ = new QComboBox(this);
+  massKind_->setObjectName(QStringLiteral("inspectorMassKind"));
+  massKind_->addItem(tr("Mass (kg)"));
+  massKind_->addItem(tr("Density (kg/m³)"));
+  massKind_->addItem(tr("None (fixed only)"));
+  mass_ = addNumber("inspectorMass");
+  auto* massRow = new QWidget(this);
+  auto* massLayout = new QHBoxLayout(massRow);
+  massLayout->setContentsMargins(0, 0, 0, 0);
+  massLayout->addWidget(massKind_);
+  massLayout->addWidget(mass_, 1);
+  connect(massKind_, &QComboBox::activated, this, [this] {
+    mass_->setEnabled(massKind_->currentIndex() != 2);
+    validate();
+    commit();
+  });
+  return massRow;
+}
+
+void BodyInspector::chooseColour() {
+  if (index_ < 0) return;
+  const QColor initial = color_->property("rgb").value<QColor>();
+  const QColor chosen = QColorDialog::getColor(initial, this, tr("Body colour"));
+  if (!chosen.isValid()) return;
+  color_->setProperty("rgb", chosen);
+  validate();
+  commit();
 }
 
 QLineEdit* BodyInspector::addNumber(const char* objectName) {

@@ -42,6 +42,9 @@ class BodyInspector : public QWidget {
 
  private:
   QLineEdit* addNumber(const char* objectName);
+  QWidget* numberRow(QLineEdit** edits, const char* const names[3]);
+  QWidget* createMassRow();
+  void chooseColour();
   /// Parse the fields into a scene with the edited body; false (and `error`) if a number does not parse.
   bool candidate(SceneSpec& scene, QString& error) const;
   void validate();

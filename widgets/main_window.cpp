@@ -90,6 +90,24 @@ MainWindow::MainWindow(QWidget* parent)
   undo_->setObjectName(QStringLiteral("undoStack"));
   resize(1280, 800);
 
+  createDocks();
+  stabilityLabel_->setObjectName(QStringLiteral("stabilityStatus"));
+  stabilityLabel_->setMinimumWidth(260);
+  statusBar()->addPermanentWidget(stabilityLabel_);
+
+  connectDocument();
+  connectSelection();
+  connectMessages();
+  createMenus();
+  updateTitle();
+  checkStability();
+  statusBar()->showMessage(tr("Open a scene with File > Open, or drop a scene, object or mesh file on the view"));
+}
+
+MainWindow::~MainWindow() = default;
+
+// the view in the centre, the tree and the panels in docks (the ML panels tabbed with Placement)
+void MainWindow::createDocks() {
   view_->setObjectName(QStringLiteral("sceneView"));
   setCentralWidget(view_);
 
@@ -116,12 +134,10 @@ MainWindow::MainWindow(QWidget* parent)
 #endif
   placementDock->raise();
   resizeDocks({heatmapDock, placementDock}, {380, 400}, Qt::Vertical);
+}
 
-  stabilityLabel_->setObjectName(QStringLiteral("stabilityStatus"));
-  stabilityLabel_->setMinimumWidth(260);
-  statusBar()->addPermanentWidget(stabilityLabel_);
-
-  // document → views (edits keep the camera; a load frames the new scene)
+// document → views (edits keep the camera; a load frames the new scene) and the undo stack's clean state
+void MainWindow::connectDocument() {
   connect(document_, &app::SceneDocument::changed, this, [this] {
     view_->updateScene(document_->scene());
     selectBody(std::min(selected_, static_cast<int>(document_->scene().bodies.size()) - 1));
@@ -137,8 +153,10 @@ MainWindow::MainWindow(QWidget* parent)
   connect(undo_, &QUndoStack::cleanChanged, document_, [this](bool clean) { if (clean) document_->markClean(); });
   connect(document_, &app::SceneDocument::fileChanged, this, &MainWindow::updateTitle);
   connect(document_, &app::SceneDocument::dirtyChanged, this, &MainWindow::updateTitle);
+}
 
-  // selection: tree ↔ view ↔ inspector ↔ edit actions
+// selection: tree ↔ view ↔ inspector ↔ edit actions; heatmap ↔ view
+void MainWindow::connectSelection() {
   connect(tree_->selectionModel(), &QItemSelectionModel::currentRowChanged, this, [this](const QModelIndex& current) {
     selected_ = current.isValid() ? current.row() : -1;
     view_->setHighlightedBody(selected_);
@@ -160,8 +178,10 @@ MainWindow::MainWindow(QWidget* parent)
   connect(view_, &SceneView::fieldPointClicked, heatmap_, &HeatmapPanel::showPoint);
   connect(view_, &SceneView::fieldPointClicked, heatmap_, &HeatmapPanel::togglePin);
   connect(heatmap_, &HeatmapPanel::pinsChanged, this, [this] { view_->setPinnedLabels(heatmap_->pinnedLabels()); });
+}
 
-  // messages
+// the panels' messages in the status bar, and the scene's stability beside it
+void MainWindow::connectMessages() {
   auto show = [this](const QString& text) { statusBar()->showMessage(text, 8000); };
   connect(view_, &SceneView::problem, this, [this](const QString& text) { statusBar()->showMessage(text, 15000); });
   connect(fileActions_, &FileActions::message, this, show);
@@ -189,14 +209,7 @@ MainWindow::MainWindow(QWidget* parent)
     stabilityLabel_->setStyleSheet(ok && check->stable() ? QStringLiteral("color: #1b5e20; font-weight: bold;")
                                                          : QStringLiteral("color: #b71c1c; font-weight: bold;"));
   });
-
-  createMenus();
-  updateTitle();
-  checkStability();
-  statusBar()->showMessage(tr("Open a scene with File > Open, or drop a scene, object or mesh file on the view"));
 }
-
-MainWindow::~MainWindow() = default;
 
 QString MainWindow::stabilityText() const { return stabilityLabel_->text(); }
 

@@ -78,6 +78,11 @@ class MainWindow : public QMainWindow {
     QAction* simulate;
     QAction* cancel;
   };
+  // the docks and the wiring between document, views and panels, one function each
+  void createDocks();
+  void connectDocument();
+  void connectSelection();
+  void connectMessages();
   void createMenus();
   QAction* createFileMenu();
   void createEditMenu();

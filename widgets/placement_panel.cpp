@@ -52,20 +52,7 @@ PlacementPanel::PlacementPanel(app::SceneDocument* document, QUndoStack* undoSta
   objectName_->setWordWrap(true);
   layout->addWidget(objectName_);
 
-  auto* form = new QFormLayout;
-  static const char* const names[6] = {"placementX", "placementY", "placementZ", "placementRoll", "placementPitch", "placementYaw"};
-  const QString labels[6] = {tr("x (m)"), tr("y (m)"), tr("z (m)"), tr("roll (°)"), tr("pitch (°)"), tr("yaw (°)")};
-  for (int i = 0; i < 6; ++i) {
-    pose_[i] = new QDoubleSpinBox(this);
-    pose_[i]->setObjectName(QString::fromLatin1(names[i]));
-    pose_[i]->setDecimals(i < 3 ? 4 : 2);
-    pose_[i]->setRange(i < 3 ? -1000 : -180, i < 3 ? 1000 : 180);
-    pose_[i]->setSingleStep(i < 3 ? 0.05 : 5);
-    pose_[i]->setKeyboardTracking(false);
-    form->addRow(labels[i], pose_[i]);
-    connect(pose_[i], &QDoubleSpinBox::valueChanged, this, &PlacementPanel::poseEdited);
-  }
-  layout->addLayout(form);
+  layout->addLayout(createPoseForm());
   report_ = new QLabel(this);
   report_->setObjectName(QStringLiteral("placementReport"));
   report_->setWordWrap(true);
@@ -99,20 +86,41 @@ PlacementPanel::PlacementPanel(app::SceneDocument* document, QUndoStack* undoSta
   connect(remove_, &QPushButton::clicked, this, &PlacementPanel::removeObject);
   connect(plan_, &QPushButton::clicked, this, &PlacementPanel::plan);
   connect(document_, &app::SceneDocument::changed, this, &PlacementPanel::refresh);
-  connect(runner_, &app::LatestJobRunner::jobDone, this, [this](app::Job* job) {
-    auto* validity = static_cast<app::ValidityJob*>(job);
-    if (job->state() == app::Job::State::Finished) {
-      valid_ = validity->report().valid;
-      report_->setText(validity->summary());
-      report_->setStyleSheet(QString::fromLatin1(valid_ ? kValidStyle : kInvalidStyle));
-    } else if (job->state() == app::Job::State::Failed) {
-      valid_ = false;
-      report_->setText(tr("Cannot check the placement: %1").arg(job->errorText()));
-      report_->setStyleSheet(QString::fromLatin1(kInvalidStyle));
-    }
-    Q_EMIT reportChanged(valid_);
-  });
+  connect(runner_, &app::LatestJobRunner::jobDone, this, &PlacementPanel::showCheck);
   refresh();
+}
+
+// the object's pose: position (m) and roll, pitch, yaw (°)
+QFormLayout* PlacementPanel::createPoseForm() {
+  auto* form = new QFormLayout;
+  static const char* const names[6] = {"placementX", "placementY", "placementZ", "placementRoll", "placementPitch", "placementYaw"};
+  const QString labels[6] = {tr("x (m)"), tr("y (m)"), tr("z (m)"), tr("roll (°)"), tr("pitch (°)"), tr("yaw (°)")};
+  for (int i = 0; i < 6; ++i) {
+    pose_[i] = new QDoubleSpinBox(this);
+    pose_[i]->setObjectName(QString::fromLatin1(names[i]));
+    pose_[i]->setDecimals(i < 3 ? 4 : 2);
+    pose_[i]->setRange(i < 3 ? -1000 : -180, i < 3 ? 1000 : 180);
+    pose_[i]->setSingleStep(i < 3 ? 0.05 : 5);
+    pose_[i]->setKeyboardTracking(false);
+    form->addRow(labels[i], pose_[i]);
+    connect(pose_[i], &QDoubleSpinBox::valueChanged, this, &PlacementPanel::poseEdited);
+  }
+  return form;
+}
+
+// the validity check's verdict (or why it could not run) under the pose
+void PlacementPanel::showCheck(app::Job* job) {
+  auto* validity = static_cast<app::ValidityJob*>(job);
+  if (job->state() == app::Job::State::Finished) {
+    valid_ = validity->report().valid;
+    report_->setText(validity->summary());
+    report_->setStyleSheet(QString::fromLatin1(valid_ ? kValidStyle : kInvalidStyle));
+  } else if (job->state() == app::Job::State::Failed) {
+    valid_ = false;
+    report_->setText(tr("Cannot check the placement: %1").arg(job->errorText()));
+    report_->setStyleSheet(QString::fromLatin1(kInvalidStyle));
+  }
+  Q_EMIT reportChanged(valid_);
 }
 
 PlacementPanel::~PlacementPanel() {

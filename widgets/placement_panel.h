@@ -10,6 +10,7 @@
 #include "poise/geometry.h"
 
 class QDoubleSpinBox;
+class QFormLayout;
 class QLabel;
 class QPushButton;
 class QSlider;
@@ -17,6 +18,7 @@ class QUndoStack;
 
 namespace poise::app {
 class SceneDocument;
+class Job;
 class LatestJobRunner;
 class PlanJob;
 class SimulationJob;
@@ -65,6 +67,8 @@ class PlacementPanel : public QWidget {
   void reportChanged(bool valid);
 
  private:
+  QFormLayout* createPoseForm();
+  void showCheck(app::Job* job);
   void refresh();
   void poseEdited();
   void check();

@@ -150,6 +150,17 @@ void recordStep(SampleTrace& trace, const std::vector<Vector9d>& x, double scale
   trace.noiseSigma.push_back(noiseSigma);
 }
 
+// the guidance loss of a guided run (none when γ = 0)
+std::unique_ptr<GuidanceLoss> guidanceFor(const SceneInput& scene, const std::vector<Eigen::Vector3d>& objectPoints,
+                                          const std::vector<Eigen::Vector3d>& objectNormals, const SampleOptions& options) {
+  if (!(options.guidance > 0)) return nullptr;
+  if (scene.robustness.size() != scene.points.size() || scene.normals.size() != scene.points.size()) {
+    throw std::invalid_argument("guided sampling needs a normal and a robustness value per scene point");
+  }
+  return std::make_unique<GuidanceLoss>(scene.points, scene.normals, scene.robustness, objectPoints, objectNormals,
+                                        options.guidanceOptions, scene.bodies);
+}
+
 }  // namespace
 
 std::vector<Pose> DiffusionModel::sample(const SceneInput& scene, const std::vector<Eigen::Vector3d>& objectPoints,
@@ -166,14 +177,7 @@ std::vector<Pose> DiffusionModel::sample(const SceneInput& scene, const std::vec
   // training, whatever the sampling seed (a different subset shifts the centroid the network was trained on)
   const ObservationProcessor processor(scene.points, objectPoints, m.observationOptions());
   m.requireRobustness(&scene.robustness, scene.points.size(), "sampling");
-  std::unique_ptr<GuidanceLoss> guidance;
-  if (options.guidance > 0) {
-    if (scene.robustness.size() != scene.points.size() || scene.normals.size() != scene.points.size()) {
-      throw std::invalid_argument("guided sampling needs a normal and a robustness value per scene point");
-    }
-    guidance = std::make_unique<GuidanceLoss>(scene.points, scene.normals, scene.robustness, objectPoints,
-                                              objectNormals, options.guidanceOptions, scene.bodies);
-  }
+  const std::unique_ptr<GuidanceLoss> guidance = guidanceFor(scene, objectPoints, objectNormals, options);
   const double scale = m.config.positionScale;
   const auto K = static_cast<std::size_t>(options.count);
   std::vector<Vector9d> x(K);

@@ -259,6 +259,15 @@ double runEpoch(ModelCore& m, torch::optim::AdamW& optimizer, Rng& rng, const st
   return epochLoss;
 }
 
+// the metadata of the model after `epochs` epochs
+ModelMetadata finishedMetadata(ModelMetadata md, int epochs, const std::vector<EpochLog>& log, std::uint64_t seed) {
+  md.epochs = epochs;
+  md.finalLoss = log.empty() ? 0.0 : log.back().loss;
+  md.trainingSeed = seed;
+  if (md.gitRevision.empty()) md.gitRevision = kGitRevision;
+  return md;
+}
+
 }  // namespace
 
 std::vector<EpochLog> DiffusionModel::train(const std::vector<TrainingExample>& examples, const TrainOptions& options,
@@ -295,15 +304,7 @@ std::vector<EpochLog> DiffusionModel::train(const std::vector<TrainingExample>& 
                               {"parameters", static_cast<double>(parameterCount())}});
   }
   const bool writer = !group || group->rank() == 0;
-  // the metadata of the model after `epochs` epochs
-  const auto finished = [&](int epochs) {
-    ModelMetadata md = metadata;
-    md.epochs = epochs;
-    md.finalLoss = log.empty() ? 0.0 : log.back().loss;
-    md.trainingSeed = options.seed;
-    if (md.gitRevision.empty()) md.gitRevision = kGitRevision;
-    return md;
-  };
+  const auto finished = [&](int epochs) { return finishedMetadata(metadata, epochs, log, options.seed); };
   if (options.onStart) options.onStart(firstEpoch);
   auto lastCheckpoint = std::chrono::steady_clock::now();
   for (int epoch = firstEpoch; epoch < options.epochs; ++epoch) {
