@@ -108,10 +108,7 @@ int chart(const std::vector<std::string>& args, std::ostream& out, std::ostream&
                   {"height", "PX", "image height in pixels", "600"},
                   {"out", "FILE", "output .png file (written atomically)", ""}},
                  1, 1);
-  if (!cl.parse(args)) {
-    out << cl.help();
-    return kSuccess;
-  }
+  if (cl.helpPrinted(args, out)) return kSuccess;
   const std::string path = cl.positional()[0];
   const std::string outPath = cl.output("out");
   if (outPath.size() < 4 || outPath.substr(outPath.size() - 4) != ".png") {

@@ -24,10 +24,7 @@ int cloud(const std::vector<std::string>& args, std::ostream& out, std::ostream&
                   {"ascii", "", "write ASCII instead of binary", ""},
                   {"out", "FILE", "output .ply or .pcd file (written atomically)", ""}},
                  1, 1);
-  if (!cl.parse(args)) {
-    out << cl.help();
-    return kSuccess;
-  }
+  if (cl.helpPrinted(args, out)) return kSuccess;
   CloudOptions options;
   options.points = cl.limited("points", 1024, 1, inputLimits().cloudPoints, raisedInputLimits().cloudPoints, "points");
   options.seed = cl.seed("seed", 0);

@@ -34,6 +34,12 @@ const OptionSpec* CommandLine::find(const std::string& name) const {
   return nullptr;
 }
 
+bool CommandLine::helpPrinted(const std::vector<std::string>& args, std::ostream& out) {
+  if (parse(args)) return false;
+  out << help();
+  return true;
+}
+
 bool CommandLine::parse(const std::vector<std::string>& args) {
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];

@@ -53,6 +53,8 @@ class CommandLine {
 
   /// Parses; returns false when --help was given (help() is then the text to print). Throws UsageError.
   bool parse(const std::vector<std::string>& args);
+  /// Parses; true when --help was given, which is then printed on `out` (the command returns at once).
+  bool helpPrinted(const std::vector<std::string>& args, std::ostream& out);
   std::string help() const;
 
   const std::vector<std::string>& positional() const { return positional_; }

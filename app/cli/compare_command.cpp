@@ -593,10 +593,7 @@ int compareEngines(const std::vector<std::string>& args, std::ostream& out, std:
                   {"oblique", "DEG", "the oblique pushes' largest turn away from -n", "60"},
                   {"out", "FILE", "the Markdown report (written atomically)", ""}},
                  1, 64);
-  if (!cl.parse(args)) {
-    out << cl.help();
-    return kSuccess;
-  }
+  if (cl.helpPrinted(args, out)) return kSuccess;
   CloudOptions co;
   co.points = cl.limited("points", 1024, 1, inputLimits().fieldPoints, raisedInputLimits().fieldPoints, "points");
   co.seed = cl.seed("seed", 0);

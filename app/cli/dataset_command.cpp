@@ -52,10 +52,7 @@ int dataset(const std::vector<std::string>& args, std::ostream& out, std::ostrea
                    "Joins the work units of shard folders (made with the same parameters) into one dataset\n"
                    "folder and writes its merged files once every unit is present.",
                    {{"out", "FOLDER", "the merged dataset folder", ""}}, 1, 100000);
-    if (!cl.parse(std::vector<std::string>(args.begin() + 1, args.end()))) {
-      out << cl.help();
-      return kSuccess;
-    }
+    if (cl.helpPrinted(std::vector<std::string>(args.begin() + 1, args.end()), out)) return kSuccess;
     const std::string outDir = cl.output("out");
     const DatasetRunSummary s = mergeDatasets(cl.positional(), outDir);
     printSummary(s, outDir, err);
@@ -78,10 +75,7 @@ int dataset(const std::vector<std::string>& args, std::ostream& out, std::ostrea
                       {"threads", "T", "worker threads (0 = all cores)", "0"},
                       {"out", "FOLDER", "dataset folder (created)", ""}}),
       0, 0);
-  if (!cl.parse(args)) {
-    out << cl.help();
-    return kSuccess;
-  }
+  if (cl.helpPrinted(args, out)) return kSuccess;
   DatasetConfig config;
   config.sceneFiles = splitList(cl.required("scenes"));
   for (auto& f : config.sceneFiles) f = resolveDataFile(f, DataKind::Scene);

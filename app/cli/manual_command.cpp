@@ -254,10 +254,7 @@ int manual(const std::vector<std::string>& args, std::ostream& out, std::ostream
                  "description and options, from the same option tables that --help prints. View it with\n"
                  "`man -l poise.1`.",
                  {{"out", "FILE", "the page (written atomically); default: standard output", ""}}, 0, 0);
-  if (!cl.parse(args)) {
-    out << cl.help();
-    return kSuccess;
-  }
+  if (cl.helpPrinted(args, out)) return kSuccess;
   cl.checkOutput("out");
   return emit(cl, manualPage(), out, err);
 }
@@ -269,10 +266,7 @@ int completion(const std::vector<std::string>& args, std::ostream& out, std::ost
                  "`source <(poise --no-gui completion bash)` or install it in\n"
                  "/usr/share/bash-completion/completions/poise.",
                  {{"out", "FILE", "the script (written atomically); default: standard output", ""}}, 1, 1);
-  if (!cl.parse(args)) {
-    out << cl.help();
-    return kSuccess;
-  }
+  if (cl.helpPrinted(args, out)) return kSuccess;
   if (cl.positional()[0] != "bash") {
     throw UsageError("\"" + cl.positional()[0] + "\": the only shell is bash (`poise --no-gui completion bash`)");
   }

@@ -189,10 +189,7 @@ ml::ModelConfig modelConfigFrom(const CommandLine& cl, const ml::TrainingSet& se
 
 int train(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   CommandLine cl = trainCommandLine();
-  if (!cl.parse(args)) {
-    out << cl.help();
-    return kSuccess;
-  }
+  if (cl.helpPrinted(args, out)) return kSuccess;
   const std::string outPath = cl.output("out");
   const Dataset data = readDataset(cl.required("data"));
   const std::string excluded = cl.valueOr("exclude-scene", "");
@@ -586,10 +583,7 @@ PlannerOptions sampleCloudOptions(const CommandLine& cl) {
 
 int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   CommandLine cl = sampleCommandLine();
-  if (!cl.parse(args)) {
-    out << cl.help();
-    return kSuccess;
-  }
+  if (cl.helpPrinted(args, out)) return kSuccess;
   const std::string outPath = cl.output("out");
   const std::string sceneFile = cl.positional()[0], objectFile = cl.valueOr("object", "cube"),
                     modelFile = cl.required("model");
@@ -741,10 +735,7 @@ Json tallyJson(const Tally& t, double gamma) {
 
 int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   CommandLine cl = evaluateCommandLine();
-  if (!cl.parse(args)) {
-    out << cl.help();
-    return kSuccess;
-  }
+  if (cl.helpPrinted(args, out)) return kSuccess;
   const std::string outPath = cl.output("out");
   const std::string sceneFile = cl.positional()[0], objectFile = cl.valueOr("object", "cube"),
                     modelFile = cl.required("model");
@@ -807,10 +798,7 @@ int modelInfo(const std::vector<std::string>& args, std::ostream& out, std::ostr
                  "Loads a model file, checking its header, its configuration against the weights' shapes and its\n"
                  "weights checksum (docs/model-files.md), and prints the configuration and training metadata as JSON.",
                  {}, 1, 1);
-  if (!cl.parse(args)) {
-    out << cl.help();
-    return kSuccess;
-  }
+  if (cl.helpPrinted(args, out)) return kSuccess;
   const std::string file = resolveDataFile(cl.positional()[0], DataKind::Model);
   const ml::DiffusionModel model = ml::DiffusionModel::load(file);
   const ml::ModelConfig& c = model.config();
@@ -838,10 +826,7 @@ int modelUpgrade(const std::vector<std::string>& args, std::ostream& out, std::o
                  "the same configuration, metadata and weights; a current file is rewritten unchanged. --out may\n"
                  "equal the input (the file is replaced atomically).",
                  {{"out", "FILE", "the converted model file (written atomically)", ""}}, 1, 1);
-  if (!cl.parse(args)) {
-    out << cl.help();
-    return kSuccess;
-  }
+  if (cl.helpPrinted(args, out)) return kSuccess;
   const std::string file = cl.positional()[0];
   // replacing the input in place is this command's purpose (atomically: the old file stays if anything fails)
   const std::string outPath = cl.required("out") == file ? file : cl.output("out");

@@ -94,10 +94,7 @@ CommandLine planCommandLine() {
 
 int plan(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   CommandLine cl = planCommandLine();
-  if (!cl.parse(args)) {
-    out << cl.help();
-    return kSuccess;
-  }
+  if (cl.helpPrinted(args, out)) return kSuccess;
   const PlannerOptions options = plannerOptionsFrom(cl);
   const std::optional<sim::SimulationOptions> simulation = simulateOptionsFrom(cl);
   const auto seed = cl.seed("seed", 0);

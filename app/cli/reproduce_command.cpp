@@ -816,10 +816,7 @@ std::vector<ml::DiffusionModel> loadLeaveOneOutModels(const CommandLine& cl, con
 
 int reproduce(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   CommandLine cl = reproduceCommandLine();
-  if (!cl.parse(args)) {
-    out << cl.help();
-    return kSuccess;
-  }
+  if (cl.helpPrinted(args, out)) return kSuccess;
   Inputs in;
   const std::string outDir = cl.output("out");
   in.sceneFiles = splitList(cl.valueOr("scenes", "cantilever,table,shelf,balance"));

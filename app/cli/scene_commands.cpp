@@ -24,10 +24,7 @@ int sceneValidate(const std::vector<std::string>& args, std::ostream& out, std::
                  "  <file>: <JSON pointer>: <what is wrong, the value, the fix>\n"
                  "and one summary line per file goes to stdout. Exit 0 if all files are valid, 2 otherwise.",
                  {{"quiet", "", "print only problems, no summary lines", ""}}, 1, 100000);
-  if (!cl.parse(args)) {
-    out << cl.help();
-    return kSuccess;
-  }
+  if (cl.helpPrinted(args, out)) return kSuccess;
   bool allValid = true;
   for (const auto& file : cl.positional()) {
     Document doc = loadDocument(file);
@@ -53,10 +50,7 @@ int sceneInfo(const std::vector<std::string>& args, std::ostream& out, std::ostr
                  "centre of mass and axis-aligned bounding box in the world frame (m), and the total mass\n"
                  "of the movable bodies.",
                  {}, 1, 1);
-  if (!cl.parse(args)) {
-    out << cl.help();
-    return kSuccess;
-  }
+  if (cl.helpPrinted(args, out)) return kSuccess;
   const Document doc = requireDocument(cl.positional()[0]);
   const std::vector<BodyGeometry> geometry = makeSceneGeometry(doc.scene);
   using Json = nlohmann::ordered_json;
@@ -103,10 +97,7 @@ int sceneVary(const std::vector<std::string>& args, std::ostream& out, std::ostr
                  {{"seed", "S", "variation seed (unsigned integer)", ""},
                   {"out", "FILE", "output scene file (written atomically)", ""}},
                  1, 1);
-  if (!cl.parse(args)) {
-    out << cl.help();
-    return kSuccess;
-  }
+  if (cl.helpPrinted(args, out)) return kSuccess;
   const std::uint64_t seed = cl.seed("seed", 0);
   if (!cl.value("seed")) throw UsageError("missing --seed S");
   const std::string outPath = cl.output("out");

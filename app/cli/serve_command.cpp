@@ -214,10 +214,7 @@ int serve(const std::vector<std::string>& args, std::ostream& out, std::ostream&
                  plannerOptions({{"robustness-points", "N", "validate's default points for the robustness after placing", "0"},
                                  {"ml", "", "answer sample requests too (loads LibTorch: ~1 s more start-up)", ""}}),
                  0, 0);
-  if (!cl.parse(args)) {
-    out << cl.help();
-    return kSuccess;
-  }
+  if (cl.helpPrinted(args, out)) return kSuccess;
   if (cl.flag("ml") && extensions().empty()) {
     if (!POISE_HAVE_ML) throw UsageError("--ml: this build has no diffusion model (it was configured with -DPOISE_BUILD_ML=OFF)");
     return forwardToFull();  // the light front end: poise-full has them

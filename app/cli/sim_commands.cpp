@@ -188,10 +188,7 @@ int exportScene(const std::vector<std::string>& args, std::ostream& out, std::os
                  "to a world link, movable ones on floating joints, each link's friction as a <gazebo> mu (URDF\n"
                  "has no per-pair friction). docs/simulation.md describes both.",
                  options, 1, 1);
-  if (!cl.parse(args)) {
-    out << cl.help();
-    return kSuccess;
-  }
+  if (cl.helpPrinted(args, out)) return kSuccess;
   sim::ExportFormat format;
   try {
     format = sim::exportFormatFromName(cl.valueOr("format", "mjcf"));
@@ -229,10 +226,7 @@ int simulate(const std::vector<std::string>& args, std::ostream& out, std::ostre
                  "\"stable\" then. The report (JSON, on stdout) names the settings. docs/simulation.md explains them.\n"
                  "Exit 0 when settled, 1 when moved or diverged.",
                  options, 1, 1);
-  if (!cl.parse(args)) {
-    out << cl.help();
-    return kSuccess;
-  }
+  if (cl.helpPrinted(args, out)) return kSuccess;
   sim::SimulationOptions so = simulationOptionsFrom(cl);
   const double hz = cl.real("frames", 0, 0, 10000);
   so.frameInterval = hz > 0 ? 1 / hz : 0;
@@ -331,10 +325,7 @@ int compareSimulator(const std::vector<std::string>& args, std::ostream& out, st
                  "disagreement with the bodies involved, the motion and how far the drop point must move for\n"
                  "Poise's verdict to flip (a borderline case is one that flips within a few centimetres).",
                  withPyramid(options), 0, 64);
-  if (!cl.parse(args)) {
-    out << cl.help();
-    return kSuccess;
-  }
+  if (cl.helpPrinted(args, out)) return kSuccess;
   std::vector<std::string> files = cl.positional();
   if (files.empty()) files = {"table", "cantilever", "balance", "shelf"};
   if (cl.value("out")) cl.checkOutput("out");

@@ -199,10 +199,7 @@ int stability(const std::vector<std::string>& args, std::ostream& out, std::ostr
                  "verdict, the equilibrium residual (max over bodies of |sum of wrenches| / weight), the number of\n"
                  "point contacts and the contact interfaces. Exit 0 whenever the test ran (stable or not).",
                  withPyramid({}), 1, 1);
-  if (!cl.parse(args)) {
-    out << cl.help();
-    return kSuccess;
-  }
+  if (cl.helpPrinted(args, out)) return kSuccess;
   const FrictionPyramid pyramid = pyramidFrom(cl);
   const StaticsModel model = compileScene(cl.positional()[0]);
   const auto start = std::chrono::steady_clock::now();
@@ -417,10 +414,7 @@ int robustness(const std::vector<std::string>& args, std::ostream& out, std::ost
                     "points by the LP)",
                     ""}}),
       1, 1);
-  if (!cl.parse(args)) {
-    out << cl.help();
-    return kSuccess;
-  }
+  if (cl.helpPrinted(args, out)) return kSuccess;
   const FrictionPyramid pyramid = pyramidFrom(cl);
   const std::string file = cl.positional()[0];
   if (cl.value("queries")) return robustnessQueries(cl, pyramid, file, out, err);
@@ -445,10 +439,7 @@ int validate(const std::vector<std::string>& args, std::ostream& out, std::ostre
                               {"robustness-points", "N", "points for the post-placement robustness (0: skip)", "1024"},
                               {"seed", "S", "seed of that cloud", "0"}}),
                  1, 1);
-  if (!cl.parse(args)) {
-    out << cl.help();
-    return kSuccess;
-  }
+  if (cl.helpPrinted(args, out)) return kSuccess;
   const FrictionPyramid pyramid = pyramidFrom(cl);
   const std::string objectFile = cl.valueOr("object", "cube");
   const auto posesFile = cl.value("poses");

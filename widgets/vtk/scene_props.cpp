@@ -113,17 +113,23 @@ double niceStep(double raw) {
   return 10 * decade;
 }
 
+// an actor the picker ignores (overlays: lines, clouds), drawing `polyData` through its own mapper
+static vtkSmartPointer<vtkActor> overlayActor(vtkPolyData* polyData) {
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetInputData(polyData);
+  auto actor = vtkSmartPointer<vtkActor>::New();
+  actor->SetMapper(mapper);
+  actor->PickableOff();
+  return actor;
+}
+
 // unlit, unpickable line segments of one colour
 static vtkSmartPointer<vtkActor> makeLineActor(vtkPoints* points, vtkCellArray* lines, const Eigen::Vector3d& rgb,
                                                double width) {
   vtkNew<vtkPolyData> polyData;
   polyData->SetPoints(points);
   polyData->SetLines(lines);
-  vtkNew<vtkPolyDataMapper> mapper;
-  mapper->SetInputData(polyData);
-  auto actor = vtkSmartPointer<vtkActor>::New();
-  actor->SetMapper(mapper);
-  actor->PickableOff();
+  auto actor = overlayActor(polyData);
   vtkProperty* look = actor->GetProperty();
   look->LightingOff();
   look->SetColor(rgb.x(), rgb.y(), rgb.z());
@@ -218,11 +224,7 @@ vtkSmartPointer<vtkActor> makeCloudPoints(const PointCloud& cloud, const Eigen::
   vtkNew<vtkPolyData> polyData;
   polyData->SetPoints(cloudPoints(cloud));
   polyData->SetVerts(vertices);
-  vtkNew<vtkPolyDataMapper> mapper;
-  mapper->SetInputData(polyData);
-  auto actor = vtkSmartPointer<vtkActor>::New();
-  actor->SetMapper(mapper);
-  actor->PickableOff();
+  auto actor = overlayActor(polyData);
   vtkProperty* look = actor->GetProperty();
   look->SetColor(rgb.x(), rgb.y(), rgb.z());
   look->SetPointSize(6);
@@ -248,13 +250,10 @@ vtkSmartPointer<vtkActor> makeColoredCloudPoints(const PointCloud& cloud, const 
   polyData->SetPoints(cloudPoints(cloud));
   polyData->SetVerts(vertices);
   polyData->GetPointData()->SetScalars(colors);
-  vtkNew<vtkPolyDataMapper> mapper;
-  mapper->SetInputData(polyData);
+  auto actor = overlayActor(polyData);
+  auto* mapper = vtkPolyDataMapper::SafeDownCast(actor->GetMapper());
   mapper->SetColorModeToDirectScalars();
   mapper->ScalarVisibilityOn();
-  auto actor = vtkSmartPointer<vtkActor>::New();
-  actor->SetMapper(mapper);
-  actor->PickableOff();
   vtkProperty* look = actor->GetProperty();
   look->SetPointSize(pointSize);
   look->RenderPointsAsSpheresOn();
