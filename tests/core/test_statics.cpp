@@ -46,6 +46,28 @@ SceneSpec withCube(SceneSpec scene, double x, double zBottom) {
 
 }  // namespace
 
+// the eight corners of the axis-aligned box [lo, hi] (a compound part)
+static std::vector<Eigen::Vector3d> corners(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  std::vector<Eigen::Vector3d> c;
+  for (int k = 0; k < 8; ++k) c.push_back({k & 1 ? hi.x() : lo.x(), k & 2 ? hi.y() : lo.y(), k & 4 ? hi.z() : lo.z()});
+  return c;
+}
+
+// the ground plus `bodies`, compiled from their geometry (default materials)
+static StaticsModel onGround(std::vector<BodyGeometry> bodies, double mu = 0.5) {
+  const SceneSpec ground = groundScene(mu);
+  std::vector<BodyGeometry> all = makeSceneGeometry(ground);
+  for (auto& b : bodies) all.push_back(std::move(b));
+  return compile(all, {}, ground.settings);
+}
+
+// an L-bracket (y from -0.1 to 0.1) standing on its post: the post x in [0, 0.1], z in [0, 0.6]; on top of it the
+// arm x in [0, arm], z in [0.6, 0.7]; uniform density, 2 kg
+static BodyGeometry bracketOnPost(double arm) {
+  return compoundBodyGeometry("bracket", {corners({0, -0.1, 0}, {0.1, 0.1, 0.6}), corners({0, -0.1, 0.6}, {arm, 0.1, 0.7})},
+                              Pose(), false, 2.0, std::nullopt);
+}
+
 class TestStatics : public QObject {
   Q_OBJECT
  private Q_SLOTS:
@@ -87,6 +109,81 @@ class TestStatics : public QObject {
     QVERIFY(fieldQueries(std::vector<int>(200, 1), at, big, tilted)[0].e_W != a[0].e_W);
     fixed.direction.setZero();
     QVERIFY_THROWS_EXCEPTION(std::invalid_argument, fieldQueries(bodies, points, normals, fixed));
+  }
+
+  // a compound body is the rigid union of its parts: mass properties of the union, contacts part by part
+  void compoundMassPropertiesAreTheUnions() {
+    // an L of two equal boxes (0.6 x 0.2 x 0.1 foot, 0.1 x 0.2 x 0.6 post): centre of mass by hand
+    const BodyGeometry L = compoundBodyGeometry(
+        "L", {corners({0, -0.1, 0}, {0.6, 0.1, 0.1}), corners({0, -0.1, 0.1}, {0.1, 0.1, 0.7})}, Pose(), false, 3.0,
+        std::nullopt);
+    QCOMPARE(L.parts_B.size(), std::size_t(2));
+    QVERIFY(std::abs(L.mass.volume - 0.024) < 1e-12);
+    QVERIFY(std::abs(L.mass.mass - 3.0) < 1e-12);
+    QVERIFY((L.mass.centerOfMass - Eigen::Vector3d(0.175, 0, 0.225)).norm() < 1e-12);
+    // I_yy about the union's centre: each box's own (m/12)(a² + c²) plus m d² (parallel axes), 1.5 kg each
+    const double own = 1.5 / 12 * (0.36 + 0.01) + 1.5 / 12 * (0.01 + 0.36);
+    const double shift = 1.5 * (0.125 * 0.125 + 0.175 * 0.175) + 1.5 * (0.125 * 0.125 + 0.175 * 0.175);
+    QVERIFY(std::abs(L.mass.inertia(1, 1) - (own + shift)) < 1e-9);
+    const BodyGeometry dense = compoundBodyGeometry(
+        "L", {corners({0, -0.1, 0}, {0.6, 0.1, 0.1}), corners({0, -0.1, 0.1}, {0.1, 0.1, 0.7})}, Pose(), false,
+        std::nullopt, 500.0);
+    QVERIFY(std::abs(dense.mass.mass - 12.0) < 1e-9);  // 500 kg/m³ x 0.024 m³
+    QVERIFY_THROWS_EXCEPTION(std::invalid_argument, compoundBodyGeometry("one", {corners({0, 0, 0}, {1, 1, 1})}, Pose(),
+                                                                         false, 1.0, std::nullopt));
+  }
+
+  void compoundBracketTipsWhereTheHandComputationSays() {
+    // on its 0.1 m post the bracket stands while its centre of mass is above the post's foot print, x <= 0.1:
+    // (0.012·0.05 + 0.02 a · a/2) / (0.012 + 0.02 a) = 0.1 gives the arm a = (0.2 + √0.28) / 2 = 0.36458 m
+    const double critical = (0.2 + std::sqrt(0.28)) / 2;
+    for (const double arm : {0.15, 0.35, critical - 0.005}) {
+      const StaticsModel m = onGround({bracketOnPost(arm)});
+      QVERIFY2(m.penetrations.empty(), "the parts touch, they do not penetrate the ground");
+      QVERIFY2(checkStability(m).stable, qPrintable(QString("arm %1 m should stand").arg(arm)));
+    }
+    for (const double arm : {critical + 0.005, 0.38, 0.6}) {
+      const StaticsModel m = onGround({bracketOnPost(arm)});
+      QVERIFY2(!checkStability(m).stable, qPrintable(QString("arm %1 m should tip").arg(arm)));
+    }
+    // lying on its arm (turned upside down: the arm at the bottom) it stands whatever the arm's length
+    const BodyGeometry lying = compoundBodyGeometry(
+        "bracket", {corners({0, -0.1, 0.1}, {0.1, 0.1, 0.7}), corners({0, -0.1, 0}, {0.6, 0.1, 0.1})}, Pose(), false,
+        2.0, std::nullopt);
+    const StaticsModel m = onGround({lying});
+    QVERIFY(checkStability(m).stable);
+    QCOMPARE(m.interfaces.size(), std::size_t(1));  // the arm's bottom on the ground; the post touches nothing
+    QCOMPARE(m.interfaces[0].points.size(), std::size_t(4));
+  }
+
+  void boxRestsInsideACompoundBodysCorner() {
+    // a 0.2 m cube on the L's foot beside its post, inside the L's convex hull: the parts hold it, the hull
+    // would have it 0.1 m deep in the bracket
+    const auto L = [] {
+      return compoundBodyGeometry("L", {corners({0, -0.1, 0}, {0.6, 0.1, 0.1}), corners({0, -0.1, 0.1}, {0.1, 0.1, 0.7})},
+                                  Pose(), false, 2.0, std::nullopt);
+    };
+    BodySpec cubeSpec = box("cube", {0.2, 0.2, 0.2}, {0.35, 0, 0.2}, 0.5);
+    Diagnostics diag;
+    const BodyGeometry cube = *makeBodyGeometry(cubeSpec, "", diag);
+    const StaticsModel parts = onGround({L(), cube});
+    QVERIFY(parts.penetrations.empty());
+    QVERIFY(checkStability(parts).stable);
+    const int cubeIndex = parts.findBody("cube"), bracket = parts.findBody("L");
+    int cubeOnBracket = 0;
+    for (const auto& c : parts.interfaces) {
+      if ((c.a == bracket && c.b == cubeIndex) || (c.a == cubeIndex && c.b == bracket)) {
+        ++cubeOnBracket;
+        QVERIFY(std::abs(std::abs(c.points.front().n_W.z()) - 1) < 1e-12);  // on the foot's top face, z = 0.1
+        for (const auto& p : c.points) QVERIFY(std::abs(p.p_W.z() - 0.1) < 1e-12);
+      }
+    }
+    QCOMPARE(cubeOnBracket, 1);
+    // the same bracket as one convex shape (its hull): the cube is inside it
+    BodyGeometry hullOnly = L();
+    hullOnly.parts_B.clear();
+    const StaticsModel hull = onGround({hullOnly, cube});
+    QCOMPARE(hull.penetrations.size(), std::size_t(1));
   }
 
   void boxOnGroundContacts() {

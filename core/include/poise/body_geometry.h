@@ -16,7 +16,9 @@ struct BodyGeometry {
   std::string name;
   bool fixed = false;
   TriangleMesh surface_B;   ///< the surface to draw and sample (box: 12 triangles; mesh: as imported × scale)
-  TriangleMesh hull_B;      ///< convex hull used for mass (open meshes) and, later, contacts
+  TriangleMesh hull_B;      ///< convex hull: a one-shape body's contact shape, a compound body's outline
+  /// a compound body's convex parts (contacts are found part by part); empty for a one-shape body
+  std::vector<TriangleMesh> parts_B;
   bool closedSurface = true;
   MassProperties mass;      ///< in frame B; mass = 0 for fixed bodies without mass or density
   Pose X_WB;
@@ -27,6 +29,13 @@ struct BodyGeometry {
 std::optional<BodyGeometry> makeBodyGeometry(const BodySpec& body, const std::string& baseDirectory,
                                              Diagnostics& diag, const std::string& diagFile = {},
                                              const std::string& diagPath = {});
+
+/// A rigid union of convex parts (each the convex hull of its vertices, in frame B; parts may touch, not
+/// overlap) with a total mass, or a density, or neither (a fixed body). Its surface is the parts' surfaces.
+/// Throws std::invalid_argument for fewer than two parts or a part that spans no volume.
+BodyGeometry compoundBodyGeometry(const std::string& name, const std::vector<std::vector<Eigen::Vector3d>>& parts_B,
+                                  const Pose& X_WB, bool fixed, std::optional<double> mass,
+                                  std::optional<double> density);
 
 /// All bodies of a scene, in spec order. Throws InputError listing every problem.
 std::vector<BodyGeometry> makeSceneGeometry(const SceneSpec& scene);

@@ -1,6 +1,7 @@
 #pragma once
 // Mass properties of homogeneous solids: volume, centre of mass, inertia.
 #include <Eigen/Core>
+#include <vector>
 
 #include "poise/geometry.h"
 
@@ -23,5 +24,9 @@ MassProperties meshMassProperties(const TriangleMesh& mesh, double density);
 
 /// Same properties rescaled to a total mass (density = mass / volume).
 MassProperties withMass(MassProperties props, double mass);
+
+/// The properties of a rigid union of parts that do not overlap, all in one frame: volumes and masses add,
+/// the centre of mass is the mass-weighted mean, the inertias move to it (parallel axes).
+MassProperties combinedMassProperties(const std::vector<MassProperties>& parts);
 
 }  // namespace poise

@@ -86,4 +86,19 @@ MassProperties withMass(MassProperties props, double mass) {
   return props;
 }
 
+MassProperties combinedMassProperties(const std::vector<MassProperties>& parts) {
+  MassProperties out;
+  for (const auto& p : parts) {
+    out.volume += p.volume;
+    out.mass += p.mass;
+    out.centerOfMass += p.mass * p.centerOfMass;
+  }
+  if (out.mass > 0) out.centerOfMass /= out.mass;
+  for (const auto& p : parts) {
+    const Eigen::Vector3d d = p.centerOfMass - out.centerOfMass;
+    out.inertia += p.inertia + p.mass * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
+  }
+  return out;
+}
+
 }  // namespace poise

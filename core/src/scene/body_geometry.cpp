@@ -42,6 +42,44 @@ std::optional<BodyGeometry> makeBodyGeometry(const BodySpec& body, const std::st
   return g;
 }
 
+BodyGeometry compoundBodyGeometry(const std::string& name, const std::vector<std::vector<Eigen::Vector3d>>& parts_B,
+                                  const Pose& X_WB, bool fixed, std::optional<double> mass,
+                                  std::optional<double> density) {
+  if (parts_B.size() < 2) throw std::invalid_argument(name + ": a compound body needs at least two parts");
+  BodyGeometry g;
+  g.name = name;
+  g.fixed = fixed;
+  g.X_WB = X_WB;
+  std::vector<MassProperties> units;  // at density 1
+  std::vector<Eigen::Vector3d> all;
+  for (std::size_t i = 0; i < parts_B.size(); ++i) {
+    TriangleMesh part;
+    try {
+      part = convexHull(parts_B[i]);
+    } catch (const std::invalid_argument&) {
+      throw std::invalid_argument(name + ": part " + std::to_string(i) + " spans no volume (flat or collinear)");
+    }
+    units.push_back(meshMassProperties(part, 1.0));
+    const int offset = static_cast<int>(g.surface_B.vertices.size());
+    g.surface_B.vertices.insert(g.surface_B.vertices.end(), part.vertices.begin(), part.vertices.end());
+    for (const auto& t : part.triangles) g.surface_B.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+    all.insert(all.end(), part.vertices.begin(), part.vertices.end());
+    g.parts_B.push_back(std::move(part));
+  }
+  g.hull_B = convexHull(all);
+  const MassProperties unit = combinedMassProperties(units);
+  if (mass) {
+    g.mass = withMass(unit, *mass);
+  } else if (density) {
+    g.mass = withMass(unit, *density * unit.volume);
+  } else {
+    g.mass = unit;
+    g.mass.mass = 0;
+    g.mass.inertia.setZero();
+  }
+  return g;
+}
+
 std::vector<BodyGeometry> makeSceneGeometry(const SceneSpec& scene) {
   std::vector<BodyGeometry> out;
   Diagnostics diag;

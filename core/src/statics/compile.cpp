@@ -197,19 +197,29 @@ void addPairInteractions(StaticsModel& model, int i, int j) {
   const StaticsBody& B = model.bodies[static_cast<std::size_t>(j)];
   if (A.fixed && B.fixed) return;
   const SceneSettings& settings = model.settings;
-  ContactInterface c;
-  if (findContact(A.hull_W, B.hull_W, settings.contactTolerance, c)) {
-    c.a = c.a == 0 ? i : j;
-    c.b = c.b == 1 ? j : i;
-    const double mu = settings.friction(A.material, B.material);
-    for (auto& p : c.points) p.mu = mu;
-    model.interfaces.push_back(std::move(c));
+  // contacts and penetrations part by part (a one-shape body is its hull); one interface per touching pair
+  const auto partsOf = [](const StaticsBody& b) {
+    std::vector<const ConvexPolyhedron*> parts;
+    if (b.parts_W.empty()) parts.push_back(&b.hull_W);
+    for (const auto& p : b.parts_W) parts.push_back(&p);
+    return parts;
+  };
+  const double mu = settings.friction(A.material, B.material);
+  double deepest = 0;
+  for (const ConvexPolyhedron* pa : partsOf(A)) {
+    for (const ConvexPolyhedron* pb : partsOf(B)) {
+      ContactInterface c;
+      if (findContact(*pa, *pb, settings.contactTolerance, c)) {
+        c.a = c.a == 0 ? i : j;
+        c.b = c.b == 1 ? j : i;
+        for (auto& p : c.points) p.mu = mu;
+        model.interfaces.push_back(std::move(c));
+      }
+      // the face-axis overlap bounds the depth from above: ask FCL only when it may exceed the tolerance
+      if (faceAxisOverlap(*pa, *pb) > settings.penetrationTolerance) deepest = std::max(deepest, penetrationDepth(*pa, *pb));
+    }
   }
-  // the face-axis overlap bounds the depth from above: ask FCL only when it may exceed the tolerance
-  if (faceAxisOverlap(A.hull_W, B.hull_W) > settings.penetrationTolerance) {
-    const double depth = penetrationDepth(A.hull_W, B.hull_W);
-    if (depth > settings.penetrationTolerance) model.penetrations.push_back({i, j, depth});
-  }
+  if (deepest > settings.penetrationTolerance) model.penetrations.push_back({i, j, deepest});
 }
 
 int StaticsModel::findBody(const std::string& name) const {
@@ -241,6 +251,9 @@ StaticsModel compile(const std::vector<BodyGeometry>& geometry, const std::vecto
     b.mass = g.mass.mass;
     b.com_W = g.X_WB * g.mass.centerOfMass;
     b.hull_W = ConvexPolyhedron::fromConvexMesh(g.hull_B).transformed(g.X_WB.isometry());
+    for (const auto& part : g.parts_B) {
+      b.parts_W.push_back(ConvexPolyhedron::fromConvexMesh(part).transformed(g.X_WB.isometry()));
+    }
     b.material = i < materials.size() ? materials[i] : "default";
     b.sceneIndex = static_cast<int>(i);
     model.bodies.push_back(std::move(b));
