@@ -200,12 +200,16 @@ void BodyInspector::refresh() {
   const BodySpec& body = scene.bodies[static_cast<std::size_t>(index_)];
   setText(name_, QString::fromStdString(body.name));
   const bool box = body.shape.kind == ShapeSpec::Kind::Box;
-  shape_->setText(box ? tr("box") : tr("mesh %1").arg(QString::fromStdString(body.shape.meshFile)));
-  sizeLabel_->setText(box ? tr("Size x, y, z (m)") : tr("Scale x, y, z"));
+  const bool compound = body.shape.kind == ShapeSpec::Kind::Compound;
+  shape_->setText(box        ? tr("box")
+                  : compound ? tr("compound of %1 convex parts").arg(body.shape.parts.size())
+                             : tr("mesh %1").arg(QString::fromStdString(body.shape.meshFile)));
+  sizeLabel_->setText(box ? tr("Size x, y, z (m)") : compound ? tr("Size (of the parts)") : tr("Scale x, y, z"));
   const Eigen::Vector3d& size = box ? body.shape.size : body.shape.scale;
   const Eigen::Vector3d rpy = rpyDegreesFromQuaternion(body.X_WB.orientation);
   for (int i = 0; i < 3; ++i) {
-    setText(size_[i], number(size[i]));
+    setText(size_[i], compound ? QString() : number(size[i]));
+    size_[i]->setEnabled(!compound);  // a compound body's parts keep their sizes (edit them in the file)
     setText(position_[i], number(body.X_WB.position[i]));
     setText(rpy_[i], QString::number(rpy[i], 'f', 3).remove(QRegularExpression(QStringLiteral("\\.?0+$"))));
   }
@@ -240,8 +244,9 @@ bool BodyInspector::candidate(SceneSpec& scene, QString& error) const {
   const bool box = body.shape.kind == ShapeSpec::Kind::Box;
   Eigen::Vector3d& size = box ? body.shape.size : body.shape.scale;
   static const char* const axes[3] = {"x", "y", "z"};
+  const bool compound = body.shape.kind == ShapeSpec::Kind::Compound;
   for (int i = 0; i < 3; ++i) {
-    parse(size_[i], (box ? tr("size %1") : tr("scale %1")).arg(QLatin1String(axes[i])), size[i]);
+    if (!compound) parse(size_[i], (box ? tr("size %1") : tr("scale %1")).arg(QLatin1String(axes[i])), size[i]);
     parse(position_[i], tr("position %1").arg(QLatin1String(axes[i])), body.X_WB.position[i]);
   }
   if (changed(rpy_[0]) || changed(rpy_[1]) || changed(rpy_[2])) {

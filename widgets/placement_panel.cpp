@@ -266,6 +266,9 @@ bool PlacementPanel::loadObject(const QString& path, QString* error) {
   if (!scene.baseDirectory.empty()) rebaseMeshPaths({&body}, result.value->baseDirectory, scene.baseDirectory);
   else if (body.shape.kind == ShapeSpec::Kind::Mesh)
     body.shape.meshFile = resolvePath(result.value->baseDirectory, body.shape.meshFile);
+  else
+    for (ShapePart& part : body.shape.parts)
+      if (part.mesh) part.meshFile = resolvePath(result.value->baseDirectory, part.meshFile);
   // above the scene, where it can be seen and moved down, not buried at the origin
   body.X_WB = app::poseAboveScene(scene, body);
   pushSceneEdit(undo_, document_, app::withObject(scene, body), tr("Load object %1").arg(QFileInfo(path).fileName()));

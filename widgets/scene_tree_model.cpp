@@ -16,6 +16,7 @@ QString shapeText(const ShapeSpec& shape) {
   if (shape.kind == ShapeSpec::Kind::Box)
     return QStringLiteral("box %1 × %2 × %3 m").arg(number(shape.size.x()), number(shape.size.y()),
                                                      number(shape.size.z()));
+  if (shape.kind == ShapeSpec::Kind::Compound) return QStringLiteral("compound, %1 parts").arg(shape.parts.size());
   QString text = QStringLiteral("mesh %1").arg(QFileInfo(QString::fromStdString(shape.meshFile)).fileName());
   if (shape.scale != Eigen::Vector3d::Ones())
     text += QStringLiteral(" × (%1, %2, %3)").arg(number(shape.scale.x()), number(shape.scale.y()),

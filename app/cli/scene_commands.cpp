@@ -65,7 +65,8 @@ int sceneInfo(const std::vector<std::string>& args, std::ostream& out, std::ostr
     sceneBox.extend(box);
     Json b;
     b["name"] = g.name;
-    b["shape"] = spec.shape.kind == ShapeSpec::Kind::Box ? "box" : "mesh";
+    b["shape"] = spec.shape.kind == ShapeSpec::Kind::Box ? "box" : spec.shape.kind == ShapeSpec::Kind::Mesh ? "mesh" : "compound";
+    if (spec.shape.kind == ShapeSpec::Kind::Compound) b["parts"] = spec.shape.parts.size();
     b["fixed"] = g.fixed;
     b["material"] = spec.material;
     if (g.fixed && !spec.mass && !spec.density) b["mass"] = nullptr;

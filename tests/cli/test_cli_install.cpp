@@ -73,13 +73,13 @@ class TestCliInstall : public QObject {
     Run r = runIn(poise, {"--no-gui", "plan", "tabel", "--out", "p.json"}, dir.path(), withoutDataVariable());
     QCOMPARE(r.code, 2);
     QCOMPARE(r.err, "tabel: no such file, and no shipped scene of that name in " + kSource +
-                        "/scenes (shipped: balance, bracket_stand, cantilever, shelf, table; POISE_DATA_DIR chooses "
+                        "/scenes (shipped: balance, bracket_stand, cantilever, cradle, shelf, table; POISE_DATA_DIR chooses "
                         "another data folder)\n");
     QVERIFY(!QFile::exists(dir.filePath("p.json")));
     r = runIn(poise, {"--no-gui", "scene", "info", "cub"}, dir.path(), withoutDataVariable());
     QCOMPARE(r.code, 2);
     QCOMPARE(r.err, "cub: no such file, and no shipped scene or object of that name in " + kSource + "/scenes or " +
-                        kSource + "/scenes/objects (shipped: balance, bracket_stand, cantilever, cube, shelf, table; "
+                        kSource + "/scenes/objects (shipped: balance, bracket_stand, cantilever, cradle, cube, shelf, table; "
                         "POISE_DATA_DIR chooses another data folder)\n");
   }
 

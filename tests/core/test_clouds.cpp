@@ -122,6 +122,36 @@ class TestClouds : public QObject {
     QVERIFY(chi2Uniform > 1000);
   }
 
+  void compoundCloudsCoverTheOuterSurfaceOnly() {
+    // an L of a 0.6 x 0.2 x 0.1 foot and a 0.1 x 0.2 x 0.6 post on it: they share the 0.1 x 0.2 square at z = 0.1
+    std::vector<std::vector<Eigen::Vector3d>> parts(2);
+    for (int k = 0; k < 8; ++k) {
+      parts[0].push_back({k & 1 ? 0.6 : 0.0, k & 2 ? 0.1 : -0.1, k & 4 ? 0.1 : 0.0});
+      parts[1].push_back({k & 1 ? 0.1 : 0.0, k & 2 ? 0.1 : -0.1, k & 4 ? 0.7 : 0.1});
+    }
+    const BodyGeometry L = compoundBodyGeometry("L", parts, Pose(), false, 1.0, std::nullopt);
+    CloudOptions o;
+    o.points = 4000;
+    o.seed = 3;
+    const PointCloud cloud = sampleSurfaceCloud({L}, o);
+    QCOMPARE(cloud.size(), std::size_t(4000));
+    int onSharedSquare = 0, onFootTop = 0;
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+      const Eigen::Vector3d& p = cloud.points[i];
+      if (std::abs(p.z() - 0.1) < 1e-9 && p.x() < 0.1 - 1e-9 && std::abs(p.y()) < 0.1 - 1e-9) ++onSharedSquare;
+      if (std::abs(p.z() - 0.1) < 1e-9 && p.x() > 0.1 + 1e-9) {
+        ++onFootTop;
+        QVERIFY((cloud.normals[i] - Eigen::Vector3d::UnitZ()).norm() < 1e-12);
+      }
+    }
+    QCOMPARE(onSharedSquare, 0);  // inside the union: neither the foot's top nor the post's bottom there
+    // the outer surface is 0.76 m²: front and back (the L's profile, 0.12 each) and, 0.2 deep, the foot's bottom
+    // 0.12, its end 0.02, its exposed top 0.1, the post's sides 0.12 and 0.14 and its top 0.02; the foot's exposed
+    // top is 0.1 / 0.76 of it (within three standard deviations of 4,000 draws, 0.016)
+    const double share = static_cast<double>(onFootTop) / 4000;
+    QVERIFY2(std::abs(share - 0.1 / 0.76) < 0.016, qPrintable(QString::number(share)));
+  }
+
   void seededAndSelectable() {
     const auto bodies = sceneGeometry("scenes/balance.json");
     CloudOptions o;

@@ -129,6 +129,25 @@ class TestPlanner : public QObject {
     }
   }
 
+  void placementsInsideTheCradlesCavity() {
+    // scenes/cradle.json: a compound U; the cube fits between its walls (base top z = 0.3) or rests on a wall
+    // (top z = 1.3). Its convex hull would fill the cavity: every placement there would penetrate it
+    const Planner planner(scene("cradle"), cube(), PlannerOptions{});
+    const double half = 1.2599210498948732 / 2;
+    int inCavity = 0, onWall = 0;
+    for (std::uint64_t s = 0; s < 30; ++s) {
+      Rng rng(100 + s);
+      const PlanResult r = planner.plan(rng);
+      QVERIFY(r.success);
+      QVERIFY(r.report.valid);
+      const double z = r.X_WO.position.z();
+      if (std::abs(z - (0.3 + half)) < 1e-6 && std::abs(r.X_WO.position.x()) < 0.8 - half + 1e-6) ++inCavity;
+      else if (std::abs(z - (1.3 + half)) < 1e-6) ++onWall;
+    }
+    QVERIFY2(inCavity >= 5, qPrintable(QString("%1 of 30 in the cavity").arg(inCavity)));
+    QCOMPARE(inCavity + onWall, 30);
+  }
+
   void failuresAreCounted() {
     PlannerOptions few;
     few.maxIterations = 3;

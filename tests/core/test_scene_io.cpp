@@ -4,9 +4,11 @@
 #include <cmath>
 #include <filesystem>
 
+#include "poise/body_geometry.h"
 #include "poise/file_io.h"
 #include "poise/parameters.h"
 #include "poise/scene_io.h"
+#include "poise/statics_model.h"
 #include "test_support.h"
 
 using namespace poise;
@@ -24,6 +26,19 @@ const char* kGood = R"({
     {"name": "block", "shape": {"type": "box", "size": [1, 2, 0.5]},
      "pose": {"position": [0.5, 0, 0.25], "rpy_deg": [0, 0, 90]}, "mass": 2, "material": "wood",
      "color": "#ff8000"}
+  ]
+})";
+
+// an L-bracket as one compound body of two boxes (0.6 x 0.2 x 0.1 foot, 0.1 x 0.2 x 0.6 post) on a ground
+const char* const kCompound = R"({
+  "format": "poise-scene", "version": 1, "name": "compound",
+  "bodies": [
+    {"name": "ground", "shape": {"type": "box", "size": [20, 20, 1]}, "pose": {"position": [0, 0, -0.5]},
+     "fixed": true},
+    {"name": "L", "shape": {"type": "compound", "parts": [
+       {"type": "box", "size": [0.6, 0.2, 0.1], "pose": {"position": [0.3, 0, 0.05]}},
+       {"type": "box", "size": [0.1, 0.2, 0.6], "pose": {"position": [0.05, 0, 0.4]}}]},
+     "pose": {"position": [1, 0, 0]}, "mass": 3}
   ]
 })";
 
@@ -52,6 +67,7 @@ class TestSceneIo : public QObject {
     QTest::newRow("balance") << "scenes/balance.json" << 6;
     QTest::newRow("shelf") << "scenes/shelf.json" << 4;
     QTest::newRow("bracket_stand (mesh)") << "scenes/bracket_stand.json" << 3;
+    QTest::newRow("cradle (compound)") << "scenes/cradle.json" << 2;
   }
   void shippedScenesLoad() {
     QFETCH(QString, file);
@@ -110,6 +126,69 @@ class TestSceneIo : public QObject {
   }
 
   // each malformed input, the exact diagnostic lines expected (in order)
+  void compoundBodiesParseSaveAndCompile() {
+    auto r = parseScene(kCompound, "c.json", ".");
+    QVERIFY2(r.ok(), r.diagnostics.format().c_str());
+    const BodySpec& L = r.value->bodies[1];
+    QVERIFY(L.shape.kind == ShapeSpec::Kind::Compound);
+    QCOMPARE(L.shape.parts.size(), std::size_t(2));
+    QCOMPARE(L.shape.parts[1].size, Eigen::Vector3d(0.1, 0.2, 0.6));
+    QCOMPARE(L.shape.parts[1].X_BP.position, Eigen::Vector3d(0.05, 0, 0.4));
+    // the union's mass properties in the world: centre of mass (0.175, 0, 0.225) in B, B at x = 1
+    const std::vector<BodyGeometry> g = makeSceneGeometry(*r.value);
+    QVERIFY((g[1].X_WB * g[1].mass.centerOfMass - Eigen::Vector3d(1.175, 0, 0.225)).norm() < 1e-12);
+    QVERIFY(std::abs(g[1].mass.mass - 3) < 1e-12);
+    const StaticsModel m = compile(*r.value);
+    QVERIFY(m.penetrations.empty());
+    QCOMPARE(m.interfaces.size(), std::size_t(1));  // the foot on the ground; the post stands on the foot
+    // saved and read again: the same spec, the same bytes when saved once more
+    QTemporaryDir dir;
+    const std::string path = dir.path().toStdString() + "/c.json";
+    saveScene(*r.value, path);
+    auto again = loadScene(path);
+    QVERIFY2(again.ok(), again.diagnostics.format().c_str());
+    QVERIFY(*again.value == *r.value);
+    saveScene(*again.value, path + "2");
+    QCOMPARE(readFile(path + "2"), readFile(path));
+  }
+
+  void compoundBodyErrors_data() {
+    QTest::addColumn<QString>("text");
+    QTest::addColumn<QString>("expected");
+    const std::string c = kCompound;
+    const std::string post = R"({"type": "box", "size": [0.1, 0.2, 0.6], "pose": {"position": [0.05, 0, 0.4]}})";
+    QTest::newRow("one part") << QString::fromStdString(replaced(c, ",\n       " + post, ""))
+                              << "c.json: /bodies/1/shape/parts: expected an array of two or more parts, got "
+                                 "[{\"pose\":{\"position\":[0.3,0,0.05]},\"size\":[0.6,0.2,0.1],\"type\":\"box\"}]; a body "
+                                 "of one part is a \"box\" or a \"mesh\"";
+    QTest::newRow("overlap") << QString::fromStdString(replaced(c, "[0.05, 0, 0.4]", "[0.05, 0, 0.35]"))
+                             << "compound: /bodies/1/shape/parts: L: parts 0 and 1 overlap by 0.05 m; parts may touch "
+                                "but not overlap (split them along a plane)";
+    QTest::newRow("nested") << QString::fromStdString(replaced(c, R"({"type": "box", "size": [0.1, 0.2, 0.6])",
+                                                               R"({"type": "compound", "parts": [])"))
+                            << "c.json: /bodies/1/shape/parts/1/type: unknown part type \"compound\"; a part is a "
+                               "\"box\" or a (convex) \"mesh\"";
+    QTest::newRow("no parts") << QString::fromStdString(replaced(c, R"("parts": [)", R"("bits": [)"))
+                              << "c.json: /bodies/1/shape/bits: unknown key \"bits\"; known keys here: type, parts. "
+                                 "Remove it or fix its spelling.";
+  }
+
+  void compoundBodyErrors() {
+    QFETCH(QString, text);
+    QFETCH(QString, expected);
+    auto r = parseScene(text.toStdString(), "c.json", ".");
+    std::vector<std::string> all = messages(r.diagnostics);
+    if (r.ok()) {
+      try {
+        makeSceneGeometry(*r.value);
+      } catch (const InputError& e) {
+        all = messages(e.diagnostics());
+      }
+    }
+    QVERIFY2(!all.empty(), "expected an error");
+    QCOMPARE(QString::fromStdString(all.front()), expected);
+  }
+
   void badInput_data() {
     QTest::addColumn<QString>("text");
     QTest::addColumn<QStringList>("expected");
@@ -147,7 +226,7 @@ class TestSceneIo : public QObject {
     row("wrong type", replaced(g, "\"mass\": 2", "\"mass\": \"heavy\""),
         {"bad.json: /bodies/1/mass: must be a number in kg, got a string \"heavy\""});
     row("unknown shape", replaced(g, "\"type\": \"box\", \"size\": [1, 2, 0.5]", "\"type\": \"sphere\""),
-        {"bad.json: /bodies/1/shape/type: unknown shape type \"sphere\"; use \"box\" or \"mesh\""});
+        {"bad.json: /bodies/1/shape/type: unknown shape type \"sphere\"; use \"box\", \"mesh\" or \"compound\""});
     row("wrong format", replaced(g, "\"poise-scene\"", "\"poise-scne\""),
         {"bad.json: /format: must be \"poise-scene\", got \"poise-scne\""});
     row("future version", replaced(g, "\"version\": 1", "\"version\": 2"),
@@ -226,7 +305,7 @@ class TestSceneIo : public QObject {
   void roundTripIsExact_data() {
     QTest::addColumn<QString>("file");
     for (const char* f : {"scenes/table.json", "scenes/cantilever.json", "scenes/balance.json", "scenes/shelf.json",
-                          "scenes/bracket_stand.json"}) {
+                          "scenes/bracket_stand.json", "scenes/cradle.json"}) {
       QTest::newRow(f) << f;
     }
   }

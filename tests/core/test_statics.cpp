@@ -8,6 +8,7 @@
 #include "poise/scene_io.h"
 #include "poise/scene_robustness.h"
 #include "poise/stability.h"
+#include "poise/validity.h"
 #include "poise/statics_model.h"
 #include "statics_fixtures.h"
 #include "test_support.h"
@@ -184,6 +185,38 @@ class TestStatics : public QObject {
     hullOnly.parts_B.clear();
     const StaticsModel hull = onGround({hullOnly, cube});
     QCOMPARE(hull.penetrations.size(), std::size_t(1));
+  }
+
+  void cradleHoldsTheCubeInItsCavity() {
+    // scenes/cradle.json: a U of a 2.2 x 1.6 x 0.3 m base and two 0.3 m walls 1 m high, inner width 1.6 m
+    const SceneSpec cradle = loadShipped("scenes/cradle.json");
+    const StaticsModel m = compile(cradle);
+    QVERIFY(m.penetrations.empty());
+    QVERIFY(checkStability(m).stable);
+    QCOMPARE(m.interfaces.size(), std::size_t(1));  // the base on the ground; the walls stand on the base
+    // the centre of mass by volume: the base's 1.056 m³ at z = 0.15, the walls' 2 x 0.48 m³ at z = 0.8
+    QVERIFY(std::abs(m.bodies[1].com_W.z() - (1.056 * 0.15 + 0.96 * 0.8) / 2.016) < 1e-12);
+    // the cube (1.26 m) on the base between the walls, 0.17 m of play each side,, resting on the base part at z = 0.3
+    const auto cube = loadObject(sourcePath("scenes/objects/cube.json"));
+    QVERIFY(cube.ok());
+    const PlacementEvaluator evaluator(cradle, cube.value->body, cube.value->baseDirectory);
+    Pose X;
+    X.position = {0, 0, 0.3 + 1.2599210498948732 / 2};
+    const ValidityReport r = evaluator.evaluate(X, ValidityOptions{});
+    QVERIFY2(r.valid, r.reasons.empty() ? "" : r.reasons.front().c_str());
+    QCOMPARE(r.supportBodies, std::vector<std::string>{"cradle"});
+    const StaticsModel placed = evaluator.placedModel(X);
+    for (const auto& c : placed.interfaces) {
+      if (c.a == 2 || c.b == 2) {
+        for (const auto& p : c.points) QVERIFY(std::abs(p.p_W.z() - 0.3) < 1e-9);
+      }
+    }
+    // 0.2 m to the side it is inside a wall
+    X.position.x() = 0.2;
+    const ValidityReport into = evaluator.evaluate(X, ValidityOptions{});
+    QVERIFY(!into.penetrationFree);
+    QCOMPARE(into.penetratedBody, std::string("cradle"));
+    QVERIFY(std::abs(into.maxPenetration - (0.2 + 1.2599210498948732 / 2 - 0.8)) < 1e-4);
   }
 
   void boxOnGroundContacts() {

@@ -11,13 +11,26 @@
 
 namespace poise {
 
-/// Shape of a body, in its own frame B (box centred at the origin; mesh vertices as in the file × scale).
+/// One convex part of a compound shape, placed in the body frame B: a box (centred at the part's origin)
+/// or a mesh, which counts by its convex hull.
+struct ShapePart {
+  bool mesh = false;
+  Eigen::Vector3d size = Eigen::Vector3d::Ones();   ///< box: full size along x, y, z in m
+  std::string meshFile;                              ///< mesh: path as written (relative to the scene file)
+  Eigen::Vector3d scale = Eigen::Vector3d::Ones();   ///< mesh: per-axis scale applied to the file's vertices
+  Pose X_BP;                                         ///< pose of the part in the body frame
+  bool operator==(const ShapePart& o) const;
+};
+
+/// Shape of a body, in its own frame B (box centred at the origin; mesh vertices as in the file × scale; a
+/// compound shape: a rigid union of convex parts that may touch, not overlap).
 struct ShapeSpec {
-  enum class Kind { Box, Mesh };
+  enum class Kind { Box, Mesh, Compound };
   Kind kind = Kind::Box;
   Eigen::Vector3d size = Eigen::Vector3d::Ones();   ///< box: full size along x, y, z in m
   std::string meshFile;                              ///< mesh: path as written (relative to the scene file)
   Eigen::Vector3d scale = Eigen::Vector3d::Ones();   ///< mesh: per-axis scale applied to the file's vertices
+  std::vector<ShapePart> parts;                      ///< compound: its parts (two or more)
   bool operator==(const ShapeSpec& o) const;
 };
 

@@ -75,6 +75,10 @@ Prepared prepare(const SceneSpec& scene, const std::string& meshFolder) {
     if (!b.fixed && !(p.geometry[i].mass.mass > 0)) {
       throw std::invalid_argument("body \"" + b.name + "\" is movable but has no mass or density: nothing to simulate");
     }
+    if (b.shape.kind == ShapeSpec::Kind::Compound) {
+      throw std::invalid_argument("body \"" + b.name + "\" is a compound body: the simulator export does not take "
+                                  "compound bodies yet");
+    }
     std::string file;
     if (b.shape.kind == ShapeSpec::Kind::Mesh) {
       file = (meshFolder.empty() ? "" : meshFolder + "/") + uniqueFileStem(b.name, stems) + ".stl";

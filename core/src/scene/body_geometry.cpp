@@ -1,11 +1,69 @@
 #include "poise/body_geometry.h"
 
+#include <cstdio>
+#include <limits>
 #include <stdexcept>
 
 #include "poise/convex_hull.h"
+#include "poise/convex_polyhedron.h"
 #include "poise/mesh_import.h"
+#include "poise/parameters.h"
 
 namespace poise {
+namespace {
+
+// how deep two convex parts overlap: the least overlap of their projections over the separating axes
+// (both parts' face normals and the cross products of their edges), exact for convex polyhedra; 0 if apart
+double overlapDepth(const ConvexPolyhedron& A, const ConvexPolyhedron& B) {
+  std::vector<Eigen::Vector3d> axes, edgesA, edgesB;
+  const auto edges = [](const ConvexPolyhedron& P, std::vector<Eigen::Vector3d>& out) {
+    for (const auto& f : P.faces) {
+      for (std::size_t k = 0; k < f.vertices.size(); ++k) {
+        out.push_back(P.vertices[f.vertices[(k + 1) % f.vertices.size()]] - P.vertices[f.vertices[k]]);
+      }
+    }
+  };
+  for (const auto& f : A.faces) axes.push_back(f.normal);
+  for (const auto& f : B.faces) axes.push_back(f.normal);
+  edges(A, edgesA);
+  edges(B, edgesB);
+  for (const auto& a : edgesA) {
+    for (const auto& b : edgesB) {
+      const Eigen::Vector3d c = a.cross(b);
+      if (c.norm() > 1e-9 * a.norm() * b.norm()) axes.push_back(c.normalized());
+    }
+  }
+  double depth = std::numeric_limits<double>::infinity();
+  for (const auto& u : axes) {
+    double loA = 1e300, hiA = -1e300, loB = 1e300, hiB = -1e300;
+    for (const auto& v : A.vertices) loA = std::min(loA, v.dot(u)), hiA = std::max(hiA, v.dot(u));
+    for (const auto& v : B.vertices) loB = std::min(loB, v.dot(u)), hiB = std::max(hiB, v.dot(u));
+    depth = std::min(depth, std::min(hiA - loB, hiB - loA));
+    if (depth <= 0) return 0;
+  }
+  return depth;
+}
+
+// the vertices of a part in the body frame: a box's corners or a mesh's (× scale), placed by the part's pose
+std::optional<std::vector<Eigen::Vector3d>> partVertices(const ShapePart& part, const std::string& baseDirectory,
+                                                         Diagnostics& diag, const std::string& diagFile,
+                                                         const std::string& diagPath) {
+  TriangleMesh mesh;
+  if (part.mesh) {
+    Diagnostics meshDiag;
+    auto imported = importMesh(resolvePath(baseDirectory, part.meshFile), meshDiag, diagFile, diagPath + "/file");
+    diag.append(meshDiag);
+    if (!imported) return std::nullopt;
+    mesh = imported->mesh.scaled(part.scale);
+  } else {
+    mesh = boxMesh(part.size);
+  }
+  std::vector<Eigen::Vector3d> out;
+  for (const auto& v : mesh.vertices) out.push_back(part.X_BP * v);
+  return out;
+}
+
+}  // namespace
 
 std::optional<BodyGeometry> makeBodyGeometry(const BodySpec& body, const std::string& baseDirectory,
                                              Diagnostics& diag, const std::string& diagFile,
@@ -14,6 +72,20 @@ std::optional<BodyGeometry> makeBodyGeometry(const BodySpec& body, const std::st
   g.name = body.name;
   g.fixed = body.fixed;
   g.X_WB = body.X_WB;
+  if (body.shape.kind == ShapeSpec::Kind::Compound) {
+    std::vector<std::vector<Eigen::Vector3d>> parts;
+    for (std::size_t i = 0; i < body.shape.parts.size(); ++i) {
+      auto v = partVertices(body.shape.parts[i], baseDirectory, diag, diagFile, diagPath + "/shape/parts/" + std::to_string(i));
+      if (!v) return std::nullopt;
+      parts.push_back(std::move(*v));
+    }
+    try {
+      return compoundBodyGeometry(body.name, parts, body.X_WB, body.fixed, body.mass, body.density);
+    } catch (const std::invalid_argument& e) {
+      diag.error(diagFile, diagPath + "/shape/parts", e.what());
+      return std::nullopt;
+    }
+  }
   MassProperties unit;  // at density 1
   if (body.shape.kind == ShapeSpec::Kind::Box) {
     g.surface_B = boxMesh(body.shape.size);
@@ -67,6 +139,20 @@ BodyGeometry compoundBodyGeometry(const std::string& name, const std::vector<std
     g.parts_B.push_back(std::move(part));
   }
   g.hull_B = convexHull(all);
+  // parts may touch, not overlap: an overlap would count its volume twice
+  const double tolerance = sceneParameter("penetration_tolerance").defaultValue;
+  for (std::size_t i = 0; i < g.parts_B.size(); ++i) {
+    for (std::size_t k = i + 1; k < g.parts_B.size(); ++k) {
+      const double depth = overlapDepth(ConvexPolyhedron::fromConvexMesh(g.parts_B[i]),
+                                        ConvexPolyhedron::fromConvexMesh(g.parts_B[k]));
+      if (depth > tolerance) {
+        char text[64];
+        std::snprintf(text, sizeof text, "%.4g m", depth);
+        throw std::invalid_argument(name + ": parts " + std::to_string(i) + " and " + std::to_string(k) + " overlap by " +
+                                    text + "; parts may touch but not overlap (split them along a plane)");
+      }
+    }
+  }
   const MassProperties unit = combinedMassProperties(units);
   if (mass) {
     g.mass = withMass(unit, *mass);

@@ -239,7 +239,8 @@ class Reader {
     }
   }
 
-  void shape(const Json& j, const std::string& path, ShapeSpec& out) {
+  // a body's shape; `inPart`: one part of a compound shape (a box or a mesh with an optional "pose")
+  void shape(const Json& j, const std::string& path, ShapeSpec& out, bool inPart = false) {
     if (!checkObject(j, path, "a shape {\"type\": \"box\" | \"mesh\", ...}")) return;
     if (!j.contains("type")) {
       error(path, "missing required field \"type\"; use \"box\" (with \"size\") or \"mesh\" (with \"file\")");
@@ -249,7 +250,8 @@ class Reader {
     if (!type) return;
     if (*type == "box") {
       out.kind = ShapeSpec::Kind::Box;
-      checkKeys(j, path, {"type", "size"});
+      checkKeys(j, path, inPart ? std::vector<std::string>{"type", "size", "pose"}
+                                : std::vector<std::string>{"type", "size"});
       if (!j.contains("size")) {
         error(path, "missing required field \"size\" (full box size [x, y, z] in m)");
         return;
@@ -267,7 +269,8 @@ class Reader {
       }
     } else if (*type == "mesh") {
       out.kind = ShapeSpec::Kind::Mesh;
-      checkKeys(j, path, {"type", "file", "scale"});
+      checkKeys(j, path, inPart ? std::vector<std::string>{"type", "file", "scale", "pose"}
+                                : std::vector<std::string>{"type", "file", "scale"});
       if (!j.contains("file")) {
         error(path, "missing required field \"file\" (mesh file path, relative to the scene file)");
       } else if (auto f = string(j["file"], child(path, "file"))) {
@@ -297,8 +300,42 @@ class Reader {
           out.scale = v->head<3>();
         }
       }
+    } else if (*type == "compound" && !inPart) {
+      out.kind = ShapeSpec::Kind::Compound;
+      checkKeys(j, path, {"type", "parts"});
+      compoundParts(j, path, out);
+    } else if (inPart) {
+      error(child(path, "type"), "unknown part type \"" + *type + "\"; a part is a \"box\" or a (convex) \"mesh\"");
     } else {
-      error(child(path, "type"), "unknown shape type \"" + *type + "\"; use \"box\" or \"mesh\"");
+      error(child(path, "type"), "unknown shape type \"" + *type + "\"; use \"box\", \"mesh\" or \"compound\"");
+    }
+  }
+
+  // "parts": two or more boxes or convex meshes, each with an optional "pose" in the body frame
+  void compoundParts(const Json& j, const std::string& path, ShapeSpec& out) {
+    const std::string pp = child(path, "parts");
+    if (!j.contains("parts")) {
+      error(path, "missing required field \"parts\" (two or more boxes or convex meshes, each with a \"pose\" in the "
+                  "body frame)");
+      return;
+    }
+    if (!j["parts"].is_array() || j["parts"].size() < 2) {
+      error(pp, "expected an array of two or more parts, got " + j["parts"].dump() +
+                    "; a body of one part is a \"box\" or a \"mesh\"");
+      return;
+    }
+    for (std::size_t i = 0; i < j["parts"].size(); ++i) {
+      const Json& item = j["parts"][i];
+      const std::string ip = child(pp, i);
+      ShapeSpec one;
+      shape(item, ip, one, true);
+      ShapePart part;
+      part.mesh = one.kind == ShapeSpec::Kind::Mesh;
+      part.size = one.size;
+      part.meshFile = one.meshFile;
+      part.scale = one.scale;
+      if (item.is_object() && item.contains("pose")) pose(item["pose"], child(ip, "pose"), part.X_BP);
+      out.parts.push_back(part);
     }
   }
 
@@ -530,6 +567,25 @@ OrderedJson vec(const Eigen::VectorXd& v) {
   return a;
 }
 
+OrderedJson poseToJson(const Pose& X) {
+  const auto& q = X.orientation;
+  return {{"position", vec(X.position)}, {"quaternion", {q.x(), q.y(), q.z(), q.w()}}};
+}
+
+OrderedJson partToJson(const ShapePart& part) {
+  OrderedJson j;
+  if (part.mesh) {
+    j["type"] = "mesh";
+    j["file"] = part.meshFile;
+    j["scale"] = vec(part.scale);
+  } else {
+    j["type"] = "box";
+    j["size"] = vec(part.size);
+  }
+  j["pose"] = poseToJson(part.X_BP);
+  return j;
+}
+
 OrderedJson bodyToJson(const BodySpec& b) {
   OrderedJson j;
   j["name"] = b.name;
@@ -537,10 +593,14 @@ OrderedJson bodyToJson(const BodySpec& b) {
   if (b.shape.kind == ShapeSpec::Kind::Box) {
     shape["type"] = "box";
     shape["size"] = vec(b.shape.size);
-  } else {
+  } else if (b.shape.kind == ShapeSpec::Kind::Mesh) {
     shape["type"] = "mesh";
     shape["file"] = b.shape.meshFile;
     shape["scale"] = vec(b.shape.scale);
+  } else {
+    shape["type"] = "compound";
+    shape["parts"] = OrderedJson::array();
+    for (const ShapePart& part : b.shape.parts) shape["parts"].push_back(partToJson(part));
   }
   j["shape"] = shape;
   const auto& q = b.X_WB.orientation;

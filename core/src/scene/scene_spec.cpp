@@ -4,9 +4,17 @@
 
 namespace poise {
 
+bool ShapePart::operator==(const ShapePart& o) const {
+  if (mesh != o.mesh || X_BP.position != o.X_BP.position || X_BP.orientation.coeffs() != o.X_BP.orientation.coeffs()) {
+    return false;
+  }
+  return mesh ? meshFile == o.meshFile && scale == o.scale : size == o.size;
+}
+
 bool ShapeSpec::operator==(const ShapeSpec& o) const {
   if (kind != o.kind) return false;
   if (kind == Kind::Box) return size == o.size;
+  if (kind == Kind::Compound) return parts == o.parts;
   return meshFile == o.meshFile && scale == o.scale;
 }
 
@@ -55,11 +63,15 @@ void rebaseMeshPaths(std::vector<BodySpec*> bodies, const std::string& oldBaseDi
   const fs::path from = fs::weakly_canonical(fs::absolute(oldBaseDirectory.empty() ? "." : oldBaseDirectory));
   const fs::path to = fs::weakly_canonical(fs::absolute(newBaseDirectory.empty() ? "." : newBaseDirectory));
   if (from == to) return;
+  const auto rebase = [&](std::string& file) {
+    if (file.empty() || file.front() == '/') return;
+    file = fs::weakly_canonical(from / file).lexically_relative(to).generic_string();
+  };
   for (BodySpec* b : bodies) {
-    if (b->shape.kind != ShapeSpec::Kind::Mesh || b->shape.meshFile.empty() || b->shape.meshFile.front() == '/') {
-      continue;
+    if (b->shape.kind == ShapeSpec::Kind::Mesh) rebase(b->shape.meshFile);
+    for (ShapePart& part : b->shape.parts) {
+      if (part.mesh) rebase(part.meshFile);
     }
-    b->shape.meshFile = fs::weakly_canonical(from / b->shape.meshFile).lexically_relative(to).generic_string();
   }
 }
 
