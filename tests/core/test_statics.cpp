@@ -187,6 +187,24 @@ class TestStatics : public QObject {
     QCOMPARE(hull.penetrations.size(), std::size_t(1));
   }
 
+  void tableAsOneCompoundBody() {
+    // scenes/table.json's legs and top as the parts of one rigid body (3 kg, uniform): it stands on both legs
+    std::vector<std::vector<Eigen::Vector3d>> parts = {corners({-0.9, -1.2, 0}, {-0.3, 1.2, 2}),
+                                                       corners({0.3, -1.2, 0}, {0.9, 1.2, 2}),
+                                                       corners({-3, -1.5, 2}, {3, 1.5, 2.3})};
+    const StaticsModel m = onGround({compoundBodyGeometry("table", parts, Pose(), false, 3.0, std::nullopt)});
+    QVERIFY(m.penetrations.empty());
+    QVERIFY(checkStability(m).stable);
+    QCOMPARE(m.interfaces.size(), std::size_t(2));  // each leg on the ground; the top on the legs is within the body
+    // the centre of mass by volume: legs 2.88 m³ each at z = 1, the top 5.4 m³ at z = 2.15
+    QVERIFY((m.bodies[1].com_W - Eigen::Vector3d(0, 0, (2 * 2.88 + 5.4 * 2.15) / 11.16)).norm() < 1e-12);
+    // pushed down at the top's end (x = 3) it tips about the right leg's outer edge (x = 0.9): no leg lifts
+    // off before, the legs cannot slide apart (they are one body), so F · 2.1 = m g · 0.9
+    auto engine = makeLimitAnalysisEngine(m, FrictionPyramid{});
+    const RobustnessResult r = engine->evaluate({m.findBody("table"), {3, 0, 2.3}, -Eigen::Vector3d::UnitZ()});
+    QVERIFY2(within(r.value, 3 * g * 0.9 / 2.1, 1e-6), qPrintable(QString::number(r.value, 'g', 10)));
+  }
+
   void cradleHoldsTheCubeInItsCavity() {
     // scenes/cradle.json: a U of a 2.2 x 1.6 x 0.3 m base and two 0.3 m walls 1 m high, inner width 1.6 m
     const SceneSpec cradle = loadShipped("scenes/cradle.json");
@@ -196,7 +214,7 @@ class TestStatics : public QObject {
     QCOMPARE(m.interfaces.size(), std::size_t(1));  // the base on the ground; the walls stand on the base
     // the centre of mass by volume: the base's 1.056 m³ at z = 0.15, the walls' 2 x 0.48 m³ at z = 0.8
     QVERIFY(std::abs(m.bodies[1].com_W.z() - (1.056 * 0.15 + 0.96 * 0.8) / 2.016) < 1e-12);
-    // the cube (1.26 m) on the base between the walls, 0.17 m of play each side,, resting on the base part at z = 0.3
+    // the cube (1.26 m) on the base between the walls, 0.17 m of play each side, resting on the base part at z = 0.3
     const auto cube = loadObject(sourcePath("scenes/objects/cube.json"));
     QVERIFY(cube.ok());
     const PlacementEvaluator evaluator(cradle, cube.value->body, cube.value->baseDirectory);
