@@ -8,6 +8,7 @@
 #include "poise/scene_io.h"
 #include "poise/scene_robustness.h"
 #include "poise/stability.h"
+#include "poise/settle.h"
 #include "poise/validity.h"
 #include "poise/statics_model.h"
 #include "statics_fixtures.h"
@@ -229,6 +230,14 @@ class TestStatics : public QObject {
         for (const auto& p : c.points) QVERIFY(std::abs(p.p_W.z() - 0.3) < 1e-9);
       }
     }
+    // 7 cm above the base, between the walls (inside the cradle's hull), it settles down onto the base part
+    Pose above = X;
+    above.position.z() += 0.07;
+    const SettleResult settled = settleAlongGravity(evaluator, above, SettleOptions{});
+    QVERIFY(settled.settled);
+    QCOMPARE(settled.restingOn, std::string("cradle"));
+    QVERIFY(std::abs(settled.X_WO.position.z() - (X.position.z() + SettleOptions{}.clearance)) < 1e-9);
+    QVERIFY(evaluator.evaluate(settled.X_WO, ValidityOptions{}).valid);
     // 0.2 m to the side it is inside a wall
     X.position.x() = 0.2;
     const ValidityReport into = evaluator.evaluate(X, ValidityOptions{});

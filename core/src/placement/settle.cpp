@@ -61,9 +61,25 @@ std::optional<Interval> contactInterval(const ConvexPolyhedron& A, const ConvexP
 struct Drop {
   bool settled = false;
   double shift = 0;
-  int on = -1;
-  Eigen::Vector3d contact_W = Eigen::Vector3d::Zero();  // on the body rested on, before the shift's clearance
+  int on = -1;  // the solid rested on (see solids())
+  Eigen::Vector3d contact_W = Eigen::Vector3d::Zero();  // on the solid rested on, before the shift's clearance
 };
+
+// the convex solids the object can meet: each body's hull, or each part of a compound body
+struct Solid {
+  const ConvexPolyhedron* shape;
+  int body;
+};
+
+std::vector<Solid> solids(const StaticsModel& model) {
+  std::vector<Solid> out;
+  for (std::size_t i = 0; i < model.bodies.size(); ++i) {
+    const StaticsBody& b = model.bodies[i];
+    if (b.parts_W.empty()) out.push_back({&b.hull_W, static_cast<int>(i)});
+    for (const auto& part : b.parts_W) out.push_back({&part, static_cast<int>(i)});
+  }
+  return out;
+}
 
 // the vertical part: lift out of every body met, or drop onto the first one below
 Drop drop(const PlacementEvaluator& evaluator, const Pose& X_WO, const Eigen::Vector3d& up, const SettleOptions& options) {
@@ -71,15 +87,15 @@ Drop drop(const PlacementEvaluator& evaluator, const Pose& X_WO, const Eigen::Ve
   const Aabb boxA = A.bounds();
   // with gravity along z, a body whose footprint misses the object's cannot be met
   const bool vertical = std::abs(std::abs(up.z()) - 1) < 1e-12;
-  const auto& bodies = evaluator.sceneModel().bodies;
+  const std::vector<Solid> bodies = solids(evaluator.sceneModel());
   std::vector<std::optional<Interval>> intervals(bodies.size());
   for (std::size_t i = 0; i < bodies.size(); ++i) {
-    const Aabb boxB = bodies[i].hull_W.bounds();
+    const Aabb boxB = bodies[i].shape->bounds();
     if (vertical && ((boxA.min.head<2>().array() > boxB.max.head<2>().array()).any() ||
                      (boxB.min.head<2>().array() > boxA.max.head<2>().array()).any())) {
       continue;
     }
-    intervals[i] = contactInterval(A, bodies[i].hull_W, up);
+    intervals[i] = contactInterval(A, *bodies[i].shape, up);
   }
   const auto hi = [&](int i) { return intervals[static_cast<std::size_t>(i)]->hi; };
   constexpr double eps = 1e-9;
@@ -89,7 +105,7 @@ Drop drop(const PlacementEvaluator& evaluator, const Pose& X_WO, const Eigen::Ve
   for (std::size_t i = 0; i < bodies.size(); ++i) {
     const auto& I = intervals[i];
     if (I && I->lo + eps < 0 && 0 < I->hi - eps && I->hi > options.maxShift) {
-      side[i] = penetrationDepth(A, bodies[i].hull_W) <= evaluator.settings().penetrationTolerance;
+      side[i] = penetrationDepth(A, *bodies[i].shape) <= evaluator.settings().penetrationTolerance;
     }
   }
   // lift out of every body met at the current shift, repeatedly (lifting may meet a body above)
@@ -129,18 +145,19 @@ SettleResult settleAlongGravity(const PlacementEvaluator& evaluator, const Pose&
   const Eigen::Vector3d g = evaluator.settings().gravity;
   const Eigen::Vector3d up = g.norm() > 0 ? Eigen::Vector3d(-g.normalized()) : Eigen::Vector3d::UnitZ();
   const auto& bodies = evaluator.sceneModel().bodies;
+  const std::vector<Solid> solid = solids(evaluator.sceneModel());
   const Drop d = drop(evaluator, X_WO, up, options);
   if (!d.settled) return r;
   r.settled = true;
   r.shift = d.shift;
-  r.restingOn = bodies[static_cast<std::size_t>(d.on)].name;
+  r.restingOn = bodies[static_cast<std::size_t>(solid[static_cast<std::size_t>(d.on)].body)].name;
   r.X_WO.position += d.shift * up;
   if (options.maxTiltDegrees <= 0) return r;
   // levelling onto the face of the support it rests on: the one face whose interior holds the contact or,
   // where the contact is on an edge or corner of the support (the object overhangs it), the most upward of
   // the faces meeting there — a tilted box resting on a table's edge with its centre of mass over the top
   // falls flat onto the top; with its centre beyond the edge it would fall off, and levelled it is unstable
-  const ConvexPolyhedron& B = bodies[static_cast<std::size_t>(d.on)].hull_W;
+  const ConvexPolyhedron& B = *solid[static_cast<std::size_t>(d.on)].shape;
   int face = -1, active = 0;
   for (std::size_t f = 0; f < B.faces.size(); ++f) {
     if (std::abs(B.planeDistance(f, d.contact_W)) >= 1e-7) continue;
@@ -172,7 +189,7 @@ SettleResult settleAlongGravity(const PlacementEvaluator& evaluator, const Pose&
   levelled.X_WO = turned;
   levelled.X_WO.position += again.shift * up;
   levelled.shift = (levelled.X_WO.position - X_WO.position).dot(up);
-  levelled.restingOn = bodies[static_cast<std::size_t>(again.on)].name;
+  levelled.restingOn = bodies[static_cast<std::size_t>(solid[static_cast<std::size_t>(again.on)].body)].name;
   levelled.levelledDegrees = angle * 180 / M_PI;
   return levelled;
 }
