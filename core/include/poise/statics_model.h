@@ -19,6 +19,8 @@ struct StaticsBody {
   Eigen::Vector3d com_W = Eigen::Vector3d::Zero();  ///< centre of mass in the world, m
   ConvexPolyhedron hull_W;              ///< convex shape in the world frame (a compound body: its outline)
   std::vector<ConvexPolyhedron> parts_W;  ///< a compound body's convex parts in the world; empty: hull_W alone
+  /// the convex solids contacts, penetrations and settling meet: the parts, or the hull of a one-shape body
+  std::vector<const ConvexPolyhedron*> solids() const;
   std::string material;
   int sceneIndex = -1;                  ///< index in SceneSpec::bodies, -1 for an added object
 };

@@ -65,7 +65,7 @@ struct Drop {
   Eigen::Vector3d contact_W = Eigen::Vector3d::Zero();  // on the solid rested on, before the shift's clearance
 };
 
-// the convex solids the object can meet: each body's hull, or each part of a compound body
+// the convex solids the object can meet, each with its body: every body's solids() in turn
 struct Solid {
   const ConvexPolyhedron* shape;
   int body;
@@ -74,9 +74,7 @@ struct Solid {
 std::vector<Solid> solids(const StaticsModel& model) {
   std::vector<Solid> out;
   for (std::size_t i = 0; i < model.bodies.size(); ++i) {
-    const StaticsBody& b = model.bodies[i];
-    if (b.parts_W.empty()) out.push_back({&b.hull_W, static_cast<int>(i)});
-    for (const auto& part : b.parts_W) out.push_back({&part, static_cast<int>(i)});
+    for (const ConvexPolyhedron* shape : model.bodies[i].solids()) out.push_back({shape, static_cast<int>(i)});
   }
   return out;
 }

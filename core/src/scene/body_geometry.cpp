@@ -44,6 +44,17 @@ double overlapDepth(const ConvexPolyhedron& A, const ConvexPolyhedron& B) {
   return depth;
 }
 
+// a body's mass properties from those at density 1: by its mass, or its density, or none (a fixed body
+// without mass or density: geometry only)
+MassProperties bodyMass(const MassProperties& unit, std::optional<double> mass, std::optional<double> density) {
+  if (mass) return withMass(unit, *mass);
+  if (density) return withMass(unit, *density * unit.volume);
+  MassProperties none = unit;
+  none.mass = 0;
+  none.inertia.setZero();
+  return none;
+}
+
 // the vertices of a part in the body frame: a box's corners or a mesh's (× scale), placed by the part's pose
 std::optional<std::vector<Eigen::Vector3d>> partVertices(const ShapePart& part, const std::string& baseDirectory,
                                                          Diagnostics& diag, const std::string& diagFile,
@@ -102,15 +113,7 @@ std::optional<BodyGeometry> makeBodyGeometry(const BodySpec& body, const std::st
     g.closedSurface = imported->closed;
     unit = meshMassProperties(g.closedSurface ? g.surface_B : g.hull_B, 1.0);
   }
-  if (body.mass) {
-    g.mass = withMass(unit, *body.mass);
-  } else if (body.density) {
-    g.mass = withMass(unit, *body.density * unit.volume);
-  } else {
-    g.mass = unit;  // fixed body without mass: geometry only
-    g.mass.mass = 0;
-    g.mass.inertia.setZero();
-  }
+  g.mass = bodyMass(unit, body.mass, body.density);
   return g;
 }
 
@@ -153,16 +156,7 @@ BodyGeometry compoundBodyGeometry(const std::string& name, const std::vector<std
       }
     }
   }
-  const MassProperties unit = combinedMassProperties(units);
-  if (mass) {
-    g.mass = withMass(unit, *mass);
-  } else if (density) {
-    g.mass = withMass(unit, *density * unit.volume);
-  } else {
-    g.mass = unit;
-    g.mass.mass = 0;
-    g.mass.inertia.setZero();
-  }
+  g.mass = bodyMass(combinedMassProperties(units), mass, density);
   return g;
 }
 

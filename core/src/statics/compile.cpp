@@ -197,17 +197,11 @@ void addPairInteractions(StaticsModel& model, int i, int j) {
   const StaticsBody& B = model.bodies[static_cast<std::size_t>(j)];
   if (A.fixed && B.fixed) return;
   const SceneSettings& settings = model.settings;
-  // contacts and penetrations part by part (a one-shape body is its hull); one interface per touching pair
-  const auto partsOf = [](const StaticsBody& b) {
-    std::vector<const ConvexPolyhedron*> parts;
-    if (b.parts_W.empty()) parts.push_back(&b.hull_W);
-    for (const auto& p : b.parts_W) parts.push_back(&p);
-    return parts;
-  };
+  // contacts and penetrations solid by solid; one interface per touching pair
   const double mu = settings.friction(A.material, B.material);
   double deepest = 0;
-  for (const ConvexPolyhedron* pa : partsOf(A)) {
-    for (const ConvexPolyhedron* pb : partsOf(B)) {
+  for (const ConvexPolyhedron* pa : A.solids()) {
+    for (const ConvexPolyhedron* pb : B.solids()) {
       ContactInterface c;
       if (findContact(*pa, *pb, settings.contactTolerance, c)) {
         c.a = c.a == 0 ? i : j;
@@ -220,6 +214,13 @@ void addPairInteractions(StaticsModel& model, int i, int j) {
     }
   }
   if (deepest > settings.penetrationTolerance) model.penetrations.push_back({i, j, deepest});
+}
+
+std::vector<const ConvexPolyhedron*> StaticsBody::solids() const {
+  std::vector<const ConvexPolyhedron*> out;
+  if (parts_W.empty()) out.push_back(&hull_W);
+  for (const auto& p : parts_W) out.push_back(&p);
+  return out;
 }
 
 int StaticsModel::findBody(const std::string& name) const {

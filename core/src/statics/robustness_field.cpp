@@ -165,12 +165,8 @@ int bodyAtPoint(const StaticsModel& model, const Eigen::Vector3d& p_W, double to
   double bestDistance = tolerance;
   for (std::size_t i = 0; i < model.bodies.size(); ++i) {
     if (model.bodies[i].fixed) continue;
-    // on a compound body: on the surface of one of its parts
-    double d = std::abs(model.bodies[i].hull_W.signedPlaneDistance(p_W));
-    if (!model.bodies[i].parts_W.empty()) {
-      d = std::numeric_limits<double>::infinity();
-      for (const auto& part : model.bodies[i].parts_W) d = std::min(d, std::abs(part.signedPlaneDistance(p_W)));
-    }
+    double d = std::numeric_limits<double>::infinity();  // to the nearest of its solids' surfaces
+    for (const ConvexPolyhedron* solid : model.bodies[i].solids()) d = std::min(d, std::abs(solid->signedPlaneDistance(p_W)));
     if (d <= bestDistance) {
       // the first body wins ties (a point on a shared contact face lies on both)
       if (best < 0 || d < bestDistance) best = static_cast<int>(i);
