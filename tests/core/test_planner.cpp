@@ -10,6 +10,7 @@
 #include "poise/file_io.h"
 #include "poise/planner.h"
 #include "poise/scene_io.h"
+#include "poise/settle.h"
 #include "test_support.h"
 
 using namespace poise;
@@ -18,6 +19,15 @@ using poise::test::sourcePath;
 namespace {
 
 ObjectSpec cube() { return *loadObject(sourcePath("scenes/objects/cube.json")).value; }
+Pose at(double x, double y, double z, const Eigen::Quaterniond& q = Eigen::Quaterniond::Identity()) {
+  Pose X;
+  X.position = {x, y, z};
+  X.orientation = q;
+  return X;
+}
+ObjectSpec object(const char* name) {
+  return *loadObject(sourcePath(std::string("scenes/objects/") + name + ".json")).value;
+}
 SceneSpec scene(const char* name) { return *loadScene(sourcePath(std::string("scenes/") + name + ".json")).value; }
 
 double meanIterations(const Planner& planner, int runs) {
@@ -146,6 +156,74 @@ class TestPlanner : public QObject {
     }
     QVERIFY2(inCavity >= 5, qPrintable(QString("%1 of 30 in the cavity").arg(inCavity)));
     QCOMPARE(inCavity + onWall, 30);
+  }
+
+  void compoundObjectMeetsTheScenePartByPart() {
+    // scenes/objects/bracket.json: an L of a 1.2 x 1.0 x 0.3 foot (z in [-0.6, -0.3]) and a 0.3 x 1.0 x 0.9 post
+    // (x in [-0.6, -0.3]); centre of mass at x = z = (0.27 * -0.45 + 0.36 * 0 ...) = -0.1215 / 0.63 by hand
+    const ObjectSpec bracket = object("bracket");
+    const PlacementEvaluator e(scene("table"), bracket.body, bracket.baseDirectory);
+    const double com = (0.27 * -0.45) / 0.63;
+    QVERIFY(std::abs(e.objectGeometry().mass.centerOfMass.x() - com) < 1e-12);
+    QVERIFY(std::abs(e.objectGeometry().mass.centerOfMass.z() - (0.36 * -0.45 + 0.27 * 0.15) / 0.63) < 1e-12);
+    QCOMPARE(e.objectSolids_B().size(), std::size_t(2));
+    // on its foot on the table's top (z = 2.3): valid, one interface, the foot's four corners
+    ValidityOptions quick;
+    quick.computeRobustness = false;
+    ValidityReport r = e.evaluate(at(0, 0, 2.9), quick);
+    QVERIFY2(r.valid, r.reasons.empty() ? "" : r.reasons.front().c_str());
+    StaticsModel m = e.placedModel(at(0, 0, 2.9));
+    int objectInterfaces = 0;
+    for (const auto& c : m.interfaces) objectInterfaces += c.b == static_cast<int>(m.bodies.size()) - 1 || c.a == static_cast<int>(m.bodies.size()) - 1;
+    QCOMPARE(objectInterfaces, 1);
+    // on the post's back (x = -0.6 down, turned +90 deg about y): the foot's end and the post's back lie in
+    // one plane, two touching parts: two interfaces, stable (the centre of mass, z = -0.193, lies over them)
+    const Eigen::Quaterniond down(Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitY()));  // body x -> world z
+    QVERIFY((down * Eigen::Vector3d(-1, 0, 0) - Eigen::Vector3d(0, 0, -1)).norm() < 1e-12);
+    r = e.evaluate(at(0, 0, 2.9, down), quick);
+    QVERIFY2(r.valid, r.reasons.empty() ? "" : r.reasons.front().c_str());
+    m = e.placedModel(at(0, 0, 2.9, down));
+    objectInterfaces = 0;
+    for (const auto& c : m.interfaces) objectInterfaces += c.b == static_cast<int>(m.bodies.size()) - 1 || c.a == static_cast<int>(m.bodies.size()) - 1;
+    QCOMPARE(objectInterfaces, 2);
+    // upside down on the post's end (x in [-0.6, -0.3] after the half turn about x, centre of mass at
+    // x = -0.193 beside it): it tips
+    const Eigen::Quaterniond flipped(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()));
+    r = e.evaluate(at(0, 0, 2.9, flipped), quick);
+    QVERIFY(r.penetrationFree && r.inContact && !r.stable);
+    // clearance part by part: 10 cm above the top, the gap is the foot's 0.1
+    PoseClearance c = e.clearance(at(0, 0, 3.0));
+    QVERIFY(std::abs(c.gap - 0.1) < 1e-9 && c.penetration == 0);
+    // turned half about z (the post at x in [0.3, 0.6], the cavity open towards -x) with the top's edge
+    // (x = 3, z in [2.0, 2.3]) inside the cavity: the post 5 cm beyond the edge, the foot 10 cm below the
+    // top; the L's hull would hold the edge
+    const Pose around = at(2.75, 0, 2.2, Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ())));
+    c = e.clearance(around);
+    QVERIFY2(c.penetration == 0 && std::abs(c.gap - 0.05) < 1e-9, qPrintable(QString::number(c.gap)));
+    QCOMPARE(c.nearest, std::string("top"));
+    const ConvexPolyhedron hull_W = e.objectHull_B().transformed(around.isometry());
+    QVERIFY(hull_W.signedPlaneDistance({2.9, 0, 2.15}) < 0);  // a point of the top inside the hull
+  }
+
+  void compoundObjectSettlesAndIsPlanned() {
+    const ObjectSpec bracket = object("bracket");
+    const Planner planner(scene("table"), bracket, PlannerOptions{});
+    // 4 cm above the top and tilted 3 deg: drops onto the foot's lowest corner, levels onto the foot, valid
+    const Pose tilted = at(0.5, 0, 2.94, Eigen::Quaterniond(Eigen::AngleAxisd(3 * M_PI / 180, Eigen::Vector3d::UnitX())));
+    const SettleResult s = settleAlongGravity(planner.evaluator(), tilted, SettleOptions{});
+    QVERIFY(s.settled);
+    QCOMPARE(s.restingOn, std::string("top"));
+    QVERIFY(std::abs(s.levelledDegrees - 3) < 1e-6);
+    QVERIFY2(std::abs(s.X_WO.position.z() - 2.9 - SettleOptions{}.clearance) < 1e-6, qPrintable(QString::number(s.X_WO.position.z())));
+    ValidityOptions quick;
+    quick.computeRobustness = false;
+    QVERIFY(planner.evaluator().evaluate(s.X_WO, quick).valid);
+    // the planner finds valid placements of it, on the foot, on the post's back or standing on a side
+    for (std::uint64_t seed = 0; seed < 10; ++seed) {
+      Rng rng(seed);
+      const PlanResult r = planner.plan(rng);
+      QVERIFY(r.success && r.report.valid);
+    }
   }
 
   void failuresAreCounted() {

@@ -63,6 +63,8 @@ class PlacementEvaluator {
   const BodyGeometry& objectGeometry() const { return objectGeometry_; }
   /// the object's convex hull in its body frame, as statics sees it
   const ConvexPolyhedron& objectHull_B() const { return objectHull_B_; }
+  /// the object's convex solids in its body frame: a compound object's parts, else its hull alone
+  const std::vector<ConvexPolyhedron>& objectSolids_B() const { return objectSolids_B_; }
   const SceneSettings& settings() const { return scene_.settings; }
 
  private:
@@ -70,6 +72,7 @@ class PlacementEvaluator {
   std::vector<BodyGeometry> sceneGeometry_;
   BodyGeometry objectGeometry_;
   ConvexPolyhedron objectHull_B_;
+  std::vector<ConvexPolyhedron> objectSolids_B_;
   std::string objectMaterial_;
   StaticsModel sceneModel_;
 };

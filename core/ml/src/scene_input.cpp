@@ -9,13 +9,16 @@ namespace poise::ml {
 
 SceneInput sceneInputFrom(const PlacementProblem& problem) {
   SceneInput input{problem.sceneCloud().points, problem.sceneCloud().normals, problem.robustness(), {}};
+  // one convex body per solid: a compound body's parts (its hull would fill its cavities)
   for (const auto& body : problem.evaluator().sceneModel().bodies) {
-    ConvexPlanes planes;
-    for (const auto& f : body.hull_W.faces) {
-      planes.normals.push_back(f.normal);
-      planes.offsets.push_back(f.offset);
+    for (const ConvexPolyhedron* solid : body.solids()) {
+      ConvexPlanes planes;
+      for (const auto& f : solid->faces) {
+        planes.normals.push_back(f.normal);
+        planes.offsets.push_back(f.offset);
+      }
+      input.bodies.push_back(std::move(planes));
     }
-    input.bodies.push_back(std::move(planes));
   }
   return input;
 }

@@ -79,21 +79,31 @@ std::vector<Solid> solids(const StaticsModel& model) {
   return out;
 }
 
-// the vertical part: lift out of every body met, or drop onto the first one below
+// the vertical part: lift out of every solid met, or drop onto the first one below; the object's solids (its
+// parts, or its hull) are met one pair at a time, and `on` names the scene solid of the pair rested on
 Drop drop(const PlacementEvaluator& evaluator, const Pose& X_WO, const Eigen::Vector3d& up, const SettleOptions& options) {
-  const ConvexPolyhedron A = evaluator.objectHull_B().transformed(X_WO.isometry());
-  const Aabb boxA = A.bounds();
-  // with gravity along z, a body whose footprint misses the object's cannot be met
+  std::vector<ConvexPolyhedron> object_W;
+  for (const ConvexPolyhedron& solid : evaluator.objectSolids_B()) object_W.push_back(solid.transformed(X_WO.isometry()));
+  // with gravity along z, a solid whose footprint misses the object's cannot be met
   const bool vertical = std::abs(std::abs(up.z()) - 1) < 1e-12;
-  const std::vector<Solid> bodies = solids(evaluator.sceneModel());
-  std::vector<std::optional<Interval>> intervals(bodies.size());
-  for (std::size_t i = 0; i < bodies.size(); ++i) {
-    const Aabb boxB = bodies[i].shape->bounds();
-    if (vertical && ((boxA.min.head<2>().array() > boxB.max.head<2>().array()).any() ||
-                     (boxB.min.head<2>().array() > boxA.max.head<2>().array()).any())) {
-      continue;
+  const std::vector<Solid> scene = solids(evaluator.sceneModel());
+  struct Pair {
+    int scene;
+    const ConvexPolyhedron* object;
+  };
+  std::vector<Pair> bodies;
+  std::vector<std::optional<Interval>> intervals;
+  for (std::size_t i = 0; i < scene.size(); ++i) {
+    const Aabb boxB = scene[i].shape->bounds();
+    for (const ConvexPolyhedron& A : object_W) {
+      const Aabb boxA = A.bounds();
+      if (vertical && ((boxA.min.head<2>().array() > boxB.max.head<2>().array()).any() ||
+                       (boxB.min.head<2>().array() > boxA.max.head<2>().array()).any())) {
+        continue;
+      }
+      bodies.push_back({static_cast<int>(i), &A});
+      intervals.push_back(contactInterval(A, *scene[i].shape, up));
     }
-    intervals[i] = contactInterval(A, *bodies[i].shape, up);
   }
   const auto hi = [&](int i) { return intervals[static_cast<std::size_t>(i)]->hi; };
   constexpr double eps = 1e-9;
@@ -103,7 +113,8 @@ Drop drop(const PlacementEvaluator& evaluator, const Pose& X_WO, const Eigen::Ve
   for (std::size_t i = 0; i < bodies.size(); ++i) {
     const auto& I = intervals[i];
     if (I && I->lo + eps < 0 && 0 < I->hi - eps && I->hi > options.maxShift) {
-      side[i] = penetrationDepth(A, *bodies[i].shape) <= evaluator.settings().penetrationTolerance;
+      side[i] = penetrationDepth(*bodies[i].object, *scene[static_cast<std::size_t>(bodies[i].scene)].shape) <=
+                evaluator.settings().penetrationTolerance;
     }
   }
   // lift out of every body met at the current shift, repeatedly (lifting may meet a body above)
@@ -132,6 +143,7 @@ Drop drop(const PlacementEvaluator& evaluator, const Pose& X_WO, const Eigen::Ve
   d.settled = true;
   d.shift = s;
   d.contact_W = intervals[static_cast<std::size_t>(d.on)]->contact_W;
+  d.on = bodies[static_cast<std::size_t>(d.on)].scene;
   return d;
 }
 
@@ -167,11 +179,15 @@ SettleResult settleAlongGravity(const PlacementEvaluator& evaluator, const Pose&
   if (active == 0) return r;
   const Eigen::Vector3d n = B.faces[static_cast<std::size_t>(face)].normal;  // out of the support
   if (active > 1 && n.dot(up) <= 0) return r;  // no face there faces up: nothing to lie on
-  const ConvexPolyhedron A = evaluator.objectHull_B().transformed(r.X_WO.isometry());
+  // the object's face turned most towards the support (a compound object: of any of its parts)
   double best = -2;
   Eigen::Vector3d m = Eigen::Vector3d::Zero();
-  for (const auto& f : A.faces) {
-    if (f.normal.dot(-n) > best) best = f.normal.dot(-n), m = f.normal;
+  const Eigen::Matrix3d R_WO = r.X_WO.isometry().linear();
+  for (const ConvexPolyhedron& solid : evaluator.objectSolids_B()) {
+    for (const auto& f : solid.faces) {
+      const Eigen::Vector3d f_W = R_WO * f.normal;
+      if (f_W.dot(-n) > best) best = f_W.dot(-n), m = f_W;
+    }
   }
   const double angle = std::acos(std::clamp(best, -1.0, 1.0));
   if (angle < 1e-12 || angle > options.maxTiltDegrees * M_PI / 180) return r;

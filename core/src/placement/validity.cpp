@@ -1,5 +1,6 @@
 #include "poise/validity.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -63,6 +64,8 @@ PlacementEvaluator::PlacementEvaluator(const SceneSpec& scene, const BodySpec& o
   if (!g) throw InputError(diag);
   objectGeometry_ = *g;
   objectHull_B_ = ConvexPolyhedron::fromConvexMesh(objectGeometry_.hull_B);
+  for (const TriangleMesh& part : objectGeometry_.parts_B) objectSolids_B_.push_back(ConvexPolyhedron::fromConvexMesh(part));
+  if (objectSolids_B_.empty()) objectSolids_B_.push_back(objectHull_B_);
   objectMaterial_ = object.material;
   std::vector<std::string> materials;
   for (const auto& b : scene.bodies) materials.push_back(b.material);
@@ -76,6 +79,9 @@ StaticsModel PlacementEvaluator::placedModel(const Pose& X_WO) const {
   o.mass = objectGeometry_.mass.mass;
   o.com_W = X_WO * objectGeometry_.mass.centerOfMass;
   o.hull_W = objectHull_B_.transformed(X_WO.isometry());
+  if (!objectGeometry_.parts_B.empty()) {
+    for (const ConvexPolyhedron& part : objectSolids_B_) o.parts_W.push_back(part.transformed(X_WO.isometry()));
+  }
   o.material = objectMaterial_;
   const int objectIndex = static_cast<int>(model.bodies.size());
   const double tol = scene_.settings.contactTolerance;
@@ -91,25 +97,31 @@ StaticsModel PlacementEvaluator::placedModel(const Pose& X_WO) const {
 
 PoseClearance PlacementEvaluator::clearance(const Pose& X_WO) const {
   PoseClearance c;
-  const ConvexPolyhedron hull_W = objectHull_B_.transformed(X_WO.isometry());
-  const Aabb box = hull_W.bounds();
+  std::vector<ConvexPolyhedron> object_W;
+  for (const ConvexPolyhedron& solid : objectSolids_B_) object_W.push_back(solid.transformed(X_WO.isometry()));
   c.gap = std::numeric_limits<double>::infinity();
+  // solid by solid: a compound body's parts (its hull would fill its cavities), a one-shape body's hull
   for (const StaticsBody& b : sceneModel_.bodies) {
-    const Aabb other = b.hull_W.bounds();
-    if (boxesTouch(other, box, 0)) {
-      const double depth = penetrationDepth(hull_W, b.hull_W);
-      if (depth > c.penetration) {
-        c.penetration = depth;
-        c.penetrated = b.name;
+    for (const ConvexPolyhedron* other_W : b.solids()) {
+      const Aabb other = other_W->bounds();
+      for (const ConvexPolyhedron& solid_W : object_W) {
+        const Aabb box = solid_W.bounds();
+        if (boxesTouch(other, box, 0)) {
+          const double depth = penetrationDepth(solid_W, *other_W);
+          if (depth > c.penetration) {
+            c.penetration = depth;
+            c.penetrated = b.name;
+          }
+        }
+        // the boxes' distance bounds the solids' from below: no nearer than the nearest so far, no query
+        const Eigen::Vector3d apart = (other.min - box.max).cwiseMax(box.min - other.max).cwiseMax(0.0);
+        if (apart.norm() >= c.gap) continue;
+        const double gap = separationDistance(solid_W, *other_W);
+        if (gap < c.gap) {
+          c.gap = gap;
+          c.nearest = b.name;
+        }
       }
-    }
-    // the boxes' distance bounds the bodies' from below: no nearer than the nearest so far, no query
-    const Eigen::Vector3d apart = (other.min - box.max).cwiseMax(box.min - other.max).cwiseMax(0.0);
-    if (apart.norm() >= c.gap) continue;
-    const double gap = separationDistance(hull_W, b.hull_W);
-    if (gap < c.gap) {
-      c.gap = gap;
-      c.nearest = b.name;
     }
   }
   if (!std::isfinite(c.gap)) c.gap = 0;
@@ -138,8 +150,12 @@ ValidityReport PlacementEvaluator::evaluate(const Pose& X_WO, const ValidityOpti
     const StaticsBody& other = model.bodies[c.a == objectIndex ? c.b : c.a];
     const Eigen::Vector3d nIntoObject = c.b == objectIndex ? c.points.front().n_W : Eigen::Vector3d(-c.points.front().n_W);
     const bool supports = nIntoObject.dot(up) > kSupportCosine;
-    r.contactBodies.push_back(other.name);
-    if (supports) r.supportBodies.push_back(other.name);
+    // a body met by several parts (of a compound object or scene body) is named once
+    const auto addOnce = [&](std::vector<std::string>& names) {
+      if (std::find(names.begin(), names.end(), other.name) == names.end()) names.push_back(other.name);
+    };
+    addOnce(r.contactBodies);
+    if (supports) addOnce(r.supportBodies);
     touchesMovable = touchesMovable || !other.fixed;
     supportedByMovable = supportedByMovable || (!other.fixed && supports);
   }
