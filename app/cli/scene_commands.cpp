@@ -66,7 +66,7 @@ int sceneInfo(const std::vector<std::string>& args, std::ostream& out, std::ostr
     Json b;
     b["name"] = g.name;
     b["shape"] = spec.shape.kind == ShapeSpec::Kind::Box ? "box" : spec.shape.kind == ShapeSpec::Kind::Mesh ? "mesh" : "compound";
-    if (spec.shape.kind == ShapeSpec::Kind::Compound) b["parts"] = spec.shape.parts.size();
+    if (!g.parts_B.empty()) b["parts"] = g.parts_B.size();  // a compound shape, or a mesh file of several meshes
     b["fixed"] = g.fixed;
     b["material"] = spec.material;
     if (g.fixed && !spec.mass && !spec.density) b["mass"] = nullptr;

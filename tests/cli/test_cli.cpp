@@ -543,6 +543,43 @@ class TestCli : public QObject {
 
   // a NaN or infinite vertex in a mesh is an error naming the file and the vertex (a NaN was dropped
   // silently: the bracket's mass went from 285 to 425 kg; an infinite one read "degenerate")
+  // a closed mesh that is not convex warns by how much its hull (the contact shape) is larger and how to
+  // give parts; a file of several meshes is the body's parts, and parts that overlap are an error
+  void nonConvexMeshesWarnAndMeshesArePartsThatMayNotOverlap() {
+    QTemporaryDir dir;
+    QVERIFY(QDir(dir.path()).mkdir("meshes"));
+    QVERIFY(QFile::copy(sourcePath("scenes/bracket_stand.json").c_str(), dir.filePath("bracket_stand.json")));
+    // the bracket as one L-shaped mesh: its hull adds the 0.7 x 0.9 / 2 m² triangle over 1 m, 0.315 m³ to 0.57 m³
+    std::string single;
+    for (const char* v : {"0 -0.5 0", "1 -0.5 0", "1 -0.5 0.3", "0.3 -0.5 0.3", "0.3 -0.5 1.2", "0 -0.5 1.2", "0 0.5 0",
+                          "1 0.5 0", "1 0.5 0.3", "0.3 0.5 0.3", "0.3 0.5 1.2", "0 0.5 1.2"})
+      single += std::string("v ") + v + "\n";
+    for (const char* f : {"4 5 6", "12 11 10", "4 6 1", "7 12 10", "4 1 2", "8 7 10", "4 2 3", "9 8 10", "1 8 2", "1 7 8",
+                          "2 9 3", "2 8 9", "3 10 4", "3 9 10", "4 11 5", "4 10 11", "5 12 6", "5 11 12", "6 7 1", "6 12 7"})
+      single += std::string("f ") + f + "\n";
+    writeText(dir, "meshes/bracket.obj", single);
+    Run r = runPoise({"scene", "validate", "bracket_stand.json"}, dir.path());
+    QCOMPARE(r.code, 0);
+    QVERIFY2(r.err.contains("bracket_stand.json: /bodies/2/shape/file: warning: mesh \"meshes/bracket.obj\" is not "
+                            "convex: contacts use its convex hull, 55.3 % larger than the mesh; to keep its shape, give "
+                            "the body a \"compound\" shape of convex parts or a mesh file with one mesh per convex part"),
+             qPrintable(r.err));
+    // the shipped file: two meshes, two parts, no warning
+    r = runPoise({"scene", "info", sourcePath("scenes/bracket_stand.json").c_str()});
+    QCOMPARE(r.code, 0);
+    QCOMPARE(QJsonDocument::fromJson(r.out.toUtf8()).object()["bodies"].toArray()[2].toObject()["parts"].toInt(), 2);
+    // two meshes 0.1 m into each other
+    writeText(dir, "meshes/bracket.obj",
+              "o a\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n"
+              "o b\nv 0 0 0.9\nv 1 0 0.9\nv 0 1 0.9\nv 0 0 1.9\nf 5 7 6\nf 5 6 8\nf 5 8 7\nf 6 7 8\n");
+    r = runPoise({"scene", "validate", "bracket_stand.json"}, dir.path());
+    QCOMPARE(r.code, 2);
+    // (named by the scene, as the geometry's errors are: compound overlaps the same)
+    QVERIFY2(r.err.contains("bracket_stand: /bodies/2/shape/file: mesh file \"meshes/bracket.obj\" holds 2 meshes, "
+                            "the body's convex parts: bracket: parts 0 and 1 overlap by "),
+             qPrintable(r.err));
+  }
+
   void nonFiniteMeshVerticesAreErrors() {
     for (const QString value : {"nan", "inf"}) {
       QTemporaryDir dir;

@@ -25,12 +25,14 @@ class TestCliSim : public QObject {
     const QString urdf = dir.filePath("bracket.urdf");
     const Run r = runPoise({"export", "scenes/bracket_stand.json", "--format", "urdf", "--out", urdf});
     QCOMPARE(r.code, 0);
-    QCOMPARE(r.err, "export: 3 bodies, 1 mesh file(s) in bracket_meshes/; wrote " + urdf + "\n");
+    // the bracket's mesh file holds its two convex parts: one STL each (a box's hull: 12 triangles)
+    QCOMPARE(r.err, "export: 3 bodies, 2 mesh file(s) in bracket_meshes/; wrote " + urdf + "\n");
     QVERIFY(fileBytes(urdf).startsWith("<?xml version=\"1.0\"?>\n<robot name=\"bracket_stand\">"));
-    QVERIFY(fileBytes(urdf).contains("<mesh filename=\"bracket_meshes/bracket.stl\"/>"));
-    const QByteArray stl = fileBytes(dir.filePath("bracket_meshes/bracket.stl"));
-    QVERIFY(stl.size() > 84);
-    QCOMPARE((stl.size() - 84) % 50, 0);
+    for (const char* part : {"bracket_part1", "bracket_part2"}) {
+      QVERIFY(fileBytes(urdf).contains(QString("<mesh filename=\"bracket_meshes/%1.stl\"/>").arg(part).toUtf8()));
+      const QByteArray stl = fileBytes(dir.filePath(QString("bracket_meshes/%1.stl").arg(part)));
+      QCOMPARE(stl.size(), 84 + 12 * 50);
+    }
     // no temporaries left behind
     QCOMPARE(QDir(dir.path()).entryList(QDir::Files), QStringList{"bracket.urdf"});
   }

@@ -72,11 +72,13 @@ class TestMassProperties : public QObject {
   }
 
   void lShapedBracketFromFile() {
-    // L profile = foot 1.0 x 0.3 (centre 0.5, 0.15) + upright 0.3 x 0.9 (centre 0.15, 0.75), depth 1 m
+    // L profile = foot 1.0 x 0.3 (centre 0.5, 0.15) + upright 0.3 x 0.9 (centre 0.15, 0.75), depth 1 m; the file
+    // holds them as two meshes (its convex parts), whose merged triangles give the union's mass properties
     Diagnostics d;
     auto m = importMesh(sourcePath("scenes/meshes/bracket.obj"), d);
     QVERIFY2(m && d.empty(), d.format().c_str());
-    QVERIFY(m->closed);
+    QCOMPARE(m->meshVertices.size(), std::size_t(2));
+    QCOMPARE(m->meshVertices[0].size(), std::size_t(8));
     const MassProperties p = meshMassProperties(m->mesh, 1.0);
     // assimp stores vertices as float: 1e-7 relative error per coordinate
     const double tol = 1e-6;

@@ -52,7 +52,15 @@ Pose at(double x, double y, double z) {
 
 bool close(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(b)); }
 
-const std::vector<std::string> kScenes = {"table", "cantilever", "balance", "shelf", "bracket_stand"};
+const std::vector<std::string> kScenes = {"table", "cantilever", "balance", "shelf", "bracket_stand", "cradle"};
+
+// the geoms the export writes for a body: its own name, or one per convex part (name_part1, name_part2, ...)
+std::vector<std::string> geomNames(const BodySpec& b, const BodyGeometry& g) {
+  if (g.parts_B.empty()) return {b.name};
+  std::vector<std::string> out;
+  for (std::size_t k = 0; k < g.parts_B.size(); ++k) out.push_back(b.name + "_part" + std::to_string(k + 1));
+  return out;
+}
 
 }  // namespace
 
@@ -88,18 +96,27 @@ class TestSimulation : public QObject {
     int movable = 0;
     for (std::size_t i = 0; i < s.bodies.size(); ++i) {
       const BodySpec& b = s.bodies[i];
-      const int geom = mj_name2id(m, mjOBJ_GEOM, b.name.c_str());
-      QVERIFY(geom >= 0);
-      if (b.shape.kind == ShapeSpec::Kind::Box) {
-        QCOMPARE(m->geom_type[geom], static_cast<int>(mjGEOM_BOX));
-        for (int k = 0; k < 3; ++k) QVERIFY(close(m->geom_size[3 * geom + k], 0.5 * b.shape.size[k]));
-      } else {
-        QCOMPARE(m->geom_type[geom], static_cast<int>(mjGEOM_MESH));
-      }
+      const std::vector<std::string> names = geomNames(b, geometry[i]);
       const int id = mj_name2id(m, mjOBJ_BODY, b.name.c_str());
+      for (std::size_t k = 0; k < names.size(); ++k) {
+        const int geom = mj_name2id(m, mjOBJ_GEOM, names[k].c_str());
+        QVERIFY2(geom >= 0, names[k].c_str());
+        const bool compoundBox = b.shape.kind == ShapeSpec::Kind::Compound && !b.shape.parts[k].mesh;
+        if (b.shape.kind == ShapeSpec::Kind::Box || compoundBox) {
+          QCOMPARE(m->geom_type[geom], static_cast<int>(mjGEOM_BOX));
+          const Eigen::Vector3d size = compoundBox ? b.shape.parts[k].size : b.shape.size;
+          for (int c = 0; c < 3; ++c) QVERIFY(close(m->geom_size[3 * geom + c], 0.5 * size[c]));
+        } else {
+          QCOMPARE(m->geom_type[geom], static_cast<int>(mjGEOM_MESH));
+        }
+        if (compoundBox && !b.fixed) {
+          // the part's pose in its body, as the scene file gives it
+          for (int c = 0; c < 3; ++c) QVERIFY(close(m->geom_pos[3 * geom + c], b.shape.parts[k].X_BP.position[c]));
+        }
+        QCOMPARE(m->geom_bodyid[geom], b.fixed ? 0 : id);  // a fixed body's: static geometry of the world body
+      }
       if (b.fixed) {
-        QCOMPARE(id, -1);  // static geometry of the world body
-        QCOMPARE(m->geom_bodyid[geom], 0);
+        QCOMPARE(id, -1);
         continue;
       }
       ++movable;
@@ -185,7 +202,23 @@ class TestSimulation : public QObject {
               close(o.position.z, b.X_WB.position.z()));
       const Eigen::Quaterniond q(o.rotation.w, o.rotation.x, o.rotation.y, o.rotation.z);
       QVERIFY2(q.angularDistance(b.X_WB.orientation) <= 1e-9, std::to_string(q.angularDistance(b.X_WB.orientation)).c_str());
-      if (b.shape.kind == ShapeSpec::Kind::Box) {
+      if (!geometry[i].parts_B.empty()) {
+        // one collision (and visual) element per part: boxes at their poses, other parts their hulls' STL
+        QCOMPARE(link->collision_array.size(), geometry[i].parts_B.size());
+        QCOMPARE(link->visual_array.size(), geometry[i].parts_B.size());
+        for (std::size_t k = 0; k < geometry[i].parts_B.size(); ++k) {
+          const auto& c = link->collision_array[k];
+          if (b.shape.kind == ShapeSpec::Kind::Compound && !b.shape.parts[k].mesh) {
+            QCOMPARE(c->geometry->type, urdf::Geometry::BOX);
+            QVERIFY(close(c->origin.position.x, b.shape.parts[k].X_BP.position.x()) &&
+                    close(c->origin.position.z, b.shape.parts[k].X_BP.position.z()));
+          } else {
+            QCOMPARE(c->geometry->type, urdf::Geometry::MESH);
+            const auto mesh = std::static_pointer_cast<urdf::Mesh>(c->geometry);
+            QCOMPARE(mesh->filename, "meshes/" + b.name + "_part" + std::to_string(k + 1) + ".stl");
+          }
+        }
+      } else if (b.shape.kind == ShapeSpec::Kind::Box) {
         QCOMPARE(link->collision->geometry->type, urdf::Geometry::BOX);
         const auto box = std::static_pointer_cast<urdf::Box>(link->collision->geometry);
         QVERIFY(close(box->dim.x, b.shape.size.x()) && close(box->dim.y, b.shape.size.y()) && close(box->dim.z, b.shape.size.z()));
@@ -237,6 +270,9 @@ class TestSimulation : public QObject {
     QTest::newRow("balance 0.3") << "balance" << 0.3 << 3.73 << true;
     QTest::newRow("balance 0.9") << "balance" << 0.9 << 3.73 << false;
     QTest::newRow("in the air") << "shelf" << 0.0 << 5.0 << false;
+    // in the cradle's cavity (its base's top at z = 0.3, the walls 0.17 m beside the cube) and off a wall's top
+    QTest::newRow("cradle cavity") << "cradle" << 0.0 << 0.931 << true;
+    QTest::newRow("cradle wall 1.2") << "cradle" << 1.2 << 1.931 << false;  // its centre beyond the wall (x <= 1.1)
   }
   void simulationAgreesWithTheScenesStatedLimits() {
     QFETCH(QString, name);

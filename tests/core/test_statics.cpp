@@ -206,6 +206,43 @@ class TestStatics : public QObject {
     QVERIFY2(within(r.value, 3 * g * 0.9 / 2.1, 1e-6), qPrintable(QString::number(r.value, 'g', 10)));
   }
 
+  void bracketStandIsMadeOfItsMeshesParts() {
+    // scenes/bracket_stand.json: the bracket's mesh file holds two meshes, a 1 x 1 x 0.3 m foot and a
+    // 0.3 x 1 x 0.9 m upright on its end (frame B: x from 0, z from 0), density 500 kg/m³: one body of two parts
+    SceneSpec stand = loadShipped("scenes/bracket_stand.json");
+    const std::vector<BodyGeometry> g = makeSceneGeometry(stand);
+    const BodyGeometry& bracket = g[static_cast<std::size_t>(stand.findBody("bracket"))];
+    QCOMPARE(bracket.parts_B.size(), std::size_t(2));
+    QVERIFY(std::abs(bracket.mass.mass - 500 * 0.57) < 1e-4);  // the file's coordinates are single precision
+    // the centre of mass by volume: the foot's 0.3 m³ at (0.5, 0.15), the upright's 0.27 m³ at (0.15, 0.75)
+    const double comX = (0.3 * 0.5 + 0.27 * 0.15) / 0.57, comZ = (0.3 * 0.15 + 0.27 * 0.75) / 0.57;
+    QVERIFY((bracket.mass.centerOfMass - Eigen::Vector3d(comX, 0, comZ)).norm() < 1e-6);
+    const StaticsModel m = compile(stand);
+    QVERIFY(m.penetrations.empty());
+    QVERIFY(checkStability(m).stable);
+    // slid along x on the 1.5 m pedestal (x in [-0.75, 0.75]) it stands while its centre of mass is over the
+    // pedestal: origin x <= 0.75 - comX = 0.41579 m
+    const int b = stand.findBody("bracket");
+    for (const double x : {0.0, 0.3, 0.75 - comX - 0.005}) {
+      stand.bodies[static_cast<std::size_t>(b)].X_WB.position.x() = x;
+      QVERIFY2(checkStability(compile(stand)).stable, qPrintable(QString("at x = %1 it should stand").arg(x)));
+    }
+    for (const double x : {0.75 - comX + 0.005, 0.5, 0.7}) {
+      stand.bodies[static_cast<std::size_t>(b)].X_WB.position.x() = x;
+      QVERIFY2(!checkStability(compile(stand)).stable, qPrintable(QString("at x = %1 it should tip").arg(x)));
+    }
+    // the cube-sized gap in the L's corner is free: a 0.5 m cube on the foot against the upright touches both
+    // parts and penetrates neither (the L's hull, the old contact shape, holds most of that cube)
+    stand.bodies[static_cast<std::size_t>(b)].X_WB.position.x() = -0.4;
+    stand.bodies.push_back(box("block", Eigen::Vector3d::Constant(0.5), {-0.4 + 0.3 + 0.25, 0, 0.8 + 0.3 + 0.25}, 1.0));
+    const StaticsModel withBlock = compile(stand);
+    QVERIFY(withBlock.penetrations.empty());
+    QVERIFY(checkStability(withBlock).stable);
+    int blockInterfaces = 0;
+    for (const auto& c : withBlock.interfaces) blockInterfaces += c.a == withBlock.findBody("block") || c.b == withBlock.findBody("block");
+    QCOMPARE(blockInterfaces, 2);  // on the foot's top, against the upright's side
+  }
+
   void cradleHoldsTheCubeInItsCavity() {
     // scenes/cradle.json: a U of a 2.2 x 1.6 x 0.3 m base and two 0.3 m walls 1 m high, inner width 1.6 m
     const SceneSpec cradle = loadShipped("scenes/cradle.json");

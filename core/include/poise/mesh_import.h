@@ -2,6 +2,7 @@
 // Triangle meshes from files (assimp: OBJ, STL, PLY, glTF/GLB, DAE, OFF, 3DS and more).
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "poise/diagnostics.h"
 #include "poise/geometry.h"
@@ -12,6 +13,9 @@ namespace poise {
 struct MeshImport {
   TriangleMesh mesh;
   bool closed = false;  ///< watertight and manifold
+  /// each mesh of the file on its own (node transforms applied), as vertex lists: a file of several meshes is
+  /// a body's convex decomposition, one part per mesh
+  std::vector<std::vector<Eigen::Vector3d>> meshVertices;
 };
 
 /// Import a mesh file. Errors (unreadable, unsupported, empty, degenerate = no volume) go to `diag`

@@ -60,33 +60,81 @@ std::string uniqueFileStem(const std::string& name, std::set<std::string>& taken
   return candidate;
 }
 
+// one collision shape of a body: the body's own shape, or one part of a compound body
+struct Geom {
+  std::string name;          // unique in the document (a one-shape body's: the body's name)
+  bool box = true;
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();  // box: full size
+  std::string meshFile;      // mesh: relative path of its STL (the part's convex hull in frame B)
+  bool posed = false;        // a box part's pose in the body frame (a mesh part's STL is in frame B)
+  Pose X_BG;
+};
+
 struct Prepared {
   std::vector<BodyGeometry> geometry;
-  std::vector<std::string> meshFile;  // per body: relative path of its STL, empty for a box
+  std::vector<std::vector<Geom>> geoms;  // per body
   std::vector<ExportedFile> files;
 };
 
 Prepared prepare(const SceneSpec& scene, const std::string& meshFolder) {
   Prepared p;
   p.geometry = makeSceneGeometry(scene);
-  std::set<std::string> stems;
+  std::set<std::string> stems, names;
+  for (const BodySpec& b : scene.bodies) names.insert(b.name);
+  const auto stl = [&](const std::string& name, const TriangleMesh& mesh, const std::string& what) {
+    std::string file = (meshFolder.empty() ? "" : meshFolder + "/") + uniqueFileStem(name, stems) + ".stl";
+    p.files.push_back({file, binaryStl(mesh, "Poise: " + what)});
+    return file;
+  };
   for (std::size_t i = 0; i < scene.bodies.size(); ++i) {
     const BodySpec& b = scene.bodies[i];
     if (!b.fixed && !(p.geometry[i].mass.mass > 0)) {
       throw std::invalid_argument("body \"" + b.name + "\" is movable but has no mass or density: nothing to simulate");
     }
-    if (b.shape.kind == ShapeSpec::Kind::Compound) {
-      throw std::invalid_argument("body \"" + b.name + "\" is a compound body: the simulator export does not take "
-                                  "compound bodies yet");
+    // a body of convex parts (a compound shape, or a mesh file of several meshes): one geom per part, a box
+    // part as a box at its pose, any other as its convex hull's STL in the body frame
+    const std::vector<TriangleMesh>& parts = p.geometry[i].parts_B;
+    std::vector<Geom> geoms;
+    if (parts.empty()) {
+      Geom g{b.name, b.shape.kind == ShapeSpec::Kind::Box, b.shape.size, "", false, {}};
+      if (!g.box) g.meshFile = stl(b.name, p.geometry[i].hull_B, "convex hull of " + b.name);
+      geoms.push_back(g);
     }
-    std::string file;
-    if (b.shape.kind == ShapeSpec::Kind::Mesh) {
-      file = (meshFolder.empty() ? "" : meshFolder + "/") + uniqueFileStem(b.name, stems) + ".stl";
-      p.files.push_back({file, binaryStl(p.geometry[i].hull_B, "Poise: convex hull of " + b.name)});
+    for (std::size_t k = 0; k < parts.size(); ++k) {
+      const bool boxPart = b.shape.kind == ShapeSpec::Kind::Compound && !b.shape.parts[k].mesh;
+      std::string name = b.name + "_part" + std::to_string(k + 1);
+      while (!names.insert(name).second) name += "_";
+      Geom g{name, boxPart, boxPart ? b.shape.parts[k].size : Eigen::Vector3d::Zero(), "", boxPart,
+             boxPart ? b.shape.parts[k].X_BP : Pose{}};
+      if (!boxPart) g.meshFile = stl(name, parts[k], "convex hull of part " + std::to_string(k + 1) + " of " + b.name);
+      geoms.push_back(g);
     }
-    p.meshFile.push_back(file);
+    p.geoms.push_back(std::move(geoms));
   }
   return p;
+}
+
+// every two geoms of different bodies that can touch (not both fixed), each pair with its materials' friction
+void contactPairs(std::ostringstream& x, const SceneSpec& scene, const Prepared& p, const MujocoSettings& s) {
+  x << "  <contact>\n";
+  const std::size_t n = scene.bodies.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const BodySpec& a = scene.bodies[i];
+      const BodySpec& b = scene.bodies[j];
+      if (a.fixed && b.fixed) continue;
+      const double mu = scene.settings.friction(a.material, b.material);
+      for (const Geom& ga : p.geoms[i]) {
+        for (const Geom& gb : p.geoms[j]) {
+          x << "    <pair geom1=\"" << xmlEscape(ga.name) << "\" geom2=\"" << xmlEscape(gb.name)
+            << "\" condim=\"3\" friction=\"" << num(mu) << " " << num(mu) << " " << num(s.spin) << " 0 0\" solref=\""
+            << num(s.timeConstant()) << " 1\" solimp=\"" << num(s.impedanceLow) << " " << num(s.impedanceHigh) << " "
+            << num(s.impedanceWidth) << "\"/>\n";
+        }
+      }
+    }
+  }
+  x << "  </contact>\n";
 }
 
 std::string mjcf(const SceneSpec& scene, const Prepared& p, const MujocoSettings& s) {
@@ -97,69 +145,63 @@ std::string mjcf(const SceneSpec& scene, const Prepared& p, const MujocoSettings
   x << "  <option timestep=\"" << num(s.timestep) << "\" gravity=\"" << vec(scene.settings.gravity)
     << "\" cone=\"elliptic\" impratio=\"" << num(s.impratio) << "\" solver=\"Newton\" iterations=\"" << s.iterations
     << "\" tolerance=\"" << num(s.tolerance) << "\" noslip_iterations=\"" << s.noslipIterations << "\"/>\n";
-  // every movable body may touch every other body; a box pair makes at most 8 contacts, 3 rows each
+  // every movable body may touch every other body, each of its geoms each of the other's; a box pair makes at
+  // most 8 contacts, 3 rows each
   std::size_t pairs = 0;
   const std::size_t n = scene.bodies.size();
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = i + 1; j < n; ++j)
-      if (!scene.bodies[i].fixed || !scene.bodies[j].fixed) ++pairs;
+      if (!scene.bodies[i].fixed || !scene.bodies[j].fixed) pairs += p.geoms[i].size() * p.geoms[j].size();
   const std::size_t contacts = std::max<std::size_t>(100, 8 * pairs);
   x << "  <size nconmax=\"" << contacts << "\" njmax=\"" << 3 * contacts << "\"/>\n";
   bool anyMesh = false;
-  for (const auto& f : p.meshFile) anyMesh |= !f.empty();
+  for (const auto& body : p.geoms)
+    for (const Geom& g : body) anyMesh |= !g.box;
   if (anyMesh) {
     x << "  <asset>\n";
-    for (std::size_t i = 0; i < n; ++i)
-      if (!p.meshFile[i].empty())
-        x << "    <mesh name=\"" << xmlEscape(scene.bodies[i].name) << "\" file=\"" << xmlEscape(p.meshFile[i]) << "\"/>\n";
+    for (const auto& body : p.geoms)
+      for (const Geom& g : body)
+        if (!g.box) x << "    <mesh name=\"" << xmlEscape(g.name) << "\" file=\"" << xmlEscape(g.meshFile) << "\"/>\n";
     x << "  </asset>\n";
   }
-  // contacts come only from the explicit pairs below (contype = conaffinity = 0), each with its own friction
-  const auto geom = [&](std::size_t i, const std::string& pose, const std::string& indent) {
+  const auto poseText = [](const Pose& X) {
+    return " pos=\"" + vec(X.position) + "\" quat=\"" + wxyz(X.orientation) + "\"";
+  };
+  // contacts come only from the explicit pairs below (contype = conaffinity = 0), each with its own friction;
+  // a fixed body's geoms sit in the world (X_W = X_WB X_BG), a movable body's in its body
+  const auto geoms = [&](std::size_t i, const Pose* X_WB, const std::string& indent) {
     const BodySpec& b = scene.bodies[i];
-    x << indent << "<geom name=\"" << xmlEscape(b.name) << "\"";
-    if (b.shape.kind == ShapeSpec::Kind::Box) {
-      x << " type=\"box\" size=\"" << vec(0.5 * b.shape.size) << "\"";
-    } else {
-      x << " type=\"mesh\" mesh=\"" << xmlEscape(b.name) << "\"";
+    for (const Geom& g : p.geoms[i]) {
+      x << indent << "<geom name=\"" << xmlEscape(g.name) << "\"";
+      if (g.box) {
+        x << " type=\"box\" size=\"" << vec(0.5 * g.size) << "\"";
+      } else {
+        x << " type=\"mesh\" mesh=\"" << xmlEscape(g.name) << "\"";
+      }
+      if (X_WB) x << poseText(g.posed ? *X_WB * g.X_BG : *X_WB);
+      else if (g.posed) x << poseText(g.X_BG);
+      x << " rgba=\"" << rgba(b.color) << "\" contype=\"0\" conaffinity=\"0\"/>\n";
     }
-    x << pose << " rgba=\"" << rgba(b.color) << "\" contype=\"0\" conaffinity=\"0\"/>\n";
   };
   x << "  <worldbody>\n";
   for (std::size_t i = 0; i < n; ++i) {
     const BodySpec& b = scene.bodies[i];
-    const std::string pose = " pos=\"" + vec(b.X_WB.position) + "\" quat=\"" + wxyz(b.X_WB.orientation) + "\"";
     if (b.fixed) {
-      geom(i, pose, "    ");
+      geoms(i, &b.X_WB, "    ");
       continue;
     }
     const MassProperties& m = p.geometry[i].mass;
     const Eigen::Matrix3d& I = m.inertia;
-    x << "    <body name=\"" << xmlEscape(b.name) << "\"" << pose << ">\n";
+    x << "    <body name=\"" << xmlEscape(b.name) << "\"" << poseText(b.X_WB) << ">\n";
     x << "      <freejoint name=\"" << xmlEscape(b.name) << "\"/>\n";
     x << "      <inertial pos=\"" << vec(m.centerOfMass) << "\" mass=\"" << num(m.mass) << "\" fullinertia=\""
       << num(I(0, 0)) << " " << num(I(1, 1)) << " " << num(I(2, 2)) << " " << num(I(0, 1)) << " " << num(I(0, 2))
       << " " << num(I(1, 2)) << "\"/>\n";
-    geom(i, "", "      ");
+    geoms(i, nullptr, "      ");
     x << "    </body>\n";
   }
   x << "  </worldbody>\n";
-  if (pairs > 0) {
-    x << "  <contact>\n";
-    for (std::size_t i = 0; i < n; ++i) {
-      for (std::size_t j = i + 1; j < n; ++j) {
-        const BodySpec& a = scene.bodies[i];
-        const BodySpec& b = scene.bodies[j];
-        if (a.fixed && b.fixed) continue;
-        const double mu = scene.settings.friction(a.material, b.material);
-        x << "    <pair geom1=\"" << xmlEscape(a.name) << "\" geom2=\"" << xmlEscape(b.name)
-          << "\" condim=\"3\" friction=\"" << num(mu) << " " << num(mu) << " " << num(s.spin) << " 0 0\" solref=\""
-          << num(s.timeConstant()) << " 1\" solimp=\"" << num(s.impedanceLow) << " " << num(s.impedanceHigh) << " "
-          << num(s.impedanceWidth) << "\"/>\n";
-      }
-    }
-    x << "  </contact>\n";
-  }
+  if (pairs > 0) contactPairs(x, scene, p, s);
   x << "</mujoco>\n";
   return x.str();
 }
@@ -186,12 +228,6 @@ std::string urdf(const SceneSpec& scene, const Prepared& p) {
   for (std::size_t i = 0; i < scene.bodies.size(); ++i) {
     const BodySpec& b = scene.bodies[i];
     const std::string name = xmlEscape(b.name);
-    std::string shape;
-    if (b.shape.kind == ShapeSpec::Kind::Box) {
-      shape = "<box size=\"" + vec(b.shape.size) + "\"/>";
-    } else {
-      shape = "<mesh filename=\"" + xmlEscape(p.meshFile[i]) + "\"/>";
-    }
     x << "  <link name=\"" << name << "\">\n";
     if (!b.fixed) {
       const MassProperties& m = p.geometry[i].mass;
@@ -202,9 +238,17 @@ std::string urdf(const SceneSpec& scene, const Prepared& p) {
         << "\" iyy=\"" << num(I(1, 1)) << "\" iyz=\"" << num(I(1, 2)) << "\" izz=\"" << num(I(2, 2)) << "\"/>\n"
         << "    </inertial>\n";
     }
-    x << "    <visual>\n      <geometry>" << shape << "</geometry>\n      <material name=\"" << name
-      << "_colour\"><color rgba=\"" << rgba(b.color) << "\"/></material>\n    </visual>\n";
-    x << "    <collision>\n      <geometry>" << shape << "</geometry>\n    </collision>\n";
+    // one visual and one collision element per geom (a compound body's parts, each at its pose in the link)
+    for (const Geom& g : p.geoms[i]) {
+      const std::string shape = g.box ? "<box size=\"" + vec(g.size) + "\"/>"
+                                      : "<mesh filename=\"" + xmlEscape(g.meshFile) + "\"/>";
+      const std::string origin = g.posed ? "      <origin xyz=\"" + vec(g.X_BG.position) + "\" rpy=\"" +
+                                               rpy(g.X_BG.orientation) + "\"/>\n"
+                                         : "";
+      x << "    <visual>\n" << origin << "      <geometry>" << shape << "</geometry>\n      <material name=\"" << name
+        << "_colour\"><color rgba=\"" << rgba(b.color) << "\"/></material>\n    </visual>\n";
+      x << "    <collision>\n" << origin << "      <geometry>" << shape << "</geometry>\n    </collision>\n";
+    }
     x << "  </link>\n";
     x << "  <joint name=\"" << name << (b.fixed ? "_weld" : "_free") << "\" type=\"" << (b.fixed ? "fixed" : "floating")
       << "\">\n    <parent link=\"" << xmlEscape(root) << "\"/>\n    <child link=\"" << name << "\"/>\n"

@@ -46,15 +46,16 @@ struct VertexKey {
   }
 };
 
-// collect the triangles of every mesh under `node`, welding identical positions across meshes
-// (the first non-finite vertex goes to `bad`, as text: NaN breaks the weld's ordering, and the hull then
-// dropped or merged vertices silently)
-void collect(const aiScene* scene, const aiNode* node, const Eigen::Matrix4d& parent, TriangleMesh& out,
+// collect the triangles of every mesh under `node`, welding identical positions across meshes, and each
+// mesh's vertices on their own (the first non-finite vertex goes to `bad`, as text: NaN breaks the weld's
+// ordering, and the hull then dropped or merged vertices silently)
+void collect(const aiScene* scene, const aiNode* node, const Eigen::Matrix4d& parent, MeshImport& out,
              std::map<VertexKey, int>& weld, std::string& bad) {
   const Eigen::Matrix4d X = parent * toEigen(node->mTransformation);
   for (unsigned m = 0; m < node->mNumMeshes; ++m) {
     const aiMesh* mesh = scene->mMeshes[node->mMeshes[m]];
     std::vector<int> index(mesh->mNumVertices);
+    std::vector<Eigen::Vector3d>& own = out.meshVertices.emplace_back();
     for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
       const aiVector3D& a = mesh->mVertices[v];
       if (!std::isfinite(a.x) || !std::isfinite(a.y) || !std::isfinite(a.z)) {
@@ -65,11 +66,13 @@ void collect(const aiScene* scene, const aiNode* node, const Eigen::Matrix4d& pa
         continue;
       }
       const Eigen::Vector3d p = (X * Eigen::Vector4d(a.x, a.y, a.z, 1.0)).head<3>();
-      auto [it, inserted] = weld.emplace(VertexKey{p.x(), p.y(), p.z()}, static_cast<int>(out.vertices.size()));
-      if (inserted) out.vertices.push_back(p);
+      own.push_back(p);
+      auto [it, inserted] = weld.emplace(VertexKey{p.x(), p.y(), p.z()}, static_cast<int>(out.mesh.vertices.size()));
+      if (inserted) out.mesh.vertices.push_back(p);
       index[v] = it->second;
     }
     const bool flips = X.topLeftCorner<3, 3>().determinant() < 0;
+    const std::size_t trianglesBefore = out.mesh.triangles.size();
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
       const aiFace& face = mesh->mFaces[f];
       // points and lines carry no surface; a polygon becomes a fan, whose signed areas and volumes are
@@ -77,9 +80,10 @@ void collect(const aiScene* scene, const aiNode* node, const Eigen::Matrix4d& pa
       for (unsigned k = 2; k < face.mNumIndices; ++k) {
         std::array<int, 3> t{index[face.mIndices[0]], index[face.mIndices[k - 1]], index[face.mIndices[k]]};
         if (flips) std::swap(t[1], t[2]);
-        out.triangles.push_back(t);
+        out.mesh.triangles.push_back(t);
       }
     }
+    if (out.mesh.triangles.size() == trianglesBefore) out.meshVertices.pop_back();  // points or lines: no part
   }
   for (unsigned c = 0; c < node->mNumChildren; ++c) collect(scene, node->mChildren[c], X, out, weld, bad);
 }
@@ -212,6 +216,18 @@ bool withinMeshLimits(const aiScene* scene, const std::string& path, Diagnostics
   return true;
 }
 
+// contacts see a mesh's convex hull: a closed mesh smaller than its hull (by more than 0.1 %) is warned of
+void warnIfNotConvex(const TriangleMesh& mesh, const std::string& path, Diagnostics& diag, const std::string& where,
+                     const std::string& diagPath) {
+  const double volume = mesh.signedVolume(), hullVolume = convexHull(mesh.vertices).signedVolume();
+  if (!(volume > 0) || hullVolume <= volume * 1.001) return;
+  char excess[32];
+  std::snprintf(excess, sizeof excess, "%.3g", 100 * (hullVolume / volume - 1));
+  diag.warning(where, diagPath, "mesh \"" + path + "\" is not convex: contacts use its convex hull, " + excess +
+                                    " % larger than the mesh; to keep its shape, give the body a \"compound\" shape "
+                                    "of convex parts or a mesh file with one mesh per convex part");
+}
+
 }  // namespace
 
 std::optional<MeshImport> importMesh(const std::string& path, Diagnostics& diag, const std::string& diagFile,
@@ -234,7 +250,7 @@ std::optional<MeshImport> importMesh(const std::string& path, Diagnostics& diag,
   MeshImport result;
   std::map<VertexKey, int> weld;
   std::string bad;
-  collect(scene, scene->mRootNode, Eigen::Matrix4d::Identity(), result.mesh, weld, bad);
+  collect(scene, scene->mRootNode, Eigen::Matrix4d::Identity(), result, weld, bad);
   if (!bad.empty()) {
     diag.error(where, diagPath, "mesh file \"" + path + "\" has a vertex " + bad +
                                     " that is not three finite numbers; fix the file (coordinates in m)");
@@ -252,16 +268,22 @@ std::optional<MeshImport> importMesh(const std::string& path, Diagnostics& diag,
                                     " vertices span no volume (flat or collinear)");
     return std::nullopt;
   }
+  // several meshes are a body's convex parts, each taken as the hull of its vertices: the merged surface's
+  // closedness says nothing about them
+  if (result.meshVertices.size() >= 2) return result;
   const MeshTopology topo = analyseTopology(result.mesh);
   result.closed = topo.closed() && result.mesh.signedVolume() != 0;
   if (!topo.closed()) {
     diag.warning(where, diagPath, "mesh \"" + path + "\" is not closed (" + std::to_string(topo.boundaryEdges) +
                                       " open edges, " + std::to_string(topo.nonManifoldEdges) +
                                       " non-manifold edges); its convex hull gives the mass properties");
-  } else if (result.mesh.signedVolume() < 0) {
+    return result;
+  }
+  if (result.mesh.signedVolume() < 0) {
     for (auto& t : result.mesh.triangles) std::swap(t[1], t[2]);
     diag.warning(where, diagPath, "mesh \"" + path + "\" has inward-facing triangles; flipped to face outward");
   }
+  warnIfNotConvex(result.mesh, path, diag, where, diagPath);
   return result;
 }
 

@@ -74,6 +74,23 @@ std::optional<std::vector<Eigen::Vector3d>> partVertices(const ShapePart& part, 
   return out;
 }
 
+// a mesh file of several meshes: one convex part per mesh (each the hull of its vertices, × the body's scale)
+std::optional<BodyGeometry> meshPartsGeometry(const BodySpec& body, const MeshImport& imported, const std::string& path,
+                                              Diagnostics& diag, const std::string& diagFile, const std::string& diagPath) {
+  std::vector<std::vector<Eigen::Vector3d>> parts;
+  for (const auto& vertices : imported.meshVertices) {
+    auto& part = parts.emplace_back();
+    for (const auto& v : vertices) part.push_back(v.cwiseProduct(body.shape.scale));
+  }
+  try {
+    return compoundBodyGeometry(body.name, parts, body.X_WB, body.fixed, body.mass, body.density);
+  } catch (const std::invalid_argument& e) {
+    diag.error(diagFile, diagPath + "/shape/file", "mesh file \"" + path + "\" holds " + std::to_string(parts.size()) +
+                                                       " meshes, the body's convex parts: " + e.what());
+    return std::nullopt;
+  }
+}
+
 }  // namespace
 
 std::optional<BodyGeometry> makeBodyGeometry(const BodySpec& body, const std::string& baseDirectory,
@@ -108,6 +125,7 @@ std::optional<BodyGeometry> makeBodyGeometry(const BodySpec& body, const std::st
     auto imported = importMesh(resolved, meshDiag, diagFile, diagPath + "/shape/file");
     diag.append(meshDiag);
     if (!imported) return std::nullopt;
+    if (imported->meshVertices.size() >= 2) return meshPartsGeometry(body, *imported, resolved, diag, diagFile, diagPath);
     g.surface_B = imported->mesh.scaled(body.shape.scale);
     g.hull_B = convexHull(g.surface_B.vertices);
     g.closedSurface = imported->closed;
