@@ -67,6 +67,51 @@ BodySpec makeDefaultBox(const SceneSpec& scene) {
   return box;
 }
 
+SceneSpec withPartAdded(SceneSpec scene, int index) {
+  checkIndex(scene, index);
+  BodySpec& body = scene.bodies[static_cast<std::size_t>(index)];
+  // the top of the body's outline in its own frame (a unit box when its mesh cannot be read)
+  Aabb outline{Eigen::Vector3d::Constant(-0.5), Eigen::Vector3d::Constant(0.5)};
+  Diagnostics diag;
+  BodySpec atOrigin = body;
+  atOrigin.X_WB = Pose{};
+  if (const auto g = makeBodyGeometry(atOrigin, scene.baseDirectory, diag)) outline = boundingBox(g->surface_B);
+  if (body.shape.kind != ShapeSpec::Kind::Compound) {
+    ShapePart first;
+    first.mesh = body.shape.kind == ShapeSpec::Kind::Mesh;
+    first.size = body.shape.size;
+    first.meshFile = body.shape.meshFile;
+    first.scale = body.shape.scale;
+    body.shape = ShapeSpec{};
+    body.shape.kind = ShapeSpec::Kind::Compound;
+    body.shape.parts.push_back(first);
+  }
+  ShapePart added;
+  added.size = Eigen::Vector3d::Constant(0.3);
+  const Eigen::Vector3d centre = 0.5 * (outline.min + outline.max);
+  added.X_BP.position = Eigen::Vector3d(centre.x(), centre.y(), outline.max.z() + 0.15);
+  body.shape.parts.push_back(added);
+  return scene;
+}
+
+SceneSpec withPartRemoved(SceneSpec scene, int index, int part) {
+  checkIndex(scene, index);
+  BodySpec& body = scene.bodies[static_cast<std::size_t>(index)];
+  if (body.shape.kind != ShapeSpec::Kind::Compound || part < 0 || part >= static_cast<int>(body.shape.parts.size()))
+    throw std::out_of_range("body \"" + body.name + "\" has no part " + std::to_string(part));
+  body.shape.parts.erase(body.shape.parts.begin() + part);
+  if (body.shape.parts.size() == 1) {
+    const ShapePart last = body.shape.parts.front();
+    body.shape = ShapeSpec{};
+    body.shape.kind = last.mesh ? ShapeSpec::Kind::Mesh : ShapeSpec::Kind::Box;
+    body.shape.size = last.size;
+    body.shape.meshFile = last.meshFile;
+    body.shape.scale = last.scale;
+    body.X_WB = body.X_WB * last.X_BP;
+  }
+  return scene;
+}
+
 BodySpec makeMeshBody(const SceneSpec& scene, const std::string& meshFile) {
   BodySpec body;
   std::string stem = meshFile.substr(meshFile.find_last_of("/\\") + 1);
@@ -167,7 +212,10 @@ Diagnostics validateScene(const SceneSpec& scene, const std::string& file) {
   for (const BodySpec& body : scene.bodies) {
     // JSON cannot carry NaN or infinity: refuse them here with the loader's style of message
     const auto finite = [](const Eigen::Vector3d& v) { return v.allFinite(); };
-    if (!finite(body.X_WB.position) || !finite(body.shape.size) || !finite(body.shape.scale) ||
+    const bool partsFinite = std::all_of(body.shape.parts.begin(), body.shape.parts.end(), [&](const ShapePart& p) {
+      return finite(p.size) && finite(p.scale) && finite(p.X_BP.position);
+    });
+    if (!finite(body.X_WB.position) || !finite(body.shape.size) || !finite(body.shape.scale) || !partsFinite ||
         (body.mass && !std::isfinite(*body.mass)) || (body.density && !std::isfinite(*body.density))) {
       Diagnostics d;
       d.error(file, "/bodies/" + std::to_string(scene.findBody(body.name)), "values must be finite numbers");
@@ -175,7 +223,16 @@ Diagnostics validateScene(const SceneSpec& scene, const std::string& file) {
     }
   }
   try {
-    return parseScene(sceneToJson(scene), file, scene.baseDirectory, false).diagnostics;
+    Diagnostics d = parseScene(sceneToJson(scene), file, scene.baseDirectory, false).diagnostics;
+    if (d.hasErrors()) return d;
+    // the parts of a compound body of boxes, as the geometry sees them (overlaps): no file to import
+    for (std::size_t i = 0; i < scene.bodies.size(); ++i) {
+      const BodySpec& body = scene.bodies[i];
+      if (body.shape.kind != ShapeSpec::Kind::Compound) continue;
+      if (std::any_of(body.shape.parts.begin(), body.shape.parts.end(), [](const ShapePart& p) { return p.mesh; })) continue;
+      makeBodyGeometry(body, scene.baseDirectory, d, file, "/bodies/" + std::to_string(i));
+    }
+    return d;
   } catch (const std::exception& e) {
     Diagnostics d;
     d.error(file, "", e.what());

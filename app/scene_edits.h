@@ -24,6 +24,13 @@ SceneSpec withBodyDuplicated(SceneSpec scene, int index, const Eigen::Vector3d& 
 SceneSpec withBodyRemoved(SceneSpec scene, int index);
 SceneSpec withBodyReplaced(SceneSpec scene, int index, BodySpec body);
 SceneSpec withBodyPose(SceneSpec scene, int index, const Pose& X_WB);
+/// Body `index` with one more convex part: a 0.3 m box centred on the top of its outline (in its own frame),
+/// touching it. A box or mesh body becomes a compound one whose first part is its shape. Throws
+/// std::out_of_range for a bad index.
+SceneSpec withPartAdded(SceneSpec scene, int index);
+/// Body `index` without part `part` of its compound shape; with one part left, the body becomes that part
+/// (a box or mesh, its pose folded into the body's). Throws std::out_of_range for a bad index or part.
+SceneSpec withPartRemoved(SceneSpec scene, int index, int part);
 /// The object to place (scene.object): set, moved, or removed (nullopt).
 SceneSpec withObject(SceneSpec scene, std::optional<BodySpec> object);
 /// Where a newly loaded object goes: above the middle of the movable bodies (all bodies if none), its

@@ -11,8 +11,10 @@
 #include <QPushButton>
 #include <QRegularExpression>
 #include <QUndoStack>
+#include <algorithm>
 #include <cmath>
 
+#include "poise/body_geometry.h"
 #include "poise/geometry.h"
 #include "scene_document.h"
 #include "scene_edit_command.h"
@@ -68,15 +70,24 @@ BodyInspector::BodyInspector(app::SceneDocument* document, QUndoStack* undoStack
   shape_->setObjectName(QStringLiteral("inspectorShape"));
   form->addRow(tr("Shape"), shape_);
 
+  form->addRow(tr("Parts"), createPartsRow());
+
   static const char* const sizeNames[3] = {"inspectorSizeX", "inspectorSizeY", "inspectorSizeZ"};
+  static const char* const partNames[3] = {"inspectorPartX", "inspectorPartY", "inspectorPartZ"};
   static const char* const positionNames[3] = {"inspectorPosX", "inspectorPosY", "inspectorPosZ"};
   static const char* const rpyNames[3] = {"inspectorRoll", "inspectorPitch", "inspectorYaw"};
   sizeLabel_ = new QLabel(tr("Size (m)"), this);
   form->addRow(sizeLabel_, numberRow(size_, sizeNames));
+  form->addRow(tr("Part position x, y, z (m)"), numberRow(partPosition_, partNames));
   form->addRow(tr("Position x, y, z (m)"), numberRow(position_, positionNames));
   form->addRow(tr("Roll, pitch, yaw (°)"), numberRow(rpy_, rpyNames));
 
   form->addRow(tr("Mass"), createMassRow());
+  massProperties_ = new QLabel(this);
+  massProperties_->setObjectName(QStringLiteral("inspectorMassProperties"));
+  massProperties_->setWordWrap(true);
+  massProperties_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  form->addRow(tr("Mass properties"), massProperties_);
 
   material_ = new QLineEdit(this);
   material_->setObjectName(QStringLiteral("inspectorMaterial"));
@@ -144,6 +155,89 @@ QWidget* BodyInspector::createMassRow() {
   return massRow;
 }
 
+// which part of a compound body the part fields edit, and adding or removing a part (one undo step each)
+QWidget* BodyInspector::createPartsRow() {
+  part_ = new QComboBox(this);
+  part_->setObjectName(QStringLiteral("inspectorPart"));
+  addPart_ = new QPushButton(tr("Add part"), this);
+  addPart_->setObjectName(QStringLiteral("inspectorAddPart"));
+  addPart_->setToolTip(tr("Add a 0.3 m box part on top of the body (a box or mesh body becomes a compound body)"));
+  removePart_ = new QPushButton(tr("Remove part"), this);
+  removePart_->setObjectName(QStringLiteral("inspectorRemovePart"));
+  removePart_->setToolTip(tr("Remove the chosen part (with one part left, the body becomes that part)"));
+  auto* row = new QWidget(this);
+  auto* layout = new QHBoxLayout(row);
+  layout->setContentsMargins(0, 0, 0, 0);
+  layout->addWidget(part_, 1);
+  layout->addWidget(addPart_);
+  layout->addWidget(removePart_);
+  connect(part_, &QComboBox::activated, this, [this](int i) {
+    selectedPart_ = i;
+    refresh();
+  });
+  connect(addPart_, &QPushButton::clicked, this, &BodyInspector::addPart);
+  connect(removePart_, &QPushButton::clicked, this, &BodyInspector::removePart);
+  return row;
+}
+
+void BodyInspector::addPart() {
+  if (index_ < 0) return;
+  SceneSpec scene = app::withPartAdded(document_->scene(), index_);
+  const BodySpec& body = scene.bodies[static_cast<std::size_t>(index_)];
+  selectedPart_ = static_cast<int>(body.shape.parts.size()) - 1;
+  const QString name = QString::fromStdString(body.name);
+  pushSceneEdit(undo_, document_, std::move(scene), tr("Add a part to %1").arg(name));
+}
+
+void BodyInspector::removePart() {
+  if (index_ < 0) return;
+  const BodySpec& body = document_->scene().bodies[static_cast<std::size_t>(index_)];
+  if (body.shape.kind != ShapeSpec::Kind::Compound) return;
+  const QString name = QString::fromStdString(body.name);
+  SceneSpec scene = app::withPartRemoved(document_->scene(), index_, selectedPart_);
+  selectedPart_ = std::max(0, selectedPart_ - 1);
+  pushSceneEdit(undo_, document_, std::move(scene), tr("Remove part of %1").arg(name));
+}
+
+void BodyInspector::refreshParts(const BodySpec& body) {
+  const bool compound = body.shape.kind == ShapeSpec::Kind::Compound;
+  part_->clear();
+  if (compound) {
+    for (std::size_t k = 0; k < body.shape.parts.size(); ++k) {
+      const ShapePart& p = body.shape.parts[k];
+      part_->addItem(p.mesh ? tr("%1: mesh %2").arg(k + 1).arg(QString::fromStdString(p.meshFile)) : tr("%1: box").arg(k + 1));
+    }
+    selectedPart_ = std::clamp(selectedPart_, 0, part_->count() - 1);
+    part_->setCurrentIndex(selectedPart_);
+  } else {
+    selectedPart_ = 0;
+  }
+  part_->setEnabled(compound);
+  removePart_->setEnabled(compound);
+  const ShapePart* part = compound ? &body.shape.parts[static_cast<std::size_t>(selectedPart_)] : nullptr;
+  for (int i = 0; i < 3; ++i) {
+    setText(partPosition_[i], part ? number(part->X_BP.position[i]) : QString());
+    partPosition_[i]->setEnabled(part != nullptr);
+  }
+}
+
+// mass, volume and centre of mass as the core computes them (a compound body's: of the union of its parts)
+void BodyInspector::showMassProperties(const BodySpec& body) {
+  Diagnostics diag;
+  const auto g = makeBodyGeometry(body, document_->scene().baseDirectory, diag);
+  if (!g) {
+    massProperties_->setText(diag.items().empty() ? tr("unavailable")
+                                                  : tr("unavailable: %1").arg(QString::fromStdString(diag.items().front().message)));
+    return;
+  }
+  const Eigen::Vector3d& c = g->mass.centerOfMass;
+  const QString mass = g->mass.mass > 0 ? tr("%1 kg").arg(number(g->mass.mass)) : tr("no mass (fixed)");
+  massProperties_->setText(tr("%1, volume %2 m³, centre of mass (%3, %4, %5) m in the body frame%6")
+                               .arg(mass, QString::number(g->mass.volume, 'g', 6), QString::number(c.x(), 'g', 6),
+                                    QString::number(c.y(), 'g', 6), QString::number(c.z(), 'g', 6),
+                                    g->parts_B.empty() ? QString() : tr(", %1 parts").arg(g->parts_B.size())));
+}
+
 void BodyInspector::chooseColour() {
   if (index_ < 0) return;
   const QColor initial = color_->property("rgb").value<QColor>();
@@ -166,6 +260,7 @@ QLineEdit* BodyInspector::addNumber(const char* objectName) {
 QString BodyInspector::message() const { return message_->text(); }
 
 void BodyInspector::setBodyIndex(int index) {
+  if (index != index_) selectedPart_ = 0;
   index_ = index;
   refresh();
 }
@@ -190,6 +285,8 @@ void BodyInspector::refresh() {
   if (!have) {
     for (QLineEdit* e : findChildren<QLineEdit*>()) setText(e, QString());
     shape_->clear();
+    part_->clear();
+    massProperties_->clear();
     // no body, no colour: the swatch is emptied with the fields
     color_->setProperty("rgb", QVariant());
     color_->setText(QString());
@@ -204,15 +301,19 @@ void BodyInspector::refresh() {
   shape_->setText(box        ? tr("box")
                   : compound ? tr("compound of %1 convex parts").arg(body.shape.parts.size())
                              : tr("mesh %1").arg(QString::fromStdString(body.shape.meshFile)));
-  sizeLabel_->setText(box ? tr("Size x, y, z (m)") : compound ? tr("Size (of the parts)") : tr("Scale x, y, z"));
-  const Eigen::Vector3d& size = box ? body.shape.size : body.shape.scale;
+  refreshParts(body);
+  const ShapePart* part = compound ? &body.shape.parts[static_cast<std::size_t>(selectedPart_)] : nullptr;
+  const bool boxSize = part ? !part->mesh : box;
+  sizeLabel_->setText(part ? (boxSize ? tr("Part size x, y, z (m)") : tr("Part scale x, y, z"))
+                           : (box ? tr("Size x, y, z (m)") : tr("Scale x, y, z")));
+  const Eigen::Vector3d& size = part ? (boxSize ? part->size : part->scale) : (box ? body.shape.size : body.shape.scale);
   const Eigen::Vector3d rpy = rpyDegreesFromQuaternion(body.X_WB.orientation);
   for (int i = 0; i < 3; ++i) {
-    setText(size_[i], compound ? QString() : number(size[i]));
-    size_[i]->setEnabled(!compound);  // a compound body's parts keep their sizes (edit them in the file)
+    setText(size_[i], number(size[i]));
     setText(position_[i], number(body.X_WB.position[i]));
     setText(rpy_[i], QString::number(rpy[i], 'f', 3).remove(QRegularExpression(QStringLiteral("\\.?0+$"))));
   }
+  showMassProperties(body);
   massKind_->setCurrentIndex(body.mass ? 0 : body.density ? 1 : 2);
   setText(mass_, body.mass ? number(*body.mass) : body.density ? number(*body.density) : QString());
   mass_->setEnabled(massKind_->currentIndex() != 2);
@@ -241,13 +342,18 @@ bool BodyInspector::candidate(SceneSpec& scene, QString& error) const {
     out = v;
   };
   body.name = name_->text().toStdString();
-  const bool box = body.shape.kind == ShapeSpec::Kind::Box;
-  Eigen::Vector3d& size = box ? body.shape.size : body.shape.scale;
-  static const char* const axes[3] = {"x", "y", "z"};
+  // the size fields: the body's box size or mesh scale, or those of the compound body's chosen part
   const bool compound = body.shape.kind == ShapeSpec::Kind::Compound;
+  ShapePart* part = compound ? &body.shape.parts[static_cast<std::size_t>(std::clamp(
+                                   selectedPart_, 0, static_cast<int>(body.shape.parts.size()) - 1))]
+                             : nullptr;
+  const bool box = part ? !part->mesh : body.shape.kind == ShapeSpec::Kind::Box;
+  Eigen::Vector3d& size = part ? (box ? part->size : part->scale) : (box ? body.shape.size : body.shape.scale);
+  static const char* const axes[3] = {"x", "y", "z"};
   for (int i = 0; i < 3; ++i) {
-    if (!compound) parse(size_[i], (box ? tr("size %1") : tr("scale %1")).arg(QLatin1String(axes[i])), size[i]);
+    parse(size_[i], (box ? tr("size %1") : tr("scale %1")).arg(QLatin1String(axes[i])), size[i]);
     parse(position_[i], tr("position %1").arg(QLatin1String(axes[i])), body.X_WB.position[i]);
+    if (part) parse(partPosition_[i], tr("part position %1").arg(QLatin1String(axes[i])), part->X_BP.position[i]);
   }
   if (changed(rpy_[0]) || changed(rpy_[1]) || changed(rpy_[2])) {
     Eigen::Vector3d rpy = rpyDegreesFromQuaternion(body.X_WB.orientation);

@@ -1,7 +1,8 @@
 #pragma once
-// BodyInspector: edits the selected body of a SceneDocument — name, shape size (box) or scale (mesh), pose
-// (position in m, roll/pitch/yaw in degrees), mass or density, material, the scene's default friction,
-// fixed, colour. Every keystroke is validated by the core's scene loader (app::validateScene); an invalid
+// BodyInspector: edits the selected body of a SceneDocument — name, shape size (box) or scale (mesh), its
+// convex parts (add, remove; a compound body's chosen part's size or scale and position in the body frame),
+// pose (position in m, roll/pitch/yaw in degrees), mass or density, material, the scene's default friction,
+// fixed, colour; it shows the body's mass properties (of the union of its parts). Every keystroke is validated by the core's scene loader (app::validateScene); an invalid
 // value shows the diagnostic in "inspectorMessage" and is never applied. Valid edits are pushed on the undo
 // stack when a field is committed (Return or focus out).
 #include <QMap>
@@ -44,6 +45,11 @@ class BodyInspector : public QWidget {
   QLineEdit* addNumber(const char* objectName);
   QWidget* numberRow(QLineEdit** edits, const char* const names[3]);
   QWidget* createMassRow();
+  QWidget* createPartsRow();
+  void addPart();
+  void removePart();
+  void refreshParts(const BodySpec& body);
+  void showMassProperties(const BodySpec& body);
   void chooseColour();
   /// Parse the fields into a scene with the edited body; false (and `error`) if a number does not parse.
   bool candidate(SceneSpec& scene, QString& error) const;
@@ -61,8 +67,14 @@ class BodyInspector : public QWidget {
 
   QLineEdit* name_;
   QLabel* shape_;
+  QComboBox* part_;
+  QPushButton* addPart_;
+  QPushButton* removePart_;
+  int selectedPart_ = 0;  // the compound body's part the size and part-position fields edit
   QLabel* sizeLabel_;
   QLineEdit* size_[3];
+  QLineEdit* partPosition_[3];
+  QLabel* massProperties_;
   QLineEdit* position_[3];
   QLineEdit* rpy_[3];
   QComboBox* massKind_;

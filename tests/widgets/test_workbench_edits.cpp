@@ -143,6 +143,73 @@ class TestWorkbenchEdits : public QObject {
     QCOMPARE(*saved.value->bodies[static_cast<std::size_t>(top)].mass, 1.0);
   }
 
+  // parts: "Add part" makes the table's top a compound body (its box, then a 0.3 m box on it), the chosen
+  // part's size and position are edited, "Remove part" goes back to one shape; each one undo step; the mass
+  // properties shown are the union's
+  void inspectorAddsEditsAndRemovesParts() {
+    app::SceneDocument document;
+    QVERIFY(document.load(scenePath("table.json")));
+    const SceneSpec original = document.scene();
+    QUndoStack stack;
+    BodyInspector inspector(&document, &stack);
+    inspector.show();
+    const int top = original.findBody("top");
+    inspector.setBodyIndex(top);
+    auto* properties = inspector.findChild<QLabel*>("inspectorMassProperties");
+    QCOMPARE(properties->text(), QString("1 kg, volume 5.4 m³, centre of mass (0, 0, 0) m in the body frame"));
+    QVERIFY(!inspector.findChild<QPushButton*>("inspectorRemovePart")->isEnabled());
+    QTest::mouseClick(inspector.findChild<QPushButton*>("inspectorAddPart"), Qt::LeftButton);
+    QCOMPARE(stack.count(), 1);
+    const ShapeSpec& shape = document.scene().bodies[top].shape;
+    QCOMPARE(shape.kind, ShapeSpec::Kind::Compound);
+    QCOMPARE(shape.parts.size(), std::size_t(2));
+    QCOMPARE(shape.parts[0].size, Eigen::Vector3d(6, 3, 0.3));
+    QCOMPARE(shape.parts[0].X_BP.position, Eigen::Vector3d::Zero());
+    QCOMPARE(shape.parts[1].size, Eigen::Vector3d::Constant(0.3));
+    QVERIFY((shape.parts[1].X_BP.position - Eigen::Vector3d(0, 0, 0.3)).norm() < 1e-12);  // on the top's face
+    // the union: 5.4 + 0.027 m³, still 1 kg, the centre of mass 0.027 · 0.3 / 5.427 m up
+    QCOMPARE(properties->text(), QString("1 kg, volume 5.427 m³, centre of mass (0, 0, %1) m in the body frame, 2 parts")
+                                     .arg(QString::number(0.027 * 0.3 / 5.427, 'g', 6)));
+    // the new part is the chosen one: its size and position fields edit it
+    auto* part = inspector.findChild<QComboBox*>("inspectorPart");
+    QCOMPARE(part->count(), 2);
+    QCOMPARE(part->currentIndex(), 1);
+    auto* sizeX = inspector.findChild<QLineEdit*>("inspectorSizeX");
+    QCOMPARE(sizeX->text(), QString("0.3"));
+    sizeX->selectAll();
+    QTest::keyClicks(sizeX, "0.5");
+    QTest::keyClick(sizeX, Qt::Key_Return);
+    QCOMPARE(document.scene().bodies[top].shape.parts[1].size, Eigen::Vector3d(0.5, 0.3, 0.3));
+    auto* partX = inspector.findChild<QLineEdit*>("inspectorPartX");
+    partX->selectAll();
+    QTest::keyClicks(partX, "2");
+    QTest::keyClick(partX, Qt::Key_Return);
+    QCOMPARE(document.scene().bodies[top].shape.parts[1].X_BP.position.x(), 2.0);
+    QCOMPARE(stack.count(), 3);
+    // a part moved into the other is refused with the core's overlap error, nothing applied
+    auto* partZ = inspector.findChild<QLineEdit*>("inspectorPartZ");
+    partZ->selectAll();
+    QTest::keyClicks(partZ, "0");
+    QVERIFY(!inspector.inputValid());
+    QVERIFY2(inspector.message().contains("overlap"), qPrintable(inspector.message()));
+    QTest::keyClick(partZ, Qt::Key_Return);
+    QCOMPARE(stack.count(), 3);
+    inspector.refresh();
+    // removing the first part leaves the 0.5 x 0.3 x 0.3 box, its pose folded into the body's
+    part->setCurrentIndex(0);
+    QMetaObject::invokeMethod(part, "activated", Q_ARG(int, 0));
+    QCOMPARE(inspector.findChild<QLineEdit*>("inspectorSizeX")->text(), QString("6"));
+    QTest::mouseClick(inspector.findChild<QPushButton*>("inspectorRemovePart"), Qt::LeftButton);
+    const BodySpec& left = document.scene().bodies[top];
+    QCOMPARE(left.shape.kind, ShapeSpec::Kind::Box);
+    QCOMPARE(left.shape.size, Eigen::Vector3d(0.5, 0.3, 0.3));
+    QVERIFY((left.X_WB.position - (original.bodies[top].X_WB.position + Eigen::Vector3d(2, 0, 0.3))).norm() < 1e-12);
+    QCOMPARE(stack.count(), 4);
+    // every step undoes
+    while (stack.canUndo()) stack.undo();
+    QVERIFY(document.scene() == original);
+  }
+
   void inspectorRefusesInvalidInputWithTheDiagnostic() {
     app::SceneDocument document;
     QVERIFY(document.load(scenePath("table.json")));
