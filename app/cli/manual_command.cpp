@@ -106,7 +106,8 @@ std::string manualPage() {
        "instead of the installed or source one.\n"
        ".SH \"EXIT STATUS\"\n.TP\n0\nsuccess\n.TP\n1\nthe task failed (e.g. no valid placement); a failed plan or "
        "sample prints its report on stdout\n.TP\n2\nbad input or usage: the message names the file, field and value\n"
-       ".SH FILES\n.TP\n.I /usr/share/poise/scenes\nthe benchmark scenes and, in \\fIobjects/\\fR, the cube\n"
+       ".SH FILES\n.TP\n.I /usr/share/poise/scenes\nthe benchmark scenes and, in \\fIobjects/\\fR, the objects to place: "
+       "cube, plate, bracket\n"
        ".TP\n.I /usr/share/poise/models\nthe trained models, each with its card (\\fI.md\\fR)\n"
        ".TP\n.I /usr/share/doc/poise\nthe file formats, the planner, the model files and the reproduction reports\n";
   return m.str();

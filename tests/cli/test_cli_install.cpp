@@ -79,7 +79,7 @@ class TestCliInstall : public QObject {
     r = runIn(poise, {"--no-gui", "scene", "info", "cub"}, dir.path(), withoutDataVariable());
     QCOMPARE(r.code, 2);
     QCOMPARE(r.err, "cub: no such file, and no shipped scene or object of that name in " + kSource + "/scenes or " +
-                        kSource + "/scenes/objects (shipped: balance, bracket_stand, cantilever, cradle, cube, shelf, table; "
+                        kSource + "/scenes/objects (shipped: balance, bracket, bracket_stand, cantilever, cradle, cube, plate, shelf, table; "
                         "POISE_DATA_DIR chooses another data folder)\n");
   }
 
