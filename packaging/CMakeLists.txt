@@ -9,7 +9,7 @@
 
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/scenes/ DESTINATION share/poise/scenes COMPONENT application)
 file(GLOB POISE_MODEL_FILES ${CMAKE_SOURCE_DIR}/models/*.pt ${CMAKE_SOURCE_DIR}/models/*.md
-     ${CMAKE_SOURCE_DIR}/models/*.evaluation.json ${CMAKE_SOURCE_DIR}/models/learning-curve.png)
+     ${CMAKE_SOURCE_DIR}/models/*.evaluation.json ${CMAKE_SOURCE_DIR}/models/*.png)
 install(FILES ${POISE_MODEL_FILES} DESTINATION share/poise/models COMPONENT application)
 install(FILES ${CMAKE_SOURCE_DIR}/README.md ${CMAKE_SOURCE_DIR}/packaging/copyright
         DESTINATION share/doc/poise COMPONENT application)

@@ -8,6 +8,9 @@ robustness_cap = float(sys.argv[7]) if len(sys.argv) > 7 else 0.0
 conditions = sys.argv[8] if len(sys.argv) > 8 and sys.argv[8] else 'one CPU thread, beside a second training run'
 # the loss weighting (beyond the paper): min-SNR gamma, 0 = the paper's plain x0 MSE
 min_snr = float(sys.argv[9]) if len(sys.argv) > 9 else 0.0
+# the object placed (scenes/objects/NAME.json) and the command that reproduces the model
+obj = sys.argv[10] if len(sys.argv) > 10 and sys.argv[10] else 'cube'
+reproduce = sys.argv[11] if len(sys.argv) > 11 and sys.argv[11] else '`scripts/train_models.sh` (trains all five and writes the cards)'
 
 log = list(csv.DictReader(open(base + '.log.csv')))
 ev = json.load(open(base + '.evaluation.json'))
@@ -35,9 +38,9 @@ name = os.path.basename(base)
 known = 'a known scene' if excluded == 'none' else 'the unseen scene'
 with open(base + '.md', 'w') as f:
     f.write('# Model card: %s\n\n' % name)
-    f.write('- **Data**: dataset folder made by `poise --no-gui dataset` (seed 0, 800 planner placements per scene); '
-            'trained on %s (%d placements)%s.\n' % (', '.join(scenes), count,
-                                                  '' if excluded == 'none' else ', **%s left out**' % excluded))
+    f.write('- **Data**: dataset folder made by `poise --no-gui dataset` (object %s, seed 0, 800 planner placements per '
+            'scene); trained on %s (%d placements)%s.\n' % ('`scenes/objects/%s.json`' % obj, ', '.join(scenes), count,
+                                                          '' if excluded == 'none' else ', **%s left out**' % excluded))
     f.write('- **Network**: default config (1-D U-Net denoiser, KNN context k = 16 of 64 query points, 256 + 256 '
             'network points, 1,024-d latent)%s, float32 weights.\n' % (
                 '' if robustness_cap <= 0 else
@@ -50,7 +53,7 @@ with open(base + '.md', 'w') as f:
                 '--min-snr-gamma %g`)' % (min_snr, min_snr, min_snr),
                 conditions, wall, float(log[-1]['loss']), float(log[0]['loss']),
                 '' if min_snr <= 0 else '; the weighted loss'))
-    f.write('- **Reproduce**: `scripts/train_models.sh` (trains all five and writes the cards).\n\n')
+    f.write('- **Reproduce**: %s.\n\n' % reproduce)
     f.write('## Validity on %s (%s), 10 seeded variations × 10 samples\n\n' % (known, unseen))
     f.write('| setting | valid | penetration-free | V/PF | median min R (N) | median median R (N) | time per batch of 10 |\n')
     f.write('|---|---|---|---|---|---|---|\n')
@@ -64,4 +67,5 @@ with open(base + '.md', 'w') as f:
                 '(also when resting on the support\'s edge), then validated; their time includes the settling.\n'
                 % (ev['settle']['max_shift_m'], ev['settle'].get('max_tilt_deg', 0)))
     f.write('\n')
-    f.write('Quality target of issue 7: unseen-scene validity with guidance ≥ 85 %, V/PF ≥ 97 %.\n')
+    if obj == 'cube':
+        f.write('Quality target of issue 7: unseen-scene validity with guidance ≥ 85 %, V/PF ≥ 97 %.\n')

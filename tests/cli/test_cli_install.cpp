@@ -193,7 +193,7 @@ class TestCliInstall : public QObject {
           "--guidance --guidance-every --guidance-k --guidance-iterations --guide-on\n"
           "cpu cuda\n"
           "sample estimate\n"
-          "all balance-out cantilever-out shelf-out table-out poise.bash\n";  // names, then files
+          "all balance-out bracket-table-out cantilever-out plate-table-out shelf-out table-out poise.bash\n";  // names, then files
     }
     QCOMPARE(QString::fromUtf8(bash.readAllStandardOutput()),
              expected + QString("cube\n"
