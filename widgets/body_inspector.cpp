@@ -5,6 +5,7 @@
 #include <QComboBox>
 #include <QFormLayout>
 #include <QHBoxLayout>
+#include <QVBoxLayout>
 #include <QLabel>
 #include <QLineEdit>
 #include <QLocale>
@@ -78,7 +79,7 @@ BodyInspector::BodyInspector(app::SceneDocument* document, QUndoStack* undoStack
   static const char* const rpyNames[3] = {"inspectorRoll", "inspectorPitch", "inspectorYaw"};
   sizeLabel_ = new QLabel(tr("Size (m)"), this);
   form->addRow(sizeLabel_, numberRow(size_, sizeNames));
-  form->addRow(tr("Part position x, y, z (m)"), numberRow(partPosition_, partNames));
+  form->addRow(tr("Part at (m)"), numberRow(partPosition_, partNames));
   form->addRow(tr("Position x, y, z (m)"), numberRow(position_, positionNames));
   form->addRow(tr("Roll, pitch, yaw (°)"), numberRow(rpy_, rpyNames));
 
@@ -159,18 +160,21 @@ QWidget* BodyInspector::createMassRow() {
 QWidget* BodyInspector::createPartsRow() {
   part_ = new QComboBox(this);
   part_->setObjectName(QStringLiteral("inspectorPart"));
-  addPart_ = new QPushButton(tr("Add part"), this);
+  addPart_ = new QPushButton(tr("Add"), this);
   addPart_->setObjectName(QStringLiteral("inspectorAddPart"));
   addPart_->setToolTip(tr("Add a 0.3 m box part on top of the body (a box or mesh body becomes a compound body)"));
-  removePart_ = new QPushButton(tr("Remove part"), this);
+  removePart_ = new QPushButton(tr("Remove"), this);
   removePart_->setObjectName(QStringLiteral("inspectorRemovePart"));
   removePart_->setToolTip(tr("Remove the chosen part (with one part left, the body becomes that part)"));
+  // the chosen part above its two buttons, to fit the dock's width
   auto* row = new QWidget(this);
-  auto* layout = new QHBoxLayout(row);
+  auto* layout = new QVBoxLayout(row);
   layout->setContentsMargins(0, 0, 0, 0);
-  layout->addWidget(part_, 1);
-  layout->addWidget(addPart_);
-  layout->addWidget(removePart_);
+  layout->addWidget(part_);
+  auto* buttons = new QHBoxLayout;
+  buttons->addWidget(addPart_);
+  buttons->addWidget(removePart_);
+  layout->addLayout(buttons);
   connect(part_, &QComboBox::activated, this, [this](int i) {
     selectedPart_ = i;
     refresh();
@@ -230,7 +234,8 @@ void BodyInspector::showMassProperties(const BodySpec& body) {
                                                   : tr("unavailable: %1").arg(QString::fromStdString(diag.items().front().message)));
     return;
   }
-  const Eigen::Vector3d& c = g->mass.centerOfMass;
+  // rounding noise of the union's sums (1e-17 m) shows as 0
+  const Eigen::Vector3d c = g->mass.centerOfMass.unaryExpr([](double v) { return std::abs(v) < 1e-12 ? 0.0 : v; });
   const QString mass = g->mass.mass > 0 ? tr("%1 kg").arg(number(g->mass.mass)) : tr("no mass (fixed)");
   massProperties_->setText(tr("%1, volume %2 m³, centre of mass (%3, %4, %5) m in the body frame%6")
                                .arg(mass, QString::number(g->mass.volume, 'g', 6), QString::number(c.x(), 'g', 6),
@@ -304,7 +309,7 @@ void BodyInspector::refresh() {
   refreshParts(body);
   const ShapePart* part = compound ? &body.shape.parts[static_cast<std::size_t>(selectedPart_)] : nullptr;
   const bool boxSize = part ? !part->mesh : box;
-  sizeLabel_->setText(part ? (boxSize ? tr("Part size x, y, z (m)") : tr("Part scale x, y, z"))
+  sizeLabel_->setText(part ? (boxSize ? tr("Part size (m)") : tr("Part scale"))
                            : (box ? tr("Size x, y, z (m)") : tr("Scale x, y, z")));
   const Eigen::Vector3d& size = part ? (boxSize ? part->size : part->scale) : (box ? body.shape.size : body.shape.scale);
   const Eigen::Vector3d rpy = rpyDegreesFromQuaternion(body.X_WB.orientation);

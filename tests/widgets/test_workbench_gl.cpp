@@ -7,6 +7,7 @@
 #include <QAction>
 #include <QApplication>
 #include <QCheckBox>
+#include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QLabel>
 #include <QProgressBar>
@@ -23,6 +24,7 @@
 #include <QDockWidget>
 
 #include "baseline_images.h"
+#include "body_inspector.h"
 #if POISE_HAVE_ML
 #include "denoising_panel.h"
 #include "tiny_dataset.h"
@@ -287,6 +289,32 @@ class TestWorkbenchGl : public QObject {
 
   // File > New: an untitled, clean scene with the fixed ground; Help > Keyboard and Mouse lists the view's
   // bindings and every menu shortcut
+  // a compound body in the real window: the inspector lists its parts and the union's mass properties, and
+  // a part added there is drawn (the view's image changes) and undone
+  void compoundBodysPartsInTheInspector() {
+    MainWindow window;
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QVERIFY(window.fileActions()->openFile(scenePath("cradle.json")));
+    QTRY_VERIFY_WITH_TIMEOUT(window.stabilityText().startsWith("Stable"), 30000);
+    window.selectBody(1);
+    auto* parts = window.inspector()->findChild<QComboBox*>("inspectorPart");
+    QCOMPARE(parts->count(), 3);
+    QCOMPARE(parts->itemText(0), QString("1: box"));
+    // 10 kg over the base's 1.056 m³ and the walls' 2 x 0.48 m³; centre of mass 0.4595 m up (by hand)
+    const QString properties = window.inspector()->findChild<QLabel*>("inspectorMassProperties")->text();
+    QVERIFY2(properties.startsWith(QString("10 kg, volume 2.016 m³, centre of mass (0, 0, %1) m")
+                                       .arg(QString::number((1.056 * 0.15 + 0.96 * 0.8) / 2.016, 'g', 6))),
+             qPrintable(properties));
+    saveShot(window, "workbench-cradle.png");
+    const QImage before = window.sceneView()->grabImage();
+    QTest::mouseClick(window.inspector()->findChild<QPushButton*>("inspectorAddPart"), Qt::LeftButton);
+    QCOMPARE(window.document()->scene().bodies[1].shape.parts.size(), std::size_t(4));
+    QTRY_VERIFY_WITH_TIMEOUT(window.sceneView()->grabImage() != before, 10000);
+    window.undoStack()->undo();
+    QCOMPARE(window.document()->scene().bodies[1].shape.parts.size(), std::size_t(3));
+  }
+
   void newSceneAndTheKeyboardHelp() {
     MainWindow window;
     window.show();
