@@ -143,8 +143,8 @@ class TestWorkbenchEdits : public QObject {
     QCOMPARE(*saved.value->bodies[static_cast<std::size_t>(top)].mass, 1.0);
   }
 
-  // parts: "Add part" makes the table's top a compound body (its box, then a 0.3 m box on it), the chosen
-  // part's size and position are edited, "Remove part" goes back to one shape; each one undo step; the mass
+  // parts: "Add" makes the table's top a compound body (its box, then a 0.3 m box on it), the chosen
+  // part's size and position are edited, "Remove" goes back to one shape; each one undo step; the mass
   // properties shown are the union's
   void inspectorAddsEditsAndRemovesParts() {
     app::SceneDocument document;
