@@ -216,6 +216,7 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
   ml::ModelMetadata metadata;
   metadata.datasetManifestHash = data.identity;
   metadata.excludedScene = excluded;
+  metadata.objectName = data.objectName;
   ml::DiffusionModel model = options.resumeFrom.empty()
                                  ? ml::DiffusionModel(modelConfigFrom(cl, set, options.seed))
                                  : ml::DiffusionModel::fromCheckpoint(options.resumeFrom);
@@ -382,12 +383,21 @@ struct ModelRun {
 };
 
 ModelRun loadModelRun(const CommandLine& cl, const std::string& sceneFile, const std::string& objectFile,
-                      const std::string& modelFile, const PlannerOptions& po, int threads) {
+                      const std::string& modelFile, const PlannerOptions& po, int threads, std::ostream& err,
+                      const char* command) {
   const Document scene = requireKind(sceneFile, "poise-scene");
   const Document object = requireKind(objectFile, "poise-object");
   ml::DiffusionModel model = ml::DiffusionModel::load(resolveDataFile(modelFile, DataKind::Model));
   applyDevice(model, cl);
   requireSteps(model, cl, modelFile);
+  // a model places the object it was trained with; another one's placements mean nothing
+  const std::string& trained = model.metadata().objectName;
+  const std::string& placing = object.scene.bodies.front().name;
+  if (!trained.empty() && trained != placing) {
+    err << command << ": warning: " << modelFile << " was trained to place \"" << trained
+              << "\", not \"" << placing << "\"; its placements of another object are not meaningful (--object "
+              << trained << ")\n";
+  }
   return {scene.scene, ObjectSpec{object.scene.bodies.front(), object.scene.baseDirectory}, std::move(model),
           po.validity(ValidityOptions{}.robustnessPoints, threads)};
 }
@@ -598,7 +608,7 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
 
   const std::optional<SettleOptions> settle = settleOptions(cl);
   const std::optional<sim::SimulationOptions> simulation = simulateOptionsFrom(cl);
-  ModelRun run = loadModelRun(cl, sceneFile, objectFile, modelFile, po, so.threads);
+  ModelRun run = loadModelRun(cl, sceneFile, objectFile, modelFile, po, so.threads, err, "sample");
   const ml::DiffusionModel& model = run.model;
   const auto tField = Clock::now();
   const PlacementProblem problem(run.scene, run.object, po);  // the clouds and the scene's robustness field
@@ -751,7 +761,7 @@ int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostre
   eo.gamma = gamma;
   eo.clouds.pyramid = pyramidFrom(cl);
   eo.clouds.engine = cl.valueOr("engine", "lp");
-  ModelRun run = loadModelRun(cl, sceneFile, objectFile, modelFile, eo.clouds, so.threads);
+  ModelRun run = loadModelRun(cl, sceneFile, objectFile, modelFile, eo.clouds, so.threads, err, "evaluate");
   const ml::DiffusionModel& model = run.model;
   eo.validity = run.validity;
   eo.settle = settleOptions(cl);
@@ -816,6 +826,7 @@ int modelInfo(const std::vector<std::string>& args, std::ostream& out, std::ostr
   j["metadata"] = {{"dataset_manifest_hash", md.datasetManifestHash}, {"excluded_scene", md.excludedScene},
                    {"git_revision", md.gitRevision}, {"training_seed", md.trainingSeed}, {"epochs", md.epochs},
                    {"final_loss", number(md.finalLoss)}};
+  if (!md.objectName.empty()) j["metadata"]["object"] = md.objectName;
   out << j.dump(2) << "\n";
   return kSuccess;
 }

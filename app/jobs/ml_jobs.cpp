@@ -118,6 +118,7 @@ void TrainJob::run(Progress& progress) {
   ml::ModelMetadata metadata;
   metadata.datasetManifestHash = data.identity;
   metadata.excludedScene = excluded;
+  metadata.objectName = data.objectName;
   log_ = model.train(set.examples, options, progress, metadata);
   model.save(out);
   progress.report(1, "done");

@@ -83,6 +83,27 @@ class TestCliMl : public QObject {
     QVERIFY2(bad.err.contains("--snapshots: expected comma-separated epochs in [1, 3], got \"4\""), qPrintable(bad.err));
   }
 
+  // the model keeps the object its dataset placed; sampling or evaluating another object warns
+  void aModelKnowsItsObject() {
+    const Run info = runPoise({"model", "info", model_});
+    QVERIFY2(info.code == 0, qPrintable(info.err));
+    QCOMPARE(QJsonDocument::fromJson(info.out.toUtf8()).object()["metadata"].toObject()["object"].toString(),
+             QString("cube"));
+    const QString warning = "warning: " + model_ + " was trained to place \"cube\", not \"plate\"; its placements of "
+                            "another object are not meaningful (--object cube)\n";
+    QStringList args = sampleArgs(model_, path("other.json"), "1");
+    args[args.indexOf("scenes/objects/cube.json")] = "scenes/objects/plate.json";
+    Run r = runPoise(args);
+    QVERIFY2(r.code == 0 || r.code == 1, qPrintable(r.err));
+    QVERIFY2(r.err.startsWith("sample: " + warning), qPrintable(r.err));
+    r = runPoise(sampleArgs(model_, path("same.json"), "1"));
+    QVERIFY2(!r.err.contains("warning"), qPrintable(r.err));
+    r = runPoise({"evaluate", "scenes/table.json", "--object", "plate", "--model", model_, "--variations", "1",
+                  "--count", "2", "--steps", "2", "--out", path("e.json")});
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    QVERIFY2(r.err.startsWith("evaluate: " + warning), qPrintable(r.err));
+  }
+
   void sampleWritesValidatedCandidates() {
     const QString out = path("s.json"), trace = path("trace.json");
     const Run r = runPoise(sampleArgs(model_, out, "4") + QStringList{"--trace", trace});

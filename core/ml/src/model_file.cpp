@@ -158,15 +158,18 @@ nlohmann::json readHeader(torch::serialize::InputArchive& archive, const std::st
 }
 
 nlohmann::json metadataJson(const ModelMetadata& md) {
-  return {{"dataset_manifest_hash", md.datasetManifestHash}, {"excluded_scene", md.excludedScene},
-          {"git_revision", md.gitRevision}, {"training_seed", md.trainingSeed},
-          {"epochs", md.epochs}, {"final_loss", md.finalLoss}};
+  nlohmann::json j = {{"dataset_manifest_hash", md.datasetManifestHash}, {"excluded_scene", md.excludedScene},
+                      {"git_revision", md.gitRevision}, {"training_seed", md.trainingSeed},
+                      {"epochs", md.epochs}, {"final_loss", md.finalLoss}};
+  if (!md.objectName.empty()) j["object"] = md.objectName;
+  return j;
 }
 
 ModelMetadata metadataFrom(const nlohmann::json& md) {
   ModelMetadata out;
   out.datasetManifestHash = md.value("dataset_manifest_hash", "");
   out.excludedScene = md.value("excluded_scene", "");
+  out.objectName = md.value("object", "");
   out.gitRevision = md.value("git_revision", "");
   out.trainingSeed = md.value("training_seed", std::uint64_t{0});
   out.epochs = md.value("epochs", 0);

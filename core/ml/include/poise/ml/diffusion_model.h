@@ -43,6 +43,7 @@ struct ModelConfig {
 
 struct ModelMetadata {
   std::string datasetManifestHash, excludedScene, gitRevision;
+  std::string objectName;  ///< the object its training data placed ("" in files written before it was kept)
   std::uint64_t trainingSeed = 0;
   int epochs = 0;
   double finalLoss = 0;
