@@ -77,11 +77,7 @@ SceneSpec withPartAdded(SceneSpec scene, int index) {
   atOrigin.X_WB = Pose{};
   if (const auto g = makeBodyGeometry(atOrigin, scene.baseDirectory, diag)) outline = boundingBox(g->surface_B);
   if (body.shape.kind != ShapeSpec::Kind::Compound) {
-    ShapePart first;
-    first.mesh = body.shape.kind == ShapeSpec::Kind::Mesh;
-    first.size = body.shape.size;
-    first.meshFile = body.shape.meshFile;
-    first.scale = body.shape.scale;
+    const ShapePart first = partFromShape(body.shape);
     body.shape = ShapeSpec{};
     body.shape.kind = ShapeSpec::Kind::Compound;
     body.shape.parts.push_back(first);
@@ -102,11 +98,7 @@ SceneSpec withPartRemoved(SceneSpec scene, int index, int part) {
   body.shape.parts.erase(body.shape.parts.begin() + part);
   if (body.shape.parts.size() == 1) {
     const ShapePart last = body.shape.parts.front();
-    body.shape = ShapeSpec{};
-    body.shape.kind = last.mesh ? ShapeSpec::Kind::Mesh : ShapeSpec::Kind::Box;
-    body.shape.size = last.size;
-    body.shape.meshFile = last.meshFile;
-    body.shape.scale = last.scale;
+    body.shape = shapeFromPart(last);
     body.X_WB = body.X_WB * last.X_BP;
   }
   return scene;

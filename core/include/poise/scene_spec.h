@@ -34,6 +34,10 @@ struct ShapeSpec {
   bool operator==(const ShapeSpec& o) const;
 };
 
+/// A one-shape body's shape (box or mesh) as a compound part at X_BP, and back (a part's pose not included).
+ShapePart partFromShape(const ShapeSpec& shape, const Pose& X_BP = {});
+ShapeSpec shapeFromPart(const ShapePart& part);
+
 /// One rigid body.
 struct BodySpec {
   std::string name;

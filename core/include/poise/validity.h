@@ -65,6 +65,8 @@ class PlacementEvaluator {
   const ConvexPolyhedron& objectHull_B() const { return objectHull_B_; }
   /// the object's convex solids in its body frame: a compound object's parts, else its hull alone
   const std::vector<ConvexPolyhedron>& objectSolids_B() const { return objectSolids_B_; }
+  /// those solids at X_WO, in the world frame
+  std::vector<ConvexPolyhedron> objectSolids_W(const Pose& X_WO) const;
   const SceneSettings& settings() const { return scene_.settings; }
 
  private:

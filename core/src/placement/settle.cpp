@@ -82,8 +82,7 @@ std::vector<Solid> solids(const StaticsModel& model) {
 // the vertical part: lift out of every solid met, or drop onto the first one below; the object's solids (its
 // parts, or its hull) are met one pair at a time, and `on` names the scene solid of the pair rested on
 Drop drop(const PlacementEvaluator& evaluator, const Pose& X_WO, const Eigen::Vector3d& up, const SettleOptions& options) {
-  std::vector<ConvexPolyhedron> object_W;
-  for (const ConvexPolyhedron& solid : evaluator.objectSolids_B()) object_W.push_back(solid.transformed(X_WO.isometry()));
+  const std::vector<ConvexPolyhedron> object_W = evaluator.objectSolids_W(X_WO);
   // with gravity along z, a solid whose footprint misses the object's cannot be met
   const bool vertical = std::abs(std::abs(up.z()) - 1) < 1e-12;
   const std::vector<Solid> scene = solids(evaluator.sceneModel());

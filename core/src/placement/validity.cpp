@@ -79,9 +79,7 @@ StaticsModel PlacementEvaluator::placedModel(const Pose& X_WO) const {
   o.mass = objectGeometry_.mass.mass;
   o.com_W = X_WO * objectGeometry_.mass.centerOfMass;
   o.hull_W = objectHull_B_.transformed(X_WO.isometry());
-  if (!objectGeometry_.parts_B.empty()) {
-    for (const ConvexPolyhedron& part : objectSolids_B_) o.parts_W.push_back(part.transformed(X_WO.isometry()));
-  }
+  if (!objectGeometry_.parts_B.empty()) o.parts_W = objectSolids_W(X_WO);
   o.material = objectMaterial_;
   const int objectIndex = static_cast<int>(model.bodies.size());
   const double tol = scene_.settings.contactTolerance;
@@ -95,10 +93,15 @@ StaticsModel PlacementEvaluator::placedModel(const Pose& X_WO) const {
   return model;
 }
 
+std::vector<ConvexPolyhedron> PlacementEvaluator::objectSolids_W(const Pose& X_WO) const {
+  std::vector<ConvexPolyhedron> out;
+  for (const ConvexPolyhedron& solid : objectSolids_B_) out.push_back(solid.transformed(X_WO.isometry()));
+  return out;
+}
+
 PoseClearance PlacementEvaluator::clearance(const Pose& X_WO) const {
   PoseClearance c;
-  std::vector<ConvexPolyhedron> object_W;
-  for (const ConvexPolyhedron& solid : objectSolids_B_) object_W.push_back(solid.transformed(X_WO.isometry()));
+  const std::vector<ConvexPolyhedron> object_W = objectSolids_W(X_WO);
   c.gap = std::numeric_limits<double>::infinity();
   // solid by solid: a compound body's parts (its hull would fill its cavities), a one-shape body's hull
   for (const StaticsBody& b : sceneModel_.bodies) {

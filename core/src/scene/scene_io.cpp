@@ -329,11 +329,7 @@ class Reader {
       const std::string ip = child(pp, i);
       ShapeSpec one;
       shape(item, ip, one, true);
-      ShapePart part;
-      part.mesh = one.kind == ShapeSpec::Kind::Mesh;
-      part.size = one.size;
-      part.meshFile = one.meshFile;
-      part.scale = one.scale;
+      ShapePart part = partFromShape(one);
       if (item.is_object() && item.contains("pose")) pose(item["pose"], child(ip, "pose"), part.X_BP);
       out.parts.push_back(part);
     }

@@ -4,6 +4,25 @@
 
 namespace poise {
 
+ShapePart partFromShape(const ShapeSpec& shape, const Pose& X_BP) {
+  ShapePart part;
+  part.mesh = shape.kind == ShapeSpec::Kind::Mesh;
+  part.size = shape.size;
+  part.meshFile = shape.meshFile;
+  part.scale = shape.scale;
+  part.X_BP = X_BP;
+  return part;
+}
+
+ShapeSpec shapeFromPart(const ShapePart& part) {
+  ShapeSpec shape;
+  shape.kind = part.mesh ? ShapeSpec::Kind::Mesh : ShapeSpec::Kind::Box;
+  shape.size = part.size;
+  shape.meshFile = part.meshFile;
+  shape.scale = part.scale;
+  return shape;
+}
+
 bool ShapePart::operator==(const ShapePart& o) const {
   if (mesh != o.mesh || X_BP.position != o.X_BP.position || X_BP.orientation.coeffs() != o.X_BP.orientation.coeffs()) {
     return false;
