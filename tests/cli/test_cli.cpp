@@ -619,7 +619,12 @@ class TestCli : public QObject {
               fileBytes(sourcePath("tests/data/fuzz/mesh-ply-triangulate-abort.bin").c_str()).mid(1).toStdString());
     // "plY": assimp's magic word is case-blind; its header reader never returned
     writeText(dir, "case.ply", fileBytes(sourcePath("tests/data/fuzz/mesh-ply-uppercase-hang.bin").c_str()).mid(1).toStdString());
-    for (const QString file : {"abort.off", "cut.ply", "oom.off", "huge.ply", "hang.ply", "faces.ply", "case.ply"}) {
+    // one line as long as the file: assimp's OBJ reader ran atoi past its line buffer (no NUL after it)
+    writeText(dir, "line.obj", fileBytes(sourcePath("tests/data/fuzz/mesh-obj-one-line.bin").c_str()).mid(1).toStdString());
+    // a line beyond 1 MiB would overrun assimp's cache in a file larger than it
+    writeText(dir, "long.obj", "v 0 0 0\nf " + std::string(1 << 20, '1') + "\n");
+    for (const QString file :
+         {"abort.off", "cut.ply", "oom.off", "huge.ply", "hang.ply", "faces.ply", "case.ply", "line.obj", "long.obj"}) {
       const std::string scene = "{\"format\": \"poise-scene\", \"version\": 1, \"bodies\": [{\"name\": \"m\", "
                                 "\"shape\": {\"type\": \"mesh\", \"file\": \"" + file.toStdString() +
                                 "\"}, \"pose\": {\"position\": [0, 0, 0], \"quaternion\": [0, 0, 0, 1]}, \"mass\": 1}]}";
@@ -635,6 +640,8 @@ class TestCli : public QObject {
                        "PLY header line\n"},
           {"faces.ply", "mesh file \"faces.ply\" is degenerate: its 4 vertices span no volume (flat or collinear)\n"},
           {"case.ply", "mesh file \"case.ply\" is not a readable PLY file: header line 1 (\"plY\") is not a PLY header line\n"},
+          {"line.obj", "cannot import mesh file \"line.obj\": OBJ: vertex index out of range. Supported: OBJ, "},
+          {"long.obj", "mesh file \"long.obj\" is not a readable OBJ file: line 2 is longer than 1 MiB\n"},
           {"huge.ply", "mesh file \"huge.ply\" is not a readable PLY file: its header announces 3e+09 \"vertex\" elements, "
                        "more than its 124 bytes can hold\n"}};
       const QString expected = "mesh.json: /bodies/0/shape/file: " + messages.at(file);

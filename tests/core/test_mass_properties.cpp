@@ -166,6 +166,22 @@ class TestMassProperties : public QObject {
              d.items()[2].format().c_str());
   }
 
+  // OBJ files reach assimp from memory: a last line without its newline is read, a material library is not
+  void objWithoutLastNewlineAndWithAMaterialLibrary() {
+    QTemporaryDir dir;
+    const std::string tet = writeText(dir, "tet.obj", "mtllib tet.mtl\nusemtl red\nv 0 0 0\nv 1 0 0\nv 0 1 0\n"
+                                                      "v 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4");
+    writeText(dir, "tet.mtl", "newmtl red\nKd 1 0 0\n");
+    Diagnostics d;
+    const auto mesh = importMesh(tet, d, "s.json", "/bodies/0/shape/file");
+    QVERIFY(mesh);
+    QCOMPARE(d.items().size(), std::size_t(0));
+    QCOMPARE(int(mesh->mesh.vertices.size()), 4);
+    QCOMPARE(int(mesh->mesh.triangles.size()), 4);
+    QVERIFY(mesh->closed);
+    QCOMPARE(mesh->mesh.signedVolume(), 1.0 / 6);
+  }
+
   void convexHullOfPoints() {
     std::vector<Eigen::Vector3d> points;
     for (const auto& v : boxMesh({2, 2, 2}).vertices) points.push_back(v);

@@ -161,6 +161,44 @@ std::string offCountProblem(const std::string& head, std::uintmax_t fileSize) {
   return problem;
 }
 
+std::string lowerExtension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+// assimp's OBJ reader copies each line into a buffer of the file's size (its cache, at most 16 MiB) and parses
+// numbers there with atoi, which reads on to a NUL: a line as long as the file leaves none, and a line longer
+// than the cache overruns it (fuzzing). So OBJ files go to assimp from memory, two bytes longer than the file,
+// with lines (continuations joined) of at most 1 MiB and material libraries commented out (Poise reads the
+// geometry only; from memory, assimp would look for them in the working folder); false (with the error) when
+// a line is longer
+bool readObjFile(const std::string& path, std::string& bytes, Diagnostics& diag, const std::string& where,
+                 const std::string& diagPath) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream content;
+  content << in.rdbuf();
+  bytes = content.str();
+  constexpr std::size_t kLongestLine = std::size_t(1) << 20;
+  std::size_t length = 0, line = 1, longLine = 0;
+  for (std::size_t i = 0; i < bytes.size() && longLine == 0; ++i) {
+    if ((i == 0 || bytes[i - 1] == '\n') && bytes.compare(i, 6, "mtllib") == 0) bytes[i] = '#';
+    if (bytes[i] == '\n') {
+      ++line;
+      if (i == 0 || bytes[i - 1] != '\\') length = 0;  // a backslash before the line end continues the line
+    } else if (++length > kLongestLine) {
+      longLine = line;
+    }
+  }
+  if (longLine != 0) {
+    diag.error(where, diagPath, "mesh file \"" + path + "\" is not a readable OBJ file: line " +
+                                    std::to_string(longLine) + " is longer than 1 MiB");
+    return false;
+  }
+  bytes += "\n\n";
+  return true;
+}
+
 // reads the head of the file and checks a PLY header or OFF counts against the file's size before assimp,
 // which would allocate what they claim; false (with the error) when the file cannot be read or lies
 bool probeMeshFile(const std::string& path, Diagnostics& diag, const std::string& where, const std::string& diagPath) {
@@ -176,8 +214,7 @@ bool probeMeshFile(const std::string& path, Diagnostics& diag, const std::string
   // assimp takes a file for PLY by its extension or a first word "ply" in any case
   std::string magic = head.substr(0, 3);
   for (char& c : magic) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::string ext = lowerExtension(path);
   const bool ply = magic == "ply" || ext == ".ply";
   std::error_code ec;
   const std::uintmax_t size = std::filesystem::file_size(path, ec);
@@ -237,10 +274,13 @@ std::optional<MeshImport> importMesh(const std::string& path, Diagnostics& diag,
   Assimp::Importer importer;
   // coordinates are used as written (Poise is z up): no Y-up conversion of COLLADA files
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
-  const aiScene* scene = importer.ReadFile(
-      // ValidateDataStructure first: assimp rejects a broken scene instead of aborting in a later step; polygons
-      // are triangulated here (collect), not by assimp's step, which aborts on some malformed faces (fuzzing)
-      path, aiProcess_ValidateDataStructure | aiProcess_JoinIdenticalVertices);
+  // ValidateDataStructure first: assimp rejects a broken scene instead of aborting in a later step; polygons
+  // are triangulated here (collect), not by assimp's step, which aborts on some malformed faces (fuzzing)
+  const unsigned steps = aiProcess_ValidateDataStructure | aiProcess_JoinIdenticalVertices;
+  std::string obj;
+  if (lowerExtension(path) == ".obj" && !readObjFile(path, obj, diag, where, diagPath)) return std::nullopt;
+  const aiScene* scene = obj.empty() ? importer.ReadFile(path, steps)
+                                     : importer.ReadFileFromMemory(obj.data(), obj.size(), steps, "obj");
   if (!scene || !scene->mRootNode) {
     diag.error(where, diagPath, "cannot import mesh file \"" + path + "\": " + importer.GetErrorString() +
                                     ". Supported: OBJ, STL, PLY, glTF/GLB, DAE, OFF, 3DS and other assimp formats.");
