@@ -7,7 +7,7 @@ The models come from models/ or from the folder in the environment variable POIS
 
 Runs `poise --no-gui evaluate <scene> --model models/<scene>-out.pt --settle --seed 2025` (the
 reproduction report's variations) for the four scenes with the given options and prints one Markdown row:
-as-sampled valid / penetration-free with guidance (and without), settled valid, and the mean over the
+as-sampled valid / penetration-free with guidance (and without), settled valid (per scene with guidance), and the mean over the
 scenes of the median minimum robustness after placing (settled), guided / guidance-free.
 """
 import json
@@ -43,8 +43,10 @@ def main(label, extra):
     per_scene_robustness = " / ".join(
         f"{r[g]['settled']['median_min_robustness_N']:.2f}:{r[u]['settled']['median_min_robustness_N']:.2f}" for r in rows)
     per_scene = " / ".join(str(r[g]["valid"]) for r in rows)
+    per_scene_settled = " / ".join(str(r[g]["settled"]["valid"]) for r in rows)
     print(f"| {label} | {100 * total(g, 'valid') / n:.1f} ({per_scene}) | {100 * total(g, 'penetration_free') / n:.1f} | "
-          f"{100 * total(u, 'valid') / n:.1f} | {100 * total(g, 'valid', True) / n:.1f} | {100 * total(u, 'valid', True) / n:.1f} | "
+          f"{100 * total(u, 'valid') / n:.1f} | {100 * total(g, 'valid', True) / n:.1f} ({per_scene_settled}) | "
+          f"{100 * total(u, 'valid', True) / n:.1f} | "
           f"{mean_robustness(g):.2f} / {mean_robustness(u):.2f} ({per_scene_robustness}) |")
 
 

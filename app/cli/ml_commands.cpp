@@ -287,7 +287,12 @@ const OptionTable<ml::GuidanceOptions>& guidanceTable() {
             &G::lateralWeight, 0, 1e12)
       .real("lateral-sigma", "M", "width of that pull's robustness average in the support's plane (m)", &G::lateralSigma, 1e-6, 1e3)
       .real("contact-step", "F", "beyond the paper, with --guide-on estimate: close F of the gap to the support below",
-            &G::contactStep, 0, 1);
+            &G::contactStep, 0, 1)
+      .real("contact-gate", "M", "the contact step moves candidates at most M from their support (m)", &G::contactGate, 0, 10)
+      .real("support-step", "F", "beyond the paper, with --guide-on estimate: move F of the way to put the centre of mass "
+            "over the object's feet", &G::supportStep, 0, 1)
+      .real("support-margin", "M", "how far inside the hull of the object's feet the support step puts its centre of mass (m)",
+            &G::supportMargin, 0, 10);
   return table;
 }
 
@@ -317,6 +322,9 @@ ml::SampleOptions batchOptions(const CommandLine& cl) {
   }
   if (cl.real("contact-step", 0, 0, 1) > 0 && !so.guideCleanEstimate) {
     throw UsageError("--contact-step: only with --guide-on estimate (it moves the network's estimate)");
+  }
+  if (cl.real("support-step", 0, 0, 1) > 0 && !so.guideCleanEstimate) {
+    throw UsageError("--support-step: only with --guide-on estimate (it moves the network's estimate)");
   }
   so.threads = static_cast<int>(cl.integer("threads", 2, 1, 256));
   return so;
@@ -362,6 +370,9 @@ Json guidanceJson(const ml::SampleOptions& so, std::optional<double> gamma) {
   j["lateral_weight"] = g.lateralWeight;
   j["lateral_sigma"] = g.lateralSigma;
   j["contact_step"] = g.contactStep;
+  j["contact_gate"] = g.contactGate;
+  j["support_step"] = g.supportStep;
+  j["support_margin"] = g.supportMargin;
   j["on"] = so.guideCleanEstimate ? "estimate" : "sample";
   j["iterations"] = so.guidanceIterations;
   return j;
@@ -433,8 +444,8 @@ namespace {
 // serve's "sample": the model cached by file; the clouds and field are the server's placement problem's
 Json serveSample(const Json& r, const PlacementProblem& problem, const PlannerOptions& po) {
   requestFields(r, {"id", "command", "scene", "object", "model", "count", "steps", "seed", "guidance", "guidance_every",
-                    "guide_on", "penetration_weight", "lateral_weight", "lateral_sigma", "contact_step", "settle",
-                    "robustness_points", "threads"});
+                    "guide_on", "penetration_weight", "lateral_weight", "lateral_sigma", "contact_step", "contact_gate",
+                    "support_step", "support_margin", "settle", "robustness_points", "threads"});
   const auto integer = [&r](const char* key, long long fallback, long long lo, long long hi) {
     return requestInteger(r, key, fallback, lo, hi);
   };
@@ -474,6 +485,12 @@ Json serveSample(const Json& r, const PlacementProblem& problem, const PlannerOp
   so.guidanceOptions.contactStep = real("contact_step", 0, 0, 1);
   if (so.guidanceOptions.contactStep > 0 && (!so.guideCleanEstimate || so.guidance == 0)) {
     throw std::invalid_argument("contact_step: only with \"guide_on\": \"estimate\" and a guidance above 0");
+  }
+  so.guidanceOptions.contactGate = real("contact_gate", 0.1, 0, 10);
+  so.guidanceOptions.supportStep = real("support_step", 0, 0, 1);
+  so.guidanceOptions.supportMargin = real("support_margin", 0.3, 0, 10);
+  if (so.guidanceOptions.supportStep > 0 && (!so.guideCleanEstimate || so.guidance == 0)) {
+    throw std::invalid_argument("support_step: only with \"guide_on\": \"estimate\" and a guidance above 0");
   }
   if (r.contains("settle") && !r["settle"].is_boolean()) throw std::invalid_argument("settle: expected true or false, got " + r["settle"].dump());
   const std::optional<SettleOptions> settle = r.value("settle", false) ? std::optional<SettleOptions>(SettleOptions{}) : std::nullopt;
@@ -573,6 +590,9 @@ ml::SampleOptions sampleOptionsFrom(const CommandLine& cl) {
   so.guidanceOptions = guidanceOptions(cl);
   if (so.guidance == 0 && so.guidanceOptions.contactStep > 0) {
     throw UsageError("--contact-step: acts at the guided steps; with --guidance 0 there are none");
+  }
+  if (so.guidance == 0 && so.guidanceOptions.supportStep > 0) {
+    throw UsageError("--support-step: acts at the guided steps; with --guidance 0 there are none");
   }
   so.seed = seedOption(cl, "seed");
   return so;

@@ -359,9 +359,18 @@ void ReportWriter::writeHowToRead() {
      << (eo.sampling.guidanceOptions.contactStep > 0
              ? "; beyond the paper, a contact step after each guided step moving the estimate " +
                    fixed(100 * eo.sampling.guidanceOptions.contactStep, 0) +
-                   " % of its gap towards the upward face below it (`--contact-step`): at the last step, whose "
+                   " % of its gap towards the upward face below it, if within " +
+                   fixed(eo.sampling.guidanceOptions.contactGate, 2) +
+                   " m (`--contact-step`): at the last step, whose "
                    "estimate is the output, that is the vertical part of settling done by the sampler, without "
                    "levelling, so the guided *as sampled* columns are not the paper's protocol"
+             : "")
+     << (eo.sampling.guidanceOptions.supportStep > 0
+             ? "; beyond the paper, a support step after it moving the estimate " +
+                   fixed(100 * eo.sampling.guidanceOptions.supportStep, 0) +
+                   " % of the way to put its centre of mass " + fixed(eo.sampling.guidanceOptions.supportMargin, 2) +
+                   " m inside the hull of its points resting on upward faces (`--support-step`), then onto its "
+                   "support again"
              : "")
      << "), both from the same starting noise. **As sampled** is the paper's protocol: the denoised pose "
         "is judged as it is. **Settled** is what `sample --settle` gives a user: each candidate moved along "

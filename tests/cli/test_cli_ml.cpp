@@ -313,6 +313,14 @@ class TestCliMl : public QObject {
                  QStringList{"--guide-on", "estimate", "--contact-step", "1", "--guidance", "0"});
     QCOMPARE(r.code, 2);
     QCOMPARE(r.err.trimmed(), QString("poise sample: --contact-step: acts at the guided steps; with --guidance 0 there are none"));
+    r = runPoise(sampleArgs(model_, path("x.json"), "0") + QStringList{"--support-step", "1"});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err.trimmed(), QString("poise sample: --support-step: only with --guide-on estimate (it moves the network's "
+                                      "estimate)"));
+    r = runPoise(sampleArgs(model_, path("x.json"), "0") +
+                 QStringList{"--guide-on", "estimate", "--support-step", "1", "--guidance", "0"});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err.trimmed(), QString("poise sample: --support-step: acts at the guided steps; with --guidance 0 there are none"));
     r = runPoise(sampleArgs(model_, path("x.json"), "0") + QStringList{"--guide-on", "estimate", "--contact-step", "2"});
     QCOMPARE(r.code, 2);
     QVERIFY2(r.err.startsWith("poise sample: --contact-step"), qPrintable(r.err));

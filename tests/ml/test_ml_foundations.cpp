@@ -324,6 +324,50 @@ class TestMlFoundations : public QObject {
     QVERIFY2(std::abs(m.z() - (0.001 - (lowest - 1))) < 1e-12 && m.head<2>().norm() == 0, qPrintable(QString::number(m.z())));
   }
 
+  // the support step: a cube of 0.2 m (its bottom a 5 x 5 grid) 1 mm above a table top ending at x = 1 is moved
+  // along x towards the hull of its points over the top (its feet), by hand
+  void supportStepMovesTheCentreOfMassOverTheFeet() {
+    ConvexPlanes top;
+    for (int k = 0; k < 3; ++k) {
+      top.normals.push_back(Eigen::Vector3d::Unit(k));
+      top.offsets.push_back(1);
+      top.normals.push_back(-Eigen::Vector3d::Unit(k));
+      top.offsets.push_back(k == 2 ? 0 : 1);
+    }
+    std::vector<Eigen::Vector3d> op, on;
+    for (int i = 0; i < 5; ++i) {
+      for (int j = 0; j < 5; ++j) {
+        op.emplace_back(-0.1 + 0.05 * i, -0.1 + 0.05 * j, -0.1);
+        on.emplace_back(0, 0, -1);
+      }
+    }
+    const std::vector<Eigen::Vector3d> sp{{0, 0, 1}}, sn{{0, 0, 1}};
+    const std::vector<double> R{10};
+    const auto at = [](double x, double z) { return toVector9(Pose{Eigen::Vector3d(x, 0, z), Eigen::Quaterniond::Identity()}); };
+    GuidanceOptions o;
+    QCOMPARE(GuidanceLoss(sp, sn, R, op, on, o, {top}).supportMove(at(1.05, 1.101)), Eigen::Vector3d::Zero());  // off
+    o.supportStep = 1;
+    const GuidanceLoss loss(sp, sn, R, op, on, o, {top});
+    // centre 5 cm beyond the edge: feet x in [0.95, 1.0]; to the nearest foot (1.0) and on towards the feet's
+    // centroid (0.975), at most the 0.3 m margin: -0.075 m
+    QVERIFY((loss.supportMove(at(1.05, 1.101)) - Eigen::Vector3d(-0.075, 0, 0)).norm() < 1e-12);
+    // over the feet (x in [0.85, 1.0]) but 5 cm from their edge: to their centroid 0.925
+    QVERIFY((loss.supportMove(at(0.95, 1.101)) - Eigen::Vector3d(-0.025, 0, 0)).norm() < 1e-12);
+    // feet down to 10 cm inside the top count (the contact gate): 3 cm inside, the points at x = 1.0 are nearest
+    // to the top's side, so the feet are the row at x = 0.95, a segment, and the centre moves onto it; 5 cm
+    // above the top the cube has no feet
+    QVERIFY((loss.supportMove(at(1.05, 1.07)) - Eigen::Vector3d(-0.1, 0, 0)).norm() < 1e-12);
+    QCOMPARE(loss.supportMove(at(1.05, 1.15)), Eigen::Vector3d::Zero());
+    // deep inside the top with the 0.1 m margin: no move
+    o.supportMargin = 0.1;
+    QCOMPARE(GuidanceLoss(sp, sn, R, op, on, o, {top}).supportMove(at(0, 1.101)), Eigen::Vector3d::Zero());
+    // half a step, and a centre of mass 5 cm off the frame's origin (at x = 1.05 with the cube at 1.0: feet
+    // [0.9, 1.0], centroid 0.95): half of -0.1 m
+    o.supportStep = 0.5;
+    const GuidanceLoss offset(sp, sn, R, op, on, o, {top}, Eigen::Vector3d(0.05, 0, 0));
+    QVERIFY((offset.supportMove(at(1.0, 1.101)) - Eigen::Vector3d(-0.05, 0, 0)).norm() < 1e-12);
+  }
+
   // the loops really run on the threads asked for (they had silently run on one while poise_ml was not
   // compiled with OpenMP), and the guidance of a batch does not depend on how many there are
   void parallelLoopsUseTheirThreads() {

@@ -32,18 +32,60 @@ double planeDistance(const ConvexPlanes& body, const Eigen::Vector3d& q, double 
   return sd;
 }
 
+// the convex hull of points in the plane, counter-clockwise (Andrew's monotone chain; collinear points dropped)
+std::vector<Eigen::Vector2d> convexHull2d(std::vector<Eigen::Vector2d> p) {
+  std::sort(p.begin(), p.end(), [](const auto& a, const auto& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  if (p.size() < 3) return p;
+  const auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+  };
+  std::vector<Eigen::Vector2d> h(2 * p.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < p.size(); h[k++] = p[i++]) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+  }
+  for (std::size_t i = p.size() - 1, lower = k + 1; i-- > 0; h[k++] = p[i]) {
+    while (k >= lower && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+// the point of a convex polygon (counter-clockwise; or fewer than 3 points: their segment) nearest to c, and
+// c's depth inside it (its distance to the nearest edge; 0 outside)
+Eigen::Vector2d nearestInPolygon(const std::vector<Eigen::Vector2d>& h, const Eigen::Vector2d& c, double& depth) {
+  bool inside = h.size() >= 3;
+  depth = std::numeric_limits<double>::infinity();
+  Eigen::Vector2d best = h.front();
+  for (std::size_t i = 0; i < h.size(); ++i) {
+    const Eigen::Vector2d a = h[i], b = h[(i + 1) % h.size()], e = b - a;
+    const double len2 = e.squaredNorm();
+    const double s = len2 > 0 ? std::clamp((c - a).dot(e) / len2, 0.0, 1.0) : 0.0;
+    const Eigen::Vector2d q = a + s * e;
+    if ((c - q).norm() < (c - best).norm()) best = q;
+    if (h.size() >= 3 && len2 > 0) {
+      const double side = (e.x() * (c - a).y() - e.y() * (c - a).x()) / std::sqrt(len2);  // > 0: left of the edge
+      inside = inside && side >= 0;
+      depth = std::min(depth, side);
+    }
+  }
+  if (!inside) return depth = 0, best;
+  return c;
+}
+
 }  // namespace
 
 GuidanceLoss::GuidanceLoss(std::vector<Eigen::Vector3d> scenePoints, std::vector<Eigen::Vector3d> sceneNormals,
                            const std::vector<double>& robustness, std::vector<Eigen::Vector3d> objectPoints,
                            std::vector<Eigen::Vector3d> objectNormals, const GuidanceOptions& options,
-                           std::vector<ConvexPlanes> bodies)
+                           std::vector<ConvexPlanes> bodies, const Eigen::Vector3d& objectCom_O)
     : sceneP_(std::move(scenePoints)),
       sceneN_(std::move(sceneNormals)),
       objectP_(std::move(objectPoints)),
       objectN_(std::move(objectNormals)),
       options_(options),
       bodies_(std::move(bodies)),
+      objectCom_O_(objectCom_O),
       index_(sceneP_) {
   // object points in a spatially coherent (Morton) order, so consecutive KNN queries walk the same tree paths
   if (objectP_.size() == objectN_.size()) {
@@ -263,6 +305,41 @@ Eigen::Vector3d GuidanceLoss::contactMove(const Vector9d& x) const {
   }
   if (!(std::abs(gap) <= options_.contactGate)) return Eigen::Vector3d::Zero();
   return options_.contactStep * (options_.contactTarget - gap) * normal;
+}
+
+Eigen::Vector3d GuidanceLoss::supportMove(const Vector9d& x) const {
+  if (options_.supportStep <= 0) return Eigen::Vector3d::Zero();
+  const Eigen::Matrix3d R = gramSchmidt(x.segment<3>(3), x.segment<3>(6));
+  const Eigen::Vector3d t = x.head<3>();
+  constexpr double kUpward = 0.7;  // as the contact step's support faces
+  std::vector<Eigen::Vector2d> feet;
+  for (const auto& p : objectP_) {
+    const Eigen::Vector3d q = R * p + t;
+    for (const auto& body : bodies_) {
+      std::size_t face = 0;
+      const double sd = planeDistance(body, q, options_.supportBand, face);
+      if (body.normals.empty() || sd > options_.supportBand || sd < -options_.contactGate ||
+          body.normals[face].z() < kUpward) {
+        continue;
+      }
+      feet.push_back(q.head<2>());
+      break;
+    }
+  }
+  if (feet.empty()) return Eigen::Vector3d::Zero();
+  const std::vector<Eigen::Vector2d> hull = convexHull2d(std::move(feet));
+  const Eigen::Vector2d com = (R * objectCom_O_ + t).head<2>();
+  double depth = 0;
+  const Eigen::Vector2d nearest = nearestInPolygon(hull, com, depth);
+  if (depth >= options_.supportMargin) return Eigen::Vector3d::Zero();
+  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+  for (const auto& h : hull) centroid += h / static_cast<double>(hull.size());
+  const Eigen::Vector2d inward = centroid - nearest;
+  const double along = std::min(options_.supportMargin - depth, inward.norm());
+  const Eigen::Vector2d target = inward.norm() > 0 ? Eigen::Vector2d(nearest + along * inward.normalized()) : nearest;
+  const Eigen::Vector2d move = target - com;
+  if (!(move.norm() <= options_.supportGate)) return Eigen::Vector3d::Zero();
+  return options_.supportStep * Eigen::Vector3d(move.x(), move.y(), 0);
 }
 
 }  // namespace poise::ml

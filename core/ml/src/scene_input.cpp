@@ -8,7 +8,8 @@
 namespace poise::ml {
 
 SceneInput sceneInputFrom(const PlacementProblem& problem) {
-  SceneInput input{problem.sceneCloud().points, problem.sceneCloud().normals, problem.robustness(), {}};
+  SceneInput input{problem.sceneCloud().points, problem.sceneCloud().normals, problem.robustness(), {},
+                   problem.objectCom_O()};
   // one convex body per solid: a compound body's parts (its hull would fill its cavities)
   for (const auto& body : problem.evaluator().sceneModel().bodies) {
     for (const ConvexPolyhedron* solid : body.solids()) {

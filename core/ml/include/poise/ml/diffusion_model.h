@@ -123,6 +123,7 @@ struct SceneInput {
   std::vector<Eigen::Vector3d> points, normals;
   std::vector<double> robustness;  ///< for guidance (+inf allowed); may be empty without guidance
   std::vector<ConvexPlanes> bodies;  ///< the scene's convex bodies, for the optional penetration term
+  Eigen::Vector3d objectCom_O = Eigen::Vector3d::Zero();  ///< the object's centre of mass, for the support step
 };
 
 /// The training examples of a dataset — every scene but `excludedScene` ("" = none; pointers into `data`,

@@ -39,6 +39,15 @@ struct GuidanceOptions {
   double contactStep = 0;
   double contactTarget = 0.001;  ///< m
   double contactGate = 0.1;      ///< m
+  /// beyond the paper, on the estimate only, after the contact step: the object's feet are its points within
+  /// supportBand above (or contactGate inside) an upward-facing face; when the object's centre of mass,
+  /// seen along gravity (−z), lies outside their convex hull or nearer than supportMargin to its edge,
+  /// move the position horizontally by this fraction of the way to the hull's point supportMargin inside
+  /// (towards the hull's centroid; no move beyond supportGate). 0 = off
+  double supportStep = 0;
+  double supportBand = 0.01;   ///< m
+  double supportMargin = 0.3;  ///< m
+  double supportGate = 1.0;    ///< m
 };
 
 /// R̃ = min(R, cap) / cap in [0, 1], +∞ → 1 (the guidance weight and the network's robustness input);
@@ -60,7 +69,7 @@ class GuidanceLoss {
   GuidanceLoss(std::vector<Eigen::Vector3d> scenePoints, std::vector<Eigen::Vector3d> sceneNormals,
                const std::vector<double>& robustness, std::vector<Eigen::Vector3d> objectPoints,
                std::vector<Eigen::Vector3d> objectNormals, const GuidanceOptions& options = {},
-               std::vector<ConvexPlanes> bodies = {});
+               std::vector<ConvexPlanes> bodies = {}, const Eigen::Vector3d& objectCom_O = Eigen::Vector3d::Zero());
   ~GuidanceLoss();
 
   struct Value {
@@ -82,6 +91,9 @@ class GuidanceLoss {
   /// the contact step's move of the position (m, world frame) at x: contactStep · (g* − g) · n, zero when
   /// the option is off, the scene has no body planes or no support lies within the gate
   Eigen::Vector3d contactMove(const Vector9d& x) const;
+  /// the support step's horizontal move of the position (m, world frame) at x; zero when the option is off,
+  /// the object has no feet or its centre of mass lies over them with the margin
+  Eigen::Vector3d supportMove(const Vector9d& x) const;
 
  private:
   std::vector<Eigen::Vector3d> sceneP_, sceneN_, objectP_, objectN_;
@@ -103,6 +115,7 @@ class GuidanceLoss {
   Eigen::Vector3d lo_ = Eigen::Vector3d::Constant(1e300), hi_ = Eigen::Vector3d::Constant(-1e300);  // scene box
   GuidanceOptions options_;
   std::vector<ConvexPlanes> bodies_;
+  Eigen::Vector3d objectCom_O_;
   NearestNeighbours index_;
 };
 
