@@ -67,7 +67,9 @@ BENCHMARK(BM_TrainEpoch)->ArgsProduct({{32, 2400}, {0, 1}})->Unit(benchmark::kMi
 
 // range(0): 0 unguided, 1 guided (the paper's: γ 0.1 every 2 on the sample), 2 guided on the estimate
 // (γ 0.03 every 2 counted from the last step), 3 the same with the penetration term (W 10) and the lateral
-// pull (w 30, σ 0.5 m), both beyond the paper, 4 the same with the contact step (1, beyond the paper); range(1): 0 = untrained weights, 1 = the shipped models/all.pt; range(2): settled
+// pull (w 30, σ 0.5 m), both beyond the paper, 4 the same with the contact step (1, beyond the paper), 5 the
+// same with the contact gate at 0.2 m and the support step (1, beyond the paper); range(1): 0 = untrained
+// weights, 1 = the shipped models/all.pt; range(2): settled
 // along gravity before the validity check (beyond the paper, `sample --settle`)
 void BM_SampleBatch(benchmark::State& state) {
   const Fixture& f = fixture();
@@ -85,7 +87,11 @@ void BM_SampleBatch(benchmark::State& state) {
     options.guidanceOptions.penetrationWeight = 10;
     options.guidanceOptions.lateralWeight = 30;
     options.guidanceOptions.lateralSigma = 0.5;
-    options.guidanceOptions.contactStep = state.range(0) == 4 ? 1.0 : 0.0;
+    options.guidanceOptions.contactStep = state.range(0) >= 4 ? 1.0 : 0.0;
+  }
+  if (state.range(0) == 5) {
+    options.guidanceOptions.contactGate = 0.2;
+    options.guidanceOptions.supportStep = 1;
   }
   poise::ValidityOptions validity;
   validity.computeRobustness = false;
@@ -112,6 +118,7 @@ void BM_SampleBatch(benchmark::State& state) {
                                                        : state.range(0) == 2 ? "guided on the estimate (γ 0.03 every 2)"
                                                        : state.range(0) == 3 ? "on the estimate + penetration + lateral pull"
                                                        : state.range(0) == 4 ? "the same + contact step"
+                                                       : state.range(0) == 5 ? "the same + gate 0.2 m + support step"
                                                                              : "unguided") +
                  (settle ? ", settled" : "") + ", incl. validity, " + (shipped ? "models/all.pt" : "untrained"));
 }
@@ -121,6 +128,7 @@ BENCHMARK(BM_SampleBatch)
     ->Args({2, 1, 0})
     ->Args({3, 1, 0})
     ->Args({4, 1, 0})
+    ->Args({5, 1, 0})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

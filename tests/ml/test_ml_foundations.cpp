@@ -322,6 +322,12 @@ class TestMlFoundations : public QObject {
     o.contactStep = 1;
     const Eigen::Vector3d m = GuidanceLoss(sp, sn, R, op, on, o, bodies).contactMove(toVector9(tilted));
     QVERIFY2(std::abs(m.z() - (0.001 - (lowest - 1))) < 1e-12 && m.head<2>().norm() == 0, qPrintable(QString::number(m.z())));
+    // over the table's edge, 5 cm into its top: the corners at x = 0.97 lie nearer its side (3 cm) than its top
+    // (5 cm) and still count, their way out is up; those at x = 1.17 are inside the wall, 2 m below its top
+    // (deeper than the gate), and do not: up by 5.1 cm
+    const Eigen::Vector3d edge = GuidanceLoss(sp, sn, R, op, on, o, bodies)
+                                     .contactMove(toVector9(Pose{Eigen::Vector3d(1.07, 0, 1.05), Eigen::Quaterniond::Identity()}));
+    QVERIFY2((edge - Eigen::Vector3d(0, 0, 0.051)).norm() < 1e-12, qPrintable(QString::number(edge.z())));
   }
 
   // the support step: a cube of 0.2 m (its bottom a 5 x 5 grid) 1 mm above a table top ending at x = 1 is moved

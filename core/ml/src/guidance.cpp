@@ -291,16 +291,29 @@ Eigen::Vector3d GuidanceLoss::contactMove(const Vector9d& x) const {
   constexpr double kUpward = 0.7;  // cos of the largest angle between a support face's normal and +z
   double gap = std::numeric_limits<double>::infinity();
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  const double gate = options_.contactGate;
   for (const auto& p : objectP_) {
     const Eigen::Vector3d q = R * p + t;
     for (const auto& body : bodies_) {
-      // the face that attains the signed distance must face upwards; a point farther than the gap so far
-      // (or the gate) from one plane cannot set the gap
-      const double bound = std::min(gap, options_.contactGate);
+      // outside (within the gate), the face that attains the signed distance must face upwards; inside, the
+      // point's way out is through the nearest upward face (a point near a side face counts too), unless it
+      // lies deeper than the gate below it (inside a wall it meets from the side)
       std::size_t face = 0;
-      const double sd = planeDistance(body, q, bound, face);
-      if (body.normals.empty() || sd > bound || body.normals[face].z() < kUpward) continue;
-      if (sd < gap) gap = sd, normal = body.normals[face];
+      const double sd = planeDistance(body, q, gate, face);
+      if (body.normals.empty() || sd > gate) continue;
+      double g = sd;
+      Eigen::Vector3d n = body.normals[face];
+      if (sd <= 0) {
+        g = -std::numeric_limits<double>::infinity();
+        for (std::size_t f = 0; f < body.normals.size(); ++f) {
+          const double v = body.normals[f].dot(q) - body.offsets[f];
+          if (body.normals[f].z() >= kUpward && v > g) g = v, n = body.normals[f];
+        }
+        if (g < -gate) continue;
+      } else if (n.z() < kUpward) {
+        continue;
+      }
+      if (g < gap) gap = g, normal = n;
     }
   }
   if (!(std::abs(gap) <= options_.contactGate)) return Eigen::Vector3d::Zero();

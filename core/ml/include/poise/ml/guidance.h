@@ -33,9 +33,9 @@ struct GuidanceOptions {
   double lateralGate = 0.1;    ///< m
   /// beyond the paper, on the estimate only: after the gradient step(s), move the candidate by this fraction
   /// of its gap g to the support below — the object point nearest to an upward-facing face of a scene body
-  /// (outward normal within ~45° of +z, g = its signed distance, negative inside) — along that face's
-  /// normal, towards g = contactTarget (a Gauss–Newton step on (g − g*)²; no move when |g| > contactGate).
-  /// 0 = off
+  /// (outward normal within ~45° of +z, g = its signed distance; inside a body, minus its depth below the
+  /// nearest upward face, points deeper than contactGate ignored) — along that face's normal, towards
+  /// g = contactTarget (a Gauss–Newton step on (g − g*)²; no move when |g| > contactGate). 0 = off
   double contactStep = 0;
   double contactTarget = 0.001;  ///< m
   double contactGate = 0.1;      ///< m
