@@ -45,7 +45,11 @@ add_library(poise_core STATIC
   src/placement/settle.cpp
   src/placement/planner.cpp
   src/placement/dataset.cpp
+  # poise::kGitRevision, written at every build
+  ${POISE_GIT_REVISION_SOURCE}
 )
+set_source_files_properties(${POISE_GIT_REVISION_SOURCE} PROPERTIES GENERATED TRUE)
+add_dependencies(poise_core poise_git_revision)
 # internal headers sit beside their sources and are included as "statics/equilibrium_lp.h"
 target_include_directories(poise_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(poise_core PUBLIC
