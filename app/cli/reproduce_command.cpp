@@ -256,6 +256,13 @@ struct ReportWriter {
   void writeSeeds();
 };
 
+// a file under the working folder by its path from there: a report does not carry the machine's folders
+std::string shownPath(const std::string& file) {
+  std::error_code ec;
+  const std::filesystem::path rel = std::filesystem::relative(file, std::filesystem::current_path(), ec);
+  return !ec && !rel.empty() && *rel.begin() != ".." ? rel.string() : file;
+}
+
 // the run: revision, machine, settings (scenes, models with their SHA-256, sampling, guidance), the title
 void ReportWriter::writeSettings() {
   j["format"] = "poise-reproduction";
@@ -266,7 +273,6 @@ void ReportWriter::writeSettings() {
   j["machine"] = machineJson();
   j["seconds"] = run.seconds;
   j["command"] = in.command;
-
   Json settings;
   Json scenes = Json::array();
   for (std::size_t s = 0; s < run.scenes.size(); ++s) scenes.push_back({{"name", run.scenes[s]}, {"file", in.sceneFiles[s]}});
@@ -274,8 +280,8 @@ void ReportWriter::writeSettings() {
   settings["object"] = in.objectFile;
   Json models = Json::array();
   for (std::size_t m = 0; m < run.scenes.size(); ++m) {
-    models.push_back({{"name", run.scenes[m] + "-out"}, {"unseen_scene", run.scenes[m]}, {"file", in.modelFiles[m]},
-                      {"sha256", sha256Of(in.modelFiles[m])}});
+    models.push_back({{"name", run.scenes[m] + "-out"}, {"unseen_scene", run.scenes[m]},
+                      {"file", shownPath(in.modelFiles[m])}, {"sha256", sha256Of(in.modelFiles[m])}});
   }
   settings["models"] = models;
   settings["variations"] = eo.variations;
