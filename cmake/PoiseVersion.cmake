@@ -1,15 +1,7 @@
 # git revision: at configure time for the package's version; at every build for outputs (datasets, model files,
 # reports) and --version (poise_git_revision, a generated source of poise_core)
-find_package(Git QUIET)
-set(POISE_GIT_REVISION "unknown")
-if(GIT_FOUND AND EXISTS ${CMAKE_SOURCE_DIR}/.git)
-  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty --abbrev=12
-                  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE POISE_GIT_REVISION
-                  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-  if(NOT POISE_GIT_REVISION)
-    set(POISE_GIT_REVISION "unknown")
-  endif()
-endif()
+include(GitRevision)
+poise_git_describe(POISE_GIT_REVISION ${CMAKE_SOURCE_DIR})
 if(POISE_BUILD_ML)
   set(POISE_HAVE_ML 1)
 else()

@@ -305,22 +305,15 @@ class TestCliMl : public QObject {
     QCOMPARE(r.code, 2);
     QCOMPARE(r.err.trimmed(), QString("poise sample: --guidance-iterations: only with --guide-on estimate (the paper's "
                                       "step on the sample is one step)"));
-    r = runPoise(sampleArgs(model_, path("x.json"), "0") + QStringList{"--contact-step", "1"});
-    QCOMPARE(r.code, 2);
-    QCOMPARE(r.err.trimmed(), QString("poise sample: --contact-step: only with --guide-on estimate (it moves the network's "
-                                      "estimate)"));
-    r = runPoise(sampleArgs(model_, path("x.json"), "0") +
-                 QStringList{"--guide-on", "estimate", "--contact-step", "1", "--guidance", "0"});
-    QCOMPARE(r.code, 2);
-    QCOMPARE(r.err.trimmed(), QString("poise sample: --contact-step: acts at the guided steps; with --guidance 0 there are none"));
-    r = runPoise(sampleArgs(model_, path("x.json"), "0") + QStringList{"--support-step", "1"});
-    QCOMPARE(r.code, 2);
-    QCOMPARE(r.err.trimmed(), QString("poise sample: --support-step: only with --guide-on estimate (it moves the network's "
-                                      "estimate)"));
-    r = runPoise(sampleArgs(model_, path("x.json"), "0") +
-                 QStringList{"--guide-on", "estimate", "--support-step", "1", "--guidance", "0"});
-    QCOMPARE(r.code, 2);
-    QCOMPARE(r.err.trimmed(), QString("poise sample: --support-step: acts at the guided steps; with --guidance 0 there are none"));
+    // the two steps that move the network's estimate
+    for (const QString step : {"--contact-step", "--support-step"}) {
+      r = runPoise(sampleArgs(model_, path("x.json"), "0") + QStringList{step, "1"});
+      QCOMPARE(r.code, 2);
+      QCOMPARE(r.err.trimmed(), "poise sample: " + step + ": only with --guide-on estimate (it moves the network's estimate)");
+      r = runPoise(sampleArgs(model_, path("x.json"), "0") + QStringList{"--guide-on", "estimate", step, "1", "--guidance", "0"});
+      QCOMPARE(r.code, 2);
+      QCOMPARE(r.err.trimmed(), "poise sample: " + step + ": acts at the guided steps; with --guidance 0 there are none");
+    }
     r = runPoise(sampleArgs(model_, path("x.json"), "0") + QStringList{"--guide-on", "estimate", "--contact-step", "2"});
     QCOMPARE(r.code, 2);
     QVERIFY2(r.err.startsWith("poise sample: --contact-step"), qPrintable(r.err));

@@ -1,0 +1,13 @@
+# poise_git_describe(VAR DIR): `git describe --always --dirty --abbrev=12` of DIR into VAR ("unknown" without git)
+function(poise_git_describe var dir)
+  set(revision "unknown")
+  find_package(Git QUIET)
+  if(GIT_FOUND AND EXISTS ${dir}/.git)
+    execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty --abbrev=12
+                    WORKING_DIRECTORY ${dir} OUTPUT_VARIABLE revision OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+    if(NOT revision)
+      set(revision "unknown")
+    endif()
+  endif()
+  set(${var} "${revision}" PARENT_SCOPE)
+endfunction()
