@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "parallel_for.h"
+#include "poise/convex_hull.h"
 
 namespace poise::ml {
 namespace {
@@ -32,46 +33,8 @@ double planeDistance(const ConvexPlanes& body, const Eigen::Vector3d& q, double 
   return sd;
 }
 
-// the convex hull of points in the plane, counter-clockwise (Andrew's monotone chain; collinear points dropped)
-std::vector<Eigen::Vector2d> convexHull2d(std::vector<Eigen::Vector2d> p) {
-  std::sort(p.begin(), p.end(), [](const auto& a, const auto& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
-  if (p.size() < 3) return p;
-  const auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
-  };
-  std::vector<Eigen::Vector2d> h(2 * p.size());
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < p.size(); h[k++] = p[i++]) {
-    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
-  }
-  for (std::size_t i = p.size() - 1, lower = k + 1; i-- > 0; h[k++] = p[i]) {
-    while (k >= lower && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
-  }
-  h.resize(k - 1);
-  return h;
-}
-
-// the point of a convex polygon (counter-clockwise; or fewer than 3 points: their segment) nearest to c, and
-// c's depth inside it (its distance to the nearest edge; 0 outside)
-Eigen::Vector2d nearestInPolygon(const std::vector<Eigen::Vector2d>& h, const Eigen::Vector2d& c, double& depth) {
-  bool inside = h.size() >= 3;
-  depth = std::numeric_limits<double>::infinity();
-  Eigen::Vector2d best = h.front();
-  for (std::size_t i = 0; i < h.size(); ++i) {
-    const Eigen::Vector2d a = h[i], b = h[(i + 1) % h.size()], e = b - a;
-    const double len2 = e.squaredNorm();
-    const double s = len2 > 0 ? std::clamp((c - a).dot(e) / len2, 0.0, 1.0) : 0.0;
-    const Eigen::Vector2d q = a + s * e;
-    if ((c - q).norm() < (c - best).norm()) best = q;
-    if (h.size() >= 3 && len2 > 0) {
-      const double side = (e.x() * (c - a).y() - e.y() * (c - a).x()) / std::sqrt(len2);  // > 0: left of the edge
-      inside = inside && side >= 0;
-      depth = std::min(depth, side);
-    }
-  }
-  if (!inside) return depth = 0, best;
-  return c;
-}
+// cos of the largest angle between a support face's outward normal and +z (the contact and support steps)
+constexpr double kUpward = 0.7;
 
 }  // namespace
 
@@ -288,7 +251,6 @@ Eigen::Vector3d GuidanceLoss::contactMove(const Vector9d& x) const {
   if (options_.contactStep <= 0) return Eigen::Vector3d::Zero();
   const Eigen::Matrix3d R = gramSchmidt(x.segment<3>(3), x.segment<3>(6));
   const Eigen::Vector3d t = x.head<3>();
-  constexpr double kUpward = 0.7;  // cos of the largest angle between a support face's normal and +z
   double gap = std::numeric_limits<double>::infinity();
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
   const double gate = options_.contactGate;
@@ -324,7 +286,6 @@ Eigen::Vector3d GuidanceLoss::supportMove(const Vector9d& x) const {
   if (options_.supportStep <= 0) return Eigen::Vector3d::Zero();
   const Eigen::Matrix3d R = gramSchmidt(x.segment<3>(3), x.segment<3>(6));
   const Eigen::Vector3d t = x.head<3>();
-  constexpr double kUpward = 0.7;  // as the contact step's support faces
   std::vector<Eigen::Vector2d> feet;
   for (const auto& p : objectP_) {
     const Eigen::Vector3d q = R * p + t;
@@ -342,8 +303,8 @@ Eigen::Vector3d GuidanceLoss::supportMove(const Vector9d& x) const {
   if (feet.empty()) return Eigen::Vector3d::Zero();
   const std::vector<Eigen::Vector2d> hull = convexHull2d(std::move(feet));
   const Eigen::Vector2d com = (R * objectCom_O_ + t).head<2>();
-  double depth = 0;
-  const Eigen::Vector2d nearest = nearestInPolygon(hull, com, depth);
+  Eigen::Vector2d nearest;
+  const double depth = std::max(0.0, insideConvexPolygon(hull, com, &nearest));  // 0 outside
   if (depth >= options_.supportMargin) return Eigen::Vector3d::Zero();
   Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
   for (const auto& h : hull) centroid += h / static_cast<double>(hull.size());

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "poise/convex_hull.h"
 #include "poise/random.h"
 #include "poise/settle.h"
 
@@ -37,35 +38,7 @@ Drop drop(const PlacementEvaluator& ev, double x, double y, const Eigen::Quatern
 // signed distance of `q` inside the convex hull of `points` (2-D; negative outside, -inf with no points)
 double insideHull(std::vector<Eigen::Vector2d> points, const Eigen::Vector2d& q) {
   if (points.empty()) return -std::numeric_limits<double>::infinity();
-  std::sort(points.begin(), points.end(), [](const auto& a, const auto& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
-  const auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
-  };
-  std::vector<Eigen::Vector2d> hull(2 * points.size());
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    while (k >= 2 && cross(hull[k - 2], hull[k - 1], points[i]) <= 1e-15) --k;
-    hull[k++] = points[i];
-  }
-  for (std::size_t i = points.size() - 1, t = k + 1; i-- > 0;) {
-    while (k >= t && cross(hull[k - 2], hull[k - 1], points[i]) <= 1e-15) --k;
-    hull[k++] = points[i];
-  }
-  hull.resize(k > 1 ? k - 1 : k);
-  const auto segmentDistance = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& p) {
-    const Eigen::Vector2d ab = b - a;
-    const double t = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
-    return (a + t * ab - p).norm();
-  };
-  double nearest = std::numeric_limits<double>::infinity();
-  bool inside = hull.size() >= 3;
-  for (std::size_t i = 0; i < hull.size(); ++i) {
-    const auto& a = hull[i];
-    const auto& b = hull[(i + 1) % hull.size()];
-    nearest = std::min(nearest, segmentDistance(a, b, q));
-    if (hull.size() >= 3 && cross(a, b, q) < 0) inside = false;
-  }
-  return inside ? nearest : -nearest;
+  return insideConvexPolygon(convexHull2d(std::move(points), 1e-15), q);
 }
 
 double supportMargin(const PlacementEvaluator& ev, const Pose& X_WO) {

@@ -1,7 +1,9 @@
 #include "poise/convex_hull.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <map>
 #include <stdexcept>
 
@@ -67,6 +69,51 @@ TriangleMesh convexHull(const std::vector<Eigen::Vector3d>& points) {
                                 (firstLine.empty() ? std::string() : " [qhull: " + firstLine + "]"));
   }
   return hull;
+}
+
+namespace {
+
+// the turn o → a → b: positive counter-clockwise
+double cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector2d> convexHull2d(std::vector<Eigen::Vector2d> points, double tolerance) {
+  std::sort(points.begin(), points.end(),
+            [](const auto& a, const auto& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  if (points.size() < 3) return points;
+  std::vector<Eigen::Vector2d> hull(2 * points.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < points.size(); hull[k++] = points[i++]) {
+    while (k >= 2 && cross(hull[k - 2], hull[k - 1], points[i]) <= tolerance) --k;
+  }
+  for (std::size_t i = points.size() - 1, lower = k + 1; i-- > 0; hull[k++] = points[i]) {
+    while (k >= lower && cross(hull[k - 2], hull[k - 1], points[i]) <= tolerance) --k;
+  }
+  hull.resize(k - 1);
+  return hull;
+}
+
+double insideConvexPolygon(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& q, Eigen::Vector2d* nearest) {
+  double distance = std::numeric_limits<double>::infinity();
+  bool inside = polygon.size() >= 3;
+  for (std::size_t i = 0; i < polygon.size(); ++i) {
+    const Eigen::Vector2d& a = polygon[i];
+    const Eigen::Vector2d& b = polygon[(i + 1) % polygon.size()];
+    const Eigen::Vector2d ab = b - a;
+    const double t = ab.squaredNorm() > 0 ? std::clamp((q - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+    const Eigen::Vector2d onEdge = a + t * ab;
+    const double d = (onEdge - q).norm();
+    if (d < distance) {
+      distance = d;
+      if (nearest) *nearest = onEdge;
+    }
+    if (polygon.size() >= 3 && cross(a, b, q) < 0) inside = false;
+  }
+  if (inside && nearest) *nearest = q;
+  return inside ? distance : -distance;
 }
 
 }  // namespace poise

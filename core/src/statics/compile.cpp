@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "poise/convex_hull.h"
 #include "poise/statics_model.h"
 
 namespace poise {
@@ -16,26 +17,14 @@ using Vec2 = Eigen::Vector2d;
 
 double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
-// counter-clockwise convex hull (Andrew's monotone chain); collinear points dropped
+// counter-clockwise convex hull; points within eps of each other merged, turns of at most eps² dropped
 std::vector<Vec2> hull2d(std::vector<Vec2> pts, double eps) {
   std::sort(pts.begin(), pts.end(), [](const Vec2& a, const Vec2& b) {
     return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
   });
   pts.erase(std::unique(pts.begin(), pts.end(), [&](const Vec2& a, const Vec2& b) { return (a - b).norm() < eps; }),
             pts.end());
-  if (pts.size() < 3) return pts;
-  std::vector<Vec2> h(2 * pts.size());
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    while (k >= 2 && cross2(h[k - 1] - h[k - 2], pts[i] - h[k - 2]) <= eps * eps) --k;
-    h[k++] = pts[i];
-  }
-  for (std::size_t i = pts.size() - 1, t = k + 1; i > 0; --i) {
-    while (k >= t && cross2(h[k - 1] - h[k - 2], pts[i - 1] - h[k - 2]) <= eps * eps) --k;
-    h[k++] = pts[i - 1];
-  }
-  h.resize(k - 1);
-  return h;
+  return convexHull2d(std::move(pts), eps * eps);
 }
 
 // Sutherland–Hodgman: subject polygon (any convex, or a segment/point as a degenerate polygon) clipped
