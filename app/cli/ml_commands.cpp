@@ -6,6 +6,7 @@
 #include <map>
 #include <optional>
 #include <sstream>
+#include <utility>
 
 #include "cli/cli.h"
 #include "cli/command_line.h"
@@ -320,11 +321,10 @@ ml::SampleOptions batchOptions(const CommandLine& cl) {
   if (so.guidanceIterations > 1 && !so.guideCleanEstimate) {
     throw UsageError("--guidance-iterations: only with --guide-on estimate (the paper's step on the sample is one step)");
   }
-  if (cl.real("contact-step", 0, 0, 1) > 0 && !so.guideCleanEstimate) {
-    throw UsageError("--contact-step: only with --guide-on estimate (it moves the network's estimate)");
-  }
-  if (cl.real("support-step", 0, 0, 1) > 0 && !so.guideCleanEstimate) {
-    throw UsageError("--support-step: only with --guide-on estimate (it moves the network's estimate)");
+  for (const char* step : {"contact-step", "support-step"}) {
+    if (cl.real(step, 0, 0, 1) > 0 && !so.guideCleanEstimate) {
+      throw UsageError(std::string("--") + step + ": only with --guide-on estimate (it moves the network's estimate)");
+    }
   }
   so.threads = static_cast<int>(cl.integer("threads", 2, 1, 256));
   return so;
@@ -482,16 +482,17 @@ Json serveSample(const Json& r, const PlacementProblem& problem, const PlannerOp
   so.guidanceOptions.penetrationWeight = real("penetration_weight", 0, 0, 1e12);
   so.guidanceOptions.lateralWeight = real("lateral_weight", 0, 0, 1e12);
   so.guidanceOptions.lateralSigma = real("lateral_sigma", 0.25, 1e-6, 1e3);
-  so.guidanceOptions.contactStep = real("contact_step", 0, 0, 1);
-  if (so.guidanceOptions.contactStep > 0 && (!so.guideCleanEstimate || so.guidance == 0)) {
-    throw std::invalid_argument("contact_step: only with \"guide_on\": \"estimate\" and a guidance above 0");
-  }
+  // the contact and support steps move the network's estimate at the guided steps
+  const auto onTheEstimate = [&so](const char* key, double step) {
+    if (step > 0 && (!so.guideCleanEstimate || so.guidance == 0)) {
+      throw std::invalid_argument(std::string(key) + ": only with \"guide_on\": \"estimate\" and a guidance above 0");
+    }
+    return step;
+  };
+  so.guidanceOptions.contactStep = onTheEstimate("contact_step", real("contact_step", 0, 0, 1));
   so.guidanceOptions.contactGate = real("contact_gate", 0.1, 0, 10);
-  so.guidanceOptions.supportStep = real("support_step", 0, 0, 1);
+  so.guidanceOptions.supportStep = onTheEstimate("support_step", real("support_step", 0, 0, 1));
   so.guidanceOptions.supportMargin = real("support_margin", 0.3, 0, 10);
-  if (so.guidanceOptions.supportStep > 0 && (!so.guideCleanEstimate || so.guidance == 0)) {
-    throw std::invalid_argument("support_step: only with \"guide_on\": \"estimate\" and a guidance above 0");
-  }
   if (r.contains("settle") && !r["settle"].is_boolean()) throw std::invalid_argument("settle: expected true or false, got " + r["settle"].dump());
   const std::optional<SettleOptions> settle = r.value("settle", false) ? std::optional<SettleOptions>(SettleOptions{}) : std::nullopt;
   const ValidityOptions vo = po.validity(static_cast<std::size_t>(integer("robustness_points", 1024, 0, 65536)), so.threads);
@@ -588,11 +589,11 @@ ml::SampleOptions sampleOptionsFrom(const CommandLine& cl) {
   ml::SampleOptions so = batchOptions(cl);
   so.guidance = cl.real("guidance", 0.1, 0.0, 1e6);
   so.guidanceOptions = guidanceOptions(cl);
-  if (so.guidance == 0 && so.guidanceOptions.contactStep > 0) {
-    throw UsageError("--contact-step: acts at the guided steps; with --guidance 0 there are none");
-  }
-  if (so.guidance == 0 && so.guidanceOptions.supportStep > 0) {
-    throw UsageError("--support-step: acts at the guided steps; with --guidance 0 there are none");
+  for (const auto& [step, value] : {std::pair{"contact-step", so.guidanceOptions.contactStep},
+                                     std::pair{"support-step", so.guidanceOptions.supportStep}}) {
+    if (so.guidance == 0 && value > 0) {
+      throw UsageError(std::string("--") + step + ": acts at the guided steps; with --guidance 0 there are none");
+    }
   }
   so.seed = seedOption(cl, "seed");
   return so;
