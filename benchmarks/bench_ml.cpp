@@ -68,7 +68,8 @@ BENCHMARK(BM_TrainEpoch)->ArgsProduct({{32, 2400}, {0, 1}})->Unit(benchmark::kMi
 // range(0): 0 unguided, 1 guided (the paper's: γ 0.1 every 2 on the sample), 2 guided on the estimate
 // (γ 0.03 every 2 counted from the last step), 3 the same with the penetration term (W 10) and the lateral
 // pull (w 30, σ 0.5 m), both beyond the paper, 4 the same with the contact step (1, beyond the paper), 5 the
-// same with the contact gate at 0.2 m and the support step (1, beyond the paper); range(1): 0 = untrained
+// same with the contact gate at 0.2 m and the support step (1, beyond the paper), 6 the same with the drop
+// (3 m) and the load step (1, both beyond the paper); range(1): 0 = untrained
 // weights, 1 = the shipped models/all.pt; range(2): settled
 // along gravity before the validity check (beyond the paper, `sample --settle`)
 void BM_SampleBatch(benchmark::State& state) {
@@ -89,9 +90,13 @@ void BM_SampleBatch(benchmark::State& state) {
     options.guidanceOptions.lateralSigma = 0.5;
     options.guidanceOptions.contactStep = state.range(0) >= 4 ? 1.0 : 0.0;
   }
-  if (state.range(0) == 5) {
+  if (state.range(0) >= 5) {
     options.guidanceOptions.contactGate = 0.2;
     options.guidanceOptions.supportStep = 1;
+  }
+  if (state.range(0) == 6) {
+    options.guidanceOptions.dropGate = 3;
+    options.guidanceOptions.loadStep = 1;
   }
   poise::ValidityOptions validity;
   validity.computeRobustness = false;
@@ -119,6 +124,7 @@ void BM_SampleBatch(benchmark::State& state) {
                                                        : state.range(0) == 3 ? "on the estimate + penetration + lateral pull"
                                                        : state.range(0) == 4 ? "the same + contact step"
                                                        : state.range(0) == 5 ? "the same + gate 0.2 m + support step"
+                                                       : state.range(0) == 6 ? "the same + drop + load step"
                                                                              : "unguided") +
                  (settle ? ", settled" : "") + ", incl. validity, " + (shipped ? "models/all.pt" : "untrained"));
 }
@@ -129,6 +135,7 @@ BENCHMARK(BM_SampleBatch)
     ->Args({3, 1, 0})
     ->Args({4, 1, 0})
     ->Args({5, 1, 0})
+    ->Args({6, 1, 0})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

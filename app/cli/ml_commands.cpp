@@ -293,7 +293,13 @@ const OptionTable<ml::GuidanceOptions>& guidanceTable() {
       .real("support-step", "F", "beyond the paper, with --guide-on estimate: move F of the way to put the centre of mass "
             "over the object's feet", &G::supportStep, 0, 1)
       .real("support-margin", "M", "how far inside the hull of the object's feet the support step puts its centre of mass (m)",
-            &G::supportMargin, 0, 10);
+            &G::supportMargin, 0, 10)
+      .real("drop-gate", "M", "beyond the paper, with --contact-step: lower a candidate with no support within the "
+            "contact gate onto the first upward face below it, if within M (m)", &G::dropGate, 0, 100)
+      .real("load-step", "F", "beyond the paper, with --guide-on estimate: move F of the way to put the centre of mass "
+            "of what each body under the object carries over that body's support", &G::loadStep, 0, 1)
+      .real("load-margin", "M", "how far inside a body's support the load step puts the centre of mass of its load (m)",
+            &G::loadMargin, 0, 10);
   return table;
 }
 
@@ -321,7 +327,7 @@ ml::SampleOptions batchOptions(const CommandLine& cl) {
   if (so.guidanceIterations > 1 && !so.guideCleanEstimate) {
     throw UsageError("--guidance-iterations: only with --guide-on estimate (the paper's step on the sample is one step)");
   }
-  for (const char* step : {"contact-step", "support-step"}) {
+  for (const char* step : {"contact-step", "support-step", "load-step"}) {
     if (cl.real(step, 0, 0, 1) > 0 && !so.guideCleanEstimate) {
       throw UsageError(std::string("--") + step + ": only with --guide-on estimate (it moves the network's estimate)");
     }
@@ -331,7 +337,11 @@ ml::SampleOptions batchOptions(const CommandLine& cl) {
 }
 
 // --d-max, --robustness-cap, --guidance-k, --full-sum, --penetration-weight, --lateral-weight, --lateral-sigma
-ml::GuidanceOptions guidanceOptions(const CommandLine& cl) { return guidanceTable().parse(cl); }
+ml::GuidanceOptions guidanceOptions(const CommandLine& cl) {
+  const ml::GuidanceOptions g = guidanceTable().parse(cl);
+  if (g.dropGate > 0 && g.contactStep == 0) throw UsageError("--drop-gate: the drop is part of the contact step; give --contact-step too");
+  return g;
+}
 
 // the guidance options' help rows, shared by `sample`, `evaluate` and `reproduce`
 std::vector<OptionSpec> guidanceRows() {
@@ -373,6 +383,9 @@ Json guidanceJson(const ml::SampleOptions& so, std::optional<double> gamma) {
   j["contact_gate"] = g.contactGate;
   j["support_step"] = g.supportStep;
   j["support_margin"] = g.supportMargin;
+  j["drop_gate"] = g.dropGate;
+  j["load_step"] = g.loadStep;
+  j["load_margin"] = g.loadMargin;
   j["on"] = so.guideCleanEstimate ? "estimate" : "sample";
   j["iterations"] = so.guidanceIterations;
   return j;
@@ -445,7 +458,7 @@ namespace {
 Json serveSample(const Json& r, const PlacementProblem& problem, const PlannerOptions& po) {
   requestFields(r, {"id", "command", "scene", "object", "model", "count", "steps", "seed", "guidance", "guidance_every",
                     "guide_on", "penetration_weight", "lateral_weight", "lateral_sigma", "contact_step", "contact_gate",
-                    "support_step", "support_margin", "settle", "robustness_points", "threads"});
+                    "support_step", "support_margin", "drop_gate", "load_step", "load_margin", "settle", "robustness_points", "threads"});
   const auto integer = [&r](const char* key, long long fallback, long long lo, long long hi) {
     return requestInteger(r, key, fallback, lo, hi);
   };
@@ -493,6 +506,12 @@ Json serveSample(const Json& r, const PlacementProblem& problem, const PlannerOp
   so.guidanceOptions.contactGate = real("contact_gate", 0.1, 0, 10);
   so.guidanceOptions.supportStep = onTheEstimate("support_step", real("support_step", 0, 0, 1));
   so.guidanceOptions.supportMargin = real("support_margin", 0.3, 0, 10);
+  so.guidanceOptions.dropGate = real("drop_gate", 0, 0, 100);
+  so.guidanceOptions.loadStep = onTheEstimate("load_step", real("load_step", 0, 0, 1));
+  so.guidanceOptions.loadMargin = real("load_margin", 0.1, 0, 10);
+  if (so.guidanceOptions.dropGate > 0 && so.guidanceOptions.contactStep == 0) {
+    throw std::invalid_argument("drop_gate: the drop is part of the contact step; give \"contact_step\" too");
+  }
   if (r.contains("settle") && !r["settle"].is_boolean()) throw std::invalid_argument("settle: expected true or false, got " + r["settle"].dump());
   const std::optional<SettleOptions> settle = r.value("settle", false) ? std::optional<SettleOptions>(SettleOptions{}) : std::nullopt;
   const ValidityOptions vo = po.validity(static_cast<std::size_t>(integer("robustness_points", 1024, 0, 65536)), so.threads);
@@ -590,7 +609,8 @@ ml::SampleOptions sampleOptionsFrom(const CommandLine& cl) {
   so.guidance = cl.real("guidance", 0.1, 0.0, 1e6);
   so.guidanceOptions = guidanceOptions(cl);
   for (const auto& [step, value] : {std::pair{"contact-step", so.guidanceOptions.contactStep},
-                                     std::pair{"support-step", so.guidanceOptions.supportStep}}) {
+                                     std::pair{"support-step", so.guidanceOptions.supportStep},
+                                     std::pair{"load-step", so.guidanceOptions.loadStep}}) {
     if (so.guidance == 0 && value > 0) {
       throw UsageError(std::string("--") + step + ": acts at the guided steps; with --guidance 0 there are none");
     }

@@ -378,6 +378,17 @@ void ReportWriter::writeHowToRead() {
                    " m inside the hull of its points resting on upward faces (`--support-step`), then onto its "
                    "support again"
              : "")
+     << (eo.sampling.guidanceOptions.dropGate > 0
+             ? "; beyond the paper, the contact step lowering a candidate with no support within its gate onto "
+               "the first upward face below it, if within " +
+                   fixed(eo.sampling.guidanceOptions.dropGate, 2) + " m (`--drop-gate`)"
+             : "")
+     << (eo.sampling.guidanceOptions.loadStep > 0
+             ? "; beyond the paper, a load step moving the estimate " +
+                   fixed(100 * eo.sampling.guidanceOptions.loadStep, 0) +
+                   " % of the way to put the centre of mass of what each body under it carries, with the object, " +
+                   fixed(eo.sampling.guidanceOptions.loadMargin, 2) + " m inside that body's support (`--load-step`)"
+             : "")
      << "), both from the same starting noise. **As sampled** is the paper's protocol: the denoised pose "
         "is judged as it is. **Settled** is what `sample --settle` gives a user: each candidate moved along "
         "gravity (at most "

@@ -306,7 +306,7 @@ class TestCliMl : public QObject {
     QCOMPARE(r.err.trimmed(), QString("poise sample: --guidance-iterations: only with --guide-on estimate (the paper's "
                                       "step on the sample is one step)"));
     // the two steps that move the network's estimate
-    for (const QString step : {"--contact-step", "--support-step"}) {
+    for (const QString step : {"--contact-step", "--support-step", "--load-step"}) {
       r = runPoise(sampleArgs(model_, path("x.json"), "0") + QStringList{step, "1"});
       QCOMPARE(r.code, 2);
       QCOMPARE(r.err.trimmed(), "poise sample: " + step + ": only with --guide-on estimate (it moves the network's estimate)");
@@ -314,6 +314,9 @@ class TestCliMl : public QObject {
       QCOMPARE(r.code, 2);
       QCOMPARE(r.err.trimmed(), "poise sample: " + step + ": acts at the guided steps; with --guidance 0 there are none");
     }
+    r = runPoise(sampleArgs(model_, path("x.json"), "0") + QStringList{"--guide-on", "estimate", "--drop-gate", "3"});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err.trimmed(), QString("poise sample: --drop-gate: the drop is part of the contact step; give --contact-step too"));
     r = runPoise(sampleArgs(model_, path("x.json"), "0") + QStringList{"--guide-on", "estimate", "--contact-step", "2"});
     QCOMPARE(r.code, 2);
     QVERIFY2(r.err.startsWith("poise sample: --contact-step"), qPrintable(r.err));

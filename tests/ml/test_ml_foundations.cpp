@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 
+#include "poise/ml/diffusion_model.h"
 #include "poise/ml/diffusion_schedule.h"
 #include "poise/ml/guidance.h"
 #include "poise/ml/observation.h"
@@ -328,6 +329,103 @@ class TestMlFoundations : public QObject {
     const Eigen::Vector3d edge = GuidanceLoss(sp, sn, R, op, on, o, bodies)
                                      .contactMove(toVector9(Pose{Eigen::Vector3d(1.07, 0, 1.05), Eigen::Quaterniond::Identity()}));
     QVERIFY2((edge - Eigen::Vector3d(0, 0, 0.051)).norm() < 1e-12, qPrintable(QString::number(edge.z())));
+  }
+
+  // the drop: a table top at z = 1 for |x|, |y| <= 1 and a wall at x in [1.02, 1.4] up to z = 3; a 0.2 m cube whose bottom hangs 1.4 m above the top, beyond the contact gate, is lowered onto
+  // it when the drop reaches that far, onto the wall's top when above the wall, and not at all beside them
+  void dropLowersAFloatingCandidateOntoTheFaceBelow() {
+    const auto box = [](Eigen::Vector3d lo, Eigen::Vector3d hi) {
+      ConvexPlanes b;
+      for (int k = 0; k < 3; ++k) {
+        b.normals.push_back(Eigen::Vector3d::Unit(k));
+        b.offsets.push_back(hi[k]);
+        b.normals.push_back(-Eigen::Vector3d::Unit(k));
+        b.offsets.push_back(-lo[k]);
+      }
+      return b;
+    };
+    const std::vector<ConvexPlanes> bodies{box({-1, -1, 0}, {1, 1, 1}), box({1.02, -1, 0}, {1.4, 1, 3})};
+    std::vector<Eigen::Vector3d> op, on;
+    for (int c = 0; c < 8; ++c) {
+      op.emplace_back(c & 1 ? 0.1 : -0.1, c & 2 ? 0.1 : -0.1, c & 4 ? 0.1 : -0.1);
+      on.push_back(op.back().normalized());
+    }
+    const std::vector<Eigen::Vector3d> sp{{0, 0, 1}}, sn{{0, 0, 1}};
+    const std::vector<double> R{10};
+    const auto at = [](double x, double z) { return toVector9(Pose{Eigen::Vector3d(x, 0, z), Eigen::Quaterniond::Identity()}); };
+    GuidanceOptions o;
+    o.contactStep = 1;
+    QCOMPARE(GuidanceLoss(sp, sn, R, op, on, o, bodies).contactMove(at(0.5, 2.5)), Eigen::Vector3d::Zero());  // off
+    o.dropGate = 3;
+    const GuidanceLoss drop(sp, sn, R, op, on, o, bodies);
+    QVERIFY((drop.contactMove(at(0.5, 2.5)) - Eigen::Vector3d(0, 0, 0.001 - 1.4)).norm() < 1e-12);
+    // over the table's edge, the corners at x = 1.01 above the 2 cm gap: the others land on the top
+    QVERIFY((drop.contactMove(at(0.91, 2.5)) - Eigen::Vector3d(0, 0, 0.001 - 1.4)).norm() < 1e-12);
+    // above the wall: onto its top at z = 3, 0.4 m below the bottom
+    QVERIFY((drop.contactMove(at(1.2, 3.5)) - Eigen::Vector3d(0, 0, 0.001 - 0.4)).norm() < 1e-12);
+    // beside everything, below the wall's top beside it, and within the gate (the contact step itself)
+    QCOMPARE(drop.contactMove(at(3, 2.5)), Eigen::Vector3d::Zero());
+    QCOMPARE(drop.contactMove(at(1.6, 2.5)), Eigen::Vector3d::Zero());
+    QVERIFY((drop.contactMove(at(0.5, 1.13)) - Eigen::Vector3d(0, 0, -0.029)).norm() < 1e-12);
+    // a drop gate of 1 m does not reach the top; half a step drops half as far
+    o.dropGate = 1;
+    QCOMPARE(GuidanceLoss(sp, sn, R, op, on, o, bodies).contactMove(at(0.5, 2.5)), Eigen::Vector3d::Zero());
+    o.dropGate = 3;
+    o.contactStep = 0.5;
+    QVERIFY((GuidanceLoss(sp, sn, R, op, on, o, bodies).contactMove(at(0.5, 2.5)) - Eigen::Vector3d(0, 0, 0.5 * (0.001 - 1.4))).norm() < 1e-12);
+  }
+
+  // the load step on the benchmark scenes' load paths (sceneInputFrom), by hand with the cube (1 kg, edge
+  // 2^(1/3) m) 1 mm above its support. Balance: the upper slab (1 kg, centre x = 0) rests on the pivot, whose
+  // top spans |x| <= 0.3; the pivot on the lower slab, which rests on two legs. Cantilever: the beam (1 kg,
+  // centre x = 2.5) carries the counterweight (2 kg, x = -0.75) and rests on the pier's top, |x| <= 1.
+  void loadStepPutsTheLoadOverItsSupport() {
+    const auto inputOf = [](const char* scene) {
+      PlannerOptions po;
+      po.scenePoints = 256;
+      po.objectPoints = 256;
+      const PlacementProblem problem(*loadScene(test::sourcePath(scene)).value,
+                                     *loadObject(test::sourcePath("scenes/objects/cube.json")).value, po);
+      return std::make_pair(sceneInputFrom(problem), problem.objectCloud());
+    };
+    const double half = std::cbrt(2.0) / 2;
+    const auto at = [half](double x, double top) {
+      return toVector9(Pose{Eigen::Vector3d(x, 0, top + half + 0.001), Eigen::Quaterniond::Identity()});
+    };
+    GuidanceOptions o;
+    const auto lossOf = [&o](const std::pair<SceneInput, PointCloud>& in) {
+      const SceneInput& s = in.first;
+      return GuidanceLoss(s.points, s.normals, s.robustness, in.second.points, in.second.normals, o, s.bodies,
+                          s.objectCom_O, s.loads);
+    };
+    const auto balance = inputOf("scenes/balance.json");
+    const LoadPaths& paths = balance.first.loads;
+    QCOMPARE(paths.objectMass, 1.0);
+    QCOMPARE(paths.bodies.size(), std::size_t(6));  // ground, leg_a, leg_b, lower_slab, pivot, upper_slab
+    QCOMPARE(paths.bodies[5].supporters, std::vector<int>{4});
+    QCOMPARE(paths.bodies[5].loadMass, 1.0);
+    QCOMPARE(paths.bodies[4].loadMass, 2.0);
+    QCOMPARE(paths.bodies[3].supporters, (std::vector<int>{1, 2}));
+    QCOMPARE(paths.bodies[3].loadMass, 3.0);
+    QCOMPARE(paths.bodies[1].loadMass, 1.0);  // the slabs share their weight between the legs: not in it
+    QCOMPARE(paths.bodies[5].support.size(), std::size_t(4));
+    QVERIFY(std::abs(paths.bodies[5].support[1].x() - 0.3) < 1e-9);
+    QCOMPARE(lossOf(balance).loadMove(at(-2.5, 3.1)), Eigen::Vector3d::Zero());  // off
+    o.loadStep = 1;
+    // at x = -2.5 the load's centre is at -1.25, to be 0.1 m inside the pivot's top (-0.2): the object moves
+    // twice as far, +2.1 m
+    QVERIFY((lossOf(balance).loadMove(at(-2.5, 3.1)) - Eigen::Vector3d(2.1, 0, 0)).norm() < 1e-9);
+    // at x = 0.5 the centre (0.25) is 5 cm inside: 5 cm more towards the middle, the object 0.1 m
+    QVERIFY((lossOf(balance).loadMove(at(0.5, 3.1)) - Eigen::Vector3d(-0.1, 0, 0)).norm() < 1e-9);
+    QCOMPARE(lossOf(balance).loadMove(at(0.2, 3.1)), Eigen::Vector3d::Zero());
+    // on the cantilever's beam at x = 6: the load's centre (1 + 6) / 4 = 1.75 goes to 0.9, the object 3.4 m
+    const auto cantilever = inputOf("scenes/cantilever.json");
+    QVERIFY((lossOf(cantilever).loadMove(at(6, 2.3)) - Eigen::Vector3d(-3.4, 0, 0)).norm() < 1e-9);
+    QCOMPARE(lossOf(cantilever).loadMove(at(2.6, 2.3)).norm() < 1e-9, true);
+    // on the counterweight: it, the beam and the pier carry their loads with the cube
+    QCOMPARE(lossOf(cantilever).loadMove(at(-0.75, 3.3)), Eigen::Vector3d::Zero());
+    o.loadStep = 0.5;
+    QVERIFY((lossOf(cantilever).loadMove(at(6, 2.3)) - Eigen::Vector3d(-1.7, 0, 0)).norm() < 1e-9);
   }
 
   // the support step: a cube of 0.2 m (its bottom a 5 x 5 grid) 1 mm above a table top ending at x = 1 is moved

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "parallel_for.h"
 #include "poise/convex_hull.h"
@@ -36,12 +37,47 @@ double planeDistance(const ConvexPlanes& body, const Eigen::Vector3d& q, double 
 // cos of the largest angle between a support face's outward normal and +z (the contact and support steps)
 constexpr double kUpward = 0.7;
 
+// how far q can fall straight down (−z) before it enters the convex body, when it enters through an upward
+// face; +inf if it misses the body, enters through another face or is inside already
+double dropDistance(const ConvexPlanes& body, const Eigen::Vector3d& q) {
+  double enter = 0, exit = std::numeric_limits<double>::infinity();
+  std::size_t entry = body.normals.size();
+  for (std::size_t f = 0; f < body.normals.size(); ++f) {
+    const double v = body.normals[f].dot(q) - body.offsets[f], nz = body.normals[f].z();
+    if (nz > 1e-9) {
+      if (v / nz > enter) enter = v / nz, entry = f;  // below q: the ray meets this plane at s = v / nz
+    } else if (nz < -1e-9) {
+      exit = std::min(exit, v / nz);
+    } else if (v > 0) {
+      return std::numeric_limits<double>::infinity();  // a vertical face q is outside of
+    }
+  }
+  if (entry == body.normals.size() || enter > exit || body.normals[entry].z() < kUpward) {
+    return std::numeric_limits<double>::infinity();
+  }
+  return enter;
+}
+
+// the point `margin` inside a convex polygon (towards its centroid, no farther) that a point c less than the
+// margin inside it (or outside) should move to; none when c lies the margin inside already
+std::optional<Eigen::Vector2d> marginTarget(const std::vector<Eigen::Vector2d>& hull, const Eigen::Vector2d& c,
+                                            double margin) {
+  Eigen::Vector2d nearest;
+  const double depth = std::max(0.0, insideConvexPolygon(hull, c, &nearest));  // 0 outside
+  if (depth >= margin) return std::nullopt;
+  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+  for (const auto& h : hull) centroid += h / static_cast<double>(hull.size());
+  const Eigen::Vector2d inward = centroid - nearest;
+  const double along = std::min(margin - depth, inward.norm());
+  return inward.norm() > 0 ? Eigen::Vector2d(nearest + along * inward.normalized()) : nearest;
+}
+
 }  // namespace
 
 GuidanceLoss::GuidanceLoss(std::vector<Eigen::Vector3d> scenePoints, std::vector<Eigen::Vector3d> sceneNormals,
                            const std::vector<double>& robustness, std::vector<Eigen::Vector3d> objectPoints,
                            std::vector<Eigen::Vector3d> objectNormals, const GuidanceOptions& options,
-                           std::vector<ConvexPlanes> bodies, const Eigen::Vector3d& objectCom_O)
+                           std::vector<ConvexPlanes> bodies, const Eigen::Vector3d& objectCom_O, LoadPaths loads)
     : sceneP_(std::move(scenePoints)),
       sceneN_(std::move(sceneNormals)),
       objectP_(std::move(objectPoints)),
@@ -49,6 +85,7 @@ GuidanceLoss::GuidanceLoss(std::vector<Eigen::Vector3d> scenePoints, std::vector
       options_(options),
       bodies_(std::move(bodies)),
       objectCom_O_(objectCom_O),
+      loads_(std::move(loads)),
       index_(sceneP_) {
   // object points in a spatially coherent (Morton) order, so consecutive KNN queries walk the same tree paths
   if (objectP_.size() == objectN_.size()) {
@@ -278,42 +315,89 @@ Eigen::Vector3d GuidanceLoss::contactMove(const Vector9d& x) const {
       if (g < gap) gap = g, normal = n;
     }
   }
-  if (!(std::abs(gap) <= options_.contactGate)) return Eigen::Vector3d::Zero();
+  if (!(std::abs(gap) <= options_.contactGate)) {
+    // nothing within the gate: the drop onto the first upward face straight below, if on
+    if (!(options_.dropGate > 0)) return Eigen::Vector3d::Zero();
+    double drop = std::numeric_limits<double>::infinity();
+    for (const auto& p : objectP_) {
+      for (const auto& body : bodies_) drop = std::min(drop, dropDistance(body, R * p + t));
+    }
+    if (!(drop <= options_.dropGate)) return Eigen::Vector3d::Zero();
+    return options_.contactStep * (options_.contactTarget - drop) * Eigen::Vector3d::UnitZ();
+  }
   return options_.contactStep * (options_.contactTarget - gap) * normal;
 }
 
-Eigen::Vector3d GuidanceLoss::supportMove(const Vector9d& x) const {
-  if (options_.supportStep <= 0) return Eigen::Vector3d::Zero();
+void GuidanceLoss::feet(const Vector9d& x, std::vector<Eigen::Vector2d>& at, std::vector<int>& solid) const {
   const Eigen::Matrix3d R = gramSchmidt(x.segment<3>(3), x.segment<3>(6));
   const Eigen::Vector3d t = x.head<3>();
-  std::vector<Eigen::Vector2d> feet;
+  at.clear();
+  solid.clear();
   for (const auto& p : objectP_) {
     const Eigen::Vector3d q = R * p + t;
-    for (const auto& body : bodies_) {
+    for (std::size_t b = 0; b < bodies_.size(); ++b) {
+      const ConvexPlanes& body = bodies_[b];
       std::size_t face = 0;
       const double sd = planeDistance(body, q, options_.supportBand, face);
       if (body.normals.empty() || sd > options_.supportBand || sd < -options_.contactGate ||
           body.normals[face].z() < kUpward) {
         continue;
       }
-      feet.push_back(q.head<2>());
+      at.push_back(q.head<2>());
+      solid.push_back(static_cast<int>(b));
       break;
     }
   }
-  if (feet.empty()) return Eigen::Vector3d::Zero();
-  const std::vector<Eigen::Vector2d> hull = convexHull2d(std::move(feet));
-  const Eigen::Vector2d com = (R * objectCom_O_ + t).head<2>();
-  Eigen::Vector2d nearest;
-  const double depth = std::max(0.0, insideConvexPolygon(hull, com, &nearest));  // 0 outside
-  if (depth >= options_.supportMargin) return Eigen::Vector3d::Zero();
-  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
-  for (const auto& h : hull) centroid += h / static_cast<double>(hull.size());
-  const Eigen::Vector2d inward = centroid - nearest;
-  const double along = std::min(options_.supportMargin - depth, inward.norm());
-  const Eigen::Vector2d target = inward.norm() > 0 ? Eigen::Vector2d(nearest + along * inward.normalized()) : nearest;
-  const Eigen::Vector2d move = target - com;
+}
+
+Eigen::Vector3d GuidanceLoss::supportMove(const Vector9d& x) const {
+  if (options_.supportStep <= 0) return Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector2d> at;
+  std::vector<int> solid;
+  feet(x, at, solid);
+  if (at.empty()) return Eigen::Vector3d::Zero();
+  const Eigen::Matrix3d R = gramSchmidt(x.segment<3>(3), x.segment<3>(6));
+  const Eigen::Vector2d com = (R * objectCom_O_ + x.head<3>()).head<2>();
+  const std::optional<Eigen::Vector2d> target = marginTarget(convexHull2d(std::move(at)), com, options_.supportMargin);
+  if (!target) return Eigen::Vector3d::Zero();
+  const Eigen::Vector2d move = *target - com;
   if (!(move.norm() <= options_.supportGate)) return Eigen::Vector3d::Zero();
   return options_.supportStep * Eigen::Vector3d(move.x(), move.y(), 0);
+}
+
+// The body most of the feet rest on, then the bodies under it while each rests on one: the first whose load with the object has its centre of mass c less than the margin inside its support moves the
+// object by (c* − c)(M + m_O)/m_O, c* the point the margin inside
+Eigen::Vector3d GuidanceLoss::loadMove(const Vector9d& x) const {
+  if (options_.loadStep <= 0 || !(loads_.objectMass > 0)) return Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector2d> at;
+  std::vector<int> solid;
+  feet(x, at, solid);
+  std::vector<int> count(loads_.bodies.size(), 0);
+  for (int s : solid) {
+    if (static_cast<std::size_t>(s) < loads_.solidBody.size()) ++count[static_cast<std::size_t>(loads_.solidBody[static_cast<std::size_t>(s)])];
+  }
+  const auto top = std::max_element(count.begin(), count.end());
+  if (top == count.end() || *top == 0) return Eigen::Vector3d::Zero();
+  const Eigen::Matrix3d R = gramSchmidt(x.segment<3>(3), x.segment<3>(6));
+  const Eigen::Vector2d com = (R * objectCom_O_ + x.head<3>()).head<2>();
+  const double mO = loads_.objectMass;
+  std::vector<int> queue{static_cast<int>(top - count.begin())};
+  std::vector<char> seen(loads_.bodies.size(), 0);
+  for (std::size_t i = 0; i < queue.size(); ++i) {
+    const LoadBody& b = loads_.bodies[static_cast<std::size_t>(queue[i])];
+    if (b.fixed || b.support.empty()) continue;
+    const double M = b.loadMass + mO;
+    const Eigen::Vector2d c = (b.loadMass * b.loadCom_W.head<2>() + mO * com) / M;
+    if (const auto target = marginTarget(b.support, c, options_.loadMargin)) {
+      const Eigen::Vector2d move = (*target - c) * (M / mO);
+      return options_.loadStep * Eigen::Vector3d(move.x(), move.y(), 0);
+    }
+    if (b.supporters.size() == 1 && !seen[static_cast<std::size_t>(b.supporters.front())]) {
+      seen[static_cast<std::size_t>(b.supporters.front())] = 1;
+      queue.push_back(b.supporters.front());
+    }
+  }
+  return Eigen::Vector3d::Zero();
 }
 
 }  // namespace poise::ml

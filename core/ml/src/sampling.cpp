@@ -110,12 +110,15 @@ void guideSteps(const GuidanceLoss& guidance, const SampleOptions& options, doub
   if (options.guideCleanEstimate && options.guidanceOptions.contactStep > 0) {
     for (auto& v : target) v.head<3>() += guidance.contactMove(metric(v, scale)) / scale;
   }
-  if (options.guideCleanEstimate && options.guidanceOptions.supportStep > 0) {
-    // a candidate moved over its support is brought onto it again
+  const GuidanceOptions& go = options.guidanceOptions;
+  if (options.guideCleanEstimate && (go.supportStep > 0 || go.loadStep > 0)) {
+    // a candidate moved over its support (or over what carries it) is brought onto it again
     for (auto& v : target) {
       const Eigen::Vector3d move = guidance.supportMove(metric(v, scale));
-      if (move.isZero()) continue;
       v.head<3>() += move / scale;
+      const Eigen::Vector3d load = guidance.loadMove(metric(v, scale));
+      v.head<3>() += load / scale;
+      if (move.isZero() && load.isZero()) continue;
       v.head<3>() += guidance.contactMove(metric(v, scale)) / scale;
     }
   }
@@ -167,7 +170,7 @@ std::unique_ptr<GuidanceLoss> guidanceFor(const SceneInput& scene, const std::ve
     throw std::invalid_argument("guided sampling needs a normal and a robustness value per scene point");
   }
   return std::make_unique<GuidanceLoss>(scene.points, scene.normals, scene.robustness, objectPoints, objectNormals,
-                                        options.guidanceOptions, scene.bodies, scene.objectCom_O);
+                                        options.guidanceOptions, scene.bodies, scene.objectCom_O, scene.loads);
 }
 
 }  // namespace

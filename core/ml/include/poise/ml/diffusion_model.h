@@ -124,6 +124,7 @@ struct SceneInput {
   std::vector<double> robustness;  ///< for guidance (+inf allowed); may be empty without guidance
   std::vector<ConvexPlanes> bodies;  ///< the scene's convex bodies, for the optional penetration term
   Eigen::Vector3d objectCom_O = Eigen::Vector3d::Zero();  ///< the object's centre of mass, for the support step
+  LoadPaths loads = {};  ///< what each body carries and where it rests, for the load step (may be empty)
 };
 
 /// The training examples of a dataset — every scene but `excludedScene` ("" = none; pointers into `data`,

@@ -48,6 +48,36 @@ struct GuidanceOptions {
   double supportBand = 0.01;   ///< m
   double supportMargin = 0.3;  ///< m
   double supportGate = 1.0;    ///< m
+  /// beyond the paper, with the contact step: a candidate with no support within the contact gate is lowered
+  /// (by the contact step's fraction) onto the first upward-facing face straight below it, if that lies
+  /// within dropGate. 0 = off
+  double dropGate = 0;  ///< m
+  /// beyond the paper, on the estimate only, after the support step: the body the object's feet rest on and
+  /// the movable bodies under it, down to the first resting on several, must carry their load (LoadBody) and
+  /// the object with its centre of mass over their support, loadMargin inside; for the first that does not,
+  /// move the object horizontally by this fraction of the way that puts it there (the load's centre of mass
+  /// moves by m_O / (M + m_O) of the object's move). 0 = off
+  double loadStep = 0;
+  double loadMargin = 0.1;  ///< m
+};
+
+/// A scene body as the load step sees it: its load — itself and every body resting on it, directly or down a
+/// chain of bodies each resting on one body only (a body on several shares its weight among them in a way
+/// the step does not model, so it is in its own load and no lower one) — the load's centre of mass, and the
+/// convex hull, seen along gravity, of its contacts with the bodies it rests on (empty for the ground).
+struct LoadBody {
+  bool fixed = false;
+  double loadMass = 0;                                  ///< kg
+  Eigen::Vector3d loadCom_W = Eigen::Vector3d::Zero();  ///< m
+  std::vector<int> supporters;                          ///< the bodies it rests on (indices into LoadPaths::bodies)
+  std::vector<Eigen::Vector2d> support;                 ///< x, y (m), counter-clockwise
+};
+
+/// The scene's load paths (for the load step) and which body each convex solid of the guidance belongs to.
+struct LoadPaths {
+  std::vector<LoadBody> bodies;
+  std::vector<int> solidBody;  ///< per ConvexPlanes of the guidance's bodies
+  double objectMass = 0;       ///< kg; 0: no load step
 };
 
 /// R̃ = min(R, cap) / cap in [0, 1], +∞ → 1 (the guidance weight and the network's robustness input);
@@ -69,7 +99,8 @@ class GuidanceLoss {
   GuidanceLoss(std::vector<Eigen::Vector3d> scenePoints, std::vector<Eigen::Vector3d> sceneNormals,
                const std::vector<double>& robustness, std::vector<Eigen::Vector3d> objectPoints,
                std::vector<Eigen::Vector3d> objectNormals, const GuidanceOptions& options = {},
-               std::vector<ConvexPlanes> bodies = {}, const Eigen::Vector3d& objectCom_O = Eigen::Vector3d::Zero());
+               std::vector<ConvexPlanes> bodies = {}, const Eigen::Vector3d& objectCom_O = Eigen::Vector3d::Zero(),
+               LoadPaths loads = {});
   ~GuidanceLoss();
 
   struct Value {
@@ -94,6 +125,9 @@ class GuidanceLoss {
   /// the support step's horizontal move of the position (m, world frame) at x; zero when the option is off,
   /// the object has no feet or its centre of mass lies over them with the margin
   Eigen::Vector3d supportMove(const Vector9d& x) const;
+  /// the load step's horizontal move of the position (m, world frame) at x; zero when the option is off, the
+  /// object rests on no movable body or every body under it carries its load with the margin
+  Eigen::Vector3d loadMove(const Vector9d& x) const;
 
  private:
   std::vector<Eigen::Vector3d> sceneP_, sceneN_, objectP_, objectN_;
@@ -101,6 +135,8 @@ class GuidanceLoss {
   std::vector<double> lateralMean_;               // R̄ per scene point (lateral term)
   std::vector<Eigen::Vector3d> lateralGradient_;  // ∇R̄ per scene point, in its tangent plane
   void prepareLateral();
+  // the object's feet at x (see supportStep), seen along gravity, and the solid each rests on
+  void feet(const Vector9d& x, std::vector<Eigen::Vector2d>& at, std::vector<int>& solid) const;
   // J of the pair sum, penetration and lateral terms at x, with dJ/dR and dJ/dt; `shares` (scene-sized)
   // collects each scene point's share of the pair sum
   double pairSum(const Vector9d& x, Eigen::Matrix3d& gR, Eigen::Vector3d& gt, std::vector<double>* shares) const;
@@ -116,6 +152,7 @@ class GuidanceLoss {
   GuidanceOptions options_;
   std::vector<ConvexPlanes> bodies_;
   Eigen::Vector3d objectCom_O_;
+  LoadPaths loads_;
   NearestNeighbours index_;
 };
 
