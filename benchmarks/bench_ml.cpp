@@ -69,7 +69,7 @@ BENCHMARK(BM_TrainEpoch)->ArgsProduct({{32, 2400}, {0, 1}})->Unit(benchmark::kMi
 // (γ 0.03 every 2 counted from the last step), 3 the same with the penetration term (W 10) and the lateral
 // pull (w 30, σ 0.5 m), both beyond the paper, 4 the same with the contact step (1, beyond the paper), 5 the
 // same with the contact gate at 0.2 m and the support step (1, beyond the paper), 6 the same with the drop
-// (3 m) and the load step (1, both beyond the paper); range(1): 0 = untrained
+// (3 m), the level and the load step (1, all beyond the paper: ml::withSamplerSteps); range(1): 0 = untrained
 // weights, 1 = the shipped models/all.pt; range(2): settled
 // along gravity before the validity check (beyond the paper, `sample --settle`)
 void BM_SampleBatch(benchmark::State& state) {
@@ -95,8 +95,7 @@ void BM_SampleBatch(benchmark::State& state) {
     options.guidanceOptions.supportStep = 1;
   }
   if (state.range(0) == 6) {
-    options.guidanceOptions.dropGate = 3;
-    options.guidanceOptions.loadStep = 1;
+    options.guidanceOptions = poise::ml::withSamplerSteps(options.guidanceOptions);
   }
   poise::ValidityOptions validity;
   validity.computeRobustness = false;
@@ -124,7 +123,7 @@ void BM_SampleBatch(benchmark::State& state) {
                                                        : state.range(0) == 3 ? "on the estimate + penetration + lateral pull"
                                                        : state.range(0) == 4 ? "the same + contact step"
                                                        : state.range(0) == 5 ? "the same + gate 0.2 m + support step"
-                                                       : state.range(0) == 6 ? "the same + drop + load step"
+                                                       : state.range(0) == 6 ? "the same + drop, level and load steps"
                                                                              : "unguided") +
                  (settle ? ", settled" : "") + ", incl. validity, " + (shipped ? "models/all.pt" : "untrained"));
 }

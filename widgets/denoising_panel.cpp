@@ -111,6 +111,17 @@ QFormLayout* DenoisingPanel::createSamplingForm() {
   form->addRow(tr("guidance γ"), guidance_);
   form->addRow(tr("guide every"), every_);
   form->addRow(tr("guide"), guideOn_);
+  samplerSteps_ = new QCheckBox(tr("the sampler's steps"), this);
+  samplerSteps_->setObjectName(QStringLiteral("denoiseSamplerSteps"));
+  samplerSteps_->setToolTip(tr("beyond the paper, with guidance on the clean estimate: a penetration term, a lateral "
+                               "pull towards sturdier support, and at each guided step the contact step (onto the "
+                               "face below, dropping a candidate in the air), the level step (flat on it), the "
+                               "support step (centre of mass over the feet) and the load step (the bodies "
+                               "underneath carry it) — the setting of `sample --guide-on estimate --guidance 0.03 "
+                               "--penetration-weight 10 --lateral-weight 30 --lateral-sigma 0.5 --contact-step 1 "
+                               "--contact-gate 0.2 --drop-gate 3 --level-step 1 --support-step 1 --load-step 1` "
+                               "(use γ 0.03)"));
+  form->addRow(QString(), samplerSteps_);
   settle_ = new QCheckBox(tr("settle along gravity"), this);
   settle_->setObjectName(QStringLiteral("denoiseSettle"));
   settle_->setToolTip(tr("beyond the paper: move each final pose straight up or down (at most %1 cm) to rest "
@@ -215,6 +226,7 @@ void DenoisingPanel::connectControls() {
   connect(ghosts_, &QCheckBox::toggled, this, [this] { emitOverlay(); });
   connect(arrows_, &QCheckBox::toggled, this, [this] { emitOverlay(); });
   connect(compare_, &QCheckBox::toggled, this, [this] { refresh(); });
+  connect(guideOn_, &QComboBox::currentIndexChanged, this, [this] { refresh(); });
   connect(step_, &QSlider::valueChanged, this, [this] { showStep(); });
   connect(candidate_, &QSpinBox::valueChanged, this, [this] { showStep(); });
   connect(document_, &app::SceneDocument::changed, this, &DenoisingPanel::refresh);
@@ -272,6 +284,9 @@ ml::ProposalOptions DenoisingPanel::proposalOptions() const {
   options.sampling.guidance = guidance_->value();
   options.sampling.guidanceEvery = every_->value();
   options.sampling.guideCleanEstimate = guideOn_->currentIndex() == 1;
+  if (options.sampling.guideCleanEstimate && samplerSteps_->isChecked()) {
+    options.sampling.guidanceOptions = ml::withSamplerSteps(options.sampling.guidanceOptions);
+  }
   if (settle_->isChecked()) options.settle = SettleOptions{};
   options.validity.computeRobustness = robustness_->isChecked();
   return options;
@@ -621,6 +636,7 @@ void DenoisingPanel::refresh() {
   sample_->setText(job_ ? tr("Sampling…") : tr("Sample"));
   cancel_->setEnabled(job_ != nullptr);
   for (QWidget* w : std::initializer_list<QWidget*>{settle_, robustness_, compare_, guideOn_}) w->setEnabled(!job_);
+  samplerSteps_->setEnabled(!job_ && guideOn_->currentIndex() == 1);  // they move the estimate
   guidanceB_->setEnabled(!job_ && compare_->isChecked());
   const bool have = runA_ != nullptr;
   candidate_->setEnabled(have);

@@ -145,6 +145,7 @@ class DenoisingPanel : public QWidget {
   QDoubleSpinBox* guidance_;
   QSpinBox* every_;
   QComboBox* guideOn_;
+  QCheckBox* samplerSteps_;
   QCheckBox* settle_;
   QCheckBox* robustness_;
   QCheckBox* compare_;

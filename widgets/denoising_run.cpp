@@ -70,10 +70,11 @@ std::vector<double> DenoisingRun::sceneShares(int candidate, int step) const {
 QString DenoisingRun::label() const {
   const ml::SampleOptions& so = options.sampling;
   if (so.guidance == 0) return QObject::tr("γ = 0 (no guidance)");
-  return QObject::tr("γ = %1 every %2%3")
+  return QObject::tr("γ = %1 every %2%3%4")
       .arg(so.guidance, 0, 'g', 4)
       .arg(so.guidanceEvery)
-      .arg(so.guideCleanEstimate ? QObject::tr(", on the estimate") : QString());
+      .arg(so.guideCleanEstimate ? QObject::tr(", on the estimate") : QString())
+      .arg(so.guideCleanEstimate && so.guidanceOptions.contactStep > 0 ? QObject::tr(", sampler steps") : QString());
 }
 
 std::vector<std::shared_ptr<const DenoisingRun>> takeRuns(app::SampleJob& job) {

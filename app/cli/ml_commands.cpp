@@ -290,6 +290,8 @@ const OptionTable<ml::GuidanceOptions>& guidanceTable() {
       .real("contact-step", "F", "beyond the paper, with --guide-on estimate: close F of the gap to the support below",
             &G::contactStep, 0, 1)
       .real("contact-gate", "M", "the contact step moves candidates at most M from their support (m)", &G::contactGate, 0, 10)
+      .real("level-step", "F", "beyond the paper, with --guide-on estimate: turn F of the way to rest flat on the support "
+            "below (tilts up to 10°)", &G::levelStep, 0, 1)
       .real("support-step", "F", "beyond the paper, with --guide-on estimate: move F of the way to put the centre of mass "
             "over the object's feet", &G::supportStep, 0, 1)
       .real("support-margin", "M", "how far inside the hull of the object's feet the support step puts its centre of mass (m)",
@@ -327,7 +329,7 @@ ml::SampleOptions batchOptions(const CommandLine& cl) {
   if (so.guidanceIterations > 1 && !so.guideCleanEstimate) {
     throw UsageError("--guidance-iterations: only with --guide-on estimate (the paper's step on the sample is one step)");
   }
-  for (const char* step : {"contact-step", "support-step", "load-step"}) {
+  for (const char* step : {"contact-step", "level-step", "support-step", "load-step"}) {
     if (cl.real(step, 0, 0, 1) > 0 && !so.guideCleanEstimate) {
       throw UsageError(std::string("--") + step + ": only with --guide-on estimate (it moves the network's estimate)");
     }
@@ -381,6 +383,7 @@ Json guidanceJson(const ml::SampleOptions& so, std::optional<double> gamma) {
   j["lateral_sigma"] = g.lateralSigma;
   j["contact_step"] = g.contactStep;
   j["contact_gate"] = g.contactGate;
+  j["level_step"] = g.levelStep;
   j["support_step"] = g.supportStep;
   j["support_margin"] = g.supportMargin;
   j["drop_gate"] = g.dropGate;
@@ -458,7 +461,7 @@ namespace {
 Json serveSample(const Json& r, const PlacementProblem& problem, const PlannerOptions& po) {
   requestFields(r, {"id", "command", "scene", "object", "model", "count", "steps", "seed", "guidance", "guidance_every",
                     "guide_on", "penetration_weight", "lateral_weight", "lateral_sigma", "contact_step", "contact_gate",
-                    "support_step", "support_margin", "drop_gate", "load_step", "load_margin", "settle", "robustness_points", "threads"});
+                    "level_step", "support_step", "support_margin", "drop_gate", "load_step", "load_margin", "settle", "robustness_points", "threads"});
   const auto integer = [&r](const char* key, long long fallback, long long lo, long long hi) {
     return requestInteger(r, key, fallback, lo, hi);
   };
@@ -504,6 +507,7 @@ Json serveSample(const Json& r, const PlacementProblem& problem, const PlannerOp
   };
   so.guidanceOptions.contactStep = onTheEstimate("contact_step", real("contact_step", 0, 0, 1));
   so.guidanceOptions.contactGate = real("contact_gate", 0.1, 0, 10);
+  so.guidanceOptions.levelStep = onTheEstimate("level_step", real("level_step", 0, 0, 1));
   so.guidanceOptions.supportStep = onTheEstimate("support_step", real("support_step", 0, 0, 1));
   so.guidanceOptions.supportMargin = real("support_margin", 0.3, 0, 10);
   so.guidanceOptions.dropGate = real("drop_gate", 0, 0, 100);
@@ -609,6 +613,7 @@ ml::SampleOptions sampleOptionsFrom(const CommandLine& cl) {
   so.guidance = cl.real("guidance", 0.1, 0.0, 1e6);
   so.guidanceOptions = guidanceOptions(cl);
   for (const auto& [step, value] : {std::pair{"contact-step", so.guidanceOptions.contactStep},
+                                     std::pair{"level-step", so.guidanceOptions.levelStep},
                                      std::pair{"support-step", so.guidanceOptions.supportStep},
                                      std::pair{"load-step", so.guidanceOptions.loadStep}}) {
     if (so.guidance == 0 && value > 0) {

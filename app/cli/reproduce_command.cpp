@@ -371,6 +371,12 @@ void ReportWriter::writeHowToRead() {
                    "estimate is the output, that is the vertical part of settling done by the sampler, without "
                    "levelling, so the guided *as sampled* columns are not the paper's protocol"
              : "")
+     << (eo.sampling.guidanceOptions.levelStep > 0
+             ? "; beyond the paper, a level step after it turning the estimate " +
+                   fixed(100 * eo.sampling.guidanceOptions.levelStep, 0) +
+                   " % of the way to rest flat on the face below it, if tilted by at most " +
+                   fixed(eo.sampling.guidanceOptions.levelMaxDegrees, 0) + "° (`--level-step`), then onto it again"
+             : "")
      << (eo.sampling.guidanceOptions.supportStep > 0
              ? "; beyond the paper, a support step after it moving the estimate " +
                    fixed(100 * eo.sampling.guidanceOptions.supportStep, 0) +

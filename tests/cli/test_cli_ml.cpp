@@ -306,7 +306,7 @@ class TestCliMl : public QObject {
     QCOMPARE(r.err.trimmed(), QString("poise sample: --guidance-iterations: only with --guide-on estimate (the paper's "
                                       "step on the sample is one step)"));
     // the two steps that move the network's estimate
-    for (const QString step : {"--contact-step", "--support-step", "--load-step"}) {
+    for (const QString step : {"--contact-step", "--level-step", "--support-step", "--load-step"}) {
       r = runPoise(sampleArgs(model_, path("x.json"), "0") + QStringList{step, "1"});
       QCOMPARE(r.code, 2);
       QCOMPARE(r.err.trimmed(), "poise sample: " + step + ": only with --guide-on estimate (it moves the network's estimate)");

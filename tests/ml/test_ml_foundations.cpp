@@ -329,6 +329,10 @@ class TestMlFoundations : public QObject {
     const Eigen::Vector3d edge = GuidanceLoss(sp, sn, R, op, on, o, bodies)
                                      .contactMove(toVector9(Pose{Eigen::Vector3d(1.07, 0, 1.05), Eigen::Quaterniond::Identity()}));
     QVERIFY2((edge - Eigen::Vector3d(0, 0, 0.051)).norm() < 1e-12, qPrintable(QString::number(edge.z())));
+    // beside the wall and above its top, over neither: its nearest corner is 5 cm out of the side and 7 cm
+    // above the top's plane, but over an edge, not the face: no support
+    const Pose beside{Eigen::Vector3d(1.35, 0, 3.17), Eigen::Quaterniond::Identity()};
+    QCOMPARE(GuidanceLoss(sp, sn, R, op, on, o, bodies).contactMove(toVector9(beside)), Eigen::Vector3d::Zero());
   }
 
   // the drop: a table top at z = 1 for |x|, |y| <= 1 and a wall at x in [1.02, 1.4] up to z = 3; a 0.2 m cube whose bottom hangs 1.4 m above the top, beyond the contact gate, is lowered onto
@@ -426,6 +430,45 @@ class TestMlFoundations : public QObject {
     QCOMPARE(lossOf(cantilever).loadMove(at(-0.75, 3.3)), Eigen::Vector3d::Zero());
     o.loadStep = 0.5;
     QVERIFY((lossOf(cantilever).loadMove(at(6, 2.3)) - Eigen::Vector3d(-1.7, 0, 0)).norm() < 1e-9);
+  }
+
+  // the level step: a cube's bottom (a 5 x 5 grid, normals -z) tilted about y over a table top (z = 1) is
+  // turned flat: the turn undoes the tilt, by the step's fraction, up to 10°, only with the top within the gate
+  void levelStepTurnsACandidateFlatOntoItsSupport() {
+    ConvexPlanes top;
+    for (int k = 0; k < 3; ++k) {
+      top.normals.push_back(Eigen::Vector3d::Unit(k));
+      top.offsets.push_back(1);
+      top.normals.push_back(-Eigen::Vector3d::Unit(k));
+      top.offsets.push_back(k == 2 ? 0 : 1);
+    }
+    std::vector<Eigen::Vector3d> op, on;
+    for (int i = 0; i < 5; ++i) {
+      for (int j = 0; j < 5; ++j) {
+        op.emplace_back(-0.1 + 0.05 * i, -0.1 + 0.05 * j, -0.1);
+        on.emplace_back(0, 0, -1);
+      }
+    }
+    const std::vector<Eigen::Vector3d> sp{{0, 0, 1}}, sn{{0, 0, 1}};
+    const std::vector<double> R{10};
+    const auto tilted = [](double degrees, double z) {
+      return Pose{Eigen::Vector3d(0, 0, z), Eigen::Quaterniond(Eigen::AngleAxisd(degrees * M_PI / 180, Eigen::Vector3d::UnitY()))};
+    };
+    const auto angleAfter = [&](const GuidanceLoss& loss, const Pose& X) {
+      const Eigen::Matrix3d turned = loss.levelTurn(toVector9(X)) * X.orientation.toRotationMatrix();
+      return Eigen::AngleAxisd(turned).angle() * 180 / M_PI;
+    };
+    GuidanceOptions o;
+    QCOMPARE(GuidanceLoss(sp, sn, R, op, on, o, {top}).levelTurn(toVector9(tilted(3, 1.11))), Eigen::Matrix3d::Identity());
+    o.levelStep = 1;
+    const GuidanceLoss level(sp, sn, R, op, on, o, {top});
+    QVERIFY(angleAfter(level, tilted(3, 1.11)) < 1e-9);
+    QVERIFY(angleAfter(level, tilted(-8, 1.11)) < 1e-9);
+    QCOMPARE(level.levelTurn(toVector9(tilted(12, 1.11))), Eigen::Matrix3d::Identity());  // beyond 10°
+    QCOMPARE(level.levelTurn(toVector9(tilted(3, 1.5))), Eigen::Matrix3d::Identity());    // beyond the gate
+    QCOMPARE(level.levelTurn(toVector9(tilted(0, 1.11))), Eigen::Matrix3d::Identity());   // flat already
+    o.levelStep = 0.5;
+    QVERIFY(std::abs(angleAfter(GuidanceLoss(sp, sn, R, op, on, o, {top}), tilted(3, 1.11)) - 1.5) < 1e-9);
   }
 
   // the support step: a cube of 0.2 m (its bottom a 5 x 5 grid) 1 mm above a table top ending at x = 1 is moved

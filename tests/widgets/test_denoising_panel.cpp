@@ -4,6 +4,8 @@
 // stepping is one undoable edit. With settling, one more step holds each candidate settled along gravity.
 #include <QApplication>
 #include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
 #include <QLabel>
 #include <QPushButton>
 #include <QSpinBox>
@@ -133,6 +135,40 @@ class TestDenoisingPanel : public QObject {
     QVERIFY(samePose(document.scene().object->X_WB, panel.poseAt(2, 2)));
     QVERIFY2(panel.stepText().startsWith(QStringLiteral("Step 2 of 10: ")), qPrintable(panel.stepText()));
     QVERIFY(!undo.canRedo());
+  }
+
+  // the sampler's steps: only with guidance on the estimate, and then the library's setting, candidate for
+  // candidate the core sampler's
+  void samplerStepsAreTheLibrarysSetting() {
+    TableWithModel fixture;
+    QVERIFY(fixture.ready);
+    auto& [document, undo, panel, ready] = fixture;
+    auto* steps = panel.findChild<QCheckBox*>(QStringLiteral("denoiseSamplerSteps"));
+    auto* guideOn = panel.findChild<QComboBox*>(QStringLiteral("denoiseGuideOn"));
+    QVERIFY(!steps->isChecked() && !steps->isEnabled());  // the paper's guidance by default
+    guideOn->setCurrentIndex(1);
+    QVERIFY(steps->isEnabled());
+    steps->setChecked(true);
+    panel.findChild<QSpinBox*>(QStringLiteral("denoiseCount"))->setValue(3);
+    panel.findChild<QSpinBox*>(QStringLiteral("denoiseSteps"))->setValue(10);
+    panel.findChild<QSpinBox*>(QStringLiteral("denoiseSeed"))->setValue(5);
+    panel.findChild<QDoubleSpinBox*>(QStringLiteral("denoiseGuidance"))->setValue(0.03);
+    panel.findChild<QPushButton*>(QStringLiteral("denoiseSample"))->click();
+    QVERIFY(!steps->isEnabled());  // not while sampling
+    QVERIFY(panel.waitIdle(180000));
+    QVERIFY(steps->isEnabled());
+    ml::SampleOptions options;
+    options.count = 3;
+    options.steps = 10;
+    options.seed = 5;
+    options.guidance = 0.03;
+    options.guideCleanEstimate = true;
+    options.guidanceOptions = ml::withSamplerSteps({});
+    QCOMPARE(options.guidanceOptions.loadStep, 1.0);
+    const auto expected = coreCandidates(documentClouds(document), options);
+    for (int c = 0; c < 3; ++c) QVERIFY(samePose(panel.poseAt(c, 10), expected[static_cast<std::size_t>(c)]));
+    guideOn->setCurrentIndex(0);
+    QVERIFY(!steps->isEnabled());
   }
 
   void settlingAddsALastStep() {

@@ -429,6 +429,18 @@ class TestWorkbenchGl : public QObject {
     QVERIFY((window.document()->scene().object->X_WB.position - panel->poseAt(3, 51).position).norm() < 1e-12);
     QVERIFY2(panel->stepText().startsWith(QStringLiteral("Settled: moved ")), qPrintable(panel->stepText()));
     saveShot(window, "workbench-denoising-settled.png");
+    // beyond the paper: on the estimate with the sampler's steps, as sampled (no settling)
+    panel->findChild<QCheckBox*>(QStringLiteral("denoiseSettle"))->setChecked(false);
+    panel->findChild<QComboBox*>(QStringLiteral("denoiseGuideOn"))->setCurrentIndex(1);
+    panel->findChild<QCheckBox*>(QStringLiteral("denoiseSamplerSteps"))->setChecked(true);
+    panel->findChild<QDoubleSpinBox*>(QStringLiteral("denoiseGuidance"))->setValue(0.03);
+    sample->trigger();
+    QVERIFY(panel->waitIdle(180000));
+    QCOMPARE(panel->stepCount(), 50);
+    panel->setCandidate(3);
+    panel->setStep(50);
+    QVERIFY(window.placementPanel()->waitIdle(60000));
+    saveShot(window, "workbench-denoising-sampler-steps.png");
 #else
     QSKIP("the diffusion model's panels: this build has none (-DPOISE_BUILD_ML=OFF)");
 #endif

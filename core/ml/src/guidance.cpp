@@ -2,6 +2,8 @@
 
 #include <torch/torch.h>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -36,6 +38,14 @@ double planeDistance(const ConvexPlanes& body, const Eigen::Vector3d& q, double 
 
 // cos of the largest angle between a support face's outward normal and +z (the contact and support steps)
 constexpr double kUpward = 0.7;
+
+// is q outside a face plane of the body other than `face` (over an edge or a corner, not over the face)
+bool outsideAnother(const ConvexPlanes& body, const Eigen::Vector3d& q, std::size_t face) {
+  for (std::size_t f = 0; f < body.normals.size(); ++f) {
+    if (f != face && body.normals[f].dot(q) - body.offsets[f] > 0) return true;
+  }
+  return false;
+}
 
 // how far q can fall straight down (−z) before it enters the convex body, when it enters through an upward
 // face; +inf if it misses the body, enters through another face or is inside already
@@ -73,6 +83,19 @@ std::optional<Eigen::Vector2d> marginTarget(const std::vector<Eigen::Vector2d>& 
 }
 
 }  // namespace
+
+GuidanceOptions withSamplerSteps(GuidanceOptions o) {
+  o.penetrationWeight = 10;
+  o.lateralWeight = 30;
+  o.lateralSigma = 0.5;
+  o.contactStep = 1;
+  o.contactGate = 0.2;
+  o.dropGate = 3;
+  o.levelStep = 1;
+  o.supportStep = 1;
+  o.loadStep = 1;
+  return o;
+}
 
 GuidanceLoss::GuidanceLoss(std::vector<Eigen::Vector3d> scenePoints, std::vector<Eigen::Vector3d> sceneNormals,
                            const std::vector<double>& robustness, std::vector<Eigen::Vector3d> objectPoints,
@@ -284,19 +307,16 @@ std::vector<GuidanceLoss::Value> GuidanceLoss::chainThroughGramSchmidt(const std
   return out;
 }
 
-Eigen::Vector3d GuidanceLoss::contactMove(const Vector9d& x) const {
-  if (options_.contactStep <= 0) return Eigen::Vector3d::Zero();
-  const Eigen::Matrix3d R = gramSchmidt(x.segment<3>(3), x.segment<3>(6));
-  const Eigen::Vector3d t = x.head<3>();
+double GuidanceLoss::supportGap(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, Eigen::Vector3d& normal) const {
   double gap = std::numeric_limits<double>::infinity();
-  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  normal = Eigen::Vector3d::UnitZ();
   const double gate = options_.contactGate;
   for (const auto& p : objectP_) {
     const Eigen::Vector3d q = R * p + t;
     for (const auto& body : bodies_) {
-      // outside (within the gate), the face that attains the signed distance must face upwards; inside, the
-      // point's way out is through the nearest upward face (a point near a side face counts too), unless it
-      // lies deeper than the gate below it (inside a wall it meets from the side)
+      // outside (within the gate), the face that attains the signed distance must face upwards and q lie over
+      // it; inside, the point's way out is through the nearest upward face (a point near a side face counts
+      // too), unless it lies deeper than the gate below it (inside a wall it meets from the side)
       std::size_t face = 0;
       const double sd = planeDistance(body, q, gate, face);
       if (body.normals.empty() || sd > gate) continue;
@@ -309,12 +329,21 @@ Eigen::Vector3d GuidanceLoss::contactMove(const Vector9d& x) const {
           if (body.normals[f].z() >= kUpward && v > g) g = v, n = body.normals[f];
         }
         if (g < -gate) continue;
-      } else if (n.z() < kUpward) {
-        continue;
+      } else if (n.z() < kUpward || outsideAnother(body, q, face)) {
+        continue;  // beside the body, or over an edge or corner of it rather than its face
       }
       if (g < gap) gap = g, normal = n;
     }
   }
+  return gap;
+}
+
+Eigen::Vector3d GuidanceLoss::contactMove(const Vector9d& x) const {
+  if (options_.contactStep <= 0) return Eigen::Vector3d::Zero();
+  const Eigen::Matrix3d R = gramSchmidt(x.segment<3>(3), x.segment<3>(6));
+  const Eigen::Vector3d t = x.head<3>();
+  Eigen::Vector3d normal;
+  const double gap = supportGap(R, t, normal);
   if (!(std::abs(gap) <= options_.contactGate)) {
     // nothing within the gate: the drop onto the first upward face straight below, if on
     if (!(options_.dropGate > 0)) return Eigen::Vector3d::Zero();
@@ -326,6 +355,24 @@ Eigen::Vector3d GuidanceLoss::contactMove(const Vector9d& x) const {
     return options_.contactStep * (options_.contactTarget - drop) * Eigen::Vector3d::UnitZ();
   }
   return options_.contactStep * (options_.contactTarget - gap) * normal;
+}
+
+Eigen::Matrix3d GuidanceLoss::levelTurn(const Vector9d& x) const {
+  if (options_.levelStep <= 0) return Eigen::Matrix3d::Identity();
+  const Eigen::Matrix3d R = gramSchmidt(x.segment<3>(3), x.segment<3>(6));
+  Eigen::Vector3d normal;
+  if (!(std::abs(supportGap(R, x.head<3>(), normal)) <= options_.contactGate)) return Eigen::Matrix3d::Identity();
+  // the object's cloud normal facing the support most squarely, and the turn that makes it face it exactly
+  double facing = -2;
+  Eigen::Vector3d m = -normal;
+  for (const auto& n_O : objectN_) {
+    const Eigen::Vector3d w = R * n_O;
+    if (-w.dot(normal) > facing) facing = -w.dot(normal), m = w;
+  }
+  const double angle = std::acos(std::clamp(facing, -1.0, 1.0));
+  const Eigen::Vector3d axis = m.cross(-normal);
+  if (!(angle > 0) || angle > options_.levelMaxDegrees * M_PI / 180 || axis.norm() == 0) return Eigen::Matrix3d::Identity();
+  return Eigen::AngleAxisd(options_.levelStep * angle, axis.normalized()).toRotationMatrix();
 }
 
 void GuidanceLoss::feet(const Vector9d& x, std::vector<Eigen::Vector2d>& at, std::vector<int>& solid) const {

@@ -107,10 +107,21 @@ void guideSteps(const GuidanceLoss& guidance, const SampleOptions& options, doub
       target[i] -= options.guidance * g;
     }
   }
-  if (options.guideCleanEstimate && options.guidanceOptions.contactStep > 0) {
+  const GuidanceOptions& go = options.guidanceOptions;
+  if (options.guideCleanEstimate && go.contactStep > 0) {
     for (auto& v : target) v.head<3>() += guidance.contactMove(metric(v, scale)) / scale;
   }
-  const GuidanceOptions& go = options.guidanceOptions;
+  if (options.guideCleanEstimate && go.levelStep > 0) {
+    // a candidate turned flat onto its support is brought onto it again
+    for (auto& v : target) {
+      const Eigen::Matrix3d turn = guidance.levelTurn(metric(v, scale));
+      if (turn.isIdentity()) continue;
+      const Eigen::Matrix3d R = turn * gramSchmidt(v.segment<3>(3), v.segment<3>(6));
+      v.segment<3>(3) = R.col(0);
+      v.segment<3>(6) = R.col(1);
+      v.head<3>() += guidance.contactMove(metric(v, scale)) / scale;
+    }
+  }
   if (options.guideCleanEstimate && (go.supportStep > 0 || go.loadStep > 0)) {
     // a candidate moved over its support (or over what carries it) is brought onto it again
     for (auto& v : target) {

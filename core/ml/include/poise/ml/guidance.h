@@ -39,6 +39,12 @@ struct GuidanceOptions {
   double contactStep = 0;
   double contactTarget = 0.001;  ///< m
   double contactGate = 0.1;      ///< m
+  /// beyond the paper, on the estimate only, after the contact step: when a support lies within the contact
+  /// gate, turn the candidate about its position by this fraction of the smallest rotation that makes its
+  /// cloud normal facing that upward face most squarely face it exactly, if that is at most levelMaxDegrees
+  /// (the levelling half of settling), then take the contact step again. 0 = off
+  double levelStep = 0;
+  double levelMaxDegrees = 10;
   /// beyond the paper, on the estimate only, after the contact step: the object's feet are its points within
   /// supportBand above (or contactGate inside) an upward-facing face; when the object's centre of mass,
   /// seen along gravity (−z), lies outside their convex hull or nearer than supportMargin to its edge,
@@ -60,6 +66,11 @@ struct GuidanceOptions {
   double loadStep = 0;
   double loadMargin = 0.1;  ///< m
 };
+
+/// `o` with every term and step beyond the paper switched on at the setting the reproduction report of the
+/// sampler's steps uses: the penetration term (10), the lateral pull (30, 0.5 m), the contact step (1, gate
+/// 0.2 m, drop 3 m), the level, support and load steps (1 each); meant for guidance on the estimate, γ 0.03
+GuidanceOptions withSamplerSteps(GuidanceOptions o);
 
 /// A scene body as the load step sees it: its load — itself and every body resting on it, directly or down a
 /// chain of bodies each resting on one body only (a body on several shares its weight among them in a way
@@ -122,6 +133,9 @@ class GuidanceLoss {
   /// the contact step's move of the position (m, world frame) at x: contactStep · (g* − g) · n, zero when
   /// the option is off, the scene has no body planes or no support lies within the gate
   Eigen::Vector3d contactMove(const Vector9d& x) const;
+  /// the level step's turn (world frame, about the position) at x: identity when the option is off, no
+  /// support lies within the contact gate or the candidate is tilted by more than levelMaxDegrees
+  Eigen::Matrix3d levelTurn(const Vector9d& x) const;
   /// the support step's horizontal move of the position (m, world frame) at x; zero when the option is off,
   /// the object has no feet or its centre of mass lies over them with the margin
   Eigen::Vector3d supportMove(const Vector9d& x) const;
@@ -135,6 +149,8 @@ class GuidanceLoss {
   std::vector<double> lateralMean_;               // R̄ per scene point (lateral term)
   std::vector<Eigen::Vector3d> lateralGradient_;  // ∇R̄ per scene point, in its tangent plane
   void prepareLateral();
+  // the gap to the support below (the contact step's g; +inf if none lies within the gate) and its face normal
+  double supportGap(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, Eigen::Vector3d& normal) const;
   // the object's feet at x (see supportStep), seen along gravity, and the solid each rests on
   void feet(const Vector9d& x, std::vector<Eigen::Vector2d>& at, std::vector<int>& solid) const;
   // J of the pair sum, penetration and lateral terms at x, with dJ/dR and dJ/dt; `shares` (scene-sized)
