@@ -337,6 +337,37 @@ void ReportWriter::writeHeadline(const std::vector<std::string>& charts) {
   for (const auto& c : charts) md << "![" << c << "](" << c << ")\n\n";
 }
 
+// the sampler's terms and steps beyond the paper, as the protocol paragraph names them ("" for none)
+std::string beyondThePaper(const ml::GuidanceOptions& g) {
+  std::string out;
+  const auto add = [&out](bool on, const std::string& text) {
+    if (on) out += "; beyond the paper, " + text;
+  };
+  const auto percent = [](double f) { return fixed(100 * f, 0) + " %"; };
+  add(g.penetrationWeight > 0, "a penetration term of weight " + fixed(g.penetrationWeight, 0));
+  add(g.lateralWeight > 0, "a lateral pull towards sturdier support of weight " + fixed(g.lateralWeight, 0) +
+                               ", width " + fixed(g.lateralSigma, 2) + " m");
+  add(g.contactStep > 0,
+      "a contact step after each guided step moving the estimate " + percent(g.contactStep) +
+          " of its gap towards the upward face below it, if within " + fixed(g.contactGate, 2) +
+          " m (`--contact-step`): at the last step, whose estimate is the output, that is the vertical part of "
+          "settling done by the sampler" + (g.levelStep > 0 ? "" : ", without levelling") +
+          ", so the guided *as sampled* columns are not the paper's protocol");
+  add(g.dropGate > 0, "the contact step lowering a candidate with no support within its gate onto the first upward "
+                      "face below it, if within " + fixed(g.dropGate, 2) + " m (`--drop-gate`)");
+  add(g.levelStep > 0, "a level step after it turning the estimate " + percent(g.levelStep) +
+                           " of the way to rest flat on the face below it, if tilted by at most " +
+                           fixed(g.levelMaxDegrees, 0) + "° (`--level-step`), then onto it again");
+  add(g.supportStep > 0, "a support step moving the estimate " + percent(g.supportStep) +
+                             " of the way to put its centre of mass " + fixed(g.supportMargin, 2) +
+                             " m inside the hull of its points resting on upward faces (`--support-step`), then "
+                             "onto its support again");
+  add(g.loadStep > 0, "a load step moving the estimate " + percent(g.loadStep) +
+                          " of the way to put the centre of mass of what each body under it carries, with the "
+                          "object, " + fixed(g.loadMargin, 2) + " m inside that body's support (`--load-step`)");
+  return out;
+}
+
 // how to read the tables: protocol, settings and definitions
 void ReportWriter::writeHowToRead() {
   md << "## How to read\n\n"
@@ -354,47 +385,7 @@ void ReportWriter::writeHowToRead() {
              : " steps, taken on the sample (the paper's method")
      << (eo.sampling.guidanceIterations > 1 ? ", " + std::to_string(eo.sampling.guidanceIterations) + " gradient steps each" : "")
      << (eo.sampling.eta != 1 ? "; sampler η = " + fixed(eo.sampling.eta, 2) : "")
-     << (eo.sampling.guidanceOptions.penetrationWeight > 0
-             ? "; beyond the paper, a penetration term of weight " + fixed(eo.sampling.guidanceOptions.penetrationWeight, 0)
-             : "")
-     << (eo.sampling.guidanceOptions.lateralWeight > 0
-             ? "; beyond the paper, a lateral pull towards sturdier support of weight " +
-                   fixed(eo.sampling.guidanceOptions.lateralWeight, 0) + ", width " +
-                   fixed(eo.sampling.guidanceOptions.lateralSigma, 2) + " m"
-             : "")
-     << (eo.sampling.guidanceOptions.contactStep > 0
-             ? "; beyond the paper, a contact step after each guided step moving the estimate " +
-                   fixed(100 * eo.sampling.guidanceOptions.contactStep, 0) +
-                   " % of its gap towards the upward face below it, if within " +
-                   fixed(eo.sampling.guidanceOptions.contactGate, 2) +
-                   " m (`--contact-step`): at the last step, whose "
-                   "estimate is the output, that is the vertical part of settling done by the sampler, without "
-                   "levelling, so the guided *as sampled* columns are not the paper's protocol"
-             : "")
-     << (eo.sampling.guidanceOptions.levelStep > 0
-             ? "; beyond the paper, a level step after it turning the estimate " +
-                   fixed(100 * eo.sampling.guidanceOptions.levelStep, 0) +
-                   " % of the way to rest flat on the face below it, if tilted by at most " +
-                   fixed(eo.sampling.guidanceOptions.levelMaxDegrees, 0) + "° (`--level-step`), then onto it again"
-             : "")
-     << (eo.sampling.guidanceOptions.supportStep > 0
-             ? "; beyond the paper, a support step after it moving the estimate " +
-                   fixed(100 * eo.sampling.guidanceOptions.supportStep, 0) +
-                   " % of the way to put its centre of mass " + fixed(eo.sampling.guidanceOptions.supportMargin, 2) +
-                   " m inside the hull of its points resting on upward faces (`--support-step`), then onto its "
-                   "support again"
-             : "")
-     << (eo.sampling.guidanceOptions.dropGate > 0
-             ? "; beyond the paper, the contact step lowering a candidate with no support within its gate onto "
-               "the first upward face below it, if within " +
-                   fixed(eo.sampling.guidanceOptions.dropGate, 2) + " m (`--drop-gate`)"
-             : "")
-     << (eo.sampling.guidanceOptions.loadStep > 0
-             ? "; beyond the paper, a load step moving the estimate " +
-                   fixed(100 * eo.sampling.guidanceOptions.loadStep, 0) +
-                   " % of the way to put the centre of mass of what each body under it carries, with the object, " +
-                   fixed(eo.sampling.guidanceOptions.loadMargin, 2) + " m inside that body's support (`--load-step`)"
-             : "")
+     << beyondThePaper(eo.sampling.guidanceOptions)
      << "), both from the same starting noise. **As sampled** is the paper's protocol: the denoised pose "
         "is judged as it is. **Settled** is what `sample --settle` gives a user: each candidate moved along "
         "gravity (at most "

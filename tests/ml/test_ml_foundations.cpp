@@ -50,6 +50,36 @@ Pose cubeOnTop(double x, double lift = 0) {
   return X;
 }
 
+// an axis-aligned box as the guidance's face planes
+ConvexPlanes boxPlanes(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  ConvexPlanes b;
+  for (int k = 0; k < 3; ++k) {
+    b.normals.push_back(Eigen::Vector3d::Unit(k));
+    b.offsets.push_back(hi[k]);
+    b.normals.push_back(-Eigen::Vector3d::Unit(k));
+    b.offsets.push_back(-lo[k]);
+  }
+  return b;
+}
+
+// the eight corners of a 0.2 m cube about the origin, normals along the diagonals
+void cubeCorners(std::vector<Eigen::Vector3d>& points, std::vector<Eigen::Vector3d>& normals) {
+  for (int c = 0; c < 8; ++c) {
+    points.emplace_back(c & 1 ? 0.1 : -0.1, c & 2 ? 0.1 : -0.1, c & 4 ? 0.1 : -0.1);
+    normals.push_back(points.back().normalized());
+  }
+}
+
+// a 0.2 m cube's bottom face as a 5 x 5 grid at z = -0.1, normals -z
+void cubeBottom(std::vector<Eigen::Vector3d>& points, std::vector<Eigen::Vector3d>& normals) {
+  for (int i = 0; i < 5; ++i) {
+    for (int j = 0; j < 5; ++j) {
+      points.emplace_back(-0.1 + 0.05 * i, -0.1 + 0.05 * j, -0.1);
+      normals.emplace_back(0, 0, -1);
+    }
+  }
+}
+
 }  // namespace
 
 class TestMlFoundations : public QObject {
@@ -283,22 +313,9 @@ class TestMlFoundations : public QObject {
   // the eight corners of a 0.2 m cube. The step moves the position along the top's normal by
   // contactStep · (target − gap), the gap that of the lowest corner; never sideways towards the wall.
   void contactStepClosesTheGapToTheSupportBelow() {
-    const auto box = [](Eigen::Vector3d lo, Eigen::Vector3d hi) {
-      ConvexPlanes b;
-      for (int k = 0; k < 3; ++k) {
-        b.normals.push_back(Eigen::Vector3d::Unit(k));
-        b.offsets.push_back(hi[k]);
-        b.normals.push_back(-Eigen::Vector3d::Unit(k));
-        b.offsets.push_back(-lo[k]);
-      }
-      return b;
-    };
-    const std::vector<ConvexPlanes> bodies{box({-1, -1, 0}, {1, 1, 1}), box({1.02, -1, 0}, {1.2, 1, 3})};
+    const std::vector<ConvexPlanes> bodies{boxPlanes({-1, -1, 0}, {1, 1, 1}), boxPlanes({1.02, -1, 0}, {1.2, 1, 3})};
     std::vector<Eigen::Vector3d> op, on;
-    for (int c = 0; c < 8; ++c) {
-      op.emplace_back(c & 1 ? 0.1 : -0.1, c & 2 ? 0.1 : -0.1, c & 4 ? 0.1 : -0.1);
-      on.push_back(op.back().normalized());
-    }
+    cubeCorners(op, on);
     const std::vector<Eigen::Vector3d> sp{{0, 0, 1}}, sn{{0, 0, 1}};
     const std::vector<double> R{10};
     GuidanceOptions o;
@@ -338,22 +355,9 @@ class TestMlFoundations : public QObject {
   // the drop: a table top at z = 1 for |x|, |y| <= 1 and a wall at x in [1.02, 1.4] up to z = 3; a 0.2 m cube whose bottom hangs 1.4 m above the top, beyond the contact gate, is lowered onto
   // it when the drop reaches that far, onto the wall's top when above the wall, and not at all beside them
   void dropLowersAFloatingCandidateOntoTheFaceBelow() {
-    const auto box = [](Eigen::Vector3d lo, Eigen::Vector3d hi) {
-      ConvexPlanes b;
-      for (int k = 0; k < 3; ++k) {
-        b.normals.push_back(Eigen::Vector3d::Unit(k));
-        b.offsets.push_back(hi[k]);
-        b.normals.push_back(-Eigen::Vector3d::Unit(k));
-        b.offsets.push_back(-lo[k]);
-      }
-      return b;
-    };
-    const std::vector<ConvexPlanes> bodies{box({-1, -1, 0}, {1, 1, 1}), box({1.02, -1, 0}, {1.4, 1, 3})};
+    const std::vector<ConvexPlanes> bodies{boxPlanes({-1, -1, 0}, {1, 1, 1}), boxPlanes({1.02, -1, 0}, {1.4, 1, 3})};
     std::vector<Eigen::Vector3d> op, on;
-    for (int c = 0; c < 8; ++c) {
-      op.emplace_back(c & 1 ? 0.1 : -0.1, c & 2 ? 0.1 : -0.1, c & 4 ? 0.1 : -0.1);
-      on.push_back(op.back().normalized());
-    }
+    cubeCorners(op, on);
     const std::vector<Eigen::Vector3d> sp{{0, 0, 1}}, sn{{0, 0, 1}};
     const std::vector<double> R{10};
     const auto at = [](double x, double z) { return toVector9(Pose{Eigen::Vector3d(x, 0, z), Eigen::Quaterniond::Identity()}); };
@@ -435,20 +439,9 @@ class TestMlFoundations : public QObject {
   // the level step: a cube's bottom (a 5 x 5 grid, normals -z) tilted about y over a table top (z = 1) is
   // turned flat: the turn undoes the tilt, by the step's fraction, up to 10°, only with the top within the gate
   void levelStepTurnsACandidateFlatOntoItsSupport() {
-    ConvexPlanes top;
-    for (int k = 0; k < 3; ++k) {
-      top.normals.push_back(Eigen::Vector3d::Unit(k));
-      top.offsets.push_back(1);
-      top.normals.push_back(-Eigen::Vector3d::Unit(k));
-      top.offsets.push_back(k == 2 ? 0 : 1);
-    }
+    const ConvexPlanes top = boxPlanes({-1, -1, 0}, {1, 1, 1});
     std::vector<Eigen::Vector3d> op, on;
-    for (int i = 0; i < 5; ++i) {
-      for (int j = 0; j < 5; ++j) {
-        op.emplace_back(-0.1 + 0.05 * i, -0.1 + 0.05 * j, -0.1);
-        on.emplace_back(0, 0, -1);
-      }
-    }
+    cubeBottom(op, on);
     const std::vector<Eigen::Vector3d> sp{{0, 0, 1}}, sn{{0, 0, 1}};
     const std::vector<double> R{10};
     const auto tilted = [](double degrees, double z) {
@@ -474,20 +467,9 @@ class TestMlFoundations : public QObject {
   // the support step: a cube of 0.2 m (its bottom a 5 x 5 grid) 1 mm above a table top ending at x = 1 is moved
   // along x towards the hull of its points over the top (its feet), by hand
   void supportStepMovesTheCentreOfMassOverTheFeet() {
-    ConvexPlanes top;
-    for (int k = 0; k < 3; ++k) {
-      top.normals.push_back(Eigen::Vector3d::Unit(k));
-      top.offsets.push_back(1);
-      top.normals.push_back(-Eigen::Vector3d::Unit(k));
-      top.offsets.push_back(k == 2 ? 0 : 1);
-    }
+    const ConvexPlanes top = boxPlanes({-1, -1, 0}, {1, 1, 1});
     std::vector<Eigen::Vector3d> op, on;
-    for (int i = 0; i < 5; ++i) {
-      for (int j = 0; j < 5; ++j) {
-        op.emplace_back(-0.1 + 0.05 * i, -0.1 + 0.05 * j, -0.1);
-        on.emplace_back(0, 0, -1);
-      }
-    }
+    cubeBottom(op, on);
     const std::vector<Eigen::Vector3d> sp{{0, 0, 1}}, sn{{0, 0, 1}};
     const std::vector<double> R{10};
     const auto at = [](double x, double z) { return toVector9(Pose{Eigen::Vector3d(x, 0, z), Eigen::Quaterniond::Identity()}); };
