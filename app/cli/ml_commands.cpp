@@ -322,8 +322,10 @@ ml::SampleOptions batchOptions(const CommandLine& cl) {
   so.count = static_cast<int>(cl.limited("count", 10, 1, inputLimits().candidates, raisedInputLimits().candidates, "candidates"));
   so.steps = static_cast<int>(cl.integer("steps", 50, 1, 100000));
   so.guidanceEvery = static_cast<int>(cl.integer("guidance-every", 2, 1, 100000));
-  const std::string on = cl.valueOr("guide-on", "sample");
+  const bool preset = cl.flag("sampler-steps");
+  const std::string on = cl.valueOr("guide-on", preset ? "estimate" : "sample");
   if (on != "sample" && on != "estimate") throw UsageError("--guide-on: expected sample or estimate, got \"" + on + "\"");
+  if (preset && on != "estimate") throw UsageError("--sampler-steps: only with --guide-on estimate (they move the network's estimate)");
   so.guideCleanEstimate = on == "estimate";
   so = samplerTable().parse(cl, so);
   if (so.guidanceIterations > 1 && !so.guideCleanEstimate) {
@@ -340,16 +342,23 @@ ml::SampleOptions batchOptions(const CommandLine& cl) {
 
 // --d-max, --robustness-cap, --guidance-k, --full-sum, --penetration-weight, --lateral-weight, --lateral-sigma
 ml::GuidanceOptions guidanceOptions(const CommandLine& cl) {
-  const ml::GuidanceOptions g = guidanceTable().parse(cl);
+  const ml::GuidanceOptions g =
+      guidanceTable().parse(cl, cl.flag("sampler-steps") ? ml::withSamplerSteps({}) : ml::GuidanceOptions{});
   if (g.dropGate > 0 && g.contactStep == 0) throw UsageError("--drop-gate: the drop is part of the contact step; give --contact-step too");
   return g;
 }
+
+double gammaOption(const CommandLine& cl) { return cl.real("guidance", cl.flag("sampler-steps") ? 0.03 : 0.1, 0.0, 1e6); }
 
 // the guidance options' help rows, shared by `sample`, `evaluate` and `reproduce`
 std::vector<OptionSpec> guidanceRows() {
   return joined({guidanceTable().rows(), samplerTable().rows(),
                  {{"guide-on", "sample|estimate", "step on the sample (the paper) or, beyond it, on the network's clean estimate",
-                   "sample"}}});
+                   "sample"},
+                  {"sampler-steps", "",
+                   "beyond the paper: on the estimate, γ 0.03, penetration 10, lateral pull 30 / 0.5 m, contact step 1 "
+                   "(gate 0.2 m, drop 3 m), level, support and load steps 1; options given as well win",
+                   ""}}});
 }
 
 std::vector<OptionSpec> settleRows() { return settleTable().rows(); }
@@ -461,7 +470,7 @@ namespace {
 Json serveSample(const Json& r, const PlacementProblem& problem, const PlannerOptions& po) {
   requestFields(r, {"id", "command", "scene", "object", "model", "count", "steps", "seed", "guidance", "guidance_every",
                     "guide_on", "penetration_weight", "lateral_weight", "lateral_sigma", "contact_step", "contact_gate",
-                    "level_step", "support_step", "support_margin", "drop_gate", "load_step", "load_margin", "settle", "robustness_points", "threads"});
+                    "level_step", "support_step", "support_margin", "drop_gate", "load_step", "load_margin", "sampler_steps", "settle", "robustness_points", "threads"});
   const auto integer = [&r](const char* key, long long fallback, long long lo, long long hi) {
     return requestInteger(r, key, fallback, lo, hi);
   };
@@ -486,18 +495,27 @@ Json serveSample(const Json& r, const PlacementProblem& problem, const PlannerOp
   so.count = static_cast<int>(integer("count", 10, 1, static_cast<long long>(inputLimits().candidates)));
   so.steps = static_cast<int>(integer("steps", 50, 1, model.config().timeSteps));
   so.seed = static_cast<std::uint64_t>(integer("seed", 0, 0, (1LL << 53)));
-  so.guidance = real("guidance", 0.1, 0, 1e6);
+  if (r.contains("sampler_steps") && !r["sampler_steps"].is_boolean()) {
+    throw std::invalid_argument("sampler_steps: expected true or false, got " + r["sampler_steps"].dump());
+  }
+  const bool preset = r.value("sampler_steps", false);
+  const ml::GuidanceOptions base = preset ? ml::withSamplerSteps({}) : ml::GuidanceOptions{};
+  so.guidance = real("guidance", preset ? 0.03 : 0.1, 0, 1e6);
   so.guidanceEvery = static_cast<int>(integer("guidance_every", 2, 1, 100000));
   so.threads = static_cast<int>(integer("threads", 2, 1, 256));
+  so.guideCleanEstimate = preset;
   if (r.contains("guide_on")) {
     if (r["guide_on"] != "sample" && r["guide_on"] != "estimate") {
       throw std::invalid_argument("guide_on: expected \"sample\" or \"estimate\", got " + r["guide_on"].dump());
     }
     so.guideCleanEstimate = r["guide_on"] == "estimate";
   }
-  so.guidanceOptions.penetrationWeight = real("penetration_weight", 0, 0, 1e12);
-  so.guidanceOptions.lateralWeight = real("lateral_weight", 0, 0, 1e12);
-  so.guidanceOptions.lateralSigma = real("lateral_sigma", 0.25, 1e-6, 1e3);
+  if (preset && !so.guideCleanEstimate) {
+    throw std::invalid_argument("sampler_steps: only with \"guide_on\": \"estimate\" (they move the network's estimate)");
+  }
+  so.guidanceOptions.penetrationWeight = real("penetration_weight", base.penetrationWeight, 0, 1e12);
+  so.guidanceOptions.lateralWeight = real("lateral_weight", base.lateralWeight, 0, 1e12);
+  so.guidanceOptions.lateralSigma = real("lateral_sigma", base.lateralSigma, 1e-6, 1e3);
   // the contact and support steps move the network's estimate at the guided steps
   const auto onTheEstimate = [&so](const char* key, double step) {
     if (step > 0 && (!so.guideCleanEstimate || so.guidance == 0)) {
@@ -505,14 +523,14 @@ Json serveSample(const Json& r, const PlacementProblem& problem, const PlannerOp
     }
     return step;
   };
-  so.guidanceOptions.contactStep = onTheEstimate("contact_step", real("contact_step", 0, 0, 1));
-  so.guidanceOptions.contactGate = real("contact_gate", 0.1, 0, 10);
-  so.guidanceOptions.levelStep = onTheEstimate("level_step", real("level_step", 0, 0, 1));
-  so.guidanceOptions.supportStep = onTheEstimate("support_step", real("support_step", 0, 0, 1));
-  so.guidanceOptions.supportMargin = real("support_margin", 0.3, 0, 10);
-  so.guidanceOptions.dropGate = real("drop_gate", 0, 0, 100);
-  so.guidanceOptions.loadStep = onTheEstimate("load_step", real("load_step", 0, 0, 1));
-  so.guidanceOptions.loadMargin = real("load_margin", 0.1, 0, 10);
+  so.guidanceOptions.contactStep = onTheEstimate("contact_step", real("contact_step", base.contactStep, 0, 1));
+  so.guidanceOptions.contactGate = real("contact_gate", base.contactGate, 0, 10);
+  so.guidanceOptions.levelStep = onTheEstimate("level_step", real("level_step", base.levelStep, 0, 1));
+  so.guidanceOptions.supportStep = onTheEstimate("support_step", real("support_step", base.supportStep, 0, 1));
+  so.guidanceOptions.supportMargin = real("support_margin", base.supportMargin, 0, 10);
+  so.guidanceOptions.dropGate = real("drop_gate", base.dropGate, 0, 100);
+  so.guidanceOptions.loadStep = onTheEstimate("load_step", real("load_step", base.loadStep, 0, 1));
+  so.guidanceOptions.loadMargin = real("load_margin", base.loadMargin, 0, 10);
   if (so.guidanceOptions.dropGate > 0 && so.guidanceOptions.contactStep == 0) {
     throw std::invalid_argument("drop_gate: the drop is part of the contact step; give \"contact_step\" too");
   }
@@ -610,8 +628,11 @@ Json traceJson(const ml::SampleTrace& trace) {
 // `sample`'s sampling options: the batch, the guidance and the seed
 ml::SampleOptions sampleOptionsFrom(const CommandLine& cl) {
   ml::SampleOptions so = batchOptions(cl);
-  so.guidance = cl.real("guidance", 0.1, 0.0, 1e6);
+  so.guidance = gammaOption(cl);
   so.guidanceOptions = guidanceOptions(cl);
+  if (so.guidance == 0 && cl.flag("sampler-steps")) {
+    throw UsageError("--sampler-steps: they act at the guided steps; with --guidance 0 there are none");
+  }
   for (const auto& [step, value] : {std::pair{"contact-step", so.guidanceOptions.contactStep},
                                      std::pair{"level-step", so.guidanceOptions.levelStep},
                                      std::pair{"support-step", so.guidanceOptions.supportStep},
@@ -798,7 +819,7 @@ int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostre
   const int variations = static_cast<int>(cl.integer("variations", 10, 1, 100000));
   const auto seed = seedOption(cl, "seed");
   ml::SampleOptions so = batchOptions(cl);
-  const double gamma = cl.real("guidance", 0.1, 0.0, 1e6);
+  const double gamma = gammaOption(cl);
   ml::EvaluationOptions eo;
   eo.variations = variations;
   eo.seed = seed;

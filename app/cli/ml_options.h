@@ -23,8 +23,11 @@ void applyDevice(ml::DiffusionModel& model, const CommandLine& cl);
 void requireSteps(const ml::DiffusionModel& model, const CommandLine& cl, const std::string& modelFile);
 /// --count, --steps, --guidance-every, --guide-on, --threads
 ml::SampleOptions batchOptions(const CommandLine& cl);
-/// --d-max, --robustness-cap, --guidance-k, --full-sum, --penetration-weight
+/// --d-max, --robustness-cap, --guidance-k, --full-sum, --penetration-weight, … (on ml::withSamplerSteps with
+/// --sampler-steps: the options given still win)
 ml::GuidanceOptions guidanceOptions(const CommandLine& cl);
+/// --guidance: γ (0.1; 0.03 with --sampler-steps)
+double gammaOption(const CommandLine& cl);
 /// the help rows of guidanceOptions and the sampler's own (--eta, --guidance-iterations, --guide-on)
 std::vector<OptionSpec> guidanceRows();
 /// the help rows of settleValues: --settle-max, --settle-tilt

@@ -852,7 +852,7 @@ int reproduce(const std::vector<std::string>& args, std::ostream& out, std::ostr
   eo.seed = cl.seed("seed", 2025);
   eo.sampling = batchOptions(cl);
   eo.sampling.guidanceOptions = guidanceOptions(cl);
-  eo.gamma = cl.real("guidance", 0.1, 0.0, 1e6);
+  eo.gamma = gammaOption(cl);
   eo.clouds.pyramid = pyramidFrom(cl);
   eo.clouds.engine = cl.valueOr("engine", "lp");
   eo.settle = settleValues(cl);

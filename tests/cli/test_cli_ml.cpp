@@ -140,6 +140,31 @@ class TestCliMl : public QObject {
     for (int k = 0; k < 3; ++k) QCOMPARE(last[k].toDouble(), position[k].toDouble());
   }
 
+  // --sampler-steps is the setting of its flags, and a flag given with it wins
+  void samplerStepsAreTheirFlags() {
+    const QStringList args{"sample", "scenes/table.json", "--object", "scenes/objects/cube.json", "--model",
+                           "models/all.pt", "--count", "3", "--steps", "10", "--seed", "2"};
+    const Run preset = runPoise(args + QStringList{"--sampler-steps", "--out", path("preset.json")});
+    QVERIFY2(preset.code == 0 || preset.code == 1, qPrintable(preset.err));
+    const Run flags = runPoise(args + QStringList{"--guide-on", "estimate", "--guidance", "0.03", "--penetration-weight", "10",
+                                                  "--lateral-weight", "30", "--lateral-sigma", "0.5", "--contact-step", "1",
+                                                  "--contact-gate", "0.2", "--drop-gate", "3", "--level-step", "1",
+                                                  "--support-step", "1", "--load-step", "1", "--out", path("flags.json")});
+    QVERIFY2(flags.code == 0 || flags.code == 1, qPrintable(flags.err));
+    const QJsonObject a = QJsonDocument::fromJson(preset.out.toUtf8()).object(),
+                      b = QJsonDocument::fromJson(flags.out.toUtf8()).object();
+    QCOMPARE(a["guidance"], b["guidance"]);
+    QCOMPARE(a["guidance"].toObject()["on"].toString(), QString("estimate"));
+    QCOMPARE(a["guidance"].toObject()["gamma"].toDouble(), 0.03);
+    QCOMPARE(a["guidance"].toObject()["load_step"].toDouble(), 1.0);
+    QCOMPARE(a["candidates"], b["candidates"]);
+    const Run without = runPoise(args + QStringList{"--sampler-steps", "--lateral-weight", "0", "--out", path("nolat.json")});
+    QVERIFY2(without.code == 0 || without.code == 1, qPrintable(without.err));
+    const QJsonObject c = QJsonDocument::fromJson(without.out.toUtf8()).object();
+    QCOMPARE(c["guidance"].toObject()["lateral_weight"].toDouble(), 0.0);
+    QCOMPARE(c["guidance"].toObject()["contact_step"].toDouble(), 1.0);
+  }
+
   // beyond the paper: --settle moves each candidate along gravity only, and validates it there
   void sampleSettlesAlongGravity() {
     const QString plain = path("plain.json"), settled = path("settled.json");
@@ -314,6 +339,12 @@ class TestCliMl : public QObject {
       QCOMPARE(r.code, 2);
       QCOMPARE(r.err.trimmed(), "poise sample: " + step + ": acts at the guided steps; with --guidance 0 there are none");
     }
+    r = runPoise(sampleArgs(model_, path("x.json"), "0") + QStringList{"--sampler-steps", "--guide-on", "sample"});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err.trimmed(), QString("poise sample: --sampler-steps: only with --guide-on estimate (they move the network's estimate)"));
+    r = runPoise(sampleArgs(model_, path("x.json"), "0") + QStringList{"--sampler-steps", "--guidance", "0"});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err.trimmed(), QString("poise sample: --sampler-steps: they act at the guided steps; with --guidance 0 there are none"));
     r = runPoise(sampleArgs(model_, path("x.json"), "0") + QStringList{"--guide-on", "estimate", "--drop-gate", "3"});
     QCOMPARE(r.code, 2);
     QCOMPARE(r.err.trimmed(), QString("poise sample: --drop-gate: the drop is part of the contact step; give --contact-step too"));

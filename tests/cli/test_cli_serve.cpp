@@ -157,9 +157,12 @@ class TestCliServe : public QObject {
                                "\"scenes/objects/cube.json\", \"model\": \"models/all.pt\", \"steps\": 1000}\n"
                                "{\"id\": 3, \"command\": \"sample\", \"scene\": \"scenes/table.json\", \"object\": "
                                "\"scenes/objects/cube.json\", \"model\": \"models/all.pt\", \"guide_on\": \"estimate\", "
-                               "\"drop_gate\": 3}\n";
+                               "\"drop_gate\": 3}\n"
+                               "{\"id\": 4, \"command\": \"sample\", \"scene\": \"scenes/table.json\", \"object\": "
+                               "\"scenes/objects/cube.json\", \"model\": \"models/all.pt\", \"sampler_steps\": true, "
+                               "\"guide_on\": \"sample\"}\n";
     const Served light = serve(request);
-    QCOMPARE(light.answers.size(), 3);
+    QCOMPARE(light.answers.size(), 4);
     QCOMPARE(light.answers[0]["error"].toString(),
              QString("sample: this server has no model support; start it as `poise --no-gui serve --ml`"));
     const Served s = serve(request, {"--ml"});
@@ -170,7 +173,7 @@ class TestCliServe : public QObject {
       return;
     }
     QCOMPARE(s.code, 0);
-    QCOMPARE(s.answers.size(), 3);
+    QCOMPARE(s.answers.size(), 4);
     QTemporaryDir dir;
     const Run one = runPoise({"sample", "scenes/table.json", "--object", "scenes/objects/cube.json", "--model",
                               "models/all.pt", "--count", "3", "--seed", "4", "--settle", "--out",
@@ -187,6 +190,8 @@ class TestCliServe : public QObject {
     QCOMPARE(s.answers[0]["valid_count"], expected["valid_count"]);
     QCOMPARE(s.answers[1]["error"].toString(), QString("steps: expected an integer from 1 to 100, got 1000"));
     QCOMPARE(s.answers[2]["error"].toString(), QString("drop_gate: the drop is part of the contact step; give \"contact_step\" too"));
+    QCOMPARE(s.answers[3]["error"].toString(),
+             QString("sampler_steps: only with \"guide_on\": \"estimate\" (they move the network's estimate)"));
   }
 
   // the example client, run as a user would: validate a plan --count output through one server
