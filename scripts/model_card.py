@@ -66,6 +66,17 @@ with open(base + '.md', 'w') as f:
                 '(at most %g m) to rest on the body below and levelled onto their face when tilted by at most %g° '
                 '(also when resting on the support\'s edge), then validated; their time includes the settling.\n'
                 % (ev['settle']['max_shift_m'], ev['settle'].get('max_tilt_deg', 0)))
+    steps = base + '.sampler-steps.evaluation.json'
+    if os.path.exists(steps):  # the same variations with the sampler's steps (`--sampler-steps`)
+        st = json.load(open(steps))['with_guidance']
+        f.write('\nBeyond the paper, the same variations sampled with `--sampler-steps` (guidance on the network\'s '
+                'estimate, γ %g, with the penetration term, the lateral pull and the contact, drop, level, support '
+                'and load steps; `%s.sampler-steps.evaluation.json`):\n\n' % (st['guidance'], name))
+        f.write('| setting | valid | penetration-free | V/PF | median min R (N) | median median R (N) | time per batch of 10 |\n')
+        f.write('|---|---|---|---|---|---|---|\n')
+        f.write(row('the sampler\'s steps, as sampled', st) + '\n')
+        if 'settled' in st:
+            f.write(row('the sampler\'s steps, then settled along gravity', st['settled']) + '\n')
     f.write('\n')
     if obj == 'cube':
         f.write('Quality target of issue 7: unseen-scene validity with guidance ≥ 85 %, V/PF ≥ 97 %.\n')

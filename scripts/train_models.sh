@@ -37,6 +37,9 @@ train_one() {  # name, excluded scene ("" = none), unseen scene, epochs
     "models/$name.log.csv")
   $poise --no-gui evaluate "scenes/$unseen.json" --object scenes/objects/cube.json --model "models/$name.pt" \
     --variations 10 --count 10 --seed 0 --threads 1 --settle --out "models/$name.evaluation.json" > /dev/null
+  $poise --no-gui evaluate "scenes/$unseen.json" --object scenes/objects/cube.json --model "models/$name.pt" \
+    --variations 10 --count 10 --seed 0 --threads 1 --settle --sampler-steps \
+    --out "models/$name.sampler-steps.evaluation.json" > /dev/null
   python3 scripts/model_card.py "models/$name" "$data" "${excluded:-none}" "$unseen" "$epochs" "$wall" \
     "$robustness_feature" "" "$min_snr"
   rm -f "models/$name.ckpt"
