@@ -130,6 +130,9 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     } catch (const InputError& e) {
       err << e.what() << "\n";
       return kBadInput;
+    } catch (const SceneUnstable& e) {  // named by its file where the command knows it
+      err << "poise " << c.words << ": " << e.what() << "\n";
+      return kTaskFailed;
     } catch (const std::exception& e) {
       err << "poise " << c.words << ": failed: " << e.what() << "\n";
       return kTaskFailed;

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "poise/robustness.h"
+
 namespace poise::cli {
 
 /// Bad usage (unknown option, missing value, wrong number): exit code 2, message on stderr.
@@ -141,5 +143,15 @@ class OptionTable {
   };
   std::vector<Row> rows_;
 };
+
+/// f(), with a SceneUnstable it throws named by the scene's file (main prints it, exit 1)
+template <class F>
+decltype(auto) namingScene(const std::string& file, F&& f) {
+  try {
+    return f();
+  } catch (const SceneUnstable& e) {
+    throw SceneUnstable(file + ": " + e.what());
+  }
+}
 
 }  // namespace poise::cli

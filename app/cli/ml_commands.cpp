@@ -678,7 +678,8 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
   ModelRun run = loadModelRun(cl, sceneFile, objectFile, modelFile, po, so.threads, err, "sample");
   const ml::DiffusionModel& model = run.model;
   const auto tField = Clock::now();
-  const PlacementProblem problem(run.scene, run.object, po);  // the clouds and the scene's robustness field
+  // the clouds and the scene's robustness field
+  const PlacementProblem problem = namingScene(sceneFile, [&] { return PlacementProblem(run.scene, run.object, po); });
   const double fieldSeconds = secondsSince(tField);
   ml::ProposalOptions options;
   options.sampling = so;
@@ -833,7 +834,8 @@ int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostre
   eo.validity = run.validity;
   eo.settle = settleOptions(cl);
   TerminalProgress progress(err);
-  const std::vector<ml::VariationResult> results = ml::evaluateModel(run.scene, run.object, model, eo, progress);
+  const std::vector<ml::VariationResult> results =
+      namingScene(sceneFile, [&] { return ml::evaluateModel(run.scene, run.object, model, eo, progress); });
   progress.finish();
   const std::optional<SettleOptions>& settle = eo.settle;
   const Tally guided = tally(results, &ml::VariationResult::guided);

@@ -112,7 +112,7 @@ int plan(const std::vector<std::string>& args, std::ostream& out, std::ostream& 
   {
     TerminalProgress progress(err);
     try {
-      made.emplace(scene.scene, objectSpec, options, &progress);
+      namingScene(sceneFile, [&] { made.emplace(scene.scene, objectSpec, options, &progress); });
     } catch (const Cancelled&) {
       progress.finish();
       err << "plan: stopped; nothing was written\n";

@@ -101,6 +101,38 @@ class TestCliPlanner : public QObject {
     QCOMPARE(fileBytes(out), QByteArray("previous result\n"));
   }
 
+  // a scene that does not stand on its own (the Table's top lifted 0.5 m off its legs) is named by its file
+  // in plan and dataset: exit 1, nothing written
+  void anUnstableSceneIsNamedByItsFile() {
+    QTemporaryDir dir;
+    QFile in(QString(POISE_SOURCE_DIR) + "/scenes/table.json");
+    QVERIFY(in.open(QIODevice::ReadOnly));
+    QJsonObject scene = QJsonDocument::fromJson(in.readAll()).object();
+    QJsonArray bodies = scene["bodies"].toArray();
+    QJsonObject top = bodies[3].toObject(), pose = top["pose"].toObject();
+    QCOMPARE(top["name"].toString(), QString("top"));
+    QJsonArray position = pose["position"].toArray();
+    position[2] = position[2].toDouble() + 0.5;
+    pose["position"] = position;
+    top["pose"] = pose;
+    bodies[3] = top;
+    scene["bodies"] = bodies;
+    const QString file = dir.filePath("lifted.json"), out = dir.filePath("placement.json");
+    QFile f(file);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write(QJsonDocument(scene).toJson());
+    f.close();
+    const QString said = ": " + file + ": the scene does not stand on its own (top cannot be balanced); nothing can be placed on it\n";
+    Run r = runPoise({"plan", file, "--object", "scenes/objects/cube.json", "--out", out});
+    QCOMPARE(r.code, 1);
+    QVERIFY2(r.err.endsWith("poise plan" + said), qPrintable(r.err));
+    QVERIFY(!QFileInfo::exists(out));
+    r = runPoise({"dataset", "--scenes", file, "--object", "scenes/objects/cube.json", "--per-scene", "2", "--out",
+                  dir.filePath("data")});
+    QCOMPARE(r.code, 1);
+    QVERIFY2(r.err.endsWith("poise dataset" + said), qPrintable(r.err));
+  }
+
   void datasetIsByteIdenticalWhateverTheSharding() {
     QTemporaryDir dir;
     const QString whole = dir.filePath("whole"), a = dir.filePath("a"), b = dir.filePath("b"), merged = dir.filePath("m");

@@ -20,6 +20,7 @@
 #include "poise/file_io.h"
 #include "poise/scene_io.h"
 #include "poise/random.h"
+#include "poise/robustness.h"
 #include "poise/version.h"
 
 namespace poise {
@@ -41,6 +42,15 @@ struct SceneEntry {
   std::string name, file, hash;
   SceneSpec spec;
 };
+
+// the scene's planner; a scene that does not stand on its own is named by its file
+std::unique_ptr<Planner> plannerOf(const SceneEntry& e, const ObjectSpec& object, const PlannerOptions& options) {
+  try {
+    return std::make_unique<Planner>(e.spec, object, options);
+  } catch (const SceneUnstable& u) {
+    throw SceneUnstable(e.file + ": " + u.what());
+  }
+}
 
 struct Inputs {
   std::vector<SceneEntry> scenes;
@@ -302,7 +312,7 @@ void finalize(const DatasetConfig& c, const Inputs& in, const std::string& outDi
   Json scenes = Json::array();
   for (std::size_t s = 0; s < in.scenes.size(); ++s) {
     const SceneEntry& e = in.scenes[s];
-    if (!planners[s]) planners[s] = std::make_unique<Planner>(e.spec, in.object, c.planner);
+    if (!planners[s]) planners[s] = plannerOf(e, in.object, c.planner);
     const std::string dir = outDir + "/scenes/" + e.name;
     fs::create_directories(dir);
     saveScene(e.spec, dir + "/scene.json");
@@ -381,7 +391,7 @@ DatasetRunSummary generateDataset(const DatasetConfig& config, const std::string
   for (const Unit* u : todo) {
     if (!planners[u->scene]) {
       progress.report(0.0, "robustness field of " + in.scenes[u->scene].name);
-      planners[u->scene] = std::make_unique<Planner>(in.scenes[u->scene].spec, in.object, config.planner);
+      planners[u->scene] = plannerOf(in.scenes[u->scene], in.object, config.planner);
     }
   }
   std::atomic<std::size_t> nextUnit{0}, placementsDone{0};
