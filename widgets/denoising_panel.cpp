@@ -75,6 +75,12 @@ DenoisingPanel::DenoisingPanel(app::SceneDocument* document, QUndoStack* undoSta
   modelInfo_->setObjectName(QStringLiteral("denoiseModel"));
   modelInfo_->setWordWrap(true);
   layout->addWidget(modelInfo_);
+  mismatch_ = new QLabel(this);
+  mismatch_->setObjectName(QStringLiteral("denoiseMismatch"));
+  mismatch_->setWordWrap(true);
+  mismatch_->setStyleSheet(QStringLiteral("color: #b35900"));
+  mismatch_->hide();
+  layout->addWidget(mismatch_);
 
   layout->addLayout(createSamplingForm());
   createRunControls(layout);
@@ -631,6 +637,10 @@ void DenoisingPanel::syncStepToObject() {
 void DenoisingPanel::refresh() {
   syncStepToObject();
   const bool haveObject = document_->scene().object.has_value();
+  // a model places the object it was trained with
+  const std::string mismatch = model_ && haveObject ? ml::objectMismatch(model_->metadata(), document_->scene().object->name) : "";
+  mismatch_->setText(tr("Warning: this model %1.").arg(QString::fromStdString(mismatch)));
+  mismatch_->setVisible(!mismatch.empty());
   sample_->setEnabled(model_ && haveObject && !job_);
   sample_->setToolTip(!model_ ? tr("Load a model first") : !haveObject ? tr("Load an object to place first") : QString());
   sample_->setText(job_ ? tr("Sampling…") : tr("Sample"));

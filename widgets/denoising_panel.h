@@ -139,6 +139,7 @@ class DenoisingPanel : public QWidget {
 
   QPushButton* load_;
   QLabel* modelInfo_;
+  QLabel* mismatch_;
   QSpinBox* count_;
   QSpinBox* steps_;
   QSpinBox* seed_;

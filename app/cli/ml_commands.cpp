@@ -427,12 +427,9 @@ ModelRun loadModelRun(const CommandLine& cl, const std::string& sceneFile, const
   applyDevice(model, cl);
   requireSteps(model, cl, modelFile);
   // a model places the object it was trained with; another one's placements mean nothing
-  const std::string& trained = model.metadata().objectName;
-  const std::string& placing = object.scene.bodies.front().name;
-  if (!trained.empty() && trained != placing) {
-    err << command << ": warning: " << modelFile << " was trained to place \"" << trained
-              << "\", not \"" << placing << "\"; its placements of another object are not meaningful (--object "
-              << trained << ")\n";
+  const std::string mismatch = ml::objectMismatch(model.metadata(), object.scene.bodies.front().name);
+  if (!mismatch.empty()) {
+    err << command << ": warning: " << modelFile << " " << mismatch << " (--object " << model.metadata().objectName << ")\n";
   }
   return {scene.scene, ObjectSpec{object.scene.bodies.front(), object.scene.baseDirectory}, std::move(model),
           po.validity(ValidityOptions{}.robustnessPoints, threads)};

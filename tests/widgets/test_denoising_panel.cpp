@@ -137,6 +137,23 @@ class TestDenoisingPanel : public QObject {
     QVERIFY(!undo.canRedo());
   }
 
+  // a model trained on another object than the one to place says so (the plate's model, the cube)
+  void warnsOfAModelForAnotherObject() {
+    TableWithModel fixture;
+    QVERIFY(fixture.ready);
+    auto& [document, undo, panel, ready] = fixture;
+    auto* warning = panel.findChild<QLabel*>(QStringLiteral("denoiseMismatch"));
+    QVERIFY(warning->isHidden());  // all.pt does not say which object it placed
+    QVERIFY(panel.loadModel(QString::fromStdString(test::sourcePath("models/plate-table-out.pt"))));
+    QVERIFY(!warning->isHidden());
+    QCOMPARE(warning->text(), QString("Warning: this model was trained to place \"plate\", not \"cube\"; its placements of "
+                                      "another object are not meaningful."));
+    const auto plate = loadObject(test::sourcePath("scenes/objects/plate.json"));
+    QVERIFY(plate.ok());
+    document.setScene(app::withObject(document.scene(), plate.value->body));
+    QVERIFY(warning->isHidden());
+  }
+
   // the sampler's steps: only with guidance on the estimate, and then the library's setting, candidate for
   // candidate the core sampler's
   void samplerStepsAreTheLibrarysSetting() {

@@ -77,6 +77,12 @@ SceneInput sceneInputFrom(const PlacementProblem& problem) {
   return input;
 }
 
+std::string objectMismatch(const ModelMetadata& model, const std::string& objectName) {
+  if (model.objectName.empty() || model.objectName == objectName) return "";
+  return "was trained to place \"" + model.objectName + "\", not \"" + objectName +
+         "\"; its placements of another object are not meaningful";
+}
+
 TrainingSet trainingSet(const Dataset& data, const std::string& excludedScene) {
   TrainingSet set;
   double sumSquares = 0;

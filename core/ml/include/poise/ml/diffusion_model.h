@@ -49,6 +49,10 @@ struct ModelMetadata {
   double finalLoss = 0;
 };
 
+/// Why a model's placements of the object named `objectName` mean nothing — "was trained to place "cube",
+/// not "plate"; …" — or "" when it was trained on that object or its file does not say which.
+std::string objectMismatch(const ModelMetadata& model, const std::string& objectName);
+
 /// One training example: the scene cloud (world frame) with normals, the object cloud (frame O), X_WO.
 struct TrainingExample {
   const std::vector<Eigen::Vector3d>* scenePoints = nullptr;
