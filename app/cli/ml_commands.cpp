@@ -348,7 +348,9 @@ ml::GuidanceOptions guidanceOptions(const CommandLine& cl) {
   return g;
 }
 
-double gammaOption(const CommandLine& cl) { return cl.real("guidance", cl.flag("sampler-steps") ? 0.03 : 0.1, 0.0, 1e6); }
+double gammaOption(const CommandLine& cl) {
+  return cl.real("guidance", cl.flag("sampler-steps") ? ml::kSamplerStepsGuidance : 0.1, 0.0, 1e6);
+}
 
 // the guidance options' help rows, shared by `sample`, `evaluate` and `reproduce`
 std::vector<OptionSpec> guidanceRows() {
@@ -467,7 +469,8 @@ namespace {
 Json serveSample(const Json& r, const PlacementProblem& problem, const PlannerOptions& po) {
   requestFields(r, {"id", "command", "scene", "object", "model", "count", "steps", "seed", "guidance", "guidance_every",
                     "guide_on", "penetration_weight", "lateral_weight", "lateral_sigma", "contact_step", "contact_gate",
-                    "level_step", "support_step", "support_margin", "drop_gate", "load_step", "load_margin", "sampler_steps", "settle", "robustness_points", "threads"});
+                    "level_step", "support_step", "support_margin", "drop_gate", "load_step", "load_margin",
+                    "sampler_steps", "settle", "robustness_points", "threads"});
   const auto integer = [&r](const char* key, long long fallback, long long lo, long long hi) {
     return requestInteger(r, key, fallback, lo, hi);
   };
@@ -497,7 +500,7 @@ Json serveSample(const Json& r, const PlacementProblem& problem, const PlannerOp
   }
   const bool preset = r.value("sampler_steps", false);
   const ml::GuidanceOptions base = preset ? ml::withSamplerSteps({}) : ml::GuidanceOptions{};
-  so.guidance = real("guidance", preset ? 0.03 : 0.1, 0, 1e6);
+  so.guidance = real("guidance", preset ? ml::kSamplerStepsGuidance : 0.1, 0, 1e6);
   so.guidanceEvery = static_cast<int>(integer("guidance_every", 2, 1, 100000));
   so.threads = static_cast<int>(integer("threads", 2, 1, 256));
   so.guideCleanEstimate = preset;

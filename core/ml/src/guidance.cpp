@@ -36,9 +36,6 @@ double planeDistance(const ConvexPlanes& body, const Eigen::Vector3d& q, double 
   return sd;
 }
 
-// cos of the largest angle between a support face's outward normal and +z (the contact and support steps)
-constexpr double kUpward = 0.7;
-
 // is q outside a face plane of the body other than `face` (over an edge or a corner, not over the face)
 bool outsideAnother(const ConvexPlanes& body, const Eigen::Vector3d& q, std::size_t face) {
   for (std::size_t f = 0; f < body.normals.size(); ++f) {
@@ -62,7 +59,7 @@ double dropDistance(const ConvexPlanes& body, const Eigen::Vector3d& q) {
       return std::numeric_limits<double>::infinity();  // a vertical face q is outside of
     }
   }
-  if (entry == body.normals.size() || enter > exit || body.normals[entry].z() < kUpward) {
+  if (entry == body.normals.size() || enter > exit || body.normals[entry].z() < kUpwardCos) {
     return std::numeric_limits<double>::infinity();
   }
   return enter;
@@ -326,10 +323,10 @@ double GuidanceLoss::supportGap(const Eigen::Matrix3d& R, const Eigen::Vector3d&
         g = -std::numeric_limits<double>::infinity();
         for (std::size_t f = 0; f < body.normals.size(); ++f) {
           const double v = body.normals[f].dot(q) - body.offsets[f];
-          if (body.normals[f].z() >= kUpward && v > g) g = v, n = body.normals[f];
+          if (body.normals[f].z() >= kUpwardCos && v > g) g = v, n = body.normals[f];
         }
         if (g < -gate) continue;
-      } else if (n.z() < kUpward || outsideAnother(body, q, face)) {
+      } else if (n.z() < kUpwardCos || outsideAnother(body, q, face)) {
         continue;  // beside the body, or over an edge or corner of it rather than its face
       }
       if (g < gap) gap = g, normal = n;
@@ -371,11 +368,13 @@ Eigen::Matrix3d GuidanceLoss::levelTurn(const Vector9d& x) const {
   }
   const double angle = std::acos(std::clamp(facing, -1.0, 1.0));
   const Eigen::Vector3d axis = m.cross(-normal);
-  if (!(angle > 0) || angle > options_.levelMaxDegrees * M_PI / 180 || axis.norm() == 0) return Eigen::Matrix3d::Identity();
+  if (!(angle > 0) || angle > options_.levelMaxDegrees * M_PI / 180 || axis.norm() == 0) {
+    return Eigen::Matrix3d::Identity();
+  }
   return Eigen::AngleAxisd(options_.levelStep * angle, axis.normalized()).toRotationMatrix();
 }
 
-void GuidanceLoss::feet(const Vector9d& x, std::vector<Eigen::Vector2d>& at, std::vector<int>& solid) const {
+Eigen::Vector2d GuidanceLoss::feet(const Vector9d& x, std::vector<Eigen::Vector2d>& at, std::vector<int>& solid) const {
   const Eigen::Matrix3d R = gramSchmidt(x.segment<3>(3), x.segment<3>(6));
   const Eigen::Vector3d t = x.head<3>();
   at.clear();
@@ -387,7 +386,7 @@ void GuidanceLoss::feet(const Vector9d& x, std::vector<Eigen::Vector2d>& at, std
       std::size_t face = 0;
       const double sd = planeDistance(body, q, options_.supportBand, face);
       if (body.normals.empty() || sd > options_.supportBand || sd < -options_.contactGate ||
-          body.normals[face].z() < kUpward) {
+          body.normals[face].z() < kUpwardCos) {
         continue;
       }
       at.push_back(q.head<2>());
@@ -395,16 +394,15 @@ void GuidanceLoss::feet(const Vector9d& x, std::vector<Eigen::Vector2d>& at, std
       break;
     }
   }
+  return (R * objectCom_O_ + t).head<2>();
 }
 
 Eigen::Vector3d GuidanceLoss::supportMove(const Vector9d& x) const {
   if (options_.supportStep <= 0) return Eigen::Vector3d::Zero();
   std::vector<Eigen::Vector2d> at;
   std::vector<int> solid;
-  feet(x, at, solid);
+  const Eigen::Vector2d com = feet(x, at, solid);
   if (at.empty()) return Eigen::Vector3d::Zero();
-  const Eigen::Matrix3d R = gramSchmidt(x.segment<3>(3), x.segment<3>(6));
-  const Eigen::Vector2d com = (R * objectCom_O_ + x.head<3>()).head<2>();
   const std::optional<Eigen::Vector2d> target = marginTarget(convexHull2d(std::move(at)), com, options_.supportMargin);
   if (!target) return Eigen::Vector3d::Zero();
   const Eigen::Vector2d move = *target - com;
@@ -412,37 +410,34 @@ Eigen::Vector3d GuidanceLoss::supportMove(const Vector9d& x) const {
   return options_.supportStep * Eigen::Vector3d(move.x(), move.y(), 0);
 }
 
-// The body most of the feet rest on, then the bodies under it while each rests on one: the first whose load with the object has its centre of mass c less than the margin inside its support moves the
-// object by (c* − c)(M + m_O)/m_O, c* the point the margin inside
+// The body most of the feet rest on, then the bodies under it while each rests on one (as LoadBody's chain):
+// the first whose load with the object has its centre of mass c less than the margin inside its support moves
+// the object by (c* − c)(M + m_O)/m_O, c* the point the margin inside
 Eigen::Vector3d GuidanceLoss::loadMove(const Vector9d& x) const {
   if (options_.loadStep <= 0 || !(loads_.objectMass > 0)) return Eigen::Vector3d::Zero();
   std::vector<Eigen::Vector2d> at;
   std::vector<int> solid;
-  feet(x, at, solid);
+  const Eigen::Vector2d com = feet(x, at, solid);
   std::vector<int> count(loads_.bodies.size(), 0);
-  for (int s : solid) {
-    if (static_cast<std::size_t>(s) < loads_.solidBody.size()) ++count[static_cast<std::size_t>(loads_.solidBody[static_cast<std::size_t>(s)])];
+  for (const auto s : solid) {
+    const auto su = static_cast<std::size_t>(s);
+    if (su < loads_.solidBody.size()) ++count[static_cast<std::size_t>(loads_.solidBody[su])];
   }
   const auto top = std::max_element(count.begin(), count.end());
   if (top == count.end() || *top == 0) return Eigen::Vector3d::Zero();
-  const Eigen::Matrix3d R = gramSchmidt(x.segment<3>(3), x.segment<3>(6));
-  const Eigen::Vector2d com = (R * objectCom_O_ + x.head<3>()).head<2>();
   const double mO = loads_.objectMass;
-  std::vector<int> queue{static_cast<int>(top - count.begin())};
-  std::vector<char> seen(loads_.bodies.size(), 0);
-  for (std::size_t i = 0; i < queue.size(); ++i) {
-    const LoadBody& b = loads_.bodies[static_cast<std::size_t>(queue[i])];
-    if (b.fixed || b.support.empty()) continue;
+  const std::size_t n = loads_.bodies.size();
+  for (auto k = static_cast<std::size_t>(top - count.begin()), links = std::size_t{0}; links <= n; ++links) {
+    const LoadBody& b = loads_.bodies[k];
+    if (b.fixed || b.support.empty()) break;
     const double M = b.loadMass + mO;
     const Eigen::Vector2d c = (b.loadMass * b.loadCom_W.head<2>() + mO * com) / M;
     if (const auto target = marginTarget(b.support, c, options_.loadMargin)) {
       const Eigen::Vector2d move = (*target - c) * (M / mO);
       return options_.loadStep * Eigen::Vector3d(move.x(), move.y(), 0);
     }
-    if (b.supporters.size() == 1 && !seen[static_cast<std::size_t>(b.supporters.front())]) {
-      seen[static_cast<std::size_t>(b.supporters.front())] = 1;
-      queue.push_back(b.supporters.front());
-    }
+    if (b.supporters.size() != 1) break;
+    k = static_cast<std::size_t>(b.supporters.front());
   }
   return Eigen::Vector3d::Zero();
 }

@@ -24,7 +24,7 @@ LoadPaths loadPathsOf(const StaticsModel& model, double objectMass) {
     for (const auto& c : f.points) normal += c.n_W;
     if (f.points.empty() || normal.norm() == 0) continue;
     const double up = normal.normalized().z();
-    if (std::abs(up) < 0.7) continue;
+    if (std::abs(up) < kUpwardCos) continue;
     const int below = up > 0 ? f.a : f.b, above = up > 0 ? f.b : f.a;
     paths.bodies[static_cast<std::size_t>(above)].supporters.push_back(below);
     for (const auto& c : f.points) contacts[static_cast<std::size_t>(above)].push_back(c.p_W.head<2>());

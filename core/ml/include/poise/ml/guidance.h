@@ -67,6 +67,12 @@ struct GuidanceOptions {
   double loadMargin = 0.1;  ///< m
 };
 
+/// cos of the largest angle between a support face's outward normal (or a contact's normal) and +z: what the
+/// contact, drop, support and load steps count as resting on something below
+inline constexpr double kUpwardCos = 0.7;
+/// γ of the sampler's steps' setting (withSamplerSteps), on the estimate
+inline constexpr double kSamplerStepsGuidance = 0.03;
+
 /// `o` with every term and step beyond the paper switched on at the setting the reproduction report of the
 /// sampler's steps uses: the penetration term (10), the lateral pull (30, 0.5 m), the contact step (1, gate
 /// 0.2 m, drop 3 m), the level, support and load steps (1 each); meant for guidance on the estimate, γ 0.03
@@ -151,8 +157,9 @@ class GuidanceLoss {
   void prepareLateral();
   // the gap to the support below (the contact step's g; +inf if none lies within the gate) and its face normal
   double supportGap(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, Eigen::Vector3d& normal) const;
-  // the object's feet at x (see supportStep), seen along gravity, and the solid each rests on
-  void feet(const Vector9d& x, std::vector<Eigen::Vector2d>& at, std::vector<int>& solid) const;
+  // the object's feet at x (see supportStep), seen along gravity, and the solid each rests on; returns the
+  // object's centre of mass seen along gravity
+  Eigen::Vector2d feet(const Vector9d& x, std::vector<Eigen::Vector2d>& at, std::vector<int>& solid) const;
   // J of the pair sum, penetration and lateral terms at x, with dJ/dR and dJ/dt; `shares` (scene-sized)
   // collects each scene point's share of the pair sum
   double pairSum(const Vector9d& x, Eigen::Matrix3d& gR, Eigen::Vector3d& gt, std::vector<double>* shares) const;
