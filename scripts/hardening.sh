@@ -33,7 +33,8 @@ labels="core|app|cli"
 # only what runs here: the binary, the suites of those labels and the fuzz targets
 mapfile -t suites < <(ctest --test-dir "$build" -N -L "$labels" | sed -n 's/^ *Test *#[0-9]*: *//p')
 start=$SECONDS
-cmake --build "$build" -j2 --target poise "${suites[@]}" fuzz_scene fuzz_cloud fuzz_mesh fuzz_dataset fuzz_model
+targets=(fuzz_scene fuzz_cloud fuzz_mesh fuzz_dataset fuzz_model fuzz_serve fuzz_lines fuzz_placement)
+cmake --build "$build" -j2 --target poise "${suites[@]}" "${targets[@]}"
 echo "hardening: sanitizer build done in $((SECONDS - start)) s"
 
 # every report is fatal; leaks in third-party libraries that Poise cannot fix are listed in fuzz/lsan.supp
@@ -50,7 +51,7 @@ fi
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 seeds=$work/seeds
-mkdir -p "$seeds"/{scene,cloud,mesh,dataset,model}
+mkdir -p "$seeds"/{scene,cloud,mesh,dataset,model,serve,lines,placement}
 poise=$build/poise
 # prefix writes file $2 to $3 with the selector byte $1 in front (the targets' first byte picks a format)
 prefix() { { printf "\\x$1"; cat "$2"; } > "$3"; }
@@ -73,6 +74,27 @@ export POISE_FUZZ_DATASET=$work/dataset
 prefix 00 "$work/dataset/manifest.json" "$seeds/dataset/manifest"
 prefix 01 "$work/dataset/config.json" "$seeds/dataset/config"
 for u in "$work"/dataset/units/*.jsonl; do prefix 02 "$u" "$seeds/dataset/$(basename "$u")"; done
+# serve: request lines over the target's scratch folder (table.json, cube.json, bracket.json, bad.json)
+cat > "$seeds/serve/requests" <<'REQUESTS'
+{"id":1,"command":"ping"}
+{"id":2,"command":"validate","scene":"table.json","object":"cube.json","pose":[0,0,2.93,0,0,0,1]}
+{"id":3,"command":"robustness","scene":"table.json","point":[0,0,2.3],"direction":[0,0,-1]}
+{"id":4,"command":"validate","scene":"table.json","object":"bracket.json","pose":{"position":[0,0,3],"quaternion":[0,0,0,1]},"robustness_points":16,"seed":3}
+{"id":5,"command":"robustness","scene":"bad.json","point":[0,0,2.3],"direction":[0,0,-1]}
+REQUESTS
+printf '%s\n' '{"id":"p","command":"plan","scene":"table.json","object":"cube.json","seed":2}' > "$seeds/serve/plan"
+printf '%s\n' '{"command":"validate","scene":"missing.json","object":"cube.json","pose":[0,0,1,0,0,0,1]}' '[1,2' > "$seeds/serve/errors"
+# --poses and --queries lines (first byte 00 / 01)
+{ printf '\x00'; printf '%s\n' '[0,0,2.93,0,0,0,1]' '{"position":[1,0,3],"quaternion":[0,0,0.7071,0.7071]}' \
+    '{"pose":{"position":[0,0,1],"rpy_deg":[0,0,90]}}' '[0,0,1,0,0,0,0]'; } > "$seeds/lines/poses"
+{ printf '\x01'; printf '%s\n' '[0,0,2.3,0,0,-1]' '{"point":[0.5,0,2.3],"direction":[1,0,0]}' '[0,0,0,0,0,0]'; } > "$seeds/lines/queries"
+# --placement files: a pose, plan's output, a sample output's shape (first byte: the candidate, 00 = best)
+"$poise" --no-gui plan scenes/table.json --object scenes/objects/cube.json --seed 1 --scene-points 128 \
+  --object-points 128 --out "$work/plan.json" > /dev/null 2>&1
+prefix 00 "$work/plan.json" "$seeds/placement/plan"
+printf '\x02{"candidates":[{"pose":{"position":[0,0,2.93],"quaternion":[0,0,0,1]}},{"pose":[1,0,2.93,0,0,0,1]}],"best":1}' \
+  > "$seeds/placement/sample"
+printf '\x00{"position":[0,0,2.93],"quaternion":[0,0,0,1]}' > "$seeds/placement/pose"
 prefix 00 models/all.pt "$seeds/model/model"
 prefix 01 models/all.pt "$seeds/model/as-checkpoint"
 
@@ -103,4 +125,7 @@ fuzz fuzz_cloud 20000 65536
 fuzz fuzz_mesh 10000 65536
 fuzz fuzz_dataset 3000 65536
 fuzz fuzz_model 600 7000000
+fuzz fuzz_serve 1500 16384
+fuzz fuzz_lines 50000 16384
+fuzz fuzz_placement 50000 16384
 printf 'hardening: %s\n' "${summary[@]}"

@@ -1,6 +1,7 @@
 #include "cli/cli.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <functional>
 #include <map>
 
@@ -8,6 +9,7 @@
 #include "cli/commands.h"
 #include "cli/terminal_progress.h"
 #include "poise/diagnostics.h"
+#include "poise/file_io.h"
 #include "poise/limits.h"
 #include "poise/version.h"
 
@@ -51,6 +53,19 @@ const std::vector<Command>& commands() {
 }
 
 bool listed(const Command& c) { return POISE_HAVE_ML || !c.model; }
+
+// an exception's text as one line for the user: LibTorch's C++ stack trace cut, its allocation failure
+// named as what it is
+std::string failureText(std::string text) {
+  if (const auto cut = text.find("\nException raised from"); cut != std::string::npos) text.resize(cut);
+  const std::string allocation = "can't allocate memory: you tried to allocate ";
+  if (const auto at = text.find(allocation); at != std::string::npos) {
+    const double bytes = std::strtod(text.c_str() + at + allocation.size(), nullptr);
+    return "not enough memory: LibTorch could not allocate " + sizeText(bytes) +
+           " (Cannot allocate memory); lower --count or the number of points";
+  }
+  return text;
+}
 
 }  // namespace
 
@@ -122,6 +137,7 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     const std::string given = n == 1 ? argv[0] : argv[0] + " " + argv[1];
     if (given != c.words) continue;
     const std::vector<std::string> rest(argv.begin() + static_cast<long>(n), argv.end());
+    const InputScope inputs;  // what the command reads, it never writes (poise/file_io.h)
     try {
       return c.run(rest, out, err);
     } catch (const UsageError& e) {
@@ -134,7 +150,7 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
       err << "poise " << c.words << ": " << e.what() << "\n";
       return kTaskFailed;
     } catch (const std::exception& e) {
-      err << "poise " << c.words << ": failed: " << e.what() << "\n";
+      err << "poise " << c.words << ": failed: " << failureText(e.what()) << "\n";
       return kTaskFailed;
     }
   }

@@ -65,6 +65,11 @@ bool CommandLine::parse(const std::vector<std::string>& args) {
           if (i + 1 >= args.size()) throw UsageError("option --" + name + " needs a value " + spec->valueName);
           value = args[++i];
         }
+        // no option takes a list by repetition: a second value would silently replace the first
+        if (const auto it = values_.find(name); it != values_.end()) {
+          throw UsageError("option --" + name + " given twice (\"" + it->second + "\", then \"" + value +
+                           "\"); give it once");
+        }
         values_[name] = value;
       }
     } else {

@@ -1,8 +1,11 @@
 #include "cli/json_input.h"
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <vector>
+
+#include "poise/diagnostics.h"
 
 namespace poise::cli {
 namespace {
@@ -22,12 +25,18 @@ std::vector<double> numbers(const Json& a, std::size_t n, const std::string& nam
 }  // namespace
 
 Eigen::Quaterniond unitQuaternion(double x, double y, double z, double w, const std::string& what) {
-  Eigen::Quaterniond q(w, x, y, z);
-  if (!(q.coeffs().stableNorm() >= 1e-6)) {
-    throw std::invalid_argument(what + ": the quaternion (qx, qy, qz, qw) must not be zero; identity is 0,0,0,1");
+  if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z) || !std::isfinite(w)) {
+    throw std::invalid_argument(what + ": the quaternion (qx, qy, qz, qw) must be finite numbers; identity is 0,0,0,1");
   }
-  q.coeffs() = q.coeffs().stableNormalized();
-  return q;
+  const QuaternionNorm q = normalizeQuaternion(x, y, z, w);
+  if (q.norm == 0) throw std::invalid_argument(what + ": the quaternion (qx, qy, qz, qw) is zero, no rotation; identity is 0,0,0,1");
+  if (q.norm < 1e-6) {
+    char norm[32];
+    std::snprintf(norm, sizeof norm, "%g", q.norm);
+    throw std::invalid_argument(what + ": the quaternion (qx, qy, qz, qw) has norm " + norm +
+                                ", too near zero to be a rotation; give a unit quaternion (identity is 0,0,0,1)");
+  }
+  return q.unit;
 }
 
 Json parseLine(const std::string& text, const std::string& forms) {
@@ -85,10 +94,9 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> queryFromJson(const Json& j) {
   } else {
     throw std::invalid_argument("expected [x, y, z, dx, dy, dz] or an object with \"point\" and \"direction\"");
   }
-  Eigen::Vector3d e(v[3], v[4], v[5]);
-  if (e.stableNorm() < 1e-12) throw std::invalid_argument("direction: must not be the zero vector");
-  e.stableNormalize();
-  return {Eigen::Vector3d(v[0], v[1], v[2]), e};
+  const DirectionNorm e = normalizeDirection(Eigen::Vector3d(v[3], v[4], v[5]));
+  if (e.norm < 1e-12) throw std::invalid_argument("direction: must not be the zero vector");
+  return {Eigen::Vector3d(v[0], v[1], v[2]), e.unit};
 }
 
 bool boundedLine(std::istream& in, std::string& line, std::size_t limit, bool& tooLong) {
@@ -121,13 +129,48 @@ LineCounts answerLines(std::istream& in, std::size_t limit, const std::string& t
       j = answer(line, number);
       ++counts.answered;
     } catch (const std::exception& e) {  // whatever one line causes is that line's answer
-      j = failure(number, e.what());
+      j = failure(number, jsonErrorText(e.what()));
       ++counts.failed;
     }
     // invalid UTF-8 from a file's bytes quoted in a message is replaced, never a failure of the stream
     out << j.dump(-1, ' ', false, Json::error_handler_t::replace) << "\n" << std::flush;
   }
   return counts;
+}
+
+Pose placementFromText(const std::string& text, const std::string& file, long long candidate) {
+  Json j;
+  try {
+    j = Json::parse(text);
+  } catch (const std::exception&) {
+    throw InputError(file, "is not JSON; --placement expects a pose, plan's or sample's output, or x,y,z,qx,qy,qz,qw "
+                           "(for plan --count's JSON Lines, give one line's file)");
+  }
+  try {
+    if (j.is_object() && j.contains("candidates")) {
+      const Json& list = j["candidates"];
+      if (!list.is_array() || list.empty()) throw std::invalid_argument("\"candidates\" is empty");
+      long long k = candidate;
+      if (k < 0) {
+        if (!j.contains("best") || !j["best"].is_number_integer()) {
+          throw std::invalid_argument("no valid candidate (\"best\" is null); choose one with --candidate K");
+        }
+        k = j["best"].get<long long>();
+        if (k < 0) throw std::invalid_argument("\"best\": " + std::to_string(k) + " is no candidate's index");
+      }
+      if (k >= static_cast<long long>(list.size())) {
+        throw std::invalid_argument("--candidate " + std::to_string(k) + ": the file has " + std::to_string(list.size()) +
+                                    " candidates (0 to " + std::to_string(list.size() - 1) + ")");
+      }
+      return poseFromJson(list[static_cast<std::size_t>(k)]);
+    }
+    if (candidate >= 0) throw std::invalid_argument("--candidate: the file is no sample output (it has no \"candidates\")");
+    return poseFromJson(j);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(file, std::string("--placement: ") + e.what());
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(file, "--placement: " + jsonErrorText(e.what()));
+  }
 }
 
 }  // namespace poise::cli

@@ -23,6 +23,9 @@ Json parseLine(const std::string& text, const std::string& forms);
 /// [x, y, z, qx, qy, qz, qw], or an object with "position" [3] and "quaternion" [4] (other keys ignored: a
 /// dataset's placements.jsonl reads as it is), or an object whose "pose" is such an object
 Pose poseFromJson(Json j);
+/// the pose of simulate's --placement file `file` holding `text`: a pose, plan's output, or sample's output
+/// (its candidate `candidate`, or its best for -1); InputError naming the file otherwise
+Pose placementFromText(const std::string& text, const std::string& file, long long candidate);
 /// [x, y, z, dx, dy, dz] or {"point": [3], "direction": [3]}; the direction normalised, zero refused
 std::pair<Eigen::Vector3d, Eigen::Vector3d> queryFromJson(const Json& j);
 /// one line of at most `limit` bytes (without its newline); a longer one is consumed to its end and flagged

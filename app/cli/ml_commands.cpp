@@ -214,6 +214,9 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
   }
   const bool writer = options.distributed.rank == 0;  // rank 0 writes; the others only compute
 
+  // the outputs' refusals (a file of the dataset, a pipe, a broken link) now, not after the training
+  for (const std::string& path : {outPath, logPath, options.checkpointPath}) checkWritable(path);
+
   ml::ModelMetadata metadata;
   metadata.datasetManifestHash = data.identity;
   metadata.excludedScene = excluded;
@@ -221,6 +224,7 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
   ml::DiffusionModel model = options.resumeFrom.empty()
                                  ? ml::DiffusionModel(modelConfigFrom(cl, set, options.seed))
                                  : ml::DiffusionModel::fromCheckpoint(options.resumeFrom);
+  if (!options.resumeFrom.empty()) releaseInput(options.resumeFrom);  // resuming into its own checkpoint is the rule
   applyDevice(model, cl);
   std::vector<ml::EpochLog> log;
   options.onEpoch = [&](const std::vector<ml::EpochLog>& rows) {  // rank 0 only
@@ -717,17 +721,18 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
                  {"guidance_s", timing.guidance},        {"settle_s", settleSeconds},
                  {"validity_s", validitySeconds},        {"per_batch_s", timing.total + settleSeconds + validitySeconds}};
   if (simulation) j["timing"]["simulation_s"] = simulateSeconds;
-  if (!tracePath.empty()) writeFileAtomically(tracePath, traceJson(trace).dump() + "\n");
   out << j.dump(2) << "\n";
   err << "sample: " << validCount << " of " << proposal.candidates.size() << " candidates valid; "
       << static_cast<int>(std::lround((timing.total + settleSeconds + validitySeconds) * 1000)) << " ms for the batch incl. validity; ";
-  // a failure keeps whatever --out held: the candidates go to stdout only
+  // a failure keeps whatever --out and --trace held: the candidates go to stdout only
   if (validCount == 0) {
-    err << "none valid: the candidates are on stdout, " << outPath << " was not written\n";
+    err << "none valid: the candidates are on stdout, " << outPath
+        << (tracePath.empty() ? std::string(" was") : " and " + tracePath + " were") << " not written\n";
     return kTaskFailed;
   }
+  if (!tracePath.empty()) writeFileAtomically(tracePath, traceJson(trace).dump() + "\n");
   writeFileAtomically(outPath, j.dump(2) + "\n");
-  err << "wrote " << outPath << "\n";
+  err << "wrote " << (tracePath.empty() ? std::string() : tracePath + " and ") << outPath << "\n";
   return kSuccess;
 }
 
@@ -911,6 +916,7 @@ int modelUpgrade(const std::vector<std::string>& args, std::ostream& out, std::o
   // replacing the input in place is this command's purpose (atomically: the old file stays if anything fails)
   const std::string outPath = cl.required("out") == file ? file : cl.output("out");
   const ml::DiffusionModel model = ml::DiffusionModel::load(file, /*allowUnverified=*/true);
+  if (outPath == file) releaseInput(file);
   model.save(outPath);
   err << "wrote " << outPath << " (model format version " << ml::kModelFormatVersion << ")\n";
   return kSuccess;

@@ -5,6 +5,7 @@
 #include <map>
 #include <string>
 
+#include "cli/json_input.h"
 #include "cli/json_output.h"
 #include "poise/planner.h"
 
@@ -20,6 +21,9 @@ std::string requestText(const Json& r, const char* key);
 long long requestInteger(const Json& r, const char* key, long long fallback, long long lo, long long hi);
 double requestReal(const Json& r, const char* key, double fallback, double lo, double hi);
 void requestFields(const Json& r, std::initializer_list<const char*> keys);
+/// serve's request loop: one answer line on `out` for each request line of `in` (parsing, loading and caching
+/// files, every command), until `in` ends; what `serve` runs on stdin, and what the fuzzer drives
+LineCounts serveRequests(std::istream& in, std::ostream& out, const PlannerOptions& planner, int robustnessPoints);
 /// a file's identity for a cache: path, size and modification time (an edited file is loaded again)
 std::string fileSignature(const std::string& path);
 

@@ -202,6 +202,28 @@ std::map<std::string, ServeCommand>& extensions() {
   return m;
 }
 
+LineCounts serveRequests(std::istream& in, std::ostream& out, const PlannerOptions& planner, int robustnessPoints) {
+  Server server(planner, robustnessPoints);
+  Json id = nullptr;  // the current request's, for its answer whether it succeeds or fails
+  return answerLines(
+      in, kLineLimit, "request longer than", out,
+      [&](const std::string& line, std::size_t) {
+        const Json request = parseLine(line, "a JSON object, e.g. {\"command\": \"ping\"}");
+        if (request.is_object() && request.contains("id")) id = request["id"];
+        const auto start = std::chrono::steady_clock::now();
+        Json reply{{"id", id}};
+        reply.update(server.answer(request));
+        reply["time_ms"] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+        id = nullptr;
+        return reply;
+      },
+      [&](std::size_t, const std::string& message) {
+        Json reply{{"id", id}, {"error", message}};
+        id = nullptr;
+        return reply;
+      });
+}
+
 int serve(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   CommandLine cl("serve [statics and planner options]",
                  "Answers JSON-lines requests on stdin, one JSON line each on stdout, in order, until stdin\n"
@@ -219,26 +241,8 @@ int serve(const std::vector<std::string>& args, std::ostream& out, std::ostream&
     if (!POISE_HAVE_ML) throw UsageError("--ml: this build has no diffusion model (it was configured with -DPOISE_BUILD_ML=OFF)");
     return forwardToFull();  // the light front end: poise-full has them
   }
-  Server server(plannerOptionsFrom(cl),
-                static_cast<int>(cl.integer("robustness-points", 0, 0, 65536)));
-  Json id = nullptr;  // the current request's, for its answer whether it succeeds or fails
-  const LineCounts n = answerLines(
-      std::cin, kLineLimit, "request longer than", out,
-      [&](const std::string& line, std::size_t) {
-        const Json request = parseLine(line, "a JSON object, e.g. {\"command\": \"ping\"}");
-        if (request.is_object() && request.contains("id")) id = request["id"];
-        const auto start = std::chrono::steady_clock::now();
-        Json reply{{"id", id}};
-        reply.update(server.answer(request));
-        reply["time_ms"] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-        id = nullptr;
-        return reply;
-      },
-      [&](std::size_t, const std::string& message) {
-        Json reply{{"id", id}, {"error", message}};
-        id = nullptr;
-        return reply;
-      });
+  const LineCounts n = serveRequests(std::cin, out, plannerOptionsFrom(cl),
+                                     static_cast<int>(cl.integer("robustness-points", 0, 0, 65536)));
   err << "serve: " << n.answered << " request(s) answered, " << n.failed << " with an error\n";
   return kSuccess;
 }

@@ -139,38 +139,7 @@ Pose placementFrom(const CommandLine& cl, long long candidate) {
   if (!std::filesystem::exists(value, ec) && value.find(',') != std::string::npos) {
     return poseOption(cl, "placement", "x,y,z,qx,qy,qz,qw (or a plan/sample output or pose file)");
   }
-  const std::string text = readFile(value);
-  Json j;
-  try {
-    j = Json::parse(text);
-  } catch (const std::exception&) {
-    throw InputError(value, "is not JSON; --placement expects a pose, plan's or sample's output, or x,y,z,qx,qy,qz,qw "
-                            "(for plan --count's JSON Lines, give one line's file)");
-  }
-  try {
-    if (j.is_object() && j.contains("candidates")) {
-      const Json& list = j["candidates"];
-      if (!list.is_array() || list.empty()) throw std::invalid_argument("\"candidates\" is empty");
-      long long k = candidate;
-      if (k < 0) {
-        if (!j.contains("best") || !j["best"].is_number_integer()) {
-          throw std::invalid_argument("no valid candidate (\"best\" is null); choose one with --candidate K");
-        }
-        k = j["best"].get<long long>();
-      }
-      if (k >= static_cast<long long>(list.size())) {
-        throw std::invalid_argument("--candidate " + std::to_string(k) + ": the file has " + std::to_string(list.size()) +
-                                    " candidates (0 to " + std::to_string(list.size() - 1) + ")");
-      }
-      return poseFromJson(list[static_cast<std::size_t>(k)]);
-    }
-    if (candidate >= 0) throw std::invalid_argument("--candidate: the file is no sample output (it has no \"candidates\")");
-    return poseFromJson(j);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(value, std::string("--placement: ") + e.what());
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(value, std::string("--placement: ") + e.what());
-  }
+  return placementFromText(readFile(value), value, candidate);
 }
 
 int exportScene(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -253,12 +222,17 @@ int simulate(const std::vector<std::string>& args, std::ostream& out, std::ostre
   for (const auto& [k, v] : details.items()) j[k] = v;
   j["time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   out << j.dump(2) << "\n";
+  const bool settled = r.verdict == sim::SimulationVerdict::Settled;
   if (const auto path = cl.value("out")) {
-    writeFileAtomically(*path, j.dump(2) + "\n");
-    err << "wrote " << *path << "\n";
+    if (settled) {
+      writeFileAtomically(*path, j.dump(2) + "\n");
+      err << "wrote " << *path << "\n";
+    } else {  // exit 1 writes nothing: the report is on stdout
+      err << "simulate: the report is on stdout, " << *path << " was not written\n";
+    }
   }
   err << "simulate: " << r.summary(so) << "\n";
-  return r.verdict == sim::SimulationVerdict::Settled ? kSuccess : kTaskFailed;
+  return settled ? kSuccess : kTaskFailed;
 }
 
 namespace {

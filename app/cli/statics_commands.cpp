@@ -258,10 +258,10 @@ int robustnessAtPoint(const CommandLine& cl, const FrictionPyramid& pyramid, con
   const auto p = cl.numbers("point", 3, "x,y,z");
   const auto d = cl.numbers("direction", 3, "dx,dy,dz");
   const Eigen::Vector3d p_W(p[0], p[1], p[2]);
-  Eigen::Vector3d e_W(d[0], d[1], d[2]);
-  // scaled norms: 1e308,1e308,0 is the direction (1, 1, 0)/√2, not an overflow to 0
-  if (e_W.stableNorm() < 1e-12) throw UsageError("--direction: must not be the zero vector, got \"" + *cl.value("direction") + "\"");
-  e_W.stableNormalize();
+  // scaled norms: 1.7e308,1.7e308,0 is the direction (1, 1, 0)/√2, not an overflow to 0
+  const DirectionNorm direction = normalizeDirection(Eigen::Vector3d(d[0], d[1], d[2]));
+  if (direction.norm < 1e-12) throw UsageError("--direction: must not be the zero vector, got \"" + *cl.value("direction") + "\"");
+  const Eigen::Vector3d e_W = direction.unit;
   const StaticsModel model = compileScene(file);
   const int body = bodyAtPoint(model, p_W, 1e-6);
   if (body < 0) {
@@ -301,9 +301,9 @@ PushField pushFieldFrom(const CommandLine& cl) {
   if (cl.value("direction")) {
     const auto d = cl.numbers("direction", 3, "dx,dy,dz");
     push.kind = PushField::Kind::Fixed;
-    push.direction = {d[0], d[1], d[2]};
-    if (push.direction.stableNorm() < 1e-12) throw UsageError("--direction: must not be the zero vector, got \"" + *cl.value("direction") + "\"");
-    push.direction.stableNormalize();
+    const DirectionNorm direction = normalizeDirection(Eigen::Vector3d(d[0], d[1], d[2]));
+    if (direction.norm < 1e-12) throw UsageError("--direction: must not be the zero vector, got \"" + *cl.value("direction") + "\"");
+    push.direction = direction.unit;
   } else if (cl.value("tilt")) {
     push.kind = PushField::Kind::Tilted;
     push.tiltDegrees = cl.real("tilt", 0, 0, 180, "degrees");

@@ -4,7 +4,8 @@ poise_add_test(NAME test_cli_planner LABEL cli SOURCES test_cli_planner.cpp LIBS
 poise_add_test(NAME test_cli_serve LABEL cli SOURCES test_cli_serve.cpp LIBS Qt6::Core)
 poise_add_test(NAME test_cli_install LABEL cli SOURCES test_cli_install.cpp LIBS Qt6::Core)
 poise_add_test(NAME test_cli_sim LABEL cli SOURCES test_cli_sim.cpp LIBS Qt6::Core)
-set(cli_tests test_cli test_cli_statics test_cli_planner test_cli_serve test_cli_install test_cli_sim)
+poise_add_test(NAME test_cli_hardening LABEL cli SOURCES test_cli_hardening.cpp LIBS Qt6::Core)
+set(cli_tests test_cli test_cli_statics test_cli_planner test_cli_serve test_cli_install test_cli_sim test_cli_hardening)
 if(POISE_BUILD_ML)
   # the model's commands: train, sample, evaluate, reproduce, distributed training
   poise_add_test(NAME test_cli_ml LABEL cli SOURCES test_cli_ml.cpp LIBS Qt6::Core)

@@ -9,6 +9,8 @@
 #include <QProcess>
 #include <QString>
 #include <QStringList>
+#include <linux/capability.h>
+#include <sys/prctl.h>
 
 namespace poise::test {
 
@@ -25,6 +27,13 @@ inline Run runPoise(const QStringList& args, const QString& workDir = QString(PO
   if (!p.waitForFinished(-1)) return {};
   return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -2, QString::fromUtf8(p.readAllStandardOutput()),
           QString::fromUtf8(p.readAllStandardError())};
+}
+
+/// For a child process run as root: gives up the capabilities that bypass file permissions (CAP_DAC_OVERRIDE,
+/// CAP_DAC_READ_SEARCH) from its bounding set, so that a folder's mode applies to it as to anyone
+inline void dropFilePermissionCapabilities() {
+  ::prctl(PR_CAPBSET_DROP, CAP_DAC_OVERRIDE, 0, 0, 0);
+  ::prctl(PR_CAPBSET_DROP, CAP_DAC_READ_SEARCH, 0, 0, 0);
 }
 
 inline QStringList lines(const QString& s) { return s.split('\n', Qt::SkipEmptyParts); }

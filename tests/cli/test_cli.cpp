@@ -4,8 +4,6 @@
 #include <QJsonObject>
 #include <QProcess>
 #include <QtTest>
-#include <linux/capability.h>
-#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
@@ -367,10 +365,7 @@ class TestCli : public QObject {
     QVERIFY(QFile::setPermissions(dir.filePath("ro"), QFile::ReadOwner | QFile::ExeOwner));
     QProcess p;
     p.setWorkingDirectory(POISE_SOURCE_DIR);
-    p.setChildProcessModifier([] {
-      ::prctl(PR_CAPBSET_DROP, CAP_DAC_OVERRIDE, 0, 0, 0);
-      ::prctl(PR_CAPBSET_DROP, CAP_DAC_READ_SEARCH, 0, 0, 0);
-    });
+    p.setChildProcessModifier(dropFilePermissionCapabilities);
     p.start(qEnvironmentVariable("POISE_BINARY"),
             {"--no-gui", "plan", "scenes/table.json", "--object", "scenes/objects/cube.json", "--seed", "1", "--out", out});
     QVERIFY(p.waitForFinished(-1));

@@ -2,11 +2,15 @@
 // Ctrl-C and an exact --resume, sampling with validity, trace and seeds, and the errors a user meets
 // (wrong folder, unknown scene, truncated model, unavailable device, resume with other options).
 #include <QJsonArray>
+#include <QProcess>
 #include <QRegularExpression>
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QTemporaryDir>
 #include <QtTest>
+#include <sys/resource.h>
+#include <sys/stat.h>
+
 #include <cmath>
 #include <csignal>
 #include <functional>
@@ -106,8 +110,12 @@ class TestCliMl : public QObject {
 
   void sampleWritesValidatedCandidates() {
     const QString out = path("s.json"), trace = path("trace.json");
-    const Run r = runPoise(sampleArgs(model_, out, "4") + QStringList{"--trace", trace});
-    QVERIFY2(r.code == 0 || r.code == 1, qPrintable(r.err));  // an untrained model may find nothing valid
+    // the shipped model: 1 of 4 valid for this seed, so --out and --trace are written (exit 1 writes neither)
+    const Run r = runPoise(sampleArgs("all", out, "4") + QStringList{"--trace", trace});
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    QVERIFY2(lines(r.err).last().startsWith("sample: 1 of 4 candidates valid; ") &&
+                 lines(r.err).last().endsWith("; wrote " + trace + " and " + out),
+             qPrintable(r.err));
     const QJsonObject j = QJsonDocument::fromJson(r.out.toUtf8()).object();
     QCOMPARE(jsonFile(out), r.code == 0 ? j : QJsonObject());  // --out only when one is valid
     const QJsonArray c = j["candidates"].toArray();
@@ -352,7 +360,9 @@ class TestCliMl : public QObject {
     QCOMPARE(r.code, 2);
     QVERIFY2(r.err.startsWith("poise sample: --contact-step"), qPrintable(r.err));
     // more steps than the model's diffusion has: an error, not a silent cap that the output would misreport
-    r = runPoise(sampleArgs(model_, path("x.json"), "0") + QStringList{"--steps", "100000"});
+    QStringList manySteps = sampleArgs(model_, path("x.json"), "0");
+    manySteps[manySteps.indexOf("--steps") + 1] = "100000";
+    r = runPoise(manySteps);
     QCOMPARE(r.code, 2);
     QCOMPARE(r.err.trimmed(), "poise sample: --steps 100000: " + model_ +
                                   " was trained with 100 diffusion steps; sample with at most 100");
@@ -425,7 +435,7 @@ class TestCliMl : public QObject {
     QVERIFY(!QFileInfo::exists(path("x.json")));
     // format 2 (no checksum): refused with the conversion to run, which gives a file that samples the same
     const QString old = damaged("old.pt", [&](QByteArray& b) {
-      replace(b, "\"version\":3", "\"version\":2");
+      replace(b, "\"version\":4", "\"version\":2");
       replace(b, "\"weights_fnv1a64\"", "\"weights_unknown\"");
     });
     r = runPoise(sampleArgs(old, path("x.json"), "0"));
@@ -434,15 +444,140 @@ class TestCliMl : public QObject {
                           "--no-gui model upgrade " + old + " --out NEW.pt`\n");
     r = runPoise({"model", "upgrade", old, "--out", old});
     QVERIFY2(r.code == 0, qPrintable(r.err));
-    QCOMPARE(r.err, "wrote " + old + " (model format version 3)\n");
+    QCOMPARE(r.err, "wrote " + old + " (model format version 4)\n");
     r = runPoise({"model", "info", old});
     QVERIFY2(r.code == 0, qPrintable(r.err));
     const QJsonObject info = QJsonDocument::fromJson(r.out.toUtf8()).object();
-    QCOMPARE(info["format_version"].toInt(), 3);
+    QCOMPARE(info["format_version"].toInt(), 4);
     QCOMPARE(info["weights_verified"].toBool(), true);
     QCOMPARE(info["metadata"].toObject()["epochs"].toInt(), 3);
     QCOMPARE(info["config"].toObject()["latent"].toInt(), 1024);
     QCOMPARE(sampled(old, "6"), sampled(model_, "6"));
+    // the header is checked as a whole: a changed value that fits the weights (T = 900 steps) is found
+    const QString steps = damaged("steps.pt", [&](QByteArray& b) { replace(b, "\"time_steps\":100", "\"time_steps\":900"); });
+    r = runPoise({"model", "info", steps});
+    QCOMPARE(r.code, 2);
+    QVERIFY2(QRegularExpression("^" + QRegularExpression::escape(steps) +
+                                ": has a corrupted header \\(checksum [0-9a-f]{16}, the header says [0-9a-f]{16}\\): its "
+                                "configuration or metadata changed; re-train or copy the file again\n$")
+                 .match(r.err)
+                 .hasMatch(),
+             qPrintable(r.err));
+    r = runPoise(sampleArgs(steps, path("x.json"), "0"));
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.startsWith(steps + ": has a corrupted header"), qPrintable(r.err));
+    // format 3 (no header checksum) is converted like format 2
+    const QString three = damaged("three.pt", [&](QByteArray& b) {
+      replace(b, "\"version\":4", "\"version\":3");
+      replace(b, "\"header_fnv1a64\"", "\"header_unknown\"");
+    });
+    r = runPoise({"model", "info", three});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err, three + ": has model format version 3 (a header without a checksum); convert it once with `poise "
+                            "--no-gui model upgrade " + three + " --out NEW.pt`\n");
+    r = runPoise({"model", "upgrade", three, "--out", path("three-upgraded.pt")});
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    QCOMPARE(sampled(path("three-upgraded.pt"), "6"), sampled(model_, "6"));
+  }
+
+  // train refuses, before training, every output inside the dataset it reads, and a pipe: nothing written
+  void trainNeverWritesIntoItsDataset() {
+    const QMap<QString, QByteArray> before = datasetContents(data_);
+    const QStringList outside = QDir(dir_.path()).entryList(QDir::Files);
+    for (const auto& [option, file] : {std::pair<QString, QString>{"--out", "placements.csv"}, {"--log", "manifest.json"},
+                                       {"--log", "config.json"}, {"--checkpoint", "object.ply"}}) {
+      QStringList args{"train", "--data", data_, "--out", path("in.pt"), "--epochs", "1", "--network-points", "64"};
+      if (option == "--out") args[args.indexOf("--out") + 1] = data_ + "/" + file;
+      else args += QStringList{option, data_ + "/" + file};
+      const Run r = runPoise(args);
+      QCOMPARE(r.code, 2);
+      const QString target = data_ + "/" + file;
+      const QString expected = file == "placements.csv"
+                                   ? target + ": cannot write: it is inside " + data_ +
+                                         ", a folder this command reads; writing there would change that input. "
+                                         "Choose another output path.\n"
+                                   : target + ": cannot write: it is an input of this command; writing it would "
+                                              "replace that input. Choose another output path.\n";
+      QCOMPARE(r.err, expected);
+    }
+    QCOMPARE(datasetContents(data_), before);
+    QCOMPARE(QDir(dir_.path()).entryList(QDir::Files), outside);
+    // a pipe as --out is refused before the first epoch: no log, no checkpoint
+    const QString fifo = path("fifo.pt");
+    QVERIFY(::mkfifo(fifo.toLocal8Bit().constData(), 0600) == 0);
+    const Run r = runPoise({"train", "--data", data_, "--out", fifo, "--epochs", "1", "--network-points", "64"});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err, fifo + ": cannot write: it is a pipe; outputs are written to regular files only. Give a file path.\n");
+    QVERIFY(!QFileInfo::exists(fifo + ".log.csv") && !QFileInfo::exists(fifo + ".ckpt"));
+    QVERIFY(QFile::remove(fifo));
+  }
+
+  // a damaged dataset is named in the user's words, never with the JSON library's exception text
+  void damagedDatasetFilesAreNamedPlainly() {
+    QTemporaryDir copy;
+    const QString d = copy.filePath("d");
+    QVERIFY(QDir().mkpath(d));
+    for (const QString& f : QDir(data_).entryList(QDir::Files)) QVERIFY(QFile::copy(data_ + "/" + f, d + "/" + f));
+    QVERIFY(QDir().mkpath(d + "/scenes"));
+    for (const QString& s : QDir(data_ + "/scenes").entryList(QDir::Dirs | QDir::NoDotAndDotDot)) {
+      QVERIFY(QDir().mkpath(d + "/scenes/" + s));
+      for (const QString& f : QDir(data_ + "/scenes/" + s).entryList(QDir::Files)) {
+        QVERIFY(QFile::copy(data_ + "/scenes/" + s + "/" + f, d + "/scenes/" + s + "/" + f));
+      }
+    }
+    const QByteArray manifest = fileBytes(d + "/manifest.json");
+    QFile::remove(d + "/manifest.json");
+    {
+      QFile f(d + "/manifest.json");
+      QVERIFY(f.open(QIODevice::WriteOnly));
+      f.write(manifest.left(40));
+    }
+    Run r = runPoise({"train", "--data", d, "--out", copy.filePath("m.pt"), "--epochs", "1"});
+    QCOMPARE(r.code, 2);
+    QVERIFY2(!r.err.contains("json.exception"), qPrintable(r.err));
+    QVERIFY2(QRegularExpression("^" + QRegularExpression::escape(d) +
+                                "/manifest.json: not valid JSON: syntax error at line \\d+, column \\d+ \\(.+\\); remake "
+                                "the dataset with `poise --no-gui dataset`\n$")
+                 .match(r.err)
+                 .hasMatch(),
+             qPrintable(r.err));
+    QFile::remove(d + "/manifest.json");
+    QVERIFY(QFile::copy(data_ + "/manifest.json", d + "/manifest.json"));
+    QByteArray placements = fileBytes(d + "/placements.jsonl");
+    const int second = placements.indexOf('\n') + 1;
+    placements.replace(second, placements.indexOf('\n', second) - second, "{\"scene\": 5}");
+    QFile::remove(d + "/placements.jsonl");
+    {
+      QFile f(d + "/placements.jsonl");
+      QVERIFY(f.open(QIODevice::WriteOnly));
+      f.write(placements);
+    }
+    r = runPoise({"train", "--data", d, "--out", copy.filePath("m.pt"), "--epochs", "1"});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err, d + "/placements.jsonl: line 2: expected a string, got a number\n");
+  }
+
+  // a batch beyond this machine's memory (--raise-limits lets one ask) is one plain line, no C++ stack
+  // (8 GB of address space for the process stands for a machine without the memory: the first batch tensor fails)
+  void aBatchBeyondMemoryIsOnePlainLine() {
+    QProcess p;
+    p.setWorkingDirectory(POISE_SOURCE_DIR);
+    p.setChildProcessModifier([] {
+      const rlimit memory{8000ull << 20, 8000ull << 20};
+      ::setrlimit(RLIMIT_AS, &memory);
+    });
+    p.start(qEnvironmentVariable("POISE_BINARY"), {"--no-gui", "sample", "table", "--model", "all", "--count", "100000",
+                                                   "--raise-limits", "--out", path("never.json")});
+    QVERIFY(p.waitForFinished(-1));
+    const Run r{p.exitCode(), QString::fromUtf8(p.readAllStandardOutput()), QString::fromUtf8(p.readAllStandardError())};
+    QCOMPARE(r.code, 1);
+    QCOMPARE(lines(r.err).size(), 1);
+    QVERIFY2(QRegularExpression("^poise sample: failed: not enough memory: LibTorch could not allocate [0-9.]+ [kMGT]?B "
+                                "\\(Cannot allocate memory\\); lower --count or the number of points\n$")
+                 .match(r.err)
+                 .hasMatch(),
+             qPrintable(r.err));
+    QVERIFY(!QFileInfo::exists(path("never.json")));
   }
 
   // nothing valid (one denoising step of a 3-epoch model) is exit 1: the old --out is kept, the
@@ -455,9 +590,16 @@ class TestCliMl : public QObject {
     f.close();
     QStringList args = sampleArgs(model_, out, "1");
     args[args.indexOf("--steps") + 1] = "1";
-    const Run r = runPoise(args);
+    Run r = runPoise(args);
     QCOMPARE(r.code, 1);
     QVERIFY2(r.err.endsWith("none valid: the candidates are on stdout, " + out + " was not written\n"), qPrintable(r.err));
+    // nor its trace: exit 1 writes nothing
+    r = runPoise(args + QStringList{"--trace", path("kept-trace.json")});
+    QCOMPARE(r.code, 1);
+    QVERIFY2(r.err.endsWith("none valid: the candidates are on stdout, " + out + " and " + path("kept-trace.json") +
+                            " were not written\n"),
+             qPrintable(r.err));
+    QVERIFY(!QFileInfo::exists(path("kept-trace.json")));
     QCOMPARE(QJsonDocument::fromJson(r.out.toUtf8()).object()["candidates"].toArray().size(), 4);
     QCOMPARE(fileBytes(out), QByteArray("previous result\n"));
   }

@@ -126,7 +126,7 @@ class TestCliServe : public QObject {
         "missing \"command\"",
         "nope.json: cannot read: No such file or directory. Check the path.",
         "unknown field \"colour\" (this command takes id, command, scene, object, pose, robustness_points, seed)",
-        "the pose: the quaternion (qx, qy, qz, qw) must not be zero; identity is 0,0,0,1",
+        "the pose: the quaternion (qx, qy, qz, qw) is zero, no rotation; identity is 0,0,0,1",
         "the pose: expected finite numbers, got \"x\"",
         "missing \"pose\"",
         "seed: expected an integer from 0 to 9007199254740992, got -1",

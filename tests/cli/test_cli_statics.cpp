@@ -272,7 +272,7 @@ class TestCliStatics : public QObject {
     QCOMPARE(j[2]["error"].toString(),
              QString("not JSON; expected [x, y, z, qx, qy, qz, qw] or {\"position\": [...], \"quaternion\": [...]}"));
     QCOMPARE(j[3]["line"].toInt(), 5);
-    QCOMPARE(j[3]["error"].toString(), QString("the pose: the quaternion (qx, qy, qz, qw) must not be zero; identity is 0,0,0,1"));
+    QCOMPARE(j[3]["error"].toString(), QString("the pose: the quaternion (qx, qy, qz, qw) is zero, no rotation; identity is 0,0,0,1"));
     QCOMPARE(j[4]["line"].toInt(), 6);
     QCOMPARE(j[4]["valid"].toBool(), true);  // a "pose" object; its quaternion normalised
     QCOMPARE(j[4]["pose"].toObject()["quaternion"].toArray(), (QJsonArray{0, 0, 0, 1}));
@@ -283,8 +283,8 @@ class TestCliStatics : public QObject {
     QCOMPARE(lines(r.err), (QStringList{
                                QString::fromStdString(file) + ": line 4: not JSON; expected [x, y, z, qx, qy, qz, qw] or "
                                                               "{\"position\": [...], \"quaternion\": [...]}",
-                               QString::fromStdString(file) + ": line 5: the pose: the quaternion (qx, qy, qz, qw) must "
-                                                              "not be zero; identity is 0,0,0,1",
+                               QString::fromStdString(file) + ": line 5: the pose: the quaternion (qx, qy, qz, qw) is "
+                                                              "zero, no rotation; identity is 0,0,0,1",
                                QString::fromStdString(file) + ": line 7: longer than 65536 bytes",
                                QString::fromStdString(file) + ": line 8: position: expected an array of 3 numbers",
                                "validate: 3 pose(s) checked, 4 bad line(s)"}));

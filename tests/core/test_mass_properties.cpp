@@ -4,6 +4,7 @@
 
 #include "poise/body_geometry.h"
 #include "poise/convex_hull.h"
+#include "poise/limits.h"
 #include "poise/mass_properties.h"
 #include "poise/mesh_import.h"
 #include "mesh_fixtures.h"
@@ -180,6 +181,48 @@ class TestMassProperties : public QObject {
     QCOMPARE(int(mesh->mesh.triangles.size()), 4);
     QVERIFY(mesh->closed);
     QCOMPARE(mesh->mesh.signedVolume(), 1.0 / 6);
+  }
+
+  // the import runs in a child process: one that outlives its time or memory is stopped, and the
+  // result is an error naming the file, the same import as before otherwise
+  void meshImportIsContained() {
+    const std::string bracket = sourcePath("scenes/meshes/bracket.obj");
+    Diagnostics plain;
+    const auto reference = importMesh(bracket, plain);
+    QVERIFY(reference);
+    QCOMPARE(reference->mesh.vertices.size(), std::size_t(14));  // 16 in the file, 2 where the parts meet welded
+    QCOMPARE(reference->meshVertices.size(), std::size_t(2));
+    const InputLimits before = inputLimits();
+    InputLimits limits = before;
+    limits.meshImportSeconds = 0;  // stopped at once
+    setInputLimits(limits);
+    Diagnostics d;
+    QVERIFY(!importMesh(bracket, d, "s.json", "/bodies/1/shape/file"));
+    QCOMPARE(QString::fromStdString(d.format()),
+             QString::fromStdString("s.json: /bodies/1/shape/file: cannot import mesh file \"" + bracket +
+                                    "\": the importer ran longer than 0 s and was stopped; the file is malformed or "
+                                    "too large (--raise-limits allows 6000 s)\n"));
+    // 200,000 vertices (9 MB of OBJ): the importer needs tens of MB, more than the 1 MiB it may map
+    QTemporaryDir dir;
+    std::string big;
+    for (int i = 0; i < 200000; ++i) big += "v " + std::to_string(i % 97) + " " + std::to_string(i / 97) + " " + std::to_string(i % 13) + "\n";
+    for (int i = 1; i + 2 <= 200000; i += 3) big += "f " + std::to_string(i) + " " + std::to_string(i + 1) + " " + std::to_string(i + 2) + "\n";
+    const std::string large = writeText(dir, "large.obj", big);
+    limits = before;
+    limits.meshImportMegabytes = 1;
+    setInputLimits(limits);
+    Diagnostics m;
+    QVERIFY(!importMesh(large, m, "s.json", "/bodies/1/shape/file"));
+    QCOMPARE(QString::fromStdString(m.format()),
+             QString::fromStdString("s.json: /bodies/1/shape/file: cannot import mesh file \"" + large +
+                                    "\": the importer needs more than 1 MiB of memory; simplify the mesh or pass "
+                                    "--raise-limits\n"));
+    setInputLimits(before);
+    Diagnostics again;
+    const auto same = importMesh(bracket, again);
+    QVERIFY(same);
+    QCOMPARE(same->mesh.vertices, reference->mesh.vertices);
+    QCOMPARE(same->mesh.triangles, reference->mesh.triangles);
   }
 
   void convexHullOfPoints() {

@@ -51,4 +51,11 @@ class InputError : public std::exception {
   std::string text_;
 };
 
+/// A JSON library's exception text as a user's message, any other text as it is:
+/// "[json.exception.parse_error.101] parse error at line 1, column 3: syntax error while parsing value -
+/// invalid literal; last read: 'x'" becomes "not valid JSON: syntax error at line 1, column 3 (invalid
+/// literal; last read: 'x')"; "key 'scenes' not found" becomes "missing field \"scenes\""; "type must be
+/// string, but is number" becomes "expected a string, got a number".
+std::string jsonErrorText(const std::string& what);
+
 }  // namespace poise

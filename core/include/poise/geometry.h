@@ -20,6 +20,23 @@ struct Pose {
   bool operator==(const Pose& o) const;
 };
 
+/// A quaternion given as x, y, z, w at any scale, and its norm: the components are divided by the largest
+/// first, so that neither the norm nor the unit quaternion overflows or underflows (4.66e307, 1.7e308 has
+/// norm 1.8e308, beyond a double: `norm` is then +inf, `unit` still exact). `unit` is meaningful when `norm`
+/// is above 0; every component must be finite.
+struct QuaternionNorm {
+  Eigen::Quaterniond unit = Eigen::Quaterniond::Identity();
+  double norm = 0;
+};
+QuaternionNorm normalizeQuaternion(double x, double y, double z, double w);
+
+/// The same for a direction (finite components): `unit` along v and v's norm (+inf past a double's range).
+struct DirectionNorm {
+  Eigen::Vector3d unit = Eigen::Vector3d::Zero();
+  double norm = 0;
+};
+DirectionNorm normalizeDirection(const Eigen::Vector3d& v);
+
 /// Rotation from roll, pitch, yaw in degrees: R = Rz(yaw) * Ry(pitch) * Rx(roll) (extrinsic x, y, z).
 Eigen::Quaterniond quaternionFromRpyDegrees(const Eigen::Vector3d& rpy_deg);
 /// Inverse of quaternionFromRpyDegrees (pitch in [-90, 90]).

@@ -16,6 +16,10 @@ struct InputLimits {
   std::size_t cloudPoints = 10000000;     ///< points of a written cloud (cloud)
   std::size_t networkPoints = 100000;     ///< scene and object cloud points of the planner, dataset and model
   std::size_t candidates = 1000;          ///< candidates of one sample batch, per variation of evaluate
+  std::size_t fileBytes = std::size_t{1} << 30;       ///< any file read whole (a model, a dataset's placements)
+  std::size_t documentBytes = std::size_t{64} << 20;  ///< a scene or object file (1,000 bodies take ~0.3 MB)
+  std::size_t meshImportSeconds = 60;     ///< one mesh file's import (assimp, in a child process), then stopped
+  std::size_t meshImportMegabytes = 4096; ///< memory that import may map beyond what Poise maps already
 };
 
 /// The limits in force (the defaults unless raiseInputLimits() was called).
@@ -23,9 +27,16 @@ const InputLimits& inputLimits();
 /// The raised values: each default × 100, jsonDepth × 4.
 const InputLimits& raisedInputLimits();
 void raiseInputLimits();
+/// Sets every limit (a fuzzer's shorter import time, a test's smaller sizes).
+void setInputLimits(const InputLimits& limits);
 
 /// The error text for a value above its limit, e.g. "2000 bodies is above the limit of 1000 bodies; pass
 /// --raise-limits to allow up to 100000".
 std::string aboveLimit(std::size_t value, std::size_t limit, std::size_t raised, const std::string& unit);
+/// A size in bytes for a message: "2.2 GB" (decimal units), or "64 MiB" with `binary`.
+std::string sizeText(double bytes, bool binary = false);
+/// The same for a file's size, in readable units: "is 2.2 GB, above the limit of 64 MiB for a scene or
+/// object file; pass --raise-limits to allow up to 6.4 GiB".
+std::string sizeAboveLimit(std::size_t bytes, std::size_t limit, std::size_t raised, const std::string& what);
 
 }  // namespace poise

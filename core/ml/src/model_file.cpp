@@ -52,7 +52,7 @@ ModelConfig configFrom(const nlohmann::json& j, const std::string& path) {
   c.seed = j.at("seed").get<std::uint64_t>();
   c.robustnessFeatureCap = j.value("robustness_feature_cap", 0.0);
   } catch (const nlohmann::json::exception& e) {
-    throw InputError(path, std::string("has an incomplete model configuration: ") + e.what());
+    throw InputError(path, "has an incomplete model configuration: " + jsonErrorText(e.what()));
   }
   for (const auto& [field, value, allowed] :
        {std::tuple<const char*, std::string, const char*>{"denoiser", c.denoiser, "\"unet\" or \"mlp\""},
@@ -91,6 +91,20 @@ std::string weightsChecksum(const Net& net) {
   };
   for (const auto& p : net->named_parameters()) mix(p.value());
   for (const auto& b : net->named_buffers()) mix(b.value());
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
+// FNV-1a 64 of the header's compact JSON (keys sorted) without this checksum itself: format, version,
+// configuration, metadata and the weights' checksum
+std::string headerChecksum(nlohmann::json header) {
+  header.erase("header_fnv1a64");
+  std::uint64_t h = 14695981039346656037ull;
+  for (const unsigned char c : header.dump()) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
   return hex;
@@ -192,6 +206,7 @@ void DiffusionModel::save(const std::string& path) const {
   header["config"] = configJson(impl_->config);
   header["metadata"] = metadataJson(impl_->metadata);
   header["weights_fnv1a64"] = weightsChecksum(cpu);
+  header["header_fnv1a64"] = headerChecksum(header);
   archive.write("poise_header", c10::IValue(header.dump()));
   cpu->save(archive);
   if (impl_->device.is_cuda()) cpu->to(impl_->device);
@@ -207,18 +222,19 @@ DiffusionModel DiffusionModel::load(const std::string& path, bool allowUnverifie
     throw InputError(path, "is not a Poise diffusion model (format \"" + header.value("format", "") + "\")");
   }
   const int version = header.value("version", 0);
-  const bool legacy = version == kLegacyModelFormatVersion && allowUnverified;
-  if (version == kLegacyModelFormatVersion && !legacy) {
+  const bool older = version == kLegacyModelFormatVersion || version == kUnsignedHeaderFormatVersion;
+  if (older && !allowUnverified) {
     throw InputError(path, "has model format version " + std::to_string(version) +
-                               " (weights without a checksum); convert it once with `poise --no-gui model upgrade " +
-                               path + " --out NEW.pt`");
+                               (version == kLegacyModelFormatVersion ? " (weights without a checksum)"
+                                                                     : " (a header without a checksum)") +
+                               "; convert it once with `poise --no-gui model upgrade " + path + " --out NEW.pt`");
   }
-  if (version != kModelFormatVersion && !legacy) {
+  if (version != kModelFormatVersion && !older) {
     throw InputError(path, "has model format version " + std::to_string(version) + "; this Poise reads version " +
                                std::to_string(kModelFormatVersion));
   }
   std::string checksum;
-  if (!legacy) {
+  if (version != kLegacyModelFormatVersion) {
     const auto it = header.find("weights_fnv1a64");
     if (it == header.end() || !it->is_string() || it->get<std::string>().size() != 16) {
       throw InputError(path, "has no weights checksum in its header (weights_fnv1a64); re-train or copy the file again");
@@ -227,6 +243,18 @@ DiffusionModel DiffusionModel::load(const std::string& path, bool allowUnverifie
   }
   DiffusionModel model(configFrom(header.at("config"), path));
   loadWeights(model.impl_->net, archive, path, checksum);
+  // last, so that a damaged configuration is named by its field above: the header as a whole
+  if (version == kModelFormatVersion) {
+    const auto it = header.find("header_fnv1a64");
+    if (it == header.end() || !it->is_string()) {
+      throw InputError(path, "has no header checksum (header_fnv1a64); re-train or copy the file again");
+    }
+    const std::string actual = headerChecksum(header);
+    if (actual != it->get<std::string>()) {
+      throw InputError(path, "has a corrupted header (checksum " + actual + ", the header says " + it->get<std::string>() +
+                                 "): its configuration or metadata changed; re-train or copy the file again");
+    }
+  }
   model.impl_->metadata = metadataFrom(header.value("metadata", nlohmann::json::object()));
   return model;
 }

@@ -311,10 +311,16 @@ std::string meshFolderFor(const std::string& path) {
 
 void writeExport(const Export& e, const std::string& path) {
   const std::filesystem::path folder = std::filesystem::path(parentDirectory(path));
+  // every refusal (an input mesh among the targets, a folder, a broken link) before the first file is written
+  const auto targetOf = [&](const std::string& relative) {
+    return folder == "." ? std::filesystem::path(relative) : folder / relative;  // named as the user would
+  };
+  checkWritable(path);
+  for (const auto& f : e.files) checkWritable(targetOf(f.relativePath).string());
   for (const auto& f : e.files) {
-    const std::filesystem::path target = folder / f.relativePath;
+    const std::filesystem::path target = targetOf(f.relativePath);
     std::error_code ec;
-    std::filesystem::create_directories(target.parent_path(), ec);
+    if (!target.parent_path().empty()) std::filesystem::create_directories(target.parent_path(), ec);
     if (ec) throw InputError(target.parent_path().string(), "cannot create the mesh folder: " + ec.message());
     writeFileAtomically(target.string(), f.content);
   }

@@ -86,7 +86,10 @@ std::vector<std::string> shippedNames(DataKind kind) {
 
 std::string resolveDataFile(const std::string& given, DataKind kind) {
   std::error_code ec;
-  if (given.empty() || fs::exists(given, ec) || given.find_first_of("/.") != std::string::npos) return given;
+  // something at that path (a broken link or a loop of links too): the reader names what is wrong with it
+  if (given.empty() || fs::exists(fs::symlink_status(given, ec)) || given.find_first_of("/.") != std::string::npos) {
+    return given;
+  }
   const std::string data = dataDirectory();
   if (!data.empty()) {
     for (const Place& place : placesOf(kind)) {

@@ -8,6 +8,7 @@
 
 #include <csignal>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstdlib>
@@ -15,17 +16,134 @@
 #include <cstring>
 #include <ctime>
 #include <fstream>
+#include <map>
+#include <mutex>
+#include <set>
 #include <sstream>
+#include <vector>
 
 #include "poise/diagnostics.h"
+#include "poise/limits.h"
 
 namespace poise {
 
-std::string readFile(const std::string& path) {
+namespace {
+
+const char* kindOf(const struct stat& st) {
+  return S_ISDIR(st.st_mode) ? "a folder" : S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode) ? "a device"
+         : S_ISFIFO(st.st_mode) ? "a pipe" : S_ISSOCK(st.st_mode) ? "a socket" : "not a regular file";
+}
+
+// the inputs of the command running now (InputScope): files by identity, folders by their real path
+struct Inputs {
+  std::mutex mutex;
+  bool active = false;
+  std::map<std::pair<dev_t, ino_t>, std::string> files;
+  std::set<std::pair<dev_t, ino_t>> released;  // inputs the command replaces on purpose
+  std::vector<std::pair<std::string, std::string>> folders;  // real path, as given
+};
+Inputs& inputs() {
+  static Inputs i;
+  return i;
+}
+
+std::string realPath(const std::string& path) {
+  char* r = ::realpath(path.c_str(), nullptr);
+  if (!r) return {};
+  std::string out = r;
+  std::free(r);
+  return out;
+}
+
+// the input that writing `path` (a link already followed) would replace, as the command was given it; "" if none
+std::string inputAt(const std::string& path, bool& folder) {
+  Inputs& in = inputs();
+  const std::lock_guard<std::mutex> lock(in.mutex);
+  if (!in.active) return {};
   struct stat st {};
-  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) {
-    throw InputError(path, "cannot read: it is a folder, not a file. Give the file inside it.");
+  if (::stat(path.c_str(), &st) == 0) {
+    const auto it = in.files.find({st.st_dev, st.st_ino});
+    if (it != in.files.end() && in.released.count(it->first) == 0) {
+      folder = false;
+      return it->second;
+    }
   }
+  const std::string parent = realPath(parentDirectory(path));
+  if (parent.empty()) return {};
+  for (const auto& [real, given] : in.folders) {
+    if (parent == real || parent.compare(0, real.size() + 1, real + "/") == 0) {
+      folder = true;
+      return given;
+    }
+  }
+  return {};
+}
+
+}  // namespace
+
+InputScope::InputScope() {
+  Inputs& in = inputs();
+  const std::lock_guard<std::mutex> lock(in.mutex);
+  in.active = true;
+  in.files.clear();
+  in.released.clear();
+  in.folders.clear();
+}
+
+InputScope::~InputScope() {
+  Inputs& in = inputs();
+  const std::lock_guard<std::mutex> lock(in.mutex);
+  in.active = false;
+  in.files.clear();
+  in.released.clear();
+  in.folders.clear();
+}
+
+void noteInput(const std::string& path) {
+  Inputs& in = inputs();
+  const std::lock_guard<std::mutex> lock(in.mutex);
+  struct stat st {};
+  if (in.active && ::stat(path.c_str(), &st) == 0) in.files.emplace(std::make_pair(st.st_dev, st.st_ino), path);
+}
+
+void noteInputFolder(const std::string& folder) {
+  Inputs& in = inputs();
+  const std::lock_guard<std::mutex> lock(in.mutex);
+  if (!in.active) return;
+  const std::string real = realPath(folder);
+  if (!real.empty()) in.folders.emplace_back(real, folder);
+}
+
+void releaseInput(const std::string& path) {
+  Inputs& in = inputs();
+  const std::lock_guard<std::mutex> lock(in.mutex);
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0) in.released.emplace(st.st_dev, st.st_ino);
+}
+
+void requireReadableFile(const std::string& path, FileKind kind) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) {
+    if (errno == ELOOP) throw InputError(path, "cannot read: it is a loop of symbolic links. Give the file's own path.");
+    throw InputError(path, std::string("cannot read: ") + std::strerror(errno) + ". Check the path.");
+  }
+  if (S_ISDIR(st.st_mode)) throw InputError(path, "cannot read: it is a folder, not a file. Give the file inside it.");
+  if (!S_ISREG(st.st_mode)) {
+    throw InputError(path, std::string("cannot read: it is ") + kindOf(st) +
+                               ", not a regular file (reading it could wait for ever). Give the path of a file.");
+  }
+  const bool document = kind == FileKind::Document;
+  const std::size_t limit = document ? inputLimits().documentBytes : inputLimits().fileBytes;
+  if (static_cast<std::size_t>(st.st_size) > limit) {
+    const std::size_t raised = document ? raisedInputLimits().documentBytes : raisedInputLimits().fileBytes;
+    throw InputError(path, "cannot read: it " + sizeAboveLimit(static_cast<std::size_t>(st.st_size), limit, raised,
+                                                               document ? "a scene or object file" : "a file read whole"));
+  }
+  noteInput(path);
+}
+
+std::string readFile(const std::string& path, FileKind kind) {
+  requireReadableFile(path, kind);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, std::string("cannot read: ") + std::strerror(errno) + ". Check the path.");
   std::ostringstream ss;
@@ -95,24 +213,57 @@ void removeTemporaryFiles() noexcept {
   }
 }
 
-void writeFileAtomically(const std::string& requested, const std::string& content) {
-  // a symbolic link is followed: its target is replaced, the link stays; anything but a regular file
-  // (a device, a folder, a pipe) is refused, since the rename would replace it by a file
+namespace {
+
+// the file writeFileAtomically(requested) replaces (a link to an existing file followed), after every
+// refusal of the output policy; `existing` is set when it is there
+std::string outputTarget(const std::string& requested, struct stat& existing, bool& exists) {
   std::string path = requested;
   struct stat st {};
   if (::lstat(path.c_str(), &st) == 0 && S_ISLNK(st.st_mode)) {
-    if (char* target = ::realpath(path.c_str(), nullptr)) {
-      path = target;
-      std::free(target);
+    const std::string target = realPath(path);
+    if (target.empty()) {
+      if (errno == ELOOP) {
+        throw InputError(requested, "cannot write: it is a loop of symbolic links. Give a file path.");
+      }
+      char link[4096];
+      const ssize_t n = ::readlink(path.c_str(), link, sizeof link - 1);
+      const std::string to = n > 0 ? std::string(link, static_cast<std::size_t>(n)) : std::string("?");
+      throw InputError(requested, "cannot write: it is a symbolic link to " + to +
+                                      ", which does not exist; an output follows a link only to an existing file. "
+                                      "Give the file's own path.");
     }
+    path = target;
   }
-  if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
-    const char* kind = S_ISDIR(st.st_mode) ? "a folder" : S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode) ? "a device"
-                       : S_ISFIFO(st.st_mode)                                     ? "a pipe"
-                                                                                  : "not a regular file";
-    throw InputError(requested, std::string("cannot write: it is ") + kind +
+  exists = ::stat(path.c_str(), &existing) == 0;
+  if (exists && !S_ISREG(existing.st_mode)) {
+    throw InputError(requested, std::string("cannot write: it is ") + kindOf(existing) +
                                     "; outputs are written to regular files only. Give a file path.");
   }
+  bool folder = false;
+  const std::string input = inputAt(path, folder);
+  if (!input.empty()) {
+    throw InputError(requested, folder ? "cannot write: it is inside " + input +
+                                             ", a folder this command reads; writing there would change that input. "
+                                             "Choose another output path."
+                                       : "cannot write: it is " + (input == requested ? std::string("an input") : "the input " + input) +
+                                             " of this command; writing it would replace that input. Choose another output path.");
+  }
+  return path;
+}
+
+}  // namespace
+
+void checkWritable(const std::string& path) {
+  struct stat st {};
+  bool exists = false;
+  (void)outputTarget(path, st, exists);
+}
+
+void writeFileAtomically(const std::string& requested, const std::string& content) {
+  struct stat st {};
+  bool exists = false;
+  const std::string path = outputTarget(requested, st, exists);
   removeStaleTemporaries(path);
   static std::atomic<unsigned> counter{0};
   const std::string tmp = path + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
@@ -122,6 +273,14 @@ void writeFileAtomically(const std::string& requested, const std::string& conten
     // the temporary beside the file failed: the folder is the problem, name it
     throw InputError(path, std::string("cannot write: cannot create a file in ") + parentDirectory(path) + " (" +
                                std::strerror(errno) + "). Check that the folder exists and is writable.");
+  }
+  if (exists) {  // the replaced file's permission bits (and, for root, its owner) carry over
+    if (::fchmod(::fileno(f), st.st_mode & 07777) != 0) {
+      // a file system without modes keeps the default
+    }
+    if (::geteuid() == 0 && ::fchown(::fileno(f), st.st_uid, st.st_gid) != 0) {
+      // the owner stays root
+    }
   }
   const bool written = std::fwrite(content.data(), 1, content.size(), f) == content.size();
   const bool flushed = std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;

@@ -1,5 +1,6 @@
 #include "poise/geometry.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -30,6 +31,29 @@ Eigen::Vector3d Pose::operator*(const Eigen::Vector3d& p) const { return positio
 
 bool Pose::operator==(const Pose& o) const {
   return position == o.position && orientation.coeffs() == o.orientation.coeffs();
+}
+
+QuaternionNorm normalizeQuaternion(double x, double y, double z, double w) {
+  QuaternionNorm q;
+  const double largest = std::max({std::abs(x), std::abs(y), std::abs(z), std::abs(w)});
+  if (!(largest > 0)) return q;  // zero (or not finite: the callers check finiteness first)
+  Eigen::Vector4d c(x / largest, y / largest, z / largest, w / largest);  // the largest is ±1: no overflow
+  const double scaled = c.norm();                                          // in [1, 2]
+  q.norm = largest * scaled;
+  c /= scaled;
+  q.unit = Eigen::Quaterniond(c[3], c[0], c[1], c[2]);
+  return q;
+}
+
+DirectionNorm normalizeDirection(const Eigen::Vector3d& v) {
+  DirectionNorm d;
+  const double largest = v.cwiseAbs().maxCoeff();
+  if (!(largest > 0)) return d;
+  const Eigen::Vector3d c = v / largest;
+  const double scaled = c.norm();  // in [1, sqrt(3)]
+  d.norm = largest * scaled;
+  d.unit = c / scaled;
+  return d;
 }
 
 Eigen::Quaterniond quaternionFromRpyDegrees(const Eigen::Vector3d& rpy_deg) {

@@ -1,13 +1,24 @@
 #include "poise/mesh_import.h"
 
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
 #include <assimp/Importer.hpp>
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -18,6 +29,7 @@
 #include <vector>
 
 #include "poise/convex_hull.h"
+#include "poise/file_io.h"
 #include "poise/limits.h"
 
 namespace poise {
@@ -167,6 +179,32 @@ std::string lowerExtension(const std::string& path) {
   return ext;
 }
 
+// [+-] digits [. digits] [e [+-] digits], or [+-] . digits [...]: the numbers an OBJ vertex may hold (nan
+// and inf pass here, to be named as not finite once read)
+bool decimalNumber(const std::string& t) {
+  std::size_t i = t.size() > 0 && (t[0] == '+' || t[0] == '-') ? 1 : 0;
+  std::string word = t.substr(i);
+  for (char& c : word) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (word == "nan" || word == "inf" || word == "infinity") return true;
+  const auto digits = [&] {
+    const std::size_t from = i;
+    while (i < t.size() && std::isdigit(static_cast<unsigned char>(t[i]))) ++i;
+    return i - from;
+  };
+  std::size_t mantissa = digits();
+  if (i < t.size() && t[i] == '.') {
+    ++i;
+    mantissa += digits();
+  }
+  if (mantissa == 0) return false;
+  if (i < t.size() && (t[i] == 'e' || t[i] == 'E')) {
+    ++i;
+    if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
+    if (digits() == 0) return false;
+  }
+  return i == t.size();
+}
+
 // assimp's OBJ reader copies each line into a buffer of the file's size (its cache, at most 16 MiB) and parses
 // numbers there with atoi, which reads on to a NUL: a line as long as the file leaves none, and a line longer
 // than the cache overruns it (fuzzing). So OBJ files go to assimp from memory, two bytes longer than the file,
@@ -195,6 +233,23 @@ bool readObjFile(const std::string& path, std::string& bytes, Diagnostics& diag,
                                     std::to_string(longLine) + " is longer than 1 MiB");
     return false;
   }
+  // assimp reads hexadecimal floats (0x1p3) and stops at a comma (1,5 as 1): a vertex is decimal numbers only
+  std::size_t start = 0;
+  for (std::size_t number = 1; start < bytes.size(); ++number) {
+    const std::size_t end = std::min(bytes.find('\n', start), bytes.size());
+    if (bytes.compare(start, 2, "v ") == 0 || bytes.compare(start, 2, "v\t") == 0) {
+      std::istringstream tokens(bytes.substr(start + 2, end - start - 2));
+      for (std::string t; tokens >> t && t[0] != '#';) {  // a comment ends the line
+        if (t != "\\" && !decimalNumber(t)) {
+          diag.error(where, diagPath, "mesh file \"" + path + "\" is not a readable OBJ file: line " +
+                                          std::to_string(number) + ": vertex coordinate \"" + t.substr(0, 40) +
+                                          "\" is not a decimal number (such as -0.25 or 1.5e-3)");
+          return false;
+        }
+      }
+    }
+    start = end + 1;
+  }
   bytes += "\n\n";
   return true;
 }
@@ -202,6 +257,18 @@ bool readObjFile(const std::string& path, std::string& bytes, Diagnostics& diag,
 // reads the head of the file and checks a PLY header or OFF counts against the file's size before assimp,
 // which would allocate what they claim; false (with the error) when the file cannot be read or lies
 bool probeMeshFile(const std::string& path, Diagnostics& diag, const std::string& where, const std::string& diagPath) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0) {  // a pipe or a device would block the reads below
+    try {
+      requireReadableFile(path);
+    } catch (const InputError& e) {
+      const std::string text = e.what();
+      const auto at = text.find("cannot read: ");
+      const std::string reason = at == std::string::npos ? text : text.substr(at + 13);
+      diag.error(where, diagPath, "cannot read mesh file \"" + path + "\": " + reason);
+      return false;
+    }
+  }
   std::ifstream probe(path, std::ios::binary);
   if (!probe) {
     diag.error(where, diagPath, "cannot read mesh file \"" + path + "\": " + std::strerror(errno) +
@@ -267,10 +334,11 @@ void warnIfNotConvex(const TriangleMesh& mesh, const std::string& path, Diagnost
 
 }  // namespace
 
-std::optional<MeshImport> importMesh(const std::string& path, Diagnostics& diag, const std::string& diagFile,
-                                     const std::string& diagPath) {
-  const std::string where = diagFile.empty() ? path : diagFile;
-  if (!probeMeshFile(path, diag, where, diagPath)) return std::nullopt;
+namespace {
+
+// assimp's part of an import: the file's meshes, node transforms applied, or the error in diag
+bool importWithAssimp(const std::string& path, MeshImport& result, Diagnostics& diag, const std::string& where,
+                      const std::string& diagPath) {
   Assimp::Importer importer;
   // coordinates are used as written (Poise is z up): no Y-up conversion of COLLADA files
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
@@ -278,24 +346,245 @@ std::optional<MeshImport> importMesh(const std::string& path, Diagnostics& diag,
   // are triangulated here (collect), not by assimp's step, which aborts on some malformed faces (fuzzing)
   const unsigned steps = aiProcess_ValidateDataStructure | aiProcess_JoinIdenticalVertices;
   std::string obj;
-  if (lowerExtension(path) == ".obj" && !readObjFile(path, obj, diag, where, diagPath)) return std::nullopt;
+  if (lowerExtension(path) == ".obj" && !readObjFile(path, obj, diag, where, diagPath)) return false;
   const aiScene* scene = obj.empty() ? importer.ReadFile(path, steps)
                                      : importer.ReadFileFromMemory(obj.data(), obj.size(), steps, "obj");
   if (!scene || !scene->mRootNode) {
+    // assimp catches its own allocation failures: in the child, that is the memory limit
+    if (std::string(importer.GetErrorString()).find("bad_alloc") != std::string::npos) throw std::bad_alloc();
     diag.error(where, diagPath, "cannot import mesh file \"" + path + "\": " + importer.GetErrorString() +
                                     ". Supported: OBJ, STL, PLY, glTF/GLB, DAE, OFF, 3DS and other assimp formats.");
-    return std::nullopt;
+    return false;
   }
-  if (!withinMeshLimits(scene, path, diag, where, diagPath)) return std::nullopt;
-  MeshImport result;
+  if (!withinMeshLimits(scene, path, diag, where, diagPath)) return false;
   std::map<VertexKey, int> weld;
   std::string bad;
   collect(scene, scene->mRootNode, Eigen::Matrix4d::Identity(), result, weld, bad);
   if (!bad.empty()) {
     diag.error(where, diagPath, "mesh file \"" + path + "\" has a vertex " + bad +
                                     " that is not three finite numbers; fix the file (coordinates in m)");
-    return std::nullopt;
+    return false;
   }
+  return true;
+}
+
+// the child's answer on the pipe: diagnostics, then the meshes (little-endian host layout: same machine)
+class Wire {
+ public:
+  void put(std::uint64_t v) { bytes_.append(reinterpret_cast<const char*>(&v), sizeof v); }
+  void put(const std::string& t) {
+    put(static_cast<std::uint64_t>(t.size()));
+    bytes_ += t;
+  }
+  void put(const Eigen::Vector3d& p) { bytes_.append(reinterpret_cast<const char*>(p.data()), 3 * sizeof(double)); }
+  const std::string& bytes() const { return bytes_; }
+
+ private:
+  std::string bytes_;
+};
+
+class WireReader {
+ public:
+  explicit WireReader(const std::string& b) : bytes_(b) {}
+  std::uint64_t u64() {
+    std::uint64_t v = 0;
+    take(&v, sizeof v);
+    return v;
+  }
+  std::string text() {
+    const std::uint64_t n = count(1);
+    std::string t(bytes_.substr(at_, n));
+    at_ += n;
+    return t;
+  }
+  Eigen::Vector3d point() {
+    Eigen::Vector3d p;
+    take(p.data(), 3 * sizeof(double));
+    return p;
+  }
+  /// a count of items of `size` bytes that the rest of the message can hold
+  std::uint64_t count(std::size_t size) {
+    const std::uint64_t n = u64();
+    if (n > (bytes_.size() - at_) / size) throw std::runtime_error("truncated answer");
+    return n;
+  }
+
+ private:
+  void take(void* out, std::size_t n) {
+    if (bytes_.size() - at_ < n) throw std::runtime_error("truncated answer");
+    std::memcpy(out, bytes_.data() + at_, n);
+    at_ += n;
+  }
+  const std::string& bytes_;
+  std::size_t at_ = 0;
+};
+
+std::string encodeImport(bool ok, const MeshImport& m, const Diagnostics& diag) {
+  Wire w;
+  w.put(static_cast<std::uint64_t>(diag.items().size()));
+  for (const Diagnostic& d : diag.items()) {
+    w.put(static_cast<std::uint64_t>(d.severity == Severity::Error));
+    w.put(d.file);
+    w.put(d.path);
+    w.put(d.message);
+  }
+  w.put(static_cast<std::uint64_t>(ok));
+  w.put(static_cast<std::uint64_t>(m.mesh.vertices.size()));
+  for (const auto& p : m.mesh.vertices) w.put(p);
+  w.put(static_cast<std::uint64_t>(m.mesh.triangles.size()));
+  for (const auto& t : m.mesh.triangles) {
+    for (const int i : t) w.put(static_cast<std::uint64_t>(i));
+  }
+  w.put(static_cast<std::uint64_t>(m.meshVertices.size()));
+  for (const auto& part : m.meshVertices) {
+    w.put(static_cast<std::uint64_t>(part.size()));
+    for (const auto& p : part) w.put(p);
+  }
+  return w.bytes();
+}
+
+bool decodeImport(const std::string& bytes, MeshImport& m, Diagnostics& diag) {
+  WireReader r(bytes);
+  for (std::uint64_t n = r.count(4 * 8), i = 0; i < n; ++i) {
+    const bool error = r.u64() != 0;
+    std::string file = r.text(), path = r.text(), message = r.text();
+    if (error) diag.error(std::move(file), std::move(path), std::move(message));
+    else diag.warning(std::move(file), std::move(path), std::move(message));
+  }
+  const bool ok = r.u64() != 0;
+  m.mesh.vertices.resize(r.count(24));
+  for (auto& p : m.mesh.vertices) p = r.point();
+  m.mesh.triangles.resize(r.count(24));
+  for (auto& t : m.mesh.triangles) {
+    for (int& i : t) {
+      const std::uint64_t v = r.u64();
+      if (v >= m.mesh.vertices.size()) throw std::runtime_error("bad vertex index");
+      i = static_cast<int>(v);
+    }
+  }
+  m.meshVertices.resize(r.count(8));
+  for (auto& part : m.meshVertices) {
+    part.resize(r.count(24));
+    for (auto& p : part) p = r.point();
+  }
+  return ok;
+}
+
+std::uint64_t virtualMemoryBytes() {
+  std::FILE* f = std::fopen("/proc/self/statm", "r");
+  unsigned long long pages = 0;
+  if (f) {
+    if (std::fscanf(f, "%llu", &pages) != 1) pages = 0;
+    std::fclose(f);
+  }
+  return pages * static_cast<std::uint64_t>(::sysconf(_SC_PAGESIZE));
+}
+
+// the child's side: the import, its answer written on `fd`, then _exit (no destructors, atexit handlers or
+// leak checks of the parent's state); RLIMIT_AS at `ceiling` bytes turns a runaway import into bad_alloc
+[[noreturn]] void importInChild(const std::string& path, int fd, std::uint64_t ceiling, const std::string& where,
+                                const std::string& diagPath) {
+  // Ctrl-C ends the child plainly: the parent's handlers (removing its temporaries) are the parent's
+  for (const int sig : {SIGINT, SIGTERM, SIGHUP, SIGPIPE}) ::signal(sig, SIG_DFL);
+  const rlimit memory{static_cast<rlim_t>(ceiling), static_cast<rlim_t>(ceiling)};
+  ::setrlimit(RLIMIT_AS, &memory);
+  std::string answer;
+  Diagnostics d;
+  try {
+    MeshImport m;
+    const bool ok = importWithAssimp(path, m, d, where, diagPath);
+    answer = encodeImport(ok, m, d);
+  } catch (const std::bad_alloc&) {
+    d.error(where, diagPath, "cannot import mesh file \"" + path + "\": the importer needs more than " +
+                                 std::to_string(inputLimits().meshImportMegabytes) +
+                                 " MiB of memory; simplify the mesh or pass --raise-limits");
+    answer = encodeImport(false, MeshImport{}, d);
+  } catch (const std::exception& e) {
+    d.error(where, diagPath, "cannot import mesh file \"" + path + "\": " + e.what());
+    answer = encodeImport(false, MeshImport{}, d);
+  }
+  for (std::size_t at = 0; at < answer.size();) {
+    const ssize_t n = ::write(fd, answer.data() + at, answer.size() - at);
+    if (n <= 0) ::_exit(3);
+    at += static_cast<std::size_t>(n);
+  }
+  ::_exit(0);
+}
+
+// the parent's side: what the child writes on `fd` until it closes it or `seconds` pass (then false)
+bool readAnswer(int fd, std::size_t seconds, std::string& answer) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
+  for (char buffer[65536];;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    if (left.count() <= 0) return false;
+    pollfd p{fd, POLLIN, 0};
+    const int ready = ::poll(&p, 1, static_cast<int>(std::min<long long>(left.count(), 1000)));
+    if (ready <= 0) continue;  // nothing yet, or EINTR
+    const ssize_t n = ::read(fd, buffer, sizeof buffer);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return true;
+    answer.append(buffer, static_cast<std::size_t>(n));
+  }
+}
+
+// assimp in a child process, stopped after meshImportSeconds and limited to meshImportMegabytes more than
+// this process maps now: a hostile mesh that hangs, aborts or exhausts the importer is an error, not a hung
+// or killed Poise. (Only assimp runs in the child, which a multi-threaded parent may fork safely enough:
+// glibc's allocator is fork-safe and the child takes no other lock.)
+bool importContained(const std::string& path, MeshImport& result, Diagnostics& diag, const std::string& where,
+                     const std::string& diagPath) {
+  const InputLimits& limits = inputLimits();
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0) return importWithAssimp(path, result, diag, where, diagPath);
+  const std::uint64_t ceiling = virtualMemoryBytes() + (static_cast<std::uint64_t>(limits.meshImportMegabytes) << 20);
+  const pid_t child = ::fork();
+  if (child == 0) importInChild(path, fds[1], ceiling, where, diagPath);
+  ::close(fds[1]);
+  if (child < 0) {  // no process to spare: the import runs here, uncontained
+    ::close(fds[0]);
+    return importWithAssimp(path, result, diag, where, diagPath);
+  }
+  std::string answer;
+  const bool finished = readAnswer(fds[0], limits.meshImportSeconds, answer);
+  ::close(fds[0]);
+  if (!finished) ::kill(child, SIGKILL);
+  int status = 0;
+  while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
+  }
+  const std::string head = "cannot import mesh file \"" + path + "\": ";
+  if (!finished) {
+    diag.error(where, diagPath, head + "the importer ran longer than " + std::to_string(limits.meshImportSeconds) +
+                                    " s and was stopped; the file is malformed or too large (--raise-limits allows " +
+                                    std::to_string(raisedInputLimits().meshImportSeconds) + " s)");
+    return false;
+  }
+  if (WIFSIGNALED(status)) {
+    const int sig = WTERMSIG(status);
+    diag.error(where, diagPath, head + "the importer crashed (signal " + std::to_string(sig) + ", " +
+                                    ::strsignal(sig) + "); the file is malformed or not a mesh format assimp reads");
+    return false;
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    diag.error(where, diagPath, head + "the importer failed (exit status " + std::to_string(WEXITSTATUS(status)) +
+                                    "); the file is malformed or too large");
+    return false;
+  }
+  try {
+    return decodeImport(answer, result, diag);
+  } catch (const std::exception&) {
+    diag.error(where, diagPath, head + "the importer's answer was incomplete; the file is malformed");
+    return false;
+  }
+}
+
+}  // namespace
+
+std::optional<MeshImport> importMesh(const std::string& path, Diagnostics& diag, const std::string& diagFile,
+                                     const std::string& diagPath) {
+  const std::string where = diagFile.empty() ? path : diagFile;
+  if (!probeMeshFile(path, diag, where, diagPath)) return std::nullopt;
+  MeshImport result;
+  if (!importContained(path, result, diag, where, diagPath)) return std::nullopt;
   if (result.mesh.triangles.empty()) {
     diag.error(where, diagPath, "mesh file \"" + path + "\" contains no triangles; a body needs a surface");
     return std::nullopt;

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -17,6 +18,7 @@
 #include <thread>
 
 #include "poise/cloud_io.h"
+#include "poise/diagnostics.h"
 #include "poise/file_io.h"
 #include "poise/scene_io.h"
 #include "poise/random.h"
@@ -40,8 +42,29 @@ std::uint64_t placementSeed(std::uint64_t seed, std::size_t scene, int index, in
 
 struct SceneEntry {
   std::string name, file, hash;
+  std::string stem;  // the scene's file names in the folder: its name made safe (fileStem)
   SceneSpec spec;
 };
+
+// a name as a file name inside the dataset folder: ASCII letters, digits, '-', '_' and a '.' after the first
+// character kept, every other byte '_' ("../.." gives "_._.."): no name reaches outside the folder
+std::string fileStem(const std::string& name, std::size_t index) {
+  std::string stem;
+  for (const char c : name.substr(0, 100)) {
+    const bool plain = std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || (c == '.' && !stem.empty());
+    stem += plain && static_cast<unsigned char>(c) < 0x80 ? c : '_';
+  }
+  if (stem.find_first_not_of('_') == std::string::npos) stem = "scene-" + std::to_string(index);
+  return stem;
+}
+
+// a CSV field: quoted (RFC 4180) when it holds a comma, a quote or a line break
+std::string csvField(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (const char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + "\"";
+}
 
 // the scene's planner; a scene that does not stand on its own is named by its file
 std::unique_ptr<Planner> plannerOf(const SceneEntry& e, const ObjectSpec& object, const PlannerOptions& options) {
@@ -72,8 +95,13 @@ Inputs loadInputs(const DatasetConfig& config) {
     e.spec = *r.value;
     e.name = e.spec.name.empty() ? fs::path(file).stem().string() : e.spec.name;
     e.hash = fnv1a64(sceneToJson(e.spec));
+    e.stem = fileStem(e.name, in.scenes.size());
     for (const auto& other : in.scenes) {
       if (other.name == e.name) diag.error(file, "/name", "scene name \"" + e.name + "\" is used twice in the dataset");
+    }
+    // two names made the same by fileStem: the later one's files take its index too
+    for (std::size_t k = 0; k < in.scenes.size(); ++k) {
+      if (in.scenes[k].stem == e.stem) e.stem += "-" + std::to_string(in.scenes.size());
     }
     in.scenes.push_back(std::move(e));
   }
@@ -126,7 +154,7 @@ std::vector<Unit> makeUnits(const DatasetConfig& c, const Inputs& in, const std:
       char name[64];
       std::snprintf(name, sizeof name, "-%04d.jsonl", b);
       units.push_back({s, b, begin, std::min(c.perScene, begin + c.unitSize),
-                       outDir + "/units/" + in.scenes[s].name + name});
+                       outDir + "/units/" + in.scenes[s].stem + name});
     }
   }
   return units;
@@ -134,8 +162,14 @@ std::vector<Unit> makeUnits(const DatasetConfig& c, const Inputs& in, const std:
 
 void createFolder(const std::string& outDir) {
   std::error_code ec;
+  const bool existed = fs::is_directory(outDir, ec);
   fs::create_directories(outDir + "/units", ec);
-  if (ec) throw InputError(outDir, "cannot create the dataset folder: " + ec.message());
+  if (ec) {
+    // a folder that is there but read-only is not one that "cannot be created"
+    throw InputError(outDir, existed ? "cannot write in the dataset folder (" + ec.message() +
+                                           "): it exists but is not writable. Make it writable or choose another --out"
+                                     : "cannot create the dataset folder: " + ec.message());
+  }
 }
 
 // under the folder's lock: no other run writes there, so every temporary is a dead run's
@@ -279,13 +313,13 @@ MergedUnits mergeUnits(const std::vector<Unit>& units, std::size_t scenes) {
       start = eol == std::string::npos ? text.size() : eol + 1;
       merged.jsonl += p.dump() + "\n";
       std::string& csv = merged.csv;
-      csv += p["scene"].get<std::string>() + "," + std::to_string(p["index"].get<int>());
+      csv += csvField(p["scene"].get<std::string>()) + "," + std::to_string(p["index"].get<int>());
       for (const auto* key : {"position", "quaternion"}) {
         for (const auto& v : p[key]) csv += "," + exactText(v.get<double>());
       }
       for (std::size_t k = 3; k < 9; ++k) csv += "," + exactText(p["vector9"][k].get<double>());  // rotation columns
       csv += "," + std::to_string(p["iterations"].get<int>()) + "," + std::to_string(p["attempts"].get<int>()) + "," +
-             p["support"].get<std::string>() + "\n";
+             csvField(p["support"].get<std::string>()) + "\n";
       merged.perScene[u.scene].push_back(p);
     }
     try {
@@ -313,15 +347,15 @@ void finalize(const DatasetConfig& c, const Inputs& in, const std::string& outDi
   for (std::size_t s = 0; s < in.scenes.size(); ++s) {
     const SceneEntry& e = in.scenes[s];
     if (!planners[s]) planners[s] = plannerOf(e, in.object, c.planner);
-    const std::string dir = outDir + "/scenes/" + e.name;
+    const std::string dir = outDir + "/scenes/" + e.stem;
     fs::create_directories(dir);
     saveScene(e.spec, dir + "/scene.json");
     writePly(planners[s]->sceneCloud(), dir + "/cloud.ply");
     scenes.push_back({{"name", e.name},
                       {"file", e.file},
                       {"hash", e.hash},
-                      {"scene", "scenes/" + e.name + "/scene.json"},
-                      {"cloud", "scenes/" + e.name + "/cloud.ply"},
+                      {"scene", "scenes/" + e.stem + "/scene.json"},
+                      {"cloud", "scenes/" + e.stem + "/cloud.ply"},
                       {"placements", perScene[s].size()},
                       {"coverage", coverageJson(perScene[s], *planners[s])}});
   }
@@ -496,6 +530,7 @@ DatasetRunSummary mergeDatasets(const std::vector<std::string>& partDirs, const 
 Dataset readDataset(const std::string& directory) {
   Dataset d;
   d.directory = directory;
+  noteInputFolder(directory);  // a command that reads a dataset writes nothing inside it
   const std::string manifestPath = directory + "/manifest.json";
   if (!fs::exists(manifestPath)) {
     throw InputError(manifestPath, "not found: " + directory +
@@ -505,7 +540,7 @@ Dataset readDataset(const std::string& directory) {
   try {
     manifest = Json::parse(readFile(manifestPath));
   } catch (const Json::exception& e) {
-    throw InputError(manifestPath, std::string("is not valid JSON: ") + e.what());
+    throw InputError(manifestPath, jsonErrorText(e.what()) + "; remake the dataset with `poise --no-gui dataset`");
   }
   if (!manifest.is_object() || !manifest.contains("format") || !manifest["format"].is_string() ||
       !manifest.contains("version") || !manifest["version"].is_number_integer()) {
@@ -532,7 +567,7 @@ Dataset readDataset(const std::string& directory) {
     d.objectName = manifest.at("object").at("name").get<std::string>();
     d.object = readPly(directory + "/" + manifest.at("object").at("cloud").get<std::string>());
   } catch (const Json::exception& e) {
-    throw InputError(manifestPath, std::string("is incomplete: ") + e.what());
+    throw InputError(manifestPath, "is incomplete: " + jsonErrorText(e.what()) + "; remake the dataset with `poise --no-gui dataset`");
   }
   const std::string placementsPath = directory + "/placements.jsonl";
   std::istringstream lines(readFile(placementsPath));
@@ -553,15 +588,16 @@ Dataset readDataset(const std::string& directory) {
       Pose X;
       X.position = {p[0], p[1], p[2]};
       const Eigen::Vector4d c(q[0], q[1], q[2], q[3]);
-      if (!c.allFinite() || !Eigen::Vector3d(p[0], p[1], p[2]).allFinite() || c.stableNorm() < 1e-6) {
+      const QuaternionNorm qn = normalizeQuaternion(q[0], q[1], q[2], q[3]);
+      if (!c.allFinite() || !Eigen::Vector3d(p[0], p[1], p[2]).allFinite() || qn.norm < 1e-6) {
         throw std::invalid_argument("position and quaternion must be finite numbers and the quaternion not zero");
       }
-      X.orientation.coeffs() = c.stableNormalized();  // Eigen's coefficient order is x, y, z, w
+      X.orientation = qn.unit;
       d.scenes[it->second].placements.push_back(X);
     } catch (const InputError&) {
       throw;
     } catch (const std::exception& e) {
-      throw InputError(placementsPath, "line " + std::to_string(number) + ": " + e.what());
+      throw InputError(placementsPath, "line " + std::to_string(number) + ": " + jsonErrorText(e.what()));
     }
   }
   return d;

@@ -1,5 +1,6 @@
 #include "poise/scene_io.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -351,7 +352,8 @@ class Reader {
     if (j.contains("quaternion")) {
       const std::string qp = child(path, "quaternion");
       if (auto v = vector(j["quaternion"], qp, 4, "", "x, y, z, w")) {
-        const double norm = v->stableNorm();  // scaled: [1e200, 0, 0, 1e200] has norm 1.4e200, not inf
+        const QuaternionNorm qn = normalizeQuaternion((*v)[0], (*v)[1], (*v)[2], (*v)[3]);  // no overflow at 1e308
+        const double norm = qn.norm;
         if (norm < 1e-6) {
           error(qp, "quaternion has norm " + numberText(norm) +
                         " (near zero) and is no rotation; give a unit quaternion [x, y, z, w], e.g. [0, 0, 0, 1]");
@@ -359,8 +361,9 @@ class Reader {
         }
         Eigen::Quaterniond q((*v)[3], (*v)[0], (*v)[1], (*v)[2]);
         if (std::abs(norm - 1) > 1e-9) {
-          q.coeffs() = q.coeffs().stableNormalized();
-          warning(qp, "quaternion has norm " + Json(norm).dump() + "; normalised to [" + Json(q.x()).dump() + ", " +
+          q = qn.unit;
+          const std::string normText = std::isinf(norm) ? std::string("above 1.8e308") : Json(norm).dump();
+          warning(qp, "quaternion has norm " + normText + "; normalised to [" + Json(q.x()).dump() + ", " +
                           Json(q.y()).dump() + ", " + Json(q.z()).dump() + ", " + Json(q.w()).dump() + "]");
         }
         out.orientation = q;
@@ -519,6 +522,12 @@ class Reader {
   }
 
   std::optional<Json> parse(const std::string& text) {
+    // the JSON reader stops at a NUL as at the end of the text ("unexpected end of input"): say what it is
+    if (const auto nul = text.find('\0'); nul != std::string::npos) {
+      diag.error(file_, "", "is not a JSON text: it holds a NUL byte at byte " + std::to_string(nul + 1) +
+                                " (a binary or damaged file?)");
+      return std::nullopt;
+    }
     Json root;
     Sax sax(root);
     Json::sax_parse(text, &sax);
@@ -611,7 +620,7 @@ OrderedJson bodyToJson(const BodySpec& b) {
 
 std::string readForParse(const std::string& path, Diagnostics& diag) {
   try {
-    return readFile(path);
+    return readFile(path, FileKind::Document);
   } catch (const InputError& e) {
     diag.append(e.diagnostics());
     return {};
@@ -631,7 +640,16 @@ LoadResult<SceneSpec> sceneFrom(Reader& r, std::optional<Json>& root, const std:
     r.header(*root, "poise-scene");
     r.checkKeys(*root, "", {"format", "version", "name", "description", "settings", "bodies", "object"});
     if (root->contains("name")) {
-      if (auto n = r.string((*root)["name"], "/name")) scene.name = *n;
+      if (auto n = r.string((*root)["name"], "/name")) {
+        // the name labels the scene's files in a dataset: nothing that is read as a path or a line
+        const bool control = std::any_of(n->begin(), n->end(), [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; });
+        if (*n == "." || *n == ".." || n->find_first_of("/\\") != std::string::npos || control) {
+          r.error("/name", Json(*n).dump() + ": a scene's name may not be \".\" or \"..\" nor hold \"/\", \"\\\" or control "
+                           "characters (it labels the scene's files in a dataset); give a plain name such as \"kitchen-table\"");
+        } else {
+          scene.name = *n;
+        }
+      }
     }
     if (root->contains("description")) {
       if (auto d = r.string((*root)["description"], "/description")) scene.description = *d;

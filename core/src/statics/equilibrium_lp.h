@@ -37,10 +37,14 @@ struct EquilibriumLp {
   Eigen::Matrix<double, 6, 1> wrench(int body, const Eigen::Vector3d& p, const Eigen::Vector3d& d) const;
   /// load into a CLP model: generator columns ≥ 0 with the given costs, equality rows
   void load(ClpSimplex& lp, double generatorCost) const;
+  /// the same with each body's rows divided by its weight m g, so that CLP's absolute tolerances (1e-7)
+  /// are relative to every body's own load, and CLP's own scaling off (it would undo this one)
+  void loadPerBodyScaled(ClpSimplex& lp, double generatorCost) const;
   /// contact forces from a primal solution of the generator columns
   std::vector<Eigen::Vector3d> forces(const double* columnValues) const;
-  /// per movable body ‖A x − b‖ over its rows / (m g)
-  std::vector<double> residuals(const double* columnValues, double* maxResidual) const;
+  /// per movable body ‖A x − b‖ over its rows / (m g), with every generator value below 0 taken as 0 (a
+  /// contact only pushes); `worst` (if given) is the body of the largest
+  std::vector<double> residuals(const double* columnValues, double* maxResidual, int* worst = nullptr) const;
 };
 
 /// The robustness LP of one model: maximise λ subject to equilibrium with λ·w(p, e) added to the pushed

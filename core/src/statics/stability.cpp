@@ -80,21 +80,48 @@ std::vector<Eigen::Vector3d> EquilibriumLp::forces(const double* x) const {
   return f;
 }
 
-std::vector<double> EquilibriumLp::residuals(const double* x, double* maxResidual) const {
+void EquilibriumLp::loadPerBodyScaled(ClpSimplex& lp, double generatorCost) const {
+  const double g = std::max(model.settings.gravity.norm(), 1e-12);
+  std::vector<double> rowScale(static_cast<std::size_t>(rows), 1.0);
+  for (std::size_t i = 0; i < model.bodies.size(); ++i) {
+    if (rowBase[i] < 0) continue;
+    for (int k = 0; k < 6; ++k) rowScale[static_cast<std::size_t>(rowBase[i] + k)] = 1.0 / std::max(model.bodies[i].mass * g, 1e-12);
+  }
+  CoinPackedMatrix scaled(matrix);
+  double* elements = scaled.getMutableElements();
+  for (int j = 0; j < scaled.getNumCols(); ++j) {
+    const CoinBigIndex start = scaled.getVectorStarts()[j];
+    for (int k = 0; k < scaled.getVectorLengths()[j]; ++k) {
+      elements[start + k] *= rowScale[static_cast<std::size_t>(scaled.getIndices()[start + k])];
+    }
+  }
+  std::vector<double> b(rhs);
+  for (std::size_t r = 0; r < b.size(); ++r) b[r] *= rowScale[r];
+  const std::size_t cols = generators.size();
+  std::vector<double> lower(cols, 0.0), upper(cols, COIN_DBL_MAX), cost(cols, generatorCost);
+  lp.loadProblem(scaled, lower.data(), upper.data(), cost.data(), b.data(), b.data());
+  lp.scaling(0);
+  lp.setLogLevel(0);
+}
+
+std::vector<double> EquilibriumLp::residuals(const double* x, double* maxResidual, int* worst) const {
   Eigen::VectorXd r = -Eigen::Map<const Eigen::VectorXd>(rhs.data(), rows);
   for (int j = 0; j < matrix.getNumCols(); ++j) {
     const CoinBigIndex start = matrix.getVectorStarts()[j];
+    const double value = std::max(x[j], 0.0);  // CLP may return a generator a little below its bound 0
     for (int k = 0; k < matrix.getVectorLengths()[j]; ++k) {
-      r[matrix.getIndices()[start + k]] += matrix.getElements()[start + k] * x[j];
+      r[matrix.getIndices()[start + k]] += matrix.getElements()[start + k] * value;
     }
   }
   std::vector<double> out;
   *maxResidual = 0;
+  if (worst) *worst = -1;
   const double g = std::max(model.settings.gravity.norm(), 1e-12);
   for (std::size_t i = 0; i < model.bodies.size(); ++i) {
     if (rowBase[i] < 0) continue;
     const double weight = std::max(model.bodies[i].mass * g, 1e-12);
     out.push_back(r.segment<6>(rowBase[i]).norm() / weight);
+    if (worst && (*worst < 0 || out.back() > *maxResidual)) *worst = static_cast<int>(i);
     *maxResidual = std::max(*maxResidual, out.back());
   }
   return out;
@@ -102,25 +129,17 @@ std::vector<double> EquilibriumLp::residuals(const double* x, double* maxResidua
 
 }  // namespace detail
 
-StabilityReport checkStability(const StaticsModel& model, const FrictionPyramid& pyramid) {
-  StabilityReport report;
-  const detail::EquilibriumLp eq(model, pyramid);
-  if (eq.rows == 0) {  // nothing can move
-    report.stable = true;
-    return report;
-  }
-  ClpSimplex lp;
-  eq.load(lp, 1.0);  // minimum total generator magnitude: bounded, well-conditioned forces
-  lp.dual();
-  if (lp.status() == 0) {
-    report.stable = true;
-    report.forces = eq.forces(lp.primalColumnSolution());
-    report.residual = eq.residuals(lp.primalColumnSolution(), &report.maxResidual);
-    return report;
-  }
+namespace {
+
+// a residual of the equilibrium above this fraction of a body's weight is not a balance
+constexpr double kOwnWeightResidual = 1e-6;
+
+StabilityReport elasticReport(const detail::EquilibriumLp& eq, const StaticsModel& model, StabilityReport report,
+                              bool scaledRows) {
   // infeasible: the elastic LP (slacks on every row, minimised) names the body that cannot be balanced
   ClpSimplex elastic;
-  eq.load(elastic, 0.0);
+  if (scaledRows) eq.loadPerBodyScaled(elastic, 0.0);
+  else eq.load(elastic, 0.0);
   for (int r = 0; r < eq.rows; ++r) {
     const double weightScale = 1.0;
     for (double sign : {1.0, -1.0}) {
@@ -141,7 +160,7 @@ StabilityReport checkStability(const StaticsModel& model, const FrictionPyramid&
         const std::size_t r = static_cast<std::size_t>(eq.rowBase[i] + k);
         s += x[slack0 + 2 * r] + x[slack0 + 2 * r + 1];
       }
-      s /= std::max(model.bodies[i].mass, 1e-12);
+      if (!scaledRows) s /= std::max(model.bodies[i].mass, 1e-12);  // scaled rows are in units of the weight
       if (s > worst) {
         worst = s;
         report.unstableBody = model.bodies[i].name;
@@ -149,6 +168,49 @@ StabilityReport checkStability(const StaticsModel& model, const FrictionPyramid&
     }
   }
   return report;
+}
+
+}  // namespace
+
+StabilityReport checkStability(const StaticsModel& model, const FrictionPyramid& pyramid) {
+  StabilityReport report;
+  const detail::EquilibriumLp eq(model, pyramid);
+  if (eq.rows == 0) {  // nothing can move
+    report.stable = true;
+    return report;
+  }
+  ClpSimplex lp;
+  eq.load(lp, 1.0);  // minimum total generator magnitude: bounded, well-conditioned forces
+  lp.dual();
+  // CLP's tolerances are absolute (1e-7 N): a body of a few milligrams passes as balanced with no force, or
+  // with a pulling one. Such a solution is checked on each body's own weight, and failing that, the LP is
+  // solved again with every body's rows in units of its weight
+  const auto balanced = [&](const ClpSimplex& solved) {
+    if (solved.status() != 0) return false;
+    int worst = -1;
+    report.residual = eq.residuals(solved.primalColumnSolution(), &report.maxResidual, &worst);
+    if (report.maxResidual <= kOwnWeightResidual) {
+      report.stable = true;
+      report.forces = eq.forces(solved.primalColumnSolution());
+      return true;
+    }
+    if (worst >= 0) report.unstableBody = model.bodies[static_cast<std::size_t>(worst)].name;
+    return false;
+  };
+  if (balanced(lp)) return report;
+  if (lp.status() == 0) {
+    ClpSimplex scaled;
+    eq.loadPerBodyScaled(scaled, 1.0);
+    scaled.dual();
+    if (balanced(scaled)) return report;
+    report.residual.clear();
+    report.maxResidual = 0;
+    if (scaled.status() == 0) return report;  // balanced only beyond each body's tolerance: the worst named
+    return elasticReport(eq, model, report, /*scaledRows=*/true);
+  }
+  report.residual.clear();
+  report.maxResidual = 0;
+  return elasticReport(eq, model, report, /*scaledRows=*/false);
 }
 
 }  // namespace poise

@@ -17,9 +17,11 @@
 
 namespace poise::ml {
 
-inline constexpr int kModelFormatVersion = 3;
-/// format 2: the same file without the weights checksum; read only to convert it (`model upgrade`)
+inline constexpr int kModelFormatVersion = 4;
+/// formats 2 (no checksum) and 3 (the weights' checksum only, not the header's): read only to convert
+/// them (`model upgrade`)
 inline constexpr int kLegacyModelFormatVersion = 2;
+inline constexpr int kUnsignedHeaderFormatVersion = 3;
 
 struct ModelConfig {
   std::string denoiser = "unet";  ///< "unet" (Janner-style 1-D U-Net) or "mlp" (residual MLP)
@@ -196,8 +198,8 @@ class DiffusionModel {
   /// One file: format version, config, metadata, float32 weights. Written atomically.
   void save(const std::string& path) const;
   /// Throws InputError naming the file: unreadable, truncated/corrupted, wrong version, a configuration out
-  /// of range, weights of another shape or failing the header's checksum. allowUnverified also reads
-  /// format 2 (no checksum), for converting such a file.
+  /// of range, weights of another shape or failing their checksum, a header failing its own.
+  /// allowUnverified also reads formats 2 (no checksum) and 3 (no header checksum), for converting them.
   static DiffusionModel load(const std::string& path, bool allowUnverified = false);
   /// The model a checkpoint continues (its config; weights are loaded by train() with resumeFrom).
   static DiffusionModel fromCheckpoint(const std::string& path);
