@@ -4,19 +4,23 @@
 #      (./build-asan: GUI and benchmarks off), whose core, app and CLI test suites must pass;
 #   2. every fuzz target for a fixed number of executions from seed corpora made of the repository's
 #      own files, failing on any crash, leak, timeout or sanitizer report.
-# usage: scripts/hardening.sh [--fuzz-only] [--runs-scale F]
+# usage: scripts/hardening.sh [--fuzz-only] [--runs-scale F] [--jobs N]
 #   --fuzz-only      skip the sanitizer test suites (the build still happens)
-#   --runs-scale F   multiply every target's execution count by F (default 1; CI uses 1)
+#   --runs-scale F   multiply every target's execution count by F (default 1; CI uses 1; the scheduled long
+#                    run, docs/deployment.md, uses 20)
+#   --jobs N         run N fuzz targets at a time (default 1; each is one process on one core)
 # A crash leaves its input in build-asan/fuzz-artifacts/ (rerun: build-asan/fuzz/<target> <file>).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 fuzz_only=0
 scale=1
+parallel=1
 while (($#)); do
   case $1 in
     --fuzz-only) fuzz_only=1 ;;
     --runs-scale) scale=$2; shift ;;
-    *) echo "hardening: unknown argument '$1' (--fuzz-only, --runs-scale F)" >&2; exit 2 ;;
+    --jobs) parallel=$2; shift ;;
+    *) echo "hardening: unknown argument '$1' (--fuzz-only, --runs-scale F, --jobs N)" >&2; exit 2 ;;
   esac
   shift
 done
@@ -100,8 +104,7 @@ prefix 01 models/all.pt "$seeds/model/as-checkpoint"
 
 artifacts=$build/fuzz-artifacts
 mkdir -p "$artifacts"
-summary=()
-# name, executions, longest input (bytes)
+# name, executions, longest input (bytes); its summary line goes to $work/summary-<name>
 fuzz() {
   local name=$1 runs=$(($2 * scale)) max_len=$3
   local found=$work/found-$name
@@ -114,18 +117,30 @@ fuzz() {
       "$found" "$seeds/${name#fuzz_}" > "$log" 2>&1; then
     tail -60 "$log"
     echo "hardening: $name FAILED (input in $artifacts/, log $log)" >&2
-    exit 1
+    return 1
   fi
-  local done
-  done=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
-  summary+=("$name: ${done:-?} executions in $((SECONDS - start)) s, no crash, leak or sanitizer report")
+  local executed
+  executed=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
+  echo "$name: ${executed:-?} executions in $((SECONDS - start)) s, no crash, leak or sanitizer report" > "$work/summary-$name"
 }
-fuzz fuzz_scene 100000 65536
-fuzz fuzz_cloud 20000 65536
-fuzz fuzz_mesh 10000 65536
-fuzz fuzz_dataset 3000 65536
-fuzz fuzz_model 600 7000000
-fuzz fuzz_serve 1500 16384
-fuzz fuzz_lines 50000 16384
-fuzz fuzz_placement 50000 16384
-printf 'hardening: %s\n' "${summary[@]}"
+failed=0
+# one target, or with --jobs N in the background once fewer than N run
+launch() {
+  if ((parallel <= 1)); then
+    fuzz "$@" || exit 1
+    return
+  fi
+  while (($(jobs -rp | wc -l) >= parallel)); do wait -n || failed=1; done
+  fuzz "$@" &
+}
+launch fuzz_scene 100000 65536
+launch fuzz_cloud 20000 65536
+launch fuzz_mesh 10000 65536
+launch fuzz_dataset 3000 65536
+launch fuzz_model 600 7000000
+launch fuzz_serve 1500 16384
+launch fuzz_lines 50000 16384
+launch fuzz_placement 50000 16384
+while (($(jobs -rp | wc -l) > 0)); do wait -n || failed=1; done
+((failed == 0)) || exit 1
+for t in "${targets[@]}"; do printf 'hardening: %s\n' "$(cat "$work/summary-$t")"; done

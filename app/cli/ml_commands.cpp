@@ -680,6 +680,9 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
   const std::optional<SettleOptions> settle = settleOptions(cl);
   const std::optional<sim::SimulationOptions> simulation = simulateOptionsFrom(cl);
   ModelRun run = loadModelRun(cl, sceneFile, objectFile, modelFile, po, so.threads, err, "sample");
+  // both outputs' refusals (an input, a pipe, a broken link) before sampling: neither is written alone
+  checkWritable(outPath);
+  if (!tracePath.empty()) checkWritable(tracePath);
   const ml::DiffusionModel& model = run.model;
   const auto tField = Clock::now();
   // the clouds and the scene's robustness field

@@ -890,6 +890,7 @@ int reproduce(const std::vector<std::string>& args, std::ostream& out, std::ostr
   progress.finish();
   const ml::ReproductionTables tables = ml::tabulate(run, in.options);
   std::filesystem::create_directories(outDir);
+  for (const char* file : {"/report.json", "/report.md"}) checkWritable(outDir + file);  // both or neither
   const std::vector<std::string> chartFiles = withCharts ? writeCharts(outDir, run, tables, eo) : std::vector<std::string>{};
   const Report report = buildReport(in, run, tables, chartFiles);
   writeFileAtomically(outDir + "/report.json", report.json.dump(1) + "\n");

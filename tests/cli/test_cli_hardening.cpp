@@ -133,6 +133,15 @@ class TestCliHardening : public QObject {
     QCOMPARE(QDir(dir.path()).entryList(QDir::Files), QStringList{"o.json"});
   }
 
+  // a sample output whose "best" is negative names the file (it was read out of the candidates' bounds)
+  void aPlacementFileWithANegativeBestIsAnError() {
+    QTemporaryDir dir;
+    write(dir.filePath("p.json"), R"({"candidates": [{"pose": [0, 0, 2.93, 0, 0, 0, 1]}], "best": -1})");
+    const Run r = runPoise({"simulate", "table", "--placement", "p.json", "--seconds", "0.1"}, dir.path());
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err, QString("p.json: --placement: \"best\": -1 is no candidate's index\n"));
+  }
+
   // 5. a quaternion near the largest double is normalised exactly, on the command line and in a file
   void hugeQuaternionsAreNormalisedExactly() {
     const double x = 4.66e307, w = 1.7387e308, n = std::hypot(x / w, 1.0);

@@ -16,6 +16,7 @@
 #include <functional>
 
 #include "cli/cli_runner.h"
+#include "test_support.h"
 
 using namespace poise::test;
 
@@ -560,6 +561,7 @@ class TestCliMl : public QObject {
   // a batch beyond this machine's memory (--raise-limits lets one ask) is one plain line, no C++ stack
   // (8 GB of address space for the process stands for a machine without the memory: the first batch tensor fails)
   void aBatchBeyondMemoryIsOnePlainLine() {
+    if (POISE_TEST_ASAN) QSKIP("an AddressSanitizer build cannot start in 8 GB of address space");
     QProcess p;
     p.setWorkingDirectory(POISE_SOURCE_DIR);
     p.setChildProcessModifier([] {

@@ -193,6 +193,10 @@ class TestMassProperties : public QObject {
     QCOMPARE(reference->mesh.vertices.size(), std::size_t(14));  // 16 in the file, 2 where the parts meet welded
     QCOMPARE(reference->meshVertices.size(), std::size_t(2));
     const InputLimits before = inputLimits();
+    struct Restore {
+      InputLimits limits;
+      ~Restore() { setInputLimits(limits); }
+    } restore{before};
     InputLimits limits = before;
     limits.meshImportSeconds = 0;  // stopped at once
     setInputLimits(limits);
@@ -202,22 +206,29 @@ class TestMassProperties : public QObject {
              QString::fromStdString("s.json: /bodies/1/shape/file: cannot import mesh file \"" + bracket +
                                     "\": the importer ran longer than 0 s and was stopped; the file is malformed or "
                                     "too large (--raise-limits allows 6000 s)\n"));
-    // 200,000 vertices (9 MB of OBJ): the importer needs tens of MB, more than the 1 MiB it may map
-    QTemporaryDir dir;
-    std::string big;
-    for (int i = 0; i < 200000; ++i) big += "v " + std::to_string(i % 97) + " " + std::to_string(i / 97) + " " + std::to_string(i % 13) + "\n";
-    for (int i = 1; i + 2 <= 200000; i += 3) big += "f " + std::to_string(i) + " " + std::to_string(i + 1) + " " + std::to_string(i + 2) + "\n";
-    const std::string large = writeText(dir, "large.obj", big);
-    limits = before;
-    limits.meshImportMegabytes = 1;
-    setInputLimits(limits);
-    Diagnostics m;
-    QVERIFY(!importMesh(large, m, "s.json", "/bodies/1/shape/file"));
-    QCOMPARE(QString::fromStdString(m.format()),
-             QString::fromStdString("s.json: /bodies/1/shape/file: cannot import mesh file \"" + large +
-                                    "\": the importer needs more than 1 MiB of memory; simplify the mesh or pass "
-                                    "--raise-limits\n"));
-    setInputLimits(before);
+    // 200,000 vertices (9 MB of OBJ): the importer needs tens of MB, more than the 1 MiB it may map.
+    // (AddressSanitizer's allocator reports and stalls instead of throwing std::bad_alloc: not under it)
+    if (!POISE_TEST_ASAN) {
+      QTemporaryDir dir;
+      std::string big;
+      for (int i = 0; i < 200000; ++i) {
+        big += "v " + std::to_string(i % 97) + " " + std::to_string(i / 97) + " " + std::to_string(i % 13) + "\n";
+      }
+      for (int i = 1; i + 2 <= 200000; i += 3) {
+        big += "f " + std::to_string(i) + " " + std::to_string(i + 1) + " " + std::to_string(i + 2) + "\n";
+      }
+      const std::string large = writeText(dir, "large.obj", big);
+      limits = before;
+      limits.meshImportMegabytes = 1;
+      setInputLimits(limits);
+      Diagnostics m;
+      QVERIFY(!importMesh(large, m, "s.json", "/bodies/1/shape/file"));
+      QCOMPARE(QString::fromStdString(m.format()),
+               QString::fromStdString("s.json: /bodies/1/shape/file: cannot import mesh file \"" + large +
+                                      "\": the importer needs more than 1 MiB of memory; simplify the mesh or pass "
+                                      "--raise-limits\n"));
+    }
+    setInputLimits(before);  // (and again on any way out of this function)
     Diagnostics again;
     const auto same = importMesh(bracket, again);
     QVERIFY(same);

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -480,41 +481,59 @@ std::uint64_t virtualMemoryBytes() {
   return pages * static_cast<std::uint64_t>(::sysconf(_SC_PAGESIZE));
 }
 
-// the child's side: the import, its answer written on `fd`, then _exit (no destructors, atexit handlers or
-// leak checks of the parent's state); RLIMIT_AS at `ceiling` bytes turns a runaway import into bad_alloc
-[[noreturn]] void importInChild(const std::string& path, int fd, std::uint64_t ceiling, const std::string& where,
-                                const std::string& diagPath) {
-  // Ctrl-C ends the child plainly: the parent's handlers (removing its temporaries) are the parent's
-  for (const int sig : {SIGINT, SIGTERM, SIGHUP, SIGPIPE}) ::signal(sig, SIG_DFL);
-  const rlimit memory{static_cast<rlim_t>(ceiling), static_cast<rlim_t>(ceiling)};
-  ::setrlimit(RLIMIT_AS, &memory);
-  std::string answer;
-  Diagnostics d;
-  try {
-    MeshImport m;
-    const bool ok = importWithAssimp(path, m, d, where, diagPath);
-    answer = encodeImport(ok, m, d);
-  } catch (const std::bad_alloc&) {
-    d.error(where, diagPath, "cannot import mesh file \"" + path + "\": the importer needs more than " +
-                                 std::to_string(inputLimits().meshImportMegabytes) +
-                                 " MiB of memory; simplify the mesh or pass --raise-limits");
-    answer = encodeImport(false, MeshImport{}, d);
-  } catch (const std::exception& e) {
-    d.error(where, diagPath, "cannot import mesh file \"" + path + "\": " + e.what());
-    answer = encodeImport(false, MeshImport{}, d);
-  }
-  for (std::size_t at = 0; at < answer.size();) {
-    const ssize_t n = ::write(fd, answer.data() + at, answer.size() - at);
-    if (n <= 0) ::_exit(3);
+// the child's answer on the pipe: its length (8 bytes, this one included), a kind, and for kAnswer the
+// encoded import; the parent reads until the length is complete (another thread's child may hold the
+// pipe open past this one's exit)
+constexpr char kAnswer = 'A', kOutOfMemory = 'M';
+
+bool writeAll(int fd, const char* data, std::size_t size) {
+  for (std::size_t at = 0; at < size;) {
+    const ssize_t n = ::write(fd, data + at, size - at);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
     at += static_cast<std::size_t>(n);
   }
-  ::_exit(0);
+  return true;
 }
 
-// the parent's side: what the child writes on `fd` until it closes it or `seconds` pass (then false)
+// the child's side: the import, its answer written on `fd`, then _exit (no destructors, atexit handlers or
+// leak checks of the parent's state); RLIMIT_AS at `ceiling` bytes turns a runaway import into bad_alloc,
+// answered without allocating
+[[noreturn]] void importInChild(const std::string& path, int fd, std::uint64_t ceiling, pid_t parent,
+                                const std::string& where, const std::string& diagPath) noexcept {
+  // the parent handles Ctrl-C; a crash is a plain death by its signal (no handler of the parent's, a
+  // sanitizer's or a fuzzer's); the child dies with its parent and, failing that, after its time
+  ::signal(SIGINT, SIG_IGN);
+  for (const int sig : {SIGTERM, SIGHUP, SIGPIPE, SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGALRM}) ::signal(sig, SIG_DFL);
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (::getppid() != parent) ::_exit(5);
+  ::alarm(static_cast<unsigned>(std::min<std::size_t>(inputLimits().meshImportSeconds + 1, 1u << 30)));
+  const rlimit memory{static_cast<rlim_t>(ceiling), static_cast<rlim_t>(ceiling)};
+  ::setrlimit(RLIMIT_AS, &memory);
+  static char outOfMemory[9] = {9, 0, 0, 0, 0, 0, 0, 0, kOutOfMemory};
+  try {
+    MeshImport m;
+    Diagnostics d;
+    const bool ok = importWithAssimp(path, m, d, where, diagPath);
+    std::string answer(9, kAnswer);
+    answer += encodeImport(ok, m, d);
+    const std::uint64_t length = answer.size();
+    std::memcpy(answer.data(), &length, sizeof length);
+    ::_exit(writeAll(fd, answer.data(), answer.size()) ? 0 : 3);
+  } catch (const std::bad_alloc&) {
+    ::_exit(writeAll(fd, outOfMemory, sizeof outOfMemory) ? 0 : 3);
+  } catch (...) {
+    ::_exit(4);
+  }
+}
+
+// the parent's side: the child's answer on `fd`, complete, within `seconds` (false when the time ran out)
 bool readAnswer(int fd, std::size_t seconds, std::string& answer) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
+  std::uint64_t length = 0;
   for (char buffer[65536];;) {
+    if (answer.size() >= 8) std::memcpy(&length, answer.data(), sizeof length);
+    if (answer.size() >= 8 && answer.size() >= length) return true;
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0) return false;
     pollfd p{fd, POLLIN, 0};
@@ -522,57 +541,82 @@ bool readAnswer(int fd, std::size_t seconds, std::string& answer) {
     if (ready <= 0) continue;  // nothing yet, or EINTR
     const ssize_t n = ::read(fd, buffer, sizeof buffer);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return true;
+    if (n <= 0) return true;  // the child closed it: what came is all there is
     answer.append(buffer, static_cast<std::size_t>(n));
   }
 }
 
-// assimp in a child process, stopped after meshImportSeconds and limited to meshImportMegabytes more than
-// this process maps now: a hostile mesh that hangs, aborts or exhausts the importer is an error, not a hung
-// or killed Poise. (Only assimp runs in the child, which a multi-threaded parent may fork safely enough:
-// glibc's allocator is fork-safe and the child takes no other lock.)
-bool importContained(const std::string& path, MeshImport& result, Diagnostics& diag, const std::string& where,
-                     const std::string& diagPath) {
-  const InputLimits& limits = inputLimits();
-  int fds[2];
-  if (::pipe2(fds, O_CLOEXEC) != 0) return importWithAssimp(path, result, diag, where, diagPath);
-  const std::uint64_t ceiling = virtualMemoryBytes() + (static_cast<std::uint64_t>(limits.meshImportMegabytes) << 20);
-  const pid_t child = ::fork();
-  if (child == 0) importInChild(path, fds[1], ceiling, where, diagPath);
-  ::close(fds[1]);
-  if (child < 0) {  // no process to spare: the import runs here, uncontained
-    ::close(fds[0]);
-    return importWithAssimp(path, result, diag, where, diagPath);
-  }
-  std::string answer;
-  const bool finished = readAnswer(fds[0], limits.meshImportSeconds, answer);
-  ::close(fds[0]);
-  if (!finished) ::kill(child, SIGKILL);
+// the child process and the read end of its pipe: closed, stopped and reaped however the parent leaves
+struct Child {
+  pid_t pid = -1;
+  int fd = -1;
   int status = 0;
-  while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
+  bool reaped = false;
+  void reap(bool stop) {
+    if (fd >= 0) ::close(fd);
+    fd = -1;
+    if (pid <= 0 || reaped) return;
+    if (stop) ::kill(pid, SIGKILL);
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    reaped = true;
   }
+  ~Child() { reap(true); }
+};
+
+// what became of the child, as a diagnostic; true when its answer is there to decode
+bool childOutcome(const Child& child, bool finished, const std::string& answer, const std::string& path,
+                  Diagnostics& diag, const std::string& where, const std::string& diagPath) {
+  const InputLimits& limits = inputLimits();
   const std::string head = "cannot import mesh file \"" + path + "\": ";
   if (!finished) {
     diag.error(where, diagPath, head + "the importer ran longer than " + std::to_string(limits.meshImportSeconds) +
                                     " s and was stopped; the file is malformed or too large (--raise-limits allows " +
                                     std::to_string(raisedInputLimits().meshImportSeconds) + " s)");
-    return false;
-  }
-  if (WIFSIGNALED(status)) {
-    const int sig = WTERMSIG(status);
+  } else if (answer.size() >= 9 && answer[8] == kOutOfMemory) {
+    diag.error(where, diagPath, head + "the importer needs more than " + std::to_string(limits.meshImportMegabytes) +
+                                    " MiB of memory; simplify the mesh or pass --raise-limits");
+  } else if (WIFSIGNALED(child.status)) {
+    const int sig = WTERMSIG(child.status);
     diag.error(where, diagPath, head + "the importer crashed (signal " + std::to_string(sig) + ", " +
                                     ::strsignal(sig) + "); the file is malformed or not a mesh format assimp reads");
-    return false;
-  }
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    diag.error(where, diagPath, head + "the importer failed (exit status " + std::to_string(WEXITSTATUS(status)) +
+  } else if (!WIFEXITED(child.status) || WEXITSTATUS(child.status) != 0 || answer.size() < 9) {
+    diag.error(where, diagPath, head + "the importer failed (exit status " + std::to_string(WEXITSTATUS(child.status)) +
                                     "); the file is malformed or too large");
-    return false;
+  } else {
+    return true;
   }
+  return false;
+}
+
+// assimp in a child process, stopped after meshImportSeconds and limited to meshImportMegabytes more than
+// this process maps now: a hostile mesh that hangs, aborts or exhausts the importer is an error, not a hung
+// or killed Poise. Only the import runs in the child (glibc's allocator is fork-safe; assimp keeps no lock
+// of the parent's threads)
+bool importContained(const std::string& path, MeshImport& result, Diagnostics& diag, const std::string& where,
+                     const std::string& diagPath) {
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0) return importWithAssimp(path, result, diag, where, diagPath);
+  const std::uint64_t ceiling = virtualMemoryBytes() + (static_cast<std::uint64_t>(inputLimits().meshImportMegabytes) << 20);
+  const pid_t parent = ::getpid();
+  Child child;
+  child.pid = ::fork();
+  if (child.pid == 0) importInChild(path, fds[1], ceiling, parent, where, diagPath);
+  ::close(fds[1]);
+  child.fd = fds[0];
+  if (child.pid < 0) {  // no process to spare: the import runs here, uncontained
+    child.reap(false);
+    return importWithAssimp(path, result, diag, where, diagPath);
+  }
+  std::string answer;
+  const bool finished = readAnswer(child.fd, inputLimits().meshImportSeconds, answer);
+  child.reap(!finished);
+  if (!childOutcome(child, finished, answer, path, diag, where, diagPath)) return false;
   try {
-    return decodeImport(answer, result, diag);
+    return decodeImport(answer.substr(9), result, diag);
   } catch (const std::exception&) {
-    diag.error(where, diagPath, head + "the importer's answer was incomplete; the file is malformed");
+    diag.error(where, diagPath, "cannot import mesh file \"" + path + "\": the importer's answer was incomplete; "
+                                "the file is malformed");
     return false;
   }
 }

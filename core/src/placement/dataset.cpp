@@ -99,10 +99,11 @@ Inputs loadInputs(const DatasetConfig& config) {
     for (const auto& other : in.scenes) {
       if (other.name == e.name) diag.error(file, "/name", "scene name \"" + e.name + "\" is used twice in the dataset");
     }
-    // two names made the same by fileStem: the later one's files take its index too
-    for (std::size_t k = 0; k < in.scenes.size(); ++k) {
-      if (in.scenes[k].stem == e.stem) e.stem += "-" + std::to_string(in.scenes.size());
-    }
+    // two names made the same by fileStem: the later one's files take its index too, until no other has it
+    const auto taken = [&](const std::string& stem) {
+      return std::any_of(in.scenes.begin(), in.scenes.end(), [&](const SceneEntry& o) { return o.stem == stem; });
+    };
+    for (std::size_t n = in.scenes.size(); taken(e.stem); ++n) e.stem = fileStem(e.name, in.scenes.size()) + "-" + std::to_string(n);
     in.scenes.push_back(std::move(e));
   }
   auto o = loadObject(config.objectFile);

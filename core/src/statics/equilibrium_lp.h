@@ -37,9 +37,11 @@ struct EquilibriumLp {
   Eigen::Matrix<double, 6, 1> wrench(int body, const Eigen::Vector3d& p, const Eigen::Vector3d& d) const;
   /// load into a CLP model: generator columns ≥ 0 with the given costs, equality rows
   void load(ClpSimplex& lp, double generatorCost) const;
-  /// the same with each body's rows divided by its weight m g, so that CLP's absolute tolerances (1e-7)
-  /// are relative to every body's own load, and CLP's own scaling off (it would undo this one)
+  /// the same with each body's rows divided by its weight m g and each column by the lightest weight it acts
+  /// on (its value is then columnScales()[j] times CLP's), so that CLP's absolute tolerances (1e-7) are
+  /// relative to every body's own load; CLP's own scaling off (it would undo this one)
   void loadPerBodyScaled(ClpSimplex& lp, double generatorCost) const;
+  std::vector<double> columnScales() const;
   /// contact forces from a primal solution of the generator columns
   std::vector<Eigen::Vector3d> forces(const double* columnValues) const;
   /// per movable body ‖A x − b‖ over its rows / (m g), with every generator value below 0 taken as 0 (a

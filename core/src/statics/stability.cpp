@@ -1,6 +1,7 @@
 #include "poise/stability.h"
 
 #include <cmath>
+#include <limits>
 
 #include "statics/equilibrium_lp.h"
 
@@ -80,6 +81,20 @@ std::vector<Eigen::Vector3d> EquilibriumLp::forces(const double* x) const {
   return f;
 }
 
+std::vector<double> EquilibriumLp::columnScales() const {
+  const double g = std::max(model.settings.gravity.norm(), 1e-12);
+  std::vector<double> scale(generators.size(), 1.0);
+  for (std::size_t j = 0; j < generators.size(); ++j) {
+    const ContactInterface& iface = *contactInterface[static_cast<std::size_t>(columnContact[j])];
+    double lightest = std::numeric_limits<double>::infinity();
+    for (const int body : {iface.a, iface.b}) {
+      if (rowBase[static_cast<std::size_t>(body)] >= 0) lightest = std::min(lightest, model.bodies[static_cast<std::size_t>(body)].mass * g);
+    }
+    scale[j] = std::isfinite(lightest) ? std::max(lightest, 1e-12) : 1.0;
+  }
+  return scale;
+}
+
 void EquilibriumLp::loadPerBodyScaled(ClpSimplex& lp, double generatorCost) const {
   const double g = std::max(model.settings.gravity.norm(), 1e-12);
   std::vector<double> rowScale(static_cast<std::size_t>(rows), 1.0);
@@ -87,18 +102,21 @@ void EquilibriumLp::loadPerBodyScaled(ClpSimplex& lp, double generatorCost) cons
     if (rowBase[i] < 0) continue;
     for (int k = 0; k < 6; ++k) rowScale[static_cast<std::size_t>(rowBase[i] + k)] = 1.0 / std::max(model.bodies[i].mass * g, 1e-12);
   }
+  // columns in units of the lightest weight they act on: bound tolerances relative too
+  const std::vector<double> columnScale = columnScales();
   CoinPackedMatrix scaled(matrix);
   double* elements = scaled.getMutableElements();
   for (int j = 0; j < scaled.getNumCols(); ++j) {
     const CoinBigIndex start = scaled.getVectorStarts()[j];
     for (int k = 0; k < scaled.getVectorLengths()[j]; ++k) {
-      elements[start + k] *= rowScale[static_cast<std::size_t>(scaled.getIndices()[start + k])];
+      elements[start + k] *= rowScale[static_cast<std::size_t>(scaled.getIndices()[start + k])] * columnScale[static_cast<std::size_t>(j)];
     }
   }
   std::vector<double> b(rhs);
   for (std::size_t r = 0; r < b.size(); ++r) b[r] *= rowScale[r];
   const std::size_t cols = generators.size();
   std::vector<double> lower(cols, 0.0), upper(cols, COIN_DBL_MAX), cost(cols, generatorCost);
+  for (std::size_t j = 0; j < cols; ++j) cost[j] *= columnScale[j];  // the same total force minimised
   lp.loadProblem(scaled, lower.data(), upper.data(), cost.data(), b.data(), b.data());
   lp.scaling(0);
   lp.setLogLevel(0);
@@ -185,27 +203,30 @@ StabilityReport checkStability(const StaticsModel& model, const FrictionPyramid&
   // CLP's tolerances are absolute (1e-7 N): a body of a few milligrams passes as balanced with no force, or
   // with a pulling one. Such a solution is checked on each body's own weight, and failing that, the LP is
   // solved again with every body's rows in units of its weight
-  const auto balanced = [&](const ClpSimplex& solved) {
-    if (solved.status() != 0) return false;
+  const auto balanced = [&](const double* x) {
     int worst = -1;
-    report.residual = eq.residuals(solved.primalColumnSolution(), &report.maxResidual, &worst);
+    report.residual = eq.residuals(x, &report.maxResidual, &worst);
     if (report.maxResidual <= kOwnWeightResidual) {
       report.stable = true;
-      report.forces = eq.forces(solved.primalColumnSolution());
+      report.forces = eq.forces(x);
       return true;
     }
     if (worst >= 0) report.unstableBody = model.bodies[static_cast<std::size_t>(worst)].name;
     return false;
   };
-  if (balanced(lp)) return report;
+  if (lp.status() == 0 && balanced(lp.primalColumnSolution())) return report;
   if (lp.status() == 0) {
     ClpSimplex scaled;
     eq.loadPerBodyScaled(scaled, 1.0);
     scaled.dual();
-    if (balanced(scaled)) return report;
+    if (scaled.status() == 0) {
+      std::vector<double> x(scaled.primalColumnSolution(), scaled.primalColumnSolution() + eq.generators.size());
+      const std::vector<double> columnScale = eq.columnScales();
+      for (std::size_t j = 0; j < x.size(); ++j) x[j] *= columnScale[j];
+      if (balanced(x.data())) return report;
+    }
     report.residual.clear();
     report.maxResidual = 0;
-    if (scaled.status() == 0) return report;  // balanced only beyond each body's tolerance: the worst named
     return elasticReport(eq, model, report, /*scaledRows=*/true);
   }
   report.residual.clear();
