@@ -138,9 +138,9 @@ launch fuzz_cloud 20000 65536
 launch fuzz_mesh 10000 65536
 launch fuzz_dataset 3000 65536
 launch fuzz_model 600 7000000
-launch fuzz_serve 1500 16384
-launch fuzz_lines 50000 16384
-launch fuzz_placement 50000 16384
+launch fuzz_serve 10000 16384
+launch fuzz_lines 100000 16384
+launch fuzz_placement 100000 16384
 while (($(jobs -rp | wc -l) > 0)); do wait -n || failed=1; done
 ((failed == 0)) || exit 1
 for t in "${targets[@]}"; do printf 'hardening: %s\n' "$(cat "$work/summary-$t")"; done

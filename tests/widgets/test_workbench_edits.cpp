@@ -26,6 +26,7 @@
 #include "placement_panel.h"
 #include "heatmap_scale.h"
 #include "jobs/statics_jobs.h"
+#include "poise/limits.h"
 #include "poise/scene_io.h"
 #include "scene_document.h"
 #include "scene_view.h"
@@ -539,6 +540,31 @@ class TestWorkbenchEdits : public QObject {
     HeatmapScale log({0.1, 10}, true);
     QVERIFY(std::abs(log.position(1) - 0.5) < 1e-12);
     QVERIFY(std::abs(log.valueAt(1) - 10) < 1e-9);
+  }
+
+  // a mesh whose import outlives its limit (here 0 s: stopped at once) is a message, not a hung workbench,
+  // and no edit; within the limit the same file is imported
+  void aStoppedMeshImportIsAMessage() {
+    app::SceneDocument document;
+    QVERIFY(document.load(scenePath("table.json")));
+    QUndoStack stack;
+    EditActions actions(&document, &stack, nullptr);
+    QStringList messages;
+    QObject::connect(&actions, &EditActions::message, [&](const QString& m) { messages << m; });
+    const QString mesh = scenePath("meshes/bracket.obj");
+    const InputLimits before = inputLimits();
+    InputLimits limits = before;
+    limits.meshImportSeconds = 0;
+    setInputLimits(limits);
+    const bool imported = actions.importMeshFile(mesh);
+    setInputLimits(before);
+    QVERIFY(!imported);
+    QCOMPARE(stack.count(), 0);
+    QCOMPARE(messages, QStringList{"Cannot import bracket.obj: bracket.obj: /shape/file: cannot import mesh file \"" +
+                                   mesh + "\": the importer ran longer than 0 s and was stopped; the file is "
+                                          "malformed or too large (--raise-limits allows 6000 s)\n"});
+    QVERIFY(actions.importMeshFile(mesh));
+    QCOMPARE(stack.count(), 1);
   }
 
   void autosaveRecoversUnsavedWork() {
