@@ -79,31 +79,32 @@ std::string inputAt(const std::string& path, bool& folder) {
   return {};
 }
 
+// a scope begins or ends with nothing noted
+void resetInputs(bool active) {
+  Inputs& in = inputs();
+  const std::lock_guard<std::mutex> lock(in.mutex);
+  in.active = active;
+  in.files.clear();
+  in.released.clear();
+  in.folders.clear();
+}
+
+// `path`, already stat'ed as `st`, as an input of the current scope
+void noteInput(const std::string& path, const struct stat& st) {
+  Inputs& in = inputs();
+  const std::lock_guard<std::mutex> lock(in.mutex);
+  if (in.active) in.files.emplace(std::make_pair(st.st_dev, st.st_ino), path);
+}
+
 }  // namespace
 
-InputScope::InputScope() {
-  Inputs& in = inputs();
-  const std::lock_guard<std::mutex> lock(in.mutex);
-  in.active = true;
-  in.files.clear();
-  in.released.clear();
-  in.folders.clear();
-}
+InputScope::InputScope() { resetInputs(true); }
 
-InputScope::~InputScope() {
-  Inputs& in = inputs();
-  const std::lock_guard<std::mutex> lock(in.mutex);
-  in.active = false;
-  in.files.clear();
-  in.released.clear();
-  in.folders.clear();
-}
+InputScope::~InputScope() { resetInputs(false); }
 
 void noteInput(const std::string& path) {
-  Inputs& in = inputs();
-  const std::lock_guard<std::mutex> lock(in.mutex);
   struct stat st {};
-  if (in.active && ::stat(path.c_str(), &st) == 0) in.files.emplace(std::make_pair(st.st_dev, st.st_ino), path);
+  if (::stat(path.c_str(), &st) == 0) noteInput(path, st);
 }
 
 void noteInputFolder(const std::string& folder) {
@@ -139,7 +140,7 @@ void requireReadableFile(const std::string& path, FileKind kind) {
     throw InputError(path, "cannot read: it " + sizeAboveLimit(static_cast<std::size_t>(st.st_size), limit, raised,
                                                                document ? "a scene or object file" : "a file read whole"));
   }
-  noteInput(path);
+  noteInput(path, st);
 }
 
 std::string readFile(const std::string& path, FileKind kind) {

@@ -38,10 +38,9 @@ struct EquilibriumLp {
   /// load into a CLP model: generator columns ≥ 0 with the given costs, equality rows
   void load(ClpSimplex& lp, double generatorCost) const;
   /// the same with each body's rows divided by its weight m g and each column by the lightest weight it acts
-  /// on (its value is then columnScales()[j] times CLP's), so that CLP's absolute tolerances (1e-7) are
-  /// relative to every body's own load; CLP's own scaling off (it would undo this one)
-  void loadPerBodyScaled(ClpSimplex& lp, double generatorCost) const;
-  std::vector<double> columnScales() const;
+  /// on, so that CLP's absolute tolerances (1e-7) are relative to every body's own load; CLP's own scaling
+  /// off (it would undo this one). Returns the column scales: generator j is scale[j] times CLP's value
+  std::vector<double> loadPerBodyScaled(ClpSimplex& lp, double generatorCost) const;
   /// contact forces from a primal solution of the generator columns
   std::vector<Eigen::Vector3d> forces(const double* columnValues) const;
   /// per movable body ‖A x − b‖ over its rows / (m g), with every generator value below 0 taken as 0 (a

@@ -81,21 +81,27 @@ std::vector<Eigen::Vector3d> EquilibriumLp::forces(const double* x) const {
   return f;
 }
 
-std::vector<double> EquilibriumLp::columnScales() const {
-  const double g = std::max(model.settings.gravity.norm(), 1e-12);
-  std::vector<double> scale(generators.size(), 1.0);
-  for (std::size_t j = 0; j < generators.size(); ++j) {
-    const ContactInterface& iface = *contactInterface[static_cast<std::size_t>(columnContact[j])];
+namespace {
+
+// per generator column: the lightest weight m g of the movable bodies it acts on
+std::vector<double> columnScalesOf(const EquilibriumLp& eq) {
+  const double g = std::max(eq.model.settings.gravity.norm(), 1e-12);
+  std::vector<double> scale(eq.generators.size(), 1.0);
+  for (std::size_t j = 0; j < scale.size(); ++j) {
+    const ContactInterface& iface = *eq.contactInterface[static_cast<std::size_t>(eq.columnContact[j])];
     double lightest = std::numeric_limits<double>::infinity();
     for (const int body : {iface.a, iface.b}) {
-      if (rowBase[static_cast<std::size_t>(body)] >= 0) lightest = std::min(lightest, model.bodies[static_cast<std::size_t>(body)].mass * g);
+      const auto b = static_cast<std::size_t>(body);
+      if (eq.rowBase[b] >= 0) lightest = std::min(lightest, eq.model.bodies[b].mass * g);
     }
     scale[j] = std::isfinite(lightest) ? std::max(lightest, 1e-12) : 1.0;
   }
   return scale;
 }
 
-void EquilibriumLp::loadPerBodyScaled(ClpSimplex& lp, double generatorCost) const {
+}  // namespace
+
+std::vector<double> EquilibriumLp::loadPerBodyScaled(ClpSimplex& lp, double generatorCost) const {
   const double g = std::max(model.settings.gravity.norm(), 1e-12);
   std::vector<double> rowScale(static_cast<std::size_t>(rows), 1.0);
   for (std::size_t i = 0; i < model.bodies.size(); ++i) {
@@ -103,7 +109,7 @@ void EquilibriumLp::loadPerBodyScaled(ClpSimplex& lp, double generatorCost) cons
     for (int k = 0; k < 6; ++k) rowScale[static_cast<std::size_t>(rowBase[i] + k)] = 1.0 / std::max(model.bodies[i].mass * g, 1e-12);
   }
   // columns in units of the lightest weight they act on: bound tolerances relative too
-  const std::vector<double> columnScale = columnScales();
+  const std::vector<double> columnScale = columnScalesOf(*this);
   CoinPackedMatrix scaled(matrix);
   double* elements = scaled.getMutableElements();
   for (int j = 0; j < scaled.getNumCols(); ++j) {
@@ -120,6 +126,7 @@ void EquilibriumLp::loadPerBodyScaled(ClpSimplex& lp, double generatorCost) cons
   lp.loadProblem(scaled, lower.data(), upper.data(), cost.data(), b.data(), b.data());
   lp.scaling(0);
   lp.setLogLevel(0);
+  return columnScale;
 }
 
 std::vector<double> EquilibriumLp::residuals(const double* x, double* maxResidual, int* worst) const {
@@ -156,7 +163,7 @@ StabilityReport elasticReport(const detail::EquilibriumLp& eq, const StaticsMode
                               bool scaledRows) {
   // infeasible: the elastic LP (slacks on every row, minimised) names the body that cannot be balanced
   ClpSimplex elastic;
-  if (scaledRows) eq.loadPerBodyScaled(elastic, 0.0);
+  if (scaledRows) (void)eq.loadPerBodyScaled(elastic, 0.0);
   else eq.load(elastic, 0.0);
   for (int r = 0; r < eq.rows; ++r) {
     const double weightScale = 1.0;
@@ -217,11 +224,10 @@ StabilityReport checkStability(const StaticsModel& model, const FrictionPyramid&
   if (lp.status() == 0 && balanced(lp.primalColumnSolution())) return report;
   if (lp.status() == 0) {
     ClpSimplex scaled;
-    eq.loadPerBodyScaled(scaled, 1.0);
+    const std::vector<double> columnScale = eq.loadPerBodyScaled(scaled, 1.0);
     scaled.dual();
     if (scaled.status() == 0) {
       std::vector<double> x(scaled.primalColumnSolution(), scaled.primalColumnSolution() + eq.generators.size());
-      const std::vector<double> columnScale = eq.columnScales();
       for (std::size_t j = 0; j < x.size(); ++j) x[j] *= columnScale[j];
       if (balanced(x.data())) return report;
     }
