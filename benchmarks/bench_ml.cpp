@@ -69,7 +69,7 @@ BENCHMARK(BM_TrainEpoch)->ArgsProduct({{32, 2400}, {0, 1}})->Unit(benchmark::kMi
 // (γ 0.03 every 2 counted from the last step), 3 the same with the penetration term (W 10) and the lateral
 // pull (w 30, σ 0.5 m), both beyond the paper, 4 the same with the contact step (1, beyond the paper), 5 the
 // same with the contact gate at 0.2 m and the support step (1, beyond the paper), 6 the same with the drop
-// (3 m), the level and the load step (1, all beyond the paper: ml::withSamplerSteps); range(1): 0 = untrained
+// (3 m), the level and the load step (1, all beyond the paper: the poise preset); range(1): 0 = untrained
 // weights, 1 = the shipped models/all.pt; range(2): settled
 // along gravity before the validity check (beyond the paper, `sample --settle`)
 void BM_SampleBatch(benchmark::State& state) {
@@ -79,7 +79,8 @@ void BM_SampleBatch(benchmark::State& state) {
                                               ? poise::ml::DiffusionModel::load(std::string(POISE_SOURCE_DIR) + "/models/all.pt")
                                               : poise::ml::DiffusionModel(config(0));
   const poise::ml::SceneInput scene = poise::ml::sceneInputFrom(f.planner->problem());  // with the bodies' planes
-  poise::ml::SampleOptions options;
+  // the paper's sampler, then beyond it one setting at a time; range(0) 6 = the poise preset
+  poise::ml::SampleOptions options(poise::ml::SamplerConfig::preset("paper"));
   options.count = 10;
   options.steps = 50;
   options.guidance = state.range(0) == 1 ? 0.1 : state.range(0) >= 2 ? 0.03 : 0.0;
@@ -95,7 +96,7 @@ void BM_SampleBatch(benchmark::State& state) {
     options.guidanceOptions.supportStep = 1;
   }
   if (state.range(0) == 6) {
-    options.guidanceOptions = poise::ml::withSamplerSteps(options.guidanceOptions);
+    static_cast<poise::ml::SamplerConfig&>(options) = poise::ml::SamplerConfig::preset("poise");
   }
   poise::ValidityOptions validity;
   validity.computeRobustness = false;

@@ -33,9 +33,9 @@ run dataset dataset --scenes table,balance --per-scene 4 --unit-size 2 --scene-p
 run train train --data dataset --epochs 3 --batch 3 --min-snr-gamma 5 --network-points 64 --threads 1 --out m.pt
 run sample-trained sample balance --model m.pt --count 4 --seed 3 --steps 10 --scene-points 256 --object-points 256 --out sample-trained.json
 run sample sample table --model all --count 8 --seed 0 --scene-points 256 --object-points 256 --out sample.json
-run sample-estimate sample table --model all --count 4 --seed 5 --steps 12 --eta 0 --guide-on estimate --guidance-iterations 2 --contact-step 0.5 --scene-points 256 --object-points 256 --trace trace.json --out sample-estimate.json
-run sample-terms sample balance --model all --count 4 --seed 6 --steps 12 --guidance 0.5 --guidance-every 1 --penetration-weight 2 --lateral-weight 1 --scene-points 256 --object-points 256 --trace trace-terms.json --out sample-terms.json
-run sample-full-sum sample cantilever --model all --count 3 --seed 8 --steps 8 --guidance 0.3 --full-sum --lateral-weight 1 --scene-points 128 --object-points 128 --trace trace-full.json --out sample-full.json
+run sample-estimate sample table --model all --count 4 --seed 5 --preset paper --steps 12 --set eta=0 --set guide_on=estimate --set guidance_iterations=2 --set contact_step=0.5 --scene-points 256 --object-points 256 --trace trace.json --out sample-estimate.json
+run sample-terms sample balance --model all --count 4 --seed 6 --steps 12 --preset paper --guidance 0.5 --guidance-every 1 --set penetration_weight=2 --set lateral_weight=1 --scene-points 256 --object-points 256 --trace trace-terms.json --out sample-terms.json
+run sample-full-sum sample cantilever --model all --count 3 --seed 8 --steps 8 --preset paper --guidance 0.3 --set full_sum=true --set lateral_weight=1 --scene-points 128 --object-points 128 --trace trace-full.json --out sample-full.json
 run sample-settle sample shelf --model all --count 4 --seed 1 --settle --scene-points 256 --object-points 256 --out sample-settle.json
 run evaluate evaluate table --model table-out --variations 2 --count 3 --steps 20 --settle --out evaluate.json
 run simulate simulate table --seconds 0.5 --out simulate.json

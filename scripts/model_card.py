@@ -67,9 +67,9 @@ with open(base + '.md', 'w') as f:
                 '(also when resting on the support\'s edge), then validated; their time includes the settling.\n'
                 % (ev['settle']['max_shift_m'], ev['settle'].get('max_tilt_deg', 0)))
     steps = base + '.sampler-steps.evaluation.json'
-    if os.path.exists(steps):  # the same variations with the sampler's steps (`--sampler-steps`)
+    if os.path.exists(steps):  # the same variations with the poise preset (evaluate's default)
         st = json.load(open(steps))['with_guidance']
-        f.write('\nBeyond the paper, the same variations sampled with `--sampler-steps` (guidance on the network\'s '
+        f.write('\nBeyond the paper, the same variations sampled with the poise preset (`evaluate`\'s default: guidance on the network\'s '
                 'estimate, γ %g, with the penetration term, the lateral pull and the contact, drop, level, support '
                 'and load steps; `%s.sampler-steps.evaluation.json`):\n\n' % (st['guidance'], name))
         f.write('| setting | valid | penetration-free | V/PF | median min R (N) | median median R (N) | time per batch of 10 |\n')

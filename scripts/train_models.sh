@@ -36,9 +36,9 @@ train_one() {  # name, excluded scene ("" = none), unseen scene, epochs
   wall=$(python3 -c 'import csv,sys; print(round(sum(float(r["seconds"]) for r in csv.DictReader(open(sys.argv[1])))))' \
     "models/$name.log.csv")
   $poise --no-gui evaluate "scenes/$unseen.json" --object scenes/objects/cube.json --model "models/$name.pt" \
-    --variations 10 --count 10 --seed 0 --threads 1 --settle --out "models/$name.evaluation.json" > /dev/null
+    --variations 10 --count 10 --seed 0 --threads 1 --settle --preset paper --out "models/$name.evaluation.json" > /dev/null
   $poise --no-gui evaluate "scenes/$unseen.json" --object scenes/objects/cube.json --model "models/$name.pt" \
-    --variations 10 --count 10 --seed 0 --threads 1 --settle --sampler-steps \
+    --variations 10 --count 10 --seed 0 --threads 1 --settle --preset poise \
     --out "models/$name.sampler-steps.evaluation.json" > /dev/null
   python3 scripts/model_card.py "models/$name" "$data" "${excluded:-none}" "$unseen" "$epochs" "$wall" \
     "$robustness_feature" "" "$min_snr"

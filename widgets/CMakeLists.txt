@@ -20,7 +20,8 @@ add_library(poise_widgets STATIC
 )
 if(POISE_BUILD_ML)
   # the diffusion model's panels: Denoising, Guidance Studio, Training
-  target_sources(poise_widgets PRIVATE denoising_run.cpp denoising_panel.cpp guidance_studio.cpp training_panel.cpp)
+  target_sources(poise_widgets PRIVATE denoising_run.cpp denoising_panel.cpp guidance_studio.cpp training_panel.cpp
+                 sampler_form.cpp)
 endif()
 target_include_directories(poise_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(poise_widgets

@@ -1,4 +1,5 @@
 #include "denoising_panel.h"
+#include "sampler_form.h"
 
 #include <QCheckBox>
 #include <QComboBox>
@@ -89,45 +90,19 @@ DenoisingPanel::DenoisingPanel(app::SceneDocument* document, QUndoStack* undoSta
   connectControls();
 }
 
-// the batch's settings: count, steps, seed, guidance (γ, every, target), settling, robustness, the A/B γ
+// the batch's settings: count, seed, the sampler's (preset and every field), settling, robustness, the A/B
 QFormLayout* DenoisingPanel::createSamplingForm() {
   auto* form = new QFormLayout;
   // the command line's limit, so that a typed 200 is taken as it is
   count_ = spinBox(this, "denoiseCount", 1, static_cast<int>(inputLimits().candidates), 10,
                 tr("candidates denoised in one batch (1 to %1)").arg(inputLimits().candidates));
-  steps_ = spinBox(this, "denoiseSteps", 1, 100, 50, tr("strided DDPM steps (the paper: 50)"));
   seed_ = spinBox(this, "denoiseSeed", 0, 1000000000, 0, tr("the same seed gives the same candidates"));
-  guidance_ = new QDoubleSpinBox(this);
-  guidance_->setObjectName(QStringLiteral("denoiseGuidance"));
-  guidance_->setRange(0, 100);
-  guidance_->setDecimals(3);
-  guidance_->setSingleStep(0.05);
-  guidance_->setValue(0.1);
-  guidance_->setToolTip(tr("robustness guidance weight γ (0 = none; the paper: 0.1)"));
-  every_ = spinBox(this, "denoiseEvery", 1, 100, 2, tr("guide every n-th step (the paper: 2)"));
   form->addRow(tr("candidates"), count_);
-  form->addRow(tr("steps"), steps_);
   form->addRow(tr("seed"), seed_);
-  guideOn_ = new QComboBox(this);
-  guideOn_->setObjectName(QStringLiteral("denoiseGuideOn"));
-  guideOn_->addItem(tr("on the sample (the paper)"));
-  guideOn_->addItem(tr("on the clean estimate"));
-  guideOn_->setToolTip(tr("where ∇J is taken and applied: the paper's, on the noisy sample x_{t−1}; or (beyond the "
-                          "paper) on the network's clean estimate x̂0 before the posterior step"));
-  form->addRow(tr("guidance γ"), guidance_);
-  form->addRow(tr("guide every"), every_);
-  form->addRow(tr("guide"), guideOn_);
-  samplerSteps_ = new QCheckBox(tr("the sampler's steps"), this);
-  samplerSteps_->setObjectName(QStringLiteral("denoiseSamplerSteps"));
-  samplerSteps_->setToolTip(tr("beyond the paper, with guidance on the clean estimate: a penetration term, a lateral "
-                               "pull towards sturdier support, and at each guided step the contact step (onto the "
-                               "face below, dropping a candidate in the air), the level step (flat on it), the "
-                               "support step (centre of mass over the feet) and the load step (the bodies "
-                               "underneath carry it) — the setting of `sample --guide-on estimate --guidance 0.03 "
-                               "--penetration-weight 10 --lateral-weight 30 --lateral-sigma 0.5 --contact-step 1 "
-                               "--contact-gate 0.2 --drop-gate 3 --level-step 1 --support-step 1 --load-step 1` "
-                               "(use γ 0.03)"));
-  form->addRow(QString(), samplerSteps_);
+  // every sampler setting, from the one declaration the CLI and serve read
+  sampler_ = new SamplerForm(this);
+  sampler_->setObjectName(QStringLiteral("denoiseSampler"));
+  form->addRow(sampler_);
   settle_ = new QCheckBox(tr("settle along gravity"), this);
   settle_->setObjectName(QStringLiteral("denoiseSettle"));
   settle_->setToolTip(tr("beyond the paper: move each final pose straight up or down (at most %1 cm) to rest "
@@ -145,7 +120,8 @@ QFormLayout* DenoisingPanel::createSamplingForm() {
   auto* compareRow = new QHBoxLayout;
   compare_ = new QCheckBox(tr("compare with γ"), this);
   compare_->setObjectName(QStringLiteral("denoiseCompare"));
-  compare_->setToolTip(tr("also sample run B from the same seeds with this γ, overlaid in the view (A orange, B blue)"));
+  compare_->setToolTip(tr("also sample run B from the same seeds with this γ and every other setting the same, "
+                          "overlaid in the view (A orange, B blue)"));
   guidanceB_ = new QDoubleSpinBox(this);
   guidanceB_->setObjectName(QStringLiteral("denoiseGuidanceB"));
   guidanceB_->setRange(0, 100);
@@ -153,8 +129,14 @@ QFormLayout* DenoisingPanel::createSamplingForm() {
   guidanceB_->setSingleStep(0.05);
   guidanceB_->setValue(0);
   guidanceB_->setToolTip(tr("run B's guidance weight (0 = none)"));
+  correctionsB_ = new QCheckBox(tr("corrections"), this);
+  correctionsB_->setObjectName(QStringLiteral("denoiseCorrectionsB"));
+  correctionsB_->setChecked(true);
+  correctionsB_->setToolTip(tr("run B with the corrections of run A's settings (contact, drop, level, support, load); "
+                               "off: run B without them, to see what they do apart from γ"));
   compareRow->addWidget(compare_);
   compareRow->addWidget(guidanceB_, 1);
+  compareRow->addWidget(correctionsB_);
   form->addRow(compareRow);
   return form;
 }
@@ -232,7 +214,6 @@ void DenoisingPanel::connectControls() {
   connect(ghosts_, &QCheckBox::toggled, this, [this] { emitOverlay(); });
   connect(arrows_, &QCheckBox::toggled, this, [this] { emitOverlay(); });
   connect(compare_, &QCheckBox::toggled, this, [this] { refresh(); });
-  connect(guideOn_, &QComboBox::currentIndexChanged, this, [this] { refresh(); });
   connect(step_, &QSlider::valueChanged, this, [this] { showStep(); });
   connect(candidate_, &QSpinBox::valueChanged, this, [this] { showStep(); });
   connect(document_, &app::SceneDocument::changed, this, &DenoisingPanel::refresh);
@@ -285,14 +266,8 @@ void DenoisingPanel::chooseModel() {
 ml::ProposalOptions DenoisingPanel::proposalOptions() const {
   ml::ProposalOptions options;
   options.sampling.count = count_->value();
-  options.sampling.steps = steps_->value();
+  static_cast<ml::SamplerConfig&>(options.sampling) = sampler_->config();
   options.sampling.seed = static_cast<std::uint64_t>(seed_->value());
-  options.sampling.guidance = guidance_->value();
-  options.sampling.guidanceEvery = every_->value();
-  options.sampling.guideCleanEstimate = guideOn_->currentIndex() == 1;
-  if (options.sampling.guideCleanEstimate && samplerSteps_->isChecked()) {
-    options.sampling.guidanceOptions = ml::withSamplerSteps(options.sampling.guidanceOptions);
-  }
   if (settle_->isChecked()) options.settle = SettleOptions{};
   options.validity.computeRobustness = robustness_->isChecked();
   return options;
@@ -301,9 +276,16 @@ ml::ProposalOptions DenoisingPanel::proposalOptions() const {
 void DenoisingPanel::sample() {
   if (job_ || !model_ || !document_->scene().object) return;
   setPlaying(false);
+  const QString problem = sampler_->problem();
+  if (!problem.isEmpty()) {
+    summary_->setText(tr("Cannot sample: %1").arg(problem));
+    return;
+  }
   const ml::ProposalOptions options = proposalOptions();
-  std::vector<app::GuidanceSetting> settings{{options.sampling.guidance, options.sampling.guidanceEvery}};
-  if (compare_->isChecked()) settings.push_back({guidanceB_->value(), options.sampling.guidanceEvery});
+  std::vector<app::GuidanceSetting> settings{{options.sampling.guidance, options.sampling.guidanceEvery, true}};
+  if (compare_->isChecked()) {
+    settings.push_back({guidanceB_->value(), options.sampling.guidanceEvery, correctionsB_->isChecked()});
+  }
   job_ = new app::SampleJob(document_->scene(), model_, options, settings, {}, this);
   summary_->setText(tr("Sampling…"));
   connect(job_, &app::Job::done, this, [this] {
@@ -645,9 +627,9 @@ void DenoisingPanel::refresh() {
   sample_->setToolTip(!model_ ? tr("Load a model first") : !haveObject ? tr("Load an object to place first") : QString());
   sample_->setText(job_ ? tr("Sampling…") : tr("Sample"));
   cancel_->setEnabled(job_ != nullptr);
-  for (QWidget* w : std::initializer_list<QWidget*>{settle_, robustness_, compare_, guideOn_}) w->setEnabled(!job_);
-  samplerSteps_->setEnabled(!job_ && guideOn_->currentIndex() == 1);  // they move the estimate
+  for (QWidget* w : std::initializer_list<QWidget*>{settle_, robustness_, compare_, sampler_}) w->setEnabled(!job_);
   guidanceB_->setEnabled(!job_ && compare_->isChecked());
+  correctionsB_->setEnabled(!job_ && compare_->isChecked());
   const bool have = runA_ != nullptr;
   candidate_->setEnabled(have);
   step_->setEnabled(have);

@@ -38,6 +38,8 @@ class SampleJob;
 
 namespace poise::gui {
 
+class SamplerForm;
+
 class DenoisingPanel : public QWidget {
   Q_OBJECT
 
@@ -141,16 +143,13 @@ class DenoisingPanel : public QWidget {
   QLabel* modelInfo_;
   QLabel* mismatch_;
   QSpinBox* count_;
-  QSpinBox* steps_;
   QSpinBox* seed_;
-  QDoubleSpinBox* guidance_;
-  QSpinBox* every_;
-  QComboBox* guideOn_;
-  QCheckBox* samplerSteps_;
+  SamplerForm* sampler_;
   QCheckBox* settle_;
   QCheckBox* robustness_;
   QCheckBox* compare_;
   QDoubleSpinBox* guidanceB_;
+  QCheckBox* correctionsB_;
   QPushButton* sample_;
   QPushButton* cancel_;
   QLabel* summary_;

@@ -69,12 +69,13 @@ std::vector<double> DenoisingRun::sceneShares(int candidate, int step) const {
 
 QString DenoisingRun::label() const {
   const ml::SampleOptions& so = options.sampling;
-  if (so.guidance == 0) return QObject::tr("γ = 0 (no guidance)");
+  const QString corrections = so.corrections() ? QObject::tr(", corrections") : QString();
+  if (so.guidance == 0) return so.corrections() ? QObject::tr("γ = 0 (no gradient), corrections") : QObject::tr("γ = 0 (no guidance)");
   return QObject::tr("γ = %1 every %2%3%4")
       .arg(so.guidance, 0, 'g', 4)
       .arg(so.guidanceEvery)
       .arg(so.guideCleanEstimate ? QObject::tr(", on the estimate") : QString())
-      .arg(so.guideCleanEstimate && so.guidanceOptions.contactStep > 0 ? QObject::tr(", sampler steps") : QString());
+      .arg(corrections);
 }
 
 std::vector<std::shared_ptr<const DenoisingRun>> takeRuns(app::SampleJob& job) {

@@ -20,9 +20,10 @@ HelpCapture::HelpCapture() : previous_(gCapture) { gCapture = this; }
 HelpCapture::~HelpCapture() { gCapture = previous_; }
 
 CommandLine::CommandLine(std::string usage, std::string summary, std::vector<OptionSpec> options,
-                         std::size_t minPositional, std::size_t maxPositional)
+                         std::size_t minPositional, std::size_t maxPositional, std::string epilogue)
     : usage_(std::move(usage)),
       summary_(std::move(summary)),
+      epilogue_(std::move(epilogue)),
       options_(std::move(options)),
       minPositional_(minPositional),
       maxPositional_(maxPositional) {}
@@ -44,7 +45,7 @@ bool CommandLine::parse(const std::vector<std::string>& args) {
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "--help" || a == "-h") {
-      if (gCapture != nullptr) gCapture->specs.push_back({usage_, summary_, options_, maxPositional_});
+      if (gCapture != nullptr) gCapture->specs.push_back({usage_, summary_, options_, maxPositional_, epilogue_});
       return false;
     }
     if (a.rfind("--", 0) == 0 && a.size() > 2) {
@@ -65,7 +66,12 @@ bool CommandLine::parse(const std::vector<std::string>& args) {
           if (i + 1 >= args.size()) throw UsageError("option --" + name + " needs a value " + spec->valueName);
           value = args[++i];
         }
-        // no option takes a list by repetition: a second value would silently replace the first
+        if (spec->repeatable) {
+          repeated_[name].push_back(value);
+          values_[name] = value;
+          continue;
+        }
+        // only a repeatable option takes a list by repetition: a second value would silently replace the first
         if (const auto it = values_.find(name); it != values_.end()) {
           throw UsageError("option --" + name + " given twice (\"" + it->second + "\", then \"" + value +
                            "\"); give it once");
@@ -93,7 +99,13 @@ std::string CommandLine::help() const {
     out += left + o.help + (o.defaultValue.empty() ? "" : " (default: " + o.defaultValue + ")") + "\n";
   }
   out += "  --help                  show this help\n";
+  if (!epilogue_.empty()) out += "\n" + epilogue_;
   return out;
+}
+
+std::vector<std::string> CommandLine::values(const std::string& name) const {
+  const auto it = repeated_.find(name);
+  return it == repeated_.end() ? std::vector<std::string>{} : it->second;
 }
 
 bool CommandLine::flag(const std::string& name) const { return values_.count(name) > 0; }

@@ -25,6 +25,8 @@ struct OptionSpec {
   std::string valueName;     ///< "" for a flag
   std::string help;
   std::string defaultValue;  ///< shown in --help; "" for none
+  bool repeatable = false;   ///< may be given several times (values())
+  std::vector<std::string> completions;  ///< the words shell completion offers for its value ("" for none)
 };
 
 /// One command's declaration, as --help shows it (the manual page and shell completion are made from it).
@@ -32,6 +34,7 @@ struct CommandSpec {
   std::string usage, summary;
   std::vector<OptionSpec> options;
   std::size_t maxPositional = 0;
+  std::string epilogue;  ///< a table after the options (e.g. the sampler's settings); "" for none
 };
 
 /// While one is alive on this thread, every CommandLine::parse that meets --help records its declaration.
@@ -51,7 +54,7 @@ class CommandLine {
  public:
   /// `usage` is the synopsis after "poise --no-gui", e.g. "cloud <scene.json> --out <file.ply>".
   CommandLine(std::string usage, std::string summary, std::vector<OptionSpec> options,
-              std::size_t minPositional, std::size_t maxPositional);
+              std::size_t minPositional, std::size_t maxPositional, std::string epilogue = {});
 
   /// Parses; returns false when --help was given (help() is then the text to print). Throws UsageError.
   bool parse(const std::vector<std::string>& args);
@@ -62,6 +65,8 @@ class CommandLine {
   const std::vector<std::string>& positional() const { return positional_; }
   bool flag(const std::string& name) const;
   std::optional<std::string> value(const std::string& name) const;
+  /// every value of a repeatable option, in the order given
+  std::vector<std::string> values(const std::string& name) const;
   std::string valueOr(const std::string& name, const std::string& fallback) const;
   /// required option: throws UsageError "missing --out <file>" if absent
   std::string required(const std::string& name) const;
@@ -88,8 +93,9 @@ class CommandLine {
 
  private:
   const OptionSpec* find(const std::string& name) const;
-  std::string usage_, summary_;
+  std::string usage_, summary_, epilogue_;
   std::vector<OptionSpec> options_;
+  std::map<std::string, std::vector<std::string>> repeated_;
   std::size_t minPositional_, maxPositional_;
   std::vector<std::string> positional_;
   std::map<std::string, std::string> values_;

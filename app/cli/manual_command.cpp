@@ -94,6 +94,7 @@ std::string manualPage() {
       if (!o.defaultValue.empty()) m << " (default: " << troff(o.defaultValue, false) << ")";
       m << "\n";
     }
+    if (!d.spec.epilogue.empty()) m << ".PP\n.nf\n" << troff(d.spec.epilogue, false) << ".fi\n";
   }
   m << ".SH \"SHORT NAMES AND THE DATA FOLDER\"\n"
        "A scene, object or model argument that names no file and has neither a slash nor a dot is the short "
@@ -148,6 +149,8 @@ void writeValuesFunction(std::ostream& b, const std::vector<Documented>& docs) {
         values = objects;
       } else if (o.name == "model") {
         values = models;
+      } else if (!o.completions.empty()) {
+        values = shellWords(o.completions);
       } else {
         continue;
       }

@@ -48,10 +48,10 @@ void applyDevice(ml::DiffusionModel& model, const CommandLine& cl) {
   }
 }
 
-void requireSteps(const ml::DiffusionModel& model, const CommandLine& cl, const std::string& modelFile) {
-  const long long steps = cl.integer("steps", 50, 1, 100000), trained = model.config().timeSteps;
+void requireSteps(const ml::DiffusionModel& model, int steps, const std::string& modelFile) {
+  const int trained = model.config().timeSteps;
   if (steps > trained) {
-    throw UsageError("--steps " + std::to_string(steps) + ": " + modelFile + " was trained with " + std::to_string(trained) +
+    throw UsageError("steps = " + std::to_string(steps) + ": " + modelFile + " was trained with " + std::to_string(trained) +
                      " diffusion steps; sample with at most " + std::to_string(trained));
   }
 }
@@ -269,46 +269,6 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
 
 namespace {
 
-// the sampler's options beyond the paper, declared once (help rows and parsing)
-const OptionTable<ml::SampleOptions>& samplerTable() {
-  static const auto table = OptionTable<ml::SampleOptions>()
-      .real("eta", "E", "sampler noise: 1 = DDPM (the paper), below 1 DDIM with E x its spread (beyond the paper), 0 = none",
-            &ml::SampleOptions::eta, 0.0, 1.0)
-      .integer("guidance-iterations", "K", "with --guide-on estimate: gradient steps per guided step",
-               &ml::SampleOptions::guidanceIterations, 1, 1000);
-  return table;
-}
-
-// the guidance loss's options, declared once
-const OptionTable<ml::GuidanceOptions>& guidanceTable() {
-  using G = ml::GuidanceOptions;
-  static const auto table = OptionTable<G>()
-      .real("d-max", "M", "distance scale of the guidance kernel (m)", &G::dMax, 1e-6, 1e3)
-      .real("robustness-cap", "N", "robustness mapped to [0, 1] by min(R, cap) / cap", &G::robustnessCap, 1e-9, 1e12)
-      .integer("guidance-k", "K", "scene neighbours per object point in the guidance sum", &G::k, 1, 100000)
-      .flag("full-sum", "sum guidance over every scene-object pair instead", &G::fullSum)
-      .real("penetration-weight", "W", "beyond the paper: penalise object points inside scene bodies", &G::penetrationWeight, 0, 1e12)
-      .real("lateral-weight", "W", "beyond the paper: pull candidates along their support towards higher robustness",
-            &G::lateralWeight, 0, 1e12)
-      .real("lateral-sigma", "M", "width of that pull's robustness average in the support's plane (m)", &G::lateralSigma, 1e-6, 1e3)
-      .real("contact-step", "F", "beyond the paper, with --guide-on estimate: close F of the gap to the support below",
-            &G::contactStep, 0, 1)
-      .real("contact-gate", "M", "the contact step moves candidates at most M from their support (m)", &G::contactGate, 0, 10)
-      .real("level-step", "F", "beyond the paper, with --guide-on estimate: turn F of the way to rest flat on the support "
-            "below (tilts up to 10°)", &G::levelStep, 0, 1)
-      .real("support-step", "F", "beyond the paper, with --guide-on estimate: move F of the way to put the centre of mass "
-            "over the object's feet", &G::supportStep, 0, 1)
-      .real("support-margin", "M", "how far inside the hull of the object's feet the support step puts its centre of mass (m)",
-            &G::supportMargin, 0, 10)
-      .real("drop-gate", "M", "beyond the paper, with --contact-step: lower a candidate with no support within the "
-            "contact gate onto the first upward face below it, if within M (m)", &G::dropGate, 0, 100)
-      .real("load-step", "F", "beyond the paper, with --guide-on estimate: move F of the way to put the centre of mass "
-            "of what each body under the object carries over that body's support", &G::loadStep, 0, 1)
-      .real("load-margin", "M", "how far inside a body's support the load step puts the centre of mass of its load (m)",
-            &G::loadMargin, 0, 10);
-  return table;
-}
-
 // settling's options, declared once
 const OptionTable<SettleOptions>& settleTable() {
   static const auto table = OptionTable<SettleOptions>()
@@ -320,51 +280,208 @@ const OptionTable<SettleOptions>& settleTable() {
 
 }  // namespace
 
-// the batch options `sample` and `evaluate` share: --count, --steps, --guidance-every, --threads
-ml::SampleOptions batchOptions(const CommandLine& cl) {
-  ml::SampleOptions so;
-  so.count = static_cast<int>(cl.limited("count", 10, 1, inputLimits().candidates, raisedInputLimits().candidates, "candidates"));
-  so.steps = static_cast<int>(cl.integer("steps", 50, 1, 100000));
-  so.guidanceEvery = static_cast<int>(cl.integer("guidance-every", 2, 1, 100000));
-  const bool preset = cl.flag("sampler-steps");
-  const std::string on = cl.valueOr("guide-on", preset ? "estimate" : "sample");
-  if (on != "sample" && on != "estimate") throw UsageError("--guide-on: expected sample or estimate, got \"" + on + "\"");
-  if (preset && on != "estimate") throw UsageError("--sampler-steps: only with --guide-on estimate (they move the network's estimate)");
-  so.guideCleanEstimate = on == "estimate";
-  so = samplerTable().parse(cl, so);
-  if (so.guidanceIterations > 1 && !so.guideCleanEstimate) {
-    throw UsageError("--guidance-iterations: only with --guide-on estimate (the paper's step on the sample is one step)");
+namespace {
+
+// "--guidance-every" for "guidance_every"
+std::string optionName(const std::string& key) {
+  std::string name = key;
+  std::replace(name.begin(), name.end(), '_', '-');
+  return name;
+}
+
+std::string fieldText(const ml::SamplerField& f, double v) {
+  if (f.kind == ml::SamplerFieldKind::Choice) return f.choices[static_cast<std::size_t>(v)];
+  if (f.kind == ml::SamplerFieldKind::Flag) return v != 0 ? "true" : "false";
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+// a JSON value as set() reads it: a string as it is, anything else as its JSON text
+std::string settingText(const Json& v) { return v.is_string() ? v.get<std::string>() : v.dump(); }
+
+}  // namespace
+
+std::vector<OptionSpec> samplerRows(const std::string& defaultPreset) {
+  const ml::SamplerConfig base = ml::SamplerConfig::preset(defaultPreset);
+  std::string presets;
+  for (const auto& p : ml::SamplerConfig::presetNames()) presets += (presets.empty() ? "" : "|") + p;
+  std::vector<OptionSpec> rows{
+      {"preset", presets, "the sampler's settings: poise (the best measured) or paper (the paper's method)", defaultPreset},
+      {"config", "FILE", "sampler settings from a JSON file (a \"sampler\" object as every report writes it, or one of "
+                         "its own); over the preset", ""},
+      {"set", "KEY=VALUE", "one sampler setting (repeatable; the keys below); over the preset and --config", "", true}};
+  for (const auto& f : ml::samplerFields()) rows.back().completions.push_back(f.key + "=");
+  for (const auto& f : ml::samplerFields()) {
+    if (!f.option) continue;
+    rows.push_back({optionName(f.key), f.kind == ml::SamplerFieldKind::Integer ? "N" : "X",
+                    f.help + " (= --set " + f.key + "=…)", base.text(f.key)});
   }
-  for (const char* step : {"contact-step", "level-step", "support-step", "load-step"}) {
-    if (cl.real(step, 0, 0, 1) > 0 && !so.guideCleanEstimate) {
-      throw UsageError(std::string("--") + step + ": only with --guide-on estimate (it moves the network's estimate)");
+  return rows;
+}
+
+std::string samplerEpilogue(const std::string& defaultPreset) {
+  std::ostringstream s;
+  s << "sampler settings (--set KEY=VALUE, --config FILE): key, value in the " << defaultPreset
+    << " preset [in the paper preset], range, what it does\n";
+  std::string group;
+  for (const auto& f : ml::samplerFields()) {
+    if (f.group != group) s << "  " << (group = f.group) << ":\n";
+    const double first = defaultPreset == "paper" ? f.paper : f.poise, other = defaultPreset == "paper" ? f.poise : f.paper;
+    std::string value = fieldText(f, first) + (first != other ? " [" + fieldText(f, other) + "]" : "");
+    std::string left = "    " + f.key;
+    left.resize(std::max<std::size_t>(left.size() + 2, 26), ' ');
+    std::string range;
+    if (f.kind == ml::SamplerFieldKind::Choice) {
+      range = f.choices[0] + "|" + f.choices[1];
+    } else if (f.kind == ml::SamplerFieldKind::Flag) {
+      range = "true|false";
+    } else {
+      std::ostringstream r;
+      r << f.min << ".." << f.max << (f.unit.empty() ? "" : " " + f.unit);
+      range = r.str();
+    }
+    value.resize(std::max<std::size_t>(value.size() + 2, 14), ' ');
+    range.resize(std::max<std::size_t>(range.size() + 2, 16), ' ');
+    s << left << value << range << f.help << "\n";
+  }
+  return s.str();
+}
+
+std::string samplerMarkdown() {
+  std::ostringstream s;
+  s << "| key | poise | paper | range | what it does |\n|---|---|---|---|---|\n";
+  for (const auto& f : ml::samplerFields()) {
+    std::string range;
+    if (f.kind == ml::SamplerFieldKind::Choice) {
+      range = f.choices[0] + " or " + f.choices[1];
+    } else if (f.kind == ml::SamplerFieldKind::Flag) {
+      range = "true or false";
+    } else {
+      std::ostringstream r;
+      r << f.min << " to " << f.max << (f.unit.empty() ? "" : " " + f.unit);
+      range = r.str();
+    }
+    s << "| `" << f.key << "` | " << fieldText(f, f.poise) << " | " << fieldText(f, f.paper) << " | " << range << " | "
+      << f.help << (f.option ? " (also `--" + optionName(f.key) + "`)" : "") << " |\n";
+  }
+  return s.str();
+}
+
+ml::SamplerConfig samplerFromJson(const Json& j, ml::SamplerConfig base, const std::string& where) {
+  const auto fail = [&where](const std::string& m) { throw std::invalid_argument(where + m); };
+  if (!j.is_object()) fail("expected a JSON object of sampler settings, got " + j.dump());
+  if (j.contains("format") && j["format"] != "poise-sampler-config") {
+    fail("\"format\": expected \"poise-sampler-config\", got " + j["format"].dump());
+  }
+  if (j.contains("preset")) {
+    if (!j["preset"].is_string()) fail("\"preset\": expected \"poise\" or \"paper\", got " + j["preset"].dump());
+    try {
+      base = ml::SamplerConfig::preset(j["preset"].get<std::string>());
+    } catch (const std::invalid_argument& e) {
+      fail(e.what());
     }
   }
+  for (const auto& item : j.items()) {
+    const std::string& key = item.key();
+    if (key == "format" || key == "preset" || key == "changed") continue;  // "changed" is what reports list
+    try {
+      base.set(key, settingText(item.value()));
+    } catch (const std::invalid_argument& e) {
+      fail(e.what());
+    }
+  }
+  return base;
+}
+
+ml::SamplerConfig samplerConfigFrom(const CommandLine& cl, const std::string& defaultPreset) {
+  std::string presetName = cl.valueOr("preset", defaultPreset);
+  ml::SamplerConfig c;
+  try {
+    c = ml::SamplerConfig::preset(presetName);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--preset: ") + e.what());
+  }
+  if (const auto file = cl.value("config")) {
+    const std::string text = readFile(*file, FileKind::Document);
+    Json j;
+    try {
+      j = Json::parse(text);
+    } catch (const Json::exception& e) {
+      throw InputError(*file, jsonErrorText(e.what()));
+    }
+    // a report: its "sampler" object
+    if (j.is_object() && !j.contains("format") && j.contains("sampler")) j = j["sampler"];
+    if (j.is_object() && j.contains("preset") && cl.value("preset") && j["preset"] != presetName) {
+      throw UsageError("--config " + *file + ": its preset is " + j["preset"].dump() + ", --preset says \"" + presetName +
+                       "\"; give one of them");
+    }
+    try {
+      c = samplerFromJson(j, c, "");
+    } catch (const std::invalid_argument& e) {
+      throw InputError(*file, e.what());
+    }
+  }
+  std::map<std::string, std::string> given;
+  for (const auto& item : cl.values("set")) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos || eq == 0) throw UsageError("--set " + item + ": expected KEY=VALUE, e.g. --set contact_step=0.5");
+    const std::string key = item.substr(0, eq);
+    if (given.count(key)) throw UsageError("--set " + key + ": given twice; give it once");
+    given[key] = item.substr(eq + 1);
+  }
+  for (const auto& f : ml::samplerFields()) {
+    if (!f.option || !cl.value(optionName(f.key))) continue;
+    if (given.count(f.key)) {
+      throw UsageError("--" + optionName(f.key) + " and --set " + f.key + "=" + given[f.key] + ": the same setting twice; give one");
+    }
+    given[f.key] = *cl.value(optionName(f.key));
+  }
+  for (const auto& [key, text] : given) {
+    try {
+      c.set(key, text);
+    } catch (const std::invalid_argument& e) {
+      const ml::SamplerField* f = ml::samplerField(key);
+      std::string what = e.what();
+      if (f && f->option && cl.value(optionName(key))) {
+        // "--steps 0: expected …" rather than "--steps steps = 0: expected …"
+        const std::string prefix = key + " = " + text + ": ";
+        if (what.rfind(prefix, 0) == 0) what = what.substr(prefix.size());
+        throw UsageError("--" + optionName(key) + " " + text + ": " + what);
+      }
+      throw UsageError("--set " + what);
+    }
+  }
+  try {
+    c.validate();
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("sampler settings: ") + e.what());
+  }
+  return c;
+}
+
+Json samplerJson(const ml::SamplerConfig& c) {
+  Json j = Json::object();
+  j["preset"] = c.presetName;
+  j["changed"] = c.changedFromPreset();
+  for (const auto& f : ml::samplerFields()) {
+    const double v = c.value(f.key);
+    switch (f.kind) {
+      case ml::SamplerFieldKind::Real: j[f.key] = number(v); break;
+      case ml::SamplerFieldKind::Integer: j[f.key] = static_cast<long long>(v); break;
+      case ml::SamplerFieldKind::Flag: j[f.key] = v != 0; break;
+      case ml::SamplerFieldKind::Choice: j[f.key] = f.choices[static_cast<std::size_t>(v)]; break;
+    }
+  }
+  return j;
+}
+
+// the batch options `sample`, `evaluate` and `reproduce` share: --count, --threads and the sampler's settings
+ml::SampleOptions batchOptions(const CommandLine& cl, const std::string& defaultPreset) {
+  ml::SampleOptions so(samplerConfigFrom(cl, defaultPreset));
+  so.count = static_cast<int>(cl.limited("count", 10, 1, inputLimits().candidates, raisedInputLimits().candidates, "candidates"));
   so.threads = static_cast<int>(cl.integer("threads", 2, 1, 256));
   return so;
-}
-
-// --d-max, --robustness-cap, --guidance-k, --full-sum, --penetration-weight, --lateral-weight, --lateral-sigma
-ml::GuidanceOptions guidanceOptions(const CommandLine& cl) {
-  const ml::GuidanceOptions g =
-      guidanceTable().parse(cl, cl.flag("sampler-steps") ? ml::withSamplerSteps({}) : ml::GuidanceOptions{});
-  if (g.dropGate > 0 && g.contactStep == 0) throw UsageError("--drop-gate: the drop is part of the contact step; give --contact-step too");
-  return g;
-}
-
-double gammaOption(const CommandLine& cl) {
-  return cl.real("guidance", cl.flag("sampler-steps") ? ml::kSamplerStepsGuidance : 0.1, 0.0, 1e6);
-}
-
-// the guidance options' help rows, shared by `sample`, `evaluate` and `reproduce`
-std::vector<OptionSpec> guidanceRows() {
-  return joined({guidanceTable().rows(), samplerTable().rows(),
-                 {{"guide-on", "sample|estimate", "step on the sample (the paper) or, beyond it, on the network's clean estimate",
-                   "sample"},
-                  {"sampler-steps", "",
-                   "beyond the paper: on the estimate, γ 0.03, penetration 10, lateral pull 30 / 0.5 m, contact step 1 "
-                   "(gate 0.2 m, drop 3 m), level, support and load steps 1; options given as well win",
-                   ""}}});
 }
 
 std::vector<OptionSpec> settleRows() { return settleTable().rows(); }
@@ -383,32 +500,6 @@ std::optional<SettleOptions> settleOptions(const CommandLine& cl) {
   return o;
 }
 
-// the guidance settings of a run, as `sample` (with its γ first) and `evaluate` record them
-Json guidanceJson(const ml::SampleOptions& so, std::optional<double> gamma) {
-  const ml::GuidanceOptions& g = so.guidanceOptions;
-  Json j = Json::object();
-  if (gamma) j["gamma"] = *gamma;
-  j["every"] = so.guidanceEvery;
-  j["d_max"] = g.dMax;
-  j["robustness_cap"] = g.robustnessCap;
-  j["k"] = g.k;
-  j["full_sum"] = g.fullSum;
-  j["penetration_weight"] = g.penetrationWeight;
-  j["lateral_weight"] = g.lateralWeight;
-  j["lateral_sigma"] = g.lateralSigma;
-  j["contact_step"] = g.contactStep;
-  j["contact_gate"] = g.contactGate;
-  j["level_step"] = g.levelStep;
-  j["support_step"] = g.supportStep;
-  j["support_margin"] = g.supportMargin;
-  j["drop_gate"] = g.dropGate;
-  j["load_step"] = g.loadStep;
-  j["load_margin"] = g.loadMargin;
-  j["on"] = so.guideCleanEstimate ? "estimate" : "sample";
-  j["iterations"] = so.guidanceIterations;
-  return j;
-}
-
 Json settleJson(const SettleOptions& o) {
   return {{"max_shift_m", o.maxShift}, {"max_tilt_deg", o.maxTiltDegrees}, {"clearance_m", o.clearance}};
 }
@@ -425,13 +516,14 @@ struct ModelRun {
 };
 
 ModelRun loadModelRun(const CommandLine& cl, const std::string& sceneFile, const std::string& objectFile,
-                      const std::string& modelFile, const PlannerOptions& po, int threads, std::ostream& err,
-                      const char* command) {
+                      const std::string& modelFile, const PlannerOptions& po, const ml::SampleOptions& so,
+                      std::ostream& err, const char* command) {
+  const int threads = so.threads;
   const Document scene = requireKind(sceneFile, "poise-scene");
   const Document object = requireKind(objectFile, "poise-object");
   ml::DiffusionModel model = ml::DiffusionModel::load(resolveDataFile(modelFile, DataKind::Model));
   applyDevice(model, cl);
-  requireSteps(model, cl, modelFile);
+  requireSteps(model, so.steps, modelFile);
   // a model places the object it was trained with; another one's placements mean nothing
   const std::string mismatch = ml::objectMismatch(model.metadata(), object.scene.bodies.front().name);
   if (!mismatch.empty()) {
@@ -471,14 +563,18 @@ namespace {
 
 // serve's "sample": the model cached by file; the clouds and field are the server's placement problem's
 Json serveSample(const Json& r, const PlacementProblem& problem, const PlannerOptions& po) {
-  requestFields(r, {"id", "command", "scene", "object", "model", "count", "steps", "seed", "guidance", "guidance_every",
-                    "guide_on", "penetration_weight", "lateral_weight", "lateral_sigma", "contact_step", "contact_gate",
-                    "level_step", "support_step", "support_margin", "drop_gate", "load_step", "load_margin",
-                    "sampler_steps", "settle", "robustness_points", "threads"});
+  // the request's own fields, "preset", a "sampler" object and every sampler setting's key (samplerFields)
+  std::vector<std::string> fields{"id", "command", "scene", "object", "model", "count", "seed", "threads",
+                                  "settle", "robustness_points", "preset", "sampler"};
+  for (const auto& f : ml::samplerFields()) fields.push_back(f.key);
+  if (r.contains("sampler_steps")) {
+    throw std::invalid_argument("sampler_steps: no longer a field; the poise preset (the sampler's steps) is the default, "
+                                "\"preset\": \"paper\" the paper's method");
+  }
+  requestFields(r, fields);
   const auto integer = [&r](const char* key, long long fallback, long long lo, long long hi) {
     return requestInteger(r, key, fallback, lo, hi);
   };
-  const auto real = [&r](const char* key, double fallback, double lo, double hi) { return requestReal(r, key, fallback, lo, hi); };
   if (!r.contains("model") || !r["model"].is_string()) throw std::invalid_argument("model: expected the model file's path");
   const std::string modelFile = resolveDataFile(r["model"].get<std::string>(), DataKind::Model);
   static std::map<std::string, std::unique_ptr<ml::DiffusionModel>> models;
@@ -497,47 +593,25 @@ Json serveSample(const Json& r, const PlacementProblem& problem, const PlannerOp
   const ml::DiffusionModel& model = *it->second;
   ml::SampleOptions so;
   so.count = static_cast<int>(integer("count", 10, 1, static_cast<long long>(inputLimits().candidates)));
-  so.steps = static_cast<int>(integer("steps", 50, 1, model.config().timeSteps));
+  // the preset, then a "sampler" object (as a report holds it), then the flat keys: the later wins
+  Json settings = Json::object();
+  if (r.contains("preset")) settings["preset"] = r["preset"];
+  ml::SamplerConfig config = samplerFromJson(settings, ml::SamplerConfig{}, "");
+  if (r.contains("sampler")) config = samplerFromJson(r["sampler"], config, "sampler: ");
+  Json flat = Json::object();
+  for (const auto& f : ml::samplerFields()) {
+    if (r.contains(f.key)) flat[f.key] = r[f.key];
+  }
+  config = samplerFromJson(flat, config, "");
+  config.validate();
+  if (config.steps > model.config().timeSteps) {
+    throw std::invalid_argument("steps = " + std::to_string(config.steps) + ": " + r["model"].get<std::string>() +
+                                " was trained with " + std::to_string(model.config().timeSteps) +
+                                " diffusion steps; sample with at most " + std::to_string(model.config().timeSteps));
+  }
+  static_cast<ml::SamplerConfig&>(so) = config;
   so.seed = static_cast<std::uint64_t>(integer("seed", 0, 0, (1LL << 53)));
-  if (r.contains("sampler_steps") && !r["sampler_steps"].is_boolean()) {
-    throw std::invalid_argument("sampler_steps: expected true or false, got " + r["sampler_steps"].dump());
-  }
-  const bool preset = r.value("sampler_steps", false);
-  const ml::GuidanceOptions base = preset ? ml::withSamplerSteps({}) : ml::GuidanceOptions{};
-  so.guidance = real("guidance", preset ? ml::kSamplerStepsGuidance : 0.1, 0, 1e6);
-  so.guidanceEvery = static_cast<int>(integer("guidance_every", 2, 1, 100000));
   so.threads = static_cast<int>(integer("threads", 2, 1, 256));
-  so.guideCleanEstimate = preset;
-  if (r.contains("guide_on")) {
-    if (r["guide_on"] != "sample" && r["guide_on"] != "estimate") {
-      throw std::invalid_argument("guide_on: expected \"sample\" or \"estimate\", got " + r["guide_on"].dump());
-    }
-    so.guideCleanEstimate = r["guide_on"] == "estimate";
-  }
-  if (preset && !so.guideCleanEstimate) {
-    throw std::invalid_argument("sampler_steps: only with \"guide_on\": \"estimate\" (they move the network's estimate)");
-  }
-  so.guidanceOptions.penetrationWeight = real("penetration_weight", base.penetrationWeight, 0, 1e12);
-  so.guidanceOptions.lateralWeight = real("lateral_weight", base.lateralWeight, 0, 1e12);
-  so.guidanceOptions.lateralSigma = real("lateral_sigma", base.lateralSigma, 1e-6, 1e3);
-  // the contact and support steps move the network's estimate at the guided steps
-  const auto onTheEstimate = [&so](const char* key, double step) {
-    if (step > 0 && (!so.guideCleanEstimate || so.guidance == 0)) {
-      throw std::invalid_argument(std::string(key) + ": only with \"guide_on\": \"estimate\" and a guidance above 0");
-    }
-    return step;
-  };
-  so.guidanceOptions.contactStep = onTheEstimate("contact_step", real("contact_step", base.contactStep, 0, 1));
-  so.guidanceOptions.contactGate = real("contact_gate", base.contactGate, 0, 10);
-  so.guidanceOptions.levelStep = onTheEstimate("level_step", real("level_step", base.levelStep, 0, 1));
-  so.guidanceOptions.supportStep = onTheEstimate("support_step", real("support_step", base.supportStep, 0, 1));
-  so.guidanceOptions.supportMargin = real("support_margin", base.supportMargin, 0, 10);
-  so.guidanceOptions.dropGate = real("drop_gate", base.dropGate, 0, 100);
-  so.guidanceOptions.loadStep = onTheEstimate("load_step", real("load_step", base.loadStep, 0, 1));
-  so.guidanceOptions.loadMargin = real("load_margin", base.loadMargin, 0, 10);
-  if (so.guidanceOptions.dropGate > 0 && so.guidanceOptions.contactStep == 0) {
-    throw std::invalid_argument("drop_gate: the drop is part of the contact step; give \"contact_step\" too");
-  }
   if (r.contains("settle") && !r["settle"].is_boolean()) throw std::invalid_argument("settle: expected true or false, got " + r["settle"].dump());
   const std::optional<SettleOptions> settle = r.value("settle", false) ? std::optional<SettleOptions>(SettleOptions{}) : std::nullopt;
   const ValidityOptions vo = po.validity(static_cast<std::size_t>(integer("robustness_points", 1024, 0, 65536)), so.threads);
@@ -546,7 +620,7 @@ Json serveSample(const Json& r, const PlacementProblem& problem, const PlannerOp
   options.settle = settle;
   options.validity = vo;
   const ml::Proposal p = ml::proposePlacements(problem, model, options);
-  return {{"seed", so.seed}, {"candidates", candidatesJson(p)}, {"best", p.best < 0 ? Json(nullptr) : Json(p.best)},
+  return {{"seed", so.seed}, {"sampler", samplerJson(so)}, {"candidates", candidatesJson(p)}, {"best", p.best < 0 ? Json(nullptr) : Json(p.best)},
           {"valid_count", p.validCount}, {"sampling_s", p.timing.total}};
 }
 
@@ -555,11 +629,13 @@ const bool kServeSample = (extensions()["sample"] = serveSample, true);
 // `sample`'s declaration: its usage, summary and options (--help, the manual, completion)
 CommandLine sampleCommandLine() {
   return CommandLine(
-      "sample <scene.json> [--object cube] --model <model.pt> [--count 10] [--steps 50] [--guidance 0.1]\n"
-      "       [--guidance-every 2] [--seed S] [--trace trace.json] --out placements.json",
+      "sample <scene.json> [--object cube] --model <model.pt> [--count 10] [--preset poise|paper]\n"
+      "       [--config FILE] [--set KEY=VALUE ...] [--seed S] [--trace trace.json] --out placements.json",
       "Proposes placements of the object in the scene with the diffusion model: --count candidates\n"
-      "denoised in one batch over --steps strided DDPM steps, with robustness guidance of weight\n"
-      "--guidance every --guidance-every steps (0 = none). Each candidate is validated (penetration,\n"
+      "denoised in one batch, guided towards robust support and corrected onto it (the poise preset, the\n"
+      "best measured; --preset paper: the paper's method). Every sampler setting is listed below and is set\n"
+      "with --set KEY=VALUE or --config FILE; the output's \"sampler\" object holds them all and is a\n"
+      "--config file as it is. Each candidate is validated (penetration,\n"
       "support contact, stability, robustness after placing); \"best\" is the valid candidate with the\n"
       "highest minimum robustness after placing. --trace writes every candidate's pose at every step with\n"
       "J and its gradient (the GUI stepper's input). --settle (beyond the paper) then moves each candidate\n"
@@ -569,11 +645,8 @@ CommandLine sampleCommandLine() {
       "Exit 0 when at least one candidate is valid, 1 when none is.",
       withPyramid(joined({{{"object", "FILE", "object file (\"format\": \"poise-object\") or a shipped object's name", "cube"},
                    {"model", "FILE", "model file from `poise --no-gui train`, or a shipped model's name (e.g. all)", ""},
-                   {"count", "K", "candidates", "10"},
-                   {"steps", "N", "denoising steps", "50"},
-                   {"guidance", "GAMMA", "robustness guidance weight γ (0 = none)", "0.1"},
-                   {"guidance-every", "N", "guide every N-th step", "2"}},
-                  guidanceRows(),
+                   {"count", "K", "candidates", "10"}},
+                  samplerRows(),
                   {{"scene-points", "N", "scene cloud (robustness field) points", "1024"},
                    {"object-points", "N", "object cloud points", "1024"},
                    {"cloud-seed", "S", "seed of both clouds", "0"},
@@ -585,7 +658,7 @@ CommandLine sampleCommandLine() {
                   settleRows(),
                   {{"out", "FILE", "output JSON (written atomically)", ""}},
                   simulateOptions()})),
-      1, 1);
+      1, 1, samplerEpilogue());
 }
 
 // the denoising trace file ("poise-sampling-trace"): every candidate's 9-vector at every step, with J and
@@ -629,22 +702,9 @@ Json traceJson(const ml::SampleTrace& trace) {
   return t;
 }
 
-// `sample`'s sampling options: the batch, the guidance and the seed
+// `sample`'s sampling options: the batch, the sampler's settings and the seed
 ml::SampleOptions sampleOptionsFrom(const CommandLine& cl) {
   ml::SampleOptions so = batchOptions(cl);
-  so.guidance = gammaOption(cl);
-  so.guidanceOptions = guidanceOptions(cl);
-  if (so.guidance == 0 && cl.flag("sampler-steps")) {
-    throw UsageError("--sampler-steps: they act at the guided steps; with --guidance 0 there are none");
-  }
-  for (const auto& [step, value] : {std::pair{"contact-step", so.guidanceOptions.contactStep},
-                                     std::pair{"level-step", so.guidanceOptions.levelStep},
-                                     std::pair{"support-step", so.guidanceOptions.supportStep},
-                                     std::pair{"load-step", so.guidanceOptions.loadStep}}) {
-    if (so.guidance == 0 && value > 0) {
-      throw UsageError(std::string("--") + step + ": acts at the guided steps; with --guidance 0 there are none");
-    }
-  }
   so.seed = seedOption(cl, "seed");
   return so;
 }
@@ -679,7 +739,7 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
 
   const std::optional<SettleOptions> settle = settleOptions(cl);
   const std::optional<sim::SimulationOptions> simulation = simulateOptionsFrom(cl);
-  ModelRun run = loadModelRun(cl, sceneFile, objectFile, modelFile, po, so.threads, err, "sample");
+  ModelRun run = loadModelRun(cl, sceneFile, objectFile, modelFile, po, so, err, "sample");
   // both outputs' refusals (an input, a pipe, a broken link) before sampling: neither is written alone
   checkWritable(outPath);
   if (!tracePath.empty()) checkWritable(tracePath);
@@ -711,9 +771,7 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
   j["object"] = objectFile;
   j["model"] = modelFile;
   j["seed"] = so.seed;
-  j["guidance"] = guidanceJson(so, so.guidance);
-  j["steps"] = so.steps;
-  j["eta"] = so.eta;
+  j["sampler"] = samplerJson(so);
   j["settle"] = settle ? settleJson(*settle) : Json(nullptr);
   j["simulation"] = simulation ? mujocoSettingsJson(*simulation) : Json(nullptr);
   j["candidates"] = candidates;
@@ -749,28 +807,26 @@ namespace {
 CommandLine evaluateCommandLine() {
   return CommandLine(
       "evaluate <scene.json> [--object cube] --model <model.pt> [--variations 10] [--count 10]\n"
-      "       [--guidance 0.1] [--seed S] --out evaluation.json",
+      "       [--preset poise|paper] [--set KEY=VALUE ...] [--seed S] --out evaluation.json",
       "The model-card evaluation (the paper's protocol): --count candidates in each of\n"
       "--variations seeded variations of the scene (docs/scene-format.md: rotation about gravity, translation),\n"
-      "sampled with guidance γ and without (γ = 0), every candidate validated. Reports the validity rate,\n"
+      "sampled with the sampler's settings (the poise preset unless set) and without guidance (the network\n"
+      "alone: γ = 0, no corrections), every candidate validated. Reports the validity rate,\n"
       "valid over penetration-free (V/PF), the median of the candidates' min/median robustness after\n"
       "placing (valid ones) and the time per batch including validity, for both settings, as JSON.\n"
       "--settle adds the same figures for the same candidates settled along gravity (`sample --settle`).",
       withPyramid(joined({{{"object", "FILE", "object file (\"format\": \"poise-object\") or a shipped object's name", "cube"},
                    {"model", "FILE", "model file from `poise --no-gui train`, or a shipped model's name (e.g. all)", ""},
                    {"variations", "N", "seeded variations of the scene", "10"},
-                   {"count", "K", "candidates per variation", "10"},
-                   {"steps", "N", "denoising steps", "50"},
-                   {"guidance", "GAMMA", "guidance weight of the guided setting", "0.1"},
-                   {"guidance-every", "N", "guide every N-th step", "2"}},
-                  guidanceRows(),
+                   {"count", "K", "candidates per variation", "10"}},
+                  samplerRows(),
                   {{"settle", "", "beyond the paper: also score the candidates settled along gravity", ""}},
                   settleRows(),
                   {{"seed", "S", "seed of the variations and the sampling", "0"},
                    {"threads", "T", "CPU threads", "2"},
                    {"device", "cpu|cuda", "where the network runs", "cpu"},
                    {"out", "FILE", "output JSON (written atomically)", ""}}})),
-      1, 1);
+      1, 1, samplerEpilogue());
 }
 
 // the candidates of one setting over every variation
@@ -827,17 +883,15 @@ int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostre
                     modelFile = cl.required("model");
   const int variations = static_cast<int>(cl.integer("variations", 10, 1, 100000));
   const auto seed = seedOption(cl, "seed");
-  ml::SampleOptions so = batchOptions(cl);
-  const double gamma = gammaOption(cl);
+  const ml::SampleOptions so = batchOptions(cl);
+  const double gamma = so.guidance;
   ml::EvaluationOptions eo;
   eo.variations = variations;
   eo.seed = seed;
   eo.sampling = so;
-  eo.sampling.guidanceOptions = guidanceOptions(cl);  // the guided setting's (γ = 0 ignores them)
-  eo.gamma = gamma;
   eo.clouds.pyramid = pyramidFrom(cl);
   eo.clouds.engine = cl.valueOr("engine", "lp");
-  ModelRun run = loadModelRun(cl, sceneFile, objectFile, modelFile, eo.clouds, so.threads, err, "evaluate");
+  ModelRun run = loadModelRun(cl, sceneFile, objectFile, modelFile, eo.clouds, eo.sampling, err, "evaluate");
   const ml::DiffusionModel& model = run.model;
   eo.validity = run.validity;
   eo.settle = settleOptions(cl);
@@ -858,8 +912,7 @@ int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostre
   j["variations"] = variations;
   j["count"] = so.count;
   j["seed"] = seed;
-  j["guidance"] = guidanceJson(eo.sampling);
-  j["eta"] = so.eta;
+  j["sampler"] = samplerJson(eo.sampling);
   j["with_guidance"] = tallyJson(guided, gamma);
   j["without_guidance"] = tallyJson(unguided, 0.0);
   if (settle) {

@@ -287,9 +287,7 @@ void ReportWriter::writeSettings() {
   settings["variations"] = eo.variations;
   settings["count"] = eo.sampling.count;
   settings["seed"] = eo.seed;
-  settings["steps"] = eo.sampling.steps;
-  settings["eta"] = eo.sampling.eta;
-  settings["guidance"] = guidanceJson(eo.sampling, eo.gamma);
+  settings["sampler"] = samplerJson(eo.sampling);
   settings["settle"] = settleJson(*eo.settle);
   settings["planner_placements"] = eo.plannerPlacements;
   settings["timing_repetitions"] = in.options.timingRepetitions;
@@ -378,10 +376,10 @@ void ReportWriter::writeHowToRead() {
         "same for every model and for the planner. **US** is the model's unseen scene, **ALL** all "
      << run.scenes.size() << " scenes pooled. *Valid* = |stable ∩ penetration-free| / |all|, *V/PF* = |stable ∩ "
         "penetration-free| / |penetration-free| (percent). *Guidance-free* is γ = 0, *rob.-guided* γ = "
-     << eo.gamma << " every " << eo.sampling.guidanceEvery
+     << eo.sampling.guidance << " every " << eo.sampling.guidanceEvery
      << (eo.sampling.guideCleanEstimate
              ? " steps counted back from the last, taken on the network's clean estimate (beyond the paper: "
-               "`--guide-on estimate`"
+               "`guide_on = estimate`"
              : " steps, taken on the sample (the paper's method")
      << (eo.sampling.guidanceIterations > 1 ? ", " + std::to_string(eo.sampling.guidanceIterations) + " gradient steps each" : "")
      << (eo.sampling.eta != 1 ? "; sampler η = " + fixed(eo.sampling.eta, 2) : "")
@@ -751,7 +749,8 @@ CommandLine reproduceCommandLine() {
       "Runs the paper's evaluation protocol and writes its four tables beside the paper's numbers:\n"
       "every leave-one-scene-out model (<models>/<scene>-out.pt, one per scene) samples --count placements\n"
       "of the object in each of --variations seeded variations of every scene, with robustness guidance and\n"
-      "without; Table I: validity and valid over penetration-free on all scenes (ALL) and the unseen one (US);\n"
+      "without (the paper's sampler unless --preset poise or --set say otherwise); Table I: validity and\n"
+      "valid over penetration-free on all scenes (ALL) and the unseen one (US);\n"
       "Tables II/III: minimum and median robustness of the unseen scene after placing, for the expert planner\n"
       "(--count placements per variation) and the model; Table IV: time per placement. Every table as sampled\n"
       "(the paper's protocol) and settled along gravity (`sample --settle`), and the as-sampled validity at a\n"
@@ -762,11 +761,8 @@ CommandLine reproduceCommandLine() {
                             "cantilever,table,shelf,balance"},
                            {"object", "FILE", "object file (\"format\": \"poise-object\") or a shipped object's name", "cube"},
                            {"variations", "N", "seeded variations of each scene", "10"},
-                           {"count", "K", "placements per variation (model batch and planner runs)", "10"},
-                           {"steps", "N", "denoising steps", "50"},
-                           {"guidance", "GAMMA", "guidance weight of the guided setting", "0.1"},
-                           {"guidance-every", "N", "guide every N-th step", "2"}},
-                          guidanceRows(),
+                           {"count", "K", "placements per variation (model batch and planner runs)", "10"}},
+                          samplerRows("paper"),
                           settleRows(),
                           {{"tolerances", "LIST", "contact = penetration tolerances of the sweep (m)",
                             "0.005,0.01,0.02,0.03,0.04,0.05"},
@@ -776,7 +772,7 @@ CommandLine reproduceCommandLine() {
                            {"threads", "T", "CPU threads", "2"},
                            {"device", "cpu|cuda", "where the network runs", "cpu"},
                            {"out", "DIR", "report folder (created; its files are written atomically)", ""}}})),
-      0, 0);
+      0, 0, samplerEpilogue("paper"));
 }
 
 // --tolerances: the contact = penetration tolerances of the sweep
@@ -815,7 +811,7 @@ std::vector<SceneSpec> loadReportScenes(const std::vector<std::string>& files, s
 
 // each scene's leave-one-out model, <modelDir>/<scene>-out.pt, checked to have left that scene out
 std::vector<ml::DiffusionModel> loadLeaveOneOutModels(const CommandLine& cl, const std::vector<SceneSpec>& scenes,
-                                                      const std::string& modelDir, std::vector<std::string>& files) {
+                                                      const std::string& modelDir, int steps, std::vector<std::string>& files) {
   std::vector<ml::DiffusionModel> models;
   for (const auto& s : scenes) {
     const std::string file = (std::filesystem::path(modelDir) / (s.name + "-out.pt")).string();
@@ -825,7 +821,7 @@ std::vector<ml::DiffusionModel> loadLeaveOneOutModels(const CommandLine& cl, con
     }
     models.push_back(ml::DiffusionModel::load(file));
     applyDevice(models.back(), cl);
-    requireSteps(models.back(), cl, file);
+    requireSteps(models.back(), steps, file);
     if (models.back().metadata().excludedScene != s.name) {
       throw UsageError(file + ": this model was trained with \"" + models.back().metadata().excludedScene +
                        "\" left out, not \"" + s.name + "\"; a leave-one-out report needs the model that never saw " + s.name);
@@ -850,9 +846,8 @@ int reproduce(const std::vector<std::string>& args, std::ostream& out, std::ostr
   ml::EvaluationOptions& eo = in.options.evaluation;
   eo.variations = static_cast<int>(cl.integer("variations", 10, 1, 100000));
   eo.seed = cl.seed("seed", 2025);
-  eo.sampling = batchOptions(cl);
-  eo.sampling.guidanceOptions = guidanceOptions(cl);
-  eo.gamma = gammaOption(cl);
+  // the paper's protocol by default; --preset poise for Poise's sampler
+  eo.sampling = batchOptions(cl, "paper");
   eo.clouds.pyramid = pyramidFrom(cl);
   eo.clouds.engine = cl.valueOr("engine", "lp");
   eo.settle = settleValues(cl);
@@ -869,7 +864,7 @@ int reproduce(const std::vector<std::string>& args, std::ostream& out, std::ostr
   const std::vector<SceneSpec> scenes = loadReportScenes(in.sceneFiles, in.tolerances);
   const Document object = requireKind(in.objectFile, "poise-object");
   const ObjectSpec objectSpec{object.scene.bodies.front(), object.scene.baseDirectory};
-  const std::vector<ml::DiffusionModel> models = loadLeaveOneOutModels(cl, scenes, modelDir, in.modelFiles);
+  const std::vector<ml::DiffusionModel> models = loadLeaveOneOutModels(cl, scenes, modelDir, eo.sampling.steps, in.modelFiles);
   eo.validity.pyramid = eo.clouds.pyramid;
   eo.validity.engine = eo.clouds.engine;
   eo.validity.threads = eo.sampling.threads;

@@ -3,6 +3,7 @@
 #include <functional>
 #include <initializer_list>
 #include <map>
+#include <vector>
 #include <string>
 
 #include "cli/json_input.h"
@@ -20,7 +21,7 @@ std::map<std::string, ServeCommand>& extensions();
 std::string requestText(const Json& r, const char* key);
 long long requestInteger(const Json& r, const char* key, long long fallback, long long lo, long long hi);
 double requestReal(const Json& r, const char* key, double fallback, double lo, double hi);
-void requestFields(const Json& r, std::initializer_list<const char*> keys);
+void requestFields(const Json& r, const std::vector<std::string>& keys);
 /// serve's request loop: one answer line on `out` for each request line of `in` (parsing, loading and caching
 /// files, every command), until `in` ends; what `serve` runs on stdin, and what the fuzzer drives
 LineCounts serveRequests(std::istream& in, std::ostream& out, const PlannerOptions& planner, int robustnessPoints);

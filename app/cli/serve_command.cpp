@@ -185,11 +185,11 @@ double requestReal(const Json& r, const char* key, double fallback, double lo, d
   return v.get<double>();
 }
 
-void requestFields(const Json& r, std::initializer_list<const char*> keys) {
+void requestFields(const Json& r, const std::vector<std::string>& keys) {
   for (const auto& item : r.items()) {
     bool known = false;
     std::string list;
-    for (const char* key : keys) {
+    for (const std::string& key : keys) {
       known = known || item.key() == key;
       list += (list.empty() ? "" : ", ") + std::string(key);
     }

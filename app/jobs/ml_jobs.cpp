@@ -43,13 +43,14 @@ SampleJob::SampleJob(SceneSpec scene, std::shared_ptr<const ml::DiffusionModel> 
       planner_(planner) {
   options_.trace = true;
   options_.stepClearance = true;
-  if (settings_.empty()) settings_.push_back({options_.sampling.guidance, options_.sampling.guidanceEvery});
+  if (settings_.empty()) settings_.push_back({options_.sampling.guidance, options_.sampling.guidanceEvery, true});
 }
 
 ml::ProposalOptions SampleJob::optionsOf(std::size_t k) const {
   ml::ProposalOptions o = options_;
   o.sampling.guidance = settings_.at(k).gamma;
   o.sampling.guidanceEvery = settings_.at(k).every;
+  if (!settings_.at(k).corrections) static_cast<ml::SamplerConfig&>(o.sampling) = o.sampling.withoutCorrections();
   return o;
 }
 
@@ -73,9 +74,7 @@ void writeProposalFile(const std::string& path, const ml::Proposal& proposal, co
   j["scene"] = scene;
   j["model"] = model;
   j["seed"] = so.seed;
-  j["guidance"] = cli::guidanceJson(so, so.guidance);
-  j["steps"] = so.steps;
-  j["eta"] = so.eta;
+  j["sampler"] = cli::samplerJson(so);
   j["settle"] = options.settle ? cli::settleJson(*options.settle) : cli::Json(nullptr);
   j["candidates"] = cli::candidatesJson(proposal);
   j["best"] = proposal.best < 0 ? cli::Json(nullptr) : cli::Json(proposal.best);

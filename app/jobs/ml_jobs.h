@@ -15,10 +15,13 @@
 
 namespace poise::app {
 
-/// One guidance setting of a batch: its weight γ and every how many steps it acts.
+/// One guidance setting of a batch: its weight γ, every how many steps it acts, and whether the
+/// configuration's corrections act too (false: SamplerConfig::withoutCorrections()). The rest of the
+/// configuration is the job's, held the same for every setting.
 struct GuidanceSetting {
-  double gamma = 0.1;
+  double gamma = 0.03;
   int every = 2;
+  bool corrections = true;
 };
 
 class SampleJob : public Job {
@@ -33,7 +36,7 @@ class SampleJob : public Job {
             std::vector<GuidanceSetting> settings = {}, PlannerOptions planner = {}, QObject* parent = nullptr);
 
   const std::vector<GuidanceSetting>& settings() const { return settings_; }
-  /// the options of the k-th batch (the job's, with that setting's γ and n)
+  /// the options of the k-th batch (the job's, with that setting's γ, n and corrections)
   ml::ProposalOptions optionsOf(std::size_t k) const;
   /// one per setting, in order
   const std::vector<ml::Proposal>& proposals() const { return proposals_; }

@@ -10,6 +10,7 @@ add_library(poise_ml STATIC
   src/pose_representation.cpp
   src/observation.cpp
   src/guidance.cpp
+  src/sampler_config.cpp
   src/diffusion_model.cpp
   src/networks.cpp
   src/training.cpp

@@ -171,7 +171,8 @@ class TestCliInstall : public QObject {
       cases +=
           "t poise --no-gui sample table --guid\n"
           "t poise --no-gui sample table --device ''\n"
-          "t poise --no-gui evaluate table --guide-on ''\n"
+          "t poise --no-gui evaluate table --preset ''\n"
+          "t poise --no-gui sample table --set load_\n"
           "t poise --no-gui sample table --model ''\n";
     }
     cases +=
@@ -190,9 +191,10 @@ class TestCliInstall : public QObject {
     expected += "validate vary\n";
     if (POISE_HAVE_ML) {
       expected +=
-          "--guidance --guidance-every --guidance-k --guidance-iterations --guide-on\n"
+          "--guidance --guidance-every\n"
           "cpu cuda\n"
-          "sample estimate\n"
+          "poise paper\n"
+          "load_step= load_margin=\n"
           "all balance-out bracket-table-out cantilever-out plate-table-out shelf-out table-out poise.bash\n";  // names, then files
     }
     QCOMPARE(QString::fromUtf8(bash.readAllStandardOutput()),

@@ -36,8 +36,10 @@ class TestCliMl : public QObject {
   QString path(const QString& name) const { return dir_.filePath(name); }
 
   QStringList sampleArgs(const QString& model, const QString& out, const QString& seed) const {
+    // the paper's sampler: these tests are about files, exit codes and messages, measured with it
     return {"sample", "scenes/table.json", "--object", "scenes/objects/cube.json", "--model", model, "--count", "4",
-            "--steps", "10", "--seed", seed, "--scene-points", "256", "--object-points", "256", "--out", out};
+            "--steps", "10", "--seed", seed, "--scene-points", "256", "--object-points", "256", "--preset", "paper",
+            "--out", out};
   }
 
   // the candidates a sample run prints on stdout (its --out is written only when one is valid)
@@ -149,36 +151,91 @@ class TestCliMl : public QObject {
     for (int k = 0; k < 3; ++k) QCOMPARE(last[k].toDouble(), position[k].toDouble());
   }
 
-  // --sampler-steps is the setting of its flags, and a flag given with it wins
-  void samplerStepsAreTheirFlags() {
+  // the default is the poise preset; --preset paper the paper's; --set and --config over them; the output's
+  // "sampler" object is a --config file that gives the same run again
+  void presetsAreWholeConfigurations() {
     const QStringList args{"sample", "scenes/table.json", "--object", "scenes/objects/cube.json", "--model",
                            "models/all.pt", "--count", "3", "--steps", "10", "--seed", "2"};
-    const Run preset = runPoise(args + QStringList{"--sampler-steps", "--out", path("preset.json")});
-    QVERIFY2(preset.code == 0 || preset.code == 1, qPrintable(preset.err));
-    const Run flags = runPoise(args + QStringList{"--guide-on", "estimate", "--guidance", "0.03", "--penetration-weight", "10",
-                                                  "--lateral-weight", "30", "--lateral-sigma", "0.5", "--contact-step", "1",
-                                                  "--contact-gate", "0.2", "--drop-gate", "3", "--level-step", "1",
-                                                  "--support-step", "1", "--load-step", "1", "--out", path("flags.json")});
-    QVERIFY2(flags.code == 0 || flags.code == 1, qPrintable(flags.err));
-    const QJsonObject a = QJsonDocument::fromJson(preset.out.toUtf8()).object(),
-                      b = QJsonDocument::fromJson(flags.out.toUtf8()).object();
-    QCOMPARE(a["guidance"], b["guidance"]);
-    QCOMPARE(a["guidance"].toObject()["on"].toString(), QString("estimate"));
-    QCOMPARE(a["guidance"].toObject()["gamma"].toDouble(), 0.03);
-    QCOMPARE(a["guidance"].toObject()["load_step"].toDouble(), 1.0);
-    QCOMPARE(a["candidates"], b["candidates"]);
-    const Run without = runPoise(args + QStringList{"--sampler-steps", "--lateral-weight", "0", "--out", path("nolat.json")});
-    QVERIFY2(without.code == 0 || without.code == 1, qPrintable(without.err));
-    const QJsonObject c = QJsonDocument::fromJson(without.out.toUtf8()).object();
-    QCOMPARE(c["guidance"].toObject()["lateral_weight"].toDouble(), 0.0);
-    QCOMPARE(c["guidance"].toObject()["contact_step"].toDouble(), 1.0);
+    const Run poise = runPoise(args + QStringList{"--out", path("poise.json")});
+    QCOMPARE(poise.code, 0);  // the shipped model with the corrections: every candidate valid here
+    const QJsonObject a = jsonFile(path("poise.json"));
+    QCOMPARE(a["valid_count"].toInt(), 3);
+    const QJsonObject s = a["sampler"].toObject();
+    QCOMPARE(s["preset"].toString(), QString("poise"));
+    QCOMPARE(s["changed"].toArray(), QJsonArray{"steps"});  // --steps 10 (the preset: 50)
+    QCOMPARE(s["steps"].toInt(), 10);
+    QCOMPARE(s["guidance"].toDouble(), 0.03);
+    QCOMPARE(s["guide_on"].toString(), QString("estimate"));
+    QCOMPARE(s["penetration_weight"].toDouble(), 10.0);
+    QCOMPARE(s["lateral_sigma"].toDouble(), 0.5);
+    QCOMPARE(s["contact_gate"].toDouble(), 0.2);
+    QCOMPARE(s["drop_gate"].toDouble(), 3.0);
+    for (const char* step : {"contact_step", "level_step", "support_step", "load_step"}) QCOMPARE(s[step].toDouble(), 1.0);
+    QCOMPARE(s.size(), 2 + 26);  // preset, changed and every setting
+    // the saved settings reproduce the run
+    const Run again = runPoise({"sample", "scenes/table.json", "--object", "scenes/objects/cube.json", "--model",
+                                "models/all.pt", "--count", "3", "--seed", "2", "--config", path("poise.json"), "--out",
+                                path("again.json")});
+    QCOMPARE(again.code, 0);
+    QCOMPARE(jsonFile(path("again.json"))["candidates"], a["candidates"]);
+    QCOMPARE(jsonFile(path("again.json"))["sampler"], a["sampler"]);
+    // the paper's method: γ 0.1 on the sample, nothing beyond the paper
+    const Run paper = runPoise(args + QStringList{"--preset", "paper", "--out", path("paper.json")});
+    QVERIFY2(paper.code == 0 || paper.code == 1, qPrintable(paper.err));
+    const QJsonObject p = QJsonDocument::fromJson(paper.out.toUtf8()).object()["sampler"].toObject();
+    QCOMPARE(p["preset"].toString(), QString("paper"));
+    QCOMPARE(p["guidance"].toDouble(), 0.1);
+    QCOMPARE(p["guide_on"].toString(), QString("sample"));
+    QCOMPARE(p["lateral_sigma"].toDouble(), 0.25);
+    for (const char* key : {"penetration_weight", "lateral_weight", "contact_step", "drop_gate", "level_step",
+                            "support_step", "load_step"}) {
+      QCOMPARE(p[key].toDouble(), 0.0);
+    }
+    QVERIFY(QJsonDocument::fromJson(paper.out.toUtf8()).object()["candidates"] != a["candidates"]);
+    // --set over the preset, a config file of its own over the preset it names
+    const Run set = runPoise(args + QStringList{"--set", "lateral_weight=0", "--set", "guidance=0", "--out", path("set.json")});
+    QVERIFY2(set.code == 0 || set.code == 1, qPrintable(set.err));
+    const QJsonObject c = QJsonDocument::fromJson(set.out.toUtf8()).object()["sampler"].toObject();
+    QCOMPARE(c["changed"].toArray(), (QJsonArray{"steps", "guidance", "lateral_weight"}));
+    QCOMPARE(c["contact_step"].toDouble(), 1.0);
+    QFile own(path("mine.json"));
+    QVERIFY(own.open(QIODevice::WriteOnly));
+    own.write("{\"format\": \"poise-sampler-config\", \"preset\": \"paper\", \"guidance\": 0.2}\n");
+    own.close();
+    const Run mine = runPoise(args + QStringList{"--config", path("mine.json"), "--out", path("mine-out.json")});
+    QVERIFY2(mine.code == 0 || mine.code == 1, qPrintable(mine.err));
+    const QJsonObject m = QJsonDocument::fromJson(mine.out.toUtf8()).object()["sampler"].toObject();
+    QCOMPARE(m["preset"].toString(), QString("paper"));
+    QCOMPARE(m["guidance"].toDouble(), 0.2);
+    QCOMPARE(m["changed"].toArray(), (QJsonArray{"steps", "guidance"}));
+  }
+
+  // γ = 0 with the corrections held: no gradient step, yet the candidates are corrected onto their support
+  void theCorrectionsActWithoutGuidance() {
+    const QStringList args{"sample", "scenes/table.json", "--object", "scenes/objects/cube.json", "--model",
+                           "models/all.pt", "--count", "3", "--steps", "10", "--seed", "2", "--guidance", "0"};
+    const Run held = runPoise(args + QStringList{"--trace", path("held-trace.json"), "--out", path("held.json")});
+    QCOMPARE(held.code, 0);
+    QCOMPARE(jsonFile(path("held.json"))["valid_count"].toInt(), 3);
+    // the guided steps count back from the last; they move the candidates (the corrections), with J recorded
+    const QJsonArray steps = jsonFile(path("held-trace.json"))["steps"].toArray();
+    QVERIFY(steps[9].toObject()["guided"].toBool() && !steps[8].toObject()["guided"].toBool());
+    QVERIFY(steps[9].toObject().contains("J"));
+    double moved = 0;
+    for (const auto& v : steps[9].toObject()["guidance_move_m"].toArray()) moved += v.toDouble();
+    QVERIFY(moved > 0);
+    // the network alone (the paper's preset at γ = 0): none of that
+    const Run alone = runPoise(args + QStringList{"--preset", "paper", "--trace", path("alone-trace.json"), "--out", path("alone.json")});
+    QVERIFY2(alone.code == 0 || alone.code == 1, qPrintable(alone.err));
+    QVERIFY(QJsonDocument::fromJson(alone.out.toUtf8()).object()["candidates"] != jsonFile(path("held.json"))["candidates"]);
+    for (const auto& step : jsonFile(path("alone-trace.json"))["steps"].toArray()) QVERIFY(!step.toObject()["guided"].toBool());
   }
 
   // beyond the paper: --settle moves each candidate along gravity only, and validates it there
   void sampleSettlesAlongGravity() {
     const QString plain = path("plain.json"), settled = path("settled.json");
     const QStringList args{"sample", "scenes/table.json", "--object", "scenes/objects/cube.json", "--model",
-                           "models/all.pt", "--count", "4", "--seed", "2"};
+                           "models/all.pt", "--count", "4", "--seed", "2", "--preset", "paper"};  // settling's work
     const Run p = runPoise(args + QStringList{"--out", plain});
     QVERIFY2(p.code == 0 || p.code == 1, qPrintable(p.err));
     const Run r = runPoise(args + QStringList{"--settle", "--out", settled});
@@ -332,44 +389,82 @@ class TestCliMl : public QObject {
     r = runPoise(sampleArgs(model_, path("x.json"), "0") + QStringList{"--device", "tpu"});
     QCOMPARE(r.code, 2);
     QCOMPARE(r.err.trimmed(), QString("poise sample: --device: unknown device \"tpu\"; expected cpu or cuda"));
-    r = runPoise(sampleArgs(model_, path("x.json"), "0") + QStringList{"--guide-on", "x0"});
+    // the sampler's settings: unknown keys with the nearest, values out of range, the rules between fields
+    QStringList plain = sampleArgs(model_, path("x.json"), "0");
+    plain.removeAt(plain.indexOf("--preset") + 1);
+    plain.removeAt(plain.indexOf("--preset"));
+    QVERIFY(!plain.contains("--preset"));
+    r = runPoise(plain + QStringList{"--set", "contact_stp=1"});
     QCOMPARE(r.code, 2);
-    QCOMPARE(r.err.trimmed(), QString("poise sample: --guide-on: expected sample or estimate, got \"x0\""));
-    r = runPoise(sampleArgs(model_, path("x.json"), "0") + QStringList{"--guidance-iterations", "3"});
+    QCOMPARE(r.err.trimmed(), QString("poise sample: --set \"contact_stp\": no such sampler setting; did you mean "
+                                      "\"contact_step\"? (every setting: poise --no-gui sample --help)"));
+    r = runPoise(plain + QStringList{"--set", "guide_on=x0"});
     QCOMPARE(r.code, 2);
-    QCOMPARE(r.err.trimmed(), QString("poise sample: --guidance-iterations: only with --guide-on estimate (the paper's "
-                                      "step on the sample is one step)"));
-    // the two steps that move the network's estimate
-    for (const QString step : {"--contact-step", "--level-step", "--support-step", "--load-step"}) {
-      r = runPoise(sampleArgs(model_, path("x.json"), "0") + QStringList{step, "1"});
+    QCOMPARE(r.err.trimmed(), QString("poise sample: --set guide_on = x0: expected sample or estimate"));
+    r = runPoise(plain + QStringList{"--set", "contact_step=2"});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err.trimmed(), QString("poise sample: --set contact_step = 2: expected a value in [0, 1]"));
+    r = runPoise(plain + QStringList{"--set", "eta"});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err.trimmed(), QString("poise sample: --set eta: expected KEY=VALUE, e.g. --set contact_step=0.5"));
+    r = runPoise(plain + QStringList{"--set", "steps=8"});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err.trimmed(), QString("poise sample: --steps and --set steps=8: the same setting twice; give one"));
+    r = runPoise(plain + QStringList{"--guidance", "-1"});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err.trimmed(), QString("poise sample: --guidance -1: expected a value in [0, 1000000]"));
+    r = runPoise(plain + QStringList{"--preset", "fancy"});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err.trimmed(), QString("poise sample: --preset: preset \"fancy\": unknown; the presets are \"poise\" "
+                                      "(the default, the best measured) and \"paper\" (the paper's method)"));
+    r = runPoise(plain + QStringList{"--preset", "paper", "--set", "guidance_iterations=3"});
+    QCOMPARE(r.code, 2);
+    QCOMPARE(r.err.trimmed(), QString("poise sample: sampler settings: guidance_iterations = 3: the paper's step on the "
+                                      "sample is one step; set guide_on = estimate (or guidance_iterations = 1)"));
+    // each correction moves the network's estimate
+    for (const QString step : {"contact_step", "level_step", "support_step", "load_step"}) {
+      r = runPoise(plain + QStringList{"--preset", "paper", "--set", step + "=1"});
       QCOMPARE(r.code, 2);
-      QCOMPARE(r.err.trimmed(), "poise sample: " + step + ": only with --guide-on estimate (it moves the network's estimate)");
-      r = runPoise(sampleArgs(model_, path("x.json"), "0") + QStringList{"--guide-on", "estimate", step, "1", "--guidance", "0"});
-      QCOMPARE(r.code, 2);
-      QCOMPARE(r.err.trimmed(), "poise sample: " + step + ": acts at the guided steps; with --guidance 0 there are none");
+      QCOMPARE(r.err.trimmed(), "poise sample: sampler settings: " + step + " = 1: the corrections move the network's "
+                                "clean estimate; set guide_on = estimate (or " + step + " = 0)");
     }
-    r = runPoise(sampleArgs(model_, path("x.json"), "0") + QStringList{"--sampler-steps", "--guide-on", "sample"});
+    r = runPoise(plain + QStringList{"--set", "guide_on=sample"});
     QCOMPARE(r.code, 2);
-    QCOMPARE(r.err.trimmed(), QString("poise sample: --sampler-steps: only with --guide-on estimate (they move the network's estimate)"));
-    r = runPoise(sampleArgs(model_, path("x.json"), "0") + QStringList{"--sampler-steps", "--guidance", "0"});
+    QVERIFY2(r.err.startsWith("poise sample: sampler settings: contact_step = 1: the corrections"), qPrintable(r.err));
+    r = runPoise(plain + QStringList{"--set", "contact_step=0"});
     QCOMPARE(r.code, 2);
-    QCOMPARE(r.err.trimmed(), QString("poise sample: --sampler-steps: they act at the guided steps; with --guidance 0 there are none"));
-    r = runPoise(sampleArgs(model_, path("x.json"), "0") + QStringList{"--guide-on", "estimate", "--drop-gate", "3"});
+    QCOMPARE(r.err.trimmed(), QString("poise sample: sampler settings: drop_gate = 3: the drop is part of the contact "
+                                      "step; set contact_step above 0 (or drop_gate = 0)"));
+    // a --config file: its errors name it; its preset and --preset must agree
+    const QString config = path("config.json");
+    const auto writeConfig = [&config](const QByteArray& text) {
+      QFile f(config);
+      QVERIFY(f.open(QIODevice::WriteOnly));
+      f.write(text);
+    };
+    writeConfig("{\"preset\": \"paper\", \"d_max\": -1}");
+    r = runPoise(plain + QStringList{"--config", config});
     QCOMPARE(r.code, 2);
-    QCOMPARE(r.err.trimmed(), QString("poise sample: --drop-gate: the drop is part of the contact step; give --contact-step too"));
-    r = runPoise(sampleArgs(model_, path("x.json"), "0") + QStringList{"--guide-on", "estimate", "--contact-step", "2"});
+    QCOMPARE(r.err.trimmed(), config + ": d_max = -1: expected a value in [1e-06, 1000] m");
+    writeConfig("{\"preset\": \"paper\"}");
+    r = runPoise(plain + QStringList{"--config", config, "--preset", "poise"});
     QCOMPARE(r.code, 2);
-    QVERIFY2(r.err.startsWith("poise sample: --contact-step"), qPrintable(r.err));
+    QCOMPARE(r.err.trimmed(), "poise sample: --config " + config + ": its preset is \"paper\", --preset says \"poise\"; "
+                              "give one of them");
+    writeConfig("{\"preset\": ");
+    r = runPoise(plain + QStringList{"--config", config});
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.startsWith(config + ": not valid JSON") && !r.err.contains("json.exception"), qPrintable(r.err));
+    r = runPoise(plain + QStringList{"--config", path("no-such.json")});
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.startsWith(path("no-such.json") + ": cannot read"), qPrintable(r.err));
     // more steps than the model's diffusion has: an error, not a silent cap that the output would misreport
     QStringList manySteps = sampleArgs(model_, path("x.json"), "0");
     manySteps[manySteps.indexOf("--steps") + 1] = "100000";
     r = runPoise(manySteps);
     QCOMPARE(r.code, 2);
-    QCOMPARE(r.err.trimmed(), "poise sample: --steps 100000: " + model_ +
+    QCOMPARE(r.err.trimmed(), "poise sample: steps = 100000: " + model_ +
                                   " was trained with 100 diffusion steps; sample with at most 100");
-    r = runPoise(sampleArgs(model_, path("x.json"), "0") + QStringList{"--eta", "2"});
-    QCOMPARE(r.code, 2);
-    QCOMPARE(r.err.trimmed(), QString("poise sample: --eta: expected a number in [0, 1], got 2"));
     QVERIFY(!QFileInfo::exists(path("x.json")));
   }
 

@@ -98,10 +98,15 @@ class TestCliReproduce : public QObject {
     QCOMPARE(s["variations"].toInt(), 1);
     QCOMPARE(s["count"].toInt(), 2);
     QCOMPARE(s["seed"].toInteger(), 2025);
-    QCOMPARE(s["guidance"].toObject()["gamma"].toDouble(), 0.1);
-    QCOMPARE(s["guidance"].toObject()["every"].toInt(), 2);
-    QCOMPARE(s["guidance"].toObject()["on"].toString(), QString("sample"));  // the paper's method by default
-    QCOMPARE(s["eta"].toDouble(), 1.0);
+    // the paper's protocol by default: its preset, untouched
+    const QJsonObject sampler = s["sampler"].toObject();
+    QCOMPARE(sampler["preset"].toString(), QString("paper"));
+    QCOMPARE(sampler["changed"].toArray(), QJsonArray());
+    QCOMPARE(sampler["guidance"].toDouble(), 0.1);
+    QCOMPARE(sampler["guidance_every"].toInt(), 2);
+    QCOMPARE(sampler["guide_on"].toString(), QString("sample"));
+    QCOMPARE(sampler["eta"].toDouble(), 1.0);
+    QCOMPARE(sampler["contact_step"].toDouble(), 0.0);
     const QJsonArray models = s["models"].toArray();
     QCOMPARE(models.size(), 2);
     QCOMPARE(models[0].toObject()["name"].toString(), QString("table-out"));
@@ -117,7 +122,7 @@ class TestCliReproduce : public QObject {
     for (const QString scene : {"table", "cantilever"}) {
       const Run r = runPoise({"evaluate", "scenes/" + scene + ".json", "--object", "scenes/objects/cube.json", "--model",
                               "models/table-out.pt", "--variations", "1", "--count", "2", "--seed", "2025", "--threads",
-                              "1", "--settle", "--out", path("eval-" + scene + ".json")});
+                              "1", "--settle", "--preset", "paper", "--out", path("eval-" + scene + ".json")});
       QVERIFY2(r.code == 0, qPrintable(r.err));
       const QJsonObject e = jsonFile(path("eval-" + scene + ".json"));
       const QJsonObject v = evaluation("table-out", scene)["variations"].toArray()[0].toObject();

@@ -156,13 +156,19 @@ class TestCliServe : public QObject {
                                "{\"id\": 2, \"command\": \"sample\", \"scene\": \"scenes/table.json\", \"object\": "
                                "\"scenes/objects/cube.json\", \"model\": \"models/all.pt\", \"steps\": 1000}\n"
                                "{\"id\": 3, \"command\": \"sample\", \"scene\": \"scenes/table.json\", \"object\": "
-                               "\"scenes/objects/cube.json\", \"model\": \"models/all.pt\", \"guide_on\": \"estimate\", "
-                               "\"drop_gate\": 3}\n"
+                               "\"scenes/objects/cube.json\", \"model\": \"models/all.pt\", \"contact_step\": 0}\n"
                                "{\"id\": 4, \"command\": \"sample\", \"scene\": \"scenes/table.json\", \"object\": "
-                               "\"scenes/objects/cube.json\", \"model\": \"models/all.pt\", \"sampler_steps\": true, "
-                               "\"guide_on\": \"sample\"}\n";
+                               "\"scenes/objects/cube.json\", \"model\": \"models/all.pt\", \"preset\": \"paper\", "
+                               "\"guide_on\": \"sample\", \"level_step\": 0.5}\n"
+                               "{\"id\": 5, \"command\": \"sample\", \"scene\": \"scenes/table.json\", \"object\": "
+                               "\"scenes/objects/cube.json\", \"model\": \"models/all.pt\", \"count\": 2, \"preset\": \"paper\", "
+                               "\"sampler\": {\"preset\": \"poise\", \"guidance\": 0.05}, \"guidance_every\": 3}\n"
+                               "{\"id\": 6, \"command\": \"sample\", \"scene\": \"scenes/table.json\", \"object\": "
+                               "\"scenes/objects/cube.json\", \"model\": \"models/all.pt\", \"sampler_steps\": true}\n"
+                               "{\"id\": 7, \"command\": \"sample\", \"scene\": \"scenes/table.json\", \"object\": "
+                               "\"scenes/objects/cube.json\", \"model\": \"models/all.pt\", \"d_maxx\": 1}\n";
     const Served light = serve(request);
-    QCOMPARE(light.answers.size(), 4);
+    QCOMPARE(light.answers.size(), 7);
     QCOMPARE(light.answers[0]["error"].toString(),
              QString("sample: this server has no model support; start it as `poise --no-gui serve --ml`"));
     const Served s = serve(request, {"--ml"});
@@ -173,7 +179,7 @@ class TestCliServe : public QObject {
       return;
     }
     QCOMPARE(s.code, 0);
-    QCOMPARE(s.answers.size(), 4);
+    QCOMPARE(s.answers.size(), 7);
     QTemporaryDir dir;
     const Run one = runPoise({"sample", "scenes/table.json", "--object", "scenes/objects/cube.json", "--model",
                               "models/all.pt", "--count", "3", "--seed", "4", "--settle", "--out",
@@ -188,10 +194,30 @@ class TestCliServe : public QObject {
     }
     QCOMPARE(s.answers[0]["best"], expected["best"]);
     QCOMPARE(s.answers[0]["valid_count"], expected["valid_count"]);
-    QCOMPARE(s.answers[1]["error"].toString(), QString("steps: expected an integer from 1 to 100, got 1000"));
-    QCOMPARE(s.answers[2]["error"].toString(), QString("drop_gate: the drop is part of the contact step; give \"contact_step\" too"));
-    QCOMPARE(s.answers[3]["error"].toString(),
-             QString("sampler_steps: only with \"guide_on\": \"estimate\" (they move the network's estimate)"));
+    // the same settings as the command (the poise preset) and recorded the same way
+    QCOMPARE(s.answers[0]["sampler"].toObject(), expected["sampler"].toObject());
+    QCOMPARE(s.answers[1]["error"].toString(), QString("steps = 1000: models/all.pt was trained with 100 diffusion "
+                                                       "steps; sample with at most 100"));
+    QCOMPARE(s.answers[2]["error"].toString(), QString("drop_gate = 3: the drop is part of the contact step; set "
+                                                       "contact_step above 0 (or drop_gate = 0)"));
+    QCOMPARE(s.answers[3]["error"].toString(), QString("level_step = 0.5: the corrections move the network's clean "
+                                                       "estimate; set guide_on = estimate (or level_step = 0)"));
+    // the preset, then the "sampler" object, then the flat keys
+    const QJsonObject five = s.answers[4]["sampler"].toObject();
+    QCOMPARE(five["preset"].toString(), QString("poise"));
+    QCOMPARE(five["guidance"].toDouble(), 0.05);
+    QCOMPARE(five["guidance_every"].toInt(), 3);
+    QCOMPARE(five["changed"].toArray(), (QJsonArray{"guidance", "guidance_every"}));
+    QCOMPARE(s.answers[5]["error"].toString(), QString("sampler_steps: no longer a field; the poise preset (the sampler's "
+                                                       "steps) is the default, \"preset\": \"paper\" the paper's method"));
+    QCOMPARE(s.answers[6]["error"].toString(), QString("unknown field \"d_maxx\" (this command takes id, command, scene, "
+                                                       "object, model, count, seed, threads, settle, robustness_points, "
+                                                       "preset, sampler, steps, eta, guidance, guidance_every, guide_on, "
+                                                       "guidance_iterations, d_max, robustness_cap, guidance_k, full_sum, "
+                                                       "penetration_weight, lateral_weight, lateral_sigma, lateral_gate, "
+                                                       "contact_step, contact_target, contact_gate, drop_gate, level_step, "
+                                                       "level_max_deg, support_step, support_band, support_margin, "
+                                                       "support_gate, load_step, load_margin)"));
   }
 
   // the example client, run as a user would: validate a plan --count output through one server

@@ -100,7 +100,7 @@ class TestDiffusionModel : public QObject {
   }
 
   void samplesAreSeededRotations() {
-    SampleOptions so;
+    SampleOptions so(SamplerConfig::preset("paper"));  // the paper's sampler, which these tests measure
     so.count = 4;
     so.guidance = 0;
     so.seed = 1;
@@ -119,7 +119,7 @@ class TestDiffusionModel : public QObject {
     // guidance on the estimate, the update of the guided estimate); the noise's σ falls to 0 there
     for (const bool onEstimate : {false, true}) {
       for (const double gamma : {0.0, 0.1}) {
-        SampleOptions so;
+        SampleOptions so(SamplerConfig::preset("paper"));  // the paper's sampler, which these tests measure
         so.count = 3;
         so.steps = 10;
         so.guidance = gamma;
@@ -147,7 +147,7 @@ class TestDiffusionModel : public QObject {
       }
     }
     // without guidance the estimate switch changes nothing, bit for bit
-    SampleOptions a;
+    SampleOptions a(SamplerConfig::preset("paper"));  // the paper's sampler, which these tests measure
     a.count = 3;
     a.steps = 10;
     a.guidance = 0;
@@ -173,7 +173,7 @@ class TestDiffusionModel : public QObject {
     const DiffusionModel loaded = DiffusionModel::load(path);
     QCOMPARE(loaded.metadata().epochs, 300);
     QCOMPARE(loaded.config().positionScale, 2.0);
-    SampleOptions so;
+    SampleOptions so(SamplerConfig::preset("paper"));  // the paper's sampler, which these tests measure
     so.count = 3;
     so.seed = 5;
     so.guidance = 0.1;
@@ -201,7 +201,7 @@ class TestDiffusionModel : public QObject {
     const DiffusionModel mlp(mlpConfig);
     for (const DiffusionModel* m : std::vector<const DiffusionModel*>{model_.get(), &mlp}) {
       for (int count : {10, 20}) {
-        SampleOptions so;
+        SampleOptions so(SamplerConfig::preset("paper"));  // the paper's sampler, which these tests measure
         so.count = count;
         so.threads = 1;
         const auto fast = m->sample(scene(), object().points, object().normals, so);
@@ -231,7 +231,7 @@ class TestDiffusionModel : public QObject {
     mlp.save(path);
     const DiffusionModel loaded = DiffusionModel::load(path);
     QCOMPARE(loaded.config().denoiser, std::string("mlp"));
-    SampleOptions so;
+    SampleOptions so(SamplerConfig::preset("paper"));  // the paper's sampler, which these tests measure
     so.count = 2;
     so.steps = 5;
     so.guidance = 0;
@@ -260,7 +260,7 @@ class TestDiffusionModel : public QObject {
     m.save(path);
     const DiffusionModel loaded = DiffusionModel::load(path);
     QCOMPARE(loaded.config().robustnessFeatureCap, 50.0);
-    SampleOptions so;
+    SampleOptions so(SamplerConfig::preset("paper"));  // the paper's sampler, which these tests measure
     so.count = 3;
     so.steps = 10;
     so.guidance = 0;

@@ -48,7 +48,7 @@ class TestOverfit : public QObject {
     for (std::size_t i = log.size() - 50; i < log.size(); ++i) last += log[i].loss / 50;
     QVERIFY2(last * 10 <= first, qPrintable(QString("mean loss %1 -> %2").arg(first).arg(last)));
 
-    SampleOptions so;
+    SampleOptions so(SamplerConfig::preset("paper"));  // the paper's sampler, which these tests measure
     so.count = 20;
     so.guidance = 0;
     so.seed = 1;    // not the model's seed: the observation's subsets must not depend on it

@@ -13,6 +13,7 @@
 #include <QtTest>
 
 #include "denoising_panel.h"
+#include "poise/ml/sampler_config.h"
 #include "poise/ml/diffusion_model.h"
 #include "poise/scene_io.h"
 #include "poise/settle.h"
@@ -87,7 +88,7 @@ class TestDenoisingPanel : public QObject {
     count->setValue(200);
     QCOMPARE(count->value(), 200);
     count->setValue(3);
-    panel.findChild<QSpinBox*>(QStringLiteral("denoiseSteps"))->setValue(10);
+    panel.findChild<QSpinBox*>(QStringLiteral("sampler_steps"))->setValue(10);
     panel.findChild<QSpinBox*>(QStringLiteral("denoiseSeed"))->setValue(4);
     const int undoBefore = undo.count();
     sampleButton->click();
@@ -111,11 +112,13 @@ class TestDenoisingPanel : public QObject {
     panel.setStep(0);
     QVERIFY(samePose(document.scene().object->X_WB, panel.poseAt(0, 0)));
     QVERIFY(panel.stepText().startsWith(QStringLiteral("Start: x_T, pure noise (t = 100).")));
-    panel.setStep(5);  // the 5th step: t = 100 - 4·10 = 60 → 50, the guided steps are the 1st, 3rd, 5th…
+    // the 5th step: t = 100 - 4·10 = 60 → 50; on the estimate the guided steps count back from the last:
+    // the 10th, 8th, 6th…
+    panel.setStep(5);
     QVERIFY(samePose(document.scene().object->X_WB, panel.poseAt(0, 5)));
-    QVERIFY2(panel.stepText().startsWith(QStringLiteral("Step 5 of 10: t = 60 → 50, guided, J = ")), qPrintable(panel.stepText()));
+    QVERIFY2(panel.stepText().startsWith(QStringLiteral("Step 5 of 10: t = 60 → 50, not guided.")), qPrintable(panel.stepText()));
     panel.setStep(6);
-    QVERIFY2(panel.stepText().startsWith(QStringLiteral("Step 6 of 10: t = 50 → 40, not guided.")), qPrintable(panel.stepText()));
+    QVERIFY2(panel.stepText().startsWith(QStringLiteral("Step 6 of 10: t = 50 → 40, guided, J = ")), qPrintable(panel.stepText()));
     panel.setCandidate(2);
     QVERIFY(samePose(document.scene().object->X_WB, panel.poseAt(2, 6)));
     QVERIFY(panel.stepText().contains(QStringLiteral("Candidate 3 of 3, final pose: ")));
@@ -154,38 +157,51 @@ class TestDenoisingPanel : public QObject {
     QVERIFY(warning->isHidden());
   }
 
-  // the sampler's steps: only with guidance on the estimate, and then the library's setting, candidate for
-  // candidate the core sampler's
-  void samplerStepsAreTheLibrarysSetting() {
+  // the form: an editor for every field of the one declaration, the poise preset by default, the paper's one
+  // box away, candidate for candidate the core sampler's; a combination the rules refuse is a message
+  void theFormIsTheLibrarysConfiguration() {
     TableWithModel fixture;
     QVERIFY(fixture.ready);
     auto& [document, undo, panel, ready] = fixture;
-    auto* steps = panel.findChild<QCheckBox*>(QStringLiteral("denoiseSamplerSteps"));
-    auto* guideOn = panel.findChild<QComboBox*>(QStringLiteral("denoiseGuideOn"));
-    QVERIFY(!steps->isChecked() && !steps->isEnabled());  // the paper's guidance by default
-    guideOn->setCurrentIndex(1);
-    QVERIFY(steps->isEnabled());
-    steps->setChecked(true);
+    for (const ml::SamplerField& f : ml::samplerFields()) {
+      QWidget* editor = panel.findChild<QWidget*>(QStringLiteral("sampler_%1").arg(QString::fromStdString(f.key)));
+      QVERIFY2(editor, f.key.c_str());
+      QVERIFY2(editor->toolTip().contains(QString::fromStdString(f.help)), f.key.c_str());
+    }
+    auto* preset = panel.findChild<QComboBox*>(QStringLiteral("samplerPreset"));
+    auto* guidance = panel.findChild<QDoubleSpinBox*>(QStringLiteral("sampler_guidance"));
+    auto* guideOn = panel.findChild<QComboBox*>(QStringLiteral("sampler_guide_on"));
+    auto* contact = panel.findChild<QDoubleSpinBox*>(QStringLiteral("sampler_contact_step"));
+    QCOMPARE(preset->currentIndex(), 0);  // poise
+    QCOMPARE(guidance->value(), 0.03);
+    QCOMPARE(guideOn->currentText(), QStringLiteral("estimate"));
+    QCOMPARE(contact->value(), 1.0);
+    preset->setCurrentIndex(1);
+    QCOMPARE(guidance->value(), 0.1);
+    QCOMPARE(guideOn->currentText(), QStringLiteral("sample"));
+    QCOMPARE(contact->value(), 0.0);
+    QCOMPARE(panel.findChild<QDoubleSpinBox*>(QStringLiteral("sampler_lateral_sigma"))->value(), 0.25);
     panel.findChild<QSpinBox*>(QStringLiteral("denoiseCount"))->setValue(3);
-    panel.findChild<QSpinBox*>(QStringLiteral("denoiseSteps"))->setValue(10);
+    panel.findChild<QSpinBox*>(QStringLiteral("sampler_steps"))->setValue(10);
     panel.findChild<QSpinBox*>(QStringLiteral("denoiseSeed"))->setValue(5);
-    panel.findChild<QDoubleSpinBox*>(QStringLiteral("denoiseGuidance"))->setValue(0.03);
     panel.findChild<QPushButton*>(QStringLiteral("denoiseSample"))->click();
-    QVERIFY(!steps->isEnabled());  // not while sampling
+    QVERIFY(!preset->isEnabled());  // not while sampling
     QVERIFY(panel.waitIdle(180000));
-    QVERIFY(steps->isEnabled());
-    ml::SampleOptions options;
+    QVERIFY(preset->isEnabled());
+    ml::SampleOptions options(ml::SamplerConfig::preset("paper"));
     options.count = 3;
     options.steps = 10;
     options.seed = 5;
-    options.guidance = 0.03;
-    options.guideCleanEstimate = true;
-    options.guidanceOptions = ml::withSamplerSteps({});
-    QCOMPARE(options.guidanceOptions.loadStep, 1.0);
     const auto expected = coreCandidates(documentClouds(document), options);
     for (int c = 0; c < 3; ++c) QVERIFY(samePose(panel.poseAt(c, 10), expected[static_cast<std::size_t>(c)]));
+    // back to poise, then a correction on the sample: refused with the core's message, nothing sampled
+    preset->setCurrentIndex(0);
+    QCOMPARE(contact->value(), 1.0);
     guideOn->setCurrentIndex(0);
-    QVERIFY(!steps->isEnabled());
+    panel.findChild<QPushButton*>(QStringLiteral("denoiseSample"))->click();
+    QVERIFY(!panel.isBusy());
+    QCOMPARE(panel.summaryText(), QStringLiteral("Cannot sample: contact_step = 1: the corrections move the network's "
+                                                 "clean estimate; set guide_on = estimate (or contact_step = 0)"));
   }
 
   void settlingAddsALastStep() {
@@ -195,7 +211,7 @@ class TestDenoisingPanel : public QObject {
     panel.findChild<QSpinBox*>(QStringLiteral("denoiseCount"))->setValue(4);
     panel.findChild<QSpinBox*>(QStringLiteral("denoiseSeed"))->setValue(2);
     auto* settle = panel.findChild<QCheckBox*>(QStringLiteral("denoiseSettle"));
-    QVERIFY(!settle->isChecked());  // the paper's method by default
+    QVERIFY(!settle->isChecked());  // no settling by default
     settle->setChecked(true);
     panel.findChild<QPushButton*>(QStringLiteral("denoiseSample"))->click();
     QVERIFY(!settle->isEnabled());  // not while sampling

@@ -7,6 +7,7 @@
 #include <QApplication>
 #include <algorithm>
 #include <QCheckBox>
+#include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFile>
 #include <QHeaderView>
@@ -49,11 +50,13 @@ struct Studio {
     if (!document.load(QString::fromStdString(test::sourcePath("scenes/table.json"))) || !cube.ok()) return;
     document.setScene(app::withObject(document.scene(), cube.value->body));
     ready = panel.loadModel(QString::fromStdString(test::sourcePath("models/all.pt")));
+    // the paper's sampler: the arrows and charts measured here are its guidance steps
+    panel.findChild<QComboBox*>(QStringLiteral("samplerPreset"))->setCurrentIndex(1);
   }
   // K candidates, 10 steps (or `steps`), seed 3; `compareWith` ≥ 0 also samples run B with that γ
   bool sample(int count, double compareWith = -1, int steps = 10) {
     panel.findChild<QSpinBox*>(QStringLiteral("denoiseCount"))->setValue(count);
-    panel.findChild<QSpinBox*>(QStringLiteral("denoiseSteps"))->setValue(steps);
+    panel.findChild<QSpinBox*>(QStringLiteral("sampler_steps"))->setValue(steps);
     panel.findChild<QSpinBox*>(QStringLiteral("denoiseSeed"))->setValue(3);
     panel.findChild<QCheckBox*>(QStringLiteral("denoiseCompare"))->setChecked(compareWith >= 0);
     if (compareWith >= 0) panel.findChild<QDoubleSpinBox*>(QStringLiteral("denoiseGuidanceB"))->setValue(compareWith);
@@ -64,7 +67,7 @@ struct Studio {
 
 std::vector<Pose> coreCandidates(const app::SceneDocument& document, int count, double gamma) {
   const PlacementProblem clouds(document.scene(), ObjectSpec{*document.scene().object, document.scene().baseDirectory}, {});
-  ml::SampleOptions o;
+  ml::SampleOptions o(ml::SamplerConfig::preset("paper"));
   o.count = count;
   o.steps = 10;
   o.seed = 3;
@@ -293,7 +296,7 @@ class TestGuidanceStudio : public QObject {
     Studio f;
     QVERIFY(f.ready);
     f.panel.findChild<QSpinBox*>(QStringLiteral("denoiseCount"))->setValue(3);
-    f.panel.findChild<QSpinBox*>(QStringLiteral("denoiseSteps"))->setValue(10);
+    f.panel.findChild<QSpinBox*>(QStringLiteral("sampler_steps"))->setValue(10);
     f.panel.findChild<QSpinBox*>(QStringLiteral("denoiseSeed"))->setValue(3);
     f.studio.findChild<QLineEdit*>(QStringLiteral("studioGammas"))->setText(QStringLiteral("0, 0.1, 2"));
     QSignalSpy done(&f.studio, &GuidanceStudio::sweepDone);
@@ -325,7 +328,7 @@ class TestGuidanceStudio : public QObject {
     Studio f;
     QVERIFY(f.ready);
     f.panel.findChild<QSpinBox*>(QStringLiteral("denoiseCount"))->setValue(2);
-    f.panel.findChild<QSpinBox*>(QStringLiteral("denoiseSteps"))->setValue(10);
+    f.panel.findChild<QSpinBox*>(QStringLiteral("sampler_steps"))->setValue(10);
     f.studio.findChild<QLineEdit*>(QStringLiteral("studioGammas"))->setText(QStringLiteral("0.1, 1"));
     f.studio.findChild<QLineEdit*>(QStringLiteral("studioEvery"))->setText(QStringLiteral("1, 3"));
     f.studio.runSweep();
@@ -397,8 +400,8 @@ class TestGuidanceStudio : public QObject {
     QCOMPARE(j["candidates"].toArray().size(), 3);
     QCOMPARE(j["valid_count"].toInt(), p.validCount);
     QCOMPARE(j["seed"].toInt(), 3);
-    QCOMPARE(j["steps"].toInt(), 10);
-    QCOMPARE(j["guidance"].toObject()["gamma"].toDouble(), 0.1);
+    QCOMPARE(j["sampler"].toObject()["steps"].toInt(), 10);
+    QCOMPARE(j["sampler"].toObject()["guidance"].toDouble(), 0.1);
     QCOMPARE(j["candidates"].toArray()[1].toObject()["valid"].toBool(), p.candidates[1].report.valid);
     QVERIFY(j["model"].toString().endsWith(QStringLiteral("models/all.pt")));
     // an unwritable place: refused, naming it

@@ -10,6 +10,7 @@
 #include "gl_test_main.h"
 
 #include <QCheckBox>
+#include <QComboBox>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QLineEdit>
@@ -24,6 +25,7 @@
 #include "denoising_panel.h"
 #include "file_actions.h"
 #include "guidance_studio.h"
+#include "poise/ml/sampler_config.h"
 #include "main_window.h"
 #include "placement_panel.h"
 #include "poise/scene_io.h"
@@ -58,11 +60,13 @@ struct Bench {
     document.setScene(app::withObject(document.scene(), cube.value->body));
     view.setScene(document.scene());
     ready = panel.loadModel(QString::fromStdString(test::sourcePath("models/all.pt")));
+    // the paper's sampler: the baseline images are of its guidance steps
+    panel.findChild<QComboBox*>(QStringLiteral("samplerPreset"))->setCurrentIndex(1);
   }
   bool sample(double gamma, double compareWith = -1) {
     panel.findChild<QSpinBox*>(QStringLiteral("denoiseCount"))->setValue(6);
     panel.findChild<QSpinBox*>(QStringLiteral("denoiseSeed"))->setValue(3);
-    panel.findChild<QDoubleSpinBox*>(QStringLiteral("denoiseGuidance"))->setValue(gamma);
+    panel.findChild<QDoubleSpinBox*>(QStringLiteral("sampler_guidance"))->setValue(gamma);
     panel.findChild<QCheckBox*>(QStringLiteral("denoiseCompare"))->setChecked(compareWith >= 0);
     if (compareWith >= 0) panel.findChild<QDoubleSpinBox*>(QStringLiteral("denoiseGuidanceB"))->setValue(compareWith);
     panel.sample();
@@ -144,8 +148,10 @@ class TestStudioGl : public QObject {
     QVERIFY(window.placementPanel()->loadObject(QString::fromStdString(test::sourcePath("scenes/objects/cube.json"))));
     DenoisingPanel* panel = window.denoisingPanel();
     QVERIFY(panel->loadModel(QString::fromStdString(test::sourcePath("models/all.pt"))));
-    panel->findChild<QDoubleSpinBox*>(QStringLiteral("denoiseGuidance"))->setValue(1);
+    // the default (poise) preset as A, B the same γ with its corrections off
     panel->findChild<QCheckBox*>(QStringLiteral("denoiseCompare"))->setChecked(true);
+    panel->findChild<QDoubleSpinBox*>(QStringLiteral("denoiseGuidanceB"))->setValue(ml::SamplerConfig{}.guidance);
+    panel->findChild<QCheckBox*>(QStringLiteral("denoiseCorrectionsB"))->setChecked(false);
     panel->sample();
     QVERIFY(panel->waitIdle(180000));
     panel->setStep(50);

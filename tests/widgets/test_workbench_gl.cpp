@@ -14,6 +14,7 @@
 #include <QPushButton>
 #include <QSlider>
 #include <QSpinBox>
+#include <QToolButton>
 #include <QSurfaceFormat>
 #include <QTemporaryDir>
 #include <QUndoStack>
@@ -395,7 +396,7 @@ class TestWorkbenchGl : public QObject {
     QVERIFY(window.placementPanel()->loadObject(scenePath("objects/cube.json")));
     DenoisingPanel* panel = window.denoisingPanel();
     QVERIFY(panel->loadModel(QString::fromStdString(test::sourcePath("models/all.pt"))));
-    // Analysis ▸ Sample Placements raises the dock and samples (10 candidates, 50 steps, γ 0.1 every 2)
+    // Analysis ▸ Sample Placements raises the dock and samples (10 candidates, 50 steps, the poise preset)
     auto* dock = window.findChild<QDockWidget*>(QStringLiteral("denoisingDock"));
     QVERIFY(dock);
     QAction* sample = window.findChild<QAction*>(QStringLiteral("actionSample"));
@@ -429,18 +430,18 @@ class TestWorkbenchGl : public QObject {
     QVERIFY((window.document()->scene().object->X_WB.position - panel->poseAt(3, 51).position).norm() < 1e-12);
     QVERIFY2(panel->stepText().startsWith(QStringLiteral("Settled: moved ")), qPrintable(panel->stepText()));
     saveShot(window, "workbench-denoising-settled.png");
-    // beyond the paper: on the estimate with the sampler's steps, as sampled (no settling)
+    // the paper's method, as sampled (no settling), its settings shown
     panel->findChild<QCheckBox*>(QStringLiteral("denoiseSettle"))->setChecked(false);
-    panel->findChild<QComboBox*>(QStringLiteral("denoiseGuideOn"))->setCurrentIndex(1);
-    panel->findChild<QCheckBox*>(QStringLiteral("denoiseSamplerSteps"))->setChecked(true);
-    panel->findChild<QDoubleSpinBox*>(QStringLiteral("denoiseGuidance"))->setValue(0.03);
+    panel->findChild<QComboBox*>(QStringLiteral("samplerPreset"))->setCurrentIndex(1);
+    panel->findChild<QToolButton*>(QStringLiteral("samplerDetails"))->setChecked(true);
+    QCOMPARE(panel->findChild<QDoubleSpinBox*>(QStringLiteral("sampler_guidance"))->value(), 0.1);
     sample->trigger();
     QVERIFY(panel->waitIdle(180000));
     QCOMPARE(panel->stepCount(), 50);
     panel->setCandidate(3);
     panel->setStep(50);
     QVERIFY(window.placementPanel()->waitIdle(60000));
-    saveShot(window, "workbench-denoising-sampler-steps.png");
+    saveShot(window, "workbench-denoising-paper.png");
 #else
     QSKIP("the diffusion model's panels: this build has none (-DPOISE_BUILD_ML=OFF)");
 #endif

@@ -84,8 +84,9 @@ std::vector<VariationResult> evaluateModel(const SceneSpec& scene, const ObjectS
       atTolerance.emplace_back(loose, object.body, object.baseDirectory);
     }
     for (const bool guided : {false, true}) {
+      // the guided setting is the configuration; the other the network alone (no guidance, no corrections)
       SampleOptions so = options.sampling;
-      so.guidance = guided ? options.gamma : 0.0;
+      if (!guided) static_cast<SamplerConfig&>(so) = options.sampling.unguided();
       so.seed = guided ? result.seeds.guided : result.seeds.unguided;
       const auto tSample = Clock::now();
       const auto poses = model.sample(input, problem->objectCloud().points, problem->objectCloud().normals, so);

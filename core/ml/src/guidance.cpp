@@ -81,19 +81,6 @@ std::optional<Eigen::Vector2d> marginTarget(const std::vector<Eigen::Vector2d>& 
 
 }  // namespace
 
-GuidanceOptions withSamplerSteps(GuidanceOptions o) {
-  o.penetrationWeight = 10;
-  o.lateralWeight = 30;
-  o.lateralSigma = 0.5;
-  o.contactStep = 1;
-  o.contactGate = 0.2;
-  o.dropGate = 3;
-  o.levelStep = 1;
-  o.supportStep = 1;
-  o.loadStep = 1;
-  return o;
-}
-
 GuidanceLoss::GuidanceLoss(std::vector<Eigen::Vector3d> scenePoints, std::vector<Eigen::Vector3d> sceneNormals,
                            const std::vector<double>& robustness, std::vector<Eigen::Vector3d> objectPoints,
                            std::vector<Eigen::Vector3d> objectNormals, const GuidanceOptions& options,

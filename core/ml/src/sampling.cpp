@@ -24,6 +24,12 @@ Vector9d metric(Vector9d v, double scale) {
   return v;
 }
 
+std::vector<Vector9d> metricAll(const std::vector<Vector9d>& v, double scale) {
+  std::vector<Vector9d> out;
+  for (const auto& x : v) out.push_back(metric(x, scale));
+  return out;
+}
+
 // the network's inputs for the current samples: each observed at its pose, centred on its context's centroid
 struct ObservedBatch {
   Tensor xt;
@@ -97,10 +103,10 @@ struct GuidanceEffect {
 void guideSteps(const GuidanceLoss& guidance, const SampleOptions& options, double scale, std::vector<Vector9d>& target,
                 int iterations, double weight, GuidanceEffect& effect) {
   const std::vector<Vector9d> before = target;
-  for (int k = 0; k < iterations; ++k) {
-    std::vector<Vector9d> at;
-    for (const auto& v : target) at.push_back(metric(v, scale));
-    effect.values = guidance.evaluate(at, options.threads);
+  // γ = 0 with the corrections on: no gradient step, the loss is still evaluated once for the trace's J
+  if (!(options.guidance > 0)) effect.values = guidance.evaluate(metricAll(target, scale), options.threads);
+  for (int k = 0; options.guidance > 0 && k < iterations; ++k) {
+    effect.values = guidance.evaluate(metricAll(target, scale), options.threads);
     for (std::size_t i = 0; i < target.size(); ++i) {
       Vector9d g = effect.values[i].gradient;
       g.head<3>() *= scale;  // d/d(normalised position)
@@ -173,10 +179,10 @@ void recordStep(SampleTrace& trace, const std::vector<Vector9d>& x, double scale
   trace.noiseSigma.push_back(noiseSigma);
 }
 
-// the guidance loss of a guided run (none when γ = 0)
+// the guidance loss of a guided run (none when γ = 0 and no correction is on)
 std::unique_ptr<GuidanceLoss> guidanceFor(const SceneInput& scene, const std::vector<Eigen::Vector3d>& objectPoints,
                                           const std::vector<Eigen::Vector3d>& objectNormals, const SampleOptions& options) {
-  if (!(options.guidance > 0)) return nullptr;
+  if (!(options.guidance > 0) && !options.corrections()) return nullptr;
   if (scene.robustness.size() != scene.points.size() || scene.normals.size() != scene.points.size()) {
     throw std::invalid_argument("guided sampling needs a normal and a robustness value per scene point");
   }
@@ -193,6 +199,7 @@ std::vector<Pose> DiffusionModel::sample(const SceneInput& scene, const std::vec
   const auto t0 = Clock::now();
   SampleTiming time;
   const ModelCore& m = *impl_;
+  options.validate();  // a correction the rules would leave idle is an error, not silently nothing
   torch::NoGradGuard noGrad;
   torch::set_num_threads(std::max(1, options.threads));
   Rng rng(options.seed);

@@ -10,6 +10,7 @@
 
 #include "poise/ml/distributed.h"
 #include "poise/ml/guidance.h"
+#include "poise/ml/sampler_config.h"
 #include "poise/dataset.h"
 #include "poise/planner.h"
 #include "poise/ml/pose_representation.h"
@@ -102,23 +103,14 @@ struct TrainOptions {
   DistributedOptions distributed;
 };
 
-struct SampleOptions {
+/// One batch's sampling: the sampler's configuration (SamplerConfig, the `poise` preset unless set) and the
+/// run's own settings.
+struct SampleOptions : SamplerConfig {
+  SampleOptions() = default;
+  explicit SampleOptions(const SamplerConfig& config) : SamplerConfig(config) {}
   int count = 10;          ///< candidates, denoised in one batch
-  int steps = 50;          ///< strided DDPM steps
-  double guidance = 0.1;   ///< γ; 0 = no guidance
-  int guidanceEvery = 2;   ///< guide every n-th step
-  /// where ∇J is taken and applied: false = the paper's, on the sample (x_{t−1} ← x_{t−1} − γ ∇J(x_{t−1}));
-  /// true (beyond the paper) = on the network's clean estimate (x̂0 ← x̂0 − γ ∇J(x̂0) before the posterior
-  /// step), where the 5 cm kernel sees the pose the network is heading for; its every n-th step counts back
-  /// from the last one, whose estimate is the output
-  bool guideCleanEstimate = false;
-  int guidanceIterations = 1;  ///< on the estimate: gradient steps per guided step, J re-evaluated after each
-  /// the sampler's noise: 1 = the DDPM posterior (the paper's); below 1 (beyond the paper) DDIM's step with
-  /// η² times its variance, 0 = deterministic
-  double eta = 1;
   std::uint64_t seed = 0;
   int threads = 2;
-  GuidanceOptions guidanceOptions;
   /// the network on the CPU kernels with packed weights (docs/model.md, "What got sampling there"); false: on
   /// torch's modules as in training — the reference the kernels are tested against (same candidates to
   /// float rounding)

@@ -18,8 +18,9 @@ namespace poise::ml {
 struct EvaluationOptions {
   int variations = 10;
   std::uint64_t seed = 0;
-  SampleOptions sampling;              ///< count, steps, guidance interval and options, threads (γ and seed set per batch)
-  double gamma = 0.1;                  ///< γ of the guided setting (the other one has γ = 0)
+  /// the guided setting's configuration (the other: its unguided(), the network alone), count and threads;
+  /// the seed is set per batch
+  SampleOptions sampling;
   PlannerOptions clouds;               ///< cloud sizes, pyramid, engine; cloudSeed is set per variation
   ValidityOptions validity;            ///< robustness after placing: engine, pyramid, points, threads
   std::optional<SettleOptions> settle; ///< also score the same candidates settled along gravity

@@ -70,13 +70,6 @@ struct GuidanceOptions {
 /// cos of the largest angle between a support face's outward normal (or a contact's normal) and +z: what the
 /// contact, drop, support and load steps count as resting on something below
 inline constexpr double kUpwardCos = 0.7;
-/// γ of the sampler's steps' setting (withSamplerSteps), on the estimate
-inline constexpr double kSamplerStepsGuidance = 0.03;
-
-/// `o` with every term and step beyond the paper switched on at the setting the reproduction report of the
-/// sampler's steps uses: the penetration term (10), the lateral pull (30, 0.5 m), the contact step (1, gate
-/// 0.2 m, drop 3 m), the level, support and load steps (1 each); meant for guidance on the estimate, γ 0.03
-GuidanceOptions withSamplerSteps(GuidanceOptions o);
 
 /// A scene body as the load step sees it: its load — itself and every body resting on it, directly or down a
 /// chain of bodies each resting on one body only (a body on several shares its weight among them in a way
