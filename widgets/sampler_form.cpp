@@ -33,10 +33,10 @@ QString tipOf(const ml::SamplerField& f) {
       .arg(QString::fromStdString(f.help), range, shown(f.poise), shown(f.paper), QString::fromStdString(f.key));
 }
 
-// decimals enough for the smaller of the presets' non-zero values and the range's lower end
+// decimals enough for the smaller of the presets' non-zero values, two more to adjust it by
 int decimalsOf(const ml::SamplerField& f) {
   double smallest = 1;
-  for (double v : {f.paper, f.poise, f.min}) {
+  for (double v : {f.paper, f.poise}) {
     if (v > 0) smallest = std::min(smallest, v);
   }
   return std::clamp(static_cast<int>(std::ceil(-std::log10(smallest))) + 2, 2, 8);

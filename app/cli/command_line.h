@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "poise/robustness.h"
@@ -21,6 +22,14 @@ class UsageError : public std::runtime_error {
 };
 
 struct OptionSpec {
+  OptionSpec() = default;
+  OptionSpec(std::string name_, std::string valueName_, std::string help_, std::string defaultValue_ = {},
+             bool repeatable_ = false)
+      : name(std::move(name_)),
+        valueName(std::move(valueName_)),
+        help(std::move(help_)),
+        defaultValue(std::move(defaultValue_)),
+        repeatable(repeatable_) {}
   std::string name;          ///< without the leading "--"
   std::string valueName;     ///< "" for a flag
   std::string help;
