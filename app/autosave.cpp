@@ -17,8 +17,12 @@ Autosave::Autosave(SceneDocument* document, QString folder, QObject* parent)
   timer_.setSingleShot(true);
   timer_.setInterval(3000);
   connect(&timer_, &QTimer::timeout, this, &Autosave::writeNow);
-  connect(document_, &SceneDocument::changed, this, [this] { if (document_->isDirty()) timer_.start(); });
-  connect(document_, &SceneDocument::dirtyChanged, this, [this](bool dirty) { if (!dirty) discard(); });
+  connect(document_, &SceneDocument::changed, this, [this] {
+    if (document_->isDirty()) timer_.start();
+  });
+  connect(document_, &SceneDocument::dirtyChanged, this, [this](bool dirty) {
+    if (!dirty) discard();
+  });
 }
 
 QString Autosave::recoveryPath() const { return QDir(folder_).filePath(QStringLiteral("recovery.json")); }

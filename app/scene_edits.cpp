@@ -1,9 +1,9 @@
 #include "scene_edits.h"
 
 #include <algorithm>
-#include <limits>
 #include <cmath>
 #include <exception>
+#include <limits>
 #include <stdexcept>
 
 #include "poise/body_geometry.h"
@@ -195,7 +195,8 @@ SceneSpec withBodyDropped(SceneSpec scene, int index) {
     return scene;
   }
   const Aabb box = worldBoundingBox(geometry[static_cast<std::size_t>(index)]);
-  const double support = surfaceBelow(geometry, box.center().head<2>(), box.min.z() + 1e-6 * std::max(1.0, box.size().norm()), index);
+  const double support =
+      surfaceBelow(geometry, box.center().head<2>(), box.min.z() + 1e-6 * std::max(1.0, box.size().norm()), index);
   scene.bodies[static_cast<std::size_t>(index)].X_WB.position.z() += support - box.min.z();
   return scene;
 }
@@ -221,7 +222,8 @@ Diagnostics validateScene(const SceneSpec& scene, const std::string& file) {
     for (std::size_t i = 0; i < scene.bodies.size(); ++i) {
       const BodySpec& body = scene.bodies[i];
       if (body.shape.kind != ShapeSpec::Kind::Compound) continue;
-      if (std::any_of(body.shape.parts.begin(), body.shape.parts.end(), [](const ShapePart& p) { return p.mesh; })) continue;
+      if (std::any_of(body.shape.parts.begin(), body.shape.parts.end(), [](const ShapePart& p) { return p.mesh; }))
+        continue;
       makeBodyGeometry(body, scene.baseDirectory, d, file, "/bodies/" + std::to_string(i));
     }
     return d;

@@ -30,9 +30,11 @@ struct Files {
     for (int i = 0; i < 1000; ++i) {
       const double a = yaw(rng) / 2;
       char pose[200];
-      std::snprintf(pose, sizeof pose, "[%.9f, %.9f, %.17g, 0, 0, %.17g, %.17g]", x(rng), y(rng), kCubeZ, std::sin(a), std::cos(a));
+      std::snprintf(pose, sizeof pose, "[%.9f, %.9f, %.17g, 0, 0, %.17g, %.17g]", x(rng), y(rng), kCubeZ, std::sin(a),
+                    std::cos(a));
       p << pose << "\n";
-      v << "{\"id\": " << i << ", \"command\": \"validate\", " << scene << ", " << object << ", \"pose\": " << pose << "}\n";
+      v << "{\"id\": " << i << ", \"command\": \"validate\", " << scene << ", " << object << ", \"pose\": " << pose
+        << "}\n";
       r << "{\"id\": " << i << ", \"command\": \"robustness\", \"scene\": \"" << kSource
         << "/scenes/cantilever.json\", \"point\": [6.5, 0, 2.3], \"direction\": [0, 0, -1]}\n";
       pl << "{\"id\": " << i << ", \"command\": \"plan\", " << scene << ", " << object << ", \"seed\": " << i << "}\n";
@@ -56,7 +58,8 @@ void run(benchmark::State& state, const std::string& command) {
 
 void BM_ValidateBatch(benchmark::State& state) {
   const std::string cmd = kPoise + " --no-gui validate " + kSource + "/scenes/table.json --object " + kSource +
-                          "/scenes/objects/cube.json --poses " + files().poses + " --robustness-points 0 > /dev/null 2>&1";
+                          "/scenes/objects/cube.json --poses " + files().poses +
+                          " --robustness-points 0 > /dev/null 2>&1";
   for (auto _ : state) run(state, cmd);
   state.SetLabel("1,000 poses in one process");
 }
@@ -77,12 +80,12 @@ void BM_SceneValidate(benchmark::State& state) {
   for (auto _ : state) run(state, cmd);
 }
 void BM_Serve(benchmark::State& state) {
-  const std::string* in[] = {&files().ping, &files().validate, &files().robustness, &files().plan, &files().ping,
-                             &files().sample};
+  const std::string* in[] = {&files().ping, &files().validate, &files().robustness,
+                             &files().plan, &files().ping,     &files().sample};
   const std::string ml = state.range(0) >= 4 ? " --ml" : "";
   const std::string cmd = kPoise + " --no-gui serve" + ml + " < " + *in[state.range(0)] + " > /dev/null 2>&1";
   for (auto _ : state) run(state, cmd);
-  const char* what[] = {"one ping (start-up)", "1,000 validate requests", "1,000 robustness requests",
+  const char* what[] = {"one ping (start-up)", "1,000 validate requests",   "1,000 robustness requests",
                         "1,000 plan requests", "--ml: one ping (start-up)", "--ml: 20 sample requests of 10"};
   state.SetLabel(what[state.range(0)]);
 }

@@ -75,9 +75,9 @@ BENCHMARK(BM_TrainEpoch)->ArgsProduct({{32, 2400}, {0, 1}})->Unit(benchmark::kMi
 void BM_SampleBatch(benchmark::State& state) {
   const Fixture& f = fixture();
   const bool shipped = state.range(1) != 0, settle = state.range(2) != 0;
-  const poise::ml::DiffusionModel model = shipped
-                                              ? poise::ml::DiffusionModel::load(std::string(POISE_SOURCE_DIR) + "/models/all.pt")
-                                              : poise::ml::DiffusionModel(config(0));
+  const poise::ml::DiffusionModel model =
+      shipped ? poise::ml::DiffusionModel::load(std::string(POISE_SOURCE_DIR) + "/models/all.pt")
+              : poise::ml::DiffusionModel(config(0));
   const poise::ml::SceneInput scene = poise::ml::sceneInputFrom(f.planner->problem());  // with the bodies' planes
   // the paper's sampler, then beyond it one setting at a time; range(0) 6 = the poise preset
   poise::ml::SampleOptions options(poise::ml::SamplerConfig::preset("paper"));
@@ -105,8 +105,8 @@ void BM_SampleBatch(benchmark::State& state) {
   int runs = 0;
   for (auto _ : state) {
     options.seed = seed++;
-    const auto poses = model.sample(scene, f.planner->objectCloud().points, f.planner->objectCloud().normals,
-                                    options, nullptr, &timing);
+    const auto poses = model.sample(scene, f.planner->objectCloud().points, f.planner->objectCloud().normals, options,
+                                    nullptr, &timing);
     for (const auto& X : poses) {
       const poise::Pose Y = settle ? poise::settleAlongGravity(f.planner->evaluator(), X).X_WO : X;
       benchmark::DoNotOptimize(f.planner->evaluator().evaluate(Y, validity));
@@ -119,13 +119,14 @@ void BM_SampleBatch(benchmark::State& state) {
   state.counters["observation_ms"] = 1000 * sum.observation / runs;
   state.counters["network_ms"] = 1000 * sum.network / runs;
   state.counters["guidance_ms"] = 1000 * sum.guidance / runs;
-  state.SetLabel(std::string("10 candidates x 50 steps, ") + (state.range(0) == 1   ? "guided (γ 0.1 every 2)"
-                                                       : state.range(0) == 2 ? "guided on the estimate (γ 0.03 every 2)"
-                                                       : state.range(0) == 3 ? "on the estimate + penetration + lateral pull"
-                                                       : state.range(0) == 4 ? "the same + contact step"
-                                                       : state.range(0) == 5 ? "the same + gate 0.2 m + support step"
-                                                       : state.range(0) == 6 ? "the same + drop, level and load steps"
-                                                                             : "unguided") +
+  state.SetLabel(std::string("10 candidates x 50 steps, ") +
+                 (state.range(0) == 1   ? "guided (γ 0.1 every 2)"
+                  : state.range(0) == 2 ? "guided on the estimate (γ 0.03 every 2)"
+                  : state.range(0) == 3 ? "on the estimate + penetration + lateral pull"
+                  : state.range(0) == 4 ? "the same + contact step"
+                  : state.range(0) == 5 ? "the same + gate 0.2 m + support step"
+                  : state.range(0) == 6 ? "the same + drop, level and load steps"
+                                        : "unguided") +
                  (settle ? ", settled" : "") + ", incl. validity, " + (shipped ? "models/all.pt" : "untrained"));
 }
 BENCHMARK(BM_SampleBatch)

@@ -24,7 +24,8 @@ void BM_Heatmap1024(benchmark::State& state) {
   poise::CloudOptions co;
   const poise::PointCloud cloud = poise::sampleSurfaceCloud(poise::makeSceneGeometry(s), co);
   std::vector<poise::RobustnessQuery> queries;
-  for (std::size_t i = 0; i < cloud.size(); ++i) queries.push_back({cloud.bodyIds[i], cloud.points[i], -cloud.normals[i]});
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    queries.push_back({cloud.bodyIds[i], cloud.points[i], -cloud.normals[i]});
   auto engine = poise::makeLimitAnalysisEngine(model);
   poise::RobustnessFieldOptions options;
   options.threads = static_cast<int>(state.range(1));

@@ -25,7 +25,8 @@ void layFiles() {
     fs::copy_file(source / "scenes/table.json", dir / "table.json", fs::copy_options::overwrite_existing);
     fs::copy_file(source / "scenes/objects/cube.json", dir / "cube.json", fs::copy_options::overwrite_existing);
     fs::copy_file(source / "scenes/objects/bracket.json", dir / "bracket.json", fs::copy_options::overwrite_existing);
-    fs::copy_file(source / "scenes/meshes/bracket.obj", dir / "meshes/bracket.obj", fs::copy_options::overwrite_existing);
+    fs::copy_file(source / "scenes/meshes/bracket.obj", dir / "meshes/bracket.obj",
+                  fs::copy_options::overwrite_existing);
     std::FILE* f = std::fopen((dir / "bad.json").c_str(), "wb");
     if (!f) std::abort();
     std::fputs("{\"format\": \"poise-scene\", \"version\": 1, \"bodies\": [{\"name\": 3}]}", f);

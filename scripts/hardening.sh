@@ -27,12 +27,9 @@ done
 
 build=build-asan
 mkdir -p "$build"
-# -O1 with line tables: the usual sanitizer setting, and a quicker build than -O2 -g
-cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
-  "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" \
-  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" \
-  -DPOISE_FUZZ=ON -DPOISE_BUILD_GUI=OFF -DPOISE_BUILD_BENCHMARKS=OFF > "$build/configure.log" ||
-  { cat "$build/configure.log"; exit 1; }
+# the "asan" preset of CMakePresets.json: clang, -O1 with line tables (the usual sanitizer setting, and a
+# quicker build than -O2 -g), the fuzz targets, no workbench
+cmake --preset asan > "$build/configure.log" || { cat "$build/configure.log"; exit 1; }
 labels="core|app|cli"
 # only what runs here: the binary, the suites of those labels and the fuzz targets
 mapfile -t suites < <(ctest --test-dir "$build" -N -L "$labels" | sed -n 's/^ *Test *#[0-9]*: *//p')

@@ -11,7 +11,8 @@ new=$(realpath "$2")
 count=${3:-6}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-export POISE_DATA_DIR=$(pwd)
+POISE_DATA_DIR=$(pwd)
+export POISE_DATA_DIR
 failed=0
 compare() {  # compare A.json B.json LABEL
   python3 - "$1" "$2" "$3" <<'PY' || failed=1

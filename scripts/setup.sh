@@ -21,6 +21,8 @@ packages=(
   libmujoco-dev liburdfdom-dev
   # tests and benchmarks; clang's libFuzzer and sanitizer runtimes for scripts/hardening.sh
   libgtest-dev libbenchmark-dev clang libclang-rt-14-dev llvm
+  # the format check and clang-tidy (scripts/lint.sh)
+  clang-format clang-tidy
   # headless rendering
   xvfb xauth x11-apps imagemagick mesa-utils libgl1-mesa-dri fonts-dejavu-core
   # the .deb and its checks (scripts/package.sh): shlibdeps, lintian, manual page, desktop and AppStream validators
@@ -45,5 +47,6 @@ fi
 
 if [[ "${1:-}" == "--no-build" ]]; then exit 0; fi
 
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "$@"
-cmake --build build -j2
+# the "default" preset of CMakePresets.json (build/, RelWithDebInfo, Ninja), two jobs
+cmake --preset default "$@"
+cmake --build --preset default

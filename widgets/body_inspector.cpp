@@ -5,13 +5,13 @@
 #include <QComboBox>
 #include <QFormLayout>
 #include <QHBoxLayout>
-#include <QVBoxLayout>
 #include <QLabel>
 #include <QLineEdit>
 #include <QLocale>
 #include <QPushButton>
 #include <QRegularExpression>
 #include <QUndoStack>
+#include <QVBoxLayout>
 #include <algorithm>
 #include <cmath>
 
@@ -43,13 +43,13 @@ QString inspectorText(const Diagnostic& d, const SceneSpec& scene) {
   return (where.isEmpty() ? QString() : where + QStringLiteral(": ")) + QString::fromStdString(d.message);
 }
 
-
 QString number(double v) { return QString::number(v, 'g', 10); }
 
 const char* const kInvalidStyle = "QLineEdit { border: 1px solid #c62828; background: #fdecea; }";
 
 QColor toQColor(const Eigen::Vector3d& c) {
-  return QColor::fromRgbF(static_cast<float>(std::clamp(c.x(), 0.0, 1.0)), static_cast<float>(std::clamp(c.y(), 0.0, 1.0)),
+  return QColor::fromRgbF(static_cast<float>(std::clamp(c.x(), 0.0, 1.0)),
+                          static_cast<float>(std::clamp(c.y(), 0.0, 1.0)),
                           static_cast<float>(std::clamp(c.z(), 0.0, 1.0)));
 }
 
@@ -209,7 +209,8 @@ void BodyInspector::refreshParts(const BodySpec& body) {
   if (compound) {
     for (std::size_t k = 0; k < body.shape.parts.size(); ++k) {
       const ShapePart& p = body.shape.parts[k];
-      part_->addItem(p.mesh ? tr("%1: mesh %2").arg(k + 1).arg(QString::fromStdString(p.meshFile)) : tr("%1: box").arg(k + 1));
+      part_->addItem(p.mesh ? tr("%1: mesh %2").arg(k + 1).arg(QString::fromStdString(p.meshFile))
+                            : tr("%1: box").arg(k + 1));
     }
     selectedPart_ = std::clamp(selectedPart_, 0, part_->count() - 1);
     part_->setCurrentIndex(selectedPart_);
@@ -230,8 +231,9 @@ void BodyInspector::showMassProperties(const BodySpec& body) {
   Diagnostics diag;
   const auto g = makeBodyGeometry(body, document_->scene().baseDirectory, diag);
   if (!g) {
-    massProperties_->setText(diag.items().empty() ? tr("unavailable")
-                                                  : tr("unavailable: %1").arg(QString::fromStdString(diag.items().front().message)));
+    massProperties_->setText(diag.items().empty()
+                                 ? tr("unavailable")
+                                 : tr("unavailable: %1").arg(QString::fromStdString(diag.items().front().message)));
     return;
   }
   // rounding noise of the union's sums (1e-17 m) shows as 0
@@ -283,7 +285,8 @@ void BodyInspector::refresh() {
   const SceneSpec& scene = document_->scene();
   if (index_ >= static_cast<int>(scene.bodies.size())) index_ = -1;
   const bool have = index_ >= 0;
-  for (QWidget* w : findChildren<QWidget*>()) if (w != message_) w->setEnabled(have);
+  for (QWidget* w : findChildren<QWidget*>())
+    if (w != message_) w->setEnabled(have);
   valid_ = true;
   message_->setText(have ? QString() : tr("Select a body in the scene tree."));
   message_->setStyleSheet(have ? QStringLiteral("color: #b71c1c;") : QStringLiteral("color: palette(mid);"));
@@ -311,7 +314,8 @@ void BodyInspector::refresh() {
   const bool boxSize = part ? !part->mesh : box;
   sizeLabel_->setText(part ? (boxSize ? tr("Part size (m)") : tr("Part scale"))
                            : (box ? tr("Size x, y, z (m)") : tr("Scale x, y, z")));
-  const Eigen::Vector3d& size = part ? (boxSize ? part->size : part->scale) : (box ? body.shape.size : body.shape.scale);
+  const Eigen::Vector3d& size =
+      part ? (boxSize ? part->size : part->scale) : (box ? body.shape.size : body.shape.scale);
   const Eigen::Vector3d rpy = rpyDegreesFromQuaternion(body.X_WB.orientation);
   for (int i = 0; i < 3; ++i) {
     setText(size_[i], number(size[i]));
@@ -328,7 +332,8 @@ void BodyInspector::refresh() {
   const QColor c = toQColor(body.color);
   color_->setProperty("rgb", c);
   color_->setText(c.name());
-  color_->setStyleSheet(QStringLiteral("background: %1; color: %2;").arg(c.name(), c.lightnessF() > 0.5 ? "black" : "white"));
+  color_->setStyleSheet(
+      QStringLiteral("background: %1; color: %2;").arg(c.name(), c.lightnessF() > 0.5 ? "black" : "white"));
   refreshing_ = false;
 }
 
@@ -349,8 +354,8 @@ bool BodyInspector::candidate(SceneSpec& scene, QString& error) const {
   body.name = name_->text().toStdString();
   // the size fields: the body's box size or mesh scale, or those of the compound body's chosen part
   const bool compound = body.shape.kind == ShapeSpec::Kind::Compound;
-  ShapePart* part = compound ? &body.shape.parts[static_cast<std::size_t>(std::clamp(
-                                   selectedPart_, 0, static_cast<int>(body.shape.parts.size()) - 1))]
+  ShapePart* part = compound ? &body.shape.parts[static_cast<std::size_t>(
+                                   std::clamp(selectedPart_, 0, static_cast<int>(body.shape.parts.size()) - 1))]
                              : nullptr;
   const bool box = part ? !part->mesh : body.shape.kind == ShapeSpec::Kind::Box;
   Eigen::Vector3d& size = part ? (box ? part->size : part->scale) : (box ? body.shape.size : body.shape.scale);

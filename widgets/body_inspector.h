@@ -2,9 +2,9 @@
 // BodyInspector: edits the selected body of a SceneDocument — name, shape size (box) or scale (mesh), its
 // convex parts (add, remove; a compound body's chosen part's size or scale and position in the body frame),
 // pose (position in m, roll/pitch/yaw in degrees), mass or density, material, the scene's default friction,
-// fixed, colour; it shows the body's mass properties (of the union of its parts). Every keystroke is validated by the core's scene loader (app::validateScene); an invalid
-// value shows the diagnostic in "inspectorMessage" and is never applied. Valid edits are pushed on the undo
-// stack when a field is committed (Return or focus out).
+// fixed, colour; it shows the body's mass properties (of the union of its parts). Every keystroke is validated by the
+// core's scene loader (app::validateScene); an invalid value shows the diagnostic in "inspectorMessage" and is never
+// applied. Valid edits are pushed on the undo stack when a field is committed (Return or focus out).
 #include <QMap>
 #include <QWidget>
 

@@ -3,7 +3,6 @@
 
 #include <QCheckBox>
 #include <QComboBox>
-#include <QTimer>
 #include <QDoubleSpinBox>
 #include <QFile>
 #include <QFileDialog>
@@ -14,6 +13,7 @@
 #include <QPushButton>
 #include <QSlider>
 #include <QSpinBox>
+#include <QTimer>
 #include <QUndoStack>
 #include <QVBoxLayout>
 #include <algorithm>
@@ -23,9 +23,9 @@
 #include "heatmap_scale.h"
 #include "jobs/ml_jobs.h"
 #include "jobs/statics_jobs.h"
-#include "poise/limits.h"
 #include "poise/data_files.h"
 #include "poise/diagnostics.h"
+#include "poise/limits.h"
 #include "poise/ml/diffusion_model.h"
 #include "poise/ml/pose_representation.h"
 #include "scene_document.h"
@@ -95,7 +95,7 @@ QFormLayout* DenoisingPanel::createSamplingForm() {
   auto* form = new QFormLayout;
   // the command line's limit, so that a typed 200 is taken as it is
   count_ = spinBox(this, "denoiseCount", 1, static_cast<int>(inputLimits().candidates), 10,
-                tr("candidates denoised in one batch (1 to %1)").arg(inputLimits().candidates));
+                   tr("candidates denoised in one batch (1 to %1)").arg(inputLimits().candidates));
   seed_ = spinBox(this, "denoiseSeed", 0, 1000000000, 0, tr("the same seed gives the same candidates"));
   form->addRow(tr("candidates"), count_);
   form->addRow(tr("seed"), seed_);
@@ -115,13 +115,15 @@ QFormLayout* DenoisingPanel::createSamplingForm() {
   robustness_->setObjectName(QStringLiteral("denoiseRobustness"));
   robustness_->setChecked(true);
   robustness_->setToolTip(tr("the minimum and median robustness of the scene with each stable candidate placed "
-                             "(%1 points, as `sample`); off: faster").arg(ValidityOptions{}.robustnessPoints));
+                             "(%1 points, as `sample`); off: faster")
+                              .arg(ValidityOptions{}.robustnessPoints));
   form->addRow(QString(), robustness_);
   auto* compareRow = new QHBoxLayout;
   compare_ = new QCheckBox(tr("compare with γ"), this);
   compare_->setObjectName(QStringLiteral("denoiseCompare"));
-  compare_->setToolTip(tr("also sample run B from the same seeds with this γ and every other setting the same, "
-                          "overlaid in the view (A orange, B blue)"));
+  compare_->setToolTip(
+      tr("also sample run B from the same seeds with this γ and every other setting the same, "
+         "overlaid in the view (A orange, B blue)"));
   guidanceB_ = new QDoubleSpinBox(this);
   guidanceB_->setObjectName(QStringLiteral("denoiseGuidanceB"));
   guidanceB_->setRange(0, 100);
@@ -132,8 +134,9 @@ QFormLayout* DenoisingPanel::createSamplingForm() {
   correctionsB_ = new QCheckBox(tr("corrections"), this);
   correctionsB_->setObjectName(QStringLiteral("denoiseCorrectionsB"));
   correctionsB_->setChecked(true);
-  correctionsB_->setToolTip(tr("run B with the corrections of run A's settings (contact, drop, level, support, load); "
-                               "off: run B without them, to see what they do apart from γ"));
+  correctionsB_->setToolTip(
+      tr("run B with the corrections of run A's settings (contact, drop, level, support, load); "
+         "off: run B without them, to see what they do apart from γ"));
   compareRow->addWidget(compare_);
   compareRow->addWidget(guidanceB_, 1);
   compareRow->addWidget(correctionsB_);
@@ -182,13 +185,15 @@ void DenoisingPanel::createStepControls(QVBoxLayout* layout) {
   ghosts_ = new QCheckBox(tr("all candidates"), this);
   ghosts_->setObjectName(QStringLiteral("denoiseGhosts"));
   ghosts_->setChecked(true);
-  ghosts_->setToolTip(tr("the other candidates as ghosts in their final verdict's colour: green valid, red "
-                         "penetrating, blue not in contact, orange unstable; the selected one's path as a line"));
+  ghosts_->setToolTip(
+      tr("the other candidates as ghosts in their final verdict's colour: green valid, red "
+         "penetrating, blue not in contact, orange unstable; the selected one's path as a line"));
   arrows_ = new QCheckBox(tr("step arrows"), this);
   arrows_->setObjectName(QStringLiteral("denoiseArrows"));
   arrows_->setChecked(true);
-  arrows_->setToolTip(tr("the selected candidate's step from the previous pose (blue) and its guidance part γ∇J "
-                         "(red), magnified by the factor the step text gives"));
+  arrows_->setToolTip(
+      tr("the selected candidate's step from the previous pose (blue) and its guidance part γ∇J "
+         "(red), magnified by the factor the step text gives"));
   showRow->addWidget(ghosts_);
   showRow->addWidget(arrows_);
   layout->addLayout(showRow);
@@ -239,8 +244,9 @@ bool DenoisingPanel::loadModel(const QString& path, QString* error) {
                                  cap > 0 ? tr(" with robustness input (cap %1 N)").arg(cap) : QString())
                             .arg(md.epochs)
                             .arg(md.finalLoss, 0, 'g', 4)
-                            .arg(md.excludedScene.empty() ? tr("trained on every scene of its data")
-                                                          : tr("scene %1 left out").arg(QString::fromStdString(md.excludedScene))));
+                            .arg(md.excludedScene.empty()
+                                     ? tr("trained on every scene of its data")
+                                     : tr("scene %1 left out").arg(QString::fromStdString(md.excludedScene))));
     model_ = std::move(model);
     modelPath_ = path;
     clearResult();
@@ -344,8 +350,9 @@ void DenoisingPanel::setRuns(std::shared_ptr<const DenoisingRun> a, std::shared_
     return;
   }
   // the single-run summary keeps the sampler's wording: "N of K candidates valid — T s (…)"
-  QString text = runB_ ? describeRun(*runA_, QStringLiteral("A")) + QLatin1Char('\n') + describeRun(*runB_, QStringLiteral("B"))
-                       : describeRun(*runA_, QString());
+  QString text =
+      runB_ ? describeRun(*runA_, QStringLiteral("A")) + QLatin1Char('\n') + describeRun(*runB_, QStringLiteral("B"))
+            : describeRun(*runA_, QString());
   summary_->setText(text);
   updating_ = true;
   candidate_->setRange(1, runA_->candidateCount());
@@ -373,8 +380,10 @@ bool DenoisingPanel::isPlaying() const { return timer_->isActive(); }
 void DenoisingPanel::setPlaying(bool playing) {
   playing = playing && runA_ != nullptr;
   if (playing && step_->value() >= step_->maximum()) step_->setValue(0);
-  if (playing) timer_->start();
-  else timer_->stop();
+  if (playing)
+    timer_->start();
+  else
+    timer_->stop();
   const QSignalBlocker block(play_);
   play_->setChecked(playing);
   play_->setText(playing ? tr("Pause") : tr("Play"));
@@ -407,8 +416,10 @@ ViewOverlay DenoisingPanel::overlay() const {
     for (int k = 0; k < a.candidateCount(); ++k) {
       if (k == c) continue;  // the object itself, drawn solid
       const bool valid = a.proposal.candidates[static_cast<std::size_t>(k)].report.valid;
-      o.ghosts.push_back({a.poseAt(k, s), runB_ ? colorA : verdictColor(verdictOf(a.proposal.candidates[static_cast<std::size_t>(k)].report)),
-                          runB_ ? (valid ? 0.45 : 0.15) : 0.3});
+      o.ghosts.push_back(
+          {a.poseAt(k, s),
+           runB_ ? colorA : verdictColor(verdictOf(a.proposal.candidates[static_cast<std::size_t>(k)].report)),
+           runB_ ? (valid ? 0.45 : 0.15) : 0.3});
     }
     if (runB_) {
       const DenoisingRun& b = *runB_;
@@ -446,7 +457,8 @@ ViewOverlay DenoisingPanel::overlay() const {
     const HeatmapScale scale(R, true);
     for (const auto& [i, share] : dominant.points) {
       const auto iu = static_cast<std::size_t>(i);
-      o.markers.push_back({a.proposal.scene.points[iu], std::isinf(R[iu]) ? HeatmapScale::infinityColor() : scale.color(R[iu])});
+      o.markers.push_back(
+          {a.proposal.scene.points[iu], std::isinf(R[iu]) ? HeatmapScale::infinityColor() : scale.color(R[iu])});
     }
   }
   return o;
@@ -463,7 +475,9 @@ DenoisingPanel::DominantPoints DenoisingPanel::dominantScenePoints() const {
     total += shares[i];
   }
   if (!(total > 0)) return {};
-  std::sort(out.begin(), out.end(), [](const auto& x, const auto& y) { return x.second > y.second || (x.second == y.second && x.first < y.first); });
+  std::sort(out.begin(), out.end(), [](const auto& x, const auto& y) {
+    return x.second > y.second || (x.second == y.second && x.first < y.first);
+  });
   double sum = 0;
   std::size_t n = 0;
   while (n < out.size() && n < 48 && sum < 0.9 * total) sum += out[n++].second;
@@ -473,7 +487,8 @@ DenoisingPanel::DominantPoints DenoisingPanel::dominantScenePoints() const {
 }
 
 Eigen::AngleAxisd DenoisingPanel::guidanceRotation(int s, int c) const {
-  if (!runA_ || s < 1 || static_cast<std::size_t>(s) > runA_->proposal.trace.poses.size()) return Eigen::AngleAxisd::Identity();
+  if (!runA_ || s < 1 || static_cast<std::size_t>(s) > runA_->proposal.trace.poses.size())
+    return Eigen::AngleAxisd::Identity();
   const ml::SampleTrace& trace = runA_->proposal.trace;
   const auto su = static_cast<std::size_t>(s - 1), cu = static_cast<std::size_t>(c);
   if (!trace.guided[su]) return Eigen::AngleAxisd::Identity();
@@ -522,9 +537,8 @@ QString DenoisingPanel::describeStep() const {
     text = tr("Start: x_T, pure noise (t = %1).").arg(trace.timesteps.empty() ? 0 : trace.timesteps.front());
   } else if (static_cast<std::size_t>(s) > trace.poses.size()) {
     const SettleResult& settled = *candidate.settle;
-    const QString levelled = settled.levelledDegrees > 0
-                                 ? tr(" and levelled by %1°").arg(settled.levelledDegrees, 0, 'f', 1)
-                                 : QString();
+    const QString levelled =
+        settled.levelledDegrees > 0 ? tr(" and levelled by %1°").arg(settled.levelledDegrees, 0, 'f', 1) : QString();
     text = settled.settled ? tr("Settled: moved %1 cm %2%3 to rest on %4.")
                                  .arg(std::abs(settled.shift) * 100, 0, 'f', 1)
                                  .arg(settled.shift >= 0 ? tr("up") : tr("down"), levelled,
@@ -542,8 +556,10 @@ QString DenoisingPanel::describeStep() const {
                 .arg(millimetres(trace.denoiseMoves[su][cu]), millimetres(trace.guidanceMoves[su][cu]),
                      millimetres(trace.noiseSigma[su]));
     const double scale = arrowScale();
-    if (arrows_->isChecked()) text += scale > 1 ? tr(" (arrows × %1).").arg(scale) : tr(" (arrows to scale).");
-    else text += QLatin1Char('.');
+    if (arrows_->isChecked())
+      text += scale > 1 ? tr(" (arrows × %1).").arg(scale) : tr(" (arrows to scale).");
+    else
+      text += QLatin1Char('.');
     const double turn = guidanceRotation(s, c).angle();
     if (turn > 0) {
       text += tr(" Guidance turns it %1°").arg(turn * 180 / M_PI, 0, 'g', 3);
@@ -566,13 +582,16 @@ QString DenoisingPanel::describeStep() const {
   }
   if (!run.proposal.clearance.empty()) {
     const PoseClearance& cl = run.clearanceAt(c, s);
-    text += cl.penetration > 0 ? tr("\nPenetrates %1 by %2.").arg(QString::fromStdString(cl.penetrated), millimetres(cl.penetration))
-                               : tr("\n%1 from %2, no penetration.").arg(millimetres(cl.gap), QString::fromStdString(cl.nearest));
+    text += cl.penetration > 0
+                ? tr("\nPenetrates %1 by %2.").arg(QString::fromStdString(cl.penetrated), millimetres(cl.penetration))
+                : tr("\n%1 from %2, no penetration.").arg(millimetres(cl.gap), QString::fromStdString(cl.nearest));
   }
   const ValidityReport& r = candidate.report;
   QStringList reasons;
   for (const auto& why : r.reasons) reasons << QString::fromStdString(why);
-  text += tr("\nCandidate %1 of %2, final pose: %3").arg(c + 1).arg(candidateCount())
+  text += tr("\nCandidate %1 of %2, final pose: %3")
+              .arg(c + 1)
+              .arg(candidateCount())
               .arg(r.valid ? tr("valid") : tr("invalid (%1)").arg(reasons.join(QStringLiteral("; "))));
   return text;
 }
@@ -612,19 +631,23 @@ void DenoisingPanel::syncStepToObject() {
       return;
     }
   }
-  stepInfo_->setText(tr("The object has been moved off the denoising path (an edit or an undo); choose a step "
-                        "to put it back on it."));
+  stepInfo_->setText(
+      tr("The object has been moved off the denoising path (an edit or an undo); choose a step "
+         "to put it back on it."));
 }
 
 void DenoisingPanel::refresh() {
   syncStepToObject();
   const bool haveObject = document_->scene().object.has_value();
   // a model places the object it was trained with
-  const std::string mismatch = model_ && haveObject ? ml::objectMismatch(model_->metadata(), document_->scene().object->name) : "";
+  const std::string mismatch =
+      model_ && haveObject ? ml::objectMismatch(model_->metadata(), document_->scene().object->name) : "";
   mismatch_->setText(tr("Warning: this model %1.").arg(QString::fromStdString(mismatch)));
   mismatch_->setVisible(!mismatch.empty());
   sample_->setEnabled(model_ && haveObject && !job_);
-  sample_->setToolTip(!model_ ? tr("Load a model first") : !haveObject ? tr("Load an object to place first") : QString());
+  sample_->setToolTip(!model_       ? tr("Load a model first")
+                      : !haveObject ? tr("Load an object to place first")
+                                    : QString());
   sample_->setText(job_ ? tr("Sampling…") : tr("Sample"));
   cancel_->setEnabled(job_ != nullptr);
   for (QWidget* w : std::initializer_list<QWidget*>{settle_, robustness_, compare_, sampler_}) w->setEnabled(!job_);

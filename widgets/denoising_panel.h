@@ -34,7 +34,7 @@ class DiffusionModel;
 namespace poise::app {
 class SceneDocument;
 class SampleJob;
-}
+}  // namespace poise::app
 
 namespace poise::gui {
 

@@ -17,27 +17,33 @@ Verdict verdictOf(const ValidityReport& r) {
 
 QString verdictName(Verdict v) {
   switch (v) {
-    case Verdict::Valid: return QObject::tr("valid");
-    case Verdict::Penetrating: return QObject::tr("penetrating");
-    case Verdict::NotInContact: return QObject::tr("not in contact");
-    case Verdict::Unstable: return QObject::tr("unstable");
+    case Verdict::Valid:
+      return QObject::tr("valid");
+    case Verdict::Penetrating:
+      return QObject::tr("penetrating");
+    case Verdict::NotInContact:
+      return QObject::tr("not in contact");
+    case Verdict::Unstable:
+      return QObject::tr("unstable");
   }
   return {};
 }
 
 QColor verdictColor(Verdict v) {
   switch (v) {
-    case Verdict::Valid: return QColor(46, 160, 67);
-    case Verdict::Penetrating: return QColor(214, 39, 40);
-    case Verdict::NotInContact: return QColor(90, 120, 200);
-    case Verdict::Unstable: return QColor(240, 150, 20);
+    case Verdict::Valid:
+      return QColor(46, 160, 67);
+    case Verdict::Penetrating:
+      return QColor(214, 39, 40);
+    case Verdict::NotInContact:
+      return QColor(90, 120, 200);
+    case Verdict::Unstable:
+      return QColor(240, 150, 20);
   }
   return {};
 }
 
-int DenoisingRun::stepCount() const {
-  return static_cast<int>(proposal.trace.poses.size()) + (settled() ? 1 : 0);
-}
+int DenoisingRun::stepCount() const { return static_cast<int>(proposal.trace.poses.size()) + (settled() ? 1 : 0); }
 
 Pose DenoisingRun::poseAt(int candidate, int step) const {
   const ml::SampleTrace& trace = proposal.trace;
@@ -56,8 +62,8 @@ std::vector<double> DenoisingRun::sceneShares(int candidate, int step) const {
   if (!loss_) {
     ml::GuidanceOptions o = options.sampling.guidanceOptions;
     o.penetrationWeight = o.lateralWeight = 0;  // the pair sum only
-    loss_ = std::make_shared<const ml::GuidanceLoss>(scene.points, scene.normals, scene.robustness, proposal.objectPoints,
-                                                     proposal.objectNormals, o);
+    loss_ = std::make_shared<const ml::GuidanceLoss>(scene.points, scene.normals, scene.robustness,
+                                                     proposal.objectPoints, proposal.objectNormals, o);
   }
   if (candidate != sharesCandidate_ || step != sharesStep_) {
     shares_ = loss_->sceneShares(ml::toVector9(poseAt(candidate, step)));
@@ -70,7 +76,8 @@ std::vector<double> DenoisingRun::sceneShares(int candidate, int step) const {
 QString DenoisingRun::label() const {
   const ml::SampleOptions& so = options.sampling;
   const QString corrections = so.corrections() ? QObject::tr(", corrections") : QString();
-  if (so.guidance == 0) return so.corrections() ? QObject::tr("γ = 0 (no gradient), corrections") : QObject::tr("γ = 0 (no guidance)");
+  if (so.guidance == 0)
+    return so.corrections() ? QObject::tr("γ = 0 (no gradient), corrections") : QObject::tr("γ = 0 (no guidance)");
   return QObject::tr("γ = %1 every %2%3%4")
       .arg(so.guidance, 0, 'g', 4)
       .arg(so.guidanceEvery)

@@ -1,15 +1,15 @@
 #include "edit_actions.h"
 
+#include <Eigen/Geometry>
+#include <QAbstractSpinBox>
 #include <QAction>
+#include <QApplication>
 #include <QFile>
 #include <QFileDialog>
 #include <QFileInfo>
-#include <QAbstractSpinBox>
-#include <QApplication>
 #include <QKeyEvent>
 #include <QUndoStack>
 #include <QWidget>
-#include <Eigen/Geometry>
 #include <cmath>
 
 #include "poise/body_geometry.h"
@@ -30,8 +30,8 @@ bool EditActions::eventFilter(QObject* watched, QEvent* event) {
   }
   if (!undoKey) return false;
   auto* widget = qobject_cast<QWidget*>(watched);
-  const bool inSpinBox = widget && (qobject_cast<QAbstractSpinBox*>(widget) ||
-                                    qobject_cast<QAbstractSpinBox*>(widget->parentWidget()));
+  const bool inSpinBox =
+      widget && (qobject_cast<QAbstractSpinBox*>(widget) || qobject_cast<QAbstractSpinBox*>(widget->parentWidget()));
   // not claimed by the spin box: the undo/redo action's shortcut fires
   return inSpinBox;
 }

@@ -62,10 +62,10 @@ FileActions::FileActions(app::SceneDocument* document, RecentFiles* recent, QWid
 bool FileActions::openFile(const QString& path) {
   Diagnostics diagnostics;
   if (!document_->load(path, &diagnostics)) {
-    QMessageBox box(QMessageBox::Critical, tr("Cannot open scene"),
-                    tr("Cannot open %1: the file has errors. The current scene is unchanged.")
-                        .arg(QFileInfo(path).fileName()),
-                    QMessageBox::Ok, dialogParent_);
+    QMessageBox box(
+        QMessageBox::Critical, tr("Cannot open scene"),
+        tr("Cannot open %1: the file has errors. The current scene is unchanged.").arg(QFileInfo(path).fileName()),
+        QMessageBox::Ok, dialogParent_);
     box.setObjectName(QStringLiteral("loadErrorBox"));
     box.setInformativeText(QString::fromStdString(diagnostics.format()));
     box.setTextInteractionFlags(Qt::TextSelectableByMouse);
@@ -116,8 +116,8 @@ bool FileActions::saveAs() {
   QString suggestion = document_->filePath();
   if (suggestion.isEmpty()) {
     const QString name = QString::fromStdString(document_->scene().name);
-    suggestion = QFileInfo(startFolder(*document_, *recent_), (name.isEmpty() ? tr("scene") : name) + ".json")
-                     .filePath();
+    suggestion =
+        QFileInfo(startFolder(*document_, *recent_), (name.isEmpty() ? tr("scene") : name) + ".json").filePath();
   }
   const QString path = QFileDialog::getSaveFileName(dialogParent_, tr("Save Scene As"), suggestion, tr(kSceneFilter));
   return !path.isEmpty() && saveTo(path);
@@ -135,9 +135,10 @@ bool FileActions::saveTo(const QString& path) {
   }
   recent_->add(document_->filePath());
   const QString pending = pending_ ? pending_() : QString();
-  Q_EMIT message(pending.isEmpty() ? tr("Saved %1").arg(document_->displayName())
-                                   : tr("Saved %1 without the edit the Inspector refused (%2)")
-                                         .arg(document_->displayName(), pending));
+  Q_EMIT message(
+      pending.isEmpty()
+          ? tr("Saved %1").arg(document_->displayName())
+          : tr("Saved %1 without the edit the Inspector refused (%2)").arg(document_->displayName(), pending));
   return true;
 }
 

@@ -54,9 +54,10 @@ int run(int argc, char** argv) {
                                 QStringLiteral("Size of the 3D view (screenshot) or of the window, e.g. 1280x800."),
                                 QStringLiteral("WxH"));
   const QCommandLineOption cloud(QStringLiteral("cloud"), QStringLiteral("Show the surface cloud."));
-  const QCommandLineOption heatmap(QStringLiteral("heatmap"),
-                                  QStringLiteral("With --screenshot: compute the robustness heatmap (1,024 points, seed 0, "
-                                                 "engine lp) and colour the view with it, as Compute robustness does."));
+  const QCommandLineOption heatmap(
+      QStringLiteral("heatmap"),
+      QStringLiteral("With --screenshot: compute the robustness heatmap (1,024 points, seed 0, "
+                     "engine lp) and colour the view with it, as Compute robustness does."));
   parser.addOptions({screenshot, size, cloud, heatmap});
   const QCommandLineOption help = parser.addHelpOption();
 
@@ -70,14 +71,15 @@ int run(int argc, char** argv) {
     return 0;
   }
   const QStringList positional = parser.positionalArguments();
-  if (positional.size() > 1) return usageError(QStringLiteral("expected at most one scene file, got %1").arg(positional.size()));
+  if (positional.size() > 1)
+    return usageError(QStringLiteral("expected at most one scene file, got %1").arg(positional.size()));
   const QString scene = positional.value(0);
   QSize requestedSize;
   if (parser.isSet(size)) {
     requestedSize = parseSize(parser.value(size));
     if (!requestedSize.isValid())
-      return usageError(QStringLiteral("--size expects WIDTHxHEIGHT in pixels (16 to 16384 each), got '%1'")
-                            .arg(parser.value(size)));
+      return usageError(
+          QStringLiteral("--size expects WIDTHxHEIGHT in pixels (16 to 16384 each), got '%1'").arg(parser.value(size)));
   }
   if (QGuiApplication::platformName() == QLatin1String("offscreen")) {
     errors << "poise: the 3D view needs a real display; the 'offscreen' Qt platform cannot host OpenGL widgets.\n"

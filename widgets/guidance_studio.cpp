@@ -145,8 +145,9 @@ QWidget* GuidanceStudio::createSweepTab(QWidget* tabs) {
   gammaRow->addWidget(new QLabel(tr("γ values"), sweep));
   gammas_ = new QLineEdit(QStringLiteral("0, 0.03, 0.1, 0.3, 1"), sweep);
   gammas_->setObjectName(QStringLiteral("studioGammas"));
-  gammas_->setToolTip(tr("comma-separated guidance weights, each sampled with the same seeds and the Denoising "
-                         "panel's other options"));
+  gammas_->setToolTip(
+      tr("comma-separated guidance weights, each sampled with the same seeds and the Denoising "
+         "panel's other options"));
   gammaRow->addWidget(gammas_, 1);
   gammaRow->addWidget(new QLabel(tr("n"), sweep));
   every_ = new QLineEdit(QStringLiteral("2"), sweep);
@@ -164,7 +165,8 @@ QWidget* GuidanceStudio::createSweepTab(QWidget* tabs) {
   row->addWidget(sweepCancel_);
   wl->addLayout(row);
   sweepInfo_ = new QLabel(tr("Sweep γ to see what guidance does to validity and robustness; click a point to "
-                             "step through that run."), sweep);
+                             "step through that run."),
+                          sweep);
   sweepInfo_->setObjectName(QStringLiteral("studioSweepInfo"));
   sweepInfo_->setWordWrap(true);
   wl->addWidget(sweepInfo_);
@@ -200,8 +202,9 @@ void GuidanceStudio::connectControls() {
   connect(document_, &app::SceneDocument::loaded, this, [this] {
     sweep_.clear();
     fillSweepChart();
-    sweepInfo_->setText(tr("Sweep γ to see what guidance does to validity and robustness; click a point to step "
-                           "through that run."));
+    sweepInfo_->setText(
+        tr("Sweep γ to see what guidance does to validity and robustness; click a point to step "
+           "through that run."));
   });
 }
 
@@ -278,11 +281,12 @@ void GuidanceStudio::fillTable() {
     verdict->setToolTip(r.reasons.empty() ? tr("valid") : QString::fromStdString(r.reasons.front()));
     table_->setItem(c, 1, verdict);
     table_->setItem(c, 2, new NumberItem(number(r.maxPenetration * 1000), r.maxPenetration));
-    const double gap = run->proposal.clearance.empty() ? std::numeric_limits<double>::quiet_NaN()
-                                                      : run->clearanceAt(c, last).gap;
+    const double gap =
+        run->proposal.clearance.empty() ? std::numeric_limits<double>::quiet_NaN() : run->clearanceAt(c, last).gap;
     table_->setItem(c, 3, new NumberItem(std::isnan(gap) ? QStringLiteral("–") : number(gap * 1000), gap));
     const double nan = std::numeric_limits<double>::quiet_NaN();
-    const double minR = r.robustnessComputed ? r.minRobustness : nan, medR = r.robustnessComputed ? r.medianRobustness : nan;
+    const double minR = r.robustnessComputed ? r.minRobustness : nan,
+                 medR = r.robustnessComputed ? r.medianRobustness : nan;
     table_->setItem(c, 4, new NumberItem(std::isnan(minR) ? QStringLiteral("–") : number(minR), minR));
     table_->setItem(c, 5, new NumberItem(std::isnan(medR) ? QStringLiteral("–") : number(medR), medR));
     const double shift = cand.settle && cand.settle->settled ? cand.settle->shift : nan;
@@ -311,8 +315,7 @@ std::vector<GuidanceStudio::Series> GuidanceStudio::stepSeries() const {
       break;
     }
     case StepChart::StepSizes: {
-      Series denoise{tr("denoising"), {}}, guidance{tr("guidance γ∇J"), {}},
-          noise{tr("noise σ"), {}};
+      Series denoise{tr("denoising"), {}}, guidance{tr("guidance γ∇J"), {}}, noise{tr("noise σ"), {}};
       for (std::size_t s = 0; s < trace.poses.size(); ++s) {
         const double x = static_cast<double>(s + 1);
         denoise.points.emplace_back(x, floorMm(trace.denoiseMoves[s][cu]));
@@ -325,7 +328,8 @@ std::vector<GuidanceStudio::Series> GuidanceStudio::stepSeries() const {
     case StepChart::Objective: {
       Series J{tr("J"), {}};
       for (std::size_t s = 0; s < trace.poses.size(); ++s) {
-        if (trace.guided[s] && std::isfinite(trace.J[s][cu])) J.points.emplace_back(static_cast<double>(s + 1), trace.J[s][cu]);
+        if (trace.guided[s] && std::isfinite(trace.J[s][cu]))
+          J.points.emplace_back(static_cast<double>(s + 1), trace.J[s][cu]);
       }
       out = {J};
       break;
@@ -349,7 +353,9 @@ void GuidanceStudio::fillStepChart() {
   chart->setTitle(tr("Candidate %1 of %2, %3%4")
                       .arg(panel_->currentCandidate() + 1)
                       .arg(run->candidateCount())
-                      .arg(run->label(), kind == StepChart::Objective ? QString() : tr("; log scale, 0 drawn at %1 mm").arg(kLogFloorMm)));
+                      .arg(run->label(), kind == StepChart::Objective
+                                             ? QString()
+                                             : tr("; log scale, 0 drawn at %1 mm").arg(kLogFloorMm)));
   auto* x = new QValueAxis;
   x->setTitleText(tr("step"));
   x->setLabelFormat(QStringLiteral("%d"));
@@ -389,7 +395,8 @@ void GuidanceStudio::fillStepChart() {
     auto* now = new QLineSeries;
     now->setName(tr("now"));
     now->setColor(QColor(40, 40, 40));
-    const double yLo = kind == StepChart::Objective ? lo : lo * 0.8, yHi = kind == StepChart::Objective ? hi : std::max(hi * 1.25, lo * 10);
+    const double yLo = kind == StepChart::Objective ? lo : lo * 0.8,
+                 yHi = kind == StepChart::Objective ? hi : std::max(hi * 1.25, lo * 10);
     now->append(panel_->currentStep(), yLo);
     now->append(panel_->currentStep(), yHi);
     chart->addSeries(now);
@@ -427,23 +434,25 @@ bool parseList(const QString& text, const QString& what, const QString& expected
 }  // namespace
 
 bool GuidanceStudio::parseGammas(const QString& text, std::vector<double>& gammas, QString* error) {
-  return parseList<double>(text, tr("γ values"), tr("comma-separated numbers ≥ 0"), 20,
-                           [](const QString& t, bool& ok) {
-                             const double g = t.toDouble(&ok);
-                             ok = ok && g >= 0 && std::isfinite(g);
-                             return g;
-                           },
-                           gammas, error);
+  return parseList<double>(
+      text, tr("γ values"), tr("comma-separated numbers ≥ 0"), 20,
+      [](const QString& t, bool& ok) {
+        const double g = t.toDouble(&ok);
+        ok = ok && g >= 0 && std::isfinite(g);
+        return g;
+      },
+      gammas, error);
 }
 
 bool GuidanceStudio::parseEvery(const QString& text, std::vector<int>& every, QString* error) {
-  return parseList<int>(text, tr("n values"), tr("comma-separated whole numbers from 1 to 100"), 10,
-                        [](const QString& t, bool& ok) {
-                          const int n = t.toInt(&ok);
-                          ok = ok && n >= 1 && n <= 100;
-                          return n;
-                        },
-                        every, error);
+  return parseList<int>(
+      text, tr("n values"), tr("comma-separated whole numbers from 1 to 100"), 10,
+      [](const QString& t, bool& ok) {
+        const int n = t.toInt(&ok);
+        ok = ok && n >= 1 && n <= 100;
+        return n;
+      },
+      every, error);
 }
 
 void GuidanceStudio::runSweep() {
@@ -452,8 +461,9 @@ void GuidanceStudio::runSweep() {
   std::vector<int> every;
   QString error;
   if (!parseGammas(gammas_->text(), gammas, &error) || !parseEvery(every_->text(), every, &error) ||
-      (gammas.size() * every.size() > 40 && (error = tr("%1 γ values × %2 values of n: at most 40 runs, sweep fewer")
-                                                         .arg(gammas.size()).arg(every.size()), true))) {
+      (gammas.size() * every.size() > 40 &&
+       (error = tr("%1 γ values × %2 values of n: at most 40 runs, sweep fewer").arg(gammas.size()).arg(every.size()),
+        true))) {
     sweepInfo_->setText(error);
     Q_EMIT message(error);
     return;
@@ -479,7 +489,7 @@ void GuidanceStudio::runSweep() {
                               .arg(job->options().sampling.seed));
     } else {
       sweepInfo_->setText(job->state() == app::Job::State::Failed ? tr("Sweep failed: %1").arg(job->errorText())
-                                                                 : tr("Sweep cancelled"));
+                                                                  : tr("Sweep cancelled"));
     }
     job->deleteLater();
     fillSweepChart();
@@ -612,8 +622,10 @@ void GuidanceStudio::chooseExport() {
                                                     tr("JSON (*.json);;All files (*)"));
   if (path.isEmpty()) return;
   QString error;
-  if (exportRun(path, &error)) Q_EMIT message(tr("Wrote %1").arg(path));
-  else Q_EMIT message(tr("Cannot export the run: %1").arg(error));
+  if (exportRun(path, &error))
+    Q_EMIT message(tr("Wrote %1").arg(path));
+  else
+    Q_EMIT message(tr("Cannot export the run: %1").arg(error));
 }
 
 bool GuidanceStudio::exportRun(const QString& path, QString* error) const {

@@ -4,7 +4,8 @@
 // click selects one), charts over the steps for the selected candidate (its gap and penetration; the size of
 // the guidance step against the denoising step and the noise; J), and a γ sweep: the same seeds sampled for a
 // list of γ values (and of n, guide every n-th step) on a worker, validity and min/median robustness after
-// placing plotted against γ (a line per n), a click on a point loading that run into the panel. Runs export as `sample --out` JSON.
+// placing plotted against γ (a line per n), a click on a point loading that run into the panel. Runs export as `sample
+// --out` JSON.
 #include <QWidget>
 #include <memory>
 #include <vector>
@@ -23,7 +24,7 @@ class QValueAxis;
 namespace poise::app {
 class SceneDocument;
 class SampleJob;
-}
+}  // namespace poise::app
 
 namespace poise::gui {
 

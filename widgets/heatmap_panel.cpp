@@ -2,8 +2,8 @@
 
 #include <QCheckBox>
 #include <QComboBox>
-#include <QFile>
 #include <QDoubleSpinBox>
+#include <QFile>
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QLabel>
@@ -248,8 +248,9 @@ void HeatmapPanel::createColourControls(QVBoxLayout* layout) {
   autoRange_ = new QCheckBox(tr("Auto range"), this);
   autoRange_->setObjectName(QStringLiteral("heatmapAutoRange"));
   autoRange_->setChecked(true);
-  autoRange_->setToolTip(tr("colours from the field's smallest to its largest finite value; unchecked: the range "
-                            "typed beside it (values outside take the end colours)"));
+  autoRange_->setToolTip(
+      tr("colours from the field's smallest to its largest finite value; unchecked: the range "
+         "typed beside it (values outside take the end colours)"));
   const auto rangeBox = [this](const char* name, double value) {
     auto* box = new QDoubleSpinBox(this);
     box->setObjectName(QString::fromLatin1(name));
@@ -285,7 +286,8 @@ void HeatmapPanel::createColourControls(QVBoxLayout* layout) {
   layout->addWidget(pointInfo_);
   clearPins_ = new QPushButton(tr("Clear Pinned Labels"), this);
   clearPins_->setObjectName(QStringLiteral("heatmapClearPins"));
-  clearPins_->setToolTip(tr("a click on a heatmap point pins its value as a label in the view; a second click unpins it"));
+  clearPins_->setToolTip(
+      tr("a click on a heatmap point pins its value as a label in the view; a second click unpins it"));
   clearPins_->setEnabled(false);
   layout->addWidget(clearPins_);
   layout->addStretch(1);
@@ -307,7 +309,8 @@ void HeatmapPanel::connectControls() {
     }
     updateScale();
   });
-  for (QDoubleSpinBox* box : {rangeMin_, rangeMax_}) connect(box, &QDoubleSpinBox::valueChanged, this, [this] { updateScale(); });
+  for (QDoubleSpinBox* box : {rangeMin_, rangeMax_})
+    connect(box, &QDoubleSpinBox::valueChanged, this, [this] { updateScale(); });
   connect(document_, &app::SceneDocument::changed, this, [this] {
     if (!field_) return;
     const SceneSpec& scene = document_->scene();
@@ -384,14 +387,15 @@ void HeatmapPanel::jobEnded() {
       progress_->setValue(1000);
       progress_->setFormat(tr("done"));
       const RobustnessSummary s = summarise(field_->scalar("robustness")->values);
-      summary_->setText(tr("%1 points: min %2, median %3, max finite %4, %5 at +∞")
-                            .arg(field_->size())
-                            .arg(app::formatNewtons(s.min), app::formatNewtons(s.median), app::formatNewtons(s.maxFinite))
-                            .arg(s.infinite) +
-                        (job->options().push.kind == PushField::Kind::Inward
-                             ? QString()
-                             : tr("; pushed %1").arg(QString::fromStdString(job->options().push.describe()))) +
-                        checkSummary());
+      summary_->setText(
+          tr("%1 points: min %2, median %3, max finite %4, %5 at +∞")
+              .arg(field_->size())
+              .arg(app::formatNewtons(s.min), app::formatNewtons(s.median), app::formatNewtons(s.maxFinite))
+              .arg(s.infinite) +
+          (job->options().push.kind == PushField::Kind::Inward
+               ? QString()
+               : tr("; pushed %1").arg(QString::fromStdString(job->options().push.describe()))) +
+          checkSummary());
       updateScale();
       Q_EMIT message(tr("Robustness heatmap computed (%1 points)").arg(field_->size()));
       break;
@@ -477,8 +481,10 @@ void HeatmapPanel::clearField() {
 void HeatmapPanel::togglePin(int index) {
   if (!field_ || index < 0 || index >= static_cast<int>(field_->size())) return;
   const auto it = std::find(pins_.begin(), pins_.end(), index);
-  if (it != pins_.end()) pins_.erase(it);
-  else pins_.push_back(index);
+  if (it != pins_.end())
+    pins_.erase(it);
+  else
+    pins_.push_back(index);
   clearPins_->setEnabled(!pins_.empty());
   Q_EMIT pinsChanged();
 }
@@ -521,15 +527,21 @@ void HeatmapPanel::showPoint(int index) {
                      .arg(p.y(), 0, 'f', 3)
                      .arg(p.z(), 0, 'f', 3)
                      .arg(app::formatNewtons(v));
-  if (i < modes_.size() && !modes_[i].empty()) text += tr(" (governing mode: %1)").arg(QString::fromStdString(modes_[i]));
+  if (i < modes_.size() && !modes_[i].empty())
+    text += tr(" (governing mode: %1)").arg(QString::fromStdString(modes_[i]));
   if (i < certainties_.size()) {
     switch (certainties_[i]) {
-      case RobustnessResult::Certainty::Certified: text += tr("; certified (at most 2 % above the LP)"); break;
-      case RobustnessResult::Certainty::Uncertified: text += tr("; not certified: may be above the LP"); break;
+      case RobustnessResult::Certainty::Certified:
+        text += tr("; certified (at most 2 % above the LP)");
+        break;
+      case RobustnessResult::Certainty::Uncertified:
+        text += tr("; not certified: may be above the LP");
+        break;
       case RobustnessResult::Certainty::Exact:
         if (check_->isEnabled() && modes_[i] == "lp") text += tr("; solved by the LP");
         break;
-      case RobustnessResult::Certainty::Unchecked: break;
+      case RobustnessResult::Certainty::Unchecked:
+        break;
     }
   }
   pointInfo_->setText(text);

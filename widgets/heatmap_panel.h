@@ -27,7 +27,7 @@ class QSpinBox;
 namespace poise::app {
 class SceneDocument;
 class RobustnessJob;
-}
+}  // namespace poise::app
 
 namespace poise::gui {
 
@@ -153,9 +153,9 @@ class HeatmapPanel : public QWidget {
   QComboBox* engine_;
   QComboBox* check_;  // decoupled engines: off / flag / solve uncertified points by the LP
   QSpinBox* sides_;
-  QComboBox* push_;             // into the surface / fixed direction / tilted
-  QDoubleSpinBox* pushAxis_[3]; // the fixed direction
-  QDoubleSpinBox* tilt_;        // the tilt's largest angle (degrees)
+  QComboBox* push_;              // into the surface / fixed direction / tilted
+  QDoubleSpinBox* pushAxis_[3];  // the fixed direction
+  QDoubleSpinBox* tilt_;         // the tilt's largest angle (degrees)
   QPushButton* compute_;
   QPushButton* cancel_;
   QProgressBar* progress_;

@@ -1,6 +1,6 @@
-#include "poise/version.h"
-#include "jobs/sim_jobs.h"
 #include "main_window.h"
+#include "jobs/sim_jobs.h"
+#include "poise/version.h"
 
 #include <QAction>
 #include <QApplication>
@@ -119,13 +119,17 @@ void MainWindow::createDocks() {
   tree_->header()->setSectionResizeMode(QHeaderView::ResizeToContents);
   tree_->header()->setStretchLastSection(true);
   QDockWidget* treeDock = addDock(this, tr("Scene"), "sceneTreeDock", tree_, Qt::LeftDockWidgetArea);
-  QDockWidget* inspectorDock = addDock(this, tr("Inspector"), "inspectorDock", inspector_, Qt::LeftDockWidgetArea, true);
-  QDockWidget* heatmapDock = addDock(this, tr("Robustness Heatmap"), "heatmapDock", heatmap_, Qt::RightDockWidgetArea, true);
-  QDockWidget* placementDock = addDock(this, tr("Placement"), "placementDock", placement_, Qt::RightDockWidgetArea, true);
+  QDockWidget* inspectorDock =
+      addDock(this, tr("Inspector"), "inspectorDock", inspector_, Qt::LeftDockWidgetArea, true);
+  QDockWidget* heatmapDock =
+      addDock(this, tr("Robustness Heatmap"), "heatmapDock", heatmap_, Qt::RightDockWidgetArea, true);
+  QDockWidget* placementDock =
+      addDock(this, tr("Placement"), "placementDock", placement_, Qt::RightDockWidgetArea, true);
   resizeDocks({treeDock, heatmapDock}, {340, 300}, Qt::Horizontal);
   resizeDocks({treeDock, inspectorDock}, {200, 420}, Qt::Vertical);
 #if POISE_HAVE_ML
-  QDockWidget* denoisingDock = addDock(this, tr("Denoising"), "denoisingDock", denoising_, Qt::RightDockWidgetArea, true);
+  QDockWidget* denoisingDock =
+      addDock(this, tr("Denoising"), "denoisingDock", denoising_, Qt::RightDockWidgetArea, true);
   QDockWidget* trainingDock = addDock(this, tr("Training"), "trainingDock", training_, Qt::RightDockWidgetArea, true);
   tabifyDockWidget(placementDock, denoisingDock);
   QDockWidget* studioDock = addDock(this, tr("Guidance Studio"), "studioDock", studio_, Qt::RightDockWidgetArea, true);
@@ -150,7 +154,9 @@ void MainWindow::connectDocument() {
     selectBody(-1);
   });
   connect(document_, &app::SceneDocument::saved, undo_, [this] { undo_->setClean(); });
-  connect(undo_, &QUndoStack::cleanChanged, document_, [this](bool clean) { if (clean) document_->markClean(); });
+  connect(undo_, &QUndoStack::cleanChanged, document_, [this](bool clean) {
+    if (clean) document_->markClean();
+  });
   connect(document_, &app::SceneDocument::fileChanged, this, &MainWindow::updateTitle);
   connect(document_, &app::SceneDocument::dirtyChanged, this, &MainWindow::updateTitle);
 }
@@ -164,7 +170,9 @@ void MainWindow::connectSelection() {
     editActions_->setSelectedBody(selected_);
   });
   connect(editActions_, &EditActions::selectBody, this, &MainWindow::selectBody);
-  connect(view_, &SceneView::bodyClicked, this, [this](int body) { if (body >= 0) selectBody(body); });
+  connect(view_, &SceneView::bodyClicked, this, [this](int body) {
+    if (body >= 0) selectBody(body);
+  });
   connect(view_, &SceneView::bodyDragged, editActions_, &EditActions::dragBody);
   connect(view_, &SceneView::bodyRotated, editActions_, &EditActions::rotateBody);
   connect(view_, &SceneView::bodyPosed, editActions_, &EditActions::poseBody);
@@ -341,21 +349,25 @@ void MainWindow::createViewMenu() {
   gizmo->setObjectName(QStringLiteral("actionGizmo"));
   gizmo->setCheckable(true);
   gizmo->setShortcut(QKeySequence(Qt::Key_G));
-  gizmo->setToolTip(tr("a box on the selected body (or the object): drag its centre handle (or the box with the "
-                       "middle button) to move it, a face to turn it; one undo step per drag"));
+  gizmo->setToolTip(
+      tr("a box on the selected body (or the object): drag its centre handle (or the box with the "
+         "middle button) to move it, a face to turn it; one undo step per drag"));
   connect(gizmo, &QAction::toggled, view_, &SceneView::setGizmoEnabled);
   QAction* fit = view->addAction(tr("Fit to &Selection"), view_, &SceneView::fitToSelection);
   fit->setObjectName(QStringLiteral("actionFitSelection"));
   fit->setShortcut(QKeySequence(Qt::Key_F));
   view->addSeparator();
-  for (const char* name : {"sceneTreeDock", "inspectorDock", "heatmapDock", "placementDock", "denoisingDock", "studioDock", "trainingDock"}) {
+  for (const char* name : {"sceneTreeDock", "inspectorDock", "heatmapDock", "placementDock", "denoisingDock",
+                           "studioDock", "trainingDock"}) {
     const auto* dock = findChild<QDockWidget*>(QString::fromLatin1(name));
     if (!dock) continue;  // the model's docks, in a build without the model
     QAction* toggle = dock->toggleViewAction();
     toggle->setObjectName(QStringLiteral("actionShow") + QString::fromLatin1(name).replace("Dock", ""));
     view->addAction(toggle);
   }
-  findChild<QDockWidget*>(QStringLiteral("sceneTreeDock"))->toggleViewAction()->setObjectName(QStringLiteral("actionShowSceneTree"));
+  findChild<QDockWidget*>(QStringLiteral("sceneTreeDock"))
+      ->toggleViewAction()
+      ->setObjectName(QStringLiteral("actionShowSceneTree"));
 }
 
 // Analysis: robustness, the object and the planner, simulation, the model's actions
@@ -372,7 +384,8 @@ MainWindow::AnalysisActions MainWindow::createAnalysisMenu() {
   log->setCheckable(true);
   log->setChecked(true);  // the panel starts on the log scale
   connect(log, &QAction::toggled, heatmap_, &HeatmapPanel::setLogScale);
-  connect(heatmap_->findChild<QCheckBox*>(QStringLiteral("heatmapLog")), &QCheckBox::toggled, log, &QAction::setChecked);
+  connect(heatmap_->findChild<QCheckBox*>(QStringLiteral("heatmapLog")), &QCheckBox::toggled, log,
+          &QAction::setChecked);
   analysis->addSeparator();
   QAction* loadObject = analysis->addAction(tr("Load &Object to Place…"), placement_, &PlacementPanel::chooseObject);
   loadObject->setObjectName(QStringLiteral("actionLoadObject"));
@@ -427,26 +440,30 @@ void MainWindow::exportField() {
     statusBar()->showMessage(tr("There is no heatmap to export: compute robustness first."), 8000);
     return;
   }
-  const QString path = QFileDialog::getSaveFileName(this, tr("Export Heatmap"), QString(), tr("PLY point clouds (*.ply)"));
+  const QString path =
+      QFileDialog::getSaveFileName(this, tr("Export Heatmap"), QString(), tr("PLY point clouds (*.ply)"));
   if (path.isEmpty()) return;
   QString error;
-  if (!heatmap_->exportPly(path, &error)) QMessageBox::critical(this, tr("Cannot export"), error);
-  else statusBar()->showMessage(tr("Wrote %1").arg(QFileInfo(path).fileName()), 8000);
+  if (!heatmap_->exportPly(path, &error))
+    QMessageBox::critical(this, tr("Cannot export"), error);
+  else
+    statusBar()->showMessage(tr("Wrote %1").arg(QFileInfo(path).fileName()), 8000);
 }
 
 QString MainWindow::keyboardAndMouseHelp() const {
-  QString text = tr("In the 3D view\n"
-                    "  left drag: turn the camera; middle drag: pan; wheel or right drag: zoom\n"
-                    "  click a body: select it (the scene tree and the inspector follow)\n"
-                    "  Shift + drag a body: move it on its horizontal plane\n"
-                    "  Ctrl + drag a body: move it up or down\n"
-                    "  Alt + drag: turn a body about the vertical (right: counter-clockwise seen from above)\n"
-                    "  with View > Transform Gizmo (G), on the selected body (or the object): drag the box's centre\n"
-                    "  handle (or the box with the middle button) to move it, a face of the box to turn it\n"
-                    "  hover the heatmap: the robustness at that point; click a point: pin its value as a label\n"
-                    "  Snap to Grid and Drop onto Surface Below (Edit menu) apply to the drags\n"
-                    "  drop scene or object files onto the view to open them\n\n"
-                    "Keys\n");
+  QString text =
+      tr("In the 3D view\n"
+         "  left drag: turn the camera; middle drag: pan; wheel or right drag: zoom\n"
+         "  click a body: select it (the scene tree and the inspector follow)\n"
+         "  Shift + drag a body: move it on its horizontal plane\n"
+         "  Ctrl + drag a body: move it up or down\n"
+         "  Alt + drag: turn a body about the vertical (right: counter-clockwise seen from above)\n"
+         "  with View > Transform Gizmo (G), on the selected body (or the object): drag the box's centre\n"
+         "  handle (or the box with the middle button) to move it, a face of the box to turn it\n"
+         "  hover the heatmap: the robustness at that point; click a point: pin its value as a label\n"
+         "  Snap to Grid and Drop onto Surface Below (Edit menu) apply to the drags\n"
+         "  drop scene or object files onto the view to open them\n\n"
+         "Keys\n");
   // from the menus themselves, so the list is never out of date
   for (QAction* menu : menuBar()->actions()) {
     if (!menu->menu()) continue;
@@ -457,7 +474,8 @@ QString MainWindow::keyboardAndMouseHelp() const {
         const QString key = k.toString(QKeySequence::NativeText);
         if (!key.isEmpty() && !keys.contains(key)) keys << key;
       }
-      text += QStringLiteral("  %1: %2\n").arg(keys.join(tr(" or ")), a->text().remove(QLatin1Char('&')).remove(QStringLiteral("…")));
+      text += QStringLiteral("  %1: %2\n")
+                  .arg(keys.join(tr(" or ")), a->text().remove(QLatin1Char('&')).remove(QStringLiteral("…")));
     }
   }
   text += tr("  Ctrl+Z / Ctrl+Shift+Z undo and redo scene edits also while a number field has the focus\n");
@@ -465,8 +483,9 @@ QString MainWindow::keyboardAndMouseHelp() const {
 }
 
 void MainWindow::exportForSimulator(bool mjcf) {
-  const QString path = QFileDialog::getSaveFileName(this, mjcf ? tr("Export for MuJoCo") : tr("Export as URDF"), QString(),
-                                                    mjcf ? tr("MuJoCo models (*.xml)") : tr("URDF robots (*.urdf)"));
+  const QString path =
+      QFileDialog::getSaveFileName(this, mjcf ? tr("Export for MuJoCo") : tr("Export as URDF"), QString(),
+                                   mjcf ? tr("MuJoCo models (*.xml)") : tr("URDF robots (*.urdf)"));
   if (path.isEmpty()) return;
   try {
     app::exportForSimulator(document_->scene(), mjcf ? sim::ExportFormat::Mjcf : sim::ExportFormat::Urdf,
@@ -480,8 +499,10 @@ void MainWindow::exportForSimulator(bool mjcf) {
 void MainWindow::saveScreenshot() {
   const QString path = QFileDialog::getSaveFileName(this, tr("Save Screenshot"), QString(), tr("PNG images (*.png)"));
   if (path.isEmpty()) return;
-  if (!view_->grabImage().save(path, "PNG")) QMessageBox::critical(this, tr("Cannot save"), tr("Cannot write %1.").arg(path));
-  else statusBar()->showMessage(tr("Wrote %1").arg(QFileInfo(path).fileName()), 8000);
+  if (!view_->grabImage().save(path, "PNG"))
+    QMessageBox::critical(this, tr("Cannot save"), tr("Cannot write %1.").arg(path));
+  else
+    statusBar()->showMessage(tr("Wrote %1").arg(QFileInfo(path).fileName()), 8000);
 }
 
 void MainWindow::openDroppedFiles(const QStringList& paths) {

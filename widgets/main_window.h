@@ -12,7 +12,7 @@ namespace poise::app {
 class SceneDocument;
 class LatestJobRunner;
 class Autosave;
-}
+}  // namespace poise::app
 
 namespace poise::gui {
 

@@ -7,11 +7,11 @@
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QLabel>
-#include <QSlider>
-#include <algorithm>
 #include <QPushButton>
+#include <QSlider>
 #include <QUndoStack>
 #include <QVBoxLayout>
+#include <algorithm>
 
 #include "jobs/sim_jobs.h"
 #include "jobs/statics_jobs.h"
@@ -25,8 +25,10 @@ namespace poise::gui {
 
 namespace {
 
-const char* const kValidStyle = "QLabel { background: #e8f5e9; color: #1b5e20; border: 1px solid #2e7d32; padding: 6px; }";
-const char* const kInvalidStyle = "QLabel { background: #ffebee; color: #b71c1c; border: 1px solid #c62828; padding: 6px; }";
+const char* const kValidStyle =
+    "QLabel { background: #e8f5e9; color: #1b5e20; border: 1px solid #2e7d32; padding: 6px; }";
+const char* const kInvalidStyle =
+    "QLabel { background: #ffebee; color: #b71c1c; border: 1px solid #c62828; padding: 6px; }";
 const char* const kPendingStyle = "QLabel { color: palette(mid); padding: 6px; }";
 
 }  // namespace
@@ -93,7 +95,8 @@ PlacementPanel::PlacementPanel(app::SceneDocument* document, QUndoStack* undoSta
 // the object's pose: position (m) and roll, pitch, yaw (°)
 QFormLayout* PlacementPanel::createPoseForm() {
   auto* form = new QFormLayout;
-  static const char* const names[6] = {"placementX", "placementY", "placementZ", "placementRoll", "placementPitch", "placementYaw"};
+  static const char* const names[6] = {"placementX",    "placementY",     "placementZ",
+                                       "placementRoll", "placementPitch", "placementYaw"};
   const QString labels[6] = {tr("x (m)"), tr("y (m)"), tr("z (m)"), tr("roll (°)"), tr("pitch (°)"), tr("yaw (°)")};
   for (int i = 0; i < 6; ++i) {
     pose_[i] = new QDoubleSpinBox(this);
@@ -248,7 +251,8 @@ void PlacementPanel::poseEdited() {
   Eigen::Vector3d rpy;
   for (int i = 0; i < 3; ++i) {
     // keep the exact stored value when the box shows it unchanged
-    if (std::abs(pose_[i]->value() - X.position[i]) > 0.5 * std::pow(10.0, -pose_[i]->decimals())) X.position[i] = pose_[i]->value();
+    if (std::abs(pose_[i]->value() - X.position[i]) > 0.5 * std::pow(10.0, -pose_[i]->decimals()))
+      X.position[i] = pose_[i]->value();
     rpy[i] = pose_[3 + i]->value();
   }
   if ((rpy - rpyOld).cwiseAbs().maxCoeff() > 0.005) X.orientation = quaternionFromRpyDegrees(rpy);
@@ -263,7 +267,8 @@ bool PlacementPanel::loadObject(const QString& path, QString* error) {
   }
   BodySpec body = result.value->body;
   const SceneSpec& scene = document_->scene();
-  if (!scene.baseDirectory.empty()) rebaseMeshPaths({&body}, result.value->baseDirectory, scene.baseDirectory);
+  if (!scene.baseDirectory.empty())
+    rebaseMeshPaths({&body}, result.value->baseDirectory, scene.baseDirectory);
   else if (body.shape.kind == ShapeSpec::Kind::Mesh)
     body.shape.meshFile = resolvePath(result.value->baseDirectory, body.shape.meshFile);
   else
@@ -272,7 +277,8 @@ bool PlacementPanel::loadObject(const QString& path, QString* error) {
   // above the scene, where it can be seen and moved down, not buried at the origin
   body.X_WB = app::poseAboveScene(scene, body);
   pushSceneEdit(undo_, document_, app::withObject(scene, body), tr("Load object %1").arg(QFileInfo(path).fileName()));
-  Q_EMIT message(tr("Object %1 loaded: place it with the pose fields or Shift+drag in the view").arg(QString::fromStdString(body.name)));
+  Q_EMIT message(tr("Object %1 loaded: place it with the pose fields or Shift+drag in the view")
+                     .arg(QString::fromStdString(body.name)));
   return true;
 }
 
@@ -308,7 +314,8 @@ void PlacementPanel::plan() {
       const PlanResult& r = job->result();
       Q_EMIT message(r.success ? tr("Planner found a valid placement in %1 iterations").arg(r.iterations)
                                : tr("Planner found no valid placement in %1 iterations").arg(r.iterations));
-      if (r.success) pushSceneEdit(undo_, document_, app::withObjectPose(document_->scene(), r.X_WO), tr("Plan placement"));
+      if (r.success)
+        pushSceneEdit(undo_, document_, app::withObjectPose(document_->scene(), r.X_WO), tr("Plan placement"));
     } else if (job->state() == app::Job::State::Failed) {
       Q_EMIT message(tr("Planner failed: %1").arg(job->errorText()));
     }

@@ -22,7 +22,7 @@ class Job;
 class LatestJobRunner;
 class PlanJob;
 class SimulationJob;
-}
+}  // namespace poise::app
 
 namespace poise::gui {
 

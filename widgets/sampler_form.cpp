@@ -21,7 +21,9 @@ using Kind = ml::SamplerFieldKind;
 QString tipOf(const ml::SamplerField& f) {
   QString range;
   if (f.kind == Kind::Real || f.kind == Kind::Integer) {
-    range = QObject::tr(" Range %1 to %2%3.").arg(f.min, 0, 'g', 6).arg(f.max, 0, 'g', 6)
+    range = QObject::tr(" Range %1 to %2%3.")
+                .arg(f.min, 0, 'g', 6)
+                .arg(f.max, 0, 'g', 6)
                 .arg(f.unit.empty() ? QString() : QStringLiteral(" ") + QString::fromStdString(f.unit));
   }
   const auto shown = [&f](double v) {
@@ -55,9 +57,10 @@ SamplerForm::SamplerForm(QWidget* parent) : QWidget(parent) {
     preset_->addItem(name == "poise" ? tr("poise (the best measured)") : tr("paper (the paper's method)"),
                      QString::fromStdString(name));
   }
-  preset_->setToolTip(tr("the whole sampler configuration: poise — guidance on the clean estimate with the "
-                         "corrections onto the support (the default) — or the paper's method; the settings below "
-                         "start from it (`--preset`)"));
+  preset_->setToolTip(
+      tr("the whole sampler configuration: poise — guidance on the clean estimate with the "
+         "corrections onto the support (the default) — or the paper's method; the settings below "
+         "start from it (`--preset`)"));
   details_ = new QToolButton(this);
   details_->setObjectName(QStringLiteral("samplerDetails"));
   details_->setCheckable(true);
@@ -76,7 +79,8 @@ SamplerForm::SamplerForm(QWidget* parent) : QWidget(parent) {
   for (const ml::SamplerField& f : ml::samplerFields()) {
     if (f.group != group) {
       group = f.group;
-      auto* heading = new QLabel(QStringLiteral("<b>%1</b>").arg(QString::fromStdString(group).toHtmlEscaped()), fields_);
+      auto* heading =
+          new QLabel(QStringLiteral("<b>%1</b>").arg(QString::fromStdString(group).toHtmlEscaped()), fields_);
       form->addRow(heading);
     }
     QWidget* w = makeEditor(f);
@@ -112,7 +116,8 @@ QWidget* SamplerForm::makeEditor(const ml::SamplerField& f) {
     }
     case Kind::Integer: {
       auto* box = new QSpinBox(fields_);
-      box->setRange(static_cast<int>(f.min), static_cast<int>(std::min<double>(f.max, std::numeric_limits<int>::max())));
+      box->setRange(static_cast<int>(f.min),
+                    static_cast<int>(std::min<double>(f.max, std::numeric_limits<int>::max())));
       connect(box, &QSpinBox::valueChanged, this, edited);
       return box;
     }

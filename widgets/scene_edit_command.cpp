@@ -6,9 +6,12 @@
 
 namespace poise::gui {
 
-SceneEditCommand::SceneEditCommand(app::SceneDocument* document, SceneSpec before, SceneSpec after,
-                                   const QString& text, int mergeKey)
-    : QUndoCommand(text), document_(document), before_(std::move(before)), after_(std::move(after)),
+SceneEditCommand::SceneEditCommand(app::SceneDocument* document, SceneSpec before, SceneSpec after, const QString& text,
+                                   int mergeKey)
+    : QUndoCommand(text),
+      document_(document),
+      before_(std::move(before)),
+      after_(std::move(after)),
       mergeKey_(mergeKey) {}
 
 void SceneEditCommand::redo() { document_->setScene(after_); }

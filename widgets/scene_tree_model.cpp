@@ -14,13 +14,13 @@ QString number(double value) { return QString::number(value, 'g', 4); }
 
 QString shapeText(const ShapeSpec& shape) {
   if (shape.kind == ShapeSpec::Kind::Box)
-    return QStringLiteral("box %1 × %2 × %3 m").arg(number(shape.size.x()), number(shape.size.y()),
-                                                     number(shape.size.z()));
+    return QStringLiteral("box %1 × %2 × %3 m")
+        .arg(number(shape.size.x()), number(shape.size.y()), number(shape.size.z()));
   if (shape.kind == ShapeSpec::Kind::Compound) return QStringLiteral("compound, %1 parts").arg(shape.parts.size());
   QString text = QStringLiteral("mesh %1").arg(QFileInfo(QString::fromStdString(shape.meshFile)).fileName());
   if (shape.scale != Eigen::Vector3d::Ones())
-    text += QStringLiteral(" × (%1, %2, %3)").arg(number(shape.scale.x()), number(shape.scale.y()),
-                                                   number(shape.scale.z()));
+    text += QStringLiteral(" × (%1, %2, %3)")
+                .arg(number(shape.scale.x()), number(shape.scale.y()), number(shape.scale.z()));
   return text;
 }
 
@@ -64,10 +64,14 @@ QVariant SceneTreeModel::data(const QModelIndex& index, int role) const {
   switch (role) {
     case Qt::DisplayRole:
       switch (index.column()) {
-        case NameColumn: return QString::fromStdString(body.name);
-        case ShapeColumn: return shapeText(body.shape);
-        case FixedColumn: return body.fixed ? tr("yes") : tr("no");
-        case MassColumn: return massText(body);
+        case NameColumn:
+          return QString::fromStdString(body.name);
+        case ShapeColumn:
+          return shapeText(body.shape);
+        case FixedColumn:
+          return body.fixed ? tr("yes") : tr("no");
+        case MassColumn:
+          return massText(body);
       }
       break;
     case Qt::DecorationRole:
@@ -77,9 +81,12 @@ QVariant SceneTreeModel::data(const QModelIndex& index, int role) const {
       return tr("%1: %2, material '%3'%4")
           .arg(QString::fromStdString(body.name), shapeText(body.shape), QString::fromStdString(body.material),
                body.fixed ? tr(", fixed") : QString());
-    case BodyIndexRole: return index.row();
-    case FixedRole: return body.fixed;
-    case MassRole: return body.mass ? QVariant(*body.mass) : QVariant();
+    case BodyIndexRole:
+      return index.row();
+    case FixedRole:
+      return body.fixed;
+    case MassRole:
+      return body.mass ? QVariant(*body.mass) : QVariant();
   }
   return {};
 }
@@ -87,10 +94,14 @@ QVariant SceneTreeModel::data(const QModelIndex& index, int role) const {
 QVariant SceneTreeModel::headerData(int section, Qt::Orientation orientation, int role) const {
   if (orientation != Qt::Horizontal || role != Qt::DisplayRole) return {};
   switch (section) {
-    case NameColumn: return tr("Body");
-    case ShapeColumn: return tr("Shape");
-    case FixedColumn: return tr("Fixed");
-    case MassColumn: return tr("Mass");
+    case NameColumn:
+      return tr("Body");
+    case ShapeColumn:
+      return tr("Shape");
+    case FixedColumn:
+      return tr("Fixed");
+    case MassColumn:
+      return tr("Mass");
   }
   return {};
 }

@@ -3,24 +3,24 @@
 #include <vtkActor.h>
 #include <vtkBoxRepresentation.h>
 #include <vtkBoxWidget2.h>
-#include <vtkTransform.h>
 #include <vtkCamera.h>
 #include <vtkCellPicker.h>
-#include <vtkMatrix4x4.h>
-#include <vtkProperty.h>
 #include <vtkCommand.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkInteractorObserver.h>
 #include <vtkLightKit.h>
+#include <vtkLookupTable.h>
 #include <vtkMapper.h>
+#include <vtkMatrix4x4.h>
 #include <vtkNew.h>
+#include <vtkProp.h>
+#include <vtkProperty.h>
 #include <vtkRenderWindowInteractor.h>
 #include <vtkRenderer.h>
-#include <vtkLookupTable.h>
 #include <vtkScalarBarActor.h>
-#include <vtkProp.h>
 #include <vtkTextActor.h>
 #include <vtkTextProperty.h>
+#include <vtkTransform.h>
 
 #include <QColor>
 #include <QDragEnterEvent>
@@ -34,9 +34,9 @@
 #include <optional>
 #include <stdexcept>
 
+#include "heatmap_scale.h"
 #include "poise/body_geometry.h"
 #include "poise/diagnostics.h"
-#include "heatmap_scale.h"
 #include "poise/point_cloud.h"
 #include "vtk/scene_props.h"
 #include "vtk/vtk_render_widget.h"
@@ -63,8 +63,9 @@ void frameBox(vtkCamera* camera, const Aabb& box, double aspect, double azimuthD
                              std::sin(elevation));  // from the focal point towards the camera
   const Eigen::Vector3d forward = -back;
   // looking straight down the screen's up is +y (north), otherwise the world's z
-  const Eigen::Vector3d right = std::abs(forward.z()) > 0.999 ? Eigen::Vector3d::UnitX()
-                                                              : Eigen::Vector3d(forward.cross(Eigen::Vector3d::UnitZ()).normalized());
+  const Eigen::Vector3d right = std::abs(forward.z()) > 0.999
+                                    ? Eigen::Vector3d::UnitX()
+                                    : Eigen::Vector3d(forward.cross(Eigen::Vector3d::UnitZ()).normalized());
   const Eigen::Vector3d up = right.cross(forward);
   const double tanV = std::tan(viewAngle / 2 * kPi / 180), tanH = tanV * aspect, fill = 0.85;
   const Eigen::Vector3d center = box.center();
@@ -74,8 +75,8 @@ void frameBox(vtkCamera* camera, const Aabb& box, double aspect, double azimuthD
                             (corner & 4) ? box.max.z() : box.min.z());
     const Eigen::Vector3d d = p - center;
     const double depth = d.dot(forward);
-    distance = std::max({distance, std::abs(d.dot(right)) / (tanH * fill) - depth,
-                         std::abs(d.dot(up)) / (tanV * fill) - depth});
+    distance = std::max(
+        {distance, std::abs(d.dot(right)) / (tanH * fill) - depth, std::abs(d.dot(up)) / (tanV * fill) - depth});
     halfHeight = std::max({halfHeight, std::abs(d.dot(up)) / fill, std::abs(d.dot(right)) / (fill * aspect)});
   }
   const Eigen::Vector3d eye = center + distance * back;
@@ -100,11 +101,11 @@ struct SceneView::Impl {
   vtkSmartPointer<vtkActor> grid;
   Aabb focus;  // what the camera frames: the movable bodies (all bodies if none is movable)
 
-  SceneSpec scene;             // what is drawn (poses for dragging)
+  SceneSpec scene;  // what is drawn (poses for dragging)
   std::optional<BodyGeometry> objectGeometry;
   BodyProps objectProps;
   vtkSmartPointer<vtkActor> dropLine, dropMark;  // from a floating object (or a dragged body) down to the surface below
-  vtkSmartPointer<vtkTextActor> dropLabel;        // and its height above that surface
+  vtkSmartPointer<vtkTextActor> dropLabel;       // and its height above that surface
   QString dropText;
   Eigen::Vector3d dropFrom_W = Eigen::Vector3d::Zero(), dropTo_W = Eigen::Vector3d::Zero();
   void buildDropLine();
@@ -129,9 +130,9 @@ struct SceneView::Impl {
   Pose gizmoPose() const;
   void gizmoInteraction(vtkObject*, unsigned long event, void*);
   ViewPreset preset = ViewPreset::Default;
-  void frame(int w, int h, const Aabb& box);  // the camera on `box` from the preset's direction
+  void frame(int w, int h, const Aabb& box);       // the camera on `box` from the preset's direction
   std::vector<vtkSmartPointer<vtkProp>> pinProps;  // pinned heatmap labels and their dots
-  ViewOverlay overlay;  // the denoising panel's ghosts, path and arrows
+  ViewOverlay overlay;                             // the denoising panel's ghosts, path and arrows
   std::vector<vtkSmartPointer<vtkActor>> overlayActors;
   int ghostsDrawn = 0, arrowsDrawn = 0, markersDrawn = 0;
   bool pathDrawn = false;
@@ -150,7 +151,8 @@ struct SceneView::Impl {
   Eigen::Vector3d pivot_W = Eigen::Vector3d::Zero();
   double lastYaw = 0;
   int dragBody = -1;
-  Eigen::Vector3d dragStart_W = Eigen::Vector3d::Zero(), grab_W = Eigen::Vector3d::Zero(), lastDrag_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d dragStart_W = Eigen::Vector3d::Zero(), grab_W = Eigen::Vector3d::Zero(),
+                  lastDrag_W = Eigen::Vector3d::Zero();
 
   std::optional<PointCloud> cloud;
   vtkSmartPointer<vtkActor> cloudPoints, cloudNormals;
@@ -184,8 +186,8 @@ SceneView::SceneView(QWidget* parent) : QWidget(parent), impl_(std::make_unique<
 
   vtkRenderer* renderer = impl_->renderer;
   renderer->GradientBackgroundOn();
-  renderer->SetBackground(0.93, 0.94, 0.96);   // bottom
-  renderer->SetBackground2(0.62, 0.7, 0.8);    // top
+  renderer->SetBackground(0.93, 0.94, 0.96);  // bottom
+  renderer->SetBackground2(0.62, 0.7, 0.8);   // top
   renderer->SetLayer(0);
   renderer->AutomaticLightCreationOff();
   vtkNew<vtkLightKit> lights;  // neutral white key, fill, back and head lights
@@ -222,7 +224,8 @@ SceneView::SceneView(QWidget* parent) : QWidget(parent), impl_(std::make_unique<
   bar->SetBarRatio(0.2);
   bar->UnconstrainedFontSizeOn();  // the text properties' sizes, not scaled down to the bar's width
   bar->SetNanAnnotation("+inf");
-  for (vtkTextProperty* t : {bar->GetTitleTextProperty(), bar->GetLabelTextProperty(), bar->GetAnnotationTextProperty()}) {
+  for (vtkTextProperty* t :
+       {bar->GetTitleTextProperty(), bar->GetLabelTextProperty(), bar->GetAnnotationTextProperty()}) {
     t->SetColor(0.12, 0.14, 0.18);
     t->ShadowOff();
     t->ItalicOff();
@@ -304,7 +307,8 @@ void SceneView::showPoses(const std::vector<Pose>& X_WB) {
   for (std::size_t i = 0; i < d.bodies.size() && i < d.geometry.size(); ++i) {
     place(d.bodies[i], i < X_WB.size() ? X_WB[i] : d.geometry[i].X_WB);
   }
-  if (d.objectGeometry) place(d.objectProps, d.bodies.size() < X_WB.size() ? X_WB[d.bodies.size()] : d.objectGeometry->X_WB);
+  if (d.objectGeometry)
+    place(d.objectProps, d.bodies.size() < X_WB.size() ? X_WB[d.bodies.size()] : d.objectGeometry->X_WB);
   for (vtkActor* a : {d.dropLine.Get(), d.dropMark.Get()}) {
     if (a) a->SetVisibility(X_WB.empty());  // they belong to the poses of the scene
   }
@@ -469,9 +473,7 @@ QColor SceneView::bodyColor(int body) const {
   return toQColor(impl_->colors[static_cast<std::size_t>(body)]);
 }
 
-const PointCloud* SceneView::cloud() const {
-  return impl_->cloudVisible && impl_->cloud ? &*impl_->cloud : nullptr;
-}
+const PointCloud* SceneView::cloud() const { return impl_->cloudVisible && impl_->cloud ? &*impl_->cloud : nullptr; }
 
 bool SceneView::isCloudVisible() const { return impl_->cloudVisible; }
 
@@ -507,10 +509,18 @@ void SceneView::Impl::frame(int w, int h, const Aabb& box) {
   vtkCamera* camera = renderer->GetActiveCamera();
   const double aspect = w > 0 && h > 0 ? double(w) / h : 1.6;
   switch (preset) {
-    case ViewPreset::Default: frameBox(camera, box, aspect); break;
-    case ViewPreset::Top: frameBox(camera, box, aspect, 0, 90); break;
-    case ViewPreset::Front: frameBox(camera, box, aspect, 0, 0); break;
-    case ViewPreset::Side: frameBox(camera, box, aspect, 90, 0); break;
+    case ViewPreset::Default:
+      frameBox(camera, box, aspect);
+      break;
+    case ViewPreset::Top:
+      frameBox(camera, box, aspect, 0, 90);
+      break;
+    case ViewPreset::Front:
+      frameBox(camera, box, aspect, 0, 0);
+      break;
+    case ViewPreset::Side:
+      frameBox(camera, box, aspect, 90, 0);
+      break;
   }
   renderer->ResetCameraClippingRange();
   widget->update();
@@ -728,8 +738,9 @@ void SceneView::Impl::showHover(int index) {
     one.points = {field->points[static_cast<std::size_t>(index)]};
     const QColor c = static_cast<std::size_t>(index) < fieldColors.size() ? fieldColors[static_cast<std::size_t>(index)]
                                                                           : QColor(128, 128, 128);
-    hoverMarker = makeColoredCloudPoints(one, {{static_cast<unsigned char>(c.red()), static_cast<unsigned char>(c.green()),
-                                                static_cast<unsigned char>(c.blue())}},
+    hoverMarker = makeColoredCloudPoints(one,
+                                         {{static_cast<unsigned char>(c.red()), static_cast<unsigned char>(c.green()),
+                                           static_cast<unsigned char>(c.blue())}},
                                          20);
     renderer->AddActor(hoverMarker);
   }
@@ -741,7 +752,9 @@ void SceneView::Impl::showHover(int index) {
 void SceneView::Impl::buildDropLine() {
   // the body being dragged (not turned), else the object to place
   const bool dragged = dragging && !rotating && dragBody >= 0 && dragBody < static_cast<int>(geometry.size());
-  const BodyGeometry* body = dragged ? &geometry[static_cast<std::size_t>(dragBody)] : objectGeometry ? &*objectGeometry : nullptr;
+  const BodyGeometry* body = dragged          ? &geometry[static_cast<std::size_t>(dragBody)]
+                             : objectGeometry ? &*objectGeometry
+                                              : nullptr;
   if (!body) return;
   const Eigen::Isometry3d X_WB = body->X_WB.isometry();
   double bottom = std::numeric_limits<double>::infinity();
@@ -755,7 +768,8 @@ void SceneView::Impl::buildDropLine() {
     const TriangleMesh mesh = other.surface_B.transformed(other.X_WB.isometry());
     double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;  // this body on the vertical
     for (const auto& t : mesh.triangles) {
-      const Eigen::Vector3d &a = mesh.vertices[static_cast<std::size_t>(t[0])], &b = mesh.vertices[static_cast<std::size_t>(t[1])],
+      const Eigen::Vector3d &a = mesh.vertices[static_cast<std::size_t>(t[0])],
+                            &b = mesh.vertices[static_cast<std::size_t>(t[1])],
                             &p = mesh.vertices[static_cast<std::size_t>(t[2])];
       // barycentric coordinates of c in the triangle's projection onto the ground plane
       const double det = (b.x() - a.x()) * (p.y() - a.y()) - (p.x() - a.x()) * (b.y() - a.y());
@@ -931,7 +945,8 @@ int SceneView::fieldPointAt(const QPoint& pos, int radius) const {
   const int* size = d.renderer->GetRenderWindow()->GetSize();
   const double dpr = d.widget->devicePixelRatioF();
   double* vp = d.renderer->GetViewport();
-  const double vx = vp[0] * size[0], vy = vp[1] * size[1], vw = (vp[2] - vp[0]) * size[0], vh = (vp[3] - vp[1]) * size[1];
+  const double vx = vp[0] * size[0], vy = vp[1] * size[1], vw = (vp[2] - vp[0]) * size[0],
+               vh = (vp[3] - vp[1]) * size[1];
   int best = -1;
   double bestD2 = radius * radius, bestDepth = 2;
   for (std::size_t i = 0; i < d.field->size(); ++i) {
@@ -967,10 +982,17 @@ bool SceneView::eventFilter(QObject* watched, QEvent* event) {
   if (watched != impl_->widget) return QWidget::eventFilter(watched, event);
   bool taken = false;
   switch (event->type()) {
-    case QEvent::MouseButtonPress: taken = mousePressed(*static_cast<QMouseEvent*>(event)); break;
-    case QEvent::MouseMove: taken = mouseMoved(*static_cast<QMouseEvent*>(event)); break;
-    case QEvent::MouseButtonRelease: taken = mouseReleased(*static_cast<QMouseEvent*>(event)); break;
-    default: break;
+    case QEvent::MouseButtonPress:
+      taken = mousePressed(*static_cast<QMouseEvent*>(event));
+      break;
+    case QEvent::MouseMove:
+      taken = mouseMoved(*static_cast<QMouseEvent*>(event));
+      break;
+    case QEvent::MouseButtonRelease:
+      taken = mouseReleased(*static_cast<QMouseEvent*>(event));
+      break;
+    default:
+      break;
   }
   return taken || QWidget::eventFilter(watched, event);
 }
@@ -988,10 +1010,10 @@ bool SceneView::mousePressed(const QMouseEvent& e) {
     Eigen::Vector3d p;
     d.pick(d.pressPos, dpr, body, p);
     auto movable = [&d](int b) {
-      return b == kObjectIndex ? d.objectGeometry.has_value()
-                               : b >= 0 && b < static_cast<int>(d.geometry.size()) &&
-                                     b < static_cast<int>(d.scene.bodies.size()) &&
-                                     !d.scene.bodies[static_cast<std::size_t>(b)].fixed;
+      return b == kObjectIndex
+                 ? d.objectGeometry.has_value()
+                 : b >= 0 && b < static_cast<int>(d.geometry.size()) && b < static_cast<int>(d.scene.bodies.size()) &&
+                       !d.scene.bodies[static_cast<std::size_t>(b)].fixed;
     };
     if (!movable(body)) body = d.highlighted;
     if (movable(body)) {
@@ -1017,8 +1039,9 @@ bool SceneView::mousePressed(const QMouseEvent& e) {
       d.vertical = (mods & Qt::ControlModifier) != 0;
       d.dragBody = body;
       d.grab_W = p;
-      d.dragStart_W = d.lastDrag_W =
-          body == kObjectIndex ? d.scene.object->X_WB.position : d.scene.bodies[static_cast<std::size_t>(body)].X_WB.position;
+      d.dragStart_W = d.lastDrag_W = body == kObjectIndex
+                                         ? d.scene.object->X_WB.position
+                                         : d.scene.bodies[static_cast<std::size_t>(body)].X_WB.position;
       d.refreshDropLine();  // the dragged body's line and height
       return true;
     }
@@ -1052,8 +1075,10 @@ bool SceneView::mouseMoved(const QMouseEvent& e) {
       const double t = normal.dot(d.grab_W - origin) / denom;
       const Eigen::Vector3d q = origin + t * dir;
       Eigen::Vector3d target = d.dragStart_W;
-      if (d.vertical) target.z() += q.z() - d.grab_W.z();
-      else target.head<2>() += (q - d.grab_W).head<2>();
+      if (d.vertical)
+        target.z() += q.z() - d.grab_W.z();
+      else
+        target.head<2>() += (q - d.grab_W).head<2>();
       if (t > 0 && target.allFinite()) {
         d.lastDrag_W = target;
         Q_EMIT bodyDragged(d.dragBody, target, false);
@@ -1126,7 +1151,8 @@ void SceneView::resizeEvent(QResizeEvent* event) {
     const double side = std::clamp(0.22 * std::min(width(), height()), 110.0, 170.0);
     impl_->axes->SetViewport(0, 0, std::min(1.0, side / width()), std::min(1.0, side / height()));
   }
-  if (!impl_->cameraMovedByUser) impl_->frame(width(), height(), impl_->focus);  // keep the framing until the user takes the camera
+  if (!impl_->cameraMovedByUser)
+    impl_->frame(width(), height(), impl_->focus);  // keep the framing until the user takes the camera
 }
 
 }  // namespace poise::gui

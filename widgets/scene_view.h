@@ -52,7 +52,9 @@ struct ViewOverlay {
     QColor color;
   };
   std::vector<Marker> markers;
-  bool empty() const { return ghosts.empty() && path_W.size() < 2 && arrows.empty() && lines.empty() && markers.empty(); }
+  bool empty() const {
+    return ghosts.empty() && path_W.size() < 2 && arrows.empty() && lines.empty() && markers.empty();
+  }
 };
 
 /// Where the camera looks from: the default (front right, above), or straight down / from the front (−y) /
@@ -112,9 +114,9 @@ class SceneView : public QWidget {
   int bodyAt(const QPoint& pos) const;
   /// Is the object to place drawn (and its colour)?
   bool hasObject() const;
-  /// The drop line drawn under a floating object (or under the body being dragged): on the vertical through its centre, from the height of its
-  /// lowest point down to the first scene surface below; false when there is no object, nothing below it,
-  /// or it rests within a millimetre.
+  /// The drop line drawn under a floating object (or under the body being dragged): on the vertical through its centre,
+  /// from the height of its lowest point down to the first scene surface below; false when there is no object, nothing
+  /// below it, or it rests within a millimetre.
   bool dropLine(Eigen::Vector3d& from_W, Eigen::Vector3d& to_W) const;
   /// The height the drop line shows beside it ("12.5 cm above top"; "" without a drop line). While a body
   /// is Shift/Ctrl-dragged the line and the height are that body's.

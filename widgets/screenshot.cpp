@@ -1,18 +1,18 @@
 #include "screenshot.h"
 
 #include <QAction>
-#include <QCoreApplication>
 #include <QComboBox>
+#include <QCoreApplication>
 #include <QElapsedTimer>
 #include <QEventLoop>
-#include <QSpinBox>
-#include <QTimer>
 #include <QFileInfo>
 #include <QImage>
 #include <QPointer>
 #include <QRegularExpression>
 #include <QSaveFile>
+#include <QSpinBox>
 #include <QTextStream>
+#include <QTimer>
 #include <QWindow>
 
 #include "heatmap_panel.h"
@@ -119,8 +119,8 @@ int takeScreenshot(const ScreenshotRequest& request, QTextStream& errors) {
   }
 
   QSaveFile file(request.output);
-  if (!file.open(QIODevice::WriteOnly) ||
-      !image.convertToFormat(QImage::Format_RGB32).save(&file, "PNG") || !file.commit()) {
+  if (!file.open(QIODevice::WriteOnly) || !image.convertToFormat(QImage::Format_RGB32).save(&file, "PNG") ||
+      !file.commit()) {
     errors << "poise: cannot write " << request.output << ": " << file.errorString() << '\n';
     return 1;
   }

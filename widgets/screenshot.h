@@ -8,10 +8,10 @@ class QTextStream;
 namespace poise::gui {
 
 struct ScreenshotRequest {
-  QString scene;              ///< scene file to open
-  QString output;             ///< PNG file to write (through a temporary file, then renamed)
-  QSize size{1280, 800};      ///< size of the 3D view, i.e. of the image, in device-independent pixels
-  bool cloud = false;         ///< show the surface cloud (View > Show Surface Cloud)
+  QString scene;          ///< scene file to open
+  QString output;         ///< PNG file to write (through a temporary file, then renamed)
+  QSize size{1280, 800};  ///< size of the 3D view, i.e. of the image, in device-independent pixels
+  bool cloud = false;     ///< show the surface cloud (View > Show Surface Cloud)
   /// compute the robustness heatmap first (1,024 points, seed 0, engine lp, the panel's other defaults) and
   /// colour the view as the GUI does (the legend is in the heatmap panel, not in the 3D view, so not in the image)
   bool heatmap = false;

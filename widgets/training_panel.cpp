@@ -64,8 +64,10 @@ void LossPlot::paintEvent(QPaintEvent*) {
   for (std::size_t i = 0; i < n; ++i) {
     const double x = area.left() + area.width() * (n == 1 ? 0.5 : static_cast<double>(i) / static_cast<double>(n - 1));
     const double y = area.bottom() - area.height() * (std::log10(std::max(losses_[i], 1e-12)) - lo) / (hi - lo);
-    if (i == 0) path.moveTo(x, y);
-    else path.lineTo(x, y);
+    if (i == 0)
+      path.moveTo(x, y);
+    else
+      path.lineTo(x, y);
   }
   p.drawText(QRectF(0, area.top() - 6, 42, 14), Qt::AlignRight, QString::number(std::pow(10.0, hi), 'g', 3));
   p.drawText(QRectF(0, area.bottom() - 8, 42, 14), Qt::AlignRight, QString::number(std::pow(10.0, lo), 'g', 3));
@@ -138,9 +140,9 @@ QFormLayout* TrainingPanel::createTrainingForm() {
     box->setToolTip(toolTip);
     return box;
   };
-  robustnessInput_ = beyondThePaper("trainingRobustnessInput",
-                                    tr("beyond the paper: feed the encoder each context point's robustness "
-                                       "min(R, cap)/cap; the shipped models use 50 N (models/README.md)"));
+  robustnessInput_ =
+      beyondThePaper("trainingRobustnessInput", tr("beyond the paper: feed the encoder each context point's robustness "
+                                                   "min(R, cap)/cap; the shipped models use 50 N (models/README.md)"));
   robustnessInput_->setSuffix(tr(" N"));
   minSnr_ = beyondThePaper("trainingMinSnr",
                            tr("beyond the paper: weight each example's error by min(SNR_t, γ)/γ so that the "
@@ -189,7 +191,8 @@ void TrainingPanel::connectControls() {
   connect(output_, &QLineEdit::textChanged, this, &TrainingPanel::refresh);
   connect(exclude_, &QComboBox::currentIndexChanged, this, [this] {
     if (dataset_.isEmpty()) return;
-    const QString name = exclude_->currentIndex() <= 0 ? QStringLiteral("all") : exclude_->currentText() + QStringLiteral("-out");
+    const QString name =
+        exclude_->currentIndex() <= 0 ? QStringLiteral("all") : exclude_->currentText() + QStringLiteral("-out");
     output_->setText(QDir(dataset_).filePath(name + QStringLiteral(".pt")));
   });
 }
@@ -240,7 +243,9 @@ bool TrainingPanel::setDataset(const QString& path, QString* error) {
       placements += s.placements.size();
     }
     dataset_ = path;
-    datasetInfo_->setText(tr("%1: %2 placements of %3 in %4").arg(QFileInfo(path).fileName()).arg(placements)
+    datasetInfo_->setText(tr("%1: %2 placements of %3 in %4")
+                              .arg(QFileInfo(path).fileName())
+                              .arg(placements)
                               .arg(QString::fromStdString(data.objectName), names.join(QStringLiteral(", "))));
     exclude_->clear();
     exclude_->addItem(tr("none (train on every scene)"));
@@ -283,13 +288,16 @@ void TrainingPanel::startTraining(bool resume) {
   plot_->setLosses({});
   progress_->setValue(0);
   status_->setText(resume ? tr("Resuming %1.ckpt…").arg(QFileInfo(output_->text()).fileName()) : tr("Training…"));
-  connect(job_, &app::Job::progress, this, [this](double f, const QString&) {
-    progress_->setValue(static_cast<int>(std::lround(1000 * f)));
-  });
+  connect(job_, &app::Job::progress, this,
+          [this](double f, const QString&) { progress_->setValue(static_cast<int>(std::lround(1000 * f))); });
   connect(job_, &app::TrainJob::epochDone, this, [this](int epoch, double loss, double lr, double seconds) {
     plot_->append(loss);
     status_->setText(tr("Epoch %1 of %2: loss %3, learning rate %4, %5 s")
-                         .arg(epoch + 1).arg(epochs_->value()).arg(loss, 0, 'g', 4).arg(lr, 0, 'g', 3).arg(seconds, 0, 'f', 2));
+                         .arg(epoch + 1)
+                         .arg(epochs_->value())
+                         .arg(loss, 0, 'g', 4)
+                         .arg(lr, 0, 'g', 3)
+                         .arg(seconds, 0, 'f', 2));
   });
   connect(job_, &app::Job::done, this, [this] {
     app::TrainJob* job = job_;
@@ -303,14 +311,17 @@ void TrainingPanel::startTraining(bool resume) {
           return losses;
         }());
         status_->setText(tr("Trained %1 epochs, final loss %2: wrote %3")
-                             .arg(job->log().size()).arg(job->log().back().loss, 0, 'g', 4).arg(path));
+                             .arg(job->log().size())
+                             .arg(job->log().back().loss, 0, 'g', 4)
+                             .arg(path));
         Q_EMIT message(tr("Model %1 trained").arg(QFileInfo(path).fileName()));
         Q_EMIT modelTrained(path);
         break;
       case app::Job::State::Cancelled:
         status_->setText(tr("Stopped after epoch %1; checkpoint %2.ckpt (Resume continues it, as does poise --no-gui "
                             "train --resume)")
-                             .arg(job->log().empty() ? 0 : job->log().back().epoch + 1).arg(path));
+                             .arg(job->log().empty() ? 0 : job->log().back().epoch + 1)
+                             .arg(path));
         break;
       default:
         status_->setText(tr("Training failed: %1").arg(job->errorText()));
@@ -347,7 +358,8 @@ void TrainingPanel::generateDataset() {
   DatasetConfig config;
   try {
     for (const QString& part : newScenes_->text().split(QLatin1Char(','), Qt::SkipEmptyParts)) {
-      if (!part.trimmed().isEmpty()) config.sceneFiles.push_back(resolveDataFile(part.trimmed().toStdString(), DataKind::Scene));
+      if (!part.trimmed().isEmpty())
+        config.sceneFiles.push_back(resolveDataFile(part.trimmed().toStdString(), DataKind::Scene));
     }
     if (config.sceneFiles.empty()) throw std::invalid_argument("scenes: give at least one scene file or shipped name");
     config.objectFile = resolveDataFile(newObject_->text().trimmed().toStdString(), DataKind::Object);
@@ -363,7 +375,8 @@ void TrainingPanel::generateDataset() {
   config.unitSize = std::min(50, config.perScene);
   datasetJob_ = new app::DatasetJob(config, newFolder_->text(), this);
   progress_->setValue(0);
-  status_->setText(tr("Generating %1 placements in %2 scenes…").arg(config.perScene * static_cast<int>(config.sceneFiles.size()))
+  status_->setText(tr("Generating %1 placements in %2 scenes…")
+                       .arg(config.perScene * static_cast<int>(config.sceneFiles.size()))
                        .arg(config.sceneFiles.size()));
   connect(datasetJob_, &app::Job::progress, this, [this](double f, const QString& stage) {
     progress_->setValue(static_cast<int>(std::lround(1000 * f)));
@@ -378,7 +391,10 @@ void TrainingPanel::generateDataset() {
         QString error;
         if (setDataset(job->outDir(), &error)) {
           status_->setText(tr("Dataset written (%1 units, %2 already there, %3 s): %4")
-                               .arg(s.unitsDone).arg(s.unitsSkipped).arg(s.seconds, 0, 'f', 1).arg(job->outDir()));
+                               .arg(s.unitsDone)
+                               .arg(s.unitsSkipped)
+                               .arg(s.seconds, 0, 'f', 1)
+                               .arg(job->outDir()));
         } else {
           status_->setText(tr("The dataset was written but cannot be read back: %1").arg(error));
         }
@@ -386,7 +402,8 @@ void TrainingPanel::generateDataset() {
       }
       case app::Job::State::Cancelled:
         status_->setText(tr("Dataset cancelled; its finished work units stay in %1/units: Generate into the same "
-                            "folder resumes it").arg(job->outDir()));
+                            "folder resumes it")
+                             .arg(job->outDir()));
         break;
       default:
         status_->setText(tr("Cannot make the dataset: %1").arg(job->errorText()));
@@ -416,13 +433,14 @@ void TrainingPanel::refresh() {
   train_->setEnabled(idle && !dataset_.isEmpty() && !output_->text().isEmpty());
   const bool checkpoint = !output_->text().isEmpty() && QFileInfo::exists(output_->text() + QStringLiteral(".ckpt"));
   resume_->setEnabled(idle && !dataset_.isEmpty() && checkpoint);
-  resume_->setToolTip(checkpoint ? tr("continue %1.ckpt with these options").arg(QFileInfo(output_->text()).fileName())
-                                 : tr("no checkpoint beside the model file (a cancelled or interrupted run leaves one)"));
+  resume_->setToolTip(checkpoint
+                          ? tr("continue %1.ckpt with these options").arg(QFileInfo(output_->text()).fileName())
+                          : tr("no checkpoint beside the model file (a cancelled or interrupted run leaves one)"));
   cancel_->setEnabled(!idle);
   generate_->setEnabled(idle && !newFolder_->text().isEmpty());
-  for (QWidget* w : std::initializer_list<QWidget*>{datasetButton_, exclude_, epochs_, seed_, robustnessInput_, minSnr_, output_,
-                                                    outputButton_, newScenes_, newObject_, newPerScene_, newSeed_, newFolder_,
-                                                    newFolderButton_}) {
+  for (QWidget* w : std::initializer_list<QWidget*>{datasetButton_, exclude_, epochs_, seed_, robustnessInput_, minSnr_,
+                                                    output_, outputButton_, newScenes_, newObject_, newPerScene_,
+                                                    newSeed_, newFolder_, newFolderButton_}) {
     w->setEnabled(idle);
   }
 }

@@ -23,7 +23,7 @@ class QSpinBox;
 namespace poise::app {
 class TrainJob;
 class DatasetJob;
-}
+}  // namespace poise::app
 namespace poise::ml {
 struct TrainOptions;
 }

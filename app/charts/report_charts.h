@@ -26,7 +26,7 @@ struct LineChart {
     std::string name;
     std::vector<double> x, y;
     bool dashed = false;
-    std::string color;           ///< "#rrggbb"; empty: the theme's next colour
+    std::string color;  ///< "#rrggbb"; empty: the theme's next colour
   };
   std::vector<Series> series;
   double xMin = 0, xMax = 1, yMin = 0, yMax = 100;
@@ -39,7 +39,7 @@ struct BoxChart {
   struct Series {
     std::string name;
     std::vector<std::vector<double>> values;  ///< per category: the samples (non-finite ones are left out)
-    std::string color;           ///< "#rrggbb"; empty: the theme's next colour
+    std::string color;                        ///< "#rrggbb"; empty: the theme's next colour
   };
   std::vector<Series> series;
 };

@@ -36,9 +36,12 @@ const std::vector<Command>& commands() {
       {"dataset", "planner placements for training: sharded, resumable dataset folder (+ dataset merge)", dataset},
       {"train", "train the diffusion placement model on a dataset folder (checkpoints, --resume)", train, true},
       {"sample", "placements by the diffusion model with robustness guidance, validated, as JSON", sample, true},
-      {"evaluate", "validity of a model's samples over seeded scene variations, with and without guidance", evaluate, true},
-      {"reproduce", "the paper's Tables I-IV from the leave-one-out models and the planner, beside the paper's numbers", reproduce, true},
-      {"model info", "check a model file (header, shapes, weights checksum) and print its configuration", modelInfo, true},
+      {"evaluate", "validity of a model's samples over seeded scene variations, with and without guidance", evaluate,
+       true},
+      {"reproduce", "the paper's Tables I-IV from the leave-one-out models and the planner, beside the paper's numbers",
+       reproduce, true},
+      {"model info", "check a model file (header, shapes, weights checksum) and print its configuration", modelInfo,
+       true},
       {"model upgrade", "rewrite a model file of an earlier format in the current one", modelUpgrade, true},
       {"export", "the scene (and a placed object) as MuJoCo MJCF or URDF, meshes beside it", exportScene},
       {"simulate", "run the scene (and a placed object) in MuJoCo: settled, moved or diverged, as JSON", simulate},
@@ -90,21 +93,24 @@ std::string overview() {
     left.resize(width + 4, ' ');
     out += left + c.summary + "\n";
   }
-  out += "\nRun `poise --no-gui <command> --help` for the options of one command.\n"
-         "Exit codes: 0 success, 1 the task failed, 2 bad input or usage. On exit 1 or 2 no --out file is\n"
-         "written (one already there is kept); a failed plan or sample prints its report on stdout.\n"
-         "Input limits (bodies, mesh size, points, candidates, JSON nesting) give exit 2 when exceeded;\n"
-         "--raise-limits, anywhere on the command line, lifts them (docs/scene-format.md, \"Limits\").\n"
-         "Scene, object and model arguments may be short names of the shipped files (table, cube, all),\n"
-         "looked up in the data folder: $POISE_DATA_DIR, else <prefix>/share/poise, else the source tree.\n";
+  out +=
+      "\nRun `poise --no-gui <command> --help` for the options of one command.\n"
+      "Exit codes: 0 success, 1 the task failed, 2 bad input or usage. On exit 1 or 2 no --out file is\n"
+      "written (one already there is kept); a failed plan or sample prints its report on stdout.\n"
+      "Input limits (bodies, mesh size, points, candidates, JSON nesting) give exit 2 when exceeded;\n"
+      "--raise-limits, anywhere on the command line, lifts them (docs/scene-format.md, \"Limits\").\n"
+      "Scene, object and model arguments may be short names of the shipped files (table, cube, all),\n"
+      "looked up in the data folder: $POISE_DATA_DIR, else <prefix>/share/poise, else the source tree.\n";
   return out;
 }
 
 bool headlessArguments(int argc, char** argv, std::vector<std::string>& rest) {
   bool headless = false;
   for (int i = 1; i < argc; ++i) {
-    if (std::string(argv[i]) == "--no-gui") headless = true;
-    else rest.emplace_back(argv[i]);
+    if (std::string(argv[i]) == "--no-gui")
+      headless = true;
+    else
+      rest.emplace_back(argv[i]);
   }
   return headless || (!rest.empty() && (rest[0] == "--version" || rest[0] == "--help" || rest[0] == "-h"));
 }
@@ -122,8 +128,10 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   // the one global option: lifts the input limits (poise/limits.h) for this run
   std::vector<std::string> argv;
   for (const auto& a : args) {
-    if (a == "--raise-limits") raiseInputLimits();
-    else argv.push_back(a);
+    if (a == "--raise-limits")
+      raiseInputLimits();
+    else
+      argv.push_back(a);
   }
   if (argv.empty()) {
     err << overview();
@@ -154,8 +162,9 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
       return kTaskFailed;
     }
   }
-  err << "poise: unknown command \"" << argv[0] << (argv.size() > 1 && (argv[0] == "scene" || argv[0] == "model") ? " " + argv[1] : "")
-      << "\"\n\n" << overview();
+  err << "poise: unknown command \"" << argv[0]
+      << (argv.size() > 1 && (argv[0] == "scene" || argv[0] == "model") ? " " + argv[1] : "") << "\"\n\n"
+      << overview();
   return kBadInput;
 }
 

@@ -5,9 +5,9 @@
 #include "cli/command_line.h"
 #include "cli/commands.h"
 #include "cli/loading.h"
-#include "poise/limits.h"
 #include "poise/body_geometry.h"
 #include "poise/cloud_io.h"
+#include "poise/limits.h"
 #include "poise/point_cloud.h"
 
 namespace poise::cli {

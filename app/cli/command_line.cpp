@@ -83,8 +83,8 @@ bool CommandLine::parse(const std::vector<std::string>& args) {
     }
   }
   if (positional_.size() < minPositional_ || positional_.size() > maxPositional_) {
-    throw UsageError("wrong number of arguments (" + std::to_string(positional_.size()) +
-                     ")\nusage: poise --no-gui " + usage_ + " (see --help)");
+    throw UsageError("wrong number of arguments (" + std::to_string(positional_.size()) + ")\nusage: poise --no-gui " +
+                     usage_ + " (see --help)");
   }
   return true;
 }
@@ -94,8 +94,10 @@ std::string CommandLine::help() const {
   if (!options_.empty()) out += "\noptions:\n";
   for (const auto& o : options_) {
     std::string left = "  --" + o.name + (o.valueName.empty() ? "" : " " + o.valueName);
-    if (left.size() < 26) left.resize(26, ' ');
-    else left += "  ";
+    if (left.size() < 26)
+      left.resize(26, ' ');
+    else
+      left += "  ";
     out += left + o.help + (o.defaultValue.empty() ? "" : " (default: " + o.defaultValue + ")") + "\n";
   }
   out += "  --help                  show this help\n";
@@ -152,13 +154,14 @@ std::string CommandLine::required(const std::string& name) const {
   auto v = value(name);
   if (!v) {
     const OptionSpec* spec = find(name);
-    throw UsageError("missing --" + name + (spec ? " " + spec->valueName : std::string()) +
-                     "\nusage: poise --no-gui " + usage_ + " (see --help)");
+    throw UsageError("missing --" + name + (spec ? " " + spec->valueName : std::string()) + "\nusage: poise --no-gui " +
+                     usage_ + " (see --help)");
   }
   return *v;
 }
 
-double CommandLine::real(const std::string& name, double fallback, double min, double max, const std::string& what) const {
+double CommandLine::real(const std::string& name, double fallback, double min, double max,
+                         const std::string& what) const {
   if (!value(name)) return fallback;
   const double v = numbers(name, 1, what)[0];
   if (!(v >= min && v <= max)) {

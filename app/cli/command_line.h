@@ -1,12 +1,12 @@
 #pragma once
 // A small declarative option parser for the headless commands: each command declares its options once,
 // and --help text and usage errors come from that declaration.
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
-#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -30,11 +30,11 @@ struct OptionSpec {
         help(std::move(help_)),
         defaultValue(std::move(defaultValue_)),
         repeatable(repeatable_) {}
-  std::string name;          ///< without the leading "--"
-  std::string valueName;     ///< "" for a flag
+  std::string name;       ///< without the leading "--"
+  std::string valueName;  ///< "" for a flag
   std::string help;
-  std::string defaultValue;  ///< shown in --help; "" for none
-  bool repeatable = false;   ///< may be given several times (values())
+  std::string defaultValue;              ///< shown in --help; "" for none
+  bool repeatable = false;               ///< may be given several times (values())
   std::vector<std::string> completions;  ///< the words shell completion offers for its value ("" for none)
 };
 
@@ -62,8 +62,8 @@ class HelpCapture {
 class CommandLine {
  public:
   /// `usage` is the synopsis after "poise --no-gui", e.g. "cloud <scene.json> --out <file.ply>".
-  CommandLine(std::string usage, std::string summary, std::vector<OptionSpec> options,
-              std::size_t minPositional, std::size_t maxPositional, std::string epilogue = {});
+  CommandLine(std::string usage, std::string summary, std::vector<OptionSpec> options, std::size_t minPositional,
+              std::size_t maxPositional, std::string epilogue = {});
 
   /// Parses; returns false when --help was given (help() is then the text to print). Throws UsageError.
   bool parse(const std::vector<std::string>& args);
@@ -98,7 +98,8 @@ class CommandLine {
   std::vector<double> numbers(const std::string& name, std::size_t count, const std::string& form) const;
   /// one finite number in [min, max] (`fallback` when the option is absent); UsageError
   /// "--name: expected <what> in [min, max], got <value>"
-  double real(const std::string& name, double fallback, double min, double max, const std::string& what = "a number") const;
+  double real(const std::string& name, double fallback, double min, double max,
+              const std::string& what = "a number") const;
 
  private:
   const OptionSpec* find(const std::string& name) const;
@@ -115,9 +116,12 @@ class CommandLine {
 template <class T>
 class OptionTable {
  public:
-  OptionTable& real(std::string name, std::string valueName, std::string help, double T::*member, double min, double max) {
+  OptionTable& real(std::string name, std::string valueName, std::string help, double T::*member, double min,
+                    double max) {
     rows_.push_back({{std::move(name), std::move(valueName), std::move(help), shown(T{}.*member)},
-                     [member, min, max](const CommandLine& cl, const std::string& n, T& t) { t.*member = cl.real(n, t.*member, min, max); }});
+                     [member, min, max](const CommandLine& cl, const std::string& n, T& t) {
+                       t.*member = cl.real(n, t.*member, min, max);
+                     }});
     return *this;
   }
   OptionTable& integer(std::string name, std::string valueName, std::string help, int T::*member, int min, int max) {
@@ -129,8 +133,9 @@ class OptionTable {
   }
   /// a flag that turns the member on
   OptionTable& flag(std::string name, std::string help, bool T::*member) {
-    rows_.push_back({{std::move(name), "", std::move(help), ""},
-                     [member](const CommandLine& cl, const std::string& n, T& t) { t.*member = t.*member || cl.flag(n); }});
+    rows_.push_back(
+        {{std::move(name), "", std::move(help), ""},
+         [member](const CommandLine& cl, const std::string& n, T& t) { t.*member = t.*member || cl.flag(n); }});
     return *this;
   }
   /// the --help rows, in declaration order

@@ -13,8 +13,8 @@
 #include "cli/commands.h"
 #include "cli/json_output.h"
 #include "cli/loading.h"
-#include "poise/limits.h"
 #include "poise/file_io.h"
+#include "poise/limits.h"
 #include "poise/point_cloud.h"
 #include "poise/robustness.h"
 #include "poise/robustness_decoupled.h"
@@ -452,7 +452,8 @@ void writeCauses(std::ostringstream& md, const std::vector<SceneComparison>& sce
         "of a mechanism that is admissible for the LP too: never below the LP's value (inscribed pyramid), "
         "equal to it where the LP's mechanism is that frame. Where a contact slides, the frozen "
         "minimum-norm forces enter (cause 3) and the value may fall below. "
-     << linkageCounts(scenes) << " (The coupler carries the bodies connected to it once "
+     << linkageCounts(scenes)
+     << " (The coupler carries the bodies connected to it once "
         "the rockers are taken away: Balance's lower slab rocks on its legs with the pivot and the upper "
         "slab.) What remains of this cause are "
         "mechanisms with a sliding joint — Table: one leg rocks about its foot while the slab, turning "
@@ -541,7 +542,8 @@ void writeObliquePushes(std::ostringstream& md, const std::vector<SceneCompariso
 }
 
 // the section "Speed"
-void writeSpeed(std::ostringstream& md, const std::vector<SceneComparison>& scenes, const CloudOptions& cloudOptions, int timedRuns) {
+void writeSpeed(std::ostringstream& md, const std::vector<SceneComparison>& scenes, const CloudOptions& cloudOptions,
+                int timedRuns) {
   md << "## Speed\n\n"
      << "One " << cloudOptions.points << "-point field per scene, one thread, median of " << timedRuns
      << " runs on the machine that generated this file (the Google Benchmark `bench_engines` measures the "
@@ -616,18 +618,21 @@ int compareEngines(const std::vector<std::string>& args, std::ostream& out, std:
          {"median_relative_difference", number(quantile(mag, 0.5))},
          {"median_relative_difference_without_linkages", number(quantile(c.paperRelative, 0.5))},
          {"p90_relative_difference", number(quantile(mag, 0.9))},
-         {"oblique", [&] {
+         {"oblique",
+          [&] {
             Json o = Json::object();
             for (bool top : {true, false}) {
               const ObliqueStats st = obliqueStats(c, top);
-              o[top ? "top" : "other"] = {{"points", st.points},
-                                          {"same_classification", st.points ? static_cast<double>(st.sameClass) / static_cast<double>(st.points) : 0.0},
-                                          {"median_relative_difference", number(st.median)},
-                                          {"above_lp_2_percent", st.above},
-                                          {"above_both_pyramids_2_percent", st.aboveBoth},
-                                          {"below_lp_2_percent", st.below},
-                                          {"most_above", st.worstAbove},
-                                          {"most_below", st.worstBelow}};
+              o[top ? "top" : "other"] = {
+                  {"points", st.points},
+                  {"same_classification",
+                   st.points ? static_cast<double>(st.sameClass) / static_cast<double>(st.points) : 0.0},
+                  {"median_relative_difference", number(st.median)},
+                  {"above_lp_2_percent", st.above},
+                  {"above_both_pyramids_2_percent", st.aboveBoth},
+                  {"below_lp_2_percent", st.below},
+                  {"most_above", st.worstAbove},
+                  {"most_below", st.worstBelow}};
             }
             return o;
           }()},

@@ -35,8 +35,8 @@ ShardSpec parseShard(const std::string& text) {
 }
 
 void printSummary(const DatasetRunSummary& s, const std::string& outDir, std::ostream& err) {
-  err << "dataset: " << s.unitsDone << " units done now, " << s.unitsSkipped << " already present, of "
-      << s.unitsTotal << " (" << s.seconds << " s)\n";
+  err << "dataset: " << s.unitsDone << " units done now, " << s.unitsSkipped << " already present, of " << s.unitsTotal
+      << " (" << s.seconds << " s)\n";
   if (s.complete) {
     err << "dataset complete: " << outDir << "/manifest.json\n";
   } else {
@@ -58,23 +58,23 @@ int dataset(const std::vector<std::string>& args, std::ostream& out, std::ostrea
     printSummary(s, outDir, err);
     return s.complete ? kSuccess : kTaskFailed;
   }
-  CommandLine cl(
-      "dataset --scenes a.json,b.json [--object cube] [--per-scene 800] [--seed S] --out <folder>",
-      "Generates training data with the expert planner: --per-scene valid placements of the object in\n"
-      "every scene, written as a dataset folder (docs/dataset-format.md): manifest.json, per scene its\n"
-      "surface cloud with normals and robustness (PLY), the object cloud (PLY), and the placements as\n"
-      "CSV and JSON Lines. Work is done in seeded units written atomically: a re-run resumes, --shard\n"
-      "i/N does every N-th unit, `dataset merge` joins shard folders. The same seed and parameters\n"
-      "give byte-identical files (timing fields of the manifest aside). Ctrl-C stops cleanly.",
-      plannerOptions({{"scenes", "LIST", "comma-separated scene files", ""},
-                      {"object", "FILE", "object file (\"format\": \"poise-object\") or a shipped object's name", "cube"},
-                      {"per-scene", "N", "valid placements per scene", "800"},
-                      {"seed", "S", "dataset seed", "0"},
-                      {"unit-size", "N", "placements per work unit", "50"},
-                      {"shard", "i/N", "do only this shard's units", "0/1"},
-                      {"threads", "T", "worker threads (0 = all cores)", "0"},
-                      {"out", "FOLDER", "dataset folder (created)", ""}}),
-      0, 0);
+  CommandLine cl("dataset --scenes a.json,b.json [--object cube] [--per-scene 800] [--seed S] --out <folder>",
+                 "Generates training data with the expert planner: --per-scene valid placements of the object in\n"
+                 "every scene, written as a dataset folder (docs/dataset-format.md): manifest.json, per scene its\n"
+                 "surface cloud with normals and robustness (PLY), the object cloud (PLY), and the placements as\n"
+                 "CSV and JSON Lines. Work is done in seeded units written atomically: a re-run resumes, --shard\n"
+                 "i/N does every N-th unit, `dataset merge` joins shard folders. The same seed and parameters\n"
+                 "give byte-identical files (timing fields of the manifest aside). Ctrl-C stops cleanly.",
+                 plannerOptions({{"scenes", "LIST", "comma-separated scene files", ""},
+                                 {"object", "FILE",
+                                  "object file (\"format\": \"poise-object\") or a shipped object's name", "cube"},
+                                 {"per-scene", "N", "valid placements per scene", "800"},
+                                 {"seed", "S", "dataset seed", "0"},
+                                 {"unit-size", "N", "placements per work unit", "50"},
+                                 {"shard", "i/N", "do only this shard's units", "0/1"},
+                                 {"threads", "T", "worker threads (0 = all cores)", "0"},
+                                 {"out", "FOLDER", "dataset folder (created)", ""}}),
+                 0, 0);
   if (cl.helpPrinted(args, out)) return kSuccess;
   DatasetConfig config;
   config.sceneFiles = splitList(cl.required("scenes"));

@@ -11,7 +11,8 @@ namespace poise::cli {
 namespace {
 
 std::vector<double> numbers(const Json& a, std::size_t n, const std::string& name) {
-  if (!a.is_array() || a.size() != n) throw std::invalid_argument(name + ": expected an array of " + std::to_string(n) + " numbers");
+  if (!a.is_array() || a.size() != n)
+    throw std::invalid_argument(name + ": expected an array of " + std::to_string(n) + " numbers");
   std::vector<double> v;
   for (const auto& x : a) {
     if (!x.is_number() || !std::isfinite(x.get<double>())) {
@@ -29,7 +30,8 @@ Eigen::Quaterniond unitQuaternion(double x, double y, double z, double w, const 
     throw std::invalid_argument(what + ": the quaternion (qx, qy, qz, qw) must be finite numbers; identity is 0,0,0,1");
   }
   const QuaternionNorm q = normalizeQuaternion(x, y, z, w);
-  if (q.norm == 0) throw std::invalid_argument(what + ": the quaternion (qx, qy, qz, qw) is zero, no rotation; identity is 0,0,0,1");
+  if (q.norm == 0)
+    throw std::invalid_argument(what + ": the quaternion (qx, qy, qz, qw) is zero, no rotation; identity is 0,0,0,1");
   if (q.norm < 1e-6) {
     char norm[32];
     std::snprintf(norm, sizeof norm, "%g", q.norm);
@@ -46,9 +48,12 @@ Json parseLine(const std::string& text, const std::string& forms) {
   bool inString = false, escaped = false;
   for (const char c : text) {
     if (inString) {
-      if (escaped) escaped = false;
-      else if (c == '\\') escaped = true;
-      else if (c == '"') inString = false;
+      if (escaped)
+        escaped = false;
+      else if (c == '\\')
+        escaped = true;
+      else if (c == '"')
+        inString = false;
     } else if (c == '"') {
       inString = true;
     } else if (c == '[' || c == '{') {
@@ -107,8 +112,10 @@ bool boundedLine(std::istream& in, std::string& line, std::size_t limit, bool& t
   for (int c = sb->sbumpc(); c != std::char_traits<char>::eof(); c = sb->sbumpc()) {
     any = true;
     if (c == '\n') return true;
-    if (line.size() < limit) line.push_back(static_cast<char>(c));
-    else tooLong = true;
+    if (line.size() < limit)
+      line.push_back(static_cast<char>(c));
+    else
+      tooLong = true;
   }
   return any;
 }
@@ -143,8 +150,9 @@ Pose placementFromText(const std::string& text, const std::string& file, long lo
   try {
     j = Json::parse(text);
   } catch (const std::exception&) {
-    throw InputError(file, "is not JSON; --placement expects a pose, plan's or sample's output, or x,y,z,qx,qy,qz,qw "
-                           "(for plan --count's JSON Lines, give one line's file)");
+    throw InputError(file,
+                     "is not JSON; --placement expects a pose, plan's or sample's output, or x,y,z,qx,qy,qz,qw "
+                     "(for plan --count's JSON Lines, give one line's file)");
   }
   try {
     if (j.is_object() && j.contains("candidates")) {
@@ -159,12 +167,14 @@ Pose placementFromText(const std::string& text, const std::string& file, long lo
         if (k < 0) throw std::invalid_argument("\"best\": " + std::to_string(k) + " is no candidate's index");
       }
       if (k >= static_cast<long long>(list.size())) {
-        throw std::invalid_argument("--candidate " + std::to_string(k) + ": the file has " + std::to_string(list.size()) +
-                                    " candidates (0 to " + std::to_string(list.size() - 1) + ")");
+        throw std::invalid_argument("--candidate " + std::to_string(k) + ": the file has " +
+                                    std::to_string(list.size()) + " candidates (0 to " +
+                                    std::to_string(list.size() - 1) + ")");
       }
       return poseFromJson(list[static_cast<std::size_t>(k)]);
     }
-    if (candidate >= 0) throw std::invalid_argument("--candidate: the file is no sample output (it has no \"candidates\")");
+    if (candidate >= 0)
+      throw std::invalid_argument("--candidate: the file is no sample output (it has no \"candidates\")");
     return poseFromJson(j);
   } catch (const std::invalid_argument& e) {
     throw InputError(file, std::string("--placement: ") + e.what());

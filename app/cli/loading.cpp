@@ -52,8 +52,7 @@ Document requireDocument(const std::string& given) {
 }
 
 Document requireKind(const std::string& given, const std::string& kind) {
-  const std::string path =
-      resolveDataFile(given, kind == "poise-object" ? DataKind::Object : DataKind::Scene);
+  const std::string path = resolveDataFile(given, kind == "poise-object" ? DataKind::Object : DataKind::Scene);
   Document doc = requireResolved(path);
   if (doc.kind == kind) {
     if (kind == "poise-scene") {
@@ -63,8 +62,9 @@ Document requireKind(const std::string& given, const std::string& kind) {
     return doc;
   }
   if (kind == "poise-object") {
-    throw InputError(path, "is a " + doc.kind + " file, expected an object file (\"format\": \"poise-object\", "
-                           "e.g. scenes/objects/cube.json)");
+    throw InputError(path, "is a " + doc.kind +
+                               " file, expected an object file (\"format\": \"poise-object\", "
+                               "e.g. scenes/objects/cube.json)");
   }
   throw InputError(path, "is a " + doc.kind + " file; this command needs a scene (\"format\": \"poise-scene\")");
 }

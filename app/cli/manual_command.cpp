@@ -54,9 +54,12 @@ std::string troff(const std::string& text, bool minus) {
   bool lineStart = true;
   for (char c : text) {
     if (lineStart && (c == '.' || c == '\'')) out += "\\&";
-    if (c == '\\') out += "\\e";
-    else if (c == '-' && minus) out += "\\-";
-    else out += c;
+    if (c == '\\')
+      out += "\\e";
+    else if (c == '-' && minus)
+      out += "\\-";
+    else
+      out += c;
     lineStart = c == '\n';
   }
   return out;
@@ -107,7 +110,8 @@ std::string manualPage() {
        "instead of the installed or source one.\n"
        ".SH \"EXIT STATUS\"\n.TP\n0\nsuccess\n.TP\n1\nthe task failed (e.g. no valid placement); a failed plan or "
        "sample prints its report on stdout\n.TP\n2\nbad input or usage: the message names the file, field and value\n"
-       ".SH FILES\n.TP\n.I /usr/share/poise/scenes\nthe benchmark scenes and, in \\fIobjects/\\fR, the objects to place: "
+       ".SH FILES\n.TP\n.I /usr/share/poise/scenes\nthe benchmark scenes and, in \\fIobjects/\\fR, the objects to "
+       "place: "
        "cube, plate, bracket\n"
        ".TP\n.I /usr/share/poise/models\nthe trained models, each with its card (\\fI.md\\fR)\n"
        ".TP\n.I /usr/share/doc/poise\nthe file formats, the planner, the model files and the reproduction reports\n";
@@ -220,7 +224,8 @@ void writeCompletionFunction(std::ostream& b, const std::vector<Documented>& doc
     b << (firstScene ? "" : "|") << "\"" << w << "\"";
     firstScene = false;
   }
-  b << ") COMPREPLY=($(compgen -W \"" << scenes << "\" -- \"$cur\")) ;;\n"
+  b << ") COMPREPLY=($(compgen -W \"" << scenes
+    << "\" -- \"$cur\")) ;;\n"
        "  esac\n"
        "  COMPREPLY+=($(compgen -f -- \"$cur\"))\n"
        "  return 0\n"

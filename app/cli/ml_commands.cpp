@@ -11,18 +11,18 @@
 #include "cli/cli.h"
 #include "cli/command_line.h"
 #include "cli/commands.h"
+#include "cli/json_input.h"
 #include "cli/json_output.h"
 #include "cli/loading.h"
 #include "cli/ml_options.h"
 #include "cli/serve.h"
-#include "cli/json_input.h"
 #include "cli/sim_options.h"
 #include "cli/statics_options.h"
 #include "cli/terminal_progress.h"
 #include "poise/data_files.h"
-#include "poise/limits.h"
 #include "poise/dataset.h"
 #include "poise/file_io.h"
+#include "poise/limits.h"
 #include "poise/ml/diffusion_model.h"
 #include "poise/ml/evaluation.h"
 #include "poise/planner.h"
@@ -35,10 +35,7 @@ namespace poise::cli {
 using Clock = std::chrono::steady_clock;
 static double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-
-std::uint64_t seedOption(const CommandLine& cl, const std::string& name) {
-  return cl.seed(name, 0);
-}
+std::uint64_t seedOption(const CommandLine& cl, const std::string& name) { return cl.seed(name, 0); }
 
 void applyDevice(ml::DiffusionModel& model, const CommandLine& cl) {
   try {
@@ -51,8 +48,8 @@ void applyDevice(ml::DiffusionModel& model, const CommandLine& cl) {
 void requireSteps(const ml::DiffusionModel& model, int steps, const std::string& modelFile) {
   const int trained = model.config().timeSteps;
   if (steps > trained) {
-    throw UsageError("steps = " + std::to_string(steps) + ": " + modelFile + " was trained with " + std::to_string(trained) +
-                     " diffusion steps; sample with at most " + std::to_string(trained));
+    throw UsageError("steps = " + std::to_string(steps) + ": " + modelFile + " was trained with " +
+                     std::to_string(trained) + " diffusion steps; sample with at most " + std::to_string(trained));
   }
 }
 
@@ -70,7 +67,8 @@ std::string csvLog(const std::vector<ml::EpochLog>& log) {
 // `train`'s declaration: its usage, summary and options (--help, the manual, completion)
 CommandLine trainCommandLine() {
   return CommandLine(
-      "train --data <dataset folder> [--exclude-scene NAME] [--epochs E] [--seed S] [--resume ckpt] --out models/NAME.pt",
+      "train --data <dataset folder> [--exclude-scene NAME] [--epochs E] [--seed S] [--resume ckpt] --out "
+      "models/NAME.pt",
       "Trains the diffusion placement model on a dataset folder made by `poise --no-gui dataset`:\n"
       "AdamW with linear warm-up and a cosine learning rate, an augmentation (rotation about gravity and\n"
       "translation, docs/scene-format.md) per example per epoch. --exclude-scene leaves one scene out\n"
@@ -91,21 +89,25 @@ CommandLine trainCommandLine() {
        {"weight-decay", "W", "AdamW weight decay", "0.0001"},
        {"warmup-epochs", "N", "linear warm-up before the cosine decay", "5"},
        {"no-augment", "", "train on the placements as they are (no rotation/translation per epoch)", ""},
-       {"min-snr-gamma", "G", "beyond the paper: weight each example's error by min(SNR_t, G)/G (0 = the paper's plain MSE)", "0"},
+       {"min-snr-gamma", "G",
+        "beyond the paper: weight each example's error by min(SNR_t, G)/G (0 = the paper's plain MSE)", "0"},
        {"seed", "S", "seed of the weights, the batches and the noise", "0"},
        {"denoiser", "unet|mlp", "1-D U-Net (Janner et al.) or residual MLP", "unet"},
        {"context", "knn|global", "scene context: the KNN of the object's query points or the whole scene cloud", "knn"},
        {"network-points", "N", "scene and object points fed to the encoder (each)", "256"},
-       {"robustness-feature", "CAP", "beyond the paper: feed the encoder each context point's min(R, CAP)/CAP (N; 0 = off)", "0"},
+       {"robustness-feature", "CAP",
+        "beyond the paper: feed the encoder each context point's min(R, CAP)/CAP (N; 0 = off)", "0"},
        {"k", "K", "nearest scene points per query point", "16"},
        {"query-points", "N", "object points whose nearest scene points form the context", "64"},
        {"threads", "T", "CPU threads", "2"},
        {"device", "cpu|cuda", "where the network runs", "cpu"},
        {"checkpoint", "FILE", "checkpoint file", "<out>.ckpt"},
        {"checkpoint-every", "N", "epochs between checkpoints (0 = only at the end and on Ctrl-C)", "10"},
-       {"checkpoint-minutes", "M", "also checkpoint after the first epoch ending M minutes after the last checkpoint (0 = every epoch)", "5"},
+       {"checkpoint-minutes", "M",
+        "also checkpoint after the first epoch ending M minutes after the last checkpoint (0 = every epoch)", "5"},
        {"resume", "FILE", "continue from this checkpoint", ""},
-       {"snapshots", "LIST", "also write the model after these epochs as <out without .pt>.epochN.pt (a learning curve)", ""},
+       {"snapshots", "LIST",
+        "also write the model after these epochs as <out without .pt>.epochN.pt (a learning curve)", ""},
        {"log", "FILE", "training log CSV", "<out>.log.csv"},
        {"distributed", "", "one process of a data-parallel run, as the environment describes it (above)", ""},
        {"distributed-timeout", "S", "a distributed run fails when a process is silent this long (s)", "300"},
@@ -177,7 +179,8 @@ ml::ModelConfig modelConfigFrom(const CommandLine& cl, const ml::TrainingSet& se
   if (config.context != "knn" && config.context != "global") {
     throw UsageError("--context: expected knn or global, got \"" + config.context + "\"");
   }
-  config.sceneNetworkPoints = config.objectNetworkPoints = static_cast<int>(cl.integer("network-points", 256, 8, 65536));
+  config.sceneNetworkPoints = config.objectNetworkPoints =
+      static_cast<int>(cl.integer("network-points", 256, 8, 65536));
   config.robustnessFeatureCap = cl.real("robustness-feature", 0.0, 0.0, 1e12);
   config.k = static_cast<int>(cl.integer("k", 16, 1, 1024));
   config.queryPoints = static_cast<int>(cl.integer("query-points", 64, 1, 65536));
@@ -221,9 +224,8 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
   metadata.datasetManifestHash = data.identity;
   metadata.excludedScene = excluded;
   metadata.objectName = data.objectName;
-  ml::DiffusionModel model = options.resumeFrom.empty()
-                                 ? ml::DiffusionModel(modelConfigFrom(cl, set, options.seed))
-                                 : ml::DiffusionModel::fromCheckpoint(options.resumeFrom);
+  ml::DiffusionModel model = options.resumeFrom.empty() ? ml::DiffusionModel(modelConfigFrom(cl, set, options.seed))
+                                                        : ml::DiffusionModel::fromCheckpoint(options.resumeFrom);
   if (!options.resumeFrom.empty()) releaseInput(options.resumeFrom);  // resuming into its own checkpoint is the rule
   applyDevice(model, cl);
   std::vector<ml::EpochLog> log;
@@ -262,8 +264,8 @@ int train(const std::vector<std::string>& args, std::ostream& out, std::ostream&
   }
   writeFileAtomically(logPath, csvLog(log));
   model.save(outPath);
-  err << "train: final loss " << log.back().loss << " after " << options.epochs << " epochs ("
-      << secondsSince(start) << " s); wrote " << outPath << ", " << logPath << " and " << options.checkpointPath << "\n";
+  err << "train: final loss " << log.back().loss << " after " << options.epochs << " epochs (" << secondsSince(start)
+      << " s); wrote " << outPath << ", " << logPath << " and " << options.checkpointPath << "\n";
   return kSuccess;
 }
 
@@ -271,10 +273,12 @@ namespace {
 
 // settling's options, declared once
 const OptionTable<SettleOptions>& settleTable() {
-  static const auto table = OptionTable<SettleOptions>()
-      .real("settle-max", "M", "largest settling shift (m); farther candidates stay as sampled", &SettleOptions::maxShift, 0.0, 1e3)
-      .real("settle-tilt", "DEG", "level a candidate tilted by at most DEG onto its face (0 = never)",
-            &SettleOptions::maxTiltDegrees, 0.0, 90.0);
+  static const auto table =
+      OptionTable<SettleOptions>()
+          .real("settle-max", "M", "largest settling shift (m); farther candidates stay as sampled",
+                &SettleOptions::maxShift, 0.0, 1e3)
+          .real("settle-tilt", "DEG", "level a candidate tilted by at most DEG onto its face (0 = never)",
+                &SettleOptions::maxTiltDegrees, 0.0, 90.0);
   return table;
 }
 
@@ -307,9 +311,12 @@ std::vector<OptionSpec> samplerRows(const std::string& defaultPreset) {
   std::string presets;
   for (const auto& p : ml::SamplerConfig::presetNames()) presets += (presets.empty() ? "" : "|") + p;
   std::vector<OptionSpec> rows{
-      {"preset", presets, "the sampler's settings: poise (the best measured) or paper (the paper's method)", defaultPreset},
-      {"config", "FILE", "sampler settings from a JSON file (a \"sampler\" object as every report writes it, or one of "
-                         "its own); over the preset", ""},
+      {"preset", presets, "the sampler's settings: poise (the best measured) or paper (the paper's method)",
+       defaultPreset},
+      {"config", "FILE",
+       "sampler settings from a JSON file (a \"sampler\" object as every report writes it, or one of "
+       "its own); over the preset",
+       ""},
       {"set", "KEY=VALUE", "one sampler setting (repeatable; the keys below); over the preset and --config", "", true}};
   for (const auto& f : ml::samplerFields()) rows.back().completions.push_back(f.key + "=");
   for (const auto& f : ml::samplerFields()) {
@@ -327,7 +334,8 @@ std::string samplerEpilogue(const std::string& defaultPreset) {
   std::string group;
   for (const auto& f : ml::samplerFields()) {
     if (f.group != group) s << "  " << (group = f.group) << ":\n";
-    const double first = defaultPreset == "paper" ? f.paper : f.poise, other = defaultPreset == "paper" ? f.poise : f.paper;
+    const double first = defaultPreset == "paper" ? f.paper : f.poise,
+                 other = defaultPreset == "paper" ? f.poise : f.paper;
     std::string value = fieldText(f, first) + (first != other ? " [" + fieldText(f, other) + "]" : "");
     std::string left = "    " + f.key;
     left.resize(std::max<std::size_t>(left.size() + 2, 26), ' ');
@@ -413,8 +421,8 @@ ml::SamplerConfig samplerConfigFrom(const CommandLine& cl, const std::string& de
     // a report: its "sampler" object
     if (j.is_object() && !j.contains("format") && j.contains("sampler")) j = j["sampler"];
     if (j.is_object() && j.contains("preset") && cl.value("preset") && j["preset"] != presetName) {
-      throw UsageError("--config " + *file + ": its preset is " + j["preset"].dump() + ", --preset says \"" + presetName +
-                       "\"; give one of them");
+      throw UsageError("--config " + *file + ": its preset is " + j["preset"].dump() + ", --preset says \"" +
+                       presetName + "\"; give one of them");
     }
     try {
       c = samplerFromJson(j, c, "");
@@ -425,7 +433,8 @@ ml::SamplerConfig samplerConfigFrom(const CommandLine& cl, const std::string& de
   std::map<std::string, std::string> given;
   for (const auto& item : cl.values("set")) {
     const auto eq = item.find('=');
-    if (eq == std::string::npos || eq == 0) throw UsageError("--set " + item + ": expected KEY=VALUE, e.g. --set contact_step=0.5");
+    if (eq == std::string::npos || eq == 0)
+      throw UsageError("--set " + item + ": expected KEY=VALUE, e.g. --set contact_step=0.5");
     const std::string key = item.substr(0, eq);
     if (given.count(key)) throw UsageError("--set " + key + ": given twice; give it once");
     given[key] = item.substr(eq + 1);
@@ -433,7 +442,8 @@ ml::SamplerConfig samplerConfigFrom(const CommandLine& cl, const std::string& de
   for (const auto& f : ml::samplerFields()) {
     if (!f.option || !cl.value(optionName(f.key))) continue;
     if (given.count(f.key)) {
-      throw UsageError("--" + optionName(f.key) + " and --set " + f.key + "=" + given[f.key] + ": the same setting twice; give one");
+      throw UsageError("--" + optionName(f.key) + " and --set " + f.key + "=" + given[f.key] +
+                       ": the same setting twice; give one");
     }
     given[f.key] = *cl.value(optionName(f.key));
   }
@@ -467,10 +477,18 @@ Json samplerJson(const ml::SamplerConfig& c) {
   for (const auto& f : ml::samplerFields()) {
     const double v = c.value(f.key);
     switch (f.kind) {
-      case ml::SamplerFieldKind::Real: j[f.key] = number(v); break;
-      case ml::SamplerFieldKind::Integer: j[f.key] = static_cast<long long>(v); break;
-      case ml::SamplerFieldKind::Flag: j[f.key] = v != 0; break;
-      case ml::SamplerFieldKind::Choice: j[f.key] = f.choices[static_cast<std::size_t>(v)]; break;
+      case ml::SamplerFieldKind::Real:
+        j[f.key] = number(v);
+        break;
+      case ml::SamplerFieldKind::Integer:
+        j[f.key] = static_cast<long long>(v);
+        break;
+      case ml::SamplerFieldKind::Flag:
+        j[f.key] = v != 0;
+        break;
+      case ml::SamplerFieldKind::Choice:
+        j[f.key] = f.choices[static_cast<std::size_t>(v)];
+        break;
     }
   }
   return j;
@@ -479,7 +497,8 @@ Json samplerJson(const ml::SamplerConfig& c) {
 // the batch options `sample`, `evaluate` and `reproduce` share: --count, --threads and the sampler's settings
 ml::SampleOptions batchOptions(const CommandLine& cl, const std::string& defaultPreset) {
   ml::SampleOptions so(samplerConfigFrom(cl, defaultPreset));
-  so.count = static_cast<int>(cl.limited("count", 10, 1, inputLimits().candidates, raisedInputLimits().candidates, "candidates"));
+  so.count = static_cast<int>(
+      cl.limited("count", 10, 1, inputLimits().candidates, raisedInputLimits().candidates, "candidates"));
   so.threads = static_cast<int>(cl.integer("threads", 2, 1, 256));
   return so;
 }
@@ -527,7 +546,8 @@ ModelRun loadModelRun(const CommandLine& cl, const std::string& sceneFile, const
   // a model places the object it was trained with; another one's placements mean nothing
   const std::string mismatch = ml::objectMismatch(model.metadata(), object.scene.bodies.front().name);
   if (!mismatch.empty()) {
-    err << command << ": warning: " << modelFile << " " << mismatch << " (--object " << model.metadata().objectName << ")\n";
+    err << command << ": warning: " << modelFile << " " << mismatch << " (--object " << model.metadata().objectName
+        << ")\n";
   }
   return {scene.scene, ObjectSpec{object.scene.bodies.front(), object.scene.baseDirectory}, std::move(model),
           po.validity(ValidityOptions{}.robustnessPoints, threads)};
@@ -549,7 +569,9 @@ Json candidatesJson(const ml::Proposal& proposal) {
     if (c.settle) {
       const SettleResult& s = *c.settle;
       entry["sampled_pose"] = poseJson(c.sampled, false);
-      entry["settle"] = {{"settled", s.settled}, {"shift_m", s.shift}, {"levelled_deg", s.levelledDegrees},
+      entry["settle"] = {{"settled", s.settled},
+                         {"shift_m", s.shift},
+                         {"levelled_deg", s.levelledDegrees},
                          {"resting_on", s.settled ? Json(s.restingOn) : Json(nullptr)}};
     }
     const Json report = validityJson(c.report);  // items() refers to it: it must outlive the loop
@@ -564,18 +586,21 @@ namespace {
 // serve's "sample": the model cached by file; the clouds and field are the server's placement problem's
 Json serveSample(const Json& r, const PlacementProblem& problem, const PlannerOptions& po) {
   // the request's own fields, "preset", a "sampler" object and every sampler setting's key (samplerFields)
-  std::vector<std::string> fields{"id", "command", "scene", "object", "model", "count", "seed", "threads",
-                                  "settle", "robustness_points", "preset", "sampler"};
+  std::vector<std::string> fields{"id",     "command", "scene",   "object", "model",
+                                  "count",  "seed",    "threads", "settle", "robustness_points",
+                                  "preset", "sampler"};
   for (const auto& f : ml::samplerFields()) fields.push_back(f.key);
   if (r.contains("sampler_steps")) {
-    throw std::invalid_argument("sampler_steps: no longer a field; the poise preset (the sampler's steps) is the default, "
-                                "\"preset\": \"paper\" the paper's method");
+    throw std::invalid_argument(
+        "sampler_steps: no longer a field; the poise preset (the sampler's steps) is the default, "
+        "\"preset\": \"paper\" the paper's method");
   }
   requestFields(r, fields);
   const auto integer = [&r](const char* key, long long fallback, long long lo, long long hi) {
     return requestInteger(r, key, fallback, lo, hi);
   };
-  if (!r.contains("model") || !r["model"].is_string()) throw std::invalid_argument("model: expected the model file's path");
+  if (!r.contains("model") || !r["model"].is_string())
+    throw std::invalid_argument("model: expected the model file's path");
   const std::string modelFile = resolveDataFile(r["model"].get<std::string>(), DataKind::Model);
   static std::map<std::string, std::unique_ptr<ml::DiffusionModel>> models;
   const std::string key = fileSignature(modelFile);
@@ -612,16 +637,23 @@ Json serveSample(const Json& r, const PlacementProblem& problem, const PlannerOp
   static_cast<ml::SamplerConfig&>(so) = config;
   so.seed = static_cast<std::uint64_t>(integer("seed", 0, 0, (1LL << 53)));
   so.threads = static_cast<int>(integer("threads", 2, 1, 256));
-  if (r.contains("settle") && !r["settle"].is_boolean()) throw std::invalid_argument("settle: expected true or false, got " + r["settle"].dump());
-  const std::optional<SettleOptions> settle = r.value("settle", false) ? std::optional<SettleOptions>(SettleOptions{}) : std::nullopt;
-  const ValidityOptions vo = po.validity(static_cast<std::size_t>(integer("robustness_points", 1024, 0, 65536)), so.threads);
+  if (r.contains("settle") && !r["settle"].is_boolean())
+    throw std::invalid_argument("settle: expected true or false, got " + r["settle"].dump());
+  const std::optional<SettleOptions> settle =
+      r.value("settle", false) ? std::optional<SettleOptions>(SettleOptions{}) : std::nullopt;
+  const ValidityOptions vo =
+      po.validity(static_cast<std::size_t>(integer("robustness_points", 1024, 0, 65536)), so.threads);
   ml::ProposalOptions options;
   options.sampling = so;
   options.settle = settle;
   options.validity = vo;
   const ml::Proposal p = ml::proposePlacements(problem, model, options);
-  return {{"seed", so.seed}, {"sampler", samplerJson(so)}, {"candidates", candidatesJson(p)}, {"best", p.best < 0 ? Json(nullptr) : Json(p.best)},
-          {"valid_count", p.validCount}, {"sampling_s", p.timing.total}};
+  return {{"seed", so.seed},
+          {"sampler", samplerJson(so)},
+          {"candidates", candidatesJson(p)},
+          {"best", p.best < 0 ? Json(nullptr) : Json(p.best)},
+          {"valid_count", p.validCount},
+          {"sampling_s", p.timing.total}};
 }
 
 const bool kServeSample = (extensions()["sample"] = serveSample, true);
@@ -643,21 +675,22 @@ CommandLine sampleCommandLine() {
       "levelled onto its nearest face if tilted by at most --settle-tilt, before it is validated. The same\n"
       "seed gives the same candidates. --simulate adds to each candidate MuJoCo's verdict (`simulate`).\n"
       "Exit 0 when at least one candidate is valid, 1 when none is.",
-      withPyramid(joined({{{"object", "FILE", "object file (\"format\": \"poise-object\") or a shipped object's name", "cube"},
-                   {"model", "FILE", "model file from `poise --no-gui train`, or a shipped model's name (e.g. all)", ""},
-                   {"count", "K", "candidates", "10"}},
-                  samplerRows(),
-                  {{"scene-points", "N", "scene cloud (robustness field) points", "1024"},
-                   {"object-points", "N", "object cloud points", "1024"},
-                   {"cloud-seed", "S", "seed of both clouds", "0"},
-                   {"seed", "S", "sampling seed", "0"},
-                   {"threads", "T", "CPU threads", "2"},
-                   {"device", "cpu|cuda", "where the network runs", "cpu"},
-                   {"trace", "FILE", "write the full denoising trace as JSON", ""},
-                   {"settle", "", "beyond the paper: move each candidate along gravity to rest in contact", ""}},
-                  settleRows(),
-                  {{"out", "FILE", "output JSON (written atomically)", ""}},
-                  simulateOptions()})),
+      withPyramid(joined(
+          {{{"object", "FILE", "object file (\"format\": \"poise-object\") or a shipped object's name", "cube"},
+            {"model", "FILE", "model file from `poise --no-gui train`, or a shipped model's name (e.g. all)", ""},
+            {"count", "K", "candidates", "10"}},
+           samplerRows(),
+           {{"scene-points", "N", "scene cloud (robustness field) points", "1024"},
+            {"object-points", "N", "object cloud points", "1024"},
+            {"cloud-seed", "S", "seed of both clouds", "0"},
+            {"seed", "S", "sampling seed", "0"},
+            {"threads", "T", "CPU threads", "2"},
+            {"device", "cpu|cuda", "where the network runs", "cpu"},
+            {"trace", "FILE", "write the full denoising trace as JSON", ""},
+            {"settle", "", "beyond the paper: move each candidate along gravity to rest in contact", ""}},
+           settleRows(),
+           {{"out", "FILE", "output JSON (written atomically)", ""}},
+           simulateOptions()})),
       1, 1, samplerEpilogue());
 }
 
@@ -712,8 +745,10 @@ ml::SampleOptions sampleOptionsFrom(const CommandLine& cl) {
 // `sample`'s clouds and the robustness field's engine and pyramid
 PlannerOptions sampleCloudOptions(const CommandLine& cl) {
   PlannerOptions po;
-  po.scenePoints = cl.limited("scene-points", 1024, 2, inputLimits().networkPoints, raisedInputLimits().networkPoints, "points");
-  po.objectPoints = cl.limited("object-points", 1024, 2, inputLimits().networkPoints, raisedInputLimits().networkPoints, "points");
+  po.scenePoints =
+      cl.limited("scene-points", 1024, 2, inputLimits().networkPoints, raisedInputLimits().networkPoints, "points");
+  po.objectPoints =
+      cl.limited("object-points", 1024, 2, inputLimits().networkPoints, raisedInputLimits().networkPoints, "points");
   po.cloudSeed = seedOption(cl, "cloud-seed");
   po.pyramid = pyramidFrom(cl);
   po.engine = cl.valueOr("engine", "lp");
@@ -731,8 +766,9 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
   const std::string tracePath = cl.valueOr("trace", "");
   cl.checkOutput("trace");
   if (!tracePath.empty() && std::filesystem::weakly_canonical(std::filesystem::absolute(tracePath)) ==
-                                    std::filesystem::weakly_canonical(std::filesystem::absolute(outPath))) {
-    throw UsageError("--trace " + tracePath + ": is also the --out file; one would overwrite the other. Choose another path.");
+                                std::filesystem::weakly_canonical(std::filesystem::absolute(outPath))) {
+    throw UsageError("--trace " + tracePath +
+                     ": is also the --out file; one would overwrite the other. Choose another path.");
   }
   const ml::SampleOptions so = sampleOptionsFrom(cl);
   const PlannerOptions po = sampleCloudOptions(cl);
@@ -760,7 +796,8 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
   const auto tSimulate = Clock::now();
   if (simulation) {
     for (auto& c : candidates) {
-      c["simulation"] = simulatePlacement(run.scene, run.object.body, run.object.baseDirectory, poseFromJson(c["pose"]), *simulation);
+      c["simulation"] =
+          simulatePlacement(run.scene, run.object.body, run.object.baseDirectory, poseFromJson(c["pose"]), *simulation);
     }
   }
   const double simulateSeconds = secondsSince(tSimulate);
@@ -777,14 +814,16 @@ int sample(const std::vector<std::string>& args, std::ostream& out, std::ostream
   j["candidates"] = candidates;
   j["best"] = best < 0 ? Json(nullptr) : Json(best);
   j["valid_count"] = validCount;
-  j["timing"] = {{"robustness_field_s", fieldSeconds},   {"sampling_s", timing.total},
-                 {"observation_s", timing.observation},  {"network_s", timing.network},
-                 {"guidance_s", timing.guidance},        {"settle_s", settleSeconds},
-                 {"validity_s", validitySeconds},        {"per_batch_s", timing.total + settleSeconds + validitySeconds}};
+  j["timing"] = {
+      {"robustness_field_s", fieldSeconds},  {"sampling_s", timing.total},
+      {"observation_s", timing.observation}, {"network_s", timing.network},
+      {"guidance_s", timing.guidance},       {"settle_s", settleSeconds},
+      {"validity_s", validitySeconds},       {"per_batch_s", timing.total + settleSeconds + validitySeconds}};
   if (simulation) j["timing"]["simulation_s"] = simulateSeconds;
   out << j.dump(2) << "\n";
   err << "sample: " << validCount << " of " << proposal.candidates.size() << " candidates valid; "
-      << static_cast<int>(std::lround((timing.total + settleSeconds + validitySeconds) * 1000)) << " ms for the batch incl. validity; ";
+      << static_cast<int>(std::lround((timing.total + settleSeconds + validitySeconds) * 1000))
+      << " ms for the batch incl. validity; ";
   // a failure keeps whatever --out and --trace held: the candidates go to stdout only
   if (validCount == 0) {
     err << "none valid: the candidates are on stdout, " << outPath
@@ -815,17 +854,18 @@ CommandLine evaluateCommandLine() {
       "valid over penetration-free (V/PF), the median of the candidates' min/median robustness after\n"
       "placing (valid ones) and the time per batch including validity, for both settings, as JSON.\n"
       "--settle adds the same figures for the same candidates settled along gravity (`sample --settle`).",
-      withPyramid(joined({{{"object", "FILE", "object file (\"format\": \"poise-object\") or a shipped object's name", "cube"},
-                   {"model", "FILE", "model file from `poise --no-gui train`, or a shipped model's name (e.g. all)", ""},
-                   {"variations", "N", "seeded variations of the scene", "10"},
-                   {"count", "K", "candidates per variation", "10"}},
-                  samplerRows(),
-                  {{"settle", "", "beyond the paper: also score the candidates settled along gravity", ""}},
-                  settleRows(),
-                  {{"seed", "S", "seed of the variations and the sampling", "0"},
-                   {"threads", "T", "CPU threads", "2"},
-                   {"device", "cpu|cuda", "where the network runs", "cpu"},
-                   {"out", "FILE", "output JSON (written atomically)", ""}}})),
+      withPyramid(joined(
+          {{{"object", "FILE", "object file (\"format\": \"poise-object\") or a shipped object's name", "cube"},
+            {"model", "FILE", "model file from `poise --no-gui train`, or a shipped model's name (e.g. all)", ""},
+            {"variations", "N", "seeded variations of the scene", "10"},
+            {"count", "K", "candidates per variation", "10"}},
+           samplerRows(),
+           {{"settle", "", "beyond the paper: also score the candidates settled along gravity", ""}},
+           settleRows(),
+           {{"seed", "S", "seed of the variations and the sampling", "0"},
+            {"threads", "T", "CPU threads", "2"},
+            {"device", "cpu|cuda", "where the network runs", "cpu"},
+            {"out", "FILE", "output JSON (written atomically)", ""}}})),
       1, 1, samplerEpilogue());
 }
 
@@ -866,7 +906,8 @@ Json tallyJson(const Tally& t, double gamma) {
   j["valid"] = t.valid;
   j["penetration_free"] = t.penetrationFree;
   j["validity_rate"] = static_cast<double>(t.valid) / std::max(1, t.candidates);
-  j["valid_over_penetration_free"] = t.penetrationFree ? Json(static_cast<double>(t.valid) / t.penetrationFree) : Json(nullptr);
+  j["valid_over_penetration_free"] =
+      t.penetrationFree ? Json(static_cast<double>(t.valid) / t.penetrationFree) : Json(nullptr);
   j["median_min_robustness_N"] = number(upperMedian(t.minR));
   j["median_median_robustness_N"] = number(upperMedian(t.medianR));
   j["median_batch_s"] = upperMedian(t.seconds);
@@ -924,7 +965,9 @@ int evaluate(const std::vector<std::string>& args, std::ostream& out, std::ostre
   out << j.dump(2) << "\n";
   err << "evaluate: validity " << guided.valid << "/" << guided.candidates << " with guidance, " << unguided.valid
       << "/" << unguided.candidates << " without";
-  if (settle) err << "; settled " << guidedSettled.valid << "/" << guidedSettled.candidates << " and " << unguidedSettled.valid << "/" << unguidedSettled.candidates;
+  if (settle)
+    err << "; settled " << guidedSettled.valid << "/" << guidedSettled.candidates << " and " << unguidedSettled.valid
+        << "/" << unguidedSettled.candidates;
   err << "; wrote " << outPath << "\n";
   return kSuccess;
 }
@@ -948,13 +991,25 @@ int modelInfo(const std::vector<std::string>& args, std::ostream& out, std::ostr
   j["format_version"] = ml::kModelFormatVersion;
   j["weights_verified"] = true;
   j["parameters"] = model.parameterCount();
-  j["config"] = {{"denoiser", c.denoiser}, {"time_steps", c.timeSteps}, {"scene_network_points", c.sceneNetworkPoints},
-                 {"object_network_points", c.objectNetworkPoints}, {"context", c.context}, {"k", c.k},
-                 {"query_points", c.queryPoints}, {"max_context", c.maxContext}, {"latent", c.latent},
-                 {"width", c.width}, {"time_embedding", c.timeEmbedding}, {"position_scale", number(c.positionScale)},
-                 {"robustness_feature_cap", number(c.robustnessFeatureCap)}, {"seed", c.seed}};
-  j["metadata"] = {{"dataset_manifest_hash", md.datasetManifestHash}, {"excluded_scene", md.excludedScene},
-                   {"git_revision", md.gitRevision}, {"training_seed", md.trainingSeed}, {"epochs", md.epochs},
+  j["config"] = {{"denoiser", c.denoiser},
+                 {"time_steps", c.timeSteps},
+                 {"scene_network_points", c.sceneNetworkPoints},
+                 {"object_network_points", c.objectNetworkPoints},
+                 {"context", c.context},
+                 {"k", c.k},
+                 {"query_points", c.queryPoints},
+                 {"max_context", c.maxContext},
+                 {"latent", c.latent},
+                 {"width", c.width},
+                 {"time_embedding", c.timeEmbedding},
+                 {"position_scale", number(c.positionScale)},
+                 {"robustness_feature_cap", number(c.robustnessFeatureCap)},
+                 {"seed", c.seed}};
+  j["metadata"] = {{"dataset_manifest_hash", md.datasetManifestHash},
+                   {"excluded_scene", md.excludedScene},
+                   {"git_revision", md.gitRevision},
+                   {"training_seed", md.trainingSeed},
+                   {"epochs", md.epochs},
                    {"final_loss", number(md.finalLoss)}};
   if (!md.objectName.empty()) j["metadata"]["object"] = md.objectName;
   out << j.dump(2) << "\n";
@@ -962,11 +1017,12 @@ int modelInfo(const std::vector<std::string>& args, std::ostream& out, std::ostr
 }
 
 int modelUpgrade(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  CommandLine cl("model upgrade <model.pt> --out <new.pt>",
-                 "Rewrites a model file of an earlier format (version 2: no weights checksum) in the current one, with\n"
-                 "the same configuration, metadata and weights; a current file is rewritten unchanged. --out may\n"
-                 "equal the input (the file is replaced atomically).",
-                 {{"out", "FILE", "the converted model file (written atomically)", ""}}, 1, 1);
+  CommandLine cl(
+      "model upgrade <model.pt> --out <new.pt>",
+      "Rewrites a model file of an earlier format (version 2: no weights checksum) in the current one, with\n"
+      "the same configuration, metadata and weights; a current file is rewritten unchanged. --out may\n"
+      "equal the input (the file is replaced atomically).",
+      {{"out", "FILE", "the converted model file (written atomically)", ""}}, 1, 1);
   if (cl.helpPrinted(args, out)) return kSuccess;
   const std::string file = cl.positional()[0];
   // replacing the input in place is this command's purpose (atomically: the old file stays if anything fails)

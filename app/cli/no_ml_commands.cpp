@@ -20,8 +20,14 @@ int unavailable(const char* command, std::ostream& err) {
 int train(const std::vector<std::string>&, std::ostream&, std::ostream& err) { return unavailable("train", err); }
 int sample(const std::vector<std::string>&, std::ostream&, std::ostream& err) { return unavailable("sample", err); }
 int evaluate(const std::vector<std::string>&, std::ostream&, std::ostream& err) { return unavailable("evaluate", err); }
-int reproduce(const std::vector<std::string>&, std::ostream&, std::ostream& err) { return unavailable("reproduce", err); }
-int modelInfo(const std::vector<std::string>&, std::ostream&, std::ostream& err) { return unavailable("model info", err); }
-int modelUpgrade(const std::vector<std::string>&, std::ostream&, std::ostream& err) { return unavailable("model upgrade", err); }
+int reproduce(const std::vector<std::string>&, std::ostream&, std::ostream& err) {
+  return unavailable("reproduce", err);
+}
+int modelInfo(const std::vector<std::string>&, std::ostream&, std::ostream& err) {
+  return unavailable("model info", err);
+}
+int modelUpgrade(const std::vector<std::string>&, std::ostream&, std::ostream& err) {
+  return unavailable("model upgrade", err);
+}
 
 }  // namespace poise::cli

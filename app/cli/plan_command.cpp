@@ -1,19 +1,19 @@
 // plan: one placement by the expert planner
+#include <chrono>
 #include <limits>
 #include <optional>
-#include <chrono>
 
 #include "cli/cli.h"
 #include "cli/command_line.h"
 #include "cli/commands.h"
-#include "cli/terminal_progress.h"
 #include "cli/json_output.h"
 #include "cli/loading.h"
 #include "cli/planner_options.h"
 #include "cli/sim_options.h"
 #include "cli/statics_options.h"
-#include "poise/limits.h"
+#include "cli/terminal_progress.h"
 #include "poise/file_io.h"
+#include "poise/limits.h"
 #include "poise/planner.h"
 
 namespace poise::cli {
@@ -33,12 +33,17 @@ std::vector<OptionSpec> plannerOptions(std::vector<OptionSpec> options) {
 PlannerOptions plannerOptionsFrom(const CommandLine& cl) {
   PlannerOptions o;
   const std::string variant = cl.valueOr("variant", "robust");
-  if (variant == "robust") o.variant = PlannerOptions::Variant::Robust;
-  else if (variant == "uniform") o.variant = PlannerOptions::Variant::Uniform;
-  else throw UsageError("--variant: expected robust or uniform, got \"" + variant + "\"");
+  if (variant == "robust")
+    o.variant = PlannerOptions::Variant::Robust;
+  else if (variant == "uniform")
+    o.variant = PlannerOptions::Variant::Uniform;
+  else
+    throw UsageError("--variant: expected robust or uniform, got \"" + variant + "\"");
   o.maxIterations = static_cast<int>(cl.integer("max-iterations", 500, 1, 1000000));
-  o.scenePoints = cl.limited("scene-points", 1024, 2, inputLimits().networkPoints, raisedInputLimits().networkPoints, "points");
-  o.objectPoints = cl.limited("object-points", 1024, 2, inputLimits().networkPoints, raisedInputLimits().networkPoints, "points");
+  o.scenePoints =
+      cl.limited("scene-points", 1024, 2, inputLimits().networkPoints, raisedInputLimits().networkPoints, "points");
+  o.objectPoints =
+      cl.limited("object-points", 1024, 2, inputLimits().networkPoints, raisedInputLimits().networkPoints, "points");
   o.cloudSeed = cl.seed("cloud-seed", 0);
   o.pyramid = pyramidFrom(cl);
   o.engine = cl.valueOr("engine", "lp");

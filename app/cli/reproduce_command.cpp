@@ -42,19 +42,31 @@ struct PaperStat {
 };
 struct PaperRow {
   const char* scene;
-  double validity[2][4];  // [guidance-free, rob.-guided][Valid ALL, Valid US, V/PF ALL, V/PF US], percent
+  double validity[2][4];          // [guidance-free, rob.-guided][Valid ALL, Valid US, V/PF ALL, V/PF US], percent
   PaperStat minR[3], medianR[3];  // planner, no guidance, guided (N)
   PaperStat time[2];              // planner, guided (s per placement)
 };
 const PaperRow kPaper[] = {
-    {"cantilever", {{75, 47, 84, 53}, {89, 84, 99, 94}}, {{1.81, 0.96}, {1.55, 1.11}, {3.05, 0.76}},
-     {{11.61, 0.81}, {10.47, 2.36}, {12.41, 0.90}}, {{0.59, 0.42}, {0.32, 0.09}}},
-    {"table", {{66, 34, 80, 48}, {56, 32, 86, 50}}, {{1.60, 0.68}, {1.27, 0.68}, {2.45, 0.11}},
-     {{5.96, 0.71}, {5.45, 1.03}, {6.89, 0.12}}, {{0.26, 0.17}, {0.42, 0.24}}},
-    {"shelf", {{78, 92, 86, 99}, {71, 85, 99, 100}}, {{2.94, 1.17}, {2.97, 1.09}, {3.71, 0.22}},
-     {{9.67, 0.51}, {9.77, 0.23}, {9.78, 0.05}}, {{0.26, 0.09}, {0.27, 0.08}}},
-    {"balance", {{77, 85, 85, 91}, {72, 94, 99, 100}}, {{3.28, 0.96}, {2.56, 1.09}, {3.81, 0.32}},
-     {{9.15, 0.82}, {8.33, 1.35}, {9.63, 0.21}}, {{0.76, 0.45}, {0.28, 0.08}}},
+    {"cantilever",
+     {{75, 47, 84, 53}, {89, 84, 99, 94}},
+     {{1.81, 0.96}, {1.55, 1.11}, {3.05, 0.76}},
+     {{11.61, 0.81}, {10.47, 2.36}, {12.41, 0.90}},
+     {{0.59, 0.42}, {0.32, 0.09}}},
+    {"table",
+     {{66, 34, 80, 48}, {56, 32, 86, 50}},
+     {{1.60, 0.68}, {1.27, 0.68}, {2.45, 0.11}},
+     {{5.96, 0.71}, {5.45, 1.03}, {6.89, 0.12}},
+     {{0.26, 0.17}, {0.42, 0.24}}},
+    {"shelf",
+     {{78, 92, 86, 99}, {71, 85, 99, 100}},
+     {{2.94, 1.17}, {2.97, 1.09}, {3.71, 0.22}},
+     {{9.67, 0.51}, {9.77, 0.23}, {9.78, 0.05}},
+     {{0.26, 0.09}, {0.27, 0.08}}},
+    {"balance",
+     {{77, 85, 85, 91}, {72, 94, 99, 100}},
+     {{3.28, 0.96}, {2.56, 1.09}, {3.81, 0.32}},
+     {{9.15, 0.82}, {8.33, 1.35}, {9.63, 0.21}},
+     {{0.76, 0.45}, {0.28, 0.08}}},
 };
 // the paper's "Average" rows as printed
 const double kPaperValidityAverage[2][4] = {{74, 65, 84, 73}, {72, 74, 96, 86}};
@@ -104,11 +116,16 @@ std::string meanStdText(const ml::MeanStd& m, int digits, int variations) {
 std::string paperStatText(const PaperStat& p) { return fixed(p.mean, 2) + " ± " + fixed(p.std, 2); }
 
 Json ratesJson(const ml::Rates& r) {
-  return {{"candidates", r.candidates}, {"valid", r.valid}, {"penetration_free", r.penetrationFree},
-          {"validity_rate", number(r.validity())}, {"valid_over_penetration_free", number(r.validOverPenetrationFree())}};
+  return {{"candidates", r.candidates},
+          {"valid", r.valid},
+          {"penetration_free", r.penetrationFree},
+          {"validity_rate", number(r.validity())},
+          {"valid_over_penetration_free", number(r.validOverPenetrationFree())}};
 }
 
-Json meanStdJson(const ml::MeanStd& m) { return {{"mean", number(m.mean)}, {"std", number(m.std)}, {"variations", m.n}}; }
+Json meanStdJson(const ml::MeanStd& m) {
+  return {{"mean", number(m.mean)}, {"std", number(m.std)}, {"variations", m.n}};
+}
 Json paperStatJson(const PaperStat& p) { return {{"mean", p.mean}, {"std", p.std}}; }
 
 double average(const std::vector<double>& v) {
@@ -157,8 +174,10 @@ std::string utcNow() {
 // 0.01 -> "1 cm", 0.005 -> "5 mm"
 std::string lengthText(double m) {
   std::ostringstream s;
-  if (m >= 0.01) s << m * 100 << " cm";
-  else s << m * 1000 << " mm";
+  if (m >= 0.01)
+    s << m * 100 << " cm";
+  else
+    s << m * 1000 << " mm";
   return s.str();
 }
 
@@ -178,9 +197,10 @@ Json batchJson(const ml::BatchResult& b) {
     mins.push_back(number(c.minRobustness));
     medians.push_back(number(c.medianRobustness));
   }
-  Json j = {{"candidates", b.candidates.size()}, {"valid", b.valid()}, {"penetration_free", b.penetrationFree()},
-            {"sample_s", b.sampleSeconds}, {"settle_s", b.settleSeconds}, {"validity_s", b.validitySeconds},
-            {"robustness_s", b.robustnessSeconds}};
+  Json j = {
+      {"candidates", b.candidates.size()},  {"valid", b.valid()},          {"penetration_free", b.penetrationFree()},
+      {"sample_s", b.sampleSeconds},        {"settle_s", b.settleSeconds}, {"validity_s", b.validitySeconds},
+      {"robustness_s", b.robustnessSeconds}};
   if (!mins.empty()) {
     j["min_robustness_N"] = mins;
     j["median_robustness_N"] = medians;
@@ -211,7 +231,9 @@ Json evaluationsJson(const ml::ReproductionRun& run, bool settled) {
         if (!v.plans.empty()) {
           Json plans = Json::array();
           for (const auto& p : v.plans) {
-            Json pj = {{"seed", p.seed}, {"success", p.result.success}, {"pose", poseJson(p.result.X_WO)},
+            Json pj = {{"seed", p.seed},
+                       {"success", p.result.success},
+                       {"pose", poseJson(p.result.X_WO)},
                        {"iterations", p.result.iterations},
                        {"time_s", p.result.samplingSeconds + p.result.validationSeconds}};
             if (p.result.success) {
@@ -275,13 +297,16 @@ void ReportWriter::writeSettings() {
   j["command"] = in.command;
   Json settings;
   Json scenes = Json::array();
-  for (std::size_t s = 0; s < run.scenes.size(); ++s) scenes.push_back({{"name", run.scenes[s]}, {"file", in.sceneFiles[s]}});
+  for (std::size_t s = 0; s < run.scenes.size(); ++s)
+    scenes.push_back({{"name", run.scenes[s]}, {"file", in.sceneFiles[s]}});
   settings["scenes"] = scenes;
   settings["object"] = in.objectFile;
   Json models = Json::array();
   for (std::size_t m = 0; m < run.scenes.size(); ++m) {
-    models.push_back({{"name", run.scenes[m] + "-out"}, {"unseen_scene", run.scenes[m]},
-                      {"file", shownPath(in.modelFiles[m])}, {"sha256", sha256Of(in.modelFiles[m])}});
+    models.push_back({{"name", run.scenes[m] + "-out"},
+                      {"unseen_scene", run.scenes[m]},
+                      {"file", shownPath(in.modelFiles[m])},
+                      {"sha256", sha256Of(in.modelFiles[m])}});
   }
   settings["models"] = models;
   settings["variations"] = eo.variations;
@@ -324,8 +349,8 @@ void ReportWriter::writeHeadline(const std::vector<std::string>& charts) {
   md << "On the unseen scenes (US), with robustness guidance: **as sampled " << percent(usGuided[kAsSampled])
      << " % valid** (the paper: " << fixed(kPaperValidityAverage[1][1], 0) << " %); **settled along gravity "
      << percent(usGuided[kSettled]) << " %**. Without guidance: " << percent(usUnguided[kAsSampled])
-     << " % as sampled (the paper: " << fixed(kPaperValidityAverage[0][1], 0) << " %), " << percent(usUnguided[kSettled])
-     << " % settled.\n\n";
+     << " % as sampled (the paper: " << fixed(kPaperValidityAverage[0][1], 0) << " %), "
+     << percent(usUnguided[kSettled]) << " % settled.\n\n";
   j["headline"] = {{"unseen_valid_guided_as_sampled", number(usGuided[kAsSampled])},
                    {"unseen_valid_guided_settled", number(usGuided[kSettled])},
                    {"unseen_valid_unguided_as_sampled", number(usUnguided[kAsSampled])},
@@ -349,10 +374,13 @@ std::string beyondThePaper(const ml::GuidanceOptions& g) {
       "a contact step after each guided step moving the estimate " + percent(g.contactStep) +
           " of its gap towards the upward face below it, if within " + fixed(g.contactGate, 2) +
           " m (`--contact-step`): at the last step, whose estimate is the output, that is the vertical part of "
-          "settling done by the sampler" + (g.levelStep > 0 ? "" : ", without levelling") +
+          "settling done by the sampler" +
+          (g.levelStep > 0 ? "" : ", without levelling") +
           ", so the guided *as sampled* columns are not the paper's protocol");
-  add(g.dropGate > 0, "the contact step lowering a candidate with no support within its gate onto the first upward "
-                      "face below it, if within " + fixed(g.dropGate, 2) + " m (`--drop-gate`)");
+  add(g.dropGate > 0,
+      "the contact step lowering a candidate with no support within its gate onto the first upward "
+      "face below it, if within " +
+          fixed(g.dropGate, 2) + " m (`--drop-gate`)");
   add(g.levelStep > 0, "a level step after it turning the estimate " + percent(g.levelStep) +
                            " of the way to rest flat on the face below it, if tilted by at most " +
                            fixed(g.levelMaxDegrees, 0) + "° (`--level-step`), then onto it again");
@@ -362,7 +390,8 @@ std::string beyondThePaper(const ml::GuidanceOptions& g) {
                              "onto its support again");
   add(g.loadStep > 0, "a load step moving the estimate " + percent(g.loadStep) +
                           " of the way to put the centre of mass of what each body under it carries, with the "
-                          "object, " + fixed(g.loadMargin, 2) + " m inside that body's support (`--load-step`)");
+                          "object, " +
+                          fixed(g.loadMargin, 2) + " m inside that body's support (`--load-step`)");
   return out;
 }
 
@@ -374,22 +403,25 @@ void ReportWriter::writeHowToRead() {
      << eo.sampling.count << " placements of the cube in each of " << eo.variations
      << " seeded variations (rotation about gravity and a translation) of every scene; the variations are the "
         "same for every model and for the planner. **US** is the model's unseen scene, **ALL** all "
-     << run.scenes.size() << " scenes pooled. *Valid* = |stable ∩ penetration-free| / |all|, *V/PF* = |stable ∩ "
+     << run.scenes.size()
+     << " scenes pooled. *Valid* = |stable ∩ penetration-free| / |all|, *V/PF* = |stable ∩ "
         "penetration-free| / |penetration-free| (percent). *Guidance-free* is γ = 0, *rob.-guided* γ = "
      << eo.sampling.guidance << " every " << eo.sampling.guidanceEvery
      << (eo.sampling.guideCleanEstimate
              ? " steps counted back from the last, taken on the network's clean estimate (beyond the paper: "
                "`guide_on = estimate`"
              : " steps, taken on the sample (the paper's method")
-     << (eo.sampling.guidanceIterations > 1 ? ", " + std::to_string(eo.sampling.guidanceIterations) + " gradient steps each" : "")
+     << (eo.sampling.guidanceIterations > 1
+             ? ", " + std::to_string(eo.sampling.guidanceIterations) + " gradient steps each"
+             : "")
      << (eo.sampling.eta != 1 ? "; sampler η = " + fixed(eo.sampling.eta, 2) : "")
      << beyondThePaper(eo.sampling.guidanceOptions)
      << "), both from the same starting noise. **As sampled** is the paper's protocol: the denoised pose "
         "is judged as it is. **Settled** is what `sample --settle` gives a user: each candidate moved along "
         "gravity (at most "
      << fixed(eo.settle->maxShift, 2) << " m) to rest on the surface below and levelled if tilted by at most "
-     << fixed(eo.settle->maxTiltDegrees, 0)
-     << "°, then judged the same way. Validity uses the scenes' tolerances (" << in.tolerances
+     << fixed(eo.settle->maxTiltDegrees, 0) << "°, then judged the same way. Validity uses the scenes' tolerances ("
+     << in.tolerances
      << "); the paper does not state its own, see *Validity against tolerance*.\n\n"
         "Tables II and III: for each variation of a scene, the median over its valid placements of each "
         "placement's minimum (II) or median (III) robustness of the scene after placing (the LP, "
@@ -409,7 +441,8 @@ void ReportWriter::writeHowToRead() {
 // one Table I (validity and V/PF) for the as-sampled or the settled candidates
 Json ReportWriter::validityTable(int st, const char* title) {
   md << "## Table I — validity and V/PF, " << title << " (percent)\n\n";
-  md << "| model | free: Valid ALL | Valid US | V/PF ALL | V/PF US | guided: Valid ALL | Valid US | V/PF ALL | V/PF US |\n";
+  md << "| model | free: Valid ALL | Valid US | V/PF ALL | V/PF US | guided: Valid ALL | Valid US | V/PF ALL | V/PF US "
+        "|\n";
   md << "|---|---|---|---|---|---|---|---|---|\n";
   std::vector<double> sums[2][4];
   Json rows = Json::array();
@@ -426,11 +459,12 @@ Json ReportWriter::validityTable(int st, const char* title) {
         sums[g][k].push_back(v[k]);
       }
       rj[g == kGuided ? "with_guidance" : "without_guidance"] = {{"all", ratesJson(row.all[st][g])},
-                                                                  {"unseen", ratesJson(row.unseen[st][g])}};
+                                                                 {"unseen", ratesJson(row.unseen[st][g])}};
       if (p) {
-        rj["paper"][g == kGuided ? "with_guidance" : "without_guidance"] = {
-            {"valid_all", p->validity[g][0] / 100}, {"valid_unseen", p->validity[g][1] / 100},
-            {"vpf_all", p->validity[g][2] / 100}, {"vpf_unseen", p->validity[g][3] / 100}};
+        rj["paper"][g == kGuided ? "with_guidance" : "without_guidance"] = {{"valid_all", p->validity[g][0] / 100},
+                                                                            {"valid_unseen", p->validity[g][1] / 100},
+                                                                            {"vpf_all", p->validity[g][2] / 100},
+                                                                            {"vpf_unseen", p->validity[g][3] / 100}};
       }
     }
     md << " |\n";
@@ -455,8 +489,9 @@ void ReportWriter::writeTable1() {
   Json table1;
   table1["as_sampled"] = validityTable(kAsSampled, "as sampled (the paper's protocol)");
   table1["settled"] = validityTable(kSettled, "settled");
-  table1["paper_average"] = {{"without_guidance", std::vector<double>(kPaperValidityAverage[0], kPaperValidityAverage[0] + 4)},
-                             {"with_guidance", std::vector<double>(kPaperValidityAverage[1], kPaperValidityAverage[1] + 4)}};
+  table1["paper_average"] = {
+      {"without_guidance", std::vector<double>(kPaperValidityAverage[0], kPaperValidityAverage[0] + 4)},
+      {"with_guidance", std::vector<double>(kPaperValidityAverage[1], kPaperValidityAverage[1] + 4)}};
   j["table_1"] = table1;
 }
 
@@ -494,18 +529,20 @@ void ReportWriter::writeToleranceSweep() {
     md << "| " << label << " |";
     ml::Rates pooled[2];
     for (const auto& row : t.validity) {
-      md << " " << percent(unseenRates(row, kUnguided).validity()) << " / " << percent(unseenRates(row, kGuided).validity())
-         << " |";
+      md << " " << percent(unseenRates(row, kUnguided).validity()) << " / "
+         << percent(unseenRates(row, kGuided).validity()) << " |";
       for (int g = 0; g < 2; ++g) pooled[g] += allRates(row, g);
     }
     md << " " << percent(pooled[kUnguided].validity()) << " / " << percent(pooled[kGuided].validity()) << " |\n";
   };
   using Row = ml::ReproductionTables::Validity;
-  sweepRow("the scenes' (" + in.tolerances + ")", [](const Row& r, int g) { return r.unseen[kAsSampled][g]; },
-           [](const Row& r, int g) { return r.all[kAsSampled][g]; });
+  sweepRow(
+      "the scenes' (" + in.tolerances + ")", [](const Row& r, int g) { return r.unseen[kAsSampled][g]; },
+      [](const Row& r, int g) { return r.all[kAsSampled][g]; });
   for (std::size_t k = 0; k < eo.tolerances.size(); ++k) {
-    sweepRow(fixed(eo.tolerances[k] * 100, 1) + " cm", [k](const Row& r, int g) { return r.unseenAtTolerance[g][k]; },
-             [k](const Row& r, int g) { return r.allAtTolerance[g][k]; });
+    sweepRow(
+        fixed(eo.tolerances[k] * 100, 1) + " cm", [k](const Row& r, int g) { return r.unseenAtTolerance[g][k]; },
+        [k](const Row& r, int g) { return r.allAtTolerance[g][k]; });
   }
   md << "\n";
 }
@@ -522,7 +559,8 @@ Json ReportWriter::robustnessTable(bool isMin) {
     const PaperStat* ps = p ? (isMin ? p->minR : p->medianR) : nullptr;
     const ml::MeanStd& pl = isMin ? r.plannerMin : r.plannerMedian;
     const auto& mo = isMin ? r.modelMin : r.modelMedian;
-    md << "| " << capitalised(r.scene) << " | " << cell(meanStdText(pl, 2, eo.variations), ps ? paperStatText(ps[0]) : "—");
+    md << "| " << capitalised(r.scene) << " | "
+       << cell(meanStdText(pl, 2, eo.variations), ps ? paperStatText(ps[0]) : "—");
     for (int st = 0; st < 2; ++st) {
       for (int g = 0; g < 2; ++g) {
         md << " | " << cell(meanStdText(mo[st][g], 2, eo.variations), ps ? paperStatText(ps[1 + g]) : "—");
@@ -531,14 +569,19 @@ Json ReportWriter::robustnessTable(bool isMin) {
     }
     md << " |\n";
     planner.push_back(pl.mean);
-    Json rj = {{"scene", r.scene}, {"planner", meanStdJson(pl)},
-               {"planner_valid", r.plannerValid}, {"planner_placements", r.plannerPlacements},
-               {"as_sampled", {{"without_guidance", meanStdJson(mo[kAsSampled][kUnguided])},
-                               {"with_guidance", meanStdJson(mo[kAsSampled][kGuided])}}},
-               {"settled", {{"without_guidance", meanStdJson(mo[kSettled][kUnguided])},
-                            {"with_guidance", meanStdJson(mo[kSettled][kGuided])}}}};
+    Json rj = {{"scene", r.scene},
+               {"planner", meanStdJson(pl)},
+               {"planner_valid", r.plannerValid},
+               {"planner_placements", r.plannerPlacements},
+               {"as_sampled",
+                {{"without_guidance", meanStdJson(mo[kAsSampled][kUnguided])},
+                 {"with_guidance", meanStdJson(mo[kAsSampled][kGuided])}}},
+               {"settled",
+                {{"without_guidance", meanStdJson(mo[kSettled][kUnguided])},
+                 {"with_guidance", meanStdJson(mo[kSettled][kGuided])}}}};
     if (ps) {
-      rj["paper"] = {{"planner", paperStatJson(ps[0])}, {"without_guidance", paperStatJson(ps[1])},
+      rj["paper"] = {{"planner", paperStatJson(ps[0])},
+                     {"without_guidance", paperStatJson(ps[1])},
                      {"with_guidance", paperStatJson(ps[2])}};
     }
     rows.push_back(rj);
@@ -554,21 +597,26 @@ Json ReportWriter::robustnessTable(bool isMin) {
     for (int g = 0; g < 2; ++g) md << " | " << cell(fixed(mA[st][g], 2), fixed(pa[1 + g], 2));
   }
   md << " |\n";
-  md << "| guided / guidance-free | | | " << cell(fixed(mA[kAsSampled][kGuided] / mA[kAsSampled][kUnguided], 2), fixed(pa[2] / pa[1], 2))
-     << " | | " << cell(fixed(mA[kSettled][kGuided] / mA[kSettled][kUnguided], 2), fixed(pa[2] / pa[1], 2)) << " |\n";
-  md << "| guided / planner | | | " << cell(fixed(mA[kAsSampled][kGuided] / plA, 2), fixed(pa[2] / pa[0], 2))
-     << " | | " << cell(fixed(mA[kSettled][kGuided] / plA, 2), fixed(pa[2] / pa[0], 2)) << " |\n\n";
-  Json avg = {{"planner", number(plA)},
-              {"as_sampled", {{"without_guidance", number(mA[kAsSampled][kUnguided])}, {"with_guidance", number(mA[kAsSampled][kGuided])}}},
-              {"settled", {{"without_guidance", number(mA[kSettled][kUnguided])}, {"with_guidance", number(mA[kSettled][kGuided])}}},
-              {"paper", {{"planner", pa[0]}, {"without_guidance", pa[1]}, {"with_guidance", pa[2]}}}};
+  md << "| guided / guidance-free | | | "
+     << cell(fixed(mA[kAsSampled][kGuided] / mA[kAsSampled][kUnguided], 2), fixed(pa[2] / pa[1], 2)) << " | | "
+     << cell(fixed(mA[kSettled][kGuided] / mA[kSettled][kUnguided], 2), fixed(pa[2] / pa[1], 2)) << " |\n";
+  md << "| guided / planner | | | " << cell(fixed(mA[kAsSampled][kGuided] / plA, 2), fixed(pa[2] / pa[0], 2)) << " | | "
+     << cell(fixed(mA[kSettled][kGuided] / plA, 2), fixed(pa[2] / pa[0], 2)) << " |\n\n";
+  Json avg = {
+      {"planner", number(plA)},
+      {"as_sampled",
+       {{"without_guidance", number(mA[kAsSampled][kUnguided])}, {"with_guidance", number(mA[kAsSampled][kGuided])}}},
+      {"settled",
+       {{"without_guidance", number(mA[kSettled][kUnguided])}, {"with_guidance", number(mA[kSettled][kGuided])}}},
+      {"paper", {{"planner", pa[0]}, {"without_guidance", pa[1]}, {"with_guidance", pa[2]}}}};
   return Json{{"scenes", rows}, {"average", avg}};
 }
 
 // Table IV: time per placement, and where the guided model's time goes
 void ReportWriter::writeTable4() {
   md << "## Table IV — time per placement (s)\n\n";
-  md << "| scene | planner | guided as sampled | guided settled | planner per valid | guided as sampled per valid | guided settled per valid |\n";
+  md << "| scene | planner | guided as sampled | guided settled | planner per valid | guided as sampled per valid | "
+        "guided settled per valid |\n";
   md << "|---|---|---|---|---|---|---|\n";
   Json rows4 = Json::array();
   std::vector<double> plT, moT[2];
@@ -586,17 +634,23 @@ void ReportWriter::writeTable4() {
     plT.push_back(r.planner.mean);
     for (int st = 0; st < 2; ++st) moT[st].push_back(r.model[st].mean);
     Json rj = {{"scene", r.scene},
-               {"planner", {{"per_placement_s", meanStdJson(r.planner)}, {"valid_fraction", number(r.plannerValidFraction)},
-                            {"per_valid_placement_s", number(r.planner.mean / r.plannerValidFraction)}}},
+               {"planner",
+                {{"per_placement_s", meanStdJson(r.planner)},
+                 {"valid_fraction", number(r.plannerValidFraction)},
+                 {"per_valid_placement_s", number(r.planner.mean / r.plannerValidFraction)}}},
                {"repetitions", r.repetitions},
-               {"components_per_placement_s", {{"robustness_field", r.field}, {"inference", r.inference},
-                                               {"settling", r.settling}, {"validity_as_sampled", r.validity[kAsSampled]},
-                                               {"validity_settled", r.validity[kSettled]},
-                                               {"robustness_after_placing_as_sampled", r.robustness[kAsSampled]},
-                                               {"robustness_after_placing_settled", r.robustness[kSettled]}}}};
+               {"components_per_placement_s",
+                {{"robustness_field", r.field},
+                 {"inference", r.inference},
+                 {"settling", r.settling},
+                 {"validity_as_sampled", r.validity[kAsSampled]},
+                 {"validity_settled", r.validity[kSettled]},
+                 {"robustness_after_placing_as_sampled", r.robustness[kAsSampled]},
+                 {"robustness_after_placing_settled", r.robustness[kSettled]}}}};
     for (int st = 0; st < 2; ++st) {
       rj[st == kSettled ? "guided_settled" : "guided_as_sampled"] = {
-          {"per_placement_s", meanStdJson(r.model[st])}, {"valid_fraction", number(r.modelValidFraction[st])},
+          {"per_placement_s", meanStdJson(r.model[st])},
+          {"valid_fraction", number(r.modelValidFraction[st])},
           {"per_valid_placement_s", number(r.model[st].mean / r.modelValidFraction[st])}};
     }
     if (p) rj["paper"] = {{"planner", paperStatJson(p->time[0])}, {"guided", paperStatJson(p->time[1])}};
@@ -620,15 +674,18 @@ void ReportWriter::writeTable4() {
        << fixed(average(s), 4) << ").\n\n";
   }
   j["table_4"] = {{"scenes", rows4},
-                  {"average", {{"planner", number(average(plT))}, {"guided_as_sampled", number(average(moT[kAsSampled]))},
-                               {"guided_settled", number(average(moT[kSettled]))},
-                               {"paper", {{"planner", kPaperTimeAverage[0]}, {"guided", kPaperTimeAverage[1]}}}}}};
+                  {"average",
+                   {{"planner", number(average(plT))},
+                    {"guided_as_sampled", number(average(moT[kAsSampled]))},
+                    {"guided_settled", number(average(moT[kSettled]))},
+                    {"paper", {{"planner", kPaperTimeAverage[0]}, {"guided", kPaperTimeAverage[1]}}}}}};
 }
 
 // the seeds and the models' files
 void ReportWriter::writeSeeds() {
   md << "## Settings and seeds\n\n";
-  md << "Seed " << eo.seed << ": variation v of every scene is drawn from splitmix64(seed + v); the training "
+  md << "Seed " << eo.seed
+     << ": variation v of every scene is drawn from splitmix64(seed + v); the training "
         "data were made with the planner on the nominal scenes (dataset seed 0, no variations) and the training "
         "augmentations come from the training seed, so none of these variations was seen in training. "
      << eo.sampling.steps << " denoising steps, guidance kernel d_max = " << eo.sampling.guidanceOptions.dMax
@@ -661,23 +718,27 @@ Report buildReport(const Inputs& in, const ml::ReproductionRun& run, const ml::R
 }
 
 // the charts a person would rather look at than read; returns their file names
-std::vector<std::string> writeCharts(const std::string& dir, const ml::ReproductionRun& run, const ml::ReproductionTables& t,
-                                     const ml::EvaluationOptions& eo) {
+std::vector<std::string> writeCharts(const std::string& dir, const ml::ReproductionRun& run,
+                                     const ml::ReproductionTables& t, const ml::EvaluationOptions& eo) {
   std::vector<std::string> files;
   {
     charts::BarChart c;
     c.title = "Validity on the unseen scene (percent): Poise as sampled and settled, and the paper";
     c.axisTitle = "valid (%)";
     for (const auto& row : t.validity) c.categories.push_back(modelLabel(row.model));
-    c.series = {{"paper, guidance-free", {}, "#c7c7c7"}, {"paper, guided", {}, "#6f6f6f"},
-                {"Poise as sampled, guidance-free", {}, "#fdbf6f"}, {"Poise as sampled, guided", {}, "#e6750a"},
-                {"Poise settled, guidance-free", {}, "#a6cee3"}, {"Poise settled, guided", {}, "#1f5fa8"}};
+    c.series = {{"paper, guidance-free", {}, "#c7c7c7"},
+                {"paper, guided", {}, "#6f6f6f"},
+                {"Poise as sampled, guidance-free", {}, "#fdbf6f"},
+                {"Poise as sampled, guided", {}, "#e6750a"},
+                {"Poise settled, guidance-free", {}, "#a6cee3"},
+                {"Poise settled, guided", {}, "#1f5fa8"}};
     for (const auto& row : t.validity) {
       const PaperRow* p = paperRow(row.model);
       c.series[0].values.push_back(p ? p->validity[0][1] : std::nan(""));
       c.series[1].values.push_back(p ? p->validity[1][1] : std::nan(""));
       for (int st = 0; st < 2; ++st) {
-        for (int g = 0; g < 2; ++g) c.series[2 + 2 * st + g].values.push_back(std::round(100 * row.unseen[st][g].validity()));
+        for (int g = 0; g < 2; ++g)
+          c.series[2 + 2 * st + g].values.push_back(std::round(100 * row.unseen[st][g].validity()));
       }
     }
     c.axisMax = 100;
@@ -715,8 +776,10 @@ std::vector<std::string> writeCharts(const std::string& dir, const ml::Reproduct
     c.title = "Minimum scene robustness after placing, every valid placement on the unseen scene (N)";
     c.axisTitle = "min robustness after placing (N)";
     for (const auto& r : t.robustness) c.categories.push_back(capitalised(r.scene));
-    c.series = {{"planner", {}, "#2ca02c"}, {"as sampled, guidance-free", {}, "#fdbf6f"},
-                {"as sampled, guided", {}, "#e6750a"}, {"settled, guidance-free", {}, "#a6cee3"},
+    c.series = {{"planner", {}, "#2ca02c"},
+                {"as sampled, guidance-free", {}, "#fdbf6f"},
+                {"as sampled, guided", {}, "#e6750a"},
+                {"settled, guidance-free", {}, "#a6cee3"},
                 {"settled, guided", {}, "#1f5fa8"}};
     for (const auto& r : t.robustness) {
       c.series[0].values.push_back(r.plannerMinAll);
@@ -756,22 +819,23 @@ CommandLine reproduceCommandLine() {
       "(the paper's protocol) and settled along gravity (`sample --settle`), and the as-sampled validity at a\n"
       "sweep of contact/penetration tolerances. Writes report.md, report.json (every number, the settings,\n"
       "the models' SHA-256, the revision) and PNG charts into --out.",
-      withPyramid(joined({{{"models", "DIR", "folder with <scene>-out.pt for every scene", "the shipped models"},
-                           {"scenes", "LIST", "comma-separated scene files, one leave-one-out model each",
-                            "cantilever,table,shelf,balance"},
-                           {"object", "FILE", "object file (\"format\": \"poise-object\") or a shipped object's name", "cube"},
-                           {"variations", "N", "seeded variations of each scene", "10"},
-                           {"count", "K", "placements per variation (model batch and planner runs)", "10"}},
-                          samplerRows("paper"),
-                          settleRows(),
-                          {{"tolerances", "LIST", "contact = penetration tolerances of the sweep (m)",
-                            "0.005,0.01,0.02,0.03,0.04,0.05"},
-                           {"timing-repetitions", "N", "Table IV: guided batches timed per unseen scene", "5"},
-                           {"no-charts", "", "write report.md and report.json only", ""},
-                           {"seed", "S", "seed of the variations, the sampling and the planner", "2025"},
-                           {"threads", "T", "CPU threads", "2"},
-                           {"device", "cpu|cuda", "where the network runs", "cpu"},
-                           {"out", "DIR", "report folder (created; its files are written atomically)", ""}}})),
+      withPyramid(
+          joined({{{"models", "DIR", "folder with <scene>-out.pt for every scene", "the shipped models"},
+                   {"scenes", "LIST", "comma-separated scene files, one leave-one-out model each",
+                    "cantilever,table,shelf,balance"},
+                   {"object", "FILE", "object file (\"format\": \"poise-object\") or a shipped object's name", "cube"},
+                   {"variations", "N", "seeded variations of each scene", "10"},
+                   {"count", "K", "placements per variation (model batch and planner runs)", "10"}},
+                  samplerRows("paper"),
+                  settleRows(),
+                  {{"tolerances", "LIST", "contact = penetration tolerances of the sweep (m)",
+                    "0.005,0.01,0.02,0.03,0.04,0.05"},
+                   {"timing-repetitions", "N", "Table IV: guided batches timed per unseen scene", "5"},
+                   {"no-charts", "", "write report.md and report.json only", ""},
+                   {"seed", "S", "seed of the variations, the sampling and the planner", "2025"},
+                   {"threads", "T", "CPU threads", "2"},
+                   {"device", "cpu|cuda", "where the network runs", "cpu"},
+                   {"out", "DIR", "report folder (created; its files are written atomically)", ""}}})),
       0, 0, samplerEpilogue("paper"));
 }
 
@@ -795,7 +859,8 @@ std::vector<SceneSpec> loadReportScenes(const std::vector<std::string>& files, s
   for (const auto& f : files) {
     scenes.push_back(requireKind(f, "poise-scene").scene);
     for (std::size_t s = 0; s + 1 < scenes.size(); ++s) {
-      if (scenes[s].name == scenes.back().name) throw UsageError("--scenes: two scenes are named \"" + scenes[s].name + "\"");
+      if (scenes[s].name == scenes.back().name)
+        throw UsageError("--scenes: two scenes are named \"" + scenes[s].name + "\"");
     }
   }
   tolerances = "contact " + lengthText(scenes.front().settings.contactTolerance) + ", penetration " +
@@ -811,20 +876,24 @@ std::vector<SceneSpec> loadReportScenes(const std::vector<std::string>& files, s
 
 // each scene's leave-one-out model, <modelDir>/<scene>-out.pt, checked to have left that scene out
 std::vector<ml::DiffusionModel> loadLeaveOneOutModels(const CommandLine& cl, const std::vector<SceneSpec>& scenes,
-                                                      const std::string& modelDir, int steps, std::vector<std::string>& files) {
+                                                      const std::string& modelDir, int steps,
+                                                      std::vector<std::string>& files) {
   std::vector<ml::DiffusionModel> models;
   for (const auto& s : scenes) {
     const std::string file = (std::filesystem::path(modelDir) / (s.name + "-out.pt")).string();
     if (!std::filesystem::exists(file)) {
-      throw UsageError("--models: " + file + " does not exist; the folder needs one leave-one-out model per scene, "
-                       "named <scene>-out.pt (train it with `poise --no-gui train --exclude-scene " + s.name + "`)");
+      throw UsageError("--models: " + file +
+                       " does not exist; the folder needs one leave-one-out model per scene, "
+                       "named <scene>-out.pt (train it with `poise --no-gui train --exclude-scene " +
+                       s.name + "`)");
     }
     models.push_back(ml::DiffusionModel::load(file));
     applyDevice(models.back(), cl);
     requireSteps(models.back(), steps, file);
     if (models.back().metadata().excludedScene != s.name) {
       throw UsageError(file + ": this model was trained with \"" + models.back().metadata().excludedScene +
-                       "\" left out, not \"" + s.name + "\"; a leave-one-out report needs the model that never saw " + s.name);
+                       "\" left out, not \"" + s.name + "\"; a leave-one-out report needs the model that never saw " +
+                       s.name);
     }
     files.push_back(file);
   }
@@ -864,7 +933,8 @@ int reproduce(const std::vector<std::string>& args, std::ostream& out, std::ostr
   const std::vector<SceneSpec> scenes = loadReportScenes(in.sceneFiles, in.tolerances);
   const Document object = requireKind(in.objectFile, "poise-object");
   const ObjectSpec objectSpec{object.scene.bodies.front(), object.scene.baseDirectory};
-  const std::vector<ml::DiffusionModel> models = loadLeaveOneOutModels(cl, scenes, modelDir, eo.sampling.steps, in.modelFiles);
+  const std::vector<ml::DiffusionModel> models =
+      loadLeaveOneOutModels(cl, scenes, modelDir, eo.sampling.steps, in.modelFiles);
   eo.validity.pyramid = eo.clouds.pyramid;
   eo.validity.engine = eo.clouds.engine;
   eo.validity.threads = eo.sampling.threads;
@@ -886,7 +956,8 @@ int reproduce(const std::vector<std::string>& args, std::ostream& out, std::ostr
   const ml::ReproductionTables tables = ml::tabulate(run, in.options);
   std::filesystem::create_directories(outDir);
   for (const char* file : {"/report.json", "/report.md"}) checkWritable(outDir + file);  // both or neither
-  const std::vector<std::string> chartFiles = withCharts ? writeCharts(outDir, run, tables, eo) : std::vector<std::string>{};
+  const std::vector<std::string> chartFiles =
+      withCharts ? writeCharts(outDir, run, tables, eo) : std::vector<std::string>{};
   const Report report = buildReport(in, run, tables, chartFiles);
   writeFileAtomically(outDir + "/report.json", report.json.dump(1) + "\n");
   writeFileAtomically(outDir + "/report.md", report.markdown);

@@ -65,12 +65,16 @@ int sceneInfo(const std::vector<std::string>& args, std::ostream& out, std::ostr
     sceneBox.extend(box);
     Json b;
     b["name"] = g.name;
-    b["shape"] = spec.shape.kind == ShapeSpec::Kind::Box ? "box" : spec.shape.kind == ShapeSpec::Kind::Mesh ? "mesh" : "compound";
+    b["shape"] = spec.shape.kind == ShapeSpec::Kind::Box    ? "box"
+                 : spec.shape.kind == ShapeSpec::Kind::Mesh ? "mesh"
+                                                            : "compound";
     if (!g.parts_B.empty()) b["parts"] = g.parts_B.size();  // a compound shape, or a mesh file of several meshes
     b["fixed"] = g.fixed;
     b["material"] = spec.material;
-    if (g.fixed && !spec.mass && !spec.density) b["mass"] = nullptr;
-    else b["mass"] = g.mass.mass;
+    if (g.fixed && !spec.mass && !spec.density)
+      b["mass"] = nullptr;
+    else
+      b["mass"] = g.mass.mass;
     b["volume"] = g.mass.volume;
     b["center_of_mass"] = vec(g.X_WB * g.mass.centerOfMass);
     b["bounding_box"] = {{"min", vec(box.min)}, {"max", vec(box.max)}};
@@ -90,14 +94,15 @@ int sceneInfo(const std::vector<std::string>& args, std::ostream& out, std::ostr
 }
 
 int sceneVary(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  CommandLine cl("scene vary <scene.json> --seed S --out <file.json>",
-                 "Writes the variation of a scene drawn for seed S (docs/scene-format.md): a rotation about the gravity\n"
-                 "axis by a uniform angle in [0, 2pi) and a translation uniform in [-2, 2] m along x, y and\n"
-                 "[-0.5, 0.5] m along z; every body (the ground too) and the object move together. The same\n"
-                 "(scene, seed) always gives the same file. Prints the variation as JSON on stdout.",
-                 {{"seed", "S", "variation seed (unsigned integer)", ""},
-                  {"out", "FILE", "output scene file (written atomically)", ""}},
-                 1, 1);
+  CommandLine cl(
+      "scene vary <scene.json> --seed S --out <file.json>",
+      "Writes the variation of a scene drawn for seed S (docs/scene-format.md): a rotation about the gravity\n"
+      "axis by a uniform angle in [0, 2pi) and a translation uniform in [-2, 2] m along x, y and\n"
+      "[-0.5, 0.5] m along z; every body (the ground too) and the object move together. The same\n"
+      "(scene, seed) always gives the same file. Prints the variation as JSON on stdout.",
+      {{"seed", "S", "variation seed (unsigned integer)", ""},
+       {"out", "FILE", "output scene file (written atomically)", ""}},
+      1, 1);
   if (cl.helpPrinted(args, out)) return kSuccess;
   const std::uint64_t seed = cl.seed("seed", 0);
   if (!cl.value("seed")) throw UsageError("missing --seed S");

@@ -3,8 +3,8 @@
 #include <functional>
 #include <initializer_list>
 #include <map>
-#include <vector>
 #include <string>
+#include <vector>
 
 #include "cli/json_input.h"
 #include "cli/json_output.h"
@@ -13,7 +13,8 @@
 namespace poise::cli {
 
 /// answers one request (validated by the command itself) with the scene-object problem the server keeps
-using ServeCommand = std::function<Json(const Json& request, const PlacementProblem& problem, const PlannerOptions& options)>;
+using ServeCommand =
+    std::function<Json(const Json& request, const PlacementProblem& problem, const PlannerOptions& options)>;
 /// the extra commands, by name (registered by poise_app's static initialisation)
 std::map<std::string, ServeCommand>& extensions();
 /// a request's field checks, with the messages serve answers: a required string; an integer in [lo, hi]

@@ -14,8 +14,8 @@
 #include "cli/json_input.h"
 #include "cli/json_output.h"
 #include "cli/loading.h"
-#include "cli/serve.h"
 #include "cli/planner_options.h"
+#include "cli/serve.h"
 #include "cli/statics_options.h"
 #include "poise/data_files.h"
 #include "poise/diagnostics.h"
@@ -59,16 +59,19 @@ struct LoadedPair {
 
 class Server {
  public:
-  Server(PlannerOptions planner, int robustnessPoints) : options_(std::move(planner)), robustnessPoints_(robustnessPoints) {}
+  Server(PlannerOptions planner, int robustnessPoints)
+      : options_(std::move(planner)), robustnessPoints_(robustnessPoints) {}
 
   Json answer(const Json& request) {
-    if (!request.is_object()) throw std::invalid_argument("a request is a JSON object, e.g. {\"command\": \"validate\", …}");
+    if (!request.is_object())
+      throw std::invalid_argument("a request is a JSON object, e.g. {\"command\": \"validate\", …}");
     const std::string command = requestText(request, "command");
     if (command == "validate") return validate(request);
     if (command == "robustness") return robustness(request);
     if (command == "plan") return plan(request);
     if (const auto it = extensions().find(command); it != extensions().end()) {
-      return it->second(request, planner(pair(requestText(request, "scene"), requestText(request, "object"))).problem(), options_);
+      return it->second(request, planner(pair(requestText(request, "scene"), requestText(request, "object"))).problem(),
+                        options_);
     }
     if (command == "sample") {
       throw std::invalid_argument("sample: this server has no model support; start it as `poise --no-gui serve --ml`");
@@ -77,7 +80,8 @@ class Server {
       requestFields(request, {"id", "command"});
       return {{"pong", true}};
     }
-    throw std::invalid_argument("command: unknown \"" + command + "\"; expected validate, robustness, plan, sample or ping");
+    throw std::invalid_argument("command: unknown \"" + command +
+                                "\"; expected validate, robustness, plan, sample or ping");
   }
 
  private:
@@ -101,7 +105,8 @@ class Server {
     const std::string objectPath = resolveDataFile(objectGiven, DataKind::Object);
     if (pairs_.size() >= kCacheLimit) pairs_.clear(), scenes_.clear();
     LoadedScene& s = scene(scenePath);
-    const std::string key = fileSignature(resolveDataFile(scenePath, DataKind::Scene)) + "#" + fileSignature(objectPath);
+    const std::string key =
+        fileSignature(resolveDataFile(scenePath, DataKind::Scene)) + "#" + fileSignature(objectPath);
     if (auto it = pairs_.find(key); it != pairs_.end()) return *it->second;
     auto p = std::make_unique<LoadedPair>();
     p->scene = &s;
@@ -114,8 +119,8 @@ class Server {
   // the pair's planner (its clouds and robustness field), built on first use from the pair's own scene
   const Planner& planner(LoadedPair& p) {
     if (!p.planner) {
-      p.planner = std::make_unique<Planner>(p.scene->doc.scene,
-                                            ObjectSpec{p.object.scene.bodies.front(), p.object.scene.baseDirectory}, options_);
+      p.planner = std::make_unique<Planner>(
+          p.scene->doc.scene, ObjectSpec{p.object.scene.bodies.front(), p.object.scene.baseDirectory}, options_);
     }
     return *p.planner;
   }
@@ -125,7 +130,8 @@ class Server {
     if (!r.contains("pose")) throw std::invalid_argument("missing \"pose\"");
     const Pose X = poseFromJson(r["pose"]);
     LoadedPair& p = pair(requestText(r, "scene"), requestText(r, "object"));
-    ValidityOptions vo = options_.validity(static_cast<std::size_t>(requestInteger(r, "robustness_points", robustnessPoints_, 0, 65536)));
+    ValidityOptions vo = options_.validity(
+        static_cast<std::size_t>(requestInteger(r, "robustness_points", robustnessPoints_, 0, 65536)));
     vo.seed = static_cast<std::uint64_t>(requestInteger(r, "seed", 0, 0, (1LL << 53)));
     Json j = validityJson(p.evaluator->evaluate(X, vo));
     j["pose"] = poseJson(X);
@@ -134,7 +140,8 @@ class Server {
 
   Json robustness(const Json& r) {
     requestFields(r, {"id", "command", "scene", "point", "direction"});
-    if (!r.contains("point") || !r.contains("direction")) throw std::invalid_argument("missing \"point\" or \"direction\"");
+    if (!r.contains("point") || !r.contains("direction"))
+      throw std::invalid_argument("missing \"point\" or \"direction\"");
     const auto [p_W, e_W] = queryFromJson(Json{{"point", r["point"]}, {"direction", r["direction"]}});
     LoadedScene& s = scene(requestText(r, "scene"));
     if (!s.stable) throw std::invalid_argument(sceneUnstableText(s.unstableBody));
@@ -225,20 +232,24 @@ LineCounts serveRequests(std::istream& in, std::ostream& out, const PlannerOptio
 }
 
 int serve(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  CommandLine cl("serve [statics and planner options]",
-                 "Answers JSON-lines requests on stdin, one JSON line each on stdout, in order, until stdin\n"
-                 "closes: {\"id\": any, \"command\": \"validate\", \"scene\": FILE, \"object\": FILE, \"pose\": [x,y,z,qx,qy,qz,qw]},\n"
-                 "{\"command\": \"robustness\", \"scene\": FILE, \"point\": [3], \"direction\": [3]},\n"
-                 "{\"command\": \"plan\", \"scene\": FILE, \"object\": FILE, \"seed\": S}, {\"command\": \"ping\"}, and with --ml\n"
-                 "{\"command\": \"sample\", \"scene\": FILE, \"object\": FILE, \"model\": FILE, \"seed\": S, \"count\": K}.\n"
-                 "Scenes, objects and planners are loaded once and kept (reloaded when the file changes). A bad\n"
-                 "request gets {\"id\": …, \"error\": \"…\"} and the server goes on. Protocol: docs/serve-protocol.md.",
-                 plannerOptions({{"robustness-points", "N", "validate's default points for the robustness after placing", "0"},
-                                 {"ml", "", "answer sample requests too (loads LibTorch: ~1 s more start-up)", ""}}),
-                 0, 0);
+  CommandLine cl(
+      "serve [statics and planner options]",
+      "Answers JSON-lines requests on stdin, one JSON line each on stdout, in order, until stdin\n"
+      "closes: {\"id\": any, \"command\": \"validate\", \"scene\": FILE, \"object\": FILE, \"pose\": "
+      "[x,y,z,qx,qy,qz,qw]},\n"
+      "{\"command\": \"robustness\", \"scene\": FILE, \"point\": [3], \"direction\": [3]},\n"
+      "{\"command\": \"plan\", \"scene\": FILE, \"object\": FILE, \"seed\": S}, {\"command\": \"ping\"}, and with "
+      "--ml\n"
+      "{\"command\": \"sample\", \"scene\": FILE, \"object\": FILE, \"model\": FILE, \"seed\": S, \"count\": K}.\n"
+      "Scenes, objects and planners are loaded once and kept (reloaded when the file changes). A bad\n"
+      "request gets {\"id\": …, \"error\": \"…\"} and the server goes on. Protocol: docs/serve-protocol.md.",
+      plannerOptions({{"robustness-points", "N", "validate's default points for the robustness after placing", "0"},
+                      {"ml", "", "answer sample requests too (loads LibTorch: ~1 s more start-up)", ""}}),
+      0, 0);
   if (cl.helpPrinted(args, out)) return kSuccess;
   if (cl.flag("ml") && extensions().empty()) {
-    if (!POISE_HAVE_ML) throw UsageError("--ml: this build has no diffusion model (it was configured with -DPOISE_BUILD_ML=OFF)");
+    if (!POISE_HAVE_ML)
+      throw UsageError("--ml: this build has no diffusion model (it was configured with -DPOISE_BUILD_ML=OFF)");
     return forwardToFull();  // the light front end: poise-full has them
   }
   const LineCounts n = serveRequests(std::cin, out, plannerOptionsFrom(cl),

@@ -27,9 +27,10 @@ struct Subject {
 };
 
 std::vector<OptionSpec> subjectOptions() {
-  return {{"object", "FILE", "object file (\"format\": \"poise-object\") or a shipped object's name", "cube"},
-          {"placement", "FILE|POSE", "where the object is: x,y,z,qx,qy,qz,qw, or a plan/sample output or pose file", ""},
-          {"candidate", "K", "with a sample output: its K-th candidate (default: its best)", ""}};
+  return {
+      {"object", "FILE", "object file (\"format\": \"poise-object\") or a shipped object's name", "cube"},
+      {"placement", "FILE|POSE", "where the object is: x,y,z,qx,qy,qz,qw, or a plan/sample output or pose file", ""},
+      {"candidate", "K", "with a sample output: its K-th candidate (default: its best)", ""}};
 }
 
 Subject subjectFrom(const CommandLine& cl) {
@@ -184,7 +185,8 @@ int exportScene(const std::vector<std::string>& args, std::ostream& out, std::os
 int simulate(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   std::vector<OptionSpec> options = subjectOptions();
   for (const auto& o : simulationOptions()) options.push_back(o);
-  options.push_back({"frames", "HZ", "record every body's pose this many times a second (\"frames\" in the JSON)", "0"});
+  options.push_back(
+      {"frames", "HZ", "record every body's pose this many times a second (\"frames\" in the JSON)", "0"});
   options.push_back({"out", "FILE", "also write the report there (written atomically)", ""});
   CommandLine cl("simulate <scene.json> [--object cube --placement P] [--seconds 2] [--out report.json]",
                  "Loads the scene (and the object at --placement) into MuJoCo, exported as `export --format mjcf`\n"
@@ -268,15 +270,16 @@ Json disagreementsJson(const sim::AgreementReport& r, const std::vector<std::str
   for (std::size_t i = 0; i < r.cases.size(); ++i) {
     const auto& c = r.cases[i];
     if (c.agree) continue;
-    disagreements.push_back({{"case", i},
-                             {"scene", files[c.scene]},
-                             {"placement", poseJson(c.X_WO)},
-                             {"statics", c.statics ? "stable" : "unstable"},
-                             {"statics_unstable_body", c.staticsUnstableBody.empty() ? Json() : Json(c.staticsUnstableBody)},
-                             {"support_bodies", c.supportBodies},
-                             {"simulator", simulationJson(c.simulation, simulation)},
-                             {"support_margin", number(c.supportMargin)},
-                             {"flip_distance", c.flipDistance >= 0 ? Json(c.flipDistance) : Json()}});
+    disagreements.push_back(
+        {{"case", i},
+         {"scene", files[c.scene]},
+         {"placement", poseJson(c.X_WO)},
+         {"statics", c.statics ? "stable" : "unstable"},
+         {"statics_unstable_body", c.staticsUnstableBody.empty() ? Json() : Json(c.staticsUnstableBody)},
+         {"support_bodies", c.supportBodies},
+         {"simulator", simulationJson(c.simulation, simulation)},
+         {"support_margin", number(c.supportMargin)},
+         {"flip_distance", c.flipDistance >= 0 ? Json(c.flipDistance) : Json()}});
   }
   return disagreements;
 }
@@ -324,7 +327,8 @@ int compareSimulator(const std::vector<std::string>& args, std::ostream& out, st
       return kTaskFailed;
     }
   }
-  const double agreement = r.cases.empty() ? 0.0 : static_cast<double>(r.agreeing()) / static_cast<double>(r.cases.size());
+  const double agreement =
+      r.cases.empty() ? 0.0 : static_cast<double>(r.agreeing()) / static_cast<double>(r.cases.size());
   Json j;
   j["object"] = objectFile;
   j["seed"] = ao.seed;

@@ -1,7 +1,7 @@
 // stability / robustness / validate: the statics core from the command line (issue contract forms)
 #include <algorithm>
-#include <chrono>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -12,13 +12,13 @@
 #include "cli/cli.h"
 #include "cli/command_line.h"
 #include "cli/commands.h"
-#include "cli/terminal_progress.h"
 #include "cli/json_input.h"
 #include "cli/json_output.h"
-#include "cli/statics_options.h"
 #include "cli/loading.h"
-#include "poise/limits.h"
+#include "cli/statics_options.h"
+#include "cli/terminal_progress.h"
 #include "poise/cloud_io.h"
+#include "poise/limits.h"
 #include "poise/point_cloud.h"
 #include "poise/robustness.h"
 #include "poise/robustness_decoupled.h"
@@ -36,7 +36,9 @@ Json pyramidJson(const FrictionPyramid& p) {
 // requireKind has refused an interpenetrating scene already
 StaticsModel compileScene(const std::string& file) { return compile(requireKind(file, "poise-scene").scene); }
 
-std::string describeBody(const StaticsModel& m, int i) { return i >= 0 ? m.bodies[static_cast<std::size_t>(i)].name : ""; }
+std::string describeBody(const StaticsModel& m, int i) {
+  return i >= 0 ? m.bodies[static_cast<std::size_t>(i)].name : "";
+}
 
 // the robustness engine --engine names (validated by pyramidFrom)
 std::unique_ptr<RobustnessEngine> engineFrom(const CommandLine& cl, const StaticsModel& model,
@@ -69,7 +71,8 @@ void explainDecoupled(const StaticsModel& m, const DecoupledExplanation& x, Json
   j["certainty"] = certaintyName(x.result.certainty);
   if (x.result.certainty != RobustnessResult::Certainty::Unchecked) {
     j["decoupled"] = number(x.unchecked);
-    j["proven_lower_bound"] = std::isinf(x.provenLowerBound) && x.provenLowerBound < 0 ? Json(nullptr) : number(x.provenLowerBound);
+    j["proven_lower_bound"] =
+        std::isinf(x.provenLowerBound) && x.provenLowerBound < 0 ? Json(nullptr) : number(x.provenLowerBound);
   }
   j["slip"] = number(x.slip);
   j["topple"] = number(x.topple);
@@ -98,11 +101,10 @@ void explainDecoupled(const StaticsModel& m, const DecoupledExplanation& x, Json
   }
 }
 
-
 // --poses / --queries: {"line": n, ...answer(line)} per line, {"line": n, "error": "..."} and the same on
 // stderr for a bad one
 LineCounts answerNumberedLines(std::istream& in, const std::string& name, std::ostream& out, std::ostream& err,
-                       const std::function<Json(const std::string&)>& answer) {
+                               const std::function<Json(const std::string&)>& answer) {
   return answerLines(
       in, 64 * 1024, "longer than", out,
       [&](const std::string& line, std::size_t number) {
@@ -145,21 +147,28 @@ Json robustnessAnswer(const StaticsModel& model, RobustnessEngine& engine, const
   // the decoupled engine says what governs each answer, as the single-point form does
   if (auto* decoupled = dynamic_cast<DecoupledEngine*>(&engine)) {
     const DecoupledExplanation x = decoupled->explain({body, p_W, e_W});
-    Json j = {{"robustness", number(x.result.value)}, {"body", describeBody(model, body)}, {"point", vec(p_W)}, {"direction", vec(e_W)}};
+    Json j = {{"robustness", number(x.result.value)},
+              {"body", describeBody(model, body)},
+              {"point", vec(p_W)},
+              {"direction", vec(e_W)}};
     explainDecoupled(model, x, j);
     return j;
   }
   const RobustnessResult r = engine.evaluate({body, p_W, e_W});
-  return {{"robustness", number(r.value)}, {"body", describeBody(model, body)}, {"point", vec(p_W)}, {"direction", vec(e_W)}};
+  return {{"robustness", number(r.value)},
+          {"body", describeBody(model, body)},
+          {"point", vec(p_W)},
+          {"direction", vec(e_W)}};
 }
 
 std::vector<OptionSpec> pyramidOptions() {
-  return {{"engine", "NAME",
-           "robustness engine: lp (limit-analysis LP), decoupled (Nadeau & Kelly + four-bar linkages and rotational slip),"
-           " decoupled-paper (Nadeau & Kelly's candidates only)",
-           "lp"},
-          {"pyramid-sides", "N", "edges of the linearised friction cone", "8"},
-          {"circumscribed", "", "use the circumscribed pyramid (default: inscribed, inside the exact cone)", ""}};
+  return {
+      {"engine", "NAME",
+       "robustness engine: lp (limit-analysis LP), decoupled (Nadeau & Kelly + four-bar linkages and rotational slip),"
+       " decoupled-paper (Nadeau & Kelly's candidates only)",
+       "lp"},
+      {"pyramid-sides", "N", "edges of the linearised friction cone", "8"},
+      {"circumscribed", "", "use the circumscribed pyramid (default: inscribed, inside the exact cone)", ""}};
 }
 
 std::vector<OptionSpec> withPyramid(std::vector<OptionSpec> options) {
@@ -172,7 +181,8 @@ DecoupledOptions::Check checkFrom(const CommandLine& cl) {
   const auto check = cl.value("check");
   if (!check) return DecoupledOptions::Check::Off;
   const std::string engine = cl.valueOr("engine", "lp");
-  if (engine == "lp") throw UsageError("--check: the lp engine is exact; --check applies to --engine decoupled or decoupled-paper");
+  if (engine == "lp")
+    throw UsageError("--check: the lp engine is exact; --check applies to --engine decoupled or decoupled-paper");
   if (*check == "flag") return DecoupledOptions::Check::Flag;
   if (*check == "lp") return DecoupledOptions::Check::LpFallback;
   throw UsageError("--check: unknown check \"" + *check + "\"; available: flag, lp");
@@ -212,7 +222,7 @@ int stability(const std::vector<std::string>& args, std::ostream& out, std::ostr
   if (!r.stable) j["unstable_body"] = r.unstableBody;
   Json interfaces = Json::array();
   for (const auto& c : model.interfaces) {
-    const char* kind = c.kind == ContactInterface::Kind::Polygon ? "polygon"
+    const char* kind = c.kind == ContactInterface::Kind::Polygon   ? "polygon"
                        : c.kind == ContactInterface::Kind::Segment ? "segment"
                                                                    : "point";
     interfaces.push_back({{"bodies", {model.bodies[c.a].name, model.bodies[c.b].name}},
@@ -230,7 +240,8 @@ int stability(const std::vector<std::string>& args, std::ostream& out, std::ostr
 namespace {
 
 // robustness --queries: one answer line per query line
-int robustnessQueries(const CommandLine& cl, const FrictionPyramid& pyramid, const std::string& file, std::ostream& out, std::ostream& err) {
+int robustnessQueries(const CommandLine& cl, const FrictionPyramid& pyramid, const std::string& file, std::ostream& out,
+                      std::ostream& err) {
   const std::string queriesFile = *cl.value("queries");
   if (cl.value("point") || cl.value("direction") || cl.value("out")) {
     throw UsageError("--queries: without --point, --direction and --out (one result line per query on stdout)");
@@ -245,22 +256,25 @@ int robustnessQueries(const CommandLine& cl, const FrictionPyramid& pyramid, con
     err << file << ": " << sceneUnstableText(stability.unstableBody) << "\n";
     return kTaskFailed;
   }
-  const LineCounts n = answerNumberedLines(in, queriesFile == "-" ? "stdin" : queriesFile, out, err, [&](const std::string& line) {
-    const auto [p_W, e_W] = queryFromJson(parseLine(line, kQueryForms));
-    return robustnessAnswer(model, *engine, p_W, e_W);
-  });
+  const LineCounts n =
+      answerNumberedLines(in, queriesFile == "-" ? "stdin" : queriesFile, out, err, [&](const std::string& line) {
+        const auto [p_W, e_W] = queryFromJson(parseLine(line, kQueryForms));
+        return robustnessAnswer(model, *engine, p_W, e_W);
+      });
   err << "robustness: " << n.answered << " quer(ies) answered, " << n.failed << " bad line(s)\n";
   return n.failed ? kBadInput : kSuccess;
 }
 
 // robustness --point --direction: one push, explained when the engine is a decoupled one
-int robustnessAtPoint(const CommandLine& cl, const FrictionPyramid& pyramid, const std::string& file, std::ostream& out, std::ostream& err) {
+int robustnessAtPoint(const CommandLine& cl, const FrictionPyramid& pyramid, const std::string& file, std::ostream& out,
+                      std::ostream& err) {
   const auto p = cl.numbers("point", 3, "x,y,z");
   const auto d = cl.numbers("direction", 3, "dx,dy,dz");
   const Eigen::Vector3d p_W(p[0], p[1], p[2]);
   // scaled norms: 1.7e308,1.7e308,0 is the direction (1, 1, 0)/√2, not an overflow to 0
   const DirectionNorm direction = normalizeDirection(Eigen::Vector3d(d[0], d[1], d[2]));
-  if (direction.norm < 1e-12) throw UsageError("--direction: must not be the zero vector, got \"" + *cl.value("direction") + "\"");
+  if (direction.norm < 1e-12)
+    throw UsageError("--direction: must not be the zero vector, got \"" + *cl.value("direction") + "\"");
   const Eigen::Vector3d e_W = direction.unit;
   const StaticsModel model = compileScene(file);
   const int body = bodyAtPoint(model, p_W, 1e-6);
@@ -302,7 +316,8 @@ PushField pushFieldFrom(const CommandLine& cl) {
     const auto d = cl.numbers("direction", 3, "dx,dy,dz");
     push.kind = PushField::Kind::Fixed;
     const DirectionNorm direction = normalizeDirection(Eigen::Vector3d(d[0], d[1], d[2]));
-    if (direction.norm < 1e-12) throw UsageError("--direction: must not be the zero vector, got \"" + *cl.value("direction") + "\"");
+    if (direction.norm < 1e-12)
+      throw UsageError("--direction: must not be the zero vector, got \"" + *cl.value("direction") + "\"");
     push.direction = direction.unit;
   } else if (cl.value("tilt")) {
     push.kind = PushField::Kind::Tilted;
@@ -313,7 +328,8 @@ PushField pushFieldFrom(const CommandLine& cl) {
 }
 
 // robustness --points N --out: the heatmap field, into the surface or along a push field
-int robustnessHeatmap(const CommandLine& cl, const FrictionPyramid& pyramid, const std::string& file, std::ostream& err) {
+int robustnessHeatmap(const CommandLine& cl, const FrictionPyramid& pyramid, const std::string& file,
+                      std::ostream& err) {
   const PushField push = pushFieldFrom(cl);
   const std::string outPath = cl.output("out");
   const Document doc = requireKind(file, "poise-scene");
@@ -400,7 +416,8 @@ int robustness(const std::vector<std::string>& args, std::ostream& out, std::ost
       "points in one process: one per line, [x,y,z,dx,dy,dz] or {\"point\": [...], \"direction\": [...]}, '-' for\n"
       "stdin; one JSON result line each as it goes, an \"error\" object for a bad line (then exit 2).",
       withPyramid({{"point", "x,y,z", "application point on a movable body's surface (m, world frame)", ""},
-                   {"direction", "dx,dy,dz", "force direction (normalised; must not be zero); with --points, of every point", ""},
+                   {"direction", "dx,dy,dz",
+                    "force direction (normalised; must not be zero); with --points, of every point", ""},
                    {"tilt", "DEG", "field: push along -n turned by up to DEG degrees (seeded by --seed)", ""},
                    {"queries", "FILE", "many points and directions, one per line ('-' = stdin)", ""},
                    {"points", "N", "field: number of surface points", "1024"},
@@ -423,22 +440,23 @@ int robustness(const std::vector<std::string>& args, std::ostream& out, std::ost
 }
 
 int validate(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  CommandLine cl("validate <scene.json> [--object cube] (--pose x,y,z,qx,qy,qz,qw | --poses <file.jsonl|->)",
-                 "Is the object valid at this pose? Penetration-free (no scene body deeper than\n"
-                 "penetration_tolerance), in contact (touching a movable body, or a fixed one if the scene allows),\n"
-                 "and stable (the stability LP with the object added). Also the min and median robustness of the\n"
-                 "scene after placing over a seeded surface cloud (+inf counted). Quaternion (x, y, z, w), metres,\n"
-                 "world frame of the scene file. Exit 0 whenever the evaluation ran, valid or not.\n"
-                 "--poses checks many poses in one process: one per line, [x,y,z,qx,qy,qz,qw] or an object with\n"
-                 "\"position\" and \"quaternion\" (a dataset's placements.jsonl as it is), '-' for stdin; it prints\n"
-                 "one JSON result per line as it goes, with the input's \"line\" number, and for a bad line an\n"
-                 "object with \"error\" (then exit 2 after the last line).",
-                 withPyramid({{"object", "FILE", "object file (\"format\": \"poise-object\") or a shipped object's name", "cube"},
-                              {"pose", "x,y,z,qx,qy,qz,qw", "pose of the object in the scene", ""},
-                              {"poses", "FILE", "many poses, one per line ('-' = stdin); one result line each", ""},
-                              {"robustness-points", "N", "points for the post-placement robustness (0: skip)", "1024"},
-                              {"seed", "S", "seed of that cloud", "0"}}),
-                 1, 1);
+  CommandLine cl(
+      "validate <scene.json> [--object cube] (--pose x,y,z,qx,qy,qz,qw | --poses <file.jsonl|->)",
+      "Is the object valid at this pose? Penetration-free (no scene body deeper than\n"
+      "penetration_tolerance), in contact (touching a movable body, or a fixed one if the scene allows),\n"
+      "and stable (the stability LP with the object added). Also the min and median robustness of the\n"
+      "scene after placing over a seeded surface cloud (+inf counted). Quaternion (x, y, z, w), metres,\n"
+      "world frame of the scene file. Exit 0 whenever the evaluation ran, valid or not.\n"
+      "--poses checks many poses in one process: one per line, [x,y,z,qx,qy,qz,qw] or an object with\n"
+      "\"position\" and \"quaternion\" (a dataset's placements.jsonl as it is), '-' for stdin; it prints\n"
+      "one JSON result per line as it goes, with the input's \"line\" number, and for a bad line an\n"
+      "object with \"error\" (then exit 2 after the last line).",
+      withPyramid({{"object", "FILE", "object file (\"format\": \"poise-object\") or a shipped object's name", "cube"},
+                   {"pose", "x,y,z,qx,qy,qz,qw", "pose of the object in the scene", ""},
+                   {"poses", "FILE", "many poses, one per line ('-' = stdin); one result line each", ""},
+                   {"robustness-points", "N", "points for the post-placement robustness (0: skip)", "1024"},
+                   {"seed", "S", "seed of that cloud", "0"}}),
+      1, 1);
   if (cl.helpPrinted(args, out)) return kSuccess;
   const FrictionPyramid pyramid = pyramidFrom(cl);
   const std::string objectFile = cl.valueOr("object", "cube");
@@ -455,7 +473,8 @@ int validate(const std::vector<std::string>& args, std::ostream& out, std::ostre
   const PlacementEvaluator evaluator(scene.scene, object.scene.bodies.front(), object.scene.baseDirectory);
   ValidityOptions vo;
   vo.pyramid = pyramid;
-  vo.robustnessPoints = cl.limited("robustness-points", 1024, 0, inputLimits().fieldPoints, raisedInputLimits().fieldPoints, "points");
+  vo.robustnessPoints =
+      cl.limited("robustness-points", 1024, 0, inputLimits().fieldPoints, raisedInputLimits().fieldPoints, "points");
   vo.engine = cl.valueOr("engine", "lp");
   vo.computeRobustness = vo.robustnessPoints > 0;
   vo.seed = cl.seed("seed", 0);
@@ -471,8 +490,9 @@ int validate(const std::vector<std::string>& args, std::ostream& out, std::ostre
     out << check(X_WO).dump(2) << "\n";
     return kSuccess;
   }
-  const LineCounts n = answerNumberedLines(in, *posesFile == "-" ? "stdin" : *posesFile, out, err,
-                                     [&](const std::string& line) { return check(poseFromJson(parseLine(line, kPoseForms))); });
+  const LineCounts n =
+      answerNumberedLines(in, *posesFile == "-" ? "stdin" : *posesFile, out, err,
+                          [&](const std::string& line) { return check(poseFromJson(parseLine(line, kPoseForms))); });
   err << "validate: " << n.answered << " pose(s) checked, " << n.failed << " bad line(s)\n";
   return n.failed ? kBadInput : kSuccess;
 }

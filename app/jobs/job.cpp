@@ -22,7 +22,11 @@ class Job::Reporter final : public Progress {
     const QString text = QString::fromStdString(stage);
     QPointer<Job> job(job_);
     QMetaObject::invokeMethod(
-        job_, [job, fraction, text] { if (job) Q_EMIT job->progress(fraction, text); }, Qt::QueuedConnection);
+        job_,
+        [job, fraction, text] {
+          if (job) Q_EMIT job->progress(fraction, text);
+        },
+        Qt::QueuedConnection);
   }
   bool cancelled() const override { return job_->cancelRequested_.load(); }
 

@@ -15,7 +15,9 @@ namespace {
 class SubProgress final : public Progress {
  public:
   SubProgress(Progress& whole, double from, double to) : whole_(whole), from_(from), to_(to) {}
-  void report(double fraction, const std::string& stage) override { whole_.report(from_ + (to_ - from_) * fraction, stage); }
+  void report(double fraction, const std::string& stage) override {
+    whole_.report(from_ + (to_ - from_) * fraction, stage);
+  }
   bool cancelled() const override { return whole_.cancelled(); }
 
  private:

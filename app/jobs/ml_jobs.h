@@ -1,15 +1,15 @@
 #pragma once
 // SampleJob: the diffusion model's placement pipeline on a worker thread for the workbench's denoising
-// stepper and the guidance studio's A/B runs and sweeps — the scene's clouds and robustness field, K candidates with the
-// full trace, each validated (with the robustness after placing when the options ask). QtCore only.
+// stepper and the guidance studio's A/B runs and sweeps — the scene's clouds and robustness field, K candidates with
+// the full trace, each validated (with the robustness after placing when the options ask). QtCore only.
 #include <memory>
 #include <optional>
 #include <vector>
 
 #include "jobs/job.h"
+#include "poise/dataset.h"
 #include "poise/ml/diffusion_model.h"
 #include "poise/ml/proposal.h"
-#include "poise/dataset.h"
 #include "poise/planner.h"
 #include "poise/settle.h"
 

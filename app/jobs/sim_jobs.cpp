@@ -20,9 +20,7 @@ SimulationJob::SimulationJob(SceneSpec scene, sim::SimulationOptions options, QO
   if (options_.frameInterval <= 0) options_.frameInterval = 1.0 / 30;
 }
 
-void SimulationJob::run(Progress& progress) {
-  report_ = sim::simulate(placed_, options_, progress);
-}
+void SimulationJob::run(Progress& progress) { report_ = sim::simulate(placed_, options_, progress); }
 
 std::vector<Pose> SimulationJob::framePoses(std::size_t frame) const {
   std::vector<Pose> out;

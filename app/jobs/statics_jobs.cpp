@@ -24,8 +24,8 @@ void StabilityJob::run(Progress& progress) {
   const StaticsModel model = compile(scene_);
   if (progress.cancelled()) throw Cancelled();
   for (const Penetration& p : model.penetrations) {
-    penetration_ = model.bodies[static_cast<std::size_t>(p.a)].name + " and " +
-                   model.bodies[static_cast<std::size_t>(p.b)].name;
+    penetration_ =
+        model.bodies[static_cast<std::size_t>(p.a)].name + " and " + model.bodies[static_cast<std::size_t>(p.b)].name;
     summary_ = tr("Unstable: '%1' and '%2' interpenetrate by %3 mm")
                    .arg(QString::fromStdString(model.bodies[static_cast<std::size_t>(p.a)].name),
                         QString::fromStdString(model.bodies[static_cast<std::size_t>(p.b)].name))
@@ -105,8 +105,8 @@ QString ValidityJob::summary() const {
   if (report_.valid) {
     QString text = tr("Valid placement");
     if (report_.robustnessComputed)
-      text += tr(" — robustness min %1, median %2").arg(formatNewtons(report_.minRobustness),
-                                                       formatNewtons(report_.medianRobustness));
+      text += tr(" — robustness min %1, median %2")
+                  .arg(formatNewtons(report_.minRobustness), formatNewtons(report_.medianRobustness));
     return text;
   }
   QStringList reasons;

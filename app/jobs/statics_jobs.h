@@ -42,12 +42,12 @@ class StabilityJob : public Job {
 };
 
 struct RobustnessJobOptions {
-  std::size_t points = 1024;   ///< surface points on the movable bodies
-  std::uint64_t seed = 0;      ///< seed of the cloud
-  std::string engine = "lp";   ///< one of poise::robustnessEngineNames()
+  std::size_t points = 1024;  ///< surface points on the movable bodies
+  std::uint64_t seed = 0;     ///< seed of the cloud
+  std::string engine = "lp";  ///< one of poise::robustnessEngineNames()
   int pyramidSides = 8;
-  int threads = 0;             ///< 0: all cores
-  PushField push;              ///< into the surface (the paper's field), a fixed direction, or −n tilted
+  int threads = 0;  ///< 0: all cores
+  PushField push;   ///< into the surface (the paper's field), a fixed direction, or −n tilted
   /// decoupled engines: check each value against the LP's proven loads (flag, or solve uncertified points)
   DecoupledOptions::Check check = DecoupledOptions::Check::Off;
 };

@@ -9,7 +9,8 @@ using poise::cli::UsageError;
 namespace {
 CommandLine makeCloudLike() {
   return CommandLine("cloud <scene.json> --out FILE", "Samples a cloud.",
-                     {{"points", "N", "number of points", "1024"}, {"ascii", "", "text output", ""},
+                     {{"points", "N", "number of points", "1024"},
+                      {"ascii", "", "text output", ""},
                       {"out", "FILE", "output file", ""}},
                      1, 1);
 }
@@ -22,9 +23,9 @@ struct Kernel {  // an option struct as the library declares them: the defaults 
 
 const poise::cli::OptionTable<Kernel>& kernelTable() {
   static const auto table = poise::cli::OptionTable<Kernel>()
-      .real("width", "M", "kernel width (m)", &Kernel::width, 1e-6, 1e3)
-      .integer("neighbours", "K", "neighbours per point", &Kernel::neighbours, 1, 100)
-      .flag("every-pair", "sum over every pair", &Kernel::everyPair);
+                                .real("width", "M", "kernel width (m)", &Kernel::width, 1e-6, 1e3)
+                                .integer("neighbours", "K", "neighbours per point", &Kernel::neighbours, 1, 100)
+                                .flag("every-pair", "sum over every pair", &Kernel::everyPair);
   return table;
 }
 
@@ -94,17 +95,20 @@ class TestCommandLine : public QObject {
   void usageErrorsNameTheProblem_data() {
     QTest::addColumn<QStringList>("args");
     QTest::addColumn<QString>("message");
-    QTest::newRow("unknown option") << QStringList{"s.json", "--pionts", "5"}
-                                    << "unknown option --pionts\nusage: poise --no-gui cloud <scene.json> --out FILE (see --help)";
+    QTest::newRow("unknown option")
+        << QStringList{"s.json", "--pionts", "5"}
+        << "unknown option --pionts\nusage: poise --no-gui cloud <scene.json> --out FILE (see --help)";
     QTest::newRow("missing value") << QStringList{"s.json", "--points"} << "option --points needs a value N";
     QTest::newRow("not an integer") << QStringList{"s.json", "--points", "ten", "--out", "x"}
                                     << "--points: expected an integer, got \"ten\"";
     QTest::newRow("out of range") << QStringList{"s.json", "--points", "0", "--out", "x"}
                                   << "--points: must be in [1, 1000], got 0";
-    QTest::newRow("missing required") << QStringList{"s.json"}
-                                      << "missing --out FILE\nusage: poise --no-gui cloud <scene.json> --out FILE (see --help)";
-    QTest::newRow("too many") << QStringList{"a.json", "b.json"}
-                              << "wrong number of arguments (2)\nusage: poise --no-gui cloud <scene.json> --out FILE (see --help)";
+    QTest::newRow("missing required")
+        << QStringList{"s.json"}
+        << "missing --out FILE\nusage: poise --no-gui cloud <scene.json> --out FILE (see --help)";
+    QTest::newRow("too many")
+        << QStringList{"a.json", "b.json"}
+        << "wrong number of arguments (2)\nusage: poise --no-gui cloud <scene.json> --out FILE (see --help)";
     QTest::newRow("flag with value") << QStringList{"s.json", "--ascii=yes"} << "option --ascii takes no value";
   }
   void usageErrorsNameTheProblem() {

@@ -1,5 +1,7 @@
 #pragma once
 // Runs the real poise binary (POISE_BINARY, set by CTest) headless and captures what it prints.
+#include <linux/capability.h>
+#include <sys/prctl.h>
 #include <QDir>
 #include <QDirIterator>
 #include <QFile>
@@ -9,8 +11,6 @@
 #include <QProcess>
 #include <QString>
 #include <QStringList>
-#include <linux/capability.h>
-#include <sys/prctl.h>
 
 namespace poise::test {
 

@@ -1,13 +1,13 @@
 // The headless front-end as a user runs it: the real poise binary, real files, exit codes and messages.
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
+#include <unistd.h>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QProcess>
 #include <QtTest>
-#include <sys/resource.h>
-#include <sys/stat.h>
-#include <sys/sysmacros.h>
-#include <unistd.h>
 
 #include <csignal>
 #include <map>
@@ -19,7 +19,6 @@ using poise::test::sourcePath;
 using poise::test::writeText;
 using namespace poise::test;
 
-
 class TestCli : public QObject {
   Q_OBJECT
  private Q_SLOTS:
@@ -27,16 +26,16 @@ class TestCli : public QObject {
 
   void validateShippedFiles() {
     const Run r = runPoise({"scene", "validate", "scenes/table.json", "scenes/cantilever.json", "scenes/balance.json",
-                         "scenes/shelf.json", "scenes/bracket_stand.json", "scenes/objects/cube.json"});
+                            "scenes/shelf.json", "scenes/bracket_stand.json", "scenes/objects/cube.json"});
     QCOMPARE(r.code, 0);
     QCOMPARE(r.err, QString());
-    QCOMPARE(lines(r.out), (QStringList{
-                               "scenes/table.json: valid (poise-scene, 4 bodies, 0 errors, 0 warnings)",
-                               "scenes/cantilever.json: valid (poise-scene, 4 bodies, 0 errors, 0 warnings)",
-                               "scenes/balance.json: valid (poise-scene, 6 bodies, 0 errors, 0 warnings)",
-                               "scenes/shelf.json: valid (poise-scene, 4 bodies, 0 errors, 0 warnings)",
-                               "scenes/bracket_stand.json: valid (poise-scene, 3 bodies, 0 errors, 0 warnings)",
-                               "scenes/objects/cube.json: valid (poise-object, 1 body, 0 errors, 0 warnings)"}));
+    QCOMPARE(lines(r.out),
+             (QStringList{"scenes/table.json: valid (poise-scene, 4 bodies, 0 errors, 0 warnings)",
+                          "scenes/cantilever.json: valid (poise-scene, 4 bodies, 0 errors, 0 warnings)",
+                          "scenes/balance.json: valid (poise-scene, 6 bodies, 0 errors, 0 warnings)",
+                          "scenes/shelf.json: valid (poise-scene, 4 bodies, 0 errors, 0 warnings)",
+                          "scenes/bracket_stand.json: valid (poise-scene, 3 bodies, 0 errors, 0 warnings)",
+                          "scenes/objects/cube.json: valid (poise-object, 1 body, 0 errors, 0 warnings)"}));
   }
 
   void validateMalformedListsEveryProblem() {
@@ -199,15 +198,15 @@ class TestCli : public QObject {
     if (POISE_HAVE_ML) {  // the model of `sample`
       const QString model = dir.filePath("m.pt");
       QVERIFY(QFile::copy(sourcePath("models/all.pt").c_str(), model));
-      r = runPoise({"sample", "scenes/table.json", "--object", "scenes/objects/cube.json", "--model", model, "--count", "1",
-                    "--out", model});
+      r = runPoise({"sample", "scenes/table.json", "--object", "scenes/objects/cube.json", "--model", model, "--count",
+                    "1", "--out", model});
       QCOMPARE(r.code, 2);
       QCOMPARE(r.err, "poise sample: --out " + model + ": is also --model " + model +
                           " of this command; writing it would replace that input. Choose another output path.\n");
       QCOMPARE(QFileInfo(model).size(), QFileInfo(sourcePath("models/all.pt").c_str()).size());
       // two outputs of one command on one file: one would overwrite the other
-      r = runPoise({"sample", "scenes/table.json", "--object", "scenes/objects/cube.json", "--model", model, "--count", "1",
-                    "--trace", dir.filePath("t.json"), "--out", dir.path() + "/./t.json"});
+      r = runPoise({"sample", "scenes/table.json", "--object", "scenes/objects/cube.json", "--model", model, "--count",
+                    "1", "--trace", dir.filePath("t.json"), "--out", dir.path() + "/./t.json"});
       QCOMPARE(r.code, 2);
       QCOMPARE(r.err, "poise sample: --trace " + dir.filePath("t.json") +
                           ": is also the --out file; one would overwrite the other. Choose another path.\n");
@@ -267,7 +266,8 @@ class TestCli : public QObject {
       const rlimit limit{64 * 1024, 64 * 1024};
       ::setrlimit(RLIMIT_FSIZE, &limit);
     });
-    p.start(qEnvironmentVariable("POISE_BINARY"), {"--no-gui", "cloud", "scenes/table.json", "--points", "100000", "--out", out});
+    p.start(qEnvironmentVariable("POISE_BINARY"),
+            {"--no-gui", "cloud", "scenes/table.json", "--points", "100000", "--out", out});
     QVERIFY(p.waitForFinished(-1));
     QCOMPARE(p.exitStatus(), QProcess::NormalExit);
     QCOMPARE(p.exitCode(), 2);
@@ -321,16 +321,16 @@ class TestCli : public QObject {
   void chartDrawsCsvColumns() {
     QTemporaryDir dir;
     writeText(dir, "log.csv", "epoch,loss,lr\n1,0.5,0.001\n2,0.3,\n3,0.25,0.0005\n");
-    Run r = runPoise({"chart", "log.csv", "--x", "epoch", "--y", "loss,lr", "--width", "640", "--height", "400", "--out",
-                      "loss.png"},
+    Run r = runPoise({"chart", "log.csv", "--x", "epoch", "--y", "loss,lr", "--width", "640", "--height", "400",
+                      "--out", "loss.png"},
                      dir.path());
     QCOMPARE(r.code, 0);
     QCOMPARE(r.err.trimmed(), QString("chart: 2 line(s), 5 points; wrote loss.png"));
     const QByteArray png = fileBytes(dir.filePath("loss.png"));
     QVERIFY(png.startsWith("\x89PNG\r\n"));
     const auto be32 = [&](int at) {
-      return (quint32(quint8(png[at])) << 24) | (quint32(quint8(png[at + 1])) << 16) | (quint32(quint8(png[at + 2])) << 8) |
-             quint32(quint8(png[at + 3]));
+      return (quint32(quint8(png[at])) << 24) | (quint32(quint8(png[at + 1])) << 16) |
+             (quint32(quint8(png[at + 2])) << 8) | quint32(quint8(png[at + 3]));
     };
     QCOMPARE(be32(16), quint32(640));
     QCOMPARE(be32(20), quint32(400));
@@ -338,12 +338,14 @@ class TestCli : public QObject {
     // a column that is not there names the file's columns; a cell that is no number names line and column
     r = runPoise({"chart", "log.csv", "--y", "los", "--out", "x.png"}, dir.path());
     QCOMPARE(r.code, 2);
-    QCOMPARE(r.err.trimmed(), QString("poise chart: --y: log.csv has no column \"los\" (its columns: epoch, loss, lr)"));
+    QCOMPARE(r.err.trimmed(),
+             QString("poise chart: --y: log.csv has no column \"los\" (its columns: epoch, loss, lr)"));
     writeText(dir, "bad.csv", "epoch,loss\n1,0.5\n2,nan\n");
     r = runPoise({"chart", "bad.csv", "--out", "x.png"}, dir.path());
     QCOMPARE(r.code, 2);
-    QCOMPARE(r.err.trimmed(), QString("bad.csv: line 3, column \"loss\": \"nan\" is not a finite number (leave the cell "
-                                      "empty for a missing value)"));
+    QCOMPARE(r.err.trimmed(),
+             QString("bad.csv: line 3, column \"loss\": \"nan\" is not a finite number (leave the cell "
+                     "empty for a missing value)"));
     writeText(dir, "short.csv", "epoch,loss\n1\n");
     r = runPoise({"chart", "short.csv", "--out", "x.png"}, dir.path());
     QCOMPARE(r.code, 2);
@@ -366,8 +368,8 @@ class TestCli : public QObject {
     QProcess p;
     p.setWorkingDirectory(POISE_SOURCE_DIR);
     p.setChildProcessModifier(dropFilePermissionCapabilities);
-    p.start(qEnvironmentVariable("POISE_BINARY"),
-            {"--no-gui", "plan", "scenes/table.json", "--object", "scenes/objects/cube.json", "--seed", "1", "--out", out});
+    p.start(qEnvironmentVariable("POISE_BINARY"), {"--no-gui", "plan", "scenes/table.json", "--object",
+                                                   "scenes/objects/cube.json", "--seed", "1", "--out", out});
     QVERIFY(p.waitForFinished(-1));
     QVERIFY(QFile::setPermissions(dir.filePath("ro"), QFile::ReadOwner | QFile::WriteOwner | QFile::ExeOwner));
     QCOMPARE(p.exitStatus(), QProcess::NormalExit);
@@ -385,19 +387,21 @@ class TestCli : public QObject {
     QJsonObject scene = QJsonDocument::fromJson(fileBytes(sourcePath("scenes/table.json").c_str())).object();
     QJsonArray bodies{scene["bodies"].toArray()[0]};  // the ground, then 1,000 free cubes in a grid on it
     for (int i = 0; i < 1000; ++i) {
-      bodies.append(QJsonObject{
-          {"name", "b" + QString::number(i)},
-          {"shape", QJsonObject{{"type", "box"}, {"size", QJsonArray{0.1, 0.1, 0.1}}}},
-          {"pose", QJsonObject{{"position", QJsonArray{-9 + 0.5 * (i % 36), -9 + 0.5 * (i / 36), 0.05}},
-                               {"quaternion", QJsonArray{0, 0, 0, 1}}}},
-          {"mass", 1}});
+      bodies.append(
+          QJsonObject{{"name", "b" + QString::number(i)},
+                      {"shape", QJsonObject{{"type", "box"}, {"size", QJsonArray{0.1, 0.1, 0.1}}}},
+                      {"pose", QJsonObject{{"position", QJsonArray{-9 + 0.5 * (i % 36), -9 + 0.5 * (i / 36), 0.05}},
+                                           {"quaternion", QJsonArray{0, 0, 0, 1}}}},
+                      {"mass", 1}});
     }
     scene["bodies"] = bodies;
-    const QString many = QString::fromStdString(writeText(dir, "many.json", QJsonDocument(scene).toJson().toStdString()));
+    const QString many =
+        QString::fromStdString(writeText(dir, "many.json", QJsonDocument(scene).toJson().toStdString()));
     Run r = runPoise({"stability", many});
     QCOMPARE(r.code, 2);
-    QCOMPARE(r.err, many + ": /bodies: 1001 bodies is above the limit of 1000 bodies; pass --raise-limits to allow up "
-                           "to 100000\n");
+    QCOMPARE(r.err, many +
+                        ": /bodies: 1001 bodies is above the limit of 1000 bodies; pass --raise-limits to allow up "
+                        "to 100000\n");
     r = runPoise({"stability", many, "--raise-limits"});
     QVERIFY2(r.code == 0, qPrintable(r.err));
     QVERIFY(r.out.contains("\"stable\": true"));
@@ -406,7 +410,8 @@ class TestCli : public QObject {
     obj.reserve(30000000);
     for (int i = 0; i < 1000002; ++i) obj += "v " + std::to_string(i % 1000) + " " + std::to_string(i / 1000) + " 0\n";
     for (int t = 0; t < 333334; ++t) {
-      obj += "f " + std::to_string(3 * t + 1) + " " + std::to_string(3 * t + 2) + " " + std::to_string(3 * t + 3) + "\n";
+      obj +=
+          "f " + std::to_string(3 * t + 1) + " " + std::to_string(3 * t + 2) + " " + std::to_string(3 * t + 3) + "\n";
     }
     writeText(dir, "big.obj", obj);
     const std::string meshScene =
@@ -422,15 +427,19 @@ class TestCli : public QObject {
     const QString cube = "scenes/objects/cube.json", out = dir.filePath("x.json");
     std::vector<std::pair<QStringList, QString>> options{
         {{"robustness", "scenes/table.json", "--points", "1000001", "--out", dir.filePath("f.ply")},
-         "poise robustness: --points: 1000001 points is above the limit of 1000000 points; pass --raise-limits to allow up to 100000000\n"},
+         "poise robustness: --points: 1000001 points is above the limit of 1000000 points; pass --raise-limits to "
+         "allow up to 100000000\n"},
         {{"cloud", "scenes/table.json", "--points", "10000001", "--out", dir.filePath("c.ply")},
-         "poise cloud: --points: 10000001 points is above the limit of 10000000 points; pass --raise-limits to allow up to 1000000000\n"},
+         "poise cloud: --points: 10000001 points is above the limit of 10000000 points; pass --raise-limits to allow "
+         "up to 1000000000\n"},
         {{"plan", "scenes/table.json", "--object", cube, "--scene-points", "100001", "--out", out},
-         "poise plan: --scene-points: 100001 points is above the limit of 100000 points; pass --raise-limits to allow up to 10000000\n"}};
+         "poise plan: --scene-points: 100001 points is above the limit of 100000 points; pass --raise-limits to allow "
+         "up to 10000000\n"}};
     if (POISE_HAVE_ML) {
-      options.push_back(
-          {{"sample", "scenes/table.json", "--object", cube, "--model", "models/all.pt", "--count", "1001", "--out", out},
-           "poise sample: --count: 1001 candidates is above the limit of 1000 candidates; pass --raise-limits to allow up to 100000\n"});
+      options.push_back({{"sample", "scenes/table.json", "--object", cube, "--model", "models/all.pt", "--count",
+                          "1001", "--out", out},
+                         "poise sample: --count: 1001 candidates is above the limit of 1000 candidates; pass "
+                         "--raise-limits to allow up to 100000\n"});
     }
     for (const auto& [args, message] : options) {
       r = runPoise(args);
@@ -452,8 +461,9 @@ class TestCli : public QObject {
     const QString deep = QString::fromStdString(writeText(dir, "deep.json", scene));
     Run r = runPoise({"scene", "validate", "--quiet", deep});
     QCOMPARE(r.code, 2);
-    QCOMPARE(r.err, deep + ": invalid file: nested more than 64 levels deep (the limit; the format needs 5); pass "
-                           "--raise-limits to allow up to 256\n");
+    QCOMPARE(r.err, deep +
+                        ": invalid file: nested more than 64 levels deep (the limit; the format needs 5); pass "
+                        "--raise-limits to allow up to 256\n");
     r = runPoise({"stability", deep, "--raise-limits"});
     QCOMPARE(r.code, 2);
     QCOMPARE(r.err, deep + ": invalid file: nested more than 256 levels deep (the limit; the format needs 5)\n");
@@ -462,21 +472,23 @@ class TestCli : public QObject {
     scene = plain;
     scene.replace(scene.find(mass), mass.size(), "\"mass\": " + std::string(depth, '[') + std::string(depth, ']'));
     const QString deep200 = QString::fromStdString(writeText(dir, "deep200.json", scene));
-    const QString message = deep200 + ": /bodies/1/mass: must be a number in kg, got an array [[[[[[[[[[[[[[[[[...]]]]]]]]]]]]]]]]]";
+    const QString message =
+        deep200 + ": /bodies/1/mass: must be a number in kg, got an array [[[[[[[[[[[[[[[[[...]]]]]]]]]]]]]]]]]";
     r = runPoise({"--raise-limits", "stability", deep200});
     QCOMPARE(r.code, 2);
     QVERIFY2(r.err.contains(message), qPrintable(r.err.left(300)));
     std::string object = fileBytes(sourcePath("scenes/objects/cube.json").c_str()).toStdString();
     const std::string name = "\"name\": \"cube\"";
     QVERIFY(object.find(name) != std::string::npos);
-    object.replace(object.find(name), name.size(),
-                   "\"name\": " + [&] {
-                     std::string v;
-                     for (int i = 0; i < depth; ++i) v += "{\"a\":";
-                     return v + "1" + std::string(depth, '}');
-                   }());
+    object.replace(
+        object.find(name), name.size(), "\"name\": " + [&] {
+          std::string v;
+          for (int i = 0; i < depth; ++i) v += "{\"a\":";
+          return v + "1" + std::string(depth, '}');
+        }());
     const QString deepObject = QString::fromStdString(writeText(dir, "deep-object.json", object));
-    r = runPoise({"validate", "scenes/table.json", "--object", deepObject, "--pose", "0,0,2.93,0,0,0,1", "--raise-limits"});
+    r = runPoise(
+        {"validate", "scenes/table.json", "--object", deepObject, "--pose", "0,0,2.93,0,0,0,1", "--raise-limits"});
     QCOMPARE(r.code, 2);
     QVERIFY2(r.err.contains(deepObject + ": /object/name: must be a string, got an object {\"a\":{\"a\":"),
              qPrintable(r.err.left(300)));
@@ -492,7 +504,8 @@ class TestCli : public QObject {
     r = runPoise({"stability", dir.filePath("folder")});
     QCOMPARE(r.code, 2);
     QCOMPARE(r.err, dir.filePath("folder") + ": cannot read: it is a folder, not a file. Give the file inside it.\n");
-    r = runPoise({"plan", "scenes/table.json", "--object", "scenes/objects/cube.json", "--out", dir.filePath("no/x.json")});
+    r = runPoise(
+        {"plan", "scenes/table.json", "--object", "scenes/objects/cube.json", "--out", dir.filePath("no/x.json")});
     QCOMPARE(r.code, 2);
     QCOMPARE(r.err, dir.filePath("no/x.json") + ": cannot write: cannot create a file in " + dir.filePath("no") +
                         " (No such file or directory). Check that the folder exists and is writable.\n");
@@ -549,16 +562,18 @@ class TestCli : public QObject {
     for (const char* v : {"0 -0.5 0", "1 -0.5 0", "1 -0.5 0.3", "0.3 -0.5 0.3", "0.3 -0.5 1.2", "0 -0.5 1.2", "0 0.5 0",
                           "1 0.5 0", "1 0.5 0.3", "0.3 0.5 0.3", "0.3 0.5 1.2", "0 0.5 1.2"})
       single += std::string("v ") + v + "\n";
-    for (const char* f : {"4 5 6", "12 11 10", "4 6 1", "7 12 10", "4 1 2", "8 7 10", "4 2 3", "9 8 10", "1 8 2", "1 7 8",
-                          "2 9 3", "2 8 9", "3 10 4", "3 9 10", "4 11 5", "4 10 11", "5 12 6", "5 11 12", "6 7 1", "6 12 7"})
+    for (const char* f :
+         {"4 5 6", "12 11 10", "4 6 1",  "7 12 10", "4 1 2",  "8 7 10",  "4 2 3",  "9 8 10",  "1 8 2", "1 7 8",
+          "2 9 3", "2 8 9",    "3 10 4", "3 9 10",  "4 11 5", "4 10 11", "5 12 6", "5 11 12", "6 7 1", "6 12 7"})
       single += std::string("f ") + f + "\n";
     writeText(dir, "meshes/bracket.obj", single);
     Run r = runPoise({"scene", "validate", "bracket_stand.json"}, dir.path());
     QCOMPARE(r.code, 0);
-    QVERIFY2(r.err.contains("bracket_stand.json: /bodies/2/shape/file: warning: mesh \"meshes/bracket.obj\" is not "
-                            "convex: contacts use its convex hull, 55.3 % larger than the mesh; to keep its shape, give "
-                            "the body a \"compound\" shape of convex parts or a mesh file with one mesh per convex part"),
-             qPrintable(r.err));
+    QVERIFY2(
+        r.err.contains("bracket_stand.json: /bodies/2/shape/file: warning: mesh \"meshes/bracket.obj\" is not "
+                       "convex: contacts use its convex hull, 55.3 % larger than the mesh; to keep its shape, give "
+                       "the body a \"compound\" shape of convex parts or a mesh file with one mesh per convex part"),
+        qPrintable(r.err));
     // the shipped file: two meshes, two parts, no warning
     r = runPoise({"scene", "info", sourcePath("scenes/bracket_stand.json").c_str()});
     QCOMPARE(r.code, 0);
@@ -587,9 +602,10 @@ class TestCli : public QObject {
       writeText(dir, "meshes/bracket.obj", obj);
       const Run r = runPoise({"scene", "validate", "bracket_stand.json"}, dir.path());
       QCOMPARE(r.code, 2);
-      QVERIFY2(r.err.contains("bracket_stand.json: /bodies/2/shape/file: mesh file \"meshes/bracket.obj\" has a vertex (" +
-                              value + ", -0.5, 0) that is not three finite numbers; fix the file (coordinates in m)"),
-               qPrintable(r.err));
+      QVERIFY2(
+          r.err.contains("bracket_stand.json: /bodies/2/shape/file: mesh file \"meshes/bracket.obj\" has a vertex (" +
+                         value + ", -0.5, 0) that is not three finite numbers; fix the file (coordinates in m)"),
+          qPrintable(r.err));
     }
   }
 
@@ -604,8 +620,9 @@ class TestCli : public QObject {
     // a face count of 8e96 (assimp allocated for it: 15 GB)
     const QByteArray oom = fileBytes(sourcePath("tests/data/fuzz/mesh-off-oom.bin").c_str()).mid(1);
     writeText(dir, "oom.off", oom.toStdString());
-    writeText(dir, "huge.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 3000000000\nproperty float x\n"
-                               "property float y\nproperty float z\nend_header\n");
+    writeText(dir, "huge.ply",
+              "ply\nformat binary_little_endian 1.0\nelement vertex 3000000000\nproperty float x\n"
+              "property float y\nproperty float z\nend_header\n");
     // "propertyend_header": assimp read it forever (first byte 2: PLY)
     writeText(dir, "hang.ply", fileBytes(sourcePath("tests/data/fuzz/mesh-ply-hang.bin").c_str()).mid(1).toStdString());
     // a vertex line with five numbers and a face line starting "]": assimp's triangulation aborted on what it
@@ -613,32 +630,40 @@ class TestCli : public QObject {
     writeText(dir, "faces.ply",
               fileBytes(sourcePath("tests/data/fuzz/mesh-ply-triangulate-abort.bin").c_str()).mid(1).toStdString());
     // "plY": assimp's magic word is case-blind; its header reader never returned
-    writeText(dir, "case.ply", fileBytes(sourcePath("tests/data/fuzz/mesh-ply-uppercase-hang.bin").c_str()).mid(1).toStdString());
+    writeText(dir, "case.ply",
+              fileBytes(sourcePath("tests/data/fuzz/mesh-ply-uppercase-hang.bin").c_str()).mid(1).toStdString());
     // one line as long as the file: assimp's OBJ reader ran atoi past its line buffer (no NUL after it)
-    writeText(dir, "line.obj", fileBytes(sourcePath("tests/data/fuzz/mesh-obj-one-line.bin").c_str()).mid(1).toStdString());
+    writeText(dir, "line.obj",
+              fileBytes(sourcePath("tests/data/fuzz/mesh-obj-one-line.bin").c_str()).mid(1).toStdString());
     // a line beyond 1 MiB would overrun assimp's cache in a file larger than it
     writeText(dir, "long.obj", "v 0 0 0\nf " + std::string(1 << 20, '1') + "\n");
     for (const QString file :
          {"abort.off", "cut.ply", "oom.off", "huge.ply", "hang.ply", "faces.ply", "case.ply", "line.obj", "long.obj"}) {
-      const std::string scene = "{\"format\": \"poise-scene\", \"version\": 1, \"bodies\": [{\"name\": \"m\", "
-                                "\"shape\": {\"type\": \"mesh\", \"file\": \"" + file.toStdString() +
-                                "\"}, \"pose\": {\"position\": [0, 0, 0], \"quaternion\": [0, 0, 0, 1]}, \"mass\": 1}]}";
+      const std::string scene =
+          "{\"format\": \"poise-scene\", \"version\": 1, \"bodies\": [{\"name\": \"m\", "
+          "\"shape\": {\"type\": \"mesh\", \"file\": \"" +
+          file.toStdString() + "\"}, \"pose\": {\"position\": [0, 0, 0], \"quaternion\": [0, 0, 0, 1]}, \"mass\": 1}]}";
       writeText(dir, "mesh.json", scene);
       const Run r = runPoise({"scene", "validate", "--quiet", "mesh.json"}, dir.path());
       QCOMPARE(r.code, 2);
       const std::map<QString, QString> messages{
           {"abort.off", "cannot import mesh file \"abort.off\": "},
           {"cut.ply", "mesh file \"cut.ply\" is not a readable PLY file: no end_header line in its first 4096 bytes\n"},
-          {"oom.off", "mesh file \"oom.off\" is not a readable OFF file: its header announces 8.089e+96 faces, more than "
-                      "its " + QString::number(oom.size()) + " bytes can hold\n"},
-          {"hang.ply", "mesh file \"hang.ply\" is not a readable PLY file: header line 3 (\"eleint8ment int8ex 4\") is not a "
-                       "PLY header line\n"},
+          {"oom.off",
+           "mesh file \"oom.off\" is not a readable OFF file: its header announces 8.089e+96 faces, more than "
+           "its " +
+               QString::number(oom.size()) + " bytes can hold\n"},
+          {"hang.ply",
+           "mesh file \"hang.ply\" is not a readable PLY file: header line 3 (\"eleint8ment int8ex 4\") is not a "
+           "PLY header line\n"},
           {"faces.ply", "mesh file \"faces.ply\" is degenerate: its 4 vertices span no volume (flat or collinear)\n"},
-          {"case.ply", "mesh file \"case.ply\" is not a readable PLY file: header line 1 (\"plY\") is not a PLY header line\n"},
+          {"case.ply",
+           "mesh file \"case.ply\" is not a readable PLY file: header line 1 (\"plY\") is not a PLY header line\n"},
           {"line.obj", "cannot import mesh file \"line.obj\": OBJ: vertex index out of range. Supported: OBJ, "},
           {"long.obj", "mesh file \"long.obj\" is not a readable OBJ file: line 2 is longer than 1 MiB\n"},
-          {"huge.ply", "mesh file \"huge.ply\" is not a readable PLY file: its header announces 3e+09 \"vertex\" elements, "
-                       "more than its 124 bytes can hold\n"}};
+          {"huge.ply",
+           "mesh file \"huge.ply\" is not a readable PLY file: its header announces 3e+09 \"vertex\" elements, "
+           "more than its 124 bytes can hold\n"}};
       const QString expected = "mesh.json: /bodies/0/shape/file: " + messages.at(file);
       QVERIFY2(r.err.startsWith(expected), qPrintable(r.err));
     }
@@ -661,13 +686,17 @@ class TestCli : public QObject {
     QJsonObject settings = scene["settings"].toObject();
     settings["gravity"] = QJsonArray{0, 0, -1e308};
     scene["settings"] = settings;
-    const QString file = QString::fromStdString(writeText(dir, "huge.json", QJsonDocument(scene).toJson().toStdString()));
+    const QString file =
+        QString::fromStdString(writeText(dir, "huge.json", QJsonDocument(scene).toJson().toStdString()));
     const Run r = runPoise({"stability", file});
     QCOMPARE(r.code, 2);
     const QString limit = " in magnitude, got %1 (Poise's limit for this field; check the units)\n";
-    QVERIFY2(r.err.contains(file + ": /settings/gravity/2: must be at most 1000 m/s^2" + limit.arg("-1e+308")), qPrintable(r.err));
-    QVERIFY2(r.err.contains(file + ": /bodies/1/mass: must be at most 1000000000 kg" + limit.arg("1e+308")), qPrintable(r.err));
-    QVERIFY2(r.err.contains(file + ": /bodies/3/shape/size/1: must be at most 10000 m" + limit.arg("1e+308")), qPrintable(r.err));
+    QVERIFY2(r.err.contains(file + ": /settings/gravity/2: must be at most 1000 m/s^2" + limit.arg("-1e+308")),
+             qPrintable(r.err));
+    QVERIFY2(r.err.contains(file + ": /bodies/1/mass: must be at most 1000000000 kg" + limit.arg("1e+308")),
+             qPrintable(r.err));
+    QVERIFY2(r.err.contains(file + ": /bodies/3/shape/size/1: must be at most 10000 m" + limit.arg("1e+308")),
+             qPrintable(r.err));
     QVERIFY2(!r.err.contains("missing \"mass\""), qPrintable(r.err));  // one error per field, no follow-ups
   }
 
@@ -682,18 +711,23 @@ class TestCli : public QObject {
     top["pose"] = pose;
     bodies[3] = top;
     scene["bodies"] = bodies;
-    const QString file = QString::fromStdString(writeText(dir, "sunk.json", QJsonDocument(scene).toJson().toStdString()));
-    const QString message = file + ": bodies \"leg_left\" and \"top\" interpenetrate by 0.15 m (penetration_tolerance "
-                                   "0.005 m); move them apart\n" +
-                            file + ": bodies \"leg_right\" and \"top\" interpenetrate by 0.15 m (penetration_tolerance "
-                                   "0.005 m); move them apart\n";
+    const QString file =
+        QString::fromStdString(writeText(dir, "sunk.json", QJsonDocument(scene).toJson().toStdString()));
+    const QString message = file +
+                            ": bodies \"leg_left\" and \"top\" interpenetrate by 0.15 m (penetration_tolerance "
+                            "0.005 m); move them apart\n" +
+                            file +
+                            ": bodies \"leg_right\" and \"top\" interpenetrate by 0.15 m (penetration_tolerance "
+                            "0.005 m); move them apart\n";
     const QString cube = "scenes/objects/cube.json";
     std::vector<QStringList> commands{
         {"scene", "validate", "--quiet", file},
         {"stability", file},
         {"plan", file, "--object", cube, "--out", dir.filePath("p.json")},
         {"dataset", "--scenes", file, "--object", cube, "--per-scene", "2", "--out", dir.filePath("d")}};
-    if (POISE_HAVE_ML) commands.push_back({"sample", file, "--object", cube, "--model", "models/all.pt", "--out", dir.filePath("s.json")});
+    if (POISE_HAVE_ML)
+      commands.push_back(
+          {"sample", file, "--object", cube, "--model", "models/all.pt", "--out", dir.filePath("s.json")});
     for (const auto& c : commands) {
       const Run r = runPoise(c);
       QCOMPARE(r.code, 2);

@@ -13,8 +13,8 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QProcess>
-#include <QThread>
 #include <QTemporaryDir>
+#include <QThread>
 #include <QtTest>
 
 #include "cli/cli_runner.h"
@@ -79,8 +79,9 @@ Run runProgram(const QString& program, const QStringList& args, const QProcessEn
 }
 
 const QString kCluster = QStringLiteral(POISE_SOURCE_DIR "/packaging/cluster/");
-const QString kSmallDataset = "--scenes table,cantilever --per-scene 12 --unit-size 4 --seed 3 --scene-points 256 "
-                              "--object-points 256";
+const QString kSmallDataset =
+    "--scenes table,cantilever --per-scene 12 --unit-size 4 --seed 3 --scene-points 256 "
+    "--object-points 256";
 
 }  // namespace
 
@@ -124,8 +125,8 @@ class TestCliDistributed : public QObject {
     QVERIFY2(!b.err.contains("train: 16 placements"), qPrintable(b.err));  // the banner is rank 0's
     compareLosses(losses(path("one.pt.log.csv")), losses(path("two.pt.log.csv")));
     // the models sample the same candidates, to float rounding
-    const QStringList sample = {"sample", "table", "--count", "3", "--steps", "10", "--scene-points", "256",
-                                "--object-points", "256", "--guidance", "0"};
+    const QStringList sample = {"sample",         "table", "--count",         "3",   "--steps",    "10",
+                                "--scene-points", "256",   "--object-points", "256", "--guidance", "0"};
     const Run s1 = runPoise(sample + QStringList{"--model", path("one.pt"), "--out", path("s1.json")});
     const Run s2 = runPoise(sample + QStringList{"--model", path("two.pt"), "--out", path("s2.json")});
     QVERIFY(s1.code == 0 || s1.code == 1);
@@ -147,7 +148,8 @@ class TestCliDistributed : public QObject {
     const QStringList options = {"--epochs", "12", "--batch", "8", "--network-points", "64", "--seed", "2"};
     const Run one = runPoise(QStringList{"train", "--data", data_, "--out", path("ref12.pt")} + options);
     QVERIFY2(one.code == 0, qPrintable(one.err));
-    const QStringList args = QStringList{"--data", data_, "--out", path("part.pt"), "--checkpoint", path("run.ckpt")} + options;
+    const QStringList args =
+        QStringList{"--data", data_, "--out", path("part.pt"), "--checkpoint", path("run.ckpt")} + options;
     {
       const int port = freePort();
       auto r0 = startRank(0, 2, port, args);
@@ -175,8 +177,16 @@ class TestCliDistributed : public QObject {
   // ranks started with different options would run different collectives: each says what differs
   void ranksThatDisagreeSaySo() {
     const int port = freePort();
-    const QStringList args = {"--data", data_, "--out", path("disagree.pt"), "--batch", "8", "--network-points", "64",
-                              "--distributed-timeout", "60"};
+    const QStringList args = {"--data",
+                              data_,
+                              "--out",
+                              path("disagree.pt"),
+                              "--batch",
+                              "8",
+                              "--network-points",
+                              "64",
+                              "--distributed-timeout",
+                              "60"};
     auto r0 = startRank(0, 2, port, args + QStringList{"--epochs", "3"});
     auto r1 = startRank(1, 2, port, args + QStringList{"--epochs", "4"});
     const Run a = finish(*r0), b = finish(*r1);
@@ -192,8 +202,8 @@ class TestCliDistributed : public QObject {
   // a rank that never comes: the other fails after the timeout, naming the address; nothing is written
   void aMissingProcessFailsTheRun() {
     const int port = freePort();
-    auto r0 = startRank(0, 2, port, QStringList{"--data", data_, "--out", path("alone.pt"), "--distributed-timeout", "3"} +
-                                        kTrain);
+    auto r0 = startRank(0, 2, port,
+                        QStringList{"--data", data_, "--out", path("alone.pt"), "--distributed-timeout", "3"} + kTrain);
     const Run a = finish(*r0);
     QCOMPARE(a.code, 1);
     QVERIFY2(a.err.contains("distributed training: rank 0 could not meet the 2 processes of the run at 127.0.0.1:" +
@@ -205,8 +215,9 @@ class TestCliDistributed : public QObject {
   // a rank killed in the middle of the run: the survivor stops with a message instead of waiting forever
   void aProcessThatDiesFailsTheOthers() {
     const int port = freePort();
-    const QStringList args = {"--data", data_, "--out", path("killed.pt"), "--epochs", "400", "--batch", "8",
-                              "--network-points", "64", "--seed", "2", "--distributed-timeout", "60"};
+    const QStringList args = {
+        "--data", data_,    "--out", path("killed.pt"),       "--epochs", "400", "--batch", "8", "--network-points",
+        "64",     "--seed", "2",     "--distributed-timeout", "60"};
     auto r0 = startRank(0, 2, port, args);
     auto r1 = startRank(1, 2, port, args);
     QVERIFY(r0->waitForStarted(-1) && r1->waitForStarted(-1));
@@ -223,18 +234,23 @@ class TestCliDistributed : public QObject {
   // the job scripts pass the linters Debian has for them
   void clusterFilesPassTheirLinters() {
     const QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
-    const Run sc = runProgram("shellcheck", {"-s", "bash", kCluster + "dataset-array.sbatch", kCluster + "dataset-merge.sbatch",
-                                             kCluster + "train-distributed.sbatch"}, env);
+    const Run sc = runProgram("shellcheck",
+                              {"-s", "bash", kCluster + "dataset-array.sbatch", kCluster + "dataset-merge.sbatch",
+                               kCluster + "train-distributed.sbatch"},
+                              env);
     QVERIFY2(sc.code == 0, qPrintable(sc.out + sc.err));
-    const Run yl = runProgram("yamllint", {"--strict", "-d", "{extends: default, rules: {line-length: {max: 120}}}",
-                                           kCluster + "dataset-job.yaml", kCluster + "dataset-merge-job.yaml"}, env);
+    const Run yl = runProgram("yamllint",
+                              {"--strict", "-d", "{extends: default, rules: {line-length: {max: 120}}}",
+                               kCluster + "dataset-job.yaml", kCluster + "dataset-merge-job.yaml"},
+                              env);
     QVERIFY2(yl.code == 0, qPrintable(yl.out + yl.err));
   }
 
   // the Slurm array's tasks, run here one after the other, and its merge: the one-process dataset
   void slurmArrayMakesTheOneProcessDataset() {
     QTemporaryDir dir;
-    const Run whole = runPoise(QStringList{"dataset"} + kSmallDataset.split(' ') + QStringList{"--out", dir.filePath("whole")});
+    const Run whole =
+        runPoise(QStringList{"dataset"} + kSmallDataset.split(' ') + QStringList{"--out", dir.filePath("whole")});
     QVERIFY2(whole.code == 0, qPrintable(whole.err));
     QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
     env.insert("POISE", qEnvironmentVariable("POISE_BINARY"));
@@ -263,7 +279,8 @@ class TestCliDistributed : public QObject {
         "import json, sys, yaml\n"
         "job = yaml.safe_load(open(sys.argv[1]))\n"
         "c = job['spec']['template']['spec']['containers'][0]\n"
-        "print(json.dumps({'completions': job['spec'].get('completions', 1), 'mode': job['spec'].get('completionMode', ''),"
+        "print(json.dumps({'completions': job['spec'].get('completions', 1), 'mode': job['spec'].get('completionMode', "
+        "''),"
         " 'command': c['command'] + c.get('args', []), 'env': {e['name']: e['value'] for e in c.get('env', [])}}))\n";
     const QProcessEnvironment system = QProcessEnvironment::systemEnvironment();
     const auto manifest = [&](const QString& file) {
@@ -296,7 +313,8 @@ class TestCliDistributed : public QObject {
     for (int k = 1; k < mergeCommand.size(); ++k) mergeArgs << mergeCommand[k].toString();
     const Run m = runProgram(mergeCommand[0].toString(), mergeArgs, env);
     QVERIFY2(m.code == 0, qPrintable(m.err));
-    const Run whole = runPoise(QStringList{"dataset"} + kSmallDataset.split(' ') + QStringList{"--out", dir.filePath("whole")});
+    const Run whole =
+        runPoise(QStringList{"dataset"} + kSmallDataset.split(' ') + QStringList{"--out", dir.filePath("whole")});
     QVERIFY2(whole.code == 0, qPrintable(whole.err));
     QCOMPARE(datasetContents(dir.filePath("volume/dataset")), datasetContents(dir.filePath("whole")));
   }
@@ -311,8 +329,9 @@ class TestCliDistributed : public QObject {
             QStringList{"--no-gui", "train", "--distributed", "--data", data_, "--out", path("x.pt")});
     const Run r = finish(p);
     QCOMPARE(r.code, 2);
-    QCOMPARE(r.err, QString("poise train: --distributed: WORLD_SIZE is not set (nor SLURM_NTASKS): start every process "
-                            "of the run with WORLD_SIZE, RANK, MASTER_ADDR and MASTER_PORT, as torchrun and srun do\n"));
+    QCOMPARE(r.err,
+             QString("poise train: --distributed: WORLD_SIZE is not set (nor SLURM_NTASKS): start every process "
+                     "of the run with WORLD_SIZE, RANK, MASTER_ADDR and MASTER_PORT, as torchrun and srun do\n"));
     env.insert("WORLD_SIZE", "2");
     env.insert("RANK", "2");
     p.setProcessEnvironment(env);

@@ -1,13 +1,13 @@
 // The third hardening round's findings, each reproduced through the real binary as a hostile user would:
 // the exact message and exit code, and every input and pre-existing output byte-identical afterwards.
 // (The model's findings — train's outputs, the model header, sample's trace — are in test_cli_ml.)
+#include <sys/stat.h>
+#include <unistd.h>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QProcess>
 #include <QtTest>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include <cmath>
 
@@ -41,7 +41,8 @@ QMap<QString, QByteArray> contents(const QString& dir) {
   return out;
 }
 
-const QStringList kSmallDataset = {"--per-scene", "2", "--unit-size", "5", "--scene-points", "128", "--object-points", "128"};
+const QStringList kSmallDataset = {"--per-scene",    "2",   "--unit-size",     "5",
+                                   "--scene-points", "128", "--object-points", "128"};
 
 }  // namespace
 
@@ -55,16 +56,19 @@ class TestCliHardening : public QObject {
   void aSceneNameStaysInsideTheDataset() {
     QTemporaryDir dir;
     QVERIFY(QDir(dir.path()).mkpath("A"));
-    for (const QString& name : {QString("../.."), QString("../../escaped"), QString(".."), QString("a\\b"), QString("tab\there")}) {
+    for (const QString& name :
+         {QString("../.."), QString("../../escaped"), QString(".."), QString("a\\b"), QString("tab\there")}) {
       write(dir.filePath("A/scene.json"), tableWithName(name).toUtf8());
       const QMap<QString, QByteArray> before = contents(dir.path());
       Run r = runPoise({"scene", "validate", "A/scene.json"}, dir.path());
       QCOMPARE(r.code, 2);
-      const QString quoted = QString::fromUtf8(QJsonDocument(QJsonArray{name}).toJson(QJsonDocument::Compact)).mid(1).chopped(1);
-      QCOMPARE(lines(r.err).value(0),
-               "A/scene.json: /name: " + quoted +
-                   ": a scene's name may not be \".\" or \"..\" nor hold \"/\", \"\\\" or control characters (it labels "
-                   "the scene's files in a dataset); give a plain name such as \"kitchen-table\"");
+      const QString quoted =
+          QString::fromUtf8(QJsonDocument(QJsonArray{name}).toJson(QJsonDocument::Compact)).mid(1).chopped(1);
+      QCOMPARE(
+          lines(r.err).value(0),
+          "A/scene.json: /name: " + quoted +
+              ": a scene's name may not be \".\" or \"..\" nor hold \"/\", \"\\\" or control characters (it labels "
+              "the scene's files in a dataset); give a plain name such as \"kitchen-table\"");
       r = runPoise(QStringList{"dataset", "--scenes", "A/scene.json", "--out", "A/ds"} + kSmallDataset, dir.path());
       QCOMPARE(r.code, 2);
       QVERIFY2(r.err.startsWith("A/scene.json: /name: " + quoted), qPrintable(r.err));
@@ -72,7 +76,8 @@ class TestCliHardening : public QObject {
     }
     // a name with a comma, a space and a non-ASCII letter: its files are named safely, its rows quoted
     write(dir.filePath("A/scene.json"), tableWithName(QString::fromUtf8("Küche, v2")).toUtf8());
-    const Run r = runPoise(QStringList{"dataset", "--scenes", "A/scene.json", "--out", "A/ds"} + kSmallDataset, dir.path());
+    const Run r =
+        runPoise(QStringList{"dataset", "--scenes", "A/scene.json", "--out", "A/ds"} + kSmallDataset, dir.path());
     QVERIFY2(r.code == 0, qPrintable(r.err));
     QCOMPARE(QDir(dir.filePath("A/ds/scenes")).entryList(QDir::Dirs | QDir::NoDotAndDotDot), QStringList{"K__che__v2"});
     QCOMPARE(QDir(dir.filePath("A/ds/units")).entryList({"*.jsonl"}), QStringList{"K__che__v2-0000.jsonl"});
@@ -82,7 +87,8 @@ class TestCliHardening : public QObject {
     QCOMPARE(scene["cloud"].toString(), QString("scenes/K__che__v2/cloud.ply"));
     const QList<QByteArray> csv = fileBytes(dir.filePath("A/ds/placements.csv")).split('\n');
     QVERIFY2(csv.value(1).startsWith("\"Küche, v2\",0,"), csv.value(1).constData());
-    QCOMPARE(QDir(dir.filePath("A")).entryList(QDir::AllEntries | QDir::NoDotAndDotDot), (QStringList{"ds", "scene.json"}));
+    QCOMPARE(QDir(dir.filePath("A")).entryList(QDir::AllEntries | QDir::NoDotAndDotDot),
+             (QStringList{"ds", "scene.json"}));
   }
 
   // 3. export writes no file onto a mesh the scene reads: refused before any file is written
@@ -102,7 +108,8 @@ class TestCliHardening : public QObject {
     // export writes the body's two convex parts into s_meshes/ ...
     Run r = runPoise({"export", "s.json", "--out", "s.xml"}, dir.path());
     QVERIFY2(r.code == 0, qPrintable(r.err));
-    QCOMPARE(QDir(dir.filePath("s_meshes")).entryList(QDir::Files), (QStringList{"bracket_part1.stl", "bracket_part2.stl"}));
+    QCOMPARE(QDir(dir.filePath("s_meshes")).entryList(QDir::Files),
+             (QStringList{"bracket_part1.stl", "bracket_part2.stl"}));
     // ... and a body of one mesh there, s_meshes/bracket.stl, is what export would write for it: refused
     QVERIFY(QFile::copy(dir.filePath("s_meshes/bracket_part1.stl"), dir.filePath("s_meshes/bracket.stl")));
     bodies[4] = QJsonObject{{"name", "bracket"},
@@ -128,7 +135,8 @@ class TestCliHardening : public QObject {
                             dir.filePath("o.json")});
     QCOMPARE(r.code, 1);
     QCOMPARE(QJsonDocument::fromJson(r.out.toUtf8()).object()["verdict"].toString(), QString("moved"));
-    QCOMPARE(lines(r.err).value(0), "simulate: the report is on stdout, " + dir.filePath("o.json") + " was not written");
+    QCOMPARE(lines(r.err).value(0),
+             "simulate: the report is on stdout, " + dir.filePath("o.json") + " was not written");
     QCOMPARE(fileBytes(dir.filePath("o.json")), QByteArray("old\n"));
     QCOMPARE(QDir(dir.path()).entryList(QDir::Files), QStringList{"o.json"});
   }
@@ -162,8 +170,9 @@ class TestCliHardening : public QObject {
     // far below 1, not zero: named by its norm
     r = runPoise({"validate", "table", "--pose", "0,0,2.93,1e-7,0,0,0"});
     QCOMPARE(r.code, 2);
-    QCOMPARE(r.err, QString("poise validate: --pose: the quaternion (qx, qy, qz, qw) has norm 1e-07, too near zero to be "
-                            "a rotation; give a unit quaternion (identity is 0,0,0,1)\n"));
+    QCOMPARE(r.err,
+             QString("poise validate: --pose: the quaternion (qx, qy, qz, qw) has norm 1e-07, too near zero to be "
+                     "a rotation; give a unit quaternion (identity is 0,0,0,1)\n"));
     r = runPoise({"validate", "table", "--pose", "0,0,2.93,0,0,0,0"});
     QCOMPARE(r.code, 2);
     QCOMPARE(r.err, QString("poise validate: --pose: the quaternion (qx, qy, qz, qw) is zero, no rotation; identity is "
@@ -237,7 +246,8 @@ class TestCliHardening : public QObject {
     }
     const QString requests =
         "{\"id\":1,\"command\":\"robustness\",\"scene\":\"fifo.json\",\"point\":[0,0,2.93],\"direction\":[0,0,-1]}\n"
-        "{\"id\":2,\"command\":\"robustness\",\"scene\":\"/proc/self/fd/0\",\"point\":[0,0,2.93],\"direction\":[0,0,-1]}\n"
+        "{\"id\":2,\"command\":\"robustness\",\"scene\":\"/proc/self/fd/"
+        "0\",\"point\":[0,0,2.93],\"direction\":[0,0,-1]}\n"
         "{\"id\":3,\"command\":\"robustness\",\"scene\":\"huge.json\",\"point\":[0,0,2.93],\"direction\":[0,0,-1]}\n"
         "{\"id\":4,\"command\":\"ping\"}\n";
     QProcess p;
@@ -268,9 +278,10 @@ class TestCliHardening : public QObject {
     QVERIFY(QFile::link(dir.filePath("loop-a.ply"), dir.filePath("loop-b.ply")));
     Run r = runPoise({"cloud", "table", "--points", "16", "--out", dir.filePath("broken.ply")});
     QCOMPARE(r.code, 2);
-    QCOMPARE(r.err, dir.filePath("broken.ply") + ": cannot write: it is a symbolic link to " + dir.filePath("missing/c.ply") +
-                        ", which does not exist; an output follows a link only to an existing file. Give the file's own "
-                        "path.\n");
+    QCOMPARE(r.err,
+             dir.filePath("broken.ply") + ": cannot write: it is a symbolic link to " + dir.filePath("missing/c.ply") +
+                 ", which does not exist; an output follows a link only to an existing file. Give the file's own "
+                 "path.\n");
     QVERIFY(QFileInfo(dir.filePath("broken.ply")).isSymLink());
     r = runPoise({"cloud", "table", "--points", "16", "--out", dir.filePath("loop-a.ply")});
     QCOMPARE(r.code, 2);
@@ -299,11 +310,11 @@ class TestCliHardening : public QObject {
     QTemporaryDir dir;
     const QByteArray cube = fileBytes(sourcePath("scenes/meshes/bracket.obj").c_str());
     const auto objectOf = [&](const QString& mesh) {
-      const QJsonObject object{{"format", "poise-object"},
-                               {"version", 1},
-                               {"object", QJsonObject{{"name", "o"},
-                                                      {"shape", QJsonObject{{"type", "mesh"}, {"file", mesh}}},
-                                                      {"mass", 1}}}};
+      const QJsonObject object{
+          {"format", "poise-object"},
+          {"version", 1},
+          {"object",
+           QJsonObject{{"name", "o"}, {"shape", QJsonObject{{"type", "mesh"}, {"file", mesh}}}, {"mass", 1}}}};
       write(dir.filePath("o.json"), QJsonDocument(object).toJson());
       return dir.filePath("o.json");
     };
@@ -339,14 +350,15 @@ class TestCliHardening : public QObject {
     QProcess p;
     p.setWorkingDirectory(POISE_SOURCE_DIR);
     p.setChildProcessModifier(dropFilePermissionCapabilities);
-    p.start(qEnvironmentVariable("POISE_BINARY"), QStringList{"--no-gui", "dataset", "--scenes", "table", "--out",
-                                                               dir.filePath("ro")} + kSmallDataset);
+    p.start(qEnvironmentVariable("POISE_BINARY"),
+            QStringList{"--no-gui", "dataset", "--scenes", "table", "--out", dir.filePath("ro")} + kSmallDataset);
     QVERIFY(p.waitForFinished(-1));
     QVERIFY(QFile::setPermissions(dir.filePath("ro"), QFile::ReadOwner | QFile::WriteOwner | QFile::ExeOwner));
     QCOMPARE(p.exitCode(), 2);
     QCOMPARE(QString::fromUtf8(p.readAllStandardError()),
-             dir.filePath("ro") + ": cannot write in the dataset folder (Permission denied): it exists but is not "
-                                  "writable. Make it writable or choose another --out\n");
+             dir.filePath("ro") +
+                 ": cannot write in the dataset folder (Permission denied): it exists but is not "
+                 "writable. Make it writable or choose another --out\n");
     QCOMPARE(QDir(dir.filePath("ro")).entryList(QDir::AllEntries | QDir::NoDotAndDotDot), QStringList());
   }
 
@@ -356,8 +368,9 @@ class TestCliHardening : public QObject {
     write(dir.filePath("zeros.json"), QByteArray(4096, '\0'));
     Run r = runPoise({"scene", "validate", "zeros.json"}, dir.path());
     QCOMPARE(r.code, 2);
-    QCOMPARE(lines(r.err).value(0), QString("zeros.json: is not a JSON text: it holds a NUL byte at byte 1 (a binary or "
-                                            "damaged file?)"));
+    QCOMPARE(lines(r.err).value(0),
+             QString("zeros.json: is not a JSON text: it holds a NUL byte at byte 1 (a binary or "
+                     "damaged file?)"));
     {
       QFile sparse(dir.filePath("zeros15.json"));
       QVERIFY(sparse.open(QIODevice::WriteOnly));

@@ -72,15 +72,18 @@ class TestCliInstall : public QObject {
     const QString poise = qEnvironmentVariable("POISE_BINARY");
     Run r = runIn(poise, {"--no-gui", "plan", "tabel", "--out", "p.json"}, dir.path(), withoutDataVariable());
     QCOMPARE(r.code, 2);
-    QCOMPARE(r.err, "tabel: no such file, and no shipped scene of that name in " + kSource +
-                        "/scenes (shipped: balance, bracket_stand, cantilever, cradle, shelf, table; POISE_DATA_DIR chooses "
-                        "another data folder)\n");
+    QCOMPARE(r.err,
+             "tabel: no such file, and no shipped scene of that name in " + kSource +
+                 "/scenes (shipped: balance, bracket_stand, cantilever, cradle, shelf, table; POISE_DATA_DIR chooses "
+                 "another data folder)\n");
     QVERIFY(!QFile::exists(dir.filePath("p.json")));
     r = runIn(poise, {"--no-gui", "scene", "info", "cub"}, dir.path(), withoutDataVariable());
     QCOMPARE(r.code, 2);
-    QCOMPARE(r.err, "cub: no such file, and no shipped scene or object of that name in " + kSource + "/scenes or " +
-                        kSource + "/scenes/objects (shipped: balance, bracket, bracket_stand, cantilever, cradle, cube, plate, shelf, table; "
-                        "POISE_DATA_DIR chooses another data folder)\n");
+    QCOMPARE(
+        r.err,
+        "cub: no such file, and no shipped scene or object of that name in " + kSource + "/scenes or " + kSource +
+            "/scenes/objects (shipped: balance, bracket, bracket_stand, cantilever, cradle, cube, plate, shelf, table; "
+            "POISE_DATA_DIR chooses another data folder)\n");
   }
 
   // POISE_DATA_DIR replaces the data folder: its names resolve, the source tree's do not
@@ -163,7 +166,8 @@ class TestCliInstall : public QObject {
     QCOMPARE(runPoise({"completion", "zsh"}).err,
              QString("poise completion: \"zsh\": the only shell is bash (`poise --no-gui completion bash`)\n"));
     QString cases =
-        "source '" + script + "'\n"
+        "source '" + script +
+        "'\n"
         "t() { COMP_WORDS=(\"$@\"); COMP_CWORD=$((${#COMP_WORDS[@]} - 1)); _poise; echo \"${COMPREPLY[*]}\"; }\n"
         "t poise --no-gui sa\n"
         "t poise --no-gui scene v\n";
@@ -195,15 +199,17 @@ class TestCliInstall : public QObject {
           "cpu cuda\n"
           "poise paper\n"
           "load_step= load_margin=\n"
-          "all balance-out bracket-table-out cantilever-out plate-table-out shelf-out table-out poise.bash\n";  // names, then files
+          "all balance-out bracket-table-out cantilever-out plate-table-out shelf-out table-out poise.bash\n";  // names,
+                                                                                                                // then
+                                                                                                                // files
     }
     QCOMPARE(QString::fromUtf8(bash.readAllStandardOutput()),
              expected + QString("cube\n"
-                     "cantilever\n"
-                     "merge\n"
-                     "--scenes --scene-points\n"
-                     "cube\n"  // an option's value, not the merge subcommand
-                     "--version\n"));
+                                "cantilever\n"
+                                "merge\n"
+                                "--scenes --scene-points\n"
+                                "cube\n"  // an option's value, not the merge subcommand
+                                "--version\n"));
   }
 };
 

@@ -1,15 +1,15 @@
 // train / sample through the real binary: a small dataset folder, training with its log and checkpoint,
 // Ctrl-C and an exact --resume, sampling with validity, trace and seeds, and the errors a user meets
 // (wrong folder, unknown scene, truncated model, unavailable device, resume with other options).
-#include <QJsonArray>
-#include <QProcess>
-#include <QRegularExpression>
-#include <QJsonDocument>
-#include <QJsonObject>
-#include <QTemporaryDir>
-#include <QtTest>
 #include <sys/resource.h>
 #include <sys/stat.h>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QProcess>
+#include <QRegularExpression>
+#include <QTemporaryDir>
+#include <QtTest>
 
 #include <cmath>
 #include <csignal>
@@ -37,16 +37,24 @@ class TestCliMl : public QObject {
 
   QStringList sampleArgs(const QString& model, const QString& out, const QString& seed) const {
     // the paper's sampler: these tests are about files, exit codes and messages, measured with it
-    return {"sample", "scenes/table.json", "--object", "scenes/objects/cube.json", "--model", model, "--count", "4",
-            "--steps", "10", "--seed", seed, "--scene-points", "256", "--object-points", "256", "--preset", "paper",
-            "--out", out};
+    return {"sample",          "scenes/table.json",
+            "--object",        "scenes/objects/cube.json",
+            "--model",         model,
+            "--count",         "4",
+            "--steps",         "10",
+            "--seed",          seed,
+            "--scene-points",  "256",
+            "--object-points", "256",
+            "--preset",        "paper",
+            "--out",           out};
   }
 
   // the candidates a sample run prints on stdout (its --out is written only when one is valid)
   QJsonArray sampled(const QString& model, const QString& seed) const {
     const Run r = runPoise(sampleArgs(model, path("sampled.json"), seed));
     const QJsonArray c = QJsonDocument::fromJson(r.out.toUtf8()).object()["candidates"].toArray();
-    if ((r.code != 0 && r.code != 1) || c.size() != 4) qFatal("sample %s failed: %s", qPrintable(model), qPrintable(r.err));
+    if ((r.code != 0 && r.code != 1) || c.size() != 4)
+      qFatal("sample %s failed: %s", qPrintable(model), qPrintable(r.err));
     return c;
   }
 
@@ -54,11 +62,12 @@ class TestCliMl : public QObject {
   void initTestCase() {
     data_ = path("data");
     const Run r = runPoise({"dataset", "--scenes", "scenes/table.json,scenes/cantilever.json", "--object",
-                            "scenes/objects/cube.json", "--per-scene", "8", "--unit-size", "8", "--scene-points",
-                            "256", "--object-points", "256", "--out", data_});
+                            "scenes/objects/cube.json", "--per-scene", "8", "--unit-size", "8", "--scene-points", "256",
+                            "--object-points", "256", "--out", data_});
     QVERIFY2(r.code == 0, qPrintable(r.err));
     model_ = path("m.pt");
-    const Run t = runPoise(QStringList{"train", "--data", data_, "--exclude-scene", "cantilever", "--out", model_} + kTrainSmall);
+    const Run t =
+        runPoise(QStringList{"train", "--data", data_, "--exclude-scene", "cantilever", "--out", model_} + kTrainSmall);
     QVERIFY2(t.code == 0, qPrintable(t.err));
     QVERIFY2(t.err.contains("train: 8 placements from 1 scene(s) (cantilever left out)"), qPrintable(t.err));
   }
@@ -76,8 +85,9 @@ class TestCliMl : public QObject {
 
   void snapshotsAreTheModelAfterTheirEpoch() {
     const QString m = path("snap.pt");
-    const Run t = runPoise(QStringList{"train", "--data", data_, "--exclude-scene", "cantilever", "--snapshots", "1,3",
-                                       "--out", m} + kTrainSmall);
+    const Run t = runPoise(
+        QStringList{"train", "--data", data_, "--exclude-scene", "cantilever", "--snapshots", "1,3", "--out", m} +
+        kTrainSmall);
     QVERIFY2(t.code == 0, qPrintable(t.err));
     QVERIFY(QFileInfo::exists(path("snap.epoch1.pt")));
     QVERIFY(QFileInfo::exists(path("snap.epoch3.pt")));
@@ -85,9 +95,11 @@ class TestCliMl : public QObject {
     const QJsonArray final = sampled(m, "1");
     QCOMPARE(sampled(path("snap.epoch3.pt"), "1"), final);
     QVERIFY(sampled(path("snap.epoch1.pt"), "1") != final);
-    const Run bad = runPoise(QStringList{"train", "--data", data_, "--snapshots", "2,4", "--out", path("bad.pt")} + kTrainSmall);
+    const Run bad =
+        runPoise(QStringList{"train", "--data", data_, "--snapshots", "2,4", "--out", path("bad.pt")} + kTrainSmall);
     QCOMPARE(bad.code, 2);
-    QVERIFY2(bad.err.contains("--snapshots: expected comma-separated epochs in [1, 3], got \"4\""), qPrintable(bad.err));
+    QVERIFY2(bad.err.contains("--snapshots: expected comma-separated epochs in [1, 3], got \"4\""),
+             qPrintable(bad.err));
   }
 
   // the model keeps the object its dataset placed; sampling or evaluating another object warns
@@ -96,7 +108,8 @@ class TestCliMl : public QObject {
     QVERIFY2(info.code == 0, qPrintable(info.err));
     QCOMPARE(QJsonDocument::fromJson(info.out.toUtf8()).object()["metadata"].toObject()["object"].toString(),
              QString("cube"));
-    const QString warning = "warning: " + model_ + " was trained to place \"cube\", not \"plate\"; its placements of "
+    const QString warning = "warning: " + model_ +
+                            " was trained to place \"cube\", not \"plate\"; its placements of "
                             "another object are not meaningful (--object cube)\n";
     QStringList args = sampleArgs(model_, path("other.json"), "1");
     args[args.indexOf("scenes/objects/cube.json")] = "scenes/objects/plate.json";
@@ -154,8 +167,12 @@ class TestCliMl : public QObject {
   // the default is the poise preset; --preset paper the paper's; --set and --config over them; the output's
   // "sampler" object is a --config file that gives the same run again
   void presetsAreWholeConfigurations() {
-    const QStringList args{"sample", "scenes/table.json", "--object", "scenes/objects/cube.json", "--model",
-                           "models/all.pt", "--count", "3", "--steps", "10", "--seed", "2"};
+    const QStringList args{"sample",   "scenes/table.json",
+                           "--object", "scenes/objects/cube.json",
+                           "--model",  "models/all.pt",
+                           "--count",  "3",
+                           "--steps",  "10",
+                           "--seed",   "2"};
     const Run poise = runPoise(args + QStringList{"--out", path("poise.json")});
     QCOMPARE(poise.code, 0);  // the shipped model with the corrections: every candidate valid here
     const QJsonObject a = jsonFile(path("poise.json"));
@@ -170,12 +187,13 @@ class TestCliMl : public QObject {
     QCOMPARE(s["lateral_sigma"].toDouble(), 0.5);
     QCOMPARE(s["contact_gate"].toDouble(), 0.2);
     QCOMPARE(s["drop_gate"].toDouble(), 3.0);
-    for (const char* step : {"contact_step", "level_step", "support_step", "load_step"}) QCOMPARE(s[step].toDouble(), 1.0);
+    for (const char* step : {"contact_step", "level_step", "support_step", "load_step"})
+      QCOMPARE(s[step].toDouble(), 1.0);
     QCOMPARE(s.size(), 2 + 26);  // preset, changed and every setting
     // the saved settings reproduce the run
-    const Run again = runPoise({"sample", "scenes/table.json", "--object", "scenes/objects/cube.json", "--model",
-                                "models/all.pt", "--count", "3", "--seed", "2", "--config", path("poise.json"), "--out",
-                                path("again.json")});
+    const Run again =
+        runPoise({"sample", "scenes/table.json", "--object", "scenes/objects/cube.json", "--model", "models/all.pt",
+                  "--count", "3", "--seed", "2", "--config", path("poise.json"), "--out", path("again.json")});
     QCOMPARE(again.code, 0);
     QCOMPARE(jsonFile(path("again.json"))["candidates"], a["candidates"]);
     QCOMPARE(jsonFile(path("again.json"))["sampler"], a["sampler"]);
@@ -193,7 +211,8 @@ class TestCliMl : public QObject {
     }
     QVERIFY(QJsonDocument::fromJson(paper.out.toUtf8()).object()["candidates"] != a["candidates"]);
     // --set over the preset, a config file of its own over the preset it names
-    const Run set = runPoise(args + QStringList{"--set", "lateral_weight=0", "--set", "guidance=0", "--out", path("set.json")});
+    const Run set =
+        runPoise(args + QStringList{"--set", "lateral_weight=0", "--set", "guidance=0", "--out", path("set.json")});
     QVERIFY2(set.code == 0 || set.code == 1, qPrintable(set.err));
     const QJsonObject c = QJsonDocument::fromJson(set.out.toUtf8()).object()["sampler"].toObject();
     QCOMPARE(c["changed"].toArray(), (QJsonArray{"steps", "guidance", "lateral_weight"}));
@@ -212,8 +231,13 @@ class TestCliMl : public QObject {
 
   // γ = 0 with the corrections held: no gradient step, yet the candidates are corrected onto their support
   void theCorrectionsActWithoutGuidance() {
-    const QStringList args{"sample", "scenes/table.json", "--object", "scenes/objects/cube.json", "--model",
-                           "models/all.pt", "--count", "3", "--steps", "10", "--seed", "2", "--guidance", "0"};
+    const QStringList args{"sample",     "scenes/table.json",
+                           "--object",   "scenes/objects/cube.json",
+                           "--model",    "models/all.pt",
+                           "--count",    "3",
+                           "--steps",    "10",
+                           "--seed",     "2",
+                           "--guidance", "0"};
     const Run held = runPoise(args + QStringList{"--trace", path("held-trace.json"), "--out", path("held.json")});
     QCOMPARE(held.code, 0);
     QCOMPARE(jsonFile(path("held.json"))["valid_count"].toInt(), 3);
@@ -225,17 +249,24 @@ class TestCliMl : public QObject {
     for (const auto& v : steps[9].toObject()["guidance_move_m"].toArray()) moved += v.toDouble();
     QVERIFY(moved > 0);
     // the network alone (the paper's preset at γ = 0): none of that
-    const Run alone = runPoise(args + QStringList{"--preset", "paper", "--trace", path("alone-trace.json"), "--out", path("alone.json")});
+    const Run alone = runPoise(
+        args + QStringList{"--preset", "paper", "--trace", path("alone-trace.json"), "--out", path("alone.json")});
     QVERIFY2(alone.code == 0 || alone.code == 1, qPrintable(alone.err));
-    QVERIFY(QJsonDocument::fromJson(alone.out.toUtf8()).object()["candidates"] != jsonFile(path("held.json"))["candidates"]);
-    for (const auto& step : jsonFile(path("alone-trace.json"))["steps"].toArray()) QVERIFY(!step.toObject()["guided"].toBool());
+    QVERIFY(QJsonDocument::fromJson(alone.out.toUtf8()).object()["candidates"] !=
+            jsonFile(path("held.json"))["candidates"]);
+    for (const auto& step : jsonFile(path("alone-trace.json"))["steps"].toArray())
+      QVERIFY(!step.toObject()["guided"].toBool());
   }
 
   // beyond the paper: --settle moves each candidate along gravity only, and validates it there
   void sampleSettlesAlongGravity() {
     const QString plain = path("plain.json"), settled = path("settled.json");
-    const QStringList args{"sample", "scenes/table.json", "--object", "scenes/objects/cube.json", "--model",
-                           "models/all.pt", "--count", "4", "--seed", "2", "--preset", "paper"};  // settling's work
+    const QStringList args{"sample",   "scenes/table.json",
+                           "--object", "scenes/objects/cube.json",
+                           "--model",  "models/all.pt",
+                           "--count",  "4",
+                           "--seed",   "2",
+                           "--preset", "paper"};  // settling's work
     const Run p = runPoise(args + QStringList{"--out", plain});
     QVERIFY2(p.code == 0 || p.code == 1, qPrintable(p.err));
     const Run r = runPoise(args + QStringList{"--settle", "--out", settled});
@@ -262,7 +293,8 @@ class TestCliMl : public QObject {
         QCOMPARE(p[1].toDouble(), q[1].toDouble());
       } else {  // turned by that angle about a contact point
         // the angle between unit quaternions a, b: 2 acos |a·b|
-        const QJsonArray a = o["pose"].toObject()["quaternion"].toArray(), b = o["sampled_pose"].toObject()["quaternion"].toArray();
+        const QJsonArray a = o["pose"].toObject()["quaternion"].toArray(),
+                         b = o["sampled_pose"].toObject()["quaternion"].toArray();
         double dot = 0;
         for (int k = 0; k < 4; ++k) dot += a[k].toDouble() * b[k].toDouble();
         const double turned = 2 * std::acos(std::min(1.0, std::abs(dot)));
@@ -304,19 +336,21 @@ class TestCliMl : public QObject {
   void ctrlCStopsAndResumeContinuesExactly() {
     // uninterrupted reference
     const QString ref = path("ref.pt");
-    const QStringList longer = {"--data", data_, "--epochs", "40", "--batch", "4", "--network-points", "64",
-                                "--seed", "5", "--checkpoint-every", "0"};
+    const QStringList longer = {"--data", data_, "--epochs",           "40", "--batch", "4", "--network-points", "64",
+                                "--seed", "5",   "--checkpoint-every", "0"};
     Run r = runPoise(QStringList{"train"} + longer + QStringList{"--out", ref});
     QVERIFY2(r.code == 0, qPrintable(r.err));
     // the same run, interrupted once a few epochs are logged
     const QString cut = path("cut.pt");
     QProcess p;
     p.setWorkingDirectory(POISE_SOURCE_DIR);
-    p.start(qEnvironmentVariable("POISE_BINARY"), QStringList{"--no-gui", "train"} + longer + QStringList{"--out", cut});
+    p.start(qEnvironmentVariable("POISE_BINARY"),
+            QStringList{"--no-gui", "train"} + longer + QStringList{"--out", cut});
     QVERIFY(p.waitForStarted());
     QElapsedTimer clock;
     clock.start();
-    while (lines(QString::fromUtf8(fileBytes(cut + ".log.csv"))).size() < 4 && clock.elapsed() < 600000) QTest::qWait(20);
+    while (lines(QString::fromUtf8(fileBytes(cut + ".log.csv"))).size() < 4 && clock.elapsed() < 600000)
+      QTest::qWait(20);
     ::kill(static_cast<pid_t>(p.processId()), SIGINT);
     QVERIFY(p.waitForFinished(-1));
     const QString err = QString::fromUtf8(p.readAllStandardError());
@@ -341,17 +375,20 @@ class TestCliMl : public QObject {
     const QStringList everyEpoch = longer + QStringList{"--checkpoint-minutes", "0"};
     QProcess k;
     k.setWorkingDirectory(POISE_SOURCE_DIR);
-    k.start(qEnvironmentVariable("POISE_BINARY"), QStringList{"--no-gui", "train"} + everyEpoch + QStringList{"--out", killed});
+    k.start(qEnvironmentVariable("POISE_BINARY"),
+            QStringList{"--no-gui", "train"} + everyEpoch + QStringList{"--out", killed});
     QVERIFY(k.waitForStarted());
     clock.restart();
-    while (lines(QString::fromUtf8(fileBytes(killed + ".log.csv"))).size() < 4 && clock.elapsed() < 600000) QTest::qWait(20);
+    while (lines(QString::fromUtf8(fileBytes(killed + ".log.csv"))).size() < 4 && clock.elapsed() < 600000)
+      QTest::qWait(20);
     ::kill(static_cast<pid_t>(k.processId()), SIGKILL);
     QVERIFY(k.waitForFinished(-1));
     QVERIFY(QFileInfo::exists(killed + ".ckpt"));
     QVERIFY(!QFileInfo::exists(killed));
     r = runPoise(QStringList{"train"} + everyEpoch + QStringList{"--resume", killed + ".ckpt", "--out", killed});
     QVERIFY2(r.code == 0, qPrintable(r.err));
-    QVERIFY2(r.err.startsWith("train: 16 placements from 2 scene(s), 1489281 parameters, 40 epochs on cpu, resuming after epoch "),
+    QVERIFY2(r.err.startsWith(
+                 "train: 16 placements from 2 scene(s), 1489281 parameters, 40 epochs on cpu, resuming after epoch "),
              qPrintable(r.err));
     QCOMPARE(losses(killed), losses(ref));
     // resuming with other options is refused, naming the option
@@ -359,8 +396,9 @@ class TestCliMl : public QObject {
                              cut + ".ckpt", "--out", path("other.pt")});
     QCOMPARE(r.code, 2);
     // the message is all stderr holds: the training banner comes only once the checkpoint is accepted
-    QCOMPARE(r.err, cut + ".ckpt: was trained with epochs = 40, this run asks for 41; resume with the same "
-                          "training options\n");
+    QCOMPARE(r.err, cut +
+                        ".ckpt: was trained with epochs = 40, this run asks for 41; resume with the same "
+                        "training options\n");
   }
 
   void userErrors() {
@@ -380,8 +418,9 @@ class TestCliMl : public QObject {
     cut.close();
     r = runPoise(sampleArgs(path("cut-model.pt"), path("x.json"), "0"));
     QCOMPARE(r.code, 2);
-    QCOMPARE(r.err.trimmed(), path("cut-model.pt") + ": is truncated or corrupted (not a readable model archive); "
-                                                     "re-train or copy it again");
+    QCOMPARE(r.err.trimmed(), path("cut-model.pt") +
+                                  ": is truncated or corrupted (not a readable model archive); "
+                                  "re-train or copy it again");
     QVERIFY(!QFileInfo::exists(path("x.json")));
     r = runPoise(sampleArgs(path("missing.pt"), path("x.json"), "0"));
     QCOMPARE(r.code, 2);
@@ -419,14 +458,17 @@ class TestCliMl : public QObject {
                                       "(the default, the best measured) and \"paper\" (the paper's method)"));
     r = runPoise(plain + QStringList{"--preset", "paper", "--set", "guidance_iterations=3"});
     QCOMPARE(r.code, 2);
-    QCOMPARE(r.err.trimmed(), QString("poise sample: sampler settings: guidance_iterations = 3: the paper's step on the "
-                                      "sample is one step; set guide_on = estimate (or guidance_iterations = 1)"));
+    QCOMPARE(r.err.trimmed(),
+             QString("poise sample: sampler settings: guidance_iterations = 3: the paper's step on the "
+                     "sample is one step; set guide_on = estimate (or guidance_iterations = 1)"));
     // each correction moves the network's estimate
     for (const QString step : {"contact_step", "level_step", "support_step", "load_step"}) {
       r = runPoise(plain + QStringList{"--preset", "paper", "--set", step + "=1"});
       QCOMPARE(r.code, 2);
-      QCOMPARE(r.err.trimmed(), "poise sample: sampler settings: " + step + " = 1: the corrections move the network's "
-                                "clean estimate; set guide_on = estimate (or " + step + " = 0)");
+      QCOMPARE(r.err.trimmed(), "poise sample: sampler settings: " + step +
+                                    " = 1: the corrections move the network's "
+                                    "clean estimate; set guide_on = estimate (or " +
+                                    step + " = 0)");
     }
     r = runPoise(plain + QStringList{"--set", "guide_on=sample"});
     QCOMPARE(r.code, 2);
@@ -449,8 +491,9 @@ class TestCliMl : public QObject {
     writeConfig("{\"preset\": \"paper\"}");
     r = runPoise(plain + QStringList{"--config", config, "--preset", "poise"});
     QCOMPARE(r.code, 2);
-    QCOMPARE(r.err.trimmed(), "poise sample: --config " + config + ": its preset is \"paper\", --preset says \"poise\"; "
-                              "give one of them");
+    QCOMPARE(r.err.trimmed(), "poise sample: --config " + config +
+                                  ": its preset is \"paper\", --preset says \"poise\"; "
+                                  "give one of them");
     writeConfig("{\"preset\": ");
     r = runPoise(plain + QStringList{"--config", config});
     QCOMPARE(r.code, 2);
@@ -479,7 +522,8 @@ class TestCliMl : public QObject {
     f.close();
     const Run r = runPoise({"model", "info", path("fuzzed.pt")});
     QCOMPARE(r.code, 2);
-    QCOMPARE(r.err, path("fuzzed.pt") + ": is truncated or corrupted (not a readable model archive); re-train or copy it again\n");
+    QCOMPARE(r.err, path("fuzzed.pt") +
+                        ": is truncated or corrupted (not a readable model archive); re-train or copy it again\n");
   }
 
   // a model file damaged in its weights or its header is refused, naming the file (exit 2); an earlier
@@ -499,7 +543,8 @@ class TestCliMl : public QObject {
       b.replace(from, to);
     };
     // one flipped bit in the middle of the file: inside the weights
-    const QString flipped = damaged("flipped.pt", [](QByteArray& b) { b[b.size() / 2] = char(b[b.size() / 2] ^ 0x01); });
+    const QString flipped =
+        damaged("flipped.pt", [](QByteArray& b) { b[b.size() / 2] = char(b[b.size() / 2] ^ 0x01); });
     Run r = runPoise({"model", "info", flipped});
     QCOMPARE(r.code, 2);
     QVERIFY2(QRegularExpression("^" + QRegularExpression::escape(flipped) +
@@ -512,22 +557,27 @@ class TestCliMl : public QObject {
     QCOMPARE(r.code, 2);
     QVERIFY2(r.err.startsWith(flipped + ": weights are corrupted"), qPrintable(r.err));
     // a header whose configuration does not fit the weights
-    const QString latent = damaged("latent.pt", [&](QByteArray& b) { replace(b, "\"latent\":1024", "\"latent\":1924"); });
+    const QString latent =
+        damaged("latent.pt", [&](QByteArray& b) { replace(b, "\"latent\":1024", "\"latent\":1924"); });
     r = runPoise({"model", "info", latent});
     QCOMPARE(r.code, 2);
-    QCOMPARE(r.err, latent + ": weights do not match its configuration: /config gives encoder.p2.weight the shape "
-                             "[1924, 512], the file holds [1024, 512]; the header is damaged: re-train or copy the file "
-                             "again\n");
-    const QString denoiser = damaged("uoet.pt", [&](QByteArray& b) { replace(b, "\"denoiser\":\"unet\"", "\"denoiser\":\"uoet\""); });
+    QCOMPARE(r.err, latent +
+                        ": weights do not match its configuration: /config gives encoder.p2.weight the shape "
+                        "[1924, 512], the file holds [1024, 512]; the header is damaged: re-train or copy the file "
+                        "again\n");
+    const QString denoiser =
+        damaged("uoet.pt", [&](QByteArray& b) { replace(b, "\"denoiser\":\"unet\"", "\"denoiser\":\"uoet\""); });
     r = runPoise(sampleArgs(denoiser, path("x.json"), "0"));
     QCOMPARE(r.code, 2);
-    QCOMPARE(r.err, denoiser + ": /config/denoiser: \"uoet\" is not \"unet\" or \"mlp\"; the header is damaged: "
-                               "re-train or copy the file again\n");
+    QCOMPARE(r.err, denoiser +
+                        ": /config/denoiser: \"uoet\" is not \"unet\" or \"mlp\"; the header is damaged: "
+                        "re-train or copy the file again\n");
     const QString huge = damaged("huge.pt", [&](QByteArray& b) { replace(b, "\"latent\":1024", "\"latent\":9999"); });
     r = runPoise({"model", "info", huge});
     QCOMPARE(r.code, 2);
-    QCOMPARE(r.err, huge + ": /config/latent: 9999 is out of range (1 to 4096); the header is damaged: re-train or "
-                           "copy the file again\n");
+    QCOMPARE(r.err, huge +
+                        ": /config/latent: 9999 is out of range (1 to 4096); the header is damaged: re-train or "
+                        "copy the file again\n");
     QVERIFY(!QFileInfo::exists(path("x.json")));
     // format 2 (no checksum): refused with the conversion to run, which gives a file that samples the same
     const QString old = damaged("old.pt", [&](QByteArray& b) {
@@ -536,8 +586,10 @@ class TestCliMl : public QObject {
     });
     r = runPoise(sampleArgs(old, path("x.json"), "0"));
     QCOMPARE(r.code, 2);
-    QCOMPARE(r.err, old + ": has model format version 2 (weights without a checksum); convert it once with `poise "
-                          "--no-gui model upgrade " + old + " --out NEW.pt`\n");
+    QCOMPARE(r.err, old +
+                        ": has model format version 2 (weights without a checksum); convert it once with `poise "
+                        "--no-gui model upgrade " +
+                        old + " --out NEW.pt`\n");
     r = runPoise({"model", "upgrade", old, "--out", old});
     QVERIFY2(r.code == 0, qPrintable(r.err));
     QCOMPARE(r.err, "wrote " + old + " (model format version 4)\n");
@@ -550,15 +602,17 @@ class TestCliMl : public QObject {
     QCOMPARE(info["config"].toObject()["latent"].toInt(), 1024);
     QCOMPARE(sampled(old, "6"), sampled(model_, "6"));
     // the header is checked as a whole: a changed value that fits the weights (T = 900 steps) is found
-    const QString steps = damaged("steps.pt", [&](QByteArray& b) { replace(b, "\"time_steps\":100", "\"time_steps\":900"); });
+    const QString steps =
+        damaged("steps.pt", [&](QByteArray& b) { replace(b, "\"time_steps\":100", "\"time_steps\":900"); });
     r = runPoise({"model", "info", steps});
     QCOMPARE(r.code, 2);
-    QVERIFY2(QRegularExpression("^" + QRegularExpression::escape(steps) +
-                                ": has a corrupted header \\(checksum [0-9a-f]{16}, the header says [0-9a-f]{16}\\): its "
-                                "configuration or metadata changed; re-train or copy the file again\n$")
-                 .match(r.err)
-                 .hasMatch(),
-             qPrintable(r.err));
+    QVERIFY2(
+        QRegularExpression("^" + QRegularExpression::escape(steps) +
+                           ": has a corrupted header \\(checksum [0-9a-f]{16}, the header says [0-9a-f]{16}\\): its "
+                           "configuration or metadata changed; re-train or copy the file again\n$")
+            .match(r.err)
+            .hasMatch(),
+        qPrintable(r.err));
     r = runPoise(sampleArgs(steps, path("x.json"), "0"));
     QCOMPARE(r.code, 2);
     QVERIFY2(r.err.startsWith(steps + ": has a corrupted header"), qPrintable(r.err));
@@ -569,8 +623,10 @@ class TestCliMl : public QObject {
     });
     r = runPoise({"model", "info", three});
     QCOMPARE(r.code, 2);
-    QCOMPARE(r.err, three + ": has model format version 3 (a header without a checksum); convert it once with `poise "
-                            "--no-gui model upgrade " + three + " --out NEW.pt`\n");
+    QCOMPARE(r.err, three +
+                        ": has model format version 3 (a header without a checksum); convert it once with `poise "
+                        "--no-gui model upgrade " +
+                        three + " --out NEW.pt`\n");
     r = runPoise({"model", "upgrade", three, "--out", path("three-upgraded.pt")});
     QVERIFY2(r.code == 0, qPrintable(r.err));
     QCOMPARE(sampled(path("three-upgraded.pt"), "6"), sampled(model_, "6"));
@@ -580,11 +636,15 @@ class TestCliMl : public QObject {
   void trainNeverWritesIntoItsDataset() {
     const QMap<QString, QByteArray> before = datasetContents(data_);
     const QStringList outside = QDir(dir_.path()).entryList(QDir::Files);
-    for (const auto& [option, file] : {std::pair<QString, QString>{"--out", "placements.csv"}, {"--log", "manifest.json"},
-                                       {"--log", "config.json"}, {"--checkpoint", "object.ply"}}) {
+    for (const auto& [option, file] : {std::pair<QString, QString>{"--out", "placements.csv"},
+                                       {"--log", "manifest.json"},
+                                       {"--log", "config.json"},
+                                       {"--checkpoint", "object.ply"}}) {
       QStringList args{"train", "--data", data_, "--out", path("in.pt"), "--epochs", "1", "--network-points", "64"};
-      if (option == "--out") args[args.indexOf("--out") + 1] = data_ + "/" + file;
-      else args += QStringList{option, data_ + "/" + file};
+      if (option == "--out")
+        args[args.indexOf("--out") + 1] = data_ + "/" + file;
+      else
+        args += QStringList{option, data_ + "/" + file};
       const Run r = runPoise(args);
       QCOMPARE(r.code, 2);
       const QString target = data_ + "/" + file;
@@ -592,8 +652,9 @@ class TestCliMl : public QObject {
                                    ? target + ": cannot write: it is inside " + data_ +
                                          ", a folder this command reads; writing there would change that input. "
                                          "Choose another output path.\n"
-                                   : target + ": cannot write: it is an input of this command; writing it would "
-                                              "replace that input. Choose another output path.\n";
+                                   : target +
+                                         ": cannot write: it is an input of this command; writing it would "
+                                         "replace that input. Choose another output path.\n";
       QCOMPARE(r.err, expected);
     }
     QCOMPARE(datasetContents(data_), before);
@@ -603,7 +664,8 @@ class TestCliMl : public QObject {
     QVERIFY(::mkfifo(fifo.toLocal8Bit().constData(), 0600) == 0);
     const Run r = runPoise({"train", "--data", data_, "--out", fifo, "--epochs", "1", "--network-points", "64"});
     QCOMPARE(r.code, 2);
-    QCOMPARE(r.err, fifo + ": cannot write: it is a pipe; outputs are written to regular files only. Give a file path.\n");
+    QCOMPARE(r.err,
+             fifo + ": cannot write: it is a pipe; outputs are written to regular files only. Give a file path.\n");
     QVERIFY(!QFileInfo::exists(fifo + ".log.csv") && !QFileInfo::exists(fifo + ".ckpt"));
     QVERIFY(QFile::remove(fifo));
   }
@@ -631,12 +693,13 @@ class TestCliMl : public QObject {
     Run r = runPoise({"train", "--data", d, "--out", copy.filePath("m.pt"), "--epochs", "1"});
     QCOMPARE(r.code, 2);
     QVERIFY2(!r.err.contains("json.exception"), qPrintable(r.err));
-    QVERIFY2(QRegularExpression("^" + QRegularExpression::escape(d) +
-                                "/manifest.json: not valid JSON: syntax error at line \\d+, column \\d+ \\(.+\\); remake "
-                                "the dataset with `poise --no-gui dataset`\n$")
-                 .match(r.err)
-                 .hasMatch(),
-             qPrintable(r.err));
+    QVERIFY2(
+        QRegularExpression("^" + QRegularExpression::escape(d) +
+                           "/manifest.json: not valid JSON: syntax error at line \\d+, column \\d+ \\(.+\\); remake "
+                           "the dataset with `poise --no-gui dataset`\n$")
+            .match(r.err)
+            .hasMatch(),
+        qPrintable(r.err));
     QFile::remove(d + "/manifest.json");
     QVERIFY(QFile::copy(data_ + "/manifest.json", d + "/manifest.json"));
     QByteArray placements = fileBytes(d + "/placements.jsonl");
@@ -666,14 +729,16 @@ class TestCliMl : public QObject {
     p.start(qEnvironmentVariable("POISE_BINARY"), {"--no-gui", "sample", "table", "--model", "all", "--count", "100000",
                                                    "--raise-limits", "--out", path("never.json")});
     QVERIFY(p.waitForFinished(-1));
-    const Run r{p.exitCode(), QString::fromUtf8(p.readAllStandardOutput()), QString::fromUtf8(p.readAllStandardError())};
+    const Run r{p.exitCode(), QString::fromUtf8(p.readAllStandardOutput()),
+                QString::fromUtf8(p.readAllStandardError())};
     QCOMPARE(r.code, 1);
     QCOMPARE(lines(r.err).size(), 1);
-    QVERIFY2(QRegularExpression("^poise sample: failed: not enough memory: LibTorch could not allocate [0-9.]+ [kMGT]?B "
-                                "\\(Cannot allocate memory\\); lower --count or the number of points\n$")
-                 .match(r.err)
-                 .hasMatch(),
-             qPrintable(r.err));
+    QVERIFY2(
+        QRegularExpression("^poise sample: failed: not enough memory: LibTorch could not allocate [0-9.]+ [kMGT]?B "
+                           "\\(Cannot allocate memory\\); lower --count or the number of points\n$")
+            .match(r.err)
+            .hasMatch(),
+        qPrintable(r.err));
     QVERIFY(!QFileInfo::exists(path("never.json")));
   }
 
@@ -689,7 +754,8 @@ class TestCliMl : public QObject {
     args[args.indexOf("--steps") + 1] = "1";
     Run r = runPoise(args);
     QCOMPARE(r.code, 1);
-    QVERIFY2(r.err.endsWith("none valid: the candidates are on stdout, " + out + " was not written\n"), qPrintable(r.err));
+    QVERIFY2(r.err.endsWith("none valid: the candidates are on stdout, " + out + " was not written\n"),
+             qPrintable(r.err));
     // nor its trace: exit 1 writes nothing
     r = runPoise(args + QStringList{"--trace", path("kept-trace.json")});
     QCOMPARE(r.code, 1);

@@ -19,8 +19,17 @@ namespace {
 
 QJsonObject json(const QByteArray& bytes) { return QJsonDocument::fromJson(bytes).object(); }
 
-const QStringList kDatasetArgs = {"dataset", "--scenes", "scenes/table.json,scenes/cantilever.json", "--object",
-                                  "scenes/objects/cube.json", "--per-scene", "60", "--unit-size", "20", "--seed", "9"};
+const QStringList kDatasetArgs = {"dataset",
+                                  "--scenes",
+                                  "scenes/table.json,scenes/cantilever.json",
+                                  "--object",
+                                  "scenes/objects/cube.json",
+                                  "--per-scene",
+                                  "60",
+                                  "--unit-size",
+                                  "20",
+                                  "--seed",
+                                  "9"};
 
 }  // namespace
 
@@ -31,8 +40,8 @@ class TestCliPlanner : public QObject {
     QTemporaryDir dir;
     for (const char* s : {"table", "cantilever", "balance", "shelf"}) {
       const QString out = dir.filePath(QString(s) + ".json");
-      const Run r = runPoise({"plan", QString("scenes/%1.json").arg(s), "--object", "scenes/objects/cube.json", "--seed",
-                              "3", "--out", out});
+      const Run r = runPoise({"plan", QString("scenes/%1.json").arg(s), "--object", "scenes/objects/cube.json",
+                              "--seed", "3", "--out", out});
       QCOMPARE(r.code, 0);
       const QJsonObject j = json(fileBytes(out));
       QCOMPARE(j["success"].toBool(), true);
@@ -56,7 +65,8 @@ class TestCliPlanner : public QObject {
   void planManyInOneProcess() {
     QTemporaryDir dir;
     const QString out = dir.filePath("plans.jsonl");
-    const QStringList common = {"plan", "scenes/cantilever.json", "--object", "scenes/objects/cube.json", "--max-iterations", "5"};
+    const QStringList common = {
+        "plan", "scenes/cantilever.json", "--object", "scenes/objects/cube.json", "--max-iterations", "5"};
     const Run r = runPoise(common + QStringList{"--seed", "3", "--count", "4", "--out", out});
     QCOMPARE(r.code, 0);
     const QStringList got = lines(QString::fromUtf8(fileBytes(out)));
@@ -66,16 +76,18 @@ class TestCliPlanner : public QObject {
     for (int i = 0; i < 4; ++i) {
       const QJsonObject j = json(got[i].toUtf8());
       QCOMPARE(j["seed"].toInt(), 3 + i);
-      const Run one = runPoise(common + QStringList{"--seed", QString::number(3 + i), "--out", dir.filePath("one.json")});
+      const Run one =
+          runPoise(common + QStringList{"--seed", QString::number(3 + i), "--out", dir.filePath("one.json")});
       const QJsonObject single = json(one.out.toUtf8());
       QCOMPARE(j["success"].toBool(), single["success"].toBool());
       QCOMPARE(j["pose"].toObject(), single["pose"].toObject());
       found += j["success"].toBool() ? 1 : 0;
     }
     QCOMPARE(found, 2);  // in 5 iterations two of the four seeds find a pose, two do not
-    QCOMPARE(r.err.trimmed(), QString("plan: %1 of 4 runs found a valid pose (seeds 3 to 6); wrote %2").arg(found).arg(out));
-    const Run v = runPoise({"validate", "scenes/cantilever.json", "--object", "scenes/objects/cube.json", "--poses", out,
-                            "--robustness-points", "0"});
+    QCOMPARE(r.err.trimmed(),
+             QString("plan: %1 of 4 runs found a valid pose (seeds 3 to 6); wrote %2").arg(found).arg(out));
+    const Run v = runPoise({"validate", "scenes/cantilever.json", "--object", "scenes/objects/cube.json", "--poses",
+                            out, "--robustness-points", "0"});
     QCOMPARE(v.code, 0);
     const QStringList verdicts = lines(v.out);
     QCOMPARE(verdicts.size(), 4);
@@ -122,7 +134,8 @@ class TestCliPlanner : public QObject {
     QVERIFY(f.open(QIODevice::WriteOnly));
     f.write(QJsonDocument(scene).toJson());
     f.close();
-    const QString said = ": " + file + ": the scene does not stand on its own (top cannot be balanced); nothing can be placed on it\n";
+    const QString said =
+        ": " + file + ": the scene does not stand on its own (top cannot be balanced); nothing can be placed on it\n";
     Run r = runPoise({"plan", file, "--object", "scenes/objects/cube.json", "--out", out});
     QCOMPARE(r.code, 1);
     QVERIFY2(r.err.endsWith("poise plan" + said), qPrintable(r.err));
@@ -135,7 +148,8 @@ class TestCliPlanner : public QObject {
 
   void datasetIsByteIdenticalWhateverTheSharding() {
     QTemporaryDir dir;
-    const QString whole = dir.filePath("whole"), a = dir.filePath("a"), b = dir.filePath("b"), merged = dir.filePath("m");
+    const QString whole = dir.filePath("whole"), a = dir.filePath("a"), b = dir.filePath("b"),
+                  merged = dir.filePath("m");
     Run r = runPoise(kDatasetArgs + QStringList{"--out", whole});
     QCOMPARE(r.code, 0);
     QVERIFY2(r.err.contains("dataset complete: " + whole + "/manifest.json"), qPrintable(r.err));
@@ -155,7 +169,8 @@ class TestCliPlanner : public QObject {
     QCOMPARE(runPoise(kDatasetArgs + QStringList{"--out", again}).code, 0);
     QCOMPARE(datasetContents(again), expected);
     const QList<QByteArray> csv = expected["placements.csv"].split('\n');
-    QCOMPARE(csv.front(), QByteArray("scene,index,x,y,z,qx,qy,qz,qw,r00,r10,r20,r01,r11,r21,iterations,attempts,support"));
+    QCOMPARE(csv.front(),
+             QByteArray("scene,index,x,y,z,qx,qy,qz,qw,r00,r10,r20,r01,r11,r21,iterations,attempts,support"));
     QCOMPARE(csv.size(), 1 + 120 + 1);  // header, 2 x 60 rows, final newline
     const QJsonObject manifest = json(fileBytes(whole + "/manifest.json"));
     QCOMPARE(manifest["format"].toString(), QString("poise-dataset"));
@@ -224,8 +239,8 @@ class TestCliPlanner : public QObject {
     QVERIFY2(QFile::exists(out + "/.lock"), "the first run ended before its lock was seen");
     const Run second = runPoise(args);
     QCOMPARE(second.code, 2);
-    const QRegularExpression message("^" + QRegularExpression::escape(out) + ": is being written by another run \\(pid " +
-                                     QString::number(first.processId()) +
+    const QRegularExpression message("^" + QRegularExpression::escape(out) +
+                                     ": is being written by another run \\(pid " + QString::number(first.processId()) +
                                      " on \\S+, started \\d{4}-\\d\\d-\\d\\dT\\d\\d:\\d\\d:\\d\\dZ\\); wait for "
                                      "it to finish or choose another --out folder\n$");
     QVERIFY2(message.match(second.err).hasMatch(), qPrintable(second.err));
@@ -243,8 +258,9 @@ class TestCliPlanner : public QObject {
     Run r = runPoise({"dataset", "--scenes", "scenes/table.json", "--object", "scenes/objects/cube.json", "--per-scene",
                       "10", "--out", out});
     QCOMPARE(r.code, 2);
-    QCOMPARE(r.err, out + ": holds a dataset made with other parameters (they differ in: scenes, per_scene, seed, "
-                          "unit_size); use another --out folder or delete this one\n");
+    QCOMPARE(r.err, out +
+                        ": holds a dataset made with other parameters (they differ in: scenes, per_scene, seed, "
+                        "unit_size); use another --out folder or delete this one\n");
     r = runPoise(kDatasetArgs + QStringList{"--out", dir.filePath("x"), "--shard", "2/2"});
     QCOMPARE(r.code, 2);
     QCOMPARE(r.err, QString("poise dataset: --shard: expected i/N with 0 <= i < N (e.g. 0/4), got \"2/2\"\n"));
@@ -263,8 +279,9 @@ class TestCliPlanner : public QObject {
     unit.close();
     r = runPoise(kDatasetArgs + QStringList{"--out", out});
     QCOMPARE(r.code, 2);
-    QCOMPARE(r.err, out + "/units/table-0001.jsonl: line 1 is not a placement record (not valid JSON: truncated?): the "
-                          "file is corrupt. Delete it and run the same command again to remake it.\n");
+    QCOMPARE(r.err, out +
+                        "/units/table-0001.jsonl: line 1 is not a placement record (not valid JSON: truncated?): the "
+                        "file is corrupt. Delete it and run the same command again to remake it.\n");
     QFile manifest(out + "/manifest.json");
     QVERIFY(manifest.open(QIODevice::WriteOnly | QIODevice::Truncate));
     manifest.write("[]");
@@ -272,8 +289,9 @@ class TestCliPlanner : public QObject {
     if (!POISE_HAVE_ML) return;  // the manifest's reader below is train's
     r = runPoise({"train", "--data", out, "--epochs", "1", "--out", dir.filePath("m.pt")});
     QCOMPARE(r.code, 2);
-    QCOMPARE(r.err, out + "/manifest.json: is not a dataset manifest (a JSON object with \"format\": \"poise-dataset\" "
-                          "and \"version\"); remake the dataset with `poise --no-gui dataset`\n");
+    QCOMPARE(r.err, out +
+                        "/manifest.json: is not a dataset manifest (a JSON object with \"format\": \"poise-dataset\" "
+                        "and \"version\"); remake the dataset with `poise --no-gui dataset`\n");
   }
 };
 

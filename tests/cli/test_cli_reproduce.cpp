@@ -20,8 +20,18 @@ namespace {
 
 QJsonObject jsonFile(const QString& path) { return QJsonDocument::fromJson(fileBytes(path)).object(); }
 
-const QStringList kTiny = {"--scenes", "scenes/table.json,scenes/cantilever.json", "--variations", "1", "--count", "2",
-                           "--timing-repetitions", "1", "--tolerances", "0.01,0.03", "--threads", "1"};
+const QStringList kTiny = {"--scenes",
+                           "scenes/table.json,scenes/cantilever.json",
+                           "--variations",
+                           "1",
+                           "--count",
+                           "2",
+                           "--timing-repetitions",
+                           "1",
+                           "--tolerances",
+                           "0.01,0.03",
+                           "--threads",
+                           "1"};
 
 // the upper median, as evaluate reports it
 double upperMedian(std::vector<double> v) {
@@ -75,10 +85,12 @@ class TestCliReproduce : public QObject {
     QCOMPARE(QDir(report_).entryList(QDir::Files).size(), 5);  // no temporary file left behind
     const QString md = QString::fromUtf8(fileBytes(report_ + "/report.md"));
     for (const char* heading :
-         {"## Headline", "## How to read", "## Table I — validity and V/PF, as sampled (the paper's protocol) (percent)",
+         {"## Headline", "## How to read",
+          "## Table I — validity and V/PF, as sampled (the paper's protocol) (percent)",
           "## Table I — validity and V/PF, settled (percent)", "## Validity against tolerance (as sampled)",
-          "## Table II — minimum scene robustness after placing (N)", "## Table III — median scene robustness after placing (N)",
-          "## Table IV — time per placement (s)", "## Settings and seeds", "![validity.png](validity.png)"}) {
+          "## Table II — minimum scene robustness after placing (N)",
+          "## Table III — median scene robustness after placing (N)", "## Table IV — time per placement (s)",
+          "## Settings and seeds", "![validity.png](validity.png)"}) {
       QVERIFY2(md.contains(QString::fromUtf8(heading)), heading);
     }
     // the paper's values beside Poise's: T-O guidance-free Valid US is 34, C-O guided V/PF US 94
@@ -120,9 +132,10 @@ class TestCliReproduce : public QObject {
     // every (model, scene) pair's counts are what `evaluate` gives for the same seed; Table I adds them up
     int allValid[2] = {0, 0}, allPf[2] = {0, 0}, allSettled = 0;
     for (const QString scene : {"table", "cantilever"}) {
-      const Run r = runPoise({"evaluate", "scenes/" + scene + ".json", "--object", "scenes/objects/cube.json", "--model",
-                              "models/table-out.pt", "--variations", "1", "--count", "2", "--seed", "2025", "--threads",
-                              "1", "--settle", "--preset", "paper", "--out", path("eval-" + scene + ".json")});
+      const Run r =
+          runPoise({"evaluate", "scenes/" + scene + ".json", "--object", "scenes/objects/cube.json", "--model",
+                    "models/table-out.pt", "--variations", "1", "--count", "2", "--seed", "2025", "--threads", "1",
+                    "--settle", "--preset", "paper", "--out", path("eval-" + scene + ".json")});
       QVERIFY2(r.code == 0, qPrintable(r.err));
       const QJsonObject e = jsonFile(path("eval-" + scene + ".json"));
       const QJsonObject v = evaluation("table-out", scene)["variations"].toArray()[0].toObject();
@@ -151,7 +164,8 @@ class TestCliReproduce : public QObject {
     QCOMPARE(t1["with_guidance"].toObject()["all"].toObject()["penetration_free"].toInt(), allPf[1]);
     QCOMPARE(t1["with_guidance"].toObject()["all"].toObject()["candidates"].toInt(), 4);
     QCOMPARE(t1["with_guidance"].toObject()["unseen"].toObject()["candidates"].toInt(), 2);
-    QCOMPARE(tableOne("settled", "table-out")["with_guidance"].toObject()["all"].toObject()["valid"].toInt(), allSettled);
+    QCOMPARE(tableOne("settled", "table-out")["with_guidance"].toObject()["all"].toObject()["valid"].toInt(),
+             allSettled);
     QCOMPARE(t1["paper"].toObject()["without_guidance"].toObject()["valid_unseen"].toDouble(), 0.34);
   }
 
@@ -188,7 +202,8 @@ class TestCliReproduce : public QObject {
       if (!p["success"].toBool()) continue;
       QStringList pose;
       for (const auto& x : a) pose << QString::number(x.toDouble(), 'g', 17);
-      for (const auto& x : pj["pose"].toObject()["quaternion"].toArray()) pose << QString::number(x.toDouble(), 'g', 17);
+      for (const auto& x : pj["pose"].toObject()["quaternion"].toArray())
+        pose << QString::number(x.toDouble(), 'g', 17);
       const Run val = runPoise({"validate", varied, "--object", "scenes/objects/cube.json", "--pose", pose.join(',')});
       QVERIFY2(val.code == 0, qPrintable(val.err));
       const double r = QJsonDocument::fromJson(val.out.toUtf8()).object()["min_robustness"].toDouble();
@@ -230,17 +245,21 @@ class TestCliReproduce : public QObject {
 
   void refusesModelsThatDoNotFit() {
     QDir().mkpath(path("wrong"));
-    const Run missing = runPoise(QStringList{"reproduce"} + kTiny + QStringList{"--models", path("wrong"), "--out", path("x")});
+    const Run missing =
+        runPoise(QStringList{"reproduce"} + kTiny + QStringList{"--models", path("wrong"), "--out", path("x")});
     QCOMPARE(missing.code, 2);
     QVERIFY2(missing.err.contains(path("wrong") + "/table-out.pt does not exist"), qPrintable(missing.err));
     QVERIFY(QFile::copy(QString(POISE_SOURCE_DIR) + "/models/all.pt", path("wrong/table-out.pt")));
-    const Run all = runPoise(QStringList{"reproduce"} + kTiny + QStringList{"--models", path("wrong"), "--out", path("x")});
+    const Run all =
+        runPoise(QStringList{"reproduce"} + kTiny + QStringList{"--models", path("wrong"), "--out", path("x")});
     QCOMPARE(all.code, 2);
-    QVERIFY2(all.err.contains("table-out.pt: this model was trained with \"\" left out, not \"table\""), qPrintable(all.err));
+    QVERIFY2(all.err.contains("table-out.pt: this model was trained with \"\" left out, not \"table\""),
+             qPrintable(all.err));
     QVERIFY(!QFileInfo::exists(path("x")));  // nothing written
     const Run tol = runPoise(QStringList{"reproduce", "--tolerances", "0.01,-1", "--out", path("x")});
     QCOMPARE(tol.code, 2);
-    QVERIFY2(tol.err.contains("--tolerances: expected comma-separated lengths in (0, 1] m, got \"-1\""), qPrintable(tol.err));
+    QVERIFY2(tol.err.contains("--tolerances: expected comma-separated lengths in (0, 1] m, got \"-1\""),
+             qPrintable(tol.err));
   }
 };
 

@@ -50,15 +50,21 @@ class TestCliServe : public QObject {
     const QString table = "\"scene\": \"scenes/table.json\", \"object\": \"scenes/objects/cube.json\"";
     const QByteArray requests =
         ("{\"id\": 1, \"command\": \"ping\"}\n"
-         "{\"id\": 2, \"command\": \"validate\", " + table + ", \"pose\": [1.7, 0, " + kCubeZ + ", 0, 0, 0, 1]}\n"
-         "{\"id\": \"b\", \"command\": \"validate\", " + table + ", \"pose\": {\"position\": [1.9, 0, " + kCubeZ +
+         "{\"id\": 2, \"command\": \"validate\", " +
+         table + ", \"pose\": [1.7, 0, " + kCubeZ +
+         ", 0, 0, 0, 1]}\n"
+         "{\"id\": \"b\", \"command\": \"validate\", " +
+         table + ", \"pose\": {\"position\": [1.9, 0, " + kCubeZ +
          "], \"quaternion\": [0, 0, 0, 1]}}\n"
          "\n"
          "{\"id\": 4, \"command\": \"robustness\", \"scene\": \"scenes/cantilever.json\", \"point\": [6.5, 0, 2.3], "
          "\"direction\": [0, 0, -1]}\n"
-         "{\"id\": 5, \"command\": \"plan\", " + table + ", \"seed\": 3}\n"
-         "{\"id\": 6, \"command\": \"validate\", " + table + ", \"pose\": [1.7, 0, " + kCubeZ +
-         ", 0, 0, 0, 1], \"robustness_points\": 128}\n").toUtf8();
+         "{\"id\": 5, \"command\": \"plan\", " +
+         table +
+         ", \"seed\": 3}\n"
+         "{\"id\": 6, \"command\": \"validate\", " +
+         table + ", \"pose\": [1.7, 0, " + kCubeZ + ", 0, 0, 0, 1], \"robustness_points\": 128}\n")
+            .toUtf8();
     const Served s = serve(requests);
     QCOMPARE(s.code, 0);
     QCOMPARE(s.answers.size(), 6);
@@ -75,8 +81,8 @@ class TestCliServe : public QObject {
     QCOMPARE(s.answers[3]["body"].toString(), QString("beam"));
     // plan: the pose `plan --seed 3` writes
     QTemporaryDir dir;
-    const Run plan = runPoise({"plan", "scenes/table.json", "--object", "scenes/objects/cube.json", "--seed", "3", "--out",
-                               dir.filePath("p.json")});
+    const Run plan = runPoise({"plan", "scenes/table.json", "--object", "scenes/objects/cube.json", "--seed", "3",
+                               "--out", dir.filePath("p.json")});
     QCOMPARE(plan.code, 0);
     QCOMPARE(s.answers[4]["seed"].toInt(), 3);
     QCOMPARE(s.answers[4]["pose"].toObject(), QJsonDocument::fromJson(plan.out.toUtf8()).object()["pose"].toObject());
@@ -94,14 +100,17 @@ class TestCliServe : public QObject {
         "{\"id\": 1, \"command\": \"fly\"}",
         "{\"id\": 2, \"command\": 5}",
         "{\"id\": 3}",
-        "{\"id\": 4, \"command\": \"validate\", \"scene\": \"nope.json\", \"object\": \"scenes/objects/cube.json\", \"pose\": [0, 0, 3, 0, 0, 0, 1]}",
+        "{\"id\": 4, \"command\": \"validate\", \"scene\": \"nope.json\", \"object\": \"scenes/objects/cube.json\", "
+        "\"pose\": [0, 0, 3, 0, 0, 0, 1]}",
         "{\"id\": 5, \"command\": \"validate\", " + table + ", \"pose\": [0, 0, 3, 0, 0, 0, 1], \"colour\": 1}",
         "{\"id\": 6, \"command\": \"validate\", " + table + ", \"pose\": [0, 0, 3, 0, 0, 0, 0]}",
         "{\"id\": 7, \"command\": \"validate\", " + table + ", \"pose\": [0, 0, 3, \"x\", 0, 0, 1]}",
         "{\"id\": 8, \"command\": \"validate\", " + table + "}",
         "{\"id\": 9, \"command\": \"plan\", " + table + ", \"seed\": -1}",
-        "{\"id\": 10, \"command\": \"robustness\", \"scene\": \"scenes/cantilever.json\", \"point\": [0, 0, 9], \"direction\": [0, 0, -1]}",
-        "{\"id\": 11, \"command\": \"validate\", \"scene\": \"scenes/table.json\", \"object\": \"scenes/shelf.json\", \"pose\": [0, 0, 3, 0, 0, 0, 1]}",
+        "{\"id\": 10, \"command\": \"robustness\", \"scene\": \"scenes/cantilever.json\", \"point\": [0, 0, 9], "
+        "\"direction\": [0, 0, -1]}",
+        "{\"id\": 11, \"command\": \"validate\", \"scene\": \"scenes/table.json\", \"object\": \"scenes/shelf.json\", "
+        "\"pose\": [0, 0, 3, 0, 0, 0, 1]}",
         "[" + QString(2 * 1024 * 1024, ' ') + "]",
     };
     for (const auto& b : bad) requests += b.toUtf8() + "\n";
@@ -150,23 +159,24 @@ class TestCliServe : public QObject {
 
   // sample needs the model support (`serve --ml`, in poise-full); its candidates are `sample`'s
   void samplesWithTheModelLikeTheCommand() {
-    const QByteArray request = "{\"id\": 1, \"command\": \"sample\", \"scene\": \"scenes/table.json\", \"object\": "
-                               "\"scenes/objects/cube.json\", \"model\": \"models/all.pt\", \"count\": 3, \"seed\": 4, "
-                               "\"settle\": true}\n"
-                               "{\"id\": 2, \"command\": \"sample\", \"scene\": \"scenes/table.json\", \"object\": "
-                               "\"scenes/objects/cube.json\", \"model\": \"models/all.pt\", \"steps\": 1000}\n"
-                               "{\"id\": 3, \"command\": \"sample\", \"scene\": \"scenes/table.json\", \"object\": "
-                               "\"scenes/objects/cube.json\", \"model\": \"models/all.pt\", \"contact_step\": 0}\n"
-                               "{\"id\": 4, \"command\": \"sample\", \"scene\": \"scenes/table.json\", \"object\": "
-                               "\"scenes/objects/cube.json\", \"model\": \"models/all.pt\", \"preset\": \"paper\", "
-                               "\"guide_on\": \"sample\", \"level_step\": 0.5}\n"
-                               "{\"id\": 5, \"command\": \"sample\", \"scene\": \"scenes/table.json\", \"object\": "
-                               "\"scenes/objects/cube.json\", \"model\": \"models/all.pt\", \"count\": 2, \"preset\": \"paper\", "
-                               "\"sampler\": {\"preset\": \"poise\", \"guidance\": 0.05}, \"guidance_every\": 3}\n"
-                               "{\"id\": 6, \"command\": \"sample\", \"scene\": \"scenes/table.json\", \"object\": "
-                               "\"scenes/objects/cube.json\", \"model\": \"models/all.pt\", \"sampler_steps\": true}\n"
-                               "{\"id\": 7, \"command\": \"sample\", \"scene\": \"scenes/table.json\", \"object\": "
-                               "\"scenes/objects/cube.json\", \"model\": \"models/all.pt\", \"d_maxx\": 1}\n";
+    const QByteArray request =
+        "{\"id\": 1, \"command\": \"sample\", \"scene\": \"scenes/table.json\", \"object\": "
+        "\"scenes/objects/cube.json\", \"model\": \"models/all.pt\", \"count\": 3, \"seed\": 4, "
+        "\"settle\": true}\n"
+        "{\"id\": 2, \"command\": \"sample\", \"scene\": \"scenes/table.json\", \"object\": "
+        "\"scenes/objects/cube.json\", \"model\": \"models/all.pt\", \"steps\": 1000}\n"
+        "{\"id\": 3, \"command\": \"sample\", \"scene\": \"scenes/table.json\", \"object\": "
+        "\"scenes/objects/cube.json\", \"model\": \"models/all.pt\", \"contact_step\": 0}\n"
+        "{\"id\": 4, \"command\": \"sample\", \"scene\": \"scenes/table.json\", \"object\": "
+        "\"scenes/objects/cube.json\", \"model\": \"models/all.pt\", \"preset\": \"paper\", "
+        "\"guide_on\": \"sample\", \"level_step\": 0.5}\n"
+        "{\"id\": 5, \"command\": \"sample\", \"scene\": \"scenes/table.json\", \"object\": "
+        "\"scenes/objects/cube.json\", \"model\": \"models/all.pt\", \"count\": 2, \"preset\": \"paper\", "
+        "\"sampler\": {\"preset\": \"poise\", \"guidance\": 0.05}, \"guidance_every\": 3}\n"
+        "{\"id\": 6, \"command\": \"sample\", \"scene\": \"scenes/table.json\", \"object\": "
+        "\"scenes/objects/cube.json\", \"model\": \"models/all.pt\", \"sampler_steps\": true}\n"
+        "{\"id\": 7, \"command\": \"sample\", \"scene\": \"scenes/table.json\", \"object\": "
+        "\"scenes/objects/cube.json\", \"model\": \"models/all.pt\", \"d_maxx\": 1}\n";
     const Served light = serve(request);
     QCOMPARE(light.answers.size(), 7);
     QCOMPARE(light.answers[0]["error"].toString(),
@@ -175,15 +185,16 @@ class TestCliServe : public QObject {
     if (!POISE_HAVE_ML) {
       QCOMPARE(s.code, 2);
       QVERIFY2(s.err.startsWith("poise serve: --ml: this build has no diffusion model (it was configured with "
-                                "-DPOISE_BUILD_ML=OFF)\n"), qPrintable(s.err));
+                                "-DPOISE_BUILD_ML=OFF)\n"),
+               qPrintable(s.err));
       return;
     }
     QCOMPARE(s.code, 0);
     QCOMPARE(s.answers.size(), 7);
     QTemporaryDir dir;
-    const Run one = runPoise({"sample", "scenes/table.json", "--object", "scenes/objects/cube.json", "--model",
-                              "models/all.pt", "--count", "3", "--seed", "4", "--settle", "--out",
-                              dir.filePath("s.json")});
+    const Run one =
+        runPoise({"sample", "scenes/table.json", "--object", "scenes/objects/cube.json", "--model", "models/all.pt",
+                  "--count", "3", "--seed", "4", "--settle", "--out", dir.filePath("s.json")});
     QVERIFY2(one.code == 0 || one.code == 1, qPrintable(one.err));
     const QJsonObject expected = QJsonDocument::fromJson(one.out.toUtf8()).object();
     const QJsonArray got = s.answers[0]["candidates"].toArray(), want = expected["candidates"].toArray();
@@ -208,24 +219,26 @@ class TestCliServe : public QObject {
     QCOMPARE(five["guidance"].toDouble(), 0.05);
     QCOMPARE(five["guidance_every"].toInt(), 3);
     QCOMPARE(five["changed"].toArray(), (QJsonArray{"guidance", "guidance_every"}));
-    QCOMPARE(s.answers[5]["error"].toString(), QString("sampler_steps: no longer a field; the poise preset (the sampler's "
-                                                       "steps) is the default, \"preset\": \"paper\" the paper's method"));
-    QCOMPARE(s.answers[6]["error"].toString(), QString("unknown field \"d_maxx\" (this command takes id, command, scene, "
-                                                       "object, model, count, seed, threads, settle, robustness_points, "
-                                                       "preset, sampler, steps, eta, guidance, guidance_every, guide_on, "
-                                                       "guidance_iterations, d_max, robustness_cap, guidance_k, full_sum, "
-                                                       "penetration_weight, lateral_weight, lateral_sigma, lateral_gate, "
-                                                       "contact_step, contact_target, contact_gate, drop_gate, level_step, "
-                                                       "level_max_deg, support_step, support_band, support_margin, "
-                                                       "support_gate, load_step, load_margin)"));
+    QCOMPARE(s.answers[5]["error"].toString(),
+             QString("sampler_steps: no longer a field; the poise preset (the sampler's "
+                     "steps) is the default, \"preset\": \"paper\" the paper's method"));
+    QCOMPARE(s.answers[6]["error"].toString(),
+             QString("unknown field \"d_maxx\" (this command takes id, command, scene, "
+                     "object, model, count, seed, threads, settle, robustness_points, "
+                     "preset, sampler, steps, eta, guidance, guidance_every, guide_on, "
+                     "guidance_iterations, d_max, robustness_cap, guidance_k, full_sum, "
+                     "penetration_weight, lateral_weight, lateral_sigma, lateral_gate, "
+                     "contact_step, contact_target, contact_gate, drop_gate, level_step, "
+                     "level_max_deg, support_step, support_band, support_margin, "
+                     "support_gate, load_step, load_margin)"));
   }
 
   // the example client, run as a user would: validate a plan --count output through one server
   void pythonClientValidatesAFileOfPoses() {
     QTemporaryDir dir;
     const QString plans = dir.filePath("plans.jsonl");
-    const Run r = runPoise({"plan", "scenes/table.json", "--object", "scenes/objects/cube.json", "--seed", "1", "--count",
-                            "5", "--out", plans});
+    const Run r = runPoise({"plan", "scenes/table.json", "--object", "scenes/objects/cube.json", "--seed", "1",
+                            "--count", "5", "--out", plans});
     QCOMPARE(r.code, 0);
     QProcess p;
     p.setWorkingDirectory(POISE_SOURCE_DIR);

@@ -46,7 +46,9 @@ class TestCliSim : public QObject {
     QCOMPARE(r.err, "export: 5 bodies; wrote " + xml + "\n");
     const QJsonArray p = jsonFile(plan)["pose"].toObject()["position"].toArray();
     const QString expected = QString("<body name=\"cube\" pos=\"%1 %2 %3\"")
-                                 .arg(p[0].toDouble(), 0, 'g', 17).arg(p[1].toDouble(), 0, 'g', 17).arg(p[2].toDouble(), 0, 'g', 17);
+                                 .arg(p[0].toDouble(), 0, 'g', 17)
+                                 .arg(p[1].toDouble(), 0, 'g', 17)
+                                 .arg(p[2].toDouble(), 0, 'g', 17);
     QVERIFY2(fileBytes(xml).contains(expected.toUtf8()), qPrintable(expected));
     QVERIFY(fileBytes(xml).contains("<freejoint name=\"cube\"/>"));
   }
@@ -56,14 +58,17 @@ class TestCliSim : public QObject {
     QTest::addColumn<QString>("message");
     QTest::newRow("format") << QStringList{"export", "table", "--format", "sdf", "--out", "x.xml"}
                             << "poise export: --format: unknown export format \"sdf\"; expected mjcf or urdf\n";
-    QTest::newRow("object alone") << QStringList{"simulate", "table", "--object", "cube"}
-                                  << "poise simulate: --object needs --placement (where the object is); without it only the scene is used\n";
-    QTest::newRow("short pose") << QStringList{"simulate", "table", "--placement", "1,2,3"}
-                                << "poise simulate: --placement: expected 7 comma-separated numbers x,y,z,qx,qy,qz,qw (or a plan/sample "
-                                   "output or pose file), got \"1,2,3\"\n";
-    QTest::newRow("not a number") << QStringList{"simulate", "table", "--placement", "1,2,x,0,0,0,1"}
-                                  << "poise simulate: --placement: expected 7 comma-separated numbers x,y,z,qx,qy,qz,qw (or a plan/sample "
-                                     "output or pose file), got \"1,2,x,0,0,0,1\"\n";
+    QTest::newRow("object alone")
+        << QStringList{"simulate", "table", "--object", "cube"}
+        << "poise simulate: --object needs --placement (where the object is); without it only the scene is used\n";
+    QTest::newRow("short pose")
+        << QStringList{"simulate", "table", "--placement", "1,2,3"}
+        << "poise simulate: --placement: expected 7 comma-separated numbers x,y,z,qx,qy,qz,qw (or a plan/sample "
+           "output or pose file), got \"1,2,3\"\n";
+    QTest::newRow("not a number")
+        << QStringList{"simulate", "table", "--placement", "1,2,x,0,0,0,1"}
+        << "poise simulate: --placement: expected 7 comma-separated numbers x,y,z,qx,qy,qz,qw (or a plan/sample "
+           "output or pose file), got \"1,2,x,0,0,0,1\"\n";
     QTest::newRow("seconds") << QStringList{"simulate", "table", "--seconds", "0"}
                              << "poise simulate: --seconds: expected a number in [0.001, 600], got 0\n";
   }
@@ -82,7 +87,8 @@ class TestCliSim : public QObject {
     Run r = runPoise({"simulate", dir.filePath("nope.json")});
     QCOMPARE(r.code, 2);
     QVERIFY2(r.err.contains("nope.json"), qPrintable(r.err));
-    const std::string bad = writeText(dir, "bad.json", "{\"format\": \"poise-scene\", \"version\": 1, \"bodies\": [{\"name\": 3}]}");
+    const std::string bad =
+        writeText(dir, "bad.json", "{\"format\": \"poise-scene\", \"version\": 1, \"bodies\": [{\"name\": 3}]}");
     r = runPoise({"export", QString::fromStdString(bad), "--out", dir.filePath("bad.xml")});
     QCOMPARE(r.code, 2);
     QVERIFY2(r.err.startsWith(QString::fromStdString(bad) + ": "), qPrintable(r.err));
@@ -106,7 +112,8 @@ class TestCliSim : public QObject {
     // --candidate K picks one; beyond the list is an error naming the range
     const Run one = runPoise({"simulate", "table", "--placement", samples, "--candidate", "1"});
     QVERIFY(one.code == 0 || one.code == 1);
-    QCOMPARE(json(one.out)["verdict"].toString(), j["candidates"].toArray()[1].toObject()["simulation"].toObject()["verdict"].toString());
+    QCOMPARE(json(one.out)["verdict"].toString(),
+             j["candidates"].toArray()[1].toObject()["simulation"].toObject()["verdict"].toString());
     const Run beyond = runPoise({"simulate", "table", "--placement", samples, "--candidate", "7"});
     QCOMPARE(beyond.code, 2);
     QCOMPARE(beyond.err, samples + ": --placement: --candidate 7: the file has 3 candidates (0 to 2)\n");
@@ -132,7 +139,8 @@ class TestCliSim : public QObject {
 
   void planSimulatesWhatItFinds() {
     QTemporaryDir dir;
-    const Run r = runPoise({"plan", "shelf", "--seed", "2", "--simulate", "--simulate-seconds", "1", "--out", dir.filePath("p.json")});
+    const Run r = runPoise(
+        {"plan", "shelf", "--seed", "2", "--simulate", "--simulate-seconds", "1", "--out", dir.filePath("p.json")});
     QCOMPARE(r.code, 0);
     const QJsonObject s = json(r.out)["simulation"].toObject();
     QCOMPARE(s["verdict"].toString(), QString("settled"));
@@ -142,7 +150,8 @@ class TestCliSim : public QObject {
   void compareSimulatorCountsAndListsDisagreements() {
     QTemporaryDir dir;
     const QString out = dir.filePath("agreement.json");
-    const Run r = runPoise({"compare-simulator", "table", "cantilever", "--placements", "6", "--seed", "4", "--out", out});
+    const Run r =
+        runPoise({"compare-simulator", "table", "cantilever", "--placements", "6", "--seed", "4", "--out", out});
     QCOMPARE(r.code, 0);
     const QJsonObject j = jsonFile(out);
     QCOMPARE(j["placements"].toInt(), 6);
@@ -155,7 +164,10 @@ class TestCliSim : public QObject {
     QCOMPARE(j["agree"].toInt(), agree);
     QCOMPARE(j["disagreements"].toArray().size(), 6 - agree);
     QVERIFY(QRegularExpression(QString("compare-simulator: %1 of 6 placements agree \\(\\d+\\.\\d %\\), %2 disagree\n$")
-                                   .arg(agree).arg(6 - agree)).match(r.err).hasMatch());
+                                   .arg(agree)
+                                   .arg(6 - agree))
+                .match(r.err)
+                .hasMatch());
     // the same seed, the same placements
     const Run again = runPoise({"compare-simulator", "table", "cantilever", "--placements", "6", "--seed", "4"});
     QJsonObject a = json(again.out), b = j;

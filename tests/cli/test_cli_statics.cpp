@@ -100,8 +100,8 @@ class TestCliStatics : public QObject {
   // --check: the Table's top pushed on its end face near a corner (64-sided pyramids): the decoupled engine
   // alone says 2.884 N, the LP 3.166 N; checked, a proven equilibrium lifts it to within 2 % of the LP
   void decoupledCheckedAgainstTheLp() {
-    const QStringList point{"robustness", "scenes/table.json", "--point", "3.0,1.418,2.104", "--direction", "-1,0,0",
-                            "--pyramid-sides", "64"};
+    const QStringList point{"robustness", "scenes/table.json", "--point", "3.0,1.418,2.104", "--direction",
+                            "-1,0,0",     "--pyramid-sides",   "64"};
     Run r = runPoise(point);
     QCOMPARE(r.code, 0);
     const double lp = json(r)["robustness"].toDouble();
@@ -138,8 +138,11 @@ class TestCliStatics : public QObject {
   void compareEnginesReportsObliquePushesApart() {
     QTemporaryDir dir;
     const QString report = dir.filePath("engines.md");
-    const QStringList args = {"compare-engines", "scenes/cantilever.json", "--points", "64", "--runs", "1",
-                              "--oblique", "45", "--out", report};
+    const QStringList args = {"compare-engines", "scenes/cantilever.json",
+                              "--points",        "64",
+                              "--runs",          "1",
+                              "--oblique",       "45",
+                              "--out",           report};
     const Run r = runPoise(args);
     QCOMPARE(r.code, 0);
     const QJsonObject scene = json(r).value("scenes").toArray().first().toObject();
@@ -161,7 +164,8 @@ class TestCliStatics : public QObject {
     };
     QCOMPARE(runPoise(args).code, 0);
     QCOMPARE(withoutTimings(fileBytes(report)), withoutTimings(md));
-    const Run bad = runPoise({"compare-engines", "scenes/cantilever.json", "--oblique", "95", "--out", dir.filePath("x.md")});
+    const Run bad =
+        runPoise({"compare-engines", "scenes/cantilever.json", "--oblique", "95", "--out", dir.filePath("x.md")});
     QCOMPARE(bad.code, 2);
     QCOMPARE(bad.err, QString("poise compare-engines: --oblique: expected degrees in [0, 89], got 95\n"));
   }
@@ -187,7 +191,8 @@ class TestCliStatics : public QObject {
     QVERIFY2(r.err.contains("\npushed -n turned by up to 40 deg (seed 0)\n"), qPrintable(r.err));
     c = poise::readPly(out.toStdString());
     for (std::size_t i = 0; i < c.size(); ++i) {
-      const Eigen::Vector3d e(c.scalar("push_x")->values[i], c.scalar("push_y")->values[i], c.scalar("push_z")->values[i]);
+      const Eigen::Vector3d e(c.scalar("push_x")->values[i], c.scalar("push_y")->values[i],
+                              c.scalar("push_z")->values[i]);
       QVERIFY(std::acos(std::clamp(-e.dot(c.normals[i]), -1.0, 1.0)) <= 40 * M_PI / 180 + 1e-9);
     }
     r = runPoise({"robustness", "scenes/table.json", "--tilt", "200", "--out", out});
@@ -210,7 +215,8 @@ class TestCliStatics : public QObject {
     QCOMPARE(int(c.size()), 256);
     const poise::ScalarField* field = c.scalar("robustness");
     QVERIFY(field);
-    const int infinite = int(std::count_if(field->values.begin(), field->values.end(), [](double v) { return std::isinf(v); }));
+    const int infinite =
+        int(std::count_if(field->values.begin(), field->values.end(), [](double v) { return std::isinf(v); }));
     QVERIFY(infinite > 0 && infinite < 256);  // +inf survives the file; pushes over the legs are infinite
     for (std::size_t i = 0; i < c.size(); ++i) {
       // downward pushes on the slab top beyond the legs' outer edges: the hand value
@@ -247,13 +253,10 @@ class TestCliStatics : public QObject {
   void validatesManyPosesInOneProcess() {
     QTemporaryDir dir;
     const QString z = kCubeZ;
-    const QString text = "[1.7, 0, " + z + ", 0, 0, 0, 1]\n" +
-                         "{\"position\": [1.9, 0, " + z + "], \"quaternion\": [0, 0, 0, 1], \"scene\": \"table\"}\n" +
-                         "\n" +
-                         "not json\n" +
-                         "[0, 0, 3, 0, 0, 0, 0]\n" +
-                         "{\"pose\": {\"position\": [-1.7, 0, " + z + "], \"quaternion\": [0, 0, 0, 2]}}\n" +
-                         "[" + QString(70000, ' ') + "]\n" +
+    const QString text = "[1.7, 0, " + z + ", 0, 0, 0, 1]\n" + "{\"position\": [1.9, 0, " + z +
+                         "], \"quaternion\": [0, 0, 0, 1], \"scene\": \"table\"}\n" + "\n" + "not json\n" +
+                         "[0, 0, 3, 0, 0, 0, 0]\n" + "{\"pose\": {\"position\": [-1.7, 0, " + z +
+                         "], \"quaternion\": [0, 0, 0, 2]}}\n" + "[" + QString(70000, ' ') + "]\n" +
                          "{\"position\": [1, 0], \"quaternion\": [0, 0, 0, 1]}";  // the last line without its newline
     const std::string file = writeText(dir, "poses.jsonl", text.toStdString());
     Run r = runPoise({"validate", "scenes/table.json", "--object", "scenes/objects/cube.json", "--poses",
@@ -272,7 +275,8 @@ class TestCliStatics : public QObject {
     QCOMPARE(j[2]["error"].toString(),
              QString("not JSON; expected [x, y, z, qx, qy, qz, qw] or {\"position\": [...], \"quaternion\": [...]}"));
     QCOMPARE(j[3]["line"].toInt(), 5);
-    QCOMPARE(j[3]["error"].toString(), QString("the pose: the quaternion (qx, qy, qz, qw) is zero, no rotation; identity is 0,0,0,1"));
+    QCOMPARE(j[3]["error"].toString(),
+             QString("the pose: the quaternion (qx, qy, qz, qw) is zero, no rotation; identity is 0,0,0,1"));
     QCOMPARE(j[4]["line"].toInt(), 6);
     QCOMPARE(j[4]["valid"].toBool(), true);  // a "pose" object; its quaternion normalised
     QCOMPARE(j[4]["pose"].toObject()["quaternion"].toArray(), (QJsonArray{0, 0, 0, 1}));
@@ -280,19 +284,20 @@ class TestCliStatics : public QObject {
     QCOMPARE(j[5]["error"].toString(), QString("longer than 65536 bytes"));
     QCOMPARE(j[6]["line"].toInt(), 8);
     QCOMPARE(j[6]["error"].toString(), QString("position: expected an array of 3 numbers"));
-    QCOMPARE(lines(r.err), (QStringList{
-                               QString::fromStdString(file) + ": line 4: not JSON; expected [x, y, z, qx, qy, qz, qw] or "
-                                                              "{\"position\": [...], \"quaternion\": [...]}",
-                               QString::fromStdString(file) + ": line 5: the pose: the quaternion (qx, qy, qz, qw) is "
-                                                              "zero, no rotation; identity is 0,0,0,1",
-                               QString::fromStdString(file) + ": line 7: longer than 65536 bytes",
-                               QString::fromStdString(file) + ": line 8: position: expected an array of 3 numbers",
-                               "validate: 3 pose(s) checked, 4 bad line(s)"}));
+    QCOMPARE(lines(r.err),
+             (QStringList{QString::fromStdString(file) + ": line 4: not JSON; expected [x, y, z, qx, qy, qz, qw] or "
+                                                         "{\"position\": [...], \"quaternion\": [...]}",
+                          QString::fromStdString(file) + ": line 5: the pose: the quaternion (qx, qy, qz, qw) is "
+                                                         "zero, no rotation; identity is 0,0,0,1",
+                          QString::fromStdString(file) + ": line 7: longer than 65536 bytes",
+                          QString::fromStdString(file) + ": line 8: position: expected an array of 3 numbers",
+                          "validate: 3 pose(s) checked, 4 bad line(s)"}));
     // from stdin, all good: exit 0, the same verdicts as one process per pose
     QProcess p;
     p.setWorkingDirectory(POISE_SOURCE_DIR);
-    p.start(qEnvironmentVariable("POISE_BINARY"), {"--no-gui", "validate", "scenes/table.json", "--object",
-                                                   "scenes/objects/cube.json", "--poses", "-", "--robustness-points", "0"});
+    p.start(qEnvironmentVariable("POISE_BINARY"),
+            {"--no-gui", "validate", "scenes/table.json", "--object", "scenes/objects/cube.json", "--poses", "-",
+             "--robustness-points", "0"});
     QVERIFY(p.waitForStarted(-1));
     p.write(("[1.7, 0, " + z + ", 0, 0, 0, 1]\n[1.9, 0, " + z + ", 0, 0, 0, 1]\n").toUtf8());
     p.closeWriteChannel();
@@ -319,7 +324,8 @@ class TestCliStatics : public QObject {
 
   // --queries: many robustness queries in one process; the same value as --point gives, bad lines answered
   void answersManyRobustnessQueries() {
-    const Run single = runPoise({"robustness", "scenes/cantilever.json", "--point", "6.5,0,2.3", "--direction", "0,0,-1"});
+    const Run single =
+        runPoise({"robustness", "scenes/cantilever.json", "--point", "6.5,0,2.3", "--direction", "0,0,-1"});
     QCOMPARE(single.code, 0);
     const double expected = json(single)["robustness"].toDouble();
     QVERIFY(std::abs(expected - 3.5673) < 1e-4);
@@ -344,12 +350,14 @@ class TestCliStatics : public QObject {
     }
     QCOMPARE(j[2]["error"].toString(), QString("point: not on the surface of any movable body (within 1e-6 m)"));
     QCOMPARE(j[3]["error"].toString(), QString("direction: must not be the zero vector"));
-    QCOMPARE(j[4]["error"].toString(), QString("expected [x, y, z, dx, dy, dz] or an object with \"point\" and \"direction\""));
+    QCOMPARE(j[4]["error"].toString(),
+             QString("expected [x, y, z, dx, dy, dz] or an object with \"point\" and \"direction\""));
     QCOMPARE(lines(r.err).last(), QString("robustness: 2 quer(ies) answered, 3 bad line(s)"));
     const Run both = runPoise({"robustness", "scenes/cantilever.json", "--queries", "-", "--out", "x.ply"});
     QCOMPARE(both.code, 2);
-    QCOMPARE(both.err, QString("poise robustness: --queries: without --point, --direction and --out (one result line per "
-                               "query on stdout)\n"));
+    QCOMPARE(both.err,
+             QString("poise robustness: --queries: without --point, --direction and --out (one result line per "
+                     "query on stdout)\n"));
   }
 
   void badInput_data() {
@@ -359,10 +367,11 @@ class TestCliStatics : public QObject {
         << QStringList{"robustness", "scenes/table.json", "--point", "0,0,5", "--direction", "0,0,-1"}
         << "poise robustness: --point 0,0,5: not on the surface of any movable body (within 1e-6 m); pick a point "
            "on a face, e.g. from `poise --no-gui cloud`\n";
-    QTest::newRow("zero direction")
-        << QStringList{"robustness", "scenes/table.json", "--point", "0,0,2.3", "--direction", "0,0,0"}
-        << "poise robustness: --direction: must not be the zero vector, got \"0,0,0\"\n";
-    QTest::newRow("NaN") << QStringList{"robustness", "scenes/table.json", "--point", "nan,0,2.3", "--direction", "0,0,1"}
+    QTest::newRow("zero direction") << QStringList{"robustness", "scenes/table.json", "--point",
+                                                   "0,0,2.3",    "--direction",       "0,0,0"}
+                                    << "poise robustness: --direction: must not be the zero vector, got \"0,0,0\"\n";
+    QTest::newRow("NaN") << QStringList{"robustness", "scenes/table.json", "--point",
+                                        "nan,0,2.3",  "--direction",       "0,0,1"}
                          << "poise robustness: --point: numbers must be finite, got \"nan\"\n";
     QTest::newRow("short pose")
         << QStringList{"validate", "scenes/table.json", "--object", "scenes/objects/cube.json", "--pose", "1,2,3"}
@@ -375,13 +384,15 @@ class TestCliStatics : public QObject {
                                     << "poise stability: --engine: unknown engine \"magic\"; available: lp, decoupled, "
                                        "decoupled-paper\n";
     QTest::newRow("check on the lp engine")
-        << QStringList{"robustness", "scenes/table.json", "--point", "0,0,2.3", "--direction", "0,0,1", "--check", "flag"}
+        << QStringList{"robustness", "scenes/table.json", "--point", "0,0,2.3", "--direction",
+                       "0,0,1",      "--check",           "flag"}
         << "poise robustness: --check: the lp engine is exact; --check applies to --engine decoupled or "
            "decoupled-paper\n";
-    QTest::newRow("unknown check")
-        << QStringList{"robustness", "scenes/table.json", "--point", "0,0,2.3", "--direction", "0,0,1", "--engine",
-                       "decoupled", "--check", "maybe"}
-        << "poise robustness: --check: unknown check \"maybe\"; available: flag, lp\n";
+    QTest::newRow("unknown check") << QStringList{"robustness", "scenes/table.json", "--point",
+                                                  "0,0,2.3",    "--direction",       "0,0,1",
+                                                  "--engine",   "decoupled",         "--check",
+                                                  "maybe"}
+                                   << "poise robustness: --check: unknown check \"maybe\"; available: flag, lp\n";
     QTest::newRow("missing scene") << QStringList{"stability", "scenes/tabel.json"}
                                    << "scenes/tabel.json: cannot read: No such file or directory. Check the path.\n";
   }
@@ -401,9 +412,10 @@ class TestCliStatics : public QObject {
     const std::string path = writeText(dir, "sunk.json", text.toStdString());
     const Run r = runPoise({"stability", QString::fromStdString(path)});
     QCOMPARE(r.code, 2);
-    QVERIFY2(r.err.contains("bodies \"side_left\" and \"top\" interpenetrate by 0.05 m (penetration_tolerance 0.005 m); "
-                            "move them apart"),
-             qPrintable(r.err));
+    QVERIFY2(
+        r.err.contains("bodies \"side_left\" and \"top\" interpenetrate by 0.05 m (penetration_tolerance 0.005 m); "
+                       "move them apart"),
+        qPrintable(r.err));
   }
 };
 

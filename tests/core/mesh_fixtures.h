@@ -29,7 +29,8 @@ inline std::string cubeStlAscii() {
   std::string s = "solid cube\n";
   for (const auto& t : unitCubeTriangles()) {
     s += " facet normal 0 0 0\n  outer loop\n";
-    for (const auto& v : t) s += "   vertex " + std::to_string(v.x()) + " " + std::to_string(v.y()) + " " + std::to_string(v.z()) + "\n";
+    for (const auto& v : t)
+      s += "   vertex " + std::to_string(v.x()) + " " + std::to_string(v.y()) + " " + std::to_string(v.z()) + "\n";
     s += "  endloop\n endfacet\n";
   }
   return s + "endsolid cube\n";
@@ -84,7 +85,8 @@ inline std::string cubeGltf() {
   bytes.append(reinterpret_cast<const char*>(idx), sizeof idx);
   return R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
   "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1, "mode": 4}]}],
-  "buffers": [{"byteLength": 168, "uri": "data:application/octet-stream;base64,)" + base64(bytes) + R"("}],
+  "buffers": [{"byteLength": 168, "uri": "data:application/octet-stream;base64,)" +
+         base64(bytes) + R"("}],
   "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 96}, {"buffer": 0, "byteOffset": 96, "byteLength": 72}],
   "accessors": [{"bufferView": 0, "componentType": 5126, "count": 8, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 1]},
                 {"bufferView": 1, "componentType": 5123, "count": 36, "type": "SCALAR"}]})";

@@ -20,16 +20,35 @@ static const QStringList kSubsystems = {"base", "geometry", "scene", "cloud", "s
 
 // the subsystem of each public header of core/include/poise/: a new header must be placed here
 static const QMap<QString, QString>& headerSubsystems() {
-  static const QMap<QString, QString> map = {
-      {"diagnostics.h", "base"}, {"file_io.h", "base"}, {"data_files.h", "base"}, {"limits.h", "base"},
-      {"parameters.h", "base"}, {"random.h", "base"}, {"progress.h", "base"}, {"version.h", "base"},
-      {"geometry.h", "geometry"}, {"mass_properties.h", "geometry"}, {"convex_hull.h", "geometry"},
-      {"convex_polyhedron.h", "geometry"}, {"mesh_import.h", "geometry"},
-      {"scene_spec.h", "scene"}, {"scene_io.h", "scene"}, {"variation.h", "scene"}, {"body_geometry.h", "scene"},
-      {"point_cloud.h", "cloud"}, {"cloud_io.h", "cloud"}, {"nearest_neighbours.h", "cloud"},
-      {"statics_model.h", "statics"}, {"stability.h", "statics"}, {"robustness.h", "statics"},
-      {"robustness_decoupled.h", "statics"}, {"scene_robustness.h", "statics"},
-      {"validity.h", "placement"}, {"settle.h", "placement"}, {"planner.h", "placement"}, {"dataset.h", "placement"}};
+  static const QMap<QString, QString> map = {{"diagnostics.h", "base"},
+                                             {"file_io.h", "base"},
+                                             {"data_files.h", "base"},
+                                             {"limits.h", "base"},
+                                             {"parameters.h", "base"},
+                                             {"random.h", "base"},
+                                             {"progress.h", "base"},
+                                             {"version.h", "base"},
+                                             {"geometry.h", "geometry"},
+                                             {"mass_properties.h", "geometry"},
+                                             {"convex_hull.h", "geometry"},
+                                             {"convex_polyhedron.h", "geometry"},
+                                             {"mesh_import.h", "geometry"},
+                                             {"scene_spec.h", "scene"},
+                                             {"scene_io.h", "scene"},
+                                             {"variation.h", "scene"},
+                                             {"body_geometry.h", "scene"},
+                                             {"point_cloud.h", "cloud"},
+                                             {"cloud_io.h", "cloud"},
+                                             {"nearest_neighbours.h", "cloud"},
+                                             {"statics_model.h", "statics"},
+                                             {"stability.h", "statics"},
+                                             {"robustness.h", "statics"},
+                                             {"robustness_decoupled.h", "statics"},
+                                             {"scene_robustness.h", "statics"},
+                                             {"validity.h", "placement"},
+                                             {"settle.h", "placement"},
+                                             {"planner.h", "placement"},
+                                             {"dataset.h", "placement"}};
   return map;
 }
 
@@ -55,12 +74,13 @@ static std::vector<FunctionSpan> functionSpans(QString text) {
   for (auto m = raw.match(text); m.hasMatch(); m = raw.match(text, m.capturedStart() + 2)) {
     text.replace(m.capturedStart(), m.capturedLength(), "\"\"" + QString(m.captured(0).count('\n'), '\n'));
   }
-  static const QRegularExpression strings("\"(\\\\.|[^\"\\\\])*\""), chars("'(\\\\.|[^'\\\\])'"),
-      comment("//.*$");
+  static const QRegularExpression strings("\"(\\\\.|[^\"\\\\])*\""), chars("'(\\\\.|[^'\\\\])'"), comment("//.*$");
   static const QRegularExpression signatureEnd(
       "\\)\\s*(const)?\\s*(override)?\\s*(noexcept)?\\s*(final)?\\s*(->\\s*[\\w:<>,\\s*&]+)?\\s*(:[^;]*)?$");
-  static const QRegularExpression control("(^|[^\\w])(if|for|while|switch|catch)\\s*\\(.*\\)\\s*$|^\\s*(\\}?\\s*else|do|try)\\b");
-  static const QRegularExpression lambda("\\[[^\\]]*\\]\\s*(\\([^)]*\\))?[^)]*$|\\[[^\\]]*\\]\\s*\\([^)]*\\)\\s*(mutable)?\\s*(->\\s*[\\w:<>]+)?\\s*$");
+  static const QRegularExpression control(
+      "(^|[^\\w])(if|for|while|switch|catch)\\s*\\(.*\\)\\s*$|^\\s*(\\}?\\s*else|do|try)\\b");
+  static const QRegularExpression lambda(
+      "\\[[^\\]]*\\]\\s*(\\([^)]*\\))?[^)]*$|\\[[^\\]]*\\]\\s*\\([^)]*\\)\\s*(mutable)?\\s*(->\\s*[\\w:<>]+)?\\s*$");
   const QStringList lines = text.split('\n');
   std::vector<FunctionSpan> spans;
   std::vector<bool> open;  // per open brace: does it open a function?
@@ -148,7 +168,8 @@ class TestArchitecture : public QObject {
     // every public header is placed, and every placed header exists
     const QStringList headers = QDir(core + "/include/poise").entryList({"*.h"}, QDir::Files);
     for (const QString& h : headers) {
-      if (!headerSubsystems().contains(h)) offenders << "core/include/poise/" + h + ": in no subsystem (place it in test_architecture.cpp)";
+      if (!headerSubsystems().contains(h))
+        offenders << "core/include/poise/" + h + ": in no subsystem (place it in test_architecture.cpp)";
     }
     for (const QString& h : headerSubsystems().keys()) {
       if (h != "version.h" && !headers.contains(h)) offenders << "headerSubsystems() names a missing header " + h;
@@ -168,8 +189,10 @@ class TestArchitecture : public QObject {
         if (!m.hasMatch()) continue;
         const QString to = headerSubsystems().value(m.captured(1));
         if (!mayInclude(subsystem, to)) {
-          offenders << QString("%1:%2: %3 (%4) includes %5 (%6)").arg(path).arg(line).arg(QFileInfo(path).fileName(),
-                                                                     subsystem, m.captured(1), to.isEmpty() ? "unplaced" : to);
+          offenders << QString("%1:%2: %3 (%4) includes %5 (%6)")
+                           .arg(path)
+                           .arg(line)
+                           .arg(QFileInfo(path).fileName(), subsystem, m.captured(1), to.isEmpty() ? "unplaced" : to);
         }
       }
     };
@@ -178,8 +201,10 @@ class TestArchitecture : public QObject {
     while (it.hasNext()) {
       const QString path = it.next();
       const QString subsystem = QDir(core + "/src").relativeFilePath(path).section('/', 0, 0);
-      if (!kSubsystems.contains(subsystem)) offenders << path + ": not in a subsystem folder (" + kSubsystems.join(", ") + ")";
-      else scan(path, subsystem);
+      if (!kSubsystems.contains(subsystem))
+        offenders << path + ": not in a subsystem folder (" + kSubsystems.join(", ") + ")";
+      else
+        scan(path, subsystem);
     }
     QVERIFY2(files > 40, "expected the core's headers and sources to be scanned");
     QVERIFY2(offenders.isEmpty(), qPrintable("subsystem order broken in core/:\n" + offenders.join('\n')));
@@ -204,10 +229,15 @@ class TestArchitecture : public QObject {
         }
       }
     }
-    QVERIFY2(files > 150 && functions > 1000, qPrintable(QString("expected the product's sources to be scanned (%1 files, "
-                                                                 "%2 functions)").arg(files).arg(functions)));
-    QVERIFY2(offenders.isEmpty(), qPrintable(QString("functions longer than %1 lines (split them along their steps):\n")
-                                                 .arg(kMaxFunctionLines) + offenders.join('\n')));
+    QVERIFY2(files > 150 && functions > 1000,
+             qPrintable(QString("expected the product's sources to be scanned (%1 files, "
+                                "%2 functions)")
+                            .arg(files)
+                            .arg(functions)));
+    QVERIFY2(
+        offenders.isEmpty(),
+        qPrintable(QString("functions longer than %1 lines (split them along their steps):\n").arg(kMaxFunctionLines) +
+                   offenders.join('\n')));
   }
 
   void functionSpansFindWhatTheyShould() {
@@ -226,7 +256,8 @@ class TestArchitecture : public QObject {
         "  }\n"
         "};\n"
         "}  // namespace n\n"
-        "S::S() : x_(0) {\n" + body + "}\n";
+        "S::S() : x_(0) {\n" +
+        body + "}\n";
     const std::vector<FunctionSpan> spans = functionSpans(source);
     QCOMPARE(spans.size(), std::size_t(2));
     QCOMPARE(spans[0].first, 3);  // the signature's first line

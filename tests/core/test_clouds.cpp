@@ -47,7 +47,8 @@ int boxFace(const BodyGeometry& g, const Eigen::Vector3d& p_W, double& distance)
 
 PointCloud withRobustness(PointCloud c) {
   auto& r = c.addScalar("robustness");
-  for (std::size_t i = 0; i < c.size(); ++i) r.values[i] = i % 7 == 0 ? std::numeric_limits<double>::infinity() : 0.1 * i;
+  for (std::size_t i = 0; i < c.size(); ++i)
+    r.values[i] = i % 7 == 0 ? std::numeric_limits<double>::infinity() : 0.1 * i;
   return c;
 }
 
@@ -244,8 +245,10 @@ class TestClouds : public QObject {
         }
         const double expected = f.name == "z" ? c.points[i].z() : c.scalar("robustness")->values[i];
         if (std::isinf(expected) && ascii) continue;  // ASCII "inf" is outside the PLY/PCD text grammars PCL parses
-        QVERIFY2(v == expected || std::abs(v - expected) < 1e-6 * std::max(1.0, std::abs(expected)),
-                 qPrintable(QString("%1[%2] = %3, expected %4").arg(QString::fromStdString(f.name)).arg(i).arg(v).arg(expected)));
+        QVERIFY2(
+            v == expected || std::abs(v - expected) < 1e-6 * std::max(1.0, std::abs(expected)),
+            qPrintable(
+                QString("%1[%2] = %3, expected %4").arg(QString::fromStdString(f.name)).arg(i).arg(v).arg(expected)));
       }
     }
   }
@@ -262,7 +265,8 @@ class TestClouds : public QObject {
       readPly(path);
     } catch (const InputError& e) {
       threw = true;
-      QVERIFY2(std::string(e.what()) == (path + ": file is truncated: expected 1024 points of 52 bytes after the header, found 53148 bytes"),
+      QVERIFY2(std::string(e.what()) ==
+                   (path + ": file is truncated: expected 1024 points of 52 bytes after the header, found 53148 bytes"),
                e.what());
     }
     QVERIFY(threw);
@@ -270,7 +274,8 @@ class TestClouds : public QObject {
     try {
       writeCloud(c, dir.path().toStdString() + "/t.xyz");
     } catch (const InputError& e) {
-      threw = std::string(e.what()) == dir.path().toStdString() + "/t.xyz: unknown point cloud extension \".xyz\"; use .ply or .pcd";
+      threw = std::string(e.what()) ==
+              dir.path().toStdString() + "/t.xyz: unknown point cloud extension \".xyz\"; use .ply or .pcd";
     }
     QVERIFY(threw);
   }
@@ -282,8 +287,9 @@ class TestClouds : public QObject {
     QTest::addColumn<QByteArray>("content");
     QTest::addColumn<QString>("message");
     const QByteArray pcdHead = "VERSION 0.7\nFIELDS x y z\n";
-    QTest::newRow("pcd SIZE not a number") << "c.pcd" << pcdHead + "SIZE 4 x 4\nTYPE F F F\nPOINTS 1\nDATA ascii\n1 2 3\n"
-                                           << "PCD field y: unsupported TYPE F SIZE x";
+    QTest::newRow("pcd SIZE not a number")
+        << "c.pcd" << pcdHead + "SIZE 4 x 4\nTYPE F F F\nPOINTS 1\nDATA ascii\n1 2 3\n"
+        << "PCD field y: unsupported TYPE F SIZE x";
     QTest::newRow("pcd SIZE out of int range")
         << "c.pcd" << pcdHead + "SIZE 4 4 99999999999999\nTYPE F F F\nPOINTS 1\nDATA ascii\n1 2 3\n"
         << "PCD field z: unsupported TYPE F SIZE 99999999999999";
@@ -292,21 +298,25 @@ class TestClouds : public QObject {
         << "PCD header: FIELDS, SIZE, TYPE and COUNT have different lengths";
     QTest::newRow("ply announcing 4e9 ascii points")
         << "c.ply"
-        << QByteArray("ply\nformat ascii 1.0\nelement vertex 4000000000\nproperty float x\nproperty float y\n"
-                      "property float z\nend_header\n1 2 3\n")
-        << "file is truncated: the header announces 4000000000 points of 3 values, the 6 bytes after it cannot hold them";
+        << QByteArray(
+               "ply\nformat ascii 1.0\nelement vertex 4000000000\nproperty float x\nproperty float y\n"
+               "property float z\nend_header\n1 2 3\n")
+        << "file is truncated: the header announces 4000000000 points of 3 values, the 6 bytes after it cannot hold "
+           "them";
     QTest::newRow("ply announcing 4e9 binary points")
         << "c.ply"
-        << QByteArray("ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty float x\n"
-                      "property float y\nproperty float z\nend_header\n")
+        << QByteArray(
+               "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty float x\n"
+               "property float y\nproperty float z\nend_header\n")
         << "file is truncated: expected 4000000000 points of 12 bytes after the header, found 0 bytes";
     QTest::newRow("ply vertices without properties")
         << "c.ply" << QByteArray("ply\nformat ascii 1.0\nelement vertex 1000000000\nend_header\n")
         << "point cloud has no x, y, z columns";
     QTest::newRow("ply body index beyond int")
         << "c.ply"
-        << QByteArray("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
-                      "property double body\nend_header\n1 2 3 1e30\n")
+        << QByteArray(
+               "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
+               "property double body\nend_header\n1 2 3 1e30\n")
         << "point 0: body 1e+30 is not a body index (an integer >= -1)";
   }
   void fuzzFindingsAreInputErrors() {
@@ -326,8 +336,9 @@ class TestClouds : public QObject {
   // the smallest ASCII body (no separator after the last value) is not mistaken for a truncated one
   void shortestAsciiBodyReads() {
     QTemporaryDir dir;
-    const std::string path = writeText(
-        dir, "c.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n1 2 3");
+    const std::string path = writeText(dir, "c.ply",
+                                       "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float "
+                                       "y\nproperty float z\nend_header\n1 2 3");
     const PointCloud c = readCloud(path);
     QCOMPARE(c.size(), std::size_t{1});
     QCOMPARE(c.points[0].z(), 3.0);

@@ -23,7 +23,6 @@ using namespace poise::test;
 
 namespace {
 
-
 DecoupledExplanation explain(const SceneSpec& scene, const std::string& body, const Eigen::Vector3d& p,
                              const Eigen::Vector3d& e) {
   const StaticsModel model = compile(scene);
@@ -424,13 +423,14 @@ class TestDecoupled : public QObject {
     QVERIFY2(within(r.result.value, exact, 0.05), describe(r.result.value, exact));
   }
 
-  // twists whose friction grows with the push. Balance's lower slab pushed down onto its top, 17° off the vertical: its twist about the normal of its
-  // supports is driven by the push's sideways part, but the push's downward part raises the supports' normal
-  // forces — and the friction — faster than it drives the twist, so the slab never turns (the LP: +∞). With
-  // the frozen forces of gravity alone (the paper's candidates) the twist starts at ~3.5 kN
+  // twists whose friction grows with the push. Balance's lower slab pushed down onto its top, 17° off the vertical: its
+  // twist about the normal of its supports is driven by the push's sideways part, but the push's downward part raises
+  // the supports' normal forces — and the friction — faster than it drives the twist, so the slab never turns (the LP:
+  // +∞). With the frozen forces of gravity alone (the paper's candidates) the twist starts at ~3.5 kN
   void pressedTwistNeverStarts() {
     const StaticsModel m = compile(loadShipped("scenes/balance.json"));
-    const RobustnessQuery q{m.findBody("lower_slab"), {-0.903, 0.059, 1.8}, Eigen::Vector3d(-0.299, 0.008, -0.954).normalized()};
+    const RobustnessQuery q{
+        m.findBody("lower_slab"), {-0.903, 0.059, 1.8}, Eigen::Vector3d(-0.299, 0.008, -0.954).normalized()};
     QCOMPARE(makeLimitAnalysisEngine(m)->evaluate(q).value, kInf);
     QCOMPARE(DecoupledEngine(m).evaluate(q).value, kInf);
     DecoupledOptions paper;
@@ -444,7 +444,8 @@ class TestDecoupled : public QObject {
     // about a vertical corner edge slides its foot on the ground and its top under the beam; pressed onto the
     // ground, the foot's friction grows faster than the twist is driven (the LP: +∞; frozen forces: 96 N)
     const StaticsModel c = compile(loadShipped("scenes/cantilever.json"));
-    const RobustnessQuery pier{c.findBody("pier"), {-0.496, -1.36, 2.0}, Eigen::Vector3d(0.269, 0.132, -0.954).normalized()};
+    const RobustnessQuery pier{
+        c.findBody("pier"), {-0.496, -1.36, 2.0}, Eigen::Vector3d(0.269, 0.132, -0.954).normalized()};
     QCOMPARE(makeLimitAnalysisEngine(c)->evaluate(pier).value, kInf);
     QCOMPARE(DecoupledEngine(c).evaluate(pier).value, kInf);
     DecoupledOptions unpressed;
@@ -466,10 +467,14 @@ class TestDecoupled : public QObject {
     QTest::addColumn<QList<double>>("pe");
     QTest::addColumn<double>("below");
     QTest::addColumn<double>("above");
-    QTest::newRow("table") << "scenes/table.json" << "top" << QList<double>{3.0, 1.418, 2.104, -1, 0, 0} << 0.10 << 0.0;
-    QTest::newRow("shelf") << "scenes/shelf.json" << "top" << QList<double>{2.754, 1.5, 3.177, 0, -1, 0} << 0.02 << 0.0;
-    QTest::newRow("balance") << "scenes/balance.json" << "upper_slab" << QList<double>{1.465, 1.5, 2.87, 0, -1, 0} << 0.0 << 0.01;
-    QTest::newRow("cantilever") << "scenes/cantilever.json" << "pier" << QList<double>{-1.0, -1.351, 0.596, 0.881, -0.45, 0.149} << 0.09 << 0.0;
+    QTest::newRow("table") << "scenes/table.json"
+                           << "top" << QList<double>{3.0, 1.418, 2.104, -1, 0, 0} << 0.10 << 0.0;
+    QTest::newRow("shelf") << "scenes/shelf.json"
+                           << "top" << QList<double>{2.754, 1.5, 3.177, 0, -1, 0} << 0.02 << 0.0;
+    QTest::newRow("balance") << "scenes/balance.json"
+                             << "upper_slab" << QList<double>{1.465, 1.5, 2.87, 0, -1, 0} << 0.0 << 0.01;
+    QTest::newRow("cantilever") << "scenes/cantilever.json"
+                                << "pier" << QList<double>{-1.0, -1.351, 0.596, 0.881, -0.45, 0.149} << 0.09 << 0.0;
   }
   void sidePushesNearTheLp() {
     QFETCH(QString, file);
@@ -489,7 +494,8 @@ class TestDecoupled : public QObject {
     const DecoupledExplanation r = DecoupledEngine(model, o).explain(q);
     QCOMPARE(r.result.mode, std::string("rotational slip"));
     // on the safe side of the LP or within 1 % above it, no longer far above
-    QVERIFY2(r.result.value >= (1 - below) * exact && r.result.value <= (1 + above) * exact, describe(r.result.value, exact));
+    QVERIFY2(r.result.value >= (1 - below) * exact && r.result.value <= (1 + above) * exact,
+             describe(r.result.value, exact));
   }
 
   void cantileverTipPush() {
@@ -726,8 +732,7 @@ class TestDecoupled : public QObject {
         const DecoupledExplanation r = engine.explain(q);
         const double reference = lpEngine->evaluate(q).value;
         // a motion without sliding or dragging contacts never needs less force than the LP's
-        if (r.upperBound())
-          QVERIFY2(r.result.value >= reference * (1 - 1e-9), describe(r.result.value, reference));
+        if (r.upperBound()) QVERIFY2(r.result.value >= reference * (1 - 1e-9), describe(r.result.value, reference));
         if (r.axisKind != "four-bar linkage") continue;
         ++governed;
         QVERIFY(r.upperBound());
@@ -779,8 +784,7 @@ class TestDecoupled : public QObject {
     QCOMPARE(down.result.certainty, RobustnessResult::Certainty::Certified);
     // without a check nothing is proven and the value is unchecked
     DecoupledEngine plain(m);
-    QCOMPARE(plain.evaluate({slab, {-1, 0, 0.07}, {1, 0, 0}}).certainty,
-             RobustnessResult::Certainty::Unchecked);
+    QCOMPARE(plain.evaluate({slab, {-1, 0, 0.07}, {1, 0, 0}}).certainty, RobustnessResult::Certainty::Unchecked);
     QCOMPARE(plain.certificateCount(), std::size_t{0});
   }
 
@@ -818,7 +822,8 @@ class TestDecoupled : public QObject {
           QVERIFY2(std::isinf(lpValue) ? std::isinf(b.value) : within(b.value, lpValue, 1e-9), qPrintable(where));
         }
       }
-      QVERIFY2(certified > 20 && uncertified > 20, qPrintable(QString("%1: %2 certified, %3 not").arg(f).arg(certified).arg(uncertified)));
+      QVERIFY2(certified > 20 && uncertified > 20,
+               qPrintable(QString("%1: %2 certified, %3 not").arg(f).arg(certified).arg(uncertified)));
     }
   }
 
@@ -843,7 +848,8 @@ class TestDecoupled : public QObject {
       options.pyramid = fine;
       options.check = DecoupledOptions::Check::LpFallback;
       const double checked = DecoupledEngine(m, options).evaluate({body, x.p, x.e}).value;
-      QVERIFY2(within(checked, lpValue, 0.02), qPrintable(QString("%1: lp %2, checked %3").arg(x.scene).arg(lpValue).arg(checked)));
+      QVERIFY2(within(checked, lpValue, 0.02),
+               qPrintable(QString("%1: lp %2, checked %3").arg(x.scene).arg(lpValue).arg(checked)));
     }
   }
 
@@ -869,8 +875,9 @@ class TestDecoupled : public QObject {
         // where the governing motion slides and drags no contact it is admissible for the LP too: the
         // decoupled value is an upper bound of the LP's
         const DecoupledExplanation x = engine.explain(queries[i]);
-        if (x.upperBound()) QVERIFY2(b >= a * (1 - 1e-9), qPrintable(QString("%1 point %2: lp %3, decoupled %4")
-                                                                      .arg(f).arg(i).arg(a).arg(b)));
+        if (x.upperBound())
+          QVERIFY2(b >= a * (1 - 1e-9),
+                   qPrintable(QString("%1 point %2: lp %3, decoupled %4").arg(f).arg(i).arg(a).arg(b)));
       }
       std::sort(relative.begin(), relative.end());
       const double median = relative[relative.size() / 2];

@@ -2,12 +2,12 @@
 #include <QtTest>
 #include <cmath>
 
+#include "mesh_fixtures.h"
 #include "poise/body_geometry.h"
 #include "poise/convex_hull.h"
 #include "poise/limits.h"
 #include "poise/mass_properties.h"
 #include "poise/mesh_import.h"
-#include "mesh_fixtures.h"
 #include "test_support.h"
 
 using namespace poise;
@@ -32,8 +32,8 @@ class TestMassProperties : public QObject {
     QCOMPARE(p.volume, 24.0);
     QVERIFY(std::abs(p.mass - 10.0) < 1e-12);
     QVERIFY(near(p.centerOfMass, Eigen::Vector3d::Zero()));
-    QVERIFY(near(p.inertia, Eigen::Vector3d(10.0 / 12 * 25, 10.0 / 12 * 20, 10.0 / 12 * 13).asDiagonal().toDenseMatrix(),
-                 1e-12));
+    QVERIFY(near(p.inertia,
+                 Eigen::Vector3d(10.0 / 12 * 25, 10.0 / 12 * 20, 10.0 / 12 * 13).asDiagonal().toDenseMatrix(), 1e-12));
   }
 
   void meshCubeEqualsBox() {
@@ -170,8 +170,9 @@ class TestMassProperties : public QObject {
   // OBJ files reach assimp from memory: a last line without its newline is read, a material library is not
   void objWithoutLastNewlineAndWithAMaterialLibrary() {
     QTemporaryDir dir;
-    const std::string tet = writeText(dir, "tet.obj", "mtllib tet.mtl\nusemtl red\nv 0 0 0\nv 1 0 0\nv 0 1 0\n"
-                                                      "v 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4");
+    const std::string tet = writeText(dir, "tet.obj",
+                                      "mtllib tet.mtl\nusemtl red\nv 0 0 0\nv 1 0 0\nv 0 1 0\n"
+                                      "v 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4");
     writeText(dir, "tet.mtl", "newmtl red\nKd 1 0 0\n");
     Diagnostics d;
     const auto mesh = importMesh(tet, d, "s.json", "/bodies/0/shape/file");

@@ -52,8 +52,8 @@ class TestPlanner : public QObject {
     // a side point onto a floor point, the in-plane direction a→b turned along p→q
     const Eigen::Vector3d a(-0.5, 0, 0), na(-1, 0, 0), b(0.5, 0.3, 0.1), p(0, 0, 1), np(0, 0, 1), q(0, 1, 1);
     X = Planner::matePose(a, na, b, p, np, q);
-    QVERIFY((X.orientation * na + np).norm() < 1e-12);         // opposing normals
-    QVERIFY((X * a - p).norm() < 1e-12);                        // the points meet
+    QVERIFY((X.orientation * na + np).norm() < 1e-12);  // opposing normals
+    QVERIFY((X * a - p).norm() < 1e-12);                // the points meet
     Eigen::Vector3d d = X.orientation * (b - a);
     d -= d.dot(np) * np;
     QVERIFY(d.normalized().dot((q - p).normalized()) > 1 - 1e-12);  // a→b along p→q
@@ -67,7 +67,8 @@ class TestPlanner : public QObject {
   void sceneTruthsOn800PlacementsEach() {
     QTemporaryDir dir;
     DatasetConfig config;
-    for (const char* s : {"table", "cantilever", "balance", "shelf"}) config.sceneFiles.push_back(sourcePath(std::string("scenes/") + s + ".json"));
+    for (const char* s : {"table", "cantilever", "balance", "shelf"})
+      config.sceneFiles.push_back(sourcePath(std::string("scenes/") + s + ".json"));
     config.objectFile = sourcePath("scenes/objects/cube.json");
     config.perScene = 800;
     config.seed = 11;
@@ -95,7 +96,8 @@ class TestPlanner : public QObject {
         const auto& pos = p["position"];
         const auto& q = p["quaternion"];
         X.position = Eigen::Vector3d(pos[0].get<double>(), pos[1].get<double>(), pos[2].get<double>());
-        X.orientation = Eigen::Quaterniond(q[3].get<double>(), q[0].get<double>(), q[1].get<double>(), q[2].get<double>());
+        X.orientation =
+            Eigen::Quaterniond(q[3].get<double>(), q[0].get<double>(), q[1].get<double>(), q[2].get<double>());
         QVERIFY2(check.evaluate(X, fast).valid, qPrintable(QString::fromStdString(name + " " + p.dump())));
       }
     }
@@ -151,8 +153,10 @@ class TestPlanner : public QObject {
       QVERIFY(r.success);
       QVERIFY(r.report.valid);
       const double z = r.X_WO.position.z();
-      if (std::abs(z - (0.3 + half)) < 1e-6 && std::abs(r.X_WO.position.x()) < 0.8 - half + 1e-6) ++inCavity;
-      else if (std::abs(z - (1.3 + half)) < 1e-6) ++onWall;
+      if (std::abs(z - (0.3 + half)) < 1e-6 && std::abs(r.X_WO.position.x()) < 0.8 - half + 1e-6)
+        ++inCavity;
+      else if (std::abs(z - (1.3 + half)) < 1e-6)
+        ++onWall;
     }
     QVERIFY2(inCavity >= 5, qPrintable(QString("%1 of 30 in the cavity").arg(inCavity)));
     QCOMPARE(inCavity + onWall, 30);
@@ -174,7 +178,8 @@ class TestPlanner : public QObject {
     QVERIFY2(r.valid, r.reasons.empty() ? "" : r.reasons.front().c_str());
     StaticsModel m = e.placedModel(at(0, 0, 2.9));
     int objectInterfaces = 0;
-    for (const auto& c : m.interfaces) objectInterfaces += c.b == static_cast<int>(m.bodies.size()) - 1 || c.a == static_cast<int>(m.bodies.size()) - 1;
+    for (const auto& c : m.interfaces)
+      objectInterfaces += c.b == static_cast<int>(m.bodies.size()) - 1 || c.a == static_cast<int>(m.bodies.size()) - 1;
     QCOMPARE(objectInterfaces, 1);
     // on the post's back (x = -0.6 down, turned +90 deg about y): the foot's end and the post's back lie in
     // one plane, two touching parts: two interfaces, stable (the centre of mass, z = -0.193, lies over them)
@@ -184,7 +189,8 @@ class TestPlanner : public QObject {
     QVERIFY2(r.valid, r.reasons.empty() ? "" : r.reasons.front().c_str());
     m = e.placedModel(at(0, 0, 2.9, down));
     objectInterfaces = 0;
-    for (const auto& c : m.interfaces) objectInterfaces += c.b == static_cast<int>(m.bodies.size()) - 1 || c.a == static_cast<int>(m.bodies.size()) - 1;
+    for (const auto& c : m.interfaces)
+      objectInterfaces += c.b == static_cast<int>(m.bodies.size()) - 1 || c.a == static_cast<int>(m.bodies.size()) - 1;
     QCOMPARE(objectInterfaces, 2);
     // upside down on the post's end (x in [-0.6, -0.3] after the half turn about x, centre of mass at
     // x = -0.193 beside it): it tips
@@ -209,12 +215,14 @@ class TestPlanner : public QObject {
     const ObjectSpec bracket = object("bracket");
     const Planner planner(scene("table"), bracket, PlannerOptions{});
     // 4 cm above the top and tilted 3 deg: drops onto the foot's lowest corner, levels onto the foot, valid
-    const Pose tilted = at(0.5, 0, 2.94, Eigen::Quaterniond(Eigen::AngleAxisd(3 * M_PI / 180, Eigen::Vector3d::UnitX())));
+    const Pose tilted =
+        at(0.5, 0, 2.94, Eigen::Quaterniond(Eigen::AngleAxisd(3 * M_PI / 180, Eigen::Vector3d::UnitX())));
     const SettleResult s = settleAlongGravity(planner.evaluator(), tilted, SettleOptions{});
     QVERIFY(s.settled);
     QCOMPARE(s.restingOn, std::string("top"));
     QVERIFY(std::abs(s.levelledDegrees - 3) < 1e-6);
-    QVERIFY2(std::abs(s.X_WO.position.z() - 2.9 - SettleOptions{}.clearance) < 1e-6, qPrintable(QString::number(s.X_WO.position.z())));
+    QVERIFY2(std::abs(s.X_WO.position.z() - 2.9 - SettleOptions{}.clearance) < 1e-6,
+             qPrintable(QString::number(s.X_WO.position.z())));
     ValidityOptions quick;
     quick.computeRobustness = false;
     QVERIFY(planner.evaluator().evaluate(s.X_WO, quick).valid);
@@ -249,7 +257,8 @@ class TestPlanner : public QObject {
     try {
       Planner p(table, cube());
     } catch (const SceneUnstable& e) {
-      threw = std::string(e.what()) == "the scene does not stand on its own (top cannot be balanced); nothing can be placed on it";
+      threw = std::string(e.what()) ==
+              "the scene does not stand on its own (top cannot be balanced); nothing can be placed on it";
     }
     QVERIFY(threw);
   }

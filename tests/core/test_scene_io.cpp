@@ -157,10 +157,11 @@ class TestSceneIo : public QObject {
     QTest::addColumn<QString>("expected");
     const std::string c = kCompound;
     const std::string post = R"({"type": "box", "size": [0.1, 0.2, 0.6], "pose": {"position": [0.05, 0, 0.4]}})";
-    QTest::newRow("one part") << QString::fromStdString(replaced(c, ",\n       " + post, ""))
-                              << "c.json: /bodies/1/shape/parts: expected an array of two or more parts, got "
-                                 "[{\"pose\":{\"position\":[0.3,0,0.05]},\"size\":[0.6,0.2,0.1],\"type\":\"box\"}]; a body "
-                                 "of one part is a \"box\" or a \"mesh\"";
+    QTest::newRow("one part")
+        << QString::fromStdString(replaced(c, ",\n       " + post, ""))
+        << "c.json: /bodies/1/shape/parts: expected an array of two or more parts, got "
+           "[{\"pose\":{\"position\":[0.3,0,0.05]},\"size\":[0.6,0.2,0.1],\"type\":\"box\"}]; a body "
+           "of one part is a \"box\" or a \"mesh\"";
     QTest::newRow("overlap") << QString::fromStdString(replaced(c, "[0.05, 0, 0.4]", "[0.05, 0, 0.35]"))
                              << "compound: /bodies/1/shape/parts: L: parts 0 and 1 overlap by 0.05 m; parts may touch "
                                 "but not overlap (split them along a plane)";
@@ -219,8 +220,9 @@ class TestSceneIo : public QObject {
     row("duplicate name", replaced(g, "\"name\": \"block\"", "\"name\": \"ground\""),
         {"bad.json: /bodies/1/name: duplicate body name \"ground\" (also at /bodies/0/name); body names must be "
          "unique"});
-    row("unreadable mesh", replaced(g, "{\"type\": \"box\", \"size\": [1, 2, 0.5]}",
-                                    "{\"type\": \"mesh\", \"file\": \"missing/part.obj\"}"),
+    row("unreadable mesh",
+        replaced(g, "{\"type\": \"box\", \"size\": [1, 2, 0.5]}",
+                 "{\"type\": \"mesh\", \"file\": \"missing/part.obj\"}"),
         {"bad.json: /bodies/1/shape/file: cannot read mesh file \"missing/part.obj\": No such file or directory. "
          "Check the path (relative paths start at the scene file's folder)."});
     row("wrong type", replaced(g, "\"mass\": 2", "\"mass\": \"heavy\""),
@@ -288,8 +290,9 @@ class TestSceneIo : public QObject {
         "shape": {"type": "box", "size": [1, 1, 1]}, "pose": {"position": [0, 0, 0]}, "mass": 1, "fixed": true}})",
                          "o.json", ".");
     QVERIFY(!r.ok());
-    QCOMPARE(messages(r.diagnostics),
-             std::vector<std::string>{"o.json: /object/fixed: the object to place cannot be fixed; set \"fixed\": false"});
+    QCOMPARE(
+        messages(r.diagnostics),
+        std::vector<std::string>{"o.json: /object/fixed: the object to place cannot be fixed; set \"fixed\": false"});
     QCOMPARE(detectFormat(sourcePath("scenes/objects/cube.json")), std::string("poise-object"));
     QCOMPARE(detectFormat(sourcePath("scenes/table.json")), std::string("poise-scene"));
     QCOMPARE(detectFormat("/nonexistent.json"), std::string());
@@ -298,8 +301,9 @@ class TestSceneIo : public QObject {
   void missingFileIsReported() {
     auto r = loadScene("/nonexistent/scene.json");
     QVERIFY(!r.ok());
-    QCOMPARE(messages(r.diagnostics),
-             std::vector<std::string>{"/nonexistent/scene.json: cannot read: No such file or directory. Check the path."});
+    QCOMPARE(
+        messages(r.diagnostics),
+        std::vector<std::string>{"/nonexistent/scene.json: cannot read: No such file or directory. Check the path."});
   }
 
   void roundTripIsExact_data() {
@@ -324,8 +328,8 @@ class TestSceneIo : public QObject {
       if (shape.kind != ShapeSpec::Kind::Mesh) continue;
       // the relative mesh path changed with the folder but names the same file
       const auto a = std::filesystem::canonical(resolvePath(reread.baseDirectory, shape.meshFile));
-      const auto b = std::filesystem::canonical(
-          resolvePath(first.value->baseDirectory, first.value->bodies[i].shape.meshFile));
+      const auto b =
+          std::filesystem::canonical(resolvePath(first.value->baseDirectory, first.value->bodies[i].shape.meshFile));
       QCOMPARE(a, b);
       shape.meshFile = first.value->bodies[i].shape.meshFile;
     }
@@ -374,9 +378,9 @@ class TestSceneIo : public QObject {
     } catch (const InputError& e) {
       threw = true;
       const std::string folder = dir.path().toStdString() + "/no/such/folder";
-      QVERIFY2(std::string(e.what()).find(folder + "/scene.json: cannot write: cannot create a file in " + folder +
-                                          " (No such file or directory). Check that the folder exists and is writable.") !=
-                   std::string::npos,
+      QVERIFY2(std::string(e.what()).find(
+                   folder + "/scene.json: cannot write: cannot create a file in " + folder +
+                   " (No such file or directory). Check that the folder exists and is writable.") != std::string::npos,
                e.what());
     }
     QVERIFY(threw);

@@ -4,9 +4,9 @@
 #include <mujoco/mujoco.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <Eigen/Eigenvalues>
 #include <QTemporaryDir>
 #include <QtTest>
-#include <Eigen/Eigenvalues>
 
 #include "poise/body_geometry.h"
 #include "poise/file_io.h"
@@ -124,7 +124,8 @@ class TestSimulation : public QObject {
       QCOMPARE(m->body_jntnum[id], 1);
       QCOMPARE(m->jnt_type[m->body_jntadr[id]], static_cast<int>(mjJNT_FREE));
       const MassProperties& mp = geometry[i].mass;
-      QVERIFY2(close(m->body_mass[id], mp.mass), (std::to_string(m->body_mass[id]) + " vs " + std::to_string(mp.mass)).c_str());
+      QVERIFY2(close(m->body_mass[id], mp.mass),
+               (std::to_string(m->body_mass[id]) + " vs " + std::to_string(mp.mass)).c_str());
       for (int k = 0; k < 3; ++k) {
         QVERIFY(close(m->body_ipos[3 * id + k], mp.centerOfMass[k]));
         QVERIFY(close(m->body_pos[3 * id + k], b.X_WB.position[k]));
@@ -132,8 +133,11 @@ class TestSimulation : public QObject {
       // MuJoCo keeps the principal moments and the frame they are in: rebuild the tensor
       const mjtNum* q = m->body_iquat + 4 * id;
       const Eigen::Matrix3d R = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
-      const Eigen::Matrix3d I = R * Eigen::Vector3d(m->body_inertia[3 * id], m->body_inertia[3 * id + 1],
-                                                    m->body_inertia[3 * id + 2]).asDiagonal() * R.transpose();
+      const Eigen::Matrix3d I =
+          R *
+          Eigen::Vector3d(m->body_inertia[3 * id], m->body_inertia[3 * id + 1], m->body_inertia[3 * id + 2])
+              .asDiagonal() *
+          R.transpose();
       const double scale = mp.inertia.norm();
       QVERIFY2((I - mp.inertia).norm() <= 1e-9 * scale, std::to_string((I - mp.inertia).norm() / scale).c_str());
       const mjtNum* bq = m->body_quat + 4 * id;
@@ -201,7 +205,8 @@ class TestSimulation : public QObject {
       QVERIFY(close(o.position.x, b.X_WB.position.x()) && close(o.position.y, b.X_WB.position.y()) &&
               close(o.position.z, b.X_WB.position.z()));
       const Eigen::Quaterniond q(o.rotation.w, o.rotation.x, o.rotation.y, o.rotation.z);
-      QVERIFY2(q.angularDistance(b.X_WB.orientation) <= 1e-9, std::to_string(q.angularDistance(b.X_WB.orientation)).c_str());
+      QVERIFY2(q.angularDistance(b.X_WB.orientation) <= 1e-9,
+               std::to_string(q.angularDistance(b.X_WB.orientation)).c_str());
       if (!geometry[i].parts_B.empty()) {
         // one collision (and visual) element per part: boxes at their poses, other parts their hulls' STL
         QCOMPARE(link->collision_array.size(), geometry[i].parts_B.size());
@@ -221,7 +226,8 @@ class TestSimulation : public QObject {
       } else if (b.shape.kind == ShapeSpec::Kind::Box) {
         QCOMPARE(link->collision->geometry->type, urdf::Geometry::BOX);
         const auto box = std::static_pointer_cast<urdf::Box>(link->collision->geometry);
-        QVERIFY(close(box->dim.x, b.shape.size.x()) && close(box->dim.y, b.shape.size.y()) && close(box->dim.z, b.shape.size.z()));
+        QVERIFY(close(box->dim.x, b.shape.size.x()) && close(box->dim.y, b.shape.size.y()) &&
+                close(box->dim.z, b.shape.size.z()));
       } else {
         QCOMPARE(link->collision->geometry->type, urdf::Geometry::MESH);
         const auto mesh = std::static_pointer_cast<urdf::Mesh>(link->collision->geometry);

@@ -7,10 +7,10 @@
 #include "poise/robustness.h"
 #include "poise/scene_io.h"
 #include "poise/scene_robustness.h"
-#include "poise/stability.h"
 #include "poise/settle.h"
-#include "poise/validity.h"
+#include "poise/stability.h"
 #include "poise/statics_model.h"
+#include "poise/validity.h"
 #include "statics_fixtures.h"
 #include "test_support.h"
 
@@ -19,7 +19,6 @@ using poise::test::sourcePath;
 using namespace poise::test;
 
 namespace {
-
 
 double robustness(const SceneSpec& scene, const std::string& body, const Eigen::Vector3d& p, const Eigen::Vector3d& e,
                   bool circumscribed = false) {
@@ -66,7 +65,8 @@ static StaticsModel onGround(std::vector<BodyGeometry> bodies, double mu = 0.5) 
 // an L-bracket (y from -0.1 to 0.1) standing on its post: the post x in [0, 0.1], z in [0, 0.6]; on top of it the
 // arm x in [0, arm], z in [0.6, 0.7]; uniform density, 2 kg
 static BodyGeometry bracketOnPost(double arm) {
-  return compoundBodyGeometry("bracket", {corners({0, -0.1, 0}, {0.1, 0.1, 0.6}), corners({0, -0.1, 0.6}, {arm, 0.1, 0.7})},
+  return compoundBodyGeometry("bracket",
+                              {corners({0, -0.1, 0}, {0.1, 0.1, 0.6}), corners({0, -0.1, 0.6}, {arm, 0.1, 0.7})},
                               Pose(), false, 2.0, std::nullopt);
 }
 
@@ -88,7 +88,8 @@ class TestStatics : public QObject {
     PushField fixed;
     fixed.kind = PushField::Kind::Fixed;
     fixed.direction = {3, 0, 4};
-    for (const auto& q : fieldQueries(bodies, points, normals, fixed)) QVERIFY((q.e_W - Eigen::Vector3d(0.6, 0, 0.8)).norm() < 1e-15);
+    for (const auto& q : fieldQueries(bodies, points, normals, fixed))
+      QVERIFY((q.e_W - Eigen::Vector3d(0.6, 0, 0.8)).norm() < 1e-15);
     QCOMPARE(fixed.describe(), std::string("along (0.6, 0, 0.8)"));
     PushField tilted;
     tilted.kind = PushField::Kind::Tilted;
@@ -116,9 +117,9 @@ class TestStatics : public QObject {
   // a compound body is the rigid union of its parts: mass properties of the union, contacts part by part
   void compoundMassPropertiesAreTheUnions() {
     // an L of two equal boxes (0.6 x 0.2 x 0.1 foot, 0.1 x 0.2 x 0.6 post): centre of mass by hand
-    const BodyGeometry L = compoundBodyGeometry(
-        "L", {corners({0, -0.1, 0}, {0.6, 0.1, 0.1}), corners({0, -0.1, 0.1}, {0.1, 0.1, 0.7})}, Pose(), false, 3.0,
-        std::nullopt);
+    const BodyGeometry L =
+        compoundBodyGeometry("L", {corners({0, -0.1, 0}, {0.6, 0.1, 0.1}), corners({0, -0.1, 0.1}, {0.1, 0.1, 0.7})},
+                             Pose(), false, 3.0, std::nullopt);
     QCOMPARE(L.parts_B.size(), std::size_t(2));
     QVERIFY(std::abs(L.mass.volume - 0.024) < 1e-12);
     QVERIFY(std::abs(L.mass.mass - 3.0) < 1e-12);
@@ -127,9 +128,9 @@ class TestStatics : public QObject {
     const double own = 1.5 / 12 * (0.36 + 0.01) + 1.5 / 12 * (0.01 + 0.36);
     const double shift = 1.5 * (0.125 * 0.125 + 0.175 * 0.175) + 1.5 * (0.125 * 0.125 + 0.175 * 0.175);
     QVERIFY(std::abs(L.mass.inertia(1, 1) - (own + shift)) < 1e-9);
-    const BodyGeometry dense = compoundBodyGeometry(
-        "L", {corners({0, -0.1, 0}, {0.6, 0.1, 0.1}), corners({0, -0.1, 0.1}, {0.1, 0.1, 0.7})}, Pose(), false,
-        std::nullopt, 500.0);
+    const BodyGeometry dense =
+        compoundBodyGeometry("L", {corners({0, -0.1, 0}, {0.6, 0.1, 0.1}), corners({0, -0.1, 0.1}, {0.1, 0.1, 0.7})},
+                             Pose(), false, std::nullopt, 500.0);
     QVERIFY(std::abs(dense.mass.mass - 12.0) < 1e-9);  // 500 kg/m³ x 0.024 m³
     QVERIFY_THROWS_EXCEPTION(std::invalid_argument, compoundBodyGeometry("one", {corners({0, 0, 0}, {1, 1, 1})}, Pose(),
                                                                          false, 1.0, std::nullopt));
@@ -162,7 +163,8 @@ class TestStatics : public QObject {
     // a 0.2 m cube on the L's foot beside its post, inside the L's convex hull: the parts hold it, the hull
     // would have it 0.1 m deep in the bracket
     const auto L = [] {
-      return compoundBodyGeometry("L", {corners({0, -0.1, 0}, {0.6, 0.1, 0.1}), corners({0, -0.1, 0.1}, {0.1, 0.1, 0.7})},
+      return compoundBodyGeometry("L",
+                                  {corners({0, -0.1, 0}, {0.6, 0.1, 0.1}), corners({0, -0.1, 0.1}, {0.1, 0.1, 0.7})},
                                   Pose(), false, 2.0, std::nullopt);
     };
     BodySpec cubeSpec = box("cube", {0.2, 0.2, 0.2}, {0.35, 0, 0.2}, 0.5);
@@ -239,7 +241,8 @@ class TestStatics : public QObject {
     QVERIFY(withBlock.penetrations.empty());
     QVERIFY(checkStability(withBlock).stable);
     int blockInterfaces = 0;
-    for (const auto& c : withBlock.interfaces) blockInterfaces += c.a == withBlock.findBody("block") || c.b == withBlock.findBody("block");
+    for (const auto& c : withBlock.interfaces)
+      blockInterfaces += c.a == withBlock.findBody("block") || c.b == withBlock.findBody("block");
     QCOMPARE(blockInterfaces, 2);  // on the foot's top, against the upright's side
   }
 
@@ -313,7 +316,8 @@ class TestStatics : public QObject {
     s.bodies.push_back(edge);
     // a box balanced on a corner: a point contact
     BodySpec corner = box("corner", {1, 1, 1}, {5, 0, std::sqrt(3.0) / 2}, 1);
-    corner.X_WB.orientation = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d(1, 1, 1).normalized(), Eigen::Vector3d::UnitZ());
+    corner.X_WB.orientation =
+        Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d(1, 1, 1).normalized(), Eigen::Vector3d::UnitZ());
     s.bodies.push_back(corner);
     const StaticsModel m = compile(s);
     QCOMPARE(int(m.interfaces.size()), 2);
@@ -441,8 +445,8 @@ class TestStatics : public QObject {
       for (int i = 0; i < n; ++i) {
         const Eigen::Vector3d size(rng.uniform(0.5, 2.0), rng.uniform(0.5, 2.0), rng.uniform(0.2, 1.0));
         if (i > 0) centre += Eigen::Vector2d(rng.uniform(-0.6, 0.6), rng.uniform(-0.6, 0.6));
-        s.bodies.push_back(box("b" + std::to_string(i), size, {centre.x(), centre.y(), z + size.z() / 2},
-                               rng.uniform(0.5, 5.0)));
+        s.bodies.push_back(
+            box("b" + std::to_string(i), size, {centre.x(), centre.y(), z + size.z() / 2}, rng.uniform(0.5, 5.0)));
         z += size.z();
       }
       const StaticsModel m = compile(s);
@@ -457,7 +461,8 @@ class TestStatics : public QObject {
             const double fn = f.dot(c.n_W);
             const double ft = (f - fn * c.n_W).norm();
             QVERIFY2(fn >= -1e-6, qPrintable(QString("trial %1: pulling contact force %2").arg(trial).arg(fn)));
-            QVERIFY2(ft <= c.mu * fn + 1e-6, qPrintable(QString("trial %1: friction %2 > μ %3").arg(trial).arg(ft).arg(c.mu * fn)));
+            QVERIFY2(ft <= c.mu * fn + 1e-6,
+                     qPrintable(QString("trial %1: friction %2 > μ %3").arg(trial).arg(ft).arg(c.mu * fn)));
           }
         }
       }
@@ -465,7 +470,8 @@ class TestStatics : public QObject {
       const int removed = static_cast<int>(rng.below(static_cast<std::uint64_t>(n - 1))) + 1;  // body index ≥ 1
       SceneSpec broken = s;
       broken.bodies.erase(broken.bodies.begin() + removed);
-      QVERIFY2(!checkStability(compile(broken)).stable, qPrintable(QString("trial %1 without b%2").arg(trial).arg(removed - 1)));
+      QVERIFY2(!checkStability(compile(broken)).stable,
+               qPrintable(QString("trial %1 without b%2").arg(trial).arg(removed - 1)));
     }
     QVERIFY2(stableCount > 20 && stableCount < 200, qPrintable(QString::number(stableCount)));
   }
@@ -489,7 +495,8 @@ class TestStatics : public QObject {
       QCOMPARE(field.queries[i].e_W, Eigen::Vector3d(-Eigen::Vector3d::UnitZ()));  // the paper's push: into the face
       const double x = cloud.points[i].x();
       const double expected = std::abs(x) <= 0.9 ? kInf : g * 0.9 / (std::abs(x) - 0.9);
-      QVERIFY2(expected == kInf ? values[i] == kInf : within(values[i], expected, 0.005), describe(values[i], expected));
+      QVERIFY2(expected == kInf ? values[i] == kInf : within(values[i], expected, 0.005),
+               describe(values[i], expected));
     }
     options.push.kind = PushField::Kind::Fixed;
     options.push.direction = Eigen::Vector3d(1, 0, 0);
@@ -508,21 +515,25 @@ class TestStatics : public QObject {
     SceneSpec floating = table;
     floating.bodies[static_cast<std::size_t>(floating.findBody("top"))].X_WB.position.z() += 1;
     SceneFieldOptions inward;
-    QCOMPARE(message(floating, inward), std::string("the scene does not stand on its own (top cannot be balanced); robustness is undefined"));
+    QCOMPARE(message(floating, inward),
+             std::string("the scene does not stand on its own (top cannot be balanced); robustness is undefined"));
     inward.unstableConsequence = "nothing can be placed on it";
-    QCOMPARE(message(floating, inward), std::string("the scene does not stand on its own (top cannot be balanced); nothing can be placed on it"));
-    QCOMPARE(sceneUnstableText("", "robustness is undefined"), std::string("the scene does not stand on its own; robustness is undefined"));
+    QCOMPARE(message(floating, inward),
+             std::string("the scene does not stand on its own (top cannot be balanced); nothing can be placed on it"));
+    QCOMPARE(sceneUnstableText("", "robustness is undefined"),
+             std::string("the scene does not stand on its own; robustness is undefined"));
     // a caller that knows better skips the check: every value is then flagged by the engine itself
     inward.checkScene = false;
     for (const auto& r : sceneRobustnessField(compile(floating), cloud, inward).results) QVERIFY(r.sceneUnstable);
     SceneSpec sunk = table;
     sunk.bodies[static_cast<std::size_t>(sunk.findBody("top"))].X_WB.position.z() -= 0.15;
-    QCOMPARE(message(sunk, SceneFieldOptions{}),
-             std::string("bodies \"leg_left\" and \"top\" interpenetrate by 0.15 m (penetration_tolerance 0.005 m); move them apart; "
-                         "robustness is undefined"));
+    QCOMPARE(message(sunk, SceneFieldOptions{}), std::string("bodies \"leg_left\" and \"top\" interpenetrate by 0.15 m "
+                                                             "(penetration_tolerance 0.005 m); move them apart; "
+                                                             "robustness is undefined"));
     SceneFieldOptions checkedLp;
     checkedLp.check = DecoupledOptions::Check::Flag;
-    QCOMPARE(message(table, checkedLp), std::string("invalid: the lp engine is exact: a check applies to the decoupled engines only"));
+    QCOMPARE(message(table, checkedLp),
+             std::string("invalid: the lp engine is exact: a check applies to the decoupled engines only"));
     cloud = PointCloud();
     QCOMPARE(message(table, SceneFieldOptions{}), std::string("invalid: the scene has no movable body to sample"));
   }
@@ -532,7 +543,8 @@ class TestStatics : public QObject {
     const StaticsModel m = compile(table);
     auto engine = makeLimitAnalysisEngine(m);
     std::vector<RobustnessQuery> queries;
-    for (int i = 0; i < 40; ++i) queries.push_back({m.findBody("top"), {-3 + 0.15 * i, 0, 2.3}, -Eigen::Vector3d::UnitZ()});
+    for (int i = 0; i < 40; ++i)
+      queries.push_back({m.findBody("top"), {-3 + 0.15 * i, 0, 2.3}, -Eigen::Vector3d::UnitZ()});
     NullProgress none;
     RobustnessFieldOptions two;
     two.threads = 2;
@@ -540,7 +552,8 @@ class TestStatics : public QObject {
     const auto field = robustnessField.evaluate(queries, none);
     // a second evaluation on the same field (warm engines) gives the same numbers
     const auto again = robustnessField.evaluate(queries, none);
-    for (std::size_t i = 0; i < field.size(); ++i) QVERIFY(field[i].value == again[i].value || within(field[i].value, again[i].value, 1e-9));
+    for (std::size_t i = 0; i < field.size(); ++i)
+      QVERIFY(field[i].value == again[i].value || within(field[i].value, again[i].value, 1e-9));
     for (std::size_t i = 0; i < queries.size(); ++i) {
       const double x = queries[i].p_W.x();
       const double expected = std::abs(x) <= 0.9 ? kInf : g * 0.9 / (std::abs(x) - 0.9);

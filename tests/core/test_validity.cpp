@@ -70,7 +70,8 @@ class TestValidity : public QObject {
     QVERIFY(std::abs(sunk.maxPenetration - 0.05) < 1e-6);
     QCOMPARE(sunk.reasons.front(), std::string("penetrates top by 0.05 m (tolerance 0.005 m)"));
     // what follows from the penetration is said as a consequence, never as a contradiction
-    for (std::size_t i = 1; i < sunk.reasons.size(); ++i) QVERIFY2(sunk.reasons[i].rfind("so ", 0) == 0, sunk.reasons[i].c_str());
+    for (std::size_t i = 1; i < sunk.reasons.size(); ++i)
+      QVERIFY2(sunk.reasons[i].rfind("so ", 0) == 0, sunk.reasons[i].c_str());
     const ValidityReport deep = e.evaluate(at(0, 1.8), fast());  // the cube's middle at the top's underside
     QCOMPARE(deep.reasons.size(), std::size_t(3));
     QVERIFY(deep.reasons[0].rfind("penetrates top by ", 0) == 0);
@@ -80,8 +81,9 @@ class TestValidity : public QObject {
     // on the ground beside the table: stable, but the ground is no placement surface here
     const ValidityReport ground = e.evaluate(at(5, 0), fast());
     QVERIFY(ground.stable && ground.penetrationFree && !ground.inContact && !ground.valid);
-    QCOMPARE(ground.reasons, std::vector<std::string>{
-                                 "not in contact with a movable body: touches only fixed bodies (placement_on_fixed is false)"});
+    QCOMPARE(ground.reasons,
+             std::vector<std::string>{
+                 "not in contact with a movable body: touches only fixed bodies (placement_on_fixed is false)"});
   }
 
   void balanceGapAndUpperSlab() {
@@ -101,7 +103,8 @@ class TestValidity : public QObject {
     QVERIFY(c.evaluate(at(2.95, 2.3), fast()).valid);
     QVERIFY(!c.evaluate(at(3.05, 2.3), fast()).stable);
     const PlacementEvaluator s = Fixture("scenes/shelf.json").evaluator();
-    for (double x : {-2.8, -1.0, 0.0, 1.5, 2.8}) QVERIFY2(s.evaluate(at(x, 3.3), fast()).valid, qPrintable(QString::number(x)));
+    for (double x : {-2.8, -1.0, 0.0, 1.5, 2.8})
+      QVERIFY2(s.evaluate(at(x, 3.3), fast()).valid, qPrintable(QString::number(x)));
   }
 
   // settling along gravity (beyond the paper): shifts hand-computed from the scenes' dimensions

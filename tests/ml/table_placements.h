@@ -24,8 +24,8 @@ struct TablePlacements {
       if (r.success) placements.push_back(r.X_WO);
     }
     for (const auto& X : placements) {
-      examples.push_back({&planner.sceneCloud().points, &planner.sceneCloud().normals,
-                          &planner.objectCloud().points, X, &planner.sceneCloud().scalar("robustness")->values});
+      examples.push_back({&planner.sceneCloud().points, &planner.sceneCloud().normals, &planner.objectCloud().points, X,
+                          &planner.sceneCloud().scalar("robustness")->values});
     }
   }
   TablePlacements(const TablePlacements&) = delete;

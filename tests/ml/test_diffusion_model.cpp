@@ -94,7 +94,8 @@ class TestDiffusionModel : public QObject {
     };
     const auto plain = firstLosses(0), unit = firstLosses(1e-30), weighted = firstLosses(5);
     for (int i = 0; i < 3; ++i) {
-      QVERIFY2(std::abs(plain[i] - unit[i]) <= 1e-6 * plain[i], qPrintable(QString("%1 vs %2").arg(plain[i]).arg(unit[i])));
+      QVERIFY2(std::abs(plain[i] - unit[i]) <= 1e-6 * plain[i],
+               qPrintable(QString("%1 vs %2").arg(plain[i]).arg(unit[i])));
     }
     QVERIFY2(weighted[0] < 0.9 * plain[0], qPrintable(QString("%1 vs %2").arg(weighted[0]).arg(plain[0])));
   }
@@ -185,7 +186,8 @@ class TestDiffusionModel : public QObject {
     try {
       DiffusionModel::load(cut);
     } catch (const InputError& e) {
-      threw = std::string(e.what()) == cut + ": is truncated or corrupted (not a readable model archive); re-train or copy it again";
+      threw = std::string(e.what()) ==
+              cut + ": is truncated or corrupted (not a readable model archive); re-train or copy it again";
     }
     QVERIFY(threw);
     QFileInfo info(QString::fromStdString(path));
@@ -213,8 +215,11 @@ class TestDiffusionModel : public QObject {
           worst = std::max(worst, (fast[i].position - reference[i].position).norm());
           worstDeg = std::max(worstDeg, fast[i].orientation.angularDistance(reference[i].orientation) * 180 / M_PI);
         }
-        QVERIFY2(worst < 1e-4 && worstDeg < 1e-2,
-                 qPrintable(QString("%1, %2 candidates: %3 m, %4 deg").arg(m->config().denoiser.c_str()).arg(count).arg(worst).arg(worstDeg)));
+        QVERIFY2(worst < 1e-4 && worstDeg < 1e-2, qPrintable(QString("%1, %2 candidates: %3 m, %4 deg")
+                                                                 .arg(m->config().denoiser.c_str())
+                                                                 .arg(count)
+                                                                 .arg(worst)
+                                                                 .arg(worstDeg)));
         QVERIFY(worst > 0);  // the two paths really differ (rounding), so both were run
       }
     }

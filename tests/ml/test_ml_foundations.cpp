@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 
+#include "cpu_kernels.h"  // core/ml's private few-row kernels (plain floats)
 #include "poise/ml/diffusion_model.h"
 #include "poise/ml/diffusion_schedule.h"
 #include "poise/ml/guidance.h"
@@ -13,7 +14,6 @@
 #include "poise/planner.h"
 #include "poise/random.h"
 #include "poise/scene_io.h"
-#include "cpu_kernels.h"  // core/ml's private few-row kernels (plain floats)
 #include "test_support.h"
 
 using namespace poise;
@@ -208,7 +208,10 @@ class TestMlFoundations : public QObject {
       const double fd = (loss.evaluate(xp).J - loss.evaluate(xm).J) / (2 * h);
       const double scale = std::max(std::abs(fd), 1e-3 * v.gradient.norm());
       QVERIFY2(std::abs(v.gradient[k] - fd) < 1e-3 * scale,
-               qPrintable(QString("component %1: autograd %2, finite difference %3").arg(k).arg(v.gradient[k], 0, 'g', 10).arg(fd, 0, 'g', 10)));
+               qPrintable(QString("component %1: autograd %2, finite difference %3")
+                              .arg(k)
+                              .arg(v.gradient[k], 0, 'g', 10)
+                              .arg(fd, 0, 'g', 10)));
     }
   }
 
@@ -238,7 +241,8 @@ class TestMlFoundations : public QObject {
       QVERIFY(shares[i] >= 0);
       sum += shares[i];
       if (std::abs(scene.points[i].z() - 2.3) < 1e-6 && scene.normals[i].z() > 0.99) onTop += shares[i];
-      if ((scene.points[i] - x.head<3>()).norm() > GuidanceLoss::kCutoff * GuidanceOptions{}.dMax + 2) QCOMPARE(shares[i], 0.0);
+      if ((scene.points[i] - x.head<3>()).norm() > GuidanceLoss::kCutoff * GuidanceOptions{}.dMax + 2)
+        QCOMPARE(shares[i], 0.0);
     }
     const double J = loss.evaluate(x).J;
     QVERIFY2(std::abs(sum + J) <= 1e-12 * std::abs(J) && J < 0, qPrintable(QString("%1 vs %2").arg(sum).arg(J)));
@@ -283,14 +287,15 @@ class TestMlFoundations : public QObject {
     const double mean = S / W;
     const Eigen::Vector3d gradient = -(G - mean * G1) / (0.21 * 0.21 * W);
     QVERIFY(gradient.x() < -0.5);  // R̄ rises towards x < 0
-    QVERIFY2(std::abs((vb.J - va.J) - (-2.0 * (mean + 0.02 * gradient.x()))) < 1e-9, qPrintable(QString::number(vb.J - va.J)));
+    QVERIFY2(std::abs((vb.J - va.J) - (-2.0 * (mean + 0.02 * gradient.x()))) < 1e-9,
+             qPrintable(QString::number(vb.J - va.J)));
     QVERIFY(mean > 0.1 && mean < 0.55);  // mostly on the weaker side, seeing the sturdier one
     QVERIFY((vb.gradient - va.gradient).head<3>().isApprox(-2.0 * gradient, 1e-12));
     const Vector9d pull = vb.gradient - va.gradient;
     QVERIFY2(pull[0] > 0.1, qPrintable(QString::number(pull[0])));  // a step −γ∇J moves the point towards x < 0
-    QVERIFY(std::abs(pull[1]) < 1e-9);                               // the grid is symmetric in y
-    QCOMPARE(pull[2], 0.0);                                          // tangential: never into or off the support
-    for (int k = 3; k < 9; ++k) QCOMPARE(pull[k], 0.0);              // the position only: no tilt
+    QVERIFY(std::abs(pull[1]) < 1e-9);                              // the grid is symmetric in y
+    QCOMPARE(pull[2], 0.0);                                         // tangential: never into or off the support
+    for (int k = 3; k < 9; ++k) QCOMPARE(pull[k], 0.0);             // the position only: no tilt
     // the position gradient is the derivative of J (within the support point's cell)
     const double h = 1e-6;
     for (int k = 0; k < 3; ++k) {
@@ -298,7 +303,8 @@ class TestMlFoundations : public QObject {
       xp[k] += h;
       xm[k] -= h;
       const double fd = ((b.evaluate(xp).J - a.evaluate(xp).J) - (b.evaluate(xm).J - a.evaluate(xm).J)) / (2 * h);
-      QVERIFY2(std::abs(pull[k] - fd) < 1e-6, qPrintable(QString("component %1: %2 against %3").arg(k).arg(pull[k]).arg(fd)));
+      QVERIFY2(std::abs(pull[k] - fd) < 1e-6,
+               qPrintable(QString("component %1: %2 against %3").arg(k).arg(pull[k]).arg(fd)));
     }
     // beyond the gate (20 cm above, gate 10 cm) and facing away (normal up) there is no pull
     const Vector9d high = toVector9(Pose{Eigen::Vector3d(0.12, 0.0, 0.2), Eigen::Quaterniond::Identity()});
@@ -319,7 +325,9 @@ class TestMlFoundations : public QObject {
     const std::vector<Eigen::Vector3d> sp{{0, 0, 1}}, sn{{0, 0, 1}};
     const std::vector<double> R{10};
     GuidanceOptions o;
-    const auto at = [](double z) { return toVector9(Pose{Eigen::Vector3d(0.85, 0, z), Eigen::Quaterniond::Identity()}); };
+    const auto at = [](double z) {
+      return toVector9(Pose{Eigen::Vector3d(0.85, 0, z), Eigen::Quaterniond::Identity()});
+    };
     QCOMPARE(GuidanceLoss(sp, sn, R, op, on, o, bodies).contactMove(at(1.13)), Eigen::Vector3d::Zero());  // off
     o.contactStep = 1;
     const GuidanceLoss full(sp, sn, R, op, on, o, bodies);
@@ -331,20 +339,24 @@ class TestMlFoundations : public QObject {
     QCOMPARE(full.contactMove(at(1.3)), Eigen::Vector3d::Zero());
     // half a step moves half as far; no bodies, no move
     o.contactStep = 0.5;
-    QVERIFY((GuidanceLoss(sp, sn, R, op, on, o, bodies).contactMove(at(1.13)) - Eigen::Vector3d(0, 0, -0.0145)).norm() < 1e-12);
+    QVERIFY((GuidanceLoss(sp, sn, R, op, on, o, bodies).contactMove(at(1.13)) - Eigen::Vector3d(0, 0, -0.0145)).norm() <
+            1e-12);
     QCOMPARE(GuidanceLoss(sp, sn, R, op, on, o).contactMove(at(1.13)), Eigen::Vector3d::Zero());
     // tilted by 10° about y: the lowest corner sets the gap
-    Pose tilted{Eigen::Vector3d(0.5, 0, 1.2), Eigen::Quaterniond(Eigen::AngleAxisd(10 * M_PI / 180, Eigen::Vector3d::UnitY()))};
+    Pose tilted{Eigen::Vector3d(0.5, 0, 1.2),
+                Eigen::Quaterniond(Eigen::AngleAxisd(10 * M_PI / 180, Eigen::Vector3d::UnitY()))};
     double lowest = 1e9;
     for (const auto& p : op) lowest = std::min(lowest, (tilted.orientation * p + tilted.position).z());
     o.contactStep = 1;
     const Eigen::Vector3d m = GuidanceLoss(sp, sn, R, op, on, o, bodies).contactMove(toVector9(tilted));
-    QVERIFY2(std::abs(m.z() - (0.001 - (lowest - 1))) < 1e-12 && m.head<2>().norm() == 0, qPrintable(QString::number(m.z())));
+    QVERIFY2(std::abs(m.z() - (0.001 - (lowest - 1))) < 1e-12 && m.head<2>().norm() == 0,
+             qPrintable(QString::number(m.z())));
     // over the table's edge, 5 cm into its top: the corners at x = 0.97 lie nearer its side (3 cm) than its top
     // (5 cm) and still count, their way out is up; those at x = 1.17 are inside the wall, 2 m below its top
     // (deeper than the gate), and do not: up by 5.1 cm
-    const Eigen::Vector3d edge = GuidanceLoss(sp, sn, R, op, on, o, bodies)
-                                     .contactMove(toVector9(Pose{Eigen::Vector3d(1.07, 0, 1.05), Eigen::Quaterniond::Identity()}));
+    const Eigen::Vector3d edge =
+        GuidanceLoss(sp, sn, R, op, on, o, bodies)
+            .contactMove(toVector9(Pose{Eigen::Vector3d(1.07, 0, 1.05), Eigen::Quaterniond::Identity()}));
     QVERIFY2((edge - Eigen::Vector3d(0, 0, 0.051)).norm() < 1e-12, qPrintable(QString::number(edge.z())));
     // beside the wall and above its top, over neither: its nearest corner is 5 cm out of the side and 7 cm
     // above the top's plane, but over an edge, not the face: no support
@@ -352,15 +364,18 @@ class TestMlFoundations : public QObject {
     QCOMPARE(GuidanceLoss(sp, sn, R, op, on, o, bodies).contactMove(toVector9(beside)), Eigen::Vector3d::Zero());
   }
 
-  // the drop: a table top at z = 1 for |x|, |y| <= 1 and a wall at x in [1.02, 1.4] up to z = 3; a 0.2 m cube whose bottom hangs 1.4 m above the top, beyond the contact gate, is lowered onto
-  // it when the drop reaches that far, onto the wall's top when above the wall, and not at all beside them
+  // the drop: a table top at z = 1 for |x|, |y| <= 1 and a wall at x in [1.02, 1.4] up to z = 3; a 0.2 m cube whose
+  // bottom hangs 1.4 m above the top, beyond the contact gate, is lowered onto it when the drop reaches that far, onto
+  // the wall's top when above the wall, and not at all beside them
   void dropLowersAFloatingCandidateOntoTheFaceBelow() {
     const std::vector<ConvexPlanes> bodies{boxPlanes({-1, -1, 0}, {1, 1, 1}), boxPlanes({1.02, -1, 0}, {1.4, 1, 3})};
     std::vector<Eigen::Vector3d> op, on;
     cubeCorners(op, on);
     const std::vector<Eigen::Vector3d> sp{{0, 0, 1}}, sn{{0, 0, 1}};
     const std::vector<double> R{10};
-    const auto at = [](double x, double z) { return toVector9(Pose{Eigen::Vector3d(x, 0, z), Eigen::Quaterniond::Identity()}); };
+    const auto at = [](double x, double z) {
+      return toVector9(Pose{Eigen::Vector3d(x, 0, z), Eigen::Quaterniond::Identity()});
+    };
     GuidanceOptions o;
     o.contactStep = 1;
     QCOMPARE(GuidanceLoss(sp, sn, R, op, on, o, bodies).contactMove(at(0.5, 2.5)), Eigen::Vector3d::Zero());  // off
@@ -380,7 +395,9 @@ class TestMlFoundations : public QObject {
     QCOMPARE(GuidanceLoss(sp, sn, R, op, on, o, bodies).contactMove(at(0.5, 2.5)), Eigen::Vector3d::Zero());
     o.dropGate = 3;
     o.contactStep = 0.5;
-    QVERIFY((GuidanceLoss(sp, sn, R, op, on, o, bodies).contactMove(at(0.5, 2.5)) - Eigen::Vector3d(0, 0, 0.5 * (0.001 - 1.4))).norm() < 1e-12);
+    QVERIFY((GuidanceLoss(sp, sn, R, op, on, o, bodies).contactMove(at(0.5, 2.5)) -
+             Eigen::Vector3d(0, 0, 0.5 * (0.001 - 1.4)))
+                .norm() < 1e-12);
   }
 
   // the load step on the benchmark scenes' load paths (sceneInputFrom), by hand with the cube (1 kg, edge
@@ -445,14 +462,16 @@ class TestMlFoundations : public QObject {
     const std::vector<Eigen::Vector3d> sp{{0, 0, 1}}, sn{{0, 0, 1}};
     const std::vector<double> R{10};
     const auto tilted = [](double degrees, double z) {
-      return Pose{Eigen::Vector3d(0, 0, z), Eigen::Quaterniond(Eigen::AngleAxisd(degrees * M_PI / 180, Eigen::Vector3d::UnitY()))};
+      return Pose{Eigen::Vector3d(0, 0, z),
+                  Eigen::Quaterniond(Eigen::AngleAxisd(degrees * M_PI / 180, Eigen::Vector3d::UnitY()))};
     };
     const auto angleAfter = [&](const GuidanceLoss& loss, const Pose& X) {
       const Eigen::Matrix3d turned = loss.levelTurn(toVector9(X)) * X.orientation.toRotationMatrix();
       return Eigen::AngleAxisd(turned).angle() * 180 / M_PI;
     };
     GuidanceOptions o;
-    QCOMPARE(GuidanceLoss(sp, sn, R, op, on, o, {top}).levelTurn(toVector9(tilted(3, 1.11))), Eigen::Matrix3d::Identity());
+    QCOMPARE(GuidanceLoss(sp, sn, R, op, on, o, {top}).levelTurn(toVector9(tilted(3, 1.11))),
+             Eigen::Matrix3d::Identity());
     o.levelStep = 1;
     const GuidanceLoss level(sp, sn, R, op, on, o, {top});
     QVERIFY(angleAfter(level, tilted(3, 1.11)) < 1e-9);
@@ -472,7 +491,9 @@ class TestMlFoundations : public QObject {
     cubeBottom(op, on);
     const std::vector<Eigen::Vector3d> sp{{0, 0, 1}}, sn{{0, 0, 1}};
     const std::vector<double> R{10};
-    const auto at = [](double x, double z) { return toVector9(Pose{Eigen::Vector3d(x, 0, z), Eigen::Quaterniond::Identity()}); };
+    const auto at = [](double x, double z) {
+      return toVector9(Pose{Eigen::Vector3d(x, 0, z), Eigen::Quaterniond::Identity()});
+    };
     GuidanceOptions o;
     QCOMPARE(GuidanceLoss(sp, sn, R, op, on, o, {top}).supportMove(at(1.05, 1.101)), Eigen::Vector3d::Zero());  // off
     o.supportStep = 1;
@@ -530,7 +551,8 @@ class TestMlFoundations : public QObject {
       for (auto& x : v) x = static_cast<float>(rng.uniform(-1, 1));
       return v;
     };
-    for (const auto& [M, K, N] : std::vector<std::array<long, 3>>{{1, 3, 1}, {4, 8, 64}, {5, 70, 64}, {7, 64, 100}, {13, 9, 130}, {3, 0, 5}}) {
+    for (const auto& [M, K, N] :
+         std::vector<std::array<long, 3>>{{1, 3, 1}, {4, 8, 64}, {5, 70, 64}, {7, 64, 100}, {13, 9, 130}, {3, 0, 5}}) {
       const auto x = randoms(static_cast<std::size_t>(M * K)), wt = randoms(static_cast<std::size_t>(K * N)),
                  bias = randoms(static_cast<std::size_t>(N));
       std::vector<float> got(static_cast<std::size_t>(M * N));
@@ -538,19 +560,22 @@ class TestMlFoundations : public QObject {
       for (long m = 0; m < M; ++m) {
         for (long n = 0; n < N; ++n) {
           double ref = bias[static_cast<std::size_t>(n)];
-          for (long k = 0; k < K; ++k) ref += double(x[static_cast<std::size_t>(m * K + k)]) * wt[static_cast<std::size_t>(k * N + n)];
-          QVERIFY2(std::abs(got[static_cast<std::size_t>(m * N + n)] - ref) <= 1e-5 * K, qPrintable(QString("M %1 K %2 N %3").arg(M).arg(K).arg(N)));
+          for (long k = 0; k < K; ++k)
+            ref += double(x[static_cast<std::size_t>(m * K + k)]) * wt[static_cast<std::size_t>(k * N + n)];
+          QVERIFY2(std::abs(got[static_cast<std::size_t>(m * N + n)] - ref) <= 1e-5 * K,
+                   qPrintable(QString("M %1 K %2 N %3").arg(M).arg(K).arg(N)));
         }
       }
     }
     // Conv1d [B, C, L] -> [B, O, Lout] as the U-Net uses it: k 3 padding 1, k 3 stride 2 padding 1, k 1
     for (const auto& [k, stride, padding] : std::vector<std::array<long, 3>>{{3, 1, 1}, {3, 2, 1}, {1, 1, 0}}) {
       const long B = 3, C = 5, L = 9, O = 7, Lout = (L + 2 * padding - k) / stride + 1;
-      const auto x = randoms(static_cast<std::size_t>(B * C * L)), weight = randoms(static_cast<std::size_t>(O * C * k)),
-                 bias = randoms(static_cast<std::size_t>(O));
+      const auto x = randoms(static_cast<std::size_t>(B * C * L)),
+                 weight = randoms(static_cast<std::size_t>(O * C * k)), bias = randoms(static_cast<std::size_t>(O));
       std::vector<float> wt(static_cast<std::size_t>(C * k * O));  // [C·k, O] from torch's [O, C, k]
       for (long o = 0; o < O; ++o) {
-        for (long i = 0; i < C * k; ++i) wt[static_cast<std::size_t>(i * O + o)] = weight[static_cast<std::size_t>(o * C * k + i)];
+        for (long i = 0; i < C * k; ++i)
+          wt[static_cast<std::size_t>(i * O + o)] = weight[static_cast<std::size_t>(o * C * k + i)];
       }
       std::vector<float> got(static_cast<std::size_t>(B * O * Lout));
       conv1dRows(x.data(), B, C, L, k, stride, padding, wt.data(), bias.data(), O, got.data());
@@ -562,7 +587,8 @@ class TestMlFoundations : public QObject {
               for (long j = 0; j < k; ++j) {
                 const long at = l * stride + j - padding;
                 if (at >= 0 && at < L) {
-                  ref += double(weight[static_cast<std::size_t>((o * C + c) * k + j)]) * x[static_cast<std::size_t>((bb * C + c) * L + at)];
+                  ref += double(weight[static_cast<std::size_t>((o * C + c) * k + j)]) *
+                         x[static_cast<std::size_t>((bb * C + c) * L + at)];
                 }
               }
             }
@@ -588,14 +614,18 @@ class TestMlFoundations : public QObject {
           double mean = 0, var = 0;
           for (long i = 0; i < per * L; ++i) mean += x[static_cast<std::size_t>((bb * C + g * per) * L + i)];
           mean /= double(per * L);
-          for (long i = 0; i < per * L; ++i) var += std::pow(x[static_cast<std::size_t>((bb * C + g * per) * L + i)] - mean, 2);
+          for (long i = 0; i < per * L; ++i)
+            var += std::pow(x[static_cast<std::size_t>((bb * C + g * per) * L + i)] - mean, 2);
           var /= double(per * L);
           for (long c = g * per; c < (g + 1) * per; ++c) {
             for (long l = 0; l < L; ++l) {
               const auto at = static_cast<std::size_t>((bb * C + c) * L + l);
-              const double v = (x[at] - mean) / std::sqrt(var + 1e-5) * gamma[static_cast<std::size_t>(c)] + beta[static_cast<std::size_t>(c)];
+              const double v = (x[at] - mean) / std::sqrt(var + 1e-5) * gamma[static_cast<std::size_t>(c)] +
+                               beta[static_cast<std::size_t>(c)];
               double ref = v * std::tanh(std::log1p(std::exp(v)));
-              if (film) ref = ref * (1 + scale[static_cast<std::size_t>(bb * C + c)]) + shift[static_cast<std::size_t>(bb * C + c)];
+              if (film)
+                ref = ref * (1 + scale[static_cast<std::size_t>(bb * C + c)]) +
+                      shift[static_cast<std::size_t>(bb * C + c)];
               QVERIFY(std::abs(got[at] - ref) < 1e-5 * (1 + std::abs(ref)));
             }
           }
@@ -612,7 +642,8 @@ class TestMlFoundations : public QObject {
         double best = -1e300;
         for (long p = 0; p < P; ++p) {
           double z = 0;
-          for (long k = 0; k < K; ++k) z += double(x[static_cast<std::size_t>((bb * P + p) * K + k)]) * wt[static_cast<std::size_t>(k * N + n)];
+          for (long k = 0; k < K; ++k)
+            z += double(x[static_cast<std::size_t>((bb * P + p) * K + k)]) * wt[static_cast<std::size_t>(k * N + n)];
           best = std::max(best, z);
         }
         QVERIFY(std::abs(got[static_cast<std::size_t>(bb * N + n)] - best) < 1e-5);

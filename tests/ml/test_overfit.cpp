@@ -51,7 +51,7 @@ class TestOverfit : public QObject {
     SampleOptions so(SamplerConfig::preset("paper"));  // the paper's sampler, which these tests measure
     so.count = 20;
     so.guidance = 0;
-    so.seed = 1;    // not the model's seed: the observation's subsets must not depend on it
+    so.seed = 1;     // not the model's seed: the observation's subsets must not depend on it
     so.steps = 100;  // every step of the chain (with the default 50 strided steps: 17-20 of 20, below)
     const PointCloud& object = table.planner.objectCloud();
     const auto samples = model.sample(table.scene(), object.points, object.normals, so);
@@ -69,13 +69,16 @@ class TestOverfit : public QObject {
           angle = a;
         }
       }
-      if (best <= 1) ++within;
-      else misses << QString("sample %1: %2 m, %3 deg").arg(i).arg(distance, 0, 'f', 3).arg(angle, 0, 'f', 1);
+      if (best <= 1)
+        ++within;
+      else
+        misses << QString("sample %1: %2 m, %3 deg").arg(i).arg(distance, 0, 'f', 3).arg(angle, 0, 'f', 1);
     }
     // measured: 20/20 for this seed, 79 of 80 over sampling seeds 1-4; with 50 strided steps 17-20 of 20
     // over seeds 1-6 (the misses 6-14 cm off, between two placements); the residual-MLP denoiser: 52 of 80;
     // before sampling used the model's seed for the observation's subsets: 0/20 (all ~9 cm off)
-    QVERIFY2(within >= 19, qPrintable(QString("%1 of 20 within 5 cm and 5 deg; misses: %2").arg(within).arg(misses.join("; "))));
+    QVERIFY2(within >= 19,
+             qPrintable(QString("%1 of 20 within 5 cm and 5 deg; misses: %2").arg(within).arg(misses.join("; "))));
   }
 };
 

@@ -58,14 +58,15 @@ class TestSamplerConfig : public QObject {
     QCOMPARE(q.robustnessCap, g.robustnessCap);
     QCOMPARE(q.k, g.k);
     QCOMPARE(q.fullSum, g.fullSum);
-    for (const auto& [a, b] : {std::pair{q.penetrationWeight, g.penetrationWeight}, std::pair{q.lateralWeight, g.lateralWeight},
-                               std::pair{q.lateralSigma, g.lateralSigma}, std::pair{q.lateralGate, g.lateralGate},
-                               std::pair{q.contactStep, g.contactStep}, std::pair{q.contactTarget, g.contactTarget},
-                               std::pair{q.contactGate, g.contactGate}, std::pair{q.dropGate, g.dropGate},
-                               std::pair{q.levelStep, g.levelStep}, std::pair{q.levelMaxDegrees, g.levelMaxDegrees},
-                               std::pair{q.supportStep, g.supportStep}, std::pair{q.supportBand, g.supportBand},
-                               std::pair{q.supportMargin, g.supportMargin}, std::pair{q.supportGate, g.supportGate},
-                               std::pair{q.loadStep, g.loadStep}, std::pair{q.loadMargin, g.loadMargin}}) {
+    for (const auto& [a, b] :
+         {std::pair{q.penetrationWeight, g.penetrationWeight}, std::pair{q.lateralWeight, g.lateralWeight},
+          std::pair{q.lateralSigma, g.lateralSigma}, std::pair{q.lateralGate, g.lateralGate},
+          std::pair{q.contactStep, g.contactStep}, std::pair{q.contactTarget, g.contactTarget},
+          std::pair{q.contactGate, g.contactGate}, std::pair{q.dropGate, g.dropGate},
+          std::pair{q.levelStep, g.levelStep}, std::pair{q.levelMaxDegrees, g.levelMaxDegrees},
+          std::pair{q.supportStep, g.supportStep}, std::pair{q.supportBand, g.supportBand},
+          std::pair{q.supportMargin, g.supportMargin}, std::pair{q.supportGate, g.supportGate},
+          std::pair{q.loadStep, g.loadStep}, std::pair{q.loadMargin, g.loadMargin}}) {
       QCOMPARE(a, b);
     }
     QVERIFY(p.changedFromPreset().empty());
@@ -100,7 +101,8 @@ class TestSamplerConfig : public QObject {
     QCOMPARE(off.guidanceOptions.penetrationWeight, 10.0);
     QVERIFY(!alone.corrections() && alone.guidance == 0);
     off.validate();
-    QCOMPARE(off.changedFromPreset(), (std::vector<std::string>{"contact_step", "drop_gate", "level_step", "support_step", "load_step"}));
+    QCOMPARE(off.changedFromPreset(),
+             (std::vector<std::string>{"contact_step", "drop_gate", "level_step", "support_step", "load_step"}));
     QCOMPARE(ml::SamplerConfig::presetNames(), (std::vector<std::string>{"poise", "paper"}));
   }
 
@@ -120,34 +122,41 @@ class TestSamplerConfig : public QObject {
     QCOMPARE(c.guidanceOptions.k, 32);
     QCOMPARE(thrown([&] { c.set("guidance_k", "3.5"); }), QString("guidance_k = 3.5: expected a whole number"));
     QCOMPARE(thrown([&] { c.set("steps", "0"); }), QString("steps = 0: expected a value in [1, 100000]"));
-    QCOMPARE(thrown([&] { c.set("lateral_sigma", "2e3"); }), QString("lateral_sigma = 2e3: expected a value in [1e-06, 1000] m"));
+    QCOMPARE(thrown([&] { c.set("lateral_sigma", "2e3"); }),
+             QString("lateral_sigma = 2e3: expected a value in [1e-06, 1000] m"));
     QCOMPARE(thrown([&] { c.set("eta", "nan"); }), QString("eta = nan: expected a number"));
     QCOMPARE(thrown([&] { c.set("eta", ""); }), QString("eta = : expected a number"));
     QCOMPARE(thrown([&] { c.set("full_sum", "1"); }), QString("full_sum = 1: expected true or false"));
     QCOMPARE(thrown([&] { c.set("lateral", "1"); }),
-             QString("\"lateral\": no such sampler setting; did you mean \"lateral_weight\"? (every setting: poise --no-gui sample --help)"));
-    QCOMPARE(thrown([&] { c.set("zzzzzzzzzzzzzzzzzzzzzzzz", "1"); }),
-             QString("\"zzzzzzzzzzzzzzzzzzzzzzzz\": no such sampler setting (every setting: poise --no-gui sample --help)"));
+             QString("\"lateral\": no such sampler setting; did you mean \"lateral_weight\"? (every setting: poise "
+                     "--no-gui sample --help)"));
+    QCOMPARE(
+        thrown([&] { c.set("zzzzzzzzzzzzzzzzzzzzzzzz", "1"); }),
+        QString("\"zzzzzzzzzzzzzzzzzzzzzzzz\": no such sampler setting (every setting: poise --no-gui sample --help)"));
     QCOMPARE(ml::nearestSamplerKey("suport_step"), std::string("support_step"));
     QCOMPARE(ml::nearestSamplerKey("gamma"), std::string());
-    QCOMPARE(thrown([] { (void)ml::SamplerConfig::preset("best"); }),
-             QString("preset \"best\": unknown; the presets are \"poise\" (the default, the best measured) and \"paper\" "
-                     "(the paper's method)"));
+    QCOMPARE(
+        thrown([] { (void)ml::SamplerConfig::preset("best"); }),
+        QString("preset \"best\": unknown; the presets are \"poise\" (the default, the best measured) and \"paper\" "
+                "(the paper's method)"));
   }
 
   void theRulesNameTheField() {
     ml::SamplerConfig c;
     c.guideCleanEstimate = false;
-    QCOMPARE(thrown([&] { c.validate(); }), QString("contact_step = 1: the corrections move the network's clean estimate; "
-                                                    "set guide_on = estimate (or contact_step = 0)"));
+    QCOMPARE(thrown([&] { c.validate(); }),
+             QString("contact_step = 1: the corrections move the network's clean estimate; "
+                     "set guide_on = estimate (or contact_step = 0)"));
     c = c.withoutCorrections();
     c.guidanceIterations = 2;
-    QCOMPARE(thrown([&] { c.validate(); }), QString("guidance_iterations = 2: the paper's step on the sample is one step; "
-                                                    "set guide_on = estimate (or guidance_iterations = 1)"));
+    QCOMPARE(thrown([&] { c.validate(); }),
+             QString("guidance_iterations = 2: the paper's step on the sample is one step; "
+                     "set guide_on = estimate (or guidance_iterations = 1)"));
     c = ml::SamplerConfig{};
     c.guidanceOptions.contactStep = 0;
-    QCOMPARE(thrown([&] { c.validate(); }), QString("drop_gate = 3: the drop is part of the contact step; set contact_step "
-                                                    "above 0 (or drop_gate = 0)"));
+    QCOMPARE(thrown([&] { c.validate(); }),
+             QString("drop_gate = 3: the drop is part of the contact step; set contact_step "
+                     "above 0 (or drop_gate = 0)"));
     c = ml::SamplerConfig{};
     c.guidance = -1;  // set() refuses it; a struct written by hand is checked too
     QCOMPARE(thrown([&] { c.validate(); }), QString("guidance = -1: expected a value in [0, 1000000]"));
@@ -171,7 +180,8 @@ class TestSamplerConfig : public QObject {
       QVERIFY2(evaluate.find(row) != std::string::npos, f.key.c_str());
       QVERIFY2(reproduce.find(row) != std::string::npos, f.key.c_str());
       QVERIFY2(serve.find("`" + f.key + "`") != std::string::npos, ("docs/serve-protocol.md lacks " + f.key).c_str());
-      QVERIFY2(model.find("| `" + f.key + "` |") != std::string::npos, ("docs/model.md's table lacks " + f.key).c_str());
+      QVERIFY2(model.find("| `" + f.key + "` |") != std::string::npos,
+               ("docs/model.md's table lacks " + f.key).c_str());
       QVERIFY2(json.contains(f.key), f.key.c_str());
       // the JSON reads back to the same value
       ml::SamplerConfig back = cli::samplerFromJson(json, ml::SamplerConfig::preset("paper"), "");

@@ -1,13 +1,13 @@
 #pragma once
-// Rendered images in the GL suites: screenshots for docs/ (saveShot) and baselines — an image "matches" its stored PNG when at most 2% of its
-// pixels differ by more than 48 in some channel and the mean absolute difference (over all pixels and
-// channels) is at most 4. POISE_UPDATE_BASELINES=1 writes the image as the new baseline instead.
+// Rendered images in the GL suites: screenshots for docs/ (saveShot) and baselines — an image "matches" its stored PNG
+// when at most 2% of its pixels differ by more than 48 in some channel and the mean absolute difference (over all
+// pixels and channels) is at most 4. POISE_UPDATE_BASELINES=1 writes the image as the new baseline instead.
 #include <QCoreApplication>
 #include <QDir>
 #include <QFileInfo>
-#include <QWidget>
 #include <QImage>
 #include <QString>
+#include <QWidget>
 #include <algorithm>
 #include <cstdlib>
 
@@ -45,7 +45,11 @@ inline bool matchesBaseline(const QImage& rendered, const QString& name, QString
   }
   if (baseline.size() != image.size()) {
     report = QStringLiteral("%1: %2×%3 rendered, the baseline is %4×%5")
-                 .arg(name).arg(image.width()).arg(image.height()).arg(baseline.width()).arg(baseline.height());
+                 .arg(name)
+                 .arg(image.width())
+                 .arg(image.height())
+                 .arg(baseline.width())
+                 .arg(baseline.height());
     return false;
   }
   long long differing = 0;
@@ -62,13 +66,14 @@ inline bool matchesBaseline(const QImage& rendered, const QString& name, QString
   }
   const double pixels = double(image.width()) * image.height();
   const double fraction = differing / pixels, mean = sumAbs / (3 * pixels);
-  report = QStringLiteral("%1: %2% of pixels differ by more than %3 (limit %4%), mean absolute difference %5 (limit %6)")
-               .arg(name)
-               .arg(100 * fraction, 0, 'f', 3)
-               .arg(kChannelTolerance)
-               .arg(100 * kMaxDifferingFraction)
-               .arg(mean, 0, 'f', 3)
-               .arg(kMaxMeanAbsDifference);
+  report =
+      QStringLiteral("%1: %2% of pixels differ by more than %3 (limit %4%), mean absolute difference %5 (limit %6)")
+          .arg(name)
+          .arg(100 * fraction, 0, 'f', 3)
+          .arg(kChannelTolerance)
+          .arg(100 * kMaxDifferingFraction)
+          .arg(mean, 0, 'f', 3)
+          .arg(kMaxMeanAbsDifference);
   if (fraction > kMaxDifferingFraction || mean > kMaxMeanAbsDifference) {
     const QString actual = QDir::temp().filePath(name + "-actual.png");
     image.save(actual, "PNG");

@@ -13,8 +13,8 @@
 #include <QtTest>
 
 #include "denoising_panel.h"
-#include "poise/ml/sampler_config.h"
 #include "poise/ml/diffusion_model.h"
+#include "poise/ml/sampler_config.h"
 #include "poise/scene_io.h"
 #include "poise/settle.h"
 #include "scene_document.h"
@@ -79,7 +79,8 @@ class TestDenoisingPanel : public QObject {
     auto& [document, undo, panel, ready] = fixture;
     const Pose before = document.scene().object->X_WB;
     const QString info = panel.findChild<QLabel*>(QStringLiteral("denoiseModel"))->text();
-    QVERIFY2(info.startsWith(QStringLiteral("all.pt: unet denoiser, knn context with robustness input (cap 50 N), 1600 epochs, ")),
+    QVERIFY2(info.startsWith(
+                 QStringLiteral("all.pt: unet denoiser, knn context with robustness input (cap 50 N), 1600 epochs, ")),
              qPrintable(info));
     auto* sampleButton = panel.findChild<QPushButton*>(QStringLiteral("denoiseSample"));
     QVERIFY(sampleButton->isEnabled());
@@ -116,9 +117,11 @@ class TestDenoisingPanel : public QObject {
     // the 10th, 8th, 6th…
     panel.setStep(5);
     QVERIFY(samePose(document.scene().object->X_WB, panel.poseAt(0, 5)));
-    QVERIFY2(panel.stepText().startsWith(QStringLiteral("Step 5 of 10: t = 60 → 50, not guided.")), qPrintable(panel.stepText()));
+    QVERIFY2(panel.stepText().startsWith(QStringLiteral("Step 5 of 10: t = 60 → 50, not guided.")),
+             qPrintable(panel.stepText()));
     panel.setStep(6);
-    QVERIFY2(panel.stepText().startsWith(QStringLiteral("Step 6 of 10: t = 50 → 40, guided, J = ")), qPrintable(panel.stepText()));
+    QVERIFY2(panel.stepText().startsWith(QStringLiteral("Step 6 of 10: t = 50 → 40, guided, J = ")),
+             qPrintable(panel.stepText()));
     panel.setCandidate(2);
     QVERIFY(samePose(document.scene().object->X_WB, panel.poseAt(2, 6)));
     QVERIFY(panel.stepText().contains(QStringLiteral("Candidate 3 of 3, final pose: ")));
@@ -149,8 +152,9 @@ class TestDenoisingPanel : public QObject {
     QVERIFY(warning->isHidden());  // all.pt does not say which object it placed
     QVERIFY(panel.loadModel(QString::fromStdString(test::sourcePath("models/plate-table-out.pt"))));
     QVERIFY(!warning->isHidden());
-    QCOMPARE(warning->text(), QString("Warning: this model was trained to place \"plate\", not \"cube\"; its placements of "
-                                      "another object are not meaningful."));
+    QCOMPARE(warning->text(),
+             QString("Warning: this model was trained to place \"plate\", not \"cube\"; its placements of "
+                     "another object are not meaningful."));
     const auto plate = loadObject(test::sourcePath("scenes/objects/plate.json"));
     QVERIFY(plate.ok());
     document.setScene(app::withObject(document.scene(), plate.value->body));
@@ -239,16 +243,18 @@ class TestDenoisingPanel : public QObject {
       panel.setCandidate(c);
       panel.setStep(51);
       QVERIFY(samePose(document.scene().object->X_WB, r.X_WO));
-      const QString levelled = r.levelledDegrees > 0 ? QStringLiteral(" and levelled by %1°").arg(r.levelledDegrees, 0, 'f', 1)
-                                                     : QString();
-      const QString expectedText = r.settled ? QStringLiteral("Settled: moved %1 cm %2%3 to rest on top.")
-                                                   .arg(std::abs(r.shift) * 100, 0, 'f', 1)
-                                                   .arg(r.shift >= 0 ? QStringLiteral("up") : QStringLiteral("down"), levelled)
-                                             : QStringLiteral("Not settled: resting contact is more than 10 cm away; the sampled pose is kept.");
+      const QString levelled =
+          r.levelledDegrees > 0 ? QStringLiteral(" and levelled by %1°").arg(r.levelledDegrees, 0, 'f', 1) : QString();
+      const QString expectedText =
+          r.settled ? QStringLiteral("Settled: moved %1 cm %2%3 to rest on top.")
+                          .arg(std::abs(r.shift) * 100, 0, 'f', 1)
+                          .arg(r.shift >= 0 ? QStringLiteral("up") : QStringLiteral("down"), levelled)
+                    : QStringLiteral("Not settled: resting contact is more than 10 cm away; the sampled pose is kept.");
       QVERIFY2(panel.stepText().startsWith(expectedText), qPrintable(panel.stepText()));
       // the validity shown is the settled pose's
       const bool valid = clouds.evaluator().evaluate(r.X_WO, ValidityOptions{{}, "lp", false}).valid;
-      QVERIFY(panel.stepText().contains(valid ? QStringLiteral("final pose: valid") : QStringLiteral("final pose: invalid")));
+      QVERIFY(panel.stepText().contains(valid ? QStringLiteral("final pose: valid")
+                                              : QStringLiteral("final pose: invalid")));
       settledCount += r.settled ? 1 : 0;
     }
     QVERIFY(settledCount > 0);  // all.pt's candidates end within centimetres of the top

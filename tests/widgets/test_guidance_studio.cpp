@@ -5,7 +5,6 @@
 // a γ sweep with one run per value (the same candidates as the core sampler), a point loaded into the panel;
 // export as `sample --out` JSON; Cancel; Play.
 #include <QApplication>
-#include <algorithm>
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
@@ -22,6 +21,7 @@
 #include <QTemporaryDir>
 #include <QUndoStack>
 #include <QtTest>
+#include <algorithm>
 
 #include "denoising_panel.h"
 #include "guidance_studio.h"
@@ -66,7 +66,8 @@ struct Studio {
 };
 
 std::vector<Pose> coreCandidates(const app::SceneDocument& document, int count, double gamma) {
-  const PlacementProblem clouds(document.scene(), ObjectSpec{*document.scene().object, document.scene().baseDirectory}, {});
+  const PlacementProblem clouds(document.scene(), ObjectSpec{*document.scene().object, document.scene().baseDirectory},
+                                {});
   ml::SampleOptions o(ml::SamplerConfig::preset("paper"));
   o.count = count;
   o.steps = 10;
@@ -101,7 +102,8 @@ class TestGuidanceStudio : public QObject {
       return std::max((run.poseAt(c, step).position - run.poseAt(c, step - 1).position).norm(),
                       trace.guidanceMoves[step - 1][static_cast<std::size_t>(c)]);
     };
-    for (int c = 1; c < 4; ++c) if (longestAt(c) < longestAt(sel)) sel = c;
+    for (int c = 1; c < 4; ++c)
+      if (longestAt(c) < longestAt(sel)) sel = c;
     QVERIFY(trace.guided[step - 1]);
     f.panel.setCandidate(sel);
     f.panel.setStep(step);
@@ -132,13 +134,16 @@ class TestGuidanceStudio : public QObject {
     // the rotation columns change as −γ ∂J/∂(columns) (the position's gradient is taken in the sampler's
     // normalised units, the rotation's as is)
     const ml::Vector9d& change = trace.guidanceSteps[su][cu];
-    QVERIFY((change.tail<6>() + run.gamma() * trace.gradients[su][cu].tail<6>()).norm() <= 1e-9 * std::max(1.0, change.tail<6>().norm()));
+    QVERIFY((change.tail<6>() + run.gamma() * trace.gradients[su][cu].tail<6>()).norm() <=
+            1e-9 * std::max(1.0, change.tail<6>().norm()));
     // arrows shorter than 7.5 cm are magnified by a round factor (1, 2 or 5 × 10^k) to draw the longer one 6 to
     // 15 cm long, and the text names it; longer ones are drawn to scale
     const double drawn = std::max((o.arrows[0].to_W - from).norm(), (o.arrows[1].to_W - from).norm());
     if (longestAt(sel) < 0.075) {
-      QVERIFY2(scale > 1 && drawn > 0.06 && drawn <= 0.15 + 1e-12, qPrintable(QStringLiteral("%1 %2").arg(scale).arg(drawn)));
-      QVERIFY2(f.panel.stepText().contains(QStringLiteral("(arrows × %1).").arg(scale)), qPrintable(f.panel.stepText()));
+      QVERIFY2(scale > 1 && drawn > 0.06 && drawn <= 0.15 + 1e-12,
+               qPrintable(QStringLiteral("%1 %2").arg(scale).arg(drawn)));
+      QVERIFY2(f.panel.stepText().contains(QStringLiteral("(arrows × %1).").arg(scale)),
+               qPrintable(f.panel.stepText()));
     } else {
       QCOMPARE(scale, 1.0);
       QVERIFY2(f.panel.stepText().contains(QStringLiteral("(arrows to scale).")), qPrintable(f.panel.stepText()));
@@ -152,7 +157,8 @@ class TestGuidanceStudio : public QObject {
     // it sweeps the guidance's turn, magnified to about a quarter turn when smaller
     const double swept = std::acos(std::clamp((arc.front() - from).dot(arc.back() - from) / (0.12 * 0.12), -1.0, 1.0));
     const double turn = f.panel.guidanceRotation(step, sel).angle(), sweep = turn * f.panel.arcScale();
-    QVERIFY2(std::abs(swept - std::min(sweep, 2 * M_PI - sweep)) < 1e-6, qPrintable(QString("%1 vs %2").arg(swept).arg(sweep)));
+    QVERIFY2(std::abs(swept - std::min(sweep, 2 * M_PI - sweep)) < 1e-6,
+             qPrintable(QString("%1 vs %2").arg(swept).arg(sweep)));
     if (f.panel.arcScale() > 1) QVERIFY(sweep > 1.5708 / 2.6 && sweep <= 1.5708 + 1e-9);
     QVERIFY(f.panel.stepText().contains(QStringLiteral(" Guidance turns it ")));
     // the scene points that hold most of J's pair sum, marked in their robustness colour
@@ -162,7 +168,9 @@ class TestGuidanceStudio : public QObject {
       QVERIFY(dominant.fraction >= 0.9 || dominant.points.size() == 48);
       const auto shares = run.sceneShares(sel, step);
       QCOMPARE(dominant.points.front().second, *std::max_element(shares.begin(), shares.end()));
-      QVERIFY((o.markers.front().p_W - run.proposal.scene.points[static_cast<std::size_t>(dominant.points.front().first)]).norm() < 1e-12);
+      QVERIFY(
+          (o.markers.front().p_W - run.proposal.scene.points[static_cast<std::size_t>(dominant.points.front().first)])
+              .norm() < 1e-12);
       QVERIFY2(f.panel.stepText().contains(QStringLiteral(" (marked) hold")), qPrintable(f.panel.stepText()));
     }
     // the last step, unguided (only the blue arrow), moves centimetres: magnified when below 7.5 cm
@@ -180,7 +188,8 @@ class TestGuidanceStudio : public QObject {
     QVERIFY(!resting.points.empty());
     QVERIFY(resting.fraction >= 0.9 || resting.points.size() == 48);
     QCOMPARE(f.panel.overlay().markers.size(), resting.points.size());
-    for (const auto& [i, share] : resting.points) QVERIFY(run.proposal.scene.points[static_cast<std::size_t>(i)].z() > 2.29);
+    for (const auto& [i, share] : resting.points)
+      QVERIFY(run.proposal.scene.points[static_cast<std::size_t>(i)].z() > 2.29);
     // x_T: no arrows
     f.panel.setStep(0);
     QVERIFY(f.panel.overlay().arrows.empty());
@@ -209,8 +218,10 @@ class TestGuidanceStudio : public QObject {
       QVERIFY(samePose(a.poseAt(c, 10), guided[static_cast<std::size_t>(c)]));
       QVERIFY(samePose(b.poseAt(c, 10), free[static_cast<std::size_t>(c)]));
     }
-    QVERIFY2(f.panel.summaryText().startsWith(QStringLiteral("A (γ = 0.1 every 2): ")), qPrintable(f.panel.summaryText()));
-    QVERIFY2(f.panel.summaryText().contains(QStringLiteral("\nB (γ = 0 (no guidance)): ")), qPrintable(f.panel.summaryText()));
+    QVERIFY2(f.panel.summaryText().startsWith(QStringLiteral("A (γ = 0.1 every 2): ")),
+             qPrintable(f.panel.summaryText()));
+    QVERIFY2(f.panel.summaryText().contains(QStringLiteral("\nB (γ = 0 (no guidance)): ")),
+             qPrintable(f.panel.summaryText()));
     // overlaid: A's two others orange, all three of B blue (the selected one more opaque)
     const ViewOverlay o = f.panel.overlay();
     QCOMPARE(o.ghosts.size(), std::size_t(5));
@@ -225,7 +236,8 @@ class TestGuidanceStudio : public QObject {
     QCOMPARE(table->rowCount(), 3);
     table->sortItems(0);
     for (int c = 0; c < 3; ++c) {
-      QCOMPARE(table->item(c, 1)->text(), verdictName(verdictOf(b.proposal.candidates[static_cast<std::size_t>(c)].report)));
+      QCOMPARE(table->item(c, 1)->text(),
+               verdictName(verdictOf(b.proposal.candidates[static_cast<std::size_t>(c)].report)));
     }
   }
 
@@ -242,7 +254,8 @@ class TestGuidanceStudio : public QObject {
       QCOMPARE(table->item(c, 0)->text(), QString::number(c + 1));
       QCOMPARE(table->item(c, 2)->text(), QString::number(r.maxPenetration * 1000, 'g', 3));
       QCOMPARE(table->item(c, 3)->text(), QString::number(run.clearanceAt(c, 10).gap * 1000, 'g', 3));
-      QCOMPARE(table->item(c, 4)->text(), r.robustnessComputed ? QString::number(r.minRobustness, 'g', 3) : QStringLiteral("–"));
+      QCOMPARE(table->item(c, 4)->text(),
+               r.robustnessComputed ? QString::number(r.minRobustness, 'g', 3) : QStringLiteral("–"));
     }
     // sorted by gap, descending: the first row has the largest gap
     table->sortItems(3, Qt::DescendingOrder);
@@ -255,7 +268,8 @@ class TestGuidanceStudio : public QObject {
     QVERIFY(QTest::qWaitForWindowExposed(&f.studio));
     f.panel.setCandidate(first == 0 ? 1 : 0);
     const QRect cell = table->visualItemRect(table->item(0, 2));
-    QTest::mouseClick(table->viewport(), Qt::LeftButton, {}, cell.center());  // a view takes a double-click on the row it pressed
+    QTest::mouseClick(table->viewport(), Qt::LeftButton, {},
+                      cell.center());  // a view takes a double-click on the row it pressed
     QTest::mouseDClick(table->viewport(), Qt::LeftButton, {}, cell.center());
     QCOMPARE(f.panel.currentCandidate(), first);
     QVERIFY(samePose(f.document.scene().object->X_WB, run.poseAt(first, f.panel.currentStep())));
@@ -274,7 +288,8 @@ class TestGuidanceStudio : public QObject {
     QCOMPARE(series[0].points.size(), std::size_t(11));  // x_T and 10 steps
     for (int s = 0; s <= 10; ++s) {
       QCOMPARE(series[0].points[static_cast<std::size_t>(s)].second, std::max(run.clearanceAt(1, s).gap * 1000, 0.01));
-      QCOMPARE(series[1].points[static_cast<std::size_t>(s)].second, std::max(run.clearanceAt(1, s).penetration * 1000, 0.01));
+      QCOMPARE(series[1].points[static_cast<std::size_t>(s)].second,
+               std::max(run.clearanceAt(1, s).penetration * 1000, 0.01));
     }
     // x_T is pure noise: far from where it ends (tens of centimetres at least from contact or deep inside)
     f.studio.setStepChart(GuidanceStudio::StepChart::StepSizes);
@@ -282,7 +297,8 @@ class TestGuidanceStudio : public QObject {
     QCOMPARE(series.size(), std::size_t(3));
     QCOMPARE(series[0].points.size(), std::size_t(10));
     QCOMPARE(series[1].points.size(), std::size_t(5));  // the guided steps
-    for (std::size_t s = 0; s < 10; ++s) QCOMPARE(series[0].points[s].second, std::max(trace.denoiseMoves[s][1] * 1000, 0.01));
+    for (std::size_t s = 0; s < 10; ++s)
+      QCOMPARE(series[0].points[s].second, std::max(trace.denoiseMoves[s][1] * 1000, 0.01));
     QCOMPARE(series[1].points[0].first, 1.0);
     QCOMPARE(series[1].points[0].second, std::max(trace.guidanceMoves[0][1] * 1000, 0.01));
     f.studio.setStepChart(GuidanceStudio::StepChart::Objective);
@@ -311,9 +327,13 @@ class TestGuidanceStudio : public QObject {
       const DenoisingRun& run = *f.studio.sweepRuns()[static_cast<std::size_t>(k)];
       QCOMPARE(run.gamma(), expected[k]);
       const auto core = coreCandidates(f.document, 3, expected[k]);
-      for (int c = 0; c < 3; ++c) QVERIFY(samePose(run.proposal.candidates[static_cast<std::size_t>(c)].sampled, core[static_cast<std::size_t>(c)]));
+      for (int c = 0; c < 3; ++c)
+        QVERIFY(
+            samePose(run.proposal.candidates[static_cast<std::size_t>(c)].sampled, core[static_cast<std::size_t>(c)]));
     }
-    QVERIFY2(f.studio.findChild<QLabel*>(QStringLiteral("studioSweepInfo"))->text().startsWith(QStringLiteral("3 runs of 3 candidates, seed 3")),
+    QVERIFY2(f.studio.findChild<QLabel*>(QStringLiteral("studioSweepInfo"))
+                 ->text()
+                 .startsWith(QStringLiteral("3 runs of 3 candidates, seed 3")),
              qPrintable(f.studio.findChild<QLabel*>(QStringLiteral("studioSweepInfo"))->text()));
     for (const auto& run : f.studio.sweepRuns()) QCOMPARE(run->options.sampling.guidanceEvery, 2);
     // a point loads its run into the panel, without a run B
@@ -347,14 +367,17 @@ class TestGuidanceStudio : public QObject {
     }
     f.studio.loadSweepPoint(3);
     QCOMPARE(f.panel.run(0)->options.sampling.guidanceEvery, 3);
-    QVERIFY2(f.panel.summaryText().startsWith(QStringLiteral("%1 of 2 candidates valid").arg(f.studio.sweepRuns()[3]->proposal.validCount)), qPrintable(f.panel.summaryText()));
+    QVERIFY2(f.panel.summaryText().startsWith(
+                 QStringLiteral("%1 of 2 candidates valid").arg(f.studio.sweepRuns()[3]->proposal.validCount)),
+             qPrintable(f.panel.summaryText()));
     // too many or malformed: said, nothing started
     f.studio.findChild<QLineEdit*>(QStringLiteral("studioEvery"))->setText(QStringLiteral("1, 0"));
     f.studio.runSweep();
     QVERIFY(!f.studio.isSweeping());
     QCOMPARE(f.studio.findChild<QLabel*>(QStringLiteral("studioSweepInfo"))->text(),
              QStringLiteral("n values: expected comma-separated whole numbers from 1 to 100, got \"0\""));
-    f.studio.findChild<QLineEdit*>(QStringLiteral("studioGammas"))->setText(QStringLiteral("0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1"));
+    f.studio.findChild<QLineEdit*>(QStringLiteral("studioGammas"))
+        ->setText(QStringLiteral("0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1"));
     f.studio.findChild<QLineEdit*>(QStringLiteral("studioEvery"))->setText(QStringLiteral("1, 2, 3, 4"));
     f.studio.runSweep();
     QVERIFY(!f.studio.isSweeping());

@@ -2,7 +2,6 @@
 // colours present), the surface cloud and the tree selection show up, the mouse moves the camera, a
 // malformed file shows its diagnostics and keeps the scene, and the batch screenshot mode writes a PNG.
 // GL: needs an X server (xvfb-run); skipped on the offscreen platform, which cannot host QOpenGLWidget.
-#include "gl_test_main.h"
 #include <QAction>
 #include <QApplication>
 #include <QMessageBox>
@@ -15,6 +14,7 @@
 #include <QTreeView>
 #include <QtTest>
 #include <cmath>
+#include "gl_test_main.h"
 
 #include "file_actions.h"
 #include "main_window.h"

@@ -3,10 +3,10 @@
 #include <QAction>
 #include <QApplication>
 #include <QFileDialog>
-#include <QTimer>
 #include <QMenu>
 #include <QSignalSpy>
 #include <QStandardPaths>
+#include <QTimer>
 #include <QtTest>
 
 #include "file_actions.h"

@@ -7,13 +7,13 @@
 // To regenerate the baselines after an intended change of the rendering, run the test with
 //   POISE_UPDATE_BASELINES=1 xvfb-run -a -s "-screen 0 1280x800x24" ctest --test-dir <build> -R test_render_baselines
 // which writes the PNGs into the source tree instead of comparing; look at them before committing.
-#include "gl_test_main.h"
 #include <QDir>
 #include <QImage>
 #include <QTemporaryDir>
 #include <QTextStream>
 #include <QtTest>
 #include <cstdlib>
+#include "gl_test_main.h"
 
 #include "baseline_images.h"
 #include "screenshot.h"

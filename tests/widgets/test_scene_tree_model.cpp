@@ -14,7 +14,9 @@ using poise::gui::SceneTreeModel;
 
 namespace {
 
-QString scenePath(const char* name) { return QString::fromStdString(poise::test::sourcePath(std::string("scenes/") + name)); }
+QString scenePath(const char* name) {
+  return QString::fromStdString(poise::test::sourcePath(std::string("scenes/") + name));
+}
 
 QString text(const SceneTreeModel& model, int row, int column) {
   return model.data(model.index(row, column), Qt::DisplayRole).toString();

@@ -25,9 +25,9 @@
 #include "denoising_panel.h"
 #include "file_actions.h"
 #include "guidance_studio.h"
-#include "poise/ml/sampler_config.h"
 #include "main_window.h"
 #include "placement_panel.h"
+#include "poise/ml/sampler_config.h"
 #include "poise/scene_io.h"
 #include "scene_document.h"
 #include "scene_edits.h"
@@ -87,7 +87,8 @@ class TestStudioGl : public QObject {
     QVERIFY(b.ready);
     b.view.show();
     QVERIFY(QTest::qWaitForWindowExposed(&b.view));
-    if (b.view.grabImage().size() != QSize(kWidth, kHeight)) QSKIP("the display scales the view (device pixel ratio != 1)");
+    if (b.view.grabImage().size() != QSize(kWidth, kHeight))
+      QSKIP("the display scales the view (device pixel ratio != 1)");
     QVERIFY(b.sample(0.1));
     b.panel.setCandidate(1);
     b.panel.setStep(50);
@@ -157,7 +158,8 @@ class TestStudioGl : public QObject {
     panel->setStep(50);
     auto* denoising = window.findChild<QDockWidget*>(QStringLiteral("denoisingDock"));
     denoising->raise();
-    window.resizeDocks({window.findChild<QDockWidget*>(QStringLiteral("heatmapDock")), denoising}, {60, 740}, Qt::Vertical);
+    window.resizeDocks({window.findChild<QDockWidget*>(QStringLiteral("heatmapDock")), denoising}, {60, 740},
+                       Qt::Vertical);
     saveShot(window, "studio-ab.png");
     auto* studioDock = window.findChild<QDockWidget*>(QStringLiteral("studioDock"));
     studioDock->raise();

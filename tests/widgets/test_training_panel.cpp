@@ -5,19 +5,19 @@
 // scene naming it, and Cancel keeps the finished units.
 #include <QApplication>
 #include <QComboBox>
+#include <QDir>
 #include <QDoubleSpinBox>
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QSpinBox>
 #include <QTemporaryDir>
-#include <QDir>
 #include <QtTest>
 
-#include "tiny_dataset.h"
 #include "poise/dataset.h"
 #include "poise/ml/diffusion_model.h"
-#include "training_panel.h"
 #include "test_support.h"
+#include "tiny_dataset.h"
+#include "training_panel.h"
 
 using namespace poise;
 using namespace poise::gui;
@@ -67,7 +67,8 @@ class TestTrainingPanel : public QObject {
     QCOMPARE(trained.count(), 1);
     QCOMPARE(trained.at(0).at(0).toString(), panel.output());
     QCOMPARE(int(panel.lossPlot()->losses().size()), 3);
-    QVERIFY2(panel.statusText().startsWith(QStringLiteral("Trained 3 epochs, final loss ")), qPrintable(panel.statusText()));
+    QVERIFY2(panel.statusText().startsWith(QStringLiteral("Trained 3 epochs, final loss ")),
+             qPrintable(panel.statusText()));
     const auto model = ml::DiffusionModel::load(panel.output().toStdString());
     QCOMPARE(model.metadata().epochs, 3);
     QCOMPARE(QString::fromStdString(model.metadata().excludedScene), QStringLiteral("balance"));
@@ -87,7 +88,8 @@ class TestTrainingPanel : public QObject {
     QVERIFY2(panel.statusText().startsWith(QStringLiteral("Stopped after epoch ")), qPrintable(panel.statusText()));
     QVERIFY(QFile::exists(dir_.filePath(QStringLiteral("long.pt.ckpt"))));
     QVERIFY(!QFile::exists(dir_.filePath(QStringLiteral("long.pt"))));
-    const auto resumed = ml::DiffusionModel::fromCheckpoint(dir_.filePath(QStringLiteral("long.pt.ckpt")).toStdString());
+    const auto resumed =
+        ml::DiffusionModel::fromCheckpoint(dir_.filePath(QStringLiteral("long.pt.ckpt")).toStdString());
     QVERIFY(resumed.parameterCount() > 0);
   }
 
@@ -108,7 +110,8 @@ class TestTrainingPanel : public QObject {
     panel.findChild<QSpinBox*>(QStringLiteral("trainingSeed"))->setValue(1);
     resume->click();
     QVERIFY(panel.waitIdle(120000));
-    QVERIFY2(panel.statusText().startsWith(QStringLiteral("Training failed: ") + dir_.filePath(QStringLiteral("resumed.pt.ckpt"))) &&
+    QVERIFY2(panel.statusText().startsWith(QStringLiteral("Training failed: ") +
+                                           dir_.filePath(QStringLiteral("resumed.pt.ckpt"))) &&
                  panel.statusText().contains(QStringLiteral("was trained with seed = 0, this run asks for 1")),
              qPrintable(panel.statusText()));
     panel.findChild<QSpinBox*>(QStringLiteral("trainingSeed"))->setValue(0);
@@ -117,7 +120,8 @@ class TestTrainingPanel : public QObject {
     QVERIFY(panel.isBusy());
     QVERIFY(panel.waitIdle(600000));
     QCOMPARE(trained.count(), 1);
-    QVERIFY2(panel.statusText().startsWith(QStringLiteral("Trained 400 epochs, final loss ")), qPrintable(panel.statusText()));
+    QVERIFY2(panel.statusText().startsWith(QStringLiteral("Trained 400 epochs, final loss ")),
+             qPrintable(panel.statusText()));
     QCOMPARE(int(panel.lossPlot()->losses().size()), 400);  // the epochs before the resume too
     QCOMPARE(ml::DiffusionModel::load(panel.output().toStdString()).metadata().epochs, 400);
   }
@@ -132,7 +136,8 @@ class TestTrainingPanel : public QObject {
     QVERIFY(generate->isEnabled());
     generate->click();
     QVERIFY(!panel.isBusy());
-    QVERIFY2(panel.statusText().startsWith(QStringLiteral("Cannot make the dataset: ")) && panel.statusText().contains(QStringLiteral("nosuchscene")),
+    QVERIFY2(panel.statusText().startsWith(QStringLiteral("Cannot make the dataset: ")) &&
+                 panel.statusText().contains(QStringLiteral("nosuchscene")),
              qPrintable(panel.statusText()));
     QVERIFY(!QDir(folder).exists());
     // 3 placements on the Table: written, then used
@@ -140,7 +145,8 @@ class TestTrainingPanel : public QObject {
     generate->click();
     QVERIFY(panel.isBusy());
     QVERIFY(panel.waitIdle(300000));
-    QVERIFY2(panel.statusText().startsWith(QStringLiteral("Dataset written (1 units, 0 already there, ")), qPrintable(panel.statusText()));
+    QVERIFY2(panel.statusText().startsWith(QStringLiteral("Dataset written (1 units, 0 already there, ")),
+             qPrintable(panel.statusText()));
     const Dataset data = readDataset(folder.toStdString());
     QCOMPARE(data.scenes.size(), std::size_t(1));
     QCOMPARE(data.scenes[0].placements.size(), std::size_t(3));
@@ -149,14 +155,17 @@ class TestTrainingPanel : public QObject {
     // the same again: every unit is there already
     generate->click();
     QVERIFY(panel.waitIdle(300000));
-    QVERIFY2(panel.statusText().startsWith(QStringLiteral("Dataset written (0 units, 1 already there, ")), qPrintable(panel.statusText()));
+    QVERIFY2(panel.statusText().startsWith(QStringLiteral("Dataset written (0 units, 1 already there, ")),
+             qPrintable(panel.statusText()));
     // a big one cancelled at once keeps what it finished and says how to resume
-    panel.setNewDataset(QStringLiteral("table, shelf"), QStringLiteral("cube"), 5000, 0, dir_.filePath(QStringLiteral("big")));
+    panel.setNewDataset(QStringLiteral("table, shelf"), QStringLiteral("cube"), 5000, 0,
+                        dir_.filePath(QStringLiteral("big")));
     generate->click();
     QVERIFY(panel.isBusy());
     panel.cancel();
     QVERIFY(panel.waitIdle(300000));
-    QVERIFY2(panel.statusText().startsWith(QStringLiteral("Dataset cancelled; its finished work units stay in ")), qPrintable(panel.statusText()));
+    QVERIFY2(panel.statusText().startsWith(QStringLiteral("Dataset cancelled; its finished work units stay in ")),
+             qPrintable(panel.statusText()));
   }
 };
 

@@ -4,12 +4,12 @@
 #include <QApplication>
 #include <QComboBox>
 #include <QDoubleSpinBox>
-#include <QSpinBox>
 #include <QLabel>
 #include <QLineEdit>
 #include <QProgressBar>
 #include <QPushButton>
 #include <QRegularExpression>
+#include <QSpinBox>
 #include <QThread>
 #include <QTimer>
 #include <QUndoCommand>
@@ -21,17 +21,17 @@
 #include "body_inspector.h"
 #include "edit_actions.h"
 #include "file_actions.h"
-#include "recent_files.h"
 #include "heatmap_panel.h"
-#include "placement_panel.h"
 #include "heatmap_scale.h"
 #include "jobs/statics_jobs.h"
+#include "placement_panel.h"
 #include "poise/limits.h"
 #include "poise/scene_io.h"
+#include "recent_files.h"
 #include "scene_document.h"
-#include "scene_view.h"
 #include "scene_edit_command.h"
 #include "scene_edits.h"
+#include "scene_view.h"
 #include "test_support.h"
 
 using namespace poise;
@@ -46,6 +46,7 @@ class SlowJob : public app::Job {
  public:
   ~SlowJob() override { stopWorker(); }
   std::atomic<QThread*> thread{nullptr};
+
  protected:
   void run(Progress& progress) override {
     thread = QThread::currentThread();
@@ -69,9 +70,12 @@ class TestWorkbenchEdits : public QObject {
     const SceneSpec original = document.scene();
     QUndoStack stack;
     QObject::connect(&document, &app::SceneDocument::saved, &stack, &QUndoStack::setClean);
-    QObject::connect(&stack, &QUndoStack::cleanChanged, &document, [&](bool clean) { if (clean) document.markClean(); });
+    QObject::connect(&stack, &QUndoStack::cleanChanged, &document, [&](bool clean) {
+      if (clean) document.markClean();
+    });
 
-    QVERIFY(pushSceneEdit(&stack, &document, app::withBodyAdded(document.scene(), app::makeDefaultBox(document.scene())), "add"));
+    QVERIFY(pushSceneEdit(&stack, &document,
+                          app::withBodyAdded(document.scene(), app::makeDefaultBox(document.scene())), "add"));
     QCOMPARE(document.scene().bodies.size(), original.bodies.size() + 1);
     QCOMPARE(document.scene().bodies.back().name, std::string("box"));
     const SceneSpec added = document.scene();
@@ -137,8 +141,9 @@ class TestWorkbenchEdits : public QObject {
     QVERIFY(!inspector.inputValid());
     QVERIFY(actions.save());
     const QString text = said.takeLast().at(0).toString();
-    QVERIFY2(text.startsWith("Saved table.json without the edit the Inspector refused (top: mass: ") && text.contains("-3"),
-             qPrintable(text));
+    QVERIFY2(
+        text.startsWith("Saved table.json without the edit the Inspector refused (top: mass: ") && text.contains("-3"),
+        qPrintable(text));
     const auto saved = loadScene(path.toStdString());
     QVERIFY(saved.ok());
     QCOMPARE(*saved.value->bodies[static_cast<std::size_t>(top)].mass, 1.0);
@@ -169,8 +174,9 @@ class TestWorkbenchEdits : public QObject {
     QCOMPARE(shape.parts[1].size, Eigen::Vector3d::Constant(0.3));
     QVERIFY((shape.parts[1].X_BP.position - Eigen::Vector3d(0, 0, 0.3)).norm() < 1e-12);  // on the top's face
     // the union: 5.4 + 0.027 m³, still 1 kg, the centre of mass 0.027 · 0.3 / 5.427 m up
-    QCOMPARE(properties->text(), QString("1 kg, volume 5.427 m³, centre of mass (0, 0, %1) m in the body frame, 2 parts")
-                                     .arg(QString::number(0.027 * 0.3 / 5.427, 'g', 6)));
+    QCOMPARE(properties->text(),
+             QString("1 kg, volume 5.427 m³, centre of mass (0, 0, %1) m in the body frame, 2 parts")
+                 .arg(QString::number(0.027 * 0.3 / 5.427, 'g', 6)));
     // the new part is the chosen one: its size and position fields edit it
     auto* part = inspector.findChild<QComboBox*>("inspectorPart");
     QCOMPARE(part->count(), 2);
@@ -233,8 +239,8 @@ class TestWorkbenchEdits : public QObject {
     QTest::keyClicks(mass, "-3");
     QVERIFY(!inspector.inputValid());
     const QString message = inspector.findChild<QLabel*>("inspectorMessage")->text();
-    QVERIFY2(message.startsWith(QString::fromStdString(original.bodies[body].name) + ": mass: ") && message.contains("-3") &&
-                 !message.contains("/bodies/") && !message.contains(".json"),
+    QVERIFY2(message.startsWith(QString::fromStdString(original.bodies[body].name) + ": mass: ") &&
+                 message.contains("-3") && !message.contains("/bodies/") && !message.contains(".json"),
              qPrintable(message));
     QTest::keyClick(mass, Qt::Key_Return);
     QVERIFY(document.scene() == original);
@@ -377,10 +383,11 @@ class TestWorkbenchEdits : public QObject {
     const auto certified = std::count(verdicts.begin(), verdicts.end(), RobustnessResult::Certainty::Certified);
     const auto flagged = std::count(verdicts.begin(), verdicts.end(), RobustnessResult::Certainty::Uncertified);
     QVERIFY2(certified > 0 && flagged > 0 && certified + flagged == 64, qPrintable(summary->text()));
-    QVERIFY2(summary->text().contains(QString("; %1 certified, %2 not certified (may be above the LP)").arg(certified).arg(flagged)),
+    QVERIFY2(summary->text().contains(
+                 QString("; %1 certified, %2 not certified (may be above the LP)").arg(certified).arg(flagged)),
              qPrintable(summary->text()));
-    const int first = static_cast<int>(std::find(verdicts.begin(), verdicts.end(), RobustnessResult::Certainty::Uncertified) -
-                                       verdicts.begin());
+    const int first = static_cast<int>(
+        std::find(verdicts.begin(), verdicts.end(), RobustnessResult::Certainty::Uncertified) - verdicts.begin());
     panel.showPoint(first);
     QVERIFY2(panel.findChild<QLabel*>("heatmapPointInfo")->text().endsWith("; not certified: may be above the LP"),
              qPrintable(panel.findChild<QLabel*>("heatmapPointInfo")->text()));
@@ -391,7 +398,9 @@ class TestWorkbenchEdits : public QObject {
     check->setCurrentIndex(2);
     panel.compute();
     QVERIFY(app::processEventsUntil([&] { return !panel.isRunning(); }, 120000));
-    QCOMPARE(std::count(panel.certainties().begin(), panel.certainties().end(), RobustnessResult::Certainty::Uncertified), 0);
+    QCOMPARE(
+        std::count(panel.certainties().begin(), panel.certainties().end(), RobustnessResult::Certainty::Uncertified),
+        0);
     QVERIFY2(summary->text().contains(QString("; %1 certified, %2 solved by the LP").arg(certified).arg(flagged)),
              qPrintable(summary->text()));
     panel.showPoint(first);
@@ -560,9 +569,10 @@ class TestWorkbenchEdits : public QObject {
     setInputLimits(before);
     QVERIFY(!imported);
     QCOMPARE(stack.count(), 0);
-    QCOMPARE(messages, QStringList{"Cannot import bracket.obj: bracket.obj: /shape/file: cannot import mesh file \"" +
-                                   mesh + "\": the importer ran longer than 0 s and was stopped; the file is "
-                                          "malformed or too large (--raise-limits allows 6000 s)\n"});
+    QCOMPARE(messages,
+             QStringList{"Cannot import bracket.obj: bracket.obj: /shape/file: cannot import mesh file \"" + mesh +
+                         "\": the importer ran longer than 0 s and was stopped; the file is "
+                         "malformed or too large (--raise-limits allows 6000 s)\n"});
     QVERIFY(actions.importMeshFile(mesh));
     QCOMPARE(stack.count(), 1);
   }

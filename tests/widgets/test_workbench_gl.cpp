@@ -3,7 +3,6 @@
 // placing the cube turns invalid past |x| = 1.8, undo restores it, save and reopen keep it. With
 // POISE_SCREENSHOT_DIR set, the README screenshots are written there. Alt+drag in the view turns a body
 // about its vertical axis (snapped to 15° with Snap to Grid) in one undo step.
-#include "gl_test_main.h"
 #include <QAction>
 #include <QApplication>
 #include <QCheckBox>
@@ -14,13 +13,14 @@
 #include <QPushButton>
 #include <QSlider>
 #include <QSpinBox>
-#include <QToolButton>
 #include <QSurfaceFormat>
 #include <QTemporaryDir>
-#include <QUndoStack>
+#include <QToolButton>
 #include <QTreeView>
+#include <QUndoStack>
 #include <QWindow>
 #include <QtTest>
+#include "gl_test_main.h"
 
 #include <QDockWidget>
 
@@ -94,7 +94,8 @@ class TestWorkbenchGl : public QObject {
     QVERIFY(computeHeatmap(window, 2048));
     // the colour bar is in the view (and so in its screenshots), its top in viridis' yellow
     QVERIFY(window.sceneView()->isColorBarVisible());
-    QVERIFY2(yellowAtRight() > yellowBefore + 20, qPrintable(QString("%1 -> %2").arg(yellowBefore).arg(yellowAtRight())));
+    QVERIFY2(yellowAtRight() > yellowBefore + 20,
+             qPrintable(QString("%1 -> %2").arg(yellowBefore).arg(yellowAtRight())));
     const PointCloud* field = window.heatmapPanel()->field();
     QCOMPARE(field->size(), std::size_t(2048));
     QCOMPARE(window.heatmapPanel()->findChild<QProgressBar*>("heatmapProgress")->value(), 1000);
@@ -117,7 +118,8 @@ class TestWorkbenchGl : public QObject {
     QPoint where;
     for (std::size_t i = 0; i < field->size() && index < 0; i += 37) {
       const QPointF p = window.sceneView()->project(field->points[i]);
-      if (p.x() > 5 && p.y() > 5 && p.x() < window.sceneView()->width() - 5 && p.y() < window.sceneView()->height() - 5) {
+      if (p.x() > 5 && p.y() > 5 && p.x() < window.sceneView()->width() - 5 &&
+          p.y() < window.sceneView()->height() - 5) {
         where = p.toPoint();
         index = window.sceneView()->fieldPointAt(where);
       }
@@ -133,12 +135,14 @@ class TestWorkbenchGl : public QObject {
     // a point on the top's underside (normal −z) seen through the top: never the one named under the cursor
     int hidden = -1;
     for (std::size_t i = 0; i < field->size() && hidden < 0; ++i) {
-      if (field->normals[i].z() < -0.99 && std::abs(field->points[i].z() - 2.0) < 1e-6 && std::abs(field->points[i].x()) > 1.0) {
+      if (field->normals[i].z() < -0.99 && std::abs(field->points[i].z() - 2.0) < 1e-6 &&
+          std::abs(field->points[i].x()) > 1.0) {
         hidden = static_cast<int>(i);
       }
     }
     QVERIFY(hidden >= 0);
-    const int named = window.sceneView()->fieldPointAt(window.sceneView()->project(field->points[static_cast<std::size_t>(hidden)]).toPoint());
+    const int named = window.sceneView()->fieldPointAt(
+        window.sceneView()->project(field->points[static_cast<std::size_t>(hidden)]).toPoint());
     QVERIFY2(named != hidden, qPrintable(QString::number(named)));
     window.heatmapPanel()->showPoint(index);
     const QString info = window.heatmapPanel()->findChild<QLabel*>("heatmapPointInfo")->text();
@@ -160,12 +164,14 @@ class TestWorkbenchGl : public QObject {
     QCOMPARE(window.heatmapPanel()->pins(), std::vector<int>{index});
     QCOMPARE(window.sceneView()->pinnedLabelCount(), 1);
     const auto pinned = window.heatmapPanel()->pinnedLabels();
-    QCOMPARE(pinned.front().second, "R = " + app::formatNewtons(field->scalar("robustness")->values[static_cast<std::size_t>(index)]));
+    QCOMPARE(pinned.front().second,
+             "R = " + app::formatNewtons(field->scalar("robustness")->values[static_cast<std::size_t>(index)]));
     QVERIFY((pinned.front().first - field->points[static_cast<std::size_t>(index)]).norm() < 1e-12);
     Q_EMIT window.sceneView()->fieldPointClicked(index);
     QCOMPARE(window.sceneView()->pinnedLabelCount(), 0);
     Q_EMIT window.sceneView()->fieldPointClicked(index);
-    for (std::size_t i = 11; i < field->size(); i += 401) Q_EMIT window.sceneView()->fieldPointClicked(static_cast<int>(i));
+    for (std::size_t i = 11; i < field->size(); i += 401)
+      Q_EMIT window.sceneView()->fieldPointClicked(static_cast<int>(i));
     saveShot(window, "workbench-heatmap-pinned.png");
     window.heatmapPanel()->findChild<QPushButton*>("heatmapClearPins")->click();
     QCOMPARE(window.sceneView()->pinnedLabelCount(), 0);
@@ -237,8 +243,15 @@ class TestWorkbenchGl : public QObject {
     x->setValue(0.4);
     Eigen::Vector3d from, to;
     QVERIFY(window.sceneView()->dropLine(from, to));
-    QVERIFY2((from - Eigen::Vector3d(0.4, 0, 3.5 - half)).norm() < 1e-4 && (to - Eigen::Vector3d(0.4, 0, 2.3)).norm() < 1e-9,
-             qPrintable(QString("(%1 %2 %3) -> (%4 %5 %6)").arg(from.x()).arg(from.y()).arg(from.z()).arg(to.x()).arg(to.y()).arg(to.z())));
+    QVERIFY2(
+        (from - Eigen::Vector3d(0.4, 0, 3.5 - half)).norm() < 1e-4 && (to - Eigen::Vector3d(0.4, 0, 2.3)).norm() < 1e-9,
+        qPrintable(QString("(%1 %2 %3) -> (%4 %5 %6)")
+                       .arg(from.x())
+                       .arg(from.y())
+                       .arg(from.z())
+                       .arg(to.x())
+                       .arg(to.y())
+                       .arg(to.z())));
     // its height beside it: 3.5 − half − 2.3 above the top
     QCOMPARE(window.sceneView()->dropHeightText(), QString::asprintf("%.1f cm above top", (3.5 - half - 2.3) * 100));
     saveShot(window, "workbench-drop-line.png");
@@ -267,7 +280,8 @@ class TestWorkbenchGl : public QObject {
     QVERIFY(after != before);  // the bodies are drawn where the run left them
     // room for the verdicts and the time slider in the screenshot
     window.resizeDocks({window.findChild<QDockWidget*>(QStringLiteral("heatmapDock")),
-                        window.findChild<QDockWidget*>(QStringLiteral("placementDock"))}, {120, 680}, Qt::Vertical);
+                        window.findChild<QDockWidget*>(QStringLiteral("placementDock"))},
+                       {120, 680}, Qt::Vertical);
     saveShot(window, "workbench-simulation.png");
     slider->setValue(0);
     QCOMPARE(panel->findChild<QLabel*>(QStringLiteral("placementTimeLabel"))->text(), QString("t = 0.00 s"));
@@ -332,8 +346,7 @@ class TestWorkbenchGl : public QObject {
     QVERIFY(!window.undoStack()->canUndo());
     const QString help = window.keyboardAndMouseHelp();
     for (const char* line : {"  Alt + drag: turn a body about the vertical", "  Ctrl+O: Open\n", "  Ctrl+Z: Undo\n",
-                             "  F5: Compute Robustness\n", "  Ctrl+N: New\n",
-                             "  Ctrl+Shift+Z: Redo\n"}) {
+                             "  F5: Compute Robustness\n", "  Ctrl+N: New\n", "  Ctrl+Shift+Z: Redo\n"}) {
       QVERIFY2(help.contains(QString::fromUtf8(line)), qPrintable(help));
     }
     QVERIFY(window.findChild<QAction*>(QStringLiteral("actionKeyboardMouse")));
@@ -466,7 +479,8 @@ class TestWorkbenchGl : public QObject {
     QCOMPARE(int(panel->lossPlot()->losses().size()), 40);
     QVERIFY(window.denoisingPanel()->hasModel());  // modelTrained → the stepper loaded it
     window.resizeDocks({window.findChild<QDockWidget*>(QStringLiteral("heatmapDock")),
-                        window.findChild<QDockWidget*>(QStringLiteral("trainingDock"))}, {120, 680}, Qt::Vertical);
+                        window.findChild<QDockWidget*>(QStringLiteral("trainingDock"))},
+                       {120, 680}, Qt::Vertical);
     saveShot(window, "workbench-training.png");
 #else
     QSKIP("the diffusion model's panels: this build has none (-DPOISE_BUILD_ML=OFF)");
@@ -489,7 +503,8 @@ class TestWorkbenchGl : public QObject {
     QCOMPARE(window.undoStack()->count(), 3);
     QAction* undo = window.findChild<QAction*>("actionUndo");
     QCOMPARE(undo->shortcut(), QKeySequence(QKeySequence::Undo));
-    QVERIFY(window.findChild<QAction*>("actionRedo")->shortcuts().contains(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z)));
+    QVERIFY(
+        window.findChild<QAction*>("actionRedo")->shortcuts().contains(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z)));
     for (int i = 0; i < 3; ++i) undo->trigger();
     QVERIFY(window.document()->scene() == original);
     QVERIFY(!window.isWindowModified());
@@ -538,7 +553,10 @@ class TestWorkbenchGl : public QObject {
     view->setHighlightedBody(top);
     window.findChild<QAction*>("actionFitSelection")->trigger();
     QVERIFY2(near(view->cameraFocus(), window.document()->scene().bodies[static_cast<std::size_t>(top)].X_WB.position),
-             qPrintable(QString("%1 %2 %3").arg(view->cameraFocus().x()).arg(view->cameraFocus().y()).arg(view->cameraFocus().z())));
+             qPrintable(QString("%1 %2 %3")
+                            .arg(view->cameraFocus().x())
+                            .arg(view->cameraFocus().y())
+                            .arg(view->cameraFocus().z())));
   }
 
   // Ctrl+drag of a scene body: its own drop line and height while it moves, the object's again on release
@@ -553,8 +571,10 @@ class TestWorkbenchGl : public QObject {
     for (std::size_t i = 0; i < scene.bodies.size(); ++i)
       if (scene.bodies[i].name == "top") top = static_cast<int>(i);
     QWidget* gl = window.sceneView()->renderWidget();
-    const QPoint grab = window.sceneView()->project(scene.bodies[static_cast<std::size_t>(top)].X_WB.position +
-                                                    Eigen::Vector3d(0, 0, 0.15)).toPoint();
+    const QPoint grab =
+        window.sceneView()
+            ->project(scene.bodies[static_cast<std::size_t>(top)].X_WB.position + Eigen::Vector3d(0, 0, 0.15))
+            .toPoint();
     QCOMPARE(window.sceneView()->bodyAt(grab), top);
     QCOMPARE(window.sceneView()->dropHeightText(), QString());  // it rests on the legs
     // Ctrl+drag lifts it: while the button is down its height above the legs is shown
@@ -582,7 +602,8 @@ class TestWorkbenchGl : public QObject {
       if (window.document()->scene().bodies[i].name == "top") top = static_cast<int>(i);
     // select the top by clicking it (the selection survives edits)
     const QPoint onTop = view->project(window.document()->scene().bodies[static_cast<std::size_t>(top)].X_WB.position +
-                                       Eigen::Vector3d(0.8, 0, 0.15)).toPoint();
+                                       Eigen::Vector3d(0.8, 0, 0.15))
+                             .toPoint();
     QCOMPARE(view->bodyAt(onTop), top);
     QTest::mouseClick(view->renderWidget(), Qt::LeftButton, Qt::NoModifier, onTop);
     QCOMPARE(window.sceneTree()->currentIndex().row(), top);
@@ -599,18 +620,28 @@ class TestWorkbenchGl : public QObject {
     for (int step = 1; step <= 4; ++step) QTest::mouseMove(gl, grab + QPoint(10 * step, 0));
     QTest::mouseRelease(gl, Qt::LeftButton, Qt::NoModifier, grab + QPoint(40, 0));
     const Pose moved = window.document()->scene().bodies[static_cast<std::size_t>(top)].X_WB;
-    QVERIFY2((moved.position - start.position).norm() > 0.05, qPrintable(QString::number((moved.position - start.position).norm())));
+    QVERIFY2((moved.position - start.position).norm() > 0.05,
+             qPrintable(QString::number((moved.position - start.position).norm())));
     QVERIFY(moved.orientation.angularDistance(start.orientation) < 1e-6);
     QCOMPARE(window.undoStack()->count(), 1);
-    QVERIFY2((view->gizmoCenter() - moved.position).norm() < 1e-9, qPrintable(QString("%1 %2 %3 vs %4 %5 %6").arg(view->gizmoCenter().x()).arg(view->gizmoCenter().y()).arg(view->gizmoCenter().z()).arg(moved.position.x()).arg(moved.position.y()).arg(moved.position.z())));  // the gizmo follows the edit
+    QVERIFY2((view->gizmoCenter() - moved.position).norm() < 1e-9,
+             qPrintable(QString("%1 %2 %3 vs %4 %5 %6")
+                            .arg(view->gizmoCenter().x())
+                            .arg(view->gizmoCenter().y())
+                            .arg(view->gizmoCenter().z())
+                            .arg(moved.position.x())
+                            .arg(moved.position.y())
+                            .arg(moved.position.z())));  // the gizmo follows the edit
     // a pose set through the gizmo, turned 10° about x: the document has it, one more undo step
     Pose turned = start;
     turned.position += Eigen::Vector3d(0.1, -0.2, 0.3);
-    turned.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(10 * M_PI / 180, Eigen::Vector3d::UnitX())) * start.orientation;
+    turned.orientation =
+        Eigen::Quaterniond(Eigen::AngleAxisd(10 * M_PI / 180, Eigen::Vector3d::UnitX())) * start.orientation;
     view->moveGizmo(turned);
     const Pose got = window.document()->scene().bodies[static_cast<std::size_t>(top)].X_WB;
-    QVERIFY2((got.position - turned.position).norm() < 1e-9 && got.orientation.angularDistance(turned.orientation) < 1e-9,
-             qPrintable(QString("%1 %2 %3").arg(got.position.x()).arg(got.position.y()).arg(got.position.z())));
+    QVERIFY2(
+        (got.position - turned.position).norm() < 1e-9 && got.orientation.angularDistance(turned.orientation) < 1e-9,
+        qPrintable(QString("%1 %2 %3").arg(got.position.x()).arg(got.position.y()).arg(got.position.z())));
     QCOMPARE(window.undoStack()->count(), 2);
     window.undoStack()->undo();
     window.undoStack()->undo();
@@ -668,7 +699,8 @@ class TestWorkbenchGl : public QObject {
     QTest::mouseMove(gl, grab - QPoint(37, 0));
     QTest::mouseRelease(gl, Qt::LeftButton, Qt::AltModifier, grab - QPoint(37, 0));
     QCOMPARE(window.undoStack()->count(), 1);
-    const double yaw2 = rpyDegreesFromQuaternion(window.document()->scene().bodies[static_cast<std::size_t>(top)].X_WB.orientation).z();
+    const double yaw2 =
+        rpyDegreesFromQuaternion(window.document()->scene().bodies[static_cast<std::size_t>(top)].X_WB.orientation).z();
     QVERIFY2(std::abs(yaw2 - (rpy0.z() - 18.5)) < 1e-6, qPrintable(QString::number(yaw2)));
     window.findChild<QAction*>("actionUndo")->trigger();
     QVERIFY(window.document()->scene() == original);

@@ -12,7 +12,6 @@
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
-#include <vtkUnsignedCharArray.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkPolyDataNormals.h>
@@ -20,6 +19,7 @@
 #include <vtkRenderer.h>
 #include <vtkTextActor.h>
 #include <vtkTextProperty.h>
+#include <vtkUnsignedCharArray.h>
 
 #include <cmath>
 
@@ -137,7 +137,8 @@ static vtkSmartPointer<vtkActor> makeLineActor(vtkPoints* points, vtkCellArray* 
   return actor;
 }
 
-vtkSmartPointer<vtkActor> makePolyline(const std::vector<Eigen::Vector3d>& p_W, const Eigen::Vector3d& rgb, double width) {
+vtkSmartPointer<vtkActor> makePolyline(const std::vector<Eigen::Vector3d>& p_W, const Eigen::Vector3d& rgb,
+                                       double width) {
   if (p_W.size() < 2) return nullptr;
   vtkNew<vtkPoints> points;
   vtkNew<vtkCellArray> lines, vertices;
@@ -154,7 +155,8 @@ vtkSmartPointer<vtkActor> makePolyline(const std::vector<Eigen::Vector3d>& p_W, 
   return actor;
 }
 
-vtkSmartPointer<vtkActor> makeArrow(const Eigen::Vector3d& from_W, const Eigen::Vector3d& to_W, const Eigen::Vector3d& rgb) {
+vtkSmartPointer<vtkActor> makeArrow(const Eigen::Vector3d& from_W, const Eigen::Vector3d& to_W,
+                                    const Eigen::Vector3d& rgb) {
   const Eigen::Vector3d d = to_W - from_W;
   const double length = d.norm();
   if (!(length > 1e-9)) return nullptr;
@@ -211,8 +213,7 @@ vtkSmartPointer<vtkPoints> cloudPoints(const PointCloud& cloud) {
   auto points = vtkSmartPointer<vtkPoints>::New();
   points->SetDataTypeToDouble();
   points->SetNumberOfPoints(static_cast<vtkIdType>(cloud.size()));
-  for (std::size_t i = 0; i < cloud.size(); ++i)
-    points->SetPoint(static_cast<vtkIdType>(i), cloud.points[i].data());
+  for (std::size_t i = 0; i < cloud.size(); ++i) points->SetPoint(static_cast<vtkIdType>(i), cloud.points[i].data());
   return points;
 }
 
@@ -234,7 +235,8 @@ vtkSmartPointer<vtkActor> makeCloudPoints(const PointCloud& cloud, const Eigen::
   return actor;
 }
 
-vtkSmartPointer<vtkActor> makeColoredCloudPoints(const PointCloud& cloud, const std::vector<std::array<unsigned char, 3>>& rgb,
+vtkSmartPointer<vtkActor> makeColoredCloudPoints(const PointCloud& cloud,
+                                                 const std::vector<std::array<unsigned char, 3>>& rgb,
                                                  double pointSize) {
   vtkNew<vtkCellArray> vertices;
   vtkNew<vtkUnsignedCharArray> colors;

@@ -1,10 +1,10 @@
 #pragma once
 // VTK props for a scene: body surfaces with their sharp edges, the ground grid, the corner axes and
 // surface clouds. Pure builders from core types; SceneView decides what is shown.
+#include <vtkSmartPointer.h>
 #include <Eigen/Core>
 #include <array>
 #include <vector>
-#include <vtkSmartPointer.h>
 
 #include "poise/body_geometry.h"
 #include "poise/geometry.h"
@@ -41,15 +41,18 @@ double niceStep(double raw);
 /// Cloud points drawn as small spheres of `rgb`.
 vtkSmartPointer<vtkActor> makeCloudPoints(const PointCloud& cloud, const Eigen::Vector3d& rgb);
 /// Cloud points drawn as spheres, each in its own colour (`rgb` per point, values in [0, 255]).
-vtkSmartPointer<vtkActor> makeColoredCloudPoints(const PointCloud& cloud, const std::vector<std::array<unsigned char, 3>>& rgb,
+vtkSmartPointer<vtkActor> makeColoredCloudPoints(const PointCloud& cloud,
+                                                 const std::vector<std::array<unsigned char, 3>>& rgb,
                                                  double pointSize);
 /// One segment per point, from p to p + length · n.
 vtkSmartPointer<vtkActor> makeCloudNormals(const PointCloud& cloud, double length, const Eigen::Vector3d& rgb);
 
 /// A polyline through `p_W` (at least two points), unlit, of `rgb`, with a dot at each vertex.
-vtkSmartPointer<vtkActor> makePolyline(const std::vector<Eigen::Vector3d>& p_W, const Eigen::Vector3d& rgb, double width);
+vtkSmartPointer<vtkActor> makePolyline(const std::vector<Eigen::Vector3d>& p_W, const Eigen::Vector3d& rgb,
+                                       double width);
 /// An arrow from `from_W` to `to_W` (shaft and cone, lit) of `rgb`; nullptr when shorter than 1e-9 m.
-vtkSmartPointer<vtkActor> makeArrow(const Eigen::Vector3d& from_W, const Eigen::Vector3d& to_W, const Eigen::Vector3d& rgb);
+vtkSmartPointer<vtkActor> makeArrow(const Eigen::Vector3d& from_W, const Eigen::Vector3d& to_W,
+                                    const Eigen::Vector3d& rgb);
 
 /// A small renderer in the lower-left corner showing the world axes (x red, y green, z blue); it
 /// follows `main`'s camera orientation and takes no mouse input.

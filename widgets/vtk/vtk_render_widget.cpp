@@ -41,8 +41,7 @@ struct VtkRenderWidget::Impl {
       context->makeCurrent(context->surface());
   }
   void isCurrent(vtkObject*, unsigned long, void* callData) {
-    *static_cast<bool*>(callData) =
-        self->context() != nullptr && QOpenGLContext::currentContext() == self->context();
+    *static_cast<bool*>(callData) = self->context() != nullptr && QOpenGLContext::currentContext() == self->context();
   }
   // a frame finished outside paintGL (someone called Render()), or the interactor wants a render
   void frameDone(vtkObject*, unsigned long, void*) {
@@ -161,8 +160,7 @@ void VtkRenderWidget::paintGL() {
     f->glDisable(GL_SCISSOR_TEST);
   }
   const int* size = window->GetSize();
-  window->BlitDisplayFramebuffer(0, 0, 0, size[0], size[1], 0, 0, size[0], size[1], GL_COLOR_BUFFER_BIT,
-                                 GL_NEAREST);
+  window->BlitDisplayFramebuffer(0, 0, 0, size[0], size[1], 0, 0, size[0], size[1], GL_COLOR_BUFFER_BIT, GL_NEAREST);
 
   // opaque alpha, otherwise Mesa composes the widget with whatever lies behind it
   GLboolean mask[4];
@@ -203,19 +201,27 @@ void setEventInformation(vtkRenderWindowInteractor* interactor, const QPointF& p
 
 unsigned long pressEvent(Qt::MouseButton button) {
   switch (button) {
-    case Qt::LeftButton: return vtkCommand::LeftButtonPressEvent;
-    case Qt::MiddleButton: return vtkCommand::MiddleButtonPressEvent;
-    case Qt::RightButton: return vtkCommand::RightButtonPressEvent;
-    default: return vtkCommand::NoEvent;
+    case Qt::LeftButton:
+      return vtkCommand::LeftButtonPressEvent;
+    case Qt::MiddleButton:
+      return vtkCommand::MiddleButtonPressEvent;
+    case Qt::RightButton:
+      return vtkCommand::RightButtonPressEvent;
+    default:
+      return vtkCommand::NoEvent;
   }
 }
 
 unsigned long releaseEvent(Qt::MouseButton button) {
   switch (button) {
-    case Qt::LeftButton: return vtkCommand::LeftButtonReleaseEvent;
-    case Qt::MiddleButton: return vtkCommand::MiddleButtonReleaseEvent;
-    case Qt::RightButton: return vtkCommand::RightButtonReleaseEvent;
-    default: return vtkCommand::NoEvent;
+    case Qt::LeftButton:
+      return vtkCommand::LeftButtonReleaseEvent;
+    case Qt::MiddleButton:
+      return vtkCommand::MiddleButtonReleaseEvent;
+    case Qt::RightButton:
+      return vtkCommand::RightButtonReleaseEvent;
+    default:
+      return vtkCommand::NoEvent;
   }
 }
 
@@ -255,8 +261,7 @@ void VtkRenderWidget::wheelEvent(QWheelEvent* event) {
   const int delta = event->angleDelta().y();
   if (delta == 0) return QOpenGLWidget::wheelEvent(event);
   setEventInformation(impl_->interactor, event->position(), devicePixelRatioF(), event->modifiers());
-  impl_->interactor->InvokeEvent(delta > 0 ? vtkCommand::MouseWheelForwardEvent
-                                           : vtkCommand::MouseWheelBackwardEvent,
+  impl_->interactor->InvokeEvent(delta > 0 ? vtkCommand::MouseWheelForwardEvent : vtkCommand::MouseWheelBackwardEvent,
                                  event);
   event->accept();
 }

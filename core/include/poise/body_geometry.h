@@ -15,20 +15,19 @@ namespace poise {
 struct BodyGeometry {
   std::string name;
   bool fixed = false;
-  TriangleMesh surface_B;   ///< the surface to draw and sample (box: 12 triangles; mesh: as imported × scale)
-  TriangleMesh hull_B;      ///< convex hull: a one-shape body's contact shape, a compound body's outline
+  TriangleMesh surface_B;  ///< the surface to draw and sample (box: 12 triangles; mesh: as imported × scale)
+  TriangleMesh hull_B;     ///< convex hull: a one-shape body's contact shape, a compound body's outline
   /// a compound body's convex parts (contacts are found part by part); empty for a one-shape body
   std::vector<TriangleMesh> parts_B;
   bool closedSurface = true;
-  MassProperties mass;      ///< in frame B; mass = 0 for fixed bodies without mass or density
+  MassProperties mass;  ///< in frame B; mass = 0 for fixed bodies without mass or density
   Pose X_WB;
 };
 
 /// Build the geometry of one body; mesh paths resolve against `baseDirectory`.
 /// Problems (unreadable mesh, non-closed mesh) are reported to `diag` at "/bodies/<index>/shape".
-std::optional<BodyGeometry> makeBodyGeometry(const BodySpec& body, const std::string& baseDirectory,
-                                             Diagnostics& diag, const std::string& diagFile = {},
-                                             const std::string& diagPath = {});
+std::optional<BodyGeometry> makeBodyGeometry(const BodySpec& body, const std::string& baseDirectory, Diagnostics& diag,
+                                             const std::string& diagFile = {}, const std::string& diagPath = {});
 
 /// A rigid union of convex parts (each the convex hull of its vertices, in frame B; parts may touch, not
 /// overlap) with a total mass, or a density, or neither (a fixed body). Its surface is the parts' surfaces.

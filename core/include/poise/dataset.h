@@ -17,8 +17,8 @@ struct DatasetConfig {
   std::string objectFile;
   int perScene = 800;
   std::uint64_t seed = 0;
-  int unitSize = 50;        ///< placements per work unit (the granularity of resume and sharding)
-  int maxAttempts = 10;     ///< planner runs per placement before the dataset fails
+  int unitSize = 50;     ///< placements per work unit (the granularity of resume and sharding)
+  int maxAttempts = 10;  ///< planner runs per placement before the dataset fails
   PlannerOptions planner;
 };
 
@@ -28,7 +28,7 @@ struct ShardSpec {
 
 struct DatasetRunSummary {
   int unitsTotal = 0, unitsDone = 0, unitsSkipped = 0;  ///< skipped: already on disk (resume)
-  bool complete = false;  ///< all units present and the merged files written
+  bool complete = false;                                ///< all units present and the merged files written
   double seconds = 0;
 };
 
@@ -43,15 +43,15 @@ DatasetRunSummary mergeDatasets(const std::vector<std::string>& partDirs, const 
 /// A finished dataset folder read back for training.
 struct DatasetScene {
   std::string name;
-  PointCloud cloud;             ///< world frame, normals, body, robustness
-  std::vector<Pose> placements; ///< X_WO, in index order
+  PointCloud cloud;              ///< world frame, normals, body, robustness
+  std::vector<Pose> placements;  ///< X_WO, in index order
 };
 struct Dataset {
   std::string directory;
   std::string identity;  ///< FNV-1a-64 of config.json: what determines the content (model metadata)
   std::vector<DatasetScene> scenes;
   std::string objectName;
-  PointCloud object;     ///< frame O, normals
+  PointCloud object;  ///< frame O, normals
 };
 /// Reads manifest.json, the clouds and placements.jsonl. Throws InputError naming the file (and line or
 /// field) for a missing, incomplete or malformed folder.

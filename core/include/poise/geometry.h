@@ -10,7 +10,7 @@ namespace poise {
 
 /// A rigid transform. X_AB is the pose of frame B in frame A: p_A = X_AB * p_B.
 struct Pose {
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();           ///< p_ABo in metres
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();               ///< p_ABo in metres
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< R_AB, unit quaternion
 
   Eigen::Isometry3d isometry() const;
@@ -74,9 +74,9 @@ TriangleMesh boxMesh(const Eigen::Vector3d& size);
 
 /// Topology facts about a mesh, for import checks.
 struct MeshTopology {
-  std::size_t boundaryEdges = 0;      ///< edges used by exactly one triangle (open mesh)
-  std::size_t nonManifoldEdges = 0;   ///< edges used by more than two triangles
-  std::size_t degenerateTriangles = 0;///< zero-area triangles
+  std::size_t boundaryEdges = 0;        ///< edges used by exactly one triangle (open mesh)
+  std::size_t nonManifoldEdges = 0;     ///< edges used by more than two triangles
+  std::size_t degenerateTriangles = 0;  ///< zero-area triangles
   bool closed() const { return boundaryEdges == 0 && nonManifoldEdges == 0; }
 };
 MeshTopology analyseTopology(const TriangleMesh& mesh, double area_epsilon = 1e-14);

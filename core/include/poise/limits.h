@@ -8,18 +8,18 @@
 namespace poise {
 
 struct InputLimits {
-  std::size_t jsonDepth = 64;             ///< nesting of a scene or object file (the format needs 5)
-  std::size_t bodies = 1000;              ///< bodies in a scene file
-  std::size_t meshVertices = 1000000;     ///< vertices of one mesh file, summed over its meshes
-  std::size_t meshTriangles = 2000000;    ///< triangles of one mesh file
-  std::size_t fieldPoints = 1000000;      ///< robustness field points (robustness, compare-engines)
-  std::size_t cloudPoints = 10000000;     ///< points of a written cloud (cloud)
-  std::size_t networkPoints = 100000;     ///< scene and object cloud points of the planner, dataset and model
-  std::size_t candidates = 1000;          ///< candidates of one sample batch, per variation of evaluate
-  std::size_t fileBytes = std::size_t{1} << 30;       ///< any file read whole (a model, a dataset's placements)
+  std::size_t jsonDepth = 64;                    ///< nesting of a scene or object file (the format needs 5)
+  std::size_t bodies = 1000;                     ///< bodies in a scene file
+  std::size_t meshVertices = 1000000;            ///< vertices of one mesh file, summed over its meshes
+  std::size_t meshTriangles = 2000000;           ///< triangles of one mesh file
+  std::size_t fieldPoints = 1000000;             ///< robustness field points (robustness, compare-engines)
+  std::size_t cloudPoints = 10000000;            ///< points of a written cloud (cloud)
+  std::size_t networkPoints = 100000;            ///< scene and object cloud points of the planner, dataset and model
+  std::size_t candidates = 1000;                 ///< candidates of one sample batch, per variation of evaluate
+  std::size_t fileBytes = std::size_t{1} << 30;  ///< any file read whole (a model, a dataset's placements)
   std::size_t documentBytes = std::size_t{64} << 20;  ///< a scene or object file (1,000 bodies take ~0.3 MB)
-  std::size_t meshImportSeconds = 60;     ///< one mesh file's import (assimp, in a child process), then stopped
-  std::size_t meshImportMegabytes = 4096; ///< memory that import may map beyond what Poise maps already
+  std::size_t meshImportSeconds = 60;      ///< one mesh file's import (assimp, in a child process), then stopped
+  std::size_t meshImportMegabytes = 4096;  ///< memory that import may map beyond what Poise maps already
 };
 
 /// The limits in force (the defaults unless raiseInputLimits() was called).

@@ -9,10 +9,10 @@ namespace poise {
 
 /// Mass properties in the body frame B. Inertia is about the centre of mass, axes of B.
 struct MassProperties {
-  double volume = 0;                                   ///< m^3
-  double mass = 0;                                     ///< kg
+  double volume = 0;                                       ///< m^3
+  double mass = 0;                                         ///< kg
   Eigen::Vector3d centerOfMass = Eigen::Vector3d::Zero();  ///< p_BBcm, m
-  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();   ///< I_Bcm, kg m^2
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();       ///< I_Bcm, kg m^2
 };
 
 /// Box of full size `size` centred at the origin with the given density (kg/m^3).

@@ -21,7 +21,7 @@ struct MeshImport {
 /// Import a mesh file. Errors (unreadable, unsupported, empty, degenerate = no volume) go to `diag`
 /// with `diagFile`/`diagPath` as location; an open (non-closed) mesh gives a warning only.
 /// Returns std::nullopt on error.
-std::optional<MeshImport> importMesh(const std::string& path, Diagnostics& diag,
-                                     const std::string& diagFile = {}, const std::string& diagPath = {});
+std::optional<MeshImport> importMesh(const std::string& path, Diagnostics& diag, const std::string& diagFile = {},
+                                     const std::string& diagPath = {});
 
 }  // namespace poise

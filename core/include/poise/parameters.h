@@ -8,12 +8,12 @@
 namespace poise {
 
 struct ParameterInfo {
-  const char* key;      ///< JSON key under "settings"
+  const char* key;  ///< JSON key under "settings"
   double defaultValue;
-  double minValue;      ///< inclusive unless minExclusive
+  double minValue;  ///< inclusive unless minExclusive
   double maxValue;
   bool minExclusive;
-  const char* unit;     ///< "m", "" for dimensionless
+  const char* unit;  ///< "m", "" for dimensionless
   const char* help;
 };
 

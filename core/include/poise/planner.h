@@ -41,11 +41,11 @@ const char* variantName(PlannerOptions::Variant v);
 
 struct PlanResult {
   bool success = false;
-  Pose X_WO;                          ///< the pose found (the last one tried on failure)
-  int iterations = 0;                 ///< poses validated
+  Pose X_WO;           ///< the pose found (the last one tried on failure)
+  int iterations = 0;  ///< poses validated
   double samplingSeconds = 0, validationSeconds = 0;
   int penetrating = 0, noContact = 0, unstable = 0;  ///< failure counts over the iterations (a pose may count twice)
-  ValidityReport report;              ///< validity of X_WO
+  ValidityReport report;                             ///< validity of X_WO
 };
 
 /// One (scene, object) pair as every placement pipeline sees it — the planner, the model's sampling and its

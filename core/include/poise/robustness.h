@@ -15,15 +15,15 @@
 namespace poise {
 
 struct RobustnessQuery {
-  int body = -1;            ///< movable body the force acts on
-  Eigen::Vector3d p_W;      ///< application point, m
-  Eigen::Vector3d e_W;      ///< unit direction
+  int body = -1;        ///< movable body the force acts on
+  Eigen::Vector3d p_W;  ///< application point, m
+  Eigen::Vector3d e_W;  ///< unit direction
 };
 
 struct RobustnessResult {
-  double value = 0;         ///< N; +inf when no force along e can move the assembly
+  double value = 0;  ///< N; +inf when no force along e can move the assembly
   bool sceneUnstable = false;
-  std::string mode;         ///< engine-specific diagnostics ("" for the LP)
+  std::string mode;  ///< engine-specific diagnostics ("" for the LP)
   /// How far the value can be trusted. The LP's is exact for its pyramid; a decoupled value is unchecked
   /// unless the engine checks it: certified (an equilibrium at ≥ 1 / 1.02 of it was found, so it is at most
   /// 2 % above the LP on the same pyramid) or uncertified (none was found: it may overestimate).
@@ -51,7 +51,8 @@ class RobustnessEngine {
 
 /// The limit-analysis LP (engine 1, docs/statics.md): maximise λ subject to equilibrium with λ·e added.
 /// Keeps one CLP model; between queries only the λ column changes (warm-started dual simplex).
-std::unique_ptr<RobustnessEngine> makeLimitAnalysisEngine(const StaticsModel& model, const FrictionPyramid& pyramid = {});
+std::unique_ptr<RobustnessEngine> makeLimitAnalysisEngine(const StaticsModel& model,
+                                                          const FrictionPyramid& pyramid = {});
 
 /// How a heatmap pushes its surface points: into the surface (e = −n(p), the paper's field), along one fixed
 /// direction, or −n turned away by a seeded random angle in [0, tiltDegrees] about a random axis in the face.

@@ -53,14 +53,14 @@ inline constexpr double kCertifiedSlack = 0.02;
 
 /// What governs one decoupled evaluation.
 struct DecoupledExplanation {
-  RobustnessResult result;             ///< value = min(slip, rotation, topple); mode "slip", "rotational slip",
-                                       ///< "topple" or "" (all +inf)
-  double slip = 0;                     ///< N, +inf when no cut can slide
-  double rotation = 0;                 ///< N, rotational slip, +inf when none applies
-  std::vector<int> rotationBodies;     ///< the group that turns while sliding
+  RobustnessResult result;          ///< value = min(slip, rotation, topple); mode "slip", "rotational slip",
+                                    ///< "topple" or "" (all +inf)
+  double slip = 0;                  ///< N, +inf when no cut can slide
+  double rotation = 0;              ///< N, rotational slip, +inf when none applies
+  std::vector<int> rotationBodies;  ///< the group that turns while sliding
   Eigen::Vector3d rotationCentre = Eigen::Vector3d::Zero();  ///< a point of its axis, in the sliding plane
   Eigen::Vector3d rotationAxis = Eigen::Vector3d::Zero();    ///< unit; the group turns positively about it
-  double topple = 0;                   ///< N, +inf when every toppling candidate is blocked
+  double topple = 0;                                         ///< N, +inf when every toppling candidate is blocked
   std::vector<int> slipBodies;         ///< bodies on the pushed side of the min cut (they translate)
   std::vector<int> slidingInterfaces;  ///< interfaces of the min cut (indices into model.interfaces)
   std::vector<int> toppleBodies;       ///< the group that rotates (a linkage: every body that moves)

@@ -20,21 +20,21 @@ struct LoadResult {
 
 /// Parse scene JSON text. `file` names the source in diagnostics; `baseDirectory` resolves mesh paths.
 /// With checkMeshFiles, every mesh file is opened and imported to report unreadable or broken meshes.
-LoadResult<SceneSpec> parseScene(const std::string& text, const std::string& file,
-                                 const std::string& baseDirectory, bool checkMeshFiles = true);
+LoadResult<SceneSpec> parseScene(const std::string& text, const std::string& file, const std::string& baseDirectory,
+                                 bool checkMeshFiles = true);
 /// Read and parse a scene file.
 LoadResult<SceneSpec> loadScene(const std::string& path, bool checkMeshFiles = true);
 
-LoadResult<ObjectSpec> parseObject(const std::string& text, const std::string& file,
-                                   const std::string& baseDirectory, bool checkMeshFiles = true);
+LoadResult<ObjectSpec> parseObject(const std::string& text, const std::string& file, const std::string& baseDirectory,
+                                   bool checkMeshFiles = true);
 LoadResult<ObjectSpec> loadObject(const std::string& path, bool checkMeshFiles = true);
 
 /// A scene or an object file, read and parsed once: its "format" decides which; anything else is read as a
 /// scene, so that a broken file gets the scene's full diagnostics.
 struct SceneOrObject {
-  std::string format;              ///< "poise-scene" or "poise-object"
-  LoadResult<SceneSpec> scene;     ///< when format is "poise-scene"
-  LoadResult<ObjectSpec> object;   ///< when format is "poise-object"
+  std::string format;             ///< "poise-scene" or "poise-object"
+  LoadResult<SceneSpec> scene;    ///< when format is "poise-scene"
+  LoadResult<ObjectSpec> object;  ///< when format is "poise-object"
 };
 SceneOrObject loadSceneOrObject(const std::string& path, bool checkMeshFiles = true);
 

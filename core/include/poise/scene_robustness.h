@@ -24,7 +24,7 @@ std::string sceneUnstableText(const std::string& unstableBody, const std::string
 std::string sceneInterpenetrationText(const StaticsModel& model);
 
 struct SceneFieldOptions {
-  std::string engine = "lp";                                     ///< makeRobustnessEngine's names
+  std::string engine = "lp";  ///< makeRobustnessEngine's names
   FrictionPyramid pyramid;
   DecoupledOptions::Check check = DecoupledOptions::Check::Off;  ///< decoupled engines only
   PushField push;                                                ///< the paper's field: into the surface
@@ -37,11 +37,11 @@ struct SceneFieldOptions {
 };
 
 struct SceneField {
-  std::vector<RobustnessQuery> queries;  ///< one per cloud point, in cloud order
-  std::vector<RobustnessResult> results; ///< in query order
-  std::string engine;                    ///< the engine's name
-  bool groupsTruncated = false;          ///< a decoupled engine stopped enumerating toppling groups
-  std::vector<double> values() const;    ///< results[i].value
+  std::vector<RobustnessQuery> queries;   ///< one per cloud point, in cloud order
+  std::vector<RobustnessResult> results;  ///< in query order
+  std::string engine;                     ///< the engine's name
+  bool groupsTruncated = false;           ///< a decoupled engine stopped enumerating toppling groups
+  std::vector<double> values() const;     ///< results[i].value
 };
 
 /// R(p, e) at every point of `cloud`, a surface cloud whose bodyIds index `model`'s bodies.

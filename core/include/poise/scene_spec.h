@@ -16,9 +16,9 @@ namespace poise {
 struct ShapePart {
   bool mesh = false;
   Eigen::Vector3d size = Eigen::Vector3d::Ones();   ///< box: full size along x, y, z in m
-  std::string meshFile;                              ///< mesh: path as written (relative to the scene file)
-  Eigen::Vector3d scale = Eigen::Vector3d::Ones();   ///< mesh: per-axis scale applied to the file's vertices
-  Pose X_BP;                                         ///< pose of the part in the body frame
+  std::string meshFile;                             ///< mesh: path as written (relative to the scene file)
+  Eigen::Vector3d scale = Eigen::Vector3d::Ones();  ///< mesh: per-axis scale applied to the file's vertices
+  Pose X_BP;                                        ///< pose of the part in the body frame
   bool operator==(const ShapePart& o) const;
 };
 
@@ -28,9 +28,9 @@ struct ShapeSpec {
   enum class Kind { Box, Mesh, Compound };
   Kind kind = Kind::Box;
   Eigen::Vector3d size = Eigen::Vector3d::Ones();   ///< box: full size along x, y, z in m
-  std::string meshFile;                              ///< mesh: path as written (relative to the scene file)
-  Eigen::Vector3d scale = Eigen::Vector3d::Ones();   ///< mesh: per-axis scale applied to the file's vertices
-  std::vector<ShapePart> parts;                      ///< compound: its parts (two or more)
+  std::string meshFile;                             ///< mesh: path as written (relative to the scene file)
+  Eigen::Vector3d scale = Eigen::Vector3d::Ones();  ///< mesh: per-axis scale applied to the file's vertices
+  std::vector<ShapePart> parts;                     ///< compound: its parts (two or more)
   bool operator==(const ShapeSpec& o) const;
 };
 
@@ -42,9 +42,9 @@ ShapeSpec shapeFromPart(const ShapePart& part);
 struct BodySpec {
   std::string name;
   ShapeSpec shape;
-  Pose X_WB;                          ///< pose of the body frame in the world (scene) frame
-  std::optional<double> mass;         ///< kg; exactly one of mass / density for movable bodies
-  std::optional<double> density;      ///< kg/m^3
+  Pose X_WB;                      ///< pose of the body frame in the world (scene) frame
+  std::optional<double> mass;     ///< kg; exactly one of mass / density for movable bodies
+  std::optional<double> density;  ///< kg/m^3
   std::string material = "default";
   bool fixed = false;
   Eigen::Vector3d color = Eigen::Vector3d(0.7, 0.7, 0.7);  ///< display (sRGB) colour, r, g, b in [0, 1]
@@ -63,9 +63,9 @@ struct SceneSettings {
   Eigen::Vector3d gravity = Eigen::Vector3d(0, 0, -9.81);  ///< m/s^2
   double defaultFriction = sceneParameter("default_friction").defaultValue;
   std::vector<FrictionPair> frictionPairs;
-  double contactTolerance = sceneParameter("contact_tolerance").defaultValue;  ///< m
+  double contactTolerance = sceneParameter("contact_tolerance").defaultValue;          ///< m
   double penetrationTolerance = sceneParameter("penetration_tolerance").defaultValue;  ///< m
-  bool placementOnFixed = false;        ///< may a placement rest on fixed bodies only?
+  bool placementOnFixed = false;  ///< may a placement rest on fixed bodies only?
 
   /// μ for two materials: the pair's value if listed (either order), else the default.
   double friction(const std::string& a, const std::string& b) const;

@@ -14,21 +14,22 @@
 namespace poise {
 
 struct SettleOptions {
-  double maxShift = 0.1;     ///< m, the most each vertical move may take (else the candidate is left as it is)
-  double clearance = 1e-4;   ///< m, gap left above the supporting surface (inside the contact tolerance)
-  double maxTiltDegrees = 10;///< level the object onto its nearest face when tilted by at most this (0: never)
+  double maxShift = 0.1;       ///< m, the most each vertical move may take (else the candidate is left as it is)
+  double clearance = 1e-4;     ///< m, gap left above the supporting surface (inside the contact tolerance)
+  double maxTiltDegrees = 10;  ///< level the object onto its nearest face when tilted by at most this (0: never)
 };
 
 struct SettleResult {
-  Pose X_WO;                 ///< the settled pose (the input pose when not settled)
-  double shift = 0;          ///< m, the origin's displacement along up = −gravity/|gravity| (negative: dropped)
-  bool settled = false;      ///< false: nothing below within maxShift, or it had to move farther
-  std::string restingOn;     ///< the scene body it rests on after settling
-  double levelledDegrees = 0;///< the rotation of the levelling (0: none)
+  Pose X_WO;                   ///< the settled pose (the input pose when not settled)
+  double shift = 0;            ///< m, the origin's displacement along up = −gravity/|gravity| (negative: dropped)
+  bool settled = false;        ///< false: nothing below within maxShift, or it had to move farther
+  std::string restingOn;       ///< the scene body it rests on after settling
+  double levelledDegrees = 0;  ///< the rotation of the levelling (0: none)
 };
 
 /// Settles X_WO of the evaluator's object in the evaluator's scene (see the header comment).
-SettleResult settleAlongGravity(const PlacementEvaluator& evaluator, const Pose& X_WO, const SettleOptions& options = {});
+SettleResult settleAlongGravity(const PlacementEvaluator& evaluator, const Pose& X_WO,
+                                const SettleOptions& options = {});
 /// The settling step of the batch pipelines: every pose settled, in order.
 std::vector<SettleResult> settleBatch(const PlacementEvaluator& evaluator, const std::vector<Pose>& poses,
                                       const SettleOptions& options = {});

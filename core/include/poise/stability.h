@@ -10,8 +10,8 @@
 namespace poise {
 
 struct FrictionPyramid {
-  int sides = 8;             ///< N edges of the linearised cone
-  bool circumscribed = false;///< false: inscribed (inside the exact cone, μ' = μ); true: μ' = μ / cos(π/N)
+  int sides = 8;               ///< N edges of the linearised cone
+  bool circumscribed = false;  ///< false: inscribed (inside the exact cone, μ' = μ); true: μ' = μ / cos(π/N)
 };
 
 struct StabilityReport {
@@ -19,7 +19,7 @@ struct StabilityReport {
   std::vector<Eigen::Vector3d> forces;  ///< per point contact (interface order), force on body b, N
   std::vector<double> residual;         ///< per movable body: ‖Σ wrench‖ / (m g), dimensionless
   double maxResidual = 0;
-  std::string unstableBody;             ///< a body that cannot be balanced (best effort), "" if stable
+  std::string unstableBody;  ///< a body that cannot be balanced (best effort), "" if stable
 };
 
 StabilityReport checkStability(const StaticsModel& model, const FrictionPyramid& pyramid = {});

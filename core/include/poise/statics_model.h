@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "poise/body_geometry.h"
-#include "poise/diagnostics.h"
 #include "poise/convex_polyhedron.h"
+#include "poise/diagnostics.h"
 #include "poise/scene_spec.h"
 
 namespace poise {
@@ -15,14 +15,14 @@ namespace poise {
 struct StaticsBody {
   std::string name;
   bool fixed = false;
-  double mass = 0;                      ///< kg
+  double mass = 0;                                  ///< kg
   Eigen::Vector3d com_W = Eigen::Vector3d::Zero();  ///< centre of mass in the world, m
-  ConvexPolyhedron hull_W;              ///< convex shape in the world frame (a compound body: its outline)
+  ConvexPolyhedron hull_W;                          ///< convex shape in the world frame (a compound body: its outline)
   std::vector<ConvexPolyhedron> parts_W;  ///< a compound body's convex parts in the world; empty: hull_W alone
   /// the convex solids contacts, penetrations and settling meet: the parts, or the hull of a one-shape body
   std::vector<const ConvexPolyhedron*> solids() const;
   std::string material;
-  int sceneIndex = -1;                  ///< index in SceneSpec::bodies, -1 for an added object
+  int sceneIndex = -1;  ///< index in SceneSpec::bodies, -1 for an added object
 };
 
 /// One point contact of an interface. The force f on body `b` of the interface satisfies f·n >= 0 and the
@@ -38,7 +38,7 @@ struct ContactInterface {
   enum class Kind { Point, Segment, Polygon };
   int a = -1, b = -1;  ///< body indices into StaticsModel::bodies
   Kind kind = Kind::Point;
-  double gap = 0;      ///< separation of the two surfaces (m), negative when slightly interpenetrating
+  double gap = 0;  ///< separation of the two surfaces (m), negative when slightly interpenetrating
   std::vector<PointContact> points;
 };
 
@@ -71,8 +71,7 @@ Diagnostics interpenetrationErrors(const StaticsModel& model, const std::string&
 
 /// One interface between two bodies, or none (also reports deep penetration through `depth`).
 /// Exposed for tests; compile() uses it for every pair the broad phase finds.
-bool findContact(const ConvexPolyhedron& A, const ConvexPolyhedron& B, double contactTolerance,
-                 ContactInterface& out);
+bool findContact(const ConvexPolyhedron& A, const ConvexPolyhedron& B, double contactTolerance, ContactInterface& out);
 
 /// Adds the contact interface of bodies i and j of `model` and their penetration if it is deeper than the
 /// scene's tolerance (the narrow phase of compile()).

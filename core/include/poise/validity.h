@@ -14,11 +14,11 @@ namespace poise {
 
 struct ValidityOptions {
   FrictionPyramid pyramid;
-  std::string engine = "lp";             ///< robustness engine for the metrics after placing
-  bool computeRobustness = true;         ///< min/median robustness of the scene after placing
-  std::size_t robustnessPoints = 1024;   ///< surface points of the post-placement scene (movable bodies)
-  std::uint64_t seed = 0;                ///< seed of that cloud
-  int threads = 0;                       ///< for the robustness field; 0 = all cores
+  std::string engine = "lp";            ///< robustness engine for the metrics after placing
+  bool computeRobustness = true;        ///< min/median robustness of the scene after placing
+  std::size_t robustnessPoints = 1024;  ///< surface points of the post-placement scene (movable bodies)
+  std::uint64_t seed = 0;               ///< seed of that cloud
+  int threads = 0;                      ///< for the robustness field; 0 = all cores
 };
 
 struct ValidityReport {
@@ -26,11 +26,11 @@ struct ValidityReport {
   bool inContact = false;
   bool stable = false;
   bool valid = false;
-  std::vector<std::string> reasons;      ///< one sentence per failed condition
-  double maxPenetration = 0;             ///< m, deepest penetration of the object into a scene body
+  std::vector<std::string> reasons;  ///< one sentence per failed condition
+  double maxPenetration = 0;         ///< m, deepest penetration of the object into a scene body
   std::string penetratedBody;
-  std::vector<std::string> contactBodies;///< bodies the object touches
-  std::vector<std::string> supportBodies;///< those touching it from below (contact normal with an upward part)
+  std::vector<std::string> contactBodies;  ///< bodies the object touches
+  std::vector<std::string> supportBodies;  ///< those touching it from below (contact normal with an upward part)
   std::string unstableBody;
   bool robustnessComputed = false;
   double minRobustness = 0, medianRobustness = 0;  ///< N, may be +inf
@@ -38,10 +38,10 @@ struct ValidityReport {
 
 /// How far a pose is from resting contact: its deepest penetration and its gap to the nearest scene body.
 struct PoseClearance {
-  double penetration = 0;   ///< m, deepest penetration of the object into a scene body (0: none)
-  std::string penetrated;   ///< that body ("" when none)
-  double gap = 0;           ///< m, distance to the nearest scene body (0 when touching or penetrating)
-  std::string nearest;      ///< that body
+  double penetration = 0;  ///< m, deepest penetration of the object into a scene body (0: none)
+  std::string penetrated;  ///< that body ("" when none)
+  double gap = 0;          ///< m, distance to the nearest scene body (0 when touching or penetrating)
+  std::string nearest;     ///< that body
 };
 
 /// Evaluates poses of one object in one scene. The scene's own contacts are compiled once; each pose

@@ -15,9 +15,9 @@ struct VariationRanges {
 };
 
 struct SceneVariation {
-  double yaw = 0;                                        ///< rad, about the gravity axis, in [0, 2π)
-  Eigen::Vector3d translation = Eigen::Vector3d::Zero(); ///< m
-  std::uint64_t shuffleSeed = 0;                         ///< seed for the cloud's point shuffle
+  double yaw = 0;                                         ///< rad, about the gravity axis, in [0, 2π)
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();  ///< m
+  std::uint64_t shuffleSeed = 0;                          ///< seed for the cloud's point shuffle
   /// X_W'W: maps the nominal scene frame to the varied one (rotation about the world origin, then shift)
   Pose transform(const Eigen::Vector3d& gravity) const;
 };

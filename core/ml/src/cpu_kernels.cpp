@@ -24,8 +24,9 @@ constexpr int kRows = 6;      // rows per block: six rows of a 64-column block f
 // acc[r][n] += Σ_k x[r][k] · Wt[k][n0 + n] for the R rows of a block and the first `columns` (Full: all
 // kColumns, a fixed-length loop) columns of one column block; inlined into each clone below
 template <int R, bool Full>
-__attribute__((always_inline)) inline void accumulate(const float* __restrict x, std::int64_t K, const float* __restrict Wt,
-                                                      std::int64_t N, std::int64_t n0, int columns, float (&acc)[R][kColumns]) {
+__attribute__((always_inline)) inline void accumulate(const float* __restrict x, std::int64_t K,
+                                                      const float* __restrict Wt, std::int64_t N, std::int64_t n0,
+                                                      int columns, float (&acc)[R][kColumns]) {
   for (std::int64_t k = 0; k < K; ++k) {
     const float* __restrict w = Wt + k * N + n0;
     for (int r = 0; r < R; ++r) {
@@ -38,16 +39,18 @@ __attribute__((always_inline)) inline void accumulate(const float* __restrict x,
 // R rows of y (holding the bias) += x · Wt, column block by column block (compiled at -O3: at -O2 GCC 12
 // leaves these loops scalar, 2–3× slower)
 template <int R>
-POISE_CLONES
-void rows(const float* __restrict x, std::int64_t K, const float* __restrict Wt, std::int64_t N, float* __restrict y) {
+POISE_CLONES void rows(const float* __restrict x, std::int64_t K, const float* __restrict Wt, std::int64_t N,
+                       float* __restrict y) {
   for (std::int64_t n0 = 0; n0 < N; n0 += kColumns) {
     const int nb = static_cast<int>(std::min<std::int64_t>(kColumns, N - n0));
     float acc[R][kColumns];
     for (int r = 0; r < R; ++r) {
       for (int n = 0; n < kColumns; ++n) acc[r][n] = n < nb ? y[static_cast<std::size_t>(r * N + n0 + n)] : 0.f;
     }
-    if (nb == kColumns) accumulate<R, true>(x, K, Wt, N, n0, nb, acc);
-    else accumulate<R, false>(x, K, Wt, N, n0, nb, acc);
+    if (nb == kColumns)
+      accumulate<R, true>(x, K, Wt, N, n0, nb, acc);
+    else
+      accumulate<R, false>(x, K, Wt, N, n0, nb, acc);
     for (int r = 0; r < R; ++r) {
       for (int n = 0; n < nb; ++n) y[static_cast<std::size_t>(r * N + n0 + n)] = acc[r][n];
     }
@@ -56,9 +59,8 @@ void rows(const float* __restrict x, std::int64_t K, const float* __restrict Wt,
 
 // the maximum over R rows of x · Wt into best, for one 64-column block [n0, n0 + 64) of N
 template <int R>
-POISE_CLONES
-void rowsMax(const float* __restrict x, std::int64_t K, const float* __restrict Wt, std::int64_t N, std::int64_t n0,
-             float* __restrict best) {
+POISE_CLONES void rowsMax(const float* __restrict x, std::int64_t K, const float* __restrict Wt, std::int64_t N,
+                          std::int64_t n0, float* __restrict best) {
   float acc[R][kColumns] = {};
   accumulate<R, true>(x, K, Wt, N, n0, kColumns, acc);
   for (int r = 0; r < R; ++r) {
@@ -71,12 +73,24 @@ template <class F>
 void forRowBlocks(std::int64_t rowCount, F&& f) {
   for (std::int64_t m0 = 0; m0 < rowCount; m0 += kRows) {
     switch (std::min<std::int64_t>(kRows, rowCount - m0)) {
-      case 6: f(std::integral_constant<int, 6>{}, m0); break;
-      case 5: f(std::integral_constant<int, 5>{}, m0); break;
-      case 4: f(std::integral_constant<int, 4>{}, m0); break;
-      case 3: f(std::integral_constant<int, 3>{}, m0); break;
-      case 2: f(std::integral_constant<int, 2>{}, m0); break;
-      default: f(std::integral_constant<int, 1>{}, m0); break;
+      case 6:
+        f(std::integral_constant<int, 6>{}, m0);
+        break;
+      case 5:
+        f(std::integral_constant<int, 5>{}, m0);
+        break;
+      case 4:
+        f(std::integral_constant<int, 4>{}, m0);
+        break;
+      case 3:
+        f(std::integral_constant<int, 3>{}, m0);
+        break;
+      case 2:
+        f(std::integral_constant<int, 2>{}, m0);
+        break;
+      default:
+        f(std::integral_constant<int, 1>{}, m0);
+        break;
     }
   }
 }
@@ -134,7 +148,8 @@ void groupNormMish(const float* x, std::int64_t B, std::int64_t C, std::int64_t 
       for (std::int64_t i = 0; i < n; ++i) sum2 += (x[begin + i] - mean) * (x[begin + i] - mean);
       const double inv = 1 / std::sqrt(sum2 / static_cast<double>(n) + eps);
       for (std::int64_t c = g * perGroup; c < (g + 1) * perGroup; ++c) {
-        const float a = static_cast<float>(inv) * gamma[c], offset = beta[c] - static_cast<float>(mean * inv) * gamma[c];
+        const float a = static_cast<float>(inv) * gamma[c],
+                    offset = beta[c] - static_cast<float>(mean * inv) * gamma[c];
         const float film = scale ? 1 + scale[b * C + c] : 1.f, add = shift ? shift[b * C + c] : 0.f;
         for (std::int64_t l = 0; l < L; ++l) {
           const std::int64_t at = (b * C + c) * L + l;

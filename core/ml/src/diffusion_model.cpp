@@ -26,8 +26,9 @@ void DiffusionModel::setDevice(const std::string& device) {
     impl_->device = torch::Device(torch::kCPU);
   } else if (device == "cuda") {
     if (!torch::cuda::is_available()) {
-      throw std::invalid_argument("device \"cuda\" is not available: this Poise's LibTorch has no CUDA support or "
-                                  "no GPU is visible; use --device cpu");
+      throw std::invalid_argument(
+          "device \"cuda\" is not available: this Poise's LibTorch has no CUDA support or "
+          "no GPU is visible; use --device cpu");
     }
     impl_->device = torch::Device(torch::kCUDA);
   } else {

@@ -1,9 +1,9 @@
 #include "poise/ml/distributed.h"
 
 #define USE_C10D_GLOO 1
+#include <torch/torch.h>
 #include <torch/csrc/distributed/c10d/ProcessGroupGloo.hpp>
 #include <torch/csrc/distributed/c10d/TCPStore.hpp>
-#include <torch/torch.h>
 
 #include <chrono>
 #include <cstdlib>
@@ -43,19 +43,25 @@ bool isLoopback(const std::string& host) { return host == "localhost" || host.rf
 DistributedOptions distributedFromEnvironment() {
   DistributedOptions o;
   std::string sizeName = "WORLD_SIZE", rankName = "RANK";
-  if (variable("WORLD_SIZE").empty() && !variable("SLURM_NTASKS").empty()) sizeName = "SLURM_NTASKS", rankName = "SLURM_PROCID";
+  if (variable("WORLD_SIZE").empty() && !variable("SLURM_NTASKS").empty())
+    sizeName = "SLURM_NTASKS", rankName = "SLURM_PROCID";
   const std::string size = variable(sizeName.c_str()), rank = variable(rankName.c_str());
   if (size.empty()) {
-    throw std::invalid_argument("WORLD_SIZE is not set (nor SLURM_NTASKS): start every process of the run with "
-                                "WORLD_SIZE, RANK, MASTER_ADDR and MASTER_PORT, as torchrun and srun do");
+    throw std::invalid_argument(
+        "WORLD_SIZE is not set (nor SLURM_NTASKS): start every process of the run with "
+        "WORLD_SIZE, RANK, MASTER_ADDR and MASTER_PORT, as torchrun and srun do");
   }
-  o.worldSize = static_cast<int>(integerVariable(sizeName.c_str(), size, 1, 65536, "the number of processes, 1 to 65536"));
-  if (rank.empty()) throw std::invalid_argument(rankName + " is not set: each process needs its rank, 0 to " + std::to_string(o.worldSize - 1));
+  o.worldSize =
+      static_cast<int>(integerVariable(sizeName.c_str(), size, 1, 65536, "the number of processes, 1 to 65536"));
+  if (rank.empty())
+    throw std::invalid_argument(rankName + " is not set: each process needs its rank, 0 to " +
+                                std::to_string(o.worldSize - 1));
   o.rank = static_cast<int>(integerVariable(rankName.c_str(), rank, 0, o.worldSize - 1,
                                             ("this process's rank, 0 to " + std::to_string(o.worldSize - 1)).c_str()));
   if (!variable("MASTER_ADDR").empty()) o.masterAddress = variable("MASTER_ADDR");
   if (!variable("MASTER_PORT").empty()) {
-    o.masterPort = static_cast<int>(integerVariable("MASTER_PORT", variable("MASTER_PORT"), 1, 65535, "a TCP port, 1 to 65535"));
+    o.masterPort =
+        static_cast<int>(integerVariable("MASTER_PORT", variable("MASTER_PORT"), 1, 65535, "a TCP port, 1 to 65535"));
   }
   return o;
 }
@@ -75,8 +81,10 @@ struct ProcessGroup::Impl {
       group->allreduce(tensors)->wait(timeout());
     } catch (const std::exception& e) {
       throw std::runtime_error("distributed training: rank " + std::to_string(options.rank) + " of " +
-                               std::to_string(options.worldSize) + " lost the other processes (one stopped or the "
-                               "network failed): " + reason(e));
+                               std::to_string(options.worldSize) +
+                               " lost the other processes (one stopped or the "
+                               "network failed): " +
+                               reason(e));
     }
   }
 };
@@ -95,16 +103,21 @@ ProcessGroup::ProcessGroup(const DistributedOptions& options) : impl_(std::make_
     auto go = c10d::ProcessGroupGloo::Options::create(impl_->timeout());
     // on one machine the loopback interface; elsewhere the interface of this host's name (or GLOO_SOCKET_IFNAME)
     const char* ifname = std::getenv("GLOO_SOCKET_IFNAME");
-    if (ifname != nullptr && *ifname != '\0') go->devices.push_back(c10d::ProcessGroupGloo::createDeviceForInterface(ifname));
-    else if (isLoopback(options.masterAddress)) go->devices.push_back(c10d::ProcessGroupGloo::createDeviceForHostname("127.0.0.1"));
-    else go->devices.push_back(c10d::ProcessGroupGloo::createDefaultDevice());
+    if (ifname != nullptr && *ifname != '\0')
+      go->devices.push_back(c10d::ProcessGroupGloo::createDeviceForInterface(ifname));
+    else if (isLoopback(options.masterAddress))
+      go->devices.push_back(c10d::ProcessGroupGloo::createDeviceForHostname("127.0.0.1"));
+    else
+      go->devices.push_back(c10d::ProcessGroupGloo::createDefaultDevice());
     go->threads = 1;
     impl_->group = c10::make_intrusive<c10d::ProcessGroupGloo>(impl_->store, options.rank, options.worldSize, go);
   } catch (const std::exception& e) {
     throw std::runtime_error("distributed training: rank " + std::to_string(options.rank) + " could not meet the " +
                              std::to_string(options.worldSize) + " processes of the run at " + where + " within " +
-                             std::to_string(static_cast<long long>(options.timeoutSeconds)) + " s (is every rank "
-                             "started, with the same MASTER_ADDR and MASTER_PORT, and the port free?): " + reason(e));
+                             std::to_string(static_cast<long long>(options.timeoutSeconds)) +
+                             " s (is every rank "
+                             "started, with the same MASTER_ADDR and MASTER_PORT, and the port free?): " +
+                             reason(e));
   }
 }
 

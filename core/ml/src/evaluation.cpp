@@ -13,8 +13,8 @@ double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(
 
 // validates the poses (robustness after placing only for the valid ones, and only if asked)
 BatchResult judge(const PlacementEvaluator& evaluator, const std::vector<Pose>& poses, const EvaluationOptions& o) {
-  const BatchValidity v =
-      validateBatch(evaluator, poses, o.validity, o.robustnessAfterPlacing ? BatchRobustness::Valid : BatchRobustness::None);
+  const BatchValidity v = validateBatch(evaluator, poses, o.validity,
+                                        o.robustnessAfterPlacing ? BatchRobustness::Valid : BatchRobustness::None);
   BatchResult batch;
   for (std::size_t i = 0; i < poses.size(); ++i) {
     const ValidityReport& r = v.reports[i];
@@ -61,9 +61,9 @@ int BatchResult::penetrationFree() const {
   return n;
 }
 
-std::vector<VariationResult> evaluateModel(const SceneSpec& scene, const ObjectSpec& object, const DiffusionModel& model,
-                                           const EvaluationOptions& options, Progress& progress, double from,
-                                           double to) {
+std::vector<VariationResult> evaluateModel(const SceneSpec& scene, const ObjectSpec& object,
+                                           const DiffusionModel& model, const EvaluationOptions& options,
+                                           Progress& progress, double from, double to) {
   ValidityOptions quick = options.validity;
   quick.computeRobustness = false;
   std::vector<VariationResult> results;

@@ -145,7 +145,9 @@ void GuidanceLoss::prepareLateral() {
 
 GuidanceLoss::~GuidanceLoss() = default;
 
-GuidanceLoss::Value GuidanceLoss::evaluate(const Vector9d& x9) const { return evaluate(std::vector<Vector9d>{x9}).front(); }
+GuidanceLoss::Value GuidanceLoss::evaluate(const Vector9d& x9) const {
+  return evaluate(std::vector<Vector9d>{x9}).front();
+}
 
 // The pair sum and the penetration term are differentiated by hand with respect to the pose's rotation
 // matrix R and position t (dJ/dR, dJ/dt: plain loops, no tensor per pair); autograd then carries dJ/dR
@@ -206,7 +208,8 @@ void GuidanceLoss::addPenetration(const Eigen::Vector3d& q, Eigen::Vector3d& gq,
   }
 }
 
-double GuidanceLoss::pairSum(const Vector9d& x, Eigen::Matrix3d& gR, Eigen::Vector3d& gt, std::vector<double>* shares) const {
+double GuidanceLoss::pairSum(const Vector9d& x, Eigen::Matrix3d& gR, Eigen::Vector3d& gt,
+                             std::vector<double>* shares) const {
   const std::size_t N = objectP_.size();
   const double scale = 1.0 / static_cast<double>(sceneP_.size());
   // pairs farther apart than kCutoff · d_max weigh < e^(−kCutoff) ≈ 6e−6 and are skipped

@@ -11,11 +11,19 @@ namespace poise::ml {
 namespace internal {
 
 nlohmann::json configJson(const ModelConfig& c) {
-  nlohmann::json j = {{"denoiser", c.denoiser},      {"time_steps", c.timeSteps},     {"scene_network_points", c.sceneNetworkPoints},
-          {"object_network_points", c.objectNetworkPoints}, {"context", c.context}, {"k", c.k},
-          {"query_points", c.queryPoints}, {"max_context", c.maxContext},
-          {"latent", c.latent},          {"width", c.width},              {"time_embedding", c.timeEmbedding},
-          {"position_scale", c.positionScale}, {"seed", c.seed}};
+  nlohmann::json j = {{"denoiser", c.denoiser},
+                      {"time_steps", c.timeSteps},
+                      {"scene_network_points", c.sceneNetworkPoints},
+                      {"object_network_points", c.objectNetworkPoints},
+                      {"context", c.context},
+                      {"k", c.k},
+                      {"query_points", c.queryPoints},
+                      {"max_context", c.maxContext},
+                      {"latent", c.latent},
+                      {"width", c.width},
+                      {"time_embedding", c.timeEmbedding},
+                      {"position_scale", c.positionScale},
+                      {"seed", c.seed}};
   // only when used: files (and checkpoints) of the paper's input stay as they were
   if (c.robustnessFeatureCap > 0) j["robustness_feature_cap"] = c.robustnessFeatureCap;
   return j;
@@ -37,20 +45,20 @@ void requireRange(const std::string& path, const char* field, double value, doub
 ModelConfig configFrom(const nlohmann::json& j, const std::string& path) {
   ModelConfig c;
   try {
-  c.denoiser = j.at("denoiser").get<std::string>();
-  c.timeSteps = j.at("time_steps").get<int>();
-  c.sceneNetworkPoints = j.at("scene_network_points").get<int>();
-  c.objectNetworkPoints = j.at("object_network_points").get<int>();
-  c.context = j.at("context").get<std::string>();
-  c.k = j.at("k").get<int>();
-  c.queryPoints = j.at("query_points").get<int>();
-  c.maxContext = j.at("max_context").get<int>();
-  c.latent = j.at("latent").get<int>();
-  c.width = j.at("width").get<int>();
-  c.timeEmbedding = j.at("time_embedding").get<int>();
-  c.positionScale = j.at("position_scale").get<double>();
-  c.seed = j.at("seed").get<std::uint64_t>();
-  c.robustnessFeatureCap = j.value("robustness_feature_cap", 0.0);
+    c.denoiser = j.at("denoiser").get<std::string>();
+    c.timeSteps = j.at("time_steps").get<int>();
+    c.sceneNetworkPoints = j.at("scene_network_points").get<int>();
+    c.objectNetworkPoints = j.at("object_network_points").get<int>();
+    c.context = j.at("context").get<std::string>();
+    c.k = j.at("k").get<int>();
+    c.queryPoints = j.at("query_points").get<int>();
+    c.maxContext = j.at("max_context").get<int>();
+    c.latent = j.at("latent").get<int>();
+    c.width = j.at("width").get<int>();
+    c.timeEmbedding = j.at("time_embedding").get<int>();
+    c.positionScale = j.at("position_scale").get<double>();
+    c.seed = j.at("seed").get<std::uint64_t>();
+    c.robustnessFeatureCap = j.value("robustness_feature_cap", 0.0);
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path, "has an incomplete model configuration: " + jsonErrorText(e.what()));
   }
@@ -125,7 +133,8 @@ std::string shapeText(const std::vector<std::int64_t>& s) {
 }
 
 // loads the weights into net and checks them against the header's configuration and checksum
-void loadWeights(Net& net, torch::serialize::InputArchive& archive, const std::string& path, const std::string& checksum) {
+void loadWeights(Net& net, torch::serialize::InputArchive& archive, const std::string& path,
+                 const std::string& checksum) {
   const auto expected = tensorShapes(net);
   try {
     net->load(archive);
@@ -135,8 +144,9 @@ void loadWeights(Net& net, torch::serialize::InputArchive& archive, const std::s
   const auto loaded = tensorShapes(net);
   for (std::size_t i = 0; i < expected.size() && i < loaded.size(); ++i) {
     if (expected[i] != loaded[i]) {
-      throw InputError(path, "weights do not match its configuration: /config gives " + expected[i].first + " the shape " +
-                                 shapeText(expected[i].second) + ", the file holds " + shapeText(loaded[i].second) +
+      throw InputError(path, "weights do not match its configuration: /config gives " + expected[i].first +
+                                 " the shape " + shapeText(expected[i].second) + ", the file holds " +
+                                 shapeText(loaded[i].second) +
                                  "; the header is damaged: re-train or copy the file again");
     }
   }
@@ -172,9 +182,12 @@ nlohmann::json readHeader(torch::serialize::InputArchive& archive, const std::st
 }
 
 nlohmann::json metadataJson(const ModelMetadata& md) {
-  nlohmann::json j = {{"dataset_manifest_hash", md.datasetManifestHash}, {"excluded_scene", md.excludedScene},
-                      {"git_revision", md.gitRevision}, {"training_seed", md.trainingSeed},
-                      {"epochs", md.epochs}, {"final_loss", md.finalLoss}};
+  nlohmann::json j = {{"dataset_manifest_hash", md.datasetManifestHash},
+                      {"excluded_scene", md.excludedScene},
+                      {"git_revision", md.gitRevision},
+                      {"training_seed", md.trainingSeed},
+                      {"epochs", md.epochs},
+                      {"final_loss", md.finalLoss}};
   if (!md.objectName.empty()) j["object"] = md.objectName;
   return j;
 }
@@ -237,7 +250,8 @@ DiffusionModel DiffusionModel::load(const std::string& path, bool allowUnverifie
   if (version != kLegacyModelFormatVersion) {
     const auto it = header.find("weights_fnv1a64");
     if (it == header.end() || !it->is_string() || it->get<std::string>().size() != 16) {
-      throw InputError(path, "has no weights checksum in its header (weights_fnv1a64); re-train or copy the file again");
+      throw InputError(path,
+                       "has no weights checksum in its header (weights_fnv1a64); re-train or copy the file again");
     }
     checksum = it->get<std::string>();
   }
@@ -251,7 +265,8 @@ DiffusionModel DiffusionModel::load(const std::string& path, bool allowUnverifie
     }
     const std::string actual = headerChecksum(header);
     if (actual != it->get<std::string>()) {
-      throw InputError(path, "has a corrupted header (checksum " + actual + ", the header says " + it->get<std::string>() +
+      throw InputError(path, "has a corrupted header (checksum " + actual + ", the header says " +
+                                 it->get<std::string>() +
                                  "): its configuration or metadata changed; re-train or copy the file again");
     }
   }

@@ -6,15 +6,15 @@
 #include <torch/torch.h>
 
 #include <map>
-#include <sstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
+#include "cpu_kernels.h"
 #include "poise/ml/diffusion_model.h"
 #include "poise/ml/diffusion_schedule.h"
 #include "poise/ml/observation.h"
 #include "poise/ml/pose_representation.h"
 #include "poise/random.h"
-#include "cpu_kernels.h"
 
 namespace poise::ml {
 namespace internal {
@@ -101,7 +101,7 @@ struct ResBlockImpl : nn::Module {
   }
   Tensor forward(const Tensor& x, const Tensor& cond, const PackedWeights* packed = nullptr) {
     const auto ss = linear(film, cond, packed);  // [B, 2C]
-    if (packed && onCpuKernels(x)) {  // sampling on the CPU: norm, Mish and FiLM in one pass
+    if (packed && onCpuKernels(x)) {             // sampling on the CPU: norm, Mish and FiLM in one pass
       const auto s = ss.contiguous();
       auto h = groupNormMish(g1, conv1d(c1, x, 1, 1, packed), s.slice(1, 0, out), s.slice(1, out, 2 * out));
       h = groupNormMish(g2, conv1d(c2, h, 1, 1, packed), {}, {});
@@ -120,8 +120,8 @@ struct ResBlockImpl : nn::Module {
     const auto sc = scale.defined() ? scale.contiguous() : scale, sh = shift.defined() ? shift.contiguous() : shift;
     poise::ml::groupNormMish(xc.data_ptr<float>(), xc.size(0), xc.size(1), xc.size(2), norm->options.num_groups(),
                              norm->weight.data_ptr<float>(), norm->bias.data_ptr<float>(), norm->options.eps(),
-                             sc.defined() ? sc.data_ptr<float>() : nullptr, sh.defined() ? sh.data_ptr<float>() : nullptr,
-                             y.data_ptr<float>());
+                             sc.defined() ? sc.data_ptr<float>() : nullptr,
+                             sh.defined() ? sh.data_ptr<float>() : nullptr, y.data_ptr<float>());
     return y;
   }
 };
@@ -137,17 +137,18 @@ struct UNetImpl : nn::Module {
     down = register_module("down", nn::Conv1d(nn::Conv1dOptions(channels, 2 * channels, 3).stride(2).padding(1)));
     d2 = register_module("d2", ResBlock(2 * channels, 2 * channels, cond));
     mid = register_module("mid", ResBlock(2 * channels, 2 * channels, cond));
-    up = register_module("up", nn::ConvTranspose1d(nn::ConvTranspose1dOptions(2 * channels, channels, 4).stride(2).padding(1)));
+    up = register_module(
+        "up", nn::ConvTranspose1d(nn::ConvTranspose1dOptions(2 * channels, channels, 4).stride(2).padding(1)));
     u1 = register_module("u1", ResBlock(2 * channels, channels, cond));
     outConv = register_module("out", nn::Conv1d(nn::Conv1dOptions(channels, 1, 1)));
   }
   Tensor forward(const Tensor& x9, const Tensor& cond, const PackedWeights* packed = nullptr) {
-    const auto x = x9.unsqueeze(1);                               // [B, 1, 9]
-    const auto h1 = d1(x, cond, packed);                          // [B, C, 9]
+    const auto x = x9.unsqueeze(1);                                                // [B, 1, 9]
+    const auto h1 = d1(x, cond, packed);                                           // [B, C, 9]
     auto h = mid(d2(conv1d(down, h1, 2, 1, packed), cond, packed), cond, packed);  // [B, 2C, 5]
-    h = up(h).slice(2, 0, 9);                                     // [B, C, 9]
-    h = u1(torch::cat({h, h1}, 1), cond, packed);                 // [B, C, 9]
-    return conv1d(outConv, h, 1, 0, packed).squeeze(1) + x9;      // predict x0 as a correction of x_t
+    h = up(h).slice(2, 0, 9);                                                      // [B, C, 9]
+    h = u1(torch::cat({h, h1}, 1), cond, packed);                                  // [B, C, 9]
+    return conv1d(outConv, h, 1, 0, packed).squeeze(1) + x9;                       // predict x0 as a correction of x_t
   }
 };
 TORCH_MODULE(UNet);
@@ -184,8 +185,10 @@ struct NetImpl : nn::Module {
     const int cond = 256;
     cond1 = register_module("cond1", nn::Linear(c.latent + c.timeEmbedding, cond));
     cond2 = register_module("cond2", nn::Linear(cond, cond));
-    if (c.denoiser == "mlp") mlp = register_module("mlp", MlpDenoiser(c.width, cond));
-    else unet = register_module("unet", UNet(std::max(8, c.width / 4), cond));
+    if (c.denoiser == "mlp")
+      mlp = register_module("mlp", MlpDenoiser(c.width, cond));
+    else
+      unet = register_module("unet", UNet(std::max(8, c.width / 4), cond));
   }
   // x_t centred and normalised [B, 9], t [B] (float), points [B, P, 5] -> x̂0 [B, 9]
   Tensor forward(const Tensor& xt, const Tensor& t, const Tensor& points, const PackedWeights* packed = nullptr) {
@@ -218,7 +221,8 @@ ModelConfig configFrom(const nlohmann::json& j, const std::string& path);
 std::string weightsChecksum(const Net& net);
 std::vector<std::pair<std::string, std::vector<std::int64_t>>> tensorShapes(const Net& net);
 std::string shapeText(const std::vector<std::int64_t>& s);
-void loadWeights(Net& net, torch::serialize::InputArchive& archive, const std::string& path, const std::string& checksum);
+void loadWeights(Net& net, torch::serialize::InputArchive& archive, const std::string& path,
+                 const std::string& checksum);
 nlohmann::json readHeader(torch::serialize::InputArchive& archive, const std::string& path, const std::string& key,
                           const std::string& bytes);
 nlohmann::json metadataJson(const ModelMetadata& md);

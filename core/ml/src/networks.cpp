@@ -26,16 +26,13 @@ void limitBlasThreads() {
 
 Tensor mishAct(const Tensor& x) { return x * torch::tanh(F::softplus(x)); }
 
-
 // whether x may go to the CPU kernels (raw float pointers, no autograd): sampling on the CPU
-bool onCpuKernels(const Tensor& x) {
-  return x.is_cpu() && x.scalar_type() == torch::kFloat32 && !x.requires_grad();
-}
+bool onCpuKernels(const Tensor& x) { return x.is_cpu() && x.scalar_type() == torch::kFloat32 && !x.requires_grad(); }
 
 // x · wt + bias with a packed matrix: a few rows on the CPU by smallGemm, otherwise by torch
 Tensor affine(const Tensor& x, const Tensor& wt, const Tensor& bias) {
-  if (onCpuKernels(x) && x.dim() == 2 && x.size(0) <= kSmallGemmRows && x.size(1) == wt.size(0) &&
-      wt.is_contiguous() && bias.is_contiguous() && bias.numel() == wt.size(1)) {
+  if (onCpuKernels(x) && x.dim() == 2 && x.size(0) <= kSmallGemmRows && x.size(1) == wt.size(0) && wt.is_contiguous() &&
+      bias.is_contiguous() && bias.numel() == wt.size(1)) {
     const auto xc = x.contiguous();
     auto y = torch::empty({x.size(0), wt.size(1)}, x.options());
     smallGemm(xc.data_ptr<float>(), x.size(0), x.size(1), wt.data_ptr<float>(), bias.data_ptr<float>(), wt.size(1),

@@ -36,8 +36,8 @@ Proposal proposePlacements(const PlacementProblem& problem, const DiffusionModel
   stage(progress, 0.6, "settling");
   const auto tSettle = Clock::now();
   p.candidates.resize(poses.size());
-  const std::vector<SettleResult> settled = options.settle ? settleBatch(evaluator, poses, *options.settle)
-                                                           : std::vector<SettleResult>{};
+  const std::vector<SettleResult> settled =
+      options.settle ? settleBatch(evaluator, poses, *options.settle) : std::vector<SettleResult>{};
   std::vector<Pose> judged = poses;
   for (std::size_t i = 0; i < poses.size(); ++i) {
     ProposedCandidate& c = p.candidates[i];
@@ -70,8 +70,9 @@ Proposal proposePlacements(const PlacementProblem& problem, const DiffusionModel
     const auto row = [&](const auto& poseOf) {
       if (progress && progress->cancelled()) throw Cancelled();
       std::vector<PoseClearance> r(p.candidates.size());
-      parallelFor(static_cast<long>(r.size()), options.sampling.threads,
-                  [&](long i) { r[static_cast<std::size_t>(i)] = evaluator.clearance(poseOf(static_cast<std::size_t>(i))); });
+      parallelFor(static_cast<long>(r.size()), options.sampling.threads, [&](long i) {
+        r[static_cast<std::size_t>(i)] = evaluator.clearance(poseOf(static_cast<std::size_t>(i)));
+      });
       p.clearance.push_back(std::move(r));
     };
     row([&](std::size_t i) { return fromVector9(p.trace.start[i]); });

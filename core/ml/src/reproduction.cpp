@@ -93,7 +93,8 @@ namespace {
 
 // Table I's row of model m: its validity on every scene and on its unseen one, as sampled and settled,
 // and as sampled at each extra tolerance
-ReproductionTables::Validity validityRow(const ReproductionRun& run, const ReproductionOptions& options, std::size_t m) {
+ReproductionTables::Validity validityRow(const ReproductionRun& run, const ReproductionOptions& options,
+                                         std::size_t m) {
   const std::size_t tolerances = options.evaluation.tolerances.size();
   ReproductionTables::Validity row;
   row.model = run.scenes[m];
@@ -203,8 +204,8 @@ ReproductionTables::Timing timingRow(const std::string& scene, const std::vector
       if (st == kSettled) settling.push_back(b.settleSeconds / count);
       validity[st].push_back(b.validitySeconds / count);
       robustness[st].push_back(b.robustnessSeconds / count);
-      model[st].push_back((v.fieldSeconds + b.sampleSeconds + b.settleSeconds + b.validitySeconds + b.robustnessSeconds) /
-                          count);
+      model[st].push_back(
+          (v.fieldSeconds + b.sampleSeconds + b.settleSeconds + b.validitySeconds + b.robustnessSeconds) / count);
     }
   }
   time.field = mean(field);

@@ -20,6 +20,7 @@ using K = SamplerFieldKind;
 using Ref = std::variant<int*, double*, bool*>;
 
 // key, member, kind, group, unit, min, max, paper, poise, option, help
+// clang-format off
 #define POISE_SAMPLER_FIELDS(X)                                                                                      \
   X("steps", steps, Integer, "sampler", "", 1, 100000, 50, 50, true, "denoising steps (strided DDPM)")               \
   X("eta", eta, Real, "sampler", "", 0, 1, 1, 1, false,                                                              \
@@ -73,6 +74,7 @@ using Ref = std::variant<int*, double*, bool*>;
     "that body's support (0 = off)")                                                                                \
   X("load_margin", guidanceOptions.loadMargin, Real, "beyond the paper: corrections", "m", 0, 10, 0.1, 0.1, false,   \
     "how far inside a body's support the load step puts the centre of mass of its load")
+// clang-format on
 
 struct Row {
   SamplerField field;
@@ -82,21 +84,21 @@ struct Row {
 const std::vector<Row>& rows() {
   static const std::vector<Row> table = [] {
     std::vector<Row> out;
-#define POISE_ROW(KEY, MEMBER, KIND, GROUP, UNIT, MIN, MAX, PAPER, POISE, OPTION, HELP)                   \
-  {                                                                                                      \
-    SamplerField f;                                                                                      \
-    f.key = KEY;                                                                                         \
-    f.kind = K::KIND;                                                                                    \
-    f.group = GROUP;                                                                                     \
-    f.unit = UNIT;                                                                                       \
-    f.min = MIN;                                                                                         \
-    f.max = MAX;                                                                                         \
-    f.paper = PAPER;                                                                                     \
-    f.poise = POISE;                                                                                     \
-    f.option = OPTION;                                                                                   \
-    f.help = HELP;                                                                                       \
-    if (f.kind == K::Choice) f.choices = {"sample", "estimate"};                                         \
-    out.push_back({std::move(f), [](SamplerConfig& c) -> Ref { return &c.MEMBER; }});                    \
+#define POISE_ROW(KEY, MEMBER, KIND, GROUP, UNIT, MIN, MAX, PAPER, POISE, OPTION, HELP) \
+  {                                                                                     \
+    SamplerField f;                                                                     \
+    f.key = KEY;                                                                        \
+    f.kind = K::KIND;                                                                   \
+    f.group = GROUP;                                                                    \
+    f.unit = UNIT;                                                                      \
+    f.min = MIN;                                                                        \
+    f.max = MAX;                                                                        \
+    f.paper = PAPER;                                                                    \
+    f.poise = POISE;                                                                    \
+    f.option = OPTION;                                                                  \
+    f.help = HELP;                                                                      \
+    if (f.kind == K::Choice) f.choices = {"sample", "estimate"};                        \
+    out.push_back({std::move(f), [](SamplerConfig& c) -> Ref { return &c.MEMBER; }});   \
   }
     POISE_SAMPLER_FIELDS(POISE_ROW)
 #undef POISE_ROW
@@ -186,7 +188,8 @@ std::string nearestSamplerKey(const std::string& key) {
   for (const auto& f : samplerFields()) {
     // a key that contains the typed text (or the reverse) is nearer than its edit distance says
     std::size_t d = editDistance(key, f.key);
-    if (!key.empty() && (f.key.find(key) != std::string::npos || key.find(f.key) != std::string::npos)) d = std::min<std::size_t>(d, 1);
+    if (!key.empty() && (f.key.find(key) != std::string::npos || key.find(f.key) != std::string::npos))
+      d = std::min<std::size_t>(d, 1);
     if (d < bestDistance) {
       bestDistance = d;
       best = f.key;
@@ -209,7 +212,8 @@ SamplerConfig SamplerConfig::preset(const std::string& name) {
   SamplerConfig c;
   if (name == "poise") return c;
   if (name != "paper") {
-    throw std::invalid_argument("preset \"" + name + "\": unknown; the presets are \"poise\" (the default, the best "
+    throw std::invalid_argument("preset \"" + name +
+                                "\": unknown; the presets are \"poise\" (the default, the best "
                                 "measured) and \"paper\" (the paper's method)");
   }
   for (const auto& r : rows()) assign(r, c, r.field.paper);
@@ -251,7 +255,8 @@ void SamplerConfig::validate() const {
       if (value > 0) {
         throw std::invalid_argument(std::string(key) + " = " + numberText(value) +
                                     ": the corrections move the network's clean estimate; set guide_on = estimate "
-                                    "(or " + key + " = 0)");
+                                    "(or " +
+                                    key + " = 0)");
       }
     }
     if (guidanceIterations > 1) {

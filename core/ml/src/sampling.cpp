@@ -6,8 +6,8 @@
 #include <thread>
 
 #include "model_internal.h"
-#include "poise/ml/guidance.h"
 #include "parallel_for.h"
+#include "poise/ml/guidance.h"
 
 namespace poise::ml {
 
@@ -38,7 +38,8 @@ struct ObservedBatch {
 };
 
 ObservedBatch observeBatch(const ModelCore& m, const ObservationProcessor& processor, const std::vector<Vector9d>& x,
-                           const std::vector<double>& robustness, const std::vector<std::uint64_t>& seeds, int threads) {
+                           const std::vector<double>& robustness, const std::vector<std::uint64_t>& seeds,
+                           int threads) {
   const double scale = m.config.positionScale;
   const long K = static_cast<long>(x.size());
   ObservedBatch batch{torch::zeros({K, 9}, torch::kFloat32), std::vector<Tensor>(x.size()),
@@ -181,7 +182,8 @@ void recordStep(SampleTrace& trace, const std::vector<Vector9d>& x, double scale
 
 // the guidance loss of a guided run (none when γ = 0 and no correction is on)
 std::unique_ptr<GuidanceLoss> guidanceFor(const SceneInput& scene, const std::vector<Eigen::Vector3d>& objectPoints,
-                                          const std::vector<Eigen::Vector3d>& objectNormals, const SampleOptions& options) {
+                                          const std::vector<Eigen::Vector3d>& objectNormals,
+                                          const SampleOptions& options) {
   if (!(options.guidance > 0) && !options.corrections()) return nullptr;
   if (scene.robustness.size() != scene.points.size() || scene.normals.size() != scene.points.size()) {
     throw std::invalid_argument("guided sampling needs a normal and a robustness value per scene point");
@@ -194,8 +196,7 @@ std::unique_ptr<GuidanceLoss> guidanceFor(const SceneInput& scene, const std::ve
 
 std::vector<Pose> DiffusionModel::sample(const SceneInput& scene, const std::vector<Eigen::Vector3d>& objectPoints,
                                          const std::vector<Eigen::Vector3d>& objectNormals,
-                                         const SampleOptions& options, SampleTrace* trace,
-                                         SampleTiming* timing) const {
+                                         const SampleOptions& options, SampleTrace* trace, SampleTiming* timing) const {
   const auto t0 = Clock::now();
   SampleTiming time;
   const ModelCore& m = *impl_;

@@ -58,8 +58,8 @@ LoadPaths loadPathsOf(const StaticsModel& model, double objectMass) {
 }  // namespace
 
 SceneInput sceneInputFrom(const PlacementProblem& problem) {
-  SceneInput input{problem.sceneCloud().points, problem.sceneCloud().normals, problem.robustness(), {},
-                   problem.objectCom_O()};
+  SceneInput input{
+      problem.sceneCloud().points, problem.sceneCloud().normals, problem.robustness(), {}, problem.objectCom_O()};
   // one convex body per solid: a compound body's parts (its hull would fill its cavities)
   const StaticsModel& model = problem.evaluator().sceneModel();
   input.loads = loadPathsOf(model, problem.evaluator().objectGeometry().mass.mass);
@@ -91,7 +91,8 @@ TrainingSet trainingSet(const Dataset& data, const std::string& excludedScene) {
     ++set.scenes;
     for (const auto& X : s.placements) {
       const auto* robustness = s.cloud.scalar("robustness");
-      set.examples.push_back({&s.cloud.points, &s.cloud.normals, &data.object.points, X, robustness ? &robustness->values : nullptr});
+      set.examples.push_back(
+          {&s.cloud.points, &s.cloud.normals, &data.object.points, X, robustness ? &robustness->values : nullptr});
       sumSquares += X.position.squaredNorm();
     }
   }

@@ -6,11 +6,11 @@
 #include <thread>
 
 #include "model_internal.h"
+#include "parallel_for.h"
 #include "poise/diagnostics.h"
 #include "poise/file_io.h"
 #include "poise/ml/distributed.h"
 #include "poise/version.h"
-#include "parallel_for.h"
 
 namespace poise::ml {
 namespace {
@@ -34,9 +34,12 @@ void sumGradients(ProcessGroup& group, const std::vector<Tensor>& params) {
   group.sum(flat.data(), flat.size());
   at = 0;
   for (auto p : params) {
-    const Tensor summed = torch::from_blob(flat.data() + at, p.sizes(), torch::kFloat32).to(p.device(), p.scalar_type());
-    if (p.grad().defined()) p.mutable_grad().copy_(summed);
-    else p.mutable_grad() = summed.clone();
+    const Tensor summed =
+        torch::from_blob(flat.data() + at, p.sizes(), torch::kFloat32).to(p.device(), p.scalar_type());
+    if (p.grad().defined())
+      p.mutable_grad().copy_(summed);
+    else
+      p.mutable_grad() = summed.clone();
     at += static_cast<std::size_t>(p.numel());
   }
 }
@@ -68,9 +71,14 @@ double cosineRate(const TrainOptions& o, int epoch) {
 }
 
 nlohmann::json trainOptionsJson(const TrainOptions& o) {
-  return {{"epochs", o.epochs},           {"batch", o.batch},   {"learning_rate", o.learningRate},
-          {"weight_decay", o.weightDecay}, {"warmup_epochs", o.warmupEpochs}, {"augment", o.augment},
-          {"seed", o.seed}, {"min_snr_gamma", o.minSnrGamma}};
+  return {{"epochs", o.epochs},
+          {"batch", o.batch},
+          {"learning_rate", o.learningRate},
+          {"weight_decay", o.weightDecay},
+          {"warmup_epochs", o.warmupEpochs},
+          {"augment", o.augment},
+          {"seed", o.seed},
+          {"min_snr_gamma", o.minSnrGamma}};
 }
 
 using Processors = std::map<const void*, std::unique_ptr<ObservationProcessor>>;
@@ -90,8 +98,9 @@ int resumeCheckpoint(const std::string& path, ModelCore& m, torch::optim::AdamW&
   }
   for (const auto& [key, value] : optionsJson.items()) {
     if (header.at("options").value(key, nlohmann::json()) != value) {
-      throw InputError(path, "was trained with " + key + " = " + header.at("options").value(key, nlohmann::json()).dump() +
-                                 ", this run asks for " + value.dump() + "; resume with the same training options");
+      throw InputError(path, "was trained with " + key + " = " +
+                                 header.at("options").value(key, nlohmann::json()).dump() + ", this run asks for " +
+                                 value.dump() + "; resume with the same training options");
     }
   }
   const auto& md = header.at("metadata");
@@ -153,8 +162,9 @@ struct NoisyBatch {
 };
 
 // examples[order[begin + i]] for i < B, each noised and augmented from its own seeded stream
-NoisyBatch noisyBatch(const ModelCore& m, const std::vector<TrainingExample>& examples, const std::vector<std::size_t>& order,
-                      std::size_t begin, long B, const std::vector<std::uint64_t>& seeds, const TrainOptions& options,
+NoisyBatch noisyBatch(const ModelCore& m, const std::vector<TrainingExample>& examples,
+                      const std::vector<std::size_t>& order, std::size_t begin, long B,
+                      const std::vector<std::uint64_t>& seeds, const TrainOptions& options,
                       const Processors& processors) {
   const double scale = m.config.positionScale;
   const int T = m.config.timeSteps;
@@ -250,8 +260,8 @@ double runEpoch(ModelCore& m, torch::optim::AdamW& optimizer, Rng& rng, const st
       optimizer.step();
     } else {
       const std::vector<std::uint64_t> mine(seeds.begin() + lo, seeds.begin() + hi);
-      const NoisyBatch noisy = noisyBatch(m, examples, order, begin0 + static_cast<std::size_t>(lo), B, mine, options,
-                                          processors);
+      const NoisyBatch noisy =
+          noisyBatch(m, examples, order, begin0 + static_cast<std::size_t>(lo), B, mine, options, processors);
       epochLoss += optimiserStep(m, optimizer, noisy, group, global, B, options.minSnrGamma > 0);
     }
     progress.report((epoch + (b + 1.0) / batches) / options.epochs, "training");
@@ -324,7 +334,8 @@ std::vector<EpochLog> DiffusionModel::train(const std::vector<TrainingExample>& 
     log.push_back({epoch, epochLoss / static_cast<double>(examples.size()), lr, seconds});
     if (options.onEpoch && writer) options.onEpoch(log);
     if (writer && !options.snapshotStem.empty() &&
-        std::find(options.snapshotEpochs.begin(), options.snapshotEpochs.end(), epoch + 1) != options.snapshotEpochs.end()) {
+        std::find(options.snapshotEpochs.begin(), options.snapshotEpochs.end(), epoch + 1) !=
+            options.snapshotEpochs.end()) {
       m.metadata = finished(epoch + 1);
       save(options.snapshotStem + ".epoch" + std::to_string(epoch + 1) + ".pt");
     }

@@ -129,8 +129,8 @@ AgreementReport compareWithSimulator(const std::vector<SceneSpec>& scenes, const
         for (double shift : {0.01, 0.02, 0.05}) {
           for (int k = 0; k < 8 && c.flipDistance < 0; ++k) {
             const double a = k * M_PI / 4;
-            const Drop f = drop(ev, d.X_WO.position.x() + shift * std::cos(a), d.X_WO.position.y() + shift * std::sin(a),
-                                d.X_WO.orientation, top, fall, vo);
+            const Drop f = drop(ev, d.X_WO.position.x() + shift * std::cos(a),
+                                d.X_WO.position.y() + shift * std::sin(a), d.X_WO.orientation, top, fall, vo);
             if (f.found && f.report.stable != c.statics) c.flipDistance = shift;
           }
           if (c.flipDistance >= 0) break;

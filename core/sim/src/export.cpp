@@ -19,12 +19,23 @@ std::string xmlEscape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -53,7 +64,8 @@ std::string rpy(const Eigen::Quaterniond& q) {
 // a file-name-safe form of a body name, unique among those already taken
 std::string uniqueFileStem(const std::string& name, std::set<std::string>& taken) {
   std::string stem;
-  for (unsigned char c : name) stem += (std::isalnum(c) || c == '_' || c == '-' || c == '.') ? static_cast<char>(c) : '_';
+  for (unsigned char c : name)
+    stem += (std::isalnum(c) || c == '_' || c == '-' || c == '.') ? static_cast<char>(c) : '_';
   if (stem.empty() || stem.front() == '.') stem = "body" + stem;
   std::string candidate = stem;
   for (int k = 2; !taken.insert(candidate).second; ++k) candidate = stem + "_" + std::to_string(k);
@@ -62,11 +74,11 @@ std::string uniqueFileStem(const std::string& name, std::set<std::string>& taken
 
 // one collision shape of a body: the body's own shape, or one part of a compound body
 struct Geom {
-  std::string name;          // unique in the document (a one-shape body's: the body's name)
+  std::string name;  // unique in the document (a one-shape body's: the body's name)
   bool box = true;
   Eigen::Vector3d size = Eigen::Vector3d::Zero();  // box: full size
-  std::string meshFile;      // mesh: relative path of its STL (the part's convex hull in frame B)
-  bool posed = false;        // a box part's pose in the body frame (a mesh part's STL is in frame B)
+  std::string meshFile;                            // mesh: relative path of its STL (the part's convex hull in frame B)
+  bool posed = false;  // a box part's pose in the body frame (a mesh part's STL is in frame B)
   Pose X_BG;
 };
 
@@ -104,8 +116,8 @@ Prepared prepare(const SceneSpec& scene, const std::string& meshFolder) {
       const bool boxPart = b.shape.kind == ShapeSpec::Kind::Compound && !b.shape.parts[k].mesh;
       std::string name = b.name + "_part" + std::to_string(k + 1);
       while (!names.insert(name).second) name += "_";
-      Geom g{name, boxPart, boxPart ? b.shape.parts[k].size : Eigen::Vector3d::Zero(), "", boxPart,
-             boxPart ? b.shape.parts[k].X_BP : Pose{}};
+      Geom g{name, boxPart, boxPart ? b.shape.parts[k].size : Eigen::Vector3d::Zero(),
+             "",   boxPart, boxPart ? b.shape.parts[k].X_BP : Pose{}};
       if (!boxPart) g.meshFile = stl(name, parts[k], "convex hull of part " + std::to_string(k + 1) + " of " + b.name);
       geoms.push_back(g);
     }
@@ -140,7 +152,8 @@ void contactPairs(std::ostringstream& x, const SceneSpec& scene, const Prepared&
 std::string mjcf(const SceneSpec& scene, const Prepared& p, const MujocoSettings& s) {
   std::ostringstream x;
   x << "<mujoco model=\"" << xmlEscape(scene.name) << "\">\n";
-  x << "  <!-- " << commentText("written by Poise " + std::string(kVersion) + " from scene \"" + scene.name + "\"") << " -->\n";
+  x << "  <!-- " << commentText("written by Poise " + std::string(kVersion) + " from scene \"" + scene.name + "\"")
+    << " -->\n";
   x << "  <compiler angle=\"radian\" inertiafromgeom=\"false\" autolimits=\"true\"/>\n";
   x << "  <option timestep=\"" << num(s.timestep) << "\" gravity=\"" << vec(scene.settings.gravity)
     << "\" cone=\"elliptic\" impratio=\"" << num(s.impratio) << "\" solver=\"Newton\" iterations=\"" << s.iterations
@@ -178,8 +191,10 @@ std::string mjcf(const SceneSpec& scene, const Prepared& p, const MujocoSettings
       } else {
         x << " type=\"mesh\" mesh=\"" << xmlEscape(g.name) << "\"";
       }
-      if (X_WB) x << poseText(g.posed ? *X_WB * g.X_BG : *X_WB);
-      else if (g.posed) x << poseText(g.X_BG);
+      if (X_WB)
+        x << poseText(g.posed ? *X_WB * g.X_BG : *X_WB);
+      else if (g.posed)
+        x << poseText(g.X_BG);
       x << " rgba=\"" << rgba(b.color) << "\" contype=\"0\" conaffinity=\"0\"/>\n";
     }
   };
@@ -195,8 +210,8 @@ std::string mjcf(const SceneSpec& scene, const Prepared& p, const MujocoSettings
     x << "    <body name=\"" << xmlEscape(b.name) << "\"" << poseText(b.X_WB) << ">\n";
     x << "      <freejoint name=\"" << xmlEscape(b.name) << "\"/>\n";
     x << "      <inertial pos=\"" << vec(m.centerOfMass) << "\" mass=\"" << num(m.mass) << "\" fullinertia=\""
-      << num(I(0, 0)) << " " << num(I(1, 1)) << " " << num(I(2, 2)) << " " << num(I(0, 1)) << " " << num(I(0, 2))
-      << " " << num(I(1, 2)) << "\"/>\n";
+      << num(I(0, 0)) << " " << num(I(1, 1)) << " " << num(I(2, 2)) << " " << num(I(0, 1)) << " " << num(I(0, 2)) << " "
+      << num(I(1, 2)) << "\"/>\n";
     geoms(i, nullptr, "      ");
     x << "    </body>\n";
   }
@@ -214,12 +229,15 @@ std::string urdf(const SceneSpec& scene, const Prepared& p) {
   while (names.count(root)) root += "_";
   x << "<?xml version=\"1.0\"?>\n";
   x << "<robot name=\"" << xmlEscape(scene.name) << "\">\n";
-  x << "  <!-- " << commentText("written by Poise " + std::string(kVersion) + " from scene \"" + scene.name +
-                                "\"; SI units, z up; fixed bodies are welded to \"" + root +
-                                "\", movable ones float") << " -->\n";
+  x << "  <!-- "
+    << commentText("written by Poise " + std::string(kVersion) + " from scene \"" + scene.name +
+                   "\"; SI units, z up; fixed bodies are welded to \"" + root + "\", movable ones float")
+    << " -->\n";
   if (!scene.settings.frictionPairs.empty()) {
-    x << "  <!-- " << commentText("URDF has no friction per material pair; each link's <gazebo> mu is its material "
-                                  "against itself. The scene's pairs:");
+    x << "  <!-- "
+      << commentText(
+             "URDF has no friction per material pair; each link's <gazebo> mu is its material "
+             "against itself. The scene's pairs:");
     for (const auto& f : scene.settings.frictionPairs)
       x << commentText(" " + f.materialA + "/" + f.materialB + " " + num(f.mu) + ";");
     x << commentText(" any other pair " + num(scene.settings.defaultFriction)) << " -->\n";
@@ -240,12 +258,13 @@ std::string urdf(const SceneSpec& scene, const Prepared& p) {
     }
     // one visual and one collision element per geom (a compound body's parts, each at its pose in the link)
     for (const Geom& g : p.geoms[i]) {
-      const std::string shape = g.box ? "<box size=\"" + vec(g.size) + "\"/>"
-                                      : "<mesh filename=\"" + xmlEscape(g.meshFile) + "\"/>";
-      const std::string origin = g.posed ? "      <origin xyz=\"" + vec(g.X_BG.position) + "\" rpy=\"" +
-                                               rpy(g.X_BG.orientation) + "\"/>\n"
-                                         : "";
-      x << "    <visual>\n" << origin << "      <geometry>" << shape << "</geometry>\n      <material name=\"" << name
+      const std::string shape =
+          g.box ? "<box size=\"" + vec(g.size) + "\"/>" : "<mesh filename=\"" + xmlEscape(g.meshFile) + "\"/>";
+      const std::string origin =
+          g.posed ? "      <origin xyz=\"" + vec(g.X_BG.position) + "\" rpy=\"" + rpy(g.X_BG.orientation) + "\"/>\n"
+                  : "";
+      x << "    <visual>\n"
+        << origin << "      <geometry>" << shape << "</geometry>\n      <material name=\"" << name
         << "_colour\"><color rgba=\"" << rgba(b.color) << "\"/></material>\n    </visual>\n";
       x << "    <collision>\n" << origin << "      <geometry>" << shape << "</geometry>\n    </collision>\n";
     }
@@ -254,8 +273,7 @@ std::string urdf(const SceneSpec& scene, const Prepared& p) {
       << "\">\n    <parent link=\"" << xmlEscape(root) << "\"/>\n    <child link=\"" << name << "\"/>\n"
       << "    <origin xyz=\"" << vec(b.X_WB.position) << "\" rpy=\"" << rpy(b.X_WB.orientation) << "\"/>\n  </joint>\n";
     const double mu = scene.settings.friction(b.material, b.material);
-    x << "  <gazebo reference=\"" << name << "\"><mu1>" << num(mu) << "</mu1><mu2>" << num(mu)
-      << "</mu2></gazebo>\n";
+    x << "  <gazebo reference=\"" << name << "\"><mu1>" << num(mu) << "</mu1><mu2>" << num(mu) << "</mu2></gazebo>\n";
   }
   x << "</robot>\n";
   return x.str();
@@ -290,7 +308,8 @@ SceneSpec withPlacedObject(const SceneSpec& scene, const BodySpec& object, const
     placed.shape.meshFile = std::filesystem::absolute(resolved).lexically_normal().string();
   }
   std::string name = placed.name.empty() ? "object" : placed.name;
-  for (int k = 2; out.findBody(name) >= 0; ++k) name = (placed.name.empty() ? "object" : placed.name) + "_" + std::to_string(k);
+  for (int k = 2; out.findBody(name) >= 0; ++k)
+    name = (placed.name.empty() ? "object" : placed.name) + "_" + std::to_string(k);
   placed.name = name;
   out.bodies.push_back(placed);
   return out;
@@ -305,9 +324,7 @@ Export exportScene(const SceneSpec& scene, ExportFormat format, const std::strin
   return e;
 }
 
-std::string meshFolderFor(const std::string& path) {
-  return std::filesystem::path(path).stem().string() + "_meshes";
-}
+std::string meshFolderFor(const std::string& path) { return std::filesystem::path(path).stem().string() + "_meshes"; }
 
 void writeExport(const Export& e, const std::string& path) {
   const std::filesystem::path folder = std::filesystem::path(parentDirectory(path));

@@ -103,9 +103,12 @@ std::string text(double v, const char* format = "%g") {
 
 std::string verdictName(SimulationVerdict v) {
   switch (v) {
-    case SimulationVerdict::Settled: return "settled";
-    case SimulationVerdict::Moved: return "moved";
-    case SimulationVerdict::Diverged: return "diverged";
+    case SimulationVerdict::Settled:
+      return "settled";
+    case SimulationVerdict::Moved:
+      return "moved";
+    case SimulationVerdict::Diverged:
+      return "diverged";
   }
   return "?";
 }
@@ -117,7 +120,8 @@ std::string mujocoVersion() {
 
 std::string SimulationReport::summary(const SimulationOptions& o) const {
   switch (verdict) {
-    case SimulationVerdict::Diverged: return "diverged: " + divergence;
+    case SimulationVerdict::Diverged:
+      return "diverged: " + divergence;
     case SimulationVerdict::Settled:
       return "settled: every body within " + text(o.displacementTolerance) + " m and " +
              text(o.rotationToleranceDegrees) + " deg over " + text(simulatedSeconds) + " s";
@@ -173,8 +177,8 @@ std::string divergenceAfterStep(const mjModel* m, mjData* d, const DivergenceLim
   mj_energyVel(m, d);
   const double released = std::max(0.0, limits.potential0 - d->energy[0]);
   if (d->energy[1] > 2 * released + limits.slack) {
-    return "kinetic energy " + text(d->energy[1], "%.3g") + " J at t = " + text(d->time, "%.3g") + " s, more than the " +
-           text(released, "%.3g") + " J gravity released (unstable integration)";
+    return "kinetic energy " + text(d->energy[1], "%.3g") + " J at t = " + text(d->time, "%.3g") +
+           " s, more than the " + text(released, "%.3g") + " J gravity released (unstable integration)";
   }
   // soft contacts let bodies sink in a little; sinking far (a very heavy body on a light one) is MuJoCo's
   // contact model giving way, not motion
@@ -220,7 +224,8 @@ bool updateMotions(const TrackedBodies& tracked, const mjData* d, const Simulati
     mo.finalRotationDegrees = angleDegrees(quat(d->xquat + 4 * tracked.ids[i]), tracked.q0[i]);
     mo.maxDisplacement = std::max(mo.maxDisplacement, mo.finalDisplacement.norm());
     mo.maxRotationDegrees = std::max(mo.maxRotationDegrees, mo.finalRotationDegrees);
-    mo.moved = mo.moved || mo.maxDisplacement > o.displacementTolerance || mo.maxRotationDegrees > o.rotationToleranceDegrees;
+    mo.moved =
+        mo.moved || mo.maxDisplacement > o.displacementTolerance || mo.maxRotationDegrees > o.rotationToleranceDegrees;
     anyMoved |= mo.moved;
   }
   return anyMoved;
@@ -233,7 +238,8 @@ void decideVerdict(SimulationReport& report, const SimulationOptions& o) {
     if (!mo.moved) continue;
     report.verdict = SimulationVerdict::Moved;
     // compare travel and turn on one scale: a turn counts as far as its tolerance ratio says
-    const double score = std::max(mo.maxDisplacement / o.displacementTolerance, mo.maxRotationDegrees / o.rotationToleranceDegrees);
+    const double score =
+        std::max(mo.maxDisplacement / o.displacementTolerance, mo.maxRotationDegrees / o.rotationToleranceDegrees);
     if (score > most) {
       most = score;
       report.movedBody = mo.name;
@@ -244,7 +250,8 @@ void decideVerdict(SimulationReport& report, const SimulationOptions& o) {
 }  // namespace
 
 SimulationReport simulate(const SceneSpec& scene, const SimulationOptions& o, Progress& progress) {
-  if (!(o.seconds > 0) || !(o.mujoco.timestep > 0)) throw std::invalid_argument("simulated time and time step must be > 0");
+  if (!(o.seconds > 0) || !(o.mujoco.timestep > 0))
+    throw std::invalid_argument("simulated time and time step must be > 0");
   installHooks();
   SimulationReport report;
   t_warnings = &report.warnings;
@@ -298,7 +305,8 @@ SimulationReport simulate(const SceneSpec& scene, const SimulationOptions& o, Pr
       progress.report(static_cast<double>(s + 1) / static_cast<double>(steps), "simulating");
     }
   }
-  if (d->warning[mjWARN_CONTACTFULL].number > 0) report.divergence = "MuJoCo's contact list was full (contacts were dropped)";
+  if (d->warning[mjWARN_CONTACTFULL].number > 0)
+    report.divergence = "MuJoCo's contact list was full (contacts were dropped)";
   if (d->warning[mjWARN_CNSTRFULL].number > 0) {
     report.divergence = "MuJoCo's constraint list was full (constraints were dropped)";
   }

@@ -35,20 +35,28 @@ struct Place {
 
 std::vector<Place> placesOf(DataKind kind) {
   switch (kind) {
-    case DataKind::Scene: return {{"scenes", ".json"}};
-    case DataKind::Object: return {{"scenes/objects", ".json"}};
-    case DataKind::SceneOrObject: return {{"scenes", ".json"}, {"scenes/objects", ".json"}};
-    case DataKind::Model: return {{"models", ".pt"}};
+    case DataKind::Scene:
+      return {{"scenes", ".json"}};
+    case DataKind::Object:
+      return {{"scenes/objects", ".json"}};
+    case DataKind::SceneOrObject:
+      return {{"scenes", ".json"}, {"scenes/objects", ".json"}};
+    case DataKind::Model:
+      return {{"models", ".pt"}};
   }
   return {};
 }
 
 const char* kindName(DataKind kind) {
   switch (kind) {
-    case DataKind::Scene: return "scene";
-    case DataKind::Object: return "object";
-    case DataKind::SceneOrObject: return "scene or object";
-    case DataKind::Model: return "model";
+    case DataKind::Scene:
+      return "scene";
+    case DataKind::Object:
+      return "object";
+    case DataKind::SceneOrObject:
+      return "scene or object";
+    case DataKind::Model:
+      return "model";
   }
   return "file";
 }
@@ -99,10 +107,12 @@ std::string resolveDataFile(const std::string& given, DataKind kind) {
   }
   std::string names, folders;
   for (const auto& n : shippedNames(kind)) names += (names.empty() ? "" : ", ") + n;
-  for (const Place& place : placesOf(kind)) folders += (folders.empty() ? "" : " or ") + (fs::path(data) / place.folder).string();
+  for (const Place& place : placesOf(kind))
+    folders += (folders.empty() ? "" : " or ") + (fs::path(data) / place.folder).string();
   if (data.empty()) {
-    throw InputError(given, "no such file, and no Poise data folder to look up the short name in (set "
-                            "POISE_DATA_DIR to the folder that holds scenes/ and models/)");
+    throw InputError(given,
+                     "no such file, and no Poise data folder to look up the short name in (set "
+                     "POISE_DATA_DIR to the folder that holds scenes/ and models/)");
   }
   throw InputError(given, std::string("no such file, and no shipped ") + kindName(kind) + " of that name in " +
                               folders + " (" + (names.empty() ? "none there" : "shipped: " + names) +

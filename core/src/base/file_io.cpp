@@ -11,8 +11,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <fstream>
@@ -30,8 +30,11 @@ namespace poise {
 namespace {
 
 const char* kindOf(const struct stat& st) {
-  return S_ISDIR(st.st_mode) ? "a folder" : S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode) ? "a device"
-         : S_ISFIFO(st.st_mode) ? "a pipe" : S_ISSOCK(st.st_mode) ? "a socket" : "not a regular file";
+  return S_ISDIR(st.st_mode)                          ? "a folder"
+         : S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode) ? "a device"
+         : S_ISFIFO(st.st_mode)                       ? "a pipe"
+         : S_ISSOCK(st.st_mode)                       ? "a socket"
+                                                      : "not a regular file";
 }
 
 // the inputs of the command running now (InputScope): files by identity, folders by their real path
@@ -39,7 +42,7 @@ struct Inputs {
   std::mutex mutex;
   bool active = false;
   std::map<std::pair<dev_t, ino_t>, std::string> files;
-  std::set<std::pair<dev_t, ino_t>> released;  // inputs the command replaces on purpose
+  std::set<std::pair<dev_t, ino_t>> released;                // inputs the command replaces on purpose
   std::vector<std::pair<std::string, std::string>> folders;  // real path, as given
 };
 Inputs& inputs() {
@@ -125,7 +128,8 @@ void releaseInput(const std::string& path) {
 void requireReadableFile(const std::string& path, FileKind kind) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) {
-    if (errno == ELOOP) throw InputError(path, "cannot read: it is a loop of symbolic links. Give the file's own path.");
+    if (errno == ELOOP)
+      throw InputError(path, "cannot read: it is a loop of symbolic links. Give the file's own path.");
     throw InputError(path, std::string("cannot read: ") + std::strerror(errno) + ". Check the path.");
   }
   if (S_ISDIR(st.st_mode)) throw InputError(path, "cannot read: it is a folder, not a file. Give the file inside it.");
@@ -137,8 +141,9 @@ void requireReadableFile(const std::string& path, FileKind kind) {
   const std::size_t limit = document ? inputLimits().documentBytes : inputLimits().fileBytes;
   if (static_cast<std::size_t>(st.st_size) > limit) {
     const std::size_t raised = document ? raisedInputLimits().documentBytes : raisedInputLimits().fileBytes;
-    throw InputError(path, "cannot read: it " + sizeAboveLimit(static_cast<std::size_t>(st.st_size), limit, raised,
-                                                               document ? "a scene or object file" : "a file read whole"));
+    throw InputError(path,
+                     "cannot read: it " + sizeAboveLimit(static_cast<std::size_t>(st.st_size), limit, raised,
+                                                         document ? "a scene or object file" : "a file read whole"));
   }
   noteInput(path, st);
 }
@@ -244,11 +249,13 @@ std::string outputTarget(const std::string& requested, struct stat& existing, bo
   bool folder = false;
   const std::string input = inputAt(path, folder);
   if (!input.empty()) {
-    throw InputError(requested, folder ? "cannot write: it is inside " + input +
-                                             ", a folder this command reads; writing there would change that input. "
-                                             "Choose another output path."
-                                       : "cannot write: it is " + (input == requested ? std::string("an input") : "the input " + input) +
-                                             " of this command; writing it would replace that input. Choose another output path.");
+    throw InputError(requested,
+                     folder ? "cannot write: it is inside " + input +
+                                  ", a folder this command reads; writing there would change that input. "
+                                  "Choose another output path."
+                            : "cannot write: it is " +
+                                  (input == requested ? std::string("an input") : "the input " + input) +
+                                  " of this command; writing it would replace that input. Choose another output path.");
   }
   return path;
 }
@@ -314,11 +321,13 @@ FolderLock::FolderLock(const std::string& folder) : path_(folder + "/.lock") {
       if (e != EWOULDBLOCK) throw InputError(path_, std::string("cannot lock: ") + std::strerror(e));
       std::string who(holder, n > 0 ? static_cast<std::size_t>(n) : 0);
       while (!who.empty() && (who.back() == '\n' || who.back() == ' ')) who.pop_back();
-      throw InputError(folder, "is being written by another run (" + (who.empty() ? std::string("holder unknown") : who) +
+      throw InputError(folder, "is being written by another run (" +
+                                   (who.empty() ? std::string("holder unknown") : who) +
                                    "); wait for it to finish or choose another --out folder");
     }
     // the file may have been removed by a holder that just finished: lock the file the path names
-    struct stat locked {}, named {};
+    struct stat locked {
+    }, named{};
     if (::fstat(fd_, &locked) == 0 && ::stat(path_.c_str(), &named) == 0 && locked.st_ino == named.st_ino &&
         locked.st_dev == named.st_dev) {
       char host[256] = "?";
@@ -326,8 +335,7 @@ FolderLock::FolderLock(const std::string& folder) : path_(folder + "/.lock") {
       char started[64];
       const std::time_t now = std::time(nullptr);
       std::strftime(started, sizeof started, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-      const std::string text =
-          "pid " + std::to_string(::getpid()) + " on " + host + ", started " + started + "\n";
+      const std::string text = "pid " + std::to_string(::getpid()) + " on " + host + ", started " + started + "\n";
       if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, text.data(), text.size(), 0) < 0) {
         // the lock holds without its description
       }

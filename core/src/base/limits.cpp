@@ -39,7 +39,8 @@ void raiseInputLimits() { current = raisedInputLimits(); }
 void setInputLimits(const InputLimits& limits) { current = limits; }
 
 std::string aboveLimit(std::size_t value, std::size_t limit, std::size_t raised, const std::string& unit) {
-  std::string text = std::to_string(value) + " " + unit + " is above the limit of " + std::to_string(limit) + " " + unit;
+  std::string text =
+      std::to_string(value) + " " + unit + " is above the limit of " + std::to_string(limit) + " " + unit;
   if (limit < raised) text += "; pass --raise-limits to allow up to " + std::to_string(raised);
   return text;
 }
@@ -47,12 +48,17 @@ std::string aboveLimit(std::size_t value, std::size_t limit, std::size_t raised,
 // 2.2 GB, 64 MiB: decimal for a size found, binary for a limit (limits are powers of two)
 std::string sizeText(double bytes, bool binary) {
   const double unit = binary ? 1024.0 : 1000.0;
-  const char* names[] = {"bytes", binary ? "KiB" : "kB", binary ? "MiB" : "MB", binary ? "GiB" : "GB", binary ? "TiB" : "TB"};
+  const char* names[] = {"bytes", binary ? "KiB" : "kB", binary ? "MiB" : "MB", binary ? "GiB" : "GB",
+                         binary ? "TiB" : "TB"};
   int i = 0;
   while (bytes >= unit && i < 4) bytes /= unit, ++i;
   char text[48];
-  if (i == 0) std::snprintf(text, sizeof text, "%.0f bytes", bytes);
-  else std::snprintf(text, sizeof text, bytes < 10 && bytes != static_cast<double>(static_cast<long>(bytes)) ? "%.1f %s" : "%.0f %s", bytes, names[i]);
+  if (i == 0)
+    std::snprintf(text, sizeof text, "%.0f bytes", bytes);
+  else
+    std::snprintf(text, sizeof text,
+                  bytes < 10 && bytes != static_cast<double>(static_cast<long>(bytes)) ? "%.1f %s" : "%.0f %s", bytes,
+                  names[i]);
   return text;
 }
 

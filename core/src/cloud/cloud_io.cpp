@@ -14,7 +14,6 @@ namespace {
 
 // --- writing -------------------------------------------------------------------------------------------
 
-
 template <typename T>
 void appendBinary(std::string& out, T value) {
   char bytes[sizeof(T)];
@@ -43,13 +42,15 @@ void appendRows(std::string& out, const PointCloud& c, CloudEncoding encoding) {
   for (std::size_t i = 0; i < c.size(); ++i) {
     if (encoding == CloudEncoding::Binary) {
       for (int k = 0; k < 3; ++k) appendBinary(out, c.points[i][k]);
-      if (normals) for (int k = 0; k < 3; ++k) appendBinary(out, c.normals[i][k]);
+      if (normals)
+        for (int k = 0; k < 3; ++k) appendBinary(out, c.normals[i][k]);
       if (bodies) appendBinary(out, static_cast<std::int32_t>(c.bodyIds[i]));
       for (const auto& s : c.scalars) appendBinary(out, s.values[i]);
     } else {
       std::string row;
       for (int k = 0; k < 3; ++k) row += exactText(c.points[i][k]) + " ";
-      if (normals) for (int k = 0; k < 3; ++k) row += exactText(c.normals[i][k]) + " ";
+      if (normals)
+        for (int k = 0; k < 3; ++k) row += exactText(c.normals[i][k]) + " ";
       if (bodies) row += std::to_string(c.bodyIds[i]) + " ";
       for (const auto& s : c.scalars) row += exactText(s.values[i]) + " ";
       row.back() = '\n';
@@ -64,24 +65,64 @@ enum class Type { I8, U8, I16, U16, I32, U32, F32, F64 };
 
 std::size_t typeSize(Type t) {
   switch (t) {
-    case Type::I8: case Type::U8: return 1;
-    case Type::I16: case Type::U16: return 2;
-    case Type::I32: case Type::U32: case Type::F32: return 4;
-    case Type::F64: return 8;
+    case Type::I8:
+    case Type::U8:
+      return 1;
+    case Type::I16:
+    case Type::U16:
+      return 2;
+    case Type::I32:
+    case Type::U32:
+    case Type::F32:
+      return 4;
+    case Type::F64:
+      return 8;
   }
   return 0;
 }
 
 double readValue(const char* p, Type t) {
   switch (t) {
-    case Type::I8: { std::int8_t v; std::memcpy(&v, p, 1); return v; }
-    case Type::U8: { std::uint8_t v; std::memcpy(&v, p, 1); return v; }
-    case Type::I16: { std::int16_t v; std::memcpy(&v, p, 2); return v; }
-    case Type::U16: { std::uint16_t v; std::memcpy(&v, p, 2); return v; }
-    case Type::I32: { std::int32_t v; std::memcpy(&v, p, 4); return v; }
-    case Type::U32: { std::uint32_t v; std::memcpy(&v, p, 4); return v; }
-    case Type::F32: { float v; std::memcpy(&v, p, 4); return v; }
-    case Type::F64: { double v; std::memcpy(&v, p, 8); return v; }
+    case Type::I8: {
+      std::int8_t v;
+      std::memcpy(&v, p, 1);
+      return v;
+    }
+    case Type::U8: {
+      std::uint8_t v;
+      std::memcpy(&v, p, 1);
+      return v;
+    }
+    case Type::I16: {
+      std::int16_t v;
+      std::memcpy(&v, p, 2);
+      return v;
+    }
+    case Type::U16: {
+      std::uint16_t v;
+      std::memcpy(&v, p, 2);
+      return v;
+    }
+    case Type::I32: {
+      std::int32_t v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    case Type::U32: {
+      std::uint32_t v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    case Type::F32: {
+      float v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    case Type::F64: {
+      double v;
+      std::memcpy(&v, p, 8);
+      return v;
+    }
   }
   return 0;
 }
@@ -92,8 +133,8 @@ struct Column {
 };
 
 // maps named columns into a PointCloud; unknown columns become scalar fields
-PointCloud assemble(const std::vector<Column>& columns, const std::vector<std::vector<double>>& data,
-                    std::size_t n, const std::string& path) {
+PointCloud assemble(const std::vector<Column>& columns, const std::vector<std::vector<double>>& data, std::size_t n,
+                    const std::string& path) {
   auto find = [&](std::initializer_list<const char*> names) -> int {
     for (std::size_t c = 0; c < columns.size(); ++c) {
       for (const char* nm : names) {
@@ -118,8 +159,8 @@ PointCloud assemble(const std::vector<Column>& columns, const std::vector<std::v
     for (std::size_t i = 0; i < n; ++i) {
       const double b = data[body][i];
       if (!(b >= -1 && b <= 1e9) || b != std::floor(b)) {
-        throw InputError(path, "point " + std::to_string(i) + ": body " + exactText(b) +
-                                   " is not a body index (an integer >= -1)");
+        throw InputError(
+            path, "point " + std::to_string(i) + ": body " + exactText(b) + " is not a body index (an integer >= -1)");
       }
       cloud.bodyIds[i] = static_cast<int>(b);
     }
@@ -141,8 +182,8 @@ std::vector<std::vector<double>> readBody(const std::string& content, std::size_
   for (const auto& c : columns) rowSize += typeSize(c.type);
   if (binary && n > available / rowSize) {
     throw InputError(path, "file is truncated: expected " + std::to_string(n) + " points of " +
-                               std::to_string(rowSize) + " bytes after the header, found " +
-                               std::to_string(available) + " bytes");
+                               std::to_string(rowSize) + " bytes after the header, found " + std::to_string(available) +
+                               " bytes");
   }
   // an ASCII value takes at least two bytes (a digit and a separator; none after the last)
   if (!binary && n > (available + 1) / (2 * columns.size())) {
@@ -301,9 +342,12 @@ PointCloud readPly(const std::string& path) {
   }
   if (!vertexSeen) throw InputError(path, "PLY file has no vertex element");
   bool binary;
-  if (format == "ascii") binary = false;
-  else if (format == "binary_little_endian") binary = true;
-  else throw InputError(path, "unsupported PLY format \"" + format + "\"; use ascii or binary_little_endian");
+  if (format == "ascii")
+    binary = false;
+  else if (format == "binary_little_endian")
+    binary = true;
+  else
+    throw InputError(path, "unsupported PLY format \"" + format + "\"; use ascii or binary_little_endian");
   return assemble(columns, readBody(content, offset, binary, columns, n, path), n, path);
 }
 
@@ -326,21 +370,29 @@ PointCloud readPcd(const std::string& path) {
       while (ls >> v) out.push_back(v);
       return out;
     };
-    if (key == "FIELDS") fields = rest();
-    else if (key == "SIZE") sizes = rest();
-    else if (key == "TYPE") types = rest();
-    else if (key == "COUNT") counts = rest();
-    else if (key == "POINTS") ls >> n;
+    if (key == "FIELDS")
+      fields = rest();
+    else if (key == "SIZE")
+      sizes = rest();
+    else if (key == "TYPE")
+      types = rest();
+    else if (key == "COUNT")
+      counts = rest();
+    else if (key == "POINTS")
+      ls >> n;
     else if (key == "DATA") {
       ls >> v;
-      if (v == "binary") binary = true;
-      else if (v != "ascii") throw InputError(path, "unsupported PCD DATA \"" + v + "\"; use ascii or binary");
+      if (v == "binary")
+        binary = true;
+      else if (v != "ascii")
+        throw InputError(path, "unsupported PCD DATA \"" + v + "\"; use ascii or binary");
       dataSeen = true;
       break;
     }
   }
   if (!dataSeen || fields.empty()) throw InputError(path, "not a PCD file (no FIELDS or DATA line)");
-  if (sizes.size() != fields.size() || types.size() != fields.size() || (!counts.empty() && counts.size() != fields.size())) {
+  if (sizes.size() != fields.size() || types.size() != fields.size() ||
+      (!counts.empty() && counts.size() != fields.size())) {
     throw InputError(path, "PCD header: FIELDS, SIZE, TYPE and COUNT have different lengths");
   }
   std::vector<Column> columns;
@@ -349,15 +401,24 @@ PointCloud readPcd(const std::string& path) {
     const std::string& sz = sizes[i];
     const int size = sz == "1" ? 1 : sz == "2" ? 2 : sz == "4" ? 4 : sz == "8" ? 8 : 0;
     Type t;
-    if (types[i] == "F" && size == 4) t = Type::F32;
-    else if (types[i] == "F" && size == 8) t = Type::F64;
-    else if (types[i] == "I" && size == 1) t = Type::I8;
-    else if (types[i] == "I" && size == 2) t = Type::I16;
-    else if (types[i] == "I" && size == 4) t = Type::I32;
-    else if (types[i] == "U" && size == 1) t = Type::U8;
-    else if (types[i] == "U" && size == 2) t = Type::U16;
-    else if (types[i] == "U" && size == 4) t = Type::U32;
-    else throw InputError(path, "PCD field " + fields[i] + ": unsupported TYPE " + types[i] + " SIZE " + sizes[i]);
+    if (types[i] == "F" && size == 4)
+      t = Type::F32;
+    else if (types[i] == "F" && size == 8)
+      t = Type::F64;
+    else if (types[i] == "I" && size == 1)
+      t = Type::I8;
+    else if (types[i] == "I" && size == 2)
+      t = Type::I16;
+    else if (types[i] == "I" && size == 4)
+      t = Type::I32;
+    else if (types[i] == "U" && size == 1)
+      t = Type::U8;
+    else if (types[i] == "U" && size == 2)
+      t = Type::U16;
+    else if (types[i] == "U" && size == 4)
+      t = Type::U32;
+    else
+      throw InputError(path, "PCD field " + fields[i] + ": unsupported TYPE " + types[i] + " SIZE " + sizes[i]);
     columns.push_back({fields[i], t});
   }
   return assemble(columns, readBody(content, pos, binary, columns, n, path), n, path);

@@ -10,7 +10,7 @@ namespace {
 // leaves of up to 16 points, each scanned as one fixed-length (vectorised) loop: the fastest leaf size for
 // the guidance's queries (docs/performance.md)
 constexpr std::int32_t kLeafSize = 16;
-}
+}  // namespace
 
 // the k best (squared distance, original index) so far, kept sorted ascending: for the small k used here an
 // insertion shift beats a binary heap
@@ -52,7 +52,8 @@ NearestNeighbours::NearestNeighbours(const std::vector<Eigen::Vector3d>& points)
   }
 }
 
-std::int32_t NearestNeighbours::build(const std::vector<Eigen::Vector3d>& points, std::int32_t begin, std::int32_t end) {
+std::int32_t NearestNeighbours::build(const std::vector<Eigen::Vector3d>& points, std::int32_t begin,
+                                      std::int32_t end) {
   const auto self = static_cast<std::int32_t>(nodes_.size());
   nodes_.push_back({});
   if (end - begin <= kLeafSize) {
@@ -67,13 +68,17 @@ std::int32_t NearestNeighbours::build(const std::vector<Eigen::Vector3d>& points
   hi.fill(-std::numeric_limits<double>::infinity());
   for (std::int32_t i = begin; i < end; ++i) {
     for (int k = 0; k < 3; ++k) {
-      lo[static_cast<std::size_t>(k)] = std::min(lo[static_cast<std::size_t>(k)], coord(index_[static_cast<std::size_t>(i)], k));
-      hi[static_cast<std::size_t>(k)] = std::max(hi[static_cast<std::size_t>(k)], coord(index_[static_cast<std::size_t>(i)], k));
+      lo[static_cast<std::size_t>(k)] =
+          std::min(lo[static_cast<std::size_t>(k)], coord(index_[static_cast<std::size_t>(i)], k));
+      hi[static_cast<std::size_t>(k)] =
+          std::max(hi[static_cast<std::size_t>(k)], coord(index_[static_cast<std::size_t>(i)], k));
     }
   }
   int axis = 0;
   for (int k = 1; k < 3; ++k) {
-    if (hi[static_cast<std::size_t>(k)] - lo[static_cast<std::size_t>(k)] > hi[static_cast<std::size_t>(axis)] - lo[static_cast<std::size_t>(axis)]) axis = k;
+    if (hi[static_cast<std::size_t>(k)] - lo[static_cast<std::size_t>(k)] >
+        hi[static_cast<std::size_t>(axis)] - lo[static_cast<std::size_t>(axis)])
+      axis = k;
   }
   const std::int32_t mid = begin + (end - begin) / 2;
   std::nth_element(index_.begin() + begin, index_.begin() + mid, index_.begin() + end,
@@ -129,7 +134,8 @@ void NearestNeighbours::nearest(const Eigen::Vector3d& q, int k, std::vector<int
   nearestWithin(q, k, std::numeric_limits<double>::infinity(), out);
 }
 
-void NearestNeighbours::nearestWithin(const Eigen::Vector3d& q, int k, double maxDistance, std::vector<int>& out) const {
+void NearestNeighbours::nearestWithin(const Eigen::Vector3d& q, int k, double maxDistance,
+                                      std::vector<int>& out) const {
   k = std::max(0, std::min<int>(k, static_cast<int>(index_.size())));
   if (k == 0 || !(maxDistance >= 0)) {  // nothing asked, or a negative (or NaN) radius: nothing within it
     out.clear();

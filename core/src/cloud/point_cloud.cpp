@@ -75,7 +75,8 @@ PointCloud sampleSurfaceCloud(const std::vector<BodyGeometry>& bodies, const Clo
     std::vector<int> partOf(world.triangles.size(), -1);
     std::size_t at = 0;
     for (std::size_t p = 0; p < bodies[i].parts_B.size(); ++p) {
-      parts_W[i].push_back(ConvexPolyhedron::fromConvexMesh(bodies[i].parts_B[p]).transformed(bodies[i].X_WB.isometry()));
+      parts_W[i].push_back(
+          ConvexPolyhedron::fromConvexMesh(bodies[i].parts_B[p]).transformed(bodies[i].X_WB.isometry()));
       for (std::size_t t = 0; t < bodies[i].parts_B[p].triangles.size() && at < partOf.size(); ++t) {
         partOf[at++] = static_cast<int>(p);
       }

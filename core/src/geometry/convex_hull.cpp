@@ -29,8 +29,8 @@ TriangleMesh convexHull(const std::vector<Eigen::Vector3d>& points) {
   qhT* qh = &qhData;
   qh_zero(qh, errFile);
   char options[] = "qhull Qt";  // triangulated output
-  const int code = qh_new_qhull(qh, 3, static_cast<int>(points.size()), coords.data(), False, options, nullptr,
-                                errFile);
+  const int code =
+      qh_new_qhull(qh, 3, static_cast<int>(points.size()), coords.data(), False, options, nullptr, errFile);
   TriangleMesh hull;
   if (code == 0) {
     std::map<int, int> remap;  // qhull point id -> hull vertex index
@@ -96,7 +96,8 @@ std::vector<Eigen::Vector2d> convexHull2d(std::vector<Eigen::Vector2d> points, d
   return hull;
 }
 
-double insideConvexPolygon(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& q, Eigen::Vector2d* nearest) {
+double insideConvexPolygon(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& q,
+                           Eigen::Vector2d* nearest) {
   double distance = std::numeric_limits<double>::infinity();
   bool inside = polygon.size() >= 3;
   for (std::size_t i = 0; i < polygon.size(); ++i) {

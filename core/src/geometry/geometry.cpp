@@ -38,7 +38,7 @@ QuaternionNorm normalizeQuaternion(double x, double y, double z, double w) {
   const double largest = std::max({std::abs(x), std::abs(y), std::abs(z), std::abs(w)});
   if (!(largest > 0)) return q;  // zero (or not finite: the callers check finiteness first)
   Eigen::Vector4d c(x / largest, y / largest, z / largest, w / largest);  // the largest is ±1: no overflow
-  const double scaled = c.norm();                                          // in [1, 2]
+  const double scaled = c.norm();                                         // in [1, 2]
   q.norm = largest * scaled;
   c /= scaled;
   q.unit = Eigen::Quaterniond(c[3], c[0], c[1], c[2]);

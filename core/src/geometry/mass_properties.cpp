@@ -18,8 +18,8 @@ MassProperties boxMassProperties(const Eigen::Vector3d& size, double density) {
 // theorem, summed triangle by triangle (D. Eberly, "Polyhedral Mass Properties (Revisited)", 2002).
 MassProperties meshMassProperties(const TriangleMesh& mesh, double density) {
   double integral[10] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
-  auto subexpressions = [](double w0, double w1, double w2, double& f1, double& f2, double& f3, double& g0,
-                           double& g1, double& g2) {
+  auto subexpressions = [](double w0, double w1, double w2, double& f1, double& f2, double& f3, double& g0, double& g1,
+                           double& g2) {
     const double temp0 = w0 + w1;
     f1 = temp0 + w2;
     const double temp1 = w0 * w0;

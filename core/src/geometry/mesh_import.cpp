@@ -13,8 +13,8 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
-#include <assimp/Importer.hpp>
 #include <algorithm>
+#include <assimp/Importer.hpp>
 #include <cctype>
 #include <cerrno>
 #include <chrono>
@@ -23,8 +23,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <sstream>
 #include <vector>
@@ -101,7 +101,6 @@ void collect(const aiScene* scene, const aiNode* node, const Eigen::Matrix4d& pa
   for (unsigned c = 0; c < node->mNumChildren; ++c) collect(scene, node->mChildren[c], X, out, weld, bad);
 }
 
-
 // a count a header announces against what the file's size can hold at minBytes each: assimp's readers
 // allocate for the announced counts before reading them (found by fuzzing); empty when it fits
 std::string countProblem(double n, double minBytes, std::uintmax_t fileSize, const std::string& what) {
@@ -115,8 +114,8 @@ std::string countProblem(double n, double minBytes, std::uintmax_t fileSize, con
 // a PLY header line by line (assimp's PLY reader never returns on some malformed headers: found by fuzzing),
 // then its element counts against the file's size; empty when both hold
 std::string plyHeaderProblem(const std::string& head, std::uintmax_t fileSize) {
-  static const char* const kTypes[] = {"char",  "uchar", "short",   "ushort",  "int",     "uint",    "float",   "double",
-                                       "int8",  "uint8", "int16",   "uint16",  "int32",   "uint32",  "float32", "float64"};
+  static const char* const kTypes[] = {"char", "uchar", "short", "ushort", "int",   "uint",   "float",   "double",
+                                       "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"};
   auto isType = [](const std::string& t) {
     for (const char* k : kTypes) {
       if (t == k) return true;
@@ -133,16 +132,22 @@ std::string plyHeaderProblem(const std::string& head, std::uintmax_t fileSize) {
     std::vector<std::string> w;
     for (std::string t; ls >> t;) w.push_back(t);
     bool ok = false;
-    if (number == 1) ok = w.size() == 1 && w[0] == "ply";
-    else if (w.empty()) ok = false;
-    else if (w[0] == "end_header") return w.size() == 1 ? tooMany : "its end_header line has more on it";
-    else if (w[0] == "comment" || w[0] == "obj_info") ok = true;
-    else if (w[0] == "format") ok = w.size() == 3 && (w[1] == "ascii" || w[1] == "binary_little_endian" || w[1] == "binary_big_endian");
+    if (number == 1)
+      ok = w.size() == 1 && w[0] == "ply";
+    else if (w.empty())
+      ok = false;
+    else if (w[0] == "end_header")
+      return w.size() == 1 ? tooMany : "its end_header line has more on it";
+    else if (w[0] == "comment" || w[0] == "obj_info")
+      ok = true;
+    else if (w[0] == "format")
+      ok = w.size() == 3 && (w[1] == "ascii" || w[1] == "binary_little_endian" || w[1] == "binary_big_endian");
     else if (w[0] == "element") {
       ok = w.size() == 3 && w[2].find_first_not_of("0123456789") == std::string::npos;
-      if (ok && tooMany.empty()) tooMany = countProblem(std::strtod(w[2].c_str(), nullptr), 1, fileSize, "\"" + w[1] + "\" elements");
-    }
-    else if (w[0] == "property") ok = (w.size() == 3 && isType(w[1])) || (w.size() == 5 && w[1] == "list" && isType(w[2]) && isType(w[3]));
+      if (ok && tooMany.empty())
+        tooMany = countProblem(std::strtod(w[2].c_str(), nullptr), 1, fileSize, "\"" + w[1] + "\" elements");
+    } else if (w[0] == "property")
+      ok = (w.size() == 3 && isType(w[1])) || (w.size() == 5 && w[1] == "list" && isType(w[2]) && isType(w[3]));
     if (!ok) {
       std::string shown = line.substr(0, 60);
       for (char& c : shown) {
@@ -230,8 +235,9 @@ bool readObjFile(const std::string& path, std::string& bytes, Diagnostics& diag,
     }
   }
   if (longLine != 0) {
-    diag.error(where, diagPath, "mesh file \"" + path + "\" is not a readable OBJ file: line " +
-                                    std::to_string(longLine) + " is longer than 1 MiB");
+    diag.error(where, diagPath,
+               "mesh file \"" + path + "\" is not a readable OBJ file: line " + std::to_string(longLine) +
+                   " is longer than 1 MiB");
     return false;
   }
   // assimp reads hexadecimal floats (0x1p3) and stops at a comma (1,5 as 1): a vertex is decimal numbers only
@@ -242,9 +248,10 @@ bool readObjFile(const std::string& path, std::string& bytes, Diagnostics& diag,
       std::istringstream tokens(bytes.substr(start + 2, end - start - 2));
       for (std::string t; tokens >> t && t[0] != '#';) {  // a comment ends the line
         if (t != "\\" && !decimalNumber(t)) {
-          diag.error(where, diagPath, "mesh file \"" + path + "\" is not a readable OBJ file: line " +
-                                          std::to_string(number) + ": vertex coordinate \"" + t.substr(0, 40) +
-                                          "\" is not a decimal number (such as -0.25 or 1.5e-3)");
+          diag.error(where, diagPath,
+                     "mesh file \"" + path + "\" is not a readable OBJ file: line " + std::to_string(number) +
+                         ": vertex coordinate \"" + t.substr(0, 40) +
+                         "\" is not a decimal number (such as -0.25 or 1.5e-3)");
           return false;
         }
       }
@@ -272,8 +279,9 @@ bool probeMeshFile(const std::string& path, Diagnostics& diag, const std::string
   }
   std::ifstream probe(path, std::ios::binary);
   if (!probe) {
-    diag.error(where, diagPath, "cannot read mesh file \"" + path + "\": " + std::strerror(errno) +
-                                    ". Check the path (relative paths start at the scene file's folder).");
+    diag.error(where, diagPath,
+               "cannot read mesh file \"" + path + "\": " + std::strerror(errno) +
+                   ". Check the path (relative paths start at the scene file's folder).");
     return false;
   }
   std::string head(4096, '\0');
@@ -289,8 +297,8 @@ bool probeMeshFile(const std::string& path, Diagnostics& diag, const std::string
   if (!ec && (ply || ext == ".off")) {
     const std::string problem = ply ? plyHeaderProblem(head, size) : offCountProblem(head, size);
     if (!problem.empty()) {
-      diag.error(where, diagPath, "mesh file \"" + path + "\" is not a readable " + (ply ? "PLY" : "OFF") +
-                                      " file: " + problem);
+      diag.error(where, diagPath,
+                 "mesh file \"" + path + "\" is not a readable " + (ply ? "PLY" : "OFF") + " file: " + problem);
       return false;
     }
   }
@@ -311,11 +319,11 @@ bool withinMeshLimits(const aiScene* scene, const std::string& path, Diagnostics
   const InputLimits& limits = inputLimits();
   if (vertices > limits.meshVertices || triangles > limits.meshTriangles) {
     const bool v = vertices > limits.meshVertices;
-    diag.error(where, diagPath, "mesh file \"" + path + "\": " +
-                                    (v ? aboveLimit(vertices, limits.meshVertices, raisedInputLimits().meshVertices, "vertices")
-                                       : aboveLimit(triangles, limits.meshTriangles, raisedInputLimits().meshTriangles,
-                                                    "triangles")) +
-                                    " (or simplify the mesh: contacts use its convex hull)");
+    diag.error(where, diagPath,
+               "mesh file \"" + path + "\": " +
+                   (v ? aboveLimit(vertices, limits.meshVertices, raisedInputLimits().meshVertices, "vertices")
+                      : aboveLimit(triangles, limits.meshTriangles, raisedInputLimits().meshTriangles, "triangles")) +
+                   " (or simplify the mesh: contacts use its convex hull)");
     return false;
   }
   return true;
@@ -328,9 +336,10 @@ void warnIfNotConvex(const TriangleMesh& mesh, const std::string& path, Diagnost
   if (!(volume > 0) || hullVolume <= volume * 1.001) return;
   char excess[32];
   std::snprintf(excess, sizeof excess, "%.3g", 100 * (hullVolume / volume - 1));
-  diag.warning(where, diagPath, "mesh \"" + path + "\" is not convex: contacts use its convex hull, " + excess +
-                                    " % larger than the mesh; to keep its shape, give the body a \"compound\" shape "
-                                    "of convex parts or a mesh file with one mesh per convex part");
+  diag.warning(where, diagPath,
+               "mesh \"" + path + "\" is not convex: contacts use its convex hull, " + excess +
+                   " % larger than the mesh; to keep its shape, give the body a \"compound\" shape "
+                   "of convex parts or a mesh file with one mesh per convex part");
 }
 
 }  // namespace
@@ -348,13 +357,14 @@ bool importWithAssimp(const std::string& path, MeshImport& result, Diagnostics& 
   const unsigned steps = aiProcess_ValidateDataStructure | aiProcess_JoinIdenticalVertices;
   std::string obj;
   if (lowerExtension(path) == ".obj" && !readObjFile(path, obj, diag, where, diagPath)) return false;
-  const aiScene* scene = obj.empty() ? importer.ReadFile(path, steps)
-                                     : importer.ReadFileFromMemory(obj.data(), obj.size(), steps, "obj");
+  const aiScene* scene =
+      obj.empty() ? importer.ReadFile(path, steps) : importer.ReadFileFromMemory(obj.data(), obj.size(), steps, "obj");
   if (!scene || !scene->mRootNode) {
     // assimp catches its own allocation failures: in the child, that is the memory limit
     if (std::string(importer.GetErrorString()).find("bad_alloc") != std::string::npos) throw std::bad_alloc();
-    diag.error(where, diagPath, "cannot import mesh file \"" + path + "\": " + importer.GetErrorString() +
-                                    ". Supported: OBJ, STL, PLY, glTF/GLB, DAE, OFF, 3DS and other assimp formats.");
+    diag.error(where, diagPath,
+               "cannot import mesh file \"" + path + "\": " + importer.GetErrorString() +
+                   ". Supported: OBJ, STL, PLY, glTF/GLB, DAE, OFF, 3DS and other assimp formats.");
     return false;
   }
   if (!withinMeshLimits(scene, path, diag, where, diagPath)) return false;
@@ -362,8 +372,9 @@ bool importWithAssimp(const std::string& path, MeshImport& result, Diagnostics& 
   std::string bad;
   collect(scene, scene->mRootNode, Eigen::Matrix4d::Identity(), result, weld, bad);
   if (!bad.empty()) {
-    diag.error(where, diagPath, "mesh file \"" + path + "\" has a vertex " + bad +
-                                    " that is not three finite numbers; fix the file (coordinates in m)");
+    diag.error(where, diagPath,
+               "mesh file \"" + path + "\" has a vertex " + bad +
+                   " that is not three finite numbers; fix the file (coordinates in m)");
     return false;
   }
   return true;
@@ -449,8 +460,10 @@ bool decodeImport(const std::string& bytes, MeshImport& m, Diagnostics& diag) {
   for (std::uint64_t n = r.count(4 * 8), i = 0; i < n; ++i) {
     const bool error = r.u64() != 0;
     std::string file = r.text(), path = r.text(), message = r.text();
-    if (error) diag.error(std::move(file), std::move(path), std::move(message));
-    else diag.warning(std::move(file), std::move(path), std::move(message));
+    if (error)
+      diag.error(std::move(file), std::move(path), std::move(message));
+    else
+      diag.warning(std::move(file), std::move(path), std::move(message));
   }
   const bool ok = r.u64() != 0;
   m.mesh.vertices.resize(r.count(24));
@@ -504,7 +517,8 @@ bool writeAll(int fd, const char* data, std::size_t size) {
   // the parent handles Ctrl-C; a crash is a plain death by its signal (no handler of the parent's, a
   // sanitizer's or a fuzzer's); the child dies with its parent and, failing that, after its time
   ::signal(SIGINT, SIG_IGN);
-  for (const int sig : {SIGTERM, SIGHUP, SIGPIPE, SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGALRM}) ::signal(sig, SIG_DFL);
+  for (const int sig : {SIGTERM, SIGHUP, SIGPIPE, SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGALRM})
+    ::signal(sig, SIG_DFL);
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);
   if (::getppid() != parent) ::_exit(5);
   ::alarm(static_cast<unsigned>(std::min<std::size_t>(inputLimits().meshImportSeconds + 1, 1u << 30)));
@@ -534,7 +548,8 @@ bool readAnswer(int fd, std::size_t seconds, std::string& answer) {
   for (char buffer[65536];;) {
     if (answer.size() >= 8) std::memcpy(&length, answer.data(), sizeof length);
     if (answer.size() >= 8 && answer.size() >= length) return true;
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0) return false;
     pollfd p{fd, POLLIN, 0};
     const int ready = ::poll(&p, 1, static_cast<int>(std::min<long long>(left.count(), 1000)));
@@ -570,19 +585,23 @@ bool childOutcome(const Child& child, bool finished, const std::string& answer, 
   const InputLimits& limits = inputLimits();
   const std::string head = "cannot import mesh file \"" + path + "\": ";
   if (!finished) {
-    diag.error(where, diagPath, head + "the importer ran longer than " + std::to_string(limits.meshImportSeconds) +
-                                    " s and was stopped; the file is malformed or too large (--raise-limits allows " +
-                                    std::to_string(raisedInputLimits().meshImportSeconds) + " s)");
+    diag.error(where, diagPath,
+               head + "the importer ran longer than " + std::to_string(limits.meshImportSeconds) +
+                   " s and was stopped; the file is malformed or too large (--raise-limits allows " +
+                   std::to_string(raisedInputLimits().meshImportSeconds) + " s)");
   } else if (answer.size() >= 9 && answer[8] == kOutOfMemory) {
-    diag.error(where, diagPath, head + "the importer needs more than " + std::to_string(limits.meshImportMegabytes) +
-                                    " MiB of memory; simplify the mesh or pass --raise-limits");
+    diag.error(where, diagPath,
+               head + "the importer needs more than " + std::to_string(limits.meshImportMegabytes) +
+                   " MiB of memory; simplify the mesh or pass --raise-limits");
   } else if (WIFSIGNALED(child.status)) {
     const int sig = WTERMSIG(child.status);
-    diag.error(where, diagPath, head + "the importer crashed (signal " + std::to_string(sig) + ", " +
-                                    ::strsignal(sig) + "); the file is malformed or not a mesh format assimp reads");
+    diag.error(where, diagPath,
+               head + "the importer crashed (signal " + std::to_string(sig) + ", " + ::strsignal(sig) +
+                   "); the file is malformed or not a mesh format assimp reads");
   } else if (!WIFEXITED(child.status) || WEXITSTATUS(child.status) != 0 || answer.size() < 9) {
-    diag.error(where, diagPath, head + "the importer failed (exit status " + std::to_string(WEXITSTATUS(child.status)) +
-                                    "); the file is malformed or too large");
+    diag.error(where, diagPath,
+               head + "the importer failed (exit status " + std::to_string(WEXITSTATUS(child.status)) +
+                   "); the file is malformed or too large");
   } else {
     return true;
   }
@@ -597,7 +616,8 @@ bool importContained(const std::string& path, MeshImport& result, Diagnostics& d
                      const std::string& diagPath) {
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0) return importWithAssimp(path, result, diag, where, diagPath);
-  const std::uint64_t ceiling = virtualMemoryBytes() + (static_cast<std::uint64_t>(inputLimits().meshImportMegabytes) << 20);
+  const std::uint64_t ceiling =
+      virtualMemoryBytes() + (static_cast<std::uint64_t>(inputLimits().meshImportMegabytes) << 20);
   const pid_t parent = ::getpid();
   Child child;
   child.pid = ::fork();
@@ -615,8 +635,10 @@ bool importContained(const std::string& path, MeshImport& result, Diagnostics& d
   try {
     return decodeImport(answer.substr(9), result, diag);
   } catch (const std::exception&) {
-    diag.error(where, diagPath, "cannot import mesh file \"" + path + "\": the importer's answer was incomplete; "
-                                "the file is malformed");
+    diag.error(where, diagPath,
+               "cannot import mesh file \"" + path +
+                   "\": the importer's answer was incomplete; "
+                   "the file is malformed");
     return false;
   }
 }
@@ -636,9 +658,9 @@ std::optional<MeshImport> importMesh(const std::string& path, Diagnostics& diag,
   try {
     convexHull(result.mesh.vertices);
   } catch (const std::invalid_argument&) {
-    diag.error(where, diagPath, "mesh file \"" + path + "\" is degenerate: its " +
-                                    std::to_string(result.mesh.vertices.size()) +
-                                    " vertices span no volume (flat or collinear)");
+    diag.error(where, diagPath,
+               "mesh file \"" + path + "\" is degenerate: its " + std::to_string(result.mesh.vertices.size()) +
+                   " vertices span no volume (flat or collinear)");
     return std::nullopt;
   }
   // several meshes are a body's convex parts, each taken as the hull of its vertices: the merged surface's
@@ -647,9 +669,10 @@ std::optional<MeshImport> importMesh(const std::string& path, Diagnostics& diag,
   const MeshTopology topo = analyseTopology(result.mesh);
   result.closed = topo.closed() && result.mesh.signedVolume() != 0;
   if (!topo.closed()) {
-    diag.warning(where, diagPath, "mesh \"" + path + "\" is not closed (" + std::to_string(topo.boundaryEdges) +
-                                      " open edges, " + std::to_string(topo.nonManifoldEdges) +
-                                      " non-manifold edges); its convex hull gives the mass properties");
+    diag.warning(where, diagPath,
+                 "mesh \"" + path + "\" is not closed (" + std::to_string(topo.boundaryEdges) + " open edges, " +
+                     std::to_string(topo.nonManifoldEdges) +
+                     " non-manifold edges); its convex hull gives the mass properties");
     return result;
   }
   if (result.mesh.signedVolume() < 0) {

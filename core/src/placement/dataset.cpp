@@ -20,9 +20,9 @@
 #include "poise/cloud_io.h"
 #include "poise/diagnostics.h"
 #include "poise/file_io.h"
-#include "poise/scene_io.h"
 #include "poise/random.h"
 #include "poise/robustness.h"
+#include "poise/scene_io.h"
 #include "poise/version.h"
 
 namespace poise {
@@ -35,10 +35,9 @@ using Clock = std::chrono::steady_clock;
 // the seed of one planner run: a function of (dataset seed, scene, placement, attempt) only, so that any
 // sharding or resume order gives the same placements
 std::uint64_t placementSeed(std::uint64_t seed, std::size_t scene, int index, int attempt) {
-  return splitmix64(splitmix64(splitmix64(seed ^ 0x504F495345ULL) + scene) + static_cast<std::uint64_t>(index) * 1000003ULL +
-                  static_cast<std::uint64_t>(attempt));
+  return splitmix64(splitmix64(splitmix64(seed ^ 0x504F495345ULL) + scene) +
+                    static_cast<std::uint64_t>(index) * 1000003ULL + static_cast<std::uint64_t>(attempt));
 }
-
 
 struct SceneEntry {
   std::string name, file, hash;
@@ -51,7 +50,8 @@ struct SceneEntry {
 std::string fileStem(const std::string& name, std::size_t index) {
   std::string stem;
   for (const char c : name.substr(0, 100)) {
-    const bool plain = std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || (c == '.' && !stem.empty());
+    const bool plain =
+        std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || (c == '.' && !stem.empty());
     stem += plain && static_cast<unsigned char>(c) < 0x80 ? c : '_';
   }
   if (stem.find_first_not_of('_') == std::string::npos) stem = "scene-" + std::to_string(index);
@@ -103,7 +103,8 @@ Inputs loadInputs(const DatasetConfig& config) {
     const auto taken = [&](const std::string& stem) {
       return std::any_of(in.scenes.begin(), in.scenes.end(), [&](const SceneEntry& o) { return o.stem == stem; });
     };
-    for (std::size_t n = in.scenes.size(); taken(e.stem); ++n) e.stem = fileStem(e.name, in.scenes.size()) + "-" + std::to_string(n);
+    for (std::size_t n = in.scenes.size(); taken(e.stem); ++n)
+      e.stem = fileStem(e.name, in.scenes.size()) + "-" + std::to_string(n);
     in.scenes.push_back(std::move(e));
   }
   auto o = loadObject(config.objectFile);
@@ -154,8 +155,8 @@ std::vector<Unit> makeUnits(const DatasetConfig& c, const Inputs& in, const std:
     for (int b = 0, begin = 0; begin < c.perScene; ++b, begin += c.unitSize) {
       char name[64];
       std::snprintf(name, sizeof name, "-%04d.jsonl", b);
-      units.push_back({s, b, begin, std::min(c.perScene, begin + c.unitSize),
-                       outDir + "/units/" + in.scenes[s].stem + name});
+      units.push_back(
+          {s, b, begin, std::min(c.perScene, begin + c.unitSize), outDir + "/units/" + in.scenes[s].stem + name});
     }
   }
   return units;
@@ -289,7 +290,8 @@ struct MergedUnits {
 Json placementRecord(const std::string& text, const std::string& file, int line) {
   try {
     Json p = Json::parse(text);
-    for (const auto* key : {"scene", "index", "position", "quaternion", "vector9", "iterations", "attempts", "support"}) {
+    for (const auto* key :
+         {"scene", "index", "position", "quaternion", "vector9", "iterations", "attempts", "support"}) {
       if (!p.contains(key)) throw std::invalid_argument(std::string("no \"") + key + "\"");
     }
     return p;
@@ -362,7 +364,8 @@ void finalize(const DatasetConfig& c, const Inputs& in, const std::string& outDi
   }
   manifest["scenes"] = scenes;
   writePly(planners.front()->objectCloud(), outDir + "/object.ply");
-  manifest["object"] = {{"name", in.object.body.name}, {"file", c.objectFile}, {"hash", in.objectHash}, {"cloud", "object.ply"}};
+  manifest["object"] = {
+      {"name", in.object.body.name}, {"file", c.objectFile}, {"hash", in.objectHash}, {"cloud", "object.ply"}};
   manifest["files"] = {{"placements_csv", "placements.csv"}, {"placements_jsonl", "placements.jsonl"}};
   std::size_t total = 0;
   for (const auto& p : perScene) total += p.size();
@@ -476,7 +479,8 @@ DatasetRunSummary mergeDatasets(const std::vector<std::string>& partDirs, const 
   const std::string firstConfig = readFile(partDirs.front() + "/config.json");
   for (const auto& part : partDirs) {
     if (readFile(part + "/config.json") != firstConfig) {
-      throw InputError(part, "was made with other parameters than " + partDirs.front() + "; only parts of one dataset merge");
+      throw InputError(part,
+                       "was made with other parameters than " + partDirs.front() + "; only parts of one dataset merge");
     }
   }
   const Json cj = Json::parse(firstConfig);
@@ -518,8 +522,8 @@ DatasetRunSummary mergeDatasets(const std::vector<std::string>& partDirs, const 
   }
   DatasetRunSummary summary;
   summary.unitsTotal = static_cast<int>(units.size());
-  summary.unitsSkipped = static_cast<int>(
-      std::count_if(units.begin(), units.end(), [](const Unit& u) { return fs::exists(u.file); }));
+  summary.unitsSkipped =
+      static_cast<int>(std::count_if(units.begin(), units.end(), [](const Unit& u) { return fs::exists(u.file); }));
   if (summary.unitsSkipped == summary.unitsTotal) {
     std::vector<std::unique_ptr<Planner>> planners(in.scenes.size());
     finalize(c, in, outDir, units, planners, 0.0);
@@ -534,8 +538,8 @@ Dataset readDataset(const std::string& directory) {
   noteInputFolder(directory);  // a command that reads a dataset writes nothing inside it
   const std::string manifestPath = directory + "/manifest.json";
   if (!fs::exists(manifestPath)) {
-    throw InputError(manifestPath, "not found: " + directory +
-                                       " is not a dataset folder (make one with `poise --no-gui dataset`)");
+    throw InputError(manifestPath,
+                     "not found: " + directory + " is not a dataset folder (make one with `poise --no-gui dataset`)");
   }
   Json manifest;
   try {
@@ -545,15 +549,18 @@ Dataset readDataset(const std::string& directory) {
   }
   if (!manifest.is_object() || !manifest.contains("format") || !manifest["format"].is_string() ||
       !manifest.contains("version") || !manifest["version"].is_number_integer()) {
-    throw InputError(manifestPath, "is not a dataset manifest (a JSON object with \"format\": \"poise-dataset\" and "
-                                   "\"version\"); remake the dataset with `poise --no-gui dataset`");
+    throw InputError(manifestPath,
+                     "is not a dataset manifest (a JSON object with \"format\": \"poise-dataset\" and "
+                     "\"version\"); remake the dataset with `poise --no-gui dataset`");
   }
   if (manifest.value("format", "") != "poise-dataset") {
-    throw InputError(manifestPath, "/format: expected \"poise-dataset\", got " + manifest.value("format", Json("")).dump());
+    throw InputError(manifestPath,
+                     "/format: expected \"poise-dataset\", got " + manifest.value("format", Json("")).dump());
   }
   if (manifest.value("version", 0) != kDatasetFormatVersion) {
-    throw InputError(manifestPath, "/version: this Poise reads dataset version " + std::to_string(kDatasetFormatVersion) +
-                                       ", got " + manifest.value("version", Json(0)).dump());
+    throw InputError(manifestPath, "/version: this Poise reads dataset version " +
+                                       std::to_string(kDatasetFormatVersion) + ", got " +
+                                       manifest.value("version", Json(0)).dump());
   }
   d.identity = fnv1a64(readFile(directory + "/config.json"));
   std::map<std::string, std::size_t> byName;
@@ -568,7 +575,8 @@ Dataset readDataset(const std::string& directory) {
     d.objectName = manifest.at("object").at("name").get<std::string>();
     d.object = readPly(directory + "/" + manifest.at("object").at("cloud").get<std::string>());
   } catch (const Json::exception& e) {
-    throw InputError(manifestPath, "is incomplete: " + jsonErrorText(e.what()) + "; remake the dataset with `poise --no-gui dataset`");
+    throw InputError(manifestPath, "is incomplete: " + jsonErrorText(e.what()) +
+                                       "; remake the dataset with `poise --no-gui dataset`");
   }
   const std::string placementsPath = directory + "/placements.jsonl";
   std::istringstream lines(readFile(placementsPath));
@@ -580,8 +588,8 @@ Dataset readDataset(const std::string& directory) {
       const std::string scene = j.at("scene").get<std::string>();
       const auto it = byName.find(scene);
       if (it == byName.end()) {
-        throw InputError(placementsPath, "line " + std::to_string(number) + ": scene \"" + scene +
-                                             "\" is not in manifest.json");
+        throw InputError(placementsPath,
+                         "line " + std::to_string(number) + ": scene \"" + scene + "\" is not in manifest.json");
       }
       const auto p = j.at("position").get<std::vector<double>>();
       const auto q = j.at("quaternion").get<std::vector<double>>();

@@ -28,7 +28,9 @@ std::size_t draw(const std::vector<double>& cumulative, Rng& rng) {
 
 }  // namespace
 
-const char* variantName(PlannerOptions::Variant v) { return v == PlannerOptions::Variant::Robust ? "robust" : "uniform"; }
+const char* variantName(PlannerOptions::Variant v) {
+  return v == PlannerOptions::Variant::Robust ? "robust" : "uniform";
+}
 
 std::array<double, 9> poseVector(const Pose& X) {
   const Eigen::Matrix3d R = X.orientation.normalized().toRotationMatrix();

@@ -19,7 +19,8 @@ struct Interval {
 
 // The translations s·up at which A + s·up meets B: max and min of s over (b, s) with b ∈ B and
 // b − s·up ∈ A, each polyhedron as its face planes n·x ≤ offset. Empty when the vertical line misses.
-std::optional<Interval> contactInterval(const ConvexPolyhedron& A, const ConvexPolyhedron& B, const Eigen::Vector3d& up) {
+std::optional<Interval> contactInterval(const ConvexPolyhedron& A, const ConvexPolyhedron& B,
+                                        const Eigen::Vector3d& up) {
   const int rows = static_cast<int>(A.faces.size() + B.faces.size());
   if (A.faces.empty() || B.faces.empty()) return std::nullopt;
   std::vector<int> rowIndex, starts{0};
@@ -41,13 +42,13 @@ std::optional<Interval> contactInterval(const ConvexPolyhedron& A, const ConvexP
   }
   std::vector<int> lengths;
   for (int col = 0; col < 4; ++col) lengths.push_back(starts[col + 1] - starts[col]);
-  const CoinPackedMatrix matrix(true, rows, 4, static_cast<CoinBigIndex>(values.size()), values.data(),
-                                rowIndex.data(), starts.data(), lengths.data());
+  const CoinPackedMatrix matrix(true, rows, 4, static_cast<CoinBigIndex>(values.size()), values.data(), rowIndex.data(),
+                                starts.data(), lengths.data());
   std::vector<double> colLower(4, -COIN_DBL_MAX), colUpper(4, COIN_DBL_MAX), objective{0, 0, 0, -1};
   ClpSimplex lp;
   lp.setLogLevel(0);
   lp.loadProblem(matrix, colLower.data(), colUpper.data(), objective.data(), rowLower.data(), rowUpper.data());
-  lp.primal();  // minimise −s
+  lp.primal();                                // minimise −s
   if (lp.status() != 0) return std::nullopt;  // infeasible: never meets B (or degenerate, treated alike)
   const double* x = lp.primalColumnSolution();
   Interval out{0, x[3], Eigen::Vector3d(x[0], x[1], x[2])};
@@ -61,7 +62,7 @@ std::optional<Interval> contactInterval(const ConvexPolyhedron& A, const ConvexP
 struct Drop {
   bool settled = false;
   double shift = 0;
-  int on = -1;  // the solid rested on (see solids())
+  int on = -1;                                          // the solid rested on (see solids())
   Eigen::Vector3d contact_W = Eigen::Vector3d::Zero();  // on the solid rested on, before the shift's clearance
 };
 
@@ -81,7 +82,8 @@ std::vector<Solid> solids(const StaticsModel& model) {
 
 // the vertical part: lift out of every solid met, or drop onto the first one below; the object's solids (its
 // parts, or its hull) are met one pair at a time, and `on` names the scene solid of the pair rested on
-Drop drop(const PlacementEvaluator& evaluator, const Pose& X_WO, const Eigen::Vector3d& up, const SettleOptions& options) {
+Drop drop(const PlacementEvaluator& evaluator, const Pose& X_WO, const Eigen::Vector3d& up,
+          const SettleOptions& options) {
   const std::vector<ConvexPolyhedron> object_W = evaluator.objectSolids_W(X_WO);
   // with gravity along z, a solid whose footprint misses the object's cannot be met
   const bool vertical = std::abs(std::abs(up.z()) - 1) < 1e-12;
@@ -123,7 +125,8 @@ Drop drop(const PlacementEvaluator& evaluator, const Pose& X_WO, const Eigen::Ve
     int top = -1;
     for (std::size_t i = 0; i < bodies.size(); ++i) {
       const auto& I = intervals[i];
-      if (I && !side[i] && I->lo + eps < s && s < I->hi - eps && (top < 0 || I->hi > hi(top))) top = static_cast<int>(i);
+      if (I && !side[i] && I->lo + eps < s && s < I->hi - eps && (top < 0 || I->hi > hi(top)))
+        top = static_cast<int>(i);
     }
     if (top < 0) break;
     s = hi(top) + options.clearance;
@@ -192,7 +195,8 @@ SettleResult settleAlongGravity(const PlacementEvaluator& evaluator, const Pose&
   if (angle < 1e-12 || angle > options.maxTiltDegrees * M_PI / 180) return r;
   // turn about the contact point (which stays where it is) until that face is flush, then drop again
   const Eigen::Quaterniond Q = Eigen::Quaterniond::FromTwoVectors(m, -n);
-  const Eigen::Vector3d pivot = d.contact_W + options.clearance * up;  // contact_W: touched at the shift less the clearance
+  const Eigen::Vector3d pivot =
+      d.contact_W + options.clearance * up;  // contact_W: touched at the shift less the clearance
   Pose turned;
   turned.orientation = (Q * r.X_WO.orientation).normalized();
   turned.position = pivot + Q * (r.X_WO.position - pivot);

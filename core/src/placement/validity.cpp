@@ -36,20 +36,23 @@ void explainInvalid(ValidityReport& r, bool touchesMovable, const SceneSettings&
   const bool penetrating = !r.penetrationFree;
   if (!r.inContact) {
     if (r.contactBodies.empty() && penetrating) {
-      r.reasons.push_back("so no resting contact: inside " + r.penetratedBody + ", it meets no surface within the contact tolerance of " +
-                          metres(settings.contactTolerance));
+      r.reasons.push_back("so no resting contact: inside " + r.penetratedBody +
+                          ", it meets no surface within the contact tolerance of " + metres(settings.contactTolerance));
     } else if (r.contactBodies.empty()) {
       r.reasons.push_back("not in contact: no body within the contact tolerance of " +
                           metres(settings.contactTolerance));
     } else if (touchesMovable) {
-      r.reasons.push_back("not supported by a movable body: it touches movable bodies only beside or above it "
-                          "(placement_on_fixed is false)");
+      r.reasons.push_back(
+          "not supported by a movable body: it touches movable bodies only beside or above it "
+          "(placement_on_fixed is false)");
     } else {
-      r.reasons.push_back("not in contact with a movable body: touches only fixed bodies (placement_on_fixed is false)");
+      r.reasons.push_back(
+          "not in contact with a movable body: touches only fixed bodies (placement_on_fixed is false)");
     }
   }
   if (!r.stable) {
-    r.reasons.push_back(std::string(penetrating ? "so unstable as placed" : "unstable") + ": no contact forces balance " +
+    r.reasons.push_back(std::string(penetrating ? "so unstable as placed" : "unstable") +
+                        ": no contact forces balance " +
                         (r.unstableBody.empty() ? std::string("the assembly") : r.unstableBody));
   }
 }
@@ -64,7 +67,8 @@ PlacementEvaluator::PlacementEvaluator(const SceneSpec& scene, const BodySpec& o
   if (!g) throw InputError(diag);
   objectGeometry_ = *g;
   objectHull_B_ = ConvexPolyhedron::fromConvexMesh(objectGeometry_.hull_B);
-  for (const TriangleMesh& part : objectGeometry_.parts_B) objectSolids_B_.push_back(ConvexPolyhedron::fromConvexMesh(part));
+  for (const TriangleMesh& part : objectGeometry_.parts_B)
+    objectSolids_B_.push_back(ConvexPolyhedron::fromConvexMesh(part));
   if (objectSolids_B_.empty()) objectSolids_B_.push_back(objectHull_B_);
   objectMaterial_ = object.material;
   std::vector<std::string> materials;
@@ -151,7 +155,8 @@ ValidityReport PlacementEvaluator::evaluate(const Pose& X_WO, const ValidityOpti
   for (const auto& c : model.interfaces) {
     if (c.a != objectIndex && c.b != objectIndex) continue;
     const StaticsBody& other = model.bodies[c.a == objectIndex ? c.b : c.a];
-    const Eigen::Vector3d nIntoObject = c.b == objectIndex ? c.points.front().n_W : Eigen::Vector3d(-c.points.front().n_W);
+    const Eigen::Vector3d nIntoObject =
+        c.b == objectIndex ? c.points.front().n_W : Eigen::Vector3d(-c.points.front().n_W);
     const bool supports = nIntoObject.dot(up) > kSupportCosine;
     // a body met by several parts (of a compound object or scene body) is named once
     const auto addOnce = [&](std::vector<std::string>& names) {

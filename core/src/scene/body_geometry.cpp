@@ -76,7 +76,8 @@ std::optional<std::vector<Eigen::Vector3d>> partVertices(const ShapePart& part, 
 
 // a mesh file of several meshes: one convex part per mesh (each the hull of its vertices, × the body's scale)
 std::optional<BodyGeometry> meshPartsGeometry(const BodySpec& body, const MeshImport& imported, const std::string& path,
-                                              Diagnostics& diag, const std::string& diagFile, const std::string& diagPath) {
+                                              Diagnostics& diag, const std::string& diagFile,
+                                              const std::string& diagPath) {
   std::vector<std::vector<Eigen::Vector3d>> parts;
   for (const auto& vertices : imported.meshVertices) {
     auto& part = parts.emplace_back();
@@ -85,17 +86,17 @@ std::optional<BodyGeometry> meshPartsGeometry(const BodySpec& body, const MeshIm
   try {
     return compoundBodyGeometry(body.name, parts, body.X_WB, body.fixed, body.mass, body.density);
   } catch (const std::invalid_argument& e) {
-    diag.error(diagFile, diagPath + "/shape/file", "mesh file \"" + path + "\" holds " + std::to_string(parts.size()) +
-                                                       " meshes, the body's convex parts: " + e.what());
+    diag.error(diagFile, diagPath + "/shape/file",
+               "mesh file \"" + path + "\" holds " + std::to_string(parts.size()) +
+                   " meshes, the body's convex parts: " + e.what());
     return std::nullopt;
   }
 }
 
 }  // namespace
 
-std::optional<BodyGeometry> makeBodyGeometry(const BodySpec& body, const std::string& baseDirectory,
-                                             Diagnostics& diag, const std::string& diagFile,
-                                             const std::string& diagPath) {
+std::optional<BodyGeometry> makeBodyGeometry(const BodySpec& body, const std::string& baseDirectory, Diagnostics& diag,
+                                             const std::string& diagFile, const std::string& diagPath) {
   BodyGeometry g;
   g.name = body.name;
   g.fixed = body.fixed;
@@ -103,7 +104,8 @@ std::optional<BodyGeometry> makeBodyGeometry(const BodySpec& body, const std::st
   if (body.shape.kind == ShapeSpec::Kind::Compound) {
     std::vector<std::vector<Eigen::Vector3d>> parts;
     for (std::size_t i = 0; i < body.shape.parts.size(); ++i) {
-      auto v = partVertices(body.shape.parts[i], baseDirectory, diag, diagFile, diagPath + "/shape/parts/" + std::to_string(i));
+      auto v = partVertices(body.shape.parts[i], baseDirectory, diag, diagFile,
+                            diagPath + "/shape/parts/" + std::to_string(i));
       if (!v) return std::nullopt;
       parts.push_back(std::move(*v));
     }
@@ -125,7 +127,8 @@ std::optional<BodyGeometry> makeBodyGeometry(const BodySpec& body, const std::st
     auto imported = importMesh(resolved, meshDiag, diagFile, diagPath + "/shape/file");
     diag.append(meshDiag);
     if (!imported) return std::nullopt;
-    if (imported->meshVertices.size() >= 2) return meshPartsGeometry(body, *imported, resolved, diag, diagFile, diagPath);
+    if (imported->meshVertices.size() >= 2)
+      return meshPartsGeometry(body, *imported, resolved, diag, diagFile, diagPath);
     g.surface_B = imported->mesh.scaled(body.shape.scale);
     g.hull_B = convexHull(g.surface_B.vertices);
     g.closedSurface = imported->closed;
@@ -164,13 +167,14 @@ BodyGeometry compoundBodyGeometry(const std::string& name, const std::vector<std
   const double tolerance = sceneParameter("penetration_tolerance").defaultValue;
   for (std::size_t i = 0; i < g.parts_B.size(); ++i) {
     for (std::size_t k = i + 1; k < g.parts_B.size(); ++k) {
-      const double depth = overlapDepth(ConvexPolyhedron::fromConvexMesh(g.parts_B[i]),
-                                        ConvexPolyhedron::fromConvexMesh(g.parts_B[k]));
+      const double depth =
+          overlapDepth(ConvexPolyhedron::fromConvexMesh(g.parts_B[i]), ConvexPolyhedron::fromConvexMesh(g.parts_B[k]));
       if (depth > tolerance) {
         char text[64];
         std::snprintf(text, sizeof text, "%.4g m", depth);
-        throw std::invalid_argument(name + ": parts " + std::to_string(i) + " and " + std::to_string(k) + " overlap by " +
-                                    text + "; parts may touch but not overlap (split them along a plane)");
+        throw std::invalid_argument(name + ": parts " + std::to_string(i) + " and " + std::to_string(k) +
+                                    " overlap by " + text +
+                                    "; parts may touch but not overlap (split them along a plane)");
       }
     }
   }
@@ -182,8 +186,7 @@ std::vector<BodyGeometry> makeSceneGeometry(const SceneSpec& scene) {
   std::vector<BodyGeometry> out;
   Diagnostics diag;
   for (std::size_t i = 0; i < scene.bodies.size(); ++i) {
-    auto g = makeBodyGeometry(scene.bodies[i], scene.baseDirectory, diag, scene.name,
-                              "/bodies/" + std::to_string(i));
+    auto g = makeBodyGeometry(scene.bodies[i], scene.baseDirectory, diag, scene.name, "/bodies/" + std::to_string(i));
     if (g) out.push_back(std::move(*g));
   }
   if (diag.hasErrors()) throw InputError(diag);

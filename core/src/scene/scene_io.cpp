@@ -21,9 +21,12 @@ using OrderedJson = nlohmann::ordered_json;
 std::string pointerEscape(const std::string& key) {
   std::string out;
   for (char c : key) {
-    if (c == '~') out += "~0";
-    else if (c == '/') out += "~1";
-    else out += c;
+    if (c == '~')
+      out += "~0";
+    else if (c == '/')
+      out += "~1";
+    else
+      out += c;
   }
   return out;
 }
@@ -37,22 +40,30 @@ std::string joinKeys(const std::vector<std::string>& keys) {
   return out;
 }
 
-constexpr double kMaxLength = 1e4;    // m: box sizes and positions
-constexpr double kMaxMass = 1e9;      // kg
-constexpr double kMaxDensity = 1e5;   // kg/m^3 (osmium: 2.26e4)
-constexpr double kMaxGravity = 1e3;   // m/s^2 per component (about 100 g)
-constexpr double kMaxScale = 1e4;     // mesh scale factors
+constexpr double kMaxLength = 1e4;   // m: box sizes and positions
+constexpr double kMaxMass = 1e9;     // kg
+constexpr double kMaxDensity = 1e5;  // kg/m^3 (osmium: 2.26e4)
+constexpr double kMaxGravity = 1e3;  // m/s^2 per component (about 100 g)
+constexpr double kMaxScale = 1e4;    // mesh scale factors
 
 std::string typeName(const Json& j) {
   switch (j.type()) {
-    case Json::value_t::null: return "null";
-    case Json::value_t::object: return "an object";
-    case Json::value_t::array: return "an array";
-    case Json::value_t::string: return "a string";
-    case Json::value_t::boolean: return "a boolean";
-    case Json::value_t::binary: return "binary data";
-    case Json::value_t::discarded: return "nothing";
-    default: return "a number";
+    case Json::value_t::null:
+      return "null";
+    case Json::value_t::object:
+      return "an object";
+    case Json::value_t::array:
+      return "an array";
+    case Json::value_t::string:
+      return "a string";
+    case Json::value_t::boolean:
+      return "a boolean";
+    case Json::value_t::binary:
+      return "binary data";
+    case Json::value_t::discarded:
+      return "nothing";
+    default:
+      return "a number";
   }
 }
 
@@ -153,8 +164,8 @@ class Reader {
   void checkKeys(const Json& j, const std::string& path, const std::vector<std::string>& known) {
     for (const auto& [key, value] : j.items()) {
       if (std::find(known.begin(), known.end(), key) == known.end()) {
-        error(child(path, key), "unknown key \"" + key + "\"; known keys here: " + joinKeys(known) +
-                                    ". Remove it or fix its spelling.");
+        error(child(path, key),
+              "unknown key \"" + key + "\"; known keys here: " + joinKeys(known) + ". Remove it or fix its spelling.");
       }
     }
   }
@@ -201,8 +212,10 @@ class Reader {
     bool ok = true;
     for (int i = 0; i < n; ++i) {
       auto x = number(j[i], child(path, i), unit);
-      if (x) v[i] = *x;
-      else ok = false;
+      if (x)
+        v[i] = *x;
+      else
+        ok = false;
     }
     if (!ok) return std::nullopt;
     return v;
@@ -251,8 +264,8 @@ class Reader {
     if (!type) return;
     if (*type == "box") {
       out.kind = ShapeSpec::Kind::Box;
-      checkKeys(j, path, inPart ? std::vector<std::string>{"type", "size", "pose"}
-                                : std::vector<std::string>{"type", "size"});
+      checkKeys(j, path,
+                inPart ? std::vector<std::string>{"type", "size", "pose"} : std::vector<std::string>{"type", "size"});
       if (!j.contains("size")) {
         error(path, "missing required field \"size\" (full box size [x, y, z] in m)");
         return;
@@ -270,8 +283,9 @@ class Reader {
       }
     } else if (*type == "mesh") {
       out.kind = ShapeSpec::Kind::Mesh;
-      checkKeys(j, path, inPart ? std::vector<std::string>{"type", "file", "scale", "pose"}
-                                : std::vector<std::string>{"type", "file", "scale"});
+      checkKeys(j, path,
+                inPart ? std::vector<std::string>{"type", "file", "scale", "pose"}
+                       : std::vector<std::string>{"type", "file", "scale"});
       if (!j.contains("file")) {
         error(path, "missing required field \"file\" (mesh file path, relative to the scene file)");
       } else if (auto f = string(j["file"], child(path, "file"))) {
@@ -289,7 +303,8 @@ class Reader {
         const std::string sp = child(path, "scale");
         const Json& s = j["scale"];
         if (s.is_number()) {
-          if (auto v = positive(s, sp, ""); v && withinLimit(*v, kMaxScale, sp, "")) out.scale = Eigen::Vector3d::Constant(*v);
+          if (auto v = positive(s, sp, ""); v && withinLimit(*v, kMaxScale, sp, ""))
+            out.scale = Eigen::Vector3d::Constant(*v);
         } else if (auto v = vector(s, sp, 3, "", "scale along x, y, z")) {
           for (int i = 0; i < 3; ++i) {
             if ((*v)[i] <= 0) {
@@ -316,8 +331,9 @@ class Reader {
   void compoundParts(const Json& j, const std::string& path, ShapeSpec& out) {
     const std::string pp = child(path, "parts");
     if (!j.contains("parts")) {
-      error(path, "missing required field \"parts\" (two or more boxes or convex meshes, each with a \"pose\" in the "
-                  "body frame)");
+      error(path,
+            "missing required field \"parts\" (two or more boxes or convex meshes, each with a \"pose\" in the "
+            "body frame)");
       return;
     }
     if (!j["parts"].is_array() || j["parts"].size() < 2) {
@@ -422,21 +438,22 @@ class Reader {
       if (auto m = positive(j["mass"], child(path, "mass"), "kg")) {
         withinLimit(*m, kMaxMass, child(path, "mass"), "kg");
         b.mass = *m;  // kept even beyond the limit: one error, not a second "missing mass"
-      }
-      else b.mass = 0;  // keep "present" for the mass/density check below
+      } else
+        b.mass = 0;  // keep "present" for the mass/density check below
     }
     if (j.contains("density")) {
       if (auto d = positive(j["density"], child(path, "density"), "kg/m^3")) {
         withinLimit(*d, kMaxDensity, child(path, "density"), "kg/m^3");
         b.density = *d;
-      }
-      else b.density = 0;
+      } else
+        b.density = 0;
     }
     if (b.mass && b.density) {
       error(path, "give either \"mass\" (kg) or \"density\" (kg/m^3), not both");
     } else if (!b.mass && !b.density && !b.fixed) {
-      error(path, "missing \"mass\" (kg) or \"density\" (kg/m^3); every movable body needs one. "
-                  "Set \"mass\" or \"density\", or mark the body \"fixed\": true.");
+      error(path,
+            "missing \"mass\" (kg) or \"density\" (kg/m^3); every movable body needs one. "
+            "Set \"mass\" or \"density\", or mark the body \"fixed\": true.");
     }
     if (j.contains("material")) {
       if (auto m = string(j["material"], child(path, "material"))) {
@@ -467,8 +484,8 @@ class Reader {
       if (!v) continue;
       const std::string unit = *p.unit ? std::string(" ") + p.unit : std::string();
       if (p.minExclusive ? *v <= p.minValue : *v < p.minValue) {
-        error(pp, std::string("must be ") + (p.minExclusive ? "> " : ">= ") + numberText(p.minValue) + unit +
-                      ", got " + numberText(*v) + " (" + p.help + ")");
+        error(pp, std::string("must be ") + (p.minExclusive ? "> " : ">= ") + numberText(p.minValue) + unit + ", got " +
+                      numberText(*v) + " (" + p.help + ")");
         continue;
       }
       if (*v > p.maxValue) {
@@ -476,9 +493,12 @@ class Reader {
         continue;
       }
       const std::string key = p.key;
-      if (key == "default_friction") s.defaultFriction = *v;
-      else if (key == "contact_tolerance") s.contactTolerance = *v;
-      else if (key == "penetration_tolerance") s.penetrationTolerance = *v;
+      if (key == "default_friction")
+        s.defaultFriction = *v;
+      else if (key == "contact_tolerance")
+        s.contactTolerance = *v;
+      else if (key == "penetration_tolerance")
+        s.penetrationTolerance = *v;
     }
     if (j.contains("placement_on_fixed")) {
       if (auto b = boolean(j["placement_on_fixed"], child(path, "placement_on_fixed"))) s.placementOnFixed = *b;
@@ -524,8 +544,9 @@ class Reader {
   std::optional<Json> parse(const std::string& text) {
     // the JSON reader stops at a NUL as at the end of the text ("unexpected end of input"): say what it is
     if (const auto nul = text.find('\0'); nul != std::string::npos) {
-      diag.error(file_, "", "is not a JSON text: it holds a NUL byte at byte " + std::to_string(nul + 1) +
-                                " (a binary or damaged file?)");
+      diag.error(file_, "",
+                 "is not a JSON text: it holds a NUL byte at byte " + std::to_string(nul + 1) +
+                     " (a binary or damaged file?)");
       return std::nullopt;
     }
     Json root;
@@ -535,10 +556,11 @@ class Reader {
     if (sax.tooDeep) {
       const InputLimits& l = inputLimits();
       const std::size_t raised = raisedInputLimits().jsonDepth;
-      diag.error(file_, "", "invalid file: nested more than " + std::to_string(l.jsonDepth) +
-                                " levels deep (the limit; the format needs 5)" +
-                                (l.jsonDepth < raised ? "; pass --raise-limits to allow up to " + std::to_string(raised)
-                                                      : std::string()));
+      diag.error(file_, "",
+                 "invalid file: nested more than " + std::to_string(l.jsonDepth) +
+                     " levels deep (the limit; the format needs 5)" +
+                     (l.jsonDepth < raised ? "; pass --raise-limits to allow up to " + std::to_string(raised)
+                                           : std::string()));
       return std::nullopt;
     }
     std::size_t line = 1, col = 1;
@@ -555,8 +577,8 @@ class Reader {
     const auto pos = what.find("syntax error");
     if (pos != std::string::npos) what = what.substr(pos);
     if (sax.overflow) what += "; numbers must be finite (JSON has no NaN or infinity)";
-    diag.error(file_, "", "line " + std::to_string(line) + ", column " + std::to_string(col) + ": invalid JSON: " +
-                              what);
+    diag.error(file_, "",
+               "line " + std::to_string(line) + ", column " + std::to_string(col) + ": invalid JSON: " + what);
     return std::nullopt;
   }
 
@@ -642,10 +664,14 @@ LoadResult<SceneSpec> sceneFrom(Reader& r, std::optional<Json>& root, const std:
     if (root->contains("name")) {
       if (auto n = r.string((*root)["name"], "/name")) {
         // the name labels the scene's files in a dataset: nothing that is read as a path or a line
-        const bool control = std::any_of(n->begin(), n->end(), [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; });
+        const bool control =
+            std::any_of(n->begin(), n->end(), [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; });
         if (*n == "." || *n == ".." || n->find_first_of("/\\") != std::string::npos || control) {
-          r.error("/name", Json(*n).dump() + ": a scene's name may not be \".\" or \"..\" nor hold \"/\", \"\\\" or control "
-                           "characters (it labels the scene's files in a dataset); give a plain name such as \"kitchen-table\"");
+          r.error(
+              "/name",
+              Json(*n).dump() +
+                  ": a scene's name may not be \".\" or \"..\" nor hold \"/\", \"\\\" or control "
+                  "characters (it labels the scene's files in a dataset); give a plain name such as \"kitchen-table\"");
         } else {
           scene.name = *n;
         }
@@ -674,8 +700,8 @@ LoadResult<SceneSpec> sceneFrom(Reader& r, std::optional<Json>& root, const std:
           const std::string n = bodies[i]["name"].get<std::string>();
           auto [it, inserted] = firstUse.emplace(n, child(bp, "name"));
           if (!inserted) {
-            r.error(child(bp, "name"), "duplicate body name \"" + n + "\" (also at " + it->second +
-                                           "); body names must be unique");
+            r.error(child(bp, "name"),
+                    "duplicate body name \"" + n + "\" (also at " + it->second + "); body names must be unique");
           }
         }
         if (auto b = r.body(bodies[i], bp)) scene.bodies.push_back(*b);

@@ -19,9 +19,8 @@ double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x
 
 // counter-clockwise convex hull; points within eps of each other merged, turns of at most eps² dropped
 std::vector<Vec2> hull2d(std::vector<Vec2> pts, double eps) {
-  std::sort(pts.begin(), pts.end(), [](const Vec2& a, const Vec2& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
+  std::sort(pts.begin(), pts.end(),
+            [](const Vec2& a, const Vec2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
   pts.erase(std::unique(pts.begin(), pts.end(), [&](const Vec2& a, const Vec2& b) { return (a - b).norm() < eps; }),
             pts.end());
   return convexHull2d(std::move(pts), eps * eps);
@@ -31,7 +30,7 @@ std::vector<Vec2> hull2d(std::vector<Vec2> pts, double eps) {
 // by a convex counter-clockwise polygon
 std::vector<Vec2> clipConvex(std::vector<Vec2> subject, const std::vector<Vec2>& clip, double eps) {
   for (std::size_t e = 0; e < clip.size() && !subject.empty(); ++e) {
-    const Vec2 a = clip[e], b = clip[(e + 1) % clip.size()];
+    const Vec2 &a = clip[e], &b = clip[(e + 1) % clip.size()];
     const Vec2 edge = (b - a).normalized();
     auto side = [&](const Vec2& p) { return cross2(edge, p - a); };  // >= 0 inside
     std::vector<Vec2> out;
@@ -129,7 +128,7 @@ bool findContact(const ConvexPolyhedron& A, const ConvexPolyhedron& B, double co
   out.a = refIsA ? 0 : 1;  // caller maps to body indices
   out.b = refIsA ? 1 : 0;
   out.gap = best;
-  out.kind = corners.size() == 1 ? ContactInterface::Kind::Point
+  out.kind = corners.size() == 1   ? ContactInterface::Kind::Point
              : corners.size() == 2 ? ContactInterface::Kind::Segment
                                    : ContactInterface::Kind::Polygon;
   for (const auto& c : corners) out.points.push_back({o + c.x() * t1 + c.y() * t2, n, 0.0});
@@ -199,7 +198,8 @@ void addPairInteractions(StaticsModel& model, int i, int j) {
         model.interfaces.push_back(std::move(c));
       }
       // the face-axis overlap bounds the depth from above: ask FCL only when it may exceed the tolerance
-      if (faceAxisOverlap(*pa, *pb) > settings.penetrationTolerance) deepest = std::max(deepest, penetrationDepth(*pa, *pb));
+      if (faceAxisOverlap(*pa, *pb) > settings.penetrationTolerance)
+        deepest = std::max(deepest, penetrationDepth(*pa, *pb));
     }
   }
   if (deepest > settings.penetrationTolerance) model.penetrations.push_back({i, j, deepest});
@@ -226,7 +226,8 @@ std::size_t StaticsModel::pointContactCount() const {
 }
 
 std::size_t StaticsModel::movableCount() const {
-  return static_cast<std::size_t>(std::count_if(bodies.begin(), bodies.end(), [](const StaticsBody& b) { return !b.fixed; }));
+  return static_cast<std::size_t>(
+      std::count_if(bodies.begin(), bodies.end(), [](const StaticsBody& b) { return !b.fixed; }));
 }
 
 StaticsModel compile(const std::vector<BodyGeometry>& geometry, const std::vector<std::string>& materials,
@@ -285,9 +286,10 @@ Diagnostics interpenetrationErrors(const StaticsModel& model, const std::string&
     char depth[64];
     std::snprintf(depth, sizeof depth, "%.4g m (penetration_tolerance %.4g m)", p.depth,
                   model.settings.penetrationTolerance);
-    d.error(file, "", "bodies \"" + model.bodies[static_cast<std::size_t>(p.a)].name + "\" and \"" +
-                          model.bodies[static_cast<std::size_t>(p.b)].name + "\" interpenetrate by " + depth +
-                          "; move them apart");
+    d.error(file, "",
+            "bodies \"" + model.bodies[static_cast<std::size_t>(p.a)].name + "\" and \"" +
+                model.bodies[static_cast<std::size_t>(p.b)].name + "\" interpenetrate by " + depth +
+                "; move them apart");
   }
   return d;
 }

@@ -108,8 +108,8 @@ double LoadHull::lowerBound(const StaticsModel& model, const RobustnessQuery& q)
     for (std::size_t k = 0; k + 1 < starts.size(); ++k) lengths.push_back(starts[k + 1] - starts[k]);
     const CoinPackedMatrix matrix(true, 7, n + 1, static_cast<CoinBigIndex>(values.size()), values.data(), rows.data(),
                                   starts.data(), lengths.data());
-    std::vector<double> lower(static_cast<std::size_t>(n) + 1, 0.0), upper(static_cast<std::size_t>(n) + 1, COIN_DBL_MAX),
-        cost(static_cast<std::size_t>(n) + 1, 0.0);
+    std::vector<double> lower(static_cast<std::size_t>(n) + 1, 0.0),
+        upper(static_cast<std::size_t>(n) + 1, COIN_DBL_MAX), cost(static_cast<std::size_t>(n) + 1, 0.0);
     cost.back() = 1.0;
     lp->loadProblem(matrix, lower.data(), upper.data(), cost.data(), rowLower.data(), rowUpper.data());
     lp->setOptimizationDirection(-1);

@@ -24,14 +24,14 @@ struct EquilibriumLp {
   EquilibriumLp(const StaticsModel& model, const FrictionPyramid& pyramid);
 
   const StaticsModel& model;
-  std::vector<int> rowBase;                   ///< per body: first of its 6 rows, -1 for fixed bodies
+  std::vector<int> rowBase;  ///< per body: first of its 6 rows, -1 for fixed bodies
   int rows = 0;
-  std::vector<Eigen::Vector3d> generators;    ///< per column: force direction on body b of the contact
-  std::vector<int> columnContact;             ///< per column: flat point-contact index
-  std::vector<const PointContact*> contacts;  ///< flat list of point contacts
+  std::vector<Eigen::Vector3d> generators;                ///< per column: force direction on body b of the contact
+  std::vector<int> columnContact;                         ///< per column: flat point-contact index
+  std::vector<const PointContact*> contacts;              ///< flat list of point contacts
   std::vector<const ContactInterface*> contactInterface;  ///< per flat contact
-  CoinPackedMatrix matrix;                    ///< rows x generator columns
-  std::vector<double> rhs;                    ///< −(weight wrench) per row
+  CoinPackedMatrix matrix;                                ///< rows x generator columns
+  std::vector<double> rhs;                                ///< −(weight wrench) per row
 
   /// the 6 wrench entries of a force d at point p acting on body `body`
   Eigen::Matrix<double, 6, 1> wrench(int body, const Eigen::Vector3d& p, const Eigen::Vector3d& d) const;

@@ -1,13 +1,13 @@
 // Many robustness queries on one model: one engine per thread, progress and cancellation on the caller.
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <cstdio>
-#include <stdexcept>
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
 #include <tuple>
 
@@ -19,7 +19,8 @@ namespace poise {
 std::string PushField::describe() const {
   char text[160];
   switch (kind) {
-    case Kind::Inward: return "into the surface (-n)";
+    case Kind::Inward:
+      return "into the surface (-n)";
     case Kind::Fixed: {
       const Eigen::Vector3d d = direction.normalized();
       std::snprintf(text, sizeof text, "along (%.4g, %.4g, %.4g)", d.x(), d.y(), d.z());
@@ -71,7 +72,8 @@ std::vector<std::size_t> localityOrder(const std::vector<RobustnessQuery>& queri
   auto morton = [&](const Eigen::Vector3d& p) {
     std::uint64_t code = 0;
     std::uint32_t c[3];
-    for (int k = 0; k < 3; ++k) c[k] = static_cast<std::uint32_t>(std::min(1023.0, 1024.0 * (p[k] - box.min[k]) / extent[k]));
+    for (int k = 0; k < 3; ++k)
+      c[k] = static_cast<std::uint32_t>(std::min(1023.0, 1024.0 * (p[k] - box.min[k]) / extent[k]));
     for (int bit = 9; bit >= 0; --bit) {
       for (int k = 0; k < 3; ++k) code = (code << 1) | ((c[k] >> bit) & 1u);
     }
@@ -104,7 +106,8 @@ std::vector<RobustnessResult> RobustnessField::evaluate(const std::vector<Robust
   return evaluate(queries, quiet);
 }
 
-std::vector<RobustnessResult> RobustnessField::evaluate(const std::vector<RobustnessQuery>& queries, Progress& progress) {
+std::vector<RobustnessResult> RobustnessField::evaluate(const std::vector<RobustnessQuery>& queries,
+                                                        Progress& progress) {
   std::vector<RobustnessResult> results(queries.size());
   if (queries.empty()) return results;
   const int threads = std::min(static_cast<int>(engines_.size()), static_cast<int>(queries.size()));
@@ -166,7 +169,8 @@ int bodyAtPoint(const StaticsModel& model, const Eigen::Vector3d& p_W, double to
   for (std::size_t i = 0; i < model.bodies.size(); ++i) {
     if (model.bodies[i].fixed) continue;
     double d = std::numeric_limits<double>::infinity();  // to the nearest of its solids' surfaces
-    for (const ConvexPolyhedron* solid : model.bodies[i].solids()) d = std::min(d, std::abs(solid->signedPlaneDistance(p_W)));
+    for (const ConvexPolyhedron* solid : model.bodies[i].solids())
+      d = std::min(d, std::abs(solid->signedPlaneDistance(p_W)));
     if (d <= bestDistance) {
       // the first body wins ties (a point on a shared contact face lies on both)
       if (best < 0 || d < bestDistance) best = static_cast<int>(i);
@@ -183,7 +187,8 @@ RobustnessSummary summarise(std::vector<double> values) {
   s.min = values.front();
   const std::size_t n = values.size();
   s.median = n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);  // inf if either is inf
-  s.infinite = static_cast<std::size_t>(std::count_if(values.begin(), values.end(), [](double v) { return std::isinf(v); }));
+  s.infinite =
+      static_cast<std::size_t>(std::count_if(values.begin(), values.end(), [](double v) { return std::isinf(v); }));
   s.maxFinite = 0;
   for (double v : values) {
     if (std::isfinite(v)) s.maxFinite = std::max(s.maxFinite, v);
@@ -193,10 +198,14 @@ RobustnessSummary summarise(std::vector<double> values) {
 
 std::string certaintyName(RobustnessResult::Certainty certainty) {
   switch (certainty) {
-    case RobustnessResult::Certainty::Exact: return "exact";
-    case RobustnessResult::Certainty::Unchecked: return "unchecked";
-    case RobustnessResult::Certainty::Certified: return "certified";
-    case RobustnessResult::Certainty::Uncertified: return "uncertified";
+    case RobustnessResult::Certainty::Exact:
+      return "exact";
+    case RobustnessResult::Certainty::Unchecked:
+      return "unchecked";
+    case RobustnessResult::Certainty::Certified:
+      return "certified";
+    case RobustnessResult::Certainty::Uncertified:
+      return "uncertified";
   }
   return "unchecked";
 }

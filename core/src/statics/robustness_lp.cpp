@@ -1,8 +1,8 @@
 // Engine 1: the limit-analysis LP, maximise λ with λ·[e; (p − c) × e] added to body s.
 #include <cmath>
 
-#include "statics/equilibrium_lp.h"
 #include "poise/robustness.h"
+#include "statics/equilibrium_lp.h"
 
 namespace poise {
 namespace detail {
@@ -27,10 +27,12 @@ double RobustnessLp::solve(const RobustnessQuery& q) {
   }
   // clear the previous body's rows, write this one's (zeros kept: the structure stays the same)
   if (lastBody_ >= 0 && lastBody_ != q.body) {
-    for (int k = 0; k < 6; ++k) lp_.modifyCoefficient(eq_.rowBase[static_cast<std::size_t>(lastBody_)] + k, lambda_, 0.0, true);
+    for (int k = 0; k < 6; ++k)
+      lp_.modifyCoefficient(eq_.rowBase[static_cast<std::size_t>(lastBody_)] + k, lambda_, 0.0, true);
   }
   const auto w = eq_.wrench(q.body, q.p_W, q.e_W.normalized());
-  for (int k = 0; k < 6; ++k) lp_.modifyCoefficient(eq_.rowBase[static_cast<std::size_t>(q.body)] + k, lambda_, w[k], true);
+  for (int k = 0; k < 6; ++k)
+    lp_.modifyCoefficient(eq_.rowBase[static_cast<std::size_t>(q.body)] + k, lambda_, w[k], true);
   lastBody_ = q.body;
   // the dual simplex re-solves faster here than the primal one, with the same values to 1e-12; dual
   // infeasibility (status 2) is the unbounded λ

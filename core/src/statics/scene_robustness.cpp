@@ -10,8 +10,8 @@
 namespace poise {
 
 std::string sceneUnstableText(const std::string& unstableBody, const std::string& consequence) {
-  return "the scene does not stand on its own" + (unstableBody.empty() ? std::string() : " (" + unstableBody + " cannot be balanced)") +
-         "; " + consequence;
+  return "the scene does not stand on its own" +
+         (unstableBody.empty() ? std::string() : " (" + unstableBody + " cannot be balanced)") + "; " + consequence;
 }
 
 std::string sceneInterpenetrationText(const StaticsModel& model) {
@@ -24,7 +24,8 @@ std::string sceneInterpenetrationText(const StaticsModel& model) {
   std::snprintf(depth, sizeof depth, "%.4g m (penetration_tolerance %.4g m)", deepest->depth,
                 model.settings.penetrationTolerance);
   return "bodies \"" + model.bodies[static_cast<std::size_t>(deepest->a)].name + "\" and \"" +
-         model.bodies[static_cast<std::size_t>(deepest->b)].name + "\" interpenetrate by " + depth + "; move them apart";
+         model.bodies[static_cast<std::size_t>(deepest->b)].name + "\" interpenetrate by " + depth +
+         "; move them apart";
 }
 
 std::vector<double> SceneField::values() const {
@@ -49,7 +50,8 @@ SceneField sceneRobustnessField(const StaticsModel& model, const PointCloud& clo
     field.groupsTruncated = decoupled->groupsTruncated();
   }
   if (options.checkScene && engine->evaluate(field.queries.front()).sceneUnstable) {
-    throw SceneUnstable(sceneUnstableText(checkStability(model, options.pyramid).unstableBody, options.unstableConsequence));
+    throw SceneUnstable(
+        sceneUnstableText(checkStability(model, options.pyramid).unstableBody, options.unstableConsequence));
   }
   RobustnessFieldOptions fieldOptions;
   fieldOptions.threads = options.threads;

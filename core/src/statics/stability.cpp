@@ -19,7 +19,8 @@ EquilibriumLp::EquilibriumLp(const StaticsModel& m, const FrictionPyramid& pyram
   const Eigen::Vector3d g = m.settings.gravity;
   for (std::size_t i = 0; i < m.bodies.size(); ++i) {
     if (rowBase[i] < 0) continue;
-    for (int k = 0; k < 3; ++k) rhs[static_cast<std::size_t>(rowBase[i] + k)] = -m.bodies[i].mass * g[k];
+    for (int k = 0; k < 3; ++k)
+      rhs[static_cast<std::size_t>(rowBase[i]) + static_cast<std::size_t>(k)] = -m.bodies[i].mass * g[k];
   }
   const int sides = std::max(3, pyramid.sides);
   const double widen = pyramid.circumscribed ? 1.0 / std::cos(M_PI / sides) : 1.0;
@@ -33,9 +34,8 @@ EquilibriumLp::EquilibriumLp(const StaticsModel& m, const FrictionPyramid& pyram
       contactInterface.push_back(&iface);
       // tangent basis of the contact plane
       const Eigen::Vector3d n = c.n_W;
-      const Eigen::Vector3d t1 = (std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY())
-                                     .cross(n)
-                                     .normalized();
+      const Eigen::Vector3d t1 =
+          (std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY()).cross(n).normalized();
       const Eigen::Vector3d t2 = n.cross(t1);
       const double mu = c.mu * widen;
       const int generatorsHere = c.mu > 0 ? sides : 1;
@@ -60,8 +60,8 @@ EquilibriumLp::EquilibriumLp(const StaticsModel& m, const FrictionPyramid& pyram
   const int cols = static_cast<int>(generators.size());
   std::vector<int> lengths(static_cast<std::size_t>(cols));
   for (int j = 0; j < cols; ++j) lengths[static_cast<std::size_t>(j)] = colStarts[j + 1] - colStarts[j];
-  matrix = CoinPackedMatrix(true, rows, cols, static_cast<CoinBigIndex>(values.size()), values.data(),
-                            rowIndex.data(), colStarts.data(), lengths.data());
+  matrix = CoinPackedMatrix(true, rows, cols, static_cast<CoinBigIndex>(values.size()), values.data(), rowIndex.data(),
+                            colStarts.data(), lengths.data());
 }
 
 Eigen::Matrix<double, 6, 1> EquilibriumLp::wrench(int body, const Eigen::Vector3d& p, const Eigen::Vector3d& d) const {
@@ -77,7 +77,8 @@ void EquilibriumLp::load(ClpSimplex& lp, double generatorCost) const {
 
 std::vector<Eigen::Vector3d> EquilibriumLp::forces(const double* x) const {
   std::vector<Eigen::Vector3d> f(contacts.size(), Eigen::Vector3d::Zero());
-  for (std::size_t j = 0; j < generators.size(); ++j) f[static_cast<std::size_t>(columnContact[j])] += x[j] * generators[j];
+  for (std::size_t j = 0; j < generators.size(); ++j)
+    f[static_cast<std::size_t>(columnContact[j])] += x[j] * generators[j];
   return f;
 }
 
@@ -106,7 +107,9 @@ std::vector<double> EquilibriumLp::loadPerBodyScaled(ClpSimplex& lp, double gene
   std::vector<double> rowScale(static_cast<std::size_t>(rows), 1.0);
   for (std::size_t i = 0; i < model.bodies.size(); ++i) {
     if (rowBase[i] < 0) continue;
-    for (int k = 0; k < 6; ++k) rowScale[static_cast<std::size_t>(rowBase[i] + k)] = 1.0 / std::max(model.bodies[i].mass * g, 1e-12);
+    for (int k = 0; k < 6; ++k)
+      rowScale[static_cast<std::size_t>(rowBase[i]) + static_cast<std::size_t>(k)] =
+          1.0 / std::max(model.bodies[i].mass * g, 1e-12);
   }
   // columns in units of the lightest weight they act on: bound tolerances relative too
   const std::vector<double> columnScale = columnScalesOf(*this);
@@ -115,7 +118,8 @@ std::vector<double> EquilibriumLp::loadPerBodyScaled(ClpSimplex& lp, double gene
   for (int j = 0; j < scaled.getNumCols(); ++j) {
     const CoinBigIndex start = scaled.getVectorStarts()[j];
     for (int k = 0; k < scaled.getVectorLengths()[j]; ++k) {
-      elements[start + k] *= rowScale[static_cast<std::size_t>(scaled.getIndices()[start + k])] * columnScale[static_cast<std::size_t>(j)];
+      elements[start + k] *=
+          rowScale[static_cast<std::size_t>(scaled.getIndices()[start + k])] * columnScale[static_cast<std::size_t>(j)];
     }
   }
   std::vector<double> b(rhs);
@@ -163,8 +167,10 @@ StabilityReport elasticReport(const detail::EquilibriumLp& eq, const StaticsMode
                               bool scaledRows) {
   // infeasible: the elastic LP (slacks on every row, minimised) names the body that cannot be balanced
   ClpSimplex elastic;
-  if (scaledRows) (void)eq.loadPerBodyScaled(elastic, 0.0);
-  else eq.load(elastic, 0.0);
+  if (scaledRows)
+    (void)eq.loadPerBodyScaled(elastic, 0.0);
+  else
+    eq.load(elastic, 0.0);
   for (int r = 0; r < eq.rows; ++r) {
     const double weightScale = 1.0;
     for (double sign : {1.0, -1.0}) {
@@ -182,7 +188,7 @@ StabilityReport elasticReport(const detail::EquilibriumLp& eq, const StaticsMode
       if (eq.rowBase[i] < 0) continue;
       double s = 0;
       for (int k = 0; k < 6; ++k) {
-        const std::size_t r = static_cast<std::size_t>(eq.rowBase[i] + k);
+        const std::size_t r = static_cast<std::size_t>(eq.rowBase[i]) + static_cast<std::size_t>(k);
         s += x[slack0 + 2 * r] + x[slack0 + 2 * r + 1];
       }
       if (!scaledRows) s /= std::max(model.bodies[i].mass, 1e-12);  // scaled rows are in units of the weight

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <limits>
 
+#include "poise/robustness_decoupled.h"
 #include "statics/decoupled/decoupled_topple.h"
 #include "statics/equilibrium_lp.h"
-#include "poise/robustness_decoupled.h"
 
 namespace poise {
 

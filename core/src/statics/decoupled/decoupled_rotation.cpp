@@ -1,8 +1,8 @@
 // Engine 2, beyond the paper: rotational slip — a group turning about the normal of its cut while every
 // cut contact slides (a slab pushed sideways near a corner pivots on one support and drags over the other).
+#include <Eigen/Dense>
 #include <algorithm>
 #include <array>
-#include <Eigen/Dense>
 #include <cmath>
 
 #include "statics/decoupled/decoupled_topple.h"
@@ -14,8 +14,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 struct Query {
   const RotationPlane& plane;
-  Eigen::Vector2d p, e;           // push point and the push's in-plane part
-  std::vector<double> increment;  // per loaded contact: its normal force's increment per newton of push
+  Eigen::Vector2d p, e;                         // push point and the push's in-plane part
+  std::vector<double> increment;                // per loaded contact: its normal force's increment per newton of push
   std::vector<std::pair<double, int>> unloads;  // (push at which contact i's normal force reaches 0, i)
 };
 

@@ -138,12 +138,12 @@ struct RotationalSlip {
 };
 /// A cut prepared for rotational slip: its plane and its loaded contacts in plane coordinates.
 struct RotationPlane {
-  bool valid = false;                   ///< every contact normal along `a`, and some contact carries load
-  Eigen::Vector3d a, u, v;              ///< normal (into the group) and an in-plane frame
-  double height = 0;                    ///< the plane's offset along a
-  std::vector<Eigen::Vector2d> q;       ///< loaded contacts
-  std::vector<double> muN;              ///< μ N per loaded contact
-  std::vector<double> mu;               ///< μ per loaded contact
+  bool valid = false;              ///< every contact normal along `a`, and some contact carries load
+  Eigen::Vector3d a, u, v;         ///< normal (into the group) and an in-plane frame
+  double height = 0;               ///< the plane's offset along a
+  std::vector<Eigen::Vector2d> q;  ///< loaded contacts
+  std::vector<double> muN;         ///< μ N per loaded contact
+  std::vector<double> mu;          ///< μ per loaded contact
   /// the normal-force increments per newton of push, as the least-squares (minimum-norm) solution of the
   /// group's force along a and moments about u and v: ΔN = −pressure · [e·a, m_u, m_v] (loaded contacts × 3)
   Eigen::MatrixXd pressure;

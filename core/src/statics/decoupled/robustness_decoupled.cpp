@@ -22,10 +22,10 @@ struct DecoupledEngine::Prepared {
   // slip graph: node per movable body, one node for all fixed bodies; two arcs per interface
   std::vector<int> node;  ///< per body
   int fixedNode = 0;
-  FlowNetwork network;                    ///< capacities filled per query
-  std::vector<int> arcInterface;          ///< per arc: interface index
-  std::vector<double> arcSign;            ///< per arc: +1 if it pushes body b of the interface (d = +e)
-  std::vector<detail::ToppleSet> topple;  ///< per body (empty for fixed bodies)
+  FlowNetwork network;                          ///< capacities filled per query
+  std::vector<int> arcInterface;                ///< per arc: interface index
+  std::vector<double> arcSign;                  ///< per arc: +1 if it pushes body b of the interface (d = +e)
+  std::vector<detail::ToppleSet> topple;        ///< per body (empty for fixed bodies)
   std::vector<detail::RotationPlane> rotation;  ///< per body: its own cut, for rotational slip
   bool truncated = false;
   std::shared_ptr<const detail::CarriedLoads> carried;  ///< with a check: the loads of the calibration pushes
@@ -126,7 +126,7 @@ void DecoupledEngine::check(const RobustnessQuery& q, DecoupledExplanation* out)
   if (!hull_) hull_ = std::make_unique<detail::LoadHull>(p.carried);
   out->provenLowerBound = hull_->lowerBound(*p.model, q);
   const double proven = std::max(out->provenLowerBound, 0.0);  // R ≥ 0 on a scene that stands
-  if (proven >= r.value / (1 + kCertifiedSlack)) {  // +inf proven certifies anything; a +inf value needs it
+  if (proven >= r.value / (1 + kCertifiedSlack)) {             // +inf proven certifies anything; a +inf value needs it
     r.certainty = RobustnessResult::Certainty::Certified;
     if (proven > r.value * (1 + 1e-9)) {  // not for the rounding of an equal value
       r.value = proven;
@@ -278,7 +278,9 @@ DecoupledExplanation DecoupledEngine::explain(const RobustnessQuery& q) {
   rotationalSlip(unit, &out);
   out.result.value = std::min({out.slip, out.rotation, out.topple});
   if (std::isfinite(out.result.value)) {
-    out.result.mode = out.slip <= out.result.value ? "slip" : out.rotation <= out.result.value ? "rotational slip" : "topple";
+    out.result.mode = out.slip <= out.result.value       ? "slip"
+                      : out.rotation <= out.result.value ? "rotational slip"
+                                                         : "topple";
   }
   out.result.certainty = RobustnessResult::Certainty::Unchecked;
   if (p.carried) check(unit, &out);

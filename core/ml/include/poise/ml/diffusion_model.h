@@ -8,12 +8,12 @@
 #include <string>
 #include <vector>
 
+#include "poise/dataset.h"
 #include "poise/ml/distributed.h"
 #include "poise/ml/guidance.h"
-#include "poise/ml/sampler_config.h"
-#include "poise/dataset.h"
-#include "poise/planner.h"
 #include "poise/ml/pose_representation.h"
+#include "poise/ml/sampler_config.h"
+#include "poise/planner.h"
 #include "poise/progress.h"
 
 namespace poise::ml {
@@ -37,11 +37,11 @@ struct ModelConfig {
   int latent = 1024;              ///< encoder output
   int width = 256;                ///< denoiser width (MLP hidden size / U-Net channels × 4)
   int timeEmbedding = 64;
-  double positionScale = 1.0;     ///< m per unit of the normalised position (set from the data)
+  double positionScale = 1.0;  ///< m per unit of the normalised position (set from the data)
   /// beyond the paper (docs/model.md: the network sees xyz + one-hot only): > 0 adds a sixth input channel,
   /// min(R, cap) / cap of each context point's robustness (+inf → 1; object points 0), with this cap in N
   double robustnessFeatureCap = 0;
-  std::uint64_t seed = 0;         ///< weight initialisation
+  std::uint64_t seed = 0;  ///< weight initialisation
 };
 
 struct ModelMetadata {
@@ -82,7 +82,7 @@ struct TrainOptions {
   /// error is mostly the irreducible ambiguity between placements, stop drowning out the low-noise ones
   double minSnrGamma = 0;
   std::uint64_t seed = 0;
-  int threads = 2;      ///< torch intra-op threads and observation workers
+  int threads = 2;  ///< torch intra-op threads and observation workers
   /// checkpoints (weights, optimiser, RNG, epoch, log): every N epochs (0 = never) and when cancelled
   int checkpointEvery = 0;
   /// also after the first epoch that ends this many minutes after the last checkpoint (or the start), so a
@@ -108,7 +108,7 @@ struct TrainOptions {
 struct SampleOptions : SamplerConfig {
   SampleOptions() = default;
   explicit SampleOptions(const SamplerConfig& config) : SamplerConfig(config) {}
-  int count = 10;          ///< candidates, denoised in one batch
+  int count = 10;  ///< candidates, denoised in one batch
   std::uint64_t seed = 0;
   int threads = 2;
   /// the network on the CPU kernels with packed weights (docs/model.md, "What got sampling there"); false: on
@@ -119,7 +119,7 @@ struct SampleOptions : SamplerConfig {
 
 struct SceneInput {
   std::vector<Eigen::Vector3d> points, normals;
-  std::vector<double> robustness;  ///< for guidance (+inf allowed); may be empty without guidance
+  std::vector<double> robustness;    ///< for guidance (+inf allowed); may be empty without guidance
   std::vector<ConvexPlanes> bodies;  ///< the scene's convex bodies, for the optional penetration term
   Eigen::Vector3d objectCom_O = Eigen::Vector3d::Zero();  ///< the object's centre of mass, for the support step
   LoadPaths loads = {};  ///< what each body carries and where it rests, for the load step (may be empty)
@@ -141,19 +141,19 @@ SceneInput sceneInputFrom(const PlacementProblem& problem);
 
 /// Everything the GUI stepper shows: the candidates after every step, and where guidance acted.
 struct SampleTrace {
-  std::vector<Vector9d> start;                    ///< x_T per candidate (metres)
-  std::vector<int> timesteps;                     ///< t of each step, descending
-  std::vector<char> guided;                       ///< was step s guided
-  std::vector<std::vector<Vector9d>> poses;       ///< [step][candidate] after the step (metres)
-  std::vector<std::vector<double>> J;             ///< [step][candidate], NaN on unguided steps
-  std::vector<std::vector<Vector9d>> gradients;   ///< [step][candidate] dJ/dx (metres), zero if unguided
+  std::vector<Vector9d> start;                   ///< x_T per candidate (metres)
+  std::vector<int> timesteps;                    ///< t of each step, descending
+  std::vector<char> guided;                      ///< was step s guided
+  std::vector<std::vector<Vector9d>> poses;      ///< [step][candidate] after the step (metres)
+  std::vector<std::vector<double>> J;            ///< [step][candidate], NaN on unguided steps
+  std::vector<std::vector<Vector9d>> gradients;  ///< [step][candidate] dJ/dx (metres), zero if unguided
   /// [step][candidate] how far each part of the step moves the position (m): the denoising update
   /// (posterior mean − x_t) and the guidance step γ ∇J (0 if unguided)
   std::vector<std::vector<double>> denoiseMoves, guidanceMoves;
   /// [step][candidate] the guidance's change of the 9-D vector (position in m; the rotation columns as they
   /// are), as it reaches the sample (zero if unguided); its position part's norm is guidanceMoves
   std::vector<std::vector<Vector9d>> guidanceSteps;
-  std::vector<double> noiseSigma;                 ///< [step] the added noise's standard deviation per coordinate (m)
+  std::vector<double> noiseSigma;  ///< [step] the added noise's standard deviation per coordinate (m)
 };
 
 struct SampleTiming {

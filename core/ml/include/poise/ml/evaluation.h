@@ -21,14 +21,14 @@ struct EvaluationOptions {
   /// the guided setting's configuration (the other: its unguided(), the network alone), count and threads;
   /// the seed is set per batch
   SampleOptions sampling;
-  PlannerOptions clouds;               ///< cloud sizes, pyramid, engine; cloudSeed is set per variation
-  ValidityOptions validity;            ///< robustness after placing: engine, pyramid, points, threads
-  std::optional<SettleOptions> settle; ///< also score the same candidates settled along gravity
-  bool robustnessAfterPlacing = true;  ///< min/median robustness of the scene with each valid candidate placed
+  PlannerOptions clouds;                ///< cloud sizes, pyramid, engine; cloudSeed is set per variation
+  ValidityOptions validity;             ///< robustness after placing: engine, pyramid, points, threads
+  std::optional<SettleOptions> settle;  ///< also score the same candidates settled along gravity
+  bool robustnessAfterPlacing = true;   ///< min/median robustness of the scene with each valid candidate placed
   /// also judge the as-sampled candidates with the scene's contact and penetration tolerances both set to
   /// each of these (m)
   std::vector<double> tolerances;
-  int plannerPlacements = 0;           ///< expert-planner placements per variation (same clouds and field)
+  int plannerPlacements = 0;  ///< expert-planner placements per variation (same clouds and field)
 };
 
 /// The seeds of variation v: the scene variation, both clouds, the two batches and the planner's runs.
@@ -43,7 +43,7 @@ struct CandidateResult {
   bool penetrationFree = false, valid = false;
   double minRobustness = 0, medianRobustness = 0;  ///< N, when robustnessComputed (valid candidates only)
   bool robustnessComputed = false;
-  std::vector<char> validAtTolerance;              ///< as sampled only: one per EvaluationOptions::tolerances
+  std::vector<char> validAtTolerance;  ///< as sampled only: one per EvaluationOptions::tolerances
 };
 
 struct BatchResult {
@@ -65,15 +65,15 @@ struct PlannerPlacement {
 
 struct VariationResult {
   VariationSeeds seeds;
-  double fieldSeconds = 0;             ///< the scene's robustness field (guidance's and the planner's input)
-  BatchResult unguided, guided;        ///< as sampled
+  double fieldSeconds = 0;       ///< the scene's robustness field (guidance's and the planner's input)
+  BatchResult unguided, guided;  ///< as sampled
   BatchResult unguidedSettled, guidedSettled;
   std::vector<PlannerPlacement> plans;
 };
 
 /// Runs the evaluation; reports progress within [from, to] of `progress` and throws Cancelled when asked.
-std::vector<VariationResult> evaluateModel(const SceneSpec& scene, const ObjectSpec& object, const DiffusionModel& model,
-                                           const EvaluationOptions& options, Progress& progress, double from = 0,
-                                           double to = 1);
+std::vector<VariationResult> evaluateModel(const SceneSpec& scene, const ObjectSpec& object,
+                                           const DiffusionModel& model, const EvaluationOptions& options,
+                                           Progress& progress, double from = 0, double to = 1);
 
 }  // namespace poise::ml

@@ -16,10 +16,10 @@
 namespace poise::ml {
 
 struct GuidanceOptions {
-  double dMax = 0.05;             ///< m
-  double robustnessCap = 50.0;    ///< N: R̃ = min(R, cap) / cap
-  int k = 16;                     ///< pair sum restricted to each object point's k nearest scene points
-  bool fullSum = false;           ///< sum over every (scene, object) pair instead
+  double dMax = 0.05;           ///< m
+  double robustnessCap = 50.0;  ///< N: R̃ = min(R, cap) / cap
+  int k = 16;                   ///< pair sum restricted to each object point's k nearest scene points
+  bool fullSum = false;         ///< sum over every (scene, object) pair instead
   /// beyond the paper: J += w_pen · Σ_bodies Σ_j max(0, −sd(X p_Oj))² / |O| (sd = max over the body's
   /// face planes, negative inside; m²), so the step is γ ∇J of the sum; 0 = the paper's loss
   double penetrationWeight = 0;
@@ -144,7 +144,7 @@ class GuidanceLoss {
 
  private:
   std::vector<Eigen::Vector3d> sceneP_, sceneN_, objectP_, objectN_;
-  std::vector<double> weight_;  // R̃
+  std::vector<double> weight_;                    // R̃
   std::vector<double> lateralMean_;               // R̄ per scene point (lateral term)
   std::vector<Eigen::Vector3d> lateralGradient_;  // ∇R̄ per scene point, in its tangent plane
   void prepareLateral();

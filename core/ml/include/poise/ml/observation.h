@@ -12,19 +12,19 @@
 namespace poise::ml {
 
 struct ObservationOptions {
-  int k = 16;                  ///< nearest scene points per query point
-  std::size_t queryPoints = 0; ///< object points used as KNN queries (a fixed seeded subset; 0 = all)
-  bool global = false;         ///< context = the whole scene cloud (capped) instead of the KNN union
-  std::size_t maxContext = 512;///< cap on |Ŝ| (deterministic subsample)
-  std::uint64_t seed = 0;      ///< for that subsample
+  int k = 16;                    ///< nearest scene points per query point
+  std::size_t queryPoints = 0;   ///< object points used as KNN queries (a fixed seeded subset; 0 = all)
+  bool global = false;           ///< context = the whole scene cloud (capped) instead of the KNN union
+  std::size_t maxContext = 512;  ///< cap on |Ŝ| (deterministic subsample)
+  std::uint64_t seed = 0;        ///< for that subsample
 };
 
 struct Observation {
-  std::vector<int> contextIndices;          ///< Ŝ as indices into the scene cloud, ascending
-  std::vector<Eigen::Vector3d> context_C;   ///< Ŝ − c̄
-  std::vector<Eigen::Vector3d> object_C;    ///< X̂ O − c̄
+  std::vector<int> contextIndices;                       ///< Ŝ as indices into the scene cloud, ascending
+  std::vector<Eigen::Vector3d> context_C;                ///< Ŝ − c̄
+  std::vector<Eigen::Vector3d> object_C;                 ///< X̂ O − c̄
   Eigen::Vector3d centroid_W = Eigen::Vector3d::Zero();  ///< c̄
-  Pose X_CO;                                ///< the pose with its position centred (X̂ shifted by −c̄)
+  Pose X_CO;                                             ///< the pose with its position centred (X̂ shifted by −c̄)
 };
 
 class ObservationProcessor {

@@ -24,17 +24,17 @@ struct ProposalOptions {
 };
 
 struct ProposedCandidate {
-  Pose sampled;                          ///< the network's final pose
-  std::optional<SettleResult> settle;    ///< when settling was asked for
-  Pose X_WO;                             ///< the pose validated: the settled one, else the sampled one
+  Pose sampled;                        ///< the network's final pose
+  std::optional<SettleResult> settle;  ///< when settling was asked for
+  Pose X_WO;                           ///< the pose validated: the settled one, else the sampled one
   ValidityReport report;
 };
 
 struct Proposal {
   std::vector<ProposedCandidate> candidates;
-  int best = -1;                         ///< index of the valid candidate with the highest min robustness; -1: none
+  int best = -1;  ///< index of the valid candidate with the highest min robustness; -1: none
   int validCount = 0;
-  SampleTrace trace;                     ///< when ProposalOptions::trace or stepClearance
+  SampleTrace trace;  ///< when ProposalOptions::trace or stepClearance
   /// with the trace: the network's inputs — the scene cloud with its robustness field, the object cloud
   /// (frame O) — so that the guidance loss can be looked into at any traced pose
   SceneInput scene;

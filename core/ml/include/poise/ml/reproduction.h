@@ -20,7 +20,7 @@ struct ReproductionRun {
   std::vector<std::string> scenes;  ///< scene names; model m left scenes[m] out
   /// evaluations[m][s]: model m on scene s (planner placements only where s == m)
   std::vector<std::vector<std::vector<VariationResult>>> evaluations;
-  double seconds = 0;               ///< wall time of the whole run
+  double seconds = 0;  ///< wall time of the whole run
 };
 
 /// scenes[m] is model m's unseen scene; every model is evaluated on every scene with the same seeds, so
@@ -52,12 +52,12 @@ enum Settling { kAsSampled = 0, kSettled = 1 };
 enum Guidance { kUnguided = 0, kGuided = 1 };
 
 struct ReproductionTables {
-  struct Validity {                       ///< Table I: one model (named by its unseen scene)
+  struct Validity {  ///< Table I: one model (named by its unseen scene)
     std::string model;
-    Rates all[2][2], unseen[2][2];        ///< [Settling][Guidance]
+    Rates all[2][2], unseen[2][2];                               ///< [Settling][Guidance]
     std::vector<Rates> allAtTolerance[2], unseenAtTolerance[2];  ///< as sampled, [Guidance], per tolerance
   };
-  struct Robustness {                     ///< Tables II and III: one unseen scene
+  struct Robustness {  ///< Tables II and III: one unseen scene
     std::string scene;
     /// per variation: the median over its valid placements of each placement's minimum (Table II) and
     /// median (Table III) robustness after placing; mean ± std over the variations
@@ -66,11 +66,11 @@ struct ReproductionTables {
     int plannerValid = 0, plannerPlacements = 0;
     std::vector<double> plannerMinAll, modelMinAll[2][2];  ///< every valid placement's minimum (charts)
   };
-  struct Timing {                         ///< Table IV: one unseen scene, seconds per placement
+  struct Timing {  ///< Table IV: one unseen scene, seconds per placement
     std::string scene;
-    MeanStd planner;                      ///< (field + the variation's plans) / plans, over the variations
+    MeanStd planner;  ///< (field + the variation's plans) / plans, over the variations
     double plannerValidFraction = 0;
-    MeanStd model[2];                     ///< [Settling]: (field + guided batch + validity + robustness) / count
+    MeanStd model[2];  ///< [Settling]: (field + guided batch + validity + robustness) / count
     double modelValidFraction[2] = {0, 0};
     /// component means per placement: field, inference, settling, validity, robustness after placing
     double field = 0, inference = 0, settling = 0, validity[2] = {0, 0}, robustness[2] = {0, 0};

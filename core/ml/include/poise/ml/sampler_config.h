@@ -19,15 +19,15 @@ struct SamplerConfig {
   /// the preset names, the default first
   static const std::vector<std::string>& presetNames();
 
-  int steps = 0;                 ///< strided DDPM steps
-  double eta = 0;                ///< the sampler's noise: 1 = DDPM (the paper's), below 1 DDIM with η² its variance
-  double guidance = 0;           ///< γ; 0 = no gradient step (the corrections still act)
-  int guidanceEvery = 0;         ///< guide every n-th step
+  int steps = 0;          ///< strided DDPM steps
+  double eta = 0;         ///< the sampler's noise: 1 = DDPM (the paper's), below 1 DDIM with η² its variance
+  double guidance = 0;    ///< γ; 0 = no gradient step (the corrections still act)
+  int guidanceEvery = 0;  ///< guide every n-th step
   /// where ∇J is taken and applied: false = the paper's, on the sample (x_{t−1} ← x_{t−1} − γ ∇J(x_{t−1}));
   /// true (beyond the paper) = on the network's clean estimate (x̂0 ← x̂0 − γ ∇J(x̂0) before the posterior
   /// step); its every n-th step counts back from the last one, whose estimate is the output
   bool guideCleanEstimate = false;
-  int guidanceIterations = 0;    ///< on the estimate: gradient steps per guided step, J re-evaluated after each
+  int guidanceIterations = 0;       ///< on the estimate: gradient steps per guided step, J re-evaluated after each
   GuidanceOptions guidanceOptions;  ///< the loss (the paper's terms and Poise's) and the corrections
   /// the preset this configuration started from (what reports name; the fields say what was changed)
   std::string presetName = "poise";
@@ -57,12 +57,12 @@ enum class SamplerFieldKind { Real, Integer, Flag, Choice };
 
 /// One field of SamplerConfig as every surface shows it.
 struct SamplerField {
-  std::string key;      ///< JSON key, --set key and serve key; a CLI option "--key-with-dashes" when `option`
+  std::string key;  ///< JSON key, --set key and serve key; a CLI option "--key-with-dashes" when `option`
   SamplerFieldKind kind = SamplerFieldKind::Real;
-  std::string group;    ///< "sampler", "paper's guidance", "beyond the paper: loss", "beyond the paper: corrections"
-  std::string unit;     ///< "m", "N", "deg", "1/m²" or "" (dimensionless)
-  double min = 0, max = 0;              ///< range (Real, Integer)
-  std::vector<std::string> choices;     ///< Choice: its names, value i ↔ choices[i]
+  std::string group;  ///< "sampler", "paper's guidance", "beyond the paper: loss", "beyond the paper: corrections"
+  std::string unit;   ///< "m", "N", "deg", "1/m²" or "" (dimensionless)
+  double min = 0, max = 0;           ///< range (Real, Integer)
+  std::vector<std::string> choices;  ///< Choice: its names, value i ↔ choices[i]
   std::string help;
   bool option = false;  ///< also an option of its own on the command line (--steps, --guidance, --guidance-every)
   double paper = 0, poise = 0;  ///< its value in each preset (Flag: 0/1; Choice: the index)

@@ -12,7 +12,7 @@
 namespace poise::sim {
 
 struct AgreementOptions {
-  std::size_t placements = 500;       ///< penetration-free placements in contact, spread evenly over the scenes
+  std::size_t placements = 500;  ///< penetration-free placements in contact, spread evenly over the scenes
   std::uint64_t seed = 0;
   double tiltProbability = 0.35;      ///< share of drops tilted by up to 8 degrees (levelled when they land)
   double steepTiltProbability = 0.1;  ///< share tilted by up to 45 degrees (they land on an edge or corner)
@@ -22,13 +22,13 @@ struct AgreementOptions {
 
 /// One placement and both opinions on it.
 struct AgreementCase {
-  std::size_t scene = 0;              ///< index into the scenes given
+  std::size_t scene = 0;  ///< index into the scenes given
   Pose X_WO;
-  bool statics = false;               ///< Poise: stable
-  std::string staticsUnstableBody;    ///< the body the LP could not balance
+  bool statics = false;             ///< Poise: stable
+  std::string staticsUnstableBody;  ///< the body the LP could not balance
   std::vector<std::string> supportBodies;
   SimulationReport simulation;
-  bool agree = false;                 ///< stable and settled, or unstable and moved; diverged never agrees
+  bool agree = false;  ///< stable and settled, or unstable and moved; diverged never agrees
   /// smallest horizontal shift (m) of the drop point that flips Poise's verdict, found for disagreements
   /// only (0.01, 0.02, 0.05 m in 8 directions; < 0: none within 0.05 m)
   double flipDistance = -1;
@@ -39,7 +39,7 @@ struct AgreementCase {
 
 struct AgreementReport {
   std::vector<AgreementCase> cases;
-  std::size_t drops = 0;              ///< drops made to find the placements (the rest penetrated or found no support)
+  std::size_t drops = 0;  ///< drops made to find the placements (the rest penetrated or found no support)
   std::size_t agreeing() const;
 };
 

@@ -18,12 +18,12 @@ ExportFormat exportFormatFromName(const std::string& name);
 
 /// MuJoCo settings written into the MJCF's <option> (documented in docs/simulation.md).
 struct MujocoSettings {
-  double timestep = 0.001;        ///< s
-  double impratio = 10;           ///< friction-to-normal impedance ratio: stiff static friction
-  int iterations = 200;           ///< Newton solver iterations per step
-  double tolerance = 1e-10;       ///< solver tolerance
-  int noslipIterations = 20;      ///< post-solve pass that removes the soft model's creep under friction
-  double spin = 0;                ///< torsional friction per contact (Poise's contacts have none; area does it)
+  double timestep = 0.001;    ///< s
+  double impratio = 10;       ///< friction-to-normal impedance ratio: stiff static friction
+  int iterations = 200;       ///< Newton solver iterations per step
+  double tolerance = 1e-10;   ///< solver tolerance
+  int noslipIterations = 20;  ///< post-solve pass that removes the soft model's creep under friction
+  double spin = 0;            ///< torsional friction per contact (Poise's contacts have none; area does it)
   /// contact stiffness: solref's time constant (s; 0: 4 time steps, the stiffest MuJoCo integrates stably)
   /// and solimp's impedance; stiffer than MuJoCo's defaults so that a heavy body on a light one does not sink
   double contactTimeConstant = 0;

@@ -14,11 +14,11 @@ namespace poise::sim {
 
 struct SimulationOptions {
   MujocoSettings mujoco;
-  double seconds = 2;                      ///< simulated time from rest
-  double displacementTolerance = 0.02;     ///< m, the most a body's centre of mass may travel and still count as settled
-  double rotationToleranceDegrees = 2;     ///< degrees, likewise for its orientation
-  double frameInterval = 0;                ///< s between recorded frames (0: none recorded)
-  bool stopWhenMoved = false;              ///< stop as soon as a body has moved beyond the tolerances
+  double seconds = 2;                   ///< simulated time from rest
+  double displacementTolerance = 0.02;  ///< m, the most a body's centre of mass may travel and still count as settled
+  double rotationToleranceDegrees = 2;  ///< degrees, likewise for its orientation
+  double frameInterval = 0;             ///< s between recorded frames (0: none recorded)
+  bool stopWhenMoved = false;           ///< stop as soon as a body has moved beyond the tolerances
 };
 
 /// How far one movable body went: from its pose at rest to the end, and the most at any step.
@@ -27,7 +27,7 @@ struct BodyMotion {
   Eigen::Vector3d finalDisplacement = Eigen::Vector3d::Zero();  ///< m, of the centre of mass, world frame
   double maxDisplacement = 0;                                   ///< m
   double finalRotationDegrees = 0, maxRotationDegrees = 0;
-  bool moved = false;                                           ///< beyond either tolerance at some step
+  bool moved = false;  ///< beyond either tolerance at some step
 };
 
 /// The poses of the movable bodies (in the order of SimulationReport::bodies) at one time.
