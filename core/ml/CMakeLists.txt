@@ -10,6 +10,8 @@ add_library(poise_ml STATIC
   src/pose_representation.cpp
   src/observation.cpp
   src/guidance.cpp
+  src/guidance_terms.cpp
+  src/corrections.cpp
   src/sampler_config.cpp
   src/diffusion_model.cpp
   src/networks.cpp

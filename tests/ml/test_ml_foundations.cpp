@@ -5,12 +5,14 @@
 #include <cmath>
 
 #include "cpu_kernels.h"  // core/ml's private few-row kernels (plain floats)
+#include "poise/ml/corrections.h"
 #include "poise/ml/diffusion_model.h"
 #include "poise/ml/diffusion_schedule.h"
 #include "poise/ml/guidance.h"
 #include "poise/ml/observation.h"
 #include "poise/ml/parallel.h"
 #include "poise/ml/pose_representation.h"
+#include "poise/ml/sampler_config.h"
 #include "poise/planner.h"
 #include "poise/random.h"
 #include "poise/scene_io.h"
@@ -312,6 +314,37 @@ class TestMlFoundations : public QObject {
     const std::vector<Eigen::Vector3d> up{{0, 0, 1}};
     const GuidanceLoss c(sp, sn, R, op, up, pulled), d(sp, sn, R, op, up, paper);
     QCOMPARE(c.evaluate(x).J, d.evaluate(x).J);
+  }
+
+  // the corrections as the sampler applies them: the chain holds those a preset switches on, in their
+  // order, and moves a candidate given in normalised units by what the loss measures in metres
+  void correctionChainHoldsThePresetsCorrectionsInOrder() {
+    const std::vector<ConvexPlanes> bodies{boxPlanes({-1, -1, 0}, {1, 1, 1})};
+    std::vector<Eigen::Vector3d> op, on;
+    cubeCorners(op, on);
+    const std::vector<Eigen::Vector3d> sp{{0, 0, 1}}, sn{{0, 0, 1}};
+    const std::vector<double> R{10};
+    const SamplerConfig poise, paper = SamplerConfig::preset("paper");
+    const GuidanceLoss loss(sp, sn, R, op, on, poise.guidanceOptions, bodies);
+    QCOMPARE(CorrectionChain(loss, poise.guidanceOptions).keys(),
+             (std::vector<std::string>{"contact_step", "level_step", "support_step", "load_step"}));
+    QVERIFY(CorrectionChain(loss, paper.guidanceOptions).empty());
+    QVERIFY(CorrectionChain(loss, poise.withoutCorrections().guidanceOptions).empty());
+    // the contact step alone: 3 cm above the top, position scale 2 m; down to 1 mm above it
+    GuidanceOptions contact;
+    contact.contactStep = 1;
+    const GuidanceLoss touching(sp, sn, R, op, on, contact, bodies);
+    const CorrectionChain chain(touching, contact);
+    QCOMPARE(chain.keys(), std::vector<std::string>{"contact_step"});
+    Vector9d v = toVector9(Pose{Eigen::Vector3d(0.85, 0, 1.13), Eigen::Quaterniond::Identity()});
+    v.head<3>() /= 2;
+    chain.apply(v, 2);
+    QVERIFY(std::abs(2 * v[2] - 1.101) < 1e-12);
+    QVERIFY(std::abs(2 * v[0] - 0.85) < 1e-15);
+    // on its support already: a second pass leaves it there
+    const Vector9d settled = v;
+    chain.apply(v, 2);
+    QVERIFY((v - settled).norm() < 1e-12);
   }
 
   // beyond the paper: the contact step. A table top (box 2 × 2 × 1 m, top face z = 1) and beside it a wall

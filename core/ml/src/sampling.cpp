@@ -7,6 +7,7 @@
 
 #include "model_internal.h"
 #include "parallel_for.h"
+#include "poise/ml/corrections.h"
 #include "poise/ml/guidance.h"
 
 namespace poise::ml {
@@ -99,10 +100,11 @@ struct GuidanceEffect {
   std::vector<Vector9d> change;
 };
 
-// `iterations` guidance steps on `target` (normalised units); records how far they move the sample, the
-// target's move scaled by `weight` (the posterior's coefficient of x̂0 when the target is the estimate)
-void guideSteps(const GuidanceLoss& guidance, const SampleOptions& options, double scale, std::vector<Vector9d>& target,
-                int iterations, double weight, GuidanceEffect& effect) {
+// `iterations` guidance steps on `target` (normalised units), then the corrections (on the estimate); records
+// how far they move the sample: the target's move scaled by `weight` (the posterior's coefficient of x̂0
+// when the target is the estimate)
+void guideSteps(const GuidanceLoss& guidance, const CorrectionChain* corrections, const SampleOptions& options,
+                double scale, std::vector<Vector9d>& target, int iterations, double weight, GuidanceEffect& effect) {
   const std::vector<Vector9d> before = target;
   // γ = 0 with the corrections on: no gradient step, the loss is still evaluated once for the trace's J
   if (!(options.guidance > 0)) effect.values = guidance.evaluate(metricAll(target, scale), options.threads);
@@ -114,31 +116,8 @@ void guideSteps(const GuidanceLoss& guidance, const SampleOptions& options, doub
       target[i] -= options.guidance * g;
     }
   }
-  const GuidanceOptions& go = options.guidanceOptions;
-  if (options.guideCleanEstimate && go.contactStep > 0) {
-    for (auto& v : target) v.head<3>() += guidance.contactMove(metric(v, scale)) / scale;
-  }
-  if (options.guideCleanEstimate && go.levelStep > 0) {
-    // a candidate turned flat onto its support is brought onto it again
-    for (auto& v : target) {
-      const Eigen::Matrix3d turn = guidance.levelTurn(metric(v, scale));
-      if (turn.isIdentity()) continue;
-      const Eigen::Matrix3d R = turn * gramSchmidt(v.segment<3>(3), v.segment<3>(6));
-      v.segment<3>(3) = R.col(0);
-      v.segment<3>(6) = R.col(1);
-      v.head<3>() += guidance.contactMove(metric(v, scale)) / scale;
-    }
-  }
-  if (options.guideCleanEstimate && (go.supportStep > 0 || go.loadStep > 0)) {
-    // a candidate moved over its support (or over what carries it) is brought onto it again
-    for (auto& v : target) {
-      const Eigen::Vector3d move = guidance.supportMove(metric(v, scale));
-      v.head<3>() += move / scale;
-      const Eigen::Vector3d load = guidance.loadMove(metric(v, scale));
-      v.head<3>() += load / scale;
-      if (move.isZero() && load.isZero()) continue;
-      v.head<3>() += guidance.contactMove(metric(v, scale)) / scale;
-    }
+  if (corrections) {
+    for (auto& v : target) corrections->apply(v, scale);
   }
   for (std::size_t i = 0; i < target.size(); ++i) {
     effect.change[i] = weight * (target[i] - before[i]);
@@ -209,6 +188,10 @@ std::vector<Pose> DiffusionModel::sample(const SceneInput& scene, const std::vec
   const ObservationProcessor processor(scene.points, objectPoints, m.observationOptions());
   m.requireRobustness(&scene.robustness, scene.points.size(), "sampling");
   const std::unique_ptr<GuidanceLoss> guidance = guidanceFor(scene, objectPoints, objectNormals, options);
+  // the corrections move the network's estimate (validate() refuses them on the sample)
+  const auto corrections = guidance && options.guideCleanEstimate
+                               ? std::make_unique<CorrectionChain>(*guidance, options.guidanceOptions)
+                               : nullptr;
   const double scale = m.config.positionScale;
   const auto K = static_cast<std::size_t>(options.count);
   std::vector<Vector9d> x(K);
@@ -244,7 +227,8 @@ std::vector<Pose> DiffusionModel::sample(const SceneInput& scene, const std::vec
     GuidanceEffect effect{{}, std::vector<double>(K, 0.0), std::vector<Vector9d>(K, Vector9d::Zero())};
     const auto tGuide = Clock::now();
     if (guide && options.guideCleanEstimate) {
-      guideSteps(*guidance, options, scale, x0, std::max(1, options.guidanceIterations), post.coefX0, effect);
+      guideSteps(*guidance, corrections.get(), options, scale, x0, std::max(1, options.guidanceIterations), post.coefX0,
+                 effect);
       time.guidance += since(tGuide);
     }
     std::vector<Vector9d> next(K);
@@ -255,7 +239,7 @@ std::vector<Pose> DiffusionModel::sample(const SceneInput& scene, const std::vec
     }
     if (guide && !options.guideCleanEstimate) {
       const auto tStep = Clock::now();
-      guideSteps(*guidance, options, scale, next, 1, 1.0, effect);
+      guideSteps(*guidance, nullptr, options, scale, next, 1, 1.0, effect);
       time.guidance += since(tStep);
     }
     const double sigma = prev > 0 ? std::sqrt(post.variance) : 0.0;
