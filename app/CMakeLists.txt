@@ -36,6 +36,12 @@ target_include_directories(poise_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(poise_app PUBLIC poise_cli poise_core Qt6::Core PRIVATE nlohmann_json::nlohmann_json)
 if(POISE_BUILD_ML)
   target_sources(poise_app PRIVATE cli/ml_commands.cpp cli/reproduce_command.cpp jobs/ml_jobs.cpp)
+  # the paper's Tables I-IV, reproduce's reference: data in reference/, compiled in as text
+  set(paper_tables ${CMAKE_SOURCE_DIR}/reference/nadeau2025-tables.json)
+  file(READ ${paper_tables} POISE_PAPER_TABLES)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${paper_tables})
+  configure_file(cli/paper_tables.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/paper_tables.cpp @ONLY)
+  target_sources(poise_app PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated/paper_tables.cpp)
   target_link_libraries(poise_app PUBLIC poise_ml)
 else()
   # train, sample, evaluate, reproduce and model say that this build has no model

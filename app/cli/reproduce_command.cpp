@@ -28,6 +28,10 @@
 #include "poise/version.h"
 
 namespace poise::cli {
+
+// reference/nadeau2025-tables.json, compiled in (app/CMakeLists.txt)
+extern const char* const kPaperTablesJson;
+
 namespace {
 
 using ml::kAsSampled;
@@ -35,47 +39,62 @@ using ml::kGuided;
 using ml::kSettled;
 using ml::kUnguided;
 
-// ---- the paper's numbers (Nadeau et al. 2025, Tables I–IV) ------------------------------------------
+// ---- the paper's numbers (Nadeau et al. 2025, Tables I–IV; reference/nadeau2025-tables.json) ---------
 
 struct PaperStat {
   double mean, std;
 };
 struct PaperRow {
-  const char* scene;
+  std::string scene;
   double validity[2][4];          // [guidance-free, rob.-guided][Valid ALL, Valid US, V/PF ALL, V/PF US], percent
   PaperStat minR[3], medianR[3];  // planner, no guidance, guided (N)
   PaperStat time[2];              // planner, guided (s per placement)
 };
-const PaperRow kPaper[] = {
-    {"cantilever",
-     {{75, 47, 84, 53}, {89, 84, 99, 94}},
-     {{1.81, 0.96}, {1.55, 1.11}, {3.05, 0.76}},
-     {{11.61, 0.81}, {10.47, 2.36}, {12.41, 0.90}},
-     {{0.59, 0.42}, {0.32, 0.09}}},
-    {"table",
-     {{66, 34, 80, 48}, {56, 32, 86, 50}},
-     {{1.60, 0.68}, {1.27, 0.68}, {2.45, 0.11}},
-     {{5.96, 0.71}, {5.45, 1.03}, {6.89, 0.12}},
-     {{0.26, 0.17}, {0.42, 0.24}}},
-    {"shelf",
-     {{78, 92, 86, 99}, {71, 85, 99, 100}},
-     {{2.94, 1.17}, {2.97, 1.09}, {3.71, 0.22}},
-     {{9.67, 0.51}, {9.77, 0.23}, {9.78, 0.05}},
-     {{0.26, 0.09}, {0.27, 0.08}}},
-    {"balance",
-     {{77, 85, 85, 91}, {72, 94, 99, 100}},
-     {{3.28, 0.96}, {2.56, 1.09}, {3.81, 0.32}},
-     {{9.15, 0.82}, {8.33, 1.35}, {9.63, 0.21}},
-     {{0.76, 0.45}, {0.28, 0.08}}},
+struct PaperTables {
+  std::vector<PaperRow> rows;
+  // the paper's "Average" rows as printed
+  double validityAverage[2][4];
+  double minAverage[3], medianAverage[3], timeAverage[2];
 };
-// the paper's "Average" rows as printed
-const double kPaperValidityAverage[2][4] = {{74, 65, 84, 73}, {72, 74, 96, 86}};
-const double kPaperMinAverage[3] = {2.41, 2.09, 3.26};
-const double kPaperMedianAverage[3] = {9.10, 8.51, 9.68};
-const double kPaperTimeAverage[2] = {0.47, 0.32};
+
+// the compiled-in tables, read once; a malformed file fails the build's tests, not a user's run
+const PaperTables& paper() {
+  static const PaperTables tables = [] {
+    const Json j = Json::parse(kPaperTablesJson);
+    const auto stat = [](const Json& a) { return PaperStat{a.at(0).get<double>(), a.at(1).get<double>()}; };
+    const auto four = [](const Json& a, double* out) {
+      for (int k = 0; k < 4; ++k) out[k] = a.at(static_cast<std::size_t>(k)).get<double>();
+    };
+    PaperTables t{};
+    for (const auto& [scene, r] : j.at("scenes").items()) {
+      PaperRow row{};
+      row.scene = scene;
+      four(r.at("validity").at("guidance_free"), row.validity[0]);
+      four(r.at("validity").at("guided"), row.validity[1]);
+      int k = 0;
+      for (const char* who : {"planner", "guidance_free", "guided"}) {
+        row.minR[k] = stat(r.at("min_robustness").at(who));
+        row.medianR[k++] = stat(r.at("median_robustness").at(who));
+      }
+      row.time[0] = stat(r.at("time").at("planner"));
+      row.time[1] = stat(r.at("time").at("guided"));
+      t.rows.push_back(row);
+    }
+    const Json& a = j.at("average");
+    four(a.at("validity").at("guidance_free"), t.validityAverage[0]);
+    four(a.at("validity").at("guided"), t.validityAverage[1]);
+    for (std::size_t k = 0; k < 3; ++k) {
+      t.minAverage[k] = a.at("min_robustness").at(k).get<double>();
+      t.medianAverage[k] = a.at("median_robustness").at(k).get<double>();
+    }
+    for (std::size_t k = 0; k < 2; ++k) t.timeAverage[k] = a.at("time").at(k).get<double>();
+    return t;
+  }();
+  return tables;
+}
 
 const PaperRow* paperRow(const std::string& scene) {
-  for (const auto& r : kPaper) {
+  for (const auto& r : paper().rows) {
     if (scene == r.scene) return &r;
   }
   return nullptr;
@@ -347,16 +366,16 @@ void ReportWriter::writeHeadline(const std::vector<std::string>& charts) {
   }
   md << "## Headline\n\n";
   md << "On the unseen scenes (US), with robustness guidance: **as sampled " << percent(usGuided[kAsSampled])
-     << " % valid** (the paper: " << fixed(kPaperValidityAverage[1][1], 0) << " %); **settled along gravity "
+     << " % valid** (the paper: " << fixed(paper().validityAverage[1][1], 0) << " %); **settled along gravity "
      << percent(usGuided[kSettled]) << " %**. Without guidance: " << percent(usUnguided[kAsSampled])
-     << " % as sampled (the paper: " << fixed(kPaperValidityAverage[0][1], 0) << " %), "
+     << " % as sampled (the paper: " << fixed(paper().validityAverage[0][1], 0) << " %), "
      << percent(usUnguided[kSettled]) << " % settled.\n\n";
   j["headline"] = {{"unseen_valid_guided_as_sampled", number(usGuided[kAsSampled])},
                    {"unseen_valid_guided_settled", number(usGuided[kSettled])},
                    {"unseen_valid_unguided_as_sampled", number(usUnguided[kAsSampled])},
                    {"unseen_valid_unguided_settled", number(usUnguided[kSettled])},
-                   {"paper_unseen_valid_guided", kPaperValidityAverage[1][1] / 100},
-                   {"paper_unseen_valid_unguided", kPaperValidityAverage[0][1] / 100}};
+                   {"paper_unseen_valid_guided", paper().validityAverage[1][1] / 100},
+                   {"paper_unseen_valid_unguided", paper().validityAverage[0][1] / 100}};
   for (const auto& c : charts) md << "![" << c << "](" << c << ")\n\n";
 }
 
@@ -476,7 +495,7 @@ Json ReportWriter::validityTable(int st, const char* title) {
     const char* keys[4] = {"valid_all", "valid_unseen", "vpf_all", "vpf_unseen"};
     for (int k = 0; k < 4; ++k) {
       const double a = average(sums[g][k]);
-      md << " | " << cell(percent(a), fixed(kPaperValidityAverage[g][k], 0));
+      md << " | " << cell(percent(a), fixed(paper().validityAverage[g][k], 0));
       avg[g == kGuided ? "with_guidance" : "without_guidance"][keys[k]] = number(a);
     }
   }
@@ -490,8 +509,8 @@ void ReportWriter::writeTable1() {
   table1["as_sampled"] = validityTable(kAsSampled, "as sampled (the paper's protocol)");
   table1["settled"] = validityTable(kSettled, "settled");
   table1["paper_average"] = {
-      {"without_guidance", std::vector<double>(kPaperValidityAverage[0], kPaperValidityAverage[0] + 4)},
-      {"with_guidance", std::vector<double>(kPaperValidityAverage[1], kPaperValidityAverage[1] + 4)}};
+      {"without_guidance", std::vector<double>(paper().validityAverage[0], paper().validityAverage[0] + 4)},
+      {"with_guidance", std::vector<double>(paper().validityAverage[1], paper().validityAverage[1] + 4)}};
   j["table_1"] = table1;
 }
 
@@ -586,7 +605,7 @@ Json ReportWriter::robustnessTable(bool isMin) {
     }
     rows.push_back(rj);
   }
-  const double* pa = isMin ? kPaperMinAverage : kPaperMedianAverage;
+  const double* pa = isMin ? paper().minAverage : paper().medianAverage;
   const double plA = average(planner);
   double mA[2][2];
   for (int st = 0; st < 2; ++st) {
@@ -656,9 +675,9 @@ void ReportWriter::writeTable4() {
     if (p) rj["paper"] = {{"planner", paperStatJson(p->time[0])}, {"guided", paperStatJson(p->time[1])}};
     rows4.push_back(rj);
   }
-  md << "| **Average** | " << cell(fixed(average(plT), 3), fixed(kPaperTimeAverage[0], 2)) << " | "
-     << cell(fixed(average(moT[kAsSampled]), 3), fixed(kPaperTimeAverage[1], 2)) << " | "
-     << cell(fixed(average(moT[kSettled]), 3), fixed(kPaperTimeAverage[1], 2)) << " | | | |\n\n";
+  md << "| **Average** | " << cell(fixed(average(plT), 3), fixed(paper().timeAverage[0], 2)) << " | "
+     << cell(fixed(average(moT[kAsSampled]), 3), fixed(paper().timeAverage[1], 2)) << " | "
+     << cell(fixed(average(moT[kSettled]), 3), fixed(paper().timeAverage[1], 2)) << " | | | |\n\n";
   md << "Where the guided model's time goes (s per placement, mean over the scenes): ";
   {
     std::vector<double> f, i, s, v, rb;
@@ -678,7 +697,7 @@ void ReportWriter::writeTable4() {
                    {{"planner", number(average(plT))},
                     {"guided_as_sampled", number(average(moT[kAsSampled]))},
                     {"guided_settled", number(average(moT[kSettled]))},
-                    {"paper", {{"planner", kPaperTimeAverage[0]}, {"guided", kPaperTimeAverage[1]}}}}}};
+                    {"paper", {{"planner", paper().timeAverage[0]}, {"guided", paper().timeAverage[1]}}}}}};
 }
 
 // the seeds and the models' files
