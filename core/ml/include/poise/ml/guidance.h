@@ -3,7 +3,7 @@
 //   J(X) = −(1/|S|) Σ_i Σ_j |n_Si · R n_Oj| · exp(−‖p_Si − X p_Oj‖ / d_max) · R̃(S_i)
 // with R̃ the robustness mapped to [0, 1] (capped; +inf → 1). Its gradient with respect to the rotation
 // matrix and position is summed pair by pair in closed form; autograd carries it through Gram–Schmidt to
-// the 9-D pose vector (checked against central finite differences in test_ml_foundations).
+// the 9-D pose vector (checked against central finite differences in test_guidance).
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
