@@ -41,8 +41,8 @@ endif()
 add_subdirectory(resources)
 
 # poise-full: every command and the workbench; main() only picks GUI or headless
-add_executable(poise-full app/main.cpp)
-target_link_libraries(poise-full PRIVATE poise_app)
+add_executable(poise-full app/entry/main.cpp)
+target_link_libraries(poise-full PRIVATE poise_app poise_commands)
 if(POISE_BUILD_GUI)
   target_link_libraries(poise-full PRIVATE poise_widgets)
   target_compile_definitions(poise-full PRIVATE POISE_HAVE_GUI=1)
@@ -51,7 +51,7 @@ endif()
 # poise: the front end users run. It links only the core and the light commands, so that --version and the
 # scene, statics and planner commands start without LibTorch, VTK or Qt; the workbench and the ML and chart
 # commands it hands to poise-full beside it (exec, same arguments)
-add_executable(poise app/main_light.cpp app/cli/cli.cpp app/cli/forward_commands.cpp)
+add_executable(poise app/entry/main_light.cpp app/cli/cli.cpp app/cli/forward_commands.cpp)
 target_link_libraries(poise PRIVATE poise_cli)
 add_dependencies(poise poise-full)
 install(TARGETS poise poise-full RUNTIME DESTINATION bin COMPONENT application)

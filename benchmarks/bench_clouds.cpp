@@ -4,10 +4,10 @@
 #include <cstdio>
 #include <string>
 
-#include "poise/body_geometry.h"
-#include "poise/cloud_io.h"
-#include "poise/point_cloud.h"
-#include "poise/scene_io.h"
+#include "poise/cloud/cloud_io.h"
+#include "poise/cloud/point_cloud.h"
+#include "poise/scene/body_geometry.h"
+#include "poise/scene/scene_io.h"
 
 namespace {
 

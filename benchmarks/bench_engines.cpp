@@ -5,10 +5,10 @@
 
 #include <chrono>
 
-#include "poise/point_cloud.h"
-#include "poise/robustness.h"
-#include "poise/robustness_decoupled.h"
-#include "poise/scene_io.h"
+#include "poise/cloud/point_cloud.h"
+#include "poise/scene/scene_io.h"
+#include "poise/statics/robustness.h"
+#include "poise/statics/robustness_decoupled.h"
 
 namespace {
 

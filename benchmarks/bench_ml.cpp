@@ -8,9 +8,9 @@
 #include <benchmark/benchmark.h>
 
 #include "poise/ml/diffusion_model.h"
-#include "poise/planner.h"
-#include "poise/scene_io.h"
-#include "poise/settle.h"
+#include "poise/placement/planner.h"
+#include "poise/placement/settle.h"
+#include "poise/scene/scene_io.h"
 
 namespace {
 

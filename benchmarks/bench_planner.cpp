@@ -7,8 +7,8 @@
 #include <chrono>
 #include <numeric>
 
-#include "poise/planner.h"
-#include "poise/scene_io.h"
+#include "poise/placement/planner.h"
+#include "poise/scene/scene_io.h"
 
 namespace {
 

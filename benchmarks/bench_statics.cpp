@@ -4,10 +4,10 @@
 
 #include <cmath>
 
-#include "poise/point_cloud.h"
-#include "poise/robustness.h"
-#include "poise/scene_io.h"
-#include "poise/validity.h"
+#include "poise/cloud/point_cloud.h"
+#include "poise/placement/validity.h"
+#include "poise/scene/scene_io.h"
+#include "poise/statics/robustness.h"
 
 namespace {
 

@@ -9,6 +9,7 @@ add_library(poise_core STATIC
   src/base/limits.cpp
   src/base/parameters.cpp
   src/base/random.cpp
+  src/base/sha256.cpp
   # geometry: poses, mass properties, convex hulls and polyhedra, mesh import
   src/geometry/geometry.cpp
   src/geometry/mass_properties.cpp

@@ -3,8 +3,8 @@
 #include <string>
 
 #include "fuzz_support.h"
-#include "poise/cloud_io.h"
-#include "poise/diagnostics.h"
+#include "poise/base/diagnostics.h"
+#include "poise/cloud/cloud_io.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return 0;

@@ -7,8 +7,8 @@
 #include <string>
 
 #include "fuzz_support.h"
-#include "poise/dataset.h"
-#include "poise/diagnostics.h"
+#include "poise/base/diagnostics.h"
+#include "poise/placement/dataset.h"
 
 namespace fs = std::filesystem;
 

@@ -8,9 +8,9 @@
 #include <string>
 
 #include "fuzz_support.h"
-#include "poise/diagnostics.h"
-#include "poise/limits.h"
-#include "poise/mesh_import.h"
+#include "poise/base/diagnostics.h"
+#include "poise/base/limits.h"
+#include "poise/geometry/mesh_import.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const bool limited = [] {

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "fuzz_support.h"
-#include "poise/diagnostics.h"
+#include "poise/base/diagnostics.h"
 #include "poise/ml/diffusion_model.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "cli/json_input.h"
-#include "poise/diagnostics.h"
+#include "poise/base/diagnostics.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return 0;

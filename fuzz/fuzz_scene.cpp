@@ -5,7 +5,7 @@
 #include <string>
 
 #include "fuzz_support.h"
-#include "poise/scene_io.h"
+#include "poise/scene/scene_io.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

@@ -1,6 +1,6 @@
 # What an installed Poise has beside its executables, and the .deb of it all (`cpack -G DEB` in the build
 # folder; scripts/package.sh builds, installs, checks and removes it).
-#   <prefix>/share/poise/scenes    benchmark scenes, meshes, objects/ (cube, plate, bracket)  (the data folder: poise/data_files.h)
+#   <prefix>/share/poise/scenes    benchmark scenes, meshes, objects/ (cube, plate, bracket)  (the data folder: poise/base/data_files.h)
 #   <prefix>/share/poise/models    the trained models and their cards
 #   <prefix>/share/poise/cluster   Slurm and Kubernetes job files (dataset job arrays, distributed training)
 #   <prefix>/share/doc/poise       README, docs/, copyright, changelog

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "poise/dataset.h"
+#include "poise/placement/dataset.h"
 #include "test_support.h"
 
 namespace poise::test {

@@ -15,8 +15,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "poise/body_geometry.h"
-#include "poise/geometry.h"
+#include "poise/geometry/geometry.h"
+#include "poise/scene/body_geometry.h"
 #include "scene_document.h"
 #include "scene_edit_command.h"
 #include "scene_edits.h"

@@ -8,7 +8,7 @@
 #include <QMap>
 #include <QWidget>
 
-#include "poise/scene_spec.h"
+#include "poise/scene/scene_spec.h"
 
 class QCheckBox;
 class QComboBox;

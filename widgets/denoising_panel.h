@@ -13,7 +13,7 @@
 #include <memory>
 
 #include "denoising_run.h"
-#include "poise/geometry.h"
+#include "poise/geometry/geometry.h"
 #include "scene_view.h"
 
 class QCheckBox;

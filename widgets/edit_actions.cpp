@@ -12,7 +12,7 @@
 #include <QWidget>
 #include <cmath>
 
-#include "poise/body_geometry.h"
+#include "poise/scene/body_geometry.h"
 #include "scene_document.h"
 #include "scene_edit_command.h"
 #include "scene_edits.h"

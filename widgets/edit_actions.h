@@ -6,7 +6,7 @@
 #include <QObject>
 #include <QStringList>
 
-#include "poise/geometry.h"
+#include "poise/geometry/geometry.h"
 
 class QAction;
 class QUndoStack;

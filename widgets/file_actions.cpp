@@ -6,8 +6,8 @@
 #include <QMessageBox>
 #include <QWidget>
 
-#include "poise/data_files.h"
-#include "poise/diagnostics.h"
+#include "poise/base/data_files.h"
+#include "poise/base/diagnostics.h"
 #include "recent_files.h"
 #include "scene_document.h"
 

@@ -17,8 +17,8 @@
 #include <cmath>
 
 #include "jobs/statics_jobs.h"
-#include "poise/cloud_io.h"
-#include "poise/robustness.h"
+#include "poise/cloud/cloud_io.h"
+#include "poise/statics/robustness.h"
 #include "scene_document.h"
 
 namespace poise::gui {

@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "heatmap_scale.h"
-#include "poise/point_cloud.h"
-#include "poise/robustness.h"
-#include "poise/scene_spec.h"
+#include "poise/cloud/point_cloud.h"
+#include "poise/scene/scene_spec.h"
+#include "poise/statics/robustness.h"
 
 class QCheckBox;
 class QFormLayout;

@@ -32,7 +32,7 @@
 #include "guidance_studio.h"
 #include "training_panel.h"
 #endif
-#include "poise/scene_io.h"
+#include "poise/scene/scene_io.h"
 #include "recent_files.h"
 #include "scene_document.h"
 #include "scene_tree_model.h"

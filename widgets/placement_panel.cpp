@@ -15,8 +15,8 @@
 
 #include "jobs/sim_jobs.h"
 #include "jobs/statics_jobs.h"
-#include "poise/data_files.h"
-#include "poise/scene_io.h"
+#include "poise/base/data_files.h"
+#include "poise/scene/scene_io.h"
 #include "scene_document.h"
 #include "scene_edit_command.h"
 #include "scene_edits.h"

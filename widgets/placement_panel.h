@@ -7,7 +7,7 @@
 #include <memory>
 #include <vector>
 
-#include "poise/geometry.h"
+#include "poise/geometry/geometry.h"
 
 class QDoubleSpinBox;
 class QFormLayout;

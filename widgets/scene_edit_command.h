@@ -4,7 +4,7 @@
 #include <QString>
 #include <QUndoCommand>
 
-#include "poise/scene_spec.h"
+#include "poise/scene/scene_spec.h"
 
 class QUndoStack;
 

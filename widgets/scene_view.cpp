@@ -35,9 +35,9 @@
 #include <stdexcept>
 
 #include "heatmap_scale.h"
-#include "poise/body_geometry.h"
-#include "poise/diagnostics.h"
-#include "poise/point_cloud.h"
+#include "poise/base/diagnostics.h"
+#include "poise/cloud/point_cloud.h"
+#include "poise/scene/body_geometry.h"
 #include "vtk/scene_props.h"
 #include "vtk/vtk_render_widget.h"
 

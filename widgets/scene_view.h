@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "heatmap_scale.h"
-#include "poise/scene_spec.h"
+#include "poise/scene/scene_spec.h"
 
 class QMouseEvent;
 

@@ -18,7 +18,7 @@
 #include "heatmap_panel.h"
 #include "jobs/statics_jobs.h"
 #include "main_window.h"
-#include "poise/diagnostics.h"
+#include "poise/base/diagnostics.h"
 #include "scene_document.h"
 #include "scene_view.h"
 

@@ -21,10 +21,10 @@
 #include <cmath>
 
 #include "jobs/ml_jobs.h"
-#include "poise/data_files.h"
-#include "poise/dataset.h"
-#include "poise/diagnostics.h"
+#include "poise/base/data_files.h"
+#include "poise/base/diagnostics.h"
 #include "poise/ml/diffusion_model.h"
+#include "poise/placement/dataset.h"
 
 namespace poise::gui {
 

@@ -21,7 +21,7 @@
 #include <memory>
 #include <stdexcept>
 
-#include "poise/file_io.h"
+#include "poise/base/file_io.h"
 
 namespace poise::charts {
 namespace {

@@ -9,7 +9,7 @@
 #include "cli/cli.h"
 #include "cli/command_line.h"
 #include "cli/commands.h"
-#include "poise/diagnostics.h"
+#include "poise/base/diagnostics.h"
 
 namespace poise::cli {
 namespace {

@@ -8,9 +8,9 @@
 #include "cli/command_line.h"
 #include "cli/commands.h"
 #include "cli/terminal_progress.h"
-#include "poise/diagnostics.h"
-#include "poise/file_io.h"
-#include "poise/limits.h"
+#include "poise/base/diagnostics.h"
+#include "poise/base/file_io.h"
+#include "poise/base/limits.h"
 #include "poise/version.h"
 
 namespace poise::cli {
@@ -125,7 +125,7 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     return kSuccess;
   }
   installSignalCleanup();
-  // the one global option: lifts the input limits (poise/limits.h) for this run
+  // the one global option: lifts the input limits (poise/base/limits.h) for this run
   std::vector<std::string> argv;
   for (const auto& a : args) {
     if (a == "--raise-limits")
@@ -145,7 +145,7 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     const std::string given = n == 1 ? argv[0] : argv[0] + " " + argv[1];
     if (given != c.words) continue;
     const std::vector<std::string> rest(argv.begin() + static_cast<long>(n), argv.end());
-    const InputScope inputs;  // what the command reads, it never writes (poise/file_io.h)
+    const InputScope inputs;  // what the command reads, it never writes (poise/base/file_io.h)
     try {
       return c.run(rest, out, err);
     } catch (const UsageError& e) {

@@ -5,10 +5,10 @@
 #include "cli/command_line.h"
 #include "cli/commands.h"
 #include "cli/loading.h"
-#include "poise/body_geometry.h"
-#include "poise/cloud_io.h"
-#include "poise/limits.h"
-#include "poise/point_cloud.h"
+#include "poise/base/limits.h"
+#include "poise/cloud/cloud_io.h"
+#include "poise/cloud/point_cloud.h"
+#include "poise/scene/body_geometry.h"
 
 namespace poise::cli {
 

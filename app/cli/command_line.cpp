@@ -9,7 +9,7 @@
 #include <limits>
 #include <sstream>
 
-#include "poise/limits.h"
+#include "poise/base/limits.h"
 
 namespace poise::cli {
 namespace {

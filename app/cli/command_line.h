@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-#include "poise/robustness.h"
+#include "poise/statics/robustness.h"
 
 namespace poise::cli {
 
@@ -88,7 +88,7 @@ class CommandLine {
   std::string output(const std::string& name, const std::vector<std::string>& mayEqual = {}) const;
   /// integer / unsigned with range checks; throws UsageError naming the option and value
   long long integer(const std::string& name, long long fallback, long long min, long long max) const;
-  /// a size bounded by an input limit (poise/limits.h): above `limit` a UsageError names the option, the
+  /// a size bounded by an input limit (poise/base/limits.h): above `limit` a UsageError names the option, the
   /// limit and how to raise it
   std::size_t limited(const std::string& name, std::size_t fallback, std::size_t min, std::size_t limit,
                       std::size_t raised, const std::string& unit) const;

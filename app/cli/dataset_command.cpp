@@ -4,8 +4,8 @@
 #include "cli/commands.h"
 #include "cli/planner_options.h"
 #include "cli/terminal_progress.h"
-#include "poise/data_files.h"
-#include "poise/dataset.h"
+#include "poise/base/data_files.h"
+#include "poise/placement/dataset.h"
 
 namespace poise::cli {
 

@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "poise/diagnostics.h"
+#include "poise/base/diagnostics.h"
 
 namespace poise::cli {
 namespace {

@@ -9,7 +9,7 @@
 #include <utility>
 
 #include "cli/json_output.h"
-#include "poise/geometry.h"
+#include "poise/geometry/geometry.h"
 
 namespace poise::cli {
 

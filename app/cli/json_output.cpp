@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "poise/planner.h"
+#include "poise/placement/planner.h"
 
 namespace poise::cli {
 

@@ -2,8 +2,8 @@
 // JSON forms shared by the commands: numbers with +inf as "inf", poses, validity reports.
 #include <nlohmann/json.hpp>
 
-#include "poise/geometry.h"
-#include "poise/validity.h"
+#include "poise/geometry/geometry.h"
+#include "poise/placement/validity.h"
 
 namespace poise::cli {
 

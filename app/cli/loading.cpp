@@ -2,9 +2,9 @@
 
 #include <fstream>
 
-#include "poise/data_files.h"
-#include "poise/scene_io.h"
-#include "poise/statics_model.h"
+#include "poise/base/data_files.h"
+#include "poise/scene/scene_io.h"
+#include "poise/statics/statics_model.h"
 
 namespace poise::cli {
 

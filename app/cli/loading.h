@@ -1,10 +1,10 @@
 #pragma once
 // Loading a scene or object file for a command: object files become a one-body scene. Every `path` may
-// also be the short name of a shipped scene or object (`table`, `cube`: poise/data_files.h).
+// also be the short name of a shipped scene or object (`table`, `cube`: poise/base/data_files.h).
 #include <string>
 
-#include "poise/diagnostics.h"
-#include "poise/scene_spec.h"
+#include "poise/base/diagnostics.h"
+#include "poise/scene/scene_spec.h"
 
 namespace poise::cli {
 

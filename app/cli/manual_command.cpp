@@ -8,8 +8,8 @@
 #include "cli/cli.h"
 #include "cli/command_line.h"
 #include "cli/commands.h"
-#include "poise/data_files.h"
-#include "poise/file_io.h"
+#include "poise/base/data_files.h"
+#include "poise/base/file_io.h"
 #include "poise/version.h"
 
 namespace poise::cli {

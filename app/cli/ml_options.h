@@ -10,9 +10,9 @@
 #include "cli/json_output.h"
 #include "poise/ml/diffusion_model.h"
 #include "poise/ml/proposal.h"
-#include "poise/planner.h"
-#include "poise/settle.h"
-#include "poise/validity.h"
+#include "poise/placement/planner.h"
+#include "poise/placement/settle.h"
+#include "poise/placement/validity.h"
 
 namespace poise::cli {
 

@@ -12,9 +12,9 @@
 #include "cli/sim_options.h"
 #include "cli/statics_options.h"
 #include "cli/terminal_progress.h"
-#include "poise/file_io.h"
-#include "poise/limits.h"
-#include "poise/planner.h"
+#include "poise/base/file_io.h"
+#include "poise/base/limits.h"
+#include "poise/placement/planner.h"
 
 namespace poise::cli {
 

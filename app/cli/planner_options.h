@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command_line.h"
-#include "poise/planner.h"
+#include "poise/placement/planner.h"
 
 namespace poise::cli {
 

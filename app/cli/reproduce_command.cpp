@@ -2,8 +2,6 @@
 // paper's own numbers, as sampled and settled — report.md, report.json and PNG charts
 #include <sys/utsname.h>
 
-#include <QCryptographicHash>
-#include <QFile>
 #include <algorithm>
 #include <cmath>
 #include <ctime>
@@ -22,8 +20,9 @@
 #include "cli/ml_options.h"
 #include "cli/statics_options.h"
 #include "cli/terminal_progress.h"
-#include "poise/data_files.h"
-#include "poise/file_io.h"
+#include "poise/base/data_files.h"
+#include "poise/base/file_io.h"
+#include "poise/base/sha256.h"
 #include "poise/ml/reproduction.h"
 #include "poise/version.h"
 
@@ -159,11 +158,8 @@ double average(const std::vector<double>& v) {
   return n ? s / n : std::nan("");
 }
 
-std::string sha256Of(const std::string& path) {
-  QFile f(QString::fromStdString(path));
-  if (!f.open(QIODevice::ReadOnly)) return "";
-  return QCryptographicHash::hash(f.readAll(), QCryptographicHash::Sha256).toHex().toStdString();
-}
+// the model file's fingerprint for the report (a file the run has loaded already)
+std::string sha256Of(const std::string& path) { return sha256Hex(readFile(path)); }
 
 Json machineJson() {
   Json j;

@@ -5,10 +5,10 @@
 #include "cli/command_line.h"
 #include "cli/commands.h"
 #include "cli/loading.h"
-#include "poise/body_geometry.h"
-#include "poise/scene_io.h"
-#include "poise/statics_model.h"
-#include "poise/variation.h"
+#include "poise/scene/body_geometry.h"
+#include "poise/scene/scene_io.h"
+#include "poise/scene/variation.h"
+#include "poise/statics/statics_model.h"
 
 namespace poise::cli {
 namespace {

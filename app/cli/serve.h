@@ -8,7 +8,7 @@
 
 #include "cli/json_input.h"
 #include "cli/json_output.h"
-#include "poise/planner.h"
+#include "poise/placement/planner.h"
 
 namespace poise::cli {
 

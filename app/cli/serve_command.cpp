@@ -17,12 +17,12 @@
 #include "cli/planner_options.h"
 #include "cli/serve.h"
 #include "cli/statics_options.h"
-#include "poise/data_files.h"
-#include "poise/diagnostics.h"
-#include "poise/planner.h"
-#include "poise/robustness.h"
-#include "poise/stability.h"
-#include "poise/validity.h"
+#include "poise/base/data_files.h"
+#include "poise/base/diagnostics.h"
+#include "poise/placement/planner.h"
+#include "poise/placement/validity.h"
+#include "poise/statics/robustness.h"
+#include "poise/statics/stability.h"
 #include "poise/version.h"
 
 namespace poise::cli {

@@ -12,7 +12,7 @@
 #include "cli/sim_options.h"
 #include "cli/statics_options.h"
 #include "cli/terminal_progress.h"
-#include "poise/file_io.h"
+#include "poise/base/file_io.h"
 #include "poise/sim/agreement.h"
 #include "poise/sim/export.h"
 

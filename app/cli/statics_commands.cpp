@@ -17,14 +17,14 @@
 #include "cli/loading.h"
 #include "cli/statics_options.h"
 #include "cli/terminal_progress.h"
-#include "poise/cloud_io.h"
-#include "poise/limits.h"
-#include "poise/point_cloud.h"
-#include "poise/robustness.h"
-#include "poise/robustness_decoupled.h"
-#include "poise/scene_io.h"
-#include "poise/stability.h"
-#include "poise/validity.h"
+#include "poise/base/limits.h"
+#include "poise/cloud/cloud_io.h"
+#include "poise/cloud/point_cloud.h"
+#include "poise/placement/validity.h"
+#include "poise/scene/scene_io.h"
+#include "poise/statics/robustness.h"
+#include "poise/statics/robustness_decoupled.h"
+#include "poise/statics/stability.h"
 
 namespace poise::cli {
 namespace {

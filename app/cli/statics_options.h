@@ -5,10 +5,10 @@
 #include <vector>
 
 #include "cli/command_line.h"
-#include "poise/robustness.h"
-#include "poise/robustness_decoupled.h"
-#include "poise/scene_robustness.h"
-#include "poise/stability.h"
+#include "poise/statics/robustness.h"
+#include "poise/statics/robustness_decoupled.h"
+#include "poise/statics/scene_robustness.h"
+#include "poise/statics/stability.h"
 
 namespace poise::cli {
 

@@ -6,7 +6,7 @@
 #include <csignal>
 #include <cstdio>
 
-#include "poise/file_io.h"
+#include "poise/base/file_io.h"
 
 namespace poise::cli {
 namespace {

@@ -4,7 +4,7 @@
 #include <ostream>
 #include <string>
 
-#include "poise/progress.h"
+#include "poise/base/progress.h"
 
 namespace poise::cli {
 

@@ -8,7 +8,7 @@
 #include <functional>
 #include <memory>
 
-#include "poise/progress.h"
+#include "poise/base/progress.h"
 
 class QThread;
 

@@ -4,8 +4,8 @@
 #include <stdexcept>
 
 #include "cli/ml_options.h"
-#include "poise/dataset.h"
-#include "poise/file_io.h"
+#include "poise/base/file_io.h"
+#include "poise/placement/dataset.h"
 
 namespace poise::app {
 

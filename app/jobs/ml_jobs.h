@@ -7,11 +7,11 @@
 #include <vector>
 
 #include "jobs/job.h"
-#include "poise/dataset.h"
 #include "poise/ml/diffusion_model.h"
 #include "poise/ml/proposal.h"
-#include "poise/planner.h"
-#include "poise/settle.h"
+#include "poise/placement/dataset.h"
+#include "poise/placement/planner.h"
+#include "poise/placement/settle.h"
 
 namespace poise::app {
 

@@ -2,7 +2,7 @@
 // MuJoCo's opinion on the scene with its object (SceneSpec::object) at its pose, on a worker: the report
 // with the bodies' motion recorded for playback.
 #include "jobs/job.h"
-#include "poise/scene_spec.h"
+#include "poise/scene/scene_spec.h"
 #include "poise/sim/export.h"
 #include "poise/sim/simulate.h"
 

@@ -3,11 +3,11 @@
 #include <QCoreApplication>
 #include <cmath>
 
-#include "poise/body_geometry.h"
-#include "poise/random.h"
-#include "poise/scene_io.h"
-#include "poise/scene_robustness.h"
-#include "poise/statics_model.h"
+#include "poise/base/random.h"
+#include "poise/scene/body_geometry.h"
+#include "poise/scene/scene_io.h"
+#include "poise/statics/scene_robustness.h"
+#include "poise/statics/statics_model.h"
 
 namespace poise::app {
 

@@ -7,13 +7,13 @@
 #include <vector>
 
 #include "jobs/job.h"
-#include "poise/planner.h"
-#include "poise/point_cloud.h"
-#include "poise/robustness.h"
-#include "poise/robustness_decoupled.h"
-#include "poise/scene_spec.h"
-#include "poise/stability.h"
-#include "poise/validity.h"
+#include "poise/cloud/point_cloud.h"
+#include "poise/placement/planner.h"
+#include "poise/placement/validity.h"
+#include "poise/scene/scene_spec.h"
+#include "poise/statics/robustness.h"
+#include "poise/statics/robustness_decoupled.h"
+#include "poise/statics/stability.h"
 
 namespace poise::app {
 

@@ -8,7 +8,7 @@
 #include <cmath>
 
 #include "cli_runner.h"
-#include "poise/cloud_io.h"
+#include "poise/cloud/cloud_io.h"
 #include "test_support.h"
 
 using namespace poise::test;

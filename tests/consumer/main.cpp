@@ -3,10 +3,10 @@
 #include <cstdlib>
 #include <iostream>
 
-#include "poise/robustness.h"
-#include "poise/scene_io.h"
-#include "poise/stability.h"
-#include "poise/statics_model.h"
+#include "poise/scene/scene_io.h"
+#include "poise/statics/robustness.h"
+#include "poise/statics/stability.h"
+#include "poise/statics/statics_model.h"
 #include "poise/version.h"
 
 int main(int argc, char** argv) {

@@ -7,6 +7,7 @@ poise_add_test(NAME test_statics LABEL core SOURCES test_statics.cpp LIBS poise_
 poise_add_test(NAME test_validity LABEL core SOURCES test_validity.cpp LIBS poise_core)
 poise_add_test(NAME test_planner LABEL core SOURCES test_planner.cpp LIBS poise_core nlohmann_json::nlohmann_json)
 poise_add_test(NAME test_decoupled LABEL core SOURCES test_decoupled.cpp LIBS poise_core)
+poise_add_test(NAME test_sha256 LABEL core SOURCES test_sha256.cpp LIBS poise_core)
 foreach(t test_scene_io test_mass_properties test_clouds test_variation test_architecture test_statics test_validity test_planner test_decoupled)
   target_include_directories(${t} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 endforeach()

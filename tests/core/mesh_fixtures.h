@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "poise/geometry.h"
+#include "poise/geometry/geometry.h"
 
 namespace poise::test {
 

@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "poise/scene_io.h"
+#include "poise/scene/scene_io.h"
 #include "test_support.h"
 
 namespace poise::test {

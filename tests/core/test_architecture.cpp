@@ -19,36 +19,17 @@ static const QRegularExpression& qtOrVtkInclude() {
 static const QStringList kSubsystems = {"base", "geometry", "scene", "cloud", "statics", "placement"};
 
 // the subsystem of each public header of core/include/poise/: a new header must be placed here
+// each public header's subsystem, read from the layout: core/include/poise/<subsystem>/<header>.h (and the
+// generated poise/version.h, base)
 static const QMap<QString, QString>& headerSubsystems() {
-  static const QMap<QString, QString> map = {{"diagnostics.h", "base"},
-                                             {"file_io.h", "base"},
-                                             {"data_files.h", "base"},
-                                             {"limits.h", "base"},
-                                             {"parameters.h", "base"},
-                                             {"random.h", "base"},
-                                             {"progress.h", "base"},
-                                             {"version.h", "base"},
-                                             {"geometry.h", "geometry"},
-                                             {"mass_properties.h", "geometry"},
-                                             {"convex_hull.h", "geometry"},
-                                             {"convex_polyhedron.h", "geometry"},
-                                             {"mesh_import.h", "geometry"},
-                                             {"scene_spec.h", "scene"},
-                                             {"scene_io.h", "scene"},
-                                             {"variation.h", "scene"},
-                                             {"body_geometry.h", "scene"},
-                                             {"point_cloud.h", "cloud"},
-                                             {"cloud_io.h", "cloud"},
-                                             {"nearest_neighbours.h", "cloud"},
-                                             {"statics_model.h", "statics"},
-                                             {"stability.h", "statics"},
-                                             {"robustness.h", "statics"},
-                                             {"robustness_decoupled.h", "statics"},
-                                             {"scene_robustness.h", "statics"},
-                                             {"validity.h", "placement"},
-                                             {"settle.h", "placement"},
-                                             {"planner.h", "placement"},
-                                             {"dataset.h", "placement"}};
+  static const QMap<QString, QString> map = [] {
+    QMap<QString, QString> m{{"version.h", "base"}};
+    const QString root = QStringLiteral(POISE_SOURCE_DIR "/core/include/poise");
+    for (const QString& sub : QDir(root).entryList(QDir::Dirs | QDir::NoDotAndDotDot)) {
+      for (const QString& h : QDir(root + "/" + sub).entryList({"*.h"}, QDir::Files)) m[sub + "/" + h] = sub;
+    }
+    return m;
+  }();
   return map;
 }
 
@@ -161,19 +142,43 @@ class TestArchitecture : public QObject {
     QVERIFY2(offenders.isEmpty(), qPrintable("forbidden includes in core/:\n" + offenders.join('\n')));
   }
 
+  // the commands hold no Qt: app/cli (poise_cli, poise_commands) includes no Qt or VTK header
+  void theCommandsHoldNoQt() {
+    const QString cli = QStringLiteral(POISE_SOURCE_DIR "/app/cli");
+    QStringList offenders;
+    int files = 0;
+    QDirIterator it(cli, {"*.h", "*.cpp", "*.in"}, QDir::Files, QDirIterator::Subdirectories);
+    while (it.hasNext()) {
+      const QString path = it.next();
+      ++files;
+      QFile f(path);
+      QVERIFY(f.open(QIODevice::ReadOnly));
+      int line = 0;
+      for (const QByteArray& raw : f.readAll().split('\n')) {
+        ++line;
+        if (qtOrVtkInclude().match(QString::fromUtf8(raw)).hasMatch()) {
+          offenders << QString("%1:%2: %3").arg(path).arg(line).arg(QString::fromUtf8(raw).trimmed());
+        }
+      }
+    }
+    QVERIFY2(files > 20, "expected the commands' sources to be scanned");
+    QVERIFY2(offenders.isEmpty(), qPrintable("Qt in the commands (app/cli):\n" + offenders.join('\n')));
+  }
+
   void coreSubsystemsIncludeOnlyLowerOnes() {
     const QString core = QStringLiteral(POISE_SOURCE_DIR "/core");
-    const QRegularExpression poiseInclude("^\\s*#\\s*include\\s*\"poise/([A-Za-z0-9_]+\\.h)\"");
+    const QRegularExpression poiseInclude("^\\s*#\\s*include\\s*\"poise/((?:[a-z]+/)?[A-Za-z0-9_]+\\.h)\"");
     QStringList offenders;
-    // every public header is placed, and every placed header exists
-    const QStringList headers = QDir(core + "/include/poise").entryList({"*.h"}, QDir::Files);
-    for (const QString& h : headers) {
-      if (!headerSubsystems().contains(h))
-        offenders << "core/include/poise/" + h + ": in no subsystem (place it in test_architecture.cpp)";
+    // every public header lies in a subsystem's folder, and every folder is a subsystem
+    for (const QString& h : QDir(core + "/include/poise").entryList({"*.h"}, QDir::Files)) {
+      offenders << "core/include/poise/" + h + ": in no subsystem folder (" + kSubsystems.join(", ") + ")";
     }
-    for (const QString& h : headerSubsystems().keys()) {
-      if (h != "version.h" && !headers.contains(h)) offenders << "headerSubsystems() names a missing header " + h;
+    for (const QString& sub : QDir(core + "/include/poise").entryList(QDir::Dirs | QDir::NoDotAndDotDot)) {
+      if (!kSubsystems.contains(sub)) offenders << "core/include/poise/" + sub + "/: not a subsystem";
     }
+    QStringList headers = headerSubsystems().keys();
+    headers.removeAll("version.h");
+    QVERIFY2(headers.size() > 20, "expected the public headers to be found");
     int files = 0;
     auto scan = [&](const QString& path, const QString& subsystem) {
       ++files;
@@ -280,7 +285,7 @@ class TestArchitecture : public QObject {
     QVERIFY(qtOrVtk.match("#include <QtCore/QObject>").hasMatch());
     QVERIFY(qtOrVtk.match("  #  include \"vtkActor.h\"").hasMatch());
     QVERIFY(!qtOrVtk.match("#include <Eigen/Core>").hasMatch());
-    QVERIFY(!qtOrVtk.match("#include \"poise/geometry.h\"").hasMatch());
+    QVERIFY(!qtOrVtk.match("#include \"poise/geometry/geometry.h\"").hasMatch());
   }
 };
 

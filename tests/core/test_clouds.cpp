@@ -7,12 +7,12 @@
 #include <cmath>
 #include <limits>
 
-#include "poise/body_geometry.h"
-#include "poise/cloud_io.h"
-#include "poise/nearest_neighbours.h"
-#include "poise/point_cloud.h"
-#include "poise/random.h"
-#include "poise/scene_io.h"
+#include "poise/base/random.h"
+#include "poise/cloud/cloud_io.h"
+#include "poise/cloud/nearest_neighbours.h"
+#include "poise/cloud/point_cloud.h"
+#include "poise/scene/body_geometry.h"
+#include "poise/scene/scene_io.h"
 #include "test_support.h"
 
 using namespace poise;

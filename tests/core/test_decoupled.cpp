@@ -5,14 +5,14 @@
 #include <cmath>
 #include <limits>
 
-#include "poise/point_cloud.h"
-#include "poise/random.h"
-#include "poise/robustness.h"
-#include "poise/robustness_decoupled.h"
-#include "poise/scene_io.h"
-#include "poise/stability.h"
-#include "poise/statics_model.h"
-#include "poise/variation.h"
+#include "poise/base/random.h"
+#include "poise/cloud/point_cloud.h"
+#include "poise/scene/scene_io.h"
+#include "poise/scene/variation.h"
+#include "poise/statics/robustness.h"
+#include "poise/statics/robustness_decoupled.h"
+#include "poise/statics/stability.h"
+#include "poise/statics/statics_model.h"
 #include "statics/decoupled/building_blocks.h"  // internal: test-only include path core/src
 #include "statics_fixtures.h"
 #include "test_support.h"

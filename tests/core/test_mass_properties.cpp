@@ -3,11 +3,11 @@
 #include <cmath>
 
 #include "mesh_fixtures.h"
-#include "poise/body_geometry.h"
-#include "poise/convex_hull.h"
-#include "poise/limits.h"
-#include "poise/mass_properties.h"
-#include "poise/mesh_import.h"
+#include "poise/base/limits.h"
+#include "poise/geometry/convex_hull.h"
+#include "poise/geometry/mass_properties.h"
+#include "poise/geometry/mesh_import.h"
+#include "poise/scene/body_geometry.h"
 #include "test_support.h"
 
 using namespace poise;

@@ -6,11 +6,11 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "poise/dataset.h"
-#include "poise/file_io.h"
-#include "poise/planner.h"
-#include "poise/scene_io.h"
-#include "poise/settle.h"
+#include "poise/base/file_io.h"
+#include "poise/placement/dataset.h"
+#include "poise/placement/planner.h"
+#include "poise/placement/settle.h"
+#include "poise/scene/scene_io.h"
 #include "test_support.h"
 
 using namespace poise;

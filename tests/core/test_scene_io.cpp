@@ -4,11 +4,11 @@
 #include <cmath>
 #include <filesystem>
 
-#include "poise/body_geometry.h"
-#include "poise/file_io.h"
-#include "poise/parameters.h"
-#include "poise/scene_io.h"
-#include "poise/statics_model.h"
+#include "poise/base/file_io.h"
+#include "poise/base/parameters.h"
+#include "poise/scene/body_geometry.h"
+#include "poise/scene/scene_io.h"
+#include "poise/statics/statics_model.h"
 #include "test_support.h"
 
 using namespace poise;
@@ -356,7 +356,7 @@ class TestSceneIo : public QObject {
   }
 
   void docsListEveryParameterWithItsDefault() {
-    // docs/scene-format.md must follow the single definition in poise/parameters.h
+    // docs/scene-format.md must follow the single definition in poise/base/parameters.h
     const std::string doc = readFile(sourcePath("docs/scene-format.md"));
     for (const auto& p : sceneParameters()) {
       char row[128];

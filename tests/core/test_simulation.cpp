@@ -8,9 +8,9 @@
 #include <QTemporaryDir>
 #include <QtTest>
 
-#include "poise/body_geometry.h"
-#include "poise/file_io.h"
-#include "poise/scene_io.h"
+#include "poise/base/file_io.h"
+#include "poise/scene/body_geometry.h"
+#include "poise/scene/scene_io.h"
 #include "poise/sim/agreement.h"
 #include "poise/sim/export.h"
 #include "poise/sim/simulate.h"

@@ -3,14 +3,14 @@
 #include <cmath>
 #include <limits>
 
-#include "poise/random.h"
-#include "poise/robustness.h"
-#include "poise/scene_io.h"
-#include "poise/scene_robustness.h"
-#include "poise/settle.h"
-#include "poise/stability.h"
-#include "poise/statics_model.h"
-#include "poise/validity.h"
+#include "poise/base/random.h"
+#include "poise/placement/settle.h"
+#include "poise/placement/validity.h"
+#include "poise/scene/scene_io.h"
+#include "poise/statics/robustness.h"
+#include "poise/statics/scene_robustness.h"
+#include "poise/statics/stability.h"
+#include "poise/statics/statics_model.h"
 #include "statics_fixtures.h"
 #include "test_support.h"
 

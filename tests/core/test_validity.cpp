@@ -2,9 +2,9 @@
 #include <QtTest>
 #include <cmath>
 
-#include "poise/scene_io.h"
-#include "poise/settle.h"
-#include "poise/validity.h"
+#include "poise/placement/settle.h"
+#include "poise/placement/validity.h"
+#include "poise/scene/scene_io.h"
 #include "test_support.h"
 
 using namespace poise;

@@ -3,8 +3,8 @@
 #include <QtTest>
 #include <cmath>
 
-#include "poise/scene_io.h"
-#include "poise/variation.h"
+#include "poise/scene/scene_io.h"
+#include "poise/scene/variation.h"
 #include "test_support.h"
 
 using namespace poise;

@@ -7,5 +7,5 @@ poise_add_test(NAME test_diffusion_model LABEL ml SOURCES test_diffusion_model.c
 target_include_directories(test_diffusion_model PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 poise_add_test(NAME test_overfit LABEL ml SOURCES test_overfit.cpp LIBS poise_ml poise_core)
 target_include_directories(test_overfit PRIVATE ${CMAKE_SOURCE_DIR}/tests)
-poise_add_test(NAME test_sampler_config LABEL ml SOURCES test_sampler_config.cpp LIBS poise_app poise_ml poise_core)
+poise_add_test(NAME test_sampler_config LABEL ml SOURCES test_sampler_config.cpp LIBS poise_commands poise_ml poise_core)
 target_include_directories(test_sampler_config PRIVATE ${CMAKE_SOURCE_DIR}/tests ${CMAKE_SOURCE_DIR}/app)

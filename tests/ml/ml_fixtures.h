@@ -5,10 +5,10 @@
 #include <cmath>
 #include <vector>
 
+#include "poise/base/random.h"
 #include "poise/ml/guidance.h"
-#include "poise/planner.h"
-#include "poise/random.h"
-#include "poise/scene_io.h"
+#include "poise/placement/planner.h"
+#include "poise/scene/scene_io.h"
 #include "test_support.h"
 
 namespace poise::ml::test_fixtures {

@@ -4,8 +4,8 @@
 #include <vector>
 
 #include "poise/ml/diffusion_model.h"
-#include "poise/planner.h"
-#include "poise/scene_io.h"
+#include "poise/placement/planner.h"
+#include "poise/scene/scene_io.h"
 #include "test_support.h"
 
 namespace poise::test {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include "cpu_kernels.h"  // core/ml's private few-row kernels (plain floats)
 #include "ml_fixtures.h"
+#include "poise/base/random.h"
 #include "poise/ml/corrections.h"
 #include "poise/ml/diffusion_model.h"
 #include "poise/ml/diffusion_schedule.h"
@@ -13,9 +14,8 @@
 #include "poise/ml/parallel.h"
 #include "poise/ml/pose_representation.h"
 #include "poise/ml/sampler_config.h"
-#include "poise/planner.h"
-#include "poise/random.h"
-#include "poise/scene_io.h"
+#include "poise/placement/planner.h"
+#include "poise/scene/scene_io.h"
 #include "test_support.h"
 using namespace poise;
 using namespace poise::ml;

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#include "poise/file_io.h"
+#include "poise/base/file_io.h"
 #include "table_placements.h"
 
 using namespace poise;

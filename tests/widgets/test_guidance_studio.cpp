@@ -28,7 +28,7 @@
 #include "jobs/job.h"
 #include "poise/ml/diffusion_model.h"
 #include "poise/ml/pose_representation.h"
-#include "poise/scene_io.h"
+#include "poise/scene/scene_io.h"
 #include "scene_document.h"
 #include "scene_edits.h"
 #include "test_support.h"

@@ -18,8 +18,8 @@
 
 #include "file_actions.h"
 #include "main_window.h"
-#include "poise/point_cloud.h"
-#include "poise/scene_io.h"
+#include "poise/cloud/point_cloud.h"
+#include "poise/scene/scene_io.h"
 #include "scene_document.h"
 #include "scene_tree_model.h"
 #include "scene_view.h"

@@ -3,7 +3,7 @@
 #include <QTemporaryDir>
 #include <QtTest>
 
-#include "poise/scene_io.h"
+#include "poise/scene/scene_io.h"
 #include "scene_document.h"
 #include "test_support.h"
 

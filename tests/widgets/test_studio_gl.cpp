@@ -28,7 +28,7 @@
 #include "main_window.h"
 #include "placement_panel.h"
 #include "poise/ml/sampler_config.h"
-#include "poise/scene_io.h"
+#include "poise/scene/scene_io.h"
 #include "scene_document.h"
 #include "scene_edits.h"
 #include "scene_view.h"

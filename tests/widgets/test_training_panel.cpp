@@ -13,8 +13,8 @@
 #include <QTemporaryDir>
 #include <QtTest>
 
-#include "poise/dataset.h"
 #include "poise/ml/diffusion_model.h"
+#include "poise/placement/dataset.h"
 #include "test_support.h"
 #include "tiny_dataset.h"
 #include "training_panel.h"

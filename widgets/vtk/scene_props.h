@@ -6,9 +6,9 @@
 #include <array>
 #include <vector>
 
-#include "poise/body_geometry.h"
-#include "poise/geometry.h"
-#include "poise/point_cloud.h"
+#include "poise/cloud/point_cloud.h"
+#include "poise/geometry/geometry.h"
+#include "poise/scene/body_geometry.h"
 
 class vtkActor;
 class vtkMatrix4x4;

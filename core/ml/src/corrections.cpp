@@ -11,7 +11,7 @@
 #include <optional>
 
 #include "guidance_geometry.h"
-#include "poise/convex_hull.h"
+#include "poise/geometry/convex_hull.h"
 
 namespace poise::ml {
 

@@ -2,8 +2,8 @@
 
 #include <chrono>
 
-#include "poise/random.h"
-#include "poise/variation.h"
+#include "poise/base/random.h"
+#include "poise/scene/variation.h"
 
 namespace poise::ml {
 namespace {

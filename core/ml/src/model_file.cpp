@@ -3,8 +3,8 @@
 #include <fstream>
 
 #include "model_internal.h"
-#include "poise/diagnostics.h"
-#include "poise/file_io.h"
+#include "poise/base/diagnostics.h"
+#include "poise/base/file_io.h"
 #include "poise/version.h"
 
 namespace poise::ml {

@@ -10,11 +10,11 @@
 #include <sstream>
 
 #include "cpu_kernels.h"
+#include "poise/base/random.h"
 #include "poise/ml/diffusion_model.h"
 #include "poise/ml/diffusion_schedule.h"
 #include "poise/ml/observation.h"
 #include "poise/ml/pose_representation.h"
-#include "poise/random.h"
 
 namespace poise::ml {
 namespace internal {

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "poise/random.h"
+#include "poise/base/random.h"
 
 namespace poise::ml {
 

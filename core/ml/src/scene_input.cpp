@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "poise/convex_hull.h"
-#include "poise/statics_model.h"
+#include "poise/geometry/convex_hull.h"
+#include "poise/statics/statics_model.h"
 
 namespace poise::ml {
 namespace {

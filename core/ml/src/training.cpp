@@ -7,8 +7,8 @@
 
 #include "model_internal.h"
 #include "parallel_for.h"
-#include "poise/diagnostics.h"
-#include "poise/file_io.h"
+#include "poise/base/diagnostics.h"
+#include "poise/base/file_io.h"
 #include "poise/ml/distributed.h"
 #include "poise/version.h"
 

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <limits>
 
-#include "poise/convex_hull.h"
-#include "poise/random.h"
-#include "poise/settle.h"
+#include "poise/base/random.h"
+#include "poise/geometry/convex_hull.h"
+#include "poise/placement/settle.h"
 
 namespace poise::sim {
 namespace {

@@ -8,8 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "poise/body_geometry.h"
-#include "poise/file_io.h"
+#include "poise/base/file_io.h"
+#include "poise/scene/body_geometry.h"
 #include "poise/version.h"
 
 namespace poise::sim {

@@ -1,4 +1,4 @@
-#include "poise/data_files.h"
+#include "poise/base/data_files.h"
 
 #include <unistd.h>
 
@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <system_error>
 
-#include "poise/diagnostics.h"
+#include "poise/base/diagnostics.h"
 #include "poise/version.h"
 
 namespace poise {

@@ -1,4 +1,4 @@
-#include "poise/diagnostics.h"
+#include "poise/base/diagnostics.h"
 
 #include <algorithm>
 

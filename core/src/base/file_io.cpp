@@ -1,4 +1,4 @@
-#include "poise/file_io.h"
+#include "poise/base/file_io.h"
 
 #include <dirent.h>
 #include <fcntl.h>
@@ -22,8 +22,8 @@
 #include <sstream>
 #include <vector>
 
-#include "poise/diagnostics.h"
-#include "poise/limits.h"
+#include "poise/base/diagnostics.h"
+#include "poise/base/limits.h"
 
 namespace poise {
 

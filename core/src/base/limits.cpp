@@ -1,4 +1,4 @@
-#include "poise/limits.h"
+#include "poise/base/limits.h"
 
 #include <cstdio>
 

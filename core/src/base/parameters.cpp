@@ -1,4 +1,4 @@
-#include "poise/parameters.h"
+#include "poise/base/parameters.h"
 
 #include <limits>
 #include <stdexcept>

@@ -1,4 +1,4 @@
-#include "poise/random.h"
+#include "poise/base/random.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "poise/cloud_io.h"
+#include "poise/cloud/cloud_io.h"
 
 #include <cmath>
 #include <cstdint>
@@ -6,8 +6,8 @@
 #include <cstring>
 #include <sstream>
 
-#include "poise/diagnostics.h"
-#include "poise/file_io.h"
+#include "poise/base/diagnostics.h"
+#include "poise/base/file_io.h"
 
 namespace poise {
 namespace {

@@ -1,4 +1,4 @@
-#include "poise/nearest_neighbours.h"
+#include "poise/cloud/nearest_neighbours.h"
 
 #include <algorithm>
 #include <array>

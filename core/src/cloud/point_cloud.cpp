@@ -1,12 +1,12 @@
-#include "poise/point_cloud.h"
+#include "poise/cloud/point_cloud.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
 
-#include "poise/convex_polyhedron.h"
-#include "poise/random.h"
+#include "poise/base/random.h"
+#include "poise/geometry/convex_polyhedron.h"
 
 namespace poise {
 

@@ -1,4 +1,4 @@
-#include "poise/convex_hull.h"
+#include "poise/geometry/convex_hull.h"
 
 #include <algorithm>
 #include <cstdio>

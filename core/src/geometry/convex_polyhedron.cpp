@@ -1,4 +1,4 @@
-#include "poise/convex_polyhedron.h"
+#include "poise/geometry/convex_polyhedron.h"
 
 #include <algorithm>
 #include <cmath>

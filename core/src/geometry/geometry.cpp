@@ -1,4 +1,4 @@
-#include "poise/geometry.h"
+#include "poise/geometry/geometry.h"
 
 #include <algorithm>
 #include <cmath>

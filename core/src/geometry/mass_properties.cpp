@@ -1,4 +1,4 @@
-#include "poise/mass_properties.h"
+#include "poise/geometry/mass_properties.h"
 
 #include <stdexcept>
 

@@ -1,4 +1,4 @@
-#include "poise/mesh_import.h"
+#include "poise/geometry/mesh_import.h"
 
 #include <fcntl.h>
 #include <poll.h>
@@ -29,9 +29,9 @@
 #include <sstream>
 #include <vector>
 
-#include "poise/convex_hull.h"
-#include "poise/file_io.h"
-#include "poise/limits.h"
+#include "poise/base/file_io.h"
+#include "poise/base/limits.h"
+#include "poise/geometry/convex_hull.h"
 
 namespace poise {
 namespace {

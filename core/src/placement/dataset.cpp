@@ -1,5 +1,5 @@
-#include "poise/dataset.h"
-#include "poise/statics_model.h"
+#include "poise/placement/dataset.h"
+#include "poise/statics/statics_model.h"
 
 #include <unistd.h>
 
@@ -17,12 +17,12 @@
 #include <sstream>
 #include <thread>
 
-#include "poise/cloud_io.h"
-#include "poise/diagnostics.h"
-#include "poise/file_io.h"
-#include "poise/random.h"
-#include "poise/robustness.h"
-#include "poise/scene_io.h"
+#include "poise/base/diagnostics.h"
+#include "poise/base/file_io.h"
+#include "poise/base/random.h"
+#include "poise/cloud/cloud_io.h"
+#include "poise/scene/scene_io.h"
+#include "poise/statics/robustness.h"
 #include "poise/version.h"
 
 namespace poise {

@@ -1,5 +1,5 @@
-#include "poise/planner.h"
-#include "poise/scene_robustness.h"
+#include "poise/placement/planner.h"
+#include "poise/statics/scene_robustness.h"
 
 #include <algorithm>
 #include <chrono>

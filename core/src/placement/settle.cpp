@@ -1,4 +1,4 @@
-#include "poise/settle.h"
+#include "poise/placement/settle.h"
 
 #include <coin/ClpSimplex.hpp>
 #include <coin/CoinPackedMatrix.hpp>

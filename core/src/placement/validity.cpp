@@ -1,4 +1,4 @@
-#include "poise/validity.h"
+#include "poise/placement/validity.h"
 
 #include <algorithm>
 #include <chrono>
@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <limits>
 
-#include "poise/point_cloud.h"
-#include "poise/scene_robustness.h"
+#include "poise/cloud/point_cloud.h"
+#include "poise/statics/scene_robustness.h"
 
 namespace poise {
 namespace {

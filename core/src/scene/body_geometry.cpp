@@ -1,13 +1,13 @@
-#include "poise/body_geometry.h"
+#include "poise/scene/body_geometry.h"
 
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
 
-#include "poise/convex_hull.h"
-#include "poise/convex_polyhedron.h"
-#include "poise/mesh_import.h"
-#include "poise/parameters.h"
+#include "poise/base/parameters.h"
+#include "poise/geometry/convex_hull.h"
+#include "poise/geometry/convex_polyhedron.h"
+#include "poise/geometry/mesh_import.h"
 
 namespace poise {
 namespace {

@@ -1,4 +1,4 @@
-#include "poise/scene_io.h"
+#include "poise/scene/scene_io.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,10 +7,10 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "poise/file_io.h"
-#include "poise/limits.h"
-#include "poise/mesh_import.h"
-#include "poise/parameters.h"
+#include "poise/base/file_io.h"
+#include "poise/base/limits.h"
+#include "poise/base/parameters.h"
+#include "poise/geometry/mesh_import.h"
 
 namespace poise {
 namespace {

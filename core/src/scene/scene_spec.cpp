@@ -1,4 +1,4 @@
-#include "poise/scene_spec.h"
+#include "poise/scene/scene_spec.h"
 
 #include <filesystem>
 

@@ -1,8 +1,8 @@
-#include "poise/variation.h"
+#include "poise/scene/variation.h"
 
 #include <cmath>
 
-#include "poise/random.h"
+#include "poise/base/random.h"
 
 namespace poise {
 

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include "poise/convex_hull.h"
-#include "poise/statics_model.h"
+#include "poise/geometry/convex_hull.h"
+#include "poise/statics/statics_model.h"
 
 namespace poise {
 namespace {

@@ -6,8 +6,8 @@
 #include <coin/CoinPackedMatrix.hpp>
 #include <vector>
 
-#include "poise/robustness.h"
-#include "poise/stability.h"
+#include "poise/statics/robustness.h"
+#include "poise/statics/stability.h"
 
 namespace poise::detail {
 

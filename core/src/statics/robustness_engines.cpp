@@ -1,6 +1,6 @@
 // The robustness engines by name: the one place that knows them all.
-#include "poise/robustness.h"
-#include "poise/robustness_decoupled.h"
+#include "poise/statics/robustness.h"
+#include "poise/statics/robustness_decoupled.h"
 
 namespace poise {
 

@@ -11,8 +11,8 @@
 #include <thread>
 #include <tuple>
 
-#include "poise/random.h"
-#include "poise/robustness.h"
+#include "poise/base/random.h"
+#include "poise/statics/robustness.h"
 
 namespace poise {
 

@@ -1,7 +1,7 @@
 // Engine 1: the limit-analysis LP, maximise λ with λ·[e; (p − c) × e] added to body s.
 #include <cmath>
 
-#include "poise/robustness.h"
+#include "poise/statics/robustness.h"
 #include "statics/equilibrium_lp.h"
 
 namespace poise {

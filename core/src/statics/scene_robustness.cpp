@@ -1,11 +1,11 @@
 // A scene's robustness field: the one implementation of cloud → queries → engine → scene check → field.
-#include "poise/scene_robustness.h"
+#include "poise/statics/scene_robustness.h"
 
 #include <cstdio>
 #include <stdexcept>
 
-#include "poise/progress.h"
-#include "poise/stability.h"
+#include "poise/base/progress.h"
+#include "poise/statics/stability.h"
 
 namespace poise {
 

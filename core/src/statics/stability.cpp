@@ -1,4 +1,4 @@
-#include "poise/stability.h"
+#include "poise/statics/stability.h"
 
 #include <cmath>
 #include <limits>

@@ -5,8 +5,8 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "poise/robustness.h"
-#include "poise/statics_model.h"
+#include "poise/statics/robustness.h"
+#include "poise/statics/statics_model.h"
 
 namespace poise {
 

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <optional>
 
-#include "poise/robustness_decoupled.h"
+#include "poise/statics/robustness_decoupled.h"
 #include "statics/decoupled/building_blocks.h"
 
 namespace poise {

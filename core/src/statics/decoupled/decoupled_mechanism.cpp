@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "poise/robustness_decoupled.h"
+#include "poise/statics/robustness_decoupled.h"
 #include "statics/decoupled/decoupled_topple.h"
 #include "statics/equilibrium_lp.h"
 

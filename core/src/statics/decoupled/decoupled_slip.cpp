@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "poise/robustness_decoupled.h"
+#include "poise/statics/robustness_decoupled.h"
 #include "statics/decoupled/building_blocks.h"
 
 namespace poise {

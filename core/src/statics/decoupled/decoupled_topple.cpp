@@ -9,9 +9,9 @@
 #include <set>
 #include <stdexcept>
 
-#include "poise/convex_hull.h"
-#include "poise/convex_polyhedron.h"
-#include "poise/robustness_decoupled.h"
+#include "poise/geometry/convex_hull.h"
+#include "poise/geometry/convex_polyhedron.h"
+#include "poise/statics/robustness_decoupled.h"
 #include "statics/decoupled/building_blocks.h"
 
 namespace poise {

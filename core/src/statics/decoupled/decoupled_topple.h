@@ -9,8 +9,8 @@
 #include <limits>
 #include <vector>
 
-#include "poise/geometry.h"
-#include "poise/statics_model.h"
+#include "poise/geometry/geometry.h"
+#include "poise/statics/statics_model.h"
 
 namespace poise::detail {
 

@@ -1,6 +1,6 @@
 // Engine 2 (docs/statics.md): R = min(R_slip, R_topple) from the minimum-norm forces, closed-form slip
 // capacities, a max-flow over the interface graph and the prepared toppling candidates.
-#include "poise/robustness_decoupled.h"
+#include "poise/statics/robustness_decoupled.h"
 #include "statics/decoupled/building_blocks.h"
 
 #include <algorithm>

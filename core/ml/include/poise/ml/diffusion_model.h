@@ -8,13 +8,13 @@
 #include <string>
 #include <vector>
 
-#include "poise/dataset.h"
+#include "poise/base/progress.h"
 #include "poise/ml/distributed.h"
 #include "poise/ml/guidance.h"
 #include "poise/ml/pose_representation.h"
 #include "poise/ml/sampler_config.h"
-#include "poise/planner.h"
-#include "poise/progress.h"
+#include "poise/placement/dataset.h"
+#include "poise/placement/planner.h"
 
 namespace poise::ml {
 

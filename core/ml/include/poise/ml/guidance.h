@@ -10,8 +10,8 @@
 #include <limits>
 #include <vector>
 
+#include "poise/cloud/nearest_neighbours.h"
 #include "poise/ml/pose_representation.h"
-#include "poise/nearest_neighbours.h"
 
 namespace poise::ml {
 

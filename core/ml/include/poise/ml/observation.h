@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "poise/geometry.h"
-#include "poise/nearest_neighbours.h"
+#include "poise/cloud/nearest_neighbours.h"
+#include "poise/geometry/geometry.h"
 
 namespace poise::ml {
 

@@ -4,7 +4,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "poise/geometry.h"
+#include "poise/geometry/geometry.h"
 
 namespace poise::ml {
 

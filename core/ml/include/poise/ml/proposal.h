@@ -6,10 +6,10 @@
 #include <optional>
 #include <vector>
 
+#include "poise/base/progress.h"
 #include "poise/ml/diffusion_model.h"
-#include "poise/planner.h"
-#include "poise/progress.h"
-#include "poise/settle.h"
+#include "poise/placement/planner.h"
+#include "poise/placement/settle.h"
 
 namespace poise::ml {
 

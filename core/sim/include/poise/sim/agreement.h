@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "poise/progress.h"
+#include "poise/base/progress.h"
+#include "poise/placement/validity.h"
 #include "poise/sim/simulate.h"
-#include "poise/validity.h"
 
 namespace poise::sim {
 

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "poise/geometry.h"
-#include "poise/scene_spec.h"
+#include "poise/geometry/geometry.h"
+#include "poise/scene/scene_spec.h"
 
 namespace poise::sim {
 

@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "poise/geometry.h"
-#include "poise/progress.h"
-#include "poise/scene_spec.h"
+#include "poise/base/progress.h"
+#include "poise/geometry/geometry.h"
+#include "poise/scene/scene_spec.h"
 #include "poise/sim/export.h"
 
 namespace poise::sim {

@@ -3,8 +3,8 @@
 // (scene, seed).
 #include <cstdint>
 
-#include "poise/geometry.h"
-#include "poise/scene_spec.h"
+#include "poise/geometry/geometry.h"
+#include "poise/scene/scene_spec.h"
 
 namespace poise {
 

@@ -6,10 +6,10 @@
 #include <limits>
 #include <stdexcept>
 
-#include "poise/body_geometry.h"
-#include "poise/scene_io.h"
-#include "poise/settle.h"
-#include "poise/validity.h"
+#include "poise/placement/settle.h"
+#include "poise/placement/validity.h"
+#include "poise/scene/body_geometry.h"
+#include "poise/scene/scene_io.h"
 
 namespace poise::app {
 

@@ -9,7 +9,7 @@
 // — it is turned about the contact point until that face is flush, and dropped again.
 #include <string>
 
-#include "poise/validity.h"
+#include "poise/placement/validity.h"
 
 namespace poise {
 

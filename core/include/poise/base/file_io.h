@@ -4,7 +4,7 @@
 
 namespace poise {
 
-/// Which input limit (poise/limits.h) bounds a file's size: fileBytes, or documentBytes for a scene or object.
+/// Which input limit (poise/base/limits.h) bounds a file's size: fileBytes, or documentBytes for a scene or object.
 enum class FileKind { Any, Document };
 
 /// Read a whole file; throws InputError("<path>: cannot read: <reason>") on failure: a file that does

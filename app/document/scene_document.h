@@ -1,11 +1,11 @@
 #pragma once
 // SceneDocument: the scene being edited in the workbench, with its file and dirty flag. QtCore only.
-// Loading validates everything (poise/scene_io.h); a file with errors leaves the document untouched.
+// Loading validates everything (poise/scene/scene_io.h); a file with errors leaves the document untouched.
 #include <QObject>
 #include <QString>
 
-#include "poise/diagnostics.h"
-#include "poise/scene_spec.h"
+#include "poise/base/diagnostics.h"
+#include "poise/scene/scene_spec.h"
 
 namespace poise::app {
 

@@ -3,7 +3,7 @@
 // fields, readable by PCL, Open3D and MeshLab. Layout documented in docs/point-cloud-format.md.
 #include <string>
 
-#include "poise/point_cloud.h"
+#include "poise/cloud/point_cloud.h"
 
 namespace poise {
 

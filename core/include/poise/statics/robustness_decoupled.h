@@ -14,9 +14,9 @@
 #include <string>
 #include <vector>
 
-#include "poise/robustness.h"
-#include "poise/stability.h"
-#include "poise/statics_model.h"
+#include "poise/statics/robustness.h"
+#include "poise/statics/stability.h"
+#include "poise/statics/statics_model.h"
 
 namespace poise {
 namespace detail {

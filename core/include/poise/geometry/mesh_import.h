@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "poise/diagnostics.h"
-#include "poise/geometry.h"
+#include "poise/base/diagnostics.h"
+#include "poise/geometry/geometry.h"
 
 namespace poise {
 

@@ -4,7 +4,7 @@
 #include <QFileInfo>
 #include <exception>
 
-#include "poise/scene_io.h"
+#include "poise/scene/scene_io.h"
 
 namespace poise::app {
 

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "poise/body_geometry.h"
+#include "poise/scene/body_geometry.h"
 
 namespace poise {
 

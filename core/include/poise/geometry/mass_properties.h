@@ -3,7 +3,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "poise/geometry.h"
+#include "poise/geometry/geometry.h"
 
 namespace poise {
 

@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "poise/progress.h"
-#include "poise/stability.h"
-#include "poise/statics_model.h"
+#include "poise/base/progress.h"
+#include "poise/statics/stability.h"
+#include "poise/statics/statics_model.h"
 
 namespace poise {
 

@@ -1,12 +1,12 @@
 #pragma once
 // Scene edits as pure functions on SceneSpec: each returns the edited copy, the input stays as it was.
 // The workbench's undo commands store the scene before and after one of these; the CLI may use them too.
-// Validation goes through the core's own loader (poise/scene_io.h), so the GUI refuses exactly what a
+// Validation goes through the core's own loader (poise/scene/scene_io.h), so the GUI refuses exactly what a
 // scene file would be refused for, with the same diagnostic text.
 #include <string>
 
-#include "poise/diagnostics.h"
-#include "poise/scene_spec.h"
+#include "poise/base/diagnostics.h"
+#include "poise/scene/scene_spec.h"
 
 namespace poise::app {
 
@@ -54,7 +54,7 @@ namespace poise::app {
 /// geometry cannot be built.
 SceneSpec withBodyDropped(SceneSpec scene, int index);
 /// The object to place moved straight down (or up out of a body it is in) until it rests on the first
-/// body below, exactly on the convex shapes (poise/settle.h, without levelling); unchanged when nothing is
+/// body below, exactly on the convex shapes (poise/placement/settle.h, without levelling); unchanged when nothing is
 /// below or the geometry cannot be built.
 SceneSpec withObjectDropped(SceneSpec scene);
 }  // namespace poise::app

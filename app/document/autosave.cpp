@@ -6,7 +6,7 @@
 #include <QSaveFile>
 #include <QStandardPaths>
 
-#include "poise/scene_io.h"
+#include "poise/scene/scene_io.h"
 #include "scene_document.h"
 
 namespace poise::app {

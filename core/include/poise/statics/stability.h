@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "poise/statics_model.h"
+#include "poise/statics/statics_model.h"
 
 namespace poise {
 

@@ -5,10 +5,10 @@
 #include <string>
 #include <vector>
 
-#include "poise/body_geometry.h"
-#include "poise/convex_polyhedron.h"
-#include "poise/diagnostics.h"
-#include "poise/scene_spec.h"
+#include "poise/base/diagnostics.h"
+#include "poise/geometry/convex_polyhedron.h"
+#include "poise/scene/body_geometry.h"
+#include "poise/scene/scene_spec.h"
 
 namespace poise {
 

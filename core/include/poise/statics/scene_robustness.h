@@ -4,9 +4,9 @@
 #include <string>
 #include <vector>
 
-#include "poise/point_cloud.h"
-#include "poise/robustness.h"
-#include "poise/robustness_decoupled.h"
+#include "poise/cloud/point_cloud.h"
+#include "poise/statics/robustness.h"
+#include "poise/statics/robustness_decoupled.h"
 
 namespace poise {
 

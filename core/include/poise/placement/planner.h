@@ -6,12 +6,12 @@
 #include <string>
 #include <vector>
 
-#include "poise/point_cloud.h"
-#include "poise/progress.h"
-#include "poise/random.h"
-#include "poise/robustness.h"
-#include "poise/scene_spec.h"
-#include "poise/validity.h"
+#include "poise/base/progress.h"
+#include "poise/base/random.h"
+#include "poise/cloud/point_cloud.h"
+#include "poise/placement/validity.h"
+#include "poise/scene/scene_spec.h"
+#include "poise/statics/robustness.h"
 
 namespace poise {
 

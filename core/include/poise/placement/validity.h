@@ -5,10 +5,10 @@
 #include <string>
 #include <vector>
 
-#include "poise/body_geometry.h"
-#include "poise/robustness.h"
-#include "poise/scene_spec.h"
-#include "poise/statics_model.h"
+#include "poise/scene/body_geometry.h"
+#include "poise/scene/scene_spec.h"
+#include "poise/statics/robustness.h"
+#include "poise/statics/statics_model.h"
 
 namespace poise {
 

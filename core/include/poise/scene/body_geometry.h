@@ -4,10 +4,10 @@
 #include <string>
 #include <vector>
 
-#include "poise/diagnostics.h"
-#include "poise/geometry.h"
-#include "poise/mass_properties.h"
-#include "poise/scene_spec.h"
+#include "poise/base/diagnostics.h"
+#include "poise/geometry/geometry.h"
+#include "poise/geometry/mass_properties.h"
+#include "poise/scene/scene_spec.h"
 
 namespace poise {
 

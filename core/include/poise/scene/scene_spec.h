@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "poise/geometry.h"
-#include "poise/parameters.h"
+#include "poise/base/parameters.h"
+#include "poise/geometry/geometry.h"
 
 namespace poise {
 
@@ -58,7 +58,7 @@ struct FrictionPair {
   bool operator==(const FrictionPair& o) const;
 };
 
-/// Scene-wide physics settings (defaults and ranges in poise/parameters.h).
+/// Scene-wide physics settings (defaults and ranges in poise/base/parameters.h).
 struct SceneSettings {
   Eigen::Vector3d gravity = Eigen::Vector3d(0, 0, -9.81);  ///< m/s^2
   double defaultFriction = sceneParameter("default_friction").defaultValue;

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "poise/planner.h"
-#include "poise/progress.h"
+#include "poise/base/progress.h"
+#include "poise/placement/planner.h"
 
 namespace poise {
 

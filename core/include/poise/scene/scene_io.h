@@ -4,8 +4,8 @@
 #include <optional>
 #include <string>
 
-#include "poise/diagnostics.h"
-#include "poise/scene_spec.h"
+#include "poise/base/diagnostics.h"
+#include "poise/scene/scene_spec.h"
 
 namespace poise {
 
