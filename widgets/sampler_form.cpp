@@ -26,11 +26,7 @@ QString tipOf(const ml::SamplerField& f) {
                 .arg(f.max, 0, 'g', 6)
                 .arg(f.unit.empty() ? QString() : QStringLiteral(" ") + QString::fromStdString(f.unit));
   }
-  const auto shown = [&f](double v) {
-    if (f.kind == Kind::Choice) return QString::fromStdString(f.choices[static_cast<std::size_t>(v)]);
-    if (f.kind == Kind::Flag) return v != 0 ? QObject::tr("on") : QObject::tr("off");
-    return QString::number(v, 'g', 6);
-  };
+  const auto shown = [&f](double v) { return QString::fromStdString(ml::samplerValueText(f, v)); };
   return QObject::tr("%1.%2 poise preset: %3, paper preset: %4. (--set %5=…)")
       .arg(QString::fromStdString(f.help), range, shown(f.poise), shown(f.paper), QString::fromStdString(f.key));
 }

@@ -293,12 +293,13 @@ std::string optionName(const std::string& key) {
   return name;
 }
 
-std::string fieldText(const ml::SamplerField& f, double v) {
-  if (f.kind == ml::SamplerFieldKind::Choice) return f.choices[static_cast<std::size_t>(v)];
-  if (f.kind == ml::SamplerFieldKind::Flag) return v != 0 ? "true" : "false";
-  std::ostringstream s;
-  s << v;
-  return s.str();
+// a field's range as the help ("0..1 m", "sample|estimate") or the Markdown table ("0 to 1 m", "… or …") says it
+std::string rangeText(const ml::SamplerField& f, const std::string& to, const std::string& orWord) {
+  if (f.kind == ml::SamplerFieldKind::Choice) return f.choices[0] + orWord + f.choices[1];
+  if (f.kind == ml::SamplerFieldKind::Flag) return "true" + orWord + "false";
+  std::ostringstream r;
+  r << f.min << to << f.max << (f.unit.empty() ? "" : " " + f.unit);
+  return r.str();
 }
 
 // a JSON value as set() reads it: a string as it is, anything else as its JSON text
@@ -336,19 +337,11 @@ std::string samplerEpilogue(const std::string& defaultPreset) {
     if (f.group != group) s << "  " << (group = f.group) << ":\n";
     const double first = defaultPreset == "paper" ? f.paper : f.poise,
                  other = defaultPreset == "paper" ? f.poise : f.paper;
-    std::string value = fieldText(f, first) + (first != other ? " [" + fieldText(f, other) + "]" : "");
+    std::string value =
+        ml::samplerValueText(f, first) + (first != other ? " [" + ml::samplerValueText(f, other) + "]" : "");
     std::string left = "    " + f.key;
     left.resize(std::max<std::size_t>(left.size() + 2, 26), ' ');
-    std::string range;
-    if (f.kind == ml::SamplerFieldKind::Choice) {
-      range = f.choices[0] + "|" + f.choices[1];
-    } else if (f.kind == ml::SamplerFieldKind::Flag) {
-      range = "true|false";
-    } else {
-      std::ostringstream r;
-      r << f.min << ".." << f.max << (f.unit.empty() ? "" : " " + f.unit);
-      range = r.str();
-    }
+    std::string range = rangeText(f, "..", "|");
     value.resize(std::max<std::size_t>(value.size() + 2, 14), ' ');
     range.resize(std::max<std::size_t>(range.size() + 2, 16), ' ');
     s << left << value << range << f.help << "\n";
@@ -360,18 +353,9 @@ std::string samplerMarkdown() {
   std::ostringstream s;
   s << "| key | poise | paper | range | what it does |\n|---|---|---|---|---|\n";
   for (const auto& f : ml::samplerFields()) {
-    std::string range;
-    if (f.kind == ml::SamplerFieldKind::Choice) {
-      range = f.choices[0] + " or " + f.choices[1];
-    } else if (f.kind == ml::SamplerFieldKind::Flag) {
-      range = "true or false";
-    } else {
-      std::ostringstream r;
-      r << f.min << " to " << f.max << (f.unit.empty() ? "" : " " + f.unit);
-      range = r.str();
-    }
-    s << "| `" << f.key << "` | " << fieldText(f, f.poise) << " | " << fieldText(f, f.paper) << " | " << range << " | "
-      << f.help << (f.option ? " (also `--" + optionName(f.key) + "`)" : "") << " |\n";
+    s << "| `" << f.key << "` | " << ml::samplerValueText(f, f.poise) << " | " << ml::samplerValueText(f, f.paper)
+      << " | " << rangeText(f, " to ", " or ") << " | " << f.help
+      << (f.option ? " (also `--" + optionName(f.key) + "`)" : "") << " |\n";
   }
   return s.str();
 }
@@ -629,11 +613,7 @@ Json serveSample(const Json& r, const PlacementProblem& problem, const PlannerOp
   }
   config = samplerFromJson(flat, config, "");
   config.validate();
-  if (config.steps > model.config().timeSteps) {
-    throw std::invalid_argument("steps = " + std::to_string(config.steps) + ": " + r["model"].get<std::string>() +
-                                " was trained with " + std::to_string(model.config().timeSteps) +
-                                " diffusion steps; sample with at most " + std::to_string(model.config().timeSteps));
-  }
+  requireSteps(model, config.steps, r["model"].get<std::string>());  // its message is the line's answer
   static_cast<ml::SamplerConfig&>(so) = config;
   so.seed = static_cast<std::uint64_t>(integer("seed", 0, 0, (1LL << 53)));
   so.threads = static_cast<int>(integer("threads", 2, 1, 256));

@@ -6,6 +6,7 @@
 #include <QMap>
 #include <QRegularExpression>
 #include <QtTest>
+#include <functional>
 
 // an #include of a Qt header (QString, QtCore/...) or a VTK header (vtkActor.h, QVTK...)
 static const QRegularExpression& qtOrVtkInclude() {
@@ -106,6 +107,30 @@ static std::vector<FunctionSpan> functionSpans(QString text) {
   return spans;
 }
 
+// "path:line: text" for every line under `root` (files matching `filters`, recursively) that `bad` says is
+// one; `files` counts the files read
+static QStringList offendingLines(const QString& root, const QStringList& filters, int& files,
+                                  const std::function<bool(const QString& path, const QString& text)>& bad) {
+  QStringList offenders;
+  QDirIterator it(root, filters, QDir::Files, QDirIterator::Subdirectories);
+  while (it.hasNext()) {
+    const QString path = it.next();
+    ++files;
+    QFile f(path);
+    if (!f.open(QIODevice::ReadOnly)) {
+      offenders << path + ": unreadable";
+      continue;
+    }
+    int line = 0;
+    for (const QByteArray& raw : f.readAll().split('\n')) {
+      ++line;
+      const QString text = QString::fromUtf8(raw);
+      if (bad(path, text)) offenders << QString("%1:%2: %3").arg(path).arg(line).arg(text.trimmed());
+    }
+  }
+  return offenders;
+}
+
 static constexpr int kMaxFunctionLines = 80;
 
 class TestArchitecture : public QObject {
@@ -114,53 +139,26 @@ class TestArchitecture : public QObject {
   void coreHasNoQtVtkOrTorch() {
     const QString core = QStringLiteral(POISE_SOURCE_DIR "/core");
     QVERIFY(QDir(core).exists());
-    const QRegularExpression& qtOrVtk = qtOrVtkInclude();
     const QRegularExpression torch("^\\s*#\\s*include\\s*[<\"]\\s*(torch|ATen|c10|caffe2)/");
     const QRegularExpression mujoco("^\\s*#\\s*include\\s*[<\"]\\s*mujoco/");
-    QStringList offenders;
     int files = 0;
-    QDirIterator it(core, {"*.h", "*.hpp", "*.cpp", "*.cc", "*.cxx", "*.inl"}, QDir::Files,
-                    QDirIterator::Subdirectories);
-    while (it.hasNext()) {
-      const QString path = it.next();
-      ++files;
-      const bool inMl = path.contains("/core/ml/");
-      const bool mayUseMujoco = path.endsWith("/core/sim/src/simulate.cpp");
-      QFile f(path);
-      QVERIFY(f.open(QIODevice::ReadOnly));
-      int line = 0;
-      for (const QByteArray& raw : f.readAll().split('\n')) {
-        ++line;
-        const QString text = QString::fromUtf8(raw);
-        if (qtOrVtk.match(text).hasMatch() || (!inMl && torch.match(text).hasMatch()) ||
-            (!mayUseMujoco && mujoco.match(text).hasMatch())) {
-          offenders << QString("%1:%2: %3").arg(path).arg(line).arg(text.trimmed());
-        }
-      }
-    }
+    const QStringList offenders =
+        offendingLines(core, {"*.h", "*.hpp", "*.cpp", "*.cc", "*.cxx", "*.inl"}, files,
+                       [&](const QString& path, const QString& text) {
+                         return qtOrVtkInclude().match(text).hasMatch() ||
+                                (!path.contains("/core/ml/") && torch.match(text).hasMatch()) ||
+                                (!path.endsWith("/core/sim/src/simulate.cpp") && mujoco.match(text).hasMatch());
+                       });
     QVERIFY2(files > 10, "expected the core sources to be scanned");
     QVERIFY2(offenders.isEmpty(), qPrintable("forbidden includes in core/:\n" + offenders.join('\n')));
   }
 
   // the commands hold no Qt: app/cli (poise_cli, poise_commands) includes no Qt or VTK header
   void theCommandsHoldNoQt() {
-    const QString cli = QStringLiteral(POISE_SOURCE_DIR "/app/cli");
-    QStringList offenders;
     int files = 0;
-    QDirIterator it(cli, {"*.h", "*.cpp", "*.in"}, QDir::Files, QDirIterator::Subdirectories);
-    while (it.hasNext()) {
-      const QString path = it.next();
-      ++files;
-      QFile f(path);
-      QVERIFY(f.open(QIODevice::ReadOnly));
-      int line = 0;
-      for (const QByteArray& raw : f.readAll().split('\n')) {
-        ++line;
-        if (qtOrVtkInclude().match(QString::fromUtf8(raw)).hasMatch()) {
-          offenders << QString("%1:%2: %3").arg(path).arg(line).arg(QString::fromUtf8(raw).trimmed());
-        }
-      }
-    }
+    const QStringList offenders =
+        offendingLines(QStringLiteral(POISE_SOURCE_DIR "/app/cli"), {"*.h", "*.cpp", "*.in"}, files,
+                       [](const QString&, const QString& text) { return qtOrVtkInclude().match(text).hasMatch(); });
     QVERIFY2(files > 20, "expected the commands' sources to be scanned");
     QVERIFY2(offenders.isEmpty(), qPrintable("Qt in the commands (app/cli):\n" + offenders.join('\n')));
   }

@@ -204,25 +204,28 @@ Eigen::Vector3d GuidanceLoss::loadMove(const Vector9d& x) const {
 
 namespace {
 
-// v in metres (position × scale)
-Vector9d metres(Vector9d v, double scale) {
-  v.head<3>() *= scale;
-  return v;
-}
+using internal::inMetres;
 
-// the contact step (and the drop): onto the upward face below, by contactStep of the gap
-class ContactCorrection final : public Correction {
+// a correction that moves the position by what one of the loss's geometric queries says (contact, support,
+// load): `move` in metres, applied in normalised units
+class MoveCorrection final : public Correction {
  public:
-  explicit ContactCorrection(const GuidanceLoss& loss) : loss_(loss) {}
-  const char* key() const override { return "contact_step"; }
+  using Move = Eigen::Vector3d (GuidanceLoss::*)(const Vector9d&) const;
+  MoveCorrection(const GuidanceLoss& loss, Move move, const char* key, bool horizontal)
+      : loss_(loss), move_(move), key_(key), horizontal_(horizontal) {}
+  const char* key() const override { return key_; }
+  bool horizontal() const override { return horizontal_; }
   bool apply(Vector9d& v, double scale) const override {
-    const Eigen::Vector3d move = loss_.contactMove(metres(v, scale));
+    const Eigen::Vector3d move = (loss_.*move_)(inMetres(v, scale));
     v.head<3>() += move / scale;
     return !move.isZero();
   }
 
  private:
   const GuidanceLoss& loss_;
+  Move move_;
+  const char* key_;
+  bool horizontal_;
 };
 
 // the level step: turned flat onto its support, then brought onto it again
@@ -231,45 +234,13 @@ class LevelCorrection final : public Correction {
   explicit LevelCorrection(const GuidanceLoss& loss) : loss_(loss) {}
   const char* key() const override { return "level_step"; }
   bool apply(Vector9d& v, double scale) const override {
-    const Eigen::Matrix3d turn = loss_.levelTurn(metres(v, scale));
+    const Eigen::Matrix3d turn = loss_.levelTurn(inMetres(v, scale));
     if (turn.isIdentity()) return false;
     const Eigen::Matrix3d R = turn * gramSchmidt(v.segment<3>(3), v.segment<3>(6));
     v.segment<3>(3) = R.col(0);
     v.segment<3>(6) = R.col(1);
-    v.head<3>() += loss_.contactMove(metres(v, scale)) / scale;
+    v.head<3>() += loss_.contactMove(inMetres(v, scale)) / scale;
     return true;
-  }
-
- private:
-  const GuidanceLoss& loss_;
-};
-
-// the support step: the centre of mass over the object's feet
-class SupportCorrection final : public Correction {
- public:
-  explicit SupportCorrection(const GuidanceLoss& loss) : loss_(loss) {}
-  const char* key() const override { return "support_step"; }
-  bool horizontal() const override { return true; }
-  bool apply(Vector9d& v, double scale) const override {
-    const Eigen::Vector3d move = loss_.supportMove(metres(v, scale));
-    v.head<3>() += move / scale;
-    return !move.isZero();
-  }
-
- private:
-  const GuidanceLoss& loss_;
-};
-
-// the load step: what each body under the object carries, over that body's support
-class LoadCorrection final : public Correction {
- public:
-  explicit LoadCorrection(const GuidanceLoss& loss) : loss_(loss) {}
-  const char* key() const override { return "load_step"; }
-  bool horizontal() const override { return true; }
-  bool apply(Vector9d& v, double scale) const override {
-    const Eigen::Vector3d move = loss_.loadMove(metres(v, scale));
-    v.head<3>() += move / scale;
-    return !move.isZero();
   }
 
  private:
@@ -279,10 +250,19 @@ class LoadCorrection final : public Correction {
 }  // namespace
 
 CorrectionChain::CorrectionChain(const GuidanceLoss& loss, const GuidanceOptions& o) : loss_(&loss) {
-  if (o.contactStep > 0) steps_.push_back(std::make_unique<ContactCorrection>(loss));
+  // the contact step (and the drop): onto the upward face below, by contactStep of the gap
+  if (o.contactStep > 0) {
+    steps_.push_back(std::make_unique<MoveCorrection>(loss, &GuidanceLoss::contactMove, "contact_step", false));
+  }
   if (o.levelStep > 0) steps_.push_back(std::make_unique<LevelCorrection>(loss));
-  if (o.supportStep > 0) steps_.push_back(std::make_unique<SupportCorrection>(loss));
-  if (o.loadStep > 0) steps_.push_back(std::make_unique<LoadCorrection>(loss));
+  // the support step: the centre of mass over the object's feet
+  if (o.supportStep > 0) {
+    steps_.push_back(std::make_unique<MoveCorrection>(loss, &GuidanceLoss::supportMove, "support_step", true));
+  }
+  // the load step: what each body under the object carries, over that body's support
+  if (o.loadStep > 0) {
+    steps_.push_back(std::make_unique<MoveCorrection>(loss, &GuidanceLoss::loadMove, "load_step", true));
+  }
 }
 
 CorrectionChain::~CorrectionChain() = default;
@@ -295,7 +275,7 @@ void CorrectionChain::apply(Vector9d& v, double scale) const {
     if (!steps_[i]->horizontal()) continue;
     movedSideways = movedSideways || moved;
     const bool lastOfRun = i + 1 == steps_.size() || !steps_[i + 1]->horizontal();
-    if (lastOfRun && movedSideways) v.head<3>() += loss_->contactMove(metres(v, scale)) / scale;
+    if (lastOfRun && movedSideways) v.head<3>() += loss_->contactMove(inMetres(v, scale)) / scale;
     if (lastOfRun) movedSideways = false;
   }
 }

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "cpu_kernels.h"
+#include "guidance_geometry.h"
 #include "poise/base/random.h"
 #include "poise/ml/diffusion_model.h"
 #include "poise/ml/diffusion_schedule.h"
@@ -24,11 +25,7 @@ namespace nn = torch::nn;
 namespace F = torch::nn::functional;
 
 // x (9-D, normalised world position) -> pose in metres
-inline Pose toPose(const Vector9d& x, double scale) {
-  Vector9d m = x;
-  m.head<3>() *= scale;
-  return fromVector9(m);
-}
+inline Pose toPose(const Vector9d& x, double scale) { return fromVector9(inMetres(x, scale)); }
 
 /// OpenBLAS at one thread and large blocks kept in the heap (networks.cpp says why); once per process
 void limitBlasThreads();

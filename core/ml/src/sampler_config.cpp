@@ -138,15 +138,21 @@ void assign(const Row& r, SamplerConfig& c, double v) {
 
 std::string numberText(double v) {
   if (v == std::floor(v) && std::abs(v) < 1e15) return std::to_string(static_cast<long long>(v));
-  std::ostringstream s;
-  s << std::setprecision(std::numeric_limits<double>::max_digits10) << v;
-  // the shortest text that reads back the same value
+  // the shortest text that reads back the same value (max_digits10 digits always do)
+  std::string t;
   for (int p = 1; p <= std::numeric_limits<double>::max_digits10; ++p) {
-    std::ostringstream t;
-    t << std::setprecision(p) << v;
-    if (std::strtod(t.str().c_str(), nullptr) == v) return t.str();
+    std::ostringstream s;
+    s << std::setprecision(p) << v;
+    t = s.str();
+    if (std::strtod(t.c_str(), nullptr) == v) break;
   }
-  return s.str();
+  return t;
+}
+
+// "<key> = <shown>: expected a value in [min, max] <unit>", for set() and validate() alike
+std::invalid_argument outOfRange(const SamplerField& f, const std::string& shown) {
+  return std::invalid_argument(f.key + " = " + shown + ": expected a value in [" + numberText(f.min) + ", " +
+                               numberText(f.max) + "]" + (f.unit.empty() ? std::string() : " " + f.unit));
 }
 
 std::size_t editDistance(const std::string& a, const std::string& b) {
@@ -243,10 +249,7 @@ void SamplerConfig::validate() const {
   for (const auto& r : rows()) {
     const SamplerField& f = r.field;
     const double v = valueOf(r, *this);
-    if (!(v >= f.min && v <= f.max)) {
-      throw std::invalid_argument(f.key + " = " + numberText(v) + ": expected a value in [" + numberText(f.min) + ", " +
-                                  numberText(f.max) + "]");
-    }
+    if (!(v >= f.min && v <= f.max)) throw outOfRange(f, numberText(v));
   }
   const GuidanceOptions& g = guidanceOptions;
   if (!guideCleanEstimate) {
@@ -290,19 +293,19 @@ void SamplerConfig::set(const std::string& key, const std::string& text) {
   const double v = std::strtod(text.c_str(), &end);
   if (text.empty() || *end != '\0' || !std::isfinite(v)) throw std::invalid_argument(shown + "expected a number");
   if (f.kind == K::Integer && v != std::floor(v)) throw std::invalid_argument(shown + "expected a whole number");
-  if (!(v >= f.min && v <= f.max)) {
-    throw std::invalid_argument(shown + "expected a value in [" + numberText(f.min) + ", " + numberText(f.max) + "]" +
-                                (f.unit.empty() ? std::string() : " " + f.unit));
-  }
+  if (!(v >= f.min && v <= f.max)) throw outOfRange(f, text);
   assign(r, *this, v);
+}
+
+std::string samplerValueText(const SamplerField& f, double v) {
+  if (f.kind == K::Choice) return f.choices[static_cast<std::size_t>(v)];
+  if (f.kind == K::Flag) return v != 0 ? "true" : "false";
+  return numberText(v);
 }
 
 std::string SamplerConfig::text(const std::string& key) const {
   const Row& r = rowOf(key);
-  const double v = valueOf(r, *this);
-  if (r.field.kind == K::Choice) return r.field.choices[static_cast<std::size_t>(v)];
-  if (r.field.kind == K::Flag) return v != 0 ? "true" : "false";
-  return numberText(v);
+  return samplerValueText(r.field, valueOf(r, *this));
 }
 
 double SamplerConfig::value(const std::string& key) const { return valueOf(rowOf(key), *this); }

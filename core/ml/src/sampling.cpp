@@ -5,6 +5,7 @@
 #include <mutex>
 #include <thread>
 
+#include "guidance_geometry.h"
 #include "model_internal.h"
 #include "parallel_for.h"
 #include "poise/ml/corrections.h"
@@ -19,15 +20,9 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point a) { return std::chrono::duration<double>(Clock::now() - a).count(); }
 
-// a 9-vector in normalised units (position / scale) back in metres
-Vector9d metric(Vector9d v, double scale) {
-  v.head<3>() *= scale;
-  return v;
-}
-
 std::vector<Vector9d> metricAll(const std::vector<Vector9d>& v, double scale) {
   std::vector<Vector9d> out;
-  for (const auto& x : v) out.push_back(metric(x, scale));
+  for (const auto& x : v) out.push_back(inMetres(x, scale));
   return out;
 }
 
@@ -146,7 +141,7 @@ void recordStep(SampleTrace& trace, const std::vector<Vector9d>& x, double scale
   std::vector<double> J;
   std::vector<Vector9d> grads;
   for (std::size_t i = 0; i < x.size(); ++i) {
-    poses.push_back(metric(x[i], scale));
+    poses.push_back(inMetres(x[i], scale));
     J.push_back(guided ? effect.values[i].J : std::nan(""));
     grads.push_back(guided ? effect.values[i].gradient : Vector9d::Zero());
   }
@@ -200,7 +195,7 @@ std::vector<Pose> DiffusionModel::sample(const SceneInput& scene, const std::vec
   }
   if (trace) {
     *trace = SampleTrace{};
-    for (const auto& v : x) trace->start.push_back(metric(v, scale));
+    for (const auto& v : x) trace->start.push_back(inMetres(v, scale));
   }
   const std::vector<int> steps = m.schedule.stridedSteps(options.steps);
   PackedWeights packed;  // built at the first step, on the network's device

@@ -74,5 +74,8 @@ const std::vector<SamplerField>& samplerFields();
 const SamplerField* samplerField(const std::string& key);
 /// The declared key nearest to `key` (edit distance), for "did you mean" messages.
 std::string nearestSamplerKey(const std::string& key);
+/// A value of field `f` as text, as SamplerConfig::text gives it: a number in the shortest form that reads
+/// back the same, "true"/"false" for a Flag, the choice's name for a Choice (v its index).
+std::string samplerValueText(const SamplerField& f, double v);
 
 }  // namespace poise::ml
